@@ -1,0 +1,292 @@
+//! The generic boundary-condition builder: `(ansatz, conditions) → A c = b`, solved by a
+//! rank-revealing method (`docs/theory.md` (T4.3)).
+//!
+//! Rows are taken in the order the conditions are given. A row that vanishes (relative to the
+//! largest row) is a condition the ansatz meets *identically* — a sine series meets
+//! `α(0) = α''(0) = 0` by itself — and is dropped when its target is zero. A row in the span of
+//! the rows already kept (modified Gram–Schmidt with re-orthogonalisation, on rows scaled to
+//! unit norm) is *redundant* and dropped; both kinds are checked against the final solution and
+//! reported as [`CoreError::InconsistentConditions`] when they do not hold. The kept rows are
+//! solved by SVD: the minimum-norm particular solution, the null space that objectives work
+//! in, and the condition number of the row-scaled system.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::ansatz::Ansatz;
+use crate::condition::Condition;
+use crate::error::CoreError;
+
+/// Row norm, relative to the condition's natural scale, under which a row is identically zero.
+const ZERO_ROW: f64 = 1e-11;
+/// Norm of the part of a unit row outside the span of the kept rows under which it is redundant.
+const DEPENDENT: f64 = 1e-11;
+/// Relative residual above which a dropped condition is inconsistent.
+const CONSISTENT: f64 = 1e-8;
+
+/// `A c = b` with one named row per condition.
+#[derive(Debug, Clone)]
+pub struct LinearSystem {
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    names: Vec<String>,
+    natural: Vec<f64>,
+}
+
+impl LinearSystem {
+    /// Assembles `A_ik = ℓ_i(φ_k)`, `b_i = target_i`.
+    pub fn assemble(ansatz: &dyn Ansatz, conditions: &[Condition]) -> Self {
+        let natural = conditions.iter().map(|c| c.natural_scale(ansatz)).collect();
+        let (m, n) = (conditions.len(), ansatz.len());
+        let mut a = DMatrix::zeros(m, n);
+        let mut row = vec![0.0; n];
+        for (i, c) in conditions.iter().enumerate() {
+            c.row(ansatz, &mut row);
+            for k in 0..n {
+                a[(i, k)] = row[k];
+            }
+        }
+        let b = DVector::from_iterator(m, conditions.iter().map(|c| c.target));
+        Self {
+            a,
+            b,
+            names: conditions.iter().map(|c| c.name.clone()).collect(),
+            natural,
+        }
+    }
+
+    /// The matrix `A` (one row per condition).
+    pub fn matrix(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+
+    /// The right-hand side `b`.
+    pub fn rhs(&self) -> &DVector<f64> {
+        &self.b
+    }
+
+    /// Condition names, one per row.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// `A c − b`, one residual per condition.
+    pub fn residuals(&self, c: &DVector<f64>) -> DVector<f64> {
+        &self.a * c - &self.b
+    }
+
+    /// Splits the rows into independent, identically met and redundant ones, and factorises the
+    /// independent ones. Fails only on non-finite entries.
+    pub fn reduce(&self) -> Result<Reduction, CoreError> {
+        if self.a.iter().chain(self.b.iter()).any(|v| !v.is_finite()) {
+            let bad = (0..self.a.nrows())
+                .find(|&i| !self.b[i].is_finite() || self.a.row(i).iter().any(|v| !v.is_finite()))
+                .map(|i| self.names[i].clone())
+                .unwrap_or_default();
+            return Err(CoreError::Numerical(format!(
+                "condition '{bad}' has a non-finite row"
+            )));
+        }
+        let (m, n) = self.a.shape();
+        let norms: Vec<f64> = (0..m).map(|i| self.a.row(i).norm()).collect();
+        let mut basis: Vec<DVector<f64>> = Vec::new();
+        let (mut kept, mut identically_met, mut redundant) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..m {
+            if norms[i] <= ZERO_ROW * self.natural[i] || norms[i] == 0.0 {
+                identically_met.push(i);
+                continue;
+            }
+            let u = self.a.row(i).transpose() / norms[i];
+            let mut v = u.clone();
+            for _ in 0..2 {
+                for q in &basis {
+                    let p = q.dot(&v);
+                    v.axpy(-p, q, 1.0);
+                }
+            }
+            let r = v.norm();
+            if r < DEPENDENT || basis.len() == n {
+                redundant.push(i);
+            } else {
+                basis.push(v / r);
+                kept.push(i);
+            }
+        }
+        let r = kept.len();
+        let mut scaled = DMatrix::zeros(r, n);
+        let mut rhs = DVector::zeros(r);
+        for (j, &i) in kept.iter().enumerate() {
+            scaled.row_mut(j).copy_from(&(self.a.row(i) / norms[i]));
+            rhs[j] = self.b[i] / norms[i];
+        }
+        // Square SVD (kept rows padded with zeros) so that V is complete and holds the null space.
+        let mut square = DMatrix::zeros(n.max(r), n);
+        square.view_mut((0, 0), (r, n)).copy_from(&scaled);
+        let svd = square.svd(true, true);
+        let v = svd.v_t.as_ref().expect("V requested").transpose();
+        let u = svd.u.as_ref().expect("U requested");
+        let sv = &svd.singular_values;
+        let smax = sv.iter().cloned().fold(0.0, f64::max);
+        let mut order: Vec<usize> = (0..sv.len()).collect();
+        order.sort_by(|&a, &b| {
+            sv[b]
+                .partial_cmp(&sv[a])
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        let range: Vec<usize> = order[..r].to_vec();
+        let null: Vec<usize> = order[r..].to_vec();
+        let smin = range.iter().map(|&j| sv[j]).fold(f64::INFINITY, f64::min);
+        // particular (minimum-norm) solution: V Σ⁻¹ Uᵀ b over the range
+        let mut padded_rhs = DVector::zeros(n.max(r));
+        padded_rhs.rows_mut(0, r).copy_from(&rhs);
+        let mut particular = DVector::zeros(n);
+        for &j in &range {
+            let coef = u.column(j).dot(&padded_rhs) / sv[j];
+            particular.axpy(coef, &v.column(j), 1.0);
+        }
+        // one step of iterative refinement: the integral conditions of the exact design and the
+        // e^{ω tf} amplification of the inverted case reward every last digit
+        let res = &rhs - &scaled * &particular;
+        padded_rhs.rows_mut(0, r).copy_from(&res);
+        for &j in &range {
+            let coef = u.column(j).dot(&padded_rhs) / sv[j];
+            particular.axpy(coef, &v.column(j), 1.0);
+        }
+        if r == n && n > 0 {
+            // Unique solution: re-solve with column equilibration, which the wide range of
+            // monomial end-derivative entries (k!/(k−j)!) needs, then refine.
+            let colscale: Vec<f64> = (0..n)
+                .map(|k| {
+                    let m = scaled.column(k).amax();
+                    if m > 0.0 {
+                        1.0 / m
+                    } else {
+                        1.0
+                    }
+                })
+                .collect();
+            let mut eq = scaled.clone();
+            for (k, s) in colscale.iter().enumerate() {
+                eq.column_mut(k).scale_mut(*s);
+            }
+            let lu = eq.clone().full_piv_lu();
+            if let Some(mut y) = lu.solve(&rhs) {
+                for _ in 0..2 {
+                    let res = &rhs - &eq * &y;
+                    if let Some(dy) = lu.solve(&res) {
+                        y += dy;
+                    }
+                }
+                let c = DVector::from_iterator(n, y.iter().zip(&colscale).map(|(a, s)| a * s));
+                if c.iter().all(|v| v.is_finite()) {
+                    particular = c;
+                }
+            }
+        }
+        let mut null_space = DMatrix::zeros(n, null.len());
+        for (c, &j) in null.iter().enumerate() {
+            null_space.set_column(c, &v.column(j));
+        }
+        let condition_number = if r == 0 { 1.0 } else { smax / smin };
+        Ok(Reduction {
+            kept,
+            identically_met,
+            redundant,
+            particular,
+            null_space,
+            condition_number,
+            n,
+        })
+    }
+}
+
+/// The result of [`LinearSystem::reduce`].
+#[derive(Debug, Clone)]
+pub struct Reduction {
+    /// Rows kept as independent, in order.
+    pub kept: Vec<usize>,
+    /// Rows that vanish for this ansatz.
+    pub identically_met: Vec<usize>,
+    /// Rows in the span of the kept ones.
+    pub redundant: Vec<usize>,
+    /// Minimum-norm solution of the kept rows.
+    pub particular: DVector<f64>,
+    /// Orthonormal basis of the null space of the kept rows (`n × free`).
+    pub null_space: DMatrix<f64>,
+    /// `σ_max/σ_min` of the kept rows scaled to unit norm.
+    pub condition_number: f64,
+    n: usize,
+}
+
+impl Reduction {
+    /// Number of independent conditions.
+    pub fn rank(&self) -> usize {
+        self.kept.len()
+    }
+
+    /// Coefficients left free by the conditions.
+    pub fn free(&self) -> usize {
+        self.n - self.kept.len()
+    }
+
+    /// Minimises `cᵀ Q c` over `c = c_p + N z`: `(NᵀQN) z = −NᵀQ c_p`, solved by SVD so that a
+    /// direction the objective does not see gets the minimum-norm choice.
+    pub fn minimise(&self, q: &DMatrix<f64>) -> Result<DVector<f64>, CoreError> {
+        if self.free() == 0 {
+            return Ok(self.particular.clone());
+        }
+        let nq = q * &self.null_space;
+        let h = self.null_space.transpose() * &nq;
+        let g = -(nq.transpose() * &self.particular);
+        let hmax = h.diagonal().iter().cloned().fold(0.0, f64::max);
+        let z = h
+            .svd(true, true)
+            .solve(&g, 1e-13 * hmax.max(f64::MIN_POSITIVE))
+            .map_err(|e| CoreError::Numerical(e.to_string()))?;
+        Ok(&self.particular + &self.null_space * z)
+    }
+
+    /// Checks that the dropped rows hold at `c`; returns the first that does not, with the kept
+    /// rows it depends on.
+    pub fn check_dropped(&self, system: &LinearSystem, c: &DVector<f64>) -> Result<(), CoreError> {
+        let res = system.residuals(c);
+        let a = system.matrix();
+        let cn = c.norm();
+        for &i in self.identically_met.iter().chain(&self.redundant) {
+            let scale = system.rhs()[i].abs() + a.row(i).norm() * cn;
+            if res[i].abs() > CONSISTENT * scale.max(f64::MIN_POSITIVE)
+                || (scale == 0.0 && res[i] != 0.0)
+            {
+                return Err(CoreError::InconsistentConditions {
+                    condition: system.names()[i].clone(),
+                    conflicts_with: self.depends_on(system, i),
+                    residual: res[i],
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The kept rows that row `i` is a combination of (empty for a vanishing row).
+    fn depends_on(&self, system: &LinearSystem, i: usize) -> Vec<String> {
+        let a = system.matrix();
+        if self.identically_met.contains(&i) || self.kept.is_empty() {
+            return vec!["the ansatz itself (its row vanishes)".into()];
+        }
+        let n = a.ncols();
+        let mut kt = DMatrix::zeros(n, self.kept.len());
+        for (j, &k) in self.kept.iter().enumerate() {
+            kt.set_column(j, &(a.row(k).transpose() / a.row(k).norm()));
+        }
+        let target = a.row(i).transpose() / a.row(i).norm();
+        match kt.svd(true, true).solve(&target, 1e-12) {
+            Ok(y) => self
+                .kept
+                .iter()
+                .zip(y.iter())
+                .filter(|(_, w)| w.abs() > 1e-8)
+                .map(|(&k, _)| system.names()[k].clone())
+                .collect(),
+            Err(_) => Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! Linear conditions on α: point values of a derivative and weighted integrals
+//! (`docs/theory.md` (T4.2)).
+//!
+//! Every condition of an invariant-based design — the end conditions (T2.4), the cart's arrival
+//! at rest (T2.5) and at `d` (T2.6), the robustness conditions (T4.8), the extra end conditions
+//! of `poly:N` (T4.9) — is a linear functional `ℓ` with a target: `ℓ(α) = target`. Applied to
+//! the basis it gives one row of the system `A c = b` (T4.3).
+
+use std::fmt;
+use std::sync::Arc;
+
+use crate::ansatz::Ansatz;
+use crate::quadrature::GaussLegendre;
+
+/// The weight `w(τ)` of an integral condition `∫₀¹ w(τ) α^(j)(τ) dτ`.
+#[derive(Clone)]
+pub enum Weight {
+    /// `w = 1`.
+    One,
+    /// `w = 1 − τ`.
+    OneMinusTau,
+    /// `w = sinh(k (1 − τ))`.
+    Sinh(f64),
+    /// `w = cosh(k (1 − τ))`.
+    Cosh(f64),
+    /// `w = sin(k (1 − τ))`.
+    Sin(f64),
+    /// `w = cos(k (1 − τ))`.
+    Cos(f64),
+    /// A user-supplied weight, with a name for reports.
+    Custom(Arc<dyn Fn(f64) -> f64 + Send + Sync>),
+}
+
+impl Weight {
+    /// `w(τ)`.
+    #[inline]
+    pub fn eval(&self, tau: f64) -> f64 {
+        match self {
+            Weight::One => 1.0,
+            Weight::OneMinusTau => 1.0 - tau,
+            Weight::Sinh(k) => (k * (1.0 - tau)).sinh(),
+            Weight::Cosh(k) => (k * (1.0 - tau)).cosh(),
+            Weight::Sin(k) => (k * (1.0 - tau)).sin(),
+            Weight::Cos(k) => (k * (1.0 - tau)).cos(),
+            Weight::Custom(f) => f(tau),
+        }
+    }
+
+    /// Degree of the weight when it is a polynomial (so quadrature can be made exact).
+    pub fn polynomial_degree(&self) -> Option<usize> {
+        match self {
+            Weight::One => Some(0),
+            Weight::OneMinusTau => Some(1),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Debug for Weight {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Weight::One => write!(f, "1"),
+            Weight::OneMinusTau => write!(f, "1-tau"),
+            Weight::Sinh(k) => write!(f, "sinh({k}(1-tau))"),
+            Weight::Cosh(k) => write!(f, "cosh({k}(1-tau))"),
+            Weight::Sin(k) => write!(f, "sin({k}(1-tau))"),
+            Weight::Cos(k) => write!(f, "cos({k}(1-tau))"),
+            Weight::Custom(_) => write!(f, "custom"),
+        }
+    }
+}
+
+/// A linear functional on α (as a function of τ).
+#[derive(Debug, Clone)]
+pub enum Functional {
+    /// `α^(order)(tau)`: a τ-derivative at a point of `[0, 1]`.
+    Point {
+        /// τ ∈ [0, 1].
+        tau: f64,
+        /// Derivative order `j`.
+        order: usize,
+    },
+    /// `∫₀¹ w(τ) α^(order)(τ) dτ`.
+    Integral {
+        /// The weight `w`.
+        weight: Weight,
+        /// Derivative order `j`.
+        order: usize,
+    },
+}
+
+/// A named condition `ℓ(α) = target`.
+#[derive(Debug, Clone)]
+pub struct Condition {
+    /// Name used in reports and errors, e.g. `alpha''(0)` or `cart_position(tf)`.
+    pub name: String,
+    /// The functional `ℓ`.
+    pub functional: Functional,
+    /// The value `ℓ(α)` must take (metres times the functional's units).
+    pub target: f64,
+}
+
+impl Condition {
+    /// `α^(order)(τ) = target`.
+    pub fn point(name: impl Into<String>, tau: f64, order: usize, target: f64) -> Self {
+        Self {
+            name: name.into(),
+            functional: Functional::Point { tau, order },
+            target,
+        }
+    }
+
+    /// `∫₀¹ w(τ) α^(order)(τ) dτ = target`.
+    pub fn integral(name: impl Into<String>, weight: Weight, order: usize, target: f64) -> Self {
+        Self {
+            name: name.into(),
+            functional: Functional::Integral { weight, order },
+            target,
+        }
+    }
+
+    /// `α^(j)(τb) = 0` at τb = 0 and 1 for `j` in `orders`, named `alpha^(j)(0)`, `alpha^(j)(1)`.
+    pub fn vanishing_at_ends(orders: std::ops::Range<usize>) -> Vec<Self> {
+        let mut out = Vec::new();
+        for end in [0.0, 1.0] {
+            for j in orders.clone() {
+                out.push(Self::point(
+                    format!("{}({})", derivative_name("alpha", j), end as u8),
+                    end,
+                    j,
+                    0.0,
+                ));
+            }
+        }
+        out
+    }
+
+    /// The row `ℓ(φ_k)`, k = 0..n, of this condition for `ansatz`.
+    pub fn row(&self, ansatz: &dyn Ansatz, out: &mut [f64]) {
+        match &self.functional {
+            Functional::Point { tau, order } => ansatz.basis(*tau, *order, out),
+            Functional::Integral { weight, order } => ansatz.integrals(weight, *order, out),
+        }
+    }
+
+    /// A size against which this condition's row counts as zero: the largest `|w φ_k^(j)|` over
+    /// a grid of `[0, 1]`. A row far below it is one the ansatz meets identically, whatever the
+    /// natural scale of other rows (high end derivatives of monomials are huge).
+    pub fn natural_scale(&self, ansatz: &dyn Ansatz) -> f64 {
+        let (order, weight) = match &self.functional {
+            Functional::Point { order, .. } => (*order, None),
+            Functional::Integral { weight, order } => (*order, Some(weight)),
+        };
+        let mut buf = vec![0.0; ansatz.len()];
+        let mut m: f64 = 0.0;
+        for i in 0..=16 {
+            let t = i as f64 / 16.0;
+            ansatz.basis(t, order, &mut buf);
+            let w = weight.map_or(1.0, |w| w.eval(t).abs());
+            m = buf.iter().fold(m, |m, v| m.max(w * v.abs()));
+        }
+        m
+    }
+
+    /// `ℓ(α) − target` for coefficients `c`.
+    pub fn residual(&self, ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
+        let mut row = vec![0.0; ansatz.len()];
+        self.row(ansatz, &mut row);
+        row.iter().zip(c).map(|(a, b)| a * b).sum::<f64>() - self.target
+    }
+}
+
+/// `alpha`, `alpha'`, `alpha''`, `alpha'''`, then `alpha^(j)`.
+pub fn derivative_name(base: &str, order: usize) -> String {
+    match order {
+        0..=3 => format!("{base}{}", "'".repeat(order)),
+        _ => format!("{base}^({order})"),
+    }
+}
+
+/// `∫₀¹ w(τ) φ_k^(order)(τ) dτ` for every k by an `nodes`-point Gauss–Legendre rule: the
+/// default behind [`Ansatz::integrals`].
+pub fn quadrature_integrals(
+    ansatz: &(impl Ansatz + ?Sized),
+    weight: &Weight,
+    order: usize,
+    nodes: usize,
+    out: &mut [f64],
+) {
+    let rule = GaussLegendre::new(nodes);
+    let n = ansatz.len();
+    out[..n].iter_mut().for_each(|v| *v = 0.0);
+    let mut buf = vec![0.0; n];
+    for (&t, &w) in rule.nodes().iter().zip(rule.weights()) {
+        ansatz.basis(t, order, &mut buf);
+        let ww = w * weight.eval(t);
+        for (o, b) in out.iter_mut().zip(&buf) {
+            *o += ww * b;
+        }
+    }
+}

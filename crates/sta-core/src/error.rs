@@ -1,0 +1,106 @@
+//! Typed errors of the core crate.
+//!
+//! Every fallible operation on user input returns [`CoreError`]; nothing in the crate panics on a
+//! bad length, a non-finite number or a singular design.
+
+use thiserror::Error;
+
+/// What can go wrong while setting up or solving a linear design.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CoreError {
+    /// A physical or numerical parameter is out of its domain (`l ≤ 0`, `tf ≤ 0`, NaN, …).
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// Parameter name as the user spells it (`l`, `tf`, …).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// An ansatz name or parameter that does not describe a known basis.
+    #[error("invalid ansatz '{name}': {reason}")]
+    InvalidAnsatz {
+        /// The name given.
+        name: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// Some conditions contradict the others: no coefficients meet them all.
+    #[error(
+        "inconsistent conditions: '{condition}' conflicts with {} (residual {residual:.3e})",
+        conflicts_with.join(", ")
+    )]
+    InconsistentConditions {
+        /// The condition that cannot be met once the earlier ones are.
+        condition: String,
+        /// The earlier conditions it depends on.
+        conflicts_with: Vec<String>,
+        /// Its residual at the best solution of the others.
+        residual: f64,
+    },
+    /// More coefficients than independent conditions and no objective to spend the freedom on.
+    #[error(
+        "{free} degree(s) of freedom left after {rank} independent conditions on the ansatz '{ansatz}': \
+         choose an objective"
+    )]
+    Underdetermined {
+        /// Ansatz name.
+        ansatz: String,
+        /// Number of independent conditions.
+        rank: usize,
+        /// Coefficients minus independent conditions.
+        free: usize,
+    },
+    /// Fewer coefficients than independent conditions: the ansatz has no room for them.
+    #[error(
+        "the ansatz '{ansatz}' has {coefficients} coefficients but {conditions} independent conditions \
+         ({extra}); use a basis with room, e.g. {suggestion}"
+    )]
+    NotEnoughFreedom {
+        /// Ansatz name.
+        ansatz: String,
+        /// Number of coefficients of the ansatz.
+        coefficients: usize,
+        /// Number of independent conditions asked for.
+        conditions: usize,
+        /// The conditions that do not fit.
+        extra: String,
+        /// A basis that has room.
+        suggestion: String,
+    },
+    /// A numerical step failed (a non-finite result, a singular reduced problem).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, CoreError> {
+    if !value.is_finite() {
+        return Err(CoreError::InvalidParameter {
+            name,
+            value,
+            reason: "must be a finite number",
+        });
+    }
+    if value <= 0.0 {
+        return Err(CoreError::InvalidParameter {
+            name,
+            value,
+            reason: "must be positive",
+        });
+    }
+    Ok(value)
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, CoreError> {
+    if !value.is_finite() {
+        return Err(CoreError::InvalidParameter {
+            name,
+            value,
+            reason: "must be a finite number",
+        });
+    }
+    Ok(value)
+}

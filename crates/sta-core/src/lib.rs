@@ -1,0 +1,47 @@
+//! # sta-core: invariant-based inverse engineering of cart-pole moves
+//!
+//! The mathematics of `docs/theory.md` §1–§4 and nothing else: the pendulum model
+//! ([`Pendulum`], (T1.1)–(T1.3)), the move ([`Move`]), the [`Ansatz`] trait and the shipped
+//! [`bases`], linear [`Condition`]s and the generic builder that solves them ([`LinearSystem`],
+//! (T4.3)), objectives for spare freedom ([`Objective`], (T4.4)), and the designed motion
+//! ([`Protocol`]) behind the [`CartMotion`] trait that the simulators consume.
+//!
+//! ```
+//! use sta_core::{bases, CartMotion, LinearDesign, Move, Pendulum};
+//!
+//! // the paper's protocol for l = 10 m, d = 2 m, tf = 6 s
+//! let design = LinearDesign::new(Pendulum::new(10.0)?, Move::new(2.0, 6.0)?, bases::Polynomial::paper());
+//! let protocol = design.solve()?;
+//! assert!(protocol.report().max_relative_residual(1e-3) < 1e-12);
+//! let x = protocol.cart(6.0);
+//! assert!((x.position - 2.0).abs() < 1e-12);
+//! # Ok::<(), sta_core::CoreError>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod ansatz;
+pub mod bases;
+pub mod builder;
+pub mod condition;
+pub mod design;
+pub mod error;
+pub mod kinematics;
+pub mod motion;
+pub mod movement;
+pub mod objective;
+pub mod pendulum;
+pub mod protocol;
+pub mod quadrature;
+
+pub use ansatz::Ansatz;
+pub use builder::{LinearSystem, Reduction};
+pub use condition::{Condition, Functional, Weight};
+pub use design::{move_conditions, LinearDesign};
+pub use error::CoreError;
+pub use kinematics::{CartQuantity, Kinematics};
+pub use motion::{CartFigures, CartMotion, CartState};
+pub use movement::Move;
+pub use objective::{AccelerationEnergy, Objective};
+pub use pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
+pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};

@@ -1,0 +1,121 @@
+//! Prescribed cart motions: the [`CartMotion`] trait every design implements, and the cart
+//! figures measured on it (peaks and excursion, `docs/theory.md` §6).
+//!
+//! The simulators only see this trait, so a protocol from any design method — the linear
+//! invariant-based designs (T2.1), the exact-model designs (T5.1) — is validated the same way.
+
+use serde::{Deserialize, Serialize};
+
+use crate::pendulum::Pendulum;
+
+/// The cart's state at one instant, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CartState {
+    /// Position x0, m.
+    pub position: f64,
+    /// Velocity x0', m/s.
+    pub velocity: f64,
+    /// Acceleration x0'', m/s².
+    pub acceleration: f64,
+    /// Jerk x0''', m/s³.
+    pub jerk: f64,
+}
+
+/// A prescribed cart trajectory on `[0, tf]`, at rest at `0` before and at `x0(tf)` after.
+pub trait CartMotion: Send + Sync {
+    /// Duration `tf`, s.
+    fn duration(&self) -> f64;
+
+    /// The cart state at time `t` (s); clamped to rest outside `[0, tf]`.
+    fn cart(&self, t: f64) -> CartState;
+
+    /// x0''(t), m/s²: the hot path of the simulators.
+    fn acceleration(&self, t: f64) -> f64 {
+        self.cart(t).acceleration
+    }
+
+    /// The pendulum angle the design predicts on its own model, and its first two time
+    /// derivatives: `[θ_r, θ_r', θ_r'']` in rad, rad/s, rad/s². For a linear design
+    /// `θ_r = α/l` (T1.3); for an exact design the designed θ itself. Used by the
+    /// deviation integrator (T6.1) and for comparison plots.
+    fn reference_angle(&self, t: f64) -> [f64; 3];
+
+    /// The pendulum the motion was designed for.
+    fn design_pendulum(&self) -> Pendulum;
+
+    /// A short label for reports (the ansatz name).
+    fn label(&self) -> String;
+}
+
+/// Peak and range figures of a cart motion, measured on a dense grid with parabolic
+/// refinement of each peak.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CartFigures {
+    /// max |x0'|, m/s.
+    pub peak_velocity: f64,
+    /// max |x0''|, m/s².
+    pub peak_acceleration: f64,
+    /// max |x0'''|, m/s³.
+    pub peak_jerk: f64,
+    /// min x0, m (negative when the cart first backs up).
+    pub min_position: f64,
+    /// max x0, m (above d when it overshoots).
+    pub max_position: f64,
+    /// x0(tf), m.
+    pub final_position: f64,
+    /// x0'(tf), m/s.
+    pub final_velocity: f64,
+}
+
+impl CartFigures {
+    /// Grid used by [`CartFigures::measure`] when none is given.
+    pub const DEFAULT_POINTS: usize = 4001;
+
+    /// Measures `motion` on `points` evenly spaced instants of `[0, tf]` (at least 3).
+    pub fn measure(motion: &(impl CartMotion + ?Sized), points: usize) -> Self {
+        let points = points.max(3);
+        let tf = motion.duration();
+        let states: Vec<CartState> = (0..points)
+            .map(|i| motion.cart(tf * i as f64 / (points - 1) as f64))
+            .collect();
+        let peak =
+            |f: &dyn Fn(&CartState) -> f64| refined_peak(&states.iter().map(f).collect::<Vec<_>>());
+        let last = states[points - 1];
+        let pos: Vec<f64> = states.iter().map(|s| s.position).collect();
+        Self {
+            peak_velocity: peak(&|s| s.velocity),
+            peak_acceleration: peak(&|s| s.acceleration),
+            peak_jerk: peak(&|s| s.jerk),
+            min_position: -refined_max(&pos.iter().map(|p| -p).collect::<Vec<_>>()),
+            max_position: refined_max(&pos),
+            final_position: last.position,
+            final_velocity: last.velocity,
+        }
+    }
+}
+
+/// max |f_i| with a parabola through the largest sample and its neighbours.
+pub fn refined_peak(f: &[f64]) -> f64 {
+    let abs: Vec<f64> = f.iter().map(|v| v.abs()).collect();
+    refined_max(&abs)
+}
+
+/// max f_i with a parabola through the largest sample and its neighbours (never below the
+/// largest sample).
+pub fn refined_max(f: &[f64]) -> f64 {
+    let (i, &m) = f
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.partial_cmp(b.1).unwrap_or(std::cmp::Ordering::Equal))
+        .expect("non-empty");
+    if i == 0 || i + 1 == f.len() {
+        return m;
+    }
+    let (a, b, c) = (f[i - 1], m, f[i + 1]);
+    let denom = a - 2.0 * b + c;
+    if denom >= 0.0 {
+        return m;
+    }
+    let v = b - (a - c) * (a - c) / (8.0 * denom);
+    v.max(m)
+}

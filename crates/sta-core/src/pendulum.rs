@@ -1,0 +1,155 @@
+//! The pendulum on the cart: length, gravity and orientation (`docs/theory.md` §1,
+//! equations (T1.1)–(T1.3)).
+//!
+//! Both orientations share one sign `σ`: `σ = +1` for the inverted pendulum of the paper
+//! (θ = 0 upright, unstable) and `σ = −1` for the hanging load of an overhead crane
+//! (θ = 0 down, stable). The linear model is `q'' − σω²q = −x0''` with `ω² = g/l`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{positive, CoreError};
+
+/// Standard gravity used when none is given, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// Which equilibrium the pendulum is balanced about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Orientation {
+    /// Inverted pendulum (cart-pole), θ = 0 upright: `l θ'' − g sin θ = −x0'' cos θ`.
+    #[default]
+    Inverted,
+    /// Hanging pendulum (overhead crane), θ = 0 down: `l θ'' + g sin θ = −x0'' cos θ`.
+    Hanging,
+}
+
+impl Orientation {
+    /// The sign σ of (T1.1): +1 inverted, −1 hanging.
+    pub fn sigma(self) -> f64 {
+        match self {
+            Orientation::Inverted => 1.0,
+            Orientation::Hanging => -1.0,
+        }
+    }
+
+    /// The name the CLI and JSON use (`inverted`, `hanging`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Orientation::Inverted => "inverted",
+            Orientation::Hanging => "hanging",
+        }
+    }
+}
+
+impl std::str::FromStr for Orientation {
+    type Err = CoreError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "inverted" => Ok(Orientation::Inverted),
+            "hanging" => Ok(Orientation::Hanging),
+            _ => Err(CoreError::InvalidAnsatz {
+                name: s.to_string(),
+                reason: "system must be 'inverted' or 'hanging'".into(),
+            }),
+        }
+    }
+}
+
+impl std::fmt::Display for Orientation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A point mass on a massless rod of length `l` (m) under gravity `g` (m/s²).
+///
+/// Construct it with [`Pendulum::new`], which rejects non-positive or non-finite values, so a
+/// `Pendulum` in hand always has `ω² = g/l` finite and positive.
+///
+/// ```
+/// use sta_core::{Orientation, Pendulum};
+/// let p = Pendulum::new(10.0)?.with_orientation(Orientation::Hanging);
+/// assert!((p.omega2() - 0.981).abs() < 1e-15);
+/// assert_eq!(p.sigma(), -1.0);
+/// assert!(Pendulum::new(-1.0).is_err());
+/// # Ok::<(), sta_core::CoreError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pendulum {
+    l: f64,
+    g: f64,
+    orientation: Orientation,
+}
+
+impl Pendulum {
+    /// An inverted pendulum of length `l` (m) under standard gravity.
+    pub fn new(l: f64) -> Result<Self, CoreError> {
+        Ok(Self {
+            l: positive("l", l)?,
+            g: STANDARD_GRAVITY,
+            orientation: Orientation::Inverted,
+        })
+    }
+
+    /// The same pendulum under gravity `g` (m/s²).
+    pub fn with_gravity(self, g: f64) -> Result<Self, CoreError> {
+        Ok(Self {
+            g: positive("g", g)?,
+            ..self
+        })
+    }
+
+    /// The same pendulum with length `l` (m).
+    pub fn with_length(self, l: f64) -> Result<Self, CoreError> {
+        Ok(Self {
+            l: positive("l", l)?,
+            ..self
+        })
+    }
+
+    /// The same pendulum balanced about another equilibrium.
+    pub fn with_orientation(self, orientation: Orientation) -> Self {
+        Self {
+            orientation,
+            ..self
+        }
+    }
+
+    /// Rod length `l`, m.
+    pub fn l(&self) -> f64 {
+        self.l
+    }
+
+    /// Gravity `g`, m/s².
+    pub fn g(&self) -> f64 {
+        self.g
+    }
+
+    /// Orientation (inverted or hanging).
+    pub fn orientation(&self) -> Orientation {
+        self.orientation
+    }
+
+    /// σ of (T1.1): +1 inverted, −1 hanging.
+    pub fn sigma(&self) -> f64 {
+        self.orientation.sigma()
+    }
+
+    /// `ω² = g/l`, 1/s².
+    pub fn omega2(&self) -> f64 {
+        self.g / self.l
+    }
+
+    /// `ω = √(g/l)`, 1/s.
+    pub fn omega(&self) -> f64 {
+        self.omega2().sqrt()
+    }
+
+    /// Angular acceleration θ'' of the exact model (T1.1) at angle `theta` (rad) under cart
+    /// acceleration `accel` (m/s²): `θ'' = (σ g sin θ − x0'' cos θ)/l`.
+    #[inline]
+    pub fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        (self.sigma() * self.g * s - accel * c) / self.l
+    }
+}

@@ -1,0 +1,338 @@
+//! A designed motion: α's coefficients in an ansatz, and the cart trajectory they define
+//! (`docs/theory.md` (T2.1)–(T2.3)).
+//!
+//! A [`Protocol`] is evaluable at any `t` (cart position, velocity, acceleration, jerk; α and
+//! its derivatives), sampled on request, and serialisable. When the ansatz is a faithful
+//! polynomial the cart polynomial is formed once and evaluated by Horner's rule, which keeps the
+//! simulator's right-hand side to a few dozen flops.
+
+use std::sync::Arc;
+
+use serde::{Serialize, Serializer};
+
+use crate::ansatz::Ansatz;
+use crate::kinematics::{CartQuantity, Kinematics};
+use crate::motion::{CartMotion, CartState};
+use crate::movement::Move;
+use crate::pendulum::Pendulum;
+
+/// The residual of one condition at the solution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConditionResidual {
+    /// Condition name.
+    pub name: String,
+    /// Its target value.
+    pub target: f64,
+    /// `ℓ(α) − target`.
+    pub residual: f64,
+}
+
+/// How the coefficients were found: residuals, rank, conditioning, objective.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct SolveReport {
+    /// Every condition with its residual, in the order given.
+    pub conditions: Vec<ConditionResidual>,
+    /// `σ_max/σ_min` of the independent, row-scaled conditions.
+    pub condition_number: f64,
+    /// Number of independent conditions.
+    pub rank: usize,
+    /// Number of coefficients of the ansatz.
+    pub coefficients: usize,
+    /// Conditions the ansatz meets by itself (their rows vanish).
+    pub identically_met: Vec<String>,
+    /// Conditions implied by earlier ones.
+    pub redundant: Vec<String>,
+    /// Objective that fixed the spare freedom, if there was any.
+    pub objective: Option<String>,
+    /// Its value at the solution.
+    pub objective_value: Option<f64>,
+}
+
+impl SolveReport {
+    /// Largest |residual| relative to `max(|target|, scale)`.
+    pub fn max_relative_residual(&self, scale: f64) -> f64 {
+        self.conditions
+            .iter()
+            .map(|c| c.residual.abs() / c.target.abs().max(scale))
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Polynomials in τ of α and x0 and their first three τ-derivatives, lowest power first.
+#[derive(Debug, Clone, PartialEq)]
+struct Monomials {
+    alpha: [Vec<f64>; 4],
+    cart: [Vec<f64>; 4],
+}
+
+fn derivative(p: &[f64]) -> Vec<f64> {
+    p.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, a)| k as f64 * a)
+        .collect()
+}
+
+#[inline]
+fn horner(p: &[f64], x: f64) -> f64 {
+    p.iter().rev().fold(0.0, |acc, &a| acc * x + a)
+}
+
+/// Cart position in powers of τ from α's: (T2.3) with `S = σω²tf²`.
+pub fn cart_monomials(alpha: &[f64], stiffness: f64) -> Vec<f64> {
+    let mut p = vec![0.0; alpha.len() + 2];
+    for (k, &a) in alpha.iter().enumerate() {
+        p[k + 2] += stiffness * a / ((k + 1) as f64 * (k + 2) as f64);
+        p[k] -= a;
+    }
+    p[0] += alpha.first().copied().unwrap_or(0.0);
+    if p.len() > 1 {
+        p[1] += alpha.get(1).copied().unwrap_or(0.0);
+    }
+    p
+}
+
+/// A motion designed on the linear model: α = Σ c_k φ_k in some ansatz.
+#[derive(Clone)]
+pub struct Protocol {
+    pendulum: Pendulum,
+    mv: Move,
+    ansatz: Arc<dyn Ansatz>,
+    coefficients: Vec<f64>,
+    report: SolveReport,
+    fast: Option<Monomials>,
+}
+
+impl std::fmt::Debug for Protocol {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Protocol")
+            .field("ansatz", &self.ansatz.name())
+            .field("pendulum", &self.pendulum)
+            .field("move", &self.mv)
+            .field("coefficients", &self.coefficients)
+            .finish()
+    }
+}
+
+impl Protocol {
+    /// A protocol from coefficients found elsewhere (an optimiser, a file). `coefficients`
+    /// must have `ansatz.len()` entries.
+    pub fn from_coefficients(
+        pendulum: Pendulum,
+        mv: Move,
+        ansatz: Arc<dyn Ansatz>,
+        coefficients: Vec<f64>,
+        report: SolveReport,
+    ) -> Self {
+        assert_eq!(
+            coefficients.len(),
+            ansatz.len(),
+            "one coefficient per basis function"
+        );
+        let kin = Kinematics::new(&pendulum, &mv);
+        let fast = ansatz.monomial_coefficients(&coefficients).map(|a| {
+            let c0 = cart_monomials(&a, kin.stiffness());
+            let (a1, c1) = (derivative(&a), derivative(&c0));
+            let (a2, c2) = (derivative(&a1), derivative(&c1));
+            let (a3, c3) = (derivative(&a2), derivative(&c2));
+            Monomials {
+                alpha: [a, a1, a2, a3],
+                cart: [c0, c1, c2, c3],
+            }
+        });
+        Self {
+            pendulum,
+            mv,
+            ansatz,
+            coefficients,
+            report,
+            fast,
+        }
+    }
+
+    /// The design model.
+    pub fn pendulum(&self) -> &Pendulum {
+        &self.pendulum
+    }
+
+    /// The move.
+    pub fn movement(&self) -> &Move {
+        &self.mv
+    }
+
+    /// The ansatz.
+    pub fn ansatz(&self) -> &Arc<dyn Ansatz> {
+        &self.ansatz
+    }
+
+    /// α's coefficients in the ansatz's basis, m.
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coefficients
+    }
+
+    /// How the coefficients were found.
+    pub fn report(&self) -> &SolveReport {
+        &self.report
+    }
+
+    /// α in powers of τ, m (when the ansatz is polynomial).
+    pub fn alpha_monomials(&self) -> Option<&[f64]> {
+        self.fast.as_ref().map(|m| m.alpha[0].as_slice())
+    }
+
+    /// x0 in powers of τ, m (when the ansatz is polynomial).
+    pub fn cart_monomials(&self) -> Option<&[f64]> {
+        self.fast.as_ref().map(|m| m.cart[0].as_slice())
+    }
+
+    /// The linear kinematics of this design.
+    pub fn kinematics(&self) -> Kinematics {
+        Kinematics::new(&self.pendulum, &self.mv)
+    }
+
+    /// `d^order α/dτ^order` at τ ∈ [0, 1], m.
+    pub fn alpha(&self, tau: f64, order: usize) -> f64 {
+        match &self.fast {
+            Some(m) if order < 4 => horner(&m.alpha[order], tau),
+            _ => self.ansatz.eval(&self.coefficients, tau, order),
+        }
+    }
+
+    /// `n ≥ 2` evenly spaced samples of the motion over `[0, tf]`.
+    pub fn sample(&self, n: usize) -> Vec<Sample> {
+        let n = n.max(2);
+        let tf = self.mv.tf();
+        (0..n)
+            .map(|i| {
+                let t = tf * i as f64 / (n - 1) as f64;
+                Sample {
+                    t,
+                    cart: self.cart(t),
+                    alpha: self.alpha(t / tf, 0),
+                }
+            })
+            .collect()
+    }
+}
+
+/// One sample of a protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Cart state.
+    #[serde(flatten)]
+    pub cart: CartState,
+    /// α(t), m.
+    pub alpha: f64,
+}
+
+impl CartMotion for Protocol {
+    fn duration(&self) -> f64 {
+        self.mv.tf()
+    }
+
+    fn cart(&self, t: f64) -> CartState {
+        let tf = self.mv.tf();
+        let at_rest = |position| CartState {
+            position,
+            ..Default::default()
+        };
+        if t <= 0.0 {
+            return at_rest(0.0);
+        }
+        let tau = (t / tf).min(1.0);
+        let state = match &self.fast {
+            Some(m) => CartState {
+                position: horner(&m.cart[0], tau),
+                velocity: horner(&m.cart[1], tau) / tf,
+                acceleration: horner(&m.cart[2], tau) / (tf * tf),
+                jerk: horner(&m.cart[3], tau) / (tf * tf * tf),
+            },
+            None => {
+                let kin = self.kinematics();
+                let e = |q| kin.eval(&*self.ansatz, &self.coefficients, q, tau);
+                CartState {
+                    position: e(CartQuantity::Position),
+                    velocity: e(CartQuantity::Velocity),
+                    acceleration: e(CartQuantity::Acceleration),
+                    jerk: e(CartQuantity::Jerk),
+                }
+            }
+        };
+        if t >= tf {
+            at_rest(state.position)
+        } else {
+            state
+        }
+    }
+
+    #[inline]
+    fn acceleration(&self, t: f64) -> f64 {
+        let tf = self.mv.tf();
+        if t <= 0.0 || t >= tf {
+            return 0.0;
+        }
+        let tau = t / tf;
+        match &self.fast {
+            Some(m) => horner(&m.cart[2], tau) / (tf * tf),
+            None => {
+                let s = self.pendulum.sigma() * self.pendulum.omega2();
+                s * self.ansatz.eval(&self.coefficients, tau, 0)
+                    - self.ansatz.eval(&self.coefficients, tau, 2) / (tf * tf)
+            }
+        }
+    }
+
+    fn reference_angle(&self, t: f64) -> [f64; 3] {
+        let tf = self.mv.tf();
+        if t <= 0.0 || t >= tf {
+            return [0.0; 3];
+        }
+        let (tau, l) = (t / tf, self.pendulum.l());
+        [
+            self.alpha(tau, 0) / l,
+            self.alpha(tau, 1) / (l * tf),
+            self.alpha(tau, 2) / (l * tf * tf),
+        ]
+    }
+
+    fn design_pendulum(&self) -> Pendulum {
+        self.pendulum
+    }
+
+    fn label(&self) -> String {
+        self.ansatz.name()
+    }
+}
+
+impl Serialize for Protocol {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Record<'a> {
+            ansatz: String,
+            system: &'static str,
+            l: f64,
+            g: f64,
+            d: f64,
+            tf: f64,
+            basis_coefficients: &'a [f64],
+            alpha_monomials: Option<&'a [f64]>,
+            cart_monomials: Option<&'a [f64]>,
+            report: &'a SolveReport,
+        }
+        Record {
+            ansatz: self.ansatz.name(),
+            system: self.pendulum.orientation().as_str(),
+            l: self.pendulum.l(),
+            g: self.pendulum.g(),
+            d: self.mv.d(),
+            tf: self.mv.tf(),
+            basis_coefficients: &self.coefficients,
+            alpha_monomials: self.alpha_monomials(),
+            cart_monomials: self.cart_monomials(),
+            report: &self.report,
+        }
+        .serialize(serializer)
+    }
+}
