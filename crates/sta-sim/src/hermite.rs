@@ -1,0 +1,145 @@
+//! Quintic Hermite interpolation over one accepted step, from the value and first two
+//! derivatives at both ends. The integrator only reports step ends; this recovers the
+//! trajectory between them (error O(h⁶)) for the maximum |θ|, the instant of a fall and traces.
+
+/// The quintic with `p(0) = y0, p'(0) = v0, p''(0) = a0` and the same at `h` for `y1, v1, a1`.
+#[derive(Debug, Clone, Copy)]
+pub struct Quintic {
+    t0: f64,
+    h: f64,
+    c: [f64; 6],
+}
+
+impl Quintic {
+    /// The interpolant on `[t0, t0 + h]`.
+    pub fn new(t0: f64, h: f64, start: [f64; 3], end: [f64; 3]) -> Self {
+        let [y0, v0, a0] = start;
+        let [y1, v1, a1] = end;
+        // in s = (t − t0)/h ∈ [0, 1], derivatives scale by h
+        let (v0, v1, a0, a1) = (v0 * h, v1 * h, a0 * h * h, a1 * h * h);
+        let c0 = y0;
+        let c1 = v0;
+        let c2 = 0.5 * a0;
+        let c3 = 10.0 * (y1 - y0) - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1;
+        let c4 = -15.0 * (y1 - y0) + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1;
+        let c5 = 6.0 * (y1 - y0) - 3.0 * (v0 + v1) - 0.5 * a0 + 0.5 * a1;
+        Self {
+            t0,
+            h,
+            c: [c0, c1, c2, c3, c4, c5],
+        }
+    }
+
+    /// p(t).
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        let s = (t - self.t0) / self.h;
+        self.c.iter().rev().fold(0.0, |acc, &a| acc * s + a)
+    }
+
+    /// p'(t).
+    #[inline]
+    pub fn rate(&self, t: f64) -> f64 {
+        let s = (t - self.t0) / self.h;
+        let c = &self.c;
+        (c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])))) / self.h
+    }
+
+    /// `(t, |p(t)|)` at the largest |p| on the step: a scan, then golden-section refinement.
+    pub fn max_abs(&self) -> (f64, f64) {
+        const N: usize = 12;
+        let (mut best_i, mut best) = (0, self.value(self.t0).abs());
+        for i in 1..=N {
+            let v = self.value(self.t0 + self.h * i as f64 / N as f64).abs();
+            if v > best {
+                best = v;
+                best_i = i;
+            }
+        }
+        if best_i == 0 || best_i == N {
+            return (self.t0 + self.h * best_i as f64 / N as f64, best);
+        }
+        let (mut a, mut b) = (
+            self.t0 + self.h * (best_i - 1) as f64 / N as f64,
+            self.t0 + self.h * (best_i + 1) as f64 / N as f64,
+        );
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let mut x1 = b - g * (b - a);
+        let mut x2 = a + g * (b - a);
+        let (mut f1, mut f2) = (self.value(x1).abs(), self.value(x2).abs());
+        for _ in 0..40 {
+            if f1 > f2 {
+                b = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = b - g * (b - a);
+                f1 = self.value(x1).abs();
+            } else {
+                a = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = a + g * (b - a);
+                f2 = self.value(x2).abs();
+            }
+        }
+        let t = 0.5 * (a + b);
+        (t, self.value(t).abs().max(best))
+    }
+
+    /// The first `t` in the step where |p| reaches `level`, if it does (bisection).
+    pub fn first_crossing(&self, level: f64) -> Option<f64> {
+        const N: usize = 24;
+        let mut prev = self.t0;
+        for i in 1..=N {
+            let t = self.t0 + self.h * i as f64 / N as f64;
+            if self.value(t).abs() >= level {
+                let (mut a, mut b) = (prev, t);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if self.value(m).abs() >= level {
+                        b = m;
+                    } else {
+                        a = m;
+                    }
+                }
+                return Some(b);
+            }
+            prev = t;
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reproduces_a_quintic_exactly() {
+        let p = |t: f64| 1.0 - 2.0 * t + 0.5 * t.powi(3) - 0.2 * t.powi(5);
+        let v = |t: f64| -2.0 + 1.5 * t * t - t.powi(4);
+        let a = |t: f64| 3.0 * t - 4.0 * t.powi(3);
+        let (t0, h) = (0.3, 0.7);
+        let q = Quintic::new(
+            t0,
+            h,
+            [p(t0), v(t0), a(t0)],
+            [p(t0 + h), v(t0 + h), a(t0 + h)],
+        );
+        for i in 0..=10 {
+            let t = t0 + h * i as f64 / 10.0;
+            assert!((q.value(t) - p(t)).abs() < 1e-13);
+            assert!((q.rate(t) - v(t)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn finds_an_interior_maximum() {
+        // sin on [0, π]: max 1 at π/2
+        let (t0, h) = (0.0, std::f64::consts::PI);
+        let q = Quintic::new(t0, h, [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]);
+        let (t, m) = q.max_abs();
+        assert!((t - h / 2.0).abs() < 1e-6);
+        assert!((m - 1.0).abs() < 2e-2); // interpolation error of one long step
+    }
+}

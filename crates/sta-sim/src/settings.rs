@@ -1,0 +1,155 @@
+//! Simulator settings: integration method, tolerances and formulation, with documented
+//! defaults (`docs/theory.md` §6).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+
+/// The adaptive Runge–Kutta method (both from `ode_solvers`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Dormand–Prince 8(5,3): the default; ~3× fewer evaluations than Dopri5 at tight tolerances.
+    #[default]
+    Dop853,
+    /// Dormand–Prince 5(4).
+    Dopri5,
+}
+
+impl Method {
+    /// The CLI name (`dop853`, `dopri5`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Dop853 => "dop853",
+            Method::Dopri5 => "dopri5",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "dop853" => Ok(Method::Dop853),
+            "dopri5" => Ok(Method::Dopri5),
+            _ => Err(format!("unknown method '{s}' (dop853 or dopri5)")),
+        }
+    }
+}
+
+/// Which variable is integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Formulation {
+    /// θ itself, (T1.1).
+    #[default]
+    Direct,
+    /// The deviation η = θ − θ_r from the design's predicted angle, (T6.1): its right-hand side
+    /// vanishes with η and the nonlinearity, so relative tolerances act on a small quantity.
+    /// Several orders of magnitude more accurate at the same cost.
+    Deviation,
+}
+
+/// Settings of a [`Simulator`](crate::Simulator).
+///
+/// | setting | default | meaning |
+/// |---|---|---|
+/// | `method` | [`Method::Dop853`] | integrator |
+/// | `rtol` | `1e-10` | relative tolerance |
+/// | `atol` | `1e-12` | absolute tolerance (rad, rad/s) |
+/// | `formulation` | [`Formulation::Direct`] | θ or η = θ − θ_r |
+/// | `max_steps` | `100_000` | accepted-step budget |
+///
+/// ```
+/// use sta_sim::{Method, SimSettings};
+/// let s = SimSettings::default().method(Method::Dopri5).rtol(1e-12).atol(1e-14);
+/// assert_eq!(s.rtol, 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SimSettings {
+    /// Integrator.
+    pub method: Method,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Integrated variable.
+    pub formulation: Formulation,
+    /// Maximum number of steps.
+    pub max_steps: u32,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        Self {
+            method: Method::Dop853,
+            rtol: 1e-10,
+            atol: 1e-12,
+            formulation: Formulation::Direct,
+            max_steps: 100_000,
+        }
+    }
+}
+
+impl SimSettings {
+    /// Sets the method.
+    pub fn method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+    /// Sets the relative tolerance.
+    pub fn rtol(mut self, rtol: f64) -> Self {
+        self.rtol = rtol;
+        self
+    }
+    /// Sets the absolute tolerance.
+    pub fn atol(mut self, atol: f64) -> Self {
+        self.atol = atol;
+        self
+    }
+    /// Sets the formulation.
+    pub fn formulation(mut self, formulation: Formulation) -> Self {
+        self.formulation = formulation;
+        self
+    }
+    /// Sets the step budget.
+    pub fn max_steps(mut self, max_steps: u32) -> Self {
+        self.max_steps = max_steps;
+        self
+    }
+
+    /// Checks every setting.
+    pub fn validate(&self) -> Result<(), SimError> {
+        for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
+            if !v.is_finite() {
+                return Err(SimError::InvalidSetting {
+                    name,
+                    value: v,
+                    reason: "must be a finite number",
+                });
+            }
+            if v <= 0.0 {
+                return Err(SimError::InvalidSetting {
+                    name,
+                    value: v,
+                    reason: "must be positive",
+                });
+            }
+        }
+        if self.rtol < 1e-15 {
+            return Err(SimError::InvalidSetting {
+                name: "rtol",
+                value: self.rtol,
+                reason: "below what double precision can deliver (use >= 1e-15)",
+            });
+        }
+        if self.max_steps == 0 {
+            return Err(SimError::InvalidSetting {
+                name: "max_steps",
+                value: 0.0,
+                reason: "must be positive",
+            });
+        }
+        Ok(())
+    }
+}
