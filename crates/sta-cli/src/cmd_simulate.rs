@@ -1,0 +1,241 @@
+//! `sta simulate`: validates a design on the exact model (and the linear one) and reports the
+//! final excitation, the fall, and the cart's figures.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::{json, Value};
+use sta_core::{CartFigures, CartMotion};
+use sta_sim::{FictitiousAngle, LinearOutcome, Outcome};
+
+use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
+use crate::cmd_design::{cart_json, cart_rows, params};
+use crate::design::DesignChoice;
+use crate::error::CliError;
+use crate::output::{finite_or_null, num, print_json, print_table};
+
+/// Arguments of `sta simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    mv: MoveArgs,
+    #[command(flatten)]
+    choice: DesignChoice,
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear).
+    #[arg(long)]
+    trace: Option<PathBuf>,
+    /// Number of evenly spaced samples in the trace.
+    #[arg(long, default_value_t = 601)]
+    trace_points: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+/// Θ as JSON: a number, or null.
+pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
+    match f.and_then(|f| f.degrees()) {
+        Some(d) => finite_or_null(d),
+        None => Value::Null,
+    }
+}
+
+/// Runs `sta simulate`.
+pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    let pendulum = args.model.pendulum()?;
+    let mv = args.mv.movement()?;
+    let plant = args.sim.plant(&pendulum)?;
+    let sim = args.sim.simulator()?;
+    if args.trace.is_some() && args.trace_points < 2 {
+        return Err(CliError::Usage(
+            "invalid trace-points: need at least 2".into(),
+        ));
+    }
+    let designed = args.choice.design(pendulum, mv)?;
+    let motion = designed.motion();
+    let (outcome, linear) = match &args.trace {
+        Some(path) => {
+            let (o, l, trace) = sim.trace(motion, &plant, args.trace_points)?;
+            write_trace(path, motion, &trace)?;
+            (o, l)
+        }
+        None => (
+            sim.simulate(motion, &plant)?,
+            sim.simulate_linear(motion, &plant)?,
+        ),
+    };
+    let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let mut p = params(&args.model, &args.mv, &args.choice, &pendulum);
+    if let Some(o) = p.as_object_mut() {
+        o.insert("plant_l".into(), json!(plant.l()));
+        o.insert("plant_g".into(), json!(plant.g()));
+        o.insert("method".into(), json!(sim.settings().method.as_str()));
+        o.insert("rtol".into(), json!(sim.settings().rtol));
+        o.insert("atol".into(), json!(sim.settings().atol));
+        o.insert("high_accuracy".into(), json!(args.sim.high_accuracy));
+    }
+    match args.format {
+        Format::Json => print_json(&report_json(&outcome, &linear, &figures, p))?,
+        Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
+        Format::Table => print_report(&designed.name(), &outcome, &linear, &figures, &p),
+    }
+    match outcome.fell_at {
+        Some(t) => Err(CliError::Fell(t)),
+        None => Ok(()),
+    }
+}
+
+/// The JSON of `sta simulate`.
+pub fn report_json(
+    outcome: &Outcome,
+    linear: &LinearOutcome,
+    figures: &CartFigures,
+    params: Value,
+) -> Value {
+    let mut v = json!({
+        "fictitious_angle_deg": angle_json(outcome.fictitious),
+        "excitation_out_of_range": outcome.out_of_range(),
+        "theta_final_rad": outcome.theta_final,
+        "theta_dot_final_rad_s": outcome.theta_dot_final,
+        "max_abs_theta_deg": outcome.max_abs_theta.to_degrees(),
+        "fell": outcome.fell(),
+        "fell_at_s": outcome.fell_at,
+        "linear": {
+            "theta_final_rad": linear.theta_final,
+            "theta_dot_final_rad_s": linear.theta_dot_final,
+            "fictitious_angle_deg": angle_json(Some(linear.fictitious)),
+        },
+        "integrator": {
+            "evaluations": outcome.stats.evaluations,
+            "accepted_steps": outcome.stats.accepted_steps,
+            "rejected_steps": outcome.stats.rejected_steps,
+        },
+        "params": params,
+    });
+    if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(figures).as_object()) {
+        o.extend(c.clone());
+    }
+    v
+}
+
+fn print_csv(v: &Value) -> Result<(), CliError> {
+    let keys = [
+        "fictitious_angle_deg",
+        "excitation_out_of_range",
+        "theta_final_rad",
+        "theta_dot_final_rad_s",
+        "max_abs_theta_deg",
+        "fell",
+        "fell_at_s",
+        "cart_final_m",
+        "cart_final_velocity_m_s",
+        "peak_velocity_m_s",
+        "peak_acceleration_m_s2",
+        "peak_jerk_m_s3",
+        "cart_min_m",
+        "cart_max_m",
+    ];
+    let cell = |x: &Value| match x {
+        Value::Null => String::new(),
+        Value::Number(n) => n.to_string(),
+        other => other.to_string(),
+    };
+    let mut w = csv::Writer::from_writer(std::io::stdout());
+    let io = |e: csv::Error| CliError::Usage(format!("cannot write CSV: {e}"));
+    w.write_record(keys).map_err(io)?;
+    w.write_record(keys.iter().map(|k| cell(&v[*k])))
+        .map_err(io)?;
+    w.flush().map_err(|source| CliError::Io {
+        path: "stdout".into(),
+        source,
+    })
+}
+
+fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p: &Value) {
+    let theta = match (o.fell_at, o.fictitious) {
+        (Some(_), _) => "undefined (the pendulum fell)".to_string(),
+        (None, Some(FictitiousAngle::OutOfRange { radicand })) => {
+            format!("out of range (excitation {:.3} x 2mgl)", radicand)
+        }
+        (None, Some(FictitiousAngle::Degrees(d))) => format!("{} deg", num(d)),
+        (None, None) => "-".into(),
+    };
+    println!(
+        "simulate {name}: {} pendulum, design l = {} m, plant l = {} m, g = {} m/s^2, d = {} m, tf = {} s",
+        p["system"].as_str().unwrap_or(""),
+        p["l"],
+        p["plant_l"],
+        p["plant_g"],
+        p["d"],
+        p["tf"]
+    );
+    println!(
+        "  integrator {} rtol {} atol {}{} ({} evaluations)",
+        p["method"].as_str().unwrap_or(""),
+        p["rtol"],
+        p["atol"],
+        if p["high_accuracy"].as_bool() == Some(true) {
+            ", deviation formulation"
+        } else {
+            ""
+        },
+        o.stats.evaluations
+    );
+    let mut rows: Vec<(String, String, &str)> = vec![
+        ("fictitious angle".into(), theta, ""),
+        ("theta(tf)".into(), num(o.theta_final), "rad"),
+        ("theta'(tf)".into(), num(o.theta_dot_final), "rad/s"),
+        (
+            "max |theta|".into(),
+            num(o.max_abs_theta.to_degrees()),
+            "deg",
+        ),
+        (
+            "fell".into(),
+            o.fell_at
+                .map_or("no".into(), |t| format!("yes, at t = {} s", num(t))),
+            "",
+        ),
+        ("linear theta(tf)".into(), num(lin.theta_final), "rad"),
+        (
+            "linear theta'(tf)".into(),
+            num(lin.theta_dot_final),
+            "rad/s",
+        ),
+    ];
+    rows.extend(cart_rows(f));
+    print_table("results", &rows);
+}
+
+fn write_trace(
+    path: &PathBuf,
+    motion: &dyn CartMotion,
+    trace: &sta_sim::Trace,
+) -> Result<(), CliError> {
+    let io = |e: csv::Error| CliError::Usage(format!("cannot write {}: {e}", path.display()));
+    let mut w = csv::Writer::from_path(path).map_err(io)?;
+    w.write_record(["t", "x0", "v", "a", "theta", "theta_dot", "theta_linear"])
+        .map_err(io)?;
+    for i in 0..trace.t.len() {
+        let c = motion.cart(trace.t[i]);
+        let row = [
+            trace.t[i],
+            c.position,
+            c.velocity,
+            c.acceleration,
+            trace.theta[i],
+            trace.theta_dot[i],
+            trace.theta_linear[i],
+        ];
+        w.write_record(row.iter().map(|v| format!("{v:e}")))
+            .map_err(io)?;
+    }
+    w.flush().map_err(|source| CliError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}

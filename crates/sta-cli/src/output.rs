@@ -1,0 +1,50 @@
+//! Output helpers: aligned tables with units, finite-or-null numbers, writing files.
+
+use std::io::Write;
+
+use crate::error::CliError;
+
+/// A number formatted for a table (never "NaN": non-finite values print as "-").
+pub fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return "-".into();
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{v:.6e}")
+    } else {
+        format!("{v:.6}")
+    }
+}
+
+/// Prints `rows` of (label, value, unit) aligned.
+pub fn print_table(title: &str, rows: &[(String, String, &str)]) {
+    let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+    println!("{title}");
+    for (label, value, unit) in rows {
+        if unit.is_empty() {
+            println!("  {label:<w$}  {value}");
+        } else {
+            println!("  {label:<w$}  {value} {unit}");
+        }
+    }
+}
+
+/// Prints a JSON value, pretty.
+pub fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
+    let s = serde_json::to_string_pretty(v).map_err(|e| CliError::Usage(e.to_string()))?;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{s}").map_err(|source| CliError::Io {
+        path: "stdout".into(),
+        source,
+    })
+}
+
+/// A finite number as JSON, or null.
+pub fn finite_or_null(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        serde_json::json!(v)
+    } else {
+        serde_json::Value::Null
+    }
+}
