@@ -8,7 +8,7 @@
 //! A new basis in a few lines:
 //!
 //! ```
-//! use sta_core::{Ansatz, LinearDesign, Move, Pendulum};
+//! use sta_core::{Ansatz, CartMotion, LinearDesign, Move, Pendulum};
 //!
 //! /// α = Σ c_k τ^(k+3) (1 − τ)^3: meets the six end conditions (T2.4) by construction.
 //! struct Bump(usize);

@@ -90,12 +90,12 @@ impl LinearSystem {
         let norms: Vec<f64> = (0..m).map(|i| self.a.row(i).norm()).collect();
         let mut basis: Vec<DVector<f64>> = Vec::new();
         let (mut kept, mut identically_met, mut redundant) = (Vec::new(), Vec::new(), Vec::new());
-        for i in 0..m {
-            if norms[i] <= ZERO_ROW * self.natural[i] || norms[i] == 0.0 {
+        for (i, &norm) in norms.iter().enumerate() {
+            if norm <= ZERO_ROW * self.natural[i] || norm == 0.0 {
                 identically_met.push(i);
                 continue;
             }
-            let u = self.a.row(i).transpose() / norms[i];
+            let u = self.a.row(i).transpose() / norm;
             let mut v = u.clone();
             for _ in 0..2 {
                 for q in &basis {
@@ -187,6 +187,12 @@ impl LinearSystem {
             null_space.set_column(c, &v.column(j));
         }
         let condition_number = if r == 0 { 1.0 } else { smax / smin };
+        // pseudo-inverse of the kept, scaled rows: V_r Σ_r⁻¹ U_rᵀ (n × r), for projections
+        let mut pinv = DMatrix::zeros(n, r);
+        for &j in &range {
+            let uj = u.column(j).rows(0, r).into_owned();
+            pinv.ger(1.0 / sv[j], &v.column(j), &uj, 1.0);
+        }
         Ok(Reduction {
             kept,
             identically_met,
@@ -195,6 +201,9 @@ impl LinearSystem {
             null_space,
             condition_number,
             n,
+            scaled,
+            scaled_rhs: rhs,
+            pinv,
         })
     }
 }
@@ -215,6 +224,9 @@ pub struct Reduction {
     /// `σ_max/σ_min` of the kept rows scaled to unit norm.
     pub condition_number: f64,
     n: usize,
+    scaled: DMatrix<f64>,
+    scaled_rhs: DVector<f64>,
+    pinv: DMatrix<f64>,
 }
 
 impl Reduction {
@@ -242,7 +254,22 @@ impl Reduction {
             .svd(true, true)
             .solve(&g, 1e-13 * hmax.max(f64::MIN_POSITIVE))
             .map_err(|e| CoreError::Numerical(e.to_string()))?;
-        Ok(&self.particular + &self.null_space * z)
+        Ok(self.project(&(&self.particular + &self.null_space * z)))
+    }
+
+    /// The nearest point to `c` (least-squares correction) on which the kept rows hold:
+    /// two steps of `c ← c + A_r⁺ (b_r − A_r c)` on the row-scaled kept rows. Removes the
+    /// rounding a large null-space component `N z` leaves in the conditions.
+    pub fn project(&self, c: &DVector<f64>) -> DVector<f64> {
+        let mut c = c.clone();
+        if self.kept.is_empty() || c.len() != self.n {
+            return c;
+        }
+        for _ in 0..2 {
+            let res = &self.scaled_rhs - &self.scaled * &c;
+            c += &self.pinv * res;
+        }
+        c
     }
 
     /// Checks that the dropped rows hold at `c`; returns the first that does not, with the kept
@@ -288,5 +315,107 @@ impl Reduction {
                 .collect(),
             Err(_) => Vec::new(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bases::Polynomial;
+    use crate::condition::Weight;
+    use crate::design::LinearDesign;
+    use crate::{Move, Pendulum};
+
+    /// sin(kπτ), k = 1..n: meets α = α'' = 0 at both ends by itself.
+    struct Sines(usize);
+    impl Ansatz for Sines {
+        fn name(&self) -> String {
+            "sines".into()
+        }
+        fn len(&self) -> usize {
+            self.0
+        }
+        fn basis(&self, tau: f64, order: usize, out: &mut [f64]) {
+            for (k, o) in out.iter_mut().enumerate() {
+                let w = (k + 1) as f64 * std::f64::consts::PI;
+                let phase = order as f64 * std::f64::consts::FRAC_PI_2;
+                *o = w.powi(order as i32) * (w * tau + phase).sin();
+            }
+        }
+    }
+
+    #[test]
+    fn detects_conditions_met_identically() {
+        let conds = Condition::vanishing_at_ends(0..3);
+        let sys = LinearSystem::assemble(&Sines(6), &conds);
+        let red = sys.reduce().unwrap();
+        let met: Vec<&str> = red.identically_met.iter().map(|&i| sys.names()[i].as_str()).collect();
+        assert_eq!(met, ["alpha(0)", "alpha''(0)", "alpha(1)", "alpha''(1)"]);
+        assert_eq!(red.rank(), 2);
+    }
+
+    #[test]
+    fn a_vanishing_row_with_a_target_is_inconsistent() {
+        let conds = vec![Condition::point("alpha(0)=1", 0.0, 0, 1.0)];
+        let sys = LinearSystem::assemble(&Sines(3), &conds);
+        let red = sys.reduce().unwrap();
+        let err = red.check_dropped(&sys, &red.particular).unwrap_err();
+        assert!(matches!(err, CoreError::InconsistentConditions { ref condition, .. } if condition == "alpha(0)=1"));
+    }
+
+    #[test]
+    fn names_the_conditions_a_conflicting_one_depends_on() {
+        let mut conds = Condition::vanishing_at_ends(0..1);
+        // α(0) = 0 twice, once with another target
+        conds.push(Condition::point("alpha(0) again", 0.0, 0, 1.0));
+        let sys = LinearSystem::assemble(&Polynomial::paper(), &conds);
+        let red = sys.reduce().unwrap();
+        assert_eq!(red.redundant, vec![2]);
+        match red.check_dropped(&sys, &red.particular) {
+            Err(CoreError::InconsistentConditions { condition, conflicts_with, .. }) => {
+                assert_eq!(condition, "alpha(0) again");
+                assert_eq!(conflicts_with, vec!["alpha(0)".to_string()]);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_unique_design_asked_for_more_names_a_roomy_basis() {
+        let p = Pendulum::new(10.0).unwrap();
+        let err = LinearDesign::new(p, Move::new(2.0, 6.0).unwrap(), Polynomial::paper())
+            .with_condition(Condition::integral("robust_sinh", Weight::Sinh(5.9), 0, 0.0))
+            .solve()
+            .unwrap_err();
+        assert!(matches!(err, CoreError::NotEnoughFreedom { .. }), "{err}");
+        assert!(err.to_string().contains("bernstein"), "{err}");
+    }
+
+    #[test]
+    fn spare_freedom_goes_to_the_objective() {
+        // poly:9's basis without its extra conditions: 10 coefficients, 8 conditions
+        struct Monomials9;
+        impl Ansatz for Monomials9 {
+            fn name(&self) -> String {
+                "monomials9".into()
+            }
+            fn len(&self) -> usize {
+                10
+            }
+            fn basis(&self, tau: f64, order: usize, out: &mut [f64]) {
+                Polynomial::new(9).unwrap().basis(tau, order, out)
+            }
+        }
+        let p = Pendulum::new(10.0).unwrap();
+        let mv = Move::new(2.0, 6.0).unwrap();
+        let free = LinearDesign::new(p, mv, Monomials9).solve().unwrap();
+        assert_eq!(free.report().rank, 8);
+        assert_eq!(free.report().objective.as_deref(), Some("accel-energy"));
+        let paper = LinearDesign::new(p, mv, Polynomial::paper()).solve().unwrap();
+        // poly7 lies in the larger family, so the optimum is no worse
+        let q = crate::objective::gram(&paper.kinematics(), &Polynomial::paper(), crate::CartQuantity::Acceleration);
+        let c7 = nalgebra::DVector::from_column_slice(paper.coefficients());
+        let e7 = c7.dot(&(&q * &c7));
+        assert!(free.report().objective_value.unwrap() <= e7 * (1.0 + 1e-9));
     }
 }

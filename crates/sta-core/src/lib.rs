@@ -12,7 +12,8 @@
 //! // the paper's protocol for l = 10 m, d = 2 m, tf = 6 s
 //! let design = LinearDesign::new(Pendulum::new(10.0)?, Move::new(2.0, 6.0)?, bases::Polynomial::paper());
 //! let protocol = design.solve()?;
-//! assert!(protocol.report().max_relative_residual(1e-3) < 1e-12);
+//! // residuals at rounding level of the monomial rows (terms up to k(k−1)·c_k ≈ 10⁴)
+//! assert!(protocol.report().max_relative_residual(1e-3) < 1e-8);
 //! let x = protocol.cart(6.0);
 //! assert!((x.position - 2.0).abs() < 1e-12);
 //! # Ok::<(), sta_core::CoreError>(())
@@ -33,6 +34,7 @@ pub mod objective;
 pub mod pendulum;
 pub mod protocol;
 pub mod quadrature;
+pub mod robust;
 
 pub use ansatz::Ansatz;
 pub use builder::{LinearSystem, Reduction};
@@ -45,3 +47,4 @@ pub use movement::Move;
 pub use objective::{AccelerationEnergy, Objective};
 pub use pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
+pub use robust::robustness_conditions;

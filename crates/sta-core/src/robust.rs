@@ -1,0 +1,125 @@
+//! Robustness conditions: first-order insensitivity to an error in ω² (`docs/theory.md` (T4.8)).
+//!
+//! If the true frequency is Ω² = ω² + δ (a wrong length `l` or gravity `g`), the deviation
+//! e = q − α of the linear model obeys `e'' − σΩ² e = σ δ α` from rest. Its final state is, to
+//! first order in δ, proportional to
+//!
+//! ```text
+//! ∫₀¹ sinh(ω tf (1 − τ)) α(τ) dτ   and   ∫₀¹ cosh(ω tf (1 − τ)) α(τ) dτ    (inverted)
+//! ∫₀¹ sin(ω tf (1 − τ)) α(τ) dτ    and   ∫₀¹ cos(ω tf (1 − τ)) α(τ) dτ     (hanging)
+//! ```
+//!
+//! so asking both to vanish makes the pendulum end at rest for a slightly wrong model too. They
+//! are two more weighted-integral [`Condition`]s for the generic builder; a basis needs two
+//! coefficients of spare freedom for them.
+
+use crate::condition::{Condition, Weight};
+use crate::movement::Move;
+use crate::pendulum::{Orientation, Pendulum};
+
+/// The two robustness conditions (T4.8) of `mv` designed on `pendulum`: `robust_sinh` and
+/// `robust_cosh` (inverted), or `robust_sin` and `robust_cos` (hanging), both with target 0.
+///
+/// ```
+/// use sta_core::{bases::Bernstein, robust::robustness_conditions, LinearDesign, Move, Pendulum};
+/// let (pendulum, mv) = (Pendulum::new(10.0)?, Move::new(2.0, 6.0)?);
+/// let design = LinearDesign::new(pendulum, mv, Bernstein::new(16)?)
+///     .with_conditions(robustness_conditions(&pendulum, &mv));
+/// let p = design.solve()?;
+/// assert_eq!(p.report().rank, 10);
+/// # Ok::<(), sta_core::CoreError>(())
+/// ```
+pub fn robustness_conditions(pendulum: &Pendulum, mv: &Move) -> [Condition; 2] {
+    let k = pendulum.omega() * mv.tf();
+    match pendulum.orientation() {
+        Orientation::Inverted => [
+            Condition::integral("robust_sinh", Weight::Sinh(k), 0, 0.0),
+            Condition::integral("robust_cosh", Weight::Cosh(k), 0, 0.0),
+        ],
+        Orientation::Hanging => [
+            Condition::integral("robust_sin", Weight::Sin(k), 0, 0.0),
+            Condition::integral("robust_cos", Weight::Cos(k), 0, 0.0),
+        ],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bases::{Bernstein, Polynomial};
+    use crate::{CoreError, LinearDesign};
+
+    /// Final (q, q') of the linear model `q'' − σΩ²q = −x0''` from rest, by Duhamel's integral
+    /// with a fine Gauss–Legendre rule: independent of the design's own formulas.
+    fn linear_final_state(p: &crate::Protocol, truth: &Pendulum) -> (f64, f64) {
+        use crate::CartMotion;
+        let tf = p.movement().tf();
+        let w = truth.omega();
+        let rule = crate::quadrature::GaussLegendre::new(400);
+        let mut q = 0.0;
+        let mut v = 0.0;
+        for (&u, &wt) in rule.nodes().iter().zip(rule.weights()) {
+            let s = u * tf;
+            let a = -p.acceleration(s);
+            let r = w * (tf - s);
+            let (g, gd) = match truth.orientation() {
+                Orientation::Inverted => (r.sinh() / w, r.cosh()),
+                Orientation::Hanging => (r.sin() / w, r.cos()),
+            };
+            q += wt * tf * g * a;
+            v += wt * tf * gd * a;
+        }
+        (q, v)
+    }
+
+    #[test]
+    fn robust_design_is_insensitive_to_length_to_first_order() {
+        for orientation in [Orientation::Inverted, Orientation::Hanging] {
+            let pend = Pendulum::new(10.0).unwrap().with_orientation(orientation);
+            let mv = Move::new(2.0, 6.0).unwrap();
+            let plain = LinearDesign::new(pend, mv, Bernstein::new(16).unwrap())
+                .solve()
+                .unwrap();
+            let robust = LinearDesign::new(pend, mv, Bernstein::new(16).unwrap())
+                .with_conditions(robustness_conditions(&pend, &mv))
+                .solve()
+                .unwrap();
+            let h = 1e-4 * pend.l();
+            let deriv = |p: &crate::Protocol| {
+                let plus = linear_final_state(p, &pend.with_length(pend.l() + h).unwrap());
+                let minus = linear_final_state(p, &pend.with_length(pend.l() - h).unwrap());
+                (
+                    ((plus.0 - minus.0) / (2.0 * h)).abs(),
+                    ((plus.1 - minus.1) / (2.0 * h)).abs(),
+                )
+            };
+            let (dp, dpv) = deriv(&plain);
+            let (dr, drv) = deriv(&robust);
+            assert!(
+                dr < 1e-6 * dp && drv < 1e-6 * dpv,
+                "{orientation}: {dr} vs {dp}"
+            );
+            // and at the nominal length both end at rest
+            let (q, v) = linear_final_state(&robust, &pend);
+            assert!(q.abs() < 1e-9 && v.abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn no_room_names_a_roomy_basis() {
+        let pend = Pendulum::new(10.0).unwrap();
+        let mv = Move::new(2.0, 6.0).unwrap();
+        for a in [Polynomial::paper(), Polynomial::new(9).unwrap()] {
+            let e = LinearDesign::new(pend, mv, a)
+                .with_conditions(robustness_conditions(&pend, &mv))
+                .solve()
+                .unwrap_err();
+            match e {
+                CoreError::NotEnoughFreedom { suggestion, .. } => {
+                    assert!(crate::bases::from_name(&suggestion).is_ok())
+                }
+                other => panic!("{other}"),
+            }
+        }
+    }
+}
