@@ -349,7 +349,11 @@ mod tests {
         let conds = Condition::vanishing_at_ends(0..3);
         let sys = LinearSystem::assemble(&Sines(6), &conds);
         let red = sys.reduce().unwrap();
-        let met: Vec<&str> = red.identically_met.iter().map(|&i| sys.names()[i].as_str()).collect();
+        let met: Vec<&str> = red
+            .identically_met
+            .iter()
+            .map(|&i| sys.names()[i].as_str())
+            .collect();
         assert_eq!(met, ["alpha(0)", "alpha''(0)", "alpha(1)", "alpha''(1)"]);
         assert_eq!(red.rank(), 2);
     }
@@ -360,7 +364,9 @@ mod tests {
         let sys = LinearSystem::assemble(&Sines(3), &conds);
         let red = sys.reduce().unwrap();
         let err = red.check_dropped(&sys, &red.particular).unwrap_err();
-        assert!(matches!(err, CoreError::InconsistentConditions { ref condition, .. } if condition == "alpha(0)=1"));
+        assert!(
+            matches!(err, CoreError::InconsistentConditions { ref condition, .. } if condition == "alpha(0)=1")
+        );
     }
 
     #[test]
@@ -372,7 +378,11 @@ mod tests {
         let red = sys.reduce().unwrap();
         assert_eq!(red.redundant, vec![2]);
         match red.check_dropped(&sys, &red.particular) {
-            Err(CoreError::InconsistentConditions { condition, conflicts_with, .. }) => {
+            Err(CoreError::InconsistentConditions {
+                condition,
+                conflicts_with,
+                ..
+            }) => {
                 assert_eq!(condition, "alpha(0) again");
                 assert_eq!(conflicts_with, vec!["alpha(0)".to_string()]);
             }
@@ -384,7 +394,12 @@ mod tests {
     fn a_unique_design_asked_for_more_names_a_roomy_basis() {
         let p = Pendulum::new(10.0).unwrap();
         let err = LinearDesign::new(p, Move::new(2.0, 6.0).unwrap(), Polynomial::paper())
-            .with_condition(Condition::integral("robust_sinh", Weight::Sinh(5.9), 0, 0.0))
+            .with_condition(Condition::integral(
+                "robust_sinh",
+                Weight::Sinh(5.9),
+                0,
+                0.0,
+            ))
             .solve()
             .unwrap_err();
         assert!(matches!(err, CoreError::NotEnoughFreedom { .. }), "{err}");
@@ -411,9 +426,15 @@ mod tests {
         let free = LinearDesign::new(p, mv, Monomials9).solve().unwrap();
         assert_eq!(free.report().rank, 8);
         assert_eq!(free.report().objective.as_deref(), Some("accel-energy"));
-        let paper = LinearDesign::new(p, mv, Polynomial::paper()).solve().unwrap();
+        let paper = LinearDesign::new(p, mv, Polynomial::paper())
+            .solve()
+            .unwrap();
         // poly7 lies in the larger family, so the optimum is no worse
-        let q = crate::objective::gram(&paper.kinematics(), &Polynomial::paper(), crate::CartQuantity::Acceleration);
+        let q = crate::objective::gram(
+            &paper.kinematics(),
+            &Polynomial::paper(),
+            crate::CartQuantity::Acceleration,
+        );
         let c7 = nalgebra::DVector::from_column_slice(paper.coefficients());
         let e7 = c7.dot(&(&q * &c7));
         assert!(free.report().objective_value.unwrap() <= e7 * (1.0 + 1e-9));
