@@ -270,6 +270,8 @@ impl Simulator {
 
 /// A right-hand side in the state `(u, u', t)` with the map back to the pendulum angle.
 trait Model {
+    /// Whether |θ| = π/2 ends the run (the exact model; the linear one has no such limit).
+    const FALLS: bool;
     /// `u''` at `(u, u', t)`.
     fn accel(&self, t: f64, u: f64, du: f64) -> f64;
     /// `(θ, θ', θ'')` from `(u, u', u'')` at `t`.
@@ -284,6 +286,7 @@ struct Exact<'a, M: ?Sized> {
 }
 
 impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
+    const FALLS: bool = true;
     #[inline]
     fn accel(&self, t: f64, u: f64, _du: f64) -> f64 {
         let a = self.motion.acceleration(t);
@@ -316,6 +319,7 @@ struct Linear<'a, M: ?Sized> {
 }
 
 impl<M: CartMotion + ?Sized> Model for Linear<'_, M> {
+    const FALLS: bool = false;
     #[inline]
     fn accel(&self, t: f64, u: f64, _du: f64) -> f64 {
         self.plant.sigma() * self.plant.omega2() * u - self.motion.acceleration(t)
@@ -392,7 +396,7 @@ impl<R: Model> Run<R> {
             grid,
             next_sample: 0,
             samples,
-            detect_fall: true,
+            detect_fall: R::FALLS,
         };
         if let (Some(g), Some(s)) = (&tracker.grid, &mut tracker.samples) {
             if g.first() == Some(&0.0) {
