@@ -39,3 +39,8 @@ pub use sta_sweep as sweep;
 
 pub use sta_core::{Ansatz, CartMotion, Condition, LinearDesign, Move, Orientation, Pendulum, Protocol};
 pub use sta_sim::{SimSettings, Simulator};
+
+/// The README's examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

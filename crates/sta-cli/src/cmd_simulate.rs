@@ -161,7 +161,8 @@ fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p
         (None, Some(FictitiousAngle::OutOfRange { radicand })) => {
             format!("out of range (excitation {:.3} x 2mgl)", radicand)
         }
-        (None, Some(FictitiousAngle::Degrees(d))) => format!("{} deg", num(d)),
+        (None, Some(FictitiousAngle::Degrees(d))) if d >= 1e-3 => format!("{d:.10} deg"),
+        (None, Some(FictitiousAngle::Degrees(d))) => format!("{d:.6e} deg"),
         (None, None) => "-".into(),
     };
     println!(
