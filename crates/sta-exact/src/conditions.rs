@@ -1,0 +1,269 @@
+//! The nonlinear conditions of an exact design and their analytic Jacobian, on the admissible
+//! angles θ = θ_p + N z (`docs/theory.md` (T5.1)–(T5.4)).
+//!
+//! The linear end conditions θ^(j)(τb) = 0 are reduced once by the generic builder; what is left
+//! is a function of the free coordinates `z`. At each Gauss–Legendre node the cart acceleration
+//! is read off the exact equation (T5.1), `x0'' = (σ g sin θ − l θ'')/cos θ`, and the two
+//! integral conditions (T5.2) are sums over the nodes, both in metres:
+//! `r0 = tf² ∫₀¹ x0'' dτ = tf x0'(tf)` and `r1 = tf² ∫₀¹ (1 − τ) x0'' dτ − d = x0(tf) − d`.
+//! Their derivatives use `∂x0''/∂c = (σ g + x0'' tan θ) φ − l φ''/(tf² cos θ)` (T5.3).
+//!
+//! The robust design adds the sensitivity `u = ∂θ/∂l` of the plant to its length along the
+//! designed motion (T5.4), `u_ττ = K u − θ_ττ/l` with `K = tf² (σ g cos θ + x0'' sin θ)/l`,
+//! solved spectrally on the same nodes ([`crate::spectral`]); the conditions are
+//! `r2 = l u(tf)` and `r3 = l tf u'(tf)` (radians per relative change of length), and their
+//! Jacobian comes from the second variational equation, which reuses the same factorisation.
+
+use nalgebra::{DMatrix, DVector};
+use sta_core::quadrature::GaussLegendre;
+use sta_core::Ansatz;
+
+use crate::spectral::double_integration;
+
+/// Largest |θ| the inversion accepts (π/2 − 1 mrad ≈ 89.94°): beyond it `x0''` explodes.
+pub const DOMAIN: f64 = std::f64::consts::FRAC_PI_2 - 1e-3;
+
+/// The admissible angles on one quadrature rule.
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    pub sigma: f64,
+    pub g: f64,
+    pub l: f64,
+    pub tf: f64,
+    pub robust: bool,
+    /// Free coordinates.
+    pub m: usize,
+    /// Nodes and weights.
+    pub tau: Vec<f64>,
+    pub w: Vec<f64>,
+    /// θ and θ_ττ of the particular solution at the nodes.
+    b0: Vec<f64>,
+    b2: Vec<f64>,
+    /// θ and θ_ττ of the null-space directions at the nodes, row-major `nodes × m`.
+    p0: Vec<f64>,
+    p2: Vec<f64>,
+}
+
+/// The conditions at one point.
+#[derive(Debug, Clone)]
+pub(crate) struct Eval {
+    /// Residuals `r0, r1` (m) and, robust, `r2, r3` (rad).
+    pub r: Vec<f64>,
+    /// Jacobian `∂r/∂z`, when asked.
+    pub jac: Option<DMatrix<f64>>,
+    /// x0'' at the nodes, m/s².
+    pub accel: Vec<f64>,
+    /// `∂x0''/∂z` at the nodes (row-major `nodes × m`), when the Jacobian was asked.
+    pub daccel: Vec<f64>,
+    /// max |θ| over the nodes, rad.
+    pub max_theta: f64,
+}
+
+impl Problem {
+    /// The problem on the `nodes`-point rule for θ = particular + null·z in `ansatz`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        ansatz: &dyn Ansatz,
+        particular: &DVector<f64>,
+        null: &DMatrix<f64>,
+        nodes: usize,
+        sigma: f64,
+        g: f64,
+        l: f64,
+        tf: f64,
+        robust: bool,
+    ) -> Self {
+        let rule = GaussLegendre::new(nodes);
+        let (n, m) = (ansatz.len(), null.ncols());
+        let q = rule.nodes().len();
+        let (mut b0, mut b2) = (vec![0.0; q], vec![0.0; q]);
+        let (mut p0, mut p2) = (vec![0.0; q * m], vec![0.0; q * m]);
+        let (mut f0, mut f2) = (vec![0.0; n], vec![0.0; n]);
+        for (i, &t) in rule.nodes().iter().enumerate() {
+            ansatz.basis(t, 0, &mut f0);
+            ansatz.basis(t, 2, &mut f2);
+            b0[i] = dot(&f0, particular.as_slice());
+            b2[i] = dot(&f2, particular.as_slice());
+            for j in 0..m {
+                let col = null.column(j);
+                p0[i * m + j] = dot(&f0, col.as_slice());
+                p2[i * m + j] = dot(&f2, col.as_slice());
+            }
+        }
+        Self {
+            sigma,
+            g,
+            l,
+            tf,
+            robust,
+            m,
+            tau: rule.nodes().to_vec(),
+            w: rule.weights().to_vec(),
+            b0,
+            b2,
+            p0,
+            p2,
+        }
+    }
+
+    /// Number of nonlinear conditions.
+    pub fn equations(&self) -> usize {
+        if self.robust {
+            4
+        } else {
+            2
+        }
+    }
+
+    /// Number of nodes.
+    pub fn nodes(&self) -> usize {
+        self.tau.len()
+    }
+
+    /// θ and θ_ττ at node `i` for coordinates `z`.
+    #[inline]
+    fn theta(&self, i: usize, z: &[f64]) -> (f64, f64) {
+        let m = self.m;
+        let (r0, r2) = (&self.p0[i * m..i * m + m], &self.p2[i * m..i * m + m]);
+        (self.b0[i] + dot(r0, z), self.b2[i] + dot(r2, z))
+    }
+
+    /// max |θ| over the nodes.
+    pub fn max_theta(&self, z: &[f64]) -> f64 {
+        (0..self.nodes())
+            .map(|i| self.theta(i, z).0.abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// The conditions at `z` for the displacement `d`; `None` when |θ| leaves the domain at a
+    /// node or a value is not finite (then `Err` carries max |θ|).
+    pub fn eval(&self, z: &[f64], d: f64, jacobian: bool) -> Result<Eval, f64> {
+        let (q, m) = (self.nodes(), self.m);
+        let (sg, l, tf2) = (self.sigma * self.g, self.l, self.tf * self.tf);
+        let max_theta = self.max_theta(z);
+        if max_theta.is_nan() || max_theta >= DOMAIN {
+            return Err(max_theta);
+        }
+        let mut accel = vec![0.0; q];
+        let mut daccel = if jacobian {
+            vec![0.0; q * m]
+        } else {
+            Vec::new()
+        };
+        let (mut s0, mut s1) = (0.0, 0.0);
+        let mut jac = jacobian.then(|| DMatrix::zeros(self.equations(), m));
+        let mut sincos = vec![(0.0, 0.0); q];
+        let mut th2 = vec![0.0; q];
+        for i in 0..q {
+            let (th, t2) = self.theta(i, z);
+            let (s, c) = th.sin_cos();
+            let a = (sg * s - l * t2 / tf2) / c;
+            accel[i] = a;
+            sincos[i] = (s, c);
+            th2[i] = t2;
+            let (wi, wi1) = (self.w[i], self.w[i] * (1.0 - self.tau[i]));
+            s0 += wi * a;
+            s1 += wi1 * a;
+            if let Some(j) = jac.as_mut() {
+                let f = sg + a * s / c;
+                for k in 0..m {
+                    let da = f * self.p0[i * m + k] - l * self.p2[i * m + k] / (tf2 * c);
+                    daccel[i * m + k] = da;
+                    j[(0, k)] += wi * da * tf2;
+                    j[(1, k)] += wi1 * da * tf2;
+                }
+            }
+        }
+        let mut r = vec![tf2 * s0, tf2 * s1 - d];
+        if self.robust {
+            let sens = self.sensitivity(&accel, &sincos, &th2, jacobian.then_some(&daccel))?;
+            r.push(sens.value[0]);
+            r.push(sens.value[1]);
+            if let (Some(j), Some(dj)) = (jac.as_mut(), sens.jac) {
+                for k in 0..m {
+                    j[(2, k)] = dj[(0, k)];
+                    j[(3, k)] = dj[(1, k)];
+                }
+            }
+        }
+        if r.iter().any(|v| !v.is_finite())
+            || jac
+                .as_ref()
+                .is_some_and(|j| j.iter().any(|v| !v.is_finite()))
+        {
+            return Err(max_theta);
+        }
+        Ok(Eval {
+            r,
+            jac,
+            accel,
+            daccel,
+            max_theta,
+        })
+    }
+
+    /// `[l u(tf), l tf u'(tf)]` of (T5.4) and, when `daccel` is given, its Jacobian in `z`.
+    fn sensitivity(
+        &self,
+        accel: &[f64],
+        sincos: &[(f64, f64)],
+        th2: &[f64],
+        daccel: Option<&Vec<f64>>,
+    ) -> Result<Sensitivity, f64> {
+        let (q, m) = (self.nodes(), self.m);
+        let (sg, l, tf2) = (self.sigma * self.g, self.l, self.tf * self.tf);
+        let s2 = double_integration(q);
+        let k: Vec<f64> = (0..q)
+            .map(|i| tf2 * (sg * sincos[i].1 + accel[i] * sincos[i].0) / l)
+            .collect();
+        let f = DVector::from_iterator(q, th2.iter().map(|t| -t / l));
+        let mut mat = -(&*s2);
+        for (j, &kj) in k.iter().enumerate() {
+            mat.column_mut(j).scale_mut(kj);
+        }
+        for i in 0..q {
+            mat[(i, i)] += 1.0;
+        }
+        let lu = mat.lu();
+        let u = lu.solve(&(&*s2 * &f)).ok_or(f64::NAN)?;
+        // u(1) = ∫₀¹ (1 − s) u'' ds, u_τ(1) = ∫₀¹ u'' ds, with u'' = K u + f
+        let ends = |upp: &dyn Fn(usize) -> f64| {
+            let (mut e0, mut e1) = (0.0, 0.0);
+            for i in 0..q {
+                let v = upp(i);
+                e0 += self.w[i] * (1.0 - self.tau[i]) * v;
+                e1 += self.w[i] * v;
+            }
+            [l * e0, l * e1]
+        };
+        let value = ends(&|i| k[i] * u[i] + f[i]);
+        let jac = daccel.map(|da| {
+            let mut out = DMatrix::zeros(2, m);
+            for c in 0..m {
+                let dk: Vec<f64> = (0..q)
+                    .map(|i| -th2[i] * self.p0[i * m + c] + tf2 * sincos[i].0 * da[i * m + c] / l)
+                    .collect();
+                let df: Vec<f64> = (0..q).map(|i| -self.p2[i * m + c] / l).collect();
+                let rhs = DVector::from_iterator(q, (0..q).map(|i| dk[i] * u[i] + df[i]));
+                let v = lu
+                    .solve(&(&*s2 * rhs))
+                    .unwrap_or_else(|| DVector::from_element(q, f64::NAN));
+                let e = ends(&|i| dk[i] * u[i] + k[i] * v[i] + df[i]);
+                out[(0, c)] = e[0];
+                out[(1, c)] = e[1];
+            }
+            out
+        });
+        Ok(Sensitivity { value, jac })
+    }
+}
+
+struct Sensitivity {
+    value: [f64; 2],
+    jac: Option<DMatrix<f64>>,
+}
+
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}

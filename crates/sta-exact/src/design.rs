@@ -1,0 +1,513 @@
+//! The exact-model design problem: θ in an ansatz, the linear end conditions through the
+//! generic builder, the nonlinear conditions (T5.2) — and, robust, (T5.4) — by Newton with
+//! continuation (T5.3), spare freedom spent on the least acceleration energy, and the limits
+//! checked on the result (`docs/theory.md` §5).
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, DVector};
+use sta_core::bases::Polynomial;
+use sta_core::condition::{derivative_name, Functional};
+use sta_core::quadrature::MAX_NODES;
+use sta_core::{Ansatz, CartFigures, Condition, ConditionResidual, LinearSystem, Move, Pendulum};
+
+use crate::conditions::{Problem, DOMAIN};
+use crate::error::{ExactError, Failure};
+use crate::newton::{continuation, least_energy, newton, Solved, Tolerances};
+use crate::protocol::{ExactProtocol, ExactReport};
+
+/// Gauss–Legendre nodes of the conditions unless set otherwise.
+pub const DEFAULT_NODES: usize = 96;
+
+/// Points of the grid on which |θ| and the cart limits are checked.
+const CHECK_POINTS: usize = 2001;
+
+/// An exact-model design: rest-to-rest on the nonlinear pendulum (T5.1)–(T5.3), optionally
+/// robust to the length (T5.4).
+///
+/// ```
+/// use sta_core::{CartMotion, Move, Pendulum};
+/// use sta_exact::ExactDesign;
+/// let p = ExactDesign::new(Pendulum::new(10.0)?, Move::new(10.0, 6.0)?).solve()?;
+/// assert!((p.cart(6.0).position - 10.0).abs() < 1e-9);
+/// assert!(p.report().newton_iterations > 0);
+/// # Ok::<(), sta_exact::ExactError>(())
+/// ```
+#[derive(Clone)]
+pub struct ExactDesign {
+    pendulum: Pendulum,
+    mv: Move,
+    ansatz: Option<Arc<dyn Ansatz>>,
+    robust: bool,
+    theta_max: Option<f64>,
+    a_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    nodes: usize,
+}
+
+impl std::fmt::Debug for ExactDesign {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExactDesign")
+            .field("pendulum", &self.pendulum)
+            .field("move", &self.mv)
+            .field("ansatz", &self.ansatz().name())
+            .field("robust", &self.robust)
+            .field("theta_max", &self.theta_max)
+            .finish()
+    }
+}
+
+impl ExactDesign {
+    /// The exact design of `mv` on `pendulum` in the default ansatz: the paper's degree-7
+    /// polynomial (θ = τ³(1−τ)³(a + bτ)), or degree 9 when robust.
+    pub fn new(pendulum: Pendulum, mv: Move) -> Self {
+        Self {
+            pendulum,
+            mv,
+            ansatz: None,
+            robust: false,
+            theta_max: None,
+            a_max: None,
+            x_min: None,
+            x_max: None,
+            nodes: DEFAULT_NODES,
+        }
+    }
+
+    /// The design named `exact` or `exact:BASIS` (e.g. `exact:poly:9`, see [`crate::parse_name`]).
+    pub fn from_name(name: &str, pendulum: Pendulum, mv: Move) -> Result<Self, ExactError> {
+        let ansatz = crate::name::parse_name(name)?;
+        let d = Self::new(pendulum, mv);
+        Ok(match ansatz {
+            Some(a) => d.with_shared_ansatz(a),
+            None => d,
+        })
+    }
+
+    /// θ's ansatz (its values are radians).
+    pub fn with_ansatz(self, ansatz: impl Ansatz + 'static) -> Self {
+        self.with_shared_ansatz(Arc::new(ansatz))
+    }
+
+    /// θ's ansatz, already shared.
+    pub fn with_shared_ansatz(mut self, ansatz: Arc<dyn Ansatz>) -> Self {
+        self.ansatz = Some(ansatz);
+        self
+    }
+
+    /// Makes the final state insensitive to the length to first order (T5.4).
+    pub fn robust(mut self, robust: bool) -> Self {
+        self.robust = robust;
+        self
+    }
+
+    /// Largest |θ| allowed, radians.
+    pub fn theta_max(mut self, theta_max: f64) -> Self {
+        self.theta_max = Some(theta_max);
+        self
+    }
+
+    /// Largest |θ| allowed, degrees (the CLI's `--theta-max DEG`).
+    pub fn theta_max_deg(self, deg: f64) -> Self {
+        self.theta_max(deg.to_radians())
+    }
+
+    /// Largest |x0''| allowed, m/s² (checked on the result).
+    pub fn a_max(mut self, a_max: f64) -> Self {
+        self.a_max = Some(a_max);
+        self
+    }
+
+    /// Smallest cart position allowed, m (checked on the result).
+    pub fn x_min(mut self, x_min: f64) -> Self {
+        self.x_min = Some(x_min);
+        self
+    }
+
+    /// Largest cart position allowed, m (checked on the result).
+    pub fn x_max(mut self, x_max: f64) -> Self {
+        self.x_max = Some(x_max);
+        self
+    }
+
+    /// Gauss–Legendre nodes of the conditions (default [`DEFAULT_NODES`]); the solution is
+    /// checked on twice as many and refined there when they disagree.
+    pub fn quadrature_nodes(mut self, nodes: usize) -> Self {
+        self.nodes = nodes;
+        self
+    }
+
+    /// The design model.
+    pub fn pendulum(&self) -> &Pendulum {
+        &self.pendulum
+    }
+
+    /// The move.
+    pub fn movement(&self) -> &Move {
+        &self.mv
+    }
+
+    /// θ's ansatz (the default when none was given).
+    pub fn ansatz(&self) -> Arc<dyn Ansatz> {
+        match &self.ansatz {
+            Some(a) => a.clone(),
+            None if self.robust => Arc::new(Polynomial::new(9).expect("degree 9 is valid")),
+            None => Arc::new(Polynomial::paper()),
+        }
+    }
+
+    fn validate(&self) -> Result<(), ExactError> {
+        let check = |name: &'static str, v: Option<f64>, positive: bool| match v {
+            Some(x) if !x.is_finite() => Err(ExactError::InvalidOption {
+                name,
+                value: x,
+                reason: "must be a finite number",
+            }),
+            Some(x) if positive && x <= 0.0 => Err(ExactError::InvalidOption {
+                name,
+                value: x,
+                reason: "must be positive",
+            }),
+            _ => Ok(()),
+        };
+        check("theta_max", self.theta_max, true)?;
+        check("a_max", self.a_max, true)?;
+        check("x_min", self.x_min, false)?;
+        check("x_max", self.x_max, false)?;
+        if let (Some(a), Some(b)) = (self.x_min, self.x_max) {
+            if a > b {
+                return Err(ExactError::InvalidOption {
+                    name: "x_min",
+                    value: a,
+                    reason: "must not exceed x_max",
+                });
+            }
+        }
+        if !(8..=MAX_NODES / 2).contains(&self.nodes) {
+            return Err(ExactError::InvalidOption {
+                name: "quadrature_nodes",
+                value: self.nodes as f64,
+                reason: "must be in 8..=256",
+            });
+        }
+        Ok(())
+    }
+
+    /// Solves the design.
+    pub fn solve(&self) -> Result<ExactProtocol, ExactError> {
+        self.validate()?;
+        let ansatz = self.ansatz();
+        let needed = if self.robust { 4 } else { 2 };
+        let (conditions, dropped, system, red) = reduce_conditions(&*ansatz, needed)?;
+        if red.free() < needed {
+            return Err(ExactError::NotEnoughFreedom {
+                ansatz: ansatz.name(),
+                free: red.free(),
+                needed,
+                what: if self.robust {
+                    "robust exact design"
+                } else {
+                    "exact design"
+                },
+                suggestion: if self.robust {
+                    "exact:poly:9 with --robust"
+                } else {
+                    "exact:poly7"
+                },
+            });
+        }
+        let (p, d) = (&self.pendulum, self.mv.d());
+        let build = |nodes: usize| {
+            Problem::new(
+                &*ansatz,
+                &red.particular,
+                &red.null_space,
+                nodes,
+                p.sigma(),
+                p.g(),
+                p.l(),
+                self.mv.tf(),
+                self.robust,
+            )
+        };
+        let tol = Tolerances::new(d);
+        let mut nodes = self.nodes;
+        let mut problem = build(nodes);
+        let theta_max = self.theta_max.unwrap_or(f64::INFINITY);
+        let accept = |s: &Solved| -> Result<(), Failure> {
+            if s.eval.max_theta > theta_max {
+                Err(Failure::ThetaMax {
+                    limit_deg: theta_max.to_degrees(),
+                    needed_deg: s.eval.max_theta.to_degrees(),
+                })
+            } else {
+                Ok(())
+            }
+        };
+        let no_solution = |d_reached: f64, steps: usize, cause: Failure| ExactError::NoSolution {
+            d_target: d,
+            d_reached,
+            continuation_steps: steps,
+            cause,
+        };
+        let cont = continuation(&problem, d, &tol, &accept)
+            .map_err(|s| no_solution(s.d_reached, s.steps, s.cause))?;
+        let (mut iterations, steps) = (cont.iterations, cont.steps);
+        let mut solved = cont.solved;
+        let mut objective = None;
+        if problem.m > needed {
+            let (s, it, value) = least_energy(&problem, solved, d, &tol);
+            solved = s;
+            iterations += it;
+            objective = Some(("accel-energy".to_string(), value));
+        }
+        // quadrature check: the residuals on twice the nodes must agree; refine there if not
+        let mut fine;
+        loop {
+            fine = build(2 * nodes);
+            let ok = match fine.eval(&solved.z, d, false) {
+                Ok(e) => tol_relative(&tol, &e.r) <= tol.floor,
+                Err(_) => false,
+            };
+            if ok {
+                break;
+            }
+            if 2 * nodes > MAX_NODES / 2 {
+                return Err(no_solution(
+                    0.0,
+                    steps,
+                    Failure::NotConverging {
+                        relative_residual: f64::INFINITY,
+                    },
+                ));
+            }
+            nodes *= 2;
+            problem = build(nodes);
+            let s = newton(&problem, &solved.z, d, &tol)
+                .map_err(|f| no_solution(0.0, steps, f.cause))?;
+            iterations += s.iterations;
+            solved = s;
+        }
+        let e = fine
+            .eval(&solved.z, d, false)
+            .map_err(|_| ExactError::Numerical("lost the domain on the fine rule".into()))?;
+        let z = DVector::from_column_slice(&solved.z);
+        let c = &red.particular + &red.null_space * z;
+        if c.iter().any(|v| !v.is_finite()) {
+            return Err(ExactError::Numerical(
+                "the solution has non-finite coefficients".into(),
+            ));
+        }
+        red.check_dropped(&system, &c)?;
+        let coefficients: Vec<f64> = c.iter().copied().collect();
+        let max_theta = (0..CHECK_POINTS)
+            .map(|i| {
+                ansatz
+                    .eval(&coefficients, i as f64 / (CHECK_POINTS - 1) as f64, 0)
+                    .abs()
+            })
+            .fold(0.0, f64::max)
+            .max(solved.eval.max_theta);
+        if max_theta >= DOMAIN {
+            return Err(no_solution(
+                0.0,
+                steps,
+                Failure::AngleLimit {
+                    max_theta_deg: max_theta.to_degrees(),
+                },
+            ));
+        }
+        if max_theta > theta_max {
+            return Err(no_solution(
+                0.0,
+                steps,
+                Failure::ThetaMax {
+                    limit_deg: theta_max.to_degrees(),
+                    needed_deg: max_theta.to_degrees(),
+                },
+            ));
+        }
+        let tf = self.mv.tf();
+        let mut residuals: Vec<ConditionResidual> = conditions
+            .iter()
+            .map(|cond| ConditionResidual {
+                name: cond.name.clone(),
+                target: cond.target,
+                residual: cond.residual(&*ansatz, &coefficients),
+            })
+            .collect();
+        residuals.push(ConditionResidual {
+            name: "cart_velocity(tf)".into(),
+            target: 0.0,
+            residual: e.r[0] / tf,
+        });
+        residuals.push(ConditionResidual {
+            name: "cart_position(tf)".into(),
+            target: d,
+            residual: e.r[1],
+        });
+        if self.robust {
+            residuals.push(ConditionResidual {
+                name: "dtheta(tf)/dl".into(),
+                target: 0.0,
+                residual: e.r[2] / p.l(),
+            });
+            residuals.push(ConditionResidual {
+                name: "dtheta'(tf)/dl".into(),
+                target: 0.0,
+                residual: e.r[3] / (p.l() * tf),
+            });
+        }
+        let names = system.names();
+        let report = ExactReport {
+            newton_iterations: iterations,
+            continuation_steps: steps,
+            failed_continuation_steps: cont.failed_steps,
+            conditions: residuals,
+            identically_met: red
+                .identically_met
+                .iter()
+                .map(|&i| names[i].clone())
+                .collect(),
+            dropped_conditions: dropped,
+            free_coefficients: red.free(),
+            quadrature_nodes: 2 * nodes,
+            max_theta_deg: max_theta.to_degrees(),
+            objective: objective.as_ref().map(|o| o.0.clone()),
+            objective_value: objective.map(|o| o.1),
+        };
+        let protocol = ExactProtocol::new(
+            self.pendulum,
+            self.mv,
+            ansatz,
+            coefficients,
+            self.robust,
+            report,
+        );
+        self.check_limits(&protocol)?;
+        Ok(protocol)
+    }
+
+    fn check_limits(&self, protocol: &ExactProtocol) -> Result<(), ExactError> {
+        if self.a_max.is_none() && self.x_min.is_none() && self.x_max.is_none() {
+            return Ok(());
+        }
+        let f = CartFigures::measure(protocol, CHECK_POINTS);
+        if let Some(a) = self.a_max {
+            if f.peak_acceleration > a {
+                return Err(ExactError::LimitNotMet {
+                    name: "a_max",
+                    limit: a,
+                    value: f.peak_acceleration,
+                });
+            }
+        }
+        if let Some(x) = self.x_min {
+            if f.min_position < x {
+                return Err(ExactError::LimitNotMet {
+                    name: "x_min",
+                    limit: x,
+                    value: f.min_position,
+                });
+            }
+        }
+        if let Some(x) = self.x_max {
+            if f.max_position > x {
+                return Err(ExactError::LimitNotMet {
+                    name: "x_max",
+                    limit: x,
+                    value: f.max_position,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn tol_relative(tol: &Tolerances, r: &[f64]) -> f64 {
+    r.iter()
+        .zip(&tol.tol)
+        .map(|(v, t)| v.abs() / t)
+        .fold(0.0, f64::max)
+}
+
+type Reduced = (
+    Vec<Condition>,
+    Vec<String>,
+    LinearSystem,
+    sta_core::Reduction,
+);
+
+/// The linear conditions on θ: θ^(j)(τb) = 0 for j = 0..2, then the ansatz family's own
+/// (e.g. the higher end derivatives of `poly:N`), the highest orders left out first while they
+/// leave fewer than `needed` free coefficients.
+fn reduce_conditions(ansatz: &dyn Ansatz, needed: usize) -> Result<Reduced, ExactError> {
+    let mut base = Vec::new();
+    for (end, tau) in [(0u8, 0.0), (1u8, 1.0)] {
+        for j in 0..3 {
+            base.push(Condition::point(
+                format!("{}({end})", derivative_name("theta", j)),
+                tau,
+                j,
+                0.0,
+            ));
+        }
+    }
+    let mut extras: Vec<(usize, Condition)> = ansatz
+        .extra_conditions()
+        .into_iter()
+        .map(|mut c| {
+            if let Some(rest) = c.name.strip_prefix("alpha") {
+                c.name = format!("theta{rest}");
+            }
+            let order = match c.functional {
+                Functional::Point { order, .. } => order,
+                Functional::Integral { .. } => usize::MAX,
+            };
+            (order, c)
+        })
+        .collect();
+    let mut dropped = Vec::new();
+    loop {
+        let mut all = base.clone();
+        all.extend(extras.iter().map(|(_, c)| c.clone()));
+        let system = LinearSystem::assemble(ansatz, &all);
+        let red = system.reduce()?;
+        if red.free() >= needed || extras.is_empty() {
+            return Ok((all, dropped, system, red));
+        }
+        let top = extras.iter().map(|(o, _)| *o).max().unwrap_or(0);
+        dropped.extend(
+            extras
+                .iter()
+                .filter(|(o, _)| *o == top)
+                .map(|(_, c)| c.name.clone()),
+        );
+        extras.retain(|(o, _)| *o != top);
+    }
+}
+
+/// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` along `protocol` (T5.4).
+pub(crate) fn length_sensitivity(protocol: &ExactProtocol) -> [f64; 2] {
+    let ansatz = protocol.ansatz();
+    let n = ansatz.len();
+    let p = protocol.pendulum();
+    let tf = protocol.movement().tf();
+    let nodes = protocol.report().quadrature_nodes.clamp(16, MAX_NODES);
+    let problem = Problem::new(
+        &**ansatz,
+        &DVector::zeros(n),
+        &DMatrix::identity(n, n),
+        nodes,
+        p.sigma(),
+        p.g(),
+        p.l(),
+        tf,
+        true,
+    );
+    match problem.eval(protocol.coefficients(), protocol.movement().d(), false) {
+        Ok(e) => [e.r[2] / p.l(), e.r[3] / (p.l() * tf)],
+        Err(_) => [f64::INFINITY; 2],
+    }
+}
