@@ -50,8 +50,12 @@ mod tests {
         let mut buf = vec![255u8; (w * h * 3) as usize];
         {
             let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-            root.draw(&Text::new("θ (deg)", (5, 5), ("sans-serif", 20).into_font()))
-                .expect("text renders");
+            root.draw(&Text::new(
+                "θ (deg)",
+                (5, 5),
+                ("sans-serif", 20).into_font(),
+            ))
+            .expect("text renders");
             root.present().unwrap();
         }
         assert!(buf.iter().any(|&b| b < 128), "some pixels were inked");

@@ -1,7 +1,29 @@
-//! Figures for `sta`: a small generic line-chart API that writes SVG and PNG with plotters,
-//! and the paper's figures built on it.
+//! # sta-plot: figures for `sta`
+//!
+//! A small generic API that writes SVG and PNG with plotters — [`LineChart`] of [`Panel`]s of
+//! [`Series`], and [`Heatmap`] for maps — with text in the embedded DejaVu Sans ([`fonts`]), so
+//! it works on a bare machine; and the paper's Figs. 2–5 built on it ([`paper`],
+//! `docs/theory.md` §3).
+//!
+//! ```no_run
+//! use sta_plot::{LineChart, LineStyle, Panel, Series};
+//! let chart = LineChart::single(
+//!     Panel::new("", "t (s)", "θ (deg)")
+//!         .with(Series::from_xy("exact", &[0.0, 1.0], &[0.0, 0.2]))
+//!         .with(Series::from_xy("linear", &[0.0, 1.0], &[0.0, 0.1]).style(LineStyle::Dashed)),
+//! );
+//! chart.write(std::path::Path::new("out"), "theta")?; // out/theta.svg, out/theta.png
+//! # Ok::<(), sta_plot::PlotError>(())
+//! ```
 #![warn(missing_docs)]
 
+pub mod chart;
+pub mod error;
 pub mod fonts;
+pub mod heatmap;
 
+pub use chart::{tick, Legend, LineChart, LineStyle, Panel, Series, PALETTE};
+pub use error::PlotError;
 pub use fonts::ensure_fonts;
+pub use heatmap::{viridis, Heatmap};
+pub use plotters::style::RGBColor;

@@ -1,0 +1,485 @@
+//! A small, generic line-chart API on plotters: [`Series`] of (x, y) points drawn in a
+//! [`Panel`] with axis labels, a legend and a line style; [`LineChart`] lays panels out in a
+//! grid and writes SVG and PNG. Text uses the embedded DejaVu Sans (`fonts`), so it renders on
+//! a bare machine. Used for the paper's Figs. 2–4 (`docs/theory.md` §3) and by any command that
+//! wants a plot.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{draw_err, PlotError};
+use crate::fonts::ensure_fonts;
+
+/// How a series' line is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineStyle {
+    /// Continuous line.
+    #[default]
+    Solid,
+    /// Dashes.
+    Dashed,
+    /// Dots.
+    Dotted,
+    /// Long dashes (stands for dash-dot).
+    LongDashed,
+}
+
+/// One curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label (empty: not in the legend).
+    pub label: String,
+    /// Points in data coordinates; non-finite points break the line.
+    pub points: Vec<(f64, f64)>,
+    /// Line style.
+    pub style: LineStyle,
+    /// Colour; `None` takes the next colour of [`PALETTE`].
+    pub color: Option<RGBColor>,
+    /// Line width, px (at the default size).
+    pub width: u32,
+}
+
+impl Series {
+    /// A solid series.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.into(),
+            points,
+            style: LineStyle::Solid,
+            color: None,
+            width: 2,
+        }
+    }
+
+    /// From separate x and y vectors (zipped; the shorter length wins).
+    pub fn from_xy(label: impl Into<String>, x: &[f64], y: &[f64]) -> Self {
+        Self::new(label, x.iter().copied().zip(y.iter().copied()).collect())
+    }
+
+    /// Sets the line style.
+    pub fn style(mut self, style: LineStyle) -> Self {
+        self.style = style;
+        self
+    }
+
+    /// Sets the colour.
+    pub fn color(mut self, color: RGBColor) -> Self {
+        self.color = Some(color);
+        self
+    }
+
+    /// Sets the line width.
+    pub fn width(mut self, width: u32) -> Self {
+        self.width = width;
+        self
+    }
+
+    fn finite_runs(&self) -> Vec<Vec<(f64, f64)>> {
+        let mut runs = vec![Vec::new()];
+        for &(x, y) in &self.points {
+            if x.is_finite() && y.is_finite() {
+                runs.last_mut().expect("non-empty").push((x, y));
+            } else if !runs.last().expect("non-empty").is_empty() {
+                runs.push(Vec::new());
+            }
+        }
+        runs.retain(|r| !r.is_empty());
+        runs
+    }
+}
+
+/// Line colours, in order (colour-blind-safe Okabe–Ito, then black).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+/// Where the legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// Upper right.
+    #[default]
+    UpperRight,
+    /// Upper left.
+    UpperLeft,
+    /// Lower right.
+    LowerRight,
+    /// Lower left.
+    LowerLeft,
+    /// No legend.
+    None,
+}
+
+/// One set of axes with its curves.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Title above the axes (e.g. "(a)").
+    pub title: String,
+    /// x-axis label, with units.
+    pub x_label: String,
+    /// y-axis label, with units.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// x range; `None` fits the data.
+    pub x_range: Option<(f64, f64)>,
+    /// y range; `None` fits the data (with a margin).
+    pub y_range: Option<(f64, f64)>,
+    /// Legend position.
+    pub legend: Legend,
+}
+
+impl Panel {
+    /// An empty panel with axis labels.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Default::default()
+        }
+    }
+
+    /// Adds a series.
+    pub fn with(mut self, series: Series) -> Self {
+        self.series.push(series);
+        self
+    }
+
+    /// Fixes the x range.
+    pub fn x_range(mut self, lo: f64, hi: f64) -> Self {
+        self.x_range = Some((lo, hi));
+        self
+    }
+
+    /// Fixes the y range.
+    pub fn y_range(mut self, lo: f64, hi: f64) -> Self {
+        self.y_range = Some((lo, hi));
+        self
+    }
+
+    /// Sets the legend position.
+    pub fn legend(mut self, legend: Legend) -> Self {
+        self.legend = legend;
+        self
+    }
+
+    fn data_range(&self) -> Result<((f64, f64), (f64, f64)), PlotError> {
+        let pts = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|(x, y)| x.is_finite() && y.is_finite());
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for &(x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            if self.x_range.is_none_or(|(a, b)| x >= a && x <= b) {
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+        }
+        let xr = match self.x_range {
+            Some(r) => r,
+            None if x0 <= x1 => (x0, x1),
+            None => {
+                return Err(PlotError::Invalid(format!(
+                    "panel '{}' has no finite points",
+                    self.title
+                )))
+            }
+        };
+        let yr = match self.y_range {
+            Some(r) => r,
+            None if y0 <= y1 => {
+                let pad = 0.05 * (y1 - y0).max(1e-12 * y1.abs().max(1.0));
+                (y0 - pad, y1 + pad)
+            }
+            None => (-1.0, 1.0),
+        };
+        let widen = |(a, b): (f64, f64)| if b > a { (a, b) } else { (a - 0.5, b + 0.5) };
+        Ok((widen(xr), widen(yr)))
+    }
+
+    /// Draws the panel into a drawing area of any backend.
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        ensure_fonts();
+        let ((x0, x1), (y0, y1)) = self.data_range()?;
+        let (w, _) = area.dim_in_pixel();
+        let scale = (w as f64 / 800.0).clamp(0.6, 3.0);
+        let px = |v: f64| (v * scale).round() as u32;
+        let mut chart = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", px(22.0)))
+            .margin(px(12.0))
+            .x_label_area_size(px(48.0))
+            .y_label_area_size(px(70.0))
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(draw_err)?;
+        let fmt = |v: &f64| tick(*v);
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
+            .label_style(("sans-serif", px(15.0)))
+            .axis_desc_style(("sans-serif", px(17.0)))
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()
+            .map_err(draw_err)?;
+        for (i, s) in self.series.iter().enumerate() {
+            let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
+            let style = ShapeStyle {
+                color: color.to_rgba(),
+                filled: false,
+                stroke_width: px(s.width as f64).max(1),
+            };
+            let clip =
+                |p: &(f64, f64)| (p.0.clamp(x0, x1), p.1.clamp(y0 - (y1 - y0), y1 + (y1 - y0)));
+            let mut first = true;
+            for run in s.finite_runs() {
+                let run: Vec<(f64, f64)> = run.iter().map(clip).collect();
+                let (dash, gap) = match s.style {
+                    LineStyle::Solid => (0, 0),
+                    LineStyle::Dashed => (px(9.0), px(6.0)),
+                    LineStyle::Dotted => (px(2.0), px(5.0)),
+                    LineStyle::LongDashed => (px(18.0), px(6.0)),
+                };
+                let ann = if dash == 0 {
+                    chart
+                        .draw_series(LineSeries::new(run, style))
+                        .map_err(draw_err)?
+                } else {
+                    chart
+                        .draw_series(DashedLineSeries::new(run, dash, gap, style))
+                        .map_err(draw_err)?
+                };
+                if first && !s.label.is_empty() {
+                    let lstyle = style;
+                    let kind = s.style;
+                    ann.label(s.label.clone()).legend(move |(x, y)| {
+                        let pts = vec![(x, y), (x + 24, y)];
+                        match kind {
+                            LineStyle::Solid => PathElement::new(pts, lstyle).into_dyn(),
+                            _ => {
+                                let (d, g) = match kind {
+                                    LineStyle::Dotted => (2, 4),
+                                    LineStyle::LongDashed => (12, 4),
+                                    _ => (6, 4),
+                                };
+                                plotters::element::DashedPathElement::new(pts, d, g, lstyle)
+                                    .into_dyn()
+                            }
+                        }
+                    });
+                }
+                first = false;
+            }
+        }
+        let pos = match self.legend {
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Legend::None => return Ok(()),
+        };
+        if self.series.iter().any(|s| !s.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .position(pos)
+                .label_font(("sans-serif", px(15.0)))
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(160, 160, 160))
+                .draw()
+                .map_err(draw_err)?;
+        }
+        Ok(())
+    }
+}
+
+/// A tick label: up to 4 significant digits, no trailing zeros, never `-0`.
+pub fn tick(v: f64) -> String {
+    if v.abs() < 1e-12 {
+        return "0".into();
+    }
+    let a = v.abs();
+    let s = if !(1e-3..1e5).contains(&a) {
+        format!("{v:.2e}")
+    } else {
+        let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// Panels laid out in `rows × cols`, with an optional overall title; written as SVG and PNG.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineChart {
+    /// Overall title (empty: none).
+    pub title: String,
+    /// Panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Columns of the layout (rows follow).
+    pub cols: usize,
+    /// Size in pixels (the SVG uses the same units).
+    pub size: (u32, u32),
+}
+
+impl LineChart {
+    /// One panel.
+    pub fn single(panel: Panel) -> Self {
+        Self {
+            title: String::new(),
+            panels: vec![panel],
+            cols: 1,
+            size: (800, 560),
+        }
+    }
+
+    /// Panels side by side (one row).
+    pub fn row(panels: Vec<Panel>) -> Self {
+        let n = panels.len().max(1);
+        Self {
+            title: String::new(),
+            cols: n,
+            size: (760 * n as u32, 560),
+            panels,
+        }
+    }
+
+    /// Sets the overall title.
+    pub fn title(mut self, title: impl Into<String>) -> Self {
+        self.title = title.into();
+        self
+    }
+
+    /// Sets the size in pixels.
+    pub fn size(mut self, w: u32, h: u32) -> Self {
+        self.size = (w, h);
+        self
+    }
+
+    /// Draws into any backend's root area.
+    pub fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        ensure_fonts();
+        if self.panels.is_empty() {
+            return Err(PlotError::Invalid(
+                "a chart needs at least one panel".into(),
+            ));
+        }
+        root.fill(&WHITE).map_err(draw_err)?;
+        let area = if self.title.is_empty() {
+            root.clone()
+        } else {
+            let scale = (self.size.0 as f64 / self.cols.max(1) as f64 / 800.0).clamp(0.6, 3.0);
+            root.titled(&self.title, ("sans-serif", (24.0 * scale) as u32))
+                .map_err(draw_err)?
+        };
+        let cols = self.cols.clamp(1, self.panels.len());
+        let rows = self.panels.len().div_ceil(cols);
+        for (panel, sub) in self.panels.iter().zip(area.split_evenly((rows, cols))) {
+            panel.draw(&sub)?;
+        }
+        root.present().map_err(draw_err)?;
+        Ok(())
+    }
+
+    /// Writes an SVG file.
+    pub fn write_svg(&self, path: &Path) -> Result<(), PlotError> {
+        self.draw(SVGBackend::new(path, self.size).into_drawing_area())
+    }
+
+    /// Writes a PNG file.
+    pub fn write_png(&self, path: &Path) -> Result<(), PlotError> {
+        self.draw(BitMapBackend::new(path, self.size).into_drawing_area())
+    }
+
+    /// Writes `dir/stem.svg` and `dir/stem.png` (creating `dir`) and returns both paths.
+    pub fn write(&self, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
+        write_both(dir, stem, |p| self.write_svg(p), |p| self.write_png(p))
+    }
+}
+
+pub(crate) fn write_both(
+    dir: &Path,
+    stem: &str,
+    svg: impl Fn(&Path) -> Result<(), PlotError>,
+    png: impl Fn(&Path) -> Result<(), PlotError>,
+) -> Result<Vec<PathBuf>, PlotError> {
+    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let (s, p) = (
+        dir.join(format!("{stem}.svg")),
+        dir.join(format!("{stem}.png")),
+    );
+    svg(&s)?;
+    png(&p)?;
+    Ok(vec![s, p])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_never_show_negative_zero() {
+        assert_eq!(tick(-0.0), "0");
+        assert_eq!(tick(-1e-17), "0");
+        assert_eq!(tick(2.5), "2.5");
+        assert_eq!(tick(10.0), "10");
+        assert_eq!(tick(0.125), "0.125");
+        assert_eq!(tick(-3.0), "-3");
+    }
+
+    #[test]
+    fn writes_svg_and_png_with_text() {
+        let dir = std::env::temp_dir().join(format!("sta-plot-test-{}", std::process::id()));
+        let chart = LineChart::row(vec![
+            Panel::new("(a)", "t (s)", "θ (deg)")
+                .with(Series::from_xy("exact", &[0.0, 1.0, 2.0], &[0.0, 1.0, 0.5]))
+                .with(
+                    Series::from_xy("linear", &[0.0, 1.0, 2.0], &[0.0, 0.9, 0.4])
+                        .style(LineStyle::Dashed),
+                ),
+            Panel::new("(b)", "x", "y").with(
+                Series::new(
+                    "gap",
+                    vec![(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0), (3.0, 2.0)],
+                )
+                .style(LineStyle::Dotted),
+            ),
+        ])
+        .size(600, 300);
+        let files = chart.write(&dir, "t").unwrap();
+        let svg = std::fs::read_to_string(&files[0]).unwrap();
+        assert!(svg.contains("exact") && svg.contains("t (s)"));
+        assert!(std::fs::metadata(&files[1]).unwrap().len() > 1000);
+        let empty = LineChart::single(Panel::new("", "", ""));
+        assert!(empty.write_svg(&dir.join("e.svg")).is_err());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -1,0 +1,35 @@
+//! Typed errors of the sweeps: bad ranges and parameters are rejected before any simulation,
+//! with a message that names the offending input.
+
+use thiserror::Error;
+
+/// What can go wrong in a sweep, a search for the optimal tf or a map.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SweepError {
+    /// A range `A:B:N` that cannot be sampled (A > B, N = 0, non-finite, …).
+    #[error("invalid range {name} = {spec}: {reason}")]
+    InvalidRange {
+        /// Which range (`tf`, `d`, `l`, `omega_tf`).
+        name: String,
+        /// The range as given.
+        spec: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// A scalar parameter out of its domain.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidValue {
+        /// Parameter name.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Why.
+        reason: &'static str,
+    },
+    /// The model or move could not be built.
+    #[error(transparent)]
+    Core(#[from] sta_core::CoreError),
+    /// The simulator settings are invalid.
+    #[error(transparent)]
+    Sim(#[from] sta_sim::SimError),
+}

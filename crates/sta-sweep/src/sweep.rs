@@ -1,0 +1,193 @@
+//! Θ against tf: one design evaluated at many durations, each validated by the exact simulator
+//! (`docs/theory.md` (T3.1)–(T3.2) for Θ, §6 for the simulator). Only final figures are kept.
+
+use rayon::prelude::*;
+use serde::Serialize;
+use sta_core::{Move, Pendulum};
+use sta_sim::{Outcome, Simulator};
+
+use crate::design::Design;
+use crate::error::SweepError;
+
+/// The fixed part of a sweep: the model the motion is designed on, the plant it runs on
+/// (the same by default) and the displacement.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Case {
+    /// The design model.
+    pub model: Pendulum,
+    /// The plant simulated (differs from `model` to study a mismatch).
+    pub plant: Pendulum,
+    /// Displacement d, m.
+    pub d: f64,
+}
+
+impl Case {
+    /// A move of `d` metres designed on and run on `pendulum`.
+    pub fn new(pendulum: Pendulum, d: f64) -> Result<Self, SweepError> {
+        if !d.is_finite() {
+            return Err(SweepError::InvalidValue {
+                name: "d",
+                value: d,
+                reason: "must be a finite number",
+            });
+        }
+        Ok(Self {
+            model: pendulum,
+            plant: pendulum,
+            d,
+        })
+    }
+
+    /// The same case run on another plant.
+    pub fn with_plant(self, plant: Pendulum) -> Self {
+        Self { plant, ..self }
+    }
+}
+
+/// How one duration fared.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The run reached tf and Θ is defined.
+    Ok,
+    /// |θ| reached π/2 before tf.
+    Fell,
+    /// The final excitation exceeds the range of Θ (`2 m g l`).
+    OutOfRange,
+    /// The design or the integration failed; the reason is kept.
+    Failed(String),
+}
+
+/// The final figures of one run of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// Duration tf, s.
+    pub tf: f64,
+    /// Θ in degrees, when defined.
+    pub fictitious_angle_deg: Option<f64>,
+    /// θ at the end (at tf, or at the fall), rad; `None` when the run failed.
+    pub theta_final: Option<f64>,
+    /// θ' at the end, rad/s; `None` when the run failed.
+    pub theta_dot_final: Option<f64>,
+    /// max |θ| over the run, rad.
+    pub max_abs_theta: Option<f64>,
+    /// Time of the fall, s.
+    pub fell_at: Option<f64>,
+    /// ΔE/(m g l) = 2 sin²(Θ/2) (T3.1): monotone in Θ and defined also out of range; +∞ for a
+    /// fall or a failure. This is what the searches minimise.
+    pub energy_ratio: f64,
+    /// Outcome class.
+    pub status: Status,
+}
+
+impl SweepPoint {
+    /// Whether the pendulum fell.
+    pub fn fell(&self) -> bool {
+        self.status == Status::Fell
+    }
+
+    fn from_outcome(tf: f64, o: &Outcome) -> Self {
+        let status = if o.fell() {
+            Status::Fell
+        } else if o.out_of_range() {
+            Status::OutOfRange
+        } else {
+            Status::Ok
+        };
+        let energy_ratio = match (&status, o.fictitious) {
+            (Status::Fell, _) | (_, None) => f64::INFINITY,
+            (_, Some(f)) => f.energy_ratio(),
+        };
+        Self {
+            tf,
+            fictitious_angle_deg: o.fictitious_angle_deg(),
+            theta_final: Some(o.theta_final),
+            theta_dot_final: Some(o.theta_dot_final),
+            max_abs_theta: Some(o.max_abs_theta),
+            fell_at: o.fell_at,
+            energy_ratio: if energy_ratio.is_nan() {
+                f64::INFINITY
+            } else {
+                energy_ratio
+            },
+            status,
+        }
+    }
+
+    fn failed(tf: f64, reason: String) -> Self {
+        Self {
+            tf,
+            fictitious_angle_deg: None,
+            theta_final: None,
+            theta_dot_final: None,
+            max_abs_theta: None,
+            fell_at: None,
+            energy_ratio: f64::INFINITY,
+            status: Status::Failed(reason),
+        }
+    }
+}
+
+/// Designs the move of `case` in duration `tf` and simulates it. Never fails: a design or
+/// integration failure is recorded in the point's [`Status`].
+pub fn evaluate(design: &dyn Design, case: &Case, tf: f64, sim: &Simulator) -> SweepPoint {
+    let mv = match Move::new(case.d, tf) {
+        Ok(m) => m,
+        Err(e) => return SweepPoint::failed(tf, e.to_string()),
+    };
+    let motion = match design.motion(case.model, mv) {
+        Ok(m) => m,
+        Err(e) => return SweepPoint::failed(tf, e),
+    };
+    match sim.simulate(&*motion, &case.plant) {
+        Ok(o) => SweepPoint::from_outcome(tf, &o),
+        Err(e) => SweepPoint::failed(tf, e.to_string()),
+    }
+}
+
+pub(crate) fn check_durations(tfs: &[f64]) -> Result<(), SweepError> {
+    if tfs.is_empty() {
+        return Err(SweepError::InvalidRange {
+            name: "tf".into(),
+            spec: "[]".into(),
+            reason: "no durations given".into(),
+        });
+    }
+    for &tf in tfs {
+        if !(tf.is_finite() && tf > 0.0) {
+            return Err(SweepError::InvalidValue {
+                name: "tf",
+                value: tf,
+                reason: "durations must be positive finite numbers",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Θ(tf) (and θ(tf), θ'(tf), the fall) for every duration in `tfs`, in order; the runs are
+/// spread over rayon's pool.
+///
+/// ```
+/// use sta_core::Pendulum;
+/// use sta_sim::{SimSettings, Simulator};
+/// use sta_sweep::{sweep_tf, AnsatzDesign, Case};
+/// let case = Case::new(Pendulum::new(10.0)?, 2.0)?;
+/// let sim = Simulator::new(SimSettings::default())?;
+/// let pts = sweep_tf(&AnsatzDesign::paper(), &case, &[0.5, 6.0], &sim)?;
+/// assert!(pts[0].fell());                                  // far too fast
+/// assert!((pts[1].fictitious_angle_deg.unwrap() - 0.3811).abs() < 1e-3); // the paper's Fig. 3
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn sweep_tf(
+    design: &dyn Design,
+    case: &Case,
+    tfs: &[f64],
+    sim: &Simulator,
+) -> Result<Vec<SweepPoint>, SweepError> {
+    check_durations(tfs)?;
+    Ok(tfs
+        .par_iter()
+        .map(|&tf| evaluate(design, case, tf, sim))
+        .collect())
+}
