@@ -267,3 +267,76 @@ struct Sensitivity {
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sta_core::bases::Polynomial;
+    use sta_core::{Condition, LinearSystem};
+
+    fn problem(robust: bool, hanging: bool) -> (Problem, usize) {
+        let a = Polynomial::new(9).unwrap();
+        let sys = LinearSystem::assemble(&a, &Condition::vanishing_at_ends(0..3));
+        let red = sys.reduce().unwrap();
+        let sigma = if hanging { -1.0 } else { 1.0 };
+        let p = Problem::new(
+            &a,
+            &red.particular,
+            &red.null_space,
+            64,
+            sigma,
+            9.81,
+            10.0,
+            6.0,
+            robust,
+        );
+        (p, red.free())
+    }
+
+    /// The analytic Jacobian (T5.3), and that of the sensitivity conditions (T5.4), against
+    /// central differences.
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        for (robust, hanging) in [(false, false), (true, false), (true, true)] {
+            let (p, m) = problem(robust, hanging);
+            assert_eq!(m, 4);
+            let z = [0.3, -0.2, 0.1, 0.05];
+            let e = p.eval(&z, 5.0, true).unwrap();
+            let j = e.jac.unwrap();
+            for k in 0..m {
+                let h = 1e-6;
+                let (mut zp, mut zm) = (z, z);
+                zp[k] += h;
+                zm[k] -= h;
+                let (rp, rm) = (
+                    p.eval(&zp, 5.0, false).unwrap().r,
+                    p.eval(&zm, 5.0, false).unwrap().r,
+                );
+                for i in 0..p.equations() {
+                    let fd = (rp[i] - rm[i]) / (2.0 * h);
+                    let scale = j.row(i).amax().max(1e-300);
+                    assert!(
+                        (fd - j[(i, k)]).abs() < 1e-6 * scale,
+                        "robust={robust} hanging={hanging} ({i},{k}): {fd} vs {}",
+                        j[(i, k)]
+                    );
+                }
+            }
+        }
+    }
+
+    /// In the linear limit the sensitivity conditions are the robustness integrals (T4.8): for
+    /// a tiny θ, l·u(tf) is proportional to the sinh/cosh weighted integrals of θ.
+    #[test]
+    fn sensitivity_vanishes_with_theta() {
+        let (p, _) = problem(true, false);
+        let e = p.eval(&[0.0; 4], 0.0, false).unwrap();
+        assert_eq!(e.r, vec![0.0; 4]);
+    }
+
+    #[test]
+    fn leaving_the_domain_is_reported() {
+        let (p, _) = problem(false, false);
+        assert!(p.eval(&[1e4, 0.0, 0.0, 0.0], 1.0, false).is_err());
+    }
+}

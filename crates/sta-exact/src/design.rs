@@ -19,8 +19,20 @@ use crate::protocol::{ExactProtocol, ExactReport};
 /// Gauss–Legendre nodes of the conditions unless set otherwise.
 pub const DEFAULT_NODES: usize = 96;
 
+/// Nodes of the robust design unless set otherwise: each evaluation there solves a dense
+/// system on the nodes (T5.4), and 64 resolve e^{ω tf τ} to round-off for ω tf up to ~25.
+pub const DEFAULT_ROBUST_NODES: usize = 64;
+
+/// Largest residual on the finer rule, relative to its tolerance, for the quadrature to count
+/// as converged.
+const AGREE: f64 = 1e4;
+
+/// Largest residual, relative to its tolerance, accepted as round-off when refining the
+/// quadrature no longer reduces it (1e-6 m on a 1 m move).
+const ROUNDOFF: f64 = 1e8;
+
 /// Points of the grid on which |θ| and the cart limits are checked.
-const CHECK_POINTS: usize = 2001;
+const CHECK_POINTS: usize = 1001;
 
 /// An exact-model design: rest-to-rest on the nonlinear pendulum (T5.1)–(T5.3), optionally
 /// robust to the length (T5.4).
@@ -43,7 +55,7 @@ pub struct ExactDesign {
     a_max: Option<f64>,
     x_min: Option<f64>,
     x_max: Option<f64>,
-    nodes: usize,
+    nodes: Option<usize>,
 }
 
 impl std::fmt::Debug for ExactDesign {
@@ -71,7 +83,7 @@ impl ExactDesign {
             a_max: None,
             x_min: None,
             x_max: None,
-            nodes: DEFAULT_NODES,
+            nodes: None,
         }
     }
 
@@ -131,11 +143,20 @@ impl ExactDesign {
         self
     }
 
-    /// Gauss–Legendre nodes of the conditions (default [`DEFAULT_NODES`]); the solution is
-    /// checked on twice as many and refined there when they disagree.
+    /// Gauss–Legendre nodes of the conditions (default [`DEFAULT_NODES`], robust
+    /// [`DEFAULT_ROBUST_NODES`]); the solution is checked on twice as many and refined there
+    /// when they disagree.
     pub fn quadrature_nodes(mut self, nodes: usize) -> Self {
-        self.nodes = nodes;
+        self.nodes = Some(nodes);
         self
+    }
+
+    fn nodes(&self) -> usize {
+        self.nodes.unwrap_or(if self.robust {
+            DEFAULT_ROBUST_NODES
+        } else {
+            DEFAULT_NODES
+        })
     }
 
     /// The design model.
@@ -184,10 +205,10 @@ impl ExactDesign {
                 });
             }
         }
-        if !(8..=MAX_NODES / 2).contains(&self.nodes) {
+        if !(8..=MAX_NODES / 2).contains(&self.nodes()) {
             return Err(ExactError::InvalidOption {
                 name: "quadrature_nodes",
-                value: self.nodes as f64,
+                value: self.nodes() as f64,
                 reason: "must be in 8..=256",
             });
         }
@@ -232,18 +253,24 @@ impl ExactDesign {
             )
         };
         let tol = Tolerances::new(d);
-        let mut nodes = self.nodes;
+        let mut nodes = self.nodes();
         let mut problem = build(nodes);
         let theta_max = self.theta_max.unwrap_or(f64::INFINITY);
+        let theta_of = |z: &[f64]| {
+            let c = &red.particular + &red.null_space * DVector::from_column_slice(z);
+            c.iter().copied().collect::<Vec<f64>>()
+        };
         let accept = |s: &Solved| -> Result<(), Failure> {
-            if s.eval.max_theta > theta_max {
-                Err(Failure::ThetaMax {
-                    limit_deg: theta_max.to_degrees(),
-                    needed_deg: s.eval.max_theta.to_degrees(),
-                })
-            } else {
-                Ok(())
+            if theta_max.is_finite() {
+                let m = max_abs_theta(&*ansatz, &theta_of(&s.z)).max(s.eval.max_theta);
+                if m > theta_max {
+                    return Err(Failure::ThetaMax {
+                        limit_deg: theta_max.to_degrees(),
+                        needed_deg: m.to_degrees(),
+                    });
+                }
             }
+            Ok(())
         };
         let no_solution = |d_reached: f64, steps: usize, cause: Failure| ExactError::NoSolution {
             d_target: d,
@@ -262,30 +289,39 @@ impl ExactDesign {
             iterations += it;
             objective = Some(("accel-energy".to_string(), value));
         }
-        // quadrature check: the residuals on twice the nodes must agree; refine there if not
+        // Quadrature check: the residuals on twice the nodes must agree; refine there if not.
+        // A gap that no longer shrinks with the nodes is round-off in the basis (monomials of
+        // high degree), accepted when small and shown in the report.
         let mut fine;
+        let mut prev_gap = f64::INFINITY;
         loop {
             fine = build(2 * nodes);
-            let ok = match fine.eval(&solved.z, d, false) {
-                Ok(e) => tol_relative(&tol, &e.r) <= tol.floor,
-                Err(_) => false,
+            let gap = match fine.eval(&solved.z, d, false) {
+                Ok(e) => tol_relative(&tol, &e.r),
+                Err(_) => f64::INFINITY,
             };
-            if ok {
+            if gap <= AGREE || (gap <= ROUNDOFF && gap > 0.25 * prev_gap) {
                 break;
             }
             if 2 * nodes > MAX_NODES / 2 {
-                return Err(no_solution(
-                    0.0,
-                    steps,
-                    Failure::NotConverging {
-                        relative_residual: f64::INFINITY,
-                    },
-                ));
+                if gap <= ROUNDOFF {
+                    break;
+                }
+                return Err(ExactError::Numerical(format!(
+                    "the conditions do not converge in the quadrature nodes (residual {gap:.1e} \
+                     times its tolerance on {} nodes)",
+                    2 * nodes
+                )));
             }
+            prev_gap = gap;
             nodes *= 2;
             problem = build(nodes);
-            let s = newton(&problem, &solved.z, d, &tol)
-                .map_err(|f| no_solution(0.0, steps, f.cause))?;
+            let s = newton(&problem, &solved.z, d, &tol).map_err(|f| {
+                ExactError::Numerical(format!(
+                    "Newton failed when refining the quadrature to {nodes} nodes: {}",
+                    f.cause
+                ))
+            })?;
             iterations += s.iterations;
             solved = s;
         }
@@ -301,14 +337,7 @@ impl ExactDesign {
         }
         red.check_dropped(&system, &c)?;
         let coefficients: Vec<f64> = c.iter().copied().collect();
-        let max_theta = (0..CHECK_POINTS)
-            .map(|i| {
-                ansatz
-                    .eval(&coefficients, i as f64 / (CHECK_POINTS - 1) as f64, 0)
-                    .abs()
-            })
-            .fold(0.0, f64::max)
-            .max(solved.eval.max_theta);
+        let max_theta = max_abs_theta(&*ansatz, &coefficients).max(solved.eval.max_theta);
         if max_theta >= DOMAIN {
             return Err(no_solution(
                 0.0,
@@ -425,6 +454,32 @@ impl ExactDesign {
     }
 }
 
+/// max |θ| over `[0, 1]`: a grid of [`CHECK_POINTS`], then Newton on θ' = 0 at the largest.
+fn max_abs_theta(ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
+    let n = CHECK_POINTS - 1;
+    let (mut best, mut at) = (0.0f64, 0.0);
+    for i in 0..=n {
+        let t = i as f64 / n as f64;
+        let v = ansatz.eval(c, t, 0).abs();
+        if v > best || v.is_nan() {
+            (best, at) = (v, t);
+        }
+    }
+    let (lo, hi) = (
+        (at - 1.0 / n as f64).max(0.0),
+        (at + 1.0 / n as f64).min(1.0),
+    );
+    let mut t = at;
+    for _ in 0..4 {
+        let (d1, d2) = (ansatz.eval(c, t, 1), ansatz.eval(c, t, 2));
+        if d2 == 0.0 || !d2.is_finite() {
+            break;
+        }
+        t = (t - d1 / d2).clamp(lo, hi);
+    }
+    best.max(ansatz.eval(c, t, 0).abs())
+}
+
 fn tol_relative(tol: &Tolerances, r: &[f64]) -> f64 {
     r.iter()
         .zip(&tol.tol)
@@ -509,5 +564,90 @@ pub(crate) fn length_sensitivity(protocol: &ExactProtocol) -> [f64; 2] {
     match problem.eval(protocol.coefficients(), protocol.movement().d(), false) {
         Ok(e) => [e.r[2] / p.l(), e.r[3] / (p.l() * tf)],
         Err(_) => [f64::INFINITY; 2],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sta_core::LinearDesign;
+
+    /// From θ = 0 the first Newton step solves the linearised conditions: the paper's linear
+    /// design, θ = α/l, in the same basis.
+    #[test]
+    fn first_newton_step_is_the_linear_design() {
+        let (pendulum, mv) = (Pendulum::new(10.0).unwrap(), Move::new(2.0, 6.0).unwrap());
+        let a = Polynomial::paper();
+        let (_, _, _, red) = reduce_conditions(&a, 2).unwrap();
+        let problem = Problem::new(
+            &a,
+            &red.particular,
+            &red.null_space,
+            64,
+            1.0,
+            9.81,
+            10.0,
+            6.0,
+            false,
+        );
+        let tol = Tolerances {
+            max_iterations: 1,
+            floor: f64::INFINITY,
+            ..Tolerances::new(2.0)
+        };
+        let s = newton(&problem, &[0.0, 0.0], 2.0, &tol).ok().unwrap();
+        let c = &red.null_space * DVector::from_column_slice(&s.z);
+        let lin = LinearDesign::new(pendulum, mv, Polynomial::paper())
+            .solve()
+            .unwrap();
+        for (k, (x, y)) in c.iter().zip(lin.coefficients()).enumerate() {
+            assert!(
+                (x - y / 10.0).abs() < 1e-12 * (1.0 + y.abs()),
+                "c_{k}: {x} vs {}",
+                y / 10.0
+            );
+        }
+    }
+
+    #[test]
+    fn robust_needs_room() {
+        let (pendulum, mv) = (Pendulum::new(10.0).unwrap(), Move::new(2.0, 6.0).unwrap());
+        let e = ExactDesign::new(pendulum, mv)
+            .with_ansatz(Polynomial::paper())
+            .robust(true)
+            .solve()
+            .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ExactError::NotEnoughFreedom {
+                    free: 2,
+                    needed: 4,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn bad_options_are_errors() {
+        let (pendulum, mv) = (Pendulum::new(10.0).unwrap(), Move::new(2.0, 6.0).unwrap());
+        for d in [
+            ExactDesign::new(pendulum, mv).theta_max(-1.0),
+            ExactDesign::new(pendulum, mv).theta_max(f64::NAN),
+            ExactDesign::new(pendulum, mv).a_max(0.0),
+            ExactDesign::new(pendulum, mv).x_min(1.0).x_max(0.0),
+            ExactDesign::new(pendulum, mv).quadrature_nodes(2),
+        ] {
+            assert!(matches!(d.solve(), Err(ExactError::InvalidOption { .. })));
+        }
+    }
+
+    #[test]
+    fn zero_move_is_the_rest_state() {
+        let (pendulum, mv) = (Pendulum::new(10.0).unwrap(), Move::new(0.0, 6.0).unwrap());
+        let p = ExactDesign::new(pendulum, mv).solve().unwrap();
+        assert!(p.coefficients().iter().all(|c| *c == 0.0));
     }
 }

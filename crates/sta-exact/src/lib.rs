@@ -32,7 +32,7 @@ mod protocol;
 pub mod spectral;
 
 pub use conditions::DOMAIN;
-pub use design::{ExactDesign, DEFAULT_NODES};
+pub use design::{ExactDesign, DEFAULT_NODES, DEFAULT_ROBUST_NODES};
 pub use error::{ExactError, Failure};
 pub use name::{design_name, is_exact_name, parse_name};
 pub use protocol::{ExactProtocol, ExactReport, ExactSample};

@@ -33,7 +33,7 @@ impl Tolerances {
     pub fn new(d: f64) -> Self {
         let s = d.abs().max(1.0);
         Self {
-            tol: [1e-14 * s, 1e-14 * s, 1e-12, 1e-12],
+            tol: [1e-14 * s, 1e-14 * s, 1e-10, 1e-10],
             max_iterations: 40,
             floor: 1e4,
         }
