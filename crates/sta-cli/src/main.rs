@@ -3,7 +3,11 @@
 
 mod args;
 mod cmd_design;
+mod cmd_figures;
+mod cmd_map;
+mod cmd_optimal_tf;
 mod cmd_simulate;
+mod cmd_sweep;
 mod design;
 mod error;
 mod output;
@@ -26,12 +30,24 @@ enum Command {
     Design(cmd_design::DesignArgs),
     /// Design a move and validate it on the exact (nonlinear) pendulum.
     Simulate(cmd_simulate::SimulateArgs),
+    /// Final excitation Θ against the duration tf (the paper's Fig. 4).
+    Sweep(cmd_sweep::SweepArgs),
+    /// The duration of least Θ, with every local minimum.
+    OptimalTf(cmd_optimal_tf::OptimalTfArgs),
+    /// Optimal tf and least Θ over a (d, l) grid (the paper's Fig. 5).
+    Map(cmd_map::MapArgs),
+    /// Write the paper's Figs. 2-5 (PNG and SVG).
+    Figures(cmd_figures::FiguresArgs),
 }
 
 fn run(cli: &Cli) -> Result<(), CliError> {
     match &cli.command {
         Command::Design(a) => cmd_design::run(a),
         Command::Simulate(a) => cmd_simulate::run(a),
+        Command::Sweep(a) => cmd_sweep::run(a),
+        Command::OptimalTf(a) => cmd_optimal_tf::run(a),
+        Command::Map(a) => cmd_map::run(a),
+        Command::Figures(a) => cmd_figures::run(a),
     }
 }
 

@@ -6,6 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -76,10 +78,10 @@ impl Series {
         self
     }
 
-    fn finite_runs(&self) -> Vec<Vec<(f64, f64)>> {
+    fn finite_runs(&self, log_y: bool) -> Vec<Vec<(f64, f64)>> {
         let mut runs = vec![Vec::new()];
         for &(x, y) in &self.points {
-            if x.is_finite() && y.is_finite() {
+            if x.is_finite() && y.is_finite() && (!log_y || y > 0.0) {
                 runs.last_mut().expect("non-empty").push((x, y));
             } else if !runs.last().expect("non-empty").is_empty() {
                 runs.push(Vec::new());
@@ -135,6 +137,8 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Legend position.
     pub legend: Legend,
+    /// Logarithmic y axis (points with y ≤ 0 are left out).
+    pub log_y: bool,
 }
 
 impl Panel {
@@ -170,6 +174,12 @@ impl Panel {
         self
     }
 
+    /// Makes the y axis logarithmic.
+    pub fn log_y(mut self) -> Self {
+        self.log_y = true;
+        self
+    }
+
     /// Sets the legend position.
     pub fn legend(mut self, legend: Legend) -> Self {
         self.legend = legend;
@@ -181,7 +191,7 @@ impl Panel {
             .series
             .iter()
             .flat_map(|s| s.points.iter())
-            .filter(|(x, y)| x.is_finite() && y.is_finite());
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || *y > 0.0));
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for &(x, y) in pts {
             x0 = x0.min(x);
@@ -203,14 +213,28 @@ impl Panel {
         };
         let yr = match self.y_range {
             Some(r) => r,
+            None if y0 <= y1 && self.log_y => (y0 / 1.2, y1 * 1.2),
             None if y0 <= y1 => {
                 let pad = 0.05 * (y1 - y0).max(1e-12 * y1.abs().max(1.0));
                 (y0 - pad, y1 + pad)
             }
+            None if self.log_y => (0.1, 10.0),
             None => (-1.0, 1.0),
         };
         let widen = |(a, b): (f64, f64)| if b > a { (a, b) } else { (a - 0.5, b + 0.5) };
-        Ok((widen(xr), widen(yr)))
+        let yr = if self.log_y {
+            if yr.0 > 0.0 && yr.1 > yr.0 {
+                yr
+            } else {
+                return Err(PlotError::Invalid(format!(
+                    "panel '{}': a logarithmic axis needs 0 < y_min < y_max",
+                    self.title
+                )));
+            }
+        } else {
+            widen(yr)
+        };
+        Ok((widen(xr), yr))
     }
 
     /// Draws the panel into a drawing area of any backend.
@@ -219,14 +243,36 @@ impl Panel {
         let ((x0, x1), (y0, y1)) = self.data_range()?;
         let (w, _) = area.dim_in_pixel();
         let scale = (w as f64 / 800.0).clamp(0.6, 3.0);
-        let px = |v: f64| (v * scale).round() as u32;
-        let mut chart = ChartBuilder::on(area)
-            .caption(&self.title, ("sans-serif", px(22.0)))
-            .margin(px(12.0))
-            .x_label_area_size(px(48.0))
-            .y_label_area_size(px(70.0))
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(draw_err)?;
+        let mut builder = ChartBuilder::on(area);
+        builder
+            .caption(&self.title, ("sans-serif", px(scale, 22.0)))
+            .margin(px(scale, 12.0))
+            .x_label_area_size(px(scale, 48.0))
+            .y_label_area_size(px(scale, 70.0));
+        if self.log_y {
+            let mut chart = builder
+                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                .map_err(draw_err)?;
+            self.fill(&mut chart, scale, (x0, x1), (y0, y1))
+        } else {
+            let mut chart = builder
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(draw_err)?;
+            self.fill(&mut chart, scale, (x0, x1), (y0, y1))
+        }
+    }
+
+    fn fill<'a, DB, YC>(
+        &self,
+        chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, YC>>,
+        scale: f64,
+        (x0, x1): (f64, f64),
+        (y0, y1): (f64, f64),
+    ) -> Result<(), PlotError>
+    where
+        DB: DrawingBackend + 'a,
+        YC: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    {
         let fmt = |v: &f64| tick(*v);
         chart
             .configure_mesh()
@@ -234,29 +280,33 @@ impl Panel {
             .y_desc(&self.y_label)
             .x_label_formatter(&fmt)
             .y_label_formatter(&fmt)
-            .label_style(("sans-serif", px(15.0)))
-            .axis_desc_style(("sans-serif", px(17.0)))
+            .label_style(("sans-serif", px(scale, 15.0)))
+            .axis_desc_style(("sans-serif", px(scale, 17.0)))
             .light_line_style(RGBColor(235, 235, 235))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()
             .map_err(draw_err)?;
+        let (ylo, yhi) = if self.log_y {
+            (y0 / 1e3, y1 * 1e3)
+        } else {
+            (y0 - (y1 - y0), y1 + (y1 - y0))
+        };
         for (i, s) in self.series.iter().enumerate() {
             let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
             let style = ShapeStyle {
                 color: color.to_rgba(),
                 filled: false,
-                stroke_width: px(s.width as f64).max(1),
+                stroke_width: px(scale, s.width as f64).max(1),
             };
-            let clip =
-                |p: &(f64, f64)| (p.0.clamp(x0, x1), p.1.clamp(y0 - (y1 - y0), y1 + (y1 - y0)));
+            let clip = |p: &(f64, f64)| (p.0.clamp(x0, x1), p.1.clamp(ylo, yhi));
             let mut first = true;
-            for run in s.finite_runs() {
+            for run in s.finite_runs(self.log_y) {
                 let run: Vec<(f64, f64)> = run.iter().map(clip).collect();
                 let (dash, gap) = match s.style {
                     LineStyle::Solid => (0, 0),
-                    LineStyle::Dashed => (px(9.0), px(6.0)),
-                    LineStyle::Dotted => (px(2.0), px(5.0)),
-                    LineStyle::LongDashed => (px(18.0), px(6.0)),
+                    LineStyle::Dashed => (px(scale, 9.0), px(scale, 6.0)),
+                    LineStyle::Dotted => (px(scale, 2.0), px(scale, 5.0)),
+                    LineStyle::LongDashed => (px(scale, 18.0), px(scale, 6.0)),
                 };
                 let ann = if dash == 0 {
                     chart
@@ -268,19 +318,18 @@ impl Panel {
                         .map_err(draw_err)?
                 };
                 if first && !s.label.is_empty() {
-                    let lstyle = style;
                     let kind = s.style;
                     ann.label(s.label.clone()).legend(move |(x, y)| {
                         let pts = vec![(x, y), (x + 24, y)];
                         match kind {
-                            LineStyle::Solid => PathElement::new(pts, lstyle).into_dyn(),
+                            LineStyle::Solid => PathElement::new(pts, style).into_dyn(),
                             _ => {
                                 let (d, g) = match kind {
                                     LineStyle::Dotted => (2, 4),
                                     LineStyle::LongDashed => (12, 4),
                                     _ => (6, 4),
                                 };
-                                plotters::element::DashedPathElement::new(pts, d, g, lstyle)
+                                plotters::element::DashedPathElement::new(pts, d, g, style)
                                     .into_dyn()
                             }
                         }
@@ -300,7 +349,7 @@ impl Panel {
             chart
                 .configure_series_labels()
                 .position(pos)
-                .label_font(("sans-serif", px(15.0)))
+                .label_font(("sans-serif", px(scale, 15.0)))
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(160, 160, 160))
                 .draw()
@@ -308,6 +357,10 @@ impl Panel {
         }
         Ok(())
     }
+}
+
+fn px(scale: f64, v: f64) -> u32 {
+    (v * scale).round() as u32
 }
 
 /// A tick label: up to 4 significant digits, no trailing zeros, never `-0`.
@@ -465,7 +518,7 @@ mod tests {
                     Series::from_xy("linear", &[0.0, 1.0, 2.0], &[0.0, 0.9, 0.4])
                         .style(LineStyle::Dashed),
                 ),
-            Panel::new("(b)", "x", "y").with(
+            Panel::new("(b)", "x", "y").log_y().with(
                 Series::new(
                     "gap",
                     vec![(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0), (3.0, 2.0)],

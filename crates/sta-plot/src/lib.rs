@@ -21,6 +21,7 @@ pub mod chart;
 pub mod error;
 pub mod fonts;
 pub mod heatmap;
+pub mod paper;
 
 pub use chart::{tick, Legend, LineChart, LineStyle, Panel, Series, PALETTE};
 pub use error::PlotError;

@@ -1,0 +1,178 @@
+//! `sta map`: for every (d, l) of a grid, the optimal tf and the least Θ (T3.2), searched over
+//! ω tf ∈ [1, 25] by default — the paper's Fig. 5 (`docs/theory.md` §3). Cells run in
+//! parallel; a progress bar on stderr appears only when stderr is a terminal.
+
+use std::io::{IsTerminal, Write};
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::json;
+use sta_sweep::{map, Grid, MapSettings};
+
+use crate::args::{Format, SimArgs, SystemArg};
+use crate::cmd_sweep::{opt_csv, opt_json, sweep_design, sweep_err, write_csv};
+use crate::design::DesignChoice;
+use crate::error::CliError;
+use crate::output::{num, print_json};
+
+/// Arguments of `sta map`.
+#[derive(Debug, Clone, Args)]
+pub struct MapArgs {
+    /// Displacements, `A:B:N` (m), e.g. 1:12:12.
+    #[arg(long, allow_negative_numbers = true)]
+    d: String,
+    /// Rod lengths, `A:B:N` (m), e.g. 2:20:10.
+    #[arg(long, allow_negative_numbers = true)]
+    l: String,
+    /// Gravity g, m/s².
+    #[arg(long, default_value_t = sta_core::STANDARD_GRAVITY, allow_negative_numbers = true)]
+    g: f64,
+    /// Orientation of the pendulum.
+    #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
+    system: SystemArg,
+    /// Lower end of the search, in units of ω tf.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    omega_tf_min: f64,
+    /// Upper end of the search, in units of ω tf.
+    #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
+    omega_tf_max: f64,
+    /// Scan points per cell before refinement (default: 4 per unit of ω tf).
+    #[arg(long)]
+    scan_points: Option<usize>,
+    /// Tolerance of the refinement, s.
+    #[arg(long, default_value_t = sta_sweep::DEFAULT_XTOL, allow_negative_numbers = true)]
+    xtol: f64,
+    #[command(flatten)]
+    choice: DesignChoice,
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+/// Runs `sta map`.
+pub fn run(args: &MapArgs) -> Result<(), CliError> {
+    if args.sim.plant_l.is_some() || args.sim.plant_g.is_some() {
+        return Err(CliError::Usage(
+            "map runs every cell on its own model: --plant-l/--plant-g are not supported here"
+                .into(),
+        ));
+    }
+    let d = Grid::parse("d", &args.d).map_err(sweep_err)?;
+    let l = Grid::parse("l", &args.l).map_err(sweep_err)?;
+    let sim = args.sim.simulator()?;
+    let span = args.omega_tf_max - args.omega_tf_min;
+    let scan_points = args
+        .scan_points
+        .unwrap_or_else(|| (span * 4.0).ceil().clamp(1.0, 1e6) as usize + 1);
+    let settings = MapSettings {
+        omega_tf_min: args.omega_tf_min,
+        omega_tf_max: args.omega_tf_max,
+        scan_points,
+        xtol: args.xtol,
+        g: args.g,
+        orientation: args.system.into(),
+    };
+    if !(args.xtol.is_finite() && args.xtol > 0.0) {
+        return Err(CliError::Usage(format!(
+            "invalid xtol = {}: must be a positive finite number",
+            args.xtol
+        )));
+    }
+    let design = sweep_design(&args.choice.ansatz)?;
+    let total = (d.points() * l.points()) as u64;
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden())
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} cells ({elapsed}, eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix("map");
+    let observer = |done: usize, _total: usize| bar.set_position(done as u64);
+    let t0 = std::time::Instant::now();
+    let m = map(&*design, &d, &l, &settings, &sim, &observer).map_err(sweep_err)?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    match args.format {
+        Format::Csv => write_csv(
+            &["d", "l", "tf_opt_s", "fictitious_angle_deg"],
+            m.cells.iter().map(|c| {
+                vec![
+                    format!("{}", c.d),
+                    format!("{}", c.l),
+                    opt_csv(c.tf_opt),
+                    opt_csv(c.theta),
+                ]
+            }),
+        ),
+        Format::Json => print_json(&json!({
+            "cells": m.cells.iter().map(|c| json!({
+                "d": c.d, "l": c.l,
+                "tf_opt_s": opt_json(c.tf_opt),
+                "omega_tf_opt": opt_json(c.tf_opt.map(|t| t * (args.g / c.l).sqrt())),
+                "fictitious_angle_deg": opt_json(c.theta),
+                "local_minima": c.local_minima,
+                "note": c.note,
+            })).collect::<Vec<_>>(),
+            "simulations": m.evaluations,
+            "seconds": elapsed,
+            "params": {
+                "d": args.d, "l": args.l, "g": args.g, "system": settings.orientation.as_str(),
+                "ansatz": design.name(), "omega_tf_min": settings.omega_tf_min,
+                "omega_tf_max": settings.omega_tf_max, "scan_points": settings.scan_points,
+                "xtol_s": settings.xtol, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
+            },
+        })),
+        Format::Table => {
+            let io = |source| CliError::Io {
+                path: "stdout".into(),
+                source,
+            };
+            let mut out = std::io::stdout().lock();
+            writeln!(
+                out,
+                "least Θ over tf (deg), {} design, ω tf in [{}, {}]; rows d (m), columns l (m); '-' = no valid tf",
+                design.name(),
+                settings.omega_tf_min,
+                settings.omega_tf_max
+            )
+            .map_err(io)?;
+            write!(out, "{:>8}", "d \\ l").map_err(io)?;
+            for l in &m.l {
+                write!(
+                    out,
+                    " {:>9}",
+                    num(*l).trim_end_matches('0').trim_end_matches('.')
+                )
+                .map_err(io)?;
+            }
+            writeln!(out).map_err(io)?;
+            for (i, d) in m.d.iter().enumerate() {
+                write!(
+                    out,
+                    "{:>8}",
+                    num(*d).trim_end_matches('0').trim_end_matches('.')
+                )
+                .map_err(io)?;
+                for j in 0..m.l.len() {
+                    let c = m.cell(i, j);
+                    let s = c
+                        .theta
+                        .map(|t| format!("{t:.4}"))
+                        .unwrap_or_else(|| "-".into());
+                    write!(out, " {s:>9}").map_err(io)?;
+                }
+                writeln!(out).map_err(io)?;
+            }
+            writeln!(out, "{} simulations in {:.3} s", m.evaluations, elapsed).map_err(io)?;
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! `sta optimal-tf`: the duration of least Θ (T3.2) for one (d, l): scan, refine every local
+//! minimum to 1e-6 s by Brent's method, report the global one and list the others
+//! (`docs/theory.md` §3, "Two mechanisms").
+
+use clap::Args;
+use serde_json::json;
+use sta_sweep::{optimal_tf, Case, TfSearch};
+
+use crate::args::{Format, ModelArgs, SimArgs};
+use crate::cmd_sweep::{opt_csv, opt_json, sweep_design, sweep_err, write_csv};
+use crate::design::DesignChoice;
+use crate::error::CliError;
+use crate::output::{num, print_json, print_table};
+
+/// Arguments of `sta optimal-tf`.
+#[derive(Debug, Clone, Args)]
+pub struct OptimalTfArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Cart displacement d, m.
+    #[arg(long, allow_negative_numbers = true)]
+    d: f64,
+    /// Shortest duration searched, s (default: ω tf = 1).
+    #[arg(long, allow_negative_numbers = true)]
+    tf_min: Option<f64>,
+    /// Longest duration searched, s (default: ω tf = 25).
+    #[arg(long, allow_negative_numbers = true)]
+    tf_max: Option<f64>,
+    /// Scan points before refinement (default: 4 per unit of ω tf).
+    #[arg(long)]
+    scan_points: Option<usize>,
+    /// Tolerance of the refinement, s.
+    #[arg(long, default_value_t = sta_sweep::DEFAULT_XTOL, allow_negative_numbers = true)]
+    xtol: f64,
+    #[command(flatten)]
+    choice: DesignChoice,
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+/// Runs `sta optimal-tf`.
+pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
+    let pendulum = args.model.pendulum()?;
+    let plant = args.sim.plant(&pendulum)?;
+    let sim = args.sim.simulator()?;
+    let omega = pendulum.omega();
+    let tf_min = args.tf_min.unwrap_or(1.0 / omega);
+    let tf_max = args.tf_max.unwrap_or(25.0 / omega);
+    let points = args
+        .scan_points
+        .unwrap_or_else(|| ((tf_max - tf_min) * omega * 4.0).ceil().clamp(2.0, 1e6) as usize + 1);
+    let search = TfSearch::new(tf_min, tf_max, points, args.xtol).map_err(sweep_err)?;
+    let case = Case::new(pendulum, args.d)
+        .map_err(sweep_err)?
+        .with_plant(plant);
+    let design = sweep_design(&args.choice.ansatz)?;
+    let r = optimal_tf(&*design, &case, &search, &sim).map_err(sweep_err)?;
+    let minima: Vec<_> = r
+        .local_minima
+        .iter()
+        .map(|m| json!({"tf_s": m.tf, "omega_tf": m.tf * omega, "fictitious_angle_deg": opt_json(m.theta)}))
+        .collect();
+    match args.format {
+        Format::Json => print_json(&json!({
+            "tf_opt_s": opt_json(r.tf_opt),
+            "omega_tf_opt": opt_json(r.tf_opt.map(|t| t * omega)),
+            "fictitious_angle_deg": opt_json(r.theta),
+            "local_minima": minima,
+            "simulations": r.evaluations,
+            "params": {
+                "l": pendulum.l(), "g": pendulum.g(), "system": pendulum.orientation().as_str(),
+                "d": args.d, "ansatz": design.name(), "tf_min_s": tf_min, "tf_max_s": tf_max,
+                "scan_points": points, "xtol_s": args.xtol, "plant_l": plant.l(),
+                "plant_g": plant.g(), "rtol": sim.settings().rtol, "atol": sim.settings().atol,
+            },
+        })),
+        Format::Csv => write_csv(
+            &["rank", "tf_s", "omega_tf", "fictitious_angle_deg"],
+            r.local_minima.iter().enumerate().map(|(i, m)| {
+                vec![
+                    (i + 1).to_string(),
+                    format!("{}", m.tf),
+                    format!("{}", m.tf * omega),
+                    opt_csv(m.theta),
+                ]
+            }),
+        ),
+        Format::Table => {
+            let mut rows = vec![
+                (
+                    "optimal tf".to_string(),
+                    r.tf_opt
+                        .map(num)
+                        .unwrap_or_else(|| "none (falls or out of range everywhere)".into()),
+                    if r.tf_opt.is_some() { "s" } else { "" },
+                ),
+                (
+                    "ω tf".to_string(),
+                    r.tf_opt.map(|t| num(t * omega)).unwrap_or("-".into()),
+                    "",
+                ),
+                (
+                    "least Θ".to_string(),
+                    r.theta.map(num).unwrap_or("-".into()),
+                    "deg",
+                ),
+                ("simulations".to_string(), r.evaluations.to_string(), ""),
+            ];
+            for (i, m) in r.local_minima.iter().enumerate() {
+                rows.push((
+                    format!("local minimum {}", i + 1),
+                    format!(
+                        "tf = {} s, Θ = {} deg",
+                        num(m.tf),
+                        m.theta.map(num).unwrap_or("out of range".into())
+                    ),
+                    "",
+                ));
+            }
+            print_table(
+                &format!(
+                    "optimal duration: {} design, l = {} m, d = {} m, tf in [{}, {}] s",
+                    design.name(),
+                    pendulum.l(),
+                    args.d,
+                    num(tf_min),
+                    num(tf_max)
+                ),
+                &rows,
+            );
+            Ok(())
+        }
+    }
+}

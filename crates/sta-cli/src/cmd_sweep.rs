@@ -1,0 +1,197 @@
+//! `sta sweep`: Θ(tf) (T3.2), θ(tf), θ'(tf) and the fall for evenly spaced durations
+//! (`docs/theory.md` §3; the paper's Fig. 4), as a table, CSV or JSON. Also the helpers the
+//! other sweep commands share: the design by name and the error mapping.
+
+use std::io::Write;
+
+use clap::Args;
+use serde_json::{json, Value};
+use sta_core::CartMotion;
+use sta_sweep::{named, sweep_tf, AnsatzDesign, Case, Design, Grid, SweepError, SweepPoint};
+
+use crate::args::{Format, ModelArgs, SimArgs};
+use crate::design::DesignChoice;
+use crate::error::CliError;
+use crate::output::{finite_or_null, num, print_json};
+
+/// Arguments of `sta sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Cart displacement d, m.
+    #[arg(long, allow_negative_numbers = true)]
+    d: f64,
+    /// Shortest duration, s.
+    #[arg(long, allow_negative_numbers = true)]
+    tf_min: f64,
+    /// Longest duration, s.
+    #[arg(long, allow_negative_numbers = true)]
+    tf_max: f64,
+    /// Number of durations (evenly spaced, ends included).
+    #[arg(long, default_value_t = 50)]
+    points: usize,
+    #[command(flatten)]
+    choice: DesignChoice,
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+/// The design to sweep, by name: any ansatz of `sta_core::bases` (linear design), or `exact`,
+/// `exact:BASIS` (exact-model design).
+pub fn sweep_design(name: &str) -> Result<Box<dyn Design>, CliError> {
+    if sta_exact::is_exact_name(name) {
+        sta_exact::parse_name(name).map_err(|e| CliError::Usage(e.to_string()))?;
+        let n = name.to_string();
+        Ok(Box::new(named(name, move |p, mv| {
+            sta_exact::ExactDesign::from_name(&n, p, mv)?
+                .solve()
+                .map(|x| Box::new(x) as Box<dyn CartMotion>)
+        })))
+    } else {
+        Ok(Box::new(AnsatzDesign::from_name(name).map_err(sweep_err)?))
+    }
+}
+
+/// A sweep error as a CLI error (bad ranges and values are usage errors, exit 2).
+pub fn sweep_err(e: SweepError) -> CliError {
+    match e {
+        SweepError::Core(c) => CliError::Core(c),
+        SweepError::Sim(s) => CliError::Sim(s),
+        e => CliError::Usage(e.to_string()),
+    }
+}
+
+/// An optional number as JSON (null when absent or not finite).
+pub fn opt_json(v: Option<f64>) -> Value {
+    v.map(finite_or_null).unwrap_or(Value::Null)
+}
+
+/// An optional number for CSV (empty when absent or not finite).
+pub fn opt_csv(v: Option<f64>) -> String {
+    match v {
+        Some(x) if x.is_finite() => format!("{x}"),
+        _ => String::new(),
+    }
+}
+
+/// Writes CSV rows to stdout.
+pub fn write_csv(
+    header: &[&str],
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> Result<(), CliError> {
+    let io = |source| CliError::Io {
+        path: "stdout".into(),
+        source,
+    };
+    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+    w.write_record(header).map_err(|e| io(e.into()))?;
+    for r in rows {
+        w.write_record(&r).map_err(|e| io(e.into()))?;
+    }
+    w.flush().map_err(io)
+}
+
+fn status_str(p: &SweepPoint) -> String {
+    match &p.status {
+        sta_sweep::Status::Ok => "ok".into(),
+        sta_sweep::Status::Fell => "fell".into(),
+        sta_sweep::Status::OutOfRange => "out_of_range".into(),
+        sta_sweep::Status::Failed(r) => format!("failed: {r}"),
+    }
+}
+
+/// Runs `sta sweep`.
+pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+    let pendulum = args.model.pendulum()?;
+    let plant = args.sim.plant(&pendulum)?;
+    let sim = args.sim.simulator()?;
+    let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
+    if !(args.tf_min > 0.0) {
+        return Err(CliError::Usage(format!(
+            "invalid tf-min = {}: durations must be positive",
+            args.tf_min
+        )));
+    }
+    let case = Case::new(pendulum, args.d)
+        .map_err(sweep_err)?
+        .with_plant(plant);
+    let design = sweep_design(&args.choice.ansatz)?;
+    let pts = sweep_tf(&*design, &case, &grid.values(), &sim).map_err(sweep_err)?;
+    match args.format {
+        Format::Csv => write_csv(
+            &[
+                "tf_s",
+                "fictitious_angle_deg",
+                "theta_final_rad",
+                "theta_dot_final_rad_s",
+                "fell",
+            ],
+            pts.iter().map(|p| {
+                vec![
+                    format!("{}", p.tf),
+                    opt_csv(p.fictitious_angle_deg),
+                    opt_csv(p.theta_final),
+                    opt_csv(p.theta_dot_final),
+                    p.fell().to_string(),
+                ]
+            }),
+        ),
+        Format::Json => print_json(&json!({
+            "points": pts.iter().map(|p| json!({
+                "tf_s": p.tf,
+                "fictitious_angle_deg": opt_json(p.fictitious_angle_deg),
+                "theta_final_rad": opt_json(p.theta_final),
+                "theta_dot_final_rad_s": opt_json(p.theta_dot_final),
+                "fell": p.fell(),
+                "fell_at_s": opt_json(p.fell_at),
+                "status": status_str(p),
+            })).collect::<Vec<_>>(),
+            "params": {
+                "l": pendulum.l(), "g": pendulum.g(), "system": pendulum.orientation().as_str(),
+                "d": args.d, "ansatz": design.name(), "plant_l": plant.l(), "plant_g": plant.g(),
+                "method": sim.settings().method.as_str(), "rtol": sim.settings().rtol,
+                "atol": sim.settings().atol,
+            },
+        })),
+        Format::Table => {
+            let mut out = std::io::stdout().lock();
+            let io = |source| CliError::Io {
+                path: "stdout".into(),
+                source,
+            };
+            writeln!(
+                out,
+                "Θ against tf: {} design, l = {} m, d = {} m, rtol {:e}",
+                design.name(),
+                pendulum.l(),
+                args.d,
+                sim.settings().rtol
+            )
+            .map_err(io)?;
+            writeln!(
+                out,
+                "  {:>12}  {:>14}  {:>16}  {:>18}  status",
+                "tf (s)", "Θ (deg)", "θ(tf) (rad)", "θ'(tf) (rad/s)"
+            )
+            .map_err(io)?;
+            for p in &pts {
+                let o = |v: Option<f64>| v.map(num).unwrap_or_else(|| "-".into());
+                writeln!(
+                    out,
+                    "  {:>12}  {:>14}  {:>16}  {:>18}  {}",
+                    num(p.tf),
+                    o(p.fictitious_angle_deg),
+                    o(p.theta_final),
+                    o(p.theta_dot_final),
+                    status_str(p)
+                )
+                .map_err(io)?;
+            }
+            Ok(())
+        }
+    }
+}
