@@ -19,10 +19,10 @@ use crate::output::{num, print_json};
 #[derive(Debug, Clone, Args)]
 pub struct MapArgs {
     /// Displacements, `A:B:N` (m), e.g. 1:12:12.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     d: String,
     /// Rod lengths, `A:B:N` (m), e.g. 2:20:10.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     l: String,
     /// Gravity g, m/s².
     #[arg(long, default_value_t = sta_core::STANDARD_GRAVITY, allow_negative_numbers = true)]
