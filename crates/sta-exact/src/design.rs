@@ -456,28 +456,30 @@ impl ExactDesign {
 
 /// max |θ| over `[0, 1]`: a grid of [`CHECK_POINTS`], then Newton on θ' = 0 at the largest.
 fn max_abs_theta(ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
+    let mono = ansatz.monomial_coefficients(c);
+    let eval = |t: f64, order: usize| match (&mono, order) {
+        (Some(p), 0) => p.iter().rev().fold(0.0, |acc, &a| acc * t + a),
+        _ => ansatz.eval(c, t, order),
+    };
     let n = CHECK_POINTS - 1;
     let (mut best, mut at) = (0.0f64, 0.0);
     for i in 0..=n {
         let t = i as f64 / n as f64;
-        let v = ansatz.eval(c, t, 0).abs();
+        let v = eval(t, 0).abs();
         if v > best || v.is_nan() {
             (best, at) = (v, t);
         }
     }
-    let (lo, hi) = (
-        (at - 1.0 / n as f64).max(0.0),
-        (at + 1.0 / n as f64).min(1.0),
-    );
+    let (lo, hi) = ((at - 1.0 / n as f64).max(0.0), (at + 1.0 / n as f64).min(1.0));
     let mut t = at;
     for _ in 0..4 {
-        let (d1, d2) = (ansatz.eval(c, t, 1), ansatz.eval(c, t, 2));
+        let (d1, d2) = (eval(t, 1), eval(t, 2));
         if d2 == 0.0 || !d2.is_finite() {
             break;
         }
         t = (t - d1 / d2).clamp(lo, hi);
     }
-    best.max(ansatz.eval(c, t, 0).abs())
+    best.max(eval(t, 0).abs())
 }
 
 fn tol_relative(tol: &Tolerances, r: &[f64]) -> f64 {
