@@ -10,7 +10,9 @@ use sta_plot::{LineChart, LineStyle, Panel, Series};
 use sta_sim::{SimSettings, Simulator};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = std::env::args().nth(1).unwrap_or_else(|| "docs/figures".into());
+    let dir = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "docs/figures".into());
     let (pendulum, mv) = (Pendulum::new(10.0)?, Move::new(10.0, 6.0)?);
     let paper = LinearDesign::new(pendulum, mv, Polynomial::paper()).solve()?;
     let exact = ExactDesign::new(pendulum, mv).solve()?;
@@ -22,7 +24,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t: Vec<f64> = pt.t.clone();
     let x_paper: Vec<f64> = t.iter().map(|&s| paper.cart(s).position).collect();
     let x_exact: Vec<f64> = t.iter().map(|&s| exact.cart(s).position).collect();
-    let th_design: Vec<f64> = t.iter().map(|&s| exact.reference_angle(s)[0].to_degrees()).collect();
+    let th_design: Vec<f64> = t
+        .iter()
+        .map(|&s| exact.reference_angle(s)[0].to_degrees())
+        .collect();
     let label = |name: &str, o: &sta_sim::Outcome| match o.fictitious_angle_deg() {
         Some(v) if v >= 0.01 => format!("{name} (Θ = {v:.1}°)"),
         Some(v) => format!("{name} (Θ = {v:.1e}°)"),
@@ -30,9 +35,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let chart = LineChart::row(vec![
         Panel::new("pendulum angle, exact model", "t (s)", "θ (deg)")
-            .with(Series::from_xy(label("paper's protocol", &po), &pt.t, &deg(&pt.theta)))
-            .with(Series::from_xy(label("exact design", &eo), &et.t, &deg(&et.theta)))
-            .with(Series::from_xy("exact design: prescribed θ", &t, &th_design).style(LineStyle::Dashed)),
+            .with(Series::from_xy(
+                label("paper's protocol", &po),
+                &pt.t,
+                &deg(&pt.theta),
+            ))
+            .with(Series::from_xy(
+                label("exact design", &eo),
+                &et.t,
+                &deg(&et.theta),
+            ))
+            .with(
+                Series::from_xy("exact design: prescribed θ", &t, &th_design)
+                    .style(LineStyle::Dashed),
+            ),
         Panel::new("cart position", "t (s)", "x0 (m)")
             .with(Series::from_xy("paper's protocol", &t, &x_paper))
             .with(Series::from_xy("exact design", &t, &x_exact)),

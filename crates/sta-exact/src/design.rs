@@ -470,7 +470,10 @@ fn max_abs_theta(ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
             (best, at) = (v, t);
         }
     }
-    let (lo, hi) = ((at - 1.0 / n as f64).max(0.0), (at + 1.0 / n as f64).min(1.0));
+    let (lo, hi) = (
+        (at - 1.0 / n as f64).max(0.0),
+        (at + 1.0 / n as f64).min(1.0),
+    );
     let mut t = at;
     for _ in 0..4 {
         let (d1, d2) = (eval(t, 1), eval(t, 2));
