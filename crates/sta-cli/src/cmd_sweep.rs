@@ -110,7 +110,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let plant = args.sim.plant(&pendulum)?;
     let sim = args.sim.simulator()?;
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
-    if !(args.tf_min > 0.0) {
+    if args.tf_min <= 0.0 {
         return Err(CliError::Usage(format!(
             "invalid tf-min = {}: durations must be positive",
             args.tf_min

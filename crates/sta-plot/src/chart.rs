@@ -186,7 +186,7 @@ impl Panel {
         self
     }
 
-    fn data_range(&self) -> Result<((f64, f64), (f64, f64)), PlotError> {
+    fn data_range(&self) -> Result<(Span, Span), PlotError> {
         let pts = self
             .series
             .iter()
@@ -196,7 +196,7 @@ impl Panel {
         for &(x, y) in pts {
             x0 = x0.min(x);
             x1 = x1.max(x);
-            if self.x_range.is_none_or(|(a, b)| x >= a && x <= b) {
+            if self.x_range.map_or(true, |(a, b)| x >= a && x <= b) {
                 y0 = y0.min(y);
                 y1 = y1.max(y);
             }
@@ -358,6 +358,9 @@ impl Panel {
         Ok(())
     }
 }
+
+/// A closed interval `(lo, hi)`.
+type Span = (f64, f64);
 
 fn px(scale: f64, v: f64) -> u32 {
     (v * scale).round() as u32

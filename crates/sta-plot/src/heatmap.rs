@@ -151,18 +151,15 @@ impl Heatmap {
                     )))
                     .map_err(draw_err)?;
                 let (cx, cy) = (self.x[ix], self.y[iy]);
-                if v.is_none() {
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            vec![(xa, ya), (xb, yb)],
-                            RGBColor(120, 120, 120).stroke_width(1),
-                        )))
-                        .map_err(draw_err)?;
-                } else if self.annotate {
-                    let v = v.expect("some");
+                if let Some(v) = v {
+                    if !self.annotate {
+                        continue;
+                    }
                     let u = range.map(|r| self.unit(v, r)).unwrap_or(0.0);
                     let text_color = if u > 0.6 { BLACK } else { WHITE };
-                    let s = if v < 10.0 {
+                    let s = if v < 0.1 {
+                        format!("{v:.3}")
+                    } else if v < 10.0 {
                         format!("{v:.2}")
                     } else {
                         format!("{v:.1}")
@@ -175,6 +172,13 @@ impl Heatmap {
                     );
                     chart
                         .draw_series(std::iter::once(Text::new(s, (cx, cy), style)))
+                        .map_err(draw_err)?;
+                } else {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            vec![(xa, ya), (xb, yb)],
+                            RGBColor(120, 120, 120).stroke_width(1),
+                        )))
                         .map_err(draw_err)?;
                 }
             }
@@ -213,7 +217,7 @@ impl Heatmap {
                         plotters::style::text_anchor::HPos::Left,
                         plotters::style::text_anchor::VPos::Center,
                     ));
-                cb.draw_series(std::iter::once(Text::new(tick(v), (1.08, u), style)))
+                cb.draw_series(std::iter::once(Text::new(tick(v), (1.2, u), style)))
                     .map_err(draw_err)?;
             }
             let (bw, bh) = bar.dim_in_pixel();
@@ -223,7 +227,11 @@ impl Heatmap {
                 ("sans-serif", px(16.0)).into_font(),
             ))
             .map_err(draw_err)?;
-            if self.values.iter().any(|v| v.is_none_or(|v| !v.is_finite())) {
+            if self
+                .values
+                .iter()
+                .any(|v| v.map_or(true, |v| !v.is_finite()))
+            {
                 let y = bh as i32 - px(80.0) as i32;
                 bar.draw(&Rectangle::new(
                     [(px(8.0) as i32, y), (px(30.0) as i32, y + px(22.0) as i32)],

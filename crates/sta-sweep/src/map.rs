@@ -137,7 +137,7 @@ pub fn map(
         settings.omega_tf_max,
         settings.scan_points,
     )?;
-    if !(settings.omega_tf_min > 0.0) {
+    if settings.omega_tf_min <= 0.0 {
         return Err(SweepError::InvalidValue {
             name: "omega_tf_min",
             value: settings.omega_tf_min,

@@ -31,7 +31,7 @@ pub const DEFAULT_SCAN_PER_OMEGA_TF: f64 = 4.0;
 impl TfSearch {
     /// A search over `[tf_min, tf_max]` (s) with `points` scan points and tolerance `xtol` (s).
     pub fn new(tf_min: f64, tf_max: f64, points: usize, xtol: f64) -> Result<Self, SweepError> {
-        if !(tf_min > 0.0) {
+        if tf_min.is_nan() || tf_min <= 0.0 {
             return Err(SweepError::InvalidValue {
                 name: "tf_min",
                 value: tf_min,
