@@ -14,6 +14,12 @@ pub enum CliError {
     /// The simulator failed (exit 2 for bad settings, 4 otherwise).
     #[error(transparent)]
     Sim(#[from] sta_sim::SimError),
+    /// An optimised design failed (infeasible limits, solver failure).
+    #[error(transparent)]
+    Optim(#[from] sta_optim::OptimError),
+    /// An exact design found no solution, or was asked for something it cannot do.
+    #[error(transparent)]
+    Exact(#[from] sta_exact::ExactError),
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
     #[error("the pendulum fell at t = {0:.6} s (|theta| reached 90 deg): the fictitious angle is undefined")]
     Fell(f64),
@@ -28,11 +34,26 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// The process exit code for this error.
+    /// The process exit code for this error: 2 for input that cannot be designed or simulated
+    /// (bad numbers, names, limits that cannot all be met), 3 for a fall, 4 for a numerical
+    /// failure or a design that found no solution.
     pub fn exit_code(&self) -> i32 {
         match self {
             CliError::Usage(_) | CliError::Core(_) => 2,
             CliError::Sim(sta_sim::SimError::InvalidSetting { .. }) => 2,
+            CliError::Optim(
+                sta_optim::OptimError::Core(_)
+                | sta_optim::OptimError::InvalidLimit { .. }
+                | sta_optim::OptimError::InvalidSetting { .. }
+                | sta_optim::OptimError::UnknownObjective(_)
+                | sta_optim::OptimError::Infeasible { .. },
+            ) => 2,
+            CliError::Exact(
+                sta_exact::ExactError::Core(_)
+                | sta_exact::ExactError::InvalidOption { .. }
+                | sta_exact::ExactError::InvalidName { .. }
+                | sta_exact::ExactError::NotEnoughFreedom { .. },
+            ) => 2,
             CliError::Fell(_) => 3,
             _ => 4,
         }

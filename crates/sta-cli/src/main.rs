@@ -51,7 +51,24 @@ fn run(cli: &Cli) -> Result<(), CliError> {
     }
 }
 
+/// Restores the default SIGPIPE action, so that `sta … | head` ends quietly like other Unix
+/// tools instead of failing on a closed pipe.
+#[cfg(unix)]
+fn reset_sigpipe() {
+    extern "C" {
+        fn signal(signum: i32, handler: usize) -> usize;
+    }
+    const SIGPIPE: i32 = 13;
+    const SIG_DFL: usize = 0;
+    // SAFETY: setting a signal's disposition to the default has no preconditions.
+    unsafe {
+        signal(SIGPIPE, SIG_DFL);
+    }
+}
+
 fn main() {
+    #[cfg(unix)]
+    reset_sigpipe();
     let cli = Cli::parse();
     if let Err(e) = run(&cli) {
         eprintln!("error: {e}");

@@ -289,3 +289,142 @@ fn bad_input_gets_one_line_and_exit_2() {
     let out = sta(&["simulate", "--l", "10"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn exact_design_ends_at_rest_where_the_paper_gives_tens_of_degrees() {
+    let paper = json(&[
+        "simulate", "--l", "10", "--d", "10", "--tf", "6", "--rtol", "1e-12", "--format", "json",
+    ]);
+    assert!(paper["fictitious_angle_deg"].as_f64().unwrap() > 50.0);
+    let v = json(&[
+        "simulate", "--ansatz", "exact", "--l", "10", "--d", "10", "--tf", "6", "--rtol", "1e-12",
+        "--atol", "1e-14", "--format", "json",
+    ]);
+    assert!(
+        v["fictitious_angle_deg"].as_f64().unwrap() < 1e-6,
+        "{}",
+        v["fictitious_angle_deg"]
+    );
+    assert!((v["cart_final_m"].as_f64().unwrap() - 10.0).abs() < 1e-9);
+    let d = json(&[
+        "design", "--ansatz", "exact", "--l", "10", "--d", "10", "--tf", "6", "--format", "json",
+    ]);
+    assert!(d["newton_iterations"].as_u64().unwrap() > 0);
+    assert!(d["continuation_steps"].as_u64().unwrap() >= 1);
+    assert!(d["conditions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["name"] == "cart_position(tf)"));
+    // the hanging move whose branch folds back: a clear error, not a wrong design
+    let out = sta(&[
+        "simulate", "--ansatz", "exact", "--system", "hanging", "--l", "10", "--d", "5", "--tf",
+        "3",
+    ]);
+    assert_ne!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("no exact solution") && err.contains("reached"),
+        "{err}"
+    );
+}
+
+#[test]
+fn optimised_designs_and_their_errors() {
+    let v = json(&[
+        "simulate",
+        "--ansatz",
+        "bernstein:20",
+        "--objective",
+        "peak-accel",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["params"]["objective"], "peak-accel");
+    assert_eq!(v["params"]["robust"], Value::Bool(false));
+    assert!(v["params"]["limits"].is_object());
+    let paper = json(&[
+        "simulate", "--l", "10", "--d", "2", "--tf", "6", "--format", "json",
+    ]);
+    let (lp, p7) = (
+        v["peak_acceleration_m_s2"].as_f64().unwrap(),
+        paper["peak_acceleration_m_s2"].as_f64().unwrap(),
+    );
+    assert!(lp <= p7 * (1.0 + 1e-6), "LP {lp} vs poly7 {p7}");
+    // a track limit that holds
+    let t = json(&[
+        "design",
+        "--ansatz",
+        "bernstein:20",
+        "--objective",
+        "peak-accel",
+        "--x-min",
+        "-0.3",
+        "--x-max",
+        "2.3",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        t["cart_min_m"].as_f64().unwrap() >= -0.3 - 1e-9
+            && t["cart_max_m"].as_f64().unwrap() <= 2.3 + 1e-9
+    );
+    // the inverted cart must back up: --x-min 0 is infeasible, one line, exit 2
+    let out = sta(&[
+        "design",
+        "--ansatz",
+        "bernstein:16",
+        "--x-min",
+        "0",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("infeasible") && err.contains("x_min"), "{err}");
+    // no room for the robustness conditions in poly7
+    let out = sta(&["design", "--robust", "--l", "10", "--d", "2", "--tf", "6"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("bernstein"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // the Fourier series meets α = α'' = 0 at the ends by itself
+    let f = json(&[
+        "design",
+        "--ansatz",
+        "fourier:8",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        f["identically_met"].as_array().unwrap().len(),
+        4,
+        "{}",
+        f["identically_met"]
+    );
+}
