@@ -1,0 +1,54 @@
+//! The objectives that spend spare freedom (`docs/theory.md` (T4.4)–(T4.5)).
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::OptimError;
+
+/// What the coefficients left free by the conditions are chosen to minimise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum Objective {
+    /// Least acceleration energy `∫₀^tf x0''² dt` (T4.4): a QP. The default.
+    #[default]
+    #[serde(rename = "accel-energy")]
+    AccelerationEnergy,
+    /// Least peak `|x0''|` on the grid (T4.5): an LP in epigraph form.
+    #[serde(rename = "peak-accel")]
+    PeakAcceleration,
+}
+
+impl Objective {
+    /// The name the CLI and JSON use: `accel-energy`, `peak-accel`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Objective::AccelerationEnergy => "accel-energy",
+            Objective::PeakAcceleration => "peak-accel",
+        }
+    }
+}
+
+impl fmt::Display for Objective {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Objective {
+    type Err = OptimError;
+
+    /// ```
+    /// use sta_optim::Objective;
+    /// assert_eq!("peak-accel".parse::<Objective>()?, Objective::PeakAcceleration);
+    /// assert!("fastest".parse::<Objective>().is_err());
+    /// # Ok::<(), sta_optim::OptimError>(())
+    /// ```
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "accel-energy" => Ok(Objective::AccelerationEnergy),
+            "peak-accel" => Ok(Objective::PeakAcceleration),
+            _ => Err(OptimError::UnknownObjective(s.to_string())),
+        }
+    }
+}
