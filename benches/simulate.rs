@@ -6,10 +6,10 @@
 //! ratio of the two is the integrator's overhead factor. Run: `cargo bench --bench simulate`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use std::hint::black_box;
 use sta_core::{bases::Polynomial, CartMotion, LinearDesign, Move, Pendulum};
 use sta_sim::{SimSettings, Simulator};
 use sta_sweep::{AnsatzDesign, Design};
+use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let pendulum = Pendulum::new(10.0).unwrap();
@@ -70,7 +70,7 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    config = Criterion::default().without_plots().sample_size(30).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
     targets = bench
 }
 criterion_main!(benches);
