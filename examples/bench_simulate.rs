@@ -13,7 +13,11 @@ use sta_sweep::{map, AnsatzDesign, Grid, MapSettings, Silent};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let rtol: f64 = args.first().map(|s| s.parse()).transpose()?.unwrap_or(1e-10);
+    let rtol: f64 = args
+        .first()
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(1e-10);
     let atol: f64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1e-12);
     let repeats: usize = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(2000);
     let do_map = args.get(3).map(|s| s != "nomap").unwrap_or(true);
