@@ -63,6 +63,8 @@ impl SolveReport {
 struct Monomials {
     alpha: [Vec<f64>; 4],
     cart: [Vec<f64>; 4],
+    /// x0''(t) in powers of t (not τ), m/s^(k+2): the simulator's hot path without divisions.
+    accel_in_t: Vec<f64>,
 }
 
 fn derivative(p: &[f64]) -> Vec<f64> {
@@ -135,9 +137,16 @@ impl Protocol {
             let (a1, c1) = (derivative(&a), derivative(&c0));
             let (a2, c2) = (derivative(&a1), derivative(&c1));
             let (a3, c3) = (derivative(&a2), derivative(&c2));
+            let tf = mv.tf();
+            let accel_in_t = c2
+                .iter()
+                .enumerate()
+                .map(|(k, c)| c / tf.powi(k as i32 + 2))
+                .collect();
             Monomials {
                 alpha: [a, a1, a2, a3],
                 cart: [c0, c1, c2, c3],
+                accel_in_t,
             }
         });
         Self {
@@ -273,10 +282,10 @@ impl CartMotion for Protocol {
         if t <= 0.0 || t >= tf {
             return 0.0;
         }
-        let tau = t / tf;
         match &self.fast {
-            Some(m) => horner(&m.cart[2], tau) / (tf * tf),
+            Some(m) => horner(&m.accel_in_t, t),
             None => {
+                let tau = t / tf;
                 let s = self.pendulum.sigma() * self.pendulum.omega2();
                 s * self.ansatz.eval(&self.coefficients, tau, 0)
                     - self.ansatz.eval(&self.coefficients, tau, 2) / (tf * tf)

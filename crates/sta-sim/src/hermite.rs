@@ -45,45 +45,52 @@ impl Quintic {
         (c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])))) / self.h
     }
 
-    /// `(t, |p(t)|)` at the largest |p| on the step: a scan, then golden-section refinement.
+    /// `(t, |p(t)|)` at the largest |p| on the step.
+    ///
+    /// An interior maximum of |p| is a root of p'; p' (a quartic) is sampled at five points and
+    /// a bracketed sign change is refined by bisection. Steps without one — almost all of them —
+    /// cost three evaluations of p'.
     pub fn max_abs(&self) -> (f64, f64) {
-        const N: usize = 12;
-        let (mut best_i, mut best) = (0, self.value(self.t0).abs());
+        const N: usize = 4;
+        let t1 = self.t0 + self.h;
+        let (a0, a1) = (self.value(self.t0).abs(), self.value(t1).abs());
+        let (mut best_t, mut best) = if a1 >= a0 { (t1, a1) } else { (self.t0, a0) };
+        let mut prev_t = self.t0;
+        let mut prev_r = self.rate(self.t0);
         for i in 1..=N {
-            let v = self.value(self.t0 + self.h * i as f64 / N as f64).abs();
-            if v > best {
-                best = v;
-                best_i = i;
-            }
-        }
-        if best_i == 0 || best_i == N {
-            return (self.t0 + self.h * best_i as f64 / N as f64, best);
-        }
-        let (mut a, mut b) = (
-            self.t0 + self.h * (best_i - 1) as f64 / N as f64,
-            self.t0 + self.h * (best_i + 1) as f64 / N as f64,
-        );
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let mut x1 = b - g * (b - a);
-        let mut x2 = a + g * (b - a);
-        let (mut f1, mut f2) = (self.value(x1).abs(), self.value(x2).abs());
-        for _ in 0..40 {
-            if f1 > f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - g * (b - a);
-                f1 = self.value(x1).abs();
+            let t = if i == N {
+                t1
             } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + g * (b - a);
-                f2 = self.value(x2).abs();
+                self.t0 + self.h * i as f64 / N as f64
+            };
+            let r = self.rate(t);
+            if r == 0.0 && i < N {
+                let v = self.value(t).abs();
+                if v > best {
+                    best = v;
+                    best_t = t;
+                }
+            } else if prev_r * r < 0.0 {
+                let (mut a, mut b, ra) = (prev_t, t, prev_r);
+                for _ in 0..48 {
+                    let m = 0.5 * (a + b);
+                    if self.rate(m) * ra > 0.0 {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                let tm = 0.5 * (a + b);
+                let v = self.value(tm).abs();
+                if v > best {
+                    best = v;
+                    best_t = tm;
+                }
             }
+            prev_t = t;
+            prev_r = r;
         }
-        let t = 0.5 * (a + b);
-        (t, self.value(t).abs().max(best))
+        (best_t, best)
     }
 
     /// The first `t` in the step where |p| reaches `level`, if it does (bisection).
@@ -141,5 +148,9 @@ mod tests {
         let (t, m) = q.max_abs();
         assert!((t - h / 2.0).abs() < 1e-6);
         assert!((m - 1.0).abs() < 2e-2); // interpolation error of one long step
+
+        // a monotone step: the larger end
+        let q = Quintic::new(0.0, 1.0, [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]);
+        assert_eq!(q.max_abs(), (1.0, 1.0));
     }
 }

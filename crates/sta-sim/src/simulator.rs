@@ -142,11 +142,11 @@ impl Simulator {
         plant: &Pendulum,
         initial: [f64; 2],
     ) -> Result<Outcome, SimError> {
-        let rhs = Exact {
+        let rhs = Exact::new(
             motion,
-            plant: *plant,
-            deviation: self.settings.formulation == Formulation::Deviation,
-        };
+            *plant,
+            self.settings.formulation == Formulation::Deviation,
+        );
         let mut run = Run::new(rhs, initial, None);
         let stats = self.integrate(&mut run, motion.duration())?;
         Ok(run.tracker.outcome(plant, stats))
@@ -164,11 +164,11 @@ impl Simulator {
         let grid: Vec<f64> = (0..samples.max(2))
             .map(|i| tf * i as f64 / (samples.max(2) - 1) as f64)
             .collect();
-        let rhs = Exact {
+        let rhs = Exact::new(
             motion,
-            plant: *plant,
-            deviation: self.settings.formulation == Formulation::Deviation,
-        };
+            *plant,
+            self.settings.formulation == Formulation::Deviation,
+        );
         let mut run = Run::new(rhs, [0.0, 0.0], Some(grid.clone()));
         let stats = self.integrate(&mut run, tf)?;
         let outcome = run.tracker.outcome(plant, stats);
@@ -283,6 +283,29 @@ struct Exact<'a, M: ?Sized> {
     motion: &'a M,
     plant: Pendulum,
     deviation: bool,
+    /// σ g/l and 1/l of the plant, so that the right-hand side has no division.
+    sg_over_l: f64,
+    inv_l: f64,
+}
+
+impl<'a, M: CartMotion + ?Sized> Exact<'a, M> {
+    fn new(motion: &'a M, plant: Pendulum, deviation: bool) -> Self {
+        let inv_l = 1.0 / plant.l();
+        Self {
+            motion,
+            plant,
+            deviation,
+            sg_over_l: plant.sigma() * plant.g() * inv_l,
+            inv_l,
+        }
+    }
+
+    /// (T1.1) with the precomputed constants.
+    #[inline]
+    fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        self.sg_over_l * s - accel * c * self.inv_l
+    }
 }
 
 impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
@@ -291,7 +314,7 @@ impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
     fn accel(&self, t: f64, u: f64, _du: f64) -> f64 {
         let a = self.motion.acceleration(t);
         if !self.deviation {
-            return self.plant.angular_acceleration(u, a);
+            return self.angular_acceleration(u, a);
         }
         // (T6.1): η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + a sin(θ_r + η/2)] + R(t),
         // R = (σ g sin θ_r − a cos θ_r)/l − θ_r'', exact differences that vanish with η.
@@ -299,7 +322,7 @@ impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
         let (g, l, sg) = (self.plant.g(), self.plant.l(), self.plant.sigma());
         let (sm, cm) = (tr + 0.5 * u).sin_cos();
         let diff = 2.0 * (0.5 * u).sin() / l * (sg * g * cm + a * sm);
-        diff + self.plant.angular_acceleration(tr, a) - tr2
+        diff + self.angular_acceleration(tr, a) - tr2
     }
 
     #[inline]
