@@ -10,7 +10,7 @@ use serde_json::json;
 use sta_sweep::{map, Grid, MapSettings};
 
 use crate::args::{Format, SimArgs, SystemArg};
-use crate::cmd_sweep::{opt_csv, opt_json, sweep_design, sweep_err, write_csv};
+use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{num, print_json};
@@ -80,7 +80,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             args.xtol
         )));
     }
-    let design = sweep_design(&args.choice.ansatz)?;
+    let design = args.choice.sweep_design()?;
     let total = (d.points() * l.points()) as u64;
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())

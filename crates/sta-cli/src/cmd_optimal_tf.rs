@@ -7,7 +7,7 @@ use serde_json::json;
 use sta_sweep::{optimal_tf, Case, TfSearch};
 
 use crate::args::{Format, ModelArgs, SimArgs};
-use crate::cmd_sweep::{opt_csv, opt_json, sweep_design, sweep_err, write_csv};
+use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{num, print_json, print_table};
@@ -56,7 +56,7 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let case = Case::new(pendulum, args.d)
         .map_err(sweep_err)?
         .with_plant(plant);
-    let design = sweep_design(&args.choice.ansatz)?;
+    let design = args.choice.sweep_design()?;
     let r = optimal_tf(&*design, &case, &search, &sim).map_err(sweep_err)?;
     let minima: Vec<_> = r
         .local_minima

@@ -6,8 +6,7 @@ use std::io::Write;
 
 use clap::Args;
 use serde_json::{json, Value};
-use sta_core::CartMotion;
-use sta_sweep::{named, sweep_tf, AnsatzDesign, Case, Design, Grid, SweepError, SweepPoint};
+use sta_sweep::{sweep_tf, Case, Design, Grid, SweepError, SweepPoint};
 
 use crate::args::{Format, ModelArgs, SimArgs};
 use crate::design::DesignChoice;
@@ -43,17 +42,7 @@ pub struct SweepArgs {
 /// The design to sweep, by name: any ansatz of `sta_core::bases` (linear design), or `exact`,
 /// `exact:BASIS` (exact-model design).
 pub fn sweep_design(name: &str) -> Result<Box<dyn Design>, CliError> {
-    if sta_exact::is_exact_name(name) {
-        sta_exact::parse_name(name).map_err(|e| CliError::Usage(e.to_string()))?;
-        let n = name.to_string();
-        Ok(Box::new(named(name, move |p, mv| {
-            sta_exact::ExactDesign::from_name(&n, p, mv)?
-                .solve()
-                .map(|x| Box::new(x) as Box<dyn CartMotion>)
-        })))
-    } else {
-        Ok(Box::new(AnsatzDesign::from_name(name).map_err(sweep_err)?))
-    }
+    DesignChoice::named(name).sweep_design()
 }
 
 /// A sweep error as a CLI error (bad ranges and values are usage errors, exit 2).
@@ -119,7 +108,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let case = Case::new(pendulum, args.d)
         .map_err(sweep_err)?
         .with_plant(plant);
-    let design = sweep_design(&args.choice.ansatz)?;
+    let design = args.choice.sweep_design()?;
     let pts = sweep_tf(&*design, &case, &grid.values(), &sim).map_err(sweep_err)?;
     match args.format {
         Format::Csv => write_csv(

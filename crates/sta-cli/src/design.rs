@@ -7,6 +7,7 @@ use serde_json::{json, Value};
 use sta_core::{CartMotion, Move, Pendulum, Protocol};
 use sta_exact::{ExactDesign, ExactProtocol};
 use sta_optim::{DesignRequest, Limits, Objective, OptimReport};
+use sta_sweep::{named, AnsatzDesign, Design};
 
 use crate::error::CliError;
 
@@ -125,7 +126,81 @@ impl Designed {
     }
 }
 
+impl Designed {
+    /// The design as an owned cart motion (for sweeps).
+    pub fn into_motion(self) -> Box<dyn CartMotion> {
+        match self {
+            Designed::Linear(p, _) => Box::new(p),
+            Designed::Exact(p) => p,
+        }
+    }
+}
+
 impl DesignChoice {
+    /// The plain design in ansatz `name`: no objective, no limit, not robust.
+    pub fn named(name: &str) -> Self {
+        Self {
+            ansatz: name.to_string(),
+            objective: None,
+            robust: false,
+            v_max: None,
+            a_max: None,
+            j_max: None,
+            x_min: None,
+            x_max: None,
+            theta_max: None,
+        }
+    }
+
+    /// The design method a sweep calls for every (pendulum, move): the cached closed-form
+    /// design when only an ansatz is named, otherwise this whole choice (objective, limits,
+    /// robust, exact) solved afresh for every point. The name is checked here, once.
+    pub fn sweep_design(&self) -> Result<Box<dyn Design>, CliError> {
+        if sta_exact::is_exact_name(&self.ansatz) {
+            sta_exact::parse_name(&self.ansatz)?;
+        } else if !self.optimised() {
+            return Ok(Box::new(
+                AnsatzDesign::from_name(&self.ansatz).map_err(crate::cmd_sweep::sweep_err)?,
+            ));
+        } else {
+            sta_core::bases::from_name(&self.ansatz)?;
+        }
+        self.check_structure()?;
+        let choice = self.clone();
+        let label = if self.robust {
+            format!("{} (robust)", self.ansatz)
+        } else {
+            self.ansatz.clone()
+        };
+        Ok(Box::new(named(label, move |p, mv| {
+            choice.design(p, mv).map(Designed::into_motion)
+        })))
+    }
+
+    /// Rejects, once and before a sweep, a choice that no point of it could satisfy whatever the
+    /// move: a basis without room for the robustness conditions, a malformed limit. Errors
+    /// that depend on the move (an infeasible limit at some tf) stay per point.
+    fn check_structure(&self) -> Result<(), CliError> {
+        let nominal = Pendulum::new(1.0)?.with_orientation(sta_core::Orientation::Inverted);
+        match self.design(nominal, Move::new(1.0, 3.0)?) {
+            Err(e @ CliError::Core(_))
+            | Err(e @ CliError::Usage(_))
+            | Err(
+                e @ CliError::Optim(
+                    sta_optim::OptimError::Core(_) | sta_optim::OptimError::InvalidLimit { .. },
+                ),
+            )
+            | Err(
+                e @ CliError::Exact(
+                    sta_exact::ExactError::NotEnoughFreedom { .. }
+                    | sta_exact::ExactError::InvalidOption { .. }
+                    | sta_exact::ExactError::InvalidName { .. },
+                ),
+            ) => Err(e),
+            _ => Ok(()),
+        }
+    }
+
     /// Whether any optimisation option (objective, limit, robust) was given.
     fn optimised(&self) -> bool {
         self.objective.is_some() || self.robust || self.limits() != Limits::none()

@@ -428,3 +428,39 @@ fn optimised_designs_and_their_errors() {
         f["identically_met"]
     );
 }
+
+#[test]
+fn sweeps_honour_the_whole_design_choice() {
+    // the objective reaches the sweep: peak-accel differs from the default accel-energy
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "sweep",
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf-min",
+            "6",
+            "--tf-max",
+            "6",
+            "--points",
+            "1",
+            "--ansatz",
+            "bernstein:16",
+            "--format",
+            "json",
+        ];
+        a.extend_from_slice(extra);
+        json(&a)["points"][0]["fictitious_angle_deg"]
+            .as_f64()
+            .unwrap()
+    };
+    let (energy, peak) = (run(&[]), run(&["--objective", "peak-accel"]));
+    assert!((energy - peak).abs() > 1e-6 * energy, "{energy} vs {peak}");
+    // a choice no point can satisfy is rejected up front
+    let out = sta(&[
+        "sweep", "--l", "10", "--d", "2", "--tf-min", "4", "--tf-max", "8", "--robust",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bernstein"));
+}
