@@ -75,12 +75,19 @@ impl CartFigures {
     pub fn measure(motion: &(impl CartMotion + ?Sized), points: usize) -> Self {
         let points = points.max(3);
         let tf = motion.duration();
+        // The end samples are taken just inside [0, tf]: a motion is at rest outside, and a
+        // design whose jerk (or acceleration) steps at the ends must report the one-sided value
+        // there, not a zero that would also bend the parabolic refinement of its neighbours.
+        let inside = tf * 1e-12;
         let states: Vec<CartState> = (0..points)
-            .map(|i| motion.cart(tf * i as f64 / (points - 1) as f64))
+            .map(|i| {
+                let t = tf * i as f64 / (points - 1) as f64;
+                motion.cart(t.clamp(inside, tf - inside))
+            })
             .collect();
         let peak =
             |f: &dyn Fn(&CartState) -> f64| refined_peak(&states.iter().map(f).collect::<Vec<_>>());
-        let last = states[points - 1];
+        let last = motion.cart(tf);
         let pos: Vec<f64> = states.iter().map(|s| s.position).collect();
         Self {
             peak_velocity: peak(&|s| s.velocity),

@@ -3,7 +3,7 @@
 use nalgebra::DVector;
 use proptest::prelude::*;
 use sta_core::quadrature::GaussLegendre;
-use sta_core::{bases, CartMotion, LinearDesign, Move, Orientation, Pendulum};
+use sta_core::{bases, CartFigures, CartMotion, LinearDesign, Move, Orientation, Pendulum};
 
 /// `d = 1`, `ω² tf² = 1`: the paper's normalisation of (T2.7).
 fn normalised(name: &str, orientation: Orientation) -> sta_core::Protocol {
@@ -175,4 +175,36 @@ proptest! {
         prop_assert!((end.position - d).abs() <= 1e-9 * (d.abs() + amax * tf * tf));
         prop_assert!(end.velocity == 0.0);
     }
+}
+
+#[test]
+fn cart_figures_report_the_one_sided_peaks_at_the_ends() {
+    // poly7's jerk steps from 0 to x0'''(0+) at the start: the peak must count that value,
+    // and the refinement must not overshoot the true maximum
+    let p = LinearDesign::new(
+        Pendulum::new(10.0).unwrap(),
+        Move::new(2.0, 6.0).unwrap(),
+        bases::Polynomial::paper(),
+    )
+    .solve()
+    .unwrap();
+    let f = CartFigures::measure(&p, CartFigures::DEFAULT_POINTS);
+    let dense = (1..200_000)
+        .map(|i| p.cart(6.0 * i as f64 / 200_000.0).jerk.abs())
+        .fold(0.0, f64::max);
+    assert!(
+        f.peak_jerk >= dense * (1.0 - 1e-9),
+        "{} vs {dense}",
+        f.peak_jerk
+    );
+    assert!(
+        f.peak_jerk <= dense * (1.0 + 1e-6),
+        "{} vs {dense}",
+        f.peak_jerk
+    );
+    let dense_a = (1..200_000)
+        .map(|i| p.cart(6.0 * i as f64 / 200_000.0).acceleration.abs())
+        .fold(0.0, f64::max);
+    assert!((f.peak_acceleration - dense_a).abs() <= 1e-6 * dense_a);
+    assert!((f.final_position - 2.0).abs() < 1e-12 && f.final_velocity == 0.0);
 }
