@@ -189,9 +189,10 @@ fn cart_figures_report_the_one_sided_peaks_at_the_ends() {
     .solve()
     .unwrap();
     let f = CartFigures::measure(&p, CartFigures::DEFAULT_POINTS);
+    let start = p.cart(1e-12).jerk.abs();
     let dense = (1..200_000)
         .map(|i| p.cart(6.0 * i as f64 / 200_000.0).jerk.abs())
-        .fold(0.0, f64::max);
+        .fold(start, f64::max);
     assert!(
         f.peak_jerk >= dense * (1.0 - 1e-9),
         "{} vs {dense}",
