@@ -18,6 +18,8 @@ use crate::error::CoreError;
 
 /// Row norm, relative to the condition's natural scale, under which a row is identically zero.
 const ZERO_ROW: f64 = 1e-11;
+/// Rows below this fraction of the largest are checked against their natural scale.
+const SMALL_ROW: f64 = 1e-6;
 /// Norm of the part of a unit row outside the span of the kept rows under which it is redundant.
 const DEPENDENT: f64 = 1e-11;
 /// Relative residual above which a dropped condition is inconsistent.
@@ -35,7 +37,6 @@ pub struct LinearSystem {
 impl LinearSystem {
     /// Assembles `A_ik = ℓ_i(φ_k)`, `b_i = target_i`.
     pub fn assemble(ansatz: &dyn Ansatz, conditions: &[Condition]) -> Self {
-        let natural = conditions.iter().map(|c| c.natural_scale(ansatz)).collect();
         let (m, n) = (conditions.len(), ansatz.len());
         let mut a = DMatrix::zeros(m, n);
         let mut row = vec![0.0; n];
@@ -45,6 +46,21 @@ impl LinearSystem {
                 a[(i, k)] = row[k];
             }
         }
+        // A row can only be one the ansatz meets identically if it is small; only those pay
+        // for the natural scale (a scan of the basis over [0, 1]). A large row is its own scale.
+        let norms: Vec<f64> = (0..m).map(|i| a.row(i).norm()).collect();
+        let largest = norms.iter().cloned().fold(0.0, f64::max);
+        let natural = conditions
+            .iter()
+            .zip(&norms)
+            .map(|(c, &norm)| {
+                if norm > SMALL_ROW * largest {
+                    norm
+                } else {
+                    c.natural_scale(ansatz)
+                }
+            })
+            .collect();
         let b = DVector::from_iterator(m, conditions.iter().map(|c| c.target));
         Self {
             a,
@@ -118,6 +134,22 @@ impl LinearSystem {
             scaled.row_mut(j).copy_from(&(self.a.row(i) / norms[i]));
             rhs[j] = self.b[i] / norms[i];
         }
+        if r == n && n > 0 {
+            if let Some((particular, pinv, condition_number)) = Self::solve_square(&scaled, &rhs) {
+                return Ok(Reduction {
+                    kept,
+                    identically_met,
+                    redundant,
+                    particular,
+                    null_space: DMatrix::zeros(n, 0),
+                    condition_number,
+                    n,
+                    scaled,
+                    scaled_rhs: rhs,
+                    pinv,
+                });
+            }
+        }
         // Square SVD (kept rows padded with zeros) so that V is complete and holds the null space.
         let mut square = DMatrix::zeros(n.max(r), n);
         square.view_mut((0, 0), (r, n)).copy_from(&scaled);
@@ -151,37 +183,6 @@ impl LinearSystem {
             let coef = u.column(j).dot(&padded_rhs) / sv[j];
             particular.axpy(coef, &v.column(j), 1.0);
         }
-        if r == n && n > 0 {
-            // Unique solution: re-solve with column equilibration, which the wide range of
-            // monomial end-derivative entries (k!/(k−j)!) needs, then refine.
-            let colscale: Vec<f64> = (0..n)
-                .map(|k| {
-                    let m = scaled.column(k).amax();
-                    if m > 0.0 {
-                        1.0 / m
-                    } else {
-                        1.0
-                    }
-                })
-                .collect();
-            let mut eq = scaled.clone();
-            for (k, s) in colscale.iter().enumerate() {
-                eq.column_mut(k).scale_mut(*s);
-            }
-            let lu = eq.clone().full_piv_lu();
-            if let Some(mut y) = lu.solve(&rhs) {
-                for _ in 0..2 {
-                    let res = &rhs - &eq * &y;
-                    if let Some(dy) = lu.solve(&res) {
-                        y += dy;
-                    }
-                }
-                let c = DVector::from_iterator(n, y.iter().zip(&colscale).map(|(a, s)| a * s));
-                if c.iter().all(|v| v.is_finite()) {
-                    particular = c;
-                }
-            }
-        }
         let mut null_space = DMatrix::zeros(n, null.len());
         for (c, &j) in null.iter().enumerate() {
             null_space.set_column(c, &v.column(j));
@@ -206,6 +207,74 @@ impl LinearSystem {
             pinv,
         })
     }
+}
+
+impl LinearSystem {
+    /// The unique solution of the kept rows: LU with full pivoting on the column-equilibrated
+    /// matrix (the monomial end-derivative entries k!/(k−j)! span many orders of magnitude),
+    /// two steps of iterative refinement (the exact design's integral conditions and the
+    /// e^{ω tf} amplification of the inverted case reward every last digit), the condition
+    /// number from the singular values alone. `None` when the matrix is numerically singular.
+    fn solve_square(
+        scaled: &DMatrix<f64>,
+        rhs: &DVector<f64>,
+    ) -> Option<(DVector<f64>, DMatrix<f64>, f64)> {
+        let n = scaled.ncols();
+        let colscale: Vec<f64> = (0..n)
+            .map(|k| {
+                let m = scaled.column(k).amax();
+                if m > 0.0 {
+                    1.0 / m
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let mut eq = scaled.clone();
+        for (k, s) in colscale.iter().enumerate() {
+            eq.column_mut(k).scale_mut(*s);
+        }
+        let lu = eq.clone().full_piv_lu();
+        let mut y = lu.solve(rhs)?;
+        for _ in 0..2 {
+            let res = rhs - &eq * &y;
+            y += lu.solve(&res)?;
+        }
+        let c = DVector::from_iterator(n, y.iter().zip(&colscale).map(|(a, s)| a * s));
+        if !c.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        // (scaled)⁻¹ = D (eq)⁻¹, for projections and the condition number
+        let mut pinv = lu.try_inverse()?;
+        for (k, s) in colscale.iter().enumerate() {
+            pinv.row_mut(k).scale_mut(*s);
+        }
+        let kappa = spectral_norm(scaled) * spectral_norm(&pinv);
+        kappa.is_finite().then_some((c, pinv, kappa))
+    }
+}
+
+/// `‖M‖₂ = σ_max(M)` by power iteration on `MᵀM` (to about 1e-6 relative, ample for a
+/// condition number; much cheaper than an SVD for the small square systems of unique designs).
+fn spectral_norm(m: &DMatrix<f64>) -> f64 {
+    let n = m.ncols();
+    // a start vector with no special structure, so it is not orthogonal to the top singular vector
+    let mut v = DVector::from_iterator(n, (0..n).map(|i| 1.0 + 0.1 * ((i * 7 + 3) % 11) as f64));
+    let mut sigma = 0.0;
+    for _ in 0..60 {
+        let w = m.tr_mul(&(m * &v));
+        let norm = w.norm();
+        if norm == 0.0 || !norm.is_finite() {
+            return norm;
+        }
+        let next = norm.sqrt() / v.norm().sqrt();
+        v = w / norm;
+        if (next - sigma).abs() <= 1e-7 * next {
+            return next;
+        }
+        sigma = next;
+    }
+    sigma
 }
 
 /// The result of [`LinearSystem::reduce`].
@@ -341,6 +410,29 @@ mod tests {
                 let phase = order as f64 * std::f64::consts::FRAC_PI_2;
                 *o = w.powi(order as i32) * (w * tau + phase).sin();
             }
+        }
+    }
+
+    #[test]
+    fn condition_number_of_a_unique_design_matches_the_svd() {
+        for n in [7, 9, 11, 15] {
+            let p = Pendulum::new(10.0).unwrap();
+            let design =
+                LinearDesign::new(p, Move::new(2.0, 6.0).unwrap(), Polynomial::new(n).unwrap());
+            let sys = design.system();
+            let red = sys.reduce().unwrap();
+            let mut scaled = sys.matrix().clone();
+            for i in 0..scaled.nrows() {
+                let norm = scaled.row(i).norm();
+                scaled.row_mut(i).scale_mut(1.0 / norm);
+            }
+            let sv = scaled.singular_values();
+            let svd_kappa = sv.max() / sv.min();
+            assert!(
+                ((red.condition_number - svd_kappa) / svd_kappa).abs() < 1e-5,
+                "poly:{n}: {} vs {svd_kappa}",
+                red.condition_number
+            );
         }
     }
 

@@ -7,7 +7,6 @@
 //! [`Polynomial::MAX_DEGREE`]: use a Bernstein or Legendre basis beyond it.
 
 use crate::ansatz::Ansatz;
-use crate::bases::monomial_derivative;
 use crate::condition::{Condition, Weight};
 use crate::error::CoreError;
 
@@ -80,8 +79,20 @@ impl Ansatz for Polynomial {
     }
 
     fn basis(&self, tau: f64, order: usize, out: &mut [f64]) {
-        for (k, o) in out.iter_mut().enumerate().take(self.len()) {
-            *o = monomial_derivative(k, order, tau);
+        // k!/(k−j)! τ^(k−j) with the power and the falling factorial carried from k − 1
+        let n = self.len();
+        out[..n.min(order)].iter_mut().for_each(|o| *o = 0.0);
+        if order >= n {
+            return;
+        }
+        let mut power = 1.0;
+        let mut factor = crate::bases::falling_factorial(order, order);
+        for k in order..n {
+            if k > order {
+                power *= tau;
+                factor = factor * k as f64 / (k - order) as f64;
+            }
+            out[k] = factor * power;
         }
     }
 
