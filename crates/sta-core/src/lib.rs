@@ -24,6 +24,7 @@
 pub mod ansatz;
 pub mod bases;
 pub mod builder;
+pub mod chebyshev;
 pub mod condition;
 pub mod design;
 pub mod error;

@@ -11,6 +11,7 @@ use std::sync::Arc;
 use serde::{Serialize, Serializer};
 
 use crate::ansatz::Ansatz;
+use crate::chebyshev::Chebyshev;
 use crate::kinematics::{CartQuantity, Kinematics};
 use crate::motion::{CartMotion, CartState};
 use crate::movement::Move;
@@ -94,6 +95,35 @@ pub fn cart_monomials(alpha: &[f64], stiffness: f64) -> Vec<f64> {
     p
 }
 
+/// Chebyshev series of the motion, for bases without a faithful monomial form.
+#[derive(Debug, Clone, PartialEq)]
+struct Series {
+    /// x0, x0', x0'', x0''' in SI units as functions of τ.
+    cart: [Chebyshev; 4],
+    /// α, α_τ, α_ττ in metres.
+    alpha: [Chebyshev; 3],
+}
+
+impl Series {
+    /// Fits x0''(τ) and α(τ); `None` when either series does not converge.
+    fn fit(kin: &Kinematics, ansatz: &dyn Ansatz, c: &[f64]) -> Option<Self> {
+        let (tf, s) = (kin.tf, kin.sigma * kin.omega2);
+        let acc = Chebyshev::fit(|t| s * ansatz.eval(c, t, 0) - ansatz.eval(c, t, 2) / (tf * tf))?;
+        // α and its derivatives are fitted each by itself: differentiating a series twice
+        // would cost up to N⁴ ulps at high degree
+        let alpha = Chebyshev::fit(|t| ansatz.eval(c, t, 0))?;
+        let a1 = Chebyshev::fit(|t| ansatz.eval(c, t, 1))?;
+        let a2 = Chebyshev::fit(|t| ansatz.eval(c, t, 2))?;
+        let vel = acc.integral();
+        let pos = vel.integral().scaled(tf * tf);
+        let jerk = acc.derivative().scaled(1.0 / tf);
+        Some(Self {
+            cart: [pos, vel.scaled(tf), acc, jerk],
+            alpha: [alpha, a1, a2],
+        })
+    }
+}
+
 /// A motion designed on the linear model: α = Σ c_k φ_k in some ansatz.
 #[derive(Clone)]
 pub struct Protocol {
@@ -103,6 +133,7 @@ pub struct Protocol {
     coefficients: Vec<f64>,
     report: SolveReport,
     fast: Option<Monomials>,
+    series: Option<Series>,
 }
 
 impl std::fmt::Debug for Protocol {
@@ -149,6 +180,10 @@ impl Protocol {
                 accel_in_t,
             }
         });
+        let series = match fast {
+            Some(_) => None,
+            None => Series::fit(&kin, &*ansatz, &coefficients),
+        };
         Self {
             pendulum,
             mv,
@@ -156,6 +191,7 @@ impl Protocol {
             coefficients,
             report,
             fast,
+            series,
         }
     }
 
@@ -201,8 +237,9 @@ impl Protocol {
 
     /// `d^order α/dτ^order` at τ ∈ [0, 1], m.
     pub fn alpha(&self, tau: f64, order: usize) -> f64 {
-        match &self.fast {
-            Some(m) if order < 4 => horner(&m.alpha[order], tau),
+        match (&self.fast, &self.series) {
+            (Some(m), _) if order < 4 => horner(&m.alpha[order], tau),
+            (None, Some(s)) if order < 3 => s.alpha[order].eval(tau),
             _ => self.ansatz.eval(&self.coefficients, tau, order),
         }
     }
@@ -251,14 +288,20 @@ impl CartMotion for Protocol {
             return at_rest(0.0);
         }
         let tau = (t / tf).min(1.0);
-        let state = match &self.fast {
-            Some(m) => CartState {
+        let state = match (&self.fast, &self.series) {
+            (Some(m), _) => CartState {
                 position: horner(&m.cart[0], tau),
                 velocity: horner(&m.cart[1], tau) / tf,
                 acceleration: horner(&m.cart[2], tau) / (tf * tf),
                 jerk: horner(&m.cart[3], tau) / (tf * tf * tf),
             },
-            None => {
+            (None, Some(s)) => CartState {
+                position: s.cart[0].eval(tau),
+                velocity: s.cart[1].eval(tau),
+                acceleration: s.cart[2].eval(tau),
+                jerk: s.cart[3].eval(tau),
+            },
+            (None, None) => {
                 let kin = self.kinematics();
                 let e = |q| kin.eval(&*self.ansatz, &self.coefficients, q, tau);
                 CartState {
@@ -282,9 +325,10 @@ impl CartMotion for Protocol {
         if t <= 0.0 || t >= tf {
             return 0.0;
         }
-        match &self.fast {
-            Some(m) => horner(&m.accel_in_t, t),
-            None => {
+        match (&self.fast, &self.series) {
+            (Some(m), _) => horner(&m.accel_in_t, t),
+            (None, Some(s)) => s.cart[2].eval(t / tf),
+            (None, None) => {
                 let tau = t / tf;
                 let s = self.pendulum.sigma() * self.pendulum.omega2();
                 s * self.ansatz.eval(&self.coefficients, tau, 0)

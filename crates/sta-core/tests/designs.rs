@@ -209,3 +209,57 @@ fn cart_figures_report_the_one_sided_peaks_at_the_ends() {
     assert!((f.peak_acceleration - dense_a).abs() <= 1e-6 * dense_a);
     assert!((f.final_position - 2.0).abs() < 1e-12 && f.final_velocity == 0.0);
 }
+
+#[test]
+fn series_evaluation_matches_the_basis() {
+    // bases without a monomial form are evaluated through Chebyshev series of x0'' and α
+    let p = Pendulum::new(10.0).unwrap();
+    let mv = Move::new(2.0, 6.0).unwrap();
+    for name in ["bernstein:20", "bernstein:40", "fourier:8", "fourier:30"] {
+        let protocol = LinearDesign::new(p, mv, bases::from_name(name).unwrap())
+            .solve()
+            .unwrap();
+        assert!(protocol.alpha_monomials().is_none());
+        let kin = protocol.kinematics();
+        let (a, c) = (protocol.ansatz(), protocol.coefficients());
+        let scale = |q| {
+            (0..=100)
+                .map(|i| kin.eval(&**a, c, q, i as f64 / 100.0).abs())
+                .fold(1e-12, f64::max)
+        };
+        for q in [
+            sta_core::CartQuantity::Position,
+            sta_core::CartQuantity::Velocity,
+            sta_core::CartQuantity::Acceleration,
+            sta_core::CartQuantity::Jerk,
+        ] {
+            let s = scale(q);
+            for i in 1..40 {
+                let tau = i as f64 / 40.0 + 0.0031;
+                let st = protocol.cart(tau * 6.0);
+                let got = match q {
+                    sta_core::CartQuantity::Position => st.position,
+                    sta_core::CartQuantity::Velocity => st.velocity,
+                    sta_core::CartQuantity::Acceleration => st.acceleration,
+                    sta_core::CartQuantity::Jerk => st.jerk,
+                };
+                let want = kin.eval(&**a, c, q, tau);
+                assert!(
+                    (got - want).abs() < 1e-10 * s,
+                    "{name} {q:?} τ = {tau}: {got} vs {want}"
+                );
+            }
+        }
+        for i in 1..20 {
+            let tau = i as f64 / 20.0;
+            for order in 0..3 {
+                let want = a.eval(c, tau, order);
+                assert!(
+                    (protocol.alpha(tau, order) - want).abs() < 1e-9 * (1.0 + want.abs()),
+                    "{name} α^({order})"
+                );
+            }
+        }
+        assert!((protocol.cart(6.0).position - 2.0).abs() < 1e-10, "{name}");
+    }
+}

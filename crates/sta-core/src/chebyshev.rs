@@ -1,0 +1,173 @@
+//! Chebyshev series on `τ ∈ [0, 1]`: interpolation at Chebyshev–Lobatto points with a size
+//! chosen by the decay of the coefficients, evaluation by Clenshaw's rule, exact
+//! differentiation and integration of the series.
+//!
+//! A protocol in a basis without a faithful monomial form (Bernstein, sine series, a user's
+//! basis) is turned once into such series for x0'' and α (`docs/theory.md` (T2.1)–(T2.3)):
+//! exact for polynomial bases (interpolation at more points than the degree reproduces the
+//! polynomial), spectrally accurate for smooth ones. Velocity and position are the integrals
+//! of the acceleration series, jerk its derivative, so the simulator's right-hand side costs a
+//! few dozen flops whatever the basis.
+
+/// A Chebyshev series on `τ ∈ [0, 1]` (variable `x = 2τ − 1`), full-weight `a_0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chebyshev {
+    coef: Vec<f64>,
+}
+
+impl Chebyshev {
+    /// Interpolates `f` at the `k + 1` Chebyshev–Lobatto points.
+    pub fn interpolate(f: impl Fn(f64) -> f64, k: usize) -> Self {
+        let k = k.max(1);
+        let kf = k as f64;
+        let vals: Vec<f64> = (0..=k)
+            .map(|j| f(0.5 * (1.0 + (std::f64::consts::PI * j as f64 / kf).cos())))
+            .collect();
+        let table: Vec<f64> = (0..2 * k)
+            .map(|m| (std::f64::consts::PI * m as f64 / kf).cos())
+            .collect();
+        let mut coef = vec![0.0; k + 1];
+        for (n, c) in coef.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for (j, v) in vals.iter().enumerate() {
+                let w = if j == 0 || j == k { 0.5 } else { 1.0 };
+                s += w * v * table[(j * n) % (2 * k)];
+            }
+            *c = 2.0 * s / kf;
+        }
+        coef[0] *= 0.5;
+        coef[k] *= 0.5;
+        Self { coef }
+    }
+
+    /// Interpolates `f` with 16, 32, … up to 512 intervals until the last coefficients are
+    /// below `1e-14` of the largest, or stay on a noise floor below `1e-10` for two doublings
+    /// (an `f` that is itself evaluated with cancellation, like high-degree monomials);
+    /// `None` if neither happens.
+    pub fn fit(f: impl Fn(f64) -> f64) -> Option<Self> {
+        let mut k = 16;
+        let mut floor = false;
+        while k <= 512 {
+            let s = Self::interpolate(&f, k);
+            let scale = s.coef.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if !scale.is_finite() {
+                return None;
+            }
+            let tail = s.coef[k - 3..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if scale == 0.0 || tail <= 1e-14 * scale {
+                return Some(s.chopped(1e-15 * scale));
+            }
+            let noisy = tail <= 1e-10 * scale;
+            if noisy && floor {
+                return Some(s.chopped(tail));
+            }
+            floor = noisy;
+            k *= 2;
+        }
+        None
+    }
+
+    fn chopped(mut self, below: f64) -> Self {
+        while self.coef.len() > 1 && self.coef.last().is_some_and(|v| v.abs() <= below) {
+            self.coef.pop();
+        }
+        self
+    }
+
+    /// The series times `k`.
+    pub fn scaled(mut self, k: f64) -> Self {
+        self.coef.iter_mut().for_each(|c| *c *= k);
+        self
+    }
+
+    /// Coefficients, lowest degree first.
+    pub fn coefficients(&self) -> &[f64] {
+        &self.coef
+    }
+
+    /// The value at `tau` (Clenshaw).
+    #[inline]
+    pub fn eval(&self, tau: f64) -> f64 {
+        let x = 2.0 * tau - 1.0;
+        let (mut b1, mut b2) = (0.0, 0.0);
+        for &a in self.coef.iter().skip(1).rev() {
+            let b = a + 2.0 * x * b1 - b2;
+            b2 = b1;
+            b1 = b;
+        }
+        self.coef[0] + x * b1 - b2
+    }
+
+    /// `d/dτ` of the series.
+    pub fn derivative(&self) -> Self {
+        let n = self.coef.len();
+        if n < 2 {
+            return Self { coef: vec![0.0] };
+        }
+        let mut d = vec![0.0; n + 1];
+        for k in (1..n).rev() {
+            d[k - 1] = d[k + 1] + 2.0 * k as f64 * self.coef[k];
+        }
+        d[0] *= 0.5;
+        d.truncate(n - 1);
+        // d/dτ = 2 d/dx
+        Self {
+            coef: d.into_iter().map(|v| 2.0 * v).collect(),
+        }
+    }
+
+    /// `∫₀^τ` of the series (zero at τ = 0).
+    pub fn integral(&self) -> Self {
+        let a = |k: usize| self.coef.get(k).copied().unwrap_or(0.0);
+        let n = self.coef.len();
+        let mut c = vec![0.0; n + 1];
+        c[1] = a(0) - a(2) / 2.0;
+        for (k, ck) in c.iter_mut().enumerate().skip(2) {
+            *ck = (a(k - 1) - a(k + 1)) / (2.0 * k as f64);
+        }
+        // value at x = −1 must vanish: T_k(−1) = (−1)^k
+        c[0] = -c
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, v)| if k % 2 == 0 { *v } else { -*v })
+            .sum::<f64>();
+        // dτ = dx/2
+        Self {
+            coef: c.into_iter().map(|v| 0.5 * v).collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reproduces_a_polynomial_and_its_calculus() {
+        let p = |t: f64| 3.0 - 2.0 * t + 5.0 * t.powi(4) - t.powi(9);
+        let s = Chebyshev::fit(p).expect("converges");
+        let d = s.derivative();
+        let i = s.integral();
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            assert!((s.eval(t) - p(t)).abs() < 1e-13);
+            let dp = -2.0 + 20.0 * t.powi(3) - 9.0 * t.powi(8);
+            assert!((d.eval(t) - dp).abs() < 1e-11);
+            let ip = 3.0 * t - t * t + t.powi(5) - t.powi(10) / 10.0;
+            assert!((i.eval(t) - ip).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn resolves_a_sine_series() {
+        let f = |t: f64| (12.0 * std::f64::consts::PI * t).sin();
+        let s = Chebyshev::fit(f).expect("converges");
+        for k in 0..=50 {
+            let t = k as f64 / 50.0 + 0.003;
+            let t = t.min(1.0);
+            assert!((s.eval(t) - f(t)).abs() < 1e-12);
+        }
+        assert!(Chebyshev::fit(|t: f64| if t < 0.5 { 0.0 } else { 1.0 }).is_none());
+    }
+}
