@@ -1,73 +1,104 @@
-//! Compares ansatz families and objectives on two moves, each row validated by the exact
-//! simulator: the paper's Fig. 3 case (l = 10 m, d = 2 m, tf = 6 s) and a harder one
-//! (d = 5 m). Prints a table per case and writes x0(t) and x0''(t) of every row as SVG and
-//! PNG (default `target/figures/compare_ansatz/`, or the directory given as first argument).
+//! Compares ansatz families, objectives and design methods on two moves, each row validated by
+//! the exact simulator: the paper's Fig. 3 case (l = 10 m, d = 2 m, tf = 6 s) and a harder one
+//! (d = 5 m). Linear designs (closed form, or optimised with Clarabel) and exact-model designs
+//! share one table. Prints a table per case and writes x0(t) and x0''(t) of every row as SVG
+//! and PNG (default `target/figures/compare_ansatz/`, or the directory given as first argument).
 //!
 //! `cargo run --release --example compare_ansatz [-- OUT_DIR]`
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use sta_core::{CartMotion, Move, Pendulum};
-use sta_optim::{DesignRequest, Limits, Objective, Solution};
+use sta_core::{CartFigures, CartMotion, Move, Pendulum};
+use sta_exact::ExactDesign;
+use sta_optim::{DesignRequest, Limits, Objective};
 use sta_plot::{LineChart, Panel, Series};
 use sta_sim::{SimSettings, Simulator};
 
+/// How a row's design is made.
+enum Method {
+    /// The linear design in a named ansatz, spare freedom on the least acceleration energy
+    /// (`sta_core::LinearDesign`).
+    Plain(Pendulum, Move, String),
+    /// A linear design by ansatz name, objective, limits (`sta_optim`).
+    Linear(DesignRequest),
+    /// An exact-model design (`sta_exact`).
+    Exact(ExactDesign),
+}
+
+impl Method {
+    fn solve(&self) -> Result<Box<dyn CartMotion>, String> {
+        match self {
+            Method::Plain(p, m, name) => sta_core::bases::from_name(name)
+                .and_then(|a| sta_core::LinearDesign::new(*p, *m, a).solve())
+                .map(|p| Box::new(p) as Box<dyn CartMotion>)
+                .map_err(|e| e.to_string()),
+            Method::Linear(r) => r
+                .solve()
+                .map(|s| Box::new(s.protocol) as Box<dyn CartMotion>)
+                .map_err(|e| e.to_string()),
+            Method::Exact(e) => e
+                .solve()
+                .map(|p| Box::new(p) as Box<dyn CartMotion>)
+                .map_err(|e| e.to_string()),
+        }
+    }
+}
+
 struct Row {
     label: String,
-    request: DesignRequest,
+    request: Method,
 }
 
 fn rows(p: Pendulum, m: Move) -> Vec<Row> {
     let d = m.d();
     let req = |a: &str| DesignRequest::new(p, m, a);
+    let plain = |label: &str| Row {
+        label: label.into(),
+        request: Method::Plain(p, m, label.split(' ').next().unwrap_or(label).to_string()),
+    };
+    let lin = |label: &str, r: DesignRequest| Row {
+        label: label.into(),
+        request: Method::Linear(r),
+    };
     let track = Limits::none().with_track(-0.13 * d, 1.13 * d);
     vec![
-        Row {
-            label: "poly7 (paper)".into(),
-            request: req("poly7"),
-        },
-        Row {
-            label: "poly:9".into(),
-            request: req("poly:9"),
-        },
-        Row {
-            label: "poly:11".into(),
-            request: req("poly:11"),
-        },
-        Row {
-            label: "fourier:8 accel-energy".into(),
-            request: req("fourier:8"),
-        },
-        Row {
-            label: "bernstein:20 accel-energy".into(),
-            request: req("bernstein:20"),
-        },
-        Row {
-            label: "bernstein:20 peak-accel".into(),
-            request: req("bernstein:20").with_objective(Objective::PeakAcceleration),
-        },
-        Row {
-            label: format!(
+        plain("poly7 (paper)"),
+        plain("poly:9"),
+        plain("poly:11"),
+        plain("fourier:8 accel-energy"),
+        plain("bernstein:20 accel-energy"),
+        lin(
+            "bernstein:20 peak-accel",
+            req("bernstein:20").with_objective(Objective::PeakAcceleration),
+        ),
+        lin(
+            &format!(
                 "bernstein:20 peak-accel, track [{:.2}, {:.2}]",
                 -0.13 * d,
                 1.13 * d
             ),
-            request: req("bernstein:20")
+            req("bernstein:20")
                 .with_objective(Objective::PeakAcceleration)
                 .with_limits(track),
+        ),
+        lin(
+            "bernstein:20 accel-energy robust",
+            req("bernstein:20").with_robust(true),
+        ),
+        Row {
+            label: "exact (θ in poly7)".into(),
+            request: Method::Exact(ExactDesign::new(p, m)),
         },
         Row {
-            label: "bernstein:20 peak-accel robust".into(),
-            request: req("bernstein:20")
-                .with_objective(Objective::PeakAcceleration)
-                .with_robust(true),
+            label: "exact robust (θ in poly:9)".into(),
+            request: Method::Exact(ExactDesign::new(p, m).robust(true)),
         },
     ]
 }
 
 /// Θ in degrees as a table cell: the pendulum may fall, or leave the measure's range.
-fn theta_cell(sim: &Simulator, protocol: &sta_core::Protocol, plant: &Pendulum) -> String {
+fn theta_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &Pendulum) -> String {
     match sim.simulate(protocol, plant) {
         Ok(out) if out.fell_at.is_some() => "fell".into(),
         Ok(out) => match out.fictitious_angle_deg() {
@@ -93,7 +124,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             mv.tf()
         );
         println!(
-            "| design | peak |v| m/s | peak |a| m/s² | peak |jerk| m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | design ms |"
+            "| design | peak |v| m/s | peak |a| m/s² | peak |jerk| m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | design time |"
         );
         println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
         let (mut pos, mut acc) = (
@@ -102,29 +133,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         for row in rows(pendulum, mv) {
             let start = Instant::now();
-            let sol: Solution = match row.request.solve() {
-                Ok(s) => s,
+            let p = match row.request.solve() {
+                Ok(p) => p,
                 Err(e) => {
                     println!("| {} | design failed: {e} |", row.label);
                     continue;
                 }
             };
-            let ms = start.elapsed().as_secs_f64() * 1e3;
-            let p = &sol.protocol;
+            // design time: the median of repeated solves for the fast designs
+            let mut times = vec![start.elapsed().as_secs_f64()];
+            while times.iter().sum::<f64>() < 0.05 && times.len() < 200 {
+                let t0 = Instant::now();
+                let _ = row.request.solve();
+                times.push(t0.elapsed().as_secs_f64());
+            }
+            times.sort_by(f64::total_cmp);
+            let ms = times[times.len() / 2] * 1e3;
             // validation: the cart ends at d, at rest, and the exact model is simulated
             let end = p.cart(mv.tf());
             assert!((end.position - d).abs() < 1e-8 && end.velocity == 0.0);
-            let f = &sol.report.peaks;
-            let mut cells = vec![theta_cell(&sim, p, &pendulum)];
+            let f = CartFigures::measure(&*p, 20_001);
+            let mut cells = vec![theta_cell(&sim, &*p, &pendulum)];
             for rel in [0.95, 0.99, 1.01, 1.05] {
                 cells.push(theta_cell(
                     &sim,
-                    p,
+                    &*p,
                     &pendulum.with_length(pendulum.l() * rel)?,
                 ));
             }
             println!(
-                "| {} | {:.4} | {:.4} | {:.3} | [{:.3}, {:.3}] | {} | {ms:.2} |",
+                "| {} | {:.4} | {:.4} | {:.3} | [{:.3}, {:.3}] | {} | {} |",
                 row.label,
                 f.peak_velocity,
                 f.peak_acceleration,
@@ -132,11 +170,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 f.min_position,
                 f.max_position,
                 cells.join(" | "),
+                if ms < 0.1 {
+                    format!("{:.1} µs", ms * 1e3)
+                } else {
+                    format!("{ms:.2} ms")
+                },
             );
-            let samples = p.sample(601);
-            let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
-            let x: Vec<f64> = samples.iter().map(|s| s.cart.position).collect();
-            let a: Vec<f64> = samples.iter().map(|s| s.cart.acceleration).collect();
+            let samples: Vec<(f64, sta_core::CartState)> = (0..601)
+                .map(|i| mv.tf() * i as f64 / 600.0)
+                .map(|t| (t, p.cart(t)))
+                .collect();
+            let t: Vec<f64> = samples.iter().map(|s| s.0).collect();
+            let x: Vec<f64> = samples.iter().map(|s| s.1.position).collect();
+            let a: Vec<f64> = samples.iter().map(|s| s.1.acceleration).collect();
             pos = pos.with(Series::from_xy(row.label.clone(), &t, &x));
             acc = acc.with(Series::from_xy(row.label.clone(), &t, &a));
         }
