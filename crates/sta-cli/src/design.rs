@@ -56,7 +56,7 @@ pub struct DesignChoice {
 /// A design, whatever method made it.
 pub enum Designed {
     /// A linear invariant-based design, with the optimiser's report when it ran.
-    Linear(Protocol, Option<Box<OptimReport>>),
+    Linear(Box<Protocol>, Option<Box<OptimReport>>),
     /// An exact-model design.
     Exact(Box<ExactProtocol>),
 }
@@ -65,7 +65,7 @@ impl Designed {
     /// The cart motion to simulate.
     pub fn motion(&self) -> &dyn CartMotion {
         match self {
-            Designed::Linear(p, _) => p,
+            Designed::Linear(p, _) => p.as_ref(),
             Designed::Exact(p) => p.as_ref(),
         }
     }
@@ -130,7 +130,7 @@ impl Designed {
     /// The design as an owned cart motion (for sweeps).
     pub fn into_motion(self) -> Box<dyn CartMotion> {
         match self {
-            Designed::Linear(p, _) => Box::new(p),
+            Designed::Linear(p, _) => p,
             Designed::Exact(p) => p,
         }
     }
@@ -246,10 +246,8 @@ impl DesignChoice {
         }
         if !self.optimised() {
             let ansatz = sta_core::bases::from_name(&self.ansatz)?;
-            return Ok(Designed::Linear(
-                sta_core::LinearDesign::new(pendulum, mv, ansatz).solve()?,
-                None,
-            ));
+            let protocol = sta_core::LinearDesign::new(pendulum, mv, ansatz).solve()?;
+            return Ok(Designed::Linear(Box::new(protocol), None));
         }
         let mut req = DesignRequest::new(pendulum, mv, self.ansatz.clone())
             .with_limits(self.limits())
@@ -261,7 +259,10 @@ impl DesignChoice {
             });
         }
         let sol = req.solve()?;
-        Ok(Designed::Linear(sol.protocol, Some(Box::new(sol.report))))
+        Ok(Designed::Linear(
+            Box::new(sol.protocol),
+            Some(Box::new(sol.report)),
+        ))
     }
 
     /// The `params` entries of the choice.

@@ -87,12 +87,12 @@ impl Ansatz for Polynomial {
         }
         let mut power = 1.0;
         let mut factor = crate::bases::falling_factorial(order, order);
-        for k in order..n {
+        for (k, o) in out.iter_mut().enumerate().take(n).skip(order) {
             if k > order {
                 power *= tau;
                 factor = factor * k as f64 / (k - order) as f64;
             }
-            out[k] = factor * power;
+            *o = factor * power;
         }
     }
 
