@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""High-accuracy reference values for the paper's cart-pole protocol (SPEC.md sections 1-3).
+"""High-accuracy reference values for the paper's cart-pole protocol (docs/theory.md §1–§3).
 
 Independent of the Rust code. For every case it simulates the exact pendulum driven by the
 paper's degree-7 cart trajectory, starting at rest, and reports the fictitious angle Theta,
@@ -10,7 +10,7 @@ Two independent integrations:
       recursive Taylor coefficients of sin/cos, exact polynomial forcing), formulated in t;
       run twice (n and 2n steps) to estimate its own error;
   (b) check: scipy solve_ivp DOP853, rtol = 1e-13, atol = 1e-15, formulated in tau = t/tf
-      with the a1/a2 coefficients written out literally as in SPEC.md section 2.
+      with the a1/a2 coefficients written out literally as in docs/theory.md (T3.3).
 The linear model is solved in closed form in mpmath (polynomial particular solution plus
 cosh/sinh or cos/sin) and checked with DOP853.
 
@@ -340,7 +340,7 @@ def mp_linear(pr):
 
 
 # ---------------------------------------------------------------------------------------
-# (b) scipy DOP853 in tau, coefficients written out literally (SPEC.md section 2)
+# (b) scipy DOP853 in tau, coefficients written out literally (docs/theory.md (T3.3))
 # ---------------------------------------------------------------------------------------
 
 A1_LIT = np.array([5040., -17640., 22680., -12600., 2520., 0., 0., 0.])          # a1, highest first
@@ -542,7 +542,7 @@ def main():
                    "the |theta|=pi/2 crossing located on the Taylor polynomials by safeguarded Newton), "
                    "exact model in t with the forcing x0''(t) derived in exact rational arithmetic; "
                    "linear model in closed form (polynomial particular solution + cosh/sinh or cos/sin) "
-                   "in mpmath. check: scipy solve_ivp DOP853 in tau=t/tf with the SPEC a1/a2 "
+                   "in mpmath. check: scipy solve_ivp DOP853 in tau=t/tf with the a1/a2 "
                    "coefficients written out literally, dense output + bounded Brent for max|theta|, "
                    "terminal events at |theta|=pi/2. second check (cases that do not fall): "
                    "mpmath.odefun at dps=25 to tf. Parameters are the decimal values as written "
