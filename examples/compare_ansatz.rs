@@ -124,7 +124,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             mv.tf()
         );
         println!(
-            "| design | peak |v| m/s | peak |a| m/s² | peak |jerk| m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | design time |"
+            "| design | peak speed m/s | peak accel. m/s² | peak jerk m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | design time |"
         );
         println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
         let (mut pos, mut acc) = (

@@ -18,7 +18,12 @@ use crate::error::CliError;
 
 /// Inverse-engineered feedforward moves for cart-pole systems (shortcuts to adiabaticity).
 #[derive(Debug, Parser)]
-#[command(name = "sta", version, about, long_about = None)]
+#[command(
+    name = "sta",
+    version,
+    about = "Inverse-engineered feedforward moves for cart-pole systems (shortcuts to adiabaticity)",
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
