@@ -12,6 +12,12 @@
 //! - least peak acceleration (T4.5): `min s` with `−s ≤ x0''(τ_i) ≤ s` on the grid, an LP;
 //! - limits (T4.6): two inequalities per grid point and limit.
 //!
+//! Each problem is solved by cutting planes (`OptimSettings::coarse_start`, on by default):
+//! first on every 8th constraint-grid point, then with the grid points its solution breaks
+//! added, until it breaks none. A reduced problem is a relaxation of the full one, so a
+//! solution of it that meets the whole grid is the full grid's optimum (to solver
+//! tolerance); Clarabel sees about 150 rows instead of 1000 for the least-peak LP.
+//!
 //! After each solve the cart is measured on the check grid; points where a limit is broken
 //! join the constraint grid and the problem is solved again (an exchange method), so a
 //! returned design meets every limit on the check grid. Infeasible limits are named by
@@ -83,7 +89,11 @@ pub struct SolverSummary {
     pub iterations: u32,
     /// Solves done (1 + refinement rounds).
     pub solves: usize,
-    /// Constraint rows of the last solve.
+    /// Clarabel solves in all: the cutting-plane rounds of every solve (and any retry with
+    /// iterative refinement).
+    pub lp_solves: usize,
+    /// Constraint rows of the last Clarabel solve (with `coarse_start`, the rows of the last
+    /// cutting-plane round, a subset of the constraint grid's).
     pub rows: usize,
     /// Variables of the last solve.
     pub variables: usize,
@@ -223,6 +233,7 @@ impl OptimisedDesign {
                 let ctx = Context::new(&design, &kin, &*ansatz, &red, &q, &self.settings);
                 let mut extra = Extra::default();
                 let mut solves = 0;
+                let mut lp_solves = 0;
                 loop {
                     solves += 1;
                     let out = match ctx.solve(&self.limits, Some(objective), &extra)? {
@@ -231,6 +242,7 @@ impl OptimisedDesign {
                             return Err(self.diagnose(&ctx, &extra, &design)?);
                         }
                     };
+                    lp_solves += out.lp_solves;
                     if out.status == SolverStatus::AlmostSolved {
                         if !self.settings.accept_almost_solved {
                             return Err(OptimError::Solver {
@@ -243,12 +255,13 @@ impl OptimisedDesign {
                     }
                     let c = red.project(&ctx.coefficients(&out.y));
                     let samples = self.sample(&kin, &*ansatz, c.as_slice());
-                    let added = self.exchange(&design, &samples, &mut extra);
+                    let added = self.exchange(&ctx, &design, &samples, &mut extra);
                     if added == 0 || solves > self.settings.refinements {
                         let summary = SolverSummary {
                             status: format!("{:?}", out.status),
                             iterations: out.iterations,
                             solves,
+                            lp_solves,
                             rows: out.rows,
                             variables: out.variables,
                         };
@@ -372,23 +385,41 @@ impl OptimisedDesign {
     /// Adds the check-grid local maxima that break a limit (beyond half the margin) to the
     /// constraint grid; returns how many were added.
     ///
-    /// Where a point added earlier (within half a check-grid step) did not cure the
-    /// violation — a limit active over an interval, bulging between grid points — that
-    /// limit's margin grows to 1.5 times the bulge.
-    fn exchange(&self, design: &LinearDesign, samples: &Samples, extra: &mut Extra) -> usize {
+    /// The margin is the one the problem imposes at that point: a fraction of the bound, and
+    /// for a track limit a fraction of the room the position row has there (it shrinks
+    /// towards the fixed ends). Where a point added earlier (within half a check-grid step)
+    /// did not cure the violation — a limit active over an interval, bulging between grid
+    /// points — that limit's margin grows to 1.5 times the bulge.
+    fn exchange(
+        &self,
+        ctx: &Context<'_>,
+        design: &LinearDesign,
+        samples: &Samples,
+        extra: &mut Extra,
+    ) -> usize {
         let step = 1.0 / (self.settings.fine_points() - 1) as f64;
         let mut added = 0;
         for (kind, v, b, s) in self.limit_series(design, samples) {
             let m = extra.margin(kind, self.settings.limit_margin);
-            let threshold = b - 0.5 * m * s;
+            let track = matches!(kind, LimitKind::XMin | LimitKind::XMax);
             let mut bulge: f64 = 0.0;
             let list = extra.points.entry(kind).or_default();
             for (t, x) in local_peaks(&v, &samples.taus) {
-                if x <= threshold {
+                // anything but a peak close to the bound is cleared without a row evaluation
+                if x <= b - 0.5 * m * s {
+                    continue;
+                }
+                // (rounding is allowed for, as in the final check: the ends are fixed)
+                let room = if track {
+                    ctx.position_room(t, s).max(1e-9 * s)
+                } else {
+                    s
+                };
+                if x <= b - 0.5 * m * room + 1e-12 * s {
                     continue;
                 }
                 if list.iter().any(|&u| (u - t).abs() < 0.5 * step) {
-                    bulge = bulge.max((x - (b - m * s)) / s);
+                    bulge = bulge.max((x - (b - m * room)) / room);
                 }
                 // the peak and a half check-grid step either side pin a sharp peak at once
                 for u in [t, t - 0.5 * step, t + 0.5 * step] {
@@ -675,12 +706,55 @@ struct Solved {
     peak: Option<f64>,
     rows: usize,
     variables: usize,
+    /// Clarabel solves behind this one (the cutting-plane rounds, with retries).
+    lp_solves: usize,
 }
 
 enum Outcome {
     Solved(Solved),
     Infeasible,
 }
+
+/// Every inequality row of one problem, dense and scaled: `G_f y (− s) ≤ h` with
+/// `y = (z / c_ref, s)`. Rows come in families (one quantity and sign); a family holds its
+/// constraint-grid points in order, then its extra points.
+struct Rows {
+    free: usize,
+    /// Row-major, `len × free`: the free-coordinate part of each row.
+    g: Vec<f64>,
+    /// Whether a row carries `− s` (the epigraph rows).
+    with_s: Vec<bool>,
+    h: Vec<f64>,
+    /// `(first row, grid points, extra points)` of each family.
+    families: Vec<(usize, usize, usize)>,
+}
+
+impl Rows {
+    fn len(&self) -> usize {
+        self.h.len()
+    }
+
+    fn row(&self, i: usize) -> &[f64] {
+        &self.g[i * self.free..(i + 1) * self.free]
+    }
+
+    /// `G_i y (− s) − h_i`: how far row `i` is broken at `y` (≤ 0 when met).
+    fn excess(&self, i: usize, y: &[f64]) -> f64 {
+        let mut v: f64 = self.row(i).iter().zip(y).map(|(a, b)| a * b).sum();
+        if self.with_s[i] {
+            v -= y[self.free];
+        }
+        v - self.h[i]
+    }
+}
+
+/// The cutting-plane start: every `COARSE_STRIDE`-th constraint-grid point, and the last.
+const COARSE_STRIDE: usize = 8;
+/// Cutting-plane rounds after which the full problem is solved instead.
+const COARSE_ROUNDS: usize = 40;
+/// A limit row whose norm is below this fraction of its family's largest is left out of the
+/// cutting-plane start.
+const SMALL_ROW: f64 = 0.1;
 
 /// Everything the Clarabel problems of one design share: scalings, the grid, the rows.
 struct Context<'a> {
@@ -694,6 +768,9 @@ struct Context<'a> {
     grid: Vec<f64>,
     c_ref: f64,
     rows: std::cell::RefCell<BTreeMap<Quantity, Block>>,
+    /// The final working set of the last solve with an objective, as `(family, point)`: the
+    /// next exchange round starts from it.
+    warm: std::cell::RefCell<Vec<(usize, usize)>>,
 }
 
 impl<'a> Context<'a> {
@@ -719,6 +796,7 @@ impl<'a> Context<'a> {
             grid,
             c_ref: if cmax > 0.0 { cmax } else { 1.0 },
             rows: Default::default(),
+            warm: Default::default(),
         }
     }
 
@@ -762,69 +840,57 @@ impl<'a> Context<'a> {
         out
     }
 
+    /// How far a row `r` (in the free coordinates) can move its quantity, capped at `scale`:
+    /// a track limit's margin shrinks with it, as the ends are fixed at 0 and d.
+    fn room(&self, r: impl Iterator<Item = f64>, scale: f64) -> f64 {
+        (r.map(|v| v * v).sum::<f64>().sqrt() * self.c_ref).min(scale)
+    }
+
+    /// [`Self::room`] of the cart-position row at `tau`.
+    fn position_room(&self, tau: f64, scale: f64) -> f64 {
+        let (rz, _) = self.rows_at(Quantity::Cart(0), &[tau]);
+        self.room(rz.row(0).iter().copied(), scale)
+    }
+
     fn coefficients(&self, y: &[f64]) -> DVector<f64> {
         let free = self.red.free();
         let z = DVector::from_iterator(free, y.iter().take(free).map(|v| v * self.c_ref));
         &self.red.particular + &self.red.null_space * z
     }
 
-    /// Solves one problem: `objective` (`None`: feasibility only) under `limits`; when
-    /// Clarabel stalls without iterative refinement, once more with it.
-    fn solve(
-        &self,
-        limits: &Limits,
-        objective: Option<Objective>,
-        extra: &Extra,
-    ) -> Result<Outcome, OptimError> {
-        match self.solve_once(limits, objective, extra, self.settings.iterative_refinement) {
-            Err(OptimError::Solver { .. }) if !self.settings.iterative_refinement => {
-                self.solve_once(limits, objective, extra, true)
-            }
-            other => other,
-        }
-    }
-
-    fn solve_once(
-        &self,
-        limits: &Limits,
-        objective: Option<Objective>,
-        extra: &Extra,
-        refine: bool,
-    ) -> Result<Outcome, OptimError> {
+    /// The inequality rows of `objective` (`None`: feasibility only) under `limits`, and the
+    /// acceleration scale of the epigraph variable.
+    fn inequalities(&self, limits: &Limits, peak: bool, extra: &Extra) -> (Rows, f64) {
         let free = self.red.free();
-        let peak = objective == Some(Objective::PeakAcceleration);
-        let nv = free + usize::from(peak);
-        let (mut ri, mut ci, mut vals, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let mut m = 0usize;
+        let mut rows = Rows {
+            free,
+            g: Vec::new(),
+            with_s: Vec::new(),
+            h: Vec::new(),
+            families: Vec::new(),
+        };
         // one inequality `sign · (r·z)/scale (− s) ≤ rhs(offset, room)` per row of each
-        // block, `room = min(scale, |r|·c_ref)` being how far the row can move the quantity
+        // block, `room` being how far the row can move the quantity
         let mut push = |blocks: &[Block],
                         sign: f64,
                         scale: f64,
                         rhs: &dyn Fn(f64, f64) -> f64,
                         with_s: bool| {
+            let first = rows.h.len();
             for blk in blocks {
                 let (rz, off) = (&blk.0, &blk.1);
                 for i in 0..rz.nrows() {
                     let row = rz.row(i);
-                    let big = row.amax();
-                    let room = (row.norm() * self.c_ref).min(scale);
-                    for (j, v) in row.iter().enumerate() {
-                        if v.abs() > 1e-14 * big && *v != 0.0 {
-                            ri.push(m);
-                            ci.push(j);
-                            vals.push(sign * v * self.c_ref / scale);
-                        }
-                    }
-                    if with_s {
-                        ri.push(m);
-                        ci.push(free);
-                        vals.push(-1.0);
-                    }
-                    b.push(rhs(off[i], room) / scale);
-                    m += 1;
+                    let room = self.room(row.iter().copied(), scale);
+                    rows.g
+                        .extend(row.iter().map(|v| sign * v * self.c_ref / scale));
+                    rows.with_s.push(with_s);
+                    rows.h.push(rhs(off[i], room) / scale);
                 }
             }
+            let grid = blocks[0].0.nrows();
+            rows.families
+                .push((first, grid, rows.h.len() - first - grid));
         };
         let no_extra = Vec::new();
         let extra_of = |k: LimitKind| extra.points.get(&k).unwrap_or(&no_extra);
@@ -873,8 +939,120 @@ impl<'a> Context<'a> {
                 }
             }
         }
-        // objective
-        let (p, qv) = match objective {
+        (rows, a_ref)
+    }
+
+    /// Solves one problem: `objective` (`None`: feasibility only) under `limits`.
+    ///
+    /// With `coarse_start` (the default) this is a cutting-plane method: the problem is first
+    /// solved on a subset of its rows — every [`COARSE_STRIDE`]-th constraint-grid point, the
+    /// last, every extra point, and the working set the previous exchange round ended with —
+    /// then the rows the solution breaks (beyond the solver tolerance; the worst of each run
+    /// of neighbouring grid points, and every broken extra point) join, and it is solved
+    /// again, until no row of the constraint grid is broken. Each reduced problem is a
+    /// relaxation of the full one (the same objective under a subset of its constraints), so
+    /// its optimum is never worse; a solution of it that meets every row is feasible for the
+    /// full problem and hence optimal for it too: the method returns the full problem's
+    /// optimum, to solver tolerance. A reduced problem that is infeasible proves the full
+    /// one infeasible.
+    fn solve(
+        &self,
+        limits: &Limits,
+        objective: Option<Objective>,
+        extra: &Extra,
+    ) -> Result<Outcome, OptimError> {
+        let free = self.red.free();
+        let peak = objective == Some(Objective::PeakAcceleration);
+        let nv = free + usize::from(peak);
+        let (rows, a_ref) = self.inequalities(limits, peak, extra);
+        let m = rows.len();
+        if m == 0 {
+            // nothing to bound (feasibility of no limits): trivially feasible
+            return Ok(Outcome::Solved(Solved {
+                y: vec![0.0; nv],
+                status: SolverStatus::Solved,
+                iterations: 0,
+                peak: None,
+                rows: 0,
+                variables: nv,
+                lp_solves: 0,
+            }));
+        }
+        let (p, qv) = self.objective_terms(objective, nv);
+        let mut active = vec![!self.settings.coarse_start; m];
+        for &(first, grid, extras) in &rows.families {
+            // a limit row far smaller than its family's largest (a position or velocity
+            // near the fixed ends) can hardly be active, and as a near-zero row with a wide
+            // slack it doubles Clarabel's iterations (the track-limit case took 25 instead
+            // of 13): it starts outside and joins only if broken
+            let norm = |j: usize| rows.row(first + j).iter().map(|v| v * v).sum::<f64>();
+            let big = (0..grid).map(norm).fold(0.0f64, f64::max);
+            for j in (0..grid).step_by(COARSE_STRIDE).chain([grid - 1]) {
+                if rows.with_s[first + j] || norm(j) >= SMALL_ROW * SMALL_ROW * big {
+                    active[first + j] = true;
+                }
+            }
+            active[first + grid..first + grid + extras].fill(true);
+        }
+        if objective.is_some() {
+            for &(f, j) in self.warm.borrow().iter() {
+                if let Some(&(first, grid, extras)) = rows.families.get(f) {
+                    if j < grid + extras {
+                        active[first + j] = true;
+                    }
+                }
+            }
+        }
+        let tol = self.settings.tolerance;
+        let mut lp_solves = 0;
+        let mut round = 0;
+        loop {
+            round += 1;
+            if round > COARSE_ROUNDS {
+                active.fill(true);
+            }
+            let subset: Vec<usize> = (0..m).filter(|&i| active[i]).collect();
+            let (outcome, solves) = self.solve_rows(&rows, &subset, &p, &qv, nv, peak, a_ref)?;
+            lp_solves += solves;
+            let mut out = match outcome {
+                Outcome::Solved(s) => s,
+                // a relaxation of the full problem is infeasible: so is the full problem
+                Outcome::Infeasible => return Ok(Outcome::Infeasible),
+            };
+            let broken = if subset.len() == m {
+                Vec::new()
+            } else {
+                broken_rows(&rows, &active, &out.y, tol)
+            };
+            if broken.is_empty() {
+                if objective.is_some() {
+                    let mut warm = self.warm.borrow_mut();
+                    warm.clear();
+                    for (f, &(first, grid, extras)) in rows.families.iter().enumerate() {
+                        for j in 0..grid + extras {
+                            if active[first + j] {
+                                warm.push((f, j));
+                            }
+                        }
+                    }
+                }
+                out.lp_solves = lp_solves;
+                return Ok(Outcome::Solved(out));
+            }
+            for i in broken {
+                active[i] = true;
+            }
+        }
+    }
+
+    /// The objective `½yᵀPy + qᵀy` in the scaled coordinates.
+    fn objective_terms(
+        &self,
+        objective: Option<Objective>,
+        nv: usize,
+    ) -> (CscMatrix<f64>, Vec<f64>) {
+        let free = self.red.free();
+        match objective {
             Some(Objective::AccelerationEnergy) => {
                 let n = &self.red.null_space;
                 let cp = &self.red.particular;
@@ -904,17 +1082,68 @@ impl<'a> Context<'a> {
                 (CscMatrix::zeros((nv, nv)), q)
             }
             None => (CscMatrix::zeros((nv, nv)), vec![0.0; nv]),
-        };
-        if m == 0 {
-            // nothing to bound (feasibility of no limits): trivially feasible
-            return Ok(Outcome::Solved(Solved {
-                y: vec![0.0; nv],
-                status: SolverStatus::Solved,
-                iterations: 0,
-                peak: None,
-                rows: 0,
-                variables: nv,
-            }));
+        }
+    }
+
+    /// Solves the problem on the rows `subset`; when Clarabel stalls without iterative
+    /// refinement, once more with it. Returns the outcome and the Clarabel solves it took.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_rows(
+        &self,
+        rows: &Rows,
+        subset: &[usize],
+        p: &CscMatrix<f64>,
+        qv: &[f64],
+        nv: usize,
+        peak: bool,
+        a_ref: f64,
+    ) -> Result<(Outcome, usize), OptimError> {
+        let refine = self.settings.iterative_refinement;
+        match self.clarabel(rows, subset, p, qv, nv, peak, a_ref, refine) {
+            Err(OptimError::Solver { .. }) if !refine => self
+                .clarabel(rows, subset, p, qv, nv, peak, a_ref, true)
+                .map(|o| (o, 2)),
+            other => other.map(|o| (o, 1)),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn clarabel(
+        &self,
+        rows: &Rows,
+        subset: &[usize],
+        p: &CscMatrix<f64>,
+        qv: &[f64],
+        nv: usize,
+        peak: bool,
+        a_ref: f64,
+        refine: bool,
+    ) -> Result<Outcome, OptimError> {
+        let free = rows.free;
+        let m = subset.len();
+        let cap = m * nv;
+        let (mut ri, mut ci, mut vals) = (
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+        );
+        let mut b = Vec::with_capacity(m);
+        for (k, &i) in subset.iter().enumerate() {
+            let row = rows.row(i);
+            let big = row.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for (j, v) in row.iter().enumerate() {
+                if v.abs() > 1e-14 * big && *v != 0.0 {
+                    ri.push(k);
+                    ci.push(j);
+                    vals.push(*v);
+                }
+            }
+            if rows.with_s[i] {
+                ri.push(k);
+                ci.push(free);
+                vals.push(-1.0);
+            }
+            b.push(rows.h[i]);
         }
         let a = CscMatrix::new_from_triplets(m, nv, ri, ci, vals);
         let tol = self.settings.tolerance;
@@ -931,7 +1160,7 @@ impl<'a> Context<'a> {
                 detail: e.to_string(),
             })?;
         let cones = [NonnegativeConeT(m)];
-        let mut solver = DefaultSolver::new(&p, &qv, &a, &b, &cones, settings).map_err(|e| {
+        let mut solver = DefaultSolver::new(p, qv, &a, &b, &cones, settings).map_err(|e| {
             OptimError::Solver {
                 status: "SetupError".into(),
                 detail: format!("{e:?}"),
@@ -955,6 +1184,7 @@ impl<'a> Context<'a> {
                     iterations: sol.iterations,
                     rows: m,
                     variables: nv,
+                    lp_solves: 1,
                 }))
             }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
@@ -979,4 +1209,52 @@ impl<'a> Context<'a> {
             }),
         }
     }
+}
+
+/// The rows outside the working set `active` that `y` breaks by more than `tol` (relative to
+/// the row's right-hand side): every broken extra point, and of each run of neighbouring
+/// broken grid points the worst (the local maxima of the excess) with its two neighbours.
+fn broken_rows(rows: &Rows, active: &[bool], y: &[f64], tol: f64) -> Vec<usize> {
+    let mut out = Vec::new();
+    for &(first, grid, extras) in &rows.families {
+        let excess = |j: usize| {
+            let i = first + j;
+            let e = rows.excess(i, y);
+            if !active[i] && e > tol * (1.0 + rows.h[i].abs()) {
+                e
+            } else {
+                f64::NEG_INFINITY
+            }
+        };
+        let mut prev = f64::NEG_INFINITY;
+        let mut here = if grid > 0 {
+            excess(0)
+        } else {
+            f64::NEG_INFINITY
+        };
+        for j in 0..grid {
+            let next = if j + 1 < grid {
+                excess(j + 1)
+            } else {
+                f64::NEG_INFINITY
+            };
+            if here > f64::NEG_INFINITY && here >= prev && here >= next {
+                // with its neighbours: the peak between grid points is pinned in one round
+                out.push(first + j);
+                if j > 0 && !active[first + j - 1] {
+                    out.push(first + j - 1);
+                }
+                if j + 1 < grid && !active[first + j + 1] {
+                    out.push(first + j + 1);
+                }
+            }
+            (prev, here) = (here, next);
+        }
+        for j in grid..grid + extras {
+            if excess(j) > f64::NEG_INFINITY {
+                out.push(first + j);
+            }
+        }
+    }
+    out
 }

@@ -36,6 +36,16 @@ pub struct OptimSettings {
     /// time here, and the conditions do not depend on it (they hold by construction) nor do
     /// the limits (they are checked on the check grid, with a margin).
     pub iterative_refinement: bool,
+    /// Solve each problem by cutting planes: first on every 8th constraint-grid point (and
+    /// the last), then with the points the solution breaks added, until it breaks none. The
+    /// optimum is the full grid's (to solver tolerance), as each reduced problem is a
+    /// relaxation of it; false solves on the whole grid at once. Default true.
+    #[serde(default = "yes")]
+    pub coarse_start: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for OptimSettings {
@@ -49,6 +59,7 @@ impl Default for OptimSettings {
             tolerance: 1e-8,
             accept_almost_solved: true,
             iterative_refinement: false,
+            coarse_start: true,
         }
     }
 }
@@ -143,6 +154,11 @@ impl OptimSettingsBuilder {
     /// Clarabel's iterative refinement (default false).
     pub fn iterative_refinement(mut self, yes: bool) -> Self {
         self.0.iterative_refinement = yes;
+        self
+    }
+    /// Cutting-plane solves from a coarse subset of the constraint grid (default true).
+    pub fn coarse_start(mut self, yes: bool) -> Self {
+        self.0.coarse_start = yes;
         self
     }
     /// The settings, validated.

@@ -108,6 +108,70 @@ fn accel_energy_with_an_inactive_limit_matches_the_closed_form() {
     assert!((e1 - e0).abs() < 1e-6 * e0, "{e0} vs {e1}");
 }
 
+#[test]
+fn cutting_planes_reach_the_full_grid_optimum() {
+    // the default solves from a coarse subset of the constraint grid and adds broken points;
+    // its optimum must be the one of a single solve on the whole grid, to solver tolerance
+    let (p, _) = fig3();
+    let full = OptimSettings::builder()
+        .coarse_start(false)
+        .build()
+        .unwrap();
+    let cases = [
+        (
+            2.0,
+            "bernstein:20",
+            Some(Objective::PeakAcceleration),
+            Limits::none(),
+        ),
+        (
+            5.0,
+            "bernstein:20",
+            Some(Objective::PeakAcceleration),
+            Limits::none(),
+        ),
+        (
+            2.0,
+            "bernstein:20",
+            Some(Objective::PeakAcceleration),
+            Limits::none().with_track(-0.26, 2.26),
+        ),
+        (
+            5.0,
+            "bernstein:16",
+            Some(Objective::PeakAcceleration),
+            Limits::none().with_v_max(3.2).with_j_max(60.0),
+        ),
+        (2.0, "bernstein:16", None, Limits::none().with_a_max(1.2)),
+    ];
+    for (d, basis, objective, limits) in cases {
+        let m = Move::new(d, 6.0).unwrap();
+        let mut req = DesignRequest::new(p, m, basis).with_limits(limits);
+        if let Some(o) = objective {
+            req = req.with_objective(o);
+        }
+        let coarse = req.solve().unwrap();
+        let single = req.clone().with_settings(full).solve().unwrap();
+        let (a, b) = (&coarse.report, &single.report);
+        let (sa, sb) = (a.solver.as_ref().unwrap(), b.solver.as_ref().unwrap());
+        assert!(
+            sa.rows < sb.rows,
+            "{basis} d = {d}: {} rows vs {}",
+            sa.rows,
+            sb.rows
+        );
+        let (va, vb) = (a.objective_value.unwrap(), b.objective_value.unwrap());
+        assert!(
+            (va - vb).abs() <= 1e-6 * vb,
+            "{basis} d = {d} {limits:?}: {va} vs {vb}"
+        );
+        if let (Some(ga), Some(gb)) = (a.grid_peak_acceleration, b.grid_peak_acceleration) {
+            assert!((ga - gb).abs() <= 1e-7 * gb, "grid peak {ga} vs {gb}");
+        }
+        check_limits(&coarse, &limits);
+    }
+}
+
 fn check_limits(sol: &sta_optim::Solution, limits: &Limits) {
     let f = measured(sol);
     let l = sol.protocol.pendulum().l();
