@@ -37,7 +37,9 @@ pub use sta_plot as plot;
 pub use sta_sim as sim;
 pub use sta_sweep as sweep;
 
-pub use sta_core::{Ansatz, CartMotion, Condition, LinearDesign, Move, Orientation, Pendulum, Protocol};
+pub use sta_core::{
+    Ansatz, CartMotion, Condition, LinearDesign, Move, Orientation, Pendulum, Protocol,
+};
 pub use sta_sim::{SimSettings, Simulator};
 
 /// The README's examples, compiled and run as doc tests.

@@ -59,7 +59,13 @@ impl Chebyshev {
             }
             let noisy = tail <= 1e-10 * scale;
             if noisy && floor {
-                return Some(s.chopped(tail));
+                // the coefficients past the function's own degree are rounding noise: chop
+                // everything in the trailing run below ten times the noise level of the last
+                // quarter, so that evaluation costs the degree, not the interpolation size
+                let noise = s.coef[3 * k / 4..]
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max(v.abs()));
+                return Some(s.chopped(10.0 * noise));
             }
             floor = noisy;
             k *= 2;
