@@ -4,8 +4,6 @@
 
 use std::sync::Arc;
 
-use nalgebra::DVector;
-
 use crate::ansatz::Ansatz;
 use crate::builder::LinearSystem;
 use crate::condition::{Condition, Weight};
@@ -14,7 +12,7 @@ use crate::kinematics::Kinematics;
 use crate::movement::Move;
 use crate::objective::{AccelerationEnergy, Objective};
 use crate::pendulum::Pendulum;
-use crate::protocol::{ConditionResidual, Protocol, SolveReport};
+use crate::protocol::{Protocol, SolveReport};
 
 /// A basis with room for extra conditions, suggested when one without room is asked for more.
 pub const ROOMY_BASIS: &str = "bernstein:16";
@@ -170,7 +168,7 @@ impl LinearDesign {
                 "the solution has non-finite coefficients".into(),
             ));
         }
-        let report = self.report(&system, &red, &c, objective);
+        let report = SolveReport::new(&system, &red, &c, objective);
         Ok(Protocol::from_coefficients(
             self.pendulum,
             self.mv,
@@ -182,38 +180,5 @@ impl LinearDesign {
 
     fn kinematics(&self) -> Kinematics {
         Kinematics::new(&self.pendulum, &self.mv)
-    }
-
-    fn report(
-        &self,
-        system: &LinearSystem,
-        red: &crate::builder::Reduction,
-        c: &DVector<f64>,
-        objective: Option<(String, f64)>,
-    ) -> SolveReport {
-        let res = system.residuals(c);
-        let names = system.names();
-        SolveReport {
-            conditions: names
-                .iter()
-                .enumerate()
-                .map(|(i, name)| ConditionResidual {
-                    name: name.clone(),
-                    target: system.rhs()[i],
-                    residual: res[i],
-                })
-                .collect(),
-            condition_number: red.condition_number,
-            rank: red.rank(),
-            coefficients: self.ansatz.len(),
-            identically_met: red
-                .identically_met
-                .iter()
-                .map(|&i| names[i].clone())
-                .collect(),
-            redundant: red.redundant.iter().map(|&i| names[i].clone()).collect(),
-            objective: objective.as_ref().map(|o| o.0.clone()),
-            objective_value: objective.map(|o| o.1),
-        }
     }
 }

@@ -50,6 +50,37 @@ pub struct SolveReport {
 }
 
 impl SolveReport {
+    /// The report of coefficients `c` found for `system` (reduced as `reduction`), with the
+    /// objective that fixed the spare freedom and its value, if any.
+    pub fn new(
+        system: &crate::builder::LinearSystem,
+        reduction: &crate::builder::Reduction,
+        c: &nalgebra::DVector<f64>,
+        objective: Option<(String, f64)>,
+    ) -> Self {
+        let res = system.residuals(c);
+        let names = system.names();
+        let named = |rows: &[usize]| rows.iter().map(|&i| names[i].clone()).collect();
+        Self {
+            conditions: names
+                .iter()
+                .enumerate()
+                .map(|(i, name)| ConditionResidual {
+                    name: name.clone(),
+                    target: system.rhs()[i],
+                    residual: res[i],
+                })
+                .collect(),
+            condition_number: reduction.condition_number,
+            rank: reduction.rank(),
+            coefficients: c.len(),
+            identically_met: named(&reduction.identically_met),
+            redundant: named(&reduction.redundant),
+            objective: objective.as_ref().map(|o| o.0.clone()),
+            objective_value: objective.map(|o| o.1),
+        }
+    }
+
     /// Largest |residual| relative to `max(|target|, scale)`.
     pub fn max_relative_residual(&self, scale: f64) -> f64 {
         self.conditions

@@ -37,8 +37,8 @@ use sta_core::builder::Reduction;
 use sta_core::design::ROOMY_BASIS;
 use sta_core::objective::Objective as _;
 use sta_core::{
-    robustness_conditions, AccelerationEnergy, Ansatz, CartQuantity, ConditionResidual, Kinematics,
-    LinearDesign, LinearSystem, Orientation, Protocol, SolveReport,
+    robustness_conditions, AccelerationEnergy, Ansatz, CartQuantity, Kinematics, LinearDesign,
+    LinearSystem, Orientation, Protocol, SolveReport,
 };
 
 use crate::error::OptimError;
@@ -651,30 +651,12 @@ fn core_report(
     objective: Objective,
     value: f64,
 ) -> SolveReport {
-    let res = system.residuals(c);
-    let names = system.names();
-    SolveReport {
-        conditions: names
-            .iter()
-            .enumerate()
-            .map(|(i, name)| ConditionResidual {
-                name: name.clone(),
-                target: system.rhs()[i],
-                residual: res[i],
-            })
-            .collect(),
-        condition_number: red.condition_number,
-        rank: red.rank(),
-        coefficients: c.len(),
-        identically_met: red
-            .identically_met
-            .iter()
-            .map(|&i| names[i].clone())
-            .collect(),
-        redundant: red.redundant.iter().map(|&i| names[i].clone()).collect(),
-        objective: Some(objective.as_str().to_string()),
-        objective_value: Some(value),
-    }
+    SolveReport::new(
+        system,
+        red,
+        c,
+        Some((objective.as_str().to_string(), value)),
+    )
 }
 
 /// The quantity a limit bounds, and its row at τ.
