@@ -31,9 +31,31 @@ pub struct SimulateArgs {
     /// Number of evenly spaced samples in the trace.
     #[arg(long, default_value_t = 601)]
     trace_points: usize,
+    /// Also report Θ when the true length is 1 % and 5 % shorter or longer (on by default with
+    /// --robust).
+    #[arg(long)]
+    sensitivity: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
+}
+
+/// Relative length errors of the sensitivity report.
+const LENGTH_ERRORS: [f64; 4] = [-0.05, -0.01, 0.01, 0.05];
+
+/// Θ of the exact model on plants whose length is off by each of [`LENGTH_ERRORS`].
+fn length_sensitivity(
+    sim: &sta_sim::Simulator,
+    motion: &dyn CartMotion,
+    plant: &sta_core::Pendulum,
+) -> Result<Vec<(f64, f64, Outcome)>, CliError> {
+    LENGTH_ERRORS
+        .iter()
+        .map(|&e| {
+            let p = plant.with_length(plant.l() * (1.0 + e))?;
+            Ok((e, p.l(), sim.simulate(motion, &p)?))
+        })
+        .collect()
 }
 
 /// Θ as JSON: a number, or null.
@@ -69,6 +91,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         ),
     };
     let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let sensitivity = if args.sensitivity || args.choice.robust {
+        length_sensitivity(&sim, motion, &plant)?
+    } else {
+        Vec::new()
+    };
     let mut p = params(&args.model, &args.mv, &args.choice, &pendulum);
     if let Some(o) = p.as_object_mut() {
         o.insert("plant_l".into(), json!(plant.l()));
@@ -79,9 +106,46 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         o.insert("high_accuracy".into(), json!(args.sim.high_accuracy));
     }
     match args.format {
-        Format::Json => print_json(&report_json(&outcome, &linear, &figures, p))?,
+        Format::Json => {
+            let mut v = report_json(&outcome, &linear, &figures, p);
+            if let (Some(o), false) = (v.as_object_mut(), sensitivity.is_empty()) {
+                let list: Vec<Value> = sensitivity
+                    .iter()
+                    .map(|(e, l, out)| {
+                        json!({
+                            "length_error": e,
+                            "plant_l": l,
+                            "fictitious_angle_deg": angle_json(out.fictitious),
+                            "fell": out.fell(),
+                        })
+                    })
+                    .collect();
+                o.insert("length_sensitivity".into(), Value::Array(list));
+            }
+            print_json(&v)?
+        }
         Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
-        Format::Table => print_report(&designed.name(), &outcome, &linear, &figures, &p),
+        Format::Table => {
+            print_report(&designed.name(), &outcome, &linear, &figures, &p);
+            if !sensitivity.is_empty() {
+                let rows: Vec<(String, String, &str)> = sensitivity
+                    .iter()
+                    .map(|(e, l, out)| {
+                        let value = match (out.fell_at, out.fictitious_angle_deg()) {
+                            (Some(_), _) => "fell".to_string(),
+                            (None, Some(d)) => format!("{}", num(d)),
+                            (None, None) => "out of range".to_string(),
+                        };
+                        (
+                            format!("theta at l {:+.0} % ({} m)", e * 100.0, num(*l)),
+                            value,
+                            "deg",
+                        )
+                    })
+                    .collect();
+                print_table("sensitivity to the length (exact model)", &rows);
+            }
+        }
     }
     match outcome.fell_at {
         Some(t) => Err(CliError::Fell(t)),

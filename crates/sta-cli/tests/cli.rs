@@ -464,3 +464,48 @@ fn sweeps_honour_the_whole_design_choice() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("bernstein"));
 }
+
+#[test]
+fn robust_designs_report_their_sensitivity_to_the_length() {
+    let theta_at = |v: &Value, e: f64| {
+        v["length_sensitivity"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| (x["length_error"].as_f64().unwrap() - e).abs() < 1e-12)
+            .unwrap()["fictitious_angle_deg"]
+            .as_f64()
+            .unwrap()
+    };
+    let robust = json(&[
+        "simulate", "--ansatz", "exact", "--robust", "--l", "10", "--d", "2", "--tf", "6",
+        "--format", "json",
+    ]);
+    assert_eq!(robust["length_sensitivity"].as_array().unwrap().len(), 4);
+    let plain = json(&[
+        "simulate",
+        "--ansatz",
+        "exact",
+        "--sensitivity",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--format",
+        "json",
+    ]);
+    for e in [-0.01, 0.01] {
+        let (r, p) = (theta_at(&robust, e), theta_at(&plain, e));
+        assert!(
+            r < 0.1 && p > 1.0 && r < p / 20.0,
+            "at {e}: robust {r} vs plain {p}"
+        );
+    }
+    // without the flag and not robust: no sensitivity block
+    let none = json(&[
+        "simulate", "--l", "10", "--d", "2", "--tf", "6", "--format", "json",
+    ]);
+    assert!(none.get("length_sensitivity").is_none());
+}
