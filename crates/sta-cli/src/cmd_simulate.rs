@@ -108,6 +108,21 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     match args.format {
         Format::Json => {
             let mut v = report_json(&outcome, &linear, &figures, p);
+            // how the design was found: its condition residuals, and Newton's figures for an
+            // exact design
+            let d = designed.json();
+            if let Some(o) = v.as_object_mut() {
+                for key in [
+                    "conditions",
+                    "newton_iterations",
+                    "continuation_steps",
+                    "condition_number",
+                ] {
+                    if !d[key].is_null() {
+                        o.insert(key.into(), d[key].clone());
+                    }
+                }
+            }
             if let (Some(o), false) = (v.as_object_mut(), sensitivity.is_empty()) {
                 let list: Vec<Value> = sensitivity
                     .iter()

@@ -306,6 +306,14 @@ fn exact_design_ends_at_rest_where_the_paper_gives_tens_of_degrees() {
         v["fictitious_angle_deg"]
     );
     assert!((v["cart_final_m"].as_f64().unwrap() - 10.0).abs() < 1e-9);
+    assert!(
+        v["newton_iterations"].as_u64().unwrap() > 0 && v["continuation_steps"].as_u64().is_some()
+    );
+    assert!(v["conditions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["residual"].as_f64().unwrap().abs() < 1e-9));
     let d = json(&[
         "design", "--ansatz", "exact", "--l", "10", "--d", "10", "--tf", "6", "--format", "json",
     ]);
