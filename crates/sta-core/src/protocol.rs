@@ -126,6 +126,13 @@ pub fn cart_monomials(alpha: &[f64], stiffness: f64) -> Vec<f64> {
     p
 }
 
+/// The evaluation path of a protocol.
+enum Form<'a> {
+    Monomial(&'a Monomials),
+    Series(&'a Series),
+    Basis,
+}
+
 /// Chebyshev series of the motion, for bases without a faithful monomial form.
 #[derive(Debug, Clone, PartialEq)]
 struct Series {
@@ -164,7 +171,9 @@ pub struct Protocol {
     coefficients: Vec<f64>,
     report: SolveReport,
     fast: Option<Monomials>,
-    series: Option<Series>,
+    /// Built on first evaluation, so that designing (in sweeps, in optimisers) does not pay
+    /// for it; `None` inside when the series do not converge.
+    series: std::sync::OnceLock<Option<Series>>,
 }
 
 impl std::fmt::Debug for Protocol {
@@ -211,10 +220,7 @@ impl Protocol {
                 accel_in_t,
             }
         });
-        let series = match fast {
-            Some(_) => None,
-            None => Series::fit(&kin, &*ansatz, &coefficients),
-        };
+        let series = std::sync::OnceLock::new();
         Self {
             pendulum,
             mv,
@@ -261,6 +267,22 @@ impl Protocol {
         self.fast.as_ref().map(|m| m.cart[0].as_slice())
     }
 
+    /// How to evaluate: monomials (Horner), else Chebyshev series (fitted on first use), else
+    /// the basis itself.
+    #[inline]
+    fn form(&self) -> Form<'_> {
+        if let Some(m) = &self.fast {
+            return Form::Monomial(m);
+        }
+        let series = self
+            .series
+            .get_or_init(|| Series::fit(&self.kinematics(), &*self.ansatz, &self.coefficients));
+        match series {
+            Some(s) => Form::Series(s),
+            None => Form::Basis,
+        }
+    }
+
     /// The linear kinematics of this design.
     pub fn kinematics(&self) -> Kinematics {
         Kinematics::new(&self.pendulum, &self.mv)
@@ -268,9 +290,9 @@ impl Protocol {
 
     /// `d^order α/dτ^order` at τ ∈ [0, 1], m.
     pub fn alpha(&self, tau: f64, order: usize) -> f64 {
-        match (&self.fast, &self.series) {
-            (Some(m), _) if order < 4 => horner(&m.alpha[order], tau),
-            (None, Some(s)) if order < 3 => s.alpha[order].eval(tau),
+        match self.form() {
+            Form::Monomial(m) if order < 4 => horner(&m.alpha[order], tau),
+            Form::Series(s) if order < 3 => s.alpha[order].eval(tau),
             _ => self.ansatz.eval(&self.coefficients, tau, order),
         }
     }
@@ -319,20 +341,20 @@ impl CartMotion for Protocol {
             return at_rest(0.0);
         }
         let tau = (t / tf).min(1.0);
-        let state = match (&self.fast, &self.series) {
-            (Some(m), _) => CartState {
+        let state = match self.form() {
+            Form::Monomial(m) => CartState {
                 position: horner(&m.cart[0], tau),
                 velocity: horner(&m.cart[1], tau) / tf,
                 acceleration: horner(&m.cart[2], tau) / (tf * tf),
                 jerk: horner(&m.cart[3], tau) / (tf * tf * tf),
             },
-            (None, Some(s)) => CartState {
+            Form::Series(s) => CartState {
                 position: s.cart[0].eval(tau),
                 velocity: s.cart[1].eval(tau),
                 acceleration: s.cart[2].eval(tau),
                 jerk: s.cart[3].eval(tau),
             },
-            (None, None) => {
+            Form::Basis => {
                 let kin = self.kinematics();
                 let e = |q| kin.eval(&*self.ansatz, &self.coefficients, q, tau);
                 CartState {
@@ -356,10 +378,10 @@ impl CartMotion for Protocol {
         if t <= 0.0 || t >= tf {
             return 0.0;
         }
-        match (&self.fast, &self.series) {
-            (Some(m), _) => horner(&m.accel_in_t, t),
-            (None, Some(s)) => s.cart[2].eval(t / tf),
-            (None, None) => {
+        match self.form() {
+            Form::Monomial(m) => horner(&m.accel_in_t, t),
+            Form::Series(s) => s.cart[2].eval(t / tf),
+            Form::Basis => {
                 let tau = t / tf;
                 let s = self.pendulum.sigma() * self.pendulum.omega2();
                 s * self.ansatz.eval(&self.coefficients, tau, 0)
