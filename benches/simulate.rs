@@ -2,12 +2,13 @@
 //! evaluations (the floor an integrator cannot beat), on the paper's Fig. 3 case
 //! (`docs/theory.md` §3, §6: l = 10 m, d = 2 m, tf = 6 s, rtol 1e-10, atol 1e-12).
 //!
-//! Both are reported per evaluation (criterion throughput in elements = evaluations), so the
-//! ratio of the two is the integrator's overhead factor. Run: `cargo bench --bench simulate`.
+//! All are reported per evaluation (criterion throughput in elements = evaluations), so the
+//! ratio to the bare loop is the integrator's overhead factor; the default DOP853 (the crate's
+//! own) runs side by side with `ode_solvers`' DOP853 (time carried in the state). Run: `cargo bench --bench simulate`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use sta_core::{bases::Polynomial, CartMotion, LinearDesign, Move, Pendulum};
-use sta_sim::{SimSettings, Simulator};
+use sta_sim::{Method, SimSettings, Simulator};
 use sta_sweep::{AnsatzDesign, Design};
 use std::hint::black_box;
 
@@ -29,6 +30,25 @@ fn bench(c: &mut Criterion) {
     g.bench_function(BenchmarkId::new("simulate", evals), |b| {
         b.iter(|| black_box(sim.simulate(black_box(&protocol), &pendulum).unwrap()))
     });
+    // the same run with ode_solvers' DOP853 (time carried in the state), the cross-check
+    let upstream = Simulator::new(
+        SimSettings::default()
+            .method(Method::Dop853OdeSolvers)
+            .rtol(1e-10)
+            .atol(1e-12),
+    )
+    .unwrap();
+    let upstream_evals = upstream
+        .simulate(&protocol, &pendulum)
+        .unwrap()
+        .stats
+        .evaluations as u64;
+    g.throughput(Throughput::Elements(upstream_evals));
+    g.bench_function(
+        BenchmarkId::new("simulate_dop853_ode_solvers", upstream_evals),
+        |b| b.iter(|| black_box(upstream.simulate(black_box(&protocol), &pendulum).unwrap())),
+    );
+    g.throughput(Throughput::Elements(evals));
     // the same number of right-hand-side evaluations, θ'' = (g sin θ − x0''(t) cos θ)/l, with
     // nothing around them; θ is fed back so the loop cannot be hoisted
     let ts: Vec<f64> = (0..evals).map(|i| 6.0 * i as f64 / evals as f64).collect();

@@ -108,6 +108,8 @@ pub enum MethodArg {
     Dop853,
     /// Dormand–Prince 5(4).
     Dopri5,
+    /// Dormand–Prince 8(5,3) from ode_solvers (a cross-check of dop853).
+    Dop853OdeSolvers,
 }
 
 impl SimArgs {
@@ -116,6 +118,7 @@ impl SimArgs {
         let method = match self.method {
             MethodArg::Dop853 => Method::Dop853,
             MethodArg::Dopri5 => Method::Dopri5,
+            MethodArg::Dop853OdeSolvers => Method::Dop853OdeSolvers,
         };
         let formulation = if self.high_accuracy {
             Formulation::Deviation

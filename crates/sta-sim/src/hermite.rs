@@ -48,49 +48,87 @@ impl Quintic {
     /// `(t, |p(t)|)` at the largest |p| on the step.
     ///
     /// An interior maximum of |p| is a root of p'; p' (a quartic) is sampled at five points and
-    /// a bracketed sign change is refined by bisection. Steps without one — almost all of them —
-    /// cost three evaluations of p'.
+    /// a bracketed sign change is refined by safeguarded Newton iteration (bisection whenever a
+    /// Newton step leaves the bracket). Steps without one — almost all of them — cost five
+    /// evaluations of the quartic, in the unit variable s = (t − t₀)/h, without divisions.
     pub fn max_abs(&self) -> (f64, f64) {
         const N: usize = 4;
+        let c = &self.c;
         let t1 = self.t0 + self.h;
-        let (a0, a1) = (self.value(self.t0).abs(), self.value(t1).abs());
+        let (a0, a1) = (c[0].abs(), self.poly(1.0).abs());
         let (mut best_t, mut best) = if a1 >= a0 { (t1, a1) } else { (self.t0, a0) };
-        let mut prev_t = self.t0;
-        let mut prev_r = self.rate(self.t0);
+        let mut prev_s = 0.0;
+        let mut prev_r = self.slope(0.0);
         for i in 1..=N {
-            let t = if i == N {
-                t1
-            } else {
-                self.t0 + self.h * i as f64 / N as f64
-            };
-            let r = self.rate(t);
+            let s = i as f64 / N as f64;
+            let r = self.slope(s);
             if r == 0.0 && i < N {
-                let v = self.value(t).abs();
+                let v = self.poly(s).abs();
                 if v > best {
                     best = v;
-                    best_t = t;
+                    best_t = self.t0 + self.h * s;
                 }
             } else if prev_r * r < 0.0 {
-                let (mut a, mut b, ra) = (prev_t, t, prev_r);
-                for _ in 0..48 {
-                    let m = 0.5 * (a + b);
-                    if self.rate(m) * ra > 0.0 {
-                        a = m;
-                    } else {
-                        b = m;
-                    }
-                }
-                let tm = 0.5 * (a + b);
-                let v = self.value(tm).abs();
+                let sm = self.slope_root(prev_s, s, prev_r);
+                let v = self.poly(sm).abs();
                 if v > best {
                     best = v;
-                    best_t = tm;
+                    best_t = self.t0 + self.h * sm;
                 }
             }
-            prev_t = t;
+            prev_s = s;
             prev_r = r;
         }
         (best_t, best)
+    }
+
+    /// p in the unit variable s.
+    #[inline]
+    fn poly(&self, s: f64) -> f64 {
+        let c = &self.c;
+        c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))
+    }
+
+    /// dp/ds.
+    #[inline]
+    fn slope(&self, s: f64) -> f64 {
+        let c = &self.c;
+        c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])))
+    }
+
+    /// d²p/ds².
+    #[inline]
+    fn curvature(&self, s: f64) -> f64 {
+        let c = &self.c;
+        2.0 * c[2] + s * (6.0 * c[3] + s * (12.0 * c[4] + s * 20.0 * c[5]))
+    }
+
+    /// The root of dp/ds in `[a, b]`, where it changes sign (`ra` its value at `a`).
+    fn slope_root(&self, mut a: f64, mut b: f64, ra: f64) -> f64 {
+        let mut x = 0.5 * (a + b);
+        for _ in 0..100 {
+            let r = self.slope(x);
+            if r == 0.0 {
+                return x;
+            }
+            if r * ra > 0.0 {
+                a = x;
+            } else {
+                b = x;
+            }
+            let d = self.curvature(x);
+            let newton = x - r / d;
+            let next = if d != 0.0 && newton > a && newton < b {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
+            if (next - x).abs() <= 4.0 * f64::EPSILON * x.abs().max(f64::MIN_POSITIVE) {
+                return next;
+            }
+            x = next;
+        }
+        x
     }
 
     /// The first `t` in the step where |p| reaches `level`, if it does (bisection).

@@ -5,23 +5,28 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 
-/// The adaptive Runge–Kutta method (both from `ode_solvers`).
+/// The adaptive Runge–Kutta method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum Method {
-    /// Dormand–Prince 8(5,3): the default; ~3× fewer evaluations than Dopri5 at tight tolerances.
+    /// Dormand–Prince 8(5,3), the crate's own fixed-size stepper ([`crate::dop853`]): the
+    /// default; ~3× fewer evaluations than Dopri5 at tight tolerances.
     #[default]
     Dop853,
-    /// Dormand–Prince 5(4).
+    /// Dormand–Prince 5(4) from `ode_solvers`.
     Dopri5,
+    /// Dormand–Prince 8(5,3) from `ode_solvers` (time carried in the state): a cross-check of
+    /// [`Method::Dop853`], with the same controller settings.
+    Dop853OdeSolvers,
 }
 
 impl Method {
-    /// The CLI name (`dop853`, `dopri5`).
+    /// The CLI name (`dop853`, `dopri5`, `dop853-ode-solvers`).
     pub fn as_str(self) -> &'static str {
         match self {
             Method::Dop853 => "dop853",
             Method::Dopri5 => "dopri5",
+            Method::Dop853OdeSolvers => "dop853-ode-solvers",
         }
     }
 }
@@ -32,7 +37,10 @@ impl std::str::FromStr for Method {
         match s {
             "dop853" => Ok(Method::Dop853),
             "dopri5" => Ok(Method::Dopri5),
-            _ => Err(format!("unknown method '{s}' (dop853 or dopri5)")),
+            "dop853-ode-solvers" => Ok(Method::Dop853OdeSolvers),
+            _ => Err(format!(
+                "unknown method '{s}' (dop853, dopri5 or dop853-ode-solvers)"
+            )),
         }
     }
 }

@@ -1,18 +1,22 @@
 //! The exact simulator: the pendulum of (T1.1) driven by a prescribed cart motion, integrated
-//! by an adaptive Runge–Kutta method of `ode_solvers`; and the linear model (T1.2) for
-//! comparison (`docs/theory.md` §6).
+//! by an adaptive Runge–Kutta method (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5); and
+//! the linear model (T1.2) for comparison (`docs/theory.md` §6).
 //!
-//! Time is carried as a third state component (`t' = 1`) rather than read from the solver's
-//! abscissa: `ode_solvers` 0.6.2's DOP853 evaluates its twelfth stage at the wrong time for a
-//! right-hand side that depends on `t` (the regression test `dop853_time_dependence_upstream`
-//! shows it). Only final figures are kept: a running maximum of |θ| over the quintic Hermite
-//! interpolant of each step (so the maximum between steps counts), the fall instant, and the
-//! final state — no trajectory, unless a trace is asked for.
+//! [`Method::Dop853`] runs the crate's own fixed-size DOP853 ([`crate::dop853`]) on the state
+//! `[u, u']` with time as the independent variable. [`Method::Dopri5`] and
+//! [`Method::Dop853OdeSolvers`] run `ode_solvers` 0.6.2 with time carried as a third state
+//! component (`t' = 1`) rather than read from the solver's abscissa: its DOP853 evaluates the
+//! twelfth stage at the wrong time for a right-hand side that depends on `t` (the regression
+//! test `dop853_time_dependence_upstream` shows it). Only final figures are kept: a running
+//! maximum of |θ| over the quintic Hermite interpolant of each step (so the maximum between
+//! steps counts), the fall instant, and the final state — no trajectory, unless a trace is
+//! asked for.
 
 use ode_solvers::{Dop853, Dopri5, System, Vector3};
 use serde::Serialize;
 use sta_core::{CartMotion, Pendulum};
 
+use crate::dop853;
 use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
 use crate::hermite::Quintic;
@@ -214,8 +218,39 @@ impl Simulator {
     }
 
     fn integrate<R: Model>(&self, run: &mut Run<R>, tf: f64) -> Result<Stats, SimError> {
-        let y0 = State::new(run.tracker.last.1[0], run.tracker.last.1[1], 0.0);
         let s = &self.settings;
+        if s.method == Method::Dop853 {
+            let Run { model, tracker } = run;
+            let settings = dop853::Settings {
+                rtol: s.rtol,
+                atol: s.atol,
+                h_max: tf,
+                max_steps: s.max_steps,
+            };
+            let y0 = [tracker.last.1[0], tracker.last.1[1]];
+            let result = dop853::integrate(
+                |t, y: [f64; 2]| [y[1], model.accel(t, y[0], y[1])],
+                0.0,
+                tf,
+                y0,
+                &settings,
+                |t, y, dy| tracker.step(&*model, t, *y, dy[1]),
+            );
+            if tracker.non_finite {
+                return Err(SimError::NonFinite { t: tracker.last.0 });
+            }
+            return result
+                .map(|c| Stats {
+                    evaluations: c.evaluations,
+                    accepted_steps: c.accepted,
+                    rejected_steps: c.rejected,
+                })
+                .map_err(|e| SimError::Integration {
+                    t: tracker.last.0,
+                    reason: e.to_string(),
+                });
+        }
+        let y0 = State::new(run.tracker.last.1[0], run.tracker.last.1[1], 0.0);
         let h_max = tf;
         macro_rules! go {
             ($solver:ident) => {{
@@ -229,12 +264,12 @@ impl Simulator {
                     s.atol,
                     0.9,
                     0.0,
-                    if matches!(s.method, Method::Dop853) {
+                    if matches!(s.method, Method::Dop853OdeSolvers) {
                         0.333
                     } else {
                         0.2
                     },
-                    if matches!(s.method, Method::Dop853) {
+                    if matches!(s.method, Method::Dop853OdeSolvers) {
                         6.0
                     } else {
                         10.0
@@ -254,8 +289,8 @@ impl Simulator {
             }};
         }
         let result = match s.method {
-            Method::Dop853 => go!(Dop853),
-            Method::Dopri5 => go!(Dopri5),
+            Method::Dop853OdeSolvers => go!(Dop853),
+            Method::Dopri5 | Method::Dop853 => go!(Dopri5),
         };
         let t_reached = run.tracker.last.0;
         if run.tracker.non_finite {
@@ -300,11 +335,11 @@ impl<'a, M: CartMotion + ?Sized> Exact<'a, M> {
         }
     }
 
-    /// (T1.1) with the precomputed constants.
+    /// (T1.1) with the precomputed constants; `accel / l` is formed off the θ dependency chain.
     #[inline]
     fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
-        let (s, c) = theta.sin_cos();
-        self.sg_over_l * s - accel * c * self.inv_l
+        let (s, c) = sin_cos(theta);
+        self.sg_over_l * s - (accel * self.inv_l) * c
     }
 }
 
@@ -320,8 +355,8 @@ impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
         // R = (σ g sin θ_r − a cos θ_r)/l − θ_r'', exact differences that vanish with η.
         let [tr, _, tr2] = self.motion.reference_angle(t);
         let (g, l, sg) = (self.plant.g(), self.plant.l(), self.plant.sigma());
-        let (sm, cm) = (tr + 0.5 * u).sin_cos();
-        let diff = 2.0 * (0.5 * u).sin() / l * (sg * g * cm + a * sm);
+        let (sm, cm) = sin_cos(tr + 0.5 * u);
+        let diff = 2.0 * sin_cos(0.5 * u).0 / l * (sg * g * cm + a * sm);
         diff + self.angular_acceleration(tr, a) - tr2
     }
 
@@ -333,6 +368,40 @@ impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
         let r = self.motion.reference_angle(t);
         [r[0] + u[0], r[1] + u[1], r[2] + u[2]]
     }
+}
+
+/// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
+/// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
+/// so that the latency on the integrator's stage-to-stage dependency chain is a few
+/// multiply–adds; libm's `sin_cos` otherwise.
+#[inline(always)]
+fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.25 {
+        return x.sin_cos();
+    }
+    const S: [f64; 6] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    const C: [f64; 7] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+    ];
+    let z = x * x;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * (S[4] + S[5] * z);
+    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
+    (x + (x * z) * ps, 1.0 + z * pc)
 }
 
 /// The linear model in q: `q'' = σω²q − x0''`; the angle is `q/l`.
@@ -431,15 +500,17 @@ impl<R: Model> Run<R> {
     }
 }
 
-impl<R: Model> Run<R> {
-    /// Called after every accepted step: interpolate, track, sample; `true` stops the run.
-    fn step(&mut self, t: f64, y: &State, dy: &State) -> bool {
-        let tr = &mut self.tracker;
-        if !(y[0].is_finite() && y[1].is_finite() && dy[1].is_finite()) {
+impl Tracker {
+    /// Called after every accepted step with `(t, [u, u'], u'')`: interpolate, track, sample;
+    /// `true` stops the run.
+    #[inline]
+    fn step<R: Model>(&mut self, model: &R, t: f64, y: [f64; 2], ddu: f64) -> bool {
+        let tr = self;
+        if !(y[0].is_finite() && y[1].is_finite() && ddu.is_finite()) {
             tr.non_finite = true;
             return true;
         }
-        let angle = self.model.angle(t, [y[0], y[1], dy[1]]);
+        let angle = model.angle(t, [y[0], y[1], ddu]);
         let (t0, _) = tr.last;
         let h = t - t0;
         if h > 0.0 {
@@ -464,13 +535,13 @@ impl<R: Model> Run<R> {
                 tr.fell_at = Some(tc);
                 tr.fall_state = [q.value(tc), q.rate(tc)];
                 tr.max_abs = tr.max_abs.max(FALL_ANGLE);
-                tr.last = (t, [y[0], y[1], dy[1]]);
+                tr.last = (t, [y[0], y[1], ddu]);
                 tr.last_angle = angle;
                 return true;
             }
             tr.max_abs = tr.max_abs.max(m);
         }
-        tr.last = (t, [y[0], y[1], dy[1]]);
+        tr.last = (t, [y[0], y[1], ddu]);
         tr.last_angle = angle;
         false
     }
@@ -486,6 +557,22 @@ impl<R: Model> System<f64, State> for &mut Run<R> {
     }
 
     fn solout(&mut self, _x: f64, y: &State, dy: &State) -> bool {
-        self.step(y[2], y, dy)
+        self.tracker.step(&self.model, y[2], [y[0], y[1]], dy[1])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    #[test]
+    fn small_angle_sin_cos_matches_libm() {
+        for i in -1000..=1000 {
+            let x = 0.3 * i as f64 / 1000.0;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!((s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs(), "sin {x}");
+            assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "cos {x}");
+        }
     }
 }
