@@ -249,12 +249,14 @@ pub const BHH: [f64; 3] = [
     0.220588235294117647058823529412E-01,
 ];
 
-/// `y + h Σ c·k` for the listed `(c, k)` pairs, component-wise.
+/// `y + Σ (h c)·k` for the listed `(c, k)` pairs, component-wise, summed oldest stage first:
+/// the newest stage, on which the next evaluation waits, enters last through one multiply and
+/// one add (the products `h c` and the older partial sums are ready before it).
 macro_rules! stage {
-    ($y:expr, $h:expr; $c0:expr, $k0:expr $(; $c:expr, $k:expr)*) => {
+    ($y:expr, $h:expr; $($c:expr, $k:expr);+) => {
         [
-            $y[0] + $h * ($c0 * $k0[0] $(+ $c * $k[0])*),
-            $y[1] + $h * ($c0 * $k0[1] $(+ $c * $k[1])*),
+            $y[0] $(+ ($h * $c) * $k[0])+,
+            $y[1] $(+ ($h * $c) * $k[1])+,
         ]
     };
 }
