@@ -148,7 +148,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                     .map(|(e, l, out)| {
                         let value = match (out.fell_at, out.fictitious_angle_deg()) {
                             (Some(_), _) => "fell".to_string(),
-                            (None, Some(d)) => format!("{}", num(d)),
+                            (None, Some(d)) => num(d),
                             (None, None) => "out of range".to_string(),
                         };
                         (
