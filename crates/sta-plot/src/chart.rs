@@ -293,6 +293,12 @@ impl Panel {
         };
         for (i, s) in self.series.iter().enumerate() {
             let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
+            // once the palette wraps, a solid series without its own colour is drawn dashed,
+            // so that no two series of a panel look the same
+            let kind = match (s.style, s.color, i >= PALETTE.len()) {
+                (LineStyle::Solid, None, true) => LineStyle::Dashed,
+                (style, _, _) => style,
+            };
             let style = ShapeStyle {
                 color: color.to_rgba(),
                 filled: false,
@@ -302,7 +308,7 @@ impl Panel {
             let mut first = true;
             for run in s.finite_runs(self.log_y) {
                 let run: Vec<(f64, f64)> = run.iter().map(clip).collect();
-                let (dash, gap) = match s.style {
+                let (dash, gap) = match kind {
                     LineStyle::Solid => (0, 0),
                     LineStyle::Dashed => (px(scale, 9.0), px(scale, 6.0)),
                     LineStyle::Dotted => (px(scale, 2.0), px(scale, 5.0)),
@@ -318,7 +324,6 @@ impl Panel {
                         .map_err(draw_err)?
                 };
                 if first && !s.label.is_empty() {
-                    let kind = s.style;
                     ann.label(s.label.clone()).legend(move |(x, y)| {
                         let pts = vec![(x, y), (x + 24, y)];
                         match kind {
