@@ -98,27 +98,20 @@ impl Ansatz for Polynomial {
 
     fn integrals(&self, weight: &Weight, order: usize, out: &mut [f64]) {
         // Closed forms for the polynomial weights: ∫₀¹ τ^m = 1/(m+1), ∫₀¹ (1−τ) τ^m = 1/((m+1)(m+2)).
-        for (k, o) in out.iter_mut().enumerate().take(self.len()) {
-            if order > k {
-                *o = 0.0;
-                continue;
+        let denominator = match weight {
+            Weight::One => |m: f64| m + 1.0,
+            Weight::OneMinusTau => |m: f64| (m + 1.0) * (m + 2.0),
+            _ => {
+                let nodes = self.quadrature_nodes();
+                return crate::condition::quadrature_integrals(self, weight, order, nodes, out);
             }
-            let m = (k - order) as f64;
-            let f = crate::bases::falling_factorial(k, order);
-            *o = match weight {
-                Weight::One => f / (m + 1.0),
-                Weight::OneMinusTau => f / ((m + 1.0) * (m + 2.0)),
-                _ => f64::NAN,
+        };
+        for (k, o) in out.iter_mut().enumerate().take(self.len()) {
+            *o = if order > k {
+                0.0
+            } else {
+                crate::bases::falling_factorial(k, order) / denominator((k - order) as f64)
             };
-        }
-        if !matches!(weight, Weight::One | Weight::OneMinusTau) {
-            crate::condition::quadrature_integrals(
-                self,
-                weight,
-                order,
-                self.quadrature_nodes(),
-                out,
-            );
         }
     }
 
