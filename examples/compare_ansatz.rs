@@ -126,7 +126,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!(
             "| design | peak speed m/s | peak accel. m/s² | peak jerk m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | design time |"
         );
-        println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
         let (mut pos, mut acc) = (
             Panel::new("cart position", "t (s)", "x0 (m)"),
             Panel::new("cart acceleration", "t (s)", "x0'' (m/s²)"),
