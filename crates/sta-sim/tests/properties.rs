@@ -199,7 +199,11 @@ proptest! {
         let (o1, o2) = (sim.simulate(&a, &p1).unwrap(), sim.simulate(&b, &p2).unwrap());
         prop_assert_eq!(o1.fell(), o2.fell());
         if let (Some(t1), Some(t2)) = (o1.fictitious_angle_deg(), o2.fictitious_angle_deg()) {
-            prop_assert!((t1 - t2).abs() <= 1e-7 * t1.max(1e-6), "{} vs {}", t1, t2);
+            // integration error grows like e^{ω tf} (T6.2): allow rtol · e^{u} of the swing on top
+            // of 1e-7 relative
+            let swing = o1.max_abs_theta.to_degrees();
+            let tol = 1e-7 * t1 + 1e-12 * u.exp() * swing;
+            prop_assert!((t1 - t2).abs() <= tol, "{} vs {} (tolerance {:e})", t1, t2, tol);
         }
     }
 }
