@@ -176,4 +176,19 @@ mod tests {
         }
         assert!(Chebyshev::fit(|t: f64| if t < 0.5 { 0.0 } else { 1.0 }).is_none());
     }
+
+    #[test]
+    fn series_calculus_is_exact_for_polynomials() {
+        let f = |t: f64| 3.0 * t.powi(5) - 2.0 * t * t + 0.5;
+        let s = Chebyshev::fit(f).unwrap();
+        assert!(s.coefficients().len() <= 7);
+        let d = s.derivative();
+        let i = s.integral();
+        for t in [0.0, 0.2, 0.5, 0.93, 1.0] {
+            assert!((s.eval(t) - f(t)).abs() < 1e-14);
+            assert!((d.eval(t) - (15.0 * t.powi(4) - 4.0 * t)).abs() < 1e-13);
+            let exact = 0.5 * t.powi(6) - 2.0 / 3.0 * t.powi(3) + 0.5 * t;
+            assert!((i.eval(t) - exact).abs() < 1e-14);
+        }
+    }
 }

@@ -43,7 +43,7 @@ use sta_core::{
 
 use crate::error::OptimError;
 use crate::limits::{LimitKind, Limits};
-use crate::measure::{CartEvaluator, Peaks, Samples};
+use crate::measure::{Peaks, Samples};
 use crate::objective::Objective;
 use crate::settings::OptimSettings;
 
@@ -197,7 +197,7 @@ impl OptimisedDesign {
             // nothing to optimise: the unique design (the core names a roomy basis when extra
             // conditions do not fit), checked against the limits
             let protocol = design.solve()?;
-            let samples = self.sample(&kin, &*ansatz, protocol.coefficients());
+            let samples = Samples::take(&protocol, self.settings.fine_points());
             let broken = self.broken(&design, &samples, 0.0);
             if !broken.is_empty() {
                 return Err(OptimError::Infeasible {
@@ -227,7 +227,7 @@ impl OptimisedDesign {
         let (c, samples, solver, grid_peak, extra_points) =
             if objective == Objective::AccelerationEnergy && self.limits.is_empty() {
                 let c = red.minimise(&q)?;
-                let samples = self.sample(&kin, &*ansatz, c.as_slice());
+                let samples = self.sample(&design, c.as_slice());
                 (c, samples, None, None, 0)
             } else {
                 let ctx = Context::new(&design, &kin, &*ansatz, &red, &q, &self.settings);
@@ -254,7 +254,7 @@ impl OptimisedDesign {
                             .push("Clarabel reported AlmostSolved (reduced accuracy)".to_string());
                     }
                     let c = red.project(&ctx.coefficients(&out.y));
-                    let samples = self.sample(&kin, &*ansatz, c.as_slice());
+                    let samples = self.sample(&design, c.as_slice());
                     let added = self.exchange(&ctx, &design, &samples, &mut extra);
                     if added == 0 || solves > self.settings.refinements {
                         let summary = SolverSummary {
@@ -312,9 +312,16 @@ impl OptimisedDesign {
         Ok(Solution { protocol, report })
     }
 
-    fn sample(&self, kin: &Kinematics, ansatz: &dyn Ansatz, c: &[f64]) -> Samples {
-        let eval = CartEvaluator::new(*kin, ansatz, c);
-        Samples::take(&eval, self.settings.fine_points())
+    /// The check-grid samples of coefficients `c` of `design`.
+    fn sample(&self, design: &LinearDesign, c: &[f64]) -> Samples {
+        let protocol = Protocol::from_coefficients(
+            *design.pendulum(),
+            *design.movement(),
+            design.ansatz().clone(),
+            c.to_vec(),
+            SolveReport::default(),
+        );
+        Samples::take(&protocol, self.settings.fine_points())
     }
 
     /// `(kind, values on the check grid, bound)` with every limit as `value ≤ bound`.

@@ -1,87 +1,13 @@
 //! True peaks on the fine check grid (`docs/theory.md` (T4.5)–(T4.6)).
 //!
 //! The optimisation imposes its bounds on a grid; what the cart really does is measured here
-//! on a grid at least ten times finer. To make that cheap for any smooth ansatz, x0''(τ) is
-//! interpolated once by a Chebyshev series (Lobatto points, doubled until the tail is at
-//! rounding level: exact for polynomial bases, spectrally accurate for sine series); jerk,
-//! velocity and position are its derivative and integrals, all evaluated by Clenshaw's rule.
-//! An ansatz whose series does not converge (a spline, say) is measured point by point.
+//! on a grid at least ten times finer, through the protocol's own evaluation (monomials by
+//! Horner's rule, or the Chebyshev series `sta_core::Protocol` fits for other smooth bases, or
+//! the basis point by point).
 
 use serde::Serialize;
-use sta_core::chebyshev::Chebyshev;
 use sta_core::motion::{refined_max, refined_peak};
-use sta_core::{Ansatz, CartQuantity, Kinematics};
-
-/// The cart motion and α of a design as evaluable series (or point by point).
-pub(crate) enum CartEvaluator<'a> {
-    Series {
-        pos: Chebyshev,
-        vel: Chebyshev,
-        acc: Chebyshev,
-        jerk: Chebyshev,
-        alpha: Chebyshev,
-        tf: f64,
-    },
-    Direct {
-        kin: Kinematics,
-        ansatz: &'a dyn Ansatz,
-        c: &'a [f64],
-    },
-}
-
-impl<'a> CartEvaluator<'a> {
-    pub(crate) fn new(kin: Kinematics, ansatz: &'a dyn Ansatz, c: &'a [f64]) -> Self {
-        let (tf, s) = (kin.tf, kin.sigma * kin.omega2);
-        let acc = Chebyshev::fit(|t| s * ansatz.eval(c, t, 0) - ansatz.eval(c, t, 2) / (tf * tf));
-        let alpha = Chebyshev::fit(|t| ansatz.eval(c, t, 0));
-        match (acc, alpha) {
-            (Some(acc), Some(alpha)) => {
-                let vel = acc.integral();
-                let pos = vel.integral();
-                let jerk = acc.derivative();
-                Self::Series {
-                    pos,
-                    vel,
-                    acc,
-                    jerk,
-                    alpha,
-                    tf,
-                }
-            }
-            _ => Self::Direct { kin, ansatz, c },
-        }
-    }
-
-    /// `(x0, x0', x0'', x0''', α)` at τ, SI units.
-    pub(crate) fn at(&self, tau: f64) -> [f64; 5] {
-        match self {
-            Self::Series {
-                pos,
-                vel,
-                acc,
-                jerk,
-                alpha,
-                tf,
-            } => [
-                tf * tf * pos.eval(tau),
-                tf * vel.eval(tau),
-                acc.eval(tau),
-                jerk.eval(tau) / tf,
-                alpha.eval(tau),
-            ],
-            Self::Direct { kin, ansatz, c } => {
-                let e = |q| kin.eval(*ansatz, c, q, tau);
-                [
-                    e(CartQuantity::Position),
-                    e(CartQuantity::Velocity),
-                    e(CartQuantity::Acceleration),
-                    e(CartQuantity::Jerk),
-                    ansatz.eval(c, tau, 0),
-                ]
-            }
-        }
-    }
-}
+use sta_core::{CartMotion, Protocol};
 
 /// The true figures of a design, measured on the check grid with parabolic refinement of
 /// each peak.
@@ -113,8 +39,13 @@ pub(crate) struct Samples {
 }
 
 impl Samples {
-    pub(crate) fn take(eval: &CartEvaluator<'_>, points: usize) -> Self {
+    /// Samples `protocol` at `points` evenly spaced τ. The end samples are taken just inside
+    /// [0, tf], so that a quantity that steps at an end (poly7's jerk) counts with its
+    /// one-sided value, not the rest outside.
+    pub(crate) fn take(protocol: &Protocol, points: usize) -> Self {
         let points = points.max(3);
+        let tf = protocol.duration();
+        let inside = 1e-12;
         let taus: Vec<f64> = (0..points)
             .map(|i| i as f64 / (points - 1) as f64)
             .collect();
@@ -122,8 +53,16 @@ impl Samples {
         for v in values.iter_mut() {
             v.reserve(points);
         }
-        for &t in &taus {
-            let q = eval.at(t);
+        for &tau in &taus {
+            let tau_in = tau.clamp(inside, 1.0 - inside);
+            let c = protocol.cart(tau_in * tf);
+            let q = [
+                c.position,
+                c.velocity,
+                c.acceleration,
+                c.jerk,
+                protocol.alpha(tau_in, 0),
+            ];
             for (v, x) in values.iter_mut().zip(q) {
                 v.push(x);
             }
@@ -144,34 +83,5 @@ impl Samples {
             peak_theta_deg: (peak_alpha < l).then(|| (peak_alpha / l).asin().to_degrees()),
             points: self.taus.len(),
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn series_calculus_is_exact_for_polynomials() {
-        let f = |t: f64| 3.0 * t.powi(5) - 2.0 * t * t + 0.5;
-        let s = Chebyshev::fit(f).unwrap();
-        assert!(s.coefficients().len() <= 7);
-        let d = s.derivative();
-        let i = s.integral();
-        for t in [0.0, 0.2, 0.5, 0.93, 1.0] {
-            assert!((s.eval(t) - f(t)).abs() < 1e-14);
-            assert!((d.eval(t) - (15.0 * t.powi(4) - 4.0 * t)).abs() < 1e-13);
-            let exact = 0.5 * t.powi(6) - 2.0 / 3.0 * t.powi(3) + 0.5 * t;
-            assert!((i.eval(t) - exact).abs() < 1e-14);
-        }
-    }
-
-    #[test]
-    fn converges_on_a_sine_series_and_refuses_a_kink() {
-        let s = Chebyshev::fit(|t| (20.0 * std::f64::consts::PI * t).sin()).unwrap();
-        for t in [0.013, 0.4, 0.77] {
-            assert!((s.eval(t) - (20.0 * std::f64::consts::PI * t).sin()).abs() < 1e-13);
-        }
-        assert!(Chebyshev::fit(|t| (t - 0.3).abs()).is_none());
     }
 }
