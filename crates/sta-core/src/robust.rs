@@ -14,8 +14,10 @@
 //! coefficients of spare freedom for them.
 
 use crate::condition::{Condition, Weight};
+use crate::motion::CartMotion;
 use crate::movement::Move;
 use crate::pendulum::{Orientation, Pendulum};
+use crate::quadrature::GaussLegendre;
 
 /// The two robustness conditions (T4.8) of `mv` designed on `pendulum`: `robust_sinh` and
 /// `robust_cosh` (inverted), or `robust_sin` and `robust_cos` (hanging), both with target 0.
@@ -43,34 +45,35 @@ pub fn robustness_conditions(pendulum: &Pendulum, mv: &Move) -> [Condition; 2] {
     }
 }
 
+/// `(q(tf), q'(tf))` of the linear model `q'' − σΩ²q = −x0''` of `truth` under `motion`, from
+/// rest, by Duhamel's integral `q(tf) = ∫₀^tf G(tf − s)(−x0''(s)) ds` with `G = sinh(Ω·)/Ω`
+/// (inverted) or `sin(Ω·)/Ω` (hanging), on a 400-node Gauss–Legendre rule (the kernels and
+/// x0'' are smooth on [0, tf]). Independent of the conditions (T4.8): the check that a robust
+/// design is insensitive to the length, by finite differences in `truth`'s length.
+pub fn linear_final_state(motion: &(impl CartMotion + ?Sized), truth: &Pendulum) -> (f64, f64) {
+    let tf = motion.duration();
+    let w = truth.omega();
+    let rule = GaussLegendre::new(400);
+    let (mut q, mut v) = (0.0, 0.0);
+    for (&u, &wt) in rule.nodes().iter().zip(rule.weights()) {
+        let s = u * tf;
+        let a = -motion.acceleration(s);
+        let r = w * (tf - s);
+        let (g, gd) = match truth.orientation() {
+            Orientation::Inverted => (r.sinh() / w, r.cosh()),
+            Orientation::Hanging => (r.sin() / w, r.cos()),
+        };
+        q += wt * tf * g * a;
+        v += wt * tf * gd * a;
+    }
+    (q, v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::bases::{Bernstein, Polynomial};
     use crate::{CoreError, LinearDesign};
-
-    /// Final (q, q') of the linear model `q'' − σΩ²q = −x0''` from rest, by Duhamel's integral
-    /// with a fine Gauss–Legendre rule: independent of the design's own formulas.
-    fn linear_final_state(p: &crate::Protocol, truth: &Pendulum) -> (f64, f64) {
-        use crate::CartMotion;
-        let tf = p.movement().tf();
-        let w = truth.omega();
-        let rule = crate::quadrature::GaussLegendre::new(400);
-        let mut q = 0.0;
-        let mut v = 0.0;
-        for (&u, &wt) in rule.nodes().iter().zip(rule.weights()) {
-            let s = u * tf;
-            let a = -p.acceleration(s);
-            let r = w * (tf - s);
-            let (g, gd) = match truth.orientation() {
-                Orientation::Inverted => (r.sinh() / w, r.cosh()),
-                Orientation::Hanging => (r.sin() / w, r.cos()),
-            };
-            q += wt * tf * g * a;
-            v += wt * tf * gd * a;
-        }
-        (q, v)
-    }
 
     #[test]
     fn robust_design_is_insensitive_to_length_to_first_order() {
