@@ -87,6 +87,26 @@ fn step(j: &DMatrix<f64>, r: &[f64]) -> Option<DVector<f64>> {
     svd.solve(&rhs, 0.0).ok()
 }
 
+/// A stop short of the tolerance: still a solution when the residual is at the round-off
+/// floor, otherwise the failure `cause`.
+fn settle(
+    z: Vec<f64>,
+    eval: Eval,
+    iterations: usize,
+    at_floor: bool,
+    cause: Failure,
+) -> Result<Solved, Failed> {
+    if at_floor {
+        Ok(Solved {
+            z,
+            eval,
+            iterations,
+        })
+    } else {
+        Err(Failed { cause, iterations })
+    }
+}
+
 /// Damped Newton's method on the conditions of `problem` at displacement `d` from `z0`.
 pub(crate) fn newton(
     problem: &Problem,
@@ -109,37 +129,22 @@ pub(crate) fn newton(
                 iterations,
             });
         }
+        let at_floor = rel <= tol.floor;
         if iterations >= tol.max_iterations {
-            return if rel <= tol.floor {
-                Ok(Solved {
-                    z,
-                    eval: e,
-                    iterations,
-                })
-            } else {
-                Err(Failed {
-                    cause: Failure::NotConverging {
-                        relative_residual: rel,
-                    },
-                    iterations,
-                })
-            };
+            return settle(
+                z,
+                e,
+                iterations,
+                at_floor,
+                Failure::NotConverging {
+                    relative_residual: rel,
+                },
+            );
         }
         iterations += 1;
         let jac = e.jac.as_ref().expect("Jacobian asked");
         let Some(dz) = step(jac, &e.r) else {
-            return if rel <= tol.floor {
-                Ok(Solved {
-                    z,
-                    eval: e,
-                    iterations,
-                })
-            } else {
-                Err(Failed {
-                    cause: Failure::Singular,
-                    iterations,
-                })
-            };
+            return settle(z, e, iterations, at_floor, Failure::Singular);
         };
         let merit = tol.merit(&e.r);
         let mut lambda = 1.0;
@@ -169,24 +174,14 @@ pub(crate) fn newton(
                     iterations,
                 })?;
             }
-            None if rel <= tol.floor => {
-                // round-off floor: no step improves the residual any more
-                return Ok(Solved {
-                    z,
-                    eval: e,
-                    iterations,
-                });
-            }
             None => {
-                return Err(Failed {
-                    cause: match last_domain {
-                        Some(v) => failure_from_domain(v),
-                        None => Failure::NotConverging {
-                            relative_residual: rel,
-                        },
+                let cause = match last_domain {
+                    Some(v) => failure_from_domain(v),
+                    None => Failure::NotConverging {
+                        relative_residual: rel,
                     },
-                    iterations,
-                })
+                };
+                return settle(z, e, iterations, at_floor, cause);
             }
         }
     }
