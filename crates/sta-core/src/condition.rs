@@ -27,7 +27,7 @@ pub enum Weight {
     Sin(f64),
     /// `w = cos(k (1 − τ))`.
     Cos(f64),
-    /// A user-supplied weight, with a name for reports.
+    /// A user-supplied weight (reported as `custom`).
     Custom(Arc<dyn Fn(f64) -> f64 + Send + Sync>),
 }
 
@@ -43,15 +43,6 @@ impl Weight {
             Weight::Sin(k) => (k * (1.0 - tau)).sin(),
             Weight::Cos(k) => (k * (1.0 - tau)).cos(),
             Weight::Custom(f) => f(tau),
-        }
-    }
-
-    /// Degree of the weight when it is a polynomial (so quadrature can be made exact).
-    pub fn polynomial_degree(&self) -> Option<usize> {
-        match self {
-            Weight::One => Some(0),
-            Weight::OneMinusTau => Some(1),
-            _ => None,
         }
     }
 }

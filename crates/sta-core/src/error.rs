@@ -39,19 +39,6 @@ pub enum CoreError {
         /// Its residual at the best solution of the others.
         residual: f64,
     },
-    /// More coefficients than independent conditions and no objective to spend the freedom on.
-    #[error(
-        "{free} degree(s) of freedom left after {rank} independent conditions on the ansatz '{ansatz}': \
-         choose an objective"
-    )]
-    Underdetermined {
-        /// Ansatz name.
-        ansatz: String,
-        /// Number of independent conditions.
-        rank: usize,
-        /// Coefficients minus independent conditions.
-        free: usize,
-    },
     /// Fewer coefficients than independent conditions: the ansatz has no room for them.
     #[error(
         "the ansatz '{ansatz}' has {coefficients} coefficients but {conditions} independent conditions \
