@@ -3,7 +3,7 @@
 //! The questions of `docs/theory.md` §3: how does the final excitation Θ (T3.2) depend on the
 //! duration ([`sweep_tf`], the paper's Fig. 4), which duration is best ([`optimal_tf`]: scan,
 //! then Brent refinement of every local minimum), and how good is the best over an operating
-//! range ([`map`], the paper's Fig. 5). Any design method plugs in through [`Design`]; every
+//! range ([`map()`], the paper's Fig. 5). Any design method plugs in through [`Design`]; every
 //! run is validated by the exact simulator of `sta-sim`, keeping only final figures.
 //!
 //! ```
