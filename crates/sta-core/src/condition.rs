@@ -27,6 +27,10 @@ pub enum Weight {
     Sin(f64),
     /// `w = cos(k (1 − τ))`.
     Cos(f64),
+    /// `w = e^{a(1 − τ)} cos(b (1 − τ))`: the real part of a damped mode's kernel (T7.7).
+    DampedCos(f64, f64),
+    /// `w = e^{a(1 − τ)} sin(b (1 − τ))`: the imaginary part of a damped mode's kernel (T7.7).
+    DampedSin(f64, f64),
     /// A user-supplied weight (reported as `custom`).
     Custom(Arc<dyn Fn(f64) -> f64 + Send + Sync>),
 }
@@ -42,6 +46,8 @@ impl Weight {
             Weight::Cosh(k) => (k * (1.0 - tau)).cosh(),
             Weight::Sin(k) => (k * (1.0 - tau)).sin(),
             Weight::Cos(k) => (k * (1.0 - tau)).cos(),
+            Weight::DampedCos(a, b) => (a * (1.0 - tau)).exp() * (b * (1.0 - tau)).cos(),
+            Weight::DampedSin(a, b) => (a * (1.0 - tau)).exp() * (b * (1.0 - tau)).sin(),
             Weight::Custom(f) => f(tau),
         }
     }
@@ -56,6 +62,8 @@ impl fmt::Debug for Weight {
             Weight::Cosh(k) => write!(f, "cosh({k}(1-tau))"),
             Weight::Sin(k) => write!(f, "sin({k}(1-tau))"),
             Weight::Cos(k) => write!(f, "cos({k}(1-tau))"),
+            Weight::DampedCos(a, b) => write!(f, "exp({a}(1-tau))cos({b}(1-tau))"),
+            Weight::DampedSin(a, b) => write!(f, "exp({a}(1-tau))sin({b}(1-tau))"),
             Weight::Custom(_) => write!(f, "custom"),
         }
     }
@@ -112,11 +120,16 @@ impl Condition {
 
     /// `α^(j)(τb) = 0` at τb = 0 and 1 for `j` in `orders`, named `alpha^(j)(0)`, `alpha^(j)(1)`.
     pub fn vanishing_at_ends(orders: std::ops::Range<usize>) -> Vec<Self> {
+        Self::vanishing_at_ends_of("alpha", orders)
+    }
+
+    /// As [`Condition::vanishing_at_ends`] for a function named `base` (`z` for a chain).
+    pub fn vanishing_at_ends_of(base: &str, orders: std::ops::Range<usize>) -> Vec<Self> {
         let mut out = Vec::new();
         for end in [0.0, 1.0] {
             for j in orders.clone() {
                 out.push(Self::point(
-                    format!("{}({})", derivative_name("alpha", j), end as u8),
+                    format!("{}({})", derivative_name(base, j), end as u8),
                     end,
                     j,
                     0.0,

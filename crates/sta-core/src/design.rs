@@ -1,6 +1,6 @@
-//! The linear invariant-based design: conditions of a rest-to-rest move (T2.4)–(T2.6), plus
-//! the ansatz's own and the user's, solved by the generic builder (T4.3) with an objective for
-//! any spare freedom (T4.4).
+//! The linear invariant-based design: conditions of a rest-to-rest move (T2.4)–(T2.6), (T7.6),
+//! plus the ansatz's own and the user's, solved by the generic builder (T4.3) with an objective
+//! for any spare freedom (T4.4), for any [`Plant`].
 
 use std::sync::Arc;
 
@@ -11,17 +11,19 @@ use crate::error::CoreError;
 use crate::kinematics::Kinematics;
 use crate::movement::Move;
 use crate::objective::{AccelerationEnergy, Objective};
-use crate::pendulum::Pendulum;
+use crate::plant::Plant;
 use crate::protocol::{Protocol, SolveReport};
 
 /// A basis with room for extra conditions, suggested when one without room is asked for more.
 pub const ROOMY_BASIS: &str = "bernstein:16";
 
-/// The eight conditions of a rest-to-rest move of `mv` designed on `pendulum`:
-/// α, α', α'' vanish at τ = 0 and 1 (T2.4), the cart arrives at rest (T2.5) and at `d` (T2.6).
-pub fn move_conditions(pendulum: &Pendulum, mv: &Move) -> Vec<Condition> {
-    let stiffness = Kinematics::new(pendulum, mv).stiffness();
-    let mut c = Condition::vanishing_at_ends(0..3);
+/// The conditions of a rest-to-rest move of `mv` designed on `plant` (T7.6): `y^(j)` vanishes
+/// at τ = 0 and 1 for `j = 0..=deg P` (α, α', α'' for the single pendulum (T2.4)), the cart
+/// arrives at rest (T2.5) and at `d` (T2.6).
+pub fn move_conditions(plant: &(impl Plant + ?Sized), mv: &Move) -> Vec<Condition> {
+    let flat = plant.flat();
+    let stiffness = flat.accel[0] * mv.tf() * mv.tf();
+    let mut c = Condition::vanishing_at_ends_of(flat.output, 0..flat.degree() + 1);
     c.push(Condition::integral(
         "cart_velocity(tf)",
         Weight::One,
@@ -37,7 +39,7 @@ pub fn move_conditions(pendulum: &Pendulum, mv: &Move) -> Vec<Condition> {
     c
 }
 
-/// A linear design problem: pendulum model, move, ansatz, extra conditions, objective.
+/// A linear design problem: plant model, move, ansatz, extra conditions, objective.
 ///
 /// ```
 /// use sta_core::{bases::Polynomial, CartMotion, LinearDesign, Move, Pendulum};
@@ -51,7 +53,7 @@ pub fn move_conditions(pendulum: &Pendulum, mv: &Move) -> Vec<Condition> {
 /// ```
 #[derive(Clone)]
 pub struct LinearDesign {
-    pendulum: Pendulum,
+    plant: Arc<dyn Plant>,
     mv: Move,
     ansatz: Arc<dyn Ansatz>,
     extra: Vec<Condition>,
@@ -59,15 +61,25 @@ pub struct LinearDesign {
 }
 
 impl LinearDesign {
-    /// The rest-to-rest design of `mv` on `pendulum` in `ansatz`.
-    pub fn new(pendulum: Pendulum, mv: Move, ansatz: impl Ansatz + 'static) -> Self {
-        Self::with_shared_ansatz(pendulum, mv, Arc::new(ansatz))
+    /// The rest-to-rest design of `mv` on `plant` (a [`Pendulum`](crate::Pendulum), a
+    /// [`Chain`](crate::Chain), any [`Plant`]) in `ansatz`.
+    pub fn new(plant: impl Plant + 'static, mv: Move, ansatz: impl Ansatz + 'static) -> Self {
+        Self::shared(Arc::new(plant), mv, Arc::new(ansatz))
     }
 
     /// As [`LinearDesign::new`], for an ansatz already shared.
-    pub fn with_shared_ansatz(pendulum: Pendulum, mv: Move, ansatz: Arc<dyn Ansatz>) -> Self {
+    pub fn with_shared_ansatz(
+        plant: impl Plant + 'static,
+        mv: Move,
+        ansatz: Arc<dyn Ansatz>,
+    ) -> Self {
+        Self::shared(Arc::new(plant), mv, ansatz)
+    }
+
+    /// As [`LinearDesign::new`], for a plant and an ansatz already shared.
+    pub fn shared(plant: Arc<dyn Plant>, mv: Move, ansatz: Arc<dyn Ansatz>) -> Self {
         Self {
-            pendulum,
+            plant,
             mv,
             ansatz,
             extra: Vec::new(),
@@ -94,8 +106,8 @@ impl LinearDesign {
     }
 
     /// The design model.
-    pub fn pendulum(&self) -> &Pendulum {
-        &self.pendulum
+    pub fn plant(&self) -> &Arc<dyn Plant> {
+        &self.plant
     }
 
     /// The move.
@@ -115,7 +127,7 @@ impl LinearDesign {
 
     /// Every condition, in order: the move's, the ansatz's, the user's.
     pub fn conditions(&self) -> Vec<Condition> {
-        let mut c = move_conditions(&self.pendulum, &self.mv);
+        let mut c = move_conditions(&*self.plant, &self.mv);
         c.extend(self.ansatz.extra_conditions());
         c.extend(self.extra.iter().cloned());
         c
@@ -170,7 +182,7 @@ impl LinearDesign {
         }
         let report = SolveReport::new(&system, &red, &c, objective);
         Ok(Protocol::from_coefficients(
-            self.pendulum,
+            self.plant.clone(),
             self.mv,
             self.ansatz.clone(),
             c.iter().copied().collect(),
@@ -179,6 +191,6 @@ impl LinearDesign {
     }
 
     fn kinematics(&self) -> Kinematics {
-        Kinematics::new(&self.pendulum, &self.mv)
+        Kinematics::new(&*self.plant, &self.mv)
     }
 }

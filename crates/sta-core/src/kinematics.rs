@@ -1,12 +1,15 @@
-//! The cart's motion as linear maps of the coefficients (`docs/theory.md` (T2.1)–(T2.3), (T4.4)).
+//! The cart's motion and the plant's coordinates as linear maps of the coefficients
+//! (`docs/theory.md` (T2.1)–(T2.3), (T4.4), (T7.4)–(T7.5)).
 //!
-//! With α = Σ c_k φ_k(τ), every cart quantity at a given τ is a row vector `r` with
-//! quantity = r·c: position (T2.3), velocity (T2.2), acceleration (T2.1) and jerk. These rows
-//! are what objectives and limits are built from, since they keep every problem linear in `c`.
+//! With `y = Σ c_k φ_k(τ)` (α for the single pendulum, z for a chain) and the plant's flat form
+//! `x0'' = Σ_j a_j y^(j)`, every cart quantity at a given τ is a row vector `r` with
+//! quantity = r·c: position, velocity, acceleration and jerk (T7.4, integrated from rest), and
+//! so is every coordinate `q_i = Σ_j c_ij y^(j)` (T7.5). These rows are what conditions,
+//! objectives and limits are built from, since they keep every problem linear in `c`.
 
 use crate::ansatz::{with_buffer, Ansatz};
 use crate::movement::Move;
-use crate::pendulum::Pendulum;
+use crate::plant::Plant;
 
 /// A cart quantity, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -21,85 +24,143 @@ pub enum CartQuantity {
     Jerk,
 }
 
-/// The design model and duration that turn α into the cart motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The design model's flat form and the duration, which turn `y` into the cart motion.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
-    /// σ of (T1.1).
-    pub sigma: f64,
-    /// ω² = g/l of the design model, 1/s².
-    pub omega2: f64,
+    /// `a_j` of `x0'' = Σ_j a_j y^(j)` (T7.4), SI.
+    pub accel: Vec<f64>,
+    /// `c_ij` of `q_i = Σ_j c_ij y^(j)` (T7.5).
+    pub coordinates: Vec<Vec<f64>>,
     /// Duration, s.
     pub tf: f64,
 }
 
 impl Kinematics {
-    /// The kinematics of `mv` designed on `pendulum`.
-    pub fn new(pendulum: &Pendulum, mv: &Move) -> Self {
+    /// The kinematics of `mv` designed on `plant`.
+    pub fn new(plant: &(impl Plant + ?Sized), mv: &Move) -> Self {
+        let flat = plant.flat();
         Self {
-            sigma: pendulum.sigma(),
-            omega2: pendulum.omega2(),
+            accel: flat.accel,
+            coordinates: flat.coordinates,
             tf: mv.tf(),
         }
     }
 
-    /// `σ ω² tf²`, the dimensionless stiffness of the design in τ.
+    /// `a_0 tf²`, the factor between `∫₀¹ (1 − τ) y dτ` and the cart's displacement (T2.6),
+    /// (T7.6); `σ ω² tf²` for the single pendulum.
     pub fn stiffness(&self) -> f64 {
-        self.sigma * self.omega2 * self.tf * self.tf
+        self.accel[0] * self.tf * self.tf
     }
 
     /// Writes the row `r` with `quantity(τ) = r·c` into `out` (length `ansatz.len()`).
     pub fn row(&self, ansatz: &dyn Ansatz, quantity: CartQuantity, tau: f64, out: &mut [f64]) {
         let n = ansatz.len();
-        let (tf, s) = (self.tf, self.sigma * self.omega2);
-        match quantity {
-            CartQuantity::Acceleration => with_buffer(n, |p2| {
-                ansatz.basis(tau, 0, out);
-                ansatz.basis(tau, 2, p2);
-                for k in 0..n {
-                    out[k] = s * out[k] - p2[k] / (tf * tf);
+        let tf = self.tf;
+        out[..n].iter_mut().for_each(|v| *v = 0.0);
+        with_buffer(n, |buf| match quantity {
+            CartQuantity::Acceleration | CartQuantity::Jerk => {
+                let shift = usize::from(quantity == CartQuantity::Jerk);
+                for (j, &a) in self.accel.iter().enumerate() {
+                    if a == 0.0 {
+                        continue;
+                    }
+                    ansatz.basis(tau, j + shift, buf);
+                    let f = a / tf.powi((j + shift) as i32);
+                    for k in 0..n {
+                        out[k] += f * buf[k];
+                    }
                 }
-            }),
-            CartQuantity::Jerk => with_buffer(n, |p3| {
-                ansatz.basis(tau, 1, out);
-                ansatz.basis(tau, 3, p3);
-                for k in 0..n {
-                    out[k] = (s * out[k] - p3[k] / (tf * tf)) / tf;
-                }
-            }),
-            CartQuantity::Velocity => with_buffer(n, |first| {
+            }
+            CartQuantity::Velocity | CartQuantity::Position => with_buffer(n, |b0| {
+                // the a_0 term needs the antiderivatives; a_j, j ≥ 1, integrate to boundary
+                // terms of lower derivatives
+                let pos = quantity == CartQuantity::Position;
                 with_buffer(n, |second| {
-                    with_buffer(n, |d0| {
-                        ansatz.antiderivatives(tau, first, second);
-                        ansatz.basis(tau, 1, out);
-                        ansatz.basis(0.0, 1, d0);
+                    ansatz.antiderivatives(tau, buf, second);
+                    let (src, f): (&[f64], f64) = if pos {
+                        (second, self.accel[0] * tf * tf)
+                    } else {
+                        (buf, self.accel[0] * tf)
+                    };
+                    for k in 0..n {
+                        out[k] += f * src[k];
+                    }
+                    if pos && self.accel.len() > 1 && self.accel[1] != 0.0 {
+                        // ∫₀^τ (τ − s) y' ds = ∫₀^τ y ds − τ y(0)
+                        ansatz.basis(0.0, 0, b0);
                         for k in 0..n {
-                            out[k] = (s * tf * tf * first[k] - out[k] + d0[k]) / tf;
+                            out[k] += self.accel[1] * tf * (buf[k] - tau * b0[k]);
                         }
-                    })
-                })
+                    }
+                });
+                let first_j = if pos { 2 } else { 1 };
+                for (j, &a) in self.accel.iter().enumerate().skip(first_j) {
+                    if a == 0.0 {
+                        continue;
+                    }
+                    let lower = j - first_j;
+                    let f = a / tf.powi(lower as i32);
+                    ansatz.basis(tau, lower, buf);
+                    ansatz.basis(0.0, lower, b0);
+                    for k in 0..n {
+                        out[k] += f * (buf[k] - b0[k]);
+                    }
+                    if pos {
+                        ansatz.basis(0.0, lower + 1, b0);
+                        for k in 0..n {
+                            out[k] -= f * tau * b0[k];
+                        }
+                    }
+                }
             }),
-            CartQuantity::Position => with_buffer(n, |first| {
-                with_buffer(n, |second| {
-                    with_buffer(n, |v0| {
-                        with_buffer(n, |d0| {
-                            ansatz.antiderivatives(tau, first, second);
-                            ansatz.basis(tau, 0, out);
-                            ansatz.basis(0.0, 0, v0);
-                            ansatz.basis(0.0, 1, d0);
-                            for k in 0..n {
-                                out[k] = s * tf * tf * second[k] - out[k] + v0[k] + d0[k] * tau;
-                            }
-                        })
-                    })
-                })
-            }),
-        }
+        });
+    }
+
+    /// Writes the row `r` with `d^order q_i/dt^order (τ) = r·c` (T7.5) into `out`: the angle of
+    /// link `i` (rad) and its rates.
+    pub fn coordinate_row(
+        &self,
+        ansatz: &dyn Ansatz,
+        i: usize,
+        order: usize,
+        tau: f64,
+        out: &mut [f64],
+    ) {
+        let n = ansatz.len();
+        out[..n].iter_mut().for_each(|v| *v = 0.0);
+        with_buffer(n, |buf| {
+            for (j, &c) in self.coordinates[i].iter().enumerate() {
+                if c == 0.0 {
+                    continue;
+                }
+                ansatz.basis(tau, j + order, buf);
+                let f = c / self.tf.powi((j + order) as i32);
+                for k in 0..n {
+                    out[k] += f * buf[k];
+                }
+            }
+        });
     }
 
     /// `quantity(τ)` for coefficients `c`.
     pub fn eval(&self, ansatz: &dyn Ansatz, c: &[f64], quantity: CartQuantity, tau: f64) -> f64 {
         with_buffer(ansatz.len(), |row| {
             self.row(ansatz, quantity, tau, row);
+            row.iter().zip(c).map(|(a, b)| a * b).sum()
+        })
+    }
+
+    /// `d^order q_i/dt^order (τ)` for coefficients `c`.
+    pub fn eval_coordinate(
+        &self,
+        ansatz: &dyn Ansatz,
+        c: &[f64],
+        i: usize,
+        order: usize,
+        tau: f64,
+    ) -> f64 {
+        with_buffer(ansatz.len(), |row| {
+            self.coordinate_row(ansatz, i, order, tau, row);
             row.iter().zip(c).map(|(a, b)| a * b).sum()
         })
     }

@@ -1,7 +1,8 @@
 //! # sta-core: invariant-based inverse engineering of cart-pole moves
 //!
-//! The mathematics of `docs/theory.md` §1–§4 and nothing else: the pendulum model
-//! ([`Pendulum`], (T1.1)–(T1.3)), the move ([`Move`]), the [`Ansatz`] trait and the shipped
+//! The mathematics of `docs/theory.md` §1–§4 and §7 and nothing else: the [`Plant`] trait and
+//! the plants it ships (the single pendulum [`Pendulum`], (T1.1)–(T1.3), and the N-link
+//! [`Chain`], (T7.1)–(T7.8)), the move ([`Move`]), the [`Ansatz`] trait and the shipped
 //! [`bases`], linear [`Condition`]s and the generic builder that solves them ([`LinearSystem`],
 //! (T4.3)), objectives for spare freedom ([`Objective`], (T4.4)), and the designed motion
 //! ([`Protocol`]) behind the [`CartMotion`] trait that the simulators consume.
@@ -24,6 +25,7 @@
 pub mod ansatz;
 pub mod bases;
 pub mod builder;
+pub mod chain;
 pub mod chebyshev;
 pub mod condition;
 pub mod design;
@@ -33,12 +35,14 @@ pub mod motion;
 pub mod movement;
 pub mod objective;
 pub mod pendulum;
+pub mod plant;
 pub mod protocol;
 pub mod quadrature;
 pub mod robust;
 
 pub use ansatz::Ansatz;
 pub use builder::{LinearSystem, Reduction};
+pub use chain::Chain;
 pub use condition::{Condition, Functional, Weight};
 pub use design::{move_conditions, LinearDesign};
 pub use error::CoreError;
@@ -47,5 +51,6 @@ pub use motion::{CartFigures, CartMotion, CartState};
 pub use movement::Move;
 pub use objective::{AccelerationEnergy, Objective};
 pub use pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
+pub use plant::{FlatModel, Mode, Plant, MAX_COORDINATES};
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
 pub use robust::robustness_conditions;

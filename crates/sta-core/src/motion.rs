@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::pendulum::Pendulum;
+use crate::plant::Plant;
 
 /// The cart's state at one instant, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -34,14 +34,16 @@ pub trait CartMotion: Send + Sync {
         self.cart(t).acceleration
     }
 
-    /// The pendulum angle the design predicts on its own model, and its first two time
-    /// derivatives: `[θ_r, θ_r', θ_r'']` in rad, rad/s, rad/s². For a linear design
-    /// `θ_r = α/l` (T1.3); for an exact design the designed θ itself. Used by the
-    /// deviation integrator (T6.1) and for comparison plots.
-    fn reference_angle(&self, t: f64) -> [f64; 3];
+    /// The coordinates the design predicts on its own model, with their first two time
+    /// derivatives: `out[i] = [q_i, q_i', q_i'']` (rad, rad/s, rad/s² for an angle), one entry
+    /// per coordinate of [`plant`](CartMotion::plant). For a linear design `q_i = Σ_j c_ij y^(j)`
+    /// (T7.5) (`θ = α/l` for the single pendulum (T1.3)); for an exact design the designed
+    /// angles themselves. Used by the deviation integrator (T6.1), by tracking controllers and
+    /// for comparison plots. Zero outside `[0, tf]`.
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]);
 
-    /// The pendulum the motion was designed for.
-    fn design_pendulum(&self) -> Pendulum;
+    /// The plant the motion was designed for.
+    fn plant(&self) -> &dyn Plant;
 
     /// A short label for reports (the ansatz name).
     fn label(&self) -> String;

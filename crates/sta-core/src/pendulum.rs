@@ -7,7 +7,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::sync::Arc;
+
 use crate::error::{positive, CoreError};
+use crate::plant::{one_minus_cos, FlatModel, Mode, Plant};
 
 /// Standard gravity used when none is given, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -151,5 +154,82 @@ impl Pendulum {
     pub fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
         let (s, c) = theta.sin_cos();
         (self.sigma() * self.g * s - accel * c) / self.l
+    }
+}
+
+/// The single pendulum as a [`Plant`]: `y = α` (T2.1), `x0'' = σω²α − α''`, `θ = α/l` (T1.3).
+impl Plant for Pendulum {
+    fn name(&self) -> String {
+        "pendulum".into()
+    }
+
+    fn coordinates(&self) -> usize {
+        1
+    }
+
+    fn flat(&self) -> FlatModel {
+        let omega = self.omega();
+        FlatModel {
+            accel: vec![self.sigma() * self.omega2(), 0.0, -1.0],
+            coordinates: vec![vec![1.0 / self.l]],
+            modes: vec![match self.orientation {
+                Orientation::Inverted => Mode::Unstable { omega },
+                Orientation::Hanging => Mode::Oscillatory { omega, zeta: 0.0 },
+            }],
+            output: "alpha",
+        }
+    }
+
+    #[inline]
+    fn acceleration(&self, q: &[f64], _qd: &[f64], u: f64, qdd: &mut [f64]) {
+        qdd[0] = self.angular_acceleration(q[0], u);
+    }
+
+    /// (T6.1): `η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + u sin(θ_r + η/2)] + R`, with
+    /// `R = (σ g sin θ_r − u cos θ_r)/l − θ_r''`: exact differences that vanish with η.
+    #[inline]
+    fn deviation_acceleration(
+        &self,
+        reference: &[[f64; 3]],
+        eta: &[f64],
+        _eta_dot: &[f64],
+        u: f64,
+        out: &mut [f64],
+    ) {
+        let [tr, _, tr2] = reference[0];
+        let (sm, cm) = (tr + 0.5 * eta[0]).sin_cos();
+        let diff = 2.0 * (0.5 * eta[0]).sin() / self.l * (self.sigma() * self.g * cm + u * sm);
+        out[0] = diff + self.angular_acceleration(tr, u) - tr2;
+    }
+
+    #[inline]
+    fn linear_acceleration(&self, q: &[f64], _qd: &[f64], u: f64, qdd: &mut [f64]) {
+        qdd[0] = self.sigma() * self.omega2() * q[0] - u / self.l;
+    }
+
+    fn fallen(&self, q: &[f64]) -> bool {
+        q[0].abs() >= std::f64::consts::FRAC_PI_2
+    }
+
+    /// `½ l² θ'² + g l (1 − cos θ)` (T3.1), per kg.
+    fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+        0.5 * self.l * self.l * qd[0] * qd[0] + self.g * self.l * one_minus_cos(q[0])
+    }
+
+    fn excitation_range(&self) -> f64 {
+        2.0 * self.g * self.l
+    }
+
+    fn with_length_factor(&self, factor: f64) -> Option<Arc<dyn Plant>> {
+        self.with_length(self.l * factor)
+            .ok()
+            .map(|p| Arc::new(p) as Arc<dyn Plant>)
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "l = {} m, g = {} m/s², {}",
+            self.l, self.g, self.orientation
+        )
     }
 }

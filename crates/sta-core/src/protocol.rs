@@ -1,8 +1,9 @@
-//! A designed motion: α's coefficients in an ansatz, and the cart trajectory they define
-//! (`docs/theory.md` (T2.1)–(T2.3)).
+//! A designed motion: `y`'s coefficients in an ansatz (α for the single pendulum, z for a
+//! chain), and the cart trajectory and coordinates they define (`docs/theory.md` (T2.1)–(T2.3),
+//! (T7.4)–(T7.5)).
 //!
-//! A [`Protocol`] is evaluable at any `t` (cart position, velocity, acceleration, jerk; α and
-//! its derivatives), sampled on request, and serialisable. When the ansatz is a faithful
+//! A [`Protocol`] is evaluable at any `t` (cart position, velocity, acceleration, jerk; y and
+//! its derivatives; the designed coordinates), sampled on request, and serialisable. When the ansatz is a faithful
 //! polynomial the cart polynomial is formed once and evaluated by Horner's rule, which keeps the
 //! simulator's right-hand side to a few dozen flops.
 
@@ -15,7 +16,7 @@ use crate::chebyshev::Chebyshev;
 use crate::kinematics::{CartQuantity, Kinematics};
 use crate::motion::{CartMotion, CartState};
 use crate::movement::Move;
-use crate::pendulum::Pendulum;
+use crate::plant::Plant;
 
 /// The residual of one condition at the solution.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -90,13 +91,16 @@ impl SolveReport {
     }
 }
 
-/// Polynomials in τ of α and x0 and their first three τ-derivatives, lowest power first.
+/// Polynomials in τ of `y` and x0 and their first three τ-derivatives, lowest power first, and
+/// of the reference coordinates.
 #[derive(Debug, Clone, PartialEq)]
 struct Monomials {
-    alpha: [Vec<f64>; 4],
+    output: [Vec<f64>; 4],
     cart: [Vec<f64>; 4],
     /// x0''(t) in powers of t (not τ), m/s^(k+2): the simulator's hot path without divisions.
     accel_in_t: Vec<f64>,
+    /// `q_i^(order)(t)` in powers of τ, `order = 0..3`, per coordinate.
+    reference: Vec<[Vec<f64>; 3]>,
 }
 
 fn derivative(p: &[f64]) -> Vec<f64> {
@@ -112,16 +116,43 @@ fn horner(p: &[f64], x: f64) -> f64 {
     p.iter().rev().fold(0.0, |acc, &a| acc * x + a)
 }
 
-/// Cart position in powers of τ from α's: (T2.3) with `S = σω²tf²`.
-pub fn cart_monomials(alpha: &[f64], stiffness: f64) -> Vec<f64> {
-    let mut p = vec![0.0; alpha.len() + 2];
-    for (k, &a) in alpha.iter().enumerate() {
-        p[k + 2] += stiffness * a / ((k + 1) as f64 * (k + 2) as f64);
-        p[k] -= a;
+/// Adds `f · p` into `acc`, growing it as needed.
+fn add_scaled(acc: &mut Vec<f64>, p: &[f64], f: f64) {
+    if acc.len() < p.len() {
+        acc.resize(p.len(), 0.0);
     }
-    p[0] += alpha.first().copied().unwrap_or(0.0);
-    if p.len() > 1 {
-        p[1] += alpha.get(1).copied().unwrap_or(0.0);
+    for (a, &b) in acc.iter_mut().zip(p) {
+        *a += f * b;
+    }
+}
+
+/// Cart position in powers of τ from `y`'s, for `x0'' = Σ_j a_j y^(j)` (T7.4) integrated twice
+/// from rest, each term in its exact closed form: `a_0 tf² ∫∫ y`, `a_1 tf (∫ y − τ y(0))`, and
+/// for `j ≥ 2`, `a_j tf^(2−j)` times `y^(j−2)` less its constant and linear terms. For the
+/// single pendulum this is (T2.3) with `S = σω²tf²`.
+pub fn cart_monomials(y: &[f64], accel: &[f64], tf: f64) -> Vec<f64> {
+    let mut p = vec![0.0; y.len() + 2];
+    for (k, &a) in y.iter().enumerate() {
+        p[k + 2] += accel[0] * tf * tf * a / ((k + 1) as f64 * (k + 2) as f64);
+    }
+    if let Some(&a1) = accel.get(1).filter(|a| **a != 0.0) {
+        for (k, &a) in y.iter().enumerate() {
+            p[k + 1] += a1 * tf * a / (k + 1) as f64;
+        }
+        p[1] -= a1 * tf * y.first().copied().unwrap_or(0.0);
+    }
+    let mut dj = y.to_vec();
+    for (j, &aj) in accel.iter().enumerate().skip(2) {
+        if j > 2 {
+            dj = derivative(&dj);
+        }
+        if aj == 0.0 {
+            continue;
+        }
+        let f = aj * tf.powi(2 - j as i32);
+        for (k, &c) in dj.iter().enumerate().skip(2) {
+            p[k] += f * c;
+        }
     }
     p
 }
@@ -138,38 +169,48 @@ enum Form<'a> {
 struct Series {
     /// x0, x0', x0'', x0''' in SI units as functions of τ.
     cart: [Chebyshev; 4],
-    /// α, α_τ, α_ττ in metres.
-    alpha: [Chebyshev; 3],
+    /// y, y_τ, y_ττ.
+    output: [Chebyshev; 3],
+    /// `q_i^(order)(t)`, order 0..3, per coordinate, as functions of τ.
+    reference: Vec<[Chebyshev; 3]>,
 }
 
 impl Series {
-    /// Fits x0''(τ) and α(τ); `None` when either series does not converge.
+    /// Fits x0''(τ), y and the reference coordinates; `None` when a series does not converge.
     fn fit(kin: &Kinematics, ansatz: &dyn Ansatz, c: &[f64]) -> Option<Self> {
-        let (tf, s) = (kin.tf, kin.sigma * kin.omega2);
-        let acc = Chebyshev::fit(|t| s * ansatz.eval(c, t, 0) - ansatz.eval(c, t, 2) / (tf * tf))?;
-        // α and its derivatives are fitted each by itself: differentiating a series twice
-        // would cost up to N⁴ ulps at high degree
-        let alpha = Chebyshev::fit(|t| ansatz.eval(c, t, 0))?;
-        let a1 = Chebyshev::fit(|t| ansatz.eval(c, t, 1))?;
-        let a2 = Chebyshev::fit(|t| ansatz.eval(c, t, 2))?;
+        let tf = kin.tf;
+        let acc = Chebyshev::fit(|t| kin.eval(ansatz, c, CartQuantity::Acceleration, t))?;
+        // each function is fitted by itself: differentiating a series twice would cost up to
+        // N⁴ ulps at high degree
+        let y = Chebyshev::fit(|t| ansatz.eval(c, t, 0))?;
+        let y1 = Chebyshev::fit(|t| ansatz.eval(c, t, 1))?;
+        let y2 = Chebyshev::fit(|t| ansatz.eval(c, t, 2))?;
+        let mut reference = Vec::with_capacity(kin.coordinates.len());
+        for i in 0..kin.coordinates.len() {
+            let f = |order| Chebyshev::fit(|t| kin.eval_coordinate(ansatz, c, i, order, t));
+            reference.push([f(0)?, f(1)?, f(2)?]);
+        }
         let vel = acc.integral();
         let pos = vel.integral().scaled(tf * tf);
         let jerk = acc.derivative().scaled(1.0 / tf);
         Some(Self {
             cart: [pos, vel.scaled(tf), acc, jerk],
-            alpha: [alpha, a1, a2],
+            output: [y, y1, y2],
+            reference,
         })
     }
 }
 
-/// A motion designed on the linear model: α = Σ c_k φ_k in some ansatz.
+/// A motion designed on the linear model: `y = Σ c_k φ_k` in some ansatz (α for the single
+/// pendulum, z for a chain), on any [`Plant`].
 #[derive(Clone)]
 pub struct Protocol {
-    pendulum: Pendulum,
+    plant: Arc<dyn Plant>,
     mv: Move,
     ansatz: Arc<dyn Ansatz>,
     coefficients: Vec<f64>,
     report: SolveReport,
+    kin: Kinematics,
     fast: Option<Monomials>,
     /// Built on first evaluation, so that designing (in sweeps, in optimisers) does not pay
     /// for it; `None` inside when the series do not converge.
@@ -180,7 +221,7 @@ impl std::fmt::Debug for Protocol {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Protocol")
             .field("ansatz", &self.ansatz.name())
-            .field("pendulum", &self.pendulum)
+            .field("plant", &self.plant)
             .field("move", &self.mv)
             .field("coefficients", &self.coefficients)
             .finish()
@@ -191,7 +232,7 @@ impl Protocol {
     /// A protocol from coefficients found elsewhere (an optimiser, a file). `coefficients`
     /// must have `ansatz.len()` entries.
     pub fn from_coefficients(
-        pendulum: Pendulum,
+        plant: Arc<dyn Plant>,
         mv: Move,
         ansatz: Arc<dyn Ansatz>,
         coefficients: Vec<f64>,
@@ -202,39 +243,25 @@ impl Protocol {
             ansatz.len(),
             "one coefficient per basis function"
         );
-        let kin = Kinematics::new(&pendulum, &mv);
-        let fast = ansatz.monomial_coefficients(&coefficients).map(|a| {
-            let c0 = cart_monomials(&a, kin.stiffness());
-            let (a1, c1) = (derivative(&a), derivative(&c0));
-            let (a2, c2) = (derivative(&a1), derivative(&c1));
-            let (a3, c3) = (derivative(&a2), derivative(&c2));
-            let tf = mv.tf();
-            let accel_in_t = c2
-                .iter()
-                .enumerate()
-                .map(|(k, c)| c / tf.powi(k as i32 + 2))
-                .collect();
-            Monomials {
-                alpha: [a, a1, a2, a3],
-                cart: [c0, c1, c2, c3],
-                accel_in_t,
-            }
-        });
-        let series = std::sync::OnceLock::new();
+        let kin = Kinematics::new(&*plant, &mv);
+        let fast = ansatz
+            .monomial_coefficients(&coefficients)
+            .map(|a| Monomials::new(a, &kin));
         Self {
-            pendulum,
+            plant,
             mv,
             ansatz,
             coefficients,
             report,
+            kin,
             fast,
-            series,
+            series: std::sync::OnceLock::new(),
         }
     }
 
     /// The design model.
-    pub fn pendulum(&self) -> &Pendulum {
-        &self.pendulum
+    pub fn design_plant(&self) -> &Arc<dyn Plant> {
+        &self.plant
     }
 
     /// The move.
@@ -247,9 +274,15 @@ impl Protocol {
         &self.ansatz
     }
 
-    /// α's coefficients in the ansatz's basis, m.
+    /// `y`'s coefficients in the ansatz's basis (α's in m for the single pendulum, z's in
+    /// m/s² for a chain).
     pub fn coefficients(&self) -> &[f64] {
         &self.coefficients
+    }
+
+    /// What the coefficients are coefficients of (`alpha`, `z`).
+    pub fn coefficients_of(&self) -> &'static str {
+        self.plant.flat().output
     }
 
     /// How the coefficients were found.
@@ -257,9 +290,9 @@ impl Protocol {
         &self.report
     }
 
-    /// α in powers of τ, m (when the ansatz is polynomial).
-    pub fn alpha_monomials(&self) -> Option<&[f64]> {
-        self.fast.as_ref().map(|m| m.alpha[0].as_slice())
+    /// `y` in powers of τ (when the ansatz is polynomial).
+    pub fn output_monomials(&self) -> Option<&[f64]> {
+        self.fast.as_ref().map(|m| m.output[0].as_slice())
     }
 
     /// x0 in powers of τ, m (when the ansatz is polynomial).
@@ -276,7 +309,7 @@ impl Protocol {
         }
         let series = self
             .series
-            .get_or_init(|| Series::fit(&self.kinematics(), &*self.ansatz, &self.coefficients));
+            .get_or_init(|| Series::fit(&self.kin, &*self.ansatz, &self.coefficients));
         match series {
             Some(s) => Form::Series(s),
             None => Form::Basis,
@@ -284,15 +317,15 @@ impl Protocol {
     }
 
     /// The linear kinematics of this design.
-    pub fn kinematics(&self) -> Kinematics {
-        Kinematics::new(&self.pendulum, &self.mv)
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kin
     }
 
-    /// `d^order α/dτ^order` at τ ∈ [0, 1], m.
-    pub fn alpha(&self, tau: f64, order: usize) -> f64 {
+    /// `d^order y/dτ^order` at τ ∈ [0, 1] (α in m for the single pendulum).
+    pub fn output(&self, tau: f64, order: usize) -> f64 {
         match self.form() {
-            Form::Monomial(m) if order < 4 => horner(&m.alpha[order], tau),
-            Form::Series(s) if order < 3 => s.alpha[order].eval(tau),
+            Form::Monomial(m) if order < 4 => horner(&m.output[order], tau),
+            Form::Series(s) if order < 3 => s.output[order].eval(tau),
             _ => self.ansatz.eval(&self.coefficients, tau, order),
         }
     }
@@ -301,29 +334,80 @@ impl Protocol {
     pub fn sample(&self, n: usize) -> Vec<Sample> {
         let n = n.max(2);
         let tf = self.mv.tf();
+        let mut r = vec![[0.0; 3]; self.plant.coordinates()];
         (0..n)
             .map(|i| {
                 let t = tf * i as f64 / (n - 1) as f64;
+                self.reference(t, &mut r);
                 Sample {
                     t,
                     cart: self.cart(t),
-                    alpha: self.alpha(t / tf, 0),
+                    output: self.output(t / tf, 0),
+                    angles: r.iter().map(|q| q[0]).collect(),
                 }
             })
             .collect()
     }
 }
 
+impl Monomials {
+    /// The polynomial forms of a design whose `y` is the polynomial `a` in τ.
+    fn new(a: Vec<f64>, kin: &Kinematics) -> Self {
+        let tf = kin.tf;
+        let c0 = cart_monomials(&a, &kin.accel, tf);
+        let (a1, c1) = (derivative(&a), derivative(&c0));
+        let (a2, c2) = (derivative(&a1), derivative(&c1));
+        let (a3, c3) = (derivative(&a2), derivative(&c2));
+        let accel_in_t = c2
+            .iter()
+            .enumerate()
+            .map(|(k, c)| c / tf.powi(k as i32 + 2))
+            .collect();
+        // y^(j) in τ for every j a reference coordinate needs
+        let top = kin.coordinates.iter().map(Vec::len).max().unwrap_or(0) + 2;
+        let mut dy = vec![a.clone()];
+        for j in 1..top {
+            let next = derivative(&dy[j - 1]);
+            dy.push(next);
+        }
+        let reference = kin
+            .coordinates
+            .iter()
+            .map(|row| {
+                let q = |order: usize| {
+                    let mut acc = Vec::new();
+                    for (j, &cj) in row.iter().enumerate() {
+                        if cj != 0.0 {
+                            let f = cj / tf.powi((j + order) as i32);
+                            add_scaled(&mut acc, &dy[j + order], f);
+                        }
+                    }
+                    acc
+                };
+                [q(0), q(1), q(2)]
+            })
+            .collect();
+        Self {
+            output: [a, a1, a2, a3],
+            cart: [c0, c1, c2, c3],
+            accel_in_t,
+            reference,
+        }
+    }
+}
+
 /// One sample of a protocol.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sample {
     /// Time, s.
     pub t: f64,
     /// Cart state.
     #[serde(flatten)]
     pub cart: CartState,
-    /// α(t), m.
-    pub alpha: f64,
+    /// `y(t)` (α in m for the single pendulum).
+    pub output: f64,
+    /// The designed coordinates `q_i(t)` (rad for angles).
+    pub angles: Vec<f64>,
 }
 
 impl CartMotion for Protocol {
@@ -355,8 +439,7 @@ impl CartMotion for Protocol {
                 jerk: s.cart[3].eval(tau),
             },
             Form::Basis => {
-                let kin = self.kinematics();
-                let e = |q| kin.eval(&*self.ansatz, &self.coefficients, q, tau);
+                let e = |q| self.kin.eval(&*self.ansatz, &self.coefficients, q, tau);
                 CartState {
                     position: e(CartQuantity::Position),
                     velocity: e(CartQuantity::Velocity),
@@ -381,30 +464,48 @@ impl CartMotion for Protocol {
         match self.form() {
             Form::Monomial(m) => horner(&m.accel_in_t, t),
             Form::Series(s) => s.cart[2].eval(t / tf),
+            Form::Basis => self.kin.eval(
+                &*self.ansatz,
+                &self.coefficients,
+                CartQuantity::Acceleration,
+                t / tf,
+            ),
+        }
+    }
+
+    #[inline]
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        let tf = self.mv.tf();
+        if t <= 0.0 || t >= tf {
+            out.iter_mut().for_each(|o| *o = [0.0; 3]);
+            return;
+        }
+        let tau = t / tf;
+        match self.form() {
+            Form::Monomial(m) => {
+                for (o, r) in out.iter_mut().zip(&m.reference) {
+                    *o = [horner(&r[0], tau), horner(&r[1], tau), horner(&r[2], tau)];
+                }
+            }
+            Form::Series(s) => {
+                for (o, r) in out.iter_mut().zip(&s.reference) {
+                    *o = [r[0].eval(tau), r[1].eval(tau), r[2].eval(tau)];
+                }
+            }
             Form::Basis => {
-                let tau = t / tf;
-                let s = self.pendulum.sigma() * self.pendulum.omega2();
-                s * self.ansatz.eval(&self.coefficients, tau, 0)
-                    - self.ansatz.eval(&self.coefficients, tau, 2) / (tf * tf)
+                for (i, o) in out.iter_mut().enumerate() {
+                    let q = |order| {
+                        self.kin
+                            .eval_coordinate(&*self.ansatz, &self.coefficients, i, order, tau)
+                    };
+                    *o = [q(0), q(1), q(2)];
+                }
             }
         }
     }
 
-    fn reference_angle(&self, t: f64) -> [f64; 3] {
-        let tf = self.mv.tf();
-        if t <= 0.0 || t >= tf {
-            return [0.0; 3];
-        }
-        let (tau, l) = (t / tf, self.pendulum.l());
-        [
-            self.alpha(tau, 0) / l,
-            self.alpha(tau, 1) / (l * tf),
-            self.alpha(tau, 2) / (l * tf * tf),
-        ]
-    }
-
-    fn design_pendulum(&self) -> Pendulum {
-        self.pendulum
+    fn plant(&self) -> &dyn Plant {
+        &*self.plant
     }
 
     fn label(&self) -> String {
@@ -417,25 +518,25 @@ impl Serialize for Protocol {
         #[derive(Serialize)]
         struct Record<'a> {
             ansatz: String,
-            system: &'static str,
-            l: f64,
-            g: f64,
+            plant: String,
+            plant_parameters: String,
             d: f64,
             tf: f64,
+            coefficients_of: &'static str,
             basis_coefficients: &'a [f64],
-            alpha_monomials: Option<&'a [f64]>,
+            output_monomials: Option<&'a [f64]>,
             cart_monomials: Option<&'a [f64]>,
             report: &'a SolveReport,
         }
         Record {
             ansatz: self.ansatz.name(),
-            system: self.pendulum.orientation().as_str(),
-            l: self.pendulum.l(),
-            g: self.pendulum.g(),
+            plant: self.plant.name(),
+            plant_parameters: self.plant.describe(),
             d: self.mv.d(),
             tf: self.mv.tf(),
+            coefficients_of: self.coefficients_of(),
             basis_coefficients: &self.coefficients,
-            alpha_monomials: self.alpha_monomials(),
+            output_monomials: self.output_monomials(),
             cart_monomials: self.cart_monomials(),
             report: &self.report,
         }

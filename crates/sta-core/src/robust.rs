@@ -11,16 +11,20 @@
 //!
 //! so asking both to vanish makes the pendulum end at rest for a slightly wrong model too. They
 //! are two more weighted-integral [`Condition`]s for the generic builder; a basis needs two
-//! coefficients of spare freedom for them.
+//! coefficients of spare freedom for them. A plant with several modes gets one pair per mode,
+//! the kernels `e^{s_k tf (1 − τ)}` at each root `s_k` of `P` (T7.7).
 
 use crate::condition::{Condition, Weight};
 use crate::motion::CartMotion;
 use crate::movement::Move;
 use crate::pendulum::{Orientation, Pendulum};
+use crate::plant::{Mode, Plant};
 use crate::quadrature::GaussLegendre;
 
-/// The two robustness conditions (T4.8) of `mv` designed on `pendulum`: `robust_sinh` and
-/// `robust_cosh` (inverted), or `robust_sin` and `robust_cos` (hanging), both with target 0.
+/// The robustness conditions (T4.8), (T7.7) of `mv` designed on `plant`, target 0, a pair per
+/// mode: `robust_sinh` and `robust_cosh` for an unstable mode (inverted), `robust_sin` and
+/// `robust_cos` for an undamped one (hanging), `robust_exp_cos` and `robust_exp_sin` for a
+/// damped one; suffixed `_k` (k = 1 slowest) when the plant has several modes.
 ///
 /// ```
 /// use sta_core::{bases::Bernstein, robust::robustness_conditions, LinearDesign, Move, Pendulum};
@@ -31,18 +35,39 @@ use crate::quadrature::GaussLegendre;
 /// assert_eq!(p.report().rank, 10);
 /// # Ok::<(), sta_core::CoreError>(())
 /// ```
-pub fn robustness_conditions(pendulum: &Pendulum, mv: &Move) -> [Condition; 2] {
-    let k = pendulum.omega() * mv.tf();
-    match pendulum.orientation() {
-        Orientation::Inverted => [
-            Condition::integral("robust_sinh", Weight::Sinh(k), 0, 0.0),
-            Condition::integral("robust_cosh", Weight::Cosh(k), 0, 0.0),
-        ],
-        Orientation::Hanging => [
-            Condition::integral("robust_sin", Weight::Sin(k), 0, 0.0),
-            Condition::integral("robust_cos", Weight::Cos(k), 0, 0.0),
-        ],
+pub fn robustness_conditions(plant: &(impl Plant + ?Sized), mv: &Move) -> Vec<Condition> {
+    let modes = plant.flat().modes;
+    let several = modes.len() > 1;
+    let mut out = Vec::with_capacity(2 * modes.len());
+    for (i, mode) in modes.iter().enumerate() {
+        let name = |base: &str| {
+            if several {
+                format!("{base}_{}", i + 1)
+            } else {
+                base.to_string()
+            }
+        };
+        let tf = mv.tf();
+        let (re, im) = mode.root();
+        let pair = match *mode {
+            Mode::Unstable { omega } => [
+                ("robust_sinh", Weight::Sinh(omega * tf)),
+                ("robust_cosh", Weight::Cosh(omega * tf)),
+            ],
+            Mode::Oscillatory { omega, zeta } if zeta == 0.0 => [
+                ("robust_sin", Weight::Sin(omega * tf)),
+                ("robust_cos", Weight::Cos(omega * tf)),
+            ],
+            Mode::Oscillatory { .. } => [
+                ("robust_exp_sin", Weight::DampedSin(re * tf, im * tf)),
+                ("robust_exp_cos", Weight::DampedCos(re * tf, im * tf)),
+            ],
+        };
+        for (base, w) in pair {
+            out.push(Condition::integral(name(base), w, 0, 0.0));
+        }
     }
+    out
 }
 
 /// `(q(tf), q'(tf))` of the linear model `q'' − σΩ²q = −x0''` of `truth` under `motion`, from

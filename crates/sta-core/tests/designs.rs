@@ -34,7 +34,7 @@ fn pretty(c: &[f64]) -> Vec<String> {
 #[test]
 fn poly7_is_the_papers_protocol_exactly() {
     let p = normalised("poly7", Orientation::Inverted);
-    let a = p.alpha_monomials().unwrap();
+    let a = p.output_monomials().unwrap();
     let exact = [0.0, 0.0, 0.0, 2520.0, -12600.0, 22680.0, -17640.0, 5040.0];
     for (k, (&got, &want)) in a.iter().zip(&exact).enumerate() {
         assert!(
@@ -62,17 +62,17 @@ fn hanging_alpha_is_the_negative() {
     let up = normalised("poly7", Orientation::Inverted);
     let down = normalised("poly7", Orientation::Hanging);
     for (a, b) in up
-        .alpha_monomials()
+        .output_monomials()
         .unwrap()
         .iter()
-        .zip(down.alpha_monomials().unwrap())
+        .zip(down.output_monomials().unwrap())
     {
         assert!((a + b).abs() < 1e-9 * 22680.0);
     }
     // the mass position x0 + α is the same bracket in both orientations
     for t in [0.1, 0.37, 0.5, 0.81] {
-        let su = up.cart(t).position + up.alpha(t, 0);
-        let sd = down.cart(t).position + down.alpha(t, 0);
+        let su = up.cart(t).position + up.output(t, 0);
+        let sd = down.cart(t).position + down.output(t, 0);
         assert!((su - sd).abs() < 1e-9);
     }
 }
@@ -81,11 +81,11 @@ fn hanging_alpha_is_the_negative() {
 fn poly9_and_poly11_snapshots() {
     for name in ["poly:9", "poly:11"] {
         let p = normalised(name, Orientation::Inverted);
-        let a = p.alpha_monomials().unwrap();
+        let a = p.output_monomials().unwrap();
         // α = τ^m (1−τ)^m (a + bτ) with m = (N−1)/2: antisymmetric about τ = 1/2 like poly7
         for t in [0.1, 0.3, 0.45] {
             assert!(
-                (p.alpha(t, 0) + p.alpha(1.0 - t, 0)).abs() < 1e-6 * p.alpha(0.25, 0).abs(),
+                (p.output(t, 0) + p.output(1.0 - t, 0)).abs() < 1e-6 * p.output(0.25, 0).abs(),
                 "{name}"
             );
         }
@@ -219,7 +219,7 @@ fn series_evaluation_matches_the_basis() {
         let protocol = LinearDesign::new(p, mv, bases::from_name(name).unwrap())
             .solve()
             .unwrap();
-        assert!(protocol.alpha_monomials().is_none());
+        assert!(protocol.output_monomials().is_none());
         let kin = protocol.kinematics();
         let (a, c) = (protocol.ansatz(), protocol.coefficients());
         let scale = |q| {
@@ -255,7 +255,7 @@ fn series_evaluation_matches_the_basis() {
             for order in 0..3 {
                 let want = a.eval(c, tau, order);
                 assert!(
-                    (protocol.alpha(tau, order) - want).abs() < 1e-9 * (1.0 + want.abs()),
+                    (protocol.output(tau, order) - want).abs() < 1e-9 * (1.0 + want.abs()),
                     "{name} α^({order})"
                 );
             }

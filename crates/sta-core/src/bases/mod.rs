@@ -109,7 +109,7 @@ mod tests {
             .solve()
             .unwrap();
         let c = p
-            .alpha_monomials()
+            .output_monomials()
             .unwrap_or(p.coefficients())
             .iter()
             .map(|c| {

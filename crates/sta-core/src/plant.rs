@@ -1,0 +1,240 @@
+//! The [`Plant`] trait: what a cart carries, as the design, the simulator and the figures
+//! need it (`docs/theory.md` §7, (T7.1)–(T7.8)).
+//!
+//! A plant is driven by the cart's acceleration `u = x0''` (the input) and has `n`
+//! generalised coordinates `q` (the link angles of a pendulum or chain, a mode's deflection).
+//! Three things are asked of it:
+//!
+//! - **the linear design** ([`Plant::flat`]): the plant's linear model is *flat*, so every
+//!   rest-to-rest move is read off one function `y(t)` (the paper's α for the single
+//!   pendulum, the second derivative `z` of the flat output for a chain) through
+//!   `x0'' = Σ_j a_j y^(j)` (T7.4) and `q_i = Σ_j c_ij y^(j)` (T7.5), with the modes that
+//!   robust designs make insensitive (T7.7);
+//! - **the exact simulation** ([`Plant::acceleration`], [`Plant::linear_acceleration`],
+//!   [`Plant::fallen`]): the nonlinear and the linear equations of motion;
+//! - **the figures** ([`Plant::excitation_energy`], [`Plant::excitation_range`]): the energy
+//!   left at `tf` above the rest state, and the scale that turns it into the fictitious angle Θ
+//!   (T7.8).
+//!
+//! A new plant in a few lines — a cart carrying a lightly damped mode, the vibration a stage or a
+//! printer head leaves after a move (`e'' + 2ζω e' + ω² e = −x0''`, with `y = z = −ω² e`,
+//! `x0'' = z + (2ζ/ω) z' + z''/ω²`):
+//!
+//! ```
+//! use sta_core::{bases::Polynomial, FlatModel, LinearDesign, Mode, Move, Plant};
+//!
+//! #[derive(Debug)]
+//! struct Flexure { omega: f64, zeta: f64 }
+//!
+//! impl Plant for Flexure {
+//!     fn name(&self) -> String { "flexure".into() }
+//!     fn coordinates(&self) -> usize { 1 }
+//!     fn flat(&self) -> FlatModel {
+//!         let w = self.omega;
+//!         FlatModel {
+//!             accel: vec![1.0, 2.0 * self.zeta / w, 1.0 / (w * w)],
+//!             coordinates: vec![vec![-1.0 / (w * w)]],
+//!             modes: vec![Mode::Oscillatory { omega: w, zeta: self.zeta }],
+//!             output: "z",
+//!         }
+//!     }
+//!     fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+//!         self.linear_acceleration(q, qd, u, qdd) // a linear plant is its own exact model
+//!     }
+//!     fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+//!         let w = self.omega;
+//!         qdd[0] = -u - 2.0 * self.zeta * w * qd[0] - w * w * q[0];
+//!     }
+//!     fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+//!         0.5 * qd[0] * qd[0] + 0.5 * self.omega * self.omega * q[0] * q[0]
+//!     }
+//!     fn excitation_range(&self) -> f64 { f64::INFINITY }
+//! }
+//!
+//! let plant = Flexure { omega: 2.0 * std::f64::consts::PI * 20.0, zeta: 0.02 };
+//! let p = LinearDesign::new(plant, Move::new(0.1, 0.05)?, Polynomial::paper()).solve()?;
+//! assert!((sta_core::CartMotion::cart(&p, 0.05).position - 0.1).abs() < 1e-12);
+//! # Ok::<(), sta_core::CoreError>(())
+//! ```
+
+use std::fmt;
+use std::sync::Arc;
+
+use serde::Serialize;
+
+/// A mode of a plant's linear model: the roots `s` of `P(s) = 0` in (T7.4), one pair each.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Mode {
+    /// Roots `±ω` (an inverted pendulum's mode: grows as `e^{ωt}`).
+    Unstable {
+        /// ω, rad/s.
+        omega: f64,
+    },
+    /// Roots `−ζω ± iω√(1 − ζ²)`, `0 ≤ ζ < 1` (a hanging pendulum's mode: ζ = 0).
+    Oscillatory {
+        /// Natural frequency ω, rad/s.
+        omega: f64,
+        /// Damping ratio ζ.
+        zeta: f64,
+    },
+}
+
+impl Mode {
+    /// The natural frequency ω, rad/s.
+    pub fn omega(&self) -> f64 {
+        match *self {
+            Mode::Unstable { omega } | Mode::Oscillatory { omega, .. } => omega,
+        }
+    }
+
+    /// One root `(re, im)` of the pair, rad/s (the one with `im ≥ 0`, or `+ω`).
+    pub fn root(&self) -> (f64, f64) {
+        match *self {
+            Mode::Unstable { omega } => (omega, 0.0),
+            Mode::Oscillatory { omega, zeta } => {
+                (-zeta * omega, omega * (1.0 - zeta * zeta).max(0.0).sqrt())
+            }
+        }
+    }
+}
+
+/// The flat form of a plant's linear model (T7.4)–(T7.7): everything the linear design needs.
+///
+/// `y(t)` is the function the ansatz represents. Time derivatives are `y^(j) = d^j y/dt^j`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlatModel {
+    /// `a_j` with `x0'' = Σ_j a_j y^(j)` (T7.4), SI: `a_j y^(j)` in m/s². `accel[0] ≠ 0`; the
+    /// degree `accel.len() − 1` fixes how many end derivatives of `y` must vanish (T7.6).
+    pub accel: Vec<f64>,
+    /// `c_ij` with `q_i = Σ_j c_ij y^(j)` (T7.5): one row per coordinate, in the coordinate's
+    /// units (rad for an angle).
+    pub coordinates: Vec<Vec<f64>>,
+    /// The modes, slowest first: each gives the pair of robustness conditions (T7.7).
+    pub modes: Vec<Mode>,
+    /// What `y` is called in reports and condition names (`alpha`, `z`).
+    pub output: &'static str,
+}
+
+impl FlatModel {
+    /// The degree of `P` in (T7.4): end derivatives `y^(j)`, `j = 0..=degree`, vanish in a
+    /// rest-to-rest move (T7.6).
+    pub fn degree(&self) -> usize {
+        self.accel.len().saturating_sub(1)
+    }
+}
+
+/// A plant on the cart (`docs/theory.md` §7): see the module documentation for a complete
+/// implementation.
+///
+/// Required: [`name`](Plant::name), [`coordinates`](Plant::coordinates),
+/// [`flat`](Plant::flat), [`acceleration`](Plant::acceleration),
+/// [`linear_acceleration`](Plant::linear_acceleration),
+/// [`excitation_energy`](Plant::excitation_energy) and
+/// [`excitation_range`](Plant::excitation_range). The fall test and the deviation form of the
+/// simulator have defaults.
+pub trait Plant: Send + Sync + fmt::Debug {
+    /// Short name for reports (`pendulum`, `chain:2`).
+    fn name(&self) -> String;
+
+    /// Number of generalised coordinates `n` (the state has `2n` components).
+    fn coordinates(&self) -> usize;
+
+    /// The linear model in flat form (T7.4)–(T7.7).
+    fn flat(&self) -> FlatModel;
+
+    /// The exact equation of motion: writes `q''` for state `(q, q')` under cart acceleration
+    /// `u` (m/s²) into `qdd` (each slice of length [`coordinates`](Plant::coordinates)).
+    fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]);
+
+    /// The exact equation of motion in the deviation `η = q − q_r` from a reference
+    /// `reference[i] = [q_r, q_r', q_r'']` (T6.1): writes `η''`. The default forms
+    /// `q''(q_r + η) − q_r''`; a plant overrides it with a form whose terms vanish with `η`
+    /// where cancellation matters.
+    fn deviation_acceleration(
+        &self,
+        reference: &[[f64; 3]],
+        eta: &[f64],
+        eta_dot: &[f64],
+        u: f64,
+        out: &mut [f64],
+    ) {
+        let n = self.coordinates();
+        let mut q = [0.0; MAX_COORDINATES];
+        let mut qd = [0.0; MAX_COORDINATES];
+        for i in 0..n {
+            q[i] = reference[i][0] + eta[i];
+            qd[i] = reference[i][1] + eta_dot[i];
+        }
+        self.acceleration(&q[..n], &qd[..n], u, out);
+        for i in 0..n {
+            out[i] -= reference[i][2];
+        }
+    }
+
+    /// The linear model (T7.3): writes `q''` for state `(q, q')` under `u` into `qdd`.
+    fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]);
+
+    /// Whether the state counts as fallen (the run stops there). Default: never.
+    fn fallen(&self, _q: &[f64]) -> bool {
+        false
+    }
+
+    /// Energy above the rest state per unit of total mass (J/kg) at `(q, q')` with the cart at
+    /// rest (T7.8), in the positive form for both orientations.
+    fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64;
+
+    /// The energy per unit mass (J/kg) at which the fictitious angle Θ reaches 180°:
+    /// `Θ = 2 arcsin √(ΔE / range)` (T7.8). `f64::INFINITY` when Θ is not meaningful.
+    fn excitation_range(&self) -> f64;
+
+    /// The same plant with every length multiplied by `factor` (a common relative length
+    /// error), for sensitivity reports; `None` when the plant has no lengths.
+    fn with_length_factor(&self, _factor: f64) -> Option<Arc<dyn Plant>> {
+        None
+    }
+
+    /// A short description of the plant's parameters for reports (`l = 10 m, hanging`).
+    fn describe(&self) -> String {
+        self.name()
+    }
+}
+
+/// The most coordinates a plant may have: simulators keep scratch state on the stack.
+pub const MAX_COORDINATES: usize = 8;
+
+macro_rules! forward_plant {
+    ($($ty:ty),*) => {$(
+        impl<P: Plant + ?Sized> Plant for $ty {
+            fn name(&self) -> String { (**self).name() }
+            fn coordinates(&self) -> usize { (**self).coordinates() }
+            fn flat(&self) -> FlatModel { (**self).flat() }
+            #[inline]
+            fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+                (**self).acceleration(q, qd, u, qdd)
+            }
+            #[inline]
+            fn deviation_acceleration(&self, r: &[[f64; 3]], e: &[f64], ed: &[f64], u: f64, out: &mut [f64]) {
+                (**self).deviation_acceleration(r, e, ed, u, out)
+            }
+            #[inline]
+            fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+                (**self).linear_acceleration(q, qd, u, qdd)
+            }
+            fn fallen(&self, q: &[f64]) -> bool { (**self).fallen(q) }
+            fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 { (**self).excitation_energy(q, qd) }
+            fn excitation_range(&self) -> f64 { (**self).excitation_range() }
+            fn with_length_factor(&self, f: f64) -> Option<Arc<dyn Plant>> { (**self).with_length_factor(f) }
+            fn describe(&self) -> String { (**self).describe() }
+        }
+    )*};
+}
+
+forward_plant!(Box<P>, Arc<P>, &P);
+
+/// `2 sin²(x/2) = 1 − cos x` without cancellation for small `x`.
+#[inline]
+pub fn one_minus_cos(x: f64) -> f64 {
+    let s = (0.5 * x).sin();
+    2.0 * s * s
+}

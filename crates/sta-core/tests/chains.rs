@@ -1,0 +1,218 @@
+//! Designs for N-link chains (`docs/theory.md` §7): the plant-independent unique polynomial
+//! (T7.9), snapshots of derived coefficients, and properties of every chain design.
+
+use nalgebra::DVector;
+use proptest::prelude::*;
+use sta_core::quadrature::GaussLegendre;
+use sta_core::{
+    bases, robust::robustness_conditions, CartMotion, Chain, LinearDesign, Move, Orientation,
+};
+
+fn chain(l: &[f64], m: &[f64], o: Orientation) -> Chain {
+    Chain::new(l.to_vec(), m.to_vec())
+        .unwrap()
+        .with_orientation(o)
+}
+
+fn design(plant: Chain, d: f64, tf: f64, ansatz: &str) -> sta_core::Protocol {
+    LinearDesign::with_shared_ansatz(
+        plant,
+        Move::new(d, tf).unwrap(),
+        bases::from_name(ansatz).unwrap().into(),
+    )
+    .solve()
+    .unwrap()
+}
+
+/// `C_N τ^(2N+1) (1 − τ)^(2N+1) (1 − 2τ)` in powers of τ, from exact integer arithmetic.
+fn unique_polynomial(n: usize, c: i128) -> Vec<i128> {
+    let m = 2 * n + 1;
+    let mut p = vec![0i128; 4 * n + 4];
+    // (1 − τ)^m (1 − 2τ) times τ^m
+    let binom = |n: usize, k: usize| -> i128 {
+        (0..k).fold(1i128, |acc, i| acc * (n - i) as i128 / (i + 1) as i128)
+    };
+    for k in 0..=m {
+        let b = binom(m, k) * if k % 2 == 1 { -1 } else { 1 };
+        p[m + k] += c * b;
+        p[m + k + 1] -= 2 * c * b;
+    }
+    p
+}
+
+#[test]
+fn unique_design_does_not_depend_on_the_plant() {
+    // d = tf = 1: z is the plant-independent polynomial of (T7.9)
+    for (n, cn, ansatz) in [(2, 72072, "poly:11"), (3, 1750320, "poly:15")] {
+        let want = unique_polynomial(n, cn);
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            for (l, m) in [
+                (vec![1.0; n], vec![1.0; n]),
+                (
+                    (1..=n).map(|i| 0.3 * i as f64).collect(),
+                    (1..=n).map(|i| 1.0 / i as f64).collect(),
+                ),
+            ] {
+                let p = design(chain(&l, &m, o), 1.0, 1.0, ansatz);
+                let z = p.output_monomials().unwrap();
+                let top = want.iter().map(|w| w.abs()).max().unwrap() as f64;
+                for (k, (&got, &w)) in z.iter().zip(&want).enumerate() {
+                    assert!(
+                        (got - w as f64).abs() < 1e-8 * top,
+                        "N={n} {o} τ^{k}: {got} vs {w}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn double_pendulum_snapshot() {
+    let p = design(
+        chain(&[1.0, 1.0], &[1.0, 1.0], Orientation::Inverted),
+        1.0,
+        1.0,
+        "poly:11",
+    );
+    let z: Vec<String> = p
+        .output_monomials()
+        .unwrap()
+        .iter()
+        .map(|c| format!("{}", c.round()))
+        .collect();
+    insta::assert_yaml_snapshot!("double_z_normalised", z);
+    assert_eq!(p.coefficients_of(), "z");
+    let triple = design(
+        chain(&[1.0; 3], &[1.0; 3], Orientation::Inverted),
+        1.0,
+        1.0,
+        "poly:15",
+    );
+    assert_eq!(triple.output_monomials().unwrap()[7].round(), 1750320.0);
+}
+
+#[test]
+fn hanging_crane_cart_snapshot() {
+    // a crane's hook (5 m) and load (2 m), moved 8 m in 6 s
+    let p = design(
+        chain(&[5.0, 2.0], &[1.0, 1.0], Orientation::Hanging),
+        8.0,
+        6.0,
+        "poly:11",
+    );
+    let x0: Vec<String> = p
+        .cart_monomials()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            if c.abs() < 1e-9 {
+                "0".into()
+            } else {
+                format!("{c:.9e}")
+            }
+        })
+        .collect();
+    insta::assert_yaml_snapshot!("crane_cart", x0);
+}
+
+#[test]
+fn too_few_coefficients_is_not_enough_freedom() {
+    let e = LinearDesign::new(
+        chain(&[1.0, 1.0], &[1.0, 1.0], Orientation::Inverted),
+        Move::new(1.0, 2.0).unwrap(),
+        bases::Polynomial::paper(),
+    )
+    .solve()
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            sta_core::CoreError::InconsistentConditions { .. }
+                | sta_core::CoreError::NotEnoughFreedom { .. }
+        ),
+        "{e}"
+    );
+}
+
+fn arb_chain() -> impl Strategy<Value = Chain> {
+    (1usize..=3, any::<bool>())
+        .prop_flat_map(|(n, inverted)| {
+            (
+                proptest::collection::vec(0.2f64..3.0, n),
+                proptest::collection::vec(0.2f64..5.0, n),
+                Just(inverted),
+            )
+        })
+        .prop_map(|(l, m, inverted)| {
+            chain(
+                &l,
+                &m,
+                if inverted {
+                    Orientation::Inverted
+                } else {
+                    Orientation::Hanging
+                },
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Every condition met to 1e-9 relative on the finished motion; the cart arrives at d at
+    /// rest; the designed angles start and end at rest.
+    #[test]
+    fn every_chain_design_meets_its_conditions(
+        plant in arb_chain(),
+        d in -3.0f64..3.0,
+        tf in 0.5f64..6.0,
+        which in 0usize..3,
+        robust in any::<bool>(),
+    ) {
+        let n = plant.links();
+        let ansatz = match which {
+            0 => format!("poly:{}", 4 * n + 3),
+            1 if n < 3 => format!("poly:{}", 4 * n + 5),
+            1 => format!("bernstein:{}", 4 * n + 5),
+            _ => "bernstein:30".to_string(),
+        };
+        let mv = Move::new(d, tf).unwrap();
+        let mut design = LinearDesign::with_shared_ansatz(plant.clone(), mv, bases::from_name(&ansatz).unwrap().into());
+        if robust && which == 2 {
+            design = design.with_conditions(robustness_conditions(&plant, &mv));
+        }
+        let p = design.solve().unwrap();
+        // each residual relative to the sizes of the terms it sums
+        let system = design.system();
+        let c = DVector::from_column_slice(p.coefficients());
+        let res = system.residuals(&c);
+        for i in 0..res.len() {
+            let row = system.matrix().row(i).transpose();
+            // a floor at rounding of the largest coefficient: rows met identically, or by a
+            // coefficient that is itself rounding noise
+            let scale = system.rhs()[i].abs() + row.abs().dot(&c.abs()) + row.amax() * c.amax() * 1e-6;
+            prop_assert!(res[i].abs() <= 1e-9 * scale, "{}: {}", system.names()[i], res[i]);
+        }
+        // x0(tf) = ∫ (tf − t) x0'' dt by quadrature: independent of the cart polynomial
+        let rule = GaussLegendre::new(60);
+        let x = tf * tf * rule.integrate(|u| (1.0 - u) * p.acceleration(u * tf));
+        let amax = (0..200).map(|i| p.acceleration(tf * i as f64 / 200.0).abs()).fold(0.0, f64::max);
+        prop_assert!((x - d).abs() <= 1e-9 * (amax * tf * tf + d.abs()), "x(tf) = {x} vs {d}");
+        let end = p.cart(tf);
+        prop_assert!((end.position - d).abs() <= 1e-9 * (amax * tf * tf + d.abs()));
+        let inside = p.cart(tf * (1.0 - 1e-9));
+        let scale = (0..50).map(|i| p.cart(tf * i as f64 / 49.0).velocity.abs()).fold(1e-12, f64::max);
+        prop_assert!(inside.velocity.abs() < 1e-6 * scale);
+        let mut r = vec![[0.0; 3]; n];
+        let mut big = 1e-300f64;
+        for i in 1..40 {
+            p.reference(tf * i as f64 / 40.0, &mut r);
+            big = r.iter().fold(big, |m, q| m.max(q[0].abs()));
+        }
+        p.reference(tf * 1e-7, &mut r);
+        for q in &r {
+            prop_assert!(q[0].abs() < 1e-6 * big && q[1].abs() < 1e-4 * big / tf);
+        }
+    }
+}
