@@ -523,7 +523,7 @@ mod tests {
             .unwrap();
         // poly7 lies in the larger family, so the optimum is no worse
         let q = crate::objective::gram(
-            &paper.kinematics(),
+            paper.kinematics(),
             &Polynomial::paper(),
             crate::CartQuantity::Acceleration,
         );

@@ -376,12 +376,9 @@ impl Plant for Chain {
     fn linear_acceleration(&self, q: &[f64], _qd: &[f64], u: f64, qdd: &mut [f64]) {
         let n = self.links();
         let d = &self.derived;
-        for i in 0..n {
-            let mut s = -d.lin_u[i] * u;
-            for j in 0..n {
-                s += d.lin_q[i * n + j] * q[j];
-            }
-            qdd[i] = s;
+        for (i, out) in qdd.iter_mut().enumerate().take(n) {
+            let row = &d.lin_q[i * n..(i + 1) * n];
+            *out = row.iter().zip(q).fold(-d.lin_u[i] * u, |s, (a, x)| s + a * x);
         }
     }
 

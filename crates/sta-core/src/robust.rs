@@ -54,7 +54,7 @@ pub fn robustness_conditions(plant: &(impl Plant + ?Sized), mv: &Move) -> Vec<Co
                 ("robust_sinh", Weight::Sinh(omega * tf)),
                 ("robust_cosh", Weight::Cosh(omega * tf)),
             ],
-            Mode::Oscillatory { omega, zeta } if zeta == 0.0 => [
+            Mode::Oscillatory { omega, zeta: 0.0 } => [
                 ("robust_sin", Weight::Sin(omega * tf)),
                 ("robust_cos", Weight::Cos(omega * tf)),
             ],
