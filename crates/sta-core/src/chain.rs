@@ -378,7 +378,10 @@ impl Plant for Chain {
         let d = &self.derived;
         for (i, out) in qdd.iter_mut().enumerate().take(n) {
             let row = &d.lin_q[i * n..(i + 1) * n];
-            *out = row.iter().zip(q).fold(-d.lin_u[i] * u, |s, (a, x)| s + a * x);
+            *out = row
+                .iter()
+                .zip(q)
+                .fold(-d.lin_u[i] * u, |s, (a, x)| s + a * x);
         }
     }
 
@@ -548,6 +551,38 @@ mod tests {
             assert!(fine < 1e-7, "{o}: drift {fine}");
             let order = (coarse / fine).log2();
             assert!(order > 3.5, "{o}: drift falls as h^{order}");
+        }
+    }
+
+    /// The default finite-difference Jacobian against the single pendulum's closed form:
+    /// ∂θ''/∂θ = (σ g cos θ + u sin θ)/l, ∂θ''/∂u = −cos θ/l.
+    #[test]
+    fn jacobian_matches_the_closed_form() {
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            let c = chain(&[2.0], &[1.0], o);
+            let (th, u) = (0.4, 1.3);
+            let (mut dq, mut dqd, mut du) = ([0.0], [0.0], [0.0]);
+            c.jacobian(&[th], &[0.2], u, &mut dq, &mut dqd, &mut du);
+            let want = (c.sigma() * c.g() * th.cos() + u * th.sin()) / 2.0;
+            assert!(
+                (dq[0] - want).abs() < 1e-9 * want.abs(),
+                "{} vs {want}",
+                dq[0]
+            );
+            assert!(dqd[0].abs() < 1e-9);
+            assert!((du[0] + th.cos() / 2.0).abs() < 1e-9);
+        }
+        // a triple chain: the Jacobian's rate columns vanish at rest, its angle columns are
+        // the linear model's σ M0⁻¹ G0 at rest
+        let c = chain(&[1.0, 0.7, 0.4], &[1.0, 0.5, 2.0], Orientation::Inverted);
+        let (mut dq, mut dqd, mut du) = ([0.0; 9], [0.0; 9], [0.0; 3]);
+        c.jacobian(&[0.0; 3], &[0.0; 3], 0.0, &mut dq, &mut dqd, &mut du);
+        for k in 0..9 {
+            assert!((dq[k] - c.derived.lin_q[k]).abs() < 1e-8 * (1.0 + dq[k].abs()));
+            assert!(dqd[k].abs() < 1e-9);
+        }
+        for i in 0..3 {
+            assert!((du[i] + c.derived.lin_u[i]).abs() < 1e-9);
         }
     }
 

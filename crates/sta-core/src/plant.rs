@@ -172,6 +172,52 @@ pub trait Plant: Send + Sync + fmt::Debug {
         }
     }
 
+    /// The Jacobian of the exact model at `(q, q', u)`: `∂q''/∂q` into `dq` and `∂q''/∂q'`
+    /// into `dqd` (row-major `n×n`, row `i` is `q_i''`), `∂q''/∂u` into `du` (length `n`). Used by
+    /// variational equations (shooting) and by linearisations along a motion (tracking).
+    ///
+    /// Default: central differences of [`acceleration`](Plant::acceleration) with steps
+    /// `ε^{1/3}·max(1, |x|)` (truncation and rounding balanced: about 1e-10 relative for a
+    /// smooth model). A plant overrides it with its analytic Jacobian where that matters.
+    fn jacobian(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        u: f64,
+        dq: &mut [f64],
+        dqd: &mut [f64],
+        du: &mut [f64],
+    ) {
+        let n = self.coordinates();
+        let h = |x: f64| f64::EPSILON.cbrt() * x.abs().max(1.0);
+        let (mut x, mut v) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+        x[..n].copy_from_slice(&q[..n]);
+        v[..n].copy_from_slice(&qd[..n]);
+        let (mut plus, mut minus) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+        for j in 0..n {
+            for (state, out) in [(0usize, &mut *dq), (1, &mut *dqd)] {
+                let s = if state == 0 { &mut x } else { &mut v };
+                let (x0, step) = (s[j], h(s[j]));
+                s[j] = x0 + step;
+                self.acceleration(&x[..n], &v[..n], u, &mut plus[..n]);
+                let s = if state == 0 { &mut x } else { &mut v };
+                s[j] = x0 - step;
+                self.acceleration(&x[..n], &v[..n], u, &mut minus[..n]);
+                let s = if state == 0 { &mut x } else { &mut v };
+                s[j] = x0;
+                for i in 0..n {
+                    out[i * n + j] = (plus[i] - minus[i]) / (2.0 * step);
+                }
+            }
+        }
+        let step = h(u);
+        self.acceleration(&x[..n], &v[..n], u + step, &mut plus[..n]);
+        self.acceleration(&x[..n], &v[..n], u - step, &mut minus[..n]);
+        for i in 0..n {
+            du[i] = (plus[i] - minus[i]) / (2.0 * step);
+        }
+    }
+
     /// The linear model (T7.3): writes `q''` for state `(q, q')` under `u` into `qdd`.
     fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]);
 
@@ -220,6 +266,9 @@ macro_rules! forward_plant {
             #[inline]
             fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
                 (**self).linear_acceleration(q, qd, u, qdd)
+            }
+            fn jacobian(&self, q: &[f64], qd: &[f64], u: f64, dq: &mut [f64], dqd: &mut [f64], du: &mut [f64]) {
+                (**self).jacobian(q, qd, u, dq, dqd, du)
             }
             fn fallen(&self, q: &[f64]) -> bool { (**self).fallen(q) }
             fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 { (**self).excitation_energy(q, qd) }
