@@ -581,8 +581,8 @@ mod tests {
             assert!((dq[k] - c.derived.lin_q[k]).abs() < 1e-8 * (1.0 + dq[k].abs()));
             assert!(dqd[k].abs() < 1e-9);
         }
-        for i in 0..3 {
-            assert!((du[i] + c.derived.lin_u[i]).abs() < 1e-9);
+        for (d, l) in du.iter().zip(&c.derived.lin_u) {
+            assert!((d + l).abs() < 1e-9);
         }
     }
 
