@@ -26,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let x_exact: Vec<f64> = t.iter().map(|&s| exact.cart(s).position).collect();
     let th_design: Vec<f64> = t
         .iter()
-        .map(|&s| exact.reference_angle(s)[0].to_degrees())
+        .map(|&s| exact.designed_angle(s)[0].to_degrees())
         .collect();
     let label = |name: &str, o: &sta_sim::Outcome| match o.fictitious_angle_deg() {
         Some(v) if v >= 0.01 => format!("{name} (Θ = {v:.1}°)"),

@@ -5,7 +5,7 @@
 //! hot path: Horner's rule on θ's monomials when the ansatz has a faithful monomial form,
 //! otherwise the ansatz itself (on a stack buffer), no allocation either way. The velocity and
 //! position are the first and second integrals of `x0''` from 0, by Gauss–Legendre on `[0, τ]`
-//! per call. [`CartMotion::reference_angle`] returns the designed θ, θ', θ'', so that the
+//! per call. [`CartMotion::reference`] returns the designed θ, θ', θ'', so that the
 //! deviation integrator (T6.1) integrates only the (zero, for a matching plant) departure
 //! from it.
 
@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use serde::{Serialize, Serializer};
 use sta_core::quadrature::GaussLegendre;
-use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum};
+use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum, Plant};
 
 /// How an exact design was found.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
@@ -200,7 +200,7 @@ impl ExactProtocol {
         (0..n)
             .map(|i| {
                 let t = tf * i as f64 / (n - 1) as f64;
-                let [theta, theta_dot, _] = self.reference_angle(t);
+                let [theta, theta_dot, _] = self.designed_angle(t);
                 ExactSample {
                     t,
                     cart: self.cart(t),
@@ -209,6 +209,20 @@ impl ExactProtocol {
                 }
             })
             .collect()
+    }
+
+    /// The designed `[θ, θ', θ'']` at time `t` (rad, rad/s, rad/s²); zero outside `[0, tf]`.
+    pub fn designed_angle(&self, t: f64) -> [f64; 3] {
+        let tf = self.mv.tf();
+        if t <= 0.0 || t >= tf {
+            return [0.0; 3];
+        }
+        let tau = t / tf;
+        [
+            self.theta(tau, 0),
+            self.theta(tau, 1) / tf,
+            self.theta(tau, 2) / (tf * tf),
+        ]
     }
 
     /// The first-order sensitivity of the final state to the plant length along this design,
@@ -277,21 +291,12 @@ impl CartMotion for ExactProtocol {
     }
 
     #[inline]
-    fn reference_angle(&self, t: f64) -> [f64; 3] {
-        let tf = self.mv.tf();
-        if t <= 0.0 || t >= tf {
-            return [0.0; 3];
-        }
-        let tau = t / tf;
-        [
-            self.theta(tau, 0),
-            self.theta(tau, 1) / tf,
-            self.theta(tau, 2) / (tf * tf),
-        ]
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        out[0] = self.designed_angle(t);
     }
 
-    fn design_pendulum(&self) -> Pendulum {
-        self.pendulum
+    fn plant(&self) -> &dyn Plant {
+        &self.pendulum
     }
 
     fn label(&self) -> String {
