@@ -10,7 +10,7 @@
 //! solved by SVD: the minimum-norm particular solution, the null space that objectives work
 //! in, and the condition number of the row-scaled system.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, SVD};
 
 use crate::ansatz::Ansatz;
 use crate::condition::Condition;
@@ -24,6 +24,30 @@ const SMALL_ROW: f64 = 1e-6;
 const DEPENDENT: f64 = 1e-11;
 /// Relative residual above which a dropped condition is inconsistent.
 const CONSISTENT: f64 = 1e-8;
+
+/// Sweeps of the SVD's implicit QR iteration allowed per column before giving up. LAPACK's
+/// bidiagonal QR needs at most about 6 sweeps per singular value on any finite input; nalgebra's
+/// default (`max_niter = 0`) is unbounded and spins for ever on ill-scaled or non-finite input.
+const SVD_SWEEPS_PER_COLUMN: usize = 75;
+
+/// The SVD of `m` with a bounded iteration: a [`CoreError::Numerical`] naming `what` instead of
+/// a hang when an entry is not finite or the iteration does not converge.
+pub fn bounded_svd(
+    m: DMatrix<f64>,
+    what: &str,
+) -> Result<SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, CoreError> {
+    if m.iter().any(|v| !v.is_finite()) {
+        return Err(CoreError::Numerical(format!(
+            "{what}: the matrix has a non-finite entry"
+        )));
+    }
+    let max_niter = SVD_SWEEPS_PER_COLUMN * m.ncols().max(m.nrows()).max(1);
+    SVD::try_new(m, true, true, f64::EPSILON, max_niter).ok_or_else(|| {
+        CoreError::Numerical(format!(
+            "{what}: the singular value decomposition did not converge in {max_niter} iterations"
+        ))
+    })
+}
 
 /// `A c = b` with one named row per condition.
 #[derive(Debug, Clone)]
@@ -153,9 +177,11 @@ impl LinearSystem {
         // Square SVD (kept rows padded with zeros) so that V is complete and holds the null space.
         let mut square = DMatrix::zeros(n.max(r), n);
         square.view_mut((0, 0), (r, n)).copy_from(&scaled);
-        let svd = square.svd(true, true);
-        let v = svd.v_t.as_ref().expect("V requested").transpose();
-        let u = svd.u.as_ref().expect("U requested");
+        let svd = bounded_svd(square, "reducing the conditions")?;
+        let (Some(v_t), Some(u)) = (svd.v_t.as_ref(), svd.u.as_ref()) else {
+            return Err(CoreError::Numerical("SVD without its vectors".into()));
+        };
+        let v = v_t.transpose();
         let sv = &svd.singular_values;
         let smax = sv.iter().cloned().fold(0.0, f64::max);
         let mut order: Vec<usize> = (0..sv.len()).collect();
@@ -318,12 +344,39 @@ impl Reduction {
         let nq = q * &self.null_space;
         let h = self.null_space.transpose() * &nq;
         let g = -(nq.transpose() * &self.particular);
-        let hmax = h.diagonal().iter().cloned().fold(0.0, f64::max);
-        let z = h
-            .svd(true, true)
-            .solve(&g, 1e-13 * hmax.max(f64::MIN_POSITIVE))
+        // symmetric diagonal scaling D H D (D = diag(h_ii)^-1/2): the objective's entries can
+        // span hundreds of orders of magnitude (ω² tf² from 1e-300 to 1e300), which the SVD's
+        // shifted QR iteration does not converge on
+        let dscale: Vec<f64> = h
+            .diagonal()
+            .iter()
+            .map(|&d| {
+                if d > 0.0 && d.is_finite() {
+                    1.0 / d.sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let mut hs = h.clone();
+        for i in 0..hs.nrows() {
+            for j in 0..hs.ncols() {
+                hs[(i, j)] *= dscale[i] * dscale[j];
+            }
+        }
+        let gs = DVector::from_iterator(g.len(), g.iter().zip(&dscale).map(|(a, s)| a * s));
+        let hmax = hs.diagonal().iter().cloned().fold(0.0, f64::max);
+        let y = bounded_svd(hs, "minimising the objective")?
+            .solve(&gs, 1e-13 * hmax.max(f64::MIN_POSITIVE))
             .map_err(|e| CoreError::Numerical(e.to_string()))?;
-        Ok(self.project(&(&self.particular + &self.null_space * z)))
+        let z = DVector::from_iterator(y.len(), y.iter().zip(&dscale).map(|(a, s)| a * s));
+        let c = self.project(&(&self.particular + &self.null_space * z));
+        if c.iter().any(|v| !v.is_finite()) {
+            return Err(CoreError::Numerical(
+                "the objective's minimiser is not finite".into(),
+            ));
+        }
+        Ok(c)
     }
 
     /// The nearest point to `c` (least-squares correction) on which the kept rows hold:
@@ -374,7 +427,10 @@ impl Reduction {
             kt.set_column(j, &(a.row(k).transpose() / a.row(k).norm()));
         }
         let target = a.row(i).transpose() / a.row(i).norm();
-        match kt.svd(true, true).solve(&target, 1e-12) {
+        match bounded_svd(kt, "naming the conflicting conditions")
+            .map_err(|e| e.to_string())
+            .and_then(|svd| svd.solve(&target, 1e-12).map_err(str::to_string))
+        {
             Ok(y) => self
                 .kept
                 .iter()

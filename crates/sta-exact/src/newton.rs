@@ -76,7 +76,7 @@ fn failure_from_domain(v: f64) -> Failure {
 
 /// Minimum-norm solution of `J Δ = −r`; `None` when `J` is (numerically) rank deficient.
 fn step(j: &DMatrix<f64>, r: &[f64]) -> Option<DVector<f64>> {
-    let svd = j.clone().svd(true, true);
+    let svd = sta_core::builder::bounded_svd(j.clone(), "Newton step").ok()?;
     let sv = &svd.singular_values;
     let smax = sv.iter().cloned().fold(0.0, f64::max);
     let smin = sv.iter().cloned().fold(f64::INFINITY, f64::min);
