@@ -169,13 +169,16 @@ impl LinearDesign {
             ));
         }
         let report = SolveReport::new(&system, &red, &c, objective);
-        Ok(Protocol::from_coefficients(
+        let protocol = Protocol::from_coefficients(
             self.pendulum,
             self.mv,
             self.ansatz.clone(),
             c.iter().copied().collect(),
             report,
-        ))
+        );
+        // the residuals above are those of the solve; the motion as evaluated must hold too
+        crate::motion::verify_end_conditions(&protocol, self.mv.d())?;
+        Ok(protocol)
     }
 
     fn kinematics(&self) -> Kinematics {

@@ -9,7 +9,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CoreError {
     /// A physical or numerical parameter is out of its domain (`l ≤ 0`, `tf ≤ 0`, NaN, …).
-    #[error("invalid {name} = {value}: {reason}")]
+    #[error("invalid {name} = {value:e}: {reason}")]
     InvalidParameter {
         /// Parameter name as the user spells it (`l`, `tf`, …).
         name: &'static str,
@@ -59,6 +59,40 @@ pub enum CoreError {
     /// A numerical step failed (a non-finite result, a singular reduced problem).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// The finished motion does not meet one of its own end conditions to
+    /// [`crate::motion::END_CONDITION_TOLERANCE`]: the design is not what it claims to be
+    /// (rounding beyond repair, e.g. α ≫ d when ω tf ≪ 1).
+    #[error(
+        "the finished motion misses its end condition {condition}: {value:e} {unit} against {target:e} {unit} \
+         (error {relative:e} relative to {scale:e} {unit}, tolerance {tolerance:e})"
+    )]
+    EndCondition {
+        /// Which condition, e.g. `x0(tf) = d`.
+        condition: &'static str,
+        /// The value on the finished motion.
+        value: f64,
+        /// Its target.
+        target: f64,
+        /// The scale the error is measured against.
+        scale: f64,
+        /// `|value − target| / scale` (NaN when the value is not finite).
+        relative: f64,
+        /// The tolerance.
+        tolerance: f64,
+        /// Unit of value, target and scale.
+        unit: &'static str,
+    },
+}
+
+impl CoreError {
+    /// Whether the error is a numerical failure (the input was acceptable, the computation was
+    /// not) rather than an input that cannot be designed as asked.
+    pub fn is_numerical(&self) -> bool {
+        matches!(
+            self,
+            CoreError::Numerical(_) | CoreError::EndCondition { .. }
+        )
+    }
 }
 
 /// Checks that `value` is finite and strictly positive.

@@ -43,7 +43,7 @@ pub use condition::{Condition, Functional, Weight};
 pub use design::{move_conditions, LinearDesign};
 pub use error::CoreError;
 pub use kinematics::{CartQuantity, Kinematics};
-pub use motion::{CartFigures, CartMotion, CartState};
+pub use motion::{verify_end_conditions, CartFigures, CartMotion, CartState};
 pub use movement::Move;
 pub use objective::{AccelerationEnergy, Objective};
 pub use pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};

@@ -6,7 +6,79 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::CoreError;
 use crate::pendulum::Pendulum;
+
+/// Relative tolerance of [`verify_end_conditions`].
+pub const END_CONDITION_TOLERANCE: f64 = 1e-9;
+
+/// Checks a finished motion against the end conditions every rest-to-rest design claims:
+/// `x0(tf) = d` (relative to `|d|`), `x0'(tf) = 0` (relative to `|d|/tf`) and `x0'' = 0` at
+/// both ends (relative to the larger of `|d|/tf²` and the peak |x0''|), each to [`END_CONDITION_TOLERANCE`], on the motion as it
+/// is evaluated — not on the conditions' residuals in the solve, which rounding in the
+/// evaluation can hide. A value that is not finite fails too.
+pub fn verify_end_conditions(motion: &(impl CartMotion + ?Sized), d: f64) -> Result<(), CoreError> {
+    let tf = motion.duration();
+    // the nearest instants inside the ends: outside [0, tf] a motion is clamped to rest by
+    // definition, and a step further in would add jerk·δ to the accelerations checked
+    let start = (tf * 1e-300).max(f64::MIN_POSITIVE);
+    let end = if tf > 0.0 && tf.is_finite() {
+        f64::from_bits(tf.to_bits() - 1)
+    } else {
+        tf
+    };
+    let last = motion.cart(tf);
+    let (before, first) = (motion.cart(end), motion.cart(start));
+    // the one-sided limits at the ends, by one Taylor step from those instants: the jerk of a
+    // move with α ≫ d is large enough that even one ulp of time would show in x0''
+    let (to_end, from_start) = (tf - end, start);
+    // x0'' at the ends is measured against the move's own acceleration scale (a step in x0''
+    // is small or large relative to its peak), at least d/tf²: when α ≫ d the peak is
+    // α-sized and an instant one ulp from the end already carries jerk·ulp
+    let accel_scale = (0..=64)
+        .map(|i| motion.acceleration(tf * i as f64 / 64.0).abs())
+        .fold(d.abs() / (tf * tf), f64::max);
+    let checks = [
+        ("x0(tf) = d", last.position, d, d.abs(), "m"),
+        (
+            "x0'(tf) = 0",
+            before.velocity + before.acceleration * to_end,
+            0.0,
+            d.abs() / tf,
+            "m/s",
+        ),
+        (
+            "x0''(0) = 0",
+            first.acceleration - first.jerk * from_start,
+            0.0,
+            accel_scale,
+            "m/s^2",
+        ),
+        (
+            "x0''(tf) = 0",
+            before.acceleration + before.jerk * to_end,
+            0.0,
+            accel_scale,
+            "m/s^2",
+        ),
+    ];
+    for (condition, value, target, scale, unit) in checks {
+        let err = (value - target).abs();
+        let ok = value.is_finite() && scale.is_finite() && err <= END_CONDITION_TOLERANCE * scale;
+        if !ok {
+            return Err(CoreError::EndCondition {
+                condition,
+                value,
+                target,
+                scale,
+                relative: err / scale,
+                tolerance: END_CONDITION_TOLERANCE,
+                unit,
+            });
+        }
+    }
+    Ok(())
+}
 
 /// The cart's state at one instant, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -95,6 +95,16 @@ impl SolveReport {
 struct Monomials {
     alpha: [Vec<f64>; 4],
     cart: [Vec<f64>; 4],
+    /// The mass position `x0 + α` (T2.3 without its `−α` term) and its τ-derivative. Its
+    /// coefficients are O(d) whatever ω tf is; `x0 = mass − α` is evaluated as that difference,
+    /// never from `cart[0]`, whose coefficients are α-sized when ω tf ≪ 1 (α ~ d/(ω tf)²) and
+    /// would drown the O(d) part in their rounding.
+    mass: [Vec<f64>; 2],
+    /// `r` with `α = τ³(τ−1)³ r(τ)`: α with its six end conditions (T2.4) built in, when they
+    /// hold to rounding. α, α', α'' then vanish exactly at the ends however large α is
+    /// (α ~ d/(ω tf)² ≫ d when ω tf ≪ 1), where Horner on α's own coefficients leaves
+    /// rounding of order ε·|α| — metres for a move of 2 m in a microsecond.
+    factored: Option<Vec<f64>>,
     /// x0''(t) in powers of t (not τ), m/s^(k+2): the simulator's hot path without divisions.
     accel_in_t: Vec<f64>,
 }
@@ -110,6 +120,133 @@ fn derivative(p: &[f64]) -> Vec<f64> {
 #[inline]
 fn horner(p: &[f64], x: f64) -> f64 {
     p.iter().rev().fold(0.0, |acc, &a| acc * x + a)
+}
+
+/// `a + b` as the rounded sum and its exact rounding error (Knuth's TwoSum).
+#[inline]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// Horner's rule with the rounding errors of every step carried along (Graillat, Langlois and
+/// Louvet's compensated Horner): as accurate as Horner in twice the precision. Used for the
+/// cart position and velocity, whose value at the ends is a sum of coefficients that must
+/// cancel (α(1) = 0); not on the simulator's hot path.
+fn horner_compensated(p: &[f64], x: f64) -> (f64, f64) {
+    let Some((&last, rest)) = p.split_last() else {
+        return (0.0, 0.0);
+    };
+    let (mut s, mut c) = (last, 0.0);
+    for &a in rest.iter().rev() {
+        let prod = s * x;
+        let prod_err = s.mul_add(x, -prod);
+        let (sum, sum_err) = two_sum(prod, a);
+        s = sum;
+        c = c * x + (prod_err + sum_err);
+    }
+    (s, c)
+}
+
+/// `p(x) − q(x)` with both polynomials evaluated by compensated Horner.
+fn difference(p: &[f64], q: &[f64], x: f64) -> f64 {
+    let (ps, pc) = horner_compensated(p, x);
+    let (qs, qc) = horner_compensated(q, x);
+    let (s, e) = two_sum(ps, -qs);
+    s + (e + (pc - qc))
+}
+
+/// `r` with `a(τ) = τ³(τ−1)³ r(τ)`, when the remainders of that division (α, α', α'' at the
+/// ends) are rounding: each below `1e-9` of the largest coefficient.
+fn factor_ends(a: &[f64]) -> Option<Vec<f64>> {
+    if a.len() < 7 {
+        return None;
+    }
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let small = |v: f64| v.abs() <= 1e-9 * scale;
+    if !(scale > 0.0 && scale.is_finite()) || !a[..3].iter().all(|&v| small(v)) {
+        return None;
+    }
+    // divide by τ³ (remainder a0 + a1 τ + a2 τ²), then three times by (τ − 1) by synthetic
+    // division (each remainder is the value at τ = 1 of the quotient so far)
+    let mut q = a[3..].to_vec();
+    for _ in 0..3 {
+        let n = q.len();
+        let mut out = vec![0.0; n - 1];
+        let mut acc = 0.0;
+        for k in (1..n).rev() {
+            acc += q[k];
+            out[k - 1] = acc;
+        }
+        let remainder = acc + q[0];
+        if !small(remainder) {
+            return None;
+        }
+        q = out;
+    }
+    Some(q)
+}
+
+/// `[u, u', u'', u''']` of `u = τ³(τ−1)³ = p³`, `p = τ(τ−1)`, in factored form, so that they
+/// vanish exactly at the ends (`τ − 1` is exact for τ ∈ [1/2, 2]).
+#[inline]
+fn end_weight(tau: f64) -> [f64; 4] {
+    let p = tau * (tau - 1.0);
+    let p1 = 2.0 * tau - 1.0;
+    [
+        p * p * p,
+        3.0 * p * p * p1,
+        6.0 * p * (p1 * p1 + p),
+        6.0 * p1 * p1 * p1 + 36.0 * p * p1,
+    ]
+}
+
+/// `[α, α', α'', α''']` of `α = u r` (Leibniz's rule).
+fn factored_alpha(r: &[f64], tau: f64) -> [f64; 4] {
+    let r0 = r.to_vec();
+    let r1 = derivative(&r0);
+    let r2 = derivative(&r1);
+    let r3 = derivative(&r2);
+    let v = [
+        horner(&r0, tau),
+        horner(&r1, tau),
+        horner(&r2, tau),
+        horner(&r3, tau),
+    ];
+    let u = end_weight(tau);
+    [
+        u[0] * v[0],
+        u[1] * v[0] + u[0] * v[1],
+        u[2] * v[0] + 2.0 * u[1] * v[1] + u[0] * v[2],
+        u[3] * v[0] + 3.0 * u[2] * v[1] + 3.0 * u[1] * v[2] + u[0] * v[3],
+    ]
+}
+
+/// `τ³(τ−1)³ r` in powers of τ.
+fn expand_factored(r: &[f64]) -> Vec<f64> {
+    let u = [0.0, 0.0, 0.0, -1.0, 3.0, -3.0, 1.0];
+    let mut p = vec![0.0; r.len() + u.len() - 1];
+    for (i, &ui) in u.iter().enumerate() {
+        for (j, &rj) in r.iter().enumerate() {
+            p[i + j] += ui * rj;
+        }
+    }
+    p
+}
+
+/// The mass position `x0 + α` in powers of τ from α's: (T2.3) without its `−α` term,
+/// `S ∫∫α + α(0) + α'(0) τ` with `S = σω²tf²`. Every coefficient is O(d).
+fn mass_monomials(alpha: &[f64], stiffness: f64) -> Vec<f64> {
+    let mut p = vec![0.0; alpha.len() + 2];
+    for (k, &a) in alpha.iter().enumerate() {
+        p[k + 2] = stiffness * a / ((k + 1) as f64 * (k + 2) as f64);
+    }
+    p[0] = alpha.first().copied().unwrap_or(0.0);
+    if p.len() > 1 {
+        p[1] = alpha.get(1).copied().unwrap_or(0.0);
+    }
+    p
 }
 
 /// Cart position in powers of τ from α's: (T2.3) with `S = σω²tf²`.
@@ -136,10 +273,17 @@ enum Form<'a> {
 /// Chebyshev series of the motion, for bases without a faithful monomial form.
 #[derive(Debug, Clone, PartialEq)]
 struct Series {
-    /// x0, x0', x0'', x0''' in SI units as functions of τ.
-    cart: [Chebyshev; 4],
+    /// x0'' and x0''' in SI units as functions of τ. Position and velocity are evaluated as
+    /// mass − α ([`Series::position`]), not from a series of their own.
+    cart: [Chebyshev; 2],
     /// α, α_τ, α_ττ in metres.
     alpha: [Chebyshev; 3],
+    /// `S ∫₀^τ α` and `S ∫₀^τ∫ α` (m): the mass position's O(d) parts.
+    mass: [Chebyshev; 2],
+    /// α(0) and α_τ(0), m.
+    start: [f64; 2],
+    /// tf, s.
+    tf: f64,
 }
 
 impl Series {
@@ -152,13 +296,29 @@ impl Series {
         let alpha = Chebyshev::fit(|t| ansatz.eval(c, t, 0))?;
         let a1 = Chebyshev::fit(|t| ansatz.eval(c, t, 1))?;
         let a2 = Chebyshev::fit(|t| ansatz.eval(c, t, 2))?;
-        let vel = acc.integral();
-        let pos = vel.integral().scaled(tf * tf);
         let jerk = acc.derivative().scaled(1.0 / tf);
+        let stiffness = kin.stiffness();
+        let first = alpha.integral();
+        let second = first.integral().scaled(stiffness);
+        let start = [alpha.eval(0.0), a1.eval(0.0)];
         Some(Self {
-            cart: [pos, vel.scaled(tf), acc, jerk],
+            cart: [acc, jerk],
+            mass: [first.scaled(stiffness), second],
             alpha: [alpha, a1, a2],
+            start,
+            tf,
         })
+    }
+
+    /// x0(τ) = (S∫∫α + α(0) + α_τ(0) τ) − α(τ): the O(d) mass position minus α, so that the
+    /// O(d) part is not lost in the rounding of an α-sized series when ω tf ≪ 1.
+    fn position(&self, tau: f64) -> f64 {
+        (self.mass[1].eval(tau) + self.start[0] + self.start[1] * tau) - self.alpha[0].eval(tau)
+    }
+
+    /// x0'(τ) = (S∫α + α_τ(0) − α_τ(τ))/tf.
+    fn velocity(&self, tau: f64) -> f64 {
+        ((self.mass[0].eval(tau) + self.start[1]) - self.alpha[1].eval(tau)) / self.tf
     }
 }
 
@@ -214,9 +374,19 @@ impl Protocol {
                 .enumerate()
                 .map(|(k, c)| c / tf.powi(k as i32 + 2))
                 .collect();
+            let factored = factor_ends(&a);
+            // the mass position of the α that is evaluated (the factored one when there is
+            // one), so that both parts of x0 = mass − α describe the same α
+            let m0 = match &factored {
+                Some(r) => mass_monomials(&expand_factored(r), kin.stiffness()),
+                None => mass_monomials(&a, kin.stiffness()),
+            };
+            let m1 = derivative(&m0);
             Monomials {
                 alpha: [a, a1, a2, a3],
                 cart: [c0, c1, c2, c3],
+                mass: [m0, m1],
+                factored,
                 accel_in_t,
             }
         });
@@ -288,6 +458,20 @@ impl Protocol {
         Kinematics::new(&self.pendulum, &self.mv)
     }
 
+    /// Cart position and velocity from the basis itself, as the O(d) mass position minus α
+    /// (see [`Monomials::mass`] for why not as one sum).
+    fn mass_minus_alpha(&self, tau: f64) -> (f64, f64) {
+        let n = self.ansatz.len();
+        let (mut first, mut second) = (vec![0.0; n], vec![0.0; n]);
+        self.ansatz.antiderivatives(tau, &mut first, &mut second);
+        let dot = |r: &[f64]| -> f64 { r.iter().zip(&self.coefficients).map(|(a, b)| a * b).sum() };
+        let (s, tf) = (self.kinematics().stiffness(), self.mv.tf());
+        let e = |t, j| self.ansatz.eval(&self.coefficients, t, j);
+        let position = (s * dot(&second) + e(0.0, 0) + e(0.0, 1) * tau) - e(tau, 0);
+        let velocity = ((s * dot(&first) + e(0.0, 1)) - e(tau, 1)) / tf;
+        (position, velocity)
+    }
+
     /// `d^order α/dτ^order` at τ ∈ [0, 1], m.
     pub fn alpha(&self, tau: f64, order: usize) -> f64 {
         match self.form() {
@@ -342,24 +526,44 @@ impl CartMotion for Protocol {
         }
         let tau = (t / tf).min(1.0);
         let state = match self.form() {
+            Form::Monomial(Monomials {
+                mass,
+                factored: Some(r),
+                ..
+            }) => {
+                let al = factored_alpha(r, tau);
+                let s = self.kinematics().stiffness();
+                let minus = |p: &[f64], a: f64| {
+                    let (ps, pc) = horner_compensated(p, tau);
+                    let (v, e) = two_sum(ps, -a);
+                    v + (e + pc)
+                };
+                CartState {
+                    position: minus(&mass[0], al[0]),
+                    velocity: minus(&mass[1], al[1]) / tf,
+                    acceleration: (s * al[0] - al[2]) / (tf * tf),
+                    jerk: (s * al[1] - al[3]) / (tf * tf * tf),
+                }
+            }
             Form::Monomial(m) => CartState {
-                position: horner(&m.cart[0], tau),
-                velocity: horner(&m.cart[1], tau) / tf,
+                position: difference(&m.mass[0], &m.alpha[0], tau),
+                velocity: difference(&m.mass[1], &m.alpha[1], tau) / tf,
                 acceleration: horner(&m.cart[2], tau) / (tf * tf),
                 jerk: horner(&m.cart[3], tau) / (tf * tf * tf),
             },
             Form::Series(s) => CartState {
-                position: s.cart[0].eval(tau),
-                velocity: s.cart[1].eval(tau),
-                acceleration: s.cart[2].eval(tau),
-                jerk: s.cart[3].eval(tau),
+                position: s.position(tau),
+                velocity: s.velocity(tau),
+                acceleration: s.cart[0].eval(tau),
+                jerk: s.cart[1].eval(tau),
             },
             Form::Basis => {
                 let kin = self.kinematics();
                 let e = |q| kin.eval(&*self.ansatz, &self.coefficients, q, tau);
+                let (position, velocity) = self.mass_minus_alpha(tau);
                 CartState {
-                    position: e(CartQuantity::Position),
-                    velocity: e(CartQuantity::Velocity),
+                    position,
+                    velocity,
                     acceleration: e(CartQuantity::Acceleration),
                     jerk: e(CartQuantity::Jerk),
                 }
@@ -380,7 +584,7 @@ impl CartMotion for Protocol {
         }
         match self.form() {
             Form::Monomial(m) => horner(&m.accel_in_t, t),
-            Form::Series(s) => s.cart[2].eval(t / tf),
+            Form::Series(s) => s.cart[0].eval(t / tf),
             Form::Basis => {
                 let tau = t / tf;
                 let s = self.pendulum.sigma() * self.pendulum.omega2();

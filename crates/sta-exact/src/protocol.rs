@@ -54,6 +54,9 @@ impl ExactReport {
     }
 }
 
+/// Most panels [`ExactProtocol`]'s cart integrals may use.
+const MAX_PANELS: usize = 64;
+
 /// A cart motion designed on the exact model: θ = Σ c_k φ_k(τ) in radians.
 #[derive(Clone)]
 pub struct ExactProtocol {
@@ -67,6 +70,11 @@ pub struct ExactProtocol {
     report: ExactReport,
     final_position: f64,
     nodes: usize,
+    /// Equal panels of `nodes` Gauss–Legendre nodes each that the cart integrals use: as many
+    /// as it takes for the integral over [0, 1] to stop changing (a steep θ near the fall
+    /// limit needs more than one rule can resolve, and a design that misses d by a
+    /// quadrature error would report a position its own conditions do not see).
+    panels: usize,
 }
 
 impl std::fmt::Debug for ExactProtocol {
@@ -120,8 +128,21 @@ impl ExactProtocol {
             report,
             final_position: 0.0,
             nodes,
+            panels: 1,
         };
-        p.final_position = p.integrals(1.0)[1];
+        let mut last = p.integrals(1.0);
+        while p.panels < MAX_PANELS {
+            p.panels *= 2;
+            let next = p.integrals(1.0);
+            let scale = p.mv.d().abs().max(f64::MIN_POSITIVE);
+            let converged = (next[1] - last[1]).abs() <= 1e-14 * scale
+                && (next[0] - last[0]).abs() <= 1e-14 * scale / p.mv.tf();
+            last = next;
+            if converged {
+                break;
+            }
+        }
+        p.final_position = last[1];
         p
     }
 
@@ -179,17 +200,23 @@ impl ExactProtocol {
         (self.pendulum.sigma() * self.pendulum.g() * s - self.pendulum.l() * th2) / c
     }
 
-    /// `[x0'(τ), x0(τ)]` by Gauss–Legendre on `[0, τ]`.
+    /// `[x0'(τ), x0(τ)]` by composite Gauss–Legendre on `[0, τ]` (`panels` equal panels):
+    /// `x0'(τ) = tf ∫₀^τ a`, `x0(τ) = tf² ∫₀^τ (τ − s) a(s) ds`.
     fn integrals(&self, tau: f64) -> [f64; 2] {
         let tf = self.mv.tf();
         let rule = GaussLegendre::new(self.nodes);
+        let h = tau / self.panels as f64;
         let (mut v, mut x) = (0.0, 0.0);
-        for (&u, &w) in rule.nodes().iter().zip(rule.weights()) {
-            let a = self.accel_tau(tau * u);
-            v += w * a;
-            x += w * (1.0 - u) * a;
+        for p in 0..self.panels {
+            let s0 = h * p as f64;
+            for (&u, &w) in rule.nodes().iter().zip(rule.weights()) {
+                let s = s0 + h * u;
+                let a = self.accel_tau(s);
+                v += w * h * a;
+                x += w * h * (tau - s) * a;
+            }
         }
-        [tf * tau * v, tf * tf * tau * tau * x]
+        [tf * v, tf * tf * x]
     }
 
     /// The cart's position, velocity and acceleration and the angle at `n ≥ 2` evenly spaced

@@ -214,6 +214,7 @@ impl OptimisedDesign {
             let report = self.report(
                 &design, &red, &samples, None, None, None, None, warnings, start,
             );
+            sta_core::verify_end_conditions(&protocol, design.movement().d())?;
             return Ok(Solution { protocol, report });
         }
         red.check_dropped(&system, &red.particular)?;
@@ -309,6 +310,7 @@ impl OptimisedDesign {
             start,
         );
         report.grid_points += extra_points;
+        sta_core::verify_end_conditions(&protocol, design.movement().d())?;
         Ok(Solution { protocol, report })
     }
 
@@ -1192,6 +1194,11 @@ impl<'a> Context<'a> {
                 detail: match other {
                     SolverStatus::MaxIterations => {
                         "iteration limit reached; raise max_iter or loosen tolerance".into()
+                    }
+                    SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {
+                        "the interior-point iteration lost accuracy on this badly scaled problem; \
+                         try a basis with fewer coefficients (e.g. bernstein:16) or looser limits"
+                            .into()
                     }
                     _ => "no solution and no infeasibility certificate".into(),
                 },

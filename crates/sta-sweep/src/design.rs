@@ -147,13 +147,15 @@ impl AnsatzDesign {
             c.target *= k;
             c.residual *= k;
         }
-        Ok(Protocol::from_coefficients(
+        let protocol = Protocol::from_coefficients(
             pendulum,
             mv,
             self.ansatz.clone(),
             unit.coefficients().iter().map(|c| k * c).collect(),
             report,
-        ))
+        );
+        sta_core::verify_end_conditions(&protocol, mv.d()).map_err(|e| e.to_string())?;
+        Ok(protocol)
     }
 
     /// An ansatz by its CLI name (`poly7`, `poly:N`, `fourier:N`, `bernstein:N`, …).
