@@ -21,7 +21,7 @@ pub enum CliError {
     #[error(transparent)]
     Exact(#[from] sta_exact::ExactError),
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
-    #[error("the pendulum fell at t = {0:.6} s (|theta| reached 90 deg): the fictitious angle is undefined")]
+    #[error("the pendulum fell at t = {0:e} s (|theta| reached 90 deg): the fictitious angle is undefined")]
     Fell(f64),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
@@ -34,25 +34,30 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// The process exit code for this error: 2 for input that cannot be designed or simulated
-    /// (bad numbers, names, limits that cannot all be met), 3 for a fall, 4 for a numerical
-    /// failure or a design that found no solution.
+    /// The process exit code, one rule for every command (README, `sta --help`):
+    /// 2 = the input cannot be designed or simulated as asked (bad values or names, limits that
+    /// provably cannot be met: an infeasibility certificate or a contradiction),
+    /// 3 = the pendulum fell,
+    /// 4 = a numerical failure, a search that found no solution (which proves nothing), or
+    /// output that cannot be written.
     pub fn exit_code(&self) -> i32 {
+        use sta_exact::ExactError as E;
+        use sta_optim::OptimError as O;
+        let core = |e: &sta_core::CoreError| if e.is_numerical() { 4 } else { 2 };
         match self {
-            CliError::Usage(_) | CliError::Core(_) => 2,
+            CliError::Usage(_) => 2,
+            CliError::Core(e) | CliError::Optim(O::Core(e)) | CliError::Exact(E::Core(e)) => {
+                core(e)
+            }
             CliError::Sim(sta_sim::SimError::InvalidSetting { .. }) => 2,
             CliError::Optim(
-                sta_optim::OptimError::Core(_)
-                | sta_optim::OptimError::InvalidLimit { .. }
-                | sta_optim::OptimError::InvalidSetting { .. }
-                | sta_optim::OptimError::UnknownObjective(_)
-                | sta_optim::OptimError::Infeasible { .. },
+                O::InvalidLimit { .. }
+                | O::InvalidSetting { .. }
+                | O::UnknownObjective(_)
+                | O::Infeasible { .. },
             ) => 2,
             CliError::Exact(
-                sta_exact::ExactError::Core(_)
-                | sta_exact::ExactError::InvalidOption { .. }
-                | sta_exact::ExactError::InvalidName { .. }
-                | sta_exact::ExactError::NotEnoughFreedom { .. },
+                E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
             ) => 2,
             CliError::Fell(_) => 3,
             _ => 4,

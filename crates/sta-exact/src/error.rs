@@ -62,7 +62,7 @@ pub enum ExactError {
     #[error(transparent)]
     Core(#[from] CoreError),
     /// A design option out of its domain (`theta_max <= 0`, NaN limits, ...).
-    #[error("invalid {name} = {value}: {reason}")]
+    #[error("invalid {name} = {value:e}: {reason}")]
     InvalidOption {
         /// Option name as the CLI spells it.
         name: &'static str,
@@ -112,7 +112,7 @@ pub enum ExactError {
         cause: Failure,
     },
     /// The solution violates a cart limit (`a_max`, `x_min`, `x_max`).
-    #[error("the exact design violates {name}: {value:.6} against the limit {limit}")]
+    #[error("the exact design violates {name}: {value:e} against the limit {limit:e}")]
     LimitNotMet {
         /// The limit's name.
         name: &'static str,

@@ -16,7 +16,7 @@ pub enum OptimError {
     #[error(transparent)]
     Core(#[from] CoreError),
     /// A limit is out of its domain (`v_max ≤ 0`, `x_min ≥ x_max`, `theta_max ≥ 90°`, NaN, …).
-    #[error("invalid limit {name} = {value}: {reason}")]
+    #[error("invalid limit {name} = {value:e}: {reason}")]
     InvalidLimit {
         /// Limit name as the CLI spells it (`v_max`, `x_min`, …).
         name: &'static str,
@@ -26,7 +26,7 @@ pub enum OptimError {
         reason: &'static str,
     },
     /// A setting is out of its domain.
-    #[error("invalid setting {name} = {value}: {reason}")]
+    #[error("invalid setting {name} = {value:e}: {reason}")]
     InvalidSetting {
         /// Setting name.
         name: &'static str,
@@ -68,7 +68,7 @@ pub enum OptimError {
         refinements: usize,
     },
     /// Clarabel stopped without a solution or an infeasibility certificate.
-    #[error("the solver stopped with status {status}: {detail}")]
+    #[error("the optimiser found no solution, which proves nothing about the limits (solver status {status}): {detail}")]
     Solver {
         /// Clarabel's status, e.g. `MaxIterations`.
         status: String,

@@ -63,13 +63,15 @@ pub enum Failure {
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            // the time is part of the error that wraps this one; "x" in ode_solvers' wording
+            // is the independent variable, which here is time
             Failure::TooManySteps { t, steps } => {
-                write!(f, "Stopped at x = {t}. Need more than {steps} steps.")
+                write!(f, "needs more than {steps} steps (stopped at t = {t:e} s)")
             }
             Failure::StepSizeUnderflow { t } => {
-                write!(f, "Stopped at x = {t}. Step size underflow.")
+                write!(f, "the step size underflowed at t = {t:e} s")
             }
-            Failure::Stiff { t } => write!(f, "The problem seems to become stiff at x = {t}."),
+            Failure::Stiff { t } => write!(f, "the problem became stiff at t = {t:e} s"),
         }
     }
 }

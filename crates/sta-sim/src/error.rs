@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimError {
     /// A setting out of its domain (rtol ≤ 0, NaN, …).
-    #[error("invalid {name} = {value}: {reason}")]
+    #[error("invalid {name} = {value:e}: {reason}")]
     InvalidSetting {
         /// Setting name as the CLI spells it.
         name: &'static str,
@@ -16,7 +16,7 @@ pub enum SimError {
         reason: &'static str,
     },
     /// The integrator gave up (too many steps, step-size underflow, stiffness).
-    #[error("integration failed at t = {t:.6} s: {reason}")]
+    #[error("integration failed at t = {t:e} s: {reason}")]
     Integration {
         /// Time reached, s.
         t: f64,
@@ -24,7 +24,7 @@ pub enum SimError {
         reason: String,
     },
     /// The motion produced a non-finite acceleration or angle.
-    #[error("non-finite state at t = {t:.6} s")]
+    #[error("non-finite state at t = {t:e} s")]
     NonFinite {
         /// Time, s.
         t: f64,

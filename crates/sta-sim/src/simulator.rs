@@ -298,7 +298,18 @@ impl Simulator {
         }
         result.map_err(|e| SimError::Integration {
             t: t_reached,
-            reason: e.to_string(),
+            // ode_solvers says "Stopped at x = …", x being its independent variable: time here
+            reason: match e {
+                ode_solvers::dop_shared::IntegrationError::MaxNumStepReached { n_step, .. } => {
+                    format!("needs more than {n_step} steps")
+                }
+                ode_solvers::dop_shared::IntegrationError::StepSizeUnderflow { .. } => {
+                    "the step size underflowed".into()
+                }
+                ode_solvers::dop_shared::IntegrationError::StiffnessDetected { .. } => {
+                    "the problem became stiff".into()
+                }
+            },
         })
     }
 }

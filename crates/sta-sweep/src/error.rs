@@ -17,7 +17,7 @@ pub enum SweepError {
         reason: String,
     },
     /// A scalar parameter out of its domain.
-    #[error("invalid {name} = {value}: {reason}")]
+    #[error("invalid {name} = {value:e}: {reason}")]
     InvalidValue {
         /// Parameter name.
         name: &'static str,
