@@ -7,7 +7,7 @@ use sta_core::{CartFigures, Pendulum};
 use crate::args::{Format, ModelArgs, MoveArgs};
 use crate::design::{DesignChoice, Designed};
 use crate::error::CliError;
-use crate::output::{num, print_json, print_table};
+use crate::output::{emit, num, print_json, print_table};
 
 /// Arguments of `sta design`.
 #[derive(Debug, Clone, Args)]
@@ -94,9 +94,8 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         }
         Format::Csv => print_csv(&designed),
         Format::Table => {
-            print_design_table(&designed, &pendulum, &args.mv);
-            print_table("cart", &cart_rows(&figures));
-            Ok(())
+            print_design_table(&designed, &pendulum, &args.mv)?;
+            print_table("cart", &cart_rows(&figures))
         }
     }
 }
@@ -114,7 +113,10 @@ fn print_csv(designed: &Designed) -> Result<(), CliError> {
         list("basis_coefficients"),
     );
     let mut w = csv::Writer::from_writer(std::io::stdout());
-    let io = |e: csv::Error| CliError::Usage(format!("cannot write CSV: {e}"));
+    let io = |e: csv::Error| CliError::Io {
+        path: "stdout".into(),
+        source: e.into(),
+    };
     w.write_record([
         "k",
         "basis_coefficient",
@@ -140,9 +142,16 @@ fn print_csv(designed: &Designed) -> Result<(), CliError> {
 }
 
 /// The design part of the table output.
-pub fn print_design_table(designed: &Designed, pendulum: &Pendulum, mv: &MoveArgs) {
+pub fn print_design_table(
+    designed: &Designed,
+    pendulum: &Pendulum,
+    mv: &MoveArgs,
+) -> Result<(), CliError> {
+    use std::fmt::Write as _;
+    let mut o = String::new();
     let v = designed.json();
-    println!(
+    let _ = writeln!(
+        o,
         "design {}: {} pendulum, l = {} m, g = {} m/s^2, d = {} m, tf = {} s",
         designed.name(),
         pendulum.orientation(),
@@ -156,7 +165,8 @@ pub fn print_design_table(designed: &Designed, pendulum: &Pendulum, mv: &MoveArg
             .as_array()
             .cloned()
             .unwrap_or_default();
-        println!(
+        let _ = writeln!(
+            o,
             "  {:>3}  {:>24}  {:>24}",
             "k", "alpha: tau^k coeff [m]", "x0: tau^k coeff [m]"
         );
@@ -166,7 +176,12 @@ pub fn print_design_table(designed: &Designed, pendulum: &Pendulum, mv: &MoveArg
                     .map(|x| format!("{x:.12e}"))
                     .unwrap_or_default()
             };
-            println!("  {k:>3}  {:>24}  {:>24}", f(alpha.get(k)), f(cart.get(k)));
+            let _ = writeln!(
+                o,
+                "  {k:>3}  {:>24}  {:>24}",
+                f(alpha.get(k)),
+                f(cart.get(k))
+            );
         }
     } else if let Some(b) = v["basis_coefficients"].as_array() {
         let list: Vec<String> = b
@@ -174,12 +189,13 @@ pub fn print_design_table(designed: &Designed, pendulum: &Pendulum, mv: &MoveArg
             .filter_map(|x| x.as_f64())
             .map(|x| format!("{x:.6e}"))
             .collect();
-        println!("  basis coefficients [m]: {}", list.join(", "));
+        let _ = writeln!(o, "  basis coefficients [m]: {}", list.join(", "));
     }
     if let Some(conds) = v["conditions"].as_array() {
-        println!("  conditions (residual):");
+        let _ = writeln!(o, "  conditions (residual):");
         for c in conds {
-            println!(
+            let _ = writeln!(
+                o,
                 "    {:<24} {:+.3e}",
                 c["name"].as_str().unwrap_or(""),
                 c["residual"].as_f64().unwrap_or(f64::NAN)
@@ -187,18 +203,20 @@ pub fn print_design_table(designed: &Designed, pendulum: &Pendulum, mv: &MoveArg
         }
     }
     if let Some(k) = v["condition_number"].as_f64() {
-        println!("  condition number  {}", num(k));
+        let _ = writeln!(o, "  condition number  {}", num(k));
     }
     for key in ["identically_met", "redundant"] {
         if let Some(list) = v[key].as_array().filter(|a| !a.is_empty()) {
             let names: Vec<&str> = list.iter().filter_map(|x| x.as_str()).collect();
-            println!("  {}  {}", key.replace('_', " "), names.join(", "));
+            let _ = writeln!(o, "  {}  {}", key.replace('_', " "), names.join(", "));
         }
     }
-    if let Some(o) = v["objective"].as_str() {
-        println!(
-            "  objective  {o} = {}",
+    if let Some(obj) = v["objective"].as_str() {
+        let _ = writeln!(
+            o,
+            "  objective  {obj} = {}",
             num(v["objective_value"].as_f64().unwrap_or(f64::NAN))
         );
     }
+    emit(&o)
 }

@@ -130,8 +130,7 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
                     num(tf_max)
                 ),
                 &rows,
-            );
-            Ok(())
+            )
         }
     }
 }

@@ -12,7 +12,7 @@ use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows, params};
 use crate::design::DesignChoice;
 use crate::error::CliError;
-use crate::output::{finite_or_null, num, print_json, print_table};
+use crate::output::{emit, finite_or_null, num, print_json, print_table};
 
 /// Arguments of `sta simulate`.
 #[derive(Debug, Clone, Args)]
@@ -141,7 +141,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
         Format::Table => {
-            print_report(&designed.name(), &outcome, &linear, &figures, &p);
+            print_report(&designed.name(), &outcome, &linear, &figures, &p)?;
             if !sensitivity.is_empty() {
                 let rows: Vec<(String, String, &str)> = sensitivity
                     .iter()
@@ -158,7 +158,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                         )
                     })
                     .collect();
-                print_table("sensitivity to the length (exact model)", &rows);
+                print_table("sensitivity to the length (exact model)", &rows)?;
             }
         }
     }
@@ -224,7 +224,10 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
         other => other.to_string(),
     };
     let mut w = csv::Writer::from_writer(std::io::stdout());
-    let io = |e: csv::Error| CliError::Usage(format!("cannot write CSV: {e}"));
+    let io = |e: csv::Error| CliError::Io {
+        path: "stdout".into(),
+        source: e.into(),
+    };
     w.write_record(keys).map_err(io)?;
     w.write_record(keys.iter().map(|k| cell(&v[*k])))
         .map_err(io)?;
@@ -234,7 +237,15 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
     })
 }
 
-fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p: &Value) {
+fn print_report(
+    name: &str,
+    o: &Outcome,
+    lin: &LinearOutcome,
+    f: &CartFigures,
+    p: &Value,
+) -> Result<(), CliError> {
+    use std::fmt::Write as _;
+    let mut out = String::new();
     let theta = match (o.fell_at, o.fictitious) {
         (Some(_), _) => "undefined (the pendulum fell)".to_string(),
         (None, Some(FictitiousAngle::OutOfRange { radicand })) => {
@@ -244,7 +255,9 @@ fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p
         (None, Some(FictitiousAngle::Degrees(d))) => format!("{d:.6e} deg"),
         (None, None) => "-".into(),
     };
-    println!(
+    let _ = writeln!(
+        out,
+
         "simulate {name}: {} pendulum, design l = {} m, plant l = {} m, g = {} m/s^2, d = {} m, tf = {} s",
         p["system"].as_str().unwrap_or(""),
         p["l"],
@@ -253,7 +266,8 @@ fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p
         p["d"],
         p["tf"]
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  integrator {} rtol {} atol {}{} ({} evaluations)",
         p["method"].as_str().unwrap_or(""),
         p["rtol"],
@@ -288,7 +302,8 @@ fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p
         ),
     ];
     rows.extend(cart_rows(f));
-    print_table("results", &rows);
+    emit(&out)?;
+    print_table("results", &rows)
 }
 
 fn write_trace(
@@ -296,7 +311,10 @@ fn write_trace(
     motion: &dyn CartMotion,
     trace: &sta_sim::Trace,
 ) -> Result<(), CliError> {
-    let io = |e: csv::Error| CliError::Usage(format!("cannot write {}: {e}", path.display()));
+    let io = |e: csv::Error| CliError::Io {
+        path: path.display().to_string(),
+        source: e.into(),
+    };
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(["t", "x0", "v", "a", "theta", "theta_dot", "theta_linear"])
         .map_err(io)?;

@@ -18,16 +18,29 @@ pub fn num(v: f64) -> String {
 }
 
 /// Prints `rows` of (label, value, unit) aligned.
-pub fn print_table(title: &str, rows: &[(String, String, &str)]) {
+pub fn print_table(title: &str, rows: &[(String, String, &str)]) -> Result<(), CliError> {
     let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
-    println!("{title}");
+    let mut s = format!("{title}\n");
     for (label, value, unit) in rows {
         if unit.is_empty() {
-            println!("  {label:<w$}  {value}");
+            s.push_str(&format!("  {label:<w$}  {value}\n"));
         } else {
-            println!("  {label:<w$}  {value} {unit}");
+            s.push_str(&format!("  {label:<w$}  {value} {unit}\n"));
         }
     }
+    emit(&s)
+}
+
+/// Writes `text` to stdout: the one checked path for table output (a full disk or a closed
+/// stream is an error, exit 4, never a panic in `println!`).
+pub fn emit(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|source| CliError::Io {
+            path: "stdout".into(),
+            source,
+        })
 }
 
 /// Prints a JSON value, pretty.
