@@ -5,6 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 
+/// Tolerances (rtol, atol) must lie below this.
+pub const MAX_TOLERANCE: f64 = 1e-2;
+
 /// The adaptive Runge–Kutta method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -126,7 +129,8 @@ impl SimSettings {
         self
     }
 
-    /// Checks every setting.
+    /// Checks every setting: tolerances finite, positive and below [`MAX_TOLERANCE`], rtol at
+    /// least 1e-15, a positive step budget.
     pub fn validate(&self) -> Result<(), SimError> {
         for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !v.is_finite() {
@@ -141,6 +145,15 @@ impl SimSettings {
                     name,
                     value: v,
                     reason: "must be positive",
+                });
+            }
+            // a tolerance of a percent or more leaves figures with no significant digit in
+            // the fictitious angle, amplified further by e^{ω tf} in the inverted case
+            if v >= MAX_TOLERANCE {
+                return Err(SimError::InvalidSetting {
+                    name,
+                    value: v,
+                    reason: "must be below 1e-2",
                 });
             }
         }
