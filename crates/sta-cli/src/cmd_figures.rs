@@ -28,7 +28,7 @@ pub struct FiguresArgs {
         value_delimiter = ','
     )]
     designs: Vec<String>,
-    /// Durations per curve of Fig. 4.
+    /// Durations per curve of Fig. 4 (2 to 100000).
     #[arg(long, default_value_t = 300)]
     fig4_points: usize,
     /// Relative tolerance of the integrator.
@@ -39,8 +39,23 @@ pub struct FiguresArgs {
     atol: f64,
 }
 
+/// A figure that cannot be drawn or written is an output failure (exit 4).
 fn plot_err(e: sta_plot::PlotError) -> CliError {
-    CliError::Usage(e.to_string())
+    CliError::Plot(e)
+}
+
+/// Creates `dir` and checks that a file can be written in it, so that an unwritable place is
+/// one clear line before any work is done.
+fn writable(dir: &std::path::Path) -> Result<(), CliError> {
+    let io = |source| CliError::Io {
+        path: dir.display().to_string(),
+        source,
+    };
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let probe = dir.join(".sta-write-test");
+    std::fs::write(&probe, b"").map_err(io)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// Runs `sta figures`.
@@ -53,12 +68,9 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
         .filter(|s| !s.is_empty())
         .map(|n| sweep_design(n).map(|d| (n.to_string(), d)))
         .collect::<Result<Vec<_>, _>>()?;
-    if args.fig4_points < 2 {
-        return Err(CliError::Usage(
-            "invalid fig4-points: need at least 2".into(),
-        ));
-    }
+    crate::args::count("fig4-points", args.fig4_points, 2, crate::args::MAX_POINTS)?;
     let dir = &args.out;
+    writable(dir)?;
     let mut files = paper::fig2(dir).map_err(plot_err)?;
     let (f3, theta3) = paper::fig3(dir, &sim).map_err(plot_err)?;
     files.extend(f3);

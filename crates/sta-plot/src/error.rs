@@ -24,6 +24,7 @@ pub enum PlotError {
     Compute(String),
 }
 
-pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> PlotError {
-    PlotError::Draw(format!("{e:?}"))
+pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+    // Display, not Debug: "Permission denied (os error 13)", not BackendError(DrawingError(Os…))
+    PlotError::Draw(e.to_string())
 }
