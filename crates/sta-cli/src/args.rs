@@ -6,6 +6,32 @@ use sta_sim::{Formulation, Method, SimSettings, Simulator};
 
 use crate::error::CliError;
 
+/// Most durations of `sweep --points`, scan points (`--scan-points`), Fig. 4 points and
+/// values per map axis.
+pub const MAX_POINTS: usize = 100_000;
+/// Most cells of `sta map` (d points × l points).
+pub const MAX_MAP_CELLS: usize = 1_000_000;
+/// Most samples of `simulate --trace-points`.
+pub const MAX_TRACE_POINTS: usize = 1_000_000;
+/// Most scan points chosen automatically (4 per unit of ω tf), so that a wide range given
+/// without `--scan-points` does not silently ask for millions of simulations.
+pub const MAX_AUTO_SCAN_POINTS: usize = 10_000;
+
+/// Checks a count against its documented range `min..=max` (exit 2 with one line outside).
+pub fn count(name: &str, value: usize, min: usize, max: usize) -> Result<usize, CliError> {
+    if value < min {
+        return Err(CliError::Usage(format!(
+            "invalid {name} = {value}: need at least {min}"
+        )));
+    }
+    if value > max {
+        return Err(CliError::Usage(format!(
+            "invalid {name} = {value}: at most {max} (the documented bound; see sta --help)"
+        )));
+    }
+    Ok(value)
+}
+
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum Format {

@@ -18,10 +18,10 @@ use crate::output::{num, print_json};
 /// Arguments of `sta map`.
 #[derive(Debug, Clone, Args)]
 pub struct MapArgs {
-    /// Displacements, `A:B:N` (m), e.g. 1:12:12.
+    /// Displacements, `A:B:N` (m), e.g. 1:12:12; N at most 100000, and at most 1000000 cells.
     #[arg(long, allow_hyphen_values = true)]
     d: String,
-    /// Rod lengths, `A:B:N` (m), e.g. 2:20:10.
+    /// Rod lengths, `A:B:N` (m), e.g. 2:20:10; N at most 100000.
     #[arg(long, allow_hyphen_values = true)]
     l: String,
     /// Gravity g, m/s².
@@ -36,7 +36,8 @@ pub struct MapArgs {
     /// Upper end of the search, in units of ω tf.
     #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
     omega_tf_max: f64,
-    /// Scan points per cell before refinement (default: 4 per unit of ω tf).
+    /// Scan points per cell before refinement, at most 100000 (default: 4 per unit of ω tf,
+    /// at most 10000).
     #[arg(long)]
     scan_points: Option<usize>,
     /// Tolerance of the refinement, s.
@@ -61,11 +62,21 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     }
     let d = Grid::parse("d", &args.d).map_err(sweep_err)?;
     let l = Grid::parse("l", &args.l).map_err(sweep_err)?;
+    use crate::args::{count, MAX_AUTO_SCAN_POINTS, MAX_MAP_CELLS, MAX_POINTS};
+    count("d points", d.points(), 1, MAX_POINTS)?;
+    count("l points", l.points(), 1, MAX_POINTS)?;
+    count("cells", d.points() * l.points(), 1, MAX_MAP_CELLS)?;
     let sim = args.sim.simulator()?;
     let span = args.omega_tf_max - args.omega_tf_min;
-    let scan_points = args
-        .scan_points
-        .unwrap_or_else(|| (span * 4.0).ceil().clamp(1.0, 1e6) as usize + 1);
+    let scan_points = match args.scan_points {
+        Some(n) => count("scan-points", n, 2, MAX_POINTS)?,
+        None => {
+            (span * 4.0)
+                .ceil()
+                .clamp(1.0, MAX_AUTO_SCAN_POINTS as f64 - 1.0) as usize
+                + 1
+        }
+    };
     let settings = MapSettings {
         omega_tf_min: args.omega_tf_min,
         omega_tf_max: args.omega_tf_max,
@@ -76,7 +87,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     };
     if !(args.xtol.is_finite() && args.xtol > 0.0) {
         return Err(CliError::Usage(format!(
-            "invalid xtol = {}: must be a positive finite number",
+            "invalid xtol = {:e}: must be a positive finite number",
             args.xtol
         )));
     }

@@ -26,7 +26,8 @@ pub struct OptimalTfArgs {
     /// Longest duration searched, s (default: ω tf = 25).
     #[arg(long, allow_negative_numbers = true)]
     tf_max: Option<f64>,
-    /// Scan points before refinement (default: 4 per unit of ω tf).
+    /// Scan points before refinement, at most 100000 (default: 4 per unit of ω tf, at most
+    /// 10000).
     #[arg(long)]
     scan_points: Option<usize>,
     /// Tolerance of the refinement, s.
@@ -49,9 +50,15 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let omega = pendulum.omega();
     let tf_min = args.tf_min.unwrap_or(1.0 / omega);
     let tf_max = args.tf_max.unwrap_or(25.0 / omega);
-    let points = args
-        .scan_points
-        .unwrap_or_else(|| ((tf_max - tf_min) * omega * 4.0).ceil().clamp(2.0, 1e6) as usize + 1);
+    let points = match args.scan_points {
+        Some(n) => crate::args::count("scan-points", n, 2, crate::args::MAX_POINTS)?,
+        None => {
+            ((tf_max - tf_min) * omega * 4.0)
+                .ceil()
+                .clamp(2.0, crate::args::MAX_AUTO_SCAN_POINTS as f64 - 1.0) as usize
+                + 1
+        }
+    };
     let search = TfSearch::new(tf_min, tf_max, points, args.xtol).map_err(sweep_err)?;
     let case = Case::new(pendulum, args.d)
         .map_err(sweep_err)?

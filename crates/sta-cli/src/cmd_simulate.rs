@@ -28,7 +28,7 @@ pub struct SimulateArgs {
     /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear).
     #[arg(long)]
     trace: Option<PathBuf>,
-    /// Number of evenly spaced samples in the trace.
+    /// Number of evenly spaced samples in the trace (2 to 1000000).
     #[arg(long, default_value_t = 601)]
     trace_points: usize,
     /// Also report Θ when the true length is 1 % and 5 % shorter or longer (on by default with
@@ -72,10 +72,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let mv = args.mv.movement()?;
     let plant = args.sim.plant(&pendulum)?;
     let sim = args.sim.simulator()?;
-    if args.trace.is_some() && args.trace_points < 2 {
-        return Err(CliError::Usage(
-            "invalid trace-points: need at least 2".into(),
-        ));
+    if args.trace.is_some() {
+        crate::args::count(
+            "trace-points",
+            args.trace_points,
+            2,
+            crate::args::MAX_TRACE_POINTS,
+        )?;
     }
     let designed = args.choice.design(pendulum, mv)?;
     let motion = designed.motion();

@@ -27,7 +27,7 @@ pub struct SweepArgs {
     /// Longest duration, s.
     #[arg(long, allow_negative_numbers = true)]
     tf_max: f64,
-    /// Number of durations (evenly spaced, ends included).
+    /// Number of durations (evenly spaced, ends included), at most 100000.
     #[arg(long, default_value_t = 50)]
     points: usize,
     #[command(flatten)]
@@ -98,10 +98,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let pendulum = args.model.pendulum()?;
     let plant = args.sim.plant(&pendulum)?;
     let sim = args.sim.simulator()?;
+    crate::args::count("points", args.points, 1, crate::args::MAX_POINTS)?;
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
     if args.tf_min <= 0.0 {
         return Err(CliError::Usage(format!(
-            "invalid tf-min = {}: durations must be positive",
+            "invalid tf-min = {:e}: durations must be positive",
             args.tf_min
         )));
     }

@@ -23,6 +23,9 @@ pub enum CliError {
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
     #[error("the pendulum fell at t = {0:e} s (|theta| reached 90 deg): the fictitious angle is undefined")]
     Fell(f64),
+    /// A figure could not be drawn or written (exit 4).
+    #[error(transparent)]
+    Plot(#[from] sta_plot::PlotError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {

@@ -16,13 +16,30 @@ use clap::{Parser, Subcommand};
 
 use crate::error::CliError;
 
+/// The exit-code rule of every command, shown by `sta --help` (and in the README).
+const EXIT_CODES: &str = "\
+Exit codes (every error is one line on stderr):
+  0  success
+  2  the input cannot be designed or simulated as asked: a bad value, name or count, or limits
+     that provably cannot be met (an infeasibility certificate, or a contradiction such as
+     --x-min above the start x0(0) = 0)
+  3  the pendulum fell (the figures are printed first)
+  4  a numerical failure (including a design whose finished motion misses its own end
+     conditions), a search that found no solution (which proves nothing), or output that
+     cannot be written
+
+Counts are bounded: --points, --scan-points, --fig4-points and each map axis at most 100000,
+map cells (d points x l points) at most 1000000, --trace-points at most 1000000;
+tolerances (--rtol, --atol) must be below 1e-2.";
+
 /// Inverse-engineered feedforward moves for cart-pole systems (shortcuts to adiabaticity).
 #[derive(Debug, Parser)]
 #[command(
     name = "sta",
     version,
     about = "Inverse-engineered feedforward moves for cart-pole systems (shortcuts to adiabaticity)",
-    long_about = None
+    long_about = None,
+    after_help = EXIT_CODES
 )]
 struct Cli {
     #[command(subcommand)]
@@ -71,11 +88,76 @@ fn reset_sigpipe() {
     }
 }
 
+/// Most worker threads the parallel commands use, whatever `RAYON_NUM_THREADS` asks for:
+/// beyond a few per core threads only cost memory, and tens of thousands cannot be created.
+const MAX_THREADS_PER_CORE: usize = 4;
+
+/// Builds rayon's global pool with a thread count that can be had: `RAYON_NUM_THREADS` when
+/// it is a sensible number, capped at [`MAX_THREADS_PER_CORE`] per core, and one thread if even
+/// that cannot be created (rayon itself would panic on first use of a pool it cannot build).
+fn init_threads() -> Result<(), CliError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let asked = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(cores);
+    let n = asked.min(cores * MAX_THREADS_PER_CORE).max(1);
+    let build = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+    };
+    build(n)
+        .or_else(|_| build(1))
+        .map_err(|e| CliError::Usage(format!("cannot start worker threads: {e}")))
+}
+
+/// Parses the command line; a parse error is one line on stderr and exit 2 (help and version
+/// go to stdout, exit 0), like every other error of `sta`.
+fn parse() -> Cli {
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                std::process::exit(0);
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                eprintln!("error: a subcommand is required (see sta --help)");
+                std::process::exit(2);
+            }
+            let text = e.render().to_string();
+            // clap's first paragraph, joined into one line ("… not provided: --tf <TF>")
+            let line = text
+                .lines()
+                .skip_while(|l| l.trim().is_empty())
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect::<Vec<_>>()
+                .join(" ");
+            let line = if line.is_empty() {
+                "error: invalid arguments".to_string()
+            } else {
+                line
+            };
+            let tip = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("tip: "))
+                .map(|t| format!(" ({t})"))
+                .unwrap_or_default();
+            eprintln!("{line}{tip}");
+            std::process::exit(2);
+        }
+    }
+}
+
 fn main() {
     #[cfg(unix)]
     reset_sigpipe();
-    let cli = Cli::parse();
-    if let Err(e) = run(&cli) {
+    let cli = parse();
+    if let Err(e) = init_threads().and_then(|()| run(&cli)) {
         eprintln!("error: {e}");
         std::process::exit(e.exit_code());
     }
