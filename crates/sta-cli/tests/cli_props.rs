@@ -1,0 +1,408 @@
+//! Property test of the command line: random argument vectors for every subcommand, from
+//! plausible ranges and from the extremes (0, negative, ±1e308, subnormal, NaN text, huge
+//! counts, unknown names), run on the real binary. Whatever the input, `sta` must answer
+//! honestly: no panic, an exit code in {0, 2, 3, 4}, exactly one line on stderr when it fails,
+//! a bounded run time, and on success with `--format json` no null outside the documented
+//! ones, the cart at d and at rest, peaks ≥ 0.
+//!
+//! `PROPTEST_CASES` scales the run (default 300, under a minute on two cores with the debug
+//! binary); see the README for a run of 10⁵ cases.
+
+use std::io::Read;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use proptest::prelude::*;
+use serde_json::Value;
+
+/// Longest a single invocation may take (debug binary, two busy cores).
+const TIME_LIMIT: Duration = Duration::from_secs(60);
+
+fn extreme() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("0".to_string()),
+        Just("-0".to_string()),
+        Just("-1".to_string()),
+        Just("1e308".to_string()),
+        Just("-1e308".to_string()),
+        Just("1.7976931348623157e308".to_string()),
+        Just("1e-308".to_string()),
+        Just("5e-324".to_string()),
+        Just("NaN".to_string()),
+        Just("inf".to_string()),
+        Just("-inf".to_string()),
+        Just("1e-200".to_string()),
+        Just("1e200".to_string()),
+        Just("abc".to_string()),
+    ]
+}
+
+/// A real number: mostly from `lo..hi`, sometimes an extreme.
+fn num(lo: f64, hi: f64) -> impl Strategy<Value = String> {
+    prop_oneof![4 => (lo..hi).prop_map(|v| format!("{v}")), 1 => extreme()]
+}
+
+/// A count: mostly small, sometimes zero, huge or not a number.
+fn count(lo: usize, hi: usize) -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => (lo..hi).prop_map(|v| v.to_string()),
+        1 => Just("0".to_string()),
+        1 => Just("18446744073709551615".to_string()),
+        1 => Just("100001".to_string()),
+        1 => Just("-3".to_string()),
+    ]
+}
+
+fn ansatz() -> impl Strategy<Value = String> {
+    prop_oneof![
+        3 => Just("poly7".to_string()),
+        1 => Just("poly:9".to_string()),
+        1 => Just("poly:8".to_string()),
+        1 => Just("fourier:8".to_string()),
+        2 => Just("bernstein:16".to_string()),
+        1 => Just("bernstein:40".to_string()),
+        1 => Just("bernstein:1000".to_string()),
+        1 => Just("exact".to_string()),
+        1 => Just("nope".to_string()),
+    ]
+}
+
+/// Optional design options: limits, objective, robustness.
+fn options() -> impl Strategy<Value = Vec<String>> {
+    let opt = |flag: &'static str, s: BoxedStrategy<String>| prop_oneof![3 => Just(Vec::<String>::new()), 1 => s.prop_map(move |v| vec![flag.to_string(), v])];
+    (
+        opt("--a-max", num(0.05, 5.0).boxed()),
+        opt("--v-max", num(0.1, 5.0).boxed()),
+        opt("--x-min", num(-3.0, 1.0).boxed()),
+        opt("--theta-max", num(1.0, 89.0).boxed()),
+        prop_oneof![4 => Just(vec![]), 1 => Just(vec!["--robust".to_string()])],
+        prop_oneof![
+            4 => Just(vec![]),
+            1 => Just(vec!["--objective".to_string(), "peak-accel".to_string()]),
+            1 => Just(vec!["--objective".to_string(), "bogus".to_string()]),
+        ],
+        prop_oneof![4 => Just(vec![]), 1 => Just(vec!["--system".to_string(), "hanging".to_string()])],
+    )
+        .prop_map(|(a, b, c, d, e, f, g)| [a, b, c, d, e, f, g].concat())
+}
+
+fn flag(name: &str, v: String) -> Vec<String> {
+    vec![name.to_string(), v]
+}
+
+fn design() -> impl Strategy<Value = Vec<String>> {
+    (
+        num(0.1, 30.0),
+        num(-10.0, 20.0),
+        num(0.2, 20.0),
+        ansatz(),
+        options(),
+        prop::bool::ANY,
+    )
+        .prop_map(|(l, d, tf, a, o, g)| {
+            let mut v = vec!["design".to_string()];
+            v.extend(flag("--l", l));
+            v.extend(flag("--d", d));
+            v.extend(flag("--tf", tf));
+            v.extend(flag("--ansatz", a));
+            if g {
+                v.extend(flag("--g", "14.3".into()));
+            }
+            v.extend(o);
+            v
+        })
+}
+
+fn simulate() -> impl Strategy<Value = Vec<String>> {
+    (
+        design(),
+        prop_oneof![3 => Just(vec![]), 1 => Just(vec!["--high-accuracy".to_string()])],
+        prop_oneof![3 => Just(vec![]), 1 => num(1e-13, 1e-6).prop_map(|r| flag("--rtol", r)), 1 => Just(flag("--rtol", "1".into()))],
+        prop_oneof![4 => Just(vec![]), 1 => num(0.5, 30.0).prop_map(|l| flag("--plant-l", l))],
+    )
+        .prop_map(|(mut v, h, r, p)| {
+            v[0] = "simulate".into();
+            v.extend(h);
+            v.extend(r);
+            v.extend(p);
+            v
+        })
+}
+
+fn sweep() -> impl Strategy<Value = Vec<String>> {
+    (
+        num(0.5, 30.0),
+        num(-10.0, 20.0),
+        num(0.5, 5.0),
+        num(5.0, 15.0),
+        count(1, 12),
+        ansatz(),
+    )
+        .prop_map(|(l, d, a, b, n, z)| {
+            let mut v = vec!["sweep".to_string()];
+            for (f, x) in [
+                ("--l", l),
+                ("--d", d),
+                ("--tf-min", a),
+                ("--tf-max", b),
+                ("--points", n),
+                ("--ansatz", z),
+            ] {
+                v.extend(flag(f, x));
+            }
+            v
+        })
+}
+
+fn optimal_tf() -> impl Strategy<Value = Vec<String>> {
+    (
+        num(0.5, 30.0),
+        num(-10.0, 20.0),
+        count(2, 30),
+        ansatz(),
+        prop::bool::ANY,
+    )
+        .prop_map(|(l, d, n, z, range)| {
+            let mut v = vec!["optimal-tf".to_string()];
+            for (f, x) in [
+                ("--l", l),
+                ("--d", d),
+                ("--scan-points", n),
+                ("--ansatz", z),
+            ] {
+                v.extend(flag(f, x));
+            }
+            if range {
+                v.extend(flag("--tf-min", "1".into()));
+                v.extend(flag("--tf-max", "12".into()));
+            }
+            v
+        })
+}
+
+fn grid() -> impl Strategy<Value = String> {
+    (num(0.5, 5.0), num(5.0, 12.0), count(1, 3)).prop_map(|(a, b, n)| format!("{a}:{b}:{n}"))
+}
+
+fn map() -> impl Strategy<Value = Vec<String>> {
+    (
+        grid(),
+        grid(),
+        count(2, 20),
+        prop_oneof![Just("poly7".to_string()), ansatz()],
+    )
+        .prop_map(|(d, l, n, z)| {
+            let mut v = vec!["map".to_string()];
+            for (f, x) in [
+                ("--d", d),
+                ("--l", l),
+                ("--scan-points", n),
+                ("--ansatz", z),
+            ] {
+                v.extend(flag(f, x));
+            }
+            v
+        })
+}
+
+fn figures() -> impl Strategy<Value = Vec<String>> {
+    // only the refusals: a real run draws every figure and takes minutes
+    prop_oneof![
+        Just(vec!["figures", "--out", "/proc/sta-cannot-write"]),
+        Just(vec![
+            "figures",
+            "--out",
+            "/tmp",
+            "--fig4-points",
+            "18446744073709551615"
+        ]),
+        Just(vec!["figures", "--out", "/tmp", "--rtol", "1"]),
+        Just(vec!["figures", "--out", "/tmp", "--designs", "nope"]),
+    ]
+    .prop_map(|v| v.into_iter().map(String::from).collect())
+}
+
+fn command() -> impl Strategy<Value = Vec<String>> {
+    let format = prop_oneof![
+        3 => Just(vec!["--format".to_string(), "json".to_string()]),
+        1 => Just(vec![]),
+        1 => Just(vec!["--format".to_string(), "csv".to_string()]),
+    ];
+    (
+        prop_oneof![4 => design(), 4 => simulate(), 2 => sweep(), 2 => optimal_tf(), 1 => map(), 1 => figures()],
+        format,
+    )
+        .prop_map(|(mut v, f)| {
+            if v[0] != "figures" {
+                v.extend(f);
+            }
+            v
+        })
+}
+
+/// Runs `sta args` with a time limit: (exit code, stdout, stderr, elapsed).
+fn run(args: &[String]) -> (Option<i32>, String, String, Duration) {
+    let start = Instant::now();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sta"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run sta");
+    // drain both pipes on threads so a large output cannot block the child
+    let mut so = child.stdout.take().expect("stdout");
+    let mut se = child.stderr.take().expect("stderr");
+    let to = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = so.read_to_string(&mut s);
+        s
+    });
+    let te = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = se.read_to_string(&mut s);
+        s
+    });
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break Some(s);
+        }
+        if start.elapsed() > TIME_LIMIT {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let (out, err) = (to.join().unwrap_or_default(), te.join().unwrap_or_default());
+    (status.and_then(|s| s.code()), out, err, start.elapsed())
+}
+
+/// Keys that may be null in a successful JSON answer: Θ out of range or after a fall, the
+/// time of a fall, no optimum found, a sweep point that failed or fell, the fields an exact
+/// or non-polynomial design has no value for, and unset options.
+const NULLABLE: &[&str] = &[
+    "fictitious_angle_deg",
+    "fell_at_s",
+    "tf_opt_s",
+    "omega_tf_opt",
+    "theta_final_rad",
+    "theta_dot_final_rad_s",
+    "note",
+    "objective",
+    "objective_value",
+    "coefficients",
+    "cart_coefficients",
+    "condition_number",
+    "theta_error_estimate_deg",
+];
+
+fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {
+    match v {
+        Value::Null if !NULLABLE.contains(&key) => Err(format!("null at {path}")),
+        Value::Array(a) => a
+            .iter()
+            .try_for_each(|x| check_nulls(x, key, &format!("{path}[]"))),
+        Value::Object(o) => o.iter().try_for_each(|(k, x)| {
+            if k == "params" || k == "optimiser" {
+                Ok(())
+            } else {
+                check_nulls(x, k, &format!("{path}.{k}"))
+            }
+        }),
+        _ => Ok(()),
+    }
+}
+
+fn check_json(args: &[String], out: &str) -> Result<(), String> {
+    let v: Value = serde_json::from_str(out).map_err(|e| format!("invalid JSON: {e}"))?;
+    check_nulls(&v, "", "")?;
+    if let Some(x) = v.get("cart_final_m") {
+        let d = v["params"]["d"].as_f64().ok_or("no params.d")?;
+        let x = x.as_f64().ok_or("cart_final_m not a number")?;
+        if (x - d).abs() > 1e-9 * d.abs() {
+            return Err(format!("cart ends at {x:e}, not at d = {d:e}"));
+        }
+        let v_end = v["cart_final_velocity_m_s"]
+            .as_f64()
+            .ok_or("no final velocity")?;
+        if v_end != 0.0 {
+            return Err(format!("cart not at rest: {v_end:e}"));
+        }
+        for k in [
+            "peak_velocity_m_s",
+            "peak_acceleration_m_s2",
+            "peak_jerk_m_s3",
+        ] {
+            let p = v[k].as_f64().ok_or(format!("{k} not a number"))?;
+            if p < 0.0 {
+                return Err(format!("{k} = {p:e} < 0"));
+            }
+        }
+    }
+    let _ = args;
+    Ok(())
+}
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300)
+}
+
+/// One case: the properties of the module documentation.
+fn check(args: &[String]) -> Result<(), TestCaseError> {
+    let (code, out, err, elapsed) = run(args);
+    let shown = args.join(" ");
+    prop_assert!(
+        code.is_some(),
+        "no exit code (killed after {elapsed:?}, hang or signal): sta {shown}"
+    );
+    let code = code.unwrap_or(-1);
+    prop_assert!(code != 101, "panic: sta {shown}\n{err}");
+    prop_assert!(
+        [0, 2, 3, 4].contains(&code),
+        "exit {code}: sta {shown}\n{err}"
+    );
+    if code != 0 {
+        prop_assert_eq!(
+            err.lines().count(),
+            1,
+            "stderr of sta {} (exit {}):\n{}",
+            shown,
+            code,
+            err
+        );
+    }
+    let json = args
+        .windows(2)
+        .any(|w| w[0] == "--format" && w[1] == "json");
+    if code == 0 && json {
+        if let Err(e) = check_json(args, &out) {
+            prop_assert!(false, "{e}: sta {shown}\n{out}");
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn every_input_is_answered_honestly() {
+    // the nested strategies are deep in a debug build: run on a thread with room
+    let worker = std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(|| {
+            let config = ProptestConfig {
+                cases: cases(),
+                failure_persistence: None,
+                ..ProptestConfig::default()
+            };
+            let mut runner = proptest::test_runner::TestRunner::new(config);
+            runner
+                .run(&command(), |args| check(&args))
+                .map_err(|e| e.to_string())
+        })
+        .expect("spawn");
+    if let Err(e) = worker.join().expect("join") {
+        panic!("{e}");
+    }
+}
