@@ -1,0 +1,391 @@
+//! Regression tests of issue "every input answered honestly": each command that panicked,
+//! hung or printed a wrong number now exits with the documented code and one line, or prints
+//! figures that agree with an independent computation.
+
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+fn sta_env(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sta"));
+    c.args(args);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().expect("run sta")
+}
+
+fn sta(args: &[&str]) -> Output {
+    sta_env(args, &[])
+}
+
+/// Asserts exit `code` and exactly one line on stderr containing `needle`.
+fn fails(args: &[&str], code: i32, needle: &str) {
+    let out = sta(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "sta {}: {err}",
+        args.join(" ")
+    );
+    assert_eq!(err.lines().count(), 1, "sta {}: {err}", args.join(" "));
+    assert!(err.contains(needle), "sta {}: {err}", args.join(" "));
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = sta(args);
+    assert!(
+        out.status.success(),
+        "sta {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+const HUGE: &str = "18446744073709551615";
+
+#[test]
+fn huge_counts_are_refused_with_their_bound() {
+    for args in [
+        vec![
+            "sweep", "--l", "10", "--d", "2", "--tf-min", "3", "--tf-max", "9", "--points", HUGE,
+        ],
+        vec![
+            "sweep",
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf-min",
+            "3",
+            "--tf-max",
+            "9",
+            "--points",
+            "100000000",
+        ],
+        vec!["optimal-tf", "--l", "10", "--d", "2", "--scan-points", HUGE],
+        vec!["map", "--d", &format!("1:2:{HUGE}"), "--l", "5:10:2"],
+        vec!["map", "--d", "1:2:100000", "--l", "1:2:100000"],
+        vec![
+            "simulate",
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf",
+            "6",
+            "--trace",
+            "/tmp/sta-never.csv",
+            "--trace-points",
+            HUGE,
+        ],
+        vec!["figures", "--out", "/tmp/sta-never", "--fig4-points", HUGE],
+    ] {
+        fails(&args, 2, "at most");
+    }
+}
+
+#[test]
+fn a_full_stdout_is_exit_4_not_a_panic() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    for args in [
+        vec!["design", "--l", "10", "--d", "2", "--tf", "6"],
+        vec!["simulate", "--l", "10", "--d", "2", "--tf", "6"],
+        vec!["optimal-tf", "--l", "10", "--d", "2", "--scan-points", "8"],
+        vec![
+            "design", "--l", "10", "--d", "2", "--tf", "6", "--format", "csv",
+        ],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_sta"))
+            .args(&args)
+            .stdout(Stdio::from(full.try_clone().unwrap()))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(4), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains("cannot write stdout"), "{err}");
+    }
+    // a trace to a full device, small or large, is the same failure
+    for n in ["11", "100000"] {
+        fails(
+            &[
+                "simulate",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--tf",
+                "6",
+                "--trace",
+                "/dev/full",
+                "--trace-points",
+                n,
+            ],
+            4,
+            "cannot write /dev/full",
+        );
+    }
+}
+
+#[test]
+fn an_impossible_thread_count_falls_back() {
+    let out = sta_env(
+        &["map", "--d", "1:3:2", "--l", "5:10:2", "--format", "json"],
+        &[("RAYON_NUM_THREADS", "100000")],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn ill_scaled_designs_end_instead_of_spinning() {
+    let start = Instant::now();
+    for args in [
+        vec![
+            "design",
+            "--l",
+            "1e-200",
+            "--d",
+            "2",
+            "--tf",
+            "6",
+            "--ansatz",
+            "fourier:8",
+        ],
+        vec![
+            "design",
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf",
+            "1.7976931348623157e308",
+            "--ansatz",
+            "bernstein:16",
+        ],
+        vec![
+            "design",
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf",
+            "6",
+            "--g",
+            "1e300",
+            "--ansatz",
+            "bernstein:16",
+        ],
+    ] {
+        fails(&args, 4, "");
+    }
+    assert!(start.elapsed() < Duration::from_secs(60));
+}
+
+/// x0(τ) of the paper's protocol (T2.7), computed here independently: the mass position
+/// d·s(τ) minus α, α = d/(ω² tf²)·2520 τ³(1−τ)³(1−2τ).
+fn paper_cart(l: f64, d: f64, tf: f64, tau: f64) -> f64 {
+    let w2 = 9.81 / l;
+    let s = 126.0 * tau.powi(5) - 420.0 * tau.powi(6) + 540.0 * tau.powi(7) - 315.0 * tau.powi(8)
+        + 70.0 * tau.powi(9);
+    let alpha = d / (w2 * tf * tf) * 2520.0 * (tau * (1.0 - tau)).powi(3) * (1.0 - 2.0 * tau);
+    d * s - alpha
+}
+
+#[test]
+fn short_moves_end_at_d() {
+    for (l, tf) in [
+        ("10", "1e-6"),
+        ("10", "1e-9"),
+        ("10", "0.01"),
+        ("1e15", "6"),
+    ] {
+        let v = json(&[
+            "design", "--l", l, "--d", "2", "--tf", tf, "--format", "json",
+        ]);
+        let x = v["cart_final_m"].as_f64().unwrap();
+        assert!((x - 2.0).abs() <= 2e-9, "l {l} tf {tf}: {x}");
+        // the excursion, against the closed form on a fine grid
+        let (l, tf): (f64, f64) = (l.parse().unwrap(), tf.parse().unwrap());
+        let lo = (0..=20000)
+            .map(|i| paper_cart(l, 2.0, tf, i as f64 / 20000.0))
+            .fold(f64::INFINITY, f64::min);
+        let got = v["cart_min_m"].as_f64().unwrap();
+        assert!(
+            (got - lo).abs() <= 1e-6 * lo.abs().max(1.0),
+            "{got} vs {lo}"
+        );
+    }
+    let v = json(&[
+        "simulate", "--l", "1e15", "--d", "2", "--tf", "6", "--format", "json",
+    ]);
+    assert!((v["cart_final_m"].as_f64().unwrap() - 2.0).abs() <= 2e-9);
+}
+
+#[test]
+fn a_design_that_misses_its_end_says_so() {
+    // bases without the factored form cannot hold x0(tf) = d when α ≫ d: exit 4, one line
+    fails(
+        &[
+            "design",
+            "--l",
+            "157.8",
+            "--d",
+            "0.0195",
+            "--tf",
+            "0.07",
+            "--ansatz",
+            "bernstein:40",
+            "--robust",
+        ],
+        4,
+        "x0(tf) = d",
+    );
+    for args in [
+        vec![
+            "design",
+            "--l",
+            "0.709485049656",
+            "--d",
+            "88.960899",
+            "--tf",
+            "0.05",
+            "--g",
+            "14.327",
+            "--system",
+            "hanging",
+            "--ansatz",
+            "exact",
+        ],
+        vec![
+            "design",
+            "--l",
+            "8.419530095803",
+            "--d",
+            "622.887569472979",
+            "--tf",
+            "0.362459437229",
+            "--ansatz",
+            "exact",
+        ],
+    ] {
+        let out = sta(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        match out.status.code() {
+            // either it meets its end to 1e-9 ...
+            Some(0) => {
+                let v = json(&[args.as_slice(), &["--format", "json"]].concat());
+                let d: f64 = args[4].parse().unwrap();
+                assert!((v["cart_final_m"].as_f64().unwrap() - d).abs() <= 1e-9 * d);
+            }
+            // ... or it says which condition it misses
+            Some(4) => {
+                assert_eq!(err.lines().count(), 1);
+                assert!(err.contains("end condition"), "{err}");
+            }
+            other => panic!("{other:?}: {err}"),
+        }
+    }
+}
+
+#[test]
+fn figures_that_cannot_be_computed_are_errors_not_nulls() {
+    for args in [
+        vec![
+            "design", "--l", "1e-308", "--d", "2", "--tf", "6", "--format", "json",
+        ],
+        vec![
+            "design", "--l", "10", "--d", "2", "--tf", "1e308", "--format", "json",
+        ],
+        vec![
+            "design", "--l", "10", "--d", "2", "--tf", "6", "--g", "1e308", "--format", "json",
+        ],
+    ] {
+        fails(&args, 4, "");
+    }
+}
+
+#[test]
+fn one_exit_code_rule() {
+    // a cart range that excludes the start is a contradiction: 2, for linear and exact alike
+    fails(
+        &[
+            "design", "--l", "10", "--d", "2", "--tf", "6", "--x-min", "1",
+        ],
+        2,
+        "x_min",
+    );
+    fails(
+        &[
+            "design", "--l", "10", "--d", "2", "--tf", "6", "--x-min", "1", "--ansatz", "exact",
+        ],
+        2,
+        "x_min",
+    );
+    // tolerances of a percent or more
+    fails(
+        &[
+            "simulate", "--l", "10", "--d", "2", "--tf", "6", "--rtol", "1",
+        ],
+        2,
+        "rtol",
+    );
+    fails(
+        &[
+            "simulate", "--l", "10", "--d", "2", "--tf", "6", "--atol", "0.5",
+        ],
+        2,
+        "atol",
+    );
+    // numbers in messages in exponent form, not 309 digits
+    let out = sta(&[
+        "design",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--ansatz",
+        "bernstein:16",
+        "--theta-max",
+        "1e308",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("1e308") && err.len() < 200, "{err}");
+    // an unwritable figure directory
+    fails(
+        &["figures", "--out", "/proc/sta-cannot-write"],
+        4,
+        "cannot write",
+    );
+    // parse errors are one line too
+    fails(
+        &["optimal-tf", "--l", "10", "--d", "2", "--tf", "3"],
+        2,
+        "--tf",
+    );
+    fails(&["design", "--l", "10", "--d", "2"], 2, "--tf");
+    // the rule is in the help
+    let help = String::from_utf8_lossy(&sta(&["--help"]).stdout).to_string();
+    for needle in [
+        "Exit codes",
+        "2  the input",
+        "3  the pendulum fell",
+        "4  a numerical failure",
+        "100000",
+    ] {
+        assert!(help.contains(needle), "{needle}");
+    }
+}
