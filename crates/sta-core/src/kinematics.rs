@@ -52,6 +52,15 @@ impl Kinematics {
         self.accel[0] * self.tf * self.tf
     }
 
+    /// `b_j = a_j tf^(2−j)`: the flat operator in τ, `tf² x0'' = Σ_j b_j d^j y/dτ^j`.
+    pub fn tau_operator(&self) -> Vec<f64> {
+        self.accel
+            .iter()
+            .enumerate()
+            .map(|(j, &a)| a * self.tf.powi(2 - j as i32))
+            .collect()
+    }
+
     /// Writes the row `r` with `quantity(τ) = r·c` into `out` (length `ansatz.len()`).
     pub fn row(&self, ansatz: &dyn Ansatz, quantity: CartQuantity, tau: f64, out: &mut [f64]) {
         let n = ansatz.len();

@@ -13,6 +13,8 @@ use serde::{Serialize, Serializer};
 
 use crate::ansatz::Ansatz;
 use crate::chebyshev::Chebyshev;
+use crate::condition::Weight;
+use crate::evaluation;
 use crate::kinematics::{CartQuantity, Kinematics};
 use crate::motion::{CartMotion, CartState};
 use crate::movement::Move;
@@ -101,6 +103,99 @@ struct Monomials {
     accel_in_t: Vec<f64>,
     /// `q_i^(order)(t)` in powers of τ, `order = 0..3`, per coordinate.
     reference: Vec<[Vec<f64>; 3]>,
+    /// The cart's parts for evaluation without cancellation ([`crate::evaluation`]).
+    parts: Parts,
+}
+
+/// `b_j = a_j tf^(2−j)`, the O(d) parts `M = b_0∫∫y + b_1∫y` and `b_0∫y` of position and
+/// velocity (powers of τ), and `y`'s derivatives up to `deg P + 1`: factored when `y` meets its
+/// end conditions to rounding (so that they vanish exactly there), plain polynomials otherwise.
+#[derive(Debug, Clone, PartialEq)]
+struct Parts {
+    b: Vec<f64>,
+    mass: [Vec<f64>; 2],
+    /// `[∫₀¹ y, ∫₀¹ (1 − τ) y]` of the factored form.
+    at_end: Option<[f64; 2]>,
+    /// `(m, r^(i))` with `y = τ^m (τ − 1)^m r`.
+    factored: Option<(usize, Vec<Vec<f64>>)>,
+    /// `y^(k)` in powers of τ, used when `factored` is `None`.
+    derivs: Vec<Vec<f64>>,
+}
+
+impl Parts {
+    /// The parts of the design `y` (powers of τ) of a move by `d`.
+    ///
+    /// When `y` factors as `τ^m (τ − 1)^m r` to rounding, `r` is polished by a correction
+    /// `δ_0 + δ_1 τ` that makes the two integral conditions (T7.6) hold to rounding again:
+    /// dropping the division's remainders moves them by as much as the solve's own error in
+    /// the coefficients, which for high-degree monomials (poly:15) is 1e-8 of `d`.
+    fn new(y: &[f64], kin: &Kinematics, d: f64) -> Self {
+        let b = kin.tau_operator();
+        let m = b.len();
+        let top = b.len() + 1;
+        let factored = evaluation::factor_ends(y, m).map(|mut r| {
+            evaluation::polish_integrals(&mut r, m, [0.0, d / b[0]]);
+            let mut dr = vec![r];
+            for i in 1..top {
+                let next = derivative(&dr[i - 1]);
+                dr.push(next);
+            }
+            (m, dr)
+        });
+        // the O(d) parts of the y that is evaluated, so that both parts describe the same y
+        let y_eval = match &factored {
+            Some((m, dr)) => evaluation::expand_factored(&dr[0], *m),
+            None => y.to_vec(),
+        };
+        let mass0 = evaluation::mass_monomials(&y_eval, &b);
+        let mass1 = evaluation::mass_monomials(&y_eval, &[0.0, b[0]]);
+        // the whole integrals `∫ y`, `∫ (1 − τ) y` of the factored form, from which the O(d)
+        // parts near τ = 1 are evaluated without cancellation
+        let at_end = factored
+            .as_ref()
+            .map(|(m, dr)| evaluation::factored_integrals(&dr[0], *m));
+        let mut derivs = vec![y_eval];
+        if factored.is_none() {
+            for i in 1..top {
+                let next = derivative(&derivs[i - 1]);
+                derivs.push(next);
+            }
+        }
+        Self {
+            b,
+            mass: [mass0, mass1],
+            at_end,
+            factored,
+            derivs,
+        }
+    }
+
+    /// `(x0, tf x0', tf² x0'', tf³ x0''')` at τ.
+    fn cart_at(&self, tau: f64) -> [f64; 4] {
+        let top = self.b.len() + 1;
+        let mut dy = [0.0; 32];
+        match &self.factored {
+            Some((m, r)) => evaluation::factored_derivatives(r, *m, tau, &mut dy[..top]),
+            None => {
+                for (o, p) in dy.iter_mut().zip(&self.derivs) {
+                    *o = evaluation::horner(p, tau);
+                }
+            }
+        }
+        let mass = match (&self.factored, self.at_end) {
+            (Some((m, dr)), Some(ends)) => {
+                let b = [self.b[0], self.b.get(1).copied().unwrap_or(0.0)];
+                let [m0, m1] = evaluation::factored_mass(&dr[0], *m, b, ends, tau);
+                [m0, m1, 0.0, 0.0]
+            }
+            _ => {
+                let (m0, c0) = evaluation::horner_compensated(&self.mass[0], tau);
+                let (m1, c1) = evaluation::horner_compensated(&self.mass[1], tau);
+                [m0, m1, c0, c1]
+            }
+        };
+        evaluation::cart_from_parts(&self.b, mass, &dy[..top])
+    }
 }
 
 fn derivative(p: &[f64]) -> Vec<f64> {
@@ -167,8 +262,15 @@ enum Form<'a> {
 /// Chebyshev series of the motion, for bases without a faithful monomial form.
 #[derive(Debug, Clone, PartialEq)]
 struct Series {
-    /// x0, x0', x0'', x0''' in SI units as functions of τ.
-    cart: [Chebyshev; 4],
+    /// x0'' in SI units as a function of τ (the simulator's path).
+    accel: Chebyshev,
+    /// `b_j` of the flat operator in τ, [`Parts`].
+    b: Vec<f64>,
+    /// `[∫₀¹ y, ∫₀¹ (1 − τ) y]` from the basis's own integrals: the O(d) parts of position and
+    /// velocity are anchored on them ([`evaluation::anchored_mass`]).
+    ends: [f64; 2],
+    /// `y^(k)`, `k = 0..=deg P + 1`, each fitted by itself.
+    derivs: Vec<Chebyshev>,
     /// y, y_τ, y_ττ.
     output: [Chebyshev; 3],
     /// `q_i^(order)(t)`, order 0..3, per coordinate, as functions of τ.
@@ -190,14 +292,40 @@ impl Series {
             let f = |order| Chebyshev::fit(|t| kin.eval_coordinate(ansatz, c, i, order, t));
             reference.push([f(0)?, f(1)?, f(2)?]);
         }
-        let vel = acc.integral();
-        let pos = vel.integral().scaled(tf * tf);
-        let jerk = acc.derivative().scaled(1.0 / tf);
+        let b = kin.tau_operator();
+        let mut derivs = vec![y.clone(), y1.clone(), y2.clone()];
+        for k in 3..=b.len() {
+            derivs.push(Chebyshev::fit(|t| ansatz.eval(c, t, k))?);
+        }
+        let _ = tf;
+        let n = ansatz.len();
+        let mut row = vec![0.0; n];
+        let mut end = |w: Weight| {
+            ansatz.integrals(&w, 0, &mut row);
+            evaluation::dot_compensated(&row, c)
+        };
+        let ends = [end(Weight::One), end(Weight::OneMinusTau)];
         Some(Self {
-            cart: [pos, vel.scaled(tf), acc, jerk],
+            accel: acc,
+            b,
+            ends,
+            derivs,
             output: [y, y1, y2],
             reference,
         })
+    }
+
+    /// `(x0, tf x0', tf² x0'', tf³ x0''')` at τ, in parts ([`Parts`]).
+    fn cart_at(&self, tau: f64) -> [f64; 4] {
+        let mut dy = [0.0; 32];
+        for (o, s) in dy.iter_mut().zip(&self.derivs) {
+            *o = s.eval(tau);
+        }
+        let b = [self.b[0], self.b.get(1).copied().unwrap_or(0.0)];
+        let y = &self.derivs[0];
+        let nodes = y.coefficients().len() / 2 + 2;
+        let [m0, m1] = evaluation::anchored_mass(|s| y.eval(s), nodes, b, self.ends, tau);
+        evaluation::cart_from_parts(&self.b, [m0, m1, 0.0, 0.0], &dy[..self.derivs.len()])
     }
 }
 
@@ -246,7 +374,7 @@ impl Protocol {
         let kin = Kinematics::new(&*plant, &mv);
         let fast = ansatz
             .monomial_coefficients(&coefficients)
-            .map(|a| Monomials::new(a, &kin));
+            .map(|a| Monomials::new(a, &kin, mv.d()));
         Self {
             plant,
             mv,
@@ -321,6 +449,23 @@ impl Protocol {
         &self.kin
     }
 
+    /// `(x0, tf x0', tf² x0'', tf³ x0''')` at τ from the basis itself, in parts ([`Parts`]).
+    fn basis_cart_at(&self, tau: f64) -> [f64; 4] {
+        let n = self.ansatz.len();
+        let (mut first, mut second) = (vec![0.0; n], vec![0.0; n]);
+        self.ansatz.antiderivatives(tau, &mut first, &mut second);
+        let dot = |r: &[f64]| -> f64 { r.iter().zip(&self.coefficients).map(|(a, b)| a * b).sum() };
+        let (first, second) = (dot(&first), dot(&second));
+        let b = self.kin.tau_operator();
+        let mut dy = [0.0; 32];
+        for (k, o) in dy.iter_mut().enumerate().take(b.len() + 1) {
+            *o = self.ansatz.eval(&self.coefficients, tau, k);
+        }
+        let b1 = b.get(1).copied().unwrap_or(0.0);
+        let mass = [b[0] * second + b1 * first, b[0] * first, 0.0, 0.0];
+        evaluation::cart_from_parts(&b, mass, &dy[..b.len() + 1])
+    }
+
     /// `d^order y/dτ^order` at τ ∈ [0, 1] (α in m for the single pendulum).
     pub fn output(&self, tau: f64, order: usize) -> f64 {
         match self.form() {
@@ -352,7 +497,7 @@ impl Protocol {
 
 impl Monomials {
     /// The polynomial forms of a design whose `y` is the polynomial `a` in τ.
-    fn new(a: Vec<f64>, kin: &Kinematics) -> Self {
+    fn new(a: Vec<f64>, kin: &Kinematics, d: f64) -> Self {
         let tf = kin.tf;
         let c0 = cart_monomials(&a, &kin.accel, tf);
         let (a1, c1) = (derivative(&a), derivative(&c0));
@@ -387,11 +532,13 @@ impl Monomials {
                 [q(0), q(1), q(2)]
             })
             .collect();
+        let parts = Parts::new(&a, kin, d);
         Self {
             output: [a, a1, a2, a3],
             cart: [c0, c1, c2, c3],
             accel_in_t,
             reference,
+            parts,
         }
     }
 }
@@ -425,28 +572,16 @@ impl CartMotion for Protocol {
             return at_rest(0.0);
         }
         let tau = (t / tf).min(1.0);
-        let state = match self.form() {
-            Form::Monomial(m) => CartState {
-                position: horner(&m.cart[0], tau),
-                velocity: horner(&m.cart[1], tau) / tf,
-                acceleration: horner(&m.cart[2], tau) / (tf * tf),
-                jerk: horner(&m.cart[3], tau) / (tf * tf * tf),
-            },
-            Form::Series(s) => CartState {
-                position: s.cart[0].eval(tau),
-                velocity: s.cart[1].eval(tau),
-                acceleration: s.cart[2].eval(tau),
-                jerk: s.cart[3].eval(tau),
-            },
-            Form::Basis => {
-                let e = |q| self.kin.eval(&*self.ansatz, &self.coefficients, q, tau);
-                CartState {
-                    position: e(CartQuantity::Position),
-                    velocity: e(CartQuantity::Velocity),
-                    acceleration: e(CartQuantity::Acceleration),
-                    jerk: e(CartQuantity::Jerk),
-                }
-            }
+        let [x, v, acc, jerk] = match self.form() {
+            Form::Monomial(m) => m.parts.cart_at(tau),
+            Form::Series(s) => s.cart_at(tau),
+            Form::Basis => self.basis_cart_at(tau),
+        };
+        let state = CartState {
+            position: x,
+            velocity: v / tf,
+            acceleration: acc / (tf * tf),
+            jerk: jerk / (tf * tf * tf),
         };
         if t >= tf {
             at_rest(state.position)
@@ -463,7 +598,7 @@ impl CartMotion for Protocol {
         }
         match self.form() {
             Form::Monomial(m) => horner(&m.accel_in_t, t),
-            Form::Series(s) => s.cart[2].eval(t / tf),
+            Form::Series(s) => s.accel.eval(t / tf),
             Form::Basis => self.kin.eval(
                 &*self.ansatz,
                 &self.coefficients,

@@ -135,6 +135,35 @@ fn too_few_coefficients_is_not_enough_freedom() {
     );
 }
 
+/// A robust design whose kernels nearly repeat the move's own conditions is refused with a
+/// typed error naming the end condition it misses, never returned wrong.
+#[test]
+fn ill_conditioned_robust_design_is_refused_not_wrong() {
+    let plant = chain(
+        &[1.926809787570384, 2.4548598101955306],
+        &[4.410335041269069, 0.2],
+        Orientation::Hanging,
+    );
+    let mv = Move::new(0.3648112971870436, 0.5).unwrap();
+    let r = LinearDesign::with_shared_ansatz(
+        plant.clone(),
+        mv,
+        bases::from_name("bernstein:30").unwrap().into(),
+    )
+    .with_conditions(robustness_conditions(&plant, &mv))
+    .solve();
+    match r {
+        Ok(p) => {
+            let end = p.cart(0.5).position;
+            assert!(
+                (end - 0.3648112971870436).abs() <= 1e-9 * 0.3648112971870436,
+                "{end}"
+            );
+        }
+        Err(e) => assert!(matches!(e, sta_core::CoreError::EndCondition { .. }), "{e}"),
+    }
+}
+
 fn arb_chain() -> impl Strategy<Value = Chain> {
     (1usize..=3, any::<bool>())
         .prop_flat_map(|(n, inverted)| {
@@ -179,7 +208,12 @@ proptest! {
         };
         let mv = Move::new(d, tf).unwrap();
         let mut design = LinearDesign::with_shared_ansatz(plant.clone(), mv, bases::from_name(&ansatz).unwrap().into());
-        if robust && which == 2 {
+        // the robustness kernels of a mode with ω tf ≪ 1 are nearly a combination of the move's
+        // own integral conditions (sin k(1−τ) ≈ k(1−τ)): an ill-conditioned design, which the
+        // end-condition check refuses (tested below), not a property of every move
+        let slowest = plant.modes()[0].omega() * tf;
+        let robust = robust && which == 2 && slowest > 3.0;
+        if robust {
             design = design.with_conditions(robustness_conditions(&plant, &mv));
         }
         let p = design.solve().unwrap();
