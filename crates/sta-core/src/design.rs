@@ -120,6 +120,12 @@ impl LinearDesign {
         &self.ansatz
     }
 
+    /// The objective set with [`LinearDesign::with_objective`], if any (the default is
+    /// [`AccelerationEnergy`]).
+    pub fn objective(&self) -> Option<&Arc<dyn Objective>> {
+        self.objective.as_ref()
+    }
+
     /// The user's extra conditions.
     pub fn extra_conditions(&self) -> &[Condition] {
         &self.extra
