@@ -1,8 +1,23 @@
 //! Typed errors of the optimised designs.
 //!
-//! Nothing here panics on user input: bad limits and settings, infeasible limit sets, solver
-//! failures and designs without freedom all come back as an [`OptimError`].
+//! Nothing here panics on user input. Errors fall in two classes, which the command line maps
+//! to two exit codes ([`OptimError::is_input_error`]):
+//!
+//! - the input cannot be designed as asked: a bad value ([`OptimError::InvalidInput`]), a
+//!   limit set that provably cannot be met ([`OptimError::Infeasible`], backed by Clarabel's
+//!   infeasibility certificate or by the unique design of a basis without freedom), a core
+//!   input error ([`OptimError::Core`]);
+//! - the computation failed, which proves nothing about the input: Clarabel stopped without a
+//!   solution or a certificate ([`OptimError::NoSolution`]), a limit still broken on the
+//!   check grid after every refinement ([`OptimError::LimitNotMet`]), a core numerical
+//!   failure.
+//!
+//! Messages are sentences; numbers are written `{:e}`-style; Clarabel's status words stay in
+//! the typed [`SolverFailure`], never in the text.
 
+use std::fmt;
+
+use serde::Serialize;
 use thiserror::Error;
 
 use crate::limits::LimitKind;
@@ -15,31 +30,21 @@ pub enum OptimError {
     /// room for extra conditions: [`CoreError::NotEnoughFreedom`] names one with room).
     #[error(transparent)]
     Core(#[from] CoreError),
-    /// A limit is out of its domain (`v_max ≤ 0`, `x_min ≥ x_max`, `theta_max ≥ 90°`, NaN, …).
-    #[error("invalid limit {name} = {value}: {reason}")]
-    InvalidLimit {
-        /// Limit name as the CLI spells it (`v_max`, `x_min`, …).
+    /// A value out of its domain: a limit (`v_max ≤ 0`, `x_min ≥ x_max`, `theta_max ≥ 90°`,
+    /// NaN, …), a setting, an objective name, two objectives for one design.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidInput {
+        /// The name as the command line and JSON spell it (`v_max`, `grid_points`,
+        /// `objective`, …).
         name: &'static str,
-        /// The rejected value.
-        value: f64,
+        /// The rejected value, as written in the message (numbers `{:e}`-style).
+        value: String,
         /// Why it is rejected.
-        reason: &'static str,
+        reason: String,
     },
-    /// A setting is out of its domain.
-    #[error("invalid setting {name} = {value}: {reason}")]
-    InvalidSetting {
-        /// Setting name.
-        name: &'static str,
-        /// The rejected value.
-        value: f64,
-        /// Why it is rejected.
-        reason: &'static str,
-    },
-    /// An objective name that is not `accel-energy` or `peak-accel`.
-    #[error("unknown objective '{0}': use 'accel-energy' or 'peak-accel'")]
-    UnknownObjective(String),
-    /// The limits cannot all be met by any design in the ansatz (Clarabel reported the problem
-    /// primal infeasible, or the unique design breaks them).
+    /// The limits cannot all be met by any design in the ansatz: Clarabel returned a
+    /// certificate of primal infeasibility, or the unique design of a basis without freedom
+    /// breaks them.
     #[error("infeasible limits: {}: {detail}", names(limits))]
     Infeasible {
         /// The limits responsible: each infeasible on its own when `alone`, otherwise a set
@@ -50,10 +55,11 @@ pub enum OptimError {
         /// A sentence for the user.
         detail: String,
     },
-    /// A limit still fails on the fine check grid after the grid refinements.
+    /// A limit still fails on the fine check grid after the grid refinements and margin
+    /// tightenings (a numerical failure: nothing is proved about the limit).
     #[error(
         "limit {limit} not met on the check grid after {refinements} refinements: \
-         {value:.6e} against {bound:.6e} at t = {t:.4} s"
+         {value:e} against {bound:e} at t = {t:e} s"
     )]
     LimitNotMet {
         /// The limit that fails.
@@ -67,14 +73,84 @@ pub enum OptimError {
         /// Refinement rounds done.
         refinements: usize,
     },
-    /// Clarabel stopped without a solution or an infeasibility certificate.
-    #[error("the solver stopped with status {status}: {detail}")]
-    Solver {
-        /// Clarabel's status, e.g. `MaxIterations`.
-        status: String,
-        /// What it means here.
+    /// The optimiser found no solution and no certificate of infeasibility.
+    #[error(
+        "the optimiser found no solution, which proves nothing about the limits: {failure}{}",
+        if detail.is_empty() { String::new() } else { format!(" ({detail})") }
+    )]
+    NoSolution {
+        /// What went wrong, as a type.
+        failure: SolverFailure,
+        /// More on the case (empty when there is nothing to add).
         detail: String,
     },
+}
+
+impl OptimError {
+    /// Whether the error says the input cannot be designed as asked (bad values, limits
+    /// proven infeasible, a core input error) rather than that the computation failed.
+    pub fn is_input_error(&self) -> bool {
+        match self {
+            OptimError::Core(e) => !matches!(e, CoreError::Numerical(_)),
+            OptimError::InvalidInput { .. } | OptimError::Infeasible { .. } => true,
+            OptimError::LimitNotMet { .. } | OptimError::NoSolution { .. } => false,
+        }
+    }
+
+    /// An [`OptimError::InvalidInput`] for a number.
+    pub(crate) fn invalid(name: &'static str, value: f64, reason: impl Into<String>) -> Self {
+        OptimError::InvalidInput {
+            name,
+            value: format!("{value:e}"),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Why Clarabel returned no solution (its status, as a type with a sentence each).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverFailure {
+    /// The iteration limit was reached (`MaxIterations`, `MaxTime`).
+    IterationLimit,
+    /// The interior-point iteration lost accuracy (`NumericalError`, `InsufficientProgress`):
+    /// typically a badly scaled problem, a basis with many coefficients under tight limits.
+    LostAccuracy,
+    /// Clarabel reported a reduced-accuracy solution (`AlmostSolved`) and the settings do not
+    /// accept it.
+    ReducedAccuracy,
+    /// The problem is unbounded (`DualInfeasible`): the objective misses a free direction.
+    Unbounded,
+    /// The problem could not be set up (settings or dimensions refused).
+    Setup,
+    /// The solution has non-finite entries.
+    NonFinite,
+    /// Any other status without a solution.
+    Other,
+}
+
+impl fmt::Display for SolverFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            SolverFailure::IterationLimit => {
+                "the interior-point method reached its iteration limit; raise max_iter or \
+                 loosen the tolerance"
+            }
+            SolverFailure::LostAccuracy => {
+                "the interior-point method lost accuracy on this badly scaled problem; try a \
+                 basis with fewer coefficients (e.g. bernstein:16) or looser limits"
+            }
+            SolverFailure::ReducedAccuracy => {
+                "the solver reached only reduced accuracy, and accept_almost_solved is off"
+            }
+            SolverFailure::Unbounded => {
+                "the problem is unbounded (the objective does not see some free direction)"
+            }
+            SolverFailure::Setup => "the problem could not be set up",
+            SolverFailure::NonFinite => "the solution has non-finite coefficients",
+            SolverFailure::Other => "the solver stopped without a solution",
+        })
+    }
 }
 
 fn names(limits: &[LimitKind]) -> String {
@@ -83,4 +159,26 @@ fn names(limits: &[LimitKind]) -> String {
         .map(|l| l.to_string())
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_are_sentences_with_e_numbers() {
+        let e = OptimError::invalid("theta_max", 1e308, "must be below 90");
+        assert_eq!(e.to_string(), "invalid theta_max = 1e308: must be below 90");
+        assert!(e.is_input_error());
+        let e = OptimError::NoSolution {
+            failure: SolverFailure::LostAccuracy,
+            detail: String::new(),
+        };
+        let s = e.to_string();
+        assert!(
+            !s.contains("NumericalError") && s.contains("lost accuracy"),
+            "{s}"
+        );
+        assert!(!e.is_input_error());
+    }
 }

@@ -36,20 +36,27 @@
 
 #![warn(missing_docs)]
 
+mod cutting;
 pub mod design;
+mod diagnose;
 pub mod error;
+mod exchange;
 pub mod limits;
 pub mod measure;
 pub mod objective;
+mod problem;
+pub mod report;
 pub mod request;
 pub mod sensitivity;
 pub mod settings;
+mod solver;
 
-pub use design::{OptimReport, OptimisedDesign, Solution, SolverSummary};
-pub use error::OptimError;
+pub use design::OptimisedDesign;
+pub use error::{OptimError, SolverFailure};
 pub use limits::{LimitKind, Limits};
 pub use measure::Peaks;
 pub use objective::Objective;
+pub use report::{OptimReport, Solution, SolverSummary};
 pub use request::DesignRequest;
 pub use sensitivity::{linear_excitation_deg, linear_final_state};
 pub use settings::{OptimSettings, OptimSettingsBuilder};

@@ -1,10 +1,14 @@
-//! Limits on the cart and on the linear-model angle (`docs/theory.md` (T4.6)).
+//! Limits on the cart and on the plant's linear-model coordinates (`docs/theory.md` (T4.6),
+//! with the coordinate maps (T7.5)).
 //!
 //! Each limit is a pair of linear inequalities on the coefficients at every point of a grid:
-//! `|x0'| ≤ v_max`, `|x0''| ≤ a_max`, `|x0'''| ≤ j_max`, `x_min ≤ x0 ≤ x_max`, and
-//! `|α| ≤ l sin θ_max` (the angle of the linear model, θ = asin(α/l)). For the inverted
-//! pendulum the identities (T4.7) make `x_min ≥ 0` and `x_max ≤ d` infeasible: the cart must
-//! back up first and overshoot at the end.
+//! `|x0'| ≤ v_max`, `|x0''| ≤ a_max`, `|x0'''| ≤ j_max`, `x_min ≤ x0 ≤ x_max`, and for every
+//! coordinate `i` of the plant `|q_i| ≤ sin θ_max`, `q_i = Σ_j c_ij y^(j)` (T7.5). For the
+//! single pendulum `q = α/l = sin θ` (T1.3), so this is exactly `|α| ≤ l sin θ_max`; for a
+//! chain `q_i` is link i's linear-model angle, and the bound `sin θ_max < θ_max` is slightly
+//! conservative. For a plant with an unstable mode (an inverted pendulum or chain) the
+//! identities (T4.7) make `x_min ≥ 0` and `x_max ≤ d` infeasible: the cart must back up first
+//! and overshoot at the end.
 
 use std::fmt;
 
@@ -26,7 +30,7 @@ pub enum LimitKind {
     XMin,
     /// `x0 ≤ x_max`.
     XMax,
-    /// `|α| ≤ l sin θ_max`.
+    /// `|q_i| ≤ sin θ_max` for every coordinate (`|α| ≤ l sin θ_max` for the pendulum).
     ThetaMax,
 }
 
@@ -85,7 +89,7 @@ pub struct Limits {
     /// Highest cart position, m.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub x_max: Option<f64>,
-    /// Largest linear-model angle, degrees in (0, 90).
+    /// Largest linear-model angle of every link, degrees in (0, 90).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub theta_max_deg: Option<f64>,
 }
@@ -141,7 +145,7 @@ impl Limits {
         self.with_x_min(lo).with_x_max(hi)
     }
 
-    /// With `|θ| ≤ deg` degrees on the linear model.
+    /// With `|θ_i| ≤ deg` degrees on the linear model, every link.
     pub fn with_theta_max_deg(self, deg: f64) -> Self {
         Self {
             theta_max_deg: Some(deg),
@@ -187,15 +191,34 @@ impl Limits {
         }
     }
 
+    /// The bound a symmetric limit imposes on its quantity's magnitude, in the quantity's
+    /// units: the value itself for `v_max`, `a_max`, `j_max`, `sin θ_max` for θ-max (on each
+    /// coordinate `q_i`, (T7.5)); the value for a track limit.
+    pub fn bound(&self, kind: LimitKind) -> f64 {
+        let v = self.get(kind).unwrap_or(0.0);
+        if kind == LimitKind::ThetaMax {
+            v.to_radians().sin()
+        } else {
+            v
+        }
+    }
+
+    /// A scale for track limits: the largest of |d|, |x_min|, |x_max| (1 m when all vanish).
+    pub(crate) fn position_scale(&self, d: f64) -> f64 {
+        let s = [Some(d), self.x_min, self.x_max]
+            .into_iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        if s > 0.0 {
+            s
+        } else {
+            1.0
+        }
+    }
+
     /// Checks every limit is in its domain.
     pub fn validate(&self) -> Result<(), OptimError> {
-        let bad = |name, value, reason| {
-            Err(OptimError::InvalidLimit {
-                name,
-                value,
-                reason,
-            })
-        };
+        let bad = |name, value, reason: &str| Err(OptimError::invalid(name, value, reason));
         for (kind, v) in [
             (LimitKind::VMax, self.v_max),
             (LimitKind::AMax, self.a_max),

@@ -1,9 +1,10 @@
-//! True peaks on the fine check grid (`docs/theory.md` (T4.5)–(T4.6)).
+//! True peaks on the fine check grid (`docs/theory.md` (T4.5)–(T4.6), coordinates by (T7.5)).
 //!
-//! The optimisation imposes its bounds on a grid; what the cart really does is measured here
-//! on a grid at least ten times finer, through the protocol's own evaluation (monomials by
-//! Horner's rule, or the Chebyshev series `sta_core::Protocol` fits for other smooth bases, or
-//! the basis point by point).
+//! The optimisation imposes its bounds on a grid; what the finished motion really does is
+//! measured here on a grid at least ten times finer, through the protocol's own evaluation
+//! (monomials by Horner's rule, or the Chebyshev series `sta_core::Protocol` fits for other
+//! smooth bases, or the basis point by point): the cart, the output `y` and every coordinate
+//! of the plant.
 
 use serde::Serialize;
 use sta_core::motion::{refined_max, refined_peak};
@@ -11,7 +12,7 @@ use sta_core::{CartMotion, Protocol};
 
 /// The true figures of a design, measured on the check grid with parabolic refinement of
 /// each peak.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Peaks {
     /// max |x0'|, m/s.
     pub peak_velocity: f64,
@@ -23,19 +24,27 @@ pub struct Peaks {
     pub min_position: f64,
     /// max x0, m.
     pub max_position: f64,
-    /// max |α|, m.
-    pub peak_alpha: f64,
-    /// max |θ| of the linear model, `asin(max|α|/l)` in degrees; `None` when |α| reaches `l`.
+    /// max |y| of the designed output (α in m for the single pendulum, z in m/s² for a chain).
+    pub peak_output: f64,
+    /// max |q_i| of every coordinate of the linear model (T7.5), cart outward (α/l for the
+    /// single pendulum, the link angles in rad for a chain).
+    pub peak_coordinates: Vec<f64>,
+    /// The largest angle `asin(max|q_i|)` over the links, degrees — the quantity a θ-max limit
+    /// bounds; `None` when some |q_i| reaches 1.
     pub peak_theta_deg: Option<f64>,
     /// Points of the check grid.
     pub points: usize,
 }
 
-/// Samples of the five quantities on an even grid of `[0, 1]`.
+/// Samples of the cart, the output and the coordinates on an even grid of `[0, 1]`.
 pub(crate) struct Samples {
     pub taus: Vec<f64>,
-    /// `[quantity][point]`: position, velocity, acceleration, jerk, α.
-    pub values: [Vec<f64>; 5],
+    /// `[quantity][point]`: position, velocity, acceleration, jerk.
+    pub cart: [Vec<f64>; 4],
+    /// `y(τ)`.
+    pub output: Vec<f64>,
+    /// `[coordinate][point]`: `q_i`.
+    pub coordinates: Vec<Vec<f64>>,
 }
 
 impl Samples {
@@ -46,41 +55,51 @@ impl Samples {
         let points = points.max(3);
         let tf = protocol.duration();
         let inside = 1e-12;
+        let n = protocol.plant().coordinates();
         let taus: Vec<f64> = (0..points)
             .map(|i| i as f64 / (points - 1) as f64)
             .collect();
-        let mut values: [Vec<f64>; 5] = Default::default();
-        for v in values.iter_mut() {
-            v.reserve(points);
-        }
+        let mut cart: [Vec<f64>; 4] = Default::default();
+        cart.iter_mut().for_each(|v| v.reserve(points));
+        let mut output = Vec::with_capacity(points);
+        let mut coordinates = vec![Vec::with_capacity(points); n];
+        let mut r = vec![[0.0; 3]; n];
         for &tau in &taus {
             let tau_in = tau.clamp(inside, 1.0 - inside);
             let c = protocol.cart(tau_in * tf);
-            let q = [
-                c.position,
-                c.velocity,
-                c.acceleration,
-                c.jerk,
-                protocol.alpha(tau_in, 0),
-            ];
-            for (v, x) in values.iter_mut().zip(q) {
+            for (v, x) in cart
+                .iter_mut()
+                .zip([c.position, c.velocity, c.acceleration, c.jerk])
+            {
                 v.push(x);
             }
+            output.push(protocol.output(tau_in, 0));
+            protocol.reference(tau_in * tf, &mut r);
+            for (v, q) in coordinates.iter_mut().zip(&r) {
+                v.push(q[0]);
+            }
         }
-        Self { taus, values }
+        Self {
+            taus,
+            cart,
+            output,
+            coordinates,
+        }
     }
 
-    pub(crate) fn peaks(&self, l: f64) -> Peaks {
-        let neg: Vec<f64> = self.values[0].iter().map(|v| -v).collect();
-        let peak_alpha = refined_peak(&self.values[4]);
+    pub(crate) fn peaks(&self) -> Peaks {
+        let neg: Vec<f64> = self.cart[0].iter().map(|v| -v).collect();
+        let peak_coordinates: Vec<f64> = self.coordinates.iter().map(|q| refined_peak(q)).collect();
+        let top = peak_coordinates.iter().copied().fold(0.0, f64::max);
         Peaks {
-            peak_velocity: refined_peak(&self.values[1]),
-            peak_acceleration: refined_peak(&self.values[2]),
-            peak_jerk: refined_peak(&self.values[3]),
+            peak_velocity: refined_peak(&self.cart[1]),
+            peak_acceleration: refined_peak(&self.cart[2]),
+            peak_jerk: refined_peak(&self.cart[3]),
             min_position: -refined_max(&neg),
-            max_position: refined_max(&self.values[0]),
-            peak_alpha,
-            peak_theta_deg: (peak_alpha < l).then(|| (peak_alpha / l).asin().to_degrees()),
+            max_position: refined_max(&self.cart[0]),
+            peak_output: refined_peak(&self.output),
+            peak_theta_deg: (top < 1.0).then(|| top.asin().to_degrees()),
+            peak_coordinates,
             points: self.taus.len(),
         }
     }

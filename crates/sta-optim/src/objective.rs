@@ -1,4 +1,7 @@
-//! The objectives that spend spare freedom (`docs/theory.md` (T4.4)–(T4.5)).
+//! The objectives that spend spare freedom (`docs/theory.md` (T4.4)–(T4.5)), by name.
+//!
+//! Any other quadratic objective (an [`sta_core::Objective`]) is set on the
+//! [`LinearDesign`](sta_core::LinearDesign) with `with_objective`, and the optimiser honours it.
 
 use std::fmt;
 use std::str::FromStr;
@@ -48,7 +51,11 @@ impl FromStr for Objective {
         match s {
             "accel-energy" => Ok(Objective::AccelerationEnergy),
             "peak-accel" => Ok(Objective::PeakAcceleration),
-            _ => Err(OptimError::UnknownObjective(s.to_string())),
+            _ => Err(OptimError::InvalidInput {
+                name: "objective",
+                value: format!("'{s}'"),
+                reason: "use 'accel-energy' or 'peak-accel'".into(),
+            }),
         }
     }
 }

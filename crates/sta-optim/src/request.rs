@@ -1,21 +1,28 @@
-//! One call from names to a design: the library side of `sta design` and `sta simulate`.
+//! One call from names to a design: the library side of `sta design` and `sta simulate`
+//! (`docs/theory.md` (T4.4)–(T4.8), (T7.6)–(T7.7)).
 //!
-//! A [`DesignRequest`] holds what a command line or a JSON file says — ansatz name, objective,
-//! limits, robust flag — and [`DesignRequest::solve`] returns the protocol with its report.
+//! A [`DesignRequest`] holds what a command line says — a plant, the move, ansatz name,
+//! objective, limits, robust flag — and [`DesignRequest::solve`] returns the protocol with its
+//! report. The plant is any [`Plant`], held shared; a request is therefore not serialisable
+//! itself (a plant is a trait object): a caller that reads requests from files describes the
+//! plant in its own terms and builds it, then the request.
 
-use serde::{Deserialize, Serialize};
-use sta_core::{bases, LinearDesign, Move, Pendulum};
+use std::fmt;
+use std::sync::Arc;
 
-use crate::design::{OptimisedDesign, Solution};
+use sta_core::{bases, LinearDesign, Move, Plant};
+
+use crate::design::OptimisedDesign;
 use crate::error::OptimError;
 use crate::limits::Limits;
 use crate::objective::Objective;
+use crate::report::Solution;
 use crate::settings::OptimSettings;
 
-/// A design asked for by names.
+/// A design asked for by names, on any plant.
 ///
 /// ```
-/// use sta_core::{Move, Pendulum};
+/// use sta_core::{Chain, Move, Orientation, Pendulum};
 /// use sta_optim::{DesignRequest, Limits, Objective};
 ///
 /// let req = DesignRequest::new(Pendulum::new(10.0)?, Move::new(2.0, 6.0)?, "bernstein:16")
@@ -30,12 +37,19 @@ use crate::settings::OptimSettings;
 ///     .solve()
 ///     .unwrap_err();
 /// assert!(err.to_string().contains("bernstein:16"));
+/// // an inverted double pendulum: least peak acceleration, robust (a pair of conditions per mode)
+/// let chain = Chain::new(vec![1.0, 0.8], vec![1.0, 1.0])?;
+/// let sol = DesignRequest::new(chain, Move::new(0.05, 2.0)?, "bernstein:24")
+///     .with_objective(Objective::PeakAcceleration)
+///     .with_robust(true)
+///     .solve()?;
+/// assert_eq!(sol.report.rank, 16); // 10 of z, 2 of the cart, 2 × 2 robust
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Clone)]
 pub struct DesignRequest {
     /// The design model.
-    pub pendulum: Pendulum,
+    pub plant: Arc<dyn Plant>,
     /// The move.
     pub movement: Move,
     /// Ansatz name (`poly7`, `poly:9`, `fourier:8`, `bernstein:20`, …).
@@ -51,10 +65,17 @@ pub struct DesignRequest {
 }
 
 impl DesignRequest {
-    /// A request for `ansatz` with the default objective, no limits, not robust.
-    pub fn new(pendulum: Pendulum, movement: Move, ansatz: impl Into<String>) -> Self {
+    /// A request for `ansatz` on `plant` (a [`Pendulum`](sta_core::Pendulum), a
+    /// [`Chain`](sta_core::Chain), any [`Plant`]) with the default objective, no limits, not
+    /// robust.
+    pub fn new(plant: impl Plant + 'static, movement: Move, ansatz: impl Into<String>) -> Self {
+        Self::shared(Arc::new(plant), movement, ansatz)
+    }
+
+    /// As [`DesignRequest::new`], for a plant already shared.
+    pub fn shared(plant: Arc<dyn Plant>, movement: Move, ansatz: impl Into<String>) -> Self {
         Self {
-            pendulum,
+            plant,
             movement,
             ansatz: ansatz.into(),
             objective: None,
@@ -91,7 +112,7 @@ impl DesignRequest {
     /// Parses the ansatz name and solves.
     pub fn solve(&self) -> Result<Solution, OptimError> {
         let ansatz = bases::from_name(&self.ansatz)?;
-        let base = LinearDesign::with_shared_ansatz(self.pendulum, self.movement, ansatz.into());
+        let base = LinearDesign::shared(self.plant.clone(), self.movement, ansatz.into());
         let mut d = OptimisedDesign::new(base)
             .limits(self.limits)
             .robust(self.robust)
@@ -100,5 +121,18 @@ impl DesignRequest {
             d = d.objective(o);
         }
         d.solve()
+    }
+}
+
+impl fmt::Debug for DesignRequest {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("DesignRequest")
+            .field("plant", &self.plant.describe())
+            .field("movement", &self.movement)
+            .field("ansatz", &self.ansatz)
+            .field("objective", &self.objective)
+            .field("limits", &self.limits)
+            .field("robust", &self.robust)
+            .finish()
     }
 }

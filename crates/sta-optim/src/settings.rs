@@ -42,6 +42,14 @@ pub struct OptimSettings {
     /// relaxation of it; false solves on the whole grid at once. Default true.
     #[serde(default = "yes")]
     pub coarse_start: bool,
+    /// Least peak acceleration: exchange rounds add the check-grid peaks of |x0''| to the
+    /// grid until the true peak is within this fraction of the LP's value (T4.5). Default 1e-5.
+    #[serde(default = "peak_tolerance")]
+    pub peak_tolerance: f64,
+}
+
+fn peak_tolerance() -> f64 {
+    1e-5
 }
 
 fn yes() -> bool {
@@ -60,6 +68,7 @@ impl Default for OptimSettings {
             accept_almost_solved: true,
             iterative_refinement: false,
             coarse_start: true,
+            peak_tolerance: peak_tolerance(),
         }
     }
 }
@@ -77,13 +86,7 @@ impl OptimSettings {
 
     /// Checks every setting is in its domain.
     pub fn validate(&self) -> Result<(), OptimError> {
-        let bad = |name, value: f64, reason| {
-            Err(OptimError::InvalidSetting {
-                name,
-                value,
-                reason,
-            })
-        };
+        let bad = |name, value: f64, reason: &str| Err(OptimError::invalid(name, value, reason));
         if !(10..=1_000_000).contains(&self.grid_points) {
             return bad(
                 "grid_points",
@@ -106,6 +109,13 @@ impl OptimSettings {
         }
         if !(self.tolerance > 0.0 && self.tolerance < 1e-2) {
             return bad("tolerance", self.tolerance, "must be in (0, 1e-2)");
+        }
+        if !(self.peak_tolerance > 0.0 && self.peak_tolerance < 1e-2) {
+            return bad(
+                "peak_tolerance",
+                self.peak_tolerance,
+                "must be in (0, 1e-2)",
+            );
         }
         Ok(())
     }
@@ -159,6 +169,12 @@ impl OptimSettingsBuilder {
     /// Cutting-plane solves from a coarse subset of the constraint grid (default true).
     pub fn coarse_start(mut self, yes: bool) -> Self {
         self.0.coarse_start = yes;
+        self
+    }
+    /// Relative agreement of the true and the LP peak for least peak acceleration (default
+    /// 1e-5).
+    pub fn peak_tolerance(mut self, t: f64) -> Self {
+        self.0.peak_tolerance = t;
         self
     }
     /// The settings, validated.

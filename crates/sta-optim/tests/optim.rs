@@ -174,7 +174,6 @@ fn cutting_planes_reach_the_full_grid_optimum() {
 
 fn check_limits(sol: &sta_optim::Solution, limits: &Limits) {
     let f = measured(sol);
-    let l = sol.protocol.pendulum().l();
     let tol = 1e-9;
     if let Some(v) = limits.v_max {
         assert!(
@@ -200,8 +199,10 @@ fn check_limits(sol: &sta_optim::Solution, limits: &Limits) {
         assert!(f.max_position <= x + tol, "x {} > {x}", f.max_position);
     }
     if let Some(th) = limits.theta_max_deg {
+        // the single pendulum's θ-max is |α| ≤ l sin θ_max (T4.6)
+        let l = fig3().0.l();
         let amax = (0..=20_000)
-            .map(|i| sol.protocol.alpha(i as f64 / 20_000.0, 0).abs())
+            .map(|i| sol.protocol.output(i as f64 / 20_000.0, 0).abs())
             .fold(0.0, f64::max);
         assert!(amax <= l * th.to_radians().sin() * (1.0 + tol));
     }
@@ -368,8 +369,7 @@ fn robust_needs_room_and_names_a_basis_that_has_it() {
 }
 
 /// |d q(tf)/dl| and |d q'(tf)/dl| of the linear model by central differences.
-fn length_sensitivity(sol: &sta_optim::Solution) -> (f64, f64) {
-    let p = *sol.protocol.pendulum();
+fn length_sensitivity(sol: &sta_optim::Solution, p: Pendulum) -> (f64, f64) {
     let h = 1e-4 * p.l();
     let plus = linear_final_state(&sol.protocol, &p.with_length(p.l() + h).unwrap());
     let minus = linear_final_state(&sol.protocol, &p.with_length(p.l() - h).unwrap());
@@ -398,8 +398,8 @@ fn robust_designs_are_insensitive_to_the_length() {
                 .with_robust(true)
                 .solve()
                 .unwrap();
-            let (dq0, dv0) = length_sensitivity(&plain);
-            let (dq, dv) = length_sensitivity(&robust);
+            let (dq0, dv0) = length_sensitivity(&plain, p);
+            let (dq, dv) = length_sensitivity(&robust, p);
             assert!(
                 dq < 1e-5 * dq0 && dv < 1e-5 * dv0,
                 "{orientation} {name}: {dq} {dv} vs {dq0} {dv0}"
@@ -425,7 +425,15 @@ fn bad_input_is_a_typed_error() {
         Limits::none().with_track(1.0, -1.0),
         Limits::none().with_theta_max_deg(90.0),
     ] {
-        assert!(matches!(req(l), Err(OptimError::InvalidLimit { .. })));
+        match req(l) {
+            Err(OptimError::InvalidInput { name, .. }) => {
+                assert!(
+                    ["v_max", "a_max", "x_min", "theta_max"].contains(&name),
+                    "{name}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
     }
     assert!(matches!(
         DesignRequest::new(p, m, "bernstein:3").solve(),
