@@ -3,11 +3,11 @@
 //! (T7.7)).
 //!
 //! [`OptimisedDesign::solve`] drives the pieces: the conditions are reduced to free
-//! coordinates and the problem assembled ([`crate::problem`]), solved by cutting planes
-//! ([`crate::cutting`]) with Clarabel ([`crate::solver`]), checked on the finished motion and
-//! refined by exchange ([`crate::exchange`]) until every limit holds on the check grid and,
+//! coordinates and the problem assembled (`problem`), solved by cutting planes
+//! (`cutting`) with Clarabel (`solver`), checked on the finished motion and
+//! refined by exchange (`exchange`) until every limit holds on the check grid and,
 //! for least peak acceleration, the true peak is within `peak_tolerance` of the LP's value;
-//! infeasible limits are proved and named ([`crate::diagnose`]).
+//! infeasible limits are proved and named (`diagnose`).
 //!
 //! - least acceleration energy (T4.4), or any quadratic objective set on the
 //!   [`LinearDesign`] with `with_objective`: `min cᵀQc`, a QP (without limits the closed-form
@@ -290,7 +290,7 @@ impl OptimisedDesign {
                         detail: String::new(),
                     });
                 }
-                let w = "the solver reached only reduced accuracy (AlmostSolved)".to_string();
+                let w = "the solver reached only reduced accuracy".to_string();
                 if !report.warnings.contains(&w) {
                     report.warnings.push(w);
                 }

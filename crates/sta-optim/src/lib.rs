@@ -1,22 +1,32 @@
-//! # sta-optim: optimised invariant-based designs
+//! # sta-optim: optimised invariant-based designs, for any plant
 //!
 //! Spends the freedom an ansatz has beyond its conditions on an objective, under limits,
-//! with Clarabel (`docs/theory.md` (T4.4)–(T4.8)):
+//! with Clarabel (`docs/theory.md` (T4.4)–(T4.8), for any [`Plant`](sta_core::Plant) through
+//! its flat form (T7.4)–(T7.7)):
 //!
-//! - [`Objective::AccelerationEnergy`]: least `∫x0''² dt`, a QP (T4.4) — the default;
-//! - [`Objective::PeakAcceleration`]: least peak |x0''| on a dense grid, an LP in epigraph
-//!   form (T4.5);
-//! - [`Limits`]: `v_max`, `a_max`, `j_max`, `x_min`/`x_max`, `theta_max`, any combination
-//!   (T4.6), with the inverted pendulum's undershoot identities (T4.7) as the classic
-//!   infeasible case;
-//! - robustness to a wrong length (T4.8) through [`OptimisedDesign::robust`].
+//! - [`Objective::AccelerationEnergy`]: least `∫x0''² dt`, a QP (T4.4) — the default; any other
+//!   quadratic [`sta_core::Objective`] set on the [`LinearDesign`](sta_core::LinearDesign) is
+//!   honoured the same way;
+//! - [`Objective::PeakAcceleration`]: least peak |x0''|, an LP in epigraph form (T4.5) on a
+//!   grid refined where the bound is active until the true peak is within
+//!   [`OptimSettings::peak_tolerance`] (1e-5) of the LP's value;
+//! - [`Limits`]: `v_max`, `a_max`, `j_max`, `x_min`/`x_max`, and `theta_max` on every link
+//!   (T4.6), any combination, with the undershoot identities (T4.7) of any plant with an
+//!   unstable mode as the classic infeasible case;
+//! - robustness to a wrong model (T4.8), (T7.7) through [`OptimisedDesign::robust`]: a pair of
+//!   conditions per mode.
 //!
-//! The true peaks are measured on a check grid at least ten times finer than the constraint
-//! grid and reported; a limit that cannot be met is an [`OptimError::Infeasible`] that names
-//! it, never a design that quietly breaks it.
+//! The true peaks are measured on the finished motion on a check grid at least ten times finer
+//! than the constraint grid and reported; a limit that cannot be met is an
+//! [`OptimError::Infeasible`] that names it, never a design that quietly breaks it.
+//!
+//! The crate is laid out by concern: [`design`] drives a solve; `problem` assembles the free
+//! coordinates and inequality rows, `cutting` solves one problem by cutting planes, `solver`
+//! calls Clarabel, `exchange` checks the finished motion and refines, `diagnose` proves and
+//! names infeasible limits; [`report`] and [`measure`] say what came out.
 //!
 //! ```
-//! use sta_core::{Move, Pendulum};
+//! use sta_core::{Chain, Move, Orientation, Pendulum};
 //! use sta_optim::{DesignRequest, Limits, Objective, OptimError};
 //!
 //! let (p, m) = (Pendulum::new(10.0)?, Move::new(2.0, 6.0)?);
@@ -31,6 +41,21 @@
 //!     .solve()
 //!     .unwrap_err();
 //! assert!(matches!(err, OptimError::Infeasible { .. }));
+//!
+//! // and so must an inverted double pendulum's (T4.7 holds for every unstable mode)
+//! let chain = Chain::new(vec![1.0, 1.0], vec![1.0, 1.0])?;
+//! let err = DesignRequest::new(chain.clone(), Move::new(0.05, 2.0)?, "bernstein:24")
+//!     .with_limits(Limits::none().with_x_min(0.0))
+//!     .solve()
+//!     .unwrap_err();
+//! assert!(err.is_input_error());
+//! // a hanging one, least peak acceleration with every link within 8°
+//! let crane = chain.with_orientation(Orientation::Hanging);
+//! let sol = DesignRequest::new(crane, Move::new(1.0, 4.0)?, "bernstein:24")
+//!     .with_objective(Objective::PeakAcceleration)
+//!     .with_limits(Limits::none().with_theta_max_deg(8.0))
+//!     .solve()?;
+//! assert!(sol.report.peaks.peak_coordinates.iter().all(|q| *q <= 8f64.to_radians().sin()));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
