@@ -55,3 +55,55 @@ fn a_limit_missed_by_a_hair_is_tightened_not_given_up() {
         assert!(a <= 1.0 + 1e-9, "bernstein:{n}: {a}");
     }
 }
+
+#[test]
+fn solver_failures_are_sentences_and_infeasibility_is_told_apart() {
+    use sta_optim::OptimError;
+    let p = Pendulum::new(10.0).unwrap();
+    let words = [
+        "NumericalError",
+        "InsufficientProgress",
+        "MaxIterations",
+        "AlmostSolved",
+        "PrimalInfeasible",
+        "DualInfeasible",
+    ];
+    for (d, tf, limits) in [
+        (2.0, 6.0, Limits::none().with_a_max(1.0).with_j_max(3.0)),
+        (2.0, 3.0, Limits::none().with_track(-0.3, 2.3)),
+        (2.0, 3.0, Limits::none().with_v_max(0.8)),
+        (5.0, 6.0, Limits::none().with_a_max(1.0)),
+    ] {
+        let m = Move::new(d, tf).unwrap();
+        match DesignRequest::new(p, m, "bernstein:40")
+            .with_limits(limits)
+            .solve()
+        {
+            Ok(sol) => {
+                if let Some(a) = limits.a_max {
+                    assert!(peak_accel(&sol.protocol) <= a * (1.0 + 1e-9));
+                }
+            }
+            Err(e) => {
+                let s = e.to_string();
+                assert!(!words.iter().any(|w| s.contains(w)), "{s}");
+                assert!(!s.contains('\n'), "{s}");
+                match e {
+                    OptimError::Infeasible { .. } => assert!(e.is_input_error()),
+                    OptimError::NoSolution { .. } => {
+                        assert!(!e.is_input_error() && s.contains("proves nothing"), "{s}")
+                    }
+                    OptimError::LimitNotMet { .. } => assert!(!e.is_input_error()),
+                    other => panic!("{other}"),
+                }
+            }
+        }
+    }
+    // 0.8 m/s cannot carry 2 m in 3 s: a proof, not a failure
+    let err = DesignRequest::new(p, Move::new(2.0, 3.0).unwrap(), "bernstein:20")
+        .with_limits(Limits::none().with_v_max(0.8))
+        .solve()
+        .unwrap_err();
+    assert!(matches!(err, OptimError::Infeasible { .. }) && err.is_input_error());
+    assert!(err.to_string().contains("8e-1"), "{err}");
+}
