@@ -83,6 +83,8 @@ pub use measure::Peaks;
 pub use objective::Objective;
 pub use report::{OptimReport, Solution, SolverSummary};
 pub use request::DesignRequest;
-pub use sensitivity::{linear_excitation_deg, linear_final_state};
+pub use sensitivity::{
+    linear_excitation_deg, linear_excitation_energy, linear_final_state, linear_final_state_of,
+};
 pub use settings::{OptimSettings, OptimSettingsBuilder};
 pub use sta_core::chebyshev::Chebyshev;

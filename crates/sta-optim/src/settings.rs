@@ -20,8 +20,10 @@ pub struct OptimSettings {
     pub grid_points: usize,
     /// The check grid has `grid_points × fine_factor` points (at least 10). Default 10.
     pub fine_factor: usize,
-    /// Rounds in which check-grid points that break a limit join the constraint grid.
-    /// Default 6.
+    /// Rounds in which check-grid points that break a limit (or, for least peak acceleration,
+    /// lie above the LP's value) join the constraint grid. A limit still broken after them is
+    /// tightened by its measured overshoot, for up to 6 more rounds, before it is reported as
+    /// [`OptimError::LimitNotMet`]. Default 6.
     pub refinements: usize,
     /// Limits are imposed tightened by this fraction, so that solver tolerance cannot break
     /// them. Default 1e-6.
