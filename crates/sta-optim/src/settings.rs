@@ -1,5 +1,6 @@
 //! Settings of the optimised designs, with a builder in the style of Clarabel's
-//! `DefaultSettingsBuilder`: every field has a documented default, `build()` validates.
+//! `DefaultSettingsBuilder` for the grids and solves of (T4.5)–(T4.6): every field has a
+//! documented default, `build()` validates.
 
 use serde::{Deserialize, Serialize};
 
