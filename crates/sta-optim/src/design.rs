@@ -278,7 +278,18 @@ impl OptimisedDesign {
         let (mut solves, mut lp_solves, mut tightenings) = (0, 0, 0);
         loop {
             solves += 1;
-            let out = match problem.solve(&self.limits, Some(goal), &extra)? {
+            let outcome = match problem.solve(&self.limits, Some(goal), &extra) {
+                // a failure proves nothing; the feasibility problem alone (no objective) is
+                // easier, and may still find the certificate
+                Err(e @ OptimError::NoSolution { .. }) => {
+                    match problem.solve(&self.limits, None, &extra) {
+                        Ok(Outcome::Infeasible) => Outcome::Infeasible,
+                        _ => return Err(e),
+                    }
+                }
+                other => other?,
+            };
+            let out = match outcome {
                 Outcome::Solved(s) => s,
                 Outcome::Infeasible => return Err(diagnose(problem, &self.limits, &extra)?),
             };

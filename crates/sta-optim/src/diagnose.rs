@@ -84,65 +84,90 @@ pub(crate) fn diagnose(
     extra: &Refinement,
 ) -> Result<OptimError, OptimError> {
     let kinds = limits.kinds();
+    let name = problem.ansatz.name();
+    let all = |detail: String| OptimError::Infeasible {
+        limits: kinds.clone(),
+        alone: kinds.len() == 1,
+        detail,
+    };
+    match name_responsible(problem, limits, extra) {
+        Ok(Some(e)) => Ok(e),
+        Ok(None) => Ok(all(format!(
+            "{} cannot be met in '{name}'",
+            describe(limits, &kinds)
+        ))),
+        // the whole set is proved infeasible; only naming the culprits failed
+        Err(OptimError::NoSolution { .. }) => Ok(all(format!(
+            "{} cannot all be met in '{name}' (which of them is to blame could not be decided)",
+            describe(limits, &kinds)
+        ))),
+        Err(e) => Err(e),
+    }
+}
+
+/// The limits infeasible on their own, or else those whose removal makes the rest feasible;
+/// `None` for a single limit.
+fn name_responsible(
+    problem: &Problem<'_>,
+    limits: &Limits,
+    extra: &Refinement,
+) -> Result<Option<OptimError>, OptimError> {
+    let kinds = limits.kinds();
+    if kinds.len() < 2 {
+        return Ok(None);
+    }
     let feasible = |l: &Limits| -> Result<bool, OptimError> {
         Ok(matches!(problem.solve(l, None, extra)?, Outcome::Solved(_)))
     };
     let name = problem.ansatz.name();
-    if kinds.len() > 1 {
-        let mut alone = Vec::new();
-        for &k in &kinds {
-            if !feasible(&limits.only(|j| j == k))? {
-                alone.push(k);
-            }
+    let mut alone = Vec::new();
+    for &k in &kinds {
+        if !feasible(&limits.only(|j| j == k))? {
+            alone.push(k);
         }
-        if !alone.is_empty() {
-            return Ok(OptimError::Infeasible {
-                detail: format!(
-                    "{} cannot be met in '{name}'{}",
-                    describe(limits, &alone),
-                    if alone.len() == 1 {
-                        " even on its own"
-                    } else {
-                        ", each even on its own"
-                    }
-                ),
-                limits: alone,
-                alone: true,
-            });
-        }
-        let mut needed = Vec::new();
-        for &k in &kinds {
-            if feasible(&limits.only(|j| j != k))? {
-                needed.push(k);
-            }
-        }
-        let (blamed, detail) = if needed.is_empty() {
-            (
-                kinds.clone(),
-                format!(
-                    "{} cannot all be met in '{name}'; no single one is to blame",
-                    describe(limits, &kinds),
-                ),
-            )
-        } else {
-            (
-                needed.clone(),
-                format!(
-                    "{} conflict in '{name}': relaxing or dropping any one of them makes the \
-                     rest feasible",
-                    describe(limits, &needed),
-                ),
-            )
-        };
-        return Ok(OptimError::Infeasible {
-            limits: blamed,
-            alone: false,
-            detail,
-        });
     }
-    Ok(OptimError::Infeasible {
-        detail: format!("{} cannot be met in '{name}'", describe(limits, &kinds)),
-        limits: kinds,
-        alone: true,
-    })
+    if !alone.is_empty() {
+        return Ok(Some(OptimError::Infeasible {
+            detail: format!(
+                "{} cannot be met in '{name}'{}",
+                describe(limits, &alone),
+                if alone.len() == 1 {
+                    " even on its own"
+                } else {
+                    ", each even on its own"
+                }
+            ),
+            limits: alone,
+            alone: true,
+        }));
+    }
+    let mut needed = Vec::new();
+    for &k in &kinds {
+        if feasible(&limits.only(|j| j != k))? {
+            needed.push(k);
+        }
+    }
+    let (blamed, detail) = if needed.is_empty() {
+        (
+            kinds.clone(),
+            format!(
+                "{} cannot all be met in '{name}'; no single one is to blame",
+                describe(limits, &kinds),
+            ),
+        )
+    } else {
+        (
+            needed.clone(),
+            format!(
+                "{} conflict in '{name}': relaxing or dropping any one of them makes the \
+                 rest feasible",
+                describe(limits, &needed),
+            ),
+        )
+    };
+    Ok(Some(OptimError::Infeasible {
+        limits: blamed,
+        alone: false,
+        detail,
+    }))
 }
