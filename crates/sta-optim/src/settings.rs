@@ -1,5 +1,6 @@
 //! Settings of the optimised designs, with a builder in the style of Clarabel's
-//! `DefaultSettingsBuilder`: every field has a documented default, `build()` validates.
+//! `DefaultSettingsBuilder` for the grids and solves of (T4.5)–(T4.6): every field has a
+//! documented default, `build()` validates.
 
 use serde::{Deserialize, Serialize};
 
@@ -20,8 +21,10 @@ pub struct OptimSettings {
     pub grid_points: usize,
     /// The check grid has `grid_points × fine_factor` points (at least 10). Default 10.
     pub fine_factor: usize,
-    /// Rounds in which check-grid points that break a limit join the constraint grid.
-    /// Default 6.
+    /// Rounds in which check-grid points that break a limit (or, for least peak acceleration,
+    /// lie above the LP's value) join the constraint grid. A limit still broken after them is
+    /// tightened by its measured overshoot, for up to 6 more rounds, before it is reported as
+    /// [`OptimError::LimitNotMet`]. Default 6.
     pub refinements: usize,
     /// Limits are imposed tightened by this fraction, so that solver tolerance cannot break
     /// them. Default 1e-6.
@@ -42,6 +45,14 @@ pub struct OptimSettings {
     /// relaxation of it; false solves on the whole grid at once. Default true.
     #[serde(default = "yes")]
     pub coarse_start: bool,
+    /// Least peak acceleration: exchange rounds add the check-grid peaks of |x0''| to the
+    /// grid until the true peak is within this fraction of the LP's value (T4.5). Default 1e-5.
+    #[serde(default = "peak_tolerance")]
+    pub peak_tolerance: f64,
+}
+
+fn peak_tolerance() -> f64 {
+    1e-5
 }
 
 fn yes() -> bool {
@@ -60,6 +71,7 @@ impl Default for OptimSettings {
             accept_almost_solved: true,
             iterative_refinement: false,
             coarse_start: true,
+            peak_tolerance: peak_tolerance(),
         }
     }
 }
@@ -77,13 +89,7 @@ impl OptimSettings {
 
     /// Checks every setting is in its domain.
     pub fn validate(&self) -> Result<(), OptimError> {
-        let bad = |name, value: f64, reason| {
-            Err(OptimError::InvalidSetting {
-                name,
-                value,
-                reason,
-            })
-        };
+        let bad = |name, value: f64, reason: &str| Err(OptimError::invalid(name, value, reason));
         if !(10..=1_000_000).contains(&self.grid_points) {
             return bad(
                 "grid_points",
@@ -106,6 +112,13 @@ impl OptimSettings {
         }
         if !(self.tolerance > 0.0 && self.tolerance < 1e-2) {
             return bad("tolerance", self.tolerance, "must be in (0, 1e-2)");
+        }
+        if !(self.peak_tolerance > 0.0 && self.peak_tolerance < 1e-2) {
+            return bad(
+                "peak_tolerance",
+                self.peak_tolerance,
+                "must be in (0, 1e-2)",
+            );
         }
         Ok(())
     }
@@ -159,6 +172,12 @@ impl OptimSettingsBuilder {
     /// Cutting-plane solves from a coarse subset of the constraint grid (default true).
     pub fn coarse_start(mut self, yes: bool) -> Self {
         self.0.coarse_start = yes;
+        self
+    }
+    /// Relative agreement of the true and the LP peak for least peak acceleration (default
+    /// 1e-5).
+    pub fn peak_tolerance(mut self, t: f64) -> Self {
+        self.0.peak_tolerance = t;
         self
     }
     /// The settings, validated.
