@@ -1,0 +1,100 @@
+//! What to design: the ansatz by name, the objective for spare freedom, the limits and the
+//! robustness conditions (`docs/theory.md` §4, §5), and the move on a plant.
+
+use serde::{Deserialize, Serialize};
+use sta_optim::{Limits, Objective};
+
+use crate::plant::PlantSpec;
+
+/// How to design a move, independent of the plant and the move.
+///
+/// `ansatz` names a basis (`poly7`, `poly:N`, `fourier:N`, `bernstein:N`) or an exact design
+/// (`exact`, `exact:BASIS`); `None` is the plant's unique polynomial design
+/// ([`PlantSpec::default_ansatz`]).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct DesignChoice {
+    /// Ansatz name; `None` for the plant's default.
+    #[serde(default)]
+    pub ansatz: Option<String>,
+    /// Objective for spare freedom; `None` is least acceleration energy.
+    #[serde(default)]
+    pub objective: Option<Objective>,
+    /// Limits on the cart and the angles.
+    #[serde(default)]
+    pub limits: Limits,
+    /// First-order insensitivity to a common length error (a pair of conditions per mode).
+    #[serde(default)]
+    pub robust: bool,
+}
+
+impl DesignChoice {
+    /// The plain design in ansatz `name`.
+    pub fn named(name: impl Into<String>) -> Self {
+        Self {
+            ansatz: Some(name.into()),
+            ..Self::default()
+        }
+    }
+
+    /// With an objective.
+    pub fn objective(mut self, objective: Objective) -> Self {
+        self.objective = Some(objective);
+        self
+    }
+
+    /// With limits.
+    pub fn limits(mut self, limits: Limits) -> Self {
+        self.limits = limits;
+        self
+    }
+
+    /// With the robustness conditions.
+    pub fn robust(mut self) -> Self {
+        self.robust = true;
+        self
+    }
+
+    /// The ansatz name for `plant`: the one given, or the plant's default.
+    pub fn ansatz_for(&self, plant: &PlantSpec) -> String {
+        self.ansatz
+            .clone()
+            .unwrap_or_else(|| plant.default_ansatz())
+    }
+
+    /// Whether an objective, a limit or robustness asks for the optimiser.
+    pub fn optimised(&self) -> bool {
+        self.objective.is_some() || self.robust || !self.limits.is_empty()
+    }
+}
+
+/// A whole design description: plant, move (`d` in m, `tf` in s) and choice.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignSpec {
+    /// The design model.
+    pub plant: PlantSpec,
+    /// Displacement, m.
+    pub d: f64,
+    /// Duration, s.
+    pub tf: f64,
+    /// How to design.
+    #[serde(default)]
+    pub choice: DesignChoice,
+}
+
+impl DesignSpec {
+    /// The plant's default design of a move by `d` in `tf`.
+    pub fn new(plant: PlantSpec, d: f64, tf: f64) -> Self {
+        Self {
+            plant,
+            d,
+            tf,
+            choice: DesignChoice::default(),
+        }
+    }
+
+    /// With a design choice.
+    pub fn with_choice(mut self, choice: DesignChoice) -> Self {
+        self.choice = choice;
+        self
+    }
+}

@@ -1,0 +1,231 @@
+//! From a description to a motion: [`Designer`] routes a [`DesignChoice`] to the method that
+//! makes it — the closed-form linear design (T2.4)–(T2.6), (T7.6), the optimiser (§4) or the
+//! exact-model design (§5) — and [`design`] is the one call for a whole [`DesignSpec`].
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use sta_core::{bases, Ansatz, LinearDesign, Move, Plant, Protocol, SolveReport};
+use sta_exact::ExactDesign;
+use sta_optim::{DesignRequest, Objective};
+
+use crate::choice::{DesignChoice, DesignSpec};
+use crate::designed::Designed;
+use crate::error::DesignError;
+use crate::plant::PlantSpec;
+
+/// The design of `spec`: the one function from a description to a motion.
+///
+/// ```
+/// use sta_design::{design, DesignChoice, DesignSpec, PlantSpec};
+/// use sta_optim::{Limits, Objective};
+/// let choice = DesignChoice::named("bernstein:20")
+///     .objective(Objective::PeakAcceleration)
+///     .limits(Limits::none().with_v_max(2.0));
+/// let d = design(&DesignSpec::new(PlantSpec::pendulum(10.0), 2.0, 6.0).with_choice(choice))?;
+/// assert!(d.json()["optimiser"].is_object());
+/// # Ok::<(), sta_design::DesignError>(())
+/// ```
+pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {
+    Designer::new(spec.choice.clone())?.design(&spec.plant, Move::new(spec.d, spec.tf)?)
+}
+
+/// A design choice made ready for many moves and plants (a sweep, a map, a search): names
+/// are parsed once, and a closed-form design whose conditions fix every coefficient is solved
+/// once per degree of the plant's flat operator and scaled — its solution is linear in the
+/// one target that depends on the move, `d/(a_0 tf²)` (T2.6), (T7.6).
+pub struct Designer {
+    choice: DesignChoice,
+    exact: bool,
+    /// `(flat degree, ansatz name)` → the coefficients for a unit target, and their report.
+    unit: Mutex<HashMap<(usize, String), Option<UnitSolution>>>,
+}
+
+impl std::fmt::Debug for Designer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Designer")
+            .field("choice", &self.choice)
+            .finish()
+    }
+}
+
+impl Designer {
+    /// Checks the names and the options the chosen method takes.
+    pub fn new(choice: DesignChoice) -> Result<Self, DesignError> {
+        let exact = choice
+            .ansatz
+            .as_deref()
+            .is_some_and(sta_exact::is_exact_name);
+        if exact {
+            sta_exact::parse_name(choice.ansatz.as_deref().unwrap_or("exact"))?;
+            let l = &choice.limits;
+            if choice.objective == Some(Objective::PeakAcceleration)
+                || l.v_max.is_some()
+                || l.j_max.is_some()
+            {
+                return Err(DesignError::Input(
+                    "the exact design takes --robust, --theta-max, --a-max, --x-min and --x-max only"
+                        .into(),
+                ));
+            }
+        } else if let Some(name) = &choice.ansatz {
+            bases::from_name(name)?;
+        }
+        choice.limits.validate()?;
+        Ok(Self {
+            choice,
+            exact,
+            unit: Mutex::new(HashMap::new()),
+        })
+    }
+
+    /// The choice.
+    pub fn choice(&self) -> &DesignChoice {
+        &self.choice
+    }
+
+    /// A label for reports and legends: the ansatz (the plant's default when none was named),
+    /// `(robust)` when robust.
+    pub fn label(&self, plant: &PlantSpec) -> String {
+        let name = self.choice.ansatz_for(plant);
+        if self.choice.robust {
+            format!("{name} (robust)")
+        } else {
+            name
+        }
+    }
+
+    /// Designs `mv` on `plant`.
+    pub fn design(&self, plant: &PlantSpec, mv: Move) -> Result<Designed, DesignError> {
+        let model = plant.build()?;
+        if self.exact {
+            return self.exact(plant, model, mv);
+        }
+        let name = self.choice.ansatz_for(plant);
+        if !self.choice.optimised() {
+            return Ok(Designed::Linear(
+                Box::new(self.closed_form(model, mv, &name)?),
+                None,
+            ));
+        }
+        let mut req = DesignRequest::shared(model, mv, name)
+            .with_limits(self.choice.limits)
+            .with_robust(self.choice.robust);
+        if let Some(o) = self.choice.objective {
+            req = req.with_objective(o);
+        }
+        let sol = req.solve()?;
+        Ok(Designed::Linear(
+            Box::new(sol.protocol),
+            Some(Box::new(sol.report)),
+        ))
+    }
+
+    /// Rejects, once and before a sweep, a choice that no move on `plant` could meet: a basis
+    /// without room for the robustness conditions, an option the method does not take. Errors
+    /// that depend on the move (a limit infeasible at some tf) stay with each move.
+    pub fn check_structure(&self, plant: &PlantSpec) -> Result<(), DesignError> {
+        let scale = plant.l.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        let tf = 3.0 * (scale / plant.g).sqrt().max(1e-3);
+        match self.design(plant, Move::new(0.1 * scale, tf)?) {
+            Err(DesignError::Optim(sta_optim::OptimError::Infeasible { .. })) => Ok(()),
+            Err(e) if e.is_input_error() => Err(e),
+            _ => Ok(()),
+        }
+    }
+
+    /// The closed-form design, scaled from the unit solution when that is unique.
+    fn closed_form(
+        &self,
+        model: Arc<dyn Plant>,
+        mv: Move,
+        name: &str,
+    ) -> Result<Protocol, DesignError> {
+        let ansatz: Arc<dyn Ansatz> = bases::from_name(name)?.into();
+        let degree = model.flat().degree();
+        let key = (degree, name.to_string());
+        let unit = {
+            let mut cache = self.unit.lock().unwrap_or_else(|e| e.into_inner());
+            cache
+                .entry(key)
+                .or_insert_with(|| unit_solution(&model, ansatz.clone()))
+                .clone()
+        };
+        let Some((coefficients, report)) = unit else {
+            return Ok(LinearDesign::shared(model, mv, ansatz).solve()?);
+        };
+        let flat = model.flat();
+        let k = mv.d() / (flat.accel[0] * mv.tf() * mv.tf());
+        let mut report = report;
+        for c in &mut report.conditions {
+            c.target *= k;
+            c.residual *= k;
+        }
+        let protocol = Protocol::from_coefficients(
+            model,
+            mv,
+            ansatz,
+            coefficients.iter().map(|c| k * c).collect(),
+            report,
+        );
+        sta_core::verify_end_conditions(&protocol, mv.d())?;
+        Ok(protocol)
+    }
+
+    fn exact(
+        &self,
+        plant: &PlantSpec,
+        model: Arc<dyn Plant>,
+        mv: Move,
+    ) -> Result<Designed, DesignError> {
+        if plant.links() != 1 {
+            return Err(DesignError::Input(format!(
+                "an exact design of a {}-link chain is not available: the exact inversion (T5.1) \
+                 needs one angle per input; use a linear design (e.g. the default {})",
+                plant.links(),
+                plant.default_ansatz()
+            )));
+        }
+        let _ = model;
+        let pendulum = sta_core::Pendulum::new(plant.l[0])?
+            .with_gravity(plant.g)?
+            .with_orientation(plant.system);
+        let name = self.choice.ansatz.as_deref().unwrap_or("exact");
+        let l = &self.choice.limits;
+        let mut d = ExactDesign::from_name(name, pendulum, mv)?.robust(self.choice.robust);
+        if let Some(t) = l.theta_max_deg {
+            d = d.theta_max_deg(t);
+        }
+        if let Some(a) = l.a_max {
+            d = d.a_max(a);
+        }
+        if let Some(x) = l.x_min {
+            d = d.x_min(x);
+        }
+        if let Some(x) = l.x_max {
+            d = d.x_max(x);
+        }
+        Ok(Designed::Exact(Box::new(d.solve()?)))
+    }
+}
+
+/// Coefficients for a unit target, and the report of their solve.
+type UnitSolution = (Vec<f64>, SolveReport);
+
+/// The coefficients for the unit target `d/(a_0 tf²) = 1`, when the conditions fix them (no
+/// objective took part); `None` otherwise.
+fn unit_solution(
+    model: &Arc<dyn Plant>,
+    ansatz: Arc<dyn Ansatz>,
+) -> Option<(Vec<f64>, SolveReport)> {
+    let flat = model.flat();
+    // a move with d = a_0 tf², tf = 1: the target of (T7.6) is 1
+    let mv = Move::new(flat.accel[0], 1.0).ok()?;
+    let p = LinearDesign::shared(model.clone(), mv, ansatz)
+        .solve()
+        .ok()?;
+    if p.report().objective.is_some() {
+        return None;
+    }
+    Some((p.coefficients().to_vec(), p.report().clone()))
+}

@@ -1,0 +1,48 @@
+//! Why a design could not be made, and the one exit-code rule of every front end: 2 = the
+//! input cannot be designed as asked (bad values or names, limits that provably cannot be met),
+//! 4 = a numerical failure or a search that found no solution (which proves nothing).
+
+use thiserror::Error;
+
+/// What can go wrong from a description to a motion.
+#[derive(Debug, Error)]
+pub enum DesignError {
+    /// A description that cannot be designed as given (a name, a list, an option that the
+    /// chosen method does not take).
+    #[error("{0}")]
+    Input(String),
+    /// The core rejected a value or a numerical step failed.
+    #[error(transparent)]
+    Core(#[from] sta_core::CoreError),
+    /// The optimiser failed or proved the limits infeasible.
+    #[error(transparent)]
+    Optim(#[from] sta_optim::OptimError),
+    /// The exact-model design failed.
+    #[error(transparent)]
+    Exact(#[from] sta_exact::ExactError),
+}
+
+impl DesignError {
+    /// Whether the input itself is at fault (exit 2) rather than the computation (exit 4).
+    pub fn is_input_error(&self) -> bool {
+        use sta_exact::ExactError as E;
+        match self {
+            DesignError::Input(_) => true,
+            DesignError::Core(e) | DesignError::Exact(E::Core(e)) => !e.is_numerical(),
+            DesignError::Optim(e) => e.is_input_error(),
+            DesignError::Exact(e) => matches!(
+                e,
+                E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. }
+            ),
+        }
+    }
+
+    /// The process exit code of the rule above.
+    pub fn exit_code(&self) -> i32 {
+        if self.is_input_error() {
+            2
+        } else {
+            4
+        }
+    }
+}
