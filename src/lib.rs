@@ -7,7 +7,8 @@
 //!
 //! | module | crate | what |
 //! |---|---|---|
-//! | [`core`] | `sta-core` | ansatz trait and bases, conditions, the generic builder, protocols |
+//! | [`core`] | `sta-core` | plants (pendulum, chains) and the `Plant` trait, ansatz trait and bases, conditions, the generic builder, protocols |
+//! | [`design`] | `sta-design` | one function from a design description to a motion |
 //! | [`sim`] | `sta-sim` | exact and linear simulators, the fictitious angle |
 //! | [`optim`] | `sta-optim` | optimised designs with Clarabel: peak acceleration, limits |
 //! | [`exact`] | `sta-exact` | exact-model designs (rest to rest on the nonlinear model) |
@@ -31,6 +32,7 @@
 #![warn(missing_docs)]
 
 pub use sta_core as core;
+pub use sta_design as design;
 pub use sta_exact as exact;
 pub use sta_optim as optim;
 pub use sta_plot as plot;
@@ -38,7 +40,8 @@ pub use sta_sim as sim;
 pub use sta_sweep as sweep;
 
 pub use sta_core::{
-    Ansatz, CartMotion, Condition, LinearDesign, Move, Orientation, Pendulum, Protocol,
+    Ansatz, CartMotion, Chain, Condition, LinearDesign, Move, Orientation, Pendulum, Plant,
+    Protocol,
 };
 pub use sta_sim::{SimSettings, Simulator};
 
