@@ -42,6 +42,14 @@ pub trait CartMotion: Send + Sync {
     /// for comparison plots. Zero outside `[0, tf]`.
     fn reference(&self, t: f64, out: &mut [[f64; 3]]);
 
+    /// Whether [`reference`](CartMotion::reference) is the exact model's own response to this
+    /// motion (an exact-model design), rather than the linear model's (a linear design). The
+    /// simulator then integrates the deviation from it by default, which is more accurate.
+    /// Default: `false`.
+    fn reference_is_exact(&self) -> bool {
+        false
+    }
+
     /// The plant the motion was designed for.
     fn plant(&self) -> &dyn Plant;
 

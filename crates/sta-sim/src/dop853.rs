@@ -1,13 +1,51 @@
-//! A fixed-size DOP853 stepper for a second-order scalar equation written as the state
-//! `[u, u']`: the explicit Runge–Kutta method of Dormand and Prince of order 8 with embedded
-//! error estimators of orders 5 and 3, its step-size controller and initial-step heuristic, as
-//! in Hairer's Fortran code `DOP853` (E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
-//! Differential Equations I*, 2nd ed., Springer 1993, §II.5 and §II.10; `docs/theory.md` §6).
+//! The crate's own DOP853 stepper, for a state of any dimension: the explicit Runge–Kutta
+//! method of Dormand and Prince of order 8 with embedded error estimators of orders 5 and 3, its
+//! step-size controller and initial-step heuristic, as in Hairer's Fortran code `DOP853`
+//! (E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
+//! Springer 1993, §II.5 and §II.10; `docs/theory.md` §6, the integrator behind (T1.1), (T6.1)
+//! and (T7.1)).
 //!
-//! Time is the true independent variable (stage 12 is evaluated at `t + h`, c₁₂ = 1), the state
-//! is a `[f64; 2]`, every coefficient is a `const`, and nothing is allocated: the stepper only
-//! reports each accepted step `(t, y, f(t, y))` to a callback, which can stop the run. No dense
-//! output (callers interpolate between steps themselves).
+//! Time is the true independent variable (stage 12 is evaluated at `t + h`, c₁₂ = 1) and every
+//! coefficient is a `const`. The state is any [`State`]: a fixed-size `[f64; D]` (kept on the
+//! stack, the loops unrolled: the simulator's pendulum and chains) or a `Vec<f64>` of any
+//! length (variational equations, closed-loop systems), whose stage buffers are allocated once
+//! per integration. Nothing is allocated per step. After every accepted step the caller's
+//! callback receives a [`Step`]: both ends of the step with their derivatives, and the
+//! interpolants built from them (cubic Hermite for any component, quintic Hermite for a
+//! second-order system), so that values between steps cost no extra evaluation.
+//!
+//! ```
+//! use sta_sim::dop853::{integrate_steps, Settings};
+//! // a dynamic-size state: three uncoupled oscillators y_i'' = −i² y_i, written [y, y']
+//! let n = 3;
+//! let s = Settings { rtol: 1e-12, atol: 1e-14, h_max: 1.0, max_steps: 10_000 };
+//! let y0: Vec<f64> = (0..2 * n).map(|i| if i < n { 0.0 } else { 1.0 }).collect();
+//! let mut at_half = vec![0.0; 2 * n];
+//! integrate_steps(
+//!     |_t, y: &Vec<f64>, dy: &mut Vec<f64>| {
+//!         for i in 0..n {
+//!             let w = (i + 1) as f64;
+//!             dy[i] = y[n + i];
+//!             dy[n + i] = -w * w * y[i];
+//!         }
+//!     },
+//!     0.0, 1.0, y0, &s,
+//!     |step| {
+//!         if step.t0 <= 0.5 && 0.5 <= step.t {
+//!             for i in 0..n {
+//!                 // dense output between the step's ends
+//!                 at_half[i] = step.second_order(i).value(0.5);
+//!             }
+//!         }
+//!         false
+//!     },
+//! )?;
+//! for i in 0..n {
+//!     let w = (i + 1) as f64;
+//!     assert!((at_half[i] - (0.5 * w).sin() / w).abs() < 1e-6);
+//! }
+//! # Ok::<(), sta_sim::dop853::Failure>(())
+//! ```
 
 // The coefficients are Hairer's, digit for digit, beyond what an f64 holds.
 #![allow(clippy::excessive_precision)]
@@ -249,50 +287,189 @@ pub const BHH: [f64; 3] = [
     0.220588235294117647058823529412E-01,
 ];
 
-/// `y + Σ (h c)·k` for the listed `(c, k)` pairs, component-wise, summed oldest stage first:
-/// the newest stage, on which the next evaluation waits, enters last through one multiply and
-/// one add (the products `h c` and the older partial sums are ready before it).
-macro_rules! stage {
-    ($y:expr, $h:expr; $($c:expr, $k:expr);+) => {
-        [
-            $y[0] $(+ ($h * $c) * $k[0])+,
-            $y[1] $(+ ($h * $c) * $k[1])+,
-        ]
-    };
+/// A state vector the stepper can integrate: a fixed-size array or a `Vec<f64>`.
+///
+/// Implemented for `[f64; D]` (any `D`, kept on the stack) and `Vec<f64>` (any length, fixed
+/// for the whole integration).
+pub trait State: Clone {
+    /// The components.
+    fn as_slice(&self) -> &[f64];
+    /// The components, mutably.
+    fn as_mut_slice(&mut self) -> &mut [f64];
+    /// A state of the same dimension with every component zero.
+    fn zeros_like(&self) -> Self;
+}
+
+impl<const D: usize> State for [f64; D] {
+    #[inline(always)]
+    fn as_slice(&self) -> &[f64] {
+        self
+    }
+    #[inline(always)]
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        self
+    }
+    #[inline(always)]
+    fn zeros_like(&self) -> Self {
+        [0.0; D]
+    }
+}
+
+impl State for Vec<f64> {
+    #[inline(always)]
+    fn as_slice(&self) -> &[f64] {
+        self
+    }
+    #[inline(always)]
+    fn as_mut_slice(&mut self) -> &mut [f64] {
+        self
+    }
+    fn zeros_like(&self) -> Self {
+        vec![0.0; self.len()]
+    }
+}
+
+/// One accepted step `[t0, t]`, as the callback of [`integrate_steps`] sees it: the state and
+/// its derivative `f(t, y)` at both ends (`f` at the end is the next step's first stage, so it
+/// costs nothing), and the interpolants they define.
+#[derive(Debug, Clone, Copy)]
+pub struct Step<'a, S> {
+    /// Start of the step.
+    pub t0: f64,
+    /// End of the step (the new current time).
+    pub t: f64,
+    /// State at `t0`.
+    pub y0: &'a S,
+    /// State at `t`.
+    pub y: &'a S,
+    /// `f(t0, y0)`.
+    pub f0: &'a S,
+    /// `f(t, y)`.
+    pub f: &'a S,
+}
+
+impl<S: State> Step<'_, S> {
+    /// The step size `t − t0`.
+    pub fn h(&self) -> f64 {
+        self.t - self.t0
+    }
+
+    /// Component `i` at `s ∈ [t0, t]` by cubic Hermite interpolation of the values and
+    /// derivatives at both ends (error O(h⁴); works for any system).
+    pub fn cubic(&self, i: usize, s: f64) -> f64 {
+        let h = self.h();
+        let (y0, y1) = (self.y0.as_slice()[i], self.y.as_slice()[i]);
+        let (f0, f1) = (self.f0.as_slice()[i] * h, self.f.as_slice()[i] * h);
+        let x = if h != 0.0 { (s - self.t0) / h } else { 1.0 };
+        let d = y1 - y0;
+        // y0 + x (f0 + x ((3d − 2f0 − f1) + x (f0 + f1 − 2d)))
+        y0 + x * (f0 + x * ((3.0 * d - 2.0 * f0 - f1) + x * (f0 + f1 - 2.0 * d)))
+    }
+
+    /// Every component at `s ∈ [t0, t]` by cubic Hermite interpolation, into `out`.
+    pub fn cubic_into(&self, s: f64, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.cubic(i, s);
+        }
+    }
+
+    /// For a second-order system laid out as `y = [q, q']` (`n` = half the dimension,
+    /// `f = [q', q'']`): the quintic Hermite interpolant of `q_i` from `q_i, q_i', q_i''` at
+    /// both ends (error O(h⁶)), with its rate, its maximum and level crossings.
+    pub fn second_order(&self, i: usize) -> crate::Quintic {
+        let n = self.y.as_slice().len() / 2;
+        let (y0, y1) = (self.y0.as_slice(), self.y.as_slice());
+        let (f0, f1) = (self.f0.as_slice(), self.f.as_slice());
+        crate::Quintic::new(
+            self.t0,
+            self.h(),
+            [y0[i], y0[n + i], f0[n + i]],
+            [y1[i], y1[n + i], f1[n + i]],
+        )
+    }
+}
+
+/// `out = y + Σ (h c_j)·k_j` component-wise, summed oldest stage first: the newest stage, on
+/// which the next evaluation waits, enters last through one multiply and one add (the products
+/// `h c` and the older partial sums are ready before it).
+#[inline(always)]
+fn stage<const M: usize>(out: &mut [f64], y: &[f64], h: f64, c: [f64; M], k: [&[f64]; M]) {
+    let n = out.len();
+    let y = &y[..n];
+    let k = k.map(|k| &k[..n]);
+    let hc = c.map(|c| h * c);
+    for i in 0..n {
+        let mut s = y[i];
+        for j in 0..M {
+            s += hc[j] * k[j][i];
+        }
+        out[i] = s;
+    }
 }
 
 /// Integrates `y' = f(t, y)` from `(t0, y0)` to `tf > t0`, calling `solout(t, y, f(t, y))`
-/// after every accepted step; `solout` returning `true` stops the run (successfully).
+/// after every accepted step; `solout` returning `true` stops the run (successfully). `f`
+/// writes `y'` into its last argument.
 ///
 /// The step-size control is `DOP853`'s: the error norm mixes the 5th- and 3rd-order estimates
 /// (`err₅² / (err₅² + 0.01 err₃²)` weighting), safety factor 0.9, step ratio within
 /// [0.333, 6], no PI term (β = 0), the initial step from Hairer's `HINIT`, and the stiffness
-/// test every 1000 accepted steps. Returns the counters, or why it stopped early.
+/// test every 1000 accepted steps. Returns the counters, or why it stopped early. See
+/// [`integrate_steps`] for a callback that sees the whole step (dense output).
 ///
 /// ```
 /// use sta_sim::dop853::{integrate, Settings};
 /// // y'' = −y from (0, 1): y(π) = 0, y'(π) = −1
 /// let s = Settings { rtol: 1e-12, atol: 1e-14, h_max: 1.0, max_steps: 1000 };
 /// let mut end = [0.0; 2];
-/// integrate(|_t, y| [y[1], -y[0]], 0.0, std::f64::consts::PI, [0.0, 1.0], &s, |_t, y, _dy| {
-///     end = *y;
-///     false
-/// })?;
+/// integrate(
+///     |_t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], -y[0]],
+///     0.0, std::f64::consts::PI, [0.0, 1.0], &s,
+///     |_t, y, _dy| {
+///         end = *y;
+///         false
+///     },
+/// )?;
 /// assert!(end[0].abs() < 1e-11 && (end[1] + 1.0).abs() < 1e-11);
 /// # Ok::<(), sta_sim::dop853::Failure>(())
 /// ```
 #[inline]
-pub fn integrate<F, S>(
+pub fn integrate<S, F, O>(
     f: F,
     t0: f64,
     tf: f64,
-    y0: [f64; 2],
+    y0: S,
     settings: &Settings,
-    mut solout: S,
+    mut solout: O,
 ) -> Result<Counts, Failure>
 where
-    F: Fn(f64, [f64; 2]) -> [f64; 2],
-    S: FnMut(f64, &[f64; 2], &[f64; 2]) -> bool,
+    S: State,
+    F: FnMut(f64, &S, &mut S),
+    O: FnMut(f64, &S, &S) -> bool,
+{
+    integrate_steps(f, t0, tf, y0, settings, |step| {
+        solout(step.t, step.y, step.f)
+    })
+}
+
+/// [`integrate`] with a callback that receives each accepted [`Step`] whole: both ends, their
+/// derivatives and the interpolants between them. Returning `true` stops the run.
+///
+/// The state's dimension is fixed by `y0`; a `Vec<f64>` state has its 14 stage buffers
+/// allocated here once, a `[f64; D]` keeps them on the stack.
+#[inline]
+pub fn integrate_steps<S, F, O>(
+    mut f: F,
+    t0: f64,
+    tf: f64,
+    y0: S,
+    settings: &Settings,
+    mut solout: O,
+) -> Result<Counts, Failure>
+where
+    S: State,
+    F: FnMut(f64, &S, &mut S),
+    O: FnMut(&Step<'_, S>) -> bool,
 {
     let Settings {
         rtol,
@@ -302,9 +479,16 @@ where
     } = *settings;
     let h_max = h_max.abs();
     let mut counts = Counts::default();
-    let (mut t, mut y) = (t0, y0);
-    let mut k1 = f(t, y);
-    let mut h = hinit(&f, t, y, k1, h_max, rtol, atol);
+    let mut t = t0;
+    let mut y = y0;
+    let z = y.zeros_like();
+    let (mut k1, mut k2, mut k3, mut k4) = (z.clone(), z.clone(), z.clone(), z.clone());
+    let (mut k5, mut k6, mut k7, mut k8) = (z.clone(), z.clone(), z.clone(), z.clone());
+    let (mut k9, mut k10, mut k11, mut k12) = (z.clone(), z.clone(), z.clone(), z.clone());
+    let (mut k13, mut y_new, mut y12) = (z.clone(), z.clone(), z.clone());
+    let mut ys = z;
+    f(t, &y, &mut k1);
+    let mut h = hinit(&mut f, t, &y, &k1, &mut ys, &mut k2, h_max, rtol, atol);
     counts.evaluations += 2;
 
     let (mut reject, mut last) = (false, false);
@@ -323,64 +507,85 @@ where
         }
         n_step += 1;
 
-        let k2 = f(t + C[1] * h, stage!(y, h; A21, k1));
-        let k3 = f(t + C[2] * h, stage!(y, h; A31, k1; A32, k2));
-        let k4 = f(t + C[3] * h, stage!(y, h; A41, k1; A43, k3));
-        let k5 = f(t + C[4] * h, stage!(y, h; A51, k1; A53, k3; A54, k4));
-        let k6 = f(t + C[5] * h, stage!(y, h; A61, k1; A64, k4; A65, k5));
-        let k7 = f(
-            t + C[6] * h,
-            stage!(y, h; A71, k1; A74, k4; A75, k5; A76, k6),
-        );
-        let k8 = f(
-            t + C[7] * h,
-            stage!(y, h; A81, k1; A84, k4; A85, k5; A86, k6; A87, k7),
-        );
-        let k9 = f(
-            t + C[8] * h,
-            stage!(y, h; A91, k1; A94, k4; A95, k5; A96, k6; A97, k7; A98, k8),
-        );
-        let k10 = f(
-            t + C[9] * h,
-            stage!(y, h; A101, k1; A104, k4; A105, k5; A106, k6; A107, k7; A108, k8; A109, k9),
-        );
-        let k11 = f(
-            t + C[10] * h,
-            stage!(y, h; A111, k1; A114, k4; A115, k5; A116, k6; A117, k7; A118, k8; A119, k9;
-                A1110, k10),
-        );
+        macro_rules! eval {
+            ($k:ident, $c:expr; $($a:expr, $kk:ident);+) => {{
+                stage(ys.as_mut_slice(), y.as_slice(), h, [$($a),+], [$($kk.as_slice()),+]);
+                f(t + $c * h, &ys, &mut $k);
+            }};
+        }
+        eval!(k2, C[1]; A21, k1);
+        eval!(k3, C[2]; A31, k1; A32, k2);
+        eval!(k4, C[3]; A41, k1; A43, k3);
+        eval!(k5, C[4]; A51, k1; A53, k3; A54, k4);
+        eval!(k6, C[5]; A61, k1; A64, k4; A65, k5);
+        eval!(k7, C[6]; A71, k1; A74, k4; A75, k5; A76, k6);
+        eval!(k8, C[7]; A81, k1; A84, k4; A85, k5; A86, k6; A87, k7);
+        eval!(k9, C[8]; A91, k1; A94, k4; A95, k5; A96, k6; A97, k7; A98, k8);
+        eval!(k10, C[9]; A101, k1; A104, k4; A105, k5; A106, k6; A107, k7; A108, k8; A109, k9);
+        eval!(k11, C[10]; A111, k1; A114, k4; A115, k5; A116, k6; A117, k7; A118, k8; A119, k9;
+            A1110, k10);
         let t_new = t + h;
-        let y12 = stage!(y, h; A121, k1; A124, k4; A125, k5; A126, k6; A127, k7; A128, k8;
-            A129, k9; A1210, k10; A1211, k11);
-        let k12 = f(t_new, y12);
+        stage(
+            y12.as_mut_slice(),
+            y.as_slice(),
+            h,
+            [A121, A124, A125, A126, A127, A128, A129, A1210, A1211],
+            [
+                k1.as_slice(),
+                k4.as_slice(),
+                k5.as_slice(),
+                k6.as_slice(),
+                k7.as_slice(),
+                k8.as_slice(),
+                k9.as_slice(),
+                k10.as_slice(),
+                k11.as_slice(),
+            ],
+        );
+        f(t_new, &y12, &mut k12);
         counts.evaluations += 11;
 
-        let mut incr = [0.0; 2];
         let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..2 {
-            incr[i] = B[0] * k1[i]
-                + B[5] * k6[i]
-                + B[6] * k7[i]
-                + B[7] * k8[i]
-                + B[8] * k9[i]
-                + B[9] * k10[i]
-                + B[10] * k11[i]
-                + B[11] * k12[i];
-            let y_new = y[i] + h * incr[i];
-            let sk = atol + rtol * y[i].abs().max(y_new.abs());
-            let e3 = incr[i] - BHH[0] * k1[i] - BHH[1] * k9[i] - BHH[2] * k12[i];
-            let e5 = E5[0] * k1[i]
-                + E5[5] * k6[i]
-                + E5[6] * k7[i]
-                + E5[7] * k8[i]
-                + E5[8] * k9[i]
-                + E5[9] * k10[i]
-                + E5[10] * k11[i]
-                + E5[11] * k12[i];
-            err3 += (e3 / sk) * (e3 / sk);
-            err5 += (e5 / sk) * (e5 / sk);
+        {
+            let n = y.as_slice().len();
+            let (yv, yn) = (&y.as_slice()[..n], &mut y_new.as_mut_slice()[..n]);
+            let (k1, k6, k7, k8) = (
+                &k1.as_slice()[..n],
+                &k6.as_slice()[..n],
+                &k7.as_slice()[..n],
+                &k8.as_slice()[..n],
+            );
+            let (k9, k10, k11, k12) = (
+                &k9.as_slice()[..n],
+                &k10.as_slice()[..n],
+                &k11.as_slice()[..n],
+                &k12.as_slice()[..n],
+            );
+            for i in 0..n {
+                let incr = B[0] * k1[i]
+                    + B[5] * k6[i]
+                    + B[6] * k7[i]
+                    + B[7] * k8[i]
+                    + B[8] * k9[i]
+                    + B[9] * k10[i]
+                    + B[10] * k11[i]
+                    + B[11] * k12[i];
+                let y_i = yv[i] + h * incr;
+                yn[i] = y_i;
+                let sk = atol + rtol * yv[i].abs().max(y_i.abs());
+                let e3 = incr - BHH[0] * k1[i] - BHH[1] * k9[i] - BHH[2] * k12[i];
+                let e5 = E5[0] * k1[i]
+                    + E5[5] * k6[i]
+                    + E5[6] * k7[i]
+                    + E5[7] * k8[i]
+                    + E5[8] * k9[i]
+                    + E5[9] * k10[i]
+                    + E5[10] * k11[i]
+                    + E5[11] * k12[i];
+                err3 += (e3 / sk) * (e3 / sk);
+                err5 += (e5 / sk) * (e5 / sk);
+            }
         }
-        let y_new = [y[0] + h * incr[0], y[1] + h * incr[1]];
         let mut deno = err5 + 0.01 * err3;
         if deno <= 0.0 {
             deno = 1.0;
@@ -393,11 +598,20 @@ where
         let mut h_new = h / fac;
         if err <= 1.0 {
             counts.accepted += 1;
-            let k13 = f(t_new, y_new);
+            f(t_new, &y_new, &mut k13);
             counts.evaluations += 1;
             if counts.accepted % NSTIFF == 0 || iasti > 0 {
-                let num = (k13[0] - k12[0]).powi(2) + (k13[1] - k12[1]).powi(2);
-                let den = (y_new[0] - y12[0]).powi(2) + (y_new[1] - y12[1]).powi(2);
+                let (mut num, mut den) = (0.0, 0.0);
+                for (((a, b), c), d) in k13
+                    .as_slice()
+                    .iter()
+                    .zip(k12.as_slice())
+                    .zip(y_new.as_slice())
+                    .zip(y12.as_slice())
+                {
+                    num += (a - b).powi(2);
+                    den += (c - d).powi(2);
+                }
                 let hlamb = if den > 0.0 {
                     h.abs() * (num / den).sqrt()
                 } else {
@@ -423,10 +637,18 @@ where
                 h_new = h_new.min(h);
             }
             reject = false;
-            k1 = k13;
-            y = y_new;
+            let stop = solout(&Step {
+                t0: t,
+                t: t_new,
+                y0: &y,
+                y: &y_new,
+                f0: &k1,
+                f: &k13,
+            });
+            std::mem::swap(&mut k1, &mut k13);
+            std::mem::swap(&mut y, &mut y_new);
             t = t_new;
-            if solout(t, &y, &k1) || last {
+            if stop || last {
                 return Ok(counts);
             }
         } else {
@@ -442,21 +664,25 @@ where
 }
 
 /// Hairer's `HINIT`: a step with `h⁸ max(‖f₀‖, ‖f'‖) = 0.01` from one explicit Euler step,
-/// at most `100 h₀` and `h_max`. Costs one evaluation of `f`.
-fn hinit<F: Fn(f64, [f64; 2]) -> [f64; 2]>(
-    f: &F,
+/// at most `100 h₀` and `h_max`. Costs one evaluation of `f` (into `f1`, with `y1` as scratch).
+#[allow(clippy::too_many_arguments)]
+fn hinit<S: State, F: FnMut(f64, &S, &mut S)>(
+    f: &mut F,
     t: f64,
-    y: [f64; 2],
-    f0: [f64; 2],
+    y: &S,
+    f0: &S,
+    y1: &mut S,
+    f1: &mut S,
     h_max: f64,
     rtol: f64,
     atol: f64,
 ) -> f64 {
-    let sk = [atol + rtol * y[0].abs(), atol + rtol * y[1].abs()];
+    let (yv, f0v) = (y.as_slice(), f0.as_slice());
+    let sk = |i: usize| atol + rtol * yv[i].abs();
     let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..2 {
-        dnf += (f0[i] / sk[i]).powi(2);
-        dny += (y[i] / sk[i]).powi(2);
+    for i in 0..yv.len() {
+        dnf += (f0v[i] / sk(i)).powi(2);
+        dny += (yv[i] / sk(i)).powi(2);
     }
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
         1e-6
@@ -464,10 +690,13 @@ fn hinit<F: Fn(f64, [f64; 2]) -> [f64; 2]>(
         (dny / dnf).sqrt() * 0.01
     };
     h = h.min(h_max);
-    let f1 = f(t + h, [y[0] + h * f0[0], y[1] + h * f0[1]]);
+    for (i, o) in y1.as_mut_slice().iter_mut().enumerate() {
+        *o = yv[i] + h * f0v[i];
+    }
+    f(t + h, y1, f1);
     let mut der2 = 0.0;
-    for i in 0..2 {
-        der2 += ((f1[i] - f0[i]) / sk[i]).powi(2);
+    for (i, &g) in f1.as_slice().iter().enumerate() {
+        der2 += ((g - f0v[i]) / sk(i)).powi(2);
     }
     let der2 = der2.sqrt() / h;
     let der12 = der2.abs().max(dnf.sqrt());
@@ -553,7 +782,7 @@ mod tests {
             };
             let (mut end, mut t_end, mut max_err) = ([0.0; 2], 0.0, 0.0f64);
             let counts = integrate(
-                |_t, y| [y[1], -y[0]],
+                |_t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], -y[0]],
                 0.0,
                 tf,
                 [1.0, 0.0],
@@ -587,7 +816,7 @@ mod tests {
         };
         let mut end = 0.0;
         integrate(
-            |t, _y| [3.0 * (3.0 * t).cos(), 0.0],
+            |t, _y: &[f64; 2], dy: &mut [f64; 2]| *dy = [3.0 * (3.0 * t).cos(), 0.0],
             0.0,
             5.0,
             [0.0, 0.0],
@@ -610,7 +839,7 @@ mod tests {
             max_steps: 5,
         };
         let r = integrate(
-            |_t, y| [y[1], -y[0]],
+            |_t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], -y[0]],
             0.0,
             100.0,
             [1.0, 0.0],
@@ -627,7 +856,7 @@ mod tests {
         };
         let mut calls = 0;
         let c = integrate(
-            |_t, y| [y[1], -y[0]],
+            |_t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], -y[0]],
             0.0,
             100.0,
             [1.0, 0.0],
@@ -639,5 +868,94 @@ mod tests {
         )
         .unwrap();
         assert_eq!((calls, c.accepted), (3, 3));
+    }
+
+    #[test]
+    fn vec_state_takes_the_same_steps_as_the_array() {
+        // a pendulum-like system with time dependence, as [f64; 4] and as Vec<f64>
+        let rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[2];
+            dy[1] = y[3];
+            dy[2] = -9.81 * y[0].sin() + (2.0 * t).cos();
+            dy[3] = -4.0 * y[1] + 0.1 * y[0];
+        };
+        let s = Settings {
+            rtol: 1e-10,
+            atol: 1e-12,
+            h_max: 5.0,
+            max_steps: 100_000,
+        };
+        let y0 = [0.3, -0.2, 0.0, 1.0];
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let ca = integrate(
+            |t, y: &[f64; 4], dy: &mut [f64; 4]| rhs(t, y, dy),
+            0.0,
+            5.0,
+            y0,
+            &s,
+            |t, y, _| {
+                a.push((t, *y));
+                false
+            },
+        )
+        .unwrap();
+        let cb = integrate(
+            |t, y: &Vec<f64>, dy: &mut Vec<f64>| rhs(t, y, dy),
+            0.0,
+            5.0,
+            y0.to_vec(),
+            &s,
+            |t, y, _| {
+                b.push((t, y.clone()));
+                false
+            },
+        )
+        .unwrap();
+        assert_eq!(ca, cb);
+        assert_eq!(a.len(), b.len());
+        for ((ta, ya), (tb, yb)) in a.iter().zip(&b) {
+            assert_eq!(ta, tb);
+            assert_eq!(&ya[..], &yb[..]);
+        }
+    }
+
+    #[test]
+    fn dense_output_between_steps() {
+        // y'' = −y from (0, 1): the quintic and the cubic interpolants of each step against
+        // sin and cos at the step's midpoint
+        let s = Settings {
+            rtol: 1e-10,
+            atol: 1e-12,
+            h_max: 10.0,
+            max_steps: 10_000,
+        };
+        let (mut worst5, mut worst3, mut hmax) = (0.0f64, 0.0f64, 0.0f64);
+        integrate_steps(
+            |_t, y: &Vec<f64>, dy: &mut Vec<f64>| {
+                dy[0] = y[1];
+                dy[1] = -y[0];
+            },
+            0.0,
+            10.0,
+            vec![0.0, 1.0],
+            &s,
+            |step| {
+                let m = 0.5 * (step.t0 + step.t);
+                let q = step.second_order(0);
+                worst5 = worst5.max((q.value(m) - m.sin()).abs());
+                worst5 = worst5.max((q.rate(m) - m.cos()).abs());
+                worst3 = worst3.max((step.cubic(0, m) - m.sin()).abs());
+                let mut out = [0.0; 2];
+                step.cubic_into(m, &mut out);
+                assert_eq!(out[0], step.cubic(0, m));
+                assert!((step.cubic(1, step.t) - step.y[1]).abs() < 1e-15);
+                hmax = hmax.max(step.h());
+                false
+            },
+        )
+        .unwrap();
+        // interpolation errors of order h⁶/2⁶/720 and h⁴/384 on steps of about one radian
+        assert!(worst5 < 2e-3 * hmax.powi(6), "{worst5} at h = {hmax}");
+        assert!(worst3 < 5e-3 * hmax.powi(4), "{worst3} at h = {hmax}");
     }
 }

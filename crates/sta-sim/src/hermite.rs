@@ -1,6 +1,8 @@
 //! Quintic Hermite interpolation over one accepted step, from the value and first two
-//! derivatives at both ends. The integrator only reports step ends; this recovers the
-//! trajectory between them (error O(h⁶)) for the maximum |θ|, the instant of a fall and traces.
+//! derivatives at both ends (`docs/theory.md` §6). The integrator only reports step ends; this
+//! recovers the trajectory between them (error O(h⁶)) for the maximum |θ|, the instant of a
+//! fall and traces; [`dop853::Step::second_order`](crate::dop853::Step::second_order) hands it
+//! to any caller of the stepper.
 
 /// The quintic with `p(0) = y0, p'(0) = v0, p''(0) = a0` and the same at `h` for `y1, v1, a1`.
 #[derive(Debug, Clone, Copy)]
@@ -11,6 +13,13 @@ pub struct Quintic {
 }
 
 impl Quintic {
+    /// The zero function on `[0, 1]` (a placeholder).
+    pub const ZERO: Quintic = Quintic {
+        t0: 0.0,
+        h: 1.0,
+        c: [0.0; 6],
+    };
+
     /// The interpolant on `[t0, t0 + h]`.
     pub fn new(t0: f64, h: f64, start: [f64; 3], end: [f64; 3]) -> Self {
         let [y0, v0, a0] = start;

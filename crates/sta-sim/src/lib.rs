@@ -1,10 +1,14 @@
 //! # sta-sim: the exact simulator every design is validated by
 //!
-//! `docs/theory.md` §3 and §6: the exact pendulum (T1.1) driven by any
-//! [`CartMotion`](sta_core::CartMotion), integrated with the crate's own fixed-size DOP853
-//! ([`dop853`], default) or with Dopri5 / DOP853 from `ode_solvers` at settable tolerances, directly in θ or in the deviation η = θ − θ_r (T6.1)
-//! for high accuracy; the linear model (T1.2); and the figures: the fictitious angle Θ (T3.2),
-//! the final state, max |θ| between steps, the fall.
+//! `docs/theory.md` §3, §6 and §7: the exact equations of any [`Plant`](sta_core::Plant) — the
+//! single pendulum (T1.1), the N-link chain (T7.1), a user's plant — driven by any
+//! [`CartMotion`](sta_core::CartMotion), integrated with the crate's own DOP853 ([`dop853`],
+//! default; generic over the state dimension and public, with dense output, for other crates'
+//! systems) or with Dopri5 / DOP853 from `ode_solvers` at settable tolerances, directly in q or
+//! in the deviation η = q − q_r (T6.1) for high accuracy (the default for exact-model designs);
+//! the linear model (T1.2) / (T7.3); and the figures per coordinate: the fictitious angle Θ
+//! (T3.2) / (T7.8), the excitation energy, the final state, max |θ_i| between steps, the fall,
+//! and on request an estimate of Θ's integration error.
 
 #![warn(missing_docs)]
 
@@ -19,4 +23,6 @@ pub use error::SimError;
 pub use fictitious::FictitiousAngle;
 pub use hermite::Quintic;
 pub use settings::{Formulation, Method, SimSettings};
-pub use simulator::{LinearOutcome, Outcome, Simulator, Stats, Trace, FALL_ANGLE};
+pub use simulator::{
+    LinearOutcome, LinkOutcome, LinkTrace, Outcome, Simulator, Stats, Trace, FALL_ANGLE,
+};

@@ -49,12 +49,20 @@ impl std::str::FromStr for Method {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Formulation {
-    /// θ itself, (T1.1).
+    /// [`Deviation`](Formulation::Deviation) when the motion's reference is the exact model's
+    /// own response ([`CartMotion::reference_is_exact`](sta_core::CartMotion::reference_is_exact),
+    /// an exact-model design) and the reference has one entry per coordinate of the simulated
+    /// plant; [`Direct`](Formulation::Direct) otherwise (linear designs: every figure of the
+    /// direct form is kept). The default.
     #[default]
+    Auto,
+    /// The coordinates q themselves, (T1.1) / (T7.1).
     Direct,
-    /// The deviation η = θ − θ_r from the design's predicted angle, (T6.1): its right-hand side
-    /// vanishes with η and the nonlinearity, so relative tolerances act on a small quantity.
-    /// Several orders of magnitude more accurate at the same cost.
+    /// The deviation η = q − q_r from the design's predicted coordinates, (T6.1): its right-hand
+    /// side vanishes with η and the nonlinearity, so relative tolerances act on a small quantity.
+    /// Several orders of magnitude more accurate at the same cost. Every reported coordinate
+    /// (final state, max |θ|, trace) is the total `q_r(t) + η(t)` evaluated at its instant, η
+    /// from the step's interpolant.
     Deviation,
 }
 
@@ -65,8 +73,9 @@ pub enum Formulation {
 /// | `method` | [`Method::Dop853`] | integrator |
 /// | `rtol` | `1e-10` | relative tolerance |
 /// | `atol` | `1e-12` | absolute tolerance (rad, rad/s) |
-/// | `formulation` | [`Formulation::Direct`] | θ or η = θ − θ_r |
+/// | `formulation` | [`Formulation::Auto`] | q, or η = q − q_r (exact designs) |
 /// | `max_steps` | `100_000` | accepted-step budget |
+/// | `error_estimate` | `false` | also run at `rtol/100`, `atol/100` and report the difference in Θ |
 ///
 /// ```
 /// use sta_sim::{Method, SimSettings};
@@ -85,6 +94,12 @@ pub struct SimSettings {
     pub formulation: Formulation,
     /// Maximum number of steps.
     pub max_steps: u32,
+    /// When set, every exact simulation is repeated at `rtol/100` and `atol/100` (rtol at least
+    /// 1e-15) and [`Outcome::theta_error_estimate_deg`](crate::Outcome::theta_error_estimate_deg)
+    /// is `|Θ(rtol) − Θ(rtol/100)|`: a figure below it is below the run's accuracy floor. Doubles
+    /// (or more) the cost.
+    #[serde(default)]
+    pub error_estimate: bool,
 }
 
 impl Default for SimSettings {
@@ -93,8 +108,9 @@ impl Default for SimSettings {
             method: Method::Dop853,
             rtol: 1e-10,
             atol: 1e-12,
-            formulation: Formulation::Direct,
+            formulation: Formulation::Auto,
             max_steps: 100_000,
+            error_estimate: false,
         }
     }
 }
@@ -118,6 +134,11 @@ impl SimSettings {
     /// Sets the formulation.
     pub fn formulation(mut self, formulation: Formulation) -> Self {
         self.formulation = formulation;
+        self
+    }
+    /// Asks for the error estimate of Θ (a second run at a tighter tolerance).
+    pub fn error_estimate(mut self, on: bool) -> Self {
+        self.error_estimate = on;
         self
     }
     /// Sets the step budget.

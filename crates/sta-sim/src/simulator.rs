@@ -1,20 +1,28 @@
-//! The exact simulator: the pendulum of (T1.1) driven by a prescribed cart motion, integrated
-//! by an adaptive Runge–Kutta method (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5); and
-//! the linear model (T1.2) for comparison (`docs/theory.md` §6).
+//! The exact simulator for any [`Plant`]: its equations of motion driven by a prescribed cart
+//! motion — the single pendulum (T1.1), the N-link chain (T7.1), any user plant — integrated by
+//! an adaptive Runge–Kutta method (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5), directly
+//! in the coordinates q or in the deviation η = q − q_r from the design's reference (T6.1); the
+//! linear model (T1.2) / (T7.3) for comparison; and the figures (`docs/theory.md` §3, §6, (T7.8)).
 //!
-//! [`Method::Dop853`] runs the crate's own fixed-size DOP853 ([`crate::dop853`]) on the state
-//! `[u, u']` with time as the independent variable. [`Method::Dopri5`] and
-//! [`Method::Dop853OdeSolvers`] run `ode_solvers` 0.6.2 with time carried as a third state
-//! component (`t' = 1`) rather than read from the solver's abscissa: its DOP853 evaluates the
-//! twelfth stage at the wrong time for a right-hand side that depends on `t` (the regression
-//! test `dop853_time_dependence_upstream` shows it). Only final figures are kept: a running
-//! maximum of |θ| over the quintic Hermite interpolant of each step (so the maximum between
-//! steps counts), the fall instant, and the final state — no trajectory, unless a trace is
-//! asked for.
+//! [`Method::Dop853`] runs the crate's own DOP853 ([`crate::dop853`]) on the state `[q, q']` of
+//! fixed size `2n` (one monomorphised copy per number of coordinates n ≤
+//! [`MAX_COORDINATES`]), time as the independent variable. [`Method::Dopri5`] and
+//! [`Method::Dop853OdeSolvers`] run `ode_solvers` 0.6.2 on a dynamic-size state with time carried
+//! as its last component (`t' = 1`) rather than read from the solver's abscissa: its DOP853
+//! evaluates the twelfth stage at the wrong time for a right-hand side that depends on `t` (the
+//! regression test `dop853_time_dependence_upstream` shows it).
+//!
+//! Only final figures are kept — per coordinate a running maximum of |q_i| between steps, the
+//! fall instant, the final state — no trajectory unless a trace is asked for. Between steps each
+//! integrated coordinate is the quintic Hermite interpolant of the step (from q, q', q'' at both
+//! ends). In the deviation form every reported coordinate is the total `q_r(t) + η(t)` formed at
+//! its own instant (η from the interpolant, q_r from the design), never an interpolant of the
+//! total across a step; its maximum on a step is found on 16 samples refined by golden-section
+//! search. A fall ([`Plant::fallen`]) is located by bisection on the interpolated state.
 
-use ode_solvers::{Dop853, Dopri5, System, Vector3};
+use ode_solvers::{DVector, Dop853, Dopri5, System};
 use serde::Serialize;
-use sta_core::{CartMotion, Pendulum};
+use sta_core::{CartMotion, Plant, MAX_COORDINATES};
 
 use crate::dop853;
 use crate::error::SimError;
@@ -22,10 +30,11 @@ use crate::fictitious::FictitiousAngle;
 use crate::hermite::Quintic;
 use crate::settings::{Formulation, Method, SimSettings};
 
-type State = Vector3<f64>;
-
-/// The angle at which the pendulum counts as fallen (|θ| = π/2, rod horizontal).
+/// The angle at which a pendulum or chain link counts as fallen (|θ| = π/2, rod horizontal).
 pub const FALL_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
+
+/// Twice [`MAX_COORDINATES`]: the largest state `[q, q']`.
+const MAX_STATE: usize = 2 * MAX_COORDINATES;
 
 /// Integrator statistics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -38,22 +47,49 @@ pub struct Stats {
     pub rejected_steps: u32,
 }
 
-/// Final figures of an exact simulation (`docs/theory.md` §3).
+/// The figures of one coordinate (link i of a chain, cart outward).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Outcome {
-    /// θ at the end (rad): at `tf`, or at the fall.
+pub struct LinkOutcome {
+    /// q_i at the end (rad for an angle): at `tf`, or at the fall.
     pub theta_final: f64,
-    /// θ' at the end (rad/s).
+    /// q_i' at the end (rad/s).
     pub theta_dot_final: f64,
-    /// Θ (T3.2) from the final state; out of range when the excitation exceeds `2mgl`. `None`
-    /// when the pendulum fell.
-    pub fictitious: Option<FictitiousAngle>,
-    /// max |θ| over the whole run (rad), between steps included.
+    /// max |q_i| over the run (rad), between steps included (up to the fall).
     pub max_abs_theta: f64,
-    /// Time at which |θ| reached π/2 (s), if it did; the run stops there.
+}
+
+/// Final figures of an exact simulation (`docs/theory.md` §3, (T7.8)).
+///
+/// The top-level `theta_final`, `theta_dot_final` are those of coordinate 1 (the link at the
+/// cart), `max_abs_theta` the largest over all coordinates; `links` has every coordinate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Outcome {
+    /// θ_1 at the end (rad): at `tf`, or at the fall.
+    pub theta_final: f64,
+    /// θ_1' at the end (rad/s).
+    pub theta_dot_final: f64,
+    /// Θ (T3.2) / (T7.8) from the final state; out of range when the excitation exceeds the
+    /// measure's range. `None` when the plant fell, or when the plant has no fictitious angle
+    /// ([`Plant::excitation_range`] infinite).
+    pub fictitious: Option<FictitiousAngle>,
+    /// max |θ_i| over the whole run and every coordinate (rad), between steps included.
+    pub max_abs_theta: f64,
+    /// Time at which the plant fell ([`Plant::fallen`]: some |θ_i| reached π/2 for a pendulum
+    /// or chain), if it did; the run stops there.
     pub fell_at: Option<f64>,
-    /// Integrator statistics.
+    /// Integrator statistics (of the run whose figures are reported).
     pub stats: Stats,
+    /// Every coordinate, cart outward.
+    pub links: Vec<LinkOutcome>,
+    /// The energy left above the rest state at the end, per unit of total mass (J/kg): ΔE of
+    /// (T7.8) divided by the total mass (for the single pendulum ½ l² θ'² + g l (1 − cos θ)).
+    pub excitation_energy: f64,
+    /// The formulation that was integrated ([`Formulation::Auto`] resolved).
+    pub formulation: Formulation,
+    /// `|Θ(rtol) − Θ(rtol/100)|` in degrees, from a second run at the tighter tolerance, when
+    /// [`SimSettings::error_estimate`] is set and Θ is defined in both runs; a Θ below it is at
+    /// the run's accuracy floor.
+    pub theta_error_estimate_deg: Option<f64>,
 }
 
 impl Outcome {
@@ -62,7 +98,7 @@ impl Outcome {
         self.fictitious.and_then(|f| f.degrees())
     }
 
-    /// Whether the pendulum fell.
+    /// Whether the plant fell.
     pub fn fell(&self) -> bool {
         self.fell_at.is_some()
     }
@@ -73,36 +109,60 @@ impl Outcome {
     }
 }
 
-/// Final state of the linear model (T1.2) with `θ = q/l`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Final state of the linear model (T1.2) / (T7.3).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LinearOutcome {
-    /// θ_lin(tf) = q(tf)/l, rad.
+    /// θ_1,lin(tf), rad.
     pub theta_final: f64,
-    /// θ_lin'(tf), rad/s.
+    /// θ_1,lin'(tf), rad/s.
     pub theta_dot_final: f64,
-    /// Θ of that final state, degrees (or out of range).
-    pub fictitious: FictitiousAngle,
+    /// Θ of that final state (measured with the plant's exact energy (T7.8)), degrees or out of
+    /// range; `None` when the plant has no fictitious angle.
+    pub fictitious: Option<FictitiousAngle>,
+    /// Every coordinate, cart outward (`max_abs_theta` over the run).
+    pub links: Vec<LinkOutcome>,
+    /// Energy above rest at tf per unit of total mass (J/kg), of the linear model's final state.
+    pub excitation_energy: f64,
+}
+
+/// The sampled series of one coordinate.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct LinkTrace {
+    /// θ_i(t), rad (exact model).
+    pub theta: Vec<f64>,
+    /// θ_i'(t), rad/s.
+    pub theta_dot: Vec<f64>,
+    /// θ_i,lin(t), rad (linear model).
+    pub theta_linear: Vec<f64>,
+    /// θ_i,lin'(t), rad/s.
+    pub theta_linear_dot: Vec<f64>,
 }
 
 /// A sampled trajectory of the exact and linear models.
+///
+/// `theta`, `theta_dot`, `theta_linear`, `theta_linear_dot` are coordinate 1 (the only one of
+/// the single pendulum); `links[i]` has coordinate `i + 1` (so `links[0]` repeats them). When the
+/// plant falls the series stop at the fall.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct Trace {
     /// Sample times, s.
     pub t: Vec<f64>,
-    /// θ(t), rad (exact model).
+    /// θ_1(t), rad (exact model).
     pub theta: Vec<f64>,
-    /// θ'(t), rad/s.
+    /// θ_1'(t), rad/s.
     pub theta_dot: Vec<f64>,
-    /// θ_lin(t) = q(t)/l, rad (linear model).
+    /// θ_1,lin(t), rad (linear model).
     pub theta_linear: Vec<f64>,
-    /// θ_lin'(t), rad/s.
+    /// θ_1,lin'(t), rad/s.
     pub theta_linear_dot: Vec<f64>,
+    /// Every coordinate, cart outward.
+    pub links: Vec<LinkTrace>,
 }
 
-/// Validates any [`CartMotion`] on a plant pendulum.
+/// Validates any [`CartMotion`] on any [`Plant`].
 ///
 /// ```
-/// use sta_core::{bases::Polynomial, LinearDesign, Move, Pendulum};
+/// use sta_core::{bases::Polynomial, Chain, LinearDesign, Move, Orientation, Pendulum};
 /// use sta_sim::{SimSettings, Simulator};
 ///
 /// let pendulum = Pendulum::new(10.0)?;
@@ -111,11 +171,41 @@ pub struct Trace {
 /// let out = sim.simulate(&protocol, &pendulum)?;
 /// let theta = out.fictitious_angle_deg().unwrap();
 /// assert!((theta - 0.381099).abs() < 1e-5); // the paper's Fig. 3 case
+///
+/// // a hanging double pendulum (crane hook and load) under its unique design, through `dyn Plant`
+/// let crane = Chain::new(vec![1.0, 1.0], vec![1.0, 1.0])?.with_orientation(Orientation::Hanging);
+/// let mv = Move::new(2.0, 3.0)?;
+/// let design = LinearDesign::new(crane.clone(), mv, Polynomial::new(11)?).solve()?;
+/// let plant: &dyn sta_core::Plant = &crane;
+/// let out = sim.simulate(&design, plant)?;
+/// assert_eq!(out.links.len(), 2);
+/// assert!((out.fictitious_angle_deg().unwrap() - 0.27).abs() < 0.01);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Simulator {
     settings: SimSettings,
+}
+
+/// Calls `$self.$f::<N, 2N>($args)` for the plant's number of coordinates `$n` (1..=8).
+macro_rules! by_size {
+    ($n:expr, $self:ident . $f:ident ( $($arg:expr),* )) => {
+        match $n {
+            1 => $self.$f::<2, _, _>($($arg),*),
+            2 => $self.$f::<4, _, _>($($arg),*),
+            3 => $self.$f::<6, _, _>($($arg),*),
+            4 => $self.$f::<8, _, _>($($arg),*),
+            5 => $self.$f::<10, _, _>($($arg),*),
+            6 => $self.$f::<12, _, _>($($arg),*),
+            7 => $self.$f::<14, _, _>($($arg),*),
+            8 => $self.$f::<16, _, _>($($arg),*),
+            n => Err(SimError::InvalidSetting {
+                name: "coordinates",
+                value: n as f64,
+                reason: "a plant needs 1 to 8 coordinates",
+            }),
+        }
+    };
 }
 
 impl Simulator {
@@ -130,449 +220,772 @@ impl Simulator {
         &self.settings
     }
 
+    /// The formulation a run of `motion` on `plant` integrates: [`Formulation::Auto`] resolved
+    /// (deviation for a motion whose reference is exact and fits the plant, direct otherwise).
+    pub fn formulation<M, P>(&self, motion: &M, plant: &P) -> Formulation
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
+        match self.settings.formulation {
+            Formulation::Auto => {
+                if motion.reference_is_exact()
+                    && motion.plant().coordinates() == plant.coordinates()
+                {
+                    Formulation::Deviation
+                } else {
+                    Formulation::Direct
+                }
+            }
+            f => f,
+        }
+    }
+
     /// Simulates the exact model from rest and returns the final figures.
-    pub fn simulate(
-        &self,
-        motion: &(impl CartMotion + ?Sized),
-        plant: &Pendulum,
-    ) -> Result<Outcome, SimError> {
-        self.simulate_from(motion, plant, [0.0, 0.0])
+    pub fn simulate<M, P>(&self, motion: &M, plant: &P) -> Result<Outcome, SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
+        let n = plant.coordinates();
+        let zeros = [0.0; MAX_COORDINATES];
+        let z = &zeros[..n.min(MAX_COORDINATES)];
+        self.simulate_from(motion, plant, z, z)
     }
 
-    /// Simulates the exact model from `(θ(0), θ'(0))` (rad, rad/s).
-    pub fn simulate_from(
+    /// Simulates the exact model from `q(0) = q0`, `q'(0) = qd0` (one entry per coordinate;
+    /// rad, rad/s for angles).
+    pub fn simulate_from<M, P>(
         &self,
-        motion: &(impl CartMotion + ?Sized),
-        plant: &Pendulum,
-        initial: [f64; 2],
-    ) -> Result<Outcome, SimError> {
-        let rhs = Exact::new(
-            motion,
-            *plant,
-            self.settings.formulation == Formulation::Deviation,
-        );
-        let mut run = Run::new(rhs, initial, None);
-        let stats = self.integrate(&mut run, motion.duration())?;
-        Ok(run.tracker.outcome(plant, stats))
+        motion: &M,
+        plant: &P,
+        q0: &[f64],
+        qd0: &[f64],
+    ) -> Result<Outcome, SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
+        let n = plant.coordinates();
+        let (mut out, _) = by_size!(
+            n,
+            self.exact_run(motion, plant, q0, qd0, None, &self.settings)
+        )?;
+        if self.settings.error_estimate {
+            let s = &self.settings;
+            let tight = SimSettings {
+                rtol: (s.rtol / 100.0).max(1e-15),
+                atol: (s.atol / 100.0).max(f64::MIN_POSITIVE),
+                max_steps: s.max_steps.saturating_mul(4),
+                ..*s
+            };
+            let (fine, _) = by_size!(n, self.exact_run(motion, plant, q0, qd0, None, &tight))?;
+            out.theta_error_estimate_deg =
+                match (out.fictitious_angle_deg(), fine.fictitious_angle_deg()) {
+                    (Some(a), Some(b)) => Some((a - b).abs()),
+                    _ => None,
+                };
+        }
+        Ok(out)
     }
 
-    /// Simulates the exact and the linear model and samples both at `samples ≥ 2` evenly spaced
-    /// instants of `[0, tf]` (interpolated within each step, error O(h⁶)).
-    pub fn trace(
+    /// Simulates the exact and the linear model from rest and samples both at `samples ≥ 2`
+    /// evenly spaced instants of `[0, tf]` (interpolated within each step, error O(h⁶)).
+    pub fn trace<M, P>(
         &self,
-        motion: &(impl CartMotion + ?Sized),
-        plant: &Pendulum,
+        motion: &M,
+        plant: &P,
         samples: usize,
-    ) -> Result<(Outcome, LinearOutcome, Trace), SimError> {
+    ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
         let tf = motion.duration();
-        let grid: Vec<f64> = (0..samples.max(2))
-            .map(|i| tf * i as f64 / (samples.max(2) - 1) as f64)
+        let count = samples.max(2);
+        let grid: Vec<f64> = (0..count)
+            .map(|i| tf * i as f64 / (count - 1) as f64)
             .collect();
-        let rhs = Exact::new(
-            motion,
-            *plant,
-            self.settings.formulation == Formulation::Deviation,
-        );
-        let mut run = Run::new(rhs, [0.0, 0.0], Some(grid.clone()));
-        let stats = self.integrate(&mut run, tf)?;
-        let outcome = run.tracker.outcome(plant, stats);
-        let exact = run.tracker.samples.take().unwrap_or_default();
-        let mut lin = Run::new(
-            Linear {
-                motion,
-                plant: *plant,
-            },
-            [0.0, 0.0],
-            Some(grid.clone()),
-        );
-        self.integrate(&mut lin, tf)?;
-        let linear = lin.tracker.linear_outcome(plant);
-        let lsamples = lin.tracker.samples.take().unwrap_or_default();
-        let n = exact.len();
+        let n = plant.coordinates();
+        let zeros = [0.0; MAX_COORDINATES];
+        let z = &zeros[..n.min(MAX_COORDINATES)];
+        let (mut outcome, exact) = by_size!(
+            n,
+            self.exact_run(motion, plant, z, z, Some(&grid), &self.settings)
+        )?;
+        if self.settings.error_estimate {
+            outcome.theta_error_estimate_deg =
+                self.simulate(motion, plant)?.theta_error_estimate_deg;
+        }
+        let (linear, lin) = by_size!(n, self.linear_run(motion, plant, Some(&grid)))?;
+        let (exact, lin) = (exact.unwrap_or_default(), lin.unwrap_or_default());
+        let len = exact.t.len();
+        let links: Vec<LinkTrace> = (0..n)
+            .map(|i| LinkTrace {
+                theta: exact.q[i].clone(),
+                theta_dot: exact.qd[i].clone(),
+                theta_linear: lin.q[i].iter().take(len).copied().collect(),
+                theta_linear_dot: lin.qd[i].iter().take(len).copied().collect(),
+            })
+            .collect();
+        let first = links.first().cloned().unwrap_or_default();
         let trace = Trace {
-            t: grid[..n].to_vec(),
-            theta: exact.iter().map(|s| s.1).collect(),
-            theta_dot: exact.iter().map(|s| s.2).collect(),
-            theta_linear: lsamples.iter().take(n).map(|s| s.1).collect(),
-            theta_linear_dot: lsamples.iter().take(n).map(|s| s.2).collect(),
+            t: exact.t,
+            theta: first.theta,
+            theta_dot: first.theta_dot,
+            theta_linear: first.theta_linear,
+            theta_linear_dot: first.theta_linear_dot,
+            links,
         };
         Ok((outcome, linear, trace))
     }
 
-    /// Simulates the linear model (T1.2) of `plant` from rest: `q'' − σω²q = −x0''`, `θ = q/l`.
-    pub fn simulate_linear(
+    /// Simulates the linear model (T1.2) / (T7.3) of `plant` from rest.
+    pub fn simulate_linear<M, P>(&self, motion: &M, plant: &P) -> Result<LinearOutcome, SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
+        by_size!(plant.coordinates(), self.linear_run(motion, plant, None)).map(|r| r.0)
+    }
+
+    /// One exact run on the state of size `D = 2n`.
+    fn exact_run<const D: usize, M, P>(
         &self,
-        motion: &(impl CartMotion + ?Sized),
-        plant: &Pendulum,
-    ) -> Result<LinearOutcome, SimError> {
-        let mut run = Run::new(
-            Linear {
-                motion,
-                plant: *plant,
-            },
-            [0.0, 0.0],
-            None,
-        );
-        self.integrate(&mut run, motion.duration())?;
-        Ok(run.tracker.linear_outcome(plant))
-    }
-
-    fn integrate<R: Model>(&self, run: &mut Run<R>, tf: f64) -> Result<Stats, SimError> {
-        let s = &self.settings;
-        if s.method == Method::Dop853 {
-            let Run { model, tracker } = run;
-            let settings = dop853::Settings {
-                rtol: s.rtol,
-                atol: s.atol,
-                h_max: tf,
-                max_steps: s.max_steps,
-            };
-            let y0 = [tracker.last.1[0], tracker.last.1[1]];
-            let result = dop853::integrate(
-                |t, y: [f64; 2]| [y[1], model.accel(t, y[0], y[1])],
-                0.0,
-                tf,
-                y0,
-                &settings,
-                |t, y, dy| tracker.step(&*model, t, *y, dy[1]),
-            );
-            if tracker.non_finite {
-                return Err(SimError::NonFinite { t: tracker.last.0 });
-            }
-            return result
-                .map(|c| Stats {
-                    evaluations: c.evaluations,
-                    accepted_steps: c.accepted,
-                    rejected_steps: c.rejected,
-                })
-                .map_err(|e| SimError::Integration {
-                    t: tracker.last.0,
-                    reason: e.to_string(),
-                });
+        motion: &M,
+        plant: &P,
+        q0: &[f64],
+        qd0: &[f64],
+        grid: Option<&[f64]>,
+        settings: &SimSettings,
+    ) -> Result<(Outcome, Option<Samples>), SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
+        let n = D / 2;
+        if q0.len() != n || qd0.len() != n {
+            return Err(SimError::InvalidSetting {
+                name: "initial state",
+                value: q0.len().min(qd0.len()) as f64,
+                reason: "needs one angle and one rate per coordinate of the plant",
+            });
         }
-        let y0 = State::new(run.tracker.last.1[0], run.tracker.last.1[1], 0.0);
-        let h_max = tf;
-        macro_rules! go {
-            ($solver:ident) => {{
-                let mut solver = $solver::from_param(
-                    &mut *run,
-                    0.0,
-                    tf,
-                    tf,
-                    y0,
-                    s.rtol,
-                    s.atol,
-                    0.9,
-                    0.0,
-                    if matches!(s.method, Method::Dop853OdeSolvers) {
-                        0.333
-                    } else {
-                        0.2
-                    },
-                    if matches!(s.method, Method::Dop853OdeSolvers) {
-                        6.0
-                    } else {
-                        10.0
-                    },
-                    h_max,
-                    0.0,
-                    s.max_steps,
-                    1000,
-                    ode_solvers::dop_shared::OutputType::Sparse,
-                );
-                let r = solver.integrate();
-                r.map(|st| Stats {
-                    evaluations: st.num_eval,
-                    accepted_steps: st.accepted_steps,
-                    rejected_steps: st.rejected_steps,
-                })
-            }};
+        if q0.iter().chain(qd0).any(|v| !v.is_finite()) {
+            return Err(SimError::InvalidSetting {
+                name: "initial state",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
         }
-        let result = match s.method {
-            Method::Dop853OdeSolvers => go!(Dop853),
-            Method::Dopri5 | Method::Dop853 => go!(Dopri5),
-        };
-        let t_reached = run.tracker.last.0;
-        if run.tracker.non_finite {
-            return Err(SimError::NonFinite { t: t_reached });
+        let formulation = self.formulation(motion, plant);
+        let deviation = formulation == Formulation::Deviation;
+        if deviation && motion.plant().coordinates() != n {
+            return Err(SimError::InvalidSetting {
+                name: "formulation",
+                value: motion.plant().coordinates() as f64,
+                reason: "the deviation form needs a reference with one entry per coordinate of the plant",
+            });
         }
-        result.map_err(|e| SimError::Integration {
-            t: t_reached,
-            reason: e.to_string(),
-        })
-    }
-}
-
-/// A right-hand side in the state `(u, u', t)` with the map back to the pendulum angle.
-trait Model {
-    /// Whether |θ| = π/2 ends the run (the exact model; the linear one has no such limit).
-    const FALLS: bool;
-    /// `u''` at `(u, u', t)`.
-    fn accel(&self, t: f64, u: f64, du: f64) -> f64;
-    /// `(θ, θ', θ'')` from `(u, u', u'')` at `t`.
-    fn angle(&self, t: f64, u: [f64; 3]) -> [f64; 3];
-}
-
-/// The exact model, in θ or in η = θ − θ_r.
-struct Exact<'a, M: ?Sized> {
-    motion: &'a M,
-    plant: Pendulum,
-    deviation: bool,
-    /// σ g/l and 1/l of the plant, so that the right-hand side has no division.
-    sg_over_l: f64,
-    inv_l: f64,
-}
-
-impl<'a, M: CartMotion + ?Sized> Exact<'a, M> {
-    fn new(motion: &'a M, plant: Pendulum, deviation: bool) -> Self {
-        let inv_l = 1.0 / plant.l();
-        Self {
+        let model = Exact {
             motion,
             plant,
             deviation,
-            sg_over_l: plant.sigma() * plant.g() * inv_l,
-            inv_l,
+            n,
+        };
+        let mut tracker = Tracker::new(&model, q0, qd0, grid);
+        let stats = integrate::<D, _>(&model, &mut tracker, motion.duration(), settings)?;
+        let (q, qd) = tracker.final_state();
+        let energy = plant.excitation_energy(&q[..n], &qd[..n]);
+        if !energy.is_finite() {
+            return Err(SimError::NonFinite { t: tracker.last_t });
         }
+        let links = tracker.links(&q, &qd);
+        let outcome = Outcome {
+            theta_final: q[0],
+            theta_dot_final: qd[0],
+            fictitious: if tracker.fell_at.is_some() {
+                None
+            } else {
+                FictitiousAngle::of_plant(plant, &q[..n], &qd[..n])
+            },
+            max_abs_theta: links.iter().map(|l| l.max_abs_theta).fold(0.0, f64::max),
+            fell_at: tracker.fell_at,
+            stats,
+            links,
+            excitation_energy: energy,
+            formulation,
+            theta_error_estimate_deg: None,
+        };
+        Ok((outcome, tracker.samples.take()))
     }
 
-    /// (T1.1) with the precomputed constants; `accel / l` is formed off the θ dependency chain.
-    #[inline]
-    fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
-        let (s, c) = sin_cos(theta);
-        self.sg_over_l * s - (accel * self.inv_l) * c
+    /// One linear run on the state of size `D = 2n`.
+    fn linear_run<const D: usize, M, P>(
+        &self,
+        motion: &M,
+        plant: &P,
+        grid: Option<&[f64]>,
+    ) -> Result<(LinearOutcome, Option<Samples>), SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized,
+    {
+        let n = D / 2;
+        let model = Linear { motion, plant, n };
+        let zeros = [0.0; MAX_COORDINATES];
+        let mut tracker = Tracker::new(&model, &zeros[..n], &zeros[..n], grid);
+        integrate::<D, _>(&model, &mut tracker, motion.duration(), &self.settings)?;
+        let (q, qd) = tracker.final_state();
+        let energy = plant.excitation_energy(&q[..n], &qd[..n]);
+        if !energy.is_finite() {
+            return Err(SimError::NonFinite { t: tracker.last_t });
+        }
+        let outcome = LinearOutcome {
+            theta_final: q[0],
+            theta_dot_final: qd[0],
+            fictitious: FictitiousAngle::of_plant(plant, &q[..n], &qd[..n]),
+            links: tracker.links(&q, &qd),
+            excitation_energy: energy,
+        };
+        Ok((outcome, tracker.samples.take()))
     }
 }
 
-impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
-    const FALLS: bool = true;
-    #[inline]
-    fn accel(&self, t: f64, u: f64, _du: f64) -> f64 {
-        let a = self.motion.acceleration(t);
-        if !self.deviation {
-            return self.angular_acceleration(u, a);
+/// Integrates `model` from the tracker's state to `tf` with the method of `s`, reporting every
+/// accepted step to the tracker.
+fn integrate<const D: usize, R: Model>(
+    model: &R,
+    tracker: &mut Tracker,
+    tf: f64,
+    s: &SimSettings,
+) -> Result<Stats, SimError> {
+    let n = D / 2;
+    let fail = |tracker: &Tracker, reason: String| SimError::Integration {
+        t: tracker.last_t,
+        reason,
+    };
+    if !(tf.is_finite() && tf > 0.0) {
+        return Err(SimError::InvalidSetting {
+            name: "tf",
+            value: tf,
+            reason: "the motion's duration must be positive and finite",
+        });
+    }
+    if s.method == Method::Dop853 {
+        let settings = dop853::Settings {
+            rtol: s.rtol,
+            atol: s.atol,
+            h_max: tf,
+            max_steps: s.max_steps,
+        };
+        let mut y0 = [0.0; D];
+        y0.copy_from_slice(&tracker.last_y[..D]);
+        let result = dop853::integrate(
+            |t, y: &[f64; D], dy: &mut [f64; D]| {
+                let (dq, dqd) = dy.split_at_mut(n);
+                dq.copy_from_slice(&y[n..]);
+                model.accel(t, &y[..n], &y[n..], dqd);
+            },
+            0.0,
+            tf,
+            y0,
+            &settings,
+            |t, y, dy| tracker.step(model, t, y, dy),
+        );
+        if tracker.non_finite {
+            return Err(SimError::NonFinite { t: tracker.last_t });
         }
-        // (T6.1): η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + a sin(θ_r + η/2)] + R(t),
-        // R = (σ g sin θ_r − a cos θ_r)/l − θ_r'', exact differences that vanish with η.
-        let [tr, _, tr2] = self.motion.reference_angle(t);
-        let (g, l, sg) = (self.plant.g(), self.plant.l(), self.plant.sigma());
-        let (sm, cm) = sin_cos(tr + 0.5 * u);
-        let diff = 2.0 * sin_cos(0.5 * u).0 / l * (sg * g * cm + a * sm);
-        diff + self.angular_acceleration(tr, a) - tr2
+        return result
+            .map(|c| Stats {
+                evaluations: c.evaluations,
+                accepted_steps: c.accepted,
+                rejected_steps: c.rejected,
+            })
+            .map_err(|e| fail(tracker, e.to_string()));
+    }
+    let mut y0 = DVector::zeros(D + 1);
+    y0.as_mut_slice()[..D].copy_from_slice(&tracker.last_y[..D]);
+    let upstream = Upstream {
+        model,
+        tracker: &mut *tracker,
+    };
+    let dop853 = s.method == Method::Dop853OdeSolvers;
+    let (fac1, fac2) = if dop853 { (0.333, 6.0) } else { (0.2, 10.0) };
+    macro_rules! go {
+        ($solver:ident) => {{
+            let mut solver = $solver::from_param(
+                upstream,
+                0.0,
+                tf,
+                tf,
+                y0,
+                s.rtol,
+                s.atol,
+                0.9,
+                0.0,
+                fac1,
+                fac2,
+                tf,
+                0.0,
+                s.max_steps,
+                1000,
+                ode_solvers::dop_shared::OutputType::Sparse,
+            );
+            solver.integrate().map(|st| Stats {
+                evaluations: st.num_eval,
+                accepted_steps: st.accepted_steps,
+                rejected_steps: st.rejected_steps,
+            })
+        }};
+    }
+    let result = if dop853 { go!(Dop853) } else { go!(Dopri5) };
+    if tracker.non_finite {
+        return Err(SimError::NonFinite { t: tracker.last_t });
+    }
+    result.map_err(|e| fail(tracker, e.to_string()))
+}
+
+/// The `ode_solvers` view of a model: state `[q, q', t]`.
+struct Upstream<'a, R> {
+    model: &'a R,
+    tracker: &'a mut Tracker,
+}
+
+impl<R: Model> System<f64, DVector<f64>> for Upstream<'_, R> {
+    fn system(&self, _x: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
+        let n = self.model.n();
+        let (y, dy) = (y.as_slice(), dy.as_mut_slice());
+        let t = y[2 * n];
+        let (dq, rest) = dy.split_at_mut(n);
+        dq.copy_from_slice(&y[n..2 * n]);
+        self.model.accel(t, &y[..n], &y[n..2 * n], &mut rest[..n]);
+        rest[n] = 1.0;
     }
 
-    #[inline]
-    fn angle(&self, t: f64, u: [f64; 3]) -> [f64; 3] {
-        if !self.deviation {
-            return u;
-        }
-        let r = self.motion.reference_angle(t);
-        [r[0] + u[0], r[1] + u[1], r[2] + u[2]]
+    fn solout(&mut self, _x: f64, y: &DVector<f64>, dy: &DVector<f64>) -> bool {
+        let n = self.model.n();
+        let (y, dy) = (y.as_slice(), dy.as_slice());
+        self.tracker
+            .step(self.model, y[2 * n], &y[..2 * n], &dy[..2 * n])
     }
 }
 
-/// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
-/// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
-/// so that the latency on the integrator's stage-to-stage dependency chain is a few
-/// multiply–adds; libm's `sin_cos` otherwise.
-#[inline(always)]
-fn sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() > 0.25 {
-        return x.sin_cos();
-    }
-    const S: [f64; 6] = [
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-    ];
-    const C: [f64; 7] = [
-        -1.0 / 2.0,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-    ];
-    let z = x * x;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * (S[4] + S[5] * z);
-    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
-    (x + (x * z) * ps, 1.0 + z * pc)
+/// A right-hand side in the state `[v, v']` (`v` = q, or η in the deviation form).
+trait Model {
+    /// Whether [`Plant::fallen`] ends the run (the exact model; the linear one has no such
+    /// limit).
+    const FALLS: bool;
+    /// Number of coordinates.
+    fn n(&self) -> usize;
+    /// `v''` at `(t, v, v')` into `out`.
+    fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]);
+    /// Whether `v` is a deviation from [`reference`](Model::reference).
+    fn deviation(&self) -> bool;
+    /// The reference `[q_r, q_r', q_r'']` per coordinate at `t` (deviation form only).
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]);
+    /// Whether the total state has fallen.
+    fn fallen(&self, q: &[f64]) -> bool;
 }
 
-/// The linear model in q: `q'' = σω²q − x0''`; the angle is `q/l`.
-struct Linear<'a, M: ?Sized> {
+/// The exact model, in q or in η = q − q_r.
+struct Exact<'a, M: ?Sized, P: ?Sized> {
     motion: &'a M,
-    plant: Pendulum,
+    plant: &'a P,
+    deviation: bool,
+    n: usize,
 }
 
-impl<M: CartMotion + ?Sized> Model for Linear<'_, M> {
+impl<M: CartMotion + ?Sized, P: Plant + ?Sized> Model for Exact<'_, M, P> {
+    const FALLS: bool = true;
+    #[inline(always)]
+    fn n(&self) -> usize {
+        self.n
+    }
+    #[inline(always)]
+    fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]) {
+        let u = self.motion.acceleration(t);
+        if !self.deviation {
+            self.plant.acceleration(v, vd, u, out);
+            return;
+        }
+        let mut r = [[0.0; 3]; MAX_COORDINATES];
+        let r = &mut r[..self.n];
+        self.motion.reference(t, r);
+        self.plant.deviation_acceleration(r, v, vd, u, out);
+    }
+    fn deviation(&self) -> bool {
+        self.deviation
+    }
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        self.motion.reference(t, out)
+    }
+    fn fallen(&self, q: &[f64]) -> bool {
+        self.plant.fallen(q)
+    }
+}
+
+/// The linear model (T1.2) / (T7.3) in q.
+struct Linear<'a, M: ?Sized, P: ?Sized> {
+    motion: &'a M,
+    plant: &'a P,
+    n: usize,
+}
+
+impl<M: CartMotion + ?Sized, P: Plant + ?Sized> Model for Linear<'_, M, P> {
     const FALLS: bool = false;
+    #[inline(always)]
+    fn n(&self) -> usize {
+        self.n
+    }
+    #[inline(always)]
+    fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]) {
+        self.plant
+            .linear_acceleration(v, vd, self.motion.acceleration(t), out);
+    }
+    fn deviation(&self) -> bool {
+        false
+    }
+    fn reference(&self, _t: f64, _out: &mut [[f64; 3]]) {}
+    fn fallen(&self, _q: &[f64]) -> bool {
+        false
+    }
+}
+
+/// Sampled series of one run: times and, per coordinate, q and q'.
+#[derive(Debug, Default)]
+struct Samples {
+    t: Vec<f64>,
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+}
+
+/// One accepted step as the tracker evaluates it: the interpolant of each integrated
+/// coordinate, and the reference in the deviation form.
+struct StepView<'a, R> {
+    model: &'a R,
+    n: usize,
+    q: [Quintic; MAX_COORDINATES],
+}
+
+impl<R: Model> StepView<'_, R> {
+    /// The total state `(q, q')` at `t` (the reference added at `t` in the deviation form).
     #[inline]
-    fn accel(&self, t: f64, u: f64, _du: f64) -> f64 {
-        self.plant.sigma() * self.plant.omega2() * u - self.motion.acceleration(t)
+    fn state(&self, t: f64, q: &mut [f64; MAX_COORDINATES], qd: &mut [f64; MAX_COORDINATES]) {
+        for i in 0..self.n {
+            q[i] = self.q[i].value(t);
+            qd[i] = self.q[i].rate(t);
+        }
+        if self.model.deviation() {
+            let mut r = [[0.0; 3]; MAX_COORDINATES];
+            self.model.reference(t, &mut r[..self.n]);
+            for i in 0..self.n {
+                q[i] += r[i][0];
+                qd[i] += r[i][1];
+            }
+        }
     }
 
-    fn angle(&self, _t: f64, u: [f64; 3]) -> [f64; 3] {
-        let l = self.plant.l();
-        [u[0] / l, u[1] / l, u[2] / l]
+    /// `(t, |q_i(t)|)` at the largest |q_i| on `[t0, t1]`, for every coordinate.
+    fn maxima(&self, t0: f64, t1: f64, out: &mut [(f64, f64); MAX_COORDINATES]) {
+        let n = self.n;
+        if !self.model.deviation() {
+            for i in 0..n {
+                out[i] = self.q[i].max_abs();
+            }
+            return;
+        }
+        // the total is not a quintic: sample it, then refine the best sample of each
+        // coordinate by golden-section search on its neighbouring intervals (one at an end of
+        // the step: the maximum may lie just inside)
+        const K: usize = 16;
+        let mut v = [[0.0; MAX_COORDINATES]; K + 1];
+        let mut r = [[0.0; 3]; MAX_COORDINATES];
+        let h = t1 - t0;
+        let at = |j: usize| {
+            if j == K {
+                t1
+            } else {
+                t0 + h * j as f64 / K as f64
+            }
+        };
+        for (j, row) in v.iter_mut().enumerate() {
+            let t = at(j);
+            self.model.reference(t, &mut r[..n]);
+            for i in 0..n {
+                row[i] = (r[i][0] + self.q[i].value(t)).abs();
+            }
+        }
+        for i in 0..n {
+            let mut best = 0;
+            for j in 1..=K {
+                if v[j][i] > v[best][i] {
+                    best = j;
+                }
+            }
+            out[i] = (at(best), v[best][i]);
+            if h <= 0.0 {
+                continue;
+            }
+            let f = |t: f64| {
+                let mut r = [[0.0; 3]; MAX_COORDINATES];
+                self.model.reference(t, &mut r[..n]);
+                (r[i][0] + self.q[i].value(t)).abs()
+            };
+            const G: f64 = 0.618_033_988_749_894_9;
+            let (mut a, mut b) = (at(best.saturating_sub(1)), at((best + 1).min(K)));
+            let (mut c, mut d) = (b - G * (b - a), a + G * (b - a));
+            let (mut fc, mut fd) = (f(c), f(d));
+            for _ in 0..40 {
+                if fc >= fd {
+                    b = d;
+                    d = c;
+                    fd = fc;
+                    c = b - G * (b - a);
+                    fc = f(c);
+                } else {
+                    a = c;
+                    c = d;
+                    fc = fd;
+                    d = a + G * (b - a);
+                    fd = f(d);
+                }
+                if b - a <= 1e-13 * t1.abs().max(h) {
+                    break;
+                }
+            }
+            for (t, fv) in [(c, fc), (d, fd)] {
+                if fv > out[i].1 {
+                    out[i] = (t, fv);
+                }
+            }
+        }
+    }
+
+    /// Whether the total state has fallen at `t`.
+    fn fallen_at(&self, t: f64) -> bool {
+        let (mut q, mut qd) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+        self.state(t, &mut q, &mut qd);
+        self.model.fallen(&q[..self.n])
+    }
+
+    /// The first instant in `[t0, t_hit]` at which the state has fallen, given that it has at
+    /// `t_hit`: the first of 24 samples that has, refined by bisection.
+    fn first_fall(&self, t0: f64, t_hit: f64) -> f64 {
+        const N: usize = 24;
+        let mut prev = t0;
+        let mut hit = t_hit;
+        for i in 1..=N {
+            let t = t0 + (t_hit - t0) * i as f64 / N as f64;
+            if self.fallen_at(t) {
+                hit = t;
+                break;
+            }
+            prev = t;
+        }
+        let (mut a, mut b) = (prev, hit);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if self.fallen_at(m) {
+                b = m;
+            } else {
+                a = m;
+            }
+        }
+        b
     }
 }
 
 /// The running figures of one integration.
 struct Tracker {
-    /// Last accepted `(t, [u, u', u''])`.
-    last: (f64, [f64; 3]),
-    /// Last angle `(θ, θ', θ'')` at `last.0`.
-    last_angle: [f64; 3],
-    max_abs: f64,
+    n: usize,
+    detect_fall: bool,
+    /// Last accepted time, integrated state `[v, v']` and its derivative `[v', v'']`.
+    last_t: f64,
+    last_y: [f64; MAX_STATE],
+    last_f: [f64; MAX_STATE],
+    max_abs: [f64; MAX_COORDINATES],
     fell_at: Option<f64>,
-    fall_state: [f64; 2],
+    fall_q: [f64; MAX_COORDINATES],
+    fall_qd: [f64; MAX_COORDINATES],
+    /// Total state at `last_t`.
+    end_q: [f64; MAX_COORDINATES],
+    end_qd: [f64; MAX_COORDINATES],
     non_finite: bool,
     grid: Option<Vec<f64>>,
     next_sample: usize,
-    samples: Option<Vec<(f64, f64, f64)>>,
-    detect_fall: bool,
+    samples: Option<Samples>,
 }
 
 impl Tracker {
-    fn outcome(&self, plant: &Pendulum, stats: Stats) -> Outcome {
-        let (theta, theta_dot) = match self.fell_at {
-            Some(_) => (self.fall_state[0], self.fall_state[1]),
-            None => (self.last_angle[0], self.last_angle[1]),
-        };
-        Outcome {
-            theta_final: theta,
-            theta_dot_final: theta_dot,
-            fictitious: self
-                .fell_at
-                .is_none()
-                .then(|| FictitiousAngle::from_state(plant, theta, theta_dot)),
-            max_abs_theta: self.max_abs,
-            fell_at: self.fell_at,
-            stats,
+    fn new<R: Model>(model: &R, q0: &[f64], qd0: &[f64], grid: Option<&[f64]>) -> Self {
+        let n = model.n();
+        let mut r = [[0.0; 3]; MAX_COORDINATES];
+        if model.deviation() {
+            model.reference(0.0, &mut r[..n]);
         }
-    }
-
-    fn linear_outcome(&self, plant: &Pendulum) -> LinearOutcome {
-        let [theta, theta_dot, _] = self.last_angle;
-        LinearOutcome {
-            theta_final: theta,
-            theta_dot_final: theta_dot,
-            fictitious: FictitiousAngle::from_state(plant, theta, theta_dot),
+        let mut y = [0.0; MAX_STATE];
+        for i in 0..n {
+            y[i] = q0[i] - r[i][0];
+            y[n + i] = qd0[i] - r[i][1];
         }
-    }
-}
-
-struct Run<R> {
-    model: R,
-    tracker: Tracker,
-}
-
-impl<R: Model> Run<R> {
-    fn new(model: R, initial: [f64; 2], grid: Option<Vec<f64>>) -> Self {
-        let u2 = model.accel(0.0, initial[0], initial[1]);
-        let angle = model.angle(0.0, [initial[0], initial[1], u2]);
-        let samples = grid.as_ref().map(|g| Vec::with_capacity(g.len()));
-        let mut tracker = Tracker {
-            last: (0.0, [initial[0], initial[1], u2]),
-            last_angle: angle,
-            max_abs: angle[0].abs(),
-            fell_at: None,
-            fall_state: [0.0; 2],
-            non_finite: false,
-            grid,
-            next_sample: 0,
-            samples,
+        let mut f = [0.0; MAX_STATE];
+        f[..n].copy_from_slice(&y[n..2 * n]);
+        let (v, rest) = y.split_at(n);
+        model.accel(0.0, v, &rest[..n], &mut f[n..2 * n]);
+        let mut end_q = [0.0; MAX_COORDINATES];
+        let mut end_qd = [0.0; MAX_COORDINATES];
+        end_q[..n].copy_from_slice(q0);
+        end_qd[..n].copy_from_slice(qd0);
+        let mut max_abs = [0.0; MAX_COORDINATES];
+        for i in 0..n {
+            max_abs[i] = q0[i].abs();
+        }
+        let mut tracker = Self {
+            n,
             detect_fall: R::FALLS,
+            last_t: 0.0,
+            last_y: y,
+            last_f: f,
+            max_abs,
+            fell_at: None,
+            fall_q: [0.0; MAX_COORDINATES],
+            fall_qd: [0.0; MAX_COORDINATES],
+            end_q,
+            end_qd,
+            non_finite: false,
+            grid: grid.map(<[f64]>::to_vec),
+            next_sample: 0,
+            samples: grid.map(|g| Samples {
+                t: Vec::with_capacity(g.len()),
+                q: vec![Vec::with_capacity(g.len()); n],
+                qd: vec![Vec::with_capacity(g.len()); n],
+            }),
         };
         if let (Some(g), Some(s)) = (&tracker.grid, &mut tracker.samples) {
             if g.first() == Some(&0.0) {
-                s.push((0.0, angle[0], angle[1]));
+                s.t.push(0.0);
+                for i in 0..n {
+                    s.q[i].push(q0[i]);
+                    s.qd[i].push(qd0[i]);
+                }
                 tracker.next_sample = 1;
             }
         }
-        Self { model, tracker }
+        tracker
     }
-}
 
-impl Tracker {
-    /// Called after every accepted step with `(t, [u, u'], u'')`: interpolate, track, sample;
-    /// `true` stops the run.
+    /// The total state at the end: at the fall, or at the last accepted step.
+    fn final_state(&self) -> ([f64; MAX_COORDINATES], [f64; MAX_COORDINATES]) {
+        match self.fell_at {
+            Some(_) => (self.fall_q, self.fall_qd),
+            None => (self.end_q, self.end_qd),
+        }
+    }
+
+    fn links(&self, q: &[f64], qd: &[f64]) -> Vec<LinkOutcome> {
+        (0..self.n)
+            .map(|i| LinkOutcome {
+                theta_final: q[i],
+                theta_dot_final: qd[i],
+                max_abs_theta: self.max_abs[i],
+            })
+            .collect()
+    }
+
+    /// Called after every accepted step with `(t, [v, v'], [v', v''])`: interpolate, track,
+    /// sample; `true` stops the run.
     #[inline]
-    fn step<R: Model>(&mut self, model: &R, t: f64, y: [f64; 2], ddu: f64) -> bool {
-        let tr = self;
-        if !(y[0].is_finite() && y[1].is_finite() && ddu.is_finite()) {
-            tr.non_finite = true;
+    fn step<R: Model>(&mut self, model: &R, t: f64, y: &[f64], f: &[f64]) -> bool {
+        let n = self.n;
+        if !(t.is_finite()
+            && y[..2 * n].iter().all(|v| v.is_finite())
+            && f[n..2 * n].iter().all(|v| v.is_finite()))
+        {
+            self.non_finite = true;
             return true;
         }
-        let angle = model.angle(t, [y[0], y[1], ddu]);
-        let (t0, _) = tr.last;
+        let t0 = self.last_t;
         let h = t - t0;
+        let mut stop = false;
         if h > 0.0 {
-            let q = Quintic::new(t0, h, tr.last_angle, angle);
-            let (_, m) = q.max_abs();
-            if let (Some(grid), Some(samples)) = (&tr.grid, &mut tr.samples) {
-                while tr.next_sample < grid.len() && grid[tr.next_sample] <= t {
-                    let ts = grid[tr.next_sample];
-                    if tr.detect_fall && m >= FALL_ANGLE {
-                        if let Some(tc) = q.first_crossing(FALL_ANGLE) {
-                            if ts > tc {
-                                break;
-                            }
-                        }
+            let mut q = [Quintic::ZERO; MAX_COORDINATES];
+            for (i, qi) in q.iter_mut().enumerate().take(n) {
+                *qi = Quintic::new(
+                    t0,
+                    h,
+                    [self.last_y[i], self.last_y[n + i], self.last_f[n + i]],
+                    [y[i], y[n + i], f[n + i]],
+                );
+            }
+            let view = StepView { model, n, q };
+            let mut maxima = [(0.0, 0.0); MAX_COORDINATES];
+            view.maxima(t0, t, &mut maxima);
+            // a fall: at some coordinate's largest excursion on the step, or at its end
+            let mut t_hit = None;
+            if self.detect_fall {
+                let mut candidates = [0.0; MAX_COORDINATES + 1];
+                for i in 0..n {
+                    candidates[i] = maxima[i].0;
+                }
+                candidates[n] = t;
+                for &tc in &candidates[..=n] {
+                    let earlier = match t_hit {
+                        Some(th) => tc < th,
+                        None => true,
+                    };
+                    if earlier && view.fallen_at(tc) {
+                        t_hit = Some(tc);
                     }
-                    samples.push((ts, q.value(ts), q.rate(ts)));
-                    tr.next_sample += 1;
                 }
             }
-            if tr.detect_fall && m >= FALL_ANGLE {
-                let tc = q.first_crossing(FALL_ANGLE).unwrap_or(t);
-                tr.fell_at = Some(tc);
-                tr.fall_state = [q.value(tc), q.rate(tc)];
-                tr.max_abs = tr.max_abs.max(FALL_ANGLE);
-                tr.last = (t, [y[0], y[1], ddu]);
-                tr.last_angle = angle;
-                return true;
+            let t_stop = t_hit.map(|th| view.first_fall(t0, th));
+            if let (Some(grid), Some(samples)) = (&self.grid, &mut self.samples) {
+                let (mut sq, mut sqd) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+                while self.next_sample < grid.len() && grid[self.next_sample] <= t {
+                    let ts = grid[self.next_sample];
+                    if t_stop.is_some_and(|tc| ts > tc) {
+                        break;
+                    }
+                    view.state(ts, &mut sq, &mut sqd);
+                    samples.t.push(ts);
+                    for i in 0..n {
+                        samples.q[i].push(sq[i]);
+                        samples.qd[i].push(sqd[i]);
+                    }
+                    self.next_sample += 1;
+                }
             }
-            tr.max_abs = tr.max_abs.max(m);
+            if let Some(tc) = t_stop {
+                let (mut fq, mut fqd) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+                view.state(tc, &mut fq, &mut fqd);
+                for i in 0..n {
+                    let before = if maxima[i].0 <= tc { maxima[i].1 } else { 0.0 };
+                    self.max_abs[i] = self.max_abs[i].max(before).max(fq[i].abs());
+                }
+                self.fell_at = Some(tc);
+                self.fall_q = fq;
+                self.fall_qd = fqd;
+                stop = true;
+            } else {
+                for i in 0..n {
+                    self.max_abs[i] = self.max_abs[i].max(maxima[i].1);
+                }
+            }
         }
-        tr.last = (t, [y[0], y[1], ddu]);
-        tr.last_angle = angle;
-        false
-    }
-}
-
-impl<R: Model> System<f64, State> for &mut Run<R> {
-    #[inline]
-    fn system(&self, _x: f64, y: &State, dy: &mut State) {
-        let t = y[2];
-        dy[0] = y[1];
-        dy[1] = self.model.accel(t, y[0], y[1]);
-        dy[2] = 1.0;
-    }
-
-    fn solout(&mut self, _x: f64, y: &State, dy: &State) -> bool {
-        self.tracker.step(&self.model, y[2], [y[0], y[1]], dy[1])
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::sin_cos;
-
-    #[test]
-    fn small_angle_sin_cos_matches_libm() {
-        for i in -1000..=1000 {
-            let x = 0.3 * i as f64 / 1000.0;
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            assert!((s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs(), "sin {x}");
-            assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "cos {x}");
+        self.last_t = t;
+        self.last_y[..2 * n].copy_from_slice(&y[..2 * n]);
+        self.last_f[..2 * n].copy_from_slice(&f[..2 * n]);
+        self.end_q[..n].copy_from_slice(&y[..n]);
+        self.end_qd[..n].copy_from_slice(&y[n..2 * n]);
+        if model.deviation() {
+            let mut r = [[0.0; 3]; MAX_COORDINATES];
+            model.reference(t, &mut r[..n]);
+            for i in 0..n {
+                self.end_q[i] += r[i][0];
+                self.end_qd[i] += r[i][1];
+            }
         }
+        stop
     }
 }

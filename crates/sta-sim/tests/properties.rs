@@ -2,11 +2,16 @@
 
 use ode_solvers::{Dop853, System, Vector1, Vector2};
 use proptest::prelude::*;
-use sta_core::{bases, CartMotion, CartState, LinearDesign, Move, Orientation, Pendulum};
+use sta_core::{bases, CartMotion, CartState, LinearDesign, Move, Orientation, Pendulum, Plant};
 use sta_sim::{Formulation, SimSettings, Simulator};
 
 /// A cart that never moves.
-struct Still(f64);
+struct Still(f64, Pendulum);
+impl Still {
+    fn new(tf: f64) -> Self {
+        Still(tf, Pendulum::new(1.0).unwrap())
+    }
+}
 impl CartMotion for Still {
     fn duration(&self) -> f64 {
         self.0
@@ -14,15 +19,22 @@ impl CartMotion for Still {
     fn cart(&self, _t: f64) -> CartState {
         CartState::default()
     }
-    fn reference_angle(&self, _t: f64) -> [f64; 3] {
-        [0.0; 3]
+    fn reference(&self, _t: f64, out: &mut [[f64; 3]]) {
+        out.iter_mut().for_each(|o| *o = [0.0; 3]);
     }
-    fn design_pendulum(&self) -> Pendulum {
-        Pendulum::new(1.0).unwrap()
+    fn plant(&self) -> &dyn Plant {
+        &self.1
     }
     fn label(&self) -> String {
         "still".into()
     }
+}
+
+/// The design's reference angle 1 at `t`.
+fn reference_angle(m: &impl CartMotion, t: f64) -> f64 {
+    let mut r = vec![[0.0; 3]; m.plant().coordinates()];
+    m.reference(t, &mut r);
+    r[0][0]
 }
 
 fn design(l: f64, d: f64, tf: f64, o: Orientation, ansatz: &str) -> (Pendulum, sta_core::Protocol) {
@@ -46,13 +58,15 @@ fn free_pendulum_conserves_energy() {
         .unwrap()
         .with_orientation(Orientation::Hanging);
     let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14)).unwrap();
-    let (_, _, trace) = sim.trace(&Still(20.0), &p, 401).unwrap();
+    let (_, _, trace) = sim.trace(&Still::new(20.0), &p, 401).unwrap();
     let energy = |th: f64, w: f64| 0.5 * p.l() * w * w - p.g() * th.cos();
     assert!(
         trace.theta.iter().all(|t| t.abs() < 1e-14),
         "from rest it stays at rest"
     );
-    let out = sim.simulate_from(&Still(20.0), &p, [2.0, 0.0]).unwrap();
+    let out = sim
+        .simulate_from(&Still::new(20.0), &p, &[2.0], &[0.0])
+        .unwrap();
     let e = energy(out.theta_final, out.theta_dot_final);
     let e_start = energy(2.0, 0.0);
     assert!(
@@ -86,7 +100,9 @@ fn inverted_free_pendulum_falls_at_the_closed_form_time() {
     });
     let t_fall = (l / p.g()).sqrt() * integral;
     let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14)).unwrap();
-    let out = sim.simulate_from(&Still(10.0), &p, [th0, 0.0]).unwrap();
+    let out = sim
+        .simulate_from(&Still::new(10.0), &p, &[th0], &[0.0])
+        .unwrap();
     let got = out.fell_at.expect("falls");
     assert!((got - t_fall).abs() < 1e-8 * t_fall, "{got} vs {t_fall}");
     assert!(out.fictitious.is_none());
@@ -99,7 +115,7 @@ fn trace_follows_the_linear_closed_form() {
     let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14)).unwrap();
     let (_, _, trace) = sim.trace(&protocol, &p, 121).unwrap();
     for (i, &t) in trace.t.iter().enumerate() {
-        let want = protocol.reference_angle(t)[0];
+        let want = reference_angle(&protocol, t);
         assert!(
             (trace.theta_linear[i] - want).abs() < 1e-9,
             "t = {t}: {} vs {want}",
@@ -183,7 +199,7 @@ proptest! {
         let (p, protocol) = design(l, d, tf, o, a);
         let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14)).unwrap();
         let lin = sim.simulate_linear(&protocol, &p).unwrap();
-        let scale = (0..100).map(|i| protocol.reference_angle(tf * i as f64 / 100.0)[0].abs()).fold(1e-3, f64::max);
+        let scale = (0..100).map(|i| reference_angle(&protocol, tf * i as f64 / 100.0).abs()).fold(1e-3, f64::max);
         let amp = if o == Orientation::Inverted { u.exp() } else { 1.0 };
         prop_assert!(lin.theta_final.abs() < 1e-9 * scale * amp, "θ = {}", lin.theta_final);
         prop_assert!(lin.theta_dot_final.abs() * tf < 1e-9 * scale * amp, "θ' = {}", lin.theta_dot_final);
