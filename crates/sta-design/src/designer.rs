@@ -37,8 +37,9 @@ pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {
 pub struct Designer {
     choice: DesignChoice,
     exact: bool,
-    /// `(flat degree, ansatz name)` → the coefficients for a unit target, and their report.
-    unit: Mutex<HashMap<(usize, String), Option<UnitSolution>>>,
+    /// `(flat degree, ansatz name)` → the parsed ansatz, and the coefficients for a unit
+    /// target with their report when the conditions fix them.
+    unit: Mutex<HashMap<(usize, String), (Arc<dyn Ansatz>, Option<UnitSolution>)>>,
 }
 
 impl std::fmt::Debug for Designer {
@@ -77,6 +78,22 @@ impl Designer {
             exact,
             unit: Mutex::new(HashMap::new()),
         })
+    }
+
+    /// The paper's design: the closed-form `poly7` of a single pendulum (the unique
+    /// polynomial design of any plant when its default is asked for, see [`Designer::default_design`]).
+    pub fn paper() -> Self {
+        Self::named("poly7").expect("poly7 is a valid name")
+    }
+
+    /// The plant's own unique polynomial design ([`PlantSpec::default_ansatz`]).
+    pub fn default_design() -> Self {
+        Self::new(DesignChoice::default()).expect("the default choice is valid")
+    }
+
+    /// The plain design in the ansatz (or exact design) `name`.
+    pub fn named(name: &str) -> Result<Self, DesignError> {
+        Self::new(DesignChoice::named(name))
     }
 
     /// The choice.
@@ -141,20 +158,31 @@ impl Designer {
         mv: Move,
         name: &str,
     ) -> Result<Protocol, DesignError> {
-        let ansatz: Arc<dyn Ansatz> = bases::from_name(name)?.into();
-        let degree = model.flat().degree();
-        let key = (degree, name.to_string());
-        let unit = {
-            let mut cache = self.unit.lock().unwrap_or_else(|e| e.into_inner());
-            cache
-                .entry(key)
-                .or_insert_with(|| unit_solution(&model, ansatz.clone()))
-                .clone()
+        let flat = model.flat();
+        let key = (flat.degree(), name.to_string());
+        let cached = self
+            .unit
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+            .cloned();
+        let (ansatz, unit) = match cached {
+            Some(c) => c,
+            None => {
+                // solved outside the lock, so that parallel sweeps do not wait on each other
+                let ansatz: Arc<dyn Ansatz> = bases::from_name(name)?.into();
+                let entry = (ansatz.clone(), unit_solution(&model, ansatz));
+                self.unit
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .entry(key)
+                    .or_insert(entry)
+                    .clone()
+            }
         };
         let Some((coefficients, report)) = unit else {
             return Ok(LinearDesign::shared(model, mv, ansatz).solve()?);
         };
-        let flat = model.flat();
         let k = mv.d() / (flat.accel[0] * mv.tf() * mv.tf());
         let mut report = report;
         for c in &mut report.conditions {

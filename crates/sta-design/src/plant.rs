@@ -35,6 +35,18 @@ pub struct PlantSpec {
     pub system: Orientation,
 }
 
+impl From<Pendulum> for PlantSpec {
+    /// The description of a single pendulum (its length, gravity and orientation).
+    fn from(p: Pendulum) -> Self {
+        Self {
+            l: vec![p.l()],
+            m: Vec::new(),
+            g: p.g(),
+            system: p.orientation(),
+        }
+    }
+}
+
 fn standard_gravity() -> f64 {
     STANDARD_GRAVITY
 }

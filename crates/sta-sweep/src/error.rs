@@ -29,6 +29,9 @@ pub enum SweepError {
     /// The model or move could not be built.
     #[error(transparent)]
     Core(#[from] sta_core::CoreError),
+    /// The plant description is invalid (a list of the wrong length, a non-positive value).
+    #[error("{0}")]
+    Plant(String),
     /// The simulator settings are invalid.
     #[error(transparent)]
     Sim(#[from] sta_sim::SimError),

@@ -7,12 +7,11 @@
 //! run is validated by the exact simulator of `sta-sim`, keeping only final figures.
 //!
 //! ```
-//! use sta_core::Pendulum;
 //! use sta_sim::{SimSettings, Simulator};
-//! use sta_sweep::{optimal_tf, AnsatzDesign, Case, TfSearch};
-//! let p = Pendulum::new(10.0)?;
+//! use sta_sweep::{optimal_tf, Case, Designer, PlantSpec, TfSearch};
+//! let p = PlantSpec::pendulum(10.0);
 //! let sim = Simulator::new(SimSettings::default())?;
-//! let best = optimal_tf(&AnsatzDesign::paper(), &Case::new(p, 2.0)?,
+//! let best = optimal_tf(&Designer::paper(), &Case::new(p, 2.0)?,
 //!                       &TfSearch::new(2.0, 12.0, 41, 1e-6)?, &sim)?;
 //! assert!(best.theta.unwrap() < 0.4); // better than the paper's tf = 6 s example
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -28,10 +27,11 @@ pub mod optimal;
 pub mod search;
 pub mod sweep;
 
-pub use design::{named, AnsatzDesign, Design, Named};
+pub use design::{named, Design, Named};
 pub use error::SweepError;
 pub use grid::Grid;
-pub use map::{map, Map, MapCell, MapSettings, Observer, Silent};
+pub use map::{map, map_scaled, Map, MapCell, MapSettings, Observer, Silent};
 pub use optimal::{optimal_tf, LocalMinimum, OptimalTf, TfSearch, DEFAULT_XTOL};
 pub use search::{scan_minimize, Minima, Minimum};
+pub use sta_design::{Designer, PlantSpec};
 pub use sweep::{evaluate, sweep_tf, Case, Status, SweepPoint};

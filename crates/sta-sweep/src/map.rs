@@ -1,9 +1,11 @@
 //! The least Θ over tf on a grid of (d, l): the paper's Fig. 5 (`docs/theory.md` §3, "The
-//! paper's figures"; Θ from (T3.2)), for any design. Cells run in parallel (rayon); an
+//! paper's figures"; Θ from (T3.2)), for any design; for a chain ([`map_scaled`]) the grid is
+//! over d and a common length scale of all links. Cells run in parallel (rayon); an
 //! [`Observer`] hears of each finished cell, so a caller can show progress without tying the
 //! library to a terminal.
 //!
-//! Per cell the duration is searched over ω tf ∈ [u_min, u_max] (tf = u √(l/g)) by
+//! Per cell the duration is searched over ω tf ∈ [u_min, u_max] (tf = u/ω, ω = √(g/l) for a
+//! pendulum, the slowest mode's for a chain) by
 //! [`optimal_tf`](crate::optimal_tf)'s scan-and-refine. What is shared across cells: the
 //! design (its ansatz), the simulator and the scan grid in ω tf.
 
@@ -11,7 +13,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
-use sta_core::{Orientation, Pendulum, STANDARD_GRAVITY};
+use sta_core::{Orientation, STANDARD_GRAVITY};
+use sta_design::PlantSpec;
 use sta_sim::Simulator;
 
 use crate::design::Design;
@@ -51,9 +54,9 @@ pub struct MapSettings {
     pub scan_points: usize,
     /// Tolerance of each refinement in tf, s.
     pub xtol: f64,
-    /// Gravity, m/s².
+    /// Gravity, m/s² (of the plant, as run).
     pub g: f64,
-    /// Orientation of the pendulum.
+    /// Orientation of the plant (as run).
     pub orientation: Orientation,
 }
 
@@ -76,7 +79,7 @@ impl Default for MapSettings {
 pub struct MapCell {
     /// Displacement, m.
     pub d: f64,
-    /// Rod length, m.
+    /// Rod length, m (for a chain: the common length scale of [`map_scaled`]).
     pub l: f64,
     /// Optimal duration, s; `None` when no duration of the range gives a defined Θ.
     pub tf_opt: Option<f64>,
@@ -93,7 +96,7 @@ pub struct MapCell {
 pub struct Map {
     /// Displacements, m.
     pub d: Vec<f64>,
-    /// Rod lengths, m.
+    /// Rod lengths, m (for a chain: the length scales).
     pub l: Vec<f64>,
     /// The cells.
     pub cells: Vec<MapCell>,
@@ -110,13 +113,14 @@ impl Map {
     }
 }
 
-/// The least Θ over tf and the tf that reaches it, for every `(d, l)` of the grids.
+/// The least Θ over tf and the tf that reaches it, for every `(d, l)` of the grids: a single
+/// pendulum of length `l` under `settings.g`, `settings.orientation`.
 ///
 /// ```
 /// use sta_sim::{SimSettings, Simulator};
-/// use sta_sweep::{map, AnsatzDesign, Grid, MapSettings, Silent};
+/// use sta_sweep::{map, Designer, Grid, MapSettings, Silent};
 /// let sim = Simulator::new(SimSettings::default())?;
-/// let m = map(&AnsatzDesign::paper(), &Grid::parse("d", "2:4:2")?, &Grid::parse("l", "10")?,
+/// let m = map(&Designer::paper(), &Grid::parse("d", "2:4:2")?, &Grid::parse("l", "10")?,
 ///             &MapSettings::default(), &sim, &Silent)?;
 /// assert_eq!(m.cells.len(), 2);
 /// assert!(m.cell(0, 0).theta.unwrap() < m.cell(1, 0).theta.unwrap()); // larger d, larger Θ
@@ -130,6 +134,37 @@ pub fn map(
     sim: &Simulator,
     observer: &dyn Observer,
 ) -> Result<Map, SweepError> {
+    let base = PlantSpec::pendulum(1.0)
+        .with_gravity(settings.g)
+        .with_system(settings.orientation);
+    map_scaled(design, &base, d, l, settings, sim, observer)
+}
+
+/// The least Θ over tf and the tf that reaches it for every `(d, k)` of the grids, the plant
+/// being `base` with every length multiplied by `k` ([`PlantSpec::scaled`]); gravity and
+/// orientation are the base plant's (and are reported in the map's settings).
+///
+/// ```
+/// use sta_sim::{SimSettings, Simulator};
+/// use sta_sweep::{map_scaled, Designer, Grid, MapSettings, PlantSpec, Silent};
+/// let sim = Simulator::new(SimSettings::default())?;
+/// let crane = PlantSpec::chain(vec![1.0, 1.0], vec![]).hanging();
+/// let m = map_scaled(&Designer::default_design(), &crane, &Grid::parse("d", "2")?,
+///                    &Grid::parse("l-scale", "1:2:2")?, &MapSettings::default(), &sim, &Silent)?;
+/// assert_eq!(m.cells.len(), 2);
+/// assert!(m.cells.iter().all(|c| c.theta.is_some()));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn map_scaled(
+    design: &dyn Design,
+    base: &PlantSpec,
+    d: &Grid,
+    scale: &Grid,
+    settings: &MapSettings,
+    sim: &Simulator,
+    observer: &dyn Observer,
+) -> Result<Map, SweepError> {
+    let l = scale;
     // validate everything shared before any work
     let u = Grid::new(
         "omega_tf",
@@ -151,14 +186,27 @@ pub fn map(
             reason: "the scan needs at least 2 points",
         });
     }
-    let base = Pendulum::new(1.0)?
-        .with_gravity(settings.g)?
-        .with_orientation(settings.orientation);
     let (ds, ls) = (d.values(), l.values());
-    let pendulums = ls
+    let plants = ls
         .iter()
-        .map(|&l| base.with_length(l))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|&k| {
+            let spec = base.scaled(k);
+            let omega = spec
+                .build()
+                .map_err(|e| SweepError::Plant(e.to_string()))?
+                .flat()
+                .modes
+                .first()
+                .map(|m| m.omega())
+                .ok_or_else(|| SweepError::Plant("the plant has no mode".into()))?;
+            Ok((spec, omega))
+        })
+        .collect::<Result<Vec<_>, SweepError>>()?;
+    let settings = MapSettings {
+        g: base.g,
+        orientation: base.system,
+        ..*settings
+    };
     let total = ds.len() * ls.len();
     let done = AtomicUsize::new(0);
     let evaluations = AtomicUsize::new(0);
@@ -166,10 +214,10 @@ pub fn map(
         .into_par_iter()
         .map(|k| {
             let (i_d, i_l) = (k / ls.len(), k % ls.len());
-            let p = pendulums[i_l];
-            let omega = p.omega();
+            let (p, omega) = &plants[i_l];
+            let omega = *omega;
             let cell = match (
-                Case::new(p, ds[i_d]),
+                Case::new(p.clone(), ds[i_d]),
                 TfSearch::new(
                     u.start() / omega,
                     u.end() / omega,
@@ -213,7 +261,7 @@ pub fn map(
         d: ds,
         l: ls,
         cells,
-        settings: *settings,
+        settings,
         evaluations: evaluations.into_inner(),
     })
 }

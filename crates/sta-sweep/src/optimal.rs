@@ -106,11 +106,11 @@ fn theta_of_ratio(r: f64) -> Option<f64> {
 /// ```
 /// use sta_core::Pendulum;
 /// use sta_sim::{SimSettings, Simulator};
-/// use sta_sweep::{optimal_tf, AnsatzDesign, Case, TfSearch};
+/// use sta_sweep::{optimal_tf, Case, Designer, TfSearch};
 /// let p = Pendulum::new(16.0)?;
 /// let case = Case::new(p, 4.0)?;
 /// let sim = Simulator::new(SimSettings::default())?;
-/// let best = optimal_tf(&AnsatzDesign::paper(), &case, &TfSearch::omega_range(p.omega(), 1.0, 25.0)?, &sim)?;
+/// let best = optimal_tf(&Designer::paper(), &case, &TfSearch::omega_range(p.omega(), 1.0, 25.0)?, &sim)?;
 /// let u = best.tf_opt.unwrap() * p.omega();
 /// assert!(u > 6.0 && u < 11.0, "ω tf = {u}");
 /// # Ok::<(), Box<dyn std::error::Error>>(())

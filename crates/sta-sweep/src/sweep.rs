@@ -1,9 +1,12 @@
 //! Θ against tf: one design evaluated at many durations, each validated by the exact simulator
 //! (`docs/theory.md` (T3.1)–(T3.2) for Θ, §6 for the simulator). Only final figures are kept.
 
+use std::sync::Arc;
+
 use rayon::prelude::*;
 use serde::Serialize;
-use sta_core::{Move, Pendulum};
+use sta_core::{Move, Plant};
+use sta_design::PlantSpec;
 use sta_sim::{Outcome, Simulator};
 
 use crate::design::Design;
@@ -11,19 +14,30 @@ use crate::error::SweepError;
 
 /// The fixed part of a sweep: the model the motion is designed on, the plant it runs on
 /// (the same by default) and the displacement.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Clone)]
 pub struct Case {
     /// The design model.
-    pub model: Pendulum,
+    pub model: PlantSpec,
     /// The plant simulated (differs from `model` to study a mismatch).
-    pub plant: Pendulum,
+    pub plant: Arc<dyn Plant>,
     /// Displacement d, m.
     pub d: f64,
 }
 
+impl std::fmt::Debug for Case {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Case")
+            .field("model", &self.model)
+            .field("plant", &self.plant.describe())
+            .field("d", &self.d)
+            .finish()
+    }
+}
+
 impl Case {
-    /// A move of `d` metres designed on and run on `pendulum`.
-    pub fn new(pendulum: Pendulum, d: f64) -> Result<Self, SweepError> {
+    /// A move of `d` metres designed on and run on `model` (a [`PlantSpec`], or a
+    /// `Pendulum`).
+    pub fn new(model: impl Into<PlantSpec>, d: f64) -> Result<Self, SweepError> {
         if !d.is_finite() {
             return Err(SweepError::InvalidValue {
                 name: "d",
@@ -31,15 +45,24 @@ impl Case {
                 reason: "must be a finite number",
             });
         }
-        Ok(Self {
-            model: pendulum,
-            plant: pendulum,
-            d,
-        })
+        let model = model.into();
+        let plant = model
+            .build()
+            .map_err(|e| SweepError::Plant(e.to_string()))?;
+        Ok(Self { model, plant, d })
     }
 
-    /// The same case run on another plant.
-    pub fn with_plant(self, plant: Pendulum) -> Self {
+    /// The same case run on another plant (described, or a `Pendulum`).
+    pub fn with_plant(self, plant: impl Into<PlantSpec>) -> Result<Self, SweepError> {
+        let plant = plant
+            .into()
+            .build()
+            .map_err(|e| SweepError::Plant(e.to_string()))?;
+        Ok(Self { plant, ..self })
+    }
+
+    /// The same case run on any plant, such as one a user implemented.
+    pub fn with_plant_model(self, plant: Arc<dyn Plant>) -> Self {
         Self { plant, ..self }
     }
 }
@@ -135,11 +158,11 @@ pub fn evaluate(design: &dyn Design, case: &Case, tf: f64, sim: &Simulator) -> S
         Ok(m) => m,
         Err(e) => return SweepPoint::failed(tf, e.to_string()),
     };
-    let motion = match design.motion(case.model, mv) {
+    let motion = match design.motion(&case.model, mv) {
         Ok(m) => m,
         Err(e) => return SweepPoint::failed(tf, e),
     };
-    match sim.simulate(&*motion, &case.plant) {
+    match sim.simulate(&*motion, &*case.plant) {
         Ok(o) => SweepPoint::from_outcome(tf, &o),
         Err(e) => SweepPoint::failed(tf, e.to_string()),
     }
@@ -169,14 +192,17 @@ pub(crate) fn check_durations(tfs: &[f64]) -> Result<(), SweepError> {
 /// spread over rayon's pool.
 ///
 /// ```
-/// use sta_core::Pendulum;
 /// use sta_sim::{SimSettings, Simulator};
-/// use sta_sweep::{sweep_tf, AnsatzDesign, Case};
-/// let case = Case::new(Pendulum::new(10.0)?, 2.0)?;
+/// use sta_sweep::{sweep_tf, Case, Designer, PlantSpec};
+/// let case = Case::new(PlantSpec::pendulum(10.0), 2.0)?;
 /// let sim = Simulator::new(SimSettings::default())?;
-/// let pts = sweep_tf(&AnsatzDesign::paper(), &case, &[0.5, 6.0], &sim)?;
+/// let pts = sweep_tf(&Designer::paper(), &case, &[0.5, 6.0], &sim)?;
 /// assert!(pts[0].fell());                                  // far too fast
 /// assert!((pts[1].fictitious_angle_deg.unwrap() - 0.3811).abs() < 1e-3); // the paper's Fig. 3
+/// // a crane's hook and load, hanging, in its own unique design
+/// let crane = Case::new(PlantSpec::chain(vec![1.0, 1.0], vec![]).hanging(), 2.0)?;
+/// let pts = sweep_tf(&Designer::default_design(), &crane, &[3.0], &sim)?;
+/// assert!(pts[0].fictitious_angle_deg.unwrap() < 1.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn sweep_tf(

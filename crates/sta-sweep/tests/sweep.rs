@@ -5,7 +5,7 @@
 use sta_core::{bases::Polynomial, LinearDesign, Move, Pendulum};
 use sta_sim::{SimSettings, Simulator};
 use sta_sweep::{
-    map, optimal_tf, sweep_tf, AnsatzDesign, Case, Grid, MapSettings, Silent, SweepError, TfSearch,
+    map, optimal_tf, sweep_tf, Case, Designer, Grid, MapSettings, Silent, SweepError, TfSearch,
 };
 
 fn sim() -> Simulator {
@@ -17,7 +17,7 @@ fn map_cells_agree_with_single_simulate_runs() {
     let d = Grid::parse("d", "2:6:3").unwrap();
     let l = Grid::parse("l", "4:8:2").unwrap();
     let m = map(
-        &AnsatzDesign::paper(),
+        &Designer::paper(),
         &d,
         &l,
         &MapSettings::default(),
@@ -69,7 +69,7 @@ fn map_cells_agree_with_single_simulate_runs() {
 fn map_obeys_the_scaling_law_and_marks_cells_without_valid_tf() {
     // (d, l) → (2d, 2l) leaves Θ_min unchanged and ω tf_opt too
     let m = map(
-        &AnsatzDesign::paper(),
+        &Designer::paper(),
         &Grid::parse("d", "1.5:3:2").unwrap(),
         &Grid::parse("l", "3:6:2").unwrap(),
         &MapSettings::default(),
@@ -85,7 +85,7 @@ fn map_obeys_the_scaling_law_and_marks_cells_without_valid_tf() {
     assert!((ua - ub).abs() < 1e-3, "ω tf {ua} vs {ub}");
     // d = 6 m on l = 1 m: the pendulum falls at every duration; the cell is kept and marked
     let bad = map(
-        &AnsatzDesign::paper(),
+        &Designer::paper(),
         &Grid::parse("d", "6").unwrap(),
         &Grid::parse("l", "1").unwrap(),
         &MapSettings::default(),
@@ -105,8 +105,8 @@ fn optimal_tf_finds_the_global_of_several_local_minima() {
     // A design whose model length is wrong by 5 % sin(tf/1 s): the mismatch (amplified by
     // e^{ω tf}) nearly vanishes near tf = kπ s, so Θ(tf) has a local minimum near 2π and 3π,
     // of different depths; the scan's coarse grid (0.25 s) must not settle for the wrong one.
-    let design = sta_sweep::named("wobbly", |p: Pendulum, mv: Move| {
-        let model = p.with_length(p.l() * (1.0 + 0.05 * mv.tf().sin()))?;
+    let design = sta_sweep::named("wobbly", |p: &sta_sweep::PlantSpec, mv: Move| {
+        let model = Pendulum::new(p.l[0] * (1.0 + 0.05 * mv.tf().sin()))?;
         LinearDesign::new(model, mv, Polynomial::paper())
             .solve()
             .map(|x| Box::new(x) as Box<dyn sta_core::CartMotion>)
@@ -147,7 +147,7 @@ fn optimal_tf_finds_the_global_of_several_local_minima() {
 fn sweeps_report_falls_without_nan() {
     let case = Case::new(Pendulum::new(2.0).unwrap(), 3.0).unwrap();
     let tfs = Grid::new("tf", 0.3, 8.0, 12).unwrap().values();
-    let pts = sweep_tf(&AnsatzDesign::paper(), &case, &tfs, &sim()).unwrap();
+    let pts = sweep_tf(&Designer::paper(), &case, &tfs, &sim()).unwrap();
     assert!(pts[0].fell() && pts[0].fictitious_angle_deg.is_none());
     assert!(pts.iter().any(|p| p.fictitious_angle_deg.is_some()));
     for p in &pts {
@@ -168,11 +168,11 @@ fn bad_ranges_are_rejected_with_clear_errors() {
     assert!(TfSearch::new(1.0, 2.0, 5, f64::NAN).is_err());
     assert!(Case::new(Pendulum::new(1.0).unwrap(), f64::NAN).is_err());
     let case = Case::new(Pendulum::new(1.0).unwrap(), 1.0).unwrap();
-    assert!(sweep_tf(&AnsatzDesign::paper(), &case, &[], &sim()).is_err());
-    assert!(sweep_tf(&AnsatzDesign::paper(), &case, &[1.0, -2.0], &sim()).is_err());
+    assert!(sweep_tf(&Designer::paper(), &case, &[], &sim()).is_err());
+    assert!(sweep_tf(&Designer::paper(), &case, &[1.0, -2.0], &sim()).is_err());
     // a non-positive length in a map is an error, not a panic
     let r = map(
-        &AnsatzDesign::paper(),
+        &Designer::paper(),
         &Grid::parse("d", "1").unwrap(),
         &Grid::parse("l", "-2:2:3").unwrap(),
         &MapSettings::default(),
@@ -185,7 +185,7 @@ fn bad_ranges_are_rejected_with_clear_errors() {
         ..Default::default()
     };
     let r = map(
-        &AnsatzDesign::paper(),
+        &Designer::paper(),
         &Grid::parse("d", "1").unwrap(),
         &Grid::parse("l", "2").unwrap(),
         &s,
@@ -193,4 +193,49 @@ fn bad_ranges_are_rejected_with_clear_errors() {
         &Silent,
     );
     assert!(r.is_err());
+}
+
+#[test]
+fn chains_sweep_and_map_over_a_common_length_scale() {
+    // a crane's hook and load, hanging, in its unique design poly:11: Θ obeys the scaling
+    // law (d, l_i, tf) → (k d, k l_i, √k tf), so a map over (d, k) has equal cells on the
+    // diagonal d ∝ k
+    let crane = sta_sweep::PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 1.0]).hanging();
+    let design = Designer::default_design();
+    let a = sweep_tf(
+        &design,
+        &Case::new(crane.clone(), 2.0).unwrap(),
+        &[3.0],
+        &sim(),
+    )
+    .unwrap();
+    let b = sweep_tf(
+        &design,
+        &Case::new(crane.scaled(4.0), 8.0).unwrap(),
+        &[6.0],
+        &sim(),
+    )
+    .unwrap();
+    let (ta, tb) = (
+        a[0].fictitious_angle_deg.unwrap(),
+        b[0].fictitious_angle_deg.unwrap(),
+    );
+    assert!((ta - tb).abs() < 1e-6 * ta, "{ta} vs {tb}");
+    let m = sta_sweep::map_scaled(
+        &design,
+        &crane,
+        &Grid::parse("d", "1:2:2").unwrap(),
+        &Grid::parse("l-scale", "1:2:2").unwrap(),
+        &MapSettings::default(),
+        &sim(),
+        &Silent,
+    )
+    .unwrap();
+    let (c, e) = (m.cell(0, 0), m.cell(1, 1));
+    let (tc, te) = (c.theta.unwrap(), e.theta.unwrap());
+    // a minimum near Θ = 0 is as exact as the simulator's tolerance
+    assert!((tc - te).abs() < 1e-4 * tc + 1e-9, "{tc} vs {te}");
+    assert_eq!(m.settings.orientation, sta_core::Orientation::Hanging);
+    // a mismatched plan: lists of different lengths are rejected
+    assert!(Case::new(sta_sweep::PlantSpec::chain(vec![1.0, 1.0], vec![1.0]), 1.0).is_err());
 }
