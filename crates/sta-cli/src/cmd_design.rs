@@ -21,6 +21,10 @@ pub struct DesignArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
+    /// Also write the design to this file (JSON) for `simulate --load` and `export --load`;
+    /// `-` writes it to standard output instead of the report.
+    #[arg(long, value_name = "FILE")]
+    save: Option<std::path::PathBuf>,
 }
 
 /// The `params` object common to `design` and `simulate`.
@@ -79,6 +83,12 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     let pendulum = args.model.pendulum()?;
     let mv = args.mv.movement()?;
     let designed = args.choice.design(pendulum, mv)?;
+    if let Some(path) = &args.save {
+        crate::source::save(path, &args.model, &args.mv, &args.choice, &designed)?;
+        if crate::sink::is_stdout(path) {
+            return Ok(());
+        }
+    }
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
     match args.format {
         Format::Json => {

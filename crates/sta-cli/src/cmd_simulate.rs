@@ -8,24 +8,21 @@ use serde_json::{json, Value};
 use sta_core::{CartFigures, CartMotion};
 use sta_sim::{FictitiousAngle, LinearOutcome, Outcome};
 
-use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
+use crate::args::{Format, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows, params};
-use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{finite_or_null, num, print_json, print_table};
+use crate::source::DesignSource;
 
 /// Arguments of `sta simulate`.
 #[derive(Debug, Clone, Args)]
 pub struct SimulateArgs {
     #[command(flatten)]
-    model: ModelArgs,
-    #[command(flatten)]
-    mv: MoveArgs,
-    #[command(flatten)]
-    choice: DesignChoice,
+    source: DesignSource,
     #[command(flatten)]
     sim: SimArgs,
-    /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear).
+    /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear);
+    /// `-` writes it to standard output instead of the report.
     #[arg(long)]
     trace: Option<PathBuf>,
     /// Number of evenly spaced samples in the trace.
@@ -68,21 +65,26 @@ pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
 
 /// Runs `sta simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let pendulum = args.model.pendulum()?;
-    let mv = args.mv.movement()?;
-    let plant = args.sim.plant(&pendulum)?;
     let sim = args.sim.simulator()?;
     if args.trace.is_some() && args.trace_points < 2 {
         return Err(CliError::Usage(
             "invalid trace-points: need at least 2".into(),
         ));
     }
-    let designed = args.choice.design(pendulum, mv)?;
+    let (src, designed) = args.source.design()?;
+    let pendulum = src.pendulum()?;
+    let plant = args.sim.plant(&pendulum)?;
     let motion = designed.motion();
     let (outcome, linear) = match &args.trace {
         Some(path) => {
             let (o, l, trace) = sim.trace(motion, &plant, args.trace_points)?;
             write_trace(path, motion, &trace)?;
+            if crate::sink::is_stdout(path) {
+                return match o.fell_at {
+                    Some(t) => Err(CliError::Fell(t)),
+                    None => Ok(()),
+                };
+            }
             (o, l)
         }
         None => (
@@ -91,12 +93,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         ),
     };
     let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
-    let sensitivity = if args.sensitivity || args.choice.robust {
+    let sensitivity = if args.sensitivity || src.choice.robust {
         length_sensitivity(&sim, motion, &plant)?
     } else {
         Vec::new()
     };
-    let mut p = params(&args.model, &args.mv, &args.choice, &pendulum);
+    let mut p = params(&src.model, &src.mv, &src.choice, &pendulum);
     if let Some(o) = p.as_object_mut() {
         o.insert("plant_l".into(), json!(plant.l()));
         o.insert("plant_g".into(), json!(plant.g()));
@@ -297,7 +299,7 @@ fn write_trace(
     trace: &sta_sim::Trace,
 ) -> Result<(), CliError> {
     let io = |e: csv::Error| CliError::Usage(format!("cannot write {}: {e}", path.display()));
-    let mut w = csv::Writer::from_path(path).map_err(io)?;
+    let mut w = csv::Writer::from_writer(crate::sink::open(path)?);
     w.write_record(["t", "x0", "v", "a", "theta", "theta_dot", "theta_linear"])
         .map_err(io)?;
     for i in 0..trace.t.len() {

@@ -23,6 +23,20 @@ pub enum CliError {
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
     #[error("the pendulum fell at t = {0:.6} s (|theta| reached 90 deg): the fictitious angle is undefined")]
     Fell(f64),
+    /// A design file that cannot be read, is not valid, or no longer reproduces its design
+    /// (exit 2).
+    #[error(transparent)]
+    DesignFile(#[from] crate::source::DesignFileError),
+    /// The least-time search failed: bad settings (exit 2) or no feasible duration (exit 4).
+    #[error(transparent)]
+    MinTime(#[from] sta_sweep::MinTimeError),
+    /// A figure or animation could not be drawn or written (exit 4; 2 for data that cannot be
+    /// drawn).
+    #[error(transparent)]
+    Plot(#[from] sta_plot::PlotError),
+    /// A computation gave a non-finite or otherwise unusable result (exit 4).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -54,6 +68,9 @@ impl CliError {
                 | sta_exact::ExactError::InvalidName { .. }
                 | sta_exact::ExactError::NotEnoughFreedom { .. },
             ) => 2,
+            CliError::DesignFile(_) => 2,
+            CliError::MinTime(sta_sweep::MinTimeError::InvalidSetting { .. }) => 2,
+            CliError::Plot(sta_plot::PlotError::Invalid(_)) => 2,
             CliError::Fell(_) => 3,
             _ => 4,
         }

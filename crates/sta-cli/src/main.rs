@@ -2,15 +2,22 @@
 //! line. A thin layer over the library crates: parse, call, print.
 
 mod args;
+mod cmd_animate;
+mod cmd_completions;
 mod cmd_design;
+mod cmd_export;
 mod cmd_figures;
 mod cmd_map;
+mod cmd_min_time;
 mod cmd_optimal_tf;
+mod cmd_plot;
 mod cmd_simulate;
 mod cmd_sweep;
 mod design;
 mod error;
 mod output;
+mod sink;
+mod source;
 
 use clap::{Parser, Subcommand};
 
@@ -43,6 +50,18 @@ enum Command {
     Map(cmd_map::MapArgs),
     /// Write the paper's Figs. 2-5 (PNG and SVG).
     Figures(cmd_figures::FiguresArgs),
+    /// Sample a design for a drive: t, x, v, a, jerk and the designed angle (CSV or JSON).
+    Export(cmd_export::ExportArgs),
+    /// The shortest move under limits: the least tf for which a design meets every limit.
+    MinTime(cmd_min_time::MinTimeArgs),
+    /// Animate a move: the cart and the pendulum, with time and Θ (GIF, or SVG frames).
+    Animate(cmd_animate::AnimateArgs),
+    /// Plot a move: θ(t) exact against linear, and the cart's x, v, a and jerk (PNG or SVG).
+    Plot(cmd_plot::PlotArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(cmd_completions::CompletionsArgs),
+    /// Print the man page (roff) of sta and its commands.
+    Man(cmd_completions::ManArgs),
 }
 
 fn run(cli: &Cli) -> Result<(), CliError> {
@@ -53,6 +72,12 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::OptimalTf(a) => cmd_optimal_tf::run(a),
         Command::Map(a) => cmd_map::run(a),
         Command::Figures(a) => cmd_figures::run(a),
+        Command::Export(a) => cmd_export::run(a),
+        Command::MinTime(a) => cmd_min_time::run(a),
+        Command::Animate(a) => cmd_animate::run(a),
+        Command::Plot(a) => cmd_plot::run(a),
+        Command::Completions(a) => cmd_completions::run(a),
+        Command::Man(a) => cmd_completions::man(a),
     }
 }
 

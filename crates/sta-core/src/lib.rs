@@ -36,6 +36,7 @@ pub mod pendulum;
 pub mod protocol;
 pub mod quadrature;
 pub mod robust;
+pub mod sampling;
 
 pub use ansatz::Ansatz;
 pub use builder::{LinearSystem, Reduction};
@@ -49,3 +50,4 @@ pub use objective::{AccelerationEnergy, Objective};
 pub use pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
 pub use robust::robustness_conditions;
+pub use sampling::{SampledMove, TimeGrid};

@@ -24,6 +24,7 @@ pub mod design;
 pub mod error;
 pub mod grid;
 pub mod map;
+pub mod min_time;
 pub mod optimal;
 pub mod search;
 pub mod sweep;
@@ -32,6 +33,10 @@ pub use design::{named, AnsatzDesign, Design, Named};
 pub use error::SweepError;
 pub use grid::Grid;
 pub use map::{map, Map, MapCell, MapSettings, Observer, Silent};
+pub use min_time::{
+    kinematic_lower_bound, min_time, Attempt, MinTime, MinTimeError, MinTimeSearch, Verdict,
+    DEFAULT_MIN_TIME_XTOL,
+};
 pub use optimal::{optimal_tf, LocalMinimum, OptimalTf, TfSearch, DEFAULT_XTOL};
 pub use search::{scan_minimize, Minima, Minimum};
 pub use sweep::{evaluate, sweep_tf, Case, Status, SweepPoint};
