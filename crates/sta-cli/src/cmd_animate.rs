@@ -1,10 +1,181 @@
-//! stub
-use crate::error::CliError;
+//! `sta animate`: the move drawn frame by frame — the cart on its rail and the pendulum as the
+//! exact model (`docs/theory.md` (T1.1)) swings it, with the time, the angle θ and the
+//! excitation Θ of the current state ((T3.2) evaluated at t, which is the final Θ at tf) — as an
+//! animated GIF or an SVG strip of frames. The drawing is `sta_plot::Scene`, which takes any
+//! sampled trajectory; this command fills it from a design simulated on its plant.
+
+use std::path::{Path, PathBuf};
+
 use clap::Args;
-/// Arguments.
+use sta_plot::{AnimationSettings, Scene};
+use sta_sim::FictitiousAngle;
+
+use crate::args::SimArgs;
+use crate::error::CliError;
+use crate::sink;
+use crate::source::DesignSource;
+
+/// Arguments of `sta animate`.
 #[derive(Debug, Clone, Args)]
-pub struct AnimateArgs {}
-/// Runs.
-pub fn run(_a: &AnimateArgs) -> Result<(), CliError> {
-    Ok(())
+pub struct AnimateArgs {
+    #[command(flatten)]
+    source: DesignSource,
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Output file: `.gif` (animated), or `.svg` or `.png` (a strip of frames); `-` writes a
+    /// GIF to standard output.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Frames per second of the GIF.
+    #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
+    fps: f64,
+    /// Playing time of the move in the GIF, s (default: tf, real time).
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Seconds the final state stays on screen at the end of the GIF.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    hold: f64,
+    /// Frames of the SVG or PNG strip.
+    #[arg(long, default_value_t = 8)]
+    frames: usize,
+    /// Columns of the SVG or PNG strip.
+    #[arg(long, default_value_t = 4)]
+    cols: usize,
+    /// Frame width, px.
+    #[arg(long, default_value_t = 480)]
+    width: u32,
+    /// Frame height, px.
+    #[arg(long, default_value_t = 300)]
+    height: u32,
+}
+
+/// The most frames a GIF may have.
+const MAX_FRAMES: usize = 3000;
+
+enum Kind {
+    Gif,
+    Svg,
+    Png,
+}
+
+fn kind(path: &Path) -> Result<Kind, CliError> {
+    if sink::is_stdout(path) {
+        return Ok(Kind::Gif);
+    }
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+    {
+        Some(e) if e == "gif" => Ok(Kind::Gif),
+        Some(e) if e == "svg" => Ok(Kind::Svg),
+        Some(e) if e == "png" => Ok(Kind::Png),
+        _ => Err(CliError::Usage(format!(
+            "invalid out = {}: the file must end in .gif, .svg or .png",
+            path.display()
+        ))),
+    }
+}
+
+/// Runs `sta animate`.
+pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
+    let kind = kind(&args.out)?;
+    let sim = args.sim.simulator()?;
+    if !(16..=4000).contains(&args.width) || !(16..=4000).contains(&args.height) {
+        return Err(CliError::Usage(
+            "invalid width/height: frames must be 16 to 4000 px".into(),
+        ));
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 100.0) {
+        return Err(CliError::Usage(format!(
+            "invalid fps = {}: must be in (0, 100]",
+            args.fps
+        )));
+    }
+    if !(args.hold.is_finite() && args.hold >= 0.0) {
+        return Err(CliError::Usage(format!(
+            "invalid hold = {}: must be a non-negative number of seconds",
+            args.hold
+        )));
+    }
+    let (src, designed) = args.source.design()?;
+    let pendulum = src.pendulum()?;
+    let plant = args.sim.plant(&pendulum)?;
+    let tf = src.mv.tf;
+    let playing = args.duration.unwrap_or(tf);
+    if !(playing.is_finite() && playing > 0.0) {
+        return Err(CliError::Usage(format!(
+            "invalid duration = {playing}: must be positive"
+        )));
+    }
+    let samples = match kind {
+        Kind::Gif => (args.fps * playing).round() as usize + 1,
+        Kind::Svg | Kind::Png => args.frames,
+    };
+    if !(2..=MAX_FRAMES).contains(&samples) {
+        return Err(CliError::Usage(format!(
+            "invalid frame count {samples}: fps × duration (or --frames) must give 2 to {MAX_FRAMES} frames"
+        )));
+    }
+    let (outcome, _, trace) = sim.trace(designed.motion(), &plant, samples)?;
+    let captions = trace
+        .t
+        .iter()
+        .zip(trace.theta.iter().zip(&trace.theta_dot))
+        .map(|(&t, (&th, &thd))| {
+            let big = FictitiousAngle::from_state(&plant, th, thd)
+                .degrees()
+                .map_or("out of range".to_string(), |d| format!("{d:.3}°"));
+            format!("t = {t:.2} s   θ = {:.2}°   Θ = {big}", th.to_degrees())
+        })
+        .collect();
+    let scene = Scene {
+        title: format!(
+            "{}: {} pendulum, l = {} m, d = {} m, tf = {} s",
+            designed.name(),
+            plant.orientation(),
+            plant.l(),
+            src.mv.d,
+            tf
+        ),
+        cart_x: trace
+            .t
+            .iter()
+            .map(|&t| designed.motion().cart(t).position)
+            .collect(),
+        angles: trace.theta.iter().map(|&th| vec![th]).collect(),
+        lengths: vec![plant.l()],
+        sigma: plant.sigma(),
+        captions,
+        marks: vec![0.0, src.mv.d],
+        t: trace.t.clone(),
+    };
+    let size = (args.width, args.height);
+    let to_stdout = sink::is_stdout(&args.out);
+    let target = if to_stdout {
+        std::env::temp_dir().join(format!("sta-animate-{}.gif", std::process::id()))
+    } else {
+        args.out.clone()
+    };
+    match kind {
+        Kind::Gif => {
+            let settings = AnimationSettings {
+                size,
+                fps: args.fps,
+                hold_frames: (args.hold * args.fps).round() as usize,
+            };
+            scene.write_gif(&target, &settings)?;
+        }
+        Kind::Svg => scene.write_svg_strip(&target, args.frames, args.cols, size)?,
+        Kind::Png => scene.write_png_strip(&target, args.frames, args.cols, size)?,
+    }
+    if to_stdout {
+        let bytes = std::fs::read(&target).map_err(|e| sink::io_err(&target, e));
+        std::fs::remove_file(&target).ok();
+        sink::write_bytes(&args.out, &bytes?)?;
+    }
+    match outcome.fell_at {
+        Some(t) => Err(CliError::Fell(t)),
+        None => Ok(()),
+    }
 }

@@ -1,10 +1,113 @@
-//! stub
-use crate::error::CliError;
+//! `sta plot`: one figure of a move — θ(t) on the exact model (T1.1) against the linear one
+//! (T1.2), the phase portrait, and the cart's position, velocity, acceleration and jerk (T2.3) —
+//! as PNG or SVG, for any design on any plant.
+
+use std::path::PathBuf;
+
 use clap::Args;
-/// Arguments.
+use sta_plot::{LineChart, LineStyle, Panel, Series};
+
+use crate::args::SimArgs;
+use crate::error::CliError;
+use crate::source::DesignSource;
+
+/// Arguments of `sta plot`.
 #[derive(Debug, Clone, Args)]
-pub struct PlotArgs {}
-/// Runs.
-pub fn run(_a: &PlotArgs) -> Result<(), CliError> {
-    Ok(())
+pub struct PlotArgs {
+    #[command(flatten)]
+    source: DesignSource,
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Output file: `.png` or `.svg`.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Samples per curve.
+    #[arg(long, default_value_t = 1201)]
+    points: usize,
+}
+
+/// Runs `sta plot`.
+pub fn run(args: &PlotArgs) -> Result<(), CliError> {
+    let ext = args
+        .out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let svg = match ext.as_deref() {
+        Some("svg") => true,
+        Some("png") => false,
+        _ => {
+            return Err(CliError::Usage(format!(
+                "invalid out = {}: the file must end in .png or .svg",
+                args.out.display()
+            )))
+        }
+    };
+    if !(2..=100_000).contains(&args.points) {
+        return Err(CliError::Usage(format!(
+            "invalid points = {}: must be 2 to 100000",
+            args.points
+        )));
+    }
+    let sim = args.sim.simulator()?;
+    let (src, designed) = args.source.design()?;
+    let pendulum = src.pendulum()?;
+    let plant = args.sim.plant(&pendulum)?;
+    let (outcome, _, tr) = sim.trace(designed.motion(), &plant, args.points)?;
+    let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
+    let (th, thd) = (deg(&tr.theta), deg(&tr.theta_dot));
+    let (tl, tld) = (deg(&tr.theta_linear), deg(&tr.theta_linear_dot));
+    let m = designed.motion();
+    // the ends are sampled just inside [0, tf]: a design whose jerk steps there shows its
+    // one-sided value rather than the rest outside
+    let inside = src.mv.tf * 1e-12;
+    let cart: Vec<_> =
+        tr.t.iter()
+            .map(|&t| m.cart(t.clamp(inside, src.mv.tf - inside)))
+            .collect();
+    let col = |f: &dyn Fn(&sta_core::CartState) -> f64| cart.iter().map(f).collect::<Vec<_>>();
+    let panel = |title: &str, y: &str, v: Vec<f64>| {
+        Panel::new(title, "t (s)", y).with(Series::from_xy("", &tr.t, &v))
+    };
+    let theta = Panel::new("swing angle", "t (s)", "θ (deg)")
+        .with(Series::from_xy("exact model", &tr.t, &th))
+        .with(Series::from_xy("linear model", &tr.t, &tl).style(LineStyle::Dashed));
+    let phase = Panel::new("phase portrait", "θ (deg)", "θ' (deg/s)")
+        .with(Series::from_xy("exact model", &th, &thd))
+        .with(Series::from_xy("linear model", &tl, &tld).style(LineStyle::Dashed));
+    let theta_txt = match (outcome.fell_at, outcome.fictitious_angle_deg()) {
+        (Some(t), _) => format!("falls at t = {t:.3} s"),
+        (None, Some(d)) => format!("Θ = {d:.4}°"),
+        (None, None) => "Θ out of range".into(),
+    };
+    let chart = LineChart {
+        title: format!(
+            "{}: {} pendulum, l = {} m (plant {} m), d = {} m, tf = {} s; {theta_txt}",
+            designed.name(),
+            plant.orientation(),
+            pendulum.l(),
+            plant.l(),
+            src.mv.d,
+            src.mv.tf
+        ),
+        panels: vec![
+            theta,
+            phase,
+            panel("cart position", "x (m)", col(&|c| c.position)),
+            panel("cart velocity", "v (m/s)", col(&|c| c.velocity)),
+            panel("cart acceleration", "a (m/s²)", col(&|c| c.acceleration)),
+            panel("cart jerk", "jerk (m/s³)", col(&|c| c.jerk)),
+        ],
+        cols: 3,
+        size: (1500, 900),
+    };
+    if svg {
+        chart.write_svg(&args.out)?;
+    } else {
+        chart.write_png(&args.out)?;
+    }
+    match outcome.fell_at {
+        Some(t) => Err(CliError::Fell(t)),
+        None => Ok(()),
+    }
 }

@@ -469,7 +469,7 @@ impl LineChart {
 
     /// Writes an SVG file.
     pub fn write_svg(&self, path: &Path) -> Result<(), PlotError> {
-        self.draw(SVGBackend::new(path, self.size).into_drawing_area())
+        crate::svg_text::write_svg(path, self.size, |root| self.draw(root))
     }
 
     /// Writes a PNG file.

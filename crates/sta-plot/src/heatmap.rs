@@ -256,7 +256,7 @@ impl Heatmap {
         write_both(
             dir,
             stem,
-            |p| self.draw(SVGBackend::new(p, self.size).into_drawing_area()),
+            |p| crate::svg_text::write_svg(p, self.size, |root| self.draw(root)),
             |p| self.draw(BitMapBackend::new(p, self.size).into_drawing_area()),
         )
     }

@@ -17,12 +17,15 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod animation;
 pub mod chart;
 pub mod error;
 pub mod fonts;
 pub mod heatmap;
 pub mod paper;
+pub mod svg_text;
 
+pub use animation::{AnimationSettings, Scene};
 pub use chart::{tick, Legend, LineChart, LineStyle, Panel, Series, PALETTE};
 pub use error::PlotError;
 pub use fonts::ensure_fonts;

@@ -1,0 +1,408 @@
+//! Pictures of the move itself: the cart on its rail and every link of the pendulum drawn at
+//! sampled instants, with a readout (time, angle, Θ), as an animated GIF or an SVG strip of
+//! frames. The pendulum is drawn from the model of `docs/theory.md` (T1.1): link k hangs from
+//! the end of link k − 1 (the first from the cart) at angle θ_k from the vertical of its
+//! equilibrium, its end at `(x + l sin θ, σ l cos θ)` relative to its pivot (σ = +1 inverted,
+//! −1 hanging).
+//!
+//! A [`Scene`] is only sampled data — cart positions, link angles, captions — so anything that
+//! produces a trajectory (a design simulated on its plant, a tracked run, a file) can be drawn.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::error::{draw_err, PlotError};
+use crate::fonts::ensure_fonts;
+
+/// A sampled move to draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// Title drawn on every frame.
+    pub title: String,
+    /// Instants, s.
+    pub t: Vec<f64>,
+    /// Cart position at each instant, m.
+    pub cart_x: Vec<f64>,
+    /// Angle of each link at each instant, rad from its equilibrium vertical
+    /// (`angles[i][k]`: sample i, link k).
+    pub angles: Vec<Vec<f64>>,
+    /// Length of each link, m.
+    pub lengths: Vec<f64>,
+    /// +1 for an inverted pendulum (links above the cart), −1 for a hanging one.
+    pub sigma: f64,
+    /// The readout of each frame (time, angles, excitation).
+    pub captions: Vec<String>,
+    /// Marks on the rail (start and target), m.
+    pub marks: Vec<f64>,
+}
+
+/// How to render a [`Scene`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnimationSettings {
+    /// Frame size, px.
+    pub size: (u32, u32),
+    /// Frames per second of the GIF.
+    pub fps: f64,
+    /// Extra frames showing the final state, at the end of the GIF.
+    pub hold_frames: usize,
+}
+
+impl Default for AnimationSettings {
+    fn default() -> Self {
+        Self {
+            size: (480, 300),
+            fps: 12.0,
+            hold_frames: 6,
+        }
+    }
+}
+
+impl Scene {
+    /// Checks that every per-sample list has one entry per instant and that the data is finite.
+    pub fn validate(&self) -> Result<(), PlotError> {
+        let n = self.t.len();
+        let bad = |what: &str| Err(PlotError::Invalid(format!("animation: {what}")));
+        if n == 0 {
+            return bad("no samples");
+        }
+        if self.cart_x.len() != n || self.angles.len() != n || self.captions.len() != n {
+            return bad("cart positions, angles and captions need one entry per instant");
+        }
+        if self.lengths.is_empty() || self.lengths.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
+            return bad("links need positive lengths");
+        }
+        if self.angles.iter().any(|a| a.len() != self.lengths.len()) {
+            return bad("every instant needs one angle per link");
+        }
+        let finite = |v: &f64| v.is_finite();
+        if !self.t.iter().all(finite)
+            || !self.cart_x.iter().all(finite)
+            || !self.angles.iter().flatten().all(finite)
+        {
+            return bad("non-finite samples");
+        }
+        Ok(())
+    }
+
+    /// The world window `(x0, x1, y0, y1)` that holds every frame, with the aspect of `size`.
+    fn window(&self, size: (u32, u32)) -> (f64, f64, f64, f64) {
+        let reach: f64 = self.lengths.iter().sum();
+        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+        for (x, a) in self.cart_x.iter().zip(&self.angles) {
+            let mut px = *x;
+            lo = lo.min(px);
+            hi = hi.max(px);
+            for (l, th) in self.lengths.iter().zip(a) {
+                px += l * th.sin();
+                lo = lo.min(px);
+                hi = hi.max(px);
+            }
+        }
+        for m in &self.marks {
+            lo = lo.min(*m);
+            hi = hi.max(*m);
+        }
+        let pad = 0.15 * reach.max(hi - lo) + 0.05 * reach;
+        let (x0, x1) = (lo - pad, hi + pad);
+        // vertical: the links and the cart, with room for the text at the top
+        let (ylo, yhi) = if self.sigma > 0.0 {
+            (-0.35 * reach, 1.15 * reach)
+        } else {
+            (-1.15 * reach, 0.35 * reach)
+        };
+        let (w, h) = (size.0 as f64, size.1 as f64 * 0.78);
+        let (dx, dy) = (x1 - x0, yhi - ylo);
+        // equal scales on both axes
+        if dx / w > dy / h {
+            let grow = dx / w * h - dy;
+            (x0, x1, ylo - 0.5 * grow, yhi + 0.5 * grow)
+        } else {
+            let grow = dy / h * w - dx;
+            (x0 - 0.5 * grow, x1 + 0.5 * grow, ylo, yhi)
+        }
+    }
+
+    /// Draws frame `i` into `area`.
+    pub fn draw_frame<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        i: usize,
+    ) -> Result<(), PlotError> {
+        ensure_fonts();
+        self.validate()?;
+        let i = i.min(self.t.len() - 1);
+        area.fill(&WHITE).map_err(draw_err)?;
+        let (w, h) = area.dim_in_pixel();
+        let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
+        let font = |s: f64| ("sans-serif", (s * scale).round().max(6.0) as u32).into_font();
+        let top = (h as f64 * 0.22) as u32;
+        let (head, body) = area.split_vertically(top);
+        head.draw(&Text::new(
+            self.title.clone(),
+            ((8.0 * scale) as i32, (6.0 * scale) as i32),
+            font(14.0),
+        ))
+        .map_err(draw_err)?;
+        head.draw(&Text::new(
+            self.captions[i].clone(),
+            ((8.0 * scale) as i32, (28.0 * scale) as i32),
+            font(14.0).color(&RGBColor(40, 40, 40)),
+        ))
+        .map_err(draw_err)?;
+        let (x0, x1, y0, y1) = self.window((w, h));
+        let (bw, bh) = body.dim_in_pixel();
+        let to_px = |x: f64, y: f64| -> (i32, i32) {
+            (
+                ((x - x0) / (x1 - x0) * bw as f64).round() as i32,
+                ((y1 - y) / (y1 - y0) * bh as f64).round() as i32,
+            )
+        };
+        let reach: f64 = self.lengths.iter().sum();
+        let grey = RGBColor(150, 150, 150);
+        // rail and marks
+        let rail_y = 0.0;
+        body.draw(&PathElement::new(
+            vec![to_px(x0, rail_y), to_px(x1, rail_y)],
+            grey.stroke_width((2.0 * scale).max(1.0) as u32),
+        ))
+        .map_err(draw_err)?;
+        for m in &self.marks {
+            let tick = 0.06 * reach;
+            body.draw(&PathElement::new(
+                vec![to_px(*m, rail_y - tick), to_px(*m, rail_y + tick)],
+                grey.stroke_width((2.0 * scale).max(1.0) as u32),
+            ))
+            .map_err(draw_err)?;
+        }
+        // cart
+        let x = self.cart_x[i];
+        let (cw, ch) = (0.16 * reach, 0.07 * reach);
+        let cart_top = if self.sigma > 0.0 { ch } else { -0.5 * ch };
+        let cart_bottom = cart_top - ch;
+        body.draw(&Rectangle::new(
+            [
+                to_px(x - 0.5 * cw, cart_top),
+                to_px(x + 0.5 * cw, cart_bottom),
+            ],
+            RGBColor(0, 114, 178).filled(),
+        ))
+        .map_err(draw_err)?;
+        // links
+        let (mut px, mut py) = (
+            x,
+            if self.sigma > 0.0 {
+                cart_top
+            } else {
+                cart_bottom
+            },
+        );
+        let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).max(1.0) as u32);
+        let r = ((5.0 * scale).max(2.0)) as i32;
+        for (k, (l, th)) in self.lengths.iter().zip(&self.angles[i]).enumerate() {
+            let (nx, ny) = (px + l * th.sin(), py + self.sigma * l * th.cos());
+            body.draw(&PathElement::new(
+                vec![to_px(px, py), to_px(nx, ny)],
+                link_style,
+            ))
+            .map_err(draw_err)?;
+            body.draw(&Circle::new(to_px(px, py), r / 2 + 1, BLACK.filled()))
+                .map_err(draw_err)?;
+            let color = if k + 1 == self.lengths.len() {
+                RGBColor(213, 94, 0)
+            } else {
+                RGBColor(80, 80, 80)
+            };
+            body.draw(&Circle::new(to_px(nx, ny), r, color.filled()))
+                .map_err(draw_err)?;
+            (px, py) = (nx, ny);
+        }
+        // scale bar: 1 m, or the reach rounded
+        let bar = nice(reach * 0.5);
+        let (bx, by) = (x0 + 0.04 * (x1 - x0), y0 + 0.06 * (y1 - y0));
+        body.draw(&PathElement::new(
+            vec![to_px(bx, by), to_px(bx + bar, by)],
+            BLACK.stroke_width((2.0 * scale).max(1.0) as u32),
+        ))
+        .map_err(draw_err)?;
+        let (tx, ty) = to_px(bx + 0.5 * bar, by);
+        body.draw(&Text::new(
+            format!("{} m", crate::chart::tick(bar)),
+            (tx, ty - (4.0 * scale) as i32),
+            TextStyle::from(font(11.0)).pos(Pos::new(HPos::Center, VPos::Bottom)),
+        ))
+        .map_err(draw_err)?;
+        Ok(())
+    }
+
+    /// The sample index shown by each GIF frame (the last one repeated `hold` times).
+    pub fn frame_indices(&self, hold: usize) -> Vec<usize> {
+        let n = self.t.len();
+        let mut v: Vec<usize> = (0..n).collect();
+        v.extend(std::iter::repeat(n.saturating_sub(1)).take(hold));
+        v
+    }
+
+    /// Writes an animated GIF, one frame per sample (plus the held final frames), looping.
+    pub fn write_gif(&self, path: &Path, settings: &AnimationSettings) -> Result<(), PlotError> {
+        self.validate()?;
+        if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
+            return Err(PlotError::Invalid(format!(
+                "animation: fps = {} must be in (0, 100]",
+                settings.fps
+            )));
+        }
+        let delay = (1000.0 / settings.fps).round().max(10.0) as u32;
+        let root = BitMapBackend::gif(path, settings.size, delay)
+            .map_err(draw_err)?
+            .into_drawing_area();
+        for i in self.frame_indices(settings.hold_frames) {
+            self.draw_frame(&root, i)?;
+            root.present().map_err(draw_err)?;
+        }
+        Ok(())
+    }
+
+    /// Draws a strip of `frames` evenly chosen frames (first and last included) in `cols`
+    /// columns into `root`.
+    pub fn draw_strip<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        frames: usize,
+        cols: usize,
+    ) -> Result<(), PlotError> {
+        self.validate()?;
+        let n = self.t.len();
+        let (frames, cols) = strip_layout(n, frames, cols);
+        root.fill(&WHITE).map_err(draw_err)?;
+        for (k, cell) in root
+            .split_evenly((frames.div_ceil(cols), cols))
+            .iter()
+            .enumerate()
+            .take(frames)
+        {
+            let i = if frames == 1 {
+                n - 1
+            } else {
+                (k * (n - 1) + (frames - 1) / 2) / (frames - 1)
+            };
+            self.draw_frame(cell, i)?;
+        }
+        root.present().map_err(draw_err)
+    }
+
+    /// Size in px of a strip of `frames` frames of `frame_size` in `cols` columns.
+    pub fn strip_size(&self, frames: usize, cols: usize, frame_size: (u32, u32)) -> (u32, u32) {
+        let (frames, cols) = strip_layout(self.t.len(), frames, cols);
+        (
+            frame_size.0 * cols as u32,
+            frame_size.1 * frames.div_ceil(cols) as u32,
+        )
+    }
+
+    /// Writes an SVG strip of frames ([`Scene::draw_strip`]), text as paths.
+    pub fn write_svg_strip(
+        &self,
+        path: &Path,
+        frames: usize,
+        cols: usize,
+        frame_size: (u32, u32),
+    ) -> Result<(), PlotError> {
+        self.validate()?;
+        let size = self.strip_size(frames, cols, frame_size);
+        crate::svg_text::write_svg(path, size, |root| self.draw_strip(&root, frames, cols))
+    }
+
+    /// Writes a PNG strip of frames ([`Scene::draw_strip`]).
+    pub fn write_png_strip(
+        &self,
+        path: &Path,
+        frames: usize,
+        cols: usize,
+        frame_size: (u32, u32),
+    ) -> Result<(), PlotError> {
+        self.validate()?;
+        let size = self.strip_size(frames, cols, frame_size);
+        self.draw_strip(
+            &BitMapBackend::new(path, size).into_drawing_area(),
+            frames,
+            cols,
+        )
+    }
+}
+
+fn strip_layout(n: usize, frames: usize, cols: usize) -> (usize, usize) {
+    let frames = frames.clamp(1, n.max(1));
+    (frames, cols.clamp(1, frames))
+}
+
+/// 1, 2 or 5 times a power of ten, near `v`.
+fn nice(v: f64) -> f64 {
+    if !(v.is_finite() && v > 0.0) {
+        return 1.0;
+    }
+    let e = 10f64.powf(v.log10().floor());
+    let m = v / e;
+    let m = if m < 1.5 {
+        1.0
+    } else if m < 3.5 {
+        2.0
+    } else if m < 7.5 {
+        5.0
+    } else {
+        10.0
+    };
+    m * e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(links: usize) -> Scene {
+        let n = 5;
+        Scene {
+            title: "test".into(),
+            t: (0..n).map(|i| i as f64).collect(),
+            cart_x: (0..n).map(|i| 0.5 * i as f64).collect(),
+            angles: (0..n).map(|i| vec![0.1 * i as f64; links]).collect(),
+            lengths: vec![1.0; links],
+            sigma: 1.0,
+            captions: (0..n).map(|i| format!("t = {i} s, θ = 1°")).collect(),
+            marks: vec![0.0, 2.0],
+        }
+    }
+
+    #[test]
+    fn writes_a_gif_with_one_frame_per_sample_and_an_svg_strip() {
+        let dir = std::env::temp_dir().join(format!("sta-anim-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let s = scene(2);
+        let gif = dir.join("a.gif");
+        s.write_gif(&gif, &AnimationSettings::default()).unwrap();
+        let bytes = std::fs::read(&gif).unwrap();
+        assert_eq!(&bytes[..6], b"GIF89a");
+        let svg = dir.join("a.svg");
+        let mut h = s.clone();
+        h.sigma = -1.0;
+        h.write_svg_strip(&svg, 3, 3, (300, 200)).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.contains("<path") && !text.contains("<text"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn bad_scenes_are_errors() {
+        let mut s = scene(1);
+        s.captions.pop();
+        assert!(s.validate().is_err());
+        let mut s = scene(1);
+        s.angles[2][0] = f64::NAN;
+        assert!(s.validate().is_err());
+        let mut s = scene(1);
+        s.lengths[0] = 0.0;
+        assert!(s.validate().is_err());
+    }
+}
