@@ -82,10 +82,10 @@ impl MoveArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SimArgs {
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-10", allow_negative_numbers = true)]
     pub rtol: f64,
     /// Absolute tolerance of the integrator (rad, rad/s).
-    #[arg(long, default_value_t = 1e-12, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-12", allow_negative_numbers = true)]
     pub atol: f64,
     /// Integration method.
     #[arg(long, value_enum, default_value_t = MethodArg::Dop853)]

@@ -32,10 +32,10 @@ pub struct FiguresArgs {
     #[arg(long, default_value_t = 300)]
     fig4_points: usize,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-10", allow_negative_numbers = true)]
     rtol: f64,
     /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-12, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-12", allow_negative_numbers = true)]
     atol: f64,
 }
 

@@ -40,7 +40,7 @@ pub struct MapArgs {
     #[arg(long)]
     scan_points: Option<usize>,
     /// Tolerance of the refinement, s.
-    #[arg(long, default_value_t = sta_sweep::DEFAULT_XTOL, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-6", allow_negative_numbers = true)]
     xtol: f64,
     #[command(flatten)]
     choice: DesignChoice,

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::{json, Value};
 use sta_core::{CartFigures, Move, Orientation, Pendulum};
-use sta_sweep::{kinematic_lower_bound, min_time, MinTimeSearch, Verdict, DEFAULT_MIN_TIME_XTOL};
+use sta_sweep::{kinematic_lower_bound, min_time, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows};
@@ -38,7 +38,7 @@ pub struct MinTimeArgs {
     #[command(flatten)]
     sim: SimArgs,
     /// Width of the final bracket, s.
-    #[arg(long, default_value_t = DEFAULT_MIN_TIME_XTOL, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-4", allow_negative_numbers = true)]
     xtol: f64,
     /// Start of the search, s (default: the time-optimal bang-bang bound under --v-max, --a-max
     /// and --j-max, or a tenth of the pendulum's period 2π/ω without them).

@@ -39,10 +39,17 @@ impl TimeGrid {
         Self::build(tf, 1.0 / rate_hz, |i| i as f64 / rate_hz)
     }
 
-    /// Instants `i · dt` for `i = 0, 1, …` up to `tf`, with `tf` itself last.
+    /// Instants `i · dt` for `i = 0, 1, …` up to `tf`, with `tf` itself last. A step whose
+    /// inverse is a whole rate (`0.001` s: 1000 Hz) gives the same instants as that rate
+    /// (`i / 1000`, which print as short decimals).
     pub fn from_step(tf: f64, dt: f64) -> Result<Self, CoreError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(invalid("dt", dt, "must be a positive number of seconds"));
+        }
+        let rate = 1.0 / dt;
+        if rate >= 1.0 && (rate - rate.round()).abs() <= 1e-9 * rate {
+            let rate = rate.round();
+            return Self::build(tf, dt, |i| i as f64 / rate);
         }
         Self::build(tf, dt, |i| i as f64 * dt)
     }
@@ -216,5 +223,24 @@ mod tests {
         assert!(TimeGrid::from_rate(-1.0, 10.0).is_err());
         assert!(TimeGrid::from_rate(1e6, 1e6).is_err());
         assert!(TimeGrid::evenly(1.0, 1).is_err());
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn every_grid_starts_at_0_ends_at_tf_and_steps_by_at_most_dt(
+            tf in 0.01f64..100.0, rate in 1.0f64..2000.0,
+        ) {
+            let g = TimeGrid::from_rate(tf, rate).unwrap();
+            proptest::prop_assert_eq!(g.t[0], 0.0);
+            proptest::prop_assert_eq!(*g.t.last().unwrap(), tf);
+            for w in g.t.windows(2) {
+                proptest::prop_assert!(w[1] > w[0] && w[1] - w[0] <= g.dt * (1.0 + 1e-9));
+            }
+            // uniform unless tf is not a multiple of the step
+            if !g.short_last_step {
+                let last = g.t[g.len() - 1] - g.t[g.len() - 2];
+                proptest::prop_assert!((last - g.dt).abs() <= 1e-9 * g.dt.max(tf));
+            }
+        }
     }
 }

@@ -62,7 +62,7 @@ pub fn text_to_paths(svg: &str) -> Result<String, PlotError> {
         let close = after
             .find("</text>")
             .ok_or_else(|| PlotError::Draw("unclosed SVG text element".into()))?;
-        let escaped = after[open_end + 1..close].trim_end_matches('\n');
+        let escaped = after[open_end + 1..close].trim_matches('\n');
         out.push_str(&glyph_path(&font, tag, &unescape(escaped), escaped));
         rest = &after[close + "</text>".len()..];
     }
