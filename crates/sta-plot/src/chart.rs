@@ -28,6 +28,33 @@ pub enum LineStyle {
     LongDashed,
 }
 
+/// A marker drawn at a few points along a series, so that curves stay distinguishable in
+/// grey print and where colours repeat.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// No marker.
+    None,
+    /// Filled circle.
+    Circle,
+    /// Open square.
+    Square,
+    /// Filled triangle.
+    Triangle,
+    /// Open circle.
+    Ring,
+    /// Cross.
+    Cross,
+}
+
+/// The markers given, in order, to the series of a busy panel (more than four series).
+pub const MARKERS: [Marker; 5] = [
+    Marker::Circle,
+    Marker::Square,
+    Marker::Triangle,
+    Marker::Ring,
+    Marker::Cross,
+];
+
 /// One curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
@@ -41,6 +68,8 @@ pub struct Series {
     pub color: Option<RGBColor>,
     /// Line width, px (at the default size).
     pub width: u32,
+    /// Marker; `None` lets the panel choose (markers in panels of more than four series).
+    pub marker: Option<Marker>,
 }
 
 impl Series {
@@ -52,6 +81,7 @@ impl Series {
             style: LineStyle::Solid,
             color: None,
             width: 2,
+            marker: None,
         }
     }
 
@@ -75,6 +105,12 @@ impl Series {
     /// Sets the line width.
     pub fn width(mut self, width: u32) -> Self {
         self.width = width;
+        self
+    }
+
+    /// Sets the marker.
+    pub fn marker(mut self, marker: Marker) -> Self {
+        self.marker = Some(marker);
         self
     }
 
@@ -107,8 +143,10 @@ pub const PALETTE: [RGBColor; 8] = [
 /// Where the legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Legend {
-    /// Upper right.
+    /// Outside the plotting area, to its right (never hides a curve).
     #[default]
+    Right,
+    /// Upper right, inside the plotting area.
     UpperRight,
     /// Upper left.
     UpperLeft,
@@ -237,13 +275,46 @@ impl Panel {
         Ok((widen(xr), yr))
     }
 
+    /// Colour, line style and marker of series `i`: its own, or the panel's choice — the
+    /// palette's colours in order, dashed once the palette wraps, and a marker cycle in panels
+    /// of more than four series — so that ten series never look alike.
+    fn look(&self, i: usize) -> (RGBColor, LineStyle, Marker) {
+        let s = &self.series[i];
+        let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
+        let kind = match (s.style, s.color, i >= PALETTE.len()) {
+            (LineStyle::Solid, None, true) => LineStyle::Dashed,
+            (style, _, _) => style,
+        };
+        let marker = s.marker.unwrap_or(if self.series.len() > 4 {
+            MARKERS[i % MARKERS.len()]
+        } else {
+            Marker::None
+        });
+        (color, kind, marker)
+    }
+
     /// Draws the panel into a drawing area of any backend.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         ensure_fonts();
         let ((x0, x1), (y0, y1)) = self.data_range()?;
         let (w, _) = area.dim_in_pixel();
         let scale = (w as f64 / 800.0).clamp(0.6, 3.0);
-        let mut builder = ChartBuilder::on(area);
+        let labelled: Vec<usize> = (0..self.series.len())
+            .filter(|&i| !self.series[i].label.is_empty())
+            .collect();
+        let (plot, legend) = if self.legend == Legend::Right && !labelled.is_empty() {
+            let longest = labelled
+                .iter()
+                .map(|&i| self.series[i].label.chars().count())
+                .max()
+                .unwrap_or(0);
+            let lw = (longest as f64 * 0.58 * px(scale, 15.0) as f64 + 56.0 * scale) as u32;
+            let (a, b) = area.split_horizontally(w.saturating_sub(lw.min(w / 2)));
+            (a, Some(b))
+        } else {
+            (area.clone(), None)
+        };
+        let mut builder = ChartBuilder::on(&plot);
         builder
             .caption(&self.title, ("sans-serif", px(scale, 22.0)))
             .margin(px(scale, 12.0))
@@ -253,13 +324,60 @@ impl Panel {
             let mut chart = builder
                 .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
                 .map_err(draw_err)?;
-            self.fill(&mut chart, scale, (x0, x1), (y0, y1))
+            self.fill(&mut chart, scale, (x0, x1), (y0, y1))?;
         } else {
             let mut chart = builder
                 .build_cartesian_2d(x0..x1, y0..y1)
                 .map_err(draw_err)?;
-            self.fill(&mut chart, scale, (x0, x1), (y0, y1))
+            self.fill(&mut chart, scale, (x0, x1), (y0, y1))?;
         }
+        if let Some(legend) = legend {
+            self.draw_legend(&legend, &labelled, scale)?;
+        }
+        Ok(())
+    }
+
+    /// The legend in its own area beside the axes: a sample of each line, with its marker,
+    /// and the label.
+    fn draw_legend<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        labelled: &[usize],
+        scale: f64,
+    ) -> Result<(), PlotError> {
+        let row = px(scale, 24.0) as i32;
+        let top = px(scale, 12.0 + 22.0 + 20.0) as i32;
+        let (x0, x1) = (px(scale, 4.0) as i32, px(scale, 34.0) as i32);
+        for (k, &i) in labelled.iter().enumerate() {
+            let (color, kind, marker) = self.look(i);
+            let y = top + k as i32 * row;
+            let style = ShapeStyle {
+                color: color.to_rgba(),
+                filled: false,
+                stroke_width: px(scale, self.series[i].width as f64).max(1),
+            };
+            let pts = vec![(x0, y), (x1, y)];
+            match dash(kind, scale) {
+                None => area.draw(&PathElement::new(pts, style)),
+                Some((d, g)) => {
+                    area.draw(&plotters::element::DashedPathElement::new(pts, d, g, style))
+                }
+            }
+            .map_err(draw_err)?;
+            draw_marker(area, marker, ((x0 + x1) / 2, y), px(scale, 4.0), color)?;
+            area.draw(&Text::new(
+                self.series[i].label.clone(),
+                (x1 + px(scale, 8.0) as i32, y),
+                TextStyle::from(("sans-serif", px(scale, 15.0)).into_font()).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Left,
+                        plotters::style::text_anchor::VPos::Center,
+                    ),
+                ),
+            ))
+            .map_err(draw_err)?;
+        }
+        Ok(())
     }
 
     fn fill<'a, DB, YC>(
@@ -292,13 +410,7 @@ impl Panel {
             (y0 - (y1 - y0), y1 + (y1 - y0))
         };
         for (i, s) in self.series.iter().enumerate() {
-            let color = s.color.unwrap_or(PALETTE[i % PALETTE.len()]);
-            // once the palette wraps, a solid series without its own colour is drawn dashed,
-            // so that no two series of a panel look the same
-            let kind = match (s.style, s.color, i >= PALETTE.len()) {
-                (LineStyle::Solid, None, true) => LineStyle::Dashed,
-                (style, _, _) => style,
-            };
+            let (color, kind, marker) = self.look(i);
             let style = ShapeStyle {
                 color: color.to_rgba(),
                 filled: false,
@@ -308,12 +420,7 @@ impl Panel {
             let mut first = true;
             for run in s.finite_runs(self.log_y) {
                 let run: Vec<(f64, f64)> = run.iter().map(clip).collect();
-                let (dash, gap) = match kind {
-                    LineStyle::Solid => (0, 0),
-                    LineStyle::Dashed => (px(scale, 9.0), px(scale, 6.0)),
-                    LineStyle::Dotted => (px(scale, 2.0), px(scale, 5.0)),
-                    LineStyle::LongDashed => (px(scale, 18.0), px(scale, 6.0)),
-                };
+                let (dash, gap) = dash(kind, scale).unwrap_or((0, 0));
                 let ann = if dash == 0 {
                     chart
                         .draw_series(LineSeries::new(run, style))
@@ -342,8 +449,26 @@ impl Panel {
                 }
                 first = false;
             }
+            // markers at a few points, staggered between series so that they do not overlap
+            let pts: Vec<(f64, f64)> = s.finite_runs(self.log_y).into_iter().flatten().collect();
+            if marker != Marker::None && pts.len() > 1 {
+                let n = 8;
+                let shift = (i as f64 * 0.37).fract();
+                let at = (0..n).map(|k| {
+                    let u = (k as f64 + shift) / n as f64;
+                    clip(&pts[((u * (pts.len() - 1) as f64).round() as usize).min(pts.len() - 1)])
+                });
+                let pa = chart.plotting_area();
+                let (bx, by) = pa.get_base_pixel();
+                let shifted = pa.strip_coord_spec();
+                for p in at {
+                    let (x, y) = pa.map_coordinate(&p);
+                    draw_marker(&shifted, marker, (x - bx, y - by), px(scale, 4.0), color)?;
+                }
+            }
         }
         let pos = match self.legend {
+            Legend::Right => return Ok(()),
             Legend::UpperRight => SeriesLabelPosition::UpperRight,
             Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
             Legend::LowerRight => SeriesLabelPosition::LowerRight,
@@ -362,6 +487,45 @@ impl Panel {
         }
         Ok(())
     }
+}
+
+/// Dash and gap lengths of a line style, px (`None`: solid).
+fn dash(kind: LineStyle, scale: f64) -> Option<(u32, u32)> {
+    match kind {
+        LineStyle::Solid => None,
+        LineStyle::Dashed => Some((px(scale, 9.0), px(scale, 6.0))),
+        LineStyle::Dotted => Some((px(scale, 2.0), px(scale, 5.0))),
+        LineStyle::LongDashed => Some((px(scale, 18.0), px(scale, 6.0))),
+    }
+}
+
+/// Draws a marker centred at pixel `p` of `area`.
+fn draw_marker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    marker: Marker,
+    p: (i32, i32),
+    r: u32,
+    color: RGBColor,
+) -> Result<(), PlotError> {
+    let r = r.max(2);
+    let ri = r as i32;
+    let line = ShapeStyle {
+        color: color.to_rgba(),
+        filled: false,
+        stroke_width: 2,
+    };
+    match marker {
+        Marker::None => Ok(()),
+        Marker::Circle => area.draw(&Circle::new(p, r, color.filled())),
+        Marker::Ring => area.draw(&Circle::new(p, r, line)),
+        Marker::Triangle => area.draw(&TriangleMarker::new(p, r + 1, color.filled())),
+        Marker::Cross => area.draw(&Cross::new(p, r, line)),
+        Marker::Square => area.draw(&Rectangle::new(
+            [(p.0 - ri, p.1 - ri), (p.0 + ri, p.1 + ri)],
+            line,
+        )),
+    }
+    .map_err(draw_err)
 }
 
 /// A closed interval `(lo, hi)`.
@@ -505,6 +669,32 @@ pub(crate) fn write_both(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ten_series_get_distinct_looks_and_an_outside_legend() {
+        let mut panel = Panel::new("ten", "t (s)", "y");
+        for k in 0..10 {
+            let x: Vec<f64> = (0..50).map(|i| i as f64 / 49.0).collect();
+            let y: Vec<f64> = x
+                .iter()
+                .map(|t| (t * 3.0 + k as f64 * 0.3).sin() + k as f64 * 0.1)
+                .collect();
+            panel = panel.with(Series::from_xy(format!("series {k}"), &x, &y));
+        }
+        let looks: Vec<_> = (0..10).map(|i| panel.look(i)).collect();
+        for i in 0..10 {
+            for j in 0..i {
+                assert_ne!(looks[i], looks[j], "series {i} and {j} look alike");
+            }
+        }
+        assert_eq!(panel.legend, Legend::Right);
+        let dir = std::env::temp_dir().join(format!("sta-plot-ten-{}", std::process::id()));
+        let files = LineChart::single(panel).write(&dir, "ten").unwrap();
+        assert!(std::fs::metadata(&files[1]).unwrap().len() > 1000);
+        if std::env::var_os("STA_KEEP_TEST_FIGURES").is_none() {
+            std::fs::remove_dir_all(&dir).ok();
+        }
+    }
 
     #[test]
     fn ticks_never_show_negative_zero() {

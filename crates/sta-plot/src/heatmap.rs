@@ -203,12 +203,16 @@ impl Heatmap {
                 .map_err(draw_err)?;
             }
             let ticks = colorbar_ticks(lo, hi, self.log_scale);
+            // labels stand clear of the bar (a tick touching its label reads as a minus sign):
+            // ticks inside the bar's right edge, labels 8 px to its right
+            let bar_px = cb.plotting_area().dim_in_pixel().0.max(1) as f64;
+            let label_x = 1.0 + 8.0 * scale / bar_px;
             let label_style = TextStyle::from(("sans-serif", px(14.0)).into_font());
             for v in ticks {
                 let u = self.unit(v, (lo, hi));
                 cb.draw_series(std::iter::once(PathElement::new(
-                    vec![(0.75, u), (1.0, u)],
-                    BLACK.stroke_width(1),
+                    vec![(0.6, u), (1.0, u)],
+                    WHITE.stroke_width(1),
                 )))
                 .map_err(draw_err)?;
                 let style = label_style
@@ -217,7 +221,7 @@ impl Heatmap {
                         plotters::style::text_anchor::HPos::Left,
                         plotters::style::text_anchor::VPos::Center,
                     ));
-                cb.draw_series(std::iter::once(Text::new(tick(v), (1.2, u), style)))
+                cb.draw_series(std::iter::once(Text::new(tick(v), (label_x, u), style)))
                     .map_err(draw_err)?;
             }
             let (bw, bh) = bar.dim_in_pixel();

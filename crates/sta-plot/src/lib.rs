@@ -26,7 +26,7 @@ pub mod paper;
 pub mod svg_text;
 
 pub use animation::{AnimationSettings, Scene};
-pub use chart::{tick, Legend, LineChart, LineStyle, Panel, Series, PALETTE};
+pub use chart::{tick, Legend, LineChart, LineStyle, Marker, Panel, Series, MARKERS, PALETTE};
 pub use error::PlotError;
 pub use fonts::ensure_fonts;
 pub use heatmap::{viridis, Heatmap};
