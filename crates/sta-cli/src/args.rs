@@ -90,7 +90,8 @@ pub struct SimArgs {
     /// Integration method.
     #[arg(long, value_enum, default_value_t = MethodArg::Dop853)]
     pub method: MethodArg,
-    /// Integrate the deviation from the designed angle (about 1e-11 relative instead of 1e-6).
+    /// Integrate the deviation from the designed angle (Fig. 3 case: Θ to 3e-11 relative at the
+    /// default tolerances, against 1.5e-9 without; 6e-12 at rtol 1e-12, atol 1e-14).
     #[arg(long)]
     pub high_accuracy: bool,
     /// True length of the simulated pendulum, m (default: the design's --l).

@@ -60,9 +60,17 @@ pub fn cart_json(f: &CartFigures) -> serde_json::Value {
 
 /// Cart figures as table rows.
 pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
+    // a position or speed at rounding level of the move's own scale prints as 0 (a crane's
+    // cart range starts at 2e-34 m, which is 0 m)
+    let xs = f.min_position.abs().max(f.max_position.abs());
+    let at_scale = |v: f64, scale: f64| num(if v.abs() <= 1e-12 * scale { 0.0 } else { v });
     vec![
-        ("cart at tf".into(), num(f.final_position), "m"),
-        ("cart velocity at tf".into(), num(f.final_velocity), "m/s"),
+        ("cart at tf".into(), at_scale(f.final_position, xs), "m"),
+        (
+            "cart velocity at tf".into(),
+            at_scale(f.final_velocity, f.peak_velocity),
+            "m/s",
+        ),
         ("peak |velocity|".into(), num(f.peak_velocity), "m/s"),
         (
             "peak |acceleration|".into(),
@@ -72,7 +80,11 @@ pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
         ("peak |jerk|".into(), num(f.peak_jerk), "m/s^3"),
         (
             "cart range".into(),
-            format!("[{}, {}]", num(f.min_position), num(f.max_position)),
+            format!(
+                "[{}, {}]",
+                at_scale(f.min_position, xs),
+                at_scale(f.max_position, xs)
+            ),
             "m",
         ),
     ]

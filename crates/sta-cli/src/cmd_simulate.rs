@@ -154,7 +154,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                             (None, None) => "out of range".to_string(),
                         };
                         (
-                            format!("theta at l {:+.0} % ({} m)", e * 100.0, num(*l)),
+                            format!("Θ at l {:+.0} % ({} m)", e * 100.0, num(*l)),
                             value,
                             "deg",
                         )

@@ -23,8 +23,9 @@ pub enum ObjectiveArg {
 /// Which design to make.
 #[derive(Debug, Clone, Args)]
 pub struct DesignChoice {
-    /// Ansatz: poly7 (the paper's), poly:N (odd N >= 7), fourier:N, bernstein:N, or exact,
-    /// exact:BASIS for a design on the exact nonlinear model.
+    /// Ansatz: poly7 (the paper's), poly:N (odd N, 7 <= N <= 15), fourier:N (4 <= N <= 200),
+    /// bernstein:N (7 <= N <= 100), or exact, exact:BASIS for a design on the exact nonlinear
+    /// model.
     #[arg(long, default_value = "poly7")]
     pub ansatz: String,
     /// Objective for spare freedom (default accel-energy).
