@@ -5,10 +5,10 @@
 //! Feasibility is decided by the caller (a design is attempted at tf and checked); this module
 //! only searches. [`kinematic_lower_bound`] gives a duration no rest-to-rest move of distance d
 //! can beat under the speed, acceleration and jerk limits (the time-optimal bang-bang profile
-//! of a triple integrator), so the search starts where infeasibility is proven. From there
-//! [`min_time`] grows tf geometrically until a design is feasible, bisects the last step down
-//! to `xtol`, and then checks honestly: the design at the returned tf is feasible, and the one
-//! at `tf − xtol` is not. Feasibility need not be monotone (Θ(tf) oscillates, for example): when
+//! of a triple integrator, (T4.12) of §4.12), so the search starts where infeasibility is
+//! proven. From there [`min_time`] grows tf geometrically until a design is feasible, bisects
+//! the last step down to `xtol`, and then checks honestly: the design at the returned tf is
+//! feasible, and the one at `tf − xtol` is not. Feasibility need not be monotone (Θ(tf) oscillates, for example): when
 //! the check below fails, the search goes on below, so the returned tf always has a verified
 //! infeasible point `xtol` below it.
 
