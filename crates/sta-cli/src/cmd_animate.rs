@@ -77,6 +77,16 @@ fn kind(path: &Path) -> Result<Kind, CliError> {
     }
 }
 
+/// `v` with `decimals` decimals, never `-0.00`.
+fn no_minus_zero(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s.chars().all(|c| matches!(c, '-' | '0' | '.')) {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
 /// Runs `sta animate`.
 pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let kind = kind(&args.out)?;
@@ -125,8 +135,13 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         .map(|(&t, (&th, &thd))| {
             let big = FictitiousAngle::from_state(&plant, th, thd)
                 .degrees()
-                .map_or("out of range".to_string(), |d| format!("{d:.3}°"));
-            format!("t = {t:.2} s   θ = {:.2}°   Θ = {big}", th.to_degrees())
+                .map_or("out of range".to_string(), |d| {
+                    format!("{}°", no_minus_zero(d, 3))
+                });
+            format!(
+                "t = {t:.2} s   θ = {}°   Θ = {big}",
+                no_minus_zero(th.to_degrees(), 2)
+            )
         })
         .collect();
     let scene = Scene {

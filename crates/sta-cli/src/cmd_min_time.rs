@@ -304,8 +304,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                 ("  because".into(), found.below_reason.clone(), ""),
                 (
                     "search from".into(),
-                    format!("{} ({lower_kind})", num(tf_lower)),
-                    "s",
+                    format!("{} s ({lower_kind})", num(tf_lower)),
+                    "",
                 ),
                 (
                     "design attempts".into(),
