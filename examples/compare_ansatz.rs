@@ -12,7 +12,7 @@ use std::time::Instant;
 use sta_core::{CartFigures, CartMotion, Move, Pendulum};
 use sta_exact::ExactDesign;
 use sta_optim::{DesignRequest, Limits, Objective};
-use sta_plot::{LineChart, Panel, Series};
+use sta_plot::{Legend, LineChart, Panel, Series};
 use sta_sim::{SimSettings, Simulator};
 
 /// How a row's design is made.
@@ -128,8 +128,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         println!("|---|---|---|---|---|---|---|---|---|---|---|");
         let (mut pos, mut acc) = (
-            Panel::new("cart position", "t (s)", "x0 (m)"),
-            Panel::new("cart acceleration", "t (s)", "x0'' (m/s²)"),
+            Panel::new("cart position", "t (s)", "x0 (m)").legend(Legend::Below),
+            Panel::new("cart acceleration", "t (s)", "x0'' (m/s²)").legend(Legend::Below),
         );
         for row in rows(pendulum, mv) {
             let start = Instant::now();
@@ -188,7 +188,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let chart = LineChart::row(vec![pos, acc])
             .title(format!("Ansatz comparison: l = 10 m, d = {d} m, tf = 6 s"))
-            .size(1600, 650);
+            .size(1800, 900);
         for path in chart.write(&out_dir, case)? {
             println!("\nwrote {}", path.display());
         }

@@ -146,6 +146,9 @@ pub enum Legend {
     /// Outside the plotting area, to its right (never hides a curve).
     #[default]
     Right,
+    /// Outside the plotting area, below it, in as many columns as fit (for wide panels with
+    /// many long labels).
+    Below,
     /// Upper right, inside the plotting area.
     UpperRight,
     /// Upper left.
@@ -302,17 +305,36 @@ impl Panel {
         let labelled: Vec<usize> = (0..self.series.len())
             .filter(|&i| !self.series[i].label.is_empty())
             .collect();
-        let (plot, legend) = if self.legend == Legend::Right && !labelled.is_empty() {
-            let longest = labelled
-                .iter()
-                .map(|&i| self.series[i].label.chars().count())
-                .max()
-                .unwrap_or(0);
-            let lw = (longest as f64 * 0.58 * px(scale, 15.0) as f64 + 56.0 * scale) as u32;
-            let (a, b) = area.split_horizontally(w.saturating_sub(lw.min(w / 2)));
-            (a, Some(b))
-        } else {
-            (area.clone(), None)
+        // one legend entry: line sample, gap, label (measured in the embedded font)
+        let label_font = TextStyle::from(("sans-serif", px(scale, 15.0)).into_font());
+        let widest = labelled
+            .iter()
+            .map(|&i| {
+                area.estimate_text_size(&self.series[i].label, &label_font)
+                    .map(|(w, _)| w)
+                    .unwrap_or(0)
+            })
+            .max()
+            .unwrap_or(0);
+        let entry_w = widest + px(scale, 56.0);
+        let row_h = px(scale, 24.0);
+        let (plot, legend) = match self.legend {
+            _ if labelled.is_empty() => (area.clone(), None),
+            Legend::Right => {
+                let (a, b) = area.split_horizontally(w.saturating_sub(entry_w.min(w / 2)));
+                (a, Some((b, 1, px(scale, 12.0 + 22.0 + 20.0))))
+            }
+            Legend::Below => {
+                let (_, h) = area.dim_in_pixel();
+                let cols = ((w.saturating_sub(px(scale, 70.0))) / entry_w.max(1)).max(1) as usize;
+                let rows = labelled.len().div_ceil(cols) as u32;
+                let lh = (rows * row_h + px(scale, 8.0)).min(h / 2);
+                let (a, b) = area.split_vertically(h - lh);
+                // the legend's columns start under the plotting area
+                let (_, b) = b.split_horizontally(px(scale, 70.0));
+                (a, Some((b, cols, px(scale, 4.0))))
+            }
+            _ => (area.clone(), None),
         };
         let mut builder = ChartBuilder::on(&plot);
         builder
@@ -331,8 +353,8 @@ impl Panel {
                 .map_err(draw_err)?;
             self.fill(&mut chart, scale, (x0, x1), (y0, y1))?;
         }
-        if let Some(legend) = legend {
-            self.draw_legend(&legend, &labelled, scale)?;
+        if let Some((legend, cols, top)) = legend {
+            self.draw_legend(&legend, &labelled, scale, cols, entry_w, top)?;
         }
         Ok(())
     }
@@ -344,13 +366,19 @@ impl Panel {
         area: &DrawingArea<DB, Shift>,
         labelled: &[usize],
         scale: f64,
+        cols: usize,
+        entry_w: u32,
+        top: u32,
     ) -> Result<(), PlotError> {
         let row = px(scale, 24.0) as i32;
-        let top = px(scale, 12.0 + 22.0 + 20.0) as i32;
-        let (x0, x1) = (px(scale, 4.0) as i32, px(scale, 34.0) as i32);
+        let top = top as i32 + row / 2;
         for (k, &i) in labelled.iter().enumerate() {
             let (color, kind, marker) = self.look(i);
-            let y = top + k as i32 * row;
+            // entries fill the columns row by row
+            let (c, r) = (k % cols, k / cols);
+            let left = c as i32 * entry_w as i32;
+            let (x0, x1) = (left + px(scale, 4.0) as i32, left + px(scale, 34.0) as i32);
+            let y = top + r as i32 * row;
             let style = ShapeStyle {
                 color: color.to_rgba(),
                 filled: false,
@@ -468,7 +496,7 @@ impl Panel {
             }
         }
         let pos = match self.legend {
-            Legend::Right => return Ok(()),
+            Legend::Right | Legend::Below => return Ok(()),
             Legend::UpperRight => SeriesLabelPosition::UpperRight,
             Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
             Legend::LowerRight => SeriesLabelPosition::LowerRight,

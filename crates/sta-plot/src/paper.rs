@@ -36,7 +36,7 @@ pub fn fig2(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
         (4.0, RED, LineStyle::LongDashed),
         (8.0, BLACK, LineStyle::Dotted),
     ];
-    let mut a = Panel::new("(a) cart trajectory", "t (s)", "x0(t)/d").legend(Legend::LowerRight);
+    let mut a = Panel::new("(a) cart trajectory", "t (s)", "x0(t)/d").legend(Legend::Right);
     let mut b = Panel::new("(b) cart velocity", "t (s)", "x0'(t)/d (1/s)");
     for (tf, color, style) in styles {
         let proto = LinearDesign::new(p, Move::new(1.0, tf).map_err(compute)?, Polynomial::paper())
@@ -79,7 +79,7 @@ pub fn fig3(dir: &Path, sim: &Simulator) -> Result<(Vec<PathBuf>, Option<f64>), 
                 .color(RED)
                 .style(LineStyle::Dashed),
         )
-        .legend(Legend::UpperLeft);
+        .legend(Legend::Right);
     let b = Panel::new("(b) phase portrait", "θ (deg)", "θ' (deg/s)")
         .with(Series::from_xy("exact model", &th, &thd).color(BLUE))
         .with(
@@ -140,14 +140,14 @@ pub fn fig4(
         "Θ (deg)",
     )
     .log_y()
-    .legend(Legend::UpperRight);
+    .legend(Legend::Right);
     let mut b = Panel::new(
         "(b) d = 5 m; l = 20, 18, …, 10 m (bottom to top)",
         "tf (s)",
         "Θ (deg)",
     )
     .log_y()
-    .legend(Legend::UpperRight);
+    .legend(Legend::Right);
     let mut minima = Vec::new();
     for (i, (panel, d, l)) in fig4_cases().into_iter().enumerate() {
         let p = Pendulum::new(l).map_err(compute)?;
