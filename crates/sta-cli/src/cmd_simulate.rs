@@ -294,7 +294,7 @@ fn print_report(name: &str, o: &Outcome, lin: &LinearOutcome, f: &CartFigures, p
 }
 
 fn write_trace(
-    path: &PathBuf,
+    path: &std::path::Path,
     motion: &dyn CartMotion,
     trace: &sta_sim::Trace,
 ) -> Result<(), CliError> {
