@@ -22,8 +22,8 @@ pub struct AnimateArgs {
     source: DesignSource,
     #[command(flatten)]
     sim: SimArgs,
-    /// Output file: `.gif` (animated), or `.svg` or `.png` (a strip of frames); `-` writes a
-    /// GIF to standard output.
+    /// Output file: `.gif` (animated), `.svg` (a strip of frames, or animated with --smil) or
+    /// `.png` (a strip of frames); `-` writes a GIF to standard output.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
     /// Frames per second of the GIF.
@@ -35,6 +35,9 @@ pub struct AnimateArgs {
     /// Seconds the final state stays on screen at the end of the GIF.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     hold: f64,
+    /// With an `.svg` output: an animated SVG (SMIL, at --fps) instead of a strip of frames.
+    #[arg(long)]
+    smil: bool,
     /// Frames of the SVG or PNG strip.
     #[arg(long, default_value_t = 8)]
     frames: usize,
@@ -120,6 +123,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     }
     let samples = match kind {
         Kind::Gif => (args.fps * playing).round() as usize + 1,
+        Kind::Svg if args.smil => (args.fps * playing).round() as usize + 1,
         Kind::Svg | Kind::Png => args.frames,
     };
     if !(2..=MAX_FRAMES).contains(&samples) {
@@ -180,6 +184,14 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
                 hold_frames: (args.hold * args.fps).round() as usize,
             };
             scene.write_gif(&target, &settings)?;
+        }
+        Kind::Svg if args.smil => {
+            let settings = AnimationSettings {
+                size,
+                fps: args.fps,
+                hold_frames: (args.hold * args.fps).round() as usize,
+            };
+            scene.write_svg_smil(&target, &settings)?
         }
         Kind::Svg => scene.write_svg_strip(&target, args.frames, args.cols, size)?,
         Kind::Png => scene.write_png_strip(&target, args.frames, args.cols, size)?,

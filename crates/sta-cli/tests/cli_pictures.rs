@@ -95,6 +95,31 @@ fn animate_strips_for_any_design_and_orientation() {
             && !text.contains("<text")
             && text.contains("aria-label=\"t = 4.00 s")
     );
+    let smil = tmp("smil.svg");
+    ok(&[
+        "animate",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--fps",
+        "2",
+        "--hold",
+        "1",
+        "--smil",
+        "--out",
+        smil.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&smil).unwrap();
+    // 2 fps over 6 s: 13 frames, each a group shown in turn
+    assert_eq!(
+        text.matches("<animate attributeName=\"visibility\"")
+            .count(),
+        13
+    );
+    assert!(text.contains("repeatCount=\"indefinite\"") && !text.contains("<text"));
     let png = tmp("strip.png");
     ok(&[
         "animate",

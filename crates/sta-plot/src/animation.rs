@@ -1,6 +1,6 @@
 //! Pictures of the move itself: the cart on its rail and every link of the pendulum drawn at
-//! sampled instants, with a readout (time, angle, Θ), as an animated GIF or an SVG strip of
-//! frames. The pendulum is drawn from the model of `docs/theory.md` (T1.1): link k hangs from
+//! sampled instants, with a readout (time, angle, Θ), as an animated GIF, an animated SVG
+//! (SMIL) or a strip of frames (SVG, PNG). The pendulum is drawn from the model of `docs/theory.md` (T1.1): link k hangs from
 //! the end of link k − 1 (the first from the cart) at angle θ_k from the vertical of its
 //! equilibrium, its end at `(x + l sin θ, σ l cos θ)` relative to its pivot (σ = +1 inverted,
 //! −1 hanging).
@@ -302,6 +302,68 @@ impl Scene {
         )
     }
 
+    /// Writes an animated SVG (SMIL): one group per sample, each visible for one frame at
+    /// `settings.fps`, the last one held for `settings.hold_frames` frames, looping. Viewers
+    /// without SMIL show the first frame.
+    pub fn write_svg_smil(
+        &self,
+        path: &Path,
+        settings: &AnimationSettings,
+    ) -> Result<(), PlotError> {
+        self.validate()?;
+        if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
+            return Err(PlotError::Invalid(format!(
+                "animation: fps = {} must be in (0, 100]",
+                settings.fps
+            )));
+        }
+        let (w, h) = settings.size;
+        let n = self.t.len();
+        let slots = n + settings.hold_frames;
+        let total = slots as f64 / settings.fps;
+        let mut out = format!(
+            "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\">\n"
+        );
+        for i in 0..n {
+            let mut frame = String::new();
+            {
+                let root = SVGBackend::with_string(&mut frame, (w, h)).into_drawing_area();
+                self.draw_frame(&root, i)?;
+                root.present().map_err(draw_err)?;
+            }
+            let frame = crate::svg_text::text_to_paths(&frame)?;
+            let body_start = frame
+                .find("<svg")
+                .and_then(|s| frame[s..].find('>').map(|e| s + e + 1))
+                .unwrap_or(0);
+            let body_end = frame.rfind("</svg>").unwrap_or(frame.len());
+            let (a, b) = (i as f64 / slots as f64, (i + 1) as f64 / slots as f64);
+            let timing = match (i == 0, i + 1 == n) {
+                (true, true) => String::new(),
+                (true, false) => format!("values=\"visible;hidden\" keyTimes=\"0;{b:.6}\""),
+                (false, true) => format!("values=\"hidden;visible\" keyTimes=\"0;{a:.6}\""),
+                (false, false) => {
+                    format!("values=\"hidden;visible;hidden\" keyTimes=\"0;{a:.6};{b:.6}\"")
+                }
+            };
+            let visibility = if i == 0 { "visible" } else { "hidden" };
+            out.push_str(&format!("<g visibility=\"{visibility}\">"));
+            if !timing.is_empty() {
+                out.push_str(&format!(
+                    "<animate attributeName=\"visibility\" {timing} dur=\"{total:.6}s\" \
+                     calcMode=\"discrete\" repeatCount=\"indefinite\"/>"
+                ));
+            }
+            out.push_str(&frame[body_start..body_end]);
+            out.push_str("</g>\n");
+        }
+        out.push_str("</svg>\n");
+        std::fs::write(path, out).map_err(|source| PlotError::Io {
+            path: path.display().to_string(),
+            source,
+        })
+    }
+
     /// Writes an SVG strip of frames ([`Scene::draw_strip`]), text as paths.
     pub fn write_svg_strip(
         &self,
@@ -390,6 +452,12 @@ mod tests {
         h.write_svg_strip(&svg, 3, 3, (300, 200)).unwrap();
         let text = std::fs::read_to_string(&svg).unwrap();
         assert!(text.contains("<path") && !text.contains("<text"));
+        let smil = dir.join("s.svg");
+        s.write_svg_smil(&smil, &AnimationSettings::default())
+            .unwrap();
+        let text = std::fs::read_to_string(&smil).unwrap();
+        assert_eq!(text.matches("<g visibility=").count(), s.t.len());
+        assert_eq!(text.matches("<animate ").count(), s.t.len());
         std::fs::remove_dir_all(&dir).ok();
     }
 
