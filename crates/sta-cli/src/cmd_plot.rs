@@ -18,7 +18,7 @@ pub struct PlotArgs {
     source: DesignSource,
     #[command(flatten)]
     sim: SimArgs,
-    /// Output file: `.png` or `.svg`.
+    /// Output file: `.png` or `.svg`; `-` writes a PNG to standard output.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
     /// Samples per curve.
@@ -33,7 +33,9 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    let to_stdout = crate::sink::is_stdout(&args.out);
     let svg = match ext.as_deref() {
+        _ if to_stdout => false,
         Some("svg") => true,
         Some("png") => false,
         _ => {
@@ -101,7 +103,13 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
         cols: 3,
         size: (1500, 900),
     };
-    if svg {
+    if to_stdout {
+        let tmp = std::env::temp_dir().join(format!("sta-plot-{}.png", std::process::id()));
+        chart.write_png(&tmp)?;
+        let bytes = std::fs::read(&tmp).map_err(|e| crate::sink::io_err(&tmp, e));
+        std::fs::remove_file(&tmp).ok();
+        crate::sink::write_bytes(&args.out, &bytes?)?;
+    } else if svg {
         chart.write_svg(&args.out)?;
     } else {
         chart.write_png(&args.out)?;

@@ -233,6 +233,10 @@ fn plot_writes_png_and_svg() {
             .code(),
         Some(2)
     );
+    let out = ok(&[
+        "plot", "--l", "10", "--d", "2", "--tf", "6", "--points", "100", "--out", "-",
+    ]);
+    assert_eq!(&out[1..4], b"PNG");
 }
 
 #[test]
