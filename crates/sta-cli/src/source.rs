@@ -137,7 +137,7 @@ pub struct DesignSource {
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
     ])]
     pub load: Option<PathBuf>,
-    /// Pendulum length l, m.
+    /// Pendulum length l, m (required without --load).
     #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
     pub l: Option<f64>,
     /// Gravity g, m/s².
@@ -146,10 +146,10 @@ pub struct DesignSource {
     /// Orientation of the pendulum.
     #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
     pub system: SystemArg,
-    /// Cart displacement d, m.
+    /// Cart displacement d, m (required without --load).
     #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
     pub d: Option<f64>,
-    /// Duration tf, s.
+    /// Duration tf, s (required without --load).
     #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
     pub tf: Option<f64>,
     #[command(flatten)]
