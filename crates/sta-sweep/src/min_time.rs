@@ -391,4 +391,25 @@ mod tests {
         assert!(kinematic_lower_bound(d, None, None, None).is_none());
         assert!(kinematic_lower_bound(0.0, Some(1.0), None, None).is_none());
     }
+
+    proptest::proptest! {
+        #[test]
+        fn the_kinematic_bound_grows_with_distance_and_with_tighter_limits(
+            d in 0.01f64..100.0, v in 0.1f64..10.0, a in 0.1f64..10.0, j in 0.1f64..100.0,
+        ) {
+            let t = kinematic_lower_bound(d, Some(v), Some(a), Some(j)).unwrap();
+            proptest::prop_assert!(t.is_finite() && t > 0.0);
+            // no faster than cruising at v, nor than with any one limit alone
+            for alone in [
+                kinematic_lower_bound(d, Some(v), None, None),
+                kinematic_lower_bound(d, None, Some(a), None),
+                kinematic_lower_bound(d, None, None, Some(j)),
+            ] {
+                proptest::prop_assert!(t >= alone.unwrap() * (1.0 - 1e-9));
+            }
+            let farther = kinematic_lower_bound(2.0 * d, Some(v), Some(a), Some(j)).unwrap();
+            let looser = kinematic_lower_bound(d, Some(2.0 * v), Some(2.0 * a), Some(2.0 * j)).unwrap();
+            proptest::prop_assert!(farther > t && looser < t);
+        }
+    }
 }
