@@ -108,15 +108,16 @@ impl MoveArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SimArgs {
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-10, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-10", allow_negative_numbers = true)]
     pub rtol: f64,
     /// Absolute tolerance of the integrator (rad, rad/s).
-    #[arg(long, default_value_t = 1e-12, allow_negative_numbers = true)]
+    #[arg(long, default_value = "1e-12", allow_negative_numbers = true)]
     pub atol: f64,
     /// Integration method.
     #[arg(long, value_enum, default_value_t = MethodArg::Dop853)]
     pub method: MethodArg,
-    /// Integrate the deviation from the designed angle (about 1e-11 relative instead of 1e-6).
+    /// Integrate the deviation from the designed angle (Fig. 3 case: Θ to 3e-11 relative at the
+    /// default tolerances, against 1.5e-9 without; 6e-12 at rtol 1e-12, atol 1e-14).
     #[arg(long)]
     pub high_accuracy: bool,
     /// True length of the simulated pendulum, m (default: the design's --l).
