@@ -1,7 +1,8 @@
 //! Arguments shared by the commands, and their conversion into validated library types.
 
 use clap::{Args, ValueEnum};
-use sta_core::{Move, Orientation, Pendulum};
+use sta_core::Orientation;
+use sta_design::PlantSpec;
 use sta_sim::{Formulation, Method, SimSettings, Simulator};
 
 use crate::error::CliError;
@@ -63,27 +64,102 @@ impl From<SystemArg> for Orientation {
     }
 }
 
-/// The pendulum model a design assumes.
+/// A comma-separated list of numbers (`--l 1,0.8`): one per link, cart outward.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloatList(pub Vec<f64>);
+
+/// Parses `1,0.8`: no empty item, every item a finite number (the plant checks the signs).
+pub fn parse_list(s: &str) -> Result<FloatList, String> {
+    if s.trim().is_empty() {
+        return Err("an empty list: give at least one value".into());
+    }
+    s.split(',')
+        .map(|item| {
+            let item = item.trim();
+            if item.is_empty() {
+                return Err(format!("an empty item in '{s}'"));
+            }
+            let v: f64 = item
+                .parse()
+                .map_err(|_| format!("'{item}' is not a number"))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(format!("'{item}' is not a finite number"))
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(FloatList)
+}
+
+/// The plant model a design assumes: one link (a pendulum) or a chain.
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
-    /// Pendulum length l, m.
-    #[arg(long, allow_negative_numbers = true)]
-    pub l: f64,
+    /// Link lengths, m, cart outward: `--l 10` is a pendulum, `--l 1,0.8` a double pendulum.
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub l: FloatList,
+    /// Link masses, kg, cart outward (default 1 each; only ratios matter).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub m: Option<FloatList>,
     /// Gravity g, m/s².
     #[arg(long, default_value_t = sta_core::STANDARD_GRAVITY, allow_negative_numbers = true)]
     pub g: f64,
-    /// Orientation of the pendulum.
+    /// Orientation of the plant.
     #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
     pub system: SystemArg,
 }
 
 impl ModelArgs {
-    /// The validated design pendulum.
-    pub fn pendulum(&self) -> Result<Pendulum, CliError> {
-        Ok(Pendulum::new(self.l)?
-            .with_gravity(self.g)?
-            .with_orientation(self.system.into()))
+    /// The validated description of the design model.
+    pub fn spec(&self) -> Result<PlantSpec, CliError> {
+        plant_spec(
+            &self.l.0,
+            self.m.as_ref().map(|m| m.0.as_slice()),
+            self.g,
+            self.system,
+        )
     }
+}
+
+/// The validated description of a plant (lengths, masses, gravity, orientation).
+pub fn plant_spec(
+    l: &[f64],
+    m: Option<&[f64]>,
+    g: f64,
+    system: SystemArg,
+) -> Result<PlantSpec, CliError> {
+    let spec = PlantSpec {
+        l: l.to_vec(),
+        m: m.map(<[f64]>::to_vec).unwrap_or_default(),
+        g,
+        system: system.into(),
+    };
+    spec.build()?;
+    Ok(spec)
+}
+
+/// The single pendulum of a one-link description; commands that draw or search one angle
+/// (`animate`, `plot`, `min-time`) take one link only, `what` names the command.
+pub fn single_pendulum(spec: &PlantSpec, what: &str) -> Result<sta_core::Pendulum, CliError> {
+    if spec.links() != 1 {
+        return Err(CliError::Usage(format!(
+            "{what} takes a single pendulum (one --l and --plant-l value); {} links given",
+            spec.links()
+        )));
+    }
+    Ok(sta_core::Pendulum::new(spec.l[0])?
+        .with_gravity(spec.g)?
+        .with_orientation(spec.system))
+}
+
+/// ω of the plant's slowest mode, rad/s (`√(g/l)` for a pendulum): the scale of durations.
+pub fn slowest_omega(spec: &PlantSpec) -> Result<f64, CliError> {
+    spec.build()?
+        .flat()
+        .modes
+        .first()
+        .map(|m| m.omega())
+        .ok_or_else(|| CliError::Usage("the plant has no mode".into()))
 }
 
 /// The move: distance and duration.
@@ -95,13 +171,6 @@ pub struct MoveArgs {
     /// Duration tf, s.
     #[arg(long, allow_negative_numbers = true)]
     pub tf: f64,
-}
-
-impl MoveArgs {
-    /// The validated move.
-    pub fn movement(&self) -> Result<Move, CliError> {
-        Ok(Move::new(self.d, self.tf)?)
-    }
 }
 
 /// Integrator settings and the plant the design is tried on.
@@ -120,10 +189,14 @@ pub struct SimArgs {
     /// default tolerances, against 1.5e-9 without; 6e-12 at rtol 1e-12, atol 1e-14).
     #[arg(long)]
     pub high_accuracy: bool,
-    /// True length of the simulated pendulum, m (default: the design's --l).
-    #[arg(long, allow_negative_numbers = true)]
-    pub plant_l: Option<f64>,
-    /// True gravity of the simulated pendulum, m/s² (default: the design's --g).
+    /// True lengths of the simulated plant, m, cart outward (default: the design's --l).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub plant_l: Option<FloatList>,
+    /// True masses of the simulated plant, kg (default: the design's --m, or 1 each for a
+    /// --plant-l of another number of links).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub plant_m: Option<FloatList>,
+    /// True gravity of the simulated plant, m/s² (default: the design's --g).
     #[arg(long, allow_negative_numbers = true)]
     pub plant_g: Option<f64>,
 }
@@ -161,18 +234,38 @@ impl SimArgs {
         )?)
     }
 
-    /// The plant: the design pendulum with `--plant-l`/`--plant-g` applied.
-    pub fn plant(&self, design: &Pendulum) -> Result<Pendulum, CliError> {
-        let mut p = *design;
-        if let Some(l) = self.plant_l {
-            p = p.with_length(l).map_err(|e| {
-                CliError::Usage(e.to_string().replace("invalid l", "invalid plant-l"))
-            })?;
+    /// Whether any of `--plant-l`, `--plant-m`, `--plant-g` was given.
+    pub fn mismatched(&self) -> bool {
+        self.plant_l.is_some() || self.plant_m.is_some() || self.plant_g.is_some()
+    }
+
+    /// The simulated plant's description: the design model with `--plant-l`, `--plant-m`,
+    /// `--plant-g` applied.
+    pub fn plant_spec(&self, design: &PlantSpec) -> Result<PlantSpec, CliError> {
+        let mut p = design.clone();
+        if let Some(l) = &self.plant_l {
+            if l.0.len() != p.l.len() && self.plant_m.is_none() {
+                p.m = Vec::new();
+            }
+            p.l = l.0.clone();
+        }
+        if let Some(m) = &self.plant_m {
+            p.m = m.0.clone();
         }
         if let Some(g) = self.plant_g {
-            p = p.with_gravity(g).map_err(|e| {
-                CliError::Usage(e.to_string().replace("invalid g", "invalid plant-g"))
-            })?;
+            p.g = g;
+        }
+        let plant = |e: String| {
+            CliError::Usage(
+                e.replace("invalid l", "invalid plant-l")
+                    .replace("invalid g", "invalid plant-g")
+                    .replace("invalid m", "invalid plant-m")
+                    .replace("(--l)", "(--plant-l)")
+                    .replace("(--m)", "(--plant-m)"),
+            )
+        };
+        if self.mismatched() {
+            p.build().map_err(|e| plant(e.to_string()))?;
         }
         Ok(p)
     }

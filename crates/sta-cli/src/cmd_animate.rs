@@ -112,8 +112,8 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         )));
     }
     let (src, designed) = args.source.design()?;
-    let pendulum = src.pendulum()?;
-    let plant = args.sim.plant(&pendulum)?;
+    crate::args::single_pendulum(&src.plant, "animate")?;
+    let plant = crate::args::single_pendulum(&args.sim.plant_spec(&src.plant)?, "animate")?;
     let tf = src.mv.tf;
     let playing = args.duration.unwrap_or(tf);
     if !(playing.is_finite() && playing > 0.0) {

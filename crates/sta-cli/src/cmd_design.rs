@@ -2,7 +2,8 @@
 
 use clap::Args;
 use serde_json::json;
-use sta_core::{CartFigures, Pendulum};
+use sta_core::CartFigures;
+use sta_design::PlantSpec;
 
 use crate::args::{Format, ModelArgs, MoveArgs};
 use crate::design::{DesignChoice, Designed};
@@ -27,20 +28,29 @@ pub struct DesignArgs {
     save: Option<std::path::PathBuf>,
 }
 
-/// The `params` object common to `design` and `simulate`.
-pub fn params(
-    model: &ModelArgs,
-    mv: &MoveArgs,
-    choice: &DesignChoice,
-    pendulum: &Pendulum,
-) -> serde_json::Value {
+/// A length or mass list as JSON: a number for one link (the single pendulum's keys of
+/// today), an array cart outward for a chain.
+pub fn per_link(v: &[f64]) -> serde_json::Value {
+    match v {
+        [x] => json!(x),
+        _ => json!(v),
+    }
+}
+
+/// The `params` object common to `design` and `simulate`: `l` (and for a chain `m`), `d`,
+/// `tf`, `g`, `system` and the design choice.
+pub fn params(plant: &PlantSpec, mv: &MoveArgs, choice: &DesignChoice) -> serde_json::Value {
     let mut p = json!({
-        "l": pendulum.l(), "d": mv.d, "tf": mv.tf, "g": pendulum.g(),
-        "system": pendulum.orientation().as_str(),
+        "l": per_link(&plant.l), "d": mv.d, "tf": mv.tf, "g": plant.g,
+        "system": plant.system.as_str(),
     });
-    let _ = model;
-    if let (Some(p), Some(c)) = (p.as_object_mut(), choice.params().as_object()) {
-        p.extend(c.clone());
+    if let Some(o) = p.as_object_mut() {
+        if plant.links() > 1 {
+            o.insert("m".into(), json!(plant.masses()));
+        }
+        if let Some(c) = choice.params(plant).as_object() {
+            o.extend(c.clone());
+        }
     }
     p
 }
@@ -92,11 +102,16 @@ pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
 
 /// Runs `sta design`.
 pub fn run(args: &DesignArgs) -> Result<(), CliError> {
-    let pendulum = args.model.pendulum()?;
-    let mv = args.mv.movement()?;
-    let designed = args.choice.design(pendulum, mv)?;
+    let plant = args.model.spec()?;
+    let resolved = crate::source::Resolved {
+        plant,
+        mv: args.mv.clone(),
+        choice: args.choice.clone(),
+    };
+    let designed = resolved.design()?;
+    let plant = &resolved.plant;
     if let Some(path) = &args.save {
-        crate::source::save(path, &args.model, &args.mv, &args.choice, &designed)?;
+        crate::source::save(path, &resolved, &designed)?;
         if crate::sink::is_stdout(path) {
             return Ok(());
         }
@@ -107,16 +122,13 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
             let mut v = designed.json();
             if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(&figures).as_object()) {
                 o.extend(c.clone());
-                o.insert(
-                    "params".into(),
-                    params(&args.model, &args.mv, &args.choice, &pendulum),
-                );
+                o.insert("params".into(), params(plant, &args.mv, &args.choice));
             }
             print_json(&v)
         }
         Format::Csv => print_csv(&designed),
         Format::Table => {
-            print_design_table(&designed, &pendulum, &args.mv)?;
+            print_design_table(&designed, plant, &args.mv)?;
             print_table("cart", &cart_rows(&figures))
         }
     }
@@ -163,10 +175,37 @@ fn print_csv(designed: &Designed) -> Result<(), CliError> {
     })
 }
 
+/// `pendulum` for one link, `N-link chain` for more.
+pub fn plant_noun(plant: &PlantSpec) -> String {
+    match plant.links() {
+        1 => "pendulum".into(),
+        2 => "double pendulum".into(),
+        3 => "triple pendulum".into(),
+        n => format!("{n}-link chain"),
+    }
+}
+
+/// `10` or `1,0.8`: a list as given on the command line.
+pub fn list_text(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// `, m = 1,1 kg` for a chain, nothing for one link.
+pub fn masses_text(plant: &PlantSpec) -> String {
+    if plant.links() > 1 {
+        format!(", m = {} kg", list_text(&plant.masses()))
+    } else {
+        String::new()
+    }
+}
+
 /// The design part of the table output.
 pub fn print_design_table(
     designed: &Designed,
-    pendulum: &Pendulum,
+    plant: &PlantSpec,
     mv: &MoveArgs,
 ) -> Result<(), CliError> {
     use std::fmt::Write as _;
@@ -174,14 +213,20 @@ pub fn print_design_table(
     let v = designed.json();
     let _ = writeln!(
         o,
-        "design {}: {} pendulum, l = {} m, g = {} m/s^2, d = {} m, tf = {} s",
+        "design {}: {} {}, l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
         designed.name(),
-        pendulum.orientation(),
-        pendulum.l(),
-        pendulum.g(),
+        plant.system,
+        plant_noun(plant),
+        list_text(&plant.l),
+        masses_text(plant),
+        plant.g,
         mv.d,
         mv.tf
     );
+    let output = match v["coefficients_of"].as_str() {
+        Some("z") => "z: tau^k coeff [m]",
+        _ => "alpha: tau^k coeff [m]",
+    };
     if let Some(alpha) = v["coefficients"].as_array() {
         let cart = v["cart_coefficients"]
             .as_array()
@@ -190,7 +235,7 @@ pub fn print_design_table(
         let _ = writeln!(
             o,
             "  {:>3}  {:>24}  {:>24}",
-            "k", "alpha: tau^k coeff [m]", "x0: tau^k coeff [m]"
+            "k", output, "x0: tau^k coeff [m]"
         );
         for k in 0..alpha.len().max(cart.len()) {
             let f = |a: Option<&serde_json::Value>| {

@@ -105,7 +105,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             }
         }
         ExportFormat::Json => {
-            let file = design_file(&src.model, &src.mv, &src.choice, &designed);
+            let file = design_file(&src, &designed);
             let mut data = serde_json::Map::new();
             for (k, name) in columns.iter().enumerate() {
                 let col: Vec<f64> = (0..samples.len()).map(|i| samples.row(i)[k]).collect();

@@ -8,7 +8,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget};
 use sta_plot::paper;
 use sta_sim::{SimSettings, Simulator};
-use sta_sweep::{AnsatzDesign, MapSettings};
+use sta_sweep::{Designer, MapSettings, PlantSpec};
 
 use crate::cmd_sweep::sweep_design;
 use crate::error::CliError;
@@ -66,7 +66,7 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
         .iter()
         .map(|s| s.trim())
         .filter(|s| !s.is_empty())
-        .map(|n| sweep_design(n).map(|d| (n.to_string(), d)))
+        .map(|n| sweep_design(n, &PlantSpec::pendulum(10.0)).map(|d| (n.to_string(), d)))
         .collect::<Result<Vec<_>, _>>()?;
     crate::args::count("fig4-points", args.fig4_points, 2, crate::args::MAX_POINTS)?;
     let dir = &args.out;
@@ -74,7 +74,7 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
     let mut files = paper::fig2(dir).map_err(plot_err)?;
     let (f3, theta3) = paper::fig3(dir, &sim).map_err(plot_err)?;
     files.extend(f3);
-    let paper_design = AnsatzDesign::paper();
+    let paper_design = Designer::paper();
     let (f4, minima) = paper::fig4(dir, &paper_design, &sim, args.fig4_points).map_err(plot_err)?;
     files.extend(f4);
     let (d, l) = paper::fig5_grid();
@@ -101,10 +101,12 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
     files.extend(f5);
     for (name, design) in &designs {
         let stem = format!("fig5_min_theta_{}", name.replace([':', ' ', '/'], "_"));
-        let (f, _) = run_map(&stem, &**design)?;
+        let (f, _) = run_map(&stem, design)?;
         files.extend(f);
     }
     bar.finish_and_clear();
+    files
+        .extend(paper::double_pendulum_theta_vs_tf(dir, &sim, args.fig4_points).map_err(plot_err)?);
     let io = |source| CliError::Io {
         path: "stdout".into(),
         source,

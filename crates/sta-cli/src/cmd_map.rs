@@ -1,19 +1,21 @@
 //! `sta map`: for every (d, l) of a grid, the optimal tf and the least Θ (T3.2), searched over
 //! ω tf ∈ [1, 25] by default — the paper's Fig. 5 (`docs/theory.md` §3). Cells run in
-//! parallel; a progress bar on stderr appears only when stderr is a terminal.
+//! parallel; a progress bar on stderr appears only when stderr is a terminal. For a chain
+//! (`--l 1,0.8 --l-scale A:B:N`) the columns are a common scale of every length.
 
 use std::io::{IsTerminal, Write};
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
-use sta_sweep::{map, Grid, MapSettings};
+use sta_sweep::{map, map_scaled, Grid, MapSettings};
 
-use crate::args::{Format, SimArgs, SystemArg};
+use crate::args::{parse_list, plant_spec, FloatList, Format, SimArgs, SystemArg};
 use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{num, print_json};
+use sta_sweep::PlantSpec;
 
 /// Arguments of `sta map`.
 #[derive(Debug, Clone, Args)]
@@ -21,9 +23,16 @@ pub struct MapArgs {
     /// Displacements, `A:B:N` (m), e.g. 1:12:12; N at most 100000, and at most 1000000 cells.
     #[arg(long, allow_hyphen_values = true)]
     d: String,
-    /// Rod lengths, `A:B:N` (m), e.g. 2:20:10; N at most 100000.
+    /// Rod lengths, `A:B:N` (m), e.g. 2:20:10; N at most 100000. With --l-scale: the
+    /// chain's lengths, cart outward (`1,0.8`).
     #[arg(long, allow_hyphen_values = true)]
     l: String,
+    /// A common scale of every length of the chain --l, `A:B:N`: the map's columns.
+    #[arg(long, allow_hyphen_values = true)]
+    l_scale: Option<String>,
+    /// Link masses of the chain, kg (with --l-scale; default 1 each).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    m: Option<FloatList>,
     /// Gravity g, m/s².
     #[arg(long, default_value_t = sta_core::STANDARD_GRAVITY, allow_negative_numbers = true)]
     g: f64,
@@ -54,14 +63,36 @@ pub struct MapArgs {
 
 /// Runs `sta map`.
 pub fn run(args: &MapArgs) -> Result<(), CliError> {
-    if args.sim.plant_l.is_some() || args.sim.plant_g.is_some() {
+    if args.sim.mismatched() {
         return Err(CliError::Usage(
-            "map runs every cell on its own model: --plant-l/--plant-g are not supported here"
+            "map runs every cell on its own model: --plant-l/--plant-m/--plant-g are not supported here"
                 .into(),
         ));
     }
     let d = Grid::parse("d", &args.d).map_err(sweep_err)?;
-    let l = Grid::parse("l", &args.l).map_err(sweep_err)?;
+    // a chain: its lengths, scaled by the grid --l-scale; a pendulum: the grid of lengths
+    let base = match &args.l_scale {
+        Some(_) => {
+            let lengths =
+                parse_list(&args.l).map_err(|e| CliError::Usage(format!("invalid l: {e}")))?;
+            Some(plant_spec(
+                &lengths.0,
+                args.m.as_ref().map(|m| m.0.as_slice()),
+                args.g,
+                args.system,
+            )?)
+        }
+        None if args.l.contains(',') || args.m.is_some() => return Err(CliError::Usage(
+            "a chain's map runs over a common length scale: give --l-scale A:B:N with --l 1,0.8"
+                .into(),
+        )),
+        None => None,
+    };
+    let l = match &args.l_scale {
+        Some(k) => Grid::parse("l-scale", k),
+        None => Grid::parse("l", &args.l),
+    }
+    .map_err(sweep_err)?;
     use crate::args::{count, MAX_AUTO_SCAN_POINTS, MAX_MAP_CELLS, MAX_POINTS};
     count("d points", d.points(), 1, MAX_POINTS)?;
     count("l points", l.points(), 1, MAX_POINTS)?;
@@ -91,7 +122,13 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             args.xtol
         )));
     }
-    let design = args.choice.sweep_design()?;
+    let model = base.clone().unwrap_or_else(|| {
+        PlantSpec::pendulum(1.0)
+            .with_gravity(args.g)
+            .with_system(args.system.into())
+    });
+    let design = args.choice.sweep_design(&model)?;
+    let omega_base = crate::args::slowest_omega(&model)?;
     let total = (d.points() * l.points()) as u64;
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
@@ -108,7 +145,11 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     bar.set_prefix("map");
     let observer = |done: usize, _total: usize| bar.set_position(done as u64);
     let t0 = std::time::Instant::now();
-    let m = map(&*design, &d, &l, &settings, &sim, &observer).map_err(sweep_err)?;
+    let m = match &base {
+        Some(b) => map_scaled(&design, b, &d, &l, &settings, &sim, &observer),
+        None => map(&design, &d, &l, &settings, &sim, &observer),
+    }
+    .map_err(sweep_err)?;
     let elapsed = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
     match args.format {
@@ -127,7 +168,10 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             "cells": m.cells.iter().map(|c| json!({
                 "d": c.d, "l": c.l,
                 "tf_opt_s": opt_json(c.tf_opt),
-                "omega_tf_opt": opt_json(c.tf_opt.map(|t| t * (args.g / c.l).sqrt())),
+                "omega_tf_opt": opt_json(c.tf_opt.map(|t| match &base {
+                    Some(_) => t * omega_base / c.l.sqrt(),
+                    None => t * (args.g / c.l).sqrt(),
+                })),
                 "fictitious_angle_deg": opt_json(c.theta),
                 "local_minima": c.local_minima,
                 "note": c.note,
@@ -135,8 +179,8 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             "simulations": m.evaluations,
             "seconds": elapsed,
             "params": {
-                "d": args.d, "l": args.l, "g": args.g, "system": settings.orientation.as_str(),
-                "ansatz": design.name(), "omega_tf_min": settings.omega_tf_min,
+                "d": args.d, "l": args.l, "l_scale": args.l_scale, "g": args.g, "system": settings.orientation.as_str(),
+                "ansatz": design.label(&model), "omega_tf_min": settings.omega_tf_min,
                 "omega_tf_max": settings.omega_tf_max, "scan_points": settings.scan_points,
                 "xtol_s": settings.xtol, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
             },
@@ -149,10 +193,15 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             let mut out = std::io::stdout().lock();
             writeln!(
                 out,
-                "least Θ over tf (deg), {} design, ω tf in [{}, {}]; rows d (m), columns l (m); '-' = no valid tf",
-                design.name(),
+                "least Θ over tf (deg), {} design, ω tf in [{}, {}]; rows d (m), columns {}; '-' = no valid tf",
+                design.label(&model),
                 settings.omega_tf_min,
-                settings.omega_tf_max
+                settings.omega_tf_max,
+                if base.is_some() {
+                    format!("the length scale of l = {} m", args.l)
+                } else {
+                    "l (m)".to_string()
+                }
             )
             .map_err(io)?;
             write!(out, "{:>8}", "d \\ l").map_err(io)?;

@@ -97,12 +97,13 @@ fn broken_limit(choice: &DesignChoice, designed: &Designed, p: &Pendulum) -> Opt
         };
         let tf = designed.motion().duration();
         let n = CartFigures::DEFAULT_POINTS;
+        let mut r = [[0.0; 3]; 1];
         let peak = (0..n)
             .map(|i| {
                 designed
                     .motion()
-                    .reference_angle(tf * i as f64 / (n - 1) as f64)[0]
-                    .abs()
+                    .reference(tf * i as f64 / (n - 1) as f64, &mut r);
+                r[0][0].abs()
             })
             .fold(0.0, f64::max);
         if over(peak, bound) {
@@ -118,7 +119,12 @@ fn infeasible_here(e: &CliError) -> bool {
     use sta_exact::ExactError as X;
     use sta_optim::OptimError as O;
     match e {
-        CliError::Optim(O::Infeasible { .. } | O::LimitNotMet { .. } | O::Solver { .. }) => true,
+        CliError::Optim(O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. }) => {
+            true
+        }
+        CliError::Design(sta_design::DesignError::Optim(
+            O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. },
+        )) => true,
         CliError::Exact(
             X::Core(_)
             | X::InvalidOption { .. }
@@ -164,9 +170,10 @@ fn provably_infeasible(choice: &DesignChoice, p: &Pendulum, d: f64) -> Option<St
 
 /// Runs `sta min-time`.
 pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
-    let pendulum = args.model.pendulum()?;
+    let spec = args.model.spec()?;
+    let pendulum = crate::args::single_pendulum(&spec, "min-time")?;
     let sim = args.sim.simulator()?;
-    let plant = args.sim.plant(&pendulum)?;
+    let plant = crate::args::single_pendulum(&args.sim.plant_spec(&spec)?, "min-time")?;
     Move::new(args.d, 1.0)?;
     if args.d == 0.0 {
         return Err(CliError::Usage(
@@ -188,7 +195,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         ));
     }
     // the design choice must make sense at all (names, robust room, limit domains)
-    args.choice.sweep_design()?;
+    args.choice.sweep_design(&spec)?;
     if let Some(why) = provably_infeasible(&args.choice, &pendulum, args.d) {
         return Err(CliError::Usage(why));
     }
@@ -205,7 +212,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     search.xtol = args.xtol;
     search.growth = args.growth;
     let feasible = |tf: f64| -> Result<Verdict, CliError> {
-        let designed = match args.choice.design(pendulum, Move::new(args.d, tf)?) {
+        let designed = match args.choice.design(&spec, Move::new(args.d, tf)?) {
             Ok(d) => d,
             Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
             Err(e) => return Err(e),
@@ -240,9 +247,14 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         d: args.d,
         tf: found.tf,
     };
-    let designed = args.choice.design(pendulum, mv.movement()?)?;
+    let resolved = crate::source::Resolved {
+        plant: spec.clone(),
+        mv: mv.clone(),
+        choice: args.choice.clone(),
+    };
+    let designed = resolved.design()?;
     if let Some(path) = &args.save {
-        crate::source::save(path, &args.model, &mv, &args.choice, &designed)?;
+        crate::source::save(path, &resolved, &designed)?;
     }
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
     let theta = match args.theta_final_max {
@@ -251,7 +263,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             .fictitious_angle_deg(),
         None => None,
     };
-    let mut params = crate::cmd_design::params(&args.model, &mv, &args.choice, &pendulum);
+    let mut params = crate::cmd_design::params(&spec, &mv, &args.choice);
     if let Some(o) = params.as_object_mut() {
         o.remove("tf");
         o.insert("theta_final_max_deg".into(), json!(args.theta_final_max));
@@ -316,9 +328,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             if let Some(t) = theta {
                 rows.push(("fictitious angle".into(), num(t), "deg"));
             }
-            print_table("result", &rows);
-            print_table("cart at the least tf", &cart_rows(&figures));
-            Ok(())
+            print_table("result", &rows)?;
+            print_table("cart at the least tf", &cart_rows(&figures))
         }
     }
 }

@@ -7,6 +7,7 @@ use serde_json::json;
 use sta_sweep::{optimal_tf, Case, TfSearch};
 
 use crate::args::{Format, ModelArgs, SimArgs};
+use crate::cmd_design::{list_text, per_link};
 use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
@@ -44,10 +45,10 @@ pub struct OptimalTfArgs {
 
 /// Runs `sta optimal-tf`.
 pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
-    let pendulum = args.model.pendulum()?;
-    let plant = args.sim.plant(&pendulum)?;
+    let spec = args.model.spec()?;
+    let plant = args.sim.plant_spec(&spec)?;
     let sim = args.sim.simulator()?;
-    let omega = pendulum.omega();
+    let omega = crate::args::slowest_omega(&spec)?;
     let tf_min = args.tf_min.unwrap_or(1.0 / omega);
     let tf_max = args.tf_max.unwrap_or(25.0 / omega);
     let points = match args.scan_points {
@@ -60,11 +61,11 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
         }
     };
     let search = TfSearch::new(tf_min, tf_max, points, args.xtol).map_err(sweep_err)?;
-    let case = Case::new(pendulum, args.d)
-        .map_err(sweep_err)?
-        .with_plant(plant);
-    let design = args.choice.sweep_design()?;
-    let r = optimal_tf(&*design, &case, &search, &sim).map_err(sweep_err)?;
+    let case = Case::new(spec.clone(), args.d)
+        .and_then(|c| c.with_plant(plant.clone()))
+        .map_err(sweep_err)?;
+    let design = args.choice.sweep_design(&spec)?;
+    let r = optimal_tf(&design, &case, &search, &sim).map_err(sweep_err)?;
     let minima: Vec<_> = r
         .local_minima
         .iter()
@@ -78,10 +79,10 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             "local_minima": minima,
             "simulations": r.evaluations,
             "params": {
-                "l": pendulum.l(), "g": pendulum.g(), "system": pendulum.orientation().as_str(),
-                "d": args.d, "ansatz": design.name(), "tf_min_s": tf_min, "tf_max_s": tf_max,
-                "scan_points": points, "xtol_s": args.xtol, "plant_l": plant.l(),
-                "plant_g": plant.g(), "rtol": sim.settings().rtol, "atol": sim.settings().atol,
+                "l": per_link(&spec.l), "g": spec.g, "system": spec.system.as_str(),
+                "d": args.d, "ansatz": design.label(&spec), "tf_min_s": tf_min, "tf_max_s": tf_max,
+                "scan_points": points, "xtol_s": args.xtol, "plant_l": per_link(&plant.l),
+                "plant_g": plant.g, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
             },
         })),
         Format::Csv => write_csv(
@@ -130,8 +131,8 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             print_table(
                 &format!(
                     "optimal duration: {} design, l = {} m, d = {} m, tf in [{}, {}] s",
-                    design.name(),
-                    pendulum.l(),
+                    design.label(&spec),
+                    list_text(&spec.l),
                     args.d,
                     num(tf_min),
                     num(tf_max)

@@ -53,8 +53,8 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     }
     let sim = args.sim.simulator()?;
     let (src, designed) = args.source.design()?;
-    let pendulum = src.pendulum()?;
-    let plant = args.sim.plant(&pendulum)?;
+    let pendulum = crate::args::single_pendulum(&src.plant, "plot")?;
+    let plant = crate::args::single_pendulum(&args.sim.plant_spec(&src.plant)?, "plot")?;
     let (outcome, _, tr) = sim.trace(designed.motion(), &plant, args.points)?;
     let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
     let (th, thd) = (deg(&tr.theta), deg(&tr.theta_dot));

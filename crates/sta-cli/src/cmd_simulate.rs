@@ -5,11 +5,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::{json, Value};
-use sta_core::{CartFigures, CartMotion};
+use sta_core::{CartFigures, CartMotion, Plant};
+use sta_design::PlantSpec;
 use sta_sim::{FictitiousAngle, LinearOutcome, Outcome};
 
 use crate::args::{Format, SimArgs};
-use crate::cmd_design::{cart_json, cart_rows, params};
+use crate::cmd_design::{cart_json, cart_rows, params, per_link, plant_noun};
 use crate::error::CliError;
 use crate::output::{emit, finite_or_null, num, print_json, print_table};
 use crate::source::DesignSource;
@@ -40,19 +41,49 @@ pub struct SimulateArgs {
 /// Relative length errors of the sensitivity report.
 const LENGTH_ERRORS: [f64; 4] = [-0.05, -0.01, 0.01, 0.05];
 
-/// Θ of the exact model on plants whose length is off by each of [`LENGTH_ERRORS`].
+/// Θ of the exact model on plants whose lengths are all off by each of [`LENGTH_ERRORS`]
+/// (a common length error); the first link's length is reported.
 fn length_sensitivity(
     sim: &sta_sim::Simulator,
     motion: &dyn CartMotion,
-    plant: &sta_core::Pendulum,
+    plant: &PlantSpec,
 ) -> Result<Vec<(f64, f64, Outcome)>, CliError> {
     LENGTH_ERRORS
         .iter()
         .map(|&e| {
-            let p = plant.with_length(plant.l() * (1.0 + e))?;
-            Ok((e, p.l(), sim.simulate(motion, &p)?))
+            let p = plant.scaled(1.0 + e);
+            let built = p.build()?;
+            Ok((e, p.l[0], sim.simulate(motion, &*built)?))
         })
         .collect()
+}
+
+/// The per-link figures (cart outward) as JSON.
+fn links_json(o: &Outcome) -> Value {
+    Value::Array(
+        o.links
+            .iter()
+            .map(|k| {
+                json!({
+                    "theta_final_rad": k.theta_final,
+                    "theta_dot_final_rad_s": k.theta_dot_final,
+                    "max_abs_theta_deg": k.max_abs_theta.to_degrees(),
+                })
+            })
+            .collect(),
+    )
+}
+
+/// The plant's modes (slowest first) as JSON.
+fn modes_json(plant: &dyn Plant) -> Value {
+    Value::Array(
+        plant
+            .flat()
+            .modes
+            .iter()
+            .map(|m| json!({"omega_rad_s": m.omega()}))
+            .collect(),
+    )
 }
 
 /// Θ as JSON: a number, or null.
@@ -75,12 +106,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         )?;
     }
     let (src, designed) = args.source.design()?;
-    let pendulum = src.pendulum()?;
-    let plant = args.sim.plant(&pendulum)?;
+    let plant_spec = args.sim.plant_spec(&src.plant)?;
+    let plant = plant_spec.build()?;
     let motion = designed.motion();
     let (outcome, linear) = match &args.trace {
         Some(path) => {
-            let (o, l, trace) = sim.trace(motion, &plant, args.trace_points)?;
+            let (o, l, trace) = sim.trace(motion, &*plant, args.trace_points)?;
             write_trace(path, motion, &trace)?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {
@@ -91,20 +122,23 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             (o, l)
         }
         None => (
-            sim.simulate(motion, &plant)?,
-            sim.simulate_linear(motion, &plant)?,
+            sim.simulate(motion, &*plant)?,
+            sim.simulate_linear(motion, &*plant)?,
         ),
     };
     let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
     let sensitivity = if args.sensitivity || src.choice.robust {
-        length_sensitivity(&sim, motion, &plant)?
+        length_sensitivity(&sim, motion, &plant_spec)?
     } else {
         Vec::new()
     };
-    let mut p = params(&src.model, &src.mv, &src.choice, &pendulum);
+    let mut p = params(&src.plant, &src.mv, &src.choice);
     if let Some(o) = p.as_object_mut() {
-        o.insert("plant_l".into(), json!(plant.l()));
-        o.insert("plant_g".into(), json!(plant.g()));
+        o.insert("plant_l".into(), per_link(&plant_spec.l));
+        if plant_spec.links() > 1 {
+            o.insert("plant_m".into(), json!(plant_spec.masses()));
+        }
+        o.insert("plant_g".into(), json!(plant_spec.g));
         o.insert("method".into(), json!(sim.settings().method.as_str()));
         o.insert("rtol".into(), json!(sim.settings().rtol));
         o.insert("atol".into(), json!(sim.settings().atol));
@@ -113,6 +147,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     match args.format {
         Format::Json => {
             let mut v = report_json(&outcome, &linear, &figures, p);
+            if let Some(o) = v.as_object_mut() {
+                o.insert("modes".into(), modes_json(&*plant));
+            }
             // how the design was found: its condition residuals, and Newton's figures for an
             // exact design
             let d = designed.json();
@@ -146,7 +183,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
         Format::Table => {
-            print_report(&designed.name(), &outcome, &linear, &figures, &p)?;
+            print_report(
+                &designed.name(),
+                &plant_spec,
+                &outcome,
+                &linear,
+                &figures,
+                &p,
+            )?;
             if !sensitivity.is_empty() {
                 let rows: Vec<(String, String, &str)> = sensitivity
                     .iter()
@@ -191,8 +235,10 @@ pub fn report_json(
         "linear": {
             "theta_final_rad": linear.theta_final,
             "theta_dot_final_rad_s": linear.theta_dot_final,
-            "fictitious_angle_deg": angle_json(Some(linear.fictitious)),
+            "fictitious_angle_deg": angle_json(linear.fictitious),
         },
+        "links": links_json(outcome),
+        "excitation_energy_j_per_kg": finite_or_null(outcome.excitation_energy),
         "integrator": {
             "evaluations": outcome.stats.evaluations,
             "accepted_steps": outcome.stats.accepted_steps,
@@ -244,6 +290,7 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
 
 fn print_report(
     name: &str,
+    plant: &PlantSpec,
     o: &Outcome,
     lin: &LinearOutcome,
     f: &CartFigures,
@@ -263,10 +310,12 @@ fn print_report(
     let _ = writeln!(
         out,
 
-        "simulate {name}: {} pendulum, design l = {} m, plant l = {} m, g = {} m/s^2, d = {} m, tf = {} s",
+        "simulate {name}: {} {}, design l = {} m, plant l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
         p["system"].as_str().unwrap_or(""),
-        p["l"],
-        p["plant_l"],
+        plant_noun(plant),
+        list_of(&p["l"]),
+        list_of(&p["plant_l"]),
+        crate::cmd_design::masses_text(plant),
         p["plant_g"],
         p["d"],
         p["tf"]
@@ -306,9 +355,38 @@ fn print_report(
             "rad/s",
         ),
     ];
+    if o.links.len() > 1 {
+        for (i, k) in o.links.iter().enumerate() {
+            let n = i + 1;
+            rows.push((format!("link {n}: theta{n}(tf)"), num(k.theta_final), "rad"));
+            rows.push((
+                format!("link {n}: theta{n}'(tf)"),
+                num(k.theta_dot_final),
+                "rad/s",
+            ));
+            rows.push((
+                format!("link {n}: max |theta{n}|"),
+                num(k.max_abs_theta.to_degrees()),
+                "deg",
+            ));
+        }
+        rows.push(("excitation energy".into(), num(o.excitation_energy), "J/kg"));
+    }
     rows.extend(cart_rows(f));
     emit(&out)?;
     print_table("results", &rows)
+}
+
+/// A `params` length as the command line gave it: `10` or `1,0.8`.
+fn list_of(v: &Value) -> String {
+    match v.as_array() {
+        Some(a) => a
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(","),
+        None => v.to_string(),
+    }
 }
 
 fn write_trace(

@@ -6,9 +6,10 @@ use std::io::Write;
 
 use clap::Args;
 use serde_json::{json, Value};
-use sta_sweep::{sweep_tf, Case, Design, Grid, SweepError, SweepPoint};
+use sta_sweep::{sweep_tf, Case, Designer, Grid, PlantSpec, SweepError, SweepPoint};
 
 use crate::args::{Format, ModelArgs, SimArgs};
+use crate::cmd_design::{list_text, per_link};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{finite_or_null, num, print_json};
@@ -41,8 +42,8 @@ pub struct SweepArgs {
 
 /// The design to sweep, by name: any ansatz of `sta_core::bases` (linear design), or `exact`,
 /// `exact:BASIS` (exact-model design).
-pub fn sweep_design(name: &str) -> Result<Box<dyn Design>, CliError> {
-    DesignChoice::named(name).sweep_design()
+pub fn sweep_design(name: &str, plant: &PlantSpec) -> Result<Designer, CliError> {
+    DesignChoice::named(name).sweep_design(plant)
 }
 
 /// A sweep error as a CLI error (bad ranges and values are usage errors, exit 2).
@@ -95,8 +96,8 @@ fn status_str(p: &SweepPoint) -> String {
 
 /// Runs `sta sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
-    let pendulum = args.model.pendulum()?;
-    let plant = args.sim.plant(&pendulum)?;
+    let spec = args.model.spec()?;
+    let plant = args.sim.plant_spec(&spec)?;
     let sim = args.sim.simulator()?;
     crate::args::count("points", args.points, 1, crate::args::MAX_POINTS)?;
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
@@ -106,11 +107,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             args.tf_min
         )));
     }
-    let case = Case::new(pendulum, args.d)
-        .map_err(sweep_err)?
-        .with_plant(plant);
-    let design = args.choice.sweep_design()?;
-    let pts = sweep_tf(&*design, &case, &grid.values(), &sim).map_err(sweep_err)?;
+    let case = Case::new(spec.clone(), args.d)
+        .and_then(|c| c.with_plant(plant.clone()))
+        .map_err(sweep_err)?;
+    let design = args.choice.sweep_design(&spec)?;
+    let pts = sweep_tf(&design, &case, &grid.values(), &sim).map_err(sweep_err)?;
     match args.format {
         Format::Csv => write_csv(
             &[
@@ -141,8 +142,8 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                 "status": status_str(p),
             })).collect::<Vec<_>>(),
             "params": {
-                "l": pendulum.l(), "g": pendulum.g(), "system": pendulum.orientation().as_str(),
-                "d": args.d, "ansatz": design.name(), "plant_l": plant.l(), "plant_g": plant.g(),
+                "l": per_link(&spec.l), "g": spec.g, "system": spec.system.as_str(),
+                "d": args.d, "ansatz": design.label(&spec), "plant_l": per_link(&plant.l), "plant_g": plant.g,
                 "method": sim.settings().method.as_str(), "rtol": sim.settings().rtol,
                 "atol": sim.settings().atol,
             },
@@ -156,8 +157,8 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             writeln!(
                 out,
                 "Θ against tf: {} design, l = {} m, d = {} m, rtol {:e}",
-                design.name(),
-                pendulum.l(),
+                design.label(&spec),
+                list_text(&spec.l),
                 args.d,
                 sim.settings().rtol
             )

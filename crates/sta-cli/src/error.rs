@@ -20,6 +20,9 @@ pub enum CliError {
     /// An exact design found no solution, or was asked for something it cannot do.
     #[error(transparent)]
     Exact(#[from] sta_exact::ExactError),
+    /// A design could not be made (the facade's rule: 2 for the input, 4 for the computation).
+    #[error(transparent)]
+    Design(#[from] sta_design::DesignError),
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
     #[error("the pendulum fell at t = {0:e} s (|theta| reached 90 deg): the fictitious angle is undefined")]
     Fell(f64),
@@ -64,12 +67,8 @@ impl CliError {
                 core(e)
             }
             CliError::Sim(sta_sim::SimError::InvalidSetting { .. }) => 2,
-            CliError::Optim(
-                O::InvalidLimit { .. }
-                | O::InvalidSetting { .. }
-                | O::UnknownObjective(_)
-                | O::Infeasible { .. },
-            ) => 2,
+            CliError::Optim(e) if e.is_input_error() => 2,
+            CliError::Design(e) => e.exit_code(),
             CliError::Exact(
                 E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
             ) => 2,

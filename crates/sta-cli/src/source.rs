@@ -1,7 +1,7 @@
 //! Where a command's design comes from: the command line (`--l --d --tf` and the design choice
 //! of `design.rs`) or a design file written by `sta design --save` (`--load FILE.json`).
 //!
-//! A design file stores the description of the design — pendulum, move, ansatz, objective,
+//! A design file stores the description of the design (`sta_design::DesignSpec`: plant, move, ansatz, objective,
 //! limits, robustness — with a format version, and the coefficients it produced. Loading
 //! re-derives the design from the description through the same code as the command line and
 //! checks that the coefficients agree, so a file reproduces exactly the protocol that was saved
@@ -9,20 +9,19 @@
 
 use std::path::{Path, PathBuf};
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use serde::{Deserialize, Serialize};
-use sta_core::Pendulum;
-use sta_optim::Limits;
+use sta_design::{DesignSpec, PlantSpec};
 use thiserror::Error;
 
-use crate::args::{ModelArgs, MoveArgs, SystemArg};
-use crate::design::{DesignChoice, Designed, ObjectiveArg};
+use crate::args::{parse_list, plant_spec, FloatList, MoveArgs, SystemArg};
+use crate::design::{DesignChoice, Designed};
 use crate::error::CliError;
 
 /// The `format` field of a design file.
 pub const FORMAT: &str = "sta-design";
 /// The version of the design-file format this build reads and writes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Largest relative difference between saved and re-derived coefficients (of the largest one).
 const COEFFICIENT_RTOL: f64 = 1e-9;
 
@@ -64,30 +63,6 @@ pub enum DesignFileError {
 }
 
 /// The description of a design: everything needed to derive it again.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Description {
-    /// Pendulum length, m.
-    pub l: f64,
-    /// Gravity, m/s².
-    pub g: f64,
-    /// `inverted` or `hanging`.
-    pub system: String,
-    /// Displacement, m.
-    pub d: f64,
-    /// Duration, s.
-    pub tf: f64,
-    /// Ansatz name as `--ansatz` takes it.
-    pub ansatz: String,
-    /// `accel-energy`, `peak-accel`, or none.
-    pub objective: Option<String>,
-    /// First-order insensitivity to the length.
-    pub robust: bool,
-    /// The limits.
-    pub limits: Limits,
-}
-
-/// A design file: `{"format": "sta-design", "version": 1, "description": …, …}`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DesignFile {
@@ -98,7 +73,7 @@ pub struct DesignFile {
     /// The version of sta that wrote it (for information).
     pub written_by: String,
     /// What to design.
-    pub description: Description,
+    pub description: DesignSpec,
     /// The design's label (ansatz name).
     pub label: String,
     /// The coefficients in the ansatz's basis, to verify the re-derived design.
@@ -107,8 +82,8 @@ pub struct DesignFile {
 
 /// A design resolved to the command line's types.
 pub struct Resolved {
-    /// The model.
-    pub model: ModelArgs,
+    /// The design model.
+    pub plant: PlantSpec,
     /// The move.
     pub mv: MoveArgs,
     /// The design choice.
@@ -116,34 +91,36 @@ pub struct Resolved {
 }
 
 impl Resolved {
-    /// The validated design pendulum.
-    pub fn pendulum(&self) -> Result<Pendulum, CliError> {
-        self.model.pendulum()
+    /// The whole description, as a design file stores it.
+    pub fn spec(&self) -> DesignSpec {
+        DesignSpec::new(self.plant.clone(), self.mv.d, self.mv.tf).with_choice(self.choice.choice())
     }
 
-    /// Solves the design.
+    /// The design, through the facade.
     pub fn design(&self) -> Result<Designed, CliError> {
-        self.choice
-            .design(self.model.pendulum()?, self.mv.movement()?)
+        Ok(sta_design::design(&self.spec())?)
     }
 }
 
-/// The design given on the command line, or `--load FILE`.
 #[derive(Debug, Clone, Args)]
 pub struct DesignSource {
     /// Take the design from a file written by `sta design --save` instead of the options.
     #[arg(long, value_name = "FILE", conflicts_with_all = [
-        "l", "d", "tf", "g", "system", "ansatz", "objective", "robust",
+        "l", "m", "d", "tf", "g", "system", "ansatz", "objective", "robust",
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
     ])]
     pub load: Option<PathBuf>,
-    /// Pendulum length l, m (required without --load).
-    #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
-    pub l: Option<f64>,
+    /// Link lengths, m, cart outward (required without --load): `--l 1,0.8` is a double
+    /// pendulum.
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true, required_unless_present = "load")]
+    pub l: Option<FloatList>,
+    /// Link masses, kg, cart outward (default 1 each; only ratios matter).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub m: Option<FloatList>,
     /// Gravity g, m/s².
     #[arg(long, default_value_t = sta_core::STANDARD_GRAVITY, allow_negative_numbers = true)]
     pub g: f64,
-    /// Orientation of the pendulum.
+    /// Orientation of the plant.
     #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
     pub system: SystemArg,
     /// Cart displacement d, m (required without --load).
@@ -164,12 +141,14 @@ impl DesignSource {
             Some(path) => load(path),
             None => {
                 let missing = |name: &str| CliError::Usage(format!("missing --{name}"));
+                let l = self.l.as_ref().ok_or_else(|| missing("l"))?;
                 let r = Resolved {
-                    model: ModelArgs {
-                        l: self.l.ok_or_else(|| missing("l"))?,
-                        g: self.g,
-                        system: self.system,
-                    },
+                    plant: plant_spec(
+                        &l.0,
+                        self.m.as_ref().map(|m| m.0.as_slice()),
+                        self.g,
+                        self.system,
+                    )?,
                     mv: MoveArgs {
                         d: self.d.ok_or_else(|| missing("d"))?,
                         tf: self.tf.ok_or_else(|| missing("tf"))?,
@@ -183,39 +162,12 @@ impl DesignSource {
     }
 }
 
-fn objective_name(o: ObjectiveArg) -> String {
-    o.to_possible_value()
-        .map(|v| v.get_name().to_string())
-        .unwrap_or_default()
-}
-
-/// The design file of a solved design.
-pub fn design_file(
-    model: &ModelArgs,
-    mv: &MoveArgs,
-    choice: &DesignChoice,
-    designed: &Designed,
-) -> DesignFile {
-    let system = model
-        .system
-        .to_possible_value()
-        .map(|v| v.get_name().to_string())
-        .unwrap_or_default();
+pub fn design_file(resolved: &Resolved, designed: &Designed) -> DesignFile {
     DesignFile {
         format: FORMAT.into(),
         version: VERSION,
         written_by: format!("sta {}", env!("CARGO_PKG_VERSION")),
-        description: Description {
-            l: model.l,
-            g: model.g,
-            system,
-            d: mv.d,
-            tf: mv.tf,
-            ansatz: choice.ansatz.clone(),
-            objective: choice.objective.map(objective_name),
-            robust: choice.robust,
-            limits: choice.limits(),
-        },
+        description: resolved.spec(),
         label: designed.name(),
         basis_coefficients: basis_coefficients(designed),
     }
@@ -229,14 +181,8 @@ fn basis_coefficients(designed: &Designed) -> Vec<f64> {
 }
 
 /// Writes the design file of a solved design to `path` (`-`: standard output).
-pub fn save(
-    path: &Path,
-    model: &ModelArgs,
-    mv: &MoveArgs,
-    choice: &DesignChoice,
-    designed: &Designed,
-) -> Result<(), CliError> {
-    let file = design_file(model, mv, choice, designed);
+pub fn save(path: &Path, resolved: &Resolved, designed: &Designed) -> Result<(), CliError> {
+    let file = design_file(resolved, designed);
     let text = serde_json::to_string_pretty(&file).map_err(|e| CliError::Io {
         path: path.display().to_string(),
         source: std::io::Error::other(e),
@@ -267,34 +213,11 @@ pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
         .into());
     }
     let d = &file.description;
-    let system = SystemArg::from_str(&d.system, false)
-        .map_err(|_| invalid(format!("unknown system '{}'", d.system)))?;
-    let objective = match &d.objective {
-        None => None,
-        Some(o) => Some(
-            ObjectiveArg::from_str(o, false)
-                .map_err(|_| invalid(format!("unknown objective '{o}'")))?,
-        ),
-    };
-    let choice = DesignChoice {
-        ansatz: d.ansatz.clone(),
-        objective,
-        robust: d.robust,
-        v_max: d.limits.v_max,
-        a_max: d.limits.a_max,
-        j_max: d.limits.j_max,
-        x_min: d.limits.x_min,
-        x_max: d.limits.x_max,
-        theta_max: d.limits.theta_max_deg,
-    };
+    d.plant.build().map_err(|e| invalid(e.to_string()))?;
     let resolved = Resolved {
-        model: ModelArgs {
-            l: d.l,
-            g: d.g,
-            system,
-        },
+        plant: d.plant.clone(),
         mv: MoveArgs { d: d.d, tf: d.tf },
-        choice,
+        choice: DesignChoice::from_choice(&d.choice),
     };
     let designed = resolved.design()?;
     let derived = basis_coefficients(&designed);

@@ -123,6 +123,42 @@ pub fn fig4_cases() -> Vec<(char, f64, f64)> {
     v
 }
 
+/// Θ against tf for the double pendulum (`l = (1, 1)` m, unit masses) in its unique design
+/// `poly:11` (`docs/theory.md` §7): (a) hanging (a crane's hook and load), d = 2 m, and
+/// (b) inverted, d = 0.05 m; `points` durations over tf ∈ [1, 8] s, log scale.
+pub fn double_pendulum_theta_vs_tf(
+    dir: &Path,
+    sim: &Simulator,
+    points: usize,
+) -> Result<Vec<PathBuf>, PlotError> {
+    use sta_sweep::{Designer, PlantSpec};
+    let tfs = Grid::new("tf", 1.0, 8.0, points.max(2))
+        .map_err(compute)?
+        .values();
+    let design = Designer::default_design();
+    let chain = PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 1.0]);
+    let mut panels = Vec::new();
+    for (title, plant, d, color) in [
+        ("(a) hanging, d = 2 m", chain.clone().hanging(), 2.0, BLUE),
+        ("(b) inverted, d = 0.05 m", chain.clone(), 0.05, RED),
+    ] {
+        let case = Case::new(plant, d).map_err(compute)?;
+        let pts = sweep_tf(&design, &case, &tfs, sim).map_err(compute)?;
+        let xy: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|q| (q.tf, q.fictitious_angle_deg.unwrap_or(f64::NAN)))
+            .collect();
+        panels.push(
+            Panel::new(title, "tf (s)", "Θ (deg)")
+                .log_y()
+                .with(Series::new("poly:11", xy).color(color)),
+        );
+    }
+    LineChart::row(panels)
+        .title("Θ against the duration, double pendulum l = (1, 1) m (poly:11)")
+        .write(dir, "double_pendulum_theta_vs_tf")
+}
+
 /// Fig. 4: Θ against tf ∈ [1, 30] s (`points` durations per curve, log scale), with the minimum
 /// of every curve found by [`optimal_tf`] over ω tf ∈ [1, 25].
 pub fn fig4(
