@@ -322,7 +322,16 @@ trait Model {
     fn accel(&self, t: f64, u: f64, du: f64) -> f64;
     /// `(θ, θ', θ'')` from `(u, u', u'')` at `t`.
     fn angle(&self, t: f64, u: [f64; 3]) -> [f64; 3];
+    /// The reference angle `[θ_r, θ_r', θ_r'']` that `u` deviates from, when the model
+    /// integrates a deviation (`None` when `u` is θ itself).
+    fn reference(&self, _t: f64) -> Option<[f64; 3]> {
+        None
+    }
 }
+
+/// Sub-intervals per step on which the total angle of a deviation run is evaluated for its
+/// maximum and its fall crossing.
+const DEVIATION_SUBSTEPS: usize = 16;
 
 /// The exact model, in θ or in η = θ − θ_r.
 struct Exact<'a, M: ?Sized> {
@@ -378,6 +387,11 @@ impl<M: CartMotion + ?Sized> Model for Exact<'_, M> {
         }
         let r = self.motion.reference_angle(t);
         [r[0] + u[0], r[1] + u[1], r[2] + u[2]]
+    }
+
+    #[inline]
+    fn reference(&self, t: f64) -> Option<[f64; 3]> {
+        self.deviation.then(|| self.motion.reference_angle(t))
     }
 }
 
@@ -524,6 +538,12 @@ impl Tracker {
         let angle = model.angle(t, [y[0], y[1], ddu]);
         let (t0, _) = tr.last;
         let h = t - t0;
+        if h > 0.0 && model.reference(t0).is_some() {
+            tr.deviation_step(model, t0, h, [y[0], y[1], ddu]);
+            tr.last = (t, [y[0], y[1], ddu]);
+            tr.last_angle = angle;
+            return tr.fell_at.is_some();
+        }
         if h > 0.0 {
             let q = Quintic::new(t0, h, tr.last_angle, angle);
             let (_, m) = q.max_abs();
@@ -555,6 +575,83 @@ impl Tracker {
         tr.last = (t, [y[0], y[1], ddu]);
         tr.last_angle = angle;
         false
+    }
+}
+
+impl Tracker {
+    /// One step of a deviation run: the deviation is interpolated (a quintic in u, u', u''
+    /// is accurate because u is small and smooth) and the designed angle, known everywhere,
+    /// is added at each point — never the total angle interpolated across a step, which for an
+    /// exact design swings by tens of degrees within one of its few long steps.
+    fn deviation_step<R: Model>(&mut self, model: &R, t0: f64, h: f64, now: [f64; 3]) {
+        let q = Quintic::new(t0, h, self.last.1, now);
+        let total = |s: f64| {
+            let r = model.reference(s).unwrap_or([0.0; 3]);
+            (q.value(s) + r[0], q.rate(s) + r[1])
+        };
+        if let (Some(grid), Some(samples)) = (&self.grid, &mut self.samples) {
+            while self.next_sample < grid.len() && grid[self.next_sample] <= t0 + h {
+                let ts = grid[self.next_sample];
+                let (v, r) = total(ts);
+                samples.push((ts, v, r));
+                self.next_sample += 1;
+            }
+        }
+        let n = DEVIATION_SUBSTEPS;
+        let points: Vec<(f64, f64)> = (0..=n)
+            .map(|i| {
+                let s = t0 + h * i as f64 / n as f64;
+                (s, total(s).0.abs())
+            })
+            .collect();
+        let (k, &(_, mut m)) = points
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .unwrap_or((0, &(t0, 0.0)));
+        if m > self.max_abs {
+            // golden-section search around the best point: only steps that may raise the
+            // maximum pay for it
+            let (mut a, mut b) = (points[k.saturating_sub(1)].0, points[(k + 1).min(n)].0);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let f = |s: f64| total(s).0.abs();
+            let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+            let (mut fc, mut fd) = (f(c), f(d));
+            for _ in 0..50 {
+                if fc > fd {
+                    b = d;
+                    (d, fd) = (c, fc);
+                    c = b - g * (b - a);
+                    fc = f(c);
+                } else {
+                    a = c;
+                    (c, fc) = (d, fd);
+                    d = a + g * (b - a);
+                    fd = f(d);
+                }
+            }
+            m = m.max(fc).max(fd);
+        }
+        if self.detect_fall {
+            if let Some(k) = points.iter().position(|p| p.1 >= FALL_ANGLE) {
+                // bisection for the first crossing between the last point below and this one
+                let (mut a, mut b) = (points[k.saturating_sub(1)].0, points[k].0);
+                for _ in 0..60 {
+                    let mid = 0.5 * (a + b);
+                    if total(mid).0.abs() >= FALL_ANGLE {
+                        b = mid;
+                    } else {
+                        a = mid;
+                    }
+                }
+                let (v, r) = total(b);
+                self.fell_at = Some(b);
+                self.fall_state = [v, r];
+                self.max_abs = self.max_abs.max(FALL_ANGLE);
+                return;
+            }
+        }
+        self.max_abs = self.max_abs.max(m);
     }
 }
 
