@@ -116,7 +116,8 @@ pub struct SimArgs {
     /// Integration method.
     #[arg(long, value_enum, default_value_t = MethodArg::Dop853)]
     pub method: MethodArg,
-    /// Integrate the deviation from the designed angle (about 1e-11 relative instead of 1e-6).
+    /// Integrate the deviation from the designed angle (about 1e-11 relative instead of 1e-6);
+    /// always on for exact designs, whose designed angle is the motion's own.
     #[arg(long)]
     pub high_accuracy: bool,
     /// True length of the simulated pendulum, m (default: the design's --l).
@@ -158,6 +159,20 @@ impl SimArgs {
                 .atol(self.atol)
                 .formulation(formulation),
         )?)
+    }
+
+    /// The simulator for a design: the deviation formulation whenever it is the more accurate
+    /// one — asked for, or an exact design (its designed θ is what the plant should follow, so
+    /// the deviation stays at rounding level where θ itself would carry the integrator's
+    /// e^{ω tf}-amplified error).
+    pub fn simulator_for(&self, exact: bool) -> Result<Simulator, CliError> {
+        let sim = self.simulator()?;
+        if exact && !self.high_accuracy {
+            return Ok(Simulator::new(
+                sim.settings().clone().formulation(Formulation::Deviation),
+            )?);
+        }
+        Ok(sim)
     }
 
     /// The plant: the design pendulum with `--plant-l`/`--plant-g` applied.

@@ -58,6 +58,48 @@ fn length_sensitivity(
         .collect()
 }
 
+/// Tightening of the tolerances for the second run of [`theta_error_estimate`].
+const ESTIMATE_TIGHTENING: f64 = 100.0;
+
+/// An estimate of the integration error in Θ, degrees: the difference from a second run at
+/// 100× tighter tolerances (rtol at least 1e-15). `None` when Θ is undefined in either run
+/// (a fall, out of range) or the tolerances cannot be tightened.
+fn theta_error_estimate(
+    sim: &sta_sim::Simulator,
+    motion: &dyn CartMotion,
+    plant: &sta_core::Pendulum,
+    outcome: &Outcome,
+) -> Result<Option<f64>, CliError> {
+    let s = sim.settings();
+    let rtol = (s.rtol / ESTIMATE_TIGHTENING).max(1e-15);
+    if rtol >= s.rtol || outcome.fell_at.is_some() {
+        return Ok(None);
+    }
+    let tight = sta_sim::Simulator::new(
+        s.clone()
+            .rtol(rtol)
+            .atol(s.atol / ESTIMATE_TIGHTENING)
+            .max_steps(s.max_steps.saturating_mul(4)),
+    )?;
+    let Ok(second) = tight.simulate(motion, plant) else {
+        return Ok(None);
+    };
+    Ok(
+        match (
+            outcome.fictitious_angle_deg(),
+            second.fictitious_angle_deg(),
+        ) {
+            (Some(a), Some(b)) if (a - b).is_finite() => Some((a - b).abs()),
+            _ => None,
+        },
+    )
+}
+
+/// An optional number as JSON (null when absent or not finite).
+fn opt_num(v: Option<f64>) -> Value {
+    v.map(finite_or_null).unwrap_or(Value::Null)
+}
+
 /// Θ as JSON: a number, or null.
 pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
     match f.and_then(|f| f.degrees()) {
@@ -71,7 +113,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let pendulum = args.model.pendulum()?;
     let mv = args.mv.movement()?;
     let plant = args.sim.plant(&pendulum)?;
-    let sim = args.sim.simulator()?;
+    // settings checked before the (possibly long) design
+    args.sim.simulator()?;
     if args.trace.is_some() {
         crate::args::count(
             "trace-points",
@@ -81,6 +124,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         )?;
     }
     let designed = args.choice.design(pendulum, mv)?;
+    let sim = args
+        .sim
+        .simulator_for(matches!(designed, crate::design::Designed::Exact(_)))?;
+    let deviation = sim.settings().formulation == sta_sim::Formulation::Deviation;
     let motion = designed.motion();
     let (outcome, linear) = match &args.trace {
         Some(path) => {
@@ -93,6 +140,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             sim.simulate_linear(motion, &plant)?,
         ),
     };
+    let error_estimate = theta_error_estimate(&sim, motion, &plant, &outcome)?;
     let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
     let sensitivity = if args.sensitivity || args.choice.robust {
         length_sensitivity(&sim, motion, &plant)?
@@ -107,6 +155,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         o.insert("rtol".into(), json!(sim.settings().rtol));
         o.insert("atol".into(), json!(sim.settings().atol));
         o.insert("high_accuracy".into(), json!(args.sim.high_accuracy));
+        o.insert("deviation_formulation".into(), json!(deviation));
+        o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
     }
     match args.format {
         Format::Json => {
@@ -144,7 +194,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
         Format::Table => {
-            print_report(&designed.name(), &outcome, &linear, &figures, &p)?;
+            print_report(
+                &designed.name(),
+                &outcome,
+                &linear,
+                &figures,
+                &p,
+                error_estimate,
+            )?;
             if !sensitivity.is_empty() {
                 let rows: Vec<(String, String, &str)> = sensitivity
                     .iter()
@@ -246,6 +303,7 @@ fn print_report(
     lin: &LinearOutcome,
     f: &CartFigures,
     p: &Value,
+    error_estimate: Option<f64>,
 ) -> Result<(), CliError> {
     use std::fmt::Write as _;
     let mut out = String::new();
@@ -275,7 +333,7 @@ fn print_report(
         p["method"].as_str().unwrap_or(""),
         p["rtol"],
         p["atol"],
-        if p["high_accuracy"].as_bool() == Some(true) {
+        if p["deviation_formulation"].as_bool() == Some(true) {
             ", deviation formulation"
         } else {
             ""
@@ -284,6 +342,17 @@ fn print_report(
     );
     let mut rows: Vec<(String, String, &str)> = vec![
         ("fictitious angle".into(), theta, ""),
+        (
+            "Θ error estimate".into(),
+            match (error_estimate, o.fictitious_angle_deg()) {
+                (Some(e), Some(t)) if t < e => {
+                    format!("{} deg (Θ is below its accuracy floor)", num(e))
+                }
+                (Some(e), _) => format!("{} deg", num(e)),
+                (None, _) => "-".into(),
+            },
+            "",
+        ),
         ("theta(tf)".into(), num(o.theta_final), "rad"),
         ("theta'(tf)".into(), num(o.theta_dot_final), "rad/s"),
         (
