@@ -169,7 +169,7 @@ impl SimArgs {
         let sim = self.simulator()?;
         if exact && !self.high_accuracy {
             return Ok(Simulator::new(
-                sim.settings().clone().formulation(Formulation::Deviation),
+                (*sim.settings()).formulation(Formulation::Deviation),
             )?);
         }
         Ok(sim)

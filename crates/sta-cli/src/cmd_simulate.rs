@@ -76,8 +76,7 @@ fn theta_error_estimate(
         return Ok(None);
     }
     let tight = sta_sim::Simulator::new(
-        s.clone()
-            .rtol(rtol)
+        (*s).rtol(rtol)
             .atol(s.atol / ESTIMATE_TIGHTENING)
             .max_steps(s.max_steps.saturating_mul(4)),
     )?;

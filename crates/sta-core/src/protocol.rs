@@ -165,7 +165,7 @@ fn factor_ends(a: &[f64]) -> Option<Vec<f64>> {
     }
     let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let small = |v: f64| v.abs() <= 1e-9 * scale;
-    if !(scale > 0.0 && scale.is_finite()) || !a[..3].iter().all(|&v| small(v)) {
+    if !(scale > 0.0 && scale.is_finite() && a[..3].iter().all(|&v| small(v))) {
         return None;
     }
     // divide by τ³ (remainder a0 + a1 τ + a2 τ²), then three times by (τ − 1) by synthetic
