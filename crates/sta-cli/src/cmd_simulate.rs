@@ -155,11 +155,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         o.insert("atol".into(), json!(sim.settings().atol));
         o.insert("high_accuracy".into(), json!(args.sim.high_accuracy));
         o.insert("deviation_formulation".into(), json!(deviation));
-        o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
     }
     match args.format {
         Format::Json => {
             let mut v = report_json(&outcome, &linear, &figures, p);
+            if let Some(o) = v.as_object_mut() {
+                o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
+            }
             // how the design was found: its condition residuals, and Newton's figures for an
             // exact design
             let d = designed.json();
@@ -191,7 +193,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             }
             print_json(&v)?
         }
-        Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
+        Format::Csv => {
+            let mut v = report_json(&outcome, &linear, &figures, p);
+            if let Some(o) = v.as_object_mut() {
+                o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
+            }
+            print_csv(&v)?
+        }
         Format::Table => {
             print_report(
                 &designed.name(),
@@ -263,6 +271,7 @@ pub fn report_json(
 fn print_csv(v: &Value) -> Result<(), CliError> {
     let keys = [
         "fictitious_angle_deg",
+        "theta_error_estimate_deg",
         "excitation_out_of_range",
         "theta_final_rad",
         "theta_dot_final_rad_s",

@@ -389,3 +389,119 @@ fn one_exit_code_rule() {
         assert!(help.contains(needle), "{needle}");
     }
 }
+
+/// θ(τ) of an exact design from its monomial coefficients (rad), evaluated here.
+fn theta_poly(c: &[f64], tau: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &a| acc * tau + a)
+}
+
+fn coefficients(v: &Value) -> Vec<f64> {
+    v["coefficients"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn high_accuracy_figures_follow_the_designed_angle() {
+    // the exact design ends at rest along its designed θ: the simulated max |θ| is that of
+    // the designed polynomial, evaluated independently on a fine grid
+    let base = ["--l", "0.5", "--d", "1", "--tf", "2", "--ansatz", "exact"];
+    let design = json(&[&["design"], &base[..], &["--format", "json"]].concat());
+    let c = coefficients(&design);
+    let truth = (0..=200_000)
+        .map(|i| theta_poly(&c, i as f64 / 200_000.0).abs())
+        .fold(0.0, f64::max)
+        .to_degrees();
+    assert!((truth - 13.3771).abs() < 1e-3, "{truth}");
+    for extra in [&["--high-accuracy"][..], &[][..]] {
+        let v = json(&[&["simulate"], &base[..], extra, &["--format", "json"]].concat());
+        let got = v["max_abs_theta_deg"].as_f64().unwrap();
+        assert!(
+            (got - truth).abs() <= 1e-6 * truth,
+            "{extra:?}: {got} vs {truth}"
+        );
+    }
+    // the trace's θ at every sample, at a loose tolerance, against the designed θ
+    let path = std::env::temp_dir().join(format!("sta-trace-{}.csv", std::process::id()));
+    let args = [
+        "simulate",
+        "--l",
+        "19.511",
+        "--d",
+        "10.266",
+        "--tf",
+        "5.472",
+        "--system",
+        "hanging",
+        "--ansatz",
+        "exact",
+        "--high-accuracy",
+        "--rtol",
+        "1e-8",
+        "--trace",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+    ];
+    json(&args);
+    let design = json(&[
+        "design", "--l", "19.511", "--d", "10.266", "--tf", "5.472", "--system", "hanging",
+        "--ansatz", "exact", "--format", "json",
+    ]);
+    let c = coefficients(&design);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let mut worst: f64 = 0.0;
+    for line in text.lines().skip(1) {
+        let cols: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        worst = worst.max((cols[4] - theta_poly(&c, cols[0] / 5.472)).abs());
+    }
+    assert!(worst < 1e-6, "trace θ off by {worst} rad");
+}
+
+#[test]
+fn the_default_run_of_an_exact_design_reports_its_accuracy() {
+    let base = [
+        "simulate",
+        "--l",
+        "6.376609653900366",
+        "--d",
+        "18.27343395044772",
+        "--tf",
+        "19.69549409926031",
+        "--ansatz",
+        "exact",
+    ];
+    let v = json(&[&base[..], &["--format", "json"]].concat());
+    assert_eq!(v["params"]["deviation_formulation"], Value::Bool(true));
+    let (theta, est) = (
+        v["fictitious_angle_deg"].as_f64().unwrap(),
+        v["theta_error_estimate_deg"].as_f64().unwrap(),
+    );
+    let t = json(
+        &[
+            &base[..],
+            &["--rtol", "1e-13", "--atol", "1e-15", "--format", "json"],
+        ]
+        .concat(),
+    );
+    let (truth, est_t) = (
+        t["fictitious_angle_deg"].as_f64().unwrap(),
+        t["theta_error_estimate_deg"].as_f64().unwrap(),
+    );
+    // before: 0.0325° against a truth of about 3e-6°; now the two runs agree within their
+    // estimates, and the figure is flagged when it is below its own accuracy
+    assert!(theta < 1e-4 && truth < 1e-4, "{theta} {truth}");
+    assert!(
+        (theta - truth).abs() <= 2.0 * (est + est_t),
+        "{theta} {truth} {est} {est_t}"
+    );
+    let table = String::from_utf8_lossy(&sta(&base).stdout).to_string();
+    assert!(table.contains("Θ error estimate"), "{table}");
+    if theta < est {
+        assert!(table.contains("below its accuracy floor"), "{table}");
+    }
+}
