@@ -505,3 +505,53 @@ fn the_default_run_of_an_exact_design_reports_its_accuracy() {
         assert!(table.contains("below its accuracy floor"), "{table}");
     }
 }
+
+#[test]
+fn least_peak_acceleration_reaches_the_optimum() {
+    let v = json(&[
+        "design",
+        "--l",
+        "5.212",
+        "--d",
+        "6.009",
+        "--tf",
+        "9.08",
+        "--ansatz",
+        "bernstein:20",
+        "--objective",
+        "peak-accel",
+        "--format",
+        "json",
+    ]);
+    // the true peak (measured on 4001 points by the cart figures) is within 1e-5 of the LP's
+    // value, and not above the optimum 0.5490394 m/s² of an independent minimax solve
+    let peak = v["peak_acceleration_m_s2"].as_f64().unwrap();
+    let lp = v["optimiser"]["grid_peak_acceleration"].as_f64().unwrap();
+    assert!(peak <= lp * (1.0 + 1e-5), "{peak} vs LP {lp}");
+    assert!(peak <= 0.549_039_4 * (1.0 + 1e-6), "{peak}");
+    assert!(peak >= lp, "{peak} vs LP {lp}");
+}
+
+#[test]
+fn a_limit_missed_by_a_hair_is_tightened_not_given_up() {
+    for n in ["20", "24", "30", "40", "50"] {
+        let v = json(&[
+            "design",
+            "--ansatz",
+            &format!("bernstein:{n}"),
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf",
+            "6",
+            "--a-max",
+            "1",
+            "--format",
+            "json",
+        ]);
+        let peak = v["peak_acceleration_m_s2"].as_f64().unwrap();
+        assert!(peak <= 1.0, "bernstein:{n}: {peak}");
+        assert!(peak > 0.99, "bernstein:{n}: {peak}");
+    }
+}

@@ -47,6 +47,10 @@ use crate::measure::{Peaks, Samples};
 use crate::objective::Objective;
 use crate::settings::OptimSettings;
 
+/// Relative excess of the true peak |x0''| over the least-peak LP's value at which the
+/// exchange stops adding points.
+pub const PEAK_GAP: f64 = 1e-5;
+
 /// A linear design whose spare freedom is spent on an [`Objective`] under [`Limits`].
 ///
 /// ```
@@ -256,7 +260,10 @@ impl OptimisedDesign {
                     }
                     let c = red.project(&ctx.coefficients(&out.y));
                     let samples = self.sample(&design, c.as_slice());
-                    let added = self.exchange(&ctx, &design, &samples, &mut extra);
+                    let mut added = self.exchange(&ctx, &design, &samples, &mut extra);
+                    if objective == Objective::PeakAcceleration {
+                        added += self.peak_exchange(&samples, out.peak, &mut extra);
+                    }
                     if added == 0 || solves > self.settings.refinements {
                         let summary = SolverSummary {
                             status: format!("{:?}", out.status),
@@ -442,6 +449,33 @@ impl OptimisedDesign {
             if bulge > 0.0 {
                 extra.margins.insert(kind, m.max(1.5 * bulge));
                 added += 1;
+            }
+        }
+        added
+    }
+
+    /// Exchange for the least-peak objective: the LP bounds |x0''| on the grid only, so the
+    /// true peak between grid points can exceed the LP's value. Every local peak of |x0''| on
+    /// the fine check grid above the LP value by more than [`PEAK_GAP`] joins the rows (with a
+    /// half check-grid step either side), until the true peak is within that of the LP value.
+    fn peak_exchange(&self, samples: &Samples, lp_peak: Option<f64>, extra: &mut Extra) -> usize {
+        let Some(s) = lp_peak.filter(|s| s.is_finite() && *s > 0.0) else {
+            return 0;
+        };
+        let step = 1.0 / (self.settings.fine_points() - 1) as f64;
+        let v: Vec<f64> = samples.values[2].iter().map(|x| x.abs()).collect();
+        let list = extra.points.entry(LimitKind::AMax).or_default();
+        let mut added = 0;
+        for (t, x) in local_peaks(&v, &samples.taus) {
+            if x <= s * (1.0 + 0.5 * PEAK_GAP) {
+                continue;
+            }
+            for u in [t, t - 0.5 * step, t + 0.5 * step] {
+                let u = u.clamp(0.0, 1.0);
+                if !list.iter().any(|&w| (w - u).abs() < 1e-12) {
+                    list.push(u);
+                    added += 1;
+                }
             }
         }
         added

@@ -20,8 +20,10 @@ pub struct OptimSettings {
     pub grid_points: usize,
     /// The check grid has `grid_points × fine_factor` points (at least 10). Default 10.
     pub fine_factor: usize,
-    /// Rounds in which check-grid points that break a limit join the constraint grid.
-    /// Default 6.
+    /// Rounds in which check-grid points that break a limit (or exceed the least-peak LP's
+    /// value) join the constraint grid and a persisting overshoot tightens its limit's margin.
+    /// Default 16: a limit met only after its margin has grown needs a few rounds more than
+    /// the points alone.
     pub refinements: usize,
     /// Limits are imposed tightened by this fraction, so that solver tolerance cannot break
     /// them. Default 1e-6.
@@ -53,7 +55,7 @@ impl Default for OptimSettings {
         Self {
             grid_points: 500,
             fine_factor: 10,
-            refinements: 6,
+            refinements: 16,
             limit_margin: 1e-6,
             max_iter: 200,
             tolerance: 1e-8,
