@@ -75,6 +75,7 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             "tf_opt_s": opt_json(r.tf_opt),
             "omega_tf_opt": opt_json(r.tf_opt.map(|t| t * omega)),
             "fictitious_angle_deg": opt_json(r.theta),
+            "tf_opt_at_range_end": r.at_range_end,
             "local_minima": minima,
             "simulations": r.evaluations,
             "params": {
@@ -99,9 +100,13 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             let mut rows = vec![
                 (
                     "optimal tf".to_string(),
-                    r.tf_opt
-                        .map(num)
-                        .unwrap_or_else(|| "none (falls or out of range everywhere)".into()),
+                    match r.tf_opt {
+                        Some(t) if r.at_range_end => {
+                            format!("{} (an end of the search range, not a minimum)", num(t))
+                        }
+                        Some(t) => num(t),
+                        None => "none (falls or out of range everywhere)".into(),
+                    },
                     if r.tf_opt.is_some() { "s" } else { "" },
                 ),
                 (

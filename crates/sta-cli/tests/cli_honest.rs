@@ -555,3 +555,51 @@ fn a_limit_missed_by_a_hair_is_tightened_not_given_up() {
         assert!(peak > 0.99, "bernstein:{n}: {peak}");
     }
 }
+
+#[test]
+fn optimal_tf_ties_go_to_the_shortest_and_range_ends_are_no_minima() {
+    // Θ falls all the way to 3 s: that end is the least Θ on the range but not a minimum,
+    // and it is said so
+    let v = json(&[
+        "optimal-tf",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf-min",
+        "1",
+        "--tf-max",
+        "3",
+        "--scan-points",
+        "10",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["tf_opt_at_range_end"], Value::Bool(true));
+    assert_eq!(v["local_minima"].as_array().unwrap().len(), 0);
+    assert_eq!(v["tf_opt_s"].as_f64(), Some(3.0));
+    // an exact design ends at rest by construction: every minimum is at the integrator's
+    // floor, a tie, and the shortest tf is the answer
+    let v = json(&[
+        "optimal-tf",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--ansatz",
+        "exact",
+        "--scan-points",
+        "30",
+        "--format",
+        "json",
+    ]);
+    let minima = v["local_minima"].as_array().unwrap();
+    assert!(minima.len() > 1, "{v}");
+    let shortest = minima
+        .iter()
+        .filter(|m| m["fictitious_angle_deg"].as_f64().unwrap() < 1e-8)
+        .map(|m| m["tf_s"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(v["tf_opt_s"].as_f64(), Some(shortest), "{v}");
+    assert_eq!(v["tf_opt_at_range_end"], Value::Bool(false));
+}

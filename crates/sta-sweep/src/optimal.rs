@@ -78,8 +78,12 @@ pub struct OptimalTf {
     /// The full figures of the run at `tf_opt` (or at the least-bad duration, when Θ is
     /// nowhere defined but some run reached tf).
     pub best: Option<SweepPoint>,
-    /// Every local minimum found (the global one first), each refined to the tolerance.
+    /// Every local minimum found (the global one first), each refined to the tolerance. An
+    /// end of the range is never listed: Θ may keep falling beyond it.
     pub local_minima: Vec<LocalMinimum>,
+    /// Whether `tf_opt` is an end of the search range (no interior minimum is lower): the
+    /// least Θ on the range, not a minimum of Θ(tf).
+    pub at_range_end: bool,
     /// Simulations spent.
     pub evaluations: usize,
 }
@@ -163,7 +167,7 @@ pub(crate) fn optimal_tf_with(
     for p in scan.into_iter().chain(refine_points) {
         consider(p);
     }
-    let local_minima: Vec<LocalMinimum> = minima
+    let mut local_minima: Vec<LocalMinimum> = minima
         .minima
         .iter()
         .map(|&Minimum { x, f }| LocalMinimum {
@@ -172,15 +176,80 @@ pub(crate) fn optimal_tf_with(
             energy_ratio: f,
         })
         .collect();
-    let (tf_opt, theta) = match &best_point {
+    let mut evaluations = xs.len() + minima.evaluations;
+    let (mut tf_opt, mut theta) = match &best_point {
         Some(p) if p.fictitious_angle_deg.is_some() => (Some(p.tf), p.fictitious_angle_deg),
         _ => (None, None),
+    };
+    // several minima: those whose Θ differ by less than their accuracy floor are ties, and
+    // the shortest of them is the answer (noise must not pick the "global" one)
+    if local_minima.len() > 1 {
+        let floors: Vec<f64> = local_minima
+            .iter()
+            .map(|m| {
+                evaluations += 1;
+                accuracy_floor(design, case, m.tf, sim, m.theta)
+            })
+            .collect();
+        let lowest = local_minima[0].theta;
+        if let Some(low) = lowest {
+            let reach = low + floors[0];
+            let tie = local_minima
+                .iter()
+                .zip(&floors)
+                .filter(|(m, fl)| m.theta.is_some_and(|t| t - *fl <= reach))
+                .min_by(|a, b| a.0.tf.total_cmp(&b.0.tf))
+                .map(|(m, fl)| (*m, *fl));
+            if let Some((m, floor)) = tie {
+                let best_theta = theta.unwrap_or(f64::INFINITY);
+                // the scan's best point (which can lie below every refined minimum only at an
+                // end of the range) wins unless the tie is within its floor of it
+                if m.theta.is_some_and(|t| t - floor - floors[0] <= best_theta) {
+                    tf_opt = Some(m.tf);
+                    theta = m.theta;
+                }
+                // the tie goes first in the list
+                if let Some(k) = local_minima.iter().position(|x| x.tf == m.tf) {
+                    let chosen = local_minima.remove(k);
+                    local_minima.insert(0, chosen);
+                }
+            }
+        }
+    }
+    let at_range_end = tf_opt.is_some_and(|t| t == search.grid.start() || t == search.grid.end());
+    let best = match (&best_point, tf_opt) {
+        (Some(b), Some(t)) if b.tf != t => Some(evaluate(design, case, t, sim)),
+        _ => best_point,
     };
     OptimalTf {
         tf_opt,
         theta,
-        best: best_point,
+        best,
         local_minima,
-        evaluations: xs.len() + minima.evaluations,
+        at_range_end,
+        evaluations,
+    }
+}
+
+/// The accuracy floor of Θ at `tf`, degrees: the change of Θ when the run is repeated at 100×
+/// tighter tolerances (rtol at least 1e-15), or 0 when it cannot be told.
+fn accuracy_floor(
+    design: &dyn Design,
+    case: &Case,
+    tf: f64,
+    sim: &Simulator,
+    theta: Option<f64>,
+) -> f64 {
+    let s = *sim.settings();
+    let rtol = (s.rtol / 100.0).max(1e-15);
+    let Ok(tight) = Simulator::new(s.rtol(rtol).atol(s.atol / 100.0)) else {
+        return 0.0;
+    };
+    match (
+        theta,
+        evaluate(design, case, tf, &tight).fictitious_angle_deg,
+    ) {
+        (Some(a), Some(b)) if (a - b).is_finite() => (a - b).abs(),
+        _ => 0.0,
     }
 }

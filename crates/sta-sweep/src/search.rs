@@ -36,6 +36,8 @@ impl Minima {
 
 /// Minimises `f` over the sorted grid `xs` (at least 2 points) by scanning, then refining each
 /// bracket with Brent's method to `xtol` in x. `f` returns `+∞` (or NaN) where undefined.
+/// Only interior samples start a minimum: the lowest value at an end of the range is not a
+/// minimum of `f` (it may keep falling beyond), so it is not listed.
 ///
 /// ```
 /// use sta_sweep::search::scan_minimize;
@@ -71,7 +73,8 @@ pub fn refine_scan(xs: &[f64], fs: &[f64], xtol: f64, mut f: impl FnMut(f64) -> 
         };
     }
     for i in 0..n {
-        if !fs[i].is_finite() {
+        // the ends of the range are not minima: f may keep falling beyond them
+        if !fs[i].is_finite() || i == 0 || i + 1 == n {
             continue;
         }
         let left_lower = i > 0 && fs[i - 1] <= fs[i];
@@ -244,11 +247,13 @@ mod tests {
     }
 
     #[test]
-    fn minimum_at_an_end_of_the_range_is_found() {
+    fn an_end_of_the_range_is_not_a_minimum() {
+        // f keeps falling beyond the range: its lowest sample is no minimum of f
         let xs: Vec<f64> = (0..=10).map(|i| i as f64).collect();
         let m = scan_minimize(&xs, 1e-6, |x| x + 1.0);
-        assert_eq!(m.minima.len(), 1);
-        assert!(m.global().unwrap().x < 1e-5);
+        assert!(m.minima.is_empty(), "{m:?}");
+        let m = scan_minimize(&xs, 1e-6, |x| -x);
+        assert!(m.minima.is_empty(), "{m:?}");
         let none = scan_minimize(&xs, 1e-6, |_| f64::INFINITY);
         assert!(none.global().is_none());
     }
