@@ -64,7 +64,10 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
         .map_err(sweep_err)?
         .with_plant(plant);
     let design = args.choice.sweep_design()?;
-    let r = optimal_tf(&*design, &case, &search, &sim).map_err(sweep_err)?;
+    let bar = crate::output::progress(None, "optimal-tf", "scanning and refining");
+    let r = optimal_tf(&*design, &case, &search, &sim).map_err(sweep_err);
+    bar.finish_and_clear();
+    let r = r?;
     let minima: Vec<_> = r
         .local_minima
         .iter()

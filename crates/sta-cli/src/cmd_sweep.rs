@@ -110,7 +110,16 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .map_err(sweep_err)?
         .with_plant(plant);
     let design = args.choice.sweep_design()?;
-    let pts = sweep_tf(&*design, &case, &grid.values(), &sim).map_err(sweep_err)?;
+    // in chunks, so that a long sweep shows its progress on a terminal
+    let tfs = grid.values();
+    let bar = crate::output::progress(Some(tfs.len() as u64), "sweep", "durations");
+    let chunk = (tfs.len() / 100).max(64);
+    let mut pts = Vec::with_capacity(tfs.len());
+    for part in tfs.chunks(chunk) {
+        pts.extend(sweep_tf(&*design, &case, part, &sim).map_err(sweep_err)?);
+        bar.inc(part.len() as u64);
+    }
+    bar.finish_and_clear();
     match args.format {
         Format::Csv => write_csv(
             &[

@@ -53,6 +53,36 @@ pub fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
     })
 }
 
+/// A progress bar on stderr for `len` steps of work, drawn only when stderr is a terminal (a
+/// script reading stderr gets its one error line and nothing else); `None` as `len` gives a
+/// spinner for work whose length is not known in advance.
+pub fn progress(len: Option<u64>, prefix: &'static str, unit: &str) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal;
+    let target = if std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(len, target);
+    let template = match len {
+        Some(_) => {
+            format!("{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {unit} ({{elapsed}}, eta {{eta}})")
+        }
+        None => format!("{{prefix}} {{spinner}} {unit} ({{elapsed}})"),
+    };
+    bar.set_style(
+        ProgressStyle::with_template(&template)
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(prefix);
+    if len.is_none() {
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    }
+    bar
+}
+
 /// A finite number as JSON, or null.
 pub fn finite_or_null(v: f64) -> serde_json::Value {
     if v.is_finite() {
