@@ -198,3 +198,84 @@ pub fn refined_max(f: &[f64]) -> f64 {
     let v = b - (a - c) * (a - c) / (8.0 * denom);
     v.max(m)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cart that ends `miss` metres past d, or with a step of `step` m/s² in x0'' at tf.
+    struct Fake {
+        d: f64,
+        miss: f64,
+        step: f64,
+    }
+
+    impl CartMotion for Fake {
+        fn duration(&self) -> f64 {
+            1.0
+        }
+        fn cart(&self, t: f64) -> CartState {
+            let t = t.clamp(0.0, 1.0);
+            // smoothstep 3t² − 2t³: at rest at both ends, x0'' = 6 − 12t steps at both ends
+            CartState {
+                position: self.d * (3.0 * t * t - 2.0 * t * t * t) + self.miss * t,
+                velocity: 0.0,
+                acceleration: if t > 0.5 { self.step } else { 0.0 },
+                jerk: 0.0,
+            }
+        }
+        fn reference_angle(&self, _t: f64) -> [f64; 3] {
+            [0.0; 3]
+        }
+        fn design_pendulum(&self) -> Pendulum {
+            Pendulum::new(1.0).unwrap()
+        }
+        fn label(&self) -> String {
+            "fake".into()
+        }
+    }
+
+    #[test]
+    fn end_conditions_are_checked_on_the_motion() {
+        assert!(verify_end_conditions(
+            &Fake {
+                d: 2.0,
+                miss: 0.0,
+                step: 0.0
+            },
+            2.0
+        )
+        .is_ok());
+        let e = verify_end_conditions(
+            &Fake {
+                d: 2.0,
+                miss: 1e-6,
+                step: 0.0,
+            },
+            2.0,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("x0(tf) = d"), "{e}");
+        assert!(e.is_numerical());
+        let e = verify_end_conditions(
+            &Fake {
+                d: 2.0,
+                miss: 0.0,
+                step: 0.3,
+            },
+            2.0,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("x0''(tf) = 0"), "{e}");
+        let e = verify_end_conditions(
+            &Fake {
+                d: f64::NAN,
+                miss: 0.0,
+                step: 0.0,
+            },
+            2.0,
+        )
+        .unwrap_err();
+        assert!(matches!(e, CoreError::EndCondition { .. }));
+    }
+}

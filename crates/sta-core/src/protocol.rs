@@ -646,3 +646,80 @@ impl Serialize for Protocol {
         .serialize(serializer)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bases::Polynomial;
+    use crate::design::LinearDesign;
+
+    /// x0(τ) of (T2.7), written out independently: d·s(τ) − α, α = d/(ω²tf²)·2520 τ³(1−τ)³(1−2τ).
+    fn closed_form(l: f64, d: f64, tf: f64, tau: f64) -> f64 {
+        let s = 126.0 * tau.powi(5) - 420.0 * tau.powi(6) + 540.0 * tau.powi(7)
+            - 315.0 * tau.powi(8)
+            + 70.0 * tau.powi(9);
+        let w2 = crate::STANDARD_GRAVITY / l;
+        d * s - d / (w2 * tf * tf) * 2520.0 * (tau * (1.0 - tau)).powi(3) * (1.0 - 2.0 * tau)
+    }
+
+    #[test]
+    fn short_moves_end_at_d_and_follow_the_closed_form() {
+        for tf in [1e-9, 1e-6, 1e-3, 0.1, 6.0, 60.0] {
+            let p = LinearDesign::new(
+                Pendulum::new(10.0).unwrap(),
+                Move::new(2.0, tf).unwrap(),
+                Polynomial::paper(),
+            )
+            .solve()
+            .unwrap();
+            let end = p.cart(tf);
+            assert!(
+                (end.position - 2.0).abs() <= 2e-9,
+                "tf {tf}: {}",
+                end.position
+            );
+            // mid-move x0 is α-sized: agreement relative to α's scale (and to d)
+            let alpha_scale = 2.0 / (crate::STANDARD_GRAVITY / 10.0 * tf * tf) * 2520.0 / 64.0;
+            for i in 1..10 {
+                let tau = i as f64 / 10.0;
+                let (got, want) = (p.cart(tau * tf).position, closed_form(10.0, 2.0, tf, tau));
+                assert!(
+                    (got - want).abs() <= 1e-12 * alpha_scale.max(2.0),
+                    "tf {tf} τ {tau}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_end_factor_is_exact_and_refuses_what_does_not_vanish() {
+        // α = τ³(τ−1)³(2 − τ): the division recovers 2 − τ
+        let r = [2.0, -1.0];
+        let a = expand_factored(&r);
+        assert_eq!(factor_ends(&a), Some(r.to_vec()));
+        // a polynomial that does not vanish at τ = 1 has no such factor
+        let mut b = a.clone();
+        b[0] += 0.0;
+        b[7] += 1e-3;
+        assert_eq!(factor_ends(&b), None);
+        // the factored derivatives vanish exactly at both ends
+        for tau in [0.0, 1.0] {
+            let v = factored_alpha(&r, tau);
+            assert_eq!(&v[..3], &[0.0, 0.0, 0.0]);
+        }
+    }
+
+    #[test]
+    fn compensated_horner_recovers_a_cancelling_sum() {
+        // (τ − 1)^7 expanded: at τ = 1 plain sums leave rounding of the binomials' size
+        let p: Vec<f64> = (0..=7)
+            .map(|k| {
+                let binom = (1..=k).fold(1.0, |c, j| c * (7 - j + 1) as f64 / j as f64);
+                binom * if (7 - k) % 2 == 0 { 1.0 } else { -1.0 } * 1e12
+            })
+            .collect();
+        let (s, c) = horner_compensated(&p, 1.0 + 1e-3);
+        let want = 1e12 * 1e-21;
+        assert!(((s + c) - want).abs() <= 1e-6 * want, "{} vs {want}", s + c);
+    }
+}
