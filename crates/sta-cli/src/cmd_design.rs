@@ -54,6 +54,27 @@ pub fn cart_json(f: &CartFigures) -> serde_json::Value {
     })
 }
 
+/// The cart figures, or an error (exit 4) when one cannot be computed: a figure that
+/// overflows is an error, never a `-` in a table or a null in JSON.
+pub fn measured(motion: &dyn sta_core::CartMotion) -> Result<CartFigures, CliError> {
+    let f = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let all = [
+        ("peak velocity", f.peak_velocity),
+        ("peak acceleration", f.peak_acceleration),
+        ("peak jerk", f.peak_jerk),
+        ("lowest cart position", f.min_position),
+        ("highest cart position", f.max_position),
+        ("final cart position", f.final_position),
+        ("final cart velocity", f.final_velocity),
+    ];
+    match all.iter().find(|(_, v)| !v.is_finite()) {
+        Some((name, v)) => Err(CliError::Core(sta_core::CoreError::Numerical(format!(
+            "the {name} of the cart cannot be computed in double precision ({v:e})"
+        )))),
+        None => Ok(f),
+    }
+}
+
 /// Cart figures as table rows.
 pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
     vec![
@@ -79,7 +100,7 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     let pendulum = args.model.pendulum()?;
     let mv = args.mv.movement()?;
     let designed = args.choice.design(pendulum, mv)?;
-    let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
+    let figures = measured(designed.motion())?;
     match args.format {
         Format::Json => {
             let mut v = designed.json();

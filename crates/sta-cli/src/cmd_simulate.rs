@@ -140,7 +140,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         ),
     };
     let error_estimate = theta_error_estimate(&sim, motion, &plant, &outcome)?;
-    let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let figures = crate::cmd_design::measured(motion)?;
     let sensitivity = if args.sensitivity || args.choice.robust {
         length_sensitivity(&sim, motion, &plant)?
     } else {

@@ -13,8 +13,9 @@ use crate::pendulum::Pendulum;
 pub const END_CONDITION_TOLERANCE: f64 = 1e-9;
 
 /// Checks a finished motion against the end conditions every rest-to-rest design claims:
-/// `x0(tf) = d` (relative to `|d|`), `x0'(tf) = 0` (relative to `|d|/tf`) and `x0'' = 0` at
-/// both ends (relative to the larger of `|d|/tf²` and the peak |x0''|), each to [`END_CONDITION_TOLERANCE`], on the motion as it
+/// `x0(tf) = d` (relative to `|d|`), `x0'(tf) = 0` (relative to the move's velocity scale
+/// `A·tf`) and `x0'' = 0` at both ends (relative to `A`), `A` being the larger of `|d|/tf²`
+/// and the peak |x0''| (sampled on 65 points), each to [`END_CONDITION_TOLERANCE`], on the motion as it
 /// is evaluated — not on the conditions' residuals in the solve, which rounding in the
 /// evaluation can hide. A value that is not finite fails too.
 pub fn verify_end_conditions(motion: &(impl CartMotion + ?Sized), d: f64) -> Result<(), CoreError> {
@@ -32,9 +33,9 @@ pub fn verify_end_conditions(motion: &(impl CartMotion + ?Sized), d: f64) -> Res
     // the one-sided limits at the ends, by one Taylor step from those instants: the jerk of a
     // move with α ≫ d is large enough that even one ulp of time would show in x0''
     let (to_end, from_start) = (tf - end, start);
-    // x0'' at the ends is measured against the move's own acceleration scale (a step in x0''
-    // is small or large relative to its peak), at least d/tf²: when α ≫ d the peak is
-    // α-sized and an instant one ulp from the end already carries jerk·ulp
+    // x0'' and x0' at the ends are measured against the move's own scales (a step in x0'' or
+    // x0' is small or large relative to its peak), at least d/tf² and d/tf: when α ≫ d those
+    // are α-sized and an instant one ulp from the end already carries jerk·ulp and jerk·ulp²
     let accel_scale = (0..=64)
         .map(|i| motion.acceleration(tf * i as f64 / 64.0).abs())
         .fold(d.abs() / (tf * tf), f64::max);
@@ -42,9 +43,9 @@ pub fn verify_end_conditions(motion: &(impl CartMotion + ?Sized), d: f64) -> Res
         ("x0(tf) = d", last.position, d, d.abs(), "m"),
         (
             "x0'(tf) = 0",
-            before.velocity + before.acceleration * to_end,
+            before.velocity + (before.acceleration + 0.5 * before.jerk * to_end) * to_end,
             0.0,
-            d.abs() / tf,
+            accel_scale * tf,
             "m/s",
         ),
         (
@@ -195,8 +196,13 @@ pub fn refined_max(f: &[f64]) -> f64 {
     if denom >= 0.0 {
         return m;
     }
-    let v = b - (a - c) * (a - c) / (8.0 * denom);
-    v.max(m)
+    // (a − c)·((a − c)/(8 denom)), not (a − c)²/…: the square overflows for values near 1e155
+    let v = b - (a - c) * ((a - c) / (8.0 * denom));
+    if v.is_finite() {
+        v.max(m)
+    } else {
+        m
+    }
 }
 
 #[cfg(test)]
