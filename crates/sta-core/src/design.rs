@@ -37,6 +37,49 @@ pub fn move_conditions(pendulum: &Pendulum, mv: &Move) -> Vec<Condition> {
     c
 }
 
+/// Sets to exactly zero the coefficients that homogeneous conditions force to zero one at a
+/// time — a row with target 0 whose only column not yet known to vanish is `k` forces
+/// `c_k = 0` (a Bernstein basis: α(1) = c_N, then α'(1) ∝ c_N − c_{N−1}, …; monomials: α(0),
+/// α'(0), α''(0)) — when the solve left them at rounding level (1e-9 of the largest). The
+/// solve leaves them at ε·|c|, which for ω tf ≪ 1 (|c| ~ d/(ω tf)²) is not small against d.
+fn structural_zeros(
+    system: &LinearSystem,
+    mut c: nalgebra::DVector<f64>,
+) -> nalgebra::DVector<f64> {
+    let (a, b) = (system.matrix(), system.rhs());
+    let n = c.len();
+    let mut zero = vec![false; n];
+    loop {
+        let mut changed = false;
+        for i in 0..a.nrows() {
+            if b[i] != 0.0 {
+                continue;
+            }
+            let mut open = (0..n).filter(|&k| a[(i, k)] != 0.0 && !zero[k]);
+            if let (Some(k), None) = (open.next(), open.next()) {
+                zero[k] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let scale = c.amax();
+    if zero
+        .iter()
+        .zip(c.iter())
+        .all(|(&z, v)| !z || v.abs() <= 1e-9 * scale)
+    {
+        for (k, &z) in zero.iter().enumerate() {
+            if z {
+                c[k] = 0.0;
+            }
+        }
+    }
+    c
+}
+
 /// A linear design problem: pendulum model, move, ansatz, extra conditions, objective.
 ///
 /// ```
@@ -168,6 +211,7 @@ impl LinearDesign {
                 "the solution has non-finite coefficients".into(),
             ));
         }
+        let c = structural_zeros(&system, c);
         let report = SolveReport::new(&system, &red, &c, objective);
         let protocol = Protocol::from_coefficients(
             self.pendulum,

@@ -570,7 +570,13 @@ impl CartMotion for Protocol {
             }
         };
         if t >= tf {
-            at_rest(state.position)
+            // a series fitted to α carries rounding of α's size even where α vanishes: the
+            // final position of a non-monomial design comes from the basis itself, whose end
+            // values are exact (a Bernstein basis is 0 or 1 at τ = 1)
+            match self.form() {
+                Form::Monomial(_) => at_rest(state.position),
+                _ => at_rest(self.mass_minus_alpha(1.0).0),
+            }
         } else {
             state
         }
