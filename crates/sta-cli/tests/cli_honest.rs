@@ -230,6 +230,24 @@ fn short_moves_end_at_d() {
         "simulate", "--l", "1e15", "--d", "2", "--tf", "6", "--format", "json",
     ]);
     assert!((v["cart_final_m"].as_f64().unwrap() - 2.0).abs() <= 2e-9);
+    // a Bernstein basis: its end coefficients are exactly zero, its end values exact
+    for tf in ["1e-6", "1e-3", "0.1"] {
+        let v = json(&[
+            "design",
+            "--l",
+            "10",
+            "--d",
+            "2",
+            "--tf",
+            tf,
+            "--ansatz",
+            "bernstein:16",
+            "--format",
+            "json",
+        ]);
+        let x = v["cart_final_m"].as_f64().unwrap();
+        assert!((x - 2.0).abs() <= 2e-9, "bernstein:16 tf {tf}: {x}");
+    }
 }
 
 #[test]
