@@ -15,8 +15,9 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use serde_json::Value;
 
-/// Longest a single invocation may take (debug binary, two busy cores).
-const TIME_LIMIT: Duration = Duration::from_secs(60);
+/// Longest a single invocation may take (debug binary, two busy cores): the heaviest inputs,
+/// a least-peak LP on bernstein:40 refined by exchange, take about a minute in a debug build.
+const TIME_LIMIT: Duration = Duration::from_secs(180);
 
 fn extreme() -> impl Strategy<Value = String> {
     prop_oneof![
