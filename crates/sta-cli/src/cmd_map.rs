@@ -66,7 +66,10 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     count("d points", d.points(), 1, MAX_POINTS)?;
     count("l points", l.points(), 1, MAX_POINTS)?;
     count("cells", d.points() * l.points(), 1, MAX_MAP_CELLS)?;
-    let sim = args.sim.simulator()?;
+    // exact designs are validated in the deviation form, as by `sta simulate`
+    let sim = args
+        .sim
+        .simulator_for(sta_exact::is_exact_name(&args.choice.ansatz))?;
     let span = args.omega_tf_max - args.omega_tf_min;
     let scan_points = match args.scan_points {
         Some(n) => count("scan-points", n, 2, MAX_POINTS)?,

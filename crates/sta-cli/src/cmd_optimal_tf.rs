@@ -46,7 +46,10 @@ pub struct OptimalTfArgs {
 pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let pendulum = args.model.pendulum()?;
     let plant = args.sim.plant(&pendulum)?;
-    let sim = args.sim.simulator()?;
+    // exact designs are validated in the deviation form, as by `sta simulate`
+    let sim = args
+        .sim
+        .simulator_for(sta_exact::is_exact_name(&args.choice.ansatz))?;
     let omega = pendulum.omega();
     let tf_min = args.tf_min.unwrap_or(1.0 / omega);
     let tf_max = args.tf_max.unwrap_or(25.0 / omega);

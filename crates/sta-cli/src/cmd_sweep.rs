@@ -97,7 +97,10 @@ fn status_str(p: &SweepPoint) -> String {
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let pendulum = args.model.pendulum()?;
     let plant = args.sim.plant(&pendulum)?;
-    let sim = args.sim.simulator()?;
+    // exact designs are validated in the deviation form, as by `sta simulate`
+    let sim = args
+        .sim
+        .simulator_for(sta_exact::is_exact_name(&args.choice.ansatz))?;
     crate::args::count("points", args.points, 1, crate::args::MAX_POINTS)?;
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
     if args.tf_min <= 0.0 {
