@@ -18,5 +18,5 @@ mod simulator;
 pub use error::SimError;
 pub use fictitious::FictitiousAngle;
 pub use hermite::Quintic;
-pub use settings::{Formulation, Method, SimSettings};
+pub use settings::{Formulation, Method, SimSettings, MAX_TOLERANCE};
 pub use simulator::{LinearOutcome, Outcome, Simulator, Stats, Trace, FALL_ANGLE};
