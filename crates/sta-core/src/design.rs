@@ -172,6 +172,19 @@ impl LinearDesign {
     /// Solves the design: unique when the conditions fix every coefficient, otherwise the
     /// minimiser of the objective among the solutions.
     pub fn solve(&self) -> Result<Protocol, CoreError> {
+        // ω² = g/l and ω² tf² must be representable: 1e-308 m or tf = 1e308 s are valid
+        // numbers but not designs that double precision can compute
+        let (w2, s) = (self.pendulum.omega2(), self.kinematics().stiffness());
+        for (name, v) in [("g/l", w2), ("ω² tf²", s.abs())] {
+            if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
+                return Err(CoreError::Numerical(format!(
+                    "{name} = {v:e} is out of double precision's range (l = {:e} m, g = {:e} m/s^2, tf = {:e} s)",
+                    self.pendulum.l(),
+                    self.pendulum.g(),
+                    self.mv.tf()
+                )));
+            }
+        }
         let conditions = self.conditions();
         let system = LinearSystem::assemble(&*self.ansatz, &conditions);
         let red = system.reduce()?;
