@@ -329,7 +329,7 @@ fn figures_that_cannot_be_computed_are_errors_not_nulls() {
             "design", "--l", "10", "--d", "2", "--tf", "6", "--g", "1e308", "--format", "json",
         ],
     ] {
-        fails(&args, 4, "");
+        fails(&args, 4, "out of double precision's range");
     }
 }
 
