@@ -47,7 +47,13 @@ pub struct OptimalTfArgs {
 pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
     let plant = args.sim.plant_spec(&spec)?;
-    let sim = args.sim.simulator()?;
+    // exact designs are validated in the deviation form, as by `sta simulate`
+    let sim = args.sim.simulator_for(
+        args.choice
+            .ansatz
+            .as_deref()
+            .is_some_and(sta_exact::is_exact_name),
+    )?;
     let omega = crate::args::slowest_omega(&spec)?;
     let tf_min = args.tf_min.unwrap_or(1.0 / omega);
     let tf_max = args.tf_max.unwrap_or(25.0 / omega);
@@ -65,7 +71,10 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
         .and_then(|c| c.with_plant(plant.clone()))
         .map_err(sweep_err)?;
     let design = args.choice.sweep_design(&spec)?;
-    let r = optimal_tf(&design, &case, &search, &sim).map_err(sweep_err)?;
+    let bar = crate::output::progress(None, "optimal-tf", "scanning and refining");
+    let r = optimal_tf(&design, &case, &search, &sim).map_err(sweep_err);
+    bar.finish_and_clear();
+    let r = r?;
     let minima: Vec<_> = r
         .local_minima
         .iter()
@@ -76,6 +85,7 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             "tf_opt_s": opt_json(r.tf_opt),
             "omega_tf_opt": opt_json(r.tf_opt.map(|t| t * omega)),
             "fictitious_angle_deg": opt_json(r.theta),
+            "tf_opt_at_range_end": r.at_range_end,
             "local_minima": minima,
             "simulations": r.evaluations,
             "params": {
@@ -100,9 +110,13 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             let mut rows = vec![
                 (
                     "optimal tf".to_string(),
-                    r.tf_opt
-                        .map(num)
-                        .unwrap_or_else(|| "none (falls or out of range everywhere)".into()),
+                    match r.tf_opt {
+                        Some(t) if r.at_range_end => {
+                            format!("{} (an end of the search range, not a minimum)", num(t))
+                        }
+                        Some(t) => num(t),
+                        None => "none (falls or out of range everywhere)".into(),
+                    },
                     if r.tf_opt.is_some() { "s" } else { "" },
                 ),
                 (

@@ -86,6 +86,11 @@ fn modes_json(plant: &dyn Plant) -> Value {
     )
 }
 
+/// An optional number as JSON (null when absent or not finite).
+fn opt_num(v: Option<f64>) -> Value {
+    v.map(finite_or_null).unwrap_or(Value::Null)
+}
+
 /// Θ as JSON: a number, or null.
 pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
     match f.and_then(|f| f.degrees()) {
@@ -96,7 +101,8 @@ pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
 
 /// Runs `sta simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let sim = args.sim.simulator()?;
+    // settings checked before the (possibly long) design
+    args.sim.simulator()?;
     if args.trace.is_some() {
         crate::args::count(
             "trace-points",
@@ -108,6 +114,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let (src, designed) = args.source.design()?;
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
+    let sim = args.sim.simulator_for(designed.is_exact())?;
+    let sim = sta_sim::Simulator::new((*sim.settings()).error_estimate(true))?;
+    let deviation = sim.formulation(designed.motion(), &*plant) == sta_sim::Formulation::Deviation;
     let motion = designed.motion();
     let (outcome, linear) = match &args.trace {
         Some(path) => {
@@ -126,7 +135,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             sim.simulate_linear(motion, &*plant)?,
         ),
     };
-    let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let error_estimate = outcome.theta_error_estimate_deg;
+    let figures = crate::cmd_design::measured(motion)?;
     let sensitivity = if args.sensitivity || src.choice.robust {
         length_sensitivity(&sim, motion, &plant_spec)?
     } else {
@@ -143,12 +153,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         o.insert("rtol".into(), json!(sim.settings().rtol));
         o.insert("atol".into(), json!(sim.settings().atol));
         o.insert("high_accuracy".into(), json!(args.sim.high_accuracy));
+        o.insert("deviation_formulation".into(), json!(deviation));
     }
     match args.format {
         Format::Json => {
             let mut v = report_json(&outcome, &linear, &figures, p);
             if let Some(o) = v.as_object_mut() {
                 o.insert("modes".into(), modes_json(&*plant));
+                o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
             }
             // how the design was found: its condition residuals, and Newton's figures for an
             // exact design
@@ -181,7 +193,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             }
             print_json(&v)?
         }
-        Format::Csv => print_csv(&report_json(&outcome, &linear, &figures, p))?,
+        Format::Csv => {
+            let mut v = report_json(&outcome, &linear, &figures, p);
+            if let Some(o) = v.as_object_mut() {
+                o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
+            }
+            print_csv(&v)?
+        }
         Format::Table => {
             print_report(
                 &designed.name(),
@@ -190,6 +208,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 &linear,
                 &figures,
                 &p,
+                error_estimate,
             )?;
             if !sensitivity.is_empty() {
                 let rows: Vec<(String, String, &str)> = sensitivity
@@ -255,6 +274,7 @@ pub fn report_json(
 fn print_csv(v: &Value) -> Result<(), CliError> {
     let keys = [
         "fictitious_angle_deg",
+        "theta_error_estimate_deg",
         "excitation_out_of_range",
         "theta_final_rad",
         "theta_dot_final_rad_s",
@@ -295,6 +315,7 @@ fn print_report(
     lin: &LinearOutcome,
     f: &CartFigures,
     p: &Value,
+    error_estimate: Option<f64>,
 ) -> Result<(), CliError> {
     use std::fmt::Write as _;
     let mut out = String::new();
@@ -326,7 +347,7 @@ fn print_report(
         p["method"].as_str().unwrap_or(""),
         p["rtol"],
         p["atol"],
-        if p["high_accuracy"].as_bool() == Some(true) {
+        if p["deviation_formulation"].as_bool() == Some(true) {
             ", deviation formulation"
         } else {
             ""
@@ -335,6 +356,17 @@ fn print_report(
     );
     let mut rows: Vec<(String, String, &str)> = vec![
         ("fictitious angle".into(), theta, ""),
+        (
+            "Θ error estimate".into(),
+            match (error_estimate, o.fictitious_angle_deg()) {
+                (Some(e), Some(t)) if t < e => {
+                    format!("{} deg (Θ is below its accuracy floor)", num(e))
+                }
+                (Some(e), _) => format!("{} deg", num(e)),
+                (None, _) => "-".into(),
+            },
+            "",
+        ),
         ("theta(tf)".into(), num(o.theta_final), "rad"),
         ("theta'(tf)".into(), num(o.theta_dot_final), "rad/s"),
         (

@@ -98,7 +98,13 @@ fn status_str(p: &SweepPoint) -> String {
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
     let plant = args.sim.plant_spec(&spec)?;
-    let sim = args.sim.simulator()?;
+    // exact designs are validated in the deviation form, as by `sta simulate`
+    let sim = args.sim.simulator_for(
+        args.choice
+            .ansatz
+            .as_deref()
+            .is_some_and(sta_exact::is_exact_name),
+    )?;
     crate::args::count("points", args.points, 1, crate::args::MAX_POINTS)?;
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
     if args.tf_min <= 0.0 {
@@ -111,7 +117,16 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .and_then(|c| c.with_plant(plant.clone()))
         .map_err(sweep_err)?;
     let design = args.choice.sweep_design(&spec)?;
-    let pts = sweep_tf(&design, &case, &grid.values(), &sim).map_err(sweep_err)?;
+    // in chunks, so that a long sweep shows its progress on a terminal
+    let tfs = grid.values();
+    let bar = crate::output::progress(Some(tfs.len() as u64), "sweep", "durations");
+    let chunk = (tfs.len() / 100).max(64);
+    let mut pts = Vec::with_capacity(tfs.len());
+    for part in tfs.chunks(chunk) {
+        pts.extend(sweep_tf(&design, &case, part, &sim).map_err(sweep_err)?);
+        bar.inc(part.len() as u64);
+    }
+    bar.finish_and_clear();
     match args.format {
         Format::Csv => write_csv(
             &[
