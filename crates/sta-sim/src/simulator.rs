@@ -20,9 +20,11 @@
 //! total across a step; its maximum on a step is found on 16 samples refined by golden-section
 //! search. A fall ([`Plant::fallen`]) is located by bisection on the interpolated state.
 
+use std::any::TypeId;
+
 use ode_solvers::{DVector, Dop853, Dopri5, System};
 use serde::Serialize;
-use sta_core::{CartMotion, Plant, MAX_COORDINATES};
+use sta_core::{CartMotion, Pendulum, Plant, MAX_COORDINATES};
 
 use crate::dop853;
 use crate::error::SimError;
@@ -225,7 +227,7 @@ impl Simulator {
     pub fn formulation<M, P>(&self, motion: &M, plant: &P) -> Formulation
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         match self.settings.formulation {
             Formulation::Auto => {
@@ -245,7 +247,7 @@ impl Simulator {
     pub fn simulate<M, P>(&self, motion: &M, plant: &P) -> Result<Outcome, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         let n = plant.coordinates();
         let zeros = [0.0; MAX_COORDINATES];
@@ -264,7 +266,7 @@ impl Simulator {
     ) -> Result<Outcome, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         let n = plant.coordinates();
         let (mut out, _) = by_size!(
@@ -299,7 +301,7 @@ impl Simulator {
     ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         let tf = motion.duration();
         let count = samples.max(2);
@@ -344,7 +346,7 @@ impl Simulator {
     pub fn simulate_linear<M, P>(&self, motion: &M, plant: &P) -> Result<LinearOutcome, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         by_size!(plant.coordinates(), self.linear_run(motion, plant, None)).map(|r| r.0)
     }
@@ -361,7 +363,7 @@ impl Simulator {
     ) -> Result<(Outcome, Option<Samples>), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         let n = D / 2;
         if q0.len() != n || qd0.len() != n {
@@ -387,37 +389,21 @@ impl Simulator {
                 reason: "the deviation form needs a reference with one entry per coordinate of the plant",
             });
         }
+        if let Some(p) = as_pendulum(plant) {
+            let model = PendulumModel {
+                motion,
+                kernel: PendulumKernel::new(p),
+                deviation,
+            };
+            return run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation);
+        }
         let model = Exact {
             motion,
             plant,
             deviation,
             n,
         };
-        let mut tracker = Tracker::new(&model, q0, qd0, grid);
-        let stats = integrate::<D, _>(&model, &mut tracker, motion.duration(), settings)?;
-        let (q, qd) = tracker.final_state();
-        let energy = plant.excitation_energy(&q[..n], &qd[..n]);
-        if !energy.is_finite() {
-            return Err(SimError::NonFinite { t: tracker.last_t });
-        }
-        let links = tracker.links(&q, &qd);
-        let outcome = Outcome {
-            theta_final: q[0],
-            theta_dot_final: qd[0],
-            fictitious: if tracker.fell_at.is_some() {
-                None
-            } else {
-                FictitiousAngle::of_plant(plant, &q[..n], &qd[..n])
-            },
-            max_abs_theta: links.iter().map(|l| l.max_abs_theta).fold(0.0, f64::max),
-            fell_at: tracker.fell_at,
-            stats,
-            links,
-            excitation_energy: energy,
-            formulation,
-            theta_error_estimate_deg: None,
-        };
-        Ok((outcome, tracker.samples.take()))
+        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
     }
 
     /// One linear run on the state of size `D = 2n`.
@@ -429,7 +415,7 @@ impl Simulator {
     ) -> Result<(LinearOutcome, Option<Samples>), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized,
+        P: Plant + ?Sized + 'static,
     {
         let n = D / 2;
         let model = Linear { motion, plant, n };
@@ -450,6 +436,44 @@ impl Simulator {
         };
         Ok((outcome, tracker.samples.take()))
     }
+}
+
+/// Integrates the exact `model` of `plant` and collects the figures.
+fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
+    model: &R,
+    plant: &P,
+    q0: &[f64],
+    qd0: &[f64],
+    grid: Option<&[f64]>,
+    settings: &SimSettings,
+    formulation: Formulation,
+) -> Result<(Outcome, Option<Samples>), SimError> {
+    let n = D / 2;
+    let mut tracker = Tracker::new(model, q0, qd0, grid);
+    let stats = integrate::<D, _>(model, &mut tracker, model.duration(), settings)?;
+    let (q, qd) = tracker.final_state();
+    let energy = plant.excitation_energy(&q[..n], &qd[..n]);
+    if !energy.is_finite() {
+        return Err(SimError::NonFinite { t: tracker.last_t });
+    }
+    let links = tracker.links(&q, &qd);
+    let outcome = Outcome {
+        theta_final: q[0],
+        theta_dot_final: qd[0],
+        fictitious: if tracker.fell_at.is_some() {
+            None
+        } else {
+            FictitiousAngle::of_plant(plant, &q[..n], &qd[..n])
+        },
+        max_abs_theta: links.iter().map(|l| l.max_abs_theta).fold(0.0, f64::max),
+        fell_at: tracker.fell_at,
+        stats,
+        links,
+        excitation_energy: energy,
+        formulation,
+        theta_error_estimate_deg: None,
+    };
+    Ok((outcome, tracker.samples.take()))
 }
 
 /// Integrates `model` from the tracker's state to `tf` with the method of `s`, reporting every
@@ -491,7 +515,7 @@ fn integrate<const D: usize, R: Model>(
             tf,
             y0,
             &settings,
-            |t, y, dy| tracker.step(model, t, y, dy),
+            |t, y, dy| tracker.step::<D, R>(model, t, y, dy),
         );
         if tracker.non_finite {
             return Err(SimError::NonFinite { t: tracker.last_t });
@@ -506,7 +530,7 @@ fn integrate<const D: usize, R: Model>(
     }
     let mut y0 = DVector::zeros(D + 1);
     y0.as_mut_slice()[..D].copy_from_slice(&tracker.last_y[..D]);
-    let upstream = Upstream {
+    let upstream = Upstream::<R, D> {
         model,
         tracker: &mut *tracker,
     };
@@ -547,12 +571,12 @@ fn integrate<const D: usize, R: Model>(
 }
 
 /// The `ode_solvers` view of a model: state `[q, q', t]`.
-struct Upstream<'a, R> {
+struct Upstream<'a, R, const D: usize> {
     model: &'a R,
     tracker: &'a mut Tracker,
 }
 
-impl<R: Model> System<f64, DVector<f64>> for Upstream<'_, R> {
+impl<R: Model, const D: usize> System<f64, DVector<f64>> for Upstream<'_, R, D> {
     fn system(&self, _x: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
         let n = self.model.n();
         let (y, dy) = (y.as_slice(), dy.as_mut_slice());
@@ -567,7 +591,7 @@ impl<R: Model> System<f64, DVector<f64>> for Upstream<'_, R> {
         let n = self.model.n();
         let (y, dy) = (y.as_slice(), dy.as_slice());
         self.tracker
-            .step(self.model, y[2 * n], &y[..2 * n], &dy[..2 * n])
+            .step::<D, R>(self.model, y[2 * n], &y[..2 * n], &dy[..2 * n])
     }
 }
 
@@ -578,6 +602,8 @@ trait Model {
     const FALLS: bool;
     /// Number of coordinates.
     fn n(&self) -> usize;
+    /// The motion's duration, s.
+    fn duration(&self) -> f64;
     /// `v''` at `(t, v, v')` into `out`.
     fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]);
     /// Whether `v` is a deviation from [`reference`](Model::reference).
@@ -596,11 +622,136 @@ struct Exact<'a, M: ?Sized, P: ?Sized> {
     n: usize,
 }
 
+/// The exact model of a [`Pendulum`], with its constants precomputed: the hot path of every
+/// sweep, a right-hand side small enough to be inlined into every stage.
+struct PendulumModel<'a, M: ?Sized> {
+    motion: &'a M,
+    kernel: PendulumKernel,
+    deviation: bool,
+}
+
+impl<M: CartMotion + ?Sized> Model for PendulumModel<'_, M> {
+    const FALLS: bool = true;
+    #[inline(always)]
+    fn n(&self) -> usize {
+        1
+    }
+    #[inline(always)]
+    fn duration(&self) -> f64 {
+        self.motion.duration()
+    }
+    #[inline(always)]
+    fn accel(&self, t: f64, v: &[f64], _vd: &[f64], out: &mut [f64]) {
+        let u = self.motion.acceleration(t);
+        out[0] = if self.deviation {
+            let mut r = [[0.0; 3]; 1];
+            self.motion.reference(t, &mut r);
+            self.kernel.deviation_acceleration(r[0], v[0], u)
+        } else {
+            self.kernel.angular_acceleration(v[0], u)
+        };
+    }
+    fn deviation(&self) -> bool {
+        self.deviation
+    }
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        self.motion.reference(t, out)
+    }
+    fn fallen(&self, q: &[f64]) -> bool {
+        q[0].abs() >= FALL_ANGLE
+    }
+}
+
+/// (T1.1) and (T6.1) for a [`Pendulum`], with σg/l and 1/l formed once and a short-latency
+/// sine and cosine: the same equations as [`Pendulum`]'s [`Plant`] implementation.
+#[derive(Debug, Clone, Copy)]
+struct PendulumKernel {
+    sg: f64,
+    inv_l: f64,
+    sg_over_l: f64,
+}
+
+impl PendulumKernel {
+    fn new(p: &Pendulum) -> Self {
+        let inv_l = 1.0 / p.l();
+        Self {
+            sg: p.sigma() * p.g(),
+            inv_l,
+            sg_over_l: p.sigma() * p.g() * inv_l,
+        }
+    }
+
+    /// (T1.1); `accel / l` is formed off the θ dependency chain.
+    #[inline(always)]
+    fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
+        let (s, c) = sin_cos(theta);
+        self.sg_over_l * s - (accel * self.inv_l) * c
+    }
+
+    /// (T6.1): η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + a sin(θ_r + η/2)] + R(t),
+    /// R = (σ g sin θ_r − a cos θ_r)/l − θ_r'', exact differences that vanish with η.
+    #[inline(always)]
+    fn deviation_acceleration(&self, r: [f64; 3], eta: f64, accel: f64) -> f64 {
+        let [tr, _, tr2] = r;
+        let (sm, cm) = sin_cos(tr + 0.5 * eta);
+        let diff = 2.0 * sin_cos(0.5 * eta).0 * self.inv_l * (self.sg * cm + accel * sm);
+        diff + self.angular_acceleration(tr, accel) - tr2
+    }
+}
+
+/// The plant as a [`Pendulum`] when it is one (the same type).
+fn as_pendulum<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Pendulum> {
+    if TypeId::of::<P>() == TypeId::of::<Pendulum>() {
+        // SAFETY: the type ids are equal, so `P` is `Pendulum`: a sized type, whose references
+        // are thin pointers to a `Pendulum`.
+        Some(unsafe { &*(plant as *const P as *const Pendulum) })
+    } else {
+        None
+    }
+}
+
+/// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
+/// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
+/// so that the latency on the integrator's stage-to-stage dependency chain is a few
+/// multiply–adds; libm's `sin_cos` otherwise.
+#[inline(always)]
+fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.25 {
+        return x.sin_cos();
+    }
+    const S: [f64; 6] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    const C: [f64; 7] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+    ];
+    let z = x * x;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * (S[4] + S[5] * z);
+    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
+    (x + (x * z) * ps, 1.0 + z * pc)
+}
+
 impl<M: CartMotion + ?Sized, P: Plant + ?Sized> Model for Exact<'_, M, P> {
     const FALLS: bool = true;
     #[inline(always)]
     fn n(&self) -> usize {
         self.n
+    }
+    fn duration(&self) -> f64 {
+        self.motion.duration()
     }
     #[inline(always)]
     fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]) {
@@ -637,6 +788,9 @@ impl<M: CartMotion + ?Sized, P: Plant + ?Sized> Model for Linear<'_, M, P> {
     #[inline(always)]
     fn n(&self) -> usize {
         self.n
+    }
+    fn duration(&self) -> f64 {
+        self.motion.duration()
     }
     #[inline(always)]
     fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]) {
@@ -896,8 +1050,9 @@ impl Tracker {
     /// Called after every accepted step with `(t, [v, v'], [v', v''])`: interpolate, track,
     /// sample; `true` stops the run.
     #[inline]
-    fn step<R: Model>(&mut self, model: &R, t: f64, y: &[f64], f: &[f64]) -> bool {
-        let n = self.n;
+    fn step<const D: usize, R: Model>(&mut self, model: &R, t: f64, y: &[f64], f: &[f64]) -> bool {
+        let n = D / 2;
+        let (y, f) = (&y[..D], &f[..D]);
         if !(t.is_finite()
             && y[..2 * n].iter().all(|v| v.is_finite())
             && f[n..2 * n].iter().all(|v| v.is_finite()))
@@ -974,10 +1129,10 @@ impl Tracker {
             }
         }
         self.last_t = t;
-        self.last_y[..2 * n].copy_from_slice(&y[..2 * n]);
-        self.last_f[..2 * n].copy_from_slice(&f[..2 * n]);
+        self.last_y[..D].copy_from_slice(y);
+        self.last_f[..D].copy_from_slice(f);
         self.end_q[..n].copy_from_slice(&y[..n]);
-        self.end_qd[..n].copy_from_slice(&y[n..2 * n]);
+        self.end_qd[..n].copy_from_slice(&y[n..]);
         if model.deviation() {
             let mut r = [[0.0; 3]; MAX_COORDINATES];
             model.reference(t, &mut r[..n]);
@@ -987,5 +1142,41 @@ impl Tracker {
             }
         }
         stop
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_angle_sin_cos_matches_libm() {
+        for i in -1000..=1000 {
+            let x = 0.3 * i as f64 / 1000.0;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!((s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs(), "sin {x}");
+            assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "cos {x}");
+        }
+    }
+
+    #[test]
+    fn pendulum_kernel_is_the_plant() {
+        use sta_core::Orientation;
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            let p = Pendulum::new(2.5).unwrap().with_orientation(o);
+            assert!(as_pendulum(&p).is_some());
+            let dynamic: &dyn Plant = &p;
+            assert!(as_pendulum(dynamic).is_none());
+            let k = PendulumKernel::new(&p);
+            for (th, u) in [(0.1, 1.5), (-0.2, -3.0), (1.0, 0.7)] {
+                let mut a = [0.0];
+                p.acceleration(&[th], &[0.0], u, &mut a);
+                assert!((k.angular_acceleration(th, u) - a[0]).abs() < 1e-14);
+                let r = [[0.05, 0.1, -0.3]];
+                p.deviation_acceleration(&r, &[th], &[0.0], u, &mut a);
+                assert!((k.deviation_acceleration(r[0], th, u) - a[0]).abs() < 1e-14);
+            }
+        }
     }
 }
