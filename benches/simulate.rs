@@ -9,7 +9,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use sta_core::{bases::Polynomial, CartMotion, LinearDesign, Move, Pendulum};
 use sta_sim::{Method, SimSettings, Simulator};
-use sta_sweep::{AnsatzDesign, Design};
+use sta_sweep::{Design, Designer, PlantSpec};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -68,11 +68,12 @@ fn bench(c: &mut Criterion) {
     g.finish();
 
     // what a sweep pays per duration: design (scaled unit solution) and simulation
-    let design = AnsatzDesign::paper();
+    let design = Designer::paper();
+    let spec = PlantSpec::from(pendulum);
     let mut g = c.benchmark_group("sweep_point");
     g.bench_function("design_and_simulate", |b| {
         b.iter(|| {
-            let m = design.motion(pendulum, black_box(mv)).unwrap();
+            let m = design.motion(&spec, black_box(mv)).unwrap();
             black_box(sim.simulate(&*m, &pendulum).unwrap())
         })
     });

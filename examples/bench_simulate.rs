@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use sta_core::{bases::Polynomial, LinearDesign, Move, Pendulum};
 use sta_sim::{SimSettings, Simulator};
-use sta_sweep::{map, AnsatzDesign, Grid, MapSettings, Silent};
+use sta_sweep::{map, Designer, Grid, MapSettings, Silent};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -61,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let d = Grid::new("d", 1.0, 12.0, 12)?;
         let l = Grid::new("l", 2.0, 20.0, 10)?;
         let sim = Simulator::new(SimSettings::default())?;
-        let design = AnsatzDesign::paper();
+        let design = Designer::paper();
         let settings = MapSettings::default();
         let mut times = Vec::new();
         let mut result = None;

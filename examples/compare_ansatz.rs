@@ -1,7 +1,8 @@
 //! Compares ansatz families, objectives and design methods on two moves, each row validated by
 //! the exact simulator: the paper's Fig. 3 case (l = 10 m, d = 2 m, tf = 6 s) and a harder one
 //! (d = 5 m). Linear designs (closed form, or optimised with Clarabel) and exact-model designs
-//! share one table. Prints a table per case and writes x0(t) and x0''(t) of every row as SVG
+//! share one table; every row is made by the facade (`sta_design::design`). Then a table for
+//! the double pendulum: a crane's hook and load (hanging) and an inverted double pendulum. Prints a table per case and writes x0(t) and x0''(t) of every row as SVG
 //! and PNG (default `target/figures/compare_ansatz/`, or the directory given as first argument).
 //!
 //! `cargo run --release --example compare_ansatz [-- OUT_DIR]`
@@ -9,58 +10,42 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use sta_core::{CartFigures, CartMotion, Move, Pendulum};
-use sta_exact::ExactDesign;
-use sta_optim::{DesignRequest, Limits, Objective};
+use sta_core::{CartFigures, CartMotion, Move, Plant};
+use sta_design::{design, DesignChoice, DesignSpec, PlantSpec};
+use sta_optim::{Limits, Objective};
 use sta_plot::{Legend, LineChart, Panel, Series};
 use sta_sim::{SimSettings, Simulator};
 
-/// How a row's design is made.
-enum Method {
-    /// The linear design in a named ansatz, spare freedom on the least acceleration energy
-    /// (`sta_core::LinearDesign`).
-    Plain(Pendulum, Move, String),
-    /// A linear design by ansatz name, objective, limits (`sta_optim`).
-    Linear(DesignRequest),
-    /// An exact-model design (`sta_exact`).
-    Exact(ExactDesign),
+/// A row: its label and the design choice, made through the facade (`sta_design::design`).
+struct Row {
+    label: String,
+    choice: DesignChoice,
 }
 
-impl Method {
-    fn solve(&self) -> Result<Box<dyn CartMotion>, String> {
-        match self {
-            Method::Plain(p, m, name) => sta_core::bases::from_name(name)
-                .and_then(|a| sta_core::LinearDesign::new(*p, *m, a).solve())
-                .map(|p| Box::new(p) as Box<dyn CartMotion>)
-                .map_err(|e| e.to_string()),
-            Method::Linear(r) => r
-                .solve()
-                .map(|s| Box::new(s.protocol) as Box<dyn CartMotion>)
-                .map_err(|e| e.to_string()),
-            Method::Exact(e) => e
-                .solve()
-                .map(|p| Box::new(p) as Box<dyn CartMotion>)
-                .map_err(|e| e.to_string()),
+impl Row {
+    fn new(label: impl Into<String>, choice: DesignChoice) -> Self {
+        Self {
+            label: label.into(),
+            choice,
         }
+    }
+
+    fn solve(&self, plant: &PlantSpec, m: Move) -> Result<Box<dyn CartMotion>, String> {
+        let spec = DesignSpec::new(plant.clone(), m.d(), m.tf()).with_choice(self.choice.clone());
+        design(&spec)
+            .map(|d| d.into_motion())
+            .map_err(|e| e.to_string())
     }
 }
 
-struct Row {
-    label: String,
-    request: Method,
-}
-
-fn rows(p: Pendulum, m: Move) -> Vec<Row> {
-    let d = m.d();
-    let req = |a: &str| DesignRequest::new(p, m, a);
-    let plain = |label: &str| Row {
-        label: label.into(),
-        request: Method::Plain(p, m, label.split(' ').next().unwrap_or(label).to_string()),
+fn rows(d: f64) -> Vec<Row> {
+    let plain = |label: &str| {
+        Row::new(
+            label,
+            DesignChoice::named(label.split(' ').next().unwrap_or(label)),
+        )
     };
-    let lin = |label: &str, r: DesignRequest| Row {
-        label: label.into(),
-        request: Method::Linear(r),
-    };
+    let peak = DesignChoice::named("bernstein:20").objective(Objective::PeakAcceleration);
     let track = Limits::none().with_track(-0.13 * d, 1.13 * d);
     vec![
         plain("poly7 (paper)"),
@@ -68,37 +53,48 @@ fn rows(p: Pendulum, m: Move) -> Vec<Row> {
         plain("poly:11"),
         plain("fourier:8 accel-energy"),
         plain("bernstein:20 accel-energy"),
-        lin(
-            "bernstein:20 peak-accel",
-            req("bernstein:20").with_objective(Objective::PeakAcceleration),
-        ),
-        lin(
-            &format!(
+        Row::new("bernstein:20 peak-accel", peak.clone()),
+        Row::new(
+            format!(
                 "bernstein:20 peak-accel, track [{:.2}, {:.2}]",
                 -0.13 * d,
                 1.13 * d
             ),
-            req("bernstein:20")
-                .with_objective(Objective::PeakAcceleration)
-                .with_limits(track),
+            peak.limits(track),
         ),
-        lin(
+        Row::new(
             "bernstein:20 accel-energy robust",
-            req("bernstein:20").with_robust(true),
+            DesignChoice::named("bernstein:20").robust(),
         ),
-        Row {
-            label: "exact (θ in poly7)".into(),
-            request: Method::Exact(ExactDesign::new(p, m)),
-        },
-        Row {
-            label: "exact robust (θ in poly:9)".into(),
-            request: Method::Exact(ExactDesign::new(p, m).robust(true)),
-        },
+        Row::new("exact (θ in poly7)", DesignChoice::named("exact")),
+        Row::new(
+            "exact robust (θ in poly:9)",
+            DesignChoice::named("exact").robust(),
+        ),
+    ]
+}
+
+/// The double-pendulum rows: the unique design poly:11, and bernstein:24 plain and robust.
+fn chain_rows() -> Vec<Row> {
+    vec![
+        Row::new("poly:11 (unique)", DesignChoice::default()),
+        Row::new(
+            "bernstein:24 accel-energy",
+            DesignChoice::named("bernstein:24"),
+        ),
+        Row::new(
+            "bernstein:24 robust",
+            DesignChoice::named("bernstein:24").robust(),
+        ),
+        Row::new(
+            "bernstein:24 peak-accel",
+            DesignChoice::named("bernstein:24").objective(Objective::PeakAcceleration),
+        ),
     ]
 }
 
 /// Θ in degrees as a table cell: the pendulum may fall, or leave the measure's range.
-fn theta_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &Pendulum) -> String {
+fn theta_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &dyn Plant) -> String {
     match sim.simulate(protocol, plant) {
         Ok(out) if out.fell_at.is_some() => "fell".into(),
         Ok(out) => match out.fictitious_angle_deg() {
@@ -115,12 +111,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("target/figures/compare_ansatz"));
     let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14))?;
-    let pendulum = Pendulum::new(10.0)?;
+    let pendulum = PlantSpec::pendulum(10.0);
     for (case, d) in [("fig3_d2", 2.0), ("hard_d5", 5.0)] {
         let mv = Move::new(d, 6.0)?;
         println!(
             "\n## l = {} m, d = {d} m, tf = {} s (inverted); Θ by DOP853, rtol 1e-12\n",
-            pendulum.l(),
+            pendulum.l[0],
             mv.tf()
         );
         println!(
@@ -131,9 +127,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Panel::new("cart position", "t (s)", "x0 (m)").legend(Legend::Below),
             Panel::new("cart acceleration", "t (s)", "x0'' (m/s²)").legend(Legend::Below),
         );
-        for row in rows(pendulum, mv) {
+        for row in rows(d) {
             let start = Instant::now();
-            let p = match row.request.solve() {
+            let p = match row.solve(&pendulum, mv) {
                 Ok(p) => p,
                 Err(e) => {
                     println!("| {} | design failed: {e} |", row.label);
@@ -144,7 +140,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut times = vec![start.elapsed().as_secs_f64()];
             while times.iter().sum::<f64>() < 0.05 && times.len() < 200 {
                 let t0 = Instant::now();
-                let _ = row.request.solve();
+                let _ = row.solve(&pendulum, mv);
                 times.push(t0.elapsed().as_secs_f64());
             }
             times.sort_by(f64::total_cmp);
@@ -153,13 +149,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let end = p.cart(mv.tf());
             assert!((end.position - d).abs() < 1e-8 && end.velocity == 0.0);
             let f = CartFigures::measure(&*p, 20_001);
-            let mut cells = vec![theta_cell(&sim, &*p, &pendulum)];
+            let mut cells = vec![theta_cell(&sim, &*p, &*pendulum.build()?)];
             for rel in [0.95, 0.99, 1.01, 1.05] {
-                cells.push(theta_cell(
-                    &sim,
-                    &*p,
-                    &pendulum.with_length(pendulum.l() * rel)?,
-                ));
+                cells.push(theta_cell(&sim, &*p, &*pendulum.scaled(rel).build()?));
             }
             println!(
                 "| {} | {:.4} | {:.4} | {:.3} | [{:.3}, {:.3}] | {} | {} |",
@@ -191,6 +183,73 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .size(1800, 900);
         for path in chart.write(&out_dir, case)? {
             println!("\nwrote {}", path.display());
+        }
+    }
+    chain_table(&sim)
+}
+
+/// The double pendulum (unit masses): a crane's hook and load, hanging, in two sizes, and an
+/// inverted double pendulum; Θ (T7.8) of the exact chain, and at a common length error.
+fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
+    let cases = [
+        (
+            "hook and load, hanging",
+            PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 1.0]).hanging(),
+            2.0,
+            3.0,
+        ),
+        (
+            "hook and load, hanging",
+            PlantSpec::chain(vec![5.0, 2.0], vec![1.0, 1.0]).hanging(),
+            8.0,
+            6.0,
+        ),
+        (
+            "inverted",
+            PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 1.0]),
+            0.05,
+            2.0,
+        ),
+    ];
+    for (what, plant, d, tf) in cases {
+        let mv = Move::new(d, tf)?;
+        println!(
+            "\n## double pendulum, {what}: l = ({}, {}) m, d = {d} m, tf = {tf} s; Θ by DOP853, rtol 1e-12\n",
+            plant.l[0], plant.l[1]
+        );
+        println!("| design | peak speed m/s | peak accel. m/s² | cart range m | max θ1, θ2 ° | Θ exact ° | Θ l−1 % ° | Θ l+1 % ° |");
+        println!("|---|---|---|---|---|---|---|---|");
+        for row in chain_rows() {
+            let p = match row.solve(&plant, mv) {
+                Ok(p) => p,
+                Err(e) => {
+                    println!("| {} | design failed: {e} |", row.label);
+                    continue;
+                }
+            };
+            let end = p.cart(tf);
+            assert!((end.position - d).abs() < 1e-8 * d.abs().max(1.0));
+            let f = CartFigures::measure(&*p, 20_001);
+            let out = sim.simulate(&*p, &*plant.build()?)?;
+            let max: Vec<String> = out
+                .links
+                .iter()
+                .map(|k| format!("{:.2}", k.max_abs_theta.to_degrees()))
+                .collect();
+            let mut cells = vec![theta_cell(sim, &*p, &*plant.build()?)];
+            for rel in [0.99, 1.01] {
+                cells.push(theta_cell(sim, &*p, &*plant.scaled(rel).build()?));
+            }
+            println!(
+                "| {} | {:.4} | {:.4} | [{:.3}, {:.3}] | {} | {} |",
+                row.label,
+                f.peak_velocity,
+                f.peak_acceleration,
+                f.min_position,
+                f.max_position,
+                max.join(", "),
+                cells.join(" | "),
+            );
         }
     }
     Ok(())

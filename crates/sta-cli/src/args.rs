@@ -68,7 +68,8 @@ impl From<SystemArg> for Orientation {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FloatList(pub Vec<f64>);
 
-/// Parses `1,0.8`: no empty item, every item a finite number (the plant checks the signs).
+/// Parses `1,0.8`: no empty item, every item a number (the plant rejects non-positive and
+/// non-finite values, naming the option).
 pub fn parse_list(s: &str) -> Result<FloatList, String> {
     if s.trim().is_empty() {
         return Err("an empty list: give at least one value".into());
@@ -79,14 +80,8 @@ pub fn parse_list(s: &str) -> Result<FloatList, String> {
             if item.is_empty() {
                 return Err(format!("an empty item in '{s}'"));
             }
-            let v: f64 = item
-                .parse()
-                .map_err(|_| format!("'{item}' is not a number"))?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(format!("'{item}' is not a finite number"))
-            }
+            item.parse::<f64>()
+                .map_err(|_| format!("'{item}' is not a number"))
         })
         .collect::<Result<Vec<_>, _>>()
         .map(FloatList)

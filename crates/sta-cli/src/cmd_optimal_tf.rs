@@ -48,12 +48,7 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
     let plant = args.sim.plant_spec(&spec)?;
     // exact designs are validated in the deviation form, as by `sta simulate`
-    let sim = args.sim.simulator_for(
-        args.choice
-            .ansatz
-            .as_deref()
-            .is_some_and(sta_exact::is_exact_name),
-    )?;
+    let sim = args.sim.simulator_for(args.choice.is_exact())?;
     let omega = crate::args::slowest_omega(&spec)?;
     let tf_min = args.tf_min.unwrap_or(1.0 / omega);
     let tf_max = args.tf_max.unwrap_or(25.0 / omega);

@@ -132,7 +132,7 @@ fn export_json_and_every_design_option() {
         .map(|x| x.as_f64().unwrap().abs())
         .fold(0.0, f64::max);
     assert!(vmax <= 1.6 * (1.0 + 1e-6), "{vmax}");
-    assert_eq!(v["description"]["limits"]["v_max"], 1.6);
+    assert_eq!(v["description"]["choice"]["limits"]["v_max"], 1.6);
     // an exact design, a robust one, a step that does not divide tf
     let csv = ok(&[
         "export", "--ansatz", "exact", "--l", "10", "--d", "10", "--tf", "6", "--rate", "10",
@@ -225,8 +225,9 @@ fn a_saved_design_loads_to_the_same_protocol() {
     ok(&args);
     let saved: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     assert_eq!(saved["format"], "sta-design");
-    assert_eq!(saved["version"], 1);
-    assert_eq!(saved["description"]["ansatz"], "bernstein:20");
+    assert_eq!(saved["version"], 2);
+    assert_eq!(saved["description"]["choice"]["ansatz"], "bernstein:20");
+    assert_eq!(saved["description"]["plant"]["l"][0], 10.0);
     // simulate --load gives the figures of the same design from the options
     let mut direct = vec!["simulate", "--format", "json"];
     direct.extend(design);

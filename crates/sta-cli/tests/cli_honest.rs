@@ -230,9 +230,10 @@ fn short_moves_end_at_d() {
         "simulate", "--l", "1e15", "--d", "2", "--tf", "6", "--format", "json",
     ]);
     assert!((v["cart_final_m"].as_f64().unwrap() - 2.0).abs() <= 2e-9);
-    // a Bernstein basis: its end coefficients are exactly zero, its end values exact
+    // a Bernstein basis: the move ends at d, or (where its α ≫ d cannot be represented in
+    // double precision) the design says so, exit 4 — never a wrong number
     for tf in ["1e-6", "1e-3", "0.1"] {
-        let v = json(&[
+        let args = [
             "design",
             "--l",
             "10",
@@ -244,7 +245,15 @@ fn short_moves_end_at_d() {
             "bernstein:16",
             "--format",
             "json",
-        ]);
+        ];
+        let out = sta(&args);
+        if out.status.code() == Some(4) {
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(err.contains("misses its end condition"), "{err}");
+            assert_eq!(err.lines().count(), 1);
+            continue;
+        }
+        let v = json(&args);
         let x = v["cart_final_m"].as_f64().unwrap();
         assert!((x - 2.0).abs() <= 2e-9, "bernstein:16 tf {tf}: {x}");
     }

@@ -63,6 +63,7 @@ fn ansatz() -> impl Strategy<Value = String> {
         2 => Just("bernstein:16".to_string()),
         1 => Just("bernstein:40".to_string()),
         1 => Just("bernstein:1000".to_string()),
+        1 => Just("poly:11".to_string()),
         1 => Just("exact".to_string()),
         1 => Just("nope".to_string()),
     ]
@@ -87,22 +88,47 @@ fn options() -> impl Strategy<Value = Vec<String>> {
         .prop_map(|(a, b, c, d, e, f, g)| [a, b, c, d, e, f, g].concat())
 }
 
+/// Link lengths: mostly one number, sometimes a chain's list (`1.2,0.7`, three links), a
+/// malformed list (an empty item, an extreme entry).
+fn lengths() -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => num(0.1, 30.0),
+        2 => (0.2f64..5.0, 0.2f64..5.0).prop_map(|(a, b)| format!("{a},{b}")),
+        1 => (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0).prop_map(|(a, b, c)| format!("{a},{b},{c}")),
+        1 => (0.2f64..5.0, extreme()).prop_map(|(a, b)| format!("{a},{b}")),
+        1 => Just("1,,2".to_string()),
+        1 => Just(",".to_string()),
+    ]
+}
+
+/// Optional link masses: none, a list (maybe of the wrong length), a malformed one.
+fn masses() -> impl Strategy<Value = Vec<String>> {
+    prop_oneof![
+        6 => Just(vec![]),
+        2 => (0.1f64..5.0, 0.1f64..5.0).prop_map(|(a, b)| flag("--m", format!("{a},{b}"))),
+        1 => (0.1f64..5.0).prop_map(|a| flag("--m", format!("{a}"))),
+        1 => Just(flag("--m", "1,0".into())),
+    ]
+}
+
 fn flag(name: &str, v: String) -> Vec<String> {
     vec![name.to_string(), v]
 }
 
 fn design() -> impl Strategy<Value = Vec<String>> {
     (
-        num(0.1, 30.0),
+        lengths(),
         num(-10.0, 20.0),
         num(0.2, 20.0),
         ansatz(),
         options(),
         prop::bool::ANY,
+        masses(),
     )
-        .prop_map(|(l, d, tf, a, o, g)| {
+        .prop_map(|(l, d, tf, a, o, g, m)| {
             let mut v = vec!["design".to_string()];
             v.extend(flag("--l", l));
+            v.extend(m);
             v.extend(flag("--d", d));
             v.extend(flag("--tf", tf));
             v.extend(flag("--ansatz", a));
@@ -119,7 +145,7 @@ fn simulate() -> impl Strategy<Value = Vec<String>> {
         design(),
         prop_oneof![3 => Just(vec![]), 1 => Just(vec!["--high-accuracy".to_string()])],
         prop_oneof![3 => Just(vec![]), 1 => num(1e-13, 1e-6).prop_map(|r| flag("--rtol", r)), 1 => Just(flag("--rtol", "1".into()))],
-        prop_oneof![4 => Just(vec![]), 1 => num(0.5, 30.0).prop_map(|l| flag("--plant-l", l))],
+        prop_oneof![4 => Just(vec![]), 1 => num(0.5, 30.0).prop_map(|l| flag("--plant-l", l)), 1 => lengths().prop_map(|l| flag("--plant-l", l))],
     )
         .prop_map(|(mut v, h, r, p)| {
             v[0] = "simulate".into();

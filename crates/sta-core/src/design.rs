@@ -39,6 +39,31 @@ pub fn move_conditions(plant: &(impl Plant + ?Sized), mv: &Move) -> Vec<Conditio
     c
 }
 
+/// Rejects a plant and move whose design double precision cannot compute: the flat
+/// operator's `a_0` (σω² for a pendulum, so 1e-308 m is a valid length but not a design) and
+/// `|a_0| tf²` (ω² tf²) must be normal, finite numbers; a typed numerical error (exit 4 in the
+/// CLI) rather than a motion that misses its ends.
+pub fn check_representable(plant: &(impl Plant + ?Sized), mv: &Move) -> Result<(), CoreError> {
+    let a0 = plant
+        .flat()
+        .accel
+        .first()
+        .copied()
+        .unwrap_or(f64::NAN)
+        .abs();
+    let s = a0 * mv.tf() * mv.tf();
+    for (name, v) in [("a_0 (g/l for a pendulum)", a0), ("a_0 tf² (ω² tf²)", s)] {
+        if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
+            return Err(CoreError::Numerical(format!(
+                "{name} = {v:e} is out of double precision's range ({}, tf = {:e} s)",
+                plant.describe(),
+                mv.tf()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// A linear design problem: plant model, move, ansatz, extra conditions, objective.
 ///
 /// ```
@@ -147,6 +172,7 @@ impl LinearDesign {
     /// Solves the design: unique when the conditions fix every coefficient, otherwise the
     /// minimiser of the objective among the solutions.
     pub fn solve(&self) -> Result<Protocol, CoreError> {
+        check_representable(&*self.plant, &self.mv)?;
         let conditions = self.conditions();
         let system = LinearSystem::assemble(&*self.ansatz, &conditions);
         let red = system.reduce()?;

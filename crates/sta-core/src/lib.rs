@@ -46,7 +46,7 @@ pub use ansatz::Ansatz;
 pub use builder::{LinearSystem, Reduction};
 pub use chain::Chain;
 pub use condition::{Condition, Functional, Weight};
-pub use design::{move_conditions, LinearDesign};
+pub use design::{check_representable, move_conditions, LinearDesign};
 pub use error::CoreError;
 pub use kinematics::{CartQuantity, Kinematics};
 pub use motion::{verify_end_conditions, CartFigures, CartMotion, CartState};

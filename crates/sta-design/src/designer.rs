@@ -158,6 +158,7 @@ impl Designer {
         mv: Move,
         name: &str,
     ) -> Result<Protocol, DesignError> {
+        sta_core::check_representable(&*model, &mv)?;
         let flat = model.flat();
         let key = (flat.degree(), name.to_string());
         let cached = self
