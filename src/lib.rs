@@ -13,6 +13,7 @@
 //! | [`exact`] | `sta-exact` | exact-model designs (rest to rest on the nonlinear model) |
 //! | [`sweep`] | `sta-sweep` | sweeps over tf, optimal tf, d–l maps |
 //! | [`plot`] | `sta-plot` | figures (SVG and PNG) |
+//! | [`track`] | `sta-track` | closed loop: feedforward + time-varying LQR under realistic errors |
 //!
 //! The maths is in `docs/theory.md`.
 //!
@@ -36,6 +37,7 @@ pub use sta_optim as optim;
 pub use sta_plot as plot;
 pub use sta_sim as sim;
 pub use sta_sweep as sweep;
+pub use sta_track as track;
 
 pub use sta_core::{
     Ansatz, CartMotion, Condition, LinearDesign, Move, Orientation, Pendulum, Protocol,

@@ -1,0 +1,199 @@
+//! The [`Controller`] trait — the input as a function of time and measured state, `u = f(t, x)`
+//! (`docs/theory.md` (T9.1)) — and the two simple controllers: [`OpenLoop`] (the design alone)
+//! and [`Lqr`], the time-invariant regulator about a rest state (T9.4)–(T9.5), used after the
+//! move and as the classical baseline "LQR only" that regulates from 0 to d with no
+//! feedforward. The time-varying tracker is [`crate::Tvlqr`].
+
+use std::sync::Arc;
+
+use nalgebra::DMatrix;
+use sta_core::{CartMotion, Plant};
+
+use crate::care::{solve_care, CareSolution};
+use crate::error::TrackError;
+use crate::model::{linearise, state_size, Weights, MAX_STATE};
+
+/// A control law: the cart's commanded acceleration `u` (m/s²) at time `t` (s) from the measured
+/// state `x = (x0, x0', q_1 … q_n, q_1' … q_n')` (the layout of [`crate::model`]).
+///
+/// Two methods are required, [`control`](Controller::control) and [`name`](Controller::name).
+/// A controller that ignores the measurement says so with [`feedback`](Controller::feedback)
+/// `= false`: the simulator then applies it continuously, without sampling, noise or delay
+/// (open loop is the special case). A complete controller — a proportional-derivative balance
+/// law on the angle, run on the exact plant:
+///
+/// ```
+/// use sta_core::Pendulum;
+/// use sta_track::{simulate, Controller, Trial};
+///
+/// struct Balance { kp: f64, kd: f64 }
+///
+/// impl Controller for Balance {
+///     fn name(&self) -> String { "pd".into() }
+///     fn control(&self, _t: f64, x: &[f64]) -> f64 {
+///         // x = (x0, x0', θ, θ'): push the cart under the pole
+///         self.kp * x[2] + self.kd * x[3]
+///     }
+/// }
+///
+/// let plant = Pendulum::new(1.0)?;
+/// let trial = Trial::default().theta0_deg(vec![2.0]).settle(0.0);
+/// let run = simulate(&plant, &Balance { kp: 40.0, kd: 10.0 }, 3.0, 0.0, &trial)?;
+/// assert!(!run.fell && run.max_abs_theta < 0.04);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub trait Controller: Send + Sync {
+    /// A short name for reports.
+    fn name(&self) -> String;
+
+    /// The commanded cart acceleration at `t` from the measured state `x` (length `2n + 2`).
+    fn control(&self, t: f64, x: &[f64]) -> f64;
+
+    /// Whether the input depends on the measurement (default `true`). `false`: applied
+    /// continuously, no sampling, noise or delay.
+    fn feedback(&self) -> bool {
+        true
+    }
+}
+
+impl<C: Controller + ?Sized> Controller for Arc<C> {
+    fn name(&self) -> String {
+        (**self).name()
+    }
+    fn control(&self, t: f64, x: &[f64]) -> f64 {
+        (**self).control(t, x)
+    }
+    fn feedback(&self) -> bool {
+        (**self).feedback()
+    }
+}
+
+impl<C: Controller + ?Sized> Controller for &C {
+    fn name(&self) -> String {
+        (**self).name()
+    }
+    fn control(&self, t: f64, x: &[f64]) -> f64 {
+        (**self).control(t, x)
+    }
+    fn feedback(&self) -> bool {
+        (**self).feedback()
+    }
+}
+
+/// The design alone: `u(t) = x0''(t)` of the motion, zero after `tf`.
+#[derive(Clone)]
+pub struct OpenLoop {
+    motion: Arc<dyn CartMotion>,
+}
+
+impl std::fmt::Debug for OpenLoop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OpenLoop")
+            .field("motion", &self.motion.label())
+            .finish()
+    }
+}
+
+impl OpenLoop {
+    /// The open-loop controller of `motion`.
+    pub fn new(motion: Arc<dyn CartMotion>) -> Self {
+        Self { motion }
+    }
+}
+
+impl Controller for OpenLoop {
+    fn name(&self) -> String {
+        "open loop".into()
+    }
+    fn control(&self, t: f64, _x: &[f64]) -> f64 {
+        if (0.0..=self.motion.duration()).contains(&t) {
+            self.motion.acceleration(t)
+        } else {
+            0.0
+        }
+    }
+    fn feedback(&self) -> bool {
+        false
+    }
+}
+
+/// The time-invariant LQR about the rest state with the cart at `target`:
+/// `u = −K (x − x_target)`, `K = R⁻¹BᵀS` from the CARE at rest (T9.4).
+#[derive(Debug, Clone)]
+pub struct Lqr {
+    gain: Vec<f64>,
+    target: f64,
+    care: CareSolution,
+}
+
+impl Lqr {
+    /// The regulator of `plant` (the model the controller believes in) with `weights`, holding
+    /// the cart at `target` (m) with every coordinate at rest.
+    pub fn at_rest(
+        plant: &(impl Plant + ?Sized),
+        weights: &Weights,
+        target: f64,
+    ) -> Result<Self, TrackError> {
+        if !target.is_finite() {
+            return Err(TrackError::InvalidSetting {
+                name: "target",
+                value: target,
+                reason: "must be finite",
+            });
+        }
+        let n = plant.coordinates();
+        let (a, b) = linearise(plant, &vec![0.0; n], &vec![0.0; n], 0.0);
+        let (q, r) = weights.matrices(plant)?;
+        let care = solve_care(&a, &b, &q, &DMatrix::from_element(1, 1, r))?;
+        Ok(Self {
+            gain: care.gain.iter().copied().collect(),
+            target,
+            care,
+        })
+    }
+
+    /// The gain row `K` (length `2n + 2`).
+    pub fn gain(&self) -> &[f64] {
+        &self.gain
+    }
+
+    /// The cart position held, m.
+    pub fn target(&self) -> f64 {
+        self.target
+    }
+
+    /// The CARE solution behind the gain (with its residual).
+    pub fn care(&self) -> &CareSolution {
+        &self.care
+    }
+
+    /// `−K (x − x_target)`.
+    #[inline]
+    pub(crate) fn feedback_at_rest(&self, x: &[f64]) -> f64 {
+        let mut u = -self.gain[0] * (x[0] - self.target);
+        for (k, v) in self.gain.iter().zip(x).skip(1) {
+            u -= k * v;
+        }
+        u
+    }
+}
+
+impl Controller for Lqr {
+    fn name(&self) -> String {
+        "LQR only".into()
+    }
+    fn control(&self, _t: f64, x: &[f64]) -> f64 {
+        self.feedback_at_rest(x)
+    }
+}
+
+/// `x` checked against the scratch size of a plant with `n` coordinates.
+pub(crate) fn check_state(plant: &(impl Plant + ?Sized)) -> Result<usize, TrackError> {
+    let m = state_size(plant);
+    if m > MAX_STATE {
+        return Err(TrackError::Dimension(format!(
+            "{m} state components, at most {MAX_STATE}"
+        )));
+    }
+    Ok(m)
+}

@@ -1,0 +1,74 @@
+//! The crate's error type: every failure is typed, nothing panics and no NaN is reported.
+
+use sta_core::CoreError;
+
+/// What can go wrong when tracking a move.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TrackError {
+    /// A setting is out of its domain.
+    #[error("invalid setting {name} = {value}: {reason}")]
+    InvalidSetting {
+        /// The setting's name (as in the builder).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// Matrices of inconsistent sizes, or a plant with a different number of coordinates.
+    #[error("dimension mismatch: {0}")]
+    Dimension(String),
+    /// The algebraic Riccati equation has no stabilising solution (the sign iteration met an
+    /// eigenvalue on the imaginary axis, or did not converge).
+    #[error("the algebraic Riccati equation has no stabilising solution: {0}")]
+    NoStabilisingSolution(String),
+    /// The computed Riccati solution does not satisfy its equation to the required accuracy.
+    #[error("the Riccati solution's relative residual {residual:e} exceeds {limit:e}")]
+    RiccatiResidual {
+        /// Relative residual `‖AᵀS + SA − SBR⁻¹BᵀS + Q‖ / (‖Q‖ + 2‖A‖‖S‖ + ‖BR⁻¹Bᵀ‖‖S‖²)`.
+        residual: f64,
+        /// The accepted limit.
+        limit: f64,
+    },
+    /// An integration stopped early (step budget, step-size underflow, a non-finite state).
+    #[error("integration failed ({what}): {reason}")]
+    Integration {
+        /// What was being integrated.
+        what: &'static str,
+        /// The integrator's reason.
+        reason: String,
+    },
+    /// The plant cannot provide what a setting needs (a length error on a plant without
+    /// lengths).
+    #[error("the plant does not support {0}")]
+    Unsupported(&'static str),
+    /// An error of the core crate (building a plant or a design).
+    #[error(transparent)]
+    Core(#[from] CoreError),
+}
+
+/// `value` if it is finite and positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, TrackError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(TrackError::InvalidSetting {
+            name,
+            value,
+            reason: "must be finite and positive",
+        })
+    }
+}
+
+/// `value` if it is finite and not negative.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, TrackError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(TrackError::InvalidSetting {
+            name,
+            value,
+            reason: "must be finite and not negative",
+        })
+    }
+}

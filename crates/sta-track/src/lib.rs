@@ -1,0 +1,47 @@
+//! # sta-track: closing the loop around a designed move
+//!
+//! A designed move is feedforward: exact on its model, helpless against the real plant's
+//! errors (an inverted pendulum 5 % longer than designed for ends the paper's move at 9.4°).
+//! This crate adds the feedback of `docs/theory.md` §9: the exact plant linearised along the
+//! design's reference, a time-varying LQR from the Riccati differential equation (T9.3) with the
+//! infinite-horizon solution at the target as terminal weight (the CARE by the matrix sign
+//! function, (T9.5)), and the time-invariant LQR that holds the target after `tf`. Around it:
+//! the [`Controller`] trait and a closed-loop simulator of the exact plant with realistic errors
+//! ([`Trial`]: sampling, delay, saturation, sensor noise, initial errors, a push; any true
+//! [`sta_core::Plant`]), the figures of a run ([`TrackReport`]), the comparison with the open
+//! loop and the classical LQR ([`Tracking`], [`Comparison`]), and a reproducible parallel
+//! Monte Carlo ([`MonteCarlo`]).
+//!
+//! ```
+//! use std::sync::Arc;
+//! use sta_core::{bases, LinearDesign, Move, Pendulum};
+//! use sta_track::{Tracking, Trial, TvlqrSettings};
+//! // the paper's move; the true pole is 5 % longer than designed for
+//! let design = LinearDesign::new(Pendulum::new(10.0)?, Move::new(2.0, 6.0)?, bases::from_name("poly7")?).solve()?;
+//! let tracking = Tracking::new(Arc::new(design), &TvlqrSettings::default())?;
+//! let c = tracking.compare(&Pendulum::new(10.5)?, &Trial::default().rate_hz(100.0))?;
+//! let (open, tracked) = (c.open_loop.fictitious_angle_deg.unwrap(), c.tracked.fictitious_angle_deg.unwrap());
+//! assert!(open > 9.0 && tracked < open / 20.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod care;
+pub mod controller;
+pub mod error;
+pub mod model;
+pub mod montecarlo;
+mod ode;
+pub mod report;
+pub mod sim;
+pub mod tvlqr;
+
+pub use care::{solve_care, CareSolution};
+pub use controller::{Controller, Lqr, OpenLoop};
+pub use error::TrackError;
+pub use model::{linearise, PlantScales, Weights};
+pub use montecarlo::{ControllerStats, MonteCarlo, MonteCarloReport, Quantiles, Uncertainty};
+pub use report::{fictitious_angle_deg, Comparison, Runs, TrackReport, Tracking};
+pub use sim::{simulate, Push, Run, RunSample, Trial};
+pub use tvlqr::{Tvlqr, TvlqrSettings};

@@ -1,0 +1,192 @@
+//! The figures of a tracked move (`docs/theory.md` §9, Θ of (T7.8)), one [`TrackReport`] per
+//! controller, and [`Tracking`]: the three controllers of one design — open loop, feedforward +
+//! TVLQR, LQR only — run on the same true plant under the same [`Trial`] ([`Comparison`]).
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+use sta_core::{CartMotion, Plant};
+
+use crate::controller::{Controller, Lqr, OpenLoop};
+use crate::error::TrackError;
+use crate::sim::{simulate, Run, Trial};
+use crate::tvlqr::{Tvlqr, TvlqrSettings};
+
+/// The fictitious angle Θ (deg) of the plant's state `(q, q')` (T7.8): `None` when the energy
+/// exceeds the measure's range or the range is not finite (never a NaN).
+pub fn fictitious_angle_deg(plant: &(impl Plant + ?Sized), q: &[f64], qd: &[f64]) -> Option<f64> {
+    let range = plant.excitation_range();
+    let e = plant.excitation_energy(q, qd);
+    if !(range.is_finite() && range > 0.0 && e.is_finite()) {
+        return None;
+    }
+    let x = (e.max(0.0) / range).sqrt();
+    (x <= 1.0).then(|| 2.0 * x.asin().to_degrees())
+}
+
+/// The figures of one controller on one run. Serialised with exactly these names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackReport {
+    /// Θ at `tf`, deg (`None`: fell before `tf`, or beyond the measure's range).
+    pub fictitious_angle_deg: Option<f64>,
+    /// Θ at `tf + settle`, deg (`None`: fell, or beyond the measure's range).
+    pub fictitious_angle_settled_deg: Option<f64>,
+    /// Whether the plant fell.
+    pub fell: bool,
+    /// When it fell, s.
+    pub fell_at_s: Option<f64>,
+    /// |x0 − d| where the run ended, m.
+    pub cart_final_error_m: f64,
+    /// max |x0''| commanded (before saturation), m/s².
+    pub peak_acceleration_m_s2: f64,
+    /// min x0, m.
+    pub cart_min_m: f64,
+    /// max x0, m.
+    pub cart_max_m: f64,
+    /// max |θ_i| over the run and the links, deg.
+    pub max_abs_theta_deg: f64,
+    /// Fraction of the run's time with the command beyond `a_max`.
+    pub saturated_fraction: f64,
+}
+
+impl TrackReport {
+    /// The figures of `run` on `plant` (the true plant) for a move to `target` (m).
+    pub fn from_run(plant: &(impl Plant + ?Sized), run: &Run, target: f64) -> Self {
+        let n = plant.coordinates();
+        let theta = |x: &[f64]| fictitious_angle_deg(plant, &x[2..2 + n], &x[2 + n..2 + 2 * n]);
+        Self {
+            fictitious_angle_deg: run.state_tf.as_deref().and_then(theta),
+            fictitious_angle_settled_deg: if run.fell {
+                None
+            } else {
+                theta(&run.state_end)
+            },
+            fell: run.fell,
+            fell_at_s: run.fell_at,
+            cart_final_error_m: (run.state_end[0] - target).abs(),
+            peak_acceleration_m_s2: run.peak_command,
+            cart_min_m: run.cart_min,
+            cart_max_m: run.cart_max,
+            max_abs_theta_deg: run.max_abs_theta.to_degrees(),
+            saturated_fraction: run.saturated_fraction(),
+        }
+    }
+}
+
+/// The three controllers' figures on the same plant, errors and noise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// The design alone.
+    pub open_loop: TrackReport,
+    /// Feedforward + time-varying LQR, then the LQR at the target.
+    pub tracked: TrackReport,
+    /// The time-invariant LQR at the target from the start, no feedforward.
+    pub lqr_only: TrackReport,
+}
+
+/// The three runs behind a [`Comparison`] (with trajectories when the trial records them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Runs {
+    /// The design alone.
+    pub open_loop: Run,
+    /// Feedforward + TVLQR.
+    pub tracked: Run,
+    /// LQR only.
+    pub lqr_only: Run,
+}
+
+/// A design and its three controllers, built once and run on any true plant and trial.
+///
+/// ```
+/// use std::sync::Arc;
+/// use sta_core::{bases, LinearDesign, Move, Pendulum, Plant};
+/// use sta_track::{Tracking, Trial, TvlqrSettings};
+/// let design = LinearDesign::new(Pendulum::new(10.0)?, Move::new(2.0, 6.0)?, bases::from_name("poly7")?).solve()?;
+/// let tracking = Tracking::new(Arc::new(design), &TvlqrSettings::default())?;
+/// let truth = Pendulum::new(10.5)?; // the pole is 5 % longer than designed for
+/// let c = tracking.compare(&truth, &Trial::default())?;
+/// assert!(c.open_loop.fictitious_angle_deg.unwrap() > 9.0);
+/// assert!(c.tracked.fictitious_angle_settled_deg.unwrap() < 0.1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone)]
+pub struct Tracking {
+    design: Arc<dyn CartMotion>,
+    open_loop: OpenLoop,
+    tracked: Tvlqr,
+    lqr_only: Lqr,
+    target: f64,
+}
+
+impl std::fmt::Debug for Tracking {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Tracking")
+            .field("design", &self.design.label())
+            .field("tracked", &self.tracked)
+            .field("target", &self.target)
+            .finish()
+    }
+}
+
+impl Tracking {
+    /// The three controllers of `design` (the TVLQR and the regulators use the design's plant
+    /// as their model and the weights of `settings`).
+    pub fn new(design: Arc<dyn CartMotion>, settings: &TvlqrSettings) -> Result<Self, TrackError> {
+        let tracked = Tvlqr::new(design.clone(), settings)?;
+        let target = tracked.terminal().target();
+        let lqr_only = Lqr::at_rest(design.plant(), settings.weights_value(), target)?;
+        Ok(Self {
+            open_loop: OpenLoop::new(design.clone()),
+            design,
+            tracked,
+            lqr_only,
+            target,
+        })
+    }
+
+    /// The design.
+    pub fn design(&self) -> &Arc<dyn CartMotion> {
+        &self.design
+    }
+
+    /// The tracker.
+    pub fn tracker(&self) -> &Tvlqr {
+        &self.tracked
+    }
+
+    /// The baseline regulator.
+    pub fn regulator(&self) -> &Lqr {
+        &self.lqr_only
+    }
+
+    /// The cart's target d, m.
+    pub fn target(&self) -> f64 {
+        self.target
+    }
+
+    /// The three runs on `true_plant` under `trial`.
+    pub fn runs(&self, true_plant: &(impl Plant + ?Sized), trial: &Trial) -> Result<Runs, TrackError> {
+        let tf = self.design.duration();
+        let run = |c: &dyn Controller| simulate(true_plant, c, tf, self.target, trial);
+        Ok(Runs {
+            open_loop: run(&self.open_loop)?,
+            tracked: run(&self.tracked)?,
+            lqr_only: run(&self.lqr_only)?,
+        })
+    }
+
+    /// The three reports on `true_plant` under `trial`.
+    pub fn compare(
+        &self,
+        true_plant: &(impl Plant + ?Sized),
+        trial: &Trial,
+    ) -> Result<Comparison, TrackError> {
+        let runs = self.runs(true_plant, trial)?;
+        let report = |r: &Run| TrackReport::from_run(true_plant, r, self.target);
+        Ok(Comparison {
+            open_loop: report(&runs.open_loop),
+            tracked: report(&runs.tracked),
+            lqr_only: report(&runs.lqr_only),
+        })
+    }
+}
