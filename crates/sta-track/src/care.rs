@@ -76,8 +76,7 @@ pub fn solve_care(
 ) -> Result<CareSolution, TrackError> {
     let n = a.nrows();
     let m = b.ncols();
-    if n == 0 || a.ncols() != n || b.nrows() != n || q.shape() != (n, n) || r.shape() != (m, m)
-    {
+    if n == 0 || a.ncols() != n || b.nrows() != n || q.shape() != (n, n) || r.shape() != (m, m) {
         return Err(TrackError::Dimension(format!(
             "A {:?}, B {:?}, Q {:?}, R {:?}",
             a.shape(),
@@ -116,7 +115,9 @@ pub fn solve_care(
         iterations += 1;
         let lu = z.clone().lu();
         let log_det: f64 = lu.u().diagonal().iter().map(|d| d.abs().ln()).sum();
-        let inverse = lu.try_inverse().filter(|inv| inv.iter().all(|v| v.is_finite()));
+        let inverse = lu
+            .try_inverse()
+            .filter(|inv| inv.iter().all(|v| v.is_finite()));
         let Some(inverse) = inverse.filter(|_| log_det.is_finite()) else {
             return Err(TrackError::NoStabilisingSolution(
                 "the Hamiltonian has an eigenvalue on the imaginary axis (singular iterate)".into(),
@@ -155,7 +156,11 @@ pub fn solve_care(
     let residual = care_residual(a, &g, &q, &s);
     if !(residual <= CARE_RESIDUAL_LIMIT) {
         return Err(TrackError::RiccatiResidual {
-            residual: if residual.is_finite() { residual } else { f64::MAX },
+            residual: if residual.is_finite() {
+                residual
+            } else {
+                f64::MAX
+            },
             limit: CARE_RESIDUAL_LIMIT,
         });
     }
@@ -187,11 +192,18 @@ mod tests {
     #[test]
     fn scalar_case_has_its_closed_form() {
         // a s·2 − s² b²/r + q = 0: s = r (a + √(a² + b² q / r)) / b²
-        for (a, b, q, r) in [(1.0, 1.0, 1.0, 1.0), (-2.0, 0.5, 3.0, 0.1), (5.0, 2.0, 0.0, 1.0)] {
+        for (a, b, q, r) in [
+            (1.0, 1.0, 1.0, 1.0),
+            (-2.0, 0.5, 3.0, 0.1),
+            (5.0, 2.0, 0.0, 1.0),
+        ] {
             let m = |v: f64| DMatrix::from_element(1, 1, v);
             let c = solve_care(&m(a), &m(b), &m(q), &m(r)).unwrap();
             let want = r * (a + (a * a + b * b * q / r).sqrt()) / (b * b);
-            assert!((c.s[(0, 0)] - want).abs() < 1e-12 * want.abs().max(1.0), "{a} {b} {q} {r}");
+            assert!(
+                (c.s[(0, 0)] - want).abs() < 1e-12 * want.abs().max(1.0),
+                "{a} {b} {q} {r}"
+            );
             assert!(c.residual < 1e-14);
         }
     }
@@ -205,7 +217,12 @@ mod tests {
         assert!(r.is_err(), "{r:?}");
         let bad = solve_care(&a, &b, &DMatrix::identity(3, 3), &DMatrix::identity(1, 1));
         assert!(matches!(bad, Err(TrackError::Dimension(_))));
-        let neg_r = solve_care(&a, &b, &DMatrix::identity(2, 2), &(-DMatrix::identity(1, 1)));
+        let neg_r = solve_care(
+            &a,
+            &b,
+            &DMatrix::identity(2, 2),
+            &(-DMatrix::identity(1, 1)),
+        );
         assert!(matches!(neg_r, Err(TrackError::InvalidSetting { .. })));
     }
 }

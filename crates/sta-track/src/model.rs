@@ -192,7 +192,10 @@ impl Weights {
     }
 
     /// `Q` (`(2n+2)²`, diagonal) and `R` in SI units for `plant`.
-    pub fn matrices(&self, plant: &(impl Plant + ?Sized)) -> Result<(DMatrix<f64>, f64), TrackError> {
+    pub fn matrices(
+        &self,
+        plant: &(impl Plant + ?Sized),
+    ) -> Result<(DMatrix<f64>, f64), TrackError> {
         let n = plant.coordinates();
         let m = 2 * n + 2;
         if let Some((q, r)) = &self.explicit {

@@ -252,7 +252,9 @@ impl MonteCarlo {
         }
         let plant = base_plant
             .with_length_factor((1.0 + epsilon).max(0.1))
-            .ok_or(TrackError::Unsupported("a length error (with_length_factor)"))?;
+            .ok_or(TrackError::Unsupported(
+                "a length error (with_length_factor)",
+            ))?;
         let trial = trial.clone().theta0(theta0).seed(mix(seed ^ 0x5EED));
         Ok((plant, trial))
     }
@@ -302,8 +304,7 @@ impl MonteCarlo {
                 .iter()
                 .filter(|r| {
                     !r.fell
-                        && r
-                            .fictitious_angle_settled_deg
+                        && r.fictitious_angle_settled_deg
                             .is_some_and(|t| t < self.success_deg)
                 })
                 .count() as f64

@@ -165,7 +165,11 @@ impl Tracking {
     }
 
     /// The three runs on `true_plant` under `trial`.
-    pub fn runs(&self, true_plant: &(impl Plant + ?Sized), trial: &Trial) -> Result<Runs, TrackError> {
+    pub fn runs(
+        &self,
+        true_plant: &(impl Plant + ?Sized),
+        trial: &Trial,
+    ) -> Result<Runs, TrackError> {
         let tf = self.design.duration();
         let run = |c: &dyn Controller| simulate(true_plant, c, tf, self.target, trial);
         Ok(Runs {
