@@ -154,7 +154,7 @@ pub fn solve_care(
         .map_err(|e| TrackError::NoStabilisingSolution(e.to_string()))?;
     let s = (&s + s.transpose()) * 0.5;
     let residual = care_residual(a, &g, &q, &s);
-    if !(residual <= CARE_RESIDUAL_LIMIT) {
+    if residual.is_nan() || residual > CARE_RESIDUAL_LIMIT {
         return Err(TrackError::RiccatiResidual {
             residual: if residual.is_finite() {
                 residual
@@ -171,7 +171,7 @@ pub fn solve_care(
         .iter()
         .map(|l| l.re)
         .fold(f64::NEG_INFINITY, f64::max);
-    if !(abscissa < 0.0) {
+    if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(TrackError::NoStabilisingSolution(format!(
             "the closed loop is not stable (largest real part {abscissa})"
         )));

@@ -59,6 +59,28 @@ pub(crate) fn linearise_into(
     }
 }
 
+/// The input column `B` of (T9.2) alone (`b` of length `2n + 2`): `∂q''/∂u` by the same
+/// central difference as [`Plant::jacobian`]'s default, two evaluations of the exact model.
+pub(crate) fn input_column(
+    plant: &(impl Plant + ?Sized),
+    q: &[f64],
+    qd: &[f64],
+    u: f64,
+    b: &mut [f64],
+) {
+    let n = plant.coordinates();
+    let mut plus = [0.0; MAX_COORDINATES];
+    let mut minus = [0.0; MAX_COORDINATES];
+    let step = f64::EPSILON.cbrt() * u.abs().max(1.0);
+    plant.acceleration(&q[..n], &qd[..n], u + step, &mut plus[..n]);
+    plant.acceleration(&q[..n], &qd[..n], u - step, &mut minus[..n]);
+    b[..2 * n + 2].iter_mut().for_each(|v| *v = 0.0);
+    b[1] = 1.0;
+    for i in 0..n {
+        b[2 + n + i] = (plus[i] - minus[i]) / (2.0 * step);
+    }
+}
+
 /// The linearisation `(A, B)` of the cart plus `plant` at `(q, q', u)` (T9.2), state layout of
 /// the module documentation.
 ///

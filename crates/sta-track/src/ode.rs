@@ -236,6 +236,7 @@ impl Workspace {
 /// heuristic), calling `observe(t, y, y')` after every accepted step (`true` stops the run, as a
 /// success). Returns the step the controller proposes next (to continue a run in the next
 /// segment without a new start-up) and the number of right-hand-side evaluations.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn integrate<F, O>(
     f: &mut F,
     t0: f64,

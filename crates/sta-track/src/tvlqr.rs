@@ -11,7 +11,7 @@ use sta_core::{CartMotion, MAX_COORDINATES};
 
 use crate::controller::{check_state, Controller, Lqr};
 use crate::error::{positive, TrackError};
-use crate::model::{linearise_into, Weights, MAX_STATE};
+use crate::model::{input_column, linearise_into, Weights, MAX_STATE};
 use crate::ode::{integrate, Tolerances, Workspace};
 
 /// Settings of the time-varying LQR.
@@ -30,12 +30,12 @@ pub struct TvlqrSettings {
 
 impl Default for TvlqrSettings {
     /// Default weights ([`Weights::default`]), Riccati relative tolerance 1e-8, and at least
-    /// 100 stored nodes over the move (the integrator's step is at most `tf/100`).
+    /// 20 stored nodes over the move (the integrator's step is at most `tf/20`).
     fn default() -> Self {
         Self {
             weights: Weights::default(),
             rtol: 1e-8,
-            nodes: 100,
+            nodes: 20,
         }
     }
 }
@@ -53,7 +53,8 @@ impl TvlqrSettings {
         self
     }
 
-    /// The least number of stored nodes over `[0, tf]` (default 100).
+    /// The least number of stored nodes over `[0, tf]` (default 20; the integrator's own steps
+    /// add more where `S` changes fast).
     pub fn nodes(mut self, nodes: usize) -> Self {
         self.nodes = nodes;
         self
@@ -277,8 +278,8 @@ impl Tvlqr {
         let h01 = -2.0 * t3 + 3.0 * t2;
         let h11 = (t3 - t2) * h;
         let (a, b) = (i * m * m + row * m, (i + 1) * m * m + row * m);
-        for j in 0..m {
-            out[j] = h00 * self.s[a + j]
+        for (j, o) in out.iter_mut().enumerate().take(m) {
+            *o = h00 * self.s[a + j]
                 + h10 * self.ds[a + j]
                 + h01 * self.s[b + j]
                 + h11 * self.ds[b + j];
@@ -330,14 +331,12 @@ impl Tvlqr {
 
     fn gain_at(&self, t: f64, x_nom: &[f64], u_ff: f64, k: &mut [f64]) {
         let (n, m) = (self.n, self.state_size());
-        let mut a = [0.0; MAX_STATE * MAX_STATE];
         let mut b = [0.0; MAX_STATE];
-        linearise_into(
+        input_column(
             self.motion.plant(),
             &x_nom[2..2 + n],
             &x_nom[2 + n..m],
             u_ff,
-            &mut a[..m * m],
             &mut b[..m],
         );
         let mut row = [0.0; MAX_STATE];

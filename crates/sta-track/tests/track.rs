@@ -370,3 +370,34 @@ fn report_serialises_with_the_issue_names() {
         );
     }
 }
+
+/// The stored gains do not depend on how densely `S` is stored: the default against 20 times
+/// more nodes, along the paper's move and the double pendulum's.
+#[test]
+fn gains_are_stored_densely_enough() {
+    let (_, dbl) = double_design();
+    let designs: [Arc<dyn sta_core::CartMotion>; 2] = [Arc::new(paper_design()), Arc::new(dbl)];
+    for design in designs {
+        let coarse = sta_track::Tvlqr::new(design.clone(), &TvlqrSettings::default()).unwrap();
+        let fine =
+            sta_track::Tvlqr::new(design.clone(), &TvlqrSettings::default().nodes(400)).unwrap();
+        let m = coarse.state_size();
+        let tf = design.duration();
+        let (mut a, mut b) = (vec![0.0; m], vec![0.0; m]);
+        let mut worst = 0.0f64;
+        for i in 0..=200 {
+            let t = tf * i as f64 / 200.0;
+            coarse.gain(t, &mut a);
+            fine.gain(t, &mut b);
+            let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (x, y) in a.iter().zip(&b) {
+                worst = worst.max((x - y).abs() / scale);
+            }
+        }
+        assert!(
+            worst < 1e-4,
+            "{}: gains differ by {worst:e}",
+            design.label()
+        );
+    }
+}
