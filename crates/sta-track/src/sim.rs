@@ -15,7 +15,7 @@ use sta_core::Plant;
 use crate::controller::{check_state, Controller};
 use crate::error::{non_negative, positive, TrackError};
 use crate::model::MAX_STATE;
-use crate::ode::{integrate, Tolerances, Workspace};
+use crate::ode::{integrate, Tolerances};
 
 /// An angular-velocity kick on the last link (link N) at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -372,7 +372,6 @@ where
         h_max: t_end,
         max_steps: 200_000,
     };
-    let mut work = Workspace::new(m);
     let mut monitor = Monitor {
         plant: true_plant,
         n,
@@ -395,7 +394,6 @@ where
     let mut peak = 0.0f64;
     let mut saturated_time = 0.0;
     let mut evaluations = 0u64;
-    let mut h = 0.0;
     let mut t = 0.0;
     // the instants where something happens besides the controller's samples
     let mut marks: Vec<f64> = vec![tf, t_end];
@@ -434,29 +432,19 @@ where
                 continue;
             }
             let mut t_prev = t;
-            let (h_next, evals) = integrate(
-                &mut rhs,
-                t,
-                mark,
-                &mut y,
-                h,
-                &tol,
-                &mut work,
-                &mut |tt, yy, dy| {
-                    let u = dy[1];
-                    if let Some(a) = trial.a_max {
-                        if u.abs() >= a * (1.0 - 1e-12) {
-                            saturated_time += tt - t_prev;
-                        }
+            let evals = integrate(&mut rhs, t, mark, &mut y, &tol, &mut |tt, yy, dy| {
+                let u = dy[1];
+                if let Some(a) = trial.a_max {
+                    if u.abs() >= a * (1.0 - 1e-12) {
+                        saturated_time += tt - t_prev;
                     }
-                    u_last = u;
-                    t_prev = tt;
-                    monitor.observe(tt, yy, u)
-                },
-            )
+                }
+                u_last = u;
+                t_prev = tt;
+                monitor.observe(tt, yy, u)
+            })
             .map_err(fail)?;
             evaluations += evals as u64;
-            h = h_next;
             if monitor.fell_at.is_some() {
                 break;
             }
@@ -468,7 +456,6 @@ where
                 if !pushed && at_mark(t, p.at) {
                     y[2 + 2 * n - 1] += p.rate;
                     pushed = true;
-                    h = 0.0;
                 }
             }
         }
@@ -526,19 +513,16 @@ where
             let next = next.min(t_end);
             if next > t {
                 let u = held;
-                let (h_next, evals) = integrate(
+                let evals = integrate(
                     &mut |_tt, yy: &[f64], dy: &mut [f64]| dynamics(true_plant, n, yy, u, dy),
                     t,
                     next,
                     &mut y,
-                    h,
                     &tol,
-                    &mut work,
                     &mut |tt, yy, _dy| monitor.observe(tt, yy, u),
                 )
                 .map_err(fail)?;
                 evaluations += evals as u64;
-                h = h_next;
                 if let Some(a) = trial.a_max {
                     if held_cmd.abs() > a {
                         let reached = monitor.fell_at.unwrap_or(next);

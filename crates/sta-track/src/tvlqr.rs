@@ -12,7 +12,7 @@ use sta_core::{CartMotion, MAX_COORDINATES};
 use crate::controller::{check_state, Controller, Lqr};
 use crate::error::{positive, TrackError};
 use crate::model::{input_column, linearise_into, Weights, MAX_STATE};
-use crate::ode::{integrate, Tolerances, Workspace};
+use crate::ode::{integrate, Tolerances};
 
 /// Settings of the time-varying LQR.
 ///
@@ -183,22 +183,12 @@ impl Tvlqr {
         rhs(0.0, &s_final, &mut ds_nodes);
         ds_nodes.iter_mut().for_each(|v| *v = -*v);
         let mut y = s_final.clone();
-        let mut work = Workspace::new(m * m);
-        let (_, evaluations) = integrate(
-            &mut rhs,
-            0.0,
-            tf,
-            &mut y,
-            0.0,
-            &tol,
-            &mut work,
-            &mut |s, y, dy| {
-                times.push(tf - s);
-                s_nodes.extend_from_slice(y);
-                ds_nodes.extend(dy.iter().map(|v| -v));
-                false
-            },
-        )
+        let evaluations = integrate(&mut rhs, 0.0, tf, &mut y, &tol, &mut |s, y, dy| {
+            times.push(tf - s);
+            s_nodes.extend_from_slice(y);
+            ds_nodes.extend(dy.iter().map(|v| -v));
+            false
+        })
         .map_err(|e| TrackError::Integration {
             what: "Riccati equation",
             reason: e.to_string(),
