@@ -1,4 +1,4 @@
-//! Monte Carlo trials of the three controllers (`docs/theory.md` §9, "Trials"): N runs, each
+//! Monte Carlo trials of the three controllers (`docs/theory.md` §9.5): N runs, each
 //! with its own errors drawn from stated distributions — a common relative length error of
 //! the true plant, initial angles, sensor noise — run in parallel with rayon, summarised per
 //! controller by the success rate and the p50/p95/max of every figure.

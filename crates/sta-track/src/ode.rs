@@ -16,6 +16,7 @@ pub(crate) struct Tolerances {
 }
 
 pub(crate) use sta_sim::dop853::Failure;
+use sta_sim::dop853::State;
 
 /// Integrates `y' = f(t, y)` from `t0` to `t1 > t0` in place, calling `observe(t, y, y')` after
 /// every accepted step (`true` stops the run, as a success). Returns the right-hand-side
@@ -35,6 +36,47 @@ where
     if t1 <= t0 {
         return Ok(0);
     }
+    // the closed loops of one to three links on the stack, anything else in a Vec
+    match y.len() {
+        4 => integrate_as::<[f64; 4], _, _>(f, t0, t1, y, tol, observe),
+        6 => integrate_as::<[f64; 6], _, _>(f, t0, t1, y, tol, observe),
+        8 => integrate_as::<[f64; 8], _, _>(f, t0, t1, y, tol, observe),
+        _ => integrate_as::<Vec<f64>, _, _>(f, t0, t1, y, tol, observe),
+    }
+}
+
+/// A state type built from a slice.
+trait FromSlice: State {
+    fn from_slice(y: &[f64]) -> Self;
+}
+
+impl<const D: usize> FromSlice for [f64; D] {
+    fn from_slice(y: &[f64]) -> Self {
+        let mut a = [0.0; D];
+        a.copy_from_slice(y);
+        a
+    }
+}
+
+impl FromSlice for Vec<f64> {
+    fn from_slice(y: &[f64]) -> Self {
+        y.to_vec()
+    }
+}
+
+fn integrate_as<S, F, O>(
+    f: &mut F,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    tol: &Tolerances,
+    observe: &mut O,
+) -> Result<u32, Failure>
+where
+    S: FromSlice,
+    F: FnMut(f64, &[f64], &mut [f64]),
+    O: FnMut(f64, &[f64], &[f64]) -> bool,
+{
     let settings = sta_sim::dop853::Settings {
         rtol: tol.rtol,
         atol: tol.atol,
@@ -42,14 +84,14 @@ where
         max_steps: tol.max_steps,
     };
     let counts = sta_sim::dop853::integrate(
-        |t, y: &Vec<f64>, dy: &mut Vec<f64>| f(t, y, dy),
+        |t, y: &S, dy: &mut S| f(t, y.as_slice(), dy.as_mut_slice()),
         t0,
         t1,
-        y.to_vec(),
+        S::from_slice(y),
         &settings,
-        |t, yy: &Vec<f64>, dy: &Vec<f64>| {
-            y.copy_from_slice(yy);
-            observe(t, yy, dy)
+        |t, yy: &S, dy: &S| {
+            y.copy_from_slice(yy.as_slice());
+            observe(t, yy.as_slice(), dy.as_slice())
         },
     )?;
     Ok(counts.evaluations)
