@@ -234,13 +234,14 @@ impl MonteCarlo {
         mix(mix(self.seed) ^ mix(index as u64 ^ 0xA5A5_5A5A_0F0F_F0F0))
     }
 
-    /// The true plant and the trial of run `index`.
+    /// The true plant (`None`: the base plant itself, when no length error is drawn) and the
+    /// trial of run `index`.
     pub fn draw(
         &self,
         base_plant: &(impl Plant + ?Sized),
         trial: &Trial,
         index: usize,
-    ) -> Result<(std::sync::Arc<dyn Plant>, Trial), TrackError> {
+    ) -> Result<(Option<std::sync::Arc<dyn Plant>>, Trial), TrackError> {
         let seed = self.run_seed(index);
         let mut rng = Pcg64::seed_from_u64(seed);
         let epsilon = gaussian(&mut rng) * self.uncertainty.l_error_std;
@@ -250,11 +251,17 @@ impl MonteCarlo {
         for t in &mut theta0 {
             *t += gaussian(&mut rng) * self.uncertainty.theta0_std_deg.to_radians();
         }
-        let plant = base_plant
-            .with_length_factor((1.0 + epsilon).max(0.1))
-            .ok_or(TrackError::Unsupported(
-                "a length error (with_length_factor)",
-            ))?;
+        let plant = if self.uncertainty.l_error_std > 0.0 {
+            Some(
+                base_plant
+                    .with_length_factor((1.0 + epsilon).max(0.1))
+                    .ok_or(TrackError::Unsupported(
+                        "a length error (with_length_factor)",
+                    ))?,
+            )
+        } else {
+            None
+        };
         let trial = trial.clone().theta0(theta0).seed(mix(seed ^ 0x5EED));
         Ok((plant, trial))
     }
@@ -288,7 +295,10 @@ impl MonteCarlo {
             .into_par_iter()
             .map(|i| {
                 let (plant, trial) = self.draw(base_plant, trial, i)?;
-                let c = tracking.compare(&plant, &trial);
+                let c = match &plant {
+                    Some(p) => tracking.compare(&**p, &trial),
+                    None => tracking.compare(base_plant, &trial),
+                };
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, self.runs);
                 c
             })

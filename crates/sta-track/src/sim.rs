@@ -145,7 +145,8 @@ impl Trial {
         self
     }
 
-    /// Keeps the trajectory (every accepted step) in [`Run::samples`] (default off).
+    /// Keeps the trajectory (every accepted step, at most `(tf + settle)/400` apart) in
+    /// [`Run::samples`] (default off).
     pub fn record(mut self, on: bool) -> Self {
         self.record = on;
         self
@@ -369,7 +370,7 @@ where
     let tol = Tolerances {
         rtol: trial.rtol,
         atol: trial.rtol * 1e-2,
-        h_max: t_end,
+        h_max: if trial.record { t_end / 400.0 } else { t_end },
         max_steps: 200_000,
     };
     let mut monitor = Monitor {
