@@ -167,6 +167,12 @@ fn on_the_design_plant() {
 fn double_pendulum_recovers_from_an_initial_error() {
     let (chain, design) = double_design();
     let tracking = Tracking::new(Arc::new(design), &TvlqrSettings::default()).unwrap();
+    // the issue's `--theta0-deg 1,0`
+    let c = tracking
+        .compare(&chain, &Trial::default().theta0_deg(vec![1.0, 0.0]))
+        .unwrap();
+    assert!(c.open_loop.fell && !c.tracked.fell);
+    assert!(c.tracked.fictitious_angle_settled_deg.unwrap() < 0.1);
     let trial = Trial::default().theta0_deg(vec![1.5, 0.0]);
     let runs = tracking.runs(&chain, &trial).unwrap();
     let c = tracking.compare(&chain, &trial).unwrap();
@@ -245,6 +251,14 @@ fn push_delay_and_hanging_chains() {
     let c = tracking.compare(&truth, &trial).unwrap();
     assert!(!c.tracked.fell, "{:?}", c.tracked);
     assert!(c.tracked.fictitious_angle_settled_deg.unwrap() < 0.5);
+    // the push shows: a continuous controller with and without it
+    let calm = tracking.compare(&truth, &Trial::default()).unwrap();
+    let pushed = tracking
+        .compare(&truth, &Trial::default().push(3.0, 0.02))
+        .unwrap();
+    assert!(pushed.tracked.max_abs_theta_deg > calm.tracked.max_abs_theta_deg);
+    assert!(!pushed.tracked.fell && pushed.tracked.fictitious_angle_settled_deg.unwrap() < 0.5);
+    assert_ne!(pushed.open_loop, calm.open_loop);
     // a hanging crane (l = (5, 2) m), 5 % longer than designed for: the tracker damps it
     let crane = Chain::new(vec![5.0, 2.0], vec![1.0, 1.0])
         .unwrap()
