@@ -104,16 +104,24 @@ impl Quantiles {
 
 /// The quantiles of every figure of a [`TrackReport`], under the same names.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[allow(missing_docs)]
 pub struct FigureQuantiles {
+    /// Θ at tf, deg.
     pub fictitious_angle_deg: Quantiles,
+    /// Θ after the settle phase, deg.
     pub fictitious_angle_settled_deg: Quantiles,
+    /// Time of the fall, s (runs that did not fall rank last).
     pub fell_at_s: Quantiles,
+    /// Final cart error, m.
     pub cart_final_error_m: Quantiles,
+    /// Peak commanded |u|, m/s².
     pub peak_acceleration_m_s2: Quantiles,
+    /// Least cart position, m.
     pub cart_min_m: Quantiles,
+    /// Largest cart position, m.
     pub cart_max_m: Quantiles,
+    /// Peak |θ_i|, deg.
     pub max_abs_theta_deg: Quantiles,
+    /// Fraction of the time saturated.
     pub saturated_fraction: Quantiles,
 }
 
@@ -176,13 +184,6 @@ pub struct MonteCarloReport {
     pub fell_rate: PerController<f64>,
     /// Quantiles of every figure per controller.
     pub quantiles: PerController<FigureQuantiles>,
-}
-
-impl MonteCarloReport {
-    /// The stats of one controller.
-    pub fn stats(&self, which: fn(&PerController<f64>) -> f64) -> f64 {
-        which(&self.success_rate)
-    }
 }
 
 /// SplitMix64's finaliser: a well-mixed 64-bit function of its input.
