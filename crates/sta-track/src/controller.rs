@@ -170,9 +170,9 @@ impl Lqr {
     /// `−K (x − x_target)`.
     #[inline]
     pub(crate) fn feedback_at_rest(&self, x: &[f64]) -> f64 {
-        let mut u = -self.gain[0] * (x[0] - self.target);
-        for (k, v) in self.gain.iter().zip(x).skip(1) {
-            u -= k * v;
+        let mut u = 0.0;
+        for (i, (k, v)) in self.gain.iter().zip(x).enumerate() {
+            u -= k * if i == 0 { v - self.target } else { *v };
         }
         u
     }

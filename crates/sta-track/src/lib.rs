@@ -41,7 +41,10 @@ pub use care::{solve_care, CareSolution};
 pub use controller::{Controller, Lqr, OpenLoop};
 pub use error::TrackError;
 pub use model::{linearise, PlantScales, Weights};
-pub use montecarlo::{ControllerStats, MonteCarlo, MonteCarloReport, Quantiles, Uncertainty};
+pub use montecarlo::{
+    ControllerStats, FigureQuantiles, MonteCarlo, MonteCarloReport, PerController, Quantiles,
+    Uncertainty,
+};
 pub use report::{fictitious_angle_deg, Comparison, Runs, TrackReport, Tracking};
 pub use sim::{simulate, Push, Run, RunSample, Trial};
 pub use tvlqr::{Tvlqr, TvlqrSettings};

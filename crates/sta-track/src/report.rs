@@ -170,6 +170,12 @@ impl Tracking {
         true_plant: &(impl Plant + ?Sized),
         trial: &Trial,
     ) -> Result<Runs, TrackError> {
+        let (n, n_design) = (true_plant.coordinates(), self.design.plant().coordinates());
+        if n != n_design {
+            return Err(TrackError::Dimension(format!(
+                "the true plant has {n} coordinates, the design's {n_design}"
+            )));
+        }
         let tf = self.design.duration();
         let run = |c: &dyn Controller| simulate(true_plant, c, tf, self.target, trial);
         Ok(Runs {

@@ -276,18 +276,25 @@ impl Tvlqr {
         }
     }
 
-    /// `S(t)` (row-major `m²`), interpolated.
+    /// `S(t)` (row-major `m²`, `m = 2n + 2`), interpolated, into `out` (left untouched when
+    /// shorter than `m²`).
     pub fn riccati(&self, t: f64, out: &mut [f64]) {
         let m = self.state_size();
+        if out.len() < m * m {
+            return;
+        }
         for row in 0..m {
             self.s_row(t, row, &mut out[row * m..(row + 1) * m]);
         }
     }
 
-    /// The nominal state `x_nom(t)` into `x` (length `2n + 2`) and returns `u_ff(t)`; the
-    /// target at rest after `tf`.
+    /// The nominal state `x_nom(t)` into `x` (length `2n + 2`; left untouched when shorter)
+    /// and returns `u_ff(t)`; the target at rest after `tf`.
     pub fn nominal(&self, t: f64, x: &mut [f64]) -> f64 {
         let n = self.n;
+        if x.len() < 2 * n + 2 {
+            return self.motion.acceleration(t.clamp(0.0, self.tf));
+        }
         if t >= self.tf {
             x[..2 * n + 2].iter_mut().for_each(|v| *v = 0.0);
             x[0] = self.terminal.target();
@@ -306,10 +313,13 @@ impl Tvlqr {
         cart.acceleration
     }
 
-    /// The gain row `K(t) = R⁻¹B(t)ᵀS(t)` into `k` (length `2n + 2`); the terminal gain after
-    /// `tf`.
+    /// The gain row `K(t) = R⁻¹B(t)ᵀS(t)` into `k` (length `2n + 2`; left untouched when
+    /// shorter); the terminal gain after `tf`.
     pub fn gain(&self, t: f64, k: &mut [f64]) {
         let m = self.state_size();
+        if k.len() < m {
+            return;
+        }
         if t >= self.tf {
             k[..m].copy_from_slice(self.terminal.gain());
             return;
@@ -359,8 +369,9 @@ impl Controller for Tvlqr {
         let mut k = [0.0; MAX_STATE];
         self.gain_at(t.max(0.0), &nominal, u_ff, &mut k);
         let mut u = u_ff;
-        for j in 0..m {
-            u -= k[j] * (x[j] - nominal[j]);
+        // a state of another size (a mismatched plant) is never indexed past its end
+        for ((kj, xj), nj) in k[..m].iter().zip(x).zip(&nominal[..m]) {
+            u -= kj * (xj - nj);
         }
         u
     }

@@ -304,6 +304,16 @@ fn bad_settings_are_typed_errors() {
         &TvlqrSettings::default().weights(Weights::default().r(-1.0)),
     );
     assert!(matches!(r, Err(TrackError::InvalidSetting { .. })));
+    // a true plant with another number of links than the design's
+    let r = tracking.compare(
+        &Chain::new(vec![5.0, 5.0], vec![1.0, 1.0]).unwrap(),
+        &Trial::default(),
+    );
+    assert!(matches!(r, Err(TrackError::Dimension(_))), "{r:?}");
+    // the controllers never index a short state
+    let tvlqr = tracking.tracker();
+    let _ = sta_track::Controller::control(tvlqr, 1.0, &[0.0]);
+    let _ = sta_track::Controller::control(tracking.regulator(), 1.0, &[]);
     // a zero cart weight leaves the cart's position undetectable: no stabilising solution
     let r = Tracking::new(
         Arc::new(paper_design()),
