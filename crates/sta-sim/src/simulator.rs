@@ -690,8 +690,8 @@ impl<R: Model> StepView<'_, R> {
     fn maxima(&self, t0: f64, t1: f64, out: &mut [(f64, f64); MAX_COORDINATES]) {
         let n = self.n;
         if !self.model.deviation() {
-            for i in 0..n {
-                out[i] = self.q[i].max_abs();
+            for (o, q) in out.iter_mut().zip(&self.q).take(n) {
+                *o = q.max_abs();
             }
             return;
         }
@@ -968,8 +968,8 @@ impl Tracker {
                 self.fall_qd = fqd;
                 stop = true;
             } else {
-                for i in 0..n {
-                    self.max_abs[i] = self.max_abs[i].max(maxima[i].1);
+                for (m, x) in self.max_abs.iter_mut().zip(&maxima).take(n) {
+                    *m = m.max(x.1);
                 }
             }
         }
@@ -981,9 +981,9 @@ impl Tracker {
         if model.deviation() {
             let mut r = [[0.0; 3]; MAX_COORDINATES];
             model.reference(t, &mut r[..n]);
-            for i in 0..n {
-                self.end_q[i] += r[i][0];
-                self.end_qd[i] += r[i][1];
+            for (i, ri) in r.iter().enumerate().take(n) {
+                self.end_q[i] += ri[0];
+                self.end_qd[i] += ri[1];
             }
         }
         stop
