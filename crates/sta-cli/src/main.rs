@@ -13,6 +13,7 @@ mod cmd_optimal_tf;
 mod cmd_plot;
 mod cmd_simulate;
 mod cmd_sweep;
+mod cmd_track;
 mod design;
 mod error;
 mod output;
@@ -75,6 +76,9 @@ enum Command {
     Animate(cmd_animate::AnimateArgs),
     /// Plot a move: θ(t) exact against linear, and the cart's x, v, a and jerk (PNG or SVG).
     Plot(cmd_plot::PlotArgs),
+    /// Track the designed move with feedback under realistic errors: open loop, feedforward +
+    /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs).
+    Track(cmd_track::TrackArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions(cmd_completions::CompletionsArgs),
     /// Print the man page (roff) of sta and its commands.
@@ -93,6 +97,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::MinTime(a) => cmd_min_time::run(a),
         Command::Animate(a) => cmd_animate::run(a),
         Command::Plot(a) => cmd_plot::run(a),
+        Command::Track(a) => cmd_track::run(a),
         Command::Completions(a) => cmd_completions::run(a),
         Command::Man(a) => cmd_completions::man(a),
     }

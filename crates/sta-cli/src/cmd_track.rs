@@ -1,0 +1,295 @@
+//! `sta track`: the designed move under realistic errors, open loop, with feedforward +
+//! time-varying LQR, and with a time-invariant LQR alone (`docs/theory.md` §9, (T9.1)–(T9.6));
+//! one run, or a seeded Monte Carlo over drawn errors.
+
+use std::sync::Arc;
+
+use clap::Args;
+use serde_json::{json, Value};
+use sta_core::CartMotion;
+use sta_track::{
+    Comparison, MonteCarlo, MonteCarloReport, TrackError, TrackReport, Tracking, Trial,
+    TvlqrSettings, Weights,
+};
+
+use crate::args::{count, FloatList, Format, MethodArg, SimArgs};
+use crate::cmd_design::params;
+use crate::error::CliError;
+use crate::output::{finite_or_null, num, print_json, print_table, progress};
+use crate::source::DesignSource;
+
+/// Most Monte Carlo runs of `sta track --runs`.
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// Arguments of `sta track`. Here `--a-max` is the saturation of the commanded acceleration
+/// |x0''| (m/s²), a property of the drive, not a limit the design is made under.
+#[derive(Debug, Clone, Args)]
+pub struct TrackArgs {
+    #[command(flatten)]
+    source: DesignSource,
+    /// True lengths of the plant, m, cart outward (default: the design's --l).
+    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
+    plant_l: Option<FloatList>,
+    /// True masses of the plant, kg (default: the design's --m).
+    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
+    plant_m: Option<FloatList>,
+    /// True gravity, m/s² (default: the design's --g).
+    #[arg(long, allow_negative_numbers = true)]
+    plant_g: Option<f64>,
+    /// Time the target is held by the time-invariant LQR after tf, s.
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    settle: f64,
+    /// Weight on the cart's position and speed, on the plant's own scales (dimensionless).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    q_cart: f64,
+    /// Weight on the angles, on the plant's own scales (dimensionless).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    q_angle: f64,
+    /// Weight on the acceleration command, on the plant's own scales (dimensionless).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    r: f64,
+    /// Initial angle of each link, degrees, cart outward (e.g. `1.5,0`).
+    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
+    theta0_deg: Option<FloatList>,
+    /// Standard deviation of Gaussian noise on the measured angles, degrees (needs --rate;
+    /// 1000 Hz when --rate is not given).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    noise_deg: f64,
+    /// Seed of the noise and of the Monte Carlo draws (same seed, same output).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Controller rate, Hz: the command is held between samples (zero-order hold);
+    /// continuous when not given.
+    #[arg(long, allow_negative_numbers = true)]
+    rate: Option<f64>,
+    /// Delay between measurement and command, ms (needs --rate; 1000 Hz when not given).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    delay_ms: f64,
+    /// Time of a push (an angular-velocity kick on the last link), s.
+    #[arg(long, requires = "push_rad_s", allow_negative_numbers = true)]
+    push_at: Option<f64>,
+    /// Size of the push, rad/s.
+    #[arg(long, requires = "push_at", allow_negative_numbers = true)]
+    push_rad_s: Option<f64>,
+    /// Monte Carlo runs (1 to 1000000); one run of the given errors when not given.
+    #[arg(long)]
+    runs: Option<usize>,
+    /// Monte Carlo: relative standard deviation of a common length error.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    l_error_std: f64,
+    /// Monte Carlo: standard deviation of each link's initial angle, degrees.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    theta0_std_deg: f64,
+    /// Monte Carlo: a run succeeds when it does not fall and Θ after settling is below this, deg.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    success_deg: f64,
+    /// Output format (table or json).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+fn track_err(e: TrackError) -> CliError {
+    match e {
+        TrackError::InvalidSetting { .. }
+        | TrackError::Dimension(_)
+        | TrackError::Unsupported(_) => CliError::Usage(e.to_string()),
+        TrackError::Core(c) => CliError::Core(c),
+        other => CliError::Numerical(other.to_string()),
+    }
+}
+
+/// Runs `sta track`.
+pub fn run(args: &TrackArgs) -> Result<(), CliError> {
+    // --a-max saturates the command here; the design itself is made without that limit
+    let saturation = args.source.choice.a_max;
+    let mut source = args.source.clone();
+    source.choice.a_max = None;
+    let (resolved, designed) = source.design()?;
+    let sim = SimArgs {
+        rtol: 1e-10,
+        atol: 1e-12,
+        method: MethodArg::Dop853,
+        high_accuracy: false,
+        plant_l: args.plant_l.clone(),
+        plant_m: args.plant_m.clone(),
+        plant_g: args.plant_g,
+    };
+    let truth_spec = sim.plant_spec(&resolved.plant)?;
+    let truth = truth_spec.build()?;
+    let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
+    let weights = Weights::default()
+        .q_cart(args.q_cart)
+        .q_angle(args.q_angle)
+        .r(args.r);
+    let tracking =
+        Tracking::new(motion, &TvlqrSettings::default().weights(weights)).map_err(track_err)?;
+    let mut trial = Trial::default().settle(args.settle).seed(args.seed);
+    let sampled = args.noise_deg != 0.0 || args.delay_ms != 0.0;
+    match args.rate {
+        Some(hz) => trial = trial.rate_hz(hz),
+        None if sampled => trial = trial.rate_hz(1000.0),
+        None => {}
+    }
+    if args.noise_deg != 0.0 {
+        trial = trial.noise_deg(args.noise_deg);
+    }
+    if args.delay_ms != 0.0 {
+        trial = trial.delay_ms(args.delay_ms);
+    }
+    if let Some(a) = saturation {
+        trial = trial.a_max(a);
+    }
+    if let Some(t0) = &args.theta0_deg {
+        trial = trial.theta0_deg(t0.0.clone());
+    }
+    if let (Some(at), Some(w)) = (args.push_at, args.push_rad_s) {
+        trial = trial.push(at, w);
+    }
+    let mut header = params(&resolved.plant, &resolved.mv, &resolved.choice);
+    if let Some(o) = header.as_object_mut() {
+        o.insert("plant_l".into(), json!(truth_spec.l));
+        o.insert("plant_m".into(), json!(truth_spec.masses()));
+        o.insert("plant_g".into(), json!(truth_spec.g));
+    }
+    match args.runs {
+        None => {
+            let c = tracking.compare(&*truth, &trial).map_err(track_err)?;
+            report_one(&c, header, args.format)
+        }
+        Some(n) => {
+            let n = count("runs", n, 1, MAX_RUNS)?;
+            let mc = MonteCarlo::default()
+                .runs(n)
+                .seed(args.seed)
+                .l_error_std(args.l_error_std)
+                .theta0_std_deg(args.theta0_std_deg)
+                .success_deg(args.success_deg);
+            let bar = progress(Some(n as u64), "track", "runs");
+            let report = mc
+                .run_with_progress(&tracking, &*truth, &trial, &|done, _| {
+                    bar.set_position(done as u64)
+                })
+                .map_err(track_err)?;
+            bar.finish_and_clear();
+            report_many(&report, header, args.format)
+        }
+    }
+}
+
+fn report_json(r: &TrackReport) -> Value {
+    json!({
+        "fictitious_angle_deg": r.fictitious_angle_deg,
+        "fictitious_angle_settled_deg": r.fictitious_angle_settled_deg,
+        "fell": r.fell,
+        "fell_at_s": r.fell_at_s,
+        "cart_final_error_m": finite_or_null(r.cart_final_error_m),
+        "peak_acceleration_m_s2": finite_or_null(r.peak_acceleration_m_s2),
+        "cart_min_m": finite_or_null(r.cart_min_m),
+        "cart_max_m": finite_or_null(r.cart_max_m),
+        "max_abs_theta_deg": finite_or_null(r.max_abs_theta_deg),
+        "saturated_fraction": finite_or_null(r.saturated_fraction),
+    })
+}
+
+fn angle(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".into(), num)
+}
+
+fn report_one(c: &Comparison, params: Value, format: Format) -> Result<(), CliError> {
+    let rows = [
+        ("open loop", &c.open_loop),
+        ("tracked", &c.tracked),
+        ("lqr only", &c.lqr_only),
+    ];
+    match format {
+        Format::Json => print_json(&json!({
+            "params": params,
+            "open_loop": report_json(&c.open_loop),
+            "tracked": report_json(&c.tracked),
+            "lqr_only": report_json(&c.lqr_only),
+        })),
+        _ => {
+            for (name, r) in rows {
+                let fell = r
+                    .fell_at_s
+                    .map_or_else(|| "no".to_string(), |t| format!("at {} s", num(t)));
+                print_table(
+                    name,
+                    &[
+                        ("Θ at tf".into(), angle(r.fictitious_angle_deg), "deg"),
+                        (
+                            "Θ after settling".into(),
+                            angle(r.fictitious_angle_settled_deg),
+                            "deg",
+                        ),
+                        ("fell".into(), fell, ""),
+                        ("cart final error".into(), num(r.cart_final_error_m), "m"),
+                        (
+                            "peak |x0''| commanded".into(),
+                            num(r.peak_acceleration_m_s2),
+                            "m/s^2",
+                        ),
+                        (
+                            "cart range".into(),
+                            format!("[{}, {}]", num(r.cart_min_m), num(r.cart_max_m)),
+                            "m",
+                        ),
+                        ("max |theta|".into(), num(r.max_abs_theta_deg), "deg"),
+                        ("time in saturation".into(), num(r.saturated_fraction), ""),
+                    ],
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn report_many(r: &MonteCarloReport, params: Value, format: Format) -> Result<(), CliError> {
+    match format {
+        Format::Json => {
+            let mut v = serde_json::to_value(r).map_err(|e| CliError::Numerical(e.to_string()))?;
+            if let Some(o) = v.as_object_mut() {
+                o.insert("params".into(), params);
+            }
+            print_json(&v)
+        }
+        _ => {
+            let per = [
+                (
+                    "open loop",
+                    r.success_rate.open_loop,
+                    r.fell_rate.open_loop,
+                    &r.quantiles.open_loop,
+                ),
+                (
+                    "tracked",
+                    r.success_rate.tracked,
+                    r.fell_rate.tracked,
+                    &r.quantiles.tracked,
+                ),
+                (
+                    "lqr only",
+                    r.success_rate.lqr_only,
+                    r.fell_rate.lqr_only,
+                    &r.quantiles.lqr_only,
+                ),
+            ];
+            for (name, success, fell, q) in per {
+                let s = &q.fictitious_angle_settled_deg;
+                print_table(
+                    &format!("{name} ({} runs, seed {})", r.runs, r.seed),
+                    &[
+                        ("success rate".into(), num(success), ""),
+                        ("fell".into(), num(fell), ""),
+                        (
+                            "Θ settled p50 / p95 / max".into(),
+                            format!("{} / {} / {}", angle(s.p50), angle(s.p95), angle(s.max)),
+                            "deg",
+                        ),
+                    ],
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
