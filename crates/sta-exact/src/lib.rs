@@ -29,6 +29,7 @@ mod error;
 mod name;
 mod newton;
 mod protocol;
+pub mod shooting;
 pub mod spectral;
 
 pub use conditions::DOMAIN;

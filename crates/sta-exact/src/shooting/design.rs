@@ -1,0 +1,661 @@
+//! The exact design by shooting, its settings and its driver (`docs/theory.md` §8).
+//!
+//! [`ShootingDesign`] takes any [`Plant`] and a [`Move`], starts from the plant's linear design
+//! (T7.6), and finds the least-energy cart acceleration under which the *exact* model, started
+//! at rest, ends at rest (T8.2): multiple shooting over `S` segments (T8.2), sensitivities from
+//! the variational equations (T8.3), Gauss–Newton SQP with a line search (T8.4)–(T8.5),
+//! continuation in `d` when the full move fails (T8.6), optionally robust to a common length
+//! error (T8.7). Limits are checked on the result; everything that goes wrong is a typed
+//! [`ShootingError`].
+
+use std::sync::Arc;
+
+use sta_core::{bases, CartFigures, CartMotion, CartState, LinearDesign, Move, Plant};
+
+use super::continuation::{continuation, Continuation};
+use super::dynamics::{Dynamics, PlantDynamics};
+use super::error::{ShootingError, ShootingFailure};
+use super::integrate::Tolerance;
+use super::protocol::{cart_pieces, DenseAngles, ShootingProtocol, ShootingReport, ShootingStatus};
+use super::robust::RobustDynamics;
+use super::segments::Grid;
+use super::sqp::{solve, Iterate, Outcome, SqpSettings};
+use super::variational::Shooter;
+
+/// Settings of a [`ShootingDesign`], with documented defaults (`ShootingSettings::default()`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShootingSettings {
+    /// Number of shooting segments `S`; `None` (default) chooses
+    /// `max(⌈segments_per_radian · ω_N · tf⌉, m/2 + 3)` with `ω_N` the fastest mode and `m`
+    /// the state dimension.
+    pub segments: Option<usize>,
+    /// Segments per radian of the fastest mode when `segments` is automatic. Default 1.0
+    /// (segments of length `1/ω_N`).
+    pub segments_per_radian: f64,
+    /// The linear design's basis (`sta_core::bases::from_name`); `None` (default) is
+    /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
+    /// for two, `poly:15` for three).
+    pub linear_basis: Option<String>,
+    /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10.
+    pub tol_defect: f64,
+    /// Largest last step of the spline coefficients, relative to the input's RMS, for
+    /// [`ShootingStatus::Solved`]. Default 1e-6.
+    pub tol_step: f64,
+    /// SQP iterations per solve (per continuation step). Default 40.
+    pub max_iterations: usize,
+    /// Relative tolerance of the residual integrations. Default 1e-13.
+    pub rtol: f64,
+    /// Absolute tolerance of the residual integrations. Default 1e-15.
+    pub atol: f64,
+    /// Relative (and absolute) tolerance of the sensitivity integrations. Default 1e-8.
+    pub sensitivity_rtol: f64,
+    /// Continuation in `d`. Default [`Continuation::Auto`].
+    pub continuation: Continuation,
+    /// Budget of continuation attempts (successful and failed). Default 60.
+    pub max_continuation_steps: usize,
+    /// Make the final state insensitive to first order to a common relative length error
+    /// (T8.7). Default false.
+    pub robust: bool,
+    /// Largest |θ_i| on every link, radians; `None` (default): only the fall at 90° stops.
+    pub theta_max: Option<f64>,
+    /// Largest |x0''|, m/s²; `None` (default): no limit.
+    pub a_max: Option<f64>,
+    /// Smallest cart position, m; `None` (default): no limit.
+    pub x_min: Option<f64>,
+    /// Largest cart position, m; `None` (default): no limit.
+    pub x_max: Option<f64>,
+}
+
+impl Default for ShootingSettings {
+    fn default() -> Self {
+        Self {
+            segments: None,
+            segments_per_radian: 1.0,
+            linear_basis: None,
+            tol_defect: 1e-10,
+            tol_step: 1e-6,
+            max_iterations: 40,
+            rtol: 1e-13,
+            atol: 1e-15,
+            sensitivity_rtol: 1e-8,
+            continuation: Continuation::Auto,
+            max_continuation_steps: 60,
+            robust: false,
+            theta_max: None,
+            a_max: None,
+            x_min: None,
+            x_max: None,
+        }
+    }
+}
+
+impl ShootingSettings {
+    fn validate(&self) -> Result<(), ShootingError> {
+        let bad = |name, value, reason| {
+            Err(ShootingError::InvalidOption {
+                name,
+                value,
+                reason,
+            })
+        };
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if let Some(s) = self.segments {
+            if s < 2 {
+                return bad("segments", s as f64, "needs at least 2 segments");
+            }
+        }
+        for (name, v) in [
+            ("segments_per_radian", self.segments_per_radian),
+            ("tol_defect", self.tol_defect),
+            ("tol_step", self.tol_step),
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("sensitivity_rtol", self.sensitivity_rtol),
+        ] {
+            if !positive(v) {
+                return bad(name, v, "must be positive and finite");
+            }
+        }
+        if self.max_iterations == 0 {
+            return bad("max_iterations", 0.0, "must be at least 1");
+        }
+        if let Continuation::Steps(0) = self.continuation {
+            return bad("continuation", 0.0, "needs at least one step");
+        }
+        if let Some(t) = self.theta_max {
+            if !(positive(t) && t <= std::f64::consts::FRAC_PI_2) {
+                return bad("theta_max", t.to_degrees(), "must lie in (0, 90] degrees");
+            }
+        }
+        if let Some(a) = self.a_max {
+            if !positive(a) {
+                return bad("a_max", a, "must be positive and finite");
+            }
+        }
+        for (name, v) in [("x_min", self.x_min), ("x_max", self.x_max)] {
+            if let Some(v) = v {
+                if !v.is_finite() {
+                    return bad(name, v, "must be finite");
+                }
+            }
+        }
+        if let (Some(lo), Some(hi)) = (self.x_min, self.x_max) {
+            if lo >= hi {
+                return bad("x_min", lo, "must be below x_max");
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Exact-model design for any plant by multiple shooting (`docs/theory.md` §8).
+///
+/// ```
+/// use sta_core::{Chain, Move};
+/// use sta_exact::shooting::ShootingDesign;
+///
+/// // the inverted double pendulum on which the linear design falls (SPEC §7)
+/// let chain = Chain::new(vec![1.0, 1.0], vec![1.0, 1.0])?;
+/// let p = ShootingDesign::new(chain, Move::new(0.2, 2.0)?).solve()?;
+/// let r = p.report();
+/// assert!(r.max_end_residual() < 1e-9);
+/// assert!(r.max_abs_theta_deg() < 90.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone)]
+pub struct ShootingDesign {
+    plant: Arc<dyn Plant>,
+    mv: Move,
+    settings: ShootingSettings,
+}
+
+impl std::fmt::Debug for ShootingDesign {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ShootingDesign")
+            .field("plant", &self.plant.describe())
+            .field("move", &self.mv)
+            .field("settings", &self.settings)
+            .finish()
+    }
+}
+
+/// The linear design's motion scaled by the continuation parameter `λ` (a move of `λ d`).
+struct Scaled {
+    inner: Arc<dyn CartMotion>,
+    lambda: f64,
+}
+
+impl CartMotion for Scaled {
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+    fn cart(&self, t: f64) -> CartState {
+        let s = self.inner.cart(t);
+        let l = self.lambda;
+        CartState {
+            position: l * s.position,
+            velocity: l * s.velocity,
+            acceleration: l * s.acceleration,
+            jerk: l * s.jerk,
+        }
+    }
+    #[inline]
+    fn acceleration(&self, t: f64) -> f64 {
+        self.lambda * self.inner.acceleration(t)
+    }
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        self.inner.reference(t, out);
+        for o in out.iter_mut() {
+            for v in o.iter_mut() {
+                *v *= self.lambda;
+            }
+        }
+    }
+    fn plant(&self) -> &dyn Plant {
+        self.inner.plant()
+    }
+    fn label(&self) -> String {
+        self.inner.label()
+    }
+}
+
+impl ShootingDesign {
+    /// The exact design of `mv` on `plant` with default settings.
+    pub fn new(plant: impl Plant + 'static, mv: Move) -> Self {
+        Self::shared(Arc::new(plant), mv)
+    }
+
+    /// As [`ShootingDesign::new`], for a plant already shared.
+    pub fn shared(plant: Arc<dyn Plant>, mv: Move) -> Self {
+        Self {
+            plant,
+            mv,
+            settings: ShootingSettings::default(),
+        }
+    }
+
+    /// Replaces every setting.
+    pub fn settings(mut self, settings: ShootingSettings) -> Self {
+        self.settings = settings;
+        self
+    }
+
+    /// The current settings.
+    pub fn current_settings(&self) -> &ShootingSettings {
+        &self.settings
+    }
+
+    /// Number of shooting segments (default: automatic from `ω_N tf`).
+    pub fn segments(mut self, segments: usize) -> Self {
+        self.settings.segments = Some(segments);
+        self
+    }
+
+    /// The linear design's basis name (default `poly:(2·deg P + 3)`).
+    pub fn linear_basis(mut self, name: &str) -> Self {
+        self.settings.linear_basis = Some(name.to_string());
+        self
+    }
+
+    /// Largest accepted defect, rad or rad/s (default 1e-12).
+    pub fn tolerance(mut self, tol_defect: f64) -> Self {
+        self.settings.tol_defect = tol_defect;
+        self
+    }
+
+    /// SQP iterations per solve (default 40).
+    pub fn max_iterations(mut self, n: usize) -> Self {
+        self.settings.max_iterations = n;
+        self
+    }
+
+    /// Tolerances of the residual integrations (default 1e-13, 1e-15).
+    pub fn integration_tolerance(mut self, rtol: f64, atol: f64) -> Self {
+        self.settings.rtol = rtol;
+        self.settings.atol = atol;
+        self
+    }
+
+    /// Continuation in `d` (default [`Continuation::Auto`]).
+    pub fn continuation(mut self, continuation: Continuation) -> Self {
+        self.settings.continuation = continuation;
+        self
+    }
+
+    /// The robust variant (T8.7) (default off).
+    pub fn robust(mut self, robust: bool) -> Self {
+        self.settings.robust = robust;
+        self
+    }
+
+    /// Largest |θ_i| on every link, degrees.
+    pub fn theta_max_deg(mut self, deg: f64) -> Self {
+        self.settings.theta_max = Some(deg.to_radians());
+        self
+    }
+
+    /// Largest |x0''|, m/s².
+    pub fn a_max(mut self, a: f64) -> Self {
+        self.settings.a_max = Some(a);
+        self
+    }
+
+    /// Smallest cart position, m.
+    pub fn x_min(mut self, x: f64) -> Self {
+        self.settings.x_min = Some(x);
+        self
+    }
+
+    /// Largest cart position, m.
+    pub fn x_max(mut self, x: f64) -> Self {
+        self.settings.x_max = Some(x);
+        self
+    }
+
+    /// The design plant.
+    pub fn plant(&self) -> &Arc<dyn Plant> {
+        &self.plant
+    }
+
+    /// The move.
+    pub fn movement(&self) -> &Move {
+        &self.mv
+    }
+
+    /// The number of segments the design will use.
+    pub fn segment_count(&self) -> usize {
+        let m = 2 * self.plant.coordinates() * if self.settings.robust { 2 } else { 1 };
+        let floor = m / 2 + 3;
+        match self.settings.segments {
+            Some(s) => s,
+            None => {
+                let omega = self
+                    .plant
+                    .flat()
+                    .modes
+                    .iter()
+                    .map(|m| m.omega())
+                    .fold(0.0, f64::max);
+                let s = (self.settings.segments_per_radian * omega * self.mv.tf()).ceil();
+                (if s.is_finite() { s as usize } else { floor }).max(floor)
+            }
+        }
+    }
+
+    /// Solves the design.
+    pub fn solve(&self) -> Result<ShootingProtocol, ShootingError> {
+        let st = &self.settings;
+        st.validate()?;
+        let basis = match &st.linear_basis {
+            Some(b) => b.clone(),
+            None => format!("poly:{}", 2 * self.plant.flat().degree() + 3),
+        };
+        let ansatz: Arc<dyn sta_core::Ansatz> = Arc::from(bases::from_name(&basis)?);
+        let linear: Arc<dyn CartMotion> =
+            Arc::new(LinearDesign::shared(self.plant.clone(), self.mv, ansatz).solve()?);
+        let segments = self.segment_count();
+        let grid = Grid::new(linear.clone(), segments);
+        let dynamics: Box<dyn Dynamics> = if st.robust {
+            Box::new(RobustDynamics::new(self.plant.clone())?)
+        } else {
+            Box::new(PlantDynamics::new(self.plant.clone()))
+        };
+        let shooter = Shooter {
+            dynamics: &*dynamics,
+            grid: &grid,
+            tight: Tolerance {
+                rtol: st.rtol,
+                atol: st.atol,
+                h_max: grid.h,
+            },
+            loose: Tolerance {
+                rtol: st.sensitivity_rtol,
+                atol: st.sensitivity_rtol,
+                h_max: grid.h,
+            },
+        };
+        let sqp = SqpSettings {
+            tol_defect: st.tol_defect,
+            tol_step: st.tol_step,
+            max_iterations: st.max_iterations,
+        };
+        let run = Run {
+            design: self,
+            linear: &linear,
+            grid: &grid,
+            shooter: &shooter,
+            basis: &basis,
+        };
+        let start = |lambda: f64| run.start(lambda);
+        let d = self.mv.d();
+        let no_solution =
+            |lambda: f64, steps: usize, cause: ShootingFailure| ShootingError::NoSolution {
+                d_target: d,
+                d_reached: lambda * d,
+                continuation_steps: steps,
+                cause,
+            };
+        let (initial, growth) = match st.continuation {
+            Continuation::Steps(n) => (1.0 / n as f64, 1.0),
+            _ => (0.25, 1.5),
+        };
+        let mut checked = |lambda: f64, out: &Outcome| -> Result<(), ShootingFailure> {
+            run.protocol(lambda, out, 0, 0)
+                .map(|_| ())
+                .map_err(|e| match e {
+                    RunError::Limit(f) | RunError::Failure(f) => f,
+                    RunError::Fatal(e) => ShootingFailure::Integration(e.to_string()),
+                })
+        };
+        // First: the full move directly (unless continuation is forced).
+        if st.continuation != Continuation::Steps(0)
+            && !matches!(st.continuation, Continuation::Steps(_))
+        {
+            match solve(&shooter, 1.0, start(1.0), &sqp) {
+                Ok(out) => match run.protocol(1.0, &out, out.iterations, 0) {
+                    Ok(p) => return Ok(p),
+                    Err(RunError::Fatal(e)) => return Err(e),
+                    Err(RunError::Failure(cause)) => return Err(no_solution(0.0, 0, cause)),
+                    Err(RunError::Limit(cause)) => {
+                        if st.continuation == Continuation::Off {
+                            return Err(no_solution(0.0, 0, cause));
+                        }
+                        // find how far the move can go within the limits
+                        let path = continuation(
+                            &shooter,
+                            &sqp,
+                            initial,
+                            growth,
+                            st.max_continuation_steps,
+                            &start,
+                            &mut checked,
+                        );
+                        return Err(no_solution(
+                            path.lambda_reached,
+                            path.steps,
+                            path.cause.unwrap_or(cause),
+                        ));
+                    }
+                },
+                Err(cause) => {
+                    if st.continuation == Continuation::Off {
+                        return Err(no_solution(0.0, 0, cause));
+                    }
+                }
+            }
+        }
+        let path = continuation(
+            &shooter,
+            &sqp,
+            initial,
+            growth,
+            st.max_continuation_steps,
+            &start,
+            &mut checked,
+        );
+        match path.solution {
+            Some(out) => match run.protocol(1.0, &out, path.iterations, path.steps) {
+                Ok(p) => Ok(p),
+                Err(RunError::Fatal(e)) => Err(e),
+                Err(RunError::Limit(c)) | Err(RunError::Failure(c)) => {
+                    Err(no_solution(path.lambda_reached, path.steps, c))
+                }
+            },
+            None => Err(no_solution(
+                path.lambda_reached,
+                path.steps,
+                path.cause.unwrap_or(ShootingFailure::Singular),
+            )),
+        }
+    }
+}
+
+enum RunError {
+    Limit(ShootingFailure),
+    Failure(ShootingFailure),
+    Fatal(ShootingError),
+}
+
+/// Everything one solve shares.
+struct Run<'a> {
+    design: &'a ShootingDesign,
+    linear: &'a Arc<dyn CartMotion>,
+    grid: &'a Grid,
+    shooter: &'a Shooter<'a>,
+    basis: &'a str,
+}
+
+impl Run<'_> {
+    /// The linear design's states on the knots, scaled to `λ d` (T8.2's starting point).
+    fn start(&self, lambda: f64) -> Iterate {
+        let m = self.shooter.dynamics.dim();
+        let n = self.design.plant.coordinates();
+        let segs = self.grid.segments;
+        let mut s = vec![0.0; (segs + 1) * m];
+        let mut r = vec![[0.0; 3]; n];
+        for j in 1..segs {
+            self.linear.reference(self.grid.knot(j), &mut r);
+            for i in 0..n {
+                s[j * m + i] = lambda * r[i][0];
+                s[j * m + n + i] = lambda * r[i][1];
+            }
+        }
+        Iterate {
+            c: vec![0.0; self.grid.coefficients()],
+            s,
+        }
+    }
+
+    /// The protocol of a solution at `λ`, with the limits checked.
+    fn protocol(
+        &self,
+        lambda: f64,
+        out: &Outcome,
+        iterations: usize,
+        steps: usize,
+    ) -> Result<ShootingProtocol, RunError> {
+        let st = &self.design.settings;
+        let plant = &self.design.plant;
+        let n = plant.coordinates();
+        let m = self.shooter.dynamics.dim();
+        let grid = self.grid;
+        let segs = grid.segments;
+        let dense_shooter = Shooter {
+            dynamics: self.shooter.dynamics,
+            grid,
+            tight: Tolerance {
+                h_max: grid.h / 8.0,
+                ..self.shooter.tight
+            },
+            loose: self.shooter.loose,
+        };
+        let w = &out.iterate;
+        let mut dense = DenseAngles {
+            n,
+            ..Default::default()
+        };
+        let mut record = Vec::new();
+        let mut end = vec![0.0; m];
+        let mut acc = vec![0.0; n];
+        let mut peak = vec![0.0_f64; n];
+        for j in 0..segs {
+            record.clear();
+            dense_shooter
+                .end(
+                    lambda,
+                    &w.c,
+                    j,
+                    &w.s[j * m..(j + 1) * m],
+                    &mut end,
+                    Some(&mut record),
+                )
+                .map_err(|e| {
+                    RunError::Failure(match e {
+                        super::integrate::Stop::Predicate(time) => ShootingFailure::Fell { time },
+                        super::integrate::Stop::Failed(r) => ShootingFailure::Integration(r),
+                    })
+                })?;
+            let first = dense.times.len();
+            for (t, x) in &record {
+                let u = grid.input(lambda, &w.c, j, *t);
+                plant.acceleration(&x[..n], &x[n..2 * n], u, &mut acc);
+                dense.times.push(*t);
+                for i in 0..n {
+                    dense.values.extend_from_slice(&[x[i], x[n + i], acc[i]]);
+                    peak[i] = peak[i].max(x[i].abs());
+                }
+            }
+            dense.ranges.push((first, dense.times.len()));
+        }
+        let last = &out.defects[(segs - 1) * m..segs * m];
+        let mv = self
+            .design
+            .mv
+            .with_distance(lambda * self.design.mv.d())
+            .map_err(|e| RunError::Fatal(e.into()))?;
+        let report = ShootingReport {
+            status: if out.optimal {
+                ShootingStatus::Solved
+            } else {
+                ShootingStatus::Feasible
+            },
+            newton_iterations: iterations,
+            continuation_steps: steps,
+            shooting_segments: segs,
+            end_residuals: last[..2 * n].to_vec(),
+            robust_residuals: last[2 * n..].to_vec(),
+            max_defect: out.max_defect,
+            max_theta_deg: peak.iter().map(|p| p.to_degrees()).collect(),
+            objective: grid.objective(lambda, &w.c) * grid.energy_lin.max(f64::MIN_POSITIVE),
+            linear_objective: lambda * lambda * grid.energy_lin,
+            linear_basis: self.basis.to_string(),
+            robust: st.robust,
+        };
+        if report.objective.is_nan() {
+            return Err(RunError::Fatal(ShootingError::NoSolution {
+                d_target: self.design.mv.d(),
+                d_reached: 0.0,
+                continuation_steps: steps,
+                cause: ShootingFailure::Integration("non-finite objective".into()),
+            }));
+        }
+        let protocol = ShootingProtocol {
+            plant: plant.clone(),
+            mv,
+            linear: Arc::new(Scaled {
+                inner: self.linear.clone(),
+                lambda,
+            }),
+            h: grid.h,
+            pieces: cart_pieces(&w.c, segs, grid.h),
+            dense,
+            report,
+            label: if st.robust {
+                "exact-shooting-robust".into()
+            } else {
+                "exact-shooting".into()
+            },
+        };
+        if let Some(limit) = st.theta_max {
+            let needed = protocol.report.max_abs_theta_deg();
+            if needed > limit.to_degrees() {
+                return Err(RunError::Limit(ShootingFailure::Limit {
+                    name: "theta_max",
+                    limit: limit.to_degrees(),
+                    value: needed,
+                }));
+            }
+        }
+        if st.a_max.is_some() || st.x_min.is_some() || st.x_max.is_some() {
+            let fig = CartFigures::measure(&protocol, CartFigures::DEFAULT_POINTS);
+            if let Some(a) = st.a_max {
+                if fig.peak_acceleration > a {
+                    return Err(RunError::Limit(ShootingFailure::Limit {
+                        name: "a_max",
+                        limit: a,
+                        value: fig.peak_acceleration,
+                    }));
+                }
+            }
+            if let Some(x) = st.x_min {
+                if fig.min_position < x {
+                    return Err(RunError::Limit(ShootingFailure::Limit {
+                        name: "x_min",
+                        limit: x,
+                        value: fig.min_position,
+                    }));
+                }
+            }
+            if let Some(x) = st.x_max {
+                if fig.max_position > x {
+                    return Err(RunError::Limit(ShootingFailure::Limit {
+                        name: "x_max",
+                        limit: x,
+                        value: fig.max_position,
+                    }));
+                }
+            }
+        }
+        Ok(protocol)
+    }
+}

@@ -1,0 +1,126 @@
+//! Typed errors of the exact design by shooting (`docs/theory.md` §8, (T8.6)).
+//!
+//! "No solution" means *none found*: the SQP iteration (T8.4) with continuation in `d` (T8.6)
+//! did not reach a trajectory that ends at rest within the limits. Every such error carries the
+//! largest displacement that was solved and why the last attempt failed; none claims that no
+//! solution exists.
+
+use sta_core::CoreError;
+use thiserror::Error;
+
+/// Why the last attempt of the shooting iteration failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShootingFailure {
+    /// The iteration stopped before the matching and end conditions (T8.2) were met.
+    NotConverging {
+        /// Newton/SQP iterations spent.
+        iterations: usize,
+        /// The largest defect (rad or rad/s) when it stopped.
+        max_defect: f64,
+    },
+    /// The line search found no acceptable step along the SQP direction (T8.5).
+    LineSearch {
+        /// The largest defect (rad or rad/s) at the last accepted iterate.
+        max_defect: f64,
+    },
+    /// Every trial trajectory fell (a link reached 90° from its rest position).
+    Fell {
+        /// When the last trial fell, s.
+        time: f64,
+    },
+    /// The linearised problem (T8.4) is singular (not enough freedom in the input, or a fold).
+    Singular,
+    /// A solution was found but it breaks a limit (`theta_max`, `a_max`, `x_min`, `x_max`).
+    Limit {
+        /// The limit's name as the CLI spells it.
+        name: &'static str,
+        /// The limit (degrees for `theta_max`, SI otherwise).
+        limit: f64,
+        /// The design's value in the same unit.
+        value: f64,
+    },
+    /// The integrator gave up (step-size underflow, step budget).
+    Integration(String),
+    /// The continuation spent its budget of attempts before reaching the full move.
+    ContinuationBudget {
+        /// Attempts made.
+        attempts: usize,
+    },
+}
+
+impl std::fmt::Display for ShootingFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ShootingFailure::NotConverging {
+                iterations,
+                max_defect,
+            } => write!(
+                f,
+                "the SQP iteration did not converge in {iterations} iteration(s) (largest defect {max_defect:.2e})"
+            ),
+            ShootingFailure::LineSearch { max_defect } => write!(
+                f,
+                "the line search found no acceptable step (largest defect {max_defect:.2e})"
+            ),
+            ShootingFailure::Fell { time } => {
+                write!(f, "every trial trajectory fell (last at t = {time:.4} s)")
+            }
+            ShootingFailure::Singular => {
+                write!(f, "the linearised shooting problem is singular")
+            }
+            ShootingFailure::Limit { name, limit, value } => write!(
+                f,
+                "the solution needs {name} = {value:.6}, beyond the limit {limit}"
+            ),
+            ShootingFailure::Integration(reason) => write!(f, "the integrator failed: {reason}"),
+            ShootingFailure::ContinuationBudget { attempts } => write!(
+                f,
+                "the continuation in d spent its {attempts} attempts before the full move"
+            ),
+        }
+    }
+}
+
+/// What can go wrong in an exact design by shooting.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ShootingError {
+    /// Invalid input to the core types (plant, move, basis name) or a failed linear design.
+    #[error(transparent)]
+    Core(#[from] CoreError),
+    /// A design option out of its domain (`segments = 0`, `theta_max <= 0`, NaN limits, ...).
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidOption {
+        /// Option name as the CLI spells it.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Why.
+        reason: &'static str,
+    },
+    /// No solution found: the iteration with continuation in `d` did not reach a trajectory
+    /// that ends at rest within the limits.
+    #[error(
+        "no exact solution found for d = {d_target} m: continuation reached d = {d_reached} m \
+         after {continuation_steps} step(s); last attempt: {cause}"
+    )]
+    NoSolution {
+        /// The displacement asked for, m.
+        d_target: f64,
+        /// The largest displacement solved within the limits, m (0 when none).
+        d_reached: f64,
+        /// Successful continuation steps.
+        continuation_steps: usize,
+        /// Why the last attempt failed.
+        cause: ShootingFailure,
+    },
+}
+
+impl ShootingError {
+    /// The largest displacement solved, when the error is [`ShootingError::NoSolution`].
+    pub fn d_reached(&self) -> Option<f64> {
+        match self {
+            ShootingError::NoSolution { d_reached, .. } => Some(*d_reached),
+            _ => None,
+        }
+    }
+}
