@@ -10,7 +10,7 @@
 
 use std::sync::Arc;
 
-use sta_core::{bases, CartFigures, CartMotion, CartState, LinearDesign, Move, Plant};
+use sta_core::{bases, CartFigures, CartMotion, LinearDesign, Move, Plant};
 
 use super::continuation::{continuation, Continuation};
 use super::dynamics::{Dynamics, PlantDynamics};
@@ -29,8 +29,9 @@ pub struct ShootingSettings {
     /// `max(⌈segments_per_radian · ω_N · tf⌉, m/2 + 3)` with `ω_N` the fastest mode and `m`
     /// the state dimension.
     pub segments: Option<usize>,
-    /// Segments per radian of the fastest mode when `segments` is automatic. Default 1.0
-    /// (segments of length `1/ω_N`).
+    /// Segments per radian of the fastest mode when `segments` is automatic. Default 0.5
+    /// (segments of length `2/ω_N`: an unstable mode grows by `e²` at most over one, so
+    /// each segment's sensitivities stay well conditioned, and the input keeps few knots).
     pub segments_per_radian: f64,
     /// The linear design's basis (`sta_core::bases::from_name`); `None` (default) is
     /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
@@ -43,6 +44,11 @@ pub struct ShootingSettings {
     pub tol_step: f64,
     /// SQP iterations per solve (per continuation step). Default 40.
     pub max_iterations: usize,
+    /// Largest defect at which the iteration may finish with least-norm Newton steps when the
+    /// least-energy steps converge slowly (T8.5); the status is then
+    /// [`ShootingStatus::Feasible`] unless the last least-energy step met `tol_step`. Default
+    /// 1e-7.
+    pub restore_defect: f64,
     /// Relative tolerance of the residual integrations. Default 1e-13.
     pub rtol: f64,
     /// Absolute tolerance of the residual integrations. Default 1e-15.
@@ -70,11 +76,12 @@ impl Default for ShootingSettings {
     fn default() -> Self {
         Self {
             segments: None,
-            segments_per_radian: 1.0,
+            segments_per_radian: 0.5,
             linear_basis: None,
             tol_defect: 1e-10,
-            tol_step: 1e-6,
+            tol_step: 1e-4,
             max_iterations: 40,
+            restore_defect: 1e-7,
             rtol: 1e-13,
             atol: 1e-15,
             sensitivity_rtol: 1e-8,
@@ -108,6 +115,7 @@ impl ShootingSettings {
             ("segments_per_radian", self.segments_per_radian),
             ("tol_defect", self.tol_defect),
             ("tol_step", self.tol_step),
+            ("restore_defect", self.restore_defect),
             ("rtol", self.rtol),
             ("atol", self.atol),
             ("sensitivity_rtol", self.sensitivity_rtol),
@@ -176,46 +184,6 @@ impl std::fmt::Debug for ShootingDesign {
             .field("move", &self.mv)
             .field("settings", &self.settings)
             .finish()
-    }
-}
-
-/// The linear design's motion scaled by the continuation parameter `λ` (a move of `λ d`).
-struct Scaled {
-    inner: Arc<dyn CartMotion>,
-    lambda: f64,
-}
-
-impl CartMotion for Scaled {
-    fn duration(&self) -> f64 {
-        self.inner.duration()
-    }
-    fn cart(&self, t: f64) -> CartState {
-        let s = self.inner.cart(t);
-        let l = self.lambda;
-        CartState {
-            position: l * s.position,
-            velocity: l * s.velocity,
-            acceleration: l * s.acceleration,
-            jerk: l * s.jerk,
-        }
-    }
-    #[inline]
-    fn acceleration(&self, t: f64) -> f64 {
-        self.lambda * self.inner.acceleration(t)
-    }
-    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
-        self.inner.reference(t, out);
-        for o in out.iter_mut() {
-            for v in o.iter_mut() {
-                *v *= self.lambda;
-            }
-        }
-    }
-    fn plant(&self) -> &dyn Plant {
-        self.inner.plant()
-    }
-    fn label(&self) -> String {
-        self.inner.label()
     }
 }
 
@@ -353,8 +321,12 @@ impl ShootingDesign {
         let ansatz: Arc<dyn sta_core::Ansatz> = Arc::from(bases::from_name(&basis)?);
         let linear: Arc<dyn CartMotion> =
             Arc::new(LinearDesign::shared(self.plant.clone(), self.mv, ansatz).solve()?);
+        let t_lin = std::time::Instant::now();
         let segments = self.segment_count();
-        let grid = Grid::new(linear.clone(), segments);
+        let grid = Grid::new(&*linear, self.mv.d(), segments);
+        if std::env::var("SHOOT_DEBUG").is_ok() {
+            eprintln!("  linear + grid {:.2?}", t_lin.elapsed());
+        }
         let dynamics: Box<dyn Dynamics> = if st.robust {
             Box::new(RobustDynamics::new(self.plant.clone())?)
         } else {
@@ -378,6 +350,7 @@ impl ShootingDesign {
             tol_defect: st.tol_defect,
             tol_step: st.tol_step,
             max_iterations: st.max_iterations,
+            restore_defect: st.restore_defect,
         };
         let run = Run {
             design: self,
@@ -412,7 +385,14 @@ impl ShootingDesign {
             && !matches!(st.continuation, Continuation::Steps(_))
         {
             match solve(&shooter, 1.0, start(1.0), &sqp) {
-                Ok(out) => match run.protocol(1.0, &out, out.iterations, 0) {
+                Ok(out) => match {
+                    let t_p = std::time::Instant::now();
+                    let p = run.protocol(1.0, &out, out.iterations, 0);
+                    if std::env::var("SHOOT_DEBUG").is_ok() {
+                        eprintln!("  protocol {:.2?}", t_p.elapsed());
+                    }
+                    p
+                } {
                     Ok(p) => return Ok(p),
                     Err(RunError::Fatal(e)) => return Err(e),
                     Err(RunError::Failure(cause)) => return Err(no_solution(0.0, 0, cause)),
@@ -585,6 +565,7 @@ impl Run<'_> {
             end_residuals: last[..2 * n].to_vec(),
             robust_residuals: last[2 * n..].to_vec(),
             max_defect: out.max_defect,
+            optimality: out.optimality,
             max_theta_deg: peak.iter().map(|p| p.to_degrees()).collect(),
             objective: grid.objective(lambda, &w.c) * grid.energy_lin.max(f64::MIN_POSITIVE),
             linear_objective: lambda * lambda * grid.energy_lin,
@@ -602,10 +583,7 @@ impl Run<'_> {
         let protocol = ShootingProtocol {
             plant: plant.clone(),
             mv,
-            linear: Arc::new(Scaled {
-                inner: self.linear.clone(),
-                lambda,
-            }),
+            linear: grid.cart.clone().map(|s| s.scaled(lambda)),
             h: grid.h,
             pieces: cart_pieces(&w.c, segs, grid.h),
             dense,

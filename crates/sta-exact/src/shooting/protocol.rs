@@ -1,8 +1,8 @@
 //! The designed motion (`docs/theory.md` (T8.8)): the cart's motion in closed form and the
 //! designed angles from the converged trajectory, behind [`CartMotion`].
 //!
-//! The cart: `x0 = x_lin + x_c`, the linear design's closed form plus the correction spline
-//! (T8.1) integrated exactly, piece by piece (a cubic in τ per segment, its first and second
+//! The cart: `x0 = x_lin + x_c`, the linear design's series and its exact integrals plus the
+//! correction spline (T8.1) integrated exactly, piece by piece (a cubic in τ per segment, its first and second
 //! integrals carried from knot to knot), so `x0(tf) = d` and `x0'(tf) = 0` hold to round-off.
 //! The angles: every accepted DOP853 step of a final tight integration of each segment, with
 //! `(q, q', q'')` at the step ends, joined by quintic Hermite interpolation (error
@@ -11,6 +11,7 @@
 use std::sync::Arc;
 
 use serde::Serialize;
+use sta_core::chebyshev::Chebyshev;
 use sta_core::{CartMotion, CartState, Move, Plant};
 
 /// How the iteration ended.
@@ -44,6 +45,10 @@ pub struct ShootingReport {
     pub robust_residuals: Vec<f64>,
     /// The largest matching defect at the solution (rad or rad/s).
     pub max_defect: f64,
+    /// The last least-energy SQP step relative to the input's RMS: how far from the least
+    /// `∫ u² dt` the motion may be in its coefficients (the objective is off by about its
+    /// square).
+    pub optimality: f64,
     /// `max_t |θ_i(t)|` per link, degrees.
     pub max_theta_deg: Vec<f64>,
     /// `∫ u² dt`, m²/s³.
@@ -164,7 +169,8 @@ fn quintic(v0: &[f64], v1: &[f64], dt: f64, s: f64) -> [f64; 3] {
 pub struct ShootingProtocol {
     pub(crate) plant: Arc<dyn Plant>,
     pub(crate) mv: Move,
-    pub(crate) linear: Arc<dyn CartMotion>,
+    /// `[x_lin, x_lin', x_lin'', x_lin''']` (scaled to the move) as series in τ.
+    pub(crate) linear: [Chebyshev; 4],
     pub(crate) h: f64,
     pub(crate) pieces: Vec<CartPiece>,
     pub(crate) dense: DenseAngles,
@@ -280,7 +286,13 @@ impl CartMotion for ShootingProtocol {
         if t <= 0.0 {
             return CartState::default();
         }
-        let lin = self.linear.cart(t.min(tf));
+        let tau = (t / tf).min(1.0);
+        let lin = CartState {
+            position: self.linear[0].eval(tau),
+            velocity: self.linear[1].eval(tau),
+            acceleration: self.linear[2].eval(tau),
+            jerk: self.linear[3].eval(tau),
+        };
         let cor = self.correction(t.min(tf));
         let position = lin.position + cor.position;
         if t >= tf {
@@ -304,12 +316,12 @@ impl CartMotion for ShootingProtocol {
         }
         let (j, tau) = self.segment(t);
         let a = self.pieces[j].accel;
-        self.linear.acceleration(t) + a[0] + tau * (a[1] + tau * (a[2] + tau * a[3]))
+        self.linear[2].eval(t / self.mv.tf()) + a[0] + tau * (a[1] + tau * (a[2] + tau * a[3]))
     }
 
     fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
         let n = self.dense.n.min(out.len());
-        if t <= 0.0 || t >= self.mv.tf() || self.dense.ranges.is_empty() {
+        if t <= 0.0 || t > self.mv.tf() || self.dense.ranges.is_empty() {
             out[..n].fill([0.0; 3]);
             return;
         }

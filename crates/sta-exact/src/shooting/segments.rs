@@ -10,14 +10,20 @@
 //!
 //! with `v_j = u_c(t_j)` and `w_j = h u_c'(t_j)` (both in m/s²): `K = 2(S + 1)` coefficients
 //! `c = (v_0, w_0, v_1, w_1, …)`, four of them acting on each segment. The cart conditions are
-//! four linear equalities `L c = 0` (T8.2): `v_0 = v_S = 0` (x0'' = 0 at the ends),
-//! `∫ u_c dt = 0` (x0'(tf) = 0) and `∫ (tf − t) u_c dt = 0` (x0(tf) = d) — the linear design
-//! meets its own. The objective is `∫ u² dt`, a quadratic in `c` with a banded Hessian.
+//! four linear equalities `L c = λ b` (T8.2) on the whole input: `u(0) = u(tf) = 0`,
+//! `∫ u dt = 0` (x0'(tf) = 0) and `∫ (tf − t) u dt = λ d` (x0(tf) = λ d). The linear design
+//! meets them itself; `u_lin` is held as one Chebyshev series (smooth whatever evaluation the
+//! design uses), and `b` takes up the rounding of that representation, so the conditions hold
+//! to round-off on the motion actually integrated. The objective is `∫ u² dt`, a quadratic in
+//! `c` with a banded Hessian.
 
-use std::sync::Arc;
-
+use sta_core::chebyshev::Chebyshev;
 use sta_core::quadrature::GaussLegendre;
 use sta_core::CartMotion;
+
+/// Chebyshev–Lobatto intervals of the series that stands for the linear design's acceleration
+/// (its polynomial degree is `4N + 5` for an N-link chain: 64 reproduce it for N ≤ 14).
+const LINEAR_POINTS: usize = 64;
 
 /// Cubic Hermite basis on `[0, 1]`: `[H00, H10, H01, H11]`.
 #[inline]
@@ -50,8 +56,14 @@ pub(crate) struct Grid {
     pub segments: usize,
     /// Segment length `h`, s.
     pub h: f64,
-    /// The linear design (its acceleration is `u_lin`, at the full `d`).
-    pub linear: Arc<dyn CartMotion>,
+    /// The linear design's `u_lin(τ)` at the full `d` (m/s²), as a Chebyshev series: one
+    /// smooth polynomial, whatever the evaluation the design itself uses.
+    pub linear: Chebyshev,
+    /// `[x_lin, x_lin', x_lin'', x_lin''']` at the full `d` as series in τ (SI units).
+    pub cart: [Chebyshev; 4],
+    /// Right-hand side of `L c = λ b` at `λ = 1`: what the correction must add for the cart
+    /// conditions to hold exactly on `u_lin` as represented.
+    pub target: [f64; 4],
     /// `∫ u_lin² dt` at the full `d` (the objective's scale).
     pub energy_lin: f64,
     /// `∫ u_lin φ_k dt`, length `K`.
@@ -63,9 +75,19 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// Builds the grid for `segments` segments over the linear design `linear`.
-    pub fn new(linear: Arc<dyn CartMotion>, segments: usize) -> Self {
-        let tf = linear.duration();
+    /// Builds the grid for `segments` segments over the linear design `motion` of `d`.
+    pub fn new(motion: &dyn CartMotion, d: f64, segments: usize) -> Self {
+        let tf = motion.duration();
+        let linear = Chebyshev::interpolate(|tau| motion.acceleration(tau * tf), LINEAR_POINTS);
+        let velocity = linear.integral().scaled(tf);
+        let position = velocity.integral().scaled(tf);
+        let jerk = linear.derivative().scaled(1.0 / tf);
+        let target = [
+            -linear.eval(0.0),
+            -linear.eval(1.0),
+            -velocity.eval(1.0),
+            d - position.eval(1.0),
+        ];
         let h = tf / segments as f64;
         let k = 2 * (segments + 1);
         let rule = GaussLegendre::new(12);
@@ -78,7 +100,7 @@ impl Grid {
             let t0 = j as f64 * h;
             for (&tau, &w) in rule.nodes().iter().zip(rule.weights()) {
                 let t = t0 + tau * h;
-                let ul = linear.acceleration(t);
+                let ul = linear.eval(t / tf);
                 let phi = hermite(tau);
                 energy_lin += w * h * ul * ul;
                 for a in 0..4 {
@@ -100,7 +122,9 @@ impl Grid {
             tf,
             segments,
             h,
-            linear,
+            linear: linear.clone(),
+            cart: [position, velocity, linear.clone(), jerk],
+            target,
             energy_lin,
             cross,
             gram,
@@ -128,7 +152,7 @@ impl Grid {
         let tau = (t - self.knot(j)) / self.h;
         let phi = hermite(tau);
         let local = &c[2 * j..2 * j + 4];
-        lambda * self.linear.acceleration(t)
+        lambda * self.linear.eval(t / self.tf)
             + phi[0] * local[0]
             + phi[1] * local[1]
             + phi[2] * local[2]

@@ -3,14 +3,14 @@
 //! Unknowns `w = (c, s_1, …, s_{S−1})`: the spline coefficients and the states at the inner
 //! knots (`s_0 = 0`: the plant starts at rest; `s_S = 0`: it must end at rest). Constraints: the
 //! segment defects `d_j = F_j(s_j, c) − s_{j+1} = 0`, `j = 0..S−1` (matching and, for the last
-//! segment, the end at rest), and the cart conditions `L c = 0`. Objective `f(c) = ∫ u² dt`.
+//! segment, the end at rest), and the cart conditions `L c = λ b`. Objective `f(c) = ∫ u² dt`.
 //!
 //! Each iteration solves the Gauss–Newton SQP subproblem (the Lagrangian's Hessian taken as the
 //! objective's, `Q`, exact for the objective and blind to the constraints' curvature; a fixed
 //! point is a KKT point of the NLP):
 //!
 //! ```text
-//! min ½ Δcᵀ Q Δc + ∇fᵀ Δc   s.t.   d_j + A_j Δs_j + B_j Δc − Δs_{j+1} = 0,   L (c + Δc) = 0
+//! min ½ Δcᵀ Q Δc + ∇fᵀ Δc   s.t.   d_j + A_j Δs_j + B_j Δc − Δs_{j+1} = 0,   L (c + Δc) = λ b
 //! ```
 //!
 //! The KKT system of this subproblem is solved whole, states and multipliers included (a
@@ -32,6 +32,8 @@ pub(crate) struct SqpSettings {
     pub tol_defect: f64,
     pub tol_step: f64,
     pub max_iterations: usize,
+    /// Defect below which slow least-energy steps give way to least-norm Newton steps.
+    pub restore_defect: f64,
 }
 
 /// An iterate: spline coefficients and the knot states (`(S + 1)·m`, first and last zero).
@@ -49,6 +51,8 @@ pub(crate) struct Outcome {
     pub max_defect: f64,
     /// Whether the optimality test passed too (otherwise only feasibility).
     pub optimal: bool,
+    /// The last least-energy step, relative to the input's scale.
+    pub optimality: f64,
     /// The defects `d_j`, `S·m`.
     pub defects: Vec<f64>,
 }
@@ -101,6 +105,7 @@ fn step(
     lambda: f64,
     w: &Iterate,
     d: &[f64],
+    restore: bool,
 ) -> Result<Step, ShootingFailure> {
     let grid = shooter.grid;
     let m = shooter.dynamics.dim();
@@ -135,14 +140,14 @@ fn step(
         for b in a.saturating_sub(3)..(a + 4).min(k) {
             kkt[(a, b)] = grid.hessian(a, b);
         }
-        rhs[a] = -grad[a];
+        rhs[a] = if restore { 0.0 } else { -grad[a] };
     }
     let put = |kkt: &mut DMatrix<f64>, row: usize, col: usize, v: f64| {
         kkt[(row, col)] = v;
         kkt[(col, row)] = v;
     };
     for (r, row) in grid.rows.iter().enumerate() {
-        let mut lc = 0.0;
+        let mut lc = -lambda * grid.target[r];
         for a in 0..k {
             put(&mut kkt, nx + r, a, row[a]);
             lc += row[a] * w.c[a];
@@ -211,8 +216,11 @@ pub(crate) fn solve(
     let mut d = defects(shooter, lambda, &w)?;
     let mut mu = 1.0_f64;
     let mut grad = vec![0.0; grid.coefficients()];
+    // the last least-energy (SQP) step, relative to the input's scale
+    let mut optimality = f64::INFINITY;
+    let mut restore = false;
     for iteration in 1..=settings.max_iterations {
-        let st = step(shooter, lambda, &w, &d)?;
+        let st = step(shooter, lambda, &w, &d, restore)?;
         mu = mu.max(2.0 * st.multiplier);
         grid.gradient(lambda, &w.c, &mut grad);
         let slope: f64 = grad.iter().zip(&st.dc).map(|(g, x)| g * x).sum();
@@ -227,7 +235,12 @@ pub(crate) fn solve(
                 c: w.c.iter().zip(&st.dc).map(|(c, x)| c + alpha * x).collect(),
                 s: w.s.iter().zip(&st.ds).map(|(s, x)| s + alpha * x).collect(),
             };
-            match defects(shooter, lambda, &trial) {
+            let t_def = std::time::Instant::now();
+            let evaluated = defects(shooter, lambda, &trial);
+            if std::env::var("SHOOT_DEBUG").is_ok() {
+                eprintln!("  defects {:.2?}", t_def.elapsed());
+            }
+            match evaluated {
                 Ok(dt) => {
                     let f = grid.objective(lambda, &trial.c);
                     let theta = sum_abs(&dt);
@@ -256,6 +269,7 @@ pub(crate) fn solve(
                     iterations: iteration,
                     max_defect: theta_inf0,
                     optimal: false,
+                    optimality,
                     defects: d,
                 });
             }
@@ -267,19 +281,34 @@ pub(crate) fn solve(
             });
         };
         let step_size = alpha * max_abs(&st.dc);
+        let scale = u_scale.max(max_abs(&w.c)).max(f64::MIN_POSITIVE);
+        if !restore {
+            let relative = step_size / scale;
+            // GN-SQP converges linearly where the constraints are curved: once the motion
+            // is nearly at rest and the least-energy steps shrink slowly, finish with
+            // least-norm Newton steps (quadratic convergence to the nearby feasible point).
+            if alpha == 1.0
+                && max_abs(&dt) <= settings.restore_defect
+                && relative > 0.1 * optimality
+                && relative > settings.tol_step
+            {
+                restore = true;
+            }
+            optimality = relative;
+        }
         if std::env::var("SHOOT_DEBUG").is_ok() {
             eprintln!("it {iteration} lambda {lambda} alpha {alpha} defect {:.3e} -> {:.3e} step {:.3e} f {:.6} mu {:.2e}", theta_inf0, max_abs(&dt), step_size, grid.objective(lambda, &trial.c), mu);
         }
         w = trial;
         d = dt;
         let max_defect = max_abs(&d);
-        let scale = u_scale.max(max_abs(&w.c)).max(f64::MIN_POSITIVE);
-        if max_defect <= settings.tol_defect && step_size <= settings.tol_step * scale {
+        if max_defect <= settings.tol_defect && (restore || optimality <= settings.tol_step) {
             return Ok(Outcome {
                 iterate: w,
                 iterations: iteration,
                 max_defect,
-                optimal: true,
+                optimal: optimality <= settings.tol_step,
+                optimality,
                 defects: d,
             });
         }
@@ -291,6 +320,7 @@ pub(crate) fn solve(
             iterations: settings.max_iterations,
             max_defect,
             optimal: false,
+            optimality,
             defects: d,
         });
     }
