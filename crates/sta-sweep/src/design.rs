@@ -148,7 +148,7 @@ impl AnsatzDesign {
             c.residual *= k;
         }
         let protocol = Protocol::from_coefficients(
-            pendulum,
+            std::sync::Arc::new(pendulum),
             mv,
             self.ansatz.clone(),
             unit.coefficients().iter().map(|c| k * c).collect(),
