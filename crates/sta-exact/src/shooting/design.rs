@@ -321,12 +321,8 @@ impl ShootingDesign {
         let ansatz: Arc<dyn sta_core::Ansatz> = Arc::from(bases::from_name(&basis)?);
         let linear: Arc<dyn CartMotion> =
             Arc::new(LinearDesign::shared(self.plant.clone(), self.mv, ansatz).solve()?);
-        let t_lin = std::time::Instant::now();
         let segments = self.segment_count();
         let grid = Grid::new(&*linear, self.mv.d(), segments);
-        if std::env::var("SHOOT_DEBUG").is_ok() {
-            eprintln!("  linear + grid {:.2?}", t_lin.elapsed());
-        }
         let dynamics: Box<dyn Dynamics> = if st.robust {
             Box::new(RobustDynamics::new(self.plant.clone())?)
         } else {
@@ -385,14 +381,7 @@ impl ShootingDesign {
             && !matches!(st.continuation, Continuation::Steps(_))
         {
             match solve(&shooter, 1.0, start(1.0), &sqp) {
-                Ok(out) => match {
-                    let t_p = std::time::Instant::now();
-                    let p = run.protocol(1.0, &out, out.iterations, 0);
-                    if std::env::var("SHOOT_DEBUG").is_ok() {
-                        eprintln!("  protocol {:.2?}", t_p.elapsed());
-                    }
-                    p
-                } {
+                Ok(out) => match run.protocol(1.0, &out, out.iterations, 0) {
                     Ok(p) => return Ok(p),
                     Err(RunError::Fatal(e)) => return Err(e),
                     Err(RunError::Failure(cause)) => return Err(no_solution(0.0, 0, cause)),
@@ -536,9 +525,9 @@ impl Run<'_> {
                     })
                 })?;
             let first = dense.times.len();
-            for (t, x) in &record {
-                let u = grid.input(lambda, &w.c, j, *t);
-                plant.acceleration(&x[..n], &x[n..2 * n], u, &mut acc);
+            for (t, x, dx) in &record {
+                // q'' of the recorded step is the model's own: x' = (q', q'', ...)
+                acc.copy_from_slice(&dx[n..2 * n]);
                 dense.times.push(*t);
                 for i in 0..n {
                     dense.values.extend_from_slice(&[x[i], x[n + i], acc[i]]);

@@ -329,6 +329,11 @@ impl CartMotion for ShootingProtocol {
         self.dense.eval(j, t, &mut out[..n]);
     }
 
+    /// The designed angles are the exact model's response (to the design's tolerance).
+    fn reference_is_exact(&self) -> bool {
+        true
+    }
+
     fn plant(&self) -> &dyn Plant {
         &*self.plant
     }

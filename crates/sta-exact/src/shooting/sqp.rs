@@ -111,7 +111,6 @@ fn step(
     let m = shooter.dynamics.dim();
     let segs = grid.segments;
     let k = grid.coefficients();
-    let t_sens = std::time::Instant::now();
     let mut a_blocks = vec![0.0; segs * m * m];
     let mut b_blocks = vec![0.0; segs * m * 4];
     let mut end = vec![0.0; m];
@@ -182,15 +181,7 @@ fn step(
             rhs[row] = -sc * d[j * m + i];
         }
     }
-    let t_lu = std::time::Instant::now();
     let sol = kkt.lu().solve(&rhs).ok_or(ShootingFailure::Singular)?;
-    if std::env::var("SHOOT_DEBUG").is_ok() {
-        eprintln!(
-            "  sens {:.2?} lu {:.2?} (n = {n})",
-            t_lu - t_sens,
-            t_lu.elapsed()
-        );
-    }
     if sol.iter().any(|v| !v.is_finite()) {
         return Err(ShootingFailure::Singular);
     }
@@ -235,12 +226,7 @@ pub(crate) fn solve(
                 c: w.c.iter().zip(&st.dc).map(|(c, x)| c + alpha * x).collect(),
                 s: w.s.iter().zip(&st.ds).map(|(s, x)| s + alpha * x).collect(),
             };
-            let t_def = std::time::Instant::now();
-            let evaluated = defects(shooter, lambda, &trial);
-            if std::env::var("SHOOT_DEBUG").is_ok() {
-                eprintln!("  defects {:.2?}", t_def.elapsed());
-            }
-            match evaluated {
+            match defects(shooter, lambda, &trial) {
                 Ok(dt) => {
                     let f = grid.objective(lambda, &trial.c);
                     let theta = sum_abs(&dt);
@@ -295,9 +281,6 @@ pub(crate) fn solve(
                 restore = true;
             }
             optimality = relative;
-        }
-        if std::env::var("SHOOT_DEBUG").is_ok() {
-            eprintln!("it {iteration} lambda {lambda} alpha {alpha} defect {:.3e} -> {:.3e} step {:.3e} f {:.6} mu {:.2e}", theta_inf0, max_abs(&dt), step_size, grid.objective(lambda, &trial.c), mu);
         }
         w = trial;
         d = dt;

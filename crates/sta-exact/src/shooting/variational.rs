@@ -40,7 +40,7 @@ impl Shooter<'_> {
         j: usize,
         start: &[f64],
         end: &mut [f64],
-        record: Option<&mut Vec<(f64, Vec<f64>)>>,
+        record: Option<&mut Vec<(f64, Vec<f64>, Vec<f64>)>>,
     ) -> Result<usize, Stop> {
         let (g, dynamics) = (self.grid, self.dynamics);
         let f = |t: f64, x: &[f64], dx: &mut [f64]| {
