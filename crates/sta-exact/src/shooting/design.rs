@@ -8,6 +8,9 @@
 //! error (T8.7). Limits are checked on the result; everything that goes wrong is a typed
 //! [`ShootingError`].
 
+// Index loops over banded and block structure read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use std::sync::Arc;
 
 use sta_core::{bases, CartFigures, CartMotion, LinearDesign, Move, Plant};

@@ -9,6 +9,9 @@ use sta_sim::dop853::{integrate, Settings};
 /// more has gone wild and is rejected).
 const MAX_STEPS: u32 = 20_000;
 
+/// Accepted steps `(t, y, y')` of one integration.
+pub(crate) type Record = Vec<(f64, Vec<f64>, Vec<f64>)>;
+
 /// Tolerances of one integration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Tolerance {
@@ -42,7 +45,7 @@ pub(crate) fn dop853<F, S>(
     tol: Tolerance,
     stop: &S,
     y1: &mut [f64],
-    mut record: Option<&mut Vec<(f64, Vec<f64>, Vec<f64>)>>,
+    mut record: Option<&mut Record>,
 ) -> Result<usize, Stop>
 where
     F: Fn(f64, &[f64], &mut [f64]),

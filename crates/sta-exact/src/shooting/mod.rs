@@ -15,8 +15,9 @@
 //! let crane = Chain::new(vec![5.0, 2.0], vec![1.0, 1.0])?.with_orientation(Orientation::Hanging);
 //! let p = ShootingDesign::new(crane.clone(), Move::new(8.0, 6.0)?).solve()?;
 //! assert!(p.report().max_end_residual() < 1e-9);
-//! // honest failure: a move far too fast for 30° links
-//! let err = ShootingDesign::new(crane, Move::new(8.0, 1.0)?).theta_max_deg(30.0).solve();
+//! // honest failure: this move needs about 33° on the short crane, above a 30° limit
+//! let short = Chain::new(vec![0.5, 0.5], vec![1.0, 1.0])?.with_orientation(Orientation::Hanging);
+//! let err = ShootingDesign::new(short, Move::new(1.0, 1.5)?).theta_max_deg(30.0).solve();
 //! assert!(matches!(err, Err(ShootingError::NoSolution { .. })));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -8,6 +8,9 @@
 //! `(q, q', q'')` at the step ends, joined by quintic Hermite interpolation (error
 //! `O(Δt⁶ q⁽⁶⁾)`, about 1e-12 rad at the steps the tolerance takes).
 
+// Index loops over banded and block structure read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use std::sync::Arc;
 
 use serde::Serialize;

@@ -11,6 +11,9 @@
 //! `h = ε_mach^{1/3}`; the Jacobian of the augmented system is a central difference of its
 //! right-hand side (it only steers Newton's method: the conditions themselves are exact).
 
+// Index loops over banded and block structure read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use std::sync::Arc;
 
 use sta_core::Plant;

@@ -17,6 +17,9 @@
 //! to round-off on the motion actually integrated. The objective is `∫ u² dt`, a quadratic in
 //! `c` with a banded Hessian.
 
+// Index loops over banded and block structure read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use sta_core::chebyshev::Chebyshev;
 use sta_core::quadrature::GaussLegendre;
 use sta_core::CartMotion;

@@ -20,6 +20,9 @@
 //! the ℓ1 merit `f + μ Σ‖d_j‖₁` (μ above every multiplier) globalises it (T8.5); a trial whose
 //! trajectory falls is rejected like one that raises the merit.
 
+// Index loops over banded and block structure read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, DVector};
 
 use super::error::ShootingFailure;

@@ -14,8 +14,11 @@
 //! integrated on their own at the tight tolerance; the sensitivities only steer Newton's method
 //! and are integrated at a looser one.
 
+// Index loops over banded and block structure read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use super::dynamics::Dynamics;
-use super::integrate::{dop853, Stop, Tolerance};
+use super::integrate::{dop853, Record, Stop, Tolerance};
 use super::segments::{hermite, Grid};
 
 /// Largest state (a robust 8-link chain): scratch space on the stack.
@@ -40,7 +43,7 @@ impl Shooter<'_> {
         j: usize,
         start: &[f64],
         end: &mut [f64],
-        record: Option<&mut Vec<(f64, Vec<f64>, Vec<f64>)>>,
+        record: Option<&mut Record>,
     ) -> Result<usize, Stop> {
         let (g, dynamics) = (self.grid, self.dynamics);
         let f = |t: f64, x: &[f64], dx: &mut [f64]| {
@@ -59,6 +62,7 @@ impl Shooter<'_> {
         )
     }
 
+    #[allow(clippy::too_many_arguments)]
     /// The end state of segment `j` with `A_j` (row-major `m×m`) and `B_j` (row-major `m×4`).
     pub fn sensitivities(
         &self,
