@@ -93,7 +93,7 @@ fn broken_limit(choice: &DesignChoice, designed: &Designed, p: &Pendulum) -> Opt
         // for an exact design
         let bound = match designed {
             Designed::Linear(..) => deg.to_radians().sin(),
-            Designed::Exact(_) => deg.to_radians(),
+            Designed::Exact(_) | Designed::Shooting(_) => deg.to_radians(),
         };
         let tf = designed.motion().duration();
         let n = CartFigures::DEFAULT_POINTS;

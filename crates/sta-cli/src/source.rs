@@ -177,6 +177,7 @@ fn basis_coefficients(designed: &Designed) -> Vec<f64> {
     match designed {
         Designed::Linear(p, _) => p.coefficients().to_vec(),
         Designed::Exact(p) => p.coefficients().to_vec(),
+        Designed::Shooting(p) => p.correction_coefficients().concat(),
     }
 }
 

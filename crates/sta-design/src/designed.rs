@@ -3,6 +3,7 @@
 
 use serde_json::{json, Value};
 use sta_core::{CartMotion, Protocol};
+use sta_exact::shooting::ShootingProtocol;
 use sta_exact::ExactProtocol;
 use sta_optim::OptimReport;
 
@@ -13,6 +14,8 @@ pub enum Designed {
     Linear(Box<Protocol>, Option<Box<OptimReport>>),
     /// An exact-model design (the single pendulum's inversion, (T5.1)).
     Exact(Box<ExactProtocol>),
+    /// An exact-model design by multiple shooting (any plant, `docs/theory.md` §8).
+    Shooting(Box<ShootingProtocol>),
 }
 
 impl std::fmt::Debug for Designed {
@@ -27,6 +30,7 @@ impl Designed {
         match self {
             Designed::Linear(p, _) => p.as_ref(),
             Designed::Exact(p) => p.as_ref(),
+            Designed::Shooting(p) => p.as_ref(),
         }
     }
 
@@ -35,6 +39,7 @@ impl Designed {
         match self {
             Designed::Linear(p, _) => p,
             Designed::Exact(p) => p,
+            Designed::Shooting(p) => p,
         }
     }
 
@@ -46,7 +51,7 @@ impl Designed {
     /// Whether the motion's reference angles are the exact model's own (an exact design), so
     /// that the deviation from them is what the simulator should integrate.
     pub fn is_exact(&self) -> bool {
-        matches!(self, Designed::Exact(_))
+        matches!(self, Designed::Exact(_) | Designed::Shooting(_))
     }
 
     /// The JSON keys that describe the coefficients and conditions: `coefficients` (y in
@@ -84,6 +89,29 @@ impl Designed {
                     }
                 }
                 v
+            }
+            Designed::Shooting(p) => {
+                let r = p.report();
+                let n = r.end_residuals.len() / 2;
+                let residual = |i: usize, what: &str| json!({"name": format!("{what}_{}(tf)", i + 1), "target": 0.0, "residual": r.end_residuals[if what == "theta" { i } else { n + i }]});
+                let mut conditions: Vec<Value> = (0..n).map(|i| residual(i, "theta")).collect();
+                conditions.extend((0..n).map(|i| residual(i, "theta_dot")));
+                json!({
+                    "coefficients": Value::Null,
+                    "coefficients_of": "u",
+                    "basis_coefficients": p.correction_coefficients(),
+                    "cart_coefficients": Value::Null,
+                    "conditions": conditions,
+                    "condition_number": Value::Null,
+                    "newton_iterations": r.newton_iterations,
+                    "continuation_steps": r.continuation_steps,
+                    "shooting_segments": r.shooting_segments,
+                    "end_residuals": r.end_residuals,
+                    "max_abs_theta_deg": r.max_abs_theta_deg(),
+                    "objective": "accel-energy",
+                    "objective_value": r.objective,
+                    "shooting": p.summary(),
+                })
             }
             Designed::Exact(p) => {
                 let r = p.report();

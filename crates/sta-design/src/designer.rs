@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 use sta_core::{bases, Ansatz, LinearDesign, Move, Plant, Protocol, SolveReport};
+use sta_exact::shooting::ShootingDesign;
 use sta_exact::ExactDesign;
 use sta_optim::{DesignRequest, Objective};
 
@@ -56,9 +57,11 @@ impl Designer {
         let exact = choice
             .ansatz
             .as_deref()
-            .is_some_and(sta_exact::is_exact_name);
+            .is_some_and(|n| sta_exact::is_exact_name(n) || n == SHOOTING);
         if exact {
-            sta_exact::parse_name(choice.ansatz.as_deref().unwrap_or("exact"))?;
+            if choice.ansatz.as_deref() != Some(SHOOTING) {
+                sta_exact::parse_name(choice.ansatz.as_deref().unwrap_or("exact"))?;
+            }
             let l = &choice.limits;
             if choice.objective == Some(Objective::PeakAcceleration)
                 || l.v_max.is_some()
@@ -207,19 +210,13 @@ impl Designer {
         model: Arc<dyn Plant>,
         mv: Move,
     ) -> Result<Designed, DesignError> {
-        if plant.links() != 1 {
-            return Err(DesignError::Input(format!(
-                "an exact design of a {}-link chain is not available: the exact inversion (T5.1) \
-                 needs one angle per input; use a linear design (e.g. the default {})",
-                plant.links(),
-                plant.default_ansatz()
-            )));
+        let name = self.choice.ansatz.as_deref().unwrap_or("exact");
+        if plant.links() != 1 || name == SHOOTING {
+            return self.shooting(plant, model, mv, name);
         }
-        let _ = model;
         let pendulum = sta_core::Pendulum::new(plant.l[0])?
             .with_gravity(plant.g)?
             .with_orientation(plant.system);
-        let name = self.choice.ansatz.as_deref().unwrap_or("exact");
         let l = &self.choice.limits;
         let mut d = ExactDesign::from_name(name, pendulum, mv)?.robust(self.choice.robust);
         if let Some(t) = l.theta_max_deg {
@@ -236,7 +233,51 @@ impl Designer {
         }
         Ok(Designed::Exact(Box::new(d.solve()?)))
     }
+
+    /// The exact design by multiple shooting (`docs/theory.md` §8): every chain, and the single
+    /// pendulum when asked for by [`SHOOTING`].
+    fn shooting(
+        &self,
+        plant: &PlantSpec,
+        model: Arc<dyn Plant>,
+        mv: Move,
+        name: &str,
+    ) -> Result<Designed, DesignError> {
+        if name != "exact" && name != SHOOTING {
+            return Err(DesignError::Input(format!(
+                "'{name}': the exact design of a {}-link chain is by shooting, named 'exact' or \
+                 '{SHOOTING}' (no basis is chosen for it)",
+                plant.links()
+            )));
+        }
+        if self.choice.robust {
+            return Err(DesignError::Input(
+                "a robust exact design by shooting is not available; use --robust with a linear \
+                 design (e.g. --ansatz bernstein:24) or the exact design of a single pendulum"
+                    .into(),
+            ));
+        }
+        let l = &self.choice.limits;
+        let mut d = ShootingDesign::shared(model, mv);
+        if let Some(t) = l.theta_max_deg {
+            d = d.theta_max_deg(t);
+        }
+        if let Some(a) = l.a_max {
+            d = d.a_max(a);
+        }
+        if let Some(x) = l.x_min {
+            d = d.x_min(x);
+        }
+        if let Some(x) = l.x_max {
+            d = d.x_max(x);
+        }
+        Ok(Designed::Shooting(Box::new(d.solve()?)))
+    }
 }
+
+/// The name of the exact design by shooting, for a single pendulum as a second method beside
+/// the inversion (for chains `exact` is shooting already).
+pub const SHOOTING: &str = "exact-shooting";
 
 /// Coefficients for a unit target, and the report of their solve.
 type UnitSolution = (Vec<f64>, SolveReport);

@@ -20,6 +20,9 @@ pub enum DesignError {
     /// The exact-model design failed.
     #[error(transparent)]
     Exact(#[from] sta_exact::ExactError),
+    /// The exact design by shooting failed.
+    #[error(transparent)]
+    Shooting(#[from] sta_exact::shooting::ShootingError),
 }
 
 impl DesignError {
@@ -30,6 +33,10 @@ impl DesignError {
             DesignError::Input(_) => true,
             DesignError::Core(e) | DesignError::Exact(E::Core(e)) => !e.is_numerical(),
             DesignError::Optim(e) => e.is_input_error(),
+            DesignError::Shooting(sta_exact::shooting::ShootingError::Core(e)) => !e.is_numerical(),
+            DesignError::Shooting(e) => {
+                matches!(e, sta_exact::shooting::ShootingError::InvalidOption { .. })
+            }
             DesignError::Exact(e) => matches!(
                 e,
                 E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. }

@@ -32,6 +32,6 @@ mod plant;
 
 pub use choice::{DesignChoice, DesignSpec};
 pub use designed::Designed;
-pub use designer::{design, Designer};
+pub use designer::{design, Designer, SHOOTING};
 pub use error::DesignError;
 pub use plant::PlantSpec;
