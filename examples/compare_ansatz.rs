@@ -94,7 +94,7 @@ fn chain_rows() -> Vec<Row> {
 }
 
 /// Θ in degrees as a table cell: the pendulum may fall, or leave the measure's range.
-fn theta_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &dyn Plant) -> String {
+fn theta_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &(dyn Plant + 'static)) -> String {
     match sim.simulate(protocol, plant) {
         Ok(out) if out.fell_at.is_some() => "fell".into(),
         Ok(out) => match out.fictitious_angle_deg() {
