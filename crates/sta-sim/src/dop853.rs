@@ -395,15 +395,18 @@ impl<S: State> Step<'_, S> {
 #[inline(always)]
 fn stage<const M: usize>(out: &mut [f64], y: &[f64], h: f64, c: [f64; M], k: [&[f64]; M]) {
     let n = out.len();
-    let y = &y[..n];
-    let k = k.map(|k| &k[..n]);
-    let hc = c.map(|c| h * c);
-    for i in 0..n {
-        let mut s = y[i];
-        for j in 0..M {
-            s += hc[j] * k[j][i];
+    let mut hc = [0.0; M];
+    for j in 0..M {
+        hc[j] = h * c[j];
+    }
+    out.copy_from_slice(&y[..n]);
+    // the same sum per component, oldest stage first; each stage slice is cut to `n` once, so
+    // the inner loop has no bounds check (and, for a fixed-size state, is fully unrolled)
+    for j in 0..M {
+        let kj = &k[j][..n];
+        for i in 0..n {
+            out[i] += hc[j] * kj[i];
         }
-        out[i] = s;
     }
 }
 

@@ -390,12 +390,14 @@ impl Simulator {
             });
         }
         if let Some(p) = as_pendulum(plant) {
-            let model = PendulumModel {
-                motion,
-                kernel: PendulumKernel::new(p),
-                deviation,
+            let kernel = PendulumKernel::new(p);
+            return if deviation {
+                let model = PendulumModel::<M, true> { motion, kernel };
+                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+            } else {
+                let model = PendulumModel::<M, false> { motion, kernel };
+                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
             };
-            return run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation);
         }
         let model = Exact {
             motion,
@@ -484,7 +486,6 @@ fn integrate<const D: usize, R: Model>(
     tf: f64,
     s: &SimSettings,
 ) -> Result<Stats, SimError> {
-    let n = D / 2;
     let fail = |tracker: &Tracker, reason: String| SimError::Integration {
         t: tracker.last_t,
         reason,
@@ -506,11 +507,7 @@ fn integrate<const D: usize, R: Model>(
         let mut y0 = [0.0; D];
         y0.copy_from_slice(&tracker.last_y[..D]);
         let result = dop853::integrate(
-            |t, y: &[f64; D], dy: &mut [f64; D]| {
-                let (dq, dqd) = dy.split_at_mut(n);
-                dq.copy_from_slice(&y[n..]);
-                model.accel(t, &y[..n], &y[n..], dqd);
-            },
+            |t, y: &[f64; D], dy: &mut [f64; D]| model.rhs(t, y, dy),
             0.0,
             tf,
             y0,
@@ -606,12 +603,27 @@ trait Model {
     fn duration(&self) -> f64;
     /// `v''` at `(t, v, v')` into `out`.
     fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]);
+    /// The first-order right-hand side `[v', v'']` of the state `y = [v, v']` of size `D = 2n`.
+    #[inline(always)]
+    fn rhs<const D: usize>(&self, t: f64, y: &[f64; D], dy: &mut [f64; D]) {
+        let n = D / 2;
+        let (dq, dqd) = dy.split_at_mut(n);
+        dq.copy_from_slice(&y[n..]);
+        self.accel(t, &y[..n], &y[n..], dqd);
+    }
     /// Whether `v` is a deviation from [`reference`](Model::reference).
     fn deviation(&self) -> bool;
     /// The reference `[q_r, q_r', q_r'']` per coordinate at `t` (deviation form only).
     fn reference(&self, t: f64, out: &mut [[f64; 3]]);
     /// Whether the total state has fallen.
     fn fallen(&self, q: &[f64]) -> bool;
+    /// Whether a step whose largest |q_i| are `max_abs` can contain a fall (a cheap test
+    /// before [`fallen`](Model::fallen) is evaluated at the step's candidates): `true` unless
+    /// the model knows better.
+    #[inline(always)]
+    fn may_fall(&self, _max_abs: &[(f64, f64)]) -> bool {
+        true
+    }
 }
 
 /// The exact model, in q or in η = q − q_r.
@@ -622,15 +634,32 @@ struct Exact<'a, M: ?Sized, P: ?Sized> {
     n: usize,
 }
 
-/// The exact model of a [`Pendulum`], with its constants precomputed: the hot path of every
-/// sweep, a right-hand side small enough to be inlined into every stage.
-struct PendulumModel<'a, M: ?Sized> {
+/// The exact model of a [`Pendulum`], with its constants precomputed and the formulation fixed
+/// at compile time (`DEVIATION`): the hot path of every sweep, a right-hand side small enough to
+/// be inlined into every stage, on the same two scalars as a hand-written `[θ, θ']` system.
+struct PendulumModel<'a, M: ?Sized, const DEVIATION: bool> {
     motion: &'a M,
     kernel: PendulumKernel,
-    deviation: bool,
 }
 
-impl<M: CartMotion + ?Sized> Model for PendulumModel<'_, M> {
+impl<M: CartMotion + ?Sized, const DEVIATION: bool> PendulumModel<'_, M, DEVIATION> {
+    /// θ'' (or η'') at `(t, v)`, out of line: inlined into the stepper's twelve stages it
+    /// costs fewer instructions but more time (≈ 20 % on the Fig. 3 case: register pressure
+    /// across the stages; `docs/benchmarks.md`).
+    #[inline(never)]
+    fn accel1(&self, t: f64, v: f64) -> f64 {
+        let u = self.motion.acceleration(t);
+        if DEVIATION {
+            let mut r = [[0.0; 3]; 1];
+            self.motion.reference(t, &mut r);
+            self.kernel.deviation_acceleration(r[0], v, u)
+        } else {
+            self.kernel.angular_acceleration(v, u)
+        }
+    }
+}
+
+impl<M: CartMotion + ?Sized, const DEVIATION: bool> Model for PendulumModel<'_, M, DEVIATION> {
     const FALLS: bool = true;
     #[inline(always)]
     fn n(&self) -> usize {
@@ -642,23 +671,29 @@ impl<M: CartMotion + ?Sized> Model for PendulumModel<'_, M> {
     }
     #[inline(always)]
     fn accel(&self, t: f64, v: &[f64], _vd: &[f64], out: &mut [f64]) {
-        let u = self.motion.acceleration(t);
-        out[0] = if self.deviation {
-            let mut r = [[0.0; 3]; 1];
-            self.motion.reference(t, &mut r);
-            self.kernel.deviation_acceleration(r[0], v[0], u)
-        } else {
-            self.kernel.angular_acceleration(v[0], u)
-        };
+        out[0] = self.accel1(t, v[0]);
     }
+    #[inline(always)]
+    fn rhs<const D: usize>(&self, t: f64, y: &[f64; D], dy: &mut [f64; D]) {
+        // D = 2 here (the model has one coordinate); the indices are checked at compile time
+        // once monomorphised
+        let (v, vd) = (y[0], y[D - 1]);
+        dy[0] = vd;
+        dy[D - 1] = self.accel1(t, v);
+    }
+    #[inline(always)]
     fn deviation(&self) -> bool {
-        self.deviation
+        DEVIATION
     }
     fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
         self.motion.reference(t, out)
     }
     fn fallen(&self, q: &[f64]) -> bool {
         q[0].abs() >= FALL_ANGLE
+    }
+    #[inline(always)]
+    fn may_fall(&self, max_abs: &[(f64, f64)]) -> bool {
+        max_abs[0].1 >= FALL_ANGLE
     }
 }
 
@@ -1078,7 +1113,7 @@ impl Tracker {
             view.maxima(t0, t, &mut maxima);
             // a fall: at some coordinate's largest excursion on the step, or at its end
             let mut t_hit = None;
-            if self.detect_fall {
+            if self.detect_fall && model.may_fall(&maxima[..n]) {
                 let mut candidates = [0.0; MAX_COORDINATES + 1];
                 for i in 0..n {
                     candidates[i] = maxima[i].0;
