@@ -393,6 +393,7 @@ impl<S: State> Step<'_, S> {
 /// which the next evaluation waits, enters last through one multiply and one add (the products
 /// `h c` and the older partial sums are ready before it).
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn stage<const M: usize>(out: &mut [f64], y: &[f64], h: f64, c: [f64; M], k: [&[f64]; M]) {
     let n = out.len();
     let mut hc = [0.0; M];

@@ -20,11 +20,14 @@
 //! total across a step; its maximum on a step is found on 16 samples refined by golden-section
 //! search. A fall ([`Plant::fallen`]) is located by bisection on the interpolated state.
 
+// index loops over the coordinates, as in the equations (several arrays per index)
+#![allow(clippy::needless_range_loop)]
+
 use std::any::TypeId;
 
 use ode_solvers::{DVector, Dop853, Dopri5, System};
 use serde::Serialize;
-use sta_core::{CartMotion, Pendulum, Plant, MAX_COORDINATES};
+use sta_core::{CartMotion, Chain, Pendulum, Plant, MAX_COORDINATES};
 
 use crate::dop853;
 use crate::error::SimError;
@@ -399,6 +402,25 @@ impl Simulator {
                 run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
             };
         }
+        if let Some(c) = as_chain(plant) {
+            macro_rules! chain {
+                ($n:literal) => {{
+                    let kernel = ChainKernel::<$n>::new(c);
+                    return if deviation {
+                        let model = ChainModel::<M, $n, true> { motion, kernel };
+                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+                    } else {
+                        let model = ChainModel::<M, $n, false> { motion, kernel };
+                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+                    };
+                }};
+            }
+            match n {
+                2 => chain!(2),
+                3 => chain!(3),
+                _ => {}
+            }
+        }
         let model = Exact {
             motion,
             plant,
@@ -742,6 +764,186 @@ fn as_pendulum<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Pendulum> {
         Some(unsafe { &*(plant as *const P as *const Pendulum) })
     } else {
         None
+    }
+}
+
+/// The plant as a [`Chain`] when it is one (the same type).
+fn as_chain<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Chain> {
+    if TypeId::of::<P>() == TypeId::of::<Chain>() {
+        // SAFETY: the type ids are equal, so `P` is `Chain`: a sized type, whose references are
+        // thin pointers to a `Chain`.
+        Some(unsafe { &*(plant as *const P as *const Chain) })
+    } else {
+        None
+    }
+}
+
+/// (T7.1) for a [`Chain`] of `N` links on fixed-size stack arrays: the same equations as the
+/// chain's [`Plant`] implementation (`M(θ) θ'' = G(θ) − B(θ) u − C(θ) θ'²`, μ_ij = Σ_{k ≥
+/// max(i, j)} m_k), the mass-matrix coefficients formed once, the Cholesky solve unrolled.
+#[derive(Debug, Clone, Copy)]
+struct ChainKernel<const N: usize> {
+    /// μ_ij l_i l_j.
+    mll: [[f64; N]; N],
+    /// σ μ_ii g l_i.
+    gravity: [f64; N],
+    /// μ_ii l_i.
+    input: [f64; N],
+}
+
+// index loops, as in the equations (and as in the chain's own implementation)
+impl<const N: usize> ChainKernel<N> {
+    fn new(c: &Chain) -> Self {
+        let (l, m) = (c.lengths(), c.masses());
+        let mu = |i: usize, j: usize| m[i.max(j)..].iter().sum::<f64>();
+        let mut k = Self {
+            mll: [[0.0; N]; N],
+            gravity: [0.0; N],
+            input: [0.0; N],
+        };
+        for i in 0..N {
+            for j in 0..N {
+                k.mll[i][j] = mu(i, j) * l[i] * l[j];
+            }
+            k.gravity[i] = c.sigma() * mu(i, i) * c.g() * l[i];
+            k.input[i] = mu(i, i) * l[i];
+        }
+        k
+    }
+
+    /// θ'' at `(θ, θ')` under the cart acceleration `u`.
+    #[inline(always)]
+    fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
+        // libm's sin_cos, as the chain's own implementation: the inverted chains amplify
+        // last-digit differences (e^{ω t}), and the scipy references are met with these
+        let mut sc = [(0.0, 0.0); N];
+        for i in 0..N {
+            sc[i] = q[i].sin_cos();
+        }
+        let mut a = [[0.0; N]; N];
+        let mut b = [0.0; N];
+        for i in 0..N {
+            let mut rhs = self.gravity[i] * sc[i].0 - self.input[i] * sc[i].1 * u;
+            for j in 0..N {
+                // cos(θi − θj) and sin(θi − θj) from the angles' own sines and cosines
+                let c = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
+                let s = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
+                let k = self.mll[i][j];
+                a[i][j] = k * c;
+                rhs -= k * s * qd[j] * qd[j];
+            }
+            b[i] = rhs;
+        }
+        // Cholesky A = L Lᵀ (lower triangle of `a`), then L y = b, Lᵀ x = y
+        for j in 0..N {
+            let mut d = a[j][j];
+            for k in 0..j {
+                d -= a[j][k] * a[j][k];
+            }
+            let d = d.sqrt();
+            a[j][j] = d;
+            for i in j + 1..N {
+                let mut s = a[i][j];
+                for k in 0..j {
+                    s -= a[i][k] * a[j][k];
+                }
+                a[i][j] = s / d;
+            }
+        }
+        for i in 0..N {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= a[i][k] * b[k];
+            }
+            b[i] = s / a[i][i];
+        }
+        for i in (0..N).rev() {
+            let mut s = b[i];
+            for k in i + 1..N {
+                s -= a[k][i] * b[k];
+            }
+            b[i] = s / a[i][i];
+        }
+        b
+    }
+}
+
+/// The exact model of an `N`-link [`Chain`] (N = 2, 3), formulation fixed at compile time.
+struct ChainModel<'a, M: ?Sized, const N: usize, const DEVIATION: bool> {
+    motion: &'a M,
+    kernel: ChainKernel<N>,
+}
+
+impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool>
+    ChainModel<'_, M, N, DEVIATION>
+{
+    /// v'' at `(t, v, v')` (v = θ, or η = θ − θ_r), out of line like the pendulum's.
+    #[inline(never)]
+    fn accel_n(&self, t: f64, v: &[f64; N], vd: &[f64; N]) -> [f64; N] {
+        let u = self.motion.acceleration(t);
+        if DEVIATION {
+            let mut r = [[0.0; 3]; N];
+            self.motion.reference(t, &mut r);
+            let mut q = [0.0; N];
+            let mut qd = [0.0; N];
+            for i in 0..N {
+                q[i] = r[i][0] + v[i];
+                qd[i] = r[i][1] + vd[i];
+            }
+            let mut a = self.kernel.acceleration(&q, &qd, u);
+            for i in 0..N {
+                a[i] -= r[i][2];
+            }
+            a
+        } else {
+            self.kernel.acceleration(v, vd, u)
+        }
+    }
+}
+
+impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool> Model
+    for ChainModel<'_, M, N, DEVIATION>
+{
+    const FALLS: bool = true;
+    #[inline(always)]
+    fn n(&self) -> usize {
+        N
+    }
+    #[inline(always)]
+    fn duration(&self) -> f64 {
+        self.motion.duration()
+    }
+    fn accel(&self, t: f64, v: &[f64], vd: &[f64], out: &mut [f64]) {
+        let mut a = [0.0; N];
+        let mut b = [0.0; N];
+        a.copy_from_slice(&v[..N]);
+        b.copy_from_slice(&vd[..N]);
+        out[..N].copy_from_slice(&self.accel_n(t, &a, &b));
+    }
+    #[inline(always)]
+    fn rhs<const D: usize>(&self, t: f64, y: &[f64; D], dy: &mut [f64; D]) {
+        // D = 2N here (checked by the caller before the model is built)
+        let mut v = [0.0; N];
+        let mut vd = [0.0; N];
+        v.copy_from_slice(&y[..N]);
+        vd.copy_from_slice(&y[N..2 * N]);
+        dy[..N].copy_from_slice(&vd);
+        let a = self.accel_n(t, &v, &vd);
+        dy[N..2 * N].copy_from_slice(&a);
+    }
+    #[inline(always)]
+    fn deviation(&self) -> bool {
+        DEVIATION
+    }
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        self.motion.reference(t, out)
+    }
+    fn fallen(&self, q: &[f64]) -> bool {
+        q[..N].iter().any(|t| t.abs() >= FALL_ANGLE)
+    }
+    #[inline(always)]
+    fn may_fall(&self, max_abs: &[(f64, f64)]) -> bool {
+        max_abs[..N].iter().any(|m| m.1 >= FALL_ANGLE)
     }
 }
 
@@ -1211,6 +1413,47 @@ mod tests {
                 let r = [[0.05, 0.1, -0.3]];
                 p.deviation_acceleration(&r, &[th], &[0.0], u, &mut a);
                 assert!((k.deviation_acceleration(r[0], th, u) - a[0]).abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn chain_kernel_is_the_plant() {
+        use sta_core::Orientation;
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            let c2 = Chain::new(vec![1.0, 0.7], vec![1.0, 0.4])
+                .unwrap()
+                .with_orientation(o);
+            let c3 = Chain::new(vec![0.8, 1.1, 0.5], vec![2.0, 1.0, 0.3])
+                .unwrap()
+                .with_orientation(o);
+            assert!(as_chain(&c2).is_some());
+            let dynamic: &dyn Plant = &c2;
+            assert!(as_chain(dynamic).is_none());
+            let k2 = ChainKernel::<2>::new(&c2);
+            let k3 = ChainKernel::<3>::new(&c3);
+            for (q, qd, u) in [
+                ([0.1, -0.05, 0.02], [0.3, -0.2, 0.5], 1.5),
+                ([-0.4, 0.9, 1.2], [1.0, 2.0, -3.0], -2.0),
+            ] {
+                let mut a = [0.0; 3];
+                c3.acceleration(&q, &qd, u, &mut a);
+                let b = k3.acceleration(&q, &qd, u);
+                for i in 0..3 {
+                    assert!(
+                        (a[i] - b[i]).abs() <= 1e-13 * (1.0 + a[i].abs()),
+                        "{a:?} {b:?}"
+                    );
+                }
+                let (q2, qd2) = ([q[0], q[1]], [qd[0], qd[1]]);
+                c2.acceleration(&q2, &qd2, u, &mut a[..2]);
+                let b = k2.acceleration(&q2, &qd2, u);
+                for i in 0..2 {
+                    assert!(
+                        (a[i] - b[i]).abs() <= 1e-13 * (1.0 + a[i].abs()),
+                        "{a:?} {b:?}"
+                    );
+                }
             }
         }
     }

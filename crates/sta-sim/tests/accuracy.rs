@@ -75,6 +75,11 @@ fn deviation_trace_is_the_total_at_each_sample() {
         .unwrap()
     };
     let ((o1, _, t1), (o2, _, t2)) = (run(Formulation::Direct), run(Formulation::Deviation));
+    assert_eq!(o1.formulation, Formulation::Direct);
+    assert_eq!(o2.formulation, Formulation::Deviation);
+    // the trace's last sample is the outcome's final state
+    assert!((t2.theta.last().unwrap() - o2.theta_final).abs() < 1e-12);
+    assert!((o1.theta_final - o2.theta_final).abs() < 1e-8);
     for k in 0..t1.t.len() {
         assert!((t1.theta[k] - t2.theta[k]).abs() < 1e-8, "t = {}", t1.t[k]);
         assert!(
