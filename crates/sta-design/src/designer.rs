@@ -39,7 +39,7 @@ pub struct Designer {
     exact: bool,
     /// `(flat degree, ansatz name)` → the parsed ansatz, and the coefficients for a unit
     /// target with their report when the conditions fix them.
-    unit: Mutex<HashMap<(usize, String), (Arc<dyn Ansatz>, Option<UnitSolution>)>>,
+    unit: Mutex<UnitCache>,
 }
 
 impl std::fmt::Debug for Designer {
@@ -237,6 +237,9 @@ impl Designer {
         Ok(Designed::Exact(Box::new(d.solve()?)))
     }
 }
+
+/// `(flat degree, ansatz name)` → the parsed ansatz and its unit solution, if unique.
+type UnitCache = HashMap<(usize, String), (Arc<dyn Ansatz>, Option<UnitSolution>)>;
 
 /// Coefficients for a unit target, and the report of their solve.
 type UnitSolution = (Vec<f64>, SolveReport);
