@@ -40,7 +40,7 @@ pub struct Designer {
     exact: bool,
     /// `(flat degree, ansatz name)` → the parsed ansatz, and the coefficients for a unit
     /// target with their report when the conditions fix them.
-    unit: Mutex<HashMap<(usize, String), (Arc<dyn Ansatz>, Option<UnitSolution>)>>,
+    unit: Mutex<UnitCache>,
 }
 
 impl std::fmt::Debug for Designer {
@@ -278,6 +278,9 @@ impl Designer {
 /// The name of the exact design by shooting, for a single pendulum as a second method beside
 /// the inversion (for chains `exact` is shooting already).
 pub const SHOOTING: &str = "exact-shooting";
+
+/// `(flat degree, ansatz name)` → the parsed ansatz and its unit solution, if unique.
+type UnitCache = HashMap<(usize, String), (Arc<dyn Ansatz>, Option<UnitSolution>)>;
 
 /// Coefficients for a unit target, and the report of their solve.
 type UnitSolution = (Vec<f64>, SolveReport);
