@@ -58,7 +58,11 @@ impl System<f64, DVector<f64>> for Direct<'_> {
 }
 
 /// The final state `(θ_1..θ_N, θ_1'..θ_N')` of the exact model from rest, or `None` if it fell.
-fn resimulate(motion: &dyn CartMotion, plant: &dyn Plant, deviation: bool) -> Option<Vec<f64>> {
+fn resimulate(
+    motion: &dyn CartMotion,
+    plant: &(dyn Plant + 'static),
+    deviation: bool,
+) -> Option<Vec<f64>> {
     let n = plant.coordinates();
     let tf = motion.duration();
     let sys = Direct {
@@ -89,7 +93,7 @@ fn resimulate(motion: &dyn CartMotion, plant: &dyn Plant, deviation: bool) -> Op
 /// The final state by the project's simulator at rtol 1e-12 (`None` if it fell).
 fn simulate(
     motion: &dyn CartMotion,
-    plant: &dyn Plant,
+    plant: &(dyn Plant + 'static),
     formulation: Formulation,
 ) -> Option<Vec<f64>> {
     let sim = Simulator::new(
@@ -109,7 +113,7 @@ fn simulate(
 }
 
 /// Θ (T7.8) of a final state, degrees.
-fn theta_deg(plant: &dyn Plant, end: &[f64]) -> f64 {
+fn theta_deg(plant: &(dyn Plant + 'static), end: &[f64]) -> f64 {
     let n = plant.coordinates();
     let e = plant.excitation_energy(&end[..n], &end[n..]);
     (2.0 * (e / plant.excitation_range()).sqrt().min(1.0).asin()).to_degrees()
@@ -129,7 +133,13 @@ fn chain(l: &[f64], orientation: Orientation) -> Chain {
 /// the project's simulator (direct and deviation forms) and, as an independent implementation,
 /// `ode_solvers`' DOP853 in the direct form, whose end state is bounded by `direct_limit` (its
 /// own integration error, amplified by `e^{ω_N tf}` on inverted chains).
-fn check(p: &ShootingProtocol, plant: &dyn Plant, d: f64, direct_limit: f64, theta_limit: f64) {
+fn check(
+    p: &ShootingProtocol,
+    plant: &(dyn Plant + 'static),
+    d: f64,
+    direct_limit: f64,
+    theta_limit: f64,
+) {
     let tf = p.duration();
     let r = p.report();
     assert!(r.max_end_residual() <= 1e-9, "{r:?}");
