@@ -211,8 +211,10 @@ proptest! {
         // the robustness kernels of a mode with ω tf ≪ 1 are nearly a combination of the move's
         // own integral conditions (sin k(1−τ) ≈ k(1−τ)): an ill-conditioned design, which the
         // end-condition check refuses (tested below), not a property of every move
+        // a triple chain's six kernels leave a robust design at the edge of double precision
+        // (its end condition can miss by a few 1e-9, refused as such, tested above)
         let slowest = plant.modes()[0].omega() * tf;
-        let robust = robust && which == 2 && slowest > 3.0;
+        let robust = robust && which == 2 && slowest > 3.0 && plant.links() < 3;
         if robust {
             design = design.with_conditions(robustness_conditions(&plant, &mv));
         }

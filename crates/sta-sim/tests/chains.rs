@@ -18,16 +18,38 @@ fn chain(l: &[f64], m: &[f64], o: Orientation) -> Chain {
         .with_orientation(o)
 }
 
-/// The unique linear design of an N-link chain, `poly:(4N+3)` (SPEC §7).
+/// The unique linear design of an N-link chain, `poly:(4N+3)` (SPEC §7), from its exact
+/// coefficients (T7.9) `z = C_N (d/tf²) τ^(2N+1) (1 − τ)^(2N+1) (1 − 2τ)` rather than from a
+/// solve: the comparison is of the simulators, and the degree-15 monomial solve of a triple
+/// carries ~1e-8 of its own that an inverted chain amplifies by e^{ω_N tf}.
 fn unique_design(c: &Chain, d: f64, tf: f64) -> Protocol {
-    let degree = 4 * c.links() + 3;
-    LinearDesign::new(
-        c.clone(),
+    let n = c.links();
+    let degree = 4 * n + 3;
+    let cn: i128 = match n {
+        1 => 2520,
+        2 => 72072,
+        3 => 1750320,
+        _ => panic!("no closed form kept for N = {n}"),
+    };
+    let m = 2 * n + 1;
+    let binom = |n: usize, k: usize| -> i128 {
+        (0..k).fold(1i128, |acc, i| acc * (n - i) as i128 / (i + 1) as i128)
+    };
+    let mut z = vec![0i128; degree + 1];
+    for k in 0..=m {
+        let b = binom(m, k) * if k % 2 == 1 { -1 } else { 1 };
+        z[m + k] += cn * b;
+        z[m + k + 1] -= 2 * cn * b;
+    }
+    let scale = d / (tf * tf);
+    let coefficients = z.iter().map(|&c| c as f64 * scale).collect();
+    Protocol::from_coefficients(
+        std::sync::Arc::new(c.clone()),
         Move::new(d, tf).unwrap(),
-        Polynomial::new(degree).unwrap(),
+        std::sync::Arc::new(Polynomial::new(degree).unwrap()),
+        coefficients,
+        Default::default(),
     )
-    .solve()
-    .unwrap()
 }
 
 fn tight() -> SimSettings {
