@@ -29,6 +29,7 @@ mod designed;
 mod designer;
 mod error;
 mod plant;
+pub mod report;
 
 pub use choice::{DesignChoice, DesignSpec};
 pub use designed::Designed;

@@ -1,0 +1,171 @@
+//! The JSON reports every front end prints: a design (`sta design --format json`) and a
+//! simulation (`sta simulate --format json`), built in one place so that the command line and
+//! the Python package give the same keys (`README.md`, "JSON output").
+//!
+//! Numbers that are not finite become `null`. A chain's per-link figures are under `links`
+//! (cart outward); the top-level `theta_final_rad`, `theta_dot_final_rad_s` are link 1's and
+//! `max_abs_theta_deg` is the largest over every link.
+
+use serde_json::{json, Map, Value};
+use sta_core::CartFigures;
+use sta_sim::{FictitiousAngle, LinearOutcome, LinkOutcome, Outcome};
+
+use crate::choice::DesignSpec;
+use crate::designed::Designed;
+
+/// A number as JSON: itself when finite, `null` otherwise.
+pub fn finite_or_null(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// Θ as JSON (degrees): a number, or `null` when undefined or out of range.
+pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
+    match f.and_then(|f| f.degrees()) {
+        Some(d) => finite_or_null(d),
+        None => Value::Null,
+    }
+}
+
+/// The cart figures as the keys `cart_final_m`, `cart_final_velocity_m_s`,
+/// `peak_velocity_m_s`, `peak_acceleration_m_s2`, `peak_jerk_m_s3`, `cart_min_m`, `cart_max_m`.
+pub fn cart_json(f: &CartFigures) -> Value {
+    json!({
+        "cart_final_m": finite_or_null(f.final_position),
+        "cart_final_velocity_m_s": finite_or_null(f.final_velocity),
+        "peak_velocity_m_s": finite_or_null(f.peak_velocity),
+        "peak_acceleration_m_s2": finite_or_null(f.peak_acceleration),
+        "peak_jerk_m_s3": finite_or_null(f.peak_jerk),
+        "cart_min_m": finite_or_null(f.min_position),
+        "cart_max_m": finite_or_null(f.max_position),
+    })
+}
+
+/// The `params` entries of a design description: `l`, `m` (kg, one per link), `g`, `system`,
+/// `d`, `tf`, `ansatz` (the name used, the plant's default when none was given), `objective`,
+/// `limits`, `robust`. `l` is a number for a single pendulum and a list for a chain.
+pub fn design_params(spec: &DesignSpec) -> Value {
+    let p = &spec.plant;
+    let l = if p.l.len() == 1 {
+        json!(p.l[0])
+    } else {
+        json!(p.l)
+    };
+    json!({
+        "l": l,
+        "m": p.masses(),
+        "g": p.g,
+        "system": p.system.as_str(),
+        "d": spec.d,
+        "tf": spec.tf,
+        "ansatz": spec.choice.ansatz_for(p),
+        "objective": spec.choice.objective.map(|o| o.as_str()),
+        "limits": spec.choice.limits,
+        "robust": spec.choice.robust,
+    })
+}
+
+fn extend(v: &mut Value, other: Value) {
+    if let (Some(o), Value::Object(extra)) = (v.as_object_mut(), other) {
+        o.extend(extra);
+    }
+}
+
+/// The report of `sta design --format json`: [`Designed::json`] (coefficients, conditions,
+/// the optimiser's or exact design's figures), the cart figures ([`cart_json`]) and `params`.
+pub fn design_report(designed: &Designed, figures: &CartFigures, params: Value) -> Value {
+    let mut v = designed.json();
+    extend(&mut v, cart_json(figures));
+    if let Some(o) = v.as_object_mut() {
+        o.insert("label".into(), json!(designed.name()));
+        o.insert(
+            "links".into(),
+            json!(designed.motion().plant().coordinates()),
+        );
+        o.insert("params".into(), params);
+    }
+    v
+}
+
+fn link_json(l: &LinkOutcome) -> Value {
+    json!({
+        "theta_final_rad": finite_or_null(l.theta_final),
+        "theta_dot_final_rad_s": finite_or_null(l.theta_dot_final),
+        "max_abs_theta_deg": finite_or_null(l.max_abs_theta.to_degrees()),
+    })
+}
+
+/// The report of `sta simulate --format json`: Θ (`fictitious_angle_deg`, `null` when the plant
+/// fell or Θ is out of range, then `excitation_out_of_range`), the final state of link 1
+/// (`theta_final_rad`, `theta_dot_final_rad_s`), `max_abs_theta_deg` over every link, `fell`,
+/// `fell_at_s`, `excitation_energy_j_kg` (energy left per unit of total mass), `links` (per
+/// link: `theta_final_rad`, `theta_dot_final_rad_s`, `max_abs_theta_deg`), the same for the
+/// `linear` model, `integrator` (evaluations, steps, `formulation`),
+/// `theta_error_estimate_deg` when asked for, the cart figures, and the design's `conditions`
+/// (and Newton's figures for an exact design) when `designed` is given; `params` last.
+pub fn simulation_report(
+    outcome: &Outcome,
+    linear: &LinearOutcome,
+    figures: &CartFigures,
+    designed: Option<&Designed>,
+    params: Value,
+) -> Value {
+    let mut v = json!({
+        "fictitious_angle_deg": angle_json(outcome.fictitious),
+        "excitation_out_of_range": outcome.out_of_range(),
+        "theta_final_rad": finite_or_null(outcome.theta_final),
+        "theta_dot_final_rad_s": finite_or_null(outcome.theta_dot_final),
+        "max_abs_theta_deg": finite_or_null(outcome.max_abs_theta.to_degrees()),
+        "fell": outcome.fell(),
+        "fell_at_s": outcome.fell_at.map_or(Value::Null, finite_or_null),
+        "excitation_energy_j_kg": finite_or_null(outcome.excitation_energy),
+        "links": outcome.links.iter().map(link_json).collect::<Vec<_>>(),
+        "linear": {
+            "theta_final_rad": finite_or_null(linear.theta_final),
+            "theta_dot_final_rad_s": finite_or_null(linear.theta_dot_final),
+            "fictitious_angle_deg": angle_json(linear.fictitious),
+            "excitation_energy_j_kg": finite_or_null(linear.excitation_energy),
+            "links": linear.links.iter().map(link_json).collect::<Vec<_>>(),
+        },
+        "integrator": {
+            "evaluations": outcome.stats.evaluations,
+            "accepted_steps": outcome.stats.accepted_steps,
+            "rejected_steps": outcome.stats.rejected_steps,
+            "formulation": outcome.formulation,
+        },
+    });
+    extend(&mut v, cart_json(figures));
+    let o = v.as_object_mut().expect("an object");
+    if let Some(e) = outcome.theta_error_estimate_deg {
+        o.insert("theta_error_estimate_deg".into(), finite_or_null(e));
+    }
+    if let Some(designed) = designed {
+        // how the design was found: its condition residuals, and Newton's figures for an
+        // exact design
+        let d = designed.json();
+        for key in [
+            "conditions",
+            "newton_iterations",
+            "continuation_steps",
+            "condition_number",
+        ] {
+            if !d[key].is_null() {
+                o.insert(key.into(), d[key].clone());
+            }
+        }
+    }
+    o.insert("params".into(), params);
+    v
+}
+
+/// Merges `extra`'s entries into the object `params` (simulator settings, the simulated
+/// plant's parameters, …).
+pub fn with_params(mut params: Value, extra: Map<String, Value>) -> Value {
+    if let Some(o) = params.as_object_mut() {
+        o.extend(extra);
+    }
+    params
+}

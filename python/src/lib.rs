@@ -1,0 +1,1151 @@
+//! `sta._sta`: the native part of the `sta` Python package.
+//!
+//! Every computation goes through the library crates: the design through `sta_design::design`
+//! (the one function from a description to a motion), the simulation through `sta_sim`, the
+//! sweeps through `sweeps` (the semantics of `sta_sweep`, for any plant), and the JSON of every result through `sta_design::report`, the
+//! same builder as the command line's, so the dictionaries returned here have the keys of
+//! `sta design/simulate/sweep/optimal-tf --format json`. The GIL is released around every
+//! computation, so threads (and Dask's threaded workers) run designs in parallel.
+
+use std::sync::Arc;
+
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rayon::prelude::*;
+use serde_json::{json, Map, Value};
+use sta_core::{CartFigures, CartMotion, Orientation, STANDARD_GRAVITY};
+use sta_design::report::{design_params, design_report, simulation_report, with_params};
+use sta_design::{DesignChoice, DesignError, DesignSpec, Designed, Designer, PlantSpec};
+use sta_optim::{Limits, Objective};
+use sta_sim::{Formulation, Method, SimError, SimSettings, Simulator};
+
+mod sweeps;
+
+create_exception!(
+    sta,
+    NoSolution,
+    PyRuntimeError,
+    "No design or simulation result: a numerical failure, or a search that found no solution \
+     (which proves nothing). The command line exits 4 for these. Limits proven infeasible, bad \
+     values and bad names raise ValueError instead (exit 2)."
+);
+create_exception!(
+    sta,
+    Fell,
+    PyRuntimeError,
+    "The simulated pendulum or chain fell (some |theta_i| reached 90 deg; the command line \
+     exits 3). Raised by simulate(..., raise_on_fall=True) only; by default simulate returns \
+     its result with 'fell': True. Attributes: fell_at_s (s) and result (the dict simulate \
+     would have returned)."
+);
+
+/// Most samples of a trace (`simulate --trace-points`).
+const MAX_TRACE_POINTS: usize = 1_000_000;
+/// Most durations of a sweep and scan points of optimal_tf.
+const MAX_POINTS: usize = 100_000;
+/// Most scan points chosen automatically.
+const MAX_AUTO_SCAN_POINTS: usize = 10_000;
+
+// ---------------------------------------------------------------------------------------
+// errors
+
+fn design_err(e: DesignError) -> PyErr {
+    if e.is_input_error() {
+        PyValueError::new_err(e.to_string())
+    } else {
+        NoSolution::new_err(e.to_string())
+    }
+}
+
+fn sim_err(e: SimError) -> PyErr {
+    match e {
+        SimError::InvalidSetting { .. } => PyValueError::new_err(e.to_string()),
+        e => NoSolution::new_err(e.to_string()),
+    }
+}
+
+fn count(name: &str, value: usize, min: usize, max: usize) -> PyResult<usize> {
+    if value < min {
+        return Err(PyValueError::new_err(format!(
+            "invalid {name} = {value}: need at least {min}"
+        )));
+    }
+    if value > max {
+        return Err(PyValueError::new_err(format!(
+            "invalid {name} = {value}: at most {max}"
+        )));
+    }
+    Ok(value)
+}
+
+// ---------------------------------------------------------------------------------------
+// conversions
+
+/// A JSON value as Python objects (dicts, lists, floats, ints, str, None).
+fn to_py(py: Python<'_>, v: &Value) -> PyResult<PyObject> {
+    let s = serde_json::to_string(v).map_err(|e| NoSolution::new_err(e.to_string()))?;
+    Ok(py.import("json")?.call_method1("loads", (s,))?.unbind())
+}
+
+fn system_of(s: &str) -> PyResult<Orientation> {
+    s.parse::<Orientation>().map_err(|_| {
+        PyValueError::new_err(format!("invalid system '{s}': 'inverted' or 'hanging'"))
+    })
+}
+
+/// A length argument: a number (one link) or a sequence of numbers (a chain).
+fn lengths(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(x) = v.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    v.extract::<Vec<f64>>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "invalid {name}: a number (m) or a sequence of numbers, one per link"
+        ))
+    })
+}
+
+fn masses(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
+    match v {
+        None => Ok(Vec::new()),
+        Some(v) if v.is_none() => Ok(Vec::new()),
+        Some(v) => lengths(name, v),
+    }
+}
+
+fn checked(spec: PlantSpec) -> PyResult<PlantSpec> {
+    spec.build().map_err(design_err)?;
+    Ok(spec)
+}
+
+// ---------------------------------------------------------------------------------------
+// plants
+
+/// A single pendulum on a cart: length `l` (m), gravity `g` (m/s², default 9.81), `system`
+/// "inverted" (cart-pole, the default) or "hanging" (crane). Raises ValueError for a length or
+/// gravity that is not positive and finite.
+#[pyclass(frozen, module = "sta", name = "Pendulum")]
+#[derive(Clone)]
+struct PyPendulum {
+    spec: PlantSpec,
+}
+
+#[pymethods]
+impl PyPendulum {
+    #[new]
+    #[pyo3(signature = (l, g = STANDARD_GRAVITY, system = "inverted"))]
+    fn new(l: f64, g: f64, system: &str) -> PyResult<Self> {
+        let spec = PlantSpec::pendulum(l)
+            .with_gravity(g)
+            .with_system(system_of(system)?);
+        Ok(Self {
+            spec: checked(spec)?,
+        })
+    }
+
+    /// Length, m.
+    #[getter]
+    fn l(&self) -> f64 {
+        self.spec.l[0]
+    }
+    /// Gravity, m/s².
+    #[getter]
+    fn g(&self) -> f64 {
+        self.spec.g
+    }
+    /// "inverted" or "hanging".
+    #[getter]
+    fn system(&self) -> &'static str {
+        self.spec.system.as_str()
+    }
+    /// Number of links (1).
+    #[getter]
+    fn links(&self) -> usize {
+        1
+    }
+    /// Natural angular frequency sqrt(g/l), rad/s.
+    #[getter]
+    fn omega(&self) -> f64 {
+        (self.spec.g / self.spec.l[0]).sqrt()
+    }
+    /// The plant's default ansatz (poly7, the paper's unique polynomial design).
+    fn default_ansatz(&self) -> String {
+        self.spec.default_ansatz()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Pendulum(l={}, g={}, system='{}')",
+            self.spec.l[0],
+            self.spec.g,
+            self.spec.system.as_str()
+        )
+    }
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .downcast::<PyPendulum>()
+            .is_ok_and(|o| o.get().spec == self.spec)
+    }
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(PyObject, PyObject)> {
+        let py = slf.py();
+        let s = &slf.get().spec;
+        let cls = slf.get_type().into_any().unbind();
+        let args = (s.l[0], s.g, s.system.as_str())
+            .into_pyobject(py)?
+            .into_any()
+            .unbind();
+        Ok((cls, args))
+    }
+}
+
+/// A chain of `len(l)` links on a cart (a double pendulum, a crane's hook and load, …):
+/// lengths `l` (m) and masses `m` (kg, one per link; default 1 kg each — only ratios matter),
+/// cart outward; gravity `g`; `system` "inverted" or "hanging". One link is the single
+/// pendulum. Raises ValueError for lengths or masses that are not positive and finite, or
+/// counts that differ.
+#[pyclass(frozen, module = "sta", name = "Chain")]
+#[derive(Clone)]
+struct PyChain {
+    spec: PlantSpec,
+}
+
+#[pymethods]
+impl PyChain {
+    #[new]
+    #[pyo3(signature = (l, m = None, g = STANDARD_GRAVITY, system = "inverted"))]
+    fn new(l: Vec<f64>, m: Option<Vec<f64>>, g: f64, system: &str) -> PyResult<Self> {
+        let spec = PlantSpec::chain(l, m.unwrap_or_default())
+            .with_gravity(g)
+            .with_system(system_of(system)?);
+        Ok(Self {
+            spec: checked(spec)?,
+        })
+    }
+
+    /// Link lengths, m, cart outward.
+    #[getter]
+    fn l(&self) -> Vec<f64> {
+        self.spec.l.clone()
+    }
+    /// Masses, kg, cart outward.
+    #[getter]
+    fn m(&self) -> Vec<f64> {
+        self.spec.masses()
+    }
+    /// Gravity, m/s².
+    #[getter]
+    fn g(&self) -> f64 {
+        self.spec.g
+    }
+    /// "inverted" or "hanging".
+    #[getter]
+    fn system(&self) -> &'static str {
+        self.spec.system.as_str()
+    }
+    /// Number of links.
+    #[getter]
+    fn links(&self) -> usize {
+        self.spec.links()
+    }
+    /// The plant's default ansatz: the unique polynomial design of degree 4N+3 (poly:11 for
+    /// two links).
+    fn default_ansatz(&self) -> String {
+        self.spec.default_ansatz()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Chain(l={:?}, m={:?}, g={}, system='{}')",
+            self.spec.l,
+            self.spec.masses(),
+            self.spec.g,
+            self.spec.system.as_str()
+        )
+    }
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .downcast::<PyChain>()
+            .is_ok_and(|o| o.get().spec == self.spec)
+    }
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(PyObject, PyObject)> {
+        let py = slf.py();
+        let s = &slf.get().spec;
+        let cls = slf.get_type().into_any().unbind();
+        let args = (s.l.clone(), s.masses(), s.g, s.system.as_str())
+            .into_pyobject(py)?
+            .into_any()
+            .unbind();
+        Ok((cls, args))
+    }
+}
+
+/// The plant of a call: a Pendulum or Chain object, or the keywords l, m, g, system.
+fn plant_spec(
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+) -> PyResult<PlantSpec> {
+    if let Some(p) = plant.filter(|p| !p.is_none()) {
+        if l.is_some() || m.is_some() || g.is_some() || system.is_some() {
+            return Err(PyValueError::new_err(
+                "give a plant object or the keywords l, m, g, system, not both",
+            ));
+        }
+        if let Ok(p) = p.downcast::<PyPendulum>() {
+            return Ok(p.get().spec.clone());
+        }
+        if let Ok(p) = p.downcast::<PyChain>() {
+            return Ok(p.get().spec.clone());
+        }
+        return Err(PyValueError::new_err(format!(
+            "invalid plant: a sta.Pendulum or sta.Chain, not {}",
+            p.get_type().name()?
+        )));
+    }
+    let Some(l) = l.filter(|l| !l.is_none()) else {
+        return Err(PyValueError::new_err(
+            "a plant needs a length: give l= (m; a list for a chain) or a sta.Pendulum / sta.Chain",
+        ));
+    };
+    let spec = PlantSpec::chain(lengths("l", l)?, masses("m", m)?)
+        .with_gravity(g.unwrap_or(STANDARD_GRAVITY))
+        .with_system(system_of(system.unwrap_or("inverted"))?);
+    checked(spec)
+}
+
+// ---------------------------------------------------------------------------------------
+// design choice and simulator
+
+/// The design choice of the keywords (the CLI's names).
+#[allow(clippy::too_many_arguments)]
+fn choice(
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+) -> PyResult<DesignChoice> {
+    let objective = objective
+        .map(|o| {
+            o.parse::<Objective>()
+                .map_err(|e| PyValueError::new_err(e.to_string()))
+        })
+        .transpose()?;
+    Ok(DesignChoice {
+        ansatz,
+        objective,
+        limits: Limits {
+            v_max,
+            a_max,
+            j_max,
+            x_min,
+            x_max,
+            theta_max_deg: theta_max,
+        },
+        robust,
+    })
+}
+
+fn simulator(
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    high_accuracy: bool,
+    error_estimate: bool,
+) -> PyResult<Simulator> {
+    let method = method.parse::<Method>().map_err(PyValueError::new_err)?;
+    // the deviation form for high accuracy; otherwise the simulator's own choice (the deviation
+    // form for exact designs, whose reference is the exact model's, the direct one otherwise)
+    let formulation = if high_accuracy {
+        Formulation::Deviation
+    } else {
+        Formulation::Auto
+    };
+    Simulator::new(
+        SimSettings::default()
+            .method(method)
+            .rtol(rtol)
+            .atol(atol)
+            .formulation(formulation)
+            .error_estimate(error_estimate),
+    )
+    .map_err(sim_err)
+}
+
+/// The simulated plant: the design's with `plant_l`, `plant_m`, `plant_g` applied.
+fn true_plant(
+    design: &PlantSpec,
+    plant_l: Option<&Bound<'_, PyAny>>,
+    plant_m: Option<&Bound<'_, PyAny>>,
+    plant_g: Option<f64>,
+) -> PyResult<PlantSpec> {
+    let mut p = design.clone();
+    if let Some(l) = plant_l.filter(|l| !l.is_none()) {
+        p.l = lengths("plant_l", l)?;
+    }
+    if let Some(m) = plant_m.filter(|m| !m.is_none()) {
+        p.m = masses("plant_m", Some(m))?;
+    }
+    if let Some(g) = plant_g {
+        p.g = g;
+    }
+    if p.l.len() != design.l.len() {
+        return Err(PyValueError::new_err(format!(
+            "invalid plant_l: {} lengths for a design of {} links",
+            p.l.len(),
+            design.l.len()
+        )));
+    }
+    p.build().map_err(|e| {
+        let msg = e
+            .to_string()
+            .replace("invalid l ", "invalid plant_l ")
+            .replace("invalid g ", "invalid plant_g ")
+            .replace("invalid m ", "invalid plant_m ");
+        if e.is_input_error() {
+            PyValueError::new_err(msg)
+        } else {
+            NoSolution::new_err(msg)
+        }
+    })?;
+    Ok(p)
+}
+
+fn sim_params(sim: &Simulator, plant: &PlantSpec, high_accuracy: bool) -> Map<String, Value> {
+    let l = if plant.l.len() == 1 {
+        json!(plant.l[0])
+    } else {
+        json!(plant.l)
+    };
+    let s = sim.settings();
+    let mut m = Map::new();
+    m.insert("plant_l".into(), l);
+    m.insert("plant_m".into(), json!(plant.masses()));
+    m.insert("plant_g".into(), json!(plant.g));
+    m.insert("method".into(), json!(s.method.as_str()));
+    m.insert("rtol".into(), json!(s.rtol));
+    m.insert("atol".into(), json!(s.atol));
+    m.insert("high_accuracy".into(), json!(high_accuracy));
+    m
+}
+
+// ---------------------------------------------------------------------------------------
+// the protocol
+
+/// A designed move: the cart trajectory x0(t) on [0, duration] and the angles the design
+/// predicts, made by sta.design(...). Sample it with .sample(t); describe it with .report
+/// (the keys of `sta design --format json`) or .to_json(). Picklable (it is designed again
+/// from its description, which is deterministic), so it can be sent to Dask workers.
+#[pyclass(frozen, module = "sta", name = "Protocol")]
+struct PyProtocol {
+    designed: Designed,
+    spec: DesignSpec,
+}
+
+impl PyProtocol {
+    fn make(py: Python<'_>, spec: DesignSpec) -> PyResult<Self> {
+        let designed = py
+            .allow_threads(|| sta_design::design(&spec))
+            .map_err(design_err)?;
+        Ok(Self { designed, spec })
+    }
+
+    fn report_value(&self) -> Value {
+        let motion = self.designed.motion();
+        let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+        design_report(&self.designed, &figures, design_params(&self.spec))
+    }
+}
+
+#[pymethods]
+impl PyProtocol {
+    /// Duration tf, s.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.designed.motion().duration()
+    }
+    /// Displacement d, m.
+    #[getter]
+    fn d(&self) -> f64 {
+        self.spec.d
+    }
+    /// The design's label: the ansatz name, "(robust)" when robust.
+    #[getter]
+    fn label(&self) -> String {
+        self.designed.name()
+    }
+    /// Number of links (angles) of the design plant.
+    #[getter]
+    fn links(&self) -> usize {
+        self.designed.motion().plant().coordinates()
+    }
+    /// Whether it is an exact-model design (ansatz "exact" or "exact:BASIS").
+    #[getter]
+    fn is_exact(&self) -> bool {
+        self.designed.is_exact()
+    }
+    /// The design plant (a sta.Pendulum or sta.Chain).
+    #[getter]
+    fn plant(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let spec = self.spec.plant.clone();
+        if spec.links() == 1 {
+            Ok(Py::new(py, PyPendulum { spec })?.into_any())
+        } else {
+            Ok(Py::new(py, PyChain { spec })?.into_any())
+        }
+    }
+    /// The design description (plant, d, tf, choice) as a dict; sta.Protocol.from_spec(...)
+    /// designs it again.
+    #[getter]
+    fn spec(&self, py: Python<'_>) -> PyResult<PyObject> {
+        to_py(py, &serde_json::to_value(&self.spec).unwrap_or(Value::Null))
+    }
+    /// The design's report as a dict: the keys of `sta design --format json` (coefficients,
+    /// conditions, condition_number, the optimiser's report, the cart figures
+    /// peak_velocity_m_s, peak_acceleration_m_s2, peak_jerk_m_s3, cart_min_m, cart_max_m,
+    /// cart_final_m, and params).
+    #[getter]
+    fn report(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let v = py.allow_threads(|| self.report_value());
+        to_py(py, &v)
+    }
+    /// The report (see .report) as a JSON string.
+    #[pyo3(signature = (indent = None))]
+    fn to_json(&self, py: Python<'_>, indent: Option<usize>) -> PyResult<String> {
+        let v = py.allow_threads(|| self.report_value());
+        let s = match indent {
+            None => serde_json::to_string(&v),
+            Some(_) => serde_json::to_string_pretty(&v),
+        };
+        s.map_err(|e| NoSolution::new_err(e.to_string()))
+    }
+    /// The protocol of a design description (a dict as returned by .spec).
+    #[staticmethod]
+    fn from_spec(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let s: String = py
+            .import("json")?
+            .call_method1("dumps", (spec,))?
+            .extract()?;
+        let spec: DesignSpec = serde_json::from_str(&s)
+            .map_err(|e| PyValueError::new_err(format!("invalid design description: {e}")))?;
+        Self::make(py, spec)
+    }
+
+    /// Samples the move at the times `t` (s; any 1-D array-like, converted to float64).
+    ///
+    /// Returns a dict of numpy arrays: "t" (a copy of t), "x" (cart position, m), "v" (m/s),
+    /// "a" (m/s²), "jerk" (m/s³), each of shape (len(t),), and "angles" of shape
+    /// (len(t), links): the angles the design predicts (rad; the linear model's for a linear
+    /// design, the exact model's for an exact one), link 1 at the cart first. Outside
+    /// [0, duration] the cart is at rest at its end. Evaluated in Rust in parallel, without
+    /// the GIL.
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let ts: Vec<f64> = t.as_array().iter().copied().collect();
+        let motion = self.designed.motion();
+        let k = motion.plant().coordinates();
+        let (x, v, a, j, angles) = py.allow_threads(|| sample_motion(motion, &ts, k));
+        let out = PyDict::new(py);
+        let n = ts.len();
+        let angles = Array2::from_shape_vec((n, k), angles)
+            .map_err(|e| NoSolution::new_err(e.to_string()))?;
+        out.set_item("t", PyArray1::from_vec(py, ts))?;
+        out.set_item("x", PyArray1::from_vec(py, x))?;
+        out.set_item("v", PyArray1::from_vec(py, v))?;
+        out.set_item("a", PyArray1::from_vec(py, a))?;
+        out.set_item("jerk", PyArray1::from_vec(py, j))?;
+        out.set_item("angles", angles.into_pyarray(py))?;
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Protocol(label='{}', d={}, tf={}, links={})",
+            self.designed.name(),
+            self.spec.d,
+            self.spec.tf,
+            self.links()
+        )
+    }
+
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(PyObject, PyObject)> {
+        let py = slf.py();
+        let spec = serde_json::to_string(&slf.get().spec)
+            .map_err(|e| NoSolution::new_err(e.to_string()))?;
+        let f = py
+            .import("sta._sta")?
+            .getattr("_protocol_from_json")?
+            .unbind();
+        let args = PyTuple::new(py, [spec])?.into_any().unbind();
+        Ok((f, args))
+    }
+}
+
+type Samples = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Cart state and predicted angles at every `ts`, in parallel chunks.
+fn sample_motion(motion: &dyn CartMotion, ts: &[f64], k: usize) -> Samples {
+    const CHUNK: usize = 8192;
+    let n = ts.len();
+    let (mut x, mut v, mut a, mut j) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut angles = vec![0.0; n * k];
+    x.par_chunks_mut(CHUNK)
+        .zip(v.par_chunks_mut(CHUNK))
+        .zip(a.par_chunks_mut(CHUNK))
+        .zip(j.par_chunks_mut(CHUNK))
+        .zip(angles.par_chunks_mut(CHUNK * k.max(1)))
+        .enumerate()
+        .for_each(|(c, ((((xc, vc), ac), jc), qc))| {
+            let mut buf = vec![[0.0; 3]; k];
+            for i in 0..xc.len() {
+                let t = ts[c * CHUNK + i];
+                let s = motion.cart(t);
+                xc[i] = s.position;
+                vc[i] = s.velocity;
+                ac[i] = s.acceleration;
+                jc[i] = s.jerk;
+                if k > 0 {
+                    motion.reference(t, &mut buf);
+                    for q in 0..k {
+                        qc[i * k + q] = buf[q][0];
+                    }
+                }
+            }
+        });
+    (x, v, a, j, angles)
+}
+
+/// Unpickles a Protocol (its design description as JSON).
+#[pyfunction]
+fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProtocol> {
+    let spec: DesignSpec = serde_json::from_str(spec)
+        .map_err(|e| PyValueError::new_err(format!("invalid design description: {e}")))?;
+    PyProtocol::make(py, spec)
+}
+
+// ---------------------------------------------------------------------------------------
+// design and simulate
+
+/// Designs a move of the cart by `d` metres in `tf` seconds; returns a Protocol.
+///
+/// The plant is a sta.Pendulum / sta.Chain given first, or the keywords `l` (m; a list for a
+/// chain, cart outward), `m` (kg per link, default 1 each), `g` (m/s², default 9.81) and
+/// `system` ("inverted", the default, or "hanging"). The design choice has the command line's
+/// names: `ansatz` ("poly7", "poly:N", "fourier:N", "bernstein:N", "exact", "exact:BASIS";
+/// default the plant's unique polynomial design, poly7 for one link), `objective`
+/// ("accel-energy" or "peak-accel"), `robust` (first-order insensitive to a common length
+/// error), and the limits `v_max` (m/s), `a_max` (m/s²), `j_max` (m/s³), `x_min`, `x_max` (m),
+/// `theta_max` (deg, every link). An objective, a limit or `robust` runs the optimiser.
+///
+/// Raises ValueError for bad values or names and for limits proven infeasible, NoSolution when
+/// the design fails numerically or finds no solution (e.g. an exact design that does not
+/// converge).
+#[pyfunction]
+#[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf,
+    ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
+    x_min = None, x_max = None, theta_max = None))]
+#[allow(clippy::too_many_arguments)]
+fn design(
+    py: Python<'_>,
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+    d: f64,
+    tf: f64,
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+) -> PyResult<PyProtocol> {
+    let plant = plant_spec(plant, l, m, g, system)?;
+    let choice = choice(
+        ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
+    )?;
+    PyProtocol::make(py, DesignSpec::new(plant, d, tf).with_choice(choice))
+}
+
+/// Simulates a move on the exact nonlinear model (and the linear one); returns a dict.
+///
+/// The move is a sta.Protocol given first, or designed here from the keywords of
+/// sta.design (plant, `d`, `tf`, `ansatz`, `objective`, `robust`, limits). The simulated
+/// plant is the design's, or another one: `plant_l` (m; a list for a chain), `plant_m`,
+/// `plant_g`. Integrator: `rtol` (1e-10), `atol` (1e-12), `method` ("dop853", "dopri5",
+/// "dop853-ode-solvers"), `high_accuracy` (integrate the deviation from the designed angles),
+/// `error_estimate` (a second run at rtol/100 gives "theta_error_estimate_deg").
+///
+/// The dict has the keys of `sta simulate --format json`: "fictitious_angle_deg" (Θ, None if
+/// the plant fell or the excitation is out of range), "theta_final_rad",
+/// "theta_dot_final_rad_s" (link 1), "max_abs_theta_deg" (every link), "fell", "fell_at_s",
+/// "excitation_energy_j_kg", "links" (per link: "theta_final_rad", "theta_dot_final_rad_s",
+/// "max_abs_theta_deg"), "linear", "integrator", the cart figures ("peak_velocity_m_s",
+/// "peak_acceleration_m_s2", "peak_jerk_m_s3", "cart_min_m", "cart_max_m", "cart_final_m",
+/// "cart_final_velocity_m_s"), "conditions" and "params". With `trace_points=N` it also has
+/// "trace": numpy arrays "t", "x", "v", "a" (N,) and "theta", "theta_dot", "theta_linear"
+/// (N, links), cut at a fall.
+///
+/// A fall is reported as "fell": True; with `raise_on_fall=True` it raises sta.Fell instead
+/// (attributes fell_at_s and result). ValueError for bad input, NoSolution when the design or
+/// the integration fails.
+#[pyfunction]
+#[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d = None,
+    tf = None, ansatz = None, objective = None, robust = false, v_max = None, a_max = None,
+    j_max = None, x_min = None, x_max = None, theta_max = None, rtol = 1e-10, atol = 1e-12,
+    method = "dop853", high_accuracy = false, plant_l = None, plant_m = None, plant_g = None,
+    error_estimate = false, trace_points = None, raise_on_fall = false))]
+#[allow(clippy::too_many_arguments)]
+fn simulate(
+    py: Python<'_>,
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+    d: Option<f64>,
+    tf: Option<f64>,
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    high_accuracy: bool,
+    plant_l: Option<&Bound<'_, PyAny>>,
+    plant_m: Option<&Bound<'_, PyAny>>,
+    plant_g: Option<f64>,
+    error_estimate: bool,
+    trace_points: Option<usize>,
+    raise_on_fall: bool,
+) -> PyResult<PyObject> {
+    let sim = simulator(rtol, atol, method, high_accuracy, error_estimate)?;
+    if let Some(n) = trace_points {
+        count("trace_points", n, 2, MAX_TRACE_POINTS)?;
+    }
+    // a Protocol designed before, or a description to design now
+    let given = plant.and_then(|p| p.downcast::<PyProtocol>().ok());
+    let owned;
+    let protocol: &PyProtocol = match given {
+        Some(p) => {
+            let design_keys = [l.is_some(), m.is_some(), g.is_some(), system.is_some()]
+                .into_iter()
+                .chain([
+                    d.is_some(),
+                    tf.is_some(),
+                    ansatz.is_some(),
+                    objective.is_some(),
+                ])
+                .chain([robust, v_max.is_some(), a_max.is_some(), j_max.is_some()])
+                .chain([x_min.is_some(), x_max.is_some(), theta_max.is_some()]);
+            if design_keys.into_iter().any(|b| b) {
+                return Err(PyValueError::new_err(
+                    "a Protocol is already designed: give no design keywords (l, d, tf, ansatz, limits, …) with it",
+                ));
+            }
+            p.get()
+        }
+        None => {
+            let (Some(d), Some(tf)) = (d, tf) else {
+                return Err(PyValueError::new_err(
+                    "simulate needs d= and tf= (or a sta.Protocol from sta.design)",
+                ));
+            };
+            let spec = plant_spec(plant, l, m, g, system)?;
+            let choice = choice(
+                ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
+            )?;
+            owned = PyProtocol::make(py, DesignSpec::new(spec, d, tf).with_choice(choice))?;
+            &owned
+        }
+    };
+    let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
+    let truth = true_spec.build().map_err(design_err)?;
+    let run = py.allow_threads(|| -> Result<_, SimError> {
+        let motion = protocol.designed.motion();
+        let (outcome, linear, trace) = match trace_points {
+            Some(n) => {
+                let (o, l, t) = sim.trace(motion, &*truth, n)?;
+                (o, l, Some(t))
+            }
+            None => (
+                sim.simulate(motion, &*truth)?,
+                sim.simulate_linear(motion, &*truth)?,
+                None,
+            ),
+        };
+        let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+        let params = with_params(
+            design_params(&protocol.spec),
+            sim_params(&sim, &true_spec, high_accuracy),
+        );
+        let report = simulation_report(
+            &outcome,
+            &linear,
+            &figures,
+            Some(&protocol.designed),
+            params,
+        );
+        Ok((outcome.fell_at, report, trace))
+    });
+    let (fell_at, report, trace) = run.map_err(sim_err)?;
+    let result = to_py(py, &report)?;
+    if let Some(trace) = trace {
+        let dict = result.bind(py).downcast::<PyDict>()?.clone();
+        dict.set_item("trace", trace_dict(py, protocol.designed.motion(), trace)?)?;
+    }
+    if let (Some(t), true) = (fell_at, raise_on_fall) {
+        let err = Fell::new_err(format!(
+            "the plant fell at t = {t:e} s (|theta| reached 90 deg): the fictitious angle is undefined"
+        ));
+        let value = err.value(py);
+        value.setattr("fell_at_s", t)?;
+        value.setattr("result", result)?;
+        return Err(err);
+    }
+    Ok(result)
+}
+
+/// A trace as numpy arrays: t, x, v, a (cart), theta, theta_dot, theta_linear of shape
+/// (samples, links).
+fn trace_dict<'py>(
+    py: Python<'py>,
+    motion: &dyn CartMotion,
+    trace: sta_sim::Trace,
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = trace.t.len();
+    let k = trace.links.len();
+    let matrix = |f: &dyn Fn(&sta_sim::LinkTrace) -> &Vec<f64>| -> PyResult<Array2<f64>> {
+        let mut v = vec![f64::NAN; n * k];
+        for (q, link) in trace.links.iter().enumerate() {
+            for (i, x) in f(link).iter().take(n).enumerate() {
+                v[i * k + q] = *x;
+            }
+        }
+        Array2::from_shape_vec((n, k), v).map_err(|e| NoSolution::new_err(e.to_string()))
+    };
+    let theta = matrix(&|l| &l.theta)?;
+    let theta_dot = matrix(&|l| &l.theta_dot)?;
+    let theta_linear = matrix(&|l| &l.theta_linear)?;
+    let (mut x, mut v, mut a) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for &t in &trace.t {
+        let c = motion.cart(t);
+        x.push(c.position);
+        v.push(c.velocity);
+        a.push(c.acceleration);
+    }
+    let out = PyDict::new(py);
+    out.set_item("t", PyArray1::from_vec(py, trace.t))?;
+    out.set_item("x", PyArray1::from_vec(py, x))?;
+    out.set_item("v", PyArray1::from_vec(py, v))?;
+    out.set_item("a", PyArray1::from_vec(py, a))?;
+    out.set_item("theta", theta.into_pyarray(py))?;
+    out.set_item("theta_dot", theta_dot.into_pyarray(py))?;
+    out.set_item("theta_linear", theta_linear.into_pyarray(py))?;
+    Ok(out)
+}
+
+// ---------------------------------------------------------------------------------------
+// sweeps
+
+/// What a sweep or search designs and simulates: the model, the simulated plant and the
+/// checked designer, with the design's label.
+struct SweepSetup {
+    model: PlantSpec,
+    truth_spec: PlantSpec,
+    truth: Arc<dyn sta_core::Plant>,
+    designer: Designer,
+    label: String,
+}
+
+fn sweep_setup(
+    model: PlantSpec,
+    truth_spec: PlantSpec,
+    choice: DesignChoice,
+) -> PyResult<SweepSetup> {
+    let truth = truth_spec.build().map_err(design_err)?;
+    let designer = Designer::new(choice).map_err(design_err)?;
+    // a choice no move could meet (a basis without room for robustness, an option the method
+    // does not take) is an error once, not one failed point per duration
+    designer.check_structure(&model).map_err(design_err)?;
+    let label = designer.label(&model);
+    Ok(SweepSetup {
+        model,
+        truth_spec,
+        truth,
+        designer,
+        label,
+    })
+}
+
+fn plant_params(p: &PlantSpec) -> (Value, Value) {
+    if p.l.len() == 1 {
+        (json!(p.l[0]), json!(p.g))
+    } else {
+        (json!(p.l), json!(p.g))
+    }
+}
+
+fn opt(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, sta_design::report::finite_or_null)
+}
+
+fn positive(name: &str, v: f64) -> PyResult<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "invalid {name} = {v:e}: must be a positive finite number"
+        )))
+    }
+}
+
+/// Θ against the duration: the move by `d` designed and simulated at `points` evenly spaced
+/// durations from `tf_min` to `tf_max` (s, ends included; in parallel); returns a dict.
+///
+/// Plant, design and integrator keywords as in sta.simulate (`plant_l`, `plant_g` for a
+/// mismatched plant). Any plant (a chain too). The dict has the keys of
+/// `sta sweep --format json`: "points" (a list of dicts "tf_s", "fictitious_angle_deg",
+/// "theta_final_rad", "theta_dot_final_rad_s", "fell", "fell_at_s", "status" — "ok", "fell",
+/// "out_of_range" or "failed: reason") and "params". A point that cannot be designed is
+/// recorded in its status, not raised.
+#[pyfunction]
+#[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf_min,
+    tf_max, points = 50, ansatz = None, objective = None, robust = false, v_max = None,
+    a_max = None, j_max = None, x_min = None, x_max = None, theta_max = None, rtol = 1e-10,
+    atol = 1e-12, method = "dop853", high_accuracy = false, plant_l = None, plant_g = None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    py: Python<'_>,
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+    d: f64,
+    tf_min: f64,
+    tf_max: f64,
+    points: usize,
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    high_accuracy: bool,
+    plant_l: Option<&Bound<'_, PyAny>>,
+    plant_g: Option<f64>,
+) -> PyResult<PyObject> {
+    let spec = plant_spec(plant, l, m, g, system)?;
+    let truth_spec = true_plant(&spec, plant_l, None, plant_g)?;
+    let sim = simulator(rtol, atol, method, high_accuracy, false)?;
+    count("points", points, 1, MAX_POINTS)?;
+    positive("tf_min", tf_min)?;
+    positive("tf_max", tf_max)?;
+    if tf_min > tf_max || (points == 1) != (tf_min == tf_max) {
+        return Err(PyValueError::new_err(format!(
+            "invalid range tf = {tf_min}:{tf_max}:{points}: need tf_min < tf_max and points >= 2, \
+             or tf_min = tf_max and points = 1"
+        )));
+    }
+    if !d.is_finite() {
+        return Err(PyValueError::new_err(format!(
+            "invalid d = {d:e}: must be a finite number"
+        )));
+    }
+    let choice = choice(
+        ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
+    )?;
+    let setup = sweep_setup(spec, truth_spec, choice)?;
+    let tfs = sweeps::linspace(tf_min, tf_max, points);
+    let pts = py.allow_threads(|| {
+        let case = sweeps::Case {
+            designer: &setup.designer,
+            model: &setup.model,
+            truth: &*setup.truth,
+            d,
+            sim: &sim,
+        };
+        sweeps::sweep_tf(&case, &tfs)
+    });
+    let s = sim.settings();
+    let (l, g) = plant_params(&setup.model);
+    let (pl, pg) = plant_params(&setup.truth_spec);
+    let v = json!({
+        "points": pts.iter().map(|p| json!({
+            "tf_s": p.tf,
+            "fictitious_angle_deg": opt(p.theta_deg),
+            "theta_final_rad": opt(p.theta_final),
+            "theta_dot_final_rad_s": opt(p.theta_dot_final),
+            "fell": p.status == sweeps::Status::Fell,
+            "fell_at_s": opt(p.fell_at),
+            "status": p.status.as_string(),
+        })).collect::<Vec<_>>(),
+        "params": {
+            "l": l, "g": g, "system": setup.model.system.as_str(),
+            "d": d, "ansatz": setup.label, "plant_l": pl, "plant_g": pg,
+            "method": s.method.as_str(), "rtol": s.rtol, "atol": s.atol,
+        },
+    });
+    to_py(py, &v)
+}
+
+/// The duration of least Θ for the move by `d`: a scan of `scan_points` durations over
+/// [`tf_min`, `tf_max`] (default ω tf from 1 to 25; 4 points per unit of ω tf), every local
+/// minimum refined to `xtol` s by Brent's method; returns a dict.
+///
+/// Plant, design and integrator keywords as in sta.simulate; any plant (for a chain ω is
+/// sqrt(g / total length)). The dict has the keys of `sta optimal-tf --format json`:
+/// "tf_opt_s",
+/// "omega_tf_opt", "fictitious_angle_deg" (None when every duration falls or is out of range),
+/// "local_minima" (dicts "tf_s", "omega_tf", "fictitious_angle_deg"), "simulations", "params".
+#[pyfunction]
+#[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d,
+    tf_min = None, tf_max = None, scan_points = None, xtol = 1e-6,
+    ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
+    x_min = None, x_max = None, theta_max = None, rtol = 1e-10, atol = 1e-12,
+    method = "dop853", high_accuracy = false, plant_l = None, plant_g = None))]
+#[allow(clippy::too_many_arguments)]
+fn optimal_tf(
+    py: Python<'_>,
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+    d: f64,
+    tf_min: Option<f64>,
+    tf_max: Option<f64>,
+    scan_points: Option<usize>,
+    xtol: f64,
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+    rtol: f64,
+    atol: f64,
+    method: &str,
+    high_accuracy: bool,
+    plant_l: Option<&Bound<'_, PyAny>>,
+    plant_g: Option<f64>,
+) -> PyResult<PyObject> {
+    let spec = plant_spec(plant, l, m, g, system)?;
+    let truth_spec = true_plant(&spec, plant_l, None, plant_g)?;
+    let sim = simulator(rtol, atol, method, high_accuracy, false)?;
+    // the natural frequency of the design model's total length (ω of a single pendulum)
+    let omega = (spec.g / spec.l.iter().sum::<f64>()).sqrt();
+    let tf_min = positive("tf_min", tf_min.unwrap_or(1.0 / omega))?;
+    let tf_max = positive("tf_max", tf_max.unwrap_or(25.0 / omega))?;
+    if tf_min >= tf_max {
+        return Err(PyValueError::new_err(format!(
+            "invalid range tf = {tf_min}:{tf_max}: need tf_min < tf_max"
+        )));
+    }
+    positive("xtol", xtol)?;
+    if !d.is_finite() {
+        return Err(PyValueError::new_err(format!(
+            "invalid d = {d:e}: must be a finite number"
+        )));
+    }
+    let points = match scan_points {
+        Some(n) => count("scan_points", n, 2, MAX_POINTS)?,
+        None => {
+            ((tf_max - tf_min) * omega * 4.0)
+                .ceil()
+                .clamp(2.0, MAX_AUTO_SCAN_POINTS as f64 - 1.0) as usize
+                + 1
+        }
+    };
+    let choice = choice(
+        ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
+    )?;
+    let setup = sweep_setup(spec, truth_spec, choice)?;
+    let xs = sweeps::linspace(tf_min, tf_max, points);
+    let r = py.allow_threads(|| {
+        let case = sweeps::Case {
+            designer: &setup.designer,
+            model: &setup.model,
+            truth: &*setup.truth,
+            d,
+            sim: &sim,
+        };
+        sweeps::optimal_tf(&case, &xs, xtol)
+    });
+    let s = sim.settings();
+    let minima: Vec<Value> = r
+        .local_minima
+        .iter()
+        .map(|m| json!({"tf_s": m.tf, "omega_tf": m.tf * omega, "fictitious_angle_deg": opt(m.theta_deg)}))
+        .collect();
+    let (l, g) = plant_params(&setup.model);
+    let (pl, pg) = plant_params(&setup.truth_spec);
+    let v = json!({
+        "tf_opt_s": opt(r.tf_opt),
+        "omega_tf_opt": opt(r.tf_opt.map(|t| t * omega)),
+        "fictitious_angle_deg": opt(r.theta_deg),
+        "local_minima": minima,
+        "simulations": r.evaluations,
+        "params": {
+            "l": l, "g": g, "system": setup.model.system.as_str(),
+            "d": d, "ansatz": setup.label, "tf_min_s": tf_min, "tf_max_s": tf_max,
+            "scan_points": points, "xtol_s": xtol, "plant_l": pl,
+            "plant_g": pg, "rtol": s.rtol, "atol": s.atol,
+        },
+    });
+    to_py(py, &v)
+}
+
+/// The native module of the `sta` package.
+#[pymodule]
+fn _sta(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<PyPendulum>()?;
+    m.add_class::<PyChain>()?;
+    m.add_class::<PyProtocol>()?;
+    m.add_function(wrap_pyfunction!(design, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(optimal_tf, m)?)?;
+    m.add_function(wrap_pyfunction!(_protocol_from_json, m)?)?;
+    m.add("NoSolution", py.get_type::<NoSolution>())?;
+    m.add("Fell", py.get_type::<Fell>())?;
+    m.add("STANDARD_GRAVITY", STANDARD_GRAVITY)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,61 @@
+"""sta: shortcuts to adiabaticity for cart-pole systems.
+
+Design feedforward moves of a cart carrying a pendulum or a chain (inverted or hanging, a
+crane) by invariant-based inverse engineering, validate them on the exact nonlinear model, and
+sample them for a drive -- all computed in Rust (the ``sta`` workspace), with numpy arrays in
+and out. The keywords are the command line's options (``--a-max`` is ``a_max=``) and the
+results are plain dicts with the keys of ``sta ... --format json``.
+
+Functions
+---------
+design(...)      -> Protocol   the move (cart trajectory and predicted angles)
+simulate(...)    -> dict       the move validated on the exact model (Theta, final state, ...)
+sweep(...)       -> dict       Theta against tf (single pendulum)
+optimal_tf(...)  -> dict       the duration of least Theta (single pendulum)
+
+Classes
+-------
+Pendulum, Chain  the plant (or pass ``l=10`` / ``l=[1, 1]`` keywords directly)
+Protocol         a designed move: ``.sample(t)``, ``.to_json()``, ``.duration``, ``.label``
+
+Errors
+------
+ValueError       bad input, or limits proven infeasible (the command line's exit 2)
+NoSolution       a numerical failure or a search that found no solution (exit 4); a RuntimeError
+Fell             the plant fell, raised by ``simulate(..., raise_on_fall=True)`` (exit 3);
+                 by default ``simulate`` returns the result with ``"fell": True``
+
+Example
+-------
+>>> import sta
+>>> round(sta.simulate(l=10, d=2, tf=6)["fictitious_angle_deg"], 5)
+0.3811
+"""
+
+from ._sta import (
+    STANDARD_GRAVITY,
+    Chain,
+    Fell,
+    NoSolution,
+    Pendulum,
+    Protocol,
+    __version__,
+    design,
+    optimal_tf,
+    simulate,
+    sweep,
+)
+
+__all__ = [
+    "STANDARD_GRAVITY",
+    "Chain",
+    "Fell",
+    "NoSolution",
+    "Pendulum",
+    "Protocol",
+    "__version__",
+    "design",
+    "optimal_tf",
+    "simulate",
+    "sweep",
+]

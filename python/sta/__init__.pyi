@@ -1,0 +1,249 @@
+"""Type stubs of sta, the Python package of the sta workspace (see sta/__init__.py)."""
+
+from typing import Any, Dict, Literal, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+STANDARD_GRAVITY: float
+"""Standard gravity, 9.81 m/s² (the default g)."""
+
+System = Literal["inverted", "hanging"]
+Lengths = Union[float, Sequence[float]]
+Result = Dict[str, Any]
+
+class NoSolution(RuntimeError):
+    """No design or simulation result: a numerical failure, or a search that found no solution
+    (which proves nothing; the command line's exit 4)."""
+
+class Fell(RuntimeError):
+    """The simulated plant fell (some |theta_i| reached 90 deg; the command line's exit 3).
+    Raised by ``simulate(..., raise_on_fall=True)`` only."""
+
+    fell_at_s: float
+    """Time of the fall, s."""
+    result: Result
+    """The dict ``simulate`` would have returned."""
+
+class Pendulum:
+    """A single pendulum on a cart: length l (m), gravity g (m/s²), system "inverted"
+    (cart-pole) or "hanging" (crane). ValueError for a length or gravity that is not positive
+    and finite."""
+
+    def __init__(self, l: float, g: float = 9.81, system: System = "inverted") -> None: ...
+    @property
+    def l(self) -> float:
+        """Length, m."""
+    @property
+    def g(self) -> float:
+        """Gravity, m/s²."""
+    @property
+    def system(self) -> System:
+        """"inverted" or "hanging"."""
+    @property
+    def links(self) -> int:
+        """Number of links (1)."""
+    @property
+    def omega(self) -> float:
+        """Natural angular frequency sqrt(g/l), rad/s."""
+    def default_ansatz(self) -> str:
+        """The plant's default ansatz (poly7)."""
+
+class Chain:
+    """A chain of len(l) links on a cart (double pendulum, crane hook and load): lengths l (m)
+    and masses m (kg; default 1 each) cart outward, gravity g, system. ValueError for lengths or
+    masses that are not positive and finite, or counts that differ."""
+
+    def __init__(
+        self,
+        l: Sequence[float],
+        m: Optional[Sequence[float]] = None,
+        g: float = 9.81,
+        system: System = "inverted",
+    ) -> None: ...
+    @property
+    def l(self) -> list[float]:
+        """Link lengths, m, cart outward."""
+    @property
+    def m(self) -> list[float]:
+        """Masses, kg, cart outward."""
+    @property
+    def g(self) -> float:
+        """Gravity, m/s²."""
+    @property
+    def system(self) -> System:
+        """"inverted" or "hanging"."""
+    @property
+    def links(self) -> int:
+        """Number of links."""
+    def default_ansatz(self) -> str:
+        """The unique polynomial design of degree 4N+3 (poly:11 for two links)."""
+
+Plant = Union[Pendulum, Chain]
+
+class Protocol:
+    """A designed move: the cart trajectory on [0, duration] and the predicted angles.
+    Picklable (designed again from its description on unpickling)."""
+
+    @property
+    def duration(self) -> float:
+        """Duration tf, s."""
+    @property
+    def d(self) -> float:
+        """Displacement, m."""
+    @property
+    def label(self) -> str:
+        """The design's label (ansatz name, "(robust)" when robust)."""
+    @property
+    def links(self) -> int:
+        """Number of angles (links of the design plant)."""
+    @property
+    def is_exact(self) -> bool:
+        """Whether it is an exact-model design."""
+    @property
+    def plant(self) -> Plant:
+        """The design plant."""
+    @property
+    def spec(self) -> Dict[str, Any]:
+        """The design description (plant, d, tf, choice); Protocol.from_spec designs it again."""
+    @property
+    def report(self) -> Result:
+        """The keys of ``sta design --format json``: coefficients, conditions, condition_number,
+        the optimiser's report, the cart figures (peak_velocity_m_s, peak_acceleration_m_s2,
+        peak_jerk_m_s3, cart_min_m, cart_max_m, cart_final_m, cart_final_velocity_m_s),
+        label, links and params."""
+    def to_json(self, indent: Optional[int] = None) -> str:
+        """The report as a JSON string (pretty-printed when indent is given)."""
+    @staticmethod
+    def from_spec(spec: Dict[str, Any]) -> "Protocol":
+        """The protocol of a design description (as returned by .spec)."""
+    def sample(self, t: npt.ArrayLike) -> Dict[str, npt.NDArray[np.float64]]:
+        """Samples the move at times t (s, 1-D): "t", "x" (m), "v" (m/s), "a" (m/s²),
+        "jerk" (m/s³) of shape (len(t),) and "angles" (rad) of shape (len(t), links), the
+        angles the design predicts. Computed in Rust in parallel, without the GIL."""
+
+def design(
+    plant: Optional[Plant] = None,
+    *,
+    l: Optional[Lengths] = None,
+    m: Optional[Lengths] = None,
+    g: Optional[float] = None,
+    system: Optional[System] = None,
+    d: float,
+    tf: float,
+    ansatz: Optional[str] = None,
+    objective: Optional[Literal["accel-energy", "peak-accel"]] = None,
+    robust: bool = False,
+    v_max: Optional[float] = None,
+    a_max: Optional[float] = None,
+    j_max: Optional[float] = None,
+    x_min: Optional[float] = None,
+    x_max: Optional[float] = None,
+    theta_max: Optional[float] = None,
+) -> Protocol:
+    """Designs a move by d metres in tf seconds on a plant (a Pendulum/Chain, or the keywords
+    l, m, g, system). ansatz: "poly7", "poly:N", "fourier:N", "bernstein:N", "exact",
+    "exact:BASIS" (default: the plant's unique polynomial design). An objective, a limit
+    (v_max m/s, a_max m/s², j_max m/s³, x_min/x_max m, theta_max deg) or robust runs the
+    optimiser. ValueError for bad input or limits proven infeasible; NoSolution for a numerical
+    failure or no solution found."""
+
+def simulate(
+    plant: Optional[Union[Plant, Protocol]] = None,
+    *,
+    l: Optional[Lengths] = None,
+    m: Optional[Lengths] = None,
+    g: Optional[float] = None,
+    system: Optional[System] = None,
+    d: Optional[float] = None,
+    tf: Optional[float] = None,
+    ansatz: Optional[str] = None,
+    objective: Optional[Literal["accel-energy", "peak-accel"]] = None,
+    robust: bool = False,
+    v_max: Optional[float] = None,
+    a_max: Optional[float] = None,
+    j_max: Optional[float] = None,
+    x_min: Optional[float] = None,
+    x_max: Optional[float] = None,
+    theta_max: Optional[float] = None,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    method: Literal["dop853", "dopri5", "dop853-ode-solvers"] = "dop853",
+    high_accuracy: bool = False,
+    plant_l: Optional[Lengths] = None,
+    plant_m: Optional[Lengths] = None,
+    plant_g: Optional[float] = None,
+    error_estimate: bool = False,
+    trace_points: Optional[int] = None,
+    raise_on_fall: bool = False,
+) -> Result:
+    """Simulates a Protocol (or the move designed from the keywords of design) on the exact
+    model and the linear one. Keys of ``sta simulate --format json``: fictitious_angle_deg,
+    theta_final_rad, theta_dot_final_rad_s, max_abs_theta_deg, fell, fell_at_s,
+    excitation_energy_j_kg, links (per link), linear, integrator, the cart figures, conditions,
+    params; "trace" (numpy arrays) with trace_points. A fall gives "fell": True, or raises Fell
+    with raise_on_fall=True."""
+
+def sweep(
+    plant: Optional[Pendulum] = None,
+    *,
+    l: Optional[float] = None,
+    m: Optional[Lengths] = None,
+    g: Optional[float] = None,
+    system: Optional[System] = None,
+    d: float,
+    tf_min: float,
+    tf_max: float,
+    points: int = 50,
+    ansatz: Optional[str] = None,
+    objective: Optional[Literal["accel-energy", "peak-accel"]] = None,
+    robust: bool = False,
+    v_max: Optional[float] = None,
+    a_max: Optional[float] = None,
+    j_max: Optional[float] = None,
+    x_min: Optional[float] = None,
+    x_max: Optional[float] = None,
+    theta_max: Optional[float] = None,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    method: Literal["dop853", "dopri5", "dop853-ode-solvers"] = "dop853",
+    high_accuracy: bool = False,
+    plant_l: Optional[float] = None,
+    plant_g: Optional[float] = None,
+) -> Result:
+    """Theta against tf at evenly spaced durations (single pendulum). Keys of
+    ``sta sweep --format json``: points (tf_s, fictitious_angle_deg, theta_final_rad,
+    theta_dot_final_rad_s, fell, fell_at_s, status) and params."""
+
+def optimal_tf(
+    plant: Optional[Pendulum] = None,
+    *,
+    l: Optional[float] = None,
+    m: Optional[Lengths] = None,
+    g: Optional[float] = None,
+    system: Optional[System] = None,
+    d: float,
+    tf_min: Optional[float] = None,
+    tf_max: Optional[float] = None,
+    scan_points: Optional[int] = None,
+    xtol: float = 1e-6,
+    ansatz: Optional[str] = None,
+    objective: Optional[Literal["accel-energy", "peak-accel"]] = None,
+    robust: bool = False,
+    v_max: Optional[float] = None,
+    a_max: Optional[float] = None,
+    j_max: Optional[float] = None,
+    x_min: Optional[float] = None,
+    x_max: Optional[float] = None,
+    theta_max: Optional[float] = None,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    method: Literal["dop853", "dopri5", "dop853-ode-solvers"] = "dop853",
+    high_accuracy: bool = False,
+    plant_l: Optional[float] = None,
+    plant_g: Optional[float] = None,
+) -> Result:
+    """The duration of least Theta (single pendulum): scan, then Brent refinement of every local
+    minimum. Keys of ``sta optimal-tf --format json``: tf_opt_s, omega_tf_opt,
+    fictitious_angle_deg, local_minima, simulations, params."""
