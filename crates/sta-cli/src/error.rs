@@ -20,12 +20,26 @@ pub enum CliError {
     /// An exact design found no solution, or was asked for something it cannot do.
     #[error(transparent)]
     Exact(#[from] sta_exact::ExactError),
+    /// A design could not be made (the facade's rule: 2 for the input, 4 for the computation).
+    #[error(transparent)]
+    Design(#[from] sta_design::DesignError),
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
     #[error("the pendulum fell at t = {0:e} s (|theta| reached 90 deg): the fictitious angle is undefined")]
     Fell(f64),
-    /// A figure could not be drawn or written (exit 4).
+    /// A design file that cannot be read, is not valid, or no longer reproduces its design
+    /// (exit 2).
+    #[error(transparent)]
+    DesignFile(#[from] crate::source::DesignFileError),
+    /// The least-time search failed: bad settings (exit 2) or no feasible duration (exit 4).
+    #[error(transparent)]
+    MinTime(#[from] sta_sweep::MinTimeError),
+    /// A figure or animation could not be drawn or written (exit 4; 2 for data that cannot be
+    /// drawn).
     #[error(transparent)]
     Plot(#[from] sta_plot::PlotError),
+    /// A computation gave a non-finite or otherwise unusable result (exit 4).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -53,15 +67,14 @@ impl CliError {
                 core(e)
             }
             CliError::Sim(sta_sim::SimError::InvalidSetting { .. }) => 2,
-            CliError::Optim(
-                O::InvalidLimit { .. }
-                | O::InvalidSetting { .. }
-                | O::UnknownObjective(_)
-                | O::Infeasible { .. },
-            ) => 2,
+            CliError::Optim(e) if e.is_input_error() => 2,
+            CliError::Design(e) => e.exit_code(),
             CliError::Exact(
                 E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
             ) => 2,
+            CliError::DesignFile(_) => 2,
+            CliError::MinTime(sta_sweep::MinTimeError::InvalidSetting { .. }) => 2,
+            CliError::Plot(sta_plot::PlotError::Invalid(_)) => 2,
             CliError::Fell(_) => 3,
             _ => 4,
         }

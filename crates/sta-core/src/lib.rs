@@ -40,6 +40,7 @@ pub mod plant;
 pub mod protocol;
 pub mod quadrature;
 pub mod robust;
+pub mod sampling;
 
 pub use ansatz::Ansatz;
 pub use builder::{LinearSystem, Reduction};
@@ -55,3 +56,4 @@ pub use pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
 pub use plant::{FlatModel, Mode, Plant, MAX_COORDINATES};
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
 pub use robust::robustness_conditions;
+pub use sampling::{SampledMove, TimeGrid};

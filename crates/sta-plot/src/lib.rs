@@ -17,13 +17,16 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod animation;
 pub mod chart;
 pub mod error;
 pub mod fonts;
 pub mod heatmap;
 pub mod paper;
+pub mod svg_text;
 
-pub use chart::{tick, Legend, LineChart, LineStyle, Panel, Series, PALETTE};
+pub use animation::{AnimationSettings, Scene};
+pub use chart::{tick, Legend, LineChart, LineStyle, Marker, Panel, Series, MARKERS, PALETTE};
 pub use error::PlotError;
 pub use fonts::ensure_fonts;
 pub use heatmap::{viridis, Heatmap};
