@@ -2,12 +2,11 @@
 //!
 //! Every computation goes through the library crates: the design through `sta_design::design`
 //! (the one function from a description to a motion), the simulation through `sta_sim`, the
-//! sweeps through `sweeps` (the semantics of `sta_sweep`, for any plant), and the JSON of every result through `sta_design::report`, the
+//! sweeps through `sta_sweep`, and the JSON of every result through `sta_design::report`, the
 //! same builder as the command line's, so the dictionaries returned here have the keys of
 //! `sta design/simulate/sweep/optimal-tf --format json`. The GIL is released around every
 //! computation, so threads (and Dask's threaded workers) run designs in parallel.
 
-use std::sync::Arc;
 
 use numpy::ndarray::Array2;
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
@@ -22,8 +21,6 @@ use sta_design::report::{design_params, design_report, simulation_report, with_p
 use sta_design::{DesignChoice, DesignError, DesignSpec, Designed, Designer, PlantSpec};
 use sta_optim::{Limits, Objective};
 use sta_sim::{Formulation, Method, SimError, SimSettings, Simulator};
-
-mod sweeps;
 
 create_exception!(
     sta,
@@ -362,12 +359,12 @@ fn simulator(
     error_estimate: bool,
 ) -> PyResult<Simulator> {
     let method = method.parse::<Method>().map_err(PyValueError::new_err)?;
-    // the deviation form for high accuracy; otherwise the simulator's own choice (the deviation
-    // form for exact designs, whose reference is the exact model's, the direct one otherwise)
+    // as the command line: the deviation from the designed angles for high accuracy, the
+    // angles themselves otherwise
     let formulation = if high_accuracy {
         Formulation::Deviation
     } else {
-        Formulation::Auto
+        Formulation::Direct
     };
     Simulator::new(
         SimSettings::default()
@@ -428,7 +425,9 @@ fn sim_params(sim: &Simulator, plant: &PlantSpec, high_accuracy: bool) -> Map<St
     let s = sim.settings();
     let mut m = Map::new();
     m.insert("plant_l".into(), l);
-    m.insert("plant_m".into(), json!(plant.masses()));
+    if plant.links() > 1 {
+        m.insert("plant_m".into(), json!(plant.masses()));
+    }
     m.insert("plant_g".into(), json!(plant.g));
     m.insert("method".into(), json!(s.method.as_str()));
     m.insert("rtol".into(), json!(s.rtol));
@@ -694,7 +693,7 @@ fn design(
 /// The dict has the keys of `sta simulate --format json`: "fictitious_angle_deg" (Θ, None if
 /// the plant fell or the excitation is out of range), "theta_final_rad",
 /// "theta_dot_final_rad_s" (link 1), "max_abs_theta_deg" (every link), "fell", "fell_at_s",
-/// "excitation_energy_j_kg", "links" (per link: "theta_final_rad", "theta_dot_final_rad_s",
+/// "excitation_energy_j_per_kg", "links" (per link: "theta_final_rad", "theta_dot_final_rad_s",
 /// "max_abs_theta_deg"), "linear", "integrator", the cart figures ("peak_velocity_m_s",
 /// "peak_acceleration_m_s2", "peak_jerk_m_s3", "cart_min_m", "cart_max_m", "cart_final_m",
 /// "cart_final_velocity_m_s"), "conditions" and "params". With `trace_points=N` it also has
@@ -804,6 +803,7 @@ fn simulate(
             &outcome,
             &linear,
             &figures,
+            &*truth,
             Some(&protocol.designed),
             params,
         );
@@ -873,34 +873,52 @@ fn trace_dict<'py>(
 // ---------------------------------------------------------------------------------------
 // sweeps
 
-/// What a sweep or search designs and simulates: the model, the simulated plant and the
-/// checked designer, with the design's label.
+/// What a sweep or search designs and simulates: the case (design model, simulated plant, d)
+/// and the checked designer.
 struct SweepSetup {
-    model: PlantSpec,
+    case: sta_sweep::Case,
     truth_spec: PlantSpec,
-    truth: Arc<dyn sta_core::Plant>,
     designer: Designer,
-    label: String,
 }
 
 fn sweep_setup(
     model: PlantSpec,
     truth_spec: PlantSpec,
+    d: f64,
     choice: DesignChoice,
 ) -> PyResult<SweepSetup> {
-    let truth = truth_spec.build().map_err(design_err)?;
+    let case = sta_sweep::Case::new(model.clone(), d)
+        .and_then(|c| c.with_plant(truth_spec.clone()))
+        .map_err(sweep_err)?;
     let designer = Designer::new(choice).map_err(design_err)?;
     // a choice no move could meet (a basis without room for robustness, an option the method
     // does not take) is an error once, not one failed point per duration
     designer.check_structure(&model).map_err(design_err)?;
-    let label = designer.label(&model);
     Ok(SweepSetup {
-        model,
+        case,
         truth_spec,
-        truth,
         designer,
-        label,
     })
+}
+
+fn sweep_err(e: sta_sweep::SweepError) -> PyErr {
+    use sta_sweep::SweepError as S;
+    match e {
+        S::Sim(s) => sim_err(s),
+        S::Core(c) if c.is_numerical() => NoSolution::new_err(c.to_string()),
+        e => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// ω of the plant's slowest mode, rad/s (sqrt(g/l) for a single pendulum).
+fn slowest_omega(spec: &PlantSpec) -> PyResult<f64> {
+    spec.build()
+        .map_err(design_err)?
+        .flat()
+        .modes
+        .first()
+        .map(|m| m.omega())
+        .ok_or_else(|| PyValueError::new_err("the plant has no mode"))
 }
 
 fn plant_params(p: &PlantSpec) -> (Value, Value) {
@@ -913,6 +931,15 @@ fn plant_params(p: &PlantSpec) -> (Value, Value) {
 
 fn opt(v: Option<f64>) -> Value {
     v.map_or(Value::Null, sta_design::report::finite_or_null)
+}
+
+fn status_str(p: &sta_sweep::SweepPoint) -> String {
+    match &p.status {
+        sta_sweep::Status::Ok => "ok".into(),
+        sta_sweep::Status::Fell => "fell".into(),
+        sta_sweep::Status::OutOfRange => "out_of_range".into(),
+        sta_sweep::Status::Failed(r) => format!("failed: {r}"),
+    }
 }
 
 fn positive(name: &str, v: f64) -> PyResult<f64> {
@@ -973,48 +1000,33 @@ fn sweep(
     count("points", points, 1, MAX_POINTS)?;
     positive("tf_min", tf_min)?;
     positive("tf_max", tf_max)?;
-    if tf_min > tf_max || (points == 1) != (tf_min == tf_max) {
-        return Err(PyValueError::new_err(format!(
-            "invalid range tf = {tf_min}:{tf_max}:{points}: need tf_min < tf_max and points >= 2, \
-             or tf_min = tf_max and points = 1"
-        )));
-    }
-    if !d.is_finite() {
-        return Err(PyValueError::new_err(format!(
-            "invalid d = {d:e}: must be a finite number"
-        )));
-    }
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
-    let setup = sweep_setup(spec, truth_spec, choice)?;
-    let tfs = sweeps::linspace(tf_min, tf_max, points);
-    let pts = py.allow_threads(|| {
-        let case = sweeps::Case {
-            designer: &setup.designer,
-            model: &setup.model,
-            truth: &*setup.truth,
-            d,
-            sim: &sim,
-        };
-        sweeps::sweep_tf(&case, &tfs)
-    });
+    let setup = sweep_setup(spec, truth_spec, d, choice)?;
+    let tfs = sta_sweep::Grid::new("tf", tf_min, tf_max, points)
+        .map_err(sweep_err)?
+        .values();
+    let pts = py
+        .allow_threads(|| sta_sweep::sweep_tf(&setup.designer, &setup.case, &tfs, &sim))
+        .map_err(sweep_err)?;
     let s = sim.settings();
-    let (l, g) = plant_params(&setup.model);
+    let model = &setup.case.model;
+    let (l, g) = plant_params(model);
     let (pl, pg) = plant_params(&setup.truth_spec);
     let v = json!({
         "points": pts.iter().map(|p| json!({
             "tf_s": p.tf,
-            "fictitious_angle_deg": opt(p.theta_deg),
+            "fictitious_angle_deg": opt(p.fictitious_angle_deg),
             "theta_final_rad": opt(p.theta_final),
             "theta_dot_final_rad_s": opt(p.theta_dot_final),
-            "fell": p.status == sweeps::Status::Fell,
+            "fell": p.fell(),
             "fell_at_s": opt(p.fell_at),
-            "status": p.status.as_string(),
+            "status": status_str(p),
         })).collect::<Vec<_>>(),
         "params": {
-            "l": l, "g": g, "system": setup.model.system.as_str(),
-            "d": d, "ansatz": setup.label, "plant_l": pl, "plant_g": pg,
+            "l": l, "g": g, "system": model.system.as_str(),
+            "d": d, "ansatz": setup.designer.label(model), "plant_l": pl, "plant_g": pg,
             "method": s.method.as_str(), "rtol": s.rtol, "atol": s.atol,
         },
     });
@@ -1025,8 +1037,7 @@ fn sweep(
 /// [`tf_min`, `tf_max`] (default ω tf from 1 to 25; 4 points per unit of ω tf), every local
 /// minimum refined to `xtol` s by Brent's method; returns a dict.
 ///
-/// Plant, design and integrator keywords as in sta.simulate; any plant (for a chain ω is
-/// sqrt(g / total length)). The dict has the keys of `sta optimal-tf --format json`:
+/// Plant, design and integrator keywords as in sta.simulate; any plant (ω is the slowest mode's). The dict has the keys of `sta optimal-tf --format json`:
 /// "tf_opt_s",
 /// "omega_tf_opt", "fictitious_angle_deg" (None when every duration falls or is out of range),
 /// "local_minima" (dicts "tf_s", "omega_tf", "fictitious_angle_deg"), "simulations", "params".
@@ -1068,19 +1079,12 @@ fn optimal_tf(
     let spec = plant_spec(plant, l, m, g, system)?;
     let truth_spec = true_plant(&spec, plant_l, None, plant_g)?;
     let sim = simulator(rtol, atol, method, high_accuracy, false)?;
-    // the natural frequency of the design model's total length (ω of a single pendulum)
-    let omega = (spec.g / spec.l.iter().sum::<f64>()).sqrt();
+    let omega = slowest_omega(&spec)?;
     let tf_min = positive("tf_min", tf_min.unwrap_or(1.0 / omega))?;
     let tf_max = positive("tf_max", tf_max.unwrap_or(25.0 / omega))?;
     if tf_min >= tf_max {
         return Err(PyValueError::new_err(format!(
             "invalid range tf = {tf_min}:{tf_max}: need tf_min < tf_max"
-        )));
-    }
-    positive("xtol", xtol)?;
-    if !d.is_finite() {
-        return Err(PyValueError::new_err(format!(
-            "invalid d = {d:e}: must be a finite number"
         )));
     }
     let points = match scan_points {
@@ -1095,35 +1099,29 @@ fn optimal_tf(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
-    let setup = sweep_setup(spec, truth_spec, choice)?;
-    let xs = sweeps::linspace(tf_min, tf_max, points);
-    let r = py.allow_threads(|| {
-        let case = sweeps::Case {
-            designer: &setup.designer,
-            model: &setup.model,
-            truth: &*setup.truth,
-            d,
-            sim: &sim,
-        };
-        sweeps::optimal_tf(&case, &xs, xtol)
-    });
+    let setup = sweep_setup(spec, truth_spec, d, choice)?;
+    let search = sta_sweep::TfSearch::new(tf_min, tf_max, points, xtol).map_err(sweep_err)?;
+    let r = py
+        .allow_threads(|| sta_sweep::optimal_tf(&setup.designer, &setup.case, &search, &sim))
+        .map_err(sweep_err)?;
     let s = sim.settings();
     let minima: Vec<Value> = r
         .local_minima
         .iter()
-        .map(|m| json!({"tf_s": m.tf, "omega_tf": m.tf * omega, "fictitious_angle_deg": opt(m.theta_deg)}))
+        .map(|m| json!({"tf_s": m.tf, "omega_tf": m.tf * omega, "fictitious_angle_deg": opt(m.theta)}))
         .collect();
-    let (l, g) = plant_params(&setup.model);
+    let model = &setup.case.model;
+    let (l, g) = plant_params(model);
     let (pl, pg) = plant_params(&setup.truth_spec);
     let v = json!({
         "tf_opt_s": opt(r.tf_opt),
         "omega_tf_opt": opt(r.tf_opt.map(|t| t * omega)),
-        "fictitious_angle_deg": opt(r.theta_deg),
+        "fictitious_angle_deg": opt(r.theta),
         "local_minima": minima,
         "simulations": r.evaluations,
         "params": {
-            "l": l, "g": g, "system": setup.model.system.as_str(),
-            "d": d, "ansatz": setup.label, "tf_min_s": tf_min, "tf_max_s": tf_max,
+            "l": l, "g": g, "system": model.system.as_str(),
+            "d": d, "ansatz": setup.designer.label(model), "tf_min_s": tf_min, "tf_max_s": tf_max,
             "scan_points": points, "xtol_s": xtol, "plant_l": pl,
             "plant_g": pg, "rtol": s.rtol, "atol": s.atol,
         },

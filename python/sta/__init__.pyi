@@ -181,7 +181,7 @@ def simulate(
     """Simulates a Protocol (or the move designed from the keywords of design) on the exact
     model and the linear one. Keys of ``sta simulate --format json``: fictitious_angle_deg,
     theta_final_rad, theta_dot_final_rad_s, max_abs_theta_deg, fell, fell_at_s,
-    excitation_energy_j_kg, links (per link), linear, integrator, the cart figures, conditions,
+    excitation_energy_j_per_kg, links (per link), linear, integrator, the cart figures, conditions,
     params; "trace" (numpy arrays) with trace_points. A fall gives "fell": True, or raises Fell
     with raise_on_fall=True."""
 

@@ -36,7 +36,7 @@ def test_simulate_keys_are_the_cli_keys():
         "theta_dot_final_rad_s", "max_abs_theta_deg", "fell", "fell_at_s", "linear",
         "integrator", "params", "cart_final_m", "cart_final_velocity_m_s",
         "peak_velocity_m_s", "peak_acceleration_m_s2", "peak_jerk_m_s3", "cart_min_m",
-        "cart_max_m", "conditions", "links", "excitation_energy_j_kg",
+        "cart_max_m", "conditions", "links", "excitation_energy_j_per_kg",
     ]:
         assert key in r, key
     for key in ["l", "d", "tf", "g", "system", "plant_l", "plant_g", "method", "rtol", "atol",

@@ -7,7 +7,7 @@
 //! `max_abs_theta_deg` is the largest over every link.
 
 use serde_json::{json, Map, Value};
-use sta_core::CartFigures;
+use sta_core::{CartFigures, Plant};
 use sta_sim::{FictitiousAngle, LinearOutcome, LinkOutcome, Outcome};
 
 use crate::choice::DesignSpec;
@@ -44,19 +44,21 @@ pub fn cart_json(f: &CartFigures) -> Value {
     })
 }
 
-/// The `params` entries of a design description: `l`, `m` (kg, one per link), `g`, `system`,
-/// `d`, `tf`, `ansatz` (the name used, the plant's default when none was given), `objective`,
-/// `limits`, `robust`. `l` is a number for a single pendulum and a list for a chain.
+/// A per-link list as JSON: a number for one link, a list for a chain.
+pub fn per_link(v: &[f64]) -> Value {
+    match v {
+        [x] => json!(x),
+        _ => json!(v),
+    }
+}
+
+/// The `params` entries of a design description: `l` (m; a number for a single pendulum, a
+/// list for a chain), `m` (kg, chains only), `g`, `system`, `d`, `tf`, `ansatz` (the name
+/// used, the plant's default when none was given), `objective`, `limits`, `robust`.
 pub fn design_params(spec: &DesignSpec) -> Value {
     let p = &spec.plant;
-    let l = if p.l.len() == 1 {
-        json!(p.l[0])
-    } else {
-        json!(p.l)
-    };
-    json!({
-        "l": l,
-        "m": p.masses(),
+    let mut v = json!({
+        "l": per_link(&p.l),
         "g": p.g,
         "system": p.system.as_str(),
         "d": spec.d,
@@ -65,7 +67,23 @@ pub fn design_params(spec: &DesignSpec) -> Value {
         "objective": spec.choice.objective.map(|o| o.as_str()),
         "limits": spec.choice.limits,
         "robust": spec.choice.robust,
-    })
+    });
+    if let (Some(o), true) = (v.as_object_mut(), p.links() > 1) {
+        o.insert("m".into(), json!(p.masses()));
+    }
+    v
+}
+
+/// The plant's modes, slowest first: `[{"omega_rad_s": ω}, …]`.
+pub fn modes_json(plant: &dyn Plant) -> Value {
+    Value::Array(
+        plant
+            .flat()
+            .modes
+            .iter()
+            .map(|m| json!({"omega_rad_s": m.omega()}))
+            .collect(),
+    )
 }
 
 fn extend(v: &mut Value, other: Value) {
@@ -101,15 +119,17 @@ fn link_json(l: &LinkOutcome) -> Value {
 /// The report of `sta simulate --format json`: Θ (`fictitious_angle_deg`, `null` when the plant
 /// fell or Θ is out of range, then `excitation_out_of_range`), the final state of link 1
 /// (`theta_final_rad`, `theta_dot_final_rad_s`), `max_abs_theta_deg` over every link, `fell`,
-/// `fell_at_s`, `excitation_energy_j_kg` (energy left per unit of total mass), `links` (per
-/// link: `theta_final_rad`, `theta_dot_final_rad_s`, `max_abs_theta_deg`), the same for the
-/// `linear` model, `integrator` (evaluations, steps, `formulation`),
-/// `theta_error_estimate_deg` when asked for, the cart figures, and the design's `conditions`
-/// (and Newton's figures for an exact design) when `designed` is given; `params` last.
+/// `fell_at_s`, `excitation_energy_j_per_kg` (energy left per unit of total mass), `links`
+/// (per link: `theta_final_rad`, `theta_dot_final_rad_s`, `max_abs_theta_deg`), the same for
+/// the `linear` model, `modes` of the simulated `plant`, `integrator` (evaluations, steps,
+/// `formulation`), `theta_error_estimate_deg` when asked for, the cart figures, and the
+/// design's `conditions` (and Newton's figures for an exact design) when `designed` is given;
+/// `params` last.
 pub fn simulation_report(
     outcome: &Outcome,
     linear: &LinearOutcome,
     figures: &CartFigures,
+    plant: &dyn Plant,
     designed: Option<&Designed>,
     params: Value,
 ) -> Value {
@@ -121,15 +141,16 @@ pub fn simulation_report(
         "max_abs_theta_deg": finite_or_null(outcome.max_abs_theta.to_degrees()),
         "fell": outcome.fell(),
         "fell_at_s": outcome.fell_at.map_or(Value::Null, finite_or_null),
-        "excitation_energy_j_kg": finite_or_null(outcome.excitation_energy),
+        "excitation_energy_j_per_kg": finite_or_null(outcome.excitation_energy),
         "links": outcome.links.iter().map(link_json).collect::<Vec<_>>(),
         "linear": {
             "theta_final_rad": finite_or_null(linear.theta_final),
             "theta_dot_final_rad_s": finite_or_null(linear.theta_dot_final),
             "fictitious_angle_deg": angle_json(linear.fictitious),
-            "excitation_energy_j_kg": finite_or_null(linear.excitation_energy),
+            "excitation_energy_j_per_kg": finite_or_null(linear.excitation_energy),
             "links": linear.links.iter().map(link_json).collect::<Vec<_>>(),
         },
+        "modes": modes_json(plant),
         "integrator": {
             "evaluations": outcome.stats.evaluations,
             "accepted_steps": outcome.stats.accepted_steps,
