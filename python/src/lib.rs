@@ -7,7 +7,6 @@
 //! `sta design/simulate/sweep/optimal-tf --format json`. The GIL is released around every
 //! computation, so threads (and Dask's threaded workers) run designs in parallel.
 
-
 use numpy::ndarray::Array2;
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
 use pyo3::create_exception;
@@ -479,7 +478,12 @@ impl PyProtocol {
     /// The design's label: the ansatz name, "(robust)" when robust.
     #[getter]
     fn label(&self) -> String {
-        self.designed.name()
+        let name = self.designed.name();
+        if self.spec.choice.robust && !name.contains("robust") {
+            format!("{name} (robust)")
+        } else {
+            name
+        }
     }
     /// Number of links (angles) of the design plant.
     #[getter]
@@ -571,7 +575,7 @@ impl PyProtocol {
     fn __repr__(&self) -> String {
         format!(
             "Protocol(label='{}', d={}, tf={}, links={})",
-            self.designed.name(),
+            self.label(),
             self.spec.d,
             self.spec.tf,
             self.links()

@@ -134,7 +134,7 @@ def test_to_json_is_the_design_report():
 def test_pickle_round_trip():
     p = sta.design(l=10, d=2, tf=6, ansatz="bernstein:12", robust=True)
     q = pickle.loads(pickle.dumps(p))
-    assert q.label == p.label
+    assert q.label == p.label == "bernstein:12 (robust)"
     t = np.linspace(0, 6, 101)
     assert np.array_equal(p.sample(t)["x"], q.sample(t)["x"])
     c = pickle.loads(pickle.dumps(sta.Chain([1, 0.5], m=[2, 1], system="hanging")))
