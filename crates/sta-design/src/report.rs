@@ -190,3 +190,69 @@ pub fn with_params(mut params: Value, extra: Map<String, Value>) -> Value {
     }
     params
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{design, DesignSpec, PlantSpec};
+    use sta_core::CartMotion;
+    use sta_sim::{SimSettings, Simulator};
+
+    /// Runs `spec` and returns the simulation report.
+    fn report(spec: &DesignSpec) -> Value {
+        let d = design(spec).unwrap();
+        let plant = spec.plant.build().unwrap();
+        let sim = Simulator::new(SimSettings::default()).unwrap();
+        let (o, l) = (
+            sim.simulate(d.motion(), &*plant).unwrap(),
+            sim.simulate_linear(d.motion(), &*plant).unwrap(),
+        );
+        let f = CartFigures::measure(d.motion(), CartFigures::DEFAULT_POINTS);
+        simulation_report(&o, &l, &f, &*plant, Some(&d), design_params(spec))
+    }
+
+    #[test]
+    fn fig3_report_has_the_cli_keys() {
+        let v = report(&DesignSpec::new(PlantSpec::pendulum(10.0), 2.0, 6.0));
+        let theta = v["fictitious_angle_deg"].as_f64().unwrap();
+        assert!((theta - 0.3810991898).abs() < 1e-6, "{theta}");
+        for key in [
+            "theta_final_rad",
+            "theta_dot_final_rad_s",
+            "max_abs_theta_deg",
+            "fell",
+            "fell_at_s",
+            "links",
+            "modes",
+            "excitation_energy_j_per_kg",
+            "linear",
+            "integrator",
+            "conditions",
+            "peak_acceleration_m_s2",
+            "cart_final_m",
+        ] {
+            assert!(v.get(key).is_some(), "{key}");
+        }
+        assert_eq!(v["params"]["l"], json!(10.0));
+        assert_eq!(v["params"]["ansatz"], json!("poly7"));
+        assert!(v["params"].get("m").is_none());
+        assert_eq!(v["links"].as_array().unwrap().len(), 1);
+    }
+
+    #[test]
+    fn chain_report_has_every_link() {
+        let crane = PlantSpec::chain(vec![1.0, 1.0], vec![]).hanging();
+        let spec = DesignSpec::new(crane, 2.0, 3.0);
+        let v = report(&spec);
+        assert_eq!(v["links"].as_array().unwrap().len(), 2);
+        assert_eq!(v["modes"].as_array().unwrap().len(), 2);
+        assert_eq!(v["params"]["l"], json!([1.0, 1.0]));
+        assert_eq!(v["params"]["m"], json!([1.0, 1.0]));
+        let d = design(&spec).unwrap();
+        let f = CartFigures::measure(d.motion(), CartFigures::DEFAULT_POINTS);
+        let r = design_report(&d, &f, design_params(&spec));
+        assert_eq!(r["links"], json!(2));
+        assert!((r["cart_final_m"].as_f64().unwrap() - 2.0).abs() < 1e-12);
+        assert!(d.motion().duration() == 3.0);
+    }
+}
