@@ -549,7 +549,8 @@ impl PyProtocol {
     /// (len(t), links): the angles the design predicts (rad; the linear model's for a linear
     /// design, the exact model's for an exact one), link 1 at the cart first. Outside
     /// [0, duration] the cart is at rest at its end. Evaluated in Rust in parallel, without
-    /// the GIL.
+    /// the GIL: about a microsecond a sample for a linear design; an exact design integrates
+    /// the cart's position at each instant (about 0.1 ms a sample).
     fn sample<'py>(
         &self,
         py: Python<'py>,

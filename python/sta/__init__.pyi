@@ -121,7 +121,9 @@ class Protocol:
     def sample(self, t: npt.ArrayLike) -> Dict[str, npt.NDArray[np.float64]]:
         """Samples the move at times t (s, 1-D): "t", "x" (m), "v" (m/s), "a" (m/s²),
         "jerk" (m/s³) of shape (len(t),) and "angles" (rad) of shape (len(t), links), the
-        angles the design predicts. Computed in Rust in parallel, without the GIL."""
+        angles the design predicts. Computed in Rust in parallel, without the GIL (about a
+        microsecond a sample for a linear design, 0.1 ms for an exact one, which integrates the
+        cart's position at each instant)."""
 
 def design(
     plant: Optional[Plant] = None,

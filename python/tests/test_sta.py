@@ -116,8 +116,10 @@ def test_million_samples_without_a_python_loop():
     elapsed = time.perf_counter() - start
     assert s["x"].shape == (1_000_000,) and s["angles"].shape == (1_000_000, 1)
     assert isinstance(s["jerk"], np.ndarray)
-    # a Python loop over 10^6 samples takes seconds; Rust takes milliseconds
-    assert elapsed < 1.0, elapsed
+    # a Python loop over 10^6 samples takes tens of seconds (one call, one dict of arrays per
+    # sample); the vectorised call takes a fraction of a second (0.3 s on 2 cores) -- the
+    # bound is generous for a loaded machine
+    assert elapsed < 3.0, elapsed
     assert np.all(np.isfinite(s["a"]))
 
 
