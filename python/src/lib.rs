@@ -15,8 +15,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
-use sta_core::{CartFigures, CartMotion, Orientation, STANDARD_GRAVITY};
-use sta_design::report::{design_params, design_report, simulation_report, with_params};
+use sta_core::{CartMotion, Orientation, STANDARD_GRAVITY};
+use sta_design::report::{design_params, design_report, measured, simulation_report, with_params};
 use sta_design::{DesignChoice, DesignError, DesignSpec, Designed, Designer, PlantSpec};
 use sta_optim::{Limits, Objective};
 use sta_sim::{Formulation, Method, SimError, SimSettings, Simulator};
@@ -62,6 +62,31 @@ fn sim_err(e: SimError) -> PyErr {
         SimError::InvalidSetting { .. } => PyValueError::new_err(e.to_string()),
         e => NoSolution::new_err(e.to_string()),
     }
+}
+
+/// An error made without the GIL, turned into a Python exception after.
+enum PyErrText {
+    Sim(SimError),
+    Design(DesignError),
+}
+
+/// The simulator for a design, as the command line's: the deviation formulation for an exact
+/// design (its designed θ is what the plant should follow, so the deviation stays at rounding
+/// level where θ itself would carry the integrator's e^{ω tf}-amplified error).
+fn for_design(sim: Simulator, exact: bool) -> PyResult<Simulator> {
+    if exact {
+        Simulator::new((*sim.settings()).formulation(Formulation::Deviation)).map_err(sim_err)
+    } else {
+        Ok(sim)
+    }
+}
+
+/// Whether the choice asks for an exact-model design (`exact`, `exact:BASIS`).
+fn is_exact(choice: &DesignChoice) -> bool {
+    choice
+        .ansatz
+        .as_deref()
+        .is_some_and(sta_exact::is_exact_name)
 }
 
 fn count(name: &str, value: usize, min: usize, max: usize) -> PyResult<usize> {
@@ -456,10 +481,13 @@ impl PyProtocol {
         Ok(Self { designed, spec })
     }
 
-    fn report_value(&self) -> Value {
-        let motion = self.designed.motion();
-        let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
-        design_report(&self.designed, &figures, design_params(&self.spec))
+    fn report_value(&self) -> Result<Value, DesignError> {
+        let figures = measured(self.designed.motion())?;
+        Ok(design_report(
+            &self.designed,
+            &figures,
+            design_params(&self.spec),
+        ))
     }
 }
 
@@ -517,13 +545,17 @@ impl PyProtocol {
     /// cart_final_m, and params).
     #[getter]
     fn report(&self, py: Python<'_>) -> PyResult<PyObject> {
-        let v = py.allow_threads(|| self.report_value());
+        let v = py
+            .allow_threads(|| self.report_value())
+            .map_err(design_err)?;
         to_py(py, &v)
     }
     /// The report (see .report) as a JSON string.
     #[pyo3(signature = (indent = None))]
     fn to_json(&self, py: Python<'_>, indent: Option<usize>) -> PyResult<String> {
-        let v = py.allow_threads(|| self.report_value());
+        let v = py
+            .allow_threads(|| self.report_value())
+            .map_err(design_err)?;
         let s = match indent {
             None => serde_json::to_string(&v),
             Some(_) => serde_json::to_string_pretty(&v),
@@ -692,8 +724,10 @@ fn design(
 /// sta.design (plant, `d`, `tf`, `ansatz`, `objective`, `robust`, limits). The simulated
 /// plant is the design's, or another one: `plant_l` (m; a list for a chain), `plant_m`,
 /// `plant_g`. Integrator: `rtol` (1e-10), `atol` (1e-12), `method` ("dop853", "dopri5",
-/// "dop853-ode-solvers"), `high_accuracy` (integrate the deviation from the designed angles),
-/// `error_estimate` (a second run at rtol/100 gives "theta_error_estimate_deg").
+/// "dop853-ode-solvers"), `high_accuracy` (integrate the deviation from the designed angles;
+/// always so for an exact design, as the command line does), `error_estimate` (a second run
+/// at rtol/100 gives "theta_error_estimate_deg", None otherwise; the command line always
+/// estimates it, at twice the cost).
 ///
 /// The dict has the keys of `sta simulate --format json`: "fictitious_angle_deg" (Θ, None if
 /// the plant fell or the excitation is out of range), "theta_final_rad",
@@ -786,24 +820,26 @@ fn simulate(
     };
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
-    let run = py.allow_threads(|| -> Result<_, SimError> {
+    let sim = for_design(sim, protocol.designed.is_exact())?;
+    let deviation = sim.formulation(protocol.designed.motion(), &*truth) == Formulation::Deviation;
+    let run = py.allow_threads(|| -> Result<_, PyErrText> {
         let motion = protocol.designed.motion();
         let (outcome, linear, trace) = match trace_points {
             Some(n) => {
-                let (o, l, t) = sim.trace(motion, &*truth, n)?;
+                let (o, l, t) = sim.trace(motion, &*truth, n).map_err(PyErrText::Sim)?;
                 (o, l, Some(t))
             }
             None => (
-                sim.simulate(motion, &*truth)?,
-                sim.simulate_linear(motion, &*truth)?,
+                sim.simulate(motion, &*truth).map_err(PyErrText::Sim)?,
+                sim.simulate_linear(motion, &*truth)
+                    .map_err(PyErrText::Sim)?,
                 None,
             ),
         };
-        let figures = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
-        let params = with_params(
-            design_params(&protocol.spec),
-            sim_params(&sim, &true_spec, high_accuracy),
-        );
+        let figures = measured(motion).map_err(PyErrText::Design)?;
+        let mut extra = sim_params(&sim, &true_spec, high_accuracy);
+        extra.insert("deviation_formulation".into(), json!(deviation));
+        let params = with_params(design_params(&protocol.spec), extra);
         let report = simulation_report(
             &outcome,
             &linear,
@@ -814,7 +850,10 @@ fn simulate(
         );
         Ok((outcome.fell_at, report, trace))
     });
-    let (fell_at, report, trace) = run.map_err(sim_err)?;
+    let (fell_at, report, trace) = run.map_err(|e| match e {
+        PyErrText::Sim(e) => sim_err(e),
+        PyErrText::Design(e) => design_err(e),
+    })?;
     let result = to_py(py, &report)?;
     if let Some(trace) = trace {
         let dict = result.bind(py).downcast::<PyDict>()?.clone();
@@ -1008,6 +1047,7 @@ fn sweep(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
+    let sim = for_design(sim, is_exact(&choice))?;
     let setup = sweep_setup(spec, truth_spec, d, choice)?;
     let tfs = sta_sweep::Grid::new("tf", tf_min, tf_max, points)
         .map_err(sweep_err)?
@@ -1104,6 +1144,7 @@ fn optimal_tf(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
+    let sim = for_design(sim, is_exact(&choice))?;
     let setup = sweep_setup(spec, truth_spec, d, choice)?;
     let search = sta_sweep::TfSearch::new(tf_min, tf_max, points, xtol).map_err(sweep_err)?;
     let r = py

@@ -181,7 +181,8 @@ def simulate(
     raise_on_fall: bool = False,
 ) -> Result:
     """Simulates a Protocol (or the move designed from the keywords of design) on the exact
-    model and the linear one. Keys of ``sta simulate --format json``: fictitious_angle_deg,
+    model and the linear one (an exact design, or high_accuracy, in the deviation form, as the
+    command line; theta_error_estimate_deg is None unless error_estimate=True). Keys of ``sta simulate --format json``: fictitious_angle_deg,
     theta_final_rad, theta_dot_final_rad_s, max_abs_theta_deg, fell, fell_at_s,
     excitation_energy_j_per_kg, links (per link), linear, integrator, the cart figures, conditions,
     params; "trace" (numpy arrays) with trace_points. A fall gives "fell": True, or raises Fell

@@ -36,11 +36,13 @@ def test_simulate_keys_are_the_cli_keys():
         "theta_dot_final_rad_s", "max_abs_theta_deg", "fell", "fell_at_s", "linear",
         "integrator", "params", "cart_final_m", "cart_final_velocity_m_s",
         "peak_velocity_m_s", "peak_acceleration_m_s2", "peak_jerk_m_s3", "cart_min_m",
-        "cart_max_m", "conditions", "links", "excitation_energy_j_per_kg",
+        "cart_max_m", "conditions", "links", "excitation_energy_j_per_kg", "modes",
+        "theta_error_estimate_deg",
     ]:
         assert key in r, key
     for key in ["l", "d", "tf", "g", "system", "plant_l", "plant_g", "method", "rtol", "atol",
-                "high_accuracy", "ansatz", "robust", "limits", "objective"]:
+                "high_accuracy", "deviation_formulation", "ansatz", "robust", "limits",
+                "objective"]:
         assert key in r["params"], key
     json.dumps(r)  # plain JSON-compatible values
 
@@ -73,6 +75,14 @@ def test_hanging_double_pendulum_per_link():
     s = p.sample(np.linspace(0, 3, 301))
     assert s["angles"].shape == (301, 2)
     assert abs(s["x"][-1] - 2.0) < 1e-12 and abs(s["x"][0]) < 1e-12
+
+
+def test_exact_design_is_simulated_in_the_deviation_form():
+    r = sta.simulate(l=10, d=2, tf=6, ansatz="exact", error_estimate=True)
+    assert r["params"]["deviation_formulation"] is True
+    assert r["fictitious_angle_deg"] < 1e-3
+    assert r["theta_error_estimate_deg"] is not None
+    assert sta.simulate(l=10, d=2, tf=6)["params"]["deviation_formulation"] is False
 
 
 def test_mismatched_plant_changes_theta():

@@ -7,11 +7,12 @@
 //! `max_abs_theta_deg` is the largest over every link.
 
 use serde_json::{json, Map, Value};
-use sta_core::{CartFigures, Plant};
+use sta_core::{CartFigures, CartMotion, Plant};
 use sta_sim::{FictitiousAngle, LinearOutcome, LinkOutcome, Outcome};
 
 use crate::choice::DesignSpec;
 use crate::designed::Designed;
+use crate::error::DesignError;
 
 /// A number as JSON: itself when finite, `null` otherwise.
 pub fn finite_or_null(v: f64) -> Value {
@@ -42,6 +43,27 @@ pub fn cart_json(f: &CartFigures) -> Value {
         "cart_min_m": finite_or_null(f.min_position),
         "cart_max_m": finite_or_null(f.max_position),
     })
+}
+
+/// The cart figures of `motion`, or a numerical error (exit 4) when one cannot be computed in
+/// double precision: a figure that overflows is an error, never a null in a report.
+pub fn measured(motion: &dyn CartMotion) -> Result<CartFigures, DesignError> {
+    let f = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let all = [
+        ("peak velocity", f.peak_velocity),
+        ("peak acceleration", f.peak_acceleration),
+        ("peak jerk", f.peak_jerk),
+        ("lowest cart position", f.min_position),
+        ("highest cart position", f.max_position),
+        ("final cart position", f.final_position),
+        ("final cart velocity", f.final_velocity),
+    ];
+    match all.iter().find(|(_, v)| !v.is_finite()) {
+        Some((name, v)) => Err(DesignError::Core(sta_core::CoreError::Numerical(format!(
+            "the {name} of the cart cannot be computed in double precision ({v:e})"
+        )))),
+        None => Ok(f),
+    }
 }
 
 /// A per-link list as JSON: a number for one link, a list for a chain.
@@ -122,7 +144,7 @@ fn link_json(l: &LinkOutcome) -> Value {
 /// `fell_at_s`, `excitation_energy_j_per_kg` (energy left per unit of total mass), `links`
 /// (per link: `theta_final_rad`, `theta_dot_final_rad_s`, `max_abs_theta_deg`), the same for
 /// the `linear` model, `modes` of the simulated `plant`, `integrator` (evaluations, steps,
-/// `formulation`), `theta_error_estimate_deg` when asked for, the cart figures, and the
+/// `formulation`), `theta_error_estimate_deg` (`null` unless estimated), the cart figures, and the
 /// design's `conditions` (and Newton's figures for an exact design) when `designed` is given;
 /// `params` last.
 pub fn simulation_report(
@@ -160,9 +182,12 @@ pub fn simulation_report(
     });
     extend(&mut v, cart_json(figures));
     let o = v.as_object_mut().expect("an object");
-    if let Some(e) = outcome.theta_error_estimate_deg {
-        o.insert("theta_error_estimate_deg".into(), finite_or_null(e));
-    }
+    o.insert(
+        "theta_error_estimate_deg".into(),
+        outcome
+            .theta_error_estimate_deg
+            .map_or(Value::Null, finite_or_null),
+    );
     if let Some(designed) = designed {
         // how the design was found: its condition residuals, and Newton's figures for an
         // exact design
@@ -207,7 +232,7 @@ mod tests {
             sim.simulate(d.motion(), &*plant).unwrap(),
             sim.simulate_linear(d.motion(), &*plant).unwrap(),
         );
-        let f = CartFigures::measure(d.motion(), CartFigures::DEFAULT_POINTS);
+        let f = measured(d.motion()).unwrap();
         simulation_report(&o, &l, &f, &*plant, Some(&d), design_params(spec))
     }
 
