@@ -220,7 +220,6 @@ pub fn with_params(mut params: Value, extra: Map<String, Value>) -> Value {
 mod tests {
     use super::*;
     use crate::{design, DesignSpec, PlantSpec};
-    use sta_core::CartMotion;
     use sta_sim::{SimSettings, Simulator};
 
     /// Runs `spec` and returns the simulation report.
