@@ -108,14 +108,26 @@ fn exact_route_and_its_limits() {
     .unwrap();
     assert!(d.is_exact());
     assert!((d.motion().cart(6.0).position - 10.0).abs() < 1e-9);
-    // options the exact design does not take, and chains: input errors (exit 2)
+    // options the exact design does not take: input errors (exit 2)
     let e = Designer::new(DesignChoice::named("exact").objective(Objective::PeakAcceleration))
         .unwrap_err();
     assert_eq!(e.exit_code(), 2);
-    let chain = PlantSpec::chain(vec![1.0, 1.0], vec![]);
-    let e = design(&DesignSpec::new(chain, 0.2, 2.0).with_choice(DesignChoice::named("exact")))
-        .unwrap_err();
-    assert_eq!(e.exit_code(), 2, "{e}");
+    // a chain's exact design is by shooting; the cart conditions hold by construction
+    let chain = PlantSpec::chain(vec![1.0, 1.0], vec![]).hanging();
+    let d =
+        design(&DesignSpec::new(chain.clone(), 2.0, 3.0).with_choice(DesignChoice::named("exact")))
+            .unwrap();
+    assert!(d.is_exact());
+    assert!((d.motion().cart(3.0).position - 2.0).abs() < 1e-9);
+    assert!(d.json()["shooting_segments"].as_u64().unwrap() >= 1);
+    // robust shooting and a basis for it are refused (exit 2)
+    for choice in [
+        DesignChoice::named("exact").robust(),
+        DesignChoice::named("exact:poly:9"),
+    ] {
+        let e = design(&DesignSpec::new(chain.clone(), 2.0, 3.0).with_choice(choice)).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+    }
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! then a Monte Carlo of `--runs N` (default 1000) draws.
 //!
 //! ```text
-//! cargo run --release -p sta-track --example track_disturbed [-- --runs 1000 --seed 1 --figure docs/figures/tracking_theta.svg]
+//! cargo run --release --example track_disturbed [-- --runs 1000 --seed 1 --figure docs/figures/tracking_theta.svg]
 //! ```
 //!
 //! `--figure PATH` also writes θ(t) of the three controllers in both cases as an SVG.
