@@ -27,20 +27,29 @@ and Theta = 2 asin sqrt(dE / (2 g sum_k m_k L_k)), L_k = l_1 + ... + l_k (T7.8);
 over the run from the dense output on a fine grid (for information). A case in which some
 |theta_i| reaches pi/2 is marked `fell: true` (integrated on through it; its final figures are
 for information only, the simulator stops at the fall): `double_inverted_l2_1.5_m1_3_d0.1_tf4`.
-The cart polynomial is formed in floating point, so C_N and the cart's end state carry rounding
-of about 1e-11 (N = 2) and 5e-10 (N = 3) relative (`c_n`, `cart_final_*` show it).
+The forcing is evaluated in 40-digit arithmetic (mpmath): the shape's integer coefficients,
+C_N as an exact fraction, P's coefficients by Faddeev-LeVerrier on G0^-1 M0 from the decimal
+inputs, and every term of P(D) z summed at 40 digits before it is rounded once to a double. A
+double-precision cart polynomial of degree 4N + 3 has large alternating coefficients, and its
+evaluation is noisy at 1e-7 relative near tau = 1 for N = 3: the integrator answers such noise
+at rtol 1e-13 with tiny steps, and the final state inherits it. The cart's end state is
+computed the same way (`cart_final_*`).
 
 Run: python3 tests/reference/chain_reference.py > tests/reference/chain_reference.json
-(needs numpy and scipy).
+(needs numpy, scipy and mpmath; a few minutes).
 """
 
 import json
 import math
 import sys
 
+from fractions import Fraction
+
+import mpmath
 import numpy as np
-from numpy.polynomial import polynomial as npoly
 from scipy.integrate import solve_ivp
+
+mpmath.mp.dps = 40
 
 G = 9.81
 
@@ -61,48 +70,95 @@ def mu(m, i, j):
     return sum(m[max(i, j):])
 
 
-def linear_matrices(l, m):
-    n = len(l)
-    m0 = np.array([[mu(m, i, j) * l[i] * l[j] for j in range(n)] for i in range(n)])
-    g0 = np.diag([mu(m, i, i) * G * l[i] for i in range(n)])
-    return m0, g0
+def char_poly(a):
+    """det(x I - A) = x^N + c_1 x^(N-1) + ... + c_N of an mpmath matrix, by Faddeev-LeVerrier:
+    [1, c_1, ..., c_N]."""
+    n = a.rows
+    c = [mpmath.mpf(1)]
+    mk = mpmath.zeros(n, n)
+    for k in range(1, n + 1):
+        mk = a * mk + c[-1] * mpmath.eye(n)
+        c.append(-sum((a * mk)[i, i] for i in range(n)) / k)
+    return c
 
 
-def design(l, m, sigma, d, tf):
-    """z in powers of tau (m/s^2), P's coefficients in powers of s, and C_N."""
-    n = len(l)
-    m0, g0 = linear_matrices(l, m)
-    # det(I - sigma x A), A = G0^-1 M0, x = s^2: from A's characteristic polynomial
-    # det(x I - A) = x^N + c_1 x^(N-1) + ... + c_N, so det(I - sigma x A) = sum_j sigma^j c_j x^j
-    c = np.poly(np.linalg.solve(g0, m0))
-    p_s = np.zeros(2 * n + 1)
-    for j in range(n + 1):
-        p_s[2 * j] = sigma**j * c[j]
-    # shape tau^(2N+1) (1 - tau)^(2N+1) (1 - 2 tau)
-    shape = npoly.polymul(
-        npoly.polypow([0.0, 1.0], 2 * n + 1),
-        npoly.polymul(npoly.polypow([1.0, -1.0], 2 * n + 1), [1.0, -2.0]),
-    )
-    w = npoly.polyint(npoly.polymul([1.0, -1.0], shape))
-    integral = npoly.polyval(1.0, w) - npoly.polyval(0.0, w)
-    c_n = 1.0 / integral
-    z = shape * (c_n * d / tf**2)
-    return z, p_s, c_n
+def poly_pow(p, k):
+    out = [1]
+    for _ in range(k):
+        out = poly_mul(out, p)
+    return out
 
 
-def accel_poly(z, p_s, tf):
-    """x0''(tau) in powers of tau: sum_j p_j tf^-j d^j z / dtau^j."""
-    acc = np.zeros(1)
-    dz = z.copy()
-    for j, p in enumerate(p_s):
-        if j > 0:
-            dz = npoly.polyder(dz)
-        if p != 0.0:
-            acc = npoly.polyadd(acc, p * dz / tf**j)
+def poly_mul(p, q):
+    out = [0] * (len(p) + len(q) - 1)
+    for i, a in enumerate(p):
+        for j, b in enumerate(q):
+            out[i + j] += a * b
+    return out
+
+
+def poly_der(p):
+    return [k * a for k, a in enumerate(p)][1:]
+
+
+def poly_val(p, x):
+    acc = mpmath.mpf(0)
+    for a in reversed(p):
+        acc = acc * x + a
     return acc
 
 
-def rhs_factory(l, m, sigma, acc, tf):
+def design(l, m, sigma, d, tf):
+    """The design at 40 digits: [(coefficient, d^j shape/dtau^j as integer powers of tau)] for
+    x0''(tau) = sum_j coefficient_j shape^(j)(tau), P's coefficients in powers of s, and C_N."""
+    n = len(l)
+    lm = [mpmath.mpf(str(v)) for v in l]
+    mm = [mpmath.mpf(str(v)) for v in m]
+    g = mpmath.mpf(str(G))
+    m0 = mpmath.matrix(n, n)
+    g0 = mpmath.matrix(n, n)
+    for i in range(n):
+        for j in range(n):
+            m0[i, j] = sum(mm[max(i, j):]) * lm[i] * lm[j]
+        g0[i, i] = sum(mm[i:]) * g * lm[i]
+    # det(I - sigma x A), A = G0^-1 M0, x = s^2: from A's characteristic polynomial
+    # det(x I - A) = x^N + c_1 x^(N-1) + ... + c_N, so det(I - sigma x A) = sum_j sigma^j c_j x^j
+    c = char_poly(mpmath.inverse(g0) * m0)
+    p_s = [mpmath.mpf(0)] * (2 * n + 1)
+    for j in range(n + 1):
+        p_s[2 * j] = sigma**j * c[j]
+    # shape tau^(2N+1) (1 - tau)^(2N+1) (1 - 2 tau), integer coefficients
+    shape = poly_mul(poly_pow([0, 1], 2 * n + 1), poly_mul(poly_pow([1, -1], 2 * n + 1), [1, -2]))
+    # C_N = 1 / int_0^1 (1 - tau) shape, exactly
+    weighted = poly_mul([1, -1], shape)
+    c_n = 1 / sum(Fraction(a, k + 1) for k, a in enumerate(weighted))
+    scale = mpmath.mpf(c_n.numerator) / c_n.denominator * mpmath.mpf(str(d)) / mpmath.mpf(str(tf)) ** 2
+    tfm = mpmath.mpf(str(tf))
+    terms = []
+    dz = shape
+    for j, p in enumerate(p_s):
+        if j > 0:
+            dz = poly_der(dz)
+        if p != 0:
+            terms.append((scale * p / tfm**j, dz))
+    return terms, p_s, c_n
+
+
+def accel_at(terms, tau):
+    """x0''(tau) at 40 digits, rounded once."""
+    t = mpmath.mpf(tau)
+    return float(sum(c * poly_val(p, t) for c, p in terms))
+
+
+def cart_end(terms, tf):
+    """(x0(tf), x0'(tf)): the acceleration integrated exactly from rest, at 40 digits."""
+    tfm = mpmath.mpf(str(tf))
+    vel = sum(c * sum(mpmath.mpf(a) / (k + 1) for k, a in enumerate(p)) for c, p in terms)
+    pos = sum(c * sum(mpmath.mpf(a) / ((k + 1) * (k + 2)) for k, a in enumerate(p)) for c, p in terms)
+    return float(pos * tfm**2), float(vel * tfm)
+
+
+def rhs_factory(l, m, sigma, terms, tf):
     n = len(l)
     mu_ = np.array([[mu(m, i, j) for j in range(n)] for i in range(n)])
     ll = np.outer(l, l)
@@ -110,7 +166,7 @@ def rhs_factory(l, m, sigma, acc, tf):
     def rhs(t, y):
         th, w = y[:n], y[n:]
         tau = t / tf
-        u = npoly.polyval(tau, acc) if 0.0 < tau < 1.0 else 0.0
+        u = accel_at(terms, tau) if 0.0 < tau < 1.0 else 0.0
         diff = th[:, None] - th[None, :]
         mass = mu_ * ll * np.cos(diff)
         b = (
@@ -144,10 +200,9 @@ def excitation(l, m, th, w):
 def run(case, method, rtol, atol):
     name, l, m, orientation, d, tf = case
     sigma = 1.0 if orientation == "inverted" else -1.0
-    z, p_s, c_n = design(l, m, sigma, d, tf)
-    acc = accel_poly(z, p_s, tf)
+    terms, p_s, c_n = design(l, m, sigma, d, tf)
     n = len(l)
-    rhs = rhs_factory(l, m, sigma, acc, tf)
+    rhs = rhs_factory(l, m, sigma, terms, tf)
     sol = solve_ivp(rhs, (0.0, tf), np.zeros(2 * n), method=method, rtol=rtol, atol=atol,
                     dense_output=True)
     if not sol.success:
@@ -158,12 +213,11 @@ def run(case, method, rtol, atol):
     maxima = [float(np.max(np.abs(dense[i]))) for i in range(n)]
     fell = any(mx >= math.pi / 2 for mx in maxima)
     energy, radicand, theta = excitation(l, m, y[:n], y[n:])
-    # the cart's end state, from the same polynomial (a check of the design)
-    v = npoly.polyint(acc) * tf
-    x = npoly.polyint(v) * tf
+    # the cart's end state, from the same forcing (a check of the design)
+    x_end, v_end = cart_end(terms, tf)
     return {
-        "c_n": c_n,
-        "p_s": list(p_s),
+        "c_n": float(c_n),
+        "p_s": [float(v_) for v_ in p_s],
         "theta_final_rad": [float(v_) for v_ in y[:n]],
         "theta_dot_final_rad_s": [float(v_) for v_ in y[n:]],
         "max_abs_theta_deg": [math.degrees(mx) for mx in maxima],
@@ -171,8 +225,8 @@ def run(case, method, rtol, atol):
         "radicand": radicand,
         "fictitious_angle_deg": theta,
         "fell": fell,
-        "cart_final_position_m": float(npoly.polyval(1.0, x)),
-        "cart_final_velocity_m_s": float(npoly.polyval(1.0, v)),
+        "cart_final_position_m": x_end,
+        "cart_final_velocity_m_s": v_end,
         "evaluations": int(sol.nfev),
     }
 

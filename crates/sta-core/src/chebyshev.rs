@@ -18,11 +18,31 @@ pub struct Chebyshev {
 impl Chebyshev {
     /// Interpolates `f` at the `k + 1` Chebyshev–Lobatto points.
     pub fn interpolate(f: impl Fn(f64) -> f64, k: usize) -> Self {
-        let k = k.max(1);
+        let vals: Vec<f64> = Self::lobatto_points(k).into_iter().map(f).collect();
+        Self::from_lobatto_values(&vals)
+    }
+
+    /// The `k + 1` Chebyshev–Lobatto points on `[0, 1]` (`k ≥ 1`), from τ = 1 down to τ = 0:
+    /// where [`from_lobatto_values`](Self::from_lobatto_values) takes its values.
+    pub fn lobatto_points(k: usize) -> Vec<f64> {
+        let kf = k.max(1) as f64;
+        (0..=k.max(1))
+            .map(|j| 0.5 * (1.0 + (std::f64::consts::PI * j as f64 / kf).cos()))
+            .collect()
+    }
+
+    /// The series of degree `k` through `vals[j]` at the `k + 1` points of
+    /// [`lobatto_points`](Self::lobatto_points) (`k = vals.len() − 1 ≥ 1`): exact for a
+    /// polynomial of degree `≤ k`, and as well conditioned as interpolation gets (the error
+    /// of the values is amplified by the Lebesgue constant, `O(log k)`).
+    pub fn from_lobatto_values(vals: &[f64]) -> Self {
+        let k = vals.len().saturating_sub(1).max(1);
+        if vals.len() < 2 {
+            return Self {
+                coef: vec![vals.first().copied().unwrap_or(0.0)],
+            };
+        }
         let kf = k as f64;
-        let vals: Vec<f64> = (0..=k)
-            .map(|j| f(0.5 * (1.0 + (std::f64::consts::PI * j as f64 / kf).cos())))
-            .collect();
         let table: Vec<f64> = (0..2 * k)
             .map(|m| (std::f64::consts::PI * m as f64 / kf).cos())
             .collect();

@@ -55,6 +55,17 @@ pub(crate) fn dot_compensated(a: &[f64], b: &[f64]) -> f64 {
     s + c
 }
 
+/// `Σ v_k` by a compensated sum (Kahan–Babuška–Neumaier through TwoSum).
+pub(crate) fn sum_compensated(v: &[f64]) -> f64 {
+    let (mut s, mut c) = (0.0, 0.0);
+    for &x in v {
+        let (sum, err) = two_sum(s, x);
+        s = sum;
+        c += err;
+    }
+    s + c
+}
+
 /// `b − A x`, each entry by a compensated dot product (Ogita, Rump and Oishi's Dot2): as
 /// accurate as in twice the precision. A projection onto the conditions needs it: a condition
 /// whose terms cancel has a plain residual no smaller than the rounding of its largest term,

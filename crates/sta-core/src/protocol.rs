@@ -3,9 +3,10 @@
 //! (T7.4)–(T7.5)).
 //!
 //! A [`Protocol`] is evaluable at any `t` (cart position, velocity, acceleration, jerk; y and
-//! its derivatives; the designed coordinates), sampled on request, and serialisable. When the ansatz is a faithful
-//! polynomial the cart polynomial is formed once and evaluated by Horner's rule, which keeps the
-//! simulator's right-hand side to a few dozen flops.
+//! its derivatives; the designed coordinates), sampled on request, and serialisable. Every
+//! quantity is evaluated without cancellation ([`crate::evaluation`]); the simulator's hot
+//! paths (x0'' and the designed coordinates) are Chebyshev series through those values, formed
+//! once, which keeps the right-hand side to a few dozen flops.
 
 use std::sync::Arc;
 
@@ -99,10 +100,15 @@ impl SolveReport {
 struct Monomials {
     output: [Vec<f64>; 4],
     cart: [Vec<f64>; 4],
-    /// x0''(t) in powers of t (not τ), m/s^(k+2): the simulator's hot path without divisions.
-    accel_in_t: Vec<f64>,
-    /// `q_i^(order)(t)` in powers of τ, `order = 0..3`, per coordinate.
-    reference: Vec<[Vec<f64>; 3]>,
+    /// x0'' in SI units as a function of τ: the simulator's hot path. A Chebyshev series
+    /// through the cancellation-free values of [`Parts`], not the monomials: a cart polynomial
+    /// of degree 4N + 3 has large alternating coefficients, and Horner's rule on them is noisy
+    /// (1e-7 relative near τ = 1 for a triple pendulum), which an integrator at rtol 1e-12
+    /// answers by collapsing its step.
+    accel: Chebyshev,
+    /// `q_i^(order)(t)`, `order = 0..3`, per coordinate, as Chebyshev series in τ (formed as
+    /// `accel`).
+    reference: Vec<[Chebyshev; 3]>,
     /// The cart's parts for evaluation without cancellation ([`crate::evaluation`]).
     parts: Parts,
 }
@@ -120,6 +126,8 @@ struct Parts {
     factored: Option<(usize, Vec<Vec<f64>>)>,
     /// `y^(k)` in powers of τ, used when `factored` is `None`.
     derivs: Vec<Vec<f64>>,
+    /// How many of y's derivatives (orders `0..orders`) [`Parts::y_derivatives`] gives.
+    orders: usize,
 }
 
 impl Parts {
@@ -129,10 +137,13 @@ impl Parts {
     /// `δ_0 + δ_1 τ` that makes the two integral conditions (T7.6) hold to rounding again:
     /// dropping the division's remainders moves them by as much as the solve's own error in
     /// the coefficients, which for high-degree monomials (poly:15) is 1e-8 of `d`.
-    fn new(y: &[f64], kin: &Kinematics, d: f64) -> Self {
+    ///
+    /// `orders` is how many of y's derivatives the caller needs (at least `deg P + 2`, which
+    /// the cart takes).
+    fn new(y: &[f64], kin: &Kinematics, d: f64, orders: usize) -> Self {
         let b = kin.tau_operator();
         let m = b.len();
-        let top = b.len() + 1;
+        let top = orders.max(b.len() + 1);
         let factored = evaluation::factor_ends(y, m).map(|mut r| {
             evaluation::polish_integrals(&mut r, m, [0.0, d / b[0]]);
             let mut dr = vec![r];
@@ -167,6 +178,23 @@ impl Parts {
             at_end,
             factored,
             derivs,
+            orders: top,
+        }
+    }
+
+    /// `y^(k)(τ)` for `k = 0..out.len()` (at most [`orders`](Parts::orders)): from the
+    /// factored form when there is one, so that no derivative below `m` is rounding at the
+    /// ends.
+    fn y_derivatives(&self, tau: f64, out: &mut [f64]) {
+        let n = self.orders.min(out.len());
+        let out = &mut out[..n];
+        match &self.factored {
+            Some((m, r)) => evaluation::factored_derivatives(r, *m, tau, out),
+            None => {
+                for (o, p) in out.iter_mut().zip(&self.derivs) {
+                    *o = evaluation::horner(p, tau);
+                }
+            }
         }
     }
 
@@ -174,14 +202,7 @@ impl Parts {
     fn cart_at(&self, tau: f64) -> [f64; 4] {
         let top = self.b.len() + 1;
         let mut dy = [0.0; 32];
-        match &self.factored {
-            Some((m, r)) => evaluation::factored_derivatives(r, *m, tau, &mut dy[..top]),
-            None => {
-                for (o, p) in dy.iter_mut().zip(&self.derivs) {
-                    *o = evaluation::horner(p, tau);
-                }
-            }
-        }
+        self.y_derivatives(tau, &mut dy[..top]);
         let mass = match (&self.factored, self.at_end) {
             (Some((m, dr)), Some(ends)) => {
                 let b = [self.b[0], self.b.get(1).copied().unwrap_or(0.0)];
@@ -204,21 +225,6 @@ fn derivative(p: &[f64]) -> Vec<f64> {
         .skip(1)
         .map(|(k, a)| k as f64 * a)
         .collect()
-}
-
-#[inline]
-fn horner(p: &[f64], x: f64) -> f64 {
-    p.iter().rev().fold(0.0, |acc, &a| acc * x + a)
-}
-
-/// Adds `f · p` into `acc`, growing it as needed.
-fn add_scaled(acc: &mut Vec<f64>, p: &[f64], f: f64) {
-    if acc.len() < p.len() {
-        acc.resize(p.len(), 0.0);
-    }
-    for (a, &b) in acc.iter_mut().zip(p) {
-        *a += f * b;
-    }
 }
 
 /// Cart position in powers of τ from `y`'s, for `x0'' = Σ_j a_j y^(j)` (T7.4) integrated twice
@@ -469,7 +475,11 @@ impl Protocol {
     /// `d^order y/dτ^order` at τ ∈ [0, 1] (α in m for the single pendulum).
     pub fn output(&self, tau: f64, order: usize) -> f64 {
         match self.form() {
-            Form::Monomial(m) if order < 4 => horner(&m.output[order], tau),
+            Form::Monomial(m) if order < m.parts.orders => {
+                let mut dy = [0.0; 32];
+                m.parts.y_derivatives(tau, &mut dy[..=order]);
+                dy[order]
+            }
             Form::Series(s) if order < 3 => s.output[order].eval(tau),
             _ => self.ansatz.eval(&self.coefficients, tau, order),
         }
@@ -503,40 +513,37 @@ impl Monomials {
         let (a1, c1) = (derivative(&a), derivative(&c0));
         let (a2, c2) = (derivative(&a1), derivative(&c1));
         let (a3, c3) = (derivative(&a2), derivative(&c2));
-        let accel_in_t = c2
-            .iter()
-            .enumerate()
-            .map(|(k, c)| c / tf.powi(k as i32 + 2))
-            .collect();
         // y^(j) in τ for every j a reference coordinate needs
         let top = kin.coordinates.iter().map(Vec::len).max().unwrap_or(0) + 2;
-        let mut dy = vec![a.clone()];
-        for j in 1..top {
-            let next = derivative(&dy[j - 1]);
-            dy.push(next);
+        let parts = Parts::new(&a, kin, d, top);
+        // every series is a polynomial of degree ≤ deg y + 2 (the cart's acceleration has
+        // the degree of y when a_0 ≠ 0), interpolated exactly at that many Lobatto points
+        let points = Chebyshev::lobatto_points((a.len() + 1).max(2));
+        let mut values = vec![vec![0.0; points.len()]; 1 + 3 * kin.coordinates.len()];
+        let mut dy = vec![0.0; top.max(parts.b.len() + 1)];
+        for (p, &tau) in points.iter().enumerate() {
+            values[0][p] = parts.cart_at(tau)[2] / (tf * tf);
+            parts.y_derivatives(tau, &mut dy);
+            for (i, row) in kin.coordinates.iter().enumerate() {
+                for order in 0..3 {
+                    let terms: Vec<f64> = row
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &cj)| cj * dy[j + order] / tf.powi((j + order) as i32))
+                        .collect();
+                    values[1 + 3 * i + order][p] = evaluation::sum_compensated(&terms);
+                }
+            }
         }
-        let reference = kin
-            .coordinates
-            .iter()
-            .map(|row| {
-                let q = |order: usize| {
-                    let mut acc = Vec::new();
-                    for (j, &cj) in row.iter().enumerate() {
-                        if cj != 0.0 {
-                            let f = cj / tf.powi((j + order) as i32);
-                            add_scaled(&mut acc, &dy[j + order], f);
-                        }
-                    }
-                    acc
-                };
-                [q(0), q(1), q(2)]
-            })
+        let series = |k: usize| Chebyshev::from_lobatto_values(&values[k]);
+        let accel = series(0);
+        let reference = (0..kin.coordinates.len())
+            .map(|i| [series(1 + 3 * i), series(2 + 3 * i), series(3 + 3 * i)])
             .collect();
-        let parts = Parts::new(&a, kin, d);
         Self {
             output: [a, a1, a2, a3],
             cart: [c0, c1, c2, c3],
-            accel_in_t,
+            accel,
             reference,
             parts,
         }
@@ -597,7 +604,7 @@ impl CartMotion for Protocol {
             return 0.0;
         }
         match self.form() {
-            Form::Monomial(m) => horner(&m.accel_in_t, t),
+            Form::Monomial(m) => m.accel.eval(t / tf),
             Form::Series(s) => s.accel.eval(t / tf),
             Form::Basis => self.kin.eval(
                 &*self.ansatz,
@@ -619,7 +626,7 @@ impl CartMotion for Protocol {
         match self.form() {
             Form::Monomial(m) => {
                 for (o, r) in out.iter_mut().zip(&m.reference) {
-                    *o = [horner(&r[0], tau), horner(&r[1], tau), horner(&r[2], tau)];
+                    *o = [r[0].eval(tau), r[1].eval(tau), r[2].eval(tau)];
                 }
             }
             Form::Series(s) => {

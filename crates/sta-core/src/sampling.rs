@@ -86,9 +86,13 @@ impl TimeGrid {
                 "gives more than 10^8 samples over the move: use a lower rate",
             ));
         }
-        // a grid that lands on tf within rounding ends on it; otherwise tf is appended
+        // a grid that lands on tf within rounding ends on it; otherwise tf is appended. The
+        // rounding of tf/dt is a few ulps of the step count, and the last step may be longer
+        // than dt by as much as this tolerance (in steps), so it is 1e-9 of one step, widened
+        // only as far as the rounding of very long grids needs
         let whole = steps.round();
-        let (n_steps, short) = if (steps - whole).abs() <= 1e-9 * steps.max(1.0) && whole >= 1.0 {
+        let tolerance = 1e-9f64.max(8.0 * f64::EPSILON * steps);
+        let (n_steps, short) = if (steps - whole).abs() <= tolerance && whole >= 1.0 {
             (whole as usize, false)
         } else {
             (steps.ceil().max(1.0) as usize, true)

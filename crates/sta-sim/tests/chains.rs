@@ -65,9 +65,7 @@ fn chains_agree_with_the_independent_computation() {
         let c = chain(&l, &m, o);
         let design = unique_design(&c, d, tf);
         let fell = case["fell"].as_bool().unwrap();
-        // the deviation form on N = 3 is left out: on the hanging triple its step size collapses
-        // near t = 4.2 s (the step budget runs out), a known open problem
-        let forms: &[Formulation] = if fell || l.len() == 3 {
+        let forms: &[Formulation] = if fell {
             &[Formulation::Direct]
         } else {
             &[Formulation::Direct, Formulation::Deviation]
@@ -88,13 +86,13 @@ fn chains_agree_with_the_independent_computation() {
             let want = case["fictitious_angle_deg"].as_f64().unwrap();
             let got = out.fictitious_angle_deg().unwrap();
             let rel = ((got - want) / want).abs();
-            // 1e-6 for double pendulums; a triple's design is a degree-15 polynomial whose
-            // alternating monomial coefficients (up to 1.8e8 d/tf²) both computations carry in
-            // double precision, and an inverted triple amplifies their rounding by e^{ω_3 tf}:
-            // a few 1e-6 between them
-            // and on an inverted chain any difference grows like e^{ω_N tf} (SPEC §6): the two
-            // computations' own rounding (~1e-14 of a state) bounds the agreement from below
-            let base: f64 = if l.len() == 3 { 5e-6 } else { 1e-6 };
+            // both computations evaluate the cart's forcing without cancellation (the reference
+            // at 40 digits), and agree to 1e-11–1e-12 on the hanging chains (1.5e-8 on a case
+            // whose Θ is 0.001°: an absolute 1.6e-11°); on an inverted chain any difference grows
+            // like e^{ω_N tf} (SPEC §6), so the two computations' own rounding (~1e-14 of a
+            // state) bounds the agreement from below (measured 1.7e-6 and 3.9e-5 on the
+            // inverted triples, against bounds 1.7e-4 and 3.6e-2)
+            let base: f64 = 1e-7;
             let fast = c.modes().last().map_or(0.0, |m| m.omega());
             let amplification = if o == Orientation::Inverted {
                 (fast * tf).exp()
@@ -328,6 +326,34 @@ fn traces_have_every_link_and_agree_with_the_outcome() {
     }
 }
 
+/// A short hanging triple of equal links (found by the property below): the linear model's
+/// forcing was once evaluated from the degree-15 cart monomials, whose rounding near τ = 1
+/// (1e-7 relative) made the integrator at rtol 1e-12 exhaust its step budget.
+#[test]
+fn short_hanging_triple_is_integrated_in_a_few_hundred_steps() {
+    let c = chain(&[0.5; 3], &[0.5; 3], Orientation::Hanging);
+    let tf = 7.611622971443253 / c.modes()[0].omega();
+    let design = unique_design(&c, 2.3696296046567014, tf);
+    for f in [Formulation::Direct, Formulation::Deviation] {
+        let sim = Simulator::new(tight().formulation(f)).unwrap();
+        let lin = sim.simulate_linear(&design, &c).unwrap();
+        let scale = lin
+            .links
+            .iter()
+            .map(|k| k.max_abs_theta)
+            .fold(0.0, f64::max);
+        for k in &lin.links {
+            assert!(
+                k.theta_final.abs() < 1e-11 * scale,
+                "{f:?}: {}",
+                k.theta_final
+            );
+        }
+        let out = sim.simulate(&design, &c).unwrap();
+        assert!(out.stats.accepted_steps < 1000, "{f:?}: {:?}", out.stats);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
@@ -354,11 +380,11 @@ proptest! {
         let lin = sim.simulate_linear(&design, &c).unwrap();
         let scale = lin.links.iter().map(|k| k.max_abs_theta).fold(1e-6, f64::max);
         let amp = if hanging { 1.0 } else { (w * tf).exp() };
-        // the design's own rounding (a cart polynomial of degree 4N + 5 with large, cancelling
-        // coefficients) sets the floor, about 1e-8 of the swing for N = 3
+        // the design's own rounding sets the floor (its forcing is evaluated without
+        // cancellation, so that floor is the coefficients', not Horner's on the cart monomials)
         for k in &lin.links {
-            prop_assert!(k.theta_final.abs() < 1e-7 * scale * amp, "θ = {}", k.theta_final);
-            prop_assert!(k.theta_dot_final.abs() / w < 1e-7 * scale * amp, "θ' = {}", k.theta_dot_final);
+            prop_assert!(k.theta_final.abs() < 1e-9 * scale * amp, "θ = {}", k.theta_final);
+            prop_assert!(k.theta_dot_final.abs() / w < 1e-9 * scale * amp, "θ' = {}", k.theta_dot_final);
         }
     }
 
