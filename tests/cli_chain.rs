@@ -27,7 +27,7 @@ fn json(args: &[&str]) -> Value {
 fn reference(name: &str) -> Value {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/reference/chain_reference.json"
+        "/tests/reference/chain_reference.json"
     );
     let text = std::fs::read_to_string(path).expect("tests/reference/chain_reference.json");
     let v: Value = serde_json::from_str(&text).unwrap();

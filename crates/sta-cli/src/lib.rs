@@ -1,5 +1,10 @@
 //! `sta`: design and validate shortcut-to-adiabaticity moves of a cart-pole from the command
 //! line. A thin layer over the library crates: parse, call, print.
+//!
+//! This crate is the command line as a library; the `sta` binary is the root package's
+//! `src/main.rs`, which calls [`main`] (so that `cargo install --path .` installs it). The
+//! commands themselves are private: scripts in Rust call the library crates, which give the
+//! same results.
 
 mod args;
 mod cmd_animate;
@@ -19,6 +24,8 @@ mod error;
 mod output;
 mod sink;
 mod source;
+
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
@@ -144,19 +151,19 @@ fn init_threads() -> Result<(), CliError> {
 }
 
 /// Parses the command line; a parse error is one line on stderr and exit 2 (help and version
-/// go to stdout, exit 0), like every other error of `sta`.
-fn parse() -> Cli {
+/// go to stdout, exit 0), like every other error of `sta`: `Err` carries the exit code.
+fn parse() -> Result<Cli, ExitCode> {
     match Cli::try_parse() {
-        Ok(cli) => cli,
+        Ok(cli) => Ok(cli),
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
                 let _ = e.print();
-                std::process::exit(0);
+                return Err(ExitCode::SUCCESS);
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
                 eprintln!("error: a subcommand is required (see sta --help)");
-                std::process::exit(2);
+                return Err(ExitCode::from(2));
             }
             let text = e.render().to_string();
             // clap's first paragraph, joined into one line ("… not provided: --tf <TF>")
@@ -178,17 +185,30 @@ fn parse() -> Cli {
                 .map(|t| format!(" ({t})"))
                 .unwrap_or_default();
             eprintln!("{line}{tip}");
-            std::process::exit(2);
+            Err(ExitCode::from(2))
         }
     }
 }
 
-fn main() {
+/// Runs `sta` on the process's command line and returns its exit code (see `sta --help`):
+/// 0 on success, and for an error one line on stderr and 2 (input), 3 (the pendulum fell) or
+/// 4 (a numerical failure, no solution found, or output that cannot be written).
+///
+/// The whole program of the `sta` binary is `fn main() -> ExitCode { sta_cli::main() }`. It
+/// restores the default SIGPIPE action (Unix) and builds rayon's global thread pool, so it is
+/// meant to be called once, from a binary's `main`.
+pub fn main() -> ExitCode {
     #[cfg(unix)]
     reset_sigpipe();
-    let cli = parse();
-    if let Err(e) = init_threads().and_then(|()| run(&cli)) {
-        eprintln!("error: {e}");
-        std::process::exit(e.exit_code());
+    let cli = match parse() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    match init_threads().and_then(|()| run(&cli)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(4))
+        }
     }
 }
