@@ -1,26 +1,11 @@
 //! End-to-end tests of `sta design` and `sta simulate`: the stable JSON keys, the reference
 //! figures, and one clear line with exit code 2 for every bad input.
 
-use std::process::{Command, Output};
+mod common;
 
 use serde_json::Value;
 
-fn sta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sta"))
-        .args(args)
-        .output()
-        .expect("run sta")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = sta(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use common::{json, sta};
 
 /// The independent 40-digit reference for the paper's Fig. 3 case (`tests/reference/`).
 const FIG3_THETA_DEG: f64 = 0.381_099_189_786_970_77;

@@ -2,27 +2,11 @@
 //! against the independent scipy computation kept in `tests/reference/chain_reference.json`,
 //! the design JSON of a chain, and the one-line rejections of malformed lists.
 
-use std::process::{Command, Output};
+mod common;
 
 use serde_json::Value;
 
-fn sta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sta"))
-        .args(args)
-        .output()
-        .expect("run sta")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = sta(args);
-    assert!(
-        out.status.success(),
-        "sta {}: {}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON")
-}
+use common::{json, sta};
 
 fn reference(name: &str) -> Value {
     let path = concat!(

@@ -3,43 +3,11 @@
 //! corrupt and edited files refused with exit 2), and `sta min-time` (a feasible design at the
 //! returned tf and none just below, checked here with `sta design`).
 
-use std::process::{Command, Output};
+mod common;
 
 use serde_json::Value;
 
-fn sta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sta"))
-        .args(args)
-        .output()
-        .expect("run sta")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = sta(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("utf-8")
-}
-
-fn fails_with(args: &[&str], code: i32) -> String {
-    let out = sta(args);
-    assert_eq!(
-        out.status.code(),
-        Some(code),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    assert!(
-        err.starts_with("error: ") && !err.contains("panicked"),
-        "{err}"
-    );
-    err
-}
+use common::{fails_with, ok_text as ok, sta, tmp};
 
 fn rows(csv: &str) -> Vec<Vec<f64>> {
     csv.lines()
@@ -50,12 +18,6 @@ fn rows(csv: &str) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("sta-cli-export-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
 }
 
 #[test]

@@ -2,48 +2,14 @@
 //! hung or printed a wrong number now exits with the documented code and one line, or prints
 //! figures that agree with an independent computation.
 
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-fn sta_env(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_sta"));
-    c.args(args);
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    c.output().expect("run sta")
-}
-
-fn sta(args: &[&str]) -> Output {
-    sta_env(args, &[])
-}
-
-/// Asserts exit `code` and exactly one line on stderr containing `needle`.
-fn fails(args: &[&str], code: i32, needle: &str) {
-    let out = sta(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(
-        out.status.code(),
-        Some(code),
-        "sta {}: {err}",
-        args.join(" ")
-    );
-    assert_eq!(err.lines().count(), 1, "sta {}: {err}", args.join(" "));
-    assert!(err.contains(needle), "sta {}: {err}", args.join(" "));
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = sta(args);
-    assert!(
-        out.status.success(),
-        "sta {}: {}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use common::{fails, json, sta, sta_env};
 
 const HUGE: &str = "18446744073709551615";
 
@@ -101,7 +67,7 @@ fn a_full_stdout_is_exit_4_not_a_panic() {
             "design", "--l", "10", "--d", "2", "--tf", "6", "--format", "csv",
         ],
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_sta"))
+        let out = common::command()
             .args(&args)
             .stdout(Stdio::from(full.try_clone().unwrap()))
             .output()

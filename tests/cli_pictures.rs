@@ -2,30 +2,9 @@
 //! hanging and inverted pendulums, designs from a file), `sta plot`, and the ecosystem
 //! commands `sta completions` and `sta man`.
 
-use std::process::{Command, Output};
+mod common;
 
-fn sta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sta"))
-        .args(args)
-        .output()
-        .expect("run sta")
-}
-
-fn ok(args: &[&str]) -> Vec<u8> {
-    let out = sta(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("sta-cli-pictures-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use common::{ok, sta, tmp};
 
 /// Frames of a GIF: image descriptors (0x2C) that follow a graphic control extension.
 fn gif_frames(bytes: &[u8]) -> usize {

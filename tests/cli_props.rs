@@ -8,8 +8,10 @@
 //! `PROPTEST_CASES` scales the run (default 300, under a minute on two cores with the debug
 //! binary); see the README for a run of 10⁵ cases.
 
+mod common;
+
 use std::io::Read;
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
@@ -270,7 +272,7 @@ fn command() -> impl Strategy<Value = Vec<String>> {
 /// Runs `sta args` with a time limit: (exit code, stdout, stderr, elapsed).
 fn run(args: &[String]) -> (Option<i32>, String, String, Duration) {
     let start = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sta"))
+    let mut child = common::command()
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

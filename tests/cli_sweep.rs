@@ -2,25 +2,15 @@
 //! CSV columns and JSON keys, empty fields for cells without a valid tf, no NaN anywhere, and
 //! one clear line with exit code 2 for bad ranges.
 
-use std::process::{Command, Output};
+mod common;
 
 use serde_json::Value;
 
-fn sta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sta"))
-        .args(args)
-        .output()
-        .expect("run sta")
-}
+use common::{ok_text, sta};
 
+/// Stdout of a command that must succeed, with no NaN anywhere.
 fn stdout_ok(args: &[&str]) -> String {
-    let out = sta(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let s = String::from_utf8(out.stdout).unwrap();
+    let s = ok_text(args);
     assert!(!s.contains("NaN") && !s.contains("nan"), "{s}");
     s
 }

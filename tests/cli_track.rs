@@ -1,20 +1,10 @@
 //! `sta track` end to end: the trials through the real binary.
 
-use std::process::Command;
+mod common;
 
 use serde_json::Value;
 
-fn sta(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sta"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::run as sta;
 
 fn json(args: &[&str]) -> Value {
     let mut a = args.to_vec();
