@@ -10,7 +10,11 @@ mod common;
 use serde_json::Value;
 
 /// Keys (paths) `sta simulate` gained from the shared report.
-const ADDED: &[&str] = &[];
+const ADDED: &[&str] = &[
+    "integrator.formulation",
+    "linear.excitation_energy_j_per_kg",
+    "linear.links",
+];
 
 /// The fixture's cases: (name, arguments, exit code, output).
 fn cases() -> Vec<(String, Vec<String>, i32, Value)> {

@@ -1,9 +1,9 @@
 //! `sta design`: the coefficients of a design, its conditions and the cart's figures.
 
 use clap::Args;
-use serde_json::json;
 use sta_core::CartFigures;
-use sta_design::PlantSpec;
+pub use sta_design::report::{cart_json, per_link};
+use sta_design::{DesignSpec, PlantSpec};
 
 use crate::args::{Format, ModelArgs, MoveArgs};
 use crate::design::{DesignChoice, Designed};
@@ -28,65 +28,18 @@ pub struct DesignArgs {
     save: Option<std::path::PathBuf>,
 }
 
-/// A length or mass list as JSON: a number for one link (the single pendulum's keys of
-/// today), an array cart outward for a chain.
-pub fn per_link(v: &[f64]) -> serde_json::Value {
-    match v {
-        [x] => json!(x),
-        _ => json!(v),
-    }
-}
-
 /// The `params` object common to `design` and `simulate`: `l` (and for a chain `m`), `d`,
-/// `tf`, `g`, `system` and the design choice.
+/// `tf`, `g`, `system` and the design choice ([`sta_design::report::design_params`]).
 pub fn params(plant: &PlantSpec, mv: &MoveArgs, choice: &DesignChoice) -> serde_json::Value {
-    let mut p = json!({
-        "l": per_link(&plant.l), "d": mv.d, "tf": mv.tf, "g": plant.g,
-        "system": plant.system.as_str(),
-    });
-    if let Some(o) = p.as_object_mut() {
-        if plant.links() > 1 {
-            o.insert("m".into(), json!(plant.masses()));
-        }
-        if let Some(c) = choice.params(plant).as_object() {
-            o.extend(c.clone());
-        }
-    }
-    p
-}
-
-/// The cart figures as JSON keys.
-pub fn cart_json(f: &CartFigures) -> serde_json::Value {
-    json!({
-        "cart_final_m": f.final_position,
-        "cart_final_velocity_m_s": f.final_velocity,
-        "peak_velocity_m_s": f.peak_velocity,
-        "peak_acceleration_m_s2": f.peak_acceleration,
-        "peak_jerk_m_s3": f.peak_jerk,
-        "cart_min_m": f.min_position,
-        "cart_max_m": f.max_position,
-    })
+    let spec = DesignSpec::new(plant.clone(), mv.d, mv.tf).with_choice(choice.choice());
+    sta_design::report::design_params(&spec)
 }
 
 /// The cart figures, or an error (exit 4) when one cannot be computed: a figure that
-/// overflows is an error, never a `-` in a table or a null in JSON.
+/// overflows is an error, never a `-` in a table or a null in JSON
+/// ([`sta_design::report::measured`]).
 pub fn measured(motion: &dyn sta_core::CartMotion) -> Result<CartFigures, CliError> {
-    let f = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
-    let all = [
-        ("peak velocity", f.peak_velocity),
-        ("peak acceleration", f.peak_acceleration),
-        ("peak jerk", f.peak_jerk),
-        ("lowest cart position", f.min_position),
-        ("highest cart position", f.max_position),
-        ("final cart position", f.final_position),
-        ("final cart velocity", f.final_velocity),
-    ];
-    match all.iter().find(|(_, v)| !v.is_finite()) {
-        Some((name, v)) => Err(CliError::Core(sta_core::CoreError::Numerical(format!(
-            "the {name} of the cart cannot be computed in double precision ({v:e})"
-        )))),
-        None => Ok(f),
-    }
+    Ok(sta_design::report::measured(motion)?)
 }
 
 /// Cart figures as table rows.

@@ -4,15 +4,18 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde_json::{json, Value};
-use sta_core::{CartFigures, CartMotion, Plant};
+use serde_json::Value;
+use sta_core::{CartFigures, CartMotion};
+use sta_design::report::{
+    add_length_sensitivity, design_params, simulation_params, simulation_report, with_params,
+};
 use sta_design::PlantSpec;
 use sta_sim::{FictitiousAngle, LinearOutcome, Outcome};
 
 use crate::args::{Format, SimArgs};
-use crate::cmd_design::{cart_json, cart_rows, params, per_link, plant_noun};
+use crate::cmd_design::{cart_rows, plant_noun};
 use crate::error::CliError;
-use crate::output::{emit, finite_or_null, num, print_json, print_table};
+use crate::output::{emit, num, print_json, print_table};
 use crate::source::DesignSource;
 
 /// Arguments of `sta simulate`.
@@ -58,47 +61,6 @@ fn length_sensitivity(
         .collect()
 }
 
-/// The per-link figures (cart outward) as JSON.
-fn links_json(o: &Outcome) -> Value {
-    Value::Array(
-        o.links
-            .iter()
-            .map(|k| {
-                json!({
-                    "theta_final_rad": k.theta_final,
-                    "theta_dot_final_rad_s": k.theta_dot_final,
-                    "max_abs_theta_deg": k.max_abs_theta.to_degrees(),
-                })
-            })
-            .collect(),
-    )
-}
-
-/// The plant's modes (slowest first) as JSON.
-fn modes_json(plant: &dyn Plant) -> Value {
-    Value::Array(
-        plant
-            .flat()
-            .modes
-            .iter()
-            .map(|m| json!({"omega_rad_s": m.omega()}))
-            .collect(),
-    )
-}
-
-/// An optional number as JSON (null when absent or not finite).
-fn opt_num(v: Option<f64>) -> Value {
-    v.map(finite_or_null).unwrap_or(Value::Null)
-}
-
-/// Θ as JSON: a number, or null.
-pub fn angle_json(f: Option<FictitiousAngle>) -> Value {
-    match f.and_then(|f| f.degrees()) {
-        Some(d) => finite_or_null(d),
-        None => Value::Null,
-    }
-}
-
 /// Runs `sta simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     // settings checked before the (possibly long) design
@@ -142,64 +104,24 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     } else {
         Vec::new()
     };
-    let mut p = params(&src.plant, &src.mv, &src.choice);
-    if let Some(o) = p.as_object_mut() {
-        o.insert("plant_l".into(), per_link(&plant_spec.l));
-        if plant_spec.links() > 1 {
-            o.insert("plant_m".into(), json!(plant_spec.masses()));
-        }
-        o.insert("plant_g".into(), json!(plant_spec.g));
-        o.insert("method".into(), json!(sim.settings().method.as_str()));
-        o.insert("rtol".into(), json!(sim.settings().rtol));
-        o.insert("atol".into(), json!(sim.settings().atol));
-        o.insert("high_accuracy".into(), json!(args.sim.high_accuracy));
-        o.insert("deviation_formulation".into(), json!(deviation));
-    }
+    let p = with_params(
+        design_params(&src.spec()),
+        simulation_params(
+            sim.settings(),
+            &plant_spec,
+            args.sim.high_accuracy,
+            deviation,
+        ),
+    );
+    // the JSON of the Python package's simulate, and the CSV its one-row summary
+    let report = |p| simulation_report(&outcome, &linear, &figures, &*plant, Some(&designed), p);
     match args.format {
         Format::Json => {
-            let mut v = report_json(&outcome, &linear, &figures, p);
-            if let Some(o) = v.as_object_mut() {
-                o.insert("modes".into(), modes_json(&*plant));
-                o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
-            }
-            // how the design was found: its condition residuals, and Newton's figures for an
-            // exact design
-            let d = designed.json();
-            if let Some(o) = v.as_object_mut() {
-                for key in [
-                    "conditions",
-                    "newton_iterations",
-                    "continuation_steps",
-                    "condition_number",
-                ] {
-                    if !d[key].is_null() {
-                        o.insert(key.into(), d[key].clone());
-                    }
-                }
-            }
-            if let (Some(o), false) = (v.as_object_mut(), sensitivity.is_empty()) {
-                let list: Vec<Value> = sensitivity
-                    .iter()
-                    .map(|(e, l, out)| {
-                        json!({
-                            "length_error": e,
-                            "plant_l": l,
-                            "fictitious_angle_deg": angle_json(out.fictitious),
-                            "fell": out.fell(),
-                        })
-                    })
-                    .collect();
-                o.insert("length_sensitivity".into(), Value::Array(list));
-            }
+            let mut v = report(p);
+            add_length_sensitivity(&mut v, &sensitivity);
             print_json(&v)?
         }
-        Format::Csv => {
-            let mut v = report_json(&outcome, &linear, &figures, p);
-            if let Some(o) = v.as_object_mut() {
-                o.insert("theta_error_estimate_deg".into(), opt_num(error_estimate));
-            }
-            print_csv(&v)?
-        }
+        Format::Csv => print_csv(&report(p))?,
         Format::Table => {
             print_report(
                 &designed.name(),
@@ -234,41 +156,6 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         Some(t) => Err(CliError::Fell(t)),
         None => Ok(()),
     }
-}
-
-/// The JSON of `sta simulate`.
-pub fn report_json(
-    outcome: &Outcome,
-    linear: &LinearOutcome,
-    figures: &CartFigures,
-    params: Value,
-) -> Value {
-    let mut v = json!({
-        "fictitious_angle_deg": angle_json(outcome.fictitious),
-        "excitation_out_of_range": outcome.out_of_range(),
-        "theta_final_rad": outcome.theta_final,
-        "theta_dot_final_rad_s": outcome.theta_dot_final,
-        "max_abs_theta_deg": outcome.max_abs_theta.to_degrees(),
-        "fell": outcome.fell(),
-        "fell_at_s": outcome.fell_at,
-        "linear": {
-            "theta_final_rad": linear.theta_final,
-            "theta_dot_final_rad_s": linear.theta_dot_final,
-            "fictitious_angle_deg": angle_json(linear.fictitious),
-        },
-        "links": links_json(outcome),
-        "excitation_energy_j_per_kg": finite_or_null(outcome.excitation_energy),
-        "integrator": {
-            "evaluations": outcome.stats.evaluations,
-            "accepted_steps": outcome.stats.accepted_steps,
-            "rejected_steps": outcome.stats.rejected_steps,
-        },
-        "params": params,
-    });
-    if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(figures).as_object()) {
-        o.extend(c.clone());
-    }
-    v
 }
 
 fn print_csv(v: &Value) -> Result<(), CliError> {

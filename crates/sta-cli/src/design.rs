@@ -3,7 +3,6 @@
 //! `sta_design::Designer` (closed form, optimiser or exact design).
 
 use clap::{Args, ValueEnum};
-use serde_json::{json, Value};
 use sta_core::Move;
 pub use sta_design::Designed;
 use sta_design::{Designer, PlantSpec};
@@ -131,18 +130,5 @@ impl DesignChoice {
     /// Solves the chosen design of `mv` on `plant`.
     pub fn design(&self, plant: &PlantSpec, mv: Move) -> Result<Designed, CliError> {
         Ok(Designer::new(self.choice())?.design(plant, mv)?)
-    }
-
-    /// The `params` entries of the choice (the ansatz as used on `plant`).
-    pub fn params(&self, plant: &PlantSpec) -> Value {
-        json!({
-            "ansatz": self.choice().ansatz_for(plant),
-            "objective": self.objective.map(|o| match o {
-                ObjectiveArg::AccelEnergy => "accel-energy",
-                ObjectiveArg::PeakAccel => "peak-accel",
-            }),
-            "limits": self.limits(),
-            "robust": self.robust,
-        })
     }
 }

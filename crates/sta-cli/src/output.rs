@@ -84,10 +84,4 @@ pub fn progress(len: Option<u64>, prefix: &'static str, unit: &str) -> indicatif
 }
 
 /// A finite number as JSON, or null.
-pub fn finite_or_null(v: f64) -> serde_json::Value {
-    if v.is_finite() {
-        serde_json::json!(v)
-    } else {
-        serde_json::Value::Null
-    }
-}
+pub use sta_design::report::finite_or_null;

@@ -8,11 +8,12 @@
 
 use serde_json::{json, Map, Value};
 use sta_core::{CartFigures, CartMotion, Plant};
-use sta_sim::{FictitiousAngle, LinearOutcome, LinkOutcome, Outcome};
+use sta_sim::{FictitiousAngle, LinearOutcome, LinkOutcome, Outcome, SimSettings};
 
 use crate::choice::DesignSpec;
 use crate::designed::Designed;
 use crate::error::DesignError;
+use crate::plant::PlantSpec;
 
 /// A number as JSON: itself when finite, `null` otherwise.
 pub fn finite_or_null(v: f64) -> Value {
@@ -216,6 +217,51 @@ pub fn with_params(mut params: Value, extra: Map<String, Value>) -> Value {
     params
 }
 
+/// The `params` entries of a simulation, for [`with_params`]: the simulated plant (`plant_l`,
+/// a number for a single pendulum and a list for a chain; `plant_m`, chains only; `plant_g`),
+/// the integrator's `method`, `rtol` and `atol`, `high_accuracy` (asked for), and
+/// `deviation_formulation` (whether the deviation from the designed angle was integrated).
+pub fn simulation_params(
+    settings: &SimSettings,
+    plant: &PlantSpec,
+    high_accuracy: bool,
+    deviation: bool,
+) -> Map<String, Value> {
+    let mut m = Map::new();
+    m.insert("plant_l".into(), per_link(&plant.l));
+    if plant.links() > 1 {
+        m.insert("plant_m".into(), json!(plant.masses()));
+    }
+    m.insert("plant_g".into(), json!(plant.g));
+    m.insert("method".into(), json!(settings.method.as_str()));
+    m.insert("rtol".into(), json!(settings.rtol));
+    m.insert("atol".into(), json!(settings.atol));
+    m.insert("high_accuracy".into(), json!(high_accuracy));
+    m.insert("deviation_formulation".into(), json!(deviation));
+    m
+}
+
+/// Adds `length_sensitivity` to a [`simulation_report`]: for each entry (the relative error of
+/// every length, the first link's length of that plant in m, the exact model's outcome on it)
+/// an object with `length_error`, `plant_l`, `fictitious_angle_deg` (`null` when undefined or
+/// out of range) and `fell`. Nothing is added for no entries.
+pub fn add_length_sensitivity(report: &mut Value, entries: &[(f64, f64, Outcome)]) {
+    if let (Some(o), false) = (report.as_object_mut(), entries.is_empty()) {
+        let list = entries
+            .iter()
+            .map(|(e, l, out)| {
+                json!({
+                    "length_error": e,
+                    "plant_l": l,
+                    "fictitious_angle_deg": angle_json(out.fictitious),
+                    "fell": out.fell(),
+                })
+            })
+            .collect();
+        o.insert("length_sensitivity".into(), Value::Array(list));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -278,5 +324,39 @@ mod tests {
         assert_eq!(r["links"], json!(2));
         assert!((r["cart_final_m"].as_f64().unwrap() - 2.0).abs() < 1e-12);
         assert!(d.motion().duration() == 3.0);
+    }
+
+    #[test]
+    fn simulation_params_and_length_sensitivity() {
+        let crane = PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 2.0]).hanging();
+        let settings = SimSettings::default();
+        let p = simulation_params(&settings, &crane.scaled(1.05), true, false);
+        assert_eq!(p["plant_l"], json!([1.05, 1.05]));
+        assert_eq!(p["plant_m"], json!([1.0, 2.0]));
+        assert_eq!(p["plant_g"], json!(crane.g));
+        assert_eq!(p["method"], json!(settings.method.as_str()));
+        assert_eq!(p["rtol"], json!(settings.rtol));
+        assert_eq!(p["atol"], json!(settings.atol));
+        assert_eq!(p["high_accuracy"], json!(true));
+        assert_eq!(p["deviation_formulation"], json!(false));
+        let one = simulation_params(&settings, &PlantSpec::pendulum(10.0), false, true);
+        assert_eq!(one["plant_l"], json!(10.0));
+        assert!(one.get("plant_m").is_none());
+
+        let spec = DesignSpec::new(PlantSpec::pendulum(10.0), 2.0, 6.0);
+        let mut v = report(&spec);
+        add_length_sensitivity(&mut v, &[]);
+        assert!(v.get("length_sensitivity").is_none());
+        let d = design(&spec).unwrap();
+        let sim = Simulator::new(SimSettings::default()).unwrap();
+        let long = PlantSpec::pendulum(10.5);
+        let o = sim.simulate(d.motion(), &*long.build().unwrap()).unwrap();
+        add_length_sensitivity(&mut v, &[(0.05, 10.5, o.clone())]);
+        let s = &v["length_sensitivity"][0];
+        assert_eq!(
+            (&s["length_error"], &s["plant_l"], &s["fell"]),
+            (&json!(0.05), &json!(10.5), &json!(false))
+        );
+        assert_eq!(s["fictitious_angle_deg"], angle_json(o.fictitious));
     }
 }
