@@ -14,9 +14,11 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
 use sta_core::{CartMotion, Orientation, STANDARD_GRAVITY};
-use sta_design::report::{design_params, design_report, measured, simulation_report, with_params};
+use sta_design::report::{
+    design_params, design_report, measured, simulation_params, simulation_report, with_params,
+};
 use sta_design::{DesignChoice, DesignError, DesignSpec, Designed, Designer, PlantSpec};
 use sta_optim::{Limits, Objective};
 use sta_sim::{Formulation, Method, SimError, SimSettings, Simulator};
@@ -440,26 +442,6 @@ fn true_plant(
     Ok(p)
 }
 
-fn sim_params(sim: &Simulator, plant: &PlantSpec, high_accuracy: bool) -> Map<String, Value> {
-    let l = if plant.l.len() == 1 {
-        json!(plant.l[0])
-    } else {
-        json!(plant.l)
-    };
-    let s = sim.settings();
-    let mut m = Map::new();
-    m.insert("plant_l".into(), l);
-    if plant.links() > 1 {
-        m.insert("plant_m".into(), json!(plant.masses()));
-    }
-    m.insert("plant_g".into(), json!(plant.g));
-    m.insert("method".into(), json!(s.method.as_str()));
-    m.insert("rtol".into(), json!(s.rtol));
-    m.insert("atol".into(), json!(s.atol));
-    m.insert("high_accuracy".into(), json!(high_accuracy));
-    m
-}
-
 // ---------------------------------------------------------------------------------------
 // the protocol
 
@@ -837,8 +819,7 @@ fn simulate(
             ),
         };
         let figures = measured(motion).map_err(PyErrText::Design)?;
-        let mut extra = sim_params(&sim, &true_spec, high_accuracy);
-        extra.insert("deviation_formulation".into(), json!(deviation));
+        let extra = simulation_params(sim.settings(), &true_spec, high_accuracy, deviation);
         let params = with_params(design_params(&protocol.spec), extra);
         let report = simulation_report(
             &outcome,
