@@ -6,6 +6,8 @@
 //! commands themselves are private: scripts in Rust call the library crates, which give the
 //! same results.
 
+#![warn(missing_docs)]
+
 mod args;
 mod cmd_animate;
 mod cmd_completions;
