@@ -1,16 +1,19 @@
-//! `sta animate`: the move drawn frame by frame — the cart on its rail and the pendulum as the
-//! exact model (`docs/theory.md` (T1.1)) swings it, with the time, the angle θ and the
-//! excitation Θ of the current state ((T3.2) evaluated at t, which is the final Θ at tf) — as an
-//! animated GIF or an SVG strip of frames. The drawing is `sta_plot::Scene`, which takes any
-//! sampled trajectory; this command fills it from a design simulated on its plant.
+//! `sta animate`: the move drawn frame by frame — the cart on its rail and every link of the
+//! pendulum or chain as the exact model (`docs/theory.md` (T1.1), (T7.1)) swings it, with the
+//! time, the angle of each link and the excitation Θ of the current state ((T3.2), (T7.8)
+//! evaluated at t, which is the final Θ at tf) — as an animated GIF or an SVG strip of frames.
+//! The drawing is `sta_plot::Scene`, which takes any sampled trajectory; this command fills it
+//! from a design simulated on its plant.
 
 use std::path::{Path, PathBuf};
 
 use clap::Args;
+use sta_core::Plant;
 use sta_plot::{AnimationSettings, Scene};
 use sta_sim::FictitiousAngle;
 
 use crate::args::SimArgs;
+use crate::cmd_design::{list_text, plant_text};
 use crate::error::CliError;
 use crate::sink;
 use crate::source::DesignSource;
@@ -90,10 +93,36 @@ fn no_minus_zero(v: f64, decimals: usize) -> String {
     }
 }
 
+/// The readout of one frame: the time, the angle of each link (of link 1 and the largest one
+/// beyond three links) and Θ of the state `(q, q')` on `plant` ((T3.2), (T7.8)).
+fn caption(plant: &dyn Plant, t: f64, q: &[f64], qd: &[f64]) -> String {
+    let deg = |v: f64| format!("{}°", no_minus_zero(v.to_degrees(), 2));
+    let angles = match q {
+        [th] => format!("θ = {}", deg(*th)),
+        _ if q.len() <= 3 => q
+            .iter()
+            .enumerate()
+            .map(|(k, &th)| format!("θ{} = {}", k + 1, deg(th)))
+            .collect::<Vec<_>>()
+            .join("  "),
+        _ => {
+            let top = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            format!("θ1 = {}  max |θi| = {}", deg(q[0]), deg(top))
+        }
+    };
+    let big = match FictitiousAngle::of_plant(plant, q, qd) {
+        Some(f) => f.degrees().map_or("out of range".to_string(), |d| {
+            format!("{}°", no_minus_zero(d, 3))
+        }),
+        None => "-".into(),
+    };
+    format!("t = {t:.2} s   {angles}   Θ = {big}")
+}
+
 /// Runs `sta animate`.
 pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let kind = kind(&args.out)?;
-    let sim = args.sim.simulator()?;
+    args.sim.simulator()?;
     if !(16..=4000).contains(&args.width) || !(16..=4000).contains(&args.height) {
         return Err(CliError::Usage(
             "invalid width/height: frames must be 16 to 4000 px".into(),
@@ -112,8 +141,11 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         )));
     }
     let (src, designed) = args.source.design()?;
-    crate::args::single_pendulum(&src.plant, "animate")?;
-    let plant = crate::args::single_pendulum(&args.sim.plant_spec(&src.plant)?, "animate")?;
+    let plant_spec = args.sim.plant_spec(&src.plant)?;
+    let plant = plant_spec.build()?;
+    // the simulator of `sta simulate` (the deviation form for an exact design), so that the
+    // last frame's Θ is the one `sta simulate` reports
+    let sim = args.sim.simulator_for(designed.is_exact())?;
     let tf = src.mv.tf;
     let playing = args.duration.unwrap_or(tf);
     if !(playing.is_finite() && playing > 0.0) {
@@ -131,29 +163,32 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             "invalid frame count {samples}: fps × duration (or --frames) must give 2 to {MAX_FRAMES} frames"
         )));
     }
-    let (outcome, _, trace) = sim.trace(designed.motion(), &plant, samples)?;
+    let (outcome, _, trace) = sim.trace(designed.motion(), &*plant, samples)?;
+    // the state of every link at sample i
+    let state = |i: usize| -> (Vec<f64>, Vec<f64>) {
+        trace
+            .links
+            .iter()
+            .map(|k| (k.theta[i], k.theta_dot[i]))
+            .unzip()
+    };
+    let states: Vec<_> = (0..trace.t.len()).map(state).collect();
     let captions = trace
         .t
         .iter()
-        .zip(trace.theta.iter().zip(&trace.theta_dot))
-        .map(|(&t, (&th, &thd))| {
-            let big = FictitiousAngle::from_state(&plant, th, thd)
-                .degrees()
-                .map_or("out of range".to_string(), |d| {
-                    format!("{}°", no_minus_zero(d, 3))
-                });
-            format!(
-                "t = {t:.2} s   θ = {}°   Θ = {big}",
-                no_minus_zero(th.to_degrees(), 2)
-            )
-        })
+        .zip(&states)
+        .map(|(&t, (q, qd))| caption(&*plant, t, q, qd))
         .collect();
+    let designed_for = if plant_spec == src.plant {
+        String::new()
+    } else {
+        format!(" (designed for l = {} m)", list_text(&src.plant.l))
+    };
     let scene = Scene {
         title: format!(
-            "{}: {} pendulum, l = {} m, d = {} m, tf = {} s",
+            "{}: {}{designed_for}, d = {} m, tf = {} s",
             designed.name(),
-            plant.orientation(),
-            plant.l(),
+            plant_text(&plant_spec),
             src.mv.d,
             tf
         ),
@@ -162,9 +197,9 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             .iter()
             .map(|&t| designed.motion().cart(t).position)
             .collect(),
-        angles: trace.theta.iter().map(|&th| vec![th]).collect(),
-        lengths: vec![plant.l()],
-        sigma: plant.sigma(),
+        angles: states.into_iter().map(|(q, _)| q).collect(),
+        lengths: plant_spec.l.clone(),
+        sigma: plant_spec.system.sigma(),
         captions,
         marks: vec![0.0, src.mv.d],
         t: trace.t.clone(),

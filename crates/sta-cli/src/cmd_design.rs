@@ -206,6 +206,16 @@ pub fn plant_noun(plant: &PlantSpec) -> String {
     }
 }
 
+/// `inverted double pendulum, l = 1,0.8 m`: the plant as the titles of pictures name it.
+pub fn plant_text(plant: &PlantSpec) -> String {
+    format!(
+        "{} {}, l = {} m",
+        plant.system,
+        plant_noun(plant),
+        list_text(&plant.l)
+    )
+}
+
 /// `10` or `1,0.8`: a list as given on the command line.
 pub fn list_text(v: &[f64]) -> String {
     v.iter()

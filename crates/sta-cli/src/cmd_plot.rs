@@ -1,13 +1,14 @@
-//! `sta plot`: one figure of a move — θ(t) on the exact model (T1.1) against the linear one
-//! (T1.2), the phase portrait, and the cart's position, velocity, acceleration and jerk (T2.3) —
-//! as PNG or SVG, for any design on any plant.
+//! `sta plot`: one figure of a move — θ(t) of every link on the exact model (T1.1), (T7.1)
+//! against the linear one (T1.2), (T7.3), the phase portraits, and the cart's position,
+//! velocity, acceleration and jerk (T2.3) — as PNG or SVG, for any design on any plant.
 
 use std::path::PathBuf;
 
 use clap::Args;
-use sta_plot::{LineChart, LineStyle, Panel, Series};
+use sta_plot::{LineChart, LineStyle, Panel, Series, PALETTE};
 
 use crate::args::SimArgs;
+use crate::cmd_design::{list_text, plant_text};
 use crate::error::CliError;
 use crate::source::DesignSource;
 
@@ -51,14 +52,14 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
             args.points
         )));
     }
-    let sim = args.sim.simulator()?;
+    args.sim.simulator()?;
     let (src, designed) = args.source.design()?;
-    let pendulum = crate::args::single_pendulum(&src.plant, "plot")?;
-    let plant = crate::args::single_pendulum(&args.sim.plant_spec(&src.plant)?, "plot")?;
-    let (outcome, _, tr) = sim.trace(designed.motion(), &plant, args.points)?;
+    let plant_spec = args.sim.plant_spec(&src.plant)?;
+    let plant = plant_spec.build()?;
+    // the simulator of `sta simulate` (the deviation form for an exact design)
+    let sim = args.sim.simulator_for(designed.is_exact())?;
+    let (outcome, _, tr) = sim.trace(designed.motion(), &*plant, args.points)?;
     let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
-    let (th, thd) = (deg(&tr.theta), deg(&tr.theta_dot));
-    let (tl, tld) = (deg(&tr.theta_linear), deg(&tr.theta_linear_dot));
     let m = designed.motion();
     // the ends are sampled just inside [0, tf]: a design whose jerk steps there shows its
     // one-sided value rather than the rest outside
@@ -71,24 +72,54 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     let panel = |title: &str, y: &str, v: Vec<f64>| {
         Panel::new(title, "t (s)", y).with(Series::from_xy("", &tr.t, &v))
     };
-    let theta = Panel::new("swing angle", "t (s)", "θ (deg)")
-        .with(Series::from_xy("exact model", &tr.t, &th))
-        .with(Series::from_xy("linear model", &tr.t, &tl).style(LineStyle::Dashed));
-    let phase = Panel::new("phase portrait", "θ (deg)", "θ' (deg/s)")
-        .with(Series::from_xy("exact model", &th, &thd))
-        .with(Series::from_xy("linear model", &tl, &tld).style(LineStyle::Dashed));
+    // one colour per link: its exact model solid, its linear model dashed
+    let one = tr.links.len() == 1;
+    let (y_theta, x_phase, y_phase) = if one {
+        ("θ (deg)", "θ (deg)", "θ' (deg/s)")
+    } else {
+        ("θi (deg)", "θi (deg)", "θi' (deg/s)")
+    };
+    let mut theta = Panel::new("swing angle", "t (s)", y_theta);
+    let mut phase = Panel::new("phase portrait", x_phase, y_phase);
+    for (i, k) in tr.links.iter().enumerate() {
+        let (th, thd) = (deg(&k.theta), deg(&k.theta_dot));
+        let (tl, tld) = (deg(&k.theta_linear), deg(&k.theta_linear_dot));
+        let (exact, linear) = if one {
+            ("exact model".to_string(), "linear model".to_string())
+        } else {
+            (
+                format!("link {}, exact model", i + 1),
+                format!("link {}, linear model", i + 1),
+            )
+        };
+        let color = PALETTE[i % PALETTE.len()];
+        theta = theta
+            .with(Series::from_xy(exact.clone(), &tr.t, &th).color(color))
+            .with(
+                Series::from_xy(linear.clone(), &tr.t, &tl)
+                    .color(color)
+                    .style(LineStyle::Dashed),
+            );
+        phase = phase
+            .with(Series::from_xy(exact, &th, &thd).color(color))
+            .with(
+                Series::from_xy(linear, &tl, &tld)
+                    .color(color)
+                    .style(LineStyle::Dashed),
+            );
+    }
     let theta_txt = match (outcome.fell_at, outcome.fictitious_angle_deg()) {
         (Some(t), _) => format!("falls at t = {t:.3} s"),
         (None, Some(d)) => format!("Θ = {d:.4}°"),
-        (None, None) => "Θ out of range".into(),
+        (None, None) if outcome.out_of_range() => "Θ out of range".into(),
+        (None, None) => "no Θ for this plant".into(),
     };
     let chart = LineChart {
         title: format!(
-            "{}: {} pendulum, l = {} m (plant {} m), d = {} m, tf = {} s; {theta_txt}",
+            "{}: {} (plant {} m), d = {} m, tf = {} s; {theta_txt}",
             designed.name(),
-            plant.orientation(),
-            pendulum.l(),
-            plant.l(),
+            plant_text(&src.plant),
+            list_text(&plant_spec.l),
             src.mv.d,
             src.mv.tf
         ),

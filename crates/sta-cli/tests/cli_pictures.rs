@@ -1,6 +1,6 @@
 //! End-to-end tests of `sta animate` (GIF magic bytes and frame count, SVG and PNG strips,
-//! hanging and inverted pendulums, designs from a file), `sta plot`, and the ecosystem
-//! commands `sta completions` and `sta man`.
+//! hanging and inverted pendulums and chains, designs from a file), `sta plot` (one link and
+//! chains), and the ecosystem commands `sta completions` and `sta man`.
 
 use std::process::{Command, Output};
 
@@ -237,6 +237,215 @@ fn plot_writes_png_and_svg() {
         "plot", "--l", "10", "--d", "2", "--tf", "6", "--points", "100", "--out", "-",
     ]);
     assert_eq!(&out[1..4], b"PNG");
+}
+
+/// The link lines of an SVG strip: `Scene` draws every link as a 3 px polyline in #282828.
+fn link_lines(svg: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|rest| {
+            let tag = &rest[..rest.find('>').unwrap_or(rest.len())];
+            tag.contains("stroke=\"#282828\"") && tag.contains("stroke-width=\"3\"")
+        })
+        .count()
+}
+
+/// The text of the captions (`aria-label`s) of an SVG, in order.
+fn labels(svg: &str) -> Vec<&str> {
+    svg.split("aria-label=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap_or(s.len())])
+        .collect()
+}
+
+#[test]
+fn animate_draws_every_link_of_a_chain() {
+    // a hanging double pendulum: 5 frames of 2 links, a caption with both angles and Θ
+    let svg = tmp("chain.svg");
+    let common = [
+        "--l", "1,0.8", "--m", "1,0.5", "--system", "hanging", "--d", "1", "--tf", "3",
+    ];
+    let mut args = vec!["animate"];
+    args.extend(common);
+    args.extend([
+        "--frames",
+        "5",
+        "--cols",
+        "5",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    ok(&args);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && !text.contains("<text"));
+    assert_eq!(link_lines(&text), 5 * 2);
+    let labels = labels(&text);
+    assert!(
+        labels.contains(&"poly:11: hanging double pendulum, l = 1,0.8 m, d = 1 m, tf = 3 s"),
+        "{labels:?}"
+    );
+    let captions: Vec<&str> = labels
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("t = "))
+        .collect();
+    assert_eq!(captions.len(), 5);
+    assert!(captions
+        .iter()
+        .all(|c| c.contains("θ1 = ") && c.contains("θ2 = ") && c.contains("Θ = ")));
+    // the last frame's Θ is the one `sta simulate` reports for the move
+    let mut args = vec!["simulate"];
+    args.extend(common);
+    args.extend(["--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&ok(&args)).unwrap();
+    let theta = v["fictitious_angle_deg"].as_f64().unwrap();
+    let last = captions[4];
+    assert!(last.starts_with("t = 3.00 s"), "{last}");
+    assert!(
+        last.ends_with(&format!("Θ = {theta:.3}°")),
+        "{last} vs {theta}"
+    );
+    // a triple pendulum with another plant: three links per frame, the design named
+    let svg3 = tmp("chain3.svg");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8,0.6",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "4",
+        "--plant-l",
+        "1.02,0.8,0.6",
+        "--frames",
+        "3",
+        "--out",
+        svg3.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg3).unwrap();
+    assert_eq!(link_lines(&text), 3 * 3);
+    assert!(
+        text.contains("hanging triple pendulum, l = 1.02,0.8,0.6 m (designed for l = 1,0.8,0.6 m)")
+    );
+    // a GIF of a chain (one frame per sample) and a PNG strip
+    let gif = tmp("chain.gif");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "3",
+        "--fps",
+        "4",
+        "--hold",
+        "0",
+        "--width",
+        "160",
+        "--height",
+        "100",
+        "--out",
+        gif.to_str().unwrap(),
+    ]);
+    let bytes = std::fs::read(&gif).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    assert_eq!(gif_frames(&bytes), 13);
+    let png = tmp("chain.png");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "3",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    // an inverted double pendulum under a linear design falls: drawn, then exit 3
+    let fell = tmp("chain-fell.gif");
+    let out = sta(&[
+        "animate",
+        "--l",
+        "1,0.8",
+        "--d",
+        "0.5",
+        "--tf",
+        "2",
+        "--fps",
+        "4",
+        "--width",
+        "160",
+        "--height",
+        "100",
+        "--out",
+        fell.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert_eq!(&std::fs::read(&fell).unwrap()[..6], b"GIF89a");
+}
+
+#[test]
+fn plot_draws_every_link_of_a_chain() {
+    let svg = tmp("chain-plot.svg");
+    ok(&[
+        "plot",
+        "--l",
+        "1,0.8",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "3",
+        "--plant-l",
+        "1.05,0.8",
+        "--points",
+        "200",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let labels = labels(&text);
+    for link in ["link 1", "link 2"] {
+        for model in ["exact model", "linear model"] {
+            let name = format!("{link}, {model}");
+            // in the legends of the swing-angle panel and of the phase portrait
+            assert_eq!(labels.iter().filter(|l| **l == name).count(), 2, "{name}");
+        }
+    }
+    assert!(!labels.iter().any(|l| l.starts_with("link 3")));
+    let title = labels
+        .iter()
+        .find(|l| l.starts_with("poly:11: hanging double pendulum, l = 1,0.8 m (plant 1.05,0.8 m)"))
+        .unwrap_or_else(|| panic!("{labels:?}"));
+    assert!(title.contains("Θ = "), "{title}");
+    assert!(labels.contains(&"cart jerk") && labels.contains(&"θi (deg)"));
+    let png = tmp("chain-plot.png");
+    ok(&[
+        "plot",
+        "--l",
+        "1,0.8,0.6",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "4",
+        "--points",
+        "200",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
 }
 
 #[test]
