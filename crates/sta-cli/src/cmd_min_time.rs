@@ -114,24 +114,25 @@ fn broken_limit(choice: &DesignChoice, designed: &Designed, p: &Pendulum) -> Opt
     None
 }
 
-/// Whether a failed design at one tf means "infeasible there" (and not bad input).
+/// Whether a failed design at one tf means "infeasible there" (and not bad input): limits the
+/// optimiser cannot meet, or an exact design that finds no solution at that duration.
 fn infeasible_here(e: &CliError) -> bool {
+    use sta_design::DesignError as D;
     use sta_exact::ExactError as X;
     use sta_optim::OptimError as O;
     match e {
-        CliError::Optim(O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. }) => {
-            true
-        }
-        CliError::Design(sta_design::DesignError::Optim(
-            O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. },
-        )) => true,
-        CliError::Exact(
+        CliError::Optim(o) | CliError::Design(D::Optim(o)) => matches!(
+            o,
+            O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. }
+        ),
+        CliError::Exact(x) | CliError::Design(D::Exact(x)) => !matches!(
+            x,
             X::Core(_)
-            | X::InvalidOption { .. }
-            | X::InvalidName { .. }
-            | X::NotEnoughFreedom { .. },
-        ) => false,
-        CliError::Exact(_) => true,
+                | X::InvalidOption { .. }
+                | X::InvalidName { .. }
+                | X::NotEnoughFreedom { .. }
+        ),
+        CliError::Design(d @ D::Shooting(_)) => !d.is_input_error(),
         _ => false,
     }
 }
