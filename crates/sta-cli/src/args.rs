@@ -133,20 +133,6 @@ pub fn plant_spec(
     Ok(spec)
 }
 
-/// The single pendulum of a one-link description; commands that draw or search one angle
-/// (`animate`, `plot`, `min-time`) take one link only, `what` names the command.
-pub fn single_pendulum(spec: &PlantSpec, what: &str) -> Result<sta_core::Pendulum, CliError> {
-    if spec.links() != 1 {
-        return Err(CliError::Usage(format!(
-            "{what} takes a single pendulum (one --l and --plant-l value); {} links given",
-            spec.links()
-        )));
-    }
-    Ok(sta_core::Pendulum::new(spec.l[0])?
-        .with_gravity(spec.g)?
-        .with_orientation(spec.system))
-}
-
 /// ω of the plant's slowest mode, rad/s (`√(g/l)` for a pendulum): the scale of durations.
 pub fn slowest_omega(spec: &PlantSpec) -> Result<f64, CliError> {
     spec.build()?

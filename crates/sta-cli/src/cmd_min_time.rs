@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::{json, Value};
-use sta_core::{CartFigures, Move, Orientation, Pendulum};
+use sta_core::{CartFigures, Move, Orientation};
+use sta_design::PlantSpec;
 use sta_sweep::{kinematic_lower_bound, min_time, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
@@ -41,7 +42,7 @@ pub struct MinTimeArgs {
     #[arg(long, default_value = "1e-4", allow_negative_numbers = true)]
     xtol: f64,
     /// Start of the search, s (default: the time-optimal bang-bang bound under --v-max, --a-max
-    /// and --j-max, or a tenth of the pendulum's period 2π/ω without them).
+    /// and --j-max, or a tenth of the slowest mode's period 2π/ω without them).
     #[arg(long, allow_negative_numbers = true)]
     tf_min: Option<f64>,
     /// Longest duration tried, s.
@@ -59,7 +60,7 @@ pub struct MinTimeArgs {
 }
 
 /// Why a design breaks a limit, or `None` when it meets every limit.
-fn broken_limit(choice: &DesignChoice, designed: &Designed, p: &Pendulum) -> Option<String> {
+fn broken_limit(choice: &DesignChoice, designed: &Designed) -> Option<String> {
     let f = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
     let over = |v: f64, bound: f64| v > bound * (1.0 + CHECK_RTOL);
     let l = choice.limits();
@@ -89,33 +90,38 @@ fn broken_limit(choice: &DesignChoice, designed: &Designed, p: &Pendulum) -> Opt
         ));
     }
     if let Some(deg) = l.theta_max_deg {
-        // the designed angle: α/l of the linear model (limited as |α| ≤ l sin θ_max), θ itself
-        // for an exact design
+        // the designed angle of every link: the linear model's coordinate (α/l for one link,
+        // limited as |q_i| ≤ sin θ_max), θ_i itself for an exact design
         let bound = match designed {
             Designed::Linear(..) => deg.to_radians().sin(),
             Designed::Exact(_) | Designed::Shooting(_) => deg.to_radians(),
         };
-        let tf = designed.motion().duration();
+        let motion = designed.motion();
+        let tf = motion.duration();
         let n = CartFigures::DEFAULT_POINTS;
-        let mut r = [[0.0; 3]; 1];
-        let peak = (0..n)
-            .map(|i| {
-                designed
-                    .motion()
-                    .reference(tf * i as f64 / (n - 1) as f64, &mut r);
-                r[0][0].abs()
-            })
-            .fold(0.0, f64::max);
-        if over(peak, bound) {
-            return Some(format!("designed angle exceeds theta-max {deg} deg"));
+        let mut r = vec![[0.0; 3]; motion.plant().coordinates()];
+        let mut peak = vec![0.0f64; r.len()];
+        for i in 0..n {
+            motion.reference(tf * i as f64 / (n - 1) as f64, &mut r);
+            for (p, q) in peak.iter_mut().zip(&r) {
+                *p = p.max(q[0].abs());
+            }
+        }
+        if let Some(k) = peak.iter().position(|&p| over(p, bound)) {
+            let link = if peak.len() > 1 {
+                format!(" of link {}", k + 1)
+            } else {
+                String::new()
+            };
+            return Some(format!("designed angle{link} exceeds theta-max {deg} deg"));
         }
     }
-    let _ = p;
     None
 }
 
 /// Whether a failed design at one tf means "infeasible there" (and not bad input): limits the
-/// optimiser cannot meet, or an exact design that finds no solution at that duration.
+/// optimiser cannot meet, or an exact design (Newton for one link, shooting for a chain) that
+/// finds no solution at that duration.
 fn infeasible_here(e: &CliError) -> bool {
     use sta_design::DesignError as D;
     use sta_exact::ExactError as X;
@@ -138,10 +144,12 @@ fn infeasible_here(e: &CliError) -> bool {
 }
 
 /// Track limits that no duration can meet: the cart starts at 0 and ends at d, and an
-/// inverted pendulum's cart must back up and overshoot (`docs/theory.md` §4.7).
-fn provably_infeasible(choice: &DesignChoice, p: &Pendulum, d: f64) -> Option<String> {
+/// inverted pendulum's cart must back up and overshoot (`docs/theory.md` §4.7; for a chain the
+/// same argument holds at each mode ω_k, whose final state is the transform of x0'' at ±ω_k,
+/// §7.5).
+fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<String> {
     let (lo, hi) = (d.min(0.0), d.max(0.0));
-    let inverted = p.orientation() == Orientation::Inverted;
+    let inverted = p.system == Orientation::Inverted;
     if let Some(x) = choice.x_min {
         if x > lo || (inverted && x >= lo && d != 0.0) {
             return Some(format!(
@@ -172,9 +180,8 @@ fn provably_infeasible(choice: &DesignChoice, p: &Pendulum, d: f64) -> Option<St
 /// Runs `sta min-time`.
 pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
-    let pendulum = crate::args::single_pendulum(&spec, "min-time")?;
-    let sim = args.sim.simulator()?;
-    let plant = crate::args::single_pendulum(&args.sim.plant_spec(&spec)?, "min-time")?;
+    args.sim.simulator()?;
+    let plant = args.sim.plant_spec(&spec)?.build()?;
     Move::new(args.d, 1.0)?;
     if args.d == 0.0 {
         return Err(CliError::Usage(
@@ -197,7 +204,10 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     }
     // the design choice must make sense at all (names, robust room, limit domains)
     args.choice.sweep_design(&spec)?;
-    if let Some(why) = provably_infeasible(&args.choice, &pendulum, args.d) {
+    // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
+    // design)
+    let sim = args.sim.simulator_for(args.choice.is_exact())?;
+    if let Some(why) = provably_infeasible(&args.choice, &spec, args.d) {
         return Err(CliError::Usage(why));
     }
     let bound = kinematic_lower_bound(args.d, l.v_max, l.a_max, l.j_max);
@@ -205,8 +215,12 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         (Some(t), _) => (t, "--tf-min"),
         (None, Some(b)) => (b, "time-optimal bang-bang profile under the limits"),
         (None, None) => (
-            0.1 * std::f64::consts::TAU / pendulum.omega(),
-            "a tenth of the period 2π/ω",
+            0.1 * std::f64::consts::TAU / crate::args::slowest_omega(&spec)?,
+            if spec.links() == 1 {
+                "a tenth of the period 2π/ω"
+            } else {
+                "a tenth of the slowest mode's period 2π/ω1"
+            },
         ),
     };
     let mut search = MinTimeSearch::new(tf_lower, args.tf_max);
@@ -218,14 +232,14 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
             Err(e) => return Err(e),
         };
-        if let Some(why) = broken_limit(&args.choice, &designed, &pendulum) {
+        if let Some(why) = broken_limit(&args.choice, &designed) {
             return Ok(Verdict::Infeasible(why));
         }
         if let Some(max) = args.theta_final_max {
-            let out = sim.simulate(designed.motion(), &plant)?;
+            let out = sim.simulate(designed.motion(), &*plant)?;
             if let Some(t) = out.fell_at {
                 return Ok(Verdict::Infeasible(format!(
-                    "the pendulum falls at t = {} s",
+                    "the plant falls at t = {} s",
                     num(t)
                 )));
             }
@@ -260,7 +274,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
     let theta = match args.theta_final_max {
         Some(_) => sim
-            .simulate(designed.motion(), &plant)?
+            .simulate(designed.motion(), &*plant)?
             .fictitious_angle_deg(),
         None => None,
     };
@@ -295,11 +309,11 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         }
         Format::Table => {
             println!(
-                "min-time {}: {} pendulum, l = {} m, g = {} m/s^2, d = {} m; {}",
+                "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}",
                 designed.name(),
-                pendulum.orientation(),
-                pendulum.l(),
-                pendulum.g(),
+                crate::cmd_design::plant_text(&spec),
+                crate::cmd_design::masses_text(&spec),
+                spec.g,
                 args.d,
                 describe_limits(&args.choice, args.theta_final_max)
             );
