@@ -145,8 +145,8 @@ impl Trial {
         self
     }
 
-    /// Keeps the trajectory (every accepted step, at most `(tf + settle)/400` apart) in
-    /// [`Run::samples`] (default off).
+    /// Keeps the trajectory (the start and every accepted step, at most `(tf + settle)/400`
+    /// apart) in [`Run::samples`] (default off).
     pub fn record(mut self, on: bool) -> Self {
         self.record = on;
         self
@@ -500,6 +500,14 @@ where
                 } else {
                     break;
                 }
+            }
+            if monitor.record && monitor.samples.is_empty() {
+                // the start, with the command held from it (as the continuous branch records)
+                monitor.samples.push(RunSample {
+                    t,
+                    x: y.clone(),
+                    u: held,
+                });
             }
             while mark_index < marks.len() && marks[mark_index] <= t + 1e-12 {
                 mark_index += 1;

@@ -425,3 +425,28 @@ fn gains_are_stored_densely_enough() {
         );
     }
 }
+
+#[test]
+fn a_recorded_run_starts_at_the_initial_state_and_ends_where_the_run_ends() {
+    let (chain, design) = double_design();
+    let tracking = Tracking::new(Arc::new(design), &TvlqrSettings::default()).unwrap();
+    // continuous and sampled controllers record the same way
+    for trial in [Trial::default(), Trial::default().rate_hz(200.0)] {
+        let trial = trial.theta0_deg(vec![1.0, 0.0]).settle(1.0).record(true);
+        let run = tracking.runs(&chain, &trial).unwrap().tracked;
+        let (first, last) = (&run.samples[0], run.samples.last().unwrap());
+        assert_eq!(first.t, 0.0);
+        assert_eq!(first.x[..2], [0.0, 0.0]);
+        assert!((first.x[2] - 1f64.to_radians()).abs() < 1e-15);
+        assert_eq!(first.x[3..], [0.0, 0.0, 0.0]);
+        assert!((last.t - run.t_end).abs() < 1e-9 && last.x == run.state_end);
+        assert!(run.samples.windows(2).all(|w| w[0].t <= w[1].t));
+        // at most (tf + settle)/400 apart
+        let gap = run
+            .samples
+            .windows(2)
+            .map(|w| w[1].t - w[0].t)
+            .fold(0.0, f64::max);
+        assert!(gap <= 3.0 / 400.0 * (1.0 + 1e-9), "{gap}");
+    }
+}
