@@ -14,9 +14,10 @@ use sta_track::{
 
 use crate::args::{count, FloatList, Format, MethodArg, SimArgs};
 use crate::cmd_design::params;
+use crate::design::Designed;
 use crate::error::CliError;
 use crate::output::{finite_or_null, num, print_json, print_table, progress};
-use crate::source::DesignSource;
+use crate::source::{DesignSource, Resolved};
 
 /// Most Monte Carlo runs of `sta track --runs`.
 pub const MAX_RUNS: usize = 1_000_000;
@@ -36,41 +37,8 @@ pub struct TrackArgs {
     /// True gravity, m/s² (default: the design's --g).
     #[arg(long, allow_negative_numbers = true)]
     plant_g: Option<f64>,
-    /// Time the target is held by the time-invariant LQR after tf, s.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
-    settle: f64,
-    /// Weight on the cart's position and speed, on the plant's own scales (dimensionless).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    q_cart: f64,
-    /// Weight on the angles, on the plant's own scales (dimensionless).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    q_angle: f64,
-    /// Weight on the acceleration command, on the plant's own scales (dimensionless).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    r: f64,
-    /// Initial angle of each link, degrees, cart outward (e.g. `1.5,0`).
-    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
-    theta0_deg: Option<FloatList>,
-    /// Standard deviation of Gaussian noise on the measured angles, degrees (needs --rate;
-    /// 1000 Hz when --rate is not given).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    noise_deg: f64,
-    /// Seed of the noise and of the Monte Carlo draws (same seed, same output).
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Controller rate, Hz: the command is held between samples (zero-order hold);
-    /// continuous when not given.
-    #[arg(long, allow_negative_numbers = true)]
-    rate: Option<f64>,
-    /// Delay between measurement and command, ms (needs --rate; 1000 Hz when not given).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    delay_ms: f64,
-    /// Time of a push (an angular-velocity kick on the last link), s.
-    #[arg(long, requires = "push_rad_s", allow_negative_numbers = true)]
-    push_at: Option<f64>,
-    /// Size of the push, rad/s.
-    #[arg(long, requires = "push_at", allow_negative_numbers = true)]
-    push_rad_s: Option<f64>,
+    #[command(flatten)]
+    trial: TrialArgs,
     /// Monte Carlo runs (1 to 1000000); one run of the given errors when not given.
     #[arg(long)]
     runs: Option<usize>,
@@ -88,7 +56,99 @@ pub struct TrackArgs {
     format: Format,
 }
 
-fn track_err(e: TrackError) -> CliError {
+/// The feedback and the errors of a closed-loop run, shared by `sta track` and
+/// `sta animate --track`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct TrialArgs {
+    /// Time the target is held by the time-invariant LQR after tf, s.
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub settle: f64,
+    /// Weight on the cart's position and speed, on the plant's own scales (dimensionless).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub q_cart: f64,
+    /// Weight on the angles, on the plant's own scales (dimensionless).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub q_angle: f64,
+    /// Weight on the acceleration command, on the plant's own scales (dimensionless).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub r: f64,
+    /// Initial angle of each link, degrees, cart outward (e.g. `1.5,0`).
+    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
+    pub theta0_deg: Option<FloatList>,
+    /// Standard deviation of Gaussian noise on the measured angles, degrees (needs --rate;
+    /// 1000 Hz when --rate is not given).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub noise_deg: f64,
+    /// Seed of the noise and of the Monte Carlo draws (same seed, same output).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Controller rate, Hz: the command is held between samples (zero-order hold);
+    /// continuous when not given.
+    #[arg(long, allow_negative_numbers = true)]
+    pub rate: Option<f64>,
+    /// Delay between measurement and command, ms (needs --rate; 1000 Hz when not given).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub delay_ms: f64,
+    /// Time of a push (an angular-velocity kick on the last link), s.
+    #[arg(long, requires = "push_rad_s", allow_negative_numbers = true)]
+    pub push_at: Option<f64>,
+    /// Size of the push, rad/s.
+    #[arg(long, requires = "push_at", allow_negative_numbers = true)]
+    pub push_rad_s: Option<f64>,
+}
+
+impl TrialArgs {
+    /// The three controllers of `motion` (open loop, feedforward + TVLQR, LQR only) with the
+    /// weights given.
+    pub fn tracking(&self, motion: Arc<dyn CartMotion>) -> Result<Tracking, CliError> {
+        let weights = Weights::default()
+            .q_cart(self.q_cart)
+            .q_angle(self.q_angle)
+            .r(self.r);
+        Tracking::new(motion, &TvlqrSettings::default().weights(weights)).map_err(track_err)
+    }
+
+    /// The errors of the run, with the command saturated at `saturation` (m/s²).
+    pub fn trial(&self, saturation: Option<f64>) -> Trial {
+        let mut trial = Trial::default().settle(self.settle).seed(self.seed);
+        let sampled = self.noise_deg != 0.0 || self.delay_ms != 0.0;
+        match self.rate {
+            Some(hz) => trial = trial.rate_hz(hz),
+            None if sampled => trial = trial.rate_hz(1000.0),
+            None => {}
+        }
+        if self.noise_deg != 0.0 {
+            trial = trial.noise_deg(self.noise_deg);
+        }
+        if self.delay_ms != 0.0 {
+            trial = trial.delay_ms(self.delay_ms);
+        }
+        if let Some(a) = saturation {
+            trial = trial.a_max(a);
+        }
+        if let Some(t0) = &self.theta0_deg {
+            trial = trial.theta0_deg(t0.0.clone());
+        }
+        if let (Some(at), Some(w)) = (self.push_at, self.push_rad_s) {
+            trial = trial.push(at, w);
+        }
+        trial
+    }
+}
+
+/// The design of a tracked move and the command's saturation: `--a-max` saturates the command
+/// of the drive, so the design itself is made without that limit.
+pub fn tracked_design(
+    source: &DesignSource,
+) -> Result<(Resolved, Designed, Option<f64>), CliError> {
+    let saturation = source.choice.a_max;
+    let mut source = source.clone();
+    source.choice.a_max = None;
+    let (resolved, designed) = source.design()?;
+    Ok((resolved, designed, saturation))
+}
+
+pub fn track_err(e: TrackError) -> CliError {
     match e {
         TrackError::InvalidSetting { .. }
         | TrackError::Dimension(_)
@@ -100,11 +160,7 @@ fn track_err(e: TrackError) -> CliError {
 
 /// Runs `sta track`.
 pub fn run(args: &TrackArgs) -> Result<(), CliError> {
-    // --a-max saturates the command here; the design itself is made without that limit
-    let saturation = args.source.choice.a_max;
-    let mut source = args.source.clone();
-    source.choice.a_max = None;
-    let (resolved, designed) = source.design()?;
+    let (resolved, designed, saturation) = tracked_design(&args.source)?;
     let sim = SimArgs {
         rtol: 1e-10,
         atol: 1e-12,
@@ -117,34 +173,8 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let truth_spec = sim.plant_spec(&resolved.plant)?;
     let truth = truth_spec.build()?;
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
-    let weights = Weights::default()
-        .q_cart(args.q_cart)
-        .q_angle(args.q_angle)
-        .r(args.r);
-    let tracking =
-        Tracking::new(motion, &TvlqrSettings::default().weights(weights)).map_err(track_err)?;
-    let mut trial = Trial::default().settle(args.settle).seed(args.seed);
-    let sampled = args.noise_deg != 0.0 || args.delay_ms != 0.0;
-    match args.rate {
-        Some(hz) => trial = trial.rate_hz(hz),
-        None if sampled => trial = trial.rate_hz(1000.0),
-        None => {}
-    }
-    if args.noise_deg != 0.0 {
-        trial = trial.noise_deg(args.noise_deg);
-    }
-    if args.delay_ms != 0.0 {
-        trial = trial.delay_ms(args.delay_ms);
-    }
-    if let Some(a) = saturation {
-        trial = trial.a_max(a);
-    }
-    if let Some(t0) = &args.theta0_deg {
-        trial = trial.theta0_deg(t0.0.clone());
-    }
-    if let (Some(at), Some(w)) = (args.push_at, args.push_rad_s) {
-        trial = trial.push(at, w);
-    }
+    let tracking = args.trial.tracking(motion)?;
+    let trial = args.trial.trial(saturation);
     let mut header = params(&resolved.plant, &resolved.mv, &resolved.choice);
     if let Some(o) = header.as_object_mut() {
         o.insert("plant_l".into(), json!(truth_spec.l));
@@ -160,7 +190,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
             let n = count("runs", n, 1, MAX_RUNS)?;
             let mc = MonteCarlo::default()
                 .runs(n)
-                .seed(args.seed)
+                .seed(args.trial.seed)
                 .l_error_std(args.l_error_std)
                 .theta0_std_deg(args.theta0_std_deg)
                 .success_deg(args.success_deg);
