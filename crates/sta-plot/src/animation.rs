@@ -140,16 +140,29 @@ impl Scene {
         let font = |s: f64| ("sans-serif", (s * scale).round().max(6.0) as u32).into_font();
         let top = (h as f64 * 0.22) as u32;
         let (head, body) = area.split_vertically(top);
+        // the title and the readout at 14 px (at 480 px wide), smaller when a long one (a chain
+        // with a plant that differs from the design's) would not fit the frame's width
+        let room = w as f64 - 16.0 * scale;
+        let fitted = |text: &str| {
+            let mut size = 14.0;
+            while size > 8.0 {
+                match head.estimate_text_size(text, &TextStyle::from(font(size))) {
+                    Ok((tw, _)) if tw as f64 > room => size -= 0.5,
+                    _ => break,
+                }
+            }
+            font(size)
+        };
         head.draw(&Text::new(
             self.title.clone(),
             ((8.0 * scale) as i32, (6.0 * scale) as i32),
-            font(14.0),
+            fitted(&self.title),
         ))
         .map_err(draw_err)?;
         head.draw(&Text::new(
             self.captions[i].clone(),
             ((8.0 * scale) as i32, (28.0 * scale) as i32),
-            font(14.0).color(&RGBColor(40, 40, 40)),
+            fitted(&self.captions[i]).color(&RGBColor(40, 40, 40)),
         ))
         .map_err(draw_err)?;
         let (x0, x1, y0, y1) = self.window((w, h));
@@ -459,6 +472,34 @@ mod tests {
         assert_eq!(text.matches("<g visibility=").count(), s.t.len());
         assert_eq!(text.matches("<animate ").count(), s.t.len());
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_long_title_and_readout_are_shrunk_to_the_frame() {
+        let mut s = scene(3);
+        // about 90 and 65 characters: beyond 480 px at 14 px
+        s.title = "poly:11 + TVLQR: inverted triple pendulum, l = 1.05,0.8,0.6 m (designed for l = 1,0.8,0.6 m)"
+            .into();
+        s.captions = vec![
+            "t = 10.00 s   θ1 = -12.34°  θ2 = 56.78°  θ3 = -80.12°   Θ = 12.345°"
+                .into();
+            5
+        ];
+        let (w, h) = (480u32, 300u32);
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            s.draw_frame(&root, 0).unwrap();
+            root.present().unwrap();
+        }
+        // the text area (the top 22 %) stays white in the frame's last 4 columns
+        let white = (0..(h as f64 * 0.22) as u32).all(|y| {
+            (w - 4..w).all(|x| {
+                let i = ((y * w + x) * 3) as usize;
+                buf[i..i + 3] == [255, 255, 255]
+            })
+        });
+        assert!(white);
     }
 
     #[test]
