@@ -6,14 +6,18 @@
 //! from a design simulated on its plant.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-use clap::Args;
-use sta_core::Plant;
+use clap::{Args, ValueEnum};
+use sta_core::{CartMotion, Plant};
 use sta_plot::{AnimationSettings, Scene};
 use sta_sim::FictitiousAngle;
+use sta_track::Run;
 
 use crate::args::SimArgs;
 use crate::cmd_design::{list_text, plant_text};
+use crate::cmd_track::{track_err, tracked_design, TrialArgs};
+use crate::design::Designed;
 use crate::error::CliError;
 use crate::sink;
 use crate::source::DesignSource;
@@ -32,7 +36,8 @@ pub struct AnimateArgs {
     /// Frames per second of the GIF.
     #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
     fps: f64,
-    /// Playing time of the move in the GIF, s (default: tf, real time).
+    /// Playing time of the move in the GIF, s (default: real time, tf, or tf + --settle with
+    /// --track).
     #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Seconds the final state stays on screen at the end of the GIF.
@@ -53,6 +58,143 @@ pub struct AnimateArgs {
     /// Frame height, px.
     #[arg(long, default_value_t = 300)]
     height: u32,
+    /// Draw a closed-loop run of `sta track` on the plant instead of the open-loop move: the
+    /// design tracked by feedforward + time-varying LQR (`tracked`), the design alone
+    /// (`open-loop`) or the time-invariant LQR alone (`lqr-only`), for tf + --settle, under the
+    /// options of `sta track` below; --a-max then saturates the command, as in `sta track`.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "CONTROLLER",
+        conflicts_with_all = ["rtol", "atol", "method", "high_accuracy"]
+    )]
+    track: Option<Controller>,
+    #[command(flatten, next_help_heading = "Tracking (with --track)")]
+    trial: TrialArgs,
+}
+
+/// The run of `sta track` that `--track` draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Controller {
+    /// Feedforward + time-varying LQR.
+    Tracked,
+    /// The design alone.
+    OpenLoop,
+    /// The time-invariant LQR at the target alone.
+    LqrOnly,
+}
+
+/// The trial options at their defaults: given without `--track` they would change nothing.
+fn default_trial() -> TrialArgs {
+    #[derive(clap::Parser)]
+    struct Only {
+        #[command(flatten)]
+        trial: TrialArgs,
+    }
+    <Only as clap::Parser>::parse_from(["sta"]).trial
+}
+
+/// A sampled move to draw: the cart and the state of every link at each instant.
+struct Frames {
+    t: Vec<f64>,
+    cart_x: Vec<f64>,
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+    fell_at: Option<f64>,
+}
+
+/// The design simulated open loop on `plant` at `samples` instants of [0, tf] (as `sta simulate`
+/// does: the deviation form for an exact design, so that the last frame's Θ is the one
+/// `sta simulate` reports).
+fn open_loop(
+    sim: &SimArgs,
+    designed: &Designed,
+    plant: &(dyn Plant + 'static),
+    samples: usize,
+) -> Result<Frames, CliError> {
+    let sim = sim.simulator_for(designed.is_exact())?;
+    let (outcome, _, trace) = sim.trace(designed.motion(), plant, samples)?;
+    let at = |i: usize| -> (Vec<f64>, Vec<f64>) {
+        trace
+            .links
+            .iter()
+            .map(|k| (k.theta[i], k.theta_dot[i]))
+            .unzip()
+    };
+    let (q, qd) = (0..trace.t.len()).map(at).unzip();
+    Ok(Frames {
+        cart_x: trace
+            .t
+            .iter()
+            .map(|&t| designed.motion().cart(t).position)
+            .collect(),
+        t: trace.t,
+        q,
+        qd,
+        fell_at: outcome.fell_at,
+    })
+}
+
+/// The closed-loop run of `controller` on `plant` (the run `sta track` reports), at `samples`
+/// instants of [0, tf + settle] up to a fall, interpolated linearly between the integrator's
+/// steps (at most (tf + settle)/400 apart).
+fn tracked(
+    options: &TrialArgs,
+    controller: Controller,
+    motion: Arc<dyn CartMotion>,
+    plant: &(dyn Plant + 'static),
+    saturation: Option<f64>,
+    samples: usize,
+) -> Result<Frames, CliError> {
+    let tracking = options.tracking(motion)?;
+    let trial = options.trial(saturation).record(true);
+    let runs = tracking.runs(plant, &trial).map_err(track_err)?;
+    let run = match controller {
+        Controller::Tracked => runs.tracked,
+        Controller::OpenLoop => runs.open_loop,
+        Controller::LqrOnly => runs.lqr_only,
+    };
+    let span = run.tf + options.settle;
+    let times: Vec<f64> = (0..samples)
+        .map(|k| span * k as f64 / (samples - 1) as f64)
+        .filter(|&t| t <= run.t_end * (1.0 + 1e-12))
+        .collect();
+    Ok(resample(&run, plant.coordinates(), &times))
+}
+
+/// The recorded states of `run` (`(x0, x0', q, q')`, `n` coordinates) at `times` (increasing),
+/// linearly interpolated.
+fn resample(run: &Run, n: usize, times: &[f64]) -> Frames {
+    let s = &run.samples;
+    let mut j = 0;
+    let mut frames = Frames {
+        t: times.to_vec(),
+        cart_x: Vec::with_capacity(times.len()),
+        q: Vec::with_capacity(times.len()),
+        qd: Vec::with_capacity(times.len()),
+        fell_at: run.fell_at,
+    };
+    for &t in times {
+        while j + 1 < s.len() && s[j + 1].t < t {
+            j += 1;
+        }
+        let x: Vec<f64> = match (s.get(j), s.get(j + 1)) {
+            (Some(a), Some(b)) => {
+                let w = if b.t > a.t {
+                    ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                a.x.iter().zip(&b.x).map(|(u, v)| u + w * (v - u)).collect()
+            }
+            (Some(a), None) => a.x.clone(),
+            _ => run.state_end.clone(),
+        };
+        frames.cart_x.push(x[0]);
+        frames.q.push(x[2..2 + n].to_vec());
+        frames.qd.push(x[2 + n..2 + 2 * n].to_vec());
+    }
+    frames
 }
 
 /// The most frames a GIF may have.
@@ -140,14 +282,33 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             args.hold
         )));
     }
-    let (src, designed) = args.source.design()?;
+    if args.track.is_none() && args.trial != default_trial() {
+        return Err(CliError::Usage(
+            "the options of sta track (--settle, --rate, --noise-deg, --theta0-deg, …) need --track"
+                .into(),
+        ));
+    }
+    let settle = args.trial.settle;
+    if args.track.is_some() && !(settle.is_finite() && settle >= 0.0) {
+        return Err(CliError::Usage(format!(
+            "invalid settle = {settle}: must be a non-negative number of seconds"
+        )));
+    }
+    let (src, designed, saturation) = match args.track {
+        Some(_) => tracked_design(&args.source)?,
+        None => {
+            let (src, designed) = args.source.design()?;
+            (src, designed, None)
+        }
+    };
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
-    // the simulator of `sta simulate` (the deviation form for an exact design), so that the
-    // last frame's Θ is the one `sta simulate` reports
-    let sim = args.sim.simulator_for(designed.is_exact())?;
     let tf = src.mv.tf;
-    let playing = args.duration.unwrap_or(tf);
+    let span = match args.track {
+        Some(_) => tf + settle,
+        None => tf,
+    };
+    let playing = args.duration.unwrap_or(span);
     if !(playing.is_finite() && playing > 0.0) {
         return Err(CliError::Usage(format!(
             "invalid duration = {playing}: must be positive"
@@ -163,20 +324,24 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             "invalid frame count {samples}: fps × duration (or --frames) must give 2 to {MAX_FRAMES} frames"
         )));
     }
-    let (outcome, _, trace) = sim.trace(designed.motion(), &*plant, samples)?;
-    // the state of every link at sample i
-    let state = |i: usize| -> (Vec<f64>, Vec<f64>) {
-        trace
-            .links
-            .iter()
-            .map(|k| (k.theta[i], k.theta_dot[i]))
-            .unzip()
+    let name = designed.name();
+    let (who, frames) = match args.track {
+        None => (name, open_loop(&args.sim, &designed, &*plant, samples)?),
+        Some(c) => {
+            let who = match c {
+                Controller::Tracked => format!("{name} + TVLQR"),
+                Controller::OpenLoop => format!("{name}, open loop"),
+                Controller::LqrOnly => "LQR only".to_string(),
+            };
+            let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
+            let frames = tracked(&args.trial, c, motion, &*plant, saturation, samples)?;
+            (who, frames)
+        }
     };
-    let states: Vec<_> = (0..trace.t.len()).map(state).collect();
-    let captions = trace
+    let captions = frames
         .t
         .iter()
-        .zip(&states)
+        .zip(frames.q.iter().zip(&frames.qd))
         .map(|(&t, (q, qd))| caption(&*plant, t, q, qd))
         .collect();
     let designed_for = if plant_spec == src.plant {
@@ -184,25 +349,23 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     } else {
         format!(" (designed for l = {} m)", list_text(&src.plant.l))
     };
+    let settling = match args.track {
+        Some(_) => format!(", settle {settle} s"),
+        None => String::new(),
+    };
     let scene = Scene {
         title: format!(
-            "{}: {}{designed_for}, d = {} m, tf = {} s",
-            designed.name(),
+            "{who}: {}{designed_for}, d = {} m, tf = {tf} s{settling}",
             plant_text(&plant_spec),
             src.mv.d,
-            tf
         ),
-        cart_x: trace
-            .t
-            .iter()
-            .map(|&t| designed.motion().cart(t).position)
-            .collect(),
-        angles: states.into_iter().map(|(q, _)| q).collect(),
+        cart_x: frames.cart_x,
+        angles: frames.q,
         lengths: plant_spec.l.clone(),
         sigma: plant_spec.system.sigma(),
         captions,
         marks: vec![0.0, src.mv.d],
-        t: trace.t.clone(),
+        t: frames.t,
     };
     let size = (args.width, args.height);
     let to_stdout = sink::is_stdout(&args.out);
@@ -236,7 +399,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         std::fs::remove_file(&target).ok();
         sink::write_bytes(&args.out, &bytes?)?;
     }
-    match outcome.fell_at {
+    match frames.fell_at {
         Some(t) => Err(CliError::Fell(t)),
         None => Ok(()),
     }

@@ -394,6 +394,125 @@ fn animate_draws_every_link_of_a_chain() {
 }
 
 #[test]
+fn animate_draws_a_tracked_run() {
+    // the paper's move on a pole 5 % longer than designed for, tracked by feedforward + TVLQR:
+    // frames over tf + settle, and the readout at tf and at the end is what `sta track` reports
+    let svg = tmp("tracked.svg");
+    let common = ["--l", "10", "--d", "2", "--tf", "6", "--plant-l", "10.5"];
+    let mut args = vec!["animate"];
+    args.extend(common);
+    args.extend([
+        "--track",
+        "tracked",
+        "--settle",
+        "2",
+        "--frames",
+        "5",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    ok(&args);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(link_lines(&text), 5);
+    let labels = labels(&text);
+    assert!(labels.contains(
+        &"poly7 + TVLQR: inverted pendulum, l = 10.5 m (designed for l = 10 m), d = 2 m, tf = 6 s, settle 2 s"
+    ), "{labels:?}");
+    let captions: Vec<&str> = labels
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("t = "))
+        .collect();
+    assert_eq!(captions.len(), 5);
+    let mut track = vec!["track"];
+    track.extend(common);
+    track.extend(["--settle", "2", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&ok(&track)).unwrap();
+    let at_tf = v["tracked"]["fictitious_angle_deg"].as_f64().unwrap();
+    let settled = v["tracked"]["fictitious_angle_settled_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        captions[3].starts_with("t = 6.00 s") && captions[3].ends_with(&format!("Θ = {at_tf:.3}°")),
+        "{}",
+        captions[3]
+    );
+    assert!(
+        captions[4].starts_with("t = 8.00 s")
+            && captions[4].ends_with(&format!("Θ = {settled:.3}°")),
+        "{}",
+        captions[4]
+    );
+    // a GIF of a double pendulum started 1.5° off: one frame per sample over tf + settle
+    let gif = tmp("tracked.gif");
+    let chain = [
+        "animate",
+        "--l",
+        "1,1",
+        "--d",
+        "0.05",
+        "--tf",
+        "2",
+        "--theta0-deg",
+        "1.5,0",
+        "--settle",
+        "1",
+        "--fps",
+        "4",
+        "--hold",
+        "0",
+        "--width",
+        "160",
+        "--height",
+        "100",
+    ];
+    let mut args = chain.to_vec();
+    args.extend(["--track", "tracked", "--out", gif.to_str().unwrap()]);
+    ok(&args);
+    let bytes = std::fs::read(&gif).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    assert_eq!(gif_frames(&bytes), 13);
+    // the same start without feedback falls: drawn up to the fall, then exit 3
+    let fell = tmp("open-loop.gif");
+    let mut args = chain.to_vec();
+    args.extend(["--track", "open-loop", "--out", fell.to_str().unwrap()]);
+    let out = sta(&args);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&fell).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    assert!(gif_frames(&bytes) < 13);
+    // the tracking options need --track, and --track takes no integrator options: exit 2
+    for args in [
+        vec![
+            "animate", "--l", "10", "--d", "2", "--tf", "6", "--settle", "3", "--out", "x.gif",
+        ],
+        vec![
+            "animate", "--l", "10", "--d", "2", "--tf", "6", "--track", "tracked", "--rtol",
+            "1e-8", "--out", "x.gif",
+        ],
+        vec![
+            "animate", "--l", "10", "--d", "2", "--tf", "6", "--track", "tracked", "--settle",
+            "-1", "--out", "x.gif",
+        ],
+    ] {
+        let out = sta(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr)
+                .trim_end()
+                .lines()
+                .count(),
+            1
+        );
+    }
+}
+
+#[test]
 fn plot_draws_every_link_of_a_chain() {
     let svg = tmp("chain-plot.svg");
     ok(&[
