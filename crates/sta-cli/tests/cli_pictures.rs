@@ -329,6 +329,26 @@ fn animate_draws_every_link_of_a_chain() {
     assert!(
         text.contains("hanging triple pendulum, l = 1.02,0.8,0.6 m (designed for l = 1,0.8,0.6 m)")
     );
+    // beyond three links the readout gives link 1 and the largest angle
+    let svg4 = tmp("chain4.svg");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8,0.6,0.5",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "5",
+        "--frames",
+        "4",
+        "--out",
+        svg4.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg4).unwrap();
+    assert_eq!(link_lines(&text), 4 * 4);
+    assert!(text.contains("aria-label=\"t = 1.67 s   θ1 = -2.86°  max |θi| = 3.99°   Θ = "));
     // a GIF of a chain (one frame per sample) and a PNG strip
     let gif = tmp("chain.gif");
     ok(&[
