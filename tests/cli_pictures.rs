@@ -1,6 +1,6 @@
 //! End-to-end tests of `sta animate` (GIF magic bytes and frame count, SVG and PNG strips,
-//! hanging and inverted pendulums, designs from a file), `sta plot`, and the ecosystem
-//! commands `sta completions` and `sta man`.
+//! hanging and inverted pendulums and chains, designs from a file), `sta plot` (one link and
+//! chains), and the ecosystem commands `sta completions` and `sta man`.
 
 mod common;
 
@@ -216,6 +216,354 @@ fn plot_writes_png_and_svg() {
         "plot", "--l", "10", "--d", "2", "--tf", "6", "--points", "100", "--out", "-",
     ]);
     assert_eq!(&out[1..4], b"PNG");
+}
+
+/// The link lines of an SVG strip: `Scene` draws every link as a 3 px polyline in #282828.
+fn link_lines(svg: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|rest| {
+            let tag = &rest[..rest.find('>').unwrap_or(rest.len())];
+            tag.contains("stroke=\"#282828\"") && tag.contains("stroke-width=\"3\"")
+        })
+        .count()
+}
+
+/// The text of the captions (`aria-label`s) of an SVG, in order.
+fn labels(svg: &str) -> Vec<&str> {
+    svg.split("aria-label=\"")
+        .skip(1)
+        .map(|s| &s[..s.find('"').unwrap_or(s.len())])
+        .collect()
+}
+
+#[test]
+fn animate_draws_every_link_of_a_chain() {
+    // a hanging double pendulum: 5 frames of 2 links, a caption with both angles and Θ
+    let svg = tmp("chain.svg");
+    let common = [
+        "--l", "1,0.8", "--m", "1,0.5", "--system", "hanging", "--d", "1", "--tf", "3",
+    ];
+    let mut args = vec!["animate"];
+    args.extend(common);
+    args.extend([
+        "--frames",
+        "5",
+        "--cols",
+        "5",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    ok(&args);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && !text.contains("<text"));
+    assert_eq!(link_lines(&text), 5 * 2);
+    let labels = labels(&text);
+    assert!(
+        labels.contains(&"poly:11: hanging double pendulum, l = 1,0.8 m, d = 1 m, tf = 3 s"),
+        "{labels:?}"
+    );
+    let captions: Vec<&str> = labels
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("t = "))
+        .collect();
+    assert_eq!(captions.len(), 5);
+    assert!(captions
+        .iter()
+        .all(|c| c.contains("θ1 = ") && c.contains("θ2 = ") && c.contains("Θ = ")));
+    // the last frame's Θ is the one `sta simulate` reports for the move
+    let mut args = vec!["simulate"];
+    args.extend(common);
+    args.extend(["--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&ok(&args)).unwrap();
+    let theta = v["fictitious_angle_deg"].as_f64().unwrap();
+    let last = captions[4];
+    assert!(last.starts_with("t = 3.00 s"), "{last}");
+    assert!(
+        last.ends_with(&format!("Θ = {theta:.3}°")),
+        "{last} vs {theta}"
+    );
+    // a triple pendulum with another plant: three links per frame, the design named
+    let svg3 = tmp("chain3.svg");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8,0.6",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "4",
+        "--plant-l",
+        "1.02,0.8,0.6",
+        "--frames",
+        "3",
+        "--out",
+        svg3.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg3).unwrap();
+    assert_eq!(link_lines(&text), 3 * 3);
+    assert!(
+        text.contains("hanging triple pendulum, l = 1.02,0.8,0.6 m (designed for l = 1,0.8,0.6 m)")
+    );
+    // beyond three links the readout gives link 1 and the largest angle
+    let svg4 = tmp("chain4.svg");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8,0.6,0.5",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "5",
+        "--frames",
+        "4",
+        "--out",
+        svg4.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg4).unwrap();
+    assert_eq!(link_lines(&text), 4 * 4);
+    assert!(text.contains("aria-label=\"t = 1.67 s   θ1 = -2.86°  max |θi| = 3.99°   Θ = "));
+    // a GIF of a chain (one frame per sample) and a PNG strip
+    let gif = tmp("chain.gif");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "3",
+        "--fps",
+        "4",
+        "--hold",
+        "0",
+        "--width",
+        "160",
+        "--height",
+        "100",
+        "--out",
+        gif.to_str().unwrap(),
+    ]);
+    let bytes = std::fs::read(&gif).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    assert_eq!(gif_frames(&bytes), 13);
+    let png = tmp("chain.png");
+    ok(&[
+        "animate",
+        "--l",
+        "1,0.8",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "3",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    // an inverted double pendulum under a linear design falls: drawn, then exit 3
+    let fell = tmp("chain-fell.gif");
+    let out = sta(&[
+        "animate",
+        "--l",
+        "1,0.8",
+        "--d",
+        "0.5",
+        "--tf",
+        "2",
+        "--fps",
+        "4",
+        "--width",
+        "160",
+        "--height",
+        "100",
+        "--out",
+        fell.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    assert_eq!(&std::fs::read(&fell).unwrap()[..6], b"GIF89a");
+}
+
+#[test]
+fn animate_draws_a_tracked_run() {
+    // the paper's move on a pole 5 % longer than designed for, tracked by feedforward + TVLQR:
+    // frames over tf + settle, and the readout at tf and at the end is what `sta track` reports
+    let svg = tmp("tracked.svg");
+    let common = ["--l", "10", "--d", "2", "--tf", "6", "--plant-l", "10.5"];
+    let mut args = vec!["animate"];
+    args.extend(common);
+    args.extend([
+        "--track",
+        "tracked",
+        "--settle",
+        "2",
+        "--frames",
+        "5",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    ok(&args);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(link_lines(&text), 5);
+    let labels = labels(&text);
+    assert!(labels.contains(
+        &"poly7 + TVLQR: inverted pendulum, l = 10.5 m (designed for l = 10 m), d = 2 m, tf = 6 s, settle 2 s"
+    ), "{labels:?}");
+    let captions: Vec<&str> = labels
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("t = "))
+        .collect();
+    assert_eq!(captions.len(), 5);
+    let mut track = vec!["track"];
+    track.extend(common);
+    track.extend(["--settle", "2", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&ok(&track)).unwrap();
+    let at_tf = v["tracked"]["fictitious_angle_deg"].as_f64().unwrap();
+    let settled = v["tracked"]["fictitious_angle_settled_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        captions[3].starts_with("t = 6.00 s") && captions[3].ends_with(&format!("Θ = {at_tf:.3}°")),
+        "{}",
+        captions[3]
+    );
+    assert!(
+        captions[4].starts_with("t = 8.00 s")
+            && captions[4].ends_with(&format!("Θ = {settled:.3}°")),
+        "{}",
+        captions[4]
+    );
+    // a GIF of a double pendulum started 1.5° off: one frame per sample over tf + settle
+    let gif = tmp("tracked.gif");
+    let chain = [
+        "animate",
+        "--l",
+        "1,1",
+        "--d",
+        "0.05",
+        "--tf",
+        "2",
+        "--theta0-deg",
+        "1.5,0",
+        "--settle",
+        "1",
+        "--fps",
+        "4",
+        "--hold",
+        "0",
+        "--width",
+        "160",
+        "--height",
+        "100",
+    ];
+    let mut args = chain.to_vec();
+    args.extend(["--track", "tracked", "--out", gif.to_str().unwrap()]);
+    ok(&args);
+    let bytes = std::fs::read(&gif).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    assert_eq!(gif_frames(&bytes), 13);
+    // the same start without feedback falls: drawn up to the fall, then exit 3
+    let fell = tmp("open-loop.gif");
+    let mut args = chain.to_vec();
+    args.extend(["--track", "open-loop", "--out", fell.to_str().unwrap()]);
+    let out = sta(&args);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&fell).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    assert!(gif_frames(&bytes) < 13);
+    // the tracking options need --track, and --track takes no integrator options: exit 2
+    for args in [
+        vec![
+            "animate", "--l", "10", "--d", "2", "--tf", "6", "--settle", "3", "--out", "x.gif",
+        ],
+        vec![
+            "animate", "--l", "10", "--d", "2", "--tf", "6", "--track", "tracked", "--rtol",
+            "1e-8", "--out", "x.gif",
+        ],
+        vec![
+            "animate", "--l", "10", "--d", "2", "--tf", "6", "--track", "tracked", "--settle",
+            "-1", "--out", "x.gif",
+        ],
+    ] {
+        let out = sta(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr)
+                .trim_end()
+                .lines()
+                .count(),
+            1
+        );
+    }
+}
+
+#[test]
+fn plot_draws_every_link_of_a_chain() {
+    let svg = tmp("chain-plot.svg");
+    ok(&[
+        "plot",
+        "--l",
+        "1,0.8",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "3",
+        "--plant-l",
+        "1.05,0.8",
+        "--points",
+        "200",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let labels = labels(&text);
+    for link in ["link 1", "link 2"] {
+        for model in ["exact model", "linear model"] {
+            let name = format!("{link}, {model}");
+            // in the legends of the swing-angle panel and of the phase portrait
+            assert_eq!(labels.iter().filter(|l| **l == name).count(), 2, "{name}");
+        }
+    }
+    assert!(!labels.iter().any(|l| l.starts_with("link 3")));
+    let title = labels
+        .iter()
+        .find(|l| l.starts_with("poly:11: hanging double pendulum, l = 1,0.8 m (plant 1.05,0.8 m)"))
+        .unwrap_or_else(|| panic!("{labels:?}"));
+    assert!(title.contains("Θ = "), "{title}");
+    assert!(labels.contains(&"cart jerk") && labels.contains(&"θi (deg)"));
+    let png = tmp("chain-plot.png");
+    ok(&[
+        "plot",
+        "--l",
+        "1,0.8,0.6",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "4",
+        "--points",
+        "200",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
 }
 
 #[test]
