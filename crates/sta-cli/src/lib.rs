@@ -40,7 +40,7 @@ Exit codes (every error is one line on stderr):
   2  the input cannot be designed or simulated as asked: a bad value, name or count, or limits
      that provably cannot be met (an infeasibility certificate, or a contradiction such as
      --x-min above the start x0(0) = 0)
-  3  the pendulum fell (the figures are printed first)
+  3  the pendulum (a link of the chain) fell (the figures are printed first)
   4  a numerical failure (including a design whose finished motion misses its own end
      conditions), a search that found no solution (which proves nothing), or output that
      cannot be written
@@ -65,9 +65,10 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Design a move: coefficients of alpha and of the cart trajectory, conditions, peaks.
+    /// Design a move: coefficients of the flat output (α, or z of a chain) and of the cart
+    /// trajectory, conditions, peaks.
     Design(cmd_design::DesignArgs),
-    /// Design a move and validate it on the exact (nonlinear) pendulum.
+    /// Design a move and validate it on the exact (nonlinear) model of the plant.
     Simulate(cmd_simulate::SimulateArgs),
     /// Final excitation Θ against the duration tf (the paper's Fig. 4).
     Sweep(cmd_sweep::SweepArgs),
@@ -81,9 +82,11 @@ enum Command {
     Export(cmd_export::ExportArgs),
     /// The shortest move under limits: the least tf for which a design meets every limit.
     MinTime(cmd_min_time::MinTimeArgs),
-    /// Animate a move: the cart and the pendulum, with time and Θ (GIF, or SVG frames).
+    /// Animate a move: the cart and every link, with time, angles and Θ (GIF, or SVG/PNG
+    /// frames); with --track, the closed-loop run.
     Animate(cmd_animate::AnimateArgs),
-    /// Plot a move: θ(t) exact against linear, and the cart's x, v, a and jerk (PNG or SVG).
+    /// Plot a move: θ(t) of every link exact against linear, and the cart's x, v, a and jerk
+    /// (PNG or SVG).
     Plot(cmd_plot::PlotArgs),
     /// Track the designed move with feedback under realistic errors: open loop, feedforward +
     /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs).
