@@ -301,38 +301,130 @@ fn flat_model(
     })
 }
 
-/// Solves `A x = b` in place for a small symmetric positive-definite `A` (row-major `n×n`) by
-/// Cholesky; `b` becomes `x`.
-#[inline]
-fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) {
-    for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
+/// The exact equations (T7.1) of a chain of exactly `N` links on stack arrays:
+/// `M(θ) θ'' = G(θ) − B(θ) u − C(θ) θ'²`, with the mass-matrix coefficients `μ_ij l_i l_j`
+/// (μ_ij = Σ_{k ≥ max(i, j)} m_k) formed once and the Cholesky solve unrolled by the compiler.
+/// The chain's [`Plant::acceleration`] is this, for its own `N`; a simulator holds one to skip
+/// the dispatch on the number of links.
+///
+/// ```
+/// use sta_core::{Chain, ChainDynamics, Plant};
+/// let chain = Chain::new(vec![1.0, 0.8], vec![1.0, 1.0]).unwrap();
+/// let dynamics = ChainDynamics::<2>::new(&chain).unwrap();
+/// let qdd = dynamics.acceleration(&[0.1, -0.05], &[0.0, 0.2], 0.5);
+/// let mut via_plant = [0.0; 2];
+/// chain.acceleration(&[0.1, -0.05], &[0.0, 0.2], 0.5, &mut via_plant);
+/// assert_eq!(qdd, via_plant);
+/// assert!(ChainDynamics::<3>::new(&chain).is_none());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainDynamics<const N: usize> {
+    /// μ_ij l_i l_j, kg m².
+    mll: [[f64; N]; N],
+    /// σ μ_ii g l_i.
+    gravity: [f64; N],
+    /// μ_ii l_i.
+    input: [f64; N],
+}
+
+// index loops, as in the equations
+#[allow(clippy::needless_range_loop)]
+impl<const N: usize> ChainDynamics<N> {
+    /// The dynamics of `chain`; `None` unless it has exactly `N` links.
+    pub fn new(chain: &Chain) -> Option<Self> {
+        if chain.links() != N {
+            return None;
         }
-        let d = d.sqrt();
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
+        let d = &chain.derived;
+        let mut k = Self {
+            mll: [[0.0; N]; N],
+            gravity: [0.0; N],
+            input: [0.0; N],
+        };
+        for i in 0..N {
+            for j in 0..N {
+                k.mll[i][j] = d.mll[i * N + j];
             }
-            a[i * n + j] = s / d;
+            k.gravity[i] = d.gravity[i];
+            k.input[i] = d.input[i];
         }
+        Some(k)
     }
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i * n + k] * b[k];
+
+    /// θ'' (rad/s²) at the angles `q` (rad) and rates `qd` (rad/s) under the cart acceleration
+    /// `u` (m/s²).
+    #[inline(always)]
+    pub fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
+        let mut sc = [(0.0, 0.0); N];
+        for i in 0..N {
+            sc[i] = crate::trig::sin_cos(q[i]);
         }
-        b[i] = s / a[i * n + i];
+        let mut a = [[0.0; N]; N];
+        let mut b = [0.0; N];
+        for i in 0..N {
+            let mut rhs = self.gravity[i] * sc[i].0 - self.input[i] * sc[i].1 * u;
+            for j in 0..N {
+                // cos(θi − θj) and sin(θi − θj) from the angles' own sines and cosines
+                let c = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
+                let s = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
+                let k = self.mll[i][j];
+                a[i][j] = k * c;
+                rhs -= k * s * qd[j] * qd[j];
+            }
+            b[i] = rhs;
+        }
+        if N == 2 {
+            // Cramer's rule: one division instead of two square roots and four divisions (the
+            // double pendulum's hot path); det M = μ11 μ22 (l1 l2)² − (μ12 l1 l2 cos Δ)² > 0
+            // as μ11 > μ22 = μ12
+            let inv = 1.0 / (a[0][0] * a[1][1] - a[0][1] * a[1][0]);
+            let x0 = (a[1][1] * b[0] - a[0][1] * b[1]) * inv;
+            let x1 = (a[0][0] * b[1] - a[1][0] * b[0]) * inv;
+            b[0] = x0;
+            b[1] = x1;
+            return b;
+        }
+        // Cholesky A = L Lᵀ (lower triangle of `a`; M(θ) is symmetric positive definite), then
+        // L y = b, Lᵀ x = y
+        for j in 0..N {
+            let mut d = a[j][j];
+            for k in 0..j {
+                d -= a[j][k] * a[j][k];
+            }
+            let d = d.sqrt();
+            a[j][j] = d;
+            for i in j + 1..N {
+                let mut s = a[i][j];
+                for k in 0..j {
+                    s -= a[i][k] * a[j][k];
+                }
+                a[i][j] = s / d;
+            }
+        }
+        for i in 0..N {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= a[i][k] * b[k];
+            }
+            b[i] = s / a[i][i];
+        }
+        for i in (0..N).rev() {
+            let mut s = b[i];
+            for k in i + 1..N {
+                s -= a[k][i] * b[k];
+            }
+            b[i] = s / a[i][i];
+        }
+        b
     }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[k * n + i] * b[k];
-        }
-        b[i] = s / a[i * n + i];
+
+    /// [`acceleration`](Self::acceleration) on slices of at least `N` entries, into `qdd`.
+    #[inline]
+    fn acceleration_into(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+        let (mut a, mut b) = ([0.0; N], [0.0; N]);
+        a.copy_from_slice(&q[..N]);
+        b.copy_from_slice(&qd[..N]);
+        qdd[..N].copy_from_slice(&self.acceleration(&a, &b, u));
     }
 }
 
@@ -349,28 +441,21 @@ impl Plant for Chain {
         self.flat_ref().clone()
     }
 
-    /// (T7.1): a mass-matrix solve per evaluation.
+    /// (T7.1): a mass-matrix solve per evaluation ([`ChainDynamics`] for this chain's N).
     fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
-        let n = self.links();
-        let d = &self.derived;
-        let mut m = [0.0; MAX_COORDINATES * MAX_COORDINATES];
-        let mut sc = [(0.0, 0.0); MAX_COORDINATES];
-        for i in 0..n {
-            sc[i] = q[i].sin_cos();
+        macro_rules! links {
+            ($($n:literal)*) => {
+                match self.links() {
+                    $($n => {
+                        if let Some(d) = ChainDynamics::<$n>::new(self) {
+                            d.acceleration_into(q, qd, u, qdd);
+                        }
+                    })*
+                    n => unreachable!("a chain has 1 to {MAX_COORDINATES} links, not {n}"),
+                }
+            };
         }
-        for i in 0..n {
-            let mut rhs = d.gravity[i] * sc[i].0 - d.input[i] * sc[i].1 * u;
-            for j in 0..n {
-                // cos(θi − θj) and sin(θi − θj) from the angles' own sines and cosines
-                let c = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
-                let s = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
-                let k = d.mll[i * n + j];
-                m[i * n + j] = k * c;
-                rhs -= k * s * qd[j] * qd[j];
-            }
-            qdd[i] = rhs;
-        }
-        cholesky_solve(&mut m[..n * n], &mut qdd[..n], n);
+        links!(1 2 3 4 5 6 7 8);
     }
 
     fn linear_acceleration(&self, q: &[f64], _qd: &[f64], u: f64, qdd: &mut [f64]) {
@@ -440,6 +525,44 @@ mod tests {
         Chain::new(l.to_vec(), m.to_vec())
             .unwrap()
             .with_orientation(o)
+    }
+
+    /// (T7.1) written out from the Lagrangian's terms and solved by a general LU, for every
+    /// size: `Σ_j μ_ij l_i l_j [cos(θi − θj) θj'' + sin(θi − θj) θj'²] = σ μ_ii g l_i sin θi −
+    /// μ_ii l_i cos θi u`.
+    #[test]
+    fn fixed_size_dynamics_solve_the_equations_of_motion() {
+        for n in 1..=MAX_COORDINATES {
+            let l: Vec<f64> = (0..n).map(|i| 0.5 + 0.3 * i as f64).collect();
+            let m: Vec<f64> = (0..n).map(|i| 2.0 - 0.2 * i as f64).collect();
+            for o in [Orientation::Inverted, Orientation::Hanging] {
+                let c = chain(&l, &m, o);
+                let q: Vec<f64> = (0..n).map(|i| 0.2 * (i as f64 - 1.3)).collect();
+                let qd: Vec<f64> = (0..n).map(|i| 0.7 - 0.4 * i as f64).collect();
+                let u = -1.7;
+                let mut qdd = vec![0.0; n];
+                c.acceleration(&q, &qd, u, &mut qdd);
+                let mu = |i: usize, j: usize| m[i.max(j)..].iter().sum::<f64>();
+                let sigma = c.sigma();
+                let mass = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+                    mu(i, j) * l[i] * l[j] * (q[i] - q[j]).cos()
+                });
+                let rhs = nalgebra::DVector::from_fn(n, |i, _| {
+                    sigma * mu(i, i) * c.g() * l[i] * q[i].sin()
+                        - mu(i, i) * l[i] * q[i].cos() * u
+                        - (0..n)
+                            .map(|j| mu(i, j) * l[i] * l[j] * (q[i] - q[j]).sin() * qd[j] * qd[j])
+                            .sum::<f64>()
+                });
+                let want = mass.lu().solve(&rhs).unwrap();
+                for i in 0..n {
+                    assert!(
+                        (qdd[i] - want[i]).abs() <= 1e-11 * (1.0 + want[i].abs()),
+                        "n = {n} {o}: {qdd:?} vs {want}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

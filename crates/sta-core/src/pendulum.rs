@@ -152,8 +152,60 @@ impl Pendulum {
     /// acceleration `accel` (m/s²): `θ'' = (σ g sin θ − x0'' cos θ)/l`.
     #[inline]
     pub fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
-        let (s, c) = theta.sin_cos();
-        (self.sigma() * self.g * s - accel * c) / self.l
+        self.dynamics().angular_acceleration(theta, accel)
+    }
+
+    /// The exact equations with their constants formed once (a simulator's hot path).
+    #[inline]
+    pub fn dynamics(&self) -> PendulumDynamics {
+        let inv_l = 1.0 / self.l;
+        PendulumDynamics {
+            sg: self.sigma() * self.g,
+            inv_l,
+            sg_over_l: self.sigma() * self.g * inv_l,
+        }
+    }
+}
+
+/// (T1.1) and (T6.1) of a [`Pendulum`] with σg/l and 1/l formed once and a short-latency sine
+/// and cosine ([`crate::trig::sin_cos`]): the pendulum's only statement of its equations, which
+/// its [`Plant`] implementation and the simulator's dedicated kernel both call.
+///
+/// ```
+/// use sta_core::Pendulum;
+/// let d = Pendulum::new(1.0).unwrap().dynamics(); // inverted by default
+/// // at rest upright a cart pushed forward tips the pendulum back
+/// assert!(d.angular_acceleration(0.0, 1.0) < 0.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PendulumDynamics {
+    /// σ g, m/s².
+    sg: f64,
+    /// 1/l, 1/m.
+    inv_l: f64,
+    /// σ g / l, 1/s².
+    sg_over_l: f64,
+}
+
+impl PendulumDynamics {
+    /// θ'' (rad/s²) at `theta` (rad) under the cart acceleration `accel` (m/s²), (T1.1);
+    /// `accel / l` is formed off the θ dependency chain.
+    #[inline(always)]
+    pub fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
+        let (s, c) = crate::trig::sin_cos(theta);
+        self.sg_over_l * s - (accel * self.inv_l) * c
+    }
+
+    /// (T6.1): `η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + u sin(θ_r + η/2)] + R`, with
+    /// `R = (σ g sin θ_r − u cos θ_r)/l − θ_r''`: exact differences that vanish with η.
+    /// `reference = [θ_r, θ_r', θ_r'']`.
+    #[inline(always)]
+    pub fn deviation_acceleration(&self, reference: [f64; 3], eta: f64, accel: f64) -> f64 {
+        let [tr, _, tr2] = reference;
+        let (sm, cm) = crate::trig::sin_cos(tr + 0.5 * eta);
+        let diff =
+            2.0 * crate::trig::sin_cos(0.5 * eta).0 * self.inv_l * (self.sg * cm + accel * sm);
+        diff + self.angular_acceleration(tr, accel) - tr2
     }
 }
 
@@ -185,8 +237,7 @@ impl Plant for Pendulum {
         qdd[0] = self.angular_acceleration(q[0], u);
     }
 
-    /// (T6.1): `η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + u sin(θ_r + η/2)] + R`, with
-    /// `R = (σ g sin θ_r − u cos θ_r)/l − θ_r''`: exact differences that vanish with η.
+    /// (T6.1), by [`PendulumDynamics::deviation_acceleration`].
     #[inline]
     fn deviation_acceleration(
         &self,
@@ -196,10 +247,9 @@ impl Plant for Pendulum {
         u: f64,
         out: &mut [f64],
     ) {
-        let [tr, _, tr2] = reference[0];
-        let (sm, cm) = (tr + 0.5 * eta[0]).sin_cos();
-        let diff = 2.0 * (0.5 * eta[0]).sin() / self.l * (self.sigma() * self.g * cm + u * sm);
-        out[0] = diff + self.angular_acceleration(tr, u) - tr2;
+        out[0] = self
+            .dynamics()
+            .deviation_acceleration(reference[0], eta[0], u);
     }
 
     #[inline]

@@ -100,17 +100,54 @@ impl SolveReport {
 struct Monomials {
     output: [Vec<f64>; 4],
     cart: [Vec<f64>; 4],
-    /// x0'' in SI units as a function of τ: the simulator's hot path. A Chebyshev series
-    /// through the cancellation-free values of [`Parts`], not the monomials: a cart polynomial
-    /// of degree 4N + 3 has large alternating coefficients, and Horner's rule on them is noisy
-    /// (1e-7 relative near τ = 1 for a triple pendulum), which an integrator at rtol 1e-12
-    /// answers by collapsing its step.
-    accel: Chebyshev,
-    /// `q_i^(order)(t)`, `order = 0..3`, per coordinate, as Chebyshev series in τ (formed as
-    /// `accel`).
-    reference: Vec<[Chebyshev; 3]>,
+    /// x0'' in SI units: the simulator's hot path, in powers of t (not τ: no division) or as a
+    /// series in τ ([`Hot`]).
+    accel: Hot,
+    /// `q_i^(order)(t)`, `order = 0..3`, per coordinate, in powers of τ or as series in τ.
+    reference: Vec<[Hot; 3]>,
     /// The cart's parts for evaluation without cancellation ([`crate::evaluation`]).
     parts: Parts,
+}
+
+/// A polynomial on the simulator's hot path. Horner's rule on its monomials where they
+/// evaluate to within 1e-12 of the cancellation-free values ([`Parts`]) at every Lobatto point
+/// (a single pendulum's degree-7 design: the fewest flops and the shortest dependency chain);
+/// otherwise a Chebyshev series through those values. A chain's cart polynomial of degree
+/// 4N + 3 has large alternating coefficients that cancel as they are formed, and Horner's
+/// rule on them is noisy (1e-7 relative near τ = 1 for a triple pendulum), which an
+/// integrator at rtol 1e-12 answers by collapsing its step.
+#[derive(Debug, Clone, PartialEq)]
+enum Hot {
+    /// Coefficients in powers of the monomial variable (t or τ).
+    Monomial(Vec<f64>),
+    /// A series in τ.
+    Series(Chebyshev),
+}
+
+impl Hot {
+    /// The monomials `coef` in the variable `x = scale · τ` if they reproduce `values` (taken
+    /// at `points`, τ), else the series through the values.
+    fn choose(coef: Vec<f64>, scale: f64, points: &[f64], values: &[f64]) -> Self {
+        let size = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let faithful = points
+            .iter()
+            .zip(values)
+            .all(|(&tau, &v)| (evaluation::horner(&coef, scale * tau) - v).abs() <= 1e-12 * size);
+        if faithful {
+            Self::Monomial(coef)
+        } else {
+            Self::Series(Chebyshev::from_lobatto_values(values))
+        }
+    }
+
+    /// The value at `x` (the monomial variable) = `scale · tau`.
+    #[inline(always)]
+    fn eval(&self, x: f64, tau: f64) -> f64 {
+        match self {
+            Self::Monomial(c) => evaluation::horner(c, x),
+            Self::Series(s) => s.eval(tau),
+        }
+    }
 }
 
 /// `b_j = a_j tf^(2−j)`, the O(d) parts `M = b_0∫∫y + b_1∫y` and `b_0∫y` of position and
@@ -535,10 +572,35 @@ impl Monomials {
                 }
             }
         }
-        let series = |k: usize| Chebyshev::from_lobatto_values(&values[k]);
-        let accel = series(0);
-        let reference = (0..kin.coordinates.len())
-            .map(|i| [series(1 + 3 * i), series(2 + 3 * i), series(3 + 3 * i)])
+        let accel_in_t: Vec<f64> = c2
+            .iter()
+            .enumerate()
+            .map(|(k, c)| c / tf.powi(k as i32 + 2))
+            .collect();
+        let accel = Hot::choose(accel_in_t, tf, &points, &values[0]);
+        // q_i^(order) = Σ_j c_ij y^(j+order) / tf^(j+order) in powers of τ
+        let mut y_derivs = vec![a.clone()];
+        while y_derivs.len() < top {
+            let next = derivative(y_derivs.last().expect("y itself"));
+            y_derivs.push(next);
+        }
+        let reference = kin
+            .coordinates
+            .iter()
+            .enumerate()
+            .map(|(i, row)| {
+                let q = |order: usize| {
+                    let mut acc = vec![0.0; a.len()];
+                    for (j, &cj) in row.iter().enumerate() {
+                        let f = cj / tf.powi((j + order) as i32);
+                        for (x, &c) in acc.iter_mut().zip(&y_derivs[j + order]) {
+                            *x += f * c;
+                        }
+                    }
+                    Hot::choose(acc, 1.0, &points, &values[1 + 3 * i + order])
+                };
+                [q(0), q(1), q(2)]
+            })
             .collect();
         Self {
             output: [a, a1, a2, a3],
@@ -604,7 +666,7 @@ impl CartMotion for Protocol {
             return 0.0;
         }
         match self.form() {
-            Form::Monomial(m) => m.accel.eval(t / tf),
+            Form::Monomial(m) => m.accel.eval(t, t / tf),
             Form::Series(s) => s.accel.eval(t / tf),
             Form::Basis => self.kin.eval(
                 &*self.ansatz,
@@ -626,7 +688,11 @@ impl CartMotion for Protocol {
         match self.form() {
             Form::Monomial(m) => {
                 for (o, r) in out.iter_mut().zip(&m.reference) {
-                    *o = [r[0].eval(tau), r[1].eval(tau), r[2].eval(tau)];
+                    *o = [
+                        r[0].eval(tau, tau),
+                        r[1].eval(tau, tau),
+                        r[2].eval(tau, tau),
+                    ];
                 }
             }
             Form::Series(s) => {

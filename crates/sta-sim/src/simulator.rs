@@ -27,7 +27,9 @@ use std::any::TypeId;
 
 use ode_solvers::{DVector, Dop853, Dopri5, System};
 use serde::Serialize;
-use sta_core::{CartMotion, Chain, Pendulum, Plant, MAX_COORDINATES};
+use sta_core::{
+    CartMotion, Chain, ChainDynamics, Pendulum, PendulumDynamics, Plant, MAX_COORDINATES,
+};
 
 use crate::dop853;
 use crate::error::SimError;
@@ -393,7 +395,7 @@ impl Simulator {
             });
         }
         if let Some(p) = as_pendulum(plant) {
-            let kernel = PendulumKernel::new(p);
+            let kernel = p.dynamics();
             return if deviation {
                 let model = PendulumModel::<M, true> { motion, kernel };
                 run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
@@ -405,7 +407,9 @@ impl Simulator {
         if let Some(c) = as_chain(plant) {
             macro_rules! chain {
                 ($n:literal) => {{
-                    let kernel = ChainKernel::<$n>::new(c);
+                    let Some(kernel) = ChainDynamics::<$n>::new(c) else {
+                        unreachable!("the state size is the chain's")
+                    };
                     return if deviation {
                         let model = ChainModel::<M, $n, true> { motion, kernel };
                         run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
@@ -661,7 +665,7 @@ struct Exact<'a, M: ?Sized, P: ?Sized> {
 /// be inlined into every stage, on the same two scalars as a hand-written `[θ, θ']` system.
 struct PendulumModel<'a, M: ?Sized, const DEVIATION: bool> {
     motion: &'a M,
-    kernel: PendulumKernel,
+    kernel: PendulumDynamics,
 }
 
 impl<M: CartMotion + ?Sized, const DEVIATION: bool> PendulumModel<'_, M, DEVIATION> {
@@ -719,43 +723,6 @@ impl<M: CartMotion + ?Sized, const DEVIATION: bool> Model for PendulumModel<'_, 
     }
 }
 
-/// (T1.1) and (T6.1) for a [`Pendulum`], with σg/l and 1/l formed once and a short-latency
-/// sine and cosine: the same equations as [`Pendulum`]'s [`Plant`] implementation.
-#[derive(Debug, Clone, Copy)]
-struct PendulumKernel {
-    sg: f64,
-    inv_l: f64,
-    sg_over_l: f64,
-}
-
-impl PendulumKernel {
-    fn new(p: &Pendulum) -> Self {
-        let inv_l = 1.0 / p.l();
-        Self {
-            sg: p.sigma() * p.g(),
-            inv_l,
-            sg_over_l: p.sigma() * p.g() * inv_l,
-        }
-    }
-
-    /// (T1.1); `accel / l` is formed off the θ dependency chain.
-    #[inline(always)]
-    fn angular_acceleration(&self, theta: f64, accel: f64) -> f64 {
-        let (s, c) = sin_cos(theta);
-        self.sg_over_l * s - (accel * self.inv_l) * c
-    }
-
-    /// (T6.1): η'' = (2 sin(η/2)/l)[σ g cos(θ_r + η/2) + a sin(θ_r + η/2)] + R(t),
-    /// R = (σ g sin θ_r − a cos θ_r)/l − θ_r'', exact differences that vanish with η.
-    #[inline(always)]
-    fn deviation_acceleration(&self, r: [f64; 3], eta: f64, accel: f64) -> f64 {
-        let [tr, _, tr2] = r;
-        let (sm, cm) = sin_cos(tr + 0.5 * eta);
-        let diff = 2.0 * sin_cos(0.5 * eta).0 * self.inv_l * (self.sg * cm + accel * sm);
-        diff + self.angular_acceleration(tr, accel) - tr2
-    }
-}
-
 /// The plant as a [`Pendulum`] when it is one (the same type).
 fn as_pendulum<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Pendulum> {
     if TypeId::of::<P>() == TypeId::of::<Pendulum>() {
@@ -778,100 +745,10 @@ fn as_chain<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Chain> {
     }
 }
 
-/// (T7.1) for a [`Chain`] of `N` links on fixed-size stack arrays: the same equations as the
-/// chain's [`Plant`] implementation (`M(θ) θ'' = G(θ) − B(θ) u − C(θ) θ'²`, μ_ij = Σ_{k ≥
-/// max(i, j)} m_k), the mass-matrix coefficients formed once, the Cholesky solve unrolled.
-#[derive(Debug, Clone, Copy)]
-struct ChainKernel<const N: usize> {
-    /// μ_ij l_i l_j.
-    mll: [[f64; N]; N],
-    /// σ μ_ii g l_i.
-    gravity: [f64; N],
-    /// μ_ii l_i.
-    input: [f64; N],
-}
-
-// index loops, as in the equations (and as in the chain's own implementation)
-impl<const N: usize> ChainKernel<N> {
-    fn new(c: &Chain) -> Self {
-        let (l, m) = (c.lengths(), c.masses());
-        let mu = |i: usize, j: usize| m[i.max(j)..].iter().sum::<f64>();
-        let mut k = Self {
-            mll: [[0.0; N]; N],
-            gravity: [0.0; N],
-            input: [0.0; N],
-        };
-        for i in 0..N {
-            for j in 0..N {
-                k.mll[i][j] = mu(i, j) * l[i] * l[j];
-            }
-            k.gravity[i] = c.sigma() * mu(i, i) * c.g() * l[i];
-            k.input[i] = mu(i, i) * l[i];
-        }
-        k
-    }
-
-    /// θ'' at `(θ, θ')` under the cart acceleration `u`.
-    #[inline(always)]
-    fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
-        // libm's sin_cos, as the chain's own implementation: the inverted chains amplify
-        // last-digit differences (e^{ω t}), and the scipy references are met with these
-        let mut sc = [(0.0, 0.0); N];
-        for i in 0..N {
-            sc[i] = q[i].sin_cos();
-        }
-        let mut a = [[0.0; N]; N];
-        let mut b = [0.0; N];
-        for i in 0..N {
-            let mut rhs = self.gravity[i] * sc[i].0 - self.input[i] * sc[i].1 * u;
-            for j in 0..N {
-                // cos(θi − θj) and sin(θi − θj) from the angles' own sines and cosines
-                let c = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
-                let s = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
-                let k = self.mll[i][j];
-                a[i][j] = k * c;
-                rhs -= k * s * qd[j] * qd[j];
-            }
-            b[i] = rhs;
-        }
-        // Cholesky A = L Lᵀ (lower triangle of `a`), then L y = b, Lᵀ x = y
-        for j in 0..N {
-            let mut d = a[j][j];
-            for k in 0..j {
-                d -= a[j][k] * a[j][k];
-            }
-            let d = d.sqrt();
-            a[j][j] = d;
-            for i in j + 1..N {
-                let mut s = a[i][j];
-                for k in 0..j {
-                    s -= a[i][k] * a[j][k];
-                }
-                a[i][j] = s / d;
-            }
-        }
-        for i in 0..N {
-            let mut s = b[i];
-            for k in 0..i {
-                s -= a[i][k] * b[k];
-            }
-            b[i] = s / a[i][i];
-        }
-        for i in (0..N).rev() {
-            let mut s = b[i];
-            for k in i + 1..N {
-                s -= a[k][i] * b[k];
-            }
-            b[i] = s / a[i][i];
-        }
-        b
-    }
-}
-
 /// The exact model of an `N`-link [`Chain`] (N = 2, 3), formulation fixed at compile time.
 struct ChainModel<'a, M: ?Sized, const N: usize, const DEVIATION: bool> {
     motion: &'a M,
-    kernel: ChainKernel<N>,
+    kernel: ChainDynamics<N>,
 }
 
 impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool>
@@ -945,40 +822,6 @@ impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool> Model
     fn may_fall(&self, max_abs: &[(f64, f64)]) -> bool {
         max_abs[..N].iter().any(|m| m.1 >= FALL_ANGLE)
     }
-}
-
-/// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
-/// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
-/// so that the latency on the integrator's stage-to-stage dependency chain is a few
-/// multiply–adds; libm's `sin_cos` otherwise.
-#[inline(always)]
-fn sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() > 0.25 {
-        return x.sin_cos();
-    }
-    const S: [f64; 6] = [
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-    ];
-    const C: [f64; 7] = [
-        -1.0 / 2.0,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-    ];
-    let z = x * x;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * (S[4] + S[5] * z);
-    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
-    (x + (x * z) * ps, 1.0 + z * pc)
 }
 
 impl<M: CartMotion + ?Sized, P: Plant + ?Sized> Model for Exact<'_, M, P> {
@@ -1387,74 +1230,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn small_angle_sin_cos_matches_libm() {
-        for i in -1000..=1000 {
-            let x = 0.3 * i as f64 / 1000.0;
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            assert!((s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs(), "sin {x}");
-            assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "cos {x}");
-        }
-    }
-
-    #[test]
-    fn pendulum_kernel_is_the_plant() {
-        use sta_core::Orientation;
-        for o in [Orientation::Inverted, Orientation::Hanging] {
-            let p = Pendulum::new(2.5).unwrap().with_orientation(o);
-            assert!(as_pendulum(&p).is_some());
-            let dynamic: &dyn Plant = &p;
-            assert!(as_pendulum(dynamic).is_none());
-            let k = PendulumKernel::new(&p);
-            for (th, u) in [(0.1, 1.5), (-0.2, -3.0), (1.0, 0.7)] {
-                let mut a = [0.0];
-                p.acceleration(&[th], &[0.0], u, &mut a);
-                assert!((k.angular_acceleration(th, u) - a[0]).abs() < 1e-14);
-                let r = [[0.05, 0.1, -0.3]];
-                p.deviation_acceleration(&r, &[th], &[0.0], u, &mut a);
-                assert!((k.deviation_acceleration(r[0], th, u) - a[0]).abs() < 1e-14);
-            }
-        }
-    }
-
-    #[test]
-    fn chain_kernel_is_the_plant() {
-        use sta_core::Orientation;
-        for o in [Orientation::Inverted, Orientation::Hanging] {
-            let c2 = Chain::new(vec![1.0, 0.7], vec![1.0, 0.4])
-                .unwrap()
-                .with_orientation(o);
-            let c3 = Chain::new(vec![0.8, 1.1, 0.5], vec![2.0, 1.0, 0.3])
-                .unwrap()
-                .with_orientation(o);
-            assert!(as_chain(&c2).is_some());
-            let dynamic: &dyn Plant = &c2;
-            assert!(as_chain(dynamic).is_none());
-            let k2 = ChainKernel::<2>::new(&c2);
-            let k3 = ChainKernel::<3>::new(&c3);
-            for (q, qd, u) in [
-                ([0.1, -0.05, 0.02], [0.3, -0.2, 0.5], 1.5),
-                ([-0.4, 0.9, 1.2], [1.0, 2.0, -3.0], -2.0),
-            ] {
-                let mut a = [0.0; 3];
-                c3.acceleration(&q, &qd, u, &mut a);
-                let b = k3.acceleration(&q, &qd, u);
-                for i in 0..3 {
-                    assert!(
-                        (a[i] - b[i]).abs() <= 1e-13 * (1.0 + a[i].abs()),
-                        "{a:?} {b:?}"
-                    );
-                }
-                let (q2, qd2) = ([q[0], q[1]], [qd[0], qd[1]]);
-                c2.acceleration(&q2, &qd2, u, &mut a[..2]);
-                let b = k2.acceleration(&q2, &qd2, u);
-                for i in 0..2 {
-                    assert!(
-                        (a[i] - b[i]).abs() <= 1e-13 * (1.0 + a[i].abs()),
-                        "{a:?} {b:?}"
-                    );
-                }
-            }
-        }
+    fn the_dedicated_kernels_are_chosen_by_type_only() {
+        let p = Pendulum::new(2.5).unwrap();
+        assert!(as_pendulum(&p).is_some());
+        let dynamic: &dyn Plant = &p;
+        assert!(as_pendulum(dynamic).is_none() && as_chain(&p).is_none());
+        let c = Chain::new(vec![1.0, 0.7], vec![1.0, 0.4]).unwrap();
+        assert!(as_chain(&c).is_some());
+        let dynamic: &dyn Plant = &c;
+        assert!(as_chain(dynamic).is_none() && as_pendulum(&c).is_none());
     }
 }

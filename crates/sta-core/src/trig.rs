@@ -1,0 +1,59 @@
+//! A sine and cosine for the small angles of a successful move, on the integrators' hot path
+//! ((T1.1), (T6.1) of `docs/theory.md` evaluate them at every stage of every step).
+
+/// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
+/// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
+/// so that the latency on an integrator's stage-to-stage dependency chain is a few
+/// multiply–adds; libm's `sin_cos` otherwise.
+///
+/// ```
+/// let (s, c) = sta_core::trig::sin_cos(0.1);
+/// assert!((s - 0.1f64.sin()).abs() <= 2.0 * f64::EPSILON * 0.1);
+/// assert!((c - 0.1f64.cos()).abs() <= 2.0 * f64::EPSILON);
+/// ```
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.25 {
+        return x.sin_cos();
+    }
+    const S: [f64; 6] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    const C: [f64; 7] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+    ];
+    let z = x * x;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * (S[4] + S[5] * z);
+    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
+    (x + (x * z) * ps, 1.0 + z * pc)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn agrees_with_libm_to_an_ulp_or_two() {
+        for k in -1000..=1000 {
+            let x = 0.3 * k as f64 / 1000.0;
+            let (s, c) = super::sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!(
+                (s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs().max(1e-300),
+                "{x}"
+            );
+            assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "{x}");
+        }
+    }
+}
