@@ -5,22 +5,19 @@
 use std::sync::Arc;
 
 use clap::Args;
-use serde_json::{json, Value};
+use serde_json::Value;
 use sta_core::CartMotion;
+use sta_design::report::track_params;
 use sta_track::{
-    Comparison, MonteCarlo, MonteCarloReport, TrackError, TrackReport, Tracking, Trial,
-    TvlqrSettings, Weights,
+    comparison_json, monte_carlo_json, Comparison, MonteCarlo, MonteCarloReport, TrackError,
+    TrackOptions, Tracking, Trial, MAX_RUNS,
 };
 
 use crate::args::{count, FloatList, Format, MethodArg, SimArgs};
-use crate::cmd_design::params;
 use crate::design::Designed;
 use crate::error::CliError;
-use crate::output::{finite_or_null, num, print_json, print_table, progress};
+use crate::output::{num, print_json, print_table, progress};
 use crate::source::{DesignSource, Resolved};
-
-/// Most Monte Carlo runs of `sta track --runs`.
-pub const MAX_RUNS: usize = 1_000_000;
 
 /// Arguments of `sta track`. Here `--a-max` is the saturation of the commanded acceleration
 /// |x0''| (m/s²), a property of the drive, not a limit the design is made under.
@@ -98,41 +95,31 @@ pub struct TrialArgs {
 }
 
 impl TrialArgs {
+    /// The options as the library takes them.
+    pub fn options(&self) -> TrackOptions {
+        TrackOptions {
+            settle: self.settle,
+            q_cart: self.q_cart,
+            q_angle: self.q_angle,
+            r: self.r,
+            theta0_deg: self.theta0_deg.as_ref().map(|t| t.0.clone()),
+            noise_deg: self.noise_deg,
+            seed: self.seed,
+            rate: self.rate,
+            delay_ms: self.delay_ms,
+            push: self.push_at.zip(self.push_rad_s),
+        }
+    }
+
     /// The three controllers of `motion` (open loop, feedforward + TVLQR, LQR only) with the
     /// weights given.
     pub fn tracking(&self, motion: Arc<dyn CartMotion>) -> Result<Tracking, CliError> {
-        let weights = Weights::default()
-            .q_cart(self.q_cart)
-            .q_angle(self.q_angle)
-            .r(self.r);
-        Tracking::new(motion, &TvlqrSettings::default().weights(weights)).map_err(track_err)
+        self.options().tracking(motion).map_err(track_err)
     }
 
     /// The errors of the run, with the command saturated at `saturation` (m/s²).
     pub fn trial(&self, saturation: Option<f64>) -> Trial {
-        let mut trial = Trial::default().settle(self.settle).seed(self.seed);
-        let sampled = self.noise_deg != 0.0 || self.delay_ms != 0.0;
-        match self.rate {
-            Some(hz) => trial = trial.rate_hz(hz),
-            None if sampled => trial = trial.rate_hz(1000.0),
-            None => {}
-        }
-        if self.noise_deg != 0.0 {
-            trial = trial.noise_deg(self.noise_deg);
-        }
-        if self.delay_ms != 0.0 {
-            trial = trial.delay_ms(self.delay_ms);
-        }
-        if let Some(a) = saturation {
-            trial = trial.a_max(a);
-        }
-        if let Some(t0) = &self.theta0_deg {
-            trial = trial.theta0_deg(t0.0.clone());
-        }
-        if let (Some(at), Some(w)) = (self.push_at, self.push_rad_s) {
-            trial = trial.push(at, w);
-        }
-        trial
+        self.options().trial(saturation)
     }
 }
 
@@ -175,12 +162,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
     let tracking = args.trial.tracking(motion)?;
     let trial = args.trial.trial(saturation);
-    let mut header = params(&resolved.plant, &resolved.mv, &resolved.choice);
-    if let Some(o) = header.as_object_mut() {
-        o.insert("plant_l".into(), json!(truth_spec.l));
-        o.insert("plant_m".into(), json!(truth_spec.masses()));
-        o.insert("plant_g".into(), json!(truth_spec.g));
-    }
+    let header = track_params(&resolved.spec(), &truth_spec);
     match args.runs {
         None => {
             let c = tracking.compare(&*truth, &trial).map_err(track_err)?;
@@ -206,21 +188,6 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     }
 }
 
-fn report_json(r: &TrackReport) -> Value {
-    json!({
-        "fictitious_angle_deg": r.fictitious_angle_deg,
-        "fictitious_angle_settled_deg": r.fictitious_angle_settled_deg,
-        "fell": r.fell,
-        "fell_at_s": r.fell_at_s,
-        "cart_final_error_m": finite_or_null(r.cart_final_error_m),
-        "peak_acceleration_m_s2": finite_or_null(r.peak_acceleration_m_s2),
-        "cart_min_m": finite_or_null(r.cart_min_m),
-        "cart_max_m": finite_or_null(r.cart_max_m),
-        "max_abs_theta_deg": finite_or_null(r.max_abs_theta_deg),
-        "saturated_fraction": finite_or_null(r.saturated_fraction),
-    })
-}
-
 fn angle(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), num)
 }
@@ -232,12 +199,7 @@ fn report_one(c: &Comparison, params: Value, format: Format) -> Result<(), CliEr
         ("lqr only", &c.lqr_only),
     ];
     match format {
-        Format::Json => print_json(&json!({
-            "params": params,
-            "open_loop": report_json(&c.open_loop),
-            "tracked": report_json(&c.tracked),
-            "lqr_only": report_json(&c.lqr_only),
-        })),
+        Format::Json => print_json(&comparison_json(c, params)),
         _ => {
             for (name, r) in rows {
                 let fell = r
@@ -276,13 +238,7 @@ fn report_one(c: &Comparison, params: Value, format: Format) -> Result<(), CliEr
 
 fn report_many(r: &MonteCarloReport, params: Value, format: Format) -> Result<(), CliError> {
     match format {
-        Format::Json => {
-            let mut v = serde_json::to_value(r).map_err(|e| CliError::Numerical(e.to_string()))?;
-            if let Some(o) = v.as_object_mut() {
-                o.insert("params".into(), params);
-            }
-            print_json(&v)
-        }
+        Format::Json => print_json(&monte_carlo_json(r, params)),
         _ => {
             let per = [
                 (

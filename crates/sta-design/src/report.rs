@@ -1,5 +1,6 @@
-//! The JSON reports every front end prints: a design (`sta design --format json`) and a
-//! simulation (`sta simulate --format json`), built in one place so that the command line and
+//! The JSON reports every front end prints: a design (`sta design --format json`), a
+//! simulation (`sta simulate --format json`) and the `params` of a tracked move (`sta track`;
+//! its figures are `sta_track`'s), built in one place so that the command line and
 //! the Python package give the same keys (`README.md`, "JSON output").
 //!
 //! Numbers that are not finite become `null`. A chain's per-link figures are under `links`
@@ -239,6 +240,17 @@ pub fn simulation_params(
     m.insert("high_accuracy".into(), json!(high_accuracy));
     m.insert("deviation_formulation".into(), json!(deviation));
     m
+}
+
+/// The `params` of a tracked move (`sta track --format json`): the design's
+/// ([`design_params`]) and the true plant's `plant_l` and `plant_m` (lists, one entry per link,
+/// for a single pendulum too) and `plant_g`.
+pub fn track_params(spec: &DesignSpec, truth: &PlantSpec) -> Value {
+    let mut extra = Map::new();
+    extra.insert("plant_l".into(), json!(truth.l));
+    extra.insert("plant_m".into(), json!(truth.masses()));
+    extra.insert("plant_g".into(), json!(truth.g));
+    with_params(design_params(spec), extra)
 }
 
 /// Adds `length_sensitivity` to a [`simulation_report`]: for each entry (the relative error of

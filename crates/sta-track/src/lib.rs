@@ -33,6 +33,7 @@ pub mod error;
 pub mod model;
 pub mod montecarlo;
 mod ode;
+pub mod options;
 pub mod report;
 pub mod sim;
 pub mod tvlqr;
@@ -45,6 +46,7 @@ pub use montecarlo::{
     ControllerStats, FigureQuantiles, MonteCarlo, MonteCarloReport, PerController, Quantiles,
     Uncertainty,
 };
+pub use options::{comparison_json, monte_carlo_json, per_run_columns, TrackOptions, MAX_RUNS};
 pub use report::{fictitious_angle_deg, Comparison, Runs, TrackReport, Tracking};
 pub use sim::{simulate, Push, Run, RunSample, Trial};
 pub use tvlqr::{Tvlqr, TvlqrSettings};
