@@ -12,6 +12,8 @@ design(...)      -> Protocol   the move (cart trajectory and predicted angles)
 simulate(...)    -> dict       the move validated on the exact model (Theta, final state, ...)
 sweep(...)       -> dict       Theta against tf (single pendulum)
 optimal_tf(...)  -> dict       the duration of least Theta (single pendulum)
+track(...)       -> dict       the move under realistic errors: open loop, feedforward +
+                               time-varying LQR, LQR only; one run or a Monte Carlo (runs=)
 
 Classes
 -------
@@ -22,8 +24,9 @@ Errors
 ------
 ValueError       bad input, or limits proven infeasible (the command line's exit 2)
 NoSolution       a numerical failure or a search that found no solution (exit 4); a RuntimeError
-Fell             the plant fell, raised by ``simulate(..., raise_on_fall=True)`` (exit 3);
-                 by default ``simulate`` returns the result with ``"fell": True``
+Fell             the plant fell, raised by ``simulate(..., raise_on_fall=True)`` (exit 3) and
+                 ``track(..., raise_on_fall=True)``; by default both return the result with
+                 ``"fell": True``
 
 Example
 -------
@@ -44,6 +47,7 @@ from ._sta import (
     optimal_tf,
     simulate,
     sweep,
+    track,
 )
 
 __all__ = [
@@ -58,4 +62,5 @@ __all__ = [
     "optimal_tf",
     "simulate",
     "sweep",
+    "track",
 ]

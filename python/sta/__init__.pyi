@@ -19,12 +19,13 @@ class NoSolution(RuntimeError):
 
 class Fell(RuntimeError):
     """The simulated plant fell (some |theta_i| reached 90 deg; the command line's exit 3).
-    Raised by ``simulate(..., raise_on_fall=True)`` only."""
+    Raised by ``simulate(..., raise_on_fall=True)`` and ``track(..., raise_on_fall=True)``
+    only."""
 
     fell_at_s: float
     """Time of the fall, s."""
     result: Result
-    """The dict ``simulate`` would have returned."""
+    """The dict ``simulate`` (or ``track``) would have returned."""
 
 class Pendulum:
     """A single pendulum on a cart: length l (m), gravity g (m/s²), system "inverted"
@@ -250,3 +251,64 @@ def optimal_tf(
     """The duration of least Theta (single pendulum): scan, then Brent refinement of every local
     minimum. Keys of ``sta optimal-tf --format json``: tf_opt_s, omega_tf_opt,
     fictitious_angle_deg, local_minima, simulations, params."""
+
+def track(
+    plant: Optional[Union[Plant, Protocol]] = None,
+    *,
+    l: Optional[Lengths] = None,
+    m: Optional[Lengths] = None,
+    g: Optional[float] = None,
+    system: Optional[System] = None,
+    d: Optional[float] = None,
+    tf: Optional[float] = None,
+    ansatz: Optional[str] = None,
+    objective: Optional[Literal["accel-energy", "peak-accel"]] = None,
+    robust: bool = False,
+    v_max: Optional[float] = None,
+    a_max: Optional[float] = None,
+    j_max: Optional[float] = None,
+    x_min: Optional[float] = None,
+    x_max: Optional[float] = None,
+    theta_max: Optional[float] = None,
+    plant_l: Optional[Lengths] = None,
+    plant_m: Optional[Lengths] = None,
+    plant_g: Optional[float] = None,
+    settle: float = 2.0,
+    q_cart: float = 1.0,
+    q_angle: float = 1.0,
+    r: float = 1.0,
+    theta0_deg: Optional[Lengths] = None,
+    noise_deg: float = 0.0,
+    seed: int = 0,
+    rate: Optional[float] = None,
+    delay_ms: float = 0.0,
+    push_at: Optional[float] = None,
+    push_rad_s: Optional[float] = None,
+    runs: Optional[int] = None,
+    l_error_std: float = 0.0,
+    theta0_std_deg: float = 0.0,
+    success_deg: float = 1.0,
+    raise_on_fall: bool = False,
+) -> Result:
+    """The move under realistic errors on the exact true plant, three ways: open loop,
+    feedforward + time-varying LQR ("tracked") and the time-invariant LQR alone ("lqr_only");
+    one run, or a seeded Monte Carlo with ``runs=N`` (as ``sta track``, docs/tracking.md).
+
+    The move is a Protocol, or designed from the keywords of design; ``a_max`` (m/s²) is the
+    saturation of the commanded acceleration, not a design limit. True plant: plant_l, plant_m,
+    plant_g (default the design's). Feedback: settle (s after tf), q_cart, q_angle, r (weights
+    on the plant's own scales). Errors: theta0_deg (per link), noise_deg, seed, rate (Hz;
+    continuous when None, 1000 Hz with noise or a delay), delay_ms, push_at (s) with push_rad_s.
+    Monte Carlo: runs (1 to 1000000), l_error_std, theta0_std_deg, success_deg.
+
+    Keys of ``sta track --format json``. One run: open_loop, tracked, lqr_only (each
+    fictitious_angle_deg at tf, fictitious_angle_settled_deg, fell, fell_at_s,
+    cart_final_error_m, peak_acceleration_m_s2, cart_min_m, cart_max_m, max_abs_theta_deg,
+    saturated_fraction; None where undefined) and params. Monte Carlo: runs, seed, uncertainty,
+    success_deg, success_rate, fell_rate, quantiles (p50/p95/max per figure and controller),
+    params, and "per_run": per controller, each figure as a numpy array of one value per run
+    (NaN where undefined; "fell" of dtype bool).
+
+    A fall gives "fell": True; raise_on_fall=True (one run only) raises Fell when the tracked
+    run fell. ValueError for bad input; NoSolution when the design, the Riccati equation or an
+    integration fails."""
