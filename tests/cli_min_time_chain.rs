@@ -6,6 +6,7 @@ mod common;
 use std::process::Output;
 
 use common::{json, sta};
+use serde_json::Value;
 
 /// `args` with `--tf tf` and `--format json` appended.
 fn at(args: &[&str], tf: f64) -> Vec<String> {
