@@ -375,7 +375,7 @@ fn one_exit_code_rule() {
     for needle in [
         "Exit codes",
         "2  the input",
-        "3  the pendulum fell",
+        "3  the pendulum (a link of a chain) fell",
         "4  a numerical failure",
         "100000",
     ] {
