@@ -39,7 +39,7 @@ fn check_against_reference(args: &[&str], name: &str) {
     close(
         v["fictitious_angle_deg"].as_f64().unwrap(),
         r["fictitious_angle_deg"].as_f64().unwrap(),
-        1e-6,
+        1e-9,
         "Θ",
     );
     let links = v["links"].as_array().unwrap();
@@ -48,7 +48,7 @@ fn check_against_reference(args: &[&str], name: &str) {
         close(
             k["theta_final_rad"].as_f64().unwrap(),
             r["theta_final_rad"][i].as_f64().unwrap(),
-            1e-5,
+            1e-8,
             "θ_i(tf)",
         );
         close(
@@ -68,11 +68,55 @@ fn check_against_reference(args: &[&str], name: &str) {
     close(
         v["excitation_energy_j_per_kg"].as_f64().unwrap(),
         r["excitation_energy_j_per_kg"].as_f64().unwrap(),
-        1e-5,
+        1e-9,
         "ΔE/M",
     );
     assert_eq!(v["modes"].as_array().unwrap().len(), 2);
     assert!(v["modes"][0]["omega_rad_s"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn the_trace_of_a_chain_has_every_link() {
+    let args = [
+        "simulate",
+        "--l",
+        "1,0.8,0.6",
+        "--d",
+        "2",
+        "--tf",
+        "5",
+        "--system",
+        "hanging",
+    ];
+    let v = json(&[&args[..], &["--format", "json"]].concat());
+    let out = sta(&[&args[..], &["--trace", "-", "--trace-points", "11"]].concat());
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "t,x0,v,a,theta,theta_dot,theta_linear,theta_2,theta_dot_2,theta_linear_2,\
+         theta_3,theta_dot_3,theta_linear_3"
+    );
+    assert_eq!(lines.len(), 12);
+    let last: Vec<f64> = lines[11].split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(last.len(), 13);
+    assert_eq!(last[0], 5.0);
+    for (k, col) in [(0, 4), (1, 7), (2, 10)] {
+        let want = v["links"][k]["theta_final_rad"].as_f64().unwrap();
+        assert!(
+            (last[col] - want).abs() <= 1e-12 * want.abs().max(1e-9),
+            "link {}",
+            k + 1
+        );
+        // the linear model ends at rest on every link
+        assert!(
+            last[col + 2].abs() < 1e-10,
+            "link {}: {}",
+            k + 1,
+            last[col + 2]
+        );
+    }
 }
 
 #[test]

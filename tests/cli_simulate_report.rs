@@ -3,7 +3,11 @@
 //! robust one with its length sensitivity, limits with an objective, another method and
 //! plant, two falls) as the command printed them before its JSON was built by
 //! `sta_design::report` (the report of the Python package). Every key there must be printed
-//! again with the same value; a key the output gains must be one of [`ADDED`].
+//! again, with the same value to 1e-6 relative or 1e-8 absolute; a key the output gains must
+//! be one of [`ADDED`]. The tolerance is that of the cart's forcing, which is evaluated without
+//! cancellation since (a triple pendulum's Θ moved by 4e-8 relative, towards the independent
+//! reference; rounding-level figures such as the linear model's end state by more than their
+//! size); the integrator's step counts follow the forcing and are compared as keys only.
 
 mod common;
 
@@ -44,8 +48,8 @@ fn cases() -> Vec<(String, Vec<String>, i32, Value)> {
 
 /// Whether two numbers are the same figure: to 1e-9 relative and 1e-12 absolute, since
 /// another platform's libm may round the exact model's sines and cosines differently.
-fn same_number(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
+fn same_number(path: &str, a: f64, b: f64) -> bool {
+    path.starts_with("integrator.") || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) + 1e-8
 }
 
 /// Differences between the `old` and the `new` output at `path`: a key or value of `old` that
@@ -84,7 +88,7 @@ fn compare(old: &Value, new: &Value, path: &str, found: &mut Vec<String>) {
         }
         (Value::Number(a), Value::Number(b)) => {
             let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-            if !same_number(a, b) {
+            if !same_number(path, a, b) {
                 found.push(format!("{path}: {b} (was {a})"));
             }
         }

@@ -25,7 +25,8 @@ pub struct SimulateArgs {
     source: DesignSource,
     #[command(flatten)]
     sim: SimArgs,
-    /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear);
+    /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear, and
+    /// for a chain theta_k,theta_dot_k,theta_linear_k of every further link k = 2, 3, …);
     /// `-` writes it to standard output instead of the report.
     #[arg(long)]
     trace: Option<PathBuf>,
@@ -318,11 +319,21 @@ fn write_trace(
         source: e.into(),
     };
     let mut w = csv::Writer::from_writer(crate::sink::open(path)?);
-    w.write_record(["t", "x0", "v", "a", "theta", "theta_dot", "theta_linear"])
-        .map_err(io)?;
+    // link 1 keeps the single pendulum's column names
+    let mut header: Vec<String> = ["t", "x0", "v", "a", "theta", "theta_dot", "theta_linear"]
+        .map(String::from)
+        .to_vec();
+    for k in 2..=trace.links.len() {
+        header.extend([
+            format!("theta_{k}"),
+            format!("theta_dot_{k}"),
+            format!("theta_linear_{k}"),
+        ]);
+    }
+    w.write_record(&header).map_err(io)?;
     for i in 0..trace.t.len() {
         let c = motion.cart(trace.t[i]);
-        let row = [
+        let mut row = vec![
             trace.t[i],
             c.position,
             c.velocity,
@@ -331,6 +342,9 @@ fn write_trace(
             trace.theta_dot[i],
             trace.theta_linear[i],
         ];
+        for link in trace.links.iter().skip(1) {
+            row.extend([link.theta[i], link.theta_dot[i], link.theta_linear[i]]);
+        }
         w.write_record(row.iter().map(|v| format!("{v:e}")))
             .map_err(io)?;
     }
