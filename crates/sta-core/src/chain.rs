@@ -305,6 +305,12 @@ fn flat_model(
 /// Cholesky; `b` becomes `x`.
 #[inline]
 fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) {
+    cholesky_factor(a, n);
+    cholesky_substitute(a, b, n);
+}
+
+/// Overwrites the lower triangle of the SPD `a` (row-major `n×n`) with its Cholesky factor.
+fn cholesky_factor(a: &mut [f64], n: usize) {
     for j in 0..n {
         let mut d = a[j * n + j];
         for k in 0..j {
@@ -320,6 +326,10 @@ fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) {
             a[i * n + j] = s / d;
         }
     }
+}
+
+/// Solves `L Lᵀ x = b` in place with the factor of [`cholesky_factor`].
+fn cholesky_substitute(a: &[f64], b: &mut [f64], n: usize) {
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
@@ -371,6 +381,89 @@ impl Plant for Chain {
             qdd[i] = rhs;
         }
         cholesky_solve(&mut m[..n * n], &mut qdd[..n], n);
+    }
+
+    /// The Jacobian of (T7.1) in closed form: with `M(θ) θ'' = r(θ, θ', u)`,
+    /// `∂θ''/∂z = M⁻¹ (∂r/∂z − (∂M/∂z) θ'')` for `z` each angle, rate and `u`, one Cholesky
+    /// factor shared by the `2N + 1` solves (the default's central differences cost `4N + 2`
+    /// evaluations and are good to about 1e-10 only).
+    fn jacobian(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        u: f64,
+        dq: &mut [f64],
+        dqd: &mut [f64],
+        du: &mut [f64],
+    ) {
+        let n = self.links();
+        let d = &self.derived;
+        const N: usize = MAX_COORDINATES;
+        let mut sc = [(0.0, 0.0); N];
+        for i in 0..n {
+            sc[i] = q[i].sin_cos();
+        }
+        // c_ij = cos(θi − θj), s_ij = sin(θi − θj), M_ij = k_ij c_ij
+        let (mut c, mut s) = ([0.0; N * N], [0.0; N * N]);
+        let mut m = [0.0; N * N];
+        let mut acc = [0.0; N];
+        for i in 0..n {
+            let mut rhs = d.gravity[i] * sc[i].0 - d.input[i] * sc[i].1 * u;
+            for j in 0..n {
+                let cij = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
+                let sij = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
+                c[i * n + j] = cij;
+                s[i * n + j] = sij;
+                let k = d.mll[i * n + j];
+                m[i * n + j] = k * cij;
+                rhs -= k * sij * qd[j] * qd[j];
+            }
+            acc[i] = rhs;
+        }
+        cholesky_factor(&mut m[..n * n], n);
+        cholesky_substitute(&m[..n * n], &mut acc[..n], n);
+        let mut col = [0.0; N];
+        for l in 0..n {
+            // ∂/∂θ_l: r_i gains δ_il (g_i cos θ_i + in_i sin θ_i u) − k_il c_il qd_l² (i ≠ l),
+            // and for i = l, −Σ_{j≠l} k_lj c_lj qd_j²; (∂M/∂θ_l)_ij = −k_ij s_ij (δ_il − δ_jl)
+            for i in 0..n {
+                let mut v = 0.0;
+                if i == l {
+                    v += d.gravity[i] * sc[i].1 + d.input[i] * sc[i].0 * u;
+                    for j in 0..n {
+                        if j != l {
+                            let k = d.mll[i * n + j];
+                            v -= k * c[i * n + j] * qd[j] * qd[j];
+                            // −(∂M_lj/∂θ_l) θ''_j = k_lj s_lj θ''_j
+                            v += k * s[i * n + j] * acc[j];
+                        }
+                    }
+                } else {
+                    let k = d.mll[i * n + l];
+                    v += k * c[i * n + l] * qd[l] * qd[l];
+                    // −(∂M_il/∂θ_l) θ''_l = −k_il s_il θ''_l
+                    v -= k * s[i * n + l] * acc[l];
+                }
+                col[i] = v;
+            }
+            cholesky_substitute(&m[..n * n], &mut col[..n], n);
+            for i in 0..n {
+                dq[i * n + l] = col[i];
+            }
+            // ∂/∂θ'_l: ∂r_i/∂θ'_l = −2 k_il s_il θ'_l
+            for i in 0..n {
+                col[i] = -2.0 * d.mll[i * n + l] * s[i * n + l] * qd[l];
+            }
+            cholesky_substitute(&m[..n * n], &mut col[..n], n);
+            for i in 0..n {
+                dqd[i * n + l] = col[i];
+            }
+        }
+        for i in 0..n {
+            col[i] = -d.input[i] * sc[i].1;
+        }
+        cholesky_substitute(&m[..n * n], &mut col[..n], n);
+        du[..n].copy_from_slice(&col[..n]);
     }
 
     fn linear_acceleration(&self, q: &[f64], _qd: &[f64], u: f64, qdd: &mut [f64]) {
@@ -440,6 +533,57 @@ mod tests {
         Chain::new(l.to_vec(), m.to_vec())
             .unwrap()
             .with_orientation(o)
+    }
+
+    #[test]
+    fn the_closed_form_jacobian_matches_central_differences() {
+        for (l, m, o) in [
+            (vec![1.0, 0.7], vec![2.0, 1.0], Orientation::Inverted),
+            (
+                vec![0.5, 1.0, 0.8],
+                vec![1.0, 3.0, 0.5],
+                Orientation::Hanging,
+            ),
+            (vec![1.2], vec![1.0], Orientation::Inverted),
+        ] {
+            let c = chain(&l, &m, o);
+            let n = l.len();
+            let q: Vec<f64> = (0..n).map(|i| 0.4 - 0.3 * i as f64).collect();
+            let qd: Vec<f64> = (0..n).map(|i| -0.8 + 0.9 * i as f64).collect();
+            let u = 1.7;
+            let (mut dq, mut dqd, mut du) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n]);
+            c.jacobian(&q, &qd, u, &mut dq, &mut dqd, &mut du);
+            let h = 1e-6;
+            let diff = |q: &[f64], qd: &[f64], u: f64| {
+                let mut a = vec![0.0; n];
+                c.acceleration(q, qd, u, &mut a);
+                a
+            };
+            for j in 0..n {
+                for (state, exact) in [(0, &dq), (1, &dqd)] {
+                    let (mut qp, mut qm, mut vp, mut vm) =
+                        (q.clone(), q.clone(), qd.clone(), qd.clone());
+                    if state == 0 {
+                        qp[j] += h;
+                        qm[j] -= h;
+                    } else {
+                        vp[j] += h;
+                        vm[j] -= h;
+                    }
+                    let (p, mi) = (diff(&qp, &vp, u), diff(&qm, &vm, u));
+                    for i in 0..n {
+                        let fd = (p[i] - mi[i]) / (2.0 * h);
+                        let e = exact[i * n + j];
+                        assert!((fd - e).abs() < 1e-7 * (1.0 + e.abs()), "{i} {j} {fd} {e}");
+                    }
+                }
+            }
+            let (p, mi) = (diff(&q, &qd, u + h), diff(&q, &qd, u - h));
+            for i in 0..n {
+                let fd = (p[i] - mi[i]) / (2.0 * h);
+                assert!((fd - du[i]).abs() < 1e-7 * (1.0 + du[i].abs()));
+            }
+        }
     }
 
     #[test]
@@ -554,7 +698,7 @@ mod tests {
         }
     }
 
-    /// The default finite-difference Jacobian against the single pendulum's closed form:
+    /// The chain's Jacobian against the single pendulum's closed form:
     /// ∂θ''/∂θ = (σ g cos θ + u sin θ)/l, ∂θ''/∂u = −cos θ/l.
     #[test]
     fn jacobian_matches_the_closed_form() {
