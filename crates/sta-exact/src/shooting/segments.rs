@@ -25,7 +25,8 @@ use sta_core::quadrature::GaussLegendre;
 use sta_core::CartMotion;
 
 /// Chebyshev–Lobatto intervals of the series that stands for the linear design's acceleration
-/// (its polynomial degree is `4N + 5` for an N-link chain: 64 reproduce it for N ≤ 14).
+/// when the adaptive fit does not settle (its polynomial degree is `4N + 5` for an N-link chain:
+/// 64 reproduce it for N ≤ 14).
 const LINEAR_POINTS: usize = 64;
 
 /// Cubic Hermite basis on `[0, 1]`: `[H00, H10, H01, H11]`.
@@ -81,7 +82,12 @@ impl Grid {
     /// Builds the grid for `segments` segments over the linear design `motion` of `d`.
     pub fn new(motion: &dyn CartMotion, d: f64, segments: usize) -> Self {
         let tf = motion.duration();
-        let linear = Chebyshev::interpolate(|tau| motion.acceleration(tau * tf), LINEAR_POINTS);
+        // the fit chops the coefficients past the polynomial's degree (rounding noise): the
+        // input is evaluated at every stage of every integration, and a series of 14 terms
+        // (two links) costs a fifth of one of 65
+        let accel = |tau: f64| motion.acceleration(tau * tf);
+        let linear =
+            Chebyshev::fit(accel).unwrap_or_else(|| Chebyshev::interpolate(accel, LINEAR_POINTS));
         let velocity = linear.integral().scaled(tf);
         let position = velocity.integral().scaled(tf);
         let jerk = linear.derivative().scaled(1.0 / tf);

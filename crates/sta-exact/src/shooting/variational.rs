@@ -17,12 +17,11 @@
 // Index loops over banded and block structure read as the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+use std::cell::RefCell;
+
 use super::dynamics::Dynamics;
 use super::integrate::{dop853, Record, Stop, Tolerance};
 use super::segments::{hermite, Grid};
-
-/// Largest state (a robust 8-link chain): scratch space on the stack.
-const MAX_DIM: usize = 32;
 
 /// Integrates the segments of one grid for one system.
 pub(crate) struct Shooter<'a> {
@@ -79,14 +78,17 @@ impl Shooter<'_> {
         let cols = m + 4;
         let size = m * (1 + cols);
         let t0 = g.knot(j);
+        // the Jacobian's scratch, sized to the system once per segment (zeroing the largest
+        // size at every evaluation cost as much as the model itself)
+        let scratch = RefCell::new((vec![0.0; m * m], vec![0.0; m]));
         let f = |t: f64, y: &[f64], dy: &mut [f64]| {
             let u = g.input(lambda, c, j, t);
             let (x, rest) = y.split_at(m);
             let (dx, drest) = dy.split_at_mut(m);
             dynamics.rhs(x, u, dx);
-            let mut a = [0.0; MAX_DIM * MAX_DIM];
-            let mut b = [0.0; MAX_DIM];
-            dynamics.jacobian(x, u, &mut a, &mut b);
+            let mut guard = scratch.borrow_mut();
+            let (a, b) = &mut *guard;
+            dynamics.jacobian(x, u, a, b);
             let phi = hermite((t - t0) / g.h);
             for col in 0..cols {
                 let v = &rest[col * m..(col + 1) * m];
