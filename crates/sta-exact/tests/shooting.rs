@@ -1,10 +1,11 @@
 //! The exact design by shooting (`docs/theory.md` §8), validated by independent
 //! re-simulation: the chain's exact model integrated from rest under the protocol's cart
-//! acceleration by DOP853 at rtol 1e-12, never the design's own segment trajectories.
+//! acceleration by DOP853 at rtol 1e-14 (the project's simulator and `ode_solvers`), never the
+//! design's own segment trajectories.
 //!
 //! Two re-simulations: the direct one integrates θ itself (its own error grows like
-//! `e^{ω_N tf}` on inverted chains, about 1e-8 rad/s for the inverted double pendulum below at
-//! this tolerance); the deviation one integrates `η = θ − θ_ref` from the protocol's designed
+//! `e^{ω_N tf}` on inverted chains, about 5e-11 rad/s for the inverted double pendulum below at
+//! this tolerance, 4e-9 for the triple); the deviation one integrates `η = θ − θ_ref` from the protocol's designed
 //! angles (any smooth reference gives the same exact solution `θ_ref + η`; its error scales
 //! with `η`, so it resolves the end state far below the direct one's error, SPEC §6).
 
@@ -71,7 +72,7 @@ fn resimulate(
         deviation,
         fell: Cell::new(false),
     };
-    let mut solver = Dop853::new(sys, 0.0, tf, tf, DVector::zeros(2 * n + 1), 1e-12, 1e-14);
+    let mut solver = Dop853::new(sys, 0.0, tf, tf, DVector::zeros(2 * n + 1), 1e-14, 1e-16);
     solver.set_output(OutputType::Sparse);
     solver.integrate().expect("the re-simulation integrates");
     let last = solver.y_out().last().expect("a final state").as_slice()[1..].to_vec();
@@ -90,16 +91,24 @@ fn resimulate(
     Some(end)
 }
 
-/// The final state by the project's simulator at rtol 1e-12 (`None` if it fell).
+/// The final state by the project's simulator (`None` if it fell): the direct form at rtol
+/// 1e-14, the deviation form at rtol 1e-13 and atol 1e-18 (it integrates `η = θ − θ_ref`, of
+/// the size of the design's defects, so only an absolute tolerance far below them resolves
+/// it; it is blind to the defects themselves, the jumps of the reference at the knots).
 fn simulate(
     motion: &dyn CartMotion,
     plant: &(dyn Plant + 'static),
     formulation: Formulation,
 ) -> Option<Vec<f64>> {
+    let (rtol, atol) = match formulation {
+        Formulation::Deviation => (1e-13, 1e-18),
+        _ => (1e-14, 1e-16),
+    };
     let sim = Simulator::new(
         SimSettings::default()
-            .rtol(1e-12)
-            .atol(1e-14)
+            .rtol(rtol)
+            .atol(atol)
+            .max_steps(1_000_000)
             .formulation(formulation),
     )
     .unwrap();
@@ -193,7 +202,9 @@ fn inverted_double_pendulum_where_the_linear_design_fails() {
     assert!(lin.is_none_or(|t| t > 45.0), "{lin:?}");
     let p = ShootingDesign::new(plant.clone(), mv).solve().unwrap();
     assert!(p.report().newton_iterations <= 10, "{:?}", p.report());
-    check(&p, &plant, 0.2, 1e-8, 1e-6);
+    // the defects polished to ~1e-14: the end state from rest at 5e-11 (it was 2e-9 with the
+    // defects left at the 1e-12 where the iteration first met its tolerance)
+    check(&p, &plant, 0.2, 1e-9, 1e-6);
     assert!(p.report().max_abs_theta_deg() < 20.0);
 }
 
@@ -243,8 +254,8 @@ fn inverted_double_other_masses_and_lengths() {
     let p = ShootingDesign::new(plant.clone(), Move::new(0.3, 2.5).unwrap())
         .solve()
         .unwrap();
-    // ω_2 tf ≈ 21: the re-simulation's error grows by about e^21 ≈ 1e9
-    check(&p, &plant, 0.3, 1e-5, 1e-4);
+    // e^{ω_2 tf} ≈ 5e6: 3e-9 at rtol 1e-14 (2.5e-7 at rtol 1e-13, the re-simulation's own error)
+    check(&p, &plant, 0.3, 1e-7, 1e-6);
 }
 
 #[test]

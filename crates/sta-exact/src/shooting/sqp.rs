@@ -197,6 +197,54 @@ fn step(
     Ok(Step { dc, ds, multiplier })
 }
 
+/// Least-norm Newton steps taken after convergence while each divides the largest defect by
+/// ten or more (at most this many).
+const POLISH_STEPS: usize = 3;
+
+/// Drives the defects of a converged iterate to their floor (the residual integrations'
+/// accuracy) with full least-norm Newton steps, kept only while they shrink.
+///
+/// The defects meet `tol_defect` already, but a defect `d_j` left at a matching knot reaches
+/// the end of the exact motion from rest multiplied by `Φ(t_f, t_{j+1})`, about
+/// `e^{ω_N (t_f − t_{j+1})}` on an inverted chain (1e5 for the inverted double pendulum of
+/// `l = (1, 1)` m in 2 s): a converged 1e-12 there is a 1e-9 end state, one or two more
+/// quadratically convergent steps bring it to the round-off of the integrations.
+fn polish(
+    shooter: &Shooter<'_>,
+    lambda: f64,
+    mut w: Iterate,
+    mut d: Vec<f64>,
+) -> (Iterate, Vec<f64>, usize) {
+    let mut extra = 0;
+    for _ in 0..POLISH_STEPS {
+        let before = max_abs(&d);
+        if before == 0.0 {
+            break;
+        }
+        let Ok(st) = step(shooter, lambda, &w, &d, true) else {
+            break;
+        };
+        let trial = Iterate {
+            c: w.c.iter().zip(&st.dc).map(|(c, x)| c + x).collect(),
+            s: w.s.iter().zip(&st.ds).map(|(s, x)| s + x).collect(),
+        };
+        let Ok(dt) = defects(shooter, lambda, &trial) else {
+            break;
+        };
+        let after = max_abs(&dt);
+        if after >= before {
+            break;
+        }
+        w = trial;
+        d = dt;
+        extra += 1;
+        if after > 0.1 * before {
+            break;
+        }
+    }
+    (w, d, extra)
+}
+
 /// Solves the shooting NLP from `init` at continuation parameter `lambda`.
 pub(crate) fn solve(
     shooter: &Shooter<'_>,
@@ -289,10 +337,11 @@ pub(crate) fn solve(
         d = dt;
         let max_defect = max_abs(&d);
         if max_defect <= settings.tol_defect && (restore || optimality <= settings.tol_step) {
+            let (w, d, extra) = polish(shooter, lambda, w, d);
             return Ok(Outcome {
                 iterate: w,
-                iterations: iteration,
-                max_defect,
+                iterations: iteration + extra,
+                max_defect: max_abs(&d),
                 optimal: optimality <= settings.tol_step,
                 optimality,
                 defects: d,
