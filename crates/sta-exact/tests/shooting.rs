@@ -439,24 +439,22 @@ fn single_pendulum_by_both_methods() {
 }
 
 #[test]
-#[ignore = "not yet validated: the robust iteration ran for minutes in a debug build"]
-fn robust_design_is_insensitive_to_a_length_error() {
+fn robust_design_is_refused_with_a_typed_error() {
+    // (T8.7) is not validated: its iteration ran for more than 5 minutes in a release build on
+    // this move without converging, so the design refuses it at once
     let plant = chain(&[1.0, 1.0], Orientation::Hanging);
     let mv = Move::new(2.0, 3.0).unwrap();
-    let nominal = ShootingDesign::new(plant.clone(), mv).solve().unwrap();
-    let robust = ShootingDesign::new(plant.clone(), mv)
+    let start = std::time::Instant::now();
+    let err = ShootingDesign::new(plant, mv)
         .robust(true)
         .solve()
-        .unwrap();
-    assert!(robust.report().robust);
-    assert_eq!(robust.report().robust_residuals.len(), 4);
-    assert!(max_abs(&robust.report().robust_residuals) < 1e-9);
-    check(&robust, &plant, 2.0, 1e-9, 1e-6);
-    // 1 % longer links: first-order insensitivity makes the excitation much smaller
-    let longer = plant.with_length_factor(1.01).unwrap();
-    let e_nominal = theta_deg(&longer, &resimulate(&nominal, &longer, false).unwrap());
-    let e_robust = theta_deg(&longer, &resimulate(&robust, &longer, false).unwrap());
-    assert!(e_robust < 0.1 * e_nominal, "{e_robust} {e_nominal}");
+        .unwrap_err();
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    assert!(
+        matches!(err, ShootingError::InvalidOption { name: "robust", .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("not available"), "{err}");
 }
 
 #[test]

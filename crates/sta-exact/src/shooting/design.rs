@@ -63,7 +63,8 @@ pub struct ShootingSettings {
     /// Budget of continuation attempts (successful and failed). Default 60.
     pub max_continuation_steps: usize,
     /// Make the final state insensitive to first order to a common relative length error
-    /// (T8.7). Default false.
+    /// (T8.7). Default false. Refused for now ([`ShootingError::InvalidOption`] named
+    /// `robust`): the variant is not validated.
     pub robust: bool,
     /// Largest |θ_i| on every link, radians; `None` (default): only the fall at 90° stops.
     pub theta_max: Option<f64>,
@@ -126,6 +127,17 @@ impl ShootingSettings {
             if !positive(v) {
                 return bad(name, v, "must be positive and finite");
             }
+        }
+        if self.robust {
+            // (T8.7) is implemented but not validated: on the hanging double pendulum
+            // (l = 1, 1 m, d = 2 m, tf = 3 s) its iteration ran for more than 5 minutes in a
+            // release build without converging, so it is refused rather than left to run
+            return bad(
+                "robust",
+                1.0,
+                "the robust exact design by shooting is not available (not validated); use a \
+                 robust linear design, or the exact design of a single pendulum",
+            );
         }
         if self.max_iterations == 0 {
             return bad("max_iterations", 0.0, "must be at least 1");
@@ -253,7 +265,8 @@ impl ShootingDesign {
         self
     }
 
-    /// The robust variant (T8.7) (default off).
+    /// The robust variant (T8.7) (default off; refused by [`ShootingDesign::solve`] with
+    /// [`ShootingError::InvalidOption`] until it is validated).
     pub fn robust(mut self, robust: bool) -> Self {
         self.settings.robust = robust;
         self
