@@ -239,3 +239,35 @@ fn chains_sweep_and_map_over_a_common_length_scale() {
     // a mismatched plan: lists of different lengths are rejected
     assert!(Case::new(sta_sweep::PlantSpec::chain(vec![1.0, 1.0], vec![1.0]), 1.0).is_err());
 }
+
+#[test]
+fn chains_sweep_with_their_exact_design() {
+    // `sta sweep --ansatz exact` on chains: every duration designed by shooting
+    // (docs/theory.md §8) and validated by the simulator, which picks the deviation form for
+    // an exact design; the unique linear design of the same moves for comparison
+    let sim = Simulator::new(SimSettings::default().rtol(1e-13).atol(1e-18)).unwrap();
+    let exact = Designer::named("exact").unwrap();
+    assert_eq!(sta_sweep::Design::name(&exact), "exact");
+    let linear = Designer::default_design();
+    let crane = sta_sweep::PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 1.0]).hanging();
+    let inverted = sta_sweep::PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 1.0]);
+    let triple = sta_sweep::PlantSpec::chain(vec![1.0; 3], vec![1.0; 3]).hanging();
+    for (plant, d, tfs) in [
+        (crane, 2.0, vec![2.5, 3.0, 4.0]),
+        (inverted, 0.2, vec![2.0, 2.5]),
+        (triple, 1.0, vec![3.0]),
+    ] {
+        let case = Case::new(plant, d).unwrap();
+        let pts = sweep_tf(&exact, &case, &tfs, &sim).unwrap();
+        let lin = sweep_tf(&linear, &case, &tfs, &sim).unwrap();
+        assert_eq!(pts.len(), tfs.len());
+        for (p, l) in pts.iter().zip(&lin) {
+            assert_eq!(p.status, sta_sweep::Status::Ok, "{p:?}");
+            let theta = p.fictitious_angle_deg.unwrap();
+            assert!(theta < 1e-6, "tf {}: Θ {theta}°", p.tf);
+            // the exact design ends at rest where the linear one leaves the nonlinearity's
+            // excitation (or falls)
+            assert!(l.energy_ratio > 1e6 * p.energy_ratio, "{l:?} {p:?}");
+        }
+    }
+}
