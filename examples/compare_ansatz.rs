@@ -90,6 +90,7 @@ fn chain_rows() -> Vec<Row> {
             "bernstein:24 peak-accel",
             DesignChoice::named("bernstein:24").objective(Objective::PeakAcceleration),
         ),
+        Row::new("exact (shooting, §8)", DesignChoice::named("exact")),
     ]
 }
 
@@ -185,11 +186,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("\nwrote {}", path.display());
         }
     }
-    chain_table(&sim)
+    // the exact designs are simulated in the deviation form (η = θ − θ_ref, of the size of
+    // their defects, ~1e-14): only an absolute tolerance far below that resolves their end state
+    let chain_sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-18))?;
+    chain_table(&chain_sim)
 }
 
 /// The double pendulum (unit masses): a crane's hook and load, hanging, in two sizes, and an
-/// inverted double pendulum; Θ (T7.8) of the exact chain, and at a common length error.
+/// inverted double pendulum; Θ (T7.8) of the exact chain, and at a common length error. The
+/// linear designs next to the exact one (multiple shooting, `docs/theory.md` §8).
 fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
     let cases = [
         (
@@ -214,7 +219,7 @@ fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
     for (what, plant, d, tf) in cases {
         let mv = Move::new(d, tf)?;
         println!(
-            "\n## double pendulum, {what}: l = ({}, {}) m, d = {d} m, tf = {tf} s; Θ by DOP853, rtol 1e-12\n",
+            "\n## double pendulum, {what}: l = ({}, {}) m, d = {d} m, tf = {tf} s; Θ by DOP853, rtol 1e-12, atol 1e-18\n",
             plant.l[0], plant.l[1]
         );
         println!("| design | peak speed m/s | peak accel. m/s² | cart range m | max θ1, θ2 ° | Θ exact ° | Θ l−1 % ° | Θ l+1 % ° |");
