@@ -40,7 +40,9 @@ pub struct ShootingSettings {
     /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
     /// for two, `poly:15` for three).
     pub linear_basis: Option<String>,
-    /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10.
+    /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10; once it is met, up
+    /// to three least-norm Newton steps polish the defects while each divides them by ten (on
+    /// an inverted chain a defect reaches the end state amplified by `e^{ω_N (tf − t_j)}`).
     pub tol_defect: f64,
     /// Largest last step of the spline coefficients, relative to the input's RMS, for
     /// [`ShootingStatus::Solved`]. Default 1e-6.
@@ -240,7 +242,8 @@ impl ShootingDesign {
         self
     }
 
-    /// Largest accepted defect, rad or rad/s (default 1e-12).
+    /// Largest accepted defect, rad or rad/s (default 1e-10; once met, the defects are polished
+    /// further towards the integrations' round-off, `docs/theory.md` §8.5).
     pub fn tolerance(mut self, tol_defect: f64) -> Self {
         self.settings.tol_defect = tol_defect;
         self
