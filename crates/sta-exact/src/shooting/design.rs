@@ -40,7 +40,9 @@ pub struct ShootingSettings {
     /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
     /// for two, `poly:15` for three).
     pub linear_basis: Option<String>,
-    /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10.
+    /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10; once it is met, up
+    /// to three least-norm Newton steps polish the defects while each divides them by ten (on
+    /// an inverted chain a defect reaches the end state amplified by `e^{ω_N (tf − t_j)}`).
     pub tol_defect: f64,
     /// Largest last step of the spline coefficients, relative to the input's RMS, for
     /// [`ShootingStatus::Solved`]. Default 1e-6.
@@ -63,7 +65,8 @@ pub struct ShootingSettings {
     /// Budget of continuation attempts (successful and failed). Default 60.
     pub max_continuation_steps: usize,
     /// Make the final state insensitive to first order to a common relative length error
-    /// (T8.7). Default false.
+    /// (T8.7). Default false. Refused for now ([`ShootingError::InvalidOption`] named
+    /// `robust`): the variant is not validated.
     pub robust: bool,
     /// Largest |θ_i| on every link, radians; `None` (default): only the fall at 90° stops.
     pub theta_max: Option<f64>,
@@ -126,6 +129,17 @@ impl ShootingSettings {
             if !positive(v) {
                 return bad(name, v, "must be positive and finite");
             }
+        }
+        if self.robust {
+            // (T8.7) is implemented but not validated: on the hanging double pendulum
+            // (l = 1, 1 m, d = 2 m, tf = 3 s) its iteration ran for more than 5 minutes in a
+            // release build without converging, so it is refused rather than left to run
+            return bad(
+                "robust",
+                1.0,
+                "the robust exact design by shooting is not available (not validated); use a \
+                 robust linear design, or the exact design of a single pendulum",
+            );
         }
         if self.max_iterations == 0 {
             return bad("max_iterations", 0.0, "must be at least 1");
@@ -228,7 +242,8 @@ impl ShootingDesign {
         self
     }
 
-    /// Largest accepted defect, rad or rad/s (default 1e-12).
+    /// Largest accepted defect, rad or rad/s (default 1e-10; once met, the defects are polished
+    /// further towards the integrations' round-off, `docs/theory.md` §8.5).
     pub fn tolerance(mut self, tol_defect: f64) -> Self {
         self.settings.tol_defect = tol_defect;
         self
@@ -253,7 +268,8 @@ impl ShootingDesign {
         self
     }
 
-    /// The robust variant (T8.7) (default off).
+    /// The robust variant (T8.7) (default off; refused by [`ShootingDesign::solve`] with
+    /// [`ShootingError::InvalidOption`] until it is validated).
     pub fn robust(mut self, robust: bool) -> Self {
         self.settings.robust = robust;
         self
