@@ -7,7 +7,8 @@
 //! be one of [`ADDED`]. The tolerance is that of the cart's forcing, which is evaluated without
 //! cancellation since (a triple pendulum's Θ moved by 4e-8 relative, towards the independent
 //! reference; rounding-level figures such as the linear model's end state by more than their
-//! size); the integrator's step counts follow the forcing and are compared as keys only.
+//! size); the integrator's step counts and its error estimate follow the forcing and are
+//! compared as keys only (the triple's estimate fell from 1.3e-8° to 5e-12°).
 
 mod common;
 
@@ -49,7 +50,9 @@ fn cases() -> Vec<(String, Vec<String>, i32, Value)> {
 /// Whether two numbers are the same figure: to 1e-9 relative and 1e-12 absolute, since
 /// another platform's libm may round the exact model's sines and cosines differently.
 fn same_number(path: &str, a: f64, b: f64) -> bool {
-    path.starts_with("integrator.") || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) + 1e-8
+    path.starts_with("integrator.")
+        || path.ends_with("theta_error_estimate_deg")
+        || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) + 1e-8
 }
 
 /// Differences between the `old` and the `new` output at `path`: a key or value of `old` that
