@@ -124,6 +124,34 @@ impl Chebyshev {
         self.coef[0] + x * b1 - b2
     }
 
+    /// The series in powers of its own variable `x = 2τ − 1`, lowest first (by the recurrence
+    /// `T_{k+1} = 2x T_k − T_{k−1}`). Well conditioned on `[−1, 1]` for low degrees, where
+    /// powers of τ from 0 are not; a caller checks the result against the series.
+    pub fn centered_monomials(&self) -> Vec<f64> {
+        let n = self.coef.len();
+        let mut out = vec![0.0; n];
+        let (mut prev, mut cur) = (vec![0.0; n], vec![0.0; n]);
+        prev[0] = 1.0;
+        if n > 1 {
+            cur[1] = 1.0;
+        }
+        out[0] += self.coef[0];
+        for (k, &c) in self.coef.iter().enumerate().skip(1) {
+            for (o, &t) in out.iter_mut().zip(&cur) {
+                *o += c * t;
+            }
+            if k + 1 < n {
+                let mut next = vec![0.0; n];
+                for i in 0..n {
+                    let shifted = if i > 0 { 2.0 * cur[i - 1] } else { 0.0 };
+                    next[i] = shifted - prev[i];
+                }
+                prev = std::mem::replace(&mut cur, next);
+            }
+        }
+        out
+    }
+
     /// `d/dτ` of the series.
     pub fn derivative(&self) -> Self {
         let n = self.coef.len();
@@ -182,6 +210,19 @@ mod tests {
             assert!((d.eval(t) - dp).abs() < 1e-11);
             let ip = 3.0 * t - t * t + t.powi(5) - t.powi(10) / 10.0;
             assert!((i.eval(t) - ip).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn centered_monomials_are_the_series() {
+        let f = |t: f64| 3.0 - 2.0 * t + 5.0 * t.powi(4) - t.powi(9);
+        let s = Chebyshev::interpolate(f, 9);
+        let c = s.centered_monomials();
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            let x = 2.0 * t - 1.0;
+            let v = c.iter().rev().fold(0.0, |acc, &a| acc * x + a);
+            assert!((v - f(t)).abs() < 1e-13, "{t}");
         }
     }
 

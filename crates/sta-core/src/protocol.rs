@@ -112,7 +112,9 @@ struct Monomials {
 /// A polynomial on the simulator's hot path. Horner's rule on its monomials where they
 /// evaluate to within 1e-12 of the cancellation-free values ([`Parts`]) at every Lobatto point
 /// (a single pendulum's degree-7 design: the fewest flops and the shortest dependency chain);
-/// otherwise a Chebyshev series through those values. A chain's cart polynomial of degree
+/// else Horner's rule in `x = 2τ − 1` on the monomials of the Chebyshev series through those
+/// values, where they meet the same test (a double pendulum's degree-11 design: a third of
+/// Clenshaw's time); otherwise that Chebyshev series. A chain's cart polynomial of degree
 /// 4N + 3 has large alternating coefficients that cancel as they are formed, and Horner's
 /// rule on them is noisy (1e-7 relative near τ = 1 for a triple pendulum), which an
 /// integrator at rtol 1e-12 answers by collapsing its step.
@@ -120,6 +122,8 @@ struct Monomials {
 enum Hot {
     /// Coefficients in powers of the monomial variable (t or τ).
     Monomial(Vec<f64>),
+    /// Coefficients in powers of `2τ − 1`.
+    Centered(Vec<f64>),
     /// A series in τ.
     Series(Chebyshev),
 }
@@ -129,14 +133,21 @@ impl Hot {
     /// at `points`, τ), else the series through the values.
     fn choose(coef: Vec<f64>, scale: f64, points: &[f64], values: &[f64]) -> Self {
         let size = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let faithful = points
-            .iter()
-            .zip(values)
-            .all(|(&tau, &v)| (evaluation::horner(&coef, scale * tau) - v).abs() <= 1e-12 * size);
-        if faithful {
-            Self::Monomial(coef)
+        let faithful = |p: &dyn Fn(f64) -> f64| {
+            points
+                .iter()
+                .zip(values)
+                .all(|(&tau, &v)| (p(tau) - v).abs() <= 1e-12 * size)
+        };
+        if faithful(&|tau| evaluation::horner(&coef, scale * tau)) {
+            return Self::Monomial(coef);
+        }
+        let series = Chebyshev::from_lobatto_values(values);
+        let centered = series.centered_monomials();
+        if faithful(&|tau| evaluation::horner(&centered, 2.0 * tau - 1.0)) {
+            Self::Centered(centered)
         } else {
-            Self::Series(Chebyshev::from_lobatto_values(values))
+            Self::Series(series)
         }
     }
 
@@ -145,6 +156,7 @@ impl Hot {
     fn eval(&self, x: f64, tau: f64) -> f64 {
         match self {
             Self::Monomial(c) => evaluation::horner(c, x),
+            Self::Centered(c) => evaluation::horner(c, 2.0 * tau - 1.0),
             Self::Series(s) => s.eval(tau),
         }
     }
