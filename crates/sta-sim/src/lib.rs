@@ -16,13 +16,16 @@ pub mod dop853;
 mod error;
 mod fictitious;
 mod hermite;
+mod models;
+mod outcome;
 mod settings;
 mod simulator;
+mod tracker;
 
 pub use error::SimError;
 pub use fictitious::FictitiousAngle;
 pub use hermite::Quintic;
+pub use models::FALL_ANGLE;
+pub use outcome::{LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
 pub use settings::{Formulation, Method, SimSettings};
-pub use simulator::{
-    LinearOutcome, LinkOutcome, LinkTrace, Outcome, Simulator, Stats, Trace, FALL_ANGLE,
-};
+pub use simulator::Simulator;
