@@ -1,0 +1,275 @@
+//! The `Protocol` class (a designed move), its sampling in parallel without the GIL, its
+//! unpickling, and `sta.design`, which makes one.
+
+use std::sync::Arc;
+
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use rayon::prelude::*;
+use serde_json::Value;
+use sta_core::CartMotion;
+use sta_design::report::{design_params, design_report, measured};
+use sta_design::{DesignError, DesignSpec, Designed};
+
+use crate::convert::to_py;
+use crate::errors::{design_err, NoSolution};
+use crate::plants::{plant_spec, PyChain, PyPendulum};
+use crate::settings::choice;
+
+/// A designed move: the cart trajectory x0(t) on [0, duration] and the angles the design
+/// predicts, made by sta.design(...). Sample it with .sample(t); describe it with .report
+/// (the keys of `sta design --format json`) or .to_json(). Picklable (it is designed again
+/// from its description, which is deterministic), so it can be sent to Dask workers.
+#[pyclass(frozen, module = "sta", name = "Protocol")]
+pub(crate) struct PyProtocol {
+    pub(crate) designed: Arc<Designed>,
+    pub(crate) spec: DesignSpec,
+}
+
+impl PyProtocol {
+    pub(crate) fn make(py: Python<'_>, spec: DesignSpec) -> PyResult<Self> {
+        let designed = py
+            .allow_threads(|| sta_design::design(&spec))
+            .map_err(design_err)?;
+        Ok(Self {
+            designed: Arc::new(designed),
+            spec,
+        })
+    }
+
+    fn report_value(&self) -> Result<Value, DesignError> {
+        let figures = measured(self.designed.motion())?;
+        Ok(design_report(
+            &self.designed,
+            &figures,
+            design_params(&self.spec),
+        ))
+    }
+}
+
+#[pymethods]
+impl PyProtocol {
+    /// Duration tf, s.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.designed.motion().duration()
+    }
+    /// Displacement d, m.
+    #[getter]
+    fn d(&self) -> f64 {
+        self.spec.d
+    }
+    /// The design's label: the ansatz name, "(robust)" when robust.
+    #[getter]
+    fn label(&self) -> String {
+        let name = self.designed.name();
+        if self.spec.choice.robust && !name.contains("robust") {
+            format!("{name} (robust)")
+        } else {
+            name
+        }
+    }
+    /// Number of links (angles) of the design plant.
+    #[getter]
+    fn links(&self) -> usize {
+        self.designed.motion().plant().coordinates()
+    }
+    /// Whether it is an exact-model design (ansatz "exact" or "exact:BASIS").
+    #[getter]
+    fn is_exact(&self) -> bool {
+        self.designed.is_exact()
+    }
+    /// The design plant (a sta.Pendulum or sta.Chain).
+    #[getter]
+    fn plant(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let spec = self.spec.plant.clone();
+        if spec.links() == 1 {
+            Ok(Py::new(py, PyPendulum { spec })?.into_any())
+        } else {
+            Ok(Py::new(py, PyChain { spec })?.into_any())
+        }
+    }
+    /// The design description (plant, d, tf, choice) as a dict; sta.Protocol.from_spec(...)
+    /// designs it again.
+    #[getter]
+    fn spec(&self, py: Python<'_>) -> PyResult<PyObject> {
+        to_py(py, &serde_json::to_value(&self.spec).unwrap_or(Value::Null))
+    }
+    /// The design's report as a dict: the keys of `sta design --format json` (coefficients,
+    /// conditions, condition_number, the optimiser's report, the cart figures
+    /// peak_velocity_m_s, peak_acceleration_m_s2, peak_jerk_m_s3, cart_min_m, cart_max_m,
+    /// cart_final_m, and params).
+    #[getter]
+    fn report(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let v = py
+            .allow_threads(|| self.report_value())
+            .map_err(design_err)?;
+        to_py(py, &v)
+    }
+    /// The report (see .report) as a JSON string.
+    #[pyo3(signature = (indent = None))]
+    fn to_json(&self, py: Python<'_>, indent: Option<usize>) -> PyResult<String> {
+        let v = py
+            .allow_threads(|| self.report_value())
+            .map_err(design_err)?;
+        let s = match indent {
+            None => serde_json::to_string(&v),
+            Some(_) => serde_json::to_string_pretty(&v),
+        };
+        s.map_err(|e| NoSolution::new_err(e.to_string()))
+    }
+    /// The protocol of a design description (a dict as returned by .spec).
+    #[staticmethod]
+    fn from_spec(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let s: String = py
+            .import("json")?
+            .call_method1("dumps", (spec,))?
+            .extract()?;
+        let spec: DesignSpec = serde_json::from_str(&s)
+            .map_err(|e| PyValueError::new_err(format!("invalid design description: {e}")))?;
+        Self::make(py, spec)
+    }
+
+    /// Samples the move at the times `t` (s; any 1-D array-like, converted to float64).
+    ///
+    /// Returns a dict of numpy arrays: "t" (a copy of t), "x" (cart position, m), "v" (m/s),
+    /// "a" (m/s²), "jerk" (m/s³), each of shape (len(t),), and "angles" of shape
+    /// (len(t), links): the angles the design predicts (rad; the linear model's for a linear
+    /// design, the exact model's for an exact one), link 1 at the cart first. Outside
+    /// [0, duration] the cart is at rest at its end. Evaluated in Rust in parallel, without
+    /// the GIL: about a microsecond a sample for a linear design; an exact design integrates
+    /// the cart's position at each instant (about 0.1 ms a sample).
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let ts: Vec<f64> = t.as_array().iter().copied().collect();
+        let motion = self.designed.motion();
+        let k = motion.plant().coordinates();
+        let (x, v, a, j, angles) = py.allow_threads(|| sample_motion(motion, &ts, k));
+        let out = PyDict::new(py);
+        let n = ts.len();
+        let angles = Array2::from_shape_vec((n, k), angles)
+            .map_err(|e| NoSolution::new_err(e.to_string()))?;
+        out.set_item("t", PyArray1::from_vec(py, ts))?;
+        out.set_item("x", PyArray1::from_vec(py, x))?;
+        out.set_item("v", PyArray1::from_vec(py, v))?;
+        out.set_item("a", PyArray1::from_vec(py, a))?;
+        out.set_item("jerk", PyArray1::from_vec(py, j))?;
+        out.set_item("angles", angles.into_pyarray(py))?;
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Protocol(label='{}', d={}, tf={}, links={})",
+            self.label(),
+            self.spec.d,
+            self.spec.tf,
+            self.links()
+        )
+    }
+
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(PyObject, PyObject)> {
+        let py = slf.py();
+        let spec = serde_json::to_string(&slf.get().spec)
+            .map_err(|e| NoSolution::new_err(e.to_string()))?;
+        let f = py
+            .import("sta._sta")?
+            .getattr("_protocol_from_json")?
+            .unbind();
+        let args = PyTuple::new(py, [spec])?.into_any().unbind();
+        Ok((f, args))
+    }
+}
+
+type Samples = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Cart state and predicted angles at every `ts`, in parallel chunks.
+fn sample_motion(motion: &dyn CartMotion, ts: &[f64], k: usize) -> Samples {
+    const CHUNK: usize = 8192;
+    let n = ts.len();
+    let (mut x, mut v, mut a, mut j) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut angles = vec![0.0; n * k];
+    x.par_chunks_mut(CHUNK)
+        .zip(v.par_chunks_mut(CHUNK))
+        .zip(a.par_chunks_mut(CHUNK))
+        .zip(j.par_chunks_mut(CHUNK))
+        .zip(angles.par_chunks_mut(CHUNK * k.max(1)))
+        .enumerate()
+        .for_each(|(c, ((((xc, vc), ac), jc), qc))| {
+            let mut buf = vec![[0.0; 3]; k];
+            for i in 0..xc.len() {
+                let t = ts[c * CHUNK + i];
+                let s = motion.cart(t);
+                xc[i] = s.position;
+                vc[i] = s.velocity;
+                ac[i] = s.acceleration;
+                jc[i] = s.jerk;
+                if k > 0 {
+                    motion.reference(t, &mut buf);
+                    for q in 0..k {
+                        qc[i * k + q] = buf[q][0];
+                    }
+                }
+            }
+        });
+    (x, v, a, j, angles)
+}
+
+/// Unpickles a Protocol (its design description as JSON).
+#[pyfunction]
+pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProtocol> {
+    let spec: DesignSpec = serde_json::from_str(spec)
+        .map_err(|e| PyValueError::new_err(format!("invalid design description: {e}")))?;
+    PyProtocol::make(py, spec)
+}
+
+/// Designs a move of the cart by `d` metres in `tf` seconds; returns a Protocol.
+///
+/// The plant is a sta.Pendulum / sta.Chain given first, or the keywords `l` (m; a list for a
+/// chain, cart outward), `m` (kg per link, default 1 each), `g` (m/s², default 9.81) and
+/// `system` ("inverted", the default, or "hanging"). The design choice has the command line's
+/// names: `ansatz` ("poly7", "poly:N", "fourier:N", "bernstein:N", "exact", "exact:BASIS";
+/// default the plant's unique polynomial design, poly7 for one link), `objective`
+/// ("accel-energy" or "peak-accel"), `robust` (first-order insensitive to a common length
+/// error), and the limits `v_max` (m/s), `a_max` (m/s²), `j_max` (m/s³), `x_min`, `x_max` (m),
+/// `theta_max` (deg, every link). An objective, a limit or `robust` runs the optimiser.
+///
+/// Raises ValueError for bad values or names and for limits proven infeasible, NoSolution when
+/// the design fails numerically or finds no solution (e.g. an exact design that does not
+/// converge).
+#[pyfunction]
+#[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf,
+    ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
+    x_min = None, x_max = None, theta_max = None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn design(
+    py: Python<'_>,
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+    d: f64,
+    tf: f64,
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+) -> PyResult<PyProtocol> {
+    let plant = plant_spec(plant, l, m, g, system)?;
+    let choice = choice(
+        ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
+    )?;
+    PyProtocol::make(py, DesignSpec::new(plant, d, tf).with_choice(choice))
+}

@@ -1,0 +1,283 @@
+//! `sta.track`: the designed move under realistic errors, open loop against feedforward with
+//! LQR feedback, in one run or a seeded Monte Carlo, with per-run figures as numpy arrays.
+
+use std::sync::Arc;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::Value;
+use sta_core::CartMotion;
+use sta_design::report::track_params;
+use sta_design::{DesignSpec, Designed};
+use sta_track::{
+    comparison_json, monte_carlo_json, per_run_columns, MonteCarlo, TrackError, TrackOptions,
+};
+
+use crate::convert::{count, to_py};
+use crate::errors::{design_err, track_err, Fell};
+use crate::plants::{plant_spec, true_plant};
+use crate::protocol::PyProtocol;
+use crate::settings::choice;
+
+/// A design's motion shared with a Protocol, for the controllers that keep it.
+struct SharedMotion(Arc<Designed>);
+
+impl CartMotion for SharedMotion {
+    fn duration(&self) -> f64 {
+        self.0.motion().duration()
+    }
+    fn cart(&self, t: f64) -> sta_core::CartState {
+        self.0.motion().cart(t)
+    }
+    fn acceleration(&self, t: f64) -> f64 {
+        self.0.motion().acceleration(t)
+    }
+    fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
+        self.0.motion().reference(t, out)
+    }
+    fn reference_is_exact(&self) -> bool {
+        self.0.motion().reference_is_exact()
+    }
+    fn plant(&self) -> &dyn sta_core::Plant {
+        self.0.motion().plant()
+    }
+    fn label(&self) -> String {
+        self.0.motion().label()
+    }
+}
+
+/// An angle per link: a number (one link) or a sequence of numbers.
+fn per_link_deg(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<f64>>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    if let Ok(x) = v.extract::<f64>() {
+        return Ok(Some(vec![x]));
+    }
+    v.extract::<Vec<f64>>().map(Some).map_err(|_| {
+        PyValueError::new_err(format!(
+            "invalid {name}: a number (deg) or a sequence of numbers, one per link"
+        ))
+    })
+}
+
+/// Per-run figures as numpy arrays: a column of booleans as a bool array, any other as float64
+/// with NaN where the figure is undefined (null in JSON).
+fn columns_dict<'py>(
+    py: Python<'py>,
+    columns: serde_json::Map<String, Value>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (controller, figures) in columns {
+        let Value::Object(figures) = figures else {
+            continue;
+        };
+        let d = PyDict::new(py);
+        for (name, column) in figures {
+            let Value::Array(values) = column else {
+                continue;
+            };
+            if values.iter().all(Value::is_boolean) {
+                let v: Vec<bool> = values.iter().map(|x| x.as_bool() == Some(true)).collect();
+                d.set_item(name, PyArray1::from_vec(py, v))?;
+            } else {
+                let v: Vec<f64> = values
+                    .iter()
+                    .map(|x| x.as_f64().unwrap_or(f64::NAN))
+                    .collect();
+                d.set_item(name, PyArray1::from_vec(py, v))?;
+            }
+        }
+        out.set_item(controller, d)?;
+    }
+    Ok(out)
+}
+
+/// The designed move under realistic errors, run three ways — open loop, feedforward +
+/// time-varying LQR ("tracked"), and the time-invariant LQR alone — on the exact true plant;
+/// one run, or a seeded Monte Carlo over drawn errors (`runs`). Returns a dict. As
+/// `sta track` (`docs/tracking.md`).
+///
+/// The move is a sta.Protocol given first, or designed here from the keywords of sta.design.
+/// Here `a_max` (m/s²) is the saturation of the commanded acceleration |x0''|, a property of
+/// the drive: a move designed from keywords is designed without that limit. The true plant is
+/// the design's, or `plant_l`, `plant_m`, `plant_g`. Feedback: `settle` (s held by the LQR
+/// after tf, 2), `q_cart`, `q_angle`, `r` (weights on the plant's own scales, 1). Errors:
+/// `theta0_deg` (initial angle per link), `noise_deg` (on the measured angles), `seed`,
+/// `rate` (controller rate, Hz, zero-order hold; continuous when None, 1000 Hz when noise or a
+/// delay is asked for), `delay_ms`, `push_at` (s) with `push_rad_s` (a kick on the last link).
+/// Monte Carlo: `runs` (1 to 1000000), `l_error_std` (relative, a common length error),
+/// `theta0_std_deg`, `success_deg` (1).
+///
+/// The dict has the keys of `sta track --format json`. One run: "open_loop", "tracked",
+/// "lqr_only" (each "fictitious_angle_deg" at tf, "fictitious_angle_settled_deg", "fell",
+/// "fell_at_s", "cart_final_error_m", "peak_acceleration_m_s2", "cart_min_m", "cart_max_m",
+/// "max_abs_theta_deg", "saturated_fraction"; None where undefined) and "params". A Monte
+/// Carlo: "runs", "seed", "uncertainty", "success_deg", "success_rate", "fell_rate",
+/// "quantiles" (p50/p95/max of every figure per controller) and "params", and also "per_run":
+/// per controller, every figure as a numpy array of one value per run (NaN where undefined;
+/// "fell" a bool array).
+///
+/// A fall is reported ("fell": True), not raised; with `raise_on_fall=True` (one run only) a
+/// fall of the tracked run raises sta.Fell (attributes fell_at_s and result). ValueError for
+/// bad input, NoSolution when the design, the Riccati equation or an integration fails.
+#[pyfunction]
+#[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d = None,
+    tf = None, ansatz = None, objective = None, robust = false, v_max = None, a_max = None,
+    j_max = None, x_min = None, x_max = None, theta_max = None, plant_l = None, plant_m = None,
+    plant_g = None, settle = 2.0, q_cart = 1.0, q_angle = 1.0, r = 1.0, theta0_deg = None,
+    noise_deg = 0.0, seed = 0, rate = None, delay_ms = 0.0, push_at = None, push_rad_s = None,
+    runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
+    raise_on_fall = false))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn track(
+    py: Python<'_>,
+    plant: Option<&Bound<'_, PyAny>>,
+    l: Option<&Bound<'_, PyAny>>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: Option<f64>,
+    system: Option<&str>,
+    d: Option<f64>,
+    tf: Option<f64>,
+    ansatz: Option<String>,
+    objective: Option<&str>,
+    robust: bool,
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    j_max: Option<f64>,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
+    theta_max: Option<f64>,
+    plant_l: Option<&Bound<'_, PyAny>>,
+    plant_m: Option<&Bound<'_, PyAny>>,
+    plant_g: Option<f64>,
+    settle: f64,
+    q_cart: f64,
+    q_angle: f64,
+    r: f64,
+    theta0_deg: Option<&Bound<'_, PyAny>>,
+    noise_deg: f64,
+    seed: u64,
+    rate: Option<f64>,
+    delay_ms: f64,
+    push_at: Option<f64>,
+    push_rad_s: Option<f64>,
+    runs: Option<usize>,
+    l_error_std: f64,
+    theta0_std_deg: f64,
+    success_deg: f64,
+    raise_on_fall: bool,
+) -> PyResult<PyObject> {
+    let push = match (push_at, push_rad_s) {
+        (Some(at), Some(w)) => Some((at, w)),
+        (None, None) => None,
+        _ => {
+            return Err(PyValueError::new_err(
+                "push_at and push_rad_s go together: give both or neither",
+            ))
+        }
+    };
+    if let Some(n) = runs {
+        count("runs", n, 1, sta_track::MAX_RUNS)?;
+        if raise_on_fall {
+            return Err(PyValueError::new_err(
+                "raise_on_fall is for one run: a Monte Carlo reports its falls in fell_rate",
+            ));
+        }
+    }
+    let options = TrackOptions {
+        settle,
+        q_cart,
+        q_angle,
+        r,
+        theta0_deg: per_link_deg("theta0_deg", theta0_deg)?,
+        noise_deg,
+        seed,
+        rate,
+        delay_ms,
+        push,
+    };
+    // a Protocol designed before, or a description to design now (without the saturation)
+    let given = plant.and_then(|p| p.downcast::<PyProtocol>().ok());
+    let owned;
+    let protocol: &PyProtocol = match given {
+        Some(p) => {
+            let design_keys = [l.is_some(), m.is_some(), g.is_some(), system.is_some()]
+                .into_iter()
+                .chain([
+                    d.is_some(),
+                    tf.is_some(),
+                    ansatz.is_some(),
+                    objective.is_some(),
+                ])
+                .chain([robust, v_max.is_some(), j_max.is_some()])
+                .chain([x_min.is_some(), x_max.is_some(), theta_max.is_some()]);
+            if design_keys.into_iter().any(|b| b) {
+                return Err(PyValueError::new_err(
+                    "a Protocol is already designed: give no design keywords (l, d, tf, ansatz, limits, …) with it; a_max is the command's saturation",
+                ));
+            }
+            p.get()
+        }
+        None => {
+            let (Some(d), Some(tf)) = (d, tf) else {
+                return Err(PyValueError::new_err(
+                    "track needs d= and tf= (or a sta.Protocol from sta.design)",
+                ));
+            };
+            let spec = plant_spec(plant, l, m, g, system)?;
+            let choice = choice(
+                ansatz, objective, robust, v_max, None, j_max, x_min, x_max, theta_max,
+            )?;
+            owned = PyProtocol::make(py, DesignSpec::new(spec, d, tf).with_choice(choice))?;
+            &owned
+        }
+    };
+    let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
+    let truth = true_spec.build().map_err(design_err)?;
+    let params = track_params(&protocol.spec, &true_spec);
+    let motion: Arc<dyn CartMotion> = Arc::new(SharedMotion(protocol.designed.clone()));
+    let trial = options.trial(a_max);
+    let run = py.allow_threads(|| -> Result<_, TrackError> {
+        let tracking = options.tracking(motion)?;
+        match runs {
+            None => {
+                let c = tracking.compare(&*truth, &trial)?;
+                let fell_at = c
+                    .tracked
+                    .fell
+                    .then(|| c.tracked.fell_at_s.unwrap_or(f64::NAN));
+                Ok((comparison_json(&c, params), None, fell_at))
+            }
+            Some(n) => {
+                let mc = MonteCarlo::default()
+                    .runs(n)
+                    .seed(seed)
+                    .l_error_std(l_error_std)
+                    .theta0_std_deg(theta0_std_deg)
+                    .success_deg(success_deg);
+                let all = mc.comparisons(&tracking, &*truth, &trial, &|_, _| {})?;
+                let report = monte_carlo_json(&mc.summarise(&all), params);
+                Ok((report, Some(per_run_columns(&all)), None))
+            }
+        }
+    });
+    let (report, columns, fell_at) = run.map_err(track_err)?;
+    let result = to_py(py, &report)?;
+    if let Some(columns) = columns {
+        let dict = result.bind(py).downcast::<PyDict>()?.clone();
+        dict.set_item("per_run", columns_dict(py, columns)?)?;
+    }
+    if let (Some(t), true) = (fell_at, raise_on_fall) {
+        let err = Fell::new_err(format!(
+            "the tracked plant fell at t = {t:e} s (|theta| reached 90 deg)"
+        ));
+        let value = err.value(py);
+        value.setattr("fell_at_s", t)?;
+        value.setattr("result", result)?;
+        return Err(err);
+    }
+    Ok(result)
+}
