@@ -1,0 +1,223 @@
+//! The exact equations of motion (T7.1) of an N-link chain (`docs/theory.md` §7.1) on
+//! fixed-size stack arrays: the chain's only statement of them, which its [`Plant`]
+//! implementation and the simulator's dedicated kernel both call, and the small Cholesky
+//! solves its Jacobian shares.
+
+use super::Chain;
+#[cfg(doc)]
+use crate::plant::Plant;
+
+/// The exact equations (T7.1) of a chain of exactly `N` links on stack arrays:
+/// `M(θ) θ'' = G(θ) − B(θ) u − C(θ) θ'²`, with the mass-matrix coefficients `μ_ij l_i l_j`
+/// (μ_ij = Σ_{k ≥ max(i, j)} m_k) formed once and the Cholesky solve unrolled by the compiler.
+/// The chain's [`Plant::acceleration`] is this, for its own `N`; a simulator holds one to skip
+/// the dispatch on the number of links.
+///
+/// ```
+/// use sta_core::{Chain, ChainDynamics, Plant};
+/// let chain = Chain::new(vec![1.0, 0.8], vec![1.0, 1.0]).unwrap();
+/// let dynamics = ChainDynamics::<2>::new(&chain).unwrap();
+/// let qdd = dynamics.acceleration(&[0.1, -0.05], &[0.0, 0.2], 0.5);
+/// let mut via_plant = [0.0; 2];
+/// chain.acceleration(&[0.1, -0.05], &[0.0, 0.2], 0.5, &mut via_plant);
+/// assert_eq!(qdd, via_plant);
+/// assert!(ChainDynamics::<3>::new(&chain).is_none());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainDynamics<const N: usize> {
+    /// μ_ij l_i l_j, kg m².
+    mll: [[f64; N]; N],
+    /// σ μ_ii g l_i.
+    gravity: [f64; N],
+    /// μ_ii l_i.
+    input: [f64; N],
+}
+
+// index loops, as in the equations
+#[allow(clippy::needless_range_loop)]
+impl<const N: usize> ChainDynamics<N> {
+    /// The dynamics of `chain`; `None` unless it has exactly `N` links.
+    pub fn new(chain: &Chain) -> Option<Self> {
+        if chain.links() != N {
+            return None;
+        }
+        let d = &chain.derived;
+        let mut k = Self {
+            mll: [[0.0; N]; N],
+            gravity: [0.0; N],
+            input: [0.0; N],
+        };
+        for i in 0..N {
+            for j in 0..N {
+                k.mll[i][j] = d.mll[i * N + j];
+            }
+            k.gravity[i] = d.gravity[i];
+            k.input[i] = d.input[i];
+        }
+        Some(k)
+    }
+
+    /// θ'' (rad/s²) at the angles `q` (rad) and rates `qd` (rad/s) under the cart acceleration
+    /// `u` (m/s²).
+    #[inline(always)]
+    pub fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
+        let mut sc = [(0.0, 0.0); N];
+        for i in 0..N {
+            sc[i] = crate::trig::sin_cos(q[i]);
+        }
+        let mut a = [[0.0; N]; N];
+        let mut b = [0.0; N];
+        for i in 0..N {
+            let mut rhs = self.gravity[i] * sc[i].0 - self.input[i] * sc[i].1 * u;
+            for j in 0..N {
+                // cos(θi − θj) and sin(θi − θj) from the angles' own sines and cosines
+                let c = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
+                let s = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
+                let k = self.mll[i][j];
+                a[i][j] = k * c;
+                rhs -= k * s * qd[j] * qd[j];
+            }
+            b[i] = rhs;
+        }
+        if N == 2 {
+            // Cramer's rule: one division instead of two square roots and four divisions (the
+            // double pendulum's hot path); det M = μ11 μ22 (l1 l2)² − (μ12 l1 l2 cos Δ)² > 0
+            // as μ11 > μ22 = μ12
+            let inv = 1.0 / (a[0][0] * a[1][1] - a[0][1] * a[1][0]);
+            let x0 = (a[1][1] * b[0] - a[0][1] * b[1]) * inv;
+            let x1 = (a[0][0] * b[1] - a[1][0] * b[0]) * inv;
+            b[0] = x0;
+            b[1] = x1;
+            return b;
+        }
+        // Cholesky A = L Lᵀ (lower triangle of `a`; M(θ) is symmetric positive definite), then
+        // L y = b, Lᵀ x = y
+        for j in 0..N {
+            let mut d = a[j][j];
+            for k in 0..j {
+                d -= a[j][k] * a[j][k];
+            }
+            let d = d.sqrt();
+            a[j][j] = d;
+            for i in j + 1..N {
+                let mut s = a[i][j];
+                for k in 0..j {
+                    s -= a[i][k] * a[j][k];
+                }
+                a[i][j] = s / d;
+            }
+        }
+        for i in 0..N {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= a[i][k] * b[k];
+            }
+            b[i] = s / a[i][i];
+        }
+        for i in (0..N).rev() {
+            let mut s = b[i];
+            for k in i + 1..N {
+                s -= a[k][i] * b[k];
+            }
+            b[i] = s / a[i][i];
+        }
+        b
+    }
+
+    /// [`acceleration`](Self::acceleration) on slices of at least `N` entries, into `qdd`.
+    #[inline]
+    pub(super) fn acceleration_into(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+        let (mut a, mut b) = ([0.0; N], [0.0; N]);
+        a.copy_from_slice(&q[..N]);
+        b.copy_from_slice(&qd[..N]);
+        qdd[..N].copy_from_slice(&self.acceleration(&a, &b, u));
+    }
+}
+
+/// Overwrites the lower triangle of the SPD `a` (row-major `n×n`) with its Cholesky factor.
+pub(super) fn cholesky_factor(a: &mut [f64], n: usize) {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = s / d;
+        }
+    }
+}
+
+/// Solves `L Lᵀ x = b` in place with the factor of [`cholesky_factor`].
+pub(super) fn cholesky_substitute(a: &[f64], b: &mut [f64], n: usize) {
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i * n + k] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= a[k * n + i] * b[k];
+        }
+        b[i] = s / a[i * n + i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pendulum::Orientation;
+    use crate::plant::{Plant, MAX_COORDINATES};
+
+    fn chain(l: &[f64], m: &[f64], o: Orientation) -> Chain {
+        Chain::new(l.to_vec(), m.to_vec())
+            .unwrap()
+            .with_orientation(o)
+    }
+
+    /// (T7.1) written out from the Lagrangian's terms and solved by a general LU, for every
+    /// size: `Σ_j μ_ij l_i l_j [cos(θi − θj) θj'' + sin(θi − θj) θj'²] = σ μ_ii g l_i sin θi −
+    /// μ_ii l_i cos θi u`.
+    #[test]
+    fn fixed_size_dynamics_solve_the_equations_of_motion() {
+        for n in 1..=MAX_COORDINATES {
+            let l: Vec<f64> = (0..n).map(|i| 0.5 + 0.3 * i as f64).collect();
+            let m: Vec<f64> = (0..n).map(|i| 2.0 - 0.2 * i as f64).collect();
+            for o in [Orientation::Inverted, Orientation::Hanging] {
+                let c = chain(&l, &m, o);
+                let q: Vec<f64> = (0..n).map(|i| 0.2 * (i as f64 - 1.3)).collect();
+                let qd: Vec<f64> = (0..n).map(|i| 0.7 - 0.4 * i as f64).collect();
+                let u = -1.7;
+                let mut qdd = vec![0.0; n];
+                c.acceleration(&q, &qd, u, &mut qdd);
+                let mu = |i: usize, j: usize| m[i.max(j)..].iter().sum::<f64>();
+                let sigma = c.sigma();
+                let mass = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+                    mu(i, j) * l[i] * l[j] * (q[i] - q[j]).cos()
+                });
+                let rhs = nalgebra::DVector::from_fn(n, |i, _| {
+                    sigma * mu(i, i) * c.g() * l[i] * q[i].sin()
+                        - mu(i, i) * l[i] * q[i].cos() * u
+                        - (0..n)
+                            .map(|j| mu(i, j) * l[i] * l[j] * (q[i] - q[j]).sin() * qd[j] * qd[j])
+                            .sum::<f64>()
+                });
+                let want = mass.lu().solve(&rhs).unwrap();
+                for i in 0..n {
+                    assert!(
+                        (qdd[i] - want[i]).abs() <= 1e-11 * (1.0 + want[i].abs()),
+                        "n = {n} {o}: {qdd:?} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+}
