@@ -221,6 +221,41 @@ fn sample_motion(motion: &dyn CartMotion, ts: &[f64], k: usize) -> Samples {
     (x, v, a, j, angles)
 }
 
+/// The protocol `simulate` or `track` works on: `given` (a Protocol passed in place of the
+/// plant), which then takes no design keyword (`keywords`: whether any was given; `refusal`
+/// completes the error), or one designed now from `d`, `tf` and the `design` closure's plant
+/// and choice, kept in `owned`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn given_or_designed<'a>(
+    py: Python<'_>,
+    given: Option<&'a Bound<'_, PyProtocol>>,
+    owned: &'a mut Option<PyProtocol>,
+    keywords: bool,
+    refusal: &str,
+    command: &str,
+    (d, tf): (Option<f64>, Option<f64>),
+    design: impl FnOnce() -> PyResult<(sta_design::PlantSpec, sta_design::DesignChoice)>,
+) -> PyResult<&'a PyProtocol> {
+    if let Some(p) = given {
+        if keywords {
+            return Err(PyValueError::new_err(format!(
+                "a Protocol is already designed: give no design keywords (l, d, tf, ansatz, limits, …) with it{refusal}"
+            )));
+        }
+        return Ok(p.get());
+    }
+    let (Some(d), Some(tf)) = (d, tf) else {
+        return Err(PyValueError::new_err(format!(
+            "{command} needs d= and tf= (or a sta.Protocol from sta.design)"
+        )));
+    };
+    let (spec, choice) = design()?;
+    Ok(owned.insert(PyProtocol::make(
+        py,
+        DesignSpec::new(spec, d, tf).with_choice(choice),
+    )?))
+}
+
 /// Unpickles a Protocol (its design description as JSON).
 #[pyfunction]
 pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProtocol> {

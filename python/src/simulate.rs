@@ -3,20 +3,18 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sta_core::CartMotion;
 use sta_design::report::{
     design_params, measured, simulation_params, simulation_report, with_params,
 };
-use sta_design::DesignSpec;
 use sta_sim::Formulation;
 
 use crate::convert::{count, to_py};
 use crate::errors::{design_err, sim_err, Fell, NoSolution, PyErrText};
 use crate::plants::{plant_spec, true_plant};
-use crate::protocol::PyProtocol;
+use crate::protocol::{given_or_designed, PyProtocol};
 use crate::settings::{choice, for_design, simulator};
 
 /// Most samples of a trace (`simulate --trace-points`).
@@ -88,40 +86,41 @@ pub(crate) fn simulate(
     }
     // a Protocol designed before, or a description to design now
     let given = plant.and_then(|p| p.downcast::<PyProtocol>().ok());
-    let owned;
-    let protocol: &PyProtocol = match given {
-        Some(p) => {
-            let design_keys = [l.is_some(), m.is_some(), g.is_some(), system.is_some()]
-                .into_iter()
-                .chain([
-                    d.is_some(),
-                    tf.is_some(),
-                    ansatz.is_some(),
-                    objective.is_some(),
-                ])
-                .chain([robust, v_max.is_some(), a_max.is_some(), j_max.is_some()])
-                .chain([x_min.is_some(), x_max.is_some(), theta_max.is_some()]);
-            if design_keys.into_iter().any(|b| b) {
-                return Err(PyValueError::new_err(
-                    "a Protocol is already designed: give no design keywords (l, d, tf, ansatz, limits, …) with it",
-                ));
-            }
-            p.get()
-        }
-        None => {
-            let (Some(d), Some(tf)) = (d, tf) else {
-                return Err(PyValueError::new_err(
-                    "simulate needs d= and tf= (or a sta.Protocol from sta.design)",
-                ));
-            };
-            let spec = plant_spec(plant, l, m, g, system)?;
-            let choice = choice(
-                ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
-            )?;
-            owned = PyProtocol::make(py, DesignSpec::new(spec, d, tf).with_choice(choice))?;
-            &owned
-        }
-    };
+    let mut owned = None;
+    let keywords = [
+        l.is_some(),
+        m.is_some(),
+        g.is_some(),
+        system.is_some(),
+        d.is_some(),
+    ]
+    .into_iter()
+    .chain([tf.is_some(), ansatz.is_some(), objective.is_some(), robust])
+    .chain([
+        v_max.is_some(),
+        a_max.is_some(),
+        j_max.is_some(),
+        x_min.is_some(),
+    ])
+    .chain([x_max.is_some(), theta_max.is_some()])
+    .any(|b| b);
+    let protocol = given_or_designed(
+        py,
+        given,
+        &mut owned,
+        keywords,
+        "",
+        "simulate",
+        (d, tf),
+        || {
+            Ok((
+                plant_spec(plant, l, m, g, system)?,
+                choice(
+                    ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
+                )?,
+            ))
+        },
+    )?;
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
     let sim = for_design(sim, protocol.designed.is_exact())?;
