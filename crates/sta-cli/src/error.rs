@@ -29,7 +29,7 @@ pub enum CliError {
     /// A design file that cannot be read, is not valid, or no longer reproduces its design
     /// (exit 2).
     #[error(transparent)]
-    DesignFile(#[from] crate::source::DesignFileError),
+    DesignFile(#[from] crate::design_file::DesignFileError),
     /// The least-time search failed: bad settings (exit 2) or no feasible duration (exit 4).
     #[error(transparent)]
     MinTime(#[from] sta_sweep::MinTimeError),

@@ -22,6 +22,7 @@ mod cmd_simulate;
 mod cmd_sweep;
 mod cmd_track;
 mod design;
+mod design_file;
 mod error;
 mod output;
 mod sink;

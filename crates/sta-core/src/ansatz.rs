@@ -37,7 +37,7 @@
 
 use std::sync::Arc;
 
-use crate::condition::{quadrature_integrals, Condition, Weight};
+use crate::condition::{Condition, Functional, Weight};
 use crate::quadrature::GaussLegendre;
 
 /// A basis `φ_k(τ)`, k = 0..len, for the auxiliary function α.
@@ -143,3 +143,63 @@ macro_rules! forward_ansatz {
 }
 
 forward_ansatz!(Box<A>, Arc<A>, &A);
+
+// How a condition reads an ansatz lives beside the trait, so that conditions stay plain data
+// that the trait's `extra_conditions` can name.
+impl Condition {
+    /// The row `ℓ(φ_k)`, k = 0..n, of this condition for `ansatz`.
+    pub fn row(&self, ansatz: &dyn Ansatz, out: &mut [f64]) {
+        match &self.functional {
+            Functional::Point { tau, order } => ansatz.basis(*tau, *order, out),
+            Functional::Integral { weight, order } => ansatz.integrals(weight, *order, out),
+        }
+    }
+
+    /// A size against which this condition's row counts as zero: the largest `|w φ_k^(j)|` over
+    /// a grid of `[0, 1]`. A row far below it is one the ansatz meets identically, whatever the
+    /// natural scale of other rows (high end derivatives of monomials are huge).
+    pub fn natural_scale(&self, ansatz: &dyn Ansatz) -> f64 {
+        let (order, weight) = match &self.functional {
+            Functional::Point { order, .. } => (*order, None),
+            Functional::Integral { weight, order } => (*order, Some(weight)),
+        };
+        let mut buf = vec![0.0; ansatz.len()];
+        let mut m: f64 = 0.0;
+        for i in 0..=16 {
+            let t = i as f64 / 16.0;
+            ansatz.basis(t, order, &mut buf);
+            let w = weight.map_or(1.0, |w| w.eval(t).abs());
+            m = buf.iter().fold(m, |m, v| m.max(w * v.abs()));
+        }
+        m
+    }
+
+    /// `ℓ(α) − target` for coefficients `c`.
+    pub fn residual(&self, ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
+        let mut row = vec![0.0; ansatz.len()];
+        self.row(ansatz, &mut row);
+        row.iter().zip(c).map(|(a, b)| a * b).sum::<f64>() - self.target
+    }
+}
+
+/// `∫₀¹ w(τ) φ_k^(order)(τ) dτ` for every k by an `nodes`-point Gauss–Legendre rule: the
+/// default behind [`Ansatz::integrals`].
+pub fn quadrature_integrals(
+    ansatz: &(impl Ansatz + ?Sized),
+    weight: &Weight,
+    order: usize,
+    nodes: usize,
+    out: &mut [f64],
+) {
+    let rule = GaussLegendre::new(nodes);
+    let n = ansatz.len();
+    out[..n].iter_mut().for_each(|v| *v = 0.0);
+    let mut buf = vec![0.0; n];
+    for (&t, &w) in rule.nodes().iter().zip(rule.weights()) {
+        ansatz.basis(t, order, &mut buf);
+        let ww = w * weight.eval(t);
+        for (o, b) in out.iter_mut().zip(&buf) {
+            *o += ww * b;
+        }
+    }
+}

@@ -4,13 +4,11 @@
 //! Every condition of an invariant-based design — the end conditions (T2.4), the cart's arrival
 //! at rest (T2.5) and at `d` (T2.6), the robustness conditions (T4.8), the extra end conditions
 //! of `poly:N` (T4.9) — is a linear functional `ℓ` with a target: `ℓ(α) = target`. Applied to
-//! the basis it gives one row of the system `A c = b` (T4.3).
+//! the basis it gives one row of the system `A c = b` (T4.3); how a condition reads an ansatz
+//! (its row, residual and natural scale) is in [`ansatz`](crate::ansatz), beside the trait.
 
 use std::fmt;
 use std::sync::Arc;
-
-use crate::ansatz::Ansatz;
-use crate::quadrature::GaussLegendre;
 
 /// The weight `w(τ)` of an integral condition `∫₀¹ w(τ) α^(j)(τ) dτ`.
 #[derive(Clone)]
@@ -138,40 +136,6 @@ impl Condition {
         }
         out
     }
-
-    /// The row `ℓ(φ_k)`, k = 0..n, of this condition for `ansatz`.
-    pub fn row(&self, ansatz: &dyn Ansatz, out: &mut [f64]) {
-        match &self.functional {
-            Functional::Point { tau, order } => ansatz.basis(*tau, *order, out),
-            Functional::Integral { weight, order } => ansatz.integrals(weight, *order, out),
-        }
-    }
-
-    /// A size against which this condition's row counts as zero: the largest `|w φ_k^(j)|` over
-    /// a grid of `[0, 1]`. A row far below it is one the ansatz meets identically, whatever the
-    /// natural scale of other rows (high end derivatives of monomials are huge).
-    pub fn natural_scale(&self, ansatz: &dyn Ansatz) -> f64 {
-        let (order, weight) = match &self.functional {
-            Functional::Point { order, .. } => (*order, None),
-            Functional::Integral { weight, order } => (*order, Some(weight)),
-        };
-        let mut buf = vec![0.0; ansatz.len()];
-        let mut m: f64 = 0.0;
-        for i in 0..=16 {
-            let t = i as f64 / 16.0;
-            ansatz.basis(t, order, &mut buf);
-            let w = weight.map_or(1.0, |w| w.eval(t).abs());
-            m = buf.iter().fold(m, |m, v| m.max(w * v.abs()));
-        }
-        m
-    }
-
-    /// `ℓ(α) − target` for coefficients `c`.
-    pub fn residual(&self, ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
-        let mut row = vec![0.0; ansatz.len()];
-        self.row(ansatz, &mut row);
-        row.iter().zip(c).map(|(a, b)| a * b).sum::<f64>() - self.target
-    }
 }
 
 /// `alpha`, `alpha'`, `alpha''`, `alpha'''`, then `alpha^(j)`.
@@ -179,27 +143,5 @@ pub fn derivative_name(base: &str, order: usize) -> String {
     match order {
         0..=3 => format!("{base}{}", "'".repeat(order)),
         _ => format!("{base}^({order})"),
-    }
-}
-
-/// `∫₀¹ w(τ) φ_k^(order)(τ) dτ` for every k by an `nodes`-point Gauss–Legendre rule: the
-/// default behind [`Ansatz::integrals`].
-pub fn quadrature_integrals(
-    ansatz: &(impl Ansatz + ?Sized),
-    weight: &Weight,
-    order: usize,
-    nodes: usize,
-    out: &mut [f64],
-) {
-    let rule = GaussLegendre::new(nodes);
-    let n = ansatz.len();
-    out[..n].iter_mut().for_each(|v| *v = 0.0);
-    let mut buf = vec![0.0; n];
-    for (&t, &w) in rule.nodes().iter().zip(rule.weights()) {
-        ansatz.basis(t, order, &mut buf);
-        let ww = w * weight.eval(t);
-        for (o, b) in out.iter_mut().zip(&buf) {
-            *o += ww * b;
-        }
     }
 }

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use sta_core::bases::Polynomial;
 use sta_core::condition::{derivative_name, Functional};
 use sta_core::quadrature::MAX_NODES;
@@ -563,30 +563,6 @@ fn reduce_conditions(ansatz: &dyn Ansatz, needed: usize) -> Result<Reduced, Exac
                 .map(|(_, c)| c.name.clone()),
         );
         extras.retain(|(o, _)| *o != top);
-    }
-}
-
-/// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` along `protocol` (T5.4).
-pub(crate) fn length_sensitivity(protocol: &ExactProtocol) -> [f64; 2] {
-    let ansatz = protocol.ansatz();
-    let n = ansatz.len();
-    let p = protocol.pendulum();
-    let tf = protocol.movement().tf();
-    let nodes = protocol.report().quadrature_nodes.clamp(16, MAX_NODES);
-    let problem = Problem::new(
-        &**ansatz,
-        &DVector::zeros(n),
-        &DMatrix::identity(n, n),
-        nodes,
-        p.sigma(),
-        p.g(),
-        p.l(),
-        tf,
-        true,
-    );
-    match problem.eval(protocol.coefficients(), protocol.movement().d(), false) {
-        Ok(e) => [e.r[2] / p.l(), e.r[3] / (p.l() * tf)],
-        Err(_) => [f64::INFINITY; 2],
     }
 }
 

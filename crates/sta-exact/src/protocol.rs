@@ -11,9 +11,12 @@
 
 use std::sync::Arc;
 
+use nalgebra::{DMatrix, DVector};
 use serde::{Serialize, Serializer};
-use sta_core::quadrature::GaussLegendre;
+use sta_core::quadrature::{GaussLegendre, MAX_NODES};
 use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum, Plant};
+
+use crate::conditions::Problem;
 
 /// How an exact design was found.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
@@ -255,7 +258,26 @@ impl ExactProtocol {
     /// The first-order sensitivity of the final state to the plant length along this design,
     /// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` in rad/m and rad/(m s), from (T5.4) on `nodes` nodes.
     pub fn length_sensitivity(&self) -> [f64; 2] {
-        crate::design::length_sensitivity(self)
+        let ansatz = &self.ansatz;
+        let n = ansatz.len();
+        let p = self.pendulum();
+        let tf = self.movement().tf();
+        let nodes = self.report().quadrature_nodes.clamp(16, MAX_NODES);
+        let problem = Problem::new(
+            &**ansatz,
+            &DVector::zeros(n),
+            &DMatrix::identity(n, n),
+            nodes,
+            p.sigma(),
+            p.g(),
+            p.l(),
+            tf,
+            true,
+        );
+        match problem.eval(self.coefficients(), self.movement().d(), false) {
+            Ok(e) => [e.r[2] / p.l(), e.r[3] / (p.l() * tf)],
+            Err(_) => [f64::INFINITY; 2],
+        }
     }
 }
 

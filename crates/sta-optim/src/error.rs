@@ -20,7 +20,7 @@ use std::fmt;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::limits::LimitKind;
+use crate::limit_kind::LimitKind;
 use sta_core::CoreError;
 
 /// What can go wrong while setting up or solving an optimised design.

@@ -66,6 +66,7 @@ pub mod design;
 mod diagnose;
 pub mod error;
 mod exchange;
+pub mod limit_kind;
 pub mod limits;
 pub mod measure;
 pub mod objective;
@@ -78,7 +79,8 @@ mod solver;
 
 pub use design::OptimisedDesign;
 pub use error::{OptimError, SolverFailure};
-pub use limits::{LimitKind, Limits};
+pub use limit_kind::LimitKind;
+pub use limits::Limits;
 pub use measure::Peaks;
 pub use objective::Objective;
 pub use report::{OptimReport, Solution, SolverSummary};

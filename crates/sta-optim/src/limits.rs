@@ -10,59 +10,10 @@
 //! identities (T4.7) make `x_min ≥ 0` and `x_max ≤ d` infeasible: the cart must back up first
 //! and overshoot at the end.
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
 use crate::error::OptimError;
-
-/// Which limit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LimitKind {
-    /// `|x0'| ≤ v_max`.
-    VMax,
-    /// `|x0''| ≤ a_max`.
-    AMax,
-    /// `|x0'''| ≤ j_max`.
-    JMax,
-    /// `x0 ≥ x_min`.
-    XMin,
-    /// `x0 ≤ x_max`.
-    XMax,
-    /// `|q_i| ≤ sin θ_max` for every coordinate (`|α| ≤ l sin θ_max` for the pendulum).
-    ThetaMax,
-}
-
-impl LimitKind {
-    /// Every kind, in a fixed order.
-    pub const ALL: [LimitKind; 6] = [
-        LimitKind::VMax,
-        LimitKind::AMax,
-        LimitKind::JMax,
-        LimitKind::XMin,
-        LimitKind::XMax,
-        LimitKind::ThetaMax,
-    ];
-
-    /// The name the CLI and JSON use (`v_max`, …, `theta_max`).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LimitKind::VMax => "v_max",
-            LimitKind::AMax => "a_max",
-            LimitKind::JMax => "j_max",
-            LimitKind::XMin => "x_min",
-            LimitKind::XMax => "x_max",
-            LimitKind::ThetaMax => "theta_max",
-        }
-    }
-}
-
-impl fmt::Display for LimitKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
+pub use crate::limit_kind::LimitKind;
 
 /// Any combination of limits; `None` means unlimited. SI units, except `theta_max_deg`.
 ///

@@ -127,7 +127,7 @@ impl Ansatz for Bernstein {
                 self.basis(0.0, j - 1, at0);
                 out[..=n].iter_mut().zip(at0).for_each(|(v, a)| *v -= *a);
             }),
-            _ => crate::condition::quadrature_integrals(
+            _ => crate::ansatz::quadrature_integrals(
                 self,
                 weight,
                 order,
@@ -246,7 +246,7 @@ mod tests {
         for w in [Weight::One, Weight::OneMinusTau] {
             for order in 0..4 {
                 b.integrals(&w, order, &mut a);
-                crate::condition::quadrature_integrals(&b, &w, order, 40, &mut q);
+                crate::ansatz::quadrature_integrals(&b, &w, order, 40, &mut q);
                 for k in 0..16 {
                     assert!(
                         (a[k] - q[k]).abs() < 1e-12 * (1.0 + q[k].abs()),

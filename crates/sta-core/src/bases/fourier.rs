@@ -120,7 +120,7 @@ impl Ansatz for Fourier {
                     *o = a.powi(order as i32) * v;
                 }
             }
-            _ => crate::condition::quadrature_integrals(
+            _ => crate::ansatz::quadrature_integrals(
                 self,
                 weight,
                 order,
@@ -201,7 +201,7 @@ mod tests {
         for w in [Weight::One, Weight::OneMinusTau] {
             for order in 0..4 {
                 f.integrals(&w, order, &mut a);
-                crate::condition::quadrature_integrals(&f, &w, order, 200, &mut b);
+                crate::ansatz::quadrature_integrals(&f, &w, order, 200, &mut b);
                 for k in 0..12 {
                     let scale = ((k + 1) as f64 * PI).powi(order as i32);
                     assert!((a[k] - b[k]).abs() < 1e-13 * scale, "{w:?} j={order} k={k}");

@@ -103,7 +103,7 @@ impl Ansatz for Polynomial {
             Weight::OneMinusTau => |m: f64| (m + 1.0) * (m + 2.0),
             _ => {
                 let nodes = self.quadrature_nodes();
-                return crate::condition::quadrature_integrals(self, weight, order, nodes, out);
+                return crate::ansatz::quadrature_integrals(self, weight, order, nodes, out);
             }
         };
         for (k, o) in out.iter_mut().enumerate().take(self.len()) {
