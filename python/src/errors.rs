@@ -37,14 +37,14 @@ pub(crate) fn design_err(e: DesignError) -> PyErr {
 
 pub(crate) fn sim_err(e: SimError) -> PyErr {
     match e {
-        SimError::InvalidSetting { .. } => PyValueError::new_err(e.to_string()),
+        SimError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
         e => NoSolution::new_err(e.to_string()),
     }
 }
 
 pub(crate) fn track_err(e: TrackError) -> PyErr {
     match e {
-        TrackError::InvalidSetting { .. }
+        TrackError::InvalidInput { .. }
         | TrackError::Dimension(_)
         | TrackError::Unsupported(_) => PyValueError::new_err(e.to_string()),
         TrackError::Core(c) if !c.is_numerical() => PyValueError::new_err(c.to_string()),

@@ -134,7 +134,7 @@ fn infeasible_here(e: &CliError) -> bool {
         CliError::Exact(x) | CliError::Design(D::Exact(x)) => !matches!(
             x,
             X::Core(_)
-                | X::InvalidOption { .. }
+                | X::InvalidInput { .. }
                 | X::InvalidName { .. }
                 | X::NotEnoughFreedom { .. }
         ),

@@ -137,9 +137,9 @@ pub fn tracked_design(
 
 pub fn track_err(e: TrackError) -> CliError {
     match e {
-        TrackError::InvalidSetting { .. }
-        | TrackError::Dimension(_)
-        | TrackError::Unsupported(_) => CliError::Usage(e.to_string()),
+        TrackError::InvalidInput { .. } | TrackError::Dimension(_) | TrackError::Unsupported(_) => {
+            CliError::Usage(e.to_string())
+        }
         TrackError::Core(c) => CliError::Core(c),
         other => CliError::Numerical(other.to_string()),
     }

@@ -66,15 +66,15 @@ impl CliError {
             CliError::Core(e) | CliError::Optim(O::Core(e)) | CliError::Exact(E::Core(e)) => {
                 core(e)
             }
-            CliError::Sim(sta_sim::SimError::InvalidSetting { .. }) => 2,
+            CliError::Sim(sta_sim::SimError::InvalidInput { .. }) => 2,
             CliError::Optim(e) if e.is_input_error() => 2,
             CliError::Design(e) => e.exit_code(),
             CliError::Exact(
-                E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
+                E::InvalidInput { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
             ) => 2,
             CliError::DesignFile(_) => 2,
-            CliError::MinTime(sta_sweep::MinTimeError::InvalidSetting { .. }) => 2,
-            CliError::Plot(sta_plot::PlotError::Invalid(_)) => 2,
+            CliError::MinTime(sta_sweep::MinTimeError::InvalidInput { .. }) => 2,
+            CliError::Plot(sta_plot::PlotError::InvalidInput(_)) => 2,
             CliError::Fell(_) => 3,
             _ => 4,
         }

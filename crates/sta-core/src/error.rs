@@ -10,7 +10,7 @@ use thiserror::Error;
 pub enum CoreError {
     /// A physical or numerical parameter is out of its domain (`l ≤ 0`, `tf ≤ 0`, NaN, …).
     #[error("invalid {name} = {value:e}: {reason}")]
-    InvalidParameter {
+    InvalidInput {
         /// Parameter name as the user spells it (`l`, `tf`, …).
         name: &'static str,
         /// The rejected value.
@@ -98,14 +98,14 @@ impl CoreError {
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, CoreError> {
     if !value.is_finite() {
-        return Err(CoreError::InvalidParameter {
+        return Err(CoreError::InvalidInput {
             name,
             value,
             reason: "must be a finite number",
         });
     }
     if value <= 0.0 {
-        return Err(CoreError::InvalidParameter {
+        return Err(CoreError::InvalidInput {
             name,
             value,
             reason: "must be positive",
@@ -117,7 +117,7 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, CoreError>
 /// Checks that `value` is finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, CoreError> {
     if !value.is_finite() {
-        return Err(CoreError::InvalidParameter {
+        return Err(CoreError::InvalidInput {
             name,
             value,
             reason: "must be a finite number",

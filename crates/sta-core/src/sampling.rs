@@ -126,7 +126,7 @@ fn check_tf(tf: f64) -> Result<(), CoreError> {
 }
 
 fn invalid(name: &'static str, value: f64, reason: &'static str) -> CoreError {
-    CoreError::InvalidParameter {
+    CoreError::InvalidInput {
         name,
         value,
         reason,

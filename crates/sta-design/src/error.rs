@@ -35,11 +35,11 @@ impl DesignError {
             DesignError::Optim(e) => e.is_input_error(),
             DesignError::Shooting(sta_exact::shooting::ShootingError::Core(e)) => !e.is_numerical(),
             DesignError::Shooting(e) => {
-                matches!(e, sta_exact::shooting::ShootingError::InvalidOption { .. })
+                matches!(e, sta_exact::shooting::ShootingError::InvalidInput { .. })
             }
             DesignError::Exact(e) => matches!(
                 e,
-                E::InvalidOption { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. }
+                E::InvalidInput { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. }
             ),
         }
     }

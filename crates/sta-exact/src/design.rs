@@ -180,12 +180,12 @@ impl ExactDesign {
 
     fn validate(&self) -> Result<(), ExactError> {
         let check = |name: &'static str, v: Option<f64>, positive: bool| match v {
-            Some(x) if !x.is_finite() => Err(ExactError::InvalidOption {
+            Some(x) if !x.is_finite() => Err(ExactError::InvalidInput {
                 name,
                 value: x,
                 reason: "must be a finite number",
             }),
-            Some(x) if positive && x <= 0.0 => Err(ExactError::InvalidOption {
+            Some(x) if positive && x <= 0.0 => Err(ExactError::InvalidInput {
                 name,
                 value: x,
                 reason: "must be positive",
@@ -198,7 +198,7 @@ impl ExactDesign {
         check("x_max", self.x_max, false)?;
         if let (Some(a), Some(b)) = (self.x_min, self.x_max) {
             if a > b {
-                return Err(ExactError::InvalidOption {
+                return Err(ExactError::InvalidInput {
                     name: "x_min",
                     value: a,
                     reason: "must not exceed x_max",
@@ -209,21 +209,21 @@ impl ExactDesign {
         // whatever the pendulum does
         let (lo, hi) = (self.mv.d().min(0.0), self.mv.d().max(0.0));
         if let Some(x) = self.x_min.filter(|&x| x > lo) {
-            return Err(ExactError::InvalidOption {
+            return Err(ExactError::InvalidInput {
                 name: "x_min",
                 value: x,
                 reason: "lies above the start x0(0) = 0 or the end x0(tf) = d, which the cart must reach",
             });
         }
         if let Some(x) = self.x_max.filter(|&x| x < hi) {
-            return Err(ExactError::InvalidOption {
+            return Err(ExactError::InvalidInput {
                 name: "x_max",
                 value: x,
                 reason: "lies below the start x0(0) = 0 or the end x0(tf) = d, which the cart must reach",
             });
         }
         if !(8..=MAX_NODES / 2).contains(&self.nodes()) {
-            return Err(ExactError::InvalidOption {
+            return Err(ExactError::InvalidInput {
                 name: "quadrature_nodes",
                 value: self.nodes() as f64,
                 reason: "must be in 8..=256",
@@ -639,7 +639,7 @@ mod tests {
             ExactDesign::new(pendulum, mv).x_min(1.0).x_max(0.0),
             ExactDesign::new(pendulum, mv).quadrature_nodes(2),
         ] {
-            assert!(matches!(d.solve(), Err(ExactError::InvalidOption { .. })));
+            assert!(matches!(d.solve(), Err(ExactError::InvalidInput { .. })));
         }
     }
 

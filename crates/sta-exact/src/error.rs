@@ -63,7 +63,7 @@ pub enum ExactError {
     Core(#[from] CoreError),
     /// A design option out of its domain (`theta_max <= 0`, NaN limits, ...).
     #[error("invalid {name} = {value:e}: {reason}")]
-    InvalidOption {
+    InvalidInput {
         /// Option name as the CLI spells it.
         name: &'static str,
         /// The rejected value.

@@ -340,7 +340,7 @@ fn invalid_options_are_typed_errors() {
     ] {
         assert!(matches!(
             design.solve(),
-            Err(ShootingError::InvalidOption { .. })
+            Err(ShootingError::InvalidInput { .. })
         ));
     }
 }
@@ -451,7 +451,7 @@ fn robust_design_is_refused_with_a_typed_error() {
         .unwrap_err();
     assert!(start.elapsed().as_secs_f64() < 1.0);
     assert!(
-        matches!(err, ShootingError::InvalidOption { name: "robust", .. }),
+        matches!(err, ShootingError::InvalidInput { name: "robust", .. }),
         "{err}"
     );
     assert!(err.to_string().contains("not available"), "{err}");

@@ -64,7 +64,7 @@ impl Scene {
     /// Checks that every per-sample list has one entry per instant and that the data is finite.
     pub fn validate(&self) -> Result<(), PlotError> {
         let n = self.t.len();
-        let bad = |what: &str| Err(PlotError::Invalid(format!("animation: {what}")));
+        let bad = |what: &str| Err(PlotError::InvalidInput(format!("animation: {what}")));
         if n == 0 {
             return bad("no samples");
         }
@@ -262,7 +262,7 @@ impl Scene {
     pub fn write_gif(&self, path: &Path, settings: &AnimationSettings) -> Result<(), PlotError> {
         self.validate()?;
         if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
-            return Err(PlotError::Invalid(format!(
+            return Err(PlotError::InvalidInput(format!(
                 "animation: fps = {} must be in (0, 100]",
                 settings.fps
             )));
@@ -325,7 +325,7 @@ impl Scene {
     ) -> Result<(), PlotError> {
         self.validate()?;
         if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
-            return Err(PlotError::Invalid(format!(
+            return Err(PlotError::InvalidInput(format!(
                 "animation: fps = {} must be in (0, 100]",
                 settings.fps
             )));

@@ -246,7 +246,7 @@ impl Panel {
             Some(r) => r,
             None if x0 <= x1 => (x0, x1),
             None => {
-                return Err(PlotError::Invalid(format!(
+                return Err(PlotError::InvalidInput(format!(
                     "panel '{}' has no finite points",
                     self.title
                 )))
@@ -267,7 +267,7 @@ impl Panel {
             if yr.0 > 0.0 && yr.1 > yr.0 {
                 yr
             } else {
-                return Err(PlotError::Invalid(format!(
+                return Err(PlotError::InvalidInput(format!(
                     "panel '{}': a logarithmic axis needs 0 < y_min < y_max",
                     self.title
                 )));
@@ -638,7 +638,7 @@ impl LineChart {
     pub fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         ensure_fonts();
         if self.panels.is_empty() {
-            return Err(PlotError::Invalid(
+            return Err(PlotError::InvalidInput(
                 "a chart needs at least one panel".into(),
             ));
         }

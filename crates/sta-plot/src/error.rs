@@ -18,7 +18,7 @@ pub enum PlotError {
     },
     /// The figure has nothing to draw, or data that cannot be drawn.
     #[error("invalid figure: {0}")]
-    Invalid(String),
+    InvalidInput(String),
     /// Computing the figure's data failed.
     #[error("computing the figure failed: {0}")]
     Compute(String),

@@ -80,7 +80,7 @@ impl Heatmap {
         ensure_fonts();
         let (nx, ny) = (self.x.len(), self.y.len());
         if nx == 0 || ny == 0 || self.values.len() != nx * ny {
-            return Err(PlotError::Invalid(format!(
+            return Err(PlotError::InvalidInput(format!(
                 "heatmap needs {nx} × {ny} = {} values, has {}",
                 nx * ny,
                 self.values.len()

@@ -7,7 +7,7 @@ use thiserror::Error;
 pub enum SimError {
     /// A setting out of its domain (rtol ≤ 0, NaN, …).
     #[error("invalid {name} = {value:e}: {reason}")]
-    InvalidSetting {
+    InvalidInput {
         /// Setting name as the CLI spells it.
         name: &'static str,
         /// The rejected value.

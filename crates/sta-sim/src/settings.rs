@@ -155,14 +155,14 @@ impl SimSettings {
     pub fn validate(&self) -> Result<(), SimError> {
         for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !v.is_finite() {
-                return Err(SimError::InvalidSetting {
+                return Err(SimError::InvalidInput {
                     name,
                     value: v,
                     reason: "must be a finite number",
                 });
             }
             if v <= 0.0 {
-                return Err(SimError::InvalidSetting {
+                return Err(SimError::InvalidInput {
                     name,
                     value: v,
                     reason: "must be positive",
@@ -171,7 +171,7 @@ impl SimSettings {
             // a tolerance of a percent or more leaves figures with no significant digit in
             // the fictitious angle, amplified further by e^{ω tf} in the inverted case
             if v >= MAX_TOLERANCE {
-                return Err(SimError::InvalidSetting {
+                return Err(SimError::InvalidInput {
                     name,
                     value: v,
                     reason: "must be below 1e-2",
@@ -179,14 +179,14 @@ impl SimSettings {
             }
         }
         if self.rtol < 1e-15 {
-            return Err(SimError::InvalidSetting {
+            return Err(SimError::InvalidInput {
                 name: "rtol",
                 value: self.rtol,
                 reason: "below what double precision can deliver (use >= 1e-15)",
             });
         }
         if self.max_steps == 0 {
-            return Err(SimError::InvalidSetting {
+            return Err(SimError::InvalidInput {
                 name: "max_steps",
                 value: 0.0,
                 reason: "must be positive",

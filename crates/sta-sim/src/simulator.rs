@@ -66,7 +66,7 @@ macro_rules! by_size {
             6 => $self.$f::<12, _, _>($($arg),*),
             7 => $self.$f::<14, _, _>($($arg),*),
             8 => $self.$f::<16, _, _>($($arg),*),
-            n => Err(SimError::InvalidSetting {
+            n => Err(SimError::InvalidInput {
                 name: "coordinates",
                 value: n as f64,
                 reason: "a plant needs 1 to 8 coordinates",
@@ -232,14 +232,14 @@ impl Simulator {
     {
         let n = D / 2;
         if q0.len() != n || qd0.len() != n {
-            return Err(SimError::InvalidSetting {
+            return Err(SimError::InvalidInput {
                 name: "initial state",
                 value: q0.len().min(qd0.len()) as f64,
                 reason: "needs one angle and one rate per coordinate of the plant",
             });
         }
         if q0.iter().chain(qd0).any(|v| !v.is_finite()) {
-            return Err(SimError::InvalidSetting {
+            return Err(SimError::InvalidInput {
                 name: "initial state",
                 value: f64::NAN,
                 reason: "must be finite",
@@ -248,7 +248,7 @@ impl Simulator {
         let formulation = self.formulation(motion, plant);
         let deviation = formulation == Formulation::Deviation;
         if deviation && motion.plant().coordinates() != n {
-            return Err(SimError::InvalidSetting {
+            return Err(SimError::InvalidInput {
                 name: "formulation",
                 value: motion.plant().coordinates() as f64,
                 reason: "the deviation form needs a reference with one entry per coordinate of the plant",
@@ -377,7 +377,7 @@ fn integrate<const D: usize, R: Model>(
         reason,
     };
     if !(tf.is_finite() && tf > 0.0) {
-        return Err(SimError::InvalidSetting {
+        return Err(SimError::InvalidInput {
             name: "tf",
             value: tf,
             reason: "the motion's duration must be positive and finite",

@@ -18,7 +18,7 @@ pub enum SweepError {
     },
     /// A scalar parameter out of its domain.
     #[error("invalid {name} = {value:e}: {reason}")]
-    InvalidValue {
+    InvalidInput {
         /// Parameter name.
         name: &'static str,
         /// The rejected value.

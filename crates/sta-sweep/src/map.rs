@@ -173,14 +173,14 @@ pub fn map_scaled(
         settings.scan_points,
     )?;
     if settings.omega_tf_min <= 0.0 {
-        return Err(SweepError::InvalidValue {
+        return Err(SweepError::InvalidInput {
             name: "omega_tf_min",
             value: settings.omega_tf_min,
             reason: "must be positive",
         });
     }
     if settings.scan_points < 2 {
-        return Err(SweepError::InvalidValue {
+        return Err(SweepError::InvalidInput {
             name: "scan_points",
             value: settings.scan_points as f64,
             reason: "the scan needs at least 2 points",

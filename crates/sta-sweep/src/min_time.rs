@@ -19,8 +19,8 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum MinTimeError {
     /// A search setting is out of its domain.
-    #[error("invalid {name} = {value}: {reason}")]
-    InvalidSetting {
+    #[error("invalid {name} = {value:e}: {reason}")]
+    InvalidInput {
         /// Setting name as the CLI spells it.
         name: &'static str,
         /// The rejected value.
@@ -102,7 +102,7 @@ impl MinTimeSearch {
 
     fn validate(&self) -> Result<(), MinTimeError> {
         let bad = |name, value, reason| {
-            Err(MinTimeError::InvalidSetting {
+            Err(MinTimeError::InvalidInput {
                 name,
                 value,
                 reason,
@@ -355,7 +355,7 @@ mod tests {
         let e = min_time(&MinTimeSearch::new(1.0, 10.0), threshold(50.0)).unwrap_err();
         assert!(matches!(e.0, MinTimeError::NoSolution { tf_max, .. } if tf_max == 10.0));
         let e = min_time(&MinTimeSearch::new(0.0, 10.0), threshold(5.0)).unwrap_err();
-        assert!(matches!(e.0, MinTimeError::InvalidSetting { .. }));
+        assert!(matches!(e.0, MinTimeError::InvalidInput { .. }));
         let e = min_time(&MinTimeSearch::new(1.0, 10.0), threshold(1e-9)).unwrap_err();
         assert!(matches!(e.0, MinTimeError::FeasibleAtLowerEnd { .. }));
     }

@@ -32,21 +32,21 @@ impl TfSearch {
     /// A search over `[tf_min, tf_max]` (s) with `points` scan points and tolerance `xtol` (s).
     pub fn new(tf_min: f64, tf_max: f64, points: usize, xtol: f64) -> Result<Self, SweepError> {
         if tf_min.is_nan() || tf_min <= 0.0 {
-            return Err(SweepError::InvalidValue {
+            return Err(SweepError::InvalidInput {
                 name: "tf_min",
                 value: tf_min,
                 reason: "must be positive",
             });
         }
         if points < 2 {
-            return Err(SweepError::InvalidValue {
+            return Err(SweepError::InvalidInput {
                 name: "scan_points",
                 value: points as f64,
                 reason: "the scan needs at least 2 points",
             });
         }
         if !(xtol.is_finite() && xtol > 0.0) {
-            return Err(SweepError::InvalidValue {
+            return Err(SweepError::InvalidInput {
                 name: "xtol",
                 value: xtol,
                 reason: "must be a positive finite number",

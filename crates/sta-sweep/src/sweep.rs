@@ -39,7 +39,7 @@ impl Case {
     /// `Pendulum`).
     pub fn new(model: impl Into<PlantSpec>, d: f64) -> Result<Self, SweepError> {
         if !d.is_finite() {
-            return Err(SweepError::InvalidValue {
+            return Err(SweepError::InvalidInput {
                 name: "d",
                 value: d,
                 reason: "must be a finite number",
@@ -178,7 +178,7 @@ pub(crate) fn check_durations(tfs: &[f64]) -> Result<(), SweepError> {
     }
     for &tf in tfs {
         if !(tf.is_finite() && tf > 0.0) {
-            return Err(SweepError::InvalidValue {
+            return Err(SweepError::InvalidInput {
                 name: "tf",
                 value: tf,
                 reason: "durations must be positive finite numbers",

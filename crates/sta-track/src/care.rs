@@ -87,14 +87,14 @@ pub fn solve_care(
     }
     let all = a.iter().chain(b.iter()).chain(q.iter()).chain(r.iter());
     if all.into_iter().any(|v| !v.is_finite()) {
-        return Err(TrackError::InvalidSetting {
+        return Err(TrackError::InvalidInput {
             name: "A, B, Q, R",
             value: f64::NAN,
             reason: "every entry must be finite",
         });
     }
     let r_sym = (r + r.transpose()) * 0.5;
-    let chol = r_sym.cholesky().ok_or(TrackError::InvalidSetting {
+    let chol = r_sym.cholesky().ok_or(TrackError::InvalidInput {
         name: "R",
         value: r[(0, 0)],
         reason: "must be positive definite",
@@ -223,6 +223,6 @@ mod tests {
             &DMatrix::identity(2, 2),
             &(-DMatrix::identity(1, 1)),
         );
-        assert!(matches!(neg_r, Err(TrackError::InvalidSetting { .. })));
+        assert!(matches!(neg_r, Err(TrackError::InvalidInput { .. })));
     }
 }

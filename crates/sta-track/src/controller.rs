@@ -135,7 +135,7 @@ impl Lqr {
         target: f64,
     ) -> Result<Self, TrackError> {
         if !target.is_finite() {
-            return Err(TrackError::InvalidSetting {
+            return Err(TrackError::InvalidInput {
                 name: "target",
                 value: target,
                 reason: "must be finite",

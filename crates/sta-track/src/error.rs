@@ -6,8 +6,8 @@ use sta_core::CoreError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrackError {
     /// A setting is out of its domain.
-    #[error("invalid setting {name} = {value}: {reason}")]
-    InvalidSetting {
+    #[error("invalid {name} = {value:e}: {reason}")]
+    InvalidInput {
         /// The setting's name (as in the builder).
         name: &'static str,
         /// Its value.
@@ -52,7 +52,7 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, TrackError
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(TrackError::InvalidSetting {
+        Err(TrackError::InvalidInput {
             name,
             value,
             reason: "must be finite and positive",
@@ -65,7 +65,7 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, TrackE
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(TrackError::InvalidSetting {
+        Err(TrackError::InvalidInput {
             name,
             value,
             reason: "must be finite and not negative",

@@ -269,7 +269,7 @@ impl MonteCarlo {
 
     fn check(&self) -> Result<(), TrackError> {
         if self.runs == 0 {
-            return Err(TrackError::InvalidSetting {
+            return Err(TrackError::InvalidInput {
                 name: "runs",
                 value: 0.0,
                 reason: "at least one run",

@@ -189,14 +189,14 @@ impl Trial {
         non_negative("noise", self.noise_std)?;
         positive("rtol", self.rtol)?;
         if self.rate_hz.is_none() && self.delay > 0.0 {
-            return Err(TrackError::InvalidSetting {
+            return Err(TrackError::InvalidInput {
                 name: "delay",
                 value: self.delay,
                 reason: "a delay needs a sampled controller (a rate)",
             });
         }
         if self.rate_hz.is_none() && self.noise_std > 0.0 {
-            return Err(TrackError::InvalidSetting {
+            return Err(TrackError::InvalidInput {
                 name: "noise",
                 value: self.noise_std,
                 reason: "sensor noise is drawn once per sample: it needs a rate",
@@ -210,7 +210,7 @@ impl Trial {
         }
         for &t in &self.theta0 {
             if !t.is_finite() {
-                return Err(TrackError::InvalidSetting {
+                return Err(TrackError::InvalidInput {
                     name: "theta0",
                     value: t,
                     reason: "must be finite",
@@ -220,7 +220,7 @@ impl Trial {
         if let Some(p) = self.push {
             non_negative("push_at", p.at)?;
             if !p.rate.is_finite() {
-                return Err(TrackError::InvalidSetting {
+                return Err(TrackError::InvalidInput {
                     name: "push_rad_s",
                     value: p.rate,
                     reason: "must be finite",
@@ -355,7 +355,7 @@ where
     let n = true_plant.coordinates();
     positive("tf", tf)?;
     if !target.is_finite() {
-        return Err(TrackError::InvalidSetting {
+        return Err(TrackError::InvalidInput {
             name: "target",
             value: target,
             reason: "must be finite",

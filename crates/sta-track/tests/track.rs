@@ -294,7 +294,7 @@ fn bad_settings_are_typed_errors() {
         assert!(
             matches!(
                 r,
-                Err(TrackError::InvalidSetting { .. }) | Err(TrackError::Dimension(_))
+                Err(TrackError::InvalidInput { .. }) | Err(TrackError::Dimension(_))
             ),
             "{trial:?}: {r:?}"
         );
@@ -303,7 +303,7 @@ fn bad_settings_are_typed_errors() {
         Arc::new(paper_design()),
         &TvlqrSettings::default().weights(Weights::default().r(-1.0)),
     );
-    assert!(matches!(r, Err(TrackError::InvalidSetting { .. })));
+    assert!(matches!(r, Err(TrackError::InvalidInput { .. })));
     // a true plant with another number of links than the design's
     let r = tracking.compare(
         &Chain::new(vec![5.0, 5.0], vec![1.0, 1.0]).unwrap(),

@@ -74,14 +74,14 @@ impl Chain {
     /// under standard gravity. Only mass ratios matter.
     pub fn new(lengths: Vec<f64>, masses: Vec<f64>) -> Result<Self, CoreError> {
         if lengths.is_empty() || lengths.len() > MAX_COORDINATES {
-            return Err(CoreError::InvalidParameter {
+            return Err(CoreError::InvalidInput {
                 name: "l",
                 value: lengths.len() as f64,
                 reason: "a chain has 1 to 8 links",
             });
         }
         if masses.len() != lengths.len() {
-            return Err(CoreError::InvalidParameter {
+            return Err(CoreError::InvalidInput {
                 name: "m",
                 value: masses.len() as f64,
                 reason: "needs one mass per link",

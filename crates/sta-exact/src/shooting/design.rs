@@ -65,7 +65,7 @@ pub struct ShootingSettings {
     /// Budget of continuation attempts (successful and failed). Default 60.
     pub max_continuation_steps: usize,
     /// Make the final state insensitive to first order to a common relative length error
-    /// (T8.7). Default false. Refused for now ([`ShootingError::InvalidOption`] named
+    /// (T8.7). Default false. Refused for now ([`ShootingError::InvalidInput`] named
     /// `robust`): the variant is not validated.
     pub robust: bool,
     /// Largest |θ_i| on every link, radians; `None` (default): only the fall at 90° stops.
@@ -105,7 +105,7 @@ impl Default for ShootingSettings {
 impl ShootingSettings {
     fn validate(&self) -> Result<(), ShootingError> {
         let bad = |name, value, reason| {
-            Err(ShootingError::InvalidOption {
+            Err(ShootingError::InvalidInput {
                 name,
                 value,
                 reason,
@@ -269,7 +269,7 @@ impl ShootingDesign {
     }
 
     /// The robust variant (T8.7) (default off; refused by [`ShootingDesign::solve`] with
-    /// [`ShootingError::InvalidOption`] until it is validated).
+    /// [`ShootingError::InvalidInput`] until it is validated).
     pub fn robust(mut self, robust: bool) -> Self {
         self.settings.robust = robust;
         self

@@ -88,8 +88,8 @@ pub enum ShootingError {
     #[error(transparent)]
     Core(#[from] CoreError),
     /// A design option out of its domain (`segments = 0`, `theta_max <= 0`, NaN limits, ...).
-    #[error("invalid {name} = {value}: {reason}")]
-    InvalidOption {
+    #[error("invalid {name} = {value:e}: {reason}")]
+    InvalidInput {
         /// Option name as the CLI spells it.
         name: &'static str,
         /// The rejected value.

@@ -37,7 +37,7 @@ impl RobustDynamics {
         let scaled = |f: f64| {
             plant
                 .with_length_factor(f)
-                .ok_or(ShootingError::InvalidOption {
+                .ok_or(ShootingError::InvalidInput {
                     name: "robust",
                     value: 1.0,
                     reason: "the plant has no lengths to make the design robust to",
