@@ -23,9 +23,10 @@ pub enum ObjectiveArg {
 #[derive(Debug, Clone, Args)]
 pub struct DesignChoice {
     /// Ansatz: poly7 (the paper's), poly:N (odd N, 7 <= N <= 15), fourier:N (4 <= N <= 200),
-    /// bernstein:N (7 <= N <= 100), or exact, exact:BASIS for a design on the exact nonlinear
-    /// model (one link). Default: the plant's unique polynomial design, poly7 for one link,
-    /// poly:(4N+3) for N links.
+    /// bernstein:N (7 <= N <= 100), or a design on the exact nonlinear model: exact (one link:
+    /// by inversion, exact:BASIS for θ in another basis; a chain: by multiple shooting) or
+    /// exact-shooting (shooting for one link too). Default: the plant's unique polynomial
+    /// design, poly7 for one link, poly:(4N+3) for N links.
     #[arg(long)]
     pub ansatz: Option<String>,
     /// Objective for spare freedom (default accel-energy).
