@@ -12,9 +12,10 @@ use sta_sweep::{
     map, optimal_tf, sweep_tf, Case, Design, Grid, Map, MapSettings, Observer, TfSearch,
 };
 
-use crate::chart::{Legend, LineChart, LineStyle, Panel, Series};
+use crate::chart::{Legend, LineChart, Panel};
 use crate::error::PlotError;
 use crate::heatmap::Heatmap;
+use crate::series::{LineStyle, Series};
 use crate::RGBColor;
 
 fn compute<E: std::fmt::Display>(e: E) -> PlotError {
