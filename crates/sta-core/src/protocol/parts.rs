@@ -53,11 +53,42 @@ impl Hot {
     #[inline(always)]
     pub(super) fn eval(&self, x: f64, tau: f64) -> f64 {
         match self {
-            Self::Monomial(c) => evaluation::horner(c, x),
-            Self::Centered(c) => evaluation::horner(c, 2.0 * tau - 1.0),
+            Self::Monomial(c) => horner_unrolled(c, x),
+            Self::Centered(c) => horner_unrolled(c, 2.0 * tau - 1.0),
             Self::Series(s) => s.eval(tau),
         }
     }
+}
+
+/// [`evaluation::horner`], the same operations in the same order (so the same value to the
+/// bit), unrolled for the lengths the designs of one to three links give (x0'' of degree 5 to
+/// 15, the coordinates of degree 7 to 15): the generic loop spends three times the
+/// instructions of the arithmetic on its own control (x0'' is evaluated at every stage).
+#[inline(always)]
+fn horner_unrolled(c: &[f64], x: f64) -> f64 {
+    macro_rules! by_length {
+        ($($k:literal)*) => {
+            match c.len() {
+                $($k => {
+                    let c: &[f64; $k] = c.try_into().expect("the length just matched");
+                    horner_fixed(c, x)
+                })*
+                _ => evaluation::horner(c, x),
+            }
+        };
+    }
+    by_length!(4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// Horner's rule on exactly `K` coefficients, from an accumulator of zero like
+/// [`evaluation::horner`]'s fold.
+#[inline(always)]
+fn horner_fixed<const K: usize>(c: &[f64; K], x: f64) -> f64 {
+    let mut acc = 0.0;
+    for &a in c.iter().rev() {
+        acc = acc * x + a;
+    }
+    acc
 }
 
 /// `b_j = a_j tf^(2−j)`, the O(d) parts `M = b_0∫∫y + b_1∫y` and `b_0∫y` of position and
