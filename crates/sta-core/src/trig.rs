@@ -13,26 +13,62 @@
 /// ```
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() > 0.25 {
+    if x.abs() > SMALL {
         return x.sin_cos();
     }
-    const S: [f64; 6] = [
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-    ];
-    const C: [f64; 7] = [
-        -1.0 / 2.0,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-    ];
+    small_sin_cos(x)
+}
+
+/// The Taylor coefficients of sin x = x + x·Σ S_k x^(2k+2) and cos x = 1 + Σ C_k x^(2k+2).
+const S: [f64; 6] = [
+    -1.0 / 6.0,
+    1.0 / 120.0,
+    -1.0 / 5040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+];
+const C: [f64; 7] = [
+    -1.0 / 2.0,
+    1.0 / 24.0,
+    -1.0 / 720.0,
+    1.0 / 40_320.0,
+    -1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+    -1.0 / 87_178_291_200.0,
+];
+
+/// [`sin_cos`] of every entry, into `(sines, cosines)`, to the bit the same values: when all
+/// the angles are small (a successful move) the polynomials run on all of them side by side,
+/// which the compiler turns into packed arithmetic (one branch for the lot instead of one per
+/// angle: a chain's right-hand side takes the sine and cosine of every link).
+///
+/// ```
+/// let (s, c) = sta_core::trig::sin_cos_array(&[0.1, -0.2, 0.7]);
+/// for (i, x) in [0.1f64, -0.2, 0.7].into_iter().enumerate() {
+///     assert_eq!((s[i], c[i]), sta_core::trig::sin_cos(x));
+/// }
+/// ```
+#[inline(always)]
+pub fn sin_cos_array<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut s, mut c) = ([0.0; N], [0.0; N]);
+    let all_small = x.iter().all(|v| v.abs() <= SMALL);
+    for ((s, c), &x) in s.iter_mut().zip(c.iter_mut()).zip(x) {
+        (*s, *c) = if all_small {
+            small_sin_cos(x)
+        } else {
+            sin_cos(x)
+        };
+    }
+    (s, c)
+}
+
+/// The largest |x| [`small_sin_cos`] is used for (its truncation error below 1e-20 relative).
+const SMALL: f64 = 0.25;
+
+/// The Taylor polynomials of [`sin_cos`], for |x| ≤ [`SMALL`].
+#[inline(always)]
+fn small_sin_cos(x: f64) -> (f64, f64) {
     let z = x * x;
     let z2 = z * z;
     let z4 = z2 * z2;

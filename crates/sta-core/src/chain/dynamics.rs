@@ -61,34 +61,23 @@ impl<const N: usize> ChainDynamics<N> {
     /// `u` (m/s²).
     #[inline(always)]
     pub fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
-        let mut sc = [(0.0, 0.0); N];
-        for i in 0..N {
-            sc[i] = crate::trig::sin_cos(q[i]);
+        let (sin, cos) = crate::trig::sin_cos_array(q);
+        if N == 2 {
+            return self.acceleration_2(sin, cos, qd, u);
         }
         let mut a = [[0.0; N]; N];
         let mut b = [0.0; N];
         for i in 0..N {
-            let mut rhs = self.gravity[i] * sc[i].0 - self.input[i] * sc[i].1 * u;
+            let mut rhs = self.gravity[i] * sin[i] - self.input[i] * cos[i] * u;
             for j in 0..N {
                 // cos(θi − θj) and sin(θi − θj) from the angles' own sines and cosines
-                let c = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
-                let s = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
+                let c = cos[i] * cos[j] + sin[i] * sin[j];
+                let s = sin[i] * cos[j] - cos[i] * sin[j];
                 let k = self.mll[i][j];
                 a[i][j] = k * c;
                 rhs -= k * s * qd[j] * qd[j];
             }
             b[i] = rhs;
-        }
-        if N == 2 {
-            // Cramer's rule: one division instead of two square roots and four divisions (the
-            // double pendulum's hot path); det M = μ11 μ22 (l1 l2)² − (μ12 l1 l2 cos Δ)² > 0
-            // as μ11 > μ22 = μ12
-            let inv = 1.0 / (a[0][0] * a[1][1] - a[0][1] * a[1][0]);
-            let x0 = (a[1][1] * b[0] - a[0][1] * b[1]) * inv;
-            let x1 = (a[0][0] * b[1] - a[1][0] * b[0]) * inv;
-            b[0] = x0;
-            b[1] = x1;
-            return b;
         }
         // Cholesky A = L Lᵀ (lower triangle of `a`; M(θ) is symmetric positive definite), then
         // L y = b, Lᵀ x = y
@@ -122,6 +111,31 @@ impl<const N: usize> ChainDynamics<N> {
             b[i] = s / a[i][i];
         }
         b
+    }
+
+    /// The double pendulum's [`acceleration`](Self::acceleration) (`N = 2`), from the angles'
+    /// sines and cosines: the same operations as the general loop, to the bit, less the ones
+    /// whose results it throws away — sin(θi − θi) is exactly zero, so its terms leave the
+    /// right-hand side as it is, and cos(θ2 − θ1), sin(θ2 − θ1) are cos(θ1 − θ2) and
+    /// −sin(θ1 − θ2) exactly — and the 2×2 mass matrix solved by Cramer's rule: one division
+    /// instead of two square roots and four divisions; det M = μ11 μ22 (l1 l2)² − (μ12 l1 l2
+    /// cos Δ)² > 0 as μ11 > μ22 = μ12.
+    #[inline(always)]
+    fn acceleration_2(&self, sin: [f64; N], cos: [f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
+        let (s0, s1, c0, c1) = (sin[0], sin[1], cos[0], cos[1]);
+        let m = &self.mll;
+        let c01 = c0 * c1 + s0 * s1;
+        let s01 = s0 * c1 - c0 * s1;
+        let a00 = m[0][0] * (c0 * c0 + s0 * s0);
+        let a11 = m[1][1] * (c1 * c1 + s1 * s1);
+        let (a01, a10) = (m[0][1] * c01, m[1][0] * c01);
+        let b0 = (self.gravity[0] * s0 - self.input[0] * c0 * u) - m[0][1] * s01 * qd[1] * qd[1];
+        let b1 = (self.gravity[1] * s1 - self.input[1] * c1 * u) - m[1][0] * -s01 * qd[0] * qd[0];
+        let inv = 1.0 / (a00 * a11 - a01 * a10);
+        let mut x = [0.0; N];
+        x[0] = (a11 * b0 - a01 * b1) * inv;
+        x[1] = (a00 * b1 - a10 * b0) * inv;
+        x
     }
 
     /// [`acceleration`](Self::acceleration) on slices of at least `N` entries, into `qdd`.
