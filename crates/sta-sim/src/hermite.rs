@@ -91,6 +91,19 @@ impl Quintic {
         (best_t, best)
     }
 
+    /// A bound on |p| over the step that [`max_abs`](Self::max_abs) cannot exceed:
+    /// Σ|c_k| (|p(s)| ≤ Σ|c_k| sᵏ for s ∈ [0, 1]) raised by 1e-12 of itself, far above the
+    /// rounding of this sum and of `max_abs`'s own evaluations (≈ 1e-15 of it). A dozen
+    /// instructions, against the five slope samples of `max_abs`: a step whose bound stays
+    /// below the running maximum cannot raise it.
+    #[inline]
+    pub fn bound(&self) -> f64 {
+        let c = &self.c;
+        let sum =
+            ((c[0].abs() + c[1].abs()) + (c[2].abs() + c[3].abs())) + (c[4].abs() + c[5].abs());
+        sum * (1.0 + 1e-12)
+    }
+
     /// p in the unit variable s.
     #[inline]
     fn poly(&self, s: f64) -> f64 {
@@ -184,6 +197,23 @@ mod tests {
             let t = t0 + h * i as f64 / 10.0;
             assert!((q.value(t) - p(t)).abs() < 1e-13);
             assert!((q.rate(t) - v(t)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_bound_is_above_the_maximum() {
+        for k in 0..200 {
+            let x = k as f64 * 0.37;
+            let start = [x.sin(), 3.0 * x.cos(), -2.0 * (1.3 * x).sin()];
+            let end = [(x + 0.4).sin(), 2.5 * (x - 0.2).cos(), (0.7 * x).cos()];
+            let q = Quintic::new(0.1 * x, 0.05 + 0.01 * x, start, end);
+            let b = q.bound();
+            assert!(q.max_abs().1 <= b, "{x}: {:?} vs {b}", q.max_abs());
+            // and close to it for a short step
+            let fine = (0..=1000)
+                .map(|i| q.value(q.t0 + q.h * i as f64 / 1000.0).abs())
+                .fold(0.0, f64::max);
+            assert!(fine <= b);
         }
     }
 

@@ -16,7 +16,7 @@
 use sta_core::MAX_COORDINATES;
 
 use crate::hermite::Quintic;
-use crate::models::Model;
+use crate::models::{Model, FALL_ANGLE};
 use crate::outcome::LinkOutcome;
 
 /// Twice [`MAX_COORDINATES`]: the largest state `[q, q']`.
@@ -35,7 +35,7 @@ pub(crate) struct Samples {
 struct StepView<'a, R> {
     model: &'a R,
     n: usize,
-    q: [Quintic; MAX_COORDINATES],
+    q: &'a [Quintic],
 }
 
 impl<R: Model> StepView<'_, R> {
@@ -56,15 +56,44 @@ impl<R: Model> StepView<'_, R> {
         }
     }
 
-    /// `(t, |q_i(t)|)` at the largest |q_i| on `[t0, t1]`, for every coordinate.
-    fn maxima(&self, t0: f64, t1: f64, out: &mut [(f64, f64); MAX_COORDINATES]) {
+    /// `(t, |q_i(t)|)` at the largest |q_i| on `[t0, t1]`, for every coordinate; with
+    /// `below = Some(m)`, a coordinate whose interpolant is bounded by `m_i` (and by
+    /// [`FALL_ANGLE`]) is not searched and gets `(t0, 0)` instead (its maximum could neither
+    /// raise `m_i` nor signal a fall). Returns whether one was skipped so.
+    #[inline]
+    fn maxima(
+        &self,
+        t0: f64,
+        t1: f64,
+        out: &mut [(f64, f64); MAX_COORDINATES],
+        below: Option<&[f64; MAX_COORDINATES]>,
+    ) -> bool {
         let n = self.n;
         if !self.model.deviation() {
-            for (o, q) in out.iter_mut().zip(&self.q).take(n) {
-                *o = q.max_abs();
+            let mut skipped = false;
+            for i in 0..n {
+                let q = &self.q[i];
+                if let Some(m) = below {
+                    let b = q.bound();
+                    if b <= m[i] && b < FALL_ANGLE {
+                        out[i] = (t0, 0.0);
+                        skipped = true;
+                        continue;
+                    }
+                }
+                out[i] = q.max_abs();
             }
-            return;
+            return skipped;
         }
+        self.maxima_of_totals(t0, t1, out);
+        false
+    }
+
+    /// [`maxima`](Self::maxima) in the deviation form, out of line: its scratch (17 samples
+    /// of every coordinate) would otherwise be cleared on every step of the direct form too.
+    #[inline(never)]
+    fn maxima_of_totals(&self, t0: f64, t1: f64, out: &mut [(f64, f64); MAX_COORDINATES]) {
+        let n = self.n;
         // the total is not a quintic: sample it, then refine the best sample of each
         // coordinate by golden-section search on its neighbouring intervals (one at an end of
         // the step: the maximum may lie just inside)
@@ -286,7 +315,9 @@ impl Tracker {
         let h = t - t0;
         let mut stop = false;
         if h > 0.0 {
-            let mut q = [Quintic::ZERO; MAX_COORDINATES];
+            // `D` = 2n interpolants, of which the first n are used: an array of the state's
+            // own size, not [`MAX_COORDINATES`] of them (filled and copied at every step)
+            let mut q = [Quintic::ZERO; D];
             for (i, qi) in q.iter_mut().enumerate().take(n) {
                 *qi = Quintic::new(
                     t0,
@@ -295,12 +326,20 @@ impl Tracker {
                     [y[i], y[n + i], f[n + i]],
                 );
             }
-            let view = StepView { model, n, q };
+            let view = StepView {
+                model,
+                n,
+                q: &q[..n],
+            };
             let mut maxima = [(0.0, 0.0); MAX_COORDINATES];
-            view.maxima(t0, t, &mut maxima);
+            let skipped = view.maxima(t0, t, &mut maxima, Some(&self.max_abs));
             // a fall: at some coordinate's largest excursion on the step, or at its end
             let mut t_hit = None;
             if self.detect_fall && model.may_fall(&maxima[..n]) {
+                if skipped {
+                    // the candidates are every coordinate's own maximum
+                    view.maxima(t0, t, &mut maxima, None);
+                }
                 let mut candidates = [0.0; MAX_COORDINATES + 1];
                 for i in 0..n {
                     candidates[i] = maxima[i].0;
