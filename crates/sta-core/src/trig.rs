@@ -4,7 +4,8 @@
 /// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
 /// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
 /// so that the latency on an integrator's stage-to-stage dependency chain is a few
-/// multiply–adds; libm's `sin_cos` otherwise.
+/// multiply–adds; for 1/4 < |x| ≤ 1/2 (the outer links of a swinging chain) the same
+/// polynomials two terms longer, out of line; libm's `sin_cos` beyond.
 ///
 /// ```
 /// let (s, c) = sta_core::trig::sin_cos(0.1);
@@ -14,21 +15,40 @@
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() > SMALL {
-        return x.sin_cos();
+        return wide_sin_cos(x);
     }
     small_sin_cos(x)
 }
 
+/// [`sin_cos`] for |x| > [`SMALL`]: Taylor polynomials of degrees 15 and 16 up to |x| = 1/2
+/// (truncation below 2e-20 relative; within an ulp of libm, tested), libm beyond. Out of line,
+/// as libm was: the small-angle path stays as short as it was.
+#[inline(never)]
+fn wide_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.5 {
+        return x.sin_cos();
+    }
+    let z = x * x;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * ((S[4] + S[5] * z) + z2 * S[6]);
+    let pc = (C[0] + C[1] * z)
+        + z2 * (C[2] + C[3] * z)
+        + z4 * ((C[4] + C[5] * z) + z2 * (C[6] + C[7] * z));
+    (x + (x * z) * ps, 1.0 + z * pc)
+}
+
 /// The Taylor coefficients of sin x = x + x·Σ S_k x^(2k+2) and cos x = 1 + Σ C_k x^(2k+2).
-const S: [f64; 6] = [
+const S: [f64; 7] = [
     -1.0 / 6.0,
     1.0 / 120.0,
     -1.0 / 5040.0,
     1.0 / 362_880.0,
     -1.0 / 39_916_800.0,
     1.0 / 6_227_020_800.0,
+    -1.0 / 1_307_674_368_000.0,
 ];
-const C: [f64; 7] = [
+const C: [f64; 8] = [
     -1.0 / 2.0,
     1.0 / 24.0,
     -1.0 / 720.0,
@@ -36,6 +56,7 @@ const C: [f64; 7] = [
     -1.0 / 3_628_800.0,
     1.0 / 479_001_600.0,
     -1.0 / 87_178_291_200.0,
+    1.0 / 20_922_789_888_000.0,
 ];
 
 /// [`sin_cos`] of every entry, into `(sines, cosines)`, to the bit the same values: when all
@@ -90,6 +111,20 @@ mod tests {
                 "{x}"
             );
             assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "{x}");
+        }
+    }
+
+    #[test]
+    fn the_longer_polynomials_are_within_an_ulp_of_libm() {
+        let ulp = |v: f64| f64::from_bits(v.abs().to_bits() + 1) - v.abs();
+        for k in 0..=100_000 {
+            let x = 0.25 + 0.3 * k as f64 / 100_000.0;
+            for x in [x, -x] {
+                let (s, c) = super::sin_cos(x);
+                let (s0, c0) = x.sin_cos();
+                assert!((s - s0).abs() <= ulp(s0), "sin {x}: {s} vs {s0}");
+                assert!((c - c0).abs() <= ulp(c0), "cos {x}: {c} vs {c0}");
+            }
         }
     }
 }
