@@ -1,8 +1,9 @@
 //! The simulator's wall time on the paper's Fig. 3 case (single pendulum, l = 10 m, d = 2 m,
 //! tf = 6 s, poly7; `docs/theory.md` §3, §6) and on two double pendulums under their unique
 //! design (`poly:11`, SPEC §7: hanging l = (1, 1) m, d = 2 m, tf = 3 s; inverted l = (1, 1) m,
-//! d = 0.05 m, tf = 2 s), all at rtol 1e-10, atol 1e-12 (DOP853). The benchmark id carries the
-//! number of right-hand-side evaluations, so the time per evaluation can be read off.
+//! d = 0.05 m, tf = 2 s), each beside the same move of a single pendulum of l = 1 m (poly7),
+//! all at rtol 1e-10, atol 1e-12 (DOP853). The benchmark id carries the number of
+//! right-hand-side evaluations, so the time per evaluation can be read off.
 //!
 //! Run: `cargo bench -p sta-sim --bench sim`.
 
@@ -43,6 +44,16 @@ fn bench(c: &mut Criterion) {
         let evals = sim.simulate(&design, &chain).unwrap().stats.evaluations;
         g.bench_function(BenchmarkId::new(name, evals), |b| {
             b.iter(|| black_box(sim.simulate(black_box(&design), &chain).unwrap()))
+        });
+        // the same move of one link of the first link's length, the reference of the 3× bound
+        let single = Pendulum::new(1.0).unwrap().with_orientation(o);
+        let design = LinearDesign::new(single, Move::new(d, tf).unwrap(), Polynomial::paper())
+            .solve()
+            .unwrap();
+        let evals = sim.simulate(&design, &single).unwrap().stats.evaluations;
+        let name = format!("single_{}", name.replace("_l1_1", "_l1"));
+        g.bench_function(BenchmarkId::new(name, evals), |b| {
+            b.iter(|| black_box(sim.simulate(black_box(&design), &single).unwrap()))
         });
     }
     g.finish();
