@@ -438,23 +438,55 @@ fn single_pendulum_by_both_methods() {
     assert!((fa.max_position - fb.max_position).abs() < 0.05 * fa.max_position.abs());
 }
 
+/// A pendulum that does not say how its lengths scale (no `with_length_factor`).
+struct NoLengths(Pendulum);
+
+impl Plant for NoLengths {
+    fn name(&self) -> String {
+        "no-lengths".into()
+    }
+    fn coordinates(&self) -> usize {
+        1
+    }
+    fn flat(&self) -> sta_core::FlatModel {
+        self.0.flat()
+    }
+    fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+        self.0.acceleration(q, qd, u, qdd)
+    }
+    fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+        self.0.linear_acceleration(q, qd, u, qdd)
+    }
+    fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+        self.0.excitation_energy(q, qd)
+    }
+    fn excitation_range(&self) -> f64 {
+        self.0.excitation_range()
+    }
+}
+
 #[test]
-fn robust_design_is_refused_with_a_typed_error() {
-    // (T8.7) is not validated: its iteration ran for more than 5 minutes in a release build on
-    // this move without converging, so the design refuses it at once
-    let plant = chain(&[1.0, 1.0], Orientation::Hanging);
-    let mv = Move::new(2.0, 3.0).unwrap();
-    let start = std::time::Instant::now();
-    let err = ShootingDesign::new(plant, mv)
+fn robust_design_needs_lengths_to_scale() {
+    // (T8.7) differentiates the plant in a common length factor: a plant without one is a
+    // typed error at once, not a run
+    let plant = NoLengths(Pendulum::new(1.0).unwrap());
+    let err = ShootingDesign::new(plant, Move::new(1.0, 3.0).unwrap())
         .robust(true)
         .solve()
         .unwrap_err();
-    assert!(start.elapsed().as_secs_f64() < 1.0);
     assert!(
         matches!(err, ShootingError::InvalidOption { name: "robust", .. }),
         "{err}"
     );
-    assert!(err.to_string().contains("not available"), "{err}");
+    // a chain has lengths: the robust design is solved and says so
+    let p = ShootingDesign::new(
+        chain(&[1.0, 1.0], Orientation::Hanging),
+        Move::new(2.0, 3.0).unwrap(),
+    )
+    .robust(true)
+    .solve()
+    .unwrap();
+    assert!(p.report().robust && p.report().robust_residuals.len() == 4);
 }
 
 #[test]

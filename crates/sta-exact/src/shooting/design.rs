@@ -13,7 +13,10 @@
 
 use std::sync::Arc;
 
-use sta_core::{bases, CartFigures, CartMotion, LinearDesign, Move, Plant};
+use sta_core::{
+    bases, robustness_conditions, AccelerationEnergy, CartFigures, CartMotion, LinearDesign, Move,
+    Plant,
+};
 
 use super::continuation::{continuation, Continuation};
 use super::dynamics::{Dynamics, PlantDynamics};
@@ -24,6 +27,13 @@ use super::robust::RobustDynamics;
 use super::segments::Grid;
 use super::sqp::{solve, Iterate, Outcome, SqpSettings};
 use super::variational::Shooter;
+
+/// Spare coefficients of the robust design's linear start beyond its conditions, spent on the
+/// least acceleration energy: the least-energy robust input is far from the polynomial that
+/// the conditions alone fix (on the hanging double pendulum of `l = (1, 1)` m in 3 s the unique
+/// Bernstein polynomial of degree 16 peaks at 66 m/s² and leaves Θ = 28° on the exact model;
+/// with eight more coefficients the least-energy one leaves 10°).
+const ROBUST_SPARE: usize = 8;
 
 /// Settings of a [`ShootingDesign`], with documented defaults (`ShootingSettings::default()`).
 #[derive(Debug, Clone, PartialEq)]
@@ -38,7 +48,8 @@ pub struct ShootingSettings {
     pub segments_per_radian: f64,
     /// The linear design's basis (`sta_core::bases::from_name`); `None` (default) is
     /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
-    /// for two, `poly:15` for three).
+    /// for two, `poly:15` for three); robust, `bernstein:(2·deg P + 11 + 2·modes)`
+    /// (`bernstein:23` for two links, `bernstein:31` for three).
     pub linear_basis: Option<String>,
     /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10; once it is met, up
     /// to three least-norm Newton steps polish the defects while each divides them by ten (on
@@ -65,8 +76,9 @@ pub struct ShootingSettings {
     /// Budget of continuation attempts (successful and failed). Default 60.
     pub max_continuation_steps: usize,
     /// Make the final state insensitive to first order to a common relative length error
-    /// (T8.7). Default false. Refused for now ([`ShootingError::InvalidOption`] named
-    /// `robust`): the variant is not validated.
+    /// (T8.7). Default false. The start is then the least-energy robust linear design
+    /// (`bernstein:(2·deg P + 3 + 2·modes + 8)` with the robustness conditions (T7.7)) and the
+    /// iteration takes least-norm Newton steps from it (status [`ShootingStatus::Feasible`]).
     pub robust: bool,
     /// Largest |θ_i| on every link, radians; `None` (default): only the fall at 90° stops.
     pub theta_max: Option<f64>,
@@ -129,17 +141,6 @@ impl ShootingSettings {
             if !positive(v) {
                 return bad(name, v, "must be positive and finite");
             }
-        }
-        if self.robust {
-            // (T8.7) is implemented but not validated: on the hanging double pendulum
-            // (l = 1, 1 m, d = 2 m, tf = 3 s) its iteration ran for more than 5 minutes in a
-            // release build without converging, so it is refused rather than left to run
-            return bad(
-                "robust",
-                1.0,
-                "the robust exact design by shooting is not available (not validated); use a \
-                 robust linear design, or the exact design of a single pendulum",
-            );
         }
         if self.max_iterations == 0 {
             return bad("max_iterations", 0.0, "must be at least 1");
@@ -268,8 +269,8 @@ impl ShootingDesign {
         self
     }
 
-    /// The robust variant (T8.7) (default off; refused by [`ShootingDesign::solve`] with
-    /// [`ShootingError::InvalidOption`] until it is validated).
+    /// The robust variant (T8.7) (default off): the final state at rest and insensitive to
+    /// first order to a common relative length error.
     pub fn robust(mut self, robust: bool) -> Self {
         self.settings.robust = robust;
         self
@@ -333,13 +334,25 @@ impl ShootingDesign {
     pub fn solve(&self) -> Result<ShootingProtocol, ShootingError> {
         let st = &self.settings;
         st.validate()?;
+        let flat = self.plant.flat();
+        // robust: the robust linear design (T7.7), one pair of conditions per mode, so the
+        // sensitivity starts small at tf and Newton only corrects the nonlinear part of it
         let basis = match &st.linear_basis {
             Some(b) => b.clone(),
-            None => format!("poly:{}", 2 * self.plant.flat().degree() + 3),
+            None if st.robust => format!(
+                "bernstein:{}",
+                2 * flat.degree() + 3 + 2 * flat.modes.len() + ROBUST_SPARE
+            ),
+            None => format!("poly:{}", 2 * flat.degree() + 3),
         };
         let ansatz: Arc<dyn sta_core::Ansatz> = Arc::from(bases::from_name(&basis)?);
-        let linear: Arc<dyn CartMotion> =
-            Arc::new(LinearDesign::shared(self.plant.clone(), self.mv, ansatz).solve()?);
+        let mut linear_design = LinearDesign::shared(self.plant.clone(), self.mv, ansatz);
+        if st.robust {
+            linear_design = linear_design
+                .with_conditions(robustness_conditions(&*self.plant, &self.mv))
+                .with_objective(AccelerationEnergy);
+        }
+        let linear: Arc<dyn CartMotion> = Arc::new(linear_design.solve()?);
         let segments = self.segment_count();
         let grid = Grid::new(&*linear, self.mv.d(), segments);
         let dynamics: Box<dyn Dynamics> = if st.robust {
@@ -366,6 +379,7 @@ impl ShootingDesign {
             tol_step: st.tol_step,
             max_iterations: st.max_iterations,
             restore_defect: st.restore_defect,
+            least_norm: st.robust,
         };
         let run = Run {
             design: self,
@@ -475,6 +489,12 @@ struct Run<'a> {
 
 impl Run<'_> {
     /// The linear design's states on the knots, scaled to `λ d` (T8.2's starting point).
+    ///
+    /// Robust (T8.7): the sensitivities `(r, r')` on the knots are propagated segment by
+    /// segment along the linear design, each segment started from the design's `(q, q')` at
+    /// its knot and the `(r, r')` carried from the previous one, so the start matches in `r`
+    /// up to the model error of the linear design's angles (zeros there would leave defects of
+    /// the size of `r` itself, and a first Newton step far from the solution).
     fn start(&self, lambda: f64) -> Iterate {
         let m = self.shooter.dynamics.dim();
         let n = self.design.plant.coordinates();
@@ -488,10 +508,23 @@ impl Run<'_> {
                 s[j * m + n + i] = lambda * r[i][1];
             }
         }
-        Iterate {
-            c: vec![0.0; self.grid.coefficients()],
-            s,
+        let c = vec![0.0; self.grid.coefficients()];
+        if m > 2 * n {
+            let mut end = vec![0.0; m];
+            for j in 0..segs - 1 {
+                let (head, tail) = s.split_at_mut((j + 1) * m);
+                if self
+                    .shooter
+                    .end(lambda, &c, j, &head[j * m..], &mut end, None)
+                    .is_err()
+                {
+                    // a fall on the way: the remaining sensitivities stay at zero
+                    break;
+                }
+                tail[2 * n..m].copy_from_slice(&end[2 * n..m]);
+            }
         }
+        Iterate { c, s }
     }
 
     /// The protocol of a solution at `λ`, with the limits checked.

@@ -6,8 +6,9 @@
 //! multiple shooting of the least-energy problem (T8.2), with the segment sensitivities from
 //! the variational equations integrated by DOP853 (T8.3), a Gauss–Newton SQP on the condensed
 //! KKT system (T8.4), an ℓ1-merit line search (T8.5) and continuation in `d` (T8.6). The robust
-//! variant (T8.7), which carries the sensitivity to a common length error as more state, is
-//! implemented but refused by [`ShootingDesign::solve`] until it is validated.
+//! variant (T8.7) carries the sensitivity to a common length error as more state and makes it
+//! vanish at `tf` too: the design then ends at rest on plants whose lengths are all slightly
+//! off, to first order.
 //!
 //! ```
 //! use sta_core::{Chain, Move, Orientation};

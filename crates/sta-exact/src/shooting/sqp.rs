@@ -37,6 +37,9 @@ pub(crate) struct SqpSettings {
     pub max_iterations: usize,
     /// Defect below which slow least-energy steps give way to least-norm Newton steps.
     pub restore_defect: f64,
+    /// Least-norm Newton steps from the start (feasibility first: the robust design, whose
+    /// curved sensitivity conditions make the Gauss–Newton least-energy steps zigzag).
+    pub least_norm: bool,
 }
 
 /// An iterate: spline coefficients and the knot states (`(S + 1)·m`, first and last zero).
@@ -260,7 +263,7 @@ pub(crate) fn solve(
     let mut grad = vec![0.0; grid.coefficients()];
     // the last least-energy (SQP) step, relative to the input's scale
     let mut optimality = f64::INFINITY;
-    let mut restore = false;
+    let mut restore = settings.least_norm;
     for iteration in 1..=settings.max_iterations {
         let st = step(shooter, lambda, &w, &d, restore)?;
         mu = mu.max(2.0 * st.multiplier);
