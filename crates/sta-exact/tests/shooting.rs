@@ -439,6 +439,7 @@ fn single_pendulum_by_both_methods() {
 }
 
 /// A pendulum that does not say how its lengths scale (no `with_length_factor`).
+#[derive(Debug)]
 struct NoLengths(Pendulum);
 
 impl Plant for NoLengths {
