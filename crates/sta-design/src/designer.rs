@@ -250,15 +250,9 @@ impl Designer {
                 plant.links()
             )));
         }
-        if self.choice.robust {
-            return Err(DesignError::Input(
-                "a robust exact design by shooting is not available; use --robust with a linear \
-                 design (e.g. --ansatz bernstein:24) or the exact design of a single pendulum"
-                    .into(),
-            ));
-        }
         let l = &self.choice.limits;
-        let mut d = ShootingDesign::shared(model, mv);
+        // robust: the final state also insensitive to a common length error (T8.7)
+        let mut d = ShootingDesign::shared(model, mv).robust(self.choice.robust);
         if let Some(t) = l.theta_max_deg {
             d = d.theta_max_deg(t);
         }

@@ -120,14 +120,19 @@ fn exact_route_and_its_limits() {
     assert!(d.is_exact());
     assert!((d.motion().cart(3.0).position - 2.0).abs() < 1e-9);
     assert!(d.json()["shooting_segments"].as_u64().unwrap() >= 1);
-    // robust shooting and a basis for it are refused (exit 2)
-    for choice in [
-        DesignChoice::named("exact").robust(),
-        DesignChoice::named("exact:poly:9"),
-    ] {
-        let e = design(&DesignSpec::new(chain.clone(), 2.0, 3.0).with_choice(choice)).unwrap_err();
-        assert_eq!(e.exit_code(), 2, "{e}");
-    }
+    // robust shooting is designed (T8.7); a basis for shooting is refused (exit 2)
+    let d = design(
+        &DesignSpec::new(chain.clone(), 2.0, 3.0)
+            .with_choice(DesignChoice::named("exact").robust()),
+    )
+    .unwrap();
+    assert!(d.is_exact());
+    assert!((d.motion().cart(3.0).position - 2.0).abs() < 1e-9);
+    let e = design(
+        &DesignSpec::new(chain.clone(), 2.0, 3.0).with_choice(DesignChoice::named("exact:poly:9")),
+    )
+    .unwrap_err();
+    assert_eq!(e.exit_code(), 2, "{e}");
 }
 
 #[test]
