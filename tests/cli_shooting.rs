@@ -40,12 +40,54 @@ fn hanging_crane_exact_design_ends_at_rest() {
     assert!((v["cart_final_m"].as_f64().unwrap() - 2.0).abs() < 1e-9);
 }
 
-/// Options the shooting design does not take are one line and exit 2.
+/// Θ at a length error `e` in `sta simulate --sensitivity` JSON.
+fn theta_at(v: &Value, e: f64) -> f64 {
+    v["length_sensitivity"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| (s["length_error"].as_f64().unwrap() - e).abs() < 1e-12)
+        .and_then(|s| s["fictitious_angle_deg"].as_f64())
+        .unwrap()
+}
+
+/// The robust exact design of the hanging crane (`--ansatz exact --robust`): it ends at rest,
+/// and with every length 1 % off it leaves far less than the plain exact design.
 #[test]
-fn robust_exact_chain_is_refused() {
-    let (code, _, err) = sta(&[
-        "design", "--l", "1,1", "--d", "2", "--tf", "3", "--ansatz", "exact", "--robust",
-    ]);
-    assert_eq!(code, 2, "{err}");
-    assert_eq!(err.trim().lines().count(), 1);
+fn robust_exact_chain_is_insensitive_to_the_lengths() {
+    let base = [
+        "--l", "1,1", "--d", "2", "--tf", "3", "--system", "hanging", "--ansatz", "exact",
+        "--format", "json",
+    ];
+    let mut a = vec!["design", "--robust"];
+    a.extend(base);
+    let (code, out, err) = sta(&a);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
+
+    let mut a = vec!["simulate", "--sensitivity"];
+    a.extend(base);
+    let (code, out, err) = sta(&a);
+    assert_eq!(code, 0, "{err}");
+    let plain: Value = serde_json::from_str(&out).unwrap();
+    let mut a = vec!["simulate", "--sensitivity", "--robust"];
+    a.extend(base);
+    let (code, out, err) = sta(&a);
+    assert_eq!(code, 0, "{err}");
+    let robust: Value = serde_json::from_str(&out).unwrap();
+    for link in robust["links"].as_array().unwrap() {
+        assert!(
+            link["theta_final_rad"].as_f64().unwrap().abs() < 1e-9,
+            "{link}"
+        );
+        assert!(
+            link["theta_dot_final_rad_s"].as_f64().unwrap().abs() < 1e-9,
+            "{link}"
+        );
+    }
+    for e in [-0.01, 0.01] {
+        let (p, r) = (theta_at(&plain, e), theta_at(&robust, e));
+        assert!(r < 0.05 * p, "Θ at {e}: robust {r}°, plain {p}°");
+    }
 }
