@@ -148,10 +148,9 @@ impl RobustDynamics {
                 closed[i] = v;
                 scale = scale.max(a[i].abs());
             }
-            if (0..n).any(|i| {
-                let e = (closed[i] - difference[i]).abs();
-                !(e <= 1e-6 * scale)
-            }) {
+            // written as "all agree" so that a NaN anywhere counts as disagreement
+            let agree = (0..n).all(|i| (closed[i] - difference[i]).abs() <= 1e-6 * scale);
+            if !agree {
                 return false;
             }
         }
