@@ -1,5 +1,6 @@
 //! Exact design by shooting (`docs/theory.md` §8): one full design per iteration, from the
-//! linear design to the converged protocol with its dense angles.
+//! linear design to the converged protocol with its dense angles; the robust cases (T8.7)
+//! carry the length sensitivity as more state.
 //!
 //! `cargo bench -p sta-exact --bench shooting`
 
@@ -52,13 +53,32 @@ fn bench(c: &mut Criterion) {
             2.0,
         ),
     ];
+    let robust = [
+        (
+            "double_hanging_d2_tf3_robust",
+            chain(&[1.0, 1.0], Orientation::Hanging),
+            2.0,
+            3.0,
+        ),
+        (
+            "double_hanging_l5,2_d8_tf6_robust",
+            chain(&[5.0, 2.0], Orientation::Hanging),
+            8.0,
+            6.0,
+        ),
+    ];
     let mut group = c.benchmark_group("shooting");
     group.sample_size(10);
-    for (name, plant, d, tf) in cases {
+    let all = cases
+        .into_iter()
+        .map(|c| (c, false))
+        .chain(robust.into_iter().map(|c| (c, true)));
+    for ((name, plant, d, tf), robust) in all {
         let mv = Move::new(d, tf).expect("valid move");
         group.bench_function(name, |b| {
             b.iter(|| {
                 ShootingDesign::new(plant.clone(), mv)
+                    .robust(robust)
                     .solve()
                     .expect("converges")
             })
