@@ -65,6 +65,16 @@ fn robust_exact_chain_is_insensitive_to_the_lengths() {
     assert_eq!(code, 0, "{err}");
     let v: Value = serde_json::from_str(&out).unwrap();
     assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
+    // the 2N rest conditions and the 2N sensitivity conditions, all met
+    let conditions = v["conditions"].as_array().unwrap();
+    assert_eq!(conditions.len(), 8);
+    assert!(conditions[4]["name"]
+        .as_str()
+        .unwrap()
+        .starts_with("dtheta_1/deps"));
+    for c in conditions {
+        assert!(c["residual"].as_f64().unwrap().abs() < 1e-9, "{c}");
+    }
 
     let mut a = vec!["simulate", "--sensitivity"];
     a.extend(base);

@@ -96,6 +96,13 @@ impl Designed {
                 let residual = |i: usize, what: &str| json!({"name": format!("{what}_{}(tf)", i + 1), "target": 0.0, "residual": r.end_residuals[if what == "theta" { i } else { n + i }]});
                 let mut conditions: Vec<Value> = (0..n).map(|i| residual(i, "theta")).collect();
                 conditions.extend((0..n).map(|i| residual(i, "theta_dot")));
+                // robust (T8.7): the sensitivities to a common length error, ∂θ_i/∂ε and
+                // ∂θ_i'/∂ε at tf, are end conditions too
+                let sensitivity = |i: usize, what: &str, at: usize| json!({"name": format!("d{what}_{}/deps(tf)", i + 1), "target": 0.0, "residual": r.robust_residuals[at]});
+                if r.robust_residuals.len() == 2 * n {
+                    conditions.extend((0..n).map(|i| sensitivity(i, "theta", i)));
+                    conditions.extend((0..n).map(|i| sensitivity(i, "theta_dot", n + i)));
+                }
                 json!({
                     "coefficients": Value::Null,
                     "coefficients_of": "u",
