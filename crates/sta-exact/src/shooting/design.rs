@@ -49,7 +49,7 @@ pub struct ShootingSettings {
     /// The linear design's basis (`sta_core::bases::from_name`); `None` (default) is
     /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
     /// for two, `poly:15` for three); robust, `bernstein:(2·deg P + 11 + 2·modes)`
-    /// (`bernstein:23` for two links, `bernstein:31` for three).
+    /// (`bernstein:23` for two links, `bernstein:29` for three).
     pub linear_basis: Option<String>,
     /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10; once it is met, up
     /// to three least-norm Newton steps polish the defects while each divides them by ten (on

@@ -25,7 +25,8 @@ pub enum ShootingStatus {
     /// of the least-energy problem (T8.2)).
     Solved,
     /// The defects met their tolerance (the motion ends at rest) but the least-energy
-    /// optimality test did not pass within the iteration budget.
+    /// optimality test did not pass within the iteration budget, or was not attempted (the
+    /// robust design (T8.7) takes least-norm Newton steps only).
     Feasible,
 }
 
