@@ -596,3 +596,93 @@ fn optimal_tf_ties_go_to_the_shortest_and_range_ends_are_no_minima() {
     assert_eq!(v["tf_opt_s"].as_f64(), Some(shortest), "{v}");
     assert_eq!(v["tf_opt_at_range_end"], Value::Bool(false));
 }
+
+/// The longest run of decimal digits in `s`.
+fn longest_digits(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn numbers_in_messages_are_short() {
+    for (args, code) in [
+        (vec!["design", "--l", "1e-308", "--d", "2", "--tf", "6"], 4),
+        (
+            vec![
+                "design", "--l", "10", "--d", "2", "--tf", "6", "--g", "1e308",
+            ],
+            4,
+        ),
+        (
+            vec!["design", "--l", "1,1e-308", "--d", "2", "--tf", "6"],
+            4,
+        ),
+        (
+            vec![
+                "min-time", "--l", "10", "--d", "2", "--a-max", "1", "--growth", "1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "min-time",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--a-max",
+                "1",
+                "--theta-final-max",
+                "-1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "animate",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--tf",
+                "6",
+                "--out",
+                "/tmp/sta-x.gif",
+                "--fps",
+                "1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "animate",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--tf",
+                "6",
+                "--out",
+                "/tmp/sta-x.gif",
+                "--hold",
+                "-1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "track", "--l", "10", "--d", "2", "--tf", "6", "--settle", "-1e300",
+            ],
+            2,
+        ),
+    ] {
+        let out = sta(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(longest_digits(&err) <= 20, "{args:?}: {err}");
+        assert!(err.len() < 300, "{args:?}: {err}");
+    }
+}

@@ -273,13 +273,13 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 100.0) {
         return Err(CliError::Usage(format!(
             "invalid fps = {}: must be in (0, 100]",
-            args.fps
+            sta_core::number_text(args.fps)
         )));
     }
     if !(args.hold.is_finite() && args.hold >= 0.0) {
         return Err(CliError::Usage(format!(
             "invalid hold = {}: must be a non-negative number of seconds",
-            args.hold
+            sta_core::number_text(args.hold)
         )));
     }
     if args.track.is_none() && args.trial != default_trial() {
@@ -291,7 +291,8 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let settle = args.trial.settle;
     if args.track.is_some() && !(settle.is_finite() && settle >= 0.0) {
         return Err(CliError::Usage(format!(
-            "invalid settle = {settle}: must be a non-negative number of seconds"
+            "invalid settle = {}: must be a non-negative number of seconds",
+            sta_core::number_text(settle)
         )));
     }
     let (src, designed, saturation) = match args.track {
@@ -311,7 +312,8 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let playing = args.duration.unwrap_or(span);
     if !(playing.is_finite() && playing > 0.0) {
         return Err(CliError::Usage(format!(
-            "invalid duration = {playing}: must be positive"
+            "invalid duration = {}: must be positive",
+            sta_core::number_text(playing)
         )));
     }
     let samples = match kind {

@@ -191,7 +191,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     if let Some(t) = args.theta_final_max {
         if !(t.is_finite() && t > 0.0) {
             return Err(CliError::Usage(format!(
-                "invalid theta-final-max = {t}: must be a positive number of degrees"
+                "invalid theta-final-max = {}: must be a positive number of degrees",
+                sta_core::number_text(t)
             )));
         }
     }

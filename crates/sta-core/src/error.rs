@@ -125,3 +125,31 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, CoreError> {
     }
     Ok(value)
 }
+
+/// A number as messages and descriptions show it: as written (`9.81`, `0.5`) where that is
+/// short, in exponent form (`1e308`, `5e-324`) otherwise, so that no message spells out the
+/// 309 digits of `1e308`'s plain form.
+pub fn number_text(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e6).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+#[cfg(test)]
+mod number_text_tests {
+    use super::number_text;
+
+    #[test]
+    fn short_numbers_as_written_and_extremes_in_exponent_form() {
+        assert_eq!(number_text(9.81), "9.81");
+        assert_eq!(number_text(-0.5), "-0.5");
+        assert_eq!(number_text(0.0), "0");
+        assert_eq!(number_text(1e308), "1e308");
+        assert_eq!(number_text(1e-308), "1e-308");
+        assert_eq!(number_text(18446744073709551615.0), "1.8446744073709552e19");
+        assert_eq!(number_text(f64::INFINITY), "inf");
+    }
+}

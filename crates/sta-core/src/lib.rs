@@ -48,7 +48,7 @@ pub use builder::{LinearSystem, Reduction};
 pub use chain::{Chain, ChainDynamics};
 pub use condition::{Condition, Functional, Weight};
 pub use design::{check_representable, move_conditions, LinearDesign};
-pub use error::CoreError;
+pub use error::{number_text, CoreError};
 pub use kinematics::{CartQuantity, Kinematics};
 pub use motion::{verify_end_conditions, CartFigures, CartMotion, CartState};
 pub use movement::Move;

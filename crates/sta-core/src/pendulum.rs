@@ -279,7 +279,9 @@ impl Plant for Pendulum {
     fn describe(&self) -> String {
         format!(
             "l = {} m, g = {} m/s², {}",
-            self.l, self.g, self.orientation
+            crate::number_text(self.l),
+            crate::number_text(self.g),
+            self.orientation
         )
     }
 }

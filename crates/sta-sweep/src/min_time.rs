@@ -19,7 +19,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum MinTimeError {
     /// A search setting is out of its domain.
-    #[error("invalid {name} = {value}: {reason}")]
+    #[error("invalid {name} = {}: {reason}", sta_core::number_text(*.value))]
     InvalidSetting {
         /// Setting name as the CLI spells it.
         name: &'static str,
@@ -29,7 +29,10 @@ pub enum MinTimeError {
         reason: &'static str,
     },
     /// No duration up to `tf_max` gave a feasible design.
-    #[error("no solution found up to tf = {tf_max} s (last attempt: {last_reason})")]
+    #[error(
+        "no solution found up to tf = {} s (last attempt: {last_reason})",
+        sta_core::number_text(*.tf_max)
+    )]
     NoSolution {
         /// The longest duration tried, s.
         tf_max: f64,
@@ -38,8 +41,10 @@ pub enum MinTimeError {
     },
     /// A design was feasible at the start of the search, so the least tf lies below it.
     #[error(
-        "a design is already feasible at the lower end tf = {tf_lower} s and at every duration \
-         down to {tf_floor} s: lower --tf-min"
+        "a design is already feasible at the lower end tf = {} s and at every duration \
+         down to {} s: lower --tf-min",
+        sta_core::number_text(*.tf_lower),
+        sta_core::number_text(*.tf_floor)
     )]
     FeasibleAtLowerEnd {
         /// The start of the search, s.

@@ -6,7 +6,10 @@ use sta_core::CoreError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrackError {
     /// A setting is out of its domain.
-    #[error("invalid setting {name} = {value}: {reason}")]
+    #[error(
+        "invalid setting {name} = {}: {reason}",
+        sta_core::number_text(*.value)
+    )]
     InvalidSetting {
         /// The setting's name (as in the builder).
         name: &'static str,

@@ -463,7 +463,7 @@ impl Plant for Chain {
     fn describe(&self) -> String {
         let list = |v: &[f64]| {
             v.iter()
-                .map(|x| format!("{x}"))
+                .map(|&x| crate::number_text(x))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
@@ -471,7 +471,7 @@ impl Plant for Chain {
             "l = ({}) m, m = ({}) kg, g = {} m/s², {}",
             list(&self.lengths),
             list(&self.masses),
-            self.g,
+            crate::number_text(self.g),
             self.orientation
         )
     }
