@@ -686,3 +686,26 @@ fn numbers_in_messages_are_short() {
         assert!(err.len() < 300, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn min_time_to_a_full_stdout_and_errors_to_a_full_stderr_are_no_panics() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let out = common::command()
+        .args(["min-time", "--l", "10", "--d", "2", "--a-max", "1"])
+        .stdout(Stdio::from(full.try_clone().unwrap()))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("cannot write stdout"), "{err}");
+    // the error line cannot be written either: the exit code still tells what happened
+    let out = common::command()
+        .args(["design", "--l", "x", "--d", "2", "--tf", "6"])
+        .stderr(Stdio::from(full))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

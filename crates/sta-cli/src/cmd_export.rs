@@ -72,11 +72,11 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         (rate, None) => TimeGrid::from_rate(tf, rate.unwrap_or(DEFAULT_RATE_HZ))?,
     };
     if grid.short_last_step {
-        eprintln!(
+        crate::output::say(&format!(
             "note: tf = {tf} s is not a multiple of the step {} s; the last interval is {:.6e} s",
             grid.dt,
             tf - grid.t[grid.len() - 2]
-        );
+        ));
     }
     let samples = SampledMove::sample(designed.motion(), &grid);
     if let Some(i) = (0..samples.len()).find(|&i| samples.row(i).iter().any(|v| !v.is_finite())) {

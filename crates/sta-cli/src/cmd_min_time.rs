@@ -16,7 +16,7 @@ use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows};
 use crate::design::{DesignChoice, Designed};
 use crate::error::CliError;
-use crate::output::{num, print_json, print_table};
+use crate::output::{emit, num, print_json, print_table};
 
 /// Relative slack of the independent limit check (the optimiser works to a check grid; the
 /// figures here are measured on another grid).
@@ -309,15 +309,15 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             print_json(&v)
         }
         Format::Table => {
-            println!(
-                "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}",
+            emit(&format!(
+                "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}\n",
                 designed.name(),
                 crate::cmd_design::plant_text(&spec),
                 crate::cmd_design::masses_text(&spec),
                 spec.g,
                 args.d,
                 describe_limits(&args.choice, args.theta_final_max)
-            );
+            ))?;
             let mut rows: Vec<(String, String, &str)> = vec![
                 (
                     "least tf".into(),

@@ -7,6 +7,10 @@
 //! same results.
 
 #![warn(missing_docs)]
+// every write to stdout goes through `output::emit` and friends, whose failure is exit 4, and
+// every line to stderr through `output::say`: `println!` and `eprintln!` panic on a full or
+// closed stream
+#![deny(clippy::print_stdout, clippy::print_stderr)]
 
 mod args;
 mod cmd_animate;
@@ -167,7 +171,7 @@ fn parse() -> Result<Cli, ExitCode> {
                 return Err(ExitCode::SUCCESS);
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                eprintln!("error: a subcommand is required (see sta --help)");
+                output::say("error: a subcommand is required (see sta --help)");
                 return Err(ExitCode::from(2));
             }
             let text = e.render().to_string();
@@ -189,7 +193,7 @@ fn parse() -> Result<Cli, ExitCode> {
                 .find_map(|l| l.trim().strip_prefix("tip: "))
                 .map(|t| format!(" ({t})"))
                 .unwrap_or_default();
-            eprintln!("{line}{tip}");
+            output::say(&format!("{line}{tip}"));
             Err(ExitCode::from(2))
         }
     }
@@ -212,7 +216,7 @@ pub fn main() -> ExitCode {
     match init_threads().and_then(|()| run(&cli)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            output::say(&format!("error: {e}"));
             ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(4))
         }
     }

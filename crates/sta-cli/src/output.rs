@@ -43,6 +43,14 @@ pub fn emit(text: &str) -> Result<(), CliError> {
         })
 }
 
+/// Writes one line to stderr. A stderr that cannot be written (a full device, a closed
+/// descriptor) is ignored: the exit code still tells what happened, where `eprintln!` would
+/// panic and turn an exit 2 into 101.
+pub fn say(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{line}").and_then(|()| err.flush());
+}
+
 /// Prints a JSON value, pretty.
 pub fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
     let s = serde_json::to_string_pretty(v).map_err(|e| CliError::Usage(e.to_string()))?;
