@@ -709,3 +709,24 @@ fn min_time_to_a_full_stdout_and_errors_to_a_full_stderr_are_no_panics() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn an_unwritable_picture_names_the_file() {
+    let dir = std::env::temp_dir().join(format!("sta-no-such-dir-{}", std::process::id()));
+    for (cmd, ext) in [
+        ("plot", "png"),
+        ("plot", "svg"),
+        ("animate", "gif"),
+        ("animate", "png"),
+        ("animate", "svg"),
+    ] {
+        let path = dir.join(format!("x.{ext}"));
+        let path = path.to_str().unwrap();
+        let err = fails(
+            &[cmd, "--l", "10", "--d", "2", "--tf", "6", "--out", path],
+            4,
+            &format!("cannot create {path}: "),
+        );
+        assert!(!err.contains("Os {") && !err.contains("Error("), "{err}");
+    }
+}

@@ -264,10 +264,11 @@ impl Scene {
         if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
             return Err(PlotError::Invalid(format!(
                 "animation: fps = {} must be in (0, 100]",
-                settings.fps
+                sta_core::number_text(settings.fps)
             )));
         }
         let delay = (1000.0 / settings.fps).round().max(10.0) as u32;
+        crate::bitmap::create(path)?;
         let root = BitMapBackend::gif(path, settings.size, delay)
             .map_err(draw_err)?
             .into_drawing_area();
@@ -327,7 +328,7 @@ impl Scene {
         if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
             return Err(PlotError::Invalid(format!(
                 "animation: fps = {} must be in (0, 100]",
-                settings.fps
+                sta_core::number_text(settings.fps)
             )));
         }
         let (w, h) = settings.size;
@@ -400,11 +401,7 @@ impl Scene {
     ) -> Result<(), PlotError> {
         self.validate()?;
         let size = self.strip_size(frames, cols, frame_size);
-        self.draw_strip(
-            &BitMapBackend::new(path, size).into_drawing_area(),
-            frames,
-            cols,
-        )
+        crate::bitmap::write_png(path, size, |root| self.draw_strip(&root, frames, cols))
     }
 }
 

@@ -666,7 +666,7 @@ impl LineChart {
 
     /// Writes a PNG file.
     pub fn write_png(&self, path: &Path) -> Result<(), PlotError> {
-        self.draw(BitMapBackend::new(path, self.size).into_drawing_area())
+        crate::bitmap::write_png(path, self.size, |root| self.draw(root))
     }
 
     /// Writes `dir/stem.svg` and `dir/stem.png` (creating `dir`) and returns both paths.

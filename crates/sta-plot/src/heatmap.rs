@@ -261,7 +261,7 @@ impl Heatmap {
             dir,
             stem,
             |p| crate::svg_text::write_svg(p, self.size, |root| self.draw(root)),
-            |p| self.draw(BitMapBackend::new(p, self.size).into_drawing_area()),
+            |p| crate::bitmap::write_png(p, self.size, |root| self.draw(root)),
         )
     }
 }

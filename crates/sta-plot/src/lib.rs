@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod animation;
+pub mod bitmap;
 pub mod chart;
 pub mod error;
 pub mod fonts;
