@@ -730,3 +730,26 @@ fn an_unwritable_picture_names_the_file() {
         assert!(!err.contains("Os {") && !err.contains("Error("), "{err}");
     }
 }
+
+#[test]
+fn a_fall_is_exit_3_however_long_the_move() {
+    // the linear comparison has no fall: its state overflows on an unstable plant at ω tf in
+    // the hundreds, long after the exact model fell; the fall decides, as in `sweep`
+    for tf in ["30", "500", "100000"] {
+        let sweep = json(&[
+            "sweep", "--l", "10", "--d", "2", "--tf-min", tf, "--tf-max", tf, "--points", "1",
+            "--format", "json",
+        ]);
+        let at = sweep["points"][0]["fell_at_s"].as_f64().unwrap();
+        for trace in [false, true] {
+            let path = std::env::temp_dir().join(format!("sta-fall-{}.csv", std::process::id()));
+            let mut args = vec!["simulate", "--l", "10", "--d", "2", "--tf", tf];
+            if trace {
+                args.extend(["--trace", path.to_str().unwrap()]);
+            }
+            let err = fails(&args, 3, "the pendulum fell");
+            let _ = std::fs::remove_file(&path);
+            assert!(err.contains(&format!("{at:e}")), "tf {tf}: {err} vs {at:e}");
+        }
+    }
+}

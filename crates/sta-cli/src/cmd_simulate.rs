@@ -62,6 +62,22 @@ fn length_sensitivity(
         .collect()
 }
 
+/// The error of a run that failed after the exact model fell: the fall (exit 3, as `sweep`
+/// reports it), else `e`. The linear model has no fall, so on an unstable plant its state can
+/// overflow long after the exact one fell (ω tf in the hundreds), and that overflow must not
+/// turn the fall into a numerical failure.
+fn fell_first(
+    sim: &sta_sim::Simulator,
+    motion: &dyn sta_core::CartMotion,
+    plant: &(dyn sta_core::Plant + 'static),
+    e: sta_sim::SimError,
+) -> CliError {
+    match sim.simulate(motion, plant) {
+        Ok(o) => o.fell_at.map_or(e.into(), CliError::Fell),
+        Err(_) => e.into(),
+    }
+}
+
 /// Runs `sta simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     // settings checked before the (possibly long) design
@@ -83,7 +99,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let motion = designed.motion();
     let (outcome, linear) = match &args.trace {
         Some(path) => {
-            let (o, l, trace) = sim.trace(motion, &*plant, args.trace_points)?;
+            let (o, l, trace) = sim
+                .trace(motion, &*plant, args.trace_points)
+                .map_err(|e| fell_first(&sim, motion, &*plant, e))?;
             write_trace(path, motion, &trace)?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {
@@ -93,10 +111,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             }
             (o, l)
         }
-        None => (
-            sim.simulate(motion, &*plant)?,
-            sim.simulate_linear(motion, &*plant)?,
-        ),
+        None => {
+            let exact = sim.simulate(motion, &*plant)?;
+            match sim.simulate_linear(motion, &*plant) {
+                Ok(linear) => (exact, linear),
+                Err(e) => return Err(exact.fell_at.map_or(e.into(), CliError::Fell)),
+            }
+        }
     };
     let error_estimate = outcome.theta_error_estimate_deg;
     let figures = crate::cmd_design::measured(motion)?;
