@@ -753,3 +753,23 @@ fn a_fall_is_exit_3_however_long_the_move() {
         }
     }
 }
+
+#[test]
+fn a_chain_range_that_excludes_the_start_is_exit_2() {
+    // the same contradiction as for a single link, for the exact design by shooting too
+    for (l, d, flag, x, ansatz) in [
+        ("1,0.8", "2", "--x-min", "1", "exact"),
+        ("1,0.8", "2", "--x-max", "1", "exact"),
+        ("1,0.8", "-2", "--x-max", "-1", "exact"),
+        ("1", "2", "--x-min", "1", "exact-shooting"),
+        ("1,0.8", "2", "--x-min", "1", "bernstein:24"),
+    ] {
+        fails(
+            &[
+                "design", "--l", l, "--d", d, "--tf", "6", flag, x, "--ansatz", ansatz,
+            ],
+            2,
+            &flag[2..].replace('-', "_"),
+        );
+    }
+}
