@@ -153,7 +153,8 @@ fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<S
     if let Some(x) = choice.x_min {
         if x > lo || (inverted && x >= lo && d != 0.0) {
             return Some(format!(
-                "x-min = {x} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                "x-min = {} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                sta_core::number_text(x),
                 if inverted {
                     ", and an inverted pendulum's cart must first move against the direction of travel (docs/theory.md §4.7)"
                 } else {
@@ -165,7 +166,8 @@ fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<S
     if let Some(x) = choice.x_max {
         if x < hi || (inverted && x <= hi && d != 0.0) {
             return Some(format!(
-                "x-max = {x} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                "x-max = {} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                sta_core::number_text(x),
                 if inverted {
                     ", and an inverted pendulum's cart must overshoot the target (docs/theory.md §4.7)"
                 } else {

@@ -27,7 +27,11 @@ impl Grid {
     /// A checked range: finite ends, `start ≤ end`, `points ≥ 1`; `points = 1` requires
     /// `start = end`, and `start = end` requires `points = 1`.
     pub fn new(name: &str, start: f64, end: f64, points: usize) -> Result<Self, SweepError> {
-        let spec = format!("{start}:{end}:{points}");
+        let spec = format!(
+            "{}:{}:{points}",
+            sta_core::number_text(start),
+            sta_core::number_text(end)
+        );
         let bad = |reason: &str| SweepError::InvalidRange {
             name: name.to_string(),
             spec: spec.clone(),

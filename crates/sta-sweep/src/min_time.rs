@@ -316,7 +316,7 @@ mod tests {
             Ok(if tf >= t0 {
                 Verdict::Feasible
             } else {
-                Verdict::Infeasible(format!("below {t0}"))
+                Verdict::Infeasible(format!("below {}", sta_core::number_text(t0)))
             })
         }
     }
