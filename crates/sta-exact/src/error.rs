@@ -35,9 +35,14 @@ pub enum Failure {
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Failure::AngleLimit { max_theta_deg } => write!(
+            // two decimals for an angle of degrees, exponent form for one of 1e200 degrees
+            Failure::AngleLimit { max_theta_deg } if max_theta_deg.abs() < 1e6 => write!(
                 f,
                 "the angle would reach {max_theta_deg:.2} deg (the exact inversion needs |theta| < 90 deg)"
+            ),
+            Failure::AngleLimit { max_theta_deg } => write!(
+                f,
+                "the angle would reach {max_theta_deg:.2e} deg (the exact inversion needs |theta| < 90 deg)"
             ),
             Failure::ThetaMax {
                 limit_deg,
@@ -98,8 +103,10 @@ pub enum ExactError {
     },
     /// Newton's method with continuation in `d` found no solution within the limits.
     #[error(
-        "no exact solution found for d = {d_target} m: continuation reached d = {d_reached} m \
-         after {continuation_steps} step(s); last attempt: {cause}"
+        "no exact solution found for d = {} m: continuation reached d = {} m after \
+         {continuation_steps} step(s); last attempt: {cause}",
+        sta_core::number_text(*.d_target),
+        sta_core::number_text(*.d_reached)
     )]
     NoSolution {
         /// The displacement asked for, m.
