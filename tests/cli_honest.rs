@@ -677,6 +677,24 @@ fn numbers_in_messages_are_short() {
             ],
             2,
         ),
+        (
+            vec![
+                "sweep", "--l", "10", "--d", "2", "--tf-min", "1", "--tf-max", "-1e308",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "min-time",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--x-min",
+                "1.7976931348623157e308",
+            ],
+            2,
+        ),
     ] {
         let out = sta(&args);
         let err = String::from_utf8_lossy(&out.stderr);

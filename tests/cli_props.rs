@@ -251,6 +251,125 @@ fn figures() -> impl Strategy<Value = Vec<String>> {
     .prop_map(|v| v.into_iter().map(String::from).collect())
 }
 
+/// Where the commands that write files write them: one directory per test process.
+fn out_dir() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sta-props-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    dir
+}
+
+/// An output file: mostly a writable one of the command's kinds, sometimes an unwritable
+/// place or a name of no known kind.
+fn out_file(kinds: &'static [&'static str]) -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => prop::sample::select(kinds).prop_map(|k| out_dir().join(format!("out.{k}")).display().to_string()),
+        1 => prop::sample::select(kinds).prop_map(|k| format!("/proc/sta-cannot-write/out.{k}")),
+        1 => Just(out_dir().join("out.txt").display().to_string()),
+    ]
+}
+
+/// A design's options after the subcommand's name: `design()` without its first word.
+fn design_options() -> impl Strategy<Value = Vec<String>> {
+    design().prop_map(|v| v[1..].to_vec())
+}
+
+fn export() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        prop_oneof![
+            3 => Just(vec![]),
+            2 => num(1.0, 200.0).prop_map(|r| flag("--rate", r)),
+            2 => num(0.01, 1.0).prop_map(|r| flag("--dt", r)),
+        ],
+        prop_oneof![4 => Just(vec![]), 1 => out_file(&["csv", "json"]).prop_map(|f| flag("--out", f))],
+    )
+        .prop_map(|(o, r, f)| [vec!["export".to_string()], o, r, f].concat())
+}
+
+fn min_time() -> impl Strategy<Value = Vec<String>> {
+    (
+        lengths(),
+        num(-10.0, 20.0),
+        prop_oneof![
+            Just("poly7".to_string()),
+            Just("bernstein:16".to_string()),
+            ansatz()
+        ],
+        options(),
+        prop_oneof![
+            2 => Just(vec![]),
+            1 => num(0.01, 5.0).prop_map(|t| flag("--theta-final-max", t)),
+            1 => num(1.01, 10.0).prop_map(|g| flag("--growth", g)),
+        ],
+    )
+        .prop_map(|(l, d, a, o, extra)| {
+            let mut v = vec!["min-time".to_string()];
+            v.extend(flag("--l", l));
+            v.extend(flag("--d", d));
+            v.extend(flag("--ansatz", a));
+            v.extend(o);
+            v.extend(extra);
+            v
+        })
+}
+
+fn track() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        prop_oneof![
+            3 => Just(vec![]),
+            // a few runs, or counts out of range (each run is three simulations)
+            2 => (1usize..8).prop_map(|n| flag("--runs", n.to_string())),
+            1 => prop::sample::select(&["0", "-3", "2000000", "18446744073709551615"][..])
+                .prop_map(|n| flag("--runs", n.to_string())),
+        ],
+        prop_oneof![
+            3 => Just(vec![]),
+            1 => num(0.0, 5.0).prop_map(|t| flag("--theta0-deg", t)),
+            1 => num(0.0, 0.5).prop_map(|t| flag("--noise-deg", t)),
+            1 => num(0.0, 5.0).prop_map(|t| flag("--settle", t)),
+            1 => num(0.0, 50.0).prop_map(|t| flag("--delay-ms", t)),
+        ],
+    )
+        .prop_map(|(o, r, e)| {
+            let mut v = [vec!["track".to_string()], o, r, e].concat();
+            // track's output is a table or JSON
+            if let Some(i) = v.iter().position(|a| a == "--format") {
+                v.drain(i..=i + 1);
+            }
+            v
+        })
+}
+
+fn plot() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        out_file(&["png", "svg"]),
+        prop_oneof![3 => Just(vec![]), 1 => count(2, 400).prop_map(|n| flag("--points", n))],
+    )
+        .prop_map(|(o, f, p)| [vec!["plot".to_string()], o, flag("--out", f), p].concat())
+}
+
+fn animate() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        // strips of frames (a GIF of every frame takes seconds in a debug build)
+        out_file(&["svg", "png"]),
+        prop_oneof![
+            2 => (2usize..6).prop_map(|n| flag("--frames", n.to_string())),
+            1 => count(2, 6).prop_map(|n| flag("--frames", n)),
+        ],
+        prop_oneof![3 => Just(vec![]), 1 => num(1.0, 30.0).prop_map(|f| flag("--fps", f)), 1 => num(0.0, 2.0).prop_map(|h| flag("--hold", h))],
+    )
+        .prop_map(|(o, f, n, e)| {
+            let mut v = [vec!["animate".to_string()], o, flag("--out", f), n, e].concat();
+            if let Some(i) = v.iter().position(|a| a == "--format") {
+                v.drain(i..=i + 1);
+            }
+            v
+        })
+}
+
 fn command() -> impl Strategy<Value = Vec<String>> {
     let format = prop_oneof![
         3 => Just(vec!["--format".to_string(), "json".to_string()]),
@@ -258,12 +377,27 @@ fn command() -> impl Strategy<Value = Vec<String>> {
         1 => Just(vec!["--format".to_string(), "csv".to_string()]),
     ];
     (
-        prop_oneof![4 => design(), 4 => simulate(), 2 => sweep(), 2 => optimal_tf(), 1 => map(), 1 => figures()],
+        prop_oneof![
+            4 => design(),
+            4 => simulate(),
+            2 => sweep(),
+            2 => optimal_tf(),
+            1 => map(),
+            1 => figures(),
+            1 => export(),
+            1 => min_time(),
+            1 => track(),
+            1 => plot(),
+            1 => animate(),
+        ],
         format,
     )
         .prop_map(|(mut v, f)| {
-            if v[0] != "figures" {
-                v.extend(f);
+            // figures, plot and animate write files; track takes table or JSON only
+            match v[0].as_str() {
+                "figures" | "plot" | "animate" => {}
+                "track" if f.last().is_some_and(|x| x == "csv") => {}
+                _ => v.extend(f),
             }
             v
         })
@@ -323,6 +457,8 @@ const NULLABLE: &[&str] = &[
     "cart_coefficients",
     "condition_number",
     "theta_error_estimate_deg",
+    "theta_final_max_deg",
+    "fictitious_angle_settled_deg",
 ];
 
 fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {
@@ -368,6 +504,21 @@ fn check_json(args: &[String], out: &str) -> Result<(), String> {
             }
         }
     }
+    // an exported trajectory ends at d and at rest
+    if let (Some(x), Some(v_s)) = (
+        v["data"]["x_m"].as_array().and_then(|a| a.last()),
+        v["data"]["v_m_s"].as_array().and_then(|a| a.last()),
+    ) {
+        let d = v["description"]["d"].as_f64().ok_or("no description.d")?;
+        let x = x.as_f64().ok_or("x_m not a number")?;
+        if (x - d).abs() > 1e-9 * d.abs().max(1.0) {
+            return Err(format!("export ends at {x:e}, not at d = {d:e}"));
+        }
+        let speed = v_s.as_f64().ok_or("v_m_s not a number")?;
+        if speed.abs() > 1e-9 * d.abs().max(1.0) {
+            return Err(format!("export not at rest at tf: {speed:e}"));
+        }
+    }
     let _ = args;
     Ok(())
 }
@@ -393,6 +544,19 @@ fn check(args: &[String]) -> Result<(), TestCaseError> {
         [0, 2, 3, 4].contains(&code),
         "exit {code}: sta {shown}\n{err}"
     );
+    // numbers in messages are short: at most the 20 digits of a count the user typed, never
+    // the 309 of 1e308's plain form
+    let digits = err
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    prop_assert!(
+        digits <= 20,
+        "a long number on stderr: sta {}\n{}",
+        shown,
+        err
+    );
     if code != 0 {
         prop_assert_eq!(
             err.lines().count(),
@@ -403,9 +567,11 @@ fn check(args: &[String]) -> Result<(), TestCaseError> {
             err
         );
     }
+    // JSON on stdout: not when the command writes it to a file
     let json = args
         .windows(2)
-        .any(|w| w[0] == "--format" && w[1] == "json");
+        .any(|w| w[0] == "--format" && w[1] == "json")
+        && !args.iter().any(|a| a == "--out");
     if code == 0 && json {
         if let Err(e) = check_json(args, &out) {
             prop_assert!(false, "{e}: sta {shown}\n{out}");
