@@ -44,7 +44,8 @@ Exit codes (every error is one line on stderr):
   2  the input cannot be designed or simulated as asked: a bad value, name or count, or limits
      that provably cannot be met (an infeasibility certificate, or a contradiction such as
      --x-min above the start x0(0) = 0)
-  3  the pendulum (a link of a chain) fell (the figures are printed first)
+  3  the pendulum (a link of a chain) fell (the figures are printed first, when they can all
+     be computed)
   4  a numerical failure (including a design whose finished motion misses its own end
      conditions), a search that found no solution (which proves nothing), or output that
      cannot be written
