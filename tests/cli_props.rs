@@ -467,6 +467,8 @@ fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {
         Value::Array(a) => a
             .iter()
             .try_for_each(|x| check_nulls(x, key, &format!("{path}[]"))),
+        // a Monte Carlo's quantiles of a nullable figure (Θ when every run fell) are null too
+        Value::Object(_) if NULLABLE.contains(&key) => Ok(()),
         Value::Object(o) => o.iter().try_for_each(|(k, x)| {
             if k == "params" || k == "optimiser" {
                 Ok(())
