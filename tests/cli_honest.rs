@@ -596,3 +596,198 @@ fn optimal_tf_ties_go_to_the_shortest_and_range_ends_are_no_minima() {
     assert_eq!(v["tf_opt_s"].as_f64(), Some(shortest), "{v}");
     assert_eq!(v["tf_opt_at_range_end"], Value::Bool(false));
 }
+
+/// The longest run of decimal digits in `s`.
+fn longest_digits(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn numbers_in_messages_are_short() {
+    for (args, code) in [
+        (vec!["design", "--l", "1e-308", "--d", "2", "--tf", "6"], 4),
+        (
+            vec![
+                "design", "--l", "10", "--d", "2", "--tf", "6", "--g", "1e308",
+            ],
+            4,
+        ),
+        (
+            vec!["design", "--l", "1,1e-308", "--d", "2", "--tf", "6"],
+            4,
+        ),
+        (
+            vec![
+                "min-time", "--l", "10", "--d", "2", "--a-max", "1", "--growth", "1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "min-time",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--a-max",
+                "1",
+                "--theta-final-max",
+                "-1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "animate",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--tf",
+                "6",
+                "--out",
+                "/tmp/sta-x.gif",
+                "--fps",
+                "1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "animate",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--tf",
+                "6",
+                "--out",
+                "/tmp/sta-x.gif",
+                "--hold",
+                "-1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "track", "--l", "10", "--d", "2", "--tf", "6", "--settle", "-1e300",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "sweep", "--l", "10", "--d", "2", "--tf-min", "1", "--tf-max", "-1e308",
+            ],
+            2,
+        ),
+        (
+            vec![
+                "min-time",
+                "--l",
+                "10",
+                "--d",
+                "2",
+                "--x-min",
+                "1.7976931348623157e308",
+            ],
+            2,
+        ),
+    ] {
+        let out = sta(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(longest_digits(&err) <= 20, "{args:?}: {err}");
+        assert!(err.len() < 300, "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn min_time_to_a_full_stdout_and_errors_to_a_full_stderr_are_no_panics() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full on this system
+    };
+    let out = common::command()
+        .args(["min-time", "--l", "10", "--d", "2", "--a-max", "1"])
+        .stdout(Stdio::from(full.try_clone().unwrap()))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("cannot write stdout"), "{err}");
+    // the error line cannot be written either: the exit code still tells what happened
+    let out = common::command()
+        .args(["design", "--l", "x", "--d", "2", "--tf", "6"])
+        .stderr(Stdio::from(full))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn an_unwritable_picture_names_the_file() {
+    let dir = std::env::temp_dir().join(format!("sta-no-such-dir-{}", std::process::id()));
+    for (cmd, ext) in [
+        ("plot", "png"),
+        ("plot", "svg"),
+        ("animate", "gif"),
+        ("animate", "png"),
+        ("animate", "svg"),
+    ] {
+        let path = dir.join(format!("x.{ext}"));
+        let path = path.to_str().unwrap();
+        let err = fails(
+            &[cmd, "--l", "10", "--d", "2", "--tf", "6", "--out", path],
+            4,
+            &format!("cannot create {path}: "),
+        );
+        assert!(!err.contains("Os {") && !err.contains("Error("), "{err}");
+    }
+}
+
+#[test]
+fn a_fall_is_exit_3_however_long_the_move() {
+    // the linear comparison has no fall: its state overflows on an unstable plant at ω tf in
+    // the hundreds, long after the exact model fell; the fall decides, as in `sweep`
+    for tf in ["30", "500", "100000"] {
+        let sweep = json(&[
+            "sweep", "--l", "10", "--d", "2", "--tf-min", tf, "--tf-max", tf, "--points", "1",
+            "--format", "json",
+        ]);
+        let at = sweep["points"][0]["fell_at_s"].as_f64().unwrap();
+        for trace in [false, true] {
+            let path = std::env::temp_dir().join(format!("sta-fall-{}.csv", std::process::id()));
+            let mut args = vec!["simulate", "--l", "10", "--d", "2", "--tf", tf];
+            if trace {
+                args.extend(["--trace", path.to_str().unwrap()]);
+            }
+            let err = fails(&args, 3, "the pendulum fell");
+            let _ = std::fs::remove_file(&path);
+            assert!(err.contains(&format!("{at:e}")), "tf {tf}: {err} vs {at:e}");
+        }
+    }
+}
+
+#[test]
+fn a_chain_range_that_excludes_the_start_is_exit_2() {
+    // the same contradiction as for a single link, for the exact design by shooting too
+    for (l, d, flag, x, ansatz) in [
+        ("1,0.8", "2", "--x-min", "1", "exact"),
+        ("1,0.8", "2", "--x-max", "1", "exact"),
+        ("1,0.8", "-2", "--x-max", "-1", "exact"),
+        ("1", "2", "--x-min", "1", "exact-shooting"),
+        ("1,0.8", "2", "--x-min", "1", "bernstein:24"),
+    ] {
+        fails(
+            &[
+                "design", "--l", l, "--d", d, "--tf", "6", flag, x, "--ansatz", ansatz,
+            ],
+            2,
+            &flag[2..].replace('-', "_"),
+        );
+    }
+}

@@ -16,7 +16,7 @@ use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows};
 use crate::design::{DesignChoice, Designed};
 use crate::error::CliError;
-use crate::output::{num, print_json, print_table};
+use crate::output::{emit, num, print_json, print_table};
 
 /// Relative slack of the independent limit check (the optimiser works to a check grid; the
 /// figures here are measured on another grid).
@@ -153,7 +153,8 @@ fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<S
     if let Some(x) = choice.x_min {
         if x > lo || (inverted && x >= lo && d != 0.0) {
             return Some(format!(
-                "x-min = {x} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                "x-min = {} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                sta_core::number_text(x),
                 if inverted {
                     ", and an inverted pendulum's cart must first move against the direction of travel (docs/theory.md §4.7)"
                 } else {
@@ -165,7 +166,8 @@ fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<S
     if let Some(x) = choice.x_max {
         if x < hi || (inverted && x <= hi && d != 0.0) {
             return Some(format!(
-                "x-max = {x} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                "x-max = {} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
+                sta_core::number_text(x),
                 if inverted {
                     ", and an inverted pendulum's cart must overshoot the target (docs/theory.md §4.7)"
                 } else {
@@ -191,7 +193,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     if let Some(t) = args.theta_final_max {
         if !(t.is_finite() && t > 0.0) {
             return Err(CliError::Usage(format!(
-                "invalid theta-final-max = {t}: must be a positive number of degrees"
+                "invalid theta-final-max = {}: must be a positive number of degrees",
+                sta_core::number_text(t)
             )));
         }
     }
@@ -308,15 +311,15 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             print_json(&v)
         }
         Format::Table => {
-            println!(
-                "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}",
+            emit(&format!(
+                "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}\n",
                 designed.name(),
                 crate::cmd_design::plant_text(&spec),
                 crate::cmd_design::masses_text(&spec),
                 spec.g,
                 args.d,
                 describe_limits(&args.choice, args.theta_final_max)
-            );
+            ))?;
             let mut rows: Vec<(String, String, &str)> = vec![
                 (
                     "least tf".into(),

@@ -6,7 +6,10 @@ use sta_core::CoreError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrackError {
     /// A setting is out of its domain.
-    #[error("invalid {name} = {value:e}: {reason}")]
+    #[error(
+        "invalid {name} = {}: {reason}",
+        sta_core::number_text(*.value)
+    )]
     InvalidInput {
         /// The setting's name (as in the builder).
         name: &'static str,

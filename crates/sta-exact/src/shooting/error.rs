@@ -70,7 +70,9 @@ impl std::fmt::Display for ShootingFailure {
             }
             ShootingFailure::Limit { name, limit, value } => write!(
                 f,
-                "the solution needs {name} = {value:.6}, beyond the limit {limit}"
+                "the solution needs {name} = {}, beyond the limit {}",
+                sta_core::number_text(*value),
+                sta_core::number_text(*limit)
             ),
             ShootingFailure::Integration(reason) => write!(f, "the integrator failed: {reason}"),
             ShootingFailure::ContinuationBudget { attempts } => write!(
@@ -88,7 +90,7 @@ pub enum ShootingError {
     #[error(transparent)]
     Core(#[from] CoreError),
     /// A design option out of its domain (`segments = 0`, `theta_max <= 0`, NaN limits, ...).
-    #[error("invalid {name} = {value:e}: {reason}")]
+    #[error("invalid {name} = {}: {reason}", sta_core::number_text(*.value))]
     InvalidInput {
         /// Option name as the CLI spells it.
         name: &'static str,
@@ -100,8 +102,10 @@ pub enum ShootingError {
     /// No solution found: the iteration with continuation in `d` did not reach a trajectory
     /// that ends at rest within the limits.
     #[error(
-        "no exact solution found for d = {d_target} m: continuation reached d = {d_reached} m \
-         after {continuation_steps} step(s); last attempt: {cause}"
+        "no exact solution found for d = {} m: continuation reached d = {} m after \
+         {continuation_steps} step(s); last attempt: {cause}",
+        sta_core::number_text(*.d_target),
+        sta_core::number_text(*.d_reached)
     )]
     NoSolution {
         /// The displacement asked for, m.
