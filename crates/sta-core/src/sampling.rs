@@ -36,6 +36,16 @@ impl TimeGrid {
                 "must be a positive number of samples per second",
             ));
         }
+        check_tf(tf)?;
+        // named for what the user gave: the step 1/rate only restates it
+        let samples = tf * rate_hz;
+        if !samples.is_finite() || samples >= MAX_SAMPLES as f64 {
+            return Err(invalid(
+                "rate",
+                rate_hz,
+                "gives more than 10^8 samples over the move: use a lower rate",
+            ));
+        }
         Self::build(tf, 1.0 / rate_hz, |i| i as f64 / rate_hz)
     }
 
@@ -232,6 +242,11 @@ mod tests {
         assert!(TimeGrid::from_rate(-1.0, 10.0).is_err());
         assert!(TimeGrid::from_rate(1e6, 1e6).is_err());
         assert!(TimeGrid::evenly(1.0, 1).is_err());
+        // too many samples is said of the rate the user gave, not of the step it implies
+        let e = TimeGrid::from_rate(6.0, u64::MAX as f64)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("invalid rate = 1.8446744073709552e19"), "{e}");
     }
 
     proptest::proptest! {
