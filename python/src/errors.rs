@@ -44,9 +44,9 @@ pub(crate) fn sim_err(e: SimError) -> PyErr {
 
 pub(crate) fn track_err(e: TrackError) -> PyErr {
     match e {
-        TrackError::InvalidInput { .. }
-        | TrackError::Dimension(_)
-        | TrackError::Unsupported(_) => PyValueError::new_err(e.to_string()),
+        TrackError::InvalidInput { .. } | TrackError::Dimension(_) | TrackError::Unsupported(_) => {
+            PyValueError::new_err(e.to_string())
+        }
         TrackError::Core(c) if !c.is_numerical() => PyValueError::new_err(c.to_string()),
         e => NoSolution::new_err(e.to_string()),
     }
