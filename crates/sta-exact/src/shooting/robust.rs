@@ -66,6 +66,29 @@ struct PlantJacobian {
 }
 
 impl PlantJacobian {
+    /// Adds `(plus − minus) / (2 h)`, the central difference of two Jacobians a step `h` apart,
+    /// to the sensitivity rows `r''` of the augmented Jacobian of `n` coordinates (`a`
+    /// row-major `4n × 4n`, `b`).
+    fn add_central_difference(
+        plus: &Self,
+        minus: &Self,
+        h: f64,
+        n: usize,
+        a: &mut [f64],
+        b: &mut [f64],
+    ) {
+        let m = 4 * n;
+        let inv = 0.5 / h;
+        for i in 0..n {
+            for j in 0..n {
+                let k = i * n + j;
+                a[(3 * n + i) * m + j] += (plus.dq[k] - minus.dq[k]) * inv;
+                a[(3 * n + i) * m + n + j] += (plus.dqd[k] - minus.dqd[k]) * inv;
+            }
+            b[3 * n + i] += (plus.du[i] - minus.du[i]) * inv;
+        }
+    }
+
     fn at(plant: &dyn Plant, q: &[f64], qd: &[f64], u: f64) -> Self {
         let n = q.len();
         let mut j = Self {
@@ -273,16 +296,7 @@ impl Dynamics for RobustDynamics {
                 }
                 PlantJacobian::at(&*self.plant, &qs[..n], &qds[..n], u)
             };
-            let (plus, minus) = (shifted(1.0), shifted(-1.0));
-            let inv = 0.5 / delta;
-            for i in 0..n {
-                for j in 0..n {
-                    let k = i * n + j;
-                    a[(3 * n + i) * m + j] += (plus.dq[k] - minus.dq[k]) * inv;
-                    a[(3 * n + i) * m + n + j] += (plus.dqd[k] - minus.dqd[k]) * inv;
-                }
-                b[3 * n + i] += (plus.du[i] - minus.du[i]) * inv;
-            }
+            PlantJacobian::add_central_difference(&shifted(1.0), &shifted(-1.0), delta, n, a, b);
         }
         match &self.length {
             LengthDerivative::Scaling => {
@@ -302,15 +316,7 @@ impl Dynamics for RobustDynamics {
                 // ∂/∂x (∂a/∂ε) = ∂/∂ε (∂a/∂x): the scaled plants' Jacobians
                 let plus = PlantJacobian::at(&**longer, q, qd, u);
                 let minus = PlantJacobian::at(&**shorter, q, qd, u);
-                let inv = 0.5 / step;
-                for i in 0..n {
-                    for j in 0..n {
-                        let k = i * n + j;
-                        a[(3 * n + i) * m + j] += (plus.dq[k] - minus.dq[k]) * inv;
-                        a[(3 * n + i) * m + n + j] += (plus.dqd[k] - minus.dqd[k]) * inv;
-                    }
-                    b[3 * n + i] += (plus.du[i] - minus.du[i]) * inv;
-                }
+                PlantJacobian::add_central_difference(&plus, &minus, *step, n, a, b);
             }
         }
     }
