@@ -4,29 +4,21 @@ mod common;
 
 use serde_json::Value;
 
-use common::run as sta;
+/// The hanging crane's move with an exact design, JSON output.
+const CRANE: [&str; 12] = [
+    "--l", "1,1", "--d", "2", "--tf", "3", "--system", "hanging", "--ansatz", "exact", "--format",
+    "json",
+];
 
-/// The hanging crane case: designed exactly, it ends at rest on the exact model when simulated
-/// by the project's simulator at its defaults, and its design JSON carries the shooting figures.
-#[test]
-fn hanging_crane_exact_design_ends_at_rest() {
-    let base = [
-        "--l", "1,1", "--d", "2", "--tf", "3", "--system", "hanging", "--ansatz", "exact",
-        "--format", "json",
-    ];
-    let mut a = vec!["design"];
-    a.extend(base);
-    let (code, out, err) = sta(&a);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
-    assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
-    assert!(v["newton_iterations"].as_u64().is_some());
-    assert_eq!(v["end_residuals"].as_array().unwrap().len(), 4);
-    let mut a = vec!["simulate"];
-    a.extend(base);
-    let (code, out, err) = sta(&a);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
+/// The JSON of `sta COMMAND… CRANE`, which must succeed.
+fn crane(command: &[&str]) -> Value {
+    let args: Vec<&str> = command.iter().chain(CRANE.iter()).copied().collect();
+    common::json(&args)
+}
+
+/// Asserts that every link of a `simulate` report ends at rest (|θ_i|, |θ_i'| < 1e-9) and the
+/// cart at d = 2 m.
+fn assert_at_rest(v: &Value) {
     for link in v["links"].as_array().unwrap() {
         assert!(
             link["theta_final_rad"].as_f64().unwrap().abs() < 1e-9,
@@ -38,6 +30,17 @@ fn hanging_crane_exact_design_ends_at_rest() {
         );
     }
     assert!((v["cart_final_m"].as_f64().unwrap() - 2.0).abs() < 1e-9);
+}
+
+/// The hanging crane case: designed exactly, it ends at rest on the exact model when simulated
+/// by the project's simulator at its defaults, and its design JSON carries the shooting figures.
+#[test]
+fn hanging_crane_exact_design_ends_at_rest() {
+    let v = crane(&["design"]);
+    assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
+    assert!(v["newton_iterations"].as_u64().is_some());
+    assert_eq!(v["end_residuals"].as_array().unwrap().len(), 4);
+    assert_at_rest(&crane(&["simulate"]));
 }
 
 /// Θ at a length error `e` in `sta simulate --sensitivity` JSON.
@@ -55,15 +58,7 @@ fn theta_at(v: &Value, e: f64) -> f64 {
 /// and with every length 1 % off it leaves far less than the plain exact design.
 #[test]
 fn robust_exact_chain_is_insensitive_to_the_lengths() {
-    let base = [
-        "--l", "1,1", "--d", "2", "--tf", "3", "--system", "hanging", "--ansatz", "exact",
-        "--format", "json",
-    ];
-    let mut a = vec!["design", "--robust"];
-    a.extend(base);
-    let (code, out, err) = sta(&a);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
+    let v = crane(&["design", "--robust"]);
     assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
     // the 2N rest conditions and the 2N sensitivity conditions, all met
     let conditions = v["conditions"].as_array().unwrap();
@@ -76,26 +71,9 @@ fn robust_exact_chain_is_insensitive_to_the_lengths() {
         assert!(c["residual"].as_f64().unwrap().abs() < 1e-9, "{c}");
     }
 
-    let mut a = vec!["simulate", "--sensitivity"];
-    a.extend(base);
-    let (code, out, err) = sta(&a);
-    assert_eq!(code, 0, "{err}");
-    let plain: Value = serde_json::from_str(&out).unwrap();
-    let mut a = vec!["simulate", "--sensitivity", "--robust"];
-    a.extend(base);
-    let (code, out, err) = sta(&a);
-    assert_eq!(code, 0, "{err}");
-    let robust: Value = serde_json::from_str(&out).unwrap();
-    for link in robust["links"].as_array().unwrap() {
-        assert!(
-            link["theta_final_rad"].as_f64().unwrap().abs() < 1e-9,
-            "{link}"
-        );
-        assert!(
-            link["theta_dot_final_rad_s"].as_f64().unwrap().abs() < 1e-9,
-            "{link}"
-        );
-    }
+    let plain = crane(&["simulate", "--sensitivity"]);
+    let robust = crane(&["simulate", "--sensitivity", "--robust"]);
+    assert_at_rest(&robust);
     for e in [-0.01, 0.01] {
         let (p, r) = (theta_at(&plain, e), theta_at(&robust, e));
         assert!(r < 0.05 * p, "Θ at {e}: robust {r}°, plain {p}°");
