@@ -251,22 +251,6 @@ impl Designer {
             )));
         }
         let l = &self.choice.limits;
-        // the cart starts at 0 and ends at d: a range that excludes either is a contradiction
-        // whatever the method (exit 2, as for the linear and the single-link exact design),
-        // not a search that found nothing
-        let (lo, hi) = (mv.d().min(0.0), mv.d().max(0.0));
-        if let Some(x) = l.x_min.filter(|&x| x > lo) {
-            return Err(DesignError::Input(format!(
-                "invalid x_min = {x:e}: lies above the start x0(0) = 0 or the end x0(tf) = d, \
-                 which the cart must reach"
-            )));
-        }
-        if let Some(x) = l.x_max.filter(|&x| x < hi) {
-            return Err(DesignError::Input(format!(
-                "invalid x_max = {x:e}: lies below the start x0(0) = 0 or the end x0(tf) = d, \
-                 which the cart must reach"
-            )));
-        }
         // robust: the final state also insensitive to a common length error (T8.7)
         let mut d = ShootingDesign::shared(model, mv).robust(self.choice.robust);
         if let Some(t) = l.theta_max_deg {

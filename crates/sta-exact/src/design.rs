@@ -205,21 +205,13 @@ impl ExactDesign {
                 });
             }
         }
-        // the cart starts at 0 and ends at d: a range that excludes either is a contradiction,
-        // whatever the pendulum does
-        let (lo, hi) = (self.mv.d().min(0.0), self.mv.d().max(0.0));
-        if let Some(x) = self.x_min.filter(|&x| x > lo) {
+        if let Some((name, value, reason)) =
+            crate::cart_range::contradiction(self.mv.d(), self.x_min, self.x_max)
+        {
             return Err(ExactError::InvalidInput {
-                name: "x_min",
-                value: x,
-                reason: "lies above the start x0(0) = 0 or the end x0(tf) = d, which the cart must reach",
-            });
-        }
-        if let Some(x) = self.x_max.filter(|&x| x < hi) {
-            return Err(ExactError::InvalidInput {
-                name: "x_max",
-                value: x,
-                reason: "lies below the start x0(0) = 0 or the end x0(tf) = d, which the cart must reach",
+                name,
+                value,
+                reason,
             });
         }
         if !(8..=MAX_NODES / 2).contains(&self.nodes()) {

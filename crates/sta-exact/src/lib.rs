@@ -23,6 +23,7 @@
 
 #![warn(missing_docs)]
 
+mod cart_range;
 mod conditions;
 mod design;
 mod error;

@@ -334,6 +334,15 @@ impl ShootingDesign {
     pub fn solve(&self) -> Result<ShootingProtocol, ShootingError> {
         let st = &self.settings;
         st.validate()?;
+        if let Some((name, value, reason)) =
+            crate::cart_range::contradiction(self.mv.d(), st.x_min, st.x_max)
+        {
+            return Err(ShootingError::InvalidInput {
+                name,
+                value,
+                reason,
+            });
+        }
         let flat = self.plant.flat();
         // robust: the robust linear design (T7.7), one pair of conditions per mode, so the
         // sensitivity starts small at tf and Newton only corrects the nonlinear part of it
