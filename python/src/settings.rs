@@ -69,12 +69,12 @@ pub(crate) fn simulator(
     .map_err(sim_err)
 }
 
-/// The simulator for a design, as the command line's: the deviation formulation for an exact
-/// design (its designed θ is what the plant should follow, so the deviation stays at rounding
-/// level where θ itself would carry the integrator's e^{ω tf}-amplified error).
+/// The simulator for a design, as the command line's: for an exact design the simulator's
+/// own choice per motion (the deviation from a designed angle given by a formula; a shooting
+/// design's sampled angles directly, with tolerances on the final state).
 pub(crate) fn for_design(sim: Simulator, exact: bool) -> PyResult<Simulator> {
-    if exact {
-        Simulator::new((*sim.settings()).formulation(Formulation::Deviation)).map_err(sim_err)
+    if exact && sim.settings().formulation != Formulation::Deviation {
+        Simulator::new((*sim.settings()).formulation(Formulation::Auto)).map_err(sim_err)
     } else {
         Ok(sim)
     }

@@ -40,6 +40,9 @@ impl CartMotion for SharedMotion {
     fn reference_is_exact(&self) -> bool {
         self.0.motion().reference_is_exact()
     }
+    fn reference_is_sampled(&self) -> bool {
+        self.0.motion().reference_is_sampled()
+    }
     fn plant(&self) -> &dyn sta_core::Plant {
         self.0.motion().plant()
     }

@@ -215,15 +215,17 @@ impl SimArgs {
         )?)
     }
 
-    /// The simulator for a design: the deviation formulation whenever it is the more accurate
-    /// one — asked for, or an exact design (its designed θ is what the plant should follow, so
-    /// the deviation stays at rounding level where θ itself would carry the integrator's
-    /// e^{ω tf}-amplified error).
+    /// The simulator for a design: for an exact design (unless `--high-accuracy` asks for the
+    /// deviation form) the simulator's own choice per motion
+    /// ([`Formulation::Auto`], [`sta_sim::ErrorControl::Auto`]): the deviation from a designed
+    /// angle given by a formula (the single pendulum's inversion), which stays at rounding level
+    /// where θ itself would carry the integrator's e^{ω tf}-amplified error; a shooting design's
+    /// angles, sampled from an integration, directly with tolerances on the final state.
     pub fn simulator_for(&self, exact: bool) -> Result<Simulator, CliError> {
         let sim = self.simulator()?;
         if exact && !self.high_accuracy {
             return Ok(Simulator::new(
-                (*sim.settings()).formulation(Formulation::Deviation),
+                (*sim.settings()).formulation(Formulation::Auto),
             )?);
         }
         Ok(sim)

@@ -252,12 +252,17 @@ fn print_report(
     );
     let _ = writeln!(
         out,
-        "  integrator {} rtol {} atol {}{} ({} evaluations)",
+        "  integrator {} rtol {} atol {}{}{} ({} evaluations)",
         p["method"].as_str().unwrap_or(""),
         p["rtol"],
         p["atol"],
         if p["deviation_formulation"].as_bool() == Some(true) {
             ", deviation formulation"
+        } else {
+            ""
+        },
+        if o.error_control == sta_sim::ErrorControl::Final {
+            ", tolerances on the final state"
         } else {
             ""
         },

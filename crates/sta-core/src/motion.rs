@@ -128,6 +128,15 @@ pub trait CartMotion: Send + Sync {
         false
     }
 
+    /// Whether [`reference`](CartMotion::reference) is interpolated between samples of an
+    /// integration (a shooting design's angles) rather than evaluated from a formula: its
+    /// second derivative then has a kink at every sample, which an adaptive integrator of the
+    /// deviation from it must resolve step by step, so the simulator integrates the
+    /// coordinates themselves by default. Default: `false`.
+    fn reference_is_sampled(&self) -> bool {
+        false
+    }
+
     /// The plant the motion was designed for.
     fn plant(&self) -> &dyn Plant;
 

@@ -180,6 +180,7 @@ pub fn simulation_report(
             "accepted_steps": outcome.stats.accepted_steps,
             "rejected_steps": outcome.stats.rejected_steps,
             "formulation": outcome.formulation,
+            "error_control": outcome.error_control,
         },
     });
     extend(&mut v, cart_json(figures));

@@ -344,6 +344,11 @@ impl CartMotion for ExactProtocol {
         out[0] = self.designed_angle(t);
     }
 
+    /// The designed θ is the exact model's response to the cart motion read off (T5.1).
+    fn reference_is_exact(&self) -> bool {
+        true
+    }
+
     fn plant(&self) -> &dyn Plant {
         &self.pendulum
     }

@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::fictitious::FictitiousAngle;
-use crate::settings::Formulation;
+use crate::settings::{ErrorControl, Formulation};
 
 /// Integrator statistics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -58,6 +58,8 @@ pub struct Outcome {
     pub excitation_energy: f64,
     /// The formulation that was integrated ([`Formulation::Auto`] resolved).
     pub formulation: Formulation,
+    /// What the tolerances bounded ([`ErrorControl::Auto`] resolved).
+    pub error_control: ErrorControl,
     /// `|Θ(rtol) − Θ(rtol/100)|` in degrees, from a second run at the tighter tolerance, when
     /// [`SimSettings::error_estimate`](crate::SimSettings::error_estimate) is set and Θ is
     /// defined in both runs; a Θ below it is at the run's accuracy floor.

@@ -69,6 +69,27 @@ pub enum Formulation {
     Deviation,
 }
 
+/// What the tolerances bound: each step's local error, or the final state's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ErrorControl {
+    /// [`Final`](ErrorControl::Final) for an exact-model design
+    /// ([`CartMotion::reference_is_exact`](sta_core::CartMotion::reference_is_exact)) integrated
+    /// in the direct form, whose final state is the figure that matters and is near zero;
+    /// [`Step`](ErrorControl::Step) otherwise. The default.
+    #[default]
+    Auto,
+    /// Every step's local error within `atol + rtol |y|` (Hairer's control).
+    Step,
+    /// The final state's error near `atol + rtol |y|` on an unstable plant: each step's
+    /// tolerances are scaled by `e^{−λ(tf − t)}` (λ the plant's fastest growth rate, `t` the
+    /// step's end; at least [`MIN_WEIGHTED_RTOL`](crate::dop853::MIN_WEIGHTED_RTOL)` / rtol`),
+    /// the growth its error will see by `tf` (`docs/theory.md` §6). The same as `Step` on a
+    /// plant with no unstable mode. The `ode_solvers` methods take the factor of `t = 0` for
+    /// the whole run.
+    Final,
+}
+
 /// Settings of a [`Simulator`](crate::Simulator).
 ///
 /// | setting | default | meaning |
@@ -77,6 +98,7 @@ pub enum Formulation {
 /// | `rtol` | `1e-10` | relative tolerance |
 /// | `atol` | `1e-12` | absolute tolerance (rad, rad/s) |
 /// | `formulation` | [`Formulation::Auto`] | q, or η = q − q_r (exact designs) |
+/// | `error_control` | [`ErrorControl::Auto`] | tolerances per step, or on the final state |
 /// | `max_steps` | `100_000` | accepted-step budget |
 /// | `error_estimate` | `false` | also run at `rtol/100`, `atol/100` and report the difference in Θ |
 ///
@@ -95,6 +117,9 @@ pub struct SimSettings {
     pub atol: f64,
     /// Integrated variable.
     pub formulation: Formulation,
+    /// What the tolerances bound.
+    #[serde(default)]
+    pub error_control: ErrorControl,
     /// Maximum number of steps.
     pub max_steps: u32,
     /// When set, every exact simulation is repeated at `rtol/100` and `atol/100` (rtol at least
@@ -112,6 +137,7 @@ impl Default for SimSettings {
             rtol: 1e-10,
             atol: 1e-12,
             formulation: Formulation::Auto,
+            error_control: ErrorControl::Auto,
             max_steps: 100_000,
             error_estimate: false,
         }
@@ -137,6 +163,11 @@ impl SimSettings {
     /// Sets the formulation.
     pub fn formulation(mut self, formulation: Formulation) -> Self {
         self.formulation = formulation;
+        self
+    }
+    /// Sets what the tolerances bound.
+    pub fn error_control(mut self, control: ErrorControl) -> Self {
+        self.error_control = control;
         self
     }
     /// Asks for the error estimate of Θ (a second run at a tighter tolerance).

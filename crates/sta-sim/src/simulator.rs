@@ -23,7 +23,7 @@ use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
 use crate::models::{as_chain, as_pendulum, ChainModel, Exact, Linear, Model, PendulumModel};
 use crate::outcome::{LinearOutcome, LinkTrace, Outcome, Stats, Trace};
-use crate::settings::{Formulation, Method, SimSettings};
+use crate::settings::{ErrorControl, Formulation, Method, SimSettings};
 use crate::tracker::{Samples, Tracker};
 
 /// Validates any [`CartMotion`] on any [`Plant`].
@@ -88,7 +88,8 @@ impl Simulator {
     }
 
     /// The formulation a run of `motion` on `plant` integrates: [`Formulation::Auto`] resolved
-    /// (deviation for a motion whose reference is exact and fits the plant, direct otherwise).
+    /// (deviation for a motion whose reference is exact, evaluated from a formula and fits the
+    /// plant; direct otherwise).
     pub fn formulation<M, P>(&self, motion: &M, plant: &P) -> Formulation
     where
         M: CartMotion + ?Sized,
@@ -97,6 +98,7 @@ impl Simulator {
         match self.settings.formulation {
             Formulation::Auto => {
                 if motion.reference_is_exact()
+                    && !motion.reference_is_sampled()
                     && motion.plant().coordinates() == plant.coordinates()
                 {
                     Formulation::Deviation
@@ -105,6 +107,28 @@ impl Simulator {
                 }
             }
             f => f,
+        }
+    }
+
+    /// What the tolerances of a run of `motion` on `plant` bound: [`ErrorControl::Auto`]
+    /// resolved (the final state for an exact-model design in the direct form, each step
+    /// otherwise).
+    pub fn error_control<M, P>(&self, motion: &M, plant: &P) -> ErrorControl
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized + 'static,
+    {
+        match self.settings.error_control {
+            ErrorControl::Auto => {
+                if motion.reference_is_exact()
+                    && self.formulation(motion, plant) == Formulation::Direct
+                {
+                    ErrorControl::Final
+                } else {
+                    ErrorControl::Step
+                }
+            }
+            c => c,
         }
     }
 
@@ -247,6 +271,15 @@ impl Simulator {
         }
         let formulation = self.formulation(motion, plant);
         let deviation = formulation == Formulation::Deviation;
+        let error_control = self.error_control(motion, plant);
+        let how = How {
+            formulation,
+            error_control,
+            growth: match error_control {
+                ErrorControl::Final => growth_rate(plant),
+                _ => 0.0,
+            },
+        };
         if deviation && motion.plant().coordinates() != n {
             return Err(SimError::InvalidInput {
                 name: "formulation",
@@ -258,10 +291,10 @@ impl Simulator {
             let kernel = p.dynamics();
             return if deviation {
                 let model = PendulumModel::<M, true> { motion, kernel };
-                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
             } else {
                 let model = PendulumModel::<M, false> { motion, kernel };
-                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
             };
         }
         if let Some(c) = as_chain(plant) {
@@ -272,10 +305,10 @@ impl Simulator {
                     };
                     return if deviation {
                         let model = ChainModel::<M, $n, true> { motion, kernel };
-                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
                     } else {
                         let model = ChainModel::<M, $n, false> { motion, kernel };
-                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
                     };
                 }};
             }
@@ -291,7 +324,7 @@ impl Simulator {
             deviation,
             n,
         };
-        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, formulation)
+        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
     }
 
     /// One linear run on the state of size `D = 2n`.
@@ -309,7 +342,7 @@ impl Simulator {
         let model = Linear { motion, plant, n };
         let zeros = [0.0; MAX_COORDINATES];
         let mut tracker = Tracker::new(&model, &zeros[..n], &zeros[..n], grid);
-        integrate::<D, _>(&model, &mut tracker, motion.duration(), &self.settings)?;
+        integrate::<D, _>(&model, &mut tracker, motion.duration(), &self.settings, 0.0)?;
         let (q, qd) = tracker.final_state();
         let energy = plant.excitation_energy(&q[..n], &qd[..n]);
         if !energy.is_finite() {
@@ -326,6 +359,27 @@ impl Simulator {
     }
 }
 
+/// How an exact run integrates: the resolved settings.
+#[derive(Debug, Clone, Copy)]
+struct How {
+    formulation: Formulation,
+    error_control: ErrorControl,
+    /// The growth rate the tolerances are weighted by (1/s; 0 for per-step control).
+    growth: f64,
+}
+
+/// The fastest rate (1/s) at which the linear model of `plant` amplifies a perturbation: the
+/// largest real part of its modes' roots, 0 when none grows.
+pub(crate) fn growth_rate<P: Plant + ?Sized>(plant: &P) -> f64 {
+    plant
+        .flat()
+        .modes
+        .iter()
+        .map(|m| m.root().0)
+        .filter(|r| r.is_finite())
+        .fold(0.0, f64::max)
+}
+
 /// Integrates the exact `model` of `plant` and collects the figures.
 fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
     model: &R,
@@ -334,11 +388,11 @@ fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
     qd0: &[f64],
     grid: Option<&[f64]>,
     settings: &SimSettings,
-    formulation: Formulation,
+    how: How,
 ) -> Result<(Outcome, Option<Samples>), SimError> {
     let n = D / 2;
     let mut tracker = Tracker::new(model, q0, qd0, grid);
-    let stats = integrate::<D, _>(model, &mut tracker, model.duration(), settings)?;
+    let stats = integrate::<D, _>(model, &mut tracker, model.duration(), settings, how.growth)?;
     let (q, qd) = tracker.final_state();
     let energy = plant.excitation_energy(&q[..n], &qd[..n]);
     if !energy.is_finite() {
@@ -358,19 +412,22 @@ fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
         stats,
         links,
         excitation_energy: energy,
-        formulation,
+        formulation: how.formulation,
+        error_control: how.error_control,
         theta_error_estimate_deg: None,
     };
     Ok((outcome, tracker.samples.take()))
 }
 
 /// Integrates `model` from the tracker's state to `tf` with the method of `s`, reporting every
-/// accepted step to the tracker.
+/// accepted step to the tracker; `growth` > 0 weights the tolerances for the final state's
+/// error ([`ErrorControl::Final`]).
 fn integrate<const D: usize, R: Model>(
     model: &R,
     tracker: &mut Tracker,
     tf: f64,
     s: &SimSettings,
+    growth: f64,
 ) -> Result<Stats, SimError> {
     let fail = |tracker: &Tracker, reason: String| SimError::Integration {
         t: tracker.last_t,
@@ -389,6 +446,7 @@ fn integrate<const D: usize, R: Model>(
             atol: s.atol,
             h_max: tf,
             max_steps: s.max_steps,
+            growth,
         };
         let mut y0 = [0.0; D];
         y0.copy_from_slice(&tracker.last_y[..D]);
@@ -418,6 +476,9 @@ fn integrate<const D: usize, R: Model>(
         tracker: &mut *tracker,
     };
     let dop853 = s.method == Method::Dop853OdeSolvers;
+    // ode_solvers keeps its tolerances for the whole run: the weight of the first step
+    let w = dop853::tolerance_weight(growth, tf, s.rtol);
+    let (rtol, atol) = (s.rtol * w, s.atol * w);
     let (fac1, fac2) = if dop853 { (0.333, 6.0) } else { (0.2, 10.0) };
     macro_rules! go {
         ($solver:ident) => {{
@@ -427,8 +488,8 @@ fn integrate<const D: usize, R: Model>(
                 tf,
                 tf,
                 y0,
-                s.rtol,
-                s.atol,
+                rtol,
+                atol,
                 0.9,
                 0.0,
                 fac1,

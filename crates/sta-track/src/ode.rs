@@ -82,6 +82,7 @@ where
         atol: tol.atol,
         h_max: tol.h_max.min(t1 - t0),
         max_steps: tol.max_steps,
+        growth: 0.0,
     };
     let counts = sta_sim::dop853::integrate(
         |t, y: &S, dy: &mut S| f(t, y.as_slice(), dy.as_mut_slice()),

@@ -56,6 +56,7 @@ where
         atol: tol.atol,
         h_max: tol.h_max,
         max_steps: MAX_STEPS,
+        growth: 0.0,
     };
     if let Some(out) = record.as_deref_mut() {
         let mut dy = vec![0.0; y0.len()];

@@ -338,6 +338,11 @@ impl CartMotion for ShootingProtocol {
         true
     }
 
+    /// The designed angles are quintic Hermite pieces between the steps of an integration.
+    fn reference_is_sampled(&self) -> bool {
+        true
+    }
+
     fn plant(&self) -> &dyn Plant {
         &*self.plant
     }

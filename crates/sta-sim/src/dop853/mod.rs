@@ -18,7 +18,7 @@
 //! use sta_sim::dop853::{integrate_steps, Settings};
 //! // a dynamic-size state: three uncoupled oscillators y_i'' = −i² y_i, written [y, y']
 //! let n = 3;
-//! let s = Settings { rtol: 1e-12, atol: 1e-14, h_max: 1.0, max_steps: 10_000 };
+//! let s = Settings { rtol: 1e-12, atol: 1e-14, h_max: 1.0, max_steps: 10_000, growth: 0.0 };
 //! let y0: Vec<f64> = (0..2 * n).map(|i| if i < n { 0.0 } else { 1.0 }).collect();
 //! let mut at_half = vec![0.0; 2 * n];
 //! integrate_steps(
@@ -63,6 +63,37 @@ pub struct Settings {
     pub h_max: f64,
     /// Budget of steps (accepted and rejected).
     pub max_steps: u32,
+    /// Growth rate λ ≥ 0 (1/s) of errors between a step and `tf`: the tolerances of a step
+    /// ending at `t` are multiplied by [`tolerance_weight`]`(λ, tf − t, rtol)`, so that an
+    /// error made early, amplified by about `e^{λ(tf − t)}` by the end (an unstable system),
+    /// reaches `tf` near the tolerances rather than `e^{λ tf}` times them: control of the
+    /// final state's error instead of each step's. `0` (per-step tolerances, Hairer's) is the
+    /// usual choice.
+    pub growth: f64,
+}
+
+/// Smallest effective relative tolerance [`tolerance_weight`] allows: a few units of round-off,
+/// below which no step can meet its tolerance.
+pub const MIN_WEIGHTED_RTOL: f64 = 1e-15;
+
+/// The factor `max(e^{−λ r}, MIN_WEIGHTED_RTOL / rtol)` (at most 1) by which a step's
+/// tolerances are multiplied when errors grow at the rate `λ` (1/s) over the time `r` (s) left
+/// until the end.
+///
+/// ```
+/// use sta_sim::dop853::tolerance_weight;
+/// assert_eq!(tolerance_weight(0.0, 2.0, 1e-12), 1.0);
+/// assert!((tolerance_weight(2.0, 1.0, 1e-12) - (-2.0f64).exp()).abs() < 1e-15);
+/// // never below what double precision can deliver
+/// assert_eq!(tolerance_weight(50.0, 2.0, 1e-12), 1e-3);
+/// ```
+pub fn tolerance_weight(growth: f64, remaining: f64, rtol: f64) -> f64 {
+    let floor = (MIN_WEIGHTED_RTOL / rtol).min(1.0);
+    if growth > 0.0 && remaining > 0.0 {
+        (-growth * remaining).exp().max(floor)
+    } else {
+        1.0
+    }
 }
 
 /// Counters of one integration.
@@ -263,7 +294,7 @@ fn stage<const M: usize>(out: &mut [f64], y: &[f64], h: f64, c: [f64; M], k: [&[
 /// ```
 /// use sta_sim::dop853::{integrate, Settings};
 /// // y'' = −y from (0, 1): y(π) = 0, y'(π) = −1
-/// let s = Settings { rtol: 1e-12, atol: 1e-14, h_max: 1.0, max_steps: 1000 };
+/// let s = Settings { rtol: 1e-12, atol: 1e-14, h_max: 1.0, max_steps: 1000, growth: 0.0 };
 /// let mut end = [0.0; 2];
 /// integrate(
 ///     |_t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], -y[0]],
@@ -319,6 +350,7 @@ where
         atol,
         h_max,
         max_steps,
+        growth,
     } = *settings;
     let h_max = h_max.abs();
     let mut counts = Counts::default();
@@ -331,7 +363,18 @@ where
     let (mut k13, mut y_new, mut y12) = (z.clone(), z.clone(), z.clone());
     let mut ys = z;
     f(t, &y, &mut k1);
-    let mut h = hinit(&mut f, t, &y, &k1, &mut ys, &mut k2, h_max, rtol, atol);
+    let w0 = tolerance_weight(growth, tf - t, rtol);
+    let mut h = hinit(
+        &mut f,
+        t,
+        &y,
+        &k1,
+        &mut ys,
+        &mut k2,
+        h_max,
+        rtol * w0,
+        atol * w0,
+    );
     counts.evaluations += 2;
 
     let (mut reject, mut last) = (false, false);
@@ -390,6 +433,8 @@ where
 
         let (mut err5, mut err3) = (0.0, 0.0);
         {
+            let w = tolerance_weight(growth, tf - t_new, rtol);
+            let (rtol, atol) = (rtol * w, atol * w);
             let n = y.as_slice().len();
             let (yv, yn) = (&y.as_slice()[..n], &mut y_new.as_mut_slice()[..n]);
             let (k1, k6, k7, k8) = (

@@ -69,6 +69,7 @@ fn harmonic_oscillator_over_ten_periods() {
             atol,
             h_max: tf,
             max_steps: 100_000,
+            growth: 0.0,
         };
         let (mut end, mut t_end, mut max_err) = ([0.0; 2], 0.0, 0.0f64);
         let counts = integrate(
@@ -103,6 +104,7 @@ fn time_dependent_right_hand_side() {
         atol: 1e-14,
         h_max: 5.0,
         max_steps: 100_000,
+        growth: 0.0,
     };
     let mut end = 0.0;
     integrate(
@@ -127,6 +129,7 @@ fn budget_and_stop() {
         atol: 1e-14,
         h_max: 100.0,
         max_steps: 5,
+        growth: 0.0,
     };
     let r = integrate(
         |_t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], -y[0]],
@@ -142,6 +145,7 @@ fn budget_and_stop() {
     );
     let s = Settings {
         max_steps: 1000,
+        growth: 0.0,
         ..s
     };
     let mut calls = 0;
@@ -174,6 +178,7 @@ fn vec_state_takes_the_same_steps_as_the_array() {
         atol: 1e-12,
         h_max: 5.0,
         max_steps: 100_000,
+        growth: 0.0,
     };
     let y0 = [0.3, -0.2, 0.0, 1.0];
     let (mut a, mut b) = (Vec::new(), Vec::new());
@@ -218,6 +223,7 @@ fn dense_output_between_steps() {
         atol: 1e-12,
         h_max: 10.0,
         max_steps: 10_000,
+        growth: 0.0,
     };
     let (mut worst5, mut worst3, mut hmax) = (0.0f64, 0.0f64, 0.0f64);
     integrate_steps(
