@@ -2,6 +2,8 @@
 
 mod common;
 
+use common::json;
+
 use serde_json::Value;
 
 /// The hanging crane's move with an exact design, JSON output.
@@ -16,21 +18,35 @@ fn crane(command: &[&str]) -> Value {
     common::json(&args)
 }
 
-/// Asserts that every link of a `simulate` report ends at rest (|θ_i|, |θ_i'| < 1e-9) and the
-/// cart at d = 2 m.
-fn assert_at_rest(v: &Value) {
-    for link in v["links"].as_array().unwrap() {
-        assert!(
-            link["theta_final_rad"].as_f64().unwrap().abs() < 1e-9,
-            "{link}"
-        );
-        assert!(
-            link["theta_dot_final_rad_s"].as_f64().unwrap().abs() < 1e-9,
-            "{link}"
-        );
-    }
-    assert!((v["cart_final_m"].as_f64().unwrap() - 2.0).abs() < 1e-9);
+/// The largest `|θ_i(tf)|`, `|θ_i'(tf)|` over the links of a `simulate` report (rad, rad/s).
+fn rest_residual(v: &Value) -> f64 {
+    v["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|l| [&l["theta_final_rad"], &l["theta_dot_final_rad_s"]])
+        .map(|x| x.as_f64().unwrap().abs())
+        .fold(0.0, f64::max)
 }
+
+/// Asserts that a `simulate` report at the default tolerances (rtol 1e-10) ends at rest to
+/// them: Θ < 1e-6° and every |θ_i(tf)|, |θ_i'(tf)| below 1e-7 (large swings carry the direct
+/// integration's error of about 1e-8 rad there); and the cart at `d`.
+fn assert_at_rest(v: &Value, d: f64) {
+    assert!(v["fictitious_angle_deg"].as_f64().unwrap() < 1e-6, "{v}");
+    assert!(rest_residual(v) < 1e-7, "{}", v["links"]);
+    assert!((v["cart_final_m"].as_f64().unwrap() - d).abs() < 1e-9);
+}
+
+/// The same at rtol 1e-12, atol 1e-14: every |θ_i(tf)|, |θ_i'(tf)| ≤ 1e-9.
+fn assert_at_rest_tight(v: &Value, d: f64) {
+    assert_eq!(v["params"]["rtol"].as_f64(), Some(1e-12), "{}", v["params"]);
+    assert!(v["fictitious_angle_deg"].as_f64().unwrap() < 1e-6, "{v}");
+    assert!(rest_residual(v) <= 1e-9, "{}", v["links"]);
+    assert!((v["cart_final_m"].as_f64().unwrap() - d).abs() < 1e-9);
+}
+
+const TIGHT: [&str; 4] = ["--rtol", "1e-12", "--atol", "1e-14"];
 
 /// The hanging crane case: designed exactly, it ends at rest on the exact model when simulated
 /// by the project's simulator at its defaults, and its design JSON carries the shooting figures.
@@ -40,7 +56,46 @@ fn hanging_crane_exact_design_ends_at_rest() {
     assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
     assert!(v["newton_iterations"].as_u64().is_some());
     assert_eq!(v["end_residuals"].as_array().unwrap().len(), 4);
-    assert_at_rest(&crane(&["simulate"]));
+    assert_at_rest(&crane(&["simulate"]), 2.0);
+    assert_at_rest(&crane(&["simulate", "--method", "dopri5"]), 2.0);
+    let mut tight = vec!["simulate"];
+    tight.extend(TIGHT);
+    let v = crane(&tight);
+    assert_at_rest_tight(&v, 2.0);
+    // a shooting design's angles are sampled: integrated directly, tolerances on the final state
+    assert_eq!(v["integrator"]["formulation"], "direct");
+    assert_eq!(v["integrator"]["error_control"], "final");
+}
+
+/// The inverted double pendulum where the linear design fails (l = (1, 1) m, d = 0.2 m,
+/// tf = 2 s, Θ ≈ 97°): the exact design ends at rest at rtol 1e-12 (each link to 1e-9), and at the
+/// default tolerances and with Dopri5 too.
+#[test]
+fn inverted_double_exact_design_ends_at_rest_where_the_linear_design_falls() {
+    let inverted = ["--l", "1,1", "--d", "0.2", "--tf", "2", "--format", "json"];
+    let run = |extra: &[&'static str]| -> Vec<&'static str> {
+        let mut args = vec!["simulate"];
+        args.extend(inverted);
+        args.extend(extra);
+        args
+    };
+    // the unique linear design (poly:11) leaves Θ ≈ 97° (SPEC's "falls for 20 cm")
+    let linear = json(&run(&[]));
+    assert!(
+        linear["fictitious_angle_deg"].as_f64().unwrap() > 45.0,
+        "{linear}"
+    );
+    let mut exact = vec!["--ansatz", "exact"];
+    exact.extend(TIGHT);
+    let v = json(&run(&exact));
+    assert_at_rest_tight(&v, 0.2);
+    assert_eq!(v["integrator"]["error_control"], "final");
+    assert!(v["theta_error_estimate_deg"].as_f64().unwrap() < 1e-8);
+    assert_at_rest(&json(&run(&["--ansatz", "exact"])), 0.2);
+    assert_at_rest(
+        &json(&run(&["--ansatz", "exact", "--method", "dopri5"])),
+        0.2,
+    );
 }
 
 /// Θ at a length error `e` in `sta simulate --sensitivity` JSON.
@@ -73,7 +128,10 @@ fn robust_exact_chain_is_insensitive_to_the_lengths() {
 
     let plain = crane(&["simulate", "--sensitivity"]);
     let robust = crane(&["simulate", "--sensitivity", "--robust"]);
-    assert_at_rest(&robust);
+    assert_at_rest(&robust, 2.0);
+    let mut tight = vec!["simulate", "--robust"];
+    tight.extend(TIGHT);
+    assert_at_rest_tight(&crane(&tight), 2.0);
     for e in [-0.01, 0.01] {
         let (p, r) = (theta_at(&plain, e), theta_at(&robust, e));
         assert!(r < 0.05 * p, "Θ at {e}: robust {r}°, plain {p}°");

@@ -16,6 +16,7 @@ use serde_json::Value;
 
 /// Keys (paths) `sta simulate` gained from the shared report.
 const ADDED: &[&str] = &[
+    "integrator.error_control",
     "integrator.formulation",
     "linear.excitation_energy_j_per_kg",
     "linear.links",

@@ -27,7 +27,9 @@ const MAX_TRACE_POINTS: usize = 1_000_000;
 /// plant is the design's, or another one: `plant_l` (m; a list for a chain), `plant_m`,
 /// `plant_g`. Integrator: `rtol` (1e-10), `atol` (1e-12), `method` ("dop853", "dopri5",
 /// "dop853-ode-solvers"), `high_accuracy` (integrate the deviation from the designed angles;
-/// always so for an exact design, as the command line does), `error_estimate` (a second run
+/// always so for the single pendulum's exact design, as the command line does; a shooting
+/// design, the exact design of a chain, is integrated directly with its tolerances on the final
+/// state), `error_estimate` (a second run
 /// at rtol/100 gives "theta_error_estimate_deg", None otherwise; the command line always
 /// estimates it, at twice the cost).
 ///

@@ -85,6 +85,18 @@ def test_exact_design_is_simulated_in_the_deviation_form():
     assert sta.simulate(l=10, d=2, tf=6)["params"]["deviation_formulation"] is False
 
 
+def test_exact_chain_design_ends_at_rest_at_rtol_1e_12():
+    # the inverted double pendulum where the linear design leaves Θ ≈ 97°
+    r = sta.simulate(l=[1, 1], d=0.2, tf=2, ansatz="exact", rtol=1e-12, atol=1e-14)
+    assert r["params"]["deviation_formulation"] is False
+    assert r["integrator"]["error_control"] == "final"
+    for link in r["links"]:
+        assert abs(link["theta_final_rad"]) <= 1e-9
+        assert abs(link["theta_dot_final_rad_s"]) <= 1e-9
+    assert r["fictitious_angle_deg"] < 1e-6
+    assert sta.simulate(l=[1, 1], d=0.2, tf=2)["fictitious_angle_deg"] > 45
+
+
 def test_mismatched_plant_changes_theta():
     nominal = sta.simulate(l=10, d=2, tf=6)["fictitious_angle_deg"]
     off = sta.simulate(l=10, d=2, tf=6, plant_l=10.5)

@@ -91,10 +91,12 @@ fn resimulate(
     Some(end)
 }
 
-/// The final state by the project's simulator (`None` if it fell): the direct form at rtol
-/// 1e-14, the deviation form at rtol 1e-13 and atol 1e-18 (it integrates `η = θ − θ_ref`, of
-/// the size of the design's defects, so only an absolute tolerance far below them resolves
-/// it; it is blind to the defects themselves, the jumps of the reference at the knots).
+/// The final state by the project's simulator (`None` if it fell): its own choice
+/// ([`Formulation::Auto`]: the direct form, tolerances on the final state) at rtol 1e-12 and
+/// atol 1e-14, or the deviation form at rtol 1e-13 and atol 1e-18 (it integrates
+/// `η = θ − θ_ref`, of the size of the design's defects, so only an absolute tolerance far
+/// below them resolves it; it is blind to the defects themselves, the jumps of the reference
+/// at the knots).
 fn simulate(
     motion: &dyn CartMotion,
     plant: &(dyn Plant + 'static),
@@ -102,7 +104,7 @@ fn simulate(
 ) -> Option<Vec<f64>> {
     let (rtol, atol) = match formulation {
         Formulation::Deviation => (1e-13, 1e-18),
-        _ => (1e-14, 1e-16),
+        _ => (1e-12, 1e-14),
     };
     let sim = Simulator::new(
         SimSettings::default()
@@ -165,7 +167,7 @@ fn check(
     );
     assert!(p.cart(0.0).acceleration == 0.0 && p.acceleration(1e-14).abs() < 1e-9);
     let deviation = simulate(p, plant, Formulation::Deviation).expect("does not fall");
-    let direct = simulate(p, plant, Formulation::Direct).expect("does not fall");
+    let direct = simulate(p, plant, Formulation::Auto).expect("does not fall");
     let other = resimulate(p, plant, false).expect("does not fall");
     eprintln!(
         "{}: deviation {:.2e} (Θ {:.2e}°), direct {:.2e} (Θ {:.2e}°), ode_solvers {:.2e} (Θ {:.2e}°)",
@@ -244,8 +246,14 @@ fn triple_chains_both_orientations() {
     let p = ShootingDesign::new(inverted.clone(), Move::new(0.05, 2.0).unwrap())
         .solve()
         .unwrap();
-    // the re-simulation's own error is amplified by e^{ω_3 tf} ≈ 1e7 here
-    check(&p, &inverted, 0.05, 1e-7, 1e-6);
+    // e^{ω_3 tf} ≈ 1e7 here: round-off of double precision, so amplified, leaves the
+    // re-simulation at 4e-9 whatever its tolerances (2e-9 to 5e-9 at rtol 1e-10 to 1e-13)
+    check(&p, &inverted, 0.05, 1e-8, 1e-6);
+    // a faster move of the same chain, e^{ω_3 tf} ≈ 1e5: at rest to 1e-9 at rtol 1e-12
+    let p = ShootingDesign::new(inverted.clone(), Move::new(0.05, 1.5).unwrap())
+        .solve()
+        .unwrap();
+    check(&p, &inverted, 0.05, 1e-9, 1e-6);
 }
 
 #[test]
@@ -254,8 +262,9 @@ fn inverted_double_other_masses_and_lengths() {
     let p = ShootingDesign::new(plant.clone(), Move::new(0.3, 2.5).unwrap())
         .solve()
         .unwrap();
-    // e^{ω_2 tf} ≈ 5e6: 3e-9 at rtol 1e-14 (2.5e-7 at rtol 1e-13, the re-simulation's own error)
-    check(&p, &plant, 0.3, 1e-7, 1e-6);
+    // e^{ω_2 tf} ≈ 5e6: the re-simulation's own floor, 3e-9 at rtol 1e-12 with tolerances on
+    // the final state (7e-10 at rtol 1e-13)
+    check(&p, &plant, 0.3, 1e-8, 1e-6);
 }
 
 #[test]

@@ -1,5 +1,5 @@
-//! Simulator settings: integration method, tolerances and formulation, with documented
-//! defaults (`docs/theory.md` §6).
+//! Simulator settings: integration method, tolerances, formulation and error control, with
+//! documented defaults (`docs/theory.md` §6, (T6.1)–(T6.3)).
 
 use serde::{Deserialize, Serialize};
 
@@ -54,9 +54,10 @@ impl std::str::FromStr for Method {
 pub enum Formulation {
     /// [`Deviation`](Formulation::Deviation) when the motion's reference is the exact model's
     /// own response ([`CartMotion::reference_is_exact`](sta_core::CartMotion::reference_is_exact),
-    /// an exact-model design) and the reference has one entry per coordinate of the simulated
-    /// plant; [`Direct`](Formulation::Direct) otherwise (linear designs: every figure of the
-    /// direct form is kept). The default.
+    /// an exact-model design) given by a formula (not
+    /// [`sampled`](sta_core::CartMotion::reference_is_sampled), as a shooting design's is) and
+    /// has one entry per coordinate of the simulated plant; [`Direct`](Formulation::Direct)
+    /// otherwise (linear designs: every figure of the direct form is kept). The default.
     #[default]
     Auto,
     /// The coordinates q themselves, (T1.1) / (T7.1).
@@ -84,7 +85,7 @@ pub enum ErrorControl {
     /// The final state's error near `atol + rtol |y|` on an unstable plant: each step's
     /// tolerances are scaled by `e^{−λ(tf − t)}` (λ the plant's fastest growth rate, `t` the
     /// step's end; at least [`MIN_WEIGHTED_RTOL`](crate::dop853::MIN_WEIGHTED_RTOL)` / rtol`),
-    /// the growth its error will see by `tf` (`docs/theory.md` §6). The same as `Step` on a
+    /// the growth its error will see by `tf` (`docs/theory.md` (T6.3)). The same as `Step` on a
     /// plant with no unstable mode. The `ode_solvers` methods take the factor of `t = 0` for
     /// the whole run.
     Final,

@@ -254,3 +254,60 @@ fn dense_output_between_steps() {
     assert!(worst5 < 2e-3 * hmax.powi(6), "{worst5} at h = {hmax}");
     assert!(worst3 < 5e-3 * hmax.powi(4), "{worst3} at h = {hmax}");
 }
+
+/// `y'' = ω² y − (1 + ω²) sin t` from `(0, 1)`: the solution is `sin t`, and every error the
+/// stepper makes grows as `e^{ω(tf − t)}` by the end (an inverted pendulum's mode).
+fn unstable_final_error(growth: f64) -> (f64, Counts) {
+    let w = 6.0;
+    let tf = 2.0;
+    let s = Settings {
+        rtol: 1e-10,
+        atol: 1e-12,
+        h_max: tf,
+        max_steps: 100_000,
+        growth,
+    };
+    let mut end = [0.0; 2];
+    let counts = integrate(
+        |t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], w * w * y[0] - (1.0 + w * w) * t.sin()],
+        0.0,
+        tf,
+        [0.0, 1.0],
+        &s,
+        |_t, y, _dy| {
+            end = *y;
+            false
+        },
+    )
+    .unwrap();
+    let err = (end[0] - tf.sin()).abs().max((end[1] - tf.cos()).abs());
+    (err, counts)
+}
+
+#[test]
+fn growth_weighting_bounds_the_final_error_of_an_unstable_system() {
+    let (step, per_step) = unstable_final_error(0.0);
+    let (last, weighted) = unstable_final_error(6.0);
+    // e^{ω tf} ≈ 1.6e5 amplifies per-step control's local errors far past the tolerance;
+    // weighted by the growth still to come, the final error is near the tolerance itself
+    assert!(last < 1e-9, "final-state control: {last:e}");
+    assert!(
+        step > 20.0 * last,
+        "per-step {step:e}, final-state {last:e}"
+    );
+    // at the cost of a few more steps, not of orders of magnitude
+    assert!(
+        weighted.evaluations < 3 * per_step.evaluations,
+        "{weighted:?} {per_step:?}"
+    );
+}
+
+#[test]
+fn tolerance_weight_is_one_without_growth_and_floored() {
+    assert_eq!(tolerance_weight(0.0, 5.0, 1e-10), 1.0);
+    assert_eq!(tolerance_weight(3.0, 0.0, 1e-10), 1.0);
+    assert!((tolerance_weight(3.0, 1.0, 1e-10) - (-3.0f64).exp()).abs() < 1e-16);
+    assert_eq!(tolerance_weight(100.0, 1.0, 1e-10), 1e-5);
+    // a tolerance already at the floor is never tightened
+    assert_eq!(tolerance_weight(100.0, 1.0, 1e-15), 1.0);
+}
