@@ -186,9 +186,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("\nwrote {}", path.display());
         }
     }
-    // the exact designs are simulated in the deviation form (η = θ − θ_ref, of the size of
-    // their defects, ~1e-14): only an absolute tolerance far below that resolves their end state
-    let chain_sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-18))?;
+    // the shooting designs are integrated directly with tolerances on the final state; their
+    // end state is near zero, so rtol 1e-14 resolves it where 1e-12 would leave ~1e-11 rad
+    let chain_sim = Simulator::new(SimSettings::default().rtol(1e-14).atol(1e-18))?;
     chain_table(&chain_sim)
 }
 
