@@ -114,27 +114,26 @@ impl<const N: usize> ChainDynamics<N> {
     }
 
     /// The double pendulum's [`acceleration`](Self::acceleration) (`N = 2`), from the angles'
-    /// sines and cosines: the same operations as the general loop, to the bit, less the ones
-    /// whose results it throws away — sin(θi − θi) is exactly zero, so its terms leave the
-    /// right-hand side as it is, and cos(θ2 − θ1), sin(θ2 − θ1) are cos(θ1 − θ2) and
-    /// −sin(θ1 − θ2) exactly — and the 2×2 mass matrix solved by Cramer's rule: one division
-    /// instead of two square roots and four divisions; det M = μ11 μ22 (l1 l2)² − (μ12 l1 l2
-    /// cos Δ)² > 0 as μ11 > μ22 = μ12.
+    /// sines and cosines, with the 2×2 mass matrix written out and solved by Cramer's rule (one
+    /// division instead of two square roots and four divisions). With Δ = θ1 − θ2 and
+    /// k = μ12 l1 l2 (= μ21 l2 l1): M = [[μ11 l1², k cos Δ], [k cos Δ, μ22 l2²]], its diagonal
+    /// exact (cos 0 = 1, where the general loop forms c² + s², within an ulp of 1), the
+    /// velocity terms ∓k sin Δ θj'² (sin(θi − θi) = 0 drops the others), and det M =
+    /// μ11 μ22 (l1 l2)² − (k cos Δ)² > 0 as μ11 > μ22 = μ12: about a dozen fewer operations per
+    /// evaluation than the general loop, whose values these match to an ulp or two.
     #[inline(always)]
     fn acceleration_2(&self, sin: [f64; N], cos: [f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
         let (s0, s1, c0, c1) = (sin[0], sin[1], cos[0], cos[1]);
         let m = &self.mll;
-        let c01 = c0 * c1 + s0 * s1;
-        let s01 = s0 * c1 - c0 * s1;
-        let a00 = m[0][0] * (c0 * c0 + s0 * s0);
-        let a11 = m[1][1] * (c1 * c1 + s1 * s1);
-        let (a01, a10) = (m[0][1] * c01, m[1][0] * c01);
-        let b0 = (self.gravity[0] * s0 - self.input[0] * c0 * u) - m[0][1] * s01 * qd[1] * qd[1];
-        let b1 = (self.gravity[1] * s1 - self.input[1] * c1 * u) - m[1][0] * -s01 * qd[0] * qd[0];
-        let inv = 1.0 / (a00 * a11 - a01 * a10);
+        let k = m[0][1];
+        let kc = k * (c0 * c1 + s0 * s1);
+        let ks = k * (s0 * c1 - c0 * s1);
+        let b0 = (self.gravity[0] * s0 - self.input[0] * c0 * u) - ks * (qd[1] * qd[1]);
+        let b1 = (self.gravity[1] * s1 - self.input[1] * c1 * u) + ks * (qd[0] * qd[0]);
+        let inv = 1.0 / (m[0][0] * m[1][1] - kc * kc);
         let mut x = [0.0; N];
-        x[0] = (a11 * b0 - a01 * b1) * inv;
-        x[1] = (a00 * b1 - a10 * b0) * inv;
+        x[0] = (m[1][1] * b0 - kc * b1) * inv;
+        x[1] = (m[0][0] * b1 - kc * b0) * inv;
         x
     }
 
