@@ -52,11 +52,13 @@ pub(crate) fn simulator(
 ) -> PyResult<Simulator> {
     let method = method.parse::<Method>().map_err(PyValueError::new_err)?;
     // as the command line: the deviation from the designed angles for high accuracy, the
-    // angles themselves otherwise
+    // simulator's own choice per motion otherwise (a linear design's angles directly; the
+    // single pendulum's exact design in the deviation form; a shooting design's sampled angles
+    // directly, with tolerances on the final state)
     let formulation = if high_accuracy {
         Formulation::Deviation
     } else {
-        Formulation::Direct
+        Formulation::Auto
     };
     Simulator::new(
         SimSettings::default()
@@ -67,23 +69,4 @@ pub(crate) fn simulator(
             .error_estimate(error_estimate),
     )
     .map_err(sim_err)
-}
-
-/// The simulator for a design, as the command line's: for an exact design the simulator's
-/// own choice per motion (the deviation from a designed angle given by a formula; a shooting
-/// design's sampled angles directly, with tolerances on the final state).
-pub(crate) fn for_design(sim: Simulator, exact: bool) -> PyResult<Simulator> {
-    if exact && sim.settings().formulation != Formulation::Deviation {
-        Simulator::new((*sim.settings()).formulation(Formulation::Auto)).map_err(sim_err)
-    } else {
-        Ok(sim)
-    }
-}
-
-/// Whether the choice asks for an exact-model design (`exact`, `exact:BASIS`).
-pub(crate) fn is_exact(choice: &DesignChoice) -> bool {
-    choice
-        .ansatz
-        .as_deref()
-        .is_some_and(sta_exact::is_exact_name)
 }

@@ -15,7 +15,7 @@ use crate::convert::{count, to_py};
 use crate::errors::{design_err, sim_err, Fell, NoSolution, PyErrText};
 use crate::plants::{plant_spec, true_plant};
 use crate::protocol::{given_or_designed, PyProtocol};
-use crate::settings::{choice, for_design, simulator};
+use crate::settings::{choice, simulator};
 
 /// Most samples of a trace (`simulate --trace-points`).
 const MAX_TRACE_POINTS: usize = 1_000_000;
@@ -125,7 +125,6 @@ pub(crate) fn simulate(
     )?;
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
-    let sim = for_design(sim, protocol.designed.is_exact())?;
     let deviation = sim.formulation(protocol.designed.motion(), &*truth) == Formulation::Deviation;
     let run = py.allow_threads(|| -> Result<_, PyErrText> {
         let motion = protocol.designed.motion();

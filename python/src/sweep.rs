@@ -9,7 +9,7 @@ use sta_design::{DesignChoice, Designer, PlantSpec};
 use crate::convert::{count, to_py};
 use crate::errors::{design_err, sweep_err};
 use crate::plants::{plant_spec, true_plant};
-use crate::settings::{choice, for_design, is_exact, simulator};
+use crate::settings::{choice, simulator};
 
 /// Most durations of a sweep and scan points of optimal_tf.
 const MAX_POINTS: usize = 100_000;
@@ -137,7 +137,6 @@ pub(crate) fn sweep(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
-    let sim = for_design(sim, is_exact(&choice))?;
     let setup = sweep_setup(spec, truth_spec, d, choice)?;
     let tfs = sta_sweep::Grid::new("tf", tf_min, tf_max, points)
         .map_err(sweep_err)?
@@ -234,7 +233,6 @@ pub(crate) fn optimal_tf(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
-    let sim = for_design(sim, is_exact(&choice))?;
     let setup = sweep_setup(spec, truth_spec, d, choice)?;
     let search = sta_sweep::TfSearch::new(tf_min, tf_max, points, xtol).map_err(sweep_err)?;
     let r = py

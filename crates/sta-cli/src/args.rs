@@ -194,7 +194,13 @@ pub enum MethodArg {
 }
 
 impl SimArgs {
-    /// The validated simulator.
+    /// The validated simulator: the deviation form when `--high-accuracy` asks for it, the
+    /// simulator's own choice per motion otherwise ([`Formulation::Auto`],
+    /// [`sta_sim::ErrorControl::Auto`]): a linear design's angles directly; the deviation from
+    /// a designed angle given by a formula (the single pendulum's exact design), which stays at
+    /// rounding level where θ itself would carry the integrator's e^{ω tf}-amplified error; a
+    /// shooting design's angles, sampled from an integration, directly with tolerances on the
+    /// final state.
     pub fn simulator(&self) -> Result<Simulator, CliError> {
         let method = match self.method {
             MethodArg::Dop853 => Method::Dop853,
@@ -204,7 +210,7 @@ impl SimArgs {
         let formulation = if self.high_accuracy {
             Formulation::Deviation
         } else {
-            Formulation::Direct
+            Formulation::Auto
         };
         Ok(Simulator::new(
             SimSettings::default()
@@ -213,22 +219,6 @@ impl SimArgs {
                 .atol(self.atol)
                 .formulation(formulation),
         )?)
-    }
-
-    /// The simulator for a design: for an exact design (unless `--high-accuracy` asks for the
-    /// deviation form) the simulator's own choice per motion
-    /// ([`Formulation::Auto`], [`sta_sim::ErrorControl::Auto`]): the deviation from a designed
-    /// angle given by a formula (the single pendulum's inversion), which stays at rounding level
-    /// where θ itself would carry the integrator's e^{ω tf}-amplified error; a shooting design's
-    /// angles, sampled from an integration, directly with tolerances on the final state.
-    pub fn simulator_for(&self, exact: bool) -> Result<Simulator, CliError> {
-        let sim = self.simulator()?;
-        if exact && !self.high_accuracy {
-            return Ok(Simulator::new(
-                (*sim.settings()).formulation(Formulation::Auto),
-            )?);
-        }
-        Ok(sim)
     }
 
     /// Whether any of `--plant-l`, `--plant-m`, `--plant-g` was given.

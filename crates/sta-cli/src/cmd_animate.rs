@@ -112,7 +112,7 @@ fn open_loop(
     plant: &(dyn Plant + 'static),
     samples: usize,
 ) -> Result<Frames, CliError> {
-    let sim = sim.simulator_for(designed.is_exact())?;
+    let sim = sim.simulator()?;
     let (outcome, _, trace) = sim.trace(designed.motion(), plant, samples)?;
     let at = |i: usize| -> (Vec<f64>, Vec<f64>) {
         trace

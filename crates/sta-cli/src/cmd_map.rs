@@ -98,7 +98,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     count("l points", l.points(), 1, MAX_POINTS)?;
     count("cells", d.points() * l.points(), 1, MAX_MAP_CELLS)?;
     // exact designs are validated in the deviation form, as by `sta simulate`
-    let sim = args.sim.simulator_for(args.choice.is_exact())?;
+    let sim = args.sim.simulator()?;
     let span = args.omega_tf_max - args.omega_tf_min;
     let scan_points = match args.scan_points {
         Some(n) => count("scan-points", n, 2, MAX_POINTS)?,

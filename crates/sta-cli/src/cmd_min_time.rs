@@ -209,7 +209,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     args.choice.sweep_design(&spec)?;
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
     // design)
-    let sim = args.sim.simulator_for(args.choice.is_exact())?;
+    let sim = args.sim.simulator()?;
     if let Some(why) = provably_infeasible(&args.choice, &spec, args.d) {
         return Err(CliError::Usage(why));
     }

@@ -93,7 +93,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let (src, designed) = args.source.design()?;
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
-    let sim = args.sim.simulator_for(designed.is_exact())?;
+    let sim = args.sim.simulator()?;
     let sim = sta_sim::Simulator::new((*sim.settings()).error_estimate(true))?;
     let deviation = sim.formulation(designed.motion(), &*plant) == sta_sim::Formulation::Deviation;
     let motion = designed.motion();

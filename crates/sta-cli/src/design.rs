@@ -103,11 +103,6 @@ impl DesignChoice {
         }
     }
 
-    /// Whether an exact-model design is asked for (validated in the deviation form).
-    pub fn is_exact(&self) -> bool {
-        self.ansatz.as_deref().is_some_and(sta_exact::is_exact_name)
-    }
-
     /// The design method a sweep calls for every (plant, move), checked once on `plant`
     /// before the sweep (names, and a structure no move could meet).
     pub fn sweep_design(&self, plant: &PlantSpec) -> Result<Designer, CliError> {
