@@ -167,7 +167,8 @@ pub struct SimArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Dop853)]
     pub method: MethodArg,
     /// Integrate the deviation from the designed angle (about 1e-11 relative instead of 1e-6);
-    /// always on for exact designs, whose designed angle is the motion's own.
+    /// the default for a single pendulum's exact design, whose designed angle is a formula (a
+    /// shooting design is integrated directly, with its tolerances on the final state).
     #[arg(long)]
     pub high_accuracy: bool,
     /// True lengths of the simulated plant, m, cart outward (default: the design's --l).
