@@ -32,6 +32,7 @@ pub mod design;
 pub mod error;
 mod evaluation;
 pub mod kinematics;
+mod lanes;
 pub mod motion;
 pub mod movement;
 pub mod objective;

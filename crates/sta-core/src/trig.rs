@@ -1,6 +1,8 @@
 //! A sine and cosine for the small angles of a successful move, on the integrators' hot path
 //! ((T1.1), (T6.1) of `docs/theory.md` evaluate them at every stage of every step).
 
+use crate::lanes::{F64x2, Lanes};
+
 /// `(sin x, cos x)`: for |x| ≤ 1/4 (the angles of a successful move) Taylor polynomials in x²
 /// of degrees 13 and 14, truncation error below 1e-20 relative, evaluated by Estrin's scheme
 /// so that the latency on an integrator's stage-to-stage dependency chain is a few
@@ -25,17 +27,48 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// as libm was: the small-angle path stays as short as it was.
 #[inline(never)]
 fn wide_sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() > 0.5 {
+    if x.abs() > WIDE {
         return x.sin_cos();
     }
+    wide_poly(x)
+}
+
+/// The largest |x| the longer polynomials of [`wide_sin_cos`] are used for.
+const WIDE: f64 = 0.5;
+
+/// The polynomials of [`wide_sin_cos`], on one value or on lanes.
+#[inline(always)]
+fn wide_poly<T: Lanes>(x: T) -> (T, T) {
+    let c = T::splat;
     let z = x * x;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * ((S[4] + S[5] * z) + z2 * S[6]);
-    let pc = (C[0] + C[1] * z)
-        + z2 * (C[2] + C[3] * z)
-        + z4 * ((C[4] + C[5] * z) + z2 * (C[6] + C[7] * z));
-    (x + (x * z) * ps, 1.0 + z * pc)
+    let ps = (c(S[0]) + c(S[1]) * z)
+        + z2 * (c(S[2]) + c(S[3]) * z)
+        + z4 * ((c(S[4]) + c(S[5]) * z) + z2 * c(S[6]));
+    let pc = (c(C[0]) + c(C[1]) * z)
+        + z2 * (c(C[2]) + c(C[3]) * z)
+        + z4 * ((c(C[4]) + c(C[5]) * z) + z2 * (c(C[6]) + c(C[7]) * z));
+    (x + (x * z) * ps, c(1.0) + z * pc)
+}
+
+/// The sines and cosines of two angles at once (lane 0 and lane 1; the links of a double
+/// pendulum): both lanes on the polynomials of [`sin_cos`] for |x| ≤ 1/4, on the longer ones
+/// when the larger angle is up to 1/2 (then an angle below 1/4 may differ from [`sin_cos`]'s
+/// by an ulp: both are within an ulp of libm), libm for each beyond. One branch for the pair,
+/// half the arithmetic instructions of two scalar evaluations.
+#[inline(always)]
+pub(crate) fn sin_cos_pair(x: F64x2) -> (F64x2, F64x2) {
+    let m = x.max_abs();
+    if m <= SMALL {
+        small_sin_cos(x)
+    } else if m <= WIDE {
+        wide_poly(x)
+    } else {
+        let [a, b] = x.to_array();
+        let ((sa, ca), (sb, cb)) = (sin_cos(a), sin_cos(b));
+        (F64x2::new(sa, sb), F64x2::new(ca, cb))
+    }
 }
 
 /// The Taylor coefficients of sin x = x + x·Σ S_k x^(2k+2) and cos x = 1 + Σ C_k x^(2k+2).
@@ -87,15 +120,18 @@ pub fn sin_cos_array<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
 /// The largest |x| [`small_sin_cos`] is used for (its truncation error below 1e-20 relative).
 const SMALL: f64 = 0.25;
 
-/// The Taylor polynomials of [`sin_cos`], for |x| ≤ [`SMALL`].
+/// The Taylor polynomials of [`sin_cos`], for |x| ≤ [`SMALL`], on one value or on lanes.
 #[inline(always)]
-fn small_sin_cos(x: f64) -> (f64, f64) {
+fn small_sin_cos<T: Lanes>(x: T) -> (T, T) {
+    let c = T::splat;
     let z = x * x;
     let z2 = z * z;
     let z4 = z2 * z2;
-    let ps = (S[0] + S[1] * z) + z2 * (S[2] + S[3] * z) + z4 * (S[4] + S[5] * z);
-    let pc = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z) + z4 * ((C[4] + C[5] * z) + z2 * C[6]);
-    (x + (x * z) * ps, 1.0 + z * pc)
+    let ps = (c(S[0]) + c(S[1]) * z) + z2 * (c(S[2]) + c(S[3]) * z) + z4 * (c(S[4]) + c(S[5]) * z);
+    let pc = (c(C[0]) + c(C[1]) * z)
+        + z2 * (c(C[2]) + c(C[3]) * z)
+        + z4 * ((c(C[4]) + c(C[5]) * z) + z2 * c(C[6]));
+    (x + (x * z) * ps, c(1.0) + z * pc)
 }
 
 #[cfg(test)]
@@ -111,6 +147,27 @@ mod tests {
                 "{x}"
             );
             assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "{x}");
+        }
+    }
+
+    #[test]
+    fn pairs_are_within_an_ulp_of_libm_and_the_same_as_sin_cos_when_small() {
+        use crate::lanes::F64x2;
+        let ulp = |v: f64| f64::from_bits(v.abs().to_bits() + 1) - v.abs();
+        for k in -400..=400 {
+            for j in [-0.7, -0.3, -0.1, 0.0, 0.05, 0.2, 0.45, 0.6] {
+                let (a, b) = (0.6 * k as f64 / 400.0, j);
+                let (s, c) = super::sin_cos_pair(F64x2::new(a, b));
+                let (s, c) = (s.to_array(), c.to_array());
+                for (i, x) in [a, b].into_iter().enumerate() {
+                    let (s0, c0) = x.sin_cos();
+                    assert!((s[i] - s0).abs() <= ulp(s0), "sin {x} beside {a}, {b}");
+                    assert!((c[i] - c0).abs() <= ulp(c0), "cos {x} beside {a}, {b}");
+                    if a.abs().max(b.abs()) <= 0.25 || x.abs() > 0.5 {
+                        assert_eq!((s[i], c[i]), super::sin_cos(x));
+                    }
+                }
+            }
         }
     }
 

@@ -152,9 +152,30 @@ pub(crate) struct ChainModel<'a, M: ?Sized, const N: usize, const DEVIATION: boo
 impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool>
     ChainModel<'_, M, N, DEVIATION>
 {
+    /// `[v', v'']` at `(t, [v, v'])` (`D = 2N`, checked by the caller before the model is
+    /// built), out of line like the pendulum's, reading the state and writing its derivative
+    /// in place: no copies of either on the stepper's side.
+    #[inline(never)]
+    fn rhs_n<const D: usize>(&self, t: f64, y: &[f64; D], dy: &mut [f64; D]) {
+        let (v, vd) = y.split_at(N);
+        let (v, vd): (&[f64; N], &[f64; N]) = (
+            v.try_into().expect("D = 2N"),
+            vd[..N].try_into().expect("D = 2N"),
+        );
+        let a = self.accel_inline(t, v, vd);
+        dy[..N].copy_from_slice(vd);
+        dy[N..2 * N].copy_from_slice(&a);
+    }
+
     /// v'' at `(t, v, v')` (v = θ, or η = θ − θ_r), out of line like the pendulum's.
     #[inline(never)]
     fn accel_n(&self, t: f64, v: &[f64; N], vd: &[f64; N]) -> [f64; N] {
+        self.accel_inline(t, v, vd)
+    }
+
+    /// The body of [`accel_n`](Self::accel_n), for the two callers.
+    #[inline(always)]
+    fn accel_inline(&self, t: f64, v: &[f64; N], vd: &[f64; N]) -> [f64; N] {
         let u = self.motion.acceleration(t);
         if DEVIATION {
             let mut r = [[0.0; 3]; N];
@@ -197,14 +218,7 @@ impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool> Model
     }
     #[inline(always)]
     fn rhs<const D: usize>(&self, t: f64, y: &[f64; D], dy: &mut [f64; D]) {
-        // D = 2N here (checked by the caller before the model is built)
-        let mut v = [0.0; N];
-        let mut vd = [0.0; N];
-        v.copy_from_slice(&y[..N]);
-        vd.copy_from_slice(&y[N..2 * N]);
-        dy[..N].copy_from_slice(&vd);
-        let a = self.accel_n(t, &v, &vd);
-        dy[N..2 * N].copy_from_slice(&a);
+        self.rhs_n(t, y, dy);
     }
     #[inline(always)]
     fn deviation(&self) -> bool {

@@ -4,6 +4,7 @@
 //! solves its Jacobian shares.
 
 use super::Chain;
+use crate::lanes::F64x2;
 #[cfg(doc)]
 use crate::plant::Plant;
 
@@ -31,6 +32,58 @@ pub struct ChainDynamics<const N: usize> {
     gravity: [f64; N],
     /// μ_ii l_i.
     input: [f64; N],
+    /// The same coefficients laid out for the double pendulum's two lanes (`N = 2` only).
+    pair: Option<PairDynamics>,
+}
+
+/// `a` as a pair when it has exactly two entries (`N = 2`, known at compile time).
+#[inline(always)]
+fn as_pair<const N: usize>(a: &[f64; N]) -> Option<&[f64; 2]> {
+    if N == 2 {
+        a[..].try_into().ok()
+    } else {
+        None
+    }
+}
+
+/// The double pendulum's equations (T7.1) on two lanes, lane 0 the inner link and lane 1 the
+/// outer. With Δ = θ1 − θ2 and k = μ12 l1 l2 (= μ21 l2 l1): M = [[μ11 l1², k cos Δ],
+/// [k cos Δ, μ22 l2²]] (its diagonal exact, cos 0 = 1, where the general loop forms c² + s²,
+/// within an ulp of 1), the velocity terms ∓k sin Δ θj'² (sin(θi − θi) = 0 drops the others),
+/// solved by Cramer's rule (det M = μ11 μ22 (l1 l2)² − (k cos Δ)² > 0 as μ11 > μ22 = μ12): one
+/// division instead of two square roots and four divisions, and every product of the two rows
+/// formed side by side. The values match the general loop's to an ulp or two.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairDynamics {
+    /// k = μ12 l1 l2, kg m².
+    k: f64,
+    /// μ11 l1² μ22 l2², kg² m⁴.
+    diagonal_product: f64,
+    /// [μ22 l2², μ11 l1²]: each row's own diagonal entry of M swapped into the other's lane.
+    swapped_diagonal: [f64; 2],
+    /// σ μ_ii g l_i.
+    gravity: [f64; 2],
+    /// μ_ii l_i.
+    input: [f64; 2],
+}
+
+impl PairDynamics {
+    /// θ'' (rad/s²) of both links.
+    #[inline(always)]
+    fn acceleration(&self, q: F64x2, qd: F64x2, u: f64) -> F64x2 {
+        let (s, c) = crate::trig::sin_cos_pair(q);
+        let (sw, cw) = (s.swap(), c.swap());
+        let k = F64x2::splat(self.k);
+        // [k cos Δ, k cos Δ] and [k sin Δ, −k sin Δ]: the same products in either lane
+        let kc = k * (c * cw + s * sw);
+        let ks = k * (s * cw - c * sw);
+        let w = qd * qd;
+        let b = (F64x2::load(&self.gravity) * s - F64x2::load(&self.input) * c * F64x2::splat(u))
+            - ks * w.swap();
+        let [kc0, _] = kc.to_array();
+        let inv = 1.0 / (self.diagonal_product - kc0 * kc0);
+        (F64x2::load(&self.swapped_diagonal) * b - kc * b.swap()) * F64x2::splat(inv)
+    }
 }
 
 // index loops, as in the equations
@@ -46,6 +99,7 @@ impl<const N: usize> ChainDynamics<N> {
             mll: [[0.0; N]; N],
             gravity: [0.0; N],
             input: [0.0; N],
+            pair: None,
         };
         for i in 0..N {
             for j in 0..N {
@@ -54,6 +108,16 @@ impl<const N: usize> ChainDynamics<N> {
             k.gravity[i] = d.gravity[i];
             k.input[i] = d.input[i];
         }
+        if N == 2 {
+            let m = &d.mll;
+            k.pair = Some(PairDynamics {
+                k: m[1],
+                diagonal_product: m[0] * m[3],
+                swapped_diagonal: [m[3], m[0]],
+                gravity: [d.gravity[0], d.gravity[1]],
+                input: [d.input[0], d.input[1]],
+            });
+        }
         Some(k)
     }
 
@@ -61,10 +125,15 @@ impl<const N: usize> ChainDynamics<N> {
     /// `u` (m/s²).
     #[inline(always)]
     pub fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
-        let (sin, cos) = crate::trig::sin_cos_array(q);
-        if N == 2 {
-            return self.acceleration_2(sin, cos, qd, u);
+        if let (Some(q), Some(qd), Some(k)) = (as_pair(q), as_pair(qd), &self.pair) {
+            let x = k
+                .acceleration(F64x2::load(q), F64x2::load(qd), u)
+                .to_array();
+            let mut out = [0.0; N];
+            out[..2].copy_from_slice(&x);
+            return out;
         }
+        let (sin, cos) = crate::trig::sin_cos_array(q);
         let mut a = [[0.0; N]; N];
         let mut b = [0.0; N];
         for i in 0..N {
@@ -111,30 +180,6 @@ impl<const N: usize> ChainDynamics<N> {
             b[i] = s / a[i][i];
         }
         b
-    }
-
-    /// The double pendulum's [`acceleration`](Self::acceleration) (`N = 2`), from the angles'
-    /// sines and cosines, with the 2×2 mass matrix written out and solved by Cramer's rule (one
-    /// division instead of two square roots and four divisions). With Δ = θ1 − θ2 and
-    /// k = μ12 l1 l2 (= μ21 l2 l1): M = [[μ11 l1², k cos Δ], [k cos Δ, μ22 l2²]], its diagonal
-    /// exact (cos 0 = 1, where the general loop forms c² + s², within an ulp of 1), the
-    /// velocity terms ∓k sin Δ θj'² (sin(θi − θi) = 0 drops the others), and det M =
-    /// μ11 μ22 (l1 l2)² − (k cos Δ)² > 0 as μ11 > μ22 = μ12: about a dozen fewer operations per
-    /// evaluation than the general loop, whose values these match to an ulp or two.
-    #[inline(always)]
-    fn acceleration_2(&self, sin: [f64; N], cos: [f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
-        let (s0, s1, c0, c1) = (sin[0], sin[1], cos[0], cos[1]);
-        let m = &self.mll;
-        let k = m[0][1];
-        let kc = k * (c0 * c1 + s0 * s1);
-        let ks = k * (s0 * c1 - c0 * s1);
-        let b0 = (self.gravity[0] * s0 - self.input[0] * c0 * u) - ks * (qd[1] * qd[1]);
-        let b1 = (self.gravity[1] * s1 - self.input[1] * c1 * u) + ks * (qd[0] * qd[0]);
-        let inv = 1.0 / (m[0][0] * m[1][1] - kc * kc);
-        let mut x = [0.0; N];
-        x[0] = (m[1][1] * b0 - kc * b1) * inv;
-        x[1] = (m[0][0] * b1 - kc * b0) * inv;
-        x
     }
 
     /// [`acceleration`](Self::acceleration) on slices of at least `N` entries, into `qdd`.
