@@ -115,6 +115,10 @@ fn theta_at(v: &Value, e: f64) -> f64 {
 fn robust_exact_chain_is_insensitive_to_the_lengths() {
     let v = crane(&["design", "--robust"]);
     assert!(v["shooting_segments"].as_u64().unwrap() >= 1);
+    // least-norm Newton steps only: no least-energy optimality figure, and no null for it
+    let report = &v["shooting"]["report"];
+    assert!(report.get("optimality").is_none(), "{report}");
+    assert!(!report.to_string().contains("null"), "{report}");
     // the 2N rest conditions and the 2N sensitivity conditions, all met
     let conditions = v["conditions"].as_array().unwrap();
     assert_eq!(conditions.len(), 8);
@@ -136,4 +140,19 @@ fn robust_exact_chain_is_insensitive_to_the_lengths() {
         let (p, r) = (theta_at(&plain, e), theta_at(&robust, e));
         assert!(r < 0.05 * p, "Θ at {e}: robust {r}°, plain {p}°");
     }
+}
+
+/// A move of zero length, designed robustly by shooting: at rest from the start, it takes no
+/// step, and its report says so without a null (JSON has no infinity) where the optimality of
+/// a least-energy step would be.
+#[test]
+fn robust_shooting_of_no_move_reports_no_null() {
+    let v = json(&[
+        "design", "--l", "0.2,0.2", "--d", "0", "--tf", "0.2", "--ansatz", "exact", "--robust",
+        "--format", "json",
+    ]);
+    let report = &v["shooting"]["report"];
+    assert!(!report.to_string().contains("null"), "{report}");
+    assert_eq!(report["status"], "feasible");
+    assert!(report.get("optimality").is_none());
 }

@@ -615,7 +615,7 @@ impl Run<'_> {
             end_residuals: last[..2 * n].to_vec(),
             robust_residuals: last[2 * n..].to_vec(),
             max_defect: out.max_defect,
-            optimality: out.optimality,
+            optimality: out.optimality.is_finite().then_some(out.optimality),
             max_theta_deg: peak.iter().map(|p| p.to_degrees()).collect(),
             objective: grid.objective(lambda, &w.c) * grid.energy_lin.max(f64::MIN_POSITIVE),
             linear_objective: lambda * lambda * grid.energy_lin,

@@ -51,8 +51,11 @@ pub struct ShootingReport {
     pub max_defect: f64,
     /// The last least-energy SQP step relative to the input's RMS: how far from the least
     /// `∫ u² dt` the motion may be in its coefficients (the objective is off by about its
-    /// square).
-    pub optimality: f64,
+    /// square). `None` (absent from JSON) when no least-energy step was taken: the robust
+    /// design (T8.7) takes least-norm Newton steps only, and a start already at rest needs
+    /// none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub optimality: Option<f64>,
     /// `max_t |θ_i(t)|` per link, degrees.
     pub max_theta_deg: Vec<f64>,
     /// `∫ u² dt`, m²/s³.
