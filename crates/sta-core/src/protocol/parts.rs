@@ -6,6 +6,7 @@
 use crate::chebyshev::Chebyshev;
 use crate::evaluation;
 use crate::kinematics::Kinematics;
+use crate::lanes::F64x2;
 
 /// A polynomial on the simulator's hot path. Horner's rule on its monomials where they
 /// evaluate to within 1e-12 of the cancellation-free values ([`Parts`]) at every Lobatto point
@@ -37,12 +38,12 @@ impl Hot {
                 .zip(values)
                 .all(|(&tau, &v)| (p(tau) - v).abs() <= 1e-12 * size)
         };
-        if faithful(&|tau| evaluation::horner(&coef, scale * tau)) {
+        if faithful(&|tau| polynomial(&coef, scale * tau)) {
             return Self::Monomial(coef);
         }
         let series = Chebyshev::from_lobatto_values(values);
         let centered = series.centered_monomials();
-        if faithful(&|tau| evaluation::horner(&centered, 2.0 * tau - 1.0)) {
+        if faithful(&|tau| polynomial(&centered, 2.0 * tau - 1.0)) {
             Self::Centered(centered)
         } else {
             Self::Series(series)
@@ -53,25 +54,33 @@ impl Hot {
     #[inline(always)]
     pub(super) fn eval(&self, x: f64, tau: f64) -> f64 {
         match self {
-            Self::Monomial(c) => horner_unrolled(c, x),
-            Self::Centered(c) => horner_unrolled(c, 2.0 * tau - 1.0),
+            Self::Monomial(c) => polynomial(c, x),
+            Self::Centered(c) => polynomial(c, 2.0 * tau - 1.0),
             Self::Series(s) => s.eval(tau),
         }
     }
 }
 
-/// [`evaluation::horner`], the same operations in the same order (so the same value to the
-/// bit), unrolled for the lengths the designs of one to three links give (x0'' of degree 5 to
-/// 15, the coordinates of degree 7 to 15): the generic loop spends three times the
-/// instructions of the arithmetic on its own control (x0'' is evaluated at every stage).
+/// A hot polynomial's value, unrolled for the lengths the designs of one to three links give
+/// (x0'' of degree 5 to 15, the coordinates of degree 7 to 15; the generic loop spends three
+/// times the instructions of the arithmetic on its own control, and x0'' is evaluated at every
+/// stage). Up to [`HORNER_MAX`] coefficients by Horner's rule, the same operations in the same
+/// order as [`evaluation::horner`] (so the same value to the bit; a single pendulum's designs);
+/// longer ones (the chains') by Estrin's scheme, whose chain of dependent operations is
+/// ⌈log₂ K⌉ multiply–adds long instead of K − 1: x0'' starts every stage of the integrator, and a
+/// double pendulum's eleven-step Horner chain was the longest path through its right-hand side.
 #[inline(always)]
-fn horner_unrolled(c: &[f64], x: f64) -> f64 {
+fn polynomial(c: &[f64], x: f64) -> f64 {
     macro_rules! by_length {
         ($($k:literal)*) => {
             match c.len() {
                 $($k => {
                     let c: &[f64; $k] = c.try_into().expect("the length just matched");
-                    horner_fixed(c, x)
+                    if $k <= HORNER_MAX {
+                        horner_fixed(c, x)
+                    } else {
+                        even_odd_fixed(c, x)
+                    }
                 })*
                 _ => evaluation::horner(c, x),
             }
@@ -79,6 +88,10 @@ fn horner_unrolled(c: &[f64], x: f64) -> f64 {
     }
     by_length!(4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
+
+/// The most coefficients [`polynomial`] evaluates by Horner's rule: a single pendulum's
+/// designs up to `poly:9` (x0'' of degree 7 and the angle of degree 7 have eight).
+const HORNER_MAX: usize = 8;
 
 /// Horner's rule on exactly `K` coefficients, from an accumulator of zero like
 /// [`evaluation::horner`]'s fold.
@@ -89,6 +102,25 @@ fn horner_fixed<const K: usize>(c: &[f64; K], x: f64) -> f64 {
         acc = acc * x + a;
     }
     acc
+}
+
+/// Horner's rule in y = x² on the even and the odd coefficients side by side (two lanes:
+/// `p(x) = P₀(x²) + x P₁(x²)`), for exactly `K` coefficients: ⌈K/2⌉ − 1 packed multiply–adds
+/// and one more, where Horner's rule takes K − 1 in a row.
+#[inline(always)]
+fn even_odd_fixed<const K: usize>(c: &[f64; K], x: f64) -> f64 {
+    let y = F64x2::splat(x * x);
+    let pairs = K.div_ceil(2);
+    let pair = |j: usize| match c.get(2 * j..2 * j + 2) {
+        Some(p) => F64x2::load(p.try_into().expect("two coefficients")),
+        None => F64x2::new(c[2 * j], 0.0),
+    };
+    let mut acc = pair(pairs - 1);
+    for j in (0..pairs - 1).rev() {
+        acc = acc * y + pair(j);
+    }
+    let [even, odd] = acc.to_array();
+    even + x * odd
 }
 
 /// `b_j = a_j tf^(2−j)`, the O(d) parts `M = b_0∫∫y + b_1∫y` and `b_0∫y` of position and
