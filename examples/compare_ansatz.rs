@@ -155,13 +155,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 cells.push(theta_cell(&sim, &*p, &*pendulum.scaled(rel).build()?));
             }
             println!(
-                "| {} | {:.4} | {:.4} | {:.3} | [{:.3}, {:.3}] | {} | {} |",
+                "| {} | {:.4} | {:.4} | {:.3} | [{}, {}] | {} | {} |",
                 row.label,
                 f.peak_velocity,
                 f.peak_acceleration,
                 f.peak_jerk,
-                f.min_position,
-                f.max_position,
+                metres(f.min_position),
+                metres(f.max_position),
                 cells.join(" | "),
                 if ms < 0.1 {
                     format!("{:.1} µs", ms * 1e3)
@@ -246,16 +246,26 @@ fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
                 cells.push(theta_cell(sim, &*p, &*plant.scaled(rel).build()?));
             }
             println!(
-                "| {} | {:.4} | {:.4} | [{:.3}, {:.3}] | {} | {} |",
+                "| {} | {:.4} | {:.4} | [{}, {}] | {} | {} |",
                 row.label,
                 f.peak_velocity,
                 f.peak_acceleration,
-                f.min_position,
-                f.max_position,
+                metres(f.min_position),
+                metres(f.max_position),
                 max.join(", "),
                 cells.join(" | "),
             );
         }
     }
     Ok(())
+}
+
+/// A position to the millimetre, a rounding-level dip below zero shown as 0.000 (not -0.000).
+fn metres(x: f64) -> String {
+    let s = format!("{x:.3}");
+    if s == "-0.000" {
+        "0.000".to_string()
+    } else {
+        s
+    }
 }
