@@ -24,7 +24,7 @@ use crate::plant::Plant;
 mod parts;
 mod report;
 
-use parts::{derivative, Hot, Parts};
+use parts::{derivative, Coordinate, Forcing, Parts};
 pub use report::{ConditionResidual, SolveReport};
 
 /// Polynomials in τ of `y` and x0 and their first three τ-derivatives, lowest power first, and
@@ -34,10 +34,10 @@ struct Monomials {
     output: [Vec<f64>; 4],
     cart: [Vec<f64>; 4],
     /// x0'' in SI units: the simulator's hot path, in powers of t (not τ: no division) or as a
-    /// series in τ ([`Hot`]).
-    accel: Hot,
+    /// series in τ ([`Forcing`]).
+    accel: Forcing,
     /// `q_i^(order)(t)`, `order = 0..3`, per coordinate, in powers of τ or as series in τ.
-    reference: Vec<[Hot; 3]>,
+    reference: Vec<[Coordinate; 3]>,
     /// The cart's parts for evaluation without cancellation ([`crate::evaluation`]).
     parts: Parts,
 }
@@ -355,7 +355,7 @@ impl Monomials {
             .enumerate()
             .map(|(k, c)| c / tf.powi(k as i32 + 2))
             .collect();
-        let accel = Hot::choose(accel_in_t, tf, &points, &values[0]);
+        let accel = Forcing::choose(accel_in_t, tf, &points, &values[0]);
         // q_i^(order) = Σ_j c_ij y^(j+order) / tf^(j+order) in powers of τ
         let mut y_derivs = vec![a.clone()];
         while y_derivs.len() < top {
@@ -375,7 +375,7 @@ impl Monomials {
                             *x += f * c;
                         }
                     }
-                    Hot::choose(acc, 1.0, &points, &values[1 + 3 * i + order])
+                    Coordinate::choose(acc, 1.0, &points, &values[1 + 3 * i + order])
                 };
                 [q(0), q(1), q(2)]
             })

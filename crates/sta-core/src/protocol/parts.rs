@@ -17,8 +17,17 @@ use crate::lanes::F64x2;
 /// 4N + 3 has large alternating coefficients that cancel as they are formed, and Horner's
 /// rule on them is noisy (1e-7 relative near τ = 1 for a triple pendulum), which an
 /// integrator at rtol 1e-12 answers by collapsing its step.
+///
+/// `SPLIT` is the evaluation scheme, fixed by the type: `false`, Horner's rule, the same
+/// operations in the same order as [`evaluation::horner`] (so the same value to the bit), for
+/// the designed coordinates ([`Coordinate`]), which the deviation form adds to its integrated
+/// state (a single pendulum's figures there as they were); `true`, Horner's rule up to
+/// [`HORNER_MAX`] coefficients (a single pendulum's `poly7` and `poly:9`, to the bit) and the
+/// even/odd split of [`even_odd_fixed`] beyond (a chain's), for the cart's forcing x0''
+/// ([`Forcing`]), evaluated first at every stage of the integrator, where a double pendulum's
+/// eleven dependent multiply–adds were the longest path through its right-hand side.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) enum Hot {
+pub(super) enum Hot<const SPLIT: bool> {
     /// Coefficients in powers of the monomial variable (t or τ).
     Monomial(Vec<f64>),
     /// Coefficients in powers of `2τ − 1`.
@@ -27,7 +36,13 @@ pub(super) enum Hot {
     Series(Chebyshev),
 }
 
-impl Hot {
+/// The cart's forcing x0'' on the hot path (the even/odd split for long polynomials).
+pub(super) type Forcing = Hot<true>;
+
+/// A designed coordinate on the hot path (Horner's rule).
+pub(super) type Coordinate = Hot<false>;
+
+impl<const SPLIT: bool> Hot<SPLIT> {
     /// The monomials `coef` in the variable `x = scale · τ` if they reproduce `values` (taken
     /// at `points`, τ), else the series through the values.
     pub(super) fn choose(coef: Vec<f64>, scale: f64, points: &[f64], values: &[f64]) -> Self {
@@ -38,12 +53,12 @@ impl Hot {
                 .zip(values)
                 .all(|(&tau, &v)| (p(tau) - v).abs() <= 1e-12 * size)
         };
-        if faithful(&|tau| polynomial(&coef, scale * tau)) {
+        if faithful(&|tau| polynomial::<SPLIT>(&coef, scale * tau)) {
             return Self::Monomial(coef);
         }
         let series = Chebyshev::from_lobatto_values(values);
         let centered = series.centered_monomials();
-        if faithful(&|tau| polynomial(&centered, 2.0 * tau - 1.0)) {
+        if faithful(&|tau| polynomial::<SPLIT>(&centered, 2.0 * tau - 1.0)) {
             Self::Centered(centered)
         } else {
             Self::Series(series)
@@ -54,29 +69,25 @@ impl Hot {
     #[inline(always)]
     pub(super) fn eval(&self, x: f64, tau: f64) -> f64 {
         match self {
-            Self::Monomial(c) => polynomial(c, x),
-            Self::Centered(c) => polynomial(c, 2.0 * tau - 1.0),
+            Self::Monomial(c) => polynomial::<SPLIT>(c, x),
+            Self::Centered(c) => polynomial::<SPLIT>(c, 2.0 * tau - 1.0),
             Self::Series(s) => s.eval(tau),
         }
     }
 }
 
-/// A hot polynomial's value, unrolled for the lengths the designs of one to three links give
-/// (x0'' of degree 5 to 15, the coordinates of degree 7 to 15; the generic loop spends three
-/// times the instructions of the arithmetic on its own control, and x0'' is evaluated at every
-/// stage). Up to [`HORNER_MAX`] coefficients by Horner's rule, the same operations in the same
-/// order as [`evaluation::horner`] (so the same value to the bit; a single pendulum's designs);
-/// longer ones (the chains') by Estrin's scheme, whose chain of dependent operations is
-/// ⌈log₂ K⌉ multiply–adds long instead of K − 1: x0'' starts every stage of the integrator, and a
-/// double pendulum's eleven-step Horner chain was the longest path through its right-hand side.
+/// A hot polynomial's value by the scheme `SPLIT` of [`Hot`], unrolled for the lengths the designs of one to three
+/// links give (x0'' of degree 5 to 15, the coordinates of degree 7 to 15): the generic loop
+/// spends three times the instructions of the arithmetic on its own control, and x0'' is
+/// evaluated at every stage.
 #[inline(always)]
-fn polynomial(c: &[f64], x: f64) -> f64 {
+fn polynomial<const SPLIT: bool>(c: &[f64], x: f64) -> f64 {
     macro_rules! by_length {
         ($($k:literal)*) => {
             match c.len() {
                 $($k => {
                     let c: &[f64; $k] = c.try_into().expect("the length just matched");
-                    if $k <= HORNER_MAX {
+                    if $k <= HORNER_MAX || !SPLIT {
                         horner_fixed(c, x)
                     } else {
                         even_odd_fixed(c, x)
@@ -89,8 +100,8 @@ fn polynomial(c: &[f64], x: f64) -> f64 {
     by_length!(4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
-/// The most coefficients [`polynomial`] evaluates by Horner's rule: a single pendulum's
-/// designs up to `poly:9` (x0'' of degree 7 and the angle of degree 7 have eight).
+/// The most coefficients a [`Forcing`] evaluates by Horner's rule: a single pendulum's
+/// designs up to `poly:9` (x0'' of degree 7 has eight).
 const HORNER_MAX: usize = 8;
 
 /// Horner's rule on exactly `K` coefficients, from an accumulator of zero like
