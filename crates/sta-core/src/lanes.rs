@@ -152,37 +152,20 @@ mod backend {
 
 pub(crate) use backend::F64x2;
 
-impl Add for F64x2 {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        F64x2::add(self, o)
-    }
+/// The arithmetic operators on lanes, each the backend's lane-wise operation.
+macro_rules! lane_ops {
+    ($($trait:ident $method:ident),*) => {$(
+        impl $trait for F64x2 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                F64x2::$method(self, o)
+            }
+        }
+    )*};
 }
 
-impl Sub for F64x2 {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        F64x2::sub(self, o)
-    }
-}
-
-impl Mul for F64x2 {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        F64x2::mul(self, o)
-    }
-}
-
-impl Div for F64x2 {
-    type Output = Self;
-    #[inline(always)]
-    fn div(self, o: Self) -> Self {
-        F64x2::div(self, o)
-    }
-}
+lane_ops!(Add add, Sub sub, Mul mul, Div div);
 
 impl Lanes for F64x2 {
     #[inline(always)]

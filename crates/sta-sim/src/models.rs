@@ -162,20 +162,15 @@ impl<M: CartMotion + ?Sized, const N: usize, const DEVIATION: bool>
             v.try_into().expect("D = 2N"),
             vd[..N].try_into().expect("D = 2N"),
         );
-        let a = self.accel_inline(t, v, vd);
+        let a = self.accel_n(t, v, vd);
         dy[..N].copy_from_slice(vd);
         dy[N..2 * N].copy_from_slice(&a);
     }
 
-    /// v'' at `(t, v, v')` (v = θ, or η = θ − θ_r), out of line like the pendulum's.
-    #[inline(never)]
-    fn accel_n(&self, t: f64, v: &[f64; N], vd: &[f64; N]) -> [f64; N] {
-        self.accel_inline(t, v, vd)
-    }
-
-    /// The body of [`accel_n`](Self::accel_n), for the two callers.
+    /// v'' at `(t, v, v')` (v = θ, or η = θ − θ_r): the body of [`rhs_n`](Self::rhs_n), and of
+    /// [`Model::accel`] (once per run, for the first step's derivative).
     #[inline(always)]
-    fn accel_inline(&self, t: f64, v: &[f64; N], vd: &[f64; N]) -> [f64; N] {
+    fn accel_n(&self, t: f64, v: &[f64; N], vd: &[f64; N]) -> [f64; N] {
         let u = self.motion.acceleration(t);
         if DEVIATION {
             let mut r = [[0.0; 3]; N];

@@ -32,8 +32,8 @@ pub struct ChainDynamics<const N: usize> {
     gravity: [f64; N],
     /// μ_ii l_i.
     input: [f64; N],
-    /// The same coefficients laid out for the double pendulum's two lanes (`N = 2` only).
-    pair: Option<PairDynamics>,
+    /// The double pendulum's diagonal as Cramer's rule uses it (`N = 2` only).
+    diagonal: Option<PairDiagonal>,
 }
 
 /// `a` as a pair when it has exactly two entries (`N = 2`, known at compile time).
@@ -46,44 +46,13 @@ fn as_pair<const N: usize>(a: &[f64; N]) -> Option<&[f64; 2]> {
     }
 }
 
-/// The double pendulum's equations (T7.1) on two lanes, lane 0 the inner link and lane 1 the
-/// outer. With Δ = θ1 − θ2 and k = μ12 l1 l2 (= μ21 l2 l1): M = [[μ11 l1², k cos Δ],
-/// [k cos Δ, μ22 l2²]] (its diagonal exact, cos 0 = 1, where the general loop forms c² + s²,
-/// within an ulp of 1), the velocity terms ∓k sin Δ θj'² (sin(θi − θi) = 0 drops the others),
-/// solved by Cramer's rule (det M = μ11 μ22 (l1 l2)² − (k cos Δ)² > 0 as μ11 > μ22 = μ12): one
-/// division instead of two square roots and four divisions, and every product of the two rows
-/// formed side by side. The values match the general loop's to an ulp or two.
+/// The double pendulum's mass-matrix diagonal, its two products formed once for Cramer's rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct PairDynamics {
-    /// k = μ12 l1 l2, kg m².
-    k: f64,
+struct PairDiagonal {
     /// μ11 l1² μ22 l2², kg² m⁴.
-    diagonal_product: f64,
+    product: f64,
     /// [μ22 l2², μ11 l1²]: each row's own diagonal entry of M swapped into the other's lane.
-    swapped_diagonal: [f64; 2],
-    /// σ μ_ii g l_i.
-    gravity: [f64; 2],
-    /// μ_ii l_i.
-    input: [f64; 2],
-}
-
-impl PairDynamics {
-    /// θ'' (rad/s²) of both links.
-    #[inline(always)]
-    fn acceleration(&self, q: F64x2, qd: F64x2, u: f64) -> F64x2 {
-        let (s, c) = crate::trig::sin_cos_pair(q);
-        let (sw, cw) = (s.swap(), c.swap());
-        let k = F64x2::splat(self.k);
-        // [k cos Δ, k cos Δ] and [k sin Δ, −k sin Δ]: the same products in either lane
-        let kc = k * (c * cw + s * sw);
-        let ks = k * (s * cw - c * sw);
-        let w = qd * qd;
-        let b = (F64x2::load(&self.gravity) * s - F64x2::load(&self.input) * c * F64x2::splat(u))
-            - ks * w.swap();
-        let [kc0, _] = kc.to_array();
-        let inv = 1.0 / (self.diagonal_product - kc0 * kc0);
-        (F64x2::load(&self.swapped_diagonal) * b - kc * b.swap()) * F64x2::splat(inv)
-    }
+    swapped: [f64; 2],
 }
 
 // index loops, as in the equations
@@ -99,7 +68,7 @@ impl<const N: usize> ChainDynamics<N> {
             mll: [[0.0; N]; N],
             gravity: [0.0; N],
             input: [0.0; N],
-            pair: None,
+            diagonal: None,
         };
         for i in 0..N {
             for j in 0..N {
@@ -110,12 +79,9 @@ impl<const N: usize> ChainDynamics<N> {
         }
         if N == 2 {
             let m = &d.mll;
-            k.pair = Some(PairDynamics {
-                k: m[1],
-                diagonal_product: m[0] * m[3],
-                swapped_diagonal: [m[3], m[0]],
-                gravity: [d.gravity[0], d.gravity[1]],
-                input: [d.input[0], d.input[1]],
+            k.diagonal = Some(PairDiagonal {
+                product: m[0] * m[3],
+                swapped: [m[3], m[0]],
             });
         }
         Some(k)
@@ -125,10 +91,7 @@ impl<const N: usize> ChainDynamics<N> {
     /// `u` (m/s²).
     #[inline(always)]
     pub fn acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> [f64; N] {
-        if let (Some(q), Some(qd), Some(k)) = (as_pair(q), as_pair(qd), &self.pair) {
-            let x = k
-                .acceleration(F64x2::load(q), F64x2::load(qd), u)
-                .to_array();
+        if let Some(x) = self.pair_acceleration(q, qd, u) {
             let mut out = [0.0; N];
             out[..2].copy_from_slice(&x);
             return out;
@@ -180,6 +143,35 @@ impl<const N: usize> ChainDynamics<N> {
             b[i] = s / a[i][i];
         }
         b
+    }
+
+    /// The double pendulum's equations (T7.1) on two lanes (`None` unless `N = 2`), lane 0 the
+    /// inner link and lane 1 the outer. With Δ = θ1 − θ2 and k = μ12 l1 l2 (= μ21 l2 l1):
+    /// M = [[μ11 l1², k cos Δ], [k cos Δ, μ22 l2²]] (its diagonal exact, cos 0 = 1, where the
+    /// general loop forms c² + s², within an ulp of 1), the velocity terms ∓k sin Δ θj'²
+    /// (sin(θi − θi) = 0 drops the others), solved by Cramer's rule (det M = μ11 μ22 (l1 l2)² −
+    /// (k cos Δ)² > 0 as μ11 > μ22 = μ12): one division instead of two square roots and four
+    /// divisions, and every product of the two rows formed side by side. The values match the
+    /// general loop's to an ulp or two.
+    #[inline(always)]
+    fn pair_acceleration(&self, q: &[f64; N], qd: &[f64; N], u: f64) -> Option<[f64; 2]> {
+        let (q, qd) = (F64x2::load(as_pair(q)?), F64x2::load(as_pair(qd)?));
+        let (gravity, input) = (as_pair(&self.gravity)?, as_pair(&self.input)?);
+        let diagonal = self.diagonal.as_ref()?;
+        let (s, c) = crate::trig::sin_cos_pair(q);
+        let (sw, cw) = (s.swap(), c.swap());
+        // N = 2 here
+        let k = F64x2::splat(self.mll[0][1]);
+        // [k cos Δ, k cos Δ] and [k sin Δ, −k sin Δ]: the same products in either lane
+        let kc = k * (c * cw + s * sw);
+        let ks = k * (s * cw - c * sw);
+        let w = qd * qd;
+        let b =
+            (F64x2::load(gravity) * s - F64x2::load(input) * c * F64x2::splat(u)) - ks * w.swap();
+        let [kc0, _] = kc.to_array();
+        let inv = 1.0 / (diagonal.product - kc0 * kc0);
+        let x = (F64x2::load(&diagonal.swapped) * b - kc * b.swap()) * F64x2::splat(inv);
+        Some(x.to_array())
     }
 
     /// [`acceleration`](Self::acceleration) on slices of at least `N` entries, into `qdd`.
