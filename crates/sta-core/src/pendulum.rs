@@ -284,4 +284,8 @@ impl Plant for Pendulum {
             self.orientation
         )
     }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
 }

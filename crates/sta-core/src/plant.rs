@@ -57,6 +57,7 @@
 //! # Ok::<(), sta_core::CoreError>(())
 //! ```
 
+use std::any::Any;
 use std::fmt;
 use std::sync::Arc;
 
@@ -244,6 +245,15 @@ pub trait Plant: Send + Sync + fmt::Debug {
     fn describe(&self) -> String {
         self.name()
     }
+
+    /// The plant as [`Any`], so that code with a specialised path for one concrete plant type
+    /// recognises it behind a `dyn Plant` or a smart pointer: the simulator's compiled
+    /// right-hand sides of the [`Pendulum`](crate::Pendulum) and the [`Chain`](crate::Chain),
+    /// which a CLI or a binding reaches only through `Arc<dyn Plant>`. The default, `None`,
+    /// is always correct; it only forgoes such paths.
+    fn as_any(&self) -> Option<&dyn Any> {
+        None
+    }
 }
 
 /// The most coordinates a plant may have: simulators keep scratch state on the stack.
@@ -275,6 +285,7 @@ macro_rules! forward_plant {
             fn excitation_range(&self) -> f64 { (**self).excitation_range() }
             fn with_length_factor(&self, f: f64) -> Option<Arc<dyn Plant>> { (**self).with_length_factor(f) }
             fn describe(&self) -> String { (**self).describe() }
+            fn as_any(&self) -> Option<&dyn Any> { (**self).as_any() }
         }
     )*};
 }

@@ -1,13 +1,11 @@
 //! The right-hand sides the simulator integrates, in the state `[v, v']` (`v` = q, or the
 //! deviation η = q − q_r from the design's reference (T6.1)): the exact equations of motion of any
 //! [`Plant`] — the single pendulum (T1.1) and the 2- and 3-link chains (T7.1) on dedicated
-//! kernels chosen by type, any user plant through the trait — and the linear model (T1.2) /
+//! kernels (found behind any pointer by [`Plant::as_any`]), any user plant through the trait — and the linear model (T1.2) /
 //! (T7.3); and the fall criterion [`FALL_ANGLE`] (`docs/theory.md` §3, §6).
 
 // index loops over the coordinates, as in the equations (several arrays per index)
 #![allow(clippy::needless_range_loop)]
-
-use std::any::TypeId;
 
 use sta_core::{
     CartMotion, Chain, ChainDynamics, Pendulum, PendulumDynamics, Plant, MAX_COORDINATES,
@@ -121,26 +119,15 @@ impl<M: CartMotion + ?Sized, const DEVIATION: bool> Model for PendulumModel<'_, 
     }
 }
 
-/// The plant as a [`Pendulum`] when it is one (the same type).
-pub(crate) fn as_pendulum<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Pendulum> {
-    if TypeId::of::<P>() == TypeId::of::<Pendulum>() {
-        // SAFETY: the type ids are equal, so `P` is `Pendulum`: a sized type, whose references
-        // are thin pointers to a `Pendulum`.
-        Some(unsafe { &*(plant as *const P as *const Pendulum) })
-    } else {
-        None
-    }
+/// The plant as a [`Pendulum`] when it is one, behind any pointer or `dyn Plant`
+/// ([`Plant::as_any`]).
+pub(crate) fn as_pendulum<P: Plant + ?Sized>(plant: &P) -> Option<&Pendulum> {
+    plant.as_any()?.downcast_ref()
 }
 
-/// The plant as a [`Chain`] when it is one (the same type).
-pub(crate) fn as_chain<P: Plant + ?Sized + 'static>(plant: &P) -> Option<&Chain> {
-    if TypeId::of::<P>() == TypeId::of::<Chain>() {
-        // SAFETY: the type ids are equal, so `P` is `Chain`: a sized type, whose references are
-        // thin pointers to a `Chain`.
-        Some(unsafe { &*(plant as *const P as *const Chain) })
-    } else {
-        None
-    }
+/// The plant as a [`Chain`] when it is one, behind any pointer or `dyn Plant`.
+pub(crate) fn as_chain<P: Plant + ?Sized>(plant: &P) -> Option<&Chain> {
+    plant.as_any()?.downcast_ref()
 }
 
 /// The exact model of an `N`-link [`Chain`] (N = 2, 3), formulation fixed at compile time.
@@ -296,16 +283,45 @@ impl<M: CartMotion + ?Sized, P: Plant + ?Sized> Model for Linear<'_, M, P> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::Arc;
 
     #[test]
-    fn the_dedicated_kernels_are_chosen_by_type_only() {
+    fn the_dedicated_kernels_are_found_behind_any_pointer() {
         let p = Pendulum::new(2.5).unwrap();
-        assert!(as_pendulum(&p).is_some());
-        let dynamic: &dyn Plant = &p;
-        assert!(as_pendulum(dynamic).is_none() && as_chain(&p).is_none());
         let c = Chain::new(vec![1.0, 0.7], vec![1.0, 0.4]).unwrap();
-        assert!(as_chain(&c).is_some());
-        let dynamic: &dyn Plant = &c;
-        assert!(as_chain(dynamic).is_none() && as_pendulum(&c).is_none());
+        let (dp, dc): (Arc<dyn Plant>, Box<dyn Plant>) = (Arc::new(p), Box::new(c.clone()));
+        assert_eq!(as_pendulum(&p), Some(&p));
+        assert_eq!(as_pendulum(&*dp), Some(&p));
+        assert_eq!(as_pendulum(&dp), Some(&p));
+        assert_eq!(as_chain(&c), Some(&c));
+        assert_eq!(as_chain(&*dc), Some(&c));
+        assert!(as_chain(&p).is_none() && as_pendulum(&c).is_none());
+        // a plant that keeps the default is simulated by the general model
+        #[derive(Debug)]
+        struct Wrapped(Pendulum);
+        impl Plant for Wrapped {
+            fn name(&self) -> String {
+                self.0.name()
+            }
+            fn coordinates(&self) -> usize {
+                1
+            }
+            fn flat(&self) -> sta_core::FlatModel {
+                self.0.flat()
+            }
+            fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+                self.0.acceleration(q, qd, u, qdd)
+            }
+            fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
+                self.0.linear_acceleration(q, qd, u, qdd)
+            }
+            fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
+                self.0.excitation_energy(q, qd)
+            }
+            fn excitation_range(&self) -> f64 {
+                self.0.excitation_range()
+            }
+        }
+        assert!(as_pendulum(&Wrapped(p)).is_none());
     }
 }

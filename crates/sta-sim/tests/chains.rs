@@ -357,6 +357,51 @@ fn short_hanging_triple_is_integrated_in_a_few_hundred_steps() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
+    /// A plant reached through `Arc<dyn Plant>` (as the CLI, the sweeps and the Python package
+    /// hold it) or a `Box` is simulated exactly as the concrete plant: the same outcome to the
+    /// bit, in both formulations, for the pendulum and for chains of one to three links.
+    #[test]
+    fn a_plant_behind_a_pointer_is_simulated_as_itself(
+        n in 0usize..=3,
+        l in proptest::collection::vec(0.5f64..2.0, 3),
+        m in proptest::collection::vec(0.5f64..2.0, 3),
+        d in -2.0f64..2.0,
+        u in 3.0f64..8.0,
+        hanging in any::<bool>(),
+        deviation in any::<bool>(),
+    ) {
+        let o = if hanging { Orientation::Hanging } else { Orientation::Inverted };
+        let d = if hanging { d } else { 0.01 * d };
+        let settings = SimSettings::default().formulation(if deviation {
+            Formulation::Deviation
+        } else {
+            Formulation::Direct
+        });
+        let sim = Simulator::new(settings).unwrap();
+        // n = 0 stands for the single pendulum (the Pendulum type, not a one-link chain)
+        let (plant, design): (std::sync::Arc<dyn Plant>, Protocol) = if n == 0 {
+            let p = Pendulum::new(l[0]).unwrap().with_orientation(o);
+            let tf = u / p.omega();
+            let mv = Move::new(d, tf).unwrap();
+            (std::sync::Arc::new(p), LinearDesign::new(p, mv, Polynomial::paper()).solve().unwrap())
+        } else {
+            let c = chain(&l[..n], &m[..n], o);
+            let tf = u / c.modes()[0].omega();
+            let design = unique_design(&c, d, tf);
+            (std::sync::Arc::new(c), design)
+        };
+        let concrete = match plant.as_any() {
+            Some(a) if n == 0 => sim.simulate(&design, a.downcast_ref::<Pendulum>().unwrap()),
+            Some(a) => sim.simulate(&design, a.downcast_ref::<Chain>().unwrap()),
+            None => unreachable!("the built-in plants identify themselves"),
+        }
+        .unwrap();
+        let boxed: Box<dyn Plant> = Box::new(plant.clone());
+        prop_assert_eq!(&sim.simulate(&design, &*plant).unwrap(), &concrete);
+        prop_assert_eq!(&sim.simulate(&design, &plant).unwrap(), &concrete);
+        prop_assert_eq!(&sim.simulate(&design, &*boxed).unwrap(), &concrete);
+    }
+
     /// The linear model ends at rest on every link for every chain under its unique design
     /// (T7.6), up to the tolerance amplified by e^{ω_N tf} when inverted.
     #[test]

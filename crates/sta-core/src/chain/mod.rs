@@ -475,6 +475,10 @@ impl Plant for Chain {
             self.orientation
         )
     }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
 }
 
 #[cfg(test)]
