@@ -15,7 +15,7 @@
 //! `y = τ^m (τ − 1)^m r(τ)`, `m = deg P + 1`, whose derivatives up to order `m − 1` vanish
 //! exactly at the ends.
 
-use crate::bases::{binomial, falling_factorial};
+use crate::bases::{binomial, binomial_row, falling_factorial};
 
 /// `a + b` as the rounded sum and its exact rounding error (Knuth's TwoSum).
 #[inline]
@@ -239,18 +239,29 @@ pub(crate) fn expand_factored(r: &[f64], m: usize) -> Vec<f64> {
 /// `d^k/dτ^k [τ^m (τ − 1)^m]` for `k = 0..out.len()`, by Leibniz's rule on the two factors, so
 /// that every order below `m` is exactly zero at τ = 0 and τ = 1.
 fn end_weight(tau: f64, m: usize, out: &mut [f64]) {
-    let pow = |x: f64, k: usize| -> f64 {
-        if k > m {
-            0.0
-        } else {
-            falling_factorial(m, k) * x.powi((m - k) as i32)
-        }
-    };
-    for (k, o) in out.iter_mut().enumerate() {
-        *o = (0..=k)
-            .map(|l| binomial(k, l) * pow(tau, l) * pow(tau - 1.0, k - l))
-            .sum();
+    // d^l/dτ^l τ^m and d^l/dτ^l (τ − 1)^m, each formed once: the terms below take every pair
+    // of orders, and a power apiece was most of the cost of sampling a cart motion
+    let k_max = out.len().min(32);
+    let (mut a, mut c) = ([0.0; 32], [0.0; 32]);
+    for l in 0..k_max.min(m + 1) {
+        let f = falling_factorial(m, l);
+        a[l] = f * tau.powi((m - l) as i32);
+        c[l] = f * (tau - 1.0).powi((m - l) as i32);
     }
+    for (k, o) in out.iter_mut().enumerate().take(k_max) {
+        *o = leibniz(k, &a, &c);
+    }
+}
+
+/// `Σ_{l=0..=k} C(k, l) f_l g_{k−l}`, summed in the order of `l` (`k < 32`).
+#[inline(always)]
+fn leibniz(k: usize, f: &[f64; 32], g: &[f64; 32]) -> f64 {
+    binomial_row(k)
+        .iter()
+        .zip(&f[..=k])
+        .zip(g[..=k].iter().rev())
+        .map(|((b, f), g)| b * f * g)
+        .sum()
 }
 
 /// `y^(k)(τ)`, `k = 0..out.len()`, of `y = τ^m (τ − 1)^m r` from the derivative polynomials
@@ -264,7 +275,7 @@ pub(crate) fn factored_derivatives(r_derivs: &[Vec<f64>], m: usize, tau: f64, ou
         *v = r_derivs.get(i).map_or(0.0, |p| horner(p, tau));
     }
     for (k, o) in out.iter_mut().enumerate() {
-        *o = (0..=k).map(|i| binomial(k, i) * u[i] * rv[k - i]).sum();
+        *o = leibniz(k, &u, &rv);
     }
 }
 

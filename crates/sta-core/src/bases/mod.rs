@@ -36,13 +36,49 @@ pub fn falling_factorial(k: usize, j: usize) -> f64 {
     (0..j).map(|i| (k - i) as f64).product()
 }
 
-/// Binomial coefficient `C(n, k)` as a float.
+/// Binomial coefficient `C(n, k)` as a float (exact while it is below 2⁵³).
+#[inline]
 pub fn binomial(n: usize, k: usize) -> f64 {
     if k > n {
         return 0.0;
     }
+    if n < PASCAL.len() {
+        return PASCAL[n][k];
+    }
     let k = k.min(n - k);
+    // every partial product is C(n, i + 1)·(i + 1), so each division is exact
     (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}
+
+/// `C(n, k)` for `n ≤ 32` by Pascal's rule in integers: the Leibniz sums of the cart's
+/// derivatives read one per term, thousands of times per motion sampled.
+const PASCAL: [[f64; 33]; 33] = pascal();
+
+/// `[C(n, 0), …, C(n, n)]` for `n ≤ 32`, the values of [`binomial`].
+#[inline]
+pub(crate) fn binomial_row(n: usize) -> &'static [f64] {
+    &PASCAL[n][..=n]
+}
+
+const fn pascal() -> [[f64; 33]; 33] {
+    let mut int = [[0u64; 33]; 33];
+    let mut out = [[0.0; 33]; 33];
+    let mut n = 0;
+    while n < 33 {
+        int[n][0] = 1;
+        let mut k = 1;
+        while k <= n {
+            int[n][k] = int[n - 1][k - 1] + int[n - 1][k];
+            k += 1;
+        }
+        k = 0;
+        while k <= n {
+            out[n][k] = int[n][k] as f64;
+            k += 1;
+        }
+        n += 1;
+    }
+    out
 }
 
 /// `(p r)^(order)` by the Leibniz rule, from the derivatives `p(j)`, `r(j)` of two factors.
@@ -99,6 +135,26 @@ mod tests {
     use super::*;
     use crate::{Kinematics, LinearDesign, Move, Pendulum};
     use proptest::prelude::*;
+
+    #[test]
+    fn pascals_table_is_the_product_formula_to_the_bit() {
+        for n in 0..PASCAL.len() {
+            let mut row_sum = 0.0;
+            for k in 0..=n + 1 {
+                let kk = k.min(n.saturating_sub(k));
+                let product = if k > n {
+                    0.0
+                } else {
+                    (0..kk).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+                };
+                assert_eq!(binomial(n, k).to_bits(), product.to_bits(), "C({n}, {k})");
+                row_sum += binomial(n, k);
+            }
+            assert_eq!(row_sum, 2f64.powi(n as i32));
+        }
+        // beyond the table, the product formula (C(40, 20) is an exact integer)
+        assert_eq!(binomial(40, 20), 137_846_528_820.0);
+    }
 
     /// Coefficients of the Fig. 3 design (l = 10, d = 2, tf = 6) divided by `d/S`, `S = σω²tf²`:
     /// the dimensionless shape, which does not depend on the move (exact integers for `poly:N`).
