@@ -1,8 +1,9 @@
 //! The right-hand sides the simulator integrates, in the state `[v, v']` (`v` = q, or the
 //! deviation η = q − q_r from the design's reference (T6.1)): the exact equations of motion of any
 //! [`Plant`] — the single pendulum (T1.1) and the 2- and 3-link chains (T7.1) on dedicated
-//! kernels (found behind any pointer by [`Plant::as_any`]), any user plant through the trait — and the linear model (T1.2) /
-//! (T7.3); and the fall criterion [`FALL_ANGLE`] (`docs/theory.md` §3, §6).
+//! kernels (found behind any pointer by [`Plant::as_any`]), any user plant through the trait —
+//! and the linear model (T1.2) / (T7.3); and the fall criterion [`FALL_ANGLE`]
+//! (`docs/theory.md` §3, §6).
 
 // index loops over the coordinates, as in the equations (several arrays per index)
 #![allow(clippy::needless_range_loop)]
@@ -296,7 +297,7 @@ mod tests {
         assert_eq!(as_chain(&c), Some(&c));
         assert_eq!(as_chain(&*dc), Some(&c));
         assert!(as_chain(&p).is_none() && as_pendulum(&c).is_none());
-        // a plant that keeps the default is simulated by the general model
+        // a plant that keeps the default is not recognised: the general model simulates it
         #[derive(Debug)]
         struct Wrapped(Pendulum);
         impl Plant for Wrapped {
