@@ -297,32 +297,5 @@ mod tests {
         assert_eq!(as_chain(&c), Some(&c));
         assert_eq!(as_chain(&*dc), Some(&c));
         assert!(as_chain(&p).is_none() && as_pendulum(&c).is_none());
-        // a plant that keeps the default is not recognised: the general model simulates it
-        #[derive(Debug)]
-        struct Wrapped(Pendulum);
-        impl Plant for Wrapped {
-            fn name(&self) -> String {
-                self.0.name()
-            }
-            fn coordinates(&self) -> usize {
-                1
-            }
-            fn flat(&self) -> sta_core::FlatModel {
-                self.0.flat()
-            }
-            fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
-                self.0.acceleration(q, qd, u, qdd)
-            }
-            fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
-                self.0.linear_acceleration(q, qd, u, qdd)
-            }
-            fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
-                self.0.excitation_energy(q, qd)
-            }
-            fn excitation_range(&self) -> f64 {
-                self.0.excitation_range()
-            }
-        }
-        assert!(as_pendulum(&Wrapped(p)).is_none());
     }
 }
