@@ -5,7 +5,7 @@
 //! operation is the IEEE operation of the scalar code, so the values are the same to the bit
 //! on either backend, in half the arithmetic instructions of two scalar streams.
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, Mul, Sub};
 
 /// Scalars and pairs of lanes for the polynomials of [`crate::trig`]: the same formula
 /// evaluated on one value or on two side by side.
@@ -26,14 +26,24 @@ impl Lanes for f64 {
 #[cfg(target_arch = "x86_64")]
 mod backend {
     use std::arch::x86_64::{
-        __m128d, _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cvtsd_f64, _mm_div_pd, _mm_loadu_pd,
-        _mm_max_sd, _mm_mul_pd, _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_shuffle_pd,
-        _mm_storeu_pd, _mm_sub_pd, _mm_unpackhi_pd,
+        __m128d, _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cvtsd_f64, _mm_loadu_pd, _mm_max_sd,
+        _mm_mul_pd, _mm_set1_epi64x, _mm_set1_pd, _mm_set_pd, _mm_shuffle_pd, _mm_storeu_pd,
+        _mm_sub_pd, _mm_unpackhi_pd,
     };
 
     /// Two lanes in one SSE2 register.
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct F64x2(__m128d);
+
+    /// Lane-wise operations, each one packed instruction.
+    macro_rules! binary {
+        ($($name:ident $op:ident),*) => {$(
+            #[inline(always)]
+            pub(super) fn $name(self, o: Self) -> Self {
+                Self(unsafe { $op(self.0, o.0) })
+            }
+        )*};
+    }
 
     // SAFETY (every `unsafe` block below): the intrinsics need SSE2, which every x86_64
     // processor has (the architecture's baseline, enabled in every build for this target);
@@ -75,22 +85,7 @@ mod backend {
                 _mm_cvtsd_f64(_mm_max_sd(a, _mm_unpackhi_pd(a, a)))
             }
         }
-        #[inline(always)]
-        pub(super) fn add(self, o: Self) -> Self {
-            Self(unsafe { _mm_add_pd(self.0, o.0) })
-        }
-        #[inline(always)]
-        pub(super) fn sub(self, o: Self) -> Self {
-            Self(unsafe { _mm_sub_pd(self.0, o.0) })
-        }
-        #[inline(always)]
-        pub(super) fn mul(self, o: Self) -> Self {
-            Self(unsafe { _mm_mul_pd(self.0, o.0) })
-        }
-        #[inline(always)]
-        pub(super) fn div(self, o: Self) -> Self {
-            Self(unsafe { _mm_div_pd(self.0, o.0) })
-        }
+        binary!(add _mm_add_pd, sub _mm_sub_pd, mul _mm_mul_pd);
     }
 }
 
@@ -99,6 +94,16 @@ mod backend {
     /// Two lanes as a pair.
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct F64x2([f64; 2]);
+
+    /// Lane-wise operations, each the scalar operation on both lanes.
+    macro_rules! binary {
+        ($($name:ident $op:tt),*) => {$(
+            #[inline(always)]
+            pub(super) fn $name(self, o: Self) -> Self {
+                Self([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+            }
+        )*};
+    }
 
     impl F64x2 {
         /// `[a, b]`.
@@ -131,22 +136,7 @@ mod backend {
         pub(crate) fn max_abs(self) -> f64 {
             self.0[0].abs().max(self.0[1].abs())
         }
-        #[inline(always)]
-        pub(super) fn add(self, o: Self) -> Self {
-            Self([self.0[0] + o.0[0], self.0[1] + o.0[1]])
-        }
-        #[inline(always)]
-        pub(super) fn sub(self, o: Self) -> Self {
-            Self([self.0[0] - o.0[0], self.0[1] - o.0[1]])
-        }
-        #[inline(always)]
-        pub(super) fn mul(self, o: Self) -> Self {
-            Self([self.0[0] * o.0[0], self.0[1] * o.0[1]])
-        }
-        #[inline(always)]
-        pub(super) fn div(self, o: Self) -> Self {
-            Self([self.0[0] / o.0[0], self.0[1] / o.0[1]])
-        }
+        binary!(add +, sub -, mul *);
     }
 }
 
@@ -165,7 +155,7 @@ macro_rules! lane_ops {
     )*};
 }
 
-lane_ops!(Add add, Sub sub, Mul mul, Div div);
+lane_ops!(Add add, Sub sub, Mul mul);
 
 impl Lanes for F64x2 {
     #[inline(always)]
@@ -184,7 +174,6 @@ mod tests {
         assert_eq!((a + b).to_array(), [0.1 + 3.0, -2.5 + 0.7]);
         assert_eq!((a - b).to_array(), [0.1 - 3.0, -2.5 - 0.7]);
         assert_eq!((a * b).to_array(), [0.1 * 3.0, -2.5 * 0.7]);
-        assert_eq!((a / b).to_array(), [0.1 / 3.0, -2.5 / 0.7]);
         assert_eq!(a.swap().to_array(), [-2.5, 0.1]);
         assert_eq!(a.max_abs(), 2.5);
         assert_eq!(F64x2::load(&[1.0, 2.0]).to_array(), [1.0, 2.0]);

@@ -76,10 +76,10 @@ impl<const SPLIT: bool> Hot<SPLIT> {
     }
 }
 
-/// A hot polynomial's value by the scheme `SPLIT` of [`Hot`], unrolled for the lengths the designs of one to three
-/// links give (x0'' of degree 5 to 15, the coordinates of degree 7 to 15): the generic loop
-/// spends three times the instructions of the arithmetic on its own control, and x0'' is
-/// evaluated at every stage.
+/// A hot polynomial's value by the scheme `SPLIT` of [`Hot`], unrolled for the lengths the
+/// designs of one to three links give (x0'' of degree 5 to 15, the coordinates of degree 7 to
+/// 15): the generic loop spends three times the instructions of the arithmetic on its own
+/// control, and x0'' is evaluated at every stage.
 #[inline(always)]
 fn polynomial<const SPLIT: bool>(c: &[f64], x: f64) -> f64 {
     macro_rules! by_length {
