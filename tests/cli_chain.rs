@@ -162,7 +162,8 @@ fn a_chain_design_gives_cart_and_z_coefficients() {
     assert_eq!(v["params"]["ansatz"], "poly:11");
     // x0 is z integrated twice: degree 13
     assert_eq!(v["cart_coefficients"].as_array().unwrap().len(), 14);
-    // normalised (d = tf = 1) the unique design's z is 72072 τ⁵ − … (SPEC §7), times d/(a_0 tf²)
+    // normalised (d = tf = 1) the unique design's z is 72072 τ⁵ − … (`docs/theory.md`
+    // (T7.9)), times d/(a_0 tf²)
     let z = v["coefficients"].as_array().unwrap();
     let ratio = z[6].as_f64().unwrap() / z[5].as_f64().unwrap();
     assert!((ratio + 504504.0 / 72072.0).abs() < 1e-9, "{ratio}");

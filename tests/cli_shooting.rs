@@ -79,7 +79,7 @@ fn inverted_double_exact_design_ends_at_rest_where_the_linear_design_falls() {
         args.extend(extra);
         args
     };
-    // the unique linear design (poly:11) leaves Θ ≈ 97° (SPEC's "falls for 20 cm")
+    // the unique linear design (poly:11) leaves Θ ≈ 97° (or falls) for 20 cm
     let linear = json(&run(&[]));
     assert!(
         linear["fictitious_angle_deg"].as_f64().unwrap() > 45.0,

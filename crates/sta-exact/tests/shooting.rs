@@ -7,7 +7,7 @@
 //! `e^{ω_N tf}` on inverted chains, about 5e-11 rad/s for the inverted double pendulum below at
 //! this tolerance, 4e-9 for the triple); the deviation one integrates `η = θ − θ_ref` from the protocol's designed
 //! angles (any smooth reference gives the same exact solution `θ_ref + η`; its error scales
-//! with `η`, so it resolves the end state far below the direct one's error, SPEC §6).
+//! with `η`, so it resolves the end state far below the direct one's error, `docs/theory.md` §6).
 
 use std::cell::Cell;
 
@@ -199,7 +199,7 @@ fn inverted_double_pendulum_where_the_linear_design_fails() {
     let linear = LinearDesign::new(plant.clone(), mv, bases::from_name("poly:11").unwrap())
         .solve()
         .unwrap();
-    // SPEC §7: the unique linear design ends with Θ ≈ 97° here (or falls)
+    // the unique linear design (T7.9) ends with Θ ≈ 97° here (or falls)
     let lin = resimulate(&linear, &plant, false).map(|e| theta_deg(&plant, &e));
     assert!(lin.is_none_or(|t| t > 45.0), "{lin:?}");
     let p = ShootingDesign::new(plant.clone(), mv).solve().unwrap();
@@ -304,7 +304,8 @@ fn a_move_too_fast_for_theta_max_is_a_clear_error() {
 fn other_limits_are_checked_on_the_result() {
     let plant = chain(&[1.0, 1.0], Orientation::Inverted);
     let mv = Move::new(0.2, 2.0).unwrap();
-    // SPEC §4: an inverted pendulum's cart must back up first, so x_min = 0 cannot be met
+    // `docs/theory.md` §4.7: an inverted pendulum's cart must back up first, so x_min = 0
+    // cannot be met
     let err = ShootingDesign::new(plant.clone(), mv)
         .x_min(0.0)
         .solve()

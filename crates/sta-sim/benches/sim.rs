@@ -1,11 +1,12 @@
 //! The simulator's wall time on the paper's Fig. 3 case (single pendulum, l = 10 m, d = 2 m,
 //! tf = 6 s, poly7; `docs/theory.md` §3, §6) and on two double pendulums under their unique
-//! design (`poly:11`, SPEC §7: hanging l = (1, 1) m, d = 2 m, tf = 3 s; inverted l = (1, 1) m,
-//! d = 0.05 m, tf = 2 s), each beside the same move of a single pendulum of l = 1 m (poly7),
-//! all at rtol 1e-10, atol 1e-12 (DOP853). The benchmark id carries the number of
-//! right-hand-side evaluations, so the time per evaluation can be read off. The Fig. 3 case and
-//! the hanging double are also run on their plant behind an `Arc<dyn Plant>`, as the CLI, the
-//! sweeps and the Python package hold it (`_dyn`): the same compiled path, so the same time.
+//! design (`poly:11`, `docs/theory.md` (T7.9): hanging l = (1, 1) m, d = 2 m, tf = 3 s;
+//! inverted l = (1, 1) m, d = 0.05 m, tf = 2 s), each beside the same move of a single pendulum
+//! of l = 1 m (poly7), all at rtol 1e-10, atol 1e-12 (DOP853). The benchmark id carries the
+//! number of right-hand-side evaluations, so the time per evaluation can be read off. The Fig. 3
+//! case and the hanging double are also run on their plant behind an `Arc<dyn Plant>`, as the
+//! CLI, the sweeps and the Python package hold it (`_dyn`): the same compiled path, so the same
+//! time.
 //!
 //! Run: `cargo bench -p sta-sim --bench sim`.
 

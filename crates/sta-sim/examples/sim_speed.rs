@@ -1,8 +1,9 @@
 //! Wall time of one exact simulation (`docs/theory.md` §6), the median of repeated batches:
 //! the paper's Fig. 3 case (single pendulum, l = 10 m, d = 2 m, tf = 6 s) and two double
-//! pendulums under their unique design (`poly:11`, SPEC §7: hanging l = (1, 1) m, d = 2 m,
-//! tf = 3 s; inverted l = (1, 1) m, d = 0.05 m, tf = 2 s), each beside the same move of a single
-//! pendulum of l = 1 m (`poly7`), all at rtol 1e-10, atol 1e-12. Prints one JSON object per case.
+//! pendulums under their unique design (`poly:11`, `docs/theory.md` (T7.9): hanging
+//! l = (1, 1) m, d = 2 m, tf = 3 s; inverted l = (1, 1) m, d = 0.05 m, tf = 2 s), each beside the
+//! same move of a single pendulum of l = 1 m (`poly7`), all at rtol 1e-10, atol 1e-12. Prints one
+//! JSON object per case.
 //!
 //! Usage: `cargo run --release -p sta-sim --example sim_speed -- [repeats] [batches] [case]`,
 //! where `case` is one of `fig3` (alias `single`), `single_hanging`, `double_hanging`,

@@ -18,7 +18,7 @@ fn chain(l: &[f64], m: &[f64], o: Orientation) -> Chain {
         .with_orientation(o)
 }
 
-/// The unique linear design of an N-link chain, `poly:(4N+3)` (SPEC §7).
+/// The unique linear design of an N-link chain, `poly:(4N+3)` (`docs/theory.md` (T7.9)).
 fn unique_design(c: &Chain, d: f64, tf: f64) -> Protocol {
     let degree = 4 * c.links() + 3;
     LinearDesign::new(
@@ -89,9 +89,9 @@ fn chains_agree_with_the_independent_computation() {
             // both computations evaluate the cart's forcing without cancellation (the reference
             // at 40 digits), and agree to 1e-11–1e-12 on the hanging chains (1.5e-8 on a case
             // whose Θ is 0.001°: an absolute 1.6e-11°); on an inverted chain any difference grows
-            // like e^{ω_N tf} (SPEC §6), so the two computations' own rounding (~1e-14 of a
-            // state) bounds the agreement from below (measured 1.7e-6 and 3.9e-5 on the
-            // inverted triples, against bounds 1.7e-4 and 3.6e-2)
+            // like e^{ω_N tf} (`docs/theory.md` §6), so the two computations' own rounding
+            // (~1e-14 of a state) bounds the agreement from below (measured 1.7e-6 and 3.9e-5 on
+            // the inverted triples, against bounds 1.7e-4 and 3.6e-2)
             let base: f64 = 1e-7;
             let fast = c.modes().last().map_or(0.0, |m| m.omega());
             let amplification = if o == Orientation::Inverted {
@@ -148,7 +148,8 @@ fn chains_agree_with_the_independent_computation() {
 
 #[test]
 fn the_named_double_pendulum_cases() {
-    // SPEC §7: hanging l = (1, 1), d = 2, tf = 3: Θ ≈ 0.27°; inverted d = 0.05, tf = 2: Θ ≈ 3.8°
+    // the unique design (T7.9): hanging l = (1, 1), d = 2, tf = 3: Θ ≈ 0.27°; inverted
+    // d = 0.05, tf = 2: Θ ≈ 3.8°
     let cases = reference_cases();
     let sim = Simulator::new(tight()).unwrap();
     for (name, o, d, tf, approx) in [

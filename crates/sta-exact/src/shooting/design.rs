@@ -180,7 +180,7 @@ impl ShootingSettings {
 /// use sta_core::{Chain, Move};
 /// use sta_exact::shooting::ShootingDesign;
 ///
-/// // the inverted double pendulum on which the linear design falls (SPEC §7)
+/// // the inverted double pendulum that its unique linear design, poly:11, leaves at Θ ≈ 97°
 /// let chain = Chain::new(vec![1.0, 1.0], vec![1.0, 1.0])?;
 /// let p = ShootingDesign::new(chain, Move::new(0.2, 2.0)?).solve()?;
 /// let r = p.report();
