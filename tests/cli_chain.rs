@@ -191,6 +191,23 @@ fn malformed_lists_are_one_line_and_exit_2() {
 }
 
 #[test]
+fn high_accuracy_on_a_plant_of_other_links_is_one_line_and_exit_2() {
+    let base = ["simulate", "--d", "1", "--tf", "3", "--system", "hanging"];
+    for (l, plant_l) in [("1,1", "1"), ("1", "1,0.8"), ("1,1", "1,1,1")] {
+        let mut args = base.to_vec();
+        args.extend(["--l", l, "--plant-l", plant_l]);
+        // the direct form simulates the true plant under the designed cart motion
+        assert_eq!(sta(&args).status.code(), Some(0), "{args:?}");
+        args.push("--high-accuracy");
+        let out = sta(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("direct form"), "{err}");
+    }
+}
+
+#[test]
 fn a_chain_map_runs_over_a_common_length_scale() {
     let v = json(&[
         "map",

@@ -36,9 +36,10 @@ pub(crate) fn design_err(e: DesignError) -> PyErr {
 }
 
 pub(crate) fn sim_err(e: SimError) -> PyErr {
-    match e {
-        SimError::InvalidInput { .. } => PyValueError::new_err(e.to_string()),
-        e => NoSolution::new_err(e.to_string()),
+    if e.is_input_error() {
+        PyValueError::new_err(e.to_string())
+    } else {
+        NoSolution::new_err(e.to_string())
     }
 }
 

@@ -239,21 +239,20 @@ pub(crate) fn true_plant(
     plant_g: Option<f64>,
 ) -> PyResult<PlantSpec> {
     let mut p = design.clone();
+    let plant_m = plant_m.filter(|m| !m.is_none());
     if let Some(l) = plant_l.filter(|l| !l.is_none()) {
         p.l = lengths("plant_l", l)?;
+        // a plant of another number of links (the designed cart motion driving another chain,
+        // as `--plant-l` does) has 1 kg per link unless plant_m says otherwise
+        if p.l.len() != design.l.len() && plant_m.is_none() {
+            p.m = Vec::new();
+        }
     }
-    if let Some(m) = plant_m.filter(|m| !m.is_none()) {
+    if let Some(m) = plant_m {
         p.m = masses("plant_m", Some(m))?;
     }
     if let Some(g) = plant_g {
         p.g = g;
-    }
-    if p.l.len() != design.l.len() {
-        return Err(PyValueError::new_err(format!(
-            "invalid plant_l: {} lengths for a design of {} links",
-            p.l.len(),
-            design.l.len()
-        )));
     }
     p.build().map_err(|e| {
         let msg = e

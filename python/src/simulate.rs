@@ -24,7 +24,8 @@ const MAX_TRACE_POINTS: usize = 1_000_000;
 ///
 /// The move is a sta.Protocol given first, or designed here from the keywords of
 /// sta.design (plant, `d`, `tf`, `ansatz`, `objective`, `robust`, limits). The simulated
-/// plant is the design's, or another one: `plant_l` (m; a list for a chain), `plant_m`,
+/// plant is the design's, or another one: `plant_l` (m; a list for a chain, of any number of
+/// links: a plant of another number has 1 kg per link unless `plant_m` is given), `plant_m`,
 /// `plant_g`. Integrator: `rtol` (1e-10), `atol` (1e-12), `method` ("dop853", "dopri5",
 /// "dop853-ode-solvers"), `high_accuracy` (integrate the deviation from the designed angles;
 /// always so for the single pendulum's exact design, as the command line does; a shooting

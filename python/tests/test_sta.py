@@ -104,6 +104,34 @@ def test_mismatched_plant_changes_theta():
     assert off["fictitious_angle_deg"] != nominal
 
 
+def test_a_design_drives_a_plant_of_another_number_of_links():
+    # the crane's hook and load designed, the hook alone simulated (as --plant-l does): the
+    # designed cart motion drives any plant; checked against RK4 on the hanging pendulum's
+    # equation l θ'' = −g sin θ − cos θ a(t), with a(t) sampled from the protocol
+    p = sta.design(l=[1, 1], d=2, tf=3, system="hanging")
+    r = sta.simulate(p, plant_l=1.0, rtol=1e-12, atol=1e-14)
+    assert len(r["links"]) == 1 and r["params"]["plant_l"] == 1.0
+    g, n = 9.81, 3000
+    h = 3.0 / n
+    a = p.sample(np.linspace(0.0, 3.0, 2 * n + 1))["a"]
+
+    def f(k, y):
+        return np.array([y[1], -g * np.sin(y[0]) - np.cos(y[0]) * a[k]])
+
+    y = np.zeros(2)
+    for i in range(n):
+        k1 = f(2 * i, y)
+        k2 = f(2 * i + 1, y + 0.5 * h * k1)
+        k3 = f(2 * i + 1, y + 0.5 * h * k2)
+        k4 = f(2 * i + 2, y + h * k3)
+        y = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    assert abs(r["theta_final_rad"] - y[0]) < 1e-10 * max(1.0, abs(y[0]))
+    assert abs(r["theta_dot_final_rad_s"] - y[1]) < 1e-10 * max(1.0, abs(y[1]))
+    # the deviation form follows the design's two reference angles, which this plant lacks
+    with pytest.raises(ValueError, match="direct form"):
+        sta.simulate(p, plant_l=1.0, high_accuracy=True)
+
+
 def test_a_max_is_honoured_on_the_sampled_protocol():
     # poly7 peaks at 1.50 m/s²; the least peak in bernstein:20 is 0.89 m/s²
     p = sta.design(l=10, d=2, tf=6, ansatz="bernstein:20", a_max=1.0)

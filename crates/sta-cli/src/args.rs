@@ -168,7 +168,8 @@ pub struct SimArgs {
     pub method: MethodArg,
     /// Integrate the deviation from the designed angle (about 1e-11 relative instead of 1e-6);
     /// the default for a single pendulum's exact design, whose designed angle is a formula (a
-    /// shooting design is integrated directly, with its tolerances on the final state).
+    /// shooting design is integrated directly, with its tolerances on the final state). The
+    /// simulated plant must have the design's number of links.
     #[arg(long)]
     pub high_accuracy: bool,
     /// True lengths of the simulated plant, m, cart outward (default: the design's --l).

@@ -66,7 +66,7 @@ impl CliError {
             CliError::Core(e) | CliError::Optim(O::Core(e)) | CliError::Exact(E::Core(e)) => {
                 core(e)
             }
-            CliError::Sim(sta_sim::SimError::InvalidInput { .. }) => 2,
+            CliError::Sim(e) if e.is_input_error() => 2,
             CliError::Optim(e) if e.is_input_error() => 2,
             CliError::Design(e) => e.exit_code(),
             CliError::Exact(

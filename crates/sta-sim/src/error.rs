@@ -15,6 +15,20 @@ pub enum SimError {
         /// Why.
         reason: &'static str,
     },
+    /// The deviation form was asked of a plant whose coordinates are not the design's (a
+    /// design for one chain simulated on a chain of another number of links): it integrates the
+    /// departure from the design's reference, coordinate by coordinate.
+    #[error(
+        "the deviation form (high accuracy) integrates the departure from the design's \
+         reference, which has {reference} coordinates where the plant has {plant}: simulate \
+         this plant in the direct form"
+    )]
+    ReferenceMismatch {
+        /// Coordinates of the design's reference (its plant's links).
+        reference: usize,
+        /// Coordinates of the simulated plant.
+        plant: usize,
+    },
     /// The integrator gave up (too many steps, step-size underflow, stiffness).
     #[error("integration failed at t = {t:e} s: {reason}")]
     Integration {
@@ -29,4 +43,15 @@ pub enum SimError {
         /// Time, s.
         t: f64,
     },
+}
+
+impl SimError {
+    /// Whether the error is in the input (a setting out of its domain, a formulation the
+    /// motion and plant do not admit) rather than in the integration.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            SimError::InvalidInput { .. } | SimError::ReferenceMismatch { .. }
+        )
+    }
 }

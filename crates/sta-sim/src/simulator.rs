@@ -281,10 +281,9 @@ impl Simulator {
             },
         };
         if deviation && motion.plant().coordinates() != n {
-            return Err(SimError::InvalidInput {
-                name: "formulation",
-                value: motion.plant().coordinates() as f64,
-                reason: "the deviation form needs a reference with one entry per coordinate of the plant",
+            return Err(SimError::ReferenceMismatch {
+                reference: motion.plant().coordinates(),
+                plant: n,
             });
         }
         if let Some(p) = as_pendulum(plant) {

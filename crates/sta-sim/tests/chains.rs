@@ -300,6 +300,43 @@ fn one_link_chain_is_the_pendulum() {
 }
 
 #[test]
+fn a_design_for_another_number_of_links_is_simulated_directly_only() {
+    // a double pendulum's design on a single pendulum and on a triple: the direct form
+    // integrates any plant under the designed cart motion; the deviation form follows the
+    // design's reference link by link, so it refuses a plant of another number of links
+    let design = unique_design(
+        &chain(&[1.0, 1.0], &[1.0, 1.0], Orientation::Hanging),
+        2.0,
+        3.0,
+    );
+    let single = Pendulum::new(1.0)
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
+    let triple = chain(&[1.0, 1.0, 1.0], &[1.0, 1.0, 1.0], Orientation::Hanging);
+    let direct = Simulator::new(tight().formulation(Formulation::Direct)).unwrap();
+    let deviation = Simulator::new(tight().formulation(Formulation::Deviation)).unwrap();
+    let plants: [(&dyn Plant, usize); 2] = [(&single, 1), (&triple, 3)];
+    for (plant, n) in plants {
+        let out = direct.simulate(&design, plant).unwrap();
+        assert_eq!(out.links.len(), n);
+        let err = deviation.simulate(&design, plant).unwrap_err();
+        assert_eq!(
+            err,
+            sta_sim::SimError::ReferenceMismatch {
+                reference: 2,
+                plant: n
+            }
+        );
+        assert!(err.is_input_error());
+        let text = err.to_string();
+        assert!(
+            !text.contains('\n') && text.contains("2 coordinates"),
+            "{text}"
+        );
+    }
+}
+
+#[test]
 fn traces_have_every_link_and_agree_with_the_outcome() {
     let c = chain(&[1.0, 1.0], &[1.0, 1.0], Orientation::Hanging);
     let design = unique_design(&c, 2.0, 3.0);
