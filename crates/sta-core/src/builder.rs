@@ -399,9 +399,18 @@ impl Reduction {
     pub fn check_dropped(&self, system: &LinearSystem, c: &DVector<f64>) -> Result<(), CoreError> {
         let res = system.residuals(c);
         let a = system.matrix();
-        let cn = c.norm();
         for &i in self.identically_met.iter().chain(&self.redundant) {
-            let scale = system.rhs()[i].abs() + a.row(i).norm() * cn;
+            // the size of the terms the residual is summed from, which bounds its rounding:
+            // ‖a_i‖ ‖c‖ can exceed it by orders of magnitude (a robust kernel's row, largest on
+            // the low powers, against a design's coefficients, largest on the high ones), and
+            // would pass as rounding a condition missed by far
+            let terms: f64 = a
+                .row(i)
+                .iter()
+                .zip(c.iter())
+                .map(|(x, y)| (x * y).abs())
+                .sum();
+            let scale = system.rhs()[i].abs() + terms;
             if res[i].abs() > CONSISTENT * scale.max(f64::MIN_POSITIVE)
                 || (scale == 0.0 && res[i] != 0.0)
             {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::ansatz::Ansatz;
 use crate::builder::LinearSystem;
-use crate::condition::{Condition, Weight};
+use crate::condition::{Condition, Functional, Weight};
 use crate::error::CoreError;
 use crate::kinematics::Kinematics;
 use crate::movement::Move;
@@ -14,8 +14,43 @@ use crate::objective::{AccelerationEnergy, Objective};
 use crate::plant::Plant;
 use crate::protocol::{Protocol, SolveReport};
 
-/// A basis with room for extra conditions, suggested when one without room is asked for more.
+/// A basis with room for extra conditions, suggested when one without room is asked for more:
+/// the smallest that [`roomy_basis`] names (seven coefficients beyond the single pendulum's ten
+/// robust conditions).
 pub const ROOMY_BASIS: &str = "bernstein:16";
+
+/// A basis with room for `conditions` independent conditions and seven coefficients to spare for
+/// the objective: [`ROOMY_BASIS`] up to ten conditions, the Bernstein basis of degree
+/// `conditions + 6` beyond (a double pendulum's robust design has 16 conditions: `bernstein:22`).
+///
+/// ```
+/// use sta_core::design::{roomy_basis, ROOMY_BASIS};
+/// assert_eq!(roomy_basis(10), ROOMY_BASIS);
+/// assert_eq!(roomy_basis(16), "bernstein:22");
+/// assert_eq!(sta_core::bases::from_name(&roomy_basis(28))?.len(), 35);
+/// # Ok::<(), sta_core::CoreError>(())
+/// ```
+pub fn roomy_basis(conditions: usize) -> String {
+    if conditions <= 10 {
+        ROOMY_BASIS.into()
+    } else {
+        format!("bernstein:{}", conditions + 6)
+    }
+}
+
+/// Whether `a` and `b` ask the same derivative at the same instant for the same value.
+fn same_point_condition(a: &Condition, b: &Condition) -> bool {
+    match (&a.functional, &b.functional) {
+        (
+            Functional::Point { tau, order },
+            Functional::Point {
+                tau: tau_b,
+                order: order_b,
+            },
+        ) => tau == tau_b && order == order_b && a.target == b.target,
+        _ => false,
+    }
+}
 
 /// The conditions of a rest-to-rest move of `mv` designed on `plant` (T7.6): `y^(j)` vanishes
 /// at τ = 0 and 1 for `j = 0..=deg P` (α, α', α'' for the single pendulum (T2.4)), the cart
@@ -190,19 +225,34 @@ impl LinearDesign {
         };
         if let Err(e) = red.check_dropped(&system, &c) {
             let n = self.ansatz.len();
-            let independent_asked = conditions.len() - red.identically_met.len();
-            if red.free() == 0 && !self.extra.is_empty() && independent_asked > n {
+            // an ansatz's own point conditions may repeat the move's (poly:11 pins α''' and
+            // α'''' at the ends, which a double pendulum's move asks of z already): a repeat is
+            // not another independent condition
+            let repeats = conditions
+                .iter()
+                .enumerate()
+                .filter(|(i, c)| conditions[..*i].iter().any(|e| same_point_condition(e, c)))
+                .count();
+            let independent_asked = conditions.len() - red.identically_met.len() - repeats;
+            if red.free() == 0 && independent_asked > n {
+                // the conditions that do not fit: the user's, or those of the move beyond the
+                // ansatz's size (a chain's move has 4N + 4; a basis sized for a single
+                // pendulum's eight has no room for them)
+                let extra: Vec<String> = if self.extra.is_empty() {
+                    conditions[n..].iter().map(|c| c.name.clone()).collect()
+                } else {
+                    self.extra.iter().map(|c| c.name.clone()).collect()
+                };
                 return Err(CoreError::NotEnoughFreedom {
                     ansatz: self.ansatz.name(),
                     coefficients: n,
                     conditions: independent_asked,
-                    extra: self
-                        .extra
-                        .iter()
-                        .map(|c| c.name.clone())
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    suggestion: ROOMY_BASIS.into(),
+                    extra: extra.join(", "),
+                    // a Bernstein basis has none of its own and meets none identically: it
+                    // needs room for the move's conditions and the user's only
+                    suggestion: roomy_basis(
+                        conditions.len() - self.ansatz.extra_conditions().len(),
+                    ),
                 });
             }
             return Err(e);

@@ -125,14 +125,65 @@ fn too_few_coefficients_is_not_enough_freedom() {
     )
     .solve()
     .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            sta_core::CoreError::InconsistentConditions { .. }
-                | sta_core::CoreError::NotEnoughFreedom { .. }
-        ),
-        "{e}"
-    );
+    match e {
+        sta_core::CoreError::NotEnoughFreedom {
+            coefficients,
+            conditions,
+            ref extra,
+            ..
+        } => {
+            assert_eq!((coefficients, conditions), (8, 12), "{e}");
+            assert_eq!(
+                extra,
+                "z'''(1), z^(4)(1), cart_velocity(tf), cart_position(tf)"
+            );
+        }
+        other => panic!("{other}"),
+    }
+}
+
+/// Every basis too small for a design's conditions, of every chain, plain or robust, is told
+/// so with a basis that has room, and that basis solves the design.
+#[test]
+fn too_little_room_names_a_basis_that_has_it() {
+    for n in 1..=3 {
+        let l: Vec<f64> = (0..n).map(|i| 1.0 - 0.2 * i as f64).collect();
+        for o in [Orientation::Hanging, Orientation::Inverted] {
+            let c = chain(&l, &vec![1.0; n], o);
+            let mv = Move::new(0.5, 3.0).unwrap();
+            let robust = robustness_conditions(&c, &mv);
+            // (ansatz, extra conditions, independent conditions: 4N + 4 of the move, 2N robust;
+            // poly:(4N+3)'s own conditions repeat the move's)
+            let unique = format!("poly:{}", 4 * n + 3);
+            for (ansatz, extra, count) in [
+                ("bernstein:7", vec![], 4 * n + 4),
+                ("poly7", robust.clone(), 6 * n + 4),
+                (unique.as_str(), robust.clone(), 6 * n + 4),
+            ] {
+                if n == 1 && extra.is_empty() {
+                    continue; // bernstein:7 is a single pendulum's unique design
+                }
+                let e = LinearDesign::new(c.clone(), mv, bases::from_name(ansatz).unwrap())
+                    .with_conditions(extra.clone())
+                    .solve()
+                    .unwrap_err();
+                let sta_core::CoreError::NotEnoughFreedom {
+                    suggestion,
+                    conditions,
+                    ..
+                } = e
+                else {
+                    panic!("{n} links {o} {ansatz}: {e}");
+                };
+                assert_eq!(conditions, count, "{n} links {o} {ansatz}");
+                let roomy = bases::from_name(&suggestion).unwrap();
+                LinearDesign::new(c.clone(), mv, roomy)
+                    .with_conditions(extra)
+                    .solve()
+                    .unwrap_or_else(|e| panic!("{n} links {o} {suggestion}: {e}"));
+            }
+        }
+    }
 }
 
 /// A robust design whose kernels nearly repeat the move's own conditions is refused with a
@@ -249,6 +300,72 @@ proptest! {
         p.reference(tf * 1e-7, &mut r);
         for q in &r {
             prop_assert!(q[0].abs() < 1e-6 * big && q[1].abs() < 1e-4 * big / tf);
+        }
+    }
+
+    /// A robust design on a basis from too small to roomy (Bernstein of degree 4N + 3 to
+    /// 6N + 6: the move's 4N + 4 conditions and the 2N kernels need 6N + 4 coefficients) is
+    /// refused with a typed error or meets every condition to 1e-8 of the terms it sums: never
+    /// returned with a kernel missed. (Too small a basis is mostly refused as having no room;
+    /// where kernels are nearly dependent on the move's conditions, by the finished motion's
+    /// end-condition check instead.)
+    #[test]
+    fn a_robust_design_is_refused_or_meets_every_condition(
+        plant in arb_chain(),
+        d in 0.1f64..3.0,
+        tf in 0.5f64..6.0,
+        size in 0usize..100,
+    ) {
+        // an unstable mode's sinh and cosh kernels differ by e^{−ω tf (1 − τ)}, which beyond
+        // ω tf ≈ 12 is below double precision of either (the pair is then one condition, for a
+        // move e^{ω tf} times too unstable to matter): inverted moves are kept below 10
+        let fastest = plant.modes().last().map_or(0.0, |m| m.omega());
+        let tf = if plant.orientation() == Orientation::Inverted {
+            tf.min(10.0 / fastest)
+        } else {
+            tf
+        };
+        let n = plant.links();
+        // Bernstein bases (nonnegative, well scaled) and monomials (large alternating
+        // coefficients, whose rows' norms overstate the sums they form)
+        let ansatz = if size % 2 == 0 {
+            format!("bernstein:{}", 4 * n + 3 + (size / 2) % (2 * n + 4))
+        } else {
+            // up to poly:15, the largest monomial basis
+            format!("poly:{}", (4 * n + 3 + 2 * ((size / 2) % 4)).min(15))
+        };
+        let mv = Move::new(d, tf).unwrap();
+        let design = LinearDesign::new(plant.clone(), mv, bases::from_name(&ansatz).unwrap())
+            .with_conditions(robustness_conditions(&plant, &mv));
+        match design.solve() {
+            Ok(p) => {
+                let system = design.system();
+                let c = DVector::from_column_slice(p.coefficients());
+                let res = system.residuals(&c);
+                for i in 0..res.len() {
+                    let row = system.matrix().row(i).transpose();
+                    let scale = system.rhs()[i].abs() + row.abs().dot(&c.abs()) + row.amax() * c.amax() * 1e-6;
+                    // the builder's tolerance for a condition it finds dependent on the others
+                    // (on a basis just short of room, one kernel can be, to 1e-11); those it
+                    // keeps hold to rounding
+                    prop_assert!(
+                        res[i].abs() <= 1e-8 * scale,
+                        "{}: {} of {scale:e} ({ansatz}, {n} links)",
+                        system.names()[i],
+                        res[i]
+                    );
+                }
+            }
+            Err(e) => {
+                let typed = matches!(
+                    e,
+                    sta_core::CoreError::NotEnoughFreedom { .. }
+                        | sta_core::CoreError::InconsistentConditions { .. }
+                        | sta_core::CoreError::EndCondition { .. }
+                        | sta_core::CoreError::Numerical(_)
+                );
+                prop_assert!(typed, "{e}");
+            }
         }
     }
 }

@@ -18,7 +18,7 @@
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
-use sta_core::design::ROOMY_BASIS;
+use sta_core::design::roomy_basis;
 use sta_core::objective::Objective as _;
 use sta_core::{
     robustness_conditions, AccelerationEnergy, Ansatz, Kinematics, LinearDesign, LinearSystem,
@@ -201,9 +201,10 @@ impl OptimisedDesign {
                 return Err(OptimError::Infeasible {
                     detail: format!(
                         "'{}' has no freedom left after its conditions, and its unique design \
-                         breaks them; a basis with room such as {ROOMY_BASIS} can be optimised \
-                         under limits",
-                        ansatz.name()
+                         breaks them; a basis with room such as {} can be optimised under \
+                         limits",
+                        ansatz.name(),
+                        roomy_basis(design.conditions().len())
                     ),
                     limits: broken,
                     alone: true,

@@ -43,8 +43,8 @@ impl Bernstein {
             return Err(CoreError::InvalidAnsatz {
                 name: format!("bernstein:{degree}"),
                 reason: format!(
-                    "the degree must be in {}..={} (degree 7 has the 8 coefficients the move \
-                     conditions need)",
+                    "the degree must be in {}..={} (degree 7 has the 8 coefficients a single \
+                     pendulum's move conditions need; a chain of N links needs degree 4N + 3)",
                     Self::MIN_DEGREE,
                     Self::MAX_DEGREE
                 ),

@@ -42,8 +42,9 @@ impl Fourier {
             return Err(CoreError::InvalidAnsatz {
                 name: format!("fourier:{terms}"),
                 reason: format!(
-                    "the number of sine terms must be in {}..={} (a sine series meets 4 of the 8 \
-                     move conditions by itself and needs a coefficient for each of the other 4)",
+                    "the number of sine terms must be in {}..={} (a sine series meets 4 of a single \
+                     pendulum's 8 move conditions by itself and needs a coefficient for each of \
+                     the other 4; of a chain's 4N + 4, it meets 2N + 2 and needs 2N + 2)",
                     Self::MIN_TERMS,
                     Self::MAX_TERMS
                 ),

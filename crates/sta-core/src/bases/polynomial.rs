@@ -35,7 +35,10 @@ impl Polynomial {
         if degree < 7 {
             return Err(CoreError::InvalidAnsatz {
                 name,
-                reason: "the degree must be at least 7".into(),
+                reason:
+                    "the degree must be at least 7 (a single pendulum's unique design; a chain \
+                         of N links needs 4N + 3)"
+                        .into(),
             });
         }
         if degree % 2 == 0 {
