@@ -208,6 +208,47 @@ fn high_accuracy_on_a_plant_of_other_links_is_one_line_and_exit_2() {
 }
 
 #[test]
+fn a_basis_without_room_is_one_line_naming_one_with_room() {
+    for (args, counts, roomy) in [
+        (
+            vec!["--l", "1,1", "--ansatz", "poly7", "--d", "1", "--tf", "3"],
+            "8 coefficients but 12 independent conditions",
+            "bernstein:18",
+        ),
+        // its kernels were once taken as met: robust_sinh_3 missed by 1.3e7
+        (
+            vec![
+                "--l",
+                "1,0.8,0.6",
+                "--robust",
+                "--ansatz",
+                "poly:15",
+                "--d",
+                "0.5",
+                "--tf",
+                "3",
+            ],
+            "16 coefficients but 22 independent conditions",
+            "bernstein:28",
+        ),
+    ] {
+        let mut all = vec!["design"];
+        all.extend(args.iter());
+        let out = sta(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{all:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{all:?}: {err}");
+        assert!(err.contains(counts) && err.contains(roomy), "{err}");
+        // the basis it names has room
+        let roomy_args: Vec<&str> = all
+            .iter()
+            .map(|a| if a.starts_with("poly") { roomy } else { a })
+            .collect();
+        assert_eq!(sta(&roomy_args).status.code(), Some(0), "{roomy_args:?}");
+    }
+}
+
+#[test]
 fn a_chain_map_runs_over_a_common_length_scale() {
     let v = json(&[
         "map",
