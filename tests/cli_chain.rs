@@ -266,6 +266,32 @@ fn a_chain_map_runs_over_a_common_length_scale() {
     let cells = v["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 2);
     assert!(cells.iter().all(|c| c["fictitious_angle_deg"].is_number()));
+    // the table shows the same figures (a crane's least Θ is about 1e-7°: not "0.0000")
+    let out = sta(&[
+        "map",
+        "--l",
+        "1,1",
+        "--l-scale",
+        "1:2:2",
+        "--d",
+        "1",
+        "--system",
+        "hanging",
+    ]);
+    let table = String::from_utf8_lossy(&out.stdout);
+    let row = table
+        .lines()
+        .find(|l| l.trim_start().starts_with("1 "))
+        .unwrap_or_else(|| panic!("{table}"));
+    let shown: Vec<f64> = row
+        .split_whitespace()
+        .skip(1)
+        .map(|s| s.parse().unwrap())
+        .collect();
+    for (s, c) in shown.iter().zip(cells) {
+        let t = c["fictitious_angle_deg"].as_f64().unwrap();
+        assert!(t > 0.0 && (s - t).abs() <= 5e-3 * t, "{s} vs {t}: {table}");
+    }
     let out = sta(&["map", "--l", "1,1", "--d", "1"]);
     assert_eq!(out.status.code(), Some(2));
 }

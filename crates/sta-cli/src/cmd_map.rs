@@ -14,7 +14,7 @@ use crate::args::{parse_list, plant_spec, FloatList, Format, SimArgs, SystemArg}
 use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
-use crate::output::{num, print_json};
+use crate::output::{cell, num, print_json};
 use sta_sweep::PlantSpec;
 
 /// Arguments of `sta map`.
@@ -224,10 +224,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
                 .map_err(io)?;
                 for j in 0..m.l.len() {
                     let c = m.cell(i, j);
-                    let s = c
-                        .theta
-                        .map(|t| format!("{t:.4}"))
-                        .unwrap_or_else(|| "-".into());
+                    let s = c.theta.map(cell).unwrap_or_else(|| "-".into());
                     write!(out, " {s:>9}").map_err(io)?;
                 }
                 writeln!(out).map_err(io)?;

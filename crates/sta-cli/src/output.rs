@@ -17,6 +17,21 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// A nonnegative figure for a narrow table cell (at most nine characters): four decimals from
+/// 1e-3 to 1e4, three significant digits in scientific form below (a hanging crane's least Θ of
+/// 1e-6°, which four decimals would print as 0.0000) and above; "-" for a non-finite value.
+pub fn cell(v: f64) -> String {
+    if !v.is_finite() {
+        return "-".into();
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e4).contains(&a) {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
 /// Prints `rows` of (label, value, unit) aligned.
 pub fn print_table(title: &str, rows: &[(String, String, &str)]) -> Result<(), CliError> {
     let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
@@ -93,3 +108,22 @@ pub fn progress(len: Option<u64>, prefix: &'static str, unit: &str) -> indicatif
 
 /// A finite number as JSON, or null.
 pub use sta_design::report::finite_or_null;
+
+#[cfg(test)]
+mod tests {
+    use super::cell;
+
+    #[test]
+    fn cells_keep_small_and_large_figures_and_fit_nine_characters() {
+        assert_eq!(cell(4.26421), "4.2642");
+        assert_eq!(cell(0.0042), "0.0042");
+        assert_eq!(cell(2.0820251816549482e-6), "2.08e-6");
+        assert_eq!(cell(0.0), "0.0000");
+        assert_eq!(cell(f64::NAN), "-");
+        for v in [1e-300, 3.3e-12, 9999.99, 99999.9, 123456.0, 7.7e200] {
+            assert!(cell(v).len() <= 9, "{v}: {}", cell(v));
+            let back: f64 = cell(v).parse().unwrap();
+            assert!((back - v).abs() <= 5e-3 * v.abs(), "{v}");
+        }
+    }
+}
