@@ -242,7 +242,7 @@ impl Scene {
         .map_err(draw_err)?;
         let (tx, ty) = to_px(bx + 0.5 * bar, by);
         body.draw(&Text::new(
-            format!("{} m", crate::chart::tick(bar)),
+            format!("{} m", crate::ticks::tick(bar)),
             (tx, ty - (4.0 * scale) as i32),
             TextStyle::from(font(11.0)).pos(Pos::new(HPos::Center, VPos::Bottom)),
         ))

@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::chart::{tick, write_both};
+use crate::chart::write_both;
 use crate::error::{draw_err, PlotError};
 use crate::fonts::ensure_fonts;
+use crate::ticks::tick;
 
 /// Values on a grid `x × y`; `values[i_x * y.len() + i_y]`, `None` for a cell without a value.
 #[derive(Debug, Clone, PartialEq)]

@@ -26,11 +26,13 @@ pub mod heatmap;
 pub mod paper;
 pub mod series;
 pub mod svg_text;
+pub mod ticks;
 
 pub use animation::{AnimationSettings, Scene};
-pub use chart::{tick, Legend, LineChart, Panel};
+pub use chart::{Legend, LineChart, Panel};
 pub use error::PlotError;
 pub use fonts::ensure_fonts;
 pub use heatmap::{viridis, Heatmap};
 pub use plotters::style::RGBColor;
 pub use series::{LineStyle, Marker, Series, MARKERS, PALETTE};
+pub use ticks::tick;
