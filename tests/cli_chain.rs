@@ -250,7 +250,7 @@ fn a_basis_without_room_is_one_line_naming_one_with_room() {
 
 #[test]
 fn a_chain_map_runs_over_a_common_length_scale() {
-    let v = json(&[
+    let args = [
         "map",
         "--l",
         "1,1",
@@ -260,24 +260,13 @@ fn a_chain_map_runs_over_a_common_length_scale() {
         "1",
         "--system",
         "hanging",
-        "--format",
-        "json",
-    ]);
+    ];
+    let v = json(&[&args[..], &["--format", "json"]].concat());
     let cells = v["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 2);
     assert!(cells.iter().all(|c| c["fictitious_angle_deg"].is_number()));
     // the table shows the same figures (a crane's least Θ is about 1e-7°: not "0.0000")
-    let out = sta(&[
-        "map",
-        "--l",
-        "1,1",
-        "--l-scale",
-        "1:2:2",
-        "--d",
-        "1",
-        "--system",
-        "hanging",
-    ]);
+    let out = sta(&args);
     let table = String::from_utf8_lossy(&out.stdout);
     let row = table
         .lines()

@@ -4,32 +4,30 @@ use std::io::Write;
 
 use crate::error::CliError;
 
-/// A number formatted for a table (never "NaN": non-finite values print as "-").
-pub fn num(v: f64) -> String {
+/// `v` with `digits` decimals where `|v|` is in `fixed` (or zero), in scientific form with
+/// `mantissa` decimals outside it; "-" for a non-finite value.
+fn figure(v: f64, fixed: std::ops::Range<f64>, digits: usize, mantissa: usize) -> String {
     if !v.is_finite() {
         return "-".into();
     }
     let a = v.abs();
-    if a != 0.0 && !(1e-4..1e6).contains(&a) {
-        format!("{v:.6e}")
+    if a != 0.0 && !fixed.contains(&a) {
+        format!("{v:.mantissa$e}")
     } else {
-        format!("{v:.6}")
+        format!("{v:.digits$}")
     }
+}
+
+/// A number formatted for a table (never "NaN": non-finite values print as "-").
+pub fn num(v: f64) -> String {
+    figure(v, 1e-4..1e6, 6, 6)
 }
 
 /// A nonnegative figure for a narrow table cell (at most nine characters): four decimals from
 /// 1e-3 to 1e4, three significant digits in scientific form below (a hanging crane's least Θ of
 /// 1e-6°, which four decimals would print as 0.0000) and above; "-" for a non-finite value.
 pub fn cell(v: f64) -> String {
-    if !v.is_finite() {
-        return "-".into();
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-3..1e4).contains(&a) {
-        format!("{v:.2e}")
-    } else {
-        format!("{v:.4}")
-    }
+    figure(v, 1e-3..1e4, 4, 2)
 }
 
 /// Prints `rows` of (label, value, unit) aligned.

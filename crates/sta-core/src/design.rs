@@ -191,6 +191,12 @@ impl LinearDesign {
         &self.extra
     }
 
+    /// A basis with room for this design's conditions ([`roomy_basis`]): those of the move and
+    /// the user's, since a Bernstein basis has none of its own and meets none identically.
+    pub fn roomy_basis(&self) -> String {
+        roomy_basis(move_conditions(&*self.plant, &self.mv).len() + self.extra.len())
+    }
+
     /// Every condition, in order: the move's, the ansatz's, the user's.
     pub fn conditions(&self) -> Vec<Condition> {
         let mut c = move_conditions(&*self.plant, &self.mv);
@@ -248,11 +254,7 @@ impl LinearDesign {
                     coefficients: n,
                     conditions: independent_asked,
                     extra: extra.join(", "),
-                    // a Bernstein basis has none of its own and meets none identically: it
-                    // needs room for the move's conditions and the user's only
-                    suggestion: roomy_basis(
-                        conditions.len() - self.ansatz.extra_conditions().len(),
-                    ),
+                    suggestion: self.roomy_basis(),
                 });
             }
             return Err(e);

@@ -215,6 +215,30 @@ fn ill_conditioned_robust_design_is_refused_not_wrong() {
     }
 }
 
+/// Every condition of `design` met by its solution `p` to `tol` of the sizes of the terms its
+/// residual sums, with a floor at rounding of the largest coefficient (rows met identically, or
+/// by a coefficient that is itself rounding noise).
+fn meets_its_conditions(
+    design: &LinearDesign,
+    p: &sta_core::Protocol,
+    tol: f64,
+) -> Result<(), TestCaseError> {
+    let system = design.system();
+    let c = DVector::from_column_slice(p.coefficients());
+    let res = system.residuals(&c);
+    for i in 0..res.len() {
+        let row = system.matrix().row(i).transpose();
+        let scale = system.rhs()[i].abs() + row.abs().dot(&c.abs()) + row.amax() * c.amax() * 1e-6;
+        prop_assert!(
+            res[i].abs() <= tol * scale,
+            "{}: {} of {scale:e}",
+            system.names()[i],
+            res[i]
+        );
+    }
+    Ok(())
+}
+
 fn arb_chain() -> impl Strategy<Value = Chain> {
     (1usize..=3, any::<bool>())
         .prop_flat_map(|(n, inverted)| {
@@ -270,17 +294,7 @@ proptest! {
             design = design.with_conditions(robustness_conditions(&plant, &mv));
         }
         let p = design.solve().unwrap();
-        // each residual relative to the sizes of the terms it sums
-        let system = design.system();
-        let c = DVector::from_column_slice(p.coefficients());
-        let res = system.residuals(&c);
-        for i in 0..res.len() {
-            let row = system.matrix().row(i).transpose();
-            // a floor at rounding of the largest coefficient: rows met identically, or by a
-            // coefficient that is itself rounding noise
-            let scale = system.rhs()[i].abs() + row.abs().dot(&c.abs()) + row.amax() * c.amax() * 1e-6;
-            prop_assert!(res[i].abs() <= 1e-9 * scale, "{}: {}", system.names()[i], res[i]);
-        }
+        meets_its_conditions(&design, &p, 1e-9)?;
         // x0(tf) = ∫ (tf − t) x0'' dt by quadrature: independent of the cart polynomial
         let rule = GaussLegendre::new(60);
         let x = tf * tf * rule.integrate(|u| (1.0 - u) * p.acceleration(u * tf));
@@ -338,24 +352,11 @@ proptest! {
         let design = LinearDesign::new(plant.clone(), mv, bases::from_name(&ansatz).unwrap())
             .with_conditions(robustness_conditions(&plant, &mv));
         match design.solve() {
-            Ok(p) => {
-                let system = design.system();
-                let c = DVector::from_column_slice(p.coefficients());
-                let res = system.residuals(&c);
-                for i in 0..res.len() {
-                    let row = system.matrix().row(i).transpose();
-                    let scale = system.rhs()[i].abs() + row.abs().dot(&c.abs()) + row.amax() * c.amax() * 1e-6;
-                    // the builder's tolerance for a condition it finds dependent on the others
-                    // (on a basis just short of room, one kernel can be, to 1e-11); those it
-                    // keeps hold to rounding
-                    prop_assert!(
-                        res[i].abs() <= 1e-8 * scale,
-                        "{}: {} of {scale:e} ({ansatz}, {n} links)",
-                        system.names()[i],
-                        res[i]
-                    );
-                }
-            }
+            // the builder's tolerance for a condition it finds dependent on the others (on a
+            // basis just short of room, one kernel can be, to 1e-11); those it keeps hold to
+            // rounding
+            Ok(p) => meets_its_conditions(&design, &p, 1e-8)
+                .map_err(|e| TestCaseError::fail(format!("{ansatz}, {n} links: {e}")))?,
             Err(e) => {
                 let typed = matches!(
                     e,

@@ -18,7 +18,6 @@
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
-use sta_core::design::roomy_basis;
 use sta_core::objective::Objective as _;
 use sta_core::{
     robustness_conditions, AccelerationEnergy, Ansatz, Kinematics, LinearDesign, LinearSystem,
@@ -204,7 +203,7 @@ impl OptimisedDesign {
                          breaks them; a basis with room such as {} can be optimised under \
                          limits",
                         ansatz.name(),
-                        roomy_basis(design.conditions().len())
+                        design.roomy_basis()
                     ),
                     limits: broken,
                     alone: true,
