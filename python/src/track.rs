@@ -12,7 +12,8 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    comparison_json, monte_carlo_json, per_run_columns, MonteCarlo, TrackError, TrackOptions,
+    comparison_json, monte_carlo_json, params_json, per_run_columns, MonteCarlo, TrackError,
+    TrackOptions,
 };
 
 use crate::convert::{count, to_py};
@@ -103,23 +104,28 @@ fn columns_dict<'py>(
 /// one run, or a seeded Monte Carlo over drawn errors (`runs`). Returns a dict. As
 /// `sta track` (`docs/tracking.md`).
 ///
-/// The move is a sta.Protocol given first, or designed here from the keywords of sta.design.
-/// Here `a_max` (m/s²) is the saturation of the commanded acceleration |x0''|, a property of
-/// the drive: a move designed from keywords is designed without that limit. The true plant is
-/// the design's, or `plant_l`, `plant_m`, `plant_g`. Feedback: `settle` (s held by the LQR
-/// after tf, 2), `q_cart`, `q_angle`, `r` (weights on the plant's own scales, 1). Errors:
+/// The move is a sta.Protocol given first, or designed here from the keywords of sta.design
+/// (the limits `v_max`, `a_max`, … are the design's). The drive: `drive_a_max` (m/s², the
+/// command is clipped to it) and `drive_v_max` (m/s, it does not accelerate beyond it). The
+/// true plant is the design's, or `plant_l`, `plant_m`, `plant_g`. Feedback: `settle` (s held
+/// by the LQR after tf; None: two periods of the slowest mode), `q_cart`, `q_angle`, `r`
+/// (weights on the plant's own scales, 1). Errors:
 /// `theta0_deg` (initial angle per link), `noise_deg` (on the measured angles), `seed`,
 /// `rate` (controller rate, Hz, zero-order hold; continuous when None, 1000 Hz when noise or a
 /// delay is asked for), `delay_ms`, `push_at` (s) with `push_rad_s` (a kick on the last link).
-/// Monte Carlo: `runs` (1 to 1000000), `l_error_std` (relative, a common length error),
-/// `theta0_std_deg`, `success_deg` (1).
+/// Monte Carlo: `runs` (1 to 1000000), `l_error_std` (relative, a common length error, below
+/// 0.5), `theta0_std_deg`, `success_deg` (1); a run succeeds when it does not fall, Θ settled
+/// is below `success_deg` and the cart stays within the design's `x_min`/`x_max`.
 ///
 /// The dict has the keys of `sta track --format json`. One run: "open_loop", "tracked",
 /// "lqr_only" (each "fictitious_angle_deg" at tf, "fictitious_angle_settled_deg", "fell",
-/// "fell_at_s", "cart_final_error_m", "peak_acceleration_m_s2", "cart_min_m", "cart_max_m",
-/// "max_abs_theta_deg", "saturated_fraction"; None where undefined) and "params". A Monte
-/// Carlo: "runs", "seed", "uncertainty", "success_deg", "success_rate", "fell_rate",
-/// "quantiles" (p50/p95/max of every figure per controller) and "params", and also "per_run":
+/// "fell_at_s", "cart_final_error_m", "peak_acceleration_m_s2",
+/// "peak_applied_acceleration_m_s2", "peak_speed_m_s", "cart_min_m", "cart_max_m",
+/// "max_abs_theta_deg", "saturated_fraction"; None where undefined), "exact_model_theta_deg"
+/// (the design alone on the exact model of its plant and of the true plant) and "params". A
+/// Monte Carlo: "runs", "seed", "uncertainty", "success_deg", "x_min", "x_max",
+/// "success_rate", "fell_rate", "off_track_rate", "saturated_rate", "quantiles" (p50/p95/worst
+/// of every figure per controller) and "params", and also "per_run":
 /// per controller, every figure as a numpy array of one value per run (NaN where undefined;
 /// "fell" a bool array).
 ///
@@ -130,9 +136,9 @@ fn columns_dict<'py>(
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d = None,
     tf = None, ansatz = None, objective = None, robust = false, v_max = None, a_max = None,
     j_max = None, x_min = None, x_max = None, theta_max = None, plant_l = None, plant_m = None,
-    plant_g = None, settle = 2.0, q_cart = 1.0, q_angle = 1.0, r = 1.0, theta0_deg = None,
+    plant_g = None, settle = None, q_cart = 1.0, q_angle = 1.0, r = 1.0, theta0_deg = None,
     noise_deg = 0.0, seed = 0, rate = None, delay_ms = 0.0, push_at = None, push_rad_s = None,
-    runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
+    drive_a_max = None, drive_v_max = None, runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
     raise_on_fall = false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn track(
@@ -156,7 +162,7 @@ pub(crate) fn track(
     plant_l: Option<&Bound<'_, PyAny>>,
     plant_m: Option<&Bound<'_, PyAny>>,
     plant_g: Option<f64>,
-    settle: f64,
+    settle: Option<f64>,
     q_cart: f64,
     q_angle: f64,
     r: f64,
@@ -167,6 +173,8 @@ pub(crate) fn track(
     delay_ms: f64,
     push_at: Option<f64>,
     push_rad_s: Option<f64>,
+    drive_a_max: Option<f64>,
+    drive_v_max: Option<f64>,
     runs: Option<usize>,
     l_error_std: f64,
     theta0_std_deg: f64,
@@ -201,8 +209,10 @@ pub(crate) fn track(
         rate,
         delay_ms,
         push,
+        drive_a_max,
+        drive_v_max,
     };
-    // a Protocol designed before, or a description to design now (without the saturation)
+    // a Protocol designed before, or a description to design now
     let given = plant.and_then(|p| p.downcast::<PyProtocol>().ok());
     let mut owned = None;
     let keywords = [
@@ -214,7 +224,7 @@ pub(crate) fn track(
     ]
     .into_iter()
     .chain([tf.is_some(), ansatz.is_some(), objective.is_some(), robust])
-    .chain([v_max.is_some(), j_max.is_some(), x_min.is_some()])
+    .chain([v_max.is_some(), a_max.is_some(), j_max.is_some(), x_min.is_some()])
     .chain([x_max.is_some(), theta_max.is_some()])
     .any(|b| b);
     let protocol = given_or_designed(
@@ -222,33 +232,39 @@ pub(crate) fn track(
         given,
         &mut owned,
         keywords,
-        "; a_max is the command's saturation",
+        "",
         "track",
         (d, tf),
         || {
             Ok((
                 plant_spec(plant, l, m, g, system)?,
                 choice(
-                    ansatz, objective, robust, v_max, None, j_max, x_min, x_max, theta_max,
+                    ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
                 )?,
             ))
         },
     )?;
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
-    let params = track_params(&protocol.spec, &true_spec);
+    let design_plant = protocol.spec.plant.build().map_err(design_err)?;
+    let params = params_json(
+        track_params(&protocol.spec, &true_spec),
+        &options.params(&*design_plant),
+    );
+    let limits = protocol.spec.choice.limits;
     let motion: Arc<dyn CartMotion> = Arc::new(SharedMotion(protocol.designed.clone()));
-    let trial = options.trial(a_max);
+    let trial = options.trial(&*design_plant);
     let run = py.allow_threads(|| -> Result<_, TrackError> {
         let tracking = options.tracking(motion)?;
         match runs {
             None => {
                 let c = tracking.compare(&*truth, &trial)?;
+                let exact = tracking.exact_model_theta(&*design_plant, &*truth)?;
                 let fell_at = c
                     .tracked
                     .fell
                     .then(|| c.tracked.fell_at_s.unwrap_or(f64::NAN));
-                Ok((comparison_json(&c, params), None, fell_at))
+                Ok((comparison_json(&c, &exact, params), None, fell_at))
             }
             Some(n) => {
                 let mc = MonteCarlo::default()
@@ -256,7 +272,9 @@ pub(crate) fn track(
                     .seed(seed)
                     .l_error_std(l_error_std)
                     .theta0_std_deg(theta0_std_deg)
-                    .success_deg(success_deg);
+                    .success_deg(success_deg)
+                    .track(limits.x_min, limits.x_max);
+                let params = params_json(params, &mc.params());
                 let all = mc.comparisons(&tracking, &*truth, &trial, &|_, _| {})?;
                 let report = monte_carlo_json(&mc.summarise(&all), params);
                 Ok((report, Some(per_run_columns(&all)), None))

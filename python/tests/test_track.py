@@ -131,14 +131,31 @@ def test_a_protocol_is_tracked_as_its_keywords():
     assert sta.track(p, plant_l=10.5) == sta.track(**ONE)
 
 
-def test_a_max_saturates_the_command_and_does_not_limit_the_design():
-    r = sta.track(**ONE, a_max=1.2)
+def test_the_drive_saturates_the_command_and_the_design_limits_the_design():
+    r = sta.track(**ONE, drive_a_max=1.2, drive_v_max=0.5)
     assert r["params"]["limits"] == {} and r["params"]["ansatz"] == "poly7"
+    assert r["params"]["drive_a_max"] == 1.2 and r["params"]["drive_v_max"] == 0.5
     assert r["open_loop"]["saturated_fraction"] > 0
-    # the commanded peak is the controller's, before saturation: above the limit
+    # the commanded peak is the controller's, before saturation: above the limit; the applied
+    # one is the drive's
+    for c in CONTROLLERS:
+        assert r[c]["peak_applied_acceleration_m_s2"] <= 1.2
+        assert r[c]["peak_speed_m_s"] <= 0.5 * (1 + 1e-6)
     assert r["open_loop"]["peak_acceleration_m_s2"] > 1.2
     free = sta.track(**ONE)
     assert free["open_loop"]["saturated_fraction"] == 0.0
+    # a_max is the design's limit, as in sta.design
+    limited = sta.track(**ONE, a_max=1.2)
+    assert limited["params"]["limits"]["a_max"] == 1.2
+    assert limited["open_loop"]["peak_acceleration_m_s2"] <= 1.2 * (1 + 1e-9)
+
+
+def test_the_exact_model_and_the_default_settle():
+    r = sta.track(l=5, d=2, tf=4, system="hanging", plant_l=5.5)
+    # two periods of the slowest mode: 8.97 s for a 5 m crane
+    assert abs(r["params"]["settle"] - 2 * 2 * math.pi / math.sqrt(9.80665 / 5)) < 1e-12
+    exact = r["exact_model_theta_deg"]
+    assert 0 <= exact["design_plant_deg"] < exact["true_plant_deg"]
 
 
 def test_a_chain_with_an_initial_error():
@@ -174,6 +191,10 @@ def test_a_fall_of_the_tracked_run_is_reported_or_raised():
     dict(plant_l=[10, 10]),
     dict(plant_g=-9.81),
     dict(runs=4, l_error_std=-0.1),
+    dict(runs=4, l_error_std=0.5),
+    dict(rate=1e9),
+    dict(settle=1e6),
+    dict(drive_a_max=0),
     dict(runs=4, success_deg=0),
     dict(runs=4, raise_on_fall=True),
 ])

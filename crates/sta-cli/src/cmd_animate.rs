@@ -16,7 +16,7 @@ use sta_track::Run;
 
 use crate::args::SimArgs;
 use crate::cmd_design::{list_text, plant_text};
-use crate::cmd_track::{track_err, tracked_design, TrialArgs};
+use crate::cmd_track::{track_err, TrialArgs};
 use crate::design::Designed;
 use crate::error::CliError;
 use crate::sink;
@@ -61,7 +61,8 @@ pub struct AnimateArgs {
     /// Draw a closed-loop run of `sta track` on the plant instead of the open-loop move: the
     /// design tracked by feedforward + time-varying LQR (`tracked`), the design alone
     /// (`open-loop`) or the time-invariant LQR alone (`lqr-only`), for tf + --settle, under the
-    /// options of `sta track` below; --a-max then saturates the command, as in `sta track`.
+    /// options of `sta track` below (the drive's limits are --drive-a-max and --drive-v-max;
+    /// --a-max and the other limits are the design's, as in `sta track`).
     #[arg(
         long,
         value_enum,
@@ -143,18 +144,17 @@ fn tracked(
     controller: Controller,
     motion: Arc<dyn CartMotion>,
     plant: &(dyn Plant + 'static),
-    saturation: Option<f64>,
     samples: usize,
 ) -> Result<Frames, CliError> {
+    let trial = options.trial(motion.plant()).record(true);
     let tracking = options.tracking(motion)?;
-    let trial = options.trial(saturation).record(true);
     let runs = tracking.runs(plant, &trial).map_err(track_err)?;
     let run = match controller {
         Controller::Tracked => runs.tracked,
         Controller::OpenLoop => runs.open_loop,
         Controller::LqrOnly => runs.lqr_only,
     };
-    let span = run.tf + options.settle;
+    let span = run.tf + trial.settle_value();
     let times: Vec<f64> = (0..samples)
         .map(|k| span * k as f64 / (samples - 1) as f64)
         .filter(|&t| t <= run.t_end * (1.0 + 1e-12))
@@ -288,20 +288,16 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
                 .into(),
         ));
     }
-    let settle = args.trial.settle;
-    if args.track.is_some() && !(settle.is_finite() && settle >= 0.0) {
-        return Err(CliError::Usage(format!(
-            "invalid settle = {}: must be a non-negative number of seconds",
-            sta_core::number_text(settle)
-        )));
-    }
-    let (src, designed, saturation) = match args.track {
-        Some(_) => tracked_design(&args.source)?,
-        None => {
-            let (src, designed) = args.source.design()?;
-            (src, designed, None)
+    if let (Some(_), Some(settle)) = (args.track, args.trial.settle) {
+        if !(settle.is_finite() && settle >= 0.0) {
+            return Err(CliError::Usage(format!(
+                "invalid settle = {}: must be a non-negative number of seconds",
+                sta_core::number_text(settle)
+            )));
         }
-    };
+    }
+    let (src, designed) = args.source.design()?;
+    let settle = args.trial.options().settle_for(designed.motion().plant());
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
     let tf = src.mv.tf;
@@ -336,7 +332,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
                 Controller::LqrOnly => "LQR only".to_string(),
             };
             let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
-            let frames = tracked(&args.trial, c, motion, &*plant, saturation, samples)?;
+            let frames = tracked(&args.trial, c, motion, &*plant, samples)?;
             (who, frames)
         }
     };

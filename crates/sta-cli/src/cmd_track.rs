@@ -2,25 +2,28 @@
 //! time-varying LQR, and with a time-invariant LQR alone (`docs/theory.md` §9, (T9.1)–(T9.6));
 //! one run, or a seeded Monte Carlo over drawn errors.
 
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Args;
 use serde_json::Value;
-use sta_core::CartMotion;
+use sta_core::{CartMotion, Plant};
 use sta_design::report::track_params;
 use sta_track::{
-    comparison_json, monte_carlo_json, Comparison, MonteCarlo, MonteCarloReport, TrackError,
-    TrackOptions, Tracking, Trial, MAX_RUNS,
+    comparison_json, monte_carlo_json, params_json, Comparison, ExactModelTheta, MonteCarlo,
+    MonteCarloReport, TrackError, TrackOptions, TrackReport, Tracking, Trial, MAX_RUNS,
 };
 
-use crate::args::{count, FloatList, Format, MethodArg, SimArgs};
-use crate::design::Designed;
+use crate::args::{count, FloatList, Format};
 use crate::error::CliError;
 use crate::output::{num, print_json, print_table, progress};
-use crate::source::{DesignSource, Resolved};
+use crate::sink;
+use crate::source::DesignSource;
 
-/// Arguments of `sta track`. Here `--a-max` is the saturation of the commanded acceleration
-/// |x0''| (m/s²), a property of the drive, not a limit the design is made under.
+/// Arguments of `sta track`. The limits `--v-max`, `--a-max`, `--j-max`, `--x-min`, `--x-max`,
+/// `--theta-max` are the design's, as in every command (from the file with `--load`); the
+/// drive's saturation is `--drive-a-max` and `--drive-v-max`, and `--x-min`/`--x-max` are also
+/// the track a Monte Carlo run must stay on.
 #[derive(Debug, Clone, Args)]
 pub struct TrackArgs {
     #[command(flatten)]
@@ -36,19 +39,26 @@ pub struct TrackArgs {
     plant_g: Option<f64>,
     #[command(flatten)]
     trial: TrialArgs,
-    /// Monte Carlo runs (1 to 1000000); one run of the given errors when not given.
+    /// Monte Carlo runs (1 to 1000000, and runs × rate × (tf + settle) at most 1e8 controller
+    /// samples); one run of the given errors when not given.
     #[arg(long)]
     runs: Option<usize>,
-    /// Monte Carlo: relative standard deviation of a common length error.
+    /// Monte Carlo: relative standard deviation of a common length error (below 0.5).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     l_error_std: f64,
     /// Monte Carlo: standard deviation of each link's initial angle, degrees.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     theta0_std_deg: f64,
-    /// Monte Carlo: a run succeeds when it does not fall and Θ after settling is below this, deg.
+    /// Monte Carlo: a run succeeds when it does not fall, Θ after settling is below this
+    /// (deg), and the cart stays within --x-min/--x-max when given.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     success_deg: f64,
-    /// Output format (table or json).
+    /// Monte Carlo: write one CSV row per run to FILE (`-`: standard output): its index, seed,
+    /// drawn length factor and initial angles, and every figure of each controller.
+    #[arg(long, value_name = "FILE", requires = "runs")]
+    per_run: Option<PathBuf>,
+    /// Output format: table, json, or csv (one run: a row per controller; a Monte Carlo: a
+    /// row per run, as --per-run writes).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
 }
@@ -57,9 +67,10 @@ pub struct TrackArgs {
 /// `sta animate --track`.
 #[derive(Debug, Clone, PartialEq, Args)]
 pub struct TrialArgs {
-    /// Time the target is held by the time-invariant LQR after tf, s.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
-    pub settle: f64,
+    /// Time the target is held by the time-invariant LQR after tf, s (default: two periods
+    /// of the design plant's slowest mode; at most 100 periods).
+    #[arg(long, allow_negative_numbers = true)]
+    pub settle: Option<f64>,
     /// Weight on the cart's position and speed, on the plant's own scales (dimensionless).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub q_cart: f64,
@@ -80,7 +91,7 @@ pub struct TrialArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Controller rate, Hz: the command is held between samples (zero-order hold);
-    /// continuous when not given.
+    /// continuous when not given. At most 1000000 samples per run, rate × (tf + settle).
     #[arg(long, allow_negative_numbers = true)]
     pub rate: Option<f64>,
     /// Delay between measurement and command, ms (needs --rate; 1000 Hz when not given).
@@ -92,6 +103,13 @@ pub struct TrialArgs {
     /// Size of the push, rad/s.
     #[arg(long, requires = "push_at", allow_negative_numbers = true)]
     pub push_rad_s: Option<f64>,
+    /// The drive's largest acceleration, m/s²: the command is clipped to it (the applied
+    /// |x0''| never exceeds it).
+    #[arg(long, allow_negative_numbers = true)]
+    pub drive_a_max: Option<f64>,
+    /// The drive's largest speed, m/s: it does not accelerate the cart beyond it.
+    #[arg(long, allow_negative_numbers = true)]
+    pub drive_v_max: Option<f64>,
 }
 
 impl TrialArgs {
@@ -108,6 +126,8 @@ impl TrialArgs {
             rate: self.rate,
             delay_ms: self.delay_ms,
             push: self.push_at.zip(self.push_rad_s),
+            drive_a_max: self.drive_a_max,
+            drive_v_max: self.drive_v_max,
         }
     }
 
@@ -117,22 +137,10 @@ impl TrialArgs {
         self.options().tracking(motion).map_err(track_err)
     }
 
-    /// The errors of the run, with the command saturated at `saturation` (m/s²).
-    pub fn trial(&self, saturation: Option<f64>) -> Trial {
-        self.options().trial(saturation)
+    /// The errors of a run of a move designed for `plant`, with the drive's limits.
+    pub fn trial(&self, plant: &(impl Plant + ?Sized)) -> Trial {
+        self.options().trial(plant)
     }
-}
-
-/// The design of a tracked move and the command's saturation: `--a-max` saturates the command
-/// of the drive, so the design itself is made without that limit.
-pub fn tracked_design(
-    source: &DesignSource,
-) -> Result<(Resolved, Designed, Option<f64>), CliError> {
-    let saturation = source.choice.a_max;
-    let mut source = source.clone();
-    source.choice.a_max = None;
-    let (resolved, designed) = source.design()?;
-    Ok((resolved, designed, saturation))
 }
 
 pub fn track_err(e: TrackError) -> CliError {
@@ -147,11 +155,18 @@ pub fn track_err(e: TrackError) -> CliError {
 
 /// Runs `sta track`.
 pub fn run(args: &TrackArgs) -> Result<(), CliError> {
-    let (resolved, designed, saturation) = tracked_design(&args.source)?;
-    let sim = SimArgs {
+    if let Some(path) = &args.per_run {
+        if sink::is_stdout(path) && args.format != Format::Csv {
+            return Err(CliError::Usage(
+                "--per-run - writes CSV to standard output: it needs --format csv".into(),
+            ));
+        }
+    }
+    let (resolved, designed) = args.source.design()?;
+    let sim = crate::args::SimArgs {
         rtol: 1e-10,
         atol: 1e-12,
-        method: MethodArg::Dop853,
+        method: crate::args::MethodArg::Dop853,
         high_accuracy: false,
         plant_l: args.plant_l.clone(),
         plant_m: args.plant_m.clone(),
@@ -159,14 +174,24 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     };
     let truth_spec = sim.plant_spec(&resolved.plant)?;
     let truth = truth_spec.build()?;
+    let design_plant = resolved.plant.build()?;
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
-    let tracking = args.trial.tracking(motion)?;
-    let trial = args.trial.trial(saturation);
-    let header = track_params(&resolved.spec(), &truth_spec);
+    let options = args.trial.options();
+    let tracking = options.tracking(motion).map_err(track_err)?;
+    let trial = options.trial(&*design_plant);
+    let spec = resolved.spec();
+    let limits = spec.choice.limits;
+    let params = params_json(
+        track_params(&spec, &truth_spec),
+        &options.params(&*design_plant),
+    );
     match args.runs {
         None => {
             let c = tracking.compare(&*truth, &trial).map_err(track_err)?;
-            report_one(&c, header, args.format)
+            let exact = tracking
+                .exact_model_theta(&*design_plant, &*truth)
+                .map_err(track_err)?;
+            report_one(&c, &exact, params, args.format)
         }
         Some(n) => {
             let n = count("runs", n, 1, MAX_RUNS)?;
@@ -175,15 +200,31 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
                 .seed(args.trial.seed)
                 .l_error_std(args.l_error_std)
                 .theta0_std_deg(args.theta0_std_deg)
-                .success_deg(args.success_deg);
+                .success_deg(args.success_deg)
+                .track(limits.x_min, limits.x_max);
+            let params = params_json(params, &mc.params());
             let bar = progress(Some(n as u64), "track", "runs");
-            let report = mc
-                .run_with_progress(&tracking, &*truth, &trial, &|done, _| {
+            let runs = mc
+                .comparisons(&tracking, &*truth, &trial, &|done, _| {
                     bar.set_position(done as u64)
                 })
                 .map_err(track_err)?;
             bar.finish_and_clear();
-            report_many(&report, header, args.format)
+            let report = mc.summarise(&runs);
+            let rows = PerRun {
+                mc: &mc,
+                trial: &trial,
+                links: truth.coordinates(),
+                runs: &runs,
+            };
+            if let Some(path) = &args.per_run {
+                rows.write(path)?;
+            }
+            match args.format {
+                Format::Csv if args.per_run.as_deref().is_some_and(sink::is_stdout) => Ok(()),
+                Format::Csv => rows.write(Path::new("-")),
+                _ => report_many(&report, params, args.format),
+            }
         }
     }
 }
@@ -192,15 +233,138 @@ fn angle(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), num)
 }
 
-fn report_one(c: &Comparison, params: Value, format: Format) -> Result<(), CliError> {
-    let rows = [
-        ("open loop", &c.open_loop),
-        ("tracked", &c.tracked),
-        ("lqr only", &c.lqr_only),
-    ];
+/// The figures of a [`TrackReport`], by name, as CSV fields (empty: undefined).
+const FIGURES: [&str; 12] = [
+    "fictitious_angle_deg",
+    "fictitious_angle_settled_deg",
+    "fell",
+    "fell_at_s",
+    "cart_final_error_m",
+    "peak_acceleration_m_s2",
+    "peak_applied_acceleration_m_s2",
+    "peak_speed_m_s",
+    "cart_min_m",
+    "cart_max_m",
+    "max_abs_theta_deg",
+    "saturated_fraction",
+];
+
+fn csv_fields(r: &TrackReport) -> [String; 12] {
+    let opt = |v: Option<f64>| v.filter(|x| x.is_finite()).map_or(String::new(), |x| format!("{x}"));
+    let f = |x: f64| opt(Some(x));
+    [
+        opt(r.fictitious_angle_deg),
+        opt(r.fictitious_angle_settled_deg),
+        r.fell.to_string(),
+        opt(r.fell_at_s),
+        f(r.cart_final_error_m),
+        f(r.peak_acceleration_m_s2),
+        f(r.peak_applied_acceleration_m_s2),
+        f(r.peak_speed_m_s),
+        f(r.cart_min_m),
+        f(r.cart_max_m),
+        f(r.max_abs_theta_deg),
+        f(r.saturated_fraction),
+    ]
+}
+
+const CONTROLLERS: [&str; 3] = ["open_loop", "tracked", "lqr_only"];
+
+fn per_controller(c: &Comparison) -> [&TrackReport; 3] {
+    [&c.open_loop, &c.tracked, &c.lqr_only]
+}
+
+/// Writes CSV `rows` under `header` to `path` (`-`: standard output).
+fn write_csv(
+    path: &Path,
+    header: &[String],
+    rows: impl Iterator<Item = Vec<String>>,
+) -> Result<(), CliError> {
+    let io = |e: csv::Error| sink::io_err(path, e.into());
+    let mut w = csv::Writer::from_writer(sink::open(path)?);
+    w.write_record(header).map_err(io)?;
+    for r in rows {
+        w.write_record(&r).map_err(io)?;
+    }
+    w.flush().map_err(|e| sink::io_err(path, e))
+}
+
+/// The per-run rows of a Monte Carlo study: the draws and every controller's figures.
+struct PerRun<'a> {
+    mc: &'a MonteCarlo,
+    trial: &'a Trial,
+    links: usize,
+    runs: &'a [Comparison],
+}
+
+impl PerRun<'_> {
+    fn write(&self, path: &Path) -> Result<(), CliError> {
+        let mut header: Vec<String> = ["run", "seed", "length_factor"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        header.extend((1..=self.links).map(|i| format!("theta0_deg_{i}")));
+        for c in CONTROLLERS {
+            header.push(format!("{c}.success"));
+            header.extend(FIGURES.iter().map(|f| format!("{c}.{f}")));
+        }
+        let rows = self.runs.iter().enumerate().map(|(i, c)| {
+            let d = self.mc.drawn(self.links, self.trial, i);
+            let mut row = vec![
+                i.to_string(),
+                d.seed.to_string(),
+                format!("{}", d.length_factor),
+            ];
+            row.extend(d.theta0.iter().map(|t| format!("{}", t.to_degrees())));
+            for r in per_controller(c) {
+                row.push(self.mc.succeeded(r).to_string());
+                row.extend(csv_fields(r));
+            }
+            row
+        });
+        write_csv(path, &header, rows)
+    }
+}
+
+fn report_one(
+    c: &Comparison,
+    exact: &ExactModelTheta,
+    params: Value,
+    format: Format,
+) -> Result<(), CliError> {
     match format {
-        Format::Json => print_json(&comparison_json(c, params)),
-        _ => {
+        Format::Json => print_json(&comparison_json(c, exact, params)),
+        Format::Csv => {
+            let mut header = vec!["controller".to_string()];
+            header.extend(FIGURES.iter().map(|f| f.to_string()));
+            let rows = CONTROLLERS.iter().zip(per_controller(c)).map(|(name, r)| {
+                let mut row = vec![name.to_string()];
+                row.extend(csv_fields(r));
+                row
+            });
+            write_csv(Path::new("-"), &header, rows)
+        }
+        Format::Table => {
+            print_table(
+                "design alone on the exact model (from rest, no errors)",
+                &[
+                    (
+                        "Θ at tf, design's plant".into(),
+                        angle(exact.design_plant_deg),
+                        "deg",
+                    ),
+                    (
+                        "Θ at tf, true plant".into(),
+                        angle(exact.true_plant_deg),
+                        "deg",
+                    ),
+                ],
+            )?;
+            let rows = [
+                ("open loop", &c.open_loop),
+                ("tracked", &c.tracked),
+                ("lqr only", &c.lqr_only),
+            ];
             for (name, r) in rows {
                 let fell = r
                     .fell_at_s
@@ -222,6 +386,12 @@ fn report_one(c: &Comparison, params: Value, format: Format) -> Result<(), CliEr
                             "m/s^2",
                         ),
                         (
+                            "peak |x0''| applied".into(),
+                            num(r.peak_applied_acceleration_m_s2),
+                            "m/s^2",
+                        ),
+                        ("peak |x0'|".into(), num(r.peak_speed_m_s), "m/s"),
+                        (
                             "cart range".into(),
                             format!("[{}, {}]", num(r.cart_min_m), num(r.cart_max_m)),
                             "m",
@@ -241,36 +411,40 @@ fn report_many(r: &MonteCarloReport, params: Value, format: Format) -> Result<()
         Format::Json => print_json(&monte_carlo_json(r, params)),
         _ => {
             let per = [
-                (
-                    "open loop",
-                    r.success_rate.open_loop,
-                    r.fell_rate.open_loop,
-                    &r.quantiles.open_loop,
-                ),
-                (
-                    "tracked",
-                    r.success_rate.tracked,
-                    r.fell_rate.tracked,
-                    &r.quantiles.tracked,
-                ),
-                (
-                    "lqr only",
-                    r.success_rate.lqr_only,
-                    r.fell_rate.lqr_only,
-                    &r.quantiles.lqr_only,
-                ),
+                ("open loop", &r.quantiles.open_loop, 0),
+                ("tracked", &r.quantiles.tracked, 1),
+                ("lqr only", &r.quantiles.lqr_only, 2),
             ];
-            for (name, success, fell, q) in per {
+            let pick = |v: &sta_track::PerController<f64>, k: usize| match k {
+                0 => v.open_loop,
+                1 => v.tracked,
+                _ => v.lqr_only,
+            };
+            for (name, q, k) in per {
                 let s = &q.fictitious_angle_settled_deg;
+                let lo = &q.cart_min_m;
+                let hi = &q.cart_max_m;
                 print_table(
                     &format!("{name} ({} runs, seed {})", r.runs, r.seed),
                     &[
-                        ("success rate".into(), num(success), ""),
-                        ("fell".into(), num(fell), ""),
+                        ("success rate".into(), num(pick(&r.success_rate, k)), ""),
+                        ("fell".into(), num(pick(&r.fell_rate, k)), ""),
+                        ("off the track".into(), num(pick(&r.off_track_rate, k)), ""),
+                        ("drive saturated".into(), num(pick(&r.saturated_rate, k)), ""),
                         (
                             "Θ settled p50 / p95 / max".into(),
                             format!("{} / {} / {}", angle(s.p50), angle(s.p95), angle(s.max)),
                             "deg",
+                        ),
+                        (
+                            "cart min p50 / p95 / least".into(),
+                            format!("{} / {} / {}", angle(lo.p50), angle(lo.p95), angle(lo.max)),
+                            "m",
+                        ),
+                        (
+                            "cart max p50 / p95 / max".into(),
+                            format!("{} / {} / {}", angle(hi.p50), angle(hi.p95), angle(hi.max)),
+                            "m",
                         ),
                     ],
                 )?;

@@ -54,6 +54,14 @@ pub trait Controller: Send + Sync {
     fn feedback(&self) -> bool {
         true
     }
+
+    /// The cart's `(x0, x0', x0'')` (m, m/s, m/s²) at `t` when the input is a known function
+    /// of time (default `None`): the simulator then reports the cart from it while the drive
+    /// applies the command unchanged, instead of from the integrated cart state, whose error is
+    /// the integrator's tolerance.
+    fn prescribed_cart(&self, _t: f64) -> Option<[f64; 3]> {
+        None
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Arc<C> {
@@ -66,6 +74,9 @@ impl<C: Controller + ?Sized> Controller for Arc<C> {
     fn feedback(&self) -> bool {
         (**self).feedback()
     }
+    fn prescribed_cart(&self, t: f64) -> Option<[f64; 3]> {
+        (**self).prescribed_cart(t)
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for &C {
@@ -77,6 +88,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn feedback(&self) -> bool {
         (**self).feedback()
+    }
+    fn prescribed_cart(&self, t: f64) -> Option<[f64; 3]> {
+        (**self).prescribed_cart(t)
     }
 }
 
@@ -114,6 +128,15 @@ impl Controller for OpenLoop {
     }
     fn feedback(&self) -> bool {
         false
+    }
+    fn prescribed_cart(&self, t: f64) -> Option<[f64; 3]> {
+        let c = self.motion.cart(t.clamp(0.0, self.motion.duration()));
+        let a = if (0.0..=self.motion.duration()).contains(&t) {
+            c.acceleration
+        } else {
+            0.0
+        };
+        Some([c.position, c.velocity, a])
     }
 }
 

@@ -43,10 +43,16 @@ pub use controller::{Controller, Lqr, OpenLoop};
 pub use error::TrackError;
 pub use model::{linearise, PlantScales, Weights};
 pub use montecarlo::{
-    ControllerStats, FigureQuantiles, MonteCarlo, MonteCarloReport, PerController, Quantiles,
-    Uncertainty,
+    ControllerStats, Draw, FigureQuantiles, MonteCarlo, MonteCarloParams, MonteCarloReport,
+    PerController,
+    Quantiles, Uncertainty, MAX_L_ERROR_STD, MAX_TOTAL_CONTROL_STEPS,
 };
-pub use options::{comparison_json, monte_carlo_json, per_run_columns, TrackOptions, MAX_RUNS};
-pub use report::{fictitious_angle_deg, Comparison, Runs, TrackReport, Tracking};
-pub use sim::{simulate, Push, Run, RunSample, Trial};
+pub use options::{
+    comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns,
+    TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
+};
+pub use report::{fictitious_angle_deg, Comparison, ExactModelTheta, Runs, TrackReport, Tracking};
+pub use sim::{
+    simulate, Drive, Push, Run, RunSample, Trial, MAX_CONTROL_STEPS, MAX_SETTLE_PERIODS,
+};
 pub use tvlqr::{Tvlqr, TvlqrSettings};

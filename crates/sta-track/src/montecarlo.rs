@@ -1,7 +1,11 @@
 //! Monte Carlo trials of the three controllers (`docs/theory.md` §9.5): N runs, each
 //! with its own errors drawn from stated distributions — a common relative length error of
 //! the true plant, initial angles, sensor noise — run in parallel with rayon, summarised per
-//! controller by the success rate and the p50/p95/max of every figure.
+//! controller by the success rate and the p50/p95/worst of every figure.
+//!
+//! A run succeeds when the plant did not fall, Θ after the settle is below the threshold and
+//! the cart stayed on the track; the drive's limits act in the run itself (the drive clips
+//! the command), so a run that needed more than the drive gives shows it there.
 //!
 //! Reproducible bit for bit on any number of threads: run `i` draws its errors from a PCG
 //! stream seeded by `(seed, i)` alone, and the runs are collected in index order.
@@ -18,11 +22,47 @@ use crate::error::{non_negative, positive, TrackError};
 use crate::report::{Comparison, TrackReport, Tracking};
 use crate::sim::{gaussian, Trial};
 
+/// Largest relative length error spread accepted (`--l-error-std`): at 0.5 a draw of
+/// `1 + ε` below 0 is a 2σ event, so larger spreads would be mostly clamped draws.
+pub const MAX_L_ERROR_STD: f64 = 0.5;
+
+/// Most controller samples of a whole study, runs × `rate × (tf + settle)`: its work is
+/// linear in them.
+pub const MAX_TOTAL_CONTROL_STEPS: f64 = 1e8;
+
+/// A study's own settings under their command-line names (in `params` of
+/// `sta track --runs N --format json`, beside the trial's and the design's).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloParams {
+    /// `--runs`.
+    pub runs: usize,
+    /// `--l-error-std`.
+    pub l_error_std: f64,
+    /// `--theta0-std-deg`, deg.
+    pub theta0_std_deg: f64,
+    /// `--success-deg`, deg.
+    pub success_deg: f64,
+}
+
+/// The errors drawn for one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Draw {
+    /// The run's index.
+    pub index: usize,
+    /// The seed of the run's own stream.
+    pub seed: u64,
+    /// Every length of the true plant is this factor times the base plant's (1 without a
+    /// length error; kept at least 0.1).
+    pub length_factor: f64,
+    /// The initial angle of each link, rad (the trial's plus the drawn error).
+    pub theta0: Vec<f64>,
+}
+
 /// The distributions the errors are drawn from (all Gaussian, zero mean).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct Uncertainty {
     /// Standard deviation of the relative length error: every length of the true plant is
-    /// multiplied by `1 + ε` (default 0; `--l-error-std`). Needs
+    /// multiplied by `1 + ε` (default 0; `--l-error-std`; below [`MAX_L_ERROR_STD`]). Needs
     /// [`Plant::with_length_factor`]. The factor is kept above 0.1.
     pub l_error_std: f64,
     /// Standard deviation of each link's initial angle, deg, added to the trial's own
@@ -52,16 +92,20 @@ pub struct MonteCarlo {
     seed: u64,
     uncertainty: Uncertainty,
     success_deg: f64,
+    x_min: Option<f64>,
+    x_max: Option<f64>,
 }
 
 impl Default for MonteCarlo {
-    /// 100 runs, seed 0, no drawn errors, success below 1°.
+    /// 100 runs, seed 0, no drawn errors, success below 1°, no track limits.
     fn default() -> Self {
         Self {
             runs: 100,
             seed: 0,
             uncertainty: Uncertainty::default(),
             success_deg: 1.0,
+            x_min: None,
+            x_max: None,
         }
     }
 }
@@ -102,7 +146,25 @@ impl Quantiles {
     }
 }
 
-/// The quantiles of every figure of a [`TrackReport`], under the same names.
+impl Quantiles {
+    /// The quantiles of `values` where the least is the worst (a cart's least position: its
+    /// excursion behind the start): `max` is the least value, `p95` the value that 95 % of the
+    /// runs stay above.
+    pub fn of_least(values: &[Option<f64>]) -> Self {
+        let negated: Vec<Option<f64>> = values.iter().map(|v| v.map(|x| -x)).collect();
+        let q = Self::of(&negated);
+        let back = |v: Option<f64>| v.map(|x| -x);
+        Self {
+            p50: back(q.p50),
+            p95: back(q.p95),
+            max: back(q.max),
+        }
+    }
+}
+
+/// The quantiles of every figure of a [`TrackReport`], under the same names, each ranked by
+/// how bad it is: the largest values worst, except `cart_min_m`, whose least value is the worst
+/// excursion (its `max` is the least position any run reached).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FigureQuantiles {
     /// Θ at tf, deg.
@@ -115,7 +177,11 @@ pub struct FigureQuantiles {
     pub cart_final_error_m: Quantiles,
     /// Peak commanded |u|, m/s².
     pub peak_acceleration_m_s2: Quantiles,
-    /// Least cart position, m.
+    /// Peak applied |x0''|, m/s².
+    pub peak_applied_acceleration_m_s2: Quantiles,
+    /// Peak |x0'|, m/s.
+    pub peak_speed_m_s: Quantiles,
+    /// Least cart position, m, ranked from the largest down (`max`: the least of all runs).
     pub cart_min_m: Quantiles,
     /// Largest cart position, m.
     pub cart_max_m: Quantiles,
@@ -137,7 +203,11 @@ impl FigureQuantiles {
             fell_at_s: q(&|r| r.fell_at_s),
             cart_final_error_m: q(&|r| Some(r.cart_final_error_m)),
             peak_acceleration_m_s2: q(&|r| Some(r.peak_acceleration_m_s2)),
-            cart_min_m: q(&|r| Some(r.cart_min_m)),
+            peak_applied_acceleration_m_s2: q(&|r| Some(r.peak_applied_acceleration_m_s2)),
+            peak_speed_m_s: q(&|r| Some(r.peak_speed_m_s)),
+            cart_min_m: Quantiles::of_least(
+                &reports.iter().map(|r| Some(r.cart_min_m)).collect::<Vec<_>>(),
+            ),
             cart_max_m: q(&|r| Some(r.cart_max_m)),
             max_abs_theta_deg: q(&|r| Some(r.max_abs_theta_deg)),
             saturated_fraction: q(&|r| Some(r.saturated_fraction)),
@@ -159,10 +229,15 @@ pub struct PerController<T> {
 /// The summary of one controller over the runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ControllerStats {
-    /// Fraction of runs that did not fall and ended with Θ settled below the threshold.
+    /// Fraction of runs that did not fall, ended with Θ settled below the threshold and kept
+    /// the cart on the track.
     pub success_rate: f64,
     /// Fraction of runs that fell.
     pub fell_rate: f64,
+    /// Fraction of runs whose cart left the track `[x_min, x_max]`.
+    pub off_track_rate: f64,
+    /// Fraction of runs in which the drive saturated (clipped the command) at some time.
+    pub saturated_rate: f64,
     /// The figures' quantiles.
     pub quantiles: FigureQuantiles,
 }
@@ -178,10 +253,18 @@ pub struct MonteCarloReport {
     pub uncertainty: Uncertainty,
     /// The success threshold on the settled Θ, deg.
     pub success_deg: f64,
+    /// The track's lower end, m (`None`: no limit).
+    pub x_min: Option<f64>,
+    /// The track's upper end, m (`None`: no limit).
+    pub x_max: Option<f64>,
     /// Success rate per controller.
     pub success_rate: PerController<f64>,
     /// Fall rate per controller.
     pub fell_rate: PerController<f64>,
+    /// Rate of runs off the track per controller.
+    pub off_track_rate: PerController<f64>,
+    /// Rate of runs with the drive saturated per controller.
+    pub saturated_rate: PerController<f64>,
     /// Quantiles of every figure per controller.
     pub quantiles: PerController<FigureQuantiles>,
 }
@@ -225,9 +308,65 @@ impl MonteCarlo {
         self
     }
 
+    /// The track: a run whose cart goes below `x_min` or above `x_max` (m) fails (default: no
+    /// limits; `--x-min`, `--x-max`).
+    pub fn track(mut self, x_min: Option<f64>, x_max: Option<f64>) -> Self {
+        self.x_min = x_min;
+        self.x_max = x_max;
+        self
+    }
+
+    /// The study's settings as `params` reports them.
+    pub fn params(&self) -> MonteCarloParams {
+        MonteCarloParams {
+            runs: self.runs,
+            l_error_std: self.uncertainty.l_error_std,
+            theta0_std_deg: self.uncertainty.theta0_std_deg,
+            success_deg: self.success_deg,
+        }
+    }
+
     /// The error distributions.
     pub fn uncertainty(&self) -> Uncertainty {
         self.uncertainty
+    }
+
+    /// Whether a run's cart stayed within the track (to 1e-9 m of its ends, the rounding of a
+    /// design that touches them).
+    pub fn on_track(&self, r: &TrackReport) -> bool {
+        let slack = |x: f64| 1e-9 * x.abs().max(1.0);
+        self.x_min.is_none_or(|lo| r.cart_min_m >= lo - slack(lo))
+            && self.x_max.is_none_or(|hi| r.cart_max_m <= hi + slack(hi))
+    }
+
+    /// Whether a run succeeded: did not fall, Θ settled below the threshold, on the track.
+    pub fn succeeded(&self, r: &TrackReport) -> bool {
+        !r.fell
+            && r.fictitious_angle_settled_deg
+                .is_some_and(|t| t < self.success_deg)
+            && self.on_track(r)
+    }
+
+    /// The errors drawn for run `index` of a plant with `n` coordinates, on top of `trial`'s.
+    pub fn drawn(&self, n: usize, trial: &Trial, index: usize) -> Draw {
+        let seed = self.run_seed(index);
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let epsilon = gaussian(&mut rng) * self.uncertainty.l_error_std;
+        let mut theta0 = trial.theta0_value().to_vec();
+        theta0.resize(n, 0.0);
+        for t in &mut theta0 {
+            *t += gaussian(&mut rng) * self.uncertainty.theta0_std_deg.to_radians();
+        }
+        Draw {
+            index,
+            seed,
+            length_factor: if self.uncertainty.l_error_std > 0.0 {
+                (1.0 + epsilon).max(0.1)
+            } else {
+                1.0
+            },
+            theta0,
+        }
     }
 
     /// The seed of run `index`'s own stream (errors and noise): a function of `(seed, index)`.
@@ -243,19 +382,11 @@ impl MonteCarlo {
         trial: &Trial,
         index: usize,
     ) -> Result<(Option<std::sync::Arc<dyn Plant>>, Trial), TrackError> {
-        let seed = self.run_seed(index);
-        let mut rng = Pcg64::seed_from_u64(seed);
-        let epsilon = gaussian(&mut rng) * self.uncertainty.l_error_std;
-        let n = base_plant.coordinates();
-        let mut theta0 = trial.theta0_value().to_vec();
-        theta0.resize(n, 0.0);
-        for t in &mut theta0 {
-            *t += gaussian(&mut rng) * self.uncertainty.theta0_std_deg.to_radians();
-        }
+        let draw = self.drawn(base_plant.coordinates(), trial, index);
         let plant = if self.uncertainty.l_error_std > 0.0 {
             Some(
                 base_plant
-                    .with_length_factor((1.0 + epsilon).max(0.1))
+                    .with_length_factor(draw.length_factor)
                     .ok_or(TrackError::Unsupported(
                         "a length error (with_length_factor)",
                     ))?,
@@ -263,7 +394,10 @@ impl MonteCarlo {
         } else {
             None
         };
-        let trial = trial.clone().theta0(theta0).seed(mix(seed ^ 0x5EED));
+        let trial = trial
+            .clone()
+            .theta0(draw.theta0)
+            .seed(mix(draw.seed ^ 0x5EED));
         Ok((plant, trial))
     }
 
@@ -276,6 +410,22 @@ impl MonteCarlo {
             });
         }
         non_negative("l_error_std", self.uncertainty.l_error_std)?;
+        if self.uncertainty.l_error_std >= MAX_L_ERROR_STD {
+            return Err(TrackError::InvalidInput {
+                name: "l_error_std",
+                value: self.uncertainty.l_error_std,
+                reason: "a relative spread of 50 % or more is not a length error (below 0.5)",
+            });
+        }
+        for (name, v) in [("x_min", self.x_min), ("x_max", self.x_max)] {
+            if v.is_some_and(|x| !x.is_finite()) {
+                return Err(TrackError::InvalidInput {
+                    name,
+                    value: v.unwrap_or(f64::NAN),
+                    reason: "must be finite",
+                });
+            }
+        }
         non_negative("theta0_std_deg", self.uncertainty.theta0_std_deg)?;
         positive("success_deg", self.success_deg)?;
         Ok(())
@@ -291,6 +441,15 @@ impl MonteCarlo {
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<Vec<Comparison>, TrackError> {
         self.check()?;
+        trial.check(base_plant, tracking.design().duration())?;
+        let steps = trial.control_steps(tracking.design().duration());
+        if steps * self.runs as f64 > MAX_TOTAL_CONTROL_STEPS {
+            return Err(TrackError::InvalidInput {
+                name: "runs",
+                value: self.runs as f64,
+                reason: "runs × rate × (tf + settle) exceeds 100000000 controller samples",
+            });
+        }
         let done = AtomicUsize::new(0);
         (0..self.runs)
             .into_par_iter()
@@ -311,19 +470,14 @@ impl MonteCarlo {
         let count = comparisons.len().max(1) as f64;
         let per = |f: &dyn Fn(&Comparison) -> &TrackReport| {
             let reports: Vec<&TrackReport> = comparisons.iter().map(f).collect();
-            let success = reports
-                .iter()
-                .filter(|r| {
-                    !r.fell
-                        && r.fictitious_angle_settled_deg
-                            .is_some_and(|t| t < self.success_deg)
-                })
-                .count() as f64
-                / count;
-            let fell = reports.iter().filter(|r| r.fell).count() as f64 / count;
+            let rate = |f: &dyn Fn(&TrackReport) -> bool| {
+                reports.iter().filter(|r| f(r)).count() as f64 / count
+            };
             ControllerStats {
-                success_rate: success,
-                fell_rate: fell,
+                success_rate: rate(&|r| self.succeeded(r)),
+                fell_rate: rate(&|r| r.fell),
+                off_track_rate: rate(&|r| !self.on_track(r)),
+                saturated_rate: rate(&|r| r.saturated_fraction > 0.0),
                 quantiles: FigureQuantiles::of(&reports),
             }
         };
@@ -335,6 +489,18 @@ impl MonteCarlo {
             seed: self.seed,
             uncertainty: self.uncertainty,
             success_deg: self.success_deg,
+            x_min: self.x_min,
+            x_max: self.x_max,
+            off_track_rate: PerController {
+                open_loop: open.off_track_rate,
+                tracked: tracked.off_track_rate,
+                lqr_only: lqr.off_track_rate,
+            },
+            saturated_rate: PerController {
+                open_loop: open.saturated_rate,
+                tracked: tracked.saturated_rate,
+                lqr_only: lqr.saturated_rate,
+            },
             success_rate: PerController {
                 open_loop: open.success_rate,
                 tracked: tracked.success_rate,

@@ -18,6 +18,37 @@ pub(crate) struct Tolerances {
 pub(crate) use sta_sim::dop853::Failure;
 use sta_sim::dop853::State;
 
+/// One accepted step `[t0, t]` as the observers of this crate see it: the state and its
+/// derivative at both ends, from which the quintic Hermite interpolant of every second-order
+/// pair is built (`sta_sim::Quintic`).
+pub(crate) struct Step<'a> {
+    /// Start of the step, s.
+    pub t0: f64,
+    /// End of the step, s.
+    pub t: f64,
+    /// State at `t0`.
+    pub y0: &'a [f64],
+    /// State at `t`.
+    pub y: &'a [f64],
+    /// `f(t0, y0)`.
+    pub f0: &'a [f64],
+    /// `f(t, y)`.
+    pub f: &'a [f64],
+}
+
+impl Step<'_> {
+    /// The quintic Hermite interpolant of the coordinate at index `i` whose rate is at index
+    /// `j` (`y[j] = y[i]'`, `f[j] = y[i]''`), error O(h⁶).
+    pub fn quintic(&self, i: usize, j: usize) -> sta_sim::Quintic {
+        sta_sim::Quintic::new(
+            self.t0,
+            self.t - self.t0,
+            [self.y0[i], self.y0[j], self.f0[j]],
+            [self.y[i], self.y[j], self.f[j]],
+        )
+    }
+}
+
 /// Integrates `y' = f(t, y)` from `t0` to `t1 > t0` in place, calling `observe(t, y, y')` after
 /// every accepted step (`true` stops the run, as a success). Returns the right-hand-side
 /// evaluations.
@@ -32,6 +63,24 @@ pub(crate) fn integrate<F, O>(
 where
     F: FnMut(f64, &[f64], &mut [f64]),
     O: FnMut(f64, &[f64], &[f64]) -> bool,
+{
+    integrate_steps(f, t0, t1, y, tol, &mut |step: &Step<'_>| {
+        observe(step.t, step.y, step.f)
+    })
+}
+
+/// [`integrate`] with an observer that sees each accepted [`Step`] whole (dense output).
+pub(crate) fn integrate_steps<F, O>(
+    f: &mut F,
+    t0: f64,
+    t1: f64,
+    y: &mut [f64],
+    tol: &Tolerances,
+    observe: &mut O,
+) -> Result<u32, Failure>
+where
+    F: FnMut(f64, &[f64], &mut [f64]),
+    O: FnMut(&Step<'_>) -> bool,
 {
     if t1 <= t0 {
         return Ok(0);
@@ -75,7 +124,7 @@ fn integrate_as<S, F, O>(
 where
     S: FromSlice,
     F: FnMut(f64, &[f64], &mut [f64]),
-    O: FnMut(f64, &[f64], &[f64]) -> bool,
+    O: FnMut(&Step<'_>) -> bool,
 {
     let settings = sta_sim::dop853::Settings {
         rtol: tol.rtol,
@@ -84,15 +133,22 @@ where
         max_steps: tol.max_steps,
         growth: 0.0,
     };
-    let counts = sta_sim::dop853::integrate(
+    let counts = sta_sim::dop853::integrate_steps(
         |t, y: &S, dy: &mut S| f(t, y.as_slice(), dy.as_mut_slice()),
         t0,
         t1,
         S::from_slice(y),
         &settings,
-        |t, yy: &S, dy: &S| {
-            y.copy_from_slice(yy.as_slice());
-            observe(t, yy.as_slice(), dy.as_slice())
+        |step| {
+            y.copy_from_slice(step.y.as_slice());
+            observe(&Step {
+                t0: step.t0,
+                t: step.t,
+                y0: step.y0.as_slice(),
+                y: step.y.as_slice(),
+                f0: step.f0.as_slice(),
+                f: step.f.as_slice(),
+            })
         },
     )?;
     Ok(counts.evaluations)

@@ -5,14 +5,14 @@
 
 use std::sync::Arc;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
-use sta_core::CartMotion;
+use sta_core::{CartMotion, Plant};
 
 use crate::error::TrackError;
-use crate::model::Weights;
+use crate::model::{PlantScales, Weights};
 use crate::montecarlo::MonteCarloReport;
-use crate::report::{Comparison, Tracking};
+use crate::report::{Comparison, ExactModelTheta, Tracking};
 use crate::sim::Trial;
 use crate::tvlqr::TvlqrSettings;
 
@@ -22,18 +22,34 @@ pub const MAX_RUNS: usize = 1_000_000;
 /// The rate a sampled controller runs at when noise or a delay is asked for without one, Hz.
 pub const DEFAULT_SAMPLED_RATE_HZ: f64 = 1000.0;
 
+/// The settle time when none is given, in periods `2π/ω` of the design plant's slowest mode:
+/// long enough for the regulator to show what it leaves on a slow crane as on a short pole.
+pub const DEFAULT_SETTLE_PERIODS: f64 = 2.0;
+
+/// The default settle time of a move designed for `plant`: [`DEFAULT_SETTLE_PERIODS`] periods
+/// of its slowest mode, s (8.97 s for a 5 m crane, 2.2 s for a 0.3 m pole).
+pub fn default_settle(plant: &(impl Plant + ?Sized)) -> f64 {
+    DEFAULT_SETTLE_PERIODS * std::f64::consts::TAU / PlantScales::of(plant).omega
+}
+
 /// The feedback and the errors of a closed-loop run, under the command line's names.
 ///
 /// ```
+/// use sta_core::Pendulum;
 /// use sta_track::TrackOptions;
 /// let o = TrackOptions { noise_deg: 0.05, ..TrackOptions::default() };
+/// let pole = Pendulum::new(10.0)?;
 /// // noise needs a sampled controller: 1000 Hz when no rate is given
-/// assert_eq!(o.trial(None).rate_value(), Some(1000.0));
+/// assert_eq!(o.trial(&pole).rate_value(), Some(1000.0));
+/// // the settle: two periods of the pole's swing, 12.7 s
+/// assert!((o.trial(&pole).settle_value() - 12.69).abs() < 0.01);
+/// # Ok::<(), sta_core::CoreError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackOptions {
-    /// Time the target is held by the time-invariant LQR after tf, s (`--settle`, default 2).
-    pub settle: f64,
+    /// Time the target is held by the time-invariant LQR after tf, s (`--settle`; `None`:
+    /// [`default_settle`] of the design's plant, two periods of its slowest mode).
+    pub settle: Option<f64>,
     /// Weight on the cart's position and speed, on the plant's own scales (`--q-cart`, 1).
     pub q_cart: f64,
     /// Weight on the angles, on the plant's own scales (`--q-angle`, 1).
@@ -54,14 +70,53 @@ pub struct TrackOptions {
     /// A push: its time, s, and its size, rad/s on the last link (`--push-at`,
     /// `--push-rad-s`).
     pub push: Option<(f64, f64)>,
+    /// The drive's largest acceleration, m/s²: the command is clipped to it
+    /// (`--drive-a-max`; none by default).
+    pub drive_a_max: Option<f64>,
+    /// The drive's largest speed, m/s: it does not accelerate beyond it (`--drive-v-max`;
+    /// none by default).
+    pub drive_v_max: Option<f64>,
+}
+
+/// Every option of a tracked run under its command-line name (the `params` of
+/// `sta track --format json`, with the design's own): enough to run it again.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackParams {
+    /// The settle time used, s (given, or the default of two periods).
+    pub settle: f64,
+    /// `--q-cart`.
+    pub q_cart: f64,
+    /// `--q-angle`.
+    pub q_angle: f64,
+    /// `--r`.
+    pub r: f64,
+    /// `--theta0-deg`, deg, link 1 first.
+    pub theta0_deg: Option<Vec<f64>>,
+    /// `--noise-deg`, deg.
+    pub noise_deg: f64,
+    /// `--seed`.
+    pub seed: u64,
+    /// `--rate` as given, Hz (`None`: continuous, or the default rate when noise or a delay
+    /// is asked for).
+    pub rate: Option<f64>,
+    /// `--delay-ms`, ms.
+    pub delay_ms: f64,
+    /// `--push-at`, s.
+    pub push_at: Option<f64>,
+    /// `--push-rad-s`, rad/s.
+    pub push_rad_s: Option<f64>,
+    /// `--drive-a-max`, m/s².
+    pub drive_a_max: Option<f64>,
+    /// `--drive-v-max`, m/s.
+    pub drive_v_max: Option<f64>,
 }
 
 impl Default for TrackOptions {
-    /// Settle 2 s, unit weights, no initial error, no noise (seed 0), a continuous controller
-    /// without delay, no push.
+    /// Settle two periods of the slowest mode, unit weights, no initial error, no noise
+    /// (seed 0), a continuous controller without delay, no push, a drive without limits.
     fn default() -> Self {
         Self {
-            settle: 2.0,
+            settle: None,
             q_cart: 1.0,
             q_angle: 1.0,
             r: 1.0,
@@ -71,6 +126,8 @@ impl Default for TrackOptions {
             rate: None,
             delay_ms: 0.0,
             push: None,
+            drive_a_max: None,
+            drive_v_max: None,
         }
     }
 }
@@ -86,9 +143,37 @@ impl TrackOptions {
         Tracking::new(motion, &TvlqrSettings::default().weights(weights))
     }
 
-    /// The errors of the run, with the command saturated at `saturation` (m/s²).
-    pub fn trial(&self, saturation: Option<f64>) -> Trial {
-        let mut trial = Trial::default().settle(self.settle).seed(self.seed);
+    /// The settle time for a move designed for `plant`, s: the one given, or
+    /// [`default_settle`].
+    pub fn settle_for(&self, plant: &(impl Plant + ?Sized)) -> f64 {
+        self.settle.unwrap_or_else(|| default_settle(plant))
+    }
+
+    /// The options as `params` reports them, for a move designed for `plant`.
+    pub fn params(&self, plant: &(impl Plant + ?Sized)) -> TrackParams {
+        TrackParams {
+            settle: self.settle_for(plant),
+            q_cart: self.q_cart,
+            q_angle: self.q_angle,
+            r: self.r,
+            theta0_deg: self.theta0_deg.clone(),
+            noise_deg: self.noise_deg,
+            seed: self.seed,
+            rate: self.rate,
+            delay_ms: self.delay_ms,
+            push_at: self.push.map(|p| p.0),
+            push_rad_s: self.push.map(|p| p.1),
+            drive_a_max: self.drive_a_max,
+            drive_v_max: self.drive_v_max,
+        }
+    }
+
+    /// The errors of a run of a move designed for `plant` (whose slowest mode sets the default
+    /// settle time), with the drive's limits.
+    pub fn trial(&self, plant: &(impl Plant + ?Sized)) -> Trial {
+        let mut trial = Trial::default()
+            .settle(self.settle_for(plant))
+            .seed(self.seed);
         let sampled = self.noise_deg != 0.0 || self.delay_ms != 0.0;
         match self.rate {
             Some(hz) => trial = trial.rate_hz(hz),
@@ -101,8 +186,11 @@ impl TrackOptions {
         if self.delay_ms != 0.0 {
             trial = trial.delay_ms(self.delay_ms);
         }
-        if let Some(a) = saturation {
+        if let Some(a) = self.drive_a_max {
             trial = trial.a_max(a);
+        }
+        if let Some(v) = self.drive_v_max {
+            trial = trial.v_max(v);
         }
         if let Some(t0) = &self.theta0_deg {
             trial = trial.theta0_deg(t0.clone());
@@ -126,11 +214,26 @@ fn with_params(mut v: Value, params: Value) -> Value {
     v
 }
 
+/// `params` (an object: the design's) with the entries of `options` added (a
+/// [`TrackParams`], a [`MonteCarloParams`](crate::montecarlo::MonteCarloParams)).
+pub fn params_json(design: Value, options: &impl Serialize) -> Value {
+    let mut v = design;
+    if let (Some(o), Value::Object(extra)) = (v.as_object_mut(), to_json(options)) {
+        o.extend(extra);
+    }
+    v
+}
+
 /// The JSON of one run (`sta track --format json`): `open_loop`, `tracked`, `lqr_only` (each
-/// a [`TrackReport`](crate::TrackReport) under its field names, a non-finite number as `null`)
-/// and `params`.
-pub fn comparison_json(c: &Comparison, params: Value) -> Value {
-    with_params(to_json(c), params)
+/// a [`TrackReport`](crate::TrackReport) under its field names, a non-finite number as `null`),
+/// `exact_model_theta_deg` (the design alone on the exact models, [`ExactModelTheta`]) and
+/// `params`.
+pub fn comparison_json(c: &Comparison, exact: &ExactModelTheta, params: Value) -> Value {
+    let mut v = to_json(c);
+    if let Some(o) = v.as_object_mut() {
+        o.insert("exact_model_theta_deg".into(), to_json(exact));
+    }
+    with_params(v, params)
 }
 
 /// The JSON of a Monte Carlo study (`sta track --runs N --format json`): the
@@ -179,17 +282,21 @@ mod tests {
     #[test]
     fn a_delay_or_noise_samples_the_controller_unless_a_rate_is_given() {
         let o = TrackOptions::default();
-        assert_eq!(o.trial(None).rate_value(), None);
+        let p = Pendulum::new(1.0).unwrap();
+        assert_eq!(o.trial(&p).rate_value(), None);
         let delayed = TrackOptions {
             delay_ms: 5.0,
             ..o.clone()
         };
-        assert_eq!(delayed.trial(None).rate_value(), Some(1000.0));
+        assert_eq!(delayed.trial(&p).rate_value(), Some(1000.0));
         let given = TrackOptions {
             rate: Some(100.0),
             ..delayed
         };
-        assert_eq!(given.trial(Some(3.0)).rate_value(), Some(100.0));
+        assert_eq!(
+            given.trial(&Pendulum::new(1.0).unwrap()).rate_value(),
+            Some(100.0)
+        );
     }
 
     #[test]
@@ -205,11 +312,29 @@ mod tests {
         let c = tracking
             .compare(&Pendulum::new(10.5).unwrap(), &Trial::default().settle(0.5))
             .unwrap();
-        let v = comparison_json(&c, serde_json::json!({"d": 2.0}));
+        let exact = ExactModelTheta {
+            design_plant_deg: Some(0.0),
+            true_plant_deg: None,
+        };
+        let params = params_json(
+            serde_json::json!({"d": 2.0}),
+            &TrackOptions::default().params(&Pendulum::new(10.0).unwrap()),
+        );
+        assert_eq!(params["settle"], 2.0 * std::f64::consts::TAU / (9.81f64 / 10.0).sqrt());
+        let v = comparison_json(&c, &exact, params);
         let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
-        assert_eq!(keys, ["lqr_only", "open_loop", "params", "tracked"]);
+        assert_eq!(
+            keys,
+            [
+                "exact_model_theta_deg",
+                "lqr_only",
+                "open_loop",
+                "params",
+                "tracked"
+            ]
+        );
         let names: Vec<String> = v["tracked"].as_object().unwrap().keys().cloned().collect();
-        assert_eq!(names.len(), 10);
+        assert_eq!(names.len(), 12);
         let columns = per_run_columns(&[c.clone(), c]);
         for controller in ["open_loop", "tracked", "lqr_only"] {
             let figures = columns[controller].as_object().unwrap();

@@ -12,6 +12,13 @@ use crate::error::TrackError;
 use crate::sim::{simulate, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 
+fn sim_err(e: sta_sim::SimError) -> TrackError {
+    TrackError::Integration {
+        what: "exact model",
+        reason: e.to_string(),
+    }
+}
+
 /// The fictitious angle Θ (deg) of the plant's state `(q, q')` (T7.8): `None` when the energy
 /// exceeds the measure's range or the range is not finite (never a NaN).
 pub fn fictitious_angle_deg(plant: &(impl Plant + ?Sized), q: &[f64], qd: &[f64]) -> Option<f64> {
@@ -37,15 +44,20 @@ pub struct TrackReport {
     pub fell_at_s: Option<f64>,
     /// |x0 − d| where the run ended, m.
     pub cart_final_error_m: f64,
-    /// max |x0''| commanded (before saturation), m/s².
+    /// max |x0''| commanded (before the drive's saturation), m/s².
     pub peak_acceleration_m_s2: f64,
+    /// max |x0''| the drive applied, m/s² (never above `--drive-a-max`).
+    pub peak_applied_acceleration_m_s2: f64,
+    /// max |x0'|, m/s.
+    pub peak_speed_m_s: f64,
     /// min x0, m.
     pub cart_min_m: f64,
     /// max x0, m.
     pub cart_max_m: f64,
     /// max |θ_i| over the run and the links, deg.
     pub max_abs_theta_deg: f64,
-    /// Fraction of the run's time with the command beyond `a_max`.
+    /// Fraction of the run's time with the drive saturated (the applied input differing from
+    /// the command).
     pub saturated_fraction: f64,
 }
 
@@ -65,12 +77,26 @@ impl TrackReport {
             fell_at_s: run.fell_at,
             cart_final_error_m: (run.state_end[0] - target).abs(),
             peak_acceleration_m_s2: run.peak_command,
+            peak_applied_acceleration_m_s2: run.peak_applied,
+            peak_speed_m_s: run.peak_speed,
             cart_min_m: run.cart_min,
             cart_max_m: run.cart_max,
             max_abs_theta_deg: run.max_abs_theta.to_degrees(),
             saturated_fraction: run.saturated_fraction(),
         }
     }
+}
+
+/// Θ at tf of the design alone on the exact model, from rest and without any of the trial's
+/// errors (`docs/theory.md` (T3.2), (T7.8)), by `sta_sim`'s simulator as `sta simulate`
+/// computes it: what the feedforward leaves before any feedback, on the plant it was designed
+/// for and on the true plant. `None`: the plant fell, or Θ is beyond its range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ExactModelTheta {
+    /// Θ at tf on the exact model of the design's own plant, deg.
+    pub design_plant_deg: Option<f64>,
+    /// Θ at tf on the exact model of the true plant (`--plant-l`, …), deg.
+    pub true_plant_deg: Option<f64>,
 }
 
 /// The three controllers' figures on the same plant, errors and noise.
@@ -182,6 +208,27 @@ impl Tracking {
             open_loop: run(&self.open_loop)?,
             tracked: run(&self.tracked)?,
             lqr_only: run(&self.lqr_only)?,
+        })
+    }
+
+    /// Θ of the design alone on the exact models of its own plant (`design_plant`, the
+    /// design's [`CartMotion::plant`] as an owned plant) and of `true_plant`
+    /// ([`ExactModelTheta`]).
+    pub fn exact_model_theta(
+        &self,
+        design_plant: &(dyn Plant + 'static),
+        true_plant: &(dyn Plant + 'static),
+    ) -> Result<ExactModelTheta, TrackError> {
+        let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default()).map_err(sim_err)?;
+        let theta = |p: &(dyn Plant + 'static)| -> Result<Option<f64>, TrackError> {
+            Ok(sim
+                .simulate(&*self.design, p)
+                .map_err(sim_err)?
+                .fictitious_angle_deg())
+        };
+        Ok(ExactModelTheta {
+            design_plant_deg: theta(design_plant)?,
+            true_plant_deg: theta(true_plant)?,
         })
     }
 

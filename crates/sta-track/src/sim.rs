@@ -4,6 +4,14 @@
 //! delay), input saturation, Gaussian sensor noise on the angles (seeded), initial-state
 //! errors per link, a push on the last link, and a settle phase after `tf`. The true plant is
 //! any [`Plant`], so parameter errors are a different plant from the design's.
+//!
+//! The drive ([`Drive`]) is the machine's, not the design's: it clips the commanded
+//! acceleration to `±a_max` and refuses to accelerate beyond `±v_max`. The figures are read on
+//! the dense output of every accepted step, as `sta_sim`'s simulator reads them (`docs/theory.md`
+//! §6): max |θ_i| and the cart's range on the quintic Hermite interpolant of the step, the fall
+//! located by bisection on it. When the input ignores the measurement and the drive never
+//! clipped it, the cart is the design's own trajectory ([`Controller::prescribed_cart`]), not
+//! its integral.
 
 use std::collections::VecDeque;
 
@@ -14,8 +22,48 @@ use sta_core::Plant;
 
 use crate::controller::{check_state, Controller};
 use crate::error::{non_negative, positive, TrackError};
-use crate::model::MAX_STATE;
-use crate::ode::{integrate, Tolerances};
+use crate::model::{PlantScales, MAX_STATE};
+use crate::ode::{integrate_steps, Step, Tolerances};
+
+/// Most controller samples of one run, `rate × (tf + settle)` (`--rate`, `--settle`): each is
+/// one integration of the held interval, so the work of a run is linear in it.
+pub const MAX_CONTROL_STEPS: f64 = 1e6;
+
+/// Longest settle phase, in periods `2π/ω` of the true plant's slowest mode (`--settle`).
+pub const MAX_SETTLE_PERIODS: f64 = 100.0;
+
+/// The saturation of the drive that moves the cart: the applied acceleration is the command
+/// clipped to `±a_max` (m/s²), and set to 0 where it would drive the speed beyond `±v_max`
+/// (m/s). `None`: no limit.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Drive {
+    /// Largest |x0''| the drive applies, m/s².
+    pub a_max: Option<f64>,
+    /// Largest |x0'| the drive reaches, m/s.
+    pub v_max: Option<f64>,
+}
+
+impl Drive {
+    /// The acceleration the drive applies for the command `u` at the cart speed `v`.
+    #[inline]
+    pub fn apply(&self, u: f64, v: f64) -> f64 {
+        let mut a = match self.a_max {
+            Some(a) => u.clamp(-a, a),
+            None => u,
+        };
+        if let Some(vm) = self.v_max {
+            if (v >= vm && a > 0.0) || (v <= -vm && a < 0.0) {
+                a = 0.0;
+            }
+        }
+        a
+    }
+
+    /// Whether either limit is set.
+    pub fn limits(&self) -> bool {
+        self.a_max.is_some() || self.v_max.is_some()
+    }
+}
 
 /// An angular-velocity kick on the last link (link N) at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -40,7 +88,7 @@ pub struct Trial {
     settle: f64,
     rate_hz: Option<f64>,
     delay: f64,
-    a_max: Option<f64>,
+    drive: Drive,
     noise_std: f64,
     seed: u64,
     theta0: Vec<f64>,
@@ -50,14 +98,16 @@ pub struct Trial {
 }
 
 impl Default for Trial {
-    /// Settle 2 s; a continuous controller (no sampling, no delay); no saturation; no noise
-    /// (seed 0); no initial error; no push; integrator tolerance 1e-10; no trajectory recorded.
+    /// Settle 2 s (the front ends default to two periods of the slowest mode,
+    /// [`crate::default_settle`]); a continuous controller (no sampling, no delay); no drive
+    /// limits; no noise (seed 0); no initial error; no push; integrator tolerance 1e-10; no
+    /// trajectory recorded.
     fn default() -> Self {
         Self {
             settle: 2.0,
             rate_hz: None,
             delay: 0.0,
-            a_max: None,
+            drive: Drive::default(),
             noise_std: 0.0,
             seed: 0,
             theta0: Vec::new(),
@@ -98,10 +148,22 @@ impl Trial {
         self.delay(ms * 1e-3)
     }
 
-    /// Limits the commanded acceleration to `|u| ≤ a_max` (m/s²; default none; `--a-max`).
+    /// The drive applies at most `|x0''| ≤ a_max` (m/s²; default none; `--drive-a-max`).
     pub fn a_max(mut self, a_max: f64) -> Self {
-        self.a_max = Some(a_max);
+        self.drive.a_max = Some(a_max);
         self
+    }
+
+    /// The drive accelerates the cart to at most `|x0'| ≤ v_max` (m/s; default none;
+    /// `--drive-v-max`).
+    pub fn v_max(mut self, v_max: f64) -> Self {
+        self.drive.v_max = Some(v_max);
+        self
+    }
+
+    /// The drive's limits.
+    pub fn drive_value(&self) -> Drive {
+        self.drive
     }
 
     /// Standard deviation of the Gaussian noise added to every measured angle, rad (default 0;
@@ -177,14 +239,41 @@ impl Trial {
         &self.theta0
     }
 
-    fn check(&self, n: usize) -> Result<(), TrackError> {
+    /// The controller samples of a run of a move of `tf` s (0 for a continuous controller).
+    pub fn control_steps(&self, tf: f64) -> f64 {
+        self.rate_hz.map_or(0.0, |hz| hz * (tf + self.settle))
+    }
+
+    /// The settings checked for a move of `tf` s on `plant` (the true plant), with the bounds
+    /// on the work of a run: at most [`MAX_CONTROL_STEPS`] samples and a settle of at most
+    /// [`MAX_SETTLE_PERIODS`] periods of the slowest mode.
+    pub fn check(&self, plant: &(impl Plant + ?Sized), tf: f64) -> Result<(), TrackError> {
+        let n = plant.coordinates();
         non_negative("settle", self.settle)?;
+        let period = std::f64::consts::TAU / PlantScales::of(plant).omega;
+        if self.settle > MAX_SETTLE_PERIODS * period {
+            return Err(TrackError::InvalidInput {
+                name: "settle",
+                value: self.settle,
+                reason: "at most 100 periods of the plant's slowest mode",
+            });
+        }
         if let Some(hz) = self.rate_hz {
             positive("rate", hz)?;
+            if self.control_steps(tf) > MAX_CONTROL_STEPS {
+                return Err(TrackError::InvalidInput {
+                    name: "rate",
+                    value: hz,
+                    reason: "rate × (tf + settle) exceeds 1000000 controller samples per run",
+                });
+            }
         }
         non_negative("delay", self.delay)?;
-        if let Some(a) = self.a_max {
-            positive("a_max", a)?;
+        if let Some(a) = self.drive.a_max {
+            positive("drive_a_max", a)?;
+        }
+        if let Some(v) = self.drive.v_max {
+            positive("drive_v_max", v)?;
         }
         non_negative("noise", self.noise_std)?;
         positive("rtol", self.rtol)?;
@@ -238,7 +327,7 @@ pub struct RunSample {
     pub t: f64,
     /// The true state `(x0, x0', q, q')`.
     pub x: Vec<f64>,
-    /// The input applied, m/s² (after saturation).
+    /// The input applied, m/s² (after the drive's saturation).
     pub u: f64,
 }
 
@@ -255,17 +344,21 @@ pub struct Run {
     pub t_end: f64,
     /// Whether the plant fell ([`Plant::fallen`]).
     pub fell: bool,
-    /// When (the first accepted step past the fall), s.
+    /// When, s: the first instant of the interpolated trajectory at which it has fallen.
     pub fell_at: Option<f64>,
-    /// max |u| commanded by the controller (before saturation), m/s².
+    /// max |u| commanded by the controller (before the drive's saturation), m/s².
     pub peak_command: f64,
+    /// max |x0''| the drive applied, m/s².
+    pub peak_applied: f64,
+    /// max |x0'|, m/s.
+    pub peak_speed: f64,
     /// min x0, m.
     pub cart_min: f64,
     /// max x0, m.
     pub cart_max: f64,
     /// max over time and links of |q_i|, rad.
     pub max_abs_theta: f64,
-    /// Time with the command beyond `a_max`, s.
+    /// Time with the applied input differing from the command (the drive saturated), s.
     pub saturated_time: f64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
@@ -274,7 +367,7 @@ pub struct Run {
 }
 
 impl Run {
-    /// Fraction of the run's time with the command beyond `a_max`.
+    /// Fraction of the run's time with the drive saturated.
     pub fn saturated_fraction(&self) -> f64 {
         if self.t_end > 0.0 {
             (self.saturated_time / self.t_end).clamp(0.0, 1.0)
@@ -291,36 +384,173 @@ pub(crate) fn gaussian(rng: &mut Pcg64) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// The least and largest value of `value` on `[a, b]`, whose derivative is `rate`: the ends
+/// and every interior root of the rate found on eight samples, refined by bisection.
+fn extremes(value: impl Fn(f64) -> f64, rate: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    const N: usize = 8;
+    let (va, vb) = (value(a), value(b));
+    let (mut lo, mut hi) = (va.min(vb), va.max(vb));
+    let (mut ta, mut ra) = (a, rate(a));
+    for k in 1..=N {
+        let tb = if k == N {
+            b
+        } else {
+            a + (b - a) * k as f64 / N as f64
+        };
+        let rb = rate(tb);
+        if ra * rb < 0.0 {
+            let (mut l, mut r) = (ta, tb);
+            for _ in 0..60 {
+                let m = 0.5 * (l + r);
+                if rate(m) * ra > 0.0 {
+                    l = m;
+                } else {
+                    r = m;
+                }
+            }
+            let v = value(0.5 * (l + r));
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        (ta, ra) = (tb, rb);
+    }
+    (lo, hi)
+}
+
+/// The cubic Hermite interpolant of `v` on `[t0, t1]` from `v` and `v'` at both ends (the
+/// cart's speed, whose derivative is the applied input): its value and rate at `t`.
+fn cubic(t0: f64, t1: f64, v: [f64; 2], a: [f64; 2], t: f64) -> (f64, f64) {
+    let h = t1 - t0;
+    if h <= 0.0 {
+        return (v[1], a[1]);
+    }
+    let s = (t - t0) / h;
+    let (f0, f1, d) = (a[0] * h, a[1] * h, v[1] - v[0]);
+    let (c2, c3) = (3.0 * d - 2.0 * f0 - f1, f0 + f1 - 2.0 * d);
+    (
+        v[0] + s * (f0 + s * (c2 + s * c3)),
+        (f0 + s * (2.0 * c2 + 3.0 * s * c3)) / h,
+    )
+}
+
 /// Everything the observer of the integration keeps.
 struct Monitor<'p, P: Plant + ?Sized> {
     plant: &'p P,
     n: usize,
     fell_at: Option<f64>,
+    /// The true state at the fall, interpolated.
+    fall_state: Option<Vec<f64>>,
     cart_min: f64,
     cart_max: f64,
+    peak_speed: f64,
+    peak_applied: f64,
     max_abs_theta: f64,
     record: bool,
     samples: Vec<RunSample>,
 }
 
 impl<P: Plant + ?Sized> Monitor<'_, P> {
-    /// Records an accepted state; `true` when the plant has fallen.
-    fn observe(&mut self, t: f64, y: &[f64], u: f64) -> bool {
+    /// The first instant of the step at which the interpolated plant has fallen, given that
+    /// it has at the step's end: the first of 24 samples that has, refined by bisection.
+    fn first_fall(&self, step: &Step<'_>, links: &[sta_sim::Quintic]) -> f64 {
         let n = self.n;
-        self.cart_min = self.cart_min.min(y[0]);
-        self.cart_max = self.cart_max.max(y[0]);
-        for q in &y[2..2 + n] {
-            self.max_abs_theta = self.max_abs_theta.max(q.abs());
+        let fallen = |t: f64| {
+            let mut q = [0.0; MAX_STATE];
+            for (qi, p) in q[..n].iter_mut().zip(links) {
+                *qi = p.value(t);
+            }
+            self.plant.fallen(&q[..n])
+        };
+        const N: usize = 24;
+        let (mut a, mut b) = (step.t0, step.t);
+        for k in 1..=N {
+            let t = step.t0 + (step.t - step.t0) * k as f64 / N as f64;
+            if fallen(t) {
+                b = t;
+                break;
+            }
+            a = t;
         }
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if fallen(m) {
+                b = m;
+            } else {
+                a = m;
+            }
+        }
+        b
+    }
+
+    /// Records an accepted step with the input `u` applied at its end, the cart's own
+    /// `(x0, x0', x0'')` at both ends when it is known in closed form; `true` when the plant
+    /// has fallen.
+    fn observe(&mut self, step: &Step<'_>, u: f64, cart: Option<[[f64; 3]; 2]>) -> bool {
+        let n = self.n;
+        let mut links = [sta_sim::Quintic::ZERO; MAX_STATE];
+        for (i, q) in links[..n].iter_mut().enumerate() {
+            *q = step.quintic(2 + i, 2 + n + i);
+        }
+        let links = &links[..n];
+        // a fall ends the figures at its own instant, not at the step past it
+        let mut t_stop = step.t;
+        if self.plant.fallen(&step.y[2..2 + n]) {
+            t_stop = self.first_fall(step, links);
+            self.fell_at = Some(t_stop);
+        }
+        let full = t_stop == step.t;
+        for q in links {
+            if full && q.bound() <= self.max_abs_theta {
+                continue;
+            }
+            let (at, m) = q.max_abs();
+            let m = if at <= t_stop {
+                m
+            } else {
+                let (lo, hi) = extremes(|t| q.value(t), |t| q.rate(t), step.t0, t_stop);
+                lo.abs().max(hi.abs())
+            };
+            self.max_abs_theta = self.max_abs_theta.max(m);
+        }
+        let [x0, x1] = cart.unwrap_or([
+            [step.y0[0], step.y0[1], step.f0[1]],
+            [step.y[0], step.y[1], step.f[1]],
+        ]);
+        let position = sta_sim::Quintic::new(step.t0, step.t - step.t0, x0, x1);
+        let (lo, hi) = extremes(
+            |t| position.value(t),
+            |t| position.rate(t),
+            step.t0,
+            t_stop,
+        );
+        self.cart_min = self.cart_min.min(lo);
+        self.cart_max = self.cart_max.max(hi);
+        let speed = |t: f64| cubic(step.t0, step.t, [x0[1], x1[1]], [x0[2], x1[2]], t);
+        let (lo, hi) = extremes(|t| speed(t).0, |t| speed(t).1, step.t0, t_stop);
+        self.peak_speed = self.peak_speed.max(lo.abs()).max(hi.abs());
+        self.peak_applied = self.peak_applied.max(x0[2].abs()).max(u.abs());
+        let state = if full {
+            let mut y = step.y.to_vec();
+            (y[0], y[1]) = (x1[0], x1[1]);
+            y
+        } else {
+            let mut y = vec![0.0; 2 + 2 * n];
+            (y[0], y[1]) = (position.value(t_stop), speed(t_stop).0);
+            for (i, q) in links.iter().enumerate() {
+                y[2 + i] = q.value(t_stop);
+                y[2 + n + i] = q.rate(t_stop);
+            }
+            y
+        };
         if self.record {
             self.samples.push(RunSample {
-                t,
-                x: y.to_vec(),
+                t: t_stop,
+                x: state.clone(),
                 u,
             });
         }
-        if self.plant.fallen(&y[2..2 + n]) {
-            self.fell_at = Some(t);
+        if self.fell_at.is_some() {
+            self.fall_state = Some(state);
             return true;
         }
         false
@@ -361,7 +591,7 @@ where
             reason: "must be finite",
         });
     }
-    trial.check(n)?;
+    trial.check(true_plant, tf)?;
     let t_end = tf + trial.settle;
     let mut y = vec![0.0; m];
     for (i, &t) in trial.theta0.iter().enumerate() {
@@ -377,22 +607,32 @@ where
         plant: true_plant,
         n,
         fell_at: None,
+        fall_state: None,
         cart_min: 0.0,
         cart_max: 0.0,
+        peak_speed: 0.0,
+        peak_applied: 0.0,
         max_abs_theta: y[2..2 + n].iter().fold(0.0f64, |a, q| a.max(q.abs())),
         record: trial.record,
         samples: Vec::new(),
     };
-    let saturate = |u: f64| match trial.a_max {
-        Some(a) => u.clamp(-a, a),
-        None => u,
-    };
+    let drive = trial.drive;
     let fail = |e: crate::ode::Failure| TrackError::Integration {
         what: "closed loop",
         reason: e.to_string(),
     };
+    // the cart in closed form while the drive has applied the command unchanged
+    let clipped = std::cell::Cell::new(false);
+    let cart_at = |t: f64| controller.prescribed_cart(t);
+    let exact_cart = |step: &Step<'_>| -> Option<[[f64; 3]; 2]> {
+        if clipped.get() {
+            return None;
+        }
+        Some([cart_at(step.t0)?, cart_at(step.t)?])
+    };
     let mut state_tf = None;
     let mut peak = 0.0f64;
+    let mut peak_applied = 0.0f64;
     let mut saturated_time = 0.0;
     let mut evaluations = 0u64;
     let mut t = 0.0;
@@ -404,45 +644,60 @@ where
     marks.sort_by(f64::total_cmp);
     let mut pushed = false;
     let at_mark = |t: f64, mark: f64| (t - mark).abs() <= 1e-12 * mark.abs().max(1.0);
+    // the state at a mark, with the cart in closed form when it is known
+    let exact_state = |y: &[f64], t: f64| -> Vec<f64> {
+        let mut y = y.to_vec();
+        if let (false, Some(c)) = (clipped.get(), cart_at(t)) {
+            (y[0], y[1]) = (c[0], c[1]);
+        }
+        y
+    };
 
     let sampled = controller.feedback() && trial.rate_hz.is_some();
     if monitor.plant.fallen(&y[2..2 + n]) {
         monitor.fell_at = Some(0.0);
+        monitor.fall_state = Some(y.clone());
+    }
+    if let Some(p) = trial.push.filter(|p| p.at == 0.0) {
+        y[2 + 2 * n - 1] += p.rate;
+        pushed = true;
     }
     if !sampled {
         // continuous law: evaluated in the right-hand side
-        if let Some(p) = trial.push.filter(|p| p.at == 0.0) {
-            y[2 + 2 * n - 1] += p.rate;
-            pushed = true;
-        }
-        let mut u_last = saturate(controller.control(0.0, &y));
+        let u0 = controller.control(0.0, &y);
         if monitor.record {
             monitor.samples.push(RunSample {
                 t: 0.0,
                 x: y.clone(),
-                u: u_last,
+                u: drive.apply(u0, y[1]),
             });
         }
         let mut rhs = |tt: f64, yy: &[f64], dy: &mut [f64]| {
             let u = controller.control(tt, yy);
-            peak = peak.max(if u.is_finite() { u.abs() } else { 0.0 });
-            dynamics(true_plant, n, yy, saturate(u), dy);
+            let u = if u.is_finite() { u } else { 0.0 };
+            peak = peak.max(u.abs());
+            let applied = drive.apply(u, yy[1]);
+            // read where the command is, so that both peaks are over the same instants
+            peak_applied = peak_applied.max(applied.abs());
+            if applied != u {
+                clipped.set(true);
+            }
+            dynamics(true_plant, n, yy, applied, dy);
         };
         for &mark in &marks {
             if monitor.fell_at.is_some() || mark <= t {
                 continue;
             }
-            let mut t_prev = t;
-            let evals = integrate(&mut rhs, t, mark, &mut y, &tol, &mut |tt, yy, dy| {
-                let u = dy[1];
-                if let Some(a) = trial.a_max {
-                    if u.abs() >= a * (1.0 - 1e-12) {
-                        saturated_time += tt - t_prev;
+            let evals = integrate_steps(&mut rhs, t, mark, &mut y, &tol, &mut |step| {
+                let applied = step.f[1];
+                if drive.limits() {
+                    let u = controller.control(step.t, step.y);
+                    if u.is_finite() && applied != u {
+                        saturated_time += step.t - step.t0;
                     }
                 }
-                u_last = u;
-                t_prev = tt;
-                monitor.observe(tt, yy, u)
+                let cart = exact_cart(step);
+                monitor.observe(step, applied, cart)
             })
             .map_err(fail)?;
             evaluations += evals as u64;
@@ -451,7 +706,7 @@ where
             }
             t = mark;
             if at_mark(t, tf) {
-                state_tf = Some(y.clone());
+                state_tf = Some(exact_state(&y, t));
             }
             if let Some(p) = trial.push {
                 if !pushed && at_mark(t, p.at) {
@@ -460,21 +715,15 @@ where
                 }
             }
         }
-        let _ = u_last;
     } else {
         let rate = trial.rate_hz.unwrap_or(1.0);
         let mut rng = Pcg64::seed_from_u64(trial.seed);
         let mut pending: VecDeque<(f64, f64)> = VecDeque::new();
-        let mut held = 0.0; // nothing applied before the first command arrives
-        let mut held_cmd = 0.0;
+        let mut held = 0.0; // nothing commanded before the first command arrives
         let mut k: u64 = 0;
         let mut measured = [0.0; MAX_STATE];
         let mut mark_index = 0;
         let sample_time = |k: u64| k as f64 / rate;
-        if let Some(p) = trial.push.filter(|p| p.at == 0.0) {
-            y[2 + 2 * n - 1] += p.rate;
-            pushed = true;
-        }
         while t < t_end && monitor.fell_at.is_none() {
             // a sample at t: measure (angles with noise) and command
             if sample_time(k) <= t + 1e-12 {
@@ -494,8 +743,7 @@ where
             }
             while let Some(&(at, u)) = pending.front() {
                 if at <= t + 1e-12 {
-                    held_cmd = u;
-                    held = saturate(u);
+                    held = u;
                     pending.pop_front();
                 } else {
                     break;
@@ -506,7 +754,7 @@ where
                 monitor.samples.push(RunSample {
                     t,
                     x: y.clone(),
-                    u: held,
+                    u: drive.apply(held, y[1]),
                 });
             }
             while mark_index < marks.len() && marks[mark_index] <= t + 1e-12 {
@@ -522,22 +770,25 @@ where
             let next = next.min(t_end);
             if next > t {
                 let u = held;
-                let evals = integrate(
-                    &mut |_tt, yy: &[f64], dy: &mut [f64]| dynamics(true_plant, n, yy, u, dy),
+                let evals = integrate_steps(
+                    &mut |_tt, yy: &[f64], dy: &mut [f64]| {
+                        dynamics(true_plant, n, yy, drive.apply(u, yy[1]), dy)
+                    },
                     t,
                     next,
                     &mut y,
                     &tol,
-                    &mut |tt, yy, _dy| monitor.observe(tt, yy, u),
+                    &mut |step| {
+                        let applied = step.f[1];
+                        if applied != u {
+                            clipped.set(true);
+                            saturated_time += step.t - step.t0;
+                        }
+                        monitor.observe(step, applied, None)
+                    },
                 )
                 .map_err(fail)?;
                 evaluations += evals as u64;
-                if let Some(a) = trial.a_max {
-                    if held_cmd.abs() > a {
-                        let reached = monitor.fell_at.unwrap_or(next);
-                        saturated_time += reached - t;
-                    }
-                }
                 t = next;
             } else {
                 t = next.max(t);
@@ -564,14 +815,20 @@ where
     if fell_at.is_some_and(|f| f <= tf) {
         state_tf = None;
     }
+    let state_end = match monitor.fall_state.take() {
+        Some(s) => s,
+        None => exact_state(&y, t_reached),
+    };
     Ok(Run {
         tf,
         state_tf,
-        state_end: y,
+        state_end,
         t_end: t_reached,
         fell: fell_at.is_some(),
         fell_at,
         peak_command: peak,
+        peak_applied: monitor.peak_applied.max(peak_applied),
+        peak_speed: monitor.peak_speed,
         cart_min: monitor.cart_min,
         cart_max: monitor.cart_max,
         max_abs_theta: monitor.max_abs_theta,

@@ -389,6 +389,8 @@ fn report_serialises_with_the_issue_names() {
                 "fictitious_angle_settled_deg",
                 "max_abs_theta_deg",
                 "peak_acceleration_m_s2",
+                "peak_applied_acceleration_m_s2",
+                "peak_speed_m_s",
                 "saturated_fraction"
             ]
         );
@@ -449,4 +451,261 @@ fn a_recorded_run_starts_at_the_initial_state_and_ends_where_the_run_ends() {
             .fold(0.0, f64::max);
         assert!(gap <= 3.0 / 400.0 * (1.0 + 1e-9), "{gap}");
     }
+}
+
+/// An independent integration of the open loop: classical RK4 with a fixed step `h` of the
+/// cart plus `plant` under the design's x0''(t), calling `each(t, q)` at every step.
+fn rk4_open_loop(
+    plant: &dyn Plant,
+    design: &Protocol,
+    t_end: f64,
+    h: f64,
+    mut each: impl FnMut(f64, &[f64]) -> bool,
+) {
+    use sta_core::CartMotion;
+    let n = plant.coordinates();
+    let tf = design.duration();
+    let u = |t: f64| {
+        if t <= tf {
+            design.acceleration(t)
+        } else {
+            0.0
+        }
+    };
+    let f = |t: f64, y: &[f64]| -> Vec<f64> {
+        let mut dy = vec![0.0; 2 * n];
+        dy[..n].copy_from_slice(&y[n..]);
+        let mut acc = vec![0.0; n];
+        plant.acceleration(&y[..n], &y[n..], u(t), &mut acc);
+        dy[n..].copy_from_slice(&acc);
+        dy
+    };
+    let mut y = vec![0.0; 2 * n];
+    let steps = (t_end / h).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let axpy = |a: &[f64], s: f64, b: &[f64]| -> Vec<f64> {
+            a.iter().zip(b).map(|(x, d)| x + s * d).collect()
+        };
+        let k1 = f(t, &y);
+        let k2 = f(t + h / 2.0, &axpy(&y, h / 2.0, &k1));
+        let k3 = f(t + h / 2.0, &axpy(&y, h / 2.0, &k2));
+        let k4 = f(t + h, &axpy(&y, h, &k3));
+        for i in 0..2 * n {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        if each(t + h, &y[..n]) {
+            return;
+        }
+    }
+}
+
+/// max |θ| of the open loop is read between the integrator's steps: a hanging double
+/// pendulum 4 % longer than designed for, against RK4 on a 0.1 ms grid.
+#[test]
+fn max_theta_is_read_on_the_dense_output() {
+    let chain = Chain::new(vec![1.0, 1.0], vec![1.0, 1.0])
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
+    let design = LinearDesign::new(
+        chain.clone(),
+        Move::new(1.0, 2.0).unwrap(),
+        bases::from_name("poly:11").unwrap(),
+    )
+    .solve()
+    .unwrap();
+    let truth = chain.with_length_factor(1.04).unwrap();
+    let run = simulate(
+        &truth,
+        &OpenLoop::new(Arc::new(design.clone())),
+        2.0,
+        1.0,
+        &Trial::default().settle(1.0),
+    )
+    .unwrap();
+    let mut max = 0.0f64;
+    rk4_open_loop(&truth, &design, 3.0, 1e-4, |_, q| {
+        max = q.iter().fold(max, |m, v| m.max(v.abs()));
+        false
+    });
+    let reported = run.max_abs_theta;
+    assert!(
+        (reported - max).abs() < 1e-8 * max.max(1.0),
+        "dense {reported} against RK4 {max}"
+    );
+    // the open loop's cart is the design's: at d to rounding
+    assert!((run.state_end[0] - 1.0).abs() < 1e-12, "{:?}", run.state_end);
+    assert!(run.state_end[1].abs() < 1e-12);
+}
+
+/// The fall is located on the interpolated trajectory, not at the step past it; max |θ| stops
+/// there (90°): an inverted double pendulum whose first link is 1 % longer than designed for.
+#[test]
+fn a_fall_is_located_between_steps() {
+    let (_, design) = double_design();
+    let truth = Chain::new(vec![1.01, 1.0], vec![1.0, 1.0]).unwrap();
+    let run = simulate(
+        &truth,
+        &OpenLoop::new(Arc::new(design.clone())),
+        2.0,
+        0.05,
+        &Trial::default().settle(4.0),
+    )
+    .unwrap();
+    assert!(run.fell, "{run:?}");
+    let mut fell = None;
+    let mut prev = 0.0;
+    rk4_open_loop(&truth, &design, 6.0, 1e-5, |t, q| {
+        let m = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if m >= std::f64::consts::FRAC_PI_2 {
+            // linear between the two grid points around the crossing
+            let h = 1e-5;
+            fell = Some(t - h * (m - std::f64::consts::FRAC_PI_2) / (m - prev));
+            return true;
+        }
+        prev = m;
+        false
+    });
+    let (reported, reference) = (run.fell_at.unwrap(), fell.unwrap());
+    assert!(
+        (reported - reference).abs() < 1e-6,
+        "fell at {reported} s, RK4 {reference} s"
+    );
+    let max_deg = run.max_abs_theta.to_degrees();
+    assert!((max_deg - 90.0).abs() < 1e-6, "{max_deg}");
+    let q_end = run.state_end[2].abs().max(run.state_end[3].abs());
+    assert!((q_end - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+}
+
+/// The drive clips: whatever the controller commands, the applied acceleration and the speed
+/// stay within the drive's limits, and the time beyond them is reported.
+#[test]
+fn the_drive_applies_at_most_its_limits() {
+    let tracking = Tracking::new(Arc::new(paper_design()), &TvlqrSettings::default()).unwrap();
+    let truth = Pendulum::new(10.5).unwrap();
+    for (a, v) in [(1.2, 10.0), (5.0, 0.5), (1.3, 0.6)] {
+        for trial in [
+            Trial::default().a_max(a).v_max(v),
+            Trial::default().a_max(a).v_max(v).rate_hz(100.0),
+        ] {
+            let runs = tracking.runs(&truth, &trial).unwrap();
+            for run in [&runs.open_loop, &runs.tracked, &runs.lqr_only] {
+                assert!(run.peak_applied <= a * (1.0 + 1e-12), "{a}: {run:?}");
+                assert!(run.peak_speed <= v * (1.0 + 1e-6), "{v}: {}", run.peak_speed);
+            }
+            let c = tracking.compare(&truth, &trial).unwrap();
+            if c.tracked.peak_acceleration_m_s2 > a {
+                assert!(c.tracked.saturated_fraction > 0.0);
+            }
+        }
+    }
+    // without limits nothing is clipped and the applied input is the command
+    let c = tracking.compare(&truth, &Trial::default()).unwrap();
+    assert_eq!(c.tracked.saturated_fraction, 0.0);
+    assert!(
+        (c.tracked.peak_applied_acceleration_m_s2 - c.tracked.peak_acceleration_m_s2).abs()
+            < 1e-9 * c.tracked.peak_acceleration_m_s2
+    );
+}
+
+/// A lab cart-pole (inverted, l = 0.3 m, d = 0.2 m, track ±0.4 m) under a 5 m/s² drive with
+/// 10 % length errors: a run whose cart leaves the track fails, the worst excursion behind the
+/// start is the least `cart_min_m` of all runs, and a study is the same run twice.
+#[test]
+fn monte_carlo_counts_the_track_and_ranks_by_magnitude() {
+    let design = LinearDesign::new(
+        Pendulum::new(0.3).unwrap(),
+        Move::new(0.2, 1.2).unwrap(),
+        bases::from_name("poly7").unwrap(),
+    )
+    .solve()
+    .unwrap();
+    let tracking = Tracking::new(Arc::new(design), &TvlqrSettings::default()).unwrap();
+    let base = Pendulum::new(0.3).unwrap();
+    let mc = MonteCarlo::default()
+        .runs(24)
+        .seed(3)
+        .l_error_std(0.1)
+        .track(Some(-0.04), Some(0.24));
+    let trial = Trial::default().a_max(5.0).rate_hz(200.0);
+    let runs = mc.comparisons(&tracking, &base, &trial, &|_, _| {}).unwrap();
+    let report = mc.summarise(&runs);
+    assert_eq!(report, mc.run(&tracking, &base, &trial).unwrap());
+    let off = |r: &sta_track::TrackReport| r.cart_min_m < -0.04 || r.cart_max_m > 0.24;
+    let mut off_track = 0;
+    for c in &runs {
+        for r in [&c.open_loop, &c.tracked, &c.lqr_only] {
+            if off(r) {
+                assert!(!mc.succeeded(r), "{r:?}");
+                off_track += 1;
+            }
+            assert!(r.peak_applied_acceleration_m_s2 <= 5.0 * (1.0 + 1e-12));
+        }
+    }
+    assert!(off_track > 0, "the case should put some runs off the track");
+    let count = |f: &dyn Fn(&sta_track::Comparison) -> bool| {
+        runs.iter().filter(|c| f(c)).count() as f64 / runs.len() as f64
+    };
+    assert_eq!(report.off_track_rate.tracked, count(&|c| off(&c.tracked)));
+    assert_eq!(report.off_track_rate.lqr_only, count(&|c| off(&c.lqr_only)));
+    assert!(report.success_rate.tracked <= 1.0 - report.off_track_rate.tracked);
+    // the worst excursion: the least position any run reached, and the largest
+    let least = runs.iter().map(|c| c.lqr_only.cart_min_m).fold(f64::INFINITY, f64::min);
+    let most = runs.iter().map(|c| c.lqr_only.cart_max_m).fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(report.quantiles.lqr_only.cart_min_m.max, Some(least));
+    assert_eq!(report.quantiles.lqr_only.cart_max_m.max, Some(most));
+    let q = report.quantiles.lqr_only.cart_min_m;
+    assert!(q.max.unwrap() <= q.p95.unwrap() && q.p95.unwrap() <= q.p50.unwrap());
+}
+
+/// Bounded work and plausible errors: beyond the documented bounds, a typed error.
+#[test]
+fn bounds_on_the_work_and_on_the_errors() {
+    let tracking = Tracking::new(Arc::new(paper_design()), &TvlqrSettings::default()).unwrap();
+    let truth = Pendulum::new(10.0).unwrap();
+    // 1e9 Hz over 8 s; a settle of 1e6 s, far beyond 100 periods (635 s)
+    for trial in [
+        Trial::default().rate_hz(1e9),
+        Trial::default().settle(1e6),
+        Trial::default().settle(700.0),
+    ] {
+        let r = tracking.compare(&truth, &trial);
+        assert!(matches!(r, Err(TrackError::InvalidInput { .. })), "{trial:?}: {r:?}");
+    }
+    assert!(tracking
+        .compare(&truth, &Trial::default().rate_hz(1e5).settle(0.5))
+        .is_ok_and(|c| !c.tracked.fell));
+    // a study: the total of its samples is bounded too; spreads of 50 % are refused
+    let trial = Trial::default().rate_hz(1e5);
+    let r = MonteCarlo::default().runs(200).run(&tracking, &truth, &trial);
+    assert!(matches!(r, Err(TrackError::InvalidInput { name: "runs", .. })), "{r:?}");
+    for std in [0.5, 5.0] {
+        let r = MonteCarlo::default()
+            .runs(2)
+            .l_error_std(std)
+            .run(&tracking, &truth, &Trial::default());
+        assert!(
+            matches!(r, Err(TrackError::InvalidInput { name: "l_error_std", .. })),
+            "{r:?}"
+        );
+    }
+}
+
+/// The default settle is two periods of the design plant's slowest mode: 8.97 s for a 5 m
+/// crane, where 2 s is under half a period.
+#[test]
+fn the_default_settle_is_two_periods() {
+    let crane = Pendulum::new(5.0)
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
+    let expected = 2.0 * std::f64::consts::TAU / (sta_core::STANDARD_GRAVITY / 5.0).sqrt();
+    assert!((sta_track::default_settle(&crane) - expected).abs() < 1e-12);
+    assert!((expected - 8.97).abs() < 0.01);
+    let o = sta_track::TrackOptions::default();
+    assert_eq!(o.trial(&crane).settle_value(), expected);
+    let given = sta_track::TrackOptions {
+        settle: Some(1.0),
+        ..o
+    };
+    assert_eq!(given.trial(&crane).settle_value(), 1.0);
 }
