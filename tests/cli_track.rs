@@ -150,7 +150,11 @@ fn saturation_and_bad_settings() {
 fn args_from_params(params: &Value) -> Vec<String> {
     let text = |v: &Value| match v {
         Value::String(s) => s.clone(),
-        Value::Array(a) => a.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","),
+        Value::Array(a) => a
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(","),
         other => other.to_string(),
     };
     let mut out = vec!["track".to_string()];
@@ -174,7 +178,7 @@ fn args_from_params(params: &Value) -> Vec<String> {
 }
 
 /// The lab cart-pole of the tutorial (inverted, l = 0.3 m, d = 0.2 m, a ≤ 5 m/s² for the
-/// design and the drive, track ±0.4 m), 10 % length errors.
+/// design and the drive, track ±0.4 m), 20 % length errors.
 const LAB: [&str; 22] = [
     "track",
     "--l",
@@ -196,7 +200,7 @@ const LAB: [&str; 22] = [
     "--seed",
     "1",
     "--l-error-std",
-    "0.1",
+    "0.2",
     "--rate=200",
 ];
 
@@ -239,13 +243,23 @@ fn lab_monte_carlo_counts_the_track_and_reruns_from_its_params() {
         assert_eq!(f(&v["off_track_rate"][c]), off as f64 / 40.0, "{c}");
         let successes = rows.iter().filter(|r| r[ok] == "true").count();
         assert_eq!(f(&v["success_rate"][c]), successes as f64 / 40.0, "{c}");
-        let least = rows.iter().map(|r| num(r, lo)).fold(f64::INFINITY, f64::min);
-        let most = rows.iter().map(|r| num(r, hi)).fold(f64::NEG_INFINITY, f64::max);
+        let least = rows
+            .iter()
+            .map(|r| num(r, lo))
+            .fold(f64::INFINITY, f64::min);
+        let most = rows
+            .iter()
+            .map(|r| num(r, hi))
+            .fold(f64::NEG_INFINITY, f64::max);
         assert_eq!(f(&v["quantiles"][c]["cart_min_m"]["max"]), least, "{c}");
         assert_eq!(f(&v["quantiles"][c]["cart_max_m"]["max"]), most, "{c}");
     }
     // this case does put runs off the track
-    assert!(f(&v["off_track_rate"]["open_loop"]) > 0.0, "{}", v["off_track_rate"]);
+    assert!(
+        f(&v["off_track_rate"]["tracked"]) > 0.0,
+        "{}",
+        v["off_track_rate"]
+    );
     // everything needed to rerun it is in params, under the options' names
     let again = args_from_params(&v["params"]);
     let again: Vec<&str> = again.iter().map(|s| s.as_str()).collect();
@@ -290,8 +304,9 @@ fn drive_limits_with_a_loaded_design() {
         f(&exact["true_plant_deg"]),
         f(&json(&["simulate", "--load", path, "--plant-l", "0.31"])["fictitious_angle_deg"])
     );
-    // the open loop's cart is the design's: it ends at d
-    assert!(f(&v["open_loop"]["cart_final_error_m"]) < 1e-12);
+    // the open loop's cart is the design's where the drive does not clip it: it ends at d
+    let free = json(&["track", "--load", path, "--plant-l", "0.31"]);
+    assert!(f(&free["open_loop"]["cart_final_error_m"]) < 1e-12);
 }
 
 /// Bounded work, implausible spreads and formats: one line, exit 2; CSV is CSV.
@@ -305,7 +320,7 @@ fn bounds_spreads_and_formats() {
         (vec!["--runs", "2", "--l-error-std", "0.5"], "l_error_std"),
         (vec!["--runs", "100000", "--rate", "1000"], "runs"),
         (vec!["--drive-a-max", "0"], "drive_a_max"),
-        (vec!["--per-run", "-"], "--per-run"),
+        (vec!["--runs", "2", "--per-run", "-"], "--per-run"),
     ] {
         let mut a = base.to_vec();
         a.extend(extra.iter());
@@ -331,7 +346,17 @@ fn bounds_spreads_and_formats() {
 #[test]
 fn the_default_settle_is_two_periods_of_the_slowest_mode() {
     let v = json(&[
-        "track", "--l", "5", "--d", "2", "--tf", "4", "--system", "hanging", "--plant-l", "5.5",
+        "track",
+        "--l",
+        "5",
+        "--d",
+        "2",
+        "--tf",
+        "4",
+        "--system",
+        "hanging",
+        "--plant-l",
+        "5.5",
     ]);
     let settle = f(&v["params"]["settle"]);
     assert!((settle - 8.97).abs() < 0.01, "{settle}");

@@ -250,7 +250,10 @@ const FIGURES: [&str; 12] = [
 ];
 
 fn csv_fields(r: &TrackReport) -> [String; 12] {
-    let opt = |v: Option<f64>| v.filter(|x| x.is_finite()).map_or(String::new(), |x| format!("{x}"));
+    let opt = |v: Option<f64>| {
+        v.filter(|x| x.is_finite())
+            .map_or(String::new(), |x| format!("{x}"))
+    };
     let f = |x: f64| opt(Some(x));
     [
         opt(r.fictitious_angle_deg),
@@ -430,7 +433,11 @@ fn report_many(r: &MonteCarloReport, params: Value, format: Format) -> Result<()
                         ("success rate".into(), num(pick(&r.success_rate, k)), ""),
                         ("fell".into(), num(pick(&r.fell_rate, k)), ""),
                         ("off the track".into(), num(pick(&r.off_track_rate, k)), ""),
-                        ("drive saturated".into(), num(pick(&r.saturated_rate, k)), ""),
+                        (
+                            "drive saturated".into(),
+                            num(pick(&r.saturated_rate, k)),
+                            "",
+                        ),
                         (
                             "Θ settled p50 / p95 / max".into(),
                             format!("{} / {} / {}", angle(s.p50), angle(s.p95), angle(s.max)),

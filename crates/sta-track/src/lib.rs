@@ -44,12 +44,11 @@ pub use error::TrackError;
 pub use model::{linearise, PlantScales, Weights};
 pub use montecarlo::{
     ControllerStats, Draw, FigureQuantiles, MonteCarlo, MonteCarloParams, MonteCarloReport,
-    PerController,
-    Quantiles, Uncertainty, MAX_L_ERROR_STD, MAX_TOTAL_CONTROL_STEPS,
+    PerController, Quantiles, Uncertainty, MAX_L_ERROR_STD, MAX_TOTAL_CONTROL_STEPS,
 };
 pub use options::{
-    comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns,
-    TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
+    comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns, TrackOptions,
+    TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
 };
 pub use report::{fictitious_angle_deg, Comparison, ExactModelTheta, Runs, TrackReport, Tracking};
 pub use sim::{

@@ -206,7 +206,10 @@ impl FigureQuantiles {
             peak_applied_acceleration_m_s2: q(&|r| Some(r.peak_applied_acceleration_m_s2)),
             peak_speed_m_s: q(&|r| Some(r.peak_speed_m_s)),
             cart_min_m: Quantiles::of_least(
-                &reports.iter().map(|r| Some(r.cart_min_m)).collect::<Vec<_>>(),
+                &reports
+                    .iter()
+                    .map(|r| Some(r.cart_min_m))
+                    .collect::<Vec<_>>(),
             ),
             cart_max_m: q(&|r| Some(r.cart_max_m)),
             max_abs_theta_deg: q(&|r| Some(r.max_abs_theta_deg)),
@@ -384,13 +387,9 @@ impl MonteCarlo {
     ) -> Result<(Option<std::sync::Arc<dyn Plant>>, Trial), TrackError> {
         let draw = self.drawn(base_plant.coordinates(), trial, index);
         let plant = if self.uncertainty.l_error_std > 0.0 {
-            Some(
-                base_plant
-                    .with_length_factor(draw.length_factor)
-                    .ok_or(TrackError::Unsupported(
-                        "a length error (with_length_factor)",
-                    ))?,
-            )
+            Some(base_plant.with_length_factor(draw.length_factor).ok_or(
+                TrackError::Unsupported("a length error (with_length_factor)"),
+            )?)
         } else {
             None
         };

@@ -320,7 +320,10 @@ mod tests {
             serde_json::json!({"d": 2.0}),
             &TrackOptions::default().params(&Pendulum::new(10.0).unwrap()),
         );
-        assert_eq!(params["settle"], 2.0 * std::f64::consts::TAU / (9.81f64 / 10.0).sqrt());
+        assert_eq!(
+            params["settle"],
+            2.0 * std::f64::consts::TAU / (9.81f64 / 10.0).sqrt()
+        );
         let v = comparison_json(&c, &exact, params);
         let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
         assert_eq!(

@@ -517,12 +517,7 @@ impl<P: Plant + ?Sized> Monitor<'_, P> {
             [step.y[0], step.y[1], step.f[1]],
         ]);
         let position = sta_sim::Quintic::new(step.t0, step.t - step.t0, x0, x1);
-        let (lo, hi) = extremes(
-            |t| position.value(t),
-            |t| position.rate(t),
-            step.t0,
-            t_stop,
-        );
+        let (lo, hi) = extremes(|t| position.value(t), |t| position.rate(t), step.t0, t_stop);
         self.cart_min = self.cart_min.min(lo);
         self.cart_max = self.cart_max.max(hi);
         let speed = |t: f64| cubic(step.t0, step.t, [x0[1], x1[1]], [x0[2], x1[2]], t);

@@ -534,7 +534,11 @@ fn max_theta_is_read_on_the_dense_output() {
         "dense {reported} against RK4 {max}"
     );
     // the open loop's cart is the design's: at d to rounding
-    assert!((run.state_end[0] - 1.0).abs() < 1e-12, "{:?}", run.state_end);
+    assert!(
+        (run.state_end[0] - 1.0).abs() < 1e-12,
+        "{:?}",
+        run.state_end
+    );
     assert!(run.state_end[1].abs() < 1e-12);
 }
 
@@ -591,7 +595,11 @@ fn the_drive_applies_at_most_its_limits() {
             let runs = tracking.runs(&truth, &trial).unwrap();
             for run in [&runs.open_loop, &runs.tracked, &runs.lqr_only] {
                 assert!(run.peak_applied <= a * (1.0 + 1e-12), "{a}: {run:?}");
-                assert!(run.peak_speed <= v * (1.0 + 1e-6), "{v}: {}", run.peak_speed);
+                assert!(
+                    run.peak_speed <= v * (1.0 + 1e-6),
+                    "{v}: {}",
+                    run.peak_speed
+                );
             }
             let c = tracking.compare(&truth, &trial).unwrap();
             if c.tracked.peak_acceleration_m_s2 > a {
@@ -628,7 +636,9 @@ fn monte_carlo_counts_the_track_and_ranks_by_magnitude() {
         .l_error_std(0.1)
         .track(Some(-0.04), Some(0.24));
     let trial = Trial::default().a_max(5.0).rate_hz(200.0);
-    let runs = mc.comparisons(&tracking, &base, &trial, &|_, _| {}).unwrap();
+    let runs = mc
+        .comparisons(&tracking, &base, &trial, &|_, _| {})
+        .unwrap();
     let report = mc.summarise(&runs);
     assert_eq!(report, mc.run(&tracking, &base, &trial).unwrap());
     let off = |r: &sta_track::TrackReport| r.cart_min_m < -0.04 || r.cart_max_m > 0.24;
@@ -650,8 +660,14 @@ fn monte_carlo_counts_the_track_and_ranks_by_magnitude() {
     assert_eq!(report.off_track_rate.lqr_only, count(&|c| off(&c.lqr_only)));
     assert!(report.success_rate.tracked <= 1.0 - report.off_track_rate.tracked);
     // the worst excursion: the least position any run reached, and the largest
-    let least = runs.iter().map(|c| c.lqr_only.cart_min_m).fold(f64::INFINITY, f64::min);
-    let most = runs.iter().map(|c| c.lqr_only.cart_max_m).fold(f64::NEG_INFINITY, f64::max);
+    let least = runs
+        .iter()
+        .map(|c| c.lqr_only.cart_min_m)
+        .fold(f64::INFINITY, f64::min);
+    let most = runs
+        .iter()
+        .map(|c| c.lqr_only.cart_max_m)
+        .fold(f64::NEG_INFINITY, f64::max);
     assert_eq!(report.quantiles.lqr_only.cart_min_m.max, Some(least));
     assert_eq!(report.quantiles.lqr_only.cart_max_m.max, Some(most));
     let q = report.quantiles.lqr_only.cart_min_m;
@@ -670,22 +686,37 @@ fn bounds_on_the_work_and_on_the_errors() {
         Trial::default().settle(700.0),
     ] {
         let r = tracking.compare(&truth, &trial);
-        assert!(matches!(r, Err(TrackError::InvalidInput { .. })), "{trial:?}: {r:?}");
+        assert!(
+            matches!(r, Err(TrackError::InvalidInput { .. })),
+            "{trial:?}: {r:?}"
+        );
     }
     assert!(tracking
         .compare(&truth, &Trial::default().rate_hz(1e5).settle(0.5))
         .is_ok_and(|c| !c.tracked.fell));
     // a study: the total of its samples is bounded too; spreads of 50 % are refused
     let trial = Trial::default().rate_hz(1e5);
-    let r = MonteCarlo::default().runs(200).run(&tracking, &truth, &trial);
-    assert!(matches!(r, Err(TrackError::InvalidInput { name: "runs", .. })), "{r:?}");
+    let r = MonteCarlo::default()
+        .runs(200)
+        .run(&tracking, &truth, &trial);
+    assert!(
+        matches!(r, Err(TrackError::InvalidInput { name: "runs", .. })),
+        "{r:?}"
+    );
     for std in [0.5, 5.0] {
-        let r = MonteCarlo::default()
-            .runs(2)
-            .l_error_std(std)
-            .run(&tracking, &truth, &Trial::default());
+        let r = MonteCarlo::default().runs(2).l_error_std(std).run(
+            &tracking,
+            &truth,
+            &Trial::default(),
+        );
         assert!(
-            matches!(r, Err(TrackError::InvalidInput { name: "l_error_std", .. })),
+            matches!(
+                r,
+                Err(TrackError::InvalidInput {
+                    name: "l_error_std",
+                    ..
+                })
+            ),
             "{r:?}"
         );
     }
