@@ -12,8 +12,8 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    comparison_json, monte_carlo_json, params_json, per_run_columns, MonteCarlo, TrackError,
-    TrackOptions,
+    comparison_json, monte_carlo_json, params_json, per_run_columns, Column, MonteCarlo,
+    TrackError, TrackOptions,
 };
 
 use crate::convert::{count, to_py};
@@ -67,31 +67,19 @@ fn per_link_deg(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec
     })
 }
 
-/// Per-run figures as numpy arrays: a column of booleans as a bool array, any other as float64
-/// with NaN where the figure is undefined (null in JSON).
+/// Per-run figures as numpy arrays: `fell` as a bool array, every other figure as float64
+/// with NaN where it is undefined (null in JSON).
 fn columns_dict<'py>(
     py: Python<'py>,
-    columns: serde_json::Map<String, Value>,
+    columns: Vec<(&'static str, Vec<(&'static str, Column)>)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     for (controller, figures) in columns {
-        let Value::Object(figures) = figures else {
-            continue;
-        };
         let d = PyDict::new(py);
         for (name, column) in figures {
-            let Value::Array(values) = column else {
-                continue;
-            };
-            if values.iter().all(Value::is_boolean) {
-                let v: Vec<bool> = values.iter().map(|x| x.as_bool() == Some(true)).collect();
-                d.set_item(name, PyArray1::from_vec(py, v))?;
-            } else {
-                let v: Vec<f64> = values
-                    .iter()
-                    .map(|x| x.as_f64().unwrap_or(f64::NAN))
-                    .collect();
-                d.set_item(name, PyArray1::from_vec(py, v))?;
+            match column {
+                Column::Bool(v) => d.set_item(name, PyArray1::from_vec(py, v))?,
+                Column::Number(v) => d.set_item(name, PyArray1::from_vec(py, v))?,
             }
         }
         out.set_item(controller, d)?;

@@ -233,48 +233,18 @@ fn angle(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), num)
 }
 
-/// The figures of a [`TrackReport`], by name, as CSV fields (empty: undefined).
-const FIGURES: [&str; 12] = [
-    "fictitious_angle_deg",
-    "fictitious_angle_settled_deg",
-    "fell",
-    "fell_at_s",
-    "cart_final_error_m",
-    "peak_acceleration_m_s2",
-    "peak_applied_acceleration_m_s2",
-    "peak_speed_m_s",
-    "cart_min_m",
-    "cart_max_m",
-    "max_abs_theta_deg",
-    "saturated_fraction",
-];
-
-fn csv_fields(r: &TrackReport) -> [String; 12] {
-    let opt = |v: Option<f64>| {
-        v.filter(|x| x.is_finite())
-            .map_or(String::new(), |x| format!("{x}"))
-    };
-    let f = |x: f64| opt(Some(x));
-    [
-        opt(r.fictitious_angle_deg),
-        opt(r.fictitious_angle_settled_deg),
-        r.fell.to_string(),
-        opt(r.fell_at_s),
-        f(r.cart_final_error_m),
-        f(r.peak_acceleration_m_s2),
-        f(r.peak_applied_acceleration_m_s2),
-        f(r.peak_speed_m_s),
-        f(r.cart_min_m),
-        f(r.cart_max_m),
-        f(r.max_abs_theta_deg),
-        f(r.saturated_fraction),
-    ]
-}
-
-const CONTROLLERS: [&str; 3] = ["open_loop", "tracked", "lqr_only"];
-
-fn per_controller(c: &Comparison) -> [&TrackReport; 3] {
-    [&c.open_loop, &c.tracked, &c.lqr_only]
+/// The figures of a [`TrackReport`] as CSV fields, in the order of
+/// [`TrackReport::FIGURES`] (empty: undefined; `fell` as true or false).
+fn csv_fields(r: &TrackReport) -> Vec<String> {
+    TrackReport::FIGURES
+        .iter()
+        .zip(r.values())
+        .map(|(name, v)| match (*name, v) {
+            ("fell", _) => r.fell.to_string(),
+            (_, Some(x)) => format!("{x}"),
+            (_, None) => String::new(),
+        })
+        .collect()
 }
 
 /// Writes CSV `rows` under `header` to `path` (`-`: standard output).
@@ -307,9 +277,9 @@ impl PerRun<'_> {
             .map(|s| s.to_string())
             .collect();
         header.extend((1..=self.links).map(|i| format!("theta0_deg_{i}")));
-        for c in CONTROLLERS {
+        for c in Comparison::CONTROLLERS {
             header.push(format!("{c}.success"));
-            header.extend(FIGURES.iter().map(|f| format!("{c}.{f}")));
+            header.extend(TrackReport::FIGURES.iter().map(|f| format!("{c}.{f}")));
         }
         let rows = self.runs.iter().enumerate().map(|(i, c)| {
             let d = self.mc.drawn(self.links, self.trial, i);
@@ -319,7 +289,7 @@ impl PerRun<'_> {
                 format!("{}", d.length_factor),
             ];
             row.extend(d.theta0.iter().map(|t| format!("{}", t.to_degrees())));
-            for r in per_controller(c) {
+            for (_, r) in c.per_controller() {
                 row.push(self.mc.succeeded(r).to_string());
                 row.extend(csv_fields(r));
             }
@@ -339,8 +309,8 @@ fn report_one(
         Format::Json => print_json(&comparison_json(c, exact, params)),
         Format::Csv => {
             let mut header = vec!["controller".to_string()];
-            header.extend(FIGURES.iter().map(|f| f.to_string()));
-            let rows = CONTROLLERS.iter().zip(per_controller(c)).map(|(name, r)| {
+            header.extend(TrackReport::FIGURES.iter().map(|f| f.to_string()));
+            let rows = c.per_controller().into_iter().map(|(name, r)| {
                 let mut row = vec![name.to_string()];
                 row.extend(csv_fields(r));
                 row

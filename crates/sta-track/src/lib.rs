@@ -47,7 +47,8 @@ pub use montecarlo::{
     PerController, Quantiles, Uncertainty, MAX_L_ERROR_STD, MAX_TOTAL_CONTROL_STEPS,
 };
 pub use options::{
-    comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns, TrackOptions,
+    comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns, Column,
+    TrackOptions,
     TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
 };
 pub use report::{fictitious_angle_deg, Comparison, ExactModelTheta, Runs, TrackReport, Tracking};

@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
+use serde_json::Value;
 use sta_core::{CartMotion, Plant};
 
 use crate::error::TrackError;
@@ -243,35 +243,41 @@ pub fn monte_carlo_json(r: &MonteCarloReport, params: Value) -> Value {
     with_params(to_json(r), params)
 }
 
-/// The figures of every run as columns, per controller: `{"open_loop": {figure: [one value
-/// per run]}, "tracked": …, "lqr_only": …}`, under the names of
-/// [`TrackReport`](crate::TrackReport) (an undefined or non-finite figure is `null`).
-pub fn per_run_columns(comparisons: &[Comparison]) -> Map<String, Value> {
-    let mut out = Map::new();
-    for c in comparisons {
-        let Value::Object(row) = to_json(c) else {
-            continue;
-        };
-        for (controller, report) in row {
-            let Value::Object(figures) = report else {
-                continue;
-            };
-            let columns = out
-                .entry(controller)
-                .or_insert_with(|| Value::Object(Map::new()));
-            if let Value::Object(columns) = columns {
-                for (name, value) in figures {
-                    if let Value::Array(column) = columns
-                        .entry(name)
-                        .or_insert_with(|| Value::Array(Vec::new()))
-                    {
-                        column.push(value);
-                    }
-                }
-            }
-        }
-    }
-    out
+/// One figure over the runs of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// A yes/no figure (`fell`).
+    Bool(Vec<bool>),
+    /// A number per run, NaN where it is undefined.
+    Number(Vec<f64>),
+}
+
+/// The figures of every run as columns, per controller: `[(controller, [(figure, column)])]`
+/// under the names of [`TrackReport::FIGURES`](crate::TrackReport::FIGURES), built straight
+/// from the reports (8 bytes per run and figure).
+pub fn per_run_columns(
+    comparisons: &[Comparison],
+) -> Vec<(&'static str, Vec<(&'static str, Column)>)> {
+    Comparison::CONTROLLERS
+        .iter()
+        .enumerate()
+        .map(|(k, &controller)| {
+            let columns = crate::TrackReport::FIGURES
+                .iter()
+                .enumerate()
+                .map(|(i, &name)| {
+                    let values = comparisons.iter().map(|c| c.per_controller()[k].1.values()[i]);
+                    let column = if name == "fell" {
+                        Column::Bool(values.map(|v| v == Some(1.0)).collect())
+                    } else {
+                        Column::Number(values.map(|v| v.unwrap_or(f64::NAN)).collect())
+                    };
+                    (name, column)
+                })
+                .collect();
+            (controller, columns)
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -338,12 +344,26 @@ mod tests {
         );
         let names: Vec<String> = v["tracked"].as_object().unwrap().keys().cloned().collect();
         assert_eq!(names.len(), 12);
-        let columns = per_run_columns(&[c.clone(), c]);
-        for controller in ["open_loop", "tracked", "lqr_only"] {
-            let figures = columns[controller].as_object().unwrap();
-            assert_eq!(figures.keys().cloned().collect::<Vec<_>>(), names);
-            assert!(figures.values().all(|c| c.as_array().unwrap().len() == 2));
+        let columns = per_run_columns(&[c.clone(), c.clone()]);
+        let controllers: Vec<&str> = columns.iter().map(|(c, _)| *c).collect();
+        assert_eq!(controllers, ["open_loop", "tracked", "lqr_only"]);
+        for (controller, figures) in &columns {
+            let mut figure_names: Vec<String> = figures.iter().map(|(n, _)| n.to_string()).collect();
+            figure_names.sort();
+            assert_eq!(figure_names, names);
+            for (name, column) in figures {
+                let expected = &v[*controller][*name];
+                match column {
+                    Column::Bool(b) => assert_eq!(b, &vec![expected.as_bool().unwrap(); 2]),
+                    Column::Number(x) => {
+                        assert_eq!(x.len(), 2);
+                        match expected.as_f64() {
+                            Some(e) => assert_eq!(x[0], e, "{name}"),
+                            None => assert!(x[0].is_nan(), "{name}"),
+                        }
+                    }
+                }
+            }
         }
-        assert_eq!(columns["tracked"]["fell"][0], false);
     }
 }

@@ -62,6 +62,42 @@ pub struct TrackReport {
 }
 
 impl TrackReport {
+    /// The names of the figures, in the order of their fields (and of [`values`](Self::values)).
+    pub const FIGURES: [&'static str; 12] = [
+        "fictitious_angle_deg",
+        "fictitious_angle_settled_deg",
+        "fell",
+        "fell_at_s",
+        "cart_final_error_m",
+        "peak_acceleration_m_s2",
+        "peak_applied_acceleration_m_s2",
+        "peak_speed_m_s",
+        "cart_min_m",
+        "cart_max_m",
+        "max_abs_theta_deg",
+        "saturated_fraction",
+    ];
+
+    /// The figures as numbers in the order of [`FIGURES`](Self::FIGURES): `fell` as 1 or 0,
+    /// `None` where a figure is undefined or not finite.
+    pub fn values(&self) -> [Option<f64>; 12] {
+        let f = |x: f64| Some(x).filter(|x| x.is_finite());
+        [
+            self.fictitious_angle_deg.and_then(f),
+            self.fictitious_angle_settled_deg.and_then(f),
+            Some(if self.fell { 1.0 } else { 0.0 }),
+            self.fell_at_s.and_then(f),
+            f(self.cart_final_error_m),
+            f(self.peak_acceleration_m_s2),
+            f(self.peak_applied_acceleration_m_s2),
+            f(self.peak_speed_m_s),
+            f(self.cart_min_m),
+            f(self.cart_max_m),
+            f(self.max_abs_theta_deg),
+            f(self.saturated_fraction),
+        ]
+    }
+
     /// The figures of `run` on `plant` (the true plant) for a move to `target` (m).
     pub fn from_run(plant: &(impl Plant + ?Sized), run: &Run, target: f64) -> Self {
         let n = plant.coordinates();
@@ -84,6 +120,18 @@ impl TrackReport {
             max_abs_theta_deg: run.max_abs_theta.to_degrees(),
             saturated_fraction: run.saturated_fraction(),
         }
+    }
+}
+
+impl Comparison {
+    /// The controllers' names, as serialised, in the order of
+    /// [`per_controller`](Self::per_controller).
+    pub const CONTROLLERS: [&'static str; 3] = ["open_loop", "tracked", "lqr_only"];
+
+    /// The controllers' names and their reports.
+    pub fn per_controller(&self) -> [(&'static str, &TrackReport); 3] {
+        let [a, b, c] = Self::CONTROLLERS;
+        [(a, &self.open_loop), (b, &self.tracked), (c, &self.lqr_only)]
     }
 }
 
