@@ -153,7 +153,7 @@ def test_the_drive_saturates_the_command_and_the_design_limits_the_design():
 def test_the_exact_model_and_the_default_settle():
     r = sta.track(l=5, d=2, tf=4, system="hanging", plant_l=5.5)
     # two periods of the slowest mode: 8.97 s for a 5 m crane
-    assert abs(r["params"]["settle"] - 2 * 2 * math.pi / math.sqrt(9.80665 / 5)) < 1e-12
+    assert abs(r["params"]["settle"] - 2 * 2 * math.pi / math.sqrt(9.81 / 5)) < 1e-12
     exact = r["exact_model_theta_deg"]
     assert 0 <= exact["design_plant_deg"] < exact["true_plant_deg"]
 

@@ -39,7 +39,7 @@ pub struct TrackArgs {
     plant_g: Option<f64>,
     #[command(flatten)]
     trial: TrialArgs,
-    /// Monte Carlo runs (1 to 1000000, and runs × rate × (tf + settle) at most 1e8 controller
+    /// Monte Carlo runs (1 to 1000000, and runs × rate × (tf + settle) at most 2e7 controller
     /// samples); one run of the given errors when not given.
     #[arg(long)]
     runs: Option<usize>,

@@ -48,8 +48,7 @@ pub use montecarlo::{
 };
 pub use options::{
     comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns, Column,
-    TrackOptions,
-    TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
+    TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
 };
 pub use report::{fictitious_angle_deg, Comparison, ExactModelTheta, Runs, TrackReport, Tracking};
 pub use sim::{

@@ -28,7 +28,7 @@ pub const MAX_L_ERROR_STD: f64 = 0.5;
 
 /// Most controller samples of a whole study, runs × `rate × (tf + settle)`: its work is
 /// linear in them.
-pub const MAX_TOTAL_CONTROL_STEPS: f64 = 1e8;
+pub const MAX_TOTAL_CONTROL_STEPS: f64 = 2e7;
 
 /// A study's own settings under their command-line names (in `params` of
 /// `sta track --runs N --format json`, beside the trial's and the design's).
@@ -446,7 +446,7 @@ impl MonteCarlo {
             return Err(TrackError::InvalidInput {
                 name: "runs",
                 value: self.runs as f64,
-                reason: "runs × rate × (tf + settle) exceeds 100000000 controller samples",
+                reason: "runs × rate × (tf + settle) exceeds 20000000 controller samples",
             });
         }
         let done = AtomicUsize::new(0);

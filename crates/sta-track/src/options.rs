@@ -266,7 +266,9 @@ pub fn per_run_columns(
                 .iter()
                 .enumerate()
                 .map(|(i, &name)| {
-                    let values = comparisons.iter().map(|c| c.per_controller()[k].1.values()[i]);
+                    let values = comparisons
+                        .iter()
+                        .map(|c| c.per_controller()[k].1.values()[i]);
                     let column = if name == "fell" {
                         Column::Bool(values.map(|v| v == Some(1.0)).collect())
                     } else {
@@ -348,7 +350,8 @@ mod tests {
         let controllers: Vec<&str> = columns.iter().map(|(c, _)| *c).collect();
         assert_eq!(controllers, ["open_loop", "tracked", "lqr_only"]);
         for (controller, figures) in &columns {
-            let mut figure_names: Vec<String> = figures.iter().map(|(n, _)| n.to_string()).collect();
+            let mut figure_names: Vec<String> =
+                figures.iter().map(|(n, _)| n.to_string()).collect();
             figure_names.sort();
             assert_eq!(figure_names, names);
             for (name, column) in figures {

@@ -131,7 +131,11 @@ impl Comparison {
     /// The controllers' names and their reports.
     pub fn per_controller(&self) -> [(&'static str, &TrackReport); 3] {
         let [a, b, c] = Self::CONTROLLERS;
-        [(a, &self.open_loop), (b, &self.tracked), (c, &self.lqr_only)]
+        [
+            (a, &self.open_loop),
+            (b, &self.tracked),
+            (c, &self.lqr_only),
+        ]
     }
 }
 
