@@ -70,12 +70,17 @@ def same(a, b, rel, path="result"):
 def test_tracked_run_ends_closer_to_rest_than_open_loop_under_a_length_error():
     r = sta.track(**ONE)
     ol, tr = r["open_loop"], r["tracked"]
-    assert ol["fell"] is False and tr["fell"] is False
-    # docs/tracking.md: 9.43° open loop, 0.204° tracked at tf; 66° and 0.044° after 2 s
+    # docs/tracking.md: 9.43° open loop, 0.204° tracked at tf; over the default settle (two
+    # periods, 12.7 s) the open loop falls and the tracked move comes to rest
+    assert ol["fell"] is True and tr["fell"] is False
     assert ol["fictitious_angle_deg"] > 9.0
     assert tr["fictitious_angle_deg"] < ol["fictitious_angle_deg"] / 20
-    assert tr["fictitious_angle_settled_deg"] < 0.1 < ol["fictitious_angle_settled_deg"]
+    assert tr["fictitious_angle_settled_deg"] < 0.01
     assert tr["cart_final_error_m"] < 0.01
+    short = sta.track(**ONE, settle=2)
+    assert short["open_loop"]["fell"] is False
+    assert short["tracked"]["fictitious_angle_settled_deg"] < 0.1 < \
+        short["open_loop"]["fictitious_angle_settled_deg"]
     assert r["params"]["plant_l"] == [10.5] and r["params"]["l"] == 10.0
 
 
