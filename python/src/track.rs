@@ -7,7 +7,6 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::Value;
 use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
