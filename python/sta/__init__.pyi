@@ -273,7 +273,7 @@ def track(
     plant_l: Optional[Lengths] = None,
     plant_m: Optional[Lengths] = None,
     plant_g: Optional[float] = None,
-    settle: float = 2.0,
+    settle: Optional[float] = None,
     q_cart: float = 1.0,
     q_angle: float = 1.0,
     r: float = 1.0,
@@ -284,6 +284,8 @@ def track(
     delay_ms: float = 0.0,
     push_at: Optional[float] = None,
     push_rad_s: Optional[float] = None,
+    drive_a_max: Optional[float] = None,
+    drive_v_max: Optional[float] = None,
     runs: Optional[int] = None,
     l_error_std: float = 0.0,
     theta0_std_deg: float = 0.0,
@@ -294,20 +296,25 @@ def track(
     feedforward + time-varying LQR ("tracked") and the time-invariant LQR alone ("lqr_only");
     one run, or a seeded Monte Carlo with ``runs=N`` (as ``sta track``, docs/tracking.md).
 
-    The move is a Protocol, or designed from the keywords of design; ``a_max`` (m/s²) is the
-    saturation of the commanded acceleration, not a design limit. True plant: plant_l, plant_m,
-    plant_g (default the design's). Feedback: settle (s after tf), q_cart, q_angle, r (weights
-    on the plant's own scales). Errors: theta0_deg (per link), noise_deg, seed, rate (Hz;
-    continuous when None, 1000 Hz with noise or a delay), delay_ms, push_at (s) with push_rad_s.
-    Monte Carlo: runs (1 to 1000000), l_error_std, theta0_std_deg, success_deg.
+    The move is a Protocol, or designed from the keywords of design (``a_max`` and the other
+    limits are the design's). The drive: drive_a_max (m/s², the command is clipped to it),
+    drive_v_max (m/s, no acceleration beyond it). True plant: plant_l, plant_m, plant_g
+    (default the design's). Feedback: settle (s after tf; None: two periods of the slowest
+    mode), q_cart, q_angle, r (weights on the plant's own scales). Errors: theta0_deg (per
+    link), noise_deg, seed, rate (Hz; continuous when None, 1000 Hz with noise or a delay),
+    delay_ms, push_at (s) with push_rad_s. Monte Carlo: runs (1 to 1000000), l_error_std
+    (below 0.5), theta0_std_deg, success_deg; a run succeeds when it does not fall, Θ settled
+    is below success_deg and the cart stays within the design's x_min/x_max.
 
     Keys of ``sta track --format json``. One run: open_loop, tracked, lqr_only (each
     fictitious_angle_deg at tf, fictitious_angle_settled_deg, fell, fell_at_s,
-    cart_final_error_m, peak_acceleration_m_s2, cart_min_m, cart_max_m, max_abs_theta_deg,
-    saturated_fraction; None where undefined) and params. Monte Carlo: runs, seed, uncertainty,
-    success_deg, success_rate, fell_rate, quantiles (p50/p95/max per figure and controller),
-    params, and "per_run": per controller, each figure as a numpy array of one value per run
-    (NaN where undefined; "fell" of dtype bool).
+    cart_final_error_m, peak_acceleration_m_s2, peak_applied_acceleration_m_s2,
+    peak_speed_m_s, cart_min_m, cart_max_m, max_abs_theta_deg, saturated_fraction; None where
+    undefined), exact_model_theta_deg (design_plant_deg, true_plant_deg) and params. Monte
+    Carlo: runs, seed, uncertainty, success_deg, x_min, x_max, success_rate, fell_rate,
+    off_track_rate, saturated_rate, quantiles (p50/p95/worst per figure and controller; for
+    cart_min_m "max" is the least position), params, and "per_run": per controller, each figure
+    as a numpy array of one value per run (NaN where undefined; "fell" of dtype bool).
 
     A fall gives "fell": True; raise_on_fall=True (one run only) raises Fell when the tracked
     run fell. ValueError for bad input; NoSolution when the design, the Riccati equation or an
