@@ -559,11 +559,11 @@ fn a_fall_is_located_between_steps() {
     assert!(run.fell, "{run:?}");
     let mut fell = None;
     let mut prev = 0.0;
-    rk4_open_loop(&truth, &design, 6.0, 1e-5, |t, q| {
+    let h = 4e-5;
+    rk4_open_loop(&truth, &design, 6.0, h, |t, q| {
         let m = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if m >= std::f64::consts::FRAC_PI_2 {
             // linear between the two grid points around the crossing
-            let h = 1e-5;
             fell = Some(t - h * (m - std::f64::consts::FRAC_PI_2) / (m - prev));
             return true;
         }
@@ -691,9 +691,17 @@ fn bounds_on_the_work_and_on_the_errors() {
             "{trial:?}: {r:?}"
         );
     }
-    assert!(tracking
-        .compare(&truth, &Trial::default().rate_hz(1e5).settle(0.5))
-        .is_ok_and(|c| !c.tracked.fell));
+    // just inside and just beyond 1e6 samples of a 6.5 s run
+    assert!(Trial::default()
+        .rate_hz(1.5e5)
+        .settle(0.5)
+        .check(&truth, 6.0)
+        .is_ok());
+    assert!(Trial::default()
+        .rate_hz(1.6e5)
+        .settle(0.5)
+        .check(&truth, 6.0)
+        .is_err());
     // a study: the total of its samples is bounded too; spreads of 50 % are refused
     let trial = Trial::default().rate_hz(1e5);
     let r = MonteCarlo::default()
