@@ -581,34 +581,44 @@ fn a_fall_is_located_between_steps() {
     assert!((q_end - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
 }
 
-/// The drive clips: whatever the controller commands, the applied acceleration and the speed
-/// stay within the drive's limits, and the time beyond them is reported.
-#[test]
-fn the_drive_applies_at_most_its_limits() {
-    let tracking = Tracking::new(Arc::new(paper_design()), &TvlqrSettings::default()).unwrap();
-    let truth = Pendulum::new(10.5).unwrap();
-    for (a, v) in [(1.2, 10.0), (5.0, 0.5), (1.3, 0.6)] {
-        for trial in [
-            Trial::default().a_max(a).v_max(v),
-            Trial::default().a_max(a).v_max(v).rate_hz(100.0),
-        ] {
-            let runs = tracking.runs(&truth, &trial).unwrap();
-            for run in [&runs.open_loop, &runs.tracked, &runs.lqr_only] {
-                assert!(run.peak_applied <= a * (1.0 + 1e-12), "{a}: {run:?}");
-                assert!(
-                    run.peak_speed <= v * (1.0 + 1e-6),
-                    "{v}: {}",
-                    run.peak_speed
-                );
-            }
-            let c = tracking.compare(&truth, &trial).unwrap();
-            if c.tracked.peak_acceleration_m_s2 > a {
-                assert!(c.tracked.saturated_fraction > 0.0);
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(12))]
+
+    /// The drive clips: whatever the controller commands, continuous or sampled, the applied
+    /// acceleration and the speed stay within the drive's limits, and a sampled command beyond
+    /// them is reported as time in saturation.
+    #[test]
+    fn the_drive_applies_at_most_its_limits(
+        a in 0.5f64..3.0,
+        v in 0.3f64..2.0,
+        rate in proptest::option::of(50.0f64..300.0),
+        plant_l in 9.5f64..10.5,
+    ) {
+        let tracking = Tracking::new(Arc::new(paper_design()), &TvlqrSettings::default()).unwrap();
+        let truth = Pendulum::new(plant_l).unwrap();
+        let mut trial = Trial::default().a_max(a).v_max(v).settle(1.0);
+        if let Some(hz) = rate {
+            trial = trial.rate_hz(hz);
+        }
+        let runs = tracking.runs(&truth, &trial).unwrap();
+        for run in [&runs.open_loop, &runs.tracked, &runs.lqr_only] {
+            proptest::prop_assert!(run.peak_applied <= a * (1.0 + 1e-12), "{a}: {run:?}");
+            proptest::prop_assert!(run.peak_speed <= v * (1.0 + 1e-6), "{v}: {}", run.peak_speed);
+            // a sampled command is held as it was computed: beyond the limit, it is clipped
+            if rate.is_some() && run.peak_command > a * (1.0 + 1e-9) {
+                proptest::prop_assert!(run.saturated_time > 0.0, "{run:?}");
             }
         }
     }
-    // without limits nothing is clipped and the applied input is the command
-    let c = tracking.compare(&truth, &Trial::default()).unwrap();
+}
+
+/// Without drive limits nothing is clipped and the applied input is the command.
+#[test]
+fn a_drive_without_limits_applies_the_command() {
+    let tracking = Tracking::new(Arc::new(paper_design()), &TvlqrSettings::default()).unwrap();
+    let c = tracking
+        .compare(&Pendulum::new(10.5).unwrap(), &Trial::default())
+        .unwrap();
     assert_eq!(c.tracked.saturated_fraction, 0.0);
     assert!(
         (c.tracked.peak_applied_acceleration_m_s2 - c.tracked.peak_acceleration_m_s2).abs()
