@@ -95,7 +95,8 @@ enum Command {
     /// (PNG or SVG).
     Plot(cmd_plot::PlotArgs),
     /// Track the designed move with feedback under realistic errors: open loop, feedforward +
-    /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs).
+    /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs). The limits
+    /// (--a-max, …) are the design's; the drive's are --drive-a-max and --drive-v-max.
     Track(cmd_track::TrackArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions(cmd_completions::CompletionsArgs),
