@@ -524,6 +524,9 @@ impl<P: Plant + ?Sized> Monitor<'_, P> {
         let (lo, hi) = extremes(|t| speed(t).0, |t| speed(t).1, step.t0, t_stop);
         self.peak_speed = self.peak_speed.max(lo.abs()).max(hi.abs());
         self.peak_applied = self.peak_applied.max(x0[2].abs()).max(u.abs());
+        if !(self.record || self.fell_at.is_some()) {
+            return false;
+        }
         let state = if full {
             let mut y = step.y.to_vec();
             (y[0], y[1]) = (x1[0], x1[1]);
