@@ -1,25 +1,42 @@
 //! Property test of the command line: random argument vectors for every subcommand, from
 //! plausible ranges and from the extremes (0, negative, ±1e308, subnormal, NaN text, huge
-//! counts, unknown names), run on the real binary. Whatever the input, `sta` must answer
-//! honestly: no panic, an exit code in {0, 2, 3, 4}, exactly one line on stderr when it fails,
-//! a bounded run time, and on success with `--format json` no null outside the documented
-//! ones, the cart at d and at rest, peaks ≥ 0.
+//! counts and rates, links of 1e-9 m, large bases on chains, unknown names), run on the real
+//! binary; design files saved by `sta design --save`, corrupted (an edited length, mass,
+//! orientation, limit, label or coefficient, an unknown key, a truncated file, another
+//! version) and loaded by every command that reads them; and `--save -` piped into
+//! `--load -`. Whatever the input, `sta` must answer honestly: no panic, an exit code in
+//! {0, 2, 3, 4}, exactly one line on stderr when it fails, a run within its wall-time limit
+//! and below 1 GiB of resident memory, on success with `--format json` no null outside the
+//! documented ones, the cart at d and at rest, peaks ≥ 0; an edited design file is refused
+//! (exit 2) and an unedited one is read.
 //!
-//! `PROPTEST_CASES` scales the run (default 300, under a minute on two cores with the debug
-//! binary); see the README for a run of 10⁵ cases.
+//! `PROPTEST_CASES` scales the run (default 300 with the debug binary); see the README for a
+//! run of 20 000 cases on the release binary.
 
 mod common;
 
-use std::io::Read;
-use std::process::Stdio;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use proptest::prelude::*;
 use serde_json::Value;
 
-/// Longest a single invocation may take (debug binary, two busy cores): the heaviest inputs,
-/// a least-peak LP on bernstein:40 refined by exchange, take about a minute in a debug build.
-const TIME_LIMIT: Duration = Duration::from_secs(180);
+use common::measured::{run_measured, Measured};
+
+/// Longest a single invocation may take on two busy cores: in a debug build the heaviest
+/// inputs (a least-peak LP on bernstein:40 refined by exchange) take about a minute; the
+/// release binary is ten times faster, and the largest export (10^7 samples as JSON) takes
+/// seconds.
+const TIME_LIMIT: Duration = if cfg!(debug_assertions) {
+    Duration::from_secs(180)
+} else {
+    Duration::from_secs(60)
+};
+
+/// Most resident memory of a single invocation: 1 GiB, whatever the input.
+const RSS_LIMIT: u64 = 1 << 30;
+
+/// Most stdout kept for the JSON checks (a larger output is counted, not kept).
+const KEEP_STDOUT: usize = 64 << 20;
 
 fn extreme() -> impl Strategy<Value = String> {
     prop_oneof![
@@ -68,6 +85,7 @@ fn ansatz() -> impl Strategy<Value = String> {
         1 => Just("poly:11".to_string()),
         1 => Just("exact".to_string()),
         1 => Just("nope".to_string()),
+        1 => prop::sample::select(&["fourier:200", "fourier:50", "bernstein:60"][..]).prop_map(str::to_string),
     ]
 }
 
@@ -100,6 +118,8 @@ fn lengths() -> impl Strategy<Value = String> {
         1 => (0.2f64..5.0, extreme()).prop_map(|(a, b)| format!("{a},{b}")),
         1 => Just("1,,2".to_string()),
         1 => Just(",".to_string()),
+        1 => prop::sample::select(&["1,1e-9", "1,1e-6", "1e-9", "1e-9,1", "1,1,1,1", "0.5,1,1e-9"][..])
+            .prop_map(str::to_string),
     ]
 }
 
@@ -138,6 +158,18 @@ fn design() -> impl Strategy<Value = Vec<String>> {
                 v.extend(flag("--g", "14.3".into()));
             }
             v.extend(o);
+            v
+        })
+}
+
+/// `design` with the drive's grid: `--sample-rate`, plausible or extreme.
+fn design_on_grid() -> impl Strategy<Value = Vec<String>> {
+    (
+        design(),
+        prop_oneof![3 => num(10.0, 2000.0), 1 => Just("1e9".to_string())],
+    )
+        .prop_map(|(mut v, r)| {
+            v.extend(flag("--sample-rate", r));
             v
         })
 }
@@ -280,10 +312,40 @@ fn export() -> impl Strategy<Value = Vec<String>> {
             3 => Just(vec![]),
             2 => num(1.0, 200.0).prop_map(|r| flag("--rate", r)),
             2 => num(0.01, 1.0).prop_map(|r| flag("--dt", r)),
+            1 => num(1.0, 2000.0).prop_map(|r| flag("--sample-rate", r)),
         ],
         prop_oneof![4 => Just(vec![]), 1 => out_file(&["csv", "json"]).prop_map(|f| flag("--out", f))],
     )
         .prop_map(|(o, r, f)| [vec!["export".to_string()], o, r, f].concat())
+}
+
+/// `export` at the largest rates and smallest steps, accepted (up to 10^7 samples) or not,
+/// to standard output (counted, not kept).
+fn export_huge() -> impl Strategy<Value = Vec<String>> {
+    (
+        prop::sample::select(&["10", "1,1", "1,1,1,1", "1,1e-6"][..]),
+        prop::sample::select(&["0.5", "6", "10", "12"][..]),
+        prop::sample::select(
+            &[
+                "--rate=1e6",
+                "--rate=1e7",
+                "--rate=1.6e6",
+                "--rate=1e9",
+                "--dt=1e-7",
+                "--dt=1e-6",
+                "--sample-rate=1e6",
+            ][..],
+        ),
+        prop::sample::select(&["csv", "json"][..]),
+    )
+        .prop_map(|(l, tf, r, f)| {
+            [
+                "export", "--l", l, "--d", "2", "--tf", tf, r, "--format", f, "--system", "hanging",
+            ]
+            .into_iter()
+            .map(String::from)
+            .collect()
+        })
 }
 
 fn min_time() -> impl Strategy<Value = Vec<String>> {
@@ -300,6 +362,8 @@ fn min_time() -> impl Strategy<Value = Vec<String>> {
             2 => Just(vec![]),
             1 => num(0.01, 5.0).prop_map(|t| flag("--theta-final-max", t)),
             1 => num(1.01, 10.0).prop_map(|g| flag("--growth", g)),
+            1 => num(10.0, 1000.0).prop_map(|r| flag("--sample-rate", r)),
+            1 => Just(flag("--save", "-".into())),
         ],
     )
         .prop_map(|(l, d, a, o, extra)| {
@@ -329,6 +393,8 @@ fn track() -> impl Strategy<Value = Vec<String>> {
             1 => num(0.0, 0.5).prop_map(|t| flag("--noise-deg", t)),
             1 => num(0.0, 5.0).prop_map(|t| flag("--settle", t)),
             1 => num(0.0, 50.0).prop_map(|t| flag("--delay-ms", t)),
+            1 => prop::sample::select(&["--rate=1e9", "--settle=1e6", "--rate=1e6"][..])
+                .prop_map(|a| vec![a.to_string()]),
         ],
     )
         .prop_map(|(o, r, e)| {
@@ -359,7 +425,13 @@ fn animate() -> impl Strategy<Value = Vec<String>> {
             2 => (2usize..6).prop_map(|n| flag("--frames", n.to_string())),
             1 => count(2, 6).prop_map(|n| flag("--frames", n)),
         ],
-        prop_oneof![3 => Just(vec![]), 1 => num(1.0, 30.0).prop_map(|f| flag("--fps", f)), 1 => num(0.0, 2.0).prop_map(|h| flag("--hold", h))],
+        prop_oneof![
+            3 => Just(vec![]),
+            1 => num(1.0, 30.0).prop_map(|f| flag("--fps", f)),
+            1 => num(0.0, 2.0).prop_map(|h| flag("--hold", h)),
+            1 => prop::sample::select(&["1e6", "250", "1e300"][..]).prop_map(|h| flag("--hold", h.to_string())),
+            1 => Just(vec!["--frames", "3000", "--cols", "1", "--width", "4000", "--height", "4000"].into_iter().map(String::from).collect()),
+        ],
     )
         .prop_map(|(o, f, n, e)| {
             let mut v = [vec!["animate".to_string()], o, flag("--out", f), n, e].concat();
@@ -379,12 +451,14 @@ fn command() -> impl Strategy<Value = Vec<String>> {
     (
         prop_oneof![
             4 => design(),
+            1 => design_on_grid(),
             4 => simulate(),
             2 => sweep(),
             2 => optimal_tf(),
             1 => map(),
             1 => figures(),
             1 => export(),
+            1 => export_huge(),
             1 => min_time(),
             1 => track(),
             1 => plot(),
@@ -397,47 +471,161 @@ fn command() -> impl Strategy<Value = Vec<String>> {
             match v[0].as_str() {
                 "figures" | "plot" | "animate" => {}
                 "track" if f.last().is_some_and(|x| x == "csv") => {}
+                _ if v.iter().any(|a| a == "--format") => {}
                 _ => v.extend(f),
             }
             v
         })
 }
 
-/// Runs `sta args` with a time limit: (exit code, stdout, stderr, elapsed).
-fn run(args: &[String]) -> (Option<i32>, String, String, Duration) {
-    let start = Instant::now();
-    let mut child = common::command()
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run sta");
-    // drain both pipes on threads so a large output cannot block the child
-    let mut so = child.stdout.take().expect("stdout");
-    let mut se = child.stderr.take().expect("stderr");
-    let to = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = so.read_to_string(&mut s);
-        s
-    });
-    let te = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = se.read_to_string(&mut s);
-        s
-    });
-    let status = loop {
-        if let Some(s) = child.try_wait().expect("wait") {
-            break Some(s);
-        }
-        if start.elapsed() > TIME_LIMIT {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    };
-    let (out, err) = (to.join().unwrap_or_default(), te.join().unwrap_or_default());
-    (status.and_then(|s| s.code()), out, err, start.elapsed())
+/// An edit of a saved design file (`None`: none, the file must load).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Edit {
+    None,
+    /// The first link 1 % longer.
+    Length,
+    /// Masses given where there were none, or changed.
+    Mass,
+    /// Inverted for hanging, or the other way.
+    System,
+    /// A limit that was not there.
+    Limit,
+    /// An unknown key among the limits.
+    UnknownLimit,
+    /// Another label.
+    Label,
+    /// A coefficient changed.
+    Coefficient,
+    /// The file cut in half.
+    Truncated,
+    /// The file said to be of version 1, or of a future one.
+    Version(u64),
+    /// The check removed from a version-3 file.
+    NoCheck,
+}
+
+/// A case: an argument vector; a design saved, edited and loaded by another command; or a
+/// design written to stdout with `--save -` and read from stdin with `--load -`.
+#[derive(Debug, Clone)]
+enum Case {
+    Args(Vec<String>),
+    Load {
+        design: Vec<String>,
+        edit: Edit,
+        consumer: Vec<String>,
+    },
+    Pipe {
+        design: Vec<String>,
+        consumer: Vec<String>,
+    },
+}
+
+/// A design that usually succeeds: a pendulum or a chain of two to four links, hanging or
+/// inverted, in a few bases, sometimes under a limit.
+fn saved_design() -> impl Strategy<Value = Vec<String>> {
+    (
+        prop_oneof![
+            2 => (0.3f64..5.0).prop_map(|a| format!("{a}")),
+            3 => (0.3f64..3.0, 0.3f64..3.0).prop_map(|(a, b)| format!("{a},{b}")),
+            1 => (0.3f64..2.0, 0.3f64..2.0, 0.3f64..2.0).prop_map(|(a, b, c)| format!("{a},{b},{c}")),
+            1 => Just("1,1,1,1".to_string()),
+        ],
+        0.1f64..3.0,
+        2.0f64..8.0,
+        prop::sample::select(&["", "bernstein:20", "fourier:8", "poly:15", "exact"][..]),
+        prop::bool::ANY,
+        prop_oneof![3 => Just(vec![]), 1 => (1.0f64..5.0).prop_map(|a| flag("--a-max", format!("{a}")))],
+    )
+        .prop_map(|(l, d, tf, ansatz, hanging, limit)| {
+            let mut v = vec!["design".to_string()];
+            v.extend(flag("--l", l));
+            v.extend(flag("--d", format!("{d}")));
+            v.extend(flag("--tf", format!("{tf}")));
+            if !ansatz.is_empty() {
+                v.extend(flag("--ansatz", ansatz.to_string()));
+            }
+            if hanging {
+                v.extend(flag("--system", "hanging".into()));
+            }
+            v.extend(limit);
+            v
+        })
+}
+
+/// A command that reads a design file, with its other arguments (`FILE` is replaced).
+fn consumer() -> impl Strategy<Value = Vec<String>> {
+    let svg = out_dir().join("load.svg").display().to_string();
+    let gif = out_dir().join("load.gif").display().to_string();
+    prop_oneof![
+        Just(vec![
+            "simulate".to_string(),
+            "--format".into(),
+            "json".into()
+        ]),
+        Just(vec!["export".to_string(), "--rate".into(), "20".into()]),
+        Just(vec![
+            "export".to_string(),
+            "--format".into(),
+            "json".into(),
+            "--rate".into(),
+            "5".into()
+        ]),
+        Just(vec![
+            "plot".to_string(),
+            "--out".into(),
+            svg.clone(),
+            "--points".into(),
+            "50".into()
+        ]),
+        Just(vec![
+            "animate".to_string(),
+            "--out".into(),
+            svg,
+            "--frames".into(),
+            "2".into()
+        ]),
+        Just(vec![
+            "animate".to_string(),
+            "--out".into(),
+            gif,
+            "--fps".into(),
+            "2".into(),
+            "--hold".into(),
+            "0".into()
+        ]),
+        Just(vec!["track".to_string(), "--format".into(), "json".into()]),
+    ]
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        4 => Just(Edit::None),
+        2 => Just(Edit::Length),
+        1 => Just(Edit::Mass),
+        2 => Just(Edit::System),
+        1 => Just(Edit::Limit),
+        2 => Just(Edit::UnknownLimit),
+        2 => Just(Edit::Label),
+        1 => Just(Edit::Coefficient),
+        1 => Just(Edit::Truncated),
+        1 => Just(Edit::Version(1)),
+        1 => Just(Edit::Version(4)),
+        1 => Just(Edit::NoCheck),
+    ]
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    prop_oneof![
+        12 => command().prop_map(Case::Args),
+        2 => (saved_design(), edit(), consumer())
+            .prop_map(|(design, edit, consumer)| Case::Load { design, edit, consumer }),
+        1 => (saved_design(), consumer()).prop_map(|(design, consumer)| Case::Pipe { design, consumer }),
+    ]
+}
+
+/// Runs `sta args` (stdin: `input`) within the limits.
+fn run(args: &[String], input: Option<&[u8]>) -> Measured {
+    run_measured(args, input, TIME_LIMIT, KEEP_STDOUT)
 }
 
 /// Keys that may be null in a successful JSON answer: Θ out of range or after a fall, the
@@ -532,15 +720,30 @@ fn cases() -> u32 {
         .unwrap_or(300)
 }
 
-/// One case: the properties of the module documentation.
-fn check(args: &[String]) -> Result<(), TestCaseError> {
-    let (code, out, err, elapsed) = run(args);
+/// The properties every run has: it ended by itself within its time and memory, without a
+/// panic, with a documented exit code and one line on stderr when it failed, no long
+/// number in that line, and valid JSON when it succeeded with `--format json` on stdout.
+fn check_run(args: &[String], m: &Measured) -> Result<(), TestCaseError> {
     let shown = args.join(" ");
+    let err = &m.stderr;
     prop_assert!(
-        code.is_some(),
-        "no exit code (killed after {elapsed:?}, hang or signal): sta {shown}"
+        !m.timed_out,
+        "over the time limit of {TIME_LIMIT:?} (killed): sta {shown}"
     );
-    let code = code.unwrap_or(-1);
+    prop_assert!(
+        m.max_rss <= RSS_LIMIT,
+        "{} MiB of resident memory (limit {} MiB), {:?}: sta {shown}",
+        m.max_rss >> 20,
+        RSS_LIMIT >> 20,
+        m.elapsed
+    );
+    prop_assert!(
+        m.code.is_some(),
+        "no exit code (signal {:?} after {:?}): sta {shown}\n{err}",
+        m.signal,
+        m.elapsed
+    );
+    let code = m.code.unwrap_or(-1);
     prop_assert!(code != 101, "panic: sta {shown}\n{err}");
     prop_assert!(
         [0, 2, 3, 4].contains(&code),
@@ -568,18 +771,165 @@ fn check(args: &[String]) -> Result<(), TestCaseError> {
             code,
             err
         );
+        prop_assert!(err.starts_with("error: "), "sta {shown}: {err}");
     }
     // JSON on stdout: not when the command writes it to a file
     let json = args
         .windows(2)
         .any(|w| w[0] == "--format" && w[1] == "json")
-        && !args.iter().any(|a| a == "--out");
-    if code == 0 && json {
-        if let Err(e) = check_json(args, &out) {
-            prop_assert!(false, "{e}: sta {shown}\n{out}");
+        && !args.iter().any(|a| a == "--out")
+        && !args.windows(2).any(|w| w[0] == "--save" && w[1] == "-");
+    if code == 0 && json && m.stdout_whole() {
+        if let Err(e) = check_json(args, &String::from_utf8_lossy(&m.stdout)) {
+            prop_assert!(false, "{e}: sta {shown}");
         }
     }
     Ok(())
+}
+
+/// A file's JSON with `edit` applied, as text.
+fn edited(text: &str, edit: Edit) -> String {
+    let mut v: Value = match serde_json::from_str(text) {
+        Ok(v) => v,
+        Err(_) => return text.to_string(),
+    };
+    let plant = &mut v["description"]["plant"];
+    match edit {
+        Edit::None => {}
+        Edit::Length => {
+            let l0 = plant["l"][0].as_f64().unwrap_or(1.0);
+            plant["l"][0] = Value::from(l0 * 1.01);
+        }
+        Edit::Mass => {
+            let n = plant["l"].as_array().map_or(1, Vec::len);
+            plant["m"] = Value::from((0..n).map(|k| 1.0 + k as f64).collect::<Vec<f64>>());
+            if n == 1 {
+                // a pendulum's mass does not enter its design: move g instead
+                let g = plant["g"].as_f64().unwrap_or(9.81);
+                plant["g"] = Value::from(g * 1.001);
+            }
+        }
+        Edit::System => {
+            let flipped = if plant["system"] == "hanging" {
+                "inverted"
+            } else {
+                "hanging"
+            };
+            plant["system"] = Value::from(flipped);
+        }
+        Edit::Limit => {
+            v["description"]["choice"]["limits"]["v_max"] = Value::from(1e3);
+        }
+        Edit::UnknownLimit => {
+            v["description"]["choice"]["limits"]["a_maxx"] = Value::from(1.0);
+        }
+        Edit::Label => v["label"] = Value::from("poly7 (edited)"),
+        Edit::Coefficient => {
+            if let Some(c) = v["basis_coefficients"]
+                .as_array_mut()
+                .and_then(|c| c.first_mut())
+            {
+                *c = Value::from(c.as_f64().unwrap_or(0.0) * 1.5 + 1.0);
+            }
+        }
+        Edit::Truncated => return text[..text.len() / 2].to_string(),
+        Edit::Version(n) => v["version"] = Value::from(n),
+        Edit::NoCheck => {
+            if let Some(o) = v.as_object_mut() {
+                o.remove("check");
+            }
+        }
+    }
+    v.to_string()
+}
+
+/// A command that read a design file: an edited file is refused with exit 2 (naming the
+/// file), an unedited one is read (whatever the command then finds).
+fn check_loaded(
+    consumer: &[String],
+    m: &Measured,
+    edit: Edit,
+    file: &str,
+) -> Result<(), TestCaseError> {
+    check_run(consumer, m)?;
+    let shown = consumer.join(" ");
+    let about_file = m.stderr.contains(file);
+    if edit == Edit::None {
+        prop_assert!(
+            !about_file,
+            "an unedited file refused: sta {shown}\n{}",
+            m.stderr
+        );
+    } else {
+        prop_assert!(
+            m.code == Some(2) && about_file,
+            "an edited file ({edit:?}) not refused: sta {shown} (exit {:?})\n{}",
+            m.code,
+            m.stderr
+        );
+    }
+    Ok(())
+}
+
+/// One case: the properties of the module documentation.
+fn check(case: &Case) -> Result<(), TestCaseError> {
+    match case {
+        Case::Args(args) => check_run(args, &run(args, None)),
+        Case::Load {
+            design,
+            edit,
+            consumer,
+        } => {
+            let file = out_dir().join("saved.json").display().to_string();
+            let mut save = design.clone();
+            save.extend(flag("--save", file.clone()));
+            let m = run(&save, None);
+            check_run(&save, &m)?;
+            if m.code != Some(0) {
+                return Ok(());
+            }
+            let text =
+                std::fs::read_to_string(&file).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let changed = edited(&text, *edit);
+            // an edit that happens to change nothing (a limit already at that value) is none
+            let edit = if changed
+                == Value::to_string(&serde_json::from_str::<Value>(&text).unwrap_or_default())
+            {
+                Edit::None
+            } else {
+                *edit
+            };
+            let target = out_dir().join("edited.json").display().to_string();
+            std::fs::write(&target, changed).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let mut args = consumer.clone();
+            args.extend(flag("--load", target.clone()));
+            check_loaded(&args, &run(&args, None), edit, &target)
+        }
+        Case::Pipe { design, consumer } => {
+            let mut save = design.clone();
+            save.extend(flag("--save", "-".into()));
+            let m = run(&save, None);
+            check_run(&save, &m)?;
+            if m.code != Some(0) {
+                return Ok(());
+            }
+            // the design file alone: one JSON document
+            let doc: Result<Value, _> = serde_json::from_slice(&m.stdout);
+            prop_assert!(
+                doc.is_ok(),
+                "--save - is not one JSON document: sta {}",
+                save.join(" ")
+            );
+            let mut args = consumer.clone();
+            args.extend(flag("--load", "-".into()));
+            check_loaded(
+                &args,
+                &run(&args, Some(&m.stdout)),
+                Edit::None,
+                "standard input",
+            )
+        }
+    }
 }
 
 #[test]
@@ -595,7 +945,7 @@ fn every_input_is_answered_honestly() {
             };
             let mut runner = proptest::test_runner::TestRunner::new(config);
             runner
-                .run(&command(), |args| check(&args))
+                .run(&case(), |c| check(&c))
                 .map_err(|e| e.to_string())
         })
         .expect("spawn");

@@ -40,13 +40,14 @@ pub struct AnimateArgs {
     /// --track).
     #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
-    /// Seconds the final state stays on screen at the end of the GIF.
+    /// Seconds the final state stays on screen at the end of the GIF or animated SVG (its
+    /// frames count in the 3000 at most: fps × (duration + hold) ≤ 3000).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     hold: f64,
     /// With an `.svg` output: an animated SVG (SMIL, at --fps) instead of a strip of frames.
     #[arg(long)]
     smil: bool,
-    /// Frames of the SVG or PNG strip.
+    /// Frames of the SVG or PNG strip (2 to 3000; the strip at most 6·10^7 pixels).
     #[arg(long, default_value_t = 8)]
     frames: usize,
     /// Columns of the SVG or PNG strip.
@@ -197,8 +198,26 @@ fn resample(run: &Run, n: usize, times: &[f64]) -> Frames {
     frames
 }
 
-/// The most frames a GIF may have.
+/// The most frames a GIF or an animated SVG may have, the held ones included, and the most
+/// frames of a strip.
 const MAX_FRAMES: usize = 3000;
+
+/// The most pixels of a strip of frames (6·10^7: 180 MB of RGB for a PNG).
+const MAX_STRIP_PIXELS: u64 = 60_000_000;
+
+/// Checks the size of a strip of `frames` frames of `width` × `height` px in `cols` columns
+/// (laid out as `sta_plot::Scene::strip_size` does) against [`MAX_STRIP_PIXELS`].
+fn strip_pixels(frames: usize, cols: usize, width: u32, height: u32) -> Result<(), CliError> {
+    let cols = cols.clamp(1, frames.max(1));
+    let rows = frames.div_ceil(cols);
+    let px = u64::from(width) * cols as u64 * u64::from(height) * rows as u64;
+    if px > MAX_STRIP_PIXELS {
+        return Err(CliError::Usage(format!(
+            "invalid strip: {frames} frames of {width} × {height} px in {cols} columns make {px}              pixels, at most {MAX_STRIP_PIXELS} (fewer frames, columns or pixels)"
+        )));
+    }
+    Ok(())
+}
 
 enum Kind {
     Gif,
@@ -326,6 +345,25 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             "invalid frame count {samples}: fps × duration (or --frames) must give 2 to {MAX_FRAMES} frames"
         )));
     }
+    // the held frames are drawn (GIF) or written (SMIL) like the others
+    let hold_frames = match kind {
+        Kind::Gif => (args.hold * args.fps).round(),
+        Kind::Svg if args.smil => (args.hold * args.fps).round(),
+        Kind::Svg | Kind::Png => 0.0,
+    };
+    if samples as f64 + hold_frames > MAX_FRAMES as f64 {
+        return Err(CliError::Usage(format!(
+            "invalid hold = {}: fps × (duration + hold) gives {} frames, at most {MAX_FRAMES}",
+            sta_core::number_text(args.hold),
+            sta_core::number_text(samples as f64 + hold_frames)
+        )));
+    }
+    let hold_frames = hold_frames as usize;
+    if let Kind::Svg | Kind::Png = kind {
+        if !args.smil {
+            strip_pixels(samples, args.cols, args.width, args.height)?;
+        }
+    }
     let name = designed.name();
     let (who, frames) = match args.track {
         None => (name, open_loop(&args.sim, &designed, &*plant, samples)?),
@@ -381,7 +419,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             let settings = AnimationSettings {
                 size,
                 fps: args.fps,
-                hold_frames: (args.hold * args.fps).round() as usize,
+                hold_frames,
             };
             scene.write_gif(&target, &settings)?;
         }
@@ -389,7 +427,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             let settings = AnimationSettings {
                 size,
                 fps: args.fps,
-                hold_frames: (args.hold * args.fps).round() as usize,
+                hold_frames,
             };
             scene.write_svg_smil(&target, &settings)?
         }

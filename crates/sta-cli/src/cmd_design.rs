@@ -19,6 +19,8 @@ pub struct DesignArgs {
     mv: MoveArgs,
     #[command(flatten)]
     choice: DesignChoice,
+    #[command(flatten)]
+    grid: crate::drive_grid::SampleRateArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -77,13 +79,18 @@ pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
 /// Runs `sta design`.
 pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     let plant = args.model.spec()?;
+    let mut mv = args.mv.clone();
+    mv.tf = args.grid.round_tf(mv.tf)?;
     let resolved = crate::source::Resolved {
         plant,
-        mv: args.mv.clone(),
+        mv: mv.clone(),
         choice: args.choice.clone(),
     };
     let designed = resolved.design()?;
     let plant = &resolved.plant;
+    if let Some(note) = args.grid.note(args.mv.tf, mv.tf) {
+        crate::output::say(&note);
+    }
     if let Some(path) = &args.save {
         crate::source::save(path, &resolved, &designed)?;
         if crate::sink::is_stdout(path) {
@@ -96,13 +103,13 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
             let mut v = designed.json();
             if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(&figures).as_object()) {
                 o.extend(c.clone());
-                o.insert("params".into(), params(plant, &args.mv, &args.choice));
+                o.insert("params".into(), params(plant, &mv, &args.choice));
             }
             print_json(&v)
         }
         Format::Csv => print_csv(&designed),
         Format::Table => {
-            print_design_table(&designed, plant, &args.mv)?;
+            print_design_table(&designed, plant, &mv)?;
             print_table("cart", &cart_rows(&figures))
         }
     }

@@ -2,22 +2,30 @@
 //! position, velocity, acceleration and jerk (x0 and its derivatives, `docs/theory.md` (T2.3))
 //! and the designed angle ((T1.3), or §5's θ for an exact design) — at a fixed rate, with the
 //! last sample exactly at tf, as CSV or JSON.
+//!
+//! The samples are evaluated as they are written (`sta_core::SampledMove`), never held: the
+//! memory is the same for ten rows as for the most a grid may have (10^7).
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use serde_json::json;
-use sta_core::{SampledMove, TimeGrid};
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
+use sta_core::{CartMotion, SampledMove, TimeGrid};
+use sta_design::DesignSpec;
 
+use crate::drive_grid::SampleRateArgs;
 use crate::error::CliError;
 use crate::sink;
-use crate::source::{design_file, DesignSource};
+use crate::source::DesignSource;
 
 /// Output format of `sta export`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum ExportFormat {
-    /// One header line of column names with units, one row per sample.
+    /// A comment line on the end rows' jerk, one header line of column names with units, one
+    /// row per sample.
     #[default]
     Csv,
     /// One object: the design's description and one array per column.
@@ -29,7 +37,7 @@ pub enum ExportFormat {
 pub struct ExportArgs {
     #[command(flatten)]
     source: DesignSource,
-    /// Sample rate, Hz (default 1000 when --dt is not given).
+    /// Sample rate, Hz (default: --sample-rate, or 1000); at most 10^7 samples over the move.
     #[arg(
         long,
         value_name = "HZ",
@@ -37,9 +45,11 @@ pub struct ExportArgs {
         allow_negative_numbers = true
     )]
     rate: Option<f64>,
-    /// Sample step, s (instead of --rate).
+    /// Sample step, s (instead of --rate); at most 10^7 samples over the move.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     dt: Option<f64>,
+    #[command(flatten)]
+    grid: SampleRateArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ExportFormat::Csv)]
     format: ExportFormat,
@@ -51,80 +61,170 @@ pub struct ExportArgs {
 /// The default sample rate, Hz.
 pub const DEFAULT_RATE_HZ: f64 = 1000.0;
 
-/// A number for a CSV cell: the shortest text that reads back to the same value.
-pub fn cell(v: f64) -> String {
+/// What the first and last rows' jerk is: the comment line of the CSV and the `jerk_ends`
+/// field of the JSON say it in these words.
+const JERK_ENDS: &str = "one-sided: j_m_s3 at t = 0 and at t = tf is the limit from inside \
+                         the move (the jerk steps there; the cart rests outside)";
+
+/// Appends the shortest text of `v` that reads back to the same value.
+fn push_cell(line: &mut String, v: f64) {
     let a = v.abs();
-    if v == 0.0 {
-        "0".into()
+    // writing to a String cannot fail
+    let _ = if v == 0.0 {
+        write!(line, "0")
     } else if (1e-4..1e15).contains(&a) {
-        format!("{v}")
+        write!(line, "{v}")
     } else {
-        format!("{v:e}")
+        write!(line, "{v:e}")
+    };
+}
+
+/// The one-sided jerk of the end rows, in the JSON document.
+#[derive(Serialize)]
+struct JerkEnds {
+    /// [`JERK_ENDS`].
+    kind: &'static str,
+    /// x0'''(0⁺), m/s³.
+    start_m_s3: f64,
+    /// x0'''(tf⁻), m/s³.
+    end_m_s3: f64,
+}
+
+/// The columns of the JSON document: one array per column, each written as it is evaluated.
+struct Columns<'a> {
+    samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
+    names: &'a [String],
+}
+
+impl Serialize for Columns<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        struct Column<'b>(&'b SampledMove<'b, dyn CartMotion + 'b>, usize);
+        impl Serialize for Column<'_> {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_seq(self.0.column(self.1))
+            }
+        }
+        let mut map = s.serialize_map(Some(self.names.len()))?;
+        for (k, name) in self.names.iter().enumerate() {
+            map.serialize_entry(name, &Column(self.samples, k))?;
+        }
+        map.end()
     }
+}
+
+/// The JSON document of `sta export --format json` (format `sta-trajectory`, version 1).
+#[derive(Serialize)]
+struct Trajectory<'a> {
+    format: &'static str,
+    version: u32,
+    label: String,
+    description: DesignSpec,
+    samples: usize,
+    dt_s: f64,
+    tf_s: f64,
+    columns: &'a [String],
+    jerk_ends: JerkEnds,
+    data: Columns<'a>,
 }
 
 /// Runs `sta export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
-    let (src, designed) = args.source.design()?;
+    let source = match (&args.source.load, args.grid.sample_rate) {
+        (Some(_), Some(_)) => {
+            return Err(CliError::Usage(
+                "--sample-rate rounds the tf of a new design: a loaded design keeps its tf \
+                 (design it again with --sample-rate and --save)"
+                    .into(),
+            ))
+        }
+        (None, Some(_)) => {
+            let mut s = args.source.clone();
+            let asked = s.tf.unwrap_or(f64::NAN);
+            let rounded = args.grid.round_tf(asked)?;
+            if let Some(note) = args.grid.note(asked, rounded) {
+                crate::output::say(&note);
+            }
+            s.tf = Some(rounded);
+            std::borrow::Cow::Owned(s)
+        }
+        _ => std::borrow::Cow::Borrowed(&args.source),
+    };
+    let (src, designed) = source.design()?;
     let tf = src.mv.tf;
     let grid = match (args.rate, args.dt) {
         (_, Some(dt)) => TimeGrid::from_step(tf, dt)?,
-        (rate, None) => TimeGrid::from_rate(tf, rate.unwrap_or(DEFAULT_RATE_HZ))?,
+        (rate, None) => TimeGrid::from_rate(
+            tf,
+            rate.or(args.grid.sample_rate).unwrap_or(DEFAULT_RATE_HZ),
+        )?,
     };
-    if grid.short_last_step {
-        crate::output::say(&format!(
-            "note: tf = {tf} s is not a multiple of the step {} s; the last interval is {:.6e} s",
-            grid.dt,
-            tf - grid.t[grid.len() - 2]
-        ));
-    }
-    let samples = SampledMove::sample(designed.motion(), &grid);
-    if let Some(i) = (0..samples.len()).find(|&i| samples.row(i).iter().any(|v| !v.is_finite())) {
+    let motion: &dyn CartMotion = designed.motion();
+    let samples = SampledMove::new(motion, &grid);
+    // checked before anything is written: a failure leaves no partial output
+    if let Some(i) = samples.first_non_finite() {
         return Err(CliError::Numerical(format!(
             "the design is not finite at t = {} s",
-            samples.t[i]
+            grid.at(i)
         )));
+    }
+    let [start, end] = samples.jerk_at_ends();
+    if !(start.is_finite() && end.is_finite()) {
+        return Err(CliError::Numerical(
+            "the design's jerk at its ends is not finite".into(),
+        ));
     }
     let columns = samples.columns();
     let mut w = sink::open(&args.out)?;
     let io = |e| sink::io_err(&args.out, e);
     match args.format {
         ExportFormat::Csv => {
+            writeln!(w, "# {JERK_ENDS}").map_err(io)?;
             writeln!(w, "{}", columns.join(",")).map_err(io)?;
-            let mut line = String::new();
+            let (mut line, mut row, mut r) = (String::new(), Vec::new(), Vec::new());
             for i in 0..samples.len() {
+                samples.row_into(i, &mut row, &mut r);
                 line.clear();
-                for (k, v) in samples.row(i).into_iter().enumerate() {
+                for (k, &v) in row.iter().enumerate() {
                     if k > 0 {
                         line.push(',');
                     }
-                    line.push_str(&cell(v));
+                    push_cell(&mut line, v);
                 }
                 line.push('\n');
                 w.write_all(line.as_bytes()).map_err(io)?;
             }
         }
         ExportFormat::Json => {
-            let file = design_file(&src, &designed);
-            let mut data = serde_json::Map::new();
-            for (k, name) in columns.iter().enumerate() {
-                let col: Vec<f64> = (0..samples.len()).map(|i| samples.row(i)[k]).collect();
-                data.insert(name.clone(), json!(col));
-            }
-            let v = json!({
-                "format": "sta-trajectory",
-                "version": 1,
-                "label": designed.name(),
-                "description": file.description,
-                "samples": samples.len(),
-                "dt_s": grid.dt,
-                "tf_s": tf,
-                "columns": columns,
-                "data": data,
-            });
-            let text = serde_json::to_string(&v).map_err(|e| io(std::io::Error::other(e)))?;
-            writeln!(w, "{text}").map_err(io)?;
+            let doc = Trajectory {
+                format: "sta-trajectory",
+                version: 1,
+                label: designed.name(),
+                description: src.spec(),
+                samples: samples.len(),
+                dt_s: grid.dt,
+                tf_s: tf,
+                columns: &columns,
+                jerk_ends: JerkEnds {
+                    kind: JERK_ENDS,
+                    start_m_s3: start,
+                    end_m_s3: end,
+                },
+                data: Columns {
+                    samples: &samples,
+                    names: &columns,
+                },
+            };
+            serde_json::to_writer(&mut w, &doc).map_err(|e| io(std::io::Error::other(e)))?;
+            writeln!(w).map_err(io)?;
         }
     }
-    w.flush().map_err(io)
+    w.flush().map_err(io)?;
+    if grid.short_last_step {
+        crate::output::say(&format!(
+            "note: tf = {tf} s is not a multiple of the step {} s; the last interval is {:.6e} s",
+            grid.dt,
+            grid.last_interval()
+        ));
+    }
+    Ok(())
 }

@@ -51,9 +51,13 @@ pub struct MinTimeArgs {
     /// Ratio between successive durations of the bracketing scan.
     #[arg(long, default_value_t = 1.1, allow_negative_numbers = true)]
     growth: f64,
-    /// Also write the design at the least tf to this file (for `--load`).
+    /// Also write the design at the least tf to this file (for `--load`; not `-`: the report
+    /// is on standard output).
     #[arg(long, value_name = "FILE")]
     save: Option<PathBuf>,
+    /// The least tf on the drive's grid: every duration tried is a whole number of samples.
+    #[command(flatten)]
+    grid: crate::drive_grid::SampleRateArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -182,6 +186,8 @@ fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<S
 /// Runs `sta min-time`.
 pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
+    crate::source::refuse_save_to_stdout(args.save.as_deref(), "min-time")?;
+    args.grid.round_tf(1.0)?;
     args.sim.simulator()?;
     let plant = args.sim.plant_spec(&spec)?.build()?;
     Move::new(args.d, 1.0)?;
@@ -230,6 +236,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     search.xtol = args.xtol;
     search.growth = args.growth;
     let feasible = |tf: f64| -> Result<Verdict, CliError> {
+        let tf = args.grid.round_tf(tf)?;
         let designed = match args.choice.design(&spec, Move::new(args.d, tf)?) {
             Ok(d) => d,
             Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
@@ -260,7 +267,10 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         }
         Ok(Verdict::Feasible)
     };
-    let found = min_time(&search, feasible)?;
+    let mut found = min_time(&search, feasible)?;
+    // the verdicts were those of the rounded durations
+    found.tf = args.grid.round_tf(found.tf)?;
+    found.tf_below = args.grid.round_tf(found.tf_below)?;
     let mv = MoveArgs {
         d: args.d,
         tf: found.tf,

@@ -8,7 +8,8 @@
 
 #![warn(missing_docs)]
 // every write to stdout goes through `output::emit` and friends, whose failure is exit 4, and
-// every line to stderr through `output::say`: `println!` and `eprintln!` panic on a full or
+// every line to stderr through `output::say` (a note, held until the command succeeds, so a
+// failure is one line) or `output::error_line`: `println!` and `eprintln!` panic on a full or
 // closed stream
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
@@ -27,6 +28,7 @@ mod cmd_sweep;
 mod cmd_track;
 mod design;
 mod design_file;
+mod drive_grid;
 mod error;
 mod output;
 mod sink;
@@ -52,7 +54,9 @@ Exit codes (every error is one line on stderr):
      cannot be written
 
 Counts are bounded: --points, --scan-points, --fig4-points and each map axis at most 100000,
-map cells (d points x l points) at most 1000000, --trace-points at most 1000000;
+map cells (d points x l points) at most 1000000, --trace-points at most 1000000, export
+samples at most 10^7, animate frames at most 3000 (--hold included) and a strip at most 6e7
+pixels, a design file at most 16 MiB;
 tolerances (--rtol, --atol) must be below 1e-2.";
 
 /// Inverse-engineered feedforward moves for cart-pole systems (shortcuts to adiabaticity).
@@ -84,7 +88,8 @@ enum Command {
     Map(cmd_map::MapArgs),
     /// Write the paper's Figs. 2-5 (PNG and SVG).
     Figures(cmd_figures::FiguresArgs),
-    /// Sample a design for a drive: t, x, v, a, jerk and the designed angle (CSV or JSON).
+    /// Sample a design for a drive: t, x, v, a, jerk (one-sided at the ends) and the designed
+    /// angle (CSV or JSON, at most 10^7 samples, streamed).
     Export(cmd_export::ExportArgs),
     /// The shortest move under limits: the least tf for which a design meets every limit.
     MinTime(cmd_min_time::MinTimeArgs),
@@ -173,7 +178,7 @@ fn parse() -> Result<Cli, ExitCode> {
                 return Err(ExitCode::SUCCESS);
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                output::say("error: a subcommand is required (see sta --help)");
+                output::error_line("error: a subcommand is required (see sta --help)");
                 return Err(ExitCode::from(2));
             }
             let text = e.render().to_string();
@@ -195,7 +200,7 @@ fn parse() -> Result<Cli, ExitCode> {
                 .find_map(|l| l.trim().strip_prefix("tip: "))
                 .map(|t| format!(" ({t})"))
                 .unwrap_or_default();
-            output::say(&format!("{line}{tip}"));
+            output::error_line(&format!("{line}{tip}"));
             Err(ExitCode::from(2))
         }
     }
@@ -216,9 +221,13 @@ pub fn main() -> ExitCode {
         Err(code) => return code,
     };
     match init_threads().and_then(|()| run(&cli)) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            output::flush_notes();
+            ExitCode::SUCCESS
+        }
         Err(e) => {
-            output::say(&format!("error: {e}"));
+            output::drop_notes();
+            output::error_line(&format!("error: {e}"));
             ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(4))
         }
     }

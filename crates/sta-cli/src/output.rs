@@ -56,10 +56,39 @@ pub fn emit(text: &str) -> Result<(), CliError> {
         })
 }
 
-/// Writes one line to stderr. A stderr that cannot be written (a full device, a closed
-/// descriptor) is ignored: the exit code still tells what happened, where `eprintln!` would
-/// panic and turn an exit 2 into 101.
+/// Notes held until the command has succeeded (a failing command prints its one error line
+/// and nothing else); at most [`MAX_NOTES`] are kept.
+static NOTES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// The most notes a command keeps for stderr.
+const MAX_NOTES: usize = 16;
+
+/// A note for stderr (`note: …`): held, and printed only when the command succeeds, after
+/// its output, so that a failure is exactly one line on stderr.
 pub fn say(line: &str) {
+    let mut notes = NOTES.lock().unwrap_or_else(|e| e.into_inner());
+    if notes.len() < MAX_NOTES {
+        notes.push(line.to_string());
+    }
+}
+
+/// Prints the held notes (on success), one line each.
+pub fn flush_notes() {
+    let notes = std::mem::take(&mut *NOTES.lock().unwrap_or_else(|e| e.into_inner()));
+    for line in notes {
+        error_line(&line);
+    }
+}
+
+/// Forgets the held notes (on failure: the error line is the only one).
+pub fn drop_notes() {
+    NOTES.lock().unwrap_or_else(|e| e.into_inner()).clear();
+}
+
+/// Writes one line to stderr now: the error line of a failure. A stderr that cannot be
+/// written (a full device, a closed descriptor) is ignored: the exit code still tells what
+/// happened, where `eprintln!` would panic and turn an exit 2 into 101.
+pub fn error_line(line: &str) {
     let mut err = std::io::stderr().lock();
     let _ = writeln!(err, "{line}").and_then(|()| err.flush());
 }

@@ -1,11 +1,15 @@
 //! Where a command's design comes from: the command line (`--l --d --tf` and the design choice
-//! of `design.rs`) or a design file written by `sta design --save` (`--load FILE.json`).
+//! of `design.rs`) or a design file written by `sta design --save` (`--load FILE.json`, or
+//! `--load -` for standard input).
 //!
-//! A design file stores the description of the design (`sta_design::DesignSpec`: plant, move, ansatz, objective,
-//! limits, robustness — with a format version, and the coefficients it produced. Loading
-//! re-derives the design from the description through the same code as the command line and
-//! checks that the coefficients agree, so a file reproduces exactly the protocol that was saved
-//! (and a file edited by hand, or one from a version that designs differently, is refused).
+//! A design file stores the description of the design (`sta_design::DesignSpec`: plant, move,
+//! ansatz, objective, limits, robustness), with a format version, the coefficients it
+//! produced and a check (`design_file.rs`). Loading re-derives the design from the
+//! description through the same code as the command line and compares it with the file — the
+//! parts of the description and the label against their digests, the coefficients, and the
+//! motion at the check's instants — so a file reproduces exactly the protocol that was saved,
+//! and a file edited by hand (or one from a version that designs differently) is refused,
+//! naming what differs.
 
 use std::path::{Path, PathBuf};
 
@@ -14,7 +18,9 @@ use sta_design::{DesignSpec, PlantSpec};
 
 use crate::args::{parse_list, plant_spec, FloatList, MoveArgs, SystemArg};
 use crate::design::{DesignChoice, Designed};
-use crate::design_file::{DesignFile, DesignFileError, FORMAT, VERSION};
+use crate::design_file::{
+    DesignCheck, DesignFile, DesignFileError, FORMAT, MAX_BYTES, OLDEST_READ, VERSION,
+};
 use crate::error::CliError;
 
 /// Largest relative difference between saved and re-derived coefficients (of the largest one).
@@ -44,7 +50,8 @@ impl Resolved {
 
 #[derive(Debug, Clone, Args)]
 pub struct DesignSource {
-    /// Take the design from a file written by `sta design --save` instead of the options.
+    /// Take the design from a file written by `sta design --save` instead of the options
+    /// (`-`: read it from standard input); a file edited by hand is refused.
     #[arg(long, value_name = "FILE", conflicts_with_all = [
         "l", "m", "d", "tf", "g", "system", "ansatz", "objective", "robust",
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
@@ -102,14 +109,19 @@ impl DesignSource {
     }
 }
 
+/// The design file of a solved design: its description, label, coefficients and check.
 pub fn design_file(resolved: &Resolved, designed: &Designed) -> DesignFile {
+    let description = resolved.spec();
+    let label = designed.name();
+    let check = DesignCheck::of(&description, &label, designed.motion());
     DesignFile {
         format: FORMAT.into(),
         version: VERSION,
         written_by: format!("sta {}", env!("CARGO_PKG_VERSION")),
-        description: resolved.spec(),
-        label: designed.name(),
+        description,
+        label,
         basis_coefficients: basis_coefficients(designed),
+        check: Some(check),
     }
 }
 
@@ -121,7 +133,8 @@ fn basis_coefficients(designed: &Designed) -> Vec<f64> {
     }
 }
 
-/// Writes the design file of a solved design to `path` (`-`: standard output).
+/// Writes the design file of a solved design to `path` (`-`: standard output, which the
+/// command then leaves to the file alone: see [`refuse_save_to_stdout`]).
 pub fn save(path: &Path, resolved: &Resolved, designed: &Designed) -> Result<(), CliError> {
     let file = design_file(resolved, designed);
     let text = serde_json::to_string_pretty(&file).map_err(|e| CliError::Io {
@@ -131,29 +144,113 @@ pub fn save(path: &Path, resolved: &Resolved, designed: &Designed) -> Result<(),
     crate::sink::write_text(path, &(text + "\n"))
 }
 
-/// Reads a design file, re-derives its design and checks the coefficients.
-pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
-    let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| DesignFileError::Read {
-        path: shown.clone(),
+/// `--save -` refused for a command whose report is on standard output too (two documents in
+/// one stream cannot be read apart); `sta design --save -` writes the file instead of its
+/// report.
+pub fn refuse_save_to_stdout(save: Option<&Path>, command: &str) -> Result<(), CliError> {
+    match save {
+        Some(p) if crate::sink::is_stdout(p) => Err(CliError::Usage(format!(
+            "invalid save = -: {command} writes its report to standard output, which would \
+             mix with the design file (give a file, or use sta design --save -, which writes \
+             the file alone)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// The text of a design file: `path`, or standard input for `-`, at most
+/// [`MAX_BYTES`] bytes.
+fn read_text(path: &Path, shown: &str) -> Result<String, DesignFileError> {
+    use std::io::Read;
+    let read = |source| DesignFileError::Read {
+        path: shown.to_string(),
         source,
-    })?;
+    };
+    let mut bytes = Vec::new();
+    if crate::sink::is_stdout(path) {
+        std::io::stdin()
+            .lock()
+            .take(MAX_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(read)?;
+    } else {
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(read)?;
+    }
+    if bytes.len() as u64 > MAX_BYTES {
+        return Err(DesignFileError::Invalid {
+            path: shown.to_string(),
+            reason: format!("larger than {} MiB", MAX_BYTES >> 20),
+        });
+    }
+    String::from_utf8(bytes).map_err(|_| DesignFileError::Invalid {
+        path: shown.to_string(),
+        reason: "not UTF-8 text".into(),
+    })
+}
+
+/// Reads a design file (`-`: standard input), re-derives its design from the description
+/// and checks that nothing was edited: no unknown key, every part of the description and the
+/// label as saved (version 3), the same coefficients and the same motion at the check's
+/// instants.
+pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
+    let shown = if crate::sink::is_stdout(path) {
+        "standard input".to_string()
+    } else {
+        path.display().to_string()
+    };
+    let text = read_text(path, &shown)?;
     let invalid = |reason: String| DesignFileError::Invalid {
         path: shown.clone(),
         reason,
     };
-    let file: DesignFile = serde_json::from_str(&text).map_err(|e| invalid(e.to_string()))?;
-    if file.format != FORMAT {
-        return Err(invalid(format!("format is '{}', not '{FORMAT}'", file.format)).into());
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| invalid(e.to_string()))?;
+    // the format and version first: an older file is named as such, not by a missing field
+    match value.get("format").and_then(|f| f.as_str()) {
+        Some(FORMAT) => {}
+        Some(f) => return Err(invalid(format!("format is '{f}', not '{FORMAT}'")).into()),
+        None => return Err(invalid(format!("no format field (a '{FORMAT}' file has one)")).into()),
     }
-    if file.version != VERSION {
-        return Err(invalid(format!(
-            "format version {} (this sta reads version {VERSION})",
-            file.version
-        ))
-        .into());
+    match value.get("version").and_then(|v| v.as_u64()) {
+        Some(1) => {
+            return Err(invalid(format!(
+                "format version 1 is a single pendulum's file from before chains, which this \
+                 sta does not read (it reads versions {OLDEST_READ} to {VERSION}): design again \
+                 and save"
+            ))
+            .into())
+        }
+        Some(v) if (OLDEST_READ as u64..=VERSION as u64).contains(&v) => {}
+        Some(v) => {
+            return Err(invalid(format!(
+                "format version {v} (this sta reads versions {OLDEST_READ} to {VERSION})"
+            ))
+            .into())
+        }
+        None => return Err(invalid("no version number".into()).into()),
     }
+    let file: DesignFile =
+        serde_json::from_value(value.clone()).map_err(|e| invalid(e.to_string()))?;
+    let known = serde_json::to_value(&file).map_err(|e| invalid(e.to_string()))?;
+    if let Some(key) = crate::design_file::unknown_key(&value, &known, "") {
+        return Err(invalid(format!("unknown key '{key}'")).into());
+    }
+    let edited = |field: String| DesignFileError::Edited {
+        path: shown.clone(),
+        field,
+    };
     let d = &file.description;
+    if file.version >= 3 {
+        let check = file
+            .check
+            .as_ref()
+            .ok_or_else(|| invalid(format!("a version {} file has a check", file.version)))?;
+        if let Some(field) = check.edited_part(d, &file.label) {
+            return Err(edited(field).into());
+        }
+    }
     d.plant.build().map_err(|e| invalid(e.to_string()))?;
     let resolved = Resolved {
         plant: d.plant.clone(),
@@ -161,6 +258,9 @@ pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
         choice: DesignChoice::from_choice(&d.choice),
     };
     let designed = resolved.design()?;
+    if designed.name() != file.label {
+        return Err(edited("label".into()).into());
+    }
     let derived = basis_coefficients(&designed);
     if derived.len() != file.basis_coefficients.len() {
         return Err(invalid(format!(
@@ -181,6 +281,18 @@ pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
                 index,
                 saved,
                 derived: new,
+            }
+            .into());
+        }
+    }
+    if let Some(check) = &file.check {
+        if let Some((what, t, saved, derived)) = check.motion_difference(designed.motion()) {
+            return Err(DesignFileError::Motion {
+                path: shown,
+                what,
+                t,
+                saved,
+                derived,
             }
             .into());
         }

@@ -10,16 +10,34 @@
 use serde::Serialize;
 
 use crate::error::CoreError;
-use crate::motion::{CartMotion, CartState};
+use crate::motion::CartMotion;
 
-/// The most samples a grid may have (10⁸: about 5 GB of CSV).
-pub const MAX_SAMPLES: usize = 100_000_000;
+/// The most samples a grid may have (10⁷: about 1 GB of CSV, 10 s at 1 MHz). A grid is a
+/// formula and a sampled move is evaluated row by row, so the count bounds the time and the
+/// size of the output, not the memory.
+pub const MAX_SAMPLES: usize = 10_000_000;
 
-/// Evenly spaced instants of `[0, tf]` whose last one is exactly `tf`.
+/// How the instants before `tf` are spaced.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+enum Spacing {
+    /// `i / rate` (short decimals for a whole rate: `3 / 1000` prints `0.003`).
+    Rate(f64),
+    /// `i · dt`.
+    Step(f64),
+    /// `tf · i / (n − 1)`.
+    Even,
+}
+
+/// Evenly spaced instants of `[0, tf]` whose last one is exactly `tf`. The instants are
+/// computed when asked for ([`TimeGrid::at`]), never stored: a grid of 10⁷ instants takes no
+/// more memory than one of ten.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TimeGrid {
-    /// The instants, s; `t[0] = 0`, `t[last] = tf`.
-    pub t: Vec<f64>,
+    /// Instants before the last one (`tf`).
+    steps: usize,
+    /// Duration, s.
+    tf: f64,
+    spacing: Spacing,
     /// The step between instants, s.
     pub dt: f64,
     /// Whether the last interval is shorter than `dt` (tf is not a multiple of dt).
@@ -43,10 +61,10 @@ impl TimeGrid {
             return Err(invalid(
                 "rate",
                 rate_hz,
-                "gives more than 10^8 samples over the move: use a lower rate",
+                "gives more than 10^7 samples over the move: use a lower rate",
             ));
         }
-        Self::build(tf, 1.0 / rate_hz, |i| i as f64 / rate_hz)
+        Self::build(tf, 1.0 / rate_hz, Spacing::Rate(rate_hz))
     }
 
     /// Instants `i · dt` for `i = 0, 1, …` up to `tf`, with `tf` itself last. A step whose
@@ -58,42 +76,34 @@ impl TimeGrid {
         }
         let rate = 1.0 / dt;
         if rate >= 1.0 && (rate - rate.round()).abs() <= 1e-9 * rate {
-            let rate = rate.round();
-            return Self::build(tf, dt, |i| i as f64 / rate);
+            return Self::build(tf, dt, Spacing::Rate(rate.round()));
         }
-        Self::build(tf, dt, |i| i as f64 * dt)
+        Self::build(tf, dt, Spacing::Step(dt))
     }
 
     /// `n ≥ 2` instants evenly spaced over `[0, tf]`, ends included.
     pub fn evenly(tf: f64, n: usize) -> Result<Self, CoreError> {
         check_tf(tf)?;
         if !(2..=MAX_SAMPLES).contains(&n) {
-            return Err(invalid("samples", n as f64, "must be between 2 and 10^8"));
+            return Err(invalid("samples", n as f64, "must be between 2 and 10^7"));
         }
-        let t = (0..n)
-            .map(|i| {
-                if i + 1 == n {
-                    tf
-                } else {
-                    tf * i as f64 / (n - 1) as f64
-                }
-            })
-            .collect();
         Ok(Self {
-            t,
+            steps: n - 1,
+            tf,
+            spacing: Spacing::Even,
             dt: tf / (n - 1) as f64,
             short_last_step: false,
         })
     }
 
-    fn build(tf: f64, dt: f64, at: impl Fn(usize) -> f64) -> Result<Self, CoreError> {
+    fn build(tf: f64, dt: f64, spacing: Spacing) -> Result<Self, CoreError> {
         check_tf(tf)?;
         let steps = tf / dt;
         if !steps.is_finite() || steps >= MAX_SAMPLES as f64 {
             return Err(invalid(
                 "dt",
                 dt,
-                "gives more than 10^8 samples over the move: use a lower rate",
+                "gives more than 10^7 samples over the move: use a larger step",
             ));
         }
         // a grid that lands on tf within rounding ends on it; otherwise tf is appended. The
@@ -107,23 +117,50 @@ impl TimeGrid {
         } else {
             (steps.ceil().max(1.0) as usize, true)
         };
-        let mut t: Vec<f64> = (0..n_steps).map(at).collect();
-        t.push(tf);
         Ok(Self {
-            t,
+            steps: n_steps,
+            tf,
+            spacing,
             dt,
             short_last_step: short,
         })
     }
 
-    /// Number of instants.
-    pub fn len(&self) -> usize {
-        self.t.len()
+    /// Instant `i`, s (the last one, `i = len() − 1`, and any beyond is `tf`).
+    pub fn at(&self, i: usize) -> f64 {
+        if i >= self.steps {
+            return self.tf;
+        }
+        match self.spacing {
+            Spacing::Rate(rate) => i as f64 / rate,
+            Spacing::Step(dt) => i as f64 * dt,
+            Spacing::Even => self.tf * i as f64 / self.steps as f64,
+        }
     }
 
-    /// Whether there are no instants (never, for a grid built here).
+    /// The instants in order.
+    pub fn instants(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        (0..self.len()).map(|i| self.at(i))
+    }
+
+    /// The last instant, `tf`, s.
+    pub fn tf(&self) -> f64 {
+        self.tf
+    }
+
+    /// The last interval, s: `dt`, or less when tf is not a multiple of it.
+    pub fn last_interval(&self) -> f64 {
+        self.tf - self.at(self.steps - 1)
+    }
+
+    /// Number of instants.
+    pub fn len(&self) -> usize {
+        self.steps + 1
+    }
+
+    /// Whether there are no instants (never: a grid has at least 0 and tf).
     pub fn is_empty(&self) -> bool {
-        self.t.is_empty()
+        false
     }
 }
 
@@ -143,48 +180,49 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> CoreError {
     }
 }
 
-/// A cart motion and its designed angles on a [`TimeGrid`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SampledMove {
-    /// The instants, s.
-    pub t: Vec<f64>,
-    /// The cart at each instant.
-    pub cart: Vec<CartState>,
-    /// The designed angle of each link at each instant, rad (`angles[i][k]`: sample i, link k).
-    pub angles: Vec<Vec<f64>>,
-    /// The number of links.
-    pub links: usize,
+/// The columns of a [`SampledMove`] before the angles.
+const CART_COLUMNS: [&str; 5] = ["t_s", "x_m", "v_m_s", "a_m_s2", "j_m_s3"];
+
+/// A cart motion and its designed angles on a [`TimeGrid`], evaluated row by row (or column
+/// by column) as it is read and never stored, so that an output of any accepted length is
+/// written in constant memory.
+///
+/// The jerk x0''' of a rest-to-rest design may step at `t = 0` and `t = tf` (the paper's
+/// `poly7`: the cart rests outside the move, and its jerk inside does not vanish at the ends).
+/// The first and last rows give the **one-sided** jerk there, the limit from inside the move
+/// (evaluated at the first instant after 0 and the last before tf that an `f64` can hold),
+/// which is what a drive must apply to start and to stop; the other columns are continuous.
+pub struct SampledMove<'a, M: CartMotion + ?Sized> {
+    motion: &'a M,
+    grid: &'a TimeGrid,
+    links: usize,
+    /// The one-sided jerk at 0⁺ and at tf⁻, m/s³.
+    jerk_ends: [f64; 2],
 }
 
-impl SampledMove {
-    /// Samples `motion` on `grid`: the cart state and the design's own angle of every link.
-    pub fn sample(motion: &(impl CartMotion + ?Sized), grid: &TimeGrid) -> Self {
-        let cart = grid.t.iter().map(|&t| motion.cart(t)).collect();
-        let links = motion.plant().coordinates();
-        let mut r = vec![[0.0; 3]; links];
-        let angles = grid
-            .t
-            .iter()
-            .map(|&t| {
-                motion.reference(t, &mut r);
-                r.iter().map(|q| q[0]).collect()
-            })
-            .collect();
+impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
+    /// `motion` on `grid`: the cart state and the design's own angle of every link.
+    pub fn new(motion: &'a M, grid: &'a TimeGrid) -> Self {
+        let tf = grid.tf();
+        let last_inside = tf.next_down();
+        let first_inside = (tf * f64::MIN_POSITIVE)
+            .max(f64::from_bits(1))
+            .min(last_inside);
         Self {
-            t: grid.t.clone(),
-            cart,
-            angles,
-            links,
+            motion,
+            grid,
+            links: motion.plant().coordinates(),
+            jerk_ends: [
+                motion.cart(first_inside).jerk,
+                motion.cart(last_inside).jerk,
+            ],
         }
     }
 
     /// Column names with units: `t_s,x_m,v_m_s,a_m_s2,j_m_s3`, then `theta_rad` for one link
     /// or `theta1_rad, theta2_rad, …` for a chain.
     pub fn columns(&self) -> Vec<String> {
-        let mut c: Vec<String> = ["t_s", "x_m", "v_m_s", "a_m_s2", "j_m_s3"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let mut c: Vec<String> = CART_COLUMNS.iter().map(|s| s.to_string()).collect();
         if self.links == 1 {
             c.push("theta_rad".into());
         } else {
@@ -193,22 +231,79 @@ impl SampledMove {
         c
     }
 
+    /// The one-sided jerk at the start (0⁺) and at the end (tf⁻) of the move, m/s³: the jerk
+    /// of the first and of the last row.
+    pub fn jerk_at_ends(&self) -> [f64; 2] {
+        self.jerk_ends
+    }
+
+    /// The cart columns of row `i`: `[t, x0, x0', x0'', x0''']`.
+    fn cart_row(&self, i: usize) -> [f64; 5] {
+        let t = self.grid.at(i);
+        let c = self.motion.cart(t);
+        let jerk = if i == 0 {
+            self.jerk_ends[0]
+        } else if i + 1 == self.len() {
+            self.jerk_ends[1]
+        } else {
+            c.jerk
+        };
+        [t, c.position, c.velocity, c.acceleration, jerk]
+    }
+
+    /// Row `i` in the order of [`SampledMove::columns`], written into `out` (cleared first);
+    /// `r` is room for the reference of every link, reused from row to row.
+    pub fn row_into(&self, i: usize, out: &mut Vec<f64>, r: &mut Vec<[f64; 3]>) {
+        out.clear();
+        out.extend_from_slice(&self.cart_row(i));
+        r.resize(self.links, [0.0; 3]);
+        self.motion.reference(self.grid.at(i), r);
+        out.extend(r.iter().map(|q| q[0]));
+    }
+
     /// Row `i` in the order of [`SampledMove::columns`].
     pub fn row(&self, i: usize) -> Vec<f64> {
-        let c = &self.cart[i];
-        let mut r = vec![self.t[i], c.position, c.velocity, c.acceleration, c.jerk];
-        r.extend_from_slice(&self.angles[i]);
-        r
+        let mut out = Vec::with_capacity(CART_COLUMNS.len() + self.links);
+        self.row_into(i, &mut out, &mut Vec::new());
+        out
+    }
+
+    /// Column `k` (in the order of [`SampledMove::columns`]) over the grid, evaluated as it
+    /// is read.
+    pub fn column(&self, k: usize) -> impl Iterator<Item = f64> + '_ {
+        let mut r = vec![[0.0; 3]; self.links];
+        (0..self.len()).map(move |i| {
+            if k < CART_COLUMNS.len() {
+                self.cart_row(i)[k]
+            } else {
+                self.motion.reference(self.grid.at(i), &mut r);
+                r[k - CART_COLUMNS.len()][0]
+            }
+        })
+    }
+
+    /// The first row holding a value that is not finite, if any.
+    pub fn first_non_finite(&self) -> Option<usize> {
+        let (mut row, mut r) = (Vec::new(), Vec::new());
+        (0..self.len()).find(|&i| {
+            self.row_into(i, &mut row, &mut r);
+            row.iter().any(|v| !v.is_finite())
+        })
+    }
+
+    /// The time grid.
+    pub fn grid(&self) -> &TimeGrid {
+        self.grid
     }
 
     /// Number of samples.
     pub fn len(&self) -> usize {
-        self.t.len()
+        self.grid.len()
     }
 
-    /// Whether there are no samples.
+    /// Whether there are no samples (never).
     pub fn is_empty(&self) -> bool {
-        self.t.is_empty()
+        self.grid.is_empty()
     }
 }
 
@@ -220,8 +315,8 @@ mod tests {
     fn a_rate_that_divides_tf_gives_a_uniform_grid_ending_at_tf() {
         let g = TimeGrid::from_rate(6.0, 1000.0).unwrap();
         assert_eq!(g.len(), 6001);
-        assert_eq!(*g.t.last().unwrap(), 6.0);
-        assert_eq!(g.t[3], 0.003);
+        assert_eq!(g.at(g.len() - 1), 6.0);
+        assert_eq!(g.at(3), 0.003);
         assert!(!g.short_last_step);
     }
 
@@ -229,9 +324,10 @@ mod tests {
     fn a_step_that_does_not_divide_tf_appends_tf() {
         let g = TimeGrid::from_step(1.05, 0.1).unwrap();
         assert_eq!(g.len(), 12);
-        assert_eq!(*g.t.last().unwrap(), 1.05);
+        assert_eq!(g.at(g.len() - 1), 1.05);
         assert!(g.short_last_step);
-        assert!(g.t.windows(2).all(|w| w[1] > w[0]));
+        let t: Vec<f64> = g.instants().collect();
+        assert!(t.windows(2).all(|w| w[1] > w[0]));
     }
 
     #[test]
@@ -255,14 +351,15 @@ mod tests {
             tf in 0.01f64..100.0, rate in 1.0f64..2000.0,
         ) {
             let g = TimeGrid::from_rate(tf, rate).unwrap();
-            proptest::prop_assert_eq!(g.t[0], 0.0);
-            proptest::prop_assert_eq!(*g.t.last().unwrap(), tf);
-            for w in g.t.windows(2) {
+            let t: Vec<f64> = g.instants().collect();
+            proptest::prop_assert_eq!(t[0], 0.0);
+            proptest::prop_assert_eq!(*t.last().unwrap(), tf);
+            for w in t.windows(2) {
                 proptest::prop_assert!(w[1] > w[0] && w[1] - w[0] <= g.dt * (1.0 + 1e-9));
             }
             // uniform unless tf is not a multiple of the step
             if !g.short_last_step {
-                let last = g.t[g.len() - 1] - g.t[g.len() - 2];
+                let last = g.last_interval();
                 proptest::prop_assert!((last - g.dt).abs() <= 1e-9 * g.dt.max(tf));
             }
         }
