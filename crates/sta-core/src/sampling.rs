@@ -273,7 +273,9 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
     pub fn column(&self, k: usize) -> impl Iterator<Item = f64> + '_ {
         let mut r = vec![[0.0; 3]; self.links];
         (0..self.len()).map(move |i| {
-            if k < CART_COLUMNS.len() {
+            if k == 0 {
+                self.grid.at(i)
+            } else if k < CART_COLUMNS.len() {
                 self.cart_row(i)[k]
             } else {
                 self.motion.reference(self.grid.at(i), &mut r);
