@@ -658,7 +658,8 @@ fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {
         // a Monte Carlo's quantiles of a nullable figure (Θ when every run fell) are null too
         Value::Object(_) if NULLABLE.contains(&key) => Ok(()),
         Value::Object(o) => o.iter().try_for_each(|(k, x)| {
-            if k == "params" || k == "optimiser" {
+            // the input as given (an unset option is null there)
+            if k == "params" || k == "optimiser" || k == "description" {
                 Ok(())
             } else {
                 check_nulls(x, k, &format!("{path}.{k}"))
