@@ -623,9 +623,29 @@ fn case() -> impl Strategy<Value = Case> {
     ]
 }
 
-/// Runs `sta args` (stdin: `input`) within the limits.
+/// Runs `sta args` (stdin: `input`) within the limits. With `STA_PROPS_LOG=FILE` each run
+/// appends a line to FILE — exit code, wall time, peak memory, arguments — for a long run's
+/// account of what it covered.
 fn run(args: &[String], input: Option<&[u8]>) -> Measured {
-    run_measured(args, input, TIME_LIMIT, KEEP_STDOUT)
+    let m = run_measured(args, input, TIME_LIMIT, KEEP_STDOUT);
+    if let Ok(log) = std::env::var("STA_PROPS_LOG") {
+        use std::io::Write;
+        if let Ok(mut f) = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(log)
+        {
+            let _ = writeln!(
+                f,
+                "{:?}\t{:.3}\t{}\t{}",
+                m.code,
+                m.elapsed.as_secs_f64(),
+                m.max_rss >> 20,
+                args.join(" ")
+            );
+        }
+    }
+    m
 }
 
 /// Keys that may be null in a successful JSON answer: Θ out of range or after a fall, the

@@ -52,6 +52,8 @@ fn drain(mut r: impl Read, keep: usize) -> (Vec<u8>, u64) {
 
 /// Runs `sta args` with `stdin` as its standard input (none: empty), killed after `limit`;
 /// stdout is kept up to `keep` bytes.
+// the child is reaped by `wait4` (which also gives its resource usage), not by `Child::wait`
+#[allow(clippy::zombie_processes)]
 pub fn run_measured(
     args: &[String],
     stdin: Option<&[u8]>,

@@ -248,8 +248,8 @@ impl DesignCheck {
             if off(a.x_m, b.x_m, x_scale) {
                 return Some(("x0".into(), a.t_s, b.x_m, a.x_m));
             }
-            for k in 0..links {
-                if off(a.theta_rad[k], b.theta_rad[k], th_scale[k]) {
+            for (k, scale) in th_scale.iter().enumerate() {
+                if off(a.theta_rad[k], b.theta_rad[k], *scale) {
                     let name = if links == 1 {
                         "theta".to_string()
                     } else {

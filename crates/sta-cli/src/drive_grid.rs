@@ -36,7 +36,7 @@ impl SampleRateArgs {
             return Ok(tf);
         }
         let samples = tf * rate;
-        if !(samples < MAX_SAMPLES as f64) {
+        if !samples.is_finite() || samples >= MAX_SAMPLES as f64 {
             return Err(CliError::Usage(format!(
                 "invalid sample-rate = {}: tf = {} s would last more than 10^7 samples",
                 sta_core::number_text(rate),

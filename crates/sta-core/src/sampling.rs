@@ -204,7 +204,8 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
     /// `motion` on `grid`: the cart state and the design's own angle of every link.
     pub fn new(motion: &'a M, grid: &'a TimeGrid) -> Self {
         let tf = grid.tf();
-        let last_inside = tf.next_down();
+        // the largest f64 below tf (tf is positive and finite: one step down its bits)
+        let last_inside = f64::from_bits(tf.to_bits() - 1);
         let first_inside = (tf * f64::MIN_POSITIVE)
             .max(f64::from_bits(1))
             .min(last_inside);
