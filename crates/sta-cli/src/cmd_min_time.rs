@@ -127,6 +127,8 @@ fn infeasible_here(e: &CliError) -> bool {
     use sta_exact::ExactError as X;
     use sta_optim::OptimError as O;
     match e {
+        // the budget stops the search; it says nothing of this duration
+        CliError::Design(d) if d.is_time_budget() => false,
         CliError::Optim(o) | CliError::Design(D::Optim(o)) => matches!(
             o,
             O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. }
@@ -206,7 +208,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         ));
     }
     // the design choice must make sense at all (names, robust room, limit domains)
-    args.choice.sweep_design(&spec)?;
+    let designer = args.choice.sweep_design(&spec)?;
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
     // design)
     let sim = args.sim.simulator()?;
@@ -230,7 +232,10 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     search.xtol = args.xtol;
     search.growth = args.growth;
     let feasible = |tf: f64| -> Result<Verdict, CliError> {
-        let designed = match args.choice.design(&spec, Move::new(args.d, tf)?) {
+        let designed = match designer
+            .design(&spec, Move::new(args.d, tf)?)
+            .map_err(CliError::from)
+        {
             Ok(d) => d,
             Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
             Err(e) => return Err(e),

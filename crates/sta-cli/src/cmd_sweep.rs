@@ -51,6 +51,7 @@ pub fn sweep_err(e: SweepError) -> CliError {
     match e {
         SweepError::Core(c) => CliError::Core(c),
         SweepError::Sim(s) => CliError::Sim(s),
+        e @ SweepError::TimeBudget { .. } => CliError::TimeBudget(e.to_string()),
         e => CliError::Usage(e.to_string()),
     }
 }
@@ -91,6 +92,7 @@ fn status_str(p: &SweepPoint) -> String {
         sta_sweep::Status::Fell => "fell".into(),
         sta_sweep::Status::OutOfRange => "out_of_range".into(),
         sta_sweep::Status::Failed(r) => format!("failed: {r}"),
+        sta_sweep::Status::TimeBudget => "time_budget".into(),
     }
 }
 

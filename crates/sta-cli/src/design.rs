@@ -3,7 +3,7 @@
 //! `sta_design::Designer` (closed form, optimiser or exact design).
 
 use clap::{Args, ValueEnum};
-use sta_core::Move;
+use sta_core::Deadline;
 pub use sta_design::Designed;
 use sta_design::{Designer, PlantSpec};
 use sta_optim::{Limits, Objective};
@@ -54,7 +54,15 @@ pub struct DesignChoice {
     /// Largest angle of any link allowed, degrees (linear-model angle for linear designs).
     #[arg(long, allow_negative_numbers = true)]
     pub theta_max: Option<f64>,
+    /// Wall-time budget of the command's designs, s (at most 86400): the exact designs'
+    /// iterations, and a sweep's, search's or map's designs and simulations, stop when it runs
+    /// out (exit 4, naming the iterations and the residual reached).
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_MAX_SECONDS, allow_negative_numbers = true)]
+    pub max_seconds: f64,
 }
+
+/// Default of `--max-seconds`, s.
+pub const DEFAULT_MAX_SECONDS: f64 = 60.0;
 
 impl DesignChoice {
     /// The plain design in ansatz `name`: no objective, no limit, not robust.
@@ -69,6 +77,7 @@ impl DesignChoice {
             x_min: None,
             x_max: None,
             theta_max: None,
+            max_seconds: DEFAULT_MAX_SECONDS,
         }
     }
 
@@ -100,13 +109,19 @@ impl DesignChoice {
             x_min: c.limits.x_min,
             x_max: c.limits.x_max,
             theta_max: c.limits.theta_max_deg,
+            max_seconds: DEFAULT_MAX_SECONDS,
         }
+    }
+
+    /// The designer of the options, its time budget (`--max-seconds`) starting now.
+    pub fn designer(&self) -> Result<Designer, CliError> {
+        Ok(Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?))
     }
 
     /// The design method a sweep calls for every (plant, move), checked once on `plant`
     /// before the sweep (names, and a structure no move could meet).
     pub fn sweep_design(&self, plant: &PlantSpec) -> Result<Designer, CliError> {
-        let designer = Designer::new(self.choice())?;
+        let designer = self.designer()?;
         designer.check_structure(plant)?;
         Ok(designer)
     }
@@ -121,10 +136,5 @@ impl DesignChoice {
             x_max: self.x_max,
             theta_max_deg: self.theta_max,
         }
-    }
-
-    /// Solves the chosen design of `mv` on `plant`.
-    pub fn design(&self, plant: &PlantSpec, mv: Move) -> Result<Designed, CliError> {
-        Ok(Designer::new(self.choice())?.design(plant, mv)?)
     }
 }

@@ -37,6 +37,9 @@ pub enum CliError {
     /// drawn).
     #[error(transparent)]
     Plot(#[from] sta_plot::PlotError),
+    /// The time budget (`--max-seconds`) ran out before a search or map finished (exit 4).
+    #[error("{0}")]
+    TimeBudget(String),
     /// A computation gave a non-finite or otherwise unusable result (exit 4).
     #[error("numerical failure: {0}")]
     Numerical(String),

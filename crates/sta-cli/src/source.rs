@@ -38,7 +38,8 @@ impl Resolved {
 
     /// The design, through the facade.
     pub fn design(&self) -> Result<Designed, CliError> {
-        Ok(sta_design::design(&self.spec())?)
+        let mv = sta_core::Move::new(self.mv.d, self.mv.tf)?;
+        Ok(self.choice.designer()?.design(&self.plant, mv)?)
     }
 }
 
@@ -78,7 +79,7 @@ impl DesignSource {
     /// and the design it gives.
     pub fn design(&self) -> Result<(Resolved, Designed), CliError> {
         match &self.load {
-            Some(path) => load(path),
+            Some(path) => load(path, self.choice.max_seconds),
             None => {
                 let missing = |name: &str| CliError::Usage(format!("missing --{name}"));
                 let l = self.l.as_ref().ok_or_else(|| missing("l"))?;
@@ -132,7 +133,7 @@ pub fn save(path: &Path, resolved: &Resolved, designed: &Designed) -> Result<(),
 }
 
 /// Reads a design file, re-derives its design and checks the coefficients.
-pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
+pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliError> {
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| DesignFileError::Read {
         path: shown.clone(),
@@ -158,7 +159,10 @@ pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
     let resolved = Resolved {
         plant: d.plant.clone(),
         mv: MoveArgs { d: d.d, tf: d.tf },
-        choice: DesignChoice::from_choice(&d.choice),
+        choice: DesignChoice {
+            max_seconds,
+            ..DesignChoice::from_choice(&d.choice)
+        },
     };
     let designed = resolved.design()?;
     let derived = basis_coefficients(&designed);

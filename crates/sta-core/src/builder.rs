@@ -174,52 +174,7 @@ impl LinearSystem {
                 });
             }
         }
-        // Square SVD (kept rows padded with zeros) so that V is complete and holds the null space.
-        let mut square = DMatrix::zeros(n.max(r), n);
-        square.view_mut((0, 0), (r, n)).copy_from(&scaled);
-        let svd = bounded_svd(square, "reducing the conditions")?;
-        let (Some(v_t), Some(u)) = (svd.v_t.as_ref(), svd.u.as_ref()) else {
-            return Err(CoreError::Numerical("SVD without its vectors".into()));
-        };
-        let v = v_t.transpose();
-        let sv = &svd.singular_values;
-        let smax = sv.iter().cloned().fold(0.0, f64::max);
-        let mut order: Vec<usize> = (0..sv.len()).collect();
-        order.sort_by(|&a, &b| {
-            sv[b]
-                .partial_cmp(&sv[a])
-                .unwrap_or(std::cmp::Ordering::Equal)
-        });
-        let range: Vec<usize> = order[..r].to_vec();
-        let null: Vec<usize> = order[r..].to_vec();
-        let smin = range.iter().map(|&j| sv[j]).fold(f64::INFINITY, f64::min);
-        // particular (minimum-norm) solution: V Σ⁻¹ Uᵀ b over the range
-        let mut padded_rhs = DVector::zeros(n.max(r));
-        padded_rhs.rows_mut(0, r).copy_from(&rhs);
-        let mut particular = DVector::zeros(n);
-        for &j in &range {
-            let coef = u.column(j).dot(&padded_rhs) / sv[j];
-            particular.axpy(coef, &v.column(j), 1.0);
-        }
-        // one step of iterative refinement: the integral conditions of the exact design and the
-        // e^{ω tf} amplification of the inverted case reward every last digit
-        let res = &rhs - &scaled * &particular;
-        padded_rhs.rows_mut(0, r).copy_from(&res);
-        for &j in &range {
-            let coef = u.column(j).dot(&padded_rhs) / sv[j];
-            particular.axpy(coef, &v.column(j), 1.0);
-        }
-        let mut null_space = DMatrix::zeros(n, null.len());
-        for (c, &j) in null.iter().enumerate() {
-            null_space.set_column(c, &v.column(j));
-        }
-        let condition_number = if r == 0 { 1.0 } else { smax / smin };
-        // pseudo-inverse of the kept, scaled rows: V_r Σ_r⁻¹ U_rᵀ (n × r), for projections
-        let mut pinv = DMatrix::zeros(n, r);
-        for &j in &range {
-            let uj = u.column(j).rows(0, r).into_owned();
-            pinv.ger(1.0 / sv[j], &v.column(j), &uj, 1.0);
-        }
+        let (particular, null_space, condition_number, pinv) = factorise(&scaled, &rhs)?;
         Ok(Reduction {
             kept,
             identically_met,
@@ -280,6 +235,63 @@ impl LinearSystem {
     }
 }
 
+/// The minimum-norm solution of the unit-norm rows `scaled · c = rhs` (one step of iterative
+/// refinement), an orthonormal basis of their null space, `σ_max/σ_min` and the pseudo-inverse,
+/// by a square SVD (the rows padded with zeros, so that V is complete and holds the null space).
+fn factorise(
+    scaled: &DMatrix<f64>,
+    rhs: &DVector<f64>,
+) -> Result<(DVector<f64>, DMatrix<f64>, f64, DMatrix<f64>), CoreError> {
+    let (r, n) = scaled.shape();
+    // Square SVD (kept rows padded with zeros) so that V is complete and holds the null space.
+    let mut square = DMatrix::zeros(n.max(r), n);
+    square.view_mut((0, 0), (r, n)).copy_from(scaled);
+    let svd = bounded_svd(square, "reducing the conditions")?;
+    let (Some(v_t), Some(u)) = (svd.v_t.as_ref(), svd.u.as_ref()) else {
+        return Err(CoreError::Numerical("SVD without its vectors".into()));
+    };
+    let v = v_t.transpose();
+    let sv = &svd.singular_values;
+    let smax = sv.iter().cloned().fold(0.0, f64::max);
+    let mut order: Vec<usize> = (0..sv.len()).collect();
+    order.sort_by(|&a, &b| {
+        sv[b]
+            .partial_cmp(&sv[a])
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let range: Vec<usize> = order[..r].to_vec();
+    let null: Vec<usize> = order[r..].to_vec();
+    let smin = range.iter().map(|&j| sv[j]).fold(f64::INFINITY, f64::min);
+    // particular (minimum-norm) solution: V Σ⁻¹ Uᵀ b over the range
+    let mut padded_rhs = DVector::zeros(n.max(r));
+    padded_rhs.rows_mut(0, r).copy_from(rhs);
+    let mut particular = DVector::zeros(n);
+    for &j in &range {
+        let coef = u.column(j).dot(&padded_rhs) / sv[j];
+        particular.axpy(coef, &v.column(j), 1.0);
+    }
+    // one step of iterative refinement: the integral conditions of the exact design and the
+    // e^{ω tf} amplification of the inverted case reward every last digit
+    let res = rhs - scaled * &particular;
+    padded_rhs.rows_mut(0, r).copy_from(&res);
+    for &j in &range {
+        let coef = u.column(j).dot(&padded_rhs) / sv[j];
+        particular.axpy(coef, &v.column(j), 1.0);
+    }
+    let mut null_space = DMatrix::zeros(n, null.len());
+    for (c, &j) in null.iter().enumerate() {
+        null_space.set_column(c, &v.column(j));
+    }
+    let condition_number = if r == 0 { 1.0 } else { smax / smin };
+    // pseudo-inverse of the kept, scaled rows: V_r Σ_r⁻¹ U_rᵀ (n × r), for projections
+    let mut pinv = DMatrix::zeros(n, r);
+    for &j in &range {
+        let uj = u.column(j).rows(0, r).into_owned();
+        pinv.ger(1.0 / sv[j], &v.column(j), &uj, 1.0);
+    }
+    Ok((particular, null_space, condition_number, pinv))
+}
+
 /// `‖M‖₂ = σ_max(M)` by power iteration on `MᵀM` (to about 1e-6 relative, ample for a
 /// condition number; much cheaper than an SVD for the small square systems of unique designs).
 fn spectral_norm(m: &DMatrix<f64>) -> f64 {
@@ -314,7 +326,8 @@ pub struct Reduction {
     pub redundant: Vec<usize>,
     /// Minimum-norm solution of the kept rows.
     pub particular: DVector<f64>,
-    /// Orthonormal basis of the null space of the kept rows (`n × free`).
+    /// A basis of the null space of the kept rows (`n × free`): orthonormal from
+    /// [`LinearSystem::reduce`], scaled to an objective by [`Reduction::conditioned_for`].
     pub null_space: DMatrix<f64>,
     /// `σ_max/σ_min` of the kept rows scaled to unit norm.
     pub condition_number: f64,
@@ -333,6 +346,67 @@ impl Reduction {
     /// Coefficients left free by the conditions.
     pub fn free(&self) -> usize {
         self.n - self.kept.len()
+    }
+
+    /// The same reduction with its particular solution and null space computed in the
+    /// variables `y_k = c_k / sqrt(Q_kk)` that give the objective `cᵀ Q c` a unit diagonal, and
+    /// expressed back in `c` (`null_space` is then a basis of the null space, no longer
+    /// orthonormal). The kept rows, the condition number and the projection are unchanged.
+    ///
+    /// Why: an objective's entries can span many orders of magnitude across the basis (the
+    /// acceleration of `sin(kπτ)` through a chain's flat operator grows like `k^{4N}`: 1e27 from
+    /// the first to the 200th term of a triple pendulum), and in an orthonormal null space that
+    /// mixes every term the minimiser's system inherits that range, whose small directions —
+    /// the low terms that carry the move — the SVD then truncates. In the scaled variables the
+    /// objective is well conditioned, and the null space follows it.
+    pub fn conditioned_for(&self, q: &DMatrix<f64>) -> Result<Reduction, CoreError> {
+        let n = self.n;
+        if self.free() == 0 || q.shape() != (n, n) {
+            return Ok(self.clone());
+        }
+        let diag: Vec<f64> = (0..n).map(|k| q[(k, k)]).collect();
+        let largest = diag
+            .iter()
+            .filter(|d| d.is_finite())
+            .cloned()
+            .fold(0.0, f64::max);
+        if largest <= 0.0 {
+            return Ok(self.clone());
+        }
+        // a coefficient the objective does not see keeps the scale of the largest one
+        let scale: Vec<f64> = diag
+            .iter()
+            .map(|&d| {
+                if d.is_finite() && d > 1e-300 * largest {
+                    (largest / d).sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let r = self.kept.len();
+        let mut rows = self.scaled.clone();
+        let mut rhs = self.scaled_rhs.clone();
+        for (k, s) in scale.iter().enumerate() {
+            rows.column_mut(k).scale_mut(*s);
+        }
+        for i in 0..r {
+            let norm = rows.row(i).norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Ok(self.clone());
+            }
+            rows.row_mut(i).scale_mut(1.0 / norm);
+            rhs[i] /= norm;
+        }
+        let (particular, null_space, _, _) = factorise(&rows, &rhs)?;
+        let mut out = self.clone();
+        out.particular =
+            DVector::from_iterator(n, particular.iter().zip(&scale).map(|(y, s)| y * s));
+        out.null_space = null_space;
+        for (k, s) in scale.iter().enumerate() {
+            out.null_space.row_mut(k).scale_mut(*s);
+        }
+        Ok(out)
     }
 
     /// Minimises `cᵀ Q c` over `c = c_p + N z`: `(NᵀQN) z = −NᵀQ c_p`, solved by SVD so that a

@@ -223,7 +223,7 @@ impl LinearDesign {
                 .clone()
                 .unwrap_or_else(|| Arc::new(AccelerationEnergy));
             let q = objective.hessian(&self.kinematics(), &*self.ansatz);
-            let c = red.minimise(&q)?;
+            let c = red.conditioned_for(&q)?.minimise(&q)?;
             let value = c.dot(&(&q * &c));
             (c, Some((objective.name(), value)))
         } else {

@@ -370,3 +370,78 @@ proptest! {
         }
     }
 }
+
+/// `∫₀^tf x0''² dt` of a motion by composite Gauss–Legendre (40 panels of 24 nodes: the
+/// acceleration of `fourier:200` oscillates 100 times over the move), independent of the
+/// objective's own quadrature and of the coefficients.
+fn acceleration_energy(p: &sta_core::Protocol) -> f64 {
+    let tf = p.movement().tf();
+    let rule = GaussLegendre::new(24);
+    let panels = 40;
+    let h = tf / panels as f64;
+    (0..panels)
+        .map(|j| {
+            h * rule.integrate(|u| {
+                let a = p.acceleration((j as f64 + u) * h);
+                a * a
+            })
+        })
+        .sum()
+}
+
+/// A basis and a larger one that contains it: `fourier:M ⊂ fourier:N` (sin kπτ, k ≤ M) and
+/// `bernstein:M ⊂ bernstein:N` (degree elevation), each with room beyond an n-link move's
+/// conditions.
+fn arb_nested(n: usize) -> impl Strategy<Value = (String, String)> {
+    // a sine series meets 2n + 2 of the move's 4n + 4 conditions by itself
+    let fourier = (2 * n + 3..=200usize)
+        .prop_flat_map(|m| (Just(m), m..=200usize))
+        .prop_map(|(m, k)| (format!("fourier:{m}"), format!("fourier:{k}")));
+    let bernstein = (4 * n + 4..=100usize)
+        .prop_flat_map(|m| (Just(m), m..=100usize))
+        .prop_map(|(m, k)| (format!("bernstein:{m}"), format!("bernstein:{k}")));
+    prop_oneof![fourier, bernstein]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Nested bases cannot disagree: the least acceleration energy over a larger basis that
+    /// contains a smaller one is never larger (to 1e-6 relative), measured on the motions
+    /// themselves. (`fourier:200` on a hanging triple pendulum gave 1043 where `fourier:50`
+    /// gives 1.01: the minimiser truncated the low terms that carry the move.)
+    #[test]
+    fn a_larger_nested_basis_never_has_a_larger_objective(
+        (plant, (small, large)) in (1usize..=4, any::<bool>()).prop_flat_map(|(n, inverted)| (
+            (proptest::collection::vec(0.3f64..3.0, n), Just(inverted)).prop_map(move |(l, inv)| {
+                let o = if inv { Orientation::Inverted } else { Orientation::Hanging };
+                chain(&l, &vec![1.0; l.len()], o)
+            }),
+            arb_nested(n),
+        )),
+        d in 0.1f64..3.0,
+        tf_periods in 0.5f64..3.0,
+    ) {
+        // the move spans a fraction to a few periods of the slowest mode (beyond, an inverted
+        // chain's designs are e^{ω tf} ill-conditioned, refused as such)
+        let tf = tf_periods * std::f64::consts::TAU / plant.modes()[0].omega();
+        let mv = Move::new(d, tf).unwrap();
+        let solve = |name: &str| {
+            LinearDesign::with_shared_ansatz(plant.clone(), mv, bases::from_name(name).unwrap().into())
+                .solve()
+        };
+        let (Ok(a), Ok(b)) = (solve(&small), solve(&large)) else {
+            // a design refused with a typed error is no answer to compare
+            return Ok(());
+        };
+        let (ea, eb) = (acceleration_energy(&a), acceleration_energy(&b));
+        prop_assert!(
+            eb <= ea * (1.0 + 1e-6) + 1e-12,
+            "{small}: {ea:e}, {large}: {eb:e} ({} links, tf = {tf})",
+            plant.links()
+        );
+        // the reported objective is the energy of the motion
+        let reported = b.report().objective_value.unwrap();
+        prop_assert!((reported - eb).abs() <= 1e-6 * eb, "{large}: {reported:e} vs {eb:e}");
+    }
+}

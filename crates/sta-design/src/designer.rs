@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use sta_core::{bases, Ansatz, LinearDesign, Move, Plant, Protocol, SolveReport};
+use sta_core::{bases, Ansatz, Deadline, LinearDesign, Move, Plant, Protocol, SolveReport};
 use sta_exact::shooting::ShootingDesign;
 use sta_exact::ExactDesign;
 use sta_optim::{DesignRequest, Objective};
@@ -38,6 +38,8 @@ pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {
 pub struct Designer {
     choice: DesignChoice,
     exact: bool,
+    /// The wall-time budget shared by every design this designer makes.
+    deadline: Deadline,
     /// `(flat degree, ansatz name)` → the parsed ansatz, and the coefficients for a unit
     /// target with their report when the conditions fix them.
     unit: Mutex<UnitCache>,
@@ -79,6 +81,7 @@ impl Designer {
         Ok(Self {
             choice,
             exact,
+            deadline: Deadline::none(),
             unit: Mutex::new(HashMap::new()),
         })
     }
@@ -104,6 +107,19 @@ impl Designer {
         &self.choice
     }
 
+    /// With a wall-time budget for every design it makes from now on (a sweep's designs share
+    /// it): the exact designs' iterations stop when it runs out, naming what they reached, and
+    /// a design asked for after it is refused ([`DesignError::TimeBudget`], exit 4).
+    pub fn with_deadline(mut self, deadline: Deadline) -> Self {
+        self.deadline = deadline;
+        self
+    }
+
+    /// The wall-time budget ([`Deadline::none`] unless set).
+    pub fn deadline(&self) -> Deadline {
+        self.deadline
+    }
+
     /// A label for reports and legends: the ansatz (the plant's default when none was named),
     /// `(robust)` when robust.
     pub fn label(&self, plant: &PlantSpec) -> String {
@@ -117,6 +133,11 @@ impl Designer {
 
     /// Designs `mv` on `plant`.
     pub fn design(&self, plant: &PlantSpec, mv: Move) -> Result<Designed, DesignError> {
+        if self.deadline.expired() {
+            return Err(DesignError::TimeBudget {
+                seconds: self.deadline.seconds().unwrap_or(0.0),
+            });
+        }
         let model = plant.build()?;
         if self.exact {
             return self.exact(plant, model, mv);
@@ -218,7 +239,9 @@ impl Designer {
             .with_gravity(plant.g)?
             .with_orientation(plant.system);
         let l = &self.choice.limits;
-        let mut d = ExactDesign::from_name(name, pendulum, mv)?.robust(self.choice.robust);
+        let mut d = ExactDesign::from_name(name, pendulum, mv)?
+            .robust(self.choice.robust)
+            .deadline(self.deadline);
         if let Some(t) = l.theta_max_deg {
             d = d.theta_max_deg(t);
         }
@@ -252,7 +275,9 @@ impl Designer {
         }
         let l = &self.choice.limits;
         // robust: the final state also insensitive to a common length error (T8.7)
-        let mut d = ShootingDesign::shared(model, mv).robust(self.choice.robust);
+        let mut d = ShootingDesign::shared(model, mv)
+            .robust(self.choice.robust)
+            .deadline(self.deadline);
         if let Some(t) = l.theta_max_deg {
             d = d.theta_max_deg(t);
         }

@@ -23,6 +23,12 @@ pub enum DesignError {
     /// The exact design by shooting failed.
     #[error(transparent)]
     Shooting(#[from] sta_exact::shooting::ShootingError),
+    /// The wall-time budget ran out before this design was started.
+    #[error("the time budget of {} s ran out before this design (raise it with --max-seconds)", sta_core::number_text(*.seconds))]
+    TimeBudget {
+        /// The budget, s.
+        seconds: f64,
+    },
 }
 
 impl DesignError {
@@ -34,13 +40,31 @@ impl DesignError {
             DesignError::Core(e) | DesignError::Exact(E::Core(e)) => !e.is_numerical(),
             DesignError::Optim(e) => e.is_input_error(),
             DesignError::Shooting(sta_exact::shooting::ShootingError::Core(e)) => !e.is_numerical(),
-            DesignError::Shooting(e) => {
-                matches!(e, sta_exact::shooting::ShootingError::InvalidInput { .. })
-            }
+            DesignError::Shooting(e) => matches!(
+                e,
+                sta_exact::shooting::ShootingError::InvalidInput { .. }
+                    | sta_exact::shooting::ShootingError::TooManySegments { .. }
+            ),
+            DesignError::TimeBudget { .. } => false,
             DesignError::Exact(e) => matches!(
                 e,
                 E::InvalidInput { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. }
             ),
+        }
+    }
+
+    /// Whether the wall-time budget stopped the design (exit 4; it says nothing of the move).
+    pub fn is_time_budget(&self) -> bool {
+        use sta_exact::shooting::{ShootingError, ShootingFailure};
+        match self {
+            DesignError::TimeBudget { .. } => true,
+            DesignError::Exact(sta_exact::ExactError::NoSolution { cause, .. }) => {
+                matches!(cause, sta_exact::Failure::TimeBudget { .. })
+            }
+            DesignError::Shooting(ShootingError::NoSolution { cause, .. }) => {
+                matches!(cause, ShootingFailure::TimeBudget { .. })
+            }
+            _ => false,
         }
     }
 

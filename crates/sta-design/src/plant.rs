@@ -105,16 +105,14 @@ impl PlantSpec {
     }
 
     /// The ansatz of the unique polynomial design (T7.9): `poly7` for one link, `poly:(4N+3)`
-    /// for N links (in the Bernstein basis beyond the monomials' degree cap).
+    /// for two and three links, `bernstein:(4N+3)` (the same polynomial in the Bernstein basis:
+    /// monomials beyond degree 15 are too ill-conditioned) for four and more.
     pub fn default_ansatz(&self) -> String {
         let n = self.links().max(1);
-        let degree = 4 * n + 3;
         if n == 1 {
             "poly7".into()
-        } else if degree <= sta_core::bases::Polynomial::MAX_DEGREE {
-            format!("poly:{degree}")
         } else {
-            format!("bernstein:{degree}")
+            sta_core::bases::unique_polynomial(4 * n + 3)
         }
     }
 

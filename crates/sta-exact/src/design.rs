@@ -9,7 +9,9 @@ use nalgebra::DVector;
 use sta_core::bases::Polynomial;
 use sta_core::condition::{derivative_name, Functional};
 use sta_core::quadrature::MAX_NODES;
-use sta_core::{Ansatz, CartFigures, Condition, ConditionResidual, LinearSystem, Move, Pendulum};
+use sta_core::{
+    Ansatz, CartFigures, Condition, ConditionResidual, Deadline, LinearSystem, Move, Pendulum,
+};
 
 use crate::conditions::{Problem, DOMAIN};
 use crate::error::{ExactError, Failure};
@@ -56,6 +58,7 @@ pub struct ExactDesign {
     x_min: Option<f64>,
     x_max: Option<f64>,
     nodes: Option<usize>,
+    deadline: Deadline,
 }
 
 impl std::fmt::Debug for ExactDesign {
@@ -84,6 +87,7 @@ impl ExactDesign {
             x_min: None,
             x_max: None,
             nodes: None,
+            deadline: Deadline::none(),
         }
     }
 
@@ -140,6 +144,13 @@ impl ExactDesign {
     /// Largest cart position allowed, m (checked on the result).
     pub fn x_max(mut self, x_max: f64) -> Self {
         self.x_max = Some(x_max);
+        self
+    }
+
+    /// A wall-time budget (default none): checked between Newton iterations and continuation
+    /// steps; when it runs out the design stops with [`Failure::TimeBudget`].
+    pub fn deadline(mut self, deadline: Deadline) -> Self {
+        self.deadline = deadline;
         self
     }
 
@@ -261,7 +272,10 @@ impl ExactDesign {
                 self.robust,
             )
         };
-        let tol = Tolerances::new(d);
+        let tol = Tolerances {
+            deadline: self.deadline,
+            ..Tolerances::new(d)
+        };
         let mut nodes = self.nodes();
         let mut problem = build(nodes);
         let theta_max = self.theta_max.unwrap_or(f64::INFINITY);

@@ -30,6 +30,15 @@ pub enum Failure {
     },
     /// The Jacobian of the conditions is singular (a fold or a degenerate ansatz).
     Singular,
+    /// The wall-time budget ran out.
+    TimeBudget {
+        /// The budget, s.
+        seconds: f64,
+        /// Newton iterations of the solve it stopped.
+        iterations: usize,
+        /// Largest residual, relative to its tolerance, it had reached.
+        relative_residual: f64,
+    },
 }
 
 impl std::fmt::Display for Failure {
@@ -56,6 +65,16 @@ impl std::fmt::Display for Failure {
                 "Newton's method stalled with residual {relative_residual:.2e} times its tolerance"
             ),
             Failure::Singular => write!(f, "the Jacobian of the conditions is singular"),
+            Failure::TimeBudget {
+                seconds,
+                iterations,
+                relative_residual,
+            } => write!(
+                f,
+                "the time budget of {} s ran out after {iterations} Newton iteration(s) \
+                 (residual {relative_residual:.2e} times its tolerance)",
+                sta_core::number_text(*seconds)
+            ),
         }
     }
 }

@@ -14,6 +14,7 @@
 //! restoration onto the conditions.
 
 use nalgebra::{DMatrix, DVector};
+use sta_core::Deadline;
 
 use crate::conditions::{Eval, Problem, DOMAIN};
 use crate::error::Failure;
@@ -27,6 +28,8 @@ pub(crate) struct Tolerances {
     pub max_iterations: usize,
     /// A roundoff-limited residual within `floor × tol` is accepted once Newton stops improving.
     pub floor: f64,
+    /// The wall-time budget, checked before each Newton iteration.
+    pub deadline: Deadline,
 }
 
 impl Tolerances {
@@ -36,6 +39,7 @@ impl Tolerances {
             tol: [1e-14 * s, 1e-14 * s, 1e-10, 1e-10],
             max_iterations: 40,
             floor: 1e4,
+            deadline: Deadline::none(),
         }
     }
 
@@ -130,6 +134,16 @@ pub(crate) fn newton(
             });
         }
         let at_floor = rel <= tol.floor;
+        if tol.deadline.expired() {
+            return Err(Failed {
+                cause: Failure::TimeBudget {
+                    seconds: tol.deadline.seconds().unwrap_or(0.0),
+                    iterations,
+                    relative_residual: rel,
+                },
+                iterations,
+            });
+        }
         if iterations >= tol.max_iterations {
             return settle(
                 z,
@@ -260,6 +274,10 @@ pub(crate) fn continuation(
                 }
                 h = (2.0 * h).min(1.0 - reached);
             }
+            Err(c @ Failure::TimeBudget { .. }) => {
+                cause = c;
+                break;
+            }
             Err(c) => {
                 failed_steps += 1;
                 cause = c;
@@ -298,6 +316,10 @@ pub(crate) fn least_energy(
     let mut iterations = 0;
     let mut value = energy(&cur.eval);
     for _ in 0..50 {
+        if tol.deadline.expired() {
+            // the last point is on the solution set: a less optimal, still valid design
+            break;
+        }
         let e = &cur.eval;
         let (Some(jac), false) = (e.jac.as_ref(), e.daccel.is_empty()) else {
             break;

@@ -8,7 +8,7 @@
 
 use std::fmt::Display;
 
-use sta_core::{CartMotion, Move};
+use sta_core::{CartMotion, Deadline, Move};
 use sta_design::{Designed, Designer, PlantSpec};
 
 /// A design method: builds the cart motion of `mv` for the model `plant`.
@@ -23,6 +23,12 @@ pub trait Design: Send + Sync {
     /// A short label (the ansatz name), for reports and legends.
     fn name(&self) -> String {
         "custom".into()
+    }
+
+    /// The wall-time budget of the designs (default none): a sweep stops designing and
+    /// simulating when it runs out and fails with [`SweepError::TimeBudget`](crate::SweepError::TimeBudget).
+    fn deadline(&self) -> Deadline {
+        Deadline::none()
     }
 }
 
@@ -57,6 +63,9 @@ impl<D: Design> Design for Named<D> {
     fn name(&self) -> String {
         self.name.clone()
     }
+    fn deadline(&self) -> Deadline {
+        self.inner.deadline()
+    }
 }
 
 impl Design for Designer {
@@ -64,6 +73,10 @@ impl Design for Designer {
         self.design(plant, mv)
             .map(Designed::into_motion)
             .map_err(|e| e.to_string())
+    }
+
+    fn deadline(&self) -> Deadline {
+        Designer::deadline(self)
     }
 
     fn name(&self) -> String {

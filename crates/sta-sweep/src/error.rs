@@ -35,4 +35,19 @@ pub enum SweepError {
     /// The simulator settings are invalid.
     #[error(transparent)]
     Sim(#[from] sta_sim::SimError),
+    /// The design's wall-time budget ran out before every design and simulation was made: an
+    /// unfinished search or map answers nothing.
+    #[error(
+        "the time budget of {} s ran out after {done} of {total} design(s) and simulation(s) \
+         (raise it with --max-seconds)",
+        sta_core::number_text(*.seconds)
+    )]
+    TimeBudget {
+        /// The budget, s.
+        seconds: f64,
+        /// Designs and simulations made.
+        done: usize,
+        /// Designs and simulations asked for.
+        total: usize,
+    },
 }

@@ -210,6 +210,7 @@ pub fn map_scaled(
     let total = ds.len() * ls.len();
     let done = AtomicUsize::new(0);
     let evaluations = AtomicUsize::new(0);
+    let skipped = AtomicUsize::new(0);
     let cells: Vec<MapCell> = (0..total)
         .into_par_iter()
         .map(|k| {
@@ -228,6 +229,7 @@ pub fn map_scaled(
                 (Ok(case), Ok(search)) => {
                     let r = optimal_tf_with(design, &case, &search, sim, false);
                     evaluations.fetch_add(r.evaluations, Ordering::Relaxed);
+                    skipped.fetch_add(r.skipped, Ordering::Relaxed);
                     let note = r.tf_opt.is_none().then(|| match r.best.as_ref() {
                         Some(b) if b.status == Status::OutOfRange => {
                             "excitation beyond the range of the fictitious angle".to_string()
@@ -257,11 +259,19 @@ pub fn map_scaled(
             cell
         })
         .collect();
+    let (evaluations, skipped) = (evaluations.into_inner(), skipped.into_inner());
+    if skipped > 0 {
+        return Err(SweepError::TimeBudget {
+            seconds: design.deadline().seconds().unwrap_or(0.0),
+            done: evaluations - skipped,
+            total: evaluations,
+        });
+    }
     Ok(Map {
         d: ds,
         l: ls,
         cells,
         settings,
-        evaluations: evaluations.into_inner(),
+        evaluations,
     })
 }

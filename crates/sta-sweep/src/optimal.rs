@@ -11,7 +11,7 @@ use crate::design::Design;
 use crate::error::SweepError;
 use crate::grid::Grid;
 use crate::search::{refine_scan, Minimum};
-use crate::sweep::{evaluate, Case, SweepPoint};
+use crate::sweep::{evaluate, Case, Status, SweepPoint};
 
 /// Where to look for the optimal tf.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -86,6 +86,10 @@ pub struct OptimalTf {
     pub at_range_end: bool,
     /// Simulations spent.
     pub evaluations: usize,
+    /// Of the simulations asked for, those not run because the design's time budget had run
+    /// out (then [`optimal_tf`] fails with [`SweepError::TimeBudget`]).
+    #[serde(skip)]
+    pub skipped: usize,
 }
 
 /// One local minimum of Θ(tf).
@@ -125,7 +129,15 @@ pub fn optimal_tf(
     search: &TfSearch,
     sim: &Simulator,
 ) -> Result<OptimalTf, SweepError> {
-    Ok(optimal_tf_with(design, case, search, sim, true))
+    let r = optimal_tf_with(design, case, search, sim, true);
+    if r.skipped > 0 {
+        return Err(SweepError::TimeBudget {
+            seconds: design.deadline().seconds().unwrap_or(0.0),
+            done: r.evaluations.saturating_sub(r.skipped),
+            total: r.evaluations,
+        });
+    }
+    Ok(r)
 }
 
 /// [`optimal_tf`] with the scan run sequentially or in parallel (maps parallelise over cells).
@@ -157,6 +169,10 @@ pub(crate) fn optimal_tf_with(
             best_point = Some(p);
         }
     };
+    let mut skipped = scan
+        .iter()
+        .filter(|p| p.status == Status::TimeBudget)
+        .count();
     let mut refine_points = Vec::new();
     let minima = refine_scan(&xs, &fs, search.xtol, |tf| {
         let p = evaluate(design, case, tf, sim);
@@ -164,6 +180,10 @@ pub(crate) fn optimal_tf_with(
         refine_points.push(p);
         r
     });
+    skipped += refine_points
+        .iter()
+        .filter(|p| p.status == Status::TimeBudget)
+        .count();
     for p in scan.into_iter().chain(refine_points) {
         consider(p);
     }
@@ -228,6 +248,7 @@ pub(crate) fn optimal_tf_with(
         local_minima,
         at_range_end,
         evaluations,
+        skipped,
     }
 }
 

@@ -79,6 +79,9 @@ pub enum Status {
     OutOfRange,
     /// The design or the integration failed; the reason is kept.
     Failed(String),
+    /// Not run: the design's time budget had run out (the sweeps then fail with
+    /// [`SweepError::TimeBudget`]).
+    TimeBudget,
 }
 
 /// The final figures of one run of a sweep.
@@ -154,6 +157,12 @@ impl SweepPoint {
 /// Designs the move of `case` in duration `tf` and simulates it. Never fails: a design or
 /// integration failure is recorded in the point's [`Status`].
 pub fn evaluate(design: &dyn Design, case: &Case, tf: f64, sim: &Simulator) -> SweepPoint {
+    if design.deadline().expired() {
+        return SweepPoint {
+            status: Status::TimeBudget,
+            ..SweepPoint::failed(tf, String::new())
+        };
+    }
     let mv = match Move::new(case.d, tf) {
         Ok(m) => m,
         Err(e) => return SweepPoint::failed(tf, e.to_string()),
@@ -166,6 +175,29 @@ pub fn evaluate(design: &dyn Design, case: &Case, tf: f64, sim: &Simulator) -> S
         Ok(o) => SweepPoint::from_outcome(tf, &o),
         Err(e) => SweepPoint::failed(tf, e.to_string()),
     }
+}
+
+/// [`SweepError::TimeBudget`] when any of `points` was not run for want of time.
+pub(crate) fn check_budget<'a>(
+    design: &dyn Design,
+    points: impl IntoIterator<Item = &'a SweepPoint>,
+) -> Result<(), SweepError> {
+    let (mut done, mut skipped) = (0, 0);
+    for p in points {
+        if p.status == Status::TimeBudget {
+            skipped += 1;
+        } else {
+            done += 1;
+        }
+    }
+    if skipped == 0 {
+        return Ok(());
+    }
+    Err(SweepError::TimeBudget {
+        seconds: design.deadline().seconds().unwrap_or(0.0),
+        done,
+        total: done + skipped,
+    })
 }
 
 pub(crate) fn check_durations(tfs: &[f64]) -> Result<(), SweepError> {
@@ -212,8 +244,10 @@ pub fn sweep_tf(
     sim: &Simulator,
 ) -> Result<Vec<SweepPoint>, SweepError> {
     check_durations(tfs)?;
-    Ok(tfs
+    let points: Vec<SweepPoint> = tfs
         .par_iter()
         .map(|&tf| evaluate(design, case, tf, sim))
-        .collect())
+        .collect();
+    check_budget(design, &points)?;
+    Ok(points)
 }

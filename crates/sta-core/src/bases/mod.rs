@@ -88,6 +88,24 @@ pub fn product_derivative(p: impl Fn(usize) -> f64, r: impl Fn(usize) -> f64, or
         .sum()
 }
 
+/// The name of the polynomial of `degree` with no conditions of its own beyond the move's:
+/// `poly:N` up to [`Polynomial::MAX_DEGREE`], the same polynomial in the Bernstein basis
+/// beyond (monomials of degree 19 and more are too ill-conditioned). With `N = 4n + 3` for an
+/// n-link plant it is the unique design (T7.9).
+///
+/// ```
+/// use sta_core::bases::unique_polynomial;
+/// assert_eq!(unique_polynomial(15), "poly:15");
+/// assert_eq!(unique_polynomial(19), "bernstein:19");
+/// ```
+pub fn unique_polynomial(degree: usize) -> String {
+    if degree <= Polynomial::MAX_DEGREE {
+        format!("poly:{degree}")
+    } else {
+        format!("bernstein:{degree}")
+    }
+}
+
 /// Builds an ansatz from its CLI name: `poly7`, `poly:N`, `fourier:N`, `bernstein:N`.
 ///
 /// ```

@@ -111,6 +111,11 @@ pub(crate) fn continuation(
                 lambda_prev = lambda;
                 delta *= growth;
             }
+            Err(e @ ShootingFailure::TimeBudget { .. }) => {
+                // no shorter step can be solved in no time
+                cause = Some(e);
+                break;
+            }
             Err(e) => {
                 cause = Some(e);
                 delta *= 0.5;

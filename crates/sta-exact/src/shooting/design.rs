@@ -14,8 +14,8 @@
 use std::sync::Arc;
 
 use sta_core::{
-    bases, robustness_conditions, AccelerationEnergy, CartFigures, CartMotion, LinearDesign, Move,
-    Plant,
+    bases, robustness_conditions, AccelerationEnergy, CartFigures, CartMotion, Deadline,
+    LinearDesign, Move, Plant,
 };
 
 use super::continuation::{continuation, Continuation};
@@ -35,6 +35,12 @@ use super::variational::Shooter;
 /// with eight more coefficients the least-energy one leaves 10°).
 const ROBUST_SPARE: usize = 8;
 
+/// Most unknowns of the SQP's KKT system (T8.4), which is dense: `S (2m + 2) + 6 − m` for `S`
+/// segments and a state of dimension `m`. 3000 keep its matrix at 72 MB and one factorisation
+/// to seconds; a pendulum may use 499 segments, a double pendulum 299, a triple 213, a chain
+/// of four links 166 (robust: half as many, about).
+pub const MAX_UNKNOWNS: usize = 3000;
+
 /// Settings of a [`ShootingDesign`], with documented defaults (`ShootingSettings::default()`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShootingSettings {
@@ -47,8 +53,8 @@ pub struct ShootingSettings {
     /// each segment's sensitivities stay well conditioned, and the input keeps few knots).
     pub segments_per_radian: f64,
     /// The linear design's basis (`sta_core::bases::from_name`); `None` (default) is
-    /// `poly:(2·deg P + 3)`, the unique polynomial of (T7.6) (`poly:7` for one link, `poly:11`
-    /// for two, `poly:15` for three); robust, `bernstein:(2·deg P + 11 + 2·modes)`
+    /// the unique polynomial of (T7.6) of degree `2·deg P + 3` (`poly:7` for one link, `poly:11`
+    /// for two, `poly:15` for three, `bernstein:19` for four: `sta_core::bases::unique_polynomial`); robust, `bernstein:(2·deg P + 11 + 2·modes)`
     /// (`bernstein:23` for two links, `bernstein:29` for three).
     pub linear_basis: Option<String>,
     /// Largest matching/end defect accepted, rad or rad/s. Default 1e-10; once it is met, up
@@ -88,6 +94,10 @@ pub struct ShootingSettings {
     pub x_min: Option<f64>,
     /// Largest cart position, m; `None` (default): no limit.
     pub x_max: Option<f64>,
+    /// Wall-time budget; default none. Checked between SQP iterations, line-search trials and
+    /// continuation attempts: when it runs out the solve stops with
+    /// [`ShootingFailure::TimeBudget`], naming the iterations and the defect it reached.
+    pub deadline: Deadline,
 }
 
 impl Default for ShootingSettings {
@@ -110,6 +120,7 @@ impl Default for ShootingSettings {
             a_max: None,
             x_min: None,
             x_max: None,
+            deadline: Deadline::none(),
         }
     }
 }
@@ -237,7 +248,7 @@ impl ShootingDesign {
         self
     }
 
-    /// The linear design's basis name (default `poly:(2·deg P + 3)`).
+    /// The linear design's basis name (default: the unique polynomial of degree `2·deg P + 3`).
     pub fn linear_basis(mut self, name: &str) -> Self {
         self.settings.linear_basis = Some(name.to_string());
         self
@@ -300,6 +311,12 @@ impl ShootingDesign {
         self
     }
 
+    /// A wall-time budget for the solve (default none).
+    pub fn deadline(mut self, deadline: Deadline) -> Self {
+        self.settings.deadline = deadline;
+        self
+    }
+
     /// The design plant.
     pub fn plant(&self) -> &Arc<dyn Plant> {
         &self.plant
@@ -312,28 +329,57 @@ impl ShootingDesign {
 
     /// The number of segments the design will use.
     pub fn segment_count(&self) -> usize {
-        let m = 2 * self.plant.coordinates() * if self.settings.robust { 2 } else { 1 };
-        let floor = m / 2 + 3;
+        let floor = self.state_dimension() / 2 + 3;
         match self.settings.segments {
             Some(s) => s,
             None => {
-                let omega = self
-                    .plant
-                    .flat()
-                    .modes
-                    .iter()
-                    .map(|m| m.omega())
-                    .fold(0.0, f64::max);
-                let s = (self.settings.segments_per_radian * omega * self.mv.tf()).ceil();
-                (if s.is_finite() { s as usize } else { floor }).max(floor)
+                let s = (self.settings.segments_per_radian * self.omega_tf()).ceil();
+                // a non-finite count is beyond every bound, not the floor
+                (if s.is_finite() {
+                    s as usize
+                } else {
+                    usize::MAX
+                })
+                .max(floor)
             }
         }
+    }
+
+    /// The most segments this plant's SQP may use ([`MAX_UNKNOWNS`]).
+    pub fn max_segments(&self) -> usize {
+        let m = self.state_dimension();
+        (MAX_UNKNOWNS + m - 6) / (2 * m + 2)
+    }
+
+    /// Dimension `m` of the shooting state: `(q, q')`, and robust also their sensitivities.
+    fn state_dimension(&self) -> usize {
+        2 * self.plant.coordinates() * if self.settings.robust { 2 } else { 1 }
+    }
+
+    fn omega_tf(&self) -> f64 {
+        let omega = self
+            .plant
+            .flat()
+            .modes
+            .iter()
+            .map(|m| m.omega())
+            .fold(0.0, f64::max);
+        omega * self.mv.tf()
     }
 
     /// Solves the design.
     pub fn solve(&self) -> Result<ShootingProtocol, ShootingError> {
         let st = &self.settings;
         st.validate()?;
+        // before any allocation: the grid and the KKT system grow with the segments
+        let (segments, limit) = (self.segment_count(), self.max_segments());
+        if segments > limit {
+            return Err(ShootingError::TooManySegments {
+                segments,
+                limit,
+                omega_tf: self.omega_tf(),
+            });
+        }
         if let Some((name, value, reason)) =
             crate::cart_range::contradiction(self.mv.d(), st.x_min, st.x_max)
         {
@@ -352,7 +398,7 @@ impl ShootingDesign {
                 "bernstein:{}",
                 2 * flat.degree() + 3 + 2 * flat.modes.len() + ROBUST_SPARE
             ),
-            None => format!("poly:{}", 2 * flat.degree() + 3),
+            None => bases::unique_polynomial(2 * flat.degree() + 3),
         };
         let ansatz: Arc<dyn sta_core::Ansatz> = Arc::from(bases::from_name(&basis)?);
         let mut linear_design = LinearDesign::shared(self.plant.clone(), self.mv, ansatz);
@@ -362,7 +408,6 @@ impl ShootingDesign {
                 .with_objective(AccelerationEnergy);
         }
         let linear: Arc<dyn CartMotion> = Arc::new(linear_design.solve()?);
-        let segments = self.segment_count();
         let grid = Grid::new(&*linear, self.mv.d(), segments);
         let dynamics: Box<dyn Dynamics> = if st.robust {
             Box::new(RobustDynamics::new(self.plant.clone())?)
@@ -389,6 +434,7 @@ impl ShootingDesign {
             max_iterations: st.max_iterations,
             restore_defect: st.restore_defect,
             least_norm: st.robust,
+            deadline: st.deadline,
         };
         let run = Run {
             design: self,
@@ -449,7 +495,9 @@ impl ShootingDesign {
                     }
                 },
                 Err(cause) => {
-                    if st.continuation == Continuation::Off {
+                    if st.continuation == Continuation::Off
+                        || matches!(cause, ShootingFailure::TimeBudget { .. })
+                    {
                         return Err(no_solution(0.0, 0, cause));
                     }
                 }

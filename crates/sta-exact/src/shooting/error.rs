@@ -46,6 +46,15 @@ pub enum ShootingFailure {
         /// Attempts made.
         attempts: usize,
     },
+    /// The wall-time budget ran out (`ShootingSettings::deadline`).
+    TimeBudget {
+        /// The budget, s.
+        seconds: f64,
+        /// SQP iterations of the solve it stopped.
+        iterations: usize,
+        /// The largest defect (rad or rad/s) it had reached.
+        max_defect: f64,
+    },
 }
 
 impl std::fmt::Display for ShootingFailure {
@@ -79,6 +88,16 @@ impl std::fmt::Display for ShootingFailure {
                 f,
                 "the continuation in d spent its {attempts} attempts before the full move"
             ),
+            ShootingFailure::TimeBudget {
+                seconds,
+                iterations,
+                max_defect,
+            } => write!(
+                f,
+                "the time budget of {} s ran out after {iterations} SQP iteration(s) (largest \
+                 defect {max_defect:.2e})",
+                sta_core::number_text(*seconds)
+            ),
         }
     }
 }
@@ -98,6 +117,24 @@ pub enum ShootingError {
         value: f64,
         /// Why.
         reason: &'static str,
+    },
+    /// The move needs more shooting segments than the SQP's dense KKT system can hold in
+    /// memory and time (`docs/theory.md` §8: `S = ⌈ω_N tf / 2⌉` segments, each adding `2m + 2`
+    /// unknowns for a state of dimension `m`).
+    #[error(
+        "the shooting grid of this move needs {segments} segments (omega_N tf = {}), above \
+         the bound of {limit} for this plant ({} unknowns in the SQP); a linear design (bernstein:N) \
+         has no such bound",
+        sta_core::number_text(*.omega_tf),
+        super::design::MAX_UNKNOWNS
+    )]
+    TooManySegments {
+        /// Segments the grid needs.
+        segments: usize,
+        /// The most this plant's SQP may use.
+        limit: usize,
+        /// `ω_N tf` of the fastest mode.
+        omega_tf: f64,
     },
     /// No solution found: the iteration with continuation in `d` did not reach a trajectory
     /// that ends at rest within the limits.

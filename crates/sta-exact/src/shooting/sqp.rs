@@ -25,6 +25,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use sta_core::Deadline;
+
 use super::error::ShootingFailure;
 use super::integrate::Stop;
 use super::variational::Shooter;
@@ -40,6 +42,8 @@ pub(crate) struct SqpSettings {
     /// Least-norm Newton steps from the start (feasibility first: the robust design, whose
     /// curved sensitivity conditions make the Gauss–Newton least-energy steps zigzag).
     pub least_norm: bool,
+    /// The wall-time budget, checked before each iteration and each line-search trial.
+    pub deadline: Deadline,
 }
 
 /// An iterate: spline coefficients and the knot states (`(S + 1)·m`, first and last zero).
@@ -264,7 +268,15 @@ pub(crate) fn solve(
     // the last least-energy (SQP) step, relative to the input's scale
     let mut optimality = f64::INFINITY;
     let mut restore = settings.least_norm;
+    let out_of_time = |iterations: usize, d: &[f64]| ShootingFailure::TimeBudget {
+        seconds: settings.deadline.seconds().unwrap_or(0.0),
+        iterations,
+        max_defect: max_abs(d),
+    };
     for iteration in 1..=settings.max_iterations {
+        if settings.deadline.expired() {
+            return Err(out_of_time(iteration - 1, &d));
+        }
         let st = step(shooter, lambda, &w, &d, restore)?;
         mu = mu.max(2.0 * st.multiplier);
         grid.gradient(lambda, &w.c, &mut grad);
@@ -276,6 +288,9 @@ pub(crate) fn solve(
         let mut accepted = None;
         let mut last_fall = None;
         for _ in 0..40 {
+            if settings.deadline.expired() {
+                return Err(out_of_time(iteration, &d));
+            }
             let trial = Iterate {
                 c: w.c.iter().zip(&st.dc).map(|(c, x)| c + alpha * x).collect(),
                 s: w.s.iter().zip(&st.ds).map(|(s, x)| s + alpha * x).collect(),
