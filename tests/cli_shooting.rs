@@ -156,3 +156,95 @@ fn robust_shooting_of_no_move_reports_no_null() {
     assert_eq!(report["status"], "feasible");
     assert!(report.get("optimality").is_none());
 }
+
+/// The shooting grid has a documented bound: a link of 1 nm (a fast mode of 1.4e5 rad/s, which
+/// asked for 70,036 segments and aborted allocating 157 GB) and of 1 µm (3.9 GB) are refused
+/// before any allocation, with one line and exit 2 that names the segments and the bound.
+#[test]
+fn a_shooting_grid_beyond_its_bound_is_refused() {
+    for l in ["1,1e-9", "1,1e-6"] {
+        let line = common::fails(
+            &[
+                "design", "--l", l, "--d", "0.02", "--tf", "1", "--ansatz", "exact",
+            ],
+            2,
+            "segments",
+        );
+        assert!(line.contains("above the bound of 299"), "{line}");
+    }
+}
+
+/// `--max-seconds` bounds every command that designs: a spent budget is one line and exit 4
+/// (for a single design and for a map of exact designs, which ran for hours), and a budget out
+/// of its domain is an input error.
+#[test]
+fn the_time_budget_ends_designs_sweeps_and_maps() {
+    common::fails(
+        &[
+            "design",
+            "--l",
+            "1,1",
+            "--d",
+            "0.2",
+            "--tf",
+            "2",
+            "--ansatz",
+            "exact",
+            "--max-seconds",
+            "1e-9",
+        ],
+        4,
+        "time budget of 1e-9 s",
+    );
+    common::fails(
+        &[
+            "map",
+            "--l",
+            "1,1,1",
+            "--l-scale",
+            "0.5:2:2",
+            "--d",
+            "1:4:2",
+            "--ansatz",
+            "exact",
+            "--max-seconds",
+            "1e-9",
+        ],
+        4,
+        "time budget",
+    );
+    for bad in ["0", "-1", "1e6", "nan"] {
+        common::fails(
+            &[
+                "design",
+                "--l",
+                "1",
+                "--d",
+                "1",
+                "--tf",
+                "2",
+                "--max-seconds",
+                bad,
+            ],
+            2,
+            "max_seconds",
+        );
+    }
+}
+
+/// Exact designs of four links: the linear start is the unique polynomial in the Bernstein
+/// basis (`bernstein:19`; `poly:19` was refused as ill-conditioned, a name the user never
+/// gave), and the design ends at rest on the exact model. The default ansatz of four links is
+/// the same polynomial.
+#[test]
+fn a_four_link_exact_design_ends_at_rest() {
+    let v = json(&[
+        "simulate", "--ansatz", "exact", "--l", "1,1,1,1", "--d", "1", "--tf", "3", "--system",
+        "hanging", "--format", "json",
+    ]);
+    assert_at_rest(&v, 1.0);
+    let d = json(&[
+        "design", "--l", "1,1,1,1", "--d", "1", "--tf", "3", "--format", "json",
+    ]);
+    assert_eq!(d["params"]["ansatz"], "bernstein:19", "{}", d["params"]);
+}

@@ -47,8 +47,12 @@ import sys
 from fractions import Fraction
 
 import mpmath
-import numpy as np
-from scipy.integrate import solve_ivp
+
+try:
+    import numpy as np
+    from scipy.integrate import solve_ivp
+except ImportError:  # the 40-digit design alone (chain_inverted_gbs.py) needs mpmath only
+    np = solve_ivp = None
 
 mpmath.mp.dps = 40
 

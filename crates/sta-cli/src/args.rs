@@ -160,7 +160,7 @@ pub struct SimArgs {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value = "1e-10", allow_negative_numbers = true)]
     pub rtol: f64,
-    /// Absolute tolerance of the integrator (rad, rad/s).
+    /// Absolute tolerance of the integrator (rad, rad/s), at least 1e-18.
     #[arg(long, default_value = "1e-12", allow_negative_numbers = true)]
     pub atol: f64,
     /// Integration method.

@@ -391,11 +391,12 @@ fn acceleration_energy(p: &sta_core::Protocol) -> f64 {
 
 /// A basis and a larger one that contains it: `fourier:M ⊂ fourier:N` (sin kπτ, k ≤ M) and
 /// `bernstein:M ⊂ bernstein:N` (degree elevation), each with room beyond an n-link move's
-/// conditions.
+/// conditions (up to 100 terms, to keep the debug build's SVDs quick; `fourier:200` is the
+/// regression test below).
 fn arb_nested(n: usize) -> impl Strategy<Value = (String, String)> {
     // a sine series meets 2n + 2 of the move's 4n + 4 conditions by itself
-    let fourier = (2 * n + 3..=200usize)
-        .prop_flat_map(|m| (Just(m), m..=200usize))
+    let fourier = (2 * n + 3..=100usize)
+        .prop_flat_map(|m| (Just(m), m..=100usize))
         .prop_map(|(m, k)| (format!("fourier:{m}"), format!("fourier:{k}")));
     let bernstein = (4 * n + 4..=100usize)
         .prop_flat_map(|m| (Just(m), m..=100usize))
@@ -403,8 +404,27 @@ fn arb_nested(n: usize) -> impl Strategy<Value = (String, String)> {
     prop_oneof![fourier, bernstein]
 }
 
+/// The largest sine basis on chains: `fourier:200` on the hanging triple pendulum of
+/// `l = (1, 1, 1)` m, `d = 2` m in 4 s gave 1043 m²/s³ where `fourier:50` gives 1.01 (peak
+/// 96.7 m/s², Θ 6.85°); on four links it reached 11,496 m/s².
+#[test]
+fn the_largest_sine_basis_is_no_worse_than_a_smaller_one_on_chains() {
+    for (l, tf) in [(vec![1.0; 3], 4.0), (vec![1.0, 0.8, 0.6, 0.5], 5.0)] {
+        let plant = chain(&l, &vec![1.0; l.len()], Orientation::Hanging);
+        let small = design(plant.clone(), 2.0, tf, "fourier:50");
+        let large = design(plant, 2.0, tf, "fourier:200");
+        let (es, el) = (acceleration_energy(&small), acceleration_energy(&large));
+        assert!(
+            el <= es * (1.0 + 1e-6),
+            "{} links: {el:e} vs {es:e}",
+            l.len()
+        );
+        assert!(es < 2.0 && el > 0.5 * es, "{es:e}, {el:e}");
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    #![proptest_config(ProptestConfig::with_cases(16))]
 
     /// Nested bases cannot disagree: the least acceleration energy over a larger basis that
     /// contains a smaller one is never larger (to 1e-6 relative), measured on the motions

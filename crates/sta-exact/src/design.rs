@@ -315,18 +315,36 @@ impl ExactDesign {
         // Quadrature check: the residuals on twice the nodes must agree; refine there if not.
         // A gap that no longer shrinks with the nodes is round-off in the basis (monomials of
         // high degree), accepted when small and shown in the report.
+        // The robustness conditions must hold to their tolerance on the finer rule: a
+        // sensitivity left at the floor of the cart's conditions is a design that is not robust
+        // (the short hanging pendulum of l = 0.0196 m in 37 ms stopped at 27 times it).
         let mut fine;
         let mut prev_gap = f64::INFINITY;
         loop {
             fine = build(2 * nodes);
-            let gap = match fine.eval(&solved.z, d, false) {
-                Ok(e) => tol_relative(&tol, &e.r),
-                Err(_) => f64::INFINITY,
+            let (gap, robust_gap) = match fine.eval(&solved.z, d, false) {
+                Ok(e) => (
+                    tol_relative(&tol, &e.r),
+                    e.r.iter()
+                        .zip(&tol.tol)
+                        .skip(2)
+                        .map(|(v, t)| v.abs() / t)
+                        .fold(0.0, f64::max),
+                ),
+                Err(_) => (f64::INFINITY, f64::INFINITY),
             };
-            if gap <= AGREE || (gap <= ROUNDOFF && gap > 0.25 * prev_gap) {
+            let stalled = gap > 0.25 * prev_gap;
+            if robust_gap <= 1.0 && (gap <= AGREE || (gap <= ROUNDOFF && stalled)) {
                 break;
             }
-            if 2 * nodes > MAX_NODES / 2 {
+            if 2 * nodes > MAX_NODES / 2 || (robust_gap > 1.0 && stalled) {
+                if robust_gap > 1.0 {
+                    return Err(ExactError::Numerical(format!(
+                        "the robustness conditions are met only to {robust_gap:.1e} times their \
+                         tolerance on {} quadrature nodes (dtheta(tf)/dl, dtheta'(tf)/dl)",
+                        2 * nodes
+                    )));
+                }
                 if gap <= ROUNDOFF {
                     break;
                 }

@@ -414,3 +414,55 @@ fn sensitivity_matches_simulation() {
         assert!((fd[i] - s[i]).abs() < 1e-5 * s[i].abs(), "{fd:?} vs {s:?}");
     }
 }
+
+/// The robust exact design of a short, fast hanging move (l = 0.0196 m, d = 0.01 m in 37 ms,
+/// θ up to 42°, `exact:fourier:8`) met its length sensitivities only to 27 times their
+/// tolerance on the finer quadrature rule (dθ'(tf)/dl = −3.8e-6 1/(m s)) and was returned as
+/// robust: it now meets them to tolerance on the refined rule, or fails as numerical.
+#[test]
+fn a_robust_exact_design_meets_its_sensitivity_conditions_or_fails() {
+    let (l, tf) = (0.019551400890923096, 0.037);
+    let pendulum = Pendulum::new(l)
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
+    let d = ExactDesign::from_name("exact:fourier:8", pendulum, Move::new(0.01, tf).unwrap())
+        .unwrap()
+        .robust(true);
+    match d.solve() {
+        Ok(p) => {
+            let residual = |name: &str| {
+                p.report()
+                    .conditions
+                    .iter()
+                    .find(|c| c.name == name)
+                    .unwrap()
+                    .residual
+            };
+            // the tolerances 1e-10 are on l·∂θ(tf)/∂l and l·tf·∂θ'(tf)/∂l (rad)
+            assert!((l * residual("dtheta(tf)/dl")).abs() <= 1e-10);
+            assert!((l * tf * residual("dtheta'(tf)/dl")).abs() <= 1e-10);
+        }
+        Err(e) => assert!(matches!(e, ExactError::Numerical(_)), "{e}"),
+    }
+}
+
+/// A spent time budget stops the inversion's Newton iteration with what it reached.
+#[test]
+fn a_spent_time_budget_stops_the_exact_design() {
+    let budget = sta_core::Deadline::after(1e-9).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1));
+    let err = ExactDesign::new(Pendulum::new(10.0).unwrap(), Move::new(10.0, 6.0).unwrap())
+        .deadline(budget)
+        .solve()
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            ExactError::NoSolution {
+                cause: Failure::TimeBudget { .. },
+                ..
+            }
+        ),
+        "{err}"
+    );
+}

@@ -533,3 +533,41 @@ fn zero_move_is_the_rest_motion() {
     assert_eq!(p.report().max_end_residual(), 0.0);
     assert_eq!(p.cart(1.0).position, 0.0);
 }
+
+/// The shooting grid is bounded before any allocation: a link of 1 nm needs 70,036 segments
+/// (the dense KKT system would take 157 GB), refused with the bound; the bound allows the
+/// documented unknowns.
+#[test]
+fn a_grid_beyond_the_bound_is_refused_before_it_is_built() {
+    let plant = Chain::new(vec![1.0, 1e-9], vec![1.0, 1.0]).unwrap();
+    let design = ShootingDesign::new(plant, Move::new(0.02, 1.0).unwrap());
+    assert_eq!(design.max_segments(), 299);
+    match design.solve() {
+        Err(ShootingError::TooManySegments {
+            segments, limit, ..
+        }) => assert!(segments > 70_000 && limit == 299, "{segments} {limit}"),
+        other => panic!("{:?}", other.map(|_| ())),
+    }
+    let m = 4;
+    let unknowns = 299 * (2 * m + 2) + 6 - m;
+    assert!(unknowns <= sta_exact::shooting::MAX_UNKNOWNS);
+}
+
+/// A spent time budget ends the SQP with the iterations and the defect it reached.
+#[test]
+fn a_spent_time_budget_stops_the_sqp() {
+    let budget = sta_core::Deadline::after(1e-9).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1));
+    let plant = Chain::new(vec![1.0, 1.0], vec![1.0, 1.0]).unwrap();
+    let err = ShootingDesign::new(plant, Move::new(0.2, 2.0).unwrap())
+        .deadline(budget)
+        .solve()
+        .unwrap_err();
+    match err {
+        ShootingError::NoSolution {
+            cause: ShootingFailure::TimeBudget { iterations, .. },
+            ..
+        } => assert_eq!(iterations, 0),
+        other => panic!("{other}"),
+    }
+}

@@ -27,5 +27,5 @@ pub use fictitious::FictitiousAngle;
 pub use hermite::Quintic;
 pub use models::FALL_ANGLE;
 pub use outcome::{LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
-pub use settings::{ErrorControl, Formulation, Method, SimSettings};
+pub use settings::{ErrorControl, Formulation, Method, SimSettings, MAX_TOLERANCE, MIN_ATOL};
 pub use simulator::Simulator;

@@ -8,6 +8,12 @@ use crate::error::SimError;
 /// Tolerances (rtol, atol) must lie below this.
 pub const MAX_TOLERANCE: f64 = 1e-2;
 
+/// Smallest absolute tolerance accepted: the state starts at rest, where an absolute
+/// tolerance is all that bounds the steps, and below this DOP853 spends its whole step budget
+/// in the first microseconds of the move (measured: `atol` 1e-20 needs more than 400,000
+/// steps to reach 0.8 ms on a 3 s move, 1e-30 more than 100,000 to reach 3e-11 s).
+pub const MIN_ATOL: f64 = 1e-18;
+
 /// The adaptive Runge–Kutta method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -183,7 +189,7 @@ impl SimSettings {
     }
 
     /// Checks every setting: tolerances finite, positive and below [`MAX_TOLERANCE`], rtol at
-    /// least 1e-15, a positive step budget.
+    /// least 1e-15, atol at least [`MIN_ATOL`], a positive step budget.
     pub fn validate(&self) -> Result<(), SimError> {
         for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
             if !v.is_finite() {
@@ -209,6 +215,13 @@ impl SimSettings {
                     reason: "must be below 1e-2",
                 });
             }
+        }
+        if self.atol < MIN_ATOL {
+            return Err(SimError::InvalidInput {
+                name: "atol",
+                value: self.atol,
+                reason: "below what an integration from rest can deliver in its step budget (use >= 1e-18)",
+            });
         }
         if self.rtol < 1e-15 {
             return Err(SimError::InvalidInput {

@@ -166,7 +166,8 @@ impl Simulator {
             let s = &self.settings;
             let tight = SimSettings {
                 rtol: (s.rtol / 100.0).max(1e-15),
-                atol: (s.atol / 100.0).max(f64::MIN_POSITIVE),
+                // the tighter run may go below MIN_ATOL, not beyond what it can reach
+                atol: (s.atol / 100.0).max(crate::settings::MIN_ATOL / 100.0),
                 max_steps: s.max_steps.saturating_mul(4),
                 ..*s
             };

@@ -507,3 +507,47 @@ proptest! {
         }
     }
 }
+
+/// Θ of the inverted double chain l = (10, 10) m, d = 0.2 m, tf = 6 s under poly:11, degrees,
+/// at 40 digits (`tests/reference/chain_inverted_gbs.py`).
+const INVERTED_10_10_THETA_DEG: f64 = 0.275_790_823_997_777_87;
+
+/// The error estimate on an inverted chain is a lower bound of the true error: it sees the
+/// tolerances only, and the rounding of the design's own evaluation (a degree-11 polynomial),
+/// amplified by e^{ω_N tf} ≈ 6e4, is a floor no tolerance moves. Measured against the 40-digit
+/// reference: at rtol 1e-10 the error is 5.5e-10° (estimate 9.7e-10°), at rtol 1e-12 it is
+/// still 4.1e-10° where the estimate is 5.6e-11°. The simulator stays within 1e-9° of the
+/// reference at every tolerance; the estimate is what its documentation says, the change
+/// under 100× tighter tolerances.
+#[test]
+fn the_error_estimate_of_an_inverted_chain_is_the_tolerances_share() {
+    let c = chain(&[10.0, 10.0], &[1.0, 1.0], Orientation::Inverted);
+    let p = unique_design(&c, 0.2, 6.0);
+    for rtol in [1e-10, 1e-12] {
+        let settings = SimSettings::default()
+            .rtol(rtol)
+            .atol(rtol * 1e-2)
+            .error_estimate(true);
+        let out = Simulator::new(settings).unwrap().simulate(&p, &c).unwrap();
+        let theta = out.fictitious_angle_deg().unwrap();
+        let error = (theta - INVERTED_10_10_THETA_DEG).abs();
+        assert!(
+            error < 1e-9,
+            "rtol {rtol}: {theta} vs the reference, {error:e}"
+        );
+        let fine = Simulator::new(
+            settings
+                .rtol(rtol / 100.0)
+                .atol(rtol * 1e-4)
+                .error_estimate(false),
+        )
+        .unwrap()
+        .simulate(&p, &c)
+        .unwrap()
+        .fictitious_angle_deg()
+        .unwrap();
+        let estimate = out.theta_error_estimate_deg.unwrap();
+        assert_eq!(estimate, (theta - fine).abs());
+        assert!(estimate < 1e-9, "{estimate:e}");
+    }
+}

@@ -36,6 +36,6 @@ mod sqp;
 mod variational;
 
 pub use continuation::Continuation;
-pub use design::{ShootingDesign, ShootingSettings};
+pub use design::{ShootingDesign, ShootingSettings, MAX_UNKNOWNS};
 pub use error::{ShootingError, ShootingFailure};
 pub use protocol::{ShootingProtocol, ShootingReport, ShootingStatus, ShootingSummary};
