@@ -26,7 +26,8 @@ pub struct DesignChoice {
     /// bernstein:N (7 <= N <= 100), or a design on the exact nonlinear model: exact (one link:
     /// by inversion, exact:BASIS for θ in another basis; a chain: by multiple shooting) or
     /// exact-shooting (shooting for one link too). Default: the plant's unique polynomial
-    /// design, poly7 for one link, poly:(4N+3) for N links.
+    /// design, poly7 for one link, poly:(4N+3) for two and three links, bernstein:(4N+3) (the
+    /// same polynomial) for four and more.
     #[arg(long)]
     pub ansatz: Option<String>,
     /// Objective for spare freedom (default accel-energy).

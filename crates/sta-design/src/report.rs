@@ -146,7 +146,8 @@ fn link_json(l: &LinkOutcome) -> Value {
 /// `fell_at_s`, `excitation_energy_j_per_kg` (energy left per unit of total mass), `links`
 /// (per link: `theta_final_rad`, `theta_dot_final_rad_s`, `max_abs_theta_deg`), the same for
 /// the `linear` model, `modes` of the simulated `plant`, `integrator` (evaluations, steps,
-/// `formulation`), `theta_error_estimate_deg` (`null` unless estimated), the cart figures, and the
+/// `formulation`), `theta_error_estimate_deg` (`null` unless estimated; the tolerances' share of
+/// the error, a lower bound: `sta_sim::Outcome::theta_error_estimate_deg`), the cart figures, and the
 /// design's `conditions` (and Newton's figures for an exact design) when `designed` is given;
 /// `params` last.
 pub fn simulation_report(

@@ -62,7 +62,11 @@ pub struct Outcome {
     pub error_control: ErrorControl,
     /// `|Θ(rtol) − Θ(rtol/100)|` in degrees, from a second run at the tighter tolerance, when
     /// [`SimSettings::error_estimate`](crate::SimSettings::error_estimate) is set and Θ is
-    /// defined in both runs; a Θ below it is at the run's accuracy floor.
+    /// defined in both runs; a Θ below it is at the run's accuracy floor. It is the tolerances'
+    /// share of the error, a lower bound of the whole: the rounding of the motion's own
+    /// evaluation, which no tolerance moves and an inverted chain amplifies by about
+    /// `e^{ω_N tf}`, it cannot see (the inverted double chain of l = (10, 10) m, d = 0.2 m in
+    /// 6 s is 4.1e-10° from a 40-digit reference at rtol 1e-12, the estimate 5.6e-11°).
     pub theta_error_estimate_deg: Option<f64>,
 }
 
