@@ -73,6 +73,7 @@ fn status_str(p: &sta_sweep::SweepPoint) -> String {
         sta_sweep::Status::Fell => "fell".into(),
         sta_sweep::Status::OutOfRange => "out_of_range".into(),
         sta_sweep::Status::Failed(r) => format!("failed: {r}"),
+        sta_sweep::Status::TimeBudget => "time_budget".into(),
     }
 }
 

@@ -66,7 +66,8 @@ pub struct DesignChoice {
 pub const DEFAULT_MAX_SECONDS: f64 = 60.0;
 
 impl DesignChoice {
-    /// The plain design in ansatz `name`: no objective, no limit, not robust.
+    /// The plain design in ansatz `name`: no objective, no limit, not robust, and no time budget
+    /// short of a day (the paper's figures, whose linear designs are bounded work).
     pub fn named(name: &str) -> Self {
         Self {
             ansatz: Some(name.to_string()),
@@ -78,7 +79,7 @@ impl DesignChoice {
             x_min: None,
             x_max: None,
             theta_max: None,
-            max_seconds: DEFAULT_MAX_SECONDS,
+            max_seconds: sta_core::deadline::MAX_SECONDS,
         }
     }
 
