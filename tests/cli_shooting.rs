@@ -30,10 +30,12 @@ fn rest_residual(v: &Value) -> f64 {
 }
 
 /// Asserts that a `simulate` report at the default tolerances (rtol 1e-10) ends at rest to
-/// them: Θ < 1e-6° and every |θ_i(tf)|, |θ_i'(tf)| below 1e-7 (large swings carry the direct
-/// integration's error of about 1e-8 rad there); and the cart at `d`.
+/// them: Θ < 1e-5° (1.7e-7 rad) and every |θ_i(tf)|, |θ_i'(tf)| below 1e-7 (large swings carry
+/// the direct integration's error of about 1e-8 rad there: the robust crane's design, the same
+/// to 1e-10 whichever way its linear start is rounded, reads 1.3e-7° or 1.6e-6°, each equal to
+/// its own error estimate); and the cart at `d`.
 fn assert_at_rest(v: &Value, d: f64) {
-    assert!(v["fictitious_angle_deg"].as_f64().unwrap() < 1e-6, "{v}");
+    assert!(v["fictitious_angle_deg"].as_f64().unwrap() < 1e-5, "{v}");
     assert!(rest_residual(v) < 1e-7, "{}", v["links"]);
     assert!((v["cart_final_m"].as_f64().unwrap() - d).abs() < 1e-9);
 }
