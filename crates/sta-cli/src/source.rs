@@ -44,7 +44,8 @@ impl Resolved {
 
     /// The design, through the facade.
     pub fn design(&self) -> Result<Designed, CliError> {
-        Ok(sta_design::design(&self.spec())?)
+        let mv = sta_core::Move::new(self.mv.d, self.mv.tf)?;
+        Ok(self.choice.designer()?.design(&self.plant, mv)?)
     }
 }
 
@@ -85,7 +86,7 @@ impl DesignSource {
     /// and the design it gives.
     pub fn design(&self) -> Result<(Resolved, Designed), CliError> {
         match &self.load {
-            Some(path) => load(path),
+            Some(path) => load(path, self.choice.max_seconds),
             None => {
                 let missing = |name: &str| CliError::Usage(format!("missing --{name}"));
                 let l = self.l.as_ref().ok_or_else(|| missing("l"))?;
@@ -194,7 +195,7 @@ fn read_text(path: &Path, shown: &str) -> Result<String, DesignFileError> {
 /// and checks that nothing was edited: no unknown key, every part of the description and the
 /// label as saved (version 3), the same coefficients and the same motion at the check's
 /// instants.
-pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
+pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliError> {
     let shown = if crate::sink::is_stdout(path) {
         "standard input".to_string()
     } else {
@@ -255,7 +256,10 @@ pub fn load(path: &Path) -> Result<(Resolved, Designed), CliError> {
     let resolved = Resolved {
         plant: d.plant.clone(),
         mv: MoveArgs { d: d.d, tf: d.tf },
-        choice: DesignChoice::from_choice(&d.choice),
+        choice: DesignChoice {
+            max_seconds,
+            ..DesignChoice::from_choice(&d.choice)
+        },
     };
     let designed = resolved.design()?;
     if designed.name() != file.label {
