@@ -46,7 +46,7 @@ impl Problem<'_> {
         let nv = objective.nv;
         let (rows, a_ref) = self.inequalities(limits, objective.peak, extra);
         let m = rows.len();
-        if m == 0 {
+        if m == 0 && self.cones.is_empty() {
             // nothing to bound (feasibility of no limits): trivially feasible
             return Ok(Outcome::Solved(Solved {
                 y: vec![0.0; nv],

@@ -27,6 +27,7 @@ use sta_core::{
 use crate::diagnose::{diagnose, track_certificate};
 use crate::error::{OptimError, SolverFailure};
 use crate::exchange::{peak_exchange, LimitCheck};
+use crate::insensitivity::{range_report, Insensitivity, ResidualCone};
 use crate::limits::Limits;
 use crate::measure::Samples;
 use crate::objective::Objective;
@@ -69,6 +70,7 @@ pub struct OptimisedDesign {
     objective: Option<Objective>,
     limits: Limits,
     robust: bool,
+    insensitivity: Option<Insensitivity>,
     settings: OptimSettings,
 }
 
@@ -90,8 +92,16 @@ impl OptimisedDesign {
             objective: None,
             limits: Limits::none(),
             robust: false,
+            insensitivity: None,
             settings: OptimSettings::default(),
         }
+    }
+
+    /// Bounds the residual of the linear model at every sampled true plant of `spec` (T7.12):
+    /// a second-order cone per sample, with any objective and limits.
+    pub fn insensitive(mut self, spec: Option<Insensitivity>) -> Self {
+        self.insensitivity = spec;
+        self
     }
 
     /// Sets the objective for spare freedom. Setting a different one on the
@@ -189,6 +199,15 @@ impl OptimisedDesign {
             Samples::take(&p, self.settings.fine_points())
         };
         let mut report = Parts::default();
+        let cones = match &self.insensitivity {
+            Some(spec) => spec.cones(&kin, &*ansatz)?,
+            None => Vec::new(),
+        };
+        let range = |c: &DVector<f64>| {
+            self.insensitivity
+                .as_ref()
+                .map(|spec| range_report(spec, &cones, c))
+        };
 
         if red.free() == 0 {
             // nothing to optimise: the unique design (the core names a roomy basis when extra
@@ -209,6 +228,20 @@ impl OptimisedDesign {
                     alone: true,
                 });
             }
+            let c = DVector::from_column_slice(protocol.coefficients());
+            if let Some(r) = range(&c) {
+                if r.linear_max_deg > r.residual_max_deg {
+                    return Err(OptimError::ResidualInfeasible {
+                        detail: format!(
+                            "'{}' has no freedom left after its conditions, and its unique                              design leaves {} on the linear model over the range; a basis with                              room such as {} can be optimised under the bound",
+                            ansatz.name(),
+                            deg_text(r.linear_max_deg),
+                            design.roomy_basis()
+                        ),
+                    });
+                }
+                report.range = Some(r);
+            }
             let report = self.report(&design, &red, &check, &samples, report, start);
             // the solve's residuals are those of the rows; the motion as evaluated must hold too
             sta_core::verify_end_conditions(&protocol, mv.d())?;
@@ -217,21 +250,23 @@ impl OptimisedDesign {
         red.check_dropped(&system, &red.particular)?;
 
         let objective = self.resolve(&kin, &*ansatz)?;
-        let (c, samples) = if objective.goal == Goal::Quadratic && self.limits.is_empty() {
-            let c = red.minimise(&objective.q)?;
-            let samples = sample(c.as_slice());
-            (c, samples)
-        } else {
-            let problem = Problem::new(
-                kin.clone(),
-                &*ansatz,
-                &red,
-                &objective.q,
-                &self.settings,
-                mv.d(),
-            );
-            self.refine(&problem, &check, &sample, objective.goal, &mut report)?
-        };
+        let (c, samples) =
+            if objective.goal == Goal::Quadratic && self.limits.is_empty() && cones.is_empty() {
+                let c = red.minimise(&objective.q)?;
+                let samples = sample(c.as_slice());
+                (c, samples)
+            } else {
+                let problem = Problem::new(
+                    kin.clone(),
+                    &*ansatz,
+                    &red,
+                    &objective.q,
+                    &self.settings,
+                    mv.d(),
+                )
+                .with_cones(&cone_rows(&cones));
+                self.refine(&problem, &check, &sample, objective.goal, &mut report)?
+            };
         if c.iter().any(|v| !v.is_finite()) {
             return Err(OptimError::NoSolution {
                 failure: SolverFailure::NonFinite,
@@ -246,6 +281,22 @@ impl OptimisedDesign {
                 t: v.tau * kin.tf,
                 refinements: report.solver.as_ref().map_or(0, |s| s.solves),
             });
+        }
+        if let Some(r) = range(&c) {
+            // the cones are imposed with a margin of CONE_MARGIN, which covers Clarabel's reduced
+            // accuracy (`AlmostSolved`, frequent on these cones); beyond ten times it the design
+            // is not what was asked
+            if r.linear_max_deg > r.residual_max_deg * (1.0 + 10.0 * CONE_MARGIN) {
+                return Err(OptimError::NoSolution {
+                    failure: SolverFailure::LostAccuracy,
+                    detail: format!(
+                        "the finished design leaves {} on the linear model over the range,                          above the bound {}",
+                        deg_text(r.linear_max_deg),
+                        deg_text(r.residual_max_deg)
+                    ),
+                });
+            }
+            report.range = Some(r);
         }
         let value = match objective.goal {
             Goal::Quadratic => c.dot(&(&objective.q * &c)),
@@ -294,7 +345,25 @@ impl OptimisedDesign {
             };
             let out = match outcome {
                 Outcome::Solved(s) => s,
-                Outcome::Infeasible => return Err(diagnose(problem, &self.limits, &extra)?),
+                Outcome::Infeasible => {
+                    // the residual bound alone may be what cannot be met: the limits are
+                    // named only when it can
+                    if !problem.cones.is_empty()
+                        && matches!(
+                            problem.solve(&Limits::none(), None, &extra)?,
+                            Outcome::Infeasible
+                        )
+                    {
+                        return Err(OptimError::ResidualInfeasible {
+                            detail: format!(
+                                "no design in '{}' meets it at tf = {:e} s (a longer move, a                                  larger basis, a narrower range or a larger bound may)",
+                                problem.ansatz.name(),
+                                problem.kin.tf
+                            ),
+                        });
+                    }
+                    return Err(diagnose(problem, &self.limits, &extra)?);
+                }
             };
             lp_solves += out.lp_solves;
             if out.almost {
@@ -380,6 +449,7 @@ impl OptimisedDesign {
             peaks: samples.peaks(),
             solver: parts.solver,
             warnings: parts.warnings,
+            range: parts.range,
             design_time_s: start.elapsed().as_secs_f64(),
         }
     }
@@ -393,4 +463,27 @@ struct Parts {
     grid_peak: Option<f64>,
     extra_points: usize,
     warnings: Vec<String>,
+    range: Option<crate::insensitivity::RangeReport>,
+}
+
+/// The relative margin by which a residual bound's cones are tightened, so that solver
+/// tolerance cannot break them (1e-4 of the bound: a tenth of a millidegree for 1°).
+const CONE_MARGIN: f64 = 1e-4;
+
+/// The cones of a residual bound as the problem takes them: rows and radius, tightened by
+/// [`CONE_MARGIN`].
+fn cone_rows(cones: &[ResidualCone]) -> Vec<(&DMatrix<f64>, f64)> {
+    cones
+        .iter()
+        .map(|k| (&k.w, k.radius * (1.0 - CONE_MARGIN)))
+        .collect()
+}
+
+/// An angle in degrees for a message.
+fn deg_text(deg: f64) -> String {
+    if deg.is_finite() {
+        format!("{deg:.4}°")
+    } else {
+        "more than the measure's range".into()
+    }
 }

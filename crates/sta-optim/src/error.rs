@@ -55,6 +55,14 @@ pub enum OptimError {
         /// A sentence for the user.
         detail: String,
     },
+    /// A residual bound over a parameter range (T7.12) cannot be met by any design in the
+    /// ansatz, whatever the limits: Clarabel returned a certificate of primal infeasibility
+    /// with the limits dropped, or a basis without freedom leaves more.
+    #[error("the residual bound over the range cannot be met: {detail}")]
+    ResidualInfeasible {
+        /// A sentence for the user.
+        detail: String,
+    },
     /// A limit still fails on the fine check grid after the grid refinements and margin
     /// tightenings (a numerical failure: nothing is proved about the limit).
     #[error(
@@ -92,7 +100,9 @@ impl OptimError {
     pub fn is_input_error(&self) -> bool {
         match self {
             OptimError::Core(e) => !e.is_numerical(),
-            OptimError::InvalidInput { .. } | OptimError::Infeasible { .. } => true,
+            OptimError::InvalidInput { .. }
+            | OptimError::Infeasible { .. }
+            | OptimError::ResidualInfeasible { .. } => true,
             OptimError::LimitNotMet { .. } | OptimError::NoSolution { .. } => false,
         }
     }

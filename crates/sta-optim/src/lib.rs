@@ -14,7 +14,10 @@
 //!   (T4.6), any combination, with the undershoot identities (T4.7) of any plant with an
 //!   unstable mode as the classic infeasible case;
 //! - robustness to a wrong model (T4.8), (T7.7) through [`OptimisedDesign::robust`]: a pair of
-//!   conditions per mode.
+//!   conditions per mode;
+//! - a residual bound over a range of a mismatched parameter (T7.10)–(T7.12) through
+//!   [`OptimisedDesign::insensitive`]: a second-order cone per sampled true plant
+//!   ([`Insensitivity`]).
 //!
 //! The true peaks are measured on the finished motion on a check grid at least ten times finer
 //! than the constraint grid and reported; a limit that cannot be met is an
@@ -66,6 +69,7 @@ pub mod design;
 mod diagnose;
 pub mod error;
 mod exchange;
+pub mod insensitivity;
 pub mod limit_kind;
 pub mod limits;
 pub mod measure;
@@ -79,6 +83,7 @@ mod solver;
 
 pub use design::OptimisedDesign;
 pub use error::{OptimError, SolverFailure};
+pub use insensitivity::{ExactResidual, Insensitivity, RangeReport, RangeSample, SampleResidual};
 pub use limit_kind::LimitKind;
 pub use limits::Limits;
 pub use measure::Peaks;

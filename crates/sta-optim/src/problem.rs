@@ -134,6 +134,18 @@ pub(crate) struct Problem<'a> {
     /// The final working set of the last solve with an objective, as `(family, point)`: the
     /// next exchange round starts from it.
     pub warm: RefCell<Vec<(usize, usize)>>,
+    /// Second-order cones every solve carries whole (no cutting planes: a cone is one
+    /// constraint), in the scaled free coordinates.
+    pub cones: Vec<ConeRows>,
+}
+
+/// One second-order cone `‖B − A y‖ ≤ 1` in the scaled free coordinates `y` (a residual bound
+/// over a range, (T7.12), divided by its radius).
+pub(crate) struct ConeRows {
+    /// `k × free`.
+    pub a: DMatrix<f64>,
+    /// `k`.
+    pub b: DVector<f64>,
 }
 
 impl<'a> Problem<'a> {
@@ -160,7 +172,21 @@ impl<'a> Problem<'a> {
             c_ref: if cmax > 0.0 { cmax } else { 1.0 },
             rows: Default::default(),
             warm: Default::default(),
+            cones: Vec::new(),
         }
+    }
+
+    /// With the cones `‖W c‖ ≤ radius` (rows `W` over the coefficients), each carried by every
+    /// solve: `W c = W c_p + W N z`, scaled by the radius.
+    pub(crate) fn with_cones(mut self, cones: &[(&DMatrix<f64>, f64)]) -> Self {
+        self.cones = cones
+            .iter()
+            .map(|&(w, radius)| ConeRows {
+                a: -(w * &self.red.null_space) * (self.c_ref / radius),
+                b: (w * &self.red.particular) / radius,
+            })
+            .collect();
+        self
     }
 
     /// Rows of `quantity` at `taus`, in the free coordinates: `(R N, R c_p)`.

@@ -74,6 +74,10 @@ pub struct OptimReport {
     pub solver: Option<SolverSummary>,
     /// Non-fatal remarks (e.g. an `AlmostSolved` status).
     pub warnings: Vec<String>,
+    /// The residual over a parameter range (T7.12), when one was bounded: the linear model's
+    /// at every sample, and the exact model's once checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub range: Option<crate::insensitivity::RangeReport>,
     /// Wall time of the design, s.
     pub design_time_s: f64,
 }

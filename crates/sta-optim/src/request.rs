@@ -14,6 +14,7 @@ use sta_core::{bases, LinearDesign, Move, Plant};
 
 use crate::design::OptimisedDesign;
 use crate::error::OptimError;
+use crate::insensitivity::Insensitivity;
 use crate::limits::Limits;
 use crate::objective::Objective;
 use crate::report::Solution;
@@ -60,6 +61,8 @@ pub struct DesignRequest {
     pub limits: Limits,
     /// Add the robustness conditions (T4.8).
     pub robust: bool,
+    /// A residual bound over a parameter range (T7.12), if any.
+    pub insensitivity: Option<Insensitivity>,
     /// Discretisation and solver settings.
     pub settings: OptimSettings,
 }
@@ -81,8 +84,15 @@ impl DesignRequest {
             objective: None,
             limits: Limits::none(),
             robust: false,
+            insensitivity: None,
             settings: OptimSettings::default(),
         }
+    }
+
+    /// With a residual bound over a parameter range (T7.12), or without (`None`).
+    pub fn with_insensitivity(mut self, spec: Option<Insensitivity>) -> Self {
+        self.insensitivity = spec;
+        self
     }
 
     /// With an objective.
@@ -116,6 +126,7 @@ impl DesignRequest {
         let mut d = OptimisedDesign::new(base)
             .limits(self.limits)
             .robust(self.robust)
+            .insensitive(self.insensitivity.clone())
             .settings(self.settings);
         if let Some(o) = self.objective {
             d = d.objective(o);
@@ -133,6 +144,10 @@ impl fmt::Debug for DesignRequest {
             .field("objective", &self.objective)
             .field("limits", &self.limits)
             .field("robust", &self.robust)
+            .field(
+                "insensitivity",
+                &self.insensitivity.as_ref().map(|i| &i.parameter),
+            )
             .finish()
     }
 }

@@ -8,7 +8,8 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SecondOrderConeT,
+    SolverStatus,
 };
 
 use crate::error::{OptimError, SolverFailure};
@@ -139,7 +140,30 @@ impl Problem<'_> {
             }
             b.push(rows.h[i]);
         }
-        let a = CscMatrix::new_from_triplets(m, nv, ri, ci, vals);
+        // each cone: a zero row (its radius, 1 after scaling) then its rows, `s = b − A y`
+        let mut cones = Vec::new();
+        if m > 0 {
+            cones.push(NonnegativeConeT(m));
+        }
+        let mut next = m;
+        for cone in &self.cones {
+            b.push(1.0);
+            next += 1;
+            for i in 0..cone.a.nrows() {
+                for j in 0..free {
+                    let v = cone.a[(i, j)];
+                    if v != 0.0 {
+                        ri.push(next);
+                        ci.push(j);
+                        vals.push(v);
+                    }
+                }
+                b.push(cone.b[i]);
+                next += 1;
+            }
+            cones.push(SecondOrderConeT(cone.a.nrows() + 1));
+        }
+        let a = CscMatrix::new_from_triplets(next, nv, ri, ci, vals);
         let tol = self.settings.tolerance;
         let fail = |failure, detail: String| OptimError::NoSolution { failure, detail };
         let settings = DefaultSettingsBuilder::default()
@@ -151,7 +175,6 @@ impl Problem<'_> {
             .iterative_refinement_enable(refine)
             .build()
             .map_err(|e| fail(SolverFailure::Setup, e.to_string()))?;
-        let cones = [NonnegativeConeT(m)];
         let mut solver = DefaultSolver::new(&objective.p, &objective.q, &a, &b, &cones, settings)
             .map_err(|e| fail(SolverFailure::Setup, format!("{e}")))?;
         solver.solve();
