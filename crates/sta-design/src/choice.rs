@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 use sta_optim::{Limits, Objective};
 
+use crate::insensitive::InsensitivitySpec;
 use crate::plant::PlantSpec;
 
 /// How to design a move, independent of the plant and the move.
@@ -25,6 +26,9 @@ pub struct DesignChoice {
     /// First-order insensitivity to a common length error (a pair of conditions per mode).
     #[serde(default)]
     pub robust: bool,
+    /// A bound on the residual Θ over a range of one parameter (T7.12), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub insensitive: Option<InsensitivitySpec>,
 }
 
 impl DesignChoice {
@@ -54,16 +58,29 @@ impl DesignChoice {
         self
     }
 
-    /// The ansatz name for `plant`: the one given, or the plant's default.
-    pub fn ansatz_for(&self, plant: &PlantSpec) -> String {
-        self.ansatz
-            .clone()
-            .unwrap_or_else(|| plant.default_ansatz())
+    /// With a residual bound over a parameter range.
+    pub fn insensitive(mut self, spec: InsensitivitySpec) -> Self {
+        self.insensitive = Some(spec);
+        self
     }
 
-    /// Whether an objective, a limit or robustness asks for the optimiser.
+    /// The ansatz name for `plant`: the one given, or the plant's default — with a residual
+    /// bound over a range, which needs freedom beyond the conditions, `bernstein:(8N+16)` for
+    /// N links.
+    pub fn ansatz_for(&self, plant: &PlantSpec) -> String {
+        match (&self.ansatz, &self.insensitive) {
+            (Some(a), _) => a.clone(),
+            (None, Some(_)) => format!("bernstein:{}", 8 * plant.links().max(1) + 16),
+            (None, None) => plant.default_ansatz(),
+        }
+    }
+
+    /// Whether an objective, a limit, robustness or a residual bound asks for the optimiser.
     pub fn optimised(&self) -> bool {
-        self.objective.is_some() || self.robust || !self.limits.is_empty()
+        self.objective.is_some()
+            || self.robust
+            || !self.limits.is_empty()
+            || self.insensitive.is_some()
     }
 }
 

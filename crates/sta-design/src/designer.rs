@@ -13,6 +13,7 @@ use sta_optim::{DesignRequest, Objective};
 use crate::choice::{DesignChoice, DesignSpec};
 use crate::designed::Designed;
 use crate::error::DesignError;
+use crate::insensitive::{check_exact, InsensitivitySpec};
 use crate::plant::PlantSpec;
 
 /// The design of `spec`: the one function from a description to a motion.
@@ -72,10 +73,19 @@ impl Designer {
                         .into(),
                 ));
             }
+            if choice.insensitive.is_some() {
+                return Err(DesignError::Input(
+                    "--insensitive bounds the residual of a linear design over a range: give an                      optimised basis such as --ansatz bernstein:24 (the exact design takes                      --robust)"
+                        .into(),
+                ));
+            }
         } else if let Some(name) = &choice.ansatz {
             bases::from_name(name)?;
         }
         choice.limits.validate()?;
+        if let Some(spec) = &choice.insensitive {
+            spec.validate()?;
+        }
         Ok(Self {
             choice,
             exact,
@@ -107,12 +117,18 @@ impl Designer {
     /// A label for reports and legends: the ansatz (the plant's default when none was named),
     /// `(robust)` when robust.
     pub fn label(&self, plant: &PlantSpec) -> String {
-        let name = self.choice.ansatz_for(plant);
+        let mut name = self.choice.ansatz_for(plant);
         if self.choice.robust {
-            format!("{name} (robust)")
-        } else {
-            name
+            name.push_str(" (robust)");
         }
+        if let Some(s) = &self.choice.insensitive {
+            name.push_str(&format!(
+                " (Θ ≤ {}° over {})",
+                s.residual_max_deg,
+                s.describe()
+            ));
+        }
+        name
     }
 
     /// Designs `mv` on `plant`.
@@ -134,7 +150,10 @@ impl Designer {
         if let Some(o) = self.choice.objective {
             req = req.with_objective(o);
         }
-        let sol = req.solve()?;
+        let sol = match &self.choice.insensitive {
+            Some(spec) => insensitive_solve(&req, spec, plant)?,
+            None => req.solve()?,
+        };
         Ok(Designed::Linear(
             Box::new(sol.protocol),
             Some(Box::new(sol.report)),
@@ -267,6 +286,70 @@ impl Designer {
         }
         Ok(Designed::Shooting(Box::new(d.solve()?)))
     }
+}
+
+/// Designs again with a tightened linear bound at most this many times when the exact model
+/// exceeds the asked one (T7.13).
+const TIGHTENINGS: usize = 4;
+
+/// The design of `req` under the residual bound `spec` over its range, checked on the exact
+/// model at every sample: while the exact model's largest residual exceeds the asked bound,
+/// the linear bound is tightened by their ratio (with 2 % to spare) and the design made again
+/// (T7.13); what is still exceeded after [`TIGHTENINGS`] rounds, or when a tighter bound
+/// cannot be met, is a warning in the report.
+fn insensitive_solve(
+    req: &DesignRequest,
+    spec: &InsensitivitySpec,
+    plant: &PlantSpec,
+) -> Result<sta_optim::Solution, DesignError> {
+    let asked = spec.residual_max_deg;
+    let tf = req.movement.tf();
+    let mut bound = asked;
+    let mut best: Option<sta_optim::Solution> = None;
+    for round in 0..=TIGHTENINGS {
+        let attempt = req
+            .clone()
+            .with_insensitivity(Some(spec.build(plant, tf, bound)?))
+            .solve();
+        let mut sol = match (attempt, best.take()) {
+            (Ok(s), _) => s,
+            (Err(e), None) => return Err(e.into()),
+            // a tighter bound cannot be met: the last design stands, with its warning
+            (Err(_), Some(prev)) => {
+                best = Some(prev);
+                break;
+            }
+        };
+        let range = sol.report.range.as_mut().ok_or_else(|| {
+            DesignError::Numerical("the optimiser returned no residual report".into())
+        })?;
+        check_exact(range, &sol.protocol, spec, plant)?;
+        range.residual_max_deg = asked;
+        range.linear_bound_deg = bound;
+        let exact = range.exact_max_deg.unwrap_or(f64::INFINITY);
+        best = Some(sol);
+        if exact <= asked || !exact.is_finite() || round == TIGHTENINGS {
+            break;
+        }
+        bound *= 0.98 * asked / exact;
+    }
+    let mut sol = best.ok_or_else(|| DesignError::Numerical("no design was made".into()))?;
+    if let Some(r) = &sol.report.range {
+        if r.exact_met() != Some(true) {
+            let worst = match r.exact_max_deg {
+                Some(v) if v.is_finite() => format!("{v:.4}°"),
+                _ => "more than the measure's range (or a fall)".into(),
+            };
+            sol.report.warnings.push(format!(
+                "the exact model leaves {worst} at {} ratio {} over {}, above the asked {asked}°                  (the linear model, bounded by {:.4}°, is only an approximation here): a longer                  move, a smaller range, or feedback (sta track) holds it",
+                spec.parameter,
+                r.exact_worst_ratio.map_or("-".into(), |x| format!("{x:.4}")),
+                spec.describe(),
+                r.linear_bound_deg,
+            ));
+        }
+    }
+    Ok(sol)
 }
 
 /// The name of the exact design by shooting, for a single pendulum as a second method beside

@@ -23,6 +23,13 @@ pub enum DesignError {
     /// The exact design by shooting failed.
     #[error(transparent)]
     Shooting(#[from] sta_exact::shooting::ShootingError),
+    /// A simulation of the design's own check failed (the residual over a range on the exact
+    /// model).
+    #[error(transparent)]
+    Simulation(#[from] sta_sim::SimError),
+    /// A numerical step of the design failed.
+    #[error("numerical failure: {0}")]
+    Numerical(String),
 }
 
 impl DesignError {
@@ -33,6 +40,8 @@ impl DesignError {
             DesignError::Input(_) => true,
             DesignError::Core(e) | DesignError::Exact(E::Core(e)) => !e.is_numerical(),
             DesignError::Optim(e) => e.is_input_error(),
+            DesignError::Simulation(e) => matches!(e, sta_sim::SimError::InvalidInput { .. }),
+            DesignError::Numerical(_) => false,
             DesignError::Shooting(sta_exact::shooting::ShootingError::Core(e)) => !e.is_numerical(),
             DesignError::Shooting(e) => {
                 matches!(e, sta_exact::shooting::ShootingError::InvalidInput { .. })
