@@ -65,12 +65,12 @@ impl DesignChoice {
     }
 
     /// The ansatz name for `plant`: the one given, or the plant's default — with a residual
-    /// bound over a range, which needs freedom beyond the conditions, `bernstein:(8N+16)` for
+    /// bound over a range, which needs freedom beyond the conditions, `bernstein:(4N+16)` for
     /// N links.
     pub fn ansatz_for(&self, plant: &PlantSpec) -> String {
         match (&self.ansatz, &self.insensitive) {
             (Some(a), _) => a.clone(),
-            (None, Some(_)) => format!("bernstein:{}", 8 * plant.links().max(1) + 16),
+            (None, Some(_)) => format!("bernstein:{}", 4 * plant.links().max(1) + 16),
             (None, None) => plant.default_ansatz(),
         }
     }

@@ -75,7 +75,9 @@ impl Designer {
             }
             if choice.insensitive.is_some() {
                 return Err(DesignError::Input(
-                    "--insensitive bounds the residual of a linear design over a range: give an                      optimised basis such as --ansatz bernstein:24 (the exact design takes                      --robust)"
+                    "--insensitive bounds the residual of a linear design over a range: give an \
+                     optimised basis such as --ansatz bernstein:24 (the exact design takes \
+                     --robust)"
                         .into(),
                 ));
             }
@@ -341,9 +343,12 @@ fn insensitive_solve(
                 _ => "more than the measure's range (or a fall)".into(),
             };
             sol.report.warnings.push(format!(
-                "the exact model leaves {worst} at {} ratio {} over {}, above the asked {asked}°                  (the linear model, bounded by {:.4}°, is only an approximation here): a longer                  move, a smaller range, or feedback (sta track) holds it",
+                "the exact model leaves {worst} at {} ratio {} over {}, above the asked {asked}° \
+                 (the linear model, bounded by {:.4}°, is only an approximation here): a longer \
+                 move, a smaller range, or feedback (sta track) holds it",
                 spec.parameter,
-                r.exact_worst_ratio.map_or("-".into(), |x| format!("{x:.4}")),
+                r.exact_worst_ratio
+                    .map_or("-".into(), |x| format!("{x:.4}")),
                 spec.describe(),
                 r.linear_bound_deg,
             ));

@@ -233,7 +233,9 @@ impl OptimisedDesign {
                 if r.linear_max_deg > r.residual_max_deg {
                     return Err(OptimError::ResidualInfeasible {
                         detail: format!(
-                            "'{}' has no freedom left after its conditions, and its unique                              design leaves {} on the linear model over the range; a basis with                              room such as {} can be optimised under the bound",
+                            "'{}' has no freedom left after its conditions, and its unique \
+                             design leaves {} on the linear model over the range; a basis with \
+                             room such as {} can be optimised under the bound",
                             ansatz.name(),
                             deg_text(r.linear_max_deg),
                             design.roomy_basis()
@@ -290,7 +292,8 @@ impl OptimisedDesign {
                 return Err(OptimError::NoSolution {
                     failure: SolverFailure::LostAccuracy,
                     detail: format!(
-                        "the finished design leaves {} on the linear model over the range,                          above the bound {}",
+                        "the finished design leaves {} on the linear model over the range, \
+                         above the bound {}",
                         deg_text(r.linear_max_deg),
                         deg_text(r.residual_max_deg)
                     ),
@@ -356,7 +359,8 @@ impl OptimisedDesign {
                     {
                         return Err(OptimError::ResidualInfeasible {
                             detail: format!(
-                                "no design in '{}' meets it at tf = {:e} s (a longer move, a                                  larger basis, a narrower range or a larger bound may)",
+                                "no design in '{}' meets it at tf = {:e} s (a longer move, a \
+                                 larger basis, a narrower range or a larger bound may)",
                                 problem.ansatz.name(),
                                 problem.kin.tf
                             ),
