@@ -15,6 +15,9 @@ use clarabel::solver::{
 use crate::error::{OptimError, SolverFailure};
 use crate::problem::{Goal, Problem, Rows};
 
+/// Gap and feasibility tolerances tried in turn on a problem with residual cones.
+const CONE_TOLERANCES: [f64; 3] = [1e-7, 1e-6, 1e-5];
+
 /// A solution of one Clarabel problem.
 pub(crate) struct Solved {
     /// The scaled free coordinates (and the epigraph variable last).
@@ -97,12 +100,44 @@ impl Problem<'_> {
         a_ref: f64,
     ) -> Result<(Outcome, usize), OptimError> {
         let refine = self.settings.iterative_refinement;
-        match self.clarabel(rows, subset, objective, a_ref, refine) {
+        let tol = self.settings.tolerance;
+        if !self.cones.is_empty() {
+            return self.solve_with_cones(rows, subset, objective, a_ref);
+        }
+        match self.clarabel(rows, subset, objective, a_ref, refine, tol) {
             Err(OptimError::NoSolution { .. }) if !refine => self
-                .clarabel(rows, subset, objective, a_ref, true)
+                .clarabel(rows, subset, objective, a_ref, true, tol)
                 .map(|o| (o, 2)),
             other => other.map(|o| (o, 1)),
         }
+    }
+
+    /// [`Self::solve_rows`] for a problem with residual cones, on which the interior-point
+    /// method often stops short of 1e-8 for lack of progress (it stalls on many nearly
+    /// parallel cones, at rounding-level changes of the data): at the tolerances
+    /// [`CONE_TOLERANCES`] in turn (none looser than the settings' own), until one solves
+    /// or certifies. The cones carry a margin, and the finished design is checked against
+    /// them.
+    fn solve_with_cones(
+        &self,
+        rows: &Rows,
+        subset: &[usize],
+        objective: &Objective,
+        a_ref: f64,
+    ) -> Result<(Outcome, usize), OptimError> {
+        let refine = self.settings.iterative_refinement;
+        let mut last = None;
+        for (k, tol) in CONE_TOLERANCES.iter().enumerate() {
+            let tol = tol.max(self.settings.tolerance);
+            match self.clarabel(rows, subset, objective, a_ref, refine, tol) {
+                Err(e @ OptimError::NoSolution { .. }) => last = Some(e),
+                other => return other.map(|o| (o, k + 1)),
+            }
+        }
+        Err(last.unwrap_or(OptimError::NoSolution {
+            failure: SolverFailure::Other,
+            detail: String::new(),
+        }))
     }
 
     fn clarabel(
@@ -112,6 +147,7 @@ impl Problem<'_> {
         objective: &Objective,
         a_ref: f64,
         refine: bool,
+        tol: f64,
     ) -> Result<Outcome, OptimError> {
         let free = rows.free;
         let nv = objective.nv;
@@ -164,7 +200,6 @@ impl Problem<'_> {
             cones.push(SecondOrderConeT(cone.a.nrows() + 1));
         }
         let a = CscMatrix::new_from_triplets(next, nv, ri, ci, vals);
-        let tol = self.settings.tolerance;
         let fail = |failure, detail: String| OptimError::NoSolution { failure, detail };
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
