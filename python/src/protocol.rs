@@ -273,7 +273,11 @@ pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProt
 /// default the plant's unique polynomial design, poly7 for one link), `objective`
 /// ("accel-energy" or "peak-accel"), `robust` (first-order insensitive to a common length
 /// error), and the limits `v_max` (m/s), `a_max` (m/s²), `j_max` (m/s³), `x_min`, `x_max` (m),
-/// `theta_max` (deg, every link). An objective, a limit or `robust` runs the optimiser.
+/// `theta_max` (deg, every link). `insensitive` ("PARAM=LO:HI", e.g. "l=-10%:+10%": PARAM l,
+/// lK, g or mK) with `residual_max` (deg) bounds the residual Θ of the linear model at sampled
+/// parameter values (`range_samples` of them, default 11 to 41) and checks it on the exact
+/// model (the report's `optimiser.range`). An objective, a limit, `robust` or `insensitive`
+/// runs the optimiser.
 ///
 /// Raises ValueError for bad values or names and for limits proven infeasible, NoSolution when
 /// the design fails numerically or finds no solution (e.g. an exact design that does not
@@ -281,7 +285,8 @@ pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProt
 #[pyfunction]
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf,
     ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
-    x_min = None, x_max = None, theta_max = None))]
+    x_min = None, x_max = None, theta_max = None, insensitive = None, residual_max = None,
+    range_samples = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn design(
     py: Python<'_>,
@@ -301,10 +306,25 @@ pub(crate) fn design(
     x_min: Option<f64>,
     x_max: Option<f64>,
     theta_max: Option<f64>,
+    insensitive: Option<&str>,
+    residual_max: Option<f64>,
+    range_samples: Option<usize>,
 ) -> PyResult<PyProtocol> {
     let plant = plant_spec(plant, l, m, g, system)?;
-    let choice = choice(
+    let mut choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
+    choice.insensitive = match (insensitive, residual_max) {
+        (Some(text), Some(v)) => Some(
+            sta_design::InsensitivitySpec::parse(text, v, range_samples)
+                .map_err(crate::errors::design_err)?,
+        ),
+        (None, None) if range_samples.is_none() => None,
+        _ => {
+            return Err(PyValueError::new_err(
+                "insensitive and residual_max are given together (range_samples with them)",
+            ))
+        }
+    };
     PyProtocol::make(py, DesignSpec::new(plant, d, tf).with_choice(choice))
 }

@@ -40,6 +40,7 @@ pub(crate) fn choice(
             theta_max_deg: theta_max,
         },
         robust,
+        insensitive: None,
     })
 }
 

@@ -91,6 +91,7 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         }
     }
     let figures = measured(designed.motion())?;
+    let range = crate::cmd_sensitivity::range_rows(&designed);
     match args.format {
         Format::Json => {
             let mut v = designed.json();
@@ -103,7 +104,11 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         Format::Csv => print_csv(&designed),
         Format::Table => {
             print_design_table(&designed, plant, &args.mv)?;
-            print_table("cart", &cart_rows(&figures))
+            print_table("cart", &cart_rows(&figures))?;
+            if range.is_empty() {
+                return Ok(());
+            }
+            print_table("residual over the range", &range)
         }
     }
 }

@@ -1,6 +1,7 @@
 //! `sta plot`: one figure of a move — θ(t) of every link on the exact model (T1.1), (T7.1)
 //! against the linear one (T1.2), (T7.3), the phase portraits, and the cart's position,
-//! velocity, acceleration and jerk (T2.3) — as PNG or SVG, for any design on any plant.
+//! velocity, acceleration and jerk (T2.3) — as PNG or SVG, for any design on any plant; with
+//! `--sensitivity`, the residual Θ against a parameter ratio instead (`sta sensitivity`).
 
 use std::path::PathBuf;
 
@@ -22,30 +23,60 @@ pub struct PlotArgs {
     /// Output file: `.png` or `.svg`; `-` writes a PNG to standard output.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// Samples per curve.
+    /// Samples per curve (with --sensitivity: parameter ratios, one exact simulation each).
     #[arg(long, default_value_t = 1201)]
     points: usize,
+    /// Draw instead the exact model's Θ against the ratio of this parameter's true value to
+    /// its design value (l, lK, g or mK, as `sta sensitivity --param`), over --ratio.
+    #[arg(long, value_name = "PARAM")]
+    sensitivity: Option<String>,
+    /// The ratio range of --sensitivity, LO:HI.
+    #[arg(
+        long,
+        value_name = "LO:HI",
+        default_value = "0.5:1.5",
+        requires = "sensitivity"
+    )]
+    ratio: String,
+}
+
+/// Whether `out` names an SVG (true) or a PNG (false, also for `-`, standard output); any other
+/// extension is refused.
+pub fn image_kind(out: &std::path::Path) -> Result<bool, CliError> {
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        _ if crate::sink::is_stdout(out) => Ok(false),
+        Some("svg") => Ok(true),
+        Some("png") => Ok(false),
+        _ => Err(CliError::Usage(format!(
+            "invalid out = {}: the file must end in .png or .svg",
+            out.display()
+        ))),
+    }
+}
+
+/// Writes `chart` to `out`: SVG or PNG by its extension, a PNG to standard output for `-`.
+pub fn write_chart(chart: &LineChart, out: &std::path::Path) -> Result<(), CliError> {
+    if crate::sink::is_stdout(out) {
+        let tmp = std::env::temp_dir().join(format!("sta-plot-{}.png", std::process::id()));
+        chart.write_png(&tmp)?;
+        let bytes = std::fs::read(&tmp).map_err(|e| crate::sink::io_err(&tmp, e));
+        std::fs::remove_file(&tmp).ok();
+        crate::sink::write_bytes(out, &bytes?)?;
+    } else if image_kind(out)? {
+        chart.write_svg(out)?;
+    } else {
+        chart.write_png(out)?;
+    }
+    Ok(())
 }
 
 /// Runs `sta plot`.
 pub fn run(args: &PlotArgs) -> Result<(), CliError> {
-    let ext = args
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let to_stdout = crate::sink::is_stdout(&args.out);
-    let svg = match ext.as_deref() {
-        _ if to_stdout => false,
-        Some("svg") => true,
-        Some("png") => false,
-        _ => {
-            return Err(CliError::Usage(format!(
-                "invalid out = {}: the file must end in .png or .svg",
-                args.out.display()
-            )))
-        }
-    };
+    image_kind(&args.out)?;
     if !(2..=100_000).contains(&args.points) {
         return Err(CliError::Usage(format!(
             "invalid points = {}: must be 2 to 100000",
@@ -53,6 +84,16 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
         )));
     }
     args.sim.simulator()?;
+    if let Some(param) = &args.sensitivity {
+        return crate::cmd_sensitivity::plot(
+            &args.source,
+            &args.sim.simulator()?,
+            param,
+            &args.ratio,
+            args.points,
+            &args.out,
+        );
+    }
     let (src, designed) = args.source.design()?;
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
@@ -134,17 +175,7 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
         cols: 3,
         size: (1500, 900),
     };
-    if to_stdout {
-        let tmp = std::env::temp_dir().join(format!("sta-plot-{}.png", std::process::id()));
-        chart.write_png(&tmp)?;
-        let bytes = std::fs::read(&tmp).map_err(|e| crate::sink::io_err(&tmp, e));
-        std::fs::remove_file(&tmp).ok();
-        crate::sink::write_bytes(&args.out, &bytes?)?;
-    } else if svg {
-        chart.write_svg(&args.out)?;
-    } else {
-        chart.write_png(&args.out)?;
-    }
+    write_chart(&chart, &args.out)?;
     match outcome.fell_at {
         Some(t) => Err(CliError::Fell(t)),
         None => Ok(()),

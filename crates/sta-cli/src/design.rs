@@ -1,4 +1,5 @@
-//! The design choice shared by every command (`--ansatz`, `--objective`, limits, `--robust`),
+//! The design choice shared by every command (`--ansatz`, `--objective`, limits, `--robust`,
+//! `--insensitive` with `--residual-max`),
 //! mapped onto the facade's [`sta_design::DesignChoice`]: every design of the CLI is made by
 //! `sta_design::Designer` (closed form, optimiser or exact design).
 
@@ -54,6 +55,30 @@ pub struct DesignChoice {
     /// Largest angle of any link allowed, degrees (linear-model angle for linear designs).
     #[arg(long, allow_negative_numbers = true)]
     pub theta_max: Option<f64>,
+    /// Bound the residual Θ over a range of one plant parameter, PARAM=LO:HI: PARAM is l
+    /// (every length), lK (link K's length), g or mK (link K's mass), K = 1 at the cart; LO and
+    /// HI are relative changes (-10% or -0.1). The linear model's residual at sampled values
+    /// is bounded by --residual-max (a second-order cone each), then checked on the exact
+    /// model at every sample; an optimised basis such as bernstein:24 is needed.
+    #[arg(long, value_name = "PARAM=LO:HI", value_parser = parse_range, allow_hyphen_values = true, requires = "residual_max")]
+    pub insensitive: Option<sta_design::InsensitivitySpec>,
+    /// The bound of --insensitive on Θ at every sampled parameter value, degrees (0 to 90).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        requires = "insensitive"
+    )]
+    pub residual_max: Option<f64>,
+    /// Sampled values of the --insensitive range, 2 to 101 (default: 11 to 41, enough that
+    /// the fastest mode's phase ω tf moves by at most π/16 between neighbours).
+    #[arg(long, value_name = "N", requires = "insensitive")]
+    pub range_samples: Option<usize>,
+}
+
+/// Parses `--insensitive PARAM=LO:HI` (its bound is set from `--residual-max`).
+fn parse_range(s: &str) -> Result<sta_design::InsensitivitySpec, String> {
+    sta_design::InsensitivitySpec::parse(s, 1.0, None).map_err(|e| e.to_string())
 }
 
 impl DesignChoice {
@@ -69,6 +94,9 @@ impl DesignChoice {
             x_min: None,
             x_max: None,
             theta_max: None,
+            insensitive: None,
+            residual_max: None,
+            range_samples: None,
         }
     }
 
@@ -82,6 +110,12 @@ impl DesignChoice {
             }),
             limits: self.limits(),
             robust: self.robust,
+            insensitive: self.insensitive.clone().map(|mut s| {
+                // clap makes --residual-max present with --insensitive; NaN is refused later
+                s.residual_max_deg = self.residual_max.unwrap_or(f64::NAN);
+                s.samples = self.range_samples;
+                s
+            }),
         }
     }
 
@@ -100,6 +134,9 @@ impl DesignChoice {
             x_min: c.limits.x_min,
             x_max: c.limits.x_max,
             theta_max: c.limits.theta_max_deg,
+            residual_max: c.insensitive.as_ref().map(|s| s.residual_max_deg),
+            range_samples: c.insensitive.as_ref().and_then(|s| s.samples),
+            insensitive: c.insensitive.clone(),
         }
     }
 

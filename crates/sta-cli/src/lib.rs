@@ -22,6 +22,7 @@ mod cmd_map;
 mod cmd_min_time;
 mod cmd_optimal_tf;
 mod cmd_plot;
+mod cmd_sensitivity;
 mod cmd_simulate;
 mod cmd_sweep;
 mod cmd_track;
@@ -94,6 +95,9 @@ enum Command {
     /// Plot a move: θ(t) of every link exact against linear, and the cart's x, v, a and jerk
     /// (PNG or SVG).
     Plot(cmd_plot::PlotArgs),
+    /// The exact model's residual Θ of one or more designs against a parameter ratio (l, a
+    /// link's length, g, a mass): the residual-versus-error curve of input shaping.
+    Sensitivity(cmd_sensitivity::SensitivityArgs),
     /// Track the designed move with feedback under realistic errors: open loop, feedforward +
     /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs).
     Track(cmd_track::TrackArgs),
@@ -115,6 +119,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::MinTime(a) => cmd_min_time::run(a),
         Command::Animate(a) => cmd_animate::run(a),
         Command::Plot(a) => cmd_plot::run(a),
+        Command::Sensitivity(a) => cmd_sensitivity::run(a),
         Command::Track(a) => cmd_track::run(a),
         Command::Completions(a) => cmd_completions::run(a),
         Command::Man(a) => cmd_completions::man(a),

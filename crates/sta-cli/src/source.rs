@@ -48,6 +48,7 @@ pub struct DesignSource {
     #[arg(long, value_name = "FILE", conflicts_with_all = [
         "l", "m", "d", "tf", "g", "system", "ansatz", "objective", "robust",
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
+        "insensitive", "residual_max", "range_samples",
     ])]
     pub load: Option<PathBuf>,
     /// Link lengths, m, cart outward (required without --load): `--l 1,0.8` is a double
