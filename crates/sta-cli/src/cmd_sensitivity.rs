@@ -153,7 +153,7 @@ fn curve(
         .par_iter()
         .map(|&r| {
             let truth = perturbed(parameter, plant, r)?.build()?;
-            Ok(exact_residual(sim, designed.motion(), &*truth)?)
+            exact_residual(sim, designed.motion(), &*truth)
         })
         .collect::<Result<Vec<_>, sta_design::DesignError>>()
         .map_err(CliError::from)
