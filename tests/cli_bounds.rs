@@ -5,7 +5,8 @@
 //! the bound is one line and exit 2. `sta animate` counts its held frames and the pixels of a
 //! strip before drawing anything.
 //!
-//! The memory is the kernel's account of each child (`wait4`), which needs nothing installed.
+//! The memory is the high-water mark of each child's own address space (`/proc/PID/status`),
+//! which needs nothing installed.
 
 mod common;
 

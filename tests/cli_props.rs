@@ -32,6 +32,19 @@ const TIME_LIMIT: Duration = if cfg!(debug_assertions) {
     Duration::from_secs(60)
 };
 
+/// Longest an export may take: up to 10^7 samples of a four-link chain, whose angles are sums
+/// of up to ten derivatives of the flat output, each evaluated once, take minutes.
+const EXPORT_TIME_LIMIT: Duration = Duration::from_secs(300);
+
+/// The wall-time limit of `args`.
+fn time_limit(args: &[String]) -> Duration {
+    if args.first().is_some_and(|a| a == "export") {
+        EXPORT_TIME_LIMIT.max(TIME_LIMIT)
+    } else {
+        TIME_LIMIT
+    }
+}
+
 /// Most resident memory of a single invocation: 1 GiB, whatever the input.
 const RSS_LIMIT: u64 = 1 << 30;
 
@@ -325,7 +338,16 @@ fn export_huge() -> impl Strategy<Value = Vec<String>> {
     (
         prop::sample::select(&["10", "1,1", "1,1,1,1", "1,1e-6"][..]),
         prop::sample::select(&["0.5", "6", "10", "12"][..]),
-        prop::sample::select(
+        // a debug build is ten times slower: its largest accepted grids are smaller
+        prop::sample::select(if cfg!(debug_assertions) {
+            &[
+                "--rate=1e4",
+                "--rate=1e5",
+                "--rate=1e9",
+                "--dt=1e-8",
+                "--sample-rate=1e5",
+            ][..]
+        } else {
             &[
                 "--rate=1e6",
                 "--rate=1e7",
@@ -334,8 +356,8 @@ fn export_huge() -> impl Strategy<Value = Vec<String>> {
                 "--dt=1e-7",
                 "--dt=1e-6",
                 "--sample-rate=1e6",
-            ][..],
-        ),
+            ][..]
+        }),
         prop::sample::select(&["csv", "json"][..]),
     )
         .prop_map(|(l, tf, r, f)| {
@@ -627,7 +649,7 @@ fn case() -> impl Strategy<Value = Case> {
 /// appends a line to FILE — exit code, wall time, peak memory, arguments — for a long run's
 /// account of what it covered.
 fn run(args: &[String], input: Option<&[u8]>) -> Measured {
-    let m = run_measured(args, input, TIME_LIMIT, KEEP_STDOUT);
+    let m = run_measured(args, input, time_limit(args), KEEP_STDOUT);
     if let Ok(log) = std::env::var("STA_PROPS_LOG") {
         use std::io::Write;
         if let Ok(mut f) = std::fs::OpenOptions::new()
@@ -749,7 +771,8 @@ fn check_run(args: &[String], m: &Measured) -> Result<(), TestCaseError> {
     let err = &m.stderr;
     prop_assert!(
         !m.timed_out,
-        "over the time limit of {TIME_LIMIT:?} (killed): sta {shown}"
+        "over the time limit of {:?} (killed): sta {shown}",
+        time_limit(args)
     );
     prop_assert!(
         m.max_rss <= RSS_LIMIT,

@@ -1,7 +1,12 @@
-//! Running `sta` under limits: its peak resident memory, from the kernel's account of the
-//! child (`wait4`'s `ru_maxrss`, which needs nothing installed), and its wall time, killed at
-//! a time limit; the output is kept up to a cap, so that a large export does not fill this
-//! process's memory.
+//! Running `sta` under limits: its peak resident memory and its wall time, killed at a time
+//! limit; the output is kept up to a cap, so that a large export does not fill this process's
+//! memory.
+//!
+//! The peak memory is the high-water mark of the child's own address space (`VmHWM` of
+//! `/proc/PID/status`, which needs nothing installed), read every millisecond until it exits:
+//! a mark only grows, and growing by 1 GiB takes far longer than a millisecond. The kernel's
+//! `wait4` account (`ru_maxrss`) cannot be used: it includes the high-water mark of this test
+//! process, whose address space the child shares until its `exec`.
 
 use std::io::{Read, Write};
 use std::process::Stdio;
@@ -24,7 +29,7 @@ pub struct Measured {
     pub stderr: String,
     /// Wall time.
     pub elapsed: Duration,
-    /// Peak resident set size, bytes.
+    /// Peak resident set size of the child, bytes.
     pub max_rss: u64,
 }
 
@@ -52,7 +57,7 @@ fn drain(mut r: impl Read, keep: usize) -> (Vec<u8>, u64) {
 
 /// Runs `sta args` with `stdin` as its standard input (none: empty), killed after `limit`;
 /// stdout is kept up to `keep` bytes.
-// the child is reaped by `wait4` (which also gives its resource usage), not by `Child::wait`
+// the child is reaped by `waitpid` after its last memory reading, not by `Child::wait`
 #[allow(clippy::zombie_processes)]
 pub fn run_measured(
     args: &[String],
@@ -84,21 +89,28 @@ pub fn run_measured(
     let te = std::thread::spawn(move || drain(se, 1 << 20));
     let pid = child.id() as libc::pid_t;
     let mut status = 0;
-    // SAFETY: an all-zero rusage is a valid value of this plain C struct
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
     let mut timed_out = false;
+    let status_file = format!("/proc/{pid}/status");
+    let mut max_rss = 0u64;
     loop {
-        // SAFETY: wait4 on our own child with valid pointers to locals
-        let r = unsafe { libc::wait4(pid, &mut status, libc::WNOHANG, &mut usage) };
+        if let Some(hwm) = high_water_mark(&status_file) {
+            max_rss = max_rss.max(hwm);
+        }
+        // SAFETY: waitpid on our own child with a valid pointer to a local
+        let r = unsafe { libc::waitpid(pid, &mut status, libc::WNOHANG) };
         if r == pid {
             break;
         }
-        assert!(r == 0, "wait4 failed: {}", std::io::Error::last_os_error());
+        assert!(
+            r == 0,
+            "waitpid failed: {}",
+            std::io::Error::last_os_error()
+        );
         if start.elapsed() > limit && !timed_out {
             timed_out = true;
             let _ = child.kill();
         }
-        std::thread::sleep(Duration::from_millis(2));
+        std::thread::sleep(Duration::from_millis(1));
     }
     let elapsed = start.elapsed();
     if let Some(f) = feeder {
@@ -115,7 +127,14 @@ pub fn run_measured(
         stdout_len,
         stderr: String::from_utf8_lossy(&stderr).into_owned(),
         elapsed,
-        // Linux counts ru_maxrss in KiB
-        max_rss: usage.ru_maxrss.max(0) as u64 * 1024,
+        max_rss,
     }
+}
+
+/// `VmHWM` of a `/proc/PID/status` file, bytes (`None` once the process has exited).
+fn high_water_mark(status_file: &str) -> Option<u64> {
+    let text = std::fs::read_to_string(status_file).ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

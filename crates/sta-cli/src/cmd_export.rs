@@ -101,7 +101,15 @@ impl Serialize for Columns<'_> {
         struct Column<'b>(&'b SampledMove<'b, dyn CartMotion + 'b>, usize);
         impl Serialize for Column<'_> {
             fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                s.collect_seq(self.0.column(self.1))
+                use serde::ser::{Error, SerializeSeq};
+                let mut seq = s.serialize_seq(Some(self.0.len()))?;
+                for (i, v) in self.0.column(self.1).enumerate() {
+                    if !v.is_finite() {
+                        return Err(S::Error::custom(NotFinite(self.0.grid().at(i))));
+                    }
+                    seq.serialize_element(&v)?;
+                }
+                seq.end()
             }
         }
         let mut map = s.serialize_map(Some(self.names.len()))?;
@@ -125,6 +133,68 @@ struct Trajectory<'a> {
     columns: &'a [String],
     jerk_ends: JerkEnds,
     data: Columns<'a>,
+}
+
+/// A value that is not finite, met while writing: the export stops there (no NaN is
+/// written) and fails.
+#[derive(Debug)]
+struct NotFinite(f64);
+
+impl std::fmt::Display for NotFinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "the design is not finite at t = {} s", self.0)
+    }
+}
+
+impl std::error::Error for NotFinite {}
+
+/// Writes the samples in `format` to `w`, checking each value as it is evaluated: every
+/// sample is evaluated once, and a value that is not finite stops the output before it is
+/// written (exit 4).
+fn write<'a>(
+    format: ExportFormat,
+    path: &std::path::Path,
+    w: &mut dyn Write,
+    samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
+    columns: &'a [String],
+    document: impl FnOnce(&'a [String]) -> Trajectory<'a>,
+) -> Result<(), CliError> {
+    let fail = |e: std::io::Error| sink::io_err(path, e);
+    match format {
+        ExportFormat::Csv => {
+            writeln!(w, "# {JERK_ENDS}").map_err(fail)?;
+            writeln!(w, "{}", columns.join(",")).map_err(fail)?;
+            let (mut line, mut row, mut r) = (String::new(), Vec::new(), Vec::new());
+            for i in 0..samples.len() {
+                samples.row_into(i, &mut row, &mut r);
+                if row.iter().any(|v| !v.is_finite()) {
+                    return Err(CliError::Numerical(
+                        NotFinite(samples.grid().at(i)).to_string(),
+                    ));
+                }
+                line.clear();
+                for (k, &v) in row.iter().enumerate() {
+                    if k > 0 {
+                        line.push(',');
+                    }
+                    push_cell(&mut line, v);
+                }
+                line.push('\n');
+                w.write_all(line.as_bytes()).map_err(fail)?;
+            }
+        }
+        ExportFormat::Json => {
+            serde_json::to_writer(&mut *w, &document(columns)).map_err(|e| {
+                if e.is_io() {
+                    fail(e.into())
+                } else {
+                    CliError::Numerical(e.to_string())
+                }
+            })?;
+            writeln!(w).map_err(fail)?;
+        }
+    }
+    w.flush().map_err(fail)
 }
 
 /// Runs `sta export`.
@@ -160,13 +230,6 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     };
     let motion: &dyn CartMotion = designed.motion();
     let samples = SampledMove::new(motion, &grid);
-    // checked before anything is written: a failure leaves no partial output
-    if let Some(i) = samples.first_non_finite() {
-        return Err(CliError::Numerical(format!(
-            "the design is not finite at t = {} s",
-            grid.at(i)
-        )));
-    }
     let [start, end] = samples.jerk_at_ends();
     if !(start.is_finite() && end.is_finite()) {
         return Err(CliError::Numerical(
@@ -175,50 +238,40 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     }
     let columns = samples.columns();
     let mut w = sink::open(&args.out)?;
-    let io = |e| sink::io_err(&args.out, e);
-    match args.format {
-        ExportFormat::Csv => {
-            writeln!(w, "# {JERK_ENDS}").map_err(io)?;
-            writeln!(w, "{}", columns.join(",")).map_err(io)?;
-            let (mut line, mut row, mut r) = (String::new(), Vec::new(), Vec::new());
-            for i in 0..samples.len() {
-                samples.row_into(i, &mut row, &mut r);
-                line.clear();
-                for (k, &v) in row.iter().enumerate() {
-                    if k > 0 {
-                        line.push(',');
-                    }
-                    push_cell(&mut line, v);
-                }
-                line.push('\n');
-                w.write_all(line.as_bytes()).map_err(io)?;
-            }
+    let written = write(
+        args.format,
+        &args.out,
+        &mut *w,
+        &samples,
+        &columns,
+        |columns| Trajectory {
+            format: "sta-trajectory",
+            version: 1,
+            label: designed.name(),
+            description: src.spec(),
+            samples: samples.len(),
+            dt_s: grid.dt,
+            tf_s: tf,
+            columns,
+            jerk_ends: JerkEnds {
+                kind: JERK_ENDS,
+                start_m_s3: start,
+                end_m_s3: end,
+            },
+            data: Columns {
+                samples: &samples,
+                names: columns,
+            },
+        },
+    );
+    if let Err(e) = written {
+        // a file is not left half written (standard output cannot be taken back)
+        drop(w);
+        if !sink::is_stdout(&args.out) {
+            let _ = std::fs::remove_file(&args.out);
         }
-        ExportFormat::Json => {
-            let doc = Trajectory {
-                format: "sta-trajectory",
-                version: 1,
-                label: designed.name(),
-                description: src.spec(),
-                samples: samples.len(),
-                dt_s: grid.dt,
-                tf_s: tf,
-                columns: &columns,
-                jerk_ends: JerkEnds {
-                    kind: JERK_ENDS,
-                    start_m_s3: start,
-                    end_m_s3: end,
-                },
-                data: Columns {
-                    samples: &samples,
-                    names: &columns,
-                },
-            };
-            serde_json::to_writer(&mut w, &doc).map_err(|e| io(std::io::Error::other(e)))?;
-            writeln!(w).map_err(io)?;
-        }
+        return Err(e);
     }
-    w.flush().map_err(io)?;
     if grid.short_last_step {
         crate::output::say(&format!(
             "note: tf = {tf} s is not a multiple of the step {} s; the last interval is {:.6e} s",

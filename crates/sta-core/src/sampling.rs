@@ -285,15 +285,6 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
         })
     }
 
-    /// The first row holding a value that is not finite, if any.
-    pub fn first_non_finite(&self) -> Option<usize> {
-        let (mut row, mut r) = (Vec::new(), Vec::new());
-        (0..self.len()).find(|&i| {
-            self.row_into(i, &mut row, &mut r);
-            row.iter().any(|v| !v.is_finite())
-        })
-    }
-
     /// The time grid.
     pub fn grid(&self) -> &TimeGrid {
         self.grid
