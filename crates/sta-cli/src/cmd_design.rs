@@ -19,6 +19,10 @@ pub struct DesignArgs {
     mv: MoveArgs,
     #[command(flatten)]
     choice: DesignChoice,
+    /// Tolerance on the final excitation Θ on the exact model, degrees: the design is
+    /// simulated on the exact model and beyond this a warning line names what holds instead.
+    #[arg(long, value_name = "DEG", default_value_t = sta_design::DEFAULT_THETA_FINAL_MAX_DEG, allow_negative_numbers = true)]
+    theta_final_max: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -77,6 +81,7 @@ pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
 /// Runs `sta design`.
 pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     let plant = args.model.spec()?;
+    crate::exact_check::validate_tolerance(args.theta_final_max)?;
     let resolved = crate::source::Resolved {
         plant,
         mv: args.mv.clone(),
@@ -91,21 +96,28 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         }
     }
     let figures = measured(designed.motion())?;
-    match args.format {
+    let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default())?;
+    let check = crate::exact_check::check(&designed, plant, None, &sim, args.theta_final_max)?;
+    let printed = match args.format {
         Format::Json => {
             let mut v = designed.json();
             if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(&figures).as_object()) {
                 o.extend(c.clone());
                 o.insert("params".into(), params(plant, &args.mv, &args.choice));
+                o.insert("exact_check".into(), crate::output::to_json(&check)?);
             }
             print_json(&v)
         }
         Format::Csv => print_csv(&designed),
         Format::Table => {
             print_design_table(&designed, plant, &args.mv)?;
-            print_table("cart", &cart_rows(&figures))
+            print_table("cart", &cart_rows(&figures))?;
+            print_table("on the exact model", &crate::exact_check::rows(&check))
         }
-    }
+    };
+    printed?;
+    crate::exact_check::warn(&check, &designed);
+    Ok(())
 }
 
 fn print_csv(designed: &Designed) -> Result<(), CliError> {

@@ -66,6 +66,16 @@ pub fn cell(v: f64) -> String {
 /// Runs `sta export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     let (src, designed) = args.source.design()?;
+    // the exported move checked on the exact model: a warning line beyond 1 degree
+    let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default())?;
+    let check = crate::exact_check::check(
+        &designed,
+        &src.plant,
+        None,
+        &sim,
+        sta_design::DEFAULT_THETA_FINAL_MAX_DEG,
+    )?;
+    crate::exact_check::warn(&check, &designed);
     let tf = src.mv.tf;
     let grid = match (args.rate, args.dt) {
         (_, Some(dt)) => TimeGrid::from_step(tf, dt)?,
@@ -121,6 +131,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
                 "tf_s": tf,
                 "columns": columns,
                 "data": data,
+                "exact_check": check,
             });
             let text = serde_json::to_string(&v).map_err(|e| io(std::io::Error::other(e)))?;
             writeln!(w, "{text}").map_err(io)?;

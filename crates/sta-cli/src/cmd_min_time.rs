@@ -7,10 +7,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde_json::{json, Value};
+use serde::Serialize;
+use serde_json::Value;
 use sta_core::{CartFigures, Move, Orientation};
 use sta_design::PlantSpec;
-use sta_sweep::{kinematic_lower_bound, min_time, MinTimeSearch, Verdict};
+use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeError, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows};
@@ -33,7 +34,9 @@ pub struct MinTimeArgs {
     #[command(flatten)]
     choice: DesignChoice,
     /// Largest final excitation Θ allowed on the exact model, degrees (simulated at every
-    /// attempt with the integrator options).
+    /// attempt with the integrator options, on the true plant too with --plant-*). Without it
+    /// the answer is still checked on the exact model and a Θ above 1 degree is reported in a
+    /// warning line naming what holds instead.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     theta_final_max: Option<f64>,
     #[command(flatten)]
@@ -41,8 +44,10 @@ pub struct MinTimeArgs {
     /// Width of the final bracket, s.
     #[arg(long, default_value = "1e-4", allow_negative_numbers = true)]
     xtol: f64,
-    /// Start of the search, s (default: the time-optimal bang-bang bound under --v-max, --a-max
-    /// and --j-max, or a tenth of the slowest mode's period 2π/ω without them).
+    /// Start of the search, s, and the least duration it may answer (default: the
+    /// time-optimal bang-bang bound under --v-max, --a-max and --j-max; without them a tenth of
+    /// the slowest mode's period 2π/ω, from which the search steps down while a design is
+    /// feasible there).
     #[arg(long, allow_negative_numbers = true)]
     tf_min: Option<f64>,
     /// Longest duration tried, s.
@@ -51,6 +56,21 @@ pub struct MinTimeArgs {
     /// Ratio between successive durations of the bracketing scan.
     #[arg(long, default_value_t = 1.1, allow_negative_numbers = true)]
     growth: f64,
+    /// Search only the given basis. By default the least tf is converged over the basis: after
+    /// the given one, Bernstein bases of growing size (×1.5 a step, up to bernstein:60, each
+    /// containing the smaller) until the least tf changes by less than --basis-rtol.
+    #[arg(long)]
+    fixed_basis: bool,
+    /// Relative change of the least tf between two bases below which the basis is converged.
+    #[arg(long, default_value_t = sta_sweep::DEFAULT_BASIS_RTOL, allow_negative_numbers = true)]
+    basis_rtol: f64,
+    /// Leave the jerk unlimited when --a-max is given without --j-max. By default the jerk is
+    /// limited to 20 a-max / T, T the bang-bang bound under --v-max and --a-max (the
+    /// acceleration may ramp in a twentieth of the shortest move): without it the least tf
+    /// only approaches a bang-bang acceleration as the basis grows, with a jerk growing
+    /// without bound.
+    #[arg(long)]
+    free_jerk: bool,
     /// Also write the design at the least tf to this file (for `--load`).
     #[arg(long, value_name = "FILE")]
     save: Option<PathBuf>,
@@ -191,15 +211,16 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         ));
     }
     if let Some(t) = args.theta_final_max {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(CliError::Usage(format!(
-                "invalid theta-final-max = {}: must be a positive number of degrees",
-                sta_core::number_text(t)
-            )));
-        }
+        crate::exact_check::validate_tolerance(t)?;
     }
-    let l = args.choice.limits();
-    let has_limit = l != sta_optim::Limits::none() || args.theta_final_max.is_some();
+    if !(args.basis_rtol.is_finite() && args.basis_rtol > 0.0 && args.basis_rtol < 1.0) {
+        return Err(CliError::Usage(format!(
+            "invalid basis-rtol = {}: must be in (0, 1)",
+            sta_core::number_text(args.basis_rtol)
+        )));
+    }
+    let given = args.choice.limits();
+    let has_limit = given != sta_optim::Limits::none() || args.theta_final_max.is_some();
     if !has_limit {
         return Err(CliError::Usage(
             "min-time needs a limit (--v-max, --a-max, --j-max, --x-min, --x-max, --theta-max or --theta-final-max): without one every tf > 0 has a design".into(),
@@ -207,6 +228,12 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     }
     // the design choice must make sense at all (names, robust room, limit domains)
     args.choice.sweep_design(&spec)?;
+    let mut base_choice = args.choice.clone();
+    let default_jerk = default_jerk(args, &given);
+    if default_jerk.is_some() {
+        base_choice.j_max = default_jerk;
+    }
+    let l = base_choice.limits();
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
     // design)
     let sim = args.sim.simulator()?;
@@ -214,9 +241,24 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         return Err(CliError::Usage(why));
     }
     let bound = kinematic_lower_bound(args.d, l.v_max, l.a_max, l.j_max);
-    let (tf_lower, lower_kind) = match (args.tf_min, bound) {
-        (Some(t), _) => (t, "--tf-min"),
-        (None, Some(b)) => (b, "time-optimal bang-bang profile under the limits"),
+    if let Some(b) = bound.filter(|&b| b >= args.tf_max) {
+        return Err(CliError::Usage(format!(
+            "no move of d = {} m under {} is shorter than {} s, the time-optimal bang-bang \
+             bound (docs/theory.md (T4.12)), which is beyond --tf-max = {} s: raise --tf-max \
+             or relax the limits",
+            sta_core::number_text(args.d),
+            describe_limits(&base_choice, None, None).trim_start_matches("limits "),
+            num(b),
+            sta_core::number_text(args.tf_max)
+        )));
+    }
+    let (tf_lower, start_kind, floor) = match (args.tf_min, bound) {
+        (Some(t), _) => (t, "--tf-min", Some("--tf-min")),
+        (None, Some(b)) => (
+            b,
+            BANG_BANG,
+            Some("the time-optimal bang-bang bound"),
+        ),
         (None, None) => (
             0.1 * std::f64::consts::TAU / crate::args::slowest_omega(&spec)?,
             if spec.links() == 1 {
@@ -224,18 +266,27 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             } else {
                 "a tenth of the slowest mode's period 2π/ω1"
             },
+            None,
         ),
     };
     let mut search = MinTimeSearch::new(tf_lower, args.tf_max);
+    if let Some(what) = floor {
+        search = search.with_floor(what);
+    }
     search.xtol = args.xtol;
     search.growth = args.growth;
-    let feasible = |tf: f64| -> Result<Verdict, CliError> {
-        let designed = match args.choice.design(&spec, Move::new(args.d, tf)?) {
+    // the attempt closest to meeting --theta-final-max, for a search that fails: (Θ, tf)
+    let closest = std::cell::Cell::new(None::<(f64, f64)>);
+    let search_in = |choice: &DesignChoice, tf_max: f64| -> Result<MinTime, CliError> {
+      let mut search = search;
+      search.tf_max = tf_max;
+      let feasible = |tf: f64| -> Result<Verdict, CliError> {
+        let designed = match choice.design(&spec, Move::new(args.d, tf)?) {
             Ok(d) => d,
             Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
             Err(e) => return Err(e),
         };
-        if let Some(why) = broken_limit(&args.choice, &designed) {
+        if let Some(why) = broken_limit(choice, &designed) {
             return Ok(Verdict::Infeasible(why));
         }
         if let Some(max) = args.theta_final_max {
@@ -246,7 +297,13 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                     num(t)
                 )));
             }
-            match out.fictitious_angle_deg() {
+            let theta = out.fictitious_angle_deg();
+            if let Some(t) = theta.filter(|t| t.is_finite()) {
+                if closest.get().is_none_or(|(best, _)| t < best) {
+                    closest.set(Some((t, tf)));
+                }
+            }
+            match theta {
                 Some(theta) if theta <= max => {}
                 Some(theta) => {
                     return Ok(Verdict::Infeasible(format!(
@@ -259,8 +316,58 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             }
         }
         Ok(Verdict::Feasible)
+      };
+      min_time(&search, feasible)
     };
-    let found = min_time(&search, feasible)?;
+    let first = match search_in(&base_choice, args.tf_max) {
+        Err(CliError::MinTime(MinTimeError::NoSolution {
+            tf_max,
+            last_reason,
+            ..
+        })) => {
+            return Err(CliError::MinTime(MinTimeError::NoSolution {
+                tf_max,
+                last_reason,
+                advice: no_solution_advice(closest.get(), &base_choice, &spec),
+            }))
+        }
+        other => other?,
+    };
+    let start = base_choice
+        .ansatz
+        .clone()
+        .unwrap_or_else(|| spec.default_ansatz());
+    let climb = !args.fixed_basis && !start.starts_with("exact");
+    let (choice, found, ladder) = if climb {
+        let mut first = Some(first);
+        let ladder = sta_sweep::converge_over_basis(
+            &start,
+            args.tf_max,
+            args.basis_rtol,
+            args.xtol,
+            |name, ceiling| -> Result<Result<(f64, (DesignChoice, MinTime)), String>, CliError> {
+                let mut c = base_choice.clone();
+                c.ansatz = Some(name.to_string());
+                let r = match first.take() {
+                    Some(f) => Ok(f),
+                    // a larger basis that cannot improve, or fails, leaves the best as it is
+                    None if ceiling > search.tf_lower + args.xtol => search_in(&c, ceiling),
+                    None => return Ok(Err("no room below the best so far".into())),
+                };
+                Ok(match r {
+                    Ok(f) => Ok((f.tf, (c, f))),
+                    Err(e) => Err(e.to_string()),
+                })
+            },
+        )?;
+        // the first step is feasible, so some step is best
+        let Some((_, (choice, found))) = ladder.best.clone() else {
+            return Err(CliError::Numerical("the basis ladder lost its first step".into()));
+        };
+        (choice, found, Some(ladder))
+    } else {
+        (base_choice.clone(), first, None)
+    };
     let mv = MoveArgs {
         d: args.d,
         tf: found.tf,
@@ -268,48 +375,66 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let resolved = crate::source::Resolved {
         plant: spec.clone(),
         mv: mv.clone(),
-        choice: args.choice.clone(),
+        choice: choice.clone(),
     };
     let designed = resolved.design()?;
     if let Some(path) = &args.save {
         crate::source::save(path, &resolved, &designed)?;
     }
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
-    let theta = match args.theta_final_max {
-        Some(_) => sim
-            .simulate(designed.motion(), &*plant)?
-            .fictitious_angle_deg(),
-        None => None,
+    let truth = args.sim.plant_spec(&spec)?;
+    let check = crate::exact_check::check(
+        &designed,
+        &spec,
+        Some(&truth),
+        &sim,
+        args.theta_final_max
+            .unwrap_or(sta_design::DEFAULT_THETA_FINAL_MAX_DEG),
+    )?;
+    // Θ where the search measured it: the true plant when one is given
+    let theta = if args.sim.mismatched() {
+        check.plant_fictitious_angle_deg
+    } else {
+        check.fictitious_angle_deg
     };
-    let mut params = crate::cmd_design::params(&spec, &mv, &args.choice);
+    let mut params = crate::cmd_design::params(&spec, &mv, &choice);
     if let Some(o) = params.as_object_mut() {
         o.remove("tf");
-        o.insert("theta_final_max_deg".into(), json!(args.theta_final_max));
-        o.insert("xtol".into(), json!(search.xtol));
-        o.insert("tf_max".into(), json!(search.tf_max));
-        o.insert("growth".into(), json!(search.growth));
+        o.insert(
+            "theta_final_max_deg".into(),
+            crate::output::to_json(&args.theta_final_max)?,
+        );
+        o.insert("xtol".into(), crate::output::to_json(&search.xtol)?);
+        o.insert("tf_max".into(), crate::output::to_json(&search.tf_max)?);
+        o.insert("growth".into(), crate::output::to_json(&search.growth)?);
+        o.insert("fixed_basis".into(), crate::output::to_json(&args.fixed_basis)?);
+        o.insert("basis_rtol".into(), crate::output::to_json(&args.basis_rtol)?);
+        o.insert("j_max_default".into(), crate::output::to_json(&default_jerk.is_some())?);
     }
+    let report = Report {
+        tf_s: found.tf,
+        tf_below_s: found.tf_below,
+        below_reason: found.below_reason.clone(),
+        lower_bound_s: bound,
+        lower_bound: bound.map(|_| BANG_BANG),
+        gap_to_lower_bound: bound.map(|b| found.tf / b - 1.0),
+        search_from_s: tf_lower,
+        search_from: start_kind,
+        attempts: found.attempts.len(),
+        design: designed.name(),
+        fictitious_angle_deg: theta,
+        exact_check: check.clone(),
+        basis_sequence: ladder.as_ref().map(|l| l.steps.clone()),
+        basis_converged: ladder.as_ref().map(|l| l.converged),
+        params,
+        cart: match cart_json(&figures) {
+            serde_json::Value::Object(m) => m,
+            _ => serde_json::Map::new(),
+        },
+    };
     match args.format {
-        Format::Json | Format::Csv => {
-            let mut v = json!({
-                "tf_s": found.tf,
-                "tf_below_s": found.tf_below,
-                "below_reason": found.below_reason,
-                "lower_bound_s": tf_lower,
-                "lower_bound": lower_kind,
-                "attempts": found.attempts.len(),
-                "design": designed.name(),
-                "fictitious_angle_deg": theta,
-                "params": params,
-            });
-            if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(&figures).as_object()) {
-                o.extend(c.clone());
-            }
-            if args.format == Format::Csv {
-                return print_csv(&v);
-            }
-            print_json(&v)
-        }
+        Format::Json => print_json(&crate::output::to_json(&report)?)?,
+        Format::Csv => print_csv(&crate::output::to_json(&report)?)?,
         Format::Table => {
             emit(&format!(
                 "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}\n",
@@ -318,7 +443,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                 crate::cmd_design::masses_text(&spec),
                 spec.g,
                 args.d,
-                describe_limits(&args.choice, args.theta_final_max)
+                describe_limits(&choice, args.theta_final_max, default_jerk)
             ))?;
             let mut rows: Vec<(String, String, &str)> = vec![
                 (
@@ -327,32 +452,160 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                     "s (feasible)",
                 ),
                 (
-                    "tf - xtol".into(),
+                    if found.tf_below < found.tf - 0.5 * search.xtol {
+                        "tf - xtol".into()
+                    } else {
+                        "floor".into()
+                    },
                     format!("{:.6}", found.tf_below),
                     "s (infeasible)",
                 ),
                 ("  because".into(), found.below_reason.clone(), ""),
-                (
-                    "search from".into(),
-                    format!("{} s ({lower_kind})", num(tf_lower)),
-                    "",
-                ),
-                (
-                    "design attempts".into(),
-                    found.attempts.len().to_string(),
-                    "",
-                ),
             ];
-            if let Some(t) = theta {
-                rows.push(("fictitious angle".into(), num(t), "deg"));
+            if let Some(b) = bound {
+                rows.push((
+                    "lower bound".into(),
+                    format!(
+                        "{} s ({BANG_BANG}); least tf {} % above it",
+                        num(b),
+                        num(100.0 * (found.tf / b - 1.0))
+                    ),
+                    "",
+                ));
+            }
+            rows.push((
+                "search from".into(),
+                format!("{} s ({start_kind})", num(tf_lower)),
+                "",
+            ));
+            rows.push((
+                "design attempts".into(),
+                found.attempts.len().to_string(),
+                "",
+            ));
+            if let Some(l) = &ladder {
+                let seq: Vec<String> = l
+                    .steps
+                    .iter()
+                    .map(|s| match s.tf_s {
+                        Some(t) => format!("{} {}", s.ansatz, num(t)),
+                        None => format!("{} -", s.ansatz),
+                    })
+                    .collect();
+                rows.push((
+                    if l.converged {
+                        "bases (converged)".into()
+                    } else {
+                        "bases (NOT converged)".into()
+                    },
+                    seq.join(", "),
+                    "s",
+                ));
+            }
+            if choice.j_max.is_none() {
+                rows.push((
+                    "peak |jerk|".into(),
+                    format!("{} m/s^3 (not limited: --j-max)", num(figures.peak_jerk)),
+                    "",
+                ));
             }
             print_table("result", &rows)?;
-            print_table("cart at the least tf", &cart_rows(&figures))
+            print_table("cart at the least tf", &cart_rows(&figures))?;
+            print_table(
+                "on the exact model",
+                &crate::exact_check::rows(&check),
+            )?;
         }
     }
+    crate::exact_check::warn(&check, &designed);
+    Ok(())
 }
 
-fn describe_limits(choice: &DesignChoice, theta_final: Option<f64>) -> String {
+/// What the least-time search reports (`--format json`; `--format csv` is its scalar keys).
+#[derive(Serialize)]
+struct Report {
+    /// The least duration with a feasible design, s.
+    tf_s: f64,
+    /// The duration below it found infeasible, s.
+    tf_below_s: f64,
+    /// Why the design there is infeasible.
+    below_reason: String,
+    /// The time-optimal bang-bang bound (T4.12), s: no move meeting the limits is faster.
+    lower_bound_s: Option<f64>,
+    /// What the lower bound is.
+    lower_bound: Option<&'static str>,
+    /// `tf_s / lower_bound_s − 1`.
+    gap_to_lower_bound: Option<f64>,
+    /// Where the search started, s.
+    search_from_s: f64,
+    /// Why there.
+    search_from: &'static str,
+    /// Designs attempted.
+    attempts: usize,
+    /// The design's name.
+    design: String,
+    /// Θ after the move on the exact model (on the true plant with --plant-*), deg.
+    fictitious_angle_deg: Option<f64>,
+    /// The answer checked on the exact model.
+    exact_check: sta_design::ExactCheck,
+    /// The bases searched and the least tf of each (`null` with --fixed-basis).
+    basis_sequence: Option<Vec<sta_sweep::BasisStep>>,
+    /// Whether the last two bases agreed to --basis-rtol.
+    basis_converged: Option<bool>,
+    /// The inputs.
+    params: serde_json::Value,
+    /// The cart's figures at the least tf.
+    #[serde(flatten)]
+    cart: serde_json::Map<String, serde_json::Value>,
+}
+
+/// The default jerk limit (see `--free-jerk`): 20 a-max / T, T the bang-bang bound under the
+/// speed and acceleration limits; `None` with --j-max, --free-jerk or without --a-max.
+fn default_jerk(args: &MinTimeArgs, given: &sta_optim::Limits) -> Option<f64> {
+    if args.free_jerk || given.j_max.is_some() {
+        return None;
+    }
+    let a = given.a_max?;
+    let t = kinematic_lower_bound(args.d, given.v_max, Some(a), None)?;
+    Some(20.0 * a / t).filter(|j| j.is_finite() && *j > 0.0)
+}
+
+/// The lower bound's name in reports.
+const BANG_BANG: &str = "time-optimal bang-bang profile under the limits";
+
+/// What to say when no duration up to --tf-max is feasible: the closest Θ reached, and the
+/// design that ends at rest on the exact model.
+fn no_solution_advice(
+    closest: Option<(f64, f64)>,
+    choice: &DesignChoice,
+    spec: &PlantSpec,
+) -> String {
+    let mut out = String::new();
+    if let Some((theta, tf)) = closest {
+        out.push_str(&format!(
+            "; the least Θ reached was {} deg at tf = {} s",
+            num(theta),
+            num(tf)
+        ));
+    }
+    let exact = choice
+        .ansatz
+        .as_deref()
+        .is_some_and(|a| a.starts_with("exact"));
+    if closest.is_some() && !exact {
+        out.push_str(&format!(
+            "; the exact design ends at rest on the {}: --ansatz exact",
+            if spec.links() == 1 { "exact model" } else { "exact chain (by multiple shooting)" }
+        ));
+    }
+    out
+}
+
+fn describe_limits(
+    choice: &DesignChoice,
+    theta_final: Option<f64>,
+    default_jerk: Option<f64>,
+) -> String {
     let l = choice.limits();
     let mut parts = Vec::new();
     let mut add = |name: &str, v: Option<f64>, unit: &str| {
@@ -362,7 +615,15 @@ fn describe_limits(choice: &DesignChoice, theta_final: Option<f64>) -> String {
     };
     add("v-max", l.v_max, "m/s");
     add("a-max", l.a_max, "m/s^2");
-    add("j-max", l.j_max, "m/s^3");
+    add(
+        "j-max",
+        l.j_max,
+        if default_jerk.is_some() {
+            "m/s^3 (default: 20 a-max / T)"
+        } else {
+            "m/s^3"
+        },
+    );
     add("x-min", l.x_min, "m");
     add("x-max", l.x_max, "m");
     add("theta-max", l.theta_max_deg, "deg");

@@ -73,7 +73,10 @@ impl CliError {
                 E::InvalidInput { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
             ) => 2,
             CliError::DesignFile(_) => 2,
-            CliError::MinTime(sta_sweep::MinTimeError::InvalidInput { .. }) => 2,
+            CliError::MinTime(
+                sta_sweep::MinTimeError::InvalidInput { .. }
+                | sta_sweep::MinTimeError::FeasibleAtFloor { .. },
+            ) => 2,
             CliError::Plot(sta_plot::PlotError::InvalidInput(_)) => 2,
             CliError::Fell(_) => 3,
             _ => 4,

@@ -28,6 +28,7 @@ mod cmd_track;
 mod design;
 mod design_file;
 mod error;
+mod exact_check;
 mod output;
 mod sink;
 mod source;

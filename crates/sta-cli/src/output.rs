@@ -64,6 +64,11 @@ pub fn say(line: &str) {
     let _ = writeln!(err, "{line}").and_then(|()| err.flush());
 }
 
+/// A typed report as a JSON value.
+pub fn to_json(v: &impl serde::Serialize) -> Result<serde_json::Value, CliError> {
+    serde_json::to_value(v).map_err(|e| CliError::Usage(e.to_string()))
+}
+
 /// Prints a JSON value, pretty.
 pub fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
     let s = serde_json::to_string_pretty(v).map_err(|e| CliError::Usage(e.to_string()))?;

@@ -28,6 +28,7 @@ mod choice;
 mod designed;
 mod designer;
 mod error;
+pub mod exact_check;
 mod plant;
 pub mod report;
 
@@ -35,4 +36,5 @@ pub use choice::{DesignChoice, DesignSpec};
 pub use designed::Designed;
 pub use designer::{design, Designer, SHOOTING};
 pub use error::DesignError;
+pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use plant::PlantSpec;

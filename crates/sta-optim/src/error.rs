@@ -125,6 +125,9 @@ pub enum SolverFailure {
     Setup,
     /// The solution has non-finite entries.
     NonFinite,
+    /// Clarabel reported the rows infeasible, but its Farkas vector does not prove it on the
+    /// rows (`certificate`): a numerical artefact, not a certificate.
+    UnverifiedCertificate,
     /// Any other status without a solution.
     Other,
 }
@@ -148,6 +151,10 @@ impl fmt::Display for SolverFailure {
             }
             SolverFailure::Setup => "the problem could not be set up",
             SolverFailure::NonFinite => "the solution has non-finite coefficients",
+            SolverFailure::UnverifiedCertificate => {
+                "the solver reported the limits infeasible, but its certificate does not hold on \
+                 the constraint rows (a numerical artefact: a nearby basis or duration may design)"
+            }
             SolverFailure::Other => "the solver stopped without a solution",
         })
     }

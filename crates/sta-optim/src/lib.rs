@@ -61,6 +61,7 @@
 
 #![warn(missing_docs)]
 
+mod certificate;
 mod cutting;
 pub mod design;
 mod diagnose;

@@ -96,6 +96,10 @@ pub(crate) struct Rows {
     pub h: Vec<f64>,
     /// `(first row, grid points, extra points)` of each family.
     pub families: Vec<(usize, usize, usize)>,
+    /// Pairs of families `(p, q)` whose grid rows are each other's negation, without the
+    /// epigraph variable: together they bound `|G y|` on the grid (a two-sided limit, or both
+    /// track limits), which bounds every feasible point (`certificate`).
+    pub pairs: Vec<(usize, usize)>,
 }
 
 impl Rows {
@@ -237,6 +241,7 @@ impl<'a> Problem<'a> {
             with_s: Vec::new(),
             h: Vec::new(),
             families: Vec::new(),
+            pairs: Vec::new(),
         };
         // one inequality `sign · (r·z)/scale (− s) ≤ rhs(offset, room)` per row of each
         // block, `room` being how far the row can move the quantity
@@ -260,6 +265,7 @@ impl<'a> Problem<'a> {
             let grid = blocks[0].0.nrows();
             rows.families
                 .push((first, grid, rows.h.len() - first - grid));
+            rows.families.len() - 1
         };
         let no_extra = Vec::new();
         let extra_of = |q: Quantity| extra.points.get(&q).unwrap_or(&no_extra);
@@ -273,6 +279,8 @@ impl<'a> Problem<'a> {
             push(&blocks, -1.0, a_ref, &|o, _| o, true);
         }
         let pscale = limits.position_scale(self.d);
+        let mut pairs = Vec::new();
+        let (mut upper_track, mut lower_track) = (None, None);
         for kind in limits.kinds() {
             let v = limits.get(kind).unwrap_or(0.0);
             let margin = extra.margin(kind, self.settings.limit_margin);
@@ -281,32 +289,37 @@ impl<'a> Problem<'a> {
                 match kind {
                     // the ends are fixed at 0 and d: the margin shrinks with the room a row has
                     LimitKind::XMax => {
-                        push(
+                        upper_track = Some(push(
                             &blocks,
                             1.0,
                             pscale,
                             &|o, room| v - margin * room - o,
                             false,
-                        );
+                        ));
                     }
                     LimitKind::XMin => {
-                        push(
+                        lower_track = Some(push(
                             &blocks,
                             -1.0,
                             pscale,
                             &|o, room| o - v - margin * room,
                             false,
-                        );
+                        ));
                     }
                     _ => {
                         let bound = limits.bound(kind);
                         let eff = bound * (1.0 - margin);
-                        push(&blocks, 1.0, bound, &|o, _| eff - o, false);
-                        push(&blocks, -1.0, bound, &|o, _| eff + o, false);
+                        let p = push(&blocks, 1.0, bound, &|o, _| eff - o, false);
+                        let q = push(&blocks, -1.0, bound, &|o, _| eff + o, false);
+                        pairs.push((p, q));
                     }
                 }
             }
         }
+        if let (Some(p), Some(q)) = (upper_track, lower_track) {
+            pairs.push((p, q));
+        }
+        rows.pairs = pairs;
         (rows, a_ref)
     }
 }

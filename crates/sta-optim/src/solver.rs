@@ -2,8 +2,8 @@
 //! objective in the scaled free coordinates, the inequalities as a nonnegative cone, and
 //! Clarabel's status mapped to an outcome or a typed error.
 //!
-//! Only a primal-infeasibility certificate becomes [`Outcome::Infeasible`] (which the caller
-//! may report as infeasible limits); every other status without a solution is an
+//! Only a primal-infeasibility certificate that holds on the rows (`certificate`) becomes
+//! [`Outcome::Infeasible`] (which the caller may report as infeasible limits); every other status without a solution is an
 //! [`OptimError::NoSolution`] whose [`SolverFailure`] says what happened in a sentence.
 
 use clarabel::algebra::CscMatrix;
@@ -174,7 +174,11 @@ impl Problem<'_> {
                 }))
             }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                Ok(Outcome::Infeasible)
+                if crate::certificate::certifies_infeasible(rows, subset, &sol.z) {
+                    Ok(Outcome::Infeasible)
+                } else {
+                    Err(fail(SolverFailure::UnverifiedCertificate, String::new()))
+                }
             }
             SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Err(fail(
                 SolverFailure::Unbounded,

@@ -19,6 +19,7 @@
 
 #![warn(missing_docs)]
 
+pub mod basis_ladder;
 pub mod design;
 pub mod error;
 pub mod grid;
@@ -28,6 +29,7 @@ pub mod optimal;
 pub mod search;
 pub mod sweep;
 
+pub use basis_ladder::{converge_over_basis, BasisStep, Ladder, DEFAULT_BASIS_RTOL};
 pub use design::{named, Design, Named};
 pub use error::SweepError;
 pub use grid::Grid;

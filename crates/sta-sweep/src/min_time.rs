@@ -30,14 +30,16 @@ pub enum MinTimeError {
     },
     /// No duration up to `tf_max` gave a feasible design.
     #[error(
-        "no solution found up to tf = {} s (last attempt: {last_reason})",
+        "no solution found up to tf = {} s (last attempt: {last_reason}){advice}",
         sta_core::number_text(*.tf_max)
     )]
     NoSolution {
         /// The longest duration tried, s.
         tf_max: f64,
-        /// Why the last attempt was infeasible.
+        /// Why the last attempt was infeasible: the constraint that stopped the search.
         last_reason: String,
+        /// The caller's addition (`; the least Θ reached was …`), or empty.
+        advice: String,
     },
     /// A design was feasible at the start of the search, so the least tf lies below it.
     #[error(
@@ -51,6 +53,21 @@ pub enum MinTimeError {
         tf_lower: f64,
         /// The shortest duration tried, s.
         tf_floor: f64,
+    },
+    /// A design is feasible at the floor of the search (the `--tf-min` asked for, or a bound
+    /// no move can beat), so the least tf is not above it and the search may not go lower.
+    #[error(
+        "a design is already feasible at {what} = {} s, the shortest duration the search may \
+         try: the least tf is at or below it{hint}",
+        sta_core::number_text(*.floor)
+    )]
+    FeasibleAtFloor {
+        /// The floor, s.
+        floor: f64,
+        /// What the floor is (`--tf-min`, …).
+        what: String,
+        /// What to do (`; lower --tf-min`), or empty.
+        hint: String,
     },
     /// The search used up its evaluations.
     #[error("the search stopped after {0} design attempts without a verified bracket")]
@@ -88,6 +105,10 @@ pub struct MinTimeSearch {
     pub xtol: f64,
     /// Most design attempts.
     pub max_attempts: usize,
+    /// The shortest duration the search may try, s, and what it is (the user's `--tf-min`, a
+    /// proven lower bound): the answer is never below it. `None` when the lower end is only a
+    /// guess, from which the search steps down while the design there is feasible.
+    pub floor: Option<(f64, &'static str)>,
 }
 
 /// The default width of the final bracket, s.
@@ -102,7 +123,14 @@ impl MinTimeSearch {
             growth: 1.1,
             xtol: DEFAULT_MIN_TIME_XTOL,
             max_attempts: 400,
+            floor: None,
         }
+    }
+
+    /// The same search, never below `tf_lower` (named `what` in messages: `--tf-min`, …).
+    pub fn with_floor(mut self, what: &'static str) -> Self {
+        self.floor = Some((self.tf_lower, what));
+        self
     }
 
     fn validate(&self) -> Result<(), MinTimeError> {
@@ -142,7 +170,7 @@ impl MinTimeSearch {
 pub struct MinTime {
     /// The least duration with a feasible design, s (verified feasible).
     pub tf: f64,
-    /// `tf − xtol`, s, verified infeasible.
+    /// `tf − xtol` (or the search's floor, when that is nearer), s, verified infeasible.
     pub tf_below: f64,
     /// Why the design at `tf_below` is infeasible.
     pub below_reason: String,
@@ -167,10 +195,25 @@ pub fn min_time<E: From<MinTimeError>>(
         attempts.push(Attempt { tf, verdict });
         Ok(ok)
     };
-    // the lower end must be infeasible; if not, step down (a guessed lower end may be too high)
+    // the lower end must be infeasible; if not, step down (a guessed lower end may be too
+    // high), unless it is a floor
     let mut lo = search.tf_lower;
     let floor = search.tf_lower / search.growth.powi(20);
-    while eval(lo, &mut attempts)? {
+    if let Some((tf, what)) = search.floor {
+        if eval(lo, &mut attempts)? {
+            return Err(MinTimeError::FeasibleAtFloor {
+                floor: tf,
+                what: what.into(),
+                hint: if what == "--tf-min" {
+                    "; lower --tf-min".into()
+                } else {
+                    String::new()
+                },
+            }
+            .into());
+        }
+    }
+    while search.floor.is_none() && eval(lo, &mut attempts)? {
         lo /= search.growth;
         if lo < floor || lo <= search.xtol {
             return Err(MinTimeError::FeasibleAtLowerEnd {
@@ -199,6 +242,7 @@ pub fn min_time<E: From<MinTimeError>>(
         return Err(MinTimeError::NoSolution {
             tf_max: search.tf_max,
             last_reason,
+            advice: String::new(),
         }
         .into());
     };
@@ -212,8 +256,11 @@ pub fn min_time<E: From<MinTimeError>>(
                 lo = mid;
             }
         }
-        // the honest check just below
-        let below = hi - search.xtol;
+        // the honest check just below (at the floor, which is infeasible, when that is nearer)
+        let below = match search.floor {
+            Some((f, _)) => (hi - search.xtol).max(f),
+            None => hi - search.xtol,
+        };
         if !eval(below, &mut attempts)? {
             let below_reason = match &attempts.last().expect("just pushed").verdict {
                 Verdict::Infeasible(r) => r.clone(),
@@ -397,7 +444,49 @@ mod tests {
         assert!(kinematic_lower_bound(0.0, Some(1.0), None, None).is_none());
     }
 
+    #[test]
+    fn a_floor_is_never_crossed() {
+        // feasible from 6.79: a floor at 20 is feasible itself, which is an error, not 6.79
+        let s = MinTimeSearch::new(20.0, 1000.0).with_floor("--tf-min");
+        let e = min_time(&s, threshold(6.79)).unwrap_err();
+        assert!(
+            matches!(&e.0, MinTimeError::FeasibleAtFloor { floor, .. } if *floor == 20.0),
+            "{e:?}"
+        );
+        assert!(e.0.to_string().contains("lower --tf-min"), "{}", e.0);
+        // a threshold just above the floor: the check below lands on the floor
+        let s = MinTimeSearch::new(3.0, 100.0).with_floor("the bound");
+        let r = min_time(&s, threshold(3.00003)).unwrap();
+        assert!(r.tf >= 3.00003 && r.tf_below == 3.0, "{r:?}");
+    }
+
     proptest::proptest! {
+        #[test]
+        fn the_answer_is_never_below_the_floor(
+            t0 in 0.01f64..50.0, start in 0.05f64..40.0, floored: bool,
+        ) {
+            let mut s = MinTimeSearch::new(start, 1000.0);
+            if floored {
+                s = s.with_floor("--tf-min");
+            }
+            match min_time(&s, threshold(t0)) {
+                Ok(r) => {
+                    proptest::prop_assert!(r.tf >= t0 && r.tf - t0 <= s.xtol, "{:?}", r);
+                    proptest::prop_assert!(r.tf_below < t0);
+                    if floored {
+                        proptest::prop_assert!(r.tf_below >= start && r.tf > start);
+                    }
+                }
+                Err(E(MinTimeError::FeasibleAtFloor { floor, .. })) => {
+                    proptest::prop_assert!(floored && floor == start && t0 <= start);
+                }
+                Err(E(MinTimeError::FeasibleAtLowerEnd { .. })) => {
+                    proptest::prop_assert!(!floored && t0 < start);
+                }
+                Err(e) => proptest::prop_assert!(false, "{:?}", e),
+            }
+        }
+
         #[test]
         fn the_kinematic_bound_grows_with_distance_and_with_tighter_limits(
             d in 0.01f64..100.0, v in 0.1f64..10.0, a in 0.1f64..10.0, j in 0.1f64..100.0,

@@ -1,0 +1,110 @@
+//! Every answer checked where it has to hold: the final excitation Θ of a design on the exact
+//! (nonlinear) model, and on the true plant when it differs from the design's model
+//! (`docs/theory.md` (T3.2) for the pendulum, (T7.8) for a chain).
+//!
+//! A linear design is exact only for the linear model; on an inverted pendulum with a short
+//! link and a fast move it can leave 15° on the exact one (a lab cart-pole: l = 0.3 m,
+//! d = 0.2 m in about 1 s). `design`, `min-time`, `optimal-tf` and `export` report this check,
+//! and beyond a tolerance (default [`DEFAULT_THETA_FINAL_MAX_DEG`]) say so in one line that
+//! names what holds instead ([`ExactCheck::advice`]).
+
+use serde::Serialize;
+use sta_core::{CartMotion, Plant};
+use sta_sim::{SimError, Simulator};
+
+/// The default tolerance on Θ after the move, deg.
+pub const DEFAULT_THETA_FINAL_MAX_DEG: f64 = 1.0;
+
+/// Θ after the move on the exact model (and on the true plant), against a tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactCheck {
+    /// Θ on the exact model of the design's plant, deg; `None` when it falls or leaves the
+    /// range where Θ is defined.
+    pub fictitious_angle_deg: Option<f64>,
+    /// When the exact model falls (a link past 90° from upright), s.
+    pub fell_at_s: Option<f64>,
+    /// Θ on the true plant (`--plant-l`, `--plant-m`, `--plant-g`), deg; `None` without one or
+    /// when it falls.
+    pub plant_fictitious_angle_deg: Option<f64>,
+    /// When the true plant falls, s.
+    pub plant_fell_at_s: Option<f64>,
+    /// The tolerance, deg.
+    pub theta_final_max_deg: f64,
+    /// Whether Θ is within the tolerance on the model and on the true plant.
+    pub within: bool,
+}
+
+impl ExactCheck {
+    /// Simulates `motion` on the exact `model` (and on `truth`, when given) with `sim` and
+    /// compares Θ with `tolerance_deg`.
+    pub fn run(
+        motion: &dyn CartMotion,
+        model: &(dyn Plant + 'static),
+        truth: Option<&(dyn Plant + 'static)>,
+        sim: &Simulator,
+        tolerance_deg: f64,
+    ) -> Result<Self, SimError> {
+        let on = |plant: &(dyn Plant + 'static)| -> Result<(Option<f64>, Option<f64>), SimError> {
+            let out = sim.simulate(motion, plant)?;
+            Ok((
+                out.fictitious_angle_deg().filter(|t| t.is_finite()),
+                out.fell_at,
+            ))
+        };
+        let (theta, fell) = on(model)?;
+        let (plant_theta, plant_fell) = match truth {
+            Some(p) => on(p)?,
+            None => (None, None),
+        };
+        let ok = |t: Option<f64>| t.is_some_and(|t| t <= tolerance_deg);
+        Ok(Self {
+            fictitious_angle_deg: theta,
+            fell_at_s: fell,
+            plant_fictitious_angle_deg: plant_theta,
+            plant_fell_at_s: plant_fell,
+            theta_final_max_deg: tolerance_deg,
+            within: ok(theta) && (truth.is_none() || ok(plant_theta)),
+        })
+    }
+
+    /// One line for the user when Θ is beyond the tolerance, naming what holds instead: the
+    /// exact design for a linear design that fails on its own exact model, a robust design or
+    /// feedback (`sta track`) for a true plant that differs. `None` within the tolerance.
+    pub fn advice(&self, exact_design: bool) -> Option<String> {
+        if self.within {
+            return None;
+        }
+        let tol = sta_core::number_text(self.theta_final_max_deg);
+        let what = |theta: Option<f64>, fell: Option<f64>| match (theta, fell) {
+            (_, Some(t)) => format!("falls at t = {} s", short(t)),
+            (Some(th), None) => format!("is left with Θ = {} deg", short(th)),
+            (None, None) => "ends out of the range where Θ is defined".into(),
+        };
+        let model_ok = self.fictitious_angle_deg.is_some_and(|t| t <= self.theta_final_max_deg);
+        Some(if !model_ok {
+            let fix = if exact_design {
+                "feedback (`sta track`) can hold it"
+            } else {
+                "the exact design (--ansatz exact) ends at rest on it, or feedback (`sta track`) \
+                 can hold it"
+            };
+            format!(
+                "the exact model {} after this {} design (tolerance {tol} deg, \
+                 --theta-final-max): {fix}",
+                what(self.fictitious_angle_deg, self.fell_at_s),
+                if exact_design { "exact" } else { "linear" },
+            )
+        } else {
+            format!(
+                "the true plant {} after this design (tolerance {tol} deg, --theta-final-max): \
+                 a robust design (--robust) or feedback (`sta track`) tolerates the mismatch",
+                what(self.plant_fictitious_angle_deg, self.plant_fell_at_s),
+            )
+        })
+    }
+}
+
+/// Four significant digits, as a sentence needs.
+fn short(v: f64) -> String {
+    sta_core::number_text(format!("{v:.3e}").parse::<f64>().unwrap_or(v))
+}
