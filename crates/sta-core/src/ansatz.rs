@@ -191,7 +191,7 @@ pub fn quadrature_integrals(
     nodes: usize,
     out: &mut [f64],
 ) {
-    let rule = GaussLegendre::new(nodes);
+    let rule = GaussLegendre::new(nodes + weight.extra_quadrature_nodes());
     let n = ansatz.len();
     out[..n].iter_mut().for_each(|v| *v = 0.0);
     let mut buf = vec![0.0; n];

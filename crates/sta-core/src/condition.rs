@@ -34,6 +34,25 @@ pub enum Weight {
 }
 
 impl Weight {
+    /// Gauss–Legendre nodes this weight needs on `[0, 1]` beyond those of the basis it
+    /// multiplies: its argument spans `|k|` radians, and a rule resolves about two radians of
+    /// oscillation (or of exponential growth) per node, so a crane's second mode (ω tf ≈ 230)
+    /// needs about 140 more than a low-degree basis; without them the robustness conditions
+    /// of that mode were wrong by 2e-2 and a larger basis was found "infeasible" where a
+    /// smaller one designed (T4.8), (T7.7).
+    pub fn extra_quadrature_nodes(&self) -> usize {
+        let span = match self {
+            Weight::One | Weight::OneMinusTau | Weight::Custom(_) => 0.0,
+            Weight::Sinh(k) | Weight::Cosh(k) | Weight::Sin(k) | Weight::Cos(k) => k.abs(),
+            Weight::DampedCos(a, b) | Weight::DampedSin(a, b) => a.abs() + b.abs(),
+        };
+        if span.is_finite() && span > 0.0 {
+            (0.6 * span).ceil().min(crate::quadrature::MAX_NODES as f64) as usize + 10
+        } else {
+            0
+        }
+    }
+
     /// `w(τ)`.
     #[inline]
     pub fn eval(&self, tau: f64) -> f64 {

@@ -8,7 +8,7 @@
 use std::sync::OnceLock;
 
 /// Largest node count a rule may have.
-pub const MAX_NODES: usize = 512;
+pub const MAX_NODES: usize = 2048;
 
 /// A Gauss–Legendre rule on `[0, 1]`: nodes in increasing order and their weights.
 #[derive(Debug, Clone, PartialEq)]

@@ -16,32 +16,34 @@ fn crane() -> Chain {
 
 #[test]
 fn the_crane_is_not_certified_infeasible_where_a_smaller_basis_designs() {
+    // bernstein:28 and :30 at 19.6 s, :32 at 20 s were once "provably infeasible" while :24
+    // designed: the second mode's robustness integrals (ω tf ≈ 230) were wrong by 2e-2
     let limits = Limits::none().with_a_max(0.5).with_v_max(1.5);
-    for (tf, sizes) in [(19.6, &[24usize, 26, 28, 30, 32][..]), (20.0, &[32][..])] {
+    for tf in [19.0, 19.6, 20.0] {
         let mv = Move::new(20.0, tf).unwrap();
-        // the smallest size designs: every size containing it must not be "infeasible"
-        DesignRequest::new(crane(), mv, "bernstein:24")
-            .with_limits(limits)
-            .with_robust(true)
-            .solve()
-            .unwrap_or_else(|e| panic!("bernstein:24 at {tf}: {e}"));
-        for &n in sizes {
+        let mut designed: Option<usize> = None;
+        for n in [24usize, 26, 28, 30, 32] {
             let r = DesignRequest::new(crane(), mv, format!("bernstein:{n}"))
                 .with_limits(limits)
                 .with_robust(true)
                 .solve();
-            if let Err(e) = &r {
-                assert!(
-                    !e.is_input_error(),
-                    "bernstein:{n} at tf = {tf} certified infeasible: {e}"
-                );
-            }
-            if let Ok(sol) = &r {
-                let p = &sol.report.peaks;
-                assert!(p.peak_acceleration <= 0.5 * (1.0 + 1e-6), "{n}: {p:?}");
-                assert!(p.peak_velocity <= 1.5 * (1.0 + 1e-6), "{n}: {p:?}");
+            match &r {
+                Ok(sol) => {
+                    let p = &sol.report.peaks;
+                    assert!(p.peak_acceleration <= 0.5 * (1.0 + 1e-6), "{n}: {p:?}");
+                    assert!(p.peak_velocity <= 1.5 * (1.0 + 1e-6), "{n}: {p:?}");
+                    designed.get_or_insert(n);
+                }
+                Err(e) => assert!(
+                    designed.is_none() || !e.is_input_error(),
+                    "bernstein:{n} at tf = {tf} certified infeasible where bernstein:{} \
+                     designs: {e}",
+                    designed.unwrap_or(0)
+                ),
             }
         }
+        // the shortest of these moves is reached by some size at 19.6 s and 20 s
+        assert!(tf < 19.5 || designed.is_some(), "nothing designs at {tf}");
     }
 }
 
@@ -104,3 +106,4 @@ proptest! {
         }
     }
 }
+
