@@ -240,6 +240,8 @@ fn min_time_under_an_acceleration_limit_is_feasible_at_tf_and_not_just_below() {
         "1",
         "--ansatz",
         "bernstein:20",
+        "--fixed-basis",
+        "--free-jerk",
         "--format",
         "json",
     ]))
@@ -349,6 +351,7 @@ fn min_time_with_a_final_excitation_limit_on_the_exact_model() {
         "2",
         "--theta-final-max",
         "0.3",
+        "--fixed-basis",
         "--format",
         "json",
     ]))

@@ -31,7 +31,8 @@ fn min_time_of_an_inverted_double_pendulum_under_an_acceleration_limit() {
     let mut args = vec!["min-time"];
     args.extend(plant);
     args.extend(choice);
-    args.extend(["--format", "json"]);
+    // this basis alone and no default jerk limit, as the design below is checked so
+    args.extend(["--fixed-basis", "--free-jerk", "--format", "json"]);
     let v = json(&args);
     let (tf, below) = (
         v["tf_s"].as_f64().unwrap(),
@@ -65,7 +66,7 @@ fn min_time_of_a_hanging_double_pendulum_under_a_final_excitation_limit() {
     let plant = ["--l", "1,0.8", "--system", "hanging", "--d", "1"];
     let mut args = vec!["min-time"];
     args.extend(plant);
-    args.extend(["--theta-final-max", "0.05", "--format", "json"]);
+    args.extend(["--theta-final-max", "0.05", "--fixed-basis", "--format", "json"]);
     let v = json(&args);
     let (tf, below) = (
         v["tf_s"].as_f64().unwrap(),
@@ -95,7 +96,7 @@ fn min_time_theta_max_bounds_every_link_of_a_chain() {
     let plant = ["--l", "1,0.8", "--system", "hanging", "--d", "1"];
     let mut args = vec!["min-time"];
     args.extend(plant);
-    args.extend(["--theta-max", "5", "--format", "json"]);
+    args.extend(["--theta-max", "5", "--fixed-basis", "--format", "json"]);
     let v = json(&args);
     let (tf, below) = (
         v["tf_s"].as_f64().unwrap(),
@@ -179,4 +180,138 @@ fn min_time_refuses_track_limits_an_inverted_chain_cannot_meet() {
         err.contains("any tf") && err.trim_end().lines().count() == 1,
         "{err}"
     );
+}
+
+/// Runs `sta args`: (exit code, stdout, stderr).
+fn outcome(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = sta(args);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn min_time_never_answers_below_its_tf_min() {
+    // a design is feasible from 6.79 s: asked to start at 20 s, that is an error, not 6.79 s
+    let (code, _, err) = outcome(&[
+        "min-time", "--l", "10", "--d", "2", "--a-max", "1", "--tf-min", "20",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--tf-min") && err.contains("20") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+}
+
+#[test]
+fn min_time_without_a_proven_bound_reports_none() {
+    // only a track limit: the search starts at a guess (a tenth of the period) and may step
+    // down; it reports no lower bound, only where it started
+    let v = json(&[
+        "min-time", "--l", "10", "--d", "0.01", "--x-max", "2", "--fixed-basis", "--format",
+        "json",
+    ]);
+    assert!(v["lower_bound_s"].is_null(), "{v}");
+    let tf = v["tf_s"].as_f64().unwrap();
+    assert!(tf > 0.0 && tf < v["search_from_s"].as_f64().unwrap());
+}
+
+#[test]
+fn a_bound_beyond_tf_max_is_named() {
+    let (code, _, err) = outcome(&["min-time", "--l", "10", "--d", "2", "--a-max", "1e-6"]);
+    assert_eq!(code, Some(2));
+    // 2√(d/a) = 2828.4 s, the bang-bang bound, is the cause; --tf-max = 1000 s is only why it
+    // is out of reach
+    assert!(
+        err.contains("2828.4") && err.contains("bang-bang") && err.contains("--tf-max = 1000"),
+        "{err}"
+    );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(6))]
+    #[test]
+    fn min_time_is_never_below_its_floor(
+        d in 0.5f64..5.0, a in 0.3f64..3.0, ratio in 0.6f64..1.6,
+    ) {
+        // --tf-min around the least tf: the answer is above it, or the floor itself is
+        // feasible and the run says so (exit 2)
+        let bound = 2.0 * (d / a).sqrt();
+        let tf_min = format!("{}", ratio * 2.0 * bound);
+        let (d, a) = (format!("{d}"), format!("{a}"));
+        let args = [
+            "min-time", "--l", "10", "--d", &d, "--a-max", &a, "--ansatz", "bernstein:16",
+            "--fixed-basis", "--tf-min", &tf_min, "--xtol", "1e-3", "--format", "json",
+        ];
+        let (code, out, err) = outcome(&args);
+        match code {
+            Some(0) => {
+                let v: Value = serde_json::from_str(&out).unwrap();
+                let tf = v["tf_s"].as_f64().unwrap();
+                proptest::prop_assert!(tf >= ratio * 2.0 * bound, "{tf} below {tf_min}");
+                proptest::prop_assert!(tf >= v["lower_bound_s"].as_f64().unwrap());
+                proptest::prop_assert!(v["tf_below_s"].as_f64().unwrap() >= ratio * 2.0 * bound);
+            }
+            Some(2) => proptest::prop_assert!(err.contains("--tf-min"), "{}", err),
+            other => proptest::prop_assert!(false, "{:?}: {}", other, err),
+        }
+    }
+}
+
+/// The lab cart-pole: inverted, l = 0.3 m, d = 0.2 m, |a| ≤ 5 m/s², track ±0.4 m.
+const LAB: [&str; 10] = [
+    "--l", "0.3", "--d", "0.2", "--a-max", "5", "--x-min", "-0.4", "--x-max", "0.4",
+];
+
+#[test]
+fn a_linear_answer_that_fails_on_the_exact_model_says_so_and_names_the_exact_design() {
+    let mut args = vec!["min-time"];
+    args.extend(LAB);
+    args.extend(["--fixed-basis", "--format", "json"]);
+    let (code, out, err) = outcome(&args);
+    assert_eq!(code, Some(0), "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let theta = v["exact_check"]["fictitious_angle_deg"].as_f64().unwrap();
+    assert!(theta > 1.0 && v["exact_check"]["within"] == false, "{v}");
+    assert!(
+        err.trim_end().lines().count() == 1 && err.contains("--ansatz exact"),
+        "{err}"
+    );
+    // `sta simulate` of the same design agrees on Θ
+    let tf = format!("{}", v["tf_s"].as_f64().unwrap());
+    let mut sim = vec!["simulate", "--tf", &tf, "--format", "json"];
+    sim.extend(&LAB[..4]);
+    let s = json(&sim);
+    assert!((s["fictitious_angle_deg"].as_f64().unwrap() - theta).abs() < 1e-9 * theta);
+    // with the tolerance as a constraint, the failure names the closest Θ and the exact design
+    let mut args = vec!["min-time"];
+    args.extend(LAB);
+    args.extend(["--fixed-basis", "--theta-final-max", "1", "--tf-max", "3"]);
+    let (code, _, err) = outcome(&args);
+    assert_eq!(code, Some(4), "{err}");
+    assert!(
+        err.contains("least Θ reached") && err.contains("--ansatz exact"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_design_reports_its_theta_on_the_exact_model() {
+    let mut args = vec!["design", "--tf", "1.04", "--format", "json"];
+    args.extend(&LAB[..4]);
+    let (code, out, err) = outcome(&args);
+    assert_eq!(code, Some(0), "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let theta = v["exact_check"]["fictitious_angle_deg"].as_f64().unwrap();
+    assert!(theta > 1.0, "{theta}");
+    assert!(err.contains("warning") && err.contains("--ansatz exact"), "{err}");
+    // the exact design ends at rest on the exact model: no warning
+    args.extend(["--ansatz", "exact"]);
+    let (code, out, err) = outcome(&args);
+    assert_eq!(code, Some(0), "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert!(v["exact_check"]["fictitious_angle_deg"].as_f64().unwrap() < 1e-6);
+    assert!(err.is_empty(), "{err}");
 }

@@ -241,16 +241,27 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         return Err(CliError::Usage(why));
     }
     let bound = kinematic_lower_bound(args.d, l.v_max, l.a_max, l.j_max);
-    if let Some(b) = bound.filter(|&b| b >= args.tf_max) {
-        return Err(CliError::Usage(format!(
-            "no move of d = {} m under {} is shorter than {} s, the time-optimal bang-bang \
-             bound (docs/theory.md (T4.12)), which is beyond --tf-max = {} s: raise --tf-max \
-             or relax the limits",
-            sta_core::number_text(args.d),
-            describe_limits(&base_choice, None, None).trim_start_matches("limits "),
-            num(b),
-            sta_core::number_text(args.tf_max)
-        )));
+    // the limits as given name the cause; the default jerk limit only adds to it
+    let given_bound = kinematic_lower_bound(args.d, given.v_max, given.a_max, given.j_max);
+    for (b, choice, extra) in [
+        (given_bound, &args.choice, ""),
+        (
+            bound,
+            &base_choice,
+            " (with the default jerk limit; --free-jerk lifts it)",
+        ),
+    ] {
+        if let Some(b) = b.filter(|&b| b >= args.tf_max) {
+            return Err(CliError::Usage(format!(
+                "no move of d = {} m under {}{extra} is shorter than {} s, the time-optimal \
+                 bang-bang bound (docs/theory.md (T4.12)), which is beyond --tf-max = {} s: \
+                 raise --tf-max or relax the limits",
+                sta_core::number_text(args.d),
+                describe_limits(choice, None, None).trim_start_matches("limits "),
+                num(b),
+                sta_core::number_text(args.tf_max)
+            )));
+        }
     }
     let (tf_lower, start_kind, floor) = match (args.tf_min, bound) {
         (Some(t), _) => (t, "--tf-min", Some("--tf-min")),
@@ -280,6 +291,10 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let search_in = |choice: &DesignChoice, tf_max: f64| -> Result<MinTime, CliError> {
       let mut search = search;
       search.tf_max = tf_max;
+      // a guessed start (no floor) above the ceiling of a later basis: start below it
+      if search.floor.is_none() && search.tf_lower >= tf_max {
+          search.tf_lower = tf_max / search.growth;
+      }
       let feasible = |tf: f64| -> Result<Verdict, CliError> {
         let designed = match choice.design(&spec, Move::new(args.d, tf)?) {
             Ok(d) => d,
@@ -351,7 +366,9 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                 let r = match first.take() {
                     Some(f) => Ok(f),
                     // a larger basis that cannot improve, or fails, leaves the best as it is
-                    None if ceiling > search.tf_lower + args.xtol => search_in(&c, ceiling),
+                    None if search.floor.is_none() || ceiling > search.tf_lower + args.xtol => {
+                        search_in(&c, ceiling)
+                    }
                     None => return Ok(Err("no room below the best so far".into())),
                 };
                 Ok(match r {
@@ -610,7 +627,7 @@ fn describe_limits(
     let mut parts = Vec::new();
     let mut add = |name: &str, v: Option<f64>, unit: &str| {
         if let Some(v) = v {
-            parts.push(format!("{name} = {v} {unit}"));
+            parts.push(format!("{name} = {} {unit}", sta_core::number_text(v)));
         }
     };
     add("v-max", l.v_max, "m/s");

@@ -287,6 +287,21 @@ impl OptimisedDesign {
                 Err(e @ OptimError::NoSolution { .. }) => {
                     match problem.solve(&self.limits, None, &extra) {
                         Ok(Outcome::Infeasible) => Outcome::Infeasible,
+                        // a design that meets every limit, its objective not minimised: the
+                        // quadratic objective's rows of many magnitudes (a jerk limit on a
+                        // chain) can stall the interior-point method where the limits alone
+                        // do not, and a feasible design is what a least-time search asks
+                        Ok(Outcome::Solved(s)) if goal == Goal::Quadratic => {
+                            let w = format!(
+                                "the objective could not be minimised ({e}); the design meets \
+                                 every limit but is not the least-{} one",
+                                "energy"
+                            );
+                            if !report.warnings.contains(&w) {
+                                report.warnings.push(w);
+                            }
+                            Outcome::Solved(s)
+                        }
                         _ => return Err(e),
                     }
                 }

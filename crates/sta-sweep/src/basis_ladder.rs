@@ -42,13 +42,16 @@ pub struct Ladder<T> {
 }
 
 /// The Bernstein sizes after a starting size `n` (or from 16 after another basis), ×1.5 a
-/// step, and [`MAX_LADDER_DEGREE`] last.
+/// step, up to [`MAX_LADDER_DEGREE`].
 ///
 /// ```
 /// use sta_sweep::basis_ladder::ladder_sizes;
-/// assert_eq!(ladder_sizes(Some(24)), vec![36, 54, 60]);
-/// assert_eq!(ladder_sizes(None), vec![16, 24, 36, 54, 60]);
-/// assert!(ladder_sizes(Some(60)).is_empty());
+/// assert_eq!(ladder_sizes(Some(24)), vec![36, 54]);
+/// assert_eq!(ladder_sizes(Some(16)), vec![24, 36, 54]);
+/// assert_eq!(ladder_sizes(Some(8)), vec![12, 18, 27, 41]);
+/// assert_eq!(ladder_sizes(Some(25)), vec![38, 57]);
+/// assert_eq!(ladder_sizes(None), vec![16, 24, 36, 54]);
+/// assert!(ladder_sizes(Some(41)).is_empty());
 /// ```
 pub fn ladder_sizes(start: Option<usize>) -> Vec<usize> {
     let mut out = Vec::new();
@@ -56,12 +59,9 @@ pub fn ladder_sizes(start: Option<usize>) -> Vec<usize> {
         Some(n) => (n * 3).div_ceil(2),
         None => 16,
     };
-    while n < MAX_LADDER_DEGREE {
+    while n <= MAX_LADDER_DEGREE {
         out.push(n);
         n = (n * 3).div_ceil(2);
-    }
-    if start.is_none_or(|s| s < MAX_LADDER_DEGREE) {
-        out.push(MAX_LADDER_DEGREE);
     }
     out
 }
