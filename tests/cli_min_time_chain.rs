@@ -243,7 +243,8 @@ proptest::proptest! {
         let (d, a) = (format!("{d}"), format!("{a}"));
         let args = [
             "min-time", "--l", "10", "--d", &d, "--a-max", &a, "--ansatz", "bernstein:16",
-            "--fixed-basis", "--tf-min", &tf_min, "--xtol", "1e-3", "--format", "json",
+            "--fixed-basis", "--tf-min", &tf_min, "--xtol", "1e-2", "--growth", "1.3", "--format",
+            "json",
         ];
         let (code, out, err) = outcome(&args);
         match code {

@@ -459,6 +459,7 @@ const NULLABLE: &[&str] = &[
     "theta_error_estimate_deg",
     "theta_final_max_deg",
     "fictitious_angle_settled_deg",
+    "lower_bound_s",
 ];
 
 fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {

@@ -547,11 +547,14 @@ struct Report {
     tf_below_s: f64,
     /// Why the design there is infeasible.
     below_reason: String,
-    /// The time-optimal bang-bang bound (T4.12), s: no move meeting the limits is faster.
+    /// The time-optimal bang-bang bound (T4.12), s: no move meeting the limits is faster;
+    /// `null` without a speed, acceleration or jerk limit.
     lower_bound_s: Option<f64>,
     /// What the lower bound is.
+    #[serde(skip_serializing_if = "Option::is_none")]
     lower_bound: Option<&'static str>,
     /// `tf_s / lower_bound_s − 1`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     gap_to_lower_bound: Option<f64>,
     /// Where the search started, s.
     search_from_s: f64,
@@ -565,9 +568,11 @@ struct Report {
     fictitious_angle_deg: Option<f64>,
     /// The answer checked on the exact model.
     exact_check: sta_design::ExactCheck,
-    /// The bases searched and the least tf of each (`null` with --fixed-basis).
+    /// The bases searched and the least tf of each (left out with --fixed-basis).
+    #[serde(skip_serializing_if = "Option::is_none")]
     basis_sequence: Option<Vec<sta_sweep::BasisStep>>,
     /// Whether the last two bases agreed to --basis-rtol.
+    #[serde(skip_serializing_if = "Option::is_none")]
     basis_converged: Option<bool>,
     /// The inputs.
     params: serde_json::Value,

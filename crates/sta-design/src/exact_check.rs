@@ -23,10 +23,12 @@ pub struct ExactCheck {
     pub fictitious_angle_deg: Option<f64>,
     /// When the exact model falls (a link past 90° from upright), s.
     pub fell_at_s: Option<f64>,
-    /// Θ on the true plant (`--plant-l`, `--plant-m`, `--plant-g`), deg; `None` without one or
-    /// when it falls.
+    /// Θ on the true plant (`--plant-l`, `--plant-m`, `--plant-g`), deg; `None` (and left
+    /// out of JSON) without one or when it falls.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub plant_fictitious_angle_deg: Option<f64>,
     /// When the true plant falls, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub plant_fell_at_s: Option<f64>,
     /// The tolerance, deg.
     pub theta_final_max_deg: f64,

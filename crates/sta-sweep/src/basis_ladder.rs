@@ -23,9 +23,12 @@ pub const DEFAULT_BASIS_RTOL: f64 = 2e-3;
 pub struct BasisStep {
     /// The basis name (`poly7`, `bernstein:24`, …).
     pub ansatz: String,
-    /// Its least feasible tf, s; `None` when its search found none below the best so far.
+    /// Its least feasible tf, s; `None` (left out of JSON) when its search found none below
+    /// the best so far.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tf_s: Option<f64>,
     /// Why not, when `tf_s` is `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
 }
 
