@@ -66,7 +66,13 @@ fn min_time_of_a_hanging_double_pendulum_under_a_final_excitation_limit() {
     let plant = ["--l", "1,0.8", "--system", "hanging", "--d", "1"];
     let mut args = vec!["min-time"];
     args.extend(plant);
-    args.extend(["--theta-final-max", "0.05", "--fixed-basis", "--format", "json"]);
+    args.extend([
+        "--theta-final-max",
+        "0.05",
+        "--fixed-basis",
+        "--format",
+        "json",
+    ]);
     let v = json(&args);
     let (tf, below) = (
         v["tf_s"].as_f64().unwrap(),
@@ -210,7 +216,15 @@ fn min_time_without_a_proven_bound_reports_none() {
     // only a track limit: the search starts at a guess (a tenth of the period) and may step
     // down; it reports no lower bound, only where it started
     let v = json(&[
-        "min-time", "--l", "10", "--d", "0.01", "--x-max", "2", "--fixed-basis", "--format",
+        "min-time",
+        "--l",
+        "10",
+        "--d",
+        "0.01",
+        "--x-max",
+        "2",
+        "--fixed-basis",
+        "--format",
         "json",
     ]);
     assert!(v["lower_bound_s"].is_null(), "{v}");
@@ -307,7 +321,10 @@ fn a_design_reports_its_theta_on_the_exact_model() {
     let v: Value = serde_json::from_str(&out).unwrap();
     let theta = v["exact_check"]["fictitious_angle_deg"].as_f64().unwrap();
     assert!(theta > 1.0, "{theta}");
-    assert!(err.contains("warning") && err.contains("--ansatz exact"), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("--ansatz exact"),
+        "{err}"
+    );
     // the exact design ends at rest on the exact model: no warning
     args.extend(["--ansatz", "exact"]);
     let (code, out, err) = outcome(&args);

@@ -64,8 +64,8 @@ pub struct MinTimeArgs {
     /// Relative change of the least tf between two bases below which the basis is converged.
     #[arg(long, default_value_t = sta_sweep::DEFAULT_BASIS_RTOL, allow_negative_numbers = true)]
     basis_rtol: f64,
-    /// Leave the jerk unlimited when --a-max is given without --j-max. By default the jerk is
-    /// limited to 20 a-max / T, T the bang-bang bound under --v-max and --a-max (the
+    /// Leave the jerk unlimited when --a-max is given without --j-max. By default (but for the
+    /// exact designs, which take no jerk limit) the jerk is limited to 20 a-max / T, T the bang-bang bound under --v-max and --a-max (the
     /// acceleration may ramp in a twentieth of the shortest move): without it the least tf
     /// only approaches a bang-bang acceleration as the basis grows, with a jerk growing
     /// without bound.
@@ -265,11 +265,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     }
     let (tf_lower, start_kind, floor) = match (args.tf_min, bound) {
         (Some(t), _) => (t, "--tf-min", Some("--tf-min")),
-        (None, Some(b)) => (
-            b,
-            BANG_BANG,
-            Some("the time-optimal bang-bang bound"),
-        ),
+        (None, Some(b)) => (b, BANG_BANG, Some("the time-optimal bang-bang bound")),
         (None, None) => (
             0.1 * std::f64::consts::TAU / crate::args::slowest_omega(&spec)?,
             if spec.links() == 1 {
@@ -289,50 +285,50 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     // the attempt closest to meeting --theta-final-max, for a search that fails: (Θ, tf)
     let closest = std::cell::Cell::new(None::<(f64, f64)>);
     let search_in = |choice: &DesignChoice, tf_max: f64| -> Result<MinTime, CliError> {
-      let mut search = search;
-      search.tf_max = tf_max;
-      // a guessed start (no floor) above the ceiling of a later basis: start below it
-      if search.floor.is_none() && search.tf_lower >= tf_max {
-          search.tf_lower = tf_max / search.growth;
-      }
-      let feasible = |tf: f64| -> Result<Verdict, CliError> {
-        let designed = match choice.design(&spec, Move::new(args.d, tf)?) {
-            Ok(d) => d,
-            Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
-            Err(e) => return Err(e),
-        };
-        if let Some(why) = broken_limit(choice, &designed) {
-            return Ok(Verdict::Infeasible(why));
+        let mut search = search;
+        search.tf_max = tf_max;
+        // a guessed start (no floor) above the ceiling of a later basis: start below it
+        if search.floor.is_none() && search.tf_lower >= tf_max {
+            search.tf_lower = tf_max / search.growth;
         }
-        if let Some(max) = args.theta_final_max {
-            let out = sim.simulate(designed.motion(), &*plant)?;
-            if let Some(t) = out.fell_at {
-                return Ok(Verdict::Infeasible(format!(
-                    "the plant falls at t = {} s",
-                    num(t)
-                )));
+        let feasible = |tf: f64| -> Result<Verdict, CliError> {
+            let designed = match choice.design(&spec, Move::new(args.d, tf)?) {
+                Ok(d) => d,
+                Err(e) if infeasible_here(&e) => return Ok(Verdict::Infeasible(e.to_string())),
+                Err(e) => return Err(e),
+            };
+            if let Some(why) = broken_limit(choice, &designed) {
+                return Ok(Verdict::Infeasible(why));
             }
-            let theta = out.fictitious_angle_deg();
-            if let Some(t) = theta.filter(|t| t.is_finite()) {
-                if closest.get().is_none_or(|(best, _)| t < best) {
-                    closest.set(Some((t, tf)));
-                }
-            }
-            match theta {
-                Some(theta) if theta <= max => {}
-                Some(theta) => {
+            if let Some(max) = args.theta_final_max {
+                let out = sim.simulate(designed.motion(), &*plant)?;
+                if let Some(t) = out.fell_at {
                     return Ok(Verdict::Infeasible(format!(
-                        "final excitation {} deg > {} deg",
-                        num(theta),
-                        num(max)
-                    )))
+                        "the plant falls at t = {} s",
+                        num(t)
+                    )));
                 }
-                None => return Ok(Verdict::Infeasible("final excitation out of range".into())),
+                let theta = out.fictitious_angle_deg();
+                if let Some(t) = theta.filter(|t| t.is_finite()) {
+                    if closest.get().map_or(true, |(best, _)| t < best) {
+                        closest.set(Some((t, tf)));
+                    }
+                }
+                match theta {
+                    Some(theta) if theta <= max => {}
+                    Some(theta) => {
+                        return Ok(Verdict::Infeasible(format!(
+                            "final excitation {} deg > {} deg",
+                            num(theta),
+                            num(max)
+                        )))
+                    }
+                    None => return Ok(Verdict::Infeasible("final excitation out of range".into())),
+                }
             }
-        }
-        Ok(Verdict::Feasible)
-      };
-      min_time(&search, feasible)
+            Ok(Verdict::Feasible)
+        };
+        min_time(&search, feasible)
     };
     let first = match search_in(&base_choice, args.tf_max) {
         Err(CliError::MinTime(MinTimeError::NoSolution {
@@ -379,7 +375,9 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         )?;
         // the first step is feasible, so some step is best
         let Some((_, (choice, found))) = ladder.best.clone() else {
-            return Err(CliError::Numerical("the basis ladder lost its first step".into()));
+            return Err(CliError::Numerical(
+                "the basis ladder lost its first step".into(),
+            ));
         };
         (choice, found, Some(ladder))
     } else {
@@ -424,9 +422,18 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         o.insert("xtol".into(), crate::output::to_json(&search.xtol)?);
         o.insert("tf_max".into(), crate::output::to_json(&search.tf_max)?);
         o.insert("growth".into(), crate::output::to_json(&search.growth)?);
-        o.insert("fixed_basis".into(), crate::output::to_json(&args.fixed_basis)?);
-        o.insert("basis_rtol".into(), crate::output::to_json(&args.basis_rtol)?);
-        o.insert("j_max_default".into(), crate::output::to_json(&default_jerk.is_some())?);
+        o.insert(
+            "fixed_basis".into(),
+            crate::output::to_json(&args.fixed_basis)?,
+        );
+        o.insert(
+            "basis_rtol".into(),
+            crate::output::to_json(&args.basis_rtol)?,
+        );
+        o.insert(
+            "j_max_default".into(),
+            crate::output::to_json(&default_jerk.is_some())?,
+        );
     }
     let report = Report {
         tf_s: found.tf,
@@ -528,10 +535,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             }
             print_table("result", &rows)?;
             print_table("cart at the least tf", &cart_rows(&figures))?;
-            print_table(
-                "on the exact model",
-                &crate::exact_check::rows(&check),
-            )?;
+            print_table("on the exact model", &crate::exact_check::rows(&check))?;
         }
     }
     crate::exact_check::warn(&check, &designed);
@@ -582,9 +586,16 @@ struct Report {
 }
 
 /// The default jerk limit (see `--free-jerk`): 20 a-max / T, T the bang-bang bound under the
-/// speed and acceleration limits; `None` with --j-max, --free-jerk or without --a-max.
+/// speed and acceleration limits; `None` with --j-max, --free-jerk, an exact design or
+/// without --a-max.
 fn default_jerk(args: &MinTimeArgs, given: &sta_optim::Limits) -> Option<f64> {
-    if args.free_jerk || given.j_max.is_some() {
+    // the exact designs take no jerk limit (their jerk follows from the exact model)
+    let exact = args
+        .choice
+        .ansatz
+        .as_deref()
+        .is_some_and(|a| a.starts_with("exact"));
+    if args.free_jerk || given.j_max.is_some() || exact {
         return None;
     }
     let a = given.a_max?;
@@ -617,7 +628,11 @@ fn no_solution_advice(
     if closest.is_some() && !exact {
         out.push_str(&format!(
             "; the exact design ends at rest on the {}: --ansatz exact",
-            if spec.links() == 1 { "exact model" } else { "exact chain (by multiple shooting)" }
+            if spec.links() == 1 {
+                "exact model"
+            } else {
+                "exact chain (by multiple shooting)"
+            }
         ));
     }
     out

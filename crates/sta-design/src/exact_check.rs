@@ -82,7 +82,9 @@ impl ExactCheck {
             (Some(th), None) => format!("is left with Θ = {} deg", short(th)),
             (None, None) => "ends out of the range where Θ is defined".into(),
         };
-        let model_ok = self.fictitious_angle_deg.is_some_and(|t| t <= self.theta_final_max_deg);
+        let model_ok = self
+            .fictitious_angle_deg
+            .is_some_and(|t| t <= self.theta_final_max_deg);
         Some(if !model_ok {
             let fix = if exact_design {
                 "feedback (`sta track`) can hold it"

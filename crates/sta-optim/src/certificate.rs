@@ -82,10 +82,13 @@ fn feasible_ball(rows: &Rows) -> Option<f64> {
         let Ok(svd) = bounded_svd(g, "the bound on feasible points") else {
             continue;
         };
-        let smin = svd.singular_values.iter().fold(f64::INFINITY, |a, &s| a.min(s));
+        let smin = svd
+            .singular_values
+            .iter()
+            .fold(f64::INFINITY, |a, &s| a.min(s));
         let smax = svd.singular_values.iter().fold(0.0f64, |a, &s| a.max(s));
         // a singular value at rounding level bounds nothing
-        if !(smin > 1e3 * f64::EPSILON * smax) {
+        if smin.is_nan() || smin <= 1e3 * f64::EPSILON * smax {
             continue;
         }
         let radius = c / smin;

@@ -99,13 +99,25 @@ fn solver_failures_are_sentences_and_infeasibility_is_told_apart() {
             }
         }
     }
-    // the optimisation loses accuracy on this nearly infeasible problem; its feasibility
-    // problem still finds the certificate
-    let err = DesignRequest::new(p, Move::new(5.0, 6.0).unwrap(), "bernstein:40")
+    // the optimisation loses accuracy on this nearly infeasible problem; the certificate of
+    // its feasibility problem is believed only where it holds on the rows (bernstein:20), and
+    // where it does not (bernstein:40, badly scaled) the answer is "no solution found"
+    let err = DesignRequest::new(p, Move::new(5.0, 6.0).unwrap(), "bernstein:20")
         .with_limits(Limits::none().with_a_max(1.0))
         .solve()
         .unwrap_err();
     assert!(matches!(err, OptimError::Infeasible { .. }), "{err}");
+    let err = DesignRequest::new(p, Move::new(5.0, 6.0).unwrap(), "bernstein:40")
+        .with_limits(Limits::none().with_a_max(1.0))
+        .solve()
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            OptimError::Infeasible { .. } | OptimError::NoSolution { .. }
+        ),
+        "{err}"
+    );
     // 0.8 m/s cannot carry 2 m in 3 s: a proof, not a failure
     let err = DesignRequest::new(p, Move::new(2.0, 3.0).unwrap(), "bernstein:20")
         .with_limits(Limits::none().with_v_max(0.8))

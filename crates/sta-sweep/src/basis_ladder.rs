@@ -84,8 +84,11 @@ pub fn converge_over_basis<T, E>(
     let start_size = start
         .strip_prefix("bernstein:")
         .and_then(|n| n.parse::<usize>().ok());
-    let names = std::iter::once(start.to_string())
-        .chain(ladder_sizes(start_size).into_iter().map(|n| format!("bernstein:{n}")));
+    let names = std::iter::once(start.to_string()).chain(
+        ladder_sizes(start_size)
+            .into_iter()
+            .map(|n| format!("bernstein:{n}")),
+    );
     let mut steps = Vec::new();
     let mut best: Option<(usize, f64, T)> = None;
     let mut last: Option<f64> = None;
@@ -102,7 +105,7 @@ pub fn converge_over_basis<T, E>(
                 });
                 let settled = last.is_some_and(|l| (l - tf).abs() <= (rtol * tf).max(xtol));
                 last = Some(tf);
-                if best.as_ref().is_none_or(|b| tf < b.1) {
+                if best.as_ref().map_or(true, |b| tf < b.1) {
                     best = Some((steps.len() - 1, tf, t));
                 }
                 if settled {
