@@ -356,7 +356,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             args.tf_max,
             args.basis_rtol,
             args.xtol,
-            |name, ceiling| -> Result<Result<(f64, (DesignChoice, MinTime)), String>, CliError> {
+            |name, ceiling| -> Result<LadderStep, CliError> {
                 let mut c = base_choice.clone();
                 c.ansatz = Some(name.to_string());
                 let r = match first.take() {
@@ -602,6 +602,9 @@ fn default_jerk(args: &MinTimeArgs, given: &sta_optim::Limits) -> Option<f64> {
     let t = kinematic_lower_bound(args.d, given.v_max, Some(a), None)?;
     Some(20.0 * a / t).filter(|j| j.is_finite() && *j > 0.0)
 }
+
+/// One basis of the ladder: its least tf with the choice and the search, or why none.
+type LadderStep = Result<(f64, (DesignChoice, MinTime)), String>;
 
 /// The lower bound's name in reports.
 const BANG_BANG: &str = "time-optimal bang-bang profile under the limits";
