@@ -21,6 +21,10 @@ pub struct DesignArgs {
     choice: DesignChoice,
     #[command(flatten)]
     grid: crate::drive_grid::SampleRateArgs,
+    /// Tolerance on the final excitation Θ on the exact model, degrees: the design is
+    /// simulated on the exact model and beyond this a warning line names what holds instead.
+    #[arg(long, value_name = "DEG", default_value_t = sta_design::DEFAULT_THETA_FINAL_MAX_DEG, allow_negative_numbers = true)]
+    theta_final_max: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -81,6 +85,7 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     let plant = args.model.spec()?;
     let mut mv = args.mv.clone();
     mv.tf = args.grid.round_tf(mv.tf)?;
+    crate::exact_check::validate_tolerance(args.theta_final_max)?;
     let resolved = crate::source::Resolved {
         plant,
         mv: mv.clone(),
@@ -99,12 +104,15 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     }
     let figures = measured(designed.motion())?;
     let range = crate::cmd_sensitivity::range_rows(&designed);
-    match args.format {
+    let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default())?;
+    let check = crate::exact_check::check(&designed, plant, None, &sim, args.theta_final_max)?;
+    let printed = match args.format {
         Format::Json => {
             let mut v = designed.json();
             if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(&figures).as_object()) {
                 o.extend(c.clone());
                 o.insert("params".into(), params(plant, &mv, &args.choice));
+                o.insert("exact_check".into(), crate::output::to_json(&check)?);
             }
             print_json(&v)
         }
@@ -112,12 +120,17 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         Format::Table => {
             print_design_table(&designed, plant, &mv)?;
             print_table("cart", &cart_rows(&figures))?;
+            print_table("on the exact model", &crate::exact_check::rows(&check))?;
             if range.is_empty() {
-                return Ok(());
+                Ok(())
+            } else {
+                print_table("residual over the range", &range)
             }
-            print_table("residual over the range", &range)
         }
-    }
+    };
+    printed?;
+    crate::exact_check::warn(&check, &designed);
+    Ok(())
 }
 
 fn print_csv(designed: &Designed) -> Result<(), CliError> {

@@ -132,6 +132,7 @@ struct Trajectory<'a> {
     tf_s: f64,
     columns: &'a [String],
     jerk_ends: JerkEnds,
+    exact_check: &'a sta_design::ExactCheck,
     data: Columns<'a>,
 }
 
@@ -199,6 +200,8 @@ fn write<'a>(
 
 /// Runs `sta export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
+    // notes are written after the samples: a failing export prints its one error line alone
+    let mut rounding_note = None;
     let source = match (&args.source.load, args.grid.sample_rate) {
         (Some(_), Some(_)) => {
             return Err(CliError::Usage(
@@ -211,15 +214,23 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             let mut s = args.source.clone();
             let asked = s.tf.unwrap_or(f64::NAN);
             let rounded = args.grid.round_tf(asked)?;
-            if let Some(note) = args.grid.note(asked, rounded) {
-                crate::output::say(&note);
-            }
+            rounding_note = args.grid.note(asked, rounded);
             s.tf = Some(rounded);
             std::borrow::Cow::Owned(s)
         }
         _ => std::borrow::Cow::Borrowed(&args.source),
     };
     let (src, designed) = source.design()?;
+    // the exported move checked on the exact model (a warning line beyond 1 degree, written
+    // after the samples)
+    let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default())?;
+    let check = crate::exact_check::check(
+        &designed,
+        &src.plant,
+        None,
+        &sim,
+        sta_design::DEFAULT_THETA_FINAL_MAX_DEG,
+    )?;
     let tf = src.mv.tf;
     let grid = match (args.rate, args.dt) {
         (_, Some(dt)) => TimeGrid::from_step(tf, dt)?,
@@ -258,6 +269,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
                 start_m_s3: start,
                 end_m_s3: end,
             },
+            exact_check: &check,
             data: Columns {
                 samples: &samples,
                 names: columns,
@@ -279,5 +291,9 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             grid.last_interval()
         ));
     }
+    if let Some(note) = rounding_note {
+        crate::output::say(&note);
+    }
+    crate::exact_check::warn(&check, &designed);
     Ok(())
 }

@@ -31,6 +31,7 @@ mod design;
 mod design_file;
 mod drive_grid;
 mod error;
+mod exact_check;
 mod output;
 mod sink;
 mod source;
