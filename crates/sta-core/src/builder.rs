@@ -235,13 +235,13 @@ impl LinearSystem {
     }
 }
 
+/// `(particular, null_space, condition_number, pinv)` of [`factorise`].
+type Factors = (DVector<f64>, DMatrix<f64>, f64, DMatrix<f64>);
+
 /// The minimum-norm solution of the unit-norm rows `scaled · c = rhs` (one step of iterative
 /// refinement), an orthonormal basis of their null space, `σ_max/σ_min` and the pseudo-inverse,
 /// by a square SVD (the rows padded with zeros, so that V is complete and holds the null space).
-fn factorise(
-    scaled: &DMatrix<f64>,
-    rhs: &DVector<f64>,
-) -> Result<(DVector<f64>, DMatrix<f64>, f64, DMatrix<f64>), CoreError> {
+fn factorise(scaled: &DMatrix<f64>, rhs: &DVector<f64>) -> Result<Factors, CoreError> {
     let (r, n) = scaled.shape();
     // Square SVD (kept rows padded with zeros) so that V is complete and holds the null space.
     let mut square = DMatrix::zeros(n.max(r), n);

@@ -217,10 +217,9 @@ impl OptimisedDesign {
         red.check_dropped(&system, &red.particular)?;
 
         let objective = self.resolve(&kin, &*ansatz)?;
-        // the null space in variables the objective sees on one scale (large sine bases)
-        let red = red.conditioned_for(&objective.q)?;
         let (c, samples) = if objective.goal == Goal::Quadratic && self.limits.is_empty() {
-            let c = red.minimise(&objective.q)?;
+            // the null space in variables the objective sees on one scale (large sine bases)
+            let c = red.conditioned_for(&objective.q)?.minimise(&objective.q)?;
             let samples = sample(c.as_slice());
             (c, samples)
         } else {
