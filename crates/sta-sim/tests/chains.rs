@@ -538,7 +538,7 @@ fn the_error_estimate_of_an_inverted_chain_is_the_tolerances_share() {
         let fine = Simulator::new(
             settings
                 .rtol(rtol / 100.0)
-                .atol(rtol * 1e-4)
+                .atol(settings.atol / 100.0)
                 .error_estimate(false),
         )
         .unwrap()
