@@ -509,8 +509,8 @@ proptest! {
 }
 
 /// Θ of the inverted double chain l = (10, 10) m, d = 0.2 m, tf = 6 s under poly:11, degrees,
-/// at 40 digits (`tests/reference/chain_inverted_gbs.py`).
-const INVERTED_10_10_THETA_DEG: f64 = 0.275_790_823_997_777_87;
+/// at 40 digits (`tests/reference/chain_inverted_gbs.py`: 0.27579082399777786943…), to double.
+const INVERTED_10_10_THETA_DEG: f64 = 0.275_790_823_997_777_9;
 
 /// The error estimate on an inverted chain is a lower bound of the true error: it sees the
 /// tolerances only, and the rounding of the design's own evaluation (a degree-11 polynomial),
