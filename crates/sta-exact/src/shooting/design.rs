@@ -37,7 +37,7 @@ const ROBUST_SPARE: usize = 8;
 
 /// Most unknowns of the SQP's KKT system (T8.4), which is dense: `S (2m + 2) + 6 − m` for `S`
 /// segments and a state of dimension `m`. 3000 keep its matrix at 72 MB and one factorisation
-/// to seconds; a pendulum may use 499 segments, a double pendulum 299, a triple 213, a chain
+/// to seconds; a pendulum may use 499 segments, a double pendulum 299, a triple 214, a chain
 /// of four links 166 (robust: half as many, about).
 pub const MAX_UNKNOWNS: usize = 3000;
 
