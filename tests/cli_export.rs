@@ -605,7 +605,8 @@ fn a_sample_rate_rounds_tf_up_to_a_whole_number_of_samples() {
         err.contains("tf rounded up from 5.9951 s to 6 s") && !err.contains("not a multiple"),
         "{err}"
     );
-    // the least tf on a 100 Hz grid: a whole number of samples, feasible, one sample less not
+    // the least tf of one basis (no climb, no default jerk limit) on a 100 Hz grid: a whole
+    // number of samples, feasible, one sample less not
     let v: Value = serde_json::from_str(&ok(&[
         "min-time",
         "--l",
@@ -616,6 +617,8 @@ fn a_sample_rate_rounds_tf_up_to_a_whole_number_of_samples() {
         "1",
         "--ansatz",
         "bernstein:20",
+        "--fixed-basis",
+        "--free-jerk",
         "--sample-rate",
         "100",
         "--format",

@@ -690,6 +690,8 @@ const NULLABLE: &[&str] = &[
     "theta_final_max_deg",
     "fictitious_angle_settled_deg",
     "lower_bound_s",
+    "design_plant_deg",
+    "true_plant_deg",
 ];
 
 fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {

@@ -211,7 +211,12 @@ pub(crate) fn track(
     ]
     .into_iter()
     .chain([tf.is_some(), ansatz.is_some(), objective.is_some(), robust])
-    .chain([v_max.is_some(), a_max.is_some(), j_max.is_some(), x_min.is_some()])
+    .chain([
+        v_max.is_some(),
+        a_max.is_some(),
+        j_max.is_some(),
+        x_min.is_some(),
+    ])
     .chain([x_max.is_some(), theta_max.is_some()])
     .any(|b| b);
     let protocol = given_or_designed(

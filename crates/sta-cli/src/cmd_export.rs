@@ -286,9 +286,10 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     }
     if grid.short_last_step {
         crate::output::say(&format!(
-            "note: tf = {tf} s is not a multiple of the step {} s; the last interval is {:.6e} s",
-            grid.dt,
-            grid.last_interval()
+            "note: tf = {} s is not a multiple of the step {} s; the last interval is {} s",
+            sta_core::number_text(tf),
+            sta_core::number_text(grid.dt),
+            sta_core::number_text(grid.last_interval())
         ));
     }
     if let Some(note) = rounding_note {

@@ -88,10 +88,13 @@ fn a_crane_meets_the_bound_that_its_plain_design_breaks() {
     assert!(sol.report.objective_value.unwrap() >= plain.report.objective_value.unwrap());
 }
 
-/// A bound no design in the basis can meet is a typed input error naming the range, not a
-/// list of limits.
+/// A bound no design in the basis can meet is refused: never a design. Clarabel's
+/// infeasibility certificate is checked before it is believed, and the check covers the
+/// inequality rows only, so a certificate that rests on the residual's cones is "no solution
+/// found" (exit 4, which proves nothing) rather than the certified input error (exit 2) it
+/// would be on the rows alone.
 #[test]
-fn an_unreachable_bound_is_a_certified_input_error() {
+fn an_unreachable_bound_is_refused() {
     let plant: Arc<dyn Plant> = Arc::new(
         Pendulum::new(8.0)
             .unwrap()
@@ -104,10 +107,15 @@ fn an_unreachable_bound_is_a_certified_input_error() {
         .with_insensitivity(Some(spec))
         .solve()
         .unwrap_err();
-    assert!(
-        matches!(err, OptimError::ResidualInfeasible { .. }) && err.is_input_error(),
-        "{err}"
-    );
+    let certified = matches!(err, OptimError::ResidualInfeasible { .. }) && err.is_input_error();
+    let unverified = matches!(
+        err,
+        OptimError::NoSolution {
+            failure: sta_optim::SolverFailure::UnverifiedCertificate,
+            ..
+        }
+    ) && !err.is_input_error();
+    assert!(certified || unverified, "{err}");
 }
 
 proptest! {
