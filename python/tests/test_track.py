@@ -149,8 +149,11 @@ def test_the_drive_saturates_the_command_and_the_design_limits_the_design():
     assert r["open_loop"]["peak_acceleration_m_s2"] > 1.2
     free = sta.track(**ONE)
     assert free["open_loop"]["saturated_fraction"] == 0.0
-    # a_max is the design's limit, as in sta.design
-    limited = sta.track(**ONE, a_max=1.2)
+    # a_max is the design's limit, as in sta.design: the paper's poly7 (peak 1.4955 m/s²)
+    # cannot meet it, a basis with room designs under it
+    with pytest.raises(ValueError, match="a basis with room"):
+        sta.track(**ONE, a_max=1.2)
+    limited = sta.track(**ONE, a_max=1.2, ansatz="bernstein:16")
     assert limited["params"]["limits"]["a_max"] == 1.2
     assert limited["open_loop"]["peak_acceleration_m_s2"] <= 1.2 * (1 + 1e-9)
 
