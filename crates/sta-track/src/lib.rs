@@ -31,6 +31,7 @@ pub mod care;
 pub mod controller;
 pub mod error;
 pub mod model;
+mod monitor;
 pub mod montecarlo;
 mod ode;
 pub mod options;
