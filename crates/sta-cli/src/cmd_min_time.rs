@@ -9,19 +9,16 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 use serde_json::Value;
-use sta_core::{CartFigures, Move, Orientation};
+use sta_core::{CartFigures, Move};
 use sta_design::PlantSpec;
 use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeError, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::{cart_json, cart_rows};
-use crate::design::{DesignChoice, Designed};
+use crate::design::DesignChoice;
 use crate::error::CliError;
+use crate::min_time_verdict::{broken_limit, infeasible_here, provably_infeasible};
 use crate::output::{emit, num, print_json, print_table};
-
-/// Relative slack of the independent limit check (the optimiser works to a check grid; the
-/// figures here are measured on another grid).
-const CHECK_RTOL: f64 = 1e-6;
 
 /// Arguments of `sta min-time`.
 #[derive(Debug, Clone, Args)]
@@ -81,128 +78,6 @@ pub struct MinTimeArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
-}
-
-/// Why a design breaks a limit, or `None` when it meets every limit.
-fn broken_limit(choice: &DesignChoice, designed: &Designed) -> Option<String> {
-    let f = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
-    let over = |v: f64, bound: f64| v > bound * (1.0 + CHECK_RTOL);
-    let l = choice.limits();
-    let checks = [
-        ("peak |v|", f.peak_velocity, l.v_max, "m/s"),
-        ("peak |a|", f.peak_acceleration, l.a_max, "m/s^2"),
-        ("peak |jerk|", f.peak_jerk, l.j_max, "m/s^3"),
-    ];
-    for (name, v, bound, unit) in checks {
-        if let Some(b) = bound.filter(|&b| over(v, b)) {
-            return Some(format!("{name} = {} {unit} > {} {unit}", num(v), num(b)));
-        }
-    }
-    let scale = f.max_position - f.min_position;
-    if let Some(x) = l.x_min.filter(|&x| f.min_position < x - CHECK_RTOL * scale) {
-        return Some(format!(
-            "cart min {} m < x-min {} m",
-            num(f.min_position),
-            num(x)
-        ));
-    }
-    if let Some(x) = l.x_max.filter(|&x| f.max_position > x + CHECK_RTOL * scale) {
-        return Some(format!(
-            "cart max {} m > x-max {} m",
-            num(f.max_position),
-            num(x)
-        ));
-    }
-    if let Some(deg) = l.theta_max_deg {
-        // the designed angle of every link: the linear model's coordinate (α/l for one link,
-        // limited as |q_i| ≤ sin θ_max), θ_i itself for an exact design
-        let bound = match designed {
-            Designed::Linear(..) => deg.to_radians().sin(),
-            Designed::Exact(_) | Designed::Shooting(_) => deg.to_radians(),
-        };
-        let motion = designed.motion();
-        let tf = motion.duration();
-        let n = CartFigures::DEFAULT_POINTS;
-        let mut r = vec![[0.0; 3]; motion.plant().coordinates()];
-        let mut peak = vec![0.0f64; r.len()];
-        for i in 0..n {
-            motion.reference(tf * i as f64 / (n - 1) as f64, &mut r);
-            for (p, q) in peak.iter_mut().zip(&r) {
-                *p = p.max(q[0].abs());
-            }
-        }
-        if let Some(k) = peak.iter().position(|&p| over(p, bound)) {
-            let link = if peak.len() > 1 {
-                format!(" of link {}", k + 1)
-            } else {
-                String::new()
-            };
-            return Some(format!("designed angle{link} exceeds theta-max {deg} deg"));
-        }
-    }
-    None
-}
-
-/// Whether a failed design at one tf means "infeasible there" (and not bad input): limits the
-/// optimiser cannot meet, or an exact design (Newton for one link, shooting for a chain) that
-/// finds no solution at that duration.
-fn infeasible_here(e: &CliError) -> bool {
-    use sta_design::DesignError as D;
-    use sta_exact::ExactError as X;
-    use sta_optim::OptimError as O;
-    match e {
-        // the budget stops the search; it says nothing of this duration
-        CliError::Design(d) if d.is_time_budget() => false,
-        CliError::Optim(o) | CliError::Design(D::Optim(o)) => matches!(
-            o,
-            O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. }
-        ),
-        CliError::Exact(x) | CliError::Design(D::Exact(x)) => !matches!(
-            x,
-            X::Core(_)
-                | X::InvalidInput { .. }
-                | X::InvalidName { .. }
-                | X::NotEnoughFreedom { .. }
-        ),
-        CliError::Design(d @ D::Shooting(_)) => !d.is_input_error(),
-        _ => false,
-    }
-}
-
-/// Track limits that no duration can meet: the cart starts at 0 and ends at d, and an
-/// inverted pendulum's cart must back up and overshoot (`docs/theory.md` §4.7; for a chain the
-/// same argument holds at each mode ω_k, whose final state is the transform of x0'' at ±ω_k,
-/// §7.5).
-fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) -> Option<String> {
-    let (lo, hi) = (d.min(0.0), d.max(0.0));
-    let inverted = p.system == Orientation::Inverted;
-    if let Some(x) = choice.x_min {
-        if x > lo || (inverted && x >= lo && d != 0.0) {
-            return Some(format!(
-                "x-min = {} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
-                sta_core::number_text(x),
-                if inverted {
-                    ", and an inverted pendulum's cart must first move against the direction of travel (docs/theory.md §4.7)"
-                } else {
-                    ""
-                }
-            ));
-        }
-    }
-    if let Some(x) = choice.x_max {
-        if x < hi || (inverted && x <= hi && d != 0.0) {
-            return Some(format!(
-                "x-max = {} m cannot be met at any tf: the cart starts at 0 and ends at d{}",
-                sta_core::number_text(x),
-                if inverted {
-                    ", and an inverted pendulum's cart must overshoot the target (docs/theory.md §4.7)"
-                } else {
-                    ""
-                }
-            ));
-        }
-    }
-    None
 }
 
 /// Runs `sta min-time`.
