@@ -176,12 +176,7 @@ fn print_csv(designed: &Designed) -> Result<(), CliError> {
 
 /// `pendulum` for one link, `N-link chain` for more.
 pub fn plant_noun(plant: &PlantSpec) -> String {
-    match plant.links() {
-        1 => "pendulum".into(),
-        2 => "double pendulum".into(),
-        3 => "triple pendulum".into(),
-        n => format!("{n}-link chain"),
-    }
+    plant.noun()
 }
 
 /// `inverted double pendulum, l = 1,0.8 m`: the plant as the titles of pictures name it.

@@ -57,7 +57,7 @@ pub use motion::{verify_end_conditions, CartFigures, CartMotion, CartState};
 pub use movement::Move;
 pub use objective::{AccelerationEnergy, Objective};
 pub use pendulum::{Orientation, Pendulum, PendulumDynamics, STANDARD_GRAVITY};
-pub use plant::{FlatModel, Mode, Plant, MAX_COORDINATES};
+pub use plant::{CartForceModel, FlatModel, Kernel, Mode, Plant, MAX_COORDINATES};
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
 pub use robust::robustness_conditions;
 pub use sampling::{SampledMove, TimeGrid};

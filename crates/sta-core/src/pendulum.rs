@@ -285,7 +285,11 @@ impl Plant for Pendulum {
         )
     }
 
-    fn as_any(&self) -> Option<&dyn std::any::Any> {
-        Some(self)
+    fn kernel(&self) -> Option<crate::Kernel> {
+        Some(crate::Kernel::Pendulum(self.dynamics()))
+    }
+
+    fn point_pendulum(&self) -> Option<Pendulum> {
+        Some(*self)
     }
 }

@@ -57,11 +57,13 @@
 //! # Ok::<(), sta_core::CoreError>(())
 //! ```
 
-use std::any::Any;
 use std::fmt;
 use std::sync::Arc;
 
 use serde::Serialize;
+
+use crate::chain::ChainDynamics;
+use crate::pendulum::{Pendulum, PendulumDynamics};
 
 /// A mode of a plant's linear model: the roots `s` of `P(s) = 0` in (T7.4), one pair each.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -246,14 +248,59 @@ pub trait Plant: Send + Sync + fmt::Debug {
         self.name()
     }
 
-    /// The plant as [`Any`], so that code with a specialised path for one concrete plant type
-    /// recognises it behind a `dyn Plant` or a smart pointer: the simulator's compiled
-    /// right-hand sides of the [`Pendulum`](crate::Pendulum) and the [`Chain`](crate::Chain),
-    /// which a CLI or a binding reaches only through `Arc<dyn Plant>`. The default, `None`,
-    /// is always correct; it only forgoes such paths.
-    fn as_any(&self) -> Option<&dyn Any> {
+    /// The simulator's compiled right-hand side for this plant, when its exact model is one the
+    /// core has a kernel for ([`Kernel`]): a plant whose equations are a point pendulum's or a
+    /// 2- or 3-link chain's (any bodies) offers it and is integrated on it, behind any pointer.
+    /// The default, `None`, is always correct; it only forgoes the fast path.
+    fn kernel(&self) -> Option<Kernel> {
         None
     }
+
+    /// The point pendulum whose exact angle equation is this plant's (`docs/theory.md` §10: a
+    /// single undamped rigid link is the point pendulum of length `(J + m c²)/(m c)`), for the
+    /// designs that invert a single pendulum's equation (T5.1). Default `None`.
+    fn point_pendulum(&self) -> Option<Pendulum> {
+        None
+    }
+
+    /// The linear model of the force on the cart (`docs/theory.md` §10), when the plant has a
+    /// cart with a mass: `F ≈ mass·x0'' + friction·x0' + Σ_i coupling_i q_i''`. Default `None`
+    /// (the cart follows any acceleration and no force is reported).
+    fn cart_force_model(&self) -> Option<CartForceModel> {
+        None
+    }
+
+    /// The exact force on the cart (N) that realises cart acceleration `u` (m/s²) at cart
+    /// velocity `v` (m/s) while the plant is at `(q, q', q'')` (inverse dynamics,
+    /// `docs/theory.md` §10). `None` when the plant has no cart mass (see
+    /// [`cart_force_model`](Plant::cart_force_model)).
+    fn cart_force(&self, _q: &[f64], _qd: &[f64], _qdd: &[f64], _v: f64, _u: f64) -> Option<f64> {
+        None
+    }
+}
+
+/// A compiled right-hand side the simulator has for a plant's exact model ([`Plant::kernel`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Kernel {
+    /// The point pendulum (T1.1).
+    Pendulum(PendulumDynamics),
+    /// A 2-link chain (T7.1).
+    Chain2(ChainDynamics<2>),
+    /// A 3-link chain (T7.1).
+    Chain3(ChainDynamics<3>),
+}
+
+/// The linear model of the force on a cart with mass (`docs/theory.md` §10):
+/// `F ≈ mass·x0'' + friction·x0' + Σ_i coupling_i q_i''`, linear in a design's coefficients.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CartForceModel {
+    /// The cart's and the plant's whole mass `M_c + Σ m_k`, kg.
+    pub mass: f64,
+    /// Viscous friction on the cart `b_x`, N s/m.
+    pub friction: f64,
+    /// `h_i` per coordinate (kg m for a link angle): the first moment of what link i carries.
+    pub coupling: Vec<f64>,
 }
 
 /// The most coordinates a plant may have: simulators keep scratch state on the stack.
@@ -285,7 +332,12 @@ macro_rules! forward_plant {
             fn excitation_range(&self) -> f64 { (**self).excitation_range() }
             fn with_length_factor(&self, f: f64) -> Option<Arc<dyn Plant>> { (**self).with_length_factor(f) }
             fn describe(&self) -> String { (**self).describe() }
-            fn as_any(&self) -> Option<&dyn Any> { (**self).as_any() }
+            fn kernel(&self) -> Option<Kernel> { (**self).kernel() }
+            fn point_pendulum(&self) -> Option<Pendulum> { (**self).point_pendulum() }
+            fn cart_force_model(&self) -> Option<CartForceModel> { (**self).cart_force_model() }
+            fn cart_force(&self, q: &[f64], qd: &[f64], qdd: &[f64], v: f64, u: f64) -> Option<f64> {
+                (**self).cart_force(q, qd, qdd, v, u)
+            }
         }
     )*};
 }

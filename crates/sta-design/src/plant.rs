@@ -5,6 +5,7 @@
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
+use serde_json::{json, Map, Value};
 use sta_core::{Chain, Orientation, Pendulum, Plant, STANDARD_GRAVITY};
 
 use crate::error::DesignError;
@@ -147,5 +148,48 @@ impl PlantSpec {
             .with_gravity(self.g)?
             .with_orientation(self.system);
         Ok(Arc::new(c))
+    }
+
+    /// The plant as reports name it: `pendulum`, `double pendulum`, `triple pendulum`,
+    /// `N-link chain`.
+    pub fn noun(&self) -> String {
+        match self.links() {
+            1 => "pendulum".into(),
+            2 => "double pendulum".into(),
+            3 => "triple pendulum".into(),
+            n => format!("{n}-link chain"),
+        }
+    }
+
+    /// The plant's parameters as report entries, each key prefixed by `prefix` (`""` for the
+    /// design's plant, `"plant_"` for a simulated one): `l` (m; a number for one link, a list
+    /// for a chain), `m` (kg, chains only) and `g` (m/s²); `system` without a prefix only.
+    pub fn parameters(&self, prefix: &str) -> Map<String, Value> {
+        let mut m = Map::new();
+        m.insert(format!("{prefix}l"), crate::report::per_link(&self.l));
+        if self.links() > 1 {
+            m.insert(format!("{prefix}m"), json!(self.masses()));
+        }
+        m.insert(format!("{prefix}g"), json!(self.g));
+        if prefix.is_empty() {
+            m.insert("system".into(), json!(self.system.as_str()));
+        }
+        m
+    }
+
+    /// The parameters as a table header gives them: `l = 1,0.8 m, m = 1,1 kg` (masses for
+    /// chains only).
+    pub fn parameters_text(&self) -> String {
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let mut s = format!("l = {} m", list(&self.l));
+        if self.links() > 1 {
+            s += &format!(", m = {} kg", list(&self.masses()));
+        }
+        s
     }
 }

@@ -82,9 +82,6 @@ pub fn per_link(v: &[f64]) -> Value {
 pub fn design_params(spec: &DesignSpec) -> Value {
     let p = &spec.plant;
     let mut v = json!({
-        "l": per_link(&p.l),
-        "g": p.g,
-        "system": p.system.as_str(),
         "d": spec.d,
         "tf": spec.tf,
         "ansatz": spec.choice.ansatz_for(p),
@@ -92,8 +89,8 @@ pub fn design_params(spec: &DesignSpec) -> Value {
         "limits": spec.choice.limits,
         "robust": spec.choice.robust,
     });
-    if let (Some(o), true) = (v.as_object_mut(), p.links() > 1) {
-        o.insert("m".into(), json!(p.masses()));
+    if let Some(o) = v.as_object_mut() {
+        o.extend(p.parameters(""));
     }
     v
 }
@@ -231,11 +228,7 @@ pub fn simulation_params(
     deviation: bool,
 ) -> Map<String, Value> {
     let mut m = Map::new();
-    m.insert("plant_l".into(), per_link(&plant.l));
-    if plant.links() > 1 {
-        m.insert("plant_m".into(), json!(plant.masses()));
-    }
-    m.insert("plant_g".into(), json!(plant.g));
+    m.extend(plant.parameters("plant_"));
     m.insert("method".into(), json!(settings.method.as_str()));
     m.insert("rtol".into(), json!(settings.rtol));
     m.insert("atol".into(), json!(settings.atol));

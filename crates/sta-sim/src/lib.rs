@@ -26,6 +26,6 @@ pub use error::SimError;
 pub use fictitious::FictitiousAngle;
 pub use hermite::Quintic;
 pub use models::FALL_ANGLE;
-pub use outcome::{LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
+pub use outcome::{ForceFigures, LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
 pub use settings::{ErrorControl, Formulation, Method, SimSettings, MAX_TOLERANCE, MIN_ATOL};
 pub use simulator::Simulator;

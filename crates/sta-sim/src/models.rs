@@ -1,16 +1,14 @@
 //! The right-hand sides the simulator integrates, in the state `[v, v']` (`v` = q, or the
 //! deviation η = q − q_r from the design's reference (T6.1)): the exact equations of motion of any
 //! [`Plant`] — the single pendulum (T1.1) and the 2- and 3-link chains (T7.1) on dedicated
-//! kernels (found behind any pointer by [`Plant::as_any`]), any user plant through the trait —
+//! kernels (offered by the plant, [`Plant::kernel`]), any user plant through the trait —
 //! and the linear model (T1.2) / (T7.3); and the fall criterion [`FALL_ANGLE`]
 //! (`docs/theory.md` §3, §6).
 
 // index loops over the coordinates, as in the equations (several arrays per index)
 #![allow(clippy::needless_range_loop)]
 
-use sta_core::{
-    CartMotion, Chain, ChainDynamics, Pendulum, PendulumDynamics, Plant, MAX_COORDINATES,
-};
+use sta_core::{CartMotion, ChainDynamics, PendulumDynamics, Plant, MAX_COORDINATES};
 
 /// The angle at which a pendulum or chain link counts as fallen (|θ| = π/2, rod horizontal).
 pub const FALL_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
@@ -118,17 +116,6 @@ impl<M: CartMotion + ?Sized, const DEVIATION: bool> Model for PendulumModel<'_, 
     fn may_fall(&self, max_abs: &[(f64, f64)]) -> bool {
         max_abs[0].1 >= FALL_ANGLE
     }
-}
-
-/// The plant as a [`Pendulum`] when it is one, behind any pointer or `dyn Plant`
-/// ([`Plant::as_any`]).
-pub(crate) fn as_pendulum<P: Plant + ?Sized>(plant: &P) -> Option<&Pendulum> {
-    plant.as_any()?.downcast_ref()
-}
-
-/// The plant as a [`Chain`] when it is one, behind any pointer or `dyn Plant`.
-pub(crate) fn as_chain<P: Plant + ?Sized>(plant: &P) -> Option<&Chain> {
-    plant.as_any()?.downcast_ref()
 }
 
 /// The exact model of an `N`-link [`Chain`] (N = 2, 3), formulation fixed at compile time.
@@ -288,14 +275,18 @@ mod tests {
 
     #[test]
     fn the_dedicated_kernels_are_found_behind_any_pointer() {
+        use sta_core::{Chain, Kernel, Pendulum};
         let p = Pendulum::new(2.5).unwrap();
         let c = Chain::new(vec![1.0, 0.7], vec![1.0, 0.4]).unwrap();
         let (dp, dc): (Arc<dyn Plant>, Box<dyn Plant>) = (Arc::new(p), Box::new(c.clone()));
-        assert_eq!(as_pendulum(&p), Some(&p));
-        assert_eq!(as_pendulum(&*dp), Some(&p));
-        assert_eq!(as_pendulum(&dp), Some(&p));
-        assert_eq!(as_chain(&c), Some(&c));
-        assert_eq!(as_chain(&*dc), Some(&c));
-        assert!(as_chain(&p).is_none() && as_pendulum(&c).is_none());
+        let pendulum = Some(Kernel::Pendulum(p.dynamics()));
+        assert_eq!(p.kernel(), pendulum);
+        assert_eq!((*dp).kernel(), pendulum);
+        assert_eq!(dp.kernel(), pendulum);
+        let chain = ChainDynamics::<2>::new(&c).map(Kernel::Chain2);
+        assert!(chain.is_some());
+        assert_eq!(c.kernel(), chain);
+        assert_eq!((*dc).kernel(), chain);
+        assert_eq!(dc.kernel(), chain);
     }
 }

@@ -68,6 +68,24 @@ pub struct Outcome {
     /// `e^{ω_N tf}`, it cannot see (the inverted double chain of l = (10, 10) m, d = 0.2 m in
     /// 6 s is 4.1e-10° from a 40-digit reference at rtol 1e-12, the estimate 5.6e-11°).
     pub theta_error_estimate_deg: Option<f64>,
+    /// The force on the cart that realises the move on the exact model, when the plant has a
+    /// cart with a mass ([`Plant::cart_force`](sta_core::Plant::cart_force)); its keys are
+    /// flattened into the report.
+    #[serde(flatten)]
+    pub force: Option<ForceFigures>,
+}
+
+/// The force on the cart over a run (`docs/theory.md` §10), for a plant whose cart has a mass.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ForceFigures {
+    /// max |F(t)| over the run, N.
+    pub peak_force_n: f64,
+    /// `√(∫F² dt / tf)`, N.
+    pub force_rms_n: f64,
+    /// `∫ max(F x0', 0) dt`, J: the work the drive puts in.
+    pub positive_work_j: f64,
+    /// `∫ F² dt`, N² s (what a motor's copper loss follows).
+    pub force_energy_n2_s: f64,
 }
 
 impl Outcome {
@@ -101,6 +119,10 @@ pub struct LinearOutcome {
     pub links: Vec<LinkOutcome>,
     /// Energy above rest at tf per unit of total mass (J/kg), of the linear model's final state.
     pub excitation_energy: f64,
+    /// The force on the cart on the linear model (`F ≈ mass·x0'' + friction·x0' + Σ h_i q_i''`,
+    /// [`Plant::cart_force_model`](sta_core::Plant::cart_force_model)), when the cart has a mass.
+    #[serde(flatten)]
+    pub force: Option<ForceFigures>,
 }
 
 /// The sampled series of one coordinate.

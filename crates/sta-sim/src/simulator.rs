@@ -16,12 +16,12 @@
 //! (`tracker.rs`) watches every accepted step; the models (`models.rs`) are the right-hand sides.
 
 use ode_solvers::{DVector, Dop853, Dopri5, System};
-use sta_core::{CartMotion, ChainDynamics, Plant, MAX_COORDINATES};
+use sta_core::{CartMotion, Kernel, Plant, MAX_COORDINATES};
 
 use crate::dop853;
 use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
-use crate::models::{as_chain, as_pendulum, ChainModel, Exact, Linear, Model, PendulumModel};
+use crate::models::{ChainModel, Exact, Linear, Model, PendulumModel};
 use crate::outcome::{LinearOutcome, LinkTrace, Outcome, Stats, Trace};
 use crate::settings::{ErrorControl, Formulation, Method, SimSettings};
 use crate::tracker::{Samples, Tracker};
@@ -287,36 +287,23 @@ impl Simulator {
                 plant: n,
             });
         }
-        if let Some(p) = as_pendulum(plant) {
-            let kernel = p.dynamics();
-            return if deviation {
-                let model = PendulumModel::<M, true> { motion, kernel };
-                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
-            } else {
-                let model = PendulumModel::<M, false> { motion, kernel };
-                run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
-            };
+        macro_rules! compiled {
+            ($model:ident, $kernel:expr $(, $n:literal)?) => {{
+                let kernel = $kernel;
+                return if deviation {
+                    let model = $model::<M, $($n,)? true> { motion, kernel };
+                    run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
+                } else {
+                    let model = $model::<M, $($n,)? false> { motion, kernel };
+                    run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
+                };
+            }};
         }
-        if let Some(c) = as_chain(plant) {
-            macro_rules! chain {
-                ($n:literal) => {{
-                    let Some(kernel) = ChainDynamics::<$n>::new(c) else {
-                        unreachable!("the state size is the chain's")
-                    };
-                    return if deviation {
-                        let model = ChainModel::<M, $n, true> { motion, kernel };
-                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
-                    } else {
-                        let model = ChainModel::<M, $n, false> { motion, kernel };
-                        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
-                    };
-                }};
-            }
-            match n {
-                2 => chain!(2),
-                3 => chain!(3),
-                _ => {}
-            }
+        match plant.kernel() {
+            Some(Kernel::Pendulum(k)) if n == 1 => compiled!(PendulumModel, k),
+            Some(Kernel::Chain2(k)) if n == 2 => compiled!(ChainModel, k, 2),
+            Some(Kernel::Chain3(k)) if n == 3 => compiled!(ChainModel, k, 3),
+            _ => {}
         }
         let model = Exact {
             motion,
@@ -354,6 +341,7 @@ impl Simulator {
             fictitious: FictitiousAngle::of_plant(plant, &q[..n], &qd[..n]),
             links: tracker.links(&q, &qd),
             excitation_energy: energy,
+            force: None,
         };
         Ok((outcome, tracker.samples.take()))
     }
@@ -415,6 +403,7 @@ fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
         formulation: how.formulation,
         error_control: how.error_control,
         theta_error_estimate_deg: None,
+        force: None,
     };
     Ok((outcome, tracker.samples.take()))
 }

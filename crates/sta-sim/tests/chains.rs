@@ -428,10 +428,10 @@ proptest! {
             let design = unique_design(&c, d, tf);
             (std::sync::Arc::new(c), design)
         };
-        let concrete = match plant.as_any() {
-            Some(a) if n == 0 => sim.simulate(&design, a.downcast_ref::<Pendulum>().unwrap()),
-            Some(a) => sim.simulate(&design, a.downcast_ref::<Chain>().unwrap()),
-            None => unreachable!("the built-in plants identify themselves"),
+        let concrete = if n == 0 {
+            sim.simulate(&design, &Pendulum::new(l[0]).unwrap().with_orientation(o))
+        } else {
+            sim.simulate(&design, &chain(&l[..n], &m[..n], o))
         }
         .unwrap();
         let boxed: Box<dyn Plant> = Box::new(plant.clone());

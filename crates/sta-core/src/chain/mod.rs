@@ -112,6 +112,40 @@ impl Chain {
         Self::build(l, m, g, orientation).expect("parameters already checked")
     }
 
+    /// The same chain with rigid links (`docs/theory.md` §10): link k's centre of mass at
+    /// `com[k]` (m) from the joint nearer the cart and its moment of inertia `inertia[k]`
+    /// (kg m²) about that centre. Point masses are `com = lengths`, `inertia = 0`.
+    pub fn with_bodies(self, com: Vec<f64>, inertia: Vec<f64>) -> Result<Self, CoreError> {
+        let _ = (com, inertia);
+        Err(CoreError::InvalidInput {
+            name: "com",
+            value: f64::NAN,
+            reason: "rigid links are not built yet",
+        })
+    }
+
+    /// The same chain with viscous joint damping `damping[k]` (N m s/rad) at joint k
+    /// (`docs/theory.md` §10).
+    pub fn with_damping(self, damping: Vec<f64>) -> Result<Self, CoreError> {
+        let _ = damping;
+        Err(CoreError::InvalidInput {
+            name: "damping",
+            value: f64::NAN,
+            reason: "joint damping is not built yet",
+        })
+    }
+
+    /// The same chain on a cart of mass `mass` (kg, ≥ 0) with viscous friction `friction`
+    /// (N s/m, ≥ 0): the force that realises a move is then reported (`docs/theory.md` §10).
+    pub fn with_cart(self, mass: f64, friction: f64) -> Result<Self, CoreError> {
+        let _ = (mass, friction);
+        Err(CoreError::InvalidInput {
+            name: "cart mass",
+            value: f64::NAN,
+            reason: "a cart with mass is not built yet",
+        })
+    }
+
     /// The same chain with every length multiplied by `factor > 0`.
     pub fn with_length_factor(&self, factor: f64) -> Result<Self, CoreError> {
         positive("length factor", factor)?;
@@ -476,8 +510,12 @@ impl Plant for Chain {
         )
     }
 
-    fn as_any(&self) -> Option<&dyn std::any::Any> {
-        Some(self)
+    fn kernel(&self) -> Option<crate::Kernel> {
+        match self.lengths.len() {
+            2 => ChainDynamics::<2>::new(self).map(crate::Kernel::Chain2),
+            3 => ChainDynamics::<3>::new(self).map(crate::Kernel::Chain3),
+            _ => None,
+        }
     }
 }
 
