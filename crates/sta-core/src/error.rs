@@ -114,6 +114,18 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, CoreError>
     Ok(value)
 }
 
+/// Checks that `value` is finite and not negative.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, CoreError> {
+    if value < 0.0 {
+        return Err(CoreError::InvalidInput {
+            name,
+            value,
+            reason: "must not be negative",
+        });
+    }
+    finite(name, value)
+}
+
 /// Checks that `value` is finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, CoreError> {
     if !value.is_finite() {

@@ -81,24 +81,39 @@ pub enum Mode {
         /// Damping ratio ζ.
         zeta: f64,
     },
+    /// Two real roots `s_1 ≥ s_2` (a damped inverted link's mode: `±ω` moved apart by the
+    /// damping, `docs/theory.md` (T10.8); or an overdamped hanging one).
+    Real {
+        /// `[s_1, s_2]`, rad/s.
+        roots: [f64; 2],
+    },
 }
 
 impl Mode {
-    /// The natural frequency ω, rad/s.
+    /// The natural frequency ω, rad/s: `√|s_1 s_2|` of a real pair (the undamped ω of a damped
+    /// single link).
     pub fn omega(&self) -> f64 {
         match *self {
             Mode::Unstable { omega } | Mode::Oscillatory { omega, .. } => omega,
+            Mode::Real { roots: [a, b] } => (a * b).abs().sqrt(),
         }
     }
 
-    /// One root `(re, im)` of the pair, rad/s (the one with `im ≥ 0`, or `+ω`).
+    /// One root `(re, im)` of the pair, rad/s: the one with `im ≥ 0`, or the larger real one
+    /// (`+ω`, `s_1`).
     pub fn root(&self) -> (f64, f64) {
         match *self {
             Mode::Unstable { omega } => (omega, 0.0),
             Mode::Oscillatory { omega, zeta } => {
                 (-zeta * omega, omega * (1.0 - zeta * zeta).max(0.0).sqrt())
             }
+            Mode::Real { roots: [a, b] } => (a.max(b), 0.0),
         }
+    }
+
+    /// Whether the mode grows (a root with a positive real part).
+    pub fn is_unstable(&self) -> bool {
+        self.root().0 > 0.0
     }
 }
 

@@ -24,7 +24,8 @@ use crate::quadrature::GaussLegendre;
 /// The robustness conditions (T4.8), (T7.7) of `mv` designed on `plant`, target 0, a pair per
 /// mode: `robust_sinh` and `robust_cosh` for an unstable mode (inverted), `robust_sin` and
 /// `robust_cos` for an undamped one (hanging), `robust_exp_cos` and `robust_exp_sin` for a
-/// damped one; suffixed `_k` (k = 1 slowest) when the plant has several modes.
+/// damped one, `robust_exp_s1` and `robust_exp_s2` (the kernels `e^{s tf (1 − τ)}` at its two
+/// roots) for a pair of real roots (a damped inverted link, T10.8); suffixed `_k` (k = 1 slowest) when the plant has several modes.
 ///
 /// ```
 /// use sta_core::{bases::Bernstein, robust::robustness_conditions, LinearDesign, Move, Pendulum};
@@ -61,6 +62,11 @@ pub fn robustness_conditions(plant: &(impl Plant + ?Sized), mv: &Move) -> Vec<Co
             Mode::Oscillatory { .. } => [
                 ("robust_exp_sin", Weight::DampedSin(re * tf, im * tf)),
                 ("robust_exp_cos", Weight::DampedCos(re * tf, im * tf)),
+            ],
+            // the transforms `∫ e^{s(tf−t)} z dt` at both real roots (T10.8)
+            Mode::Real { roots: [s1, s2] } => [
+                ("robust_exp_s1", Weight::DampedCos(s1 * tf, 0.0)),
+                ("robust_exp_s2", Weight::DampedCos(s2 * tf, 0.0)),
             ],
         };
         for (base, w) in pair {

@@ -1,33 +1,41 @@
-//! N point masses on massless rods, a serial chain hinged on the cart (`docs/theory.md` §7,
-//! (T7.1)–(T7.8)): the double and triple pendulums, inverted or hanging (a crane's hook and
-//! load).
+//! A serial chain of N rigid links hinged on the cart (`docs/theory.md` §7, (T7.1)–(T7.8), and
+//! §10, (T10.1)–(T10.8)): the double and triple pendulums, inverted or hanging (a crane's hook
+//! and load), with point masses on massless rods (§7) or rigid bodies and viscous joint damping
+//! (§10).
 //!
-//! Link 1 is hinged on the cart, link N is the free end; `θ_i` is link i's absolute angle from
-//! the vertical. With `μ_ij = Σ_{k ≥ max(i,j)} m_k` the exact model is (T7.1)
+//! Link 1 is hinged on the cart, link N is the free end; `θ_k` is link k's absolute angle from
+//! the vertical. Link k has length `L_k`, mass `m_k`, its centre of mass at `c_k` from the joint
+//! nearer the cart and moment of inertia `J_k` about it (a point mass: `c_k = L_k`, `J_k = 0`).
+//! With `h_k = m_k c_k + L_k Σ_{j>k} m_j`, `a_kk = J_k + m_k c_k² + L_k² Σ_{j>k} m_j` and
+//! `a_kj = a_jk = L_k h_j` (k < j) (T10.1) the exact model is (T10.2)
 //!
 //! ```text
-//! Σ_j μ_ij l_i l_j [cos(θ_i − θ_j) θ_j'' + sin(θ_i − θ_j) θ_j'²] − σ μ_ii g l_i sin θ_i = −μ_ii l_i cos θ_i x0''
+//! Σ_j a_kj [cos(θ_k − θ_j) θ_j'' + sin(θ_k − θ_j) θ_j'²] + (C θ')_k − σ g h_k sin θ_k = −h_k cos θ_k x0''
 //! ```
 //!
-//! and the linear model `M0 θ'' − σ G0 θ = −b0 x0''` (T7.3). Its flat form (T7.4)–(T7.5) has
-//! `y = z`, `x0'' = P(D) z` with `P(s) = Π_k (1 − σ s²/λ_k)`, `λ_k = ω_k²` the eigenvalues of
-//! `M0⁻¹G0`, and `θ = Q(D) z` with `Q` from the recursion (T7.5).
+//! with `C` the tridiagonal matrix of the joint torques `−β_k (θ_k' − θ_{k−1}')` (T10.5), and
+//! the linear model `A θ'' + C θ' − σ G0 θ = −h x0''`, `G0 = g diag(h)` (T10.3), (T10.6): for
+//! point masses `h_k = μ_kk l_k`, `a_kj = μ_kj l_k l_j` (T7.1), (T7.3). Its flat form is in
+//! [`flat`](self::flat).
 
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use crate::error::{positive, CoreError};
-use crate::pendulum::{Orientation, STANDARD_GRAVITY};
+use crate::error::{non_negative, positive, CoreError};
+use crate::pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
 use crate::plant::{one_minus_cos, FlatModel, Mode, Plant, MAX_COORDINATES};
 
 mod dynamics;
+mod flat;
 
 pub use dynamics::ChainDynamics;
 use dynamics::{cholesky_factor, cholesky_substitute};
 
-/// A chain of `N ≥ 1` point masses on massless rods, on a cart.
+/// A chain of `N ≥ 1` links on a cart: point masses on massless rods by default, rigid bodies
+/// with [`with_bodies`](Chain::with_bodies), damped joints with
+/// [`with_damping`](Chain::with_damping).
 ///
 /// ```
 /// use sta_core::{Chain, Orientation, Plant};
@@ -39,6 +47,9 @@ use dynamics::{cholesky_factor, cholesky_substitute};
 /// let one = Chain::new(vec![10.0], vec![1.0])?;
 /// assert!((one.modes()[0].omega().powi(2) - 0.981).abs() < 1e-12);
 /// assert!(Chain::new(vec![1.0, -1.0], vec![1.0, 1.0]).is_err());
+/// // a uniform rod of length 1 m: the point pendulum of length 2/3 m
+/// let rod = Chain::new(vec![1.0], vec![3.0])?.with_bodies(vec![0.5], vec![0.25])?;
+/// assert!((rod.point_pendulum().unwrap().l() - 2.0 / 3.0).abs() < 1e-15);
 /// # Ok::<(), sta_core::CoreError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -47,25 +58,45 @@ pub struct Chain {
     masses: Vec<f64>,
     g: f64,
     orientation: Orientation,
+    /// Rigid links (T10.1); `None` for point masses on massless rods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bodies: Option<Bodies>,
+    /// Viscous joint damping β_k, N m s/rad (T10.5); `None` for frictionless joints.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    damping: Option<Vec<f64>>,
     #[serde(skip)]
     derived: Derived,
+}
+
+/// The rigid bodies of the links (T10.1).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct Bodies {
+    /// Centre of mass of each link from the joint nearer the cart, m.
+    com: Vec<f64>,
+    /// Moment of inertia of each link about its centre of mass, kg m².
+    inertia: Vec<f64>,
 }
 
 /// Quantities fixed by the parameters, computed once.
 #[derive(Debug, Clone, PartialEq, Default)]
 struct Derived {
-    /// `μ_ij l_i l_j`, row-major N×N.
-    mll: Vec<f64>,
-    /// `σ μ_ii g l_i`.
+    /// `a_kj` (T10.1) (`μ_kj l_k l_j` for point masses), row-major N×N, kg m².
+    mass: Vec<f64>,
+    /// `σ g h_k`, N m.
     gravity: Vec<f64>,
-    /// `μ_ii l_i`.
+    /// `h_k` (`μ_kk l_k` for point masses), kg m.
     input: Vec<f64>,
-    /// `σ M0⁻¹ G0` and `M0⁻¹ b0` of the linear model (row-major).
+    /// β_k per joint, N m s/rad (zeros when undamped).
+    damping: Vec<f64>,
+    /// Whether any β_k > 0.
+    damped: bool,
+    /// `σ A⁻¹ G0`, `A⁻¹ h` and `A⁻¹ C` of the linear model (row-major).
     lin_q: Vec<f64>,
     lin_u: Vec<f64>,
+    lin_c: Vec<f64>,
     flat: Option<FlatModel>,
     total_mass: f64,
-    /// `Σ_k m_k L_k`, `L_k = l_1 + … + l_k`.
+    /// `Σ_k h_k` (`Σ_k m_k L_k`, `L_k = l_1 + … + l_k`, for point masses), kg m.
     height_moment: f64,
 }
 
@@ -93,46 +124,76 @@ impl Chain {
         for &m in &masses {
             positive("m", m)?;
         }
-        Self::build(lengths, masses, STANDARD_GRAVITY, Orientation::Inverted)
+        Self {
+            lengths,
+            masses,
+            g: STANDARD_GRAVITY,
+            orientation: Orientation::Inverted,
+            bodies: None,
+            damping: None,
+            derived: Derived::default(),
+        }
+        .build()
     }
 
     /// The same chain under gravity `g` (m/s²).
-    pub fn with_gravity(self, g: f64) -> Result<Self, CoreError> {
-        Self::build(
-            self.lengths,
-            self.masses,
-            positive("g", g)?,
-            self.orientation,
-        )
+    pub fn with_gravity(mut self, g: f64) -> Result<Self, CoreError> {
+        self.g = positive("g", g)?;
+        self.build()
     }
 
     /// The same chain about another equilibrium.
-    pub fn with_orientation(self, orientation: Orientation) -> Self {
-        let (l, m, g) = (self.lengths, self.masses, self.g);
-        Self::build(l, m, g, orientation).expect("parameters already checked")
+    pub fn with_orientation(mut self, orientation: Orientation) -> Self {
+        self.orientation = orientation;
+        self.build().expect("parameters already checked")
     }
 
-    /// The same chain with rigid links (`docs/theory.md` §10): link k's centre of mass at
-    /// `com[k]` (m) from the joint nearer the cart and its moment of inertia `inertia[k]`
-    /// (kg m²) about that centre. Point masses are `com = lengths`, `inertia = 0`.
-    pub fn with_bodies(self, com: Vec<f64>, inertia: Vec<f64>) -> Result<Self, CoreError> {
-        let _ = (com, inertia);
-        Err(CoreError::InvalidInput {
-            name: "com",
-            value: f64::NAN,
-            reason: "rigid links are not built yet",
-        })
+    /// The same chain with rigid links (`docs/theory.md` §10.1, (T10.1)): link k's centre of mass
+    /// at `com[k]` (m, > 0) from the joint nearer the cart and its moment of inertia
+    /// `inertia[k]` (kg m², ≥ 0) about that centre. Point masses are `com = lengths`,
+    /// `inertia = 0`; a uniform rod is `com = L/2`, `inertia = m L²/12`.
+    pub fn with_bodies(mut self, com: Vec<f64>, inertia: Vec<f64>) -> Result<Self, CoreError> {
+        let n = self.links();
+        if com.len() != n {
+            return Err(CoreError::InvalidInput {
+                name: "com",
+                value: com.len() as f64,
+                reason: "needs one centre of mass per link",
+            });
+        }
+        if inertia.len() != n {
+            return Err(CoreError::InvalidInput {
+                name: "inertia",
+                value: inertia.len() as f64,
+                reason: "needs one moment of inertia per link",
+            });
+        }
+        for &c in &com {
+            positive("com", c)?;
+        }
+        for &j in &inertia {
+            non_negative("inertia", j)?;
+        }
+        self.bodies = Some(Bodies { com, inertia });
+        self.build()
     }
 
-    /// The same chain with viscous joint damping `damping[k]` (N m s/rad) at joint k
-    /// (`docs/theory.md` §10).
-    pub fn with_damping(self, damping: Vec<f64>) -> Result<Self, CoreError> {
-        let _ = damping;
-        Err(CoreError::InvalidInput {
-            name: "damping",
-            value: f64::NAN,
-            reason: "joint damping is not built yet",
-        })
+    /// The same chain with viscous joint damping `damping[k]` (N m s/rad, ≥ 0) at joint k, the
+    /// joint between link k and the one nearer the cart (link 1's is on the cart): the torque
+    /// `−β_k (θ_k' − θ_{k−1}')` (`docs/theory.md` §10.2, (T10.5)).
+    pub fn with_damping(mut self, damping: Vec<f64>) -> Result<Self, CoreError> {
+        if damping.len() != self.links() {
+            return Err(CoreError::InvalidInput {
+                name: "damping",
+                value: damping.len() as f64,
+                reason: "needs one damping coefficient per joint",
+            });
+        }
+        for &b in &damping {
+            non_negative("damping", b)?;
+        }
+        self.damping = Some(damping);
+        self.build()
     }
 
     /// The same chain on a cart of mass `mass` (kg, ≥ 0) with viscous friction `friction`
@@ -146,66 +207,109 @@ impl Chain {
         })
     }
 
-    /// The same chain with every length multiplied by `factor > 0`.
+    /// The same chain with every length multiplied by `factor > 0`: the link lengths and
+    /// centres of mass by `factor`, the moments of inertia by `factor²`.
     pub fn with_length_factor(&self, factor: f64) -> Result<Self, CoreError> {
         positive("length factor", factor)?;
-        let l = self.lengths.iter().map(|l| l * factor).collect();
-        Self::build(l, self.masses.clone(), self.g, self.orientation)
+        let mut c = self.clone();
+        c.lengths.iter_mut().for_each(|l| *l *= factor);
+        if let Some(b) = c.bodies.as_mut() {
+            b.com.iter_mut().for_each(|x| *x *= factor);
+            b.inertia.iter_mut().for_each(|j| *j *= factor * factor);
+        }
+        c.build()
     }
 
-    fn build(
-        lengths: Vec<f64>,
-        masses: Vec<f64>,
-        g: f64,
-        orientation: Orientation,
-    ) -> Result<Self, CoreError> {
-        let n = lengths.len();
-        let sigma = orientation.sigma();
+    /// Link k's centre of mass and moment of inertia when it is not a point mass at its end.
+    fn body(&self, k: usize) -> Option<(f64, f64)> {
+        let b = self.bodies.as_ref()?;
+        let (c, j) = (b.com[k], b.inertia[k]);
+        (c != self.lengths[k] || j != 0.0).then_some((c, j))
+    }
+
+    /// Computes the derived quantities (T10.1), (T10.3), (T10.6); a point-mass link keeps the
+    /// products of (T7.1) in their order, so point-mass chains are reproduced bit for bit.
+    fn build(mut self) -> Result<Self, CoreError> {
+        let n = self.lengths.len();
+        let sigma = self.orientation.sigma();
+        let (lengths, masses, g) = (&self.lengths, &self.masses, self.g);
         let mu = |i: usize, j: usize| masses[i.max(j)..].iter().sum::<f64>();
-        let mut mll = vec![0.0; n * n];
+        let beyond = |k: usize| masses[k + 1..].iter().sum::<f64>();
+        let body: Vec<Option<(f64, f64)>> = (0..n).map(|k| self.body(k)).collect();
+        let h: Vec<f64> = (0..n)
+            .map(|k| match body[k] {
+                None => mu(k, k) * lengths[k],
+                Some((c, _)) => masses[k] * c + lengths[k] * beyond(k),
+            })
+            .collect();
+        let mut mass = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..n {
-                mll[i * n + j] = mu(i, j) * lengths[i] * lengths[j];
+                let outer = i.max(j);
+                mass[i * n + j] = match (body[outer], i == j) {
+                    (None, _) => mu(i, j) * lengths[i] * lengths[j],
+                    (Some((c, inertia)), true) => {
+                        inertia + masses[i] * c * c + lengths[i] * lengths[i] * beyond(i)
+                    }
+                    (Some(_), false) => lengths[i.min(j)] * h[outer],
+                };
             }
         }
-        let gravity: Vec<f64> = (0..n).map(|i| sigma * mu(i, i) * g * lengths[i]).collect();
-        let input: Vec<f64> = (0..n).map(|i| mu(i, i) * lengths[i]).collect();
-        let m0 = DMatrix::from_row_slice(n, n, &mll);
+        let gravity: Vec<f64> = (0..n)
+            .map(|i| match body[i] {
+                None => sigma * mu(i, i) * g * lengths[i],
+                Some(_) => sigma * g * h[i],
+            })
+            .collect();
+        let g0_diag: Vec<f64> = (0..n)
+            .map(|i| match body[i] {
+                None => mu(i, i) * g * lengths[i],
+                Some(_) => g * h[i],
+            })
+            .collect();
+        let beta = self.damping.clone().unwrap_or_else(|| vec![0.0; n]);
+        let damped = beta.iter().any(|&b| b > 0.0);
+        let m0 = DMatrix::from_row_slice(n, n, &mass);
         let chol = m0.clone().cholesky().ok_or_else(|| {
             CoreError::Numerical("the chain's mass matrix is not positive definite".into())
         })?;
-        let g0 = DMatrix::from_diagonal(&DVector::from_iterator(
-            n,
-            (0..n).map(|i| mu(i, i) * g * lengths[i]),
-        ));
-        let b0 = DVector::from_column_slice(&input);
+        let g0 = DMatrix::from_diagonal(&DVector::from_column_slice(&g0_diag));
+        let b0 = DVector::from_column_slice(&h);
+        let c0 = damping_matrix(&beta);
         let lin_q = chol.solve(&(&g0 * sigma));
         let lin_u = chol.solve(&b0);
-        let mut height = 0.0;
-        let mut height_moment = 0.0;
-        for k in 0..n {
-            height += lengths[k];
-            height_moment += masses[k] * height;
-        }
-        let total_mass = masses.iter().sum();
-        let mut chain = Self {
-            lengths,
-            masses,
-            g,
-            orientation,
-            derived: Derived {
-                mll,
-                gravity,
-                input,
-                lin_q: row_major(&lin_q),
-                lin_u: lin_u.iter().copied().collect(),
-                flat: None,
-                total_mass,
-                height_moment,
-            },
+        let lin_c = chol.solve(&c0);
+        let height_moment = if body.iter().all(Option::is_none) {
+            let mut height = 0.0;
+            let mut moment = 0.0;
+            for k in 0..n {
+                height += lengths[k];
+                moment += masses[k] * height;
+            }
+            moment
+        } else {
+            h.iter().sum()
         };
-        chain.derived.flat = Some(flat_model(&m0, &g0, &b0, sigma)?);
-        Ok(chain)
+        let total_mass = masses.iter().sum();
+        let flat = if damped {
+            flat::damped_flat_model(&m0, &c0, &g0, &b0, sigma)?
+        } else {
+            flat::flat_model(&m0, &g0, &b0, sigma)?
+        };
+        self.derived = Derived {
+            mass,
+            gravity,
+            input: h,
+            damping: beta,
+            damped,
+            lin_q: row_major(&lin_q),
+            lin_u: lin_u.iter().copied().collect(),
+            lin_c: row_major(&lin_c),
+            flat: Some(flat),
+            total_mass,
+            height_moment,
+        };
+        Ok(self)
     }
 
     /// Link lengths, cart outward, m.
@@ -216,6 +320,36 @@ impl Chain {
     /// Masses, cart outward, kg.
     pub fn masses(&self) -> &[f64] {
         &self.masses
+    }
+
+    /// Centres of mass from the joint nearer the cart, cart outward, m (the lengths for point
+    /// masses).
+    pub fn com(&self) -> &[f64] {
+        self.bodies.as_ref().map_or(&self.lengths, |b| &b.com)
+    }
+
+    /// Moments of inertia about the centres of mass, cart outward, kg m² (zeros for point
+    /// masses).
+    pub fn inertia(&self) -> Vec<f64> {
+        self.bodies
+            .as_ref()
+            .map_or_else(|| vec![0.0; self.links()], |b| b.inertia.clone())
+    }
+
+    /// Viscous joint damping β_k, cart outward, N m s/rad (zeros when undamped).
+    pub fn damping(&self) -> &[f64] {
+        &self.derived.damping
+    }
+
+    /// Whether any link is a rigid body rather than a point mass at its end.
+    pub fn has_bodies(&self) -> bool {
+        (0..self.links()).any(|k| self.body(k).is_some())
+    }
+
+    /// `h_k = m_k c_k + L_k Σ_{j>k} m_j` (T10.1): the first moment about joint k of link k and
+    /// everything beyond it, kg m.
+    pub fn first_moments(&self) -> &[f64] {
+        &self.derived.input
     }
 
     /// Gravity, m/s².
@@ -249,6 +383,41 @@ impl Chain {
             .as_ref()
             .expect("built with its flat model")
     }
+
+    /// `(C θ')_k` of the joint torques (T10.5): `β_k (θ_k' − θ_{k−1}') − β_{k+1} (θ_{k+1}' −
+    /// θ_k')`.
+    fn damping_torques(&self, qd: &[f64], out: &mut [f64]) {
+        let (n, beta) = (self.links(), &self.derived.damping);
+        for k in 0..n {
+            let inner = beta[k] * (qd[k] - if k > 0 { qd[k - 1] } else { 0.0 });
+            let outer = if k + 1 < n {
+                beta[k + 1] * (qd[k + 1] - qd[k])
+            } else {
+                0.0
+            };
+            out[k] = inner - outer;
+        }
+    }
+}
+
+/// The tridiagonal damping matrix of (T10.5): `C_kk = β_k + β_{k+1}`, `C_{k,k+1} = C_{k+1,k} =
+/// −β_{k+1}` (β_{N+1} = 0).
+fn damping_matrix(beta: &[f64]) -> DMatrix<f64> {
+    let n = beta.len();
+    DMatrix::from_fn(n, n, |i, j| damping_entry(beta, i, j))
+}
+
+/// `C_ij` of [`damping_matrix`] from the joints' β.
+fn damping_entry(beta: &[f64], i: usize, j: usize) -> f64 {
+    if i == j {
+        beta[i] + beta.get(i + 1).copied().unwrap_or(0.0)
+    } else if j == i + 1 {
+        -beta[j]
+    } else if i == j + 1 {
+        -beta[i]
+    } else {
+        0.0
+    }
 }
 
 /// Row-major entries of a matrix.
@@ -260,84 +429,6 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
         }
     }
     v
-}
-
-/// (T7.4)–(T7.5): the modes `λ_k` of `G0 v = λ M0 v` (symmetric-definite), `P(s) = Π_k (1 −
-/// σ s²/λ_k)` in powers of `s`, and `Q(D)` with `(M0 D² − σ G0) Q = −b0 P`, by matching powers of
-/// `D²`: `q_0 = σ G0⁻¹ b0 p_0`, `q_j = σ G0⁻¹ (M0 q_{j−1} + b0 p_j)`.
-fn flat_model(
-    m0: &DMatrix<f64>,
-    g0: &DMatrix<f64>,
-    b0: &DVector<f64>,
-    sigma: f64,
-) -> Result<FlatModel, CoreError> {
-    let n = m0.nrows();
-    let l = m0.clone().cholesky().expect("checked").l();
-    let linv = l
-        .clone()
-        .try_inverse()
-        .ok_or_else(|| CoreError::Numerical("singular mass matrix".into()))?;
-    let c = &linv * g0 * linv.transpose();
-    let c = (&c + c.transpose()) * 0.5;
-    let mut lambda: Vec<f64> = c.symmetric_eigenvalues().iter().copied().collect();
-    lambda.sort_by(f64::total_cmp);
-    if lambda.iter().any(|&x| !(x.is_finite() && x > 0.0)) {
-        return Err(CoreError::Numerical(
-            "the chain's modes are not all positive".into(),
-        ));
-    }
-    // P in powers of s² (p2[j] multiplies s^(2j)), expanded factor by factor
-    let mut p2 = vec![1.0];
-    for &lam in &lambda {
-        let mut next = vec![0.0; p2.len() + 1];
-        for (j, &c) in p2.iter().enumerate() {
-            next[j] += c;
-            next[j + 1] -= sigma * c / lam;
-        }
-        p2 = next;
-    }
-    let ginv: Vec<f64> = (0..n).map(|i| 1.0 / g0[(i, i)]).collect();
-    let mut q: Vec<DVector<f64>> = Vec::with_capacity(n);
-    for j in 0..n {
-        let mut v = b0 * p2[j];
-        if j > 0 {
-            v += m0 * &q[j - 1];
-        }
-        for i in 0..n {
-            v[i] *= sigma * ginv[i];
-        }
-        q.push(v);
-    }
-    let mut accel = vec![0.0; 2 * n + 1];
-    for (j, &c) in p2.iter().enumerate() {
-        accel[2 * j] = c;
-    }
-    let coordinates = (0..n)
-        .map(|i| {
-            let mut row = vec![0.0; 2 * n - 1];
-            for (j, qj) in q.iter().enumerate() {
-                row[2 * j] = qj[i];
-            }
-            row
-        })
-        .collect();
-    let modes = lambda
-        .iter()
-        .map(|&lam| {
-            let omega = lam.sqrt();
-            if sigma > 0.0 {
-                Mode::Unstable { omega }
-            } else {
-                Mode::Oscillatory { omega, zeta: 0.0 }
-            }
-        })
-        .collect();
-    Ok(FlatModel {
-        accel,
-        coordinates,
-        modes,
-        output: "z",
-    })
 }
 
 impl Plant for Chain {
@@ -353,7 +444,7 @@ impl Plant for Chain {
         self.flat_ref().clone()
     }
 
-    /// (T7.1): a mass-matrix solve per evaluation ([`ChainDynamics`] for this chain's N).
+    /// (T10.2): a mass-matrix solve per evaluation ([`ChainDynamics`] for this chain's N).
     fn acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
         macro_rules! links {
             ($($n:literal)*) => {
@@ -370,7 +461,7 @@ impl Plant for Chain {
         links!(1 2 3 4 5 6 7 8);
     }
 
-    /// The Jacobian of (T7.1) in closed form: with `M(θ) θ'' = r(θ, θ', u)`,
+    /// The Jacobian of (T10.2) in closed form: with `M(θ) θ'' = r(θ, θ', u)`,
     /// `∂θ''/∂z = M⁻¹ (∂r/∂z − (∂M/∂z) θ'')` for `z` each angle, rate and `u`, one Cholesky
     /// factor shared by the `2N + 1` solves (the default's central differences cost `4N + 2`
     /// evaluations and are good to about 1e-10 only).
@@ -394,14 +485,18 @@ impl Plant for Chain {
         let (mut c, mut s) = ([0.0; N * N], [0.0; N * N]);
         let mut m = [0.0; N * N];
         let mut acc = [0.0; N];
+        let mut torque = [0.0; N];
+        if d.damped {
+            self.damping_torques(qd, &mut torque);
+        }
         for i in 0..n {
-            let mut rhs = d.gravity[i] * sc[i].0 - d.input[i] * sc[i].1 * u;
+            let mut rhs = d.gravity[i] * sc[i].0 - d.input[i] * sc[i].1 * u - torque[i];
             for j in 0..n {
                 let cij = sc[i].1 * sc[j].1 + sc[i].0 * sc[j].0;
                 let sij = sc[i].0 * sc[j].1 - sc[i].1 * sc[j].0;
                 c[i * n + j] = cij;
                 s[i * n + j] = sij;
-                let k = d.mll[i * n + j];
+                let k = d.mass[i * n + j];
                 m[i * n + j] = k * cij;
                 rhs -= k * sij * qd[j] * qd[j];
             }
@@ -419,14 +514,14 @@ impl Plant for Chain {
                     v += d.gravity[i] * sc[i].1 + d.input[i] * sc[i].0 * u;
                     for j in 0..n {
                         if j != l {
-                            let k = d.mll[i * n + j];
+                            let k = d.mass[i * n + j];
                             v -= k * c[i * n + j] * qd[j] * qd[j];
                             // −(∂M_lj/∂θ_l) θ''_j = k_lj s_lj θ''_j
                             v += k * s[i * n + j] * acc[j];
                         }
                     }
                 } else {
-                    let k = d.mll[i * n + l];
+                    let k = d.mass[i * n + l];
                     v += k * c[i * n + l] * qd[l] * qd[l];
                     // −(∂M_il/∂θ_l) θ''_l = −k_il s_il θ''_l
                     v -= k * s[i * n + l] * acc[l];
@@ -437,9 +532,14 @@ impl Plant for Chain {
             for i in 0..n {
                 dq[i * n + l] = col[i];
             }
-            // ∂/∂θ'_l: ∂r_i/∂θ'_l = −2 k_il s_il θ'_l
+            // ∂/∂θ'_l: ∂r_i/∂θ'_l = −2 k_il s_il θ'_l − C_il
             for i in 0..n {
-                col[i] = -2.0 * d.mll[i * n + l] * s[i * n + l] * qd[l];
+                col[i] = -2.0 * d.mass[i * n + l] * s[i * n + l] * qd[l];
+            }
+            if d.damped {
+                for (i, c) in col.iter_mut().enumerate().take(n) {
+                    *c -= damping_entry(&d.damping, i, l);
+                }
             }
             cholesky_substitute(&m[..n * n], &mut col[..n], n);
             for i in 0..n {
@@ -453,7 +553,8 @@ impl Plant for Chain {
         du[..n].copy_from_slice(&col[..n]);
     }
 
-    fn linear_acceleration(&self, q: &[f64], _qd: &[f64], u: f64, qdd: &mut [f64]) {
+    /// (T10.3), (T10.6): `θ'' = σ A⁻¹ G0 θ − A⁻¹ C θ' − A⁻¹ h u`.
+    fn linear_acceleration(&self, q: &[f64], qd: &[f64], u: f64, qdd: &mut [f64]) {
         let n = self.links();
         let d = &self.derived;
         for (i, out) in qdd.iter_mut().enumerate().take(n) {
@@ -462,6 +563,10 @@ impl Plant for Chain {
                 .iter()
                 .zip(q)
                 .fold(-d.lin_u[i] * u, |s, (a, x)| s + a * x);
+            if d.damped {
+                let row = &d.lin_c[i * n..(i + 1) * n];
+                *out -= row.iter().zip(qd).map(|(c, v)| c * v).sum::<f64>();
+            }
         }
     }
 
@@ -469,21 +574,22 @@ impl Plant for Chain {
         q.iter().any(|t| t.abs() >= std::f64::consts::FRAC_PI_2)
     }
 
-    /// (T7.8): `½ θ'ᵀ M(θ) θ' + g Σ_i μ_ii l_i (1 − cos θ_i)`, divided by the total mass.
+    /// (T10.4): `½ θ'ᵀ M(θ) θ' + g Σ_k h_k (1 − cos θ_k)` (T7.8 for point masses), divided by the
+    /// total mass.
     fn excitation_energy(&self, q: &[f64], qd: &[f64]) -> f64 {
         let n = self.links();
         let d = &self.derived;
         let mut e = 0.0;
         for i in 0..n {
             for j in 0..n {
-                e += 0.5 * d.mll[i * n + j] * (q[i] - q[j]).cos() * qd[i] * qd[j];
+                e += 0.5 * d.mass[i * n + j] * (q[i] - q[j]).cos() * qd[i] * qd[j];
             }
             e += (d.gravity[i] * self.sigma()) * one_minus_cos(q[i]);
         }
         e / d.total_mass
     }
 
-    /// `2 g Σ_k m_k L_k / Σ_k m_k` (T7.8).
+    /// `2 g Σ_k h_k / Σ_k m_k` (T10.4; `Σ_k h_k = Σ_k m_k L_k` for point masses, T7.8).
     fn excitation_range(&self) -> f64 {
         2.0 * self.g * self.derived.height_moment / self.derived.total_mass
     }
@@ -501,13 +607,42 @@ impl Plant for Chain {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        format!(
-            "l = ({}) m, m = ({}) kg, g = {} m/s², {}",
+        let mut text = format!(
+            "l = ({}) m, m = ({}) kg",
             list(&self.lengths),
-            list(&self.masses),
+            list(&self.masses)
+        );
+        if self.has_bodies() {
+            text += &format!(
+                ", c = ({}) m, J = ({}) kg m²",
+                list(self.com()),
+                list(&self.inertia())
+            );
+        }
+        if self.derived.damped {
+            text += &format!(", β = ({}) N m s/rad", list(self.damping()));
+        }
+        format!(
+            "{text}, g = {} m/s², {}",
             crate::number_text(self.g),
             self.orientation
         )
+    }
+
+    /// A single undamped link (any body) is the point pendulum of length `a_11/h_1 =
+    /// (J + m c²)/(m c)` (T10.9).
+    fn point_pendulum(&self) -> Option<Pendulum> {
+        if self.links() != 1 || self.derived.damped {
+            return None;
+        }
+        let length = match self.body(0) {
+            None => self.lengths[0],
+            Some(_) => self.derived.mass[0] / self.derived.input[0],
+        };
+        Pendulum::new(length)
+            .and_then(|p| p.with_gravity(self.g))
+            .map(|p| p.with_orientation(self.orientation))
+            .ok()
     }
 
     fn kernel(&self) -> Option<crate::Kernel> {
@@ -522,7 +657,7 @@ impl Plant for Chain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pendulum::Pendulum;
+    use proptest::prelude::*;
 
     fn chain(l: &[f64], m: &[f64], o: Orientation) -> Chain {
         Chain::new(l.to_vec(), m.to_vec())
@@ -541,8 +676,28 @@ mod tests {
             ),
             (vec![1.2], vec![1.0], Orientation::Inverted),
         ] {
-            let c = chain(&l, &m, o);
+            let plain = chain(&l, &m, o);
             let n = l.len();
+            let rods = plain
+                .clone()
+                .with_bodies(
+                    l.iter().map(|x| 0.45 * x).collect(),
+                    l.iter().zip(&m).map(|(x, w)| w * x * x / 12.0).collect(),
+                )
+                .unwrap();
+            let damped = rods
+                .clone()
+                .with_damping((0..n).map(|k| 0.3 + 0.2 * k as f64).collect())
+                .unwrap();
+            for c in [plain, rods, damped] {
+                jacobian_matches_differences(&c);
+            }
+        }
+    }
+
+    fn jacobian_matches_differences(c: &Chain) {
+        {
+            let n = c.links();
             let q: Vec<f64> = (0..n).map(|i| 0.4 - 0.3 * i as f64).collect();
             let qd: Vec<f64> = (0..n).map(|i| -0.8 + 0.9 * i as f64).collect();
             let u = 1.7;
@@ -585,7 +740,9 @@ mod tests {
     fn one_link_is_the_single_pendulum() {
         for o in [Orientation::Inverted, Orientation::Hanging] {
             let c = chain(&[2.5], &[3.0], o);
-            let p = Pendulum::new(2.5).unwrap().with_orientation(o);
+            let p = crate::pendulum::Pendulum::new(2.5)
+                .unwrap()
+                .with_orientation(o);
             let (q, qd, u) = ([0.3], [-0.7], 1.9);
             let (mut a, mut b) = ([0.0], [0.0]);
             c.acceleration(&q, &qd, u, &mut a);
@@ -624,7 +781,7 @@ mod tests {
                         let mut lhs = 0.0;
                         if k >= 1 && 2 * (k - 1) < f.coordinates[0].len() {
                             for j in 0..n {
-                                lhs += c.derived.mll[i * n + j] * f.coordinates[j][2 * (k - 1)];
+                                lhs += c.derived.mass[i * n + j] * f.coordinates[j][2 * (k - 1)];
                             }
                         }
                         if 2 * k < f.coordinates[0].len() {
@@ -732,5 +889,292 @@ mod tests {
         assert!(Chain::new(vec![1.0, f64::NAN], vec![1.0, 1.0]).is_err());
         assert!(Chain::new(vec![1.0, 1.0], vec![1.0, 0.0]).is_err());
         assert!(Chain::new(vec![1.0; 9], vec![1.0; 9]).is_err());
+    }
+
+    fn rod_chain(l: &[f64], m: &[f64], o: Orientation, beta: Option<Vec<f64>>) -> Chain {
+        let c = chain(l, m, o)
+            .with_bodies(
+                l.iter().map(|x| 0.5 * x).collect(),
+                l.iter().zip(m).map(|(x, w)| w * x * x / 12.0).collect(),
+            )
+            .unwrap();
+        match beta {
+            Some(b) => c.with_damping(b).unwrap(),
+            None => c,
+        }
+    }
+
+    /// A single rigid link is the point pendulum of length `(J + m c²)/(m c)` (T10.9) in every
+    /// figure: its exact and linear models, its excitation measure and its mode.
+    #[test]
+    fn one_rod_is_its_point_pendulum() {
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            let (l, m, c, j) = (1.0, 3.0, 0.5, 0.25);
+            let rod = chain(&[l], &[m], o)
+                .with_bodies(vec![c], vec![j])
+                .unwrap()
+                .with_gravity(9.7)
+                .unwrap();
+            let length = (j + m * c * c) / (m * c);
+            let p = rod.point_pendulum().unwrap();
+            assert!((p.l() - length).abs() < 1e-15);
+            assert_eq!((p.g(), p.orientation()), (9.7, o));
+            let (q, qd, u) = ([0.3], [-0.7], 1.9);
+            let (mut a, mut b) = ([0.0], [0.0]);
+            rod.acceleration(&q, &qd, u, &mut a);
+            p.acceleration(&q, &qd, u, &mut b);
+            assert!((a[0] - b[0]).abs() < 1e-14);
+            rod.linear_acceleration(&q, &qd, u, &mut a);
+            p.linear_acceleration(&q, &qd, u, &mut b);
+            assert!((a[0] - b[0]).abs() < 1e-14);
+            // Θ is ΔE/range: the same ratio for both
+            let ratio = |x: &dyn Plant| x.excitation_energy(&q, &qd) / x.excitation_range();
+            assert!((ratio(&rod) - ratio(&p)).abs() < 1e-15);
+            assert!((rod.modes()[0].omega() - p.omega()).abs() < 1e-14);
+            // a point mass given as a body is the point chain, bit for bit
+            let point = chain(&[l], &[m], o);
+            let same = point.clone().with_bodies(vec![l], vec![0.0]).unwrap();
+            assert_eq!(same.derived, point.derived);
+            assert_eq!(point.point_pendulum().unwrap().l(), l);
+            // a damped link is no point pendulum
+            assert!(rod
+                .with_damping(vec![0.1])
+                .unwrap()
+                .point_pendulum()
+                .is_none());
+        }
+    }
+
+    /// The scaled chain has lengths and centres times the factor, inertias times its square.
+    #[test]
+    fn the_length_factor_scales_the_bodies() {
+        let rod = rod_chain(&[1.0, 0.6], &[2.0, 1.0], Orientation::Inverted, None);
+        let s = rod.with_length_factor(2.0).unwrap();
+        let want = rod_chain(&[2.0, 1.2], &[2.0, 1.0], Orientation::Inverted, None);
+        for (a, b) in s.derived.mass.iter().zip(&want.derived.mass) {
+            assert!((a - b).abs() < 1e-14 * b.abs());
+        }
+        assert!(
+            s.describe()
+                .contains("c = (1, 0.6) m, J = (0.6666666666666666, 0.12) kg m²"),
+            "{}",
+            s.describe()
+        );
+    }
+
+    /// Damping in the power-matching form with `β = 0` is the undamped flat form.
+    #[test]
+    fn the_damped_flat_form_without_damping_is_the_undamped_one() {
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            let c = rod_chain(&[1.0, 0.8, 0.5], &[1.0, 2.0, 0.7], o, None);
+            let n = 3;
+            let m0 = DMatrix::from_row_slice(n, n, &c.derived.mass);
+            let g0 = DMatrix::from_diagonal(&DVector::from_iterator(
+                n,
+                c.derived.gravity.iter().map(|x| x * c.sigma()),
+            ));
+            let b0 = DVector::from_column_slice(&c.derived.input);
+            let zero = DMatrix::zeros(n, n);
+            let damped = flat::damped_flat_model(&m0, &zero, &g0, &b0, c.sigma()).unwrap();
+            let plain = c.flat();
+            for (a, b) in damped.accel.iter().zip(&plain.accel) {
+                assert!((a - b).abs() < 1e-10 * (1e-6 + b.abs()), "{a} vs {b}");
+            }
+            for (ra, rb) in damped.coordinates.iter().zip(&plain.coordinates) {
+                for (a, b) in ra.iter().zip(rb) {
+                    assert!((a - b).abs() < 1e-10 * (1e-6 + b.abs()), "{a} vs {b}");
+                }
+            }
+            for (a, b) in damped.modes.iter().zip(&plain.modes) {
+                assert!((a.omega() - b.omega()).abs() < 1e-9 * b.omega());
+            }
+        }
+    }
+
+    /// The damped recursion closes (T10.7): `K(D) Q(D) = −h P(D)` power by power, with
+    /// `P(0) = 1` and every mode a root of `P`.
+    fn assert_damped_flat_form_closes(c: &Chain) {
+        let f = c.flat();
+        let n = c.links();
+        let mut cm = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                cm[i * n + j] = damping_entry(c.damping(), i, j);
+            }
+        }
+        let q = |j: usize, k: isize| -> f64 {
+            if k < 0 {
+                0.0
+            } else {
+                f.coordinates[j].get(k as usize).copied().unwrap_or(0.0)
+            }
+        };
+        assert_eq!(f.accel[0], 1.0);
+        assert_eq!(f.accel.len(), 2 * n + 1);
+        let scale = f.accel.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for k in 0..=2 * n as isize {
+            for i in 0..n {
+                let mut lhs = -c.derived.gravity[i] * q(i, k);
+                for j in 0..n {
+                    lhs += c.derived.mass[i * n + j] * q(j, k - 2) + cm[i * n + j] * q(j, k - 1);
+                }
+                let rhs = -c.derived.input[i] * f.accel[k as usize];
+                assert!(
+                    (lhs - rhs).abs() < 1e-11 * c.derived.input[i] * scale,
+                    "k={k} i={i}: {lhs} vs {rhs}"
+                );
+            }
+        }
+        let p = |s: (f64, f64)| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for &a in f.accel.iter().rev() {
+                (re, im) = (re * s.0 - im * s.1 + a, re * s.1 + im * s.0);
+            }
+            (re * re + im * im).sqrt()
+        };
+        for m in &f.modes {
+            let roots: Vec<(f64, f64)> = match *m {
+                Mode::Real { roots: [a, b] } => vec![(a, 0.0), (b, 0.0)],
+                other => vec![other.root()],
+            };
+            for r in roots {
+                let size = (r.0 * r.0 + r.1 * r.1).sqrt();
+                let bound: f64 = f
+                    .accel
+                    .iter()
+                    .enumerate()
+                    .map(|(j, a)| (a * size.powi(j as i32)).abs())
+                    .sum();
+                assert!(p(r) < 1e-10 * bound, "{m:?}: |P| = {}", p(r));
+            }
+        }
+    }
+
+    #[test]
+    fn damped_single_links_have_the_closed_form_modes() {
+        // a² ... : a θ'' + β θ' − σ g h θ = −h u, P(s) = 1 + β s/(−σ g h) + a s²/(−σ g h)
+        for o in [Orientation::Inverted, Orientation::Hanging] {
+            let c = rod_chain(&[1.0], &[3.0], o, Some(vec![0.4]));
+            let (a, h, g, sigma) = (0.25 + 0.75, 1.5, c.g(), c.sigma());
+            let f = c.flat();
+            assert!((f.accel[1] - 0.4 / (-sigma * g * h)).abs() < 1e-15);
+            assert!((f.accel[2] - a / (-sigma * g * h)).abs() < 1e-15);
+            let disc = 0.16 + 4.0 * a * sigma * g * h;
+            match (o, f.modes[0]) {
+                (Orientation::Inverted, Mode::Real { roots: [s1, s2] }) => {
+                    assert!((s1 - (-0.4 + disc.sqrt()) / (2.0 * a)).abs() < 1e-12);
+                    assert!((s2 - (-0.4 - disc.sqrt()) / (2.0 * a)).abs() < 1e-12);
+                }
+                (Orientation::Hanging, Mode::Oscillatory { omega, zeta }) => {
+                    assert!((omega - (g * h / a).sqrt()).abs() < 1e-12);
+                    assert!((zeta - 0.4 / (2.0 * (a * g * h).sqrt())).abs() < 1e-12);
+                }
+                other => panic!("{other:?}"),
+            }
+            assert_damped_flat_form_closes(&c);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Any damped chain of rigid links, 1 to 3 links, either orientation: its flat form
+        /// closes and its modes are the roots of `P`.
+        #[test]
+        fn damped_flat_forms_close(
+            n in 1usize..=3,
+            l in prop::collection::vec(0.3f64..2.0, 3),
+            m in prop::collection::vec(0.2f64..3.0, 3),
+            com in prop::collection::vec(0.2f64..1.0, 3),
+            j in prop::collection::vec(0.0f64..0.3, 3),
+            beta in prop::collection::vec(0.0f64..2.0, 3),
+            inverted in any::<bool>(),
+        ) {
+            let o = if inverted { Orientation::Inverted } else { Orientation::Hanging };
+            let c = chain(&l[..n], &m[..n], o)
+                .with_bodies(
+                    (0..n).map(|k| com[k] * l[k]).collect(),
+                    (0..n).map(|k| j[k] * m[k] * l[k] * l[k]).collect(),
+                )
+                .unwrap()
+                .with_damping(beta[..n].to_vec())
+                .unwrap();
+            assert_damped_flat_form_closes(&c);
+            prop_assert_eq!(c.flat().modes.len(), n);
+        }
+    }
+
+    #[test]
+    fn bad_bodies_and_damping_are_rejected() {
+        let c = chain(&[1.0, 1.0], &[1.0, 1.0], Orientation::Inverted);
+        assert!(c.clone().with_bodies(vec![0.5], vec![0.0, 0.0]).is_err());
+        assert!(c.clone().with_bodies(vec![0.5, 0.5], vec![0.0]).is_err());
+        assert!(c
+            .clone()
+            .with_bodies(vec![0.5, 0.0], vec![0.0, 0.0])
+            .is_err());
+        assert!(c
+            .clone()
+            .with_bodies(vec![0.5, f64::NAN], vec![0.0, 0.0])
+            .is_err());
+        assert!(c
+            .clone()
+            .with_bodies(vec![0.5, 0.5], vec![-0.1, 0.0])
+            .is_err());
+        assert!(c
+            .clone()
+            .with_bodies(vec![0.5, 0.5], vec![f64::INFINITY, 0.0])
+            .is_err());
+        assert!(c.clone().with_damping(vec![0.1]).is_err());
+        assert!(c.clone().with_damping(vec![0.1, -0.1]).is_err());
+        assert!(c.clone().with_damping(vec![0.1, f64::NAN]).is_err());
+        assert!(c.with_damping(vec![0.0, 0.0]).unwrap().flat().accel.len() == 5);
+    }
+
+    /// A free damped chain loses energy at the rate `θ'ᵀ C θ'` (Rayleigh), integrated by RK4.
+    #[test]
+    fn a_free_damped_chain_dissipates_at_the_rayleigh_rate() {
+        let c = rod_chain(
+            &[1.0, 0.7, 0.4],
+            &[1.0, 0.5, 2.0],
+            Orientation::Hanging,
+            Some(vec![0.3, 0.2, 0.1]),
+        );
+        let f = |y: &[f64; 6]| {
+            let mut a = [0.0; 3];
+            c.acceleration(&y[..3], &y[3..], 0.0, &mut a);
+            [y[3], y[4], y[5], a[0], a[1], a[2]]
+        };
+        let power = |y: &[f64; 6]| {
+            let mut t = [0.0; 3];
+            c.damping_torques(&y[3..], &mut t);
+            (0..3).map(|k| t[k] * y[3 + k]).sum::<f64>() / c.derived.total_mass
+        };
+        let mut y = [0.4, -0.3, 0.2, 0.0, 0.5, -0.2];
+        let e0 = c.excitation_energy(&y[..3], &y[3..]);
+        let h = 1e-3;
+        let mut lost = 0.0;
+        for _ in 0..2000 {
+            let add = |y: &[f64; 6], k: &[f64; 6], s: f64| {
+                let mut o = *y;
+                for i in 0..6 {
+                    o[i] += s * k[i];
+                }
+                o
+            };
+            let k1 = f(&y);
+            let y2 = add(&y, &k1, h / 2.0);
+            let k2 = f(&y2);
+            let y3 = add(&y, &k2, h / 2.0);
+            let k3 = f(&y3);
+            let y4 = add(&y, &k3, h);
+            let k4 = f(&y4);
+            lost += h / 6.0 * (power(&y) + 2.0 * power(&y2) + 2.0 * power(&y3) + power(&y4));
+            for i in 0..6 {
+                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        let e1 = c.excitation_energy(&y[..3], &y[3..]);
+        assert!(lost > 0.1 * e0, "{lost} of {e0}");
+        assert!((e0 - e1 - lost).abs() < 1e-6 * e0, "{e0} − {e1} vs {lost}");
     }
 }
