@@ -11,6 +11,7 @@ use sta_core::condition::{derivative_name, Functional};
 use sta_core::quadrature::MAX_NODES;
 use sta_core::{
     Ansatz, CartFigures, Condition, ConditionResidual, Deadline, LinearSystem, Move, Pendulum,
+    Plant,
 };
 
 use crate::conditions::{Problem, DOMAIN};
@@ -89,6 +90,27 @@ impl ExactDesign {
             nodes: None,
             deadline: Deadline::none(),
         }
+    }
+
+    /// The exact design of `mv` on `plant` when the plant's angle equation is a point
+    /// pendulum's ([`Plant::point_pendulum`]: a pendulum, or a single undamped rigid link, the
+    /// point pendulum of length `(J + m c²)/(m c)`, `docs/theory.md` (T10.9)): the design then
+    /// ends at rest on `plant` itself. Any other plant (a chain, a damped link) is refused with
+    /// [`ExactError::InvalidName`]: its exact design is by shooting
+    /// ([`crate::shooting::ShootingDesign`]).
+    pub fn for_plant(plant: &(impl Plant + ?Sized), mv: Move) -> Result<Self, ExactError> {
+        plant
+            .point_pendulum()
+            .map(|p| Self::new(p, mv))
+            .ok_or_else(|| ExactError::InvalidName {
+                name: "exact".into(),
+                reason: format!(
+                    "the {} ({}) is not a single undamped link, so no pendulum equation can be \
+                     inverted for it: its exact design is by shooting",
+                    plant.name(),
+                    plant.describe()
+                ),
+            })
     }
 
     /// The design named `exact` or `exact:BASIS` (e.g. `exact:poly:9`, see [`crate::parse_name`]).
