@@ -8,6 +8,13 @@
 //! CLI, the sweeps and the Python package hold it (`_dyn`): the same compiled path, so the same
 //! time.
 //!
+//! `rods_rtol1e-10`: a chain of uniform rods (`docs/theory.md` §10.1: c = L/2, J = m L²/12),
+//! undamped and with damped joints (§10.2), beside the point-mass chain of the same links
+//! (2 links: l = (1, 0.6) m, m = (2, 1) kg, d = 1 m, tf = 3 s; 3 links: l = (1, 0.7, 0.5) m,
+//! m = (1, 2, 0.5) kg, d = 1.5 m, tf = 4 s; hanging, each under its own unique design
+//! `poly:(4N+3)`): the same compiled kernel reads other coefficients, so a run should cost what
+//! the point chain's costs per evaluation.
+//!
 //! Run: `cargo bench -p sta-sim --bench sim`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -69,6 +76,42 @@ fn bench(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new(name, evals), |b| {
             b.iter(|| black_box(sim.simulate(black_box(&design), &single).unwrap()))
         });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("rods_rtol1e-10");
+    for (l, m, d, tf) in [
+        (vec![1.0, 0.6], vec![2.0, 1.0], 1.0, 3.0),
+        (vec![1.0, 0.7, 0.5], vec![1.0, 2.0, 0.5], 1.5, 4.0),
+    ] {
+        let n = l.len();
+        let point = Chain::new(l.clone(), m.clone())
+            .unwrap()
+            .with_orientation(Orientation::Hanging);
+        let rods = point
+            .clone()
+            .with_bodies(
+                l.iter().map(|x| 0.5 * x).collect(),
+                l.iter().zip(&m).map(|(x, w)| w * x * x / 12.0).collect(),
+            )
+            .unwrap();
+        let damped = rods
+            .clone()
+            .with_damping((0..n).map(|k| 0.2 / (k + 1) as f64).collect())
+            .unwrap();
+        for (kind, chain) in [("point", point), ("rods", rods), ("rods_damped", damped)] {
+            let design = LinearDesign::new(
+                chain.clone(),
+                Move::new(d, tf).unwrap(),
+                Polynomial::new(4 * n + 3).unwrap(),
+            )
+            .solve()
+            .unwrap();
+            let evals = sim.simulate(&design, &chain).unwrap().stats.evaluations;
+            g.bench_function(BenchmarkId::new(format!("{kind}_{n}"), evals), |b| {
+                b.iter(|| black_box(sim.simulate(black_box(&design), &chain).unwrap()))
+            });
+        }
     }
     g.finish();
 }

@@ -1,7 +1,7 @@
 //! The right-hand sides the simulator integrates, in the state `[v, v']` (`v` = q, or the
 //! deviation η = q − q_r from the design's reference (T6.1)): the exact equations of motion of any
-//! [`Plant`] — the single pendulum (T1.1) and the 2- and 3-link chains (T7.1) on dedicated
-//! kernels (offered by the plant, [`Plant::kernel`]), any user plant through the trait —
+//! [`Plant`] — the single pendulum (T1.1) and the 2- and 3-link chains (T7.1; rigid links and
+//! damped joints, T10.2, on the same kernels) on dedicated kernels (offered by the plant, [`Plant::kernel`]), any user plant through the trait —
 //! and the linear model (T1.2) / (T7.3); and the fall criterion [`FALL_ANGLE`]
 //! (`docs/theory.md` §3, §6).
 
@@ -118,7 +118,8 @@ impl<M: CartMotion + ?Sized, const DEVIATION: bool> Model for PendulumModel<'_, 
     }
 }
 
-/// The exact model of an `N`-link [`Chain`] (N = 2, 3), formulation fixed at compile time.
+/// The exact model of an `N`-link [`Chain`] (N = 2, 3; any bodies, any joint damping),
+/// formulation fixed at compile time.
 pub(crate) struct ChainModel<'a, M: ?Sized, const N: usize, const DEVIATION: bool> {
     pub(crate) motion: &'a M,
     pub(crate) kernel: ChainDynamics<N>,
