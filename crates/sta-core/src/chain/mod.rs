@@ -15,8 +15,8 @@
 //!
 //! with `C` the tridiagonal matrix of the joint torques `−β_k (θ_k' − θ_{k−1}')` (T10.5), and
 //! the linear model `A θ'' + C θ' − σ G0 θ = −h x0''`, `G0 = g diag(h)` (T10.3), (T10.6): for
-//! point masses `h_k = μ_kk l_k`, `a_kj = μ_kj l_k l_j` (T7.1), (T7.3). Its flat form is in
-//! [`flat`](self::flat).
+//! point masses `h_k = μ_kk l_k`, `a_kj = μ_kj l_k l_j` (T7.1), (T7.3). Its flat form, undamped
+//! (T7.4)–(T7.5) or damped (T10.7), is built in `chain/flat.rs`.
 
 use std::sync::Arc;
 
