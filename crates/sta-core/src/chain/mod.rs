@@ -22,8 +22,10 @@ use crate::error::{positive, CoreError};
 use crate::pendulum::{Orientation, STANDARD_GRAVITY};
 use crate::plant::{one_minus_cos, FlatModel, Mode, Plant, MAX_COORDINATES};
 
+mod cart;
 mod dynamics;
 
+pub use cart::Cart;
 pub use dynamics::ChainDynamics;
 use dynamics::{cholesky_factor, cholesky_substitute};
 
@@ -47,6 +49,9 @@ pub struct Chain {
     masses: Vec<f64>,
     g: f64,
     orientation: Orientation,
+    /// The cart with its mass, when the force on it is modelled (`docs/theory.md` §10.3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cart: Option<Cart>,
     #[serde(skip)]
     derived: Derived,
 }
@@ -98,18 +103,22 @@ impl Chain {
 
     /// The same chain under gravity `g` (m/s²).
     pub fn with_gravity(self, g: f64) -> Result<Self, CoreError> {
+        let cart = self.cart;
         Self::build(
             self.lengths,
             self.masses,
             positive("g", g)?,
             self.orientation,
         )
+        .map(|c| c.on_cart(cart))
     }
 
     /// The same chain about another equilibrium.
     pub fn with_orientation(self, orientation: Orientation) -> Self {
-        let (l, m, g) = (self.lengths, self.masses, self.g);
-        Self::build(l, m, g, orientation).expect("parameters already checked")
+        let (l, m, g, cart) = (self.lengths, self.masses, self.g, self.cart);
+        Self::build(l, m, g, orientation)
+            .expect("parameters already checked")
+            .on_cart(cart)
     }
 
     /// The same chain with rigid links (`docs/theory.md` §10): link k's centre of mass at
@@ -138,19 +147,36 @@ impl Chain {
     /// The same chain on a cart of mass `mass` (kg, ≥ 0) with viscous friction `friction`
     /// (N s/m, ≥ 0): the force that realises a move is then reported (`docs/theory.md` §10).
     pub fn with_cart(self, mass: f64, friction: f64) -> Result<Self, CoreError> {
-        let _ = (mass, friction);
-        Err(CoreError::InvalidInput {
-            name: "cart mass",
-            value: f64::NAN,
-            reason: "a cart with mass is not built yet",
-        })
+        let cart = Some(Cart::new(mass, friction)?);
+        Ok(Self { cart, ..self })
+    }
+
+    /// The cart, when it has a mass ([`with_cart`](Chain::with_cart)).
+    pub fn cart(&self) -> Option<&Cart> {
+        self.cart.as_ref()
+    }
+
+    /// `h_k` per link (kg m): the first moment about joint k of everything beyond it, the
+    /// coupling of link k to the cart (`docs/theory.md` §10, (T10.20)).
+    pub fn first_moments(&self) -> &[f64] {
+        &self.derived.input
+    }
+
+    /// The chain's whole mass `Σ m_k`, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.derived.total_mass
+    }
+
+    /// This chain rebuilt by `build`, on `cart` (the cart is not part of the link parameters).
+    fn on_cart(self, cart: Option<Cart>) -> Self {
+        Self { cart, ..self }
     }
 
     /// The same chain with every length multiplied by `factor > 0`.
     pub fn with_length_factor(&self, factor: f64) -> Result<Self, CoreError> {
         positive("length factor", factor)?;
         let l = self.lengths.iter().map(|l| l * factor).collect();
-        Self::build(l, self.masses.clone(), self.g, self.orientation)
+        Self::build(l, self.masses.clone(), self.g, self.orientation).map(|c| c.on_cart(self.cart))
     }
 
     fn build(
@@ -193,6 +219,7 @@ impl Chain {
             masses,
             g,
             orientation,
+            cart: None,
             derived: Derived {
                 mll,
                 gravity,
@@ -516,6 +543,19 @@ impl Plant for Chain {
             3 => ChainDynamics::<3>::new(self).map(crate::Kernel::Chain3),
             _ => None,
         }
+    }
+
+    /// (T10.21) with the chain's first moments.
+    fn cart_force_model(&self) -> Option<crate::CartForceModel> {
+        let cart = self.cart?;
+        Some(cart.force_model(self.total_mass(), self.first_moments()))
+    }
+
+    /// (T10.20) with the chain's first moments.
+    fn cart_force(&self, q: &[f64], qd: &[f64], qdd: &[f64], v: f64, u: f64) -> Option<f64> {
+        let cart = self.cart?;
+        let (m, h) = (self.total_mass(), self.first_moments());
+        Some(cart.force(m, h, q, qd, qdd, v, u))
     }
 }
 
