@@ -29,6 +29,10 @@ pub enum SimError {
         /// Coordinates of the simulated plant.
         plant: usize,
     },
+    /// A force on the cart was asked of a plant whose cart has no mass
+    /// ([`Plant::cart_force_model`](sta_core::Plant::cart_force_model) is `None`).
+    #[error("the plant has no cart with a mass: give the cart a mass to drive it by a force")]
+    NoCartMass,
     /// The integrator gave up (too many steps, step-size underflow, stiffness).
     #[error("integration failed at t = {t:e} s: {reason}")]
     Integration {
@@ -51,7 +55,9 @@ impl SimError {
     pub fn is_input_error(&self) -> bool {
         matches!(
             self,
-            SimError::InvalidInput { .. } | SimError::ReferenceMismatch { .. }
+            SimError::InvalidInput { .. }
+                | SimError::ReferenceMismatch { .. }
+                | SimError::NoCartMass
         )
     }
 }

@@ -15,6 +15,9 @@
 pub mod dop853;
 mod error;
 mod fictitious;
+mod force;
+mod force_driven;
+mod force_law;
 mod hermite;
 mod models;
 mod outcome;
@@ -24,6 +27,8 @@ mod tracker;
 
 pub use error::SimError;
 pub use fictitious::FictitiousAngle;
+pub use force_driven::ForceDrivenOutcome;
+pub use force_law::{DesignedForce, ForceLaw};
 pub use hermite::Quintic;
 pub use models::FALL_ANGLE;
 pub use outcome::{ForceFigures, LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};

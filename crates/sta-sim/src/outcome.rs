@@ -157,4 +157,11 @@ pub struct Trace {
     pub theta_linear_dot: Vec<f64>,
     /// Every coordinate, cart outward.
     pub links: Vec<LinkTrace>,
+    /// The force on the cart F(t), N, on the exact model (inverse dynamics (T10.20)); empty
+    /// when the plant has no cart mass.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub force_n: Vec<f64>,
+    /// The force on the cart on the linear model (T10.21), N; empty without a cart mass.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub force_linear_n: Vec<f64>,
 }

@@ -21,6 +21,8 @@ use sta_core::{CartMotion, Kernel, Plant, MAX_COORDINATES};
 use crate::dop853;
 use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
+use crate::force::{self, ForceOf, StepLog};
+use crate::force_law::DesignedForce;
 use crate::models::{ChainModel, Exact, Linear, Model, PendulumModel};
 use crate::outcome::{LinearOutcome, LinkTrace, Outcome, Stats, Trace};
 use crate::settings::{ErrorControl, Formulation, Method, SimSettings};
@@ -158,7 +160,7 @@ impl Simulator {
         P: Plant + ?Sized + 'static,
     {
         let n = plant.coordinates();
-        let (mut out, _) = by_size!(
+        let (mut out, _, _) = by_size!(
             n,
             self.exact_run(motion, plant, q0, qd0, None, &self.settings)
         )?;
@@ -171,7 +173,7 @@ impl Simulator {
                 max_steps: s.max_steps.saturating_mul(4),
                 ..*s
             };
-            let (fine, _) = by_size!(n, self.exact_run(motion, plant, q0, qd0, None, &tight))?;
+            let (fine, _, _) = by_size!(n, self.exact_run(motion, plant, q0, qd0, None, &tight))?;
             out.theta_error_estimate_deg =
                 match (out.fictitious_angle_deg(), fine.fictitious_angle_deg()) {
                     (Some(a), Some(b)) => Some((a - b).abs()),
@@ -201,7 +203,7 @@ impl Simulator {
         let n = plant.coordinates();
         let zeros = [0.0; MAX_COORDINATES];
         let z = &zeros[..n.min(MAX_COORDINATES)];
-        let (mut outcome, exact) = by_size!(
+        let (mut outcome, exact, _) = by_size!(
             n,
             self.exact_run(motion, plant, z, z, Some(&grid), &self.settings)
         )?;
@@ -220,8 +222,32 @@ impl Simulator {
                 theta_linear_dot: lin.qd[i].iter().take(len).copied().collect(),
             })
             .collect();
+        let (force_n, force_linear_n) = if plant.cart_force_model().is_some() {
+            let series = |of: ForceOf, len: usize, q: &[Vec<f64>], qd: &[Vec<f64>]| {
+                (0..len)
+                    .map(|j| {
+                        let (mut a, mut b) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+                        for i in 0..n {
+                            a[i] = q[i][j];
+                            b[i] = qd[i][j];
+                        }
+                        force::force_at(plant, motion, of, exact.t[j], &a[..n], &b[..n]).0
+                    })
+                    .collect::<Vec<f64>>()
+            };
+            let of = ForceOf::Exact { deviation: false };
+            let len_lin = lin.t.len().min(len);
+            (
+                series(of, len, &exact.q, &exact.qd),
+                series(ForceOf::Linear, len_lin, &lin.q, &lin.qd),
+            )
+        } else {
+            (Vec::new(), Vec::new())
+        };
         let first = links.first().cloned().unwrap_or_default();
         let trace = Trace {
+            force_n,
+            force_linear_n,
             t: exact.t,
             theta: first.theta,
             theta_dot: first.theta_dot,
@@ -230,6 +256,37 @@ impl Simulator {
             links,
         };
         Ok((outcome, linear, trace))
+    }
+
+    /// The force that realises `motion` on `plant`'s exact model (T10.20), as a function of
+    /// time on the exact run's dense output ([`DesignedForce`]): the input of
+    /// [`simulate_force_driven`](Simulator::simulate_force_driven) and the `f_n` series of an
+    /// export. [`SimError::NoCartMass`] when the plant's cart has no mass.
+    pub fn designed_force<'a, M, P>(
+        &self,
+        motion: &'a M,
+        plant: &'a P,
+    ) -> Result<DesignedForce<'a, M, P>, SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized + 'static,
+    {
+        if plant.cart_force_model().is_none() {
+            return Err(SimError::NoCartMass);
+        }
+        let n = plant.coordinates();
+        let zeros = [0.0; MAX_COORDINATES];
+        let z = &zeros[..n.min(MAX_COORDINATES)];
+        let (outcome, _, log) =
+            by_size!(n, self.exact_run(motion, plant, z, z, None, &self.settings))?;
+        let log = log.ok_or(SimError::NoCartMass)?;
+        Ok(DesignedForce {
+            motion,
+            plant,
+            log,
+            deviation: outcome.formulation == Formulation::Deviation,
+            duration: outcome.fell_at.unwrap_or(motion.duration()),
+        })
     }
 
     /// Simulates the linear model (T1.2) / (T7.3) of `plant` from rest.
@@ -250,7 +307,7 @@ impl Simulator {
         qd0: &[f64],
         grid: Option<&[f64]>,
         settings: &SimSettings,
-    ) -> Result<(Outcome, Option<Samples>), SimError>
+    ) -> Result<(Outcome, Option<Samples>, Option<StepLog>), SimError>
     where
         M: CartMotion + ?Sized,
         P: Plant + ?Sized + 'static,
@@ -292,10 +349,10 @@ impl Simulator {
                 let kernel = $kernel;
                 return if deviation {
                     let model = $model::<M, $($n,)? true> { motion, kernel };
-                    run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
+                    run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how)
                 } else {
                     let model = $model::<M, $($n,)? false> { motion, kernel };
-                    run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
+                    run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how)
                 };
             }};
         }
@@ -311,7 +368,7 @@ impl Simulator {
             deviation,
             n,
         };
-        run_exact::<D, _, _>(&model, plant, q0, qd0, grid, settings, how)
+        run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how)
     }
 
     /// One linear run on the state of size `D = 2n`.
@@ -329,6 +386,9 @@ impl Simulator {
         let model = Linear { motion, plant, n };
         let zeros = [0.0; MAX_COORDINATES];
         let mut tracker = Tracker::new(&model, &zeros[..n], &zeros[..n], grid);
+        if plant.cart_force_model().is_some() {
+            tracker.log = Some(StepLog::new(n));
+        }
         integrate::<D, _>(&model, &mut tracker, motion.duration(), &self.settings, 0.0)?;
         let (q, qd) = tracker.final_state();
         let energy = plant.excitation_energy(&q[..n], &qd[..n]);
@@ -341,7 +401,9 @@ impl Simulator {
             fictitious: FictitiousAngle::of_plant(plant, &q[..n], &qd[..n]),
             links: tracker.links(&q, &qd),
             excitation_energy: energy,
-            force: None,
+            force: tracker.log.as_ref().and_then(|log| {
+                force::figures(plant, motion, ForceOf::Linear, log, motion.duration())
+            }),
         };
         Ok((outcome, tracker.samples.take()))
     }
@@ -368,18 +430,23 @@ pub(crate) fn growth_rate<P: Plant + ?Sized>(plant: &P) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Integrates the exact `model` of `plant` and collects the figures.
-fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
+/// Integrates the exact `model` of `plant` under `motion` and collects the figures.
+#[allow(clippy::too_many_arguments)]
+fn run_exact<const D: usize, R: Model, M: CartMotion + ?Sized, P: Plant + ?Sized>(
     model: &R,
+    motion: &M,
     plant: &P,
     q0: &[f64],
     qd0: &[f64],
     grid: Option<&[f64]>,
     settings: &SimSettings,
     how: How,
-) -> Result<(Outcome, Option<Samples>), SimError> {
+) -> Result<(Outcome, Option<Samples>, Option<StepLog>), SimError> {
     let n = D / 2;
     let mut tracker = Tracker::new(model, q0, qd0, grid);
+    if plant.cart_force_model().is_some() {
+        tracker.log = Some(StepLog::new(n));
+    }
     let stats = integrate::<D, _>(model, &mut tracker, model.duration(), settings, how.growth)?;
     let (q, qd) = tracker.final_state();
     let energy = plant.excitation_energy(&q[..n], &qd[..n]);
@@ -403,9 +470,15 @@ fn run_exact<const D: usize, R: Model, P: Plant + ?Sized>(
         formulation: how.formulation,
         error_control: how.error_control,
         theta_error_estimate_deg: None,
-        force: None,
+        force: tracker.log.as_ref().and_then(|log| {
+            let of = ForceOf::Exact {
+                deviation: how.formulation == Formulation::Deviation,
+            };
+            let t_end = tracker.fell_at.unwrap_or(model.duration());
+            force::figures(plant, motion, of, log, t_end)
+        }),
     };
-    Ok((outcome, tracker.samples.take()))
+    Ok((outcome, tracker.samples.take(), tracker.log.take()))
 }
 
 /// Integrates `model` from the tracker's state to `tf` with the method of `s`, reporting every

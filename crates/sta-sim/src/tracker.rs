@@ -15,6 +15,7 @@
 
 use sta_core::MAX_COORDINATES;
 
+use crate::force::StepLog;
 use crate::hermite::Quintic;
 use crate::models::{Model, FALL_ANGLE};
 use crate::outcome::LinkOutcome;
@@ -214,6 +215,8 @@ pub(crate) struct Tracker {
     grid: Option<Vec<f64>>,
     next_sample: usize,
     pub(crate) samples: Option<Samples>,
+    /// Every accepted step, when the force on the cart is measured ([`StepLog`]).
+    pub(crate) log: Option<StepLog>,
 }
 
 impl Tracker {
@@ -260,6 +263,7 @@ impl Tracker {
                 q: vec![Vec::with_capacity(g.len()); n],
                 qd: vec![Vec::with_capacity(g.len()); n],
             }),
+            log: None,
         };
         if let (Some(g), Some(s)) = (&tracker.grid, &mut tracker.samples) {
             if g.first() == Some(&0.0) {
@@ -325,6 +329,15 @@ impl Tracker {
                     [self.last_y[i], self.last_y[n + i], self.last_f[n + i]],
                     [y[i], y[n + i], f[n + i]],
                 );
+            }
+            if let Some(log) = &mut self.log {
+                let (mut start, mut end) =
+                    ([[0.0; 3]; MAX_COORDINATES], [[0.0; 3]; MAX_COORDINATES]);
+                for i in 0..n {
+                    start[i] = [self.last_y[i], self.last_y[n + i], self.last_f[n + i]];
+                    end[i] = [y[i], y[n + i], f[n + i]];
+                }
+                log.push(t0, h, &start[..n], &end[..n]);
             }
             let view = StepView {
                 model,
