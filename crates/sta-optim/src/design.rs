@@ -27,6 +27,7 @@ use sta_core::{
 use crate::diagnose::{diagnose, track_certificate};
 use crate::error::{OptimError, SolverFailure};
 use crate::exchange::{peak_exchange, LimitCheck};
+use crate::force::ForceEnergy;
 use crate::insensitivity::{range_report, Insensitivity, ResidualCone};
 use crate::limits::Limits;
 use crate::measure::Samples;
@@ -149,6 +150,15 @@ impl OptimisedDesign {
                 name: Objective::PeakAcceleration.as_str().into(),
                 q: DMatrix::zeros(0, 0),
             },
+            (Some(Objective::ForceEnergy), _) => {
+                let model = self.force_model("the force-energy objective")?;
+                let objective = ForceEnergy { model };
+                Resolved {
+                    goal: Goal::Quadratic,
+                    name: objective.name(),
+                    q: objective.hessian(kin, ansatz),
+                }
+            }
             (None, Some(c)) => Resolved {
                 goal: Goal::Quadratic,
                 name: c.name(),
@@ -162,11 +172,26 @@ impl OptimisedDesign {
         })
     }
 
+    /// The plant's linear force model, or the input error that `what` needs a cart with a mass.
+    fn force_model(&self, what: &str) -> Result<sta_core::CartForceModel, OptimError> {
+        self.design
+            .plant()
+            .cart_force_model()
+            .ok_or_else(|| OptimError::InvalidInput {
+                name: "cart mass",
+                value: "none".into(),
+                reason: format!("{what} needs a plant whose cart has a mass"),
+            })
+    }
+
     /// Solves the design.
     pub fn solve(&self) -> Result<Solution, OptimError> {
         let start = Instant::now();
         self.limits.validate()?;
         self.settings.validate()?;
+        if self.limits.f_max.is_some() {
+            self.force_model("a force limit")?;
+        }
         let plant = self.design.plant().clone();
         let mv = *self.design.movement();
         if let Some(e) = track_certificate(&self.limits, mv.d(), &*plant) {
@@ -267,7 +292,8 @@ impl OptimisedDesign {
                     &self.settings,
                     mv.d(),
                 )
-                .with_cones(&cone_rows(&cones));
+                .with_cones(&cone_rows(&cones))
+                .with_force(plant.cart_force_model());
                 self.refine(&problem, &check, &sample, objective.goal, &mut report)?
             };
         if c.iter().any(|v| !v.is_finite()) {

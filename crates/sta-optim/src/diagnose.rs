@@ -68,6 +68,7 @@ pub(crate) fn describe(limits: &Limits, kinds: &[LimitKind]) -> String {
                 LimitKind::AMax => "m/s²",
                 LimitKind::JMax => "m/s³",
                 LimitKind::ThetaMax => "deg",
+                LimitKind::FMax => "N",
                 _ => "m",
             };
             format!("{k} = {v:e} {unit}")

@@ -58,6 +58,7 @@ impl LimitCheck<'_> {
                     }
                     (_, Quantity::Cart(k)) => (abs(&samples.cart[k as usize]), b, b),
                     (_, Quantity::Coordinate(i)) => (abs(&samples.coordinates[i]), b, b),
+                    (_, Quantity::Force) => (abs(&samples.force), b, b),
                 };
                 out.push(Series {
                     kind,

@@ -70,6 +70,7 @@ pub mod design;
 mod diagnose;
 pub mod error;
 mod exchange;
+pub mod force;
 pub mod insensitivity;
 pub mod limit_kind;
 pub mod limits;
@@ -83,6 +84,7 @@ pub mod settings;
 mod solver;
 
 pub use design::OptimisedDesign;
+pub use force::ForceEnergy;
 pub use error::{OptimError, SolverFailure};
 pub use insensitivity::{ExactResidual, Insensitivity, RangeReport, RangeSample, SampleResidual};
 pub use limit_kind::LimitKind;

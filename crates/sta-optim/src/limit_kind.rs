@@ -22,20 +22,23 @@ pub enum LimitKind {
     XMax,
     /// `|q_i| ≤ sin θ_max` for every coordinate (`|α| ≤ l sin θ_max` for the pendulum).
     ThetaMax,
+    /// `|F| ≤ f_max` on the linear force model of a cart with a mass (T10.24).
+    FMax,
 }
 
 impl LimitKind {
     /// Every kind, in a fixed order.
-    pub const ALL: [LimitKind; 6] = [
+    pub const ALL: [LimitKind; 7] = [
         LimitKind::VMax,
         LimitKind::AMax,
         LimitKind::JMax,
         LimitKind::XMin,
         LimitKind::XMax,
         LimitKind::ThetaMax,
+        LimitKind::FMax,
     ];
 
-    /// The name the CLI and JSON use (`v_max`, …, `theta_max`).
+    /// The name the CLI and JSON use (`v_max`, …, `theta_max`, `f_max`).
     pub fn as_str(self) -> &'static str {
         match self {
             LimitKind::VMax => "v_max",
@@ -44,6 +47,7 @@ impl LimitKind {
             LimitKind::XMin => "x_min",
             LimitKind::XMax => "x_max",
             LimitKind::ThetaMax => "theta_max",
+            LimitKind::FMax => "f_max",
         }
     }
 }

@@ -43,6 +43,10 @@ pub struct Limits {
     /// Largest linear-model angle of every link, degrees in (0, 90).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub theta_max_deg: Option<f64>,
+    /// Peak force on the cart on the linear force model (T10.24), N; needs a plant whose cart
+    /// has a mass.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub f_max: Option<f64>,
 }
 
 impl Limits {
@@ -104,6 +108,14 @@ impl Limits {
         }
     }
 
+    /// With `|F| ≤ f` (N) on the linear force model (T10.24).
+    pub fn with_f_max(self, f: f64) -> Self {
+        Self {
+            f_max: Some(f),
+            ..self
+        }
+    }
+
     /// `true` when no limit is set.
     pub fn is_empty(&self) -> bool {
         self.kinds().is_empty()
@@ -126,6 +138,7 @@ impl Limits {
             LimitKind::XMin => self.x_min,
             LimitKind::XMax => self.x_max,
             LimitKind::ThetaMax => self.theta_max_deg,
+            LimitKind::FMax => self.f_max,
         }
     }
 
@@ -139,11 +152,12 @@ impl Limits {
             x_min: pick(LimitKind::XMin),
             x_max: pick(LimitKind::XMax),
             theta_max_deg: pick(LimitKind::ThetaMax),
+            f_max: pick(LimitKind::FMax),
         }
     }
 
     /// The bound a symmetric limit imposes on its quantity's magnitude, in the quantity's
-    /// units: the value itself for `v_max`, `a_max`, `j_max`, `sin θ_max` for θ-max (on each
+    /// units: the value itself for `v_max`, `a_max`, `j_max`, `f_max`, `sin θ_max` for θ-max (on each
     /// coordinate `q_i`, (T7.5)); the value for a track limit.
     pub fn bound(&self, kind: LimitKind) -> f64 {
         let v = self.get(kind).unwrap_or(0.0);
@@ -174,6 +188,7 @@ impl Limits {
             (LimitKind::VMax, self.v_max),
             (LimitKind::AMax, self.a_max),
             (LimitKind::JMax, self.j_max),
+            (LimitKind::FMax, self.f_max),
         ] {
             if let Some(v) = v {
                 if !v.is_finite() || v <= 0.0 {

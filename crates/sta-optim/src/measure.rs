@@ -32,6 +32,10 @@ pub struct Peaks {
     /// The largest angle `asin(max|q_i|)` over the links, degrees — the quantity a θ-max limit
     /// bounds; `None` when some |q_i| reaches 1.
     pub peak_theta_deg: Option<f64>,
+    /// max |F| of the force on the cart on the linear force model (T10.21), N; only for a
+    /// plant whose cart has a mass.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_force_n: Option<f64>,
     /// Points of the check grid.
     pub points: usize,
 }
@@ -45,6 +49,8 @@ pub(crate) struct Samples {
     pub output: Vec<f64>,
     /// `[coordinate][point]`: `q_i`.
     pub coordinates: Vec<Vec<f64>>,
+    /// `F(τ)` on the linear force model (T10.21), N; empty without a cart mass.
+    pub force: Vec<f64>,
 }
 
 impl Samples {
@@ -64,6 +70,8 @@ impl Samples {
         let mut output = Vec::with_capacity(points);
         let mut coordinates = vec![Vec::with_capacity(points); n];
         let mut r = vec![[0.0; 3]; n];
+        let model = protocol.plant().cart_force_model();
+        let mut force = Vec::with_capacity(if model.is_some() { points } else { 0 });
         for &tau in &taus {
             let tau_in = tau.clamp(inside, 1.0 - inside);
             let c = protocol.cart(tau_in * tf);
@@ -78,12 +86,17 @@ impl Samples {
             for (v, q) in coordinates.iter_mut().zip(&r) {
                 v.push(q[0]);
             }
+            if let Some(m) = &model {
+                let chain: f64 = m.coupling.iter().zip(&r).map(|(h, q)| h * q[2]).sum();
+                force.push(m.mass * c.acceleration + m.friction * c.velocity + chain);
+            }
         }
         Self {
             taus,
             cart,
             output,
             coordinates,
+            force,
         }
     }
 
@@ -100,6 +113,7 @@ impl Samples {
             peak_output: refined_peak(&self.output),
             peak_theta_deg: (top < 1.0).then(|| top.asin().to_degrees()),
             peak_coordinates,
+            peak_force_n: (!self.force.is_empty()).then(|| refined_peak(&self.force)),
             points: self.taus.len(),
         }
     }

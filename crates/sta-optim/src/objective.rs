@@ -20,14 +20,19 @@ pub enum Objective {
     /// Least peak `|x0''|` on the grid (T4.5): an LP in epigraph form.
     #[serde(rename = "peak-accel")]
     PeakAcceleration,
+    /// Least force energy `∫₀^tf F² dt` on the linear force model (T10.25): a QP; needs a
+    /// plant whose cart has a mass.
+    #[serde(rename = "force-energy")]
+    ForceEnergy,
 }
 
 impl Objective {
-    /// The name the CLI and JSON use: `accel-energy`, `peak-accel`.
+    /// The name the CLI and JSON use: `accel-energy`, `peak-accel`, `force-energy`.
     pub fn as_str(self) -> &'static str {
         match self {
             Objective::AccelerationEnergy => "accel-energy",
             Objective::PeakAcceleration => "peak-accel",
+            Objective::ForceEnergy => "force-energy",
         }
     }
 }
@@ -51,10 +56,11 @@ impl FromStr for Objective {
         match s {
             "accel-energy" => Ok(Objective::AccelerationEnergy),
             "peak-accel" => Ok(Objective::PeakAcceleration),
+            "force-energy" => Ok(Objective::ForceEnergy),
             _ => Err(OptimError::InvalidInput {
                 name: "objective",
                 value: format!("'{s}'"),
-                reason: "use 'accel-energy' or 'peak-accel'".into(),
+                reason: "use 'accel-energy', 'peak-accel' or 'force-energy'".into(),
             }),
         }
     }

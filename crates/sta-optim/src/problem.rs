@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 use sta_core::builder::Reduction;
-use sta_core::{Ansatz, CartQuantity, Kinematics};
+use sta_core::{Ansatz, CartForceModel, CartQuantity, Kinematics};
 
 use crate::limits::{LimitKind, Limits};
 use crate::settings::OptimSettings;
@@ -28,6 +28,8 @@ pub(crate) enum Quantity {
     Cart(u8),
     /// The plant's coordinate `q_i` (T7.5).
     Coordinate(usize),
+    /// The force on the cart on the linear force model (T10.21).
+    Force,
 }
 
 impl Quantity {
@@ -38,6 +40,7 @@ impl Quantity {
             LimitKind::AMax => Some(Quantity::Cart(2)),
             LimitKind::JMax => Some(Quantity::Cart(3)),
             LimitKind::XMin | LimitKind::XMax => Some(Quantity::Cart(0)),
+            LimitKind::FMax => Some(Quantity::Force),
             LimitKind::ThetaMax => None,
         }
     }
@@ -141,6 +144,8 @@ pub(crate) struct Problem<'a> {
     /// Second-order cones every solve carries whole (no cutting planes: a cone is one
     /// constraint), in the scaled free coordinates.
     pub cones: Vec<ConeRows>,
+    /// The plant's linear force model, for the rows of a force limit (T10.24).
+    pub force: Option<CartForceModel>,
 }
 
 /// One second-order cone `‖B − A y‖ ≤ 1` in the scaled free coordinates `y` (a residual bound
@@ -177,7 +182,15 @@ impl<'a> Problem<'a> {
             rows: Default::default(),
             warm: Default::default(),
             cones: Vec::new(),
+            force: None,
         }
+    }
+
+    /// With the plant's linear force model (`Plant::cart_force_model`), which a force limit
+    /// needs.
+    pub(crate) fn with_force(mut self, force: Option<CartForceModel>) -> Self {
+        self.force = force;
+        self
     }
 
     /// With the cones `‖W c‖ ≤ radius` (rows `W` over the coefficients), each carried by every
@@ -201,6 +214,11 @@ impl<'a> Problem<'a> {
         for (i, &t) in taus.iter().enumerate() {
             match quantity {
                 Quantity::Coordinate(c) => self.kin.coordinate_row(self.ansatz, c, 0, t, &mut row),
+                Quantity::Force => match &self.force {
+                    Some(m) => crate::force::force_row(&self.kin, self.ansatz, m, t, &mut row),
+                    // checked before the problem is built: no force limit without a model
+                    None => row.iter_mut().for_each(|v| *v = 0.0),
+                },
                 Quantity::Cart(k) => {
                     let q = [
                         CartQuantity::Position,
