@@ -28,7 +28,12 @@ pub(crate) fn force_row(
             *o += model.friction * p;
         }
     }
-    for (i, &h) in model.coupling.iter().enumerate().take(kin.coordinates.len()) {
+    for (i, &h) in model
+        .coupling
+        .iter()
+        .enumerate()
+        .take(kin.coordinates.len())
+    {
         kin.coordinate_row(ansatz, i, 2, tau, &mut part);
         for (o, p) in out[..n].iter_mut().zip(&part) {
             *o += h * p;

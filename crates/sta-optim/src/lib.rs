@@ -84,8 +84,8 @@ pub mod settings;
 mod solver;
 
 pub use design::OptimisedDesign;
-pub use force::ForceEnergy;
 pub use error::{OptimError, SolverFailure};
+pub use force::ForceEnergy;
 pub use insensitivity::{ExactResidual, Insensitivity, RangeReport, RangeSample, SampleResidual};
 pub use limit_kind::LimitKind;
 pub use limits::Limits;
