@@ -2,7 +2,10 @@
 //! the exact simulator: the paper's Fig. 3 case (l = 10 m, d = 2 m, tf = 6 s) and a harder one
 //! (d = 5 m). Linear designs (closed form, or optimised with Clarabel) and exact-model designs
 //! share one table; every row is made by the facade (`sta_design::design`). Then a table for
-//! the double pendulum: a crane's hook and load (hanging) and an inverted double pendulum. Prints a table per case and writes x0(t) and x0''(t) of every row as SVG
+//! the double pendulum: a crane's hook and load (hanging) and an inverted double pendulum. The
+//! single-pendulum tables give the peak force on the cart that realises each move on the exact
+//! model (a 1 kg bob on a 10 kg cart, `docs/theory.md` §10.3). Prints a table per case and
+//! writes x0(t) and x0''(t) of every row as SVG
 //! and PNG (default `target/figures/compare_ansatz/`, or the directory given as first argument).
 //!
 //! `cargo run --release --example compare_ansatz [-- OUT_DIR]`
@@ -10,7 +13,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use sta_core::{CartFigures, CartMotion, Move, Plant};
+use sta_core::{CartFigures, CartMotion, Chain, Move, Plant};
 use sta_design::{design, DesignChoice, DesignSpec, PlantSpec};
 use sta_optim::{Limits, Objective};
 use sta_plot::{Legend, LineChart, Panel, Series};
@@ -106,6 +109,22 @@ fn theta_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &(dyn Plant + '
     }
 }
 
+/// The cart's and the bob's mass for the force column, kg.
+const CART_MASS: f64 = 10.0;
+const BOB_MASS: f64 = 1.0;
+
+/// The peak force on the cart (N) that realises the move on the exact model of `plant`.
+fn force_cell(sim: &Simulator, protocol: &dyn CartMotion, plant: &(dyn Plant + 'static)) -> String {
+    match sim.simulate(protocol, plant) {
+        Ok(out) if out.fell_at.is_some() => "fell".into(),
+        Ok(out) => match out.force {
+            Some(f) => format!("{:.3}", f.peak_force_n),
+            None => "-".into(),
+        },
+        Err(e) => format!("error: {e}"),
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out_dir = std::env::args()
         .nth(1)
@@ -113,6 +132,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or_else(|| PathBuf::from("target/figures/compare_ansatz"));
     let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14))?;
     let pendulum = PlantSpec::pendulum(10.0);
+    // the same pendulum as a one-link chain on a cart with a mass: the same angle equation
+    let on_cart = Chain::new(vec![10.0], vec![BOB_MASS])?.with_cart(CART_MASS, 0.0)?;
     for (case, d) in [("fig3_d2", 2.0), ("hard_d5", 5.0)] {
         let mv = Move::new(d, 6.0)?;
         println!(
@@ -121,9 +142,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             mv.tf()
         );
         println!(
-            "| design | peak speed m/s | peak accel. m/s² | peak jerk m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | design time |"
+            "| design | peak speed m/s | peak accel. m/s² | peak jerk m/s³ | cart range m | Θ exact ° | Θ l−5 % ° | Θ l−1 % ° | Θ l+1 % ° | Θ l+5 % ° | peak force N ({BOB_MASS} kg on {CART_MASS} kg) | design time |"
         );
-        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
         let (mut pos, mut acc) = (
             Panel::new("cart position", "t (s)", "x0 (m)").legend(Legend::Below),
             Panel::new("cart acceleration", "t (s)", "x0'' (m/s²)").legend(Legend::Below),
@@ -154,6 +175,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for rel in [0.95, 0.99, 1.01, 1.05] {
                 cells.push(theta_cell(&sim, &*p, &*pendulum.scaled(rel).build()?));
             }
+            cells.push(force_cell(&sim, &*p, &on_cart));
             println!(
                 "| {} | {:.4} | {:.4} | {:.3} | [{}, {}] | {} | {} |",
                 row.label,
