@@ -38,6 +38,7 @@ pub(crate) fn choice(
             x_min,
             x_max,
             theta_max_deg: theta_max,
+            f_max: None,
         },
         robust,
         insensitive: None,

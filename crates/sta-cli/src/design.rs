@@ -174,6 +174,7 @@ impl DesignChoice {
             x_min: self.x_min,
             x_max: self.x_max,
             theta_max_deg: self.theta_max,
+            f_max: None,
         }
     }
 }

@@ -88,6 +88,25 @@ pub struct ForceFigures {
     pub force_energy_n2_s: f64,
 }
 
+impl ForceFigures {
+    /// How far the peak force exceeds `f_max` (N), if it does: a force limit is imposed on
+    /// the linear model (T10.24), and this is its check on the model these figures are of.
+    ///
+    /// ```
+    /// let f = sta_sim::ForceFigures {
+    ///     peak_force_n: 12.0,
+    ///     force_rms_n: 5.0,
+    ///     positive_work_j: 3.0,
+    ///     force_energy_n2_s: 50.0,
+    /// };
+    /// assert_eq!(f.excess_over(10.0), Some(2.0));
+    /// assert_eq!(f.excess_over(12.5), None);
+    /// ```
+    pub fn excess_over(&self, f_max: f64) -> Option<f64> {
+        (self.peak_force_n > f_max).then(|| self.peak_force_n - f_max)
+    }
+}
+
 impl Outcome {
     /// Θ in degrees when defined.
     pub fn fictitious_angle_deg(&self) -> Option<f64> {
