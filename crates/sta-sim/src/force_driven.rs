@@ -5,6 +5,9 @@
 //! too, and two evaluations of it (at `u = 0` and `u = 1`) give `u` exactly. Integrated with the
 //! crate's DOP853 ([`dop853`](crate::dop853)).
 
+// index loops over the coordinates, as in the equations (several arrays per index)
+#![allow(clippy::needless_range_loop)]
+
 use serde::Serialize;
 use sta_core::{Plant, MAX_COORDINATES};
 

@@ -103,7 +103,7 @@ impl ForceFigures {
     /// assert_eq!(f.excess_over(12.5), None);
     /// ```
     pub fn excess_over(&self, f_max: f64) -> Option<f64> {
-        (self.peak_force_n > f_max).then(|| self.peak_force_n - f_max)
+        (self.peak_force_n > f_max).then_some(self.peak_force_n - f_max)
     }
 }
 
