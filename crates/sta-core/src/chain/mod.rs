@@ -27,9 +27,11 @@ use crate::error::{non_negative, positive, CoreError};
 use crate::pendulum::{Orientation, Pendulum, STANDARD_GRAVITY};
 use crate::plant::{one_minus_cos, FlatModel, Mode, Plant, MAX_COORDINATES};
 
+mod cart;
 mod dynamics;
 mod flat;
 
+pub use cart::Cart;
 pub use dynamics::ChainDynamics;
 use dynamics::{cholesky_factor, cholesky_substitute};
 
@@ -64,6 +66,9 @@ pub struct Chain {
     /// Viscous joint damping β_k, N m s/rad (T10.5); `None` for frictionless joints.
     #[serde(skip_serializing_if = "Option::is_none")]
     damping: Option<Vec<f64>>,
+    /// The cart with its mass, when the force on it is modelled (`docs/theory.md` §10.3).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cart: Option<Cart>,
     #[serde(skip)]
     derived: Derived,
 }
@@ -199,12 +204,24 @@ impl Chain {
     /// The same chain on a cart of mass `mass` (kg, ≥ 0) with viscous friction `friction`
     /// (N s/m, ≥ 0): the force that realises a move is then reported (`docs/theory.md` §10).
     pub fn with_cart(self, mass: f64, friction: f64) -> Result<Self, CoreError> {
-        let _ = (mass, friction);
-        Err(CoreError::InvalidInput {
-            name: "cart mass",
-            value: f64::NAN,
-            reason: "a cart with mass is not built yet",
-        })
+        let cart = Some(Cart::new(mass, friction)?);
+        Ok(Self { cart, ..self })
+    }
+
+    /// The cart, when it has a mass ([`with_cart`](Chain::with_cart)).
+    pub fn cart(&self) -> Option<&Cart> {
+        self.cart.as_ref()
+    }
+
+    /// `h_k` per link (kg m): the first moment about joint k of everything beyond it, the
+    /// coupling of link k to the cart (`docs/theory.md` §10, (T10.20)).
+    pub fn first_moments(&self) -> &[f64] {
+        &self.derived.input
+    }
+
+    /// The chain's whole mass `Σ m_k`, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.derived.total_mass
     }
 
     /// The same chain with every length multiplied by `factor > 0`: the link lengths and
@@ -651,6 +668,19 @@ impl Plant for Chain {
             3 => ChainDynamics::<3>::new(self).map(crate::Kernel::Chain3),
             _ => None,
         }
+    }
+
+    /// (T10.21) with the chain's first moments.
+    fn cart_force_model(&self) -> Option<crate::CartForceModel> {
+        let cart = self.cart?;
+        Some(cart.force_model(self.total_mass(), self.first_moments()))
+    }
+
+    /// (T10.20) with the chain's first moments.
+    fn cart_force(&self, q: &[f64], qd: &[f64], qdd: &[f64], v: f64, u: f64) -> Option<f64> {
+        let cart = self.cart?;
+        let (m, h) = (self.total_mass(), self.first_moments());
+        Some(cart.force(m, h, q, qd, qdd, v, u))
     }
 }
 
