@@ -187,9 +187,16 @@ impl Designer {
     /// without room for the robustness conditions, an option the method does not take. Errors
     /// that depend on the move (a limit infeasible at some tf) stay with each move.
     pub fn check_structure(&self, plant: &PlantSpec) -> Result<(), DesignError> {
-        let scale = plant.l.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-        let tf = 3.0 * (scale / plant.g).sqrt().max(1e-3);
-        match self.design(plant, Move::new(0.1 * scale, tf)?) {
+        // a move of the plant's own time scale: three periods of its slowest mode
+        let omega = plant
+            .build()?
+            .flat()
+            .modes
+            .first()
+            .map_or(1.0, |m| m.omega())
+            .max(f64::MIN_POSITIVE);
+        let tf = (3.0 / omega).max(1e-3);
+        match self.design(plant, Move::new(0.1, tf)?) {
             Err(DesignError::Optim(sta_optim::OptimError::Infeasible { .. })) => Ok(()),
             Err(e) if e.is_input_error() => Err(e),
             _ => Ok(()),
@@ -253,12 +260,12 @@ impl Designer {
         mv: Move,
     ) -> Result<Designed, DesignError> {
         let name = self.choice.ansatz.as_deref().unwrap_or("exact");
-        if plant.links() != 1 || name == SHOOTING {
-            return self.shooting(plant, model, mv, name);
-        }
-        let pendulum = sta_core::Pendulum::new(plant.l[0])?
-            .with_gravity(plant.g)?
-            .with_orientation(plant.system);
+        // the Newton design inverts one point pendulum's angle equation (T5.1): it is made on
+        // the point pendulum the built plant says it is, and every other plant is shot
+        let pendulum = match model.point_pendulum() {
+            Some(p) if name != SHOOTING => p,
+            _ => return self.shooting(plant, model, mv, name),
+        };
         let l = &self.choice.limits;
         let mut d = ExactDesign::from_name(name, pendulum, mv)?
             .robust(self.choice.robust)
@@ -289,9 +296,9 @@ impl Designer {
     ) -> Result<Designed, DesignError> {
         if name != "exact" && name != SHOOTING {
             return Err(DesignError::Input(format!(
-                "'{name}': the exact design of a {}-link chain is by shooting, named 'exact' or \
+                "'{name}': the exact design of this {} is by shooting, named 'exact' or \
                  '{SHOOTING}' (no basis is chosen for it)",
-                plant.links()
+                plant.noun()
             )));
         }
         let l = &self.choice.limits;

@@ -242,36 +242,21 @@ pub fn perturbed(
             "invalid parameter ratio {ratio:e}: must be a positive, finite number"
         )));
     }
-    let links = plant.links();
-    let link = |k: usize, what: &str| -> Result<usize, DesignError> {
-        if k > links {
-            Err(DesignError::Input(format!(
-                "invalid parameter '{what}{k}': the plant has {links} link{}",
-                if links == 1 { "" } else { "s" }
-            )))
-        } else {
-            Ok(k - 1)
-        }
-    };
-    let mut p = plant.clone();
     match parameter {
-        RangeParameter::Lengths => p = plant.scaled(ratio),
-        RangeParameter::Gravity => p.g *= ratio,
-        RangeParameter::Length(k) => p.l[link(k, "l")?] *= ratio,
+        RangeParameter::Lengths => plant.try_scaled(ratio),
+        RangeParameter::Gravity => plant.perturbed("g", None, ratio),
+        RangeParameter::Length(k) => plant.perturbed("l", Some(k - 1), ratio),
         RangeParameter::Mass(k) => {
-            let i = link(k, "m")?;
-            if links == 1 {
+            if plant.links() == 1 && plant.build()?.point_pendulum().is_some() {
                 return Err(DesignError::Input(
                     "invalid parameter 'm1': a single pendulum's motion does not depend on its \
                      mass (give l or g)"
                         .into(),
                 ));
             }
-            p.m = plant.masses();
-            p.m[i] *= ratio;
+            plant.perturbed("m", Some(k - 1), ratio)
         }
     }
-    Ok(p)
 }
 
 /// The exact-model residual Θ (degrees) of `motion` on `plant`, and whether it fell: `None`
@@ -351,9 +336,9 @@ mod tests {
                 .perturbed(&p, 1.1)
                 .unwrap()
         };
-        assert_eq!(at("l").l, vec![8.0 * 1.1, 3.0 * 1.1]);
-        assert_eq!(at("l2").l, vec![8.0, 3.0 * 1.1]);
-        assert_eq!(at("m2").m, vec![50.0, 2000.0 * 1.1]);
+        assert_eq!(at("l").stored("l"), vec![8.0 * 1.1, 3.0 * 1.1]);
+        assert_eq!(at("l2").stored("l"), vec![8.0, 3.0 * 1.1]);
+        assert_eq!(at("m2").stored("m"), vec![50.0, 2000.0 * 1.1]);
         assert_eq!(at("g").g, p.g * 1.1);
         let s = InsensitivitySpec::parse("l3=-10%:10%", 0.5, None).unwrap();
         assert!(s.perturbed(&p, 1.1).is_err());

@@ -31,6 +31,7 @@ mod error;
 pub mod exact_check;
 pub mod insensitive;
 mod plant;
+pub mod plants;
 pub mod report;
 
 pub use choice::{DesignChoice, DesignSpec};
@@ -39,4 +40,6 @@ pub use designer::{design, Designer, SHOOTING};
 pub use error::DesignError;
 pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use insensitive::InsensitivitySpec;
-pub use plant::PlantSpec;
+pub use plant::{
+    list_text, plant_kind, plant_kinds, Drawing, LinkDrawing, Parameter, PlantKind, PlantSpec, CHAIN,
+};
