@@ -87,13 +87,15 @@ pub fn parse_list(s: &str) -> Result<FloatList, String> {
         .map(FloatList)
 }
 
-/// The plant model a design assumes: one link (a pendulum) or a chain.
+/// The plant model a design assumes: one link (a pendulum), a chain, rigid links with damping
+/// and a cart mass (`docs/theory.md` §10), or any registered plant kind (`--plant KIND --param
+/// NAME=V`).
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
     /// Link lengths, m, cart outward: `--l 10` is a pendulum, `--l 1,0.8` a double pendulum.
     #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
-    pub l: FloatList,
-    /// Link masses, kg, cart outward (default 1 each; only ratios matter).
+    pub l: Option<FloatList>,
+    /// Link masses, kg, cart outward (default 1 each; only ratios matter for point masses).
     #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
     pub m: Option<FloatList>,
     /// Gravity g, m/s².
@@ -102,33 +104,145 @@ pub struct ModelArgs {
     /// Orientation of the plant.
     #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
     pub system: SystemArg,
+    #[command(flatten)]
+    pub bodies: BodyArgs,
+}
+
+/// The rigid links, joint damping and cart of `docs/theory.md` §10, and the generic choice of
+/// a registered plant kind, for the design's plant.
+#[derive(Debug, Clone, Default, Args)]
+pub struct BodyArgs {
+    /// Centre of mass of each link, m from the joint nearer the cart (default: the link's
+    /// length, a point mass at its end).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub com: Option<FloatList>,
+    /// Moment of inertia of each link about its centre of mass, kg m² (default 0).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub inertia: Option<FloatList>,
+    /// Uniform rods: each link's centre of mass at half its length, J = m l²/12.
+    #[arg(long, conflicts_with_all = ["com", "inertia"])]
+    pub rod: bool,
+    /// Viscous damping at each joint, N m s/rad (default 0).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub damping: Option<FloatList>,
+    /// The cart's mass, kg: the force that realises the move is reported.
+    #[arg(long, allow_negative_numbers = true)]
+    pub cart_mass: Option<f64>,
+    /// Viscous friction on the cart, N s/m (default 0; with --cart-mass).
+    #[arg(long, allow_negative_numbers = true)]
+    pub cart_friction: Option<f64>,
+    /// A registered plant kind (default chain; `flexure`: a lightly damped mode), its
+    /// parameters given by --param.
+    #[arg(long, value_name = "KIND")]
+    pub plant: Option<String>,
+    /// A parameter of the plant kind, `NAME=V1,V2` (repeatable; e.g. `--param omega=125`).
+    #[arg(long, value_name = "NAME=V1,V2", allow_negative_numbers = true)]
+    pub param: Vec<String>,
+}
+
+impl BodyArgs {
+    /// Whether any of the options was given (a plant other than point masses on a cart that
+    /// follows any acceleration, or another kind).
+    pub fn given(&self) -> bool {
+        self.com.is_some()
+            || self.inertia.is_some()
+            || self.rod
+            || self.damping.is_some()
+            || self.cart_mass.is_some()
+            || self.cart_friction.is_some()
+            || self.plant.is_some()
+            || !self.param.is_empty()
+    }
 }
 
 impl ModelArgs {
     /// The validated description of the design model.
     pub fn spec(&self) -> Result<PlantSpec, CliError> {
         plant_spec(
-            &self.l.0,
-            self.m.as_ref().map(|m| m.0.as_slice()),
+            self.l.as_ref(),
+            self.m.as_ref(),
             self.g,
             self.system,
+            &self.bodies,
         )
     }
 }
 
-/// The validated description of a plant (lengths, masses, gravity, orientation).
+/// `NAME=V1,V2` of `--param`.
+fn parse_param(text: &str) -> Result<(String, Vec<f64>), CliError> {
+    let bad = |why: String| CliError::Usage(format!("invalid param '{text}': {why}"));
+    let (name, values) = text
+        .split_once('=')
+        .ok_or_else(|| bad("write NAME=V1,V2 (e.g. omega=125)".into()))?;
+    let name = name.trim();
+    if name.is_empty() {
+        return Err(bad("no name before '='".into()));
+    }
+    let values = parse_list(values).map_err(bad)?;
+    Ok((name.to_string(), values.0))
+}
+
+/// Sets `name` on `spec` once: a parameter given by two options is an error naming both.
+fn set_once(
+    spec: PlantSpec,
+    name: &str,
+    values: Vec<f64>,
+    option: &str,
+) -> Result<PlantSpec, CliError> {
+    if spec.values_given(name).is_some() {
+        return Err(CliError::Usage(format!(
+            "{name} is given twice ({option} and another option): give it once"
+        )));
+    }
+    Ok(spec.with_parameter(name, values))
+}
+
+/// The validated description of a plant: lengths, masses, gravity, orientation, and the §10
+/// bodies or another registered kind ([`BodyArgs`]).
 pub fn plant_spec(
-    l: &[f64],
-    m: Option<&[f64]>,
+    l: Option<&FloatList>,
+    m: Option<&FloatList>,
     g: f64,
     system: SystemArg,
+    bodies: &BodyArgs,
 ) -> Result<PlantSpec, CliError> {
-    let spec = PlantSpec {
-        l: l.to_vec(),
-        m: m.map(<[f64]>::to_vec).unwrap_or_default(),
-        g,
-        system: system.into(),
-    };
+    let kind = bodies.plant.as_deref().unwrap_or(sta_design::CHAIN);
+    sta_design::plant_kind(kind)?;
+    let mut spec = if kind == sta_design::CHAIN {
+        // the chain's description as before kinds existed: `m` empty when not given
+        let l = l.ok_or_else(|| CliError::Usage("missing --l (the link lengths, m)".into()))?;
+        PlantSpec::chain(l.0.clone(), m.map(|m| m.0.clone()).unwrap_or_default())
+    } else {
+        let mut s = PlantSpec::of_kind(kind);
+        if let Some(l) = l {
+            s = s.with_parameter("l", l.0.clone());
+        }
+        if let Some(m) = m {
+            s = s.with_parameter("m", m.0.clone());
+        }
+        s
+    }
+    .with_gravity(g)
+    .with_system(system.into());
+    let options: [(&str, Option<Vec<f64>>, &str); 5] = [
+        ("com", bodies.com.as_ref().map(|v| v.0.clone()), "--com"),
+        ("inertia", bodies.inertia.as_ref().map(|v| v.0.clone()), "--inertia"),
+        ("damping", bodies.damping.as_ref().map(|v| v.0.clone()), "--damping"),
+        ("cart_mass", bodies.cart_mass.map(|v| vec![v]), "--cart-mass"),
+        ("cart_friction", bodies.cart_friction.map(|v| vec![v]), "--cart-friction"),
+    ];
+    for (name, values, option) in options {
+        if let Some(v) = values {
+            spec = set_once(spec, name, v, option)?;
+        }
+    }
+    for text in &bodies.param {
+        let (name, values) = parse_param(text)?;
+        spec = set_once(spec, &name, values, "--param")?;
+    }
+    if bodies.rod {
+        spec = spec.with_rods();
+    }
     spec.build()?;
     Ok(spec)
 }
@@ -172,6 +286,13 @@ pub struct SimArgs {
     /// simulated plant must have the design's number of links.
     #[arg(long)]
     pub high_accuracy: bool,
+    #[command(flatten)]
+    pub truth: TruePlantArgs,
+}
+
+/// The true plant a design is tried on: the design's with these options applied.
+#[derive(Debug, Clone, Default, Args)]
+pub struct TruePlantArgs {
     /// True lengths of the simulated plant, m, cart outward (default: the design's --l).
     #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
     pub plant_l: Option<FloatList>,
@@ -182,6 +303,28 @@ pub struct SimArgs {
     /// True gravity of the simulated plant, m/s² (default: the design's --g).
     #[arg(long, allow_negative_numbers = true)]
     pub plant_g: Option<f64>,
+    /// True centres of mass, m from the joint nearer the cart (default: the design's --com;
+    /// a --plant-l keeps the design's centres and inertias: give --plant-rod for rods of it).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub plant_com: Option<FloatList>,
+    /// True moments of inertia about the centres of mass, kg m² (default: the design's).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub plant_inertia: Option<FloatList>,
+    /// The true links are uniform rods of the true lengths and masses.
+    #[arg(long, conflicts_with_all = ["plant_com", "plant_inertia"])]
+    pub plant_rod: bool,
+    /// True joint damping, N m s/rad (default: the design's --damping).
+    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
+    pub plant_damping: Option<FloatList>,
+    /// True cart mass, kg (default: the design's --cart-mass).
+    #[arg(long, allow_negative_numbers = true)]
+    pub plant_cart_mass: Option<f64>,
+    /// True cart friction, N s/m (default: the design's --cart-friction).
+    #[arg(long, allow_negative_numbers = true)]
+    pub plant_cart_friction: Option<f64>,
+    /// A true parameter of the plant kind, `NAME=V1,V2` (repeatable; default: the design's).
+    #[arg(long, value_name = "NAME=V1,V2", allow_negative_numbers = true)]
+    pub plant_param: Vec<String>,
 }
 
 /// Integration method.
@@ -223,35 +366,87 @@ impl SimArgs {
         )?)
     }
 
-    /// Whether any of `--plant-l`, `--plant-m`, `--plant-g` was given.
+    /// Whether any of the true plant's options (`--plant-l`, `--plant-m`, `--plant-g`, …) was
+    /// given.
     pub fn mismatched(&self) -> bool {
-        self.plant_l.is_some() || self.plant_m.is_some() || self.plant_g.is_some()
+        self.truth.mismatched()
     }
 
-    /// The simulated plant's description: the design model with `--plant-l`, `--plant-m`,
-    /// `--plant-g` applied.
+    /// The simulated plant's description: the design model with the `--plant-*` options applied.
+    pub fn plant_spec(&self, design: &PlantSpec) -> Result<PlantSpec, CliError> {
+        self.truth.plant_spec(design)
+    }
+}
+
+impl TruePlantArgs {
+    /// Whether any option was given.
+    pub fn mismatched(&self) -> bool {
+        self.plant_l.is_some()
+            || self.plant_m.is_some()
+            || self.plant_g.is_some()
+            || self.plant_com.is_some()
+            || self.plant_inertia.is_some()
+            || self.plant_rod
+            || self.plant_damping.is_some()
+            || self.plant_cart_mass.is_some()
+            || self.plant_cart_friction.is_some()
+            || !self.plant_param.is_empty()
+    }
+
+    /// The true plant's description: `design` with the options applied (each replaces the
+    /// design's value of its parameter).
     pub fn plant_spec(&self, design: &PlantSpec) -> Result<PlantSpec, CliError> {
         let mut p = design.clone();
         if let Some(l) = &self.plant_l {
-            if l.0.len() != p.l.len() && self.plant_m.is_none() {
-                p.m = Vec::new();
+            if l.0.len() != p.stored("l").len() {
+                // per-link values of another number of links no longer apply
+                for name in ["m", "com", "inertia", "damping"] {
+                    p = p.without_parameter(name);
+                }
+                if design.parameter_names().any(|n| n == "m") {
+                    // the chain's description keeps its `m` key (empty: 1 kg each)
+                    p = p.with_parameter("m", Vec::new());
+                }
             }
-            p.l = l.0.clone();
+            p = p.with_parameter("l", l.0.clone());
         }
-        if let Some(m) = &self.plant_m {
-            p.m = m.0.clone();
+        let lists = [
+            ("m", &self.plant_m),
+            ("com", &self.plant_com),
+            ("inertia", &self.plant_inertia),
+            ("damping", &self.plant_damping),
+        ];
+        for (name, v) in lists {
+            if let Some(v) = v {
+                p = p.with_parameter(name, v.0.clone());
+            }
+        }
+        if let Some(v) = self.plant_cart_mass {
+            p = p.with_parameter("cart_mass", vec![v]);
+        }
+        if let Some(v) = self.plant_cart_friction {
+            p = p.with_parameter("cart_friction", vec![v]);
+        }
+        for text in &self.plant_param {
+            let (name, values) = parse_param(text)
+                .map_err(|e| CliError::Usage(e.to_string().replace("param", "plant-param")))?;
+            p = p.with_parameter(&name, values);
+        }
+        if self.plant_rod {
+            p = p.with_rods();
         }
         if let Some(g) = self.plant_g {
-            p.g = g;
+            p = p.with_gravity(g);
         }
         let plant = |e: String| {
-            CliError::Usage(
-                e.replace("invalid l", "invalid plant-l")
-                    .replace("invalid g", "invalid plant-g")
-                    .replace("invalid m", "invalid plant-m")
-                    .replace("(--l)", "(--plant-l)")
-                    .replace("(--m)", "(--plant-m)"),
-            )
+            let mut e = e
+                .replace("invalid l", "invalid plant-l")
+                .replace("invalid g", "invalid plant-g")
+                .replace("invalid m", "invalid plant-m");
+            for option in ["l", "m", "com", "inertia", "damping", "cart-mass", "cart-friction"] {
+                e = e.replace(&format!("(--{option})"), &format!("(--plant-{option})"));
+            }
+            CliError::Usage(e)
         };
         if self.mismatched() {
             p.build().map_err(|e| plant(e.to_string()))?;

@@ -15,7 +15,7 @@ use sta_sim::FictitiousAngle;
 use sta_track::Run;
 
 use crate::args::SimArgs;
-use crate::cmd_design::{list_text, plant_text};
+use crate::cmd_design::plant_text;
 use crate::cmd_track::{track_err, TrialArgs};
 use crate::design::Designed;
 use crate::error::CliError;
@@ -383,12 +383,13 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let designed_for = if plant_spec == src.plant {
         String::new()
     } else {
-        format!(" (designed for l = {} m)", list_text(&src.plant.l))
+        format!(" (designed for {})", src.plant.parameters_text())
     };
     let settling = match args.track {
         Some(_) => format!(", settle {settle} s"),
         None => String::new(),
     };
+    let drawing = plant_spec.drawing()?;
     let scene = Scene {
         title: format!(
             "{who}: {}{designed_for}, d = {} m, tf = {tf} s{settling}",
@@ -397,8 +398,9 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         ),
         cart_x: frames.cart_x,
         angles: frames.q,
-        lengths: plant_spec.l.clone(),
-        sigma: plant_spec.system.sigma(),
+        lengths: drawing.links.iter().map(|k| k.length).collect(),
+        centres_of_mass: drawing.links.iter().map(|k| k.centre_of_mass).collect(),
+        sigma: drawing.sigma,
         captions,
         marks: vec![0.0, src.mv.d],
         t: frames.t,

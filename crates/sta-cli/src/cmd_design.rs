@@ -2,7 +2,7 @@
 
 use clap::Args;
 use sta_core::CartFigures;
-pub use sta_design::report::{cart_json, per_link};
+pub use sta_design::report::cart_json;
 use sta_design::{DesignSpec, PlantSpec};
 
 use crate::args::{Format, ModelArgs, MoveArgs};
@@ -179,30 +179,24 @@ pub fn plant_noun(plant: &PlantSpec) -> String {
     plant.noun()
 }
 
-/// `inverted double pendulum, l = 1,0.8 m`: the plant as the titles of pictures name it.
+/// `inverted double pendulum, l = 1,0.8 m, m = 1,1 kg`: the plant as the titles of pictures
+/// name it.
 pub fn plant_text(plant: &PlantSpec) -> String {
     format!(
-        "{} {}, l = {} m",
+        "{} {}, {}",
         plant.system,
         plant_noun(plant),
-        list_text(&plant.l)
+        plant.parameters_text()
     )
 }
 
-/// `10` or `1,0.8`: a list as given on the command line.
-pub fn list_text(v: &[f64]) -> String {
-    v.iter()
-        .map(|x| x.to_string())
-        .collect::<Vec<_>>()
-        .join(",")
-}
+pub use sta_design::list_text;
 
 /// `, m = 1,1 kg` for a chain, nothing for one link.
 pub fn masses_text(plant: &PlantSpec) -> String {
-    if plant.links() > 1 {
-        format!(", m = {} kg", list_text(&plant.masses()))
-    } else {
-        String::new()
+    match plant.values("m") {
+        Ok(m) if plant.links() > 1 => format!(", m = {} kg", list_text(&m)),
+        _ => String::new(),
     }
 }
 
@@ -217,12 +211,11 @@ pub fn print_design_table(
     let v = designed.json();
     let _ = writeln!(
         o,
-        "design {}: {} {}, l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
+        "design {}: {} {}, {}, g = {} m/s^2, d = {} m, tf = {} s",
         designed.name(),
         plant.system,
         plant_noun(plant),
-        list_text(&plant.l),
-        masses_text(plant),
+        plant.parameters_text(),
         plant.g,
         mv.d,
         mv.tf

@@ -39,6 +39,9 @@ pub struct MapArgs {
     /// Orientation of the pendulum.
     #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
     system: SystemArg,
+    /// Rigid links, damping, a cart mass (with --l-scale), as in `sta design`.
+    #[command(flatten)]
+    bodies: crate::args::BodyArgs,
     /// Lower end of the search, in units of ω tf.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     omega_tf_min: f64,
@@ -76,13 +79,14 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             let lengths =
                 parse_list(&args.l).map_err(|e| CliError::Usage(format!("invalid l: {e}")))?;
             Some(plant_spec(
-                &lengths.0,
-                args.m.as_ref().map(|m| m.0.as_slice()),
+                Some(&lengths),
+                args.m.as_ref(),
                 args.g,
                 args.system,
+                &args.bodies,
             )?)
         }
-        None if args.l.contains(',') || args.m.is_some() => return Err(CliError::Usage(
+        None if args.l.contains(',') || args.m.is_some() || args.bodies.given() => return Err(CliError::Usage(
             "a chain's map runs over a common length scale: give --l-scale A:B:N with --l 1,0.8"
                 .into(),
         )),

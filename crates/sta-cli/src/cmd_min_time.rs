@@ -355,10 +355,9 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         Format::Csv => print_csv(&crate::output::to_json(&report)?)?,
         Format::Table => {
             emit(&format!(
-                "min-time {}: {}{}, g = {} m/s^2, d = {} m; {}\n",
+                "min-time {}: {}, g = {} m/s^2, d = {} m; {}\n",
                 designed.name(),
                 crate::cmd_design::plant_text(&spec),
-                crate::cmd_design::masses_text(&spec),
                 spec.g,
                 args.d,
                 describe_limits(&choice, args.theta_final_max, default_jerk)

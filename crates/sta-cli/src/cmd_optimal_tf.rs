@@ -7,7 +7,6 @@ use serde_json::json;
 use sta_sweep::{optimal_tf, Case, TfSearch};
 
 use crate::args::{Format, ModelArgs, SimArgs};
-use crate::cmd_design::{list_text, per_link};
 use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
@@ -83,12 +82,10 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             "tf_opt_at_range_end": r.at_range_end,
             "local_minima": minima,
             "simulations": r.evaluations,
-            "params": {
-                "l": per_link(&spec.l), "g": spec.g, "system": spec.system.as_str(),
+            "params": sta_design::report::with_params(json!({
                 "d": args.d, "ansatz": design.label(&spec), "tf_min_s": tf_min, "tf_max_s": tf_max,
-                "scan_points": points, "xtol_s": args.xtol, "plant_l": per_link(&plant.l),
-                "plant_g": plant.g, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
-            },
+                "scan_points": points, "xtol_s": args.xtol, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
+            }), spec.parameters("").into_iter().chain(plant.parameters("plant_")).collect()),
         })),
         Format::Csv => write_csv(
             &["rank", "tf_s", "omega_tf", "fictitious_angle_deg"],
@@ -139,9 +136,9 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             }
             print_table(
                 &format!(
-                    "optimal duration: {} design, l = {} m, d = {} m, tf in [{}, {}] s",
+                    "optimal duration: {} design, {}, d = {} m, tf in [{}, {}] s",
                     design.label(&spec),
-                    list_text(&spec.l),
+                    spec.parameters_text(),
                     args.d,
                     num(tf_min),
                     num(tf_max)

@@ -9,7 +9,7 @@ use clap::Args;
 use sta_plot::{LineChart, LineStyle, Panel, Series, PALETTE};
 
 use crate::args::SimArgs;
-use crate::cmd_design::{list_text, plant_text};
+use crate::cmd_design::plant_text;
 use crate::error::CliError;
 use crate::source::DesignSource;
 
@@ -157,10 +157,10 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     };
     let chart = LineChart {
         title: format!(
-            "{}: {} (plant {} m), d = {} m, tf = {} s; {theta_txt}",
+            "{}: {} (plant {}), d = {} m, tf = {} s; {theta_txt}",
             designed.name(),
             plant_text(&src.plant),
-            list_text(&plant_spec.l),
+            plant_spec.parameters_text(),
             src.mv.d,
             src.mv.tf
         ),

@@ -55,9 +55,9 @@ fn length_sensitivity(
     LENGTH_ERRORS
         .iter()
         .map(|&e| {
-            let p = plant.scaled(1.0 + e);
+            let p = plant.scaled(1.0 + e)?;
             let built = p.build()?;
-            Ok((e, p.l[0], sim.simulate(motion, &*built)?))
+            Ok((e, p.values("l")?[0], sim.simulate(motion, &*built)?))
         })
         .collect()
 }
@@ -121,7 +121,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     };
     let error_estimate = outcome.theta_error_estimate_deg;
     let figures = crate::cmd_design::measured(motion)?;
-    let sensitivity = if args.sensitivity || src.choice.robust {
+    // a robust design's rows come unasked, so only for a plant with lengths to scale
+    let sensitivity = if args.sensitivity || (src.choice.robust && plant_spec.scaled(1.0).is_ok()) {
         length_sensitivity(&sim, motion, &plant_spec)?
     } else {
         Vec::new()

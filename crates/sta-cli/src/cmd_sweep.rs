@@ -9,7 +9,6 @@ use serde_json::{json, Value};
 use sta_sweep::{sweep_tf, Case, Designer, Grid, PlantSpec, SweepError, SweepPoint};
 
 use crate::args::{Format, ModelArgs, SimArgs};
-use crate::cmd_design::{list_text, per_link};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{finite_or_null, num, print_json};
@@ -153,12 +152,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                 "fell_at_s": opt_json(p.fell_at),
                 "status": status_str(p),
             })).collect::<Vec<_>>(),
-            "params": {
-                "l": per_link(&spec.l), "g": spec.g, "system": spec.system.as_str(),
-                "d": args.d, "ansatz": design.label(&spec), "plant_l": per_link(&plant.l), "plant_g": plant.g,
+            "params": sta_design::report::with_params(json!({
+                "d": args.d, "ansatz": design.label(&spec),
                 "method": sim.settings().method.as_str(), "rtol": sim.settings().rtol,
                 "atol": sim.settings().atol,
-            },
+            }), spec.parameters("").into_iter().chain(plant.parameters("plant_")).collect()),
         })),
         Format::Table => {
             let mut out = std::io::stdout().lock();
@@ -168,9 +166,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             };
             writeln!(
                 out,
-                "Θ against tf: {} design, l = {} m, d = {} m, rtol {:e}",
+                "Θ against tf: {} design, {}, d = {} m, rtol {:e}",
                 design.label(&spec),
-                list_text(&spec.l),
+                spec.parameters_text(),
                 args.d,
                 sim.settings().rtol
             )

@@ -28,15 +28,8 @@ use crate::source::DesignSource;
 pub struct TrackArgs {
     #[command(flatten)]
     source: DesignSource,
-    /// True lengths of the plant, m, cart outward (default: the design's --l).
-    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
-    plant_l: Option<FloatList>,
-    /// True masses of the plant, kg (default: the design's --m).
-    #[arg(long, value_parser = crate::args::parse_list, allow_negative_numbers = true)]
-    plant_m: Option<FloatList>,
-    /// True gravity, m/s² (default: the design's --g).
-    #[arg(long, allow_negative_numbers = true)]
-    plant_g: Option<f64>,
+    #[command(flatten)]
+    truth: crate::args::TruePlantArgs,
     #[command(flatten)]
     trial: TrialArgs,
     /// Monte Carlo runs (1 to 1000000, and runs × rate × (tf + settle) at most 2e7 controller
@@ -168,9 +161,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         atol: 1e-12,
         method: crate::args::MethodArg::Dop853,
         high_accuracy: false,
-        plant_l: args.plant_l.clone(),
-        plant_m: args.plant_m.clone(),
-        plant_g: args.plant_g,
+        truth: args.truth.clone(),
     };
     let truth_spec = sim.plant_spec(&resolved.plant)?;
     let truth = truth_spec.build()?;

@@ -19,10 +19,14 @@ use thiserror::Error;
 
 /// The `format` field of a design file.
 pub const FORMAT: &str = "sta-design";
-/// The version of the design-file format this build writes. It also reads version 2 (the
-/// same fields without the [`DesignCheck`]: the coefficients are all it can compare);
-/// version 1 (a single pendulum's file, from before chains) is refused.
-pub const VERSION: u32 = 3;
+/// The version of the design-file format this build writes (4: the plant's kind and any of
+/// its parameters, each with its digest). It also reads version 3 (a chain's `l` and `m` only,
+/// digested as `plant.l` and `plant.m`) and version 2 (the same fields without the
+/// [`DesignCheck`]: the coefficients are all it can compare); version 1 (a single pendulum's
+/// file, from before chains) is refused.
+pub const VERSION: u32 = 4;
+/// The first version whose plant may be of any kind and carry any of its parameters.
+pub const KINDS_SINCE: u32 = 4;
 /// The earliest version this build reads.
 pub const OLDEST_READ: u32 = 2;
 /// The largest design file read, bytes (a file of bernstein:1000 is about 30 kB).
@@ -160,12 +164,28 @@ fn digest(v: &impl Serialize) -> String {
     fnv1a(serde_json::to_string(v).unwrap_or_default().as_bytes())
 }
 
-/// The digest of each part of `spec` and of `label`, by the part's name in messages.
-fn digests(spec: &DesignSpec, label: &str) -> BTreeMap<String, String> {
+/// The digest of each part of `spec` and of `label`, by the part's name in messages, as a file
+/// of format `version` has them: from version 4 the plant's kind and each parameter stored
+/// (`plant.com`, …), before it a chain's `plant.l` and `plant.m`.
+fn digests(spec: &DesignSpec, label: &str, version: u32) -> BTreeMap<String, String> {
     let (p, c) = (&spec.plant, &spec.choice);
-    [
-        ("plant.l", digest(&p.l)),
-        ("plant.m", digest(&p.m)),
+    let plant: Vec<(String, String)> = if version >= KINDS_SINCE {
+        std::iter::once(("plant.kind".to_string(), digest(&p.kind)))
+            .chain(
+                p.parameter_names()
+                    .map(|n| (format!("plant.{n}"), digest(&p.stored(n)))),
+            )
+            .collect()
+    } else {
+        vec![
+            ("plant.l".into(), digest(&p.stored("l"))),
+            ("plant.m".into(), digest(&p.stored("m"))),
+        ]
+    };
+    plant
+        .into_iter()
+        .chain(
+            [
         ("plant.g", digest(&p.g)),
         ("plant.system", digest(&p.system)),
         ("d", digest(&spec.d)),
@@ -175,10 +195,11 @@ fn digests(spec: &DesignSpec, label: &str) -> BTreeMap<String, String> {
         ("limits", digest(&c.limits)),
         ("robust", digest(&c.robust)),
         ("label", digest(&label)),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect()
+            ]
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v)),
+        )
+        .collect()
 }
 
 fn samples(motion: &dyn CartMotion) -> Vec<CheckSample> {
@@ -201,14 +222,15 @@ impl DesignCheck {
     /// The check of a design described by `spec`, labelled `label`, with motion `motion`.
     pub fn of(spec: &DesignSpec, label: &str, motion: &dyn CartMotion) -> Self {
         Self {
-            digests: digests(spec, label),
+            digests: digests(spec, label, VERSION),
             samples: samples(motion),
         }
     }
 
-    /// The first part of `spec` (or the label) that is not the one the check was made for.
-    pub fn edited_part(&self, spec: &DesignSpec, label: &str) -> Option<String> {
-        let now = digests(spec, label);
+    /// The first part of `spec` (or the label) that is not the one the check of a file of
+    /// format `version` was made for.
+    pub fn edited_part(&self, spec: &DesignSpec, label: &str, version: u32) -> Option<String> {
+        let now = digests(spec, label, version);
         now.iter()
             .find(|(k, v)| self.digests.get(*k) != Some(*v))
             .map(|(k, _)| k.clone())

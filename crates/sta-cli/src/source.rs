@@ -16,10 +16,10 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use sta_design::{DesignSpec, PlantSpec};
 
-use crate::args::{parse_list, plant_spec, FloatList, MoveArgs, SystemArg};
+use crate::args::{ModelArgs, MoveArgs};
 use crate::design::{DesignChoice, Designed};
 use crate::design_file::{
-    DesignCheck, DesignFile, DesignFileError, FORMAT, MAX_BYTES, OLDEST_READ, VERSION,
+    DesignCheck, DesignFile, DesignFileError, FORMAT, KINDS_SINCE, MAX_BYTES, OLDEST_READ, VERSION,
 };
 use crate::error::CliError;
 
@@ -57,21 +57,12 @@ pub struct DesignSource {
         "l", "m", "d", "tf", "g", "system", "ansatz", "objective", "robust",
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
         "insensitive", "residual_max", "range_samples",
+        "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "param",
     ])]
     pub load: Option<PathBuf>,
-    /// Link lengths, m, cart outward (required without --load): `--l 1,0.8` is a double
-    /// pendulum.
-    #[arg(long, value_parser = parse_list, allow_negative_numbers = true, required_unless_present = "load")]
-    pub l: Option<FloatList>,
-    /// Link masses, kg, cart outward (default 1 each; only ratios matter).
-    #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
-    pub m: Option<FloatList>,
-    /// Gravity g, m/s².
-    #[arg(long, default_value_t = sta_core::STANDARD_GRAVITY, allow_negative_numbers = true)]
-    pub g: f64,
-    /// Orientation of the plant.
-    #[arg(long, value_enum, default_value_t = SystemArg::Inverted)]
-    pub system: SystemArg,
+    /// The design's plant (required without --load: `--l`, or `--plant KIND --param …`).
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Cart displacement d, m (required without --load).
     #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
     pub d: Option<f64>,
@@ -90,14 +81,8 @@ impl DesignSource {
             Some(path) => load(path, self.choice.max_seconds),
             None => {
                 let missing = |name: &str| CliError::Usage(format!("missing --{name}"));
-                let l = self.l.as_ref().ok_or_else(|| missing("l"))?;
                 let r = Resolved {
-                    plant: plant_spec(
-                        &l.0,
-                        self.m.as_ref().map(|m| m.0.as_slice()),
-                        self.g,
-                        self.system,
-                    )?,
+                    plant: self.model.spec()?,
                     mv: MoveArgs {
                         d: self.d.ok_or_else(|| missing("d"))?,
                         tf: self.tf.ok_or_else(|| missing("tf"))?,
@@ -194,7 +179,7 @@ fn read_text(path: &Path, shown: &str) -> Result<String, DesignFileError> {
 
 /// Reads a design file (`-`: standard input), re-derives its design from the description
 /// and checks that nothing was edited: no unknown key, every part of the description and the
-/// label as saved (version 3), the same coefficients and the same motion at the check's
+/// label as saved (versions 3 and 4), the same coefficients and the same motion at the check's
 /// instants.
 pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliError> {
     let shown = if crate::sink::is_stdout(path) {
@@ -249,8 +234,25 @@ pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliEr
             .check
             .as_ref()
             .ok_or_else(|| invalid(format!("a version {} file has a check", file.version)))?;
-        if let Some(field) = check.edited_part(d, &file.label) {
+        if let Some(field) = check.edited_part(d, &file.label, file.version) {
             return Err(edited(field).into());
+        }
+    }
+    if file.version < KINDS_SINCE {
+        // an older file describes a chain by its l and m alone: anything else was added to it
+        if d.plant.kind != sta_design::CHAIN {
+            return Err(invalid(format!(
+                "a version {} file has no plant kind (kinds are version {KINDS_SINCE})",
+                file.version
+            ))
+            .into());
+        }
+        if let Some(n) = d.plant.parameter_names().find(|n| !["l", "m"].contains(n)) {
+            return Err(invalid(format!(
+                "a version {} file has no plant.{n} (it is version {KINDS_SINCE})",
+                file.version
+            ))
+            .into());
         }
     }
     d.plant.build().map_err(|e| invalid(e.to_string()))?;

@@ -243,7 +243,7 @@ pub fn perturbed(
         )));
     }
     match parameter {
-        RangeParameter::Lengths => plant.try_scaled(ratio),
+        RangeParameter::Lengths => plant.scaled(ratio),
         RangeParameter::Gravity => plant.perturbed("g", None, ratio),
         RangeParameter::Length(k) => plant.perturbed("l", Some(k - 1), ratio),
         RangeParameter::Mass(k) => {

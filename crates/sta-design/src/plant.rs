@@ -299,14 +299,9 @@ impl PlantSpec {
         })
     }
 
-    /// The same plant with every length multiplied by `k` (a common length scale).
-    pub fn scaled(&self, k: f64) -> Self {
-        // the kinds with no length keep their values: the run then shows no change
-        self.try_scaled(k).unwrap_or_else(|_| self.clone())
-    }
-
-    /// As [`scaled`](Self::scaled), an error for a kind without lengths.
-    pub fn try_scaled(&self, k: f64) -> Result<Self, DesignError> {
+    /// The same plant with every length multiplied by `k` (a common length scale); an input
+    /// error for a kind without lengths.
+    pub fn scaled(&self, k: f64) -> Result<Self, DesignError> {
         self.plant_kind()?.scaled(self, k)
     }
 

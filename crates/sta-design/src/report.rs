@@ -337,7 +337,7 @@ mod tests {
     fn simulation_params_and_length_sensitivity() {
         let crane = PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 2.0]).hanging();
         let settings = SimSettings::default();
-        let p = simulation_params(&settings, &crane.scaled(1.05), true, false);
+        let p = simulation_params(&settings, &crane.scaled(1.05).unwrap(), true, false);
         assert_eq!(p["plant_l"], json!([1.05, 1.05]));
         assert_eq!(p["plant_m"], json!([1.0, 2.0]));
         assert_eq!(p["plant_g"], json!(crane.g));

@@ -3,7 +3,8 @@
 //! (SMIL) or a strip of frames (SVG, PNG). The pendulum is drawn from the model of `docs/theory.md` (T1.1): link k hangs from
 //! the end of link k − 1 (the first from the cart) at angle θ_k from the vertical of its
 //! equilibrium, its end at `(x + l sin θ, σ l cos θ)` relative to its pivot (σ = +1 inverted,
-//! −1 hanging).
+//! −1 hanging). A point mass on a massless rod is drawn as a bob at the rod's end; a rigid link
+//! (`docs/theory.md` §10) as a bar of its length with its centre of mass marked on it.
 //!
 //! A [`Scene`] is only sampled data — cart positions, link angles, captions — so anything that
 //! produces a trajectory (a design simulated on its plant, a tracked run, a file) can be drawn.
@@ -15,6 +16,11 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{draw_err, PlotError};
+
+/// The colour of the last link's bob (a point mass).
+const BOB_LAST: RGBColor = RGBColor(213, 94, 0);
+/// The colour of a rigid bar's centre-of-mass mark.
+const COM_MARK: RGBColor = RGBColor(0, 158, 115);
 use crate::fonts::ensure_fonts;
 
 /// A sampled move to draw.
@@ -33,6 +39,9 @@ pub struct Scene {
     pub lengths: Vec<f64>,
     /// +1 for an inverted pendulum (links above the cart), −1 for a hanging one.
     pub sigma: f64,
+    /// For each link, its centre of mass from the joint nearer the cart (m) when it is a rigid
+    /// bar, `None` for a point mass at its end; empty: every link a point mass.
+    pub centres_of_mass: Vec<Option<f64>>,
     /// The readout of each frame (time, angles, excitation).
     pub captions: Vec<String>,
     /// Marks on the rail (start and target), m.
@@ -76,6 +85,12 @@ impl Scene {
         }
         if self.angles.iter().any(|a| a.len() != self.lengths.len()) {
             return bad("every instant needs one angle per link");
+        }
+        if !self.centres_of_mass.is_empty() && self.centres_of_mass.len() != self.lengths.len() {
+            return bad("centres of mass need one entry per link (or none)");
+        }
+        if self.centres_of_mass.iter().flatten().any(|c| !c.is_finite()) {
+            return bad("centres of mass need finite values");
         }
         let finite = |v: &f64| v.is_finite();
         if !self.t.iter().all(finite)
@@ -214,22 +229,34 @@ impl Scene {
         );
         let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).max(1.0) as u32);
         let r = ((5.0 * scale).max(2.0)) as i32;
+        let bar_style = RGBColor(90, 90, 90).stroke_width((7.0 * scale).max(3.0) as u32);
         for (k, (l, th)) in self.lengths.iter().zip(&self.angles[i]).enumerate() {
             let (nx, ny) = (px + l * th.sin(), py + self.sigma * l * th.cos());
-            body.draw(&PathElement::new(
-                vec![to_px(px, py), to_px(nx, ny)],
-                link_style,
-            ))
-            .map_err(draw_err)?;
+            let centre = self.centres_of_mass.get(k).copied().flatten();
+            let style = if centre.is_some() { bar_style } else { link_style };
+            body.draw(&PathElement::new(vec![to_px(px, py), to_px(nx, ny)], style))
+                .map_err(draw_err)?;
             body.draw(&Circle::new(to_px(px, py), r / 2 + 1, BLACK.filled()))
                 .map_err(draw_err)?;
-            let color = if k + 1 == self.lengths.len() {
-                RGBColor(213, 94, 0)
-            } else {
-                RGBColor(80, 80, 80)
-            };
-            body.draw(&Circle::new(to_px(nx, ny), r, color.filled()))
-                .map_err(draw_err)?;
+            match centre {
+                // a rigid bar: its centre of mass marked where it is, no bob at the end
+                Some(c) => {
+                    let (cx, cy) = (px + c * th.sin(), py + self.sigma * c * th.cos());
+                    body.draw(&Circle::new(to_px(cx, cy), r, COM_MARK.filled()))
+                        .map_err(draw_err)?;
+                    body.draw(&Circle::new(to_px(cx, cy), r, BLACK.stroke_width(1)))
+                        .map_err(draw_err)?;
+                }
+                None => {
+                    let color = if k + 1 == self.lengths.len() {
+                        BOB_LAST
+                    } else {
+                        RGBColor(80, 80, 80)
+                    };
+                    body.draw(&Circle::new(to_px(nx, ny), r, color.filled()))
+                        .map_err(draw_err)?;
+                }
+            }
             (px, py) = (nx, ny);
         }
         // scale bar: 1 m, or the reach rounded
@@ -442,6 +469,7 @@ mod tests {
             angles: (0..n).map(|i| vec![0.1 * i as f64; links]).collect(),
             lengths: vec![1.0; links],
             sigma: 1.0,
+            centres_of_mass: Vec::new(),
             captions: (0..n).map(|i| format!("t = {i} s, θ = 1°")).collect(),
             marks: vec![0.0, 2.0],
         }
@@ -499,6 +527,34 @@ mod tests {
         assert!(white);
     }
 
+    fn pixels_of(s: &Scene, colour: [u8; 3]) -> usize {
+        let (w, h) = (480u32, 300u32);
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            s.draw_frame(&root, 0).unwrap();
+            root.present().unwrap();
+        }
+        buf.chunks(3).filter(|p| *p == colour).count()
+    }
+
+    #[test]
+    fn rigid_links_are_bars_with_their_centre_marked_and_point_masses_bobs() {
+        let bob = [BOB_LAST.0, BOB_LAST.1, BOB_LAST.2];
+        let mark = [COM_MARK.0, COM_MARK.1, COM_MARK.2];
+        let points = scene(2);
+        assert!(pixels_of(&points, bob) > 0);
+        assert_eq!(pixels_of(&points, mark), 0);
+        let mut rods = scene(2);
+        rods.centres_of_mass = vec![Some(0.5), Some(0.5)];
+        assert_eq!(pixels_of(&rods, bob), 0);
+        assert!(pixels_of(&rods, mark) > 0);
+        // a mixed chain: a bar at the cart, a point mass at the end
+        let mut mixed = scene(2);
+        mixed.centres_of_mass = vec![Some(0.5), None];
+        assert!(pixels_of(&mixed, bob) > 0 && pixels_of(&mixed, mark) > 0);
+    }
+
     #[test]
     fn bad_scenes_are_errors() {
         let mut s = scene(1);
@@ -509,6 +565,9 @@ mod tests {
         assert!(s.validate().is_err());
         let mut s = scene(1);
         s.lengths[0] = 0.0;
+        assert!(s.validate().is_err());
+        let mut s = scene(2);
+        s.centres_of_mass = vec![Some(0.5)];
         assert!(s.validate().is_err());
     }
 }

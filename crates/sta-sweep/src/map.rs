@@ -190,7 +190,9 @@ pub fn map_scaled(
     let plants = ls
         .iter()
         .map(|&k| {
-            let spec = base.scaled(k);
+            let spec = base
+                .scaled(k)
+                .map_err(|e| SweepError::Plant(e.to_string()))?;
             let omega = spec
                 .build()
                 .map_err(|e| SweepError::Plant(e.to_string()))?

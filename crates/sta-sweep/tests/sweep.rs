@@ -211,7 +211,7 @@ fn chains_sweep_and_map_over_a_common_length_scale() {
     .unwrap();
     let b = sweep_tf(
         &design,
-        &Case::new(crane.scaled(4.0), 8.0).unwrap(),
+        &Case::new(crane.scaled(4.0).unwrap(), 8.0).unwrap(),
         &[6.0],
         &sim(),
     )
