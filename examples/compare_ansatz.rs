@@ -152,7 +152,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let f = CartFigures::measure(&*p, 20_001);
             let mut cells = vec![theta_cell(&sim, &*p, &*pendulum.build()?)];
             for rel in [0.95, 0.99, 1.01, 1.05] {
-                cells.push(theta_cell(&sim, &*p, &*pendulum.scaled(rel).build()?));
+                cells.push(theta_cell(&sim, &*p, &*pendulum.scaled(rel)?.build()?));
             }
             println!(
                 "| {} | {:.4} | {:.4} | {:.3} | [{}, {}] | {} | {} |",
@@ -220,7 +220,7 @@ fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
         let mv = Move::new(d, tf)?;
         println!(
             "\n## double pendulum, {what}: l = ({}, {}) m, d = {d} m, tf = {tf} s; Θ by DOP853, rtol 1e-12, atol 1e-18\n",
-            plant.l[0], plant.l[1]
+            plant.stored("l")[0], plant.stored("l")[1]
         );
         println!("| design | peak speed m/s | peak accel. m/s² | cart range m | max θ1, θ2 ° | Θ exact ° | Θ l−1 % ° | Θ l+1 % ° |");
         println!("|---|---|---|---|---|---|---|---|");
@@ -243,7 +243,7 @@ fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
                 .collect();
             let mut cells = vec![theta_cell(sim, &*p, &*plant.build()?)];
             for rel in [0.99, 1.01] {
-                cells.push(theta_cell(sim, &*p, &*plant.scaled(rel).build()?));
+                cells.push(theta_cell(sim, &*p, &*plant.scaled(rel)?.build()?));
             }
             println!(
                 "| {} | {:.4} | {:.4} | [{}, {}] | {} | {} |",

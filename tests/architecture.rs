@@ -87,3 +87,121 @@ fn the_architecture_drawing_is_the_build() {
         }
     }
 }
+
+/// Every `.rs` file under `dir`, recursively.
+fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The places `text` reads field `field` of an expression named one of `owners` (`plant.l`,
+/// `spec.m[0]`), a method call (`plant.l()`) not counting: `(line, the line)`.
+fn field_reads(text: &str, owners: &[&str], field: &str) -> Vec<(usize, String)> {
+    let mut hits = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim_start().starts_with("//") {
+            continue;
+        }
+        for owner in owners {
+            let needle = format!("{owner}.{field}");
+            let mut from = 0;
+            while let Some(at) = line[from..].find(&needle) {
+                let start = from + at;
+                let end = start + needle.len();
+                let before = line[..start].chars().next_back();
+                let after = line[end..].chars().next();
+                // a name in a string or in backquotes (a design file's `plant.l`) is no read
+                let word_start =
+                    !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '"' || c == '`');
+                let word_end = !after.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '(');
+                if word_start && word_end {
+                    hits.push((i + 1, line.trim().to_string()));
+                }
+                from = end;
+            }
+        }
+    }
+    hits
+}
+
+/// Above the core, a plant is its kind and its parameters (`sta_design::PlantKind`): no front
+/// end reads a plant's lengths or masses as fields (`plant.l`), only the plant kinds in
+/// `crates/sta-design/src/plants/` know what their parameters mean; and nothing downcasts a
+/// plant (`as_any`): the simulator's fast kernel is offered by the plant (`Plant::kernel`).
+#[test]
+fn no_front_end_reads_a_plants_fields_and_nothing_downcasts_a_plant() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in [
+        "crates/sta-cli/src",
+        "crates/sta-design/src",
+        "crates/sta-sweep/src",
+        "crates/sta-track/src",
+        "crates/sta-plot/src",
+        "python/src",
+        "examples",
+    ] {
+        rust_files(&root.join(dir), &mut files);
+    }
+    assert!(files.len() > 20, "the front ends' sources are found");
+    let owners = [
+        "plant",
+        "spec",
+        "plant_spec",
+        "truth",
+        "truth_spec",
+        "design",
+        "model",
+        "base",
+        "self.spec",
+        "s",
+        "p",
+    ];
+    let mut offences = Vec::new();
+    for f in &files {
+        let rel = f.strip_prefix(root).unwrap().to_string_lossy().replace('\\', "/");
+        if rel.starts_with("crates/sta-design/src/plants/") {
+            continue;
+        }
+        let text = std::fs::read_to_string(f).unwrap();
+        for field in ["l", "m"] {
+            for (line, code) in field_reads(&text, &owners, field) {
+                offences.push(format!("{rel}:{line}: {code}"));
+            }
+        }
+    }
+    assert!(
+        offences.is_empty(),
+        "a plant's fields read above the core (ask its PlantKind):\n{}",
+        offences.join("\n")
+    );
+    let mut casts = Vec::new();
+    let mut all = Vec::new();
+    rust_files(&root.join("crates"), &mut all);
+    rust_files(&root.join("python/src"), &mut all);
+    for f in &all {
+        let text = std::fs::read_to_string(f).unwrap();
+        if text.contains("as_any") {
+            casts.push(f.strip_prefix(root).unwrap().display().to_string());
+        }
+    }
+    assert!(casts.is_empty(), "as_any downcasts: {casts:?}");
+}
+
+#[test]
+fn the_field_scan_sees_a_field_read_and_not_a_method_call() {
+    let text = "let a = plant.l[0];\nlet b = truth.l();\nlet c = spec.m;\nlet d = myplant.l;";
+    let hits = field_reads(text, &["plant", "truth", "spec"], "l");
+    assert_eq!(hits.len(), 1);
+    assert_eq!(hits[0].0, 1);
+    assert_eq!(field_reads(text, &["spec"], "m").len(), 1);
+}

@@ -21,7 +21,7 @@ use pyo3::prelude::*;
 use sta_core::STANDARD_GRAVITY;
 
 use crate::errors::{Fell, NoSolution};
-use crate::plants::{PyChain, PyPendulum};
+use crate::plants::{PyChain, PyPendulum, PyPlant};
 use crate::protocol::PyProtocol;
 
 /// The native module of the `sta` package.
@@ -30,6 +30,10 @@ fn _sta(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<PyPendulum>()?;
     m.add_class::<PyChain>()?;
+    m.add_class::<PyPlant>()?;
+    m.add_function(wrap_pyfunction!(plants::rod, m)?)?;
+    m.add_function(wrap_pyfunction!(plants::plant, m)?)?;
+    m.add_function(wrap_pyfunction!(plants::plant_kinds, m)?)?;
     m.add_class::<PyProtocol>()?;
     m.add_function(wrap_pyfunction!(protocol::design, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;

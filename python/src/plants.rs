@@ -1,8 +1,11 @@
-//! The plant classes `Pendulum` and `Chain`, and the parsing of a call's plant: a plant object
-//! or the keywords l, m, g, system, and the simulated plant of `plant_l`, `plant_m`, `plant_g`.
+//! The plant classes `Pendulum`, `Chain` (with the rigid links, joint damping and cart of
+//! `docs/theory.md` §10; `Rod` makes uniform rods) and `Plant` (any registered plant kind, made
+//! by `plant("kind", name=value, …)`), and the parsing of a call's plant: a plant object or the
+//! keywords l, m, g, system, and the simulated plant of `plant_l`, `plant_m`, `plant_g`.
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use sta_core::{Orientation, STANDARD_GRAVITY};
 use sta_design::PlantSpec;
 
@@ -64,7 +67,7 @@ impl PyPendulum {
     /// Length, m.
     #[getter]
     fn l(&self) -> f64 {
-        self.spec.l[0]
+        self.spec.stored("l")[0]
     }
     /// Gravity, m/s².
     #[getter]
@@ -84,7 +87,7 @@ impl PyPendulum {
     /// Natural angular frequency sqrt(g/l), rad/s.
     #[getter]
     fn omega(&self) -> f64 {
-        (self.spec.g / self.spec.l[0]).sqrt()
+        (self.spec.g / self.spec.stored("l")[0]).sqrt()
     }
     /// The plant's default ansatz (poly7, the paper's unique polynomial design).
     fn default_ansatz(&self) -> String {
@@ -93,7 +96,7 @@ impl PyPendulum {
     fn __repr__(&self) -> String {
         format!(
             "Pendulum(l={}, g={}, system='{}')",
-            self.spec.l[0],
+            self.spec.stored("l")[0],
             self.spec.g,
             self.spec.system.as_str()
         )
@@ -107,7 +110,7 @@ impl PyPendulum {
         let py = slf.py();
         let s = &slf.get().spec;
         let cls = slf.get_type().into_any().unbind();
-        let args = (s.l[0], s.g, s.system.as_str())
+        let args = (s.stored("l")[0], s.g, s.system.as_str())
             .into_pyobject(py)?
             .into_any()
             .unbind();
@@ -116,10 +119,13 @@ impl PyPendulum {
 }
 
 /// A chain of `len(l)` links on a cart (a double pendulum, a crane's hook and load, …):
-/// lengths `l` (m) and masses `m` (kg, one per link; default 1 kg each — only ratios matter),
-/// cart outward; gravity `g`; `system` "inverted" or "hanging". One link is the single
-/// pendulum. Raises ValueError for lengths or masses that are not positive and finite, or
-/// counts that differ.
+/// lengths `l` (m) and masses `m` (kg, one per link; default 1 kg each — only ratios matter
+/// for point masses), cart outward; gravity `g`; `system` "inverted" or "hanging". One link is
+/// the single pendulum. Rigid links (`docs/theory.md` §10): `com` (m, each link's centre of mass
+/// from the joint nearer the cart; default its length) and `inertia` (kg m², about the centre
+/// of mass; default 0); `damping` (N m s/rad at each joint); `cart_mass` (kg) and
+/// `cart_friction` (N s/m) for a cart driven by a force. Raises ValueError for values that are
+/// not valid, or counts that differ.
 #[pyclass(frozen, module = "sta", name = "Chain")]
 #[derive(Clone)]
 pub(crate) struct PyChain {
@@ -129,25 +135,74 @@ pub(crate) struct PyChain {
 #[pymethods]
 impl PyChain {
     #[new]
-    #[pyo3(signature = (l, m = None, g = STANDARD_GRAVITY, system = "inverted"))]
-    fn new(l: Vec<f64>, m: Option<Vec<f64>>, g: f64, system: &str) -> PyResult<Self> {
-        let spec = PlantSpec::chain(l, m.unwrap_or_default())
-            .with_gravity(g)
-            .with_system(system_of(system)?);
+    #[pyo3(signature = (
+        l, m = None, g = STANDARD_GRAVITY, system = "inverted", com = None, inertia = None,
+        damping = None, cart_mass = None, cart_friction = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        l: Vec<f64>,
+        m: Option<Vec<f64>>,
+        g: f64,
+        system: &str,
+        com: Option<Vec<f64>>,
+        inertia: Option<Vec<f64>>,
+        damping: Option<Vec<f64>>,
+        cart_mass: Option<f64>,
+        cart_friction: Option<f64>,
+    ) -> PyResult<Self> {
+        let spec = with_bodies(
+            PlantSpec::chain(l, m.unwrap_or_default()),
+            [
+                ("com", com),
+                ("inertia", inertia),
+                ("damping", damping),
+                ("cart_mass", cart_mass.map(|v| vec![v])),
+                ("cart_friction", cart_friction.map(|v| vec![v])),
+            ],
+        )
+        .with_gravity(g)
+        .with_system(system_of(system)?);
         Ok(Self {
             spec: checked(spec)?,
         })
     }
 
+    /// Centres of mass, m from the joint nearer the cart (None: point masses).
+    #[getter]
+    fn com(&self) -> Option<Vec<f64>> {
+        self.spec.values_given("com").map(<[f64]>::to_vec)
+    }
+    /// Moments of inertia about the centres of mass, kg m² (None: point masses).
+    #[getter]
+    fn inertia(&self) -> Option<Vec<f64>> {
+        self.spec.values_given("inertia").map(<[f64]>::to_vec)
+    }
+    /// Joint damping, N m s/rad (None: undamped).
+    #[getter]
+    fn damping(&self) -> Option<Vec<f64>> {
+        self.spec.values_given("damping").map(<[f64]>::to_vec)
+    }
+    /// The cart's mass, kg (None: the cart follows any acceleration).
+    #[getter]
+    fn cart_mass(&self) -> Option<f64> {
+        self.spec.values_given("cart_mass").map(|v| v[0])
+    }
+    /// Viscous friction on the cart, N s/m (None: none).
+    #[getter]
+    fn cart_friction(&self) -> Option<f64> {
+        self.spec.values_given("cart_friction").map(|v| v[0])
+    }
+
     /// Link lengths, m, cart outward.
     #[getter]
     fn l(&self) -> Vec<f64> {
-        self.spec.l.clone()
+        self.spec.stored("l").to_vec()
     }
     /// Masses, kg, cart outward.
     #[getter]
-    fn m(&self) -> Vec<f64> {
-        self.spec.masses()
+    fn m(&self) -> PyResult<Vec<f64>> {
+        self.spec.values("m").map_err(design_err)
     }
     /// Gravity, m/s².
     #[getter]
@@ -170,10 +225,21 @@ impl PyChain {
         self.spec.default_ansatz()
     }
     fn __repr__(&self) -> String {
+        let mut extra = String::new();
+        for name in ["com", "inertia", "damping"] {
+            if let Some(v) = self.spec.values_given(name) {
+                extra += &format!(", {name}={v:?}");
+            }
+        }
+        for name in ["cart_mass", "cart_friction"] {
+            if let Some(v) = self.spec.values_given(name) {
+                extra += &format!(", {name}={}", v[0]);
+            }
+        }
         format!(
-            "Chain(l={:?}, m={:?}, g={}, system='{}')",
-            self.spec.l,
-            self.spec.masses(),
+            "Chain(l={:?}, m={:?}, g={}, system='{}'{extra})",
+            self.spec.stored("l"),
+            self.spec.values("m").unwrap_or_default(),
             self.spec.g,
             self.spec.system.as_str()
         )
@@ -187,7 +253,18 @@ impl PyChain {
         let py = slf.py();
         let s = &slf.get().spec;
         let cls = slf.get_type().into_any().unbind();
-        let args = (s.l.clone(), s.masses(), s.g, s.system.as_str())
+        let given = |n: &str| s.values_given(n).map(<[f64]>::to_vec);
+        let args = (
+            s.stored("l").to_vec(),
+            s.values("m").map_err(design_err)?,
+            s.g,
+            s.system.as_str(),
+            given("com"),
+            given("inertia"),
+            given("damping"),
+            given("cart_mass").map(|v| v[0]),
+            given("cart_friction").map(|v| v[0]),
+        )
             .into_pyobject(py)?
             .into_any()
             .unbind();
@@ -195,7 +272,157 @@ impl PyChain {
     }
 }
 
-/// The plant of a call: a Pendulum or Chain object, or the keywords l, m, g, system.
+/// `spec` with each of the §10 parameters given.
+fn with_bodies<const N: usize>(
+    spec: PlantSpec,
+    values: [(&str, Option<Vec<f64>>); N],
+) -> PlantSpec {
+    values
+        .into_iter()
+        .fold(spec, |s, (name, v)| match v {
+            Some(v) => s.with_parameter(name, v),
+            None => s,
+        })
+}
+
+/// A chain of uniform rods (`docs/theory.md` §10): lengths `l` (m) and masses `m` (kg, default
+/// 1 each), each link's centre of mass at half its length and its moment of inertia m l²/12;
+/// `damping`, `cart_mass`, `cart_friction` as for `Chain`. Returns a `Chain`.
+#[pyfunction(name = "Rod")]
+#[pyo3(signature = (
+    l, m = None, g = STANDARD_GRAVITY, system = "inverted", damping = None, cart_mass = None,
+    cart_friction = None
+))]
+pub(crate) fn rod(
+    l: &Bound<'_, PyAny>,
+    m: Option<&Bound<'_, PyAny>>,
+    g: f64,
+    system: &str,
+    damping: Option<Vec<f64>>,
+    cart_mass: Option<f64>,
+    cart_friction: Option<f64>,
+) -> PyResult<PyChain> {
+    let spec = with_bodies(
+        PlantSpec::chain(lengths("l", l)?, masses("m", m)?).with_rods(),
+        [
+            ("damping", damping),
+            ("cart_mass", cart_mass.map(|v| vec![v])),
+            ("cart_friction", cart_friction.map(|v| vec![v])),
+        ],
+    )
+    .with_gravity(g)
+    .with_system(system_of(system)?);
+    Ok(PyChain {
+        spec: checked(spec)?,
+    })
+}
+
+/// A plant of any registered kind (`sta.plant_kinds()` lists them): made by
+/// `sta.plant("flexure", omega=125.0, zeta=0.02)`; usable wherever a plant is taken.
+#[pyclass(frozen, module = "sta", name = "Plant")]
+#[derive(Clone)]
+pub(crate) struct PyPlant {
+    pub(crate) spec: PlantSpec,
+}
+
+#[pymethods]
+impl PyPlant {
+    /// The kind's name.
+    #[getter]
+    fn kind(&self) -> String {
+        self.spec.kind.clone()
+    }
+    /// The parameters given, by name (each a list of values).
+    #[getter]
+    fn params(&self) -> std::collections::BTreeMap<String, Vec<f64>> {
+        self.spec
+            .parameter_names()
+            .map(|n| (n.to_string(), self.spec.stored(n).to_vec()))
+            .collect()
+    }
+    /// Gravity, m/s².
+    #[getter]
+    fn g(&self) -> f64 {
+        self.spec.g
+    }
+    /// "inverted" or "hanging".
+    #[getter]
+    fn system(&self) -> &'static str {
+        self.spec.system.as_str()
+    }
+    /// Number of links (0 for a plant without links).
+    #[getter]
+    fn links(&self) -> usize {
+        self.spec.links()
+    }
+    /// The plant's default ansatz.
+    fn default_ansatz(&self) -> String {
+        self.spec.default_ansatz()
+    }
+    fn __repr__(&self) -> String {
+        let params: Vec<String> = self
+            .spec
+            .parameter_names()
+            .map(|n| format!("{n}={:?}", self.spec.stored(n)))
+            .collect();
+        format!("plant('{}', {})", self.spec.kind, params.join(", "))
+    }
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .downcast::<PyPlant>()
+            .is_ok_and(|o| o.get().spec == self.spec)
+    }
+}
+
+/// A plant of the registered kind `kind` with its parameters as keywords (a number or a list of
+/// numbers each), gravity `g` and `system`: `sta.plant("chain", l=[1.0], com=[0.5])`,
+/// `sta.plant("flexure", omega=125.0)`. Raises ValueError for an unknown kind or parameter.
+#[pyfunction(name = "plant")]
+#[pyo3(signature = (kind, g = STANDARD_GRAVITY, system = "inverted", **params))]
+pub(crate) fn plant(
+    kind: &str,
+    g: f64,
+    system: &str,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<PyPlant> {
+    sta_design::plant_kind(kind).map_err(design_err)?;
+    let mut spec = if kind == sta_design::CHAIN {
+        PlantSpec::chain(Vec::new(), Vec::new())
+    } else {
+        PlantSpec::of_kind(kind)
+    };
+    if let Some(params) = params {
+        for (name, value) in params.iter() {
+            let name: String = name.extract()?;
+            spec = spec.with_parameter(&name, lengths(&name, &value)?);
+        }
+    }
+    let spec = spec.with_gravity(g).with_system(system_of(system)?);
+    Ok(PyPlant {
+        spec: checked(spec)?,
+    })
+}
+
+/// The registered plant kinds: for each, its name, a summary and its parameters
+/// (name, unit, help).
+#[pyfunction]
+pub(crate) fn plant_kinds() -> Vec<(String, String, Vec<(String, String, String)>)> {
+    sta_design::plant_kinds()
+        .iter()
+        .map(|k| {
+            (
+                k.name().to_string(),
+                k.summary().to_string(),
+                k.parameters()
+                    .iter()
+                    .map(|p| (p.name.to_string(), p.unit.to_string(), p.help.to_string()))
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+/// The plant of a call: a Pendulum, Chain or Plant object, or the keywords l, m, g, system.
 pub(crate) fn plant_spec(
     plant: Option<&Bound<'_, PyAny>>,
     l: Option<&Bound<'_, PyAny>>,
@@ -215,8 +442,11 @@ pub(crate) fn plant_spec(
         if let Ok(p) = p.downcast::<PyChain>() {
             return Ok(p.get().spec.clone());
         }
+        if let Ok(p) = p.downcast::<PyPlant>() {
+            return Ok(p.get().spec.clone());
+        }
         return Err(PyValueError::new_err(format!(
-            "invalid plant: a sta.Pendulum or sta.Chain, not {}",
+            "invalid plant: a sta.Pendulum, sta.Chain or sta.plant(…), not {}",
             p.get_type().name()?
         )));
     }
@@ -241,18 +471,25 @@ pub(crate) fn true_plant(
     let mut p = design.clone();
     let plant_m = plant_m.filter(|m| !m.is_none());
     if let Some(l) = plant_l.filter(|l| !l.is_none()) {
-        p.l = lengths("plant_l", l)?;
+        let l = lengths("plant_l", l)?;
         // a plant of another number of links (the designed cart motion driving another chain,
-        // as `--plant-l` does) has 1 kg per link unless plant_m says otherwise
-        if p.l.len() != design.l.len() && plant_m.is_none() {
-            p.m = Vec::new();
+        // as `--plant-l` does) has 1 kg per link unless plant_m says otherwise, and the
+        // design's other per-link values no longer apply
+        if l.len() != design.stored("l").len() {
+            for name in ["m", "com", "inertia", "damping"] {
+                p = p.without_parameter(name);
+            }
+            if design.parameter_names().any(|n| n == "m") {
+                p = p.with_parameter("m", Vec::new());
+            }
         }
+        p = p.with_parameter("l", l);
     }
     if let Some(m) = plant_m {
-        p.m = masses("plant_m", Some(m))?;
+        p = p.with_parameter("m", masses("plant_m", Some(m))?);
     }
     if let Some(g) = plant_g {
-        p.g = g;
+        p = p.with_gravity(g);
     }
     p.build().map_err(|e| {
         let msg = e

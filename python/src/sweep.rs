@@ -56,11 +56,8 @@ fn slowest_omega(spec: &PlantSpec) -> PyResult<f64> {
 }
 
 fn plant_params(p: &PlantSpec) -> (Value, Value) {
-    if p.l.len() == 1 {
-        (json!(p.l[0]), json!(p.g))
-    } else {
-        (json!(p.l), json!(p.g))
-    }
+    let l = p.parameters("").remove("l").unwrap_or(Value::Null);
+    (l, json!(p.g))
 }
 
 fn opt(v: Option<f64>) -> Value {

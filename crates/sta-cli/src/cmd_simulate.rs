@@ -238,15 +238,22 @@ fn print_report(
         (None, Some(FictitiousAngle::Degrees(d))) => format!("{d:.6e} deg"),
         (None, None) => "-".into(),
     };
+    // a plant kind without lengths is named by its parameters
+    let parameters = if p["l"].is_null() {
+        format!("plant {}", plant.parameters_text())
+    } else {
+        format!(
+            "design l = {} m, plant l = {} m{}",
+            list_of(&p["l"]),
+            list_of(&p["plant_l"]),
+            crate::cmd_design::masses_text(plant)
+        )
+    };
     let _ = writeln!(
         out,
-
-        "simulate {name}: {} {}, design l = {} m, plant l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
+        "simulate {name}: {} {}, {parameters}, g = {} m/s^2, d = {} m, tf = {} s",
         p["system"].as_str().unwrap_or(""),
         plant_noun(plant),
-        list_of(&p["l"]),
-        list_of(&p["plant_l"]),
-        crate::cmd_design::masses_text(plant),
         p["plant_g"],
         p["d"],
         p["tf"]

@@ -56,6 +56,7 @@ pub fn rows(check: &ExactCheck) -> Vec<(String, String, &'static str)> {
     let theta = |t: Option<f64>, fell: Option<f64>| match (t, fell) {
         (_, Some(at)) => (format!("falls at t = {}", num(at)), "s"),
         (Some(t), None) => (num(t), "deg"),
+        (None, None) if !check.theta_defined => ("not defined for this plant".to_string(), ""),
         (None, None) => ("out of range".to_string(), ""),
     };
     let (v, u) = theta(check.fictitious_angle_deg, check.fell_at_s);
@@ -69,7 +70,11 @@ pub fn rows(check: &ExactCheck) -> Vec<(String, String, &'static str)> {
         format!(
             "{} deg ({})",
             num(check.theta_final_max_deg),
-            if check.within { "met" } else { "NOT met" }
+            match (check.theta_defined, check.within) {
+                (false, _) => "does not apply",
+                (true, true) => "met",
+                (true, false) => "NOT met",
+            }
         ),
         "",
     ));

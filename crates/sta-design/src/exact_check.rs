@@ -32,8 +32,17 @@ pub struct ExactCheck {
     pub plant_fell_at_s: Option<f64>,
     /// The tolerance, deg.
     pub theta_final_max_deg: f64,
-    /// Whether Θ is within the tolerance on the model and on the true plant.
+    /// Whether Θ is within the tolerance on the model and on the true plant (true, with
+    /// nothing to check, for a plant without a fictitious angle that does not fall).
     pub within: bool,
+    /// Whether the plant has a fictitious angle at all (a plant kind may not: its
+    /// [`Plant::excitation_range`] is infinite); left out of JSON when it has.
+    #[serde(skip_serializing_if = "is_true")]
+    pub theta_defined: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl ExactCheck {
@@ -58,6 +67,19 @@ impl ExactCheck {
             Some(p) => on(p)?,
             None => (None, None),
         };
+        let defined = model.excitation_range().is_finite()
+            && truth.is_none_or(|t| t.excitation_range().is_finite());
+        if !defined {
+            return Ok(Self {
+                fictitious_angle_deg: None,
+                fell_at_s: fell,
+                plant_fictitious_angle_deg: None,
+                plant_fell_at_s: plant_fell,
+                theta_final_max_deg: tolerance_deg,
+                within: fell.is_none() && plant_fell.is_none(),
+                theta_defined: false,
+            });
+        }
         let ok = |t: Option<f64>| t.is_some_and(|t| t <= tolerance_deg);
         Ok(Self {
             fictitious_angle_deg: theta,
@@ -66,6 +88,7 @@ impl ExactCheck {
             plant_fell_at_s: plant_fell,
             theta_final_max_deg: tolerance_deg,
             within: ok(theta) && (truth.is_none() || ok(plant_theta)),
+            theta_defined: true,
         })
     }
 

@@ -111,7 +111,7 @@ pub trait PlantKind: Send + Sync + fmt::Debug {
             .iter()
             .filter_map(|p| {
                 spec.values_given(p.name)
-                    .map(|v| format!("{} = {} {}", p.name, list_text(v), p.unit))
+                    .map(|v| format!("{} = {} {}", p.name, list_text(v), p.unit).trim_end().to_string())
             })
             .collect::<Vec<_>>()
             .join(", ")
@@ -412,7 +412,10 @@ impl PlantSpec {
 fn parameter_list(kind: &dyn PlantKind) -> String {
     kind.parameters()
         .iter()
-        .map(|p| format!("{} ({})", p.name, p.unit))
+        .map(|p| match p.unit {
+            "" => p.name.to_string(),
+            unit => format!("{} ({unit})", p.name),
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -129,6 +129,14 @@ pub fn optimal_tf(
     search: &TfSearch,
     sim: &Simulator,
 ) -> Result<OptimalTf, SweepError> {
+    if !case.plant.excitation_range().is_finite() {
+        // the search minimises Θ: a plant kind without one has nothing to minimise
+        return Err(SweepError::Plant(format!(
+            "the optimal duration minimises the fictitious angle Θ, which the {} plant does not \
+             have (sta sweep gives its final state against tf)",
+            case.plant.name()
+        )));
+    }
     let r = optimal_tf_with(design, case, search, sim, true);
     if r.skipped > 0 {
         return Err(SweepError::TimeBudget {

@@ -95,7 +95,7 @@ const PARAMETERS: &[Parameter] = &[
     },
     Parameter {
         name: "zeta",
-        unit: "1",
+        unit: "",
         help: "the mode's damping ratio, 0 <= zeta < 1 (default 0)",
         per_link: false,
     },
