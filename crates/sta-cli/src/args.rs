@@ -88,7 +88,7 @@ pub fn parse_list(s: &str) -> Result<FloatList, String> {
 }
 
 /// The plant model a design assumes: one link (a pendulum), a chain, rigid links with damping
-/// and a cart mass (`docs/theory.md` §10), or any registered plant kind (`--plant KIND --param
+/// and a cart mass (`docs/theory.md` §10), or any registered plant kind (`--plant KIND --set
 /// NAME=V`).
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
@@ -132,12 +132,13 @@ pub struct BodyArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub cart_friction: Option<f64>,
     /// A registered plant kind (default chain; `flexure`: a lightly damped mode), its
-    /// parameters given by --param.
+    /// parameters given by --set.
     #[arg(long, value_name = "KIND")]
     pub plant: Option<String>,
-    /// A parameter of the plant kind, `NAME=V1,V2` (repeatable; e.g. `--param omega=125`).
+    /// A parameter of the plant kind, `NAME=V1,V2` (repeatable; e.g. `--set omega=125`, or
+    /// `--set com=0.5` for the chain).
     #[arg(long, value_name = "NAME=V1,V2", allow_negative_numbers = true)]
-    pub param: Vec<String>,
+    pub set: Vec<String>,
 }
 
 impl BodyArgs {
@@ -151,7 +152,7 @@ impl BodyArgs {
             || self.cart_mass.is_some()
             || self.cart_friction.is_some()
             || self.plant.is_some()
-            || !self.param.is_empty()
+            || !self.set.is_empty()
     }
 }
 
@@ -168,9 +169,9 @@ impl ModelArgs {
     }
 }
 
-/// `NAME=V1,V2` of `--param`.
-fn parse_param(text: &str) -> Result<(String, Vec<f64>), CliError> {
-    let bad = |why: String| CliError::Usage(format!("invalid param '{text}': {why}"));
+/// `NAME=V1,V2` of `--set` (`option` names it in errors).
+fn parse_param(text: &str, option: &str) -> Result<(String, Vec<f64>), CliError> {
+    let bad = |why: String| CliError::Usage(format!("invalid {option} '{text}': {why}"));
     let (name, values) = text
         .split_once('=')
         .ok_or_else(|| bad("write NAME=V1,V2 (e.g. omega=125)".into()))?;
@@ -236,9 +237,9 @@ pub fn plant_spec(
             spec = set_once(spec, name, v, option)?;
         }
     }
-    for text in &bodies.param {
-        let (name, values) = parse_param(text)?;
-        spec = set_once(spec, &name, values, "--param")?;
+    for text in &bodies.set {
+        let (name, values) = parse_param(text, "set")?;
+        spec = set_once(spec, &name, values, "--set")?;
     }
     if bodies.rod {
         spec = spec.with_rods();
@@ -324,7 +325,7 @@ pub struct TruePlantArgs {
     pub plant_cart_friction: Option<f64>,
     /// A true parameter of the plant kind, `NAME=V1,V2` (repeatable; default: the design's).
     #[arg(long, value_name = "NAME=V1,V2", allow_negative_numbers = true)]
-    pub plant_param: Vec<String>,
+    pub plant_set: Vec<String>,
 }
 
 /// Integration method.
@@ -390,7 +391,7 @@ impl TruePlantArgs {
             || self.plant_damping.is_some()
             || self.plant_cart_mass.is_some()
             || self.plant_cart_friction.is_some()
-            || !self.plant_param.is_empty()
+            || !self.plant_set.is_empty()
     }
 
     /// The true plant's description: `design` with the options applied (each replaces the
@@ -427,9 +428,8 @@ impl TruePlantArgs {
         if let Some(v) = self.plant_cart_friction {
             p = p.with_parameter("cart_friction", vec![v]);
         }
-        for text in &self.plant_param {
-            let (name, values) = parse_param(text)
-                .map_err(|e| CliError::Usage(e.to_string().replace("param", "plant-param")))?;
+        for text in &self.plant_set {
+            let (name, values) = parse_param(text, "plant-set")?;
             p = p.with_parameter(&name, values);
         }
         if self.plant_rod {

@@ -1,7 +1,8 @@
 //! `sta export`: a designed move sampled for a motor drive or a PLC — time, the cart's
 //! position, velocity, acceleration and jerk (x0 and its derivatives, `docs/theory.md` (T2.3))
 //! and the designed angle ((T1.3), or §5's θ for an exact design) — at a fixed rate, with the
-//! last sample exactly at tf, as CSV or JSON.
+//! last sample exactly at tf, as CSV or JSON; for a cart with mass also the force that realises
+//! the move on the exact model (`f_n`, N, `docs/theory.md` §10: `force_column.rs`).
 //!
 //! The samples are evaluated as they are written (`sta_core::SampledMove`), never held: the
 //! memory is the same for ten rows as for the most a grid may have (10^7).
@@ -90,10 +91,12 @@ struct JerkEnds {
     end_m_s3: f64,
 }
 
-/// The columns of the JSON document: one array per column, each written as it is evaluated.
+/// The columns of the JSON document: one array per column, each written as it is evaluated,
+/// and the cart force (`f_n`, already computed from the exact run) last when there is one.
 struct Columns<'a> {
     samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
     names: &'a [String],
+    forces: Option<&'a [f64]>,
 }
 
 impl Serialize for Columns<'_> {
@@ -113,8 +116,12 @@ impl Serialize for Columns<'_> {
             }
         }
         let mut map = s.serialize_map(Some(self.names.len()))?;
-        for (k, name) in self.names.iter().enumerate() {
+        let motion_columns = self.names.len() - usize::from(self.forces.is_some());
+        for (k, name) in self.names.iter().enumerate().take(motion_columns) {
             map.serialize_entry(name, &Column(self.samples, k))?;
+        }
+        if let Some(f) = self.forces {
+            map.serialize_entry(crate::force_column::NAME, f)?;
         }
         map.end()
     }
@@ -158,6 +165,7 @@ fn write<'a>(
     w: &mut dyn Write,
     samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
     columns: &'a [String],
+    forces: Option<&[f64]>,
     document: impl FnOnce(&'a [String]) -> Trajectory<'a>,
 ) -> Result<(), CliError> {
     let fail = |e: std::io::Error| sink::io_err(path, e);
@@ -168,6 +176,9 @@ fn write<'a>(
             let (mut line, mut row, mut r) = (String::new(), Vec::new(), Vec::new());
             for i in 0..samples.len() {
                 samples.row_into(i, &mut row, &mut r);
+                if let Some(f) = forces {
+                    row.push(f[i]);
+                }
                 if row.iter().any(|v| !v.is_finite()) {
                     return Err(CliError::Numerical(
                         NotFinite(samples.grid().at(i)).to_string(),
@@ -247,7 +258,25 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             "the design's jerk at its ends is not finite".into(),
         ));
     }
-    let columns = samples.columns();
+    // a cart with mass: the force of the exact run at every sample (computed before any output,
+    // so that a failing run writes nothing)
+    let design_plant = src.plant.build()?;
+    let forces = match design_plant.cart_force_model() {
+        Some(_) => {
+            let instants: Vec<f64> = grid.instants().collect();
+            let (outcome, _, trace) = sim.trace_at(motion, &*design_plant, &instants)?;
+            if let Some(t) = outcome.fell_at {
+                // no force realises a move the plant does not follow
+                return Err(CliError::Fell(t));
+            }
+            crate::force_column::cart_forces(&*design_plant, motion, &trace)?
+        }
+        None => None,
+    };
+    let mut columns = samples.columns();
+    if forces.is_some() {
+        columns.push(crate::force_column::NAME.into());
+    }
     let mut w = sink::open(&args.out)?;
     let written = write(
         args.format,
@@ -255,6 +284,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         &mut *w,
         &samples,
         &columns,
+        forces.as_deref(),
         |columns| Trajectory {
             format: "sta-trajectory",
             version: 1,
@@ -273,6 +303,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             data: Columns {
                 samples: &samples,
                 names: columns,
+                forces: forces.as_deref(),
             },
         },
     );

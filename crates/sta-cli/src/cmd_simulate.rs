@@ -102,7 +102,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             let (o, l, trace) = sim
                 .trace(motion, &*plant, args.trace_points)
                 .map_err(|e| fell_first(&sim, motion, &*plant, e))?;
-            write_trace(path, motion, &trace)?;
+            let forces = crate::force_column::cart_forces(&*plant, motion, &trace)?;
+            write_trace(path, motion, &trace, forces.as_deref())?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {
                     Some(t) => Err(CliError::Fell(t)),
@@ -347,6 +348,7 @@ fn write_trace(
     path: &std::path::Path,
     motion: &dyn CartMotion,
     trace: &sta_sim::Trace,
+    forces: Option<&[f64]>,
 ) -> Result<(), CliError> {
     let io = |e: csv::Error| CliError::Io {
         path: path.display().to_string(),
@@ -364,6 +366,9 @@ fn write_trace(
             format!("theta_linear_{k}"),
         ]);
     }
+    if forces.is_some() {
+        header.push(crate::force_column::NAME.into());
+    }
     w.write_record(&header).map_err(io)?;
     for i in 0..trace.t.len() {
         let c = motion.cart(trace.t[i]);
@@ -378,6 +383,9 @@ fn write_trace(
         ];
         for link in trace.links.iter().skip(1) {
             row.extend([link.theta[i], link.theta_dot[i], link.theta_linear[i]]);
+        }
+        if let Some(f) = forces {
+            row.push(f[i]);
         }
         w.write_record(row.iter().map(|v| format!("{v:e}")))
             .map_err(io)?;

@@ -32,6 +32,7 @@ mod design_file;
 mod drive_grid;
 mod error;
 mod exact_check;
+mod force_column;
 mod min_time_verdict;
 mod output;
 mod sink;

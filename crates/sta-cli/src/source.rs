@@ -57,10 +57,10 @@ pub struct DesignSource {
         "l", "m", "d", "tf", "g", "system", "ansatz", "objective", "robust",
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
         "insensitive", "residual_max", "range_samples",
-        "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "param",
+        "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "set",
     ])]
     pub load: Option<PathBuf>,
-    /// The design's plant (required without --load: `--l`, or `--plant KIND --param …`).
+    /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).
     #[command(flatten)]
     pub model: ModelArgs,
     /// Cart displacement d, m (required without --load).
@@ -229,15 +229,6 @@ pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliEr
         field,
     };
     let d = &file.description;
-    if file.version >= 3 {
-        let check = file
-            .check
-            .as_ref()
-            .ok_or_else(|| invalid(format!("a version {} file has a check", file.version)))?;
-        if let Some(field) = check.edited_part(d, &file.label, file.version) {
-            return Err(edited(field).into());
-        }
-    }
     if file.version < KINDS_SINCE {
         // an older file describes a chain by its l and m alone: anything else was added to it
         if d.plant.kind != sta_design::CHAIN {
@@ -253,6 +244,15 @@ pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliEr
                 file.version
             ))
             .into());
+        }
+    }
+    if file.version >= 3 {
+        let check = file
+            .check
+            .as_ref()
+            .ok_or_else(|| invalid(format!("a version {} file has a check", file.version)))?;
+        if let Some(field) = check.edited_part(d, &file.label, file.version) {
+            return Err(edited(field).into());
         }
     }
     d.plant.build().map_err(|e| invalid(e.to_string()))?;

@@ -198,18 +198,45 @@ impl Simulator {
         let grid: Vec<f64> = (0..count)
             .map(|i| tf * i as f64 / (count - 1) as f64)
             .collect();
+        self.trace_at(motion, plant, &grid)
+    }
+
+    /// As [`trace`](Simulator::trace), sampled at the given `instants` (s, increasing, in
+    /// `[0, tf]`: a drive's time grid, whose last step may be short).
+    pub fn trace_at<M, P>(
+        &self,
+        motion: &M,
+        plant: &P,
+        instants: &[f64],
+    ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized + 'static,
+    {
+        let tf = motion.duration();
+        if instants.is_empty()
+            || instants.windows(2).any(|w| !(w[0] < w[1]))
+            || !(instants[0] >= 0.0 && instants[instants.len() - 1] <= tf)
+        {
+            return Err(SimError::InvalidInput {
+                name: "trace instants",
+                value: instants.len() as f64,
+                reason: "must increase within [0, tf]",
+            });
+        }
+        let grid = instants;
         let n = plant.coordinates();
         let zeros = [0.0; MAX_COORDINATES];
         let z = &zeros[..n.min(MAX_COORDINATES)];
         let (mut outcome, exact) = by_size!(
             n,
-            self.exact_run(motion, plant, z, z, Some(&grid), &self.settings)
+            self.exact_run(motion, plant, z, z, Some(grid), &self.settings)
         )?;
         if self.settings.error_estimate {
             outcome.theta_error_estimate_deg =
                 self.simulate(motion, plant)?.theta_error_estimate_deg;
         }
-        let (linear, lin) = by_size!(n, self.linear_run(motion, plant, Some(&grid)))?;
+        let (linear, lin) = by_size!(n, self.linear_run(motion, plant, Some(grid)))?;
         let (exact, lin) = (exact.unwrap_or_default(), lin.unwrap_or_default());
         let len = exact.t.len();
         let links: Vec<LinkTrace> = (0..n)

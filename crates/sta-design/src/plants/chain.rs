@@ -270,3 +270,93 @@ impl PlantKind for ChainKind {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rods_have_their_centre_at_half_length_and_j_of_a_uniform_rod() {
+        let p = PlantSpec::chain(vec![1.0, 0.6], vec![3.0, 2.0]).with_rods();
+        assert_eq!(p.values("com").unwrap(), vec![0.5, 0.3]);
+        let j = p.values("inertia").unwrap();
+        assert!((j[0] - 0.25).abs() < 1e-15 && (j[1] - 2.0 * 0.36 / 12.0).abs() < 1e-15);
+        // no masses given: 1 kg each
+        let q = PlantSpec::pendulum(2.0).with_rods();
+        assert_eq!(q.values("inertia").unwrap(), vec![4.0 / 12.0]);
+    }
+
+    #[test]
+    fn a_point_mass_chain_reports_as_before_and_bodies_add_their_entries() {
+        let p = PlantSpec::pendulum(10.0);
+        let m = p.parameters("");
+        assert_eq!(m.keys().collect::<Vec<_>>(), ["g", "l", "system"]);
+        assert_eq!(p.parameters_text(), "l = 10 m");
+        let c = PlantSpec::chain(vec![1.0, 0.8], vec![])
+            .with_parameter("damping", vec![0.1, 0.2])
+            .with_parameter("cart_mass", vec![2.0]);
+        let m = c.parameters("plant_");
+        assert_eq!(m["plant_m"], json!([1.0, 1.0]));
+        assert_eq!(m["plant_damping"], json!([0.1, 0.2]));
+        assert_eq!(m["plant_cart_mass"], json!(2.0));
+        assert_eq!(
+            c.parameters_text(),
+            "l = 1,0.8 m, m = 1,1 kg, damping = 0.1,0.2 N m s/rad, cart_mass = 2 kg"
+        );
+    }
+
+    #[test]
+    fn a_common_length_scale_keeps_the_bodies_similar_and_perturbations_name_their_link() {
+        let p = PlantSpec::chain(vec![1.0, 0.5], vec![1.0, 2.0]).with_rods();
+        let s = p.scaled(2.0).unwrap();
+        assert_eq!(s.values("l").unwrap(), vec![2.0, 1.0]);
+        assert_eq!(s.values("com").unwrap(), vec![1.0, 0.5]);
+        let (j, js) = (p.values("inertia").unwrap(), s.values("inertia").unwrap());
+        assert!((js[1] - 4.0 * j[1]).abs() < 1e-15);
+        let q = p.perturbed("com", Some(1), 1.1).unwrap();
+        assert_eq!(q.values("com").unwrap(), vec![0.5, 0.25 * 1.1]);
+        assert!(p.perturbed("com", Some(2), 1.1).is_err());
+        assert!(p.perturbed("wobble", None, 1.1).is_err());
+        assert_eq!(p.perturbed("g", None, 2.0).unwrap().g, 2.0 * p.g);
+    }
+
+    #[test]
+    fn a_chain_description_serialises_as_before_kinds_and_reads_back() {
+        let p = PlantSpec::chain(vec![1.0, 0.8], vec![]).hanging();
+        let v = serde_json::to_value(&p).unwrap();
+        assert_eq!(
+            v,
+            json!({"l": [1.0, 0.8], "m": [], "g": sta_core::STANDARD_GRAVITY, "system": "hanging"})
+        );
+        let back: PlantSpec = serde_json::from_value(v).unwrap();
+        assert_eq!(back, p);
+        let rod = PlantSpec::pendulum(1.0).with_rods();
+        let back: PlantSpec = serde_json::from_value(serde_json::to_value(&rod).unwrap()).unwrap();
+        assert_eq!(back, rod);
+        // an old description without m reads as 1 kg each
+        let old: PlantSpec = serde_json::from_value(json!({"l": [2.0]})).unwrap();
+        assert_eq!(old.values("m").unwrap(), vec![1.0]);
+        assert!(old.build().is_ok());
+    }
+
+    #[test]
+    fn a_point_mass_link_stays_the_closed_form_pendulum() {
+        let p = PlantSpec::pendulum(2.0).build().unwrap();
+        assert_eq!(p.point_pendulum().map(|q| q.l()), Some(2.0));
+        assert!(p.kernel().is_some());
+    }
+
+    #[test]
+    fn drawings_are_bars_for_rigid_links_and_bobs_for_point_masses() {
+        let d = PlantSpec::chain(vec![1.0, 0.8], vec![]).drawing().unwrap();
+        assert!(d.links.iter().all(|k| k.centre_of_mass.is_none()));
+        let r = PlantSpec::chain(vec![1.0, 0.8], vec![]).with_rods().hanging();
+        let d = r.drawing().unwrap();
+        assert_eq!(d.links[1].centre_of_mass, Some(0.4));
+        assert_eq!(d.sigma, -1.0);
+        assert!(PlantSpec::of_kind("flexure")
+            .with_parameter("omega", vec![1.0])
+            .drawing()
+            .is_err());
+    }
+}

@@ -119,7 +119,7 @@ impl PlantKind for FlexureKind {
             (Some([v]), _) => Ok(*v),
             (None, Some(d)) => Ok(d),
             (None, None) => Err(DesignError::Input(format!(
-                "the flexure plant needs {name} (--param {name}=V)"
+                "the flexure plant needs {name} (--set {name}=V)"
             ))),
             (Some(v), _) => Err(DesignError::Input(format!(
                 "{} values of {name}: the flexure plant takes one",
