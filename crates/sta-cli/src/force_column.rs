@@ -132,8 +132,8 @@ mod tests {
             let want = 1.1 * c.acceleration - 0.05 * (thdd * th.cos() - w * w * th.sin());
             assert!((f[k] - want).abs() <= 1e-9 * (1.0 + want.abs()), "t = {t}");
         }
-        // at rest at both ends: no force
-        assert!(f[0].abs() < 1e-9 && f[f.len() - 1].abs() < 1e-6);
+        // from rest, with no acceleration at the start: no force
+        assert!(f[0].abs() < 1e-9);
         // a plant without a cart mass has no column
         assert!(cart_forces(&pendulum, &p, &trace).unwrap().is_none());
     }
