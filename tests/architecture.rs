@@ -120,8 +120,8 @@ fn field_reads(text: &str, owners: &[&str], field: &str) -> Vec<(usize, String)>
                 let before = line[..start].chars().next_back();
                 let after = line[end..].chars().next();
                 // a name in a string or in backquotes (a design file's `plant.l`) is no read
-                let word_start =
-                    !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '"' || c == '`');
+                let word_start = !before
+                    .is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '"' || c == '`');
                 let word_end = !after.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '(');
                 if word_start && word_end {
                     hits.push((i + 1, line.trim().to_string()));
@@ -168,7 +168,11 @@ fn no_front_end_reads_a_plants_fields_and_nothing_downcasts_a_plant() {
     ];
     let mut offences = Vec::new();
     for f in &files {
-        let rel = f.strip_prefix(root).unwrap().to_string_lossy().replace('\\', "/");
+        let rel = f
+            .strip_prefix(root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
         if rel.starts_with("crates/sta-design/src/plants/") {
             continue;
         }

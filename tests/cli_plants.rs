@@ -11,7 +11,12 @@ use serde_json::Value;
 use common::{fails, fails_with, json, ok, ok_text, tmp};
 
 const FLEXURE: [&str; 6] = [
-    "--plant", "flexure", "--set", "omega=125", "--set", "zeta=0.02",
+    "--plant",
+    "flexure",
+    "--set",
+    "omega=125",
+    "--set",
+    "zeta=0.02",
 ];
 
 /// `sta CMD --plant flexure … REST`.
@@ -48,7 +53,9 @@ fn the_flexure_kind_is_exported_as_its_own_equation_integrated_independently_giv
     // 2001 samples over 0.05 s: 1000 RK4 steps of 50 µs, ω h = 0.00625
     let v = json(&flex(
         "export",
-        &["--d", "0.1", "--tf", "0.05", "--rate", "40000", "--format", "json"],
+        &[
+            "--d", "0.1", "--tf", "0.05", "--rate", "40000", "--format", "json",
+        ],
     ));
     let data = &v["data"];
     let col = |k: &str| -> Vec<f64> {
@@ -81,21 +88,36 @@ fn the_flexure_kind_is_exported_as_its_own_equation_integrated_independently_giv
 #[test]
 fn the_flexure_kind_runs_through_every_command_and_says_in_one_line_what_cannot_apply() {
     let mv = ["--d", "0.1", "--tf", "0.05"];
-    let design = json(&with(&flex("design", &[]), &with(&mv, &["--format", "json"])));
+    let design = json(&with(
+        &flex("design", &[]),
+        &with(&mv, &["--format", "json"]),
+    ));
     assert_eq!(design["params"]["kind"], "flexure");
     assert_eq!(design["params"]["omega"], 125.0);
-    let sim = json(&with(&flex("simulate", &[]), &with(&mv, &["--format", "json"])));
+    let sim = json(&with(
+        &flex("simulate", &[]),
+        &with(&mv, &["--format", "json"]),
+    ));
     // a linear plant is its own exact model: the linear design ends at rest on it
     let th = sim["theta_final_rad"].as_f64().unwrap();
     assert!(th.abs() < 1e-9, "θ(tf) = {th}");
     let sweep = json(&flex(
         "sweep",
-        &["--d", "0.1", "--tf-min", "0.04", "--tf-max", "0.06", "--points", "3", "--format", "json"],
+        &[
+            "--d", "0.1", "--tf-min", "0.04", "--tf-max", "0.06", "--points", "3", "--format",
+            "json",
+        ],
     ));
     assert_eq!(sweep["points"].as_array().unwrap().len(), 3);
-    let mt = json(&flex("min-time", &["--d", "0.1", "--a-max", "200", "--format", "json"]));
+    let mt = json(&flex(
+        "min-time",
+        &["--d", "0.1", "--a-max", "200", "--format", "json"],
+    ));
     assert!(mt.is_object());
-    let track = json(&with(&flex("track", &[]), &with(&mv, &["--format", "json"])));
+    let track = json(&with(
+        &flex("track", &[]),
+        &with(&mv, &["--format", "json"]),
+    ));
     assert!(track.is_object());
     let png = tmp("flexure.png");
     ok(&with(
@@ -105,17 +127,26 @@ fn the_flexure_kind_runs_through_every_command_and_says_in_one_line_what_cannot_
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
     let gif = tmp("flexure.gif");
     fails(
-        &with(&flex("animate", &[]), &with(&mv, &["--out", gif.to_str().unwrap()])),
+        &with(
+            &flex("animate", &[]),
+            &with(&mv, &["--out", gif.to_str().unwrap()]),
+        ),
         2,
         "no links to draw",
     );
     fails(
-        &flex("optimal-tf", &["--d", "0.1", "--tf-min", "0.04", "--tf-max", "0.06"]),
+        &flex(
+            "optimal-tf",
+            &["--d", "0.1", "--tf-min", "0.04", "--tf-max", "0.06"],
+        ),
         2,
         "does not have",
     );
     fails(
-        &flex("map", &["--d", "0.1:0.2:2", "--l", "1", "--l-scale", "1:2:2"]),
+        &flex(
+            "map",
+            &["--d", "0.1:0.2:2", "--l", "1", "--l-scale", "1:2:2"],
+        ),
         2,
         "invalid parameter 'l'",
     );
@@ -127,14 +158,51 @@ fn the_flexure_kind_runs_through_every_command_and_says_in_one_line_what_cannot_
 #[test]
 fn bad_plant_options_exit_2_with_one_line() {
     let mv = ["--d", "0.2", "--tf", "2"];
-    fails(&with(&["design", "--plant", "nope"], &mv), 2, "unknown plant kind 'nope'");
-    fails(&with(&["design", "--l", "1", "--set", "foo"], &mv), 2, "NAME=V1,V2");
-    fails(&with(&["design", "--l", "1", "--set", "com=x"], &mv), 2, "'x' is not a number");
-    fails(&with(&["design", "--l", "1", "--com", "0.5,0.2"], &mv), 2, "values of com");
-    fails(&with(&["design", "--l", "1,1", "--inertia", "0.1"], &mv), 2, "values of inertia");
-    fails(&with(&["design", "--l", "1", "--com", "1", "--set", "com=1"], &mv), 2, "given twice");
-    fails(&with(&["design", "--plant", "flexure", "--set", "omega=1", "--set", "wobble=1"], &mv), 2, "invalid parameter 'wobble'");
-    fails(&with(&["design", "--plant", "flexure", "--set", "omega=-1"], &mv), 2, "invalid omega");
+    fails(
+        &with(&["design", "--plant", "nope"], &mv),
+        2,
+        "unknown plant kind 'nope'",
+    );
+    fails(
+        &with(&["design", "--l", "1", "--set", "foo"], &mv),
+        2,
+        "NAME=V1,V2",
+    );
+    fails(
+        &with(&["design", "--l", "1", "--set", "com=x"], &mv),
+        2,
+        "'x' is not a number",
+    );
+    fails(
+        &with(&["design", "--l", "1", "--com", "0.5,0.2"], &mv),
+        2,
+        "values of com",
+    );
+    fails(
+        &with(&["design", "--l", "1,1", "--inertia", "0.1"], &mv),
+        2,
+        "values of inertia",
+    );
+    fails(
+        &with(&["design", "--l", "1", "--com", "1", "--set", "com=1"], &mv),
+        2,
+        "given twice",
+    );
+    fails(
+        &with(
+            &[
+                "design", "--plant", "flexure", "--set", "omega=1", "--set", "wobble=1",
+            ],
+            &mv,
+        ),
+        2,
+        "invalid parameter 'wobble'",
+    );
+    fails(
+        &with(&["design", "--plant", "flexure", "--set", "omega=-1"], &mv),
+        2,
+        "invalid omega",
+    );
     fails(&with(&["design"], &mv), 2, "missing --l");
     for bad in [
         ["--com", "-1"],
@@ -145,7 +213,10 @@ fn bad_plant_options_exit_2_with_one_line() {
     ] {
         fails_with(&with(&with(&["design", "--l", "1"], &bad), &mv), 2);
         fails_with(
-            &with(&with(&["simulate", "--l", "1"], &mv), &[&format!("--plant-{}", &bad[0][2..]), bad[1]]),
+            &with(
+                &with(&["simulate", "--l", "1"], &mv),
+                &[&format!("--plant-{}", &bad[0][2..]), bad[1]],
+            ),
             2,
         );
     }
@@ -155,21 +226,34 @@ fn bad_plant_options_exit_2_with_one_line() {
 fn a_design_file_carries_a_kinds_parameters_and_refuses_an_edit_of_any() {
     let path = tmp("flexure-design.json");
     let p = path.to_str().unwrap();
-    ok(&flex("design", &["--d", "0.1", "--tf", "0.05", "--save", p]));
+    ok(&flex(
+        "design",
+        &["--d", "0.1", "--tf", "0.05", "--save", p],
+    ));
     let saved: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(saved["version"], 4);
-    assert_eq!(saved["description"]["plant"]["zeta"], Value::from(vec![0.02]));
+    assert_eq!(
+        saved["description"]["plant"]["zeta"],
+        Value::from(vec![0.02])
+    );
     assert_eq!(saved["description"]["plant"]["kind"], "flexure");
     let digests = &saved["check"]["digests"];
     assert!(digests["plant.kind"].is_string() && digests["plant.omega"].is_string());
     let again = json(&["simulate", "--load", p, "--format", "json"]);
     assert_eq!(again["params"]["kind"], "flexure");
-    for (key, value) in [("zeta", Value::from(vec![0.03])), ("omega", Value::from(vec![126.0]))] {
+    for (key, value) in [
+        ("zeta", Value::from(vec![0.03])),
+        ("omega", Value::from(vec![126.0])),
+    ] {
         let mut edited = saved.clone();
         edited["description"]["plant"][key] = value;
         let e = tmp(&format!("edited-{key}.json"));
         std::fs::write(&e, edited.to_string()).unwrap();
-        fails(&["simulate", "--load", e.to_str().unwrap()], 2, &format!("plant.{key}"));
+        fails(
+            &["simulate", "--load", e.to_str().unwrap()],
+            2,
+            &format!("plant.{key}"),
+        );
     }
     // a parameter added to the file is an edit too
     let mut added = saved.clone();
@@ -182,7 +266,11 @@ fn a_design_file_carries_a_kinds_parameters_and_refuses_an_edit_of_any() {
     old["version"] = Value::from(3);
     let e = tmp("old-kind.json");
     std::fs::write(&e, old.to_string()).unwrap();
-    fails(&["simulate", "--load", e.to_str().unwrap()], 2, "no plant kind");
+    fails(
+        &["simulate", "--load", e.to_str().unwrap()],
+        2,
+        "no plant kind",
+    );
 }
 
 // The §10 parameters reach the plant: these need the rigid links, damping and cart of the
@@ -190,15 +278,34 @@ fn a_design_file_carries_a_kinds_parameters_and_refuses_an_edit_of_any() {
 
 #[test]
 fn rods_reach_the_plant_and_its_reports() {
-    let v = json(&["design", "--l", "1", "--rod", "--m", "3", "--d", "0.2", "--tf", "2.5", "--format", "json"]);
+    let v = json(&[
+        "design", "--l", "1", "--rod", "--m", "3", "--d", "0.2", "--tf", "2.5", "--format", "json",
+    ]);
     let p = &v["params"];
     assert_eq!(p["l"], 1.0);
     assert_eq!(p["m"], Value::from(vec![3.0]));
     assert_eq!(p["com"], Value::from(vec![0.5]));
     assert_eq!(p["inertia"], Value::from(vec![3.0 / 12.0]));
     let v = json(&[
-        "design", "--l", "1,0.5", "--com", "0.4,0.25", "--inertia", "0.1,0.02", "--damping", "0.01,0.02",
-        "--cart-mass", "2", "--cart-friction", "0.5", "--d", "0.2", "--tf", "3", "--format", "json",
+        "design",
+        "--l",
+        "1,0.5",
+        "--com",
+        "0.4,0.25",
+        "--inertia",
+        "0.1,0.02",
+        "--damping",
+        "0.01,0.02",
+        "--cart-mass",
+        "2",
+        "--cart-friction",
+        "0.5",
+        "--d",
+        "0.2",
+        "--tf",
+        "3",
+        "--format",
+        "json",
     ]);
     let p = &v["params"];
     assert_eq!(p["com"], Value::from(vec![0.4, 0.25]));
@@ -206,7 +313,18 @@ fn rods_reach_the_plant_and_its_reports() {
     assert_eq!(p["cart_mass"], 2.0);
     assert_eq!(p["cart_friction"], 0.5);
     // the true plant of --plant-rod differs from the point pendulum it was designed for
-    let s = json(&["simulate", "--l", "1", "--d", "0.2", "--tf", "2.5", "--plant-rod", "--format", "json"]);
+    let s = json(&[
+        "simulate",
+        "--l",
+        "1",
+        "--d",
+        "0.2",
+        "--tf",
+        "2.5",
+        "--plant-rod",
+        "--format",
+        "json",
+    ]);
     assert_eq!(s["params"]["plant_com"], Value::from(vec![0.5]));
 }
 
@@ -214,9 +332,14 @@ fn rods_reach_the_plant_and_its_reports() {
 fn a_design_file_round_trips_rigid_links_and_refuses_an_edited_centre_of_mass() {
     let path = tmp("rod-design.json");
     let p = path.to_str().unwrap();
-    ok(&["design", "--l", "1,0.8", "--rod", "--m", "1,2", "--d", "0.2", "--tf", "3", "--save", p]);
+    ok(&[
+        "design", "--l", "1,0.8", "--rod", "--m", "1,2", "--d", "0.2", "--tf", "3", "--save", p,
+    ]);
     let saved: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(saved["description"]["plant"]["com"], Value::from(vec![0.5, 0.4]));
+    assert_eq!(
+        saved["description"]["plant"]["com"],
+        Value::from(vec![0.5, 0.4])
+    );
     ok(&["simulate", "--load", p]);
     let mut edited = saved.clone();
     edited["description"]["plant"]["com"] = Value::from(vec![0.5, 0.41]);

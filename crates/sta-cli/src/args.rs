@@ -227,10 +227,26 @@ pub fn plant_spec(
     .with_system(system.into());
     let options: [(&str, Option<Vec<f64>>, &str); 5] = [
         ("com", bodies.com.as_ref().map(|v| v.0.clone()), "--com"),
-        ("inertia", bodies.inertia.as_ref().map(|v| v.0.clone()), "--inertia"),
-        ("damping", bodies.damping.as_ref().map(|v| v.0.clone()), "--damping"),
-        ("cart_mass", bodies.cart_mass.map(|v| vec![v]), "--cart-mass"),
-        ("cart_friction", bodies.cart_friction.map(|v| vec![v]), "--cart-friction"),
+        (
+            "inertia",
+            bodies.inertia.as_ref().map(|v| v.0.clone()),
+            "--inertia",
+        ),
+        (
+            "damping",
+            bodies.damping.as_ref().map(|v| v.0.clone()),
+            "--damping",
+        ),
+        (
+            "cart_mass",
+            bodies.cart_mass.map(|v| vec![v]),
+            "--cart-mass",
+        ),
+        (
+            "cart_friction",
+            bodies.cart_friction.map(|v| vec![v]),
+            "--cart-friction",
+        ),
     ];
     for (name, values, option) in options {
         if let Some(v) = values {
@@ -443,7 +459,15 @@ impl TruePlantArgs {
                 .replace("invalid l", "invalid plant-l")
                 .replace("invalid g", "invalid plant-g")
                 .replace("invalid m", "invalid plant-m");
-            for option in ["l", "m", "com", "inertia", "damping", "cart-mass", "cart-friction"] {
+            for option in [
+                "l",
+                "m",
+                "com",
+                "inertia",
+                "damping",
+                "cart-mass",
+                "cart-friction",
+            ] {
                 e = e.replace(&format!("(--{option})"), &format!("(--plant-{option})"));
             }
             CliError::Usage(e)

@@ -186,15 +186,15 @@ fn digests(spec: &DesignSpec, label: &str, version: u32) -> BTreeMap<String, Str
         .into_iter()
         .chain(
             [
-        ("plant.g", digest(&p.g)),
-        ("plant.system", digest(&p.system)),
-        ("d", digest(&spec.d)),
-        ("tf", digest(&spec.tf)),
-        ("ansatz", digest(&c.ansatz)),
-        ("objective", digest(&c.objective)),
-        ("limits", digest(&c.limits)),
-        ("robust", digest(&c.robust)),
-        ("label", digest(&label)),
+                ("plant.g", digest(&p.g)),
+                ("plant.system", digest(&p.system)),
+                ("d", digest(&spec.d)),
+                ("tf", digest(&spec.tf)),
+                ("ansatz", digest(&c.ansatz)),
+                ("objective", digest(&c.objective)),
+                ("limits", digest(&c.limits)),
+                ("robust", digest(&c.robust)),
+                ("label", digest(&label)),
             ]
             .into_iter()
             .map(|(k, v)| (k.to_string(), v)),

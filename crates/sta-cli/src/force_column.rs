@@ -100,10 +100,7 @@ mod tests {
         }
         fn cart_force(&self, q: &[f64], qd: &[f64], qdd: &[f64], _v: f64, u: f64) -> Option<f64> {
             let (m, l) = (self.bob, self.pendulum.l());
-            Some(
-                (self.cart + m) * u
-                    - m * l * (qdd[0] * q[0].cos() - qd[0] * qd[0] * q[0].sin()),
-            )
+            Some((self.cart + m) * u - m * l * (qdd[0] * q[0].cos() - qd[0] * qd[0] * q[0].sin()))
         }
     }
 

@@ -41,5 +41,6 @@ pub use error::DesignError;
 pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use insensitive::InsensitivitySpec;
 pub use plant::{
-    list_text, plant_kind, plant_kinds, Drawing, LinkDrawing, Parameter, PlantKind, PlantSpec, CHAIN,
+    list_text, plant_kind, plant_kinds, Drawing, LinkDrawing, Parameter, PlantKind, PlantSpec,
+    CHAIN,
 };

@@ -110,8 +110,11 @@ pub trait PlantKind: Send + Sync + fmt::Debug {
         self.parameters()
             .iter()
             .filter_map(|p| {
-                spec.values_given(p.name)
-                    .map(|v| format!("{} = {} {}", p.name, list_text(v), p.unit).trim_end().to_string())
+                spec.values_given(p.name).map(|v| {
+                    format!("{} = {} {}", p.name, list_text(v), p.unit)
+                        .trim_end()
+                        .to_string()
+                })
             })
             .collect::<Vec<_>>()
             .join(", ")

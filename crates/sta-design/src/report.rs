@@ -243,7 +243,10 @@ pub fn simulation_params(
 pub fn track_params(spec: &DesignSpec, truth: &PlantSpec) -> Value {
     let mut extra = Map::new();
     extra.insert("plant_l".into(), json!(truth.stored("l")));
-    extra.insert("plant_m".into(), json!(truth.values("m").unwrap_or_default()));
+    extra.insert(
+        "plant_m".into(),
+        json!(truth.values("m").unwrap_or_default()),
+    );
     extra.insert("plant_g".into(), json!(truth.g));
     with_params(design_params(spec), extra)
 }

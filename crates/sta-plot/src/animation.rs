@@ -89,7 +89,12 @@ impl Scene {
         if !self.centres_of_mass.is_empty() && self.centres_of_mass.len() != self.lengths.len() {
             return bad("centres of mass need one entry per link (or none)");
         }
-        if self.centres_of_mass.iter().flatten().any(|c| !c.is_finite()) {
+        if self
+            .centres_of_mass
+            .iter()
+            .flatten()
+            .any(|c| !c.is_finite())
+        {
             return bad("centres of mass need finite values");
         }
         let finite = |v: &f64| v.is_finite();
@@ -233,7 +238,11 @@ impl Scene {
         for (k, (l, th)) in self.lengths.iter().zip(&self.angles[i]).enumerate() {
             let (nx, ny) = (px + l * th.sin(), py + self.sigma * l * th.cos());
             let centre = self.centres_of_mass.get(k).copied().flatten();
-            let style = if centre.is_some() { bar_style } else { link_style };
+            let style = if centre.is_some() {
+                bar_style
+            } else {
+                link_style
+            };
             body.draw(&PathElement::new(vec![to_px(px, py), to_px(nx, ny)], style))
                 .map_err(draw_err)?;
             body.draw(&Circle::new(to_px(px, py), r / 2 + 1, BLACK.filled()))

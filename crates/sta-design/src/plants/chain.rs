@@ -128,7 +128,11 @@ impl PlantKind for ChainKind {
                 masses.len()
             )));
         }
-        for (name, option) in [("com", "com"), ("inertia", "inertia"), ("damping", "damping")] {
+        for (name, option) in [
+            ("com", "com"),
+            ("inertia", "inertia"),
+            ("damping", "damping"),
+        ] {
             count(spec, name, n, option)?;
         }
         count(spec, "cart_mass", 1, "cart-mass")?;
@@ -350,7 +354,9 @@ mod tests {
     fn drawings_are_bars_for_rigid_links_and_bobs_for_point_masses() {
         let d = PlantSpec::chain(vec![1.0, 0.8], vec![]).drawing().unwrap();
         assert!(d.links.iter().all(|k| k.centre_of_mass.is_none()));
-        let r = PlantSpec::chain(vec![1.0, 0.8], vec![]).with_rods().hanging();
+        let r = PlantSpec::chain(vec![1.0, 0.8], vec![])
+            .with_rods()
+            .hanging();
         let d = r.drawing().unwrap();
         assert_eq!(d.links[1].centre_of_mass, Some(0.4));
         assert_eq!(d.sigma, -1.0);

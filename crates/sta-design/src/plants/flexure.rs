@@ -126,7 +126,10 @@ impl PlantKind for FlexureKind {
                 v.len()
             ))),
         };
-        Ok(Arc::new(Flexure::new(one("omega", None)?, one("zeta", Some(0.0))?)?))
+        Ok(Arc::new(Flexure::new(
+            one("omega", None)?,
+            one("zeta", Some(0.0))?,
+        )?))
     }
 
     fn default_ansatz(&self, _spec: &PlantSpec) -> String {
