@@ -117,7 +117,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mv = Move::new(d, 6.0)?;
         println!(
             "\n## l = {} m, d = {d} m, tf = {} s (inverted); Θ by DOP853, rtol 1e-12\n",
-            pendulum.l[0],
+            pendulum.stored("l")[0],
             mv.tf()
         );
         println!(

@@ -214,10 +214,10 @@ impl Simulator {
         P: Plant + ?Sized + 'static,
     {
         let tf = motion.duration();
-        if instants.is_empty()
-            || instants.windows(2).any(|w| !(w[0] < w[1]))
-            || !(instants[0] >= 0.0 && instants[instants.len() - 1] <= tf)
-        {
+        let increasing = instants.windows(2).all(|w| w[0] < w[1]);
+        let within = instants.first().is_some_and(|&t| t >= 0.0)
+            && instants.last().is_some_and(|&t| t <= tf);
+        if !(increasing && within) {
             return Err(SimError::InvalidInput {
                 name: "trace instants",
                 value: instants.len() as f64,

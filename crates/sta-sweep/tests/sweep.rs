@@ -106,7 +106,7 @@ fn optimal_tf_finds_the_global_of_several_local_minima() {
     // e^{ω tf}) nearly vanishes near tf = kπ s, so Θ(tf) has a local minimum near 2π and 3π,
     // of different depths; the scan's coarse grid (0.25 s) must not settle for the wrong one.
     let design = sta_sweep::named("wobbly", |p: &sta_sweep::PlantSpec, mv: Move| {
-        let model = Pendulum::new(p.l[0] * (1.0 + 0.05 * mv.tf().sin()))?;
+        let model = Pendulum::new(p.stored("l")[0] * (1.0 + 0.05 * mv.tf().sin()))?;
         LinearDesign::new(model, mv, Polynomial::paper())
             .solve()
             .map(|x| Box::new(x) as Box<dyn sta_core::CartMotion>)
