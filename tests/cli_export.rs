@@ -191,7 +191,7 @@ fn a_saved_design_loads_to_the_same_protocol() {
     ok(&args);
     let saved: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     assert_eq!(saved["format"], "sta-design");
-    assert_eq!(saved["version"], 3);
+    assert_eq!(saved["version"], 4);
     assert_eq!(saved["description"]["choice"]["ansatz"], "bernstein:20");
     assert_eq!(saved["description"]["plant"]["l"][0], 10.0);
     // simulate --load gives the figures of the same design from the options
@@ -446,10 +446,21 @@ fn an_edited_chain_design_file_is_refused_naming_what_differs() {
     doc["description"]["plant"]["l"] = serde_json::json!([1.01, 1.01]);
     doc["check"]["digests"]["plant.l"] = Value::from(fnv1a("[1.01,1.01]"));
     refused(&doc, "does not reproduce its design: x0 at t");
-    // version 3 needs its check; version 2 (no check) is read; version 1 is refused, named
+    // a version 3 file (a chain's digests without the kind's) is read and verified as before
+    let mut doc = v.clone();
+    doc["version"] = Value::from(3);
+    doc["check"]["digests"]
+        .as_object_mut()
+        .unwrap()
+        .remove("plant.kind");
+    std::fs::write(&edited, doc.to_string()).unwrap();
+    assert!(ok(&direct) == ok(&["export", "--rate", "20", "--load", e]));
+    doc["description"]["plant"]["m"] = serde_json::json!([1.0, 2.0]);
+    refused(&doc, "its plant.m is not the one");
+    // version 4 needs its check; version 2 (no check) is read; version 1 is refused, named
     let mut doc = v.clone();
     doc.as_object_mut().unwrap().remove("check");
-    refused(&doc, "a version 3 file has a check");
+    refused(&doc, "a version 4 file has a check");
     doc["version"] = Value::from(2);
     std::fs::write(&edited, doc.to_string()).unwrap();
     assert!(ok(&direct) == ok(&["export", "--rate", "20", "--load", e]));

@@ -260,7 +260,9 @@ fn animate_draws_every_link_of_a_chain() {
     assert_eq!(link_lines(&text), 5 * 2);
     let labels = labels(&text);
     assert!(
-        labels.contains(&"poly:11: hanging double pendulum, l = 1,0.8 m, d = 1 m, tf = 3 s"),
+        labels.contains(
+            &"poly:11: hanging double pendulum, l = 1,0.8 m, m = 1,0.5 kg, d = 1 m, tf = 3 s"
+        ),
         "{labels:?}"
     );
     let captions: Vec<&str> = labels
@@ -543,7 +545,11 @@ fn plot_draws_every_link_of_a_chain() {
     assert!(!labels.iter().any(|l| l.starts_with("link 3")));
     let title = labels
         .iter()
-        .find(|l| l.starts_with("poly:11: hanging double pendulum, l = 1,0.8 m (plant 1.05,0.8 m)"))
+        .find(|l| {
+            l.starts_with(
+                "poly:11: hanging double pendulum, l = 1,0.8 m, m = 1,1 kg (plant l = 1.05,0.8 m, m = 1,1 kg)",
+            )
+        })
         .unwrap_or_else(|| panic!("{labels:?}"));
     assert!(title.contains("Θ = "), "{title}");
     assert!(labels.contains(&"cart jerk") && labels.contains(&"θi (deg)"));

@@ -156,6 +156,26 @@ fn the_flexure_kind_runs_through_every_command_and_says_in_one_line_what_cannot_
 }
 
 #[test]
+fn an_exact_design_of_a_plant_that_is_no_point_pendulum_is_shot_on_that_plant() {
+    // the Newton design inverts one point pendulum's equation: a kind without one (the
+    // flexure's built plant offers no point pendulum) is designed by shooting on its own model
+    let v = json(&flex(
+        "simulate",
+        &[
+            "--ansatz", "exact", "--d", "0.1", "--tf", "0.05", "--format", "json",
+        ],
+    ));
+    assert_eq!(v["params"]["ansatz"], "exact");
+    let th = v["theta_final_rad"].as_f64().unwrap();
+    assert!(th.abs() < 1e-9, "θ(tf) = {th}");
+    let table = ok_text(&flex(
+        "design",
+        &["--ansatz", "exact", "--d", "0.1", "--tf", "0.05"],
+    ));
+    assert!(table.starts_with("design exact-shooting:"), "{table}");
+}
+
+#[test]
 fn bad_plant_options_exit_2_with_one_line() {
     let mv = ["--d", "0.2", "--tf", "2"];
     fails(

@@ -82,11 +82,14 @@ impl PyProtocol {
     fn is_exact(&self) -> bool {
         self.designed.is_exact()
     }
-    /// The design plant (a sta.Pendulum or sta.Chain).
+    /// The design plant (a sta.Pendulum, sta.Chain or sta.Plant of another kind).
     #[getter]
     fn plant(&self, py: Python<'_>) -> PyResult<PyObject> {
         let spec = self.spec.plant.clone();
-        if spec.links() == 1 {
+        let point_masses = spec.parameter_names().all(|n| n == "l" || n == "m");
+        if spec.kind != sta_design::CHAIN {
+            Ok(Py::new(py, crate::plants::PyPlant { spec })?.into_any())
+        } else if spec.links() == 1 && point_masses {
             Ok(Py::new(py, PyPendulum { spec })?.into_any())
         } else {
             Ok(Py::new(py, PyChain { spec })?.into_any())
