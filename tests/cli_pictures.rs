@@ -308,7 +308,10 @@ fn animate_draws_every_link_of_a_chain() {
     let text = std::fs::read_to_string(&svg3).unwrap();
     assert_eq!(link_lines(&text), 3 * 3);
     assert!(
-        text.contains("hanging triple pendulum, l = 1.02,0.8,0.6 m (designed for l = 1,0.8,0.6 m)")
+        text.contains(
+            "hanging triple pendulum, l = 1.02,0.8,0.6 m, m = 1,1,1 kg (designed for l = 1,0.8,0.6 m, m = 1,1,1 kg)"
+        ),
+        "{text}"
     );
     // beyond three links the readout gives link 1 and the largest angle
     let svg4 = tmp("chain4.svg");
