@@ -277,12 +277,10 @@ fn with_bodies<const N: usize>(
     spec: PlantSpec,
     values: [(&str, Option<Vec<f64>>); N],
 ) -> PlantSpec {
-    values
-        .into_iter()
-        .fold(spec, |s, (name, v)| match v {
-            Some(v) => s.with_parameter(name, v),
-            None => s,
-        })
+    values.into_iter().fold(spec, |s, (name, v)| match v {
+        Some(v) => s.with_parameter(name, v),
+        None => s,
+    })
 }
 
 /// A chain of uniform rods (`docs/theory.md` §10): lengths `l` (m) and masses `m` (kg, default
@@ -403,10 +401,13 @@ pub(crate) fn plant(
     })
 }
 
+/// A registered kind as Python lists it: name, summary, parameters (name, unit, help).
+type KindRow = (String, String, Vec<(String, String, String)>);
+
 /// The registered plant kinds: for each, its name, a summary and its parameters
 /// (name, unit, help).
 #[pyfunction]
-pub(crate) fn plant_kinds() -> Vec<(String, String, Vec<(String, String, String)>)> {
+pub(crate) fn plant_kinds() -> Vec<KindRow> {
     sta_design::plant_kinds()
         .iter()
         .map(|k| {
