@@ -55,9 +55,9 @@ fn length_sensitivity(
     LENGTH_ERRORS
         .iter()
         .map(|&e| {
-            let p = plant.scaled(1.0 + e);
+            let p = plant.scaled(1.0 + e)?;
             let built = p.build()?;
-            Ok((e, p.l[0], sim.simulate(motion, &*built)?))
+            Ok((e, p.values("l")?[0], sim.simulate(motion, &*built)?))
         })
         .collect()
 }
@@ -102,7 +102,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             let (o, l, trace) = sim
                 .trace(motion, &*plant, args.trace_points)
                 .map_err(|e| fell_first(&sim, motion, &*plant, e))?;
-            write_trace(path, motion, &trace)?;
+            let forces = crate::force_column::cart_forces(&*plant, motion, &trace)?;
+            write_trace(path, motion, &trace, forces.as_deref())?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {
                     Some(t) => Err(CliError::Fell(t)),
@@ -121,7 +122,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     };
     let error_estimate = outcome.theta_error_estimate_deg;
     let figures = crate::cmd_design::measured(motion)?;
-    let sensitivity = if args.sensitivity || src.choice.robust {
+    // a robust design's rows come unasked, so only for a plant with lengths to scale
+    let sensitivity = if args.sensitivity || (src.choice.robust && plant_spec.scaled(1.0).is_ok()) {
         length_sensitivity(&sim, motion, &plant_spec)?
     } else {
         Vec::new()
@@ -237,15 +239,22 @@ fn print_report(
         (None, Some(FictitiousAngle::Degrees(d))) => format!("{d:.6e} deg"),
         (None, None) => "-".into(),
     };
+    // a plant kind without lengths is named by its parameters
+    let parameters = if p["l"].is_null() {
+        format!("plant {}", plant.parameters_text())
+    } else {
+        format!(
+            "design l = {} m, plant l = {} m{}",
+            list_of(&p["l"]),
+            list_of(&p["plant_l"]),
+            crate::cmd_design::masses_text(plant)
+        )
+    };
     let _ = writeln!(
         out,
-
-        "simulate {name}: {} {}, design l = {} m, plant l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
+        "simulate {name}: {} {}, {parameters}, g = {} m/s^2, d = {} m, tf = {} s",
         p["system"].as_str().unwrap_or(""),
         plant_noun(plant),
-        list_of(&p["l"]),
-        list_of(&p["plant_l"]),
-        crate::cmd_design::masses_text(plant),
         p["plant_g"],
         p["d"],
         p["tf"]
@@ -339,6 +348,7 @@ fn write_trace(
     path: &std::path::Path,
     motion: &dyn CartMotion,
     trace: &sta_sim::Trace,
+    forces: Option<&[f64]>,
 ) -> Result<(), CliError> {
     let io = |e: csv::Error| CliError::Io {
         path: path.display().to_string(),
@@ -356,6 +366,9 @@ fn write_trace(
             format!("theta_linear_{k}"),
         ]);
     }
+    if forces.is_some() {
+        header.push(crate::force_column::NAME.into());
+    }
     w.write_record(&header).map_err(io)?;
     for i in 0..trace.t.len() {
         let c = motion.cart(trace.t[i]);
@@ -370,6 +383,9 @@ fn write_trace(
         ];
         for link in trace.links.iter().skip(1) {
             row.extend([link.theta[i], link.theta_dot[i], link.theta_linear[i]]);
+        }
+        if let Some(f) = forces {
+            row.push(f[i]);
         }
         w.write_record(row.iter().map(|v| format!("{v:e}")))
             .map_err(io)?;

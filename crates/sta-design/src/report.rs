@@ -242,8 +242,11 @@ pub fn simulation_params(
 /// for a single pendulum too) and `plant_g`.
 pub fn track_params(spec: &DesignSpec, truth: &PlantSpec) -> Value {
     let mut extra = Map::new();
-    extra.insert("plant_l".into(), json!(truth.l));
-    extra.insert("plant_m".into(), json!(truth.masses()));
+    extra.insert("plant_l".into(), json!(truth.stored("l")));
+    extra.insert(
+        "plant_m".into(),
+        json!(truth.values("m").unwrap_or_default()),
+    );
     extra.insert("plant_g".into(), json!(truth.g));
     with_params(design_params(spec), extra)
 }
@@ -337,7 +340,7 @@ mod tests {
     fn simulation_params_and_length_sensitivity() {
         let crane = PlantSpec::chain(vec![1.0, 1.0], vec![1.0, 2.0]).hanging();
         let settings = SimSettings::default();
-        let p = simulation_params(&settings, &crane.scaled(1.05), true, false);
+        let p = simulation_params(&settings, &crane.scaled(1.05).unwrap(), true, false);
         assert_eq!(p["plant_l"], json!([1.05, 1.05]));
         assert_eq!(p["plant_m"], json!([1.0, 2.0]));
         assert_eq!(p["plant_g"], json!(crane.g));
