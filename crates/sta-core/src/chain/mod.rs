@@ -136,6 +136,7 @@ impl Chain {
             orientation: Orientation::Inverted,
             bodies: None,
             damping: None,
+            cart: None,
             derived: Derived::default(),
         }
         .build()
@@ -211,12 +212,6 @@ impl Chain {
     /// The cart, when it has a mass ([`with_cart`](Chain::with_cart)).
     pub fn cart(&self) -> Option<&Cart> {
         self.cart.as_ref()
-    }
-
-    /// `h_k` per link (kg m): the first moment about joint k of everything beyond it, the
-    /// coupling of link k to the cart (`docs/theory.md` §10, (T10.20)).
-    pub fn first_moments(&self) -> &[f64] {
-        &self.derived.input
     }
 
     /// The chain's whole mass `Σ m_k`, kg.
