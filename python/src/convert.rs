@@ -3,12 +3,12 @@
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use serde_json::Value;
 
 use crate::errors::NoSolution;
 
-/// A JSON value as Python objects (dicts, lists, floats, ints, str, None).
-pub(crate) fn to_py(py: Python<'_>, v: &Value) -> PyResult<PyObject> {
+/// A report (any `Serialize` value: the library's typed reports, a JSON value) as Python
+/// objects (dicts, lists, floats, ints, str, None): the one rendering of a report as a dict.
+pub(crate) fn to_py(py: Python<'_>, v: &impl serde::Serialize) -> PyResult<PyObject> {
     let s = serde_json::to_string(v).map_err(|e| NoSolution::new_err(e.to_string()))?;
     Ok(py.import("json")?.call_method1("loads", (s,))?.unbind())
 }

@@ -9,10 +9,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
-use serde_json::Value;
 use sta_core::CartMotion;
-use sta_design::report::{design_params, design_report, measured};
-use sta_design::{DesignError, DesignSpec, Designed};
+use sta_design::report::{checked_design_report, DesignReport};
+use sta_design::{DesignError, DesignSpec, Designed, DEFAULT_THETA_FINAL_MAX_DEG};
 
 use crate::convert::to_py;
 use crate::errors::{design_err, NoSolution};
@@ -40,13 +39,8 @@ impl PyProtocol {
         })
     }
 
-    fn report_value(&self) -> Result<Value, DesignError> {
-        let figures = measured(self.designed.motion())?;
-        Ok(design_report(
-            &self.designed,
-            &figures,
-            design_params(&self.spec),
-        ))
+    fn report_value(&self) -> Result<DesignReport, DesignError> {
+        checked_design_report(&self.designed, &self.spec, DEFAULT_THETA_FINAL_MAX_DEG)
     }
 }
 
@@ -96,12 +90,13 @@ impl PyProtocol {
     /// designs it again.
     #[getter]
     fn spec(&self, py: Python<'_>) -> PyResult<PyObject> {
-        to_py(py, &serde_json::to_value(&self.spec).unwrap_or(Value::Null))
+        to_py(py, &self.spec)
     }
-    /// The design's report as a dict: the keys of `sta design --format json` (coefficients,
-    /// conditions, condition_number, the optimiser's report, the cart figures
-    /// peak_velocity_m_s, peak_acceleration_m_s2, peak_jerk_m_s3, cart_min_m, cart_max_m,
-    /// cart_final_m, and params).
+    /// The design's report as a dict: the keys of `sta design --format json`, from the same
+    /// report (coefficients, conditions, condition_number, the optimiser's report, the cart
+    /// figures peak_velocity_m_s, peak_acceleration_m_s2, peak_jerk_m_s3, cart_min_m,
+    /// cart_max_m, cart_final_m, label, links, exact_check — Θ on the exact model against
+    /// the default tolerance of 1 deg — and params).
     #[getter]
     fn report(&self, py: Python<'_>) -> PyResult<PyObject> {
         let v = py

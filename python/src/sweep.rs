@@ -3,7 +3,7 @@
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use serde_json::{json, Value};
+use sta_sweep::report::{OptimalTfReport, SweepParams, SweepReport};
 use sta_design::{DesignChoice, Designer, PlantSpec};
 
 use crate::convert::{count, to_py};
@@ -53,28 +53,6 @@ fn slowest_omega(spec: &PlantSpec) -> PyResult<f64> {
         .first()
         .map(|m| m.omega())
         .ok_or_else(|| PyValueError::new_err("the plant has no mode"))
-}
-
-fn plant_params(p: &PlantSpec) -> (Value, Value) {
-    if p.l.len() == 1 {
-        (json!(p.l[0]), json!(p.g))
-    } else {
-        (json!(p.l), json!(p.g))
-    }
-}
-
-fn opt(v: Option<f64>) -> Value {
-    v.map_or(Value::Null, sta_design::report::finite_or_null)
-}
-
-fn status_str(p: &sta_sweep::SweepPoint) -> String {
-    match &p.status {
-        sta_sweep::Status::Ok => "ok".into(),
-        sta_sweep::Status::Fell => "fell".into(),
-        sta_sweep::Status::OutOfRange => "out_of_range".into(),
-        sta_sweep::Status::Failed(r) => format!("failed: {r}"),
-        sta_sweep::Status::TimeBudget => "time_budget".into(),
-    }
 }
 
 fn positive(name: &str, v: f64) -> PyResult<f64> {
@@ -145,27 +123,15 @@ pub(crate) fn sweep(
     let pts = py
         .allow_threads(|| sta_sweep::sweep_tf(&setup.designer, &setup.case, &tfs, &sim))
         .map_err(sweep_err)?;
-    let s = sim.settings();
     let model = &setup.case.model;
-    let (l, g) = plant_params(model);
-    let (pl, pg) = plant_params(&setup.truth_spec);
-    let v = json!({
-        "points": pts.iter().map(|p| json!({
-            "tf_s": p.tf,
-            "fictitious_angle_deg": opt(p.fictitious_angle_deg),
-            "theta_final_rad": opt(p.theta_final),
-            "theta_dot_final_rad_s": opt(p.theta_dot_final),
-            "fell": p.fell(),
-            "fell_at_s": opt(p.fell_at),
-            "status": status_str(p),
-        })).collect::<Vec<_>>(),
-        "params": {
-            "l": l, "g": g, "system": model.system.as_str(),
-            "d": d, "ansatz": setup.designer.label(model), "plant_l": pl, "plant_g": pg,
-            "method": s.method.as_str(), "rtol": s.rtol, "atol": s.atol,
-        },
-    });
-    to_py(py, &v)
+    let params = SweepParams::new(
+        model,
+        &setup.truth_spec,
+        d,
+        setup.designer.label(model),
+        sim.settings(),
+    );
+    to_py(py, &SweepReport::new(&pts, params, sim.settings()))
 }
 
 /// The duration of least Θ for the move by `d`: a scan of `scan_points` durations over
@@ -175,7 +141,8 @@ pub(crate) fn sweep(
 /// Plant, design and integrator keywords as in sta.simulate; any plant (ω is the slowest mode's). The dict has the keys of `sta optimal-tf --format json`:
 /// "tf_opt_s",
 /// "omega_tf_opt", "fictitious_angle_deg" (None when every duration falls or is out of range),
-/// "local_minima" (dicts "tf_s", "omega_tf", "fictitious_angle_deg"), "simulations", "params".
+/// "tf_opt_at_range_end", "local_minima" (dicts "tf_s", "omega_tf", "fictitious_angle_deg"),
+/// "simulations", "params".
 #[pyfunction]
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d,
     tf_min = None, tf_max = None, scan_points = None, xtol = 1e-6,
@@ -239,27 +206,13 @@ pub(crate) fn optimal_tf(
     let r = py
         .allow_threads(|| sta_sweep::optimal_tf(&setup.designer, &setup.case, &search, &sim))
         .map_err(sweep_err)?;
-    let s = sim.settings();
-    let minima: Vec<Value> = r
-        .local_minima
-        .iter()
-        .map(|m| json!({"tf_s": m.tf, "omega_tf": m.tf * omega, "fictitious_angle_deg": opt(m.theta)}))
-        .collect();
     let model = &setup.case.model;
-    let (l, g) = plant_params(model);
-    let (pl, pg) = plant_params(&setup.truth_spec);
-    let v = json!({
-        "tf_opt_s": opt(r.tf_opt),
-        "omega_tf_opt": opt(r.tf_opt.map(|t| t * omega)),
-        "fictitious_angle_deg": opt(r.theta),
-        "local_minima": minima,
-        "simulations": r.evaluations,
-        "params": {
-            "l": l, "g": g, "system": model.system.as_str(),
-            "d": d, "ansatz": setup.designer.label(model), "tf_min_s": tf_min, "tf_max_s": tf_max,
-            "scan_points": points, "xtol_s": xtol, "plant_l": pl,
-            "plant_g": pg, "rtol": s.rtol, "atol": s.atol,
-        },
-    });
-    to_py(py, &v)
+    let params = SweepParams::new(
+        model,
+        &setup.truth_spec,
+        d,
+        setup.designer.label(model),
+        sim.settings(),
+    );
+    to_py(py, &OptimalTfReport::new(&r, omega, &search, params))
 }

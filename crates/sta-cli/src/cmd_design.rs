@@ -2,11 +2,11 @@
 
 use clap::Args;
 use sta_core::CartFigures;
-pub use sta_design::report::{cart_json, per_link};
+use sta_design::report::{checked_design_report, CartReport, DesignFigures, DesignReport};
 use sta_design::{DesignSpec, PlantSpec};
 
 use crate::args::{Format, ModelArgs, MoveArgs};
-use crate::design::{DesignChoice, Designed};
+use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{emit, num, print_json, print_table};
 
@@ -36,7 +36,11 @@ pub struct DesignArgs {
 
 /// The `params` object common to `design` and `simulate`: `l` (and for a chain `m`), `d`,
 /// `tf`, `g`, `system` and the design choice ([`sta_design::report::design_params`]).
-pub fn params(plant: &PlantSpec, mv: &MoveArgs, choice: &DesignChoice) -> serde_json::Value {
+pub fn params(
+    plant: &PlantSpec,
+    mv: &MoveArgs,
+    choice: &DesignChoice,
+) -> sta_design::report::DesignParams {
     let spec = DesignSpec::new(plant.clone(), mv.d, mv.tf).with_choice(choice.choice());
     sta_design::report::design_params(&spec)
 }
@@ -48,32 +52,56 @@ pub fn measured(motion: &dyn sta_core::CartMotion) -> Result<CartFigures, CliErr
     Ok(sta_design::report::measured(motion)?)
 }
 
+/// The force on the cart as one table line (`docs/theory.md` §10), `prefix` naming the model
+/// (`""` for the exact one, `"linear "`); no line without a force.
+pub fn force_rows(
+    prefix: &str,
+    force: Option<&sta_sim::ForceFigures>,
+) -> Vec<(String, String, &'static str)> {
+    force
+        .map(|f| {
+            (
+                format!("{prefix}force: peak, rms"),
+                format!(
+                    "{}, {} N; positive work {} J; ∫F² dt {} N^2 s",
+                    num(f.peak_force_n),
+                    num(f.force_rms_n),
+                    num(f.positive_work_j),
+                    num(f.force_energy_n2_s)
+                ),
+                "",
+            )
+        })
+        .into_iter()
+        .collect()
+}
+
 /// Cart figures as table rows.
-pub fn cart_rows(f: &CartFigures) -> Vec<(String, String, &'static str)> {
+pub fn cart_rows(c: &CartReport) -> Vec<(String, String, &'static str)> {
     // a position or speed at rounding level of the move's own scale prints as 0 (a crane's
     // cart range starts at 2e-34 m, which is 0 m)
-    let xs = f.min_position.abs().max(f.max_position.abs());
+    let xs = c.cart_min_m.abs().max(c.cart_max_m.abs());
     let at_scale = |v: f64, scale: f64| num(if v.abs() <= 1e-12 * scale { 0.0 } else { v });
     vec![
-        ("cart at tf".into(), at_scale(f.final_position, xs), "m"),
+        ("cart at tf".into(), at_scale(c.cart_final_m, xs), "m"),
         (
             "cart velocity at tf".into(),
-            at_scale(f.final_velocity, f.peak_velocity),
+            at_scale(c.cart_final_velocity_m_s, c.peak_velocity_m_s),
             "m/s",
         ),
-        ("peak |velocity|".into(), num(f.peak_velocity), "m/s"),
+        ("peak |velocity|".into(), num(c.peak_velocity_m_s), "m/s"),
         (
             "peak |acceleration|".into(),
-            num(f.peak_acceleration),
+            num(c.peak_acceleration_m_s2),
             "m/s^2",
         ),
-        ("peak |jerk|".into(), num(f.peak_jerk), "m/s^3"),
+        ("peak |jerk|".into(), num(c.peak_jerk_m_s3), "m/s^3"),
         (
             "cart range".into(),
             format!(
                 "[{}, {}]",
-                at_scale(f.min_position, xs),
-                at_scale(f.max_position, xs)
+                at_scale(c.cart_min_m, xs),
+                at_scale(c.cart_max_m, xs)
             ),
             "m",
         ),
@@ -102,25 +130,18 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
             return Ok(());
         }
     }
-    let figures = measured(designed.motion())?;
     let range = crate::cmd_sensitivity::range_rows(&designed);
-    let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default())?;
-    let check = crate::exact_check::check(&designed, plant, None, &sim, args.theta_final_max)?;
+    // the one report Python's Protocol.report renders too
+    let report = checked_design_report(&designed, &resolved.spec(), args.theta_final_max)?;
     let printed = match args.format {
-        Format::Json => {
-            let mut v = designed.json();
-            if let (Some(o), Some(c)) = (v.as_object_mut(), cart_json(&figures).as_object()) {
-                o.extend(c.clone());
-                o.insert("params".into(), params(plant, &mv, &args.choice));
-                o.insert("exact_check".into(), crate::output::to_json(&check)?);
-            }
-            print_json(&v)
-        }
-        Format::Csv => print_csv(&designed),
+        Format::Json => print_json(&crate::output::to_json(&report)?),
+        Format::Csv => print_csv(&report.figures),
         Format::Table => {
-            print_design_table(&designed, plant, &mv)?;
-            print_table("cart", &cart_rows(&figures))?;
-            print_table("on the exact model", &crate::exact_check::rows(&check))?;
+            print_design_table(&report, plant)?;
+            print_table("cart", &cart_rows(&report.cart))?;
+            if let Some(check) = &report.exact_check {
+                print_table("on the exact model", &crate::exact_check::rows(check))?;
+            }
             if range.is_empty() {
                 Ok(())
             } else {
@@ -129,21 +150,21 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         }
     };
     printed?;
-    crate::exact_check::warn(&check, &designed);
+    if let Some(check) = &report.exact_check {
+        crate::exact_check::warn(check, &designed);
+    }
     Ok(())
 }
 
-fn print_csv(designed: &Designed) -> Result<(), CliError> {
-    let v = designed.json();
-    let list = |k: &str| -> Vec<f64> {
-        v[k].as_array()
-            .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-            .unwrap_or_default()
+fn print_csv(figures: &DesignFigures) -> Result<(), CliError> {
+    let basis = match &figures.basis_coefficients {
+        sta_design::report::BasisCoefficients::Basis(b) => b.clone(),
+        // shooting's corrections per segment, in order
+        sta_design::report::BasisCoefficients::Segments(s) => s.concat(),
     };
-    let (alpha, cart, basis) = (
-        list("coefficients"),
-        list("cart_coefficients"),
-        list("basis_coefficients"),
+    let (alpha, cart) = (
+        figures.coefficients.clone().unwrap_or_default(),
+        figures.cart_coefficients.clone().unwrap_or_default(),
     );
     let mut w = csv::Writer::from_writer(std::io::stdout());
     let io = |e: csv::Error| CliError::Io {
@@ -206,87 +227,77 @@ pub fn masses_text(plant: &PlantSpec) -> String {
     }
 }
 
-/// The design part of the table output.
-pub fn print_design_table(
-    designed: &Designed,
-    plant: &PlantSpec,
-    mv: &MoveArgs,
-) -> Result<(), CliError> {
+/// The design part of the table output: the header, the coefficients (of α, z or θ, and the
+/// cart's), the condition residuals, the condition number and the objective, all from the
+/// report.
+pub fn print_design_table(report: &DesignReport, plant: &PlantSpec) -> Result<(), CliError> {
     use std::fmt::Write as _;
     let mut o = String::new();
-    let v = designed.json();
+    let f = &report.figures;
     let _ = writeln!(
         o,
-        "design {}: {} {}, l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
-        designed.name(),
+        "design {}: {} {}, {}, g = {} m/s^2, d = {} m, tf = {} s",
+        report.label,
         plant.system,
-        plant_noun(plant),
-        list_text(&plant.l),
-        masses_text(plant),
+        plant.noun(),
+        plant.parameters_text(),
         plant.g,
-        mv.d,
-        mv.tf
+        report.params.d,
+        report.params.tf.map_or(String::new(), |t| t.to_string())
     );
-    let output = match v["coefficients_of"].as_str() {
-        Some("z") => "z: tau^k coeff [m]",
-        _ => "alpha: tau^k coeff [m]",
-    };
-    if let Some(alpha) = v["coefficients"].as_array() {
-        let cart = v["cart_coefficients"]
-            .as_array()
-            .cloned()
-            .unwrap_or_default();
+    let output = format!(
+        "{}: tau^k coeff [{}]",
+        match f.coefficients_of {
+            "z" => "z",
+            "theta" => "theta",
+            _ => "alpha",
+        },
+        f.coefficients_unit()
+    );
+    if let Some(y) = &f.coefficients {
+        let cart = f.cart_coefficients.as_deref().unwrap_or_default();
         let _ = writeln!(
             o,
             "  {:>3}  {:>24}  {:>24}",
             "k", output, "x0: tau^k coeff [m]"
         );
-        for k in 0..alpha.len().max(cart.len()) {
-            let f = |a: Option<&serde_json::Value>| {
-                a.and_then(|x| x.as_f64())
-                    .map(|x| format!("{x:.12e}"))
-                    .unwrap_or_default()
-            };
-            let _ = writeln!(
-                o,
-                "  {k:>3}  {:>24}  {:>24}",
-                f(alpha.get(k)),
-                f(cart.get(k))
-            );
+        let cell = |x: Option<&f64>| x.map(|x| format!("{x:.12e}")).unwrap_or_default();
+        for k in 0..y.len().max(cart.len()) {
+            let _ = writeln!(o, "  {k:>3}  {:>24}  {:>24}", cell(y.get(k)), cell(cart.get(k)));
         }
-    } else if let Some(b) = v["basis_coefficients"].as_array() {
-        let list: Vec<String> = b
-            .iter()
-            .filter_map(|x| x.as_f64())
-            .map(|x| format!("{x:.6e}"))
-            .collect();
-        let _ = writeln!(o, "  basis coefficients [m]: {}", list.join(", "));
+    } else {
+        let list: Vec<String> = match &f.basis_coefficients {
+            sta_design::report::BasisCoefficients::Basis(b) => {
+                b.iter().map(|x| format!("{x:.6e}")).collect()
+            }
+            sta_design::report::BasisCoefficients::Segments(s) => s
+                .iter()
+                .map(|c| format!("[{:.3e}, {:.3e}, {:.3e}, {:.3e}]", c[0], c[1], c[2], c[3]))
+                .collect(),
+        };
+        let unit = match f.basis_coefficients {
+            sta_design::report::BasisCoefficients::Basis(_) => "m",
+            sta_design::report::BasisCoefficients::Segments(_) => "m/s^2, per segment",
+        };
+        let _ = writeln!(o, "  basis coefficients [{unit}]: {}", list.join(", "));
     }
-    if let Some(conds) = v["conditions"].as_array() {
-        let _ = writeln!(o, "  conditions (residual):");
-        for c in conds {
-            let _ = writeln!(
-                o,
-                "    {:<24} {:+.3e}",
-                c["name"].as_str().unwrap_or(""),
-                c["residual"].as_f64().unwrap_or(f64::NAN)
-            );
-        }
+    let _ = writeln!(o, "  conditions (residual):");
+    for c in &f.conditions {
+        let _ = writeln!(o, "    {:<24} {:+.3e}", c.name, c.residual);
     }
-    if let Some(k) = v["condition_number"].as_f64() {
+    if let Some(k) = f.condition_number {
         let _ = writeln!(o, "  condition number  {}", num(k));
     }
-    for key in ["identically_met", "redundant"] {
-        if let Some(list) = v[key].as_array().filter(|a| !a.is_empty()) {
-            let names: Vec<&str> = list.iter().filter_map(|x| x.as_str()).collect();
-            let _ = writeln!(o, "  {}  {}", key.replace('_', " "), names.join(", "));
+    for (kind, names) in f.named_conditions() {
+        if !names.is_empty() {
+            let _ = writeln!(o, "  {kind}  {}", names.join(", "));
         }
     }
-    if let Some(obj) = v["objective"].as_str() {
+    if let Some(obj) = &f.objective {
         let _ = writeln!(
             o,
             "  objective  {obj} = {}",
-            num(v["objective_value"].as_f64().unwrap_or(f64::NAN))
+            num(f.objective_value.unwrap_or(f64::NAN))
         );
     }
     emit(&o)

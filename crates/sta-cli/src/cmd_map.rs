@@ -7,11 +7,11 @@ use std::io::{IsTerminal, Write};
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::json;
 use sta_sweep::{map, map_scaled, Grid, MapSettings};
 
 use crate::args::{parse_list, plant_spec, FloatList, Format, SimArgs, SystemArg};
-use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
+use crate::cmd_sweep::{opt_csv, sweep_err, write_csv};
+use sta_sweep::report::{MapParams, MapReport};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{cell, num, print_json};
@@ -165,27 +165,29 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
                 ]
             }),
         ),
-        Format::Json => print_json(&json!({
-            "cells": m.cells.iter().map(|c| json!({
-                "d": c.d, "l": c.l,
-                "tf_opt_s": opt_json(c.tf_opt),
-                "omega_tf_opt": opt_json(c.tf_opt.map(|t| match &base {
-                    Some(_) => t * omega_base / c.l.sqrt(),
-                    None => t * (args.g / c.l).sqrt(),
-                })),
-                "fictitious_angle_deg": opt_json(c.theta),
-                "local_minima": c.local_minima,
-                "note": c.note,
-            })).collect::<Vec<_>>(),
-            "simulations": m.evaluations,
-            "seconds": elapsed,
-            "params": {
-                "d": args.d, "l": args.l, "l_scale": args.l_scale, "g": args.g, "system": settings.orientation.as_str(),
-                "ansatz": design.label(&model), "omega_tf_min": settings.omega_tf_min,
-                "omega_tf_max": settings.omega_tf_max, "scan_points": settings.scan_points,
-                "xtol_s": settings.xtol, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
-            },
-        })),
+        Format::Json => {
+            let omega = |l: f64| match &base {
+                Some(_) => omega_base / l.sqrt(),
+                None => (args.g / l).sqrt(),
+            };
+            let params = MapParams {
+                d: args.d.clone(),
+                l: args.l.clone(),
+                l_scale: args.l_scale.clone(),
+                g: args.g,
+                system: settings.orientation.as_str(),
+                ansatz: design.label(&model),
+                omega_tf_min: settings.omega_tf_min,
+                omega_tf_max: settings.omega_tf_max,
+                scan_points: settings.scan_points,
+                xtol_s: settings.xtol,
+                rtol: sim.settings().rtol,
+                atol: sim.settings().atol,
+            };
+            print_json(&crate::output::to_json(&MapReport::new(
+                &m, omega, elapsed, params,
+            ))?)
+        }
         Format::Table => {
             let io = |source| CliError::Io {
                 path: "stdout".into(),

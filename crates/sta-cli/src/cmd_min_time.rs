@@ -14,7 +14,7 @@ use sta_design::PlantSpec;
 use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeError, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
-use crate::cmd_design::{cart_json, cart_rows};
+use crate::cmd_design::cart_rows;
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::min_time_verdict::{broken_limit, infeasible_here, provably_infeasible};
@@ -306,29 +306,19 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     } else {
         check.fictitious_angle_deg
     };
-    let mut params = crate::cmd_design::params(&spec, &mv, &choice);
-    if let Some(o) = params.as_object_mut() {
-        o.remove("tf");
-        o.insert(
-            "theta_final_max_deg".into(),
-            crate::output::to_json(&args.theta_final_max)?,
-        );
-        o.insert("xtol".into(), crate::output::to_json(&search.xtol)?);
-        o.insert("tf_max".into(), crate::output::to_json(&search.tf_max)?);
-        o.insert("growth".into(), crate::output::to_json(&search.growth)?);
-        o.insert(
-            "fixed_basis".into(),
-            crate::output::to_json(&args.fixed_basis)?,
-        );
-        o.insert(
-            "basis_rtol".into(),
-            crate::output::to_json(&args.basis_rtol)?,
-        );
-        o.insert(
-            "j_max_default".into(),
-            crate::output::to_json(&default_jerk.is_some())?,
-        );
-    }
+    let mut design = crate::cmd_design::params(&spec, &mv, &choice);
+    // the duration is the answer, not an input
+    design.tf = None;
+    let params = MinTimeParams {
+        design,
+        theta_final_max_deg: args.theta_final_max,
+        xtol: search.xtol,
+        tf_max: search.tf_max,
+        growth: search.growth,
+        fixed_basis: args.fixed_basis,
+        basis_rtol: args.basis_rtol,
+        j_max_default: default_jerk.is_some(),
+    };
     let report = Report {
         tf_s: found.tf,
         tf_below_s: found.tf_below,
@@ -345,10 +335,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         basis_sequence: ladder.as_ref().map(|l| l.steps.clone()),
         basis_converged: ladder.as_ref().map(|l| l.converged),
         params,
-        cart: match cart_json(&figures) {
-            serde_json::Value::Object(m) => m,
-            _ => serde_json::Map::new(),
-        },
+        cart: (&figures).into(),
     };
     match args.format {
         Format::Json => print_json(&crate::output::to_json(&report)?)?,
@@ -428,7 +415,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                 ));
             }
             print_table("result", &rows)?;
-            print_table("cart at the least tf", &cart_rows(&figures))?;
+            print_table("cart at the least tf", &cart_rows(&(&figures).into()))?;
             print_table("on the exact model", &crate::exact_check::rows(&check))?;
         }
     }
@@ -473,10 +460,33 @@ struct Report {
     #[serde(skip_serializing_if = "Option::is_none")]
     basis_converged: Option<bool>,
     /// The inputs.
-    params: serde_json::Value,
+    params: MinTimeParams,
     /// The cart's figures at the least tf.
     #[serde(flatten)]
-    cart: serde_json::Map<String, serde_json::Value>,
+    cart: sta_design::report::CartReport,
+}
+
+/// The inputs of a search: the design description without its duration, and the search's
+/// own settings.
+#[derive(Serialize)]
+struct MinTimeParams {
+    /// The design description (no `tf`: it is the answer).
+    #[serde(flatten)]
+    design: sta_design::report::DesignParams,
+    /// The tolerance on Θ after the move, deg (`null` for the default).
+    theta_final_max_deg: Option<f64>,
+    /// The bisection's tolerance on tf, s.
+    xtol: f64,
+    /// The longest duration tried, s.
+    tf_max: f64,
+    /// The factor between durations tried before bisecting.
+    growth: f64,
+    /// Whether the basis was kept fixed.
+    fixed_basis: bool,
+    /// The relative agreement of two bases' least tf that ends the climb.
+    basis_rtol: f64,
+    /// Whether the jerk limit is the default one.
+    j_max_default: bool,
 }
 
 /// The default jerk limit (see `--free-jerk`): 20 a-max / T, T the bang-bang bound under the

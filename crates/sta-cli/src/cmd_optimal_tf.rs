@@ -3,12 +3,11 @@
 //! (`docs/theory.md` §3, "Two mechanisms").
 
 use clap::Args;
-use serde_json::json;
+use sta_sweep::report::{OptimalTfReport, SweepParams};
 use sta_sweep::{optimal_tf, Case, TfSearch};
 
 use crate::args::{Format, ModelArgs, SimArgs};
-use crate::cmd_design::{list_text, per_link};
-use crate::cmd_sweep::{opt_csv, opt_json, sweep_err, write_csv};
+use crate::cmd_sweep::{opt_csv, sweep_err, write_csv};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{num, print_json, print_table};
@@ -70,26 +69,13 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let r = optimal_tf(&design, &case, &search, &sim).map_err(sweep_err);
     bar.finish_and_clear();
     let r = r?;
-    let minima: Vec<_> = r
-        .local_minima
-        .iter()
-        .map(|m| json!({"tf_s": m.tf, "omega_tf": m.tf * omega, "fictitious_angle_deg": opt_json(m.theta)}))
-        .collect();
     match args.format {
-        Format::Json => print_json(&json!({
-            "tf_opt_s": opt_json(r.tf_opt),
-            "omega_tf_opt": opt_json(r.tf_opt.map(|t| t * omega)),
-            "fictitious_angle_deg": opt_json(r.theta),
-            "tf_opt_at_range_end": r.at_range_end,
-            "local_minima": minima,
-            "simulations": r.evaluations,
-            "params": {
-                "l": per_link(&spec.l), "g": spec.g, "system": spec.system.as_str(),
-                "d": args.d, "ansatz": design.label(&spec), "tf_min_s": tf_min, "tf_max_s": tf_max,
-                "scan_points": points, "xtol_s": args.xtol, "plant_l": per_link(&plant.l),
-                "plant_g": plant.g, "rtol": sim.settings().rtol, "atol": sim.settings().atol,
-            },
-        })),
+        Format::Json => print_json(&crate::output::to_json(&OptimalTfReport::new(
+            &r,
+            omega,
+            &search,
+            SweepParams::new(&spec, &plant, args.d, design.label(&spec), sim.settings()),
+        ))?),
         Format::Csv => write_csv(
             &["rank", "tf_s", "omega_tf", "fictitious_angle_deg"],
             r.local_minima.iter().enumerate().map(|(i, m)| {
@@ -139,9 +125,9 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
             }
             print_table(
                 &format!(
-                    "optimal duration: {} design, l = {} m, d = {} m, tf in [{}, {}] s",
+                    "optimal duration: {} design, {}, d = {} m, tf in [{}, {}] s",
                     design.label(&spec),
-                    list_text(&spec.l),
+                    spec.parameters_text(),
                     args.d,
                     num(tf_min),
                     num(tf_max)

@@ -5,15 +5,15 @@ use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::Value;
-use sta_core::{CartFigures, CartMotion};
+use sta_core::CartMotion;
 use sta_design::report::{
-    add_length_sensitivity, design_params, simulation_params, simulation_report, with_params,
+    design_params, simulation_params, simulation_report, with_params, SimulationReport,
 };
 use sta_design::PlantSpec;
-use sta_sim::{FictitiousAngle, LinearOutcome, Outcome};
+use sta_sim::{FictitiousAngle, Outcome};
 
 use crate::args::{Format, SimArgs};
-use crate::cmd_design::{cart_rows, plant_noun};
+use crate::cmd_design::cart_rows;
 use crate::error::CliError;
 use crate::output::{emit, num, print_json, print_table};
 use crate::source::DesignSource;
@@ -119,14 +119,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             }
         }
     };
-    let error_estimate = outcome.theta_error_estimate_deg;
     let figures = crate::cmd_design::measured(motion)?;
     let sensitivity = if args.sensitivity || src.choice.robust {
         length_sensitivity(&sim, motion, &plant_spec)?
     } else {
         Vec::new()
     };
-    let p = with_params(
+    let params = with_params(
         design_params(&src.spec()),
         simulation_params(
             sim.settings(),
@@ -135,24 +134,26 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             deviation,
         ),
     );
-    // the JSON of the Python package's simulate, and the CSV its one-row summary
-    let report = |p| simulation_report(&outcome, &linear, &figures, &*plant, Some(&designed), p);
+    // one report, rendered as JSON, as the CSV's one-row summary and as the table
+    let report = simulation_report(
+        &outcome,
+        &linear,
+        &figures,
+        &*plant,
+        Some(&designed),
+        params,
+    )
+    .with_length_sensitivity(&sensitivity);
     match args.format {
-        Format::Json => {
-            let mut v = report(p);
-            add_length_sensitivity(&mut v, &sensitivity);
-            print_json(&v)?
-        }
-        Format::Csv => print_csv(&report(p))?,
+        Format::Json => print_json(&crate::output::to_json(&report)?)?,
+        Format::Csv => print_csv(&crate::output::to_json(&report)?)?,
         Format::Table => {
             print_report(
                 &designed.name(),
+                &src.plant,
                 &plant_spec,
                 &outcome,
-                &linear,
-                &figures,
-                &p,
-                error_estimate,
+                &report,
             )?;
             if !sensitivity.is_empty() {
                 let rows: Vec<(String, String, &str)> = sensitivity
@@ -219,15 +220,15 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
 
 fn print_report(
     name: &str,
+    design_plant: &PlantSpec,
     plant: &PlantSpec,
     o: &Outcome,
-    lin: &LinearOutcome,
-    f: &CartFigures,
-    p: &Value,
-    error_estimate: Option<f64>,
+    r: &SimulationReport,
 ) -> Result<(), CliError> {
     use std::fmt::Write as _;
     let mut out = String::new();
+    let p = &r.params;
+    let run = p.simulation.as_ref();
     let theta = match (o.fell_at, o.fictitious) {
         (Some(_), _) => "undefined (the pendulum fell)".to_string(),
         (None, Some(FictitiousAngle::OutOfRange { radicand })) => {
@@ -239,40 +240,38 @@ fn print_report(
     };
     let _ = writeln!(
         out,
-
-        "simulate {name}: {} {}, design l = {} m, plant l = {} m{}, g = {} m/s^2, d = {} m, tf = {} s",
-        p["system"].as_str().unwrap_or(""),
-        plant_noun(plant),
-        list_of(&p["l"]),
-        list_of(&p["plant_l"]),
-        crate::cmd_design::masses_text(plant),
-        p["plant_g"],
-        p["d"],
-        p["tf"]
+        "simulate {name}: {} {}, design {}, plant {}, g = {} m/s^2, d = {} m, tf = {} s",
+        plant.system,
+        plant.noun(),
+        design_plant.parameters_text(),
+        plant.parameters_text(),
+        plant.g,
+        p.design.d,
+        p.design.tf.map_or(String::new(), |t| t.to_string())
     );
     let _ = writeln!(
         out,
         "  integrator {} rtol {} atol {}{}{} ({} evaluations)",
-        p["method"].as_str().unwrap_or(""),
-        p["rtol"],
-        p["atol"],
-        if p["deviation_formulation"].as_bool() == Some(true) {
+        run.map_or("", |s| s.method),
+        run.map_or(f64::NAN, |s| s.rtol),
+        run.map_or(f64::NAN, |s| s.atol),
+        if run.is_some_and(|s| s.deviation_formulation) {
             ", deviation formulation"
         } else {
             ""
         },
-        if o.error_control == sta_sim::ErrorControl::Final {
+        if r.integrator.error_control == sta_sim::ErrorControl::Final {
             ", tolerances on the final state"
         } else {
             ""
         },
-        o.stats.evaluations
+        r.integrator.evaluations
     );
     let mut rows: Vec<(String, String, &str)> = vec![
         ("fictitious angle".into(), theta, ""),
         (
             "Θ error estimate".into(),
-            match (error_estimate, o.fictitious_angle_deg()) {
+            match (r.theta_error_estimate_deg, r.fictitious_angle_deg) {
                 (Some(e), Some(t)) if t < e => {
                     format!("{} deg (Θ is below its accuracy floor)", num(e))
                 }
@@ -281,58 +280,48 @@ fn print_report(
             },
             "",
         ),
-        ("theta(tf)".into(), num(o.theta_final), "rad"),
-        ("theta'(tf)".into(), num(o.theta_dot_final), "rad/s"),
-        (
-            "max |theta|".into(),
-            num(o.max_abs_theta.to_degrees()),
-            "deg",
-        ),
+        ("theta(tf)".into(), num(r.theta_final_rad), "rad"),
+        ("theta'(tf)".into(), num(r.theta_dot_final_rad_s), "rad/s"),
+        ("max |theta|".into(), num(r.max_abs_theta_deg), "deg"),
         (
             "fell".into(),
-            o.fell_at
+            r.fell_at_s
                 .map_or("no".into(), |t| format!("yes, at t = {} s", num(t))),
             "",
         ),
-        ("linear theta(tf)".into(), num(lin.theta_final), "rad"),
+        ("linear theta(tf)".into(), num(r.linear.theta_final_rad), "rad"),
         (
             "linear theta'(tf)".into(),
-            num(lin.theta_dot_final),
+            num(r.linear.theta_dot_final_rad_s),
             "rad/s",
         ),
     ];
-    if o.links.len() > 1 {
-        for (i, k) in o.links.iter().enumerate() {
+    if r.links.len() > 1 {
+        for (i, k) in r.links.iter().enumerate() {
             let n = i + 1;
-            rows.push((format!("link {n}: theta{n}(tf)"), num(k.theta_final), "rad"));
+            rows.push((format!("link {n}: theta{n}(tf)"), num(k.theta_final_rad), "rad"));
             rows.push((
                 format!("link {n}: theta{n}'(tf)"),
-                num(k.theta_dot_final),
+                num(k.theta_dot_final_rad_s),
                 "rad/s",
             ));
             rows.push((
                 format!("link {n}: max |theta{n}|"),
-                num(k.max_abs_theta.to_degrees()),
+                num(k.max_abs_theta_deg),
                 "deg",
             ));
         }
-        rows.push(("excitation energy".into(), num(o.excitation_energy), "J/kg"));
+        rows.push((
+            "excitation energy".into(),
+            num(r.excitation_energy_j_per_kg),
+            "J/kg",
+        ));
     }
-    rows.extend(cart_rows(f));
+    rows.extend(crate::cmd_design::force_rows("", r.force.as_ref()));
+    rows.extend(crate::cmd_design::force_rows("linear ", r.linear.force.as_ref()));
+    rows.extend(cart_rows(&r.cart));
     emit(&out)?;
     print_table("results", &rows)
-}
-
-/// A `params` length as the command line gave it: `10` or `1,0.8`.
-fn list_of(v: &Value) -> String {
-    match v.as_array() {
-        Some(a) => a
-            .iter()
-            .map(|x| x.to_string())
-            .collect::<Vec<_>>()
-            .join(","),
-        None => v.to_string(),
-    }
 }
 
 fn write_trace(

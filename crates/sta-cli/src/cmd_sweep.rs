@@ -5,14 +5,13 @@
 use std::io::Write;
 
 use clap::Args;
-use serde_json::{json, Value};
-use sta_sweep::{sweep_tf, Case, Designer, Grid, PlantSpec, SweepError, SweepPoint};
+use sta_sweep::report::{status_text, SweepParams, SweepReport};
+use sta_sweep::{sweep_tf, Case, Designer, Grid, PlantSpec, SweepError};
 
 use crate::args::{Format, ModelArgs, SimArgs};
-use crate::cmd_design::{list_text, per_link};
 use crate::design::DesignChoice;
 use crate::error::CliError;
-use crate::output::{finite_or_null, num, print_json};
+use crate::output::{num, print_json};
 
 /// Arguments of `sta sweep`.
 #[derive(Debug, Clone, Args)]
@@ -56,11 +55,6 @@ pub fn sweep_err(e: SweepError) -> CliError {
     }
 }
 
-/// An optional number as JSON (null when absent or not finite).
-pub fn opt_json(v: Option<f64>) -> Value {
-    v.map(finite_or_null).unwrap_or(Value::Null)
-}
-
 /// An optional number for CSV (empty when absent or not finite).
 pub fn opt_csv(v: Option<f64>) -> String {
     match v {
@@ -84,16 +78,6 @@ pub fn write_csv(
         w.write_record(&r).map_err(|e| io(e.into()))?;
     }
     w.flush().map_err(io)
-}
-
-fn status_str(p: &SweepPoint) -> String {
-    match &p.status {
-        sta_sweep::Status::Ok => "ok".into(),
-        sta_sweep::Status::Fell => "fell".into(),
-        sta_sweep::Status::OutOfRange => "out_of_range".into(),
-        sta_sweep::Status::Failed(r) => format!("failed: {r}"),
-        sta_sweep::Status::TimeBudget => "time_budget".into(),
-    }
 }
 
 /// Runs `sta sweep`.
@@ -143,23 +127,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                 ]
             }),
         ),
-        Format::Json => print_json(&json!({
-            "points": pts.iter().map(|p| json!({
-                "tf_s": p.tf,
-                "fictitious_angle_deg": opt_json(p.fictitious_angle_deg),
-                "theta_final_rad": opt_json(p.theta_final),
-                "theta_dot_final_rad_s": opt_json(p.theta_dot_final),
-                "fell": p.fell(),
-                "fell_at_s": opt_json(p.fell_at),
-                "status": status_str(p),
-            })).collect::<Vec<_>>(),
-            "params": {
-                "l": per_link(&spec.l), "g": spec.g, "system": spec.system.as_str(),
-                "d": args.d, "ansatz": design.label(&spec), "plant_l": per_link(&plant.l), "plant_g": plant.g,
-                "method": sim.settings().method.as_str(), "rtol": sim.settings().rtol,
-                "atol": sim.settings().atol,
-            },
-        })),
+        Format::Json => print_json(&crate::output::to_json(&SweepReport::new(
+            &pts,
+            SweepParams::new(&spec, &plant, args.d, design.label(&spec), sim.settings()),
+            sim.settings(),
+        ))?),
         Format::Table => {
             let mut out = std::io::stdout().lock();
             let io = |source| CliError::Io {
@@ -168,9 +140,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             };
             writeln!(
                 out,
-                "Θ against tf: {} design, l = {} m, d = {} m, rtol {:e}",
+                "Θ against tf: {} design, {}, d = {} m, rtol {:e}",
                 design.label(&spec),
-                list_text(&spec.l),
+                spec.parameters_text(),
                 args.d,
                 sim.settings().rtol
             )
@@ -190,7 +162,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                     o(p.fictitious_angle_deg),
                     o(p.theta_final),
                     o(p.theta_dot_final),
-                    status_str(p)
+                    status_text(&p.status)
                 )
                 .map_err(io)?;
             }

@@ -138,8 +138,6 @@ pub fn progress(len: Option<u64>, prefix: &'static str, unit: &str) -> indicatif
     bar
 }
 
-/// A finite number as JSON, or null.
-pub use sta_design::report::finite_or_null;
 
 #[cfg(test)]
 mod tests {

@@ -25,7 +25,8 @@ use crate::plant::PlantSpec;
 ///     .objective(Objective::PeakAcceleration)
 ///     .limits(Limits::none().with_v_max(2.0));
 /// let d = design(&DesignSpec::new(PlantSpec::pendulum(10.0), 2.0, 6.0).with_choice(choice))?;
-/// assert!(d.json()["optimiser"].is_object());
+/// let figures = d.figures();
+/// assert!(matches!(figures.method, sta_design::report::MethodFigures::Linear { optimiser: Some(_), .. }));
 /// # Ok::<(), sta_design::DesignError>(())
 /// ```
 pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {

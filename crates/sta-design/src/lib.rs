@@ -7,7 +7,7 @@
 //! linear design of `docs/theory.md` §2 and §7 (T7.6) in the core, the optimiser of §4 when an
 //! objective, a limit or robustness is asked for, the exact-model design of §5 for `exact`
 //! names. So there is one place where names are parsed, one where the route is chosen, and
-//! one JSON description of the result ([`Designed::json`]).
+//! one typed report of the result ([`report::DesignReport`], [`report::SimulationReport`]).
 //!
 //! ```
 //! use sta_core::CartMotion;

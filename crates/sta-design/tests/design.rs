@@ -96,7 +96,7 @@ fn optimised_route_is_the_optimisers_own_design() {
     .solve()
     .unwrap();
     close(&direct.protocol, via.motion(), "optimised");
-    assert_eq!(via.json()["coefficients_of"], "z");
+    assert_eq!(via.figures().coefficients_of, "z");
 }
 
 #[test]
@@ -119,7 +119,10 @@ fn exact_route_and_its_limits() {
             .unwrap();
     assert!(d.is_exact());
     assert!((d.motion().cart(3.0).position - 2.0).abs() < 1e-9);
-    assert!(d.json()["shooting_segments"].as_u64().unwrap() >= 1);
+    assert!(matches!(
+        d.figures().method,
+        sta_design::report::MethodFigures::Shooting { shooting_segments, .. } if shooting_segments >= 1
+    ));
     // robust shooting is designed (T8.7); a basis for shooting is refused (exit 2)
     let d = design(
         &DesignSpec::new(chain.clone(), 2.0, 3.0)

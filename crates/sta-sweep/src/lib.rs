@@ -26,6 +26,7 @@ pub mod grid;
 pub mod map;
 pub mod min_time;
 pub mod optimal;
+pub mod report;
 pub mod search;
 pub mod sweep;
 
