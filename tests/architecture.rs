@@ -4,6 +4,10 @@
 //! crates a crate depends on are exactly those its line names (a line ending in "and the crates
 //! below them" may depend on any crate listed below it too), and every dependency points down
 //! the list.
+//!
+//! Reports are typed `Serialize` structs built in the library (`sta_design::report`,
+//! `sta_sweep::report`); a second test holds the front ends and the report code to it: no
+//! JSON built by hand with `serde_json::json!` there.
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -86,4 +90,46 @@ fn the_architecture_drawing_is_the_build() {
             assert_eq!(named, &deps, "{name}: the drawing against Cargo.toml");
         }
     }
+}
+
+/// The Rust files under `dir` (recursively).
+fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        let path = entry.expect("entry").path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn reports_are_typed_not_built_by_hand() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["crates/sta-cli/src", "crates/sta-design/src/report"] {
+        rust_files(&root.join(dir), &mut files);
+    }
+    for file in [
+        "crates/sta-design/src/designed.rs",
+        "crates/sta-sweep/src/report.rs",
+        "python/src/protocol.rs",
+        "python/src/simulate.rs",
+        "python/src/sweep.rs",
+    ] {
+        files.push(root.join(file));
+    }
+    assert!(files.len() > 20, "{} files", files.len());
+    let macro_name = concat!("json", "!");
+    let found: Vec<String> = files
+        .iter()
+        .filter(|f| {
+            std::fs::read_to_string(f)
+                .unwrap_or_else(|e| panic!("{}: {e}", f.display()))
+                .contains(macro_name)
+        })
+        .map(|f| f.display().to_string())
+        .collect();
+    assert!(found.is_empty(), "reports built with {macro_name}: {found:?}");
 }

@@ -5,6 +5,7 @@ import json
 import math
 import pickle
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -181,6 +182,27 @@ def test_to_json_is_the_design_report():
     assert v["params"]["l"] == 10.0 and v["params"]["tf"] == 6.0
     assert math.isclose(v["cart_final_m"], 2.0, abs_tol=1e-12)
     assert v == p.report
+
+
+def test_report_has_the_keys_of_the_cli_json():
+    # tests/fixtures/commands_json.json holds `sta design --format json` before its report was
+    # shared; the CLI's JSON now has those keys and "label", "links" (tests/cli_reports.rs),
+    # and Python's report is the same struct
+    path = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "commands_json.json"
+    cases = {c["name"]: c for c in json.loads(path.read_text())["cases"]}
+    for name, p in [
+        ("design_fig3", sta.design(l=10, d=2, tf=6)),
+        ("design_exact", sta.design(l=10, d=2, tf=6, ansatz="exact")),
+    ]:
+        cli = cases[name]["output"]
+        assert sorted(p.report) == sorted(set(cli) | {"label", "links"}), name
+        assert sorted(p.report["params"]) == sorted(cli["params"]), name
+        assert p.report["exact_check"]["within"] is cli["exact_check"]["within"], name
+        assert math.isclose(
+            p.report["exact_check"]["fictitious_angle_deg"],
+            cli["exact_check"]["fictitious_angle_deg"],
+            rel_tol=1e-9,
+        )
 
 
 def test_pickle_round_trip():

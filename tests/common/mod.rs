@@ -95,4 +95,5 @@ pub fn tmp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+pub mod json_diff;
 pub mod measured;
