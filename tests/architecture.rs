@@ -131,5 +131,8 @@ fn reports_are_typed_not_built_by_hand() {
         })
         .map(|f| f.display().to_string())
         .collect();
-    assert!(found.is_empty(), "reports built with {macro_name}: {found:?}");
+    assert!(
+        found.is_empty(),
+        "reports built with {macro_name}: {found:?}"
+    );
 }

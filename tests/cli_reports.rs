@@ -3,7 +3,7 @@
 //! crane design), `sweep` (a pendulum and a chain), `optimal-tf`, `map`, `min-time` and `track`
 //! as the commands printed them before their reports were typed structs of the library. Every
 //! key there must be printed again with the same value (numbers to 1e-9 relative or 1e-12
-//! absolute; the map's wall time as a key only); a key the output gains must be one of
+//! absolute; wall times — the map's, the optimiser's — as keys only); a key the output gains must be one of
 //! [`ADDED`]. The design's keys are also those of Python's `Protocol.report`
 //! (`python/tests/test_sta.py` reads this fixture and [`DESIGN_ADDED`]'s keys).
 
@@ -26,7 +26,10 @@ fn fixture() -> Vec<(String, Vec<String>, i32, Value)> {
 }
 
 fn same_number(path: &str, a: f64, b: f64) -> bool {
-    path == "seconds" || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
+    // wall times are keys only
+    path == "seconds"
+        || path.ends_with("time_s")
+        || (a - b).abs() <= 1e-9 * a.abs().max(b.abs()) + 1e-12
 }
 
 #[test]
@@ -58,7 +61,15 @@ fn a_design_json_has_exactly_the_report_keys() {
         want.extend(DESIGN_ADDED.iter().map(|s| s.to_string()));
         want.sort();
         assert_eq!(keys(&new), want, "{name}");
-        assert_eq!(new["links"], Value::from(if name.contains("chain") || name.contains("crane") { 2 } else { 1 }), "{name}");
+        assert_eq!(
+            new["links"],
+            Value::from(if name.contains("chain") || name.contains("crane") {
+                2
+            } else {
+                1
+            }),
+            "{name}"
+        );
         assert_eq!(keys(&new["params"]), keys(&old["params"]), "{name}");
     }
 }

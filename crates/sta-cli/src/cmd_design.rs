@@ -263,7 +263,12 @@ pub fn print_design_table(report: &DesignReport, plant: &PlantSpec) -> Result<()
         );
         let cell = |x: Option<&f64>| x.map(|x| format!("{x:.12e}")).unwrap_or_default();
         for k in 0..y.len().max(cart.len()) {
-            let _ = writeln!(o, "  {k:>3}  {:>24}  {:>24}", cell(y.get(k)), cell(cart.get(k)));
+            let _ = writeln!(
+                o,
+                "  {k:>3}  {:>24}  {:>24}",
+                cell(y.get(k)),
+                cell(cart.get(k))
+            );
         }
     } else {
         let list: Vec<String> = match &f.basis_coefficients {

@@ -11,10 +11,10 @@ use sta_sweep::{map, map_scaled, Grid, MapSettings};
 
 use crate::args::{parse_list, plant_spec, FloatList, Format, SimArgs, SystemArg};
 use crate::cmd_sweep::{opt_csv, sweep_err, write_csv};
-use sta_sweep::report::{MapParams, MapReport};
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::output::{cell, num, print_json};
+use sta_sweep::report::{MapParams, MapReport};
 use sta_sweep::PlantSpec;
 
 /// Arguments of `sta map`.

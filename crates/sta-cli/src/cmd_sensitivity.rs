@@ -242,10 +242,10 @@ fn compute(
         // the design's label with what it was made insensitive to (two designs of one basis,
         // with and without the bound, side by side)
         let label = match (
-            designed,
+            designed.is_exact(),
             sta_design::Designer::new(resolved.choice.choice()),
         ) {
-            (Designed::Linear(..), Ok(d)) => d.label(&resolved.plant),
+            (false, Ok(d)) => d.label(&resolved.plant),
             _ => designed.name(),
         };
         curves.push(Curve {
@@ -382,7 +382,7 @@ fn draw(r: &Report, out: &std::path::Path) -> Result<(), CliError> {
 /// when the exact model exceeds the bound, one `warning:` line on stderr says so (the design
 /// stands: exit 0, with `exact_met` false in the report).
 pub fn range_rows(designed: &Designed) -> Vec<(String, String, &'static str)> {
-    let Designed::Linear(_, Some(report)) = designed else {
+    let Some(report) = designed.optimiser() else {
         return Vec::new();
     };
     let Some(range) = &report.range else {

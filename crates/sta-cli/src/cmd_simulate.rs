@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::Value;
-use sta_core::CartMotion;
+use sta_core::{number_text, CartMotion};
 use sta_design::report::{
     design_params, simulation_params, simulation_report, with_params, SimulationReport,
 };
@@ -148,13 +148,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         Format::Json => print_json(&crate::output::to_json(&report)?)?,
         Format::Csv => print_csv(&crate::output::to_json(&report)?)?,
         Format::Table => {
-            print_report(
-                &designed.name(),
-                &src.plant,
-                &plant_spec,
-                &outcome,
-                &report,
-            )?;
+            print_report(&designed.name(), &src.plant, &plant_spec, &outcome, &report)?;
             if !sensitivity.is_empty() {
                 let rows: Vec<(String, String, &str)> = sensitivity
                     .iter()
@@ -245,16 +239,16 @@ fn print_report(
         plant.noun(),
         design_plant.parameters_text(),
         plant.parameters_text(),
-        plant.g,
-        p.design.d,
-        p.design.tf.map_or(String::new(), |t| t.to_string())
+        number_text(plant.g),
+        number_text(p.design.d),
+        p.design.tf.map_or(String::new(), number_text)
     );
     let _ = writeln!(
         out,
         "  integrator {} rtol {} atol {}{}{} ({} evaluations)",
         run.map_or("", |s| s.method),
-        run.map_or(f64::NAN, |s| s.rtol),
-        run.map_or(f64::NAN, |s| s.atol),
+        run.map_or(String::new(), |s| number_text(s.rtol)),
+        run.map_or(String::new(), |s| number_text(s.atol)),
         if run.is_some_and(|s| s.deviation_formulation) {
             ", deviation formulation"
         } else {
@@ -289,7 +283,11 @@ fn print_report(
                 .map_or("no".into(), |t| format!("yes, at t = {} s", num(t))),
             "",
         ),
-        ("linear theta(tf)".into(), num(r.linear.theta_final_rad), "rad"),
+        (
+            "linear theta(tf)".into(),
+            num(r.linear.theta_final_rad),
+            "rad",
+        ),
         (
             "linear theta'(tf)".into(),
             num(r.linear.theta_dot_final_rad_s),
@@ -299,7 +297,11 @@ fn print_report(
     if r.links.len() > 1 {
         for (i, k) in r.links.iter().enumerate() {
             let n = i + 1;
-            rows.push((format!("link {n}: theta{n}(tf)"), num(k.theta_final_rad), "rad"));
+            rows.push((
+                format!("link {n}: theta{n}(tf)"),
+                num(k.theta_final_rad),
+                "rad",
+            ));
             rows.push((
                 format!("link {n}: theta{n}'(tf)"),
                 num(k.theta_dot_final_rad_s),
@@ -318,7 +320,10 @@ fn print_report(
         ));
     }
     rows.extend(crate::cmd_design::force_rows("", r.force.as_ref()));
-    rows.extend(crate::cmd_design::force_rows("linear ", r.linear.force.as_ref()));
+    rows.extend(crate::cmd_design::force_rows(
+        "linear ",
+        r.linear.force.as_ref(),
+    ));
     rows.extend(cart_rows(&r.cart));
     emit(&out)?;
     print_table("results", &rows)

@@ -47,10 +47,7 @@ pub(crate) fn broken_limit(choice: &DesignChoice, designed: &Designed) -> Option
     if let Some(deg) = l.theta_max_deg {
         // the designed angle of every link: the linear model's coordinate (α/l for one link,
         // limited as |q_i| ≤ sin θ_max), θ_i itself for an exact design
-        let bound = match designed {
-            Designed::Linear(..) => deg.to_radians().sin(),
-            Designed::Exact(_) | Designed::Shooting(_) => deg.to_radians(),
-        };
+        let bound = designed.angle_bound(deg);
         let motion = designed.motion();
         let tf = motion.duration();
         let n = CartFigures::DEFAULT_POINTS;

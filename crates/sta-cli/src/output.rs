@@ -138,7 +138,6 @@ pub fn progress(len: Option<u64>, prefix: &'static str, unit: &str) -> indicatif
     bar
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::cell;

@@ -122,16 +122,8 @@ pub fn design_file(resolved: &Resolved, designed: &Designed) -> DesignFile {
         written_by: format!("sta {}", env!("CARGO_PKG_VERSION")),
         description,
         label,
-        basis_coefficients: basis_coefficients(designed),
+        basis_coefficients: designed.stored_coefficients(),
         check: Some(check),
-    }
-}
-
-fn basis_coefficients(designed: &Designed) -> Vec<f64> {
-    match designed {
-        Designed::Linear(p, _) => p.coefficients().to_vec(),
-        Designed::Exact(p) => p.coefficients().to_vec(),
-        Designed::Shooting(p) => p.correction_coefficients().concat(),
     }
 }
 
@@ -266,7 +258,7 @@ pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliEr
     if designed.name() != file.label {
         return Err(edited("label".into()).into());
     }
-    let derived = basis_coefficients(&designed);
+    let derived = designed.stored_coefficients();
     if derived.len() != file.basis_coefficients.len() {
         return Err(invalid(format!(
             "{} coefficients saved, the description gives {}",

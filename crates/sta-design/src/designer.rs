@@ -163,10 +163,7 @@ impl Designer {
         }
         let name = self.choice.ansatz_for(plant);
         if !self.choice.optimised() {
-            return Ok(Designed::Linear(
-                Box::new(self.closed_form(model, mv, &name)?),
-                None,
-            ));
+            return Ok(Designed::linear(self.closed_form(model, mv, &name)?, None));
         }
         let mut req = DesignRequest::shared(model, mv, name)
             .with_limits(self.choice.limits)
@@ -178,10 +175,7 @@ impl Designer {
             Some(spec) => insensitive_solve(&req, spec, plant)?,
             None => req.solve()?,
         };
-        Ok(Designed::Linear(
-            Box::new(sol.protocol),
-            Some(Box::new(sol.report)),
-        ))
+        Ok(Designed::linear(sol.protocol, Some(sol.report)))
     }
 
     /// Rejects, once and before a sweep, a choice that no move on `plant` could meet: a basis
@@ -276,7 +270,7 @@ impl Designer {
         if let Some(x) = l.x_max {
             d = d.x_max(x);
         }
-        Ok(Designed::Exact(Box::new(d.solve()?)))
+        Ok(Designed::exact(d.solve()?))
     }
 
     /// The exact design by multiple shooting (`docs/theory.md` §8): every chain, and the single
@@ -312,7 +306,7 @@ impl Designer {
         if let Some(x) = l.x_max {
             d = d.x_max(x);
         }
-        Ok(Designed::Shooting(Box::new(d.solve()?)))
+        Ok(Designed::shooting(d.solve()?))
     }
 }
 

@@ -30,13 +30,15 @@ mod designer;
 mod error;
 pub mod exact_check;
 pub mod insensitive;
+mod kinds;
 mod plant;
 pub mod report;
 
 pub use choice::{DesignChoice, DesignSpec};
-pub use designed::Designed;
+pub use designed::{DesignKind, Designed};
 pub use designer::{design, Designer, SHOOTING};
 pub use error::DesignError;
 pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use insensitive::InsensitivitySpec;
+pub use kinds::LinearDesigned;
 pub use plant::PlantSpec;

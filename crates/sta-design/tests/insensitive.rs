@@ -20,10 +20,8 @@ fn exact_theta(designed: &Designed, plant: &PlantSpec) -> f64 {
 }
 
 fn range_of(designed: &Designed) -> sta_optim::RangeReport {
-    match designed {
-        Designed::Linear(_, Some(r)) => r.range.clone().expect("a range report"),
-        _ => panic!("an optimised design"),
-    }
+    let r = designed.optimiser().expect("an optimised design");
+    r.range.clone().expect("a range report")
 }
 
 /// The single-pendulum crane: 8 m of rope, 4 m in 10 s under 0.6 m/s², Θ ≤ 0.1° for ±10 %.
@@ -96,10 +94,7 @@ fn an_inverted_range_is_met_or_refused() {
     match r {
         Ok(d) => {
             let range = range_of(&d);
-            let warned = match &d {
-                Designed::Linear(_, Some(rep)) => !rep.warnings.is_empty(),
-                _ => false,
-            };
+            let warned = d.optimiser().is_some_and(|rep| !rep.warnings.is_empty());
             assert!(range.exact_met() == Some(true) || warned, "{range:?}");
         }
         Err(e) => {

@@ -277,12 +277,7 @@ pub struct MapReport {
 impl MapReport {
     /// The report of `map`, `omega` (rad/s) giving each cell's slowest angular frequency from
     /// its length.
-    pub fn new(
-        map: &Map,
-        omega: impl Fn(f64) -> f64,
-        seconds: f64,
-        params: MapParams,
-    ) -> Self {
+    pub fn new(map: &Map, omega: impl Fn(f64) -> f64, seconds: f64, params: MapParams) -> Self {
         Self {
             cells: map
                 .cells

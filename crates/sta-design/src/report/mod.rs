@@ -13,7 +13,9 @@ mod design;
 mod simulation;
 
 pub use design::{
-    checked_design_report, design_report, BasisCoefficients, DesignFigures, DesignReport, MethodFigures};
+    checked_design_report, design_report, BasisCoefficients, DesignFigures, DesignReport,
+    MethodFigures,
+};
 pub use simulation::{
     simulation_report, IntegratorReport, LengthSensitivity, LinearReport, LinkReport, ModeReport,
     SimulationReport,

@@ -146,8 +146,11 @@ fn simulation_params_and_length_sensitivity() {
     );
     let long = PlantSpec::pendulum(10.5);
     let on_long = sim.simulate(d.motion(), &*long.build().unwrap()).unwrap();
-    let r = simulation_report(&o, &l, &f, &*plant, Some(&d), params)
-        .with_length_sensitivity(&[(0.05, 10.5, on_long.clone())]);
+    let r = simulation_report(&o, &l, &f, &*plant, Some(&d), params).with_length_sensitivity(&[(
+        0.05,
+        10.5,
+        on_long.clone(),
+    )]);
     let v = serde_json::to_value(&r).unwrap();
     // the design's and the run's entries side by side in one `params`
     assert_eq!(v["params"]["l"], number(10.0));
