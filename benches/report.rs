@@ -32,6 +32,21 @@ fn bench(c: &mut Criterion) {
             black_box(serde_json::to_string_pretty(&report).unwrap())
         })
     });
+    // the command line's path: the report as a JSON value (its keys sorted), then the text
+    g.bench_function("build_value_and_serialise", |b| {
+        b.iter(|| {
+            let report = simulation_report(
+                black_box(&outcome),
+                black_box(&linear),
+                &figures,
+                &*plant,
+                Some(&designed),
+                design_params(&spec),
+            );
+            let value = serde_json::to_value(&report).unwrap();
+            black_box(serde_json::to_string_pretty(&value).unwrap())
+        })
+    });
     g.bench_function("simulate_exact_and_linear", |b| {
         b.iter(|| {
             black_box(sim.simulate(designed.motion(), &*plant).unwrap());
