@@ -185,3 +185,61 @@ fn figures_that_are_not_finite_are_null() {
     assert_eq!(v["cart_final_m"], Value::Null);
     assert_eq!(v["peak_jerk_m_s3"], number(3.0));
 }
+
+#[test]
+fn force_figures_appear_when_the_outcome_has_them() {
+    let spec = DesignSpec::new(PlantSpec::pendulum(10.0), 2.0, 6.0);
+    let d = design(&spec).unwrap();
+    let plant = spec.plant.build().unwrap();
+    let sim = Simulator::new(SimSettings::default()).unwrap();
+    let (mut o, mut l) = (
+        sim.simulate(d.motion(), &*plant).unwrap(),
+        sim.simulate_linear(d.motion(), &*plant).unwrap(),
+    );
+    let f = measured(d.motion()).unwrap();
+    // a cart of 1 kg following the move exactly, with nothing hanging on it: F = x0''
+    let n = 20_001;
+    let dt = 6.0 / (n - 1) as f64;
+    let forces: Vec<(f64, f64)> = (0..n)
+        .map(|i| {
+            let c = d.motion().cart(i as f64 * dt);
+            (c.acceleration, c.velocity)
+        })
+        .collect();
+    let peak = forces.iter().fold(0.0f64, |m, (a, _)| m.max(a.abs()));
+    let energy: f64 = forces.iter().map(|(a, _)| a * a * dt).sum();
+    let work: f64 = forces.iter().map(|(a, v)| (a * v).max(0.0) * dt).sum();
+    let force = sta_sim::ForceFigures {
+        peak_force_n: peak,
+        force_rms_n: (energy / 6.0).sqrt(),
+        positive_work_j: work,
+        force_energy_n2_s: energy,
+    };
+    o.force = Some(force);
+    l.force = Some(force);
+    let v = serde_json::to_value(simulation_report(
+        &o,
+        &l,
+        &f,
+        &*plant,
+        Some(&d),
+        design_params(&spec),
+    ))
+    .unwrap();
+    for (key, want) in [
+        ("peak_force_n", force.peak_force_n),
+        ("force_rms_n", force.force_rms_n),
+        ("positive_work_j", force.positive_work_j),
+        ("force_energy_n2_s", force.force_energy_n2_s),
+    ] {
+        assert_eq!(v[key], number(want), "{key}");
+        assert_eq!(v["linear"][key], number(want), "linear {key}");
+    }
+    // the peak force of a 1 kg cart is the peak acceleration the cart figures give
+    let a = v["peak_acceleration_m_s2"].as_f64().unwrap();
+    assert!((peak - a).abs() <= 1e-3 * a, "{peak} {a}");
+    // the positive work on a rigid 1 kg cart is the sum of its kinetic energy's rises, at
+    // least the peak ½ v_max² (the move backs up first, so more)
+    let vmax = v["peak_velocity_m_s"].as_f64().unwrap();
+    assert!(work >= 0.5 * vmax * vmax * (1.0 - 1e-3), "{work} {vmax}");
+}
