@@ -4,6 +4,10 @@
 //! crates a crate depends on are exactly those its line names (a line ending in "and the crates
 //! below them" may depend on any crate listed below it too), and every dependency points down
 //! the list.
+//!
+//! Reports are typed `Serialize` structs built in the library (`sta_design::report`,
+//! `sta_sweep::report`); a second test holds the front ends and the report code to it: no
+//! JSON built by hand with `serde_json::json!` there.
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -208,4 +212,37 @@ fn the_field_scan_sees_a_field_read_and_not_a_method_call() {
     assert_eq!(hits.len(), 1);
     assert_eq!(hits[0].0, 1);
     assert_eq!(field_reads(text, &["spec"], "m").len(), 1);
+}
+
+#[test]
+fn reports_are_typed_not_built_by_hand() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["crates/sta-cli/src", "crates/sta-design/src/report"] {
+        rust_files(&root.join(dir), &mut files);
+    }
+    for file in [
+        "crates/sta-design/src/designed.rs",
+        "crates/sta-sweep/src/report.rs",
+        "python/src/protocol.rs",
+        "python/src/simulate.rs",
+        "python/src/sweep.rs",
+    ] {
+        files.push(root.join(file));
+    }
+    assert!(files.len() > 20, "{} files", files.len());
+    let macro_name = concat!("json", "!");
+    let found: Vec<String> = files
+        .iter()
+        .filter(|f| {
+            std::fs::read_to_string(f)
+                .unwrap_or_else(|e| panic!("{}: {e}", f.display()))
+                .contains(macro_name)
+        })
+        .map(|f| f.display().to_string())
+        .collect();
+    assert!(
+        found.is_empty(),
+        "reports built with {macro_name}: {found:?}"
+    );
 }

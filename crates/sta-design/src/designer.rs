@@ -25,7 +25,8 @@ use crate::plant::PlantSpec;
 ///     .objective(Objective::PeakAcceleration)
 ///     .limits(Limits::none().with_v_max(2.0));
 /// let d = design(&DesignSpec::new(PlantSpec::pendulum(10.0), 2.0, 6.0).with_choice(choice))?;
-/// assert!(d.json()["optimiser"].is_object());
+/// let figures = d.figures();
+/// assert!(matches!(figures.method, sta_design::report::MethodFigures::Linear { optimiser: Some(_), .. }));
 /// # Ok::<(), sta_design::DesignError>(())
 /// ```
 pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {
@@ -162,10 +163,7 @@ impl Designer {
         }
         let name = self.choice.ansatz_for(plant);
         if !self.choice.optimised() {
-            return Ok(Designed::Linear(
-                Box::new(self.closed_form(model, mv, &name)?),
-                None,
-            ));
+            return Ok(Designed::linear(self.closed_form(model, mv, &name)?, None));
         }
         let mut req = DesignRequest::shared(model, mv, name)
             .with_limits(self.choice.limits)
@@ -177,10 +175,7 @@ impl Designer {
             Some(spec) => insensitive_solve(&req, spec, plant)?,
             None => req.solve()?,
         };
-        Ok(Designed::Linear(
-            Box::new(sol.protocol),
-            Some(Box::new(sol.report)),
-        ))
+        Ok(Designed::linear(sol.protocol, Some(sol.report)))
     }
 
     /// Rejects, once and before a sweep, a choice that no move on `plant` could meet: a basis
@@ -282,7 +277,7 @@ impl Designer {
         if let Some(x) = l.x_max {
             d = d.x_max(x);
         }
-        Ok(Designed::Exact(Box::new(d.solve()?)))
+        Ok(Designed::exact(d.solve()?))
     }
 
     /// The exact design by multiple shooting (`docs/theory.md` §8): every chain, and the single
@@ -318,7 +313,7 @@ impl Designer {
         if let Some(x) = l.x_max {
             d = d.x_max(x);
         }
-        Ok(Designed::Shooting(Box::new(d.solve()?)))
+        Ok(Designed::shooting(d.solve()?))
     }
 }
 

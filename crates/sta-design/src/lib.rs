@@ -7,7 +7,7 @@
 //! linear design of `docs/theory.md` §2 and §7 (T7.6) in the core, the optimiser of §4 when an
 //! objective, a limit or robustness is asked for, the exact-model design of §5 for `exact`
 //! names. So there is one place where names are parsed, one where the route is chosen, and
-//! one JSON description of the result ([`Designed::json`]).
+//! one typed report of the result ([`report::DesignReport`], [`report::SimulationReport`]).
 //!
 //! ```
 //! use sta_core::CartMotion;
@@ -30,16 +30,18 @@ mod designer;
 mod error;
 pub mod exact_check;
 pub mod insensitive;
+mod kinds;
 mod plant;
 pub mod plants;
 pub mod report;
 
 pub use choice::{DesignChoice, DesignSpec};
-pub use designed::Designed;
+pub use designed::{DesignKind, Designed};
 pub use designer::{design, Designer, SHOOTING};
 pub use error::DesignError;
 pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use insensitive::InsensitivitySpec;
+pub use kinds::LinearDesigned;
 pub use plant::{
     list_text, plant_kind, plant_kinds, Drawing, LinkDrawing, Parameter, PlantKind, PlantSpec,
     CHAIN,
