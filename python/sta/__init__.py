@@ -17,7 +17,11 @@ track(...)       -> dict       the move under realistic errors: open loop, feedf
 
 Classes
 -------
-Pendulum, Chain  the plant (or pass ``l=10`` / ``l=[1, 1]`` keywords directly)
+Pendulum, Chain  the plant (or pass ``l=10`` / ``l=[1, 1]`` keywords directly); Chain takes
+                 rigid links (com=, inertia=), damping= and a cart (cart_mass=,
+                 cart_friction=); Rod(l, m) makes uniform rods
+plant(kind, ...) a plant of any registered kind (``plant("flexure", omega=125.0)``), listed by
+                 plant_kinds()
 Protocol         a designed move: ``.sample(t)``, ``.to_json()``, ``.duration``, ``.label``
 
 Errors
@@ -41,10 +45,14 @@ from ._sta import (
     Fell,
     NoSolution,
     Pendulum,
+    Plant,
     Protocol,
+    Rod,
     __version__,
     design,
     optimal_tf,
+    plant,
+    plant_kinds,
     simulate,
     sweep,
     track,
@@ -56,10 +64,14 @@ __all__ = [
     "Fell",
     "NoSolution",
     "Pendulum",
+    "Plant",
     "Protocol",
+    "Rod",
     "__version__",
     "design",
     "optimal_tf",
+    "plant",
+    "plant_kinds",
     "simulate",
     "sweep",
     "track",

@@ -62,7 +62,27 @@ class Chain:
         m: Optional[Sequence[float]] = None,
         g: float = 9.81,
         system: System = "inverted",
+        com: Optional[Sequence[float]] = None,
+        inertia: Optional[Sequence[float]] = None,
+        damping: Optional[Sequence[float]] = None,
+        cart_mass: Optional[float] = None,
+        cart_friction: Optional[float] = None,
     ) -> None: ...
+    @property
+    def com(self) -> Optional[list[float]]:
+        """Centres of mass, m from the joint nearer the cart (None: point masses)."""
+    @property
+    def inertia(self) -> Optional[list[float]]:
+        """Moments of inertia about the centres of mass, kg m² (None: point masses)."""
+    @property
+    def damping(self) -> Optional[list[float]]:
+        """Joint damping, N m s/rad (None: undamped)."""
+    @property
+    def cart_mass(self) -> Optional[float]:
+        """The cart's mass, kg (None: the cart follows any acceleration)."""
+    @property
+    def cart_friction(self) -> Optional[float]:
+        """Viscous friction on the cart, N s/m."""
     @property
     def l(self) -> list[float]:
         """Link lengths, m, cart outward."""
@@ -81,7 +101,41 @@ class Chain:
     def default_ansatz(self) -> str:
         """The unique polynomial design of degree 4N+3 (poly:11 for two links)."""
 
-Plant = Union[Pendulum, Chain]
+def Rod(
+    l: Union[float, Sequence[float]],
+    m: Union[None, float, Sequence[float]] = None,
+    g: float = 9.81,
+    system: System = "inverted",
+    damping: Optional[Sequence[float]] = None,
+    cart_mass: Optional[float] = None,
+    cart_friction: Optional[float] = None,
+) -> Chain:
+    """A chain of uniform rods: centres of mass at half length, J = m l²/12."""
+
+class Plant:
+    """A plant of any registered kind, made by plant(kind, name=value, ...)."""
+
+    @property
+    def kind(self) -> str: ...
+    @property
+    def params(self) -> dict[str, list[float]]: ...
+    @property
+    def g(self) -> float: ...
+    @property
+    def system(self) -> System: ...
+    @property
+    def links(self) -> int: ...
+    def default_ansatz(self) -> str: ...
+
+def plant(
+    kind: str, g: float = 9.81, system: System = "inverted", **params: Union[float, Sequence[float]]
+) -> Plant:
+    """A plant of the registered kind `kind` with its parameters as keywords."""
+
+def plant_kinds() -> list[tuple[str, str, list[tuple[str, str, str]]]]:
+    """The registered kinds: name, summary, parameters (name, unit, help)."""
+
+AnyPlant = Union[Pendulum, Chain, Plant]
 
 class Protocol:
     """A designed move: the cart trajectory on [0, duration] and the predicted angles.
@@ -103,7 +157,7 @@ class Protocol:
     def is_exact(self) -> bool:
         """Whether it is an exact-model design."""
     @property
-    def plant(self) -> Plant:
+    def plant(self) -> AnyPlant:
         """The design plant."""
     @property
     def spec(self) -> Dict[str, Any]:
@@ -127,7 +181,7 @@ class Protocol:
         cart's position at each instant)."""
 
 def design(
-    plant: Optional[Plant] = None,
+    plant: Optional[AnyPlant] = None,
     *,
     l: Optional[Lengths] = None,
     m: Optional[Lengths] = None,
@@ -153,7 +207,7 @@ def design(
     failure or no solution found."""
 
 def simulate(
-    plant: Optional[Union[Plant, Protocol]] = None,
+    plant: Optional[Union[AnyPlant, Protocol]] = None,
     *,
     l: Optional[Lengths] = None,
     m: Optional[Lengths] = None,
@@ -253,7 +307,7 @@ def optimal_tf(
     fictitious_angle_deg, local_minima, simulations, params."""
 
 def track(
-    plant: Optional[Union[Plant, Protocol]] = None,
+    plant: Optional[Union[AnyPlant, Protocol]] = None,
     *,
     l: Optional[Lengths] = None,
     m: Optional[Lengths] = None,
