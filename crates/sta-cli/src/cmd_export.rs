@@ -241,6 +241,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         None,
         &sim,
         sta_design::DEFAULT_THETA_FINAL_MAX_DEG,
+        src.choice.limits().f_max,
     )?;
     let tf = src.mv.tf;
     let grid = match (args.rate, args.dt) {

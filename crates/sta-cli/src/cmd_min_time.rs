@@ -299,6 +299,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         &sim,
         args.theta_final_max
             .unwrap_or(sta_design::DEFAULT_THETA_FINAL_MAX_DEG),
+        choice.limits().f_max,
     )?;
     // Θ where the search measured it: the true plant when one is given
     let theta = if args.sim.mismatched() {

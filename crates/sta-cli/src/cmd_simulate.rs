@@ -37,6 +37,11 @@ pub struct SimulateArgs {
     /// --robust).
     #[arg(long)]
     sensitivity: bool,
+    /// What drives the cart: the designed acceleration, or the force that realises it on the
+    /// design's exact model applied to a free cart (a plant with --cart-mass; the true plant
+    /// of --plant-* when given).
+    #[arg(long, value_enum, default_value_t = crate::force_input::Input::Acceleration)]
+    input: crate::force_input::Input,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
@@ -97,6 +102,24 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let sim = sta_sim::Simulator::new((*sim.settings()).error_estimate(true))?;
     let deviation = sim.formulation(designed.motion(), &*plant) == sta_sim::Formulation::Deviation;
     let motion = designed.motion();
+    if args.input == crate::force_input::Input::Force {
+        if args.trace.is_some() || args.sensitivity || args.format == Format::Csv {
+            return Err(CliError::Usage(
+                "--input force reports the force-driven run only: no --trace, --sensitivity \
+                 or --format csv"
+                    .into(),
+            ));
+        }
+        let model = src.plant.build()?;
+        return crate::force_input::run(
+            &sim,
+            motion,
+            &*model,
+            &*plant,
+            src.mv.d,
+            args.format == Format::Json,
+        );
+    }
     let (outcome, linear) = match &args.trace {
         Some(path) => {
             let (o, l, trace) = sim

@@ -18,6 +18,9 @@ pub enum ObjectiveArg {
     AccelEnergy,
     /// Least peak |x0''| (a linear program).
     PeakAccel,
+    /// Least force energy ∫F² dt on the linear force model (a plant whose cart has a mass:
+    /// `--cart-mass`).
+    ForceEnergy,
 }
 
 /// Which design to make.
@@ -53,6 +56,10 @@ pub struct DesignChoice {
     /// Highest cart position allowed, m.
     #[arg(long, allow_negative_numbers = true)]
     pub x_max: Option<f64>,
+    /// Limit on |F|, the force on the cart, N (a plant whose cart has a mass: `--cart-mass`):
+    /// imposed on the linear force model, checked on the exact model.
+    #[arg(long, allow_negative_numbers = true)]
+    pub f_max: Option<f64>,
     /// Largest angle of any link allowed, degrees (linear-model angle for linear designs).
     #[arg(long, allow_negative_numbers = true)]
     pub theta_max: Option<f64>,
@@ -104,6 +111,7 @@ impl DesignChoice {
             x_min: None,
             x_max: None,
             theta_max: None,
+            f_max: None,
             max_seconds: sta_core::deadline::MAX_SECONDS,
             insensitive: None,
             residual_max: None,
@@ -118,6 +126,7 @@ impl DesignChoice {
             objective: self.objective.map(|o| match o {
                 ObjectiveArg::AccelEnergy => Objective::AccelerationEnergy,
                 ObjectiveArg::PeakAccel => Objective::PeakAcceleration,
+                ObjectiveArg::ForceEnergy => Objective::ForceEnergy,
             }),
             limits: self.limits(),
             robust: self.robust,
@@ -136,7 +145,8 @@ impl DesignChoice {
             ansatz: c.ansatz.clone(),
             objective: c.objective.map(|o| match o {
                 Objective::PeakAcceleration => ObjectiveArg::PeakAccel,
-                _ => ObjectiveArg::AccelEnergy,
+                Objective::ForceEnergy => ObjectiveArg::ForceEnergy,
+                Objective::AccelerationEnergy => ObjectiveArg::AccelEnergy,
             }),
             robust: c.robust,
             v_max: c.limits.v_max,
@@ -145,6 +155,7 @@ impl DesignChoice {
             x_min: c.limits.x_min,
             x_max: c.limits.x_max,
             theta_max: c.limits.theta_max_deg,
+            f_max: c.limits.f_max,
             max_seconds: DEFAULT_MAX_SECONDS,
             residual_max: c.insensitive.as_ref().map(|s| s.residual_max_deg),
             range_samples: c.insensitive.as_ref().and_then(|s| s.samples),
@@ -174,7 +185,7 @@ impl DesignChoice {
             x_min: self.x_min,
             x_max: self.x_max,
             theta_max_deg: self.theta_max,
-            f_max: None,
+            f_max: self.f_max,
         }
     }
 }

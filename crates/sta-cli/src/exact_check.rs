@@ -9,13 +9,15 @@ use crate::error::CliError;
 use crate::output::{num, say};
 
 /// Θ of `designed` on the exact model of `model` and, when it differs, on `truth`, against
-/// `tolerance_deg` (validated here: a positive number of degrees).
+/// `tolerance_deg` (validated here: a positive number of degrees), and the exact model's peak
+/// force against the design's force limit `f_max` (N), when both are there.
 pub fn check(
     designed: &Designed,
     model: &PlantSpec,
     truth: Option<&PlantSpec>,
     sim: &Simulator,
     tolerance_deg: f64,
+    f_max: Option<f64>,
 ) -> Result<ExactCheck, CliError> {
     validate_tolerance(tolerance_deg)?;
     let model_plant = model.build()?;
@@ -29,7 +31,8 @@ pub fn check(
         truth_plant.as_deref(),
         sim,
         tolerance_deg,
-    )?)
+    )?
+    .with_force_limit(f_max))
 }
 
 /// A `--theta-final-max` must be a positive, finite number of degrees.
@@ -49,6 +52,9 @@ pub fn warn(check: &ExactCheck, designed: &Designed) {
     if let Some(line) = check.advice(designed.is_exact()) {
         say(&format!("warning: {line}"));
     }
+    if let Some(line) = check.force_advice() {
+        say(&format!("warning: {line}"));
+    }
 }
 
 /// The check as table rows.
@@ -64,6 +70,18 @@ pub fn rows(check: &ExactCheck) -> Vec<(String, String, &'static str)> {
     if check.plant_fictitious_angle_deg.is_some() || check.plant_fell_at_s.is_some() {
         let (v, u) = theta(check.plant_fictitious_angle_deg, check.plant_fell_at_s);
         out.push(("Θ on the true plant".to_string(), v, u));
+    }
+    if let Some(peak) = check.peak_force_n {
+        let verdict = match (check.force_within, check.f_max_n) {
+            (Some(true), Some(limit)) => format!(" (--f-max {} N met)", num(limit)),
+            (Some(false), Some(limit)) => format!(" (--f-max {} N NOT met)", num(limit)),
+            _ => String::new(),
+        };
+        out.push((
+            "peak force on the exact model".to_string(),
+            format!("{}{verdict}", num(peak)),
+            "N",
+        ));
     }
     out.push((
         "tolerance".to_string(),

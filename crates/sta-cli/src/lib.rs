@@ -33,6 +33,7 @@ mod drive_grid;
 mod error;
 mod exact_check;
 mod force_column;
+mod force_input;
 mod min_time_verdict;
 mod output;
 mod sink;

@@ -39,6 +39,18 @@ pub struct ExactCheck {
     /// [`Plant::excitation_range`] is infinite); left out of JSON when it has.
     #[serde(skip_serializing_if = "is_true")]
     pub theta_defined: bool,
+    /// The peak force on the cart on the exact model of the design's plant, N, when its cart
+    /// has a mass (`docs/theory.md` §10.3); left out of JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_force_n: Option<f64>,
+    /// The force limit the design was made under (`--f-max`, imposed on the linear force
+    /// model), N; left out of JSON without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub f_max_n: Option<f64>,
+    /// Whether the exact model's peak force is within `f_max_n` (to 1e-9 relative); left out
+    /// of JSON without a limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_within: Option<bool>,
 }
 
 fn is_true(b: &bool) -> bool {
@@ -55,17 +67,18 @@ impl ExactCheck {
         sim: &Simulator,
         tolerance_deg: f64,
     ) -> Result<Self, SimError> {
-        let on = |plant: &(dyn Plant + 'static)| -> Result<(Option<f64>, Option<f64>), SimError> {
+        let on = |plant: &(dyn Plant + 'static)| -> Result<_, SimError> {
             let out = sim.simulate(motion, plant)?;
             Ok((
                 out.fictitious_angle_deg().filter(|t| t.is_finite()),
                 out.fell_at,
+                out.force.map(|f| f.peak_force_n),
             ))
         };
-        let (theta, fell) = on(model)?;
-        let (plant_theta, plant_fell) = match truth {
+        let (theta, fell, peak_force) = on(model)?;
+        let (plant_theta, plant_fell, _) = match truth {
             Some(p) => on(p)?,
-            None => (None, None),
+            None => (None, None, None),
         };
         let defined = model.excitation_range().is_finite()
             && truth.map_or(true, |t| t.excitation_range().is_finite());
@@ -78,6 +91,9 @@ impl ExactCheck {
                 theta_final_max_deg: tolerance_deg,
                 within: fell.is_none() && plant_fell.is_none(),
                 theta_defined: false,
+                peak_force_n: peak_force,
+                f_max_n: None,
+                force_within: None,
             });
         }
         let ok = |t: Option<f64>| t.is_some_and(|t| t <= tolerance_deg);
@@ -89,7 +105,35 @@ impl ExactCheck {
             theta_final_max_deg: tolerance_deg,
             within: ok(theta) && (truth.is_none() || ok(plant_theta)),
             theta_defined: true,
+            peak_force_n: peak_force,
+            f_max_n: None,
+            force_within: None,
         })
+    }
+
+    /// The same check with the force limit `f_max` (N) the design was made under, compared
+    /// with the exact model's peak force: a limit imposed on the linear force model can be
+    /// exceeded on the exact one, and that is reported, not hidden.
+    pub fn with_force_limit(mut self, f_max: Option<f64>) -> Self {
+        self.f_max_n = f_max;
+        self.force_within = match (f_max, self.peak_force_n) {
+            (Some(limit), Some(peak)) => Some(peak <= limit * (1.0 + 1e-9)),
+            _ => None,
+        };
+        self
+    }
+
+    /// One line when the exact model's peak force exceeds the design's force limit.
+    pub fn force_advice(&self) -> Option<String> {
+        match (self.force_within, self.peak_force_n, self.f_max_n) {
+            (Some(false), Some(peak), Some(limit)) => Some(format!(
+                "the exact model needs a peak force of {} N, above --f-max {} N (the limit \
+                 holds on the linear force model): lower --f-max or lengthen the move",
+                short(peak),
+                sta_core::number_text(limit)
+            )),
+            _ => None,
+        }
     }
 
     /// One line for the user when Θ is beyond the tolerance, naming what holds instead: the

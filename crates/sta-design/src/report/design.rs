@@ -212,7 +212,8 @@ pub fn checked_design_report(
     let figures = super::measured(designed.motion())?;
     let plant = spec.plant.build()?;
     let sim = Simulator::new(SimSettings::default())?;
-    let check = ExactCheck::run(designed.motion(), &*plant, None, &sim, tolerance_deg)?;
+    let check = ExactCheck::run(designed.motion(), &*plant, None, &sim, tolerance_deg)?
+        .with_force_limit(spec.choice.limits.f_max);
     Ok(design_report(
         designed,
         &figures,
