@@ -11,7 +11,6 @@ use sta_sim::{SimSettings, Simulator};
 
 const CART: f64 = 1.0;
 const POLE: f64 = 0.1;
-const G: f64 = 9.81;
 const D: f64 = 0.5;
 const TF: f64 = 2.0;
 const RATE: f64 = 1000.0;
@@ -20,56 +19,9 @@ fn simulator() -> Simulator {
     Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14)).unwrap()
 }
 
-/// Florian's equations for θ from upright: the pole's centre at `c` from the joint, its
-/// moment of inertia about the joint over `m c` is `k` (4/3 c for a uniform rod, c for a point
-/// mass); returns `(x'', θ'')`.
-fn florian(k: f64, c: f64, f: f64, theta: f64, omega: f64) -> (f64, f64) {
-    let (s, co) = theta.sin_cos();
-    let total = CART + POLE;
-    let tmp = (-f - POLE * c * omega * omega * s) / total;
-    let theta_dd = (G * s + co * tmp) / (k - POLE * c * co * co / total);
-    let x_dd = (f + POLE * c * (omega * omega * s - theta_dd * co)) / total;
-    (x_dd, theta_dd)
-}
-
-/// F at `t` from the 1 kHz samples: the degree-7 Lagrange polynomial on the eight nearest.
-fn interpolate(samples: &[f64], t: f64) -> f64 {
-    let x = t * RATE;
-    let last = samples.len() - 1;
-    let first = ((x.floor() as isize) - 3).clamp(0, last as isize - 7) as usize;
-    let mut sum = 0.0;
-    for (i, &f) in samples.iter().enumerate().skip(first).take(8) {
-        let mut w = 1.0;
-        for j in first..first + 8 {
-            if j != i {
-                w *= (x - j as f64) / (i as f64 - j as f64);
-            }
-        }
-        sum += w * f;
-    }
-    sum
-}
-
-/// RK4 on Florian's equations under the sampled force, step 1e-4 s: the final `[x, x', θ, θ']`.
-fn integrate_florian(k: f64, c: f64, samples: &[f64]) -> [f64; 4] {
-    let steps = 20_000;
-    let h = TF / steps as f64;
-    let rhs = |t: f64, y: [f64; 4]| {
-        let (xdd, tdd) = florian(k, c, interpolate(samples, t), y[2], y[3]);
-        [y[1], xdd, y[3], tdd]
-    };
-    let add = |y: [f64; 4], k: [f64; 4], a: f64| std::array::from_fn(|i| y[i] + a * k[i]);
-    let mut y = [0.0; 4];
-    for n in 0..steps {
-        let t = n as f64 * h;
-        let k1 = rhs(t, y);
-        let k2 = rhs(t + h / 2.0, add(y, k1, h / 2.0));
-        let k3 = rhs(t + h / 2.0, add(y, k2, h / 2.0));
-        let k4 = rhs(t + h, add(y, k3, h));
-        y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-    }
-    y
-}
+#[path = "../../../tests/common/florian.rs"]
+mod florian;
+use florian::CartPole;
 
 /// The exact design for the pole whose equivalent point pendulum has length `k`, its force on
 /// `plant` sampled at 1 kHz, and Florian's equations integrated under it.
@@ -81,7 +33,13 @@ fn classic_check(plant: &Chain, k: f64, c: f64) {
     let force = sim.designed_force(&design, plant).unwrap();
     let samples = force.sample((RATE * TF) as usize + 1);
     assert!(samples.iter().all(|f| f.is_finite()));
-    let [x, v, theta, omega] = integrate_florian(k, c, &samples);
+    let pole = CartPole {
+        cart: CART,
+        pole: POLE,
+        c,
+        k,
+    };
+    let [x, v, theta, omega] = pole.integrate(&samples, RATE, TF, 20_000);
     assert!(theta.abs() < 1e-6, "θ(tf) = {theta:e} rad");
     assert!(omega.abs() < 1e-6, "θ'(tf) = {omega:e} rad/s");
     assert!((x - D).abs() < 1e-6, "x(tf) = {x}");
