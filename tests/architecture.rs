@@ -6,7 +6,7 @@
 //! the list.
 //!
 //! Reports are typed `Serialize` structs built in the library (`sta_design::report`,
-//! `sta_sweep::report`); a second test holds the front ends and the report code to it: no
+//! `sta_sweep::report`, `sta_track::document`); a second test holds the front ends and the report code to it: no
 //! JSON built by hand with `serde_json::json!` there.
 
 use std::collections::BTreeSet;
@@ -218,7 +218,11 @@ fn the_field_scan_sees_a_field_read_and_not_a_method_call() {
 fn reports_are_typed_not_built_by_hand() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
-    for dir in ["crates/sta-cli/src", "crates/sta-design/src/report"] {
+    for dir in [
+        "crates/sta-cli/src",
+        "crates/sta-design/src/report",
+        "crates/sta-track/src",
+    ] {
         rust_files(&root.join(dir), &mut files);
     }
     for file in [
@@ -227,6 +231,7 @@ fn reports_are_typed_not_built_by_hand() {
         "python/src/protocol.rs",
         "python/src/simulate.rs",
         "python/src/sweep.rs",
+        "python/src/track.rs",
     ] {
         files.push(root.join(file));
     }

@@ -11,8 +11,8 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    comparison_json, monte_carlo_json, params_json, per_run_columns, Column, MonteCarlo,
-    TrackError, TrackOptions,
+    per_run_columns, Column, MonteCarlo, RunReport, StudyReport, TrackError, TrackOptions,
+    TrackedParams,
 };
 
 use crate::convert::{count, to_py};
@@ -49,6 +49,15 @@ impl CartMotion for SharedMotion {
     fn label(&self) -> String {
         self.0.motion().label()
     }
+}
+
+/// The report of `sta.track`: one run or a Monte Carlo study, rendered as the dict of its
+/// fields.
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+enum Tracked<P> {
+    Run(RunReport<P>),
+    Study(StudyReport<P>),
 }
 
 /// An angle per link: a number (one link) or a sequence of numbers.
@@ -239,9 +248,9 @@ pub(crate) fn track(
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
     let design_plant = protocol.spec.plant.build().map_err(design_err)?;
-    let params = params_json(
+    let params = TrackedParams::new(
         track_params(&protocol.spec, &true_spec),
-        &options.params(&*design_plant),
+        options.params(&*design_plant),
     );
     let limits = protocol.spec.choice.limits;
     let motion: Arc<dyn CartMotion> = Arc::new(SharedMotion(protocol.designed.clone()));
@@ -256,7 +265,12 @@ pub(crate) fn track(
                     .tracked
                     .fell
                     .then(|| c.tracked.fell_at_s.unwrap_or(f64::NAN));
-                Ok((comparison_json(&c, &exact, params), None, fell_at))
+                let report = RunReport {
+                    comparison: c,
+                    exact_model_theta_deg: exact,
+                    params,
+                };
+                Ok((Tracked::Run(report), None, fell_at))
             }
             Some(n) => {
                 let mc = MonteCarlo::default()
@@ -266,10 +280,12 @@ pub(crate) fn track(
                     .theta0_std_deg(theta0_std_deg)
                     .success_deg(success_deg)
                     .track(limits.x_min, limits.x_max);
-                let params = params_json(params, &mc.params());
                 let all = mc.comparisons(&tracking, &*truth, &trial, &|_, _| {})?;
-                let report = monte_carlo_json(&mc.summarise(&all), params);
-                Ok((report, Some(per_run_columns(&all)), None))
+                let report = StudyReport {
+                    summary: mc.summarise(&all),
+                    params: params.with_monte_carlo(mc.params()),
+                };
+                Ok((Tracked::Study(report), Some(per_run_columns(&all)), None))
             }
         }
     });

@@ -6,17 +6,17 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Args;
-use serde_json::Value;
+use serde::Serialize;
 use sta_core::{CartMotion, Plant};
 use sta_design::report::track_params;
 use sta_track::{
-    comparison_json, monte_carlo_json, params_json, Comparison, ExactModelTheta, MonteCarlo,
-    MonteCarloReport, TrackError, TrackOptions, TrackReport, Tracking, Trial, MAX_RUNS,
+    Comparison, MonteCarlo, RunReport, StudyReport, TrackError, TrackOptions, TrackReport,
+    TrackedParams, Tracking, Trial, MAX_RUNS,
 };
 
 use crate::args::{count, FloatList, Format};
 use crate::error::CliError;
-use crate::output::{num, print_json, print_table, progress};
+use crate::output::{num, print_json, print_table, progress, to_json};
 use crate::sink;
 use crate::source::DesignSource;
 
@@ -172,9 +172,9 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let trial = options.trial(&*design_plant);
     let spec = resolved.spec();
     let limits = spec.choice.limits;
-    let params = params_json(
+    let params = TrackedParams::new(
         track_params(&spec, &truth_spec),
-        &options.params(&*design_plant),
+        options.params(&*design_plant),
     );
     match args.runs {
         None => {
@@ -182,7 +182,12 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
             let exact = tracking
                 .exact_model_theta(&*design_plant, &*truth)
                 .map_err(track_err)?;
-            report_one(&c, &exact, params, args.format)
+            let report = RunReport {
+                comparison: c,
+                exact_model_theta_deg: exact,
+                params,
+            };
+            report_one(&report, args.format)
         }
         Some(n) => {
             let n = count("runs", n, 1, MAX_RUNS)?;
@@ -193,7 +198,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
                 .theta0_std_deg(args.theta0_std_deg)
                 .success_deg(args.success_deg)
                 .track(limits.x_min, limits.x_max);
-            let params = params_json(params, &mc.params());
+            let params = params.with_monte_carlo(mc.params());
             let bar = progress(Some(n as u64), "track", "runs");
             let runs = mc
                 .comparisons(&tracking, &*truth, &trial, &|done, _| {
@@ -201,7 +206,10 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
                 })
                 .map_err(track_err)?;
             bar.finish_and_clear();
-            let report = mc.summarise(&runs);
+            let report = StudyReport {
+                summary: mc.summarise(&runs),
+                params,
+            };
             let rows = PerRun {
                 mc: &mc,
                 trial: &trial,
@@ -214,7 +222,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
             match args.format {
                 Format::Csv if args.per_run.as_deref().is_some_and(sink::is_stdout) => Ok(()),
                 Format::Csv => rows.write(Path::new("-")),
-                _ => report_many(&report, params, args.format),
+                _ => report_many(&report, args.format),
             }
         }
     }
@@ -290,14 +298,11 @@ impl PerRun<'_> {
     }
 }
 
-fn report_one(
-    c: &Comparison,
-    exact: &ExactModelTheta,
-    params: Value,
-    format: Format,
-) -> Result<(), CliError> {
+/// One run's report as a table, CSV (a row per controller) or JSON.
+fn report_one(report: &RunReport<impl Serialize>, format: Format) -> Result<(), CliError> {
+    let (c, exact) = (&report.comparison, &report.exact_model_theta_deg);
     match format {
-        Format::Json => print_json(&comparison_json(c, exact, params)),
+        Format::Json => print_json(&to_json(report)?),
         Format::Csv => {
             let mut header = vec!["controller".to_string()];
             header.extend(TrackReport::FIGURES.iter().map(|f| f.to_string()));
@@ -370,9 +375,11 @@ fn report_one(
     }
 }
 
-fn report_many(r: &MonteCarloReport, params: Value, format: Format) -> Result<(), CliError> {
+/// A study's report as tables (one per controller) or JSON.
+fn report_many(report: &StudyReport<impl Serialize>, format: Format) -> Result<(), CliError> {
+    let r = &report.summary;
     match format {
-        Format::Json => print_json(&monte_carlo_json(r, params)),
+        Format::Json => print_json(&to_json(report)?),
         _ => {
             let per = [
                 ("open loop", &r.quantiles.open_loop, 0),

@@ -29,6 +29,7 @@
 
 pub mod care;
 pub mod controller;
+pub mod document;
 pub mod error;
 pub mod model;
 mod monitor;
@@ -41,6 +42,7 @@ pub mod tvlqr;
 
 pub use care::{solve_care, CareSolution};
 pub use controller::{Controller, Lqr, OpenLoop};
+pub use document::{RunReport, StudyReport, TrackedParams};
 pub use error::TrackError;
 pub use model::{linearise, PlantScales, Weights};
 pub use montecarlo::{
@@ -48,8 +50,8 @@ pub use montecarlo::{
     PerController, Quantiles, Uncertainty, MAX_L_ERROR_STD, MAX_TOTAL_CONTROL_STEPS,
 };
 pub use options::{
-    comparison_json, default_settle, monte_carlo_json, params_json, per_run_columns, Column,
-    TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS, MAX_RUNS,
+    default_settle, per_run_columns, Column, TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS,
+    MAX_RUNS,
 };
 pub use report::{fictitious_angle_deg, Comparison, ExactModelTheta, Runs, TrackReport, Tracking};
 pub use sim::{

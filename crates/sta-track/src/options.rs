@@ -1,18 +1,16 @@
 //! The options of a tracked run as the front ends take them (`sta track`, `sta animate
 //! --track`, Python's `sta.track`): the feedback's weights and the errors of the [`Trial`],
-//! with the same defaults and the same rules in one place, and the JSON of the results, so
-//! that every front end gives the same keys (`sta track --format json`).
+//! with the same defaults and the same rules in one place, their `params` entries, and the
+//! per-run figures of a study as columns (the reports themselves are `crate::document`'s).
 
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 use sta_core::{CartMotion, Plant};
 
 use crate::error::TrackError;
 use crate::model::{PlantScales, Weights};
-use crate::montecarlo::MonteCarloReport;
-use crate::report::{Comparison, ExactModelTheta, Tracking};
+use crate::report::{Comparison, Tracking};
 use crate::sim::Trial;
 use crate::tvlqr::TvlqrSettings;
 
@@ -202,47 +200,6 @@ impl TrackOptions {
     }
 }
 
-fn to_json(v: &impl Serialize) -> Value {
-    // the reports hold only numbers, booleans and options: a non-finite number becomes null
-    serde_json::to_value(v).unwrap_or(Value::Null)
-}
-
-fn with_params(mut v: Value, params: Value) -> Value {
-    if let Some(o) = v.as_object_mut() {
-        o.insert("params".into(), params);
-    }
-    v
-}
-
-/// `params` (an object: the design's) with the entries of `options` added (a
-/// [`TrackParams`], a [`MonteCarloParams`](crate::montecarlo::MonteCarloParams)).
-pub fn params_json(design: Value, options: &impl Serialize) -> Value {
-    let mut v = design;
-    if let (Some(o), Value::Object(extra)) = (v.as_object_mut(), to_json(options)) {
-        o.extend(extra);
-    }
-    v
-}
-
-/// The JSON of one run (`sta track --format json`): `open_loop`, `tracked`, `lqr_only` (each
-/// a [`TrackReport`](crate::TrackReport) under its field names, a non-finite number as `null`),
-/// `exact_model_theta_deg` (the design alone on the exact models, [`ExactModelTheta`]) and
-/// `params`.
-pub fn comparison_json(c: &Comparison, exact: &ExactModelTheta, params: Value) -> Value {
-    let mut v = to_json(c);
-    if let Some(o) = v.as_object_mut() {
-        o.insert("exact_model_theta_deg".into(), to_json(exact));
-    }
-    with_params(v, params)
-}
-
-/// The JSON of a Monte Carlo study (`sta track --runs N --format json`): the
-/// [`MonteCarloReport`] under its field names (`runs`, `seed`, `uncertainty`, `success_deg`,
-/// `success_rate`, `fell_rate`, `quantiles`) and `params`.
-pub fn monte_carlo_json(r: &MonteCarloReport, params: Value) -> Value {
-    with_params(to_json(r), params)
-}
-
 /// One figure over the runs of a study.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Column {
@@ -285,7 +242,11 @@ pub fn per_run_columns(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::document::{RunReport, TrackedParams};
+    use crate::report::ExactModelTheta;
+    use serde_json::Value;
     use sta_core::{bases, LinearDesign, Move, Pendulum};
+    use std::collections::BTreeMap;
 
     #[test]
     fn a_delay_or_noise_samples_the_controller_unless_a_rate_is_given() {
@@ -324,15 +285,23 @@ mod tests {
             design_plant_deg: Some(0.0),
             true_plant_deg: None,
         };
-        let params = params_json(
-            serde_json::json!({"d": 2.0}),
-            &TrackOptions::default().params(&Pendulum::new(10.0).unwrap()),
+        let params = TrackedParams::new(
+            BTreeMap::from([("d", 2.0)]),
+            TrackOptions::default().params(&Pendulum::new(10.0).unwrap()),
         );
+        let report = RunReport {
+            comparison: c.clone(),
+            exact_model_theta_deg: exact,
+            params,
+        };
+        let v = serde_json::to_value(&report).unwrap();
         assert_eq!(
-            params["settle"],
+            v["params"]["settle"],
             2.0 * std::f64::consts::TAU / (9.81f64 / 10.0).sqrt()
         );
-        let v = comparison_json(&c, &exact, params);
+        assert_eq!(v["params"]["d"], 2.0);
+        assert!(v["params"].get("runs").is_none(), "one run has no study");
+        assert_eq!(v["exact_model_theta_deg"]["true_plant_deg"], Value::Null);
         let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
         assert_eq!(
             keys,

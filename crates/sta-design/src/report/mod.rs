@@ -1,6 +1,6 @@
 //! The reports every front end renders: a design (`sta design --format json`, `Protocol.report`
 //! in Python), a simulation (`sta simulate`, `sta.simulate`) and the `params` of a tracked move
-//! (`sta track`; its figures are `sta_track`'s). Each is a typed `Serialize` struct built once
+//! (`sta track`; its figures and the report around them are `sta_track`'s). Each is a typed `Serialize` struct built once
 //! here; the command line's table, CSV and JSON and the Python dicts are renderings of the same
 //! value, so they give the same keys (`README.md`, "JSON output"; the figures are those of
 //! `docs/theory.md` §3, §4, §5, §7 and §10).
@@ -222,16 +222,15 @@ pub struct TrackParams {
     pub plant_g: f64,
 }
 
-/// The `params` of a tracked move (`sta track --format json`), as the JSON object the
-/// tracking reports merge their own entries into.
-pub fn track_params(spec: &DesignSpec, truth: &PlantSpec) -> Value {
-    let p = TrackParams {
+/// The design's `params` of a tracked move (`sta track --format json`, `sta.track`), which
+/// the tracking reports flatten beside their own entries (`sta_track::TrackedParams`).
+pub fn track_params(spec: &DesignSpec, truth: &PlantSpec) -> TrackParams {
+    TrackParams {
         design: design_params(spec),
         plant_l: truth.stored("l").to_vec(),
         plant_m: truth.values("m").unwrap_or_default(),
         plant_g: truth.g,
-    };
-    serde_json::to_value(p).unwrap_or(Value::Null)
+    }
 }
 
 #[cfg(test)]
