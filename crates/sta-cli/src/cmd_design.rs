@@ -211,8 +211,6 @@ pub fn plant_text(plant: &PlantSpec) -> String {
     )
 }
 
-pub use sta_design::list_text;
-
 /// The design part of the table output: the header, the coefficients (of α, z or θ, and the
 /// cart's), the condition residuals, the condition number and the objective, all from the
 /// report.

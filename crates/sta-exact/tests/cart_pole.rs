@@ -38,14 +38,14 @@ fn interpolate(samples: &[f64], t: f64) -> f64 {
     let last = samples.len() - 1;
     let first = ((x.floor() as isize) - 3).clamp(0, last as isize - 7) as usize;
     let mut sum = 0.0;
-    for i in first..first + 8 {
+    for (i, sample) in samples.iter().enumerate().skip(first).take(8) {
         let mut w = 1.0;
         for j in first..first + 8 {
             if j != i {
                 w *= (x - j as f64) / (i as f64 - j as f64);
             }
         }
-        sum += w * samples[i];
+        sum += w * sample;
     }
     sum
 }

@@ -52,11 +52,11 @@ proptest! {
         let c = on_cart(&l[..n], &m[..n], o, mass, friction);
         let f = c.cart_force(&q[..n], &qd[..n], &qdd[..n], v, u).unwrap();
         let mut newton = mass * u + friction * v;
-        for k in 0..n {
+        for (k, mk) in m.iter().enumerate().take(n) {
             let accel: f64 = (0..=k)
                 .map(|j| l[j] * (qdd[j] * q[j].cos() - qd[j] * qd[j] * q[j].sin()))
                 .sum();
-            newton += m[k] * (u + accel);
+            newton += mk * (u + accel);
         }
         prop_assert!((f - newton).abs() <= 1e-12 * newton.abs().max(1.0), "{f} vs {newton}");
         let model = c.cart_force_model().unwrap();
