@@ -2,8 +2,9 @@
 //! the exact simulator: the paper's Fig. 3 case (l = 10 m, d = 2 m, tf = 6 s) and a harder one
 //! (d = 5 m). Linear designs (closed form, or optimised with Clarabel) and exact-model designs
 //! share one table; every row is made by the facade (`sta_design::design`). Then a table for
-//! the double pendulum: a crane's hook and load (hanging) and an inverted double pendulum. The
-//! single-pendulum tables give the peak force on the cart that realises each move on the exact
+//! the double pendulum: a crane's hook and load (hanging), an inverted double pendulum, and a
+//! double pendulum of unequal uniform rods (rigid links, `docs/theory.md` §10.1) on a 10 kg cart,
+//! hanging and inverted, with the peak force on the cart. The single-pendulum tables give the peak force on the cart that realises each move on the exact
 //! model (a 1 kg bob on a 10 kg cart, `docs/theory.md` §10.3). Prints a table per case and
 //! writes x0(t) and x0''(t) of every row as SVG
 //! and PNG (default `target/figures/compare_ansatz/`, or the directory given as first argument).
@@ -218,6 +219,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// inverted double pendulum; Θ (T7.8) of the exact chain, and at a common length error. The
 /// linear designs next to the exact one (multiple shooting, `docs/theory.md` §8).
 fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
+    let rods = |l: Vec<f64>, m: Vec<f64>| {
+        PlantSpec::chain(l, m)
+            .with_rods()
+            .with_parameter("cart_mass", vec![CART_MASS])
+    };
     let cases = [
         (
             "hook and load, hanging",
@@ -237,15 +243,28 @@ fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
             0.05,
             2.0,
         ),
+        (
+            "uniform rods on a 10 kg cart, hanging",
+            rods(vec![1.0, 0.6], vec![2.0, 1.0]).hanging(),
+            2.0,
+            3.0,
+        ),
+        (
+            "uniform rods on a 10 kg cart, inverted",
+            rods(vec![1.0, 0.6], vec![2.0, 1.0]),
+            0.05,
+            2.0,
+        ),
     ];
     for (what, plant, d, tf) in cases {
         let mv = Move::new(d, tf)?;
         println!(
-            "\n## double pendulum, {what}: l = ({}, {}) m, d = {d} m, tf = {tf} s; Θ by DOP853, rtol 1e-12, atol 1e-18\n",
-            plant.stored("l")[0], plant.stored("l")[1]
+            "\n## {}, {what}: {}, d = {d} m, tf = {tf} s; Θ by DOP853, rtol 1e-12, atol 1e-18\n",
+            plant.noun(),
+            plant.parameters_text()
         );
-        println!("| design | peak speed m/s | peak accel. m/s² | cart range m | max θ1, θ2 ° | Θ exact ° | Θ l−1 % ° | Θ l+1 % ° |");
-        println!("|---|---|---|---|---|---|---|---|");
+        println!("| design | peak speed m/s | peak accel. m/s² | cart range m | max θ1, θ2 ° | peak force N | Θ exact ° | Θ l−1 % ° | Θ l+1 % ° |");
+        println!("|---|---|---|---|---|---|---|---|---|");
         for row in chain_rows() {
             let p = match row.solve(&plant, mv) {
                 Ok(p) => p,
@@ -263,7 +282,10 @@ fn chain_table(sim: &Simulator) -> Result<(), Box<dyn std::error::Error>> {
                 .iter()
                 .map(|k| format!("{:.2}", k.max_abs_theta.to_degrees()))
                 .collect();
-            let mut cells = vec![theta_cell(sim, &*p, &*plant.build()?)];
+            let mut cells = vec![
+                force_cell(sim, &*p, &*plant.build()?),
+                theta_cell(sim, &*p, &*plant.build()?),
+            ];
             for rel in [0.99, 1.01] {
                 cells.push(theta_cell(sim, &*p, &*plant.scaled(rel)?.build()?));
             }

@@ -12,7 +12,17 @@ use common::{ok_text, run};
 use florian::CartPole;
 
 const ROD: [&str; 11] = [
-    "--ansatz", "exact", "--l", "1", "--rod", "--m", "0.1", "--cart-mass", "1", "--d", "0.5",
+    "--ansatz",
+    "exact",
+    "--l",
+    "1",
+    "--rod",
+    "--m",
+    "0.1",
+    "--cart-mass",
+    "1",
+    "--d",
+    "0.5",
 ];
 
 #[test]
@@ -21,7 +31,7 @@ fn the_exported_force_moves_the_benchmark_cart_pole_to_rest_on_its_published_equ
     args.extend(ROD);
     args.extend(["--tf", "2", "--rate", "1000", "--format", "csv"]);
     let csv = ok_text(&args);
-    let mut lines = csv.lines();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
     let col = |name: &str| {
         header
@@ -29,7 +39,7 @@ fn the_exported_force_moves_the_benchmark_cart_pole_to_rest_on_its_published_equ
             .position(|h| *h == name)
             .unwrap_or_else(|| panic!("no {name} in {header:?}"))
     };
-    let (t_col, f_col) = (col("t"), col("f_n"));
+    let (t_col, f_col) = (col("t_s"), col("f_n"));
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().expect("a number")).collect())
         .collect();
@@ -80,11 +90,29 @@ fn the_designed_force_on_a_free_cart_ends_at_rest() {
 #[test]
 fn a_force_limit_binds_on_the_linear_model_and_is_checked_on_the_exact_one() {
     let base = [
-        "design", "--l", "1", "--rod", "--m", "0.1", "--cart-mass", "1", "--d", "0.5", "--tf",
-        "2", "--system", "hanging", "--ansatz", "bernstein:24", "--format", "json",
+        "design",
+        "--l",
+        "1",
+        "--rod",
+        "--m",
+        "0.1",
+        "--cart-mass",
+        "1",
+        "--d",
+        "0.5",
+        "--tf",
+        "2",
+        "--system",
+        "hanging",
+        "--ansatz",
+        "bernstein:24",
+        "--format",
+        "json",
     ];
     let free: serde_json::Value = serde_json::from_str(&ok_text(&base)).unwrap();
-    let free_peak = free["exact_check"]["peak_force_n"].as_f64().expect("a peak force");
+    let free_peak = free["exact_check"]["peak_force_n"]
+        .as_f64()
+        .expect("a peak force");
     let limit = 0.8 * free_peak;
     let mut args = base.to_vec();
     let limit_text = limit.to_string();
@@ -96,11 +124,23 @@ fn a_force_limit_binds_on_the_linear_model_and_is_checked_on_the_exact_one() {
     // a hanging pendulum's exact force differs from the linear one by O(θ²): the limit holds
     // on the exact model to a fraction of a percent
     assert!(peak < limit * 1.01, "{peak} N against {limit} N");
-    assert!(peak > limit * 0.95, "the limit binds: {peak} N against {limit} N");
+    assert!(
+        peak > limit * 0.95,
+        "the limit binds: {peak} N against {limit} N"
+    );
     // the least force energy needs a cart mass
     let (code, _, err) = run(&[
-        "design", "--l", "1", "--d", "0.5", "--tf", "2", "--ansatz", "bernstein:24",
-        "--objective", "force-energy",
+        "design",
+        "--l",
+        "1",
+        "--d",
+        "0.5",
+        "--tf",
+        "2",
+        "--ansatz",
+        "bernstein:24",
+        "--objective",
+        "force-energy",
     ]);
     assert_eq!(code, 2, "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");

@@ -332,7 +332,8 @@ fn rods_reach_the_plant_and_its_reports() {
     assert_eq!(p["damping"], Value::from(vec![0.01, 0.02]));
     assert_eq!(p["cart_mass"], 2.0);
     assert_eq!(p["cart_friction"], 0.5);
-    // the true plant of --plant-rod differs from the point pendulum it was designed for
+    // the true plant of --plant-rod differs from the point pendulum it was designed for (hanging:
+    // inverted, the rod's shorter equivalent pendulum makes it fall)
     let s = json(&[
         "simulate",
         "--l",
@@ -341,6 +342,8 @@ fn rods_reach_the_plant_and_its_reports() {
         "0.2",
         "--tf",
         "2.5",
+        "--system",
+        "hanging",
         "--plant-rod",
         "--format",
         "json",
@@ -353,7 +356,8 @@ fn a_design_file_round_trips_rigid_links_and_refuses_an_edited_centre_of_mass() 
     let path = tmp("rod-design.json");
     let p = path.to_str().unwrap();
     ok(&[
-        "design", "--l", "1,0.8", "--rod", "--m", "1,2", "--d", "0.2", "--tf", "3", "--save", p,
+        "design", "--l", "1,0.8", "--rod", "--m", "1,2", "--d", "0.2", "--tf", "3", "--system",
+        "hanging", "--save", p,
     ]);
     let saved: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(
