@@ -3,8 +3,8 @@
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use sta_sweep::report::{OptimalTfReport, SweepParams, SweepReport};
 use sta_design::{DesignChoice, Designer, PlantSpec};
+use sta_sweep::report::{OptimalTfReport, SweepParams, SweepReport};
 
 use crate::convert::{count, to_py};
 use crate::errors::{design_err, sweep_err};
