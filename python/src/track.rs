@@ -57,7 +57,7 @@ impl CartMotion for SharedMotion {
 #[serde(untagged)]
 enum Tracked<P> {
     Run(RunReport<P>),
-    Study(StudyReport<P>),
+    Study(Box<StudyReport<P>>),
 }
 
 /// An angle per link: a number (one link) or a sequence of numbers.
@@ -285,7 +285,7 @@ pub(crate) fn track(
                     summary: mc.summarise(&all),
                     params: params.with_monte_carlo(mc.params()),
                 };
-                Ok((Tracked::Study(report), Some(per_run_columns(&all)), None))
+                Ok((Tracked::Study(Box::new(report)), Some(per_run_columns(&all)), None))
             }
         }
     });
