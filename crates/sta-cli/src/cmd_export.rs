@@ -270,7 +270,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
                 // no force realises a move the plant does not follow
                 return Err(CliError::Fell(t));
             }
-            crate::force_column::cart_forces(&*design_plant, motion, &trace)?
+            crate::force_column::cart_forces(&*design_plant, &trace)?
         }
         None => None,
     };

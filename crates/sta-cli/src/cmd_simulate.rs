@@ -125,7 +125,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             let (o, l, trace) = sim
                 .trace(motion, &*plant, args.trace_points)
                 .map_err(|e| fell_first(&sim, motion, &*plant, e))?;
-            let forces = crate::force_column::cart_forces(&*plant, motion, &trace)?;
+            let forces = crate::force_column::cart_forces(&*plant, &trace)?;
             write_trace(path, motion, &trace, forces.as_deref())?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {

@@ -1,10 +1,9 @@
 //! The `f_n` column of `sta export` and `simulate --trace`: the force on a cart with mass that
-//! realises the move on the exact model (`docs/theory.md` §10, the cart's inverse dynamics), at
-//! each sample — the link states `θ, θ'` of the exact run, `θ''` from the exact equation of
-//! motion ([`Plant::acceleration`]), and the cart's `x0'`, `x0''` from the motion, into
-//! [`Plant::cart_force`].
+//! realises the move on the exact model (`docs/theory.md` §10.3, the cart's inverse dynamics
+//! (T10.20)) at each sample, as the simulator's trace carries it (`Trace::force_n`: the exact
+//! run's `θ, θ'`, `θ''` from the exact equation of motion, the cart's `x0'`, `x0''`).
 
-use sta_core::{CartMotion, Plant};
+use sta_core::Plant;
 use sta_sim::Trace;
 
 use crate::error::CliError;
@@ -14,46 +13,29 @@ pub const NAME: &str = "f_n";
 
 /// The force at every sample of `trace` (N), `None` when `plant` has no cart mass (no column);
 /// a value that is not finite is a numerical error naming its instant.
-pub fn cart_forces(
-    plant: &dyn Plant,
-    motion: &dyn CartMotion,
-    trace: &Trace,
-) -> Result<Option<Vec<f64>>, CliError> {
+pub fn cart_forces(plant: &dyn Plant, trace: &Trace) -> Result<Option<Vec<f64>>, CliError> {
     if plant.cart_force_model().is_none() {
         return Ok(None);
     }
-    let n = plant.coordinates();
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    trace
-        .t
+    if let Some((k, _)) = trace
+        .force_n
         .iter()
         .enumerate()
-        .map(|(k, &t)| {
-            for (i, link) in trace.links.iter().enumerate().take(n) {
-                q[i] = link.theta[k];
-                qd[i] = link.theta_dot[k];
-            }
-            let c = motion.cart(t);
-            plant.acceleration(&q, &qd, c.acceleration, &mut qdd);
-            plant
-                .cart_force(&q, &qd, &qdd, c.velocity, c.acceleration)
-                .filter(|f| f.is_finite())
-                .ok_or_else(|| {
-                    CliError::Numerical(format!(
-                        "the cart force is not finite at t = {} s",
-                        sta_core::number_text(t)
-                    ))
-                })
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map(Some)
+        .find(|(_, f)| !f.is_finite())
+    {
+        return Err(CliError::Numerical(format!(
+            "the cart force is not finite at t = {} s",
+            sta_core::number_text(trace.t.get(k).copied().unwrap_or(f64::NAN))
+        )));
+    }
+    Ok(Some(trace.force_n.clone()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use sta_core::bases::Polynomial;
-    use sta_core::{CartForceModel, FlatModel, Kernel, LinearDesign, Move, Pendulum};
+    use sta_core::{CartForceModel, CartMotion, FlatModel, Kernel, LinearDesign, Move, Pendulum};
     use sta_sim::{SimSettings, Simulator};
 
     /// The classic cart-pole with a point mass: cart `M`, bob `m` on a massless rod `l`, the
@@ -119,7 +101,7 @@ mod tests {
         let sim = Simulator::new(SimSettings::default()).unwrap();
         let instants: Vec<f64> = (0..=200).map(|k| 0.01 * k as f64).collect();
         let (_, _, trace) = sim.trace_at(&p, &plant, &instants).unwrap();
-        let f = cart_forces(&plant, &p, &trace).unwrap().unwrap();
+        let f = cart_forces(&plant, &trace).unwrap().unwrap();
         assert_eq!(f.len(), instants.len());
         for (k, &t) in instants.iter().enumerate() {
             let (th, w) = (trace.theta[k], trace.theta_dot[k]);
@@ -132,6 +114,6 @@ mod tests {
         // from rest, with no acceleration at the start: no force
         assert!(f[0].abs() < 1e-9);
         // a plant without a cart mass has no column
-        assert!(cart_forces(&pendulum, &p, &trace).unwrap().is_none());
+        assert!(cart_forces(&pendulum, &trace).unwrap().is_none());
     }
 }
