@@ -56,7 +56,7 @@ impl CartMotion for SharedMotion {
 #[derive(serde::Serialize)]
 #[serde(untagged)]
 enum Tracked<P> {
-    Run(RunReport<P>),
+    Run(Box<RunReport<P>>),
     Study(Box<StudyReport<P>>),
 }
 
@@ -270,7 +270,7 @@ pub(crate) fn track(
                     exact_model_theta_deg: exact,
                     params,
                 };
-                Ok((Tracked::Run(report), None, fell_at))
+                Ok((Tracked::Run(Box::new(report)), None, fell_at))
             }
             Some(n) => {
                 let mc = MonteCarlo::default()
