@@ -285,7 +285,11 @@ pub(crate) fn track(
                     summary: mc.summarise(&all),
                     params: params.with_monte_carlo(mc.params()),
                 };
-                Ok((Tracked::Study(Box::new(report)), Some(per_run_columns(&all)), None))
+                Ok((
+                    Tracked::Study(Box::new(report)),
+                    Some(per_run_columns(&all)),
+                    None,
+                ))
             }
         }
     });
