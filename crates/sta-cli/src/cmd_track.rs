@@ -32,6 +32,18 @@ pub struct TrackArgs {
     truth: crate::args::TruePlantArgs,
     #[command(flatten)]
     trial: TrialArgs,
+    /// What the controllers command: `acceleration` (x0'', the cart follows it) or `force`
+    /// (F, N, on a free cart with a mass: needs --cart-mass). With `force` the LQR stays in
+    /// acceleration coordinates and its command is turned into a force by the exact inverse
+    /// dynamics of the design's plant at the measured state (on the reference, the designed
+    /// force); the true plant's cart acceleration is solved from that force on the coupled
+    /// cart-and-chain model.
+    #[arg(long, value_enum, default_value_t = InputArg::Acceleration)]
+    input: InputArg,
+    /// With --input force: the drive's largest force, N (the force is clipped to it, after
+    /// --drive-a-max has clipped the acceleration command).
+    #[arg(long, allow_negative_numbers = true)]
+    drive_f_max: Option<f64>,
     /// Monte Carlo runs (1 to 1000000, and runs × rate × (tf + settle) at most 2e7 controller
     /// samples); one run of the given errors when not given.
     #[arg(long)]
@@ -54,6 +66,15 @@ pub struct TrackArgs {
     /// row per run, as --per-run writes).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
+}
+
+/// What `sta track`'s controllers command (`--input`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputArg {
+    /// The cart's acceleration x0'', m/s².
+    Acceleration,
+    /// A force on the free cart, N.
+    Force,
 }
 
 /// The feedback and the errors of a closed-loop run, shared by `sta track` and
@@ -138,9 +159,10 @@ impl TrialArgs {
 
 pub fn track_err(e: TrackError) -> CliError {
     match e {
-        TrackError::InvalidInput { .. } | TrackError::Dimension(_) | TrackError::Unsupported(_) => {
-            CliError::Usage(e.to_string())
-        }
+        TrackError::InvalidInput { .. }
+        | TrackError::Dimension(_)
+        | TrackError::Unsupported(_)
+        | TrackError::NoCartMass => CliError::Usage(e.to_string()),
         TrackError::Core(c) => CliError::Core(c),
         other => CliError::Numerical(other.to_string()),
     }
@@ -169,6 +191,15 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
     let options = args.trial.options();
     let tracking = options.tracking(motion).map_err(track_err)?;
+    let tracking = match (args.input, args.drive_f_max) {
+        (InputArg::Force, f_max) => tracking.force_input(f_max).map_err(track_err)?,
+        (InputArg::Acceleration, None) => tracking,
+        (InputArg::Acceleration, Some(_)) => {
+            return Err(CliError::Usage(
+                "--drive-f-max limits a force: it needs --input force".into(),
+            ))
+        }
+    };
     let trial = options.trial(&*design_plant);
     let spec = resolved.spec();
     let limits = spec.choice.limits;
@@ -338,6 +369,9 @@ fn report_one(report: &RunReport<impl Serialize>, format: Format) -> Result<(), 
                 let fell = r
                     .fell_at_s
                     .map_or_else(|| "no".to_string(), |t| format!("at {} s", num(t)));
+                let force = r
+                    .peak_force_n
+                    .map(|f| ("peak |F| applied".to_string(), num(f), "N"));
                 print_table(
                     name,
                     &[
@@ -367,7 +401,10 @@ fn report_one(report: &RunReport<impl Serialize>, format: Format) -> Result<(), 
                         ),
                         ("max |theta|".into(), num(r.max_abs_theta_deg), "deg"),
                         ("time in saturation".into(), num(r.saturated_fraction), ""),
-                    ],
+                    ]
+                    .into_iter()
+                    .chain(force)
+                    .collect::<Vec<_>>(),
                 )?;
             }
             Ok(())

@@ -45,6 +45,10 @@ pub enum TrackError {
     /// lengths).
     #[error("the plant does not support {0}")]
     Unsupported(&'static str),
+    /// A force input (`--input force`) on a plant whose cart has no mass
+    /// ([`Plant::cart_force_model`](sta_core::Plant::cart_force_model) is `None`).
+    #[error("the plant has no cart with a mass: give the cart a mass (--cart-mass) to drive it by a force")]
+    NoCartMass,
     /// An error of the core crate (building a plant or a design).
     #[error(transparent)]
     Core(#[from] CoreError),

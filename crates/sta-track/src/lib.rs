@@ -53,8 +53,10 @@ pub use options::{
     default_settle, per_run_columns, Column, TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS,
     MAX_RUNS,
 };
-pub use report::{fictitious_angle_deg, Comparison, ExactModelTheta, Runs, TrackReport, Tracking};
+pub use report::{
+    fictitious_angle_deg, Comparison, ExactModelTheta, Input, Runs, TrackReport, Tracking,
+};
 pub use sim::{
-    simulate, Drive, Push, Run, RunSample, Trial, MAX_CONTROL_STEPS, MAX_SETTLE_PERIODS,
+    simulate, simulate_force_driven, Drive, Push, Run, RunSample, Trial, MAX_CONTROL_STEPS, MAX_SETTLE_PERIODS,
 };
 pub use tvlqr::{Tvlqr, TvlqrSettings};

@@ -9,7 +9,7 @@ use sta_core::{CartMotion, Plant};
 
 use crate::controller::{Controller, Lqr, OpenLoop};
 use crate::error::TrackError;
-use crate::sim::{simulate, Run, Trial};
+use crate::sim::{simulate, simulate_force_driven, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 
 fn sim_err(e: sta_sim::SimError) -> TrackError {
@@ -59,6 +59,10 @@ pub struct TrackReport {
     /// Fraction of the run's time with the drive saturated (the applied input differing from
     /// the command).
     pub saturated_fraction: f64,
+    /// max |F| applied to the free cart, N, when the run was driven by a force
+    /// ([`Tracking::force_input`]; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_force_n: Option<f64>,
 }
 
 impl TrackReport {
@@ -119,6 +123,7 @@ impl TrackReport {
             cart_max_m: run.cart_max,
             max_abs_theta_deg: run.max_abs_theta.to_degrees(),
             saturated_fraction: run.saturated_fraction(),
+            peak_force_n: run.peak_force.filter(|f| f.is_finite()),
         }
     }
 }
@@ -151,9 +156,24 @@ pub struct ExactModelTheta {
     pub true_plant_deg: Option<f64>,
 }
 
+/// What the controller commands: the cart's acceleration (the default) or a force on the free
+/// cart (`sta track --input force`, `docs/theory.md` §10.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Input {
+    /// x0'' (m/s²), applied to a cart that follows it.
+    Acceleration,
+    /// F (N) on a cart with a mass, the acceleration solved from the coupled model.
+    Force,
+}
+
 /// The three controllers' figures on the same plant, errors and noise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
+    /// [`Input::Force`] when the runs were driven by a force; `None` (not serialised) for the
+    /// cart's acceleration.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub input: Option<Input>,
     /// The design alone.
     pub open_loop: TrackReport,
     /// Feedforward + time-varying LQR, then the LQR at the target.
@@ -194,6 +214,8 @@ pub struct Tracking {
     tracked: Tvlqr,
     lqr_only: Lqr,
     target: f64,
+    /// `Some(f_max)` when the controllers act on a force (`f_max`: its limit, N).
+    force: Option<Option<f64>>,
 }
 
 impl std::fmt::Debug for Tracking {
@@ -219,7 +241,34 @@ impl Tracking {
             tracked,
             lqr_only,
             target,
+            force: None,
         })
+    }
+
+    /// The same controllers acting on a force on the free cart (`sta track --input force`,
+    /// `docs/theory.md` §10.3): each command is turned into a force by the exact inverse
+    /// dynamics (T10.20) of the design's plant at the measured state — the designed force on
+    /// the reference — clipped to `±f_max` (N) when given, and the true plant's cart moves under
+    /// it ([`simulate_force_driven`]). [`TrackError::NoCartMass`] when the design's plant has
+    /// no cart mass.
+    pub fn force_input(mut self, f_max: Option<f64>) -> Result<Self, TrackError> {
+        if self.design.plant().cart_force_model().is_none() {
+            return Err(TrackError::NoCartMass);
+        }
+        if let Some(f) = f_max {
+            crate::error::positive("drive_f_max", f)?;
+        }
+        self.force = Some(f_max);
+        Ok(self)
+    }
+
+    /// What the controllers command.
+    pub fn input(&self) -> Input {
+        if self.force.is_some() {
+            Input::Force
+        } else {
+            Input::Acceleration
+        }
     }
 
     /// The design.
@@ -255,7 +304,18 @@ impl Tracking {
             )));
         }
         let tf = self.design.duration();
-        let run = |c: &dyn Controller| simulate(true_plant, c, tf, self.target, trial);
+        let run = |c: &dyn Controller| match self.force {
+            None => simulate(true_plant, c, tf, self.target, trial),
+            Some(f_max) => simulate_force_driven(
+                true_plant,
+                self.design.plant(),
+                f_max,
+                c,
+                tf,
+                self.target,
+                trial,
+            ),
+        };
         Ok(Runs {
             open_loop: run(&self.open_loop)?,
             tracked: run(&self.tracked)?,
@@ -293,6 +353,7 @@ impl Tracking {
         let runs = self.runs(true_plant, trial)?;
         let report = |r: &Run| TrackReport::from_run(true_plant, r, self.target);
         Ok(Comparison {
+            input: self.force.map(|_| Input::Force),
             open_loop: report(&runs.open_loop),
             tracked: report(&runs.tracked),
             lqr_only: report(&runs.lqr_only),

@@ -18,7 +18,7 @@ use std::collections::VecDeque;
 use rand_core::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
-use sta_core::Plant;
+use sta_core::{Plant, MAX_COORDINATES};
 
 use crate::controller::{check_state, Controller};
 use crate::error::{non_negative, positive, TrackError};
@@ -363,6 +363,10 @@ pub struct Run {
     pub saturated_time: f64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
+    /// max |F| applied to the cart, N, when the run was driven by a force
+    /// ([`simulate_force_driven`]); `None` when the input was the cart's acceleration.
+    #[serde(default)]
+    pub peak_force: Option<f64>,
     /// The trajectory, when [`Trial::record`] is on.
     pub samples: Vec<RunSample>,
 }
@@ -395,11 +399,120 @@ fn dynamics<P: Plant + ?Sized>(plant: &P, n: usize, y: &[f64], u: f64, dy: &mut 
     plant.acceleration(q, qd, u, &mut dy[2 + n..2 + 2 * n]);
 }
 
+/// The cart driven by a force (`docs/theory.md` §10.3): the controller's acceleration command
+/// becomes a force through the exact inverse dynamics (T10.20) of the controller's `model` at
+/// the measured state, clipped to `±f_max` (N), and the true plant's cart acceleration is
+/// solved from that force (it is affine in the acceleration, as in `sta_sim`'s force-driven
+/// model (T10.22)).
+#[derive(Clone, Copy)]
+struct ForceInput<'a> {
+    model: &'a dyn Plant,
+    f_max: Option<f64>,
+}
+
+/// `(F(0), F(1) − F(0))` of `plant` at `(q, q', v)`: the force for zero acceleration and the
+/// effective mass (kg), from two evaluations of the exact inverse dynamics.
+fn force_affine<P: Plant + ?Sized>(plant: &P, n: usize, y: &[f64]) -> (f64, f64) {
+    let (q, qd, v) = (&y[2..2 + n], &y[2 + n..2 + 2 * n], y[1]);
+    let (mut a0, mut a1) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
+    plant.acceleration(q, qd, 0.0, &mut a0[..n]);
+    plant.acceleration(q, qd, 1.0, &mut a1[..n]);
+    let f0 = plant.cart_force(q, qd, &a0[..n], v, 0.0).unwrap_or(f64::NAN);
+    let f1 = plant.cart_force(q, qd, &a1[..n], v, 1.0).unwrap_or(f64::NAN);
+    (f0, f1 - f0)
+}
+
+/// The acceleration applied to the true plant for the command `u` at the state `y`, the force
+/// (N, with a force input) and whether a limit changed the input.
+#[inline]
+fn apply_input<P: Plant + ?Sized>(
+    true_plant: &P,
+    n: usize,
+    drive: &Drive,
+    force: Option<ForceInput<'_>>,
+    u: f64,
+    y: &[f64],
+) -> (f64, Option<f64>, bool) {
+    let a = drive.apply(u, y[1]);
+    let Some(fi) = force else {
+        return (a, None, a != u);
+    };
+    let (f0, mass) = force_affine(fi.model, n, y);
+    let wanted = f0 + mass * a;
+    let f = match fi.f_max {
+        Some(fm) => wanted.clamp(-fm, fm),
+        None => wanted,
+    };
+    let (t0, t_mass) = force_affine(true_plant, n, y);
+    let applied = (f - t0) / t_mass;
+    let applied = if applied.is_finite() { applied } else { 0.0 };
+    (applied, Some(f), a != u || f != wanted)
+}
+
+/// [`simulate`] with the cart driven by a force (`sta track --input force`, `docs/theory.md`
+/// §10.3): the controller's command `u` (m/s²) is turned into the force
+/// `F = cart_force(q, q', q''(u), x0', u)` of the controller's `model` at the measured state
+/// (T10.20) — on the reference that is the designed force —, clipped to `±f_max` (N), and the
+/// cart of `true_plant` moves freely under it: its acceleration is solved from F at every
+/// evaluation of the coupled cart-and-chain model (T10.22). With `true_plant` the model and no
+/// limit the run is [`simulate`]'s. [`TrackError::NoCartMass`] when either plant's cart has no
+/// mass.
+pub fn simulate_force_driven<P, C>(
+    true_plant: &P,
+    model: &dyn Plant,
+    f_max: Option<f64>,
+    controller: &C,
+    tf: f64,
+    target: f64,
+    trial: &Trial,
+) -> Result<Run, TrackError>
+where
+    P: Plant + ?Sized,
+    C: Controller + ?Sized,
+{
+    if true_plant.cart_force_model().is_none() || model.cart_force_model().is_none() {
+        return Err(TrackError::NoCartMass);
+    }
+    if model.coordinates() != true_plant.coordinates() {
+        return Err(TrackError::Dimension(format!(
+            "a model of {} links for a plant of {}",
+            model.coordinates(),
+            true_plant.coordinates()
+        )));
+    }
+    if let Some(f) = f_max {
+        positive("drive_f_max", f)?;
+    }
+    run(
+        true_plant,
+        Some(ForceInput { model, f_max }),
+        controller,
+        tf,
+        target,
+        trial,
+    )
+}
+
 /// Simulates `true_plant` on the cart under `controller` for a move of duration `tf` (s) that
 /// should end with the cart at `target` (m), under the errors of `trial`; the cart starts at rest
 /// at 0, the plant at rest at `trial`'s initial angles. Runs to `tf + settle` or the fall.
 pub fn simulate<P, C>(
     true_plant: &P,
+    controller: &C,
+    tf: f64,
+    target: f64,
+    trial: &Trial,
+) -> Result<Run, TrackError>
+where
+    P: Plant + ?Sized,
+    C: Controller + ?Sized,
+{
+    run(true_plant, None, controller, tf, target, trial)
+}
+
+fn run<P, C>(
+    true_plant: &P,
+    force: Option<ForceInput<'_>>,
     controller: &C,
     tf: f64,
     target: f64,
@@ -445,6 +558,14 @@ where
         samples: Vec::new(),
     };
     let drive = trial.drive;
+    let peak_force = std::cell::Cell::new(0.0f64);
+    let apply = |u: f64, y: &[f64]| {
+        let (a, f, limited) = apply_input(true_plant, n, &drive, force, u, y);
+        if let Some(f) = f {
+            peak_force.set(peak_force.get().max(f.abs()));
+        }
+        (a, limited)
+    };
     let fail = |e: crate::ode::Failure| TrackError::Integration {
         what: "closed loop",
         reason: e.to_string(),
@@ -497,17 +618,18 @@ where
             monitor.samples.push(RunSample {
                 t: 0.0,
                 x: y.clone(),
-                u: drive.apply(u0, y[1]),
+                u: apply(u0, &y).0,
             });
         }
         let mut rhs = |tt: f64, yy: &[f64], dy: &mut [f64]| {
             let u = controller.control(tt, yy);
             let u = if u.is_finite() { u } else { 0.0 };
             peak = peak.max(u.abs());
-            let applied = drive.apply(u, yy[1]);
+            let (applied, limited) = apply(u, yy);
             // read where the command is, so that both peaks are over the same instants
             peak_applied = peak_applied.max(applied.abs());
-            if applied != u {
+            if limited || force.is_some() {
+                // a force moves the true cart off the design's closed form
                 clipped.set(true);
             }
             dynamics(true_plant, n, yy, applied, dy);
@@ -518,9 +640,9 @@ where
             }
             let evals = integrate_steps(&mut rhs, t, mark, &mut y, &tol, &mut |step| {
                 let applied = step.f[1];
-                if drive.limits() {
+                if drive.limits() || force.is_some_and(|f| f.f_max.is_some()) {
                     let u = controller.control(step.t, step.y);
-                    if u.is_finite() && applied != u {
+                    if u.is_finite() && apply(u, step.y).1 {
                         saturated_time += step.t - step.t0;
                     }
                 }
@@ -582,7 +704,7 @@ where
                 monitor.samples.push(RunSample {
                     t,
                     x: y.clone(),
-                    u: drive.apply(held, y[1]),
+                    u: apply(held, &y).0,
                 });
             }
             while mark_index < marks.len() && marks[mark_index] <= t + 1e-12 {
@@ -600,7 +722,7 @@ where
                 let u = held;
                 let evals = integrate_steps(
                     &mut |_tt, yy: &[f64], dy: &mut [f64]| {
-                        dynamics(true_plant, n, yy, drive.apply(u, yy[1]), dy)
+                        dynamics(true_plant, n, yy, apply(u, yy).0, dy)
                     },
                     t,
                     next,
@@ -608,7 +730,10 @@ where
                     &tol,
                     &mut |step| {
                         let applied = step.f[1];
-                        if applied != u {
+                        if force.is_some() {
+                            clipped.set(true);
+                        }
+                        if apply(u, step.y).1 {
                             clipped.set(true);
                             saturated_time += step.t - step.t0;
                         }
@@ -662,6 +787,7 @@ where
         max_abs_theta: monitor.max_abs_theta,
         saturated_time,
         evaluations,
+        peak_force: force.map(|_| peak_force.get()),
         samples: monitor.samples,
     })
 }
