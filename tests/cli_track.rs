@@ -361,3 +361,61 @@ fn the_default_settle_is_two_periods_of_the_slowest_mode() {
     let settle = f(&v["params"]["settle"]);
     assert!((settle - 8.97).abs() < 0.01, "{settle}");
 }
+
+/// `--input force`: on a 1.5 kg cart the inverted link 5 % longer than designed for is caught
+/// by the force-driven tracker; without errors it reproduces the acceleration-driven run; a
+/// force limit holds; a cart without mass is one line and exit 2.
+#[test]
+fn tracking_by_a_force_on_a_cart_with_a_mass() {
+    let base = [
+        "track",
+        "--l",
+        "1",
+        "--m",
+        "0.5",
+        "--cart-mass",
+        "1.5",
+        "--d",
+        "0.5",
+        "--tf",
+        "3",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a = base.to_vec();
+        a.extend(extra);
+        json(&a)
+    };
+    let by_accel = with(&[]);
+    let by_force = with(&["--input", "force"]);
+    assert!(by_accel.get("input").is_none());
+    assert_eq!(by_force["input"], "force");
+    assert!(by_accel["tracked"].get("peak_force_n").is_none());
+    assert!(f(&by_force["tracked"]["peak_force_n"]) > 0.0);
+    for key in ["cart_final_error_m", "fictitious_angle_settled_deg"] {
+        let (a, b) = (f(&by_accel["tracked"][key]), f(&by_force["tracked"][key]));
+        assert!((a - b).abs() < 1e-8, "{key}: {a} vs {b}");
+    }
+    let perturbed = with(&["--input", "force", "--plant-l", "1.05"]);
+    assert_eq!(perturbed["open_loop"]["fell"], true);
+    assert_eq!(perturbed["tracked"]["fell"], false);
+    assert!(f(&perturbed["tracked"]["fictitious_angle_settled_deg"]) < 0.01);
+    assert!(f(&perturbed["tracked"]["cart_final_error_m"]) < 1e-3);
+    let limited = with(&["--input", "force", "--drive-f-max", "1.5"]);
+    assert!(f(&limited["tracked"]["peak_force_n"]) <= 1.5);
+    assert!(f(&limited["tracked"]["saturated_fraction"]) > 0.0);
+    for bad in [
+        vec![
+            "track", "--l", "1", "--d", "0.5", "--tf", "3", "--input", "force",
+        ],
+        [base.as_slice(), &["--drive-f-max", "2"]].concat(),
+        [
+            base.as_slice(),
+            &["--input", "force", "--drive-f-max", "-1"],
+        ]
+        .concat(),
+    ] {
+        let (code, _, err) = sta(&bad);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{bad:?}: {err}");
+    }
+}

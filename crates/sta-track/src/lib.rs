@@ -57,6 +57,7 @@ pub use report::{
     fictitious_angle_deg, Comparison, ExactModelTheta, Input, Runs, TrackReport, Tracking,
 };
 pub use sim::{
-    simulate, simulate_force_driven, Drive, Push, Run, RunSample, Trial, MAX_CONTROL_STEPS, MAX_SETTLE_PERIODS,
+    simulate, simulate_force_driven, Drive, Push, Run, RunSample, Trial, MAX_CONTROL_STEPS,
+    MAX_SETTLE_PERIODS,
 };
 pub use tvlqr::{Tvlqr, TvlqrSettings};

@@ -417,8 +417,12 @@ fn force_affine<P: Plant + ?Sized>(plant: &P, n: usize, y: &[f64]) -> (f64, f64)
     let (mut a0, mut a1) = ([0.0; MAX_COORDINATES], [0.0; MAX_COORDINATES]);
     plant.acceleration(q, qd, 0.0, &mut a0[..n]);
     plant.acceleration(q, qd, 1.0, &mut a1[..n]);
-    let f0 = plant.cart_force(q, qd, &a0[..n], v, 0.0).unwrap_or(f64::NAN);
-    let f1 = plant.cart_force(q, qd, &a1[..n], v, 1.0).unwrap_or(f64::NAN);
+    let f0 = plant
+        .cart_force(q, qd, &a0[..n], v, 0.0)
+        .unwrap_or(f64::NAN);
+    let f1 = plant
+        .cart_force(q, qd, &a1[..n], v, 1.0)
+        .unwrap_or(f64::NAN);
     (f0, f1 - f0)
 }
 

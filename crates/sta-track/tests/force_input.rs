@@ -16,9 +16,13 @@ fn cart_link(l: f64, orientation: Orientation, cart: f64, friction: f64) -> Chai
 }
 
 fn design(plant: &Chain, d: f64, tf: f64) -> Protocol {
-    LinearDesign::new(plant.clone(), Move::new(d, tf).unwrap(), bases::from_name("poly7").unwrap())
-        .solve()
-        .unwrap()
+    LinearDesign::new(
+        plant.clone(),
+        Move::new(d, tf).unwrap(),
+        bases::from_name("poly7").unwrap(),
+    )
+    .solve()
+    .unwrap()
 }
 
 fn tracking(design: &Protocol) -> Tracking {
