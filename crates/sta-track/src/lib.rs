@@ -38,6 +38,7 @@ mod ode;
 pub mod options;
 pub mod report;
 pub mod sim;
+mod trial;
 pub mod tvlqr;
 
 pub use care::{solve_care, CareSolution};
