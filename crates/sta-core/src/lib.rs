@@ -24,6 +24,7 @@
 
 pub mod ansatz;
 pub mod bases;
+pub mod boundary;
 pub mod builder;
 pub mod chain;
 pub mod chebyshev;
@@ -46,6 +47,7 @@ pub mod sampling;
 pub mod trig;
 
 pub use ansatz::Ansatz;
+pub use boundary::{Boundary, EndState};
 pub use builder::{LinearSystem, Reduction};
 pub use chain::{Chain, ChainDynamics};
 pub use condition::{Condition, Functional, Weight};

@@ -2,6 +2,7 @@
 //! robustness conditions (`docs/theory.md` §4, §5), and the move on a plant.
 
 use serde::{Deserialize, Serialize};
+use sta_core::Boundary;
 use sta_optim::{Limits, Objective};
 
 use crate::insensitive::InsensitivitySpec;
@@ -96,6 +97,10 @@ pub struct DesignSpec {
     /// How to design.
     #[serde(default)]
     pub choice: DesignChoice,
+    /// The states the move starts from and ends in, when not rest at 0 to rest at `d`
+    /// (`docs/theory.md` §12).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<Boundary>,
 }
 
 impl DesignSpec {
@@ -106,12 +111,19 @@ impl DesignSpec {
             d,
             tf,
             choice: DesignChoice::default(),
+            boundary: None,
         }
     }
 
     /// With a design choice.
     pub fn with_choice(mut self, choice: DesignChoice) -> Self {
         self.choice = choice;
+        self
+    }
+
+    /// With a start and an end state other than rest to rest.
+    pub fn with_boundary(mut self, boundary: Boundary) -> Self {
+        self.boundary = Some(boundary);
         self
     }
 }

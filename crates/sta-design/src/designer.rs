@@ -5,7 +5,9 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use sta_core::{bases, Ansatz, Deadline, LinearDesign, Move, Plant, Protocol, SolveReport};
+use sta_core::{
+    bases, Ansatz, Boundary, Deadline, LinearDesign, Move, Plant, Protocol, SolveReport,
+};
 use sta_exact::shooting::ShootingDesign;
 use sta_exact::ExactDesign;
 use sta_optim::{DesignRequest, Objective};
@@ -30,7 +32,12 @@ use crate::plant::PlantSpec;
 /// # Ok::<(), sta_design::DesignError>(())
 /// ```
 pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {
-    Designer::new(spec.choice.clone())?.design(&spec.plant, Move::new(spec.d, spec.tf)?)
+    let designer = Designer::new(spec.choice.clone())?;
+    let mv = Move::new(spec.d, spec.tf)?;
+    match &spec.boundary {
+        Some(boundary) => designer.design_between(&spec.plant, mv, boundary),
+        None => designer.design(&spec.plant, mv),
+    }
 }
 
 /// A design choice made ready for many moves and plants (a sweep, a map, a search): names
@@ -176,6 +183,25 @@ impl Designer {
             None => req.solve()?,
         };
         Ok(Designed::linear(sol.protocol, Some(sol.report)))
+    }
+
+    /// Designs `mv` on `plant` from `boundary.start` to `boundary.end` (`docs/theory.md` §12):
+    /// the rest-to-rest boundary of `mv` is [`Designer::design`]; a design that cannot start
+    /// or end elsewhere says so (exit 2).
+    pub fn design_between(
+        &self,
+        plant: &PlantSpec,
+        mv: Move,
+        boundary: &Boundary,
+    ) -> Result<Designed, DesignError> {
+        boundary.validate(plant.links())?;
+        if boundary.is_rest_to_rest(&mv) {
+            return self.design(plant, mv);
+        }
+        Err(DesignError::Input(format!(
+            "the {} design moves from rest at 0 to rest at d only",
+            self.label(plant)
+        )))
     }
 
     /// Rejects, once and before a sweep, a choice that no move on `plant` could meet: a basis
