@@ -123,8 +123,8 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     };
     if !(args.xtol.is_finite() && args.xtol > 0.0) {
         return Err(CliError::Usage(format!(
-            "invalid xtol = {:e}: must be a positive finite number",
-            args.xtol
+            "invalid xtol = {}: must be a positive finite number",
+            sta_core::number_text(args.xtol)
         )));
     }
     let model = base.clone().unwrap_or_else(|| {

@@ -90,8 +90,8 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
     if args.tf_min <= 0.0 {
         return Err(CliError::Usage(format!(
-            "invalid tf-min = {:e}: durations must be positive",
-            args.tf_min
+            "invalid tf-min = {}: durations must be positive",
+            sta_core::number_text(args.tf_min)
         )));
     }
     let case = Case::new(spec.clone(), args.d)

@@ -24,7 +24,7 @@ pub enum CliError {
     #[error(transparent)]
     Design(#[from] sta_design::DesignError),
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
-    #[error("the pendulum fell at t = {0:e} s (|theta| reached 90 deg): the fictitious angle is undefined")]
+    #[error("the pendulum fell at t = {} s (|theta| reached 90 deg): the fictitious angle is undefined", sta_core::figure_text(*.0))]
     Fell(f64),
     /// A design file that cannot be read, is not valid, or no longer reproduces its design
     /// (exit 2).

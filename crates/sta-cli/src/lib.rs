@@ -34,6 +34,7 @@ mod error;
 mod exact_check;
 mod force_column;
 mod force_input;
+mod help_examples;
 mod min_time_verdict;
 mod output;
 mod sink;
@@ -45,8 +46,15 @@ use clap::{Parser, Subcommand};
 
 use crate::error::CliError;
 
-/// The exit-code rule of every command, shown by `sta --help` (and in the README).
+/// A few examples and the exit-code rule of every command, shown by `sta --help` and the man
+/// page (the rule is in the README too; each command's own help has its examples).
 const EXIT_CODES: &str = "\
+Examples:
+  sta simulate --l 10 --d 2 --tf 6
+  sta design --l 8,3 --m 50,2000 --system hanging --d 20 --tf 20 --save crane.json
+  sta export --load crane.json --rate 1000 --out crane.csv
+  sta help simulate
+
 Exit codes (every error is one line on stderr):
   0  success
   2  the input cannot be designed or simulated as asked: a bad value, name or count, or limits
@@ -82,38 +90,52 @@ struct Cli {
 enum Command {
     /// Design a move: coefficients of the flat output (α, or z of a chain) and of the cart
     /// trajectory, conditions, peaks.
+    #[command(after_help = help_examples::DESIGN)]
     Design(cmd_design::DesignArgs),
     /// Design a move and validate it on the exact (nonlinear) model of the plant.
+    #[command(after_help = help_examples::SIMULATE)]
     Simulate(cmd_simulate::SimulateArgs),
     /// Final excitation Θ against the duration tf (the paper's Fig. 4).
+    #[command(after_help = help_examples::SWEEP)]
     Sweep(cmd_sweep::SweepArgs),
     /// The duration of least Θ, with every local minimum.
+    #[command(after_help = help_examples::OPTIMAL_TF)]
     OptimalTf(cmd_optimal_tf::OptimalTfArgs),
     /// Optimal tf and least Θ over a (d, l) grid (the paper's Fig. 5).
+    #[command(after_help = help_examples::MAP)]
     Map(cmd_map::MapArgs),
     /// Write the paper's Figs. 2-5 (PNG and SVG).
+    #[command(after_help = help_examples::FIGURES)]
     Figures(cmd_figures::FiguresArgs),
     /// Sample a design for a drive: t, x, v, a, jerk (one-sided at the ends) and the designed
     /// angle (CSV or JSON, at most 10^7 samples, streamed).
+    #[command(after_help = help_examples::EXPORT)]
     Export(cmd_export::ExportArgs),
     /// The shortest move under limits: the least tf for which a design meets every limit.
+    #[command(after_help = help_examples::MIN_TIME)]
     MinTime(cmd_min_time::MinTimeArgs),
     /// Animate a move: the cart and every link, with time, angles and Θ (GIF, or SVG/PNG
     /// frames); with --track, the closed-loop run.
+    #[command(after_help = help_examples::ANIMATE)]
     Animate(cmd_animate::AnimateArgs),
     /// Plot a move: θ(t) of every link exact against linear, and the cart's x, v, a and jerk
     /// (PNG or SVG).
+    #[command(after_help = help_examples::PLOT)]
     Plot(cmd_plot::PlotArgs),
     /// The exact model's residual Θ of one or more designs against a parameter ratio (l, a
     /// link's length, g, a mass): the residual-versus-error curve of input shaping.
+    #[command(after_help = help_examples::SENSITIVITY)]
     Sensitivity(cmd_sensitivity::SensitivityArgs),
     /// Track the designed move with feedback under realistic errors: open loop, feedforward +
     /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs). The limits
     /// (--a-max, …) are the design's; the drive's are --drive-a-max and --drive-v-max.
+    #[command(after_help = help_examples::TRACK)]
     Track(cmd_track::TrackArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    #[command(after_help = help_examples::COMPLETIONS)]
     Completions(cmd_completions::CompletionsArgs),
     /// Print the man page (roff) of sta and its commands.
+    #[command(after_help = help_examples::MAN)]
     Man(cmd_completions::ManArgs),
 }
 

@@ -9,7 +9,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CoreError {
     /// A physical or numerical parameter is out of its domain (`l ≤ 0`, `tf ≤ 0`, NaN, …).
-    #[error("invalid {name} = {value:e}: {reason}")]
+    #[error("invalid {name} = {}: {reason}", number_text(*.value))]
     InvalidInput {
         /// Parameter name as the user spells it (`l`, `tf`, …).
         name: &'static str,

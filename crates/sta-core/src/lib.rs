@@ -44,6 +44,7 @@ pub mod protocol;
 pub mod quadrature;
 pub mod robust;
 pub mod sampling;
+pub mod text;
 pub mod trig;
 
 pub use ansatz::Ansatz;
@@ -63,3 +64,4 @@ pub use plant::{CartForceModel, FlatModel, Kernel, Mode, Plant, MAX_COORDINATES}
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
 pub use robust::robustness_conditions;
 pub use sampling::{SampledMove, TimeGrid};
+pub use text::figure_text;

@@ -86,7 +86,7 @@ pub enum ExactError {
     #[error(transparent)]
     Core(#[from] CoreError),
     /// A design option out of its domain (`theta_max <= 0`, NaN limits, ...).
-    #[error("invalid {name} = {value:e}: {reason}")]
+    #[error("invalid {name} = {}: {reason}", sta_core::number_text(*.value))]
     InvalidInput {
         /// Option name as the CLI spells it.
         name: &'static str,
@@ -138,7 +138,7 @@ pub enum ExactError {
         cause: Failure,
     },
     /// The solution violates a cart limit (`a_max`, `x_min`, `x_max`).
-    #[error("the exact design violates {name}: {value:e} against the limit {limit:e}")]
+    #[error("the exact design violates {name}: {} against the limit {}", sta_core::figure_text(*.value), sta_core::number_text(*.limit))]
     LimitNotMet {
         /// The limit's name.
         name: &'static str,

@@ -401,10 +401,10 @@ impl OptimisedDesign {
                     {
                         return Err(OptimError::ResidualInfeasible {
                             detail: format!(
-                                "no design in '{}' meets it at tf = {:e} s (a longer move, a \
+                                "no design in '{}' meets it at tf = {} s (a longer move, a \
                                  larger basis, a narrower range or a larger bound may)",
                                 problem.ansatz.name(),
-                                problem.kin.tf
+                                sta_core::figure_text(problem.kin.tf)
                             ),
                         });
                     }
@@ -446,11 +446,11 @@ impl OptimisedDesign {
             if !more {
                 if peak_open {
                     report.warnings.push(format!(
-                        "the true peak |x0''| {:e} m/s² is more than {:e} above the grid LP's \
-                         {:e} m/s² after {solves} solves",
-                        samples.peaks().peak_acceleration,
-                        self.settings.peak_tolerance,
-                        out.peak.unwrap_or(0.0),
+                        "the true peak |x0''| {} m/s² is more than {} above the grid LP's \
+                         {} m/s² after {solves} solves",
+                        sta_core::figure_text(samples.peaks().peak_acceleration),
+                        sta_core::number_text(self.settings.peak_tolerance),
+                        sta_core::figure_text(out.peak.unwrap_or(0.0)),
                     ));
                 }
                 report.grid_peak = out.peak;

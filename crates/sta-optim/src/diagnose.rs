@@ -57,7 +57,7 @@ pub(crate) fn track_certificate(limits: &Limits, d: f64, plant: &dyn Plant) -> O
     })
 }
 
-/// `v_max = 1e0 m/s, …` for the user.
+/// `v_max = 1 m/s, …` for the user.
 pub(crate) fn describe(limits: &Limits, kinds: &[LimitKind]) -> String {
     kinds
         .iter()
@@ -71,7 +71,7 @@ pub(crate) fn describe(limits: &Limits, kinds: &[LimitKind]) -> String {
                 LimitKind::FMax => "N",
                 _ => "m",
             };
-            format!("{k} = {v:e} {unit}")
+            format!("{k} = {} {unit}", sta_core::number_text(v))
         })
         .collect::<Vec<_>>()
         .join(", ")

@@ -67,7 +67,10 @@ pub enum OptimError {
     /// tightenings (a numerical failure: nothing is proved about the limit).
     #[error(
         "limit {limit} not met on the check grid after {refinements} refinements: \
-         {value:e} against {bound:e} at t = {t:e} s"
+         {} against {} at t = {} s",
+        sta_core::figure_text(*.value),
+        sta_core::number_text(*.bound),
+        sta_core::figure_text(*.t)
     )]
     LimitNotMet {
         /// The limit that fails.

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SimError {
     /// A setting out of its domain (rtol ≤ 0, NaN, …).
-    #[error("invalid {name} = {value:e}: {reason}")]
+    #[error("invalid {name} = {}: {reason}", sta_core::number_text(*.value))]
     InvalidInput {
         /// Setting name as the CLI spells it.
         name: &'static str,

@@ -17,7 +17,7 @@ pub enum SweepError {
         reason: String,
     },
     /// A scalar parameter out of its domain.
-    #[error("invalid {name} = {value:e}: {reason}")]
+    #[error("invalid {name} = {}: {reason}", sta_core::number_text(*.value))]
     InvalidInput {
         /// Parameter name.
         name: &'static str,

@@ -142,8 +142,8 @@ impl PlantKind for ChainKind {
             // those of T1.1 exactly
             if !(masses[0].is_finite() && masses[0] > 0.0) {
                 return Err(DesignError::Input(format!(
-                    "invalid m = {:e}: must be a positive, finite number",
-                    masses[0]
+                    "invalid m = {}: must be a positive, finite number",
+                    sta_core::number_text(masses[0])
                 )));
             }
             let p = Pendulum::new(l[0])?

@@ -1,0 +1,86 @@
+//! The examples each command's `--help` (and the man page) ends with: real invocations, each
+//! one run by `tests/cli_help.rs`, so that none of them goes stale.
+
+/// `sta design`.
+pub(crate) const DESIGN: &str = "\
+Examples:
+  sta design --l 10 --d 2 --tf 6
+  sta design --l 8,3 --m 50,2000 --system hanging --d 20 --tf 20 --format json
+  sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json";
+
+/// `sta simulate`.
+pub(crate) const SIMULATE: &str = "\
+Examples:
+  sta simulate --l 10 --d 2 --tf 6
+  sta simulate --ansatz exact --l 10 --d 10 --tf 6
+  sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv";
+
+/// `sta sweep`.
+pub(crate) const SWEEP: &str = "\
+Examples:
+  sta sweep --l 10 --d 2 --tf-min 2 --tf-max 8 --points 50
+  sta sweep --l 1,1 --d 0.5 --tf-min 2 --tf-max 4 --points 20 --format csv";
+
+/// `sta optimal-tf`.
+pub(crate) const OPTIMAL_TF: &str = "\
+Examples:
+  sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8
+  sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8 --format json";
+
+/// `sta map`.
+pub(crate) const MAP: &str = "\
+Examples:
+  sta map --d 0.5:2:3 --l 5:10:3
+  sta map --d 0.5:1:2 --l 1,1 --l-scale 0.5:1:2 --format csv";
+
+/// `sta figures`.
+pub(crate) const FIGURES: &str = "\
+Examples:
+  sta figures --out figures --designs= --fig4-points 50";
+
+/// `sta export`.
+pub(crate) const EXPORT: &str = "\
+Examples:
+  sta export --l 10 --d 2 --tf 6 --rate 1000 --out move.csv
+  sta export --l 10 --d 2 --tf 6 --dt 0.01 --format json --out move.json";
+
+/// `sta min-time`.
+pub(crate) const MIN_TIME: &str = "\
+Examples:
+  sta min-time --l 10 --d 2 --a-max 1 --v-max 1 --ansatz bernstein:20 --fixed-basis
+  sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact";
+
+/// `sta animate`.
+pub(crate) const ANIMATE: &str = "\
+Examples:
+  sta animate --l 10 --d 2 --tf 6 --fps 10 --width 320 --height 200 --out move.gif
+  sta animate --l 1,1 --d 0.3 --tf 4 --system hanging --frames 6 --out strip.svg";
+
+/// `sta plot`.
+pub(crate) const PLOT: &str = "\
+Examples:
+  sta plot --l 10 --d 2 --tf 6 --out move.png
+  sta plot --l 10 --d 2 --tf 6 --sensitivity l --ratio 0.8:1.2 --out residual.svg";
+
+/// `sta sensitivity`.
+pub(crate) const SENSITIVITY: &str = "\
+Examples:
+  sta sensitivity --l 10 --d 2 --tf 6 --ratio 0.8:1.2 --points 9
+  sta sensitivity --l 10 --d 2 --tf 6 --ansatz bernstein:24 --robust --also-plain --points 5";
+
+/// `sta track`.
+pub(crate) const TRACK: &str = "\
+Examples:
+  sta track --l 10 --d 2 --tf 6 --plant-l 10.5
+  sta track --l 10 --d 2 --tf 6 --runs 50 --seed 1 --l-error-std 0.02";
+
+/// `sta completions`.
+pub(crate) const COMPLETIONS: &str = "\
+Examples:
+  sta completions bash
+  sta completions zsh";
+
+/// `sta man`.
+pub(crate) const MAN: &str = "\
+Examples:
+  sta man";
