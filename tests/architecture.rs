@@ -251,3 +251,113 @@ fn reports_are_typed_not_built_by_hand() {
         "reports built with {macro_name}: {found:?}"
     );
 }
+
+/// The error types of the library crates, each owned by one crate (`sta-design` owns
+/// `DesignError`).
+const LIBRARY_ERRORS: &[&str] = &[
+    "CoreError",
+    "OptimError",
+    "SolverFailure",
+    "ExactError",
+    "ShootingError",
+    "ShootingFailure",
+    "sta_exact::Failure",
+    "SimError",
+    "SweepError",
+    "MinTimeError",
+    "PlotError",
+    "TrackError",
+    "DesignError",
+];
+
+/// The places `text` names a variant of one of `types` (`SimError::InvalidInput`, or any
+/// path through an alias `use …::OptimError as O`), comments aside: `(line, the line)`.
+fn variant_names(text: &str, types: &[&str]) -> Vec<(usize, String)> {
+    let code: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim_start().starts_with("//"))
+        .collect();
+    let mut names: Vec<String> = types.iter().map(|t| t.to_string()).collect();
+    for (_, line) in &code {
+        for t in types {
+            if let Some(at) = line.find(&format!("{t} as ")) {
+                let alias: String = line[at + t.len() + 4..]
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                names.push(alias);
+            }
+        }
+    }
+    let mut hits = Vec::new();
+    for (i, line) in &code {
+        let named = names.iter().any(|n| {
+            let needle = format!("{n}::");
+            line.match_indices(&needle).any(|(at, _)| {
+                let before = line[..at].chars().next_back();
+                let after = line[at + needle.len()..].chars().next();
+                !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                    && after.is_some_and(|c| c.is_ascii_uppercase())
+            })
+        });
+        if named {
+            hits.push((i + 1, line.trim().to_string()));
+        }
+    }
+    hits
+}
+
+/// Each crate's error classifies itself (`verdict()`, `sta_core::Verdict`): the design facade,
+/// the command line and the Python package choose exit codes, exceptions and statuses from the
+/// verdict, and never name another crate's error variants (which would have to follow every
+/// change of them).
+#[test]
+fn front_ends_never_name_another_crates_error_variants() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut offences = Vec::new();
+    let mut scanned = 0;
+    for dir in ["crates/sta-design/src", "crates/sta-cli/src", "python/src"] {
+        let own: &[&str] = if dir == "crates/sta-design/src" {
+            &["DesignError"]
+        } else {
+            &[]
+        };
+        let foreign: Vec<&str> = LIBRARY_ERRORS
+            .iter()
+            .copied()
+            .filter(|t| !own.contains(t))
+            .collect();
+        let mut files = Vec::new();
+        rust_files(&root.join(dir), &mut files);
+        for f in &files {
+            scanned += 1;
+            let text = std::fs::read_to_string(f).unwrap();
+            for (line, code) in variant_names(&text, &foreign) {
+                let rel = f.strip_prefix(root).unwrap().display().to_string();
+                offences.push(format!("{rel}:{line}: {code}"));
+            }
+        }
+    }
+    assert!(scanned > 30, "the front ends' sources are found ({scanned})");
+    assert!(
+        offences.is_empty(),
+        "another crate's error variants named (ask its verdict()):\n{}",
+        offences.join("\n")
+    );
+}
+
+#[test]
+fn the_variant_scan_sees_a_variant_and_an_alias_and_not_a_type() {
+    let text = "\
+use sta_optim::OptimError as O;
+match e { O::Infeasible { .. } => 2, _ => 4 }
+// SimError::NonFinite in a comment
+let e: SimError = make();
+matches!(e, SimError::NonFinite { .. })
+let v = e.verdict();
+let w = MySimError::Other;";
+    let hits = variant_names(text, &["OptimError", "SimError"]);
+    let lines: Vec<usize> = hits.iter().map(|h| h.0).collect();
+    assert_eq!(lines, [2, 5], "{hits:?}");
+}

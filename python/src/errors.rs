@@ -5,6 +5,7 @@
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use sta_core::Verdict;
 use sta_design::DesignError;
 use sta_sim::SimError;
 use sta_track::TrackError;
@@ -27,30 +28,26 @@ create_exception!(
      Attributes: fell_at_s (s) and result (the dict that would have been returned)."
 );
 
-pub(crate) fn design_err(e: DesignError) -> PyErr {
-    if e.is_input_error() {
-        PyValueError::new_err(e.to_string())
+/// The Python exception of a library failure, by its verdict alone: ValueError when the
+/// input is at fault (bad or provably infeasible), NoSolution when the computation is.
+fn by_verdict(verdict: Verdict, text: String) -> PyErr {
+    if verdict.is_input() {
+        PyValueError::new_err(text)
     } else {
-        NoSolution::new_err(e.to_string())
+        NoSolution::new_err(text)
     }
+}
+
+pub(crate) fn design_err(e: DesignError) -> PyErr {
+    by_verdict(e.verdict(), e.to_string())
 }
 
 pub(crate) fn sim_err(e: SimError) -> PyErr {
-    if e.is_input_error() {
-        PyValueError::new_err(e.to_string())
-    } else {
-        NoSolution::new_err(e.to_string())
-    }
+    by_verdict(e.verdict(), e.to_string())
 }
 
 pub(crate) fn track_err(e: TrackError) -> PyErr {
-    match e {
-        TrackError::InvalidInput { .. } | TrackError::Dimension(_) | TrackError::Unsupported(_) => {
-            PyValueError::new_err(e.to_string())
-        }
-        TrackError::Core(c) if !c.is_numerical() => PyValueError::new_err(c.to_string()),
-        e => NoSolution::new_err(e.to_string()),
-    }
+    by_verdict(e.verdict(), e.to_string())
 }
 
 /// An error made without the GIL, turned into a Python exception after.
@@ -60,10 +57,5 @@ pub(crate) enum PyErrText {
 }
 
 pub(crate) fn sweep_err(e: sta_sweep::SweepError) -> PyErr {
-    use sta_sweep::SweepError as S;
-    match e {
-        S::Sim(s) => sim_err(s),
-        S::Core(c) if c.is_numerical() => NoSolution::new_err(c.to_string()),
-        e => PyValueError::new_err(e.to_string()),
-    }
+    by_verdict(e.verdict(), e.to_string())
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 use serde_json::Value;
 use sta_core::{CartFigures, Move};
 use sta_design::PlantSpec;
-use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeError, MinTimeSearch, Verdict};
+use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::cart_rows;
@@ -221,16 +221,10 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         min_time(&search, feasible)
     };
     let first = match search_in(&base_choice, args.tf_max) {
-        Err(CliError::MinTime(MinTimeError::NoSolution {
-            tf_max,
-            last_reason,
-            ..
-        })) => {
-            return Err(CliError::MinTime(MinTimeError::NoSolution {
-                tf_max,
-                last_reason,
-                advice: no_solution_advice(closest.get(), &base_choice, &spec),
-            }))
+        Err(CliError::MinTime(e)) => {
+            return Err(CliError::MinTime(e.with_advice(|| {
+                no_solution_advice(closest.get(), &base_choice, &spec)
+            })))
         }
         other => other?,
     };

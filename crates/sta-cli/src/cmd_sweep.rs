@@ -45,14 +45,10 @@ pub fn sweep_design(name: &str, plant: &PlantSpec) -> Result<Designer, CliError>
     DesignChoice::named(name).sweep_design(plant)
 }
 
-/// A sweep error as a CLI error (bad ranges and values are usage errors, exit 2).
+/// A sweep error as a CLI error (its verdict chooses the exit code: bad ranges and values 2,
+/// a budget run out 4).
 pub fn sweep_err(e: SweepError) -> CliError {
-    match e {
-        SweepError::Core(c) => CliError::Core(c),
-        SweepError::Sim(s) => CliError::Sim(s),
-        e @ SweepError::TimeBudget { .. } => CliError::TimeBudget(e.to_string()),
-        e => CliError::Usage(e.to_string()),
-    }
+    CliError::Sweep(e)
 }
 
 /// An optional number for CSV (empty when absent or not finite).

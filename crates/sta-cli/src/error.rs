@@ -33,13 +33,17 @@ pub enum CliError {
     /// The least-time search failed: bad settings (exit 2) or no feasible duration (exit 4).
     #[error(transparent)]
     MinTime(#[from] sta_sweep::MinTimeError),
+    /// A sweep, a map or a search for the optimal tf could not be set up or finished (exit 2
+    /// for bad ranges and values, 4 otherwise).
+    #[error(transparent)]
+    Sweep(#[from] sta_sweep::SweepError),
+    /// A tracked run could not be set up or integrated (exit 2 for bad settings, 4 otherwise).
+    #[error(transparent)]
+    Track(#[from] sta_track::TrackError),
     /// A figure or animation could not be drawn or written (exit 4; 2 for data that cannot be
     /// drawn).
     #[error(transparent)]
     Plot(#[from] sta_plot::PlotError),
-    /// The time budget (`--max-seconds`) ran out before a search or map finished (exit 4).
-    #[error("{0}")]
-    TimeBudget(String),
     /// A computation gave a non-finite or otherwise unusable result (exit 4).
     #[error("numerical failure: {0}")]
     Numerical(String),
@@ -61,28 +65,27 @@ impl CliError {
     /// 4 = a numerical failure, a search that found no solution (which proves nothing), or
     /// output that cannot be written.
     pub fn exit_code(&self) -> i32 {
-        use sta_exact::ExactError as E;
-        use sta_optim::OptimError as O;
-        let core = |e: &sta_core::CoreError| if e.is_numerical() { 4 } else { 2 };
-        match self {
-            CliError::Usage(_) => 2,
-            CliError::Core(e) | CliError::Optim(O::Core(e)) | CliError::Exact(E::Core(e)) => {
-                core(e)
-            }
-            CliError::Sim(e) if e.is_input_error() => 2,
-            CliError::Optim(e) if e.is_input_error() => 2,
-            CliError::Design(e) => e.exit_code(),
-            CliError::Exact(
-                E::InvalidInput { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. },
-            ) => 2,
-            CliError::DesignFile(_) => 2,
-            CliError::MinTime(
-                sta_sweep::MinTimeError::InvalidInput { .. }
-                | sta_sweep::MinTimeError::FeasibleAtFloor { .. },
-            ) => 2,
-            CliError::Plot(sta_plot::PlotError::InvalidInput(_)) => 2,
-            CliError::Fell(_) => 3,
-            _ => 4,
-        }
+        self.verdict().map_or(3, sta_core::Verdict::exit_code)
+    }
+
+    /// What the failure says about the input (each library crate's error classifies itself);
+    /// `None` for a fall, which is the plant's answer, not a failure of the input or of the
+    /// computation.
+    pub fn verdict(&self) -> Option<sta_core::Verdict> {
+        Some(match self {
+            CliError::Core(e) => e.verdict(),
+            CliError::Sim(e) => e.verdict(),
+            CliError::Optim(e) => e.verdict(),
+            CliError::Exact(e) => e.verdict(),
+            CliError::Design(e) => e.verdict(),
+            CliError::MinTime(e) => e.verdict(),
+            CliError::Plot(e) => e.verdict(),
+            CliError::Track(e) => e.verdict(),
+            CliError::Sweep(e) => e.verdict(),
+            CliError::Numerical(_) => sta_core::Verdict::Numerical,
+            CliError::Io { .. } => sta_core::Verdict::Output,
+            CliError::Usage(_) | CliError::DesignFile(_) => sta_core::Verdict::Input,
+            CliError::Fell(_) => return None,
+        })
     }
 }

@@ -3,7 +3,7 @@
 //! design say "infeasible at this tf" (and so let the search go on) rather than stop it; and
 //! the limits that no duration can meet (`docs/theory.md` §4.7), refused before any search.
 
-use sta_core::{CartFigures, Orientation};
+use sta_core::{CartFigures, Orientation, Verdict};
 use sta_design::PlantSpec;
 
 use crate::design::{DesignChoice, Designed};
@@ -72,27 +72,15 @@ pub(crate) fn broken_limit(choice: &DesignChoice, designed: &Designed) -> Option
 }
 
 /// Whether a failed design at one tf means "infeasible there" (and not bad input): limits the
-/// optimiser cannot meet, or an exact design (Newton for one link, shooting for a chain) that
-/// finds no solution at that duration.
+/// optimiser cannot meet, or a design (the optimiser, Newton for one link, shooting for a
+/// chain) that finds no solution at that duration. The budget running out says nothing of the
+/// duration, and stops the search.
 pub(crate) fn infeasible_here(e: &CliError) -> bool {
-    use sta_design::DesignError as D;
-    use sta_exact::ExactError as X;
-    use sta_optim::OptimError as O;
     match e {
-        // the budget stops the search; it says nothing of this duration
-        CliError::Design(d) if d.is_time_budget() => false,
-        CliError::Optim(o) | CliError::Design(D::Optim(o)) => matches!(
-            o,
-            O::Infeasible { .. } | O::LimitNotMet { .. } | O::NoSolution { .. }
+        CliError::Optim(_) | CliError::Exact(_) | CliError::Design(_) => matches!(
+            e.verdict(),
+            Some(Verdict::Infeasible | Verdict::NoSolution | Verdict::Numerical)
         ),
-        CliError::Exact(x) | CliError::Design(D::Exact(x)) => !matches!(
-            x,
-            X::Core(_)
-                | X::InvalidInput { .. }
-                | X::InvalidName { .. }
-                | X::NotEnoughFreedom { .. }
-        ),
-        CliError::Design(d @ D::Shooting(_)) => !d.is_input_error(),
         _ => false,
     }
 }

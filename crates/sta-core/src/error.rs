@@ -85,13 +85,23 @@ pub enum CoreError {
 }
 
 impl CoreError {
+    /// What the error says about the input: conditions that contradict each other or leave
+    /// the ansatz no room are the description's fault, like a bad value (exit 2); a failed
+    /// numerical step is the computation's (exit 4).
+    pub fn verdict(&self) -> crate::Verdict {
+        match self {
+            CoreError::InvalidInput { .. }
+            | CoreError::InvalidAnsatz { .. }
+            | CoreError::InconsistentConditions { .. }
+            | CoreError::NotEnoughFreedom { .. } => crate::Verdict::Input,
+            CoreError::Numerical(_) | CoreError::EndCondition { .. } => crate::Verdict::Numerical,
+        }
+    }
+
     /// Whether the error is a numerical failure (the input was acceptable, the computation was
     /// not) rather than an input that cannot be designed as asked.
     pub fn is_numerical(&self) -> bool {
-        matches!(
-            self,
-            CoreError::Numerical(_) | CoreError::EndCondition { .. }
-        )
+        !self.verdict().is_input()
     }
 }
 
@@ -150,9 +160,32 @@ pub fn number_text(x: f64) -> String {
     }
 }
 
+/// A number as headers and labels show it: [`number_text`] of the value rounded to six
+/// significant digits, so that a derived value reads `0.166667` where its full form would be
+/// `0.16666666666666666`, and a value as written (`9.81`, `10`) stays as written.
+pub fn header_number_text(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return number_text(x);
+    }
+    // the exponent form rounds to significant digits; parsed back, it prints as written
+    let rounded: f64 = format!("{x:.5e}").parse().unwrap_or(x);
+    number_text(rounded)
+}
+
 #[cfg(test)]
 mod number_text_tests {
-    use super::number_text;
+    use super::{header_number_text, number_text};
+
+    #[test]
+    fn header_numbers_have_six_significant_digits_at_most() {
+        assert_eq!(header_number_text(1.0 / 6.0), "0.166667");
+        assert_eq!(header_number_text(9.81), "9.81");
+        assert_eq!(header_number_text(10.0), "10");
+        assert_eq!(header_number_text(-2.0 / 3.0 * 1e-7), "-6.66667e-8");
+        assert_eq!(header_number_text(123456789.0), "1.23457e8");
+        assert_eq!(header_number_text(0.0), "0");
+        assert_eq!(header_number_text(f64::NAN), "NaN");
+    }
 
     #[test]
     fn short_numbers_as_written_and_extremes_in_exponent_form() {

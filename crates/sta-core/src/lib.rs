@@ -45,6 +45,7 @@ pub mod quadrature;
 pub mod robust;
 pub mod sampling;
 pub mod trig;
+pub mod verdict;
 
 pub use ansatz::Ansatz;
 pub use boundary::{Boundary, EndState};
@@ -53,7 +54,7 @@ pub use chain::{Chain, ChainDynamics};
 pub use condition::{Condition, Functional, Weight};
 pub use deadline::Deadline;
 pub use design::{check_representable, move_conditions, LinearDesign};
-pub use error::{number_text, CoreError};
+pub use error::{header_number_text, number_text, CoreError};
 pub use kinematics::{CartQuantity, Kinematics};
 pub use motion::{verify_end_conditions, CartFigures, CartMotion, CartState};
 pub use movement::Move;
@@ -63,3 +64,4 @@ pub use plant::{CartForceModel, FlatModel, Kernel, Mode, Plant, MAX_COORDINATES}
 pub use protocol::{ConditionResidual, Protocol, Sample, SolveReport};
 pub use robust::robustness_conditions;
 pub use sampling::{SampledMove, TimeGrid};
+pub use verdict::Verdict;

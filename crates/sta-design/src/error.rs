@@ -2,6 +2,7 @@
 //! input cannot be designed as asked (bad values or names, limits that provably cannot be met),
 //! 4 = a numerical failure or a search that found no solution (which proves nothing).
 
+use sta_core::Verdict;
 use thiserror::Error;
 
 /// What can go wrong from a description to a motion.
@@ -39,50 +40,33 @@ pub enum DesignError {
 }
 
 impl DesignError {
+    /// What the error says about the input: each wrapped error classifies itself (the crate
+    /// that owns it knows its variants), so nothing here names another crate's variants.
+    pub fn verdict(&self) -> Verdict {
+        match self {
+            DesignError::Input(_) => Verdict::Input,
+            DesignError::Core(e) => e.verdict(),
+            DesignError::Optim(e) => e.verdict(),
+            DesignError::Exact(e) => e.verdict(),
+            DesignError::Shooting(e) => e.verdict(),
+            DesignError::Simulation(e) => e.verdict(),
+            DesignError::TimeBudget { .. } => Verdict::TimeBudget,
+            DesignError::Numerical(_) => Verdict::Numerical,
+        }
+    }
+
     /// Whether the input itself is at fault (exit 2) rather than the computation (exit 4).
     pub fn is_input_error(&self) -> bool {
-        use sta_exact::ExactError as E;
-        match self {
-            DesignError::Input(_) => true,
-            DesignError::Core(e) | DesignError::Exact(E::Core(e)) => !e.is_numerical(),
-            DesignError::Optim(e) => e.is_input_error(),
-            DesignError::Simulation(e) => matches!(e, sta_sim::SimError::InvalidInput { .. }),
-            DesignError::Numerical(_) => false,
-            DesignError::Shooting(sta_exact::shooting::ShootingError::Core(e)) => !e.is_numerical(),
-            DesignError::Shooting(e) => matches!(
-                e,
-                sta_exact::shooting::ShootingError::InvalidInput { .. }
-                    | sta_exact::shooting::ShootingError::TooManySegments { .. }
-            ),
-            DesignError::TimeBudget { .. } => false,
-            DesignError::Exact(e) => matches!(
-                e,
-                E::InvalidInput { .. } | E::InvalidName { .. } | E::NotEnoughFreedom { .. }
-            ),
-        }
+        self.verdict().is_input()
     }
 
     /// Whether the wall-time budget stopped the design (exit 4; it says nothing of the move).
     pub fn is_time_budget(&self) -> bool {
-        use sta_exact::shooting::{ShootingError, ShootingFailure};
-        match self {
-            DesignError::TimeBudget { .. } => true,
-            DesignError::Exact(sta_exact::ExactError::NoSolution { cause, .. }) => {
-                matches!(cause, sta_exact::Failure::TimeBudget { .. })
-            }
-            DesignError::Shooting(ShootingError::NoSolution { cause, .. }) => {
-                matches!(cause, ShootingFailure::TimeBudget { .. })
-            }
-            _ => false,
-        }
+        self.verdict() == Verdict::TimeBudget
     }
 
     /// The process exit code of the rule above.
     pub fn exit_code(&self) -> i32 {
-        if self.is_input_error() {
-            2
-        } else {
-            4
-        }
+        self.verdict().exit_code()
     }
 }

@@ -4,7 +4,7 @@
 //! almost any move has some exact solution with |θ| close to 90°, so every error says which
 //! limit stopped the search and how far the continuation in `d` got.
 
-use sta_core::CoreError;
+use sta_core::{CoreError, Verdict};
 use thiserror::Error;
 
 /// Why the last attempt of a continuation step failed.
@@ -153,6 +153,24 @@ pub enum ExactError {
 }
 
 impl ExactError {
+    /// What the error says about the input: bad values, names and a basis without room are
+    /// [`Verdict::Input`]; a continuation that found no solution within the limits is
+    /// [`Verdict::NoSolution`] ([`Verdict::TimeBudget`] when the budget stopped it).
+    pub fn verdict(&self) -> Verdict {
+        match self {
+            ExactError::Core(e) => e.verdict(),
+            ExactError::InvalidInput { .. }
+            | ExactError::InvalidName { .. }
+            | ExactError::NotEnoughFreedom { .. } => Verdict::Input,
+            ExactError::NoSolution {
+                cause: Failure::TimeBudget { .. },
+                ..
+            } => Verdict::TimeBudget,
+            ExactError::NoSolution { .. } | ExactError::LimitNotMet { .. } => Verdict::NoSolution,
+            ExactError::Numerical(_) => Verdict::Numerical,
+        }
+    }
+
     /// The largest displacement solved, when the error is [`ExactError::NoSolution`].
     pub fn d_reached(&self) -> Option<f64> {
         match self {

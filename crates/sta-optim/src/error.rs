@@ -21,7 +21,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use crate::limit_kind::LimitKind;
-use sta_core::CoreError;
+use sta_core::{CoreError, Verdict};
 
 /// What can go wrong while setting up or solving an optimised design.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -98,12 +98,20 @@ impl OptimError {
     /// Whether the error says the input cannot be designed as asked (bad values, limits
     /// proven infeasible, a core input error) rather than that the computation failed.
     pub fn is_input_error(&self) -> bool {
+        self.verdict().is_input()
+    }
+
+    /// What the error says about the input, as a solver status: a certificate of
+    /// infeasibility is [`Verdict::Infeasible`]; a stop without solution or certificate, and a
+    /// limit still broken after every refinement, are [`Verdict::NoSolution`].
+    pub fn verdict(&self) -> Verdict {
         match self {
-            OptimError::Core(e) => !e.is_numerical(),
-            OptimError::InvalidInput { .. }
-            | OptimError::Infeasible { .. }
-            | OptimError::ResidualInfeasible { .. } => true,
-            OptimError::LimitNotMet { .. } | OptimError::NoSolution { .. } => false,
+            OptimError::Core(e) => e.verdict(),
+            OptimError::InvalidInput { .. } => Verdict::Input,
+            OptimError::Infeasible { .. } | OptimError::ResidualInfeasible { .. } => {
+                Verdict::Infeasible
+            }
+            OptimError::LimitNotMet { .. } | OptimError::NoSolution { .. } => Verdict::NoSolution,
         }
     }
 

@@ -24,6 +24,20 @@ pub enum PlotError {
     Compute(String),
 }
 
+impl PlotError {
+    /// What the error says about the input: data that cannot be drawn is
+    /// [`Verdict::Input`](sta_core::Verdict::Input); a backend or a file that failed is
+    /// [`Verdict::Output`](sta_core::Verdict::Output); a failed computation of the data is
+    /// [`Verdict::Numerical`](sta_core::Verdict::Numerical).
+    pub fn verdict(&self) -> sta_core::Verdict {
+        match self {
+            PlotError::InvalidInput(_) => sta_core::Verdict::Input,
+            PlotError::Draw(_) | PlotError::Io { .. } => sta_core::Verdict::Output,
+            PlotError::Compute(_) => sta_core::Verdict::Numerical,
+        }
+    }
+}
+
 pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
     // Display, not Debug: "Permission denied (os error 13)", not BackendError(DrawingError(Os…))
     PlotError::Draw(e.to_string())

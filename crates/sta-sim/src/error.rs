@@ -53,11 +53,20 @@ impl SimError {
     /// Whether the error is in the input (a setting out of its domain, a formulation the
     /// motion and plant do not admit) rather than in the integration.
     pub fn is_input_error(&self) -> bool {
-        matches!(
-            self,
+        self.verdict().is_input()
+    }
+
+    /// What the error says about the input: a bad setting or a formulation the plant does not
+    /// admit is [`Verdict::Input`](sta_core::Verdict::Input); an integration that gave up is
+    /// [`Verdict::Numerical`](sta_core::Verdict::Numerical).
+    pub fn verdict(&self) -> sta_core::Verdict {
+        match self {
             SimError::InvalidInput { .. }
-                | SimError::ReferenceMismatch { .. }
-                | SimError::NoCartMass
-        )
+            | SimError::ReferenceMismatch { .. }
+            | SimError::NoCartMass => sta_core::Verdict::Input,
+            SimError::Integration { .. } | SimError::NonFinite { .. } => {
+                sta_core::Verdict::Numerical
+            }
+        }
     }
 }

@@ -51,3 +51,51 @@ pub enum SweepError {
         total: usize,
     },
 }
+
+impl SweepError {
+    /// What the error says about the input: a bad range, value or plant is
+    /// [`Verdict::Input`](sta_core::Verdict::Input); a budget that ran out is
+    /// [`Verdict::TimeBudget`](sta_core::Verdict::TimeBudget).
+    pub fn verdict(&self) -> sta_core::Verdict {
+        match self {
+            SweepError::InvalidRange { .. }
+            | SweepError::InvalidInput { .. }
+            | SweepError::Plant(_) => sta_core::Verdict::Input,
+            SweepError::Core(e) => e.verdict(),
+            SweepError::Sim(e) => e.verdict(),
+            SweepError::TimeBudget { .. } => sta_core::Verdict::TimeBudget,
+        }
+    }
+}
+
+impl crate::min_time::MinTimeError {
+    /// The same error with the caller's addition to a search that found no solution (`; the
+    /// least Θ reached was …`); any other error unchanged.
+    pub fn with_advice(self, advice: impl FnOnce() -> String) -> Self {
+        match self {
+            crate::min_time::MinTimeError::NoSolution {
+                tf_max,
+                last_reason,
+                ..
+            } => crate::min_time::MinTimeError::NoSolution {
+                tf_max,
+                last_reason,
+                advice: advice(),
+            },
+            other => other,
+        }
+    }
+
+    /// What the error says about the input: a bad setting, and a design already feasible at
+    /// the shortest duration the search may try, are [`Verdict::Input`](sta_core::Verdict::Input);
+    /// a search that found no bracket is [`Verdict::NoSolution`](sta_core::Verdict::NoSolution).
+    pub fn verdict(&self) -> sta_core::Verdict {
+        use crate::min_time::MinTimeError as M;
+        match self {
+            M::InvalidInput { .. } | M::FeasibleAtFloor { .. } => sta_core::Verdict::Input,
+            M::NoSolution { .. } | M::FeasibleAtLowerEnd { .. } | M::Exhausted(_) => {
+                sta_core::Verdict::NoSolution
+            }
+        }
+    }
+}

@@ -54,6 +54,25 @@ pub enum TrackError {
     Core(#[from] CoreError),
 }
 
+impl TrackError {
+    /// What the error says about the input: a bad setting, mismatched sizes or a plant that
+    /// cannot do what is asked are [`Verdict::Input`](sta_core::Verdict::Input); a Riccati
+    /// equation without a usable solution and a failed integration are
+    /// [`Verdict::Numerical`](sta_core::Verdict::Numerical).
+    pub fn verdict(&self) -> sta_core::Verdict {
+        match self {
+            TrackError::InvalidInput { .. }
+            | TrackError::Dimension(_)
+            | TrackError::Unsupported(_)
+            | TrackError::NoCartMass => sta_core::Verdict::Input,
+            TrackError::NoStabilisingSolution(_)
+            | TrackError::RiccatiResidual { .. }
+            | TrackError::Integration { .. } => sta_core::Verdict::Numerical,
+            TrackError::Core(e) => e.verdict(),
+        }
+    }
+}
+
 /// `value` if it is finite and positive.
 pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, TrackError> {
     if value.is_finite() && value > 0.0 {

@@ -90,9 +90,9 @@ pub fn measured(motion: &dyn CartMotion) -> Result<CartFigures, DesignError> {
         ("final cart velocity", f.final_velocity),
     ];
     match all.iter().find(|(_, v)| !v.is_finite()) {
-        Some((name, v)) => Err(DesignError::Core(sta_core::CoreError::Numerical(format!(
+        Some((name, v)) => Err(DesignError::Numerical(format!(
             "the {name} of the cart cannot be computed in double precision ({v:e})"
-        )))),
+        ))),
         None => Ok(f),
     }
 }

@@ -157,6 +157,24 @@ pub enum ShootingError {
 }
 
 impl ShootingError {
+    /// What the error says about the input: a bad option and a grid too large for the SQP are
+    /// [`Verdict::Input`]; no trajectory found is [`Verdict::NoSolution`]
+    /// ([`Verdict::TimeBudget`] when the budget stopped it).
+    pub fn verdict(&self) -> sta_core::Verdict {
+        use sta_core::Verdict;
+        match self {
+            ShootingError::Core(e) => e.verdict(),
+            ShootingError::InvalidInput { .. } | ShootingError::TooManySegments { .. } => {
+                Verdict::Input
+            }
+            ShootingError::NoSolution {
+                cause: ShootingFailure::TimeBudget { .. },
+                ..
+            } => Verdict::TimeBudget,
+            ShootingError::NoSolution { .. } => Verdict::NoSolution,
+        }
+    }
+
     /// The largest displacement solved, when the error is [`ShootingError::NoSolution`].
     pub fn d_reached(&self) -> Option<f64> {
         match self {
