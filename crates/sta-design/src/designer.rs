@@ -1,22 +1,20 @@
-//! From a description to a motion: [`Designer`] routes a [`DesignChoice`] to the method that
-//! makes it — the closed-form linear design (T2.4)–(T2.6), (T7.6), the optimiser (§4) or the
-//! exact-model design (§5) — and [`design`] is the one call for a whole [`DesignSpec`].
+//! From a description to a motion: [`Designer`] routes a [`DesignChoice`] by the registry of
+//! design methods (`crate::methods`: the closed-form linear design (T2.4)–(T2.6), (T7.6), the
+//! optimiser (§4), the exact-model designs of §5 and §8), [`Designer::outcome`] says how the
+//! design ended as a [`DesignStatus`], and [`design`] is the one call for a whole
+//! [`DesignSpec`].
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
-
-use sta_core::{
-    bases, Ansatz, Boundary, Deadline, LinearDesign, Move, Plant, Protocol, SolveReport,
-};
-use sta_exact::shooting::ShootingDesign;
-use sta_exact::ExactDesign;
-use sta_optim::{DesignRequest, Objective};
+use sta_core::{Boundary, Deadline, Move};
 
 use crate::choice::{DesignChoice, DesignSpec};
 use crate::designed::Designed;
 use crate::error::DesignError;
-use crate::insensitive::{check_exact, InsensitivitySpec};
+use crate::methods::{self, DesignJob, DesignMethod};
+use crate::outcome::DesignOutcome;
 use crate::plant::PlantSpec;
+
+#[cfg(doc)]
+use crate::outcome::DesignStatus;
 
 /// The design of `spec`: the one function from a description to a motion.
 ///
@@ -46,12 +44,11 @@ pub fn design(spec: &DesignSpec) -> Result<Designed, DesignError> {
 /// one target that depends on the move, `d/(a_0 tf²)` (T2.6), (T7.6).
 pub struct Designer {
     choice: DesignChoice,
-    exact: bool,
     /// The wall-time budget shared by every design this designer makes.
     deadline: Deadline,
-    /// `(flat degree, ansatz name)` → the parsed ansatz, and the coefficients for a unit
-    /// target with their report when the conditions fix them.
-    unit: Mutex<UnitCache>,
+    /// The design methods ([`methods::registry`]), made for this designer so that they keep
+    /// what they learn across its moves.
+    methods: Vec<Box<dyn DesignMethod>>,
 }
 
 impl std::fmt::Debug for Designer {
@@ -63,36 +60,20 @@ impl std::fmt::Debug for Designer {
 }
 
 impl Designer {
-    /// Checks the names and the options the chosen method takes.
+    /// Checks the names and the options the chosen method takes: every method of the
+    /// registry that takes the choice refuses what it cannot honour.
     pub fn new(choice: DesignChoice) -> Result<Self, DesignError> {
-        let exact = choice
-            .ansatz
-            .as_deref()
-            .is_some_and(|n| sta_exact::is_exact_name(n) || n == SHOOTING);
-        if exact {
-            if choice.ansatz.as_deref() != Some(SHOOTING) {
-                sta_exact::parse_name(choice.ansatz.as_deref().unwrap_or("exact"))?;
-            }
-            let l = &choice.limits;
-            if choice.objective == Some(Objective::PeakAcceleration)
-                || l.v_max.is_some()
-                || l.j_max.is_some()
-            {
-                return Err(DesignError::Input(
-                    "the exact design takes --robust, --theta-max, --a-max, --x-min and --x-max only"
-                        .into(),
-                ));
-            }
-            if choice.insensitive.is_some() {
-                return Err(DesignError::Input(
-                    "--insensitive bounds the residual of a linear design over a range: give an \
-                     optimised basis such as --ansatz bernstein:24 (the exact design takes \
-                     --robust)"
-                        .into(),
-                ));
-            }
-        } else if let Some(name) = &choice.ansatz {
-            bases::from_name(name)?;
+        let methods = methods::registry();
+        let mut taken = false;
+        for m in methods.iter().filter(|m| m.takes(&choice)) {
+            m.check(&choice)?;
+            taken = true;
+        }
+        if !taken {
+            return Err(DesignError::Input(format!(
+                "no design method takes '{}'",
+                choice.ansatz.as_deref().unwrap_or("the default design")
+            )));
         }
         choice.limits.validate()?;
         if let Some(spec) = &choice.insensitive {
@@ -100,9 +81,8 @@ impl Designer {
         }
         Ok(Self {
             choice,
-            exact,
             deadline: Deadline::none(),
-            unit: Mutex::new(HashMap::new()),
+            methods,
         })
     }
 
@@ -157,51 +137,73 @@ impl Designer {
         name
     }
 
-    /// Designs `mv` on `plant`.
+    /// Designs `mv` on `plant` (rest at 0 to rest at `d`): [`Designer::outcome`] as a
+    /// `Result`, every status but solved an error.
     pub fn design(&self, plant: &PlantSpec, mv: Move) -> Result<Designed, DesignError> {
-        if self.deadline.expired() {
-            return Err(DesignError::TimeBudget {
-                seconds: self.deadline.seconds().unwrap_or(0.0),
-            });
-        }
-        let model = plant.build()?;
-        if self.exact {
-            return self.exact(plant, model, mv);
-        }
-        let name = self.choice.ansatz_for(plant);
-        if !self.choice.optimised() {
-            return Ok(Designed::linear(self.closed_form(model, mv, &name)?, None));
-        }
-        let mut req = DesignRequest::shared(model, mv, name)
-            .with_limits(self.choice.limits)
-            .with_robust(self.choice.robust);
-        if let Some(o) = self.choice.objective {
-            req = req.with_objective(o);
-        }
-        let sol = match &self.choice.insensitive {
-            Some(spec) => insensitive_solve(&req, spec, plant)?,
-            None => req.solve()?,
-        };
-        Ok(Designed::linear(sol.protocol, Some(sol.report)))
+        self.outcome(plant, mv, &Boundary::rest_to_rest(&mv))?
+            .into_result()
     }
 
     /// Designs `mv` on `plant` from `boundary.start` to `boundary.end` (`docs/theory.md` §12):
-    /// the rest-to-rest boundary of `mv` is [`Designer::design`]; a design that cannot start
-    /// or end elsewhere says so (exit 2).
+    /// [`Designer::outcome`] as a `Result`; a design that cannot start or end elsewhere says so
+    /// (exit 2).
     pub fn design_between(
         &self,
         plant: &PlantSpec,
         mv: Move,
         boundary: &Boundary,
     ) -> Result<Designed, DesignError> {
-        boundary.validate(plant.links())?;
-        if boundary.is_rest_to_rest(&mv) {
-            return self.design(plant, mv);
+        self.outcome(plant, mv, boundary)?.into_result()
+    }
+
+    /// How the design of `mv` on `plant` from `boundary.start` to `boundary.end` ended: solved
+    /// with its design, or infeasible (with the certificate's sentence), no solution found,
+    /// a numerical failure or the time budget run out ([`DesignStatus`]). The error is for
+    /// input that cannot be designed as given (a value, a name, an option, a boundary).
+    pub fn outcome(
+        &self,
+        plant: &PlantSpec,
+        mv: Move,
+        boundary: &Boundary,
+    ) -> Result<DesignOutcome, DesignError> {
+        DesignOutcome::from_result(self.route(plant, mv, boundary))
+    }
+
+    /// The design by the first method of the registry that takes the choice and applies to
+    /// the built plant.
+    fn route(
+        &self,
+        plant: &PlantSpec,
+        mv: Move,
+        boundary: &Boundary,
+    ) -> Result<Designed, DesignError> {
+        if self.deadline.expired() {
+            return Err(DesignError::TimeBudget {
+                seconds: self.deadline.seconds().unwrap_or(0.0),
+            });
         }
-        Err(DesignError::Input(format!(
-            "the {} design moves from rest at 0 to rest at d only",
-            self.label(plant)
-        )))
+        boundary.validate(plant.links())?;
+        let model = plant.build()?;
+        let method = self
+            .methods
+            .iter()
+            .find(|m| m.takes(&self.choice) && m.applies(&*model))
+            .ok_or_else(|| {
+                DesignError::Input(format!(
+                    "no design method makes the {} design of this {}",
+                    self.label(plant),
+                    plant.noun()
+                ))
+            })?;
+        method.design(&DesignJob {
+            choice: &self.choice,
+            plant,
+            model,
+            mv,
+            boundary,
+            deadline: self.deadline,
+            label: self.label(plant),
+        })
     }
 
     /// Rejects, once and before a sweep, a choice that no move on `plant` could meet: a basis
@@ -217,223 +219,11 @@ impl Designer {
             .map_or(1.0, |m| m.omega())
             .max(f64::MIN_POSITIVE);
         let tf = (3.0 / omega).max(1e-3);
-        match self.design(plant, Move::new(0.1, tf)?) {
-            Err(DesignError::Optim(sta_optim::OptimError::Infeasible { .. })) => Ok(()),
-            Err(e) if e.is_input_error() => Err(e),
-            _ => Ok(()),
-        }
-    }
-
-    /// The closed-form design, scaled from the unit solution when that is unique.
-    fn closed_form(
-        &self,
-        model: Arc<dyn Plant>,
-        mv: Move,
-        name: &str,
-    ) -> Result<Protocol, DesignError> {
-        sta_core::check_representable(&*model, &mv)?;
-        let flat = model.flat();
-        let key = (flat.degree(), name.to_string());
-        let cached = self
-            .unit
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(&key)
-            .cloned();
-        let (ansatz, unit) = match cached {
-            Some(c) => c,
-            None => {
-                // solved outside the lock, so that parallel sweeps do not wait on each other
-                let ansatz: Arc<dyn Ansatz> = bases::from_name(name)?.into();
-                let entry = (ansatz.clone(), unit_solution(&model, ansatz));
-                self.unit
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .entry(key)
-                    .or_insert(entry)
-                    .clone()
-            }
-        };
-        let Some((coefficients, report)) = unit else {
-            return Ok(LinearDesign::shared(model, mv, ansatz).solve()?);
-        };
-        let k = mv.d() / (flat.accel[0] * mv.tf() * mv.tf());
-        let mut report = report;
-        for c in &mut report.conditions {
-            c.target *= k;
-            c.residual *= k;
-        }
-        let protocol = Protocol::from_coefficients(
-            model,
-            mv,
-            ansatz,
-            coefficients.iter().map(|c| k * c).collect(),
-            report,
-        );
-        sta_core::verify_end_conditions(&protocol, mv.d())?;
-        Ok(protocol)
-    }
-
-    fn exact(
-        &self,
-        plant: &PlantSpec,
-        model: Arc<dyn Plant>,
-        mv: Move,
-    ) -> Result<Designed, DesignError> {
-        let name = self.choice.ansatz.as_deref().unwrap_or("exact");
-        // the Newton design inverts one point pendulum's angle equation (T5.1): it is made on
-        // the point pendulum the built plant says it is, and every other plant is shot
-        let pendulum = match model.point_pendulum() {
-            Some(p) if name != SHOOTING => p,
-            _ => return self.shooting(plant, model, mv, name),
-        };
-        let l = &self.choice.limits;
-        let mut d = ExactDesign::from_name(name, pendulum, mv)?
-            .robust(self.choice.robust)
-            .deadline(self.deadline);
-        if let Some(t) = l.theta_max_deg {
-            d = d.theta_max_deg(t);
-        }
-        if let Some(a) = l.a_max {
-            d = d.a_max(a);
-        }
-        if let Some(x) = l.x_min {
-            d = d.x_min(x);
-        }
-        if let Some(x) = l.x_max {
-            d = d.x_max(x);
-        }
-        Ok(Designed::exact(d.solve()?))
-    }
-
-    /// The exact design by multiple shooting (`docs/theory.md` §8): every chain, and the single
-    /// pendulum when asked for by [`SHOOTING`].
-    fn shooting(
-        &self,
-        plant: &PlantSpec,
-        model: Arc<dyn Plant>,
-        mv: Move,
-        name: &str,
-    ) -> Result<Designed, DesignError> {
-        if name != "exact" && name != SHOOTING {
-            return Err(DesignError::Input(format!(
-                "'{name}': the exact design of this {} is by shooting, named 'exact' or \
-                 '{SHOOTING}' (no basis is chosen for it)",
-                plant.noun()
-            )));
-        }
-        let l = &self.choice.limits;
-        // robust: the final state also insensitive to a common length error (T8.7)
-        let mut d = ShootingDesign::shared(model, mv)
-            .robust(self.choice.robust)
-            .deadline(self.deadline);
-        if let Some(t) = l.theta_max_deg {
-            d = d.theta_max_deg(t);
-        }
-        if let Some(a) = l.a_max {
-            d = d.a_max(a);
-        }
-        if let Some(x) = l.x_min {
-            d = d.x_min(x);
-        }
-        if let Some(x) = l.x_max {
-            d = d.x_max(x);
-        }
-        Ok(Designed::shooting(d.solve()?))
+        // a status (infeasible at this move, no solution) is the move's; only an input error
+        // is the choice's
+        let mv = Move::new(0.1, tf)?;
+        self.outcome(plant, mv, &Boundary::rest_to_rest(&mv))
+            .map(|_| ())
     }
 }
 
-/// Designs again with a tightened linear bound at most this many times when the exact model
-/// exceeds the asked one (T7.13).
-const TIGHTENINGS: usize = 4;
-
-/// The design of `req` under the residual bound `spec` over its range, checked on the exact
-/// model at every sample: while the exact model's largest residual exceeds the asked bound,
-/// the linear bound is tightened by their ratio (with 2 % to spare) and the design made again
-/// (T7.13); what is still exceeded after [`TIGHTENINGS`] rounds, or when a tighter bound
-/// cannot be met, is a warning in the report.
-fn insensitive_solve(
-    req: &DesignRequest,
-    spec: &InsensitivitySpec,
-    plant: &PlantSpec,
-) -> Result<sta_optim::Solution, DesignError> {
-    let asked = spec.residual_max_deg;
-    let tf = req.movement.tf();
-    let mut bound = asked;
-    let mut best: Option<sta_optim::Solution> = None;
-    for round in 0..=TIGHTENINGS {
-        let attempt = req
-            .clone()
-            .with_insensitivity(Some(spec.build(plant, tf, bound)?))
-            .solve();
-        let mut sol = match (attempt, best.take()) {
-            (Ok(s), _) => s,
-            (Err(e), None) => return Err(e.into()),
-            // a tighter bound cannot be met: the last design stands, with its warning
-            (Err(_), Some(prev)) => {
-                best = Some(prev);
-                break;
-            }
-        };
-        let range = sol.report.range.as_mut().ok_or_else(|| {
-            DesignError::Numerical("the optimiser returned no residual report".into())
-        })?;
-        check_exact(range, &sol.protocol, spec, plant)?;
-        range.residual_max_deg = asked;
-        range.linear_bound_deg = bound;
-        let exact = range.exact_max_deg.unwrap_or(f64::INFINITY);
-        best = Some(sol);
-        if exact <= asked || !exact.is_finite() || round == TIGHTENINGS {
-            break;
-        }
-        bound *= 0.98 * asked / exact;
-    }
-    let mut sol = best.ok_or_else(|| DesignError::Numerical("no design was made".into()))?;
-    if let Some(r) = &sol.report.range {
-        if r.exact_met() != Some(true) {
-            let worst = match r.exact_max_deg {
-                Some(v) if v.is_finite() => format!("{v:.4}°"),
-                _ => "more than the measure's range (or a fall)".into(),
-            };
-            sol.report.warnings.push(format!(
-                "the exact model leaves {worst} at {} ratio {} over {}, above the asked {asked}° \
-                 (the linear model, bounded by {:.4}°, is only an approximation here): a longer \
-                 move, a smaller range, or feedback (sta track) holds it",
-                spec.parameter,
-                r.exact_worst_ratio
-                    .map_or("-".into(), |x| format!("{x:.4}")),
-                spec.describe(),
-                r.linear_bound_deg,
-            ));
-        }
-    }
-    Ok(sol)
-}
-
-/// The name of the exact design by shooting, for a single pendulum as a second method beside
-/// the inversion (for chains `exact` is shooting already).
-pub const SHOOTING: &str = "exact-shooting";
-
-/// `(flat degree, ansatz name)` → the parsed ansatz and its unit solution, if unique.
-type UnitCache = HashMap<(usize, String), (Arc<dyn Ansatz>, Option<UnitSolution>)>;
-
-/// Coefficients for a unit target, and the report of their solve.
-type UnitSolution = (Vec<f64>, SolveReport);
-
-/// The coefficients for the unit target `d/(a_0 tf²) = 1`, when the conditions fix them (no
-/// objective took part); `None` otherwise.
-fn unit_solution(
-    model: &Arc<dyn Plant>,
-    ansatz: Arc<dyn Ansatz>,
-) -> Option<(Vec<f64>, SolveReport)> {
-    let flat = model.flat();
-    // a move with d = a_0 tf², tf = 1: the target of (T7.6) is 1
-    let mv = Move::new(flat.accel[0], 1.0).ok()?;
-    let p = LinearDesign::shared(model.clone(), mv, ansatz)
-        .solve()
-        .ok()?;
-    if p.report().objective.is_some() {
-        return None;
-    }
-    Some((p.coefficients().to_vec(), p.report().clone()))
-}

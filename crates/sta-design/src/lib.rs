@@ -31,13 +31,17 @@ mod error;
 pub mod exact_check;
 pub mod insensitive;
 mod kinds;
+mod methods;
+mod outcome;
 mod plant;
 pub mod plants;
 pub mod report;
 
 pub use choice::{DesignChoice, DesignSpec};
 pub use designed::{DesignKind, Designed};
-pub use designer::{design, Designer, SHOOTING};
+pub use designer::{design, Designer};
+pub use methods::SHOOTING;
+pub use outcome::{DesignOutcome, DesignStatus};
 pub use error::DesignError;
 pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use insensitive::InsensitivitySpec;

@@ -1,0 +1,124 @@
+//! The design methods, one file each, and the one list the [`Designer`](crate::Designer)
+//! routes by: the exact inversion by Newton's method (`docs/theory.md` §5, (T5.1)–(T5.4)), the
+//! exact design by multiple shooting (§8), the closed-form linear design ((T2.4)–(T2.6),
+//! (T7.6)) and the optimiser (§4).
+//!
+//! A method says which choices it takes (by name and options), refuses the options it cannot
+//! honour when the designer is made, says whether it applies to a built plant, and designs a
+//! move between two states. Adding one is a file here and a line in [`registry`].
+
+mod closed_form;
+mod newton;
+mod optimiser;
+mod shooting;
+
+use std::sync::Arc;
+
+use sta_core::{Boundary, Deadline, Move, Plant};
+use sta_optim::Objective;
+
+use crate::choice::DesignChoice;
+use crate::designed::Designed;
+use crate::error::DesignError;
+use crate::plant::PlantSpec;
+
+pub use shooting::SHOOTING;
+
+/// One way of making a design.
+pub(crate) trait DesignMethod: Send + Sync {
+    /// Whether the method makes designs of this choice (its ansatz name and whether it asks
+    /// for the optimiser); the first method in [`registry`] that takes a choice and
+    /// [applies](DesignMethod::applies) to the plant makes the design.
+    fn takes(&self, choice: &DesignChoice) -> bool;
+
+    /// Refuses, before any move, a choice the method takes but cannot honour (an option it
+    /// does not have, a name it cannot parse).
+    fn check(&self, _choice: &DesignChoice) -> Result<(), DesignError> {
+        Ok(())
+    }
+
+    /// Whether the method can design on this built plant (the Newton inversion needs a point
+    /// pendulum); when it cannot, the next method that takes the choice does.
+    fn applies(&self, _model: &dyn Plant) -> bool {
+        true
+    }
+
+    /// The design of `job`.
+    fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError>;
+}
+
+/// Every method, in the order of routing. A method made here lives as long as its designer,
+/// so that it may keep what it learns across the designer's moves (the closed form's unit
+/// solutions).
+pub(crate) fn registry() -> Vec<Box<dyn DesignMethod>> {
+    vec![
+        Box::new(newton::Newton),
+        Box::new(shooting::Shooting),
+        Box::new(closed_form::ClosedForm::default()),
+        Box::new(optimiser::Optimiser),
+    ]
+}
+
+/// What a method designs: a move on a plant between two states, with the choice and the
+/// designer's time budget.
+pub(crate) struct DesignJob<'a> {
+    /// How to design.
+    pub choice: &'a DesignChoice,
+    /// The plant's description (for messages and the residual check over a range).
+    pub plant: &'a PlantSpec,
+    /// The built plant.
+    pub model: Arc<dyn Plant>,
+    /// The move: `d` (m) in `tf` (s).
+    pub mv: Move,
+    /// The states the move starts from and ends in (`docs/theory.md` §12).
+    pub boundary: &'a Boundary,
+    /// The wall-time budget shared by the designer's designs.
+    pub deadline: Deadline,
+    /// The design's label for messages ([`Designer::label`](crate::Designer::label)).
+    pub label: String,
+}
+
+impl DesignJob<'_> {
+    /// Refuses a boundary other than rest at 0 to rest at `d`, for a method that designs only
+    /// that (exit 2).
+    pub fn rest_to_rest_only(&self) -> Result<(), DesignError> {
+        if self.boundary.is_rest_to_rest(&self.mv) {
+            Ok(())
+        } else {
+            Err(DesignError::Input(format!(
+                "the {} design moves from rest at 0 to rest at d only",
+                self.label
+            )))
+        }
+    }
+}
+
+/// Whether `name` is one of the exact designs (Newton's `exact`, `exact:BASIS`, or
+/// [`SHOOTING`]).
+fn exact_family(choice: &DesignChoice) -> bool {
+    choice
+        .ansatz
+        .as_deref()
+        .is_some_and(|n| sta_exact::is_exact_name(n) || n == SHOOTING)
+}
+
+/// The options of the exact designs: an angle limit, an acceleration limit, cart travel
+/// limits and robustness; the others shape a linear design's spare freedom and are refused.
+fn check_exact_options(choice: &DesignChoice) -> Result<(), DesignError> {
+    let l = &choice.limits;
+    if choice.objective == Some(Objective::PeakAcceleration) || l.v_max.is_some() || l.j_max.is_some()
+    {
+        return Err(DesignError::Input(
+            "the exact design takes --robust, --theta-max, --a-max, --x-min and --x-max only"
+                .into(),
+        ));
+    }
+    if choice.insensitive.is_some() {
+        return Err(DesignError::Input(
+            "--insensitive bounds the residual of a linear design over a range: give an \
+             optimised basis such as --ansatz bernstein:24 (the exact design takes --robust)"
+                .into(),
+        ));
+    }
+    Ok(())
+}

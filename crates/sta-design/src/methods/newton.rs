@@ -1,0 +1,59 @@
+//! The exact inversion of a point pendulum's angle equation by Newton's method with
+//! continuation in `d` (`docs/theory.md` §5, (T5.1)–(T5.4)): `exact` and `exact:BASIS` on a
+//! plant that is one point pendulum.
+
+use sta_core::Plant;
+use sta_exact::ExactDesign;
+
+use super::{check_exact_options, exact_family, DesignJob, DesignMethod, SHOOTING};
+use crate::choice::DesignChoice;
+use crate::designed::Designed;
+use crate::error::DesignError;
+
+/// The Newton inversion.
+pub(crate) struct Newton;
+
+impl DesignMethod for Newton {
+    fn takes(&self, choice: &DesignChoice) -> bool {
+        exact_family(choice) && choice.ansatz.as_deref() != Some(SHOOTING)
+    }
+
+    fn check(&self, choice: &DesignChoice) -> Result<(), DesignError> {
+        sta_exact::parse_name(choice.ansatz.as_deref().unwrap_or("exact"))?;
+        check_exact_options(choice)
+    }
+
+    // the inversion of (T5.1) is one point pendulum's: the plant must say it is one (a rod
+    // is not, and is shot instead)
+    fn applies(&self, model: &dyn Plant) -> bool {
+        model.point_pendulum().is_some()
+    }
+
+    fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
+        job.rest_to_rest_only()?;
+        let pendulum = job.model.point_pendulum().ok_or_else(|| {
+            DesignError::Input(format!(
+                "the exact inversion is of one point pendulum, not of this {}",
+                job.plant.noun()
+            ))
+        })?;
+        let name = job.choice.ansatz.as_deref().unwrap_or("exact");
+        let l = &job.choice.limits;
+        let mut d = ExactDesign::from_name(name, pendulum, job.mv)?
+            .robust(job.choice.robust)
+            .deadline(job.deadline);
+        if let Some(t) = l.theta_max_deg {
+            d = d.theta_max_deg(t);
+        }
+        if let Some(a) = l.a_max {
+            d = d.a_max(a);
+        }
+        if let Some(x) = l.x_min {
+            d = d.x_min(x);
+        }
+        if let Some(x) = l.x_max {
+            d = d.x_max(x);
+        }
+        Ok(Designed::exact(d.solve()?))
+    }
+}
