@@ -128,10 +128,11 @@ pub trait PlantKind: Send + Sync + fmt::Debug {
     }
 }
 
-/// `1,0.8`: a list of numbers as the command line writes it.
+/// `1,0.8`: a list of numbers as the command line writes it, each to six significant digits
+/// ([`sta_core::header_number_text`]: a derived inertia reads `0.166667`).
 pub fn list_text(v: &[f64]) -> String {
     v.iter()
-        .map(|x| x.to_string())
+        .map(|&x| sta_core::header_number_text(x))
         .collect::<Vec<_>>()
         .join(",")
 }
