@@ -4,8 +4,9 @@
 //! last sample exactly at tf, as CSV or JSON; for a cart with mass also the force that realises
 //! the move on the exact model (`f_n`, N, `docs/theory.md` §10: `force_column.rs`).
 //!
-//! The samples are evaluated as they are written (`sta_core::SampledMove`), never held: the
-//! memory is the same for ten rows as for the most a grid may have (10^7).
+//! The samples are evaluated as they are written (`sta_core::SampledMove`, and the force on the
+//! exact run's dense output), never held: the memory is the same for ten rows as for the most
+//! a grid may have (10^7).
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -16,6 +17,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 use sta_core::{CartMotion, SampledMove, TimeGrid};
 use sta_design::DesignSpec;
+use sta_sim::ForceLaw;
 
 use crate::drive_grid::SampleRateArgs;
 use crate::error::CliError;
@@ -92,11 +94,11 @@ struct JerkEnds {
 }
 
 /// The columns of the JSON document: one array per column, each written as it is evaluated,
-/// and the cart force (`f_n`, already computed from the exact run) last when there is one.
+/// and the cart force (`f_n`, on the exact run's dense output) last when there is one.
 struct Columns<'a> {
     samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
     names: &'a [String],
-    forces: Option<&'a [f64]>,
+    forces: Option<&'a dyn ForceLaw>,
 }
 
 impl Serialize for Columns<'_> {
@@ -115,13 +117,30 @@ impl Serialize for Columns<'_> {
                 seq.end()
             }
         }
+        // the force at each sample, evaluated as it is written
+        struct Forces<'b>(&'b SampledMove<'b, dyn CartMotion + 'b>, &'b dyn ForceLaw);
+        impl Serialize for Forces<'_> {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                use serde::ser::{Error, SerializeSeq};
+                let grid = self.0.grid();
+                let mut seq = s.serialize_seq(Some(self.0.len()))?;
+                for t in grid.instants() {
+                    let f = self.1.force(t);
+                    if !f.is_finite() {
+                        return Err(S::Error::custom(NotFinite(t)));
+                    }
+                    seq.serialize_element(&f)?;
+                }
+                seq.end()
+            }
+        }
         let mut map = s.serialize_map(Some(self.names.len()))?;
         let motion_columns = self.names.len() - usize::from(self.forces.is_some());
         for (k, name) in self.names.iter().enumerate().take(motion_columns) {
             map.serialize_entry(name, &Column(self.samples, k))?;
         }
         if let Some(f) = self.forces {
-            map.serialize_entry(crate::force_column::NAME, f)?;
+            map.serialize_entry(crate::force_column::NAME, &Forces(self.samples, f))?;
         }
         map.end()
     }
@@ -165,7 +184,7 @@ fn write<'a>(
     w: &mut dyn Write,
     samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
     columns: &'a [String],
-    forces: Option<&[f64]>,
+    forces: Option<&dyn ForceLaw>,
     document: impl FnOnce(&'a [String]) -> Trajectory<'a>,
 ) -> Result<(), CliError> {
     let fail = |e: std::io::Error| sink::io_err(path, e);
@@ -177,7 +196,7 @@ fn write<'a>(
             for i in 0..samples.len() {
                 samples.row_into(i, &mut row, &mut r);
                 if let Some(f) = forces {
-                    row.push(f[i]);
+                    row.push(f.force(samples.grid().at(i)));
                 }
                 if row.iter().any(|v| !v.is_finite()) {
                     return Err(CliError::Numerical(
@@ -259,21 +278,22 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             "the design's jerk at its ends is not finite".into(),
         ));
     }
-    // a cart with mass: the force of the exact run at every sample (computed before any output,
-    // so that a failing run writes nothing)
+    // a cart with mass: the force of the exact run, evaluated at each sample as it is written
+    // on the run's dense output (its accepted steps, not the samples, are held); the run is
+    // made before any output, so that a fall writes nothing
     let design_plant = src.plant.build()?;
     let forces = match design_plant.cart_force_model() {
         Some(_) => {
-            let instants: Vec<f64> = grid.instants().collect();
-            let (outcome, _, trace) = sim.trace_at(motion, &*design_plant, &instants)?;
-            if let Some(t) = outcome.fell_at {
-                // no force realises a move the plant does not follow
-                return Err(CliError::Fell(t));
+            let force = sim.designed_force(motion, &*design_plant)?;
+            if force.duration() < tf {
+                // no force realises a move the plant does not follow: the run ended at the fall
+                return Err(CliError::Fell(force.duration()));
             }
-            crate::force_column::cart_forces(&*design_plant, &trace)?
+            Some(force)
         }
         None => None,
     };
+    let forces = forces.as_ref().map(|f| f as &dyn ForceLaw);
     let mut columns = samples.columns();
     if forces.is_some() {
         columns.push(crate::force_column::NAME.into());
@@ -285,7 +305,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         &mut *w,
         &samples,
         &columns,
-        forces.as_deref(),
+        forces,
         |columns| Trajectory {
             format: "sta-trajectory",
             version: 1,
@@ -304,7 +324,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             data: Columns {
                 samples: &samples,
                 names: columns,
-                forces: forces.as_deref(),
+                forces,
             },
         },
     );
