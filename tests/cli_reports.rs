@@ -16,7 +16,13 @@ const DESIGN_ADDED: &[&str] = &["label", "links"];
 
 /// Keys (paths) the commands gained: the design's label and link count, and a chain's masses
 /// in the sweeps' `params` (from the plant's own report entries).
-const ADDED: &[&str] = &["label", "links", "params.m", "params.plant_m"];
+const ADDED: &[&str] = &[
+    "label",
+    "links",
+    "params.m",
+    "params.plant_m",
+    "params.drive_f_max_n",
+];
 
 fn fixture() -> Vec<(String, Vec<String>, i32, Value)> {
     common::json_diff::cases(concat!(

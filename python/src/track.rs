@@ -11,11 +11,11 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    per_run_columns, Column, MonteCarlo, RunReport, StudyReport, TrackError, TrackOptions,
+    per_run_columns, Column, Input, RunReport, StudyReport, TrackError, TrackOptions,
     TrackedParams,
 };
 
-use crate::convert::{count, to_py};
+use crate::convert::to_py;
 use crate::errors::{design_err, track_err, Fell};
 use crate::plants::{plant_spec, true_plant};
 use crate::protocol::{given_or_designed, PyProtocol};
@@ -102,7 +102,9 @@ fn columns_dict<'py>(
 ///
 /// The move is a sta.Protocol given first, or designed here from the keywords of sta.design
 /// (the limits `v_max`, `a_max`, … are the design's). The drive: `drive_a_max` (m/s², the
-/// command is clipped to it) and `drive_v_max` (m/s, it does not accelerate beyond it). The
+/// command is clipped to it) and `drive_v_max` (m/s, it does not accelerate beyond it); what
+/// the controllers command, `input`: "acceleration" (the default) or "force" (N, on a cart with
+/// a mass: a plant with `cart_mass`), with `drive_f_max` (N, the force is clipped to it). The
 /// true plant is the design's, or `plant_l`, `plant_m`, `plant_g`. Feedback: `settle` (s held
 /// by the LQR after tf; None: two periods of the slowest mode), `q_cart`, `q_angle`, `r`
 /// (weights on the plant's own scales, 1). Errors:
@@ -134,7 +136,7 @@ fn columns_dict<'py>(
     j_max = None, x_min = None, x_max = None, theta_max = None, plant_l = None, plant_m = None,
     plant_g = None, settle = None, q_cart = 1.0, q_angle = 1.0, r = 1.0, theta0_deg = None,
     noise_deg = 0.0, seed = 0, rate = None, delay_ms = 0.0, push_at = None, push_rad_s = None,
-    drive_a_max = None, drive_v_max = None, runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
+    drive_a_max = None, drive_v_max = None, input = "acceleration", drive_f_max = None, runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
     raise_on_fall = false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn track(
@@ -171,43 +173,49 @@ pub(crate) fn track(
     push_rad_s: Option<f64>,
     drive_a_max: Option<f64>,
     drive_v_max: Option<f64>,
+    input: &str,
+    drive_f_max: Option<f64>,
     runs: Option<usize>,
     l_error_std: f64,
     theta0_std_deg: f64,
     success_deg: f64,
     raise_on_fall: bool,
 ) -> PyResult<PyObject> {
-    let push = match (push_at, push_rad_s) {
-        (Some(at), Some(w)) => Some((at, w)),
-        (None, None) => None,
-        _ => {
-            return Err(PyValueError::new_err(
-                "push_at and push_rad_s go together: give both or neither",
-            ))
-        }
-    };
-    if let Some(n) = runs {
-        count("runs", n, 1, sta_track::MAX_RUNS)?;
-        if raise_on_fall {
-            return Err(PyValueError::new_err(
-                "raise_on_fall is for one run: a Monte Carlo reports its falls in fell_rate",
-            ));
-        }
+    if runs.is_some() && raise_on_fall {
+        return Err(PyValueError::new_err(
+            "raise_on_fall is for one run: a Monte Carlo reports its falls in fell_rate",
+        ));
     }
-    let options = TrackOptions {
-        settle,
-        q_cart,
-        q_angle,
-        r,
-        theta0_deg: per_link_deg("theta0_deg", theta0_deg)?,
-        noise_deg,
-        seed,
-        rate,
-        delay_ms,
-        push,
-        drive_a_max,
-        drive_v_max,
+    let input = match input {
+        "acceleration" => Input::Acceleration,
+        "force" => Input::Force,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "invalid input = '{other}': 'acceleration' (the cart follows x0'') or 'force' \
+                 (F on a cart with a mass)"
+            )))
+        }
     };
+    let builder = TrackOptions::builder()
+        .settle(settle)
+        .q_cart(q_cart)
+        .q_angle(q_angle)
+        .r(r)
+        .theta0_deg(per_link_deg("theta0_deg", theta0_deg)?)
+        .noise_deg(noise_deg)
+        .seed(seed)
+        .rate(rate)
+        .delay_ms(delay_ms)
+        .push_at(push_at)
+        .push_rad_s(push_rad_s)
+        .drive_a_max(drive_a_max)
+        .drive_v_max(drive_v_max)
+        .input(input)
+        .drive_f_max(drive_f_max)
+        .runs(runs)
+        .l_error_std(l_error_std)
+        .theta0_std_deg(theta0_std_deg)
+        .success_deg(success_deg);
     // a Protocol designed before, or a description to design now
     let given = plant.and_then(|p| p.downcast::<PyProtocol>().ok());
     let mut owned = None;
@@ -248,16 +256,21 @@ pub(crate) fn track(
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
     let design_plant = protocol.spec.plant.build().map_err(design_err)?;
+    let limits = protocol.spec.choice.limits;
+    let plan = builder
+        .track(limits.x_min, limits.x_max)
+        .build()
+        .map_err(track_err)?;
+    let options = plan.options;
     let params = TrackedParams::new(
         track_params(&protocol.spec, &true_spec),
         options.params(&*design_plant),
     );
-    let limits = protocol.spec.choice.limits;
     let motion: Arc<dyn CartMotion> = Arc::new(SharedMotion(protocol.designed.clone()));
     let trial = options.trial(&*design_plant);
     let run = py.allow_threads(|| -> Result<_, TrackError> {
         let tracking = options.tracking(motion)?;
-        match runs {
+        match plan.monte_carlo {
             None => {
                 let c = tracking.compare(&*truth, &trial)?;
                 let exact = tracking.exact_model_theta(&*design_plant, &*truth)?;
@@ -272,14 +285,7 @@ pub(crate) fn track(
                 };
                 Ok((Tracked::Run(Box::new(report)), None, fell_at))
             }
-            Some(n) => {
-                let mc = MonteCarlo::default()
-                    .runs(n)
-                    .seed(seed)
-                    .l_error_std(l_error_std)
-                    .theta0_std_deg(theta0_std_deg)
-                    .success_deg(success_deg)
-                    .track(limits.x_min, limits.x_max);
+            Some(mc) => {
                 let all = mc.comparisons(&tracking, &*truth, &trial, &|_, _| {})?;
                 let report = StudyReport {
                     summary: mc.summarise(&all),

@@ -27,6 +27,17 @@ MANY_ARGS = ["--l", "10", "--d", "2", "--tf", "6", "--runs", "8", "--seed", "1",
              "--noise-deg", "0.05"]
 
 
+# docs/tracking.md's force-driven run: an inverted link on a 1.5 kg cart, the true link 5 % longer,
+# the controllers acting on the force, limited to 5 N
+FORCE = dict(d=0.5, tf=3, plant_l=1.05, input="force", drive_f_max=5)
+FORCE_ARGS = ["--l", "1", "--m", "0.5", "--cart-mass", "1.5", "--d", "0.5", "--tf", "3",
+              "--plant-l", "1.05", "--input", "force", "--drive-f-max", "5"]
+
+
+def force_plant():
+    return sta.Chain([1], [0.5], cart_mass=1.5)
+
+
 def built_cli():
     """The newest `sta` binary built at the workspace's root, or None."""
     built = [p for p in (ROOT / "target" / d / "sta" for d in ["release", "debug"]) if p.exists()]
@@ -117,8 +128,36 @@ def test_fixtures_are_the_cli_output():
     # regenerate: target/release/sta track ARGS --format json > python/tests/fixtures/NAME
     # the fixtures stand in for the binary at 1e-6 (cli_json), which is what is checked here:
     # the library's rounding-level changes (1e-9 on a tracked run) do not make them stale
-    for args, fixture in [(ONE_ARGS, "track_one.json"), (MANY_ARGS, "track_many.json")]:
+    for args, fixture in [(ONE_ARGS, "track_one.json"), (MANY_ARGS, "track_many.json"),
+                          (FORCE_ARGS, "track_force.json")]:
         same(json.loads((FIXTURES / fixture).read_text()), run_cli(built_cli(), args), 1e-6)
+
+
+def test_a_force_input_is_the_cli_json():
+    r = sta.track(force_plant(), **FORCE)
+    same(r, *cli_json(FORCE_ARGS, "track_force.json"))
+    assert r["input"] == "force" and r["params"]["drive_f_max_n"] == 5
+    for c in CONTROLLERS:
+        assert r[c]["peak_force_n"] <= 5 * (1 + 1e-9)
+    # the tracker catches the longer link that the open loop drops
+    assert r["open_loop"]["fell"] is True and r["tracked"]["fell"] is False
+    assert sta.track(**ONE)["params"]["drive_f_max_n"] is None
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(drive_f_max=-1), "drive_f_max"),
+    (dict(drive_f_max=0), "drive_f_max"),
+    (dict(input="acceleration"), "drive_f_max"),
+    (dict(input="torque"), "input"),
+])
+def test_a_bad_force_setting_is_a_value_error_naming_its_keyword(kw, name):
+    with pytest.raises(ValueError, match=name):
+        sta.track(force_plant(), **{**FORCE, **kw})
+
+
+def test_a_force_input_needs_a_cart_mass():
+    with pytest.raises(ValueError, match="cart"):
+        sta.track(l=1, d=0.5, tf=3, input="force")
 
 
 def test_monte_carlo_is_reproducible():

@@ -147,7 +147,7 @@ fn tracked(
     plant: &(dyn Plant + 'static),
     samples: usize,
 ) -> Result<Frames, CliError> {
-    let trial = options.trial(motion.plant()).record(true);
+    let trial = options.trial(motion.plant())?.record(true);
     let tracking = options.tracking(motion)?;
     let runs = tracking.runs(plant, &trial).map_err(track_err)?;
     let run = match controller {
@@ -316,7 +316,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         }
     }
     let (src, designed) = args.source.design()?;
-    let settle = args.trial.options().settle_for(designed.motion().plant());
+    let settle = args.trial.options()?.settle_for(designed.motion().plant());
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
     let tf = src.mv.tf;

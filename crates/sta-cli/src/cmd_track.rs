@@ -10,11 +10,11 @@ use serde::Serialize;
 use sta_core::{CartMotion, Plant};
 use sta_design::report::track_params;
 use sta_track::{
-    Comparison, MonteCarlo, RunReport, StudyReport, TrackError, TrackOptions, TrackReport,
-    TrackedParams, Tracking, Trial, MAX_RUNS,
+    Comparison, Input, MonteCarlo, RunBuilder, RunReport, StudyReport, TrackError, TrackOptions,
+    TrackReport, TrackedParams, Tracking, Trial,
 };
 
-use crate::args::{count, FloatList, Format};
+use crate::args::{FloatList, Format};
 use crate::error::CliError;
 use crate::output::{num, print_json, print_table, progress, to_json};
 use crate::sink;
@@ -127,45 +127,44 @@ pub struct TrialArgs {
 }
 
 impl TrialArgs {
+    /// The settings as the library's one builder of a run takes them.
+    pub fn builder(&self) -> RunBuilder {
+        TrackOptions::builder()
+            .settle(self.settle)
+            .q_cart(self.q_cart)
+            .q_angle(self.q_angle)
+            .r(self.r)
+            .theta0_deg(self.theta0_deg.as_ref().map(|t| t.0.clone()))
+            .noise_deg(self.noise_deg)
+            .seed(self.seed)
+            .rate(self.rate)
+            .delay_ms(self.delay_ms)
+            .push_at(self.push_at)
+            .push_rad_s(self.push_rad_s)
+            .drive_a_max(self.drive_a_max)
+            .drive_v_max(self.drive_v_max)
+    }
+
     /// The options as the library takes them.
-    pub fn options(&self) -> TrackOptions {
-        TrackOptions {
-            settle: self.settle,
-            q_cart: self.q_cart,
-            q_angle: self.q_angle,
-            r: self.r,
-            theta0_deg: self.theta0_deg.as_ref().map(|t| t.0.clone()),
-            noise_deg: self.noise_deg,
-            seed: self.seed,
-            rate: self.rate,
-            delay_ms: self.delay_ms,
-            push: self.push_at.zip(self.push_rad_s),
-            drive_a_max: self.drive_a_max,
-            drive_v_max: self.drive_v_max,
-        }
+    pub fn options(&self) -> Result<TrackOptions, CliError> {
+        Ok(self.builder().build().map_err(track_err)?.options)
     }
 
     /// The three controllers of `motion` (open loop, feedforward + TVLQR, LQR only) with the
     /// weights given.
     pub fn tracking(&self, motion: Arc<dyn CartMotion>) -> Result<Tracking, CliError> {
-        self.options().tracking(motion).map_err(track_err)
+        self.options()?.tracking(motion).map_err(track_err)
     }
 
     /// The errors of a run of a move designed for `plant`, with the drive's limits.
-    pub fn trial(&self, plant: &(impl Plant + ?Sized)) -> Trial {
-        self.options().trial(plant)
+    pub fn trial(&self, plant: &(impl Plant + ?Sized)) -> Result<Trial, CliError> {
+        Ok(self.options()?.trial(plant))
     }
 }
 
+/// A tracking failure as the command's error (its verdict chooses the exit code).
 pub fn track_err(e: TrackError) -> CliError {
-    match e {
-        TrackError::InvalidInput { .. }
-        | TrackError::Dimension(_)
-        | TrackError::Unsupported(_)
-        | TrackError::NoCartMass => CliError::Usage(e.to_string()),
-        TrackError::Core(c) => CliError::Core(c),
-        other => CliError::Numerical(other.to_string()),
-    }
+    CliError::Track(e)
 }
 
 /// Runs `sta track`.
@@ -189,25 +188,31 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let truth = truth_spec.build()?;
     let design_plant = resolved.plant.build()?;
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
-    let options = args.trial.options();
+    let limits = resolved.spec().choice.limits;
+    let plan = args
+        .trial
+        .builder()
+        .input(match args.input {
+            InputArg::Acceleration => Input::Acceleration,
+            InputArg::Force => Input::Force,
+        })
+        .drive_f_max(args.drive_f_max)
+        .runs(args.runs)
+        .l_error_std(args.l_error_std)
+        .theta0_std_deg(args.theta0_std_deg)
+        .success_deg(args.success_deg)
+        .track(limits.x_min, limits.x_max)
+        .build()
+        .map_err(track_err)?;
+    let options = &plan.options;
     let tracking = options.tracking(motion).map_err(track_err)?;
-    let tracking = match (args.input, args.drive_f_max) {
-        (InputArg::Force, f_max) => tracking.force_input(f_max).map_err(track_err)?,
-        (InputArg::Acceleration, None) => tracking,
-        (InputArg::Acceleration, Some(_)) => {
-            return Err(CliError::Usage(
-                "--drive-f-max limits a force: it needs --input force".into(),
-            ))
-        }
-    };
     let trial = options.trial(&*design_plant);
     let spec = resolved.spec();
-    let limits = spec.choice.limits;
     let params = TrackedParams::new(
         track_params(&spec, &truth_spec),
         options.params(&*design_plant),
     );
-    match args.runs {
+    match &plan.monte_carlo {
         None => {
             let c = tracking.compare(&*truth, &trial).map_err(track_err)?;
             let exact = tracking
@@ -220,15 +225,8 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
             };
             report_one(&report, args.format)
         }
-        Some(n) => {
-            let n = count("runs", n, 1, MAX_RUNS)?;
-            let mc = MonteCarlo::default()
-                .runs(n)
-                .seed(args.trial.seed)
-                .l_error_std(args.l_error_std)
-                .theta0_std_deg(args.theta0_std_deg)
-                .success_deg(args.success_deg)
-                .track(limits.x_min, limits.x_max);
+        Some(mc) => {
+            let n = mc.params().runs;
             let params = params.with_monte_carlo(mc.params());
             let bar = progress(Some(n as u64), "track", "runs");
             let runs = mc
@@ -242,7 +240,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
                 params,
             };
             let rows = PerRun {
-                mc: &mc,
+                mc,
                 trial: &trial,
                 links: truth.coordinates(),
                 runs: &runs,

@@ -27,6 +27,7 @@
 
 #![warn(missing_docs)]
 
+pub mod builder;
 pub mod care;
 pub mod controller;
 pub mod document;
@@ -41,6 +42,7 @@ pub mod sim;
 mod trial;
 pub mod tvlqr;
 
+pub use builder::{RunBuilder, RunPlan};
 pub use care::{solve_care, CareSolution};
 pub use controller::{Controller, Lqr, OpenLoop};
 pub use document::{RunReport, StudyReport, TrackedParams};

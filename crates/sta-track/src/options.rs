@@ -10,7 +10,8 @@ use sta_core::{CartMotion, Plant};
 
 use crate::error::TrackError;
 use crate::model::{PlantScales, Weights};
-use crate::report::{Comparison, Tracking};
+use crate::builder::RunBuilder;
+use crate::report::{Comparison, Input, Tracking};
 use crate::sim::Trial;
 use crate::tvlqr::TvlqrSettings;
 
@@ -74,6 +75,11 @@ pub struct TrackOptions {
     /// The drive's largest speed, m/s: it does not accelerate beyond it (`--drive-v-max`;
     /// none by default).
     pub drive_v_max: Option<f64>,
+    /// What the controllers command (`--input`; the cart's acceleration by default).
+    pub input: Input,
+    /// With [`Input::Force`]: the drive's largest force, N, the force is clipped to it
+    /// (`--drive-f-max`; none by default).
+    pub drive_f_max: Option<f64>,
 }
 
 /// Every option of a tracked run under its command-line name (the `params` of
@@ -107,11 +113,14 @@ pub struct TrackParams {
     pub drive_a_max: Option<f64>,
     /// `--drive-v-max`, m/s.
     pub drive_v_max: Option<f64>,
+    /// `--drive-f-max`, N.
+    pub drive_f_max_n: Option<f64>,
 }
 
 impl Default for TrackOptions {
     /// Settle two periods of the slowest mode, unit weights, no initial error, no noise
-    /// (seed 0), a continuous controller without delay, no push, a drive without limits.
+    /// (seed 0), a continuous controller without delay, no push, a drive without limits
+    /// commanding the cart's acceleration.
     fn default() -> Self {
         Self {
             settle: None,
@@ -126,19 +135,31 @@ impl Default for TrackOptions {
             push: None,
             drive_a_max: None,
             drive_v_max: None,
+            input: Input::Acceleration,
+            drive_f_max: None,
         }
     }
 }
 
 impl TrackOptions {
+    /// A builder of the options of a run with its Monte Carlo study, checking the rules
+    /// between the settings ([`RunBuilder`]).
+    pub fn builder() -> RunBuilder {
+        RunBuilder::default()
+    }
+
     /// The three controllers of `motion` (open loop, feedforward + TVLQR, LQR only) with the
-    /// weights given.
+    /// weights given, acting on the input asked for ([`Tracking::force_input`] for a force).
     pub fn tracking(&self, motion: Arc<dyn CartMotion>) -> Result<Tracking, TrackError> {
         let weights = Weights::default()
             .q_cart(self.q_cart)
             .q_angle(self.q_angle)
             .r(self.r);
-        Tracking::new(motion, &TvlqrSettings::default().weights(weights))
+        let tracking = Tracking::new(motion, &TvlqrSettings::default().weights(weights))?;
+        match self.input {
+            Input::Acceleration => Ok(tracking),
+            Input::Force => tracking.force_input(self.drive_f_max),
+        }
     }
 
     /// The settle time for a move designed for `plant`, s: the one given, or
@@ -163,6 +184,7 @@ impl TrackOptions {
             push_rad_s: self.push.map(|p| p.1),
             drive_a_max: self.drive_a_max,
             drive_v_max: self.drive_v_max,
+            drive_f_max_n: self.drive_f_max,
         }
     }
 
