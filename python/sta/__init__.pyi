@@ -340,6 +340,8 @@ def track(
     push_rad_s: Optional[float] = None,
     drive_a_max: Optional[float] = None,
     drive_v_max: Optional[float] = None,
+    input: str = "acceleration",
+    drive_f_max: Optional[float] = None,
     runs: Optional[int] = None,
     l_error_std: float = 0.0,
     theta0_std_deg: float = 0.0,
@@ -352,7 +354,8 @@ def track(
 
     The move is a Protocol, or designed from the keywords of design (``a_max`` and the other
     limits are the design's). The drive: drive_a_max (m/s², the command is clipped to it),
-    drive_v_max (m/s, no acceleration beyond it). True plant: plant_l, plant_m, plant_g
+    drive_v_max (m/s, no acceleration beyond it); input "acceleration" or "force" (on a plant
+    with a cart_mass; the force clipped to drive_f_max, N). True plant: plant_l, plant_m, plant_g
     (default the design's). Feedback: settle (s after tf; None: two periods of the slowest
     mode), q_cart, q_angle, r (weights on the plant's own scales). Errors: theta0_deg (per
     link), noise_deg, seed, rate (Hz; continuous when None, 1000 Hz with noise or a delay),
