@@ -339,7 +339,10 @@ fn front_ends_never_name_another_crates_error_variants() {
             }
         }
     }
-    assert!(scanned > 30, "the front ends' sources are found ({scanned})");
+    assert!(
+        scanned > 30,
+        "the front ends' sources are found ({scanned})"
+    );
     assert!(
         offences.is_empty(),
         "another crate's error variants named (ask its verdict()):\n{}",

@@ -11,8 +11,7 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    per_run_columns, Column, Input, RunReport, StudyReport, TrackError, TrackOptions,
-    TrackedParams,
+    per_run_columns, Column, Input, RunReport, StudyReport, TrackError, TrackOptions, TrackedParams,
 };
 
 use crate::convert::to_py;

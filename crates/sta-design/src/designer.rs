@@ -226,4 +226,3 @@ impl Designer {
             .map(|_| ())
     }
 }
-

@@ -40,12 +40,12 @@ pub mod report;
 pub use choice::{DesignChoice, DesignSpec};
 pub use designed::{DesignKind, Designed};
 pub use designer::{design, Designer};
-pub use methods::SHOOTING;
-pub use outcome::{DesignOutcome, DesignStatus};
 pub use error::DesignError;
 pub use exact_check::{ExactCheck, DEFAULT_THETA_FINAL_MAX_DEG};
 pub use insensitive::InsensitivitySpec;
 pub use kinds::LinearDesigned;
+pub use methods::SHOOTING;
+pub use outcome::{DesignOutcome, DesignStatus};
 pub use plant::{
     list_text, plant_kind, plant_kinds, Drawing, LinkDrawing, Parameter, PlantKind, PlantSpec,
     CHAIN,

@@ -299,8 +299,14 @@ mod tests {
             other => panic!("{other:?}"),
         };
         assert_eq!(name(RunBuilder::default().push_at(Some(1.0))), "push_at");
-        assert_eq!(name(RunBuilder::default().push_rad_s(Some(1.0))), "push_rad_s");
-        assert_eq!(name(RunBuilder::default().drive_f_max(Some(1.0))), "drive_f_max");
+        assert_eq!(
+            name(RunBuilder::default().push_rad_s(Some(1.0))),
+            "push_rad_s"
+        );
+        assert_eq!(
+            name(RunBuilder::default().drive_f_max(Some(1.0))),
+            "drive_f_max"
+        );
         assert_eq!(name(RunBuilder::default().runs(Some(0))), "runs");
         assert_eq!(name(RunBuilder::default().runs(Some(MAX_RUNS + 1))), "runs");
         let pushed = RunBuilder::default()

@@ -8,9 +8,9 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 use sta_core::{CartMotion, Plant};
 
+use crate::builder::RunBuilder;
 use crate::error::TrackError;
 use crate::model::{PlantScales, Weights};
-use crate::builder::RunBuilder;
 use crate::report::{Comparison, Input, Tracking};
 use crate::sim::Trial;
 use crate::tvlqr::TvlqrSettings;

@@ -106,7 +106,9 @@ fn exact_family(choice: &DesignChoice) -> bool {
 /// limits and robustness; the others shape a linear design's spare freedom and are refused.
 fn check_exact_options(choice: &DesignChoice) -> Result<(), DesignError> {
     let l = &choice.limits;
-    if choice.objective == Some(Objective::PeakAcceleration) || l.v_max.is_some() || l.j_max.is_some()
+    if choice.objective == Some(Objective::PeakAcceleration)
+        || l.v_max.is_some()
+        || l.j_max.is_some()
     {
         return Err(DesignError::Input(
             "the exact design takes --robust, --theta-max, --a-max, --x-min and --x-max only"

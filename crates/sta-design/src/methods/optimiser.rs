@@ -30,9 +30,10 @@ impl DesignMethod for Optimiser {
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
         job.rest_to_rest_only()?;
         let choice = job.choice;
-        let mut req = DesignRequest::shared(job.model.clone(), job.mv, choice.ansatz_for(job.plant))
-            .with_limits(choice.limits)
-            .with_robust(choice.robust);
+        let mut req =
+            DesignRequest::shared(job.model.clone(), job.mv, choice.ansatz_for(job.plant))
+                .with_limits(choice.limits)
+                .with_robust(choice.robust);
         if let Some(o) = choice.objective {
             req = req.with_objective(o);
         }
@@ -110,4 +111,3 @@ fn insensitive_solve(
     }
     Ok(sol)
 }
-
