@@ -1,0 +1,31 @@
+//! The finished motion checked against the limits on a fine sample, independently of the
+//! rows the SQP enforced at the knots (`docs/theory.md` (T12.30)).
+
+use sta_core::CartMotion;
+use sta_optim::Limits;
+
+use crate::motion::OptimalMotion;
+
+/// Samples per input interval for the check.
+const PER_INTERVAL: usize = 8;
+
+/// The largest violation of any limit along `motion` (in the limit's unit; 0 when all hold).
+pub(crate) fn violation(motion: &OptimalMotion, limits: &Limits, max_theta_deg: &[f64]) -> f64 {
+    let samples = PER_INTERVAL * motion.grid.intervals;
+    let tf = motion.duration();
+    let mut worst = 0.0_f64;
+    let over = |v: f64, bound: Option<f64>| bound.map_or(0.0, |b| (v.abs() - b).max(0.0));
+    for k in 0..=samples {
+        let c = motion.cart(tf * k as f64 / samples as f64);
+        worst = worst
+            .max(over(c.velocity, limits.v_max))
+            .max(over(c.acceleration, limits.a_max))
+            .max(over(c.jerk, limits.j_max))
+            .max(limits.x_max.map_or(0.0, |x| (c.position - x).max(0.0)))
+            .max(limits.x_min.map_or(0.0, |x| (x - c.position).max(0.0)));
+    }
+    for &t in max_theta_deg {
+        worst = worst.max(over(t, limits.theta_max_deg));
+    }
+    worst
+}
