@@ -35,6 +35,7 @@
 pub use sta_core as core;
 pub use sta_design as design;
 pub use sta_exact as exact;
+pub use sta_ocp as ocp;
 pub use sta_optim as optim;
 pub use sta_plot as plot;
 pub use sta_sim as sim;

@@ -220,6 +220,46 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         };
         min_time(&search, feasible)
     };
+    let optimal = base_choice
+        .ansatz
+        .as_deref()
+        .is_some_and(sta_design::optimal::is_optimal_name);
+    if optimal {
+        if args.save.is_some() {
+            return Err(CliError::Usage(
+                "--save keeps a design of given tf: save the optimal design with `sta design \
+                 --ansatz optimal --tf T` at the least tf found here"
+                    .into(),
+            ));
+        }
+        // the free-final-time problem (T12.31), from twice the bang-bang bound
+        let guess = bound.map_or(tf_lower * 10.0, |b| 2.0 * b).min(args.tf_max);
+        let (found, designed) =
+            sta_sweep::optimal_min_time(&base_choice.choice(), deadline, &spec, args.d, guess)?;
+        if found.tf > args.tf_max {
+            return Err(CliError::MinTime(MinTimeError::NoSolution {
+                tf_max: args.tf_max,
+                last_reason: format!("the least time is {} s", num(found.tf)),
+                advice: String::new(),
+            }));
+        }
+        return finish(
+            args,
+            &spec,
+            &base_choice,
+            found,
+            None,
+            designed,
+            Finish {
+                bound,
+                tf_lower,
+                start_kind,
+                search,
+                default_jerk,
+                sim: &sim,
+            },
+        );
+    }
     let first = match search_in(&base_choice, args.tf_max) {
         Err(CliError::MinTime(MinTimeError::NoSolution {
             tf_max,
@@ -277,19 +317,69 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let mut found = found;
     found.tf = args.grid.round_tf(found.tf)?;
     found.tf_below = args.grid.round_tf(found.tf_below)?;
-    let mv = MoveArgs {
-        d: args.d,
-        tf: found.tf,
-    };
     let resolved = crate::source::Resolved {
         plant: spec.clone(),
-        mv: mv.clone(),
+        mv: MoveArgs {
+            d: args.d,
+            tf: found.tf,
+        },
         choice: choice.clone(),
     };
     let designed = resolved.design()?;
     if let Some(path) = &args.save {
         crate::source::save(path, &resolved, &designed)?;
     }
+    finish(
+        args,
+        &spec,
+        &choice,
+        found,
+        ladder,
+        designed,
+        Finish {
+            bound,
+            tf_lower,
+            start_kind,
+            search,
+            default_jerk,
+            sim: &sim,
+        },
+    )
+}
+
+/// What the report needs besides the answer.
+struct Finish<'a> {
+    bound: Option<f64>,
+    tf_lower: f64,
+    start_kind: &'static str,
+    search: MinTimeSearch,
+    default_jerk: Option<f64>,
+    sim: &'a sta_sim::Simulator,
+}
+
+/// Checks the answer on the exact model and prints its report.
+fn finish(
+    args: &MinTimeArgs,
+    spec: &PlantSpec,
+    choice: &DesignChoice,
+    found: MinTime,
+    ladder: Option<sta_sweep::Ladder<(DesignChoice, MinTime)>>,
+    designed: sta_design::Designed,
+    f: Finish<'_>,
+) -> Result<(), CliError> {
+    let Finish {
+        bound,
+        tf_lower,
+        start_kind,
+        search,
+        default_jerk,
+        sim,
+    } = f;
+    let sim = sim.clone();
+    let mv = MoveArgs {
+        d: args.d,
+        tf: found.tf,
+    };
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
     let truth = args.sim.plant_spec(&spec)?;
     let check = crate::exact_check::check(
@@ -498,7 +588,7 @@ fn default_jerk(args: &MinTimeArgs, given: &sta_optim::Limits) -> Option<f64> {
         .choice
         .ansatz
         .as_deref()
-        .is_some_and(|a| a.starts_with("exact"));
+        .is_some_and(|a| a.starts_with("exact") || sta_design::optimal::is_optimal_name(a));
     if args.free_jerk || given.j_max.is_some() || exact {
         return None;
     }
@@ -531,7 +621,7 @@ fn no_solution_advice(
     let exact = choice
         .ansatz
         .as_deref()
-        .is_some_and(|a| a.starts_with("exact"));
+        .is_some_and(|a| a.starts_with("exact") || sta_design::optimal::is_optimal_name(a));
     if closest.is_some() && !exact {
         out.push_str(&format!(
             "; the exact design ends at rest on the {}: --ansatz exact",

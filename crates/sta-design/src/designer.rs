@@ -65,6 +65,21 @@ impl std::fmt::Debug for Designer {
 impl Designer {
     /// Checks the names and the options the chosen method takes.
     pub fn new(choice: DesignChoice) -> Result<Self, DesignError> {
+        // the exact optimal control (§12.3): its own checks, no basis
+        if choice
+            .ansatz
+            .as_deref()
+            .is_some_and(crate::optimal::is_optimal_name)
+        {
+            crate::optimal::check_choice(&choice)?;
+            choice.limits.validate()?;
+            return Ok(Self {
+                choice,
+                exact: true,
+                deadline: Deadline::none(),
+                unit: Mutex::new(HashMap::new()),
+            });
+        }
         let exact = choice
             .ansatz
             .as_deref()
@@ -164,6 +179,10 @@ impl Designer {
                 seconds: self.deadline.seconds().unwrap_or(0.0),
             });
         }
+        if self.is_optimal() {
+            let rest = Boundary::rest_to_rest(&mv);
+            return crate::optimal::design(&self.choice, self.deadline, plant, mv, &rest);
+        }
         let model = plant.build()?;
         if self.exact {
             return self.exact(plant, model, mv);
@@ -195,6 +214,9 @@ impl Designer {
         boundary: &Boundary,
     ) -> Result<Designed, DesignError> {
         boundary.validate(plant.links())?;
+        if self.is_optimal() {
+            return crate::optimal::design(&self.choice, self.deadline, plant, mv, boundary);
+        }
         if boundary.is_rest_to_rest(&mv) {
             return self.design(plant, mv);
         }
@@ -202,6 +224,14 @@ impl Designer {
             "the {} design moves from rest at 0 to rest at d only",
             self.label(plant)
         )))
+    }
+
+    /// Whether the choice is the exact optimal control (`optimal`, `optimal:free`).
+    fn is_optimal(&self) -> bool {
+        self.choice
+            .ansatz
+            .as_deref()
+            .is_some_and(crate::optimal::is_optimal_name)
     }
 
     /// Rejects, once and before a sweep, a choice that no move on `plant` could meet: a basis

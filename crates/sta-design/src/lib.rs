@@ -31,6 +31,7 @@ mod error;
 pub mod exact_check;
 pub mod insensitive;
 mod kinds;
+pub mod optimal;
 mod plant;
 pub mod plants;
 pub mod report;

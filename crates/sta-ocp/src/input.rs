@@ -137,7 +137,13 @@ impl Grid {
     pub fn energy(&self, c: &[f64]) -> f64 {
         self.gram_triplets()
             .into_iter()
-            .map(|(r, col, g)| if r == col { g * c[r] * c[r] } else { 2.0 * g * c[r] * c[col] })
+            .map(|(r, col, g)| {
+                if r == col {
+                    g * c[r] * c[r]
+                } else {
+                    2.0 * g * c[r] * c[col]
+                }
+            })
             .sum()
     }
 

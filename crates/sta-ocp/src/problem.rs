@@ -220,7 +220,10 @@ impl OptimalControl {
         } else {
             &self.boundary.start
         };
-        (0..n).map(|i| e.theta(i)).chain((0..n).map(|i| e.omega(i))).collect()
+        (0..n)
+            .map(|i| e.theta(i))
+            .chain((0..n).map(|i| e.omega(i)))
+            .collect()
     }
 
     /// The first iterate on `grid`: the guess's input and angles, or a zero input and the
@@ -332,11 +335,7 @@ impl OptimalControl {
                 s[(2 * j + 1) * m..(2 * j + 2) * m].copy_from_slice(&mid);
             }
             s[2 * grid.intervals * m..].copy_from_slice(&coarse.s[grid.intervals * m..]);
-            let next = sqp.solve(Iterate {
-                c,
-                s,
-                t: coarse.t,
-            })?;
+            let next = sqp.solve(Iterate { c, s, t: coarse.t })?;
             let next_value = objective_of(&sqp, &next.iterate);
             total += next.iterations;
             history.push(Refinement {
@@ -427,7 +426,8 @@ impl OptimalControl {
             },
             label: label.into(),
         };
-        motion.report.max_limit_violation = crate::check::violation(&motion, &self.limits, &max_theta);
+        motion.report.max_limit_violation =
+            crate::check::violation(&motion, &self.limits, &max_theta);
         motion
     }
 }

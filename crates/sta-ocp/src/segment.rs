@@ -119,34 +119,47 @@ impl Shooter<'_> {
         };
         let mut end = start.to_vec();
         let mut reached = t0;
-        integrate_steps(f, t0, t0 + h, start.to_vec(), &settings(self.tight, h), |step| {
-            reached = step.t;
-            end.copy_from_slice(step.y);
-            if let Some(out) = record.as_deref_mut() {
-                // in real time t = T τ: the state's rates are q' itself and q'' = (T f)/T
-                let n = self.model.n;
-                let (y0, y1, f0, f1) = (step.y0, step.y, step.f0, step.f);
-                let pieces = (0..n)
-                    .map(|i| {
-                        Quintic::new(
-                            big_t * step.t0,
-                            big_t * step.h(),
-                            [y0[i], y0[n + i], f0[n + i] / big_t],
-                            [y1[i], y1[n + i], f1[n + i] / big_t],
-                        )
-                    })
-                    .collect();
-                out.push((big_t * step.t0, pieces));
-            }
-            false
-        })
+        integrate_steps(
+            f,
+            t0,
+            t0 + h,
+            start.to_vec(),
+            &settings(self.tight, h),
+            |step| {
+                reached = step.t;
+                end.copy_from_slice(step.y);
+                if let Some(out) = record.as_deref_mut() {
+                    // in real time t = T τ: the state's rates are q' itself and q'' = (T f)/T
+                    let n = self.model.n;
+                    let (y0, y1, f0, f1) = (step.y0, step.y, step.f0, step.f);
+                    let pieces = (0..n)
+                        .map(|i| {
+                            Quintic::new(
+                                big_t * step.t0,
+                                big_t * step.h(),
+                                [y0[i], y0[n + i], f0[n + i] / big_t],
+                                [y1[i], y1[n + i], f1[n + i] / big_t],
+                            )
+                        })
+                        .collect();
+                    out.push((big_t * step.t0, pieces));
+                }
+                false
+            },
+        )
         .ok()?;
         let finite = end.iter().all(|v| v.is_finite());
         (finite && (reached - (t0 + h)).abs() <= 1e-12).then_some(end)
     }
 
     /// `F_j` with its sensitivities, or `None` when the integration fails.
-    pub fn sensitivity(&self, c: &[f64], big_t: f64, j: usize, start: &[f64]) -> Option<Sensitivity> {
+    pub fn sensitivity(
+        &self,
+        c: &[f64],
+        big_t: f64,
+        j: usize,
+        start: &[f64],
+    ) -> Option<Sensitivity> {
         let (g, model) = (self.grid, &self.model);
         let m = model.dim();
         let cols = m + 5;

@@ -164,12 +164,17 @@ impl<'a> Sqp<'a> {
         }
         let cs = &self.cart;
         let velocity = cs.v_start + w.t * dot(&self.first[mm], &w.c) - cs.v_end;
-        let position = cs.x_start + cs.v_start * w.t + w.t * w.t * dot(&self.second[mm], &w.c)
-            - cs.x_end;
+        let position =
+            cs.x_start + cs.v_start * w.t + w.t * w.t * dot(&self.second[mm], &w.c) - cs.x_end;
         let a_end = cs.a_end.map_or(0.0, |a| w.c[2 * mm] - a);
         Some(Eval {
             defects,
-            cart: [velocity, position, cs.a_start.map_or(0.0, |a| w.c[0] - a), a_end],
+            cart: [
+                velocity,
+                position,
+                cs.a_start.map_or(0.0, |a| w.c[0] - a),
+                a_end,
+            ],
             objective: self.objective(w),
         })
     }
@@ -273,7 +278,11 @@ impl<'a> Sqp<'a> {
         }
         if free {
             put(row, col_t, dot(i_end, &w.c));
-            put(row + 1, col_t, self.cart.v_start + 2.0 * t * dot(j_end, &w.c));
+            put(
+                row + 1,
+                col_t,
+                self.cart.v_start + 2.0 * t * dot(j_end, &w.c),
+            );
         }
         b.push(-e.cart[0] / scale);
         b.push(-e.cart[1] / scale);
@@ -310,7 +319,10 @@ impl<'a> Sqp<'a> {
             // holds everywhere, and exactly where the input rests on it
             for j in 0..mm {
                 let rows = [
-                    ([(2 * j, 1.0), (2 * j + 1, 1.0 / 3.0)], w.c[2 * j] + w.c[2 * j + 1] / 3.0),
+                    (
+                        [(2 * j, 1.0), (2 * j + 1, 1.0 / 3.0)],
+                        w.c[2 * j] + w.c[2 * j + 1] / 3.0,
+                    ),
                     (
                         [(2 * j + 2, 1.0), (2 * j + 3, -1.0 / 3.0)],
                         w.c[2 * j + 2] - w.c[2 * j + 3] / 3.0,
@@ -398,7 +410,11 @@ impl<'a> Sqp<'a> {
         if free {
             // a trust region on T, and T above its floor
             ineq(&[(col_t, 1.0)], 0.0, 0.25 * t);
-            ineq(&[(col_t, -1.0)], 0.0, (0.25 * t).min(t - self.settings.t_min));
+            ineq(
+                &[(col_t, -1.0)],
+                0.0,
+                (0.25 * t).min(t - self.settings.t_min),
+            );
         }
         let rows = row;
         let a = CscMatrix::new_from_triplets(rows, nv, ar, ac, av);
@@ -492,9 +508,9 @@ impl<'a> Sqp<'a> {
                     max_defect: e.max_defect(),
                 });
             }
-            let sens = self
-                .sensitivities(&w)
-                .ok_or_else(|| self.not_converged(iteration, &e, "a segment cannot be integrated"))?;
+            let sens = self.sensitivities(&w).ok_or_else(|| {
+                self.not_converged(iteration, &e, "a segment cannot be integrated")
+            })?;
             let (dz, multiplier) = match self.step(&w, &e, &sens, feasibility, false) {
                 Ok(s) => s,
                 Err(QpFailure::Infeasible) => {

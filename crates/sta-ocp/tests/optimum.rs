@@ -11,9 +11,9 @@ use sta_sim::{SimSettings, Simulator};
 fn end_state(motion: &dyn CartMotion, plant: &(dyn Plant + 'static)) -> f64 {
     let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-14)).unwrap();
     let out = sim.simulate(motion, plant).unwrap();
-    out.links
-        .iter()
-        .fold(0.0_f64, |a, l| a.max(l.theta_final.abs()).max(l.theta_dot_final.abs()))
+    out.links.iter().fold(0.0_f64, |a, l| {
+        a.max(l.theta_final.abs()).max(l.theta_dot_final.abs())
+    })
 }
 
 fn hanging_double() -> Arc<dyn Plant> {
@@ -40,7 +40,9 @@ fn a_hanging_double_ends_at_rest_on_the_simulator_and_meets_the_cart_conditions(
     // zero end accelerations: each refinement lowers the objective (the finer grid holds the
     // coarser input exactly) towards the free-end optimum, which it never goes below
     let h = &r.refinements;
-    assert!(h.windows(2).all(|w| w[1].objective <= w[0].objective * (1.0 + 1e-9)));
+    assert!(h
+        .windows(2)
+        .all(|w| w[1].objective <= w[0].objective * (1.0 + 1e-9)));
     let free = OptimalControl::new(plant.clone(), Move::new(1.0, 4.0).unwrap())
         .end_acceleration(EndAcceleration::Free)
         .solve()
@@ -118,7 +120,9 @@ fn linear_minimum(l: f64, omega: f64, d: f64, tf: f64) -> f64 {
 fn a_small_move_of_the_single_pendulum_is_the_minimum_energy_control_of_its_linear_model() {
     // at d = 1 mm the angles are 1e-4 rad: the exact model is the linear one to 1e-8
     let (l, d, tf) = (5.0, 1e-3, 4.0);
-    let p = Pendulum::new(l).unwrap().with_orientation(Orientation::Hanging);
+    let p = Pendulum::new(l)
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
     let omega = p.flat().modes[0].omega();
     let plant: Arc<dyn Plant> = Arc::new(p);
     let m = OptimalControl::new(plant, Move::new(d, tf).unwrap())

@@ -36,8 +36,8 @@ pub use error::SweepError;
 pub use grid::Grid;
 pub use map::{map, map_scaled, Map, MapCell, MapSettings, Observer, Silent};
 pub use min_time::{
-    kinematic_lower_bound, min_time, Attempt, MinTime, MinTimeError, MinTimeSearch, Verdict,
-    DEFAULT_MIN_TIME_XTOL,
+    kinematic_lower_bound, min_time, optimal_min_time, Attempt, MinTime, MinTimeError,
+    MinTimeSearch, Verdict, DEFAULT_MIN_TIME_XTOL, FREE_FINAL_TIME,
 };
 pub use optimal::{optimal_tf, LocalMinimum, OptimalTf, TfSearch, DEFAULT_XTOL};
 pub use search::{scan_minimize, Minima, Minimum};

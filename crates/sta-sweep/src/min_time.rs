@@ -346,6 +346,35 @@ pub fn kinematic_lower_bound(
     Some(2.0 * ramp(0.5 * (lo + hi)))
 }
 
+/// What the least-time optimal control reports as the duration "below" its answer: none was
+/// searched, the free-final-time problem (T12.31) has no shorter duration near its optimum.
+pub const FREE_FINAL_TIME: &str =
+    "the free-final-time optimum on the exact model (docs/theory.md (T12.31)): no search below";
+
+/// The least duration as the free-final-time optimal control on the exact model
+/// (`--ansatz optimal`, `docs/theory.md` §12.3) instead of a search over tf: one solve, the
+/// design and its duration. `tf_guess` (s) starts the iteration.
+pub fn optimal_min_time(
+    choice: &sta_design::DesignChoice,
+    deadline: sta_core::Deadline,
+    plant: &sta_design::PlantSpec,
+    d: f64,
+    tf_guess: f64,
+) -> Result<(MinTime, sta_design::Designed), sta_design::DesignError> {
+    let designed = sta_design::optimal::least_time(choice, deadline, plant, d, tf_guess)?;
+    let tf = sta_core::CartMotion::duration(designed.motion());
+    let found = MinTime {
+        tf,
+        tf_below: tf,
+        below_reason: FREE_FINAL_TIME.into(),
+        attempts: vec![Attempt {
+            tf,
+            verdict: Verdict::Feasible,
+        }],
+    };
+    Ok((found, designed))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

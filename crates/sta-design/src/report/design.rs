@@ -101,6 +101,12 @@ pub enum MethodFigures {
         /// The iteration's summary.
         shooting: ShootingSummary,
     },
+    /// The exact optimal control (`docs/theory.md` §12.3): objective, grid, iterations,
+    /// refinement history, limit violation.
+    Optimal {
+        /// The solve's report.
+        optimal: sta_ocp::OcpReport,
+    },
 }
 
 impl DesignFigures {
@@ -122,6 +128,7 @@ impl DesignFigures {
                 continuation_steps,
                 ..
             } => Some((*newton_iterations, *continuation_steps)),
+            MethodFigures::Optimal { optimal } => Some((optimal.iterations, 0)),
             MethodFigures::Linear { .. } => None,
         }
     }
@@ -154,7 +161,7 @@ impl DesignFigures {
                 ("identically met", identically_met),
                 ("dropped", dropped_conditions),
             ],
-            MethodFigures::Shooting { .. } => Vec::new(),
+            MethodFigures::Shooting { .. } | MethodFigures::Optimal { .. } => Vec::new(),
         }
     }
 }
