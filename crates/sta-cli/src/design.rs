@@ -29,7 +29,9 @@ pub struct DesignChoice {
     /// Ansatz: poly7 (the paper's), poly:N (odd N, 7 <= N <= 15), fourier:N (4 <= N <= 200),
     /// bernstein:N (7 <= N <= 100), or a design on the exact nonlinear model: exact (one link:
     /// by inversion, exact:BASIS for θ in another basis; a chain: by multiple shooting) or
-    /// exact-shooting (shooting for one link too). Default: the plant's unique polynomial
+    /// exact-shooting (shooting for one link too), or the exact optimal control: optimal (least
+    /// ∫u² dt on the exact model, every limit a constraint, the cart's end accelerations zero;
+    /// least tf with min-time) or optimal:free (the end accelerations free). Default: the plant's unique polynomial
     /// design, poly7 for one link, poly:(4N+3) for two and three links, bernstein:(4N+3) (the
     /// same polynomial) for four and more.
     #[arg(long)]

@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""The peer of `sta --ansatz optimal`: the same optimal-control problems posed to CasADi + IPOPT.
+
+Point-mass N-link chain on a cart driven by its acceleration u (absolute angles from the
+vertical, hanging or inverted, g = 9.81), the model of docs/theory.md (T7.1):
+
+    sum_k mu_jk l_j l_k [cos(th_j - th_k) th_k'' + sin(th_j - th_k) th_k'^2]
+        + mu_j l_j cos(th_j) u + s g mu_j l_j sin(th_j) = 0,
+
+mu_jk = sum_{i >= max(j,k)} m_i, mu_j = sum_{i >= j} m_i, s = +1 hanging, -1 inverted.
+Direct multiple shooting on N intervals (RK4 with 4 sub-steps per interval), the cart's
+acceleration u continuous and piecewise linear (the jerk piecewise constant), objective
+int u^2 dt integrated exactly, rest to rest at d; the end accelerations free or zero; least
+time with tf an unknown (time scaled). The input is then re-simulated with scipy's
+solve_ivp(DOP853, rtol 1e-12, atol 1e-12) from rest: the end-state error is what CasADi's grid
+leaves on the real model.
+
+Usage: casadi_optimal.py CASE   (prints one JSON line)
+  CASE = energy:<hanging|inverted>:<l1,l2,..>:<m1,m2,..>:<d>:<tf>:<free|zero>:<N>
+       | mintime:<hanging|inverted>:<l..>:<m..>:<d>:<a_max>:<zero|free>:<N>
+"""
+import json
+import sys
+import time
+
+import casadi as ca
+import numpy as np
+from scipy.integrate import solve_ivp
+
+G = 9.81
+
+
+def accel_fn(lengths, masses, sign, lib):
+    """theta'' as a function of (theta, theta', u) in CasADi (lib=ca) or numpy (lib=np)."""
+    n = len(lengths)
+    mu = [sum(masses[i:]) for i in range(n)]
+
+    def f(th, om, u):
+        if lib is ca:
+            M = ca.MX.zeros(n, n) if isinstance(th, ca.MX) else ca.SX.zeros(n, n)
+            r = ca.MX.zeros(n, 1) if isinstance(th, ca.MX) else ca.SX.zeros(n, 1)
+        else:
+            M = np.zeros((n, n))
+            r = np.zeros(n)
+        for j in range(n):
+            for k in range(n):
+                mjk = mu[max(j, k)] * lengths[j] * lengths[k]
+                M[j, k] = mjk * lib.cos(th[j] - th[k])
+                r[j] = r[j] - mjk * lib.sin(th[j] - th[k]) * om[k] ** 2
+            r[j] = r[j] - mu[j] * lengths[j] * lib.cos(th[j]) * u
+            r[j] = r[j] - sign * G * mu[j] * lengths[j] * lib.sin(th[j])
+        if lib is ca:
+            return ca.solve(M, r)
+        return np.linalg.solve(M, r)
+
+    return f
+
+
+def solve(case):
+    parts = case.split(":")
+    kind, system = parts[0], parts[1]
+    lengths = [float(v) for v in parts[2].split(",")]
+    masses = [float(v) for v in parts[3].split(",")]
+    d = float(parts[4])
+    n = len(lengths)
+    sign = 1.0 if system == "hanging" else -1.0
+    acc = accel_fn(lengths, masses, sign, ca)
+    if kind == "energy":
+        tf_fixed, ends, N = float(parts[5]), parts[6], int(parts[7])
+        a_max = None
+    else:
+        tf_fixed, a_max, ends, N = None, float(parts[5]), parts[6], int(parts[7])
+
+    # state: theta (n), omega (n), x, v, a, cost; input: jerk
+    nx = 2 * n + 4
+    xs = ca.SX.sym("x", nx)
+    js = ca.SX.sym("j")
+    th, om = xs[:n], xs[n:2 * n]
+    a = xs[2 * n + 2]
+    rhs = ca.vertcat(om, acc(th, om, a), xs[2 * n + 1], a, js, a * a)
+    f = ca.Function("f", [xs, js], [rhs])
+    hs = ca.SX.sym("h")
+    y = xs
+    sub = 4
+    for _ in range(sub):
+        k1 = f(y, js)
+        k2 = f(y + hs / sub / 2 * k1, js)
+        k3 = f(y + hs / sub / 2 * k2, js)
+        k4 = f(y + hs / sub * k3, js)
+        y = y + hs / sub / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    step = ca.Function("step", [xs, js, hs], [y])
+
+    opti = ca.Opti()
+    X = opti.variable(nx, N + 1)
+    J = opti.variable(1, N)
+    T = opti.variable() if tf_fixed is None else tf_fixed
+    h = T / N
+    for k in range(N):
+        opti.subject_to(X[:, k + 1] == step(X[:, k], J[k], h))
+    # from rest at 0 (angles, rates, cart position and speed, cost); the start acceleration
+    # zero unless the ends are free
+    opti.subject_to(X[:2 * n + 2, 0] == 0)
+    opti.subject_to(X[2 * n + 3, 0] == 0)
+    opti.subject_to(X[:2 * n, N] == 0)
+    opti.subject_to(X[2 * n, N] == d)
+    opti.subject_to(X[2 * n + 1, N] == 0)
+    if ends == "zero":
+        opti.subject_to(X[2 * n + 2, 0] == 0)
+        opti.subject_to(X[2 * n + 2, N] == 0)
+    if a_max is not None:
+        opti.subject_to(opti.bounded(-a_max, X[2 * n + 2, :], a_max))
+    if tf_fixed is None:
+        opti.subject_to(T >= 0.1)
+        opti.set_initial(T, 2.0 * 2.0 * np.sqrt(d / a_max))
+        opti.minimize(T)
+    else:
+        opti.minimize(X[2 * n + 3, N])
+    # a guess: the cart's rest-to-rest quintic, the angles at rest
+    tfg = tf_fixed if tf_fixed is not None else 4.0 * np.sqrt(d / a_max)
+    tau = np.linspace(0, 1, N + 1)
+    opti.set_initial(X[2 * n, :], d * (10 * tau**3 - 15 * tau**4 + 6 * tau**5))
+    opti.set_initial(X[2 * n + 1, :], d / tfg * (30 * tau**2 - 60 * tau**3 + 30 * tau**4))
+    opti.set_initial(X[2 * n + 2, :], d / tfg**2 * (60 * tau - 180 * tau**2 + 120 * tau**3))
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
+                                                 "max_iter": 3000})
+    t0 = time.perf_counter()
+    try:
+        sol = opti.solve()
+        status = "solved"
+    except RuntimeError:
+        sol = opti.debug
+        status = "failed"
+    seconds = time.perf_counter() - t0
+    xv = np.array(sol.value(X))
+    jv = np.atleast_1d(np.array(sol.value(J)))
+    tf = float(sol.value(T)) if tf_fixed is None else tf_fixed
+    objective = tf if tf_fixed is None else float(xv[2 * n + 3, N])
+
+    # re-simulate the input (u piecewise linear from the knots) with a real integrator
+    a_knots = xv[2 * n + 2, :]
+    times = np.linspace(0, tf, N + 1)
+    fnp = accel_fn(lengths, masses, sign, np)
+
+    def rhs_np(t, y):
+        u = np.interp(t, times, a_knots)
+        return np.concatenate([y[n:], fnp(y[:n], y[n:], u)])
+
+    out = solve_ivp(rhs_np, (0, tf), np.zeros(2 * n), method="DOP853", rtol=1e-12, atol=1e-12,
+                    t_eval=[tf], max_step=tf / N)
+    end = out.y[:, -1]
+    return {
+        "case": case,
+        "status": status,
+        "objective": objective,
+        "tf": tf,
+        "seconds": seconds,
+        "end_state_error": float(np.max(np.abs(end))),
+        "intervals": N,
+    }
+
+
+if __name__ == "__main__":
+    print(json.dumps(solve(sys.argv[1])))
