@@ -33,7 +33,8 @@ CASES=(
   "hanging double l=2,1 d=1 tf=4|--l 2,1 --m 1,1 --system hanging --d 1 --tf 4 --ansatz optimal:free|energy:hanging:2,1:1,1:1:4:free:$N"
   "inverted double l=1,1 d=0.5 tf=2|--l 1,1 --m 1,1 --d 0.5 --tf 2 --ansatz optimal:free|energy:inverted:1,1:1,1:0.5:2:free:$N"
   "hanging triple l=1,1,1 d=1 tf=4|--l 1,1,1 --m 1,1,1 --system hanging --d 1 --tf 4 --ansatz optimal:free|energy:hanging:1,1,1:1,1,1:1:4:free:$N"
-  "min-time inverted l=10 d=2 a<=1|MINTIME --l 10 --d 2 --a-max 1 --ansatz optimal|mintime:inverted:10:1:2:1:zero:$N"
+  "min-time inverted l=10 d=2 a<=1|MINTIME --l 10 --d 2 --a-max 1 --ansatz optimal:free|mintime:inverted:10:1:2:1:free:$N"
+  "min-time, zero end accelerations|MINTIME --l 10 --d 2 --a-max 1 --ansatz optimal|mintime:inverted:10:1:2:1:zero:$N"
 )
 
 printf '%-34s | %-12s %-12s %-9s | %-12s %-12s %-9s | %-9s %-7s\n' case "sta J" "sta end" "sta s" "casadi J" "casadi end" "casadi s" "rel diff" speedup

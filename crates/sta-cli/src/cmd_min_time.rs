@@ -440,13 +440,16 @@ fn finish(
                 args.d,
                 describe_limits(&choice, args.theta_final_max, default_jerk)
             ))?;
-            let mut rows: Vec<(String, String, &str)> = vec![
-                (
-                    "least tf".into(),
-                    format!("{:.6}", found.tf),
-                    "s (feasible)",
-                ),
-                (
+            let mut rows: Vec<(String, String, &str)> = vec![(
+                "least tf".into(),
+                format!("{:.6}", found.tf),
+                "s (feasible)",
+            )];
+            if found.below_reason == sta_sweep::FREE_FINAL_TIME {
+                // one solve of the free-final-time problem: no duration below was tried
+                rows.push(("  by".into(), found.below_reason.clone(), ""));
+            } else {
+                rows.push((
                     if found.tf_below < found.tf - 0.5 * search.xtol {
                         "tf - xtol".into()
                     } else {
@@ -454,9 +457,9 @@ fn finish(
                     },
                     format!("{:.6}", found.tf_below),
                     "s (infeasible)",
-                ),
-                ("  because".into(), found.below_reason.clone(), ""),
-            ];
+                ));
+                rows.push(("  because".into(), found.below_reason.clone(), ""));
+            }
             if let Some(b) = bound {
                 rows.push((
                     "lower bound".into(),

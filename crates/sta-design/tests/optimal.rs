@@ -51,6 +51,8 @@ fn a_boundary_other_than_rest_is_designed_and_impossible_limits_exit_2() {
     )
     .unwrap_err();
     assert_eq!(err.exit_code(), 2, "{err}");
-    let robust = design(&DesignSpec::new(crane(), 1.0, 4.0).with_choice(DesignChoice::named("optimal").robust()));
+    let robust = design(
+        &DesignSpec::new(crane(), 1.0, 4.0).with_choice(DesignChoice::named("optimal").robust()),
+    );
     assert_eq!(robust.unwrap_err().exit_code(), 2);
 }

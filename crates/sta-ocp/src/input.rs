@@ -14,6 +14,9 @@
 //! enter the cart's velocity and position linearly for a given `T`:
 //! `x0'(τ_k) = v_s + T I_k·c`, `x0(τ_k) = x_s + v_s T τ_k + T² J_k·c`.
 
+// Index loops over the Hermite blocks read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 /// `∫_0^1 H(s) ds` for `H = (H00, H10, H01, H11)`.
 const INT1: [f64; 4] = [0.5, 1.0 / 12.0, 0.5, -1.0 / 12.0];
 /// `∫_0^1 (1 − s) H(s) ds`.

@@ -1,6 +1,9 @@
 //! The optimal designs re-simulated by the simulator, which knows nothing of how they were
 //! made, and the optimum checked against an independent computation.
 
+// Index loops over the small matrices read as the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use std::sync::Arc;
 
 use sta_core::{Boundary, CartMotion, Chain, EndState, Move, Orientation, Pendulum, Plant};

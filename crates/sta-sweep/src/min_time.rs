@@ -349,7 +349,7 @@ pub fn kinematic_lower_bound(
 /// What the least-time optimal control reports as the duration "below" its answer: none was
 /// searched, the free-final-time problem (T12.31) has no shorter duration near its optimum.
 pub const FREE_FINAL_TIME: &str =
-    "the free-final-time optimum on the exact model (docs/theory.md (T12.31)): no search below";
+    "the free-final-time optimum on the exact model (docs/theory.md (T12.31)), one solve";
 
 /// The least duration as the free-final-time optimal control on the exact model
 /// (`--ansatz optimal`, `docs/theory.md` §12.3) instead of a search over tf: one solve, the
