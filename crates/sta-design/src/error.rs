@@ -24,6 +24,9 @@ pub enum DesignError {
     /// The exact design by shooting failed.
     #[error(transparent)]
     Shooting(#[from] sta_exact::shooting::ShootingError),
+    /// The exact optimal control failed (no convergence, certified infeasible limits).
+    #[error(transparent)]
+    Ocp(#[from] sta_ocp::OcpError),
     /// The wall-time budget ran out before this design was started.
     #[error("the time budget of {} s ran out before this design (raise it with --max-seconds)", sta_core::number_text(*.seconds))]
     TimeBudget {
@@ -49,6 +52,7 @@ impl DesignError {
             DesignError::Optim(e) => e.verdict(),
             DesignError::Exact(e) => e.verdict(),
             DesignError::Shooting(e) => e.verdict(),
+            DesignError::Ocp(e) => e.verdict(),
             DesignError::Simulation(e) => e.verdict(),
             DesignError::TimeBudget { .. } => Verdict::TimeBudget,
             DesignError::Numerical(_) => Verdict::Numerical,

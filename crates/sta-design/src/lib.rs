@@ -33,6 +33,7 @@ pub mod insensitive;
 mod kinds;
 mod methods;
 mod outcome;
+pub mod optimal;
 mod plant;
 pub mod plants;
 pub mod report;

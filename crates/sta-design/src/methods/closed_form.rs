@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 
 use sta_core::{bases, Ansatz, LinearDesign, Move, Plant, Protocol, SolveReport};
 
-use super::{exact_family, DesignJob, DesignMethod};
+use super::{linear_family, DesignJob, DesignMethod};
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
 use crate::error::DesignError;
@@ -27,7 +27,7 @@ pub(crate) struct ClosedForm {
 
 impl DesignMethod for ClosedForm {
     fn takes(&self, choice: &DesignChoice) -> bool {
-        !exact_family(choice) && !choice.optimised()
+        linear_family(choice) && !choice.optimised()
     }
 
     fn check(&self, choice: &DesignChoice) -> Result<(), DesignError> {

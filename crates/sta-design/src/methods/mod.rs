@@ -1,7 +1,7 @@
 //! The design methods, one file each, and the one list the [`Designer`](crate::Designer)
 //! routes by: the exact inversion by Newton's method (`docs/theory.md` §5, (T5.1)–(T5.4)), the
 //! exact design by multiple shooting (§8), the closed-form linear design ((T2.4)–(T2.6),
-//! (T7.6)) and the optimiser (§4).
+//! (T7.6)), the optimiser (§4) and the exact optimal control (§12.3).
 //!
 //! A method says which choices it takes (by name and options), refuses the options it cannot
 //! honour when the designer is made, says whether it applies to a built plant, and designs a
@@ -9,6 +9,7 @@
 
 mod closed_form;
 mod newton;
+mod optimal;
 mod optimiser;
 mod shooting;
 
@@ -56,6 +57,7 @@ pub(crate) fn registry() -> Vec<Box<dyn DesignMethod>> {
         Box::new(shooting::Shooting),
         Box::new(closed_form::ClosedForm::default()),
         Box::new(optimiser::Optimiser),
+        Box::new(optimal::Optimal),
     ]
 }
 
@@ -91,6 +93,12 @@ impl DesignJob<'_> {
             )))
         }
     }
+}
+
+/// Whether the choice names a basis for a linear design: not an exact design, not the optimal
+/// control.
+fn linear_family(choice: &DesignChoice) -> bool {
+    !exact_family(choice) && !optimal::optimal_family(choice)
 }
 
 /// Whether `name` is one of the exact designs (Newton's `exact`, `exact:BASIS`, or

@@ -5,7 +5,7 @@
 use sta_core::bases;
 use sta_optim::DesignRequest;
 
-use super::{exact_family, DesignJob, DesignMethod};
+use super::{linear_family, DesignJob, DesignMethod};
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
 use crate::error::DesignError;
@@ -17,7 +17,7 @@ pub(crate) struct Optimiser;
 
 impl DesignMethod for Optimiser {
     fn takes(&self, choice: &DesignChoice) -> bool {
-        !exact_family(choice) && choice.optimised()
+        linear_family(choice) && choice.optimised()
     }
 
     fn check(&self, choice: &DesignChoice) -> Result<(), DesignError> {
