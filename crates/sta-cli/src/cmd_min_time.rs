@@ -11,7 +11,7 @@ use serde::Serialize;
 use serde_json::Value;
 use sta_core::{CartFigures, Move};
 use sta_design::PlantSpec;
-use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeSearch, Verdict};
+use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeError, MinTimeSearch, Verdict};
 
 use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::cart_rows;
