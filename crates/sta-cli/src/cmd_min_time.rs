@@ -375,16 +375,16 @@ fn finish(
         default_jerk,
         sim,
     } = f;
-    let sim = sim.clone();
+    let sim = *sim;
     let mv = MoveArgs {
         d: args.d,
         tf: found.tf,
     };
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
-    let truth = args.sim.plant_spec(&spec)?;
+    let truth = args.sim.plant_spec(spec)?;
     let check = crate::exact_check::check(
         &designed,
-        &spec,
+        spec,
         Some(&truth),
         &sim,
         args.theta_final_max
@@ -397,7 +397,7 @@ fn finish(
     } else {
         check.fictitious_angle_deg
     };
-    let mut design = crate::cmd_design::params(&spec, &mv, &choice);
+    let mut design = crate::cmd_design::params(spec, &mv, choice);
     // the duration is the answer, not an input
     design.tf = None;
     let params = MinTimeParams {
@@ -435,10 +435,10 @@ fn finish(
             emit(&format!(
                 "min-time {}: {}, g = {} m/s^2, d = {} m; {}\n",
                 designed.name(),
-                crate::cmd_design::plant_text(&spec),
+                crate::cmd_design::plant_text(spec),
                 spec.g,
                 args.d,
-                describe_limits(&choice, args.theta_final_max, default_jerk)
+                describe_limits(choice, args.theta_final_max, default_jerk)
             ))?;
             let mut rows: Vec<(String, String, &str)> = vec![(
                 "least tf".into(),
