@@ -74,8 +74,9 @@ fn step_peak_acceleration() -> f64 {
     420.0 / (25.0 * 5f64.sqrt())
 }
 
-/// The value and the derivatives `out[k] = p^(k)(u)` of the polynomial `Σ c_i u^i`.
-fn poly_derivatives(c: &[f64], u: f64, out: &mut [f64]) {
+/// The value and the derivatives `out[k] = p^(k)(u)` of the polynomial `Σ c_i u^i`
+/// (monomial coefficients, lowest degree first).
+pub fn polynomial_derivatives(c: &[f64], u: f64, out: &mut [f64]) {
     for (k, o) in out.iter_mut().enumerate() {
         // Horner on the k-th derivative's coefficients i!/(i−k)! c_i
         let mut acc = 0.0;
@@ -169,7 +170,7 @@ impl HoistProfile {
             out[0] = if t <= self.start { self.l0 } else { self.l1 };
             return;
         }
-        poly_derivatives(&STEP, u, out);
+        polynomial_derivatives(&STEP, u, out);
         let delta = self.l1 - self.l0;
         let mut scale = delta;
         for (k, o) in out.iter_mut().enumerate() {
@@ -312,7 +313,7 @@ impl HoistMove {
     pub fn load_path(&self, t: f64, out: &mut [f64]) {
         let tf = self.mv.tf();
         let tau = (t / tf).clamp(0.0, 1.0);
-        poly_derivatives(&LOAD_PATH, tau, out);
+        polynomial_derivatives(&LOAD_PATH, tau, out);
         let mut scale = self.mv.d();
         for o in out.iter_mut() {
             *o *= scale;
@@ -334,12 +335,18 @@ impl HoistMove {
     /// The designed angle on the linear model, `θ = −x_L''/(g − l'')` (T11.3), with its first
     /// two derivatives (rad, rad/s, rad/s²).
     pub fn designed_angle(&self, t: f64) -> [f64; 3] {
+        let th = self.designed_angle_jet(t);
+        [th[0], th[1], th[2]]
+    }
+
+    /// [`designed_angle`](Self::designed_angle) with its third derivative (rad/s³).
+    pub fn designed_angle_jet(&self, t: f64) -> [f64; 4] {
         if t <= 0.0 || t >= self.mv.tf() {
-            return [0.0; 3];
+            return [0.0; 4];
         }
         let (a, w, _, _) = self.jets(t);
         let th = jet_mul(a, w);
-        [-th[0], -th[1], -th[2]]
+        [-th[0], -th[1], -th[2], -th[3]]
     }
 }
 

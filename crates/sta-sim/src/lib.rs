@@ -13,6 +13,7 @@
 #![warn(missing_docs)]
 
 pub mod dop853;
+pub mod hoist;
 mod error;
 mod fictitious;
 mod force;
@@ -30,6 +31,7 @@ pub use fictitious::FictitiousAngle;
 pub use force_driven::ForceDrivenOutcome;
 pub use force_law::{DesignedForce, ForceLaw};
 pub use hermite::Quintic;
+pub use hoist::{simulate_hoist, HoistOutcome, HoistTrace};
 pub use models::FALL_ANGLE;
 pub use outcome::{ForceFigures, LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
 pub use settings::{ErrorControl, Formulation, Method, SimSettings, MAX_TOLERANCE, MIN_ATOL};

@@ -1,0 +1,231 @@
+//! The hoisting crane's simulators: the hanging load on a rope whose length l(t) is prescribed,
+//! under a prescribed trolley, on the exact model `l θ'' + 2 l' θ' + g sin θ = −x0'' cos θ`
+//! (`docs/theory.md` (T11.1)) and the linear one (T11.2), through the crate's DOP853.
+//!
+//! The length varies in time, so these are not [`Plant`](sta_core::Plant)s (whose right-hand
+//! side has no time): the rope is a second input channel, read from its
+//! [`HoistProfile`]. The exact model is integrated in the deviation form from the design's
+//! own angle (T6.1), the linear one directly, so that a linear design's rest at the end is
+//! measured, not assumed. Θ at tf is that of the pendulum of the final length (T11.11).
+
+use sta_core::{CartMotion, HoistProfile, Orientation, Pendulum};
+
+use crate::dop853::{self, Settings};
+use crate::error::SimError;
+use crate::fictitious::FictitiousAngle;
+use crate::models::FALL_ANGLE;
+use crate::settings::SimSettings;
+
+/// The figures of a hoisting run on both models.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoistOutcome {
+    /// θ(tf) on the exact model, rad (at the fall, when it fell).
+    pub theta_final: f64,
+    /// θ'(tf) on the exact model, rad/s.
+    pub theta_dot_final: f64,
+    /// Θ of the final state for the final length (T11.11); `None` when the load fell.
+    pub fictitious: Option<FictitiousAngle>,
+    /// max |θ| over the accepted steps' ends of the exact run, rad.
+    pub max_abs_theta: f64,
+    /// When |θ| reached π/2, s.
+    pub fell_at: Option<f64>,
+    /// θ(tf) on the linear model, rad.
+    pub linear_theta_final: f64,
+    /// θ'(tf) on the linear model, rad/s.
+    pub linear_theta_dot_final: f64,
+    /// The rope's length at tf, m.
+    pub rope_length_final: f64,
+    /// Right-hand-side evaluations of both runs.
+    pub evaluations: u32,
+}
+
+impl HoistOutcome {
+    /// Θ in degrees, when defined.
+    pub fn fictitious_angle_deg(&self) -> Option<f64> {
+        self.fictitious.and_then(|f| f.degrees())
+    }
+}
+
+/// A hoisting run sampled at evenly spaced instants: the exact and linear angles.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HoistTrace {
+    /// Instants, s.
+    pub t: Vec<f64>,
+    /// θ on the exact model, rad.
+    pub theta: Vec<f64>,
+    /// θ' on the exact model, rad/s.
+    pub theta_dot: Vec<f64>,
+    /// θ on the linear model, rad.
+    pub theta_linear: Vec<f64>,
+}
+
+/// The designed angle (with its first two derivatives) the exact run departs from.
+fn reference(trolley: &dyn CartMotion, t: f64) -> [f64; 3] {
+    let mut r = [[0.0; 3]; 1];
+    trolley.reference(t, &mut r);
+    r[0]
+}
+
+/// One integration of `[q, q']` with `q'' = accel(t, q, q')`, sampling `samples` (sorted) by the
+/// quintic dense output; stops when `stop(t, q)` holds. Returns the end state, the largest
+/// `|shown(t, q)|` at the steps' ends, the stop time and the evaluations.
+#[allow(clippy::type_complexity)]
+fn run(
+    accel: impl Fn(f64, f64, f64) -> f64,
+    shown: impl Fn(f64, f64) -> f64,
+    tf: f64,
+    s: &SimSettings,
+    samples: &[f64],
+    out: &mut Vec<[f64; 2]>,
+) -> Result<([f64; 2], f64, Option<f64>, u32), SimError> {
+    let settings = Settings {
+        rtol: s.rtol,
+        atol: s.atol,
+        h_max: tf,
+        max_steps: s.max_steps,
+        growth: 0.0,
+    };
+    let (mut end, mut peak, mut fell, mut bad) = ([0.0; 2], 0.0f64, None, None);
+    let mut next = 0;
+    let counts = dop853::integrate_steps(
+        |t, y: &[f64; 2], dy: &mut [f64; 2]| *dy = [y[1], accel(t, y[0], y[1])],
+        0.0,
+        tf,
+        [0.0; 2],
+        &settings,
+        |step| {
+            let q = step.second_order(0);
+            while next < samples.len() && samples[next] <= step.t {
+                let ts = samples[next];
+                out.push([q.value(ts), q.rate(ts)]);
+                next += 1;
+            }
+            end = *step.y;
+            if !(end[0].is_finite() && end[1].is_finite()) {
+                bad = Some(step.t);
+                return true;
+            }
+            let th = shown(step.t, end[0]).abs();
+            peak = peak.max(th);
+            if th >= FALL_ANGLE {
+                fell = Some(step.t);
+                return true;
+            }
+            false
+        },
+    )
+    .map_err(|e| SimError::Integration {
+        t: tf,
+        reason: e.to_string(),
+    })?;
+    if let Some(t) = bad {
+        return Err(SimError::NonFinite { t });
+    }
+    Ok((end, peak, fell, counts.evaluations))
+}
+
+/// Simulates `trolley` with the rope following `rope` under gravity `g` (m/s²) on the exact
+/// and the linear model, both starting at rest; `points > 1` also samples both runs.
+pub fn simulate_hoist(
+    trolley: &dyn CartMotion,
+    rope: &HoistProfile,
+    g: f64,
+    settings: &SimSettings,
+    points: usize,
+) -> Result<(HoistOutcome, HoistTrace), SimError> {
+    let tf = trolley.duration();
+    if !(tf.is_finite() && tf > 0.0) {
+        return Err(SimError::InvalidInput {
+            name: "tf",
+            value: tf,
+            reason: "the motion's duration must be positive and finite",
+        });
+    }
+    let samples: Vec<f64> = if points > 1 {
+        (0..points)
+            .map(|i| tf * i as f64 / (points - 1) as f64)
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let rope_at = |t: f64| {
+        let mut l = [0.0; 2];
+        rope.derivatives(t, &mut l);
+        l
+    };
+    // exact model, deviation η = θ − θ_ref from the design's angle (T6.1)
+    let mut exact_samples = Vec::with_capacity(samples.len());
+    let (e, max_eta_theta, fell, ev_exact) = run(
+        |t, eta, eta_dot| {
+            let r = reference(trolley, t);
+            let (th, thd) = (r[0] + eta, r[1] + eta_dot);
+            let [l, ld] = rope_at(t);
+            let u = trolley.acceleration(t);
+            (-u * th.cos() - 2.0 * ld * thd - g * th.sin()) / l - r[2]
+        },
+        |t, eta| reference(trolley, t)[0] + eta,
+        tf,
+        settings,
+        &samples,
+        &mut exact_samples,
+    )?;
+    let t_end = fell.unwrap_or(tf);
+    let r = reference(trolley, t_end);
+    let (theta_final, theta_dot_final) = (r[0] + e[0], r[1] + e[1]);
+    let mut linear_samples = Vec::with_capacity(samples.len());
+    let (lin, _, _, ev_linear) = run(
+        |t, th, thd| {
+            let [l, ld] = rope_at(t);
+            (-trolley.acceleration(t) - 2.0 * ld * thd - g * th) / l
+        },
+        // the linear model has no fall
+        |_, _| 0.0,
+        tf,
+        settings,
+        &samples,
+        &mut linear_samples,
+    )?;
+    let l1 = rope.final_length();
+    let fictitious = match fell {
+        Some(_) => None,
+        None => {
+            let p = Pendulum::new(l1)
+                .and_then(|p| p.with_gravity(g))
+                .map_err(|_| SimError::InvalidInput {
+                    name: "l-final",
+                    value: l1,
+                    reason: "the final length and g must be positive",
+                })?
+                .with_orientation(Orientation::Hanging);
+            Some(FictitiousAngle::from_state(&p, theta_final, theta_dot_final))
+        }
+    };
+    let mut trace = HoistTrace::default();
+    for (i, &t) in samples.iter().enumerate() {
+        let (Some(x), Some(y)) = (exact_samples.get(i), linear_samples.get(i)) else {
+            break;
+        };
+        let r = reference(trolley, t);
+        trace.t.push(t);
+        trace.theta.push(r[0] + x[0]);
+        trace.theta_dot.push(r[1] + x[1]);
+        trace.theta_linear.push(y[0]);
+    }
+    Ok((
+        HoistOutcome {
+            theta_final,
+            theta_dot_final,
+            fictitious,
+            max_abs_theta: max_eta_theta,
+            fell_at: fell,
+            linear_theta_final: lin[0],
+            linear_theta_dot_final: lin[1],
+            rope_length_final: rope_at(tf)[0],
+            evaluations: ev_exact + ev_linear,
+        },
+        trace,
+    ))
+}
+
+#[cfg(test)]
+mod tests;
