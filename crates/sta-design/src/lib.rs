@@ -29,6 +29,7 @@ mod designed;
 mod designer;
 mod error;
 pub mod exact_check;
+pub mod hoist;
 pub mod insensitive;
 mod kinds;
 mod plant;

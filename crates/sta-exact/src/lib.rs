@@ -30,11 +30,13 @@ mod error;
 mod name;
 mod newton;
 mod protocol;
+pub mod hoist;
 pub mod shooting;
 pub mod spectral;
 
 pub use conditions::DOMAIN;
 pub use design::{ExactDesign, DEFAULT_NODES, DEFAULT_ROBUST_NODES};
 pub use error::{ExactError, Failure};
+pub use hoist::HoistExactDesign;
 pub use name::{design_name, is_exact_name, parse_name};
 pub use protocol::{ExactProtocol, ExactReport, ExactSample};
