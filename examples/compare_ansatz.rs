@@ -212,7 +212,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // the shooting designs are integrated directly with tolerances on the final state; their
     // end state is near zero, so rtol 1e-14 resolves it where 1e-12 would leave ~1e-11 rad
     let chain_sim = Simulator::new(SimSettings::default().rtol(1e-14).atol(1e-18))?;
-    chain_table(&chain_sim)
+    chain_table(&chain_sim)?;
+    hoist_table()
+}
+
+/// Hoisting during the move (`docs/theory.md` §11.1): d = 20 m in tf = 20 s while the rope goes
+/// from 8 m to 3 m, the linear design (the load path d·a1) and the exact one, each simulated on
+/// the exact and linear models; the same move at a constant 8 m for comparison.
+fn hoist_table() -> Result<(), Box<dyn std::error::Error>> {
+    use sta_design::hoist::{design_hoist, HoistSpec, TrolleyLimits};
+    let settings = SimSettings::default().rtol(1e-12).atol(1e-15);
+    println!("\n## hoisting: d = 20 m, tf = 20 s, l 8 -> 3 m (hanging, rtol 1e-12)\n");
+    println!("| design | l final (m) | peak v (m/s) | peak a (m/s^2) | Θ exact (deg) | linear θ(tf) (rad) | time (ms) |");
+    println!("|---|---|---|---|---|---|---|");
+    for (l1, exact) in [(3.0, false), (3.0, true), (8.0, false), (8.0, true)] {
+        let spec = HoistSpec { l0: 8.0, l1, start: 0.0, end: 20.0, v_max: None, a_max: None };
+        let start = Instant::now();
+        let d = design_hoist(Move::new(20.0, 20.0)?, &spec, 9.81, exact, TrolleyLimits::default())?;
+        let (o, _) = sta_sim::simulate_hoist(d.motion(), d.rope(), 9.81, &settings, 0)?;
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        let f = CartFigures::measure(d.motion(), CartFigures::DEFAULT_POINTS);
+        println!(
+            "| {} | {:.3} | {:.4} | {:.4} | {} | {:.2e} | {:.1} |",
+            d.name(),
+            l1,
+            f.peak_velocity,
+            f.peak_acceleration,
+            o.fictitious_angle_deg().map_or("-".into(), |t| format!("{t:.3e}")),
+            o.linear_theta_final,
+            ms,
+        );
+    }
+    Ok(())
 }
 
 /// The double pendulum (unit masses): a crane's hook and load, hanging, in two sizes, and an

@@ -25,8 +25,11 @@ pub struct SimulateArgs {
     source: DesignSource,
     #[command(flatten)]
     sim: SimArgs,
+    #[command(flatten)]
+    hoist: crate::hoist_args::HoistArgs,
     /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear, and
-    /// for a chain theta_k,theta_dot_k,theta_linear_k of every further link k = 2, 3, …);
+    /// for a chain theta_k,theta_dot_k,theta_linear_k of every further link k = 2, 3, …; with
+    /// --l-final the rope's l_m,l_dot_m_s,l_ddot_m_s2);
     /// `-` writes it to standard output instead of the report.
     #[arg(long)]
     trace: Option<PathBuf>,
@@ -94,6 +97,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             2,
             crate::args::MAX_TRACE_POINTS,
         )?;
+    }
+    if args.hoist.active(&args.source) {
+        let trace = args.trace.as_deref().map(|p| (p, args.trace_points));
+        return crate::hoist_args::simulate(&args.source, &args.hoist, &args.sim, args.format, trace);
     }
     let (src, designed) = args.source.design()?;
     let plant_spec = args.sim.plant_spec(&src.plant)?;

@@ -34,6 +34,7 @@ mod error;
 mod exact_check;
 mod force_column;
 mod force_input;
+mod hoist_args;
 mod min_time_verdict;
 mod output;
 mod sink;

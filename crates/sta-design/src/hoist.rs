@@ -141,3 +141,107 @@ pub fn design_hoist(
     }
     Ok(designed)
 }
+
+/// The report of a hoisting move simulated on both models (SI units in the keys' suffixes; the
+/// keys shared with `simulate`'s report keep its names).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoistReport {
+    /// The design's name.
+    pub design: &'static str,
+    /// The move's distance, m.
+    pub d_m: f64,
+    /// The move's duration, s.
+    pub tf_s: f64,
+    /// Rope length at the start, m.
+    pub rope_length_m: f64,
+    /// Rope length at the end, m.
+    pub rope_length_final_m: f64,
+    /// Start of the hoisting, s.
+    pub hoist_start_s: f64,
+    /// End of the hoisting, s.
+    pub hoist_end_s: f64,
+    /// max |l'|, m/s.
+    pub hoist_peak_velocity_m_s: f64,
+    /// max |l''|, m/s².
+    pub hoist_peak_acceleration_m_s2: f64,
+    /// Θ for the final length (T11.11), degrees; `None` when it fell or is out of range.
+    pub fictitious_angle_deg: Option<f64>,
+    /// Whether the excitation exceeds the measure's range.
+    pub excitation_out_of_range: bool,
+    /// θ(tf) on the exact model, rad.
+    pub theta_final_rad: f64,
+    /// θ'(tf) on the exact model, rad/s.
+    pub theta_dot_final_rad_s: f64,
+    /// max |θ| on the exact model, degrees.
+    pub max_abs_theta_deg: f64,
+    /// Whether the load fell (|θ| reached 90°).
+    pub fell: bool,
+    /// When it fell, s.
+    pub fell_at_s: Option<f64>,
+    /// θ(tf) on the linear model, rad.
+    pub linear_theta_final_rad: f64,
+    /// θ'(tf) on the linear model, rad/s.
+    pub linear_theta_dot_final_rad_s: f64,
+    /// The trolley's x0(tf), m.
+    pub cart_final_m: f64,
+    /// The trolley's max |x0'|, m/s.
+    pub peak_velocity_m_s: f64,
+    /// The trolley's max |x0''|, m/s².
+    pub peak_acceleration_m_s2: f64,
+    /// The trolley's max |x0'''|, m/s³.
+    pub peak_jerk_m_s3: f64,
+    /// min x0, m.
+    pub cart_min_m: f64,
+    /// max x0, m.
+    pub cart_max_m: f64,
+    /// The integrator's relative tolerance.
+    pub rtol: f64,
+    /// The integrator's absolute tolerance.
+    pub atol: f64,
+}
+
+impl HoistReport {
+    /// The report of `designed` simulated to `outcome` at tolerances `(rtol, atol)`.
+    pub fn new(
+        designed: &HoistDesigned,
+        outcome: &sta_sim::HoistOutcome,
+        tolerances: (f64, f64),
+    ) -> Self {
+        let m = designed.motion();
+        let rope = designed.rope();
+        let (start, end) = rope.interval();
+        let peaks = rope.peaks();
+        let f = CartFigures::measure(m, CartFigures::DEFAULT_POINTS);
+        Self {
+            design: designed.name(),
+            d_m: m.cart(m.duration()).position,
+            tf_s: m.duration(),
+            rope_length_m: rope.initial(),
+            rope_length_final_m: outcome.rope_length_final,
+            hoist_start_s: start,
+            hoist_end_s: end,
+            hoist_peak_velocity_m_s: peaks.velocity,
+            hoist_peak_acceleration_m_s2: peaks.acceleration,
+            fictitious_angle_deg: outcome.fictitious_angle_deg(),
+            excitation_out_of_range: matches!(
+                outcome.fictitious,
+                Some(sta_sim::FictitiousAngle::OutOfRange { .. })
+            ),
+            theta_final_rad: outcome.theta_final,
+            theta_dot_final_rad_s: outcome.theta_dot_final,
+            max_abs_theta_deg: outcome.max_abs_theta.to_degrees(),
+            fell: outcome.fell_at.is_some(),
+            fell_at_s: outcome.fell_at,
+            linear_theta_final_rad: outcome.linear_theta_final,
+            linear_theta_dot_final_rad_s: outcome.linear_theta_dot_final,
+            cart_final_m: f.final_position,
+            peak_velocity_m_s: f.peak_velocity,
+            peak_acceleration_m_s2: f.peak_acceleration,
+            peak_jerk_m_s3: f.peak_jerk,
+            cart_min_m: f.min_position,
+            cart_max_m: f.max_position,
+            rtol: tolerances.0,
+            atol: tolerances.1,
+        }
+    }
+}

@@ -170,10 +170,10 @@ impl HoistExactDesign {
                 let (a, _, grad, th) = self.trolley(t);
                 peak = peak.max(th);
                 let ww = [w * h, w * h * (tf - t)];
-                for r in 0..2 {
-                    f[r] += ww[r] * a;
-                    for (k, g) in grad.iter().enumerate() {
-                        jac[r][k] += ww[r] * g;
+                for ((fr, row), wr) in f.iter_mut().zip(jac.iter_mut()).zip(ww) {
+                    *fr += wr * a;
+                    for (j, g) in row.iter_mut().zip(grad) {
+                        *j += wr * g;
                     }
                 }
             }

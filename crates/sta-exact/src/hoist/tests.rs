@@ -30,9 +30,7 @@ fn rk4_exact(m: &dyn CartMotion, l0: f64, l1: f64, tf: f64, n: usize) -> [f64; 2
         let k2 = f(t + h / 2.0, [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]]);
         let k3 = f(t + h / 2.0, [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]]);
         let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-        for j in 0..2 {
-            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
+        y = [0, 1].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
     }
     y
 }
