@@ -226,9 +226,22 @@ fn hoist_table() -> Result<(), Box<dyn std::error::Error>> {
     println!("| design | l final (m) | peak v (m/s) | peak a (m/s^2) | Θ exact (deg) | linear θ(tf) (rad) | time (ms) |");
     println!("|---|---|---|---|---|---|---|");
     for (l1, exact) in [(3.0, false), (3.0, true), (8.0, false), (8.0, true)] {
-        let spec = HoistSpec { l0: 8.0, l1, start: 0.0, end: 20.0, v_max: None, a_max: None };
+        let spec = HoistSpec {
+            l0: 8.0,
+            l1,
+            start: 0.0,
+            end: 20.0,
+            v_max: None,
+            a_max: None,
+        };
         let start = Instant::now();
-        let d = design_hoist(Move::new(20.0, 20.0)?, &spec, 9.81, exact, TrolleyLimits::default())?;
+        let d = design_hoist(
+            Move::new(20.0, 20.0)?,
+            &spec,
+            9.81,
+            exact,
+            TrolleyLimits::default(),
+        )?;
         let (o, _) = sta_sim::simulate_hoist(d.motion(), d.rope(), 9.81, &settings, 0)?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
         let f = CartFigures::measure(d.motion(), CartFigures::DEFAULT_POINTS);
@@ -238,7 +251,8 @@ fn hoist_table() -> Result<(), Box<dyn std::error::Error>> {
             l1,
             f.peak_velocity,
             f.peak_acceleration,
-            o.fictitious_angle_deg().map_or("-".into(), |t| format!("{t:.3e}")),
+            o.fictitious_angle_deg()
+                .map_or("-".into(), |t| format!("{t:.3e}")),
             o.linear_theta_final,
             ms,
         );

@@ -6,8 +6,23 @@ mod common;
 use common::{fails, json, ok};
 
 const HOIST: &[&str] = &[
-    "simulate", "--l", "8", "--l-final", "3", "--d", "20", "--tf", "20", "--system", "hanging",
-    "--rtol", "1e-12", "--atol", "1e-15", "--format", "json",
+    "simulate",
+    "--l",
+    "8",
+    "--l-final",
+    "3",
+    "--d",
+    "20",
+    "--tf",
+    "20",
+    "--system",
+    "hanging",
+    "--rtol",
+    "1e-12",
+    "--atol",
+    "1e-15",
+    "--format",
+    "json",
 ];
 
 fn with(extra: &[&str]) -> Vec<&'static str> {
@@ -58,7 +73,16 @@ fn bad_hoists_are_refused_in_one_line() {
     // 5 m in 1 s: l'' peaks at 37.6 m/s² > g
     fails(
         &[
-            "simulate", "--l", "8", "--l-final", "3", "--d", "1", "--tf", "1", "--system",
+            "simulate",
+            "--l",
+            "8",
+            "--l-final",
+            "3",
+            "--d",
+            "1",
+            "--tf",
+            "1",
+            "--system",
             "hanging",
         ],
         2,
@@ -72,14 +96,31 @@ fn bad_hoists_are_refused_in_one_line() {
     fails(&with(&["--a-max", "0.1"]), 2, "a-max");
     fails(
         &[
-            "simulate", "--l", "8", "--l-final", "3", "--d", "20", "--tf", "20",
+            "simulate",
+            "--l",
+            "8",
+            "--l-final",
+            "3",
+            "--d",
+            "20",
+            "--tf",
+            "20",
         ],
         2,
         "hanging",
     );
     fails(
         &[
-            "simulate", "--l", "8,3", "--l-final", "3", "--d", "20", "--tf", "20", "--system",
+            "simulate",
+            "--l",
+            "8,3",
+            "--l-final",
+            "3",
+            "--d",
+            "20",
+            "--tf",
+            "20",
+            "--system",
             "hanging",
         ],
         2,

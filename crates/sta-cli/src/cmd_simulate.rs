@@ -100,7 +100,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     }
     if args.hoist.active(&args.source) {
         let trace = args.trace.as_deref().map(|p| (p, args.trace_points));
-        return crate::hoist_args::simulate(&args.source, &args.hoist, &args.sim, args.format, trace);
+        return crate::hoist_args::simulate(
+            &args.source,
+            &args.hoist,
+            &args.sim,
+            args.format,
+            trace,
+        );
     }
     let (src, designed) = args.source.design()?;
     let plant_spec = args.sim.plant_spec(&src.plant)?;

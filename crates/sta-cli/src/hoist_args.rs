@@ -23,10 +23,20 @@ pub struct HoistArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub l_final: Option<f64>,
     /// Start of the hoisting, s (default 0).
-    #[arg(long, value_name = "S", requires = "l_final", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        requires = "l_final",
+        allow_negative_numbers = true
+    )]
     pub hoist_start: Option<f64>,
     /// End of the hoisting, s (default tf).
-    #[arg(long, value_name = "S", requires = "l_final", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        requires = "l_final",
+        allow_negative_numbers = true
+    )]
     pub hoist_end: Option<f64>,
     /// Limit on the hoist's speed |l'|, m/s (a profile that breaks it is refused).
     #[arg(long, requires = "l_final", allow_negative_numbers = true)]
@@ -66,13 +76,19 @@ impl HoistArgs {
 
     /// Whether hoisting was asked for (and the length changes).
     pub fn active(&self, source: &DesignSource) -> bool {
-        let l0 = source.model.l.as_ref().and_then(|l| l.0.first().copied());
+        let l0 = first_length(source);
         match (self.l_final, l0) {
             (Some(l1), Some(l0)) => l1 != l0,
             (Some(_), None) => true,
             _ => false,
         }
     }
+}
+
+/// The design plant's first length, m, when it has one (asked of its plant kind).
+fn first_length(source: &DesignSource) -> Option<f64> {
+    let plant = source.model.spec().ok()?;
+    plant.values("l").ok()?.first().copied()
 }
 
 /// The design options a hoisting move does not take, refused by name.
@@ -92,12 +108,18 @@ fn refuse_unsupported(source: &DesignSource, sim: &SimArgs) -> Result<(), CliErr
         (c.f_max.is_some(), "--f-max"),
         (c.theta_max.is_some(), "--theta-max"),
         (c.insensitive.is_some(), "--insensitive"),
-        (sim.mismatched(), "--plant-* (the simulated rope is the designed one)"),
+        (
+            sim.mismatched(),
+            "--plant-* (the simulated rope is the designed one)",
+        ),
         (
             sim.method != MethodArg::Dop853,
             "--method (the hoisting crane is integrated by dop853)",
         ),
-        (sim.high_accuracy, "--high-accuracy (the exact run is in the deviation form already)"),
+        (
+            sim.high_accuracy,
+            "--high-accuracy (the exact run is in the deviation form already)",
+        ),
         (
             source.model.bodies.plant.is_some(),
             "--plant (the hoisting crane is a single hanging link: --l)",
@@ -120,15 +142,15 @@ pub fn simulate(
     trace: Option<(&Path, usize)>,
 ) -> Result<(), CliError> {
     refuse_unsupported(source, sim)?;
-    let l = match source.model.l.as_ref().map(|l| l.0.as_slice()) {
-        Some([l]) => *l,
-        _ => {
-            return Err(CliError::Usage(
+    let plant = source.model.spec()?;
+    let l =
+        match plant.values("l")?.as_slice() {
+            [l] => *l,
+            _ => return Err(CliError::Usage(
                 "hoisting (--l-final) takes a single link: one --l, the rope's length at the start"
                     .into(),
-            ))
-        }
-    };
+            )),
+        };
     if source.model.system != SystemArg::Hanging {
         return Err(CliError::Usage(
             "hoisting (--l-final) is for the hanging crane: give --system hanging".into(),
@@ -228,14 +250,22 @@ fn print_report(r: &HoistReport, g: f64) -> Result<(), CliError> {
                 .map_or("no".into(), |t| format!("yes, at t = {} s", num(t))),
             "",
         ),
-        ("linear theta(tf)".into(), num(r.linear_theta_final_rad), "rad"),
+        (
+            "linear theta(tf)".into(),
+            num(r.linear_theta_final_rad),
+            "rad",
+        ),
         (
             "linear theta'(tf)".into(),
             num(r.linear_theta_dot_final_rad_s),
             "rad/s",
         ),
         ("rope length at tf".into(), num(r.rope_length_final_m), "m"),
-        ("hoist peak |l'|".into(), num(r.hoist_peak_velocity_m_s), "m/s"),
+        (
+            "hoist peak |l'|".into(),
+            num(r.hoist_peak_velocity_m_s),
+            "m/s",
+        ),
         (
             "hoist peak |l''|".into(),
             num(r.hoist_peak_acceleration_m_s2),

@@ -27,10 +27,10 @@ mod cart_range;
 mod conditions;
 mod design;
 mod error;
+pub mod hoist;
 mod name;
 mod newton;
 mod protocol;
-pub mod hoist;
 pub mod shooting;
 pub mod spectral;
 

@@ -197,7 +197,11 @@ pub fn simulate_hoist(
                     reason: "the final length and g must be positive",
                 })?
                 .with_orientation(Orientation::Hanging);
-            Some(FictitiousAngle::from_state(&p, theta_final, theta_dot_final))
+            Some(FictitiousAngle::from_state(
+                &p,
+                theta_final,
+                theta_dot_final,
+            ))
         }
     };
     let mut trace = HoistTrace::default();

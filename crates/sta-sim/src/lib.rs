@@ -13,13 +13,13 @@
 #![warn(missing_docs)]
 
 pub mod dop853;
-pub mod hoist;
 mod error;
 mod fictitious;
 mod force;
 mod force_driven;
 mod force_law;
 mod hermite;
+pub mod hoist;
 mod models;
 mod outcome;
 mod settings;

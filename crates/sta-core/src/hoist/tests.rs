@@ -41,7 +41,11 @@ fn the_step_peaks_are_the_closed_forms() {
     }
     let p = r.peaks();
     assert!((p.velocity - v).abs() < 1e-9 * v, "{} {v}", p.velocity);
-    assert!((p.acceleration - a).abs() < 1e-8 * a, "{} {a}", p.acceleration);
+    assert!(
+        (p.acceleration - a).abs() < 1e-8 * a,
+        "{} {a}",
+        p.acceleration
+    );
     // at rest before and after, with the end lengths
     assert_eq!(r.state(1.0).position, 8.0);
     assert_eq!(r.state(13.0).position, 3.0);

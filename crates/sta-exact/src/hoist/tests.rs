@@ -20,15 +20,24 @@ fn rk4_exact(m: &dyn CartMotion, l0: f64, l1: f64, tf: f64, n: usize) -> [f64; 2
     let f = |t: f64, y: [f64; 2]| {
         let (l, ld) = rope(t);
         let u = m.acceleration(t);
-        [y[1], (-u * y[0].cos() - 2.0 * ld * y[1] - G * y[0].sin()) / l]
+        [
+            y[1],
+            (-u * y[0].cos() - 2.0 * ld * y[1] - G * y[0].sin()) / l,
+        ]
     };
     let h = tf / n as f64;
     let mut y = [0.0f64; 2];
     for i in 0..n {
         let t = i as f64 * h;
         let k1 = f(t, y);
-        let k2 = f(t + h / 2.0, [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]]);
-        let k3 = f(t + h / 2.0, [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]]);
+        let k2 = f(
+            t + h / 2.0,
+            [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+        );
+        let k3 = f(
+            t + h / 2.0,
+            [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+        );
         let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
         y = [0, 1].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
     }
@@ -41,7 +50,10 @@ fn the_exact_hoisting_design_ends_at_rest_on_the_exact_model() {
     let before = rk4_exact(&linear, 8.0, 3.0, 20.0, 20_000);
     let design = HoistExactDesign::solve(linear).unwrap();
     let after = rk4_exact(&design, 8.0, 3.0, 20.0, 20_000);
-    assert!(after[0].abs() <= 1e-9 && after[1].abs() <= 1e-9, "{after:?}");
+    assert!(
+        after[0].abs() <= 1e-9 && after[1].abs() <= 1e-9,
+        "{after:?}"
+    );
     // the linear design does not: the correction is real
     assert!(before[0].abs().max(before[1].abs()) > 1e-6, "{before:?}");
     assert!(design.coefficients().iter().any(|c| c.abs() > 1e-8));

@@ -27,15 +27,24 @@ fn rk4_exact(m: &HoistMove, n: usize) -> [f64; 2] {
     let f = |t: f64, y: [f64; 2]| {
         let (l, ld) = rope_by_hand(t);
         let u = m.cart(t).acceleration;
-        [y[1], (-u * y[0].cos() - 2.0 * ld * y[1] - G * y[0].sin()) / l]
+        [
+            y[1],
+            (-u * y[0].cos() - 2.0 * ld * y[1] - G * y[0].sin()) / l,
+        ]
     };
     let h = 20.0 / n as f64;
     let mut y = [0.0f64; 2];
     for i in 0..n {
         let t = i as f64 * h;
         let k1 = f(t, y);
-        let k2 = f(t + h / 2.0, [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]]);
-        let k3 = f(t + h / 2.0, [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]]);
+        let k2 = f(
+            t + h / 2.0,
+            [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+        );
+        let k3 = f(
+            t + h / 2.0,
+            [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+        );
         let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
         y = [0, 1].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
     }
@@ -52,7 +61,11 @@ fn theta_of(theta: f64, theta_dot: f64) -> f64 {
 fn the_hoisting_design_ends_at_rest_on_the_linear_model() {
     let (m, rope) = the_issue_move();
     let (o, _) = simulate_hoist(&m, &rope, G, &tight(), 0).unwrap();
-    assert!(o.linear_theta_final.abs() < 1e-12, "{:e}", o.linear_theta_final);
+    assert!(
+        o.linear_theta_final.abs() < 1e-12,
+        "{:e}",
+        o.linear_theta_final
+    );
     assert!(
         o.linear_theta_dot_final.abs() < 1e-12,
         "{:e}",
