@@ -125,6 +125,9 @@ pub fn design_hoist(
     } else {
         HoistDesigned::Linear(linear)
     };
+    if limits.v_max.is_none() && limits.a_max.is_none() {
+        return Ok(designed);
+    }
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
     for (limit, max, peak, unit) in [
         ("v-max", limits.v_max, figures.peak_velocity, "m/s"),

@@ -38,16 +38,20 @@ pub struct HoistExactDesign {
     iterations: usize,
 }
 
-/// `∫_a^b f` by `PANELS` panels of `NODES`-point Gauss–Legendre.
-fn integrate(a: f64, b: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+/// `∫_a^b f` of a pair of integrands by `PANELS` panels of `NODES`-point Gauss–Legendre.
+fn integrate(a: f64, b: f64, mut f: impl FnMut(f64) -> [f64; 2]) -> [f64; 2] {
     let rule = GaussLegendre::new(NODES);
     let h = (b - a) / PANELS as f64;
-    (0..PANELS)
-        .map(|p| {
-            let lo = a + p as f64 * h;
-            h * rule.integrate(|s| f(lo + s * h))
-        })
-        .sum()
+    let mut sum = [0.0; 2];
+    for p in 0..PANELS {
+        let lo = a + p as f64 * h;
+        for (&s, &w) in rule.nodes().iter().zip(rule.weights()) {
+            let v = f(lo + s * h);
+            sum[0] += h * w * v[0];
+            sum[1] += h * w * v[1];
+        }
+    }
+    sum
 }
 
 impl HoistExactDesign {
@@ -199,9 +203,14 @@ impl CartMotion for HoistExactDesign {
             };
         }
         let (acceleration, jerk, _, _) = self.trolley(t);
+        // one pass for both integrals of (T11.16): x0'' is the costly part
+        let [velocity, position] = integrate(0.0, t, |s| {
+            let a = self.trolley(s).0;
+            [a, (t - s) * a]
+        });
         CartState {
-            position: integrate(0.0, t, |s| (t - s) * self.trolley(s).0),
-            velocity: integrate(0.0, t, |s| self.trolley(s).0),
+            position,
+            velocity,
             acceleration,
             jerk,
         }
