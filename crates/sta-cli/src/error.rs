@@ -47,6 +47,9 @@ pub enum CliError {
     /// A computation gave a non-finite or otherwise unusable result (exit 4).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A hoisting design was refused or not found (`--l-final`).
+    #[error(transparent)]
+    Hoist(#[from] sta_design::hoist::HoistDesignError),
     /// Writing output failed.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -82,6 +85,7 @@ impl CliError {
             CliError::Plot(e) => e.verdict(),
             CliError::Track(e) => e.verdict(),
             CliError::Sweep(e) => e.verdict(),
+            CliError::Hoist(e) => e.verdict(),
             CliError::Numerical(_) => sta_core::Verdict::Numerical,
             CliError::Io { .. } => sta_core::Verdict::Output,
             CliError::Usage(_) | CliError::DesignFile(_) => sta_core::Verdict::Input,

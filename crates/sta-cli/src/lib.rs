@@ -35,6 +35,7 @@ mod exact_check;
 mod force_column;
 mod force_input;
 mod help_examples;
+mod hoist_args;
 mod min_time_verdict;
 mod output;
 mod sink;

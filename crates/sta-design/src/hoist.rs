@@ -1,0 +1,259 @@
+//! The one place a hoisting move's design is chosen (`docs/theory.md` §11.1): the load path
+//! `d·a1(τ)` as the flat output (T11.6) — the linear design — or its exact-model counterpart
+//! (T11.13)–(T11.16). What has no meaning with a rope of changing length is refused by name.
+
+use serde::Serialize;
+use sta_core::{CartFigures, CartMotion, HoistError, HoistMove, HoistProfile, Move};
+use sta_exact::{ExactError, HoistExactDesign};
+use thiserror::Error;
+
+/// Why a hoisting design is refused or not found.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum HoistDesignError {
+    /// The profile or move is invalid (a slack rope, a broken hoist limit, …).
+    #[error(transparent)]
+    Hoist(#[from] HoistError),
+    /// The exact design found no solution.
+    #[error(transparent)]
+    Exact(#[from] ExactError),
+    /// A design option that the hoisting move does not take.
+    #[error("with hoisting (--l-final), {0}")]
+    Unsupported(String),
+    /// The unique design breaks a trolley limit.
+    #[error(
+        "the hoisting design breaks --{limit}: its peak is {peak:.6} {unit} > {max} {unit} \
+         (a longer tf lowers it)"
+    )]
+    Limit {
+        /// The limit's flag name.
+        limit: &'static str,
+        /// The design's peak.
+        peak: f64,
+        /// The limit.
+        max: f64,
+        /// Unit.
+        unit: &'static str,
+    },
+}
+
+impl HoistDesignError {
+    /// What kind of failure this is: the profile's or the exact design's own verdict; an
+    /// option the hoisting move does not take is the input's, and a trolley limit broken by
+    /// the unique design is certified infeasible.
+    pub fn verdict(&self) -> sta_core::Verdict {
+        match self {
+            HoistDesignError::Hoist(e) => e.verdict(),
+            HoistDesignError::Exact(e) => e.verdict(),
+            HoistDesignError::Unsupported(_) => sta_core::Verdict::Input,
+            HoistDesignError::Limit { .. } => sta_core::Verdict::Infeasible,
+        }
+    }
+
+    /// The CLI's exit code: 2 for input and refusals, 4 when no exact solution was found.
+    pub fn exit_code(&self) -> i32 {
+        self.verdict().exit_code()
+    }
+}
+
+/// A hoisting design: the linear one, or the exact-model one.
+#[derive(Debug, Clone)]
+pub enum HoistDesigned {
+    /// The load path `d·a1(τ)` through (T11.4).
+    Linear(HoistMove),
+    /// The exact-model design (T11.13)–(T11.16).
+    Exact(HoistExactDesign),
+}
+
+impl HoistDesigned {
+    /// The trolley's motion.
+    pub fn motion(&self) -> &dyn CartMotion {
+        match self {
+            HoistDesigned::Linear(m) => m,
+            HoistDesigned::Exact(m) => m,
+        }
+    }
+
+    /// The rope's profile.
+    pub fn rope(&self) -> &HoistProfile {
+        match self {
+            HoistDesigned::Linear(m) => m.rope(),
+            HoistDesigned::Exact(m) => m.linear().rope(),
+        }
+    }
+
+    /// The design's name in reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            HoistDesigned::Linear(_) => "hoist",
+            HoistDesigned::Exact(_) => "hoist exact",
+        }
+    }
+}
+
+/// The hoist's options: its profile and its limits.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HoistSpec {
+    /// Rope length at the start, m.
+    pub l0: f64,
+    /// Rope length at the end, m.
+    pub l1: f64,
+    /// Start of the hoisting, s.
+    pub start: f64,
+    /// End of the hoisting, s.
+    pub end: f64,
+    /// Limit on |l'|, m/s.
+    pub v_max: Option<f64>,
+    /// Limit on |l''|, m/s².
+    pub a_max: Option<f64>,
+}
+
+/// Trolley limits checked on the unique design (m/s, m/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrolleyLimits {
+    /// Limit on |x0'|, m/s.
+    pub v_max: Option<f64>,
+    /// Limit on |x0''|, m/s².
+    pub a_max: Option<f64>,
+}
+
+/// Designs the hoisting move `mv` with the rope of `hoist` under gravity `g` (m/s²): the
+/// linear design, or with `exact` its exact-model counterpart; the trolley limits are checked
+/// on the design (the design is unique: a limit it breaks is refused, naming the peak).
+pub fn design_hoist(
+    mv: Move,
+    hoist: &HoistSpec,
+    g: f64,
+    exact: bool,
+    limits: TrolleyLimits,
+) -> Result<HoistDesigned, HoistDesignError> {
+    let rope = HoistProfile::new(hoist.l0, hoist.l1, hoist.start, hoist.end)?;
+    rope.check(g, hoist.v_max, hoist.a_max)?;
+    let linear = HoistMove::new(mv, rope, g)?;
+    let designed = if exact {
+        HoistDesigned::Exact(HoistExactDesign::solve(linear)?)
+    } else {
+        HoistDesigned::Linear(linear)
+    };
+    if limits.v_max.is_none() && limits.a_max.is_none() {
+        return Ok(designed);
+    }
+    let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
+    for (limit, max, peak, unit) in [
+        ("v-max", limits.v_max, figures.peak_velocity, "m/s"),
+        ("a-max", limits.a_max, figures.peak_acceleration, "m/s^2"),
+    ] {
+        if let Some(max) = max.filter(|&m| peak > m) {
+            return Err(HoistDesignError::Limit {
+                limit,
+                peak,
+                max,
+                unit,
+            });
+        }
+    }
+    Ok(designed)
+}
+
+/// The report of a hoisting move simulated on both models (SI units in the keys' suffixes; the
+/// keys shared with `simulate`'s report keep its names).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoistReport {
+    /// The design's name.
+    pub design: &'static str,
+    /// The move's distance, m.
+    pub d_m: f64,
+    /// The move's duration, s.
+    pub tf_s: f64,
+    /// Rope length at the start, m.
+    pub rope_length_m: f64,
+    /// Rope length at the end, m.
+    pub rope_length_final_m: f64,
+    /// Start of the hoisting, s.
+    pub hoist_start_s: f64,
+    /// End of the hoisting, s.
+    pub hoist_end_s: f64,
+    /// max |l'|, m/s.
+    pub hoist_peak_velocity_m_s: f64,
+    /// max |l''|, m/s².
+    pub hoist_peak_acceleration_m_s2: f64,
+    /// Θ for the final length (T11.11), degrees; `None` when it fell or is out of range.
+    pub fictitious_angle_deg: Option<f64>,
+    /// Whether the excitation exceeds the measure's range.
+    pub excitation_out_of_range: bool,
+    /// θ(tf) on the exact model, rad.
+    pub theta_final_rad: f64,
+    /// θ'(tf) on the exact model, rad/s.
+    pub theta_dot_final_rad_s: f64,
+    /// max |θ| on the exact model, degrees.
+    pub max_abs_theta_deg: f64,
+    /// Whether the load fell (|θ| reached 90°).
+    pub fell: bool,
+    /// When it fell, s.
+    pub fell_at_s: Option<f64>,
+    /// θ(tf) on the linear model, rad.
+    pub linear_theta_final_rad: f64,
+    /// θ'(tf) on the linear model, rad/s.
+    pub linear_theta_dot_final_rad_s: f64,
+    /// The trolley's x0(tf), m.
+    pub cart_final_m: f64,
+    /// The trolley's max |x0'|, m/s.
+    pub peak_velocity_m_s: f64,
+    /// The trolley's max |x0''|, m/s².
+    pub peak_acceleration_m_s2: f64,
+    /// The trolley's max |x0'''|, m/s³.
+    pub peak_jerk_m_s3: f64,
+    /// min x0, m.
+    pub cart_min_m: f64,
+    /// max x0, m.
+    pub cart_max_m: f64,
+    /// The integrator's relative tolerance.
+    pub rtol: f64,
+    /// The integrator's absolute tolerance.
+    pub atol: f64,
+}
+
+impl HoistReport {
+    /// The report of `designed` simulated to `outcome` at tolerances `(rtol, atol)`.
+    pub fn new(
+        designed: &HoistDesigned,
+        outcome: &sta_sim::HoistOutcome,
+        tolerances: (f64, f64),
+    ) -> Self {
+        let m = designed.motion();
+        let rope = designed.rope();
+        let (start, end) = rope.interval();
+        let peaks = rope.peaks();
+        let f = CartFigures::measure(m, CartFigures::DEFAULT_POINTS);
+        Self {
+            design: designed.name(),
+            d_m: m.cart(m.duration()).position,
+            tf_s: m.duration(),
+            rope_length_m: rope.initial(),
+            rope_length_final_m: outcome.rope_length_final,
+            hoist_start_s: start,
+            hoist_end_s: end,
+            hoist_peak_velocity_m_s: peaks.velocity,
+            hoist_peak_acceleration_m_s2: peaks.acceleration,
+            fictitious_angle_deg: outcome.fictitious_angle_deg(),
+            excitation_out_of_range: matches!(
+                outcome.fictitious,
+                Some(sta_sim::FictitiousAngle::OutOfRange { .. })
+            ),
+            theta_final_rad: outcome.theta_final,
+            theta_dot_final_rad_s: outcome.theta_dot_final,
+            max_abs_theta_deg: outcome.max_abs_theta.to_degrees(),
+            fell: outcome.fell_at.is_some(),
+            fell_at_s: outcome.fell_at,
+            linear_theta_final_rad: outcome.linear_theta_final,
+            linear_theta_dot_final_rad_s: outcome.linear_theta_dot_final,
+            cart_final_m: f.final_position,
+            peak_velocity_m_s: f.peak_velocity,
+            peak_acceleration_m_s2: f.peak_acceleration,
+            peak_jerk_m_s3: f.peak_jerk,
+            cart_min_m: f.min_position,
+            cart_max_m: f.max_position,
+            rtol: tolerances.0,
+            atol: tolerances.1,
+        }
+    }
+}
