@@ -35,6 +35,12 @@ pub trait DesignKind: Send + Sync {
     fn optimiser(&self) -> Option<&OptimReport> {
         None
     }
+
+    /// x0 in powers of τ = t/tf (m), when the motion is one polynomial (a linear design on a
+    /// polynomial basis): what generated controller code evaluates (`docs/theory.md` (T14.20)).
+    fn cart_monomials(&self) -> Option<&[f64]> {
+        None
+    }
 }
 
 /// A design: a linear invariant-based one (closed form, or optimised with Clarabel when an
@@ -105,6 +111,11 @@ impl Designed {
     /// [`DesignKind::optimiser`].
     pub fn optimiser(&self) -> Option<&OptimReport> {
         self.0.optimiser()
+    }
+
+    /// [`DesignKind::cart_monomials`].
+    pub fn cart_monomials(&self) -> Option<&[f64]> {
+        self.0.cart_monomials()
     }
 
     /// [`DesignKind::stored_coefficients`].

@@ -68,6 +68,10 @@ impl DesignKind for LinearDesigned {
     fn optimiser(&self) -> Option<&OptimReport> {
         self.optimiser.as_ref()
     }
+
+    fn cart_monomials(&self) -> Option<&[f64]> {
+        self.protocol.cart_monomials()
+    }
 }
 
 impl DesignKind for ExactProtocol {
