@@ -92,6 +92,13 @@ pub fn parse_list(s: &str) -> Result<FloatList, String> {
 /// NAME=V`).
 #[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
+    /// The plant from a file written by `sta identify --save-plant` (instead of --l, --m,
+    /// --system and the body options).
+    #[arg(long, value_name = "FILE.json", conflicts_with_all = [
+        "l", "m", "system", "com", "inertia", "rod", "damping", "cart_mass", "cart_friction",
+        "plant", "set",
+    ])]
+    pub plant_file: Option<std::path::PathBuf>,
     /// Link lengths, m, cart outward: `--l 10` is a pendulum, `--l 1,0.8` a double pendulum.
     #[arg(long, value_parser = parse_list, allow_negative_numbers = true)]
     pub l: Option<FloatList>,
@@ -159,6 +166,9 @@ impl BodyArgs {
 impl ModelArgs {
     /// The validated description of the design model.
     pub fn spec(&self) -> Result<PlantSpec, CliError> {
+        if let Some(path) = &self.plant_file {
+            return read_plant_file(path);
+        }
         plant_spec(
             self.l.as_ref(),
             self.m.as_ref(),
@@ -167,6 +177,25 @@ impl ModelArgs {
             &self.bodies,
         )
     }
+}
+
+/// The plant of a plant file (`sta identify --save-plant`), validated by building it.
+fn read_plant_file(path: &std::path::Path) -> Result<PlantSpec, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| crate::sink::io_err(path, e))?;
+    let bad = |why: String| CliError::Usage(format!("--plant-file {}: {why}", path.display()));
+    let file: sta_identify::PlantFile =
+        serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    if file.format != sta_identify::PLANT_FILE_FORMAT || file.version != sta_identify::PlantFile::VERSION {
+        return Err(bad(format!(
+            "format {:?} version {}: this sta reads {:?} version {}",
+            file.format,
+            file.version,
+            sta_identify::PLANT_FILE_FORMAT,
+            sta_identify::PlantFile::VERSION
+        )));
+    }
+    file.plant.build()?;
+    Ok(file.plant)
 }
 
 /// `NAME=V1,V2` of `--set` (`option` names it in errors).

@@ -4,6 +4,9 @@
 //! last sample exactly at tf, as CSV or JSON; for a cart with mass also the force that realises
 //! the move on the exact model (`f_n`, N, `docs/theory.md` §10: `force_column.rs`).
 //!
+//! `--format c` and `--format st` write instead the move as code a controller runs (a C99
+//! header, IEC 61131-3 Structured Text: `sta_codegen`, `docs/theory.md` §14.2).
+//!
 //! The samples are evaluated as they are written (`sta_core::SampledMove`), never held: the
 //! memory is the same for ten rows as for the most a grid may have (10^7).
 
@@ -31,6 +34,11 @@ pub enum ExportFormat {
     Csv,
     /// One object: the design's description and one array per column.
     Json,
+    /// A self-contained C99 header: `void NAME_eval(double t, double out[3])` (x, v, a) and
+    /// `NAME_eval_f` in float, `NAME_DURATION`, the piecewise polynomial as constants.
+    C,
+    /// IEC 61131-3 Structured Text: FUNCTION_BLOCK NAME with input t, outputs x, v, a.
+    St,
 }
 
 /// Arguments of `sta export`.
@@ -57,6 +65,10 @@ pub struct ExportArgs {
     /// Output file; `-` writes to standard output.
     #[arg(long, value_name = "FILE", default_value = "-")]
     out: PathBuf,
+    /// Name of the generated code (`--format c` or `st`): an identifier of C and Structured
+    /// Text (letters, digits, single '_').
+    #[arg(long, value_name = "IDENT", default_value = sta_codegen::DEFAULT_NAME)]
+    name: String,
 }
 
 /// The default sample rate, Hz.
@@ -156,11 +168,18 @@ impl std::fmt::Display for NotFinite {
 
 impl std::error::Error for NotFinite {}
 
+/// The formats of samples (the others are code: `write_code`).
+#[derive(Clone, Copy)]
+enum Samples {
+    Csv,
+    Json,
+}
+
 /// Writes the samples in `format` to `w`, checking each value as it is evaluated: every
 /// sample is evaluated once, and a value that is not finite stops the output before it is
 /// written (exit 4).
 fn write<'a>(
-    format: ExportFormat,
+    format: Samples,
     path: &std::path::Path,
     w: &mut dyn Write,
     samples: &'a SampledMove<'a, dyn CartMotion + 'a>,
@@ -170,7 +189,7 @@ fn write<'a>(
 ) -> Result<(), CliError> {
     let fail = |e: std::io::Error| sink::io_err(path, e);
     match format {
-        ExportFormat::Csv => {
+        Samples::Csv => {
             writeln!(w, "# {JERK_ENDS}").map_err(fail)?;
             writeln!(w, "{}", columns.join(",")).map_err(fail)?;
             let (mut line, mut row, mut r) = (String::new(), Vec::new(), Vec::new());
@@ -195,7 +214,7 @@ fn write<'a>(
                 w.write_all(line.as_bytes()).map_err(fail)?;
             }
         }
-        ExportFormat::Json => {
+        Samples::Json => {
             serde_json::to_writer(&mut *w, &document(columns)).map_err(|e| {
                 if e.is_io() {
                     fail(e.into())
@@ -207,6 +226,33 @@ fn write<'a>(
         }
     }
     w.flush().map_err(fail)
+}
+
+/// Writes the move as code (`--format c` or `st`): the fit is made and checked before the
+/// file is opened, so a failing fit writes nothing.
+fn write_code(
+    args: &ExportArgs,
+    designed: &sta_design::Designed,
+    check: &sta_design::ExactCheck,
+    rounding_note: Option<String>,
+) -> Result<(), CliError> {
+    let fit = sta_codegen::fit(designed.motion(), designed.cart_monomials())
+        .map_err(|e| CliError::Numerical(e.to_string()))?;
+    let label = designed.name();
+    let text = if args.format == ExportFormat::C {
+        sta_codegen::c_header(&fit, &args.name, &label)
+    } else {
+        sta_codegen::structured_text(&fit, &args.name, &label)
+    };
+    let mut w = sink::open(&args.out)?;
+    let fail = |e: std::io::Error| sink::io_err(&args.out, e);
+    w.write_all(text.as_bytes()).map_err(fail)?;
+    w.flush().map_err(fail)?;
+    if let Some(note) = rounding_note {
+        crate::output::say(&note);
+    }
+    crate::exact_check::warn(check, designed);
+    Ok(())
 }
 
 /// Runs `sta export`.
@@ -231,6 +277,16 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         }
         _ => std::borrow::Cow::Borrowed(&args.source),
     };
+    let code = matches!(args.format, ExportFormat::C | ExportFormat::St);
+    if code {
+        sta_codegen::check_name(&args.name).map_err(|e| CliError::Usage(e.to_string()))?;
+        if args.rate.is_some() || args.dt.is_some() {
+            return Err(CliError::Usage(
+                "--rate and --dt sample the move: code (--format c or st) evaluates it at any t"
+                    .into(),
+            ));
+        }
+    }
     let (src, designed) = source.design()?;
     // the exported move checked on the exact model (a warning line beyond 1 degree, written
     // after the samples)
@@ -244,6 +300,9 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         src.choice.limits().f_max,
     )?;
     let tf = src.mv.tf;
+    if code {
+        return write_code(args, &designed, &check, rounding_note);
+    }
     let grid = match (args.rate, args.dt) {
         (_, Some(dt)) => TimeGrid::from_step(tf, dt)?,
         (rate, None) => TimeGrid::from_rate(
@@ -280,7 +339,11 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     }
     let mut w = sink::open(&args.out)?;
     let written = write(
-        args.format,
+        if args.format == ExportFormat::Json {
+            Samples::Json
+        } else {
+            Samples::Csv
+        },
         &args.out,
         &mut *w,
         &samples,

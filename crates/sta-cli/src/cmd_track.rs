@@ -48,6 +48,10 @@ pub struct TrackArgs {
     /// samples); one run of the given errors when not given.
     #[arg(long)]
     runs: Option<usize>,
+    /// Write the feedforward and the TVLQR's gains K(t) on the control grid (--rate, or
+    /// 1000 Hz) to FILE.csv: u = a_ref − K (state − state_ref), K linear between rows.
+    #[arg(long, value_name = "FILE.csv")]
+    export_gains: Option<std::path::PathBuf>,
     /// Monte Carlo: relative standard deviation of a common length error (below 0.5).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     l_error_std: f64,
@@ -200,6 +204,9 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
             ))
         }
     };
+    if let Some(path) = &args.export_gains {
+        crate::gains_file::write(path, tracking.tracker(), args.trial.rate)?;
+    }
     let trial = options.trial(&*design_plant);
     let spec = resolved.spec();
     let limits = spec.choice.limits;

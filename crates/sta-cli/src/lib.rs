@@ -19,6 +19,7 @@ mod cmd_completions;
 mod cmd_design;
 mod cmd_export;
 mod cmd_figures;
+mod cmd_identify;
 mod cmd_map;
 mod cmd_min_time;
 mod cmd_optimal_tf;
@@ -34,6 +35,7 @@ mod error;
 mod exact_check;
 mod force_column;
 mod force_input;
+mod gains_file;
 mod min_time_verdict;
 mod output;
 mod sink;
@@ -111,6 +113,9 @@ enum Command {
     /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs). The limits
     /// (--a-max, …) are the design's; the drive's are --drive-a-max and --drive-v-max.
     Track(cmd_track::TrackArgs),
+    /// Fit the plant to a measured free swing: modes (ω, ζ) with 95 % intervals, a link's
+    /// effective length and damping (`--save-plant` for `--plant-file`).
+    Identify(cmd_identify::IdentifyArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions(cmd_completions::CompletionsArgs),
     /// Print the man page (roff) of sta and its commands.
@@ -131,6 +136,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Plot(a) => cmd_plot::run(a),
         Command::Sensitivity(a) => cmd_sensitivity::run(a),
         Command::Track(a) => cmd_track::run(a),
+        Command::Identify(a) => cmd_identify::run(a),
         Command::Completions(a) => cmd_completions::run(a),
         Command::Man(a) => cmd_completions::man(a),
     }

@@ -31,6 +31,7 @@ pub mod care;
 pub mod controller;
 pub mod document;
 pub mod error;
+pub mod gains;
 pub mod model;
 mod monitor;
 pub mod montecarlo;
@@ -45,6 +46,7 @@ pub use care::{solve_care, CareSolution};
 pub use controller::{Controller, Lqr, OpenLoop};
 pub use document::{RunReport, StudyReport, TrackedParams};
 pub use error::TrackError;
+pub use gains::{gain_columns, gain_row};
 pub use model::{linearise, PlantScales, Weights};
 pub use montecarlo::{
     ControllerStats, Draw, FigureQuantiles, MonteCarlo, MonteCarloParams, MonteCarloReport,
