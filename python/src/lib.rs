@@ -10,6 +10,7 @@
 
 mod convert;
 mod errors;
+mod identify;
 mod plants;
 mod protocol;
 mod settings;
@@ -40,6 +41,7 @@ fn _sta(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::optimal_tf, m)?)?;
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(protocol::_protocol_from_json, m)?)?;
     m.add("NoSolution", py.get_type::<NoSolution>())?;
     m.add("Fell", py.get_type::<Fell>())?;
