@@ -32,7 +32,9 @@ fn samples(design: &[&str], rate: &str) -> Vec<[f64; 4]> {
 /// double and the float variants, and runs it at `instants` (plus some outside the move).
 fn run_c(header: &Path, name: &str, instants: &[f64]) -> Vec<[f64; 6]> {
     if Command::new("cc").arg("--version").output().is_err() {
-        panic!("the C compiler `cc` is needed to check `sta export --format c` (install gcc or clang)");
+        panic!(
+            "the C compiler `cc` is needed to check `sta export --format c` (install gcc or clang)"
+        );
     }
     let dir = header.parent().unwrap();
     let driver = dir.join(format!("{name}_driver.c"));
@@ -50,7 +52,15 @@ fn run_c(header: &Path, name: &str, instants: &[f64]) -> Vec<[f64; 6]> {
     .unwrap();
     let exe = dir.join(format!("{name}_driver"));
     let out = Command::new("cc")
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1", "-o"])
+        .args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O1",
+            "-o",
+        ])
         .arg(&exe)
         .arg(&driver)
         .output()
@@ -108,10 +118,20 @@ fn check_c(design: &[&str], name: &str, rate: &str) -> String {
     for (r, g) in want.iter().zip(&got) {
         for q in 0..3 {
             let e = (g[q] - r[q + 1]).abs() / scale[q];
-            assert!(e <= 1e-12, "{name}: t = {} s, quantity {q}: {} against {} (rel {e:e})", r[0], g[q], r[q + 1]);
+            assert!(
+                e <= 1e-12,
+                "{name}: t = {} s, quantity {q}: {} against {} (rel {e:e})",
+                r[0],
+                g[q],
+                r[q + 1]
+            );
             // float: its own precision (t itself rounded to float moves x by v·|t|·6e-8)
             let ef = (g[q + 3] - r[q + 1]).abs() / scale[q];
-            assert!(ef <= 2e-5, "{name} float: t = {} s, quantity {q}: rel {ef:e}", r[0]);
+            assert!(
+                ef <= 2e-5,
+                "{name} float: t = {} s, quantity {q}: rel {ef:e}",
+                r[0]
+            );
         }
     }
     // outside the move: the start state before, the end state (rest at d) after
@@ -142,7 +162,16 @@ fn a_linear_design_is_its_own_polynomial_and_the_compiled_header_matches_the_lib
     assert_eq!(pieces(&h), 1);
     assert!(h.contains("tau = t/tf"));
     let h = check_c(
-        &["--l", "8", "--d", "20", "--tf", "19.6", "--ansatz", "bernstein:24"],
+        &[
+            "--l",
+            "8",
+            "--d",
+            "20",
+            "--tf",
+            "19.6",
+            "--ansatz",
+            "bernstein:24",
+        ],
         "bern",
         "101",
     );
@@ -237,13 +266,17 @@ fn structured_text_is_a_function_block_whose_tables_evaluate_to_the_library() {
 fn a_name_that_is_not_an_identifier_is_refused_and_sampling_flags_do_not_mix_with_code() {
     for bad in ["2fast", "my-move", "double", "a__b"] {
         fails(
-            &["export", "--format", "c", "--name", bad, "--l", "10", "--d", "2", "--tf", "6"],
+            &[
+                "export", "--format", "c", "--name", bad, "--l", "10", "--d", "2", "--tf", "6",
+            ],
             2,
             "not a usable identifier",
         );
     }
     fails(
-        &["export", "--format", "st", "--rate", "100", "--l", "10", "--d", "2", "--tf", "6"],
+        &[
+            "export", "--format", "st", "--rate", "100", "--l", "10", "--d", "2", "--tf", "6",
+        ],
         2,
         "--rate",
     );

@@ -18,8 +18,16 @@ fn rows(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
 #[test]
 fn the_gain_table_carries_the_reference_and_a_gain_per_state() {
     let path = tmp("gains.csv");
-    let design = ["--l", "1,0.8", "--system", "hanging", "--d", "0.5", "--tf", "4"];
-    let mut args = vec!["track", "--rate", "100", "--export-gains", path.to_str().unwrap()];
+    let design = [
+        "--l", "1,0.8", "--system", "hanging", "--d", "0.5", "--tf", "4",
+    ];
+    let mut args = vec![
+        "track",
+        "--rate",
+        "100",
+        "--export-gains",
+        path.to_str().unwrap(),
+    ];
     args.extend_from_slice(&design);
     ok(&args);
     let text = std::fs::read_to_string(&path).unwrap();
@@ -28,9 +36,20 @@ fn the_gain_table_carries_the_reference_and_a_gain_per_state() {
     assert_eq!(
         header,
         [
-            "t_s", "x_ref_m", "v_ref_m_s", "a_ref_m_s2", "theta1_ref_rad", "theta2_ref_rad",
-            "omega1_ref_rad_s", "omega2_ref_rad_s", "k_x_1_s2", "k_v_1_s", "k_theta1_m_s2_rad",
-            "k_theta2_m_s2_rad", "k_omega1_m_s_rad", "k_omega2_m_s_rad"
+            "t_s",
+            "x_ref_m",
+            "v_ref_m_s",
+            "a_ref_m_s2",
+            "theta1_ref_rad",
+            "theta2_ref_rad",
+            "omega1_ref_rad_s",
+            "omega2_ref_rad_s",
+            "k_x_1_s2",
+            "k_v_1_s",
+            "k_theta1_m_s2_rad",
+            "k_theta2_m_s2_rad",
+            "k_omega1_m_s_rad",
+            "k_omega2_m_s_rad"
         ]
     );
     assert_eq!(table.len(), 401);
@@ -41,14 +60,27 @@ fn the_gain_table_carries_the_reference_and_a_gain_per_state() {
     for (g, s) in table.iter().zip(&samples) {
         assert!((g[0] - s[0]).abs() < 1e-12);
         for q in 0..3 {
-            assert!((g[1 + q] - s[1 + q]).abs() <= 1e-9 * (1.0 + s[1 + q].abs()), "{g:?} {s:?}");
+            assert!(
+                (g[1 + q] - s[1 + q]).abs() <= 1e-9 * (1.0 + s[1 + q].abs()),
+                "{g:?} {s:?}"
+            );
         }
         assert!(g[8..].iter().all(|k| k.is_finite()));
     }
     // feedback on the links is not zero during the move
     assert!(table[200][10..].iter().any(|k| k.abs() > 1e-6));
     fails(
-        &["track", "--export-gains", "-", "--l", "1", "--d", "0.5", "--tf", "4"],
+        &[
+            "track",
+            "--export-gains",
+            "-",
+            "--l",
+            "1",
+            "--d",
+            "0.5",
+            "--tf",
+            "4",
+        ],
         2,
         "needs a file",
     );

@@ -49,19 +49,39 @@ fn a_swing_gives_length_and_damping_and_a_plant_file_every_command_takes() {
         "json",
     ]);
     let est = |key: &str| v[key][0].clone();
-    let (lv, ls) = (est("length_m")["value"].as_f64().unwrap(), est("length_m")["std"].as_f64().unwrap());
-    assert!((lv - l).abs() < 4.0 * ls + 1e-6 && ls < 1e-3 * l, "l = {lv} ± {ls}");
+    let (lv, ls) = (
+        est("length_m")["value"].as_f64().unwrap(),
+        est("length_m")["std"].as_f64().unwrap(),
+    );
+    assert!(
+        (lv - l).abs() < 4.0 * ls + 1e-6 && ls < 1e-3 * l,
+        "l = {lv} ± {ls}"
+    );
     let b = est("damping_n_m_s_rad");
     let (bv, bs) = (b["value"].as_f64().unwrap(), b["std"].as_f64().unwrap());
-    assert!((bv - beta).abs() < 4.0 * bs + 1e-3 * beta && bs < 0.1 * beta, "beta = {bv} ± {bs} (truth {beta})");
+    assert!(
+        (bv - beta).abs() < 4.0 * bs + 1e-3 * beta && bs < 0.1 * beta,
+        "beta = {bv} ± {bs} (truth {beta})"
+    );
     // the plant file: a hanging link of the fitted length, read by a design
     let d = json(&[
-        "design", "--plant-file", plant.to_str().unwrap(), "--d", "1", "--tf", "8", "--format", "json",
+        "design",
+        "--plant-file",
+        plant.to_str().unwrap(),
+        "--d",
+        "1",
+        "--tf",
+        "8",
+        "--format",
+        "json",
     ]);
     let text = d.to_string();
     assert!(text.contains("hanging"), "{text}");
     let table = ok(&["identify", "--trace", path.to_str().unwrap()]);
-    assert!(table.contains("95 %") && table.contains("length"), "{table}");
+    assert!(
+        table.contains("95 %") && table.contains("length"),
+        "{table}"
+    );
 }
 
 #[test]
@@ -72,9 +92,21 @@ fn bad_traces_and_conflicting_plants_are_refused_with_one_line() {
     std::fs::write(&path, "t_s,theta_deg\n0,1\n0.1,1\n").unwrap();
     fails(&["identify", "--trace", path.to_str().unwrap()], 2, "rows");
     let plant = tmp("not_a_plant.json");
-    std::fs::write(&plant, "{\"format\": \"other\", \"version\": 1, \"plant\": {\"l\": [1]}}").unwrap();
+    std::fs::write(
+        &plant,
+        "{\"format\": \"other\", \"version\": 1, \"plant\": {\"l\": [1]}}",
+    )
+    .unwrap();
     fails(
-        &["design", "--plant-file", plant.to_str().unwrap(), "--d", "1", "--tf", "5"],
+        &[
+            "design",
+            "--plant-file",
+            plant.to_str().unwrap(),
+            "--d",
+            "1",
+            "--tf",
+            "5",
+        ],
         2,
         "sta-plant",
     );

@@ -1,5 +1,6 @@
 """sta.identify: a synthetic noisy swing recovered within its interval; bad input refused."""
 
+
 def test_identify_recovers_a_swing_within_its_interval():
     # a free swing of the exact model, integrated here (midpoint rule), with Gaussian noise
     import numpy as np

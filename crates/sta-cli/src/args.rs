@@ -185,7 +185,9 @@ fn read_plant_file(path: &std::path::Path) -> Result<PlantSpec, CliError> {
     let bad = |why: String| CliError::Usage(format!("--plant-file {}: {why}", path.display()));
     let file: sta_identify::PlantFile =
         serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-    if file.format != sta_identify::PLANT_FILE_FORMAT || file.version != sta_identify::PlantFile::VERSION {
+    if file.format != sta_identify::PLANT_FILE_FORMAT
+        || file.version != sta_identify::PlantFile::VERSION
+    {
         return Err(bad(format!(
             "format {:?} version {}: this sta reads {:?} version {}",
             file.format,

@@ -16,8 +16,10 @@ use crate::sink;
 
 /// Arguments of `sta identify`.
 #[derive(Debug, Clone, Args)]
-#[command(after_help = "Example:\n  sta identify --trace swing.csv --m 2 --save-plant crane.json\n  \
-                        sta design --plant-file crane.json --d 2 --tf 6")]
+#[command(
+    after_help = "Example:\n  sta identify --trace swing.csv --m 2 --save-plant crane.json\n  \
+                        sta design --plant-file crane.json --d 2 --tf 6"
+)]
 pub struct IdentifyArgs {
     /// The measured swing: CSV with a header of names with units — `t_s` and `theta_deg` or
     /// `theta_rad` (`theta1_…`, `theta2_…` for a chain), or the load's position `x_load_m`;
@@ -66,8 +68,8 @@ pub fn run(args: &IdentifyArgs) -> Result<(), CliError> {
             )
         })?;
         let file = PlantFile::new(plant, Some(found.report.clone()));
-        let json = serde_json::to_string_pretty(&file)
-            .map_err(|e| CliError::Numerical(e.to_string()))?;
+        let json =
+            serde_json::to_string_pretty(&file).map_err(|e| CliError::Numerical(e.to_string()))?;
         let mut w = sink::open(path)?;
         writeln!(w, "{json}")
             .and_then(|()| w.flush())

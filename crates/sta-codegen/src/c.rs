@@ -9,7 +9,11 @@ use crate::{Fit, Piecewise};
 
 fn table(out: &mut String, ty: &str, suffix: &str, name: &str, rows: &[Vec<f64>]) {
     let width = rows.first().map_or(0, Vec::len);
-    let _ = writeln!(out, "static const {ty} {name}[{}][{width}] = {{", rows.len());
+    let _ = writeln!(
+        out,
+        "static const {ty} {name}[{}][{width}] = {{",
+        rows.len()
+    );
     for r in rows {
         let cells: Vec<String> = r.iter().map(|&v| literal(v) + suffix).collect();
         let _ = writeln!(out, "    {{{}}},", cells.join(", "));

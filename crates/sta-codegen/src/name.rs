@@ -5,13 +5,70 @@ use crate::CodegenError;
 
 /// C99's keywords (§6.4.1) and the Structured Text keywords a block name could clash with.
 const KEYWORDS: &[&str] = &[
-    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
-    "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
-    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch", "typedef",
-    "union", "unsigned", "void", "volatile", "while", "_bool", "_complex", "_imaginary", "and",
-    "array", "by", "constant", "end_for", "end_if", "end_var", "end_while", "function",
-    "function_block", "lreal", "mod", "not", "of", "or", "program", "real", "then", "to", "var",
-    "var_input", "var_output", "xor", "dint", "elsif", "true", "false",
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "_bool",
+    "_complex",
+    "_imaginary",
+    "and",
+    "array",
+    "by",
+    "constant",
+    "end_for",
+    "end_if",
+    "end_var",
+    "end_while",
+    "function",
+    "function_block",
+    "lreal",
+    "mod",
+    "not",
+    "of",
+    "or",
+    "program",
+    "real",
+    "then",
+    "to",
+    "var",
+    "var_input",
+    "var_output",
+    "xor",
+    "dint",
+    "elsif",
+    "true",
+    "false",
 ];
 
 /// Checks that `name` is an identifier of both targets: ASCII letters, digits and single
@@ -56,7 +113,9 @@ mod tests {
         for ok in ["sta_move", "Move2", "a"] {
             assert_eq!(check_name(ok), Ok(()), "{ok}");
         }
-        for bad in ["", "2move", "_x", "my-move", "a__b", "x_", "double", "END_IF", "mövé"] {
+        for bad in [
+            "", "2move", "_x", "my-move", "a__b", "x_", "double", "END_IF", "mövé",
+        ] {
             assert!(check_name(bad).is_err(), "{bad}");
         }
     }

@@ -37,12 +37,32 @@ pub fn structured_text(fit: &Fit, name: &str, label: &str) -> String {
         ea = fit.max_error[2],
         tf = literal(p.duration()),
     );
-    array(&mut out, "KNOTS", &format!("0..{n}"), p.knots.iter().copied());
+    array(
+        &mut out,
+        "KNOTS",
+        &format!("0..{n}"),
+        p.knots.iter().copied(),
+    );
     let flat = |rows: &[Vec<f64>]| rows.iter().flatten().copied().collect::<Vec<_>>();
     let pieces = format!("0..{}", n - 1);
-    array(&mut out, "CX", &format!("{pieces}, 0..{d}"), flat(&p.x).into_iter());
-    array(&mut out, "CV", &format!("{pieces}, 0..{}", d - 1), flat(&p.v).into_iter());
-    array(&mut out, "CA", &format!("{pieces}, 0..{}", d - 2), flat(&p.a).into_iter());
+    array(
+        &mut out,
+        "CX",
+        &format!("{pieces}, 0..{d}"),
+        flat(&p.x).into_iter(),
+    );
+    array(
+        &mut out,
+        "CV",
+        &format!("{pieces}, 0..{}", d - 1),
+        flat(&p.v).into_iter(),
+    );
+    array(
+        &mut out,
+        "CA",
+        &format!("{pieces}, 0..{}", d - 2),
+        flat(&p.a).into_iter(),
+    );
     array(&mut out, "BEFORE", "0..2", p.before.iter().copied());
     array(&mut out, "AFTER", "0..2", p.after.iter().copied());
     let _ = write!(

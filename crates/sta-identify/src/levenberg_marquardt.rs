@@ -174,7 +174,11 @@ mod tests {
             })
             .collect();
         let f = fit(&Decay(data), &[1.0, 0.1], &[1.0, 1.0]).unwrap();
-        assert!((f.p[0] - 3.0).abs() < 1e-9 && (f.p[1] - 0.7).abs() < 1e-9, "{:?}", f.p);
+        assert!(
+            (f.p[0] - 3.0).abs() < 1e-9 && (f.p[1] - 0.7).abs() < 1e-9,
+            "{:?}",
+            f.p
+        );
         assert!(f.residual_std < 1e-9);
     }
 }

@@ -103,8 +103,11 @@ fn one_link(trace: &Trace, g: f64, mass: f64) -> Result<Identified, IdentifyErro
             "one link needs one signal (theta2 was given: fit a chain with --links 2)".into(),
         ));
     }
-    let p0 = swing::first_guess(trace, g)
-        .ok_or_else(|| IdentifyError::Trace("the signal does not swing (fewer than three crossings of its mean)".into()))?;
+    let p0 = swing::first_guess(trace, g).ok_or_else(|| {
+        IdentifyError::Trace(
+            "the signal does not swing (fewer than three crossings of its mean)".into(),
+        )
+    })?;
     let model = swing::Swing { trace, g };
     let scale = [p0[0], 0.01, 0.01, 0.01 * p0[0]];
     let fit = levenberg_marquardt::fit(&model, &p0, &scale)?;
@@ -116,12 +119,16 @@ fn one_link(trace: &Trace, g: f64, mass: f64) -> Result<Identified, IdentifyErro
     let sl = 2.0 * l * sw / w;
     let beta = 2.0 * z * mass * g * g / w.powi(3);
     let (db_dz, db_dw) = (2.0 * mass * g * g / w.powi(3), -3.0 * beta / w);
-    let sb = (db_dz * db_dz * c[(1, 1)] + db_dw * db_dw * c[(0, 0)] + 2.0 * db_dz * db_dw * c[(0, 1)])
-        .max(0.0)
-        .sqrt();
+    let sb =
+        (db_dz * db_dz * c[(1, 1)] + db_dw * db_dw * c[(0, 0)] + 2.0 * db_dz * db_dw * c[(0, 1)])
+            .max(0.0)
+            .sqrt();
     let mut theta = vec![0.0; trace.t.len()];
     swing::simulate(&trace.t, &fit.p, &mut theta);
-    let amplitude = theta.iter().fold(0.0f64, |a, v| a.max(v.abs())).to_degrees();
+    let amplitude = theta
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()))
+        .to_degrees();
     let report = IdentifyReport {
         model: "exact free swing of one hanging link (nonlinear, viscous joint damping)".into(),
         samples: trace.t.len(),
@@ -142,8 +149,13 @@ fn one_link(trace: &Trace, g: f64, mass: f64) -> Result<Identified, IdentifyErro
         iterations: fit.iterations,
         confidence: 0.95,
     };
-    if [w, z, l, beta, sw, sz, sl, sb].iter().any(|v| !v.is_finite()) {
-        return Err(IdentifyError::NoFit("the fit's figures are not finite".into()));
+    if [w, z, l, beta, sw, sz, sl, sb]
+        .iter()
+        .any(|v| !v.is_finite())
+    {
+        return Err(IdentifyError::NoFit(
+            "the fit's figures are not finite".into(),
+        ));
     }
     let plant = PlantSpec::chain(vec![l], vec![mass])
         .with_gravity(g)
@@ -226,7 +238,11 @@ fn linear_amplitudes(trace: &Trace, modes: usize, p: &mut [f64]) {
         let wd = w * (1.0 - z * z).sqrt();
         let tt = t[i] - t[0];
         let e = (-z * w * tt).exp();
-        e * if sin { (wd * tt).sin() } else { (wd * tt).cos() }
+        e * if sin {
+            (wd * tt).sin()
+        } else {
+            (wd * tt).cos()
+        }
     });
     // a failed solve leaves the amplitudes at zero: Levenberg–Marquardt starts from there
     let Ok(svd) = sta_core::builder::bounded_svd(basis, "the modes' amplitudes") else {

@@ -78,13 +78,20 @@ fn free_swings_at_small_and_large_amplitude_give_the_length_within_its_interval(
         let l = 2.5;
         let (t, y) = swing(l, 0.0, 1.0, amplitude_deg.to_radians(), 20.0, 100.0);
         let noise = 0.1f64.to_radians();
-        let id = identify(&angle_trace(t, noisy(&y, noise, seed)), &IdentifySettings::default())
-            .unwrap();
+        let id = identify(
+            &angle_trace(t, noisy(&y, noise, seed)),
+            &IdentifySettings::default(),
+        )
+        .unwrap();
         let r = &id.report;
         inside("length", l, &r.length_m[0], 0.01 * l);
         inside("omega", (G / l).sqrt(), &r.modes[0].omega_rad_s, 0.01);
         inside("zeta", 0.0, &r.modes[0].zeta, 0.01);
-        assert!((r.residual_std / noise - 1.0).abs() < 0.1, "{}", r.residual_std);
+        assert!(
+            (r.residual_std / noise - 1.0).abs() < 0.1,
+            "{}",
+            r.residual_std
+        );
         let plant = id.plant.unwrap();
         assert!(plant.build().is_ok());
     }
@@ -96,17 +103,23 @@ fn the_large_swing_is_fitted_on_the_exact_model_not_as_a_linear_sine() {
     // swing, which a linear fit would report as ω, is far outside the exact fit's interval
     let l = 1.0;
     let (t, y) = swing(l, 0.0, 1.0, 80f64.to_radians(), 15.0, 200.0);
-    let id = identify(&angle_trace(t.clone(), noisy(&y, 0.002, 7)), &IdentifySettings::default())
-        .unwrap();
+    let id = identify(
+        &angle_trace(t.clone(), noisy(&y, 0.002, 7)),
+        &IdentifySettings::default(),
+    )
+    .unwrap();
     let w = id.report.modes[0].omega_rad_s;
     inside("omega", (G / l).sqrt(), &w, 0.01);
     let crossings: Vec<f64> = (1..y.len())
         .filter(|&i| y[i - 1] * y[i] < 0.0)
         .map(|i| t[i])
         .collect();
-    let apparent =
-        std::f64::consts::PI * (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0]);
-    assert!(apparent < w.lo - 0.1 * w.value, "apparent {apparent}, exact {w:?}");
+    let apparent = std::f64::consts::PI * (crossings.len() - 1) as f64
+        / (crossings[crossings.len() - 1] - crossings[0]);
+    assert!(
+        apparent < w.lo - 0.1 * w.value,
+        "apparent {apparent}, exact {w:?}"
+    );
 }
 
 #[test]

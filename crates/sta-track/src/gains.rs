@@ -11,7 +11,13 @@ use crate::tvlqr::Tvlqr;
 /// an acceleration, m/s²: K on x0 in 1/s², on x0' in 1/s, on an angle in m/s² per rad, on a
 /// rate in m/s per rad).
 pub fn gain_columns(n: usize) -> Vec<String> {
-    let link = |i: usize| if n == 1 { String::new() } else { (i + 1).to_string() };
+    let link = |i: usize| {
+        if n == 1 {
+            String::new()
+        } else {
+            (i + 1).to_string()
+        }
+    };
     let mut c: Vec<String> = ["t_s", "x_ref_m", "v_ref_m_s", "a_ref_m_s2"]
         .map(String::from)
         .into();
