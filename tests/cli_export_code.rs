@@ -237,7 +237,7 @@ fn structured_text_is_a_function_block_whose_tables_evaluate_to_the_library() {
     let cx = st_array(&st, "CX");
     let cv = st_array(&st, "CV");
     let ca = st_array(&st, "CA");
-    let d = cx.len() / n - 1;
+    let (wx, wv, wa) = (cx.len() / n, cv.len() / n, ca.len() / n);
     let horner = |c: &[f64], u: f64| c.iter().rev().fold(0.0, |r, &ck| r * u + ck);
     let want = samples(&design, "777");
     let mut scale = [0.0f64; 3];
@@ -251,9 +251,9 @@ fn structured_text_is_a_function_block_whose_tables_evaluate_to_the_library() {
         let k = knots.partition_point(|&x| x <= t).clamp(1, n) - 1;
         let u = (t - knots[k]) / (knots[k + 1] - knots[k]);
         let got = [
-            horner(&cx[k * (d + 1)..(k + 1) * (d + 1)], u),
-            horner(&cv[k * d..(k + 1) * d], u),
-            horner(&ca[k * (d - 1)..(k + 1) * (d - 1)], u),
+            horner(&cx[k * wx..(k + 1) * wx], u),
+            horner(&cv[k * wv..(k + 1) * wv], u),
+            horner(&ca[k * wa..(k + 1) * wa], u),
         ];
         for q in 0..3 {
             let e = (got[q] - r[q + 1]).abs() / scale[q];

@@ -31,7 +31,7 @@ const DENSE_CHECKS: usize = 8191;
 pub struct Piecewise {
     /// t_0 = 0 < t_1 < … < t_n = tf, s.
     pub knots: Vec<f64>,
-    /// Polynomial degree of x on every piece (≥ 2).
+    /// Polynomial degree of x on every piece (≥ 2); v's and a's tables have their own widths.
     pub degree: usize,
     /// Per piece, x's coefficients in u, ascending, m.
     pub x: Vec<Vec<f64>>,
@@ -82,7 +82,8 @@ impl Piecewise {
     /// (x, v, a) at `t` (s), as the generated double-precision code computes it: the values
     /// before the move for t < 0 (or NaN), after it for t > tf.
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        if !(t >= 0.0) {
+        // NaN as well as t < 0: the start state
+        if t.is_nan() || t < 0.0 {
             return self.before;
         }
         if t > self.duration() {
@@ -103,6 +104,14 @@ impl Piecewise {
             horner(&self.v[lo], u),
             horner(&self.a[lo], u),
         ]
+    }
+
+    /// One piece on [t0, t1] with its own tables of x, v and a in u.
+    fn push_tables(&mut self, t1: f64, [x, v, a]: [Vec<f64>; 3]) {
+        self.knots.push(t1);
+        self.x.push(x);
+        self.v.push(v);
+        self.a.push(a);
     }
 
     /// One piece on [t0, t1] from x's coefficients in u: v's and a's follow.
@@ -132,13 +141,37 @@ impl Piecewise {
 }
 
 fn state(motion: &dyn CartMotion, t: f64) -> Result<[f64; 3], CodegenError> {
+    let [x, v, a, _] = state4(motion, t)?;
+    Ok([x, v, a])
+}
+
+/// (x, v, a, jerk) at `t`.
+fn state4(motion: &dyn CartMotion, t: f64) -> Result<[f64; 4], CodegenError> {
     let c = motion.cart(t);
-    let s = [c.position, c.velocity, c.acceleration];
+    let s = [c.position, c.velocity, c.acceleration, c.jerk];
     if s.iter().all(|v| v.is_finite()) {
         Ok(s)
     } else {
         Err(CodegenError::NotFinite(t))
     }
+}
+
+/// The cubic Hermite piece on [t0, t0 + h] matching a value and its derivative at both ends
+/// (T14.22), as coefficients in u.
+fn hermite3(h: f64, s0: [f64; 2], s1: [f64; 2]) -> Vec<f64> {
+    let (d, p0, p1) = (s1[0] - s0[0], h * s0[1], h * s1[1]);
+    vec![s0[0], p0, 3.0 * d - 2.0 * p0 - p1, -2.0 * d + p0 + p1]
+}
+
+/// Each quantity its own Hermite piece from the library's derivatives (T14.22): x quintic from
+/// (x, v, a), v quintic from (v, a, jerk), a cubic from (a, jerk) — not a differentiated once
+/// x is fitted, whose coefficients divided by h² would lose the digits (T14.23) needs.
+fn pieces(h: f64, s0: [f64; 4], s1: [f64; 4]) -> [Vec<f64>; 3] {
+    [
+        hermite(h, [s0[0], s0[1], s0[2]], [s1[0], s1[1], s1[2]]),
+        hermite(h, [s0[1], s0[2], s0[3]], [s1[1], s1[2], s1[3]]),
+        hermite3(h, [s0[2], s0[3]], [s1[2], s1[3]]),
+    ]
 }
 
 /// The quintic Hermite piece on [t0, t0 + h] matching x, v, a at both ends (T14.22), as x's
@@ -221,13 +254,13 @@ pub fn fit(motion: &dyn CartMotion, cart_monomials: Option<&[f64]>) -> Result<Fi
         let mut p = Piecewise::empty(5, before, after);
         let mut refined = vec![0.0];
         let mut split = false;
-        let mut s0 = state(motion, 0.0)?;
+        let mut s0 = state4(motion, 0.0)?;
         for &t1 in &knots[1..] {
             let t0 = p.duration();
-            let s1 = state(motion, t1)?;
+            let s1 = state4(motion, t1)?;
             let mut one = Piecewise::empty(5, before, after);
             one.knots[0] = t0;
-            one.push(t1, hermite(t1 - t0, s0, s1));
+            one.push_tables(t1, pieces(t1 - t0, s0, s1));
             let h = t1 - t0;
             let checks = (0..PIECE_CHECKS).map(|i| t0 + h * (i as f64 + 0.5) / PIECE_CHECKS as f64);
             let e = worst(&one, motion, scale, checks)?;
@@ -244,7 +277,12 @@ pub fn fit(motion: &dyn CartMotion, cart_monomials: Option<&[f64]>) -> Result<Fi
                 split = true;
             }
             refined.push(t1);
-            p.push(t1, one.x.pop().unwrap_or_default());
+            let tables = [
+                one.x.pop().unwrap_or_default(),
+                one.v.pop().unwrap_or_default(),
+                one.a.pop().unwrap_or_default(),
+            ];
+            p.push_tables(t1, tables);
             s0 = s1;
         }
         if !split {

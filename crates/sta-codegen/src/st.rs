@@ -20,7 +20,8 @@ fn array(out: &mut String, name: &str, dims: &str, values: impl Iterator<Item = 
 /// The Structured Text function block for `fit`, named `name`.
 pub fn structured_text(fit: &Fit, name: &str, label: &str) -> String {
     let p = &fit.piecewise;
-    let (n, d) = (p.pieces(), p.degree);
+    let n = p.pieces();
+    let (d, dv, da) = (p.x[0].len() - 1, p.v[0].len() - 1, p.a[0].len() - 1);
     let mut out = String::new();
     let _ = write!(
         out,
@@ -54,13 +55,13 @@ pub fn structured_text(fit: &Fit, name: &str, label: &str) -> String {
     array(
         &mut out,
         "CV",
-        &format!("{pieces}, 0..{}", d - 1),
+        &format!("{pieces}, 0..{dv}"),
         flat(&p.v).into_iter(),
     );
     array(
         &mut out,
         "CA",
-        &format!("{pieces}, 0..{}", d - 2),
+        &format!("{pieces}, 0..{da}"),
         flat(&p.a).into_iter(),
     );
     array(&mut out, "BEFORE", "0..2", p.before.iter().copied());
@@ -75,13 +76,13 @@ pub fn structured_text(fit: &Fit, name: &str, label: &str) -> String {
          mid := (lo + hi) / 2;\n        IF t >= KNOTS[mid] THEN\n            lo := mid;\n        \
          ELSE\n            hi := mid;\n        END_IF;\n    END_WHILE;\n    \
          u := (t - KNOTS[lo]) / (KNOTS[lo + 1] - KNOTS[lo]);\n    \
-         x := CX[lo, {d}];\n    FOR j := {dm1} TO 0 BY -1 DO\n        x := x * u + CX[lo, j];\n    END_FOR;\n    \
-         v := CV[lo, {dm1}];\n    FOR j := {dm2} TO 0 BY -1 DO\n        v := v * u + CV[lo, j];\n    END_FOR;\n    \
-         a := CA[lo, {dm2}];\n    FOR j := {dm3} TO 0 BY -1 DO\n        a := a * u + CA[lo, j];\n    END_FOR;\n\
+         x := CX[lo, {d}];\n    FOR j := {xm1} TO 0 BY -1 DO\n        x := x * u + CX[lo, j];\n    END_FOR;\n    \
+         v := CV[lo, {dv}];\n    FOR j := {vm1} TO 0 BY -1 DO\n        v := v * u + CV[lo, j];\n    END_FOR;\n    \
+         a := CA[lo, {da}];\n    FOR j := {am1} TO 0 BY -1 DO\n        a := a * u + CA[lo, j];\n    END_FOR;\n\
          END_IF;\nEND_FUNCTION_BLOCK\n",
-        dm1 = d - 1,
-        dm2 = d - 2,
-        dm3 = d as i64 - 3,
+        xm1 = d as i64 - 1,
+        vm1 = dv as i64 - 1,
+        am1 = da as i64 - 1,
     );
     out
 }

@@ -26,7 +26,7 @@ pub struct LmFit {
 /// The residuals at `p` into `r`; `false` when `p` is outside the model's domain.
 pub trait Residuals {
     /// Number of residuals.
-    fn len(&self) -> usize;
+    fn count(&self) -> usize;
     /// Evaluates them.
     fn eval(&self, p: &[f64], r: &mut [f64]) -> bool;
 }
@@ -37,7 +37,7 @@ fn cost(model: &dyn Residuals, p: &[f64], r: &mut [f64]) -> Option<f64> {
 }
 
 fn jacobian(model: &dyn Residuals, p: &[f64], scale: &[f64]) -> Option<DMatrix<f64>> {
-    let (n, m) = (model.len(), p.len());
+    let (n, m) = (model.count(), p.len());
     let mut j = DMatrix::zeros(n, m);
     let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
     let mut q = p.to_vec();
@@ -64,7 +64,7 @@ fn jacobian(model: &dyn Residuals, p: &[f64], scale: &[f64]) -> Option<DMatrix<f
 /// [`IdentifyError::NoFit`] when the start is outside the model's domain, the normal
 /// equations are singular at the optimum, or no step lowers the cost before the limit.
 pub fn fit(model: &dyn Residuals, p0: &[f64], scale: &[f64]) -> Result<LmFit, IdentifyError> {
-    let (n, m) = (model.len(), p0.len());
+    let (n, m) = (model.count(), p0.len());
     if n <= m {
         return Err(IdentifyError::NoFit(format!(
             "{n} samples cannot determine {m} parameters"
@@ -154,7 +154,7 @@ mod tests {
     struct Decay(Vec<(f64, f64)>);
 
     impl Residuals for Decay {
-        fn len(&self) -> usize {
+        fn count(&self) -> usize {
             self.0.len()
         }
         fn eval(&self, p: &[f64], r: &mut [f64]) -> bool {

@@ -13,7 +13,7 @@ pub(crate) struct Modes<'a> {
 }
 
 impl Residuals for Modes<'_> {
-    fn len(&self) -> usize {
+    fn count(&self) -> usize {
         self.trace.t.len() * self.trace.signals.len()
     }
 

@@ -41,7 +41,7 @@ pub(crate) fn simulate(t: &[f64], p: &[f64], out: &mut [f64]) -> bool {
 }
 
 impl Residuals for Swing<'_> {
-    fn len(&self) -> usize {
+    fn count(&self) -> usize {
         self.trace.t.len()
     }
 
