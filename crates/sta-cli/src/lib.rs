@@ -19,6 +19,7 @@ mod cmd_completions;
 mod cmd_design;
 mod cmd_export;
 mod cmd_figures;
+mod cmd_identify;
 mod cmd_map;
 mod cmd_min_time;
 mod cmd_optimal_tf;
@@ -36,6 +37,7 @@ mod force_column;
 mod force_input;
 mod help_examples;
 mod hoist_args;
+mod gains_file;
 mod min_time_verdict;
 mod output;
 mod sink;
@@ -132,6 +134,9 @@ enum Command {
     /// (--a-max, …) are the design's; the drive's are --drive-a-max and --drive-v-max.
     #[command(after_help = help_examples::TRACK)]
     Track(cmd_track::TrackArgs),
+    /// Fit the plant to a measured free swing: modes (ω, ζ) with 95 % intervals, a link's
+    /// effective length and damping (`--save-plant` for `--plant-file`).
+    Identify(cmd_identify::IdentifyArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     #[command(after_help = help_examples::COMPLETIONS)]
     Completions(cmd_completions::CompletionsArgs),
@@ -154,6 +159,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Plot(a) => cmd_plot::run(a),
         Command::Sensitivity(a) => cmd_sensitivity::run(a),
         Command::Track(a) => cmd_track::run(a),
+        Command::Identify(a) => cmd_identify::run(a),
         Command::Completions(a) => cmd_completions::run(a),
         Command::Man(a) => cmd_completions::man(a),
     }
