@@ -4,8 +4,12 @@
 //! `x0'' = (σ g sin θ − l θ'')/cos θ` is evaluated from θ and θ'' at each call — the simulator's
 //! hot path: Horner's rule on θ's monomials when the ansatz has a faithful monomial form,
 //! otherwise the ansatz itself (on a stack buffer), no allocation either way. The velocity and
-//! position are the first and second integrals of `x0''` from 0, by Gauss–Legendre on `[0, τ]`
-//! per call. [`CartMotion::reference`] returns the designed θ, θ', θ'', so that the
+//! position are the first and second integrals of `x0''` from 0, computed once, when the
+//! protocol is built: x0'' is interpolated by a Chebyshev series on each of a few equal panels
+//! of τ (as many as it takes for every panel's series to converge to round-off), and the
+//! series' exact integrals, with the velocity and position carried from panel to panel, give
+//! x0'(τ) and x0(τ) by one Clenshaw sum each (`docs/theory.md` (T12.7)), so
+//! that a sample costs the same at any t instead of a quadrature from 0. [`CartMotion::reference`] returns the designed θ, θ', θ'', so that the
 //! deviation integrator (T6.1) integrates only the (zero, for a matching plant) departure
 //! from it.
 
@@ -13,7 +17,8 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Serialize, Serializer};
-use sta_core::quadrature::{GaussLegendre, MAX_NODES};
+use sta_core::chebyshev::Chebyshev;
+use sta_core::quadrature::MAX_NODES;
 use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum, Plant};
 
 use crate::conditions::Problem;
@@ -60,6 +65,20 @@ impl ExactReport {
 /// Most panels [`ExactProtocol`]'s cart integrals may use.
 const MAX_PANELS: usize = 64;
 
+/// One panel `[s0, s0 + h]` of τ of the cart's integrals: x0'(τ) and x0(τ) for
+/// `τ = s0 + h u`, `u ∈ [0, 1]`, as `v0 + vel(u)` (m/s) and `x0 + v0 tf h u + pos(u)` (m).
+#[derive(Debug, Clone)]
+struct CartPanel {
+    /// x0' at the panel's start, m/s.
+    v0: f64,
+    /// x0 at the panel's start, m.
+    x0: f64,
+    /// `tf h ∫₀^u x0''`, m/s.
+    vel: Chebyshev,
+    /// `tf h ∫₀^u (tf h ∫₀^w x0'')`, m.
+    pos: Chebyshev,
+}
+
 /// A cart motion designed on the exact model: θ = Σ c_k φ_k(τ) in radians.
 #[derive(Clone)]
 pub struct ExactProtocol {
@@ -72,12 +91,11 @@ pub struct ExactProtocol {
     robust: bool,
     report: ExactReport,
     final_position: f64,
-    nodes: usize,
-    /// Equal panels of `nodes` Gauss–Legendre nodes each that the cart integrals use: as many
-    /// as it takes for the integral over [0, 1] to stop changing (a steep θ near the fall
-    /// limit needs more than one rule can resolve, and a design that misses d by a
-    /// quadrature error would report a position its own conditions do not see).
-    panels: usize,
+    /// The cart's integrals on equal panels of τ: as many as it takes for the Chebyshev
+    /// series of x0'' on every panel to converge (a steep θ near the fall limit needs more
+    /// than one series can resolve, and a design that misses d by an integration error would
+    /// report a position its own conditions do not see).
+    panels: Vec<CartPanel>,
 }
 
 impl std::fmt::Debug for ExactProtocol {
@@ -120,7 +138,6 @@ impl ExactProtocol {
             let p3 = derivative(&p2);
             [p0, p1, p2, p3]
         });
-        let nodes = report.quadrature_nodes.clamp(32, 128);
         let mut p = Self {
             pendulum,
             mv,
@@ -130,23 +147,57 @@ impl ExactProtocol {
             robust,
             report,
             final_position: 0.0,
-            nodes,
-            panels: 1,
+            panels: Vec::new(),
         };
-        let mut last = p.integrals(1.0);
-        while p.panels < MAX_PANELS {
-            p.panels *= 2;
-            let next = p.integrals(1.0);
-            let scale = p.mv.d().abs().max(f64::MIN_POSITIVE);
-            let converged = (next[1] - last[1]).abs() <= 1e-14 * scale
-                && (next[0] - last[0]).abs() <= 1e-14 * scale / p.mv.tf();
-            last = next;
-            if converged {
-                break;
+        let mut count = 1;
+        p.panels = loop {
+            match p.cart_panels(count) {
+                Some(panels) => break panels,
+                None if count < MAX_PANELS => count *= 2,
+                // a θ so steep that 64 panels do not resolve it: the last panels' series are
+                // the best there is, and verify_end_conditions judges the result
+                None => break p.cart_panels_unchecked(count),
             }
-        }
-        p.final_position = last[1];
+        };
+        p.final_position = p.integrals(1.0)[1];
         p
+    }
+
+    /// The cart's integrals on `count` equal panels, `None` when a panel's series of x0''
+    /// does not converge.
+    fn cart_panels(&self, count: usize) -> Option<Vec<CartPanel>> {
+        self.build_panels(count, |f| Chebyshev::fit(f))
+    }
+
+    /// As [`Self::cart_panels`], taking the largest interpolation where a series does not
+    /// converge.
+    fn cart_panels_unchecked(&self, count: usize) -> Vec<CartPanel> {
+        self.build_panels(count, |f| {
+            Some(Chebyshev::fit(&f).unwrap_or_else(|| Chebyshev::interpolate(&f, 512)))
+        })
+        .unwrap_or_default()
+    }
+
+    fn build_panels(
+        &self,
+        count: usize,
+        fit: impl Fn(&dyn Fn(f64) -> f64) -> Option<Chebyshev>,
+    ) -> Option<Vec<CartPanel>> {
+        let tf = self.mv.tf();
+        let h = 1.0 / count as f64;
+        let (mut v0, mut x0) = (0.0, 0.0);
+        let mut panels = Vec::with_capacity(count);
+        for k in 0..count {
+            let s0 = h * k as f64;
+            let accel = fit(&|u: f64| self.accel_tau(s0 + h * u))?;
+            let vel = accel.integral().scaled(tf * h);
+            let pos = vel.integral().scaled(tf * h);
+            let (dv, dx) = (vel.eval(1.0), pos.eval(1.0));
+            panels.push(CartPanel { v0, x0, vel, pos });
+            x0 += v0 * tf * h + dx;
+            v0 += dv;
+        }
+        Some(panels)
     }
 
     /// The design model.
@@ -203,23 +254,22 @@ impl ExactProtocol {
         (self.pendulum.sigma() * self.pendulum.g() * s - self.pendulum.l() * th2) / c
     }
 
-    /// `[x0'(τ), x0(τ)]` by composite Gauss–Legendre on `[0, τ]` (`panels` equal panels):
-    /// `x0'(τ) = tf ∫₀^τ a`, `x0(τ) = tf² ∫₀^τ (τ − s) a(s) ds`.
+    /// `[x0'(τ), x0(τ)]` (m/s, m) from the panel that holds τ ∈ [0, 1].
+    #[inline]
     fn integrals(&self, tau: f64) -> [f64; 2] {
-        let tf = self.mv.tf();
-        let rule = GaussLegendre::new(self.nodes);
-        let h = tau / self.panels as f64;
-        let (mut v, mut x) = (0.0, 0.0);
-        for p in 0..self.panels {
-            let s0 = h * p as f64;
-            for (&u, &w) in rule.nodes().iter().zip(rule.weights()) {
-                let s = s0 + h * u;
-                let a = self.accel_tau(s);
-                v += w * h * a;
-                x += w * h * (tau - s) * a;
-            }
+        let count = self.panels.len();
+        if count == 0 {
+            return [0.0; 2];
         }
-        [tf * v, tf * tf * x]
+        let scaled = tau * count as f64;
+        let k = (scaled.max(0.0) as usize).min(count - 1);
+        let u = scaled - k as f64;
+        let panel = &self.panels[k];
+        let h = 1.0 / count as f64;
+        [
+            panel.v0 + panel.vel.eval(u),
+            panel.x0 + panel.v0 * self.mv.tf() * h * u + panel.pos.eval(u),
+        ]
     }
 
     /// The cart's position, velocity and acceleration and the angle at `n ≥ 2` evenly spaced
@@ -392,5 +442,73 @@ impl Serialize for ExactProtocol {
             report: &self.report,
         }
         .serialize(serializer)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ExactDesign;
+    use proptest::prelude::*;
+    use sta_core::quadrature::GaussLegendre;
+
+    /// `[x0'(τ), x0(τ)]` by composite Gauss–Legendre on `[0, τ]` from scratch: the evaluation
+    /// the stored panels replace, kept here as the reference they must reproduce.
+    fn by_quadrature(p: &ExactProtocol, tau: f64) -> [f64; 2] {
+        let tf = p.movement().tf();
+        let rule = GaussLegendre::new(64);
+        let panels = 64;
+        let h = tau / panels as f64;
+        let (mut v, mut x) = (0.0, 0.0);
+        for k in 0..panels {
+            let s0 = h * k as f64;
+            for (&u, &w) in rule.nodes().iter().zip(rule.weights()) {
+                let s = s0 + h * u;
+                let a = p.accel_tau(s);
+                v += w * h * a;
+                x += w * h * (tau - s) * a;
+            }
+        }
+        [tf * v, tf * tf * x]
+    }
+
+    fn design(l: f64, d: f64, tf: f64) -> Result<ExactProtocol, crate::ExactError> {
+        ExactDesign::new(Pendulum::new(l).unwrap(), Move::new(d, tf).unwrap()).solve()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+        #[test]
+        fn stored_integrals_match_a_quadrature_from_zero(
+            l in 0.5f64..20.0,
+            d in 0.5f64..10.0,
+            tf in 3.0f64..10.0,
+        ) {
+            let p = design(l, d, tf);
+            prop_assume!(p.is_ok());
+            let p = p.unwrap();
+            let speed = (0..=64)
+                .map(|i| by_quadrature(&p, i as f64 / 64.0)[0].abs())
+                .fold(d / tf, f64::max);
+            for i in 0..=200 {
+                let tau = i as f64 / 200.0 + if i < 200 { 1.3e-3 } else { 0.0 };
+                let tau = tau.min(1.0);
+                let [v, x] = p.integrals(tau);
+                let [v_ref, x_ref] = by_quadrature(&p, tau);
+                prop_assert!((v - v_ref).abs() <= 1e-13 * speed, "v at {tau}: {v} vs {v_ref}");
+                prop_assert!((x - x_ref).abs() <= 1e-13 * d, "x at {tau}: {x} vs {x_ref}");
+            }
+            prop_assert!((p.cart(tf).position - d).abs() <= 1e-9 * d);
+        }
+    }
+
+    #[test]
+    fn the_paper_move_ends_at_d() {
+        let p = design(10.0, 10.0, 6.0).unwrap();
+        let end = p.cart(f64::from_bits(6.0f64.to_bits() - 1));
+        assert!((end.position - 10.0).abs() <= 1e-9 * 10.0);
+        assert!(end.velocity.abs() <= 1e-9);
+        let [_, x_ref] = by_quadrature(&p, 1.0);
+        assert!((p.final_position - x_ref).abs() <= 1e-13 * 10.0);
     }
 }

@@ -1,4 +1,5 @@
-//! Exact-model design times (`docs/benchmarks.md`, section "Exact design").
+//! Exact-model design times of one link by inversion (`docs/theory.md` §5; `docs/benchmarks.md`,
+//! section "Exact design"): `cargo bench -p sta-exact --bench exact`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sta_core::{Move, Pendulum};
