@@ -3,10 +3,13 @@
 //! paper's moves are rest to rest; a start that already swings, a cart already moving or an
 //! arrival at cruising speed are other boundaries of the same design problem.
 
+use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::condition::{derivative_name, Condition, Weight};
 use crate::error::{finite, CoreError};
 use crate::movement::Move;
+use crate::plant::Plant;
 
 /// The state of the cart and of the links at one end of a move (SI: m, m/s, m/s², rad,
 /// rad/s). Angles are the links' absolute angles from the vertical, as in the simulator; an
@@ -115,6 +118,109 @@ impl Boundary {
         self.start.validate(links)?;
         self.end.validate(links)
     }
+}
+
+impl Boundary {
+    /// The conditions of a design of `plant` over `tf` from `start` to `end` (`docs/theory.md`
+    /// (T12.1)–(T12.5)): the same functionals as a rest-to-rest move's (T7.6) with other
+    /// targets. Each end state fixes the flat output's derivatives `y^(j)`, `j = 0..=deg P`,
+    /// at its end through the linear map (T12.2) (the angles enter as the coordinates
+    /// themselves, q = θ); the cart's velocity and position at tf are the integrals (T12.4),
+    /// (T12.5), whose boundary terms are known once the ends are. So the conditions' matrix is
+    /// the rest-to-rest one and the boundary is in the right-hand side only.
+    pub fn conditions(
+        &self,
+        plant: &(impl Plant + ?Sized),
+        tf: f64,
+    ) -> Result<Vec<Condition>, CoreError> {
+        let flat = plant.flat();
+        let a = &flat.accel;
+        let degree = flat.degree();
+        let y0 = end_values(plant, &self.start)?;
+        let y1 = end_values(plant, &self.end)?;
+        let mut c = Vec::new();
+        for (tau, y) in [(0.0, &y0), (1.0, &y1)] {
+            for (j, &value) in y.iter().enumerate() {
+                c.push(Condition::point(
+                    format!("{}({})", derivative_name(flat.output, j), tau as u8),
+                    tau,
+                    j,
+                    value * tf.powi(j as i32),
+                ));
+            }
+        }
+        // (T12.4): v(tf) − v(0) = a_0 ∫y dt + Σ_{j≥1} a_j [y^(j−1)]₀^tf
+        let ends: f64 = (1..=degree).map(|j| a[j] * (y1[j - 1] - y0[j - 1])).sum();
+        let velocity = (self.end.v - self.start.v - ends) / (a[0] * tf);
+        // (T12.5): by parts, ∫(tf − t) y^(j) dt = −tf y^(j−1)(0) + [y^(j−2)]₀^tf for j ≥ 2 and
+        // −tf y(0) + ∫y dt for j = 1
+        let mut rest = 0.0;
+        if degree >= 1 {
+            rest += a[1] * (-tf * y0[0] + tf * velocity);
+        }
+        for j in 2..=degree {
+            rest += a[j] * (-tf * y0[j - 1] + y1[j - 2] - y0[j - 2]);
+        }
+        let position =
+            (self.end.x - self.start.x - self.start.v * tf - rest) / (a[0] * tf * tf);
+        c.push(Condition::integral(
+            "cart_velocity(tf)",
+            Weight::One,
+            0,
+            velocity,
+        ));
+        c.push(Condition::integral(
+            "cart_position(tf)",
+            Weight::OneMinusTau,
+            0,
+            position,
+        ));
+        Ok(c)
+    }
+}
+
+/// The flat output's time derivatives `y^(j)`, `j = 0..=deg P`, at a state of the linear
+/// model (T12.2): `x0'' = Σ a_j y^(j)`, `q_i = Σ c_ij y^(j)`, `q_i' = Σ c_ij y^(j+1)`.
+fn end_values(plant: &(impl Plant + ?Sized), state: &EndState) -> Result<Vec<f64>, CoreError> {
+    let flat = plant.flat();
+    let n = flat.degree() + 1;
+    if state.a == 0.0 && state.theta.iter().chain(&state.omega).all(|&v| v == 0.0) {
+        return Ok(vec![0.0; n]);
+    }
+    let rows = 1 + 2 * flat.coordinates.len();
+    // a coordinate whose rate needs y^(deg P + 1) is not fixed by the end values
+    let representable = flat
+        .coordinates
+        .iter()
+        .all(|row| row.iter().skip(n.saturating_sub(1)).all(|&c| c == 0.0));
+    let mut m = DMatrix::zeros(rows, n);
+    let mut b = DVector::zeros(rows);
+    for (j, &a) in flat.accel.iter().enumerate() {
+        m[(0, j)] = a;
+    }
+    b[0] = state.a;
+    for (i, row) in flat.coordinates.iter().enumerate() {
+        for (j, &c) in row.iter().enumerate() {
+            if j < n {
+                m[(1 + 2 * i, j)] = c;
+            }
+            if j + 1 < n {
+                m[(2 + 2 * i, j + 1)] = c;
+            }
+        }
+        b[1 + 2 * i] = state.theta(i);
+        b[2 + 2 * i] = state.omega(i);
+    }
+    let solved = (rows == n && representable)
+        .then(|| m.lu().solve(&b))
+        .flatten()
+        .filter(|y| y.iter().all(|v| v.is_finite()));
+    solved.map(|y| y.iter().copied().collect()).ok_or(CoreError::InvalidInput {
+        name: "start or end state",
+        value: rows as f64,
+        reason: "this plant's linear model cannot start or end away from rest (its state does \
+                 not fix the flat output's derivatives)",
+    })
 }
 
 #[cfg(test)]

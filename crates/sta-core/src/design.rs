@@ -5,6 +5,7 @@
 use std::sync::Arc;
 
 use crate::ansatz::Ansatz;
+use crate::boundary::Boundary;
 use crate::builder::LinearSystem;
 use crate::condition::{Condition, Functional, Weight};
 use crate::error::CoreError;
@@ -118,6 +119,8 @@ pub struct LinearDesign {
     ansatz: Arc<dyn Ansatz>,
     extra: Vec<Condition>,
     objective: Option<Arc<dyn Objective>>,
+    /// A start and end other than rest at 0 and rest at d, with the move's conditions for it.
+    boundary: Option<(Boundary, Vec<Condition>)>,
 }
 
 impl LinearDesign {
@@ -144,7 +147,24 @@ impl LinearDesign {
             ansatz,
             extra: Vec::new(),
             objective: None,
+            boundary: None,
         }
+    }
+
+    /// From `boundary.start` to `boundary.end` instead of rest at 0 to rest at d
+    /// (`docs/theory.md` §12.1): the move's conditions keep their functionals and take the
+    /// boundary's targets ([`Boundary::conditions`]); the motion starts at `start.x` with
+    /// `start.v`. An error when the plant's state at an end does not fix its flat output.
+    pub fn with_boundary(mut self, boundary: Boundary) -> Result<Self, CoreError> {
+        boundary.validate(self.plant.coordinates())?;
+        let conditions = boundary.conditions(&*self.plant, self.mv.tf())?;
+        self.boundary = Some((boundary, conditions));
+        Ok(self)
+    }
+
+    /// The start and end states, when not rest to rest.
+    pub fn boundary(&self) -> Option<&Boundary> {
+        self.boundary.as_ref().map(|b| &b.0)
     }
 
     /// Adds a condition (e.g. a robustness condition (T4.8)).
@@ -199,7 +219,10 @@ impl LinearDesign {
 
     /// Every condition, in order: the move's, the ansatz's, the user's.
     pub fn conditions(&self) -> Vec<Condition> {
-        let mut c = move_conditions(&*self.plant, &self.mv);
+        let mut c = match &self.boundary {
+            Some((_, conditions)) => conditions.clone(),
+            None => move_conditions(&*self.plant, &self.mv),
+        };
         c.extend(self.ansatz.extra_conditions());
         c.extend(self.extra.iter().cloned());
         c
@@ -273,11 +296,51 @@ impl LinearDesign {
             report,
         );
         // the residuals above are those of the solve; the motion as evaluated must hold too
-        crate::motion::verify_end_conditions(&protocol, self.mv.d())?;
-        Ok(protocol)
+        match &self.boundary {
+            None => {
+                crate::motion::verify_end_conditions(&protocol, self.mv.d())?;
+                Ok(protocol)
+            }
+            Some((b, _)) => {
+                let target = |name: &str| {
+                    conditions
+                        .iter()
+                        .rev()
+                        .find(|c| c.name == name)
+                        .map_or(0.0, |c| c.target)
+                };
+                let targets = [target("cart_velocity(tf)"), target("cart_position(tf)")];
+                let protocol = protocol.between(b, targets);
+                verify_boundary(&protocol, b)?;
+                Ok(protocol)
+            }
+        }
     }
 
+    /// The linear kinematics of this design's plant and move.
     fn kinematics(&self) -> Kinematics {
         Kinematics::new(&*self.plant, &self.mv)
     }
+}
+
+/// Checks that the motion as evaluated reaches `b.end`'s cart position and velocity, to the
+/// move's own scales (the solve's residuals are those of the conditions, not of the motion).
+fn verify_boundary(motion: &Protocol, b: &Boundary) -> Result<(), CoreError> {
+    use crate::motion::CartMotion;
+    let tf = motion.duration();
+    let before = motion.cart(f64::from_bits(tf.to_bits() - 1));
+    let scale_x = b.displacement().abs() + b.start.v.abs() * tf + b.end.v.abs() * tf;
+    let scale_v = b.start.v.abs() + b.end.v.abs() + scale_x / tf;
+    let checks = [
+        ("x0(tf)", before.position, b.end.x, scale_x.max(b.end.x.abs())),
+        ("x0'(tf)", before.velocity, b.end.v, scale_v),
+    ];
+    for (name, got, want, scale) in checks {
+        if !((got - want).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE)) {
+            return Err(CoreError::Numerical(format!(
+                "the design misses its end state: {name} = {got:e} instead of {want:e}"
+            )));
+        }
+    }
+    Ok(())
 }

@@ -186,8 +186,9 @@ impl Designer {
     }
 
     /// Designs `mv` on `plant` from `boundary.start` to `boundary.end` (`docs/theory.md` §12):
-    /// the rest-to-rest boundary of `mv` is [`Designer::design`]; a design that cannot start
-    /// or end elsewhere says so (exit 2).
+    /// the rest-to-rest boundary of `mv` is [`Designer::design`]; a closed-form linear design
+    /// takes any boundary ([`LinearDesign::with_boundary`]); a design that cannot start or end
+    /// elsewhere says so (exit 2).
     pub fn design_between(
         &self,
         plant: &PlantSpec,
@@ -197,6 +198,12 @@ impl Designer {
         boundary.validate(plant.links())?;
         if boundary.is_rest_to_rest(&mv) {
             return self.design(plant, mv);
+        }
+        if !self.exact && !self.choice.optimised() {
+            let ansatz: Arc<dyn Ansatz> = bases::from_name(&self.choice.ansatz_for(plant))?.into();
+            let design = LinearDesign::shared(plant.build()?, mv, ansatz);
+            let protocol = design.with_boundary(boundary.clone())?.solve()?;
+            return Ok(Designed::linear(protocol, None));
         }
         Err(DesignError::Input(format!(
             "the {} design moves from rest at 0 to rest at d only",

@@ -164,6 +164,10 @@ pub struct Protocol {
     /// Built on first evaluation, so that designing (in sweeps, in optimisers) does not pay
     /// for it; `None` inside when the series do not converge.
     series: std::sync::OnceLock<Option<Series>>,
+    /// `[x, v]` (m, m/s) added to the cart as `x + v t`, its velocity after tf (m/s), its
+    /// position at t = 0 (m), and its acceleration before 0 and after tf (m/s²): zero for a
+    /// move from rest ([`Protocol::between`]).
+    start: [f64; 6],
 }
 
 impl std::fmt::Debug for Protocol {
@@ -193,9 +197,10 @@ impl Protocol {
             "one coefficient per basis function"
         );
         let kin = Kinematics::new(&*plant, &mv);
+        let targets = [0.0, mv.d() / kin.tau_operator()[0]];
         let fast = ansatz
             .monomial_coefficients(&coefficients)
-            .map(|a| Monomials::new(a, &kin, mv.d()));
+            .map(|a| Monomials::new(a, &kin, targets));
         Self {
             plant,
             mv,
@@ -205,8 +210,42 @@ impl Protocol {
             kin,
             fast,
             series: std::sync::OnceLock::new(),
+            start: [0.0; 6],
         }
     }
+
+    /// The same coefficients as a motion from `boundary.start` to `boundary.end`
+    /// (`docs/theory.md` §12.1), whose integral conditions are `[∫₀¹ y, ∫₀¹ (1 − τ) y] =
+    /// targets` ([`Boundary::conditions`](crate::Boundary::conditions)): the cart starts at
+    /// `start.x` with `start.v`, and the double integral of x0'' is taken from y's own start
+    /// values rather than from rest.
+    pub fn between(mut self, boundary: &crate::Boundary, targets: [f64; 2]) -> Self {
+        self.fast = self
+            .ansatz
+            .monomial_coefficients(&self.coefficients)
+            .map(|a| Monomials::new(a, &self.kin, targets));
+        self.series = std::sync::OnceLock::new();
+        // the parts' x0 is M + Σ_{j≥2} b_j y^(j−2), which is the double integral from rest
+        // only when y starts at rest; (T12.6) removes y's start values
+        let b = self.kin.tau_operator();
+        let (mut c0, mut c1) = (0.0, 0.0);
+        for (j, &bj) in b.iter().enumerate().skip(2) {
+            c0 += bj * self.ansatz.eval(&self.coefficients, 0.0, j - 2);
+            c1 += bj * self.ansatz.eval(&self.coefficients, 0.0, j - 1);
+        }
+        let tf = self.mv.tf();
+        self.start = [
+            boundary.start.x - c0,
+            boundary.start.v - c1 / tf,
+            boundary.end.v,
+            boundary.start.x,
+            boundary.start.a,
+            boundary.end.a,
+        ];
+        self
+    }
+
+
 
     /// The design model.
     pub fn design_plant(&self) -> &Arc<dyn Plant> {
@@ -322,7 +361,7 @@ impl Protocol {
 
 impl Monomials {
     /// The polynomial forms of a design whose `y` is the polynomial `a` in τ.
-    fn new(a: Vec<f64>, kin: &Kinematics, d: f64) -> Self {
+    fn new(a: Vec<f64>, kin: &Kinematics, targets: [f64; 2]) -> Self {
         let tf = kin.tf;
         let c0 = cart_monomials(&a, &kin.accel, tf);
         let (a1, c1) = (derivative(&a), derivative(&c0));
@@ -330,7 +369,7 @@ impl Monomials {
         let (a3, c3) = (derivative(&a2), derivative(&c2));
         // y^(j) in τ for every j a reference coordinate needs
         let top = kin.coordinates.iter().map(Vec::len).max().unwrap_or(0) + 2;
-        let parts = Parts::new(&a, kin, d, top);
+        let parts = Parts::new(&a, kin, targets, top);
         // every series is a polynomial of degree ≤ deg y + 2 (the cart's acceleration has
         // the degree of y when a_0 ≠ 0), interpolated exactly at that many Lobatto points
         let points = Chebyshev::lobatto_points((a.len() + 1).max(2));
@@ -411,12 +450,14 @@ impl CartMotion for Protocol {
 
     fn cart(&self, t: f64) -> CartState {
         let tf = self.mv.tf();
-        let at_rest = |position| CartState {
-            position,
-            ..Default::default()
-        };
+        let [x_start, v_start, v_end, x_at_start, a_start, a_end] = self.start;
         if t <= 0.0 {
-            return at_rest(0.0);
+            return CartState {
+                position: x_at_start,
+                velocity: v_start,
+                acceleration: a_start,
+                jerk: 0.0,
+            };
         }
         let tau = (t / tf).min(1.0);
         let [x, v, acc, jerk] = match self.form() {
@@ -425,13 +466,18 @@ impl CartMotion for Protocol {
             Form::Basis => self.basis_cart_at(tau),
         };
         let state = CartState {
-            position: x,
-            velocity: v / tf,
+            position: x_start + v_start * t.min(tf) + x,
+            velocity: v_start + v / tf,
             acceleration: acc / (tf * tf),
             jerk: jerk / (tf * tf * tf),
         };
         if t >= tf {
-            at_rest(state.position)
+            CartState {
+                position: state.position,
+                velocity: v_end,
+                acceleration: a_end,
+                jerk: 0.0,
+            }
         } else {
             state
         }
@@ -440,8 +486,11 @@ impl CartMotion for Protocol {
     #[inline]
     fn acceleration(&self, t: f64) -> f64 {
         let tf = self.mv.tf();
-        if t <= 0.0 || t >= tf {
-            return 0.0;
+        if t <= 0.0 {
+            return self.start[4];
+        }
+        if t >= tf {
+            return self.start[5];
         }
         match self.form() {
             Form::Monomial(m) => m.accel.eval(t, t / tf),

@@ -152,7 +152,8 @@ pub(super) struct Parts {
 }
 
 impl Parts {
-    /// The parts of the design `y` (powers of τ) of a move by `d`.
+    /// The parts of the design `y` (powers of τ) whose integral conditions are
+    /// `[∫₀¹ y, ∫₀¹ (1 − τ) y] = targets` (`[0, d/b_0]` for a rest-to-rest move by `d`).
     ///
     /// When `y` factors as `τ^m (τ − 1)^m r` to rounding, `r` is polished by a correction
     /// `δ_0 + δ_1 τ` that makes the two integral conditions (T7.6) hold to rounding again:
@@ -161,12 +162,12 @@ impl Parts {
     ///
     /// `orders` is how many of y's derivatives the caller needs (at least `deg P + 2`, which
     /// the cart takes).
-    pub(super) fn new(y: &[f64], kin: &Kinematics, d: f64, orders: usize) -> Self {
+    pub(super) fn new(y: &[f64], kin: &Kinematics, targets: [f64; 2], orders: usize) -> Self {
         let b = kin.tau_operator();
         let m = b.len();
         let top = orders.max(b.len() + 1);
         let factored = evaluation::factor_ends(y, m).map(|mut r| {
-            evaluation::polish_integrals(&mut r, m, [0.0, d / b[0]]);
+            evaluation::polish_integrals(&mut r, m, targets);
             let mut dr = vec![r];
             for i in 1..top {
                 let next = derivative(&dr[i - 1]);
