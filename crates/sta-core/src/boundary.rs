@@ -161,8 +161,7 @@ impl Boundary {
         for j in 2..=degree {
             rest += a[j] * (-tf * y0[j - 1] + y1[j - 2] - y0[j - 2]);
         }
-        let position =
-            (self.end.x - self.start.x - self.start.v * tf - rest) / (a[0] * tf * tf);
+        let position = (self.end.x - self.start.x - self.start.v * tf - rest) / (a[0] * tf * tf);
         c.push(Condition::integral(
             "cart_velocity(tf)",
             Weight::One,
@@ -215,12 +214,14 @@ fn end_values(plant: &(impl Plant + ?Sized), state: &EndState) -> Result<Vec<f64
         .then(|| m.lu().solve(&b))
         .flatten()
         .filter(|y| y.iter().all(|v| v.is_finite()));
-    solved.map(|y| y.iter().copied().collect()).ok_or(CoreError::InvalidInput {
-        name: "start or end state",
-        value: rows as f64,
-        reason: "this plant's linear model cannot start or end away from rest (its state does \
+    solved
+        .map(|y| y.iter().copied().collect())
+        .ok_or(CoreError::InvalidInput {
+            name: "start or end state",
+            value: rows as f64,
+            reason: "this plant's linear model cannot start or end away from rest (its state does \
                  not fix the flat output's derivatives)",
-    })
+        })
 }
 
 #[cfg(test)]

@@ -332,7 +332,12 @@ fn verify_boundary(motion: &Protocol, b: &Boundary) -> Result<(), CoreError> {
     let scale_x = b.displacement().abs() + b.start.v.abs() * tf + b.end.v.abs() * tf;
     let scale_v = b.start.v.abs() + b.end.v.abs() + scale_x / tf;
     let checks = [
-        ("x0(tf)", before.position, b.end.x, scale_x.max(b.end.x.abs())),
+        (
+            "x0(tf)",
+            before.position,
+            b.end.x,
+            scale_x.max(b.end.x.abs()),
+        ),
         ("x0'(tf)", before.velocity, b.end.v, scale_v),
     ];
     for (name, got, want, scale) in checks {

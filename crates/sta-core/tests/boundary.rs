@@ -69,7 +69,9 @@ fn a_swinging_start_ends_at_rest_on_the_linear_model() {
 fn the_rest_boundary_is_the_paper_move() {
     let p = Pendulum::new(10.0).unwrap();
     let mv = Move::new(2.0, 6.0).unwrap();
-    let plain = LinearDesign::new(p, mv, Polynomial::paper()).solve().unwrap();
+    let plain = LinearDesign::new(p, mv, Polynomial::paper())
+        .solve()
+        .unwrap();
     let between = LinearDesign::new(p, mv, Polynomial::paper())
         .with_boundary(Boundary::rest_to_rest(&mv))
         .unwrap()

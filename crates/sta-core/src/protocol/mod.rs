@@ -245,8 +245,6 @@ impl Protocol {
         self
     }
 
-
-
     /// The design model.
     pub fn design_plant(&self) -> &Arc<dyn Plant> {
         &self.plant
