@@ -341,7 +341,8 @@ fn verify_boundary(motion: &Protocol, b: &Boundary) -> Result<(), CoreError> {
         ("x0'(tf)", before.velocity, b.end.v, scale_v),
     ];
     for (name, got, want, scale) in checks {
-        if !((got - want).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE)) {
+        let within = (got - want).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE);
+        if !within {
             return Err(CoreError::Numerical(format!(
                 "the design misses its end state: {name} = {got:e} instead of {want:e}"
             )));
