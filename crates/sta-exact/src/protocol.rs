@@ -173,7 +173,7 @@ impl ExactProtocol {
     /// converge.
     fn cart_panels_unchecked(&self, count: usize) -> Vec<CartPanel> {
         self.build_panels(count, |f| {
-            Some(Chebyshev::fit(&f).unwrap_or_else(|| Chebyshev::interpolate(&f, 512)))
+            Some(Chebyshev::fit(f).unwrap_or_else(|| Chebyshev::interpolate(f, 512)))
         })
         .unwrap_or_default()
     }
