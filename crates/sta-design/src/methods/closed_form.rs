@@ -38,8 +38,15 @@ impl DesignMethod for ClosedForm {
     }
 
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
-        job.rest_to_rest_only()?;
         let name = job.choice.ansatz_for(job.plant);
+        if !job.boundary.is_rest_to_rest(&job.mv) {
+            // any other boundary: its values are the conditions' targets (T12.2)–(T12.5)
+            let ansatz: Arc<dyn Ansatz> = bases::from_name(&name)?.into();
+            let protocol = LinearDesign::shared(job.model.clone(), job.mv, ansatz)
+                .with_boundary(job.boundary.clone())?
+                .solve()?;
+            return Ok(Designed::linear(protocol, None));
+        }
         Ok(Designed::linear(
             self.solve(job.model.clone(), job.mv, &name)?,
             None,
