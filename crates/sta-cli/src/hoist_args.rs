@@ -46,7 +46,6 @@ pub struct HoistArgs {
     pub hoist_a_max: Option<f64>,
 }
 
-
 impl HoistArgs {
     /// The hoist for a move starting at length `l0` (m) of duration `tf` (s), or `None` when
     /// the length does not change.

@@ -84,7 +84,6 @@ fn problem(
     Ok(ocp)
 }
 
-
 /// The optimal design of `mv` from `boundary.start` to `boundary.end`: least `∫u² dt`.
 pub fn design(
     choice: &DesignChoice,
