@@ -45,7 +45,11 @@ pub fn identify(
             "every signal must have as many samples as t",
         ));
     }
-    if t.len() < 20 || t.windows(2).any(|w| !(w[1] > w[0])) || t.iter().any(|v| !v.is_finite()) {
+    if t.len() < 20
+        || t.windows(2)
+            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        || t.iter().any(|v| !v.is_finite())
+    {
         return Err(PyValueError::new_err(
             "t must have at least 20 finite, increasing instants (s)",
         ));
