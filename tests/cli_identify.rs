@@ -6,7 +6,8 @@ mod common;
 
 use common::{fails, json, ok_text as ok, tmp};
 
-const G: f64 = 9.80665;
+/// The command line's default gravity (`sta_core::STANDARD_GRAVITY`), m/s².
+const G: f64 = 9.81;
 
 /// A damped swing of length `l` sampled at 50 Hz with a deterministic pseudo-noise of about
 /// `noise` rad (a fixed sum of incommensurate sines: no generator needed here).
