@@ -7,6 +7,15 @@ use std::fmt::Write as _;
 use crate::number::literal;
 use crate::{Fit, Piecewise};
 
+/// `v` as a literal of the variant: in float, values below float's normal range are 0 (they
+/// are far below its precision, and a literal that rounds to zero is an error under -Werror).
+fn cell(v: f64, suffix: &str) -> String {
+    if suffix == "f" && v.abs() < f64::from(f32::MIN_POSITIVE) {
+        return "0.0f".into();
+    }
+    literal(v) + suffix
+}
+
 fn table(out: &mut String, ty: &str, suffix: &str, name: &str, rows: &[Vec<f64>]) {
     let width = rows.first().map_or(0, Vec::len);
     let _ = writeln!(
@@ -15,14 +24,14 @@ fn table(out: &mut String, ty: &str, suffix: &str, name: &str, rows: &[Vec<f64>]
         rows.len()
     );
     for r in rows {
-        let cells: Vec<String> = r.iter().map(|&v| literal(v) + suffix).collect();
+        let cells: Vec<String> = r.iter().map(|&v| cell(v, suffix)).collect();
         let _ = writeln!(out, "    {{{}}},", cells.join(", "));
     }
     out.push_str("};\n");
 }
 
 fn vector(out: &mut String, ty: &str, suffix: &str, name: &str, v: &[f64]) {
-    let cells: Vec<String> = v.iter().map(|&v| literal(v) + suffix).collect();
+    let cells: Vec<String> = v.iter().map(|&v| cell(v, suffix)).collect();
     let _ = writeln!(
         out,
         "static const {ty} {name}[{}] = {{{}}};",
