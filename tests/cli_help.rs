@@ -1,5 +1,5 @@
-//! Every command's help ends with examples, and every example runs: each line under
-//! `Examples:` of `sta help CMD` is run in a fresh directory and must succeed. The man pages
+//! Every command's help ends with examples, and every example runs: the lines under
+//! `Examples:` of `sta help CMD` are run in order in a fresh directory and must succeed. The man pages
 //! carry the same examples.
 
 mod common;
@@ -62,10 +62,20 @@ fn every_command_has_examples_and_each_one_runs() {
         let help = ok_text(&["help", &cmd]);
         let list = examples(&help);
         assert!(!list.is_empty(), "`sta help {cmd}` has no examples");
+        assert!(
+            list.iter().any(|args| args[0] == cmd),
+            "no example of `sta help {cmd}` runs {cmd}"
+        );
+        // in order, in one fresh directory: an example may make the file the next one reads;
+        // the measured files the examples name are there too (tests/fixtures/help)
+        let dir = tmp(&format!("help-{cmd}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/help");
+        for entry in std::fs::read_dir(&fixtures).unwrap() {
+            let path = entry.unwrap().path();
+            std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
+        }
         for args in &list {
-            assert_eq!(args[0], cmd, "an example of {cmd} runs another command");
-            let dir = tmp(&format!("help-{cmd}"));
-            std::fs::create_dir_all(&dir).unwrap();
             run_in(&dir, args);
         }
     }

@@ -237,11 +237,10 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         let (found, designed) =
             sta_sweep::optimal_min_time(&base_choice.choice(), deadline, &spec, args.d, guess)?;
         if found.tf > args.tf_max {
-            return Err(CliError::MinTime(MinTimeError::NoSolution {
-                tf_max: args.tf_max,
-                last_reason: format!("the least time is {} s", num(found.tf)),
-                advice: String::new(),
-            }));
+            return Err(CliError::MinTime(MinTimeError::beyond_tf_max(
+                args.tf_max,
+                found.tf,
+            )));
         }
         return finish(
             args,

@@ -84,3 +84,10 @@ Examples:
 pub(crate) const MAN: &str = "\
 Examples:
   sta man";
+
+/// `sta identify` (`swing.csv`: a measured free swing, `t_s,theta_deg`).
+pub(crate) const IDENTIFY: &str = "\
+Examples:
+  sta identify --trace swing.csv --m 2
+  sta identify --trace swing.csv --m 2 --save-plant plant.json --format json
+  sta design --plant-file plant.json --system hanging --d 1 --tf 6";

@@ -136,6 +136,7 @@ enum Command {
     Track(cmd_track::TrackArgs),
     /// Fit the plant to a measured free swing: modes (ω, ζ) with 95 % intervals, a link's
     /// effective length and damping (`--save-plant` for `--plant-file`).
+    #[command(after_help = help_examples::IDENTIFY)]
     Identify(cmd_identify::IdentifyArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     #[command(after_help = help_examples::COMPLETIONS)]

@@ -65,7 +65,7 @@ fn variant(out: &mut String, p: &Piecewise, name: &str, ty: &str, tag: &str) {
 static inline void {fname}({ty} t, {ty} out[3])
 {{
     int lo = 0, hi = {n}, j;
-    {ty} u, x, v, a;
+    {ty} h, u, x, v, a;
     if (!(t >= {zero})) {{
         out[0] = {up}BEFORE[0]; out[1] = {up}BEFORE[1]; out[2] = {up}BEFORE[2];
         return;
@@ -78,7 +78,9 @@ static inline void {fname}({ty} t, {ty} out[3])
         int mid = (lo + hi) / 2;
         if (t >= {up}KNOTS[mid]) lo = mid; else hi = mid;
     }}
-    u = (t - {up}KNOTS[lo]) / ({up}KNOTS[lo + 1] - {up}KNOTS[lo]);
+    /* knots that round to one float near the ends make a piece of no width there */
+    h = {up}KNOTS[lo + 1] - {up}KNOTS[lo];
+    u = h > {zero} ? (t - {up}KNOTS[lo]) / h : {zero};
     x = {up}X[lo][{d}];
     for (j = {xm1}; j >= 0; --j) x = x * u + {up}X[lo][j];
     v = {up}V[lo][{dv}];

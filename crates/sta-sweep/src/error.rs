@@ -69,6 +69,16 @@ impl SweepError {
 }
 
 impl crate::min_time::MinTimeError {
+    /// No solution within `tf_max` (s): the least time found, `tf` (s), is beyond it (a search
+    /// that proves nothing about longer moves, exit 4).
+    pub fn beyond_tf_max(tf_max: f64, tf: f64) -> Self {
+        crate::min_time::MinTimeError::NoSolution {
+            tf_max,
+            last_reason: format!("the least time is {} s", sta_core::figure_text(tf)),
+            advice: String::new(),
+        }
+    }
+
     /// The same error with the caller's addition to a search that found no solution (`; the
     /// least Θ reached was …`); any other error unchanged.
     pub fn with_advice(self, advice: impl FnOnce() -> String) -> Self {
