@@ -70,18 +70,15 @@ fn run_c(header: &Path, name: &str, instants: &[f64]) -> Vec<[f64; 6]> {
         "the header does not compile cleanly:\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // the instants from a file: through a pipe, the driver's output would fill its own pipe
+    // before all the input is written
     let input: String = instants.iter().map(|t| format!("{t:e}\n")).collect();
-    let mut child = Command::new(&exe)
-        .stdin(std::process::Stdio::piped())
+    let input_path = dir.join(format!("{name}_instants.txt"));
+    std::fs::write(&input_path, input).unwrap();
+    let child = Command::new(&exe)
+        .stdin(std::fs::File::open(&input_path).unwrap())
         .stdout(std::process::Stdio::piped())
         .spawn()
-        .unwrap();
-    use std::io::Write;
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
         .unwrap();
     let out = child.wait_with_output().unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
