@@ -15,6 +15,9 @@
 //! | [`sweep`] | `sta-sweep` | sweeps over tf, optimal tf, d–l maps |
 //! | [`plot`] | `sta-plot` | figures (SVG and PNG) |
 //! | [`track`] | `sta-track` | closed loop: feedforward + time-varying LQR under realistic errors |
+//! | [`ocp`] | `sta-ocp` | exact optimal control: least ∫u² or least tf on the exact model |
+//! | [`codegen`] | `sta-codegen` | a move as C99 or IEC 61131-3 Structured Text |
+//! | [`identify`] | `sta-identify` | the plant fitted from a measured swing |
 //!
 //! The maths is in `docs/theory.md`.
 //!
@@ -32,9 +35,11 @@
 
 #![warn(missing_docs)]
 
+pub use sta_codegen as codegen;
 pub use sta_core as core;
 pub use sta_design as design;
 pub use sta_exact as exact;
+pub use sta_identify as identify;
 pub use sta_ocp as ocp;
 pub use sta_optim as optim;
 pub use sta_plot as plot;

@@ -124,5 +124,5 @@ fn solver_failures_are_sentences_and_infeasibility_is_told_apart() {
         .solve()
         .unwrap_err();
     assert!(matches!(err, OptimError::Infeasible { .. }) && err.is_input_error());
-    assert!(err.to_string().contains("8e-1"), "{err}");
+    assert!(err.to_string().contains("v_max = 0.8 m/s"), "{err}");
 }

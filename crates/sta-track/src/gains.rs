@@ -79,7 +79,9 @@ mod tests {
             .unwrap()
             .gain()
             .to_vec();
-        assert_eq!(&row[1..6], &[0.5, 0.0, 0.0, 0.0, 0.0]);
+        // the reference at tf: rest at d (the position to rounding)
+        assert!((row[1] - 0.5).abs() <= 1e-12, "{}", row[1]);
+        assert_eq!(&row[2..6], &[0.0, 0.0, 0.0, 0.0]);
         assert_eq!(&row[6..], terminal.as_slice());
         let just_before = {
             let mut r = Vec::new();
