@@ -122,10 +122,12 @@ fn check_c(design: &[&str], name: &str, rate: &str) -> String {
                 g[q],
                 r[q + 1]
             );
-            // float: its own precision (t itself rounded to float moves x by v·|t|·6e-8)
+            // float: its own precision (t itself rounded to float moves x by v·|t|·6e-8, and
+            // a degree-9 polynomial's monomials cancel: its rounding is Σ|c_k|·6e-8, some
+            // thousand times float's epsilon)
             let ef = (g[q + 3] - r[q + 1]).abs() / scale[q];
             assert!(
-                ef <= 2e-5,
+                ef <= 1e-4,
                 "{name} float: t = {} s, quantity {q}: rel {ef:e}",
                 r[0]
             );

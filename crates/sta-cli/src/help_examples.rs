@@ -90,4 +90,4 @@ pub(crate) const IDENTIFY: &str = "\
 Examples:
   sta identify --trace swing.csv --m 2
   sta identify --trace swing.csv --m 2 --save-plant plant.json --format json
-  sta design --plant-file plant.json --system hanging --d 1 --tf 6";
+  sta design --plant-file plant.json --d 1 --tf 6";
