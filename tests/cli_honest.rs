@@ -419,7 +419,10 @@ fn a_fall_is_exit_3_however_long_the_move() {
             let err = fails(&args, 3, "the pendulum fell");
             let _ = std::fs::remove_file(&path);
             let at = sta::core::figure_text(at);
-            assert!(err.contains(&format!("t = {at} s")), "tf {tf}: {err} vs {at}");
+            assert!(
+                err.contains(&format!("t = {at} s")),
+                "tf {tf}: {err} vs {at}"
+            );
         }
     }
 }

@@ -40,7 +40,7 @@ mod tests {
         assert_eq!(figure_text(2.6424086245733363), "2.6424");
         assert_eq!(figure_text(-6.0), "-6");
         assert_eq!(figure_text(3.155861731776284), "3.1559");
-        assert_eq!(figure_text(2828.4271247461902), "2828.4");
+        assert_eq!(figure_text(2828.42712474619), "2828.4");
         assert_eq!(figure_text(0.00123456), "0.0012346");
         assert_eq!(figure_text(99999.96), "100000");
         assert_eq!(figure_text(1.5e-7), "1.5e-7");
