@@ -16,7 +16,7 @@ mod shooting;
 use std::sync::Arc;
 
 use sta_core::{Boundary, Deadline, Move, Plant};
-use sta_optim::Objective;
+use sta_optim::{Limits, Objective};
 
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
@@ -108,6 +108,23 @@ fn exact_family(choice: &DesignChoice) -> bool {
         .ansatz
         .as_deref()
         .is_some_and(|n| sta_exact::is_exact_name(n) || n == SHOOTING)
+}
+
+/// `design` with the limits the exact designs take, through its own setters in the order
+/// θ-max (deg), a-max (m/s²), x-min (m), x-max (m).
+fn with_exact_limits<D>(mut design: D, limits: &Limits, setters: [fn(D, f64) -> D; 4]) -> D {
+    let values = [
+        limits.theta_max_deg,
+        limits.a_max,
+        limits.x_min,
+        limits.x_max,
+    ];
+    for (value, set) in values.into_iter().zip(setters) {
+        if let Some(v) = value {
+            design = set(design, v);
+        }
+    }
+    design
 }
 
 /// The options of the exact designs: an angle limit, an acceleration limit, cart travel

@@ -5,7 +5,9 @@
 use sta_core::Plant;
 use sta_exact::ExactDesign;
 
-use super::{check_exact_options, exact_family, DesignJob, DesignMethod, SHOOTING};
+use super::{
+    check_exact_options, exact_family, with_exact_limits, DesignJob, DesignMethod, SHOOTING,
+};
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
 use crate::error::DesignError;
@@ -39,21 +41,19 @@ impl DesignMethod for Newton {
         })?;
         let name = job.choice.ansatz.as_deref().unwrap_or("exact");
         let l = &job.choice.limits;
-        let mut d = ExactDesign::from_name(name, pendulum, job.mv)?
+        let d = ExactDesign::from_name(name, pendulum, job.mv)?
             .robust(job.choice.robust)
             .deadline(job.deadline);
-        if let Some(t) = l.theta_max_deg {
-            d = d.theta_max_deg(t);
-        }
-        if let Some(a) = l.a_max {
-            d = d.a_max(a);
-        }
-        if let Some(x) = l.x_min {
-            d = d.x_min(x);
-        }
-        if let Some(x) = l.x_max {
-            d = d.x_max(x);
-        }
+        let d = with_exact_limits(
+            d,
+            l,
+            [
+                ExactDesign::theta_max_deg,
+                ExactDesign::a_max,
+                ExactDesign::x_min,
+                ExactDesign::x_max,
+            ],
+        );
         Ok(Designed::exact(d.solve()?))
     }
 }

@@ -3,7 +3,7 @@
 
 use sta_exact::shooting::ShootingDesign;
 
-use super::{check_exact_options, exact_family, DesignJob, DesignMethod};
+use super::{check_exact_options, exact_family, with_exact_limits, DesignJob, DesignMethod};
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
 use crate::error::DesignError;
@@ -38,21 +38,19 @@ impl DesignMethod for Shooting {
         }
         let l = &job.choice.limits;
         // robust: the final state also insensitive to a common length error (T8.7)
-        let mut d = ShootingDesign::shared(job.model.clone(), job.mv)
+        let d = ShootingDesign::shared(job.model.clone(), job.mv)
             .robust(job.choice.robust)
             .deadline(job.deadline);
-        if let Some(t) = l.theta_max_deg {
-            d = d.theta_max_deg(t);
-        }
-        if let Some(a) = l.a_max {
-            d = d.a_max(a);
-        }
-        if let Some(x) = l.x_min {
-            d = d.x_min(x);
-        }
-        if let Some(x) = l.x_max {
-            d = d.x_max(x);
-        }
+        let d = with_exact_limits(
+            d,
+            l,
+            [
+                ShootingDesign::theta_max_deg,
+                ShootingDesign::a_max,
+                ShootingDesign::x_min,
+                ShootingDesign::x_max,
+            ],
+        );
         Ok(Designed::shooting(d.solve()?))
     }
 }
