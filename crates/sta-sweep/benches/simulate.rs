@@ -4,7 +4,7 @@
 //!
 //! All are reported per evaluation (criterion throughput in elements = evaluations), so the
 //! ratio to the bare loop is the integrator's overhead factor; the default DOP853 (the crate's
-//! own) runs side by side with `ode_solvers`' DOP853 (time carried in the state). Run: `cargo bench --bench simulate`.
+//! own) runs side by side with `ode_solvers`' DOP853 (time carried in the state). Run: `cargo bench -p sta-sweep --bench simulate`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use sta_core::{bases::Polynomial, CartMotion, LinearDesign, Move, Pendulum};

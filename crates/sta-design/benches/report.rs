@@ -1,7 +1,7 @@
 //! The cost of a simulation report (`sta simulate --format json`): building the report of the
 //! paper's Fig. 3 move (`docs/theory.md` §3, §6: l = 10 m, d = 2 m, tf = 6 s) from its outcomes
 //! and serialising it to JSON text, beside the simulation itself for scale. Run:
-//! `cargo bench --bench report`.
+//! `cargo bench -p sta-design --bench report`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sta_design::report::{design_params, measured, simulation_report};
