@@ -979,24 +979,37 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     }
 }
 
-#[test]
-fn every_input_is_answered_honestly() {
-    // the nested strategies are deep in a debug build: run on a thread with room
+/// Runs `cases` cases of the strategy `strategy` builds through [`check`] on a thread with room for the nested
+/// strategies, which are deep in a debug build.
+fn run_cases<S: Strategy<Value = Case> + 'static>(strategy: fn() -> S, cases: u32) {
     let worker = std::thread::Builder::new()
         .stack_size(256 << 20)
-        .spawn(|| {
+        .spawn(move || {
             let config = ProptestConfig {
-                cases: cases(),
+                cases,
                 failure_persistence: None,
                 ..ProptestConfig::default()
             };
             let mut runner = proptest::test_runner::TestRunner::new(config);
             runner
-                .run(&case(), |c| check(&c))
+                .run(&strategy(), |c| check(&c))
                 .map_err(|e| e.to_string())
         })
         .expect("spawn");
     if let Err(e) = worker.join().expect("join") {
         panic!("{e}");
     }
+}
+
+// The cases are split in two tests, which the test harness runs side by side: every case is a
+// process or two, and one runner would leave a core idle.
+
+#[test]
+fn every_input_is_answered_honestly() {
+    run_cases(case, cases().div_ceil(2));
+}
+
+#[test]
+fn every_command_line_is_answered_honestly() {
+    run_cases(|| command().prop_map(Case::Args), cases() / 2);
 }
