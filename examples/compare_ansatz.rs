@@ -217,43 +217,60 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 /// Hoisting during the move (`docs/theory.md` §11.1): d = 20 m in tf = 20 s while the rope goes
-/// from 8 m to 3 m, the linear design (the load path d·a1) and the exact one, each simulated on
-/// the exact and linear models; the same move at a constant 8 m for comparison.
+/// from 8 m to 3 m, the linear design (the load path d·a1) and the exact one (T11.13)–(T11.16),
+/// each made by the facade and simulated by the `Simulator` on the hoisting crane's exact and
+/// linear models; the same move at a constant 8 m (today's poly7 and exact designs) beside them.
 fn hoist_table() -> Result<(), Box<dyn std::error::Error>> {
-    use sta_design::hoist::{design_hoist, HoistSpec, TrolleyLimits};
-    let settings = SimSettings::default().rtol(1e-12).atol(1e-15);
+    use sta_design::hoist::HoistChoice;
+    let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-15))?;
+    let plant = PlantSpec::pendulum(8.0).hanging();
+    let built = plant.build()?;
     println!("\n## hoisting: d = 20 m, tf = 20 s, l 8 -> 3 m (hanging, rtol 1e-12)\n");
-    println!("| design | l final (m) | peak v (m/s) | peak a (m/s^2) | Θ exact (deg) | linear θ(tf) (rad) | time (ms) |");
-    println!("|---|---|---|---|---|---|---|");
-    for (l1, exact) in [(3.0, false), (3.0, true), (8.0, false), (8.0, true)] {
-        let spec = HoistSpec {
-            l0: 8.0,
-            l1,
-            start: 0.0,
-            end: 20.0,
-            v_max: None,
-            a_max: None,
+    println!(
+        "| design | l final (m) | peak v (m/s) | peak a (m/s^2) | hoist peak l' (m/s) | \
+         hoist peak l'' (m/s^2) | max |θ| (deg) | Θ exact (deg) | exact θ(tf) (rad) | \
+         linear θ(tf) (rad) | time (ms) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for (l1, ansatz) in [
+        (3.0, None),
+        (3.0, Some("exact")),
+        (8.0, None),
+        (8.0, Some("exact")),
+    ] {
+        let choice = DesignChoice {
+            ansatz: ansatz.map(str::to_string),
+            hoist: Some(HoistChoice {
+                l_final: l1,
+                start: None,
+                end: None,
+                v_max: None,
+                a_max: None,
+            }),
+            ..DesignChoice::default()
         };
+        let spec = DesignSpec::new(plant.clone(), 20.0, 20.0).with_choice(choice);
         let start = Instant::now();
-        let d = design_hoist(
-            Move::new(20.0, 20.0)?,
-            &spec,
-            9.81,
-            exact,
-            TrolleyLimits::default(),
-        )?;
-        let (o, _) = sta_sim::simulate_hoist(d.motion(), d.rope(), 9.81, &settings, 0)?;
+        let d = design(&spec)?;
+        let o = sim.simulate(d.motion(), &*built)?;
+        let lin = sim.simulate_linear(d.motion(), &*built)?;
         let ms = start.elapsed().as_secs_f64() * 1e3;
         let f = CartFigures::measure(d.motion(), CartFigures::DEFAULT_POINTS);
+        let peaks = d.motion().rope().map(|r| r.peaks());
+        let hoist = |v: Option<f64>| v.map_or("0".into(), |v| format!("{v:.4}"));
         println!(
-            "| {} | {:.3} | {:.4} | {:.4} | {} | {:.2e} | {:.1} |",
+            "| {} | {:.3} | {:.4} | {:.4} | {} | {} | {:.4} | {} | {:.2e} | {:.2e} | {:.1} |",
             d.name(),
             l1,
             f.peak_velocity,
             f.peak_acceleration,
+            hoist(peaks.map(|p| p.velocity)),
+            hoist(peaks.map(|p| p.acceleration)),
+            o.max_abs_theta.to_degrees(),
             o.fictitious_angle_deg()
                 .map_or("-".into(), |t| format!("{t:.3e}")),
-            o.linear_theta_final,
+            o.theta_final,
+            lin.theta_final,
             ms,
         );
     }

@@ -10,6 +10,7 @@
 
 mod convert;
 mod errors;
+mod hoist;
 mod identify;
 mod plants;
 mod protocol;

@@ -284,7 +284,8 @@ pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProt
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf,
     ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
     x_min = None, x_max = None, theta_max = None, insensitive = None, residual_max = None,
-    range_samples = None))]
+    range_samples = None, l_final = None, hoist_start = None, hoist_end = None,
+    hoist_v_max = None, hoist_a_max = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn design(
     py: Python<'_>,
@@ -307,6 +308,11 @@ pub(crate) fn design(
     insensitive: Option<&str>,
     residual_max: Option<f64>,
     range_samples: Option<usize>,
+    l_final: Option<f64>,
+    hoist_start: Option<f64>,
+    hoist_end: Option<f64>,
+    hoist_v_max: Option<f64>,
+    hoist_a_max: Option<f64>,
 ) -> PyResult<PyProtocol> {
     let plant = plant_spec(plant, l, m, g, system)?;
     let mut choice = choice(
@@ -324,5 +330,7 @@ pub(crate) fn design(
             ))
         }
     };
+    choice.hoist =
+        crate::hoist::hoist_choice(l_final, hoist_start, hoist_end, hoist_v_max, hoist_a_max)?;
     PyProtocol::make(py, DesignSpec::new(plant, d, tf).with_choice(choice))
 }

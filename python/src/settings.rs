@@ -42,6 +42,7 @@ pub(crate) fn choice(
         },
         robust,
         insensitive: None,
+        hoist: None,
     })
 }
 

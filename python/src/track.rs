@@ -45,6 +45,9 @@ impl CartMotion for SharedMotion {
     fn plant(&self) -> &dyn sta_core::Plant {
         self.0.motion().plant()
     }
+    fn rope(&self) -> Option<&sta_core::HoistProfile> {
+        self.0.motion().rope()
+    }
     fn label(&self) -> String {
         self.0.motion().label()
     }

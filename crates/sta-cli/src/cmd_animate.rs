@@ -361,6 +361,14 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         }
     }
     let name = designed.name();
+    let hoisting = designed.motion().rope().copied();
+    if hoisting.is_some() && args.track.is_some() {
+        return Err(CliError::Usage(
+            "with hoisting (--l-final), --track is not available: the tracking controllers \
+             linearise the crane at a constant length (animate the open-loop move)"
+                .into(),
+        ));
+    }
     let (who, frames) = match args.track {
         None => (name, open_loop(&args.sim, &designed, &*plant, samples)?),
         Some(c) => {
@@ -374,12 +382,38 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             (who, frames)
         }
     };
+    let drawing = plant_spec.drawing()?;
+    // a hoisting rope: its length at each frame, the load as far below the hook as the
+    // simulated plant's is (`sta_sim::hoist::rope_on`), and Θ for the length of the frame
+    let rope: Vec<f64> = match &hoisting {
+        Some(r) => {
+            let offset = drawing.links[0].length - r.initial();
+            frames
+                .t
+                .iter()
+                .map(|&t| r.state(t).position + offset)
+                .collect()
+        }
+        None => Vec::new(),
+    };
+    let g = plant
+        .point_pendulum()
+        .map_or(sta_core::STANDARD_GRAVITY, |p| p.g());
     let captions = frames
         .t
         .iter()
         .zip(frames.q.iter().zip(&frames.qd))
-        .map(|(&t, (q, qd))| caption(&*plant, t, q, qd))
-        .collect();
+        .enumerate()
+        .map(|(i, (&t, (q, qd)))| match rope.get(i) {
+            Some(&l) => {
+                let at = sta_core::Pendulum::new(l)
+                    .and_then(|p| p.with_gravity(g))
+                    .map(|p| p.with_orientation(sta_core::Orientation::Hanging))?;
+                Ok(format!("{}   l = {l:.2} m", caption(&at, t, q, qd)))
+            }
+            None => Ok(caption(&*plant, t, q, qd)),
+        })
+        .collect::<Result<Vec<String>, sta_core::CoreError>>()?;
     let designed_for = if plant_spec == src.plant {
         String::new()
     } else {
@@ -389,7 +423,6 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         Some(_) => format!(", settle {settle} s"),
         None => String::new(),
     };
-    let drawing = plant_spec.drawing()?;
     let scene = Scene {
         title: format!(
             "{who}: {}{designed_for}, d = {} m, tf = {tf} s{settling}",
@@ -403,6 +436,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         sigma: drawing.sigma,
         captions,
         marks: vec![0.0, src.mv.d],
+        rope,
         t: frames.t,
     };
     let size = (args.width, args.height);

@@ -139,6 +139,10 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         Format::Table => {
             print_design_table(&report, plant)?;
             print_table("cart", &cart_rows(&report.cart))?;
+            let rope = crate::hoist_args::rope_rows(&report.figures.method);
+            if !rope.is_empty() {
+                print_table("rope", &rope)?;
+            }
             if let Some(check) = &report.exact_check {
                 print_table("on the exact model", &crate::exact_check::rows(check))?;
             }
@@ -234,6 +238,7 @@ pub fn print_design_table(report: &DesignReport, plant: &PlantSpec) -> Result<()
         match f.coefficients_of {
             "z" => "z",
             "theta" => "theta",
+            "x_L" => "x_L",
             _ => "alpha",
         },
         f.coefficients_unit()
@@ -265,7 +270,7 @@ pub fn print_design_table(report: &DesignReport, plant: &PlantSpec) -> Result<()
                 .collect(),
         };
         let unit = match f.basis_coefficients {
-            sta_design::report::BasisCoefficients::Basis(_) => "m",
+            sta_design::report::BasisCoefficients::Basis(_) => f.coefficients_unit(),
             sta_design::report::BasisCoefficients::Segments(_) => "m/s^2, per segment",
         };
         let _ = writeln!(o, "  basis coefficients [{unit}]: {}", list.join(", "));

@@ -255,6 +255,16 @@ fn write_code(
     check: &sta_design::ExactCheck,
     rounding_note: Option<String>,
 ) -> Result<(), CliError> {
+    if designed.motion().rope().is_some() {
+        // the generated code has one input channel; a rope emitted beside it untested would
+        // be worse than none
+        return Err(CliError::Usage(
+            "with hoisting (--l-final), --format c and st are not available: the code has the \
+             trolley's channel only (export the samples as csv or json, which have the rope's \
+             l_m, l_dot_m_s, l_ddot_m_s2)"
+                .into(),
+        ));
+    }
     let fit = sta_codegen::fit(designed.motion(), designed.cart_monomials())
         .map_err(|e| CliError::Numerical(e.to_string()))?;
     let label = designed.name();

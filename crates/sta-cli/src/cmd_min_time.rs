@@ -103,10 +103,16 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         )));
     }
     let given = args.choice.limits();
-    let has_limit = given != sta_optim::Limits::none() || args.theta_final_max.is_some();
+    // a hoisting move (--l-final): its design is unique, so no default jerk limit and no
+    // larger basis; the hoist's own limits bound tf too
+    let hoisting = args.choice.choice().for_plant(&spec).hoist.is_some();
+    let hoist_limit = hoisting
+        && (args.choice.hoist.hoist_v_max.is_some() || args.choice.hoist.hoist_a_max.is_some());
+    let has_limit =
+        given != sta_optim::Limits::none() || args.theta_final_max.is_some() || hoist_limit;
     if !has_limit {
         return Err(CliError::Usage(
-            "min-time needs a limit (--v-max, --a-max, --j-max, --x-min, --x-max, --theta-max or --theta-final-max): without one every tf > 0 has a design".into(),
+            "min-time needs a limit (--v-max, --a-max, --j-max, --x-min, --x-max, --theta-max or --theta-final-max; with --l-final also --hoist-v-max or --hoist-a-max): without one every tf > 0 has a design".into(),
         ));
     }
     // the design choice must make sense at all (names, robust room, limit domains)
@@ -114,7 +120,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     // one time budget for the whole search, over every basis tried
     let deadline = sta_core::Deadline::after(args.choice.max_seconds)?;
     let mut base_choice = args.choice.clone();
-    let default_jerk = default_jerk(args, &given);
+    let default_jerk = default_jerk(args, &given).filter(|_| !hoisting);
     if default_jerk.is_some() {
         base_choice.j_max = default_jerk;
     }
@@ -271,7 +277,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         .ansatz
         .clone()
         .unwrap_or_else(|| spec.default_ansatz());
-    let climb = !args.fixed_basis && !start.starts_with("exact");
+    let climb = !args.fixed_basis && !start.starts_with("exact") && !hoisting;
     let (choice, found, ladder) = if climb {
         let mut first = Some(first);
         let ladder = sta_sweep::converge_over_basis(

@@ -25,8 +25,6 @@ pub struct SimulateArgs {
     source: DesignSource,
     #[command(flatten)]
     sim: SimArgs,
-    #[command(flatten)]
-    hoist: crate::hoist_args::HoistArgs,
     /// Also write the trajectory to this CSV file (t,x0,v,a,theta,theta_dot,theta_linear, and
     /// for a chain theta_k,theta_dot_k,theta_linear_k of every further link k = 2, 3, …; with
     /// --l-final the rope's l_m,l_dot_m_s,l_ddot_m_s2);
@@ -98,17 +96,24 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             crate::args::MAX_TRACE_POINTS,
         )?;
     }
-    if args.hoist.active(&args.source) {
+    let (src, designed) = args.source.design()?;
+    if designed.motion().rope().is_some() {
         let trace = args.trace.as_deref().map(|p| (p, args.trace_points));
         return crate::hoist_args::simulate(
-            &args.source,
-            &args.hoist,
+            &src,
+            &designed,
             &args.sim,
             args.format,
             trace,
+            &[
+                (args.sensitivity, "--sensitivity"),
+                (
+                    args.input == crate::force_input::Input::Force,
+                    "--input force (the trolley is driven by its acceleration)",
+                ),
+            ],
         );
     }
-    let (src, designed) = args.source.design()?;
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
     let sim = args.sim.simulator()?;

@@ -89,6 +89,8 @@ pub struct DesignChoice {
     /// the fastest mode's phase ω tf moves by at most π/16 between neighbours).
     #[arg(long, value_name = "N", requires = "insensitive")]
     pub range_samples: Option<usize>,
+    #[command(flatten)]
+    pub hoist: crate::hoist_args::HoistArgs,
 }
 
 /// Parses `--insensitive PARAM=LO:HI` (its bound is set from `--residual-max`).
@@ -118,6 +120,7 @@ impl DesignChoice {
             insensitive: None,
             residual_max: None,
             range_samples: None,
+            hoist: crate::hoist_args::HoistArgs::default(),
         }
     }
 
@@ -138,6 +141,7 @@ impl DesignChoice {
                 s.samples = self.range_samples;
                 s
             }),
+            hoist: self.hoist.choice(),
         }
     }
 
@@ -162,6 +166,7 @@ impl DesignChoice {
             residual_max: c.insensitive.as_ref().map(|s| s.residual_max_deg),
             range_samples: c.insensitive.as_ref().and_then(|s| s.samples),
             insensitive: c.insensitive.clone(),
+            hoist: crate::hoist_args::HoistArgs::from_choice(c.hoist.as_ref()),
         }
     }
 

@@ -6,26 +6,30 @@ pub(crate) const DESIGN: &str = "\
 Examples:
   sta design --l 10 --d 2 --tf 6
   sta design --l 8,3 --m 50,2000 --system hanging --d 20 --tf 20 --format json
-  sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json";
+  sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json
+  sta design --l 8 --l-final 3 --d 20 --tf 20 --system hanging --save hoist.json";
 
 /// `sta simulate`.
 pub(crate) const SIMULATE: &str = "\
 Examples:
   sta simulate --l 10 --d 2 --tf 6
   sta simulate --ansatz exact --l 10 --d 10 --tf 6
-  sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv";
+  sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv
+  sta simulate --l 8 --l-final 3 --d 20 --tf 20 --system hanging --ansatz exact";
 
 /// `sta sweep`.
 pub(crate) const SWEEP: &str = "\
 Examples:
   sta sweep --l 10 --d 2 --tf-min 2 --tf-max 8 --points 50
-  sta sweep --l 1,1 --d 0.5 --tf-min 2 --tf-max 4 --points 20 --format csv";
+  sta sweep --l 1,1 --d 0.5 --tf-min 2 --tf-max 4 --points 20 --format csv
+  sta sweep --l 8 --l-final 3 --d 20 --system hanging --tf-min 10 --tf-max 30 --points 5";
 
 /// `sta optimal-tf`.
 pub(crate) const OPTIMAL_TF: &str = "\
 Examples:
   sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8
-  sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8 --format json";
+  sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8 --format json
+  sta optimal-tf --l 8 --l-final 3 --d 20 --system hanging --tf-min 10 --tf-max 30";
 
 /// `sta map`.
 pub(crate) const MAP: &str = "\
@@ -42,19 +46,22 @@ Examples:
 pub(crate) const EXPORT: &str = "\
 Examples:
   sta export --l 10 --d 2 --tf 6 --rate 1000 --out move.csv
-  sta export --l 10 --d 2 --tf 6 --dt 0.01 --format json --out move.json";
+  sta export --l 10 --d 2 --tf 6 --dt 0.01 --format json --out move.json
+  sta export --l 8 --l-final 3 --d 20 --tf 20 --system hanging --rate 100 --out hoist.csv";
 
 /// `sta min-time`.
 pub(crate) const MIN_TIME: &str = "\
 Examples:
   sta min-time --l 10 --d 2 --a-max 1 --v-max 1 --ansatz bernstein:20 --fixed-basis
-  sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact";
+  sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact
+  sta min-time --l 8 --l-final 3 --d 20 --system hanging --a-max 0.3 --hoist-a-max 0.2";
 
 /// `sta animate`.
 pub(crate) const ANIMATE: &str = "\
 Examples:
   sta animate --l 10 --d 2 --tf 6 --fps 10 --width 320 --height 200 --out move.gif
-  sta animate --l 1,1 --d 0.3 --tf 4 --system hanging --frames 6 --out strip.svg";
+  sta animate --l 1,1 --d 0.3 --tf 4 --system hanging --frames 6 --out strip.svg
+  sta animate --l 8 --l-final 3 --d 20 --tf 20 --system hanging --frames 5 --out hoist.svg";
 
 /// `sta plot`.
 pub(crate) const PLOT: &str = "\

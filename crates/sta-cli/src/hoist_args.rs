@@ -1,19 +1,22 @@
 //! The hoist's options (`--l-final`, `--hoist-start`, `--hoist-end`, `--hoist-v-max`,
-//! `--hoist-a-max`, `docs/theory.md` §11.1) and `sta simulate` of a hoisting move.
+//! `--hoist-a-max`, `docs/theory.md` §11.1), part of every command's design choice, and
+//! `sta simulate`'s report of a hoisting move.
 //!
-//! A `--l-final` equal to `--l` is no hoisting at all: the command then takes its usual path,
-//! so its figures are today's to the bit.
+//! A `--l-final` equal to `--l` is no hoisting at all: the designer then makes the usual
+//! design, so every figure is today's to the bit.
 
 use std::path::Path;
 
 use clap::Args;
-use sta_core::{number_text, CartMotion, Move};
-use sta_design::hoist::{design_hoist, HoistReport, HoistSpec, TrolleyLimits};
+use sta_core::{number_text, CartMotion};
+use sta_design::hoist::{HoistChoice, HoistReport};
+use sta_design::report::MethodFigures;
+use sta_design::Designed;
 
-use crate::args::{Format, MethodArg, SimArgs, SystemArg};
+use crate::args::{Format, MethodArg, SimArgs};
 use crate::error::CliError;
 use crate::output::{emit, num, print_json, print_table, to_json};
-use crate::source::DesignSource;
+use crate::source::Resolved;
 
 /// The rope's length as a second input: hoisting during the move.
 #[derive(Debug, Clone, Default, Args)]
@@ -47,62 +50,33 @@ pub struct HoistArgs {
 }
 
 impl HoistArgs {
-    /// The hoist for a move starting at length `l0` (m) of duration `tf` (s), or `None` when
-    /// the length does not change.
-    pub fn spec(&self, l0: f64, tf: f64) -> Option<HoistSpec> {
-        let l1 = self.l_final?;
-        // the same length: today's single-input path, untouched
-        if l1 == l0 {
-            return None;
-        }
-        Some(HoistSpec {
-            l0,
-            l1,
-            start: self.hoist_start.unwrap_or(0.0),
-            end: self.hoist_end.unwrap_or(tf),
+    /// The hoist as a design choice, when `--l-final` is given (a final length equal to the
+    /// start's is no hoisting: the designer makes today's design, `DesignChoice::for_plant`).
+    pub fn choice(&self) -> Option<HoistChoice> {
+        Some(HoistChoice {
+            l_final: self.l_final?,
+            start: self.hoist_start,
+            end: self.hoist_end,
             v_max: self.hoist_v_max,
             a_max: self.hoist_a_max,
         })
     }
 
-    /// Whether hoisting was asked for (and the length changes).
-    pub fn active(&self, source: &DesignSource) -> bool {
-        let l0 = first_length(source);
-        match (self.l_final, l0) {
-            (Some(l1), Some(l0)) => l1 != l0,
-            (Some(_), None) => true,
-            _ => false,
+    /// The options of a design file's choice.
+    pub fn from_choice(c: Option<&HoistChoice>) -> Self {
+        Self {
+            l_final: c.map(|h| h.l_final),
+            hoist_start: c.and_then(|h| h.start),
+            hoist_end: c.and_then(|h| h.end),
+            hoist_v_max: c.and_then(|h| h.v_max),
+            hoist_a_max: c.and_then(|h| h.a_max),
         }
     }
 }
 
-/// The design plant's first length, m, when it has one (asked of its plant kind).
-fn first_length(source: &DesignSource) -> Option<f64> {
-    let plant = source.model.spec().ok()?;
-    plant.values("l").ok()?.first().copied()
-}
-
-/// The design options a hoisting move does not take, refused by name.
-fn refuse_unsupported(source: &DesignSource, sim: &SimArgs) -> Result<(), CliError> {
-    let c = &source.choice;
-    let refusals = [
-        (source.load.is_some(), "--load (a design file has no hoist)"),
-        (
-            c.robust,
-            "--robust (a length offset of the load below the hook is not designed for yet)",
-        ),
-        (c.objective.is_some(), "--objective (the design is unique)"),
-        (
-            c.j_max.is_some() || c.x_min.is_some() || c.x_max.is_some(),
-            "--j-max, --x-min, --x-max (only --v-max and --a-max are checked)",
-        ),
-        (c.f_max.is_some(), "--f-max"),
-        (c.theta_max.is_some(), "--theta-max"),
-        (c.insensitive.is_some(), "--insensitive"),
-        (
-            sim.mismatched(),
-            "--plant-* (the simulated rope is the designed one)",
-        ),
+/// The simulation options a hoisting move does not take, refused by name.
+fn refuse_unsupported(sim: &SimArgs, extra: &[(bool, &str)]) -> Result<(), CliError> {
+    let mut refusals = vec![
         (
             sim.method != MethodArg::Dop853,
             "--method (the hoisting crane is integrated by dop853)",
@@ -111,11 +85,8 @@ fn refuse_unsupported(source: &DesignSource, sim: &SimArgs) -> Result<(), CliErr
             sim.high_accuracy,
             "--high-accuracy (the exact run is in the deviation form already)",
         ),
-        (
-            source.model.bodies.plant.is_some(),
-            "--plant (the hoisting crane is a single hanging link: --l)",
-        ),
     ];
+    refusals.extend_from_slice(extra);
     match refusals.iter().find(|(given, _)| *given) {
         Some((_, what)) => Err(CliError::Usage(format!(
             "with hoisting (--l-final), {what} is not available"
@@ -124,69 +95,84 @@ fn refuse_unsupported(source: &DesignSource, sim: &SimArgs) -> Result<(), CliErr
     }
 }
 
-/// `sta simulate` of a hoisting move.
+/// `sta simulate` of a hoisting move: the design made by the designer (its motion has a
+/// rope), simulated on the plant of `--plant-*` (a longer or shorter plant is the load hung
+/// that much lower or higher below the hook: `sta_sim::hoist::rope_on`).
 pub fn simulate(
-    source: &DesignSource,
-    hoist: &HoistArgs,
+    src: &Resolved,
+    designed: &Designed,
     sim: &SimArgs,
     format: Format,
     trace: Option<(&Path, usize)>,
+    extra: &[(bool, &str)],
 ) -> Result<(), CliError> {
-    refuse_unsupported(source, sim)?;
-    let plant = source.model.spec()?;
-    let l =
-        match plant.values("l")?.as_slice() {
-            [l] => *l,
-            _ => return Err(CliError::Usage(
-                "hoisting (--l-final) takes a single link: one --l, the rope's length at the start"
-                    .into(),
-            )),
-        };
-    if source.model.system != SystemArg::Hanging {
+    refuse_unsupported(sim, extra)?;
+    let motion = designed.motion();
+    let Some(designed_rope) = motion.rope() else {
         return Err(CliError::Usage(
-            "hoisting (--l-final) is for the hanging crane: give --system hanging".into(),
+            "no hoisting (--l-final) to simulate".into(),
         ));
-    }
-    let missing = |name: &str| CliError::Usage(format!("missing --{name}"));
-    let (d, tf) = (
-        source.d.ok_or_else(|| missing("d"))?,
-        source.tf.ok_or_else(|| missing("tf"))?,
-    );
-    let mv = Move::new(d, tf)?;
-    let exact = match source.choice.ansatz.as_deref() {
-        None | Some("poly7") => false,
-        Some("exact") => true,
-        Some(other) => {
-            return Err(CliError::Usage(format!(
-                "with hoisting (--l-final), --ansatz {other} is not available: the load path \
-                 d·a1 (the default) or exact"
-            )))
-        }
     };
-    let spec = hoist.spec(l, tf).ok_or_else(|| missing("l-final"))?;
-    let g = source.model.g;
-    let limits = TrolleyLimits {
-        v_max: source.choice.v_max,
-        a_max: source.choice.a_max,
-    };
-    let designed = design_hoist(mv, &spec, g, exact, limits)?;
+    let plant = sim.plant_spec(&src.plant)?.build()?;
     let settings = *sim.simulator()?.settings();
+    let (rope, g) = sta_sim::hoist::rope_on(designed_rope, &*plant, &settings)?;
     let points = trace.map_or(0, |(_, n)| n);
-    let (outcome, traced) =
-        sta_sim::simulate_hoist(designed.motion(), designed.rope(), g, &settings, points)?;
+    let (outcome, traced) = sta_sim::simulate_hoist(motion, &rope, g, &settings, points)?;
     if let Some((path, _)) = trace {
-        write_trace(path, designed.motion(), designed.rope(), &traced)?;
+        write_trace(path, motion, &rope, &traced)?;
         if crate::sink::is_stdout(path) {
             return outcome.fell_at.map_or(Ok(()), |t| Err(CliError::Fell(t)));
         }
     }
-    let report = HoistReport::new(&designed, &outcome, (settings.rtol, settings.atol));
+    let report = HoistReport::new(motion, &rope, &outcome, (settings.rtol, settings.atol));
     match format {
         Format::Json => print_json(&to_json(&report)?)?,
         Format::Csv => print_csv(&to_json(&report)?)?,
         Format::Table => print_report(&report, g)?,
     }
     outcome.fell_at.map_or(Ok(()), |t| Err(CliError::Fell(t)))
+}
+
+/// The rope's figures of a hoisting design as table rows; none for any other design.
+pub fn rope_rows(method: &MethodFigures) -> Vec<(String, String, &'static str)> {
+    let MethodFigures::Hoist {
+        rope_length_m,
+        rope_length_final_m,
+        hoist_start_s,
+        hoist_end_s,
+        hoist_peak_velocity_m_s,
+        hoist_peak_acceleration_m_s2,
+        newton_iterations,
+    } = method
+    else {
+        return Vec::new();
+    };
+    let mut rows = vec![
+        (
+            "rope length".into(),
+            format!("{} -> {}", num(*rope_length_m), num(*rope_length_final_m)),
+            "m",
+        ),
+        (
+            "hoisting over".into(),
+            format!("[{}, {}]", num(*hoist_start_s), num(*hoist_end_s)),
+            "s",
+        ),
+        (
+            "hoist peak |l'|".into(),
+            num(*hoist_peak_velocity_m_s),
+            "m/s",
+        ),
+        (
+            "hoist peak |l''|".into(),
+            num(*hoist_peak_acceleration_m_s2),
+            "m/s^2",
+        ),
+    ];
+    if let Some(n) = newton_iterations {
+        rows.push(("newton iterations".into(), n.to_string(), ""));
+    }
+    rows
 }
 
 fn print_csv(v: &serde_json::Value) -> Result<(), CliError> {

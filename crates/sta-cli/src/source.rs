@@ -58,7 +58,7 @@ pub struct DesignSource {
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
         "insensitive", "residual_max", "range_samples",
         "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "set",
-        "plant_file",
+        "plant_file", "l_final",
     ])]
     pub load: Option<PathBuf>,
     /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).

@@ -63,11 +63,14 @@ pub enum HoistError {
 }
 
 impl HoistError {
-    /// What kind of failure this is: every refusal of a profile is the input's.
+    /// What kind of failure this is: a slack rope or a broken hoist limit is certified
+    /// infeasible at this move's duration (a search over tf goes on past it), a value out of
+    /// its domain is the input's.
     pub fn verdict(&self) -> crate::Verdict {
         match self {
             HoistError::Core(e) => e.verdict(),
-            _ => crate::Verdict::Input,
+            HoistError::Slack { .. } | HoistError::Limit { .. } => crate::Verdict::Infeasible,
+            HoistError::InvalidInput { .. } => crate::Verdict::Input,
         }
     }
 }
@@ -319,6 +322,11 @@ impl HoistMove {
         self.g
     }
 
+    /// The load's path `d·a1(τ)` in powers of τ = t/tf, m (T11.6).
+    pub fn load_path_monomials(&self) -> Vec<f64> {
+        LOAD_PATH.iter().map(|c| c * self.mv.d()).collect()
+    }
+
     /// `out[k] = x_L^(k)(t)` (m/s^k) of the load's path, k < out.len() ≤ 10.
     pub fn load_path(&self, t: f64, out: &mut [f64]) {
         let tf = self.mv.tf();
@@ -392,6 +400,10 @@ impl CartMotion for HoistMove {
     /// The hanging pendulum at the rope's initial length (the length is the rope's channel).
     fn plant(&self) -> &dyn Plant {
         &self.plant
+    }
+
+    fn rope(&self) -> Option<&HoistProfile> {
+        Some(&self.rope)
     }
 
     fn label(&self) -> String {

@@ -140,6 +140,13 @@ pub trait CartMotion: Send + Sync {
     /// The plant the motion was designed for.
     fn plant(&self) -> &dyn Plant;
 
+    /// The rope's length as a second input channel, when the motion hoists the load
+    /// (`docs/theory.md` §11.1): the simulators then integrate the crane with l(t) prescribed
+    /// instead of the plant's constant length. Default `None`.
+    fn rope(&self) -> Option<&crate::hoist::HoistProfile> {
+        None
+    }
+
     /// A short label for reports (the ansatz name).
     fn label(&self) -> String;
 }

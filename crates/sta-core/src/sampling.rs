@@ -182,6 +182,9 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> CoreError {
 
 /// The columns of a [`SampledMove`] before the angles.
 const CART_COLUMNS: [&str; 5] = ["t_s", "x_m", "v_m_s", "a_m_s2", "j_m_s3"];
+/// The rope's columns of a hoisting move: its length and the length's first two derivatives
+/// (`docs/theory.md` (T11.8)).
+pub const ROPE_COLUMNS: [&str; 3] = ["l_m", "l_dot_m_s", "l_ddot_m_s2"];
 
 /// A cart motion and its designed angles on a [`TimeGrid`], evaluated row by row (or column
 /// by column) as it is read and never stored, so that an output of any accepted length is
@@ -221,7 +224,8 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
     }
 
     /// Column names with units: `t_s,x_m,v_m_s,a_m_s2,j_m_s3`, then `theta_rad` for one link
-    /// or `theta1_rad, theta2_rad, …` for a chain.
+    /// or `theta1_rad, theta2_rad, …` for a chain, then for a hoisting move the rope's
+    /// [`ROPE_COLUMNS`].
     pub fn columns(&self) -> Vec<String> {
         let mut c: Vec<String> = CART_COLUMNS.iter().map(|s| s.to_string()).collect();
         if self.links == 1 {
@@ -229,7 +233,16 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
         } else {
             c.extend((1..=self.links).map(|k| format!("theta{k}_rad")));
         }
+        if self.motion.rope().is_some() {
+            c.extend(ROPE_COLUMNS.iter().map(|s| s.to_string()));
+        }
         c
+    }
+
+    /// The rope's `[l, l', l'']` at row `i` (m, m/s, m/s²), for a hoisting move.
+    fn rope_row(&self, i: usize) -> Option<[f64; 3]> {
+        let l = self.motion.rope()?.state(self.grid.at(i));
+        Some([l.position, l.velocity, l.acceleration])
     }
 
     /// The one-sided jerk at the start (0⁺) and at the end (tf⁻) of the move, m/s³: the jerk
@@ -260,6 +273,9 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
         r.resize(self.links, [0.0; 3]);
         self.motion.reference(self.grid.at(i), r);
         out.extend(r.iter().map(|q| q[0]));
+        if let Some(l) = self.rope_row(i) {
+            out.extend_from_slice(&l);
+        }
     }
 
     /// Row `i` in the order of [`SampledMove::columns`].
@@ -278,9 +294,12 @@ impl<'a, M: CartMotion + ?Sized> SampledMove<'a, M> {
                 self.grid.at(i)
             } else if k < CART_COLUMNS.len() {
                 self.cart_row(i)[k]
-            } else {
+            } else if k < CART_COLUMNS.len() + self.links {
                 self.motion.reference(self.grid.at(i), &mut r);
                 r[k - CART_COLUMNS.len()][0]
+            } else {
+                let l = self.rope_row(i).unwrap_or([f64::NAN; 3]);
+                l[k - CART_COLUMNS.len() - self.links]
             }
         })
     }

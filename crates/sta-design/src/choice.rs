@@ -30,6 +30,10 @@ pub struct DesignChoice {
     /// A bound on the residual Θ over a range of one parameter (T7.12), if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub insensitive: Option<InsensitivitySpec>,
+    /// Hoisting during the move: the rope's final length and profile (`docs/theory.md`
+    /// §11.1), if the length changes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist: Option<crate::hoist::HoistChoice>,
 }
 
 impl DesignChoice {
@@ -73,6 +77,23 @@ impl DesignChoice {
             (Some(a), _) => a.clone(),
             (None, Some(_)) => format!("bernstein:{}", 4 * plant.links().max(1) + 16),
             (None, None) => plant.default_ansatz(),
+        }
+    }
+
+    /// The choice as it applies to `plant`: a hoist to the plant's own first length is no
+    /// hoisting (`docs/theory.md` (T11.7)), so the single-input design is made, to the bit.
+    pub fn for_plant(&self, plant: &PlantSpec) -> std::borrow::Cow<'_, DesignChoice> {
+        let same = match (&self.hoist, plant.values("l")) {
+            (Some(h), Ok(l)) => l.first() == Some(&h.l_final),
+            _ => false,
+        };
+        if same {
+            std::borrow::Cow::Owned(DesignChoice {
+                hoist: None,
+                ..self.clone()
+            })
+        } else {
+            std::borrow::Cow::Borrowed(self)
         }
     }
 

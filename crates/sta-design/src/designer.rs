@@ -123,6 +123,11 @@ impl Designer {
     /// A label for reports and legends: the ansatz (the plant's default when none was named),
     /// `(robust)` when robust.
     pub fn label(&self, plant: &PlantSpec) -> String {
+        if self.choice.for_plant(plant).hoist.is_some() {
+            // the hoisting designs' own labels (`crate::hoist::HoistDesigned::name`)
+            let exact = self.choice.ansatz.as_deref() == Some("exact");
+            return if exact { "hoist exact" } else { "hoist" }.into();
+        }
         let mut name = self.choice.ansatz_for(plant);
         if self.choice.robust {
             name.push_str(" (robust)");
@@ -184,10 +189,11 @@ impl Designer {
         }
         boundary.validate(plant.links())?;
         let model = plant.build()?;
+        let choice = self.choice.for_plant(plant);
         let method = self
             .methods
             .iter()
-            .find(|m| m.takes(&self.choice) && m.applies(&*model))
+            .find(|m| m.takes(&choice) && m.applies(&*model))
             .ok_or_else(|| {
                 DesignError::Input(format!(
                     "no design method makes the {} design of this {}",
@@ -196,7 +202,7 @@ impl Designer {
                 ))
             })?;
         method.design(&DesignJob {
-            choice: &self.choice,
+            choice: &choice,
             plant,
             model,
             mv,

@@ -40,6 +40,9 @@ pub enum DesignError {
     /// A numerical step of the design failed.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A hoisting design (`--l-final`) was refused or not found.
+    #[error(transparent)]
+    Hoist(#[from] crate::hoist::HoistDesignError),
 }
 
 impl DesignError {
@@ -56,6 +59,7 @@ impl DesignError {
             DesignError::Simulation(e) => e.verdict(),
             DesignError::TimeBudget { .. } => Verdict::TimeBudget,
             DesignError::Numerical(_) => Verdict::Numerical,
+            DesignError::Hoist(e) => e.verdict(),
         }
     }
 

@@ -2,10 +2,13 @@
 //! `d·a1(τ)` as the flat output (T11.6) — the linear design — or its exact-model counterpart
 //! (T11.13)–(T11.16). What has no meaning with a rope of changing length is refused by name.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sta_core::{CartFigures, CartMotion, HoistError, HoistMove, HoistProfile, Move};
 use sta_exact::{ExactError, HoistExactDesign};
 use thiserror::Error;
+
+use crate::designed::DesignKind;
+use crate::report::{BasisCoefficients, DesignFigures, MethodFigures};
 
 /// Why a hoisting design is refused or not found.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -90,6 +93,63 @@ impl HoistDesigned {
     }
 }
 
+impl DesignKind for HoistDesigned {
+    fn motion(&self) -> &dyn CartMotion {
+        HoistDesigned::motion(self)
+    }
+
+    fn into_motion(self: Box<Self>) -> Box<dyn CartMotion> {
+        match *self {
+            HoistDesigned::Linear(m) => Box::new(m),
+            HoistDesigned::Exact(m) => Box::new(m),
+        }
+    }
+
+    fn figures(&self) -> DesignFigures {
+        let rope = self.rope();
+        let (start, end) = rope.interval();
+        let peaks = rope.peaks();
+        let (coefficients, of, newton) = match self {
+            HoistDesigned::Linear(m) => (m.load_path_monomials(), "x_L", None),
+            HoistDesigned::Exact(m) => (m.coefficients().to_vec(), "theta", Some(m.iterations())),
+        };
+        DesignFigures {
+            coefficients: (of == "x_L").then(|| coefficients.clone()),
+            coefficients_of: of,
+            basis_coefficients: BasisCoefficients::Basis(coefficients),
+            cart_coefficients: None,
+            conditions: Vec::new(),
+            condition_number: None,
+            objective: None,
+            objective_value: None,
+            method: MethodFigures::Hoist {
+                rope_length_m: rope.initial(),
+                rope_length_final_m: rope.final_length(),
+                hoist_start_s: start,
+                hoist_end_s: end,
+                hoist_peak_velocity_m_s: peaks.velocity,
+                hoist_peak_acceleration_m_s2: peaks.acceleration,
+                newton_iterations: newton,
+            },
+        }
+    }
+
+    fn stored_coefficients(&self) -> Vec<f64> {
+        match self {
+            HoistDesigned::Linear(m) => m.load_path_monomials(),
+            HoistDesigned::Exact(m) => m.coefficients().to_vec(),
+        }
+    }
+
+    fn angle_bound(&self, deg: f64) -> f64 {
+        deg.to_radians()
+    }
+
+    fn is_exact(&self) -> bool {
+        matches!(self, HoistDesigned::Exact(_))
+    }
+}
+
 /// The hoist's options: its profile and its limits.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HoistSpec {
@@ -105,6 +165,42 @@ pub struct HoistSpec {
     pub v_max: Option<f64>,
     /// Limit on |l''|, m/s².
     pub a_max: Option<f64>,
+}
+
+/// Hoisting as a design choice (`--l-final` and the profile's options): what a design file
+/// keeps. The interval defaults to the whole move, so that one choice serves every tf of a
+/// sweep or a search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoistChoice {
+    /// Rope length at the end, m (the plant's length is the one at the start).
+    pub l_final: f64,
+    /// Start of the hoisting, s (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    /// End of the hoisting, s (default tf).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<f64>,
+    /// Limit on |l'|, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v_max: Option<f64>,
+    /// Limit on |l''|, m/s².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_max: Option<f64>,
+}
+
+impl HoistChoice {
+    /// The hoist of a move of duration `tf` (s) starting at length `l0` (m).
+    pub fn spec(&self, l0: f64, tf: f64) -> HoistSpec {
+        HoistSpec {
+            l0,
+            l1: self.l_final,
+            start: self.start.unwrap_or(0.0),
+            end: self.end.unwrap_or(tf),
+            v_max: self.v_max,
+            a_max: self.a_max,
+        }
+    }
 }
 
 /// Trolley limits checked on the unique design (m/s, m/s²).
@@ -159,7 +255,7 @@ pub fn design_hoist(
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HoistReport {
     /// The design's name.
-    pub design: &'static str,
+    pub design: String,
     /// The move's distance, m.
     pub d_m: f64,
     /// The move's duration, s.
@@ -213,19 +309,20 @@ pub struct HoistReport {
 }
 
 impl HoistReport {
-    /// The report of `designed` simulated to `outcome` at tolerances `(rtol, atol)`.
+    /// The report of the trolley `motion` with the simulated `rope` run to `outcome` at
+    /// tolerances `(rtol, atol)`.
     pub fn new(
-        designed: &HoistDesigned,
+        motion: &dyn CartMotion,
+        rope: &HoistProfile,
         outcome: &sta_sim::HoistOutcome,
         tolerances: (f64, f64),
     ) -> Self {
-        let m = designed.motion();
-        let rope = designed.rope();
+        let m = motion;
         let (start, end) = rope.interval();
         let peaks = rope.peaks();
         let f = CartFigures::measure(m, CartFigures::DEFAULT_POINTS);
         Self {
-            design: designed.name(),
+            design: m.label(),
             d_m: m.cart(m.duration()).position,
             tf_s: m.duration(),
             rope_length_m: rope.initial(),

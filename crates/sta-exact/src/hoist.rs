@@ -236,6 +236,10 @@ impl CartMotion for HoistExactDesign {
         self.linear.plant()
     }
 
+    fn rope(&self) -> Option<&sta_core::HoistProfile> {
+        Some(self.linear.rope())
+    }
+
     fn label(&self) -> String {
         "hoist exact".into()
     }

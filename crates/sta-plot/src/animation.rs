@@ -46,6 +46,9 @@ pub struct Scene {
     pub captions: Vec<String>,
     /// Marks on the rail (start and target), m.
     pub marks: Vec<f64>,
+    /// The first link's length at each instant, m, when it changes (a hoisting rope,
+    /// `docs/theory.md` §11.1); empty: `lengths[0]` throughout.
+    pub rope: Vec<f64>,
 }
 
 /// How to render a [`Scene`].
@@ -83,6 +86,11 @@ impl Scene {
         if self.lengths.is_empty() || self.lengths.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
             return bad("links need positive lengths");
         }
+        if !self.rope.is_empty()
+            && (self.rope.len() != n || self.rope.iter().any(|l| !(l.is_finite() && *l > 0.0)))
+        {
+            return bad("a rope needs one positive length per instant (or none)");
+        }
         if self.angles.iter().any(|a| a.len() != self.lengths.len()) {
             return bad("every instant needs one angle per link");
         }
@@ -107,15 +115,29 @@ impl Scene {
         Ok(())
     }
 
+    /// Link `k`'s length at sample `i`, m: the rope's for the first link when it changes.
+    fn length(&self, i: usize, k: usize) -> f64 {
+        match (k, self.rope.get(i)) {
+            (0, Some(&l)) => l,
+            _ => self.lengths[k],
+        }
+    }
+
+    /// The longest reach of the links over the frames, m.
+    fn reach(&self) -> f64 {
+        let longest = self.rope.iter().fold(self.lengths[0], |m, &l| m.max(l));
+        longest + self.lengths[1..].iter().sum::<f64>()
+    }
+
     /// The world window `(x0, x1, y0, y1)` that holds every frame, with the aspect of `size`.
     fn window(&self, size: (u32, u32)) -> (f64, f64, f64, f64) {
-        let reach: f64 = self.lengths.iter().sum();
+        let reach = self.reach();
         let (mut lo, mut hi) = (f64::MAX, f64::MIN);
-        for (x, a) in self.cart_x.iter().zip(&self.angles) {
+        for (i, (x, a)) in self.cart_x.iter().zip(&self.angles).enumerate() {
             let mut px = *x;
             lo = lo.min(px);
             hi = hi.max(px);
-            for (l, th) in self.lengths.iter().zip(a) {
+            for (l, th) in (0..a.len()).map(|k| self.length(i, k)).zip(a) {
                 px += l * th.sin();
                 lo = lo.min(px);
                 hi = hi.max(px);
@@ -193,7 +215,7 @@ impl Scene {
                 ((y1 - y) / (y1 - y0) * bh as f64).round() as i32,
             )
         };
-        let reach: f64 = self.lengths.iter().sum();
+        let reach = self.reach();
         let grey = RGBColor(150, 150, 150);
         // rail and marks
         let rail_y = 0.0;
@@ -235,7 +257,8 @@ impl Scene {
         let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).max(1.0) as u32);
         let r = ((5.0 * scale).max(2.0)) as i32;
         let bar_style = RGBColor(90, 90, 90).stroke_width((7.0 * scale).max(3.0) as u32);
-        for (k, (l, th)) in self.lengths.iter().zip(&self.angles[i]).enumerate() {
+        for (k, th) in self.angles[i].iter().enumerate() {
+            let l = &self.length(i, k);
             let (nx, ny) = (px + l * th.sin(), py + self.sigma * l * th.cos());
             let centre = self.centres_of_mass.get(k).copied().flatten();
             let style = if centre.is_some() {
@@ -481,6 +504,7 @@ mod tests {
             centres_of_mass: Vec::new(),
             captions: (0..n).map(|i| format!("t = {i} s, θ = 1°")).collect(),
             marks: vec![0.0, 2.0],
+            rope: Vec::new(),
         }
     }
 

@@ -41,6 +41,13 @@ pub enum SimError {
         /// The integrator's message.
         reason: String,
     },
+    /// A hoisting move (the rope's length a second input, `docs/theory.md` §11.1) asked of
+    /// something the hoisting crane's simulator does not do.
+    #[error("a hoisting move (--l-final) {what}")]
+    Hoisting {
+        /// What is not done, as a sentence's end.
+        what: &'static str,
+    },
     /// The motion produced a non-finite acceleration or angle.
     #[error("non-finite state at t = {t:e} s")]
     NonFinite {
@@ -63,7 +70,8 @@ impl SimError {
         match self {
             SimError::InvalidInput { .. }
             | SimError::ReferenceMismatch { .. }
-            | SimError::NoCartMass => sta_core::Verdict::Input,
+            | SimError::NoCartMass
+            | SimError::Hoisting { .. } => sta_core::Verdict::Input,
             SimError::Integration { .. } | SimError::NonFinite { .. } => {
                 sta_core::Verdict::Numerical
             }

@@ -8,13 +8,14 @@
 //! own angle (T6.1), the linear one directly, so that a linear design's rest at the end is
 //! measured, not assumed. Θ at tf is that of the pendulum of the final length (T11.11).
 
-use sta_core::{CartMotion, HoistProfile, Orientation, Pendulum};
+use sta_core::{CartMotion, HoistProfile, Orientation, Pendulum, Plant};
 
 use crate::dop853::{self, Settings};
 use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
 use crate::models::FALL_ANGLE;
-use crate::settings::SimSettings;
+use crate::outcome::{LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
+use crate::settings::{ErrorControl, Formulation, Method, SimSettings};
 
 /// The figures of a hoisting run on both models.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +38,10 @@ pub struct HoistOutcome {
     pub rope_length_final: f64,
     /// Right-hand-side evaluations of both runs.
     pub evaluations: u32,
+    /// The exact run's integrator counts.
+    pub counts: dop853::Counts,
+    /// max |θ| over the accepted steps' ends of the linear run, rad.
+    pub linear_max_abs_theta: f64,
 }
 
 impl HoistOutcome {
@@ -57,27 +62,31 @@ pub struct HoistTrace {
     pub theta_dot: Vec<f64>,
     /// θ on the linear model, rad.
     pub theta_linear: Vec<f64>,
+    /// θ' on the linear model, rad/s.
+    pub theta_linear_dot: Vec<f64>,
 }
 
 /// The designed angle (with its first two derivatives) the exact run departs from.
-fn reference(trolley: &dyn CartMotion, t: f64) -> [f64; 3] {
+fn reference<M: CartMotion + ?Sized>(trolley: &M, t: f64) -> [f64; 3] {
     let mut r = [[0.0; 3]; 1];
     trolley.reference(t, &mut r);
     r[0]
 }
 
 /// One integration of `[q, q']` with `q'' = accel(t, q, q')`, sampling `samples` (sorted) by the
-/// quintic dense output; stops when `stop(t, q)` holds. Returns the end state, the largest
-/// `|shown(t, q)|` at the steps' ends, the stop time and the evaluations.
+/// quintic dense output; stops when `|shown(t, q)|` reaches the fall angle, if `falls`. Returns
+/// the end state, the largest `|shown(t, q)|` at the steps' ends, the stop time and the
+/// integrator's counts.
 #[allow(clippy::type_complexity)]
 fn run(
     accel: impl Fn(f64, f64, f64) -> f64,
     shown: impl Fn(f64, f64) -> f64,
+    falls: bool,
     tf: f64,
     s: &SimSettings,
     samples: &[f64],
     out: &mut Vec<[f64; 2]>,
-) -> Result<([f64; 2], f64, Option<f64>, u32), SimError> {
+) -> Result<([f64; 2], f64, Option<f64>, dop853::Counts), SimError> {
     let settings = Settings {
         rtol: s.rtol,
         atol: s.atol,
@@ -107,7 +116,7 @@ fn run(
             }
             let th = shown(step.t, end[0]).abs();
             peak = peak.max(th);
-            if th >= FALL_ANGLE {
+            if falls && th >= FALL_ANGLE {
                 fell = Some(step.t);
                 return true;
             }
@@ -121,7 +130,7 @@ fn run(
     if let Some(t) = bad {
         return Err(SimError::NonFinite { t });
     }
-    Ok((end, peak, fell, counts.evaluations))
+    Ok((end, peak, fell, counts))
 }
 
 /// Simulates `trolley` with the rope following `rope` under gravity `g` (m/s²) on the exact
@@ -134,13 +143,6 @@ pub fn simulate_hoist(
     points: usize,
 ) -> Result<(HoistOutcome, HoistTrace), SimError> {
     let tf = trolley.duration();
-    if !(tf.is_finite() && tf > 0.0) {
-        return Err(SimError::InvalidInput {
-            name: "tf",
-            value: tf,
-            reason: "the motion's duration must be positive and finite",
-        });
-    }
     let samples: Vec<f64> = if points > 1 {
         (0..points)
             .map(|i| tf * i as f64 / (points - 1) as f64)
@@ -148,6 +150,38 @@ pub fn simulate_hoist(
     } else {
         Vec::new()
     };
+    simulate_hoist_at(trolley, rope, g, settings, &samples)
+}
+
+/// As [`simulate_hoist`], sampled at the given `samples` (s, increasing, within `[0, tf]`).
+pub fn simulate_hoist_at<M: CartMotion + ?Sized>(
+    trolley: &M,
+    rope: &HoistProfile,
+    g: f64,
+    settings: &SimSettings,
+    samples: &[f64],
+) -> Result<(HoistOutcome, HoistTrace), SimError> {
+    hoist_runs(trolley, rope, g, settings, samples, true)
+}
+
+/// The exact run and, `with_linear`, the linear one (else its figures are zero and the trace
+/// is empty: the exact model's figures alone were asked for).
+fn hoist_runs<M: CartMotion + ?Sized>(
+    trolley: &M,
+    rope: &HoistProfile,
+    g: f64,
+    settings: &SimSettings,
+    samples: &[f64],
+    with_linear: bool,
+) -> Result<(HoistOutcome, HoistTrace), SimError> {
+    let tf = trolley.duration();
+    if !(tf.is_finite() && tf > 0.0) {
+        return Err(SimError::InvalidInput {
+            name: "tf",
+            value: tf,
+            reason: "the motion's duration must be positive and finite",
+        });
+    }
     let rope_at = |t: f64| {
         let mut l = [0.0; 2];
         rope.derivatives(t, &mut l);
@@ -164,27 +198,33 @@ pub fn simulate_hoist(
             (-u * th.cos() - 2.0 * ld * thd - g * th.sin()) / l - r[2]
         },
         |t, eta| reference(trolley, t)[0] + eta,
+        true,
         tf,
         settings,
-        &samples,
+        samples,
         &mut exact_samples,
     )?;
     let t_end = fell.unwrap_or(tf);
     let r = reference(trolley, t_end);
     let (theta_final, theta_dot_final) = (r[0] + e[0], r[1] + e[1]);
     let mut linear_samples = Vec::with_capacity(samples.len());
-    let (lin, _, _, ev_linear) = run(
-        |t, th, thd| {
-            let [l, ld] = rope_at(t);
-            (-trolley.acceleration(t) - 2.0 * ld * thd - g * th) / l
-        },
-        // the linear model has no fall
-        |_, _| 0.0,
-        tf,
-        settings,
-        &samples,
-        &mut linear_samples,
-    )?;
+    let (lin, linear_peak, _, ev_linear) = if !with_linear {
+        ([0.0; 2], 0.0, None, dop853::Counts::default())
+    } else {
+        run(
+            |t, th, thd| {
+                let [l, ld] = rope_at(t);
+                (-trolley.acceleration(t) - 2.0 * ld * thd - g * th) / l
+            },
+            |_, th| th,
+            // the linear model has no fall
+            false,
+            tf,
+            settings,
+            samples,
+            &mut linear_samples,
+        )?
+    };
     let l1 = rope.final_length();
     let fictitious = match fell {
         Some(_) => None,
@@ -214,6 +254,7 @@ pub fn simulate_hoist(
         trace.theta.push(r[0] + x[0]);
         trace.theta_dot.push(r[1] + x[1]);
         trace.theta_linear.push(y[0]);
+        trace.theta_linear_dot.push(y[1]);
     }
     Ok((
         HoistOutcome {
@@ -225,10 +266,152 @@ pub fn simulate_hoist(
             linear_theta_final: lin[0],
             linear_theta_dot_final: lin[1],
             rope_length_final: rope_at(tf)[0],
-            evaluations: ev_exact + ev_linear,
+            evaluations: ev_exact.evaluations + ev_linear.evaluations,
+            counts: ev_exact,
+            linear_max_abs_theta: linear_peak,
         },
         trace,
     ))
+}
+
+/// The rope and gravity a hoisting move is simulated with on `plant`: the designed rope with
+/// the load hung lower below the hook by the plant's length minus the rope's initial one (the
+/// offset stays through the move: a true plant of another length is the design's rope with
+/// that offset), and the plant's gravity. Only a single hanging point pendulum hoists.
+pub fn rope_on<P: Plant + ?Sized>(
+    rope: &HoistProfile,
+    plant: &P,
+    settings: &SimSettings,
+) -> Result<(HoistProfile, f64), SimError> {
+    if settings.method != Method::Dop853 {
+        return Err(SimError::Hoisting {
+            what: "is integrated by dop853 only",
+        });
+    }
+    let p = match plant.point_pendulum() {
+        Some(p) if plant.coordinates() == 1 && plant.cart_force_model().is_none() => p,
+        _ => {
+            return Err(SimError::Hoisting {
+                what: "is simulated on a single hanging point pendulum without a cart mass only",
+            })
+        }
+    };
+    if p.orientation() != Orientation::Hanging {
+        return Err(SimError::Hoisting {
+            what: "is for the hanging crane",
+        });
+    }
+    let offset = p.l() - rope.initial();
+    let (start, end) = rope.interval();
+    let shifted = HoistProfile::new(
+        rope.initial() + offset,
+        rope.final_length() + offset,
+        start,
+        end,
+    )
+    .map_err(|_| SimError::InvalidInput {
+        name: "l",
+        value: p.l(),
+        reason: "the rope with the plant's length offset must stay positive",
+    })?;
+    Ok((if offset == 0.0 { *rope } else { shifted }, p.g()))
+}
+
+/// Energy above rest per unit mass of the pendulum of length `l` (m) at `(θ, θ')`, J/kg.
+fn energy(l: f64, g: f64, theta: f64, theta_dot: f64) -> f64 {
+    0.5 * l * l * theta_dot * theta_dot + g * l * (1.0 - theta.cos())
+}
+
+/// The [`Simulator`](crate::Simulator)'s figures of a hoisting run: the exact model's
+/// [`Outcome`], the linear model's [`LinearOutcome`] and the [`Trace`] at `samples`.
+/// Without `with_linear` the linear model is not run and its figures are zero (for
+/// [`Simulator::simulate`](crate::Simulator::simulate), which reports the exact model's).
+pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
+    trolley: &M,
+    rope: &HoistProfile,
+    plant: &P,
+    settings: &SimSettings,
+    samples: &[f64],
+    with_linear: bool,
+) -> Result<(Outcome, LinearOutcome, Trace), SimError> {
+    let (rope, g) = rope_on(rope, plant, settings)?;
+    let (o, tr) = hoist_runs(trolley, &rope, g, settings, samples, with_linear)?;
+    let l1 = rope.final_length();
+    let theta_error_estimate_deg = if settings.error_estimate {
+        let tight = SimSettings {
+            rtol: (settings.rtol / 100.0).max(1e-15),
+            atol: (settings.atol / 100.0).max(crate::settings::MIN_ATOL / 100.0),
+            max_steps: settings.max_steps.saturating_mul(4),
+            ..*settings
+        };
+        let (fine, _) = hoist_runs(trolley, &rope, g, &tight, &[], false)?;
+        match (o.fictitious_angle_deg(), fine.fictitious_angle_deg()) {
+            (Some(a), Some(b)) => Some((a - b).abs()),
+            _ => None,
+        }
+    } else {
+        None
+    };
+    let outcome = Outcome {
+        theta_final: o.theta_final,
+        theta_dot_final: o.theta_dot_final,
+        fictitious: o.fictitious,
+        max_abs_theta: o.max_abs_theta,
+        fell_at: o.fell_at,
+        stats: Stats {
+            evaluations: o.counts.evaluations,
+            accepted_steps: o.counts.accepted,
+            rejected_steps: o.counts.rejected,
+        },
+        links: vec![LinkOutcome {
+            theta_final: o.theta_final,
+            theta_dot_final: o.theta_dot_final,
+            max_abs_theta: o.max_abs_theta,
+        }],
+        excitation_energy: energy(l1, g, o.theta_final, o.theta_dot_final),
+        formulation: Formulation::Deviation,
+        error_control: ErrorControl::Step,
+        theta_error_estimate_deg,
+        force: None,
+    };
+    let final_pendulum = Pendulum::new(l1)
+        .and_then(|p| p.with_gravity(g))
+        .map_err(|_| SimError::InvalidInput {
+            name: "l-final",
+            value: l1,
+            reason: "the final length and g must be positive",
+        })?
+        .with_orientation(Orientation::Hanging);
+    let (lt, ltd) = (o.linear_theta_final, o.linear_theta_dot_final);
+    let linear = LinearOutcome {
+        theta_final: lt,
+        theta_dot_final: ltd,
+        fictitious: Some(FictitiousAngle::from_state(&final_pendulum, lt, ltd)),
+        links: vec![LinkOutcome {
+            theta_final: lt,
+            theta_dot_final: ltd,
+            max_abs_theta: o.linear_max_abs_theta,
+        }],
+        excitation_energy: energy(l1, g, lt, ltd),
+        force: None,
+    };
+    let link = LinkTrace {
+        theta: tr.theta.clone(),
+        theta_dot: tr.theta_dot.clone(),
+        theta_linear: tr.theta_linear.clone(),
+        theta_linear_dot: tr.theta_linear_dot.clone(),
+    };
+    let trace = Trace {
+        t: tr.t,
+        theta: tr.theta,
+        theta_dot: tr.theta_dot,
+        theta_linear: tr.theta_linear,
+        theta_linear_dot: tr.theta_linear_dot,
+        links: vec![link],
+        force_n: Vec::new(),
+        force_linear_n: Vec::new(),
+    };
+    Ok((outcome, linear, trace))
 }
 
 #[cfg(test)]

@@ -159,6 +159,11 @@ impl Simulator {
         M: CartMotion + ?Sized,
         P: Plant + ?Sized + 'static,
     {
+        if let Some(rope) = motion.rope() {
+            return self
+                .hoisting(motion, rope, plant, (q0, qd0), &[], false)
+                .map(|r| r.0);
+        }
         let n = plant.coordinates();
         let (mut out, _, _) = by_size!(
             n,
@@ -227,6 +232,9 @@ impl Simulator {
             });
         }
         let grid = instants;
+        if let Some(rope) = motion.rope() {
+            return self.hoisting(motion, rope, plant, (&[], &[]), grid, true);
+        }
         let n = plant.coordinates();
         let zeros = [0.0; MAX_COORDINATES];
         let z = &zeros[..n.min(MAX_COORDINATES)];
@@ -298,6 +306,11 @@ impl Simulator {
         M: CartMotion + ?Sized,
         P: Plant + ?Sized + 'static,
     {
+        if motion.rope().is_some() {
+            return Err(SimError::Hoisting {
+                what: "has no cart with a mass to drive by a force",
+            });
+        }
         if plant.cart_force_model().is_none() {
             return Err(SimError::NoCartMass);
         }
@@ -322,7 +335,36 @@ impl Simulator {
         M: CartMotion + ?Sized,
         P: Plant + ?Sized + 'static,
     {
+        if let Some(rope) = motion.rope() {
+            return self
+                .hoisting(motion, rope, plant, (&[], &[]), &[], true)
+                .map(|r| r.1);
+        }
         by_size!(plant.coordinates(), self.linear_run(motion, plant, None)).map(|r| r.0)
+    }
+
+    /// A hoisting move (`docs/theory.md` §11.1): the crane with the rope's length prescribed
+    /// (`crate::hoist`), from rest only, sampled at `instants`; the linear model too when
+    /// `with_linear`.
+    fn hoisting<M, P>(
+        &self,
+        motion: &M,
+        rope: &sta_core::HoistProfile,
+        plant: &P,
+        (q0, qd0): (&[f64], &[f64]),
+        instants: &[f64],
+        with_linear: bool,
+    ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
+    where
+        M: CartMotion + ?Sized,
+        P: Plant + ?Sized + 'static,
+    {
+        if q0.iter().chain(qd0).any(|&v| v != 0.0) {
+            return Err(SimError::Hoisting {
+                what: "starts from rest only",
+            });
+        }
+        crate::hoist::simulator_run(motion, rope, plant, &self.settings, instants, with_linear)
     }
 
     /// One exact run on the state of size `D = 2n`.

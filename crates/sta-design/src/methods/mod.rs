@@ -8,6 +8,7 @@
 //! move between two states. Adding one is a file here and a line in [`registry`].
 
 mod closed_form;
+mod hoist;
 mod newton;
 mod optimal;
 mod optimiser;
@@ -53,6 +54,8 @@ pub(crate) trait DesignMethod: Send + Sync {
 /// solutions).
 pub(crate) fn registry() -> Vec<Box<dyn DesignMethod>> {
     vec![
+        // first: a rope of changing length is no other method's crane
+        Box::new(hoist::Hoist),
         Box::new(newton::Newton),
         Box::new(shooting::Shooting),
         Box::new(closed_form::ClosedForm::default()),

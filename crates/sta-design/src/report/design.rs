@@ -101,6 +101,24 @@ pub enum MethodFigures {
         /// The iteration's summary.
         shooting: ShootingSummary,
     },
+    /// A hoisting move (`docs/theory.md` §11.1): the rope's profile and, for the exact
+    /// design, Newton's iterations.
+    Hoist {
+        /// Rope length at the start, m.
+        rope_length_m: f64,
+        /// Rope length at the end, m.
+        rope_length_final_m: f64,
+        /// Start of the hoisting, s.
+        hoist_start_s: f64,
+        /// End of the hoisting, s.
+        hoist_end_s: f64,
+        /// max |l'|, m/s.
+        hoist_peak_velocity_m_s: f64,
+        /// max |l''|, m/s².
+        hoist_peak_acceleration_m_s2: f64,
+        /// Newton's iterations of the exact design (T11.15); `null` for the linear one.
+        newton_iterations: Option<usize>,
+    },
     /// The exact optimal control (`docs/theory.md` §12.3): objective, grid, iterations,
     /// refinement history, limit violation.
     Optimal {
@@ -129,6 +147,9 @@ impl DesignFigures {
                 ..
             } => Some((*newton_iterations, *continuation_steps)),
             MethodFigures::Optimal { optimal } => Some((optimal.iterations, 0)),
+            MethodFigures::Hoist {
+                newton_iterations, ..
+            } => newton_iterations.map(|n| (n, 0)),
             MethodFigures::Linear { .. } => None,
         }
     }
@@ -161,7 +182,9 @@ impl DesignFigures {
                 ("identically met", identically_met),
                 ("dropped", dropped_conditions),
             ],
-            MethodFigures::Shooting { .. } | MethodFigures::Optimal { .. } => Vec::new(),
+            MethodFigures::Shooting { .. }
+            | MethodFigures::Optimal { .. }
+            | MethodFigures::Hoist { .. } => Vec::new(),
         }
     }
 }

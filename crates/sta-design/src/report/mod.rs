@@ -126,6 +126,9 @@ pub struct DesignParams {
     pub limits: Limits,
     /// Whether robustness was asked for.
     pub robust: bool,
+    /// The hoist, when the rope's length changes (`docs/theory.md` §11.1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hoist: Option<crate::hoist::HoistChoice>,
 }
 
 /// The [`DesignParams`] of `spec`.
@@ -138,6 +141,7 @@ pub fn design_params(spec: &DesignSpec) -> DesignParams {
         objective: spec.choice.objective.map(|o| o.as_str()),
         limits: spec.choice.limits,
         robust: spec.choice.robust,
+        hoist: spec.choice.for_plant(&spec.plant).hoist,
     }
 }
 

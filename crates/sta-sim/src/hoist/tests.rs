@@ -106,3 +106,51 @@ fn the_trace_follows_both_runs_to_the_end() {
         assert!((tr.theta_linear[i] - m.designed_angle(t)[0]).abs() < 1e-9);
     }
 }
+
+#[test]
+fn the_simulator_integrates_a_hoisting_motion_as_the_hoisting_crane() {
+    use crate::Simulator;
+    let (m, rope) = the_issue_move();
+    let (o, _) = simulate_hoist(&m, &rope, G, &tight(), 0).unwrap();
+    let sim = Simulator::new(tight()).unwrap();
+    let plant = sta_core::Pendulum::new(8.0)
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
+    let out = sim.simulate(&m, &plant).unwrap();
+    assert_eq!(out.theta_final, o.theta_final);
+    assert_eq!(out.fictitious_angle_deg(), o.fictitious_angle_deg());
+    let linear = sim.simulate_linear(&m, &plant).unwrap();
+    assert_eq!(linear.theta_final, o.linear_theta_final);
+    // (T11.18): the energy of the pendulum of the final length, written out
+    let e = 0.5 * 9.0 * o.theta_dot_final.powi(2) + G * 3.0 * (1.0 - o.theta_final.cos());
+    assert!((out.excitation_energy - e).abs() <= 1e-15 * e.max(1e-300));
+    let (_, _, trace) = sim.trace(&m, &plant, 11).unwrap();
+    assert_eq!(trace.t.len(), 11);
+    assert_eq!(trace.links.len(), 1);
+    // a start away from rest, another integrator or an inverted plant is refused, never
+    // integrated as a constant length
+    assert!(sim.simulate_from(&m, &plant, &[0.1], &[0.0]).is_err());
+    let inverted = sta_core::Pendulum::new(8.0).unwrap();
+    assert!(sim.simulate(&m, &inverted).unwrap_err().is_input_error());
+    let rk = Simulator::new(tight().method(crate::Method::Dopri5)).unwrap();
+    assert!(rk.simulate(&m, &plant).is_err());
+}
+
+#[test]
+fn a_longer_plant_hangs_the_load_lower_below_the_hook() {
+    use crate::Simulator;
+    let (m, _) = the_issue_move();
+    let longer = sta_core::Pendulum::new(8.5)
+        .unwrap()
+        .with_orientation(Orientation::Hanging);
+    let out = Simulator::new(tight())
+        .unwrap()
+        .simulate(&m, &longer)
+        .unwrap();
+    // (T11.17): the same trolley with the rope 8.5 → 3.5 m, built by hand
+    let shifted = HoistProfile::new(8.5, 3.5, 0.0, 20.0).unwrap();
+    let (o, _) = simulate_hoist(&m, &shifted, G, &tight(), 0).unwrap();
+    assert_eq!(out.theta_final, o.theta_final);
+    assert_eq!(out.fictitious_angle_deg(), o.fictitious_angle_deg());
+    assert!(o.fictitious_angle_deg().unwrap() > 1e-3);
+}
