@@ -80,3 +80,9 @@ def test_a_final_length_equal_to_the_start_is_no_hoisting():
     b = sta.simulate(sta.design(l=8, system="hanging", d=20, tf=20, l_final=8))
     assert a == b
     assert math.isfinite(a["fictitious_angle_deg"])
+
+
+def test_tracking_a_hoisting_move_is_refused():
+    p = sta.design(l=8, system="hanging", d=20, tf=20, l_final=3)
+    with pytest.raises(ValueError, match="hoisting"):
+        sta.track(p)
