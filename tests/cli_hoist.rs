@@ -285,7 +285,10 @@ fn sweep_and_optimal_tf_simulate_the_hoisting_crane() {
     let tf = o["tf_opt_s"].as_f64().unwrap();
     assert!(tf > 8.5 && tf < 13.5, "{o}");
     let tf_text = format!("{tf}");
-    let s = json(&hoisting("simulate", &["--tf", &tf_text, "--format", "json"]));
+    let s = json(&hoisting(
+        "simulate",
+        &["--tf", &tf_text, "--format", "json"],
+    ));
     let (a, b) = (
         o["fictitious_angle_deg"].as_f64().unwrap(),
         s["fictitious_angle_deg"].as_f64().unwrap(),
@@ -348,7 +351,10 @@ fn a_final_length_equal_to_the_initial_one_is_every_commands_own_path() {
                 "--tf-min", "10", "--tf-max", "20", "--points", "3", "--format", "json",
             ],
         ),
-        ("min-time", &["--a-max", "0.5", "--fixed-basis", "--format", "json"]),
+        (
+            "min-time",
+            &["--a-max", "0.5", "--fixed-basis", "--format", "json"],
+        ),
     ];
     for (cmd, extra) in runs {
         let mut base: Vec<&'static str> = vec![cmd, "--l", "8", "--d", "20", "--system", "hanging"];

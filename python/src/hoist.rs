@@ -24,12 +24,12 @@ pub(crate) fn hoist_choice(
             v_max,
             a_max,
         })),
-        None if [start, end, v_max, a_max].iter().any(Option::is_some) => Err(
-            PyValueError::new_err(
+        None if [start, end, v_max, a_max].iter().any(Option::is_some) => {
+            Err(PyValueError::new_err(
                 "hoist_start, hoist_end, hoist_v_max and hoist_a_max need l_final (the rope's \
                  length at tf, m)",
-            ),
-        ),
+            ))
+        }
         None => Ok(None),
     }
 }
