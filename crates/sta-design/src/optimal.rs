@@ -36,18 +36,10 @@ pub fn check_choice(choice: &DesignChoice) -> Result<(), DesignError> {
                 .into(),
         ));
     }
-    if matches!(
-        choice.objective,
-        Some(Objective::PeakAcceleration | Objective::ForceEnergy)
-    ) {
+    if matches!(choice.objective, Some(Objective::PeakAcceleration)) {
         return Err(DesignError::Input(
-            "the optimal design minimises ∫u² dt (accel-energy), or tf with min-time".into(),
-        ));
-    }
-    if choice.limits.f_max.is_some() {
-        return Err(DesignError::Input(
-            "the optimal design takes --v-max, --a-max, --j-max, --x-min, --x-max and \
-             --theta-max (not --f-max)"
+            "the optimal design minimises ∫u² dt (accel-energy), ∫F² dt (force-energy, with \
+             --cart-mass) or tf with min-time"
                 .into(),
         ));
     }
@@ -68,7 +60,13 @@ fn problem(
     } else {
         EndAcceleration::Fixed
     };
+    let objective = if choice.objective == Some(Objective::ForceEnergy) {
+        OcpObjective::ForceEnergy
+    } else {
+        OcpObjective::AccelerationEnergy
+    };
     let mut ocp = OptimalControl::new(model, mv)
+        .objective(objective)
         .boundary(boundary.clone())
         .limits(choice.limits)
         .end_acceleration(end)
@@ -84,7 +82,8 @@ fn problem(
     Ok(ocp)
 }
 
-/// The optimal design of `mv` from `boundary.start` to `boundary.end`: least `∫u² dt`.
+/// The optimal design of `mv` from `boundary.start` to `boundary.end`: least `∫u² dt`, or
+/// least `∫F² dt` with the force-energy objective (a plant with a cart mass).
 pub fn design(
     choice: &DesignChoice,
     deadline: Deadline,

@@ -24,6 +24,22 @@ pub(crate) fn violation(motion: &OptimalMotion, limits: &Limits, max_theta_deg: 
             .max(limits.x_max.map_or(0.0, |x| (c.position - x).max(0.0)))
             .max(limits.x_min.map_or(0.0, |x| (x - c.position).max(0.0)));
     }
+    if limits.f_max.is_some() {
+        let plant = motion.plant_arc();
+        let n = plant.coordinates();
+        let mut r = vec![[0.0; 3]; n];
+        for k in 0..=samples {
+            let t = tf * k as f64 / samples as f64;
+            let c = motion.cart(t);
+            motion.reference(t, &mut r);
+            let q: Vec<f64> = r.iter().map(|v| v[0]).collect();
+            let qd: Vec<f64> = r.iter().map(|v| v[1]).collect();
+            let qdd: Vec<f64> = r.iter().map(|v| v[2]).collect();
+            if let Some(f) = plant.cart_force(&q, &qd, &qdd, c.velocity, c.acceleration) {
+                worst = worst.max(over(f, limits.f_max));
+            }
+        }
+    }
     for &t in max_theta_deg {
         worst = worst.max(over(t, limits.theta_max_deg));
     }

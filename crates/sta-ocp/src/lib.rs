@@ -3,7 +3,7 @@
 //! The designs of the other crates optimise within an ansatz (a polynomial basis, a coarse
 //! correction spline) and treat limits by a search over `tf`. This crate solves the optimal
 //! control problem itself on the exact model of any [`sta_core::Plant`]: minimise `∫ u² dt`
-//! (`u` the cart's acceleration) or `tf`, from any start state to any end state
+//! (`u` the cart's acceleration), `∫ F² dt` (`F` the force on a cart with a mass) or `tf`, from any start state to any end state
 //! ([`sta_core::Boundary`]), every limit of [`sta_optim::Limits`] a constraint, by direct
 //! multiple shooting with a C¹ cubic input on `M ≥ 50` intervals, an SQP whose subproblems are
 //! Clarabel QPs, and the grid doubled until the objective settles.
@@ -20,6 +20,7 @@
 
 mod check;
 mod error;
+mod force;
 mod input;
 mod motion;
 mod problem;

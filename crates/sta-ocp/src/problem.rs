@@ -20,7 +20,26 @@ pub enum OcpObjective {
     AccelerationEnergy,
     /// The duration `tf` itself (least time, free final time by time scaling).
     MinimumTime,
+    /// `∫ F² dt` (N² s), `F` the force on a cart with a mass (`docs/theory.md` (T12.33)), for a
+    /// given duration.
+    ForceEnergy,
 }
+
+impl OcpObjective {
+    /// The objective's name in reports: `accel-energy`, `min-time` or `force-energy`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OcpObjective::AccelerationEnergy => "accel-energy",
+            OcpObjective::MinimumTime => "min-time",
+            OcpObjective::ForceEnergy => "force-energy",
+        }
+    }
+}
+
+/// The weight of `∫u² dt` beside `∫F² dt`, relative to the squared effective mass (kg²): the
+/// knots' forces do not see the input's slopes between them, and this keeps them determined
+/// while moving the objective by about this fraction.
+const FORCE_REGULARISATION: f64 = 1e-5;
 
 /// The cart's accelerations at the ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -111,8 +130,8 @@ impl OptimalControl {
         self
     }
 
-    /// Every limit as a constraint (`f_max` is not taken: the force is for plants with a cart
-    /// mass, not yet a constraint here).
+    /// Every limit as a constraint; `f_max` (N) bounds the force at every knot and needs a
+    /// plant with a cart mass.
     pub fn limits(mut self, limits: Limits) -> Self {
         self.limits = limits;
         self
@@ -159,8 +178,12 @@ impl OptimalControl {
         self.limits
             .validate()
             .map_err(|e| OcpError::InvalidInput(e.to_string()))?;
-        if self.limits.f_max.is_some() {
-            return bad("the optimal design takes --v-max, --a-max, --j-max, --x-min, --x-max and --theta-max (not --f-max)");
+        let cart_mass = self.plant.cart_force_model().is_some();
+        if self.limits.f_max.is_some() && !cart_mass {
+            return bad("--f-max needs a cart with a mass (--cart-mass)");
+        }
+        if self.objective == OcpObjective::ForceEnergy && !cart_mass {
+            return bad("the force energy ∫F² dt needs a cart with a mass (--cart-mass)");
         }
         let s = &self.settings;
         if !(self.tf.is_finite() && self.tf > 0.0) {
@@ -210,6 +233,7 @@ impl OptimalControl {
             x_min: l.x_min,
             x_max: l.x_max,
             theta_max: l.theta_max_deg.map(f64::to_radians),
+            f_max: l.f_max,
         }
     }
 
@@ -288,6 +312,10 @@ impl OptimalControl {
                 deadline: s.deadline,
                 free_time,
                 t_min: 1e-3 * self.tf,
+                force_energy: (self.objective == OcpObjective::ForceEnergy).then(|| {
+                    let mass = plant.cart_force_model().map_or(1.0, |f| f.mass);
+                    FORCE_REGULARISATION * mass * mass
+                }),
             },
         )
     }
@@ -305,11 +333,15 @@ impl OptimalControl {
         let mut history = Vec::new();
         let mut total = 0;
         let mut solved: Solved = self.sqp(plant, grid).solve(self.first_iterate(grid))?;
-        let objective_of = |sqp: &Sqp<'_>, w: &Iterate| match self.objective {
-            OcpObjective::MinimumTime => w.t,
-            OcpObjective::AccelerationEnergy => w.t * sqp.shooter.grid.energy(&w.c),
+        let objective_of = |sqp: &Sqp<'_>, w: &Iterate| {
+            sqp.value(w).ok_or_else(|| OcpError::NotConverged {
+                intervals: sqp.shooter.grid.intervals,
+                iterations: 0,
+                max_defect: f64::INFINITY,
+                reason: "the cart's force cannot be evaluated at the solution".into(),
+            })
         };
-        let mut value = objective_of(&self.sqp(plant, grid), &solved.iterate);
+        let mut value = objective_of(&self.sqp(plant, grid), &solved.iterate)?;
         total += solved.iterations;
         history.push(Refinement {
             intervals: grid.intervals,
@@ -336,7 +368,7 @@ impl OptimalControl {
             }
             s[2 * grid.intervals * m..].copy_from_slice(&coarse.s[grid.intervals * m..]);
             let next = sqp.solve(Iterate { c, s, t: coarse.t })?;
-            let next_value = objective_of(&sqp, &next.iterate);
+            let next_value = objective_of(&sqp, &next.iterate)?;
             total += next.iterations;
             history.push(Refinement {
                 intervals: fine.intervals,
@@ -397,6 +429,7 @@ impl OptimalControl {
         let label = match self.objective {
             OcpObjective::AccelerationEnergy => "optimal",
             OcpObjective::MinimumTime => "optimal (least time)",
+            OcpObjective::ForceEnergy => "optimal (least force energy)",
         };
         let mut motion = OptimalMotion {
             plant: self.plant.clone(),
@@ -409,10 +442,7 @@ impl OptimalControl {
             angles,
             report: OcpReport {
                 status,
-                objective_name: match self.objective {
-                    OcpObjective::AccelerationEnergy => "accel-energy",
-                    OcpObjective::MinimumTime => "min-time",
-                },
+                objective_name: self.objective.name(),
                 objective: value,
                 acceleration_energy: w.t * grid.energy(&w.c),
                 tf: w.t,

@@ -27,6 +27,11 @@ use crate::input::{hermite, Grid};
 /// Step budget of one interval: a trial that needs more has gone wild and is rejected.
 const MAX_STEPS: u32 = 20_000;
 
+/// The points inside an interval (local `s`) where the force is sampled besides the knots:
+/// with them a cubic input that vanishes at all four is zero, so no input hides between the
+/// samples of `∫F² dt` (Simpson's 3/8 rule, `docs/theory.md` (T12.33)).
+pub(crate) const INNER: [f64; 2] = [1.0 / 3.0, 2.0 / 3.0];
+
 /// The plant's exact model as a first-order system of dimension `2n`.
 pub(crate) struct Model<'a> {
     pub plant: &'a dyn Plant,
@@ -109,20 +114,54 @@ impl Shooter<'_> {
         big_t: f64,
         j: usize,
         start: &[f64],
+        record: Option<&mut Vec<(f64, Vec<Quintic>)>>,
+    ) -> Option<Vec<f64>> {
+        self.leg(c, big_t, j, (0.0, 1.0), start, record)
+    }
+
+    /// `F_j` and the states at the interval's [`INNER`] points, or `None` when an integration
+    /// fails.
+    pub fn end_and_inner(
+        &self,
+        c: &[f64],
+        big_t: f64,
+        j: usize,
+        start: &[f64],
+    ) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+        let mut inner = Vec::with_capacity(INNER.len());
+        let mut at = (0.0, start.to_vec());
+        for &s in &INNER {
+            let x = self.leg(c, big_t, j, (at.0, s), &at.1, None)?;
+            inner.push(x.clone());
+            at = (s, x);
+        }
+        let end = self.leg(c, big_t, j, (at.0, 1.0), &at.1, None)?;
+        Some((end, inner))
+    }
+
+    /// The state at local `s = part.1` of interval `j` from `start` at `s = part.0`.
+    fn leg(
+        &self,
+        c: &[f64],
+        big_t: f64,
+        j: usize,
+        part: (f64, f64),
+        start: &[f64],
         mut record: Option<&mut Vec<(f64, Vec<Quintic>)>>,
     ) -> Option<Vec<f64>> {
         let (g, model) = (self.grid, &self.model);
         let (t0, h) = (g.knot(j), g.h());
+        let (from, to) = (t0 + part.0 * h, t0 + part.1 * h);
         let f = |tau: f64, x: &Vec<f64>, dx: &mut Vec<f64>| {
             model.rhs(x, g.input(c, j, (tau - t0) / h), dx);
             dx.iter_mut().for_each(|v| *v *= big_t);
         };
         let mut end = start.to_vec();
-        let mut reached = t0;
+        let mut reached = from;
         integrate_steps(
             f,
-            t0,
-            t0 + h,
+            from,
+            to,
             start.to_vec(),
             &settings(self.tight, h),
             |step| {
@@ -149,17 +188,19 @@ impl Shooter<'_> {
         )
         .ok()?;
         let finite = end.iter().all(|v| v.is_finite());
-        (finite && (reached - (t0 + h)).abs() <= 1e-12).then_some(end)
+        (finite && (reached - to).abs() <= 1e-12).then_some(end)
     }
 
-    /// `F_j` with its sensitivities, or `None` when the integration fails.
+    /// `F_j` with its sensitivities and, with `split`, the same at the interval's [`INNER`]
+    /// points; `None` when the integration fails.
     pub fn sensitivity(
         &self,
         c: &[f64],
         big_t: f64,
         j: usize,
         start: &[f64],
-    ) -> Option<Sensitivity> {
+        split: bool,
+    ) -> Option<(Sensitivity, Vec<Sensitivity>)> {
         let (g, model) = (self.grid, &self.model);
         let m = model.dim();
         let cols = m + 5;
@@ -199,17 +240,37 @@ impl Shooter<'_> {
         for k in 0..m {
             y0[m + k * m + k] = 1.0;
         }
-        let mut y1 = y0.clone();
-        let mut reached = t0;
-        integrate(f, t0, t0 + h, y0, &settings(self.loose, h), |t, y, _| {
-            reached = t;
-            y1.copy_from_slice(y);
-            false
-        })
-        .ok()?;
-        if (reached - (t0 + h)).abs() > 1e-12 || y1.iter().any(|v| !v.is_finite()) {
-            return None;
+        let leg = |from: f64, to: f64, y0: Vec<f64>| {
+            let mut y1 = y0.clone();
+            let mut reached = from;
+            integrate(&f, from, to, y0, &settings(self.loose, h), |t, y, _| {
+                reached = t;
+                y1.copy_from_slice(y);
+                false
+            })
+            .ok()?;
+            ((reached - to).abs() <= 1e-12 && y1.iter().all(|v| v.is_finite())).then_some(y1)
+        };
+        if split {
+            let mut inner = Vec::with_capacity(INNER.len());
+            let mut at = (t0, y0);
+            for &s in &INNER {
+                let y = leg(at.0, t0 + s * h, at.1)?;
+                inner.push(unpack(&y, m));
+                at = (t0 + s * h, y);
+            }
+            let end = leg(at.0, t0 + h, at.1)?;
+            Some((unpack(&end, m), inner))
+        } else {
+            Some((unpack(&leg(t0, t0 + h, y0)?, m), Vec::new()))
         }
+    }
+}
+
+/// The state and its sensitivities out of the integrated block vector `y1`.
+fn unpack(y1: &[f64], m: usize) -> Sensitivity {
+    let cols = m + 5;
+    {
         let mut out = Sensitivity {
             end: y1[..m].to_vec(),
             a: vec![0.0; m * m],
@@ -228,6 +289,6 @@ impl Shooter<'_> {
                 }
             }
         }
-        Some(out)
+        out
     }
 }

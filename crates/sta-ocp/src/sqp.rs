@@ -23,8 +23,9 @@ use clarabel::solver::{
 use sta_core::Deadline;
 
 use crate::error::OcpError;
+use crate::force::knot_force;
 use crate::input::Grid;
-use crate::segment::{Sensitivity, Shooter};
+use crate::segment::{Sensitivity, Shooter, INNER};
 
 /// The cart's boundary and the limits, in the solver's terms (SI, angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +44,8 @@ pub(crate) struct CartSpec {
     pub x_min: Option<f64>,
     pub x_max: Option<f64>,
     pub theta_max: Option<f64>,
+    /// `|F| ≤ f_max` at every knot, N (a plant with a cart mass).
+    pub f_max: Option<f64>,
 }
 
 /// Settings of one SQP solve.
@@ -58,6 +61,9 @@ pub(crate) struct SqpSettings {
     pub free_time: bool,
     /// Smallest duration a least-time iterate may take, s.
     pub t_min: f64,
+    /// `Some(ε)`: the objective is `∫F² dt + ε ∫u² dt` (`docs/theory.md` (T12.33)), the tiny
+    /// `ε` (kg²) keeping the input's slopes, which the knots' forces do not see, determined.
+    pub force_energy: Option<f64>,
 }
 
 /// An iterate.
@@ -90,8 +96,17 @@ pub(crate) struct Sqp<'a> {
     gram: Vec<(usize, usize, f64)>,
 }
 
+/// The force at one knot, linearised in the unknowns `z`.
+struct ForceRow {
+    value: f64,
+    /// `∂F_k/∂z` as `(column, value)`, one entry per column.
+    row: Vec<(usize, f64)>,
+}
+
 struct Eval {
     defects: Vec<f64>,
+    /// The states at the intervals' [`INNER`] points (only when the force is needed).
+    mids: Vec<f64>,
     /// `[x0'(tf) − v_end, x0(tf) − x_end, u(0) − a_start, u(1) − a_end]`.
     cart: [f64; 4],
     objective: f64,
@@ -113,6 +128,29 @@ impl Eval {
 enum QpFailure {
     Infeasible,
     Failed(String),
+}
+
+/// The weight of force sample `k` on `mm` intervals of width `h` by Simpson's 3/8 rule
+/// (T12.33): the knots `0..=mm` first, then each interval's [`INNER`] points in turn.
+fn simpson(k: usize, mm: usize, h: f64) -> f64 {
+    if k > mm {
+        3.0 * h / 8.0
+    } else if k == 0 || k == mm {
+        h / 8.0
+    } else {
+        2.0 * h / 8.0
+    }
+}
+
+/// `∫_0^a H(s) ds` for the Hermite basis: the input's integral to local `a` of an interval.
+fn partial_int1(a: f64) -> [f64; 4] {
+    let (a2, a3, a4) = (a * a, a * a * a, a * a * a * a);
+    [
+        a4 / 2.0 - a3 + a,
+        a4 / 4.0 - 2.0 * a3 / 3.0 + a2 / 2.0,
+        -a4 / 2.0 + a3,
+        a4 / 4.0 - a3 / 3.0,
+    ]
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -141,23 +179,158 @@ impl<'a> Sqp<'a> {
         self.shooter.model.dim()
     }
 
-    /// `f`: `∫u² dt = T ∫u² dτ`, or `T` for least time.
-    fn objective(&self, w: &Iterate) -> f64 {
-        if self.settings.free_time {
-            w.t
-        } else {
-            w.t * self.grid().energy(&w.c)
+    /// Whether the forces at the knots and inner points enter (the objective or a limit).
+    fn needs_force(&self) -> bool {
+        self.settings.force_energy.is_some() || self.cart.f_max.is_some()
+    }
+
+    /// The objective at `w`, `None` when `w` cannot be integrated.
+    pub fn value(&self, w: &Iterate) -> Option<f64> {
+        self.evaluate(w).map(|e| e.objective)
+    }
+
+    /// The row `r` of `v_s + T r·c`, the cart's velocity at inner sample `p` (interval
+    /// `p / INNER.len()`).
+    fn inner_row(&self, p: usize) -> Vec<f64> {
+        let j = p / INNER.len();
+        let mut row = self.first[j].clone();
+        let (h, part) = (self.grid().h(), partial_int1(INNER[p % INNER.len()]));
+        for b in 0..4 {
+            row[2 * j + b] += h * part[b];
         }
+        row
+    }
+
+    /// `f`: `∫u² dt = T ∫u² dτ`, `T` for least time, or `∫F² dt` by Simpson's 3/8 rule on the
+    /// knots and inner points (T12.33); `None` when a force cannot be evaluated.
+    fn objective(&self, w: &Iterate, mids: &[f64]) -> Option<f64> {
+        if self.settings.free_time {
+            return Some(w.t);
+        }
+        let energy = w.t * self.grid().energy(&w.c);
+        let Some(eps) = self.settings.force_energy else {
+            return Some(energy);
+        };
+        let (m, mm, h) = (self.m(), self.grid().intervals, self.grid().h());
+        let mut sum = 0.0;
+        let q = INNER.len();
+        for k in 0..=(q + 1) * mm {
+            let (x, u, row) = if k <= mm {
+                (&w.s[k * m..(k + 1) * m], w.c[2 * k], self.first[k].clone())
+            } else {
+                let p = k - mm - 1;
+                let x = &mids[p * m..(p + 1) * m];
+                let u = self.grid().input(&w.c, p / q, INNER[p % q]);
+                (x, u, self.inner_row(p))
+            };
+            let v = self.cart.v_start + w.t * dot(&row, &w.c);
+            let f = crate::force::force(self.shooter.model.plant, x, u, v)?;
+            sum += simpson(k, mm, h) * f * f;
+        }
+        Some(w.t * sum + eps * energy)
+    }
+
+    /// The forces at the knots and then at the inner points (whose states are `mids`, with
+    /// their sensitivities `sens`) linearised in `z`.
+    fn force_rows(&self, w: &Iterate, mids: &[f64], sens: &[Sensitivity]) -> Option<Vec<ForceRow>> {
+        let (m, g) = (self.m(), self.grid());
+        let (mm, k) = (g.intervals, g.coefficients());
+        let col_t = k + m * (mm - 1);
+        let col_s = |knot: usize, i: usize| k + (knot - 1) * m + i;
+        let q = INNER.len();
+        (0..=(q + 1) * mm)
+            .map(|kn| {
+                let mut row = std::collections::BTreeMap::new();
+                let (f, ik) = if kn <= mm {
+                    let ik = self.first[kn].clone();
+                    let v = self.cart.v_start + w.t * dot(&ik, &w.c);
+                    let x = &w.s[kn * m..(kn + 1) * m];
+                    let f = knot_force(self.shooter.model.plant, x, w.c[2 * kn], v)?;
+                    if kn > 0 && kn < mm {
+                        for i in 0..m {
+                            *row.entry(col_s(kn, i)).or_insert(0.0) += f.state[i];
+                        }
+                    }
+                    *row.entry(2 * kn).or_insert(0.0) += f.input;
+                    (f, ik)
+                } else {
+                    // the inner point's state through the partial interval's sensitivities
+                    let p = kn - mm - 1;
+                    let (j, at) = (p / q, INNER[p % q]);
+                    let ik = self.inner_row(p);
+                    let v = self.cart.v_start + w.t * dot(&ik, &w.c);
+                    let x = &mids[p * m..(p + 1) * m];
+                    let u = g.input(&w.c, j, at);
+                    let f = knot_force(self.shooter.model.plant, x, u, v)?;
+                    let sj = &sens[p];
+                    for l in 0..m {
+                        let d: f64 = (0..m).map(|i| f.state[i] * sj.a[i * m + l]).sum();
+                        if j > 0 {
+                            *row.entry(col_s(j, l)).or_insert(0.0) += d;
+                        }
+                    }
+                    let hb = crate::input::hermite(at);
+                    for b in 0..4 {
+                        let d: f64 = (0..m).map(|i| f.state[i] * sj.b[i * 4 + b]).sum();
+                        *row.entry(2 * j + b).or_insert(0.0) += d + f.input * hb[b];
+                    }
+                    if self.settings.free_time {
+                        let d: f64 = (0..m).map(|i| f.state[i] * sj.t[i]).sum();
+                        *row.entry(col_t).or_insert(0.0) += d;
+                    }
+                    (f, ik)
+                };
+                let ik = &ik;
+                if f.velocity != 0.0 {
+                    for (a, &r) in ik.iter().enumerate().filter(|(_, r)| **r != 0.0) {
+                        *row.entry(a).or_insert(0.0) += f.velocity * w.t * r;
+                    }
+                    if self.settings.free_time {
+                        *row.entry(col_t).or_insert(0.0) += f.velocity * dot(ik, &w.c);
+                    }
+                }
+                Some(ForceRow {
+                    value: f.value,
+                    row: row.into_iter().filter(|(_, v)| *v != 0.0).collect(),
+                })
+            })
+            .collect()
+    }
+
+    /// The gradient of `∫F² dt + ε ∫u² dt` in `z` (length `nv`) for a fixed duration.
+    fn force_gradient(&self, w: &Iterate, forces: &[ForceRow], eps: f64, nv: usize) -> Vec<f64> {
+        let (mm, h) = (self.grid().intervals, self.grid().h());
+        let mut grad = vec![0.0; nv];
+        for (kn, f) in forces.iter().enumerate() {
+            let weight = 2.0 * w.t * simpson(kn, mm, h) * f.value;
+            for &(c, v) in &f.row {
+                grad[c] += weight * v;
+            }
+        }
+        for &(r, c, v) in &self.gram {
+            grad[r] += 2.0 * eps * w.t * v * w.c[c];
+            if r != c {
+                grad[c] += 2.0 * eps * w.t * v * w.c[r];
+            }
+        }
+        grad
     }
 
     fn evaluate(&self, w: &Iterate) -> Option<Eval> {
         let (m, g) = (self.m(), self.grid());
         let mm = g.intervals;
         let mut defects = vec![0.0; mm * m];
+        let split = self.needs_force();
+        let mut mids = Vec::new();
         for j in 0..mm {
-            let end = self
-                .shooter
-                .end(&w.c, w.t, j, &w.s[j * m..(j + 1) * m], None)?;
+            let start = &w.s[j * m..(j + 1) * m];
+            let end = if split {
+                let (end, inner) = self.shooter.end_and_inner(&w.c, w.t, j, start)?;
+                mids.extend(inner.into_iter().flatten());
+                end
+            } else {
+                self.shooter.end(&w.c, w.t, j, start, None)?
+            };
             for i in 0..m {
                 defects[j * m + i] = end[i] - w.s[(j + 1) * m + i];
             }
@@ -175,7 +348,8 @@ impl<'a> Sqp<'a> {
                 cs.a_start.map_or(0.0, |a| w.c[0] - a),
                 a_end,
             ],
-            objective: self.objective(w),
+            objective: self.objective(w, &mids)?,
+            mids,
         })
     }
 
@@ -185,6 +359,7 @@ impl<'a> Sqp<'a> {
         w: &Iterate,
         e: &Eval,
         sens: &[Sensitivity],
+        forces: Option<&[ForceRow]>,
         feasibility: bool,
         cart_only: bool,
     ) -> Result<(Vec<f64>, f64), QpFailure> {
@@ -209,20 +384,47 @@ impl<'a> Sqp<'a> {
             .cart
             .a_max
             .unwrap_or_else(|| (g.energy(&w.c)).sqrt().max(1e-3));
-        let weight = if free { 0.01 / (a_ref * a_ref) } else { 1.0 };
+        let force_energy = self.settings.force_energy.filter(|_| !free);
+        let weight = if free {
+            0.01 / (a_ref * a_ref)
+        } else {
+            force_energy.unwrap_or(1.0)
+        };
         for &(r, c, v) in &self.gram {
             pr.push(r);
             pc.push(c);
             pv.push(2.0 * t * weight * v);
         }
-        if free {
+        if let (Some(eps), Some(forces)) = (force_energy, forces) {
+            // Gauss–Newton: 2T Σ ω_k J_kᵀ J_k, the upper triangle
+            let (mm, h) = (g.intervals, g.h());
+            let mut hess = std::collections::BTreeMap::new();
+            for (kn, f) in forces.iter().enumerate() {
+                let wk = 2.0 * t * simpson(kn, mm, h);
+                for &(a, va) in &f.row {
+                    for &(b, vb) in &f.row {
+                        if a <= b {
+                            *hess.entry((a, b)).or_insert(0.0) += wk * va * vb;
+                        }
+                    }
+                }
+            }
+            for ((r, c), v) in hess {
+                pr.push(r);
+                pc.push(c);
+                pv.push(v);
+            }
+            if !feasibility {
+                q = self.force_gradient(w, forces, eps, nv);
+            }
+        } else if free {
             pr.push(col_t);
             pc.push(col_t);
             pv.push(1.0 / t);
             if !feasibility {
                 q[col_t] = 1.0;
             }
-        } else if !feasibility {
+        } else if !feasibility && force_energy.is_none() {
             for &(r, c, v) in &self.gram {
                 q[r] += 2.0 * t * v * w.c[c];
                 if r != c {
@@ -397,6 +599,15 @@ impl<'a> Sqp<'a> {
                 }
             }
         }
+        if let (Some(f_max), Some(forces), false) = (cs.f_max, forces, cart_only) {
+            // (T12.34): the linearised force within ±f_max at every knot
+            for f in forces {
+                for sign in [1.0, -1.0] {
+                    let cc: Vec<_> = f.row.iter().map(|&(c, v)| (c, sign * v)).collect();
+                    ineq(&cc, sign * f.value, f_max);
+                }
+            }
+        }
         if let (Some(th), false) = (cs.theta_max, cart_only) {
             let n = m / 2;
             for kn in 1..mm {
@@ -451,14 +662,21 @@ impl<'a> Sqp<'a> {
         }
     }
 
-    fn sensitivities(&self, w: &Iterate) -> Option<Vec<Sensitivity>> {
+    /// Every interval's sensitivities and, when the force is needed, those of its inner
+    /// points.
+    fn sensitivities(&self, w: &Iterate) -> Option<(Vec<Sensitivity>, Vec<Sensitivity>)> {
         let m = self.m();
-        (0..self.grid().intervals)
-            .map(|j| {
+        let split = self.needs_force();
+        let mut ends = Vec::with_capacity(self.grid().intervals);
+        let mut mids = Vec::new();
+        for j in 0..self.grid().intervals {
+            let (end, mid) =
                 self.shooter
-                    .sensitivity(&w.c, w.t, j, &w.s[j * m..(j + 1) * m])
-            })
-            .collect()
+                    .sensitivity(&w.c, w.t, j, &w.s[j * m..(j + 1) * m], split)?;
+            ends.push(end);
+            mids.extend(mid);
+        }
+        Some((ends, mids))
     }
 
     fn apply(&self, w: &Iterate, dz: &[f64], alpha: f64) -> Iterate {
@@ -508,32 +726,40 @@ impl<'a> Sqp<'a> {
                     max_defect: e.max_defect(),
                 });
             }
-            let sens = self.sensitivities(&w).ok_or_else(|| {
+            let (sens, mid_sens) = self.sensitivities(&w).ok_or_else(|| {
                 self.not_converged(iteration, &e, "a segment cannot be integrated")
             })?;
-            let (dz, multiplier) = match self.step(&w, &e, &sens, feasibility, false) {
-                Ok(s) => s,
-                Err(QpFailure::Infeasible) => {
-                    // the cart's own rows are exact (linear in the input for a given T): if they
-                    // alone have no solution, no motion of this duration meets the limits
-                    return Err(match self.step(&w, &e, &sens, true, true) {
-                        Err(QpFailure::Infeasible) if !st.free_time => OcpError::Infeasible(
-                            "no cart motion of this duration meets the cart's limits and end \
-                             conditions"
-                                .into(),
-                        ),
-                        _ => self.not_converged(
-                            iteration,
-                            &e,
-                            "the linearised subproblem is infeasible (the angle limit or the \
-                             plant's response)",
-                        ),
-                    });
-                }
-                Err(QpFailure::Failed(reason)) => {
-                    return Err(self.not_converged(iteration, &e, &reason))
-                }
+            let forces = if self.needs_force() {
+                Some(self.force_rows(&w, &e.mids, &mid_sens).ok_or_else(|| {
+                    self.not_converged(iteration, &e, "the cart's force cannot be evaluated")
+                })?)
+            } else {
+                None
             };
+            let (dz, multiplier) =
+                match self.step(&w, &e, &sens, forces.as_deref(), feasibility, false) {
+                    Ok(s) => s,
+                    Err(QpFailure::Infeasible) => {
+                        // the cart's own rows are exact (linear in the input for a given T): if they
+                        // alone have no solution, no motion of this duration meets the limits
+                        return Err(match self.step(&w, &e, &sens, None, true, true) {
+                            Err(QpFailure::Infeasible) if !st.free_time => OcpError::Infeasible(
+                                "no cart motion of this duration meets the cart's limits and end \
+                             conditions"
+                                    .into(),
+                            ),
+                            _ => self.not_converged(
+                                iteration,
+                                &e,
+                                "the linearised subproblem is infeasible (the angle limit or the \
+                             plant's response)",
+                            ),
+                        });
+                    }
+                    Err(QpFailure::Failed(reason)) => {
+                        return Err(self.not_converged(iteration, &e, &reason))
+                    }
+                };
             mu = mu.max(2.0 * multiplier);
             let k = self.grid().coefficients();
             let c_scale = w.c.iter().fold(1e-12_f64, |a, v| a.max(v.abs()));
@@ -548,6 +774,8 @@ impl<'a> Sqp<'a> {
                 0.0
             } else if st.free_time {
                 dz[dz.len() - 1]
+            } else if let (Some(eps), Some(forces)) = (st.force_energy, forces.as_deref()) {
+                dot(&self.force_gradient(&w, forces, eps, dz.len()), &dz)
             } else {
                 let mut grad = vec![0.0; k];
                 for &(r, c, v) in &self.gram {

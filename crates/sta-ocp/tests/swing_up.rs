@@ -1,0 +1,206 @@
+//! The force-energy objective, the force limit and the swing-up (`docs/theory.md` §12.4),
+//! each answer re-simulated by a fixed-step RK4 of the exact model written here, which knows
+//! nothing of the solver, with the force read off the same integration by (T10.20).
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use sta_core::{Boundary, CartMotion, Chain, EndState, Move, Orientation, Plant};
+use sta_ocp::{EndAcceleration, OcpObjective, OptimalControl};
+use sta_optim::Limits;
+
+/// What an RK4 of the exact model under the designed cart acceleration gives: the end state's
+/// largest |θ_i − θ_target|, |θ_i'|, and `(∫F² dt, max |F|)` by the trapezoidal rule on its
+/// steps.
+struct Rerun {
+    end_error: f64,
+    force_energy: f64,
+    peak_force: f64,
+}
+
+fn rerun(motion: &dyn CartMotion, plant: &dyn Plant, start: &[f64], steps: usize) -> Rerun {
+    let n = plant.coordinates();
+    let tf = motion.duration();
+    let h = tf / steps as f64;
+    let mut x = start.to_vec();
+    let rhs = |t: f64, x: &[f64]| {
+        // just inside [0, tf]: a free end's acceleration steps to zero outside
+        let u = motion.cart(t.clamp(1e-12, tf - 1e-12)).acceleration;
+        let mut d = x[n..].to_vec();
+        let mut qdd = vec![0.0; n];
+        plant.acceleration(&x[..n], &x[n..], u, &mut qdd);
+        d.extend(qdd);
+        d
+    };
+    let force = |t: f64, x: &[f64]| {
+        let c = motion.cart(t.clamp(1e-12, tf - 1e-12));
+        let mut qdd = vec![0.0; n];
+        plant.acceleration(&x[..n], &x[n..], c.acceleration, &mut qdd);
+        plant
+            .cart_force(&x[..n], &x[n..], &qdd, c.velocity, c.acceleration)
+            .unwrap_or(0.0)
+    };
+    let (mut energy, mut peak) = (0.0, 0.0_f64);
+    let mut f_prev = force(0.0, &x);
+    peak = peak.max(f_prev.abs());
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let add = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> {
+            a.iter().zip(b).map(|(p, q)| p + s * q).collect()
+        };
+        let k1 = rhs(t, &x);
+        let k2 = rhs(t + 0.5 * h, &add(&x, &k1, 0.5 * h));
+        let k3 = rhs(t + 0.5 * h, &add(&x, &k2, 0.5 * h));
+        let k4 = rhs(t + h, &add(&x, &k3, h));
+        for i in 0..2 * n {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        let f = force(t + h, &x);
+        energy += 0.5 * h * (f * f + f_prev * f_prev);
+        peak = peak.max(f.abs());
+        f_prev = f;
+    }
+    let end_error = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    Rerun {
+        end_error,
+        force_energy: energy,
+        peak_force: peak,
+    }
+}
+
+/// Kelly's cart-pole (SIAM Review 59(4), 2017): cart 1 kg, a point mass of 0.3 kg on 0.5 m.
+fn kelly() -> Arc<dyn Plant> {
+    Arc::new(
+        Chain::new(vec![0.5], vec![0.3])
+            .unwrap()
+            .with_orientation(Orientation::Inverted)
+            .with_cart(1.0, 0.0)
+            .unwrap(),
+    )
+}
+
+/// Kelly's swing-up (`docs/theory.md` §12.4): from hanging (θ = π on the inverted plant) to
+/// upright at rest 1 m away in 2 s, least ∫F² dt with |F| ≤ 20 N and free end forces, from a
+/// zero input and the angle joined linearly (the linear design means nothing this far out).
+#[test]
+fn kellys_swing_up_ends_upright_at_rest() {
+    let plant = kelly();
+    let boundary = Boundary {
+        start: EndState {
+            theta: vec![PI],
+            ..EndState::rest(0.0)
+        },
+        end: EndState::rest(1.0),
+    };
+    let m = OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
+        .boundary(boundary)
+        .objective(OcpObjective::ForceEnergy)
+        .end_acceleration(EndAcceleration::Free)
+        .limits(Limits {
+            f_max: Some(20.0),
+            ..Limits::none()
+        })
+        .settings(sta_ocp::OcpSettings {
+            // one grid: the Gauss–Newton steps of a swing of 230° converge linearly at first
+            max_intervals: 50,
+            max_iterations: 600,
+            ..Default::default()
+        })
+        .solve()
+        .unwrap();
+    let r = m.report();
+    assert!(r.max_defect < 1e-11);
+    assert!(r.max_theta_deg[0] > 180.0, "it swings through: {r:?}");
+    let run = rerun(&m, &*plant, &[PI, 0.0], 20_000);
+    // from θ = π the pendulum ends at θ = 0: the re-run's end error is the state itself
+    assert!(run.end_error < 1e-8, "{}", run.end_error);
+    assert!(run.peak_force <= 20.0 * (1.0 + 1e-3));
+    // Simpson's sum on 50 intervals against the re-run's fine trapezoid
+    assert!((r.objective - run.force_energy).abs() < 3e-3 * run.force_energy);
+    let end = m.cart(2.0);
+    assert!((end.position - 1.0).abs() < 1e-9 && end.velocity.abs() < 1e-9);
+}
+
+/// A hanging pendulum of 0.3 kg on 1 m under a 1 kg cart, 0.5 m in 3 s.
+fn hanging_on_a_cart() -> Arc<dyn Plant> {
+    Arc::new(
+        Chain::new(vec![1.0], vec![0.3])
+            .unwrap()
+            .with_orientation(Orientation::Hanging)
+            .with_cart(1.0, 0.0)
+            .unwrap(),
+    )
+}
+
+#[test]
+fn the_least_force_energy_is_below_the_least_acceleration_energys_force() {
+    let plant = hanging_on_a_cart();
+    let mv = Move::new(0.5, 3.0).unwrap();
+    let free = |o: OptimalControl| o.end_acceleration(EndAcceleration::Free);
+    let f = free(OptimalControl::new(plant.clone(), mv).objective(OcpObjective::ForceEnergy))
+        .solve()
+        .unwrap();
+    let a = free(OptimalControl::new(plant.clone(), mv))
+        .solve()
+        .unwrap();
+    let (rf, ra) = (
+        rerun(&f, &*plant, &[0.0, 0.0], 20_000),
+        rerun(&a, &*plant, &[0.0, 0.0], 20_000),
+    );
+    assert_eq!(f.report().objective_name, "force-energy");
+    assert!(rf.end_error < 1e-9, "{}", rf.end_error);
+    // the solver's Simpson sum is the re-run's ∫F² dt
+    let j = f.report().objective;
+    assert!(
+        (j - rf.force_energy).abs() < 1e-3 * j,
+        "{j} vs {}",
+        rf.force_energy
+    );
+    // optimal in ∫F²: below the ∫u² optimum's force energy, which is a feasible point of it
+    assert!(
+        rf.force_energy < ra.force_energy,
+        "{} vs {}",
+        rf.force_energy,
+        ra.force_energy
+    );
+    // a force limit below the free optimum's peak binds, holds on the re-run to the sampling,
+    // and costs force energy
+    let f_max = 0.8 * rf.peak_force;
+    let limited = free(
+        OptimalControl::new(plant.clone(), mv)
+            .objective(OcpObjective::ForceEnergy)
+            .limits(Limits {
+                f_max: Some(f_max),
+                ..Limits::none()
+            }),
+    )
+    .solve()
+    .unwrap();
+    let rl = rerun(&limited, &*plant, &[0.0, 0.0], 20_000);
+    assert!(rl.end_error < 1e-9);
+    assert!(
+        rl.peak_force <= f_max * (1.0 + 1e-3),
+        "{} vs {f_max}",
+        rl.peak_force
+    );
+    assert!(rl.force_energy > rf.force_energy);
+}
+
+#[test]
+fn the_force_needs_a_cart_mass() {
+    let plant: Arc<dyn Plant> = Arc::new(Chain::new(vec![1.0], vec![0.3]).unwrap());
+    let mv = Move::new(0.5, 3.0).unwrap();
+    let e = OptimalControl::new(plant.clone(), mv)
+        .objective(OcpObjective::ForceEnergy)
+        .solve()
+        .unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    let e = OptimalControl::new(plant, mv)
+        .limits(Limits {
+            f_max: Some(1.0),
+            ..Limits::none()
+        })
+        .solve()
+        .unwrap_err();
+    assert!(e.to_string().contains("--cart-mass"), "{e}");
+}
