@@ -15,9 +15,17 @@ time with tf an unknown (time scaled). The input is then re-simulated with scipy
 solve_ivp(DOP853, rtol 1e-12, atol 1e-12) from rest: the end-state error is what CasADi's grid
 leaves on the real model.
 
+Swing-up (docs/theory.md §12.4, Kelly 2017): a cart of mass M driven by a force F carrying a
+point mass m on l, theta from upright, (M + m) x'' + m l (theta'' cos - theta'^2 sin) = F and
+l theta'' = g sin theta - cos theta x'' (docs/theory.md (T10.20), (T7.1)); from hanging
+(theta = pi) at rest at 0 to upright at rest at d in tf, least int F^2 dt, |F| <= F_max, F
+continuous and piecewise linear, free at the ends. Its end-state error is the largest of
+|theta|, |theta'|, |x - d|, |x'| at tf on the re-simulation.
+
 Usage: casadi_optimal.py CASE   (prints one JSON line)
   CASE = energy:<hanging|inverted>:<l1,l2,..>:<m1,m2,..>:<d>:<tf>:<free|zero>:<N>
        | mintime:<hanging|inverted>:<l..>:<m..>:<d>:<a_max>:<zero|free>:<N>
+       | swingup:<l>:<m>:<cart mass>:<d>:<tf>:<f_max>:<N>
 """
 import json
 import sys
@@ -56,8 +64,85 @@ def accel_fn(lengths, masses, sign, lib):
     return f
 
 
+def swing_up(case):
+    _, l, m, mc, d, tf, f_max, N = case.split(":")
+    l, m, mc, d, tf, f_max, N = (float(l), float(m), float(mc), float(d), float(tf),
+                                 float(f_max), int(N))
+
+    def accel(th, om, F, lib):
+        s, c = lib.sin(th), lib.cos(th)
+        u = (F - m * G * s * c + m * l * om**2 * s) / (mc + m * s**2)
+        return u, (G * s - c * u) / l
+
+    # state: x, theta, v, omega, F, cost; input: dF/dt
+    xs = ca.SX.sym("x", 6)
+    js = ca.SX.sym("j")
+    u, thdd = accel(xs[1], xs[3], xs[4], ca)
+    f = ca.Function("f", [xs, js], [ca.vertcat(xs[2], xs[3], u, thdd, js, xs[4] ** 2)])
+    hs = ca.SX.sym("h")
+    y = xs
+    sub = 4
+    for _ in range(sub):
+        k1 = f(y, js)
+        k2 = f(y + hs / sub / 2 * k1, js)
+        k3 = f(y + hs / sub / 2 * k2, js)
+        k4 = f(y + hs / sub * k3, js)
+        y = y + hs / sub / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    step = ca.Function("step", [xs, js, hs], [y])
+    opti = ca.Opti()
+    X = opti.variable(6, N + 1)
+    J = opti.variable(1, N)
+    h = tf / N
+    for k in range(N):
+        opti.subject_to(X[:, k + 1] == step(X[:, k], J[k], h))
+    opti.subject_to(X[0, 0] == 0)
+    opti.subject_to(X[1, 0] == np.pi)
+    opti.subject_to(X[2:4, 0] == 0)
+    opti.subject_to(X[5, 0] == 0)
+    opti.subject_to(X[0, N] == d)
+    opti.subject_to(X[1:4, N] == 0)
+    opti.subject_to(opti.bounded(-f_max, X[4, :], f_max))
+    opti.minimize(X[5, N])
+    tau = np.linspace(0, 1, N + 1)
+    opti.set_initial(X[0, :], d * tau)
+    opti.set_initial(X[1, :], np.pi * (1 - tau))
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
+                                                 "max_iter": 3000})
+    t0 = time.perf_counter()
+    try:
+        sol = opti.solve()
+        status = "solved"
+    except RuntimeError:
+        sol = opti.debug
+        status = "failed"
+    seconds = time.perf_counter() - t0
+    xv = np.array(sol.value(X))
+    times = np.linspace(0, tf, N + 1)
+
+    def rhs_np(t, y):
+        F = np.interp(t, times, xv[4, :])
+        uu, tt = accel(y[1], y[3], F, np)
+        return [y[2], y[3], uu, tt]
+
+    out = solve_ivp(rhs_np, (0, tf), [0.0, np.pi, 0.0, 0.0], method="DOP853", rtol=1e-12,
+                    atol=1e-12, t_eval=[tf], max_step=tf / N)
+    end = out.y[:, -1] - np.array([d, 0.0, 0.0, 0.0])
+    return {
+        "case": case,
+        "status": status,
+        "objective": float(xv[5, N]),
+        "tf": tf,
+        "seconds": seconds,
+        "end_state_error": float(np.max(np.abs(end))),
+        "peak_force": float(np.max(np.abs(xv[4, :]))),
+        "intervals": N,
+    }
+
+
 def solve(case):
     parts = case.split(":")
+    if parts[0] == "swingup":
+        return swing_up(case)
     kind, system = parts[0], parts[1]
     lengths = [float(v) for v in parts[2].split(",")]
     masses = [float(v) for v in parts[3].split(",")]
