@@ -65,6 +65,17 @@ impl ExactReport {
 /// Most panels [`ExactProtocol`]'s cart integrals may use.
 const MAX_PANELS: usize = 64;
 
+/// Coefficients of a panel's position series short enough that more panels would not pay.
+const SHORT_SERIES: usize = 24;
+
+fn longest_series(panels: &[CartPanel]) -> usize {
+    panels
+        .iter()
+        .map(|p| p.pos.coefficients().len())
+        .max()
+        .unwrap_or(0)
+}
+
 /// One panel `[s0, s0 + h]` of τ of the cart's integrals: x0'(τ) and x0(τ) for
 /// `τ = s0 + h u`, `u ∈ [0, 1]`, as `v0 + vel(u)` (m/s) and `x0 + v0 tf h u + pos(u)` (m).
 #[derive(Debug, Clone)]
@@ -149,16 +160,28 @@ impl ExactProtocol {
             final_position: 0.0,
             panels: Vec::new(),
         };
+        // panels are doubled until every series converges and is short: a sample's cost is
+        // its series' length (the report's 4001 samples and the simulator's steps), and a
+        // panel's series is a few fits of x0'' when built
         let mut count = 1;
-        p.panels = loop {
+        let mut found: Option<Vec<CartPanel>> = None;
+        while count <= MAX_PANELS {
             match p.cart_panels(count) {
-                Some(panels) => break panels,
-                None if count < MAX_PANELS => count *= 2,
-                // a θ so steep that 64 panels do not resolve it: the last panels' series are
-                // the best there is, and verify_end_conditions judges the result
-                None => break p.cart_panels_unchecked(count),
+                Some(panels) => {
+                    let short = longest_series(&panels) <= SHORT_SERIES;
+                    found = Some(panels);
+                    if short {
+                        break;
+                    }
+                }
+                None if found.is_some() => break,
+                None => {}
             }
-        };
+            count *= 2;
+        }
+        // a θ so steep that 64 panels do not resolve it: the last panels' series are the best
+        // there is, and verify_end_conditions judges the result
+        p.panels = found.unwrap_or_else(|| p.cart_panels_unchecked(MAX_PANELS));
         p.final_position = p.integrals(1.0)[1];
         p
     }
@@ -499,6 +522,19 @@ mod tests {
                 prop_assert!((x - x_ref).abs() <= 1e-13 * d, "x at {tau}: {x} vs {x_ref}");
             }
             prop_assert!((p.cart(tf).position - d).abs() <= 1e-9 * d);
+        }
+    }
+
+    #[test]
+    fn the_paper_moves_series_are_short() {
+        for (l, d, tf) in [(10.0, 10.0, 6.0), (10.0, 2.0, 6.0), (0.5, 1.0, 2.0)] {
+            let p = design(l, d, tf).unwrap();
+            eprintln!(
+                "l {l} d {d} tf {tf}: {} panels, longest {}",
+                p.panels.len(),
+                longest_series(&p.panels)
+            );
+            assert!(longest_series(&p.panels) <= SHORT_SERIES || p.panels.len() == MAX_PANELS);
         }
     }
 
