@@ -529,11 +529,6 @@ mod tests {
     fn the_paper_moves_series_are_short() {
         for (l, d, tf) in [(10.0, 10.0, 6.0), (10.0, 2.0, 6.0), (0.5, 1.0, 2.0)] {
             let p = design(l, d, tf).unwrap();
-            eprintln!(
-                "l {l} d {d} tf {tf}: {} panels, longest {}",
-                p.panels.len(),
-                longest_series(&p.panels)
-            );
             assert!(longest_series(&p.panels) <= SHORT_SERIES || p.panels.len() == MAX_PANELS);
         }
     }
