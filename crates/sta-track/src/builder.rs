@@ -6,6 +6,7 @@
 
 use crate::error::TrackError;
 use crate::montecarlo::MonteCarlo;
+use crate::observer::{Measure, ObserverSettings};
 use crate::options::{TrackOptions, MAX_RUNS};
 use crate::report::Input;
 
@@ -190,12 +191,23 @@ impl RunBuilder {
         self
     }
 
+    /// What the controller measures (`measure`; [`Measure::Full`] by default): with
+    /// [`Measure::Angle`], a Kalman filter estimates the rates for a fourth run.
+    pub fn measure(mut self, measure: Measure) -> Self {
+        self.options.measure = measure;
+        self
+    }
+
     /// The run's options, with the rules between the settings checked: a push has a time and
     /// a size, a force limit needs a force input, the number of runs is from 1 to
     /// [`MAX_RUNS`]. Values are checked where they are used (the trial, the study), under the
     /// same names.
     pub fn build(self) -> Result<RunPlan, TrackError> {
         let mut options = self.options;
+        options.observer = ObserverSettings::from_start_errors(
+            options.theta0_deg.as_deref(),
+            self.theta0_std_deg,
+        );
         options.push = match (self.push_at, self.push_rad_s) {
             (Some(at), Some(w)) => Some((at, w)),
             (None, None) => None,

@@ -36,6 +36,7 @@ pub mod gains;
 pub mod model;
 mod monitor;
 pub mod montecarlo;
+pub mod observer;
 mod ode;
 pub mod options;
 pub mod report;
@@ -54,6 +55,7 @@ pub use montecarlo::{
     ControllerStats, Draw, FigureQuantiles, MonteCarlo, MonteCarloParams, MonteCarloReport,
     PerController, Quantiles, Uncertainty, MAX_L_ERROR_STD, MAX_TOTAL_CONTROL_STEPS,
 };
+pub use observer::{Kalman, Measure, Observed, ObserverSettings};
 pub use options::{
     default_settle, per_run_columns, Column, TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS,
     MAX_RUNS,

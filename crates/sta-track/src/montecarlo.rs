@@ -227,6 +227,23 @@ pub struct PerController<T> {
     pub tracked: T,
     /// LQR only.
     pub lqr_only: T,
+    /// Feedforward + TVLQR on the observer's estimate, when the study measures only the
+    /// angles (not serialised otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub observed: Option<T>,
+}
+
+impl<T: Copy> PerController<T> {
+    /// The values with their controllers' names ([`Comparison::reports`]'s order).
+    pub fn named(&self) -> Vec<(&'static str, T)> {
+        let mut all = vec![
+            (Comparison::CONTROLLERS[0], self.open_loop),
+            (Comparison::CONTROLLERS[1], self.tracked),
+            (Comparison::CONTROLLERS[2], self.lqr_only),
+        ];
+        all.extend(self.observed.map(|o| (Comparison::OBSERVED, o)));
+        all
+    }
 }
 
 /// The summary of one controller over the runs.
@@ -469,20 +486,22 @@ impl MonteCarlo {
         let count = comparisons.len().max(1) as f64;
         let per = |f: &dyn Fn(&Comparison) -> &TrackReport| {
             let reports: Vec<&TrackReport> = comparisons.iter().map(f).collect();
-            let rate = |f: &dyn Fn(&TrackReport) -> bool| {
-                reports.iter().filter(|r| f(r)).count() as f64 / count
-            };
-            ControllerStats {
-                success_rate: rate(&|r| self.succeeded(r)),
-                fell_rate: rate(&|r| r.fell),
-                off_track_rate: rate(&|r| !self.on_track(r)),
-                saturated_rate: rate(&|r| r.saturated_fraction > 0.0),
-                quantiles: FigureQuantiles::of(&reports),
-            }
+            self.stats(&reports, count)
         };
         let open = per(&|c| &c.open_loop);
         let tracked = per(&|c| &c.tracked);
         let lqr = per(&|c| &c.lqr_only);
+        let observed: Option<Vec<&TrackReport>> =
+            comparisons.iter().map(|c| c.observed.as_ref()).collect();
+        let observed = observed
+            .filter(|o| !o.is_empty())
+            .map(|o| self.stats(&o, count));
+        let each = |f: &dyn Fn(&ControllerStats) -> f64| PerController {
+            open_loop: f(&open),
+            tracked: f(&tracked),
+            lqr_only: f(&lqr),
+            observed: observed.as_ref().map(f),
+        };
         MonteCarloReport {
             runs: comparisons.len(),
             seed: self.seed,
@@ -490,31 +509,29 @@ impl MonteCarlo {
             success_deg: self.success_deg,
             x_min: self.x_min,
             x_max: self.x_max,
-            off_track_rate: PerController {
-                open_loop: open.off_track_rate,
-                tracked: tracked.off_track_rate,
-                lqr_only: lqr.off_track_rate,
-            },
-            saturated_rate: PerController {
-                open_loop: open.saturated_rate,
-                tracked: tracked.saturated_rate,
-                lqr_only: lqr.saturated_rate,
-            },
-            success_rate: PerController {
-                open_loop: open.success_rate,
-                tracked: tracked.success_rate,
-                lqr_only: lqr.success_rate,
-            },
-            fell_rate: PerController {
-                open_loop: open.fell_rate,
-                tracked: tracked.fell_rate,
-                lqr_only: lqr.fell_rate,
-            },
+            off_track_rate: each(&|s| s.off_track_rate),
+            saturated_rate: each(&|s| s.saturated_rate),
+            success_rate: each(&|s| s.success_rate),
+            fell_rate: each(&|s| s.fell_rate),
             quantiles: PerController {
                 open_loop: open.quantiles,
                 tracked: tracked.quantiles,
                 lqr_only: lqr.quantiles,
+                observed: observed.map(|o| o.quantiles),
             },
+        }
+    }
+
+    fn stats(&self, reports: &[&TrackReport], count: f64) -> ControllerStats {
+        let rate = |f: &dyn Fn(&TrackReport) -> bool| {
+            reports.iter().filter(|r| f(r)).count() as f64 / count
+        };
+        ControllerStats {
+            success_rate: rate(&|r| self.succeeded(r)),
+            fell_rate: rate(&|r| r.fell),
+            off_track_rate: rate(&|r| !self.on_track(r)),
+            saturated_rate: rate(&|r| r.saturated_fraction > 0.0),
+            quantiles: FigureQuantiles::of(reports),
         }
     }
 

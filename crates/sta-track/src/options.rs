@@ -11,6 +11,7 @@ use sta_core::{CartMotion, Plant};
 use crate::builder::RunBuilder;
 use crate::error::TrackError;
 use crate::model::{PlantScales, Weights};
+use crate::observer::{Measure, ObserverSettings};
 use crate::report::{Comparison, Input, Tracking};
 use crate::sim::Trial;
 use crate::tvlqr::TvlqrSettings;
@@ -80,6 +81,13 @@ pub struct TrackOptions {
     /// With [`Input::Force`]: the drive's largest force, N, the force is clipped to it
     /// (`--drive-f-max`; none by default).
     pub drive_f_max: Option<f64>,
+    /// What the controller measures (`--measure`; the whole state by default). With
+    /// [`Measure::Angle`] the comparison has a fourth run, the tracker on a Kalman filter's
+    /// estimate (`docs/theory.md` §14.4), and the controller is sampled.
+    pub measure: Measure,
+    /// The filter's settings with [`Measure::Angle`] (its initial uncertainty from the start
+    /// errors: [`ObserverSettings::from_start_errors`]).
+    pub observer: ObserverSettings,
 }
 
 /// Every option of a tracked run under its command-line name (the `params` of
@@ -115,6 +123,9 @@ pub struct TrackParams {
     pub drive_v_max: Option<f64>,
     /// `--drive-f-max`, N.
     pub drive_f_max_n: Option<f64>,
+    /// `--measure` (absent when the whole state is measured).
+    #[serde(default, skip_serializing_if = "Measure::is_full")]
+    pub measure: Measure,
 }
 
 impl Default for TrackOptions {
@@ -137,6 +148,8 @@ impl Default for TrackOptions {
             drive_v_max: None,
             input: Input::Acceleration,
             drive_f_max: None,
+            measure: Measure::Full,
+            observer: ObserverSettings::default(),
         }
     }
 }
@@ -155,7 +168,10 @@ impl TrackOptions {
             .q_cart(self.q_cart)
             .q_angle(self.q_angle)
             .r(self.r);
-        let tracking = Tracking::new(motion, &TvlqrSettings::default().weights(weights))?;
+        let mut tracking = Tracking::new(motion, &TvlqrSettings::default().weights(weights))?;
+        if self.measure == Measure::Angle {
+            tracking = tracking.with_observer(self.observer);
+        }
         match self.input {
             Input::Acceleration => Ok(tracking),
             Input::Force => tracking.force_input(self.drive_f_max),
@@ -185,6 +201,7 @@ impl TrackOptions {
             drive_a_max: self.drive_a_max,
             drive_v_max: self.drive_v_max,
             drive_f_max_n: self.drive_f_max,
+            measure: self.measure,
         }
     }
 
@@ -194,7 +211,8 @@ impl TrackOptions {
         let mut trial = Trial::default()
             .settle(self.settle_for(plant))
             .seed(self.seed);
-        let sampled = self.noise_deg != 0.0 || self.delay_ms != 0.0;
+        let sampled =
+            self.noise_deg != 0.0 || self.delay_ms != 0.0 || self.measure == Measure::Angle;
         match self.rate {
             Some(hz) => trial = trial.rate_hz(hz),
             None if sampled => trial = trial.rate_hz(DEFAULT_SAMPLED_RATE_HZ),
@@ -237,17 +255,21 @@ pub enum Column {
 pub fn per_run_columns(
     comparisons: &[Comparison],
 ) -> Vec<(&'static str, Vec<(&'static str, Column)>)> {
-    Comparison::CONTROLLERS
-        .iter()
+    let names: Vec<&'static str> = match comparisons.first() {
+        Some(c) => c.reports().into_iter().map(|(name, _)| name).collect(),
+        None => Comparison::CONTROLLERS.to_vec(),
+    };
+    names
+        .into_iter()
         .enumerate()
-        .map(|(k, &controller)| {
+        .map(|(k, controller)| {
             let columns = crate::TrackReport::FIGURES
                 .iter()
                 .enumerate()
                 .map(|(i, &name)| {
                     let values = comparisons
                         .iter()
-                        .map(|c| c.per_controller()[k].1.values()[i]);
+                        .map(|c| c.reports().get(k).map_or([None; 12], |r| r.1.values())[i]);
                     let column = if name == "fell" {
                         Column::Bool(values.map(|v| v == Some(1.0)).collect())
                     } else {

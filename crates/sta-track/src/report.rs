@@ -9,6 +9,7 @@ use sta_core::{CartMotion, Plant};
 
 use crate::controller::{Controller, Lqr, OpenLoop};
 use crate::error::TrackError;
+use crate::observer::{Observed, ObserverSettings};
 use crate::sim::{simulate, simulate_force_driven, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 
@@ -142,6 +143,19 @@ impl Comparison {
             (c, &self.lqr_only),
         ]
     }
+
+    /// The name of the observed tracker's report ([`Tracking::with_observer`]).
+    pub const OBSERVED: &'static str = "observed";
+
+    /// Every report with its name: the three controllers', then the observed tracker's when
+    /// the run had one.
+    pub fn reports(&self) -> Vec<(&'static str, &TrackReport)> {
+        let mut all = self.per_controller().to_vec();
+        if let Some(o) = &self.observed {
+            all.push((Self::OBSERVED, o));
+        }
+        all
+    }
 }
 
 /// Θ at tf of the design alone on the exact model, from rest and without any of the trial's
@@ -180,6 +194,10 @@ pub struct Comparison {
     pub tracked: TrackReport,
     /// The time-invariant LQR at the target from the start, no feedforward.
     pub lqr_only: TrackReport,
+    /// Feedforward + TVLQR on a Kalman filter's estimate, when the run measures only the
+    /// angles ([`Tracking::with_observer`]; not serialised otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub observed: Option<TrackReport>,
 }
 
 /// The three runs behind a [`Comparison`] (with trajectories when the trial records them).
@@ -191,6 +209,9 @@ pub struct Runs {
     pub tracked: Run,
     /// LQR only.
     pub lqr_only: Run,
+    /// Feedforward + TVLQR on the observer's estimate, when the run has one.
+    #[serde(default)]
+    pub observed: Option<Run>,
 }
 
 /// A design and its three controllers, built once and run on any true plant and trial.
@@ -216,6 +237,8 @@ pub struct Tracking {
     target: f64,
     /// `Some(f_max)` when the controllers act on a force (`f_max`: its limit, N).
     force: Option<Option<f64>>,
+    /// The observer of the fourth run, when the angles alone are measured.
+    observer: Option<ObserverSettings>,
 }
 
 impl std::fmt::Debug for Tracking {
@@ -242,6 +265,7 @@ impl Tracking {
             lqr_only,
             target,
             force: None,
+            observer: None,
         })
     }
 
@@ -260,6 +284,19 @@ impl Tracking {
         }
         self.force = Some(f_max);
         Ok(self)
+    }
+
+    /// A fourth run beside the three: the tracker fed by a Kalman filter that measures the
+    /// cart's position and speed and the angles, not the rates (`sta track --measure angle`,
+    /// `docs/theory.md` §14.4). It needs a sampled trial.
+    pub fn with_observer(mut self, settings: ObserverSettings) -> Self {
+        self.observer = Some(settings);
+        self
+    }
+
+    /// The observer's settings, when the runs include the observed tracker.
+    pub fn observer(&self) -> Option<&ObserverSettings> {
+        self.observer.as_ref()
     }
 
     /// What the controllers command.
@@ -320,6 +357,10 @@ impl Tracking {
             open_loop: run(&self.open_loop)?,
             tracked: run(&self.tracked)?,
             lqr_only: run(&self.lqr_only)?,
+            observed: match &self.observer {
+                Some(settings) => Some(run(&Observed::new(&self.tracked, settings, trial)?)?),
+                None => None,
+            },
         })
     }
 
@@ -357,6 +398,7 @@ impl Tracking {
             open_loop: report(&runs.open_loop),
             tracked: report(&runs.tracked),
             lqr_only: report(&runs.lqr_only),
+            observed: runs.observed.as_ref().map(report),
         })
     }
 }
