@@ -131,8 +131,11 @@ impl PyProtocol {
         Self::make(py, spec)
     }
 
-    /// Samples the move at the times `t` (s; any 1-D array-like, converted to float64).
+    /// Samples the move at the times `t` (s; a number, or any 1-D array-like: a list, a numpy
+    /// array, converted to float64).
     ///
+    /// For a number, returns the values at that instant: a dict of floats "t", "x", "v", "a",
+    /// "jerk" and "angles" as a numpy array of one angle per link. Otherwise:
     /// Returns a dict of numpy arrays: "t" (a copy of t), "x" (cart position, m), "v" (m/s),
     /// "a" (m/s²), "jerk" (m/s³), each of shape (len(t),), and "angles" of shape
     /// (len(t), links): the angles the design predicts (rad; the linear model's for a linear
@@ -143,8 +146,32 @@ impl PyProtocol {
     fn sample<'py>(
         &self,
         py: Python<'py>,
-        t: PyArrayLike1<'py, f64, AllowTypeChange>,
+        t: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        // a number (a float, an int, a numpy scalar or 0-d array) has no length
+        if !t.hasattr("__len__")? {
+            let at: f64 = t.extract().map_err(|_| {
+                PyValueError::new_err(
+                    "invalid t: a time in s, or a 1-D array-like of times (a list, a numpy array)",
+                )
+            })?;
+            let motion = self.designed.motion();
+            let k = motion.plant().coordinates();
+            let (x, v, a, j, angles) = sample_motion(motion, &[at], k);
+            let out = PyDict::new(py);
+            out.set_item("t", at)?;
+            out.set_item("x", x[0])?;
+            out.set_item("v", v[0])?;
+            out.set_item("a", a[0])?;
+            out.set_item("jerk", j[0])?;
+            out.set_item("angles", PyArray1::from_vec(py, angles))?;
+            return Ok(out);
+        }
+        let t: PyArrayLike1<'py, f64, AllowTypeChange> = t.extract().map_err(|_| {
+            PyValueError::new_err(
+                "invalid t: a time in s, or a 1-D array-like of times (a list, a numpy array)",
+            )
+        })?;
         let ts: Vec<f64> = t.as_array().iter().copied().collect();
         let motion = self.designed.motion();
         let k = motion.plant().coordinates();

@@ -11,7 +11,7 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    per_run_columns, Column, Input, RunReport, StudyReport, TrackError, TrackOptions, TrackedParams,
+    per_run_columns, Column, Draw, Input, RunReport, StudyReport, TrackError, TrackOptions, TrackedParams,
 };
 
 use crate::convert::to_py;
@@ -74,6 +74,29 @@ fn per_link_deg(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec
     })
 }
 
+/// Each run's drawn errors as numpy arrays, the columns of `sta track --per-run`: "run",
+/// "seed" (of the run's own stream), "length_factor" (every length of the true plant times
+/// it) and "theta0_deg" of shape (runs, links), the initial angles (the trial's plus the
+/// drawn error).
+fn draws_dict<'py>(py: Python<'py>, draws: &[Draw]) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let links = draws.first().map_or(0, |d| d.theta0.len());
+    let run: Vec<u64> = draws.iter().map(|d| d.index as u64).collect();
+    let seed: Vec<u64> = draws.iter().map(|d| d.seed).collect();
+    let factor: Vec<f64> = draws.iter().map(|d| d.length_factor).collect();
+    let theta0: Vec<f64> = draws
+        .iter()
+        .flat_map(|d| d.theta0.iter().map(|t| t.to_degrees()))
+        .collect();
+    let theta0 = numpy::ndarray::Array2::from_shape_vec((draws.len(), links), theta0)
+        .map_err(|e| crate::errors::NoSolution::new_err(e.to_string()))?;
+    out.set_item("run", PyArray1::from_vec(py, run))?;
+    out.set_item("seed", PyArray1::from_vec(py, seed))?;
+    out.set_item("length_factor", PyArray1::from_vec(py, factor))?;
+    out.set_item("theta0_deg", numpy::IntoPyArray::into_pyarray(theta0, py))?;
+    Ok(out)
+}
+
 /// Per-run figures as numpy arrays: `fell` as a bool array, every other figure as float64
 /// with NaN where it is undefined (null in JSON).
 fn columns_dict<'py>(
@@ -113,6 +136,9 @@ fn columns_dict<'py>(
 /// Monte Carlo: `runs` (1 to 1000000), `l_error_std` (relative, a common length error, below
 /// 0.5), `theta0_std_deg`, `success_deg` (1); a run succeeds when it does not fall, Θ settled
 /// is below `success_deg` and the cart stays within the design's `x_min`/`x_max`.
+/// `measure`: "full" (the whole state, the default) or "angle" (the cart's position and speed
+/// and the angles; a Kalman filter estimates the rates, its noise from `noise_deg`): the dict
+/// then also has "observed", the tracker on the filter's estimate (`docs/theory.md` §14.4).
 ///
 /// The dict has the keys of `sta track --format json`. One run: "open_loop", "tracked",
 /// "lqr_only" (each "fictitious_angle_deg" at tf, "fictitious_angle_settled_deg", "fell",
@@ -124,7 +150,8 @@ fn columns_dict<'py>(
 /// "success_rate", "fell_rate", "off_track_rate", "saturated_rate", "quantiles" (p50/p95/worst
 /// of every figure per controller) and "params", and also "per_run":
 /// per controller, every figure as a numpy array of one value per run (NaN where undefined;
-/// "fell" a bool array).
+/// "fell" a bool array), and "draws", each run's drawn errors ("run", "seed",
+/// "length_factor", "theta0_deg" of shape (runs, links)).
 ///
 /// A fall is reported ("fell": True), not raised; with `raise_on_fall=True` (one run only) a
 /// fall of the tracked run raises sta.Fell (attributes fell_at_s and result). ValueError for
@@ -136,7 +163,7 @@ fn columns_dict<'py>(
     plant_g = None, settle = None, q_cart = 1.0, q_angle = 1.0, r = 1.0, theta0_deg = None,
     noise_deg = 0.0, seed = 0, rate = None, delay_ms = 0.0, push_at = None, push_rad_s = None,
     drive_a_max = None, drive_v_max = None, input = "acceleration", drive_f_max = None, runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
-    raise_on_fall = false))]
+    raise_on_fall = false, measure = "full"))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn track(
     py: Python<'_>,
@@ -179,6 +206,7 @@ pub(crate) fn track(
     theta0_std_deg: f64,
     success_deg: f64,
     raise_on_fall: bool,
+    measure: &str,
 ) -> PyResult<PyObject> {
     if runs.is_some() && raise_on_fall {
         return Err(PyValueError::new_err(
@@ -195,7 +223,18 @@ pub(crate) fn track(
             )))
         }
     };
+    let measure = match measure {
+        "full" => sta_track::Measure::Full,
+        "angle" => sta_track::Measure::Angle,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "invalid measure = '{other}': 'full' (the whole state) or 'angle' (the cart \
+                 and the angles, the rates estimated by a Kalman filter)"
+            )))
+        }
+    };
     let builder = TrackOptions::builder()
+        .measure(measure)
         .settle(settle)
         .q_cart(q_cart)
         .q_angle(q_angle)
@@ -286,13 +325,17 @@ pub(crate) fn track(
             }
             Some(mc) => {
                 let all = mc.comparisons(&tracking, &*truth, &trial, &|_, _| {})?;
+                let links = truth.coordinates();
+                let draws: Vec<Draw> = (0..all.len())
+                    .map(|i| mc.drawn(links, &trial, i))
+                    .collect();
                 let report = StudyReport {
                     summary: mc.summarise(&all),
                     params: params.with_monte_carlo(mc.params()),
                 };
                 Ok((
                     Tracked::Study(Box::new(report)),
-                    Some(per_run_columns(&all)),
+                    Some((per_run_columns(&all), draws)),
                     None,
                 ))
             }
@@ -300,9 +343,11 @@ pub(crate) fn track(
     });
     let (report, columns, fell_at) = run.map_err(track_err)?;
     let result = to_py(py, &report)?;
-    if let Some(columns) = columns {
+    if let Some((columns, draws)) = columns {
         let dict = result.bind(py).downcast::<PyDict>()?.clone();
-        dict.set_item("per_run", columns_dict(py, columns)?)?;
+        let per_run = columns_dict(py, columns)?;
+        per_run.set_item("draws", draws_dict(py, &draws)?)?;
+        dict.set_item("per_run", per_run)?;
     }
     if let (Some(t), true) = (fell_at, raise_on_fall) {
         let err = Fell::new_err(format!(

@@ -347,6 +347,7 @@ def track(
     theta0_std_deg: float = 0.0,
     success_deg: float = 1.0,
     raise_on_fall: bool = False,
+    measure: Literal["full", "angle"] = "full",
 ) -> Result:
     """The move under realistic errors on the exact true plant, three ways: open loop,
     feedforward + time-varying LQR ("tracked") and the time-invariant LQR alone ("lqr_only");

@@ -32,6 +32,8 @@ pub struct TrackArgs {
     truth: crate::args::TruePlantArgs,
     #[command(flatten)]
     trial: TrialArgs,
+    #[command(flatten)]
+    measure: crate::measure_args::MeasureArgs,
     /// What the controllers command: `acceleration` (x0'', the cart follows it) or `force`
     /// (F, N, on a free cart with a mass: needs --cart-mass). With `force` the LQR stays in
     /// acceleration coordinates and its command is turned into a force by the exact inverse
@@ -194,8 +196,8 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
     let limits = resolved.spec().choice.limits;
     let plan = args
-        .trial
-        .builder()
+        .measure
+        .apply(args.trial.builder())
         .input(match args.input {
             InputArg::Acceleration => Input::Acceleration,
             InputArg::Force => Input::Force,
@@ -264,6 +266,16 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     }
 }
 
+/// A report's title in the tables.
+fn table_name(key: &str) -> &'static str {
+    match key {
+        "open_loop" => "open loop",
+        "tracked" => "tracked",
+        "lqr_only" => "lqr only",
+        _ => "tracked, observed (angles measured, Kalman filter)",
+    }
+}
+
 fn angle(v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), num)
 }
@@ -312,7 +324,11 @@ impl PerRun<'_> {
             .map(|s| s.to_string())
             .collect();
         header.extend((1..=self.links).map(|i| format!("theta0_deg_{i}")));
-        for c in Comparison::CONTROLLERS {
+        let names: Vec<&str> = match self.runs.first() {
+            Some(c) => c.reports().into_iter().map(|(name, _)| name).collect(),
+            None => Comparison::CONTROLLERS.to_vec(),
+        };
+        for c in names {
             header.push(format!("{c}.success"));
             header.extend(TrackReport::FIGURES.iter().map(|f| format!("{c}.{f}")));
         }
@@ -324,7 +340,7 @@ impl PerRun<'_> {
                 format!("{}", d.length_factor),
             ];
             row.extend(d.theta0.iter().map(|t| format!("{}", t.to_degrees())));
-            for (_, r) in c.per_controller() {
+            for (_, r) in c.reports() {
                 row.push(self.mc.succeeded(r).to_string());
                 row.extend(csv_fields(r));
             }
@@ -342,7 +358,7 @@ fn report_one(report: &RunReport<impl Serialize>, format: Format) -> Result<(), 
         Format::Csv => {
             let mut header = vec!["controller".to_string()];
             header.extend(TrackReport::FIGURES.iter().map(|f| f.to_string()));
-            let rows = c.per_controller().into_iter().map(|(name, r)| {
+            let rows = c.reports().into_iter().map(|(name, r)| {
                 let mut row = vec![name.to_string()];
                 row.extend(csv_fields(r));
                 row
@@ -365,12 +381,8 @@ fn report_one(report: &RunReport<impl Serialize>, format: Format) -> Result<(), 
                     ),
                 ],
             )?;
-            let rows = [
-                ("open loop", &c.open_loop),
-                ("tracked", &c.tracked),
-                ("lqr only", &c.lqr_only),
-            ];
-            for (name, r) in rows {
+            for (key, r) in c.reports() {
+                let name = table_name(key);
                 let fell = r
                     .fell_at_s
                     .map_or_else(|| "no".to_string(), |t| format!("at {} s", num(t)));
@@ -423,17 +435,12 @@ fn report_many(report: &StudyReport<impl Serialize>, format: Format) -> Result<(
     match format {
         Format::Json => print_json(&to_json(report)?),
         _ => {
-            let per = [
-                ("open loop", &r.quantiles.open_loop, 0),
-                ("tracked", &r.quantiles.tracked, 1),
-                ("lqr only", &r.quantiles.lqr_only, 2),
-            ];
-            let pick = |v: &sta_track::PerController<f64>, k: usize| match k {
-                0 => v.open_loop,
-                1 => v.tracked,
-                _ => v.lqr_only,
+            let pick = |v: &sta_track::PerController<f64>, k: usize| {
+                v.named().get(k).map_or(f64::NAN, |(_, x)| *x)
             };
-            for (name, q, k) in per {
+            for (k, (key, q)) in r.quantiles.named().into_iter().enumerate() {
+                let name = table_name(key);
+                let q = &q;
                 let s = &q.fictitious_angle_settled_deg;
                 let lo = &q.cart_min_m;
                 let hi = &q.cart_max_m;

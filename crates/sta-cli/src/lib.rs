@@ -38,6 +38,7 @@ mod force_input;
 mod gains_file;
 mod help_examples;
 mod hoist_args;
+mod measure_args;
 mod min_time_verdict;
 mod output;
 mod sink;
