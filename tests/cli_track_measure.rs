@@ -8,7 +8,16 @@ use serde_json::Value;
 use common::run as sta;
 
 const MOVE: [&str; 10] = [
-    "track", "--l", "10", "--d", "2", "--tf", "6", "--plant-l", "10.5", "--settle",
+    "track",
+    "--l",
+    "10",
+    "--d",
+    "2",
+    "--tf",
+    "6",
+    "--plant-l",
+    "10.5",
+    "--settle",
 ];
 
 fn json(extra: &[&str]) -> Value {
@@ -30,7 +39,10 @@ fn the_observed_run_is_a_row_beside_the_full_state_one() {
     let open = v["open_loop"]["fictitious_angle_deg"].as_f64().unwrap();
     assert_eq!(v["observed"]["fell"], false);
     // the rates estimated cost something, far less than no feedback at all
-    assert!(seen < open / 10.0 && seen < 3.0 * full + 0.05, "{seen} {full} {open}");
+    assert!(
+        seen < open / 10.0 && seen < 3.0 * full + 0.05,
+        "{seen} {full} {open}"
+    );
     let plain = json(&[]);
     assert!(plain.get("observed").is_none());
     assert!(plain["params"].get("measure").is_none());
@@ -39,16 +51,43 @@ fn the_observed_run_is_a_row_beside_the_full_state_one() {
 #[test]
 fn the_csv_and_the_study_have_the_observed_row() {
     let mut a = MOVE.to_vec();
-    a.extend(["3", "--measure", "angle", "--rate", "100", "--format", "csv"]);
+    a.extend([
+        "3",
+        "--measure",
+        "angle",
+        "--rate",
+        "100",
+        "--format",
+        "csv",
+    ]);
     let (code, out, err) = sta(&a);
     assert_eq!(code, 0, "{err}");
     let rows: Vec<&str> = out.lines().collect();
     assert_eq!(rows.len(), 5, "{out}");
     assert!(rows[4].starts_with("observed,"), "{out}");
-    let v = json(&["--measure", "angle", "--rate", "100", "--runs", "4", "--seed", "2"]);
+    let v = json(&[
+        "--measure",
+        "angle",
+        "--rate",
+        "100",
+        "--runs",
+        "4",
+        "--seed",
+        "2",
+    ]);
     assert!(v["success_rate"]["observed"].as_f64().is_some(), "{v}");
     assert!(v["quantiles"]["observed"]["fictitious_angle_settled_deg"]["p50"].is_number());
-    let (code, _, err) = sta(&["track", "--l", "10", "--d", "2", "--tf", "6", "--measure", "rates"]);
+    let (code, _, err) = sta(&[
+        "track",
+        "--l",
+        "10",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--measure",
+        "rates",
+    ]);
     assert_eq!(code, 2);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }

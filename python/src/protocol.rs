@@ -143,11 +143,7 @@ impl PyProtocol {
     /// [0, duration] the cart is at rest at its end. Evaluated in Rust in parallel, without
     /// the GIL: about a microsecond a sample for a linear design; an exact design integrates
     /// the cart's position at each instant (about 0.1 ms a sample).
-    fn sample<'py>(
-        &self,
-        py: Python<'py>,
-        t: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn sample<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         // a number (a float, an int, a numpy scalar or 0-d array) has no length
         if !t.hasattr("__len__")? {
             let at: f64 = t.extract().map_err(|_| {

@@ -11,7 +11,8 @@ use sta_core::CartMotion;
 use sta_design::report::track_params;
 use sta_design::Designed;
 use sta_track::{
-    per_run_columns, Column, Draw, Input, RunReport, StudyReport, TrackError, TrackOptions, TrackedParams,
+    per_run_columns, Column, Draw, Input, RunReport, StudyReport, TrackError, TrackOptions,
+    TrackedParams,
 };
 
 use crate::convert::to_py;
@@ -326,9 +327,7 @@ pub(crate) fn track(
             Some(mc) => {
                 let all = mc.comparisons(&tracking, &*truth, &trial, &|_, _| {})?;
                 let links = truth.coordinates();
-                let draws: Vec<Draw> = (0..all.len())
-                    .map(|i| mc.drawn(links, &trial, i))
-                    .collect();
+                let draws: Vec<Draw> = (0..all.len()).map(|i| mc.drawn(links, &trial, i)).collect();
                 let report = StudyReport {
                     summary: mc.summarise(&all),
                     params: params.with_monte_carlo(mc.params()),

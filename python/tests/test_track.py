@@ -103,7 +103,7 @@ def test_monte_carlo_is_the_cli_json_and_per_run_arrays():
     r = sta.track(**MANY)
     per_run = r.pop("per_run")
     same(r, *cli_json(MANY_ARGS, "track_many.json"))
-    assert r["runs"] == 8 and sorted(per_run) == sorted(CONTROLLERS)
+    assert r["runs"] == 8 and sorted(per_run) == sorted(CONTROLLERS + ["draws"])
     names = sorted(sta.track(**ONE)["tracked"])
     for c in CONTROLLERS:
         cols = per_run[c]

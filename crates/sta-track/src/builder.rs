@@ -204,10 +204,8 @@ impl RunBuilder {
     /// same names.
     pub fn build(self) -> Result<RunPlan, TrackError> {
         let mut options = self.options;
-        options.observer = ObserverSettings::from_start_errors(
-            options.theta0_deg.as_deref(),
-            self.theta0_std_deg,
-        );
+        options.observer =
+            ObserverSettings::from_start_errors(options.theta0_deg.as_deref(), self.theta0_std_deg);
         options.push = match (self.push_at, self.push_rad_s) {
             (Some(at), Some(w)) => Some((at, w)),
             (None, None) => None,
