@@ -135,7 +135,6 @@ impl Boundary {
     ) -> Result<Vec<Condition>, CoreError> {
         let flat = plant.flat();
         let a = &flat.accel;
-        let degree = flat.degree();
         let y0 = end_values(plant, &self.start)?;
         let y1 = end_values(plant, &self.end)?;
         let mut c = Vec::new();
@@ -149,19 +148,14 @@ impl Boundary {
                 ));
             }
         }
-        // (T12.4): v(tf) − v(0) = a_0 ∫y dt + Σ_{j≥1} a_j [y^(j−1)]₀^tf
-        let ends: f64 = (1..=degree).map(|j| a[j] * (y1[j - 1] - y0[j - 1])).sum();
-        let velocity = (self.end.v - self.start.v - ends) / (a[0] * tf);
-        // (T12.5): by parts, ∫(tf − t) y^(j) dt = −tf y^(j−1)(0) + [y^(j−2)]₀^tf for j ≥ 2 and
-        // −tf y(0) + ∫y dt for j = 1
-        let mut rest = 0.0;
-        if degree >= 1 {
-            rest += a[1] * (-tf * y0[0] + tf * velocity);
-        }
-        for j in 2..=degree {
-            rest += a[j] * (-tf * y0[j - 1] + y1[j - 2] - y0[j - 2]);
-        }
-        let position = (self.end.x - self.start.x - self.start.v * tf - rest) / (a[0] * tf * tf);
+        let [velocity, position] = integral_targets(
+            a,
+            &y0,
+            &y1,
+            [self.start.x, self.start.v],
+            [self.end.x, self.end.v],
+            tf,
+        );
         c.push(Condition::integral(
             "cart_velocity(tf)",
             Weight::One,
@@ -178,9 +172,39 @@ impl Boundary {
     }
 }
 
+/// The targets of the cart's velocity and position conditions, `∫₀¹ y dτ` and
+/// `∫₀¹ (1 − τ) y dτ`, of a move over `tf` (s) from the cart's `[x, v]` at the start to `[x, v]`
+/// at the end (m, m/s), with `y0`, `y1` the flat output's derivatives at the ends (T12.2) and
+/// `accel` the flat operator's `a_j` (`docs/theory.md` (T12.4)–(T12.5)).
+pub(crate) fn integral_targets(
+    accel: &[f64],
+    y0: &[f64],
+    y1: &[f64],
+    start: [f64; 2],
+    end: [f64; 2],
+    tf: f64,
+) -> [f64; 2] {
+    let a = accel;
+    let degree = a.len() - 1;
+    // (T12.4): v(tf) − v(0) = a_0 ∫y dt + Σ_{j≥1} a_j [y^(j−1)]₀^tf
+    let ends: f64 = (1..=degree).map(|j| a[j] * (y1[j - 1] - y0[j - 1])).sum();
+    let velocity = (end[1] - start[1] - ends) / (a[0] * tf);
+    // (T12.5): by parts, ∫(tf − t) y^(j) dt = −tf y^(j−1)(0) + [y^(j−2)]₀^tf for j ≥ 2 and
+    // −tf y(0) + ∫y dt for j = 1
+    let mut rest = 0.0;
+    if degree >= 1 {
+        rest += a[1] * (-tf * y0[0] + tf * velocity);
+    }
+    for j in 2..=degree {
+        rest += a[j] * (-tf * y0[j - 1] + y1[j - 2] - y0[j - 2]);
+    }
+    let position = (end[0] - start[0] - start[1] * tf - rest) / (a[0] * tf * tf);
+    [velocity, position]
+}
+
 /// The flat output's time derivatives `y^(j)`, `j = 0..=deg P`, at a state of the linear
 /// model (T12.2): `x0'' = Σ a_j y^(j)`, `q_i = Σ c_ij y^(j)`, `q_i' = Σ c_ij y^(j+1)`.
-fn end_values(plant: &(impl Plant + ?Sized), state: &EndState) -> Result<Vec<f64>, CoreError> {
+pub(crate) fn end_values(plant: &(impl Plant + ?Sized), state: &EndState) -> Result<Vec<f64>, CoreError> {
     let flat = plant.flat();
     let n = flat.degree() + 1;
     if state.a == 0.0 && state.theta.iter().chain(&state.omega).all(|&v| v == 0.0) {

@@ -165,9 +165,9 @@ pub struct Protocol {
     /// for it; `None` inside when the series do not converge.
     series: std::sync::OnceLock<Option<Series>>,
     /// `[x, v]` (m, m/s) added to the cart as `x + v t`, its velocity after tf (m/s), its
-    /// position at t = 0 (m), and its acceleration before 0 and after tf (m/s²): zero for a
-    /// move from rest ([`Protocol::between`]).
-    start: [f64; 6],
+    /// position at t = 0 (m), its acceleration before 0 and after tf (m/s²), and its velocity
+    /// at t = 0 (m/s): zero for a move from rest ([`Protocol::between`]).
+    start: [f64; 7],
 }
 
 impl std::fmt::Debug for Protocol {
@@ -210,7 +210,7 @@ impl Protocol {
             kin,
             fast,
             series: std::sync::OnceLock::new(),
-            start: [0.0; 6],
+            start: [0.0; 7],
         }
     }
 
@@ -241,6 +241,7 @@ impl Protocol {
             boundary.start.x,
             boundary.start.a,
             boundary.end.a,
+            boundary.start.v,
         ];
         self
     }
@@ -448,11 +449,11 @@ impl CartMotion for Protocol {
 
     fn cart(&self, t: f64) -> CartState {
         let tf = self.mv.tf();
-        let [x_start, v_start, v_end, x_at_start, a_start, a_end] = self.start;
+        let [x_start, v_start, v_end, x_at_start, a_start, a_end, v_at_start] = self.start;
         if t <= 0.0 {
             return CartState {
                 position: x_at_start,
-                velocity: v_start,
+                velocity: v_at_start,
                 acceleration: a_start,
                 jerk: 0.0,
             };
