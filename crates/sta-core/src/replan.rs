@@ -61,12 +61,15 @@ enum Target {
 /// assert!((protocol.cart(4.0).position - 2.0).abs() < 1e-9);
 /// # Ok::<(), sta_core::CoreError>(())
 /// ```
+#[derive(Clone)]
 pub struct Replanner {
     plant: Arc<dyn Plant>,
     ansatz: Arc<dyn Ansatz>,
     tf: f64,
     /// `a_j` of the flat operator (T7.4), SI.
     accel: Vec<f64>,
+    /// `c_ij` of the coordinates (T7.5), one row per coordinate.
+    coordinates: Vec<Vec<f64>>,
     /// The map (T12.2) from `(a, θ_1, ω_1, …)` to `y^(j)`, row-major `(deg P + 1)²`.
     flat_map: Vec<f64>,
     /// `y^(j)` at the target state.
@@ -107,6 +110,8 @@ pub struct Plan {
     residual: DVector<f64>,
     start: Vec<f64>,
     basis: Vec<f64>,
+    first: Vec<f64>,
+    second: Vec<f64>,
     /// Start time `t`, s.
     t0: f64,
     /// Remaining time `T = tf − t`, s.
@@ -245,6 +250,7 @@ impl Replanner {
             ansatz,
             tf: mv.tf(),
             accel: flat.accel.clone(),
+            coordinates: flat.coordinates.clone(),
             flat_map,
             end,
             end_cart: [boundary.end.x, boundary.end.v],
@@ -301,6 +307,8 @@ impl Replanner {
             residual: DVector::zeros(n),
             start: vec![0.0; self.end.len()],
             basis: vec![0.0; n],
+            first: vec![0.0; n],
+            second: vec![0.0; n],
             t0: 0.0,
             remaining: self.tf,
             start_cart: [0.0; 3],
@@ -414,6 +422,67 @@ impl Plan {
             total += aj * y / self.remaining.powi(j as i32);
         }
         total
+    }
+
+    /// `Σ c_k φ_k^(order)(τ)`, through the plan's basis buffer.
+    fn output(&mut self, replanner: &Replanner, tau: f64, order: usize) -> f64 {
+        replanner.ansatz.basis(tau, order, &mut self.basis);
+        self.basis
+            .iter()
+            .zip(self.coefficients.iter())
+            .map(|(p, c)| p * c)
+            .sum()
+    }
+
+    /// The planned state at time `s` (s, clamped to the plan's interval) into `x`, in the
+    /// tracking layout `(x0, x0', q_1 … q_n, q_1' … q_n')` (SI), by (T12.6) from the plan's
+    /// start; returns the planned x0'' (m/s²). Allocates only through the ansatz's
+    /// antiderivatives (Gauss–Legendre by default).
+    pub fn state(&mut self, replanner: &Replanner, s: f64, x: &mut [f64]) -> f64 {
+        let big_t = self.remaining;
+        let tau = ((s - self.t0) / big_t).clamp(0.0, 1.0);
+        let a = &replanner.accel;
+        replanner
+            .ansatz
+            .antiderivatives(tau, &mut self.first, &mut self.second);
+        let dot = |v: &[f64], c: &DVector<f64>| -> f64 { v.iter().zip(c.iter()).map(|(p, q)| p * q).sum() };
+        let (i1, i2) = (dot(&self.first, &self.coefficients), dot(&self.second, &self.coefficients));
+        let [x0, v0, _] = self.start_cart;
+        let mut v = v0 + a[0] * big_t * i1;
+        let mut pos = x0 + v0 * big_t * tau + a[0] * big_t * big_t * i2;
+        if a.len() > 1 && a[1] != 0.0 {
+            let y0 = self.output(replanner, 0.0, 0);
+            let y = self.output(replanner, tau, 0);
+            v += a[1] * (y - y0);
+            pos += a[1] * big_t * (i1 - tau * y0);
+        }
+        for j in 2..a.len() {
+            if a[j] == 0.0 {
+                continue;
+            }
+            let scale = big_t.powi(2 - j as i32);
+            let (lo, lo0) = (self.output(replanner, tau, j - 2), self.output(replanner, 0.0, j - 2));
+            let (hi, hi0) = (self.output(replanner, tau, j - 1), self.output(replanner, 0.0, j - 1));
+            v += a[j] * scale * (hi - hi0) / big_t;
+            pos += a[j] * scale * (lo - lo0 - tau * hi0);
+        }
+        let links = replanner.coordinates.len();
+        if x.len() >= 2 + 2 * links {
+            x[0] = pos;
+            x[1] = v;
+            for (i, row) in replanner.coordinates.iter().enumerate() {
+                let (mut q, mut qd) = (0.0, 0.0);
+                for (j, &c) in row.iter().enumerate() {
+                    if c != 0.0 {
+                        q += c * self.output(replanner, tau, j) / big_t.powi(j as i32);
+                        qd += c * self.output(replanner, tau, j + 1) / big_t.powi(j as i32 + 1);
+                    }
+                }
+                x[2 + i] = q;
+                x[2 + links + i] = qd;
+            }
+        }
+        self.acceleration(replanner, s)
     }
 
     /// The plan as a [`Protocol`] over its remaining time (its t = 0 is the plan's start),

@@ -29,15 +29,16 @@ fn relative_gap(a: &[f64], b: &[f64]) -> f64 {
         / scale.max(f64::MIN_POSITIVE)
 }
 
-/// The re-plan's coefficients next to those of a fresh design from `state` at `t` to rest at
-/// `d`, over `tf − t`.
+/// The largest gap between the re-plan's acceleration and that of a fresh design from
+/// `state` at `t` to rest at `d` over `tf − t`, relative to the fresh design's peak, and the
+/// same for the coefficients.
 fn against_fresh(
     plant: Arc<dyn Plant>,
     ansatz: Arc<dyn Ansatz>,
     mv: Move,
     t: f64,
     state: EndState,
-) -> (Vec<f64>, Vec<f64>) {
+) -> (f64, f64) {
     let design = LinearDesign::shared(plant.clone(), mv, ansatz.clone());
     let replanner = Replanner::new(&design).unwrap();
     let mut plan = replanner.plan();
@@ -52,7 +53,16 @@ fn against_fresh(
         .unwrap()
         .solve()
         .unwrap();
-    (plan.coefficients().to_vec(), fresh.coefficients().to_vec())
+    let times: Vec<f64> = (0..=100).map(|k| remaining.tf() * k as f64 / 100.0).collect();
+    let ours: Vec<f64> = times
+        .iter()
+        .map(|&s| plan.acceleration(&replanner, t + s))
+        .collect();
+    let theirs: Vec<f64> = times.iter().map(|&s| fresh.acceleration(s)).collect();
+    (
+        relative_gap(&ours, &theirs),
+        relative_gap(plan.coefficients(), fresh.coefficients()),
+    )
 }
 
 /// The design's own state at `t`: cart x, v, a and each link's designed angle and rate.
@@ -111,15 +121,22 @@ proptest! {
             theta: vec![theta_deg.to_radians()],
             omega: vec![omega_deg_s.to_radians()],
         };
-        let (replan, fresh) = against_fresh(
+        let (gap, coefficients) = against_fresh(
             Arc::new(plant),
             Arc::new(Polynomial::paper()),
             Move::new(10.0, 8.0).unwrap(),
             t,
             state,
         );
-        let gap = relative_gap(&replan, &fresh);
-        prop_assert!(gap < 1e-12, "{gap:e}: {replan:?} vs {fresh:?}");
+        // two solves of the same system agree to its rounding, which an inverted pole's
+        // conditions amplify by about e^{ω(tf − t)} (`docs/theory.md` §12.2); the motions
+        // are evaluated by different paths (the protocol's monomials in t), hence 1e-11
+        let omega = (9.80665 / l).sqrt();
+        let growth = if inverted { (omega * (8.0 - t)).exp() } else { 1.0 };
+        prop_assert!(
+            coefficients < 1e-12 * growth && gap < 1e-11 * growth,
+            "{coefficients:e}, {gap:e}"
+        );
     }
 
     #[test]
@@ -136,15 +153,14 @@ proptest! {
             .unwrap()
             .with_orientation(orientation(inverted));
         let state = EndState { x, v, a, theta: theta.to_vec(), omega: omega.to_vec() };
-        let (replan, fresh) = against_fresh(
+        let (gap, coefficients) = against_fresh(
             Arc::new(plant),
             Arc::from(bases::from_name("bernstein:11").unwrap()),
             Move::new(2.0, 6.0).unwrap(),
             t,
             state,
         );
-        let gap = relative_gap(&replan, &fresh);
-        prop_assert!(gap < 1e-12, "{gap:e}: {replan:?} vs {fresh:?}");
+        prop_assert!(coefficients < 1e-12 && gap < 1e-11, "{coefficients:e}, {gap:e}");
     }
 
     #[test]
@@ -212,3 +228,51 @@ fn no_time_left_robust_conditions_and_free_ansatze_are_refused() {
     assert!(err.to_string().contains("free"), "{err}");
 }
 
+
+
+#[test]
+fn a_plans_state_is_its_protocols_and_replanning_from_it_changes_nothing() {
+    let design = LinearDesign::new(
+        Pendulum::new(10.0).unwrap(),
+        Move::new(2.0, 6.0).unwrap(),
+        Polynomial::paper(),
+    );
+    let replanner = Replanner::new(&design).unwrap();
+    let mut plan = replanner.plan();
+    let start = EndState {
+        x: 0.1,
+        v: -0.2,
+        a: 0.05,
+        theta: vec![2f64.to_radians()],
+        omega: vec![0.01],
+    };
+    replanner.replan(0.5, &start, &mut plan).unwrap();
+    let protocol = plan.protocol(&replanner).unwrap();
+    let mut x = [0.0; 4];
+    // (the protocol's reference is zero outside its open interval)
+    for t in [0.6, 1.0, 2.5, 4.0, 5.5] {
+        let a = plan.state(&replanner, t, &mut x);
+        let cart = protocol.cart(t - 0.5);
+        let mut reference = [[0.0; 3]];
+        protocol.reference(t - 0.5, &mut reference);
+        let want = [cart.position, cart.velocity, reference[0][0], reference[0][1]];
+        for i in 0..4 {
+            assert!((x[i] - want[i]).abs() < 1e-12, "t = {t}, {i}: {x:?} vs {want:?}");
+        }
+        assert!((a - cart.acceleration).abs() < 1e-12);
+        // the plan from its own state is the plan
+        let mut again = replanner.plan();
+        let state = EndState {
+            x: x[0],
+            v: x[1],
+            a,
+            theta: vec![x[2]],
+            omega: vec![x[3]],
+        };
+        replanner.replan(t, &state, &mut again).unwrap();
+        for s in [t, (t + 6.0) / 2.0, 5.9] {
+            let (p, q) = (plan.acceleration(&replanner, s), again.acceleration(&replanner, s));
+            assert!((p - q).abs() < 1e-10, "t = {t}, s = {s}: {p} vs {q}");
+        }
+    }
+}

@@ -62,6 +62,20 @@ pub trait Controller: Send + Sync {
     fn prescribed_cart(&self, _t: f64) -> Option<[f64; 3]> {
         None
     }
+
+    /// The rate (Hz) this controller runs at when the trial gives none (default `None`: a
+    /// feedback law is then evaluated continuously). A controller that plans at its samples
+    /// needs samples.
+    fn rate_hz(&self) -> Option<f64> {
+        None
+    }
+
+    /// The command at `t` (s) between samples, given the command `u` computed at the sample
+    /// `sampled_at` (default `u`: a zero-order hold). A controller that plans a trajectory at
+    /// its samples returns that plan's acceleration, so the drive follows it.
+    fn between_samples(&self, _sampled_at: f64, u: f64, _t: f64) -> f64 {
+        u
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Arc<C> {
@@ -77,6 +91,12 @@ impl<C: Controller + ?Sized> Controller for Arc<C> {
     fn prescribed_cart(&self, t: f64) -> Option<[f64; 3]> {
         (**self).prescribed_cart(t)
     }
+    fn rate_hz(&self) -> Option<f64> {
+        (**self).rate_hz()
+    }
+    fn between_samples(&self, sampled_at: f64, u: f64, t: f64) -> f64 {
+        (**self).between_samples(sampled_at, u, t)
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for &C {
@@ -91,6 +111,12 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn prescribed_cart(&self, t: f64) -> Option<[f64; 3]> {
         (**self).prescribed_cart(t)
+    }
+    fn rate_hz(&self) -> Option<f64> {
+        (**self).rate_hz()
+    }
+    fn between_samples(&self, sampled_at: f64, u: f64, t: f64) -> f64 {
+        (**self).between_samples(sampled_at, u, t)
     }
 }
 

@@ -38,6 +38,7 @@ mod monitor;
 pub mod montecarlo;
 mod ode;
 pub mod options;
+pub mod replan;
 pub mod report;
 pub mod sim;
 mod trial;
@@ -58,6 +59,7 @@ pub use options::{
     default_settle, per_run_columns, Column, TrackOptions, TrackParams, DEFAULT_SETTLE_PERIODS,
     MAX_RUNS,
 };
+pub use replan::{handover_time, Replan};
 pub use report::{
     fictitious_angle_deg, Comparison, ExactModelTheta, Input, Runs, TrackReport, Tracking,
 };

@@ -227,6 +227,9 @@ pub struct PerController<T> {
     pub tracked: T,
     /// LQR only.
     pub lqr_only: T,
+    /// Re-planning, when it was run (`--controller replan`); absent when it was not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replan: Option<T>,
 }
 
 /// The summary of one controller over the runs.
@@ -483,6 +486,14 @@ impl MonteCarlo {
         let open = per(&|c| &c.open_loop);
         let tracked = per(&|c| &c.tracked);
         let lqr = per(&|c| &c.lqr_only);
+        let replan = comparisons
+            .iter()
+            .all(|c| c.replan.is_some())
+            .then(|| {
+                // every comparison has the re-planner's run (checked above)
+                per(&|c| c.replan.as_ref().unwrap_or(&c.lqr_only))
+            })
+            .filter(|_| !comparisons.is_empty());
         MonteCarloReport {
             runs: comparisons.len(),
             seed: self.seed,
@@ -494,26 +505,31 @@ impl MonteCarlo {
                 open_loop: open.off_track_rate,
                 tracked: tracked.off_track_rate,
                 lqr_only: lqr.off_track_rate,
+                replan: replan.as_ref().map(|r| r.off_track_rate),
             },
             saturated_rate: PerController {
                 open_loop: open.saturated_rate,
                 tracked: tracked.saturated_rate,
                 lqr_only: lqr.saturated_rate,
+                replan: replan.as_ref().map(|r| r.saturated_rate),
             },
             success_rate: PerController {
                 open_loop: open.success_rate,
                 tracked: tracked.success_rate,
                 lqr_only: lqr.success_rate,
+                replan: replan.as_ref().map(|r| r.success_rate),
             },
             fell_rate: PerController {
                 open_loop: open.fell_rate,
                 tracked: tracked.fell_rate,
                 lqr_only: lqr.fell_rate,
+                replan: replan.as_ref().map(|r| r.fell_rate),
             },
             quantiles: PerController {
                 open_loop: open.quantiles,
                 tracked: tracked.quantiles,
                 lqr_only: lqr.quantiles,
+                replan: replan.as_ref().map(|r| r.quantiles),
             },
         }
     }

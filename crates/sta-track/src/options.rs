@@ -237,7 +237,11 @@ pub enum Column {
 pub fn per_run_columns(
     comparisons: &[Comparison],
 ) -> Vec<(&'static str, Vec<(&'static str, Column)>)> {
-    Comparison::CONTROLLERS
+    let names: Vec<&'static str> = match comparisons.first() {
+        Some(c) => c.per_controller().iter().map(|(name, _)| *name).collect(),
+        None => Comparison::CONTROLLERS.to_vec(),
+    };
+    names
         .iter()
         .enumerate()
         .map(|(k, &controller)| {
@@ -247,7 +251,7 @@ pub fn per_run_columns(
                 .map(|(i, &name)| {
                     let values = comparisons
                         .iter()
-                        .map(|c| c.per_controller()[k].1.values()[i]);
+                        .map(|c| c.per_controller().get(k).and_then(|r| r.1.values()[i]));
                     let column = if name == "fell" {
                         Column::Bool(values.map(|v| v == Some(1.0)).collect())
                     } else {

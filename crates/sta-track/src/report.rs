@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use sta_core::{CartMotion, Plant};
 
 use crate::controller::{Controller, Lqr, OpenLoop};
+use crate::replan::Replan;
 use crate::error::TrackError;
 use crate::sim::{simulate, simulate_force_driven, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
@@ -130,17 +131,22 @@ impl TrackReport {
 
 impl Comparison {
     /// The controllers' names, as serialised, in the order of
-    /// [`per_controller`](Self::per_controller).
+    /// [`per_controller`](Self::per_controller); `replan` follows when it was run.
     pub const CONTROLLERS: [&'static str; 3] = ["open_loop", "tracked", "lqr_only"];
 
-    /// The controllers' names and their reports.
-    pub fn per_controller(&self) -> [(&'static str, &TrackReport); 3] {
+    /// The re-planner's name, as serialised.
+    pub const REPLAN: &'static str = "replan";
+
+    /// The controllers' names and their reports (the re-planner last, when it was run).
+    pub fn per_controller(&self) -> Vec<(&'static str, &TrackReport)> {
         let [a, b, c] = Self::CONTROLLERS;
-        [
+        let mut out = vec![
             (a, &self.open_loop),
             (b, &self.tracked),
             (c, &self.lqr_only),
-        ]
+        ];
+        out.extend(self.replan.as_ref().map(|r| (Self::REPLAN, r)));
+        out
     }
 }
 
@@ -180,6 +186,10 @@ pub struct Comparison {
     pub tracked: TrackReport,
     /// The time-invariant LQR at the target from the start, no feedforward.
     pub lqr_only: TrackReport,
+    /// Re-planning every control step over the remaining time, then the LQR
+    /// (`--controller replan`; not serialised when not run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replan: Option<TrackReport>,
 }
 
 /// The three runs behind a [`Comparison`] (with trajectories when the trial records them).
@@ -191,6 +201,9 @@ pub struct Runs {
     pub tracked: Run,
     /// LQR only.
     pub lqr_only: Run,
+    /// Re-planning, when asked for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replan: Option<Run>,
 }
 
 /// A design and its three controllers, built once and run on any true plant and trial.
@@ -213,6 +226,8 @@ pub struct Tracking {
     open_loop: OpenLoop,
     tracked: Tvlqr,
     lqr_only: Lqr,
+    /// The re-planner, when it is compared too ([`Tracking::with_replan`]).
+    replan: Option<Replan>,
     target: f64,
     /// `Some(f_max)` when the controllers act on a force (`f_max`: its limit, N).
     force: Option<Option<f64>>,
@@ -240,9 +255,21 @@ impl Tracking {
             design,
             tracked,
             lqr_only,
+            replan: None,
             target,
             force: None,
         })
+    }
+
+    /// The re-planner ([`Replan`]) compared with the other three, in the same runs.
+    pub fn with_replan(mut self, replan: Replan) -> Self {
+        self.replan = Some(replan);
+        self
+    }
+
+    /// The re-planner, when it is compared.
+    pub fn replanner(&self) -> Option<&Replan> {
+        self.replan.as_ref()
     }
 
     /// The same controllers acting on a force on the free cart (`sta track --input force`,
@@ -320,6 +347,11 @@ impl Tracking {
             open_loop: run(&self.open_loop)?,
             tracked: run(&self.tracked)?,
             lqr_only: run(&self.lqr_only)?,
+            // plans of its own: runs of a Monte Carlo share this tracking across threads
+            replan: match &self.replan {
+                Some(r) => Some(run(&r.fresh())?),
+                None => None,
+            },
         })
     }
 
@@ -357,6 +389,7 @@ impl Tracking {
             open_loop: report(&runs.open_loop),
             tracked: report(&runs.tracked),
             lqr_only: report(&runs.lqr_only),
+            replan: runs.replan.as_ref().map(report),
         })
     }
 }

@@ -319,7 +319,8 @@ where
         y
     };
 
-    let sampled = controller.feedback() && trial.rate_hz.is_some();
+    let sampled =
+        controller.feedback() && (trial.rate_hz.is_some() || controller.rate_hz().is_some());
     if monitor.plant.fallen(&y[2..2 + n]) {
         monitor.fell_at = Some(0.0);
         monitor.fall_state = Some(y.clone());
@@ -383,10 +384,12 @@ where
             }
         }
     } else {
-        let rate = trial.rate_hz.unwrap_or(1.0);
+        let rate = trial.rate_hz.or(controller.rate_hz()).unwrap_or(1.0);
         let mut rng = Pcg64::seed_from_u64(trial.seed);
-        let mut pending: VecDeque<(f64, f64)> = VecDeque::new();
+        // (arrival, command, the sample it was computed at)
+        let mut pending: VecDeque<(f64, f64, f64)> = VecDeque::new();
         let mut held = 0.0; // nothing commanded before the first command arrives
+        let mut held_from = f64::NEG_INFINITY;
         let mut k: u64 = 0;
         let mut measured = [0.0; MAX_STATE];
         let mut mark_index = 0;
@@ -405,12 +408,12 @@ where
                     u = 0.0;
                 }
                 peak = peak.max(u.abs());
-                pending.push_back((sample_time(k) + trial.delay, u));
+                pending.push_back((sample_time(k) + trial.delay, u, sample_time(k)));
                 k += 1;
             }
-            while let Some(&(at, u)) = pending.front() {
+            while let Some(&(at, u, from)) = pending.front() {
                 if at <= t + 1e-12 {
-                    held = u;
+                    (held, held_from) = (u, from);
                     pending.pop_front();
                 } else {
                     break;
@@ -428,7 +431,7 @@ where
                 mark_index += 1;
             }
             let mut next = sample_time(k);
-            if let Some(&(at, _)) = pending.front() {
+            if let Some(&(at, _, _)) = pending.front() {
                 next = next.min(at);
             }
             if mark_index < marks.len() {
@@ -436,10 +439,10 @@ where
             }
             let next = next.min(t_end);
             if next > t {
-                let u = held;
+                let u = |tt: f64| controller.between_samples(held_from, held, tt);
                 let evals = integrate_steps(
-                    &mut |_tt, yy: &[f64], dy: &mut [f64]| {
-                        dynamics(true_plant, n, yy, apply(u, yy).0, dy)
+                    &mut |tt, yy: &[f64], dy: &mut [f64]| {
+                        dynamics(true_plant, n, yy, apply(u(tt), yy).0, dy)
                     },
                     t,
                     next,
@@ -450,7 +453,7 @@ where
                         if force.is_some() {
                             clipped.set(true);
                         }
-                        if apply(u, step.y).1 {
+                        if apply(u(step.t), step.y).1 {
                             clipped.set(true);
                             saturated_time += step.t - step.t0;
                         }
