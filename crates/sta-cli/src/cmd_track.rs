@@ -32,6 +32,8 @@ pub struct TrackArgs {
     truth: crate::args::TruePlantArgs,
     #[command(flatten)]
     trial: TrialArgs,
+    #[command(flatten)]
+    replan: crate::replan_args::ReplanArgs,
     /// What the controllers command: `acceleration` (x0'', the cart follows it) or `force`
     /// (F, N, on a free cart with a mass: needs --cart-mass). With `force` the LQR stays in
     /// acceleration coordinates and its command is turned into a force by the exact inverse
@@ -209,7 +211,16 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         .build()
         .map_err(track_err)?;
     let options = &plan.options;
-    let tracking = options.tracking(motion).map_err(track_err)?;
+    let replan = args.replan.replan(
+        &resolved.spec(),
+        design_plant.clone(),
+        motion.clone(),
+        &options.weights(),
+    )?;
+    let mut tracking = options.tracking(motion).map_err(track_err)?;
+    if let Some(r) = replan {
+        tracking = tracking.with_replan(r);
+    }
     if let Some(path) = &args.export_gains {
         crate::gains_file::write(path, tracking.tracker(), args.trial.rate)?;
     }
@@ -312,7 +323,11 @@ impl PerRun<'_> {
             .map(|s| s.to_string())
             .collect();
         header.extend((1..=self.links).map(|i| format!("theta0_deg_{i}")));
-        for c in Comparison::CONTROLLERS {
+        let names: Vec<&str> = match self.runs.first() {
+            Some(c) => c.per_controller().iter().map(|(name, _)| *name).collect(),
+            None => Comparison::CONTROLLERS.to_vec(),
+        };
+        for c in names {
             header.push(format!("{c}.success"));
             header.extend(TrackReport::FIGURES.iter().map(|f| format!("{c}.{f}")));
         }
@@ -365,11 +380,12 @@ fn report_one(report: &RunReport<impl Serialize>, format: Format) -> Result<(), 
                     ),
                 ],
             )?;
-            let rows = [
+            let mut rows = vec![
                 ("open loop", &c.open_loop),
                 ("tracked", &c.tracked),
                 ("lqr only", &c.lqr_only),
             ];
+            rows.extend(c.replan.as_ref().map(|r| ("replan", r)));
             for (name, r) in rows {
                 let fell = r
                     .fell_at_s
@@ -423,15 +439,17 @@ fn report_many(report: &StudyReport<impl Serialize>, format: Format) -> Result<(
     match format {
         Format::Json => print_json(&to_json(report)?),
         _ => {
-            let per = [
+            let mut per = vec![
                 ("open loop", &r.quantiles.open_loop, 0),
                 ("tracked", &r.quantiles.tracked, 1),
                 ("lqr only", &r.quantiles.lqr_only, 2),
             ];
+            per.extend(r.quantiles.replan.as_ref().map(|q| ("replan", q, 3)));
             let pick = |v: &sta_track::PerController<f64>, k: usize| match k {
                 0 => v.open_loop,
                 1 => v.tracked,
-                _ => v.lqr_only,
+                2 => v.lqr_only,
+                _ => v.replan.unwrap_or(f64::NAN),
             };
             for (name, q, k) in per {
                 let s = &q.fictitious_angle_settled_deg;

@@ -72,7 +72,8 @@ Examples:
 pub(crate) const TRACK: &str = "\
 Examples:
   sta track --l 10 --d 2 --tf 6 --plant-l 10.5
-  sta track --l 10 --d 2 --tf 6 --runs 50 --seed 1 --l-error-std 0.02";
+  sta track --l 10 --d 2 --tf 6 --runs 50 --seed 1 --l-error-std 0.02
+  sta track --l 10 --d 2 --tf 6 --theta0-deg 1 --controller replan";
 
 /// `sta completions`.
 pub(crate) const COMPLETIONS: &str = "\

@@ -40,6 +40,7 @@ mod help_examples;
 mod hoist_args;
 mod min_time_verdict;
 mod output;
+mod replan_args;
 mod sink;
 mod source;
 

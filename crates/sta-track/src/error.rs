@@ -49,6 +49,9 @@ pub enum TrackError {
     /// ([`Plant::cart_force_model`](sta_core::Plant::cart_force_model) is `None`).
     #[error("the plant has no cart with a mass: give the cart a mass (--cart-mass) to drive it by a force")]
     NoCartMass,
+    /// A design the re-planner cannot take ([`crate::Replan`], `docs/theory.md` §12.2).
+    #[error("the re-planner cannot take this design: {0}")]
+    NotReplannable(&'static str),
     /// An error of the core crate (building a plant or a design).
     #[error(transparent)]
     Core(#[from] CoreError),
@@ -64,7 +67,8 @@ impl TrackError {
             TrackError::InvalidInput { .. }
             | TrackError::Dimension(_)
             | TrackError::Unsupported(_)
-            | TrackError::NoCartMass => sta_core::Verdict::Input,
+            | TrackError::NoCartMass
+            | TrackError::NotReplannable(_) => sta_core::Verdict::Input,
             TrackError::NoStabilisingSolution(_)
             | TrackError::RiccatiResidual { .. }
             | TrackError::Integration { .. } => sta_core::Verdict::Numerical,

@@ -151,15 +151,20 @@ impl TrackOptions {
     /// The three controllers of `motion` (open loop, feedforward + TVLQR, LQR only) with the
     /// weights given, acting on the input asked for ([`Tracking::force_input`] for a force).
     pub fn tracking(&self, motion: Arc<dyn CartMotion>) -> Result<Tracking, TrackError> {
-        let weights = Weights::default()
-            .q_cart(self.q_cart)
-            .q_angle(self.q_angle)
-            .r(self.r);
+        let weights = self.weights();
         let tracking = Tracking::new(motion, &TvlqrSettings::default().weights(weights))?;
         match self.input {
             Input::Acceleration => Ok(tracking),
             Input::Force => tracking.force_input(self.drive_f_max),
         }
+    }
+
+    /// The LQR weights of every regulator (`--q-cart`, `--q-angle`, `--r`).
+    pub fn weights(&self) -> Weights {
+        Weights::default()
+            .q_cart(self.q_cart)
+            .q_angle(self.q_angle)
+            .r(self.r)
     }
 
     /// The settle time for a move designed for `plant`, s: the one given, or

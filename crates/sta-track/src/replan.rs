@@ -19,13 +19,9 @@ use crate::options::DEFAULT_SAMPLED_RATE_HZ;
 
 /// Why a re-planner failed to build, in the words of its refusal.
 fn core_err(e: sta_core::CoreError) -> TrackError {
-    TrackError::InvalidInput {
-        name: "controller replan",
-        value: f64::NAN,
-        reason: match e {
-            sta_core::CoreError::InvalidInput { reason, .. } => reason,
-            _ => "the design's conditions cannot be factored for re-planning",
-        },
+    match e {
+        sta_core::CoreError::InvalidInput { reason, .. } => TrackError::NotReplannable(reason),
+        other => TrackError::Core(other),
     }
 }
 
@@ -209,12 +205,10 @@ impl Replan {
         if gap <= 1e-8 * peak.max(f64::MIN_POSITIVE) {
             Ok(())
         } else {
-            Err(TrackError::InvalidInput {
-                name: "controller replan",
-                value: gap,
-                reason: "re-plans the plain linear design of the ansatz (no robustness, limits \
-                         or objective): this design is another move",
-            })
+            Err(TrackError::NotReplannable(
+                "it re-plans the plain linear design of the ansatz (no robustness, limits, \
+                 objective or exact model), and this design is another move",
+            ))
         }
     }
 
