@@ -64,12 +64,16 @@ fn replan_is_in_the_table_and_the_monte_carlo() {
         "200",
     ]);
     let v = json(&mc);
-    let rate = &v["summary"]["success_rate"];
-    assert!(f(&rate["replan"]) >= 0.0, "{v}");
-    assert!(v["summary"]["quantiles"]["replan"].is_object());
+    // from angles of 0.5° on an inverted pole the open loop falls; the re-planner does not
+    assert_eq!(f(&v["fell_rate"]["open_loop"]), 1.0, "{v}");
+    assert_eq!(f(&v["fell_rate"]["replan"]), 0.0, "{v}");
+    assert!(v["quantiles"]["replan"].is_object());
     let (code, out, err) = sta(&[mc.as_slice(), &["--format", "csv"]].concat());
     assert_eq!(code, 0, "{err}");
-    assert!(out.lines().next().unwrap().contains("replan.success"), "{out}");
+    assert!(
+        out.lines().next().unwrap().contains("replan.success"),
+        "{out}"
+    );
 }
 
 #[test]

@@ -67,5 +67,4 @@ impl ReplanArgs {
             .map(Some)
             .map_err(crate::cmd_track::track_err)
     }
-
 }

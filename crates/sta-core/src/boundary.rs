@@ -204,7 +204,10 @@ pub(crate) fn integral_targets(
 
 /// The flat output's time derivatives `y^(j)`, `j = 0..=deg P`, at a state of the linear
 /// model (T12.2): `x0'' = Σ a_j y^(j)`, `q_i = Σ c_ij y^(j)`, `q_i' = Σ c_ij y^(j+1)`.
-pub(crate) fn end_values(plant: &(impl Plant + ?Sized), state: &EndState) -> Result<Vec<f64>, CoreError> {
+pub(crate) fn end_values(
+    plant: &(impl Plant + ?Sized),
+    state: &EndState,
+) -> Result<Vec<f64>, CoreError> {
     let flat = plant.flat();
     let n = flat.degree() + 1;
     if state.a == 0.0 && state.theta.iter().chain(&state.omega).all(|&v| v == 0.0) {

@@ -445,8 +445,13 @@ impl Plan {
         replanner
             .ansatz
             .antiderivatives(tau, &mut self.first, &mut self.second);
-        let dot = |v: &[f64], c: &DVector<f64>| -> f64 { v.iter().zip(c.iter()).map(|(p, q)| p * q).sum() };
-        let (i1, i2) = (dot(&self.first, &self.coefficients), dot(&self.second, &self.coefficients));
+        let dot = |v: &[f64], c: &DVector<f64>| -> f64 {
+            v.iter().zip(c.iter()).map(|(p, q)| p * q).sum()
+        };
+        let (i1, i2) = (
+            dot(&self.first, &self.coefficients),
+            dot(&self.second, &self.coefficients),
+        );
         let [x0, v0, _] = self.start_cart;
         let mut v = v0 + a[0] * big_t * i1;
         let mut pos = x0 + v0 * big_t * tau + a[0] * big_t * big_t * i2;
@@ -461,8 +466,14 @@ impl Plan {
                 continue;
             }
             let scale = big_t.powi(2 - j as i32);
-            let (lo, lo0) = (self.output(replanner, tau, j - 2), self.output(replanner, 0.0, j - 2));
-            let (hi, hi0) = (self.output(replanner, tau, j - 1), self.output(replanner, 0.0, j - 1));
+            let (lo, lo0) = (
+                self.output(replanner, tau, j - 2),
+                self.output(replanner, 0.0, j - 2),
+            );
+            let (hi, hi0) = (
+                self.output(replanner, tau, j - 1),
+                self.output(replanner, 0.0, j - 1),
+            );
             v += a[j] * scale * (hi - hi0) / big_t;
             pos += a[j] * scale * (lo - lo0 - tau * hi0);
         }

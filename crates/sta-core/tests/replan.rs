@@ -53,7 +53,9 @@ fn against_fresh(
         .unwrap()
         .solve()
         .unwrap();
-    let times: Vec<f64> = (0..=100).map(|k| remaining.tf() * k as f64 / 100.0).collect();
+    let times: Vec<f64> = (0..=100)
+        .map(|k| remaining.tf() * k as f64 / 100.0)
+        .collect();
     let ours: Vec<f64> = times
         .iter()
         .map(|&s| plan.acceleration(&replanner, t + s))
@@ -202,7 +204,10 @@ fn a_replan_to_a_new_target_arrives_there_at_rest() {
     let protocol = plan.protocol(&replanner).unwrap();
     // the cart starts at the state's own velocity, not the parts' offset (T12.6)
     let start = protocol.cart(0.0);
-    assert!((start.position - 3.0).abs() < 1e-12 && (start.velocity - 1.5).abs() < 1e-12, "{start:?}");
+    assert!(
+        (start.position - 3.0).abs() < 1e-12 && (start.velocity - 1.5).abs() < 1e-12,
+        "{start:?}"
+    );
     assert!((protocol.acceleration(0.0) - 0.2).abs() < 1e-9);
     let end = protocol.cart(5.0);
     assert!((end.position - 7.0).abs() < 1e-9, "{}", end.position);
@@ -217,18 +222,25 @@ fn no_time_left_robust_conditions_and_free_ansatze_are_refused() {
     let design = LinearDesign::new(p, mv, Polynomial::paper());
     let replanner = Replanner::new(&design).unwrap();
     let mut plan = replanner.plan();
-    assert!(replanner.replan(8.0, &EndState::rest(0.0), &mut plan).is_err());
-    assert!(replanner.replan(f64::NAN, &EndState::rest(0.0), &mut plan).is_err());
-    let nan = EndState { v: f64::NAN, ..EndState::rest(0.0) };
+    assert!(replanner
+        .replan(8.0, &EndState::rest(0.0), &mut plan)
+        .is_err());
+    assert!(replanner
+        .replan(f64::NAN, &EndState::rest(0.0), &mut plan)
+        .is_err());
+    let nan = EndState {
+        v: f64::NAN,
+        ..EndState::rest(0.0)
+    };
     assert!(replanner.replan(1.0, &nan, &mut plan).is_err());
-    let robust = design.clone().with_conditions(sta_core::robustness_conditions(&p, &mv));
+    let robust = design
+        .clone()
+        .with_conditions(sta_core::robustness_conditions(&p, &mv));
     assert!(Replanner::new(&robust).is_err());
     let roomy = LinearDesign::new(p, mv, bases::from_name("bernstein:16").unwrap());
     let err = Replanner::new(&roomy).unwrap_err();
     assert!(err.to_string().contains("free"), "{err}");
 }
-
-
 
 #[test]
 fn a_plans_state_is_its_protocols_and_replanning_from_it_changes_nothing() {
@@ -255,9 +267,17 @@ fn a_plans_state_is_its_protocols_and_replanning_from_it_changes_nothing() {
         let cart = protocol.cart(t - 0.5);
         let mut reference = [[0.0; 3]];
         protocol.reference(t - 0.5, &mut reference);
-        let want = [cart.position, cart.velocity, reference[0][0], reference[0][1]];
+        let want = [
+            cart.position,
+            cart.velocity,
+            reference[0][0],
+            reference[0][1],
+        ];
         for i in 0..4 {
-            assert!((x[i] - want[i]).abs() < 1e-12, "t = {t}, {i}: {x:?} vs {want:?}");
+            assert!(
+                (x[i] - want[i]).abs() < 1e-12,
+                "t = {t}, {i}: {x:?} vs {want:?}"
+            );
         }
         assert!((a - cart.acceleration).abs() < 1e-12);
         // the plan from its own state is the plan
@@ -271,7 +291,10 @@ fn a_plans_state_is_its_protocols_and_replanning_from_it_changes_nothing() {
         };
         replanner.replan(t, &state, &mut again).unwrap();
         for s in [t, (t + 6.0) / 2.0, 5.9] {
-            let (p, q) = (plan.acceleration(&replanner, s), again.acceleration(&replanner, s));
+            let (p, q) = (
+                plan.acceleration(&replanner, s),
+                again.acceleration(&replanner, s),
+            );
             assert!((p - q).abs() < 1e-10, "t = {t}, s = {s}: {p} vs {q}");
         }
     }

@@ -245,9 +245,7 @@ impl Controller for Replan {
                 return self.terminal.feedback_at_rest(x);
             }
             // the last plan, followed under the LQR's gain on the deviation from it
-            let a = latest
-                .plan
-                .state(&self.replanner, t, &mut latest.reference);
+            let a = latest.plan.state(&self.replanner, t, &mut latest.reference);
             latest.correction = -self
                 .terminal
                 .gain()

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use sta_core::{CartMotion, Plant};
 
 use crate::controller::{Controller, Lqr, OpenLoop};
-use crate::replan::Replan;
 use crate::error::TrackError;
+use crate::replan::Replan;
 use crate::sim::{simulate, simulate_force_driven, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 

@@ -90,7 +90,10 @@ fn from_an_angle_error_or_a_push_replan_ends_nearer_rest_than_the_open_loop() {
             c.open_loop.fictitious_angle_deg.unwrap(),
             replan.fictitious_angle_deg.unwrap(),
         );
-        assert!(planned < open / 5.0, "Θ(tf): replan {planned} vs open {open}");
+        assert!(
+            planned < open / 5.0,
+            "Θ(tf): replan {planned} vs open {open}"
+        );
         assert!(replan.cart_final_error_m.abs() < 0.05, "{replan:?}");
         assert!(!replan.fell);
     }
@@ -121,4 +124,3 @@ fn a_design_with_spare_freedom_is_refused() {
     let err = Replan::new(&design, motion, &Weights::default()).unwrap_err();
     assert!(err.to_string().contains("free"), "{err}");
 }
-
