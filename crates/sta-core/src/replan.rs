@@ -333,13 +333,12 @@ impl Replanner {
         }
         let size = self.end.len();
         let links = (size - 1) / 2;
-        for row in 0..size {
-            let m = &self.flat_map[row * size..(row + 1) * size];
+        for (out, m) in plan.start.iter_mut().zip(self.flat_map.chunks_exact(size)) {
             let mut y = m[0] * state.a;
             for i in 0..links {
                 y += m[1 + 2 * i] * state.theta(i) + m[2 + 2 * i] * state.omega(i);
             }
-            plan.start[row] = y;
+            *out = y;
         }
         let integrals = integral_targets(
             &self.accel,
@@ -461,8 +460,8 @@ impl Plan {
             v += a[1] * (y - y0);
             pos += a[1] * big_t * (i1 - tau * y0);
         }
-        for j in 2..a.len() {
-            if a[j] == 0.0 {
+        for (j, &aj) in a.iter().enumerate().skip(2) {
+            if aj == 0.0 {
                 continue;
             }
             let scale = big_t.powi(2 - j as i32);
@@ -474,8 +473,8 @@ impl Plan {
                 self.output(replanner, tau, j - 1),
                 self.output(replanner, 0.0, j - 1),
             );
-            v += a[j] * scale * (hi - hi0) / big_t;
-            pos += a[j] * scale * (lo - lo0 - tau * hi0);
+            v += aj * scale * (hi - hi0) / big_t;
+            pos += aj * scale * (lo - lo0 - tau * hi0);
         }
         let links = replanner.coordinates.len();
         if x.len() >= 2 + 2 * links {

@@ -444,7 +444,12 @@ impl MonteCarlo {
     ) -> Result<Vec<Comparison>, TrackError> {
         self.check()?;
         trial.check(base_plant, tracking.design().duration())?;
-        let steps = trial.control_steps(tracking.design().duration());
+        let tf = tracking.design().duration();
+        let mut steps = trial.control_steps(tf);
+        if tracking.replanner().is_some() && trial.rate_value().is_none() {
+            // the re-planner samples at its own rate when the trial has none
+            steps = crate::options::DEFAULT_SAMPLED_RATE_HZ * (tf + trial.settle_value());
+        }
         if steps * self.runs as f64 > MAX_TOTAL_CONTROL_STEPS {
             return Err(TrackError::InvalidInput {
                 name: "runs",
