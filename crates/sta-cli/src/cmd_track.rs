@@ -34,6 +34,8 @@ pub struct TrackArgs {
     trial: TrialArgs,
     #[command(flatten)]
     measure: crate::measure_args::MeasureArgs,
+    #[command(flatten)]
+    replan: crate::replan_args::ReplanArgs,
     /// What the controllers command: `acceleration` (x0'', the cart follows it) or `force`
     /// (F, N, on a free cart with a mass: needs --cart-mass). With `force` the LQR stays in
     /// acceleration coordinates and its command is turned into a force by the exact inverse
@@ -219,7 +221,16 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         .build()
         .map_err(track_err)?;
     let options = &plan.options;
-    let tracking = options.tracking(motion).map_err(track_err)?;
+    let replan = args.replan.replan(
+        &resolved.spec(),
+        design_plant.clone(),
+        motion.clone(),
+        &options.weights(),
+    )?;
+    let mut tracking = options.tracking(motion).map_err(track_err)?;
+    if let Some(r) = replan {
+        tracking = tracking.with_replan(r);
+    }
     if let Some(path) = &args.export_gains {
         crate::gains_file::write(path, tracking.tracker(), args.trial.rate)?;
     }
@@ -280,6 +291,7 @@ fn table_name(key: &str) -> &'static str {
         "open_loop" => "open loop",
         "tracked" => "tracked",
         "lqr_only" => "lqr only",
+        "replan" => "replan",
         _ => "tracked, observed (angles measured, Kalman filter)",
     }
 }

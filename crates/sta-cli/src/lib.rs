@@ -41,6 +41,7 @@ mod hoist_args;
 mod measure_args;
 mod min_time_verdict;
 mod output;
+mod replan_args;
 mod sink;
 mod source;
 

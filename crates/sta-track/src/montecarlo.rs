@@ -227,6 +227,9 @@ pub struct PerController<T> {
     pub tracked: T,
     /// LQR only.
     pub lqr_only: T,
+    /// Re-planning, when it was run (`--controller replan`); absent when it was not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replan: Option<T>,
     /// Feedforward + TVLQR on the observer's estimate, when the study measures only the
     /// angles (not serialised otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -241,6 +244,7 @@ impl<T: Copy> PerController<T> {
             (Comparison::CONTROLLERS[1], self.tracked),
             (Comparison::CONTROLLERS[2], self.lqr_only),
         ];
+        all.extend(self.replan.map(|r| (Comparison::REPLAN, r)));
         all.extend(self.observed.map(|o| (Comparison::OBSERVED, o)));
         all
     }
@@ -458,7 +462,12 @@ impl MonteCarlo {
     ) -> Result<Vec<Comparison>, TrackError> {
         self.check()?;
         trial.check(base_plant, tracking.design().duration())?;
-        let steps = trial.control_steps(tracking.design().duration());
+        let tf = tracking.design().duration();
+        let mut steps = trial.control_steps(tf);
+        if tracking.replanner().is_some() && trial.rate_value().is_none() {
+            // the re-planner samples at its own rate when the trial has none
+            steps = crate::options::DEFAULT_SAMPLED_RATE_HZ * (tf + trial.settle_value());
+        }
         if steps * self.runs as f64 > MAX_TOTAL_CONTROL_STEPS {
             return Err(TrackError::InvalidInput {
                 name: "runs",
@@ -491,15 +500,20 @@ impl MonteCarlo {
         let open = per(&|c| &c.open_loop);
         let tracked = per(&|c| &c.tracked);
         let lqr = per(&|c| &c.lqr_only);
-        let observed: Option<Vec<&TrackReport>> =
-            comparisons.iter().map(|c| c.observed.as_ref()).collect();
-        let observed = observed
-            .filter(|o| !o.is_empty())
-            .map(|o| self.stats(&o, count));
+        // an optional run is summarised when every comparison has it
+        let optional = |f: &dyn Fn(&Comparison) -> Option<&TrackReport>| {
+            let reports: Option<Vec<&TrackReport>> = comparisons.iter().map(f).collect();
+            reports
+                .filter(|r| !r.is_empty())
+                .map(|r| self.stats(&r, count))
+        };
+        let replan = optional(&|c| c.replan.as_ref());
+        let observed = optional(&|c| c.observed.as_ref());
         let each = |f: &dyn Fn(&ControllerStats) -> f64| PerController {
             open_loop: f(&open),
             tracked: f(&tracked),
             lqr_only: f(&lqr),
+            replan: replan.as_ref().map(f),
             observed: observed.as_ref().map(f),
         };
         MonteCarloReport {
@@ -517,6 +531,7 @@ impl MonteCarlo {
                 open_loop: open.quantiles,
                 tracked: tracked.quantiles,
                 lqr_only: lqr.quantiles,
+                replan: replan.map(|r| r.quantiles),
                 observed: observed.map(|o| o.quantiles),
             },
         }
