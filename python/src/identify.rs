@@ -58,6 +58,7 @@ pub fn identify(
         t,
         measured,
         signals,
+        cart_x: None,
     };
     let settings = IdentifySettings {
         g,

@@ -1,5 +1,6 @@
-//! `sta identify --trace FILE.csv`: the plant fitted from a measured free swing
-//! (`sta_identify`, `docs/theory.md` §14.1): the modes (ω, ζ) with 95 % intervals and, for one
+//! `sta identify --trace FILE.csv`: the plant fitted from a measured swing, free or forced by
+//! the cart's measured motion (`sta_identify`, `docs/theory.md` §14.1): the modes (ω, ζ) with
+//! 95 % intervals and, for one
 //! link, its effective length and joint damping, written with `--save-plant FILE.json` as the
 //! plant description every command takes with `--plant-file`.
 
@@ -23,7 +24,8 @@ use crate::sink;
 pub struct IdentifyArgs {
     /// The measured swing: CSV with a header of names with units — `t_s` and `theta_deg` or
     /// `theta_rad` (`theta1_…`, `theta2_…` for a chain), or the load's position `x_load_m`;
-    /// lines starting with `#` are comments.
+    /// optionally the cart's measured position `x_m` (one link: the swing it forces is
+    /// fitted); lines starting with `#` are comments.
     #[arg(long, value_name = "FILE.csv")]
     trace: PathBuf,
     /// Links: 1 fits the exact free swing (length, damping), 2 a hanging double's two modes.

@@ -1,7 +1,8 @@
 //! # sta-identify: the plant from a measured swing
 //!
 //! `docs/theory.md` §14.1 ((T14.1)–(T14.19)): a user knows the rope only roughly. From a
-//! measured free swing ([`Trace`]: θ(t) of a link, or the load's position) this crate fits the
+//! measured swing ([`Trace`]: θ(t) of a link, or the load's position, and for one link
+//! optionally the cart's measured motion, which forces the swing) this crate fits the
 //! modes (ω, ζ) and the plant's parameters — one link's effective length l = g/ω0² and joint
 //! damping β = 2ζω0 m l² on the exact (nonlinear) model, or a chain's modes near rest — by
 //! Levenberg–Marquardt, with 95 % confidence intervals from the Jacobian (residual variance ×
@@ -22,8 +23,24 @@ pub use trace::{Measured, Trace};
 use sta_core::Orientation;
 use sta_design::PlantSpec;
 
-/// The two-sided 95 % quantile of the normal distribution: the intervals are value ± 1.96 σ.
+/// The two-sided 95 % quantile of the normal distribution, the limit of [`t95`] for many
+/// samples.
 pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// The two-sided 95 % quantile of Student's t with `dof` degrees of freedom
+/// (`docs/theory.md` (T14.40)): the intervals are value ± t95(N − P) σ, since σ comes from the
+/// residual variance s² of N residuals less P parameters rather than from a known noise. The
+/// Cornish–Fisher expansion about [`Z95`] to the third order in 1/ν: within 3e-3 of the
+/// tabulated quantile at ν = 5 (2.5706), 2e-4 at 10 and 2e-6 from 30; below 5 degrees of
+/// freedom the quantile of 5 (the fits need far more samples than parameters).
+pub fn t95(dof: usize) -> f64 {
+    let v = dof.max(5) as f64;
+    let z = Z95;
+    let (z3, z5, z7) = (z.powi(3), z.powi(5), z.powi(7));
+    z + (z3 + z) / (4.0 * v)
+        + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * v * v)
+        + (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * v * v * v)
+}
 
 /// What to fit.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,12 +72,14 @@ pub struct Identified {
     pub plant: Option<PlantSpec>,
 }
 
-fn estimate(value: f64, std: f64) -> Estimate {
+/// A figure with its 95 % interval from `dof` degrees of freedom of the residuals.
+fn estimate(value: f64, std: f64, dof: usize) -> Estimate {
+    let k = t95(dof);
     Estimate {
         value,
         std,
-        lo: value - Z95 * std,
-        hi: value + Z95 * std,
+        lo: value - k * std,
+        hi: value + k * std,
     }
 }
 
@@ -108,9 +127,14 @@ fn one_link(trace: &Trace, g: f64, mass: f64) -> Result<Identified, IdentifyErro
             "the signal does not swing (fewer than three crossings of its mean)".into(),
         )
     })?;
-    let model = swing::Swing { trace, g };
+    let accel = trace
+        .cart_x
+        .as_deref()
+        .map_or_else(Vec::new, |x| swing::cart_acceleration(&trace.t, x));
+    let model = swing::Swing { trace, g, accel };
     let scale = [p0[0], 0.01, 0.01, 0.01 * p0[0]];
     let fit = levenberg_marquardt::fit(&model, &p0, &scale)?;
+    let dof = trace.t.len().saturating_sub(p0.len());
     let c = &fit.covariance;
     let (w, z) = (fit.p[0], fit.p[1]);
     let (sw, sz) = (c[(0, 0)].sqrt(), c[(1, 1)].sqrt());
@@ -124,20 +148,26 @@ fn one_link(trace: &Trace, g: f64, mass: f64) -> Result<Identified, IdentifyErro
             .max(0.0)
             .sqrt();
     let mut theta = vec![0.0; trace.t.len()];
-    swing::simulate(&trace.t, &fit.p, &mut theta);
+    swing::simulate(&trace.t, &fit.p, g, &model.accel, &mut theta);
     let amplitude = theta
         .iter()
         .fold(0.0f64, |a, v| a.max(v.abs()))
         .to_degrees();
     let report = IdentifyReport {
-        model: "exact free swing of one hanging link (nonlinear, viscous joint damping)".into(),
+        model: match trace.cart_x {
+            None => "exact free swing of one hanging link (nonlinear, viscous joint damping)",
+            Some(_) => {
+                "exact swing of one hanging link forced by the measured cart (nonlinear, viscous joint damping)"
+            }
+        }
+        .into(),
         samples: trace.t.len(),
         modes: vec![ModeEstimate {
-            omega_rad_s: estimate(w, sw),
-            zeta: estimate(z, sz),
+            omega_rad_s: estimate(w, sw, dof),
+            zeta: estimate(z, sz, dof),
         }],
-        length_m: vec![estimate(l, sl)],
-        damping_n_m_s_rad: vec![estimate(beta, sb)],
+        length_m: vec![estimate(l, sl, dof)],
+        damping_n_m_s_rad: vec![estimate(beta, sb, dof)],
         mass_kg: vec![mass],
         amplitude_deg: amplitude,
         residual_std: fit.residual_std,
@@ -168,6 +198,13 @@ fn one_link(trace: &Trace, g: f64, mass: f64) -> Result<Identified, IdentifyErro
 }
 
 fn chain_modes(trace: &Trace, modes: usize) -> Result<Identified, IdentifyError> {
+    if trace.cart_x.is_some() {
+        return Err(IdentifyError::Trace(
+            "x_m (the cart's motion) is used by the one-link fit; a chain's modes are fitted from \
+             a free swing with the cart at rest"
+                .into(),
+        ));
+    }
     let w0 = modes::frequency_guess(trace, modes);
     if w0.len() < modes {
         return Err(IdentifyError::Trace(format!(
@@ -196,11 +233,12 @@ fn chain_modes(trace: &Trace, modes: usize) -> Result<Identified, IdentifyError>
     }
     linear_amplitudes(trace, modes, &mut p0);
     let fit = levenberg_marquardt::fit(&model, &p0, &scale)?;
+    let dof = (trace.t.len() * signals).saturating_sub(p0.len());
     let c = &fit.covariance;
     let mut found: Vec<ModeEstimate> = (0..modes)
         .map(|k| ModeEstimate {
-            omega_rad_s: estimate(fit.p[2 * k], c[(2 * k, 2 * k)].sqrt()),
-            zeta: estimate(fit.p[2 * k + 1], c[(2 * k + 1, 2 * k + 1)].sqrt()),
+            omega_rad_s: estimate(fit.p[2 * k], c[(2 * k, 2 * k)].sqrt(), dof),
+            zeta: estimate(fit.p[2 * k + 1], c[(2 * k + 1, 2 * k + 1)].sqrt(), dof),
         })
         .collect();
     found.sort_by(|a, b| a.omega_rad_s.value.total_cmp(&b.omega_rad_s.value));
@@ -255,5 +293,25 @@ fn linear_amplitudes(trace: &Trace, modes: usize, p: &mut [f64]) {
                 p[2 * modes + j * cols + c] = x[c];
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::t95;
+
+    #[test]
+    fn the_t_quantile_meets_its_table() {
+        // two-sided 95 % quantiles of Student's t (any statistics table)
+        for (dof, table, within) in [
+            (5, 2.570_582, 3e-3),
+            (10, 2.228_139, 2e-4),
+            (30, 2.042_272, 2e-6),
+            (100, 1.983_972, 2e-6),
+            (1000, 1.962_339, 2e-6),
+        ] {
+            assert!((t95(dof) - table).abs() < within, "{dof}: {}", t95(dof));
+        }
+        assert_eq!(t95(2), t95(5));
     }
 }

@@ -1,8 +1,10 @@
-//! The free swing of one hanging link on the exact model (`docs/theory.md` (T14.1)–(T14.4)):
-//! θ'' = −ω0² sin θ − 2ζω0 θ' (a point mass at the effective length l = g/ω0², the joint's
-//! viscous damping β = 2ζω0 m l², §10.2), integrated by classical Runge–Kutta with at least 400
+//! The swing of one hanging link on the exact model (`docs/theory.md` (T14.1)–(T14.4), and
+//! (T14.41)–(T14.42) when the cart moved): θ'' = −ω0² sin θ − 2ζω0 θ' − (ω0²/g) x0''(t) cos θ
+//! (a point mass at the effective length l = g/ω0², the joint's viscous damping β = 2ζω0 m l²,
+//! §10.2; x0'' = 0 for a free swing), integrated by classical Runge–Kutta with at least 400
 //! steps per period between the samples, observed as θ or as the load's position l sin θ. The
-//! nonlinear period is in the model, so a large-amplitude swing is fitted without bias.
+//! nonlinear period is in the model, so a large-amplitude swing is fitted without bias; the
+//! cart's acceleration is that of the natural cubic spline through its measured positions.
 
 use crate::levenberg_marquardt::Residuals;
 use crate::trace::{Measured, Trace};
@@ -11,15 +13,53 @@ use crate::trace::{Measured, Trace};
 pub(crate) struct Swing<'a> {
     pub trace: &'a Trace,
     pub g: f64,
+    /// The cart's acceleration at the trace's instants, m/s² ([`cart_acceleration`]); empty
+    /// for a free swing.
+    pub accel: Vec<f64>,
 }
 
-/// θ at the trace's instants for parameters `p`, into `out`; `false` outside the domain.
-pub(crate) fn simulate(t: &[f64], p: &[f64], out: &mut [f64]) -> bool {
+/// The second derivative at the knots `t` of the natural cubic spline through `x` (T14.41):
+/// the tridiagonal system h_{i−1} M_{i−1} + 2(h_{i−1} + h_i) M_i + h_i M_{i+1} =
+/// 6((x_{i+1} − x_i)/h_i − (x_i − x_{i−1})/h_{i−1}), M_0 = M_n = 0, by the Thomas algorithm
+/// (diagonally dominant: no pivoting needed). Between the knots the spline's acceleration is
+/// linear in t.
+pub(crate) fn cart_acceleration(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = t.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    // forward sweep over the interior knots 1..n-1
+    let (mut c, mut d) = (vec![0.0; n], vec![0.0; n]);
+    for i in 1..n - 1 {
+        let b = 2.0 * (h[i - 1] + h[i]);
+        let r = 6.0 * ((x[i + 1] - x[i]) / h[i] - (x[i] - x[i - 1]) / h[i - 1]);
+        let den = b - h[i - 1] * c[i - 1];
+        c[i] = h[i] / den;
+        d[i] = (r - h[i - 1] * d[i - 1]) / den;
+    }
+    for i in (1..n - 1).rev() {
+        m[i] = d[i] - c[i] * m[i + 1];
+    }
+    m
+}
+
+/// θ at the trace's instants for parameters `p`, into `out`, the cart accelerating by `accel`
+/// (its values at the instants, linear between them; empty: at rest) (T14.42); `false`
+/// outside the domain.
+pub(crate) fn simulate(t: &[f64], p: &[f64], g: f64, accel: &[f64], out: &mut [f64]) -> bool {
     let (w0, zeta) = (p[0], p[1]);
     if !(w0 > 0.0 && w0.is_finite() && zeta > -1.0 && zeta < 10.0) {
         return false;
     }
-    let f = |th: f64, om: f64| (om, -w0 * w0 * th.sin() - 2.0 * zeta * w0 * om);
+    let per_l = w0 * w0 / g;
+    let f = |th: f64, om: f64, a: f64| {
+        (
+            om,
+            -w0 * w0 * th.sin() - 2.0 * zeta * w0 * om - per_l * a * th.cos(),
+        )
+    };
     let h_max = std::f64::consts::TAU / w0 / 400.0;
     let (mut th, mut om) = (p[2], p[3]);
     out[0] = th;
@@ -27,11 +67,18 @@ pub(crate) fn simulate(t: &[f64], p: &[f64], out: &mut [f64]) -> bool {
         let span = t[i] - t[i - 1];
         let steps = (span / h_max).ceil().max(1.0) as usize;
         let h = span / steps as f64;
-        for _ in 0..steps {
-            let k1 = f(th, om);
-            let k2 = f(th + 0.5 * h * k1.0, om + 0.5 * h * k1.1);
-            let k3 = f(th + 0.5 * h * k2.0, om + 0.5 * h * k2.1);
-            let k4 = f(th + h * k3.0, om + h * k3.1);
+        let (a0, a1) = match accel {
+            [] => (0.0, 0.0),
+            a => (a[i - 1], a[i]),
+        };
+        let at = |s: f64| a0 + (a1 - a0) * s / span;
+        for k in 0..steps {
+            let s = k as f64 * h;
+            let (ua, um, ub) = (at(s), at(s + 0.5 * h), at(s + h));
+            let k1 = f(th, om, ua);
+            let k2 = f(th + 0.5 * h * k1.0, om + 0.5 * h * k1.1, um);
+            let k3 = f(th + 0.5 * h * k2.0, om + 0.5 * h * k2.1, um);
+            let k4 = f(th + h * k3.0, om + h * k3.1, ub);
             th += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
             om += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
         }
@@ -46,7 +93,7 @@ impl Residuals for Swing<'_> {
     }
 
     fn eval(&self, p: &[f64], r: &mut [f64]) -> bool {
-        if !simulate(&self.trace.t, p, r) {
+        if !simulate(&self.trace.t, p, self.g, &self.accel, r) {
             return false;
         }
         let l = self.g / (p[0] * p[0]);

@@ -1,6 +1,7 @@
 //! A measured trace (`docs/theory.md` §14.1): CSV whose header names each column with its unit
 //! — `t_s`, and the angle of a link (`theta_deg`/`theta_rad`, `theta1_…`, `theta2_…` for a
-//! chain, from the vertical) or the load's horizontal position `x_load_m` — read into SI.
+//! chain, from the vertical) or the load's horizontal position `x_load_m`, and optionally the
+//! cart's measured position `x_m` (a forced swing) — read into SI.
 
 use crate::IdentifyError;
 
@@ -22,6 +23,9 @@ pub struct Trace {
     pub measured: Measured,
     /// The signal of each link or of the load: rad for an angle, m for a position.
     pub signals: Vec<Vec<f64>>,
+    /// The cart's measured position at each instant, m (`x_m`), when it moved during the
+    /// trace; `None`: a free swing from a cart at rest.
+    pub cart_x: Option<Vec<f64>>,
 }
 
 /// The most rows a trace may have.
@@ -66,6 +70,7 @@ impl Trace {
                 "no `t_s` column in the header {header:?} (time in seconds)"
             ));
         };
+        let cart = names.iter().position(|n| *n == "x_m");
         let mut columns: Vec<(usize, usize, f64)> = Vec::new();
         let mut measured = None;
         for (i, n) in names.iter().enumerate() {
@@ -92,6 +97,7 @@ impl Trace {
         }
         let mut t = Vec::new();
         let mut signals = vec![Vec::new(); columns.len()];
+        let mut cart_x = Vec::new();
         for (no, line) in lines {
             if t.len() == MAX_ROWS {
                 return bad(format!("more than {MAX_ROWS} rows"));
@@ -119,6 +125,9 @@ impl Trace {
             for (k, &(i, _, factor)) in columns.iter().enumerate() {
                 signals[k].push(cell(i)? * factor);
             }
+            if let Some(i) = cart {
+                cart_x.push(cell(i)?);
+            }
         }
         if t.len() < 20 {
             return bad(format!("{} rows: at least 20 are needed", t.len()));
@@ -127,6 +136,7 @@ impl Trace {
             t,
             measured,
             signals,
+            cart_x: cart.map(|_| cart_x),
         })
     }
 }
@@ -147,5 +157,8 @@ mod tests {
         assert!(Trace::parse("t_s,x\n0,1\n").is_err());
         assert!(Trace::parse("time,theta_deg\n0,1\n").is_err());
         assert!(Trace::parse(&text.replace("0.2,", "0.05,")).is_err());
+        assert_eq!(tr.cart_x, None);
+        let cart = Trace::parse(&text.replace("other", "x_m")).unwrap();
+        assert_eq!(cart.cart_x.as_deref().map(|x| x[4]), Some(7.0));
     }
 }

@@ -44,13 +44,12 @@ fn noisy(y: &[f64], std: f64, seed: u64) -> Vec<f64> {
     y.iter().map(|v| v + std * gaussian(&mut rng)).collect()
 }
 
-/// The truth within the estimate's interval — at 99.9 % (3.29 σ of the reported σ): the suite
-/// checks fifteen figures, and at the reported 95 % one would fall outside by chance in about
-/// every other run of fixed seeds (noise-free, the errors are below 1e-5 of the values) — and
-/// the reported 95 % interval narrower than `widest`.
+/// The truth within the estimate's stated 95 % interval, and that interval narrower than
+/// `widest`. With fixed seeds each case is one draw; that the intervals hold at their stated
+/// level over many draws is `intervals_cover_the_truth_at_their_stated_95_percent`.
 fn inside(name: &str, truth: f64, e: &sta_identify::Estimate, widest: f64) {
     assert!(
-        (e.value - truth).abs() <= 3.29 * e.std,
+        e.lo <= truth && truth <= e.hi,
         "{name}: truth {truth} outside [{}, {}] (estimate {})",
         e.lo,
         e.hi,
@@ -69,6 +68,7 @@ fn angle_trace(t: Vec<f64>, y: Vec<f64>) -> Trace {
         t,
         measured: Measured::Angle,
         signals: vec![y],
+        cart_x: None,
     }
 }
 
@@ -201,4 +201,86 @@ fn a_hanging_doubles_two_modes_are_recovered_from_the_upper_angle() {
         inside("mode zeta", 0.0, &id.report.modes[k].zeta, 0.01);
     }
     assert!(id.plant.is_none());
+}
+
+#[test]
+fn intervals_cover_the_truth_at_their_stated_95_percent() {
+    // 200 noisy traces of one damped swing (20° from rest, l = 1.5 m, 8 s at 40 Hz, noise
+    // 0.2°): each interval should hold the truth in about 95 % of them (binomial σ 1.5 %)
+    let (l, beta, m) = (1.5, 0.05, 1.0);
+    let (t, y) = swing(l, beta, m, 20f64.to_radians(), 8.0, 40.0);
+    let w = (G / l).sqrt();
+    let zeta = beta / (2.0 * m * l * l * w);
+    let runs = 200;
+    let mut covered = [0usize; 4];
+    for seed in 0..runs {
+        let trace = angle_trace(t.clone(), noisy(&y, 0.2f64.to_radians(), 1000 + seed));
+        let r = identify(&trace, &IdentifySettings::default()).unwrap().report;
+        let figures = [
+            (&r.modes[0].omega_rad_s, w),
+            (&r.modes[0].zeta, zeta),
+            (&r.length_m[0], l),
+            (&r.damping_n_m_s_rad[0], beta),
+        ];
+        for (k, (e, truth)) in figures.iter().enumerate() {
+            covered[k] += usize::from(e.lo <= *truth && *truth <= e.hi);
+        }
+    }
+    for (name, c) in ["omega", "zeta", "length", "damping"].iter().zip(covered) {
+        let share = c as f64 / runs as f64;
+        // 95 % ± 3 binomial σ
+        assert!((0.905..=0.995).contains(&share), "{name}: {c} of {runs} covered");
+    }
+}
+
+#[test]
+fn a_swing_forced_by_the_measured_cart_gives_the_length() {
+    // from rest, the cart moves 1 m by x0 = d (10τ³ − 15τ⁴ + 6τ⁵) over 3 s, then stays; the
+    // swing by the midpoint rule with the cart's exact acceleration, l = 2 m, 12 s at 50 Hz
+    let (l, d, tm, rate, secs) = (2.0, 1.0, 3.0, 50.0, 12.0);
+    let x = |t: f64| {
+        let u = (t / tm).clamp(0.0, 1.0);
+        d * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+    };
+    let a = |t: f64| {
+        let u = (t / tm).clamp(0.0, 1.0);
+        if t >= tm {
+            0.0
+        } else {
+            d / (tm * tm) * (60.0 * u - 180.0 * u * u + 120.0 * u * u * u)
+        }
+    };
+    let w2 = G / l;
+    let f = |t: f64, th: f64, om: f64| (om, -w2 * th.sin() - a(t) / l * th.cos());
+    let sub = 400;
+    let h = 1.0 / rate / sub as f64;
+    let (mut th, mut om) = (0.0f64, 0.0f64);
+    let (mut t, mut y, mut xs) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..=(secs * rate) as usize {
+        let ti = i as f64 / rate;
+        t.push(ti);
+        y.push(th);
+        xs.push(x(ti));
+        for k in 0..sub {
+            let s = ti + k as f64 * h;
+            let k1 = f(s, th, om);
+            let mid = f(s + 0.5 * h, th + 0.5 * h * k1.0, om + 0.5 * h * k1.1);
+            th += h * mid.0;
+            om += h * mid.1;
+        }
+    }
+    let noise = 0.05f64.to_radians();
+    let y = noisy(&y, noise, 7);
+    let forced = Trace {
+        cart_x: Some(xs),
+        ..angle_trace(t.clone(), y.clone())
+    };
+    let id = identify(&forced, &IdentifySettings::default()).unwrap();
+    assert!(id.report.model.contains("forced"), "{}", id.report.model);
+    inside("length, forced", l, &id.report.length_m[0], 0.01 * l);
+    inside("omega, forced", w2.sqrt(), &id.report.modes[0].omega_rad_s, 0.01);
+    assert!((id.report.residual_std / noise - 1.0).abs() < 0.15);
+    // the same trace as a free swing misses: its residuals are far above the noise
+    let free = identify(&angle_trace(t, y), &IdentifySettings::default());
+    assert!(free.map_or(true, |f| f.report.residual_std > 3.0 * noise));
 }
