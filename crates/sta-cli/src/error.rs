@@ -26,6 +26,15 @@ pub enum CliError {
     /// The pendulum fell during the simulated move (exit 3; the figures were printed).
     #[error("the pendulum fell at t = {} s (|theta| reached 90 deg): the fictitious angle is undefined", sta_core::figure_text(*.0))]
     Fell(f64),
+    /// The pendulum fell, with a note on this run: its likely cause ("did you mean --system
+    /// hanging?", `fall_hint.rs`) or what a picture leaves out (exit 3).
+    #[error("the pendulum fell at t = {} s (|theta| reached 90 deg): the fictitious angle is undefined; {note}", sta_core::figure_text(*at))]
+    FellNoted {
+        /// When, s.
+        at: f64,
+        /// What the fall means here.
+        note: String,
+    },
     /// A design file that cannot be read, is not valid, or no longer reproduces its design
     /// (exit 2).
     #[error(transparent)]
@@ -61,6 +70,21 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// This fall with `note` added to its line (a hint already there stays first).
+    pub fn with_fall_note(self, note: &str) -> CliError {
+        match self {
+            CliError::Fell(at) => CliError::FellNoted {
+                at,
+                note: note.into(),
+            },
+            CliError::FellNoted { at, note: first } => CliError::FellNoted {
+                at,
+                note: format!("{first}; {note}"),
+            },
+            other => other,
+        }
+    }
+
     /// The process exit code, one rule for every command (README, `sta --help`):
     /// 2 = the input cannot be designed or simulated as asked (bad values or names, limits that
     /// provably cannot be met: an infeasibility certificate or a contradiction),
@@ -89,7 +113,7 @@ impl CliError {
             CliError::Numerical(_) => sta_core::Verdict::Numerical,
             CliError::Io { .. } => sta_core::Verdict::Output,
             CliError::Usage(_) | CliError::DesignFile(_) => sta_core::Verdict::Input,
-            CliError::Fell(_) => return None,
+            CliError::Fell(_) | CliError::FellNoted { .. } => return None,
         })
     }
 }

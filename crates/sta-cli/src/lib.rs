@@ -33,6 +33,7 @@ mod design_file;
 mod drive_grid;
 mod error;
 mod exact_check;
+mod fall_hint;
 mod force_column;
 mod force_input;
 mod gains_file;
