@@ -237,6 +237,17 @@ fn labels(svg: &str) -> Vec<&str> {
         .collect()
 }
 
+/// The title of a strip's first frame: its lines (a long title wraps) before the first
+/// readout, joined.
+fn frame_title(labels: &[&str]) -> String {
+    labels
+        .iter()
+        .take_while(|l| !l.starts_with("t = "))
+        .copied()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 #[test]
 fn animate_draws_every_link_of_a_chain() {
     // a hanging double pendulum: 5 frames of 2 links, a caption with both angles and Θ
@@ -259,10 +270,9 @@ fn animate_draws_every_link_of_a_chain() {
     assert!(text.starts_with("<svg") && !text.contains("<text"));
     assert_eq!(link_lines(&text), 5 * 2);
     let labels = labels(&text);
-    assert!(
-        labels.contains(
-            &"poly:11: hanging double pendulum, l = 1,0.8 m, m = 1,0.5 kg, d = 1 m, tf = 3 s"
-        ),
+    assert_eq!(
+        frame_title(&labels),
+        "poly:11: hanging double pendulum, l = (1, 0.8) m, m = (1, 0.5) kg, d = 1 m, tf = 3 s",
         "{labels:?}"
     );
     let captions: Vec<&str> = labels
@@ -307,11 +317,12 @@ fn animate_draws_every_link_of_a_chain() {
     ]);
     let text = std::fs::read_to_string(&svg3).unwrap();
     assert_eq!(link_lines(&text), 3 * 3);
+    let title = frame_title(&labels(&text));
     assert!(
-        text.contains(
-            "hanging triple pendulum, l = 1.02,0.8,0.6 m, m = 1,1,1 kg (designed for l = 1,0.8,0.6 m, m = 1,1,1 kg)"
+        title.contains(
+            "hanging triple pendulum, l = (1.02, 0.8, 0.6) m, m = (1, 1, 1) kg (designed for l = (1, 0.8, 0.6) m, m = (1, 1, 1) kg)"
         ),
-        "{text}"
+        "{title}"
     );
     // beyond three links the readout gives link 1 and the largest angle
     let svg4 = tmp("chain4.svg");
@@ -419,9 +430,11 @@ fn animate_draws_a_tracked_run() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert_eq!(link_lines(&text), 5);
     let labels = labels(&text);
-    assert!(labels.contains(
-        &"poly7 + TVLQR: inverted pendulum, l = 10.5 m (designed for l = 10 m), d = 2 m, tf = 6 s, settle 2 s"
-    ), "{labels:?}");
+    assert_eq!(
+        frame_title(&labels),
+        "poly7 + TVLQR: inverted pendulum, l = 10.5 m (designed for l = 10 m), d = 2 m, tf = 6 s, settle 2 s",
+        "{labels:?}"
+    );
     let captions: Vec<&str> = labels
         .iter()
         .copied()
@@ -550,7 +563,7 @@ fn plot_draws_every_link_of_a_chain() {
         .iter()
         .find(|l| {
             l.starts_with(
-                "poly:11: hanging double pendulum, l = 1,0.8 m, m = 1,1 kg (plant l = 1.05,0.8 m, m = 1,1 kg)",
+                "poly:11: hanging double pendulum, l = (1, 0.8) m, m = (1, 1) kg (plant l = (1.05, 0.8) m, m = (1, 1) kg)",
             )
         })
         .unwrap_or_else(|| panic!("{labels:?}"));
@@ -604,4 +617,132 @@ fn help_shows_tolerances_in_scientific_notation() {
         "{help}"
     );
     assert!(!help.contains("0.0000000001"));
+}
+
+/// The colour of the first series of a chart (`sta_plot::PALETTE[0]`).
+const FIRST_SERIES: [u8; 3] = [0, 114, 178];
+/// The colour of the track's stops and of a fall's note in `sta animate`.
+const STOP: [u8; 3] = [190, 30, 30];
+
+/// A pixel of the stops' red, or of text in it blended into white.
+fn reddish(c: &[u8]) -> bool {
+    c[0] > 150 && c[1] < 150 && c[2] < 150 && c[0] > c[1] + 60
+}
+
+#[test]
+fn plot_reads_at_the_default_size() {
+    let png = tmp("reads.png");
+    let svg = tmp("reads.svg");
+    for out in [&png, &svg] {
+        ok(&[
+            "plot", "--l", "8,3", "--system", "hanging", "--d", "2", "--tf", "6.123456789",
+            "--out", out.to_str().unwrap(),
+        ]);
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let labels = labels(&text);
+    let title = labels
+        .iter()
+        .find(|l| l.starts_with("poly:11"))
+        .unwrap_or_else(|| panic!("{labels:?}"));
+    // lengths bracketed, masses shown, figures to five digits
+    assert!(
+        title.contains("l = (8, 3) m, m = (1, 1) kg") && title.contains("tf = 6.1235 s"),
+        "{title}"
+    );
+    assert!(!title.contains("6.123456789"), "{title}");
+    // tick labels with the true minus (the swing angle goes negative)
+    let ticks: Vec<&&str> = labels.iter().filter(|l| l.starts_with('\u{2212}')).collect();
+    assert!(!ticks.is_empty(), "{labels:?}");
+    assert!(!labels.iter().any(|l| l.starts_with('-')), "{labels:?}");
+
+    let p = sta_plot::inspect::Picture::read_png(&png).unwrap();
+    assert_eq!((p.width, p.height), (1500, 900));
+    // the title (the first line of text) and the x-axis label under the bottom row ("t (s)",
+    // the last line) at least 12 px of ink
+    let lines = p.text_lines(90);
+    let (first, last) = (lines[0], lines[lines.len() - 1]);
+    assert!(first.1 >= 12, "title {first:?}");
+    assert!(last.1 >= 12, "axis label {last:?}");
+    // tick labels: the digits under the bottom-left panel, 0.73 em of at least a 15 px font
+    let ticks = p.crop(0, last.0 - 40, p.width / 3, last.0).text_lines(90);
+    assert!(ticks.iter().any(|t| t.1 >= 11), "{ticks:?}");
+    // nothing within 4 px of the edge
+    assert_eq!(p.margin_ink(4), 0);
+    // the cart position (top right) runs flat at the end: at least 2 px there, no breaks
+    let panel = p.crop(2 * p.width / 3, 60, p.width, p.height / 2 - 60);
+    let (thinnest, gaps) = panel.line_thickness(FIRST_SERIES).unwrap();
+    assert!(thinnest >= 2 && gaps == 0, "{thinnest} px, {gaps} gaps");
+}
+
+#[test]
+fn animate_frames_read_and_keep_clear_of_the_edge() {
+    // a tracked run of a long hanging double: a long title, a load near the bottom
+    let gif = tmp("reads.gif");
+    ok(&[
+        "animate", "--l", "8,3", "--system", "hanging", "--d", "2", "--tf", "6", "--track",
+        "tracked", "--fps", "4", "--hold", "0", "--out", gif.to_str().unwrap(),
+    ]);
+    let frames = sta_plot::inspect::Picture::read_gif_frames(&gif).unwrap();
+    assert_eq!(frames.len(), 33);
+    for f in frames.iter().step_by(4) {
+        assert_eq!((f.width, f.height), (480, 300));
+        let lines = f.text_lines(90);
+        // the title (two lines when long) and the readout: none below 12 px of ink (each
+        // holds a bracket or a θ, which span the font's height)
+        assert!(lines.len() >= 3, "{lines:?}");
+        for l in &lines[..2] {
+            assert!(l.1 >= 12, "{lines:?}");
+        }
+        assert_eq!(f.margin_ink(4), 0, "something touches the frame");
+    }
+}
+
+#[test]
+fn a_strip_of_a_fall_says_so_and_frames_have_borders() {
+    // an inverted pendulum that falls before the end: 8 frames asked for
+    let png = tmp("fall-strip.png");
+    let (code, _, err) = common::run(&[
+        "animate", "--l", "1", "--d", "2", "--tf", "3", "--frames", "8", "--cols", "4",
+        "--out", png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("fell at t = 2.") && err.contains("the strip shows 7 of the 8 frames asked for"),
+        "{err}"
+    );
+    let p = sta_plot::inspect::Picture::read_png(&png).unwrap();
+    assert_eq!((p.width, p.height), (4 * 480, 2 * 300));
+    // every cell has a grey border, and keeps its drawing 4 px clear inside it
+    for row in 0..2 {
+        for col in 0..4 {
+            let (x0, y0) = (col * 480, row * 300);
+            let border = p.pixel(x0 + 240, y0);
+            assert!(border[0] < 200 && border == [border[0]; 3], "{border:?}");
+            let inner = p.crop(x0 + 3, y0 + 3, x0 + 477, y0 + 297);
+            assert_eq!(inner.margin_ink(4), 0, "cell {row},{col}");
+        }
+    }
+    // the eighth cell says when it fell, in the note's colour
+    let last = p.crop(3 * 480 + 3, 303, 4 * 480 - 3, 597);
+    let noted = last.rgb.chunks(3).filter(|c| reddish(c)).count();
+    assert!(noted > 50, "{noted}");
+}
+
+#[test]
+fn animate_draws_the_track_limits() {
+    let stops = |extra: &[&str]| {
+        let png = tmp(&format!("stops{}.png", extra.len()));
+        let mut args = vec![
+            "animate", "--l", "2", "--system", "hanging", "--d", "1", "--tf", "4", "--frames",
+            "2", "--out", png.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        ok(&args);
+        let p = sta_plot::inspect::Picture::read_png(&png).unwrap();
+        p.rgb.chunks(3).filter(|c| *c == STOP).count()
+    };
+    assert_eq!(stops(&[]), 0);
+    assert!(stops(&["--x-min", "-0.5", "--x-max", "1.5"]) > 100);
 }

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::{Args, ValueEnum};
-use sta_core::{CartMotion, Plant};
+use sta_core::{figure_text, CartMotion, Plant};
 use sta_plot::{AnimationSettings, Scene};
 use sta_sim::FictitiousAngle;
 use sta_track::Run;
@@ -386,15 +386,17 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         format!(" (designed for {})", src.plant.parameters_text())
     };
     let settling = match args.track {
-        Some(_) => format!(", settle {settle} s"),
+        Some(_) => format!(", settle {} s", figure_text(settle)),
         None => String::new(),
     };
     let drawing = plant_spec.drawing()?;
+    let limits = src.spec().choice.limits;
     let scene = Scene {
         title: format!(
-            "{who}: {}{designed_for}, d = {} m, tf = {tf} s{settling}",
+            "{who}: {}{designed_for}, d = {} m, tf = {} s{settling}",
             plant_text(&plant_spec),
-            src.mv.d,
+            figure_text(src.mv.d),
+            figure_text(tf),
         ),
         cart_x: frames.cart_x,
         angles: frames.q,
@@ -403,8 +405,16 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         sigma: drawing.sigma,
         captions,
         marks: vec![0.0, src.mv.d],
+        limits: (limits.x_min, limits.x_max),
+        fell_at: frames.fell_at,
         t: frames.t,
     };
+    let strip = match kind {
+        Kind::Svg => !args.smil,
+        Kind::Png => true,
+        Kind::Gif => false,
+    };
+    let shown = scene.strip_frames_shown(args.frames);
     let size = (args.width, args.height);
     let to_stdout = sink::is_stdout(&args.out);
     let target = if to_stdout {
@@ -438,7 +448,12 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         sink::write_bytes(&args.out, &bytes?)?;
     }
     match frames.fell_at {
-        Some(t) => Err(CliError::Fell(t)),
+        Some(t) if strip && shown < args.frames => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)
+            .with_fall_note(&format!(
+                "the strip shows {shown} of the {} frames asked for",
+                args.frames
+            ))),
+        Some(t) => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)),
         None => Ok(()),
     }
 }

@@ -200,7 +200,7 @@ pub fn plant_noun(plant: &PlantSpec) -> String {
     plant.noun()
 }
 
-/// `inverted double pendulum, l = 1,0.8 m, m = 1,1 kg`: the plant as the titles of pictures
+/// `inverted double pendulum, l = (1, 0.8) m, m = (1, 1) kg`: the plant as the titles of pictures
 /// name it.
 pub fn plant_text(plant: &PlantSpec) -> String {
     format!(

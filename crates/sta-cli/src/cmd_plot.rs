@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use sta_core::figure_text;
 use sta_plot::{LineChart, LineStyle, Panel, Series, PALETTE};
 
 use crate::args::SimArgs;
@@ -150,8 +151,8 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
             );
     }
     let theta_txt = match (outcome.fell_at, outcome.fictitious_angle_deg()) {
-        (Some(t), _) => format!("falls at t = {t:.3} s"),
-        (None, Some(d)) => format!("Θ = {d:.4}°"),
+        (Some(t), _) => format!("falls at t = {} s", figure_text(t)),
+        (None, Some(d)) => format!("Θ = {}°", figure_text(d)),
         (None, None) if outcome.out_of_range() => "Θ out of range".into(),
         (None, None) => "no Θ for this plant".into(),
     };
@@ -161,8 +162,8 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
             designed.name(),
             plant_text(&src.plant),
             plant_spec.parameters_text(),
-            src.mv.d,
-            src.mv.tf
+            figure_text(src.mv.d),
+            figure_text(src.mv.tf)
         ),
         panels: vec![
             theta,
@@ -177,7 +178,7 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     };
     write_chart(&chart, &args.out)?;
     match outcome.fell_at {
-        Some(t) => Err(CliError::Fell(t)),
+        Some(t) => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)),
         None => Ok(()),
     }
 }

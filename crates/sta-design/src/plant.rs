@@ -104,7 +104,7 @@ pub trait PlantKind: Send + Sync + fmt::Debug {
         m
     }
 
-    /// The parameters as a table header gives them (`l = 1,0.8 m`). Default: every parameter
+    /// The parameters as a table header gives them (`l = (1, 0.8) m`). Default: every parameter
     /// given, with its unit.
     fn parameters_text(&self, spec: &PlantSpec) -> String {
         self.parameters()
@@ -128,13 +128,16 @@ pub trait PlantKind: Send + Sync + fmt::Debug {
     }
 }
 
-/// `1,0.8`: a list of numbers as the command line writes it, each to six significant digits
-/// ([`sta_core::header_number_text`]: a derived inertia reads `0.166667`).
+/// `(1, 0.8)`: a list of numbers as headers and pictures give it, each to six significant
+/// digits ([`sta_core::header_number_text`]: a derived inertia reads `0.166667`); one number
+/// alone, `1`. The brackets and the space keep a list from reading as one decimal number
+/// ("8,3" as 8.3) in a font whose comma looks like a point.
 pub fn list_text(v: &[f64]) -> String {
-    v.iter()
-        .map(|&x| sta_core::header_number_text(x))
-        .collect::<Vec<_>>()
-        .join(",")
+    let items: Vec<String> = v.iter().map(|&x| sta_core::header_number_text(x)).collect();
+    match items.as_slice() {
+        [one] => one.clone(),
+        _ => format!("({})", items.join(", ")),
+    }
 }
 
 /// The registered plant kind named `name`; an unknown name is an input error naming the
@@ -393,7 +396,7 @@ impl PlantSpec {
         m
     }
 
-    /// The parameters as a table header gives them: `l = 1,0.8 m, m = 1,1 kg` (masses for
+    /// The parameters as a table header gives them: `l = (1, 0.8) m, m = (1, 1) kg` (masses for
     /// chains only).
     pub fn parameters_text(&self) -> String {
         self.plant_kind()

@@ -21,10 +21,24 @@ use crate::error::{draw_err, PlotError};
 const BOB_LAST: RGBColor = RGBColor(213, 94, 0);
 /// The colour of a rigid bar's centre-of-mass mark.
 const COM_MARK: RGBColor = RGBColor(0, 158, 115);
+/// The colour of the track's stops and of the note of a fall.
+const STOP: RGBColor = RGBColor(190, 30, 30);
+/// The colour of a strip's cell borders.
+const BORDER: RGBColor = RGBColor(120, 120, 120);
+
+/// The frames' font at `size` px.
+fn frame_font(size: f64) -> FontDesc<'static> {
+    ("sans-serif", size.round()).into_font()
+}
+
+/// The note of a fall, as the picture gives it.
+fn fell_text(t: f64) -> String {
+    format!("fell at t = {} s", sta_core::figure_text(t))
+}
 use crate::fonts::ensure_fonts;
 
 /// A sampled move to draw.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Scene {
     /// Title drawn on every frame.
     pub title: String,
@@ -46,7 +60,22 @@ pub struct Scene {
     pub captions: Vec<String>,
     /// Marks on the rail (start and target), m.
     pub marks: Vec<f64>,
+    /// The ends of the cart's track (`--x-min`, `--x-max`), m, drawn as stops on the rail
+    /// when given.
+    pub limits: (Option<f64>, Option<f64>),
+    /// When the pendulum fell, s: the samples end there, and the drawing says so (the last
+    /// frame, and a strip's cells that no sample is left for).
+    pub fell_at: Option<f64>,
 }
+
+/// Text of the frames at 480 px wide, px; never below [`MIN_TEXT_PX`].
+const TEXT_PX: f64 = 14.0;
+/// The smallest text of a frame, px: a title too long for one line at [`TEXT_PX`] wraps
+/// instead of shrinking below it.
+pub const MIN_TEXT_PX: f64 = 12.0;
+/// Blank border of the drawing inside its frame, px at 480 px wide: the load, the cart and
+/// the track stops keep clear of the frame's edge.
+const MARGIN_PX: f64 = 10.0;
 
 /// How to render a [`Scene`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,6 +126,18 @@ impl Scene {
         {
             return bad("centres of mass need finite values");
         }
+        let stops = [self.limits.0, self.limits.1];
+        if stops.iter().flatten().any(|x| !x.is_finite()) {
+            return bad("track limits need finite values");
+        }
+        if let (Some(lo), Some(hi)) = self.limits {
+            if lo >= hi {
+                return bad("the track's lower limit must lie below its upper one");
+            }
+        }
+        if self.fell_at.is_some_and(|t| !t.is_finite()) {
+            return bad("the time of a fall must be finite");
+        }
         let finite = |v: &f64| v.is_finite();
         if !self.t.iter().all(finite)
             || !self.cart_x.iter().all(finite)
@@ -107,42 +148,89 @@ impl Scene {
         Ok(())
     }
 
-    /// The world window `(x0, x1, y0, y1)` that holds every frame, with the aspect of `size`.
-    fn window(&self, size: (u32, u32)) -> (f64, f64, f64, f64) {
+    /// The cart's size and the links' pivot on it, m: `(width, height, top, pivot)`, the
+    /// cart's top edge and the first link's pivot as heights above the rail.
+    fn cart_geometry(&self) -> (f64, f64, f64, f64) {
         let reach: f64 = self.lengths.iter().sum();
-        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
-        for (x, a) in self.cart_x.iter().zip(&self.angles) {
-            let mut px = *x;
-            lo = lo.min(px);
-            hi = hi.max(px);
-            for (l, th) in self.lengths.iter().zip(a) {
-                px += l * th.sin();
-                lo = lo.min(px);
-                hi = hi.max(px);
+        let (cw, ch) = (0.16 * reach, 0.07 * reach);
+        let top = if self.sigma > 0.0 { ch } else { -0.5 * ch };
+        let pivot = if self.sigma > 0.0 { top } else { top - ch };
+        (cw, ch, top, pivot)
+    }
+
+    /// The joints and the load of every link at sample `i`, m, from the pivot on the cart.
+    fn joints(&self, i: usize) -> Vec<(f64, f64)> {
+        let (_, _, _, pivot) = self.cart_geometry();
+        let (mut px, mut py) = (self.cart_x[i], pivot);
+        let mut out = vec![(px, py)];
+        for (l, th) in self.lengths.iter().zip(&self.angles[i]) {
+            (px, py) = (px + l * th.sin(), py + self.sigma * l * th.cos());
+            out.push((px, py));
+        }
+        out
+    }
+
+    /// The box `(x0, x1, y0, y1)`, m, that holds everything drawn in any frame: the cart, every
+    /// joint and load, the rail's marks and the track's stops.
+    fn content(&self) -> (f64, f64, f64, f64) {
+        let reach: f64 = self.lengths.iter().sum();
+        let (cw, ch, top, _) = self.cart_geometry();
+        let (mut x0, mut x1) = (f64::MAX, f64::MIN);
+        let (mut y0, mut y1) = (top - ch - 0.06 * reach, top + 0.06 * reach);
+        for i in 0..self.t.len() {
+            x0 = x0.min(self.cart_x[i] - 0.5 * cw);
+            x1 = x1.max(self.cart_x[i] + 0.5 * cw);
+            for (x, y) in self.joints(i) {
+                (x0, x1) = (x0.min(x), x1.max(x));
+                (y0, y1) = (y0.min(y), y1.max(y));
             }
         }
-        for m in &self.marks {
-            lo = lo.min(*m);
-            hi = hi.max(*m);
+        let stops = [self.limits.0, self.limits.1];
+        for m in self.marks.iter().chain(stops.iter().flatten()) {
+            (x0, x1) = (x0.min(*m), x1.max(*m));
         }
-        let pad = 0.15 * reach.max(hi - lo) + 0.05 * reach;
-        let (x0, x1) = (lo - pad, hi + pad);
-        // vertical: the links and the cart, with room for the text at the top
-        let (ylo, yhi) = if self.sigma > 0.0 {
-            (-0.35 * reach, 1.15 * reach)
-        } else {
-            (-1.15 * reach, 0.35 * reach)
+        // a little of the rail beyond the last thing on it
+        let run = 0.05 * reach.max(x1 - x0);
+        (x0 - run, x1 + run, y0, y1)
+    }
+
+    /// The world window `(x0, x1, y0, y1)`, m, shown in a drawing of `size` px: the content
+    /// with equal scales on both axes and `margin` px clear on every side.
+    fn window(&self, size: (u32, u32), margin: f64) -> (f64, f64, f64, f64) {
+        let (x0, x1, y0, y1) = self.content();
+        let (w, h) = (size.0 as f64, size.1 as f64);
+        let per_px = ((x1 - x0) / (w - 2.0 * margin).max(1.0))
+            .max((y1 - y0) / (h - 2.0 * margin).max(1.0));
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let (hw, hh) = (0.5 * w * per_px, 0.5 * h * per_px);
+        (cx - hw, cx + hw, cy - hh, cy + hh)
+    }
+
+    /// The lines and the size (px) at which `text` fits `room` px in `area`: the frame's text
+    /// size, wrapped after its items (`wrap.rs`) onto at most `lines` lines, or smaller down to
+    /// [`MIN_TEXT_PX`] (then on as many lines as it takes).
+    fn fit<DB: DrawingBackend>(
+        area: &DrawingArea<DB, Shift>,
+        text: &str,
+        room: f64,
+        scale: f64,
+        lines: usize,
+    ) -> (Vec<String>, f64) {
+        let width = |s: &str, size: f64| {
+            area.estimate_text_size(s, &TextStyle::from(frame_font(size)))
+                .map_or(0.0, |(w, _)| w as f64)
         };
-        let (w, h) = (size.0 as f64, size.1 as f64 * 0.78);
-        let (dx, dy) = (x1 - x0, yhi - ylo);
-        // equal scales on both axes
-        if dx / w > dy / h {
-            let grow = dx / w * h - dy;
-            (x0, x1, ylo - 0.5 * grow, yhi + 0.5 * grow)
-        } else {
-            let grow = dy / h * w - dx;
-            (x0 - 0.5 * grow, x1 + 0.5 * grow, ylo, yhi)
+        let wrap = |size: f64| crate::wrap::wrap(text, |l| width(l, size) <= room);
+        let (big, small) = ((TEXT_PX * scale).max(MIN_TEXT_PX), MIN_TEXT_PX.max(scale * MIN_TEXT_PX));
+        let mut size = big;
+        while size > small {
+            let w = wrap(size);
+            if w.len() <= lines && w.iter().all(|l| width(l, size) <= room) {
+                return (w, size);
+            }
+            size -= 0.5;
         }
+        (wrap(small), small)
     }
 
     /// Draws frame `i` into `area`.
@@ -157,35 +245,37 @@ impl Scene {
         area.fill(&WHITE).map_err(draw_err)?;
         let (w, h) = area.dim_in_pixel();
         let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
-        let font = |s: f64| ("sans-serif", (s * scale).round().max(6.0) as u32).into_font();
-        let top = (h as f64 * 0.22) as u32;
-        let (head, body) = area.split_vertically(top);
-        // the title and the readout at 14 px (at 480 px wide), smaller when a long one (a chain
-        // with a plant that differs from the design's) would not fit the frame's width
-        let room = w as f64 - 16.0 * scale;
-        let fitted = |text: &str| {
-            let mut size = 14.0;
-            while size > 8.0 {
-                match head.estimate_text_size(text, &TextStyle::from(font(size))) {
-                    Ok((tw, _)) if tw as f64 > room => size -= 0.5,
-                    _ => break,
-                }
-            }
-            font(size)
-        };
-        head.draw(&Text::new(
-            self.title.clone(),
-            ((8.0 * scale) as i32, (6.0 * scale) as i32),
-            fitted(&self.title),
-        ))
-        .map_err(draw_err)?;
-        head.draw(&Text::new(
-            self.captions[i].clone(),
-            ((8.0 * scale) as i32, (28.0 * scale) as i32),
-            fitted(&self.captions[i]).color(&RGBColor(40, 40, 40)),
-        ))
-        .map_err(draw_err)?;
-        let (x0, x1, y0, y1) = self.window((w, h));
+        let margin = MARGIN_PX * scale.max(0.5);
+        let room = w as f64 - 2.0 * margin;
+        // the title on up to two lines, the readout on one, neither below 12 px
+        let (title, title_px) = Self::fit(area, &self.title, room, scale, 2);
+        let (caption, caption_px) = Self::fit(area, &self.captions[i], room, scale, 1);
+        let mut y = margin * 0.6;
+        for line in &title {
+            area.draw(&Text::new(
+                line.clone(),
+                (margin as i32, y as i32),
+                frame_font(title_px),
+            ))
+            .map_err(draw_err)?;
+            y += 1.25 * title_px;
+        }
+        y += 0.25 * caption_px;
+        for line in &caption {
+            area.draw(&Text::new(
+                line.clone(),
+                (margin as i32, y as i32),
+                frame_font(caption_px).color(&RGBColor(40, 40, 40)),
+            ))
+            .map_err(draw_err)?;
+            y += 1.25 * caption_px;
+        }
+        // below the text: the drawing, then a band for the scale bar and the fall's note
+        let foot = (2.2 * caption_px) as u32;
+        let top = (y as u32).min(h.saturating_sub(foot + 8));
+        let (_, below) = area.split_vertically(top);
+        let (body, foot_area) = below.split_vertically(h.saturating_sub(top + foot));
+        let (x0, x1, y0, y1) = self.window(body.dim_in_pixel(), margin);
         let (bw, bh) = body.dim_in_pixel();
         let to_px = |x: f64, y: f64| -> (i32, i32) {
             (
@@ -195,48 +285,47 @@ impl Scene {
         };
         let reach: f64 = self.lengths.iter().sum();
         let grey = RGBColor(150, 150, 150);
-        // rail and marks
-        let rail_y = 0.0;
+        let thin = (2.0 * scale).max(2.0) as u32;
+        // the rail, within the drawing's margins, and its marks
+        let (rx0, rx1) = (x0 + margin / bw as f64 * (x1 - x0), x1 - margin / bw as f64 * (x1 - x0));
         body.draw(&PathElement::new(
-            vec![to_px(x0, rail_y), to_px(x1, rail_y)],
-            grey.stroke_width((2.0 * scale).max(1.0) as u32),
+            vec![to_px(rx0, 0.0), to_px(rx1, 0.0)],
+            grey.stroke_width(thin),
         ))
         .map_err(draw_err)?;
         for m in &self.marks {
             let tick = 0.06 * reach;
             body.draw(&PathElement::new(
-                vec![to_px(*m, rail_y - tick), to_px(*m, rail_y + tick)],
-                grey.stroke_width((2.0 * scale).max(1.0) as u32),
+                vec![to_px(*m, -tick), to_px(*m, tick)],
+                grey.stroke_width(thin),
             ))
             .map_err(draw_err)?;
         }
+        // the track's stops: a post at each limit, on the side the cart may not pass
+        let (cw, ch, cart_top, _) = self.cart_geometry();
+        for (stop, side) in [(self.limits.0, -1.0), (self.limits.1, 1.0)] {
+            if let Some(x) = stop {
+                let (a, b) = (to_px(x, cart_top + 0.06 * reach), to_px(x, cart_top - ch - 0.06 * reach));
+                let foot_x = to_px(x + side * 0.03 * reach, 0.0).0;
+                body.draw(&Rectangle::new([(a.0, a.1), (foot_x, b.1)], STOP.filled()))
+                    .map_err(draw_err)?;
+            }
+        }
         // cart
         let x = self.cart_x[i];
-        let (cw, ch) = (0.16 * reach, 0.07 * reach);
-        let cart_top = if self.sigma > 0.0 { ch } else { -0.5 * ch };
-        let cart_bottom = cart_top - ch;
         body.draw(&Rectangle::new(
-            [
-                to_px(x - 0.5 * cw, cart_top),
-                to_px(x + 0.5 * cw, cart_bottom),
-            ],
+            [to_px(x - 0.5 * cw, cart_top), to_px(x + 0.5 * cw, cart_top - ch)],
             RGBColor(0, 114, 178).filled(),
         ))
         .map_err(draw_err)?;
         // links
-        let (mut px, mut py) = (
-            x,
-            if self.sigma > 0.0 {
-                cart_top
-            } else {
-                cart_bottom
-            },
-        );
-        let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).max(1.0) as u32);
-        let r = ((5.0 * scale).max(2.0)) as i32;
+        let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).max(2.0) as u32);
+        let r = ((5.0 * scale).max(3.0)) as i32;
         let bar_style = RGBColor(90, 90, 90).stroke_width((7.0 * scale).max(3.0) as u32);
-        for (k, (l, th)) in self.lengths.iter().zip(&self.angles[i]).enumerate() {
-            let (nx, ny) = (px + l * th.sin(), py + self.sigma * l * th.cos());
+        let joints = self.joints(i);
+        for (k, pair) in joints.windows(2).enumerate() {
+            let ((px, py), (nx, ny)) = (pair[0], pair[1]);
+            let th = self.angles[i][k];
             let centre = self.centres_of_mass.get(k).copied().flatten();
             let style = if centre.is_some() {
                 bar_style
@@ -266,23 +355,36 @@ impl Scene {
                         .map_err(draw_err)?;
                 }
             }
-            (px, py) = (nx, ny);
         }
-        // scale bar: 1 m, or the reach rounded
+        // the foot: a scale bar of about half the reach, and the fall on the last frame
         let bar = nice(reach * 0.5);
-        let (bx, by) = (x0 + 0.04 * (x1 - x0), y0 + 0.06 * (y1 - y0));
-        body.draw(&PathElement::new(
-            vec![to_px(bx, by), to_px(bx + bar, by)],
-            BLACK.stroke_width((2.0 * scale).max(1.0) as u32),
-        ))
-        .map_err(draw_err)?;
-        let (tx, ty) = to_px(bx + 0.5 * bar, by);
-        body.draw(&Text::new(
-            format!("{} m", crate::ticks::tick(bar)),
-            (tx, ty - (4.0 * scale) as i32),
-            TextStyle::from(font(11.0)).pos(Pos::new(HPos::Center, VPos::Bottom)),
-        ))
-        .map_err(draw_err)?;
+        let bar_px = (bar / (x1 - x0) * bw as f64).round() as i32;
+        let (_, fh) = foot_area.dim_in_pixel();
+        let (bx, by) = (margin as i32, fh as i32 / 2);
+        foot_area
+            .draw(&PathElement::new(
+                vec![(bx, by), (bx + bar_px, by)],
+                BLACK.stroke_width(thin),
+            ))
+            .map_err(draw_err)?;
+        foot_area
+            .draw(&Text::new(
+                format!("{} m", crate::ticks::tick(bar)),
+                (bx + bar_px + (6.0 * scale) as i32, by),
+                TextStyle::from(frame_font(caption_px)).pos(Pos::new(HPos::Left, VPos::Center)),
+            ))
+            .map_err(draw_err)?;
+        if let (Some(t), true) = (self.fell_at, i + 1 == self.t.len()) {
+            foot_area
+                .draw(&Text::new(
+                    fell_text(t),
+                    (w as i32 - margin as i32, by),
+                    TextStyle::from(frame_font(caption_px))
+                        .color(&STOP)
+                        .pos(Pos::new(HPos::Right, VPos::Center)),
+                ))
+                .map_err(draw_err)?;
+        }
         Ok(())
     }
 
@@ -316,7 +418,9 @@ impl Scene {
     }
 
     /// Draws a strip of `frames` evenly chosen frames (first and last included) in `cols`
-    /// columns into `root`.
+    /// columns into `root`, each in a border. A scene that ends in a fall has fewer samples
+    /// than frames asked for: each sample gets its cell, and the cells left say when the
+    /// pendulum fell, so that the strip never silently shows fewer frames.
     pub fn draw_strip<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
@@ -324,32 +428,82 @@ impl Scene {
         cols: usize,
     ) -> Result<(), PlotError> {
         self.validate()?;
+        ensure_fonts();
         let n = self.t.len();
-        let (frames, cols) = strip_layout(n, frames, cols);
+        let (cells, cols) = self.strip_layout(frames, cols);
+        let shown = cells.min(n);
         root.fill(&WHITE).map_err(draw_err)?;
         for (k, cell) in root
-            .split_evenly((frames.div_ceil(cols), cols))
+            .split_evenly((cells.div_ceil(cols), cols))
             .iter()
             .enumerate()
-            .take(frames)
+            .take(cells)
         {
-            let i = if frames == 1 {
-                n - 1
+            let (w, h) = cell.dim_in_pixel();
+            // the border inside the cell, so that neighbours share no pixel of it
+            let inner = cell.margin(2, 2, 2, 2);
+            if k < shown {
+                let i = if shown == 1 {
+                    n - 1
+                } else if shown < frames {
+                    k
+                } else {
+                    (k * (n - 1) + (shown - 1) / 2) / (shown - 1)
+                };
+                self.draw_frame(&inner, i)?;
             } else {
-                (k * (n - 1) + (frames - 1) / 2) / (frames - 1)
-            };
-            self.draw_frame(cell, i)?;
+                let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
+                let size = (TEXT_PX * scale).max(MIN_TEXT_PX);
+                let note = match self.fell_at {
+                    Some(t) => format!("{}: no frame after it", fell_text(t)),
+                    None => "no frame".to_string(),
+                };
+                let lines = [note, format!("({shown} of the {frames} frames drawn)")];
+                for (j, line) in lines.iter().enumerate() {
+                    cell.draw(&Text::new(
+                        line.clone(),
+                        (w as i32 / 2, h as i32 / 2 + ((j as f64 - 0.5) * 1.4 * size) as i32),
+                        TextStyle::from(frame_font(size))
+                            .color(&STOP)
+                            .pos(Pos::new(HPos::Center, VPos::Center)),
+                    ))
+                    .map_err(draw_err)?;
+                }
+            }
+            cell.draw(&Rectangle::new(
+                [(0, 0), (w as i32 - 1, h as i32 - 1)],
+                BORDER.stroke_width(1),
+            ))
+            .map_err(draw_err)?;
         }
         root.present().map_err(draw_err)
     }
 
     /// Size in px of a strip of `frames` frames of `frame_size` in `cols` columns.
     pub fn strip_size(&self, frames: usize, cols: usize, frame_size: (u32, u32)) -> (u32, u32) {
-        let (frames, cols) = strip_layout(self.t.len(), frames, cols);
+        let (frames, cols) = self.strip_layout(frames, cols);
         (
             frame_size.0 * cols as u32,
             frame_size.1 * frames.div_ceil(cols) as u32,
         )
+    }
+
+    /// The cells of a strip of `frames` frames in `cols` columns: one per frame asked for when
+    /// the scene ends in a fall (the cells without a sample say so), else at most one per
+    /// sample.
+    fn strip_layout(&self, frames: usize, cols: usize) -> (usize, usize) {
+        let n = self.t.len().max(1);
+        let cells = match self.fell_at {
+            Some(_) => frames.max(1),
+            None => frames.clamp(1, n),
+        };
+        (cells, cols.clamp(1, cells))
+    }
+
+    /// Frames of a strip of `frames` that show a sample: fewer than asked for when the
+    /// pendulum fell before the last of them.
+    pub fn strip_frames_shown(&self, frames: usize) -> usize {
+        self.strip_layout(frames, 1).0.min(self.t.len())
     }
 
     /// Writes an animated SVG (SMIL): one group per sample, each visible for one frame at
@@ -441,11 +595,6 @@ impl Scene {
     }
 }
 
-fn strip_layout(n: usize, frames: usize, cols: usize) -> (usize, usize) {
-    let frames = frames.clamp(1, n.max(1));
-    (frames, cols.clamp(1, frames))
-}
-
 /// 1, 2 or 5 times a power of ten, near `v`.
 fn nice(v: f64) -> f64 {
     if !(v.is_finite() && v > 0.0) {
@@ -481,6 +630,7 @@ mod tests {
             centres_of_mass: Vec::new(),
             captions: (0..n).map(|i| format!("t = {i} s, θ = 1°")).collect(),
             marks: vec![0.0, 2.0],
+            ..Default::default()
         }
     }
 

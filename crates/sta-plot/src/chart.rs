@@ -183,7 +183,7 @@ impl Panel {
             .filter(|&i| !self.series[i].label.is_empty())
             .collect();
         // one legend entry: line sample, gap, label (measured in the embedded font)
-        let label_font = TextStyle::from(("sans-serif", px(scale, 15.0)).into_font());
+        let label_font = TextStyle::from(("sans-serif", text_px(scale, LEGEND_PX)).into_font());
         let widest = labelled
             .iter()
             .map(|&i| {
@@ -193,13 +193,13 @@ impl Panel {
             })
             .max()
             .unwrap_or(0);
-        let entry_w = widest + px(scale, 56.0);
-        let row_h = px(scale, 24.0);
+        let entry_w = widest + px(text_scale(scale), 56.0);
+        let row_h = px(text_scale(scale), 24.0);
         let (plot, legend) = match self.legend {
             _ if labelled.is_empty() => (area.clone(), None),
             Legend::Right => {
                 let (a, b) = area.split_horizontally(w.saturating_sub(entry_w.min(w / 2)));
-                (a, Some((b, 1, px(scale, 12.0 + 22.0 + 20.0))))
+                (a, Some((b, 1, px(text_scale(scale), 12.0 + 22.0 + 20.0))))
             }
             Legend::Below => {
                 let (_, h) = area.dim_in_pixel();
@@ -215,10 +215,10 @@ impl Panel {
         };
         let mut builder = ChartBuilder::on(&plot);
         builder
-            .caption(&self.title, ("sans-serif", px(scale, 22.0)))
+            .caption(&self.title, ("sans-serif", text_px(scale, TITLE_PX)))
             .margin(px(scale, 12.0))
-            .x_label_area_size(px(scale, 48.0))
-            .y_label_area_size(px(scale, 70.0));
+            .x_label_area_size(px(text_scale(scale), 52.0))
+            .y_label_area_size(px(text_scale(scale), 80.0));
         if self.log_y {
             let (labelled, light) = log_ticks(y0, y1);
             let y = (y0..y1)
@@ -250,6 +250,8 @@ impl Panel {
         entry_w: u32,
         top: u32,
     ) -> Result<(), PlotError> {
+        // the legend's geometry follows its text, which never shrinks
+        let scale = text_scale(scale);
         let row = px(scale, 24.0) as i32;
         let top = top as i32 + row / 2;
         for (k, &i) in labelled.iter().enumerate() {
@@ -262,7 +264,7 @@ impl Panel {
             let style = ShapeStyle {
                 color: color.to_rgba(),
                 filled: false,
-                stroke_width: px(scale, self.series[i].width as f64).max(1),
+                stroke_width: line_px(scale, self.series[i].width),
             };
             let pts = vec![(x0, y), (x1, y)];
             match dash(kind, scale) {
@@ -276,7 +278,7 @@ impl Panel {
             area.draw(&Text::new(
                 self.series[i].label.clone(),
                 (x1 + px(scale, 8.0) as i32, y),
-                TextStyle::from(("sans-serif", px(scale, 15.0)).into_font()).pos(
+                TextStyle::from(("sans-serif", text_px(scale, LEGEND_PX)).into_font()).pos(
                     plotters::style::text_anchor::Pos::new(
                         plotters::style::text_anchor::HPos::Left,
                         plotters::style::text_anchor::VPos::Center,
@@ -306,8 +308,8 @@ impl Panel {
             .y_desc(&self.y_label)
             .x_label_formatter(&fmt)
             .y_label_formatter(&fmt)
-            .label_style(("sans-serif", px(scale, 15.0)))
-            .axis_desc_style(("sans-serif", px(scale, 17.0)))
+            .label_style(("sans-serif", text_px(scale, TICK_PX)))
+            .axis_desc_style(("sans-serif", text_px(scale, AXIS_PX)))
             .light_line_style(RGBColor(235, 235, 235))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()
@@ -322,7 +324,7 @@ impl Panel {
             let style = ShapeStyle {
                 color: color.to_rgba(),
                 filled: false,
-                stroke_width: px(scale, s.width as f64).max(1),
+                stroke_width: line_px(scale, s.width),
             };
             let clip = |p: &(f64, f64)| (p.0.clamp(x0, x1), p.1.clamp(ylo, yhi));
             let mut first = true;
@@ -387,7 +389,7 @@ impl Panel {
             chart
                 .configure_series_labels()
                 .position(pos)
-                .label_font(("sans-serif", px(scale, 15.0)))
+                .label_font(("sans-serif", text_px(scale, LEGEND_PX)))
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(160, 160, 160))
                 .draw()
@@ -441,6 +443,34 @@ type Span = (f64, f64);
 
 fn px(scale: f64, v: f64) -> u32 {
     (v * scale).round() as u32
+}
+
+/// Text sizes at the default size (800 px per panel), px: none is drawn smaller, however
+/// small the panel, so that every title, label and tick stays at least 12 px high.
+pub const TITLE_PX: f64 = 22.0;
+/// Axis labels, px.
+pub const AXIS_PX: f64 = 18.0;
+/// Tick labels, px (DejaVu's digits are 0.73 em: 11.7 px of ink).
+pub const TICK_PX: f64 = 16.0;
+/// Legend entries, px.
+pub const LEGEND_PX: f64 = 16.0;
+/// The thinnest line of a curve, px: a 1-px line rasterised along a nearly flat stretch
+/// breaks into dots, which make a solid curve look like a dotted or dashed one.
+pub const MIN_LINE_PX: u32 = 2;
+
+/// Text scales up with a large panel, never down with a small one.
+fn text_scale(scale: f64) -> f64 {
+    scale.max(1.0)
+}
+
+/// A text size of `base` px at the default size, for a panel at `scale`.
+fn text_px(scale: f64, base: f64) -> u32 {
+    px(text_scale(scale), base)
+}
+
+/// A curve's line width of `width` px at the default size, for a panel at `scale`.
+fn line_px(scale: f64, width: u32) -> u32 {
+    px(scale, width as f64).max(MIN_LINE_PX)
 }
 
 /// Panels laid out in `rows × cols`, with an optional overall title; written as SVG and PNG.
@@ -503,8 +533,7 @@ impl LineChart {
             root.clone()
         } else {
             let scale = (self.size.0 as f64 / self.cols.max(1) as f64 / 800.0).clamp(0.6, 3.0);
-            root.titled(&self.title, ("sans-serif", (24.0 * scale) as u32))
-                .map_err(draw_err)?
+            self.draw_title(&root, text_px(scale, TITLE_PX + 2.0))?
         };
         let cols = self.cols.clamp(1, self.panels.len());
         let rows = self.panels.len().div_ceil(cols);
@@ -513,6 +542,45 @@ impl LineChart {
         }
         root.present().map_err(draw_err)?;
         Ok(())
+    }
+
+    /// Draws the overall title centred at the top of `root` and returns the area below it. A
+    /// title wider than the picture is set smaller, down to [`LEGEND_PX`], then wrapped after
+    /// its items (`wrap.rs`): it is never cut at the frame's edge.
+    fn draw_title<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        size: u32,
+    ) -> Result<DrawingArea<DB, Shift>, PlotError> {
+        let (w, _) = root.dim_in_pixel();
+        let room = w.saturating_sub(2 * px(1.0, 12.0)) as f64;
+        let width = |text: &str, size: u32| {
+            root.estimate_text_size(text, &TextStyle::from(("sans-serif", size).into_font()))
+                .map_or(0.0, |(w, _)| w as f64)
+        };
+        let smallest = (LEGEND_PX as u32).min(size);
+        let mut size = size;
+        while size > smallest && width(&self.title, size) > room {
+            size -= 1;
+        }
+        let lines = crate::wrap::wrap(&self.title, |l| width(l, size) <= room);
+        let step = (1.3 * size as f64).round() as i32;
+        let top = (0.4 * size as f64).round() as i32;
+        for (k, line) in lines.iter().enumerate() {
+            root.draw(&Text::new(
+                line.clone(),
+                (w as i32 / 2, top + k as i32 * step),
+                TextStyle::from(("sans-serif", size).into_font()).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Top,
+                    ),
+                ),
+            ))
+            .map_err(draw_err)?;
+        }
+        let used = top + lines.len() as i32 * step + top / 2;
+        Ok(root.split_vertically(used.max(0) as u32).1)
     }
 
     /// Writes an SVG file.

@@ -23,11 +23,13 @@ pub mod chart;
 pub mod error;
 pub mod fonts;
 pub mod heatmap;
+pub mod inspect;
 pub mod paper;
 pub mod sensitivity;
 pub mod series;
 pub mod svg_text;
 pub mod ticks;
+mod wrap;
 
 pub use animation::{AnimationSettings, Scene};
 pub use chart::{Legend, LineChart, Panel};

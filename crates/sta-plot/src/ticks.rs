@@ -53,9 +53,20 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
     (labelled, light)
 }
 
-/// A tick label: up to 4 significant digits, no trailing zeros (`1e-4`, `2.5e-6` in
-/// scientific form), never `-0`.
+/// The minus sign of figures (U+2212, which the embedded DejaVu Sans draws as wide as a digit
+/// and on the digits' middle line; the hyphen-minus `-` is a short raised dash that makes
+/// "−80" read "˙80" at tick size).
+pub const MINUS: char = '\u{2212}';
+
+/// A tick label: up to 4 significant digits, no trailing zeros (`1e−4`, `2.5e−6` in
+/// scientific form), never `−0`, negative numbers and exponents with the true minus
+/// [`MINUS`].
 pub fn tick(v: f64) -> String {
+    tick_ascii(v).replace('-', &MINUS.to_string())
+}
+
+/// [`tick`] with the ASCII hyphen-minus.
+fn tick_ascii(v: f64) -> String {
     if v.abs() < 1e-12 {
         return "0".into();
     }
@@ -108,8 +119,8 @@ mod tests {
 
     #[test]
     fn scientific_ticks_drop_trailing_zeros() {
-        assert_eq!(tick(1e-4), "1e-4");
-        assert_eq!(tick(2.5e-6), "2.5e-6");
+        assert_eq!(tick(1e-4), "1e\u{2212}4");
+        assert_eq!(tick(2.5e-6), "2.5e\u{2212}6");
         assert_eq!(tick(1.25e7), "1.25e7");
     }
 
@@ -120,6 +131,7 @@ mod tests {
         assert_eq!(tick(2.5), "2.5");
         assert_eq!(tick(10.0), "10");
         assert_eq!(tick(0.125), "0.125");
-        assert_eq!(tick(-3.0), "-3");
+        assert_eq!(tick(-3.0), "\u{2212}3");
+        assert!(!tick(-80.0).contains('-'));
     }
 }

@@ -305,7 +305,7 @@ mod tests {
         assert_eq!(m["plant_cart_mass"], json!(2.0));
         assert_eq!(
             c.parameters_text(),
-            "l = 1,0.8 m, m = 1,1 kg, damping = 0.1,0.2 N m s/rad, cart_mass = 2 kg"
+            "l = (1, 0.8) m, m = (1, 1) kg, damping = (0.1, 0.2) N m s/rad, cart_mass = 2 kg"
         );
     }
 
