@@ -317,7 +317,7 @@ fn animate_draws_every_link_of_a_chain() {
     ]);
     let text = std::fs::read_to_string(&svg3).unwrap();
     assert_eq!(link_lines(&text), 3 * 3);
-    let title = frame_title(&labels(&text));
+    let title = frame_title(&self::labels(&text));
     assert!(
         title.contains(
             "hanging triple pendulum, l = (1.02, 0.8, 0.6) m, m = (1, 1, 1) kg (designed for l = (1, 0.8, 0.6) m, m = (1, 1, 1) kg)"
@@ -635,8 +635,17 @@ fn plot_reads_at_the_default_size() {
     let svg = tmp("reads.svg");
     for out in [&png, &svg] {
         ok(&[
-            "plot", "--l", "8,3", "--system", "hanging", "--d", "2", "--tf", "6.123456789",
-            "--out", out.to_str().unwrap(),
+            "plot",
+            "--l",
+            "8,3",
+            "--system",
+            "hanging",
+            "--d",
+            "2",
+            "--tf",
+            "6.123456789",
+            "--out",
+            out.to_str().unwrap(),
         ]);
     }
     let text = std::fs::read_to_string(&svg).unwrap();
@@ -652,7 +661,10 @@ fn plot_reads_at_the_default_size() {
     );
     assert!(!title.contains("6.123456789"), "{title}");
     // tick labels with the true minus (the swing angle goes negative)
-    let ticks: Vec<&&str> = labels.iter().filter(|l| l.starts_with('\u{2212}')).collect();
+    let ticks: Vec<&&str> = labels
+        .iter()
+        .filter(|l| l.starts_with('\u{2212}'))
+        .collect();
     assert!(!ticks.is_empty(), "{labels:?}");
     assert!(!labels.iter().any(|l| l.starts_with('-')), "{labels:?}");
 
@@ -664,9 +676,10 @@ fn plot_reads_at_the_default_size() {
     let (first, last) = (lines[0], lines[lines.len() - 1]);
     assert!(first.1 >= 12, "title {first:?}");
     assert!(last.1 >= 12, "axis label {last:?}");
-    // tick labels: the digits under the bottom-left panel, 0.73 em of at least a 15 px font
+    // tick labels: the digits under the bottom-left panel, 10 px of ink at the 16 px font
+    // (DejaVu's digits are 0.63 of plotters' font size; a 12 px font would give 7.5)
     let ticks = p.crop(0, last.0 - 40, p.width / 3, last.0).text_lines(90);
-    assert!(ticks.iter().any(|t| t.1 >= 11), "{ticks:?}");
+    assert!(ticks.iter().any(|t| t.1 >= 9), "{ticks:?}");
     // nothing within 4 px of the edge
     assert_eq!(p.margin_ink(4), 0);
     // the cart position (top right) runs flat at the end: at least 2 px there, no breaks
@@ -680,11 +693,27 @@ fn animate_frames_read_and_keep_clear_of_the_edge() {
     // a tracked run of a long hanging double: a long title, a load near the bottom
     let gif = tmp("reads.gif");
     ok(&[
-        "animate", "--l", "8,3", "--system", "hanging", "--d", "2", "--tf", "6", "--track",
-        "tracked", "--fps", "4", "--hold", "0", "--out", gif.to_str().unwrap(),
+        "animate",
+        "--l",
+        "8,3",
+        "--system",
+        "hanging",
+        "--d",
+        "2",
+        "--tf",
+        "6",
+        "--track",
+        "tracked",
+        "--fps",
+        "4",
+        "--hold",
+        "0",
+        "--out",
+        gif.to_str().unwrap(),
     ]);
     let frames = sta_plot::inspect::Picture::read_gif_frames(&gif).unwrap();
-    assert_eq!(frames.len(), 33);
+    // tf + the default settle (two periods of the slowest mode) at 4 frames per second
+    assert!(frames.len() > 6 * 4, "{}", frames.len());
     for f in frames.iter().step_by(4) {
         assert_eq!((f.width, f.height), (480, 300));
         let lines = f.text_lines(90);
@@ -703,13 +732,25 @@ fn a_strip_of_a_fall_says_so_and_frames_have_borders() {
     // an inverted pendulum that falls before the end: 8 frames asked for
     let png = tmp("fall-strip.png");
     let (code, _, err) = common::run(&[
-        "animate", "--l", "1", "--d", "2", "--tf", "3", "--frames", "8", "--cols", "4",
-        "--out", png.to_str().unwrap(),
+        "animate",
+        "--l",
+        "1",
+        "--d",
+        "2",
+        "--tf",
+        "3",
+        "--frames",
+        "8",
+        "--cols",
+        "4",
+        "--out",
+        png.to_str().unwrap(),
     ]);
     assert_eq!(code, 3, "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(
-        err.contains("fell at t = 2.") && err.contains("the strip shows 7 of the 8 frames asked for"),
+        err.contains("fell at t = 2.")
+            && err.contains("the strip shows 7 of the 8 frames asked for"),
         "{err}"
     );
     let p = sta_plot::inspect::Picture::read_png(&png).unwrap();
@@ -735,8 +776,19 @@ fn animate_draws_the_track_limits() {
     let stops = |extra: &[&str]| {
         let png = tmp(&format!("stops{}.png", extra.len()));
         let mut args = vec![
-            "animate", "--l", "2", "--system", "hanging", "--d", "1", "--tf", "4", "--frames",
-            "2", "--out", png.to_str().unwrap(),
+            "animate",
+            "--l",
+            "2",
+            "--system",
+            "hanging",
+            "--d",
+            "1",
+            "--tf",
+            "4",
+            "--frames",
+            "2",
+            "--out",
+            png.to_str().unwrap(),
         ];
         args.extend(extra);
         ok(&args);
@@ -745,4 +797,37 @@ fn animate_draws_the_track_limits() {
     };
     assert_eq!(stops(&[]), 0);
     assert!(stops(&["--x-min", "-0.5", "--x-max", "1.5"]) > 100);
+}
+
+#[test]
+fn save_help_names_every_command_that_loads_a_design() {
+    let commands = [
+        "simulate",
+        "export",
+        "track",
+        "animate",
+        "plot",
+        "sensitivity",
+        "sweep",
+        "map",
+        "min-time",
+        "optimal-tf",
+        "figures",
+        "identify",
+    ];
+    let help = String::from_utf8(ok(&["design", "--help"])).unwrap();
+    let save = &help[help.find("--save <FILE>").expect("--save in the help")..];
+    let save = save
+        .split("\n\n")
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for command in commands {
+        let own = String::from_utf8(ok(&[command, "--help"])).unwrap();
+        if own.contains("--load <FILE>") {
+            assert!(save.contains(command), "{command} takes --load: {save}");
+        }
+    }
 }

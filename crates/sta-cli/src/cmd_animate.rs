@@ -448,12 +448,23 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         sink::write_bytes(&args.out, &bytes?)?;
     }
     match frames.fell_at {
-        Some(t) if strip && shown < args.frames => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)
-            .with_fall_note(&format!(
-                "the strip shows {shown} of the {} frames asked for",
-                args.frames
-            ))),
-        Some(t) => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)),
+        Some(t) if strip && shown < args.frames => {
+            Err(
+                crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t).with_fall_note(
+                    &format!(
+                        "the strip shows {shown} of the {} frames asked for",
+                        args.frames
+                    ),
+                ),
+            )
+        }
+        Some(t) => Err(crate::fall_hint::fell(
+            &src,
+            &args.sim,
+            &*plant,
+            &plant_spec,
+            t,
+        )),
         None => Ok(()),
     }
 }

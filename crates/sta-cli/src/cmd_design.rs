@@ -28,8 +28,8 @@ pub struct DesignArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
-    /// Also write the design to this file (JSON) for `simulate --load` and `export --load`;
-    /// `-` writes it to standard output instead of the report.
+    /// Also write the design to this file (JSON) for the `--load` of simulate, export, track,
+    /// animate, plot and sensitivity; `-` writes it to standard output instead of the report.
     #[arg(long, value_name = "FILE")]
     save: Option<std::path::PathBuf>,
 }

@@ -178,7 +178,13 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     };
     write_chart(&chart, &args.out)?;
     match outcome.fell_at {
-        Some(t) => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)),
+        Some(t) => Err(crate::fall_hint::fell(
+            &src,
+            &args.sim,
+            &*plant,
+            &plant_spec,
+            t,
+        )),
         None => Ok(()),
     }
 }

@@ -142,7 +142,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             write_trace(path, motion, &trace, forces.as_deref())?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {
-                    Some(t) => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)),
+                    Some(t) => Err(crate::fall_hint::fell(
+                        &src,
+                        &args.sim,
+                        &*plant,
+                        &plant_spec,
+                        t,
+                    )),
                     None => Ok(()),
                 };
             }
@@ -208,7 +214,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
     }
     match outcome.fell_at {
-        Some(t) => Err(crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t)),
+        Some(t) => Err(crate::fall_hint::fell(
+            &src,
+            &args.sim,
+            &*plant,
+            &plant_spec,
+            t,
+        )),
         None => Ok(()),
     }
 }

@@ -44,20 +44,27 @@ pub fn fell(
 /// Whether the move of `src`, designed and simulated with every link hanging, ends standing
 /// (any failure on the way answers no: the hint is only given when it is known to help).
 fn hanging_holds(src: &Resolved, sim: &SimArgs, plant_spec: &PlantSpec) -> bool {
+    hanging_run(src, sim, plant_spec).unwrap_or(false)
+}
+
+/// The hanging run of [`hanging_holds`]: `Some(true)` when it ends standing, `None` when it
+/// could not be designed or simulated.
+fn hanging_run(src: &Resolved, sim: &SimArgs, plant_spec: &PlantSpec) -> Option<bool> {
     let hanging = Resolved {
         plant: src.plant.clone().with_system(Orientation::Hanging),
         mv: src.mv.clone(),
         choice: src.choice.clone(),
     };
-    let run = || -> Option<bool> {
-        let designed = hanging.design().ok()?;
-        let plant = plant_spec
-            .clone()
-            .with_system(Orientation::Hanging)
-            .build()
-            .ok()?;
-        let outcome = sim.simulator().ok()?.simulate(designed.motion(), &*plant).ok()?;
-        Some(outcome.fell_at.is_none())
-    };
-    run().unwrap_or(false)
+    let designed = hanging.design().ok()?;
+    let plant = plant_spec
+        .clone()
+        .with_system(Orientation::Hanging)
+        .build()
+        .ok()?;
+    let outcome = sim
+        .simulator()
+        .ok()?
+        .simulate(designed.motion(), &*plant)
+        .ok()?;
+    Some(outcome.fell_at.is_none())
 }

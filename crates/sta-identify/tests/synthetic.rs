@@ -215,7 +215,9 @@ fn intervals_cover_the_truth_at_their_stated_95_percent() {
     let mut covered = [0usize; 4];
     for seed in 0..runs {
         let trace = angle_trace(t.clone(), noisy(&y, 0.2f64.to_radians(), 1000 + seed));
-        let r = identify(&trace, &IdentifySettings::default()).unwrap().report;
+        let r = identify(&trace, &IdentifySettings::default())
+            .unwrap()
+            .report;
         let figures = [
             (&r.modes[0].omega_rad_s, w),
             (&r.modes[0].zeta, zeta),
@@ -229,7 +231,10 @@ fn intervals_cover_the_truth_at_their_stated_95_percent() {
     for (name, c) in ["omega", "zeta", "length", "damping"].iter().zip(covered) {
         let share = c as f64 / runs as f64;
         // 95 % ± 3 binomial σ
-        assert!((0.905..=0.995).contains(&share), "{name}: {c} of {runs} covered");
+        assert!(
+            (0.905..=0.995).contains(&share),
+            "{name}: {c} of {runs} covered"
+        );
     }
 }
 
@@ -278,9 +283,15 @@ fn a_swing_forced_by_the_measured_cart_gives_the_length() {
     let id = identify(&forced, &IdentifySettings::default()).unwrap();
     assert!(id.report.model.contains("forced"), "{}", id.report.model);
     inside("length, forced", l, &id.report.length_m[0], 0.01 * l);
-    inside("omega, forced", w2.sqrt(), &id.report.modes[0].omega_rad_s, 0.01);
+    inside(
+        "omega, forced",
+        w2.sqrt(),
+        &id.report.modes[0].omega_rad_s,
+        0.01,
+    );
     assert!((id.report.residual_std / noise - 1.0).abs() < 0.15);
     // the same trace as a free swing misses: its residuals are far above the noise
-    let free = identify(&angle_trace(t, y), &IdentifySettings::default());
-    assert!(free.map_or(true, |f| f.report.residual_std > 3.0 * noise));
+    if let Ok(free) = identify(&angle_trace(t, y), &IdentifySettings::default()) {
+        assert!(free.report.residual_std > 3.0 * noise);
+    }
 }

@@ -68,11 +68,12 @@ pub struct Scene {
     pub fell_at: Option<f64>,
 }
 
-/// Text of the frames at 480 px wide, px; never below [`MIN_TEXT_PX`].
-const TEXT_PX: f64 = 14.0;
-/// The smallest text of a frame, px: a title too long for one line at [`TEXT_PX`] wraps
+/// Text of the frames at 480 px wide, px (plotters' size: a line with brackets inks 0.75 of
+/// it, 12 px); never below [`MIN_TEXT_PX`].
+const TEXT_PX: f64 = 16.0;
+/// The smallest text of a frame, px: a title too long for its lines at [`TEXT_PX`] wraps
 /// instead of shrinking below it.
-pub const MIN_TEXT_PX: f64 = 12.0;
+pub const MIN_TEXT_PX: f64 = 15.0;
 /// Blank border of the drawing inside its frame, px at 480 px wide: the load, the cart and
 /// the track stops keep clear of the frame's edge.
 const MARGIN_PX: f64 = 10.0;
@@ -199,8 +200,8 @@ impl Scene {
     fn window(&self, size: (u32, u32), margin: f64) -> (f64, f64, f64, f64) {
         let (x0, x1, y0, y1) = self.content();
         let (w, h) = (size.0 as f64, size.1 as f64);
-        let per_px = ((x1 - x0) / (w - 2.0 * margin).max(1.0))
-            .max((y1 - y0) / (h - 2.0 * margin).max(1.0));
+        let per_px =
+            ((x1 - x0) / (w - 2.0 * margin).max(1.0)).max((y1 - y0) / (h - 2.0 * margin).max(1.0));
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let (hw, hh) = (0.5 * w * per_px, 0.5 * h * per_px);
         (cx - hw, cx + hw, cy - hh, cy + hh)
@@ -221,7 +222,10 @@ impl Scene {
                 .map_or(0.0, |(w, _)| w as f64)
         };
         let wrap = |size: f64| crate::wrap::wrap(text, |l| width(l, size) <= room);
-        let (big, small) = ((TEXT_PX * scale).max(MIN_TEXT_PX), MIN_TEXT_PX.max(scale * MIN_TEXT_PX));
+        let (big, small) = (
+            (TEXT_PX * scale).max(MIN_TEXT_PX),
+            MIN_TEXT_PX.max(scale * MIN_TEXT_PX),
+        );
         let mut size = big;
         while size > small {
             let w = wrap(size);
@@ -247,10 +251,11 @@ impl Scene {
         let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
         let margin = MARGIN_PX * scale.max(0.5);
         let room = w as f64 - 2.0 * margin;
-        // the title on up to two lines, the readout on one, neither below 12 px
-        let (title, title_px) = Self::fit(area, &self.title, room, scale, 2);
+        // the title on up to three lines, the readout on one, neither below 15 px
+        let (title, title_px) = Self::fit(area, &self.title, room, scale, 3);
         let (caption, caption_px) = Self::fit(area, &self.captions[i], room, scale, 1);
-        let mut y = margin * 0.6;
+        // glyphs ink a little above their text box: a full margin keeps them off the edge
+        let mut y = margin;
         for line in &title {
             area.draw(&Text::new(
                 line.clone(),
@@ -285,9 +290,12 @@ impl Scene {
         };
         let reach: f64 = self.lengths.iter().sum();
         let grey = RGBColor(150, 150, 150);
-        let thin = (2.0 * scale).max(2.0) as u32;
+        let thin = (2.0 * scale).round().max(2.0) as u32;
         // the rail, within the drawing's margins, and its marks
-        let (rx0, rx1) = (x0 + margin / bw as f64 * (x1 - x0), x1 - margin / bw as f64 * (x1 - x0));
+        let (rx0, rx1) = (
+            x0 + margin / bw as f64 * (x1 - x0),
+            x1 - margin / bw as f64 * (x1 - x0),
+        );
         body.draw(&PathElement::new(
             vec![to_px(rx0, 0.0), to_px(rx1, 0.0)],
             grey.stroke_width(thin),
@@ -305,7 +313,10 @@ impl Scene {
         let (cw, ch, cart_top, _) = self.cart_geometry();
         for (stop, side) in [(self.limits.0, -1.0), (self.limits.1, 1.0)] {
             if let Some(x) = stop {
-                let (a, b) = (to_px(x, cart_top + 0.06 * reach), to_px(x, cart_top - ch - 0.06 * reach));
+                let (a, b) = (
+                    to_px(x, cart_top + 0.06 * reach),
+                    to_px(x, cart_top - ch - 0.06 * reach),
+                );
                 let foot_x = to_px(x + side * 0.03 * reach, 0.0).0;
                 body.draw(&Rectangle::new([(a.0, a.1), (foot_x, b.1)], STOP.filled()))
                     .map_err(draw_err)?;
@@ -314,14 +325,17 @@ impl Scene {
         // cart
         let x = self.cart_x[i];
         body.draw(&Rectangle::new(
-            [to_px(x - 0.5 * cw, cart_top), to_px(x + 0.5 * cw, cart_top - ch)],
+            [
+                to_px(x - 0.5 * cw, cart_top),
+                to_px(x + 0.5 * cw, cart_top - ch),
+            ],
             RGBColor(0, 114, 178).filled(),
         ))
         .map_err(draw_err)?;
         // links
-        let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).max(2.0) as u32);
-        let r = ((5.0 * scale).max(3.0)) as i32;
-        let bar_style = RGBColor(90, 90, 90).stroke_width((7.0 * scale).max(3.0) as u32);
+        let link_style = RGBColor(40, 40, 40).stroke_width((3.0 * scale).round().max(2.0) as u32);
+        let r = (5.0 * scale).round().max(3.0) as i32;
+        let bar_style = RGBColor(90, 90, 90).stroke_width((7.0 * scale).round().max(3.0) as u32);
         let joints = self.joints(i);
         for (k, pair) in joints.windows(2).enumerate() {
             let ((px, py), (nx, ny)) = (pair[0], pair[1]);
@@ -462,7 +476,10 @@ impl Scene {
                 for (j, line) in lines.iter().enumerate() {
                     cell.draw(&Text::new(
                         line.clone(),
-                        (w as i32 / 2, h as i32 / 2 + ((j as f64 - 0.5) * 1.4 * size) as i32),
+                        (
+                            w as i32 / 2,
+                            h as i32 / 2 + ((j as f64 - 0.5) * 1.4 * size) as i32,
+                        ),
                         TextStyle::from(frame_font(size))
                             .color(&STOP)
                             .pos(Pos::new(HPos::Center, VPos::Center)),

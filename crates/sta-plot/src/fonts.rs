@@ -81,7 +81,11 @@ mod tests {
     fn the_true_minus_has_a_glyph_as_wide_as_a_digit_on_the_digits_middle() {
         use ab_glyph::Font;
         let font = ab_glyph::FontRef::try_from_slice(DEJAVU_SANS).unwrap();
-        assert_ne!(font.glyph_id(crate::ticks::MINUS).0, 0, "U+2212 is in the font");
+        assert_ne!(
+            font.glyph_id(crate::ticks::MINUS).0,
+            0,
+            "U+2212 is in the font"
+        );
         assert!(ensure_fonts());
         let (minus, top, bottom) = ink_box("\u{2212}");
         let (hyphen, _, _) = ink_box("-");
@@ -92,6 +96,9 @@ mod tests {
         // a bar, level with the middle of the digits
         assert!(bottom - top <= 4, "{top}..{bottom}");
         let middle = (digit_top + digit_bottom) / 2;
-        assert!(top <= middle + 2 && bottom + 2 >= middle, "{top}..{bottom} vs {middle}");
+        assert!(
+            top <= middle + 2 && bottom + 2 >= middle,
+            "{top}..{bottom} vs {middle}"
+        );
     }
 }

@@ -120,7 +120,8 @@ impl Picture {
         let mut n = 0;
         for y in 0..self.height {
             for x in 0..self.width {
-                let edge = x < band || y < band || x + band >= self.width || y + band >= self.height;
+                let edge =
+                    x < band || y < band || x + band >= self.width || y + band >= self.height;
                 if edge && self.pixel(x, y) != [255, 255, 255] {
                     n += 1;
                 }
@@ -155,7 +156,8 @@ mod tests {
     use crate::{LineChart, LineStyle, Panel, Series};
 
     fn chart_png(chart: &LineChart, name: &str) -> Picture {
-        let path = std::env::temp_dir().join(format!("sta-inspect-{name}-{}.png", std::process::id()));
+        let path =
+            std::env::temp_dir().join(format!("sta-inspect-{name}-{}.png", std::process::id()));
         chart.write_png(&path).unwrap();
         let p = Picture::read_png(&path).unwrap();
         std::fs::remove_file(&path).ok();
@@ -164,15 +166,16 @@ mod tests {
 
     #[test]
     fn measures_text_margins_and_lines() {
-        // a flat solid line at y = 0 and a sloped dashed one, in a small panel
+        // a flat solid line at y = 0 and a sloped dashed one above it, in a small panel
         let x: Vec<f64> = (0..400).map(|i| i as f64 / 399.0).collect();
         let flat = vec![0.0; x.len()];
+        let sloped: Vec<f64> = x.iter().map(|v| 1.0 + v).collect();
         let colour = crate::PALETTE[0];
         let chart = LineChart::single(
             Panel::new("(a) title", "t (s)", "y (m)")
                 .with(Series::from_xy("", &x, &flat).color(colour))
-                .with(Series::from_xy("", &x, &x).style(LineStyle::Dashed))
-                .y_range(-1.0, 2.0),
+                .with(Series::from_xy("", &x, &sloped).style(LineStyle::Dashed))
+                .y_range(-1.0, 2.5),
         )
         .size(400, 300);
         let p = chart_png(&chart, "flat");

@@ -51,11 +51,17 @@ mod tests {
     fn breaks_after_items_and_keeps_each_whole() {
         let fits = |s: &str| s.chars().count() <= 30;
         let lines = wrap("hanging double, l = (8, 3) m, d = 2 m, tf = 6 s", fits);
-        assert_eq!(lines, ["hanging double, l = (8, 3) m,", "d = 2 m, tf = 6 s"]);
+        assert_eq!(
+            lines,
+            ["hanging double, l = (8, 3) m,", "d = 2 m, tf = 6 s"]
+        );
         assert!(lines.iter().all(|l| fits(l)));
         // an item longer than a line goes at its spaces
         let lines = wrap("a very long item without any comma at all in it", fits);
-        assert!(lines.len() == 2 && lines.iter().all(|l| fits(l)), "{lines:?}");
+        assert!(
+            lines.len() == 2 && lines.iter().all(|l| fits(l)),
+            "{lines:?}"
+        );
         assert_eq!(wrap("short", fits), ["short"]);
     }
 }
