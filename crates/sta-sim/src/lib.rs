@@ -13,6 +13,7 @@
 #![warn(missing_docs)]
 
 pub mod dop853;
+mod ends;
 mod error;
 mod fictitious;
 mod force;
@@ -26,6 +27,7 @@ mod settings;
 mod simulator;
 mod tracker;
 
+pub use ends::EndStateError;
 pub use error::SimError;
 pub use fictitious::FictitiousAngle;
 pub use force_driven::ForceDrivenOutcome;
@@ -34,5 +36,7 @@ pub use hermite::Quintic;
 pub use hoist::{simulate_hoist, HoistOutcome, HoistTrace};
 pub use models::FALL_ANGLE;
 pub use outcome::{ForceFigures, LinearOutcome, LinkOutcome, LinkTrace, Outcome, Stats, Trace};
-pub use settings::{ErrorControl, Formulation, Method, SimSettings, MAX_TOLERANCE, MIN_ATOL};
+pub use settings::{
+    ErrorControl, FallRule, Formulation, Method, SimSettings, MAX_TOLERANCE, MIN_ATOL,
+};
 pub use simulator::Simulator;

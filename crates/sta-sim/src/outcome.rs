@@ -5,6 +5,7 @@
 
 use serde::Serialize;
 
+use crate::ends::EndStateError;
 use crate::fictitious::FictitiousAngle;
 use crate::settings::{ErrorControl, Formulation};
 
@@ -73,6 +74,11 @@ pub struct Outcome {
     /// flattened into the report.
     #[serde(flatten)]
     pub force: Option<ForceFigures>,
+    /// How far the run ended from the end state, when the simulator was given a boundary
+    /// ([`Simulator::between`](crate::Simulator::between)); Θ and the excitation are then
+    /// measured relative to that end state (T12.9).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_state_error: Option<EndStateError>,
 }
 
 /// The force on the cart over a run (`docs/theory.md` §10), for a plant whose cart has a mass.
@@ -142,6 +148,10 @@ pub struct LinearOutcome {
     /// [`Plant::cart_force_model`](sta_core::Plant::cart_force_model)), when the cart has a mass.
     #[serde(flatten)]
     pub force: Option<ForceFigures>,
+    /// How far the linear model ended from the end state, when the simulator was given a
+    /// boundary (T12.9).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_state_error: Option<EndStateError>,
 }
 
 /// The sampled series of one coordinate.

@@ -97,6 +97,28 @@ pub enum ErrorControl {
     Final,
 }
 
+/// When a fall ends an exact run (the fall rule: some |θ_i| reaching 90° on a plant that can
+/// fall, [`Plant::fallen`](sta_core::Plant::fallen)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum FallRule {
+    /// The rule ends the run, unless the run starts beyond it (a swing-up from θ = 180° on
+    /// an inverted plant, `docs/theory.md` (T12.10)): such a run is judged by its end state
+    /// only. The default.
+    #[default]
+    Auto,
+    /// No fall ends the run: it is judged by its end state only.
+    Off,
+}
+
+impl FallRule {
+    /// Whether the rule applies to a run whose start state `fallen_at_start` already is
+    /// beyond the fall angle.
+    pub fn applies(self, fallen_at_start: bool) -> bool {
+        self == FallRule::Auto && !fallen_at_start
+    }
+}
+
 /// Settings of a [`Simulator`](crate::Simulator).
 ///
 /// | setting | default | meaning |
@@ -108,6 +130,7 @@ pub enum ErrorControl {
 /// | `error_control` | [`ErrorControl::Auto`] | tolerances per step, or on the final state |
 /// | `max_steps` | `100_000` | accepted-step budget |
 /// | `error_estimate` | `false` | also run at `rtol/100`, `atol/100` and report the difference in Θ |
+/// | `fall_rule` | [`FallRule::Auto`] | whether a fall ends the run (not one that starts beyond it) |
 ///
 /// ```
 /// use sta_sim::{Method, SimSettings};
@@ -135,6 +158,9 @@ pub struct SimSettings {
     /// (or more) the cost.
     #[serde(default)]
     pub error_estimate: bool,
+    /// Whether a fall ends a run ([`FallRule`]).
+    #[serde(default)]
+    pub fall_rule: FallRule,
 }
 
 impl Default for SimSettings {
@@ -147,6 +173,7 @@ impl Default for SimSettings {
             error_control: ErrorControl::Auto,
             max_steps: 100_000,
             error_estimate: false,
+            fall_rule: FallRule::Auto,
         }
     }
 }
@@ -180,6 +207,11 @@ impl SimSettings {
     /// Asks for the error estimate of Θ (a second run at a tighter tolerance).
     pub fn error_estimate(mut self, on: bool) -> Self {
         self.error_estimate = on;
+        self
+    }
+    /// Sets when a fall ends a run.
+    pub fn fall_rule(mut self, rule: FallRule) -> Self {
+        self.fall_rule = rule;
         self
     }
     /// Sets the step budget.

@@ -16,9 +16,10 @@
 //! (`tracker.rs`) watches every accepted step; the models (`models.rs`) are the right-hand sides.
 
 use ode_solvers::{DVector, Dop853, Dopri5, System};
-use sta_core::{CartMotion, Kernel, Plant, MAX_COORDINATES};
+use sta_core::{Boundary, CartMotion, Kernel, Plant, MAX_COORDINATES};
 
 use crate::dop853;
+use crate::ends::Ends;
 use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
 use crate::force::{self, ForceOf, StepLog};
@@ -54,6 +55,8 @@ use crate::tracker::{Samples, Tracker};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Simulator {
     settings: SimSettings,
+    /// The start every run begins at and the end it is judged against (rest by default).
+    ends: Ends,
 }
 
 /// Calls `$self.$f::<N, 2N>($args)` for the plant's number of coordinates `$n` (1..=8).
@@ -81,7 +84,50 @@ impl Simulator {
     /// A simulator with checked settings.
     pub fn new(settings: SimSettings) -> Result<Self, SimError> {
         settings.validate()?;
-        Ok(Self { settings })
+        Ok(Self {
+            settings,
+            ends: Ends::default(),
+        })
+    }
+
+    /// The same simulator with every run (exact, linear, trace, force) started at
+    /// `boundary.start`'s link angles and rates and judged against `boundary.end`
+    /// (`docs/theory.md` (T12.8)–(T12.9)): [`Outcome::end_state_error`] and
+    /// [`LinearOutcome::end_state_error`] are reported, and Θ and the excitation are measured
+    /// of the final state's deviation from the end state. The cart's own start (x, v, a) is
+    /// the motion's: a design between the boundary's states starts there.
+    ///
+    /// ```
+    /// use sta_core::{bases::Polynomial, Boundary, LinearDesign, Move, Pendulum};
+    /// use sta_sim::{SimSettings, Simulator};
+    ///
+    /// let pendulum = Pendulum::new(5.0)?.with_orientation(sta_core::Orientation::Hanging);
+    /// let mv = Move::new(10.0, 8.0)?;
+    /// let mut b = Boundary::rest_to_rest(&mv);
+    /// b.start.theta = vec![5f64.to_radians()];
+    /// b.start.omega = vec![-3f64.to_radians()];
+    /// let design = LinearDesign::new(pendulum, mv, Polynomial::paper()).with_boundary(b.clone())?.solve()?;
+    /// let sim = Simulator::new(SimSettings::default().rtol(1e-12).atol(1e-15))?.between(&b)?;
+    /// let lin = sim.simulate_linear(&design, &pendulum)?;
+    /// assert!(lin.end_state_error.unwrap().max_link() < 1e-10);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn between(mut self, boundary: &Boundary) -> Result<Self, SimError> {
+        self.ends = Ends::of(boundary)?;
+        Ok(self)
+    }
+
+    /// The start state's link angles and rates for a plant of `n` coordinates (rad, rad/s).
+    fn start(&self, n: usize) -> Result<(&[f64], &[f64]), SimError> {
+        if !self.ends.fits(n) {
+            return Err(SimError::InvalidInput {
+                name: "boundary",
+                value: n as f64,
+                reason: "gives more link angles or rates than the plant has coordinates",
+            });
+        }
+        let n = n.min(MAX_COORDINATES);
+        Ok((&self.ends.q0[..n], &self.ends.qd0[..n]))
     }
 
     /// The settings.
@@ -134,16 +180,15 @@ impl Simulator {
         }
     }
 
-    /// Simulates the exact model from rest and returns the final figures.
+    /// Simulates the exact model from the start state (rest unless
+    /// [`between`](Simulator::between) gave one) and returns the final figures.
     pub fn simulate<M, P>(&self, motion: &M, plant: &P) -> Result<Outcome, SimError>
     where
         M: CartMotion + ?Sized,
         P: Plant + ?Sized + 'static,
     {
-        let n = plant.coordinates();
-        let zeros = [0.0; MAX_COORDINATES];
-        let z = &zeros[..n.min(MAX_COORDINATES)];
-        self.simulate_from(motion, plant, z, z)
+        let (q0, qd0) = self.start(plant.coordinates())?;
+        self.simulate_from(motion, plant, q0, qd0)
     }
 
     /// Simulates the exact model from `q(0) = q0`, `q'(0) = qd0` (one entry per coordinate;
@@ -228,11 +273,10 @@ impl Simulator {
         }
         let grid = instants;
         let n = plant.coordinates();
-        let zeros = [0.0; MAX_COORDINATES];
-        let z = &zeros[..n.min(MAX_COORDINATES)];
+        let (q0, qd0) = self.start(n)?;
         let (mut outcome, exact, _) = by_size!(
             n,
-            self.exact_run(motion, plant, z, z, Some(grid), &self.settings)
+            self.exact_run(motion, plant, q0, qd0, Some(grid), &self.settings)
         )?;
         if self.settings.error_estimate {
             outcome.theta_error_estimate_deg =
@@ -302,10 +346,11 @@ impl Simulator {
             return Err(SimError::NoCartMass);
         }
         let n = plant.coordinates();
-        let zeros = [0.0; MAX_COORDINATES];
-        let z = &zeros[..n.min(MAX_COORDINATES)];
-        let (outcome, _, log) =
-            by_size!(n, self.exact_run(motion, plant, z, z, None, &self.settings))?;
+        let (q0, qd0) = self.start(n)?;
+        let (outcome, _, log) = by_size!(
+            n,
+            self.exact_run(motion, plant, q0, qd0, None, &self.settings)
+        )?;
         let log = log.ok_or(SimError::NoCartMass)?;
         Ok(DesignedForce {
             motion,
@@ -316,7 +361,9 @@ impl Simulator {
         })
     }
 
-    /// Simulates the linear model (T1.2) / (T7.3) of `plant` from rest.
+    /// Simulates the linear model (T1.2) / (T7.3) of `plant` from the start state (rest unless
+    /// [`between`](Simulator::between) gave one; the linear model's coordinates start at the
+    /// angles themselves, q = θ).
     pub fn simulate_linear<M, P>(&self, motion: &M, plant: &P) -> Result<LinearOutcome, SimError>
     where
         M: CartMotion + ?Sized,
@@ -371,15 +418,16 @@ impl Simulator {
                 plant: n,
             });
         }
+        let ends = &self.ends;
         macro_rules! compiled {
             ($model:ident, $kernel:expr $(, $n:literal)?) => {{
                 let kernel = $kernel;
                 return if deviation {
                     let model = $model::<M, $($n,)? true> { motion, kernel };
-                    run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how)
+                    run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how, ends)
                 } else {
                     let model = $model::<M, $($n,)? false> { motion, kernel };
-                    run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how)
+                    run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how, ends)
                 };
             }};
         }
@@ -395,7 +443,7 @@ impl Simulator {
             deviation,
             n,
         };
-        run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how)
+        run_exact::<D, _, _, _>(&model, motion, plant, q0, qd0, grid, settings, how, ends)
     }
 
     /// One linear run on the state of size `D = 2n`.
@@ -411,21 +459,23 @@ impl Simulator {
     {
         let n = D / 2;
         let model = Linear { motion, plant, n };
-        let zeros = [0.0; MAX_COORDINATES];
-        let mut tracker = Tracker::new(&model, &zeros[..n], &zeros[..n], grid);
+        let (q0, qd0) = self.start(n)?;
+        let mut tracker = Tracker::new(&model, q0, qd0, grid);
         if plant.cart_force_model().is_some() {
             tracker.log = Some(StepLog::new(n));
         }
         integrate::<D, _>(&model, &mut tracker, motion.duration(), &self.settings, 0.0)?;
         let (q, qd) = tracker.final_state();
-        let energy = plant.excitation_energy(&q[..n], &qd[..n]);
+        let (dq, dqd) = self.ends.relative(&q[..n], &qd[..n]);
+        let energy = plant.excitation_energy(&dq[..n], &dqd[..n]);
         if !energy.is_finite() {
             return Err(SimError::NonFinite { t: tracker.last_t });
         }
         let outcome = LinearOutcome {
             theta_final: q[0],
             theta_dot_final: qd[0],
-            fictitious: FictitiousAngle::of_plant(plant, &q[..n], &qd[..n]),
+            end_state_error: self.ends.error(motion, &q[..n], &qd[..n]),
+            fictitious: FictitiousAngle::of_plant(plant, &dq[..n], &dqd[..n]),
             links: tracker.links(&q, &qd),
             excitation_energy: energy,
             force: tracker.log.as_ref().and_then(|log| {
@@ -468,15 +518,19 @@ fn run_exact<const D: usize, R: Model, M: CartMotion + ?Sized, P: Plant + ?Sized
     grid: Option<&[f64]>,
     settings: &SimSettings,
     how: How,
+    ends: &Ends,
 ) -> Result<(Outcome, Option<Samples>, Option<StepLog>), SimError> {
     let n = D / 2;
     let mut tracker = Tracker::new(model, q0, qd0, grid);
+    // a start beyond the fall angle (a swing-up) is judged by its end state, not the rule
+    tracker.detect_fall &= settings.fall_rule.applies(model.fallen(q0));
     if plant.cart_force_model().is_some() {
         tracker.log = Some(StepLog::new(n));
     }
     let stats = integrate::<D, _>(model, &mut tracker, model.duration(), settings, how.growth)?;
     let (q, qd) = tracker.final_state();
-    let energy = plant.excitation_energy(&q[..n], &qd[..n]);
+    let (dq, dqd) = ends.relative(&q[..n], &qd[..n]);
+    let energy = plant.excitation_energy(&dq[..n], &dqd[..n]);
     if !energy.is_finite() {
         return Err(SimError::NonFinite { t: tracker.last_t });
     }
@@ -487,7 +541,11 @@ fn run_exact<const D: usize, R: Model, M: CartMotion + ?Sized, P: Plant + ?Sized
         fictitious: if tracker.fell_at.is_some() {
             None
         } else {
-            FictitiousAngle::of_plant(plant, &q[..n], &qd[..n])
+            FictitiousAngle::of_plant(plant, &dq[..n], &dqd[..n])
+        },
+        end_state_error: match tracker.fell_at {
+            Some(_) => None,
+            None => ends.error(motion, &q[..n], &qd[..n]),
         },
         max_abs_theta: links.iter().map(|l| l.max_abs_theta).fold(0.0, f64::max),
         fell_at: tracker.fell_at,

@@ -199,7 +199,8 @@ impl<R: Model> StepView<'_, R> {
 /// The running figures of one integration.
 pub(crate) struct Tracker {
     n: usize,
-    detect_fall: bool,
+    /// Whether a fall ends the run (the model can fall and the fall rule applies).
+    pub(crate) detect_fall: bool,
     /// Last accepted time, integrated state `[v, v']` and its derivative `[v', v'']`.
     pub(crate) last_t: f64,
     pub(crate) last_y: [f64; MAX_STATE],
