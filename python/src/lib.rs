@@ -8,6 +8,7 @@
 //! `sta design/simulate/sweep/optimal-tf/track --format json`. The GIL is released around every
 //! computation, so threads (and Dask's threaded workers) run designs in parallel.
 
+mod boundary;
 mod convert;
 mod errors;
 mod identify;

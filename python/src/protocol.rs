@@ -277,6 +277,13 @@ pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProt
 /// model (the report's `optimiser.range`). An objective, a limit, `robust` or `insensitive`
 /// runs the optimiser.
 ///
+/// A move between two states (`docs/theory.md` §12.1): `start_x` (m), `start_v` (m/s),
+/// `start_a` (m/s²), `start_theta_deg` and `start_omega_deg_s` (degrees and degrees/s, a list
+/// with one value per link, cart outward) and `end_v` (arrive at d cruising at this velocity,
+/// m/s); the default is rest at 0 to rest at d. The Protocol keeps them: `sta.simulate` of it
+/// starts at the start state and reports `end_state_error`. Linear, optimised (acceleration,
+/// jerk and angle limits) and shooting (`ansatz="exact-shooting"`) designs take them.
+///
 /// Raises ValueError for bad values or names and for limits proven infeasible, NoSolution when
 /// the design fails numerically or finds no solution (e.g. an exact design that does not
 /// converge).
@@ -284,7 +291,8 @@ pub(crate) fn _protocol_from_json(py: Python<'_>, spec: &str) -> PyResult<PyProt
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf,
     ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
     x_min = None, x_max = None, theta_max = None, insensitive = None, residual_max = None,
-    range_samples = None))]
+    range_samples = None, start_x = None, start_v = None, start_a = None, start_theta_deg = None,
+    start_omega_deg_s = None, end_v = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn design(
     py: Python<'_>,
@@ -307,8 +315,23 @@ pub(crate) fn design(
     insensitive: Option<&str>,
     residual_max: Option<f64>,
     range_samples: Option<usize>,
+    start_x: Option<f64>,
+    start_v: Option<f64>,
+    start_a: Option<f64>,
+    start_theta_deg: Option<Vec<f64>>,
+    start_omega_deg_s: Option<Vec<f64>>,
+    end_v: Option<f64>,
 ) -> PyResult<PyProtocol> {
     let plant = plant_spec(plant, l, m, g, system)?;
+    let boundary = crate::boundary::Ends {
+        start_x,
+        start_v,
+        start_a,
+        start_theta_deg,
+        start_omega_deg_s,
+        end_v,
+    }
+    .boundary(d, plant.links())?;
     let mut choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
@@ -324,5 +347,12 @@ pub(crate) fn design(
             ))
         }
     };
-    PyProtocol::make(py, DesignSpec::new(plant, d, tf).with_choice(choice))
+    let spec = DesignSpec::new(plant, d, tf).with_choice(choice);
+    PyProtocol::make(
+        py,
+        match boundary {
+            Some(b) => spec.with_boundary(b),
+            None => spec,
+        },
+    )
 }

@@ -124,6 +124,11 @@ pub(crate) fn simulate(
             ))
         },
     )?;
+    // a Protocol designed between two states starts there and is judged by its end state
+    let sim = match &protocol.spec.boundary {
+        Some(b) => sim.between(b).map_err(sim_err)?,
+        None => sim,
+    };
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
     let deviation = sim.formulation(protocol.designed.motion(), &*truth) == Formulation::Deviation;

@@ -283,6 +283,7 @@ fn caption(plant: &dyn Plant, t: f64, q: &[f64], qd: &[f64]) -> String {
 /// Runs `sta animate`.
 pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let kind = kind(&args.out)?;
+    args.source.choice.ends.refuse("animate")?;
     args.sim.simulator()?;
     if !(16..=4000).contains(&args.width) || !(16..=4000).contains(&args.height) {
         return Err(CliError::Usage(

@@ -139,6 +139,11 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         Format::Table => {
             print_design_table(&report, plant)?;
             print_table("cart", &cart_rows(&report.cart))?;
+            let ends =
+                crate::boundary_args::boundary_rows(report.params.boundary.as_ref(), None, None);
+            if !ends.is_empty() {
+                print_table("start and end", &ends)?;
+            }
             if let Some(check) = &report.exact_check {
                 print_table("on the exact model", &crate::exact_check::rows(check))?;
             }

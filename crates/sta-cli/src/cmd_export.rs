@@ -309,7 +309,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
     let (src, designed) = source.design()?;
     // the exported move checked on the exact model (a warning line beyond 1 degree, written
     // after the samples)
-    let sim = sta_sim::Simulator::new(sta_sim::SimSettings::default())?;
+    let sim = src.simulator(sta_sim::Simulator::new(sta_sim::SimSettings::default())?)?;
     let check = crate::exact_check::check(
         &designed,
         &src.plant,

@@ -66,6 +66,7 @@ pub struct MapArgs {
 
 /// Runs `sta map`.
 pub fn run(args: &MapArgs) -> Result<(), CliError> {
+    args.choice.ends.refuse("map")?;
     if args.sim.mismatched() {
         return Err(CliError::Usage(
             "map runs every cell on its own model: --plant-l/--plant-m/--plant-g are not supported here"

@@ -121,7 +121,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let l = base_choice.limits();
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
     // design)
-    let sim = args.sim.simulator()?;
+    args.choice.ends.cart_at_rest("min-time")?;
+    let sim = args.choice.ends.simulator(args.sim.simulator()?, args.d)?;
     if let Some(why) = provably_infeasible(&args.choice, &spec, args.d) {
         return Err(CliError::Usage(why));
     }

@@ -47,7 +47,7 @@ pub fn run(args: &OptimalTfArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
     let plant = args.sim.plant_spec(&spec)?;
     // exact designs are validated in the deviation form, as by `sta simulate`
-    let sim = args.sim.simulator()?;
+    let sim = args.choice.ends.simulator(args.sim.simulator()?, args.d)?;
     let omega = crate::args::slowest_omega(&spec)?;
     let tf_min = args.tf_min.unwrap_or(1.0 / omega);
     let tf_max = args.tf_max.unwrap_or(25.0 / omega);

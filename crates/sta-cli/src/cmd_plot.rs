@@ -98,7 +98,7 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
     // the simulator of `sta simulate` (the deviation form for an exact design)
-    let sim = args.sim.simulator()?;
+    let sim = src.simulator(args.sim.simulator()?)?;
     let (outcome, _, tr) = sim.trace(designed.motion(), &*plant, args.points)?;
     let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
     let m = designed.motion();

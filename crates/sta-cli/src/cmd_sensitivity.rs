@@ -161,6 +161,7 @@ fn curve(
 
 /// Runs `sta sensitivity`.
 pub fn run(args: &SensitivityArgs) -> Result<(), CliError> {
+    args.source.choice.ends.refuse("sensitivity")?;
     if let Some(out) = &args.out {
         crate::cmd_plot::image_kind(out)?;
     }

@@ -112,7 +112,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let plant_spec = args.sim.plant_spec(&src.plant)?;
     let plant = plant_spec.build()?;
     let sim = args.sim.simulator()?;
-    let sim = sta_sim::Simulator::new((*sim.settings()).error_estimate(true))?;
+    let sim = src.simulator(sta_sim::Simulator::new(
+        (*sim.settings()).error_estimate(true),
+    )?)?;
     let deviation = sim.formulation(designed.motion(), &*plant) == sta_sim::Formulation::Deviation;
     let motion = designed.motion();
     if args.input == crate::force_input::Input::Force {
@@ -363,6 +365,11 @@ fn print_report(
         r.linear.force.as_ref(),
     ));
     rows.extend(cart_rows(&r.cart));
+    rows.extend(crate::boundary_args::boundary_rows(
+        p.design.boundary.as_ref(),
+        r.end_state_error.as_ref(),
+        r.linear.end_state_error.as_ref(),
+    ));
     emit(&out)?;
     print_table("results", &rows)
 }

@@ -81,7 +81,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let spec = args.model.spec()?;
     let plant = args.sim.plant_spec(&spec)?;
     // exact designs are validated in the deviation form, as by `sta simulate`
-    let sim = args.sim.simulator()?;
+    let sim = args.choice.ends.simulator(args.sim.simulator()?, args.d)?;
     crate::args::count("points", args.points, 1, crate::args::MAX_POINTS)?;
     let grid = Grid::new("tf", args.tf_min, args.tf_max, args.points).map_err(sweep_err)?;
     if args.tf_min <= 0.0 {

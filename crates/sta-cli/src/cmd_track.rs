@@ -193,9 +193,10 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let design_plant = resolved.plant.build()?;
     let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
     let limits = resolved.spec().choice.limits;
-    let plan = args
-        .trial
-        .builder()
+    let plan = resolved
+        .choice
+        .ends
+        .track_start(args.trial.builder(), args.trial.theta0_deg.is_some())?
         .input(match args.input {
             InputArg::Acceleration => Input::Acceleration,
             InputArg::Force => Input::Force,

@@ -89,6 +89,9 @@ pub struct DesignChoice {
     /// the fastest mode's phase ω tf moves by at most π/16 between neighbours).
     #[arg(long, value_name = "N", requires = "insensitive")]
     pub range_samples: Option<usize>,
+    /// The move's start and end states (`--start-theta-deg`, `--end-v`, …).
+    #[command(flatten)]
+    pub ends: crate::boundary_args::BoundaryArgs,
 }
 
 /// Parses `--insensitive PARAM=LO:HI` (its bound is set from `--residual-max`).
@@ -118,6 +121,7 @@ impl DesignChoice {
             insensitive: None,
             residual_max: None,
             range_samples: None,
+            ends: Default::default(),
         }
     }
 
@@ -162,17 +166,24 @@ impl DesignChoice {
             residual_max: c.insensitive.as_ref().map(|s| s.residual_max_deg),
             range_samples: c.insensitive.as_ref().and_then(|s| s.samples),
             insensitive: c.insensitive.clone(),
+            ends: Default::default(),
         }
     }
 
     /// The designer of the options, its time budget (`--max-seconds`) starting now.
     pub fn designer(&self) -> Result<Designer, CliError> {
-        Ok(Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?))
+        let designer =
+            Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?);
+        Ok(match self.ends.ends()? {
+            Some((start, end)) => designer.with_ends(start, end),
+            None => designer,
+        })
     }
 
     /// The design method a sweep calls for every (plant, move), checked once on `plant`
     /// before the sweep (names, and a structure no move could meet).
     pub fn sweep_design(&self, plant: &PlantSpec) -> Result<Designer, CliError> {
+        self.ends.check_links(plant.links())?;
         let designer = self.designer()?;
         designer.check_structure(plant)?;
         Ok(designer)

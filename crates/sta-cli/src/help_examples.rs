@@ -6,26 +6,31 @@ pub(crate) const DESIGN: &str = "\
 Examples:
   sta design --l 10 --d 2 --tf 6
   sta design --l 8,3 --m 50,2000 --system hanging --d 20 --tf 20 --format json
-  sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json";
+  sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json
+  sta design --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --start-omega-deg-s -3";
 
 /// `sta simulate`.
 pub(crate) const SIMULATE: &str = "\
 Examples:
   sta simulate --l 10 --d 2 --tf 6
   sta simulate --ansatz exact --l 10 --d 10 --tf 6
-  sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv";
+  sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv
+  sta simulate --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --ansatz exact-shooting
+  sta simulate --l 5 --system hanging --d 10 --tf 8 --end-v 0.5";
 
 /// `sta sweep`.
 pub(crate) const SWEEP: &str = "\
 Examples:
   sta sweep --l 10 --d 2 --tf-min 2 --tf-max 8 --points 50
-  sta sweep --l 1,1 --d 0.5 --tf-min 2 --tf-max 4 --points 20 --format csv";
+  sta sweep --l 1,1 --d 0.5 --tf-min 2 --tf-max 4 --points 20 --format csv
+  sta sweep --l 5 --system hanging --d 10 --tf-min 6 --tf-max 10 --points 5 --start-theta-deg 5";
 
 /// `sta optimal-tf`.
 pub(crate) const OPTIMAL_TF: &str = "\
 Examples:
   sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8
-  sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8 --format json";
+  sta optimal-tf --l 10 --d 2 --tf-min 2 --tf-max 8 --format json
+  sta optimal-tf --l 5 --system hanging --d 10 --tf-min 4 --tf-max 12 --start-v 0.5";
 
 /// `sta map`.
 pub(crate) const MAP: &str = "\
@@ -42,13 +47,15 @@ Examples:
 pub(crate) const EXPORT: &str = "\
 Examples:
   sta export --l 10 --d 2 --tf 6 --rate 1000 --out move.csv
-  sta export --l 10 --d 2 --tf 6 --dt 0.01 --format json --out move.json";
+  sta export --l 10 --d 2 --tf 6 --dt 0.01 --format json --out move.json
+  sta export --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --rate 100 --out swing.csv";
 
 /// `sta min-time`.
 pub(crate) const MIN_TIME: &str = "\
 Examples:
   sta min-time --l 10 --d 2 --a-max 1 --v-max 1 --ansatz bernstein:20 --fixed-basis
-  sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact";
+  sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact
+  sta min-time --l 5 --system hanging --d 10 --a-max 1 --ansatz bernstein:20 --start-theta-deg 5";
 
 /// `sta animate`.
 pub(crate) const ANIMATE: &str = "\
@@ -72,7 +79,8 @@ Examples:
 pub(crate) const TRACK: &str = "\
 Examples:
   sta track --l 10 --d 2 --tf 6 --plant-l 10.5
-  sta track --l 10 --d 2 --tf 6 --runs 50 --seed 1 --l-error-std 0.02";
+  sta track --l 10 --d 2 --tf 6 --runs 50 --seed 1 --l-error-std 0.02
+  sta track --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5";
 
 /// `sta completions`.
 pub(crate) const COMPLETIONS: &str = "\

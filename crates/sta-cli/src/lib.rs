@@ -14,6 +14,7 @@
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
 mod args;
+mod boundary_args;
 mod cmd_animate;
 mod cmd_completions;
 mod cmd_design;

@@ -39,12 +39,30 @@ pub struct Resolved {
 impl Resolved {
     /// The whole description, as a design file stores it.
     pub fn spec(&self) -> DesignSpec {
-        DesignSpec::new(self.plant.clone(), self.mv.d, self.mv.tf).with_choice(self.choice.choice())
+        let spec = DesignSpec::new(self.plant.clone(), self.mv.d, self.mv.tf)
+            .with_choice(self.choice.choice());
+        // the options were checked when the design was made: no boundary is rest to rest
+        match self.boundary().ok().flatten() {
+            Some(b) => spec.with_boundary(b),
+            None => spec,
+        }
+    }
+
+    /// The start and end states (`--start-*`, `--end-v`), when not rest to rest.
+    pub fn boundary(&self) -> Result<Option<sta_core::Boundary>, CliError> {
+        self.choice.ends.boundary(self.mv.d)
+    }
+
+    /// A simulator that starts every run at the design's start state and judges it against
+    /// its end state (`docs/theory.md` (T12.8)–(T12.9)); `sim` itself for a rest-to-rest move.
+    pub fn simulator(&self, sim: sta_sim::Simulator) -> Result<sta_sim::Simulator, CliError> {
+        self.choice.ends.simulator(sim, self.mv.d)
     }
 
     /// The design, through the facade.
     pub fn design(&self) -> Result<Designed, CliError> {
         let mv = sta_core::Move::new(self.mv.d, self.mv.tf)?;
+        self.choice.ends.check_links(self.plant.links())?;
         Ok(self.choice.designer()?.design(&self.plant, mv)?)
     }
 }
@@ -58,7 +76,8 @@ pub struct DesignSource {
         "v_max", "a_max", "j_max", "x_min", "x_max", "theta_max",
         "insensitive", "residual_max", "range_samples",
         "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "set",
-        "plant_file",
+        "plant_file", "start_x", "start_v", "start_a", "start_theta_deg", "start_omega_deg_s",
+        "end_v",
     ])]
     pub load: Option<PathBuf>,
     /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).
@@ -254,6 +273,7 @@ pub fn load(path: &Path, max_seconds: f64) -> Result<(Resolved, Designed), CliEr
         mv: MoveArgs { d: d.d, tf: d.tf },
         choice: DesignChoice {
             max_seconds,
+            ends: crate::boundary_args::BoundaryArgs::from_boundary(d.boundary.as_ref()),
             ..DesignChoice::from_choice(&d.choice)
         },
     };

@@ -4,7 +4,7 @@
 //! design ended as a [`DesignStatus`], and [`design`] is the one call for a whole
 //! [`DesignSpec`].
 
-use sta_core::{Boundary, Deadline, Move};
+use sta_core::{Boundary, Deadline, EndState, Move};
 
 use crate::choice::{DesignChoice, DesignSpec};
 use crate::designed::Designed;
@@ -49,6 +49,9 @@ pub struct Designer {
     /// The design methods ([`methods::registry`]), made for this designer so that they keep
     /// what they learn across its moves.
     methods: Vec<Box<dyn DesignMethod>>,
+    /// The start and end states of every move [`Designer::design`] makes, when not rest to
+    /// rest ([`Designer::with_ends`]).
+    ends: Option<(EndState, EndState)>,
 }
 
 impl std::fmt::Debug for Designer {
@@ -83,6 +86,7 @@ impl Designer {
             choice,
             deadline: Deadline::none(),
             methods,
+            ends: None,
         })
     }
 
@@ -115,6 +119,30 @@ impl Designer {
         self
     }
 
+    /// With the states every move of [`Designer::design`] starts from and ends in
+    /// (`docs/theory.md` §12.1): `start` as given (its `x` where the cart starts), `end` with
+    /// its `x` replaced by the move's `d` (where the cart arrives), so that a sweep over moves
+    /// keeps the same swinging start or cruising arrival. Rest states change nothing.
+    pub fn with_ends(mut self, start: EndState, end: EndState) -> Self {
+        self.ends = Some((start, end));
+        self
+    }
+
+    /// The boundary [`Designer::design`] gives `mv`: rest to rest, or the states of
+    /// [`Designer::with_ends`] with the end at `d`.
+    pub fn boundary_for(&self, mv: &Move) -> Boundary {
+        match &self.ends {
+            Some((start, end)) => Boundary {
+                start: start.clone(),
+                end: EndState {
+                    x: mv.d(),
+                    ..end.clone()
+                },
+            },
+            None => Boundary::rest_to_rest(mv),
+        }
+    }
+
     /// The wall-time budget ([`Deadline::none`] unless set).
     pub fn deadline(&self) -> Deadline {
         self.deadline
@@ -137,10 +165,11 @@ impl Designer {
         name
     }
 
-    /// Designs `mv` on `plant` (rest at 0 to rest at `d`): [`Designer::outcome`] as a
-    /// `Result`, every status but solved an error.
+    /// Designs `mv` on `plant` (rest at 0 to rest at `d`, or between the states of
+    /// [`Designer::with_ends`]): [`Designer::outcome`] as a `Result`, every status but solved
+    /// an error.
     pub fn design(&self, plant: &PlantSpec, mv: Move) -> Result<Designed, DesignError> {
-        self.outcome(plant, mv, &Boundary::rest_to_rest(&mv))?
+        self.outcome(plant, mv, &self.boundary_for(&mv))?
             .into_result()
     }
 

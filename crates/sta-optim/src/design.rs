@@ -194,7 +194,10 @@ impl OptimisedDesign {
         }
         let plant = self.design.plant().clone();
         let mv = *self.design.movement();
-        if let Some(e) = track_certificate(&self.limits, mv.d(), &*plant) {
+        let boundary = self.design.boundary().cloned();
+        if let Some(b) = &boundary {
+            self.check_boundary(b)?;
+        } else if let Some(e) = track_certificate(&self.limits, mv.d(), &*plant) {
             return Err(e);
         }
         let design = if self.robust {
@@ -206,21 +209,36 @@ impl OptimisedDesign {
         };
         let ansatz = design.ansatz().clone();
         let kin = Kinematics::new(&*plant, &mv);
-        let system = LinearSystem::assemble(&*ansatz, &design.conditions());
+        let conditions = design.conditions();
+        let system = LinearSystem::assemble(&*ansatz, &conditions);
         let red = system.reduce()?;
+        // a boundary's values are the right-hand sides of the move's rows (T12.13): the
+        // coefficients then make a motion that starts at the start's x and v
+        let target = |name: &str| {
+            conditions
+                .iter()
+                .rev()
+                .find(|c| c.name == name)
+                .map_or(0.0, |c| c.target)
+        };
+        let targets = [target("cart_velocity(tf)"), target("cart_position(tf)")];
+        let between = |p: Protocol| match &boundary {
+            Some(b) => p.between(b, targets),
+            None => p,
+        };
         let check = LimitCheck {
             limits: &self.limits,
             settings: &self.settings,
             d: mv.d(),
         };
         let sample = |c: &[f64]| {
-            let p = Protocol::from_coefficients(
+            let p = between(Protocol::from_coefficients(
                 plant.clone(),
                 mv,
                 ansatz.clone(),
                 c.to_vec(),
                 SolveReport::default(),
-            );
+            ));
             Samples::take(&p, self.settings.fine_points())
         };
         let mut report = Parts::default();
@@ -270,8 +288,11 @@ impl OptimisedDesign {
                 report.range = Some(r);
             }
             let report = self.report(&design, &red, &check, &samples, report, start);
-            // the solve's residuals are those of the rows; the motion as evaluated must hold too
-            sta_core::verify_end_conditions(&protocol, mv.d())?;
+            // the solve's residuals are those of the rows; the motion as evaluated must hold
+            // too (the core checked a boundary's already)
+            if boundary.is_none() {
+                sta_core::verify_end_conditions(&protocol, mv.d())?;
+            }
             return Ok(Solution { protocol, report });
         }
         red.check_dropped(&system, &red.particular)?;
@@ -334,17 +355,46 @@ impl OptimisedDesign {
         };
         let core_report =
             SolveReport::new(&system, &red, &c, Some((objective.name.clone(), value)));
-        let protocol = Protocol::from_coefficients(
+        let protocol = between(Protocol::from_coefficients(
             plant.clone(),
             mv,
             ansatz.clone(),
             c.iter().copied().collect(),
             core_report,
-        );
+        ));
         report.objective = Some((objective.name, value));
         let report = self.report(&design, &red, &check, &samples, report, start);
-        sta_core::verify_end_conditions(&protocol, mv.d())?;
+        match &boundary {
+            None => sta_core::verify_end_conditions(&protocol, mv.d())?,
+            Some(b) => verify_ends(&protocol, b)?,
+        }
         Ok(Solution { protocol, report })
+    }
+
+    /// Refuses what a design between two states does not take yet: the limits and the
+    /// bounds whose rows assume a start at rest at 0 (the cart's velocity and position, the
+    /// force with its friction term, robustness, a residual bound over a range).
+    fn check_boundary(&self, b: &sta_core::Boundary) -> Result<(), OptimError> {
+        let refused = [
+            ("v_max", self.limits.v_max.is_some()),
+            ("x_min", self.limits.x_min.is_some()),
+            ("x_max", self.limits.x_max.is_some()),
+            ("f_max", self.limits.f_max.is_some()),
+            ("robust", self.robust),
+            ("insensitive", self.insensitivity.is_some()),
+        ];
+        match refused.iter().find(|(_, given)| *given) {
+            Some((name, _)) if !b.is_rest_to_rest(self.design.movement()) => {
+                Err(OptimError::InvalidInput {
+                    name,
+                    value: "given".into(),
+                    reason: "a design between two states takes the acceleration, jerk and angle \
+                             limits and the objectives only"
+                        .into(),
+                })
+            }
+            _ => Ok(()),
+        }
     }
 
     /// The exchange loop: solve, check on the finished motion, refine the grid (and, when the
@@ -532,4 +582,25 @@ fn deg_text(deg: f64) -> String {
     } else {
         "more than the measure's range".into()
     }
+}
+
+/// Checks that the motion as evaluated reaches `b.end`'s cart position and velocity, to
+/// 1e-9 of the move's scales (the solve's residuals are those of the rows).
+fn verify_ends(motion: &Protocol, b: &sta_core::Boundary) -> Result<(), OptimError> {
+    use sta_core::CartMotion;
+    let tf = motion.duration();
+    let end = motion.cart(f64::from_bits(tf.to_bits() - 1));
+    let scale_x = b.displacement().abs() + (b.start.v.abs() + b.end.v.abs()) * tf;
+    let scale_v = b.start.v.abs() + b.end.v.abs() + scale_x / tf;
+    for (name, value, target, scale) in [
+        ("x0(tf)", end.position, b.end.x, scale_x.max(b.end.x.abs())),
+        ("x0'(tf)", end.velocity, b.end.v, scale_v),
+    ] {
+        if !((value - target).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE)) {
+            return Err(OptimError::Core(sta_core::CoreError::Numerical(format!(
+                "the optimised motion ends at {name} = {value:e}, not {target:e}"
+            ))));
+        }
+    }
+    Ok(())
 }

@@ -65,6 +65,8 @@ pub struct DesignRequest {
     pub insensitivity: Option<Insensitivity>,
     /// Discretisation and solver settings.
     pub settings: OptimSettings,
+    /// The start and end states, when not rest to rest (`docs/theory.md` (T12.13)).
+    pub boundary: Option<sta_core::Boundary>,
 }
 
 impl DesignRequest {
@@ -86,7 +88,16 @@ impl DesignRequest {
             robust: false,
             insensitivity: None,
             settings: OptimSettings::default(),
+            boundary: None,
         }
+    }
+
+    /// From `boundary.start` to `boundary.end` (`docs/theory.md` (T12.13)): the boundary's
+    /// values are the right-hand sides of the move's equality rows; the acceleration, jerk and
+    /// angle limits and the objectives apply as for a rest-to-rest move.
+    pub fn with_boundary(mut self, boundary: sta_core::Boundary) -> Self {
+        self.boundary = Some(boundary);
+        self
     }
 
     /// With a residual bound over a parameter range (T7.12), or without (`None`).
@@ -122,7 +133,10 @@ impl DesignRequest {
     /// Parses the ansatz name and solves.
     pub fn solve(&self) -> Result<Solution, OptimError> {
         let ansatz = bases::from_name(&self.ansatz)?;
-        let base = LinearDesign::shared(self.plant.clone(), self.movement, ansatz.into());
+        let mut base = LinearDesign::shared(self.plant.clone(), self.movement, ansatz.into());
+        if let Some(b) = &self.boundary {
+            base = base.with_boundary(b.clone())?;
+        }
         let mut d = OptimisedDesign::new(base)
             .limits(self.limits)
             .robust(self.robust)

@@ -40,7 +40,13 @@ impl DesignMethod for ClosedForm {
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
         let name = job.choice.ansatz_for(job.plant);
         if !job.boundary.is_rest_to_rest(&job.mv) {
-            // any other boundary: its values are the conditions' targets (T12.2)–(T12.5)
+            // any other boundary: its values are the conditions' targets (T12.2)–(T12.5); the
+            // default poly:N (N > 7) pins y's higher derivatives at the ends to rest, so the
+            // same polynomial in Bernstein form, which holds any end values, stands for it
+            let name = match (&job.choice.ansatz, name.strip_prefix("poly:")) {
+                (None, Some(degree)) => format!("bernstein:{degree}"),
+                _ => name,
+            };
             let ansatz: Arc<dyn Ansatz> = bases::from_name(&name)?.into();
             let protocol = LinearDesign::shared(job.model.clone(), job.mv, ansatz)
                 .with_boundary(job.boundary.clone())?

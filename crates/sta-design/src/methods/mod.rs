@@ -80,20 +80,6 @@ pub(crate) struct DesignJob<'a> {
     pub label: String,
 }
 
-impl DesignJob<'_> {
-    /// Refuses a boundary other than rest at 0 to rest at `d`, for a method that designs only
-    /// that (exit 2).
-    pub fn rest_to_rest_only(&self) -> Result<(), DesignError> {
-        if self.boundary.is_rest_to_rest(&self.mv) {
-            Ok(())
-        } else {
-            Err(DesignError::Input(format!(
-                "the {} design moves from rest at 0 to rest at d only",
-                self.label
-            )))
-        }
-    }
-}
 
 /// Whether the choice names a basis for a linear design: not an exact design, not the optimal
 /// control.

@@ -32,7 +32,14 @@ impl DesignMethod for Newton {
     }
 
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
-        job.rest_to_rest_only()?;
+        if !job.boundary.is_rest_to_rest(&job.mv) {
+            return Err(DesignError::Input(format!(
+                "the {} design (the one-link exact inversion) moves from rest at 0 to rest at \
+                 d only: for another start or end state use the shooting design (--ansatz \
+                 {SHOOTING})",
+                job.label
+            )));
+        }
         let pendulum = job.model.point_pendulum().ok_or_else(|| {
             DesignError::Input(format!(
                 "the exact inversion is of one point pendulum, not of this {}",

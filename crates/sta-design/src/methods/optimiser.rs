@@ -28,12 +28,15 @@ impl DesignMethod for Optimiser {
     }
 
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
-        job.rest_to_rest_only()?;
         let choice = job.choice;
         let mut req =
             DesignRequest::shared(job.model.clone(), job.mv, choice.ansatz_for(job.plant))
                 .with_limits(choice.limits)
                 .with_robust(choice.robust);
+        if !job.boundary.is_rest_to_rest(&job.mv) {
+            // the boundary's values are the right-hand sides of the move's rows (T12.13)
+            req = req.with_boundary(job.boundary.clone());
+        }
         if let Some(o) = choice.objective {
             req = req.with_objective(o);
         }

@@ -27,7 +27,6 @@ impl DesignMethod for Shooting {
     }
 
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
-        job.rest_to_rest_only()?;
         let name = job.choice.ansatz.as_deref().unwrap_or("exact");
         if name != "exact" && name != SHOOTING {
             return Err(DesignError::Input(format!(
@@ -38,7 +37,9 @@ impl DesignMethod for Shooting {
         }
         let l = &job.choice.limits;
         // robust: the final state also insensitive to a common length error (T8.7)
+        // any other boundary: the first knot its start, the last defect from its end (T12.12)
         let d = ShootingDesign::shared(job.model.clone(), job.mv)
+            .between(job.boundary.clone())
             .robust(job.choice.robust)
             .deadline(job.deadline);
         let d = with_exact_limits(

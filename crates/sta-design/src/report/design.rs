@@ -218,7 +218,11 @@ pub fn checked_design_report(
 ) -> Result<DesignReport, DesignError> {
     let figures = super::measured(designed.motion())?;
     let plant = spec.plant.build()?;
-    let sim = Simulator::new(SimSettings::default())?;
+    let mut sim = Simulator::new(SimSettings::default())?;
+    // a design between two states is judged against its end state, from its start state
+    if let Some(b) = &spec.boundary {
+        sim = sim.between(b)?;
+    }
     let check = ExactCheck::run(designed.motion(), &*plant, None, &sim, tolerance_deg)?
         .with_force_limit(spec.choice.limits.f_max);
     Ok(design_report(

@@ -126,6 +126,10 @@ pub struct DesignParams {
     pub limits: Limits,
     /// Whether robustness was asked for.
     pub robust: bool,
+    /// The start and end states, when not rest to rest (`docs/theory.md` §12.1); left out of
+    /// JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<sta_core::Boundary>,
 }
 
 /// The [`DesignParams`] of `spec`.
@@ -138,6 +142,7 @@ pub fn design_params(spec: &DesignSpec) -> DesignParams {
         objective: spec.choice.objective.map(|o| o.as_str()),
         limits: spec.choice.limits,
         robust: spec.choice.robust,
+        boundary: spec.boundary.clone(),
     }
 }
 

@@ -47,6 +47,10 @@ pub struct LinearReport {
     /// The force on the cart on the linear model, when the cart has a mass.
     #[serde(flatten)]
     pub force: Option<ForceFigures>,
+    /// How far the linear model ended from the end state, for a move between two states
+    /// (`docs/theory.md` (T12.9)); left out of JSON for a rest-to-rest move.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_state_error: Option<sta_sim::EndStateError>,
 }
 
 /// A mode of the plant.
@@ -141,6 +145,11 @@ pub struct SimulationReport {
     /// Θ when every length is off by a relative error (asked for, or a robust design).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub length_sensitivity: Vec<LengthSensitivity>,
+    /// How far the exact model ended from the end state, for a move between two states
+    /// (`docs/theory.md` (T12.9)): Θ is then of the deviation from that state; left out of
+    /// JSON for a rest-to-rest move.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_state_error: Option<sta_sim::EndStateError>,
     /// The design description and the run's settings.
     pub params: Params,
 }
@@ -192,6 +201,7 @@ pub fn simulation_report(
             excitation_energy_j_per_kg: linear.excitation_energy,
             links: links(&linear.links),
             force: linear.force,
+            end_state_error: linear.end_state_error.clone(),
         },
         modes: plant
             .flat()
@@ -219,6 +229,7 @@ pub fn simulation_report(
             .filter(|k| k.is_finite()),
         conditions: design.map(|d| d.conditions),
         length_sensitivity: Vec::new(),
+        end_state_error: outcome.end_state_error.clone(),
         params: params.into(),
     }
 }

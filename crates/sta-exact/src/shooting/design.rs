@@ -14,7 +14,7 @@
 use std::sync::Arc;
 
 use sta_core::{
-    bases, robustness_conditions, AccelerationEnergy, CartFigures, CartMotion, Deadline,
+    bases, robustness_conditions, AccelerationEnergy, Boundary, CartFigures, CartMotion, Deadline,
     LinearDesign, Move, Plant,
 };
 
@@ -204,6 +204,8 @@ pub struct ShootingDesign {
     plant: Arc<dyn Plant>,
     mv: Move,
     settings: ShootingSettings,
+    /// The start and end states (rest at 0 to rest at d unless [`ShootingDesign::between`]).
+    boundary: Boundary,
 }
 
 impl std::fmt::Debug for ShootingDesign {
@@ -226,9 +228,34 @@ impl ShootingDesign {
     pub fn shared(plant: Arc<dyn Plant>, mv: Move) -> Self {
         Self {
             plant,
+            boundary: Boundary::rest_to_rest(&mv),
             mv,
             settings: ShootingSettings::default(),
         }
+    }
+
+    /// From `boundary.start` to `boundary.end` instead of rest at 0 to rest at d
+    /// (`docs/theory.md` (T12.11)–(T12.12)): the linear design between the same states is the
+    /// start, the first knot's state is the start state and the last defect is measured
+    /// from the end state; continuation scales the whole boundary with `d`. Not with the
+    /// robust variant (refused by [`solve`](ShootingDesign::solve)).
+    ///
+    /// ```
+    /// use sta_core::{Boundary, Move, Orientation, Pendulum};
+    /// use sta_exact::shooting::ShootingDesign;
+    ///
+    /// let p = Pendulum::new(5.0)?.with_orientation(Orientation::Hanging);
+    /// let mv = Move::new(10.0, 8.0)?;
+    /// let mut b = Boundary::rest_to_rest(&mv);
+    /// b.start.theta = vec![5f64.to_radians()];
+    /// b.start.omega = vec![-3f64.to_radians()];
+    /// let design = ShootingDesign::new(p, mv).between(b).solve()?;
+    /// assert!(design.report().max_end_residual() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn between(mut self, boundary: Boundary) -> Self {
+        self.boundary = boundary;
+        self
     }
 
     /// Replaces every setting.
@@ -389,6 +416,15 @@ impl ShootingDesign {
                 reason,
             });
         }
+        self.boundary.validate(self.plant.coordinates())?;
+        let rest = self.boundary.is_rest_to_rest(&self.mv);
+        if st.robust && !rest {
+            return Err(ShootingError::InvalidInput {
+                name: "robust",
+                value: 1.0,
+                reason: "the robust shooting design moves from rest to rest only",
+            });
+        }
         let flat = self.plant.flat();
         // robust: the robust linear design (T7.7), one pair of conditions per mode, so the
         // sensitivity starts small at tf and Newton only corrects the nonlinear part of it
@@ -398,7 +434,12 @@ impl ShootingDesign {
                 "bernstein:{}",
                 2 * flat.degree() + 3 + 2 * flat.modes.len() + ROBUST_SPARE
             ),
-            None => bases::unique_polynomial(2 * flat.degree() + 3),
+            None if self.boundary.is_rest_to_rest(&self.mv) => {
+                bases::unique_polynomial(2 * flat.degree() + 3)
+            }
+            // poly:N (N > 7) pins y's higher derivatives at the ends to rest: the same
+            // polynomial in Bernstein form holds a boundary's end values
+            None => format!("bernstein:{}", 2 * flat.degree() + 3),
         };
         let ansatz: Arc<dyn sta_core::Ansatz> = Arc::from(bases::from_name(&basis)?);
         let mut linear_design = LinearDesign::shared(self.plant.clone(), self.mv, ansatz);
@@ -407,8 +448,11 @@ impl ShootingDesign {
                 .with_conditions(robustness_conditions(&*self.plant, &self.mv))
                 .with_objective(AccelerationEnergy);
         }
+        if !rest {
+            linear_design = linear_design.with_boundary(self.boundary.clone())?;
+        }
         let linear: Arc<dyn CartMotion> = Arc::new(linear_design.solve()?);
-        let grid = Grid::new(&*linear, self.mv.d(), segments);
+        let grid = Grid::new(&*linear, &self.boundary, segments);
         let dynamics: Box<dyn Dynamics> = if st.robust {
             Box::new(RobustDynamics::new(self.plant.clone())?)
         } else {
@@ -558,6 +602,15 @@ impl Run<'_> {
         let segs = self.grid.segments;
         let mut s = vec![0.0; (segs + 1) * m];
         let mut r = vec![[0.0; 3]; n];
+        // the first knot is the start state and the last the end state (T12.12), scaled
+        // with the move by the continuation
+        let b = &self.design.boundary;
+        for i in 0..n {
+            s[i] = lambda * b.start.theta(i);
+            s[n + i] = lambda * b.start.omega(i);
+            s[segs * m + i] = lambda * b.end.theta(i);
+            s[segs * m + n + i] = lambda * b.end.omega(i);
+        }
         for j in 1..segs {
             self.linear.reference(self.grid.knot(j), &mut r);
             for i in 0..n {

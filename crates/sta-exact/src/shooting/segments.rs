@@ -22,7 +22,7 @@
 
 use sta_core::chebyshev::Chebyshev;
 use sta_core::quadrature::GaussLegendre;
-use sta_core::CartMotion;
+use sta_core::{Boundary, CartMotion};
 
 /// Chebyshev–Lobatto intervals of the series that stands for the linear design's acceleration
 /// when the adaptive fit does not settle (its polynomial degree is `4N + 5` for an N-link chain:
@@ -79,8 +79,11 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// Builds the grid for `segments` segments over the linear design `motion` of `d`.
-    pub fn new(motion: &dyn CartMotion, d: f64, segments: usize) -> Self {
+    /// Builds the grid for `segments` segments over the linear design `motion` between the
+    /// states of `ends` (`docs/theory.md` (T12.11)): the cart conditions take the boundary's
+    /// end accelerations, velocity change and displacement beyond the start velocity's
+    /// drift as targets, and the cart's series start at the start position and velocity.
+    pub fn new(motion: &dyn CartMotion, ends: &Boundary, segments: usize) -> Self {
         let tf = motion.duration();
         // the fit chops the coefficients past the polynomial's degree (rounding noise): the
         // input is evaluated at every stage of every integration, and a series of 14 terms
@@ -91,12 +94,25 @@ impl Grid {
         let velocity = linear.integral().scaled(tf);
         let position = velocity.integral().scaled(tf);
         let jerk = linear.derivative().scaled(1.0 / tf);
+        let (x0, v0) = (ends.start.x, ends.start.v);
+        // (T12.11): ∫u dt = v_end − v_start, ∫(tf − t) u dt = x_end − x_start − v_start tf
         let target = [
-            -linear.eval(0.0),
-            -linear.eval(1.0),
-            -velocity.eval(1.0),
-            d - position.eval(1.0),
+            ends.start.a - linear.eval(0.0),
+            ends.end.a - linear.eval(1.0),
+            ends.end.v - v0 - velocity.eval(1.0),
+            ends.end.x - x0 - v0 * tf - position.eval(1.0),
         ];
+        // the series above are integrals from rest at 0; the cart starts at (x0, v0), a
+        // polynomial of the same degree reproduced exactly by interpolation
+        let (velocity, position) = if x0 == 0.0 && v0 == 0.0 {
+            (velocity, position)
+        } else {
+            let k = |s: &Chebyshev| s.coefficients().len().max(2) - 1;
+            (
+                Chebyshev::interpolate(|tau| velocity.eval(tau) + v0, k(&velocity)),
+                Chebyshev::interpolate(|tau| position.eval(tau) + x0 + v0 * tf * tau, k(&position)),
+            )
+        };
         let h = tf / segments as f64;
         let k = 2 * (segments + 1);
         let rule = GaussLegendre::new(12);
