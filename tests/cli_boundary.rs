@@ -52,7 +52,19 @@ fn trace(extra: &[&str], points: usize) -> Vec<[f64; 4]> {
     let mut a = vec!["simulate"];
     a.extend(args(SWINGING, extra));
     let n = points.to_string();
-    a.extend(args(&["--rtol", "1e-12", "--atol", "1e-15", "--trace", "-", "--trace-points", &n], &[]));
+    a.extend(args(
+        &[
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-15",
+            "--trace",
+            "-",
+            "--trace-points",
+            &n,
+        ],
+        &[],
+    ));
     let text = String::from_utf8(ok(&a)).unwrap();
     text.lines()
         .skip(1)
@@ -96,7 +108,12 @@ fn the_linear_design_from_a_swinging_start_ends_at_rest_on_the_linear_model() {
     let e = &v["linear"]["end_state_error"];
     assert!(max_link(e) < 1e-12, "{e}");
     assert!(v["end_state_error"].is_object());
-    assert!(v["params"]["design"]["boundary"]["start"]["theta"][0].as_f64().unwrap() > 0.08);
+    assert!(
+        v["params"]["boundary"]["start"]["theta"][0]
+            .as_f64()
+            .unwrap()
+            > 0.08
+    );
     // independently: an RK4 of the linear model under the trace's own acceleration
     let rows = trace(&[], 40_001);
     let start = [5f64.to_radians(), (-3f64).to_radians()];
@@ -132,7 +149,10 @@ fn an_arrival_at_cruising_speed_ends_with_no_swing() {
             (&v["end_state_error"], 1e-9)
         };
         assert!(max_link(e) < tol, "{ansatz}: {e}");
-        assert!(e["cart_velocity_m_s"].as_f64().unwrap() < 1e-9, "{ansatz}: {e}");
+        assert!(
+            e["cart_velocity_m_s"].as_f64().unwrap() < 1e-9,
+            "{ansatz}: {e}"
+        );
         assert!((v["cart_final_velocity_m_s"].as_f64().unwrap() - 0.5).abs() < 1e-9);
     }
 }
@@ -140,30 +160,64 @@ fn an_arrival_at_cruising_speed_ends_with_no_swing() {
 #[test]
 fn a_double_pendulum_starts_swinging_and_ends_at_rest() {
     let head = [
-        "simulate", "--l", "1,1", "--system", "hanging", "--d", "1", "--tf", "4",
-        "--start-theta-deg", "2,-1", "--start-omega-deg-s", "0,3", "--rtol", "1e-12",
-        "--atol", "1e-15", "--format", "json",
+        "simulate",
+        "--l",
+        "1,1",
+        "--system",
+        "hanging",
+        "--d",
+        "1",
+        "--tf",
+        "4",
+        "--start-theta-deg",
+        "2,-1",
+        "--start-omega-deg-s",
+        "0,3",
+        "--rtol",
+        "1e-12",
+        "--atol",
+        "1e-15",
+        "--format",
+        "json",
     ];
     let v = json(&head);
     assert!(max_link(&v["linear"]["end_state_error"]) < 1e-11, "{v}");
     let v = json(&args(&head, &["--ansatz", "exact"]));
-    assert!(max_link(&v["end_state_error"]) < 1e-9, "{}", v["end_state_error"]);
+    assert!(
+        max_link(&v["end_state_error"]) < 1e-9,
+        "{}",
+        v["end_state_error"]
+    );
 }
 
 #[test]
 fn an_optimised_design_takes_the_boundary_as_its_rows() {
-    let v = simulate(&["--ansatz", "bernstein:14", "--objective", "peak-accel", "--a-max", "3"]);
+    let v = simulate(&[
+        "--ansatz",
+        "bernstein:14",
+        "--objective",
+        "peak-accel",
+        "--a-max",
+        "3",
+    ]);
     assert!(max_link(&v["linear"]["end_state_error"]) < 1e-10, "{v}");
     assert!(v["peak_acceleration_m_s2"].as_f64().unwrap() <= 3.0 * (1.0 + 1e-9));
     let mut a = vec!["simulate"];
-    a.extend(args(SWINGING, &["--ansatz", "bernstein:14", "--v-max", "3"]));
+    a.extend(args(
+        SWINGING,
+        &["--ansatz", "bernstein:14", "--v-max", "3"],
+    ));
     fails(&a, 2, "v_max");
 }
 
 #[test]
 fn bad_start_states_are_one_line_with_exit_2() {
     let a = ["simulate", "--l", "5", "--d", "1", "--tf", "8"];
-    fails(&args(&a, &["--start-theta-deg", "1,2"]), 2, "one value per link");
+    fails(
+        &args(&a, &["--start-theta-deg", "1,2"]),
+        2,
+        "one value per link",
+    );
     fails(&args(&a, &["--start-v", "nan"]), 2, "start-v");
     fails(
         &args(&a, &["--start-theta-deg", "1", "--ansatz", "exact"]),
@@ -172,7 +226,15 @@ fn bad_start_states_are_one_line_with_exit_2() {
     );
     fails(
         &[
-            "sensitivity", "--l", "5", "--d", "1", "--tf", "8", "--start-theta-deg", "1",
+            "sensitivity",
+            "--l",
+            "5",
+            "--d",
+            "1",
+            "--tf",
+            "8",
+            "--start-theta-deg",
+            "1",
         ],
         2,
         "rest at 0",
@@ -191,10 +253,7 @@ fn a_design_file_keeps_its_boundary() {
     ]);
     let direct = simulate(&[]);
     assert_eq!(loaded["end_state_error"], direct["end_state_error"]);
-    assert_eq!(
-        loaded["params"]["design"]["boundary"],
-        direct["params"]["design"]["boundary"]
-    );
+    assert_eq!(loaded["params"]["boundary"], direct["params"]["boundary"]);
 }
 
 proptest! {
@@ -218,4 +277,46 @@ proptest! {
         prop_assert!(!out.contains("NaN") && !err.contains("panicked"));
         prop_assert!(err.lines().count() <= 1, "{err}");
     }
+}
+
+#[test]
+fn an_export_starts_at_the_start_state() {
+    let text = String::from_utf8(ok(&[
+        "export",
+        "--l",
+        "5",
+        "--system",
+        "hanging",
+        "--d",
+        "10",
+        "--tf",
+        "8",
+        "--start-v",
+        "0.5",
+        "--start-x",
+        "-1",
+        "--start-theta-deg",
+        "5",
+        "--rate",
+        "100",
+        "--out",
+        "-",
+    ]))
+    .unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (first, last) = (&rows[0], rows.last().unwrap());
+    assert_eq!(first[0], 0.0);
+    assert!((first[1] + 1.0).abs() < 1e-12, "x(0) = {}", first[1]);
+    assert!((first[2] - 0.5).abs() < 1e-12, "v(0) = {}", first[2]);
+    assert!(
+        (first[5] - 5f64.to_radians()).abs() < 1e-12,
+        "theta(0) = {}",
+        first[5]
+    );
+    assert!((last[1] - 10.0).abs() < 1e-9, "x(tf) = {}", last[1]);
+    assert!(last[2].abs() < 1e-9, "v(tf) = {}", last[2]);
 }

@@ -449,15 +449,15 @@ impl CartMotion for Protocol {
     fn cart(&self, t: f64) -> CartState {
         let tf = self.mv.tf();
         let [x_start, v_start, v_end, x_at_start, a_start, a_end] = self.start;
-        if t <= 0.0 {
+        if t <= 0.0 && self.start == [0.0; 6] {
             return CartState {
-                position: x_at_start,
-                velocity: v_start,
-                acceleration: a_start,
+                position: 0.0,
+                velocity: 0.0,
+                acceleration: 0.0,
                 jerk: 0.0,
             };
         }
-        let tau = (t / tf).min(1.0);
+        let tau = (t / tf).clamp(0.0, 1.0);
         let [x, v, acc, jerk] = match self.form() {
             Form::Monomial(m) => m.parts.cart_at(tau),
             Form::Series(s) => s.cart_at(tau),
@@ -469,7 +469,16 @@ impl CartMotion for Protocol {
             acceleration: acc / (tf * tf),
             jerk: jerk / (tf * tf * tf),
         };
-        if t >= tf {
+        if t <= 0.0 {
+            // a boundary's start: `v_start` above is the parts' offset, the velocity itself
+            // is that offset plus the parts' own value at τ = 0 (T12.6)
+            CartState {
+                position: x_at_start,
+                velocity: state.velocity,
+                acceleration: a_start,
+                jerk: 0.0,
+            }
+        } else if t >= tf {
             CartState {
                 position: state.position,
                 velocity: v_end,
@@ -505,11 +514,12 @@ impl CartMotion for Protocol {
     #[inline]
     fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
         let tf = self.mv.tf();
-        if t <= 0.0 || t >= tf {
+        if (t <= 0.0 || t >= tf) && self.start == [0.0; 6] {
             out.iter_mut().for_each(|o| *o = [0.0; 3]);
             return;
         }
-        let tau = t / tf;
+        // between two states the coordinates at the ends are the boundary's (T12.2)
+        let tau = (t / tf).clamp(0.0, 1.0);
         match self.form() {
             Form::Monomial(m) => {
                 for (o, r) in out.iter_mut().zip(&m.reference) {

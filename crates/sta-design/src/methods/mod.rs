@@ -80,7 +80,6 @@ pub(crate) struct DesignJob<'a> {
     pub label: String,
 }
 
-
 /// Whether the choice names a basis for a linear design: not an exact design, not the optimal
 /// control.
 fn linear_family(choice: &DesignChoice) -> bool {
