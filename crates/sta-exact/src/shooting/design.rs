@@ -732,6 +732,7 @@ impl Run<'_> {
             }));
         }
         let protocol = ShootingProtocol {
+            between: !self.design.boundary.is_rest_to_rest(&self.design.mv),
             plant: plant.clone(),
             mv,
             linear: grid.cart.clone().map(|s| s.scaled(lambda)),

@@ -183,6 +183,9 @@ pub struct ShootingProtocol {
     pub(crate) dense: DenseAngles,
     pub(crate) report: ShootingReport,
     pub(crate) label: String,
+    /// Whether the move is between two states other than rest (`docs/theory.md` (T12.11)):
+    /// the cart is then the series' own value at the ends, not at rest outside the move.
+    pub(crate) between: bool,
 }
 
 impl std::fmt::Debug for ShootingProtocol {
@@ -290,18 +293,27 @@ impl CartMotion for ShootingProtocol {
 
     fn cart(&self, t: f64) -> CartState {
         let tf = self.mv.tf();
-        if t <= 0.0 {
+        if t <= 0.0 && !self.between {
             return CartState::default();
         }
-        let tau = (t / tf).min(1.0);
+        let tau = (t / tf).clamp(0.0, 1.0);
         let lin = CartState {
             position: self.linear[0].eval(tau),
             velocity: self.linear[1].eval(tau),
             acceleration: self.linear[2].eval(tau),
             jerk: self.linear[3].eval(tau),
         };
-        let cor = self.correction(t.min(tf));
+        let cor = self.correction(t.clamp(0.0, tf));
         let position = lin.position + cor.position;
+        if self.between && (t <= 0.0 || t >= tf) {
+            // the boundary's state: a start or an arrival that moves keeps its velocity
+            return CartState {
+                position,
+                velocity: lin.velocity + cor.velocity,
+                acceleration: lin.acceleration + cor.acceleration,
+                jerk: 0.0,
+            };
+        }
         if t >= tf {
             return CartState {
                 position,
@@ -319,7 +331,11 @@ impl CartMotion for ShootingProtocol {
     #[inline]
     fn acceleration(&self, t: f64) -> f64 {
         if t <= 0.0 || t >= self.mv.tf() {
-            return 0.0;
+            return if self.between {
+                self.cart(t).acceleration
+            } else {
+                0.0
+            };
         }
         let (j, tau) = self.segment(t);
         let a = self.pieces[j].accel;
