@@ -31,12 +31,19 @@ pub struct BoundaryArgs {
     /// Arrive at --d cruising at this velocity, m/s, with no swing (default 0: at rest).
     #[arg(long, value_name = "M/S", allow_negative_numbers = true)]
     pub end_v: Option<f64>,
+    /// A loaded design file's boundary, used as saved (its radians, not a round trip through
+    /// degrees).
+    #[arg(skip)]
+    pub saved: Option<Boundary>,
 }
 
 impl BoundaryArgs {
     /// The start and end states asked for (the end's `x` is the move's d, set per move), or
     /// `None` when none was given: the rest-to-rest move. Non-finite values are refused (exit 2).
     pub fn ends(&self) -> Result<Option<(EndState, EndState)>, CliError> {
+        if let Some(b) = &self.saved {
+            return Ok(Some((b.start.clone(), b.end.clone())));
+        }
         if *self == Self::default() {
             return Ok(None);
         }
@@ -180,6 +187,7 @@ impl BoundaryArgs {
             start_theta_deg: list(&b.start.theta),
             start_omega_deg_s: list(&b.start.omega),
             end_v: some(b.end.v),
+            saved: Some(b.clone()),
         }
     }
 }
