@@ -143,6 +143,11 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
             if !rope.is_empty() {
                 print_table("rope", &rope)?;
             }
+            let ends =
+                crate::boundary_args::boundary_rows(report.params.boundary.as_ref(), None, None);
+            if !ends.is_empty() {
+                print_table("start and end", &ends)?;
+            }
             if let Some(check) = &report.exact_check {
                 print_table("on the exact model", &crate::exact_check::rows(check))?;
             }

@@ -91,6 +91,9 @@ pub struct DesignChoice {
     pub range_samples: Option<usize>,
     #[command(flatten)]
     pub hoist: crate::hoist_args::HoistArgs,
+    /// The move's start and end states (`--start-theta-deg`, `--end-v`, …).
+    #[command(flatten)]
+    pub ends: crate::boundary_args::BoundaryArgs,
 }
 
 /// Parses `--insensitive PARAM=LO:HI` (its bound is set from `--residual-max`).
@@ -121,6 +124,7 @@ impl DesignChoice {
             residual_max: None,
             range_samples: None,
             hoist: crate::hoist_args::HoistArgs::default(),
+            ends: Default::default(),
         }
     }
 
@@ -167,17 +171,24 @@ impl DesignChoice {
             range_samples: c.insensitive.as_ref().and_then(|s| s.samples),
             insensitive: c.insensitive.clone(),
             hoist: crate::hoist_args::HoistArgs::from_choice(c.hoist.as_ref()),
+            ends: Default::default(),
         }
     }
 
     /// The designer of the options, its time budget (`--max-seconds`) starting now.
     pub fn designer(&self) -> Result<Designer, CliError> {
-        Ok(Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?))
+        let designer =
+            Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?);
+        Ok(match self.ends.ends()? {
+            Some((start, end)) => designer.with_ends(start, end),
+            None => designer,
+        })
     }
 
     /// The design method a sweep calls for every (plant, move), checked once on `plant`
     /// before the sweep (names, and a structure no move could meet).
     pub fn sweep_design(&self, plant: &PlantSpec) -> Result<Designer, CliError> {
+        self.ends.check_links(plant.links())?;
         let designer = self.designer()?;
         designer.check_structure(plant)?;
         Ok(designer)

@@ -373,6 +373,8 @@ pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
         error_control: ErrorControl::Step,
         theta_error_estimate_deg,
         force: None,
+        // a hoisting run starts at rest (refused otherwise) and ends against rest
+        end_state_error: None,
     };
     let final_pendulum = Pendulum::new(l1)
         .and_then(|p| p.with_gravity(g))
@@ -394,6 +396,7 @@ pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
         }],
         excitation_energy: energy(l1, g, lt, ltd),
         force: None,
+        end_state_error: None,
     };
     let link = LinkTrace {
         theta: tr.theta.clone(),

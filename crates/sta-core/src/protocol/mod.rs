@@ -458,7 +458,7 @@ impl CartMotion for Protocol {
                 jerk: 0.0,
             };
         }
-        let tau = (t / tf).min(1.0);
+        let tau = (t / tf).clamp(0.0, 1.0);
         let [x, v, acc, jerk] = match self.form() {
             Form::Monomial(m) => m.parts.cart_at(tau),
             Form::Series(s) => s.cart_at(tau),
@@ -506,11 +506,12 @@ impl CartMotion for Protocol {
     #[inline]
     fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
         let tf = self.mv.tf();
-        if t <= 0.0 || t >= tf {
+        if (t <= 0.0 || t >= tf) && self.start == [0.0; 7] {
             out.iter_mut().for_each(|o| *o = [0.0; 3]);
             return;
         }
-        let tau = t / tf;
+        // between two states the coordinates at the ends are the boundary's (T12.2)
+        let tau = (t / tf).clamp(0.0, 1.0);
         match self.form() {
             Form::Monomial(m) => {
                 for (o, r) in out.iter_mut().zip(&m.reference) {

@@ -67,7 +67,11 @@ impl DesignMethod for Hoist {
         // refused here, not when the designer is made: a hoist to the plant's own length is
         // no hoisting (`DesignChoice::for_plant`), and then every option is today's
         refuse_options(job.choice)?;
-        job.rest_to_rest_only()?;
+        if !job.boundary.is_rest_to_rest(&job.mv) {
+            return Err(DesignError::from(HoistDesignError::Unsupported(
+                "a hoisting move goes from rest at 0 to rest at d: no --start-* or --end-v".into(),
+            )));
+        }
         let unsupported =
             |what: &str| DesignError::from(HoistDesignError::Unsupported(what.into()));
         let plain = job.plant.kind == crate::plant::CHAIN

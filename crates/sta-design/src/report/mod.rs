@@ -129,6 +129,10 @@ pub struct DesignParams {
     /// The hoist, when the rope's length changes (`docs/theory.md` §11.1).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hoist: Option<crate::hoist::HoistChoice>,
+    /// The start and end states, when not rest to rest (`docs/theory.md` §12.1); left out of
+    /// JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<sta_core::Boundary>,
 }
 
 /// The [`DesignParams`] of `spec`.
@@ -142,6 +146,7 @@ pub fn design_params(spec: &DesignSpec) -> DesignParams {
         limits: spec.choice.limits,
         robust: spec.choice.robust,
         hoist: spec.choice.for_plant(&spec.plant).hoist,
+        boundary: spec.boundary.clone(),
     }
 }
 
