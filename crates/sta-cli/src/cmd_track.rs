@@ -207,10 +207,12 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     let limits = resolved.spec().choice.limits;
     let plan = args
         .measure
-        .apply(resolved.choice.ends.track_start(
-            args.trial.builder(),
-            args.trial.theta0_deg.is_some(),
-        )?)
+        .apply(
+            resolved
+                .choice
+                .ends
+                .track_start(args.trial.builder(), args.trial.theta0_deg.is_some())?,
+        )
         .input(match args.input {
             InputArg::Acceleration => Input::Acceleration,
             InputArg::Force => Input::Force,
