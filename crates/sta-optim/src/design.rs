@@ -596,7 +596,9 @@ fn verify_ends(motion: &Protocol, b: &sta_core::Boundary) -> Result<(), OptimErr
         ("x0(tf)", end.position, b.end.x, scale_x.max(b.end.x.abs())),
         ("x0'(tf)", end.velocity, b.end.v, scale_v),
     ] {
-        if !((value - target).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE)) {
+        // NaN is not within the tolerance either
+        let within = (value - target).abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE);
+        if !within {
             return Err(OptimError::Core(sta_core::CoreError::Numerical(format!(
                 "the optimised motion ends at {name} = {value:e}, not {target:e}"
             ))));
