@@ -40,7 +40,9 @@ impl Ends {
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(PyValueError::new_err(format!("invalid {name} = {v}: must be finite")))
+                Err(PyValueError::new_err(format!(
+                    "invalid {name} = {v}: must be finite"
+                )))
             }
         };
         let list = |name: &str, v: &Option<Vec<f64>>| -> PyResult<Vec<f64>> {
