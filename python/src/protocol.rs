@@ -144,8 +144,9 @@ impl PyProtocol {
     /// the GIL: about a microsecond a sample for a linear design; an exact design integrates
     /// the cart's position at each instant (about 0.1 ms a sample).
     fn sample<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-        // a number (a float, an int, a numpy scalar or 0-d array) has no length
-        if !t.hasattr("__len__")? {
+        // a number (a float, an int, a numpy scalar or 0-d array) has no length: a 0-d array
+        // has a `__len__` that raises
+        if t.len().is_err() {
             let at: f64 = t.extract().map_err(|_| {
                 PyValueError::new_err(
                     "invalid t: a time in s, or a 1-D array-like of times (a list, a numpy array)",
