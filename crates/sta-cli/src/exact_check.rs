@@ -77,9 +77,10 @@ pub fn rows(check: &ExactCheck) -> Vec<(String, String, &'static str)> {
             (Some(false), Some(limit)) => format!(" (--f-max {} N NOT met)", num(limit)),
             _ => String::new(),
         };
+        // the verdict in the label, so that the value stands next to its unit
         out.push((
-            "peak force on the exact model".to_string(),
-            format!("{}{verdict}", num(peak)),
+            format!("peak force on the exact model{verdict}"),
+            num(peak),
             "N",
         ));
     }
