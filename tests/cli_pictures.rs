@@ -343,7 +343,7 @@ fn animate_draws_every_link_of_a_chain() {
     ]);
     let text = std::fs::read_to_string(&svg4).unwrap();
     assert_eq!(link_lines(&text), 4 * 4);
-    assert!(text.contains("aria-label=\"t = 1.67 s   θ1 = -2.86°  max |θi| = 3.99°   Θ = "));
+    assert!(text.contains("aria-label=\"t = 1.67 s   θ1 = \u{2212}2.86°  max |θi| = 3.99°   Θ = "));
     // a GIF of a chain (one frame per sample) and a PNG strip
     let gif = tmp("chain.gif");
     ok(&[

@@ -244,13 +244,14 @@ fn kind(path: &Path) -> Result<Kind, CliError> {
     }
 }
 
-/// `v` with `decimals` decimals, never `-0.00`.
+/// `v` with `decimals` decimals, never `-0.00`, a negative number with the true minus
+/// (`sta_plot::ticks::MINUS`: the hyphen is a short raised dash in the embedded font).
 fn no_minus_zero(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
-    if s.starts_with('-') && s.chars().all(|c| matches!(c, '-' | '0' | '.')) {
-        s[1..].to_string()
-    } else {
-        s
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| matches!(c, '0' | '.')) => rest.to_string(),
+        Some(rest) => format!("{}{rest}", sta_plot::ticks::MINUS),
+        None => s,
     }
 }
 
