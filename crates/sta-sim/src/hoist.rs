@@ -229,14 +229,7 @@ fn hoist_runs<M: CartMotion + ?Sized>(
     let fictitious = match fell {
         Some(_) => None,
         None => {
-            let p = Pendulum::new(l1)
-                .and_then(|p| p.with_gravity(g))
-                .map_err(|_| SimError::InvalidInput {
-                    name: "l-final",
-                    value: l1,
-                    reason: "the final length and g must be positive",
-                })?
-                .with_orientation(Orientation::Hanging);
+            let p = final_pendulum(l1, g)?;
             Some(FictitiousAngle::from_state(
                 &p,
                 theta_final,
@@ -376,14 +369,7 @@ pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
         // a hoisting run starts at rest (refused otherwise) and ends against rest
         end_state_error: None,
     };
-    let final_pendulum = Pendulum::new(l1)
-        .and_then(|p| p.with_gravity(g))
-        .map_err(|_| SimError::InvalidInput {
-            name: "l-final",
-            value: l1,
-            reason: "the final length and g must be positive",
-        })?
-        .with_orientation(Orientation::Hanging);
+    let final_pendulum = final_pendulum(l1, g)?;
     let (lt, ltd) = (o.linear_theta_final, o.linear_theta_dot_final);
     let linear = LinearOutcome {
         theta_final: lt,
@@ -415,6 +401,19 @@ pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
         force_linear_n: Vec::new(),
     };
     Ok((outcome, linear, trace))
+}
+
+/// The hanging pendulum of the rope's final length `l1` (m) under `g` (m/s²), on which Θ at tf
+/// is measured (`docs/theory.md` §11.1).
+fn final_pendulum(l1: f64, g: f64) -> Result<Pendulum, SimError> {
+    Ok(Pendulum::new(l1)
+        .and_then(|p| p.with_gravity(g))
+        .map_err(|_| SimError::InvalidInput {
+            name: "l-final",
+            value: l1,
+            reason: "the final length and g must be positive",
+        })?
+        .with_orientation(Orientation::Hanging))
 }
 
 #[cfg(test)]
