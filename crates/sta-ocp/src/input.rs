@@ -136,16 +136,21 @@ impl Grid {
         acc.into_iter().map(|((r, c), v)| (r, c, v)).collect()
     }
 
-    /// `∫_0^1 u² dτ`.
+    /// `∫_0^1 u² dτ`, interval by interval (`h pᵀ GRAM p` for each interval's four
+    /// coefficients `p`), without assembling the Gram matrix: it is taken at every
+    /// line-search trial.
     pub fn energy(&self, c: &[f64]) -> f64 {
-        self.gram_triplets()
-            .into_iter()
-            .map(|(r, col, g)| {
-                if r == col {
-                    g * c[r] * c[r]
-                } else {
-                    2.0 * g * c[r] * c[col]
+        let h = self.h();
+        (0..self.intervals)
+            .map(|j| {
+                let p = &c[2 * j..2 * j + 4];
+                let mut acc = 0.0;
+                for a in 0..4 {
+                    for b in 0..4 {
+                        acc += p[a] * GRAM[a][b] * p[b];
+                    }
                 }
+                h * acc
             })
             .sum()
     }

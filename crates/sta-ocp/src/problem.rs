@@ -332,16 +332,9 @@ impl OptimalControl {
         };
         let mut history = Vec::new();
         let mut total = 0;
-        let mut solved: Solved = self.sqp(plant, grid).solve(self.first_iterate(grid))?;
-        let objective_of = |sqp: &Sqp<'_>, w: &Iterate| {
-            sqp.value(w).ok_or_else(|| OcpError::NotConverged {
-                intervals: sqp.shooter.grid.intervals,
-                iterations: 0,
-                max_defect: f64::INFINITY,
-                reason: "the cart's force cannot be evaluated at the solution".into(),
-            })
-        };
-        let mut value = objective_of(&self.sqp(plant, grid), &solved.iterate)?;
+        let mut sqp = self.sqp(plant, grid);
+        let mut solved: Solved = sqp.solve(self.first_iterate(grid))?;
+        let mut value = solved.objective;
         total += solved.iterations;
         history.push(Refinement {
             intervals: grid.intervals,
@@ -355,20 +348,20 @@ impl OptimalControl {
             };
             let coarse = &solved.iterate;
             let c = grid.refine(&coarse.c);
-            let sqp = self.sqp(plant, fine);
+            let fine_sqp = self.sqp(plant, fine);
             let mut s = vec![0.0; (fine.intervals + 1) * m];
             for j in 0..grid.intervals {
                 let at = &coarse.s[j * m..(j + 1) * m];
                 s[2 * j * m..(2 * j + 1) * m].copy_from_slice(at);
-                let mid = sqp
+                let mid = fine_sqp
                     .shooter
                     .end(&c, coarse.t, 2 * j, at, None)
                     .unwrap_or_else(|| at.to_vec());
                 s[(2 * j + 1) * m..(2 * j + 2) * m].copy_from_slice(&mid);
             }
             s[2 * grid.intervals * m..].copy_from_slice(&coarse.s[grid.intervals * m..]);
-            let next = sqp.solve(Iterate { c, s, t: coarse.t })?;
-            let next_value = objective_of(&sqp, &next.iterate)?;
+            let next = fine_sqp.solve(Iterate { c, s, t: coarse.t })?;
+            let next_value = next.objective;
             total += next.iterations;
             history.push(Refinement {
                 intervals: fine.intervals,
@@ -378,18 +371,19 @@ impl OptimalControl {
             let change = (next_value - value).abs() / next_value.abs().max(f64::MIN_POSITIVE);
             solved = next;
             grid = fine;
+            sqp = fine_sqp;
             value = next_value;
             if change < self.settings.refine_tol {
                 status = OcpStatus::Converged;
                 break;
             }
         }
-        Ok(self.motion(grid, solved, value, total, history, status))
+        Ok(self.motion(&sqp, solved, value, total, history, status))
     }
 
     fn motion(
         &self,
-        grid: Grid,
+        sqp: &Sqp<'_>,
         solved: Solved,
         value: f64,
         iterations: usize,
@@ -399,7 +393,7 @@ impl OptimalControl {
         let plant = &*self.plant;
         let n = plant.coordinates();
         let m = 2 * n;
-        let sqp = self.sqp(plant, grid);
+        let grid = sqp.shooter.grid;
         let w = &solved.iterate;
         let mut angles = Vec::new();
         for j in 0..grid.intervals {
@@ -408,7 +402,7 @@ impl OptimalControl {
                 .shooter
                 .end(&w.c, w.t, j, &w.s[j * m..(j + 1) * m], Some(&mut angles));
         }
-        let (first, second) = grid.integral_rows();
+        let (first, second) = (&sqp.first, &sqp.second);
         let b = &self.boundary;
         let dot = |r: &[f64]| r.iter().zip(&w.c).map(|(a, c)| a * c).sum::<f64>();
         let knots = (0..=grid.intervals)

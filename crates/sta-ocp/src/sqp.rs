@@ -81,6 +81,8 @@ pub(crate) struct Solved {
     pub iterate: Iterate,
     pub iterations: usize,
     pub max_defect: f64,
+    /// The objective at `iterate`, from its last evaluation (no integration again).
+    pub objective: f64,
     /// Whether the stationarity test passed (otherwise only feasibility was reached).
     #[allow(dead_code)]
     pub stationary: bool,
@@ -91,8 +93,10 @@ pub(crate) struct Sqp<'a> {
     pub shooter: Shooter<'a>,
     pub cart: CartSpec,
     pub settings: SqpSettings,
-    first: Vec<Vec<f64>>,
-    second: Vec<Vec<f64>>,
+    /// The grid's rows `I_k` (the cart's velocity at the knots), [`Grid::integral_rows`].
+    pub first: Vec<Vec<f64>>,
+    /// The grid's rows `J_k` (the cart's position at the knots).
+    pub second: Vec<Vec<f64>>,
     gram: Vec<(usize, usize, f64)>,
 }
 
@@ -184,11 +188,6 @@ impl<'a> Sqp<'a> {
         self.settings.force_energy.is_some() || self.cart.f_max.is_some()
     }
 
-    /// The objective at `w`, `None` when `w` cannot be integrated.
-    pub fn value(&self, w: &Iterate) -> Option<f64> {
-        self.evaluate(w).map(|e| e.objective)
-    }
-
     /// The row `r` of `v_s + T r·c`, the cart's velocity at inner sample `p` (interval
     /// `p / INNER.len()`).
     fn inner_row(&self, p: usize) -> Vec<f64> {
@@ -199,6 +198,14 @@ impl<'a> Sqp<'a> {
             row[2 * j + b] += h * part[b];
         }
         row
+    }
+
+    /// `r·c` for the row `r` of [`Sqp::inner_row`], without building the dense row: the
+    /// objective is evaluated at every line-search trial, and the rows are `O(M)` long.
+    fn inner_dot(&self, p: usize, c: &[f64]) -> f64 {
+        let j = p / INNER.len();
+        let (h, part) = (self.grid().h(), partial_int1(INNER[p % INNER.len()]));
+        dot(&self.first[j], c) + h * dot(&part, &c[2 * j..2 * j + 4])
     }
 
     /// `f`: `∫u² dt = T ∫u² dτ`, `T` for least time, or `∫F² dt` by Simpson's 3/8 rule on the
@@ -215,15 +222,19 @@ impl<'a> Sqp<'a> {
         let mut sum = 0.0;
         let q = INNER.len();
         for k in 0..=(q + 1) * mm {
-            let (x, u, row) = if k <= mm {
-                (&w.s[k * m..(k + 1) * m], w.c[2 * k], self.first[k].clone())
+            let (x, u, integral) = if k <= mm {
+                (
+                    &w.s[k * m..(k + 1) * m],
+                    w.c[2 * k],
+                    dot(&self.first[k], &w.c),
+                )
             } else {
                 let p = k - mm - 1;
                 let x = &mids[p * m..(p + 1) * m];
                 let u = self.grid().input(&w.c, p / q, INNER[p % q]);
-                (x, u, self.inner_row(p))
+                (x, u, self.inner_dot(p, &w.c))
             };
-            let v = self.cart.v_start + w.t * dot(&row, &w.c);
+            let v = self.cart.v_start + w.t * integral;
             let f = crate::force::force(self.shooter.model.plant, x, u, v)?;
             sum += simpson(k, mm, h) * f * f;
         }
@@ -811,6 +822,7 @@ impl<'a> Sqp<'a> {
                         iterate: w,
                         iterations: iteration,
                         max_defect: theta_inf0,
+                        objective: e.objective,
                         stationary,
                     });
                 }
@@ -832,6 +844,7 @@ impl<'a> Sqp<'a> {
                     iterate: w,
                     iterations: iteration,
                     max_defect: e.max_defect(),
+                    objective: e.objective,
                     stationary,
                 });
             }
@@ -841,6 +854,7 @@ impl<'a> Sqp<'a> {
                 iterate: w,
                 iterations: st.max_iterations,
                 max_defect: e.max_defect(),
+                objective: e.objective,
                 stationary,
             });
         }
