@@ -108,7 +108,7 @@ def swing_up(case):
     opti.set_initial(X[1, :], np.pi * (1 - tau))
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
                                                  "max_iter": 3000})
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         sol = opti.solve()
         status = "solved"
@@ -116,6 +116,8 @@ def swing_up(case):
         sol = opti.debug
         status = "failed"
     seconds = time.perf_counter() - t0
+    # the CPU time of this process: on a shared machine the wall time counts the other jobs'
+    cpu_seconds = time.process_time() - c0
     xv = np.array(sol.value(X))
     times = np.linspace(0, tf, N + 1)
 
@@ -133,6 +135,7 @@ def swing_up(case):
         "objective": float(xv[5, N]),
         "tf": tf,
         "seconds": seconds,
+        "cpu_seconds": cpu_seconds,
         "end_state_error": float(np.max(np.abs(end))),
         "peak_force": float(np.max(np.abs(xv[4, :]))),
         "intervals": N,
@@ -208,7 +211,7 @@ def solve(case):
     opti.set_initial(X[2 * n + 2, :], d / tfg**2 * (60 * tau - 180 * tau**2 + 120 * tau**3))
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
                                                  "max_iter": 3000})
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         sol = opti.solve()
         status = "solved"
@@ -216,6 +219,8 @@ def solve(case):
         sol = opti.debug
         status = "failed"
     seconds = time.perf_counter() - t0
+    # the CPU time of this process: on a shared machine the wall time counts the other jobs'
+    cpu_seconds = time.process_time() - c0
     xv = np.array(sol.value(X))
     jv = np.atleast_1d(np.array(sol.value(J)))
     tf = float(sol.value(T)) if tf_fixed is None else tf_fixed
@@ -239,6 +244,7 @@ def solve(case):
         "objective": objective,
         "tf": tf,
         "seconds": seconds,
+        "cpu_seconds": cpu_seconds,
         "end_state_error": float(np.max(np.abs(end))),
         "intervals": N,
     }

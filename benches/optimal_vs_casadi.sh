@@ -37,28 +37,39 @@ CASES=(
   "min-time, zero end accelerations|MINTIME --l 10 --d 2 --a-max 1 --ansatz optimal|mintime:inverted:10:1:2:1:zero:$N"
 )
 
-printf '%-34s | %-12s %-12s %-9s | %-12s %-12s %-9s | %-9s %-7s\n' case "sta J" "sta end" "sta s" "casadi J" "casadi end" "casadi s" "rel diff" speedup
+# the CPU seconds (user + system) beside the wall time: under load the wall time counts the other
+# jobs' share of the cores, and the two processes meet different loads
+CPU=$(mktemp)
+trap 'rm -f "$CPU"' EXIT
+# runs a command, its stdout passed on; its wall and CPU seconds (user + system) into $CPU
+cpu_of() {
+  "$PY" -c '
+import resource, subprocess, sys, time
+t0 = time.perf_counter()
+out = subprocess.run(sys.argv[2:], stdout=subprocess.PIPE, check=True).stdout
+wall = time.perf_counter() - t0
+r = resource.getrusage(resource.RUSAGE_CHILDREN)
+open(sys.argv[1], "w").write(f"{wall:.4f} {r.ru_utime + r.ru_stime:.4f}\n")
+sys.stdout.buffer.write(out)' "$CPU" "$@"
+}
+printf '%-34s | %-12s %-12s %-9s %-9s | %-12s %-12s %-9s %-9s | %-9s %-7s %-7s\n' case "sta J" "sta end" "sta s" "sta cpu" "casadi J" "casadi end" "casadi s" "cas. cpu" "rel diff" speedup "cpu x"
 for c in "${CASES[@]}"; do
   IFS='|' read -r name args case <<<"$c"
   if [[ "$args" == MINTIME* ]]; then
     a=${args#MINTIME }
-    t0=$(date +%s.%N)
     # shellcheck disable=SC2086
-    json=$("$STA" min-time $a --format json)
-    t1=$(date +%s.%N)
+    json=$(cpu_of "$STA" min-time $a --format json)
     read -r J tf <<<"$("$PY" -c 'import json,sys; r=json.loads(sys.argv[1]); print(r["tf_s"], r["tf_s"])' "$json")"
     # shellcheck disable=SC2086
     sim=$("$STA" simulate ${a/--a-max 1 /} --tf "$tf" --format json 2>/dev/null || true)
   else
-    t0=$(date +%s.%N)
     # shellcheck disable=SC2086
-    json=$("$STA" design $args --format json)
-    t1=$(date +%s.%N)
+    json=$(cpu_of "$STA" design $args --format json)
     J=$("$PY" -c 'import json,sys; print(json.loads(sys.argv[1])["objective_value"])' "$json")
     # shellcheck disable=SC2086
     sim=$("$STA" simulate $args --format json)
   fi
-  ours_s=$("$PY" -c "print(f'{$t1 - $t0:.3f}')")
+  read -r ours_s ours_cpu <"$CPU"
   ours_end=$("$PY" -c '
 import json, sys
 try:
@@ -69,10 +80,11 @@ links = r.get("links") or []
 v = max([abs(l.get("theta_final_rad", 0.0)) for l in links] + [abs(l.get("theta_dot_final_rad_s", 0.0)) for l in links] or [float("nan")])
 print(f"{v:.2e}")' "$sim")
   theirs=$("$PY" benches/casadi_optimal.py "$case")
-  "$PY" - "$name" "$J" "$ours_end" "$ours_s" "$theirs" <<'PYEOF'
+  "$PY" - "$name" "$J" "$ours_end" "$ours_s" "$ours_cpu" "$theirs" <<'PYEOF'
 import json, sys
-name, J, end, secs, theirs = sys.argv[1], float(sys.argv[2]), sys.argv[3], float(sys.argv[4]), json.loads(sys.argv[5])
-cj, cs = theirs["objective"], theirs["seconds"]
-print(f'{name:<34} | {J:<12.6g} {end:<12} {secs:<9.3f} | {cj:<12.6g} {theirs["end_state_error"]:<12.2e} {cs:<9.3f} | {abs(J - cj) / abs(cj):<9.2e} {cs / secs:<7.1f}  ({theirs["status"]})')
+name, J, end, secs, cpu, theirs = sys.argv[1], float(sys.argv[2]), sys.argv[3], float(sys.argv[4]), float(sys.argv[5]), json.loads(sys.argv[6])
+cj, cs, cc = theirs["objective"], theirs["seconds"], theirs["cpu_seconds"]
+ratio = f'{cc / cpu:.1f}'
+print(f'{name:<34} | {J:<12.6g} {end:<12} {secs:<9.3f} {cpu:<9.4f} | {cj:<12.6g} {theirs["end_state_error"]:<12.2e} {cs:<9.3f} {cc:<9.3f} | {abs(J - cj) / abs(cj):<9.2e} {cs / secs:<7.1f} {ratio:<7}  ({theirs["status"]})')
 PYEOF
 done
