@@ -186,7 +186,7 @@ def test_to_json_is_the_design_report():
 
 def test_report_has_the_keys_of_the_cli_json():
     # tests/fixtures/commands_json.json holds `sta design --format json` before its report was
-    # shared; the CLI's JSON now has those keys and "label", "links" (tests/cli_reports.rs),
+    # shared; the CLI's JSON now has those keys and "label", "links" (tests/cli/cli_reports.rs),
     # and Python's report is the same struct
     path = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "commands_json.json"
     cases = {c["name"]: c for c in json.loads(path.read_text())["cases"]}

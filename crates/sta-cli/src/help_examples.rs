@@ -1,5 +1,5 @@
 //! The examples each command's `--help` (and the man page) ends with: real invocations, each
-//! one run by `tests/cli_help.rs`, so that none of them goes stale.
+//! one run by `tests/cli/cli_help.rs`, so that none of them goes stale.
 
 /// `sta design`.
 pub(crate) const DESIGN: &str = "\

@@ -1,0 +1,13 @@
+//! The integration tests of `sta-sim` in one test binary (one link instead of one per file):
+//! each former `tests/NAME.rs` is the module `NAME`. A new test file goes beside this one with
+//! its `mod` line here; proptest keeps a module's failures in `../proptest-regressions/NAME.txt`
+//! and insta its snapshots in `snapshots/integration__NAME__*.snap`.
+
+mod accuracy;
+mod chains;
+mod dop853;
+mod force;
+mod properties;
+mod reference;
+mod rod_chains;
+mod start_state;

@@ -1,0 +1,6 @@
+//! The integration tests of `sta-sweep` in one test binary (one link instead of one per file):
+//! each former `tests/NAME.rs` is the module `NAME`. A new test file goes beside this one with
+//! its `mod` line here; proptest keeps a module's failures in `../proptest-regressions/NAME.txt`
+//! and insta its snapshots in `snapshots/integration__NAME__*.snap`.
+
+mod sweep;

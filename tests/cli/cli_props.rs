@@ -1,0 +1,1015 @@
+//! Property test of the command line: random argument vectors for every subcommand, from
+//! plausible ranges and from the extremes (0, negative, ±1e308, subnormal, NaN text, huge
+//! counts and rates, links of 1e-9 m, large bases on chains, unknown names), run on the real
+//! binary; design files saved by `sta design --save`, corrupted (an edited length, mass,
+//! orientation, limit, label or coefficient, an unknown key, a truncated file, another
+//! version) and loaded by every command that reads them; and `--save -` piped into
+//! `--load -`. Whatever the input, `sta` must answer honestly: no panic, an exit code in
+//! {0, 2, 3, 4}, exactly one line on stderr when it fails, a run within its wall-time limit
+//! and below 1 GiB of resident memory, on success with `--format json` no null outside the
+//! documented ones, the cart at d and at rest, peaks ≥ 0; an edited design file is refused
+//! (exit 2) and an unedited one is read.
+//!
+//! `PROPTEST_CASES` scales the run (default 300 with the debug binary); see the README for a
+//! run of 20 000 cases on the release binary.
+
+use crate::common;
+
+use std::time::Duration;
+
+use proptest::prelude::*;
+use serde_json::Value;
+
+use common::measured::{run_measured, Measured};
+
+/// Longest a single invocation may take on two busy cores: in a debug build the heaviest
+/// inputs (a least-peak LP on bernstein:40 refined by exchange) take about a minute; the
+/// release binary is ten times faster, and the largest export (10^7 samples as JSON) takes
+/// seconds.
+const TIME_LIMIT: Duration = if cfg!(debug_assertions) {
+    Duration::from_secs(180)
+} else {
+    Duration::from_secs(60)
+};
+
+/// Longest an export may take: up to 10^7 samples of a four-link chain, whose angles are sums
+/// of up to ten derivatives of the flat output, each evaluated once, take minutes.
+const EXPORT_TIME_LIMIT: Duration = Duration::from_secs(300);
+
+/// The wall-time limit of `args`.
+fn time_limit(args: &[String]) -> Duration {
+    if args.first().is_some_and(|a| a == "export") {
+        EXPORT_TIME_LIMIT.max(TIME_LIMIT)
+    } else {
+        TIME_LIMIT
+    }
+}
+
+/// Most resident memory of a single invocation: 1 GiB, whatever the input.
+const RSS_LIMIT: u64 = 1 << 30;
+
+/// Most stdout kept for the JSON checks (a larger output is counted, not kept).
+const KEEP_STDOUT: usize = 64 << 20;
+
+fn extreme() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("0".to_string()),
+        Just("-0".to_string()),
+        Just("-1".to_string()),
+        Just("1e308".to_string()),
+        Just("-1e308".to_string()),
+        Just("1.7976931348623157e308".to_string()),
+        Just("1e-308".to_string()),
+        Just("5e-324".to_string()),
+        Just("NaN".to_string()),
+        Just("inf".to_string()),
+        Just("-inf".to_string()),
+        Just("1e-200".to_string()),
+        Just("1e200".to_string()),
+        Just("abc".to_string()),
+    ]
+}
+
+/// A real number: mostly from `lo..hi`, sometimes an extreme.
+fn num(lo: f64, hi: f64) -> impl Strategy<Value = String> {
+    prop_oneof![4 => (lo..hi).prop_map(|v| format!("{v}")), 1 => extreme()]
+}
+
+/// A count: mostly small, sometimes zero, huge or not a number.
+fn count(lo: usize, hi: usize) -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => (lo..hi).prop_map(|v| v.to_string()),
+        1 => Just("0".to_string()),
+        1 => Just("18446744073709551615".to_string()),
+        1 => Just("100001".to_string()),
+        1 => Just("-3".to_string()),
+    ]
+}
+
+fn ansatz() -> impl Strategy<Value = String> {
+    prop_oneof![
+        3 => Just("poly7".to_string()),
+        1 => Just("poly:9".to_string()),
+        1 => Just("poly:8".to_string()),
+        1 => Just("fourier:8".to_string()),
+        2 => Just("bernstein:16".to_string()),
+        1 => Just("bernstein:40".to_string()),
+        1 => Just("bernstein:1000".to_string()),
+        1 => Just("poly:11".to_string()),
+        1 => Just("exact".to_string()),
+        1 => Just("nope".to_string()),
+        1 => prop::sample::select(&["fourier:200", "fourier:50", "bernstein:60"][..]).prop_map(str::to_string),
+    ]
+}
+
+/// Optional design options: limits, objective, robustness.
+fn options() -> impl Strategy<Value = Vec<String>> {
+    let opt = |flag: &'static str, s: BoxedStrategy<String>| prop_oneof![3 => Just(Vec::<String>::new()), 1 => s.prop_map(move |v| vec![flag.to_string(), v])];
+    (
+        opt("--a-max", num(0.05, 5.0).boxed()),
+        opt("--v-max", num(0.1, 5.0).boxed()),
+        opt("--x-min", num(-3.0, 1.0).boxed()),
+        opt("--theta-max", num(1.0, 89.0).boxed()),
+        prop_oneof![4 => Just(vec![]), 1 => Just(vec!["--robust".to_string()])],
+        prop_oneof![
+            4 => Just(vec![]),
+            1 => Just(vec!["--objective".to_string(), "peak-accel".to_string()]),
+            1 => Just(vec!["--objective".to_string(), "bogus".to_string()]),
+        ],
+        prop_oneof![4 => Just(vec![]), 1 => Just(vec!["--system".to_string(), "hanging".to_string()])],
+    )
+        .prop_map(|(a, b, c, d, e, f, g)| [a, b, c, d, e, f, g].concat())
+}
+
+/// Link lengths: mostly one number, sometimes a chain's list (`1.2,0.7`, three links), a
+/// malformed list (an empty item, an extreme entry).
+fn lengths() -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => num(0.1, 30.0),
+        2 => (0.2f64..5.0, 0.2f64..5.0).prop_map(|(a, b)| format!("{a},{b}")),
+        1 => (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0).prop_map(|(a, b, c)| format!("{a},{b},{c}")),
+        1 => (0.2f64..5.0, extreme()).prop_map(|(a, b)| format!("{a},{b}")),
+        1 => Just("1,,2".to_string()),
+        1 => Just(",".to_string()),
+        1 => prop::sample::select(&["1,1e-9", "1,1e-6", "1e-9", "1e-9,1", "1,1,1,1", "0.5,1,1e-9"][..])
+            .prop_map(str::to_string),
+    ]
+}
+
+/// Optional link masses: none, a list (maybe of the wrong length), a malformed one.
+fn masses() -> impl Strategy<Value = Vec<String>> {
+    prop_oneof![
+        6 => Just(vec![]),
+        2 => (0.1f64..5.0, 0.1f64..5.0).prop_map(|(a, b)| flag("--m", format!("{a},{b}"))),
+        1 => (0.1f64..5.0).prop_map(|a| flag("--m", format!("{a}"))),
+        1 => Just(flag("--m", "1,0".into())),
+    ]
+}
+
+fn flag(name: &str, v: String) -> Vec<String> {
+    vec![name.to_string(), v]
+}
+
+fn design() -> impl Strategy<Value = Vec<String>> {
+    (
+        lengths(),
+        num(-10.0, 20.0),
+        num(0.2, 20.0),
+        ansatz(),
+        options(),
+        prop::bool::ANY,
+        masses(),
+    )
+        .prop_map(|(l, d, tf, a, o, g, m)| {
+            let mut v = vec!["design".to_string()];
+            v.extend(flag("--l", l));
+            v.extend(m);
+            v.extend(flag("--d", d));
+            v.extend(flag("--tf", tf));
+            v.extend(flag("--ansatz", a));
+            if g {
+                v.extend(flag("--g", "14.3".into()));
+            }
+            v.extend(o);
+            v
+        })
+}
+
+/// `design` with the drive's grid: `--sample-rate`, plausible or extreme.
+fn design_on_grid() -> impl Strategy<Value = Vec<String>> {
+    (
+        design(),
+        prop_oneof![3 => num(10.0, 2000.0), 1 => Just("1e9".to_string())],
+    )
+        .prop_map(|(mut v, r)| {
+            v.extend(flag("--sample-rate", r));
+            v
+        })
+}
+
+fn simulate() -> impl Strategy<Value = Vec<String>> {
+    (
+        design(),
+        prop_oneof![3 => Just(vec![]), 1 => Just(vec!["--high-accuracy".to_string()])],
+        prop_oneof![3 => Just(vec![]), 1 => num(1e-13, 1e-6).prop_map(|r| flag("--rtol", r)), 1 => Just(flag("--rtol", "1".into()))],
+        prop_oneof![4 => Just(vec![]), 1 => num(0.5, 30.0).prop_map(|l| flag("--plant-l", l)), 1 => lengths().prop_map(|l| flag("--plant-l", l))],
+    )
+        .prop_map(|(mut v, h, r, p)| {
+            v[0] = "simulate".into();
+            v.extend(h);
+            v.extend(r);
+            v.extend(p);
+            v
+        })
+}
+
+fn sweep() -> impl Strategy<Value = Vec<String>> {
+    (
+        num(0.5, 30.0),
+        num(-10.0, 20.0),
+        num(0.5, 5.0),
+        num(5.0, 15.0),
+        count(1, 12),
+        ansatz(),
+    )
+        .prop_map(|(l, d, a, b, n, z)| {
+            let mut v = vec!["sweep".to_string()];
+            for (f, x) in [
+                ("--l", l),
+                ("--d", d),
+                ("--tf-min", a),
+                ("--tf-max", b),
+                ("--points", n),
+                ("--ansatz", z),
+            ] {
+                v.extend(flag(f, x));
+            }
+            v
+        })
+}
+
+fn optimal_tf() -> impl Strategy<Value = Vec<String>> {
+    (
+        num(0.5, 30.0),
+        num(-10.0, 20.0),
+        count(2, 30),
+        ansatz(),
+        prop::bool::ANY,
+    )
+        .prop_map(|(l, d, n, z, range)| {
+            let mut v = vec!["optimal-tf".to_string()];
+            for (f, x) in [
+                ("--l", l),
+                ("--d", d),
+                ("--scan-points", n),
+                ("--ansatz", z),
+            ] {
+                v.extend(flag(f, x));
+            }
+            if range {
+                v.extend(flag("--tf-min", "1".into()));
+                v.extend(flag("--tf-max", "12".into()));
+            }
+            v
+        })
+}
+
+fn grid() -> impl Strategy<Value = String> {
+    (num(0.5, 5.0), num(5.0, 12.0), count(1, 3)).prop_map(|(a, b, n)| format!("{a}:{b}:{n}"))
+}
+
+fn map() -> impl Strategy<Value = Vec<String>> {
+    (
+        grid(),
+        grid(),
+        count(2, 20),
+        prop_oneof![Just("poly7".to_string()), ansatz()],
+    )
+        .prop_map(|(d, l, n, z)| {
+            let mut v = vec!["map".to_string()];
+            for (f, x) in [
+                ("--d", d),
+                ("--l", l),
+                ("--scan-points", n),
+                ("--ansatz", z),
+            ] {
+                v.extend(flag(f, x));
+            }
+            v
+        })
+}
+
+fn figures() -> impl Strategy<Value = Vec<String>> {
+    // only the refusals: a real run draws every figure and takes minutes
+    prop_oneof![
+        Just(vec!["figures", "--out", "/proc/sta-cannot-write"]),
+        Just(vec![
+            "figures",
+            "--out",
+            "/tmp",
+            "--fig4-points",
+            "18446744073709551615"
+        ]),
+        Just(vec!["figures", "--out", "/tmp", "--rtol", "1"]),
+        Just(vec!["figures", "--out", "/tmp", "--designs", "nope"]),
+    ]
+    .prop_map(|v| v.into_iter().map(String::from).collect())
+}
+
+/// Where the commands that write files write them: one directory per test process.
+fn out_dir() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sta-props-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    dir
+}
+
+/// An output file: mostly a writable one of the command's kinds, sometimes an unwritable
+/// place or a name of no known kind.
+fn out_file(kinds: &'static [&'static str]) -> impl Strategy<Value = String> {
+    prop_oneof![
+        6 => prop::sample::select(kinds).prop_map(|k| out_dir().join(format!("out.{k}")).display().to_string()),
+        1 => prop::sample::select(kinds).prop_map(|k| format!("/proc/sta-cannot-write/out.{k}")),
+        1 => Just(out_dir().join("out.txt").display().to_string()),
+    ]
+}
+
+/// A design's options after the subcommand's name: `design()` without its first word.
+fn design_options() -> impl Strategy<Value = Vec<String>> {
+    design().prop_map(|v| v[1..].to_vec())
+}
+
+fn export() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        prop_oneof![
+            3 => Just(vec![]),
+            2 => num(1.0, 200.0).prop_map(|r| flag("--rate", r)),
+            2 => num(0.01, 1.0).prop_map(|r| flag("--dt", r)),
+            1 => num(1.0, 2000.0).prop_map(|r| flag("--sample-rate", r)),
+        ],
+        prop_oneof![4 => Just(vec![]), 1 => out_file(&["csv", "json"]).prop_map(|f| flag("--out", f))],
+    )
+        .prop_map(|(o, r, f)| [vec!["export".to_string()], o, r, f].concat())
+}
+
+/// `export` at the largest rates and smallest steps, accepted (up to 10^7 samples) or not,
+/// to standard output (counted, not kept).
+fn export_huge() -> impl Strategy<Value = Vec<String>> {
+    (
+        prop::sample::select(&["10", "1,1", "1,1,1,1", "1,1e-6"][..]),
+        prop::sample::select(&["0.5", "6", "10", "12"][..]),
+        // a debug build is ten times slower: its largest accepted grids are smaller
+        prop::sample::select(if cfg!(debug_assertions) {
+            &[
+                "--rate=1e4",
+                "--rate=1e5",
+                "--rate=1e9",
+                "--dt=1e-8",
+                "--sample-rate=1e5",
+            ][..]
+        } else {
+            &[
+                "--rate=1e6",
+                "--rate=1e7",
+                "--rate=1.6e6",
+                "--rate=1e9",
+                "--dt=1e-7",
+                "--dt=1e-6",
+                "--sample-rate=1e6",
+            ][..]
+        }),
+        prop::sample::select(&["csv", "json"][..]),
+    )
+        .prop_map(|(l, tf, r, f)| {
+            [
+                "export", "--l", l, "--d", "2", "--tf", tf, r, "--format", f, "--system", "hanging",
+            ]
+            .into_iter()
+            .map(String::from)
+            .collect()
+        })
+}
+
+fn min_time() -> impl Strategy<Value = Vec<String>> {
+    (
+        lengths(),
+        num(-10.0, 20.0),
+        prop_oneof![
+            Just("poly7".to_string()),
+            Just("bernstein:16".to_string()),
+            ansatz()
+        ],
+        options(),
+        prop_oneof![
+            2 => Just(vec![]),
+            1 => num(0.01, 5.0).prop_map(|t| flag("--theta-final-max", t)),
+            1 => num(1.01, 10.0).prop_map(|g| flag("--growth", g)),
+            1 => num(10.0, 1000.0).prop_map(|r| flag("--sample-rate", r)),
+            1 => Just(flag("--save", "-".into())),
+        ],
+    )
+        .prop_map(|(l, d, a, o, extra)| {
+            let mut v = vec!["min-time".to_string()];
+            v.extend(flag("--l", l));
+            v.extend(flag("--d", d));
+            v.extend(flag("--ansatz", a));
+            v.extend(o);
+            v.extend(extra);
+            v
+        })
+}
+
+fn track() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        prop_oneof![
+            3 => Just(vec![]),
+            // a few runs, or counts out of range (each run is three simulations)
+            2 => (1usize..8).prop_map(|n| flag("--runs", n.to_string())),
+            1 => prop::sample::select(&["0", "-3", "2000000", "18446744073709551615"][..])
+                .prop_map(|n| flag("--runs", n.to_string())),
+        ],
+        prop_oneof![
+            3 => Just(vec![]),
+            1 => num(0.0, 5.0).prop_map(|t| flag("--theta0-deg", t)),
+            1 => num(0.0, 0.5).prop_map(|t| flag("--noise-deg", t)),
+            1 => num(0.0, 5.0).prop_map(|t| flag("--settle", t)),
+            1 => num(0.0, 50.0).prop_map(|t| flag("--delay-ms", t)),
+            1 => prop::sample::select(&["--rate=1e9", "--settle=1e6", "--rate=1e6"][..])
+                .prop_map(|a| vec![a.to_string()]),
+        ],
+    )
+        .prop_map(|(o, r, e)| {
+            let mut v = [vec!["track".to_string()], o, r, e].concat();
+            // track's output is a table or JSON
+            if let Some(i) = v.iter().position(|a| a == "--format") {
+                v.drain(i..=i + 1);
+            }
+            v
+        })
+}
+
+fn plot() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        out_file(&["png", "svg"]),
+        prop_oneof![3 => Just(vec![]), 1 => count(2, 400).prop_map(|n| flag("--points", n))],
+    )
+        .prop_map(|(o, f, p)| [vec!["plot".to_string()], o, flag("--out", f), p].concat())
+}
+
+fn animate() -> impl Strategy<Value = Vec<String>> {
+    (
+        design_options(),
+        // strips of frames (a GIF of every frame takes seconds in a debug build)
+        out_file(&["svg", "png"]),
+        prop_oneof![
+            2 => (2usize..6).prop_map(|n| flag("--frames", n.to_string())),
+            1 => count(2, 6).prop_map(|n| flag("--frames", n)),
+        ],
+        prop_oneof![
+            3 => Just(vec![]),
+            1 => num(1.0, 30.0).prop_map(|f| flag("--fps", f)),
+            1 => num(0.0, 2.0).prop_map(|h| flag("--hold", h)),
+            1 => prop::sample::select(&["1e6", "250", "1e300"][..]).prop_map(|h| flag("--hold", h.to_string())),
+            1 => Just(vec!["--frames", "3000", "--cols", "1", "--width", "4000", "--height", "4000"].into_iter().map(String::from).collect()),
+        ],
+    )
+        .prop_map(|(o, f, n, e)| {
+            let mut v = [vec!["animate".to_string()], o, flag("--out", f), n, e].concat();
+            if let Some(i) = v.iter().position(|a| a == "--format") {
+                v.drain(i..=i + 1);
+            }
+            v
+        })
+}
+
+fn command() -> impl Strategy<Value = Vec<String>> {
+    let format = prop_oneof![
+        3 => Just(vec!["--format".to_string(), "json".to_string()]),
+        1 => Just(vec![]),
+        1 => Just(vec!["--format".to_string(), "csv".to_string()]),
+    ];
+    (
+        prop_oneof![
+            4 => design(),
+            1 => design_on_grid(),
+            4 => simulate(),
+            2 => sweep(),
+            2 => optimal_tf(),
+            1 => map(),
+            1 => figures(),
+            1 => export(),
+            1 => export_huge(),
+            1 => min_time(),
+            1 => track(),
+            1 => plot(),
+            1 => animate(),
+        ],
+        format,
+    )
+        .prop_map(|(mut v, f)| {
+            // figures, plot and animate write files; track takes table or JSON only
+            match v[0].as_str() {
+                "figures" | "plot" | "animate" => {}
+                "track" if f.last().is_some_and(|x| x == "csv") => {}
+                _ if v.iter().any(|a| a == "--format") => {}
+                _ => v.extend(f),
+            }
+            v
+        })
+}
+
+/// An edit of a saved design file (`None`: none, the file must load).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Edit {
+    None,
+    /// The first link 1 % longer.
+    Length,
+    /// Masses given where there were none, or changed.
+    Mass,
+    /// Inverted for hanging, or the other way.
+    System,
+    /// A limit that was not there.
+    Limit,
+    /// An unknown key among the limits.
+    UnknownLimit,
+    /// Another label.
+    Label,
+    /// A coefficient changed.
+    Coefficient,
+    /// The file cut in half.
+    Truncated,
+    /// The file said to be of version 1, or of a future one.
+    Version(u64),
+    /// The check removed from a version-3 file.
+    NoCheck,
+}
+
+/// A case: an argument vector; a design saved, edited and loaded by another command; or a
+/// design written to stdout with `--save -` and read from stdin with `--load -`.
+#[derive(Debug, Clone)]
+enum Case {
+    Args(Vec<String>),
+    Load {
+        design: Vec<String>,
+        edit: Edit,
+        consumer: Vec<String>,
+    },
+    Pipe {
+        design: Vec<String>,
+        consumer: Vec<String>,
+    },
+}
+
+/// A design that usually succeeds: a pendulum or a chain of two to four links, hanging or
+/// inverted, in a few bases, sometimes under a limit.
+fn saved_design() -> impl Strategy<Value = Vec<String>> {
+    (
+        prop_oneof![
+            2 => (0.3f64..5.0).prop_map(|a| format!("{a}")),
+            3 => (0.3f64..3.0, 0.3f64..3.0).prop_map(|(a, b)| format!("{a},{b}")),
+            1 => (0.3f64..2.0, 0.3f64..2.0, 0.3f64..2.0).prop_map(|(a, b, c)| format!("{a},{b},{c}")),
+            1 => Just("1,1,1,1".to_string()),
+        ],
+        0.1f64..3.0,
+        2.0f64..8.0,
+        prop::sample::select(&["", "bernstein:20", "fourier:8", "poly:15", "exact"][..]),
+        prop::bool::ANY,
+        prop_oneof![3 => Just(vec![]), 1 => (1.0f64..5.0).prop_map(|a| flag("--a-max", format!("{a}")))],
+    )
+        .prop_map(|(l, d, tf, ansatz, hanging, limit)| {
+            let mut v = vec!["design".to_string()];
+            v.extend(flag("--l", l));
+            v.extend(flag("--d", format!("{d}")));
+            v.extend(flag("--tf", format!("{tf}")));
+            if !ansatz.is_empty() {
+                v.extend(flag("--ansatz", ansatz.to_string()));
+            }
+            if hanging {
+                v.extend(flag("--system", "hanging".into()));
+            }
+            v.extend(limit);
+            v
+        })
+}
+
+/// A command that reads a design file, with its other arguments (`FILE` is replaced).
+fn consumer() -> impl Strategy<Value = Vec<String>> {
+    let svg = out_dir().join("load.svg").display().to_string();
+    let gif = out_dir().join("load.gif").display().to_string();
+    prop_oneof![
+        Just(vec![
+            "simulate".to_string(),
+            "--format".into(),
+            "json".into()
+        ]),
+        Just(vec!["export".to_string(), "--rate".into(), "20".into()]),
+        Just(vec![
+            "export".to_string(),
+            "--format".into(),
+            "json".into(),
+            "--rate".into(),
+            "5".into()
+        ]),
+        Just(vec![
+            "plot".to_string(),
+            "--out".into(),
+            svg.clone(),
+            "--points".into(),
+            "50".into()
+        ]),
+        Just(vec![
+            "animate".to_string(),
+            "--out".into(),
+            svg,
+            "--frames".into(),
+            "2".into()
+        ]),
+        Just(vec![
+            "animate".to_string(),
+            "--out".into(),
+            gif,
+            "--fps".into(),
+            "2".into(),
+            "--hold".into(),
+            "0".into()
+        ]),
+        Just(vec!["track".to_string(), "--format".into(), "json".into()]),
+    ]
+}
+
+fn edit() -> impl Strategy<Value = Edit> {
+    prop_oneof![
+        4 => Just(Edit::None),
+        2 => Just(Edit::Length),
+        1 => Just(Edit::Mass),
+        2 => Just(Edit::System),
+        1 => Just(Edit::Limit),
+        2 => Just(Edit::UnknownLimit),
+        2 => Just(Edit::Label),
+        1 => Just(Edit::Coefficient),
+        1 => Just(Edit::Truncated),
+        1 => Just(Edit::Version(1)),
+        1 => Just(Edit::Version(4)),
+        1 => Just(Edit::NoCheck),
+    ]
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    prop_oneof![
+        12 => command().prop_map(Case::Args),
+        2 => (saved_design(), edit(), consumer())
+            .prop_map(|(design, edit, consumer)| Case::Load { design, edit, consumer }),
+        1 => (saved_design(), consumer()).prop_map(|(design, consumer)| Case::Pipe { design, consumer }),
+    ]
+}
+
+/// Runs `sta args` (stdin: `input`) within the limits. With `STA_PROPS_LOG=FILE` each run
+/// appends a line to FILE — exit code, wall time, peak memory, arguments — for a long run's
+/// account of what it covered.
+fn run(args: &[String], input: Option<&[u8]>) -> Measured {
+    let m = run_measured(args, input, time_limit(args), KEEP_STDOUT);
+    if let Ok(log) = std::env::var("STA_PROPS_LOG") {
+        use std::io::Write;
+        if let Ok(mut f) = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(log)
+        {
+            let _ = writeln!(
+                f,
+                "{:?}\t{:.3}\t{}\t{}",
+                m.code,
+                m.elapsed.as_secs_f64(),
+                m.max_rss >> 20,
+                args.join(" ")
+            );
+        }
+    }
+    m
+}
+
+/// Keys that may be null in a successful JSON answer: Θ out of range or after a fall, the
+/// time of a fall, no optimum found, a sweep point that failed or fell, the fields an exact
+/// or non-polynomial design has no value for, and unset options.
+const NULLABLE: &[&str] = &[
+    "fictitious_angle_deg",
+    "fell_at_s",
+    "tf_opt_s",
+    "omega_tf_opt",
+    "theta_final_rad",
+    "theta_dot_final_rad_s",
+    "note",
+    "objective",
+    "objective_value",
+    "coefficients",
+    "cart_coefficients",
+    "condition_number",
+    "theta_error_estimate_deg",
+    "theta_final_max_deg",
+    "fictitious_angle_settled_deg",
+    "lower_bound_s",
+    "design_plant_deg",
+    "true_plant_deg",
+];
+
+fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {
+    match v {
+        Value::Null if !NULLABLE.contains(&key) => Err(format!("null at {path}")),
+        Value::Array(a) => a
+            .iter()
+            .try_for_each(|x| check_nulls(x, key, &format!("{path}[]"))),
+        // a Monte Carlo's quantiles of a nullable figure (Θ when every run fell) are null too
+        Value::Object(_) if NULLABLE.contains(&key) => Ok(()),
+        Value::Object(o) => o.iter().try_for_each(|(k, x)| {
+            // the input as given (an unset option is null there)
+            if k == "params" || k == "optimiser" || k == "description" {
+                Ok(())
+            } else {
+                check_nulls(x, k, &format!("{path}.{k}"))
+            }
+        }),
+        _ => Ok(()),
+    }
+}
+
+fn check_json(args: &[String], out: &str) -> Result<(), String> {
+    let v: Value = serde_json::from_str(out).map_err(|e| format!("invalid JSON: {e}"))?;
+    check_nulls(&v, "", "")?;
+    if let Some(x) = v.get("cart_final_m") {
+        let d = v["params"]["d"].as_f64().ok_or("no params.d")?;
+        let x = x.as_f64().ok_or("cart_final_m not a number")?;
+        if (x - d).abs() > 1e-9 * d.abs() {
+            return Err(format!("cart ends at {x:e}, not at d = {d:e}"));
+        }
+        let v_end = v["cart_final_velocity_m_s"]
+            .as_f64()
+            .ok_or("no final velocity")?;
+        if v_end != 0.0 {
+            return Err(format!("cart not at rest: {v_end:e}"));
+        }
+        for k in [
+            "peak_velocity_m_s",
+            "peak_acceleration_m_s2",
+            "peak_jerk_m_s3",
+        ] {
+            let p = v[k].as_f64().ok_or(format!("{k} not a number"))?;
+            if p < 0.0 {
+                return Err(format!("{k} = {p:e} < 0"));
+            }
+        }
+    }
+    // an exported trajectory ends at d and at rest
+    if let (Some(x), Some(v_s)) = (
+        v["data"]["x_m"].as_array().and_then(|a| a.last()),
+        v["data"]["v_m_s"].as_array().and_then(|a| a.last()),
+    ) {
+        let d = v["description"]["d"].as_f64().ok_or("no description.d")?;
+        let x = x.as_f64().ok_or("x_m not a number")?;
+        if (x - d).abs() > 1e-9 * d.abs().max(1.0) {
+            return Err(format!("export ends at {x:e}, not at d = {d:e}"));
+        }
+        let speed = v_s.as_f64().ok_or("v_m_s not a number")?;
+        if speed.abs() > 1e-9 * d.abs().max(1.0) {
+            return Err(format!("export not at rest at tf: {speed:e}"));
+        }
+    }
+    let _ = args;
+    Ok(())
+}
+
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(300)
+}
+
+/// The properties every run has: it ended by itself within its time and memory, without a
+/// panic, with a documented exit code and one line on stderr when it failed, no long
+/// number in that line, and valid JSON when it succeeded with `--format json` on stdout.
+fn check_run(args: &[String], m: &Measured) -> Result<(), TestCaseError> {
+    let shown = args.join(" ");
+    let err = &m.stderr;
+    prop_assert!(
+        !m.timed_out,
+        "over the time limit of {:?} (killed): sta {shown}",
+        time_limit(args)
+    );
+    prop_assert!(
+        m.max_rss <= RSS_LIMIT,
+        "{} MiB of resident memory (limit {} MiB), {:?}: sta {shown}",
+        m.max_rss >> 20,
+        RSS_LIMIT >> 20,
+        m.elapsed
+    );
+    prop_assert!(
+        m.code.is_some(),
+        "no exit code (signal {:?} after {:?}): sta {shown}\n{err}",
+        m.signal,
+        m.elapsed
+    );
+    let code = m.code.unwrap_or(-1);
+    prop_assert!(code != 101, "panic: sta {shown}\n{err}");
+    prop_assert!(
+        [0, 2, 3, 4].contains(&code),
+        "exit {code}: sta {shown}\n{err}"
+    );
+    // numbers in messages are short: at most the 20 digits of a count the user typed, never
+    // the 309 of 1e308's plain form
+    let digits = err
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    prop_assert!(
+        digits <= 20,
+        "a long number on stderr: sta {}\n{}",
+        shown,
+        err
+    );
+    if code != 0 {
+        prop_assert_eq!(
+            err.lines().count(),
+            1,
+            "stderr of sta {} (exit {}):\n{}",
+            shown,
+            code,
+            err
+        );
+        prop_assert!(err.starts_with("error: "), "sta {shown}: {err}");
+    }
+    // JSON on stdout: not when the command writes it to a file
+    let json = args
+        .windows(2)
+        .any(|w| w[0] == "--format" && w[1] == "json")
+        && !args.iter().any(|a| a == "--out")
+        && !args.windows(2).any(|w| w[0] == "--save" && w[1] == "-");
+    if code == 0 && json && m.stdout_whole() {
+        if let Err(e) = check_json(args, &String::from_utf8_lossy(&m.stdout)) {
+            prop_assert!(false, "{e}: sta {shown}");
+        }
+    }
+    Ok(())
+}
+
+/// A file's JSON with `edit` applied, as text.
+fn edited(text: &str, edit: Edit) -> String {
+    let mut v: Value = match serde_json::from_str(text) {
+        Ok(v) => v,
+        Err(_) => return text.to_string(),
+    };
+    let plant = &mut v["description"]["plant"];
+    match edit {
+        Edit::None => {}
+        Edit::Length => {
+            let l0 = plant["l"][0].as_f64().unwrap_or(1.0);
+            plant["l"][0] = Value::from(l0 * 1.01);
+        }
+        Edit::Mass => {
+            let n = plant["l"].as_array().map_or(1, Vec::len);
+            plant["m"] = Value::from((0..n).map(|k| 1.0 + k as f64).collect::<Vec<f64>>());
+            if n == 1 {
+                // a pendulum's mass does not enter its design: move g instead
+                let g = plant["g"].as_f64().unwrap_or(9.81);
+                plant["g"] = Value::from(g * 1.001);
+            }
+        }
+        Edit::System => {
+            let flipped = if plant["system"] == "hanging" {
+                "inverted"
+            } else {
+                "hanging"
+            };
+            plant["system"] = Value::from(flipped);
+        }
+        Edit::Limit => {
+            v["description"]["choice"]["limits"]["v_max"] = Value::from(1e3);
+        }
+        Edit::UnknownLimit => {
+            v["description"]["choice"]["limits"]["a_maxx"] = Value::from(1.0);
+        }
+        Edit::Label => v["label"] = Value::from("poly7 (edited)"),
+        Edit::Coefficient => {
+            if let Some(c) = v["basis_coefficients"]
+                .as_array_mut()
+                .and_then(|c| c.first_mut())
+            {
+                *c = Value::from(c.as_f64().unwrap_or(0.0) * 1.5 + 1.0);
+            }
+        }
+        Edit::Truncated => return text[..text.len() / 2].to_string(),
+        Edit::Version(n) => v["version"] = Value::from(n),
+        Edit::NoCheck => {
+            if let Some(o) = v.as_object_mut() {
+                o.remove("check");
+            }
+        }
+    }
+    v.to_string()
+}
+
+/// A command that read a design file: an edited file is refused with exit 2 (naming the
+/// file), an unedited one is read (whatever the command then finds).
+fn check_loaded(
+    consumer: &[String],
+    m: &Measured,
+    edit: Edit,
+    file: &str,
+) -> Result<(), TestCaseError> {
+    check_run(consumer, m)?;
+    let shown = consumer.join(" ");
+    let about_file = m.stderr.contains(file);
+    if edit == Edit::None {
+        prop_assert!(
+            !about_file,
+            "an unedited file refused: sta {shown}\n{}",
+            m.stderr
+        );
+    } else {
+        prop_assert!(
+            m.code == Some(2) && about_file,
+            "an edited file ({edit:?}) not refused: sta {shown} (exit {:?})\n{}",
+            m.code,
+            m.stderr
+        );
+    }
+    Ok(())
+}
+
+/// One case: the properties of the module documentation.
+fn check(case: &Case) -> Result<(), TestCaseError> {
+    match case {
+        Case::Args(args) => check_run(args, &run(args, None)),
+        Case::Load {
+            design,
+            edit,
+            consumer,
+        } => {
+            let file = out_dir().join("saved.json").display().to_string();
+            let mut save = design.clone();
+            save.extend(flag("--save", file.clone()));
+            let m = run(&save, None);
+            check_run(&save, &m)?;
+            if m.code != Some(0) {
+                return Ok(());
+            }
+            let text =
+                std::fs::read_to_string(&file).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let changed = edited(&text, *edit);
+            // an edit that happens to change nothing (a limit already at that value) is none
+            let edit = if changed
+                == Value::to_string(&serde_json::from_str::<Value>(&text).unwrap_or_default())
+            {
+                Edit::None
+            } else {
+                *edit
+            };
+            let target = out_dir().join("edited.json").display().to_string();
+            std::fs::write(&target, changed).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let mut args = consumer.clone();
+            args.extend(flag("--load", target.clone()));
+            check_loaded(&args, &run(&args, None), edit, &target)
+        }
+        Case::Pipe { design, consumer } => {
+            let mut save = design.clone();
+            save.extend(flag("--save", "-".into()));
+            let m = run(&save, None);
+            check_run(&save, &m)?;
+            if m.code != Some(0) {
+                return Ok(());
+            }
+            // the design file alone: one JSON document
+            let doc: Result<Value, _> = serde_json::from_slice(&m.stdout);
+            prop_assert!(
+                doc.is_ok(),
+                "--save - is not one JSON document: sta {}",
+                save.join(" ")
+            );
+            let mut args = consumer.clone();
+            args.extend(flag("--load", "-".into()));
+            check_loaded(
+                &args,
+                &run(&args, Some(&m.stdout)),
+                Edit::None,
+                "standard input",
+            )
+        }
+    }
+}
+
+/// Runs `cases` cases of the strategy `strategy` builds through [`check`] on a thread with room for the nested
+/// strategies, which are deep in a debug build.
+fn run_cases<S: Strategy<Value = Case> + 'static>(strategy: fn() -> S, cases: u32) {
+    let worker = std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(move || {
+            let config = ProptestConfig {
+                cases,
+                failure_persistence: None,
+                ..ProptestConfig::default()
+            };
+            let mut runner = proptest::test_runner::TestRunner::new(config);
+            runner
+                .run(&strategy(), |c| check(&c))
+                .map_err(|e| e.to_string())
+        })
+        .expect("spawn");
+    if let Err(e) = worker.join().expect("join") {
+        panic!("{e}");
+    }
+}
+
+// The cases are split in two tests, which the test harness runs side by side: every case is a
+// process or two, and one runner would leave a core idle.
+
+#[test]
+fn every_input_is_answered_honestly() {
+    run_cases(case, cases().div_ceil(2));
+}
+
+#[test]
+fn every_command_line_is_answered_honestly() {
+    run_cases(|| command().prop_map(Case::Args), cases() / 2);
+}
