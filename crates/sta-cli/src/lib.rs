@@ -174,7 +174,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
 /// tools instead of failing on a closed pipe.
 #[cfg(unix)]
 fn reset_sigpipe() {
-    extern "C" {
+    unsafe extern "C" {
         fn signal(signum: i32, handler: usize) -> usize;
     }
     const SIGPIPE: i32 = 13;
