@@ -44,19 +44,19 @@ fn noisy(y: &[f64], std: f64, seed: u64) -> Vec<f64> {
     y.iter().map(|v| v + std * gaussian(&mut rng)).collect()
 }
 
-/// The truth within the estimate's interval — at 99.9 % (3.29 σ of the reported σ): the suite
-/// checks fifteen figures on fixed seeds, and at the reported 95 % two of them fall outside
-/// (the load's length by 2.5 σ, the double's faster mode by 2.2 σ), about what fifteen draws
-/// give by chance; that the 95 % intervals hold at their level over many draws is
-/// `intervals_cover_the_truth_at_their_stated_95_percent` — and the reported 95 % interval
-/// narrower than `widest`.
+/// The truth within the estimate's reported 95 % interval, and that interval narrower than
+/// `widest`. A fixed seed is one draw; that the intervals hold the truth at their stated level
+/// over many draws is checked by the coverage tests below
+/// (`*_cover_the_truth_at_their_stated_95_percent`: a swing by its angle, by the load's
+/// position, and a double's modes).
 fn inside(name: &str, truth: f64, e: &sta_identify::Estimate, widest: f64) {
     assert!(
-        (e.value - truth).abs() <= 3.29 * e.std,
-        "{name}: truth {truth} outside [{}, {}] (estimate {})",
+        e.lo <= truth && truth <= e.hi,
+        "{name}: truth {truth} outside [{}, {}] (estimate {}, {:.2} sigma off)",
         e.lo,
         e.hi,
-        e.value
+        e.value,
+        (e.value - truth) / e.std
     );
     assert!(
         e.hi - e.lo < widest,
@@ -64,6 +64,33 @@ fn inside(name: &str, truth: f64, e: &sta_identify::Estimate, widest: f64) {
         e.lo,
         e.hi
     );
+}
+
+/// Asserts that each figure's interval held its truth in 95 % ± 3 binomial σ of `runs` draws;
+/// `draw(seed)` gives one draw's (name, estimate, truth) per figure.
+fn assert_coverage(
+    runs: u64,
+    first_seed: u64,
+    mut draw: impl FnMut(u64) -> Vec<(&'static str, sta_identify::Estimate, f64)>,
+) {
+    let mut covered: Vec<(&'static str, usize)> = Vec::new();
+    for seed in first_seed..first_seed + runs {
+        let figures = draw(seed);
+        if covered.is_empty() {
+            covered = figures.iter().map(|f| (f.0, 0)).collect();
+        }
+        for (c, (_, e, truth)) in covered.iter_mut().zip(&figures) {
+            c.1 += usize::from(e.lo <= *truth && *truth <= e.hi);
+        }
+    }
+    let sigma = (0.95 * 0.05 / runs as f64).sqrt();
+    for (name, c) in covered {
+        let share = c as f64 / runs as f64;
+        assert!(
+            (share - 0.95).abs() <= 3.0 * sigma,
+            "{name}: {c} of {runs} intervals hold the truth"
+        );
+    }
 }
 
 fn angle_trace(t: Vec<f64>, y: Vec<f64>) -> Trace {
@@ -125,31 +152,63 @@ fn the_large_swing_is_fitted_on_the_exact_model_not_as_a_linear_sine() {
     );
 }
 
+/// The damped link of the load-position checks: l = 4 m, m = 2 kg, ζ = 0.02, from 20° at rest,
+/// 30 s at 50 Hz; (t, θ, β).
+fn damped_link() -> (Vec<f64>, Vec<f64>, f64) {
+    let (l, m, zeta) = (4.0f64, 2.0, 0.02);
+    let beta = 2.0 * zeta * (G / l).sqrt() * m * l * l;
+    let (t, y) = swing(l, beta, m, 20f64.to_radians(), 30.0, 50.0);
+    (t, y, beta)
+}
+
+/// The damped link seen as the load's position l sin θ with 1 mm noise.
+fn load_position_trace(t: &[f64], y: &[f64], seed: u64) -> Trace {
+    let x: Vec<f64> = y.iter().map(|th| 4.0 * th.sin()).collect();
+    Trace {
+        t: t.to_vec(),
+        measured: Measured::LoadPosition,
+        signals: vec![noisy(&x, 1e-3, seed)],
+        cart_x: None,
+    }
+}
+
+fn two_kilograms() -> IdentifySettings {
+    IdentifySettings {
+        masses: vec![2.0],
+        ..IdentifySettings::default()
+    }
+}
+
 #[test]
 fn a_damped_link_gives_its_damping_and_the_load_position_its_length() {
-    let (l, m, zeta) = (4.0f64, 2.0, 0.02);
-    let w = (G / l).sqrt();
-    let beta = 2.0 * zeta * w * m * l * l;
-    let (t, y) = swing(l, beta, m, 20f64.to_radians(), 30.0, 50.0);
-    let settings = IdentifySettings {
-        masses: vec![m],
-        ..IdentifySettings::default()
-    };
+    let (t, y, beta) = damped_link();
+    let (l, zeta) = (4.0, 0.02);
+    let settings = two_kilograms();
     let id = identify(&angle_trace(t.clone(), noisy(&y, 0.002, 11)), &settings).unwrap();
     inside("zeta", zeta, &id.report.modes[0].zeta, 0.005);
     inside("damping", beta, &id.report.damping_n_m_s_rad[0], 0.2 * beta);
     inside("length", l, &id.report.length_m[0], 0.01 * l);
-    // the same swing seen as the load's position l sin θ, 1 mm noise
-    let x: Vec<f64> = y.iter().map(|th| l * th.sin()).collect();
-    let trace = Trace {
-        t,
-        measured: Measured::LoadPosition,
-        signals: vec![noisy(&x, 1e-3, 12)],
-        cart_x: None,
-    };
-    let id = identify(&trace, &settings).unwrap();
+    let id = identify(&load_position_trace(&t, &y, 12), &settings).unwrap();
     inside("length from the load", l, &id.report.length_m[0], 0.01 * l);
+    inside("zeta from the load", zeta, &id.report.modes[0].zeta, 0.005);
     assert_eq!(id.report.residual_unit, "m");
+}
+
+#[test]
+fn load_position_intervals_cover_the_truth_at_their_stated_95_percent() {
+    let (t, y, beta) = damped_link();
+    let settings = two_kilograms();
+    assert_coverage(200, 2000, |seed| {
+        let r = identify(&load_position_trace(&t, &y, seed), &settings)
+            .unwrap()
+            .report;
+        vec![
+            ("length", r.length_m[0], 4.0),
+            ("omega", r.modes[0].omega_rad_s, (G / 4.0).sqrt()),
+            ("zeta", r.modes[0].zeta, 0.02),
+            ("damping", r.damping_n_m_s_rad[0], beta),
+        ]
+    });
 }
 
 /// The hanging double's modes (point masses), from its linear model's eigenvalues computed
@@ -161,10 +220,11 @@ fn double_modes(l1: f64, l2: f64, mu: f64) -> [f64; 2] {
     [((b - d) / 2.0).sqrt(), ((b + d) / 2.0).sqrt()]
 }
 
-#[test]
-fn a_hanging_doubles_two_modes_are_recovered_from_the_upper_angle() {
-    // a small swing of the exact double (a tenth of a degree: the modes are the linear model's; at 2° the
-    // nonlinear shift of the faster mode is 6e-4 of its frequency), integrated here (midpoint rule, 2×2 solve)
+/// A small swing of the exact hanging double (l = 1, 0.5 m; m = 1, 0.5 kg) from (0.1°, −0.05°)
+/// at rest, its upper angle 20 s at 100 Hz, integrated here (midpoint rule, 2×2 solve): at a
+/// tenth of a degree the modes are the linear model's (at 2° the nonlinear shift of the faster
+/// mode is 6e-4 of its frequency); (t, θ1, the modes' ω).
+fn double_swing() -> (Vec<f64>, Vec<f64>, [f64; 2]) {
     let (l1, l2, m1, m2) = (1.0f64, 0.5, 1.0, 0.5);
     let rate = 100.0;
     let (mut q, mut qd) = ([0.1f64.to_radians(), -0.05f64.to_radians()], [0.0f64, 0.0]);
@@ -194,17 +254,42 @@ fn a_hanging_doubles_two_modes_are_recovered_from_the_upper_angle() {
             qd = [qd[0] + h * am[0], qd[1] + h * am[1]];
         }
     }
-    let settings = IdentifySettings {
+    (t, y, double_modes(l1, l2, m2 / m1))
+}
+
+fn two_links() -> IdentifySettings {
+    IdentifySettings {
         links: 2,
         ..IdentifySettings::default()
-    };
-    let id = identify(&angle_trace(t, noisy(&y, 1e-5, 5)), &settings).unwrap();
-    let truth = double_modes(l1, l2, m2 / m1);
+    }
+}
+
+#[test]
+fn a_hanging_doubles_two_modes_are_recovered_from_the_upper_angle() {
+    let (t, y, truth) = double_swing();
+    let id = identify(&angle_trace(t, noisy(&y, 1e-5, 5)), &two_links()).unwrap();
     for (k, w) in truth.iter().enumerate() {
         inside("mode omega", *w, &id.report.modes[k].omega_rad_s, 0.02 * w);
         inside("mode zeta", 0.0, &id.report.modes[k].zeta, 0.01);
     }
     assert!(id.plant.is_none());
+}
+
+#[test]
+fn a_doubles_mode_intervals_cover_the_truth_at_their_stated_95_percent() {
+    let (t, y, truth) = double_swing();
+    let settings = two_links();
+    assert_coverage(200, 3000, |seed| {
+        let r = identify(&angle_trace(t.clone(), noisy(&y, 1e-5, seed)), &settings)
+            .unwrap()
+            .report;
+        vec![
+            ("slower omega", r.modes[0].omega_rad_s, truth[0]),
+            ("faster omega", r.modes[1].omega_rad_s, truth[1]),
+            ("slower zeta", r.modes[0].zeta, 0.0),
+            ("faster zeta", r.modes[1].zeta, 0.0),
+        ]
+    });
 }
 
 #[test]
@@ -215,31 +300,18 @@ fn intervals_cover_the_truth_at_their_stated_95_percent() {
     let (t, y) = swing(l, beta, m, 20f64.to_radians(), 8.0, 40.0);
     let w = (G / l).sqrt();
     let zeta = beta / (2.0 * m * l * l * w);
-    let runs = 200;
-    let mut covered = [0usize; 4];
-    for seed in 0..runs {
-        let trace = angle_trace(t.clone(), noisy(&y, 0.2f64.to_radians(), 1000 + seed));
+    assert_coverage(200, 1000, |seed| {
+        let trace = angle_trace(t.clone(), noisy(&y, 0.2f64.to_radians(), seed));
         let r = identify(&trace, &IdentifySettings::default())
             .unwrap()
             .report;
-        let figures = [
-            (&r.modes[0].omega_rad_s, w),
-            (&r.modes[0].zeta, zeta),
-            (&r.length_m[0], l),
-            (&r.damping_n_m_s_rad[0], beta),
-        ];
-        for (k, (e, truth)) in figures.iter().enumerate() {
-            covered[k] += usize::from(e.lo <= *truth && *truth <= e.hi);
-        }
-    }
-    for (name, c) in ["omega", "zeta", "length", "damping"].iter().zip(covered) {
-        let share = c as f64 / runs as f64;
-        // 95 % ± 3 binomial σ
-        assert!(
-            (0.905..=0.995).contains(&share),
-            "{name}: {c} of {runs} covered"
-        );
-    }
+        vec![
+            ("omega", r.modes[0].omega_rad_s, w),
+            ("zeta", r.modes[0].zeta, zeta),
+            ("length", r.length_m[0], l),
+            ("damping", r.damping_n_m_s_rad[0], beta),
+        ]
+    });
 }
 
 #[test]
