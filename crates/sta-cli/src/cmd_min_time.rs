@@ -207,7 +207,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                 }
                 let theta = out.fictitious_angle_deg();
                 if let Some(t) = theta.filter(|t| t.is_finite()) {
-                    if closest.get().map_or(true, |(best, _)| t < best) {
+                    if closest.get().is_none_or(|(best, _)| t < best) {
                         closest.set(Some((t, tf)));
                     }
                 }

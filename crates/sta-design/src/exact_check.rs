@@ -81,7 +81,7 @@ impl ExactCheck {
             None => (None, None, None),
         };
         let defined = model.excitation_range().is_finite()
-            && truth.map_or(true, |t| t.excitation_range().is_finite());
+            && truth.is_none_or(|t| t.excitation_range().is_finite());
         if !defined {
             return Ok(Self {
                 fictitious_angle_deg: None,

@@ -106,7 +106,7 @@ impl LimitCheck<'_> {
         for s in self.series(samples) {
             for (tau, x) in local_peaks(&s.values, &samples.taus) {
                 let excess = (x - s.bound) / s.scale;
-                if excess > 1e-12 && worst.as_ref().map_or(true, |w| excess > w.1) {
+                if excess > 1e-12 && worst.as_ref().is_none_or(|w| excess > w.1) {
                     let flip = if s.kind == LimitKind::XMin { -1.0 } else { 1.0 };
                     let v = Violation {
                         kind: s.kind,

@@ -429,7 +429,7 @@ impl Scene {
     pub fn frame_indices(&self, hold: usize) -> Vec<usize> {
         let n = self.t.len();
         let mut v: Vec<usize> = (0..n).collect();
-        v.extend(std::iter::repeat(n.saturating_sub(1)).take(hold));
+        v.extend(std::iter::repeat_n(n.saturating_sub(1), hold));
         v
     }
 

@@ -114,7 +114,7 @@ impl Panel {
         for &(x, y) in pts {
             x0 = x0.min(x);
             x1 = x1.max(x);
-            if self.x_range.map_or(true, |(a, b)| x >= a && x <= b) {
+            if self.x_range.is_none_or(|(a, b)| x >= a && x <= b) {
                 y0 = y0.min(y);
                 y1 = y1.max(y);
             }

@@ -235,7 +235,7 @@ impl Heatmap {
             if self
                 .values
                 .iter()
-                .any(|v| v.map_or(true, |v| !v.is_finite()))
+                .any(|v| v.is_none_or(|v| !v.is_finite()))
             {
                 let y = bh as i32 - px(80.0) as i32;
                 bar.draw(&Rectangle::new(

@@ -60,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("single") => Some("fig3"),
         other => other,
     };
-    let run = |case: &str| only.map_or(true, |o| o == case);
+    let run = |case: &str| only.is_none_or(|o| o == case);
     let sim = Simulator::new(SimSettings::default().rtol(1e-10).atol(1e-12))?;
 
     let mut fig3_time = None;

@@ -105,7 +105,7 @@ pub fn converge_over_basis<T, E>(
                 });
                 let settled = last.is_some_and(|l| (l - tf).abs() <= (rtol * tf).max(xtol));
                 last = Some(tf);
-                if best.as_ref().map_or(true, |b| tf < b.1) {
+                if best.as_ref().is_none_or(|b| tf < b.1) {
                     best = Some((steps.len() - 1, tf, t));
                 }
                 if settled {

@@ -359,8 +359,8 @@ impl MonteCarlo {
     /// design that touches them).
     pub fn on_track(&self, r: &TrackReport) -> bool {
         let slack = |x: f64| 1e-9 * x.abs().max(1.0);
-        self.x_min.map_or(true, |lo| r.cart_min_m >= lo - slack(lo))
-            && self.x_max.map_or(true, |hi| r.cart_max_m <= hi + slack(hi))
+        self.x_min.is_none_or(|lo| r.cart_min_m >= lo - slack(lo))
+            && self.x_max.is_none_or(|hi| r.cart_max_m <= hi + slack(hi))
     }
 
     /// Whether a run succeeded: did not fall, Θ settled below the threshold, on the track.

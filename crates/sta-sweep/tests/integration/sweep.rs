@@ -151,7 +151,7 @@ fn sweeps_report_falls_without_nan() {
     assert!(pts[0].fell() && pts[0].fictitious_angle_deg.is_none());
     assert!(pts.iter().any(|p| p.fictitious_angle_deg.is_some()));
     for p in &pts {
-        assert!(p.fictitious_angle_deg.map_or(true, |v| v.is_finite()));
+        assert!(p.fictitious_angle_deg.is_none_or(|v| v.is_finite()));
         assert!(!p.energy_ratio.is_nan());
     }
 }
