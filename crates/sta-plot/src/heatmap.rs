@@ -232,11 +232,7 @@ impl Heatmap {
                 ("sans-serif", px(16.0)).into_font(),
             ))
             .map_err(draw_err)?;
-            if self
-                .values
-                .iter()
-                .any(|v| v.is_none_or(|v| !v.is_finite()))
-            {
+            if self.values.iter().any(|v| v.is_none_or(|v| !v.is_finite())) {
                 let y = bh as i32 - px(80.0) as i32;
                 bar.draw(&Rectangle::new(
                     [(px(8.0) as i32, y), (px(30.0) as i32, y + px(22.0) as i32)],
