@@ -22,10 +22,20 @@ l theta'' = g sin theta - cos theta x'' (docs/theory.md (T10.20), (T7.1)); from 
 continuous and piecewise linear, free at the ends. Its end-state error is the largest of
 |theta|, |theta'|, |x - d|, |x'| at tf on the re-simulation.
 
+Chain swing-up: the N-link chain of (T7.1), inverted, every link from hanging (theta_i = pi)
+at rest at 0 to upright at rest at d in tf. On a force-driven cart of mass M (the cart row
+(M + sum m) x'' + sum_j mu_j l_j (cos th_j th_j'' - sin th_j th_j'^2) = F of (T10.20), solved
+with the links' rows for x'' and theta''), least int F^2 dt with |F| <= F_max, F continuous
+and piecewise linear; on a kinematic cart (cart mass "kin"), least int u^2 dt with |u| <= the
+limit (or none with "-"), u continuous and piecewise linear. The end values of F (or u) are
+free. Its end-state error is the largest of |theta_i|, |theta_i'|, |x - d|, |x'| at tf on the
+re-simulation.
+
 Usage: casadi_optimal.py CASE   (prints one JSON line)
   CASE = energy:<hanging|inverted>:<l1,l2,..>:<m1,m2,..>:<d>:<tf>:<free|zero>:<N>
        | mintime:<hanging|inverted>:<l..>:<m..>:<d>:<a_max>:<zero|free>:<N>
        | swingup:<l>:<m>:<cart mass>:<d>:<tf>:<f_max>:<N>
+       | swingchain:<l1,l2,..>:<m1,m2,..>:<cart mass|kin>:<d>:<tf>:<f_max|a_max|->:<N>
 """
 import json
 import sys
@@ -139,10 +149,124 @@ def swing_up(case):
     }
 
 
+def swing_chain(case):
+    _, ls, ms, mc, d, tf, limit, N = case.split(":")
+    lengths = [float(v) for v in ls.split(",")]
+    masses = [float(v) for v in ms.split(",")]
+    kinematic = mc == "kin"
+    mc = 0.0 if kinematic else float(mc)
+    d, tf, N = float(d), float(tf), int(N)
+    limit = None if limit == "-" else float(limit)
+    n = len(lengths)
+    mu = [sum(masses[i:]) for i in range(n)]
+    sign = -1.0
+    link_accel = accel_fn(lengths, masses, sign, ca)
+    link_accel_np = accel_fn(lengths, masses, sign, np)
+
+    def force_accel(th, om, F, lib):
+        """(x'', theta'') of the chain on a cart of mass mc under the force F."""
+        if lib is ca:
+            A = ca.SX.zeros(n + 1, n + 1)
+            r = ca.SX.zeros(n + 1, 1)
+        else:
+            A = np.zeros((n + 1, n + 1))
+            r = np.zeros(n + 1)
+        A[0, 0] = mc + sum(masses)
+        r[0] = F
+        for j in range(n):
+            A[0, j + 1] = mu[j] * lengths[j] * lib.cos(th[j])
+            A[j + 1, 0] = mu[j] * lengths[j] * lib.cos(th[j])
+            r[0] = r[0] + mu[j] * lengths[j] * lib.sin(th[j]) * om[j] ** 2
+            for k in range(n):
+                mjk = mu[max(j, k)] * lengths[j] * lengths[k]
+                A[j + 1, k + 1] = mjk * lib.cos(th[j] - th[k])
+                r[j + 1] = r[j + 1] - mjk * lib.sin(th[j] - th[k]) * om[k] ** 2
+            r[j + 1] = r[j + 1] - sign * G * mu[j] * lengths[j] * lib.sin(th[j])
+        z = ca.solve(A, r) if lib is ca else np.linalg.solve(A, r)
+        return z[0], z[1:]
+
+    # state: theta (n), omega (n), x, v, input value (F or u), cost; input: its rate
+    nx = 2 * n + 4
+    xs = ca.SX.sym("x", nx)
+    js = ca.SX.sym("j")
+    th, om, w = xs[:n], xs[n:2 * n], xs[2 * n + 2]
+    if kinematic:
+        acc, thdd = w, link_accel(th, om, w)
+    else:
+        acc, thdd = force_accel(th, om, w, ca)
+    f = ca.Function("f", [xs, js], [ca.vertcat(om, thdd, xs[2 * n + 1], acc, js, w * w)])
+    hs = ca.SX.sym("h")
+    y = xs
+    sub = 4
+    for _ in range(sub):
+        k1 = f(y, js)
+        k2 = f(y + hs / sub / 2 * k1, js)
+        k3 = f(y + hs / sub / 2 * k2, js)
+        k4 = f(y + hs / sub * k3, js)
+        y = y + hs / sub / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    step = ca.Function("step", [xs, js, hs], [y])
+    opti = ca.Opti()
+    X = opti.variable(nx, N + 1)
+    J = opti.variable(1, N)
+    h = tf / N
+    for k in range(N):
+        opti.subject_to(X[:, k + 1] == step(X[:, k], J[k], h))
+    opti.subject_to(X[:n, 0] == np.pi)
+    opti.subject_to(X[n:2 * n + 2, 0] == 0)
+    opti.subject_to(X[2 * n + 3, 0] == 0)
+    opti.subject_to(X[:2 * n, N] == 0)
+    opti.subject_to(X[2 * n, N] == d)
+    opti.subject_to(X[2 * n + 1, N] == 0)
+    if limit is not None:
+        opti.subject_to(opti.bounded(-limit, X[2 * n + 2, :], limit))
+    opti.minimize(X[2 * n + 3, N])
+    tau = np.linspace(0, 1, N + 1)
+    opti.set_initial(X[2 * n, :], d * tau)
+    for i in range(n):
+        opti.set_initial(X[i, :], np.pi * (1 - tau))
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
+                                                 "max_iter": 3000})
+    t0 = time.perf_counter()
+    try:
+        sol = opti.solve()
+        status = "solved"
+    except RuntimeError:
+        sol = opti.debug
+        status = "failed"
+    seconds = time.perf_counter() - t0
+    xv = np.array(sol.value(X))
+    times = np.linspace(0, tf, N + 1)
+
+    def rhs_np(t, y):
+        wv = np.interp(t, times, xv[2 * n + 2, :])
+        if kinematic:
+            acc, thdd = wv, link_accel_np(y[:n], y[n:2 * n], wv)
+        else:
+            acc, thdd = force_accel(y[:n], y[n:2 * n], wv, np)
+        return np.concatenate([y[n:2 * n], thdd, [y[2 * n + 1], acc]])
+
+    y0 = np.concatenate([np.full(n, np.pi), np.zeros(n + 2)])
+    out = solve_ivp(rhs_np, (0, tf), y0, method="DOP853", rtol=1e-12, atol=1e-12,
+                    t_eval=[tf], max_step=tf / N)
+    end = out.y[:, -1] - np.concatenate([np.zeros(2 * n), [d, 0.0]])
+    return {
+        "case": case,
+        "status": status,
+        "objective": float(xv[2 * n + 3, N]),
+        "tf": tf,
+        "seconds": seconds,
+        "end_state_error": float(np.max(np.abs(end))),
+        "peak_input": float(np.max(np.abs(xv[2 * n + 2, :]))),
+        "intervals": N,
+    }
+
+
 def solve(case):
     parts = case.split(":")
     if parts[0] == "swingup":
         return swing_up(case)
+    if parts[0] == "swingchain":
+        return swing_chain(case)
     kind, system = parts[0], parts[1]
     lengths = [float(v) for v in parts[2].split(",")]
     masses = [float(v) for v in parts[3].split(",")]
