@@ -31,7 +31,8 @@ pub struct DesignChoice {
     /// by inversion, exact:BASIS for θ in another basis; a chain: by multiple shooting) or
     /// exact-shooting (shooting for one link too), or the exact optimal control: optimal (least
     /// ∫u² dt on the exact model, every limit a constraint, the cart's end accelerations zero;
-    /// least tf with min-time) or optimal:free (the end accelerations free). Default: the plant's unique polynomial
+    /// least tf with min-time) or optimal:free (the end accelerations free, the same as
+    /// --end-accel free). Default: the plant's unique polynomial
     /// design, poly7 for one link, poly:(4N+3) for two and three links, bernstein:(4N+3) (the
     /// same polynomial) for four and more.
     #[arg(long)]
@@ -94,6 +95,9 @@ pub struct DesignChoice {
     /// The move's start and end states (`--start-theta-deg`, `--end-v`, …).
     #[command(flatten)]
     pub ends: crate::boundary_args::BoundaryArgs,
+    /// The optimal design's end accelerations (`--end-accel`).
+    #[command(flatten)]
+    pub end_accel: crate::end_accel_args::EndAccelArgs,
 }
 
 /// Parses `--insensitive PARAM=LO:HI` (its bound is set from `--residual-max`).
@@ -125,13 +129,14 @@ impl DesignChoice {
             range_samples: None,
             hoist: crate::hoist_args::HoistArgs::default(),
             ends: Default::default(),
+            end_accel: Default::default(),
         }
     }
 
     /// The options given on the command line, as the facade's description.
     pub fn choice(&self) -> sta_design::DesignChoice {
         sta_design::DesignChoice {
-            ansatz: self.ansatz.clone(),
+            ansatz: self.end_accel.ansatz(self.ansatz.as_deref()),
             objective: self.objective.map(|o| match o {
                 ObjectiveArg::AccelEnergy => Objective::AccelerationEnergy,
                 ObjectiveArg::PeakAccel => Objective::PeakAcceleration,
@@ -172,11 +177,13 @@ impl DesignChoice {
             insensitive: c.insensitive.clone(),
             hoist: crate::hoist_args::HoistArgs::from_choice(c.hoist.as_ref()),
             ends: Default::default(),
+            end_accel: Default::default(),
         }
     }
 
     /// The designer of the options, its time budget (`--max-seconds`) starting now.
     pub fn designer(&self) -> Result<Designer, CliError> {
+        self.end_accel.check(self.ansatz.as_deref())?;
         let designer =
             Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?);
         Ok(match self.ends.ends()? {

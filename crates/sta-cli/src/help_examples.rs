@@ -8,7 +8,8 @@ Examples:
   sta design --l 8,3 --m 50,2000 --system hanging --d 20 --tf 20 --format json
   sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json
   sta design --l 8 --l-final 3 --d 20 --tf 20 --system hanging --save hoist.json
-  sta design --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --start-omega-deg-s -3";
+  sta design --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --start-omega-deg-s -3
+  sta design --l 2,1 --m 1,1 --system hanging --d 1 --tf 4 --ansatz optimal --end-accel free";
 
 /// `sta simulate`.
 pub(crate) const SIMULATE: &str = "\

@@ -32,6 +32,7 @@ mod cmd_track;
 mod design;
 mod design_file;
 mod drive_grid;
+mod end_accel_args;
 mod error;
 mod exact_check;
 mod fall_hint;

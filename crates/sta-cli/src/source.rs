@@ -77,7 +77,7 @@ pub struct DesignSource {
         "insensitive", "residual_max", "range_samples",
         "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "set",
         "plant_file", "l_final", "start_x", "start_v", "start_a", "start_theta_deg", "start_omega_deg_s",
-        "end_v",
+        "end_v", "end_accel",
     ])]
     pub load: Option<PathBuf>,
     /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).
