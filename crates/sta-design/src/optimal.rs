@@ -6,8 +6,8 @@
 
 use std::sync::Arc;
 
-use sta_core::{Boundary, CartMotion, ConditionResidual, Deadline, Move};
-use sta_ocp::{EndAcceleration, OcpObjective, OptimalControl, OptimalMotion};
+use sta_core::{Boundary, CartMotion, ConditionResidual, Deadline, Move, Plant};
+use sta_ocp::{EndAcceleration, OcpObjective, OcpSettings, OptimalControl, OptimalMotion};
 use sta_optim::Objective;
 
 use crate::choice::DesignChoice;
@@ -21,6 +21,14 @@ use crate::report::{BasisCoefficients, DesignFigures, MethodFigures};
 pub const OPTIMAL: &str = "optimal";
 /// The optimal design with free end accelerations.
 pub const OPTIMAL_FREE: &str = "optimal:free";
+
+/// SQP iterations per grid for a move that starts beyond the fall angle (Kelly's swing-up
+/// takes about 360 on its first grid).
+const SWING_UP_ITERATIONS: usize = 1500;
+
+/// Continuation steps in the start state when the direct solve of a move between two states
+/// does not converge (`sta_ocp::OptimalControl::solve_continued`).
+const CONTINUATION_STEPS: usize = 4;
 
 /// Whether `name` names the optimal design.
 pub fn is_optimal_name(name: &str) -> bool {
@@ -65,12 +73,24 @@ fn problem(
     } else {
         OcpObjective::AccelerationEnergy
     };
+    let start: Vec<f64> = (0..model.coordinates())
+        .map(|i| boundary.start.theta(i))
+        .collect();
+    let swing_up = model.fallen(&start);
     let mut ocp = OptimalControl::new(model, mv)
         .objective(objective)
         .boundary(boundary.clone())
         .limits(choice.limits)
-        .end_acceleration(end)
-        .deadline(deadline);
+        .end_acceleration(end);
+    if swing_up {
+        // from beyond the fall angle (a swing-up, `docs/theory.md` §12.4) the first steps are
+        // short: the swing is large and the Gauss–Newton model poor far from the answer
+        ocp = ocp.settings(OcpSettings {
+            max_iterations: SWING_UP_ITERATIONS,
+            ..OcpSettings::default()
+        });
+    }
+    let mut ocp = ocp.deadline(deadline);
     // the linear design of the same move starts the iteration (for a move from rest to rest;
     // any other boundary starts from a zero input)
     if boundary.is_rest_to_rest(&mv) {
@@ -92,7 +112,12 @@ pub fn design(
     boundary: &Boundary,
 ) -> Result<Designed, DesignError> {
     let ocp = problem(choice, deadline, plant, mv, boundary)?;
-    Ok(Designed::new(ocp.solve()?))
+    let motion = if boundary.is_rest_to_rest(&mv) {
+        ocp.solve()?
+    } else {
+        ocp.solve_continued(CONTINUATION_STEPS)?
+    };
+    Ok(Designed::new(motion))
 }
 
 /// The least-time optimal design of a rest-to-rest move of `d` under `choice`'s limits

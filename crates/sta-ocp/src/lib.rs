@@ -19,6 +19,7 @@
 //! ```
 
 mod check;
+mod continuation;
 mod error;
 mod force;
 mod input;

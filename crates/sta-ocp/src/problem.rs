@@ -99,13 +99,13 @@ impl Default for OcpSettings {
 /// ```
 #[derive(Clone)]
 pub struct OptimalControl {
-    plant: Arc<dyn Plant>,
+    pub(crate) plant: Arc<dyn Plant>,
     tf: f64,
-    boundary: Boundary,
-    limits: Limits,
+    pub(crate) boundary: Boundary,
+    pub(crate) limits: Limits,
     objective: OcpObjective,
     end_acceleration: EndAcceleration,
-    settings: OcpSettings,
+    pub(crate) settings: OcpSettings,
     guess: Option<Arc<dyn CartMotion>>,
 }
 
