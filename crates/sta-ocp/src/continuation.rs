@@ -13,9 +13,9 @@ use crate::problem::OptimalControl;
 
 impl OptimalControl {
     /// Solves the problem directly; when that does not converge (not for bad input, certified
-    /// infeasible limits or a spent time budget), by continuation: without the force limit
-    /// (whose rows, linearised far from the answer, can leave the first subproblem with no
-    /// solution), the start's link angles and rates blended from the end state's to the asked
+    /// infeasible limits or a spent time budget), by continuation: without the limits (whose
+    /// rows, linearised far from the answer, can leave the first subproblem with no solution;
+    /// least time keeps them), the start's link angles and rates blended from the end state's to the asked
     /// ones in `steps ≥ 1` equal steps, each on the first grid alone and started from the
     /// previous answer; then the problem itself, with its grid refinement, from the last.
     pub fn solve_continued(&self, steps: usize) -> Result<OptimalMotion, OcpError> {
@@ -30,10 +30,11 @@ impl OptimalControl {
         let n = self.plant.coordinates();
         let blend = |s: f64, a: f64, b: f64| b + s * (a - b);
         let mut guess: Option<Arc<dyn CartMotion>> = None;
-        let relaxed = self.clone().limits(sta_optim::Limits {
-            f_max: None,
-            ..self.limits
-        });
+        let relaxed = match self.objective {
+            // the least time needs its limits: it has no answer without them
+            crate::OcpObjective::MinimumTime => self.clone(),
+            _ => self.clone().limits(sta_optim::Limits::none()),
+        };
         for k in 1..=steps {
             let s = k as f64 / steps as f64;
             let mut b = self.boundary.clone();

@@ -103,7 +103,7 @@ pub struct OptimalControl {
     tf: f64,
     pub(crate) boundary: Boundary,
     pub(crate) limits: Limits,
-    objective: OcpObjective,
+    pub(crate) objective: OcpObjective,
     end_acceleration: EndAcceleration,
     pub(crate) settings: OcpSettings,
     guess: Option<Arc<dyn CartMotion>>,
