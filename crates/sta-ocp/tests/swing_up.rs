@@ -204,3 +204,75 @@ fn the_force_needs_a_cart_mass() {
         .unwrap_err();
     assert!(e.to_string().contains("--cart-mass"), "{e}");
 }
+
+/// Two links of 0.3 kg on 0.5 m, inverted, on a 1 kg cart or on a kinematic cart.
+fn double(cart: bool) -> Arc<dyn Plant> {
+    let chain = Chain::new(vec![0.5, 0.5], vec![0.3, 0.3])
+        .unwrap()
+        .with_orientation(Orientation::Inverted);
+    if cart {
+        Arc::new(chain.with_cart(1.0, 0.0).unwrap())
+    } else {
+        Arc::new(chain)
+    }
+}
+
+fn double_swing_up(cart: bool, tf: f64) -> Result<sta_ocp::OptimalMotion, sta_ocp::OcpError> {
+    let boundary = Boundary {
+        start: EndState {
+            theta: vec![PI, PI],
+            ..EndState::rest(0.0)
+        },
+        end: EndState::rest(1.0),
+    };
+    let mut ocp = OptimalControl::new(double(cart), Move::new(1.0, tf).unwrap())
+        .boundary(boundary)
+        .end_acceleration(EndAcceleration::Free)
+        .settings(sta_ocp::OcpSettings {
+            max_intervals: 50,
+            max_iterations: 1500,
+            ..Default::default()
+        });
+    if cart {
+        ocp = ocp.objective(OcpObjective::ForceEnergy).limits(Limits {
+            f_max: Some(20.0),
+            ..Limits::none()
+        });
+    }
+    ocp.solve_continued(4)
+}
+
+/// Both links of a double pendulum from hanging to upright at rest 1 m away in 3 s on a
+/// kinematic cart, least ∫u² dt: the RK4 re-run ends upright to its floor, the round-off of
+/// one integration from start to end amplified by the faster mode's e^{ω₂ tf} ≈ 5e10
+/// (ω₂ = √((2 + √2) g / l) ≈ 8.2 rad/s): ≈ 1e-6 whatever the step.
+#[test]
+fn double_swing_up_on_a_kinematic_cart_ends_upright() {
+    let m = double_swing_up(false, 3.0).unwrap();
+    let r = m.report();
+    assert!(r.max_defect < 1e-11, "{r:?}");
+    assert!(
+        r.max_theta_deg.iter().all(|&t| t >= 180.0),
+        "both links turn over: {r:?}"
+    );
+    let plant = double(false);
+    let run = rerun(&m, &*plant, &[PI, PI, 0.0, 0.0], 20_000);
+    assert!(run.end_error < 1e-5, "{}", run.end_error);
+    // ∫u² of the answer, by the trapezoid on a fine grid of its own input
+    let steps = 40_000;
+    let h = 3.0 / steps as f64;
+    let energy: f64 = (0..=steps)
+        .map(|k| {
+            let t = (k as f64 * h).clamp(1e-12, 3.0 - 1e-12);
+            let w = if k == 0 || k == steps { 0.5 } else { 1.0 };
+            w * h * m.cart(t).acceleration.powi(2)
+        })
+        .sum();
+    assert!(
+        (energy - r.objective).abs() < 1e-5 * energy,
+        "{energy} vs {}",
+        r.objective
+    );
+    let end = m.cart(3.0);
+    assert!((end.position - 1.0).abs() < 1e-9 && end.velocity.abs() < 1e-9);
+}
