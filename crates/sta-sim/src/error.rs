@@ -48,6 +48,13 @@ pub enum SimError {
         /// What is not done, as a sentence's end.
         what: &'static str,
     },
+    /// A 2-D crane move (the trolley in x and y, `docs/theory.md` §11.2) asked of something the
+    /// 2-D crane's simulator does not do.
+    #[error("a 2-D crane move {what}")]
+    Crane2d {
+        /// What is not done, as a sentence's end.
+        what: &'static str,
+    },
     /// The motion produced a non-finite acceleration or angle.
     #[error("non-finite state at t = {t:e} s")]
     NonFinite {
@@ -71,7 +78,8 @@ impl SimError {
             SimError::InvalidInput { .. }
             | SimError::ReferenceMismatch { .. }
             | SimError::NoCartMass
-            | SimError::Hoisting { .. } => sta_core::Verdict::Input,
+            | SimError::Hoisting { .. }
+            | SimError::Crane2d { .. } => sta_core::Verdict::Input,
             SimError::Integration { .. } | SimError::NonFinite { .. } => {
                 sta_core::Verdict::Numerical
             }

@@ -12,6 +12,7 @@
 
 #![warn(missing_docs)]
 
+pub mod crane2d;
 pub mod dop853;
 mod ends;
 mod error;
@@ -27,6 +28,7 @@ mod settings;
 mod simulator;
 mod tracker;
 
+pub use crane2d::{simulate_crane2d, Crane2dOutcome, Crane2dTrace, SwingState};
 pub use ends::EndStateError;
 pub use error::SimError;
 pub use fictitious::FictitiousAngle;
