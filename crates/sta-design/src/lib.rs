@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod choice;
+pub mod crane2d;
 mod designed;
 mod designer;
 mod error;

@@ -25,6 +25,7 @@
 
 mod cart_range;
 mod conditions;
+pub mod crane2d;
 mod design;
 mod error;
 pub mod hoist;

@@ -108,7 +108,14 @@ fn an_inverted_pendulum_or_a_start_above_the_plane_is_refused() {
     let p = hanging(5.0);
     let still = Still(8.0, p);
     let inverted = p.with_orientation(Orientation::Inverted);
-    let e = simulate_crane2d(&still, &still, &inverted, SwingState::default(), &tight(), &[]);
+    let e = simulate_crane2d(
+        &still,
+        &still,
+        &inverted,
+        SwingState::default(),
+        &tight(),
+        &[],
+    );
     assert!(matches!(e, Err(SimError::Crane2d { .. })));
     let up = SwingState {
         alpha: 2.0,
