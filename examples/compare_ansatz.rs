@@ -213,7 +213,88 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // end state is near zero, so rtol 1e-14 resolves it where 1e-12 would leave ~1e-11 rad
     let chain_sim = Simulator::new(SimSettings::default().rtol(1e-14).atol(1e-18))?;
     chain_table(&chain_sim)?;
-    hoist_table()
+    hoist_table()?;
+    diagonal_table()
+}
+
+/// The 2-D crane (`docs/theory.md` §11.2): d = (10, 4) m in tf = 12 s on an 8 m rope, the
+/// linear design per axis (`sta_design::crane2d`) with the same profile on both axes (a straight
+/// move, proportional profiles), with per-axis limits (a bridge slower than its trolley: the
+/// profiles differ), with a limit on the acceleration's magnitude, and a start swinging 3° out of
+/// the plane; each next to its exact design (shooting with both inputs), all on the exact 2-D
+/// model (the spherical pendulum, rtol 1e-12).
+fn diagonal_table() -> Result<(), Box<dyn std::error::Error>> {
+    use sta_design::crane2d::{design_exact, design_linear, Crane2dSpec, MagnitudeLimits};
+    use sta_sim::SwingState;
+    let settings = SimSettings::default().rtol(1e-12).atol(1e-15);
+    let plant = PlantSpec::pendulum(8.0).hanging();
+    println!("\n## the 2-D crane: d = (10, 4) m, tf = 12 s, l = 8 m (hanging, rtol 1e-12)\n");
+    println!(
+        "| case | design | peak a_x (m/s^2) | peak a_y (m/s^2) | peak |a| (m/s^2) | \
+         max rope angle (deg) | Θ exact 2-D (deg) | |end swing| (rad, rad/s) | Newton its | \
+         time (ms) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let basis = DesignChoice::named("bernstein:16");
+    let mut cases: Vec<(&str, Crane2dSpec)> = Vec::new();
+    cases.push((
+        "same profile (poly7)",
+        Crane2dSpec::new(plant.clone(), [10.0, 4.0], 12.0, DesignChoice::default()),
+    ));
+    let mut per_axis = Crane2dSpec::new(plant.clone(), [10.0, 4.0], 12.0, basis.clone());
+    per_axis.choice[0].limits = Limits::none().with_a_max(0.5);
+    per_axis.choice[1].limits = Limits::none().with_a_max(0.15);
+    cases.push(("a_max 0.5, 0.15 per axis", per_axis));
+    let mut norm = Crane2dSpec::new(plant.clone(), [10.0, 4.0], 12.0, basis);
+    norm.magnitude = MagnitudeLimits {
+        a_max: Some(0.45),
+        ..MagnitudeLimits::default()
+    };
+    cases.push(("|a| <= 0.45", norm));
+    let mut swinging = Crane2dSpec::new(plant.clone(), [10.0, 4.0], 12.0, DesignChoice::default());
+    swinging.start = SwingState {
+        beta: 3f64.to_radians(),
+        ..SwingState::default()
+    };
+    cases.push(("start beta = 3 deg", swinging));
+    for (case, spec) in &cases {
+        let p = spec.pendulum()?;
+        for exact in [false, true] {
+            let start = Instant::now();
+            let (trolley, its) = if exact {
+                let e = design_exact(spec, &settings)?;
+                (e.trolley, e.iterations.to_string())
+            } else {
+                (design_linear(spec)?, "-".into())
+            };
+            let (o, _) = trolley.simulate(&p, spec.start, &settings, &[])?;
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            let [fx, fy] = [&trolley.x, &trolley.y]
+                .map(|m| CartFigures::measure(m.as_ref(), CartFigures::DEFAULT_POINTS));
+            let [_, a, _] = trolley.peak_magnitudes(CartFigures::DEFAULT_POINTS);
+            let e = o.end;
+            let swing = [e.alpha, e.beta, e.alpha_dot, e.beta_dot]
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            println!(
+                "| {case} | {} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {:.1e} | {its} | {:.1} |",
+                if exact {
+                    "exact 2-D"
+                } else {
+                    "linear per axis"
+                },
+                fx.peak_acceleration,
+                fy.peak_acceleration,
+                a,
+                o.max_rope_angle.to_degrees(),
+                o.fictitious_angle_deg()
+                    .map_or("-".into(), |t| format!("{t:.3e}")),
+                swing,
+                ms,
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Hoisting during the move (`docs/theory.md` §11.1): d = 20 m in tf = 20 s while the rope goes

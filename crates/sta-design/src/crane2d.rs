@@ -193,6 +193,23 @@ pub fn design_linear(spec: &Crane2dSpec) -> Result<Trolley2d, DesignError> {
             "the 2-D move's --d X,Y must be finite".into(),
         ));
     }
+    for choice in &spec.choice {
+        if choice.hoist.is_some() {
+            return Err(DesignError::Input(
+                "a 2-D move (--d X,Y) keeps the rope's length: it does not take --l-final".into(),
+            ));
+        }
+        // an exact design per axis would answer the planar model: the 2-D exact design is
+        // design_exact, from the linear design per axis
+        if let Some(a) = &choice.ansatz {
+            if sta_exact::is_exact_name(a) || a == crate::SHOOTING || a.starts_with("optimal") {
+                return Err(DesignError::Input(format!(
+                    "the 2-D move designs each axis on the linear model; '{a}' is a planar exact \
+                     design: ask for the 2-D exact design instead"
+                )));
+            }
+        }
+    }
     let choices = spec.axis_choices()?;
     let s = spec.start;
     let starts = [(s.alpha, s.alpha_dot), (s.beta, s.beta_dot)];

@@ -188,4 +188,7 @@ fn magnitude_limits_split_along_the_line_and_refuse_a_swinging_start() {
         DesignChoice::default(),
     );
     assert!(design_linear(&inverted).is_err());
+    let planar_exact = Crane2dSpec::new(plant(8.0), [1.0, 1.0], 5.0, DesignChoice::named("exact"));
+    let e = design_linear(&planar_exact).err().unwrap();
+    assert!(e.to_string().contains("2-D exact design"), "{e}");
 }
