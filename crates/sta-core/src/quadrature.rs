@@ -62,16 +62,25 @@ impl GaussLegendre {
             // i-th root of P_n on [-1, 1], largest first.
             let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (nf + 0.5)).cos();
             let mut dp = 1.0;
+            // P_n' at the final x, when the last iteration was already there
+            let mut at_root = None;
             for _ in 0..100 {
                 let (p, d) = legendre_and_derivative(n, x);
                 dp = d;
                 let dx = p / d;
+                if x - dx == x {
+                    // a step below half an ulp: every further iteration would be this one
+                    // (an O(n) recurrence each, the rule's whole cost), so it ends here with
+                    // the same x and the derivative already at hand
+                    at_root = Some(d);
+                    break;
+                }
                 x -= dx;
                 if dx.abs() < 1e-16 {
                     break;
                 }
             }
-            let (_, d) = legendre_and_derivative(n, x);
+            let d = at_root.unwrap_or_else(|| legendre_and_derivative(n, x).1);
             dp = if d.is_finite() { d } else { dp };
             let w = 2.0 / ((1.0 - x * x) * dp * dp);
             // map [-1, 1] → [0, 1]; node order increasing
