@@ -93,7 +93,9 @@ impl Chebyshev {
         None
     }
 
-    fn chopped(mut self, below: f64) -> Self {
+    /// The series without its trailing coefficients of magnitude at most `below` (at least
+    /// one is kept): what they add to a value is at most their sum.
+    pub fn chopped(mut self, below: f64) -> Self {
         while self.coef.len() > 1 && self.coef.last().is_some_and(|v| v.abs() <= below) {
             self.coef.pop();
         }
@@ -193,9 +195,76 @@ impl Chebyshev {
     }
 }
 
+/// Chebyshev–Lobatto interpolation at one size `k`, with its points and the linear map from
+/// values to coefficients computed once: for a caller that interpolates many functions (or many
+/// panels of one) at the same size, where [`Chebyshev::interpolate`] would recompute the
+/// points' cosines and the transform's table each time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LobattoRule {
+    points: Vec<f64>,
+    /// `(k + 1) × (k + 1)`, row-major: coefficient `n` is row `n` times the values.
+    matrix: Vec<f64>,
+}
+
+impl LobattoRule {
+    /// The rule of `k + 1` points (`k ≥ 1`); each column of its map is
+    /// [`Chebyshev::from_lobatto_values`] of a unit vector, so a series from the rule is that
+    /// interpolation up to rounding.
+    pub fn new(k: usize) -> Self {
+        let k = k.max(1);
+        let mut matrix = vec![0.0; (k + 1) * (k + 1)];
+        let mut unit = vec![0.0; k + 1];
+        for j in 0..=k {
+            unit[j] = 1.0;
+            let s = Chebyshev::from_lobatto_values(&unit);
+            for (n, c) in s.coef.iter().enumerate() {
+                matrix[n * (k + 1) + j] = *c;
+            }
+            unit[j] = 0.0;
+        }
+        Self {
+            points: Chebyshev::lobatto_points(k),
+            matrix,
+        }
+    }
+
+    /// The points on `[0, 1]`, from τ = 1 down to τ = 0, where [`Self::series`] takes its values.
+    pub fn points(&self) -> &[f64] {
+        &self.points
+    }
+
+    /// The series of degree `k` through `vals` at [`Self::points`] (as many values as points).
+    pub fn series(&self, vals: &[f64]) -> Chebyshev {
+        let n = self.points.len();
+        Chebyshev {
+            coef: self
+                .matrix
+                .chunks_exact(n)
+                .map(|row| row.iter().zip(vals).map(|(m, v)| m * v).sum())
+                .collect(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_rule_interpolates_as_from_lobatto_values() {
+        let rule = LobattoRule::new(12);
+        let f = |t: f64| (3.0 * t).sin() + t * t;
+        let vals: Vec<f64> = rule.points().iter().map(|&t| f(t)).collect();
+        let a = rule.series(&vals);
+        let b = Chebyshev::from_lobatto_values(&vals);
+        for (x, y) in a.coefficients().iter().zip(b.coefficients()) {
+            assert!((x - y).abs() <= 1e-15 * (1.0 + y.abs()), "{x} vs {y}");
+        }
+        for t in [0.0, 0.3, 0.77, 1.0] {
+            assert!((a.eval(t) - f(t)).abs() <= 1e-6);
+        }
+        assert_eq!(a.chopped(1e9).coefficients().len(), 1);
+    }
 
     #[test]
     fn reproduces_a_polynomial_and_its_calculus() {
