@@ -340,11 +340,11 @@ impl ExactDesign {
         // The robustness conditions must hold to their tolerance on the finer rule: a
         // sensitivity left at the floor of the cart's conditions is a design that is not robust
         // (the short hanging pendulum of l = 0.0196 m in 37 ms stopped at 27 times it).
-        let mut fine;
         let mut prev_gap = f64::INFINITY;
-        loop {
-            fine = build(2 * nodes);
-            let (gap, robust_gap) = match fine.eval(&solved.z, d, false) {
+        // the residuals on the finer rule at the accepted solution: the report's
+        let fine_eval = loop {
+            let fine = build(2 * nodes).eval(&solved.z, d, false);
+            let (gap, robust_gap) = match &fine {
                 Ok(e) => (
                     tol_relative(&tol, &e.r),
                     e.r.iter()
@@ -357,7 +357,7 @@ impl ExactDesign {
             };
             let stalled = gap > 0.25 * prev_gap;
             if robust_gap <= 1.0 && (gap <= AGREE || (gap <= ROUNDOFF && stalled)) {
-                break;
+                break fine;
             }
             if 2 * nodes > MAX_NODES / 2 || (robust_gap > 1.0 && stalled) {
                 if robust_gap > 1.0 {
@@ -368,7 +368,7 @@ impl ExactDesign {
                     )));
                 }
                 if gap <= ROUNDOFF {
-                    break;
+                    break fine;
                 }
                 return Err(ExactError::Numerical(format!(
                     "the conditions do not converge in the quadrature nodes (residual {gap:.1e} \
@@ -387,9 +387,8 @@ impl ExactDesign {
             })?;
             iterations += s.iterations;
             solved = s;
-        }
-        let e = fine
-            .eval(&solved.z, d, false)
+        };
+        let e = fine_eval
             .map_err(|_| ExactError::Numerical("lost the domain on the fine rule".into()))?;
         let z = DVector::from_column_slice(&solved.z);
         let c = &red.particular + &red.null_space * z;

@@ -164,15 +164,19 @@ pub(crate) fn newton(
         let mut lambda = 1.0;
         let mut last_domain = None;
         let mut accepted = None;
+        // without the robust conditions the Jacobian is a few products per node beside the
+        // node's sin_cos, so each trial carries it and an accepted step is not evaluated
+        // again; the robust one costs a solve per coordinate and is taken once accepted
+        let with_jacobian = !problem.robust;
         for _ in 0..30 {
             let zt: Vec<f64> = z
                 .iter()
                 .zip(dz.iter())
                 .map(|(a, b)| a + lambda * b)
                 .collect();
-            match problem.eval(&zt, d, false) {
+            match problem.eval(&zt, d, with_jacobian) {
                 Ok(et) if tol.merit(&et.r) < (1.0 - 1e-4 * lambda) * merit => {
-                    accepted = Some(zt);
+                    accepted = Some((zt, et));
                     break;
                 }
                 Ok(_) => {}
@@ -181,12 +185,16 @@ pub(crate) fn newton(
             lambda *= 0.5;
         }
         match accepted {
-            Some(zt) => {
+            Some((zt, et)) => {
                 z = zt;
-                e = problem.eval(&z, d, true).map_err(|v| Failed {
-                    cause: failure_from_domain(v),
-                    iterations,
-                })?;
+                e = if et.jac.is_some() {
+                    et
+                } else {
+                    problem.eval(&z, d, true).map_err(|v| Failed {
+                        cause: failure_from_domain(v),
+                        iterations,
+                    })?
+                };
             }
             None => {
                 let cause = match last_domain {

@@ -6,18 +6,19 @@
 //! otherwise the ansatz itself (on a stack buffer), no allocation either way. The velocity and
 //! position are the first and second integrals of `x0''` from 0, computed once, when the
 //! protocol is built: x0'' is interpolated by a Chebyshev series on each of a few equal panels
-//! of τ (as many as it takes for every panel's series to converge to round-off), and the
+//! of τ (as many as it takes for every panel's series to converge to round-off at one short
+//! size, so that a sample costs a short sum and the build one small transform per panel), and the
 //! series' exact integrals, with the velocity and position carried from panel to panel, give
 //! x0'(τ) and x0(τ) by one Clenshaw sum each (`docs/theory.md` (T12.7)), so
 //! that a sample costs the same at any t instead of a quadrature from 0. [`CartMotion::reference`] returns the designed θ, θ', θ'', so that the
 //! deviation integrator (T6.1) integrates only the (zero, for a matching plant) departure
 //! from it.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Serialize, Serializer};
-use sta_core::chebyshev::Chebyshev;
+use sta_core::chebyshev::{Chebyshev, LobattoRule};
 use sta_core::quadrature::MAX_NODES;
 use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum, Plant};
 
@@ -68,12 +69,18 @@ const MAX_PANELS: usize = 64;
 /// Coefficients of a panel's position series short enough that more panels would not pay.
 const SHORT_SERIES: usize = 24;
 
-fn longest_series(panels: &[CartPanel]) -> usize {
-    panels
-        .iter()
-        .map(|p| p.pos.coefficients().len())
-        .max()
-        .unwrap_or(0)
+/// Lobatto intervals of a panel's interpolation of x0'': a series converged at this size has
+/// at most `SHORT_SERIES − 2` coefficients, so its position series is short.
+const PANEL_DEGREE: usize = SHORT_SERIES - 3;
+
+/// A tail of a panel's series (its last four coefficients) at most this fraction of the
+/// largest coefficient seen so far counts as converged.
+const CONVERGED: f64 = 1e-14;
+
+/// The one interpolation rule of every panel, its points' cosines and transform made once.
+fn panel_rule() -> &'static LobattoRule {
+    static RULE: OnceLock<LobattoRule> = OnceLock::new();
+    RULE.get_or_init(|| LobattoRule::new(PANEL_DEGREE))
 }
 
 /// One panel `[s0, s0 + h]` of τ of the cart's integrals: x0'(τ) and x0(τ) for
@@ -160,30 +167,58 @@ impl ExactProtocol {
             final_position: 0.0,
             panels: Vec::new(),
         };
-        // panels are doubled until every series converges and is short: a sample's cost is
-        // its series' length (the report's 4001 samples and the simulator's steps), and a
-        // panel's series is a few fits of x0'' when built
+        // panels are doubled until every panel's series converges at the one short size: a
+        // sample's cost is its series' length (the report's 4001 samples and the simulator's
+        // steps), and building a count costs one interpolation per panel, cut short at the
+        // first panel that does not converge
         let mut count = 1;
-        let mut found: Option<Vec<CartPanel>> = None;
-        while count <= MAX_PANELS {
-            match p.cart_panels(count) {
-                Some(panels) => {
-                    let short = longest_series(&panels) <= SHORT_SERIES;
-                    found = Some(panels);
-                    if short {
-                        break;
-                    }
-                }
-                None if found.is_some() => break,
-                None => {}
+        p.panels = loop {
+            if let Some(panels) = p.short_panels(count) {
+                break panels;
+            }
+            if count >= MAX_PANELS {
+                // a θ so steep that the most panels do not resolve it at the short size:
+                // longer series on them, the largest interpolation where even those do not
+                // converge, and verify_end_conditions judges the result
+                break p
+                    .cart_panels(MAX_PANELS)
+                    .unwrap_or_else(|| p.cart_panels_unchecked(MAX_PANELS));
             }
             count *= 2;
-        }
-        // a θ so steep that 64 panels do not resolve it: the last panels' series are the best
-        // there is, and verify_end_conditions judges the result
-        p.panels = found.unwrap_or_else(|| p.cart_panels_unchecked(MAX_PANELS));
+        };
         p.final_position = p.integrals(1.0)[1];
         p
+    }
+
+    /// The cart's integrals on `count` equal panels, each x0'' interpolated at the short size
+    /// of [`panel_rule`]; `None` at the first panel whose series does not converge there.
+    fn short_panels(&self, count: usize) -> Option<Vec<CartPanel>> {
+        let rule = panel_rule();
+        let h = 1.0 / count as f64;
+        let mut vals = vec![0.0; rule.points().len()];
+        // the tail is judged against the largest coefficient so far, not the panel's own:
+        // near τ = 1 θ's monomials cancel, and x0'' there carries rounding of the move's own
+        // scale, which no series of a small panel resolves and no integral would notice
+        let mut scale = 0.0f64;
+        let mut series = Vec::with_capacity(count);
+        for k in 0..count {
+            let s0 = h * k as f64;
+            for (v, &u) in vals.iter_mut().zip(rule.points()) {
+                *v = self.accel_tau(s0 + h * u);
+            }
+            let accel = rule.series(&vals);
+            let c = accel.coefficients();
+            if c.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            scale = c.iter().fold(scale, |m, v| m.max(v.abs()));
+            let tail = c[c.len() - 4..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if tail > CONVERGED * scale {
+                return None;
+            }
+            series.push(accel.chopped(0.1 * CONVERGED * scale));
+        }
+        Some(self.integrate_panels(series))
     }
 
     /// The cart's integrals on `count` equal panels, `None` when a panel's series of x0''
@@ -206,13 +241,24 @@ impl ExactProtocol {
         count: usize,
         fit: impl Fn(&dyn Fn(f64) -> f64) -> Option<Chebyshev>,
     ) -> Option<Vec<CartPanel>> {
-        let tf = self.mv.tf();
         let h = 1.0 / count as f64;
+        let series = (0..count)
+            .map(|k| {
+                let s0 = h * k as f64;
+                fit(&|u: f64| self.accel_tau(s0 + h * u))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(self.integrate_panels(series))
+    }
+
+    /// The panels of the series of x0'' on equal panels of τ (in order): their exact
+    /// integrals, with the velocity and position carried from panel to panel (T12.7).
+    fn integrate_panels(&self, series: Vec<Chebyshev>) -> Vec<CartPanel> {
+        let tf = self.mv.tf();
+        let h = 1.0 / series.len().max(1) as f64;
         let (mut v0, mut x0) = (0.0, 0.0);
-        let mut panels = Vec::with_capacity(count);
-        for k in 0..count {
-            let s0 = h * k as f64;
-            let accel = fit(&|u: f64| self.accel_tau(s0 + h * u))?;
+        let mut panels = Vec::with_capacity(series.len());
+        for accel in series {
             let vel = accel.integral().scaled(tf * h);
             let pos = vel.integral().scaled(tf * h);
             let (dv, dx) = (vel.eval(1.0), pos.eval(1.0));
@@ -220,7 +266,7 @@ impl ExactProtocol {
             x0 += v0 * tf * h + dx;
             v0 += dv;
         }
-        Some(panels)
+        panels
     }
 
     /// The design model.
@@ -495,6 +541,14 @@ mod tests {
         [tf * v, tf * tf * x]
     }
 
+    fn longest_series(panels: &[CartPanel]) -> usize {
+        panels
+            .iter()
+            .map(|p| p.pos.coefficients().len())
+            .max()
+            .unwrap_or(0)
+    }
+
     fn design(l: f64, d: f64, tf: f64) -> Result<ExactProtocol, crate::ExactError> {
         ExactDesign::new(Pendulum::new(l).unwrap(), Move::new(d, tf).unwrap()).solve()
     }
@@ -522,6 +576,56 @@ mod tests {
                 prop_assert!((x - x_ref).abs() <= 1e-13 * d, "x at {tau}: {x} vs {x_ref}");
             }
             prop_assert!((p.cart(tf).position - d).abs() <= 1e-9 * d);
+        }
+    }
+
+    /// The panels as they were built before the one short size: `Chebyshev::fit` (16 to 512
+    /// intervals) on each panel, the count doubled until the longest position series is short.
+    fn fitted_panels(p: &ExactProtocol) -> Vec<CartPanel> {
+        let mut count = 1;
+        let mut found = None;
+        while count <= MAX_PANELS {
+            if let Some(panels) = p.cart_panels(count) {
+                let short = longest_series(&panels) <= SHORT_SERIES;
+                found = Some(panels);
+                if short {
+                    break;
+                }
+            }
+            count *= 2;
+        }
+        found.unwrap_or_else(|| p.cart_panels_unchecked(MAX_PANELS))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        #[test]
+        fn short_panels_match_the_fitted_ones(
+            l in 0.3f64..20.0,
+            d in 0.2f64..10.0,
+            tf in 1.5f64..10.0,
+            hanging in any::<bool>(),
+        ) {
+            let pendulum = Pendulum::new(l).unwrap();
+            let pendulum = if hanging {
+                pendulum.with_orientation(sta_core::Orientation::Hanging)
+            } else {
+                pendulum
+            };
+            let p = ExactDesign::new(pendulum, Move::new(d, tf).unwrap()).solve();
+            prop_assume!(p.is_ok());
+            let p = p.unwrap();
+            let mut fitted = p.clone();
+            fitted.panels = fitted_panels(&p);
+            let speed = (0..=64)
+                .map(|i| fitted.integrals(i as f64 / 64.0)[0].abs())
+                .fold(d / tf, f64::max);
+            for i in 0..=400 {
+                let tau = (i as f64 / 400.0 + 7.1e-4).min(1.0);
+                let ([v, x], [v_ref, x_ref]) = (p.integrals(tau), fitted.integrals(tau));
+                prop_assert!((v - v_ref).abs() <= 1e-13 * speed, "v at {tau}: {v} vs {v_ref}");
+                prop_assert!((x - x_ref).abs() <= 1e-13 * d, "x at {tau}: {x} vs {x_ref}");
+            }
         }
     }
 
