@@ -150,6 +150,24 @@ enum Command {
     Man(cmd_completions::ManArgs),
 }
 
+impl Command {
+    /// Whether the command runs cases on rayon's pool (sweeps, maps, searches over tf, Monte
+    /// Carlo): only those start worker threads, so that a single design or run does not pay
+    /// for a pool it never uses (thread creation and a malloc arena per thread, at start-up).
+    fn runs_in_parallel(&self) -> bool {
+        matches!(
+            self,
+            Command::Sweep(_)
+                | Command::OptimalTf(_)
+                | Command::Map(_)
+                | Command::Figures(_)
+                | Command::MinTime(_)
+                | Command::Sensitivity(_)
+                | Command::Track(_)
+        )
+    }
+}
+
 fn run(cli: &Cli) -> Result<(), CliError> {
     match &cli.command {
         Command::Design(a) => cmd_design::run(a),
@@ -255,8 +273,8 @@ fn parse() -> Result<Cli, ExitCode> {
 /// 4 (a numerical failure, no solution found, or output that cannot be written).
 ///
 /// The whole program of the `sta` binary is `fn main() -> ExitCode { sta_cli::main() }`. It
-/// restores the default SIGPIPE action (Unix) and builds rayon's global thread pool, so it is
-/// meant to be called once, from a binary's `main`.
+/// restores the default SIGPIPE action (Unix) and, for the commands that run cases in parallel,
+/// builds rayon's global thread pool, so it is meant to be called once, from a binary's `main`.
 pub fn main() -> ExitCode {
     #[cfg(unix)]
     reset_sigpipe();
@@ -264,7 +282,12 @@ pub fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
-    match init_threads().and_then(|()| run(&cli)) {
+    let threads = if cli.command.runs_in_parallel() {
+        init_threads()
+    } else {
+        Ok(())
+    };
+    match threads.and_then(|()| run(&cli)) {
         Ok(()) => {
             output::flush_notes();
             ExitCode::SUCCESS
