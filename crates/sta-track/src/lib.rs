@@ -41,6 +41,7 @@ mod ode;
 pub mod options;
 pub mod replan;
 pub mod report;
+pub mod retarget;
 pub mod sim;
 mod trial;
 pub mod tvlqr;
@@ -65,6 +66,7 @@ pub use replan::{handover_time, Replan};
 pub use report::{
     fictitious_angle_deg, Comparison, ExactModelTheta, Input, Runs, TrackReport, Tracking,
 };
+pub use retarget::{Retarget, Retargeted, Switched};
 pub use sim::{
     simulate, simulate_force_driven, Drive, Push, Run, RunSample, Trial, MAX_CONTROL_STEPS,
     MAX_SETTLE_PERIODS,

@@ -18,7 +18,7 @@ use crate::model::{PlantScales, Weights};
 use crate::options::DEFAULT_SAMPLED_RATE_HZ;
 
 /// Why a re-planner failed to build, in the words of its refusal.
-fn core_err(e: sta_core::CoreError) -> TrackError {
+pub(crate) fn core_err(e: sta_core::CoreError) -> TrackError {
     match e {
         sta_core::CoreError::InvalidInput { reason, .. } => TrackError::NotReplannable(reason),
         other => TrackError::Core(other),

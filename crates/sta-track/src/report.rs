@@ -11,6 +11,7 @@ use crate::controller::{Controller, Lqr, OpenLoop};
 use crate::error::TrackError;
 use crate::observer::{Observed, ObserverSettings};
 use crate::replan::Replan;
+use crate::retarget::{Retarget, Switched};
 use crate::sim::{simulate, simulate_force_driven, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 
@@ -249,6 +250,8 @@ pub struct Tracking {
     lqr_only: Lqr,
     /// The re-planner, when it is compared too ([`Tracking::with_replan`]).
     replan: Option<Replan>,
+    /// The change of target mid-move, when there is one ([`Tracking::with_retarget`]).
+    retarget: Option<Retarget>,
     target: f64,
     /// `Some(f_max)` when the controllers act on a force (`f_max`: its limit, N).
     force: Option<Option<f64>>,
@@ -279,6 +282,7 @@ impl Tracking {
             tracked,
             lqr_only,
             replan: None,
+            retarget: None,
             target,
             force: None,
             observer: None,
@@ -289,6 +293,34 @@ impl Tracking {
     pub fn with_replan(mut self, replan: Replan) -> Self {
         self.replan = Some(replan);
         self
+    }
+
+    /// Every controller switched at `retarget`'s time to its new target
+    /// ([`Retarget`], `docs/theory.md` §12.2): the open loop to the re-designed reference, the
+    /// TVLQR to its gains along it, the LQR to the new target and the re-planner, when
+    /// compared, to plans that end there. The figures (the cart's final error) are then
+    /// measured against the new target. Not with an observer (the filter's model is the
+    /// tracker's along one reference).
+    pub fn with_retarget(mut self, retarget: Retarget) -> Result<Self, TrackError> {
+        if self.observer.is_some() {
+            return Err(observed_retarget(retarget.at()));
+        }
+        let retarget = match &self.replan {
+            Some(r) => retarget.with_replan(r)?,
+            None => retarget,
+        };
+        self.retarget = Some(retarget);
+        Ok(self)
+    }
+
+    /// The change of target, when there is one.
+    pub fn retarget(&self) -> Option<&Retarget> {
+        self.retarget.as_ref()
+    }
+
+    /// Where the cart should end, m: the new target after a change, the design's d otherwise.
+    pub fn final_target(&self) -> f64 {
+        self.retarget.as_ref().map_or(self.target, Retarget::target)
     }
 
     /// The re-planner, when it is compared.
@@ -368,18 +400,41 @@ impl Tracking {
             )));
         }
         let tf = self.design.duration();
+        let target = self.final_target();
         let run = |c: &dyn Controller| match self.force {
-            None => simulate(true_plant, c, tf, self.target, trial),
-            Some(f_max) => simulate_force_driven(
-                true_plant,
-                self.design.plant(),
-                f_max,
-                c,
-                tf,
-                self.target,
-                trial,
-            ),
+            None => simulate(true_plant, c, tf, target, trial),
+            Some(f_max) => {
+                simulate_force_driven(true_plant, self.design.plant(), f_max, c, tf, target, trial)
+            }
         };
+        if let Some(rt) = &self.retarget {
+            if self.observer.is_some() {
+                return Err(observed_retarget(rt.at()));
+            }
+            let at = rt.at();
+            return Ok(Runs {
+                open_loop: run(&OpenLoop::new(rt.reference().clone()))?,
+                tracked: run(&Switched {
+                    before: &self.tracked,
+                    after: rt.tracker(),
+                    at,
+                })?,
+                lqr_only: run(&Switched {
+                    before: &self.lqr_only,
+                    after: rt.regulator(),
+                    at,
+                })?,
+                observed: None,
+                replan: match &self.replan {
+                    Some(r) => Some(run(&Switched {
+                        before: r.fresh(),
+                        after: rt.replan_after(r)?,
+                        at,
+                    })?),
+                    None => None,
+                },
+            });
+        }
         Ok(Runs {
             open_loop: run(&self.open_loop)?,
             tracked: run(&self.tracked)?,
@@ -424,7 +479,7 @@ impl Tracking {
         trial: &Trial,
     ) -> Result<Comparison, TrackError> {
         let runs = self.runs(true_plant, trial)?;
-        let report = |r: &Run| TrackReport::from_run(true_plant, r, self.target);
+        let report = |r: &Run| TrackReport::from_run(true_plant, r, self.final_target());
         Ok(Comparison {
             input: self.force.map(|_| Input::Force),
             open_loop: report(&runs.open_loop),
@@ -433,5 +488,14 @@ impl Tracking {
             observed: runs.observed.as_ref().map(report),
             replan: runs.replan.as_ref().map(report),
         })
+    }
+}
+
+fn observed_retarget(at: f64) -> TrackError {
+    TrackError::InvalidInput {
+        name: "retarget_at",
+        value: at,
+        reason: "a change of target is not available with the angles alone measured \
+                 (measure angle): the filter's model follows one reference",
     }
 }
