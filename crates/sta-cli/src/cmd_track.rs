@@ -36,6 +36,8 @@ pub struct TrackArgs {
     measure: crate::measure_args::MeasureArgs,
     #[command(flatten)]
     replan: crate::replan_args::ReplanArgs,
+    #[command(flatten)]
+    retarget: crate::retarget_args::RetargetArgs,
     /// What the controllers command: `acceleration` (x0'', the cart follows it) or `force`
     /// (F, N, on a free cart with a mass: needs --cart-mass). With `force` the LQR stays in
     /// acceleration coordinates and its command is turned into a force by the exact inverse
@@ -236,15 +238,32 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
     if let Some(r) = replan {
         tracking = tracking.with_replan(r);
     }
+    tracking = args.retarget.apply(
+        tracking,
+        &resolved.spec(),
+        design_plant.clone(),
+        &options.weights(),
+        args.measure.measure == crate::measure_args::MeasureArg::Angle,
+    )?;
     if let Some(path) = &args.export_gains {
+        if args.retarget.is_given() {
+            return Err(CliError::Usage(
+                "--export-gains writes the gains along one reference: it is not available \
+                 with --retarget-at"
+                    .into(),
+            ));
+        }
         crate::gains_file::write(path, tracking.tracker(), args.trial.rate)?;
     }
     let trial = options.trial(&*design_plant);
     let spec = resolved.spec();
-    let params = TrackedParams::new(
-        track_params(&spec, &truth_spec),
-        options.params(&*design_plant),
-    );
+    let mut run_params = options.params(&*design_plant);
+    (run_params.retarget_at, run_params.retarget_d) =
+        (args.retarget.retarget_at, args.retarget.retarget_d);
+    let params = TrackedParams::new(track_params(&spec, &truth_spec), run_params);
+    if args.format == Format::Table && args.retarget.is_given() {
+        print_table("target changed mid-move", &args.retarget.rows())?;
+    }
     match &plan.monte_carlo {
         None => {
             let c = tracking.compare(&*truth, &trial).map_err(track_err)?;

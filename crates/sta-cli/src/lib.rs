@@ -44,6 +44,7 @@ mod measure_args;
 mod min_time_verdict;
 mod output;
 mod replan_args;
+mod retarget_args;
 mod sink;
 mod source;
 

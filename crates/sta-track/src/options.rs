@@ -126,6 +126,12 @@ pub struct TrackParams {
     /// `--measure` (absent when the whole state is measured).
     #[serde(default, skip_serializing_if = "Measure::is_full")]
     pub measure: Measure,
+    /// `--retarget-at`, s (absent without a change of target).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retarget_at: Option<f64>,
+    /// `--retarget-d`, m (absent without a change of target).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retarget_d: Option<f64>,
 }
 
 impl Default for TrackOptions {
@@ -207,6 +213,8 @@ impl TrackOptions {
             drive_v_max: self.drive_v_max,
             drive_f_max_n: self.drive_f_max,
             measure: self.measure,
+            retarget_at: None,
+            retarget_d: None,
         }
     }
 
