@@ -50,12 +50,18 @@ fn every_controller_ends_at_the_new_target() {
     assert_eq!(v["params"]["d"], 10.0);
     // the open loop's cart is the re-designed reference: at 6 m to rounding
     let open = &v["open_loop"];
-    assert!(open["cart_final_error_m"].as_f64().unwrap() < 1e-9, "{open}");
+    assert!(
+        open["cart_final_error_m"].as_f64().unwrap() < 1e-9,
+        "{open}"
+    );
     for key in ["open_loop", "tracked", "lqr_only", "replan"] {
         let r = &v[key];
         assert_eq!(r["fell"], false, "{key}");
         // against 6 m, not the design's 10 m
-        assert!(r["cart_final_error_m"].as_f64().unwrap() < 0.05, "{key}: {r}");
+        assert!(
+            r["cart_final_error_m"].as_f64().unwrap() < 0.05,
+            "{key}: {r}"
+        );
     }
     for key in ["open_loop", "tracked", "replan"] {
         // decelerated after the change: never on towards 10 m
@@ -83,7 +89,10 @@ fn the_csv_the_table_and_the_study_measure_against_the_new_target() {
     }
     let (code, out, err) = run(&CHANGE);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("target changed at") && out.contains("new target"), "{out}");
+    assert!(
+        out.contains("target changed at") && out.contains("new target"),
+        "{out}"
+    );
     let mut a = CHANGE.to_vec();
     a.extend(["--runs", "4", "--l-error-std", "0.02", "--seed", "3"]);
     let v = json(&a);
@@ -105,7 +114,14 @@ fn a_change_outside_the_move_or_unavailable_is_one_line_exit_2() {
     for extra in [
         &["--retarget-at", "3"][..],
         &["--retarget-d", "6"][..],
-        &["--retarget-at", "3", "--retarget-d", "6", "--measure", "angle"][..],
+        &[
+            "--retarget-at",
+            "3",
+            "--retarget-d",
+            "6",
+            "--measure",
+            "angle",
+        ][..],
         &[
             "--retarget-at",
             "3",

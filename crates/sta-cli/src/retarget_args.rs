@@ -19,10 +19,20 @@ pub struct RetargetArgs {
     /// heads there from then on (the rest of the move is re-designed from the planned state
     /// over the remaining time, in the plant's closed-form ansatz: poly7 for one link,
     /// poly:11 for two).
-    #[arg(long, value_name = "S", requires = "retarget_d", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        requires = "retarget_d",
+        allow_negative_numbers = true
+    )]
     pub retarget_at: Option<f64>,
     /// The new target of --retarget-at, m (the cart's final error is measured against it).
-    #[arg(long, value_name = "M", requires = "retarget_at", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "M",
+        requires = "retarget_at",
+        allow_negative_numbers = true
+    )]
     pub retarget_d: Option<f64>,
 }
 
