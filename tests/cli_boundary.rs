@@ -325,3 +325,48 @@ fn an_export_starts_at_the_start_state() {
     assert!((last[1] - 10.0).abs() < 1e-9, "x(tf) = {}", last[1]);
     assert!(last[2].abs() < 1e-9, "v(tf) = {}", last[2]);
 }
+
+#[test]
+fn the_simulate_csv_has_the_end_state_columns_of_the_table() {
+    let mut a = vec!["simulate"];
+    a.extend(args(SWINGING, &[]));
+    a.extend(["--rtol", "1e-12", "--atol", "1e-15", "--format", "csv"]);
+    let out = String::from_utf8(ok(&a)).unwrap();
+    let mut lines = out.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row = lines.next().unwrap();
+    let cell = |name: &str| {
+        let i = header.iter().position(|h| *h == name).expect(name);
+        // the per-link lists are quoted JSON arrays
+        let mut fields = csv_fields(row);
+        fields.swap_remove(i)
+    };
+    let v = simulate(&[]);
+    let linear: Vec<f64> =
+        serde_json::from_str(&cell("linear_end_state_error_theta_dot_rad_s")).unwrap();
+    let json_value = v["linear"]["end_state_error"]["theta_dot_rad_s"][0].as_f64();
+    assert_eq!(Some(linear[0]), json_value);
+    assert!(linear[0] < 1e-12);
+    let x: f64 = cell("end_state_error_cart_position_m").parse().unwrap();
+    assert!(x < 1e-9);
+    // a move from rest to rest keeps its columns
+    let rest = String::from_utf8(ok(&[
+        "simulate", "--l", "10", "--d", "2", "--tf", "6", "--format", "csv",
+    ]))
+    .unwrap();
+    assert!(!rest.contains("end_state_error"));
+}
+
+/// The fields of one CSV row, quotes removed.
+fn csv_fields(row: &str) -> Vec<String> {
+    let (mut out, mut field, mut quoted) = (Vec::new(), String::new(), false);
+    for c in row.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(std::mem::take(&mut field)),
+            c => field.push(c),
+        }
+    }
+    out.push(field);
+    out
+}

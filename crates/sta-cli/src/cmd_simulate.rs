@@ -255,14 +255,32 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
         Value::Number(n) => n.to_string(),
         other => other.to_string(),
     };
+    // a move between two states adds the table's end-state rows, on both models
+    let ends = [
+        "theta_rad",
+        "theta_dot_rad_s",
+        "cart_position_m",
+        "cart_velocity_m_s",
+        "cart_acceleration_m_s2",
+    ];
+    let mut header: Vec<String> = keys.iter().map(|k| k.to_string()).collect();
+    let mut row: Vec<String> = keys.iter().map(|k| cell(&v[*k])).collect();
+    for (prefix, e) in [
+        ("end_state_error", &v["end_state_error"]),
+        ("linear_end_state_error", &v["linear"]["end_state_error"]),
+    ] {
+        if e.is_object() {
+            header.extend(ends.iter().map(|k| format!("{prefix}_{k}")));
+            row.extend(ends.iter().map(|k| cell(&e[*k])));
+        }
+    }
     let mut w = csv::Writer::from_writer(std::io::stdout());
     let io = |e: csv::Error| CliError::Io {
         path: "stdout".into(),
         source: e.into(),
     };
-    w.write_record(keys).map_err(io)?;
-    w.write_record(keys.iter().map(|k| cell(&v[*k])))
-        .map_err(io)?;
+    w.write_record(&header).map_err(io)?;
+    w.write_record(&row).map_err(io)?;
     w.flush().map_err(|source| CliError::Io {
         path: "stdout".into(),
         source,
