@@ -28,6 +28,7 @@ mod cli_plants;
 mod cli_props;
 mod cli_replan;
 mod cli_reports;
+mod cli_retarget;
 mod cli_sensitivity;
 mod cli_shooting;
 mod cli_simulate_report;

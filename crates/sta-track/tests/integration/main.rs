@@ -6,4 +6,5 @@
 mod force_input;
 mod observer;
 mod replan;
+mod retarget;
 mod track;

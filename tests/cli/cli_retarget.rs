@@ -2,11 +2,9 @@
 //! target in the table, the CSV, the JSON and the Monte Carlo, and a time outside the move is
 //! one line, exit 2.
 
-mod common;
-
 use serde_json::Value;
 
-use common::run as sta;
+use crate::common::run as sta;
 
 const MOVE: [&str; 13] = [
     "track",
