@@ -37,6 +37,16 @@ pub enum HoistDesignError {
         /// Unit.
         unit: &'static str,
     },
+    /// The unique design's trolley leaves the rail's range.
+    #[error("the hoisting design breaks --{limit}: the trolley reaches {reached:.6} m ({bound} m)")]
+    Range {
+        /// The limit's flag name.
+        limit: &'static str,
+        /// The trolley's least or greatest position, m.
+        reached: f64,
+        /// The limit, m.
+        bound: f64,
+    },
 }
 
 impl HoistDesignError {
@@ -48,7 +58,9 @@ impl HoistDesignError {
             HoistDesignError::Hoist(e) => e.verdict(),
             HoistDesignError::Exact(e) => e.verdict(),
             HoistDesignError::Unsupported(_) => sta_core::Verdict::Input,
-            HoistDesignError::Limit { .. } => sta_core::Verdict::Infeasible,
+            HoistDesignError::Limit { .. } | HoistDesignError::Range { .. } => {
+                sta_core::Verdict::Infeasible
+            }
         }
     }
 
@@ -203,13 +215,27 @@ impl HoistChoice {
     }
 }
 
-/// Trolley limits checked on the unique design (m/s, m/s²).
+/// Trolley limits checked on the unique design (m/s, m/s², m/s³, m).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrolleyLimits {
     /// Limit on |x0'|, m/s.
     pub v_max: Option<f64>,
     /// Limit on |x0''|, m/s².
     pub a_max: Option<f64>,
+    /// Limit on |x0'''|, m/s³.
+    pub j_max: Option<f64>,
+    /// Least trolley position, m.
+    pub x_min: Option<f64>,
+    /// Greatest trolley position, m.
+    pub x_max: Option<f64>,
+}
+
+impl TrolleyLimits {
+    fn any(&self) -> bool {
+        [self.v_max, self.a_max, self.j_max, self.x_min, self.x_max]
+            .iter()
+            .any(Option::is_some)
+    }
 }
 
 /// Designs the hoisting move `mv` with the rope of `hoist` under gravity `g` (m/s²): the
@@ -230,13 +256,32 @@ pub fn design_hoist(
     } else {
         HoistDesigned::Linear(linear)
     };
-    if limits.v_max.is_none() && limits.a_max.is_none() {
+    if !limits.any() {
         return Ok(designed);
     }
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
+    for (limit, bound, reached) in [
+        ("x-min", limits.x_min, figures.min_position),
+        ("x-max", limits.x_max, figures.max_position),
+    ] {
+        // the trolley starts at 0 and stops at d: a bound there holds within rounding
+        let slack = 1e-9 * mv.d().abs().max(1.0);
+        let outside = |b: f64| match limit {
+            "x-min" => reached < b - slack,
+            _ => reached > b + slack,
+        };
+        if let Some(bound) = bound.filter(|&b| outside(b)) {
+            return Err(HoistDesignError::Range {
+                limit,
+                reached,
+                bound,
+            });
+        }
+    }
     for (limit, max, peak, unit) in [
         ("v-max", limits.v_max, figures.peak_velocity, "m/s"),
         ("a-max", limits.a_max, figures.peak_acceleration, "m/s^2"),
+        ("j-max", limits.j_max, figures.peak_jerk, "m/s^3"),
     ] {
         if let Some(max) = max.filter(|&m| peak > m) {
             return Err(HoistDesignError::Limit {

@@ -30,16 +30,13 @@ fn refuse_options(choice: &DesignChoice) -> Result<(), DesignError> {
     let refusals = [
         (
             choice.robust,
-            "--robust (a length offset of the load below the hook is simulated with \
-             --plant-l, not designed for yet)",
+            "--robust (the load path d·a1 is the one design of the ten rest conditions, with \
+             no freedom left to spend on a length offset of the load below the hook; --plant-l \
+             simulates one)",
         ),
         (
             choice.objective.is_some(),
             "--objective (the design is unique)",
-        ),
-        (
-            l.j_max.is_some() || l.x_min.is_some() || l.x_max.is_some(),
-            "--j-max, --x-min, --x-max (only --v-max and --a-max are checked)",
         ),
         (l.f_max.is_some(), "--f-max"),
         (l.theta_max_deg.is_some(), "--theta-max"),
@@ -50,7 +47,8 @@ fn refuse_options(choice: &DesignChoice) -> Result<(), DesignError> {
     }
     if exact_asked(choice).is_none() {
         return Err(HoistDesignError::Unsupported(format!(
-            "--ansatz {} is not available: the load path d·a1 (the default) or exact",
+            "--ansatz {} is not available: the load path d·a1 (the default) or exact (other \
+             ansatzes on the hoisting crane's time-varying flat model are not built)",
             choice.ansatz.as_deref().unwrap_or_default()
         ))
         .into());
@@ -99,9 +97,13 @@ impl DesignMethod for Hoist {
             .as_ref()
             .ok_or_else(|| unsupported("no --l-final"))?;
         let spec = hoist.spec(pendulum.l(), job.mv.tf());
+        let l = &job.choice.limits;
         let limits = TrolleyLimits {
-            v_max: job.choice.limits.v_max,
-            a_max: job.choice.limits.a_max,
+            v_max: l.v_max,
+            a_max: l.a_max,
+            j_max: l.j_max,
+            x_min: l.x_min,
+            x_max: l.x_max,
         };
         let exact = exact_asked(job.choice).unwrap_or(false);
         Ok(Designed::new(design_hoist(
