@@ -325,8 +325,7 @@ fn min_time_takes_the_hoists_limit() {
 }
 
 #[test]
-fn track_is_refused_and_animate_draws_the_rope() {
-    fails(&hoisting("track", &["--tf", "20"]), 2, "--l-final");
+fn animate_draws_the_rope() {
     let out = common::tmp("hoist_strip.svg");
     let o = out.to_str().unwrap();
     ok(&hoisting(

@@ -295,13 +295,6 @@ pub(crate) fn track(
             ))
         },
     )?;
-    if protocol.designed.motion().rope().is_some() {
-        // as `sta track`: the tracking controllers linearise the crane at a constant length
-        return Err(pyo3::exceptions::PyValueError::new_err(
-            "a hoisting move (l_final) is not tracked: the controllers linearise the crane at \
-             a constant length (sta.simulate simulates it open loop)",
-        ));
-    }
     let true_spec = true_plant(&protocol.spec.plant, plant_l, plant_m, plant_g)?;
     let truth = true_spec.build().map_err(design_err)?;
     let design_plant = protocol.spec.plant.build().map_err(design_err)?;

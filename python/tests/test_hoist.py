@@ -82,7 +82,13 @@ def test_a_final_length_equal_to_the_start_is_no_hoisting():
     assert math.isfinite(a["fictitious_angle_deg"])
 
 
-def test_tracking_a_hoisting_move_is_refused():
+def test_tracking_a_hoisting_move_tracks_the_hoisting_crane():
     p = sta.design(l=8, system="hanging", d=20, tf=20, l_final=3)
-    with pytest.raises(ValueError, match="hoisting"):
-        sta.track(p)
+    out = sta.track(p, plant_l=8.5)
+    open_loop = out["open_loop"]["fictitious_angle_deg"]
+    # the open loop is the hoisting crane's, as sta.simulate measures it (T11.17)
+    alone = sta.simulate(p, plant_l=8.5)["fictitious_angle_deg"]
+    assert abs(open_loop - alone) <= 1e-4 * alone
+    assert out["tracked"]["fictitious_angle_deg"] < 0.2 * open_loop
+    with pytest.raises(ValueError, match="l-final|l_final|hoisting"):
+        sta.track(p, measure="angle", rate=50, noise_deg=0.01)

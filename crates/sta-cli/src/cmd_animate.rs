@@ -366,8 +366,9 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let hoisting = designed.motion().rope().copied();
     if hoisting.is_some() && args.track.is_some() {
         return Err(CliError::Usage(
-            "with hoisting (--l-final), --track is not available: the tracking controllers \
-             linearise the crane at a constant length (animate the open-loop move)"
+            "with hoisting (--l-final), --track is not available: the frames of a tracked run \
+             do not draw the rope yet (sta track reports the tracked hoisting crane; animate \
+             the open-loop move)"
                 .into(),
         ));
     }

@@ -185,14 +185,6 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         }
     }
     let (resolved, designed) = args.source.design()?;
-    if designed.motion().rope().is_some() {
-        return Err(CliError::Usage(
-            "with hoisting (--l-final), sta track is not available: its controllers linearise \
-             the crane at a constant length (simulate the hoisting move open loop with sta \
-             simulate)"
-                .into(),
-        ));
-    }
     let sim = crate::args::SimArgs {
         rtol: 1e-10,
         atol: 1e-12,

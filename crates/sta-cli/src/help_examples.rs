@@ -89,7 +89,8 @@ Examples:
   sta track --l 10 --d 2 --tf 6 --runs 50 --seed 1 --l-error-std 0.02
   sta track --l 10 --d 2 --tf 6 --plant-l 10.5 --measure angle --noise-deg 0.05 --rate 200
   sta track --l 10 --d 2 --tf 6 --theta0-deg 1 --controller replan
-  sta track --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5";
+  sta track --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5
+  sta track --l 8 --l-final 3 --d 20 --tf 20 --system hanging --plant-l 8.5";
 
 /// `sta completions`.
 pub(crate) const COMPLETIONS: &str = "\

@@ -49,6 +49,11 @@ impl ReplanArgs {
             .clone()
             .unwrap_or_else(|| spec.plant.default_ansatz());
         let refuse = |why: String| CliError::Usage(format!("--controller replan: {why}"));
+        if motion.rope().is_some() {
+            return Err(refuse(
+                "re-plans a design at a constant length, not a hoisting move (--l-final)".into(),
+            ));
+        }
         if spec.choice.robust || spec.choice.objective.is_some() || spec.boundary.is_some() {
             return Err(refuse(
                 "re-plans the plain linear design of the ansatz (no --robust, --objective or \

@@ -52,6 +52,10 @@ pub enum TrackError {
     /// A design the re-planner cannot take ([`crate::Replan`], `docs/theory.md` §12.2).
     #[error("the re-planner cannot take this design: {0}")]
     NotReplannable(&'static str),
+    /// A run the hoisting crane does not take (`docs/theory.md` §11.1): the controllers that
+    /// model the crane at a constant length.
+    #[error("with hoisting (--l-final), {0}")]
+    Hoisting(&'static str),
     /// An error of the core crate (building a plant or a design).
     #[error(transparent)]
     Core(#[from] CoreError),
@@ -68,7 +72,8 @@ impl TrackError {
             | TrackError::Dimension(_)
             | TrackError::Unsupported(_)
             | TrackError::NoCartMass
-            | TrackError::NotReplannable(_) => sta_core::Verdict::Input,
+            | TrackError::NotReplannable(_)
+            | TrackError::Hoisting(_) => sta_core::Verdict::Input,
             TrackError::NoStabilisingSolution(_)
             | TrackError::RiccatiResidual { .. }
             | TrackError::Integration { .. } => sta_core::Verdict::Numerical,

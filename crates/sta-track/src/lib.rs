@@ -33,6 +33,7 @@ pub mod controller;
 pub mod document;
 pub mod error;
 pub mod gains;
+mod hoist;
 pub mod model;
 mod monitor;
 pub mod montecarlo;

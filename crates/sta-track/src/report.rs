@@ -11,7 +11,8 @@ use crate::controller::{Controller, Lqr, OpenLoop};
 use crate::error::TrackError;
 use crate::observer::{Observed, ObserverSettings};
 use crate::replan::Replan;
-use crate::sim::{simulate, simulate_force_driven, Run, Trial};
+use crate::hoist::Rope;
+use crate::sim::{simulate, simulate_force_driven, simulate_hoisting, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 
 fn sim_err(e: sta_sim::SimError) -> TrackError {
@@ -272,7 +273,13 @@ impl Tracking {
     pub fn new(design: Arc<dyn CartMotion>, settings: &TvlqrSettings) -> Result<Self, TrackError> {
         let tracked = Tvlqr::new(design.clone(), settings)?;
         let target = tracked.terminal().target();
-        let lqr_only = Lqr::at_rest(design.plant(), settings.weights_value(), target)?;
+        // hoisting: the regulator holds the load on the final length, as the terminal one
+        let final_pendulum = tracked.rope().map(Rope::final_pendulum).transpose()?;
+        let plant: &dyn Plant = match &final_pendulum {
+            Some(p) => p,
+            None => design.plant(),
+        };
+        let lqr_only = Lqr::at_rest(plant, settings.weights_value(), target)?;
         Ok(Self {
             open_loop: OpenLoop::new(design.clone()),
             design,
@@ -303,6 +310,11 @@ impl Tracking {
     /// it ([`simulate_force_driven`]). [`TrackError::NoCartMass`] when the design's plant has
     /// no cart mass.
     pub fn force_input(mut self, f_max: Option<f64>) -> Result<Self, TrackError> {
+        if self.tracked.rope().is_some() {
+            return Err(TrackError::Hoisting(
+                "--input force is not available: the trolley is driven by its acceleration",
+            ));
+        }
         if self.design.plant().cart_force_model().is_none() {
             return Err(TrackError::NoCartMass);
         }
@@ -368,9 +380,17 @@ impl Tracking {
             )));
         }
         let tf = self.design.duration();
-        let run = |c: &dyn Controller| match self.force {
-            None => simulate(true_plant, c, tf, self.target, trial),
-            Some(f_max) => simulate_force_driven(
+        let rope = self.true_rope(true_plant)?;
+        if rope.is_some() && (self.observer.is_some() || self.replan.is_some()) {
+            return Err(TrackError::Hoisting(
+                "the observer and the re-planner are not available: they model the crane at \
+                 a constant length (the TVLQR tracks the hoisting crane)",
+            ));
+        }
+        let run = |c: &dyn Controller| match (self.force, &rope) {
+            (_, Some(r)) => simulate_hoisting(true_plant, r, c, tf, self.target, trial),
+            (None, None) => simulate(true_plant, c, tf, self.target, trial),
+            (Some(f_max), None) => simulate_force_driven(
                 true_plant,
                 self.design.plant(),
                 f_max,
@@ -394,6 +414,15 @@ impl Tracking {
                 None => None,
             },
         })
+    }
+
+    /// The rope of a hoisting design with the load of `true_plant` (T11.17); `None` when the
+    /// design does not hoist.
+    fn true_rope(&self, true_plant: &(impl Plant + ?Sized)) -> Result<Option<Rope>, TrackError> {
+        self.tracked
+            .rope()
+            .map(|r| r.for_plant(true_plant))
+            .transpose()
     }
 
     /// Θ of the design alone on the exact models of its own plant (`design_plant`, the
@@ -424,7 +453,15 @@ impl Tracking {
         trial: &Trial,
     ) -> Result<Comparison, TrackError> {
         let runs = self.runs(true_plant, trial)?;
-        let report = |r: &Run| TrackReport::from_run(true_plant, r, self.target);
+        // with hoisting Θ is the swing on the final length (T11.11)
+        let final_pendulum = self
+            .true_rope(true_plant)?
+            .map(|r| r.final_pendulum())
+            .transpose()?;
+        let report = |r: &Run| match &final_pendulum {
+            Some(p) => TrackReport::from_run(p, r, self.target),
+            None => TrackReport::from_run(true_plant, r, self.target),
+        };
         Ok(Comparison {
             input: self.force.map(|_| Input::Force),
             open_loop: report(&runs.open_loop),

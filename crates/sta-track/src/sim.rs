@@ -22,6 +22,7 @@ use sta_core::{Plant, MAX_COORDINATES};
 
 use crate::controller::{check_state, Controller};
 use crate::error::{positive, TrackError};
+use crate::hoist::Rope;
 use crate::model::MAX_STATE;
 use crate::monitor::Monitor;
 use crate::ode::{integrate_steps, Step, Tolerances};
@@ -102,14 +103,28 @@ pub(crate) fn gaussian(rng: &mut Pcg64) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-/// `(x0', u, q', q'')` of the cart plus exact plant (T9.1).
+/// `(x0', u, q', q'')` at `t` of the cart plus exact plant (T9.1), or of the hoisting crane
+/// (T11.1) when the rope is given.
 #[inline]
-fn dynamics<P: Plant + ?Sized>(plant: &P, n: usize, y: &[f64], u: f64, dy: &mut [f64]) {
+fn dynamics<P: Plant + ?Sized>(
+    plant: &P,
+    rope: Option<&Rope>,
+    n: usize,
+    t: f64,
+    y: &[f64],
+    u: f64,
+    dy: &mut [f64],
+) {
     dy[0] = y[1];
     dy[1] = u;
     dy[2..2 + n].copy_from_slice(&y[2 + n..2 + 2 * n]);
-    let (q, qd) = y[2..2 + 2 * n].split_at(n);
-    plant.acceleration(q, qd, u, &mut dy[2 + n..2 + 2 * n]);
+    match rope {
+        Some(r) => dy[3] = r.acceleration(t, y[2], y[3], u),
+        None => {
+            let (q, qd) = y[2..2 + 2 * n].split_at(n);
+            plant.acceleration(q, qd, u, &mut dy[2 + n..2 + 2 * n]);
+        }
+    }
 }
 
 /// The cart driven by a force (`docs/theory.md` §10.3): the controller's acceleration command
@@ -202,6 +217,7 @@ where
     }
     run(
         true_plant,
+        None,
         Some(ForceInput { model, f_max }),
         controller,
         tf,
@@ -224,11 +240,29 @@ where
     P: Plant + ?Sized,
     C: Controller + ?Sized,
 {
-    run(true_plant, None, controller, tf, target, trial)
+    run(true_plant, None, None, controller, tf, target, trial)
+}
+
+/// [`simulate`] of the hoisting crane: `true_plant` is the load, and `rope` the rope it hangs
+/// on (its length at t), commanded as designed (`docs/theory.md` §11.1).
+pub(crate) fn simulate_hoisting<P, C>(
+    true_plant: &P,
+    rope: &Rope,
+    controller: &C,
+    tf: f64,
+    target: f64,
+    trial: &Trial,
+) -> Result<Run, TrackError>
+where
+    P: Plant + ?Sized,
+    C: Controller + ?Sized,
+{
+    run(true_plant, Some(rope), None, controller, tf, target, trial)
 }
 
 fn run<P, C>(
     true_plant: &P,
+    rope: Option<&Rope>,
     force: Option<ForceInput<'_>>,
     controller: &C,
     tf: f64,
@@ -350,7 +384,7 @@ where
                 // a force moves the true cart off the design's closed form
                 clipped.set(true);
             }
-            dynamics(true_plant, n, yy, applied, dy);
+            dynamics(true_plant, rope, n, tt, yy, applied, dy);
         };
         for &mark in &marks {
             if monitor.fell_at.is_some() || mark <= t {
@@ -442,7 +476,7 @@ where
                 let u = |tt: f64| controller.between_samples(held_from, held, tt);
                 let evals = integrate_steps(
                     &mut |tt, yy: &[f64], dy: &mut [f64]| {
-                        dynamics(true_plant, n, yy, apply(u(tt), yy).0, dy)
+                        dynamics(true_plant, rope, n, tt, yy, apply(u(tt), yy).0, dy)
                     },
                     t,
                     next,

@@ -7,10 +7,11 @@
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
-use sta_core::{CartMotion, MAX_COORDINATES};
+use sta_core::{CartMotion, Plant, MAX_COORDINATES};
 
 use crate::controller::{check_state, Controller, Lqr};
 use crate::error::{positive, TrackError};
+use crate::hoist::Rope;
 use crate::model::{input_column, linearise_into, Weights, MAX_STATE};
 use crate::ode::{integrate, Tolerances};
 
@@ -100,6 +101,9 @@ pub struct Tvlqr {
     /// `dS/dt` at each node.
     ds: Vec<f64>,
     evaluations: u32,
+    /// The rope of a hoisting move: the model the gains are computed on (`docs/theory.md`
+    /// §11.1).
+    rope: Option<Rope>,
 }
 
 impl std::fmt::Debug for Tvlqr {
@@ -119,7 +123,15 @@ impl Tvlqr {
     pub fn new(motion: Arc<dyn CartMotion>, settings: &TvlqrSettings) -> Result<Self, TrackError> {
         let tf = positive("tf", motion.duration())?;
         let rtol = positive("rtol", settings.rtol)?;
-        let plant = motion.plant();
+        // a hoisting crane is linearised with the rope's length at t; the terminal regulator
+        // holds the load on the final length, and the weights are its scales so that S(tf)
+        // is the terminal's own
+        let rope = Rope::of(&*motion);
+        let final_pendulum = rope.as_ref().map(Rope::final_pendulum).transpose()?;
+        let plant: &dyn Plant = match &final_pendulum {
+            Some(p) => p,
+            None => motion.plant(),
+        };
         let m = check_state(plant)?;
         let n = plant.coordinates();
         let target = motion.cart(tf).position;
@@ -145,7 +157,10 @@ impl Tvlqr {
                 rq[i] = reference[i][0];
                 rqd[i] = reference[i][1];
             }
-            linearise_into(plant, &rq[..n], &rqd[..n], u, &mut a, &mut b);
+            match &rope {
+                Some(r) => r.linearise_into(t, rq[0], u, &mut a, &mut b),
+                None => linearise_into(plant, &rq[..n], &rqd[..n], u, &mut a, &mut b),
+            }
             for i in 0..m {
                 let mut acc_b = 0.0;
                 for k in 0..m {
@@ -218,7 +233,13 @@ impl Tvlqr {
             s,
             ds,
             evaluations,
+            rope,
         })
+    }
+
+    /// The rope of a hoisting move, when the tracker's model is the hoisting crane.
+    pub(crate) fn rope(&self) -> Option<&Rope> {
+        self.rope.as_ref()
     }
 
     /// The regulator that holds the target after `tf` (its `S` is the terminal weight).
@@ -332,13 +353,16 @@ impl Tvlqr {
     fn gain_at(&self, t: f64, x_nom: &[f64], u_ff: f64, k: &mut [f64]) {
         let (n, m) = (self.n, self.state_size());
         let mut b = [0.0; MAX_STATE];
-        input_column(
-            self.motion.plant(),
-            &x_nom[2..2 + n],
-            &x_nom[2 + n..m],
-            u_ff,
-            &mut b[..m],
-        );
+        match &self.rope {
+            Some(r) => r.input_column(t, x_nom[2], &mut b[..m]),
+            None => input_column(
+                self.motion.plant(),
+                &x_nom[2..2 + n],
+                &x_nom[2 + n..m],
+                u_ff,
+                &mut b[..m],
+            ),
+        }
         let mut row = [0.0; MAX_STATE];
         k[..m].iter_mut().for_each(|v| *v = 0.0);
         for (i, &bi) in b[..m].iter().enumerate() {
