@@ -8,7 +8,17 @@ use common::{fails, json, ok};
 
 fn design(extra: &[&str]) -> Vec<&'static str> {
     let mut a: Vec<&'static str> = vec![
-        "design", "--l", "8", "--l-final", "3", "--d", "20", "--tf", "20", "--system", "hanging",
+        "design",
+        "--l",
+        "8",
+        "--l-final",
+        "3",
+        "--d",
+        "20",
+        "--tf",
+        "20",
+        "--system",
+        "hanging",
     ];
     for e in extra {
         a.push(Box::leak(e.to_string().into_boxed_str()));

@@ -43,7 +43,14 @@ fn the_open_loop_is_simulates_hoisting_crane_and_the_tracker_corrects_it() {
     let sim = json(&hoisting(
         "simulate",
         &[
-            "--plant-l", "8.5", "--rtol", "1e-12", "--atol", "1e-15", "--format", "json",
+            "--plant-l",
+            "8.5",
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-15",
+            "--format",
+            "json",
         ],
     ));
     let open = f(&track["open_loop"]["fictitious_angle_deg"]);
@@ -65,7 +72,10 @@ fn the_open_loop_is_simulates_hoisting_crane_and_the_tracker_corrects_it() {
 
 #[test]
 fn a_swinging_start_is_caught_by_the_tracker_on_the_changing_rope() {
-    let v = json(&hoisting("track", &["--theta0-deg", "3", "--format", "json"]));
+    let v = json(&hoisting(
+        "track",
+        &["--theta0-deg", "3", "--format", "json"],
+    ));
     let open = f(&v["open_loop"]["fictitious_angle_deg"]);
     let tracked = f(&v["tracked"]["fictitious_angle_deg"]);
     let lqr = f(&v["lqr_only"]["fictitious_angle_deg"]);

@@ -38,7 +38,9 @@ pub enum HoistDesignError {
         unit: &'static str,
     },
     /// The unique design's trolley leaves the rail's range.
-    #[error("the hoisting design breaks --{limit}: the trolley reaches {reached:.6} m ({bound} m)")]
+    #[error(
+        "the hoisting design breaks --{limit}: the trolley reaches {reached:.6} m ({bound} m)"
+    )]
     Range {
         /// The limit's flag name.
         limit: &'static str,

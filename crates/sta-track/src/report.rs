@@ -9,9 +9,9 @@ use sta_core::{CartMotion, Plant};
 
 use crate::controller::{Controller, Lqr, OpenLoop};
 use crate::error::TrackError;
+use crate::hoist::Rope;
 use crate::observer::{Observed, ObserverSettings};
 use crate::replan::Replan;
-use crate::hoist::Rope;
 use crate::sim::{simulate, simulate_force_driven, simulate_hoisting, Run, Trial};
 use crate::tvlqr::{Tvlqr, TvlqrSettings};
 
