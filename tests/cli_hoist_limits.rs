@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{fails, json, ok};
+use common::{fails, json};
 
 fn design(extra: &[&str]) -> Vec<&'static str> {
     let mut a: Vec<&'static str> = vec![
@@ -29,19 +29,23 @@ fn design(extra: &[&str]) -> Vec<&'static str> {
 #[test]
 fn a_limit_the_unique_design_keeps_changes_nothing_and_one_it_breaks_is_refused() {
     let base = json(&design(&["--format", "json"]));
-    let jerk = base["cart"]["peak_jerk_m_s3"]
+    let jerk = base["peak_jerk_m_s3"]
         .as_f64()
-        .or(base["peak_jerk_m_s3"].as_f64())
         .expect("the design reports its peak jerk");
     assert!(jerk > 0.0);
     let above = format!("{}", jerk * 1.01);
     let below = format!("{}", jerk * 0.99);
-    assert_eq!(
-        ok(&design(&["--format", "json"])),
-        ok(&design(&[
-            "--j-max", &above, "--x-min", "0", "--x-max", "20", "--format", "json"
-        ]))
-    );
+    // limits the design keeps change no figure (the report only echoes them)
+    let kept = json(&design(&[
+        "--j-max", &above, "--x-min", "0", "--x-max", "20", "--format", "json",
+    ]));
+    for key in [
+        "peak_jerk_m_s3",
+        "peak_velocity_m_s",
+        "peak_acceleration_m_s2",
+    ] {
+        assert_eq!(kept[key], base[key], "{key}");
+    }
     let line = fails(&design(&["--j-max", &below]), 2, "--j-max");
     assert!(line.contains(&format!("{jerk:.6}")), "{line}");
     fails(&design(&["--x-max", "19.5"]), 2, "--x-max");
