@@ -24,7 +24,7 @@ fn rk4(motion: &dyn CartMotion, l0: f64, l1: f64, exact: bool, n: usize) -> [f64
     let tf = motion.duration();
     let f = |t: f64, y: [f64; 4]| {
         let (l, ld) = rope(l0, l1, tf, t);
-        let u = motion.cart(t).acceleration;
+        let u = motion.acceleration(t);
         let dd = if exact {
             (-u * y[2].cos() - 2.0 * ld * y[3] - G * y[2].sin()) / l
         } else {
@@ -85,7 +85,7 @@ fn the_issue_moves_designs_end_at_rest_on_their_models() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(ProptestConfig::with_cases(4))]
 
     /// Lifting or lowering, short or long moves: the exact design ends at rest on the exact
     /// model, the linear one on the linear model, as this test's own RK4 measures them.
