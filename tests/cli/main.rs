@@ -19,6 +19,8 @@ mod cli_fall_hint;
 mod cli_gains;
 mod cli_help;
 mod cli_hoist;
+mod cli_hoist_limits;
+mod cli_hoist_track;
 mod cli_honest;
 mod cli_honest_figures;
 mod cli_identify;

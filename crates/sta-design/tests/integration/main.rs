@@ -5,5 +5,6 @@
 
 mod crane2d;
 mod design;
+mod hoist_exact;
 mod insensitive;
 mod optimal;
