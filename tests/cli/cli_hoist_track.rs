@@ -4,7 +4,7 @@
 //! same crane), the tracked run against the open loop, and what is not available with
 //! hoisting is refused in one line.
 
-use crate::common::{fails, json};
+use crate::common::{self, fails, json};
 
 /// `sta track --l 8 --l-final 3 --d 20 --tf 20 --system hanging` plus `extra`, as JSON.
 fn hoisting(cmd: &'static str, extra: &[&str]) -> Vec<&'static str> {
