@@ -50,7 +50,7 @@ pub fn man(args: &ManArgs) -> Result<(), CliError> {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| sink::io_err(dir, e))?;
             clap_mangen::generate_to(cmd, dir).map_err(|e| sink::io_err(dir, e))?;
-            let mut out = std::io::stdout().lock();
+            let mut out = crate::embed::stdout();
             writeln!(out, "wrote the man pages to {}", dir.display())
                 .map_err(|e| sink::io_err(&PathBuf::from("-"), e))
         }

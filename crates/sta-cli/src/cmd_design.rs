@@ -175,7 +175,7 @@ fn print_csv(figures: &DesignFigures) -> Result<(), CliError> {
         figures.coefficients.clone().unwrap_or_default(),
         figures.cart_coefficients.clone().unwrap_or_default(),
     );
-    let mut w = csv::Writer::from_writer(std::io::stdout());
+    let mut w = csv::Writer::from_writer(crate::embed::stdout());
     let io = |e: csv::Error| CliError::Io {
         path: "stdout".into(),
         source: e.into(),

@@ -111,7 +111,7 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
         path: "stdout".into(),
         source,
     };
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::embed::stdout();
     writeln!(out, "wrote {} files to {}:", files.len(), dir.display()).map_err(io)?;
     for f in &files {
         writeln!(out, "  {}", f.display()).map_err(io)?;

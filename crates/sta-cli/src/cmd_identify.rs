@@ -98,7 +98,7 @@ pub fn run(args: &IdentifyArgs) -> Result<(), CliError> {
             for (k, e) in r.damping_n_m_s_rad.iter().enumerate() {
                 row(format!("damping{}", k + 1), e, "N m s/rad");
             }
-            let mut out = std::io::stdout().lock();
+            let mut out = crate::embed::stdout();
             out.write_all(s.as_bytes())
                 .map_err(|e| sink::io_err(std::path::Path::new("-"), e))
         }

@@ -198,7 +198,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
                 path: "stdout".into(),
                 source,
             };
-            let mut out = std::io::stdout().lock();
+            let mut out = crate::embed::stdout();
             writeln!(
                 out,
                 "least Θ over tf (deg), {} design, ω tf in [{}, {}]; rows d (m), columns {}; '-' = no valid tf",

@@ -326,7 +326,7 @@ fn print_table(r: &Report) -> Result<(), CliError> {
 }
 
 fn print_csv(r: &Report) -> Result<(), CliError> {
-    let mut w = csv::Writer::from_writer(std::io::stdout());
+    let mut w = csv::Writer::from_writer(crate::embed::stdout());
     let io = |e: csv::Error| CliError::Io {
         path: "stdout".into(),
         source: e.into(),

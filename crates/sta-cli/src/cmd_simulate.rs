@@ -255,7 +255,7 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
         Value::Number(n) => n.to_string(),
         other => other.to_string(),
     };
-    let mut w = csv::Writer::from_writer(std::io::stdout());
+    let mut w = csv::Writer::from_writer(crate::embed::stdout());
     let io = |e: csv::Error| CliError::Io {
         path: "stdout".into(),
         source: e.into(),

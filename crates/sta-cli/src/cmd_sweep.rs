@@ -68,7 +68,7 @@ pub fn write_csv(
         path: "stdout".into(),
         source,
     };
-    let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+    let mut w = csv::Writer::from_writer(crate::embed::stdout());
     w.write_record(header).map_err(|e| io(e.into()))?;
     for r in rows {
         w.write_record(&r).map_err(|e| io(e.into()))?;
@@ -129,7 +129,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             sim.settings(),
         ))?),
         Format::Table => {
-            let mut out = std::io::stdout().lock();
+            let mut out = crate::embed::stdout();
             let io = |source| CliError::Io {
                 path: "stdout".into(),
                 source,

@@ -183,7 +183,7 @@ fn print_csv(v: &serde_json::Value) -> Result<(), CliError> {
         path: "stdout".into(),
         source: e.into(),
     };
-    let mut w = csv::Writer::from_writer(std::io::stdout());
+    let mut w = csv::Writer::from_writer(crate::embed::stdout());
     w.write_record(map.keys()).map_err(io)?;
     w.write_record(map.values().map(|x| match x {
         serde_json::Value::Null => String::new(),

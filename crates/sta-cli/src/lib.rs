@@ -32,6 +32,7 @@ mod cmd_track;
 mod design;
 mod design_file;
 mod drive_grid;
+pub mod embed;
 mod error;
 mod exact_check;
 mod fall_hint;
@@ -210,20 +211,23 @@ fn init_threads() -> Result<(), CliError> {
         .map_err(|e| CliError::Usage(format!("cannot start worker threads: {e}")))
 }
 
-/// Parses the command line; a parse error is one line on stderr and exit 2 (help and version
-/// go to stdout, exit 0), like every other error of `sta`: `Err` carries the exit code.
-fn parse() -> Result<Cli, ExitCode> {
-    match Cli::try_parse() {
+/// Parses the command line `argv` (the program's name first): the command, or `Err(Ok(text))`
+/// for help and version (printed on stdout, exit 0), or `Err(Err(line))` for a parse error, the
+/// one line for stderr without its `error: ` (exit 2), like every other error of `sta`.
+fn parse_from<I, T>(argv: I) -> Result<Cli, Result<String, String>>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    match Cli::try_parse_from(argv) {
         Ok(cli) => Ok(cli),
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                let _ = e.print();
-                return Err(ExitCode::SUCCESS);
+                return Err(Ok(e.render().to_string()));
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                output::error_line("error: a subcommand is required (see sta --help)");
-                return Err(ExitCode::from(2));
+                return Err(Err("a subcommand is required (see sta --help)".into()));
             }
             let text = e.render().to_string();
             // clap's first paragraph, joined into one line ("… not provided: --tf <TF>")
@@ -234,8 +238,9 @@ fn parse() -> Result<Cli, ExitCode> {
                 .map(str::trim)
                 .collect::<Vec<_>>()
                 .join(" ");
+            let line = line.strip_prefix("error: ").unwrap_or(&line);
             let line = if line.is_empty() {
-                "error: invalid arguments".to_string()
+                "invalid arguments"
             } else {
                 line
             };
@@ -244,8 +249,7 @@ fn parse() -> Result<Cli, ExitCode> {
                 .find_map(|l| l.trim().strip_prefix("tip: "))
                 .map(|t| format!(" ({t})"))
                 .unwrap_or_default();
-            output::error_line(&format!("{line}{tip}"));
-            Err(ExitCode::from(2))
+            Err(Err(format!("{line}{tip}")))
         }
     }
 }
@@ -258,21 +262,39 @@ fn parse() -> Result<Cli, ExitCode> {
 /// restores the default SIGPIPE action (Unix) and builds rayon's global thread pool, so it is
 /// meant to be called once, from a binary's `main`.
 pub fn main() -> ExitCode {
+    ExitCode::from(main_from(std::env::args_os()))
+}
+
+/// [`main`] on the command line `argv` (the program's name first) instead of the process's:
+/// the entry point of a `sta` program that is not this crate's binary (the Python package's
+/// console script); returns the exit code. The same once-per-process rule holds.
+pub fn main_from<I, T>(argv: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
     #[cfg(unix)]
     reset_sigpipe();
-    let cli = match parse() {
+    let cli = match parse_from(argv) {
         Ok(cli) => cli,
-        Err(code) => return code,
+        Err(Ok(text)) => {
+            let _ = output::emit(&text);
+            return 0;
+        }
+        Err(Err(line)) => {
+            output::error_line(&format!("error: {line}"));
+            return 2;
+        }
     };
     match init_threads().and_then(|()| run(&cli)) {
         Ok(()) => {
             output::flush_notes();
-            ExitCode::SUCCESS
+            0
         }
         Err(e) => {
             output::drop_notes();
             output::error_line(&format!("error: {e}"));
-            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(4))
+            u8::try_from(e.exit_code()).unwrap_or(4)
         }
     }
 }

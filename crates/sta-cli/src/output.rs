@@ -47,7 +47,7 @@ pub fn print_table(title: &str, rows: &[(String, String, &str)]) -> Result<(), C
 /// Writes `text` to stdout: the one checked path for table output (a full disk or a closed
 /// stream is an error, exit 4, never a panic in `println!`).
 pub fn emit(text: &str) -> Result<(), CliError> {
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::embed::stdout();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
         .map_err(|source| CliError::Io {
@@ -74,10 +74,14 @@ pub fn say(line: &str) {
 
 /// Prints the held notes (on success), one line each.
 pub fn flush_notes() {
-    let notes = std::mem::take(&mut *NOTES.lock().unwrap_or_else(|e| e.into_inner()));
-    for line in notes {
+    for line in take_notes() {
         error_line(&line);
     }
+}
+
+/// Takes the held notes (an embedded command's, `embed.rs`, returned instead of printed).
+pub fn take_notes() -> Vec<String> {
+    std::mem::take(&mut *NOTES.lock().unwrap_or_else(|e| e.into_inner()))
 }
 
 /// Forgets the held notes (on failure: the error line is the only one).
@@ -101,7 +105,7 @@ pub fn to_json(v: &impl serde::Serialize) -> Result<serde_json::Value, CliError>
 /// Prints a JSON value, pretty.
 pub fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
     let s = serde_json::to_string_pretty(v).map_err(|e| CliError::Usage(e.to_string()))?;
-    let mut out = std::io::stdout().lock();
+    let mut out = crate::embed::stdout();
     writeln!(out, "{s}").map_err(|source| CliError::Io {
         path: "stdout".into(),
         source,

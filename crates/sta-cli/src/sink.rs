@@ -15,7 +15,7 @@ pub fn is_stdout(path: &Path) -> bool {
 /// A buffered writer to `path`, or to standard output for `-`.
 pub fn open(path: &Path) -> Result<Box<dyn Write>, CliError> {
     if is_stdout(path) {
-        return Ok(Box::new(BufWriter::new(std::io::stdout().lock())));
+        return Ok(Box::new(BufWriter::new(crate::embed::stdout())));
     }
     let f = File::create(path).map_err(|source| io_err(path, source))?;
     Ok(Box::new(BufWriter::new(f)))

@@ -118,7 +118,11 @@ impl DesignSource {
 
 /// The design file of a solved design: its description, label, coefficients and check.
 pub fn design_file(resolved: &Resolved, designed: &Designed) -> DesignFile {
-    let description = resolved.spec();
+    described_file(resolved.spec(), designed)
+}
+
+/// The design file of `designed`, made from `description`.
+pub fn described_file(description: DesignSpec, designed: &Designed) -> DesignFile {
     let label = designed.name();
     let check = DesignCheck::of(&description, &label, designed.motion());
     DesignFile {
