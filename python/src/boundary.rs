@@ -23,16 +23,32 @@ pub(crate) struct Ends {
 }
 
 impl Ends {
+    /// No keyword given: rest to rest.
+    pub(crate) fn none() -> Self {
+        Self {
+            start_x: None,
+            start_v: None,
+            start_a: None,
+            start_theta_deg: None,
+            start_omega_deg_s: None,
+            end_v: None,
+        }
+    }
+
+    /// Whether any of the keywords was given.
+    pub(crate) fn given(&self) -> bool {
+        [self.start_x, self.start_v, self.start_a, self.end_v]
+            .iter()
+            .any(Option::is_some)
+            || self.start_theta_deg.is_some()
+            || self.start_omega_deg_s.is_some()
+    }
+
     /// The boundary of a move to `d` (m) on a plant of `links` links, or `None` when no
     /// keyword was given; ValueError naming the keyword for a non-finite value or a list
     /// whose length is not the number of links.
     pub(crate) fn boundary(&self, d: f64, links: usize) -> PyResult<Option<Boundary>> {
-        let given = [self.start_x, self.start_v, self.start_a, self.end_v]
-            .iter()
-            .any(Option::is_some)
-            || self.start_theta_deg.is_some()
-            || self.start_omega_deg_s.is_some();
-        if !given {
+        if !self.given() {
             return Ok(None);
         }
         let value = |name: &str, v: Option<f64>| -> PyResult<f64> {

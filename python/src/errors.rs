@@ -31,6 +31,7 @@ create_exception!(
 /// The Python exception of a library failure, by its verdict alone: ValueError when the
 /// input is at fault (bad or provably infeasible), NoSolution when the computation is.
 fn by_verdict(verdict: Verdict, text: String) -> PyErr {
+    let text = crate::names::pythonic(&text);
     if verdict.is_input() {
         PyValueError::new_err(text)
     } else {

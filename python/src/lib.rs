@@ -9,12 +9,15 @@
 //! computation, so threads (and Dask's threaded workers) run designs in parallel.
 
 mod boundary;
+mod cli;
 mod convert;
 mod errors;
 mod hoist;
 mod identify;
+mod names;
 mod plants;
 mod protocol;
+mod replan;
 mod settings;
 mod simulate;
 mod sweep;
@@ -38,6 +41,8 @@ fn _sta(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plants::plant, m)?)?;
     m.add_function(wrap_pyfunction!(plants::plant_kinds, m)?)?;
     m.add_class::<PyProtocol>()?;
+    m.add_class::<replan::PyReplanner>()?;
+    m.add_class::<replan::PyPlan>()?;
     m.add_function(wrap_pyfunction!(protocol::design, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
@@ -45,6 +50,10 @@ fn _sta(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(protocol::_protocol_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(cli::_invoke, m)?)?;
+    m.add_function(wrap_pyfunction!(cli::_design_file, m)?)?;
+    m.add_function(wrap_pyfunction!(cli::_cli_main, m)?)?;
+    m.add_function(wrap_pyfunction!(names::_pythonic, m)?)?;
     m.add("NoSolution", py.get_type::<NoSolution>())?;
     m.add("Fell", py.get_type::<Fell>())?;
     m.add("STANDARD_GRAVITY", STANDARD_GRAVITY)?;

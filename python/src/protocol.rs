@@ -244,9 +244,9 @@ fn sample_motion(motion: &dyn CartMotion, ts: &[f64], k: usize) -> Samples {
 }
 
 /// The protocol `simulate` or `track` works on: `given` (a Protocol passed in place of the
-/// plant), which then takes no design keyword (`keywords`: whether any was given; `refusal`
-/// completes the error), or one designed now from `d`, `tf` and the `design` closure's plant
-/// and choice, kept in `owned`.
+/// plant), which then takes no design keyword (`keywords`: whether any was given, the start
+/// and end states `ends` too; `refusal` completes the error), or one designed now from `d`,
+/// `tf`, `ends` and the `design` closure's plant and choice, kept in `owned`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn given_or_designed<'a>(
     py: Python<'_>,
@@ -256,10 +256,11 @@ pub(crate) fn given_or_designed<'a>(
     refusal: &str,
     command: &str,
     (d, tf): (Option<f64>, Option<f64>),
+    ends: &crate::boundary::Ends,
     design: impl FnOnce() -> PyResult<(sta_design::PlantSpec, sta_design::DesignChoice)>,
 ) -> PyResult<&'a PyProtocol> {
     if let Some(p) = given {
-        if keywords {
+        if keywords || ends.given() {
             return Err(PyValueError::new_err(format!(
                 "a Protocol is already designed: give no design keywords (l, d, tf, ansatz, limits, …) with it{refusal}"
             )));
@@ -272,9 +273,14 @@ pub(crate) fn given_or_designed<'a>(
         )));
     };
     let (spec, choice) = design()?;
+    let boundary = ends.boundary(d, spec.links())?;
+    let spec = DesignSpec::new(spec, d, tf).with_choice(choice);
     Ok(owned.insert(PyProtocol::make(
         py,
-        DesignSpec::new(spec, d, tf).with_choice(choice),
+        match boundary {
+            Some(b) => spec.with_boundary(b),
+            None => spec,
+        },
     )?))
 }
 

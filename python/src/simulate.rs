@@ -44,6 +44,10 @@ const MAX_TRACE_POINTS: usize = 1_000_000;
 /// "trace": numpy arrays "t", "x", "v", "a" (N,) and "theta", "theta_dot", "theta_linear"
 /// (N, links), cut at a fall.
 ///
+/// A move designed here between two states takes the keywords of sta.design: `start_x` (m),
+/// `start_v` (m/s), `start_a` (m/s²), `start_theta_deg`, `start_omega_deg_s` (one per link)
+/// and `end_v` (m/s); the run starts at the start state and reports "end_state_error".
+///
 /// A fall is reported as "fell": True; with `raise_on_fall=True` it raises sta.Fell instead
 /// (attributes fell_at_s and result). ValueError for bad input, NoSolution when the design or
 /// the integration fails.
@@ -52,7 +56,9 @@ const MAX_TRACE_POINTS: usize = 1_000_000;
     tf = None, ansatz = None, objective = None, robust = false, v_max = None, a_max = None,
     j_max = None, x_min = None, x_max = None, theta_max = None, rtol = 1e-10, atol = 1e-12,
     method = "dop853", high_accuracy = false, plant_l = None, plant_m = None, plant_g = None,
-    error_estimate = false, trace_points = None, raise_on_fall = false))]
+    error_estimate = false, trace_points = None, raise_on_fall = false,
+    start_x = None, start_v = None, start_a = None, start_theta_deg = None,
+    start_omega_deg_s = None, end_v = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate(
     py: Python<'_>,
@@ -82,6 +88,12 @@ pub(crate) fn simulate(
     error_estimate: bool,
     trace_points: Option<usize>,
     raise_on_fall: bool,
+    start_x: Option<f64>,
+    start_v: Option<f64>,
+    start_a: Option<f64>,
+    start_theta_deg: Option<Vec<f64>>,
+    start_omega_deg_s: Option<Vec<f64>>,
+    end_v: Option<f64>,
 ) -> PyResult<PyObject> {
     let sim = simulator(rtol, atol, method, high_accuracy, error_estimate)?;
     if let Some(n) = trace_points {
@@ -115,6 +127,14 @@ pub(crate) fn simulate(
         "",
         "simulate",
         (d, tf),
+        &crate::boundary::Ends {
+            start_x,
+            start_v,
+            start_a,
+            start_theta_deg,
+            start_omega_deg_s,
+            end_v,
+        },
         || {
             Ok((
                 plant_spec(plant, l, m, g, system)?,

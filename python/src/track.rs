@@ -286,6 +286,7 @@ pub(crate) fn track(
         "",
         "track",
         (d, tf),
+        &crate::boundary::Ends::none(),
         || {
             Ok((
                 plant_spec(plant, l, m, g, system)?,

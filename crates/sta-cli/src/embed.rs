@@ -69,6 +69,15 @@ fn lock_capture() -> std::sync::MutexGuard<'static, Option<Vec<u8>>> {
     CAPTURE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// Ends the capture when dropped.
+struct Restore;
+
+impl Drop for Restore {
+    fn drop(&mut self) {
+        lock_capture().take();
+    }
+}
+
 /// Appends to the capture.
 struct Collect;
 
@@ -96,6 +105,8 @@ where
     let _one = RUNNING.lock().unwrap_or_else(|e| e.into_inner());
     crate::output::drop_notes();
     *lock_capture() = Some(Vec::new());
+    // the process's standard output again however the command ends, a panic included
+    let _restore = Restore;
     let argv = std::iter::once(OsString::from("sta")).chain(args.into_iter().map(Into::into));
     let result = match crate::parse_from(argv) {
         Ok(cli) => crate::run(&cli).map_err(|e| Failure::of(&e)),

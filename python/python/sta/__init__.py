@@ -14,6 +14,15 @@ sweep(...)       -> dict       Theta against tf (single pendulum)
 optimal_tf(...)  -> dict       the duration of least Theta (single pendulum)
 track(...)       -> dict       the move under realistic errors: open loop, feedforward +
                                time-varying LQR, LQR only; one run or a Monte Carlo (runs=)
+identify(...)    -> dict       the plant fitted to a measured free swing
+min_time(...)    -> dict       the shortest move under limits (``sta min-time``)
+export(...)      -> dict|Path  a design's samples as arrays, or a csv/json/C/ST file
+map(...)         -> dict       optimal tf and least Theta over a (d, l) grid (``sta map``)
+plot(...)        -> Path|Figure the command line's picture, or a matplotlib Figure
+animate(...)     -> Path       the command line's GIF/SVG/PNG animation
+
+The last five run the command line's own code inside the process; the wheel also installs
+the ``sta`` command.
 
 Classes
 -------
@@ -23,6 +32,8 @@ Pendulum, Chain  the plant (or pass ``l=10`` / ``l=[1, 1]`` keywords directly); 
 plant(kind, ...) a plant of any registered kind (``plant("flexure", omega=125.0)``), listed by
                  plant_kinds()
 Protocol         a designed move: ``.sample(t)``, ``.to_json()``, ``.duration``, ``.label``
+Replanner        a linear design re-planned from a measured state: ``.replan(t, state)``
+                 gives a Plan (``.acceleration(s)``, ``.state(s)``); ``.with_target(d)``
 
 Errors
 ------
@@ -39,6 +50,7 @@ Example
 0.3811
 """
 
+from ._commands import animate, export, map, min_time, plot
 from ._sta import (
     STANDARD_GRAVITY,
     Chain,
@@ -46,7 +58,9 @@ from ._sta import (
     NoSolution,
     Pendulum,
     Plant,
+    Plan,
     Protocol,
+    Replanner,
     Rod,
     __version__,
     design,
@@ -65,15 +79,22 @@ __all__ = [
     "Fell",
     "NoSolution",
     "Pendulum",
+    "Plan",
     "Plant",
     "Protocol",
+    "Replanner",
     "Rod",
     "__version__",
+    "animate",
     "design",
+    "export",
     "identify",
+    "map",
+    "min_time",
     "optimal_tf",
     "plant",
     "plant_kinds",
+    "plot",
     "simulate",
     "sweep",
     "track",

@@ -1,5 +1,7 @@
 """Type stubs of sta, the Python package of the sta workspace (see sta/__init__.py)."""
 
+import os
+import pathlib
 from typing import Any, Dict, Literal, Optional, Sequence, Union
 
 import numpy as np
@@ -377,3 +379,32 @@ def track(
     A fall gives "fell": True; raise_on_fall=True (one run only) raises Fell when the tracked
     run fell. ValueError for bad input; NoSolution when the design, the Riccati equation or an
     integration fails."""
+
+def min_time(**options: Any) -> dict[str, Any]:
+    """The shortest move under limits, as ``sta min-time --format json`` (the options as
+    keywords: ``a_max=`` for ``--a-max``): ``tf_s``, ``lower_bound_s``, ``tf_below_s``, ..."""
+
+def export(
+    design: Protocol | None = None, *, out: str | os.PathLike[str] | None = None, **options: Any
+) -> dict[str, Any] | pathlib.Path:
+    """A design's samples (``sta export --format json`` with ``"data"`` as numpy arrays), or
+    with ``out=`` the file written (csv, json, C header or Structured Text)."""
+
+def map(**options: Any) -> dict[str, Any]:
+    """``sta map --format json`` with the grid as arrays (``d_m``, ``l_m``, ``tf_opt_s``,
+    ``fictitious_angle_deg``, ...)."""
+
+def plot(
+    design: Protocol | None = None,
+    *,
+    out: str | os.PathLike[str] | None = None,
+    figure: bool = False,
+    **options: Any,
+) -> Any:
+    """``sta plot`` writing ``out`` (returns the path), or with ``figure=True`` a matplotlib
+    Figure of the same data."""
+
+def animate(
+    design: Protocol | None = None, *, out: str | os.PathLike[str], **options: Any
+) -> pathlib.Path:
+    """``sta animate`` writing ``out`` (.gif, .svg or .png); returns the path."""
