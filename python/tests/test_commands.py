@@ -20,8 +20,10 @@ def test_min_time_reports_the_command_lines_figures_and_its_bound():
     cli = json.loads(run("min-time", "--l", "10", "--d", "2", "--a-max", "1",
                          "--format", "json").stdout)
     assert r["tf_s"] == cli["tf_s"] and r["lower_bound_s"] == cli["lower_bound_s"]
-    # the bang-bang bound of d = 2 m at |a| <= 1 m/s²: 2 sqrt(d / a)
-    assert r["lower_bound_s"] == pytest.approx(2 * math.sqrt(2.0), rel=1e-12)
+    # the bang-bang bound of d = 2 m at |a| <= 1 m/s² without the default jerk limit:
+    # 2 sqrt(d / a)
+    free = sta.min_time(l=10, d=2, a_max=1, free_jerk=True, fixed_basis=True, xtol=1e-2)
+    assert free["lower_bound_s"] == pytest.approx(2 * math.sqrt(2.0), rel=1e-12)
     assert r["tf_below_s"] < r["tf_s"] <= r["tf_below_s"] + r["params"]["xtol"] * 1.0001
     assert r["peak_acceleration_m_s2"] <= 1 + 1e-9
 

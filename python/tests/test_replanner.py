@@ -47,7 +47,7 @@ def test_a_retargeted_replan_arrives_at_the_new_target_at_rest():
 
 def test_the_replanner_refuses_what_it_cannot_replan():
     with pytest.raises(ValueError, match="plain linear design"):
-        sta.Replanner(sta.design(l=10, d=2, tf=6, robust=True))
+        sta.Replanner(sta.design(l=10, d=2, tf=6, a_max=2))
     with pytest.raises(ValueError, match="state has 2 values"):
         sta.Replanner(sta.design(l=10, d=2, tf=6)).replan(1.0, [0.0, 0.0])
     with pytest.raises(ValueError):
