@@ -274,7 +274,7 @@ fn print_csv(v: &Value) -> Result<(), CliError> {
             row.extend(ends.iter().map(|k| cell(&e[*k])));
         }
     }
-    let mut w = csv::Writer::from_writer(std::io::stdout());
+    let mut w = csv::Writer::from_writer(crate::embed::stdout());
     let io = |e: csv::Error| CliError::Io {
         path: "stdout".into(),
         source: e.into(),
