@@ -29,9 +29,10 @@ use crate::tvlqr::{Tvlqr, TvlqrSettings};
 ///
 /// ```
 /// use std::sync::Arc;
-/// use sta_core::{bases, CartMotion, LinearDesign, Move, Pendulum};
+/// use sta_core::{bases, CartMotion, LinearDesign, Move, Orientation, Pendulum};
 /// use sta_track::Retargeted;
-/// let design = LinearDesign::new(Pendulum::hanging(5.0)?, Move::new(10.0, 8.0)?, bases::from_name("poly7")?);
+/// let pendulum = Pendulum::new(5.0)?.with_orientation(Orientation::Hanging);
+/// let design = LinearDesign::new(pendulum, Move::new(10.0, 8.0)?, bases::from_name("poly7")?);
 /// let motion = Arc::new(design.solve()?);
 /// let r = Retargeted::new(&design, motion, 3.0, 6.0)?;
 /// let end = r.cart(8.0);
