@@ -117,58 +117,70 @@ impl BoundaryArgs {
         })
     }
 
-    /// Refuses any start or end state in a command that moves from rest to rest only (exit 2).
-    pub fn refuse(&self, command: &str) -> Result<(), CliError> {
-        if *self == Self::default() {
-            return Ok(());
-        }
-        Err(CliError::Usage(format!(
-            "sta {command} moves from rest at 0 to rest at d only: --start-x, --start-v, \
-             --start-a, --start-theta-deg, --start-omega-deg-s and --end-v are taken by design, \
-             simulate, export, plot, sweep, optimal-tf and min-time (track: --start-theta-deg)"
-        )))
-    }
-
-    /// Refuses a cart that does not start at rest at 0 or arrive at rest (exit 2), in a
-    /// command whose figures assume it (min-time's kinematic lower bound, track's cart).
-    pub fn cart_at_rest(&self, command: &str) -> Result<(), CliError> {
-        if [self.start_x, self.start_v, self.start_a, self.end_v]
+    /// Whether the cart starts other than at rest at 0 or arrives moving: figures that assume
+    /// a cart from rest to rest (min-time's bang-bang bound, (T4.12)) do not hold then.
+    pub fn moves_cart(&self) -> bool {
+        [self.start_x, self.start_v, self.start_a, self.end_v]
             .iter()
-            .all(Option::is_none)
-        {
-            return Ok(());
-        }
-        Err(CliError::Usage(format!(
-            "sta {command} moves the cart from rest at 0 to rest at d: of the start and end \
-             states it takes --start-theta-deg and --start-omega-deg-s only"
-        )))
+            .any(Option::is_some)
+            || self.saved.as_ref().is_some_and(|b| {
+                [b.start.x, b.start.v, b.start.a, b.end.v]
+                    .iter()
+                    .any(|&v| v != 0.0)
+            })
     }
 
     /// A tracked run's initial angles from `--start-theta-deg` (`sta track` starts the plant
-    /// at rest otherwise, or at `--theta0-deg`); the other states are refused (exit 2): the
-    /// tracked cart starts at rest at 0 and stops at d.
+    /// at rest otherwise, or at `--theta0-deg`), which also size the observer's first
+    /// uncertainty; [`track_trial`](Self::track_trial) checks the rest.
     pub fn track_start(
         &self,
         builder: sta_track::RunBuilder,
         theta0_given: bool,
     ) -> Result<sta_track::RunBuilder, CliError> {
-        if self.start_omega_deg_s.is_some() {
+        self.track_checks(theta0_given)?;
+        Ok(match &self.start_theta_deg {
+            None => builder,
+            Some(t) => builder.theta0_deg(Some(t.0.clone())),
+        })
+    }
+
+    /// `trial` started at the start state (`docs/theory.md` §12.1), where the reference
+    /// designed from it starts: the cart's position and velocity, each link's angle and rate;
+    /// the start acceleration is the reference's first command. `--end-v` is refused (exit 2):
+    /// after tf the tracker holds the cart at d.
+    pub fn track_trial(
+        &self,
+        trial: sta_track::Trial,
+        theta0_given: bool,
+    ) -> Result<sta_track::Trial, CliError> {
+        self.track_checks(theta0_given)?;
+        Ok(match self.ends()? {
+            None => trial,
+            Some((start, _)) if start.theta.is_empty() => {
+                trial.cart0(start.x, start.v).omega0(start.omega)
+            }
+            Some((start, _)) => trial
+                .cart0(start.x, start.v)
+                .omega0(start.omega)
+                .theta0(start.theta),
+        })
+    }
+
+    fn track_checks(&self, theta0_given: bool) -> Result<(), CliError> {
+        if self.end_v.is_some() || self.saved.as_ref().is_some_and(|b| b.end.v != 0.0) {
             return Err(CliError::Usage(
-                "sta track starts each link at rest: of the start and end states it takes \
-                 --start-theta-deg only"
+                "a tracked run holds the cart at d after the move: it takes the start state, \
+                 not --end-v"
                     .into(),
             ));
         }
-        self.cart_at_rest("track")?;
-        Ok(match &self.start_theta_deg {
-            None => builder,
-            Some(_) if theta0_given => {
-                return Err(CliError::Usage(
-                    "give the initial angles once: --start-theta-deg or --theta0-deg".into(),
-                ))
-            }
-            Some(t) => builder.theta0_deg(Some(t.0.clone())),
-        })
+        if theta0_given && self.start_theta_deg.is_some() {
+            return Err(CliError::Usage(
+                "give the initial angles once: --start-theta-deg or --theta0-deg".into(),
+            ));
+        }
+        Ok(())
     }
 
     /// The options that give `boundary` (a loaded design file's), degrees as typed.

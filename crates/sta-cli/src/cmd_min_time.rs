@@ -127,14 +127,18 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let l = base_choice.limits();
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
     // design)
-    args.choice.ends.cart_at_rest("min-time")?;
     let sim = args.choice.ends.simulator(args.sim.simulator()?, args.d)?;
-    if let Some(why) = provably_infeasible(&args.choice, &spec, args.d) {
+    // a cart that starts moving or elsewhere, or arrives moving, is not bound by the
+    // rest-to-rest bang-bang bound nor by the rest-to-rest track rules: the search starts from
+    // the period's guess and each tf is judged by its design alone
+    let rest_to_rest = !args.choice.ends.moves_cart();
+    if let Some(why) = provably_infeasible(&args.choice, &spec, args.d).filter(|_| rest_to_rest) {
         return Err(CliError::Usage(why));
     }
-    let bound = kinematic_lower_bound(args.d, l.v_max, l.a_max, l.j_max);
+    let bound = kinematic_lower_bound(args.d, l.v_max, l.a_max, l.j_max).filter(|_| rest_to_rest);
     // the limits as given name the cause; the default jerk limit only adds to it
-    let given_bound = kinematic_lower_bound(args.d, given.v_max, given.a_max, given.j_max);
+    let given_bound = kinematic_lower_bound(args.d, given.v_max, given.a_max, given.j_max)
+        .filter(|_| rest_to_rest);
     for (b, choice, extra) in [
         (given_bound, &args.choice, ""),
         (

@@ -247,7 +247,10 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         }
         crate::gains_file::write(path, tracking.tracker(), args.trial.rate)?;
     }
-    let trial = options.trial(&*design_plant);
+    let trial = resolved.choice.ends.track_trial(
+        options.trial(&*design_plant),
+        args.trial.theta0_deg.is_some(),
+    )?;
     let spec = resolved.spec();
     let mut run_params = options.params(&*design_plant);
     (run_params.retarget_at, run_params.retarget_d) =

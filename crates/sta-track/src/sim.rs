@@ -286,8 +286,12 @@ where
     trial.check(true_plant, tf)?;
     let t_end = tf + trial.settle;
     let mut y = vec![0.0; m];
+    y[..2].copy_from_slice(&trial.cart0);
     for (i, &t) in trial.theta0.iter().enumerate() {
         y[2 + i] = t;
+    }
+    for (i, &w) in trial.omega0.iter().enumerate() {
+        y[2 + n + i] = w;
     }
     let tol = Tolerances {
         rtol: trial.rtol,
@@ -300,9 +304,9 @@ where
         n,
         fell_at: None,
         fall_state: None,
-        cart_min: 0.0,
-        cart_max: 0.0,
-        peak_speed: 0.0,
+        cart_min: trial.cart0[0],
+        cart_max: trial.cart0[0],
+        peak_speed: trial.cart0[1].abs(),
         peak_applied: 0.0,
         max_abs_theta: y[2..2 + n].iter().fold(0.0f64, |a, q| a.max(q.abs())),
         record: trial.record,

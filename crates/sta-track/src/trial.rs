@@ -71,6 +71,12 @@ pub struct Trial {
     pub(crate) noise_std: f64,
     pub(crate) seed: u64,
     pub(crate) theta0: Vec<f64>,
+    /// The cart's position and velocity and each link's rate at t = 0 (a run started in
+    /// motion, `docs/theory.md` §12.1); absent in older saved trials: at rest at 0.
+    #[serde(default)]
+    pub(crate) cart0: [f64; 2],
+    #[serde(default)]
+    pub(crate) omega0: Vec<f64>,
     pub(crate) push: Option<Push>,
     pub(crate) rtol: f64,
     pub(crate) record: bool,
@@ -90,6 +96,8 @@ impl Default for Trial {
             noise_std: 0.0,
             seed: 0,
             theta0: Vec::new(),
+            cart0: [0.0; 2],
+            omega0: Vec::new(),
             push: None,
             rtol: 1e-10,
             record: false,
@@ -172,6 +180,20 @@ impl Trial {
     /// [`theta0`](Trial::theta0) in degrees (`--theta0-deg`).
     pub fn theta0_deg(self, deg: Vec<f64>) -> Self {
         self.theta0(deg.into_iter().map(f64::to_radians).collect())
+    }
+
+    /// The cart's position, m, and velocity, m/s, at t = 0 (default at rest at 0;
+    /// `--start-x`, `--start-v`): a reference designed from that state starts there too.
+    pub fn cart0(mut self, x: f64, v: f64) -> Self {
+        self.cart0 = [x, v];
+        self
+    }
+
+    /// Each link's angular rate at t = 0, rad/s, link 1 first (missing links start at rest;
+    /// `--start-omega-deg-s`).
+    pub fn omega0(mut self, rad_s: Vec<f64>) -> Self {
+        self.omega0 = rad_s;
+        self
     }
 
     /// A kick of `rate` rad/s on the last link's rate at `at` s (`--push-at`, `--push-rad-s`).
@@ -281,6 +303,24 @@ impl Trial {
                 return Err(TrackError::InvalidInput {
                     name: "theta0",
                     value: t,
+                    reason: "must be finite",
+                });
+            }
+        }
+        if self.omega0.len() > n {
+            return Err(TrackError::Dimension(format!(
+                "{} initial rates for {n} links",
+                self.omega0.len()
+            )));
+        }
+        for (name, v) in [("x0", self.cart0[0]), ("v0", self.cart0[1])]
+            .into_iter()
+            .chain(self.omega0.iter().map(|&w| ("omega0", w)))
+        {
+            if !v.is_finite() {
+                return Err(TrackError::InvalidInput {
+                    name,
+                    value: v,
                     reason: "must be finite",
                 });
             }
