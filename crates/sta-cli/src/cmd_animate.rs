@@ -109,12 +109,11 @@ struct Frames {
 /// does: the deviation form for an exact design, so that the last frame's Θ is the one
 /// `sta simulate` reports).
 fn open_loop(
-    sim: &SimArgs,
+    sim: sta_sim::Simulator,
     designed: &Designed,
     plant: &(dyn Plant + 'static),
     samples: usize,
 ) -> Result<Frames, CliError> {
-    let sim = sim.simulator()?;
     let (outcome, _, trace) = sim.trace(designed.motion(), plant, samples)?;
     let at = |i: usize| -> (Vec<f64>, Vec<f64>) {
         trace
@@ -142,12 +141,16 @@ fn open_loop(
 /// steps (at most (tf + settle)/400 apart).
 fn tracked(
     options: &TrialArgs,
+    ends: &crate::boundary_args::BoundaryArgs,
     controller: Controller,
     motion: Arc<dyn CartMotion>,
     plant: &(dyn Plant + 'static),
     samples: usize,
 ) -> Result<Frames, CliError> {
-    let trial = options.trial(motion.plant())?.record(true);
+    let trial = ends.track_trial(
+        options.trial(motion.plant())?.record(true),
+        options.theta0_deg.is_some(),
+    )?;
     let tracking = options.tracking(motion)?;
     let runs = tracking.runs(plant, &trial).map_err(track_err)?;
     let run = match controller {
@@ -284,7 +287,6 @@ fn caption(plant: &dyn Plant, t: f64, q: &[f64], qd: &[f64]) -> String {
 /// Runs `sta animate`.
 pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
     let kind = kind(&args.out)?;
-    args.source.choice.ends.refuse("animate")?;
     args.sim.simulator()?;
     if !(16..=4000).contains(&args.width) || !(16..=4000).contains(&args.height) {
         return Err(CliError::Usage(
@@ -373,7 +375,15 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         ));
     }
     let (who, frames) = match args.track {
-        None => (name, open_loop(&args.sim, &designed, &*plant, samples)?),
+        None => (
+            name,
+            open_loop(
+                src.simulator(args.sim.simulator()?)?,
+                &designed,
+                &*plant,
+                samples,
+            )?,
+        ),
         Some(c) => {
             let who = match c {
                 Controller::Tracked => format!("{name} + TVLQR"),
@@ -381,7 +391,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
                 Controller::LqrOnly => "LQR only".to_string(),
             };
             let motion: Arc<dyn CartMotion> = Arc::from(designed.into_motion());
-            let frames = tracked(&args.trial, c, motion, &*plant, samples)?;
+            let frames = tracked(&args.trial, &src.choice.ends, c, motion, &*plant, samples)?;
             (who, frames)
         }
     };

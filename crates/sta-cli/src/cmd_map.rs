@@ -66,7 +66,6 @@ pub struct MapArgs {
 
 /// Runs `sta map`.
 pub fn run(args: &MapArgs) -> Result<(), CliError> {
-    args.choice.ends.refuse("map")?;
     if args.sim.mismatched() {
         return Err(CliError::Usage(
             "map runs every cell on its own model: --plant-l/--plant-m/--plant-g are not supported here"
@@ -103,7 +102,9 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     count("l points", l.points(), 1, MAX_POINTS)?;
     count("cells", d.points() * l.points(), 1, MAX_MAP_CELLS)?;
     // exact designs are validated in the deviation form, as by `sta simulate`
-    let sim = args.sim.simulator()?;
+    // every cell starts at the start state; the end's x (each cell's d) judges only the cart's
+    // end error, which the map does not report, so one simulator serves every cell
+    let sim = args.choice.ends.simulator(args.sim.simulator()?, 0.0)?;
     let span = args.omega_tf_max - args.omega_tf_min;
     let scan_points = match args.scan_points {
         Some(n) => count("scan-points", n, 2, MAX_POINTS)?,

@@ -161,7 +161,6 @@ fn curve(
 
 /// Runs `sta sensitivity`.
 pub fn run(args: &SensitivityArgs) -> Result<(), CliError> {
-    args.source.choice.ends.refuse("sensitivity")?;
     if let Some(out) = &args.out {
         crate::cmd_plot::image_kind(out)?;
     }
@@ -220,7 +219,10 @@ fn compute(
     let first = &designs[0].0;
     let mut curves = Vec::new();
     for (resolved, designed) in &designs {
-        let values = curve(sim, designed, &resolved.plant, parameter, &ratios)?;
+        // a design between two states: each ratio's run starts at its start state and its Θ is
+        // measured against its end state (docs/theory.md (T12.8)–(T12.9))
+        let sim = resolved.simulator(*sim)?;
+        let values = curve(&sim, designed, &resolved.plant, parameter, &ratios)?;
         let theta: Vec<Option<f64>> = values.iter().map(|v| v.0).collect();
         let max = theta.iter().try_fold(0.0f64, |m, v| v.map(|x| m.max(x)));
         let bound = resolved
