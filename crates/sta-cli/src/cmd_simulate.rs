@@ -146,7 +146,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 .trace(motion, &*plant, args.trace_points)
                 .map_err(|e| fell_first(&sim, motion, &*plant, e))?;
             let forces = crate::force_column::cart_forces(&*plant, &trace)?;
-            write_trace(path, motion, &trace, forces.as_deref())?;
+            write_trace(
+                path,
+                motion,
+                &trace,
+                forces.as_deref(),
+                src.boundary()?.as_ref(),
+            )?;
             if crate::sink::is_stdout(path) {
                 return match o.fell_at {
                     Some(t) => Err(crate::fall_hint::fell(
@@ -409,11 +415,15 @@ fn print_report(
     print_table("results", &rows)
 }
 
+/// The trace CSV; a move between two states adds, per sample, how far each model is from the
+/// end state (signed, `docs/theory.md` (T12.9)): the last row's magnitudes are the
+/// `end_state_error_*` and `linear_end_state_error_*` of `--format csv`.
 fn write_trace(
     path: &std::path::Path,
     motion: &dyn CartMotion,
     trace: &sta_sim::Trace,
     forces: Option<&[f64]>,
+    boundary: Option<&sta_core::Boundary>,
 ) -> Result<(), CliError> {
     let io = |e: csv::Error| CliError::Io {
         path: path.display().to_string(),
@@ -434,6 +444,29 @@ fn write_trace(
     if forces.is_some() {
         header.push(crate::force_column::NAME.into());
     }
+    if boundary.is_some() {
+        for k in 1..=trace.links.len() {
+            let link = if k == 1 {
+                String::new()
+            } else {
+                format!("_{k}")
+            };
+            header.extend([
+                format!("end_state_error_theta_rad{link}"),
+                format!("end_state_error_theta_dot_rad_s{link}"),
+                format!("linear_end_state_error_theta_rad{link}"),
+                format!("linear_end_state_error_theta_dot_rad_s{link}"),
+            ]);
+        }
+        header.extend(
+            [
+                "end_state_error_cart_position_m",
+                "end_state_error_cart_velocity_m_s",
+                "end_state_error_cart_acceleration_m_s2",
+            ]
+            .map(String::from),
+        );
+    }
     w.write_record(&header).map_err(io)?;
     for i in 0..trace.t.len() {
         let c = motion.cart(trace.t[i]);
@@ -451,6 +484,22 @@ fn write_trace(
         }
         if let Some(f) = forces {
             row.push(f[i]);
+        }
+        if let Some(b) = boundary {
+            for (k, link) in trace.links.iter().enumerate() {
+                let (q, w) = (b.end.theta(k), b.end.omega(k));
+                row.extend([
+                    link.theta[i] - q,
+                    link.theta_dot[i] - w,
+                    link.theta_linear[i] - q,
+                    link.theta_linear_dot[i] - w,
+                ]);
+            }
+            row.extend([
+                c.position - b.end.x,
+                c.velocity - b.end.v,
+                c.acceleration - b.end.a,
+            ]);
         }
         w.write_record(row.iter().map(|v| format!("{v:e}")))
             .map_err(io)?;

@@ -19,7 +19,8 @@ Examples:
   sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv
   sta simulate --l 8 --l-final 3 --d 20 --tf 20 --system hanging --ansatz exact
   sta simulate --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --ansatz exact-shooting
-  sta simulate --l 5 --system hanging --d 10 --tf 8 --end-v 0.5";
+  sta simulate --l 5 --system hanging --d 10 --tf 8 --end-v 0.5
+  sta simulate --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --trace swing.csv";
 
 /// `sta sweep`.
 pub(crate) const SWEEP: &str = "\
@@ -41,7 +42,8 @@ Examples:
 pub(crate) const MAP: &str = "\
 Examples:
   sta map --d 0.5:2:3 --l 5:10:3
-  sta map --d 0.5:1:2 --l 1,1 --l-scale 0.5:1:2 --format csv";
+  sta map --d 0.5:1:2 --l 1,1 --l-scale 0.5:1:2 --format csv
+  sta map --d 10 --l 5 --system hanging --omega-tf-min 5 --omega-tf-max 8 --start-theta-deg 5";
 
 /// `sta figures`.
 pub(crate) const FIGURES: &str = "\
@@ -62,14 +64,16 @@ Examples:
   sta min-time --l 10 --d 2 --a-max 1 --v-max 1 --ansatz bernstein:20 --fixed-basis
   sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact
   sta min-time --l 8 --l-final 3 --d 20 --system hanging --a-max 0.3 --hoist-a-max 0.2
-  sta min-time --l 5 --system hanging --d 10 --a-max 1 --ansatz bernstein:20 --start-theta-deg 5";
+  sta min-time --l 5 --system hanging --d 10 --a-max 1 --ansatz bernstein:20 --start-theta-deg 5
+  sta min-time --l 5 --system hanging --d 10 --a-max 1 --start-x -1 --start-v 0.5";
 
 /// `sta animate`.
 pub(crate) const ANIMATE: &str = "\
 Examples:
   sta animate --l 10 --d 2 --tf 6 --fps 10 --width 320 --height 200 --out move.gif
   sta animate --l 1,1 --d 0.3 --tf 4 --system hanging --frames 6 --out strip.svg
-  sta animate --l 8 --l-final 3 --d 20 --tf 20 --system hanging --frames 5 --out hoist.svg";
+  sta animate --l 8 --l-final 3 --d 20 --tf 20 --system hanging --frames 5 --out hoist.svg
+  sta animate --l 5 --d 10 --tf 8 --system hanging --start-theta-deg 5 --frames 4 --track tracked --out swing.svg";
 
 /// `sta plot`.
 pub(crate) const PLOT: &str = "\
@@ -81,7 +85,8 @@ Examples:
 pub(crate) const SENSITIVITY: &str = "\
 Examples:
   sta sensitivity --l 10 --d 2 --tf 6 --ratio 0.8:1.2 --points 9
-  sta sensitivity --l 10 --d 2 --tf 6 --ansatz bernstein:24 --robust --also-plain --points 5";
+  sta sensitivity --l 10 --d 2 --tf 6 --ansatz bernstein:24 --robust --also-plain --points 5
+  sta sensitivity --l 5 --d 10 --tf 8 --system hanging --start-theta-deg 5 --points 5";
 
 /// `sta track`.
 pub(crate) const TRACK: &str = "\
@@ -91,6 +96,7 @@ Examples:
   sta track --l 10 --d 2 --tf 6 --plant-l 10.5 --measure angle --noise-deg 0.05 --rate 200
   sta track --l 10 --d 2 --tf 6 --theta0-deg 1 --controller replan
   sta track --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5
+  sta track --l 5 --system hanging --d 10 --tf 8 --start-x -1 --start-v 0.5 --start-omega-deg-s 2
   sta track --l 5 --system hanging --d 10 --tf 8 --retarget-at 3 --retarget-d 6 --controller replan
   sta track --l 8 --l-final 3 --d 20 --tf 20 --system hanging --plant-l 8.5";
 
