@@ -65,7 +65,7 @@ Examples:
   sta min-time --l 0.3 --d 0.2 --a-max 5 --x-min -0.4 --x-max 0.4 --ansatz exact
   sta min-time --l 8 --l-final 3 --d 20 --system hanging --a-max 0.3 --hoist-a-max 0.2
   sta min-time --l 5 --system hanging --d 10 --a-max 1 --ansatz bernstein:20 --start-theta-deg 5
-  sta min-time --l 5 --system hanging --d 10 --a-max 1 --start-x -1 --start-v 0.5";
+  sta min-time --l 5 --system hanging --d 10 --a-max 1 --start-x -1 --start-v 0.5 --fixed-basis";
 
 /// `sta animate`.
 pub(crate) const ANIMATE: &str = "\
