@@ -224,20 +224,11 @@ fn bad_start_states_are_one_line_with_exit_2() {
         2,
         "exact-shooting",
     );
+    // map, sensitivity and animate take a start state, and check it the same way
     fails(
-        &[
-            "sensitivity",
-            "--l",
-            "5",
-            "--d",
-            "1",
-            "--tf",
-            "8",
-            "--start-theta-deg",
-            "1",
-        ],
+        &["map", "--l", "5", "--d", "1", "--start-theta-deg", "1,2"],
         2,
-        "rest at 0",
+        "one value per link",
     );
 }
 

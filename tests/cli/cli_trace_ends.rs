@@ -96,6 +96,8 @@ fn a_rest_to_rest_trace_keeps_its_columns() {
         "10",
         "--tf",
         "8",
+        "--system",
+        "hanging",
         "--trace",
         "-",
         "--trace-points",

@@ -60,7 +60,8 @@ fn track_refuses_an_end_velocity_in_one_line() {
 #[test]
 fn min_time_from_a_moving_cart_is_the_shortest_under_its_limit() {
     let mut a = vec!["min-time"];
-    a.extend(START);
+    // the move without its duration: min-time finds it
+    a.extend(START[..4].iter().chain(&START[6..]));
     a.extend(["--a-max", "1.5", "--fixed-basis", "--format", "json"]);
     let r = json(&a);
     // no rest-to-rest bang-bang bound is claimed for a cart that starts moving
