@@ -16,7 +16,7 @@ pub struct DesignArgs {
     #[command(flatten)]
     model: ModelArgs,
     #[command(flatten)]
-    mv: MoveArgs,
+    mv: crate::crane2d_args::MoveAxes,
     #[command(flatten)]
     choice: DesignChoice,
     #[command(flatten)]
@@ -110,8 +110,12 @@ pub fn cart_rows(c: &CartReport) -> Vec<(String, String, &'static str)> {
 
 /// Runs `sta design`.
 pub fn run(args: &DesignArgs) -> Result<(), CliError> {
+    if let Some(d) = args.mv.d.axes() {
+        let mv = crate::cmd_crane2d::Move2d::new(&args.model, d, args.mv.tf, &args.choice)?;
+        return crate::cmd_crane2d::design(&mv, args.format);
+    }
     let plant = args.model.spec()?;
-    let mut mv = args.mv.clone();
+    let mut mv = args.mv.planar()?;
     mv.tf = args.grid.round_tf(mv.tf)?;
     crate::exact_check::validate_tolerance(args.theta_final_max)?;
     let resolved = crate::source::Resolved {

@@ -26,7 +26,7 @@ pub struct MinTimeArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Cart displacement d, m.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::crane2d_args::parse_planar)]
     d: f64,
     #[command(flatten)]
     choice: DesignChoice,
@@ -122,7 +122,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let mut base_choice = args.choice.clone();
     let default_jerk = default_jerk(args, &given).filter(|_| !hoisting);
     if default_jerk.is_some() {
-        base_choice.j_max = default_jerk;
+        base_choice.j_max = default_jerk.map(crate::crane2d_args::AxisPair::planar);
     }
     let l = base_choice.limits();
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact

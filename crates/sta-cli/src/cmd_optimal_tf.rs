@@ -18,7 +18,7 @@ pub struct OptimalTfArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Cart displacement d, m.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::crane2d_args::parse_planar)]
     d: f64,
     /// Shortest duration searched, s (default: ω tf = 1).
     #[arg(long, allow_negative_numbers = true)]

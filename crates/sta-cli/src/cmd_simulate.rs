@@ -84,6 +84,30 @@ fn fell_first(
     }
 }
 
+/// `sta simulate --d X,Y`: the 2-D move on the spherical pendulum (`docs/theory.md` §11.2).
+fn simulate_2d(args: &SimulateArgs, d: [f64; 2]) -> Result<(), CliError> {
+    let refused = [
+        (args.sensitivity, "--sensitivity"),
+        (
+            args.input == crate::force_input::Input::Force,
+            "--input force (the trolley is driven by its acceleration)",
+        ),
+    ];
+    if let Some((_, flag)) = refused.iter().find(|(on, _)| *on) {
+        return Err(CliError::Usage(format!(
+            "a 2-D move (--d X,Y) does not take {flag}"
+        )));
+    }
+    let tf = args
+        .source
+        .tf
+        .ok_or_else(|| CliError::Usage("missing --tf".into()))?;
+    let mv = crate::cmd_crane2d::Move2d::new(&args.source.model, d, tf, &args.source.choice)?;
+    let sim = args.sim.simulator()?;
+    let trace = args.trace.as_deref().map(|p| (p, args.trace_points));
+    crate::cmd_crane2d::simulate(&mv, sim.settings(), trace, args.format)
+}
+
 /// Runs `sta simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     // settings checked before the (possibly long) design
@@ -95,6 +119,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             2,
             crate::args::MAX_TRACE_POINTS,
         )?;
+    }
+    if let Some(d) = args.source.d.and_then(|d| d.axes()) {
+        return simulate_2d(args, d);
     }
     let (src, designed) = args.source.design()?;
     if designed.motion().rope().is_some() {

@@ -19,7 +19,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Cart displacement d, m.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::crane2d_args::parse_planar)]
     d: f64,
     /// Shortest duration, s.
     #[arg(long, allow_negative_numbers = true)]

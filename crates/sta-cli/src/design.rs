@@ -9,6 +9,7 @@ pub use sta_design::Designed;
 use sta_design::{Designer, PlantSpec};
 use sta_optim::{Limits, Objective};
 
+use crate::crane2d_args::AxisPair;
 use crate::error::CliError;
 
 /// Objective for the freedom left after the conditions.
@@ -44,15 +45,15 @@ pub struct DesignChoice {
     /// conditions per mode).
     #[arg(long)]
     pub robust: bool,
-    /// Limit on |x0'|, m/s.
-    #[arg(long, allow_negative_numbers = true)]
-    pub v_max: Option<f64>,
-    /// Limit on |x0''|, m/s².
-    #[arg(long, allow_negative_numbers = true)]
-    pub a_max: Option<f64>,
-    /// Limit on |x0'''|, m/s³.
-    #[arg(long, allow_negative_numbers = true)]
-    pub j_max: Option<f64>,
+    /// Limit on |x0'|, m/s (a 2-D move: one per axis, `0.8,0.5`).
+    #[arg(long, value_name = "V_MAX", value_parser = crate::crane2d_args::parse_axes, allow_negative_numbers = true)]
+    pub v_max: Option<AxisPair>,
+    /// Limit on |x0''|, m/s² (a 2-D move: one per axis, `0.5,0.3`).
+    #[arg(long, value_name = "A_MAX", value_parser = crate::crane2d_args::parse_axes, allow_negative_numbers = true)]
+    pub a_max: Option<AxisPair>,
+    /// Limit on |x0'''|, m/s³ (a 2-D move: one per axis).
+    #[arg(long, value_name = "J_MAX", value_parser = crate::crane2d_args::parse_axes, allow_negative_numbers = true)]
+    pub j_max: Option<AxisPair>,
     /// Lowest cart position allowed, m.
     #[arg(long, allow_negative_numbers = true)]
     pub x_min: Option<f64>,
@@ -98,6 +99,8 @@ pub struct DesignChoice {
     /// The optimal design's end accelerations (`--end-accel`).
     #[command(flatten)]
     pub end_accel: crate::end_accel_args::EndAccelArgs,
+    #[command(flatten)]
+    pub crane2d: crate::crane2d_args::Crane2dArgs,
 }
 
 /// Parses `--insensitive PARAM=LO:HI` (its bound is set from `--residual-max`).
@@ -130,6 +133,7 @@ impl DesignChoice {
             hoist: crate::hoist_args::HoistArgs::default(),
             ends: Default::default(),
             end_accel: Default::default(),
+            crane2d: Default::default(),
         }
     }
 
@@ -164,9 +168,9 @@ impl DesignChoice {
                 Objective::AccelerationEnergy => ObjectiveArg::AccelEnergy,
             }),
             robust: c.robust,
-            v_max: c.limits.v_max,
-            a_max: c.limits.a_max,
-            j_max: c.limits.j_max,
+            v_max: c.limits.v_max.map(AxisPair::planar),
+            a_max: c.limits.a_max.map(AxisPair::planar),
+            j_max: c.limits.j_max.map(AxisPair::planar),
             x_min: c.limits.x_min,
             x_max: c.limits.x_max,
             theta_max: c.limits.theta_max_deg,
@@ -178,11 +182,13 @@ impl DesignChoice {
             hoist: crate::hoist_args::HoistArgs::from_choice(c.hoist.as_ref()),
             ends: Default::default(),
             end_accel: Default::default(),
+            crane2d: Default::default(),
         }
     }
 
     /// The designer of the options, its time budget (`--max-seconds`) starting now.
     pub fn designer(&self) -> Result<Designer, CliError> {
+        self.planar_only()?;
         self.end_accel.check(self.ansatz.as_deref())?;
         let designer =
             Designer::new(self.choice())?.with_deadline(Deadline::after(self.max_seconds)?);
@@ -201,12 +207,37 @@ impl DesignChoice {
         Ok(designer)
     }
 
-    /// The limits given on the command line.
+    /// The refusal of the 2-D move's options (two values of a limit, the magnitude limits,
+    /// the swing out of the plane) by a planar design.
+    pub fn planar_only(&self) -> Result<(), CliError> {
+        if [self.v_max, self.a_max, self.j_max]
+            .iter()
+            .any(|l| l.is_some_and(|l| l.y.is_some()))
+        {
+            return Err(CliError::Usage(crate::crane2d_args::NOT_2D.into()));
+        }
+        self.crane2d.planar_only()
+    }
+
+    /// The same options for axis 0 (x) or 1 (y) of a 2-D move: that axis's limits (one value
+    /// limits both axes).
+    pub fn for_axis(&self, axis: usize) -> Self {
+        let pick = |l: Option<AxisPair>| l.map(|l| AxisPair::planar(l.axis(axis)));
+        Self {
+            v_max: pick(self.v_max),
+            a_max: pick(self.a_max),
+            j_max: pick(self.j_max),
+            crane2d: Default::default(),
+            ..self.clone()
+        }
+    }
+
+    /// The limits given on the command line (the x axis's of a 2-D move).
     pub fn limits(&self) -> Limits {
         Limits {
-            v_max: self.v_max,
-            a_max: self.a_max,
-            j_max: self.j_max,
+            v_max: self.v_max.map(|l| l.x),
+            a_max: self.a_max.map(|l| l.x),
+            j_max: self.j_max.map(|l| l.x),
             x_min: self.x_min,
             x_max: self.x_max,
             theta_max_deg: self.theta_max,

@@ -15,6 +15,7 @@
 
 mod args;
 mod boundary_args;
+mod cmd_crane2d;
 mod cmd_animate;
 mod cmd_completions;
 mod cmd_design;
@@ -29,6 +30,7 @@ mod cmd_sensitivity;
 mod cmd_simulate;
 mod cmd_sweep;
 mod cmd_track;
+mod crane2d_args;
 mod design;
 mod design_file;
 mod drive_grid;

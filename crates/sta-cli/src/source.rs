@@ -83,9 +83,10 @@ pub struct DesignSource {
     /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Cart displacement d, m (required without --load).
-    #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
-    pub d: Option<f64>,
+    /// Cart displacement d, m (required without --load); `X,Y` is a 2-D move (x and y,
+    /// `docs/theory.md` §11.2), which simulate takes.
+    #[arg(long, value_name = "D", value_parser = crate::crane2d_args::parse_axes, allow_negative_numbers = true, required_unless_present = "load")]
+    pub d: Option<crate::crane2d_args::AxisPair>,
     /// Duration tf, s (required without --load).
     #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
     pub tf: Option<f64>,
@@ -104,7 +105,7 @@ impl DesignSource {
                 let r = Resolved {
                     plant: self.model.spec()?,
                     mv: MoveArgs {
-                        d: self.d.ok_or_else(|| missing("d"))?,
+                        d: crate::crane2d_args::planar(self.d.ok_or_else(|| missing("d"))?)?,
                         tf: self.tf.ok_or_else(|| missing("tf"))?,
                     },
                     choice: self.choice.clone(),
