@@ -39,8 +39,7 @@ impl Move2d {
         choice: &DesignChoice,
     ) -> Result<Self, CliError> {
         let e = &choice.ends;
-        if e.start_x.is_some() || e.start_v.is_some() || e.start_a.is_some() || e.end_v.is_some()
-        {
+        if e.start_x.is_some() || e.start_v.is_some() || e.start_a.is_some() || e.end_v.is_some() {
             return Err(CliError::Usage(
                 "a 2-D move (--d X,Y) starts and ends with the trolley at rest: it takes only \
                  the swing at the start (--start-theta-deg, --start-omega-deg-s in the x-z \
@@ -371,10 +370,18 @@ fn table(r: &Crane2dReport) -> Result<(), CliError> {
     let row = |k: &str, v: String, u: &'static str| (k.to_string(), v, u);
     let mut head = vec![
         row("rope length", num(p.l), "m"),
-        row("move d (x, y)", format!("{}, {}", num(p.d[0]), num(p.d[1])), "m"),
+        row(
+            "move d (x, y)",
+            format!("{}, {}", num(p.d[0]), num(p.d[1])),
+            "m",
+        ),
         row("duration tf", num(p.tf), "s"),
         row("design", p.design.clone(), ""),
-        row("ansatz (x, y)", format!("{}, {}", p.ansatz[0], p.ansatz[1]), ""),
+        row(
+            "ansatz (x, y)",
+            format!("{}, {}", p.ansatz[0], p.ansatz[1]),
+            "",
+        ),
     ];
     if let Some(s) = &r.shooting {
         head.push(row("shooting iterations", s.iterations.to_string(), ""));
@@ -419,8 +426,16 @@ fn table(r: &Crane2dReport) -> Result<(), CliError> {
     print_table(
         "at tf",
         &[
-            row("final excitation Θ (exact)", theta_text(r.exact.theta_final_deg), "deg"),
-            row("final excitation Θ (linear)", theta_text(r.linear.theta_final_deg), "deg"),
+            row(
+                "final excitation Θ (exact)",
+                theta_text(r.exact.theta_final_deg),
+                "deg",
+            ),
+            row(
+                "final excitation Θ (linear)",
+                theta_text(r.linear.theta_final_deg),
+                "deg",
+            ),
             row("α, α', β, β' (exact)", swing(&r.exact), "deg, deg/s"),
             row("α, α', β, β' (linear)", swing(&r.linear), "deg, deg/s"),
             row("max rope angle (exact)", num(r.max_rope_angle_deg), "deg"),

@@ -9,7 +9,8 @@ Examples:
   sta design --l 10 --d 2 --tf 6 --ansatz bernstein:20 --a-max 1 --save move.json
   sta design --l 8 --l-final 3 --d 20 --tf 20 --system hanging --save hoist.json
   sta design --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --start-omega-deg-s -3
-  sta design --l 2,1 --m 1,1 --system hanging --d 1 --tf 4 --ansatz optimal --end-accel free";
+  sta design --l 2,1 --m 1,1 --system hanging --d 1 --tf 4 --ansatz optimal --end-accel free
+  sta design --l 10 --system hanging --d 10,4 --tf 20 --a-max 0.5,0.3 --a-max-norm 0.3";
 
 /// `sta simulate`.
 pub(crate) const SIMULATE: &str = "\
@@ -19,7 +20,8 @@ Examples:
   sta simulate --l 10 --d 2 --tf 6 --plant-l 10.5 --trace trace.csv
   sta simulate --l 8 --l-final 3 --d 20 --tf 20 --system hanging --ansatz exact
   sta simulate --l 5 --system hanging --d 10 --tf 8 --start-theta-deg 5 --ansatz exact-shooting
-  sta simulate --l 5 --system hanging --d 10 --tf 8 --end-v 0.5";
+  sta simulate --l 5 --system hanging --d 10 --tf 8 --end-v 0.5
+  sta simulate --l 10 --system hanging --d 10,4 --tf 20 --ansatz exact --start-theta-y-deg 2 --trace 2d.csv";
 
 /// `sta sweep`.
 pub(crate) const SWEEP: &str = "\

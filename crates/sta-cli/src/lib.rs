@@ -15,9 +15,9 @@
 
 mod args;
 mod boundary_args;
-mod cmd_crane2d;
 mod cmd_animate;
 mod cmd_completions;
+mod cmd_crane2d;
 mod cmd_design;
 mod cmd_export;
 mod cmd_figures;

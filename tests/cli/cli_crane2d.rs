@@ -1,0 +1,158 @@
+//! `sta design` and `sta simulate` of a 2-D move (`--d X,Y`, `docs/theory.md` §11.2): the
+//! exact 2-D design ends at rest, y = 0 and a straight diagonal move give the planar command's
+//! Θ (a separate simulator: the planar one), per-axis and magnitude limits are met or refused,
+//! the trace carries both axes, and every command that does not take a 2-D move refuses it in
+//! one line.
+
+use crate::common::{self, fails, json, ok_text};
+
+const HANGING: [&str; 4] = ["--l", "10", "--system", "hanging"];
+const TIGHT: [&str; 4] = ["--rtol", "1e-12", "--atol", "1e-14"];
+
+fn args<'a>(cmd: &'a str, d: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![cmd, "--d", d, "--tf", "20"];
+    a.extend_from_slice(&HANGING);
+    a.extend_from_slice(extra);
+    a
+}
+
+fn f(v: &serde_json::Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+#[test]
+fn the_exact_2d_design_ends_at_rest_on_the_spherical_pendulum() {
+    let r = json(&args(
+        "simulate",
+        "10,4",
+        &[
+            "--ansatz", "exact", "--a-max", "0.5,0.3", "--format", "json",
+        ],
+    ));
+    assert_eq!(r["params"]["design"], "exact");
+    let e = &r["exact"];
+    let end = ["alpha_deg", "alpha_dot_deg_s", "beta_deg", "beta_dot_deg_s"]
+        .map(|k| f(&e[k]).to_radians().abs());
+    assert!(end.iter().all(|v| *v <= 1e-9), "{end:?}");
+    assert!(f(&e["theta_final_deg"]) <= 1e-9_f64.to_degrees());
+    // the linear design per axis leaves the coupling of (T11.32)–(T11.33) on the exact model
+    let linear = json(&args("simulate", "10,4", &["--format", "json"]));
+    let coupling = f(&linear["exact"]["theta_final_deg"]);
+    assert!(coupling > 1e-5 && coupling < 1e-2, "{coupling}");
+    assert!(f(&linear["linear"]["theta_final_deg"]) < 1e-9);
+    // the trolley ends at d on both axes
+    assert!((f(&r["cart_x"]["final_position"]) - 10.0).abs() < 1e-9);
+    assert!((f(&r["cart_y"]["final_position"]) - 4.0).abs() < 1e-9);
+    assert!(f(&r["shooting"]["residual"]) <= 1e-9);
+}
+
+#[test]
+fn y_zero_and_a_straight_diagonal_give_the_planar_figures() {
+    let planar = json(&args(
+        "simulate",
+        "10",
+        &[&TIGHT[..], &["--format", "json"]].concat(),
+    ));
+    let theta = f(&planar["fictitious_angle_deg"]);
+    let peak = f(&planar["peak_acceleration_m_s2"]);
+    let along_x = json(&args(
+        "simulate",
+        "10,0",
+        &[&TIGHT[..], &["--format", "json"]].concat(),
+    ));
+    assert!((f(&along_x["exact"]["theta_final_deg"]) - theta).abs() <= 1e-10);
+    assert!((f(&along_x["cart_x"]["peak_acceleration"]) - peak).abs() <= 1e-12 * peak);
+    assert!(f(&along_x["exact"]["beta_deg"]).abs() == 0.0);
+    // (6, 8) has length 10: the same poly7 along the line (§11.2's symmetry)
+    let diagonal = json(&args(
+        "simulate",
+        "6,8",
+        &[&TIGHT[..], &["--format", "json"]].concat(),
+    ));
+    assert!((f(&diagonal["exact"]["theta_final_deg"]) - theta).abs() <= 1e-10);
+    assert!((f(&diagonal["magnitude"]["acceleration_m_s2"]) - peak).abs() <= 1e-6 * peak);
+}
+
+#[test]
+fn per_axis_and_magnitude_limits_are_met_or_refused() {
+    let r = json(&args(
+        "design",
+        "10,4",
+        &[
+            "--a-max",
+            "0.5,0.1",
+            "--a-max-norm",
+            "0.3",
+            "--format",
+            "json",
+        ],
+    ));
+    assert!(f(&r["cart_y"]["peak_acceleration"]) <= 0.1);
+    assert!(f(&r["magnitude"]["acceleration_m_s2"]) <= 0.3);
+    // the bridge slower than its trolley: poly7 breaks 0.05 m/s² along y
+    fails(
+        &args("design", "10,4", &["--a-max", "0.5,0.05"]),
+        2,
+        "a_max",
+    );
+    fails(
+        &args("design", "10,4", &["--a-max-norm", "0.2"]),
+        2,
+        "a_max",
+    );
+}
+
+#[test]
+fn the_trace_has_both_axes() {
+    let text = ok_text(&args(
+        "simulate",
+        "10,4",
+        &["--trace", "-", "--trace-points", "11"],
+    ));
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "t,x0,vx,ax,y0,vy,ay,alpha,alpha_dot,beta,beta_dot,alpha_linear,beta_linear"
+    );
+    assert_eq!(lines.len(), 12);
+    let last: Vec<f64> = lines[11].split(',').map(|v| v.parse().unwrap()).collect();
+    assert!((last[0] - 20.0).abs() < 1e-12);
+    assert!((last[1] - 10.0).abs() < 1e-9 && (last[4] - 4.0).abs() < 1e-9);
+}
+
+#[test]
+fn commands_without_a_2d_move_refuse_it_in_one_line() {
+    let cases: Vec<Vec<&str>> = vec![
+        args("export", "10,4", &[]),
+        args("track", "10,4", &[]),
+        args("animate", "10,4", &[]),
+        args("plot", "10,4", &[]),
+        args("sensitivity", "10,4", &[]),
+        vec![
+            "sweep", "--l", "10", "--d", "10,4", "--tf-min", "5", "--tf-max", "20",
+        ],
+        vec![
+            "optimal-tf",
+            "--l",
+            "10",
+            "--d",
+            "10,4",
+            "--tf-min",
+            "5",
+            "--tf-max",
+            "20",
+        ],
+        vec!["min-time", "--l", "10", "--d", "10,4", "--a-max", "0.5"],
+        args("design", "10", &["--a-max", "0.5,0.3"]),
+        args("simulate", "10", &["--v-max", "1,1"]),
+        args("design", "10", &["--a-max-norm", "0.3"]),
+        args("design", "10", &["--start-theta-y-deg", "2"]),
+    ];
+    for a in cases {
+        let (code, out, err) = common::run(&a);
+        assert_eq!(code, 2, "{a:?}: {err}");
+        assert!(out.is_empty(), "{a:?}: {out}");
+        assert_eq!(err.lines().count(), 1, "{a:?}: {err}");
+        assert!(err.contains("2-D move"), "{a:?}: {err}");
+    }
+}
