@@ -121,12 +121,41 @@ fn the_trace_has_both_axes() {
 }
 
 #[test]
+fn export_writes_both_axes_as_the_trace_does() {
+    let text = ok_text(&args("export", "10,4", &["--rate", "1"]));
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "t_s,x_m,v_m_s,a_m_s2,y_m,v_y_m_s,a_y_m_s2");
+    assert_eq!(lines.len(), 22);
+    let trace = ok_text(&args(
+        "simulate",
+        "10,4",
+        &["--trace", "-", "--trace-points", "21"],
+    ));
+    let row = |l: &str| -> Vec<f64> { l.split(',').map(|v| v.parse().unwrap()).collect() };
+    for (e, t) in lines[1..].iter().zip(trace.lines().skip(1)) {
+        let (e, t) = (row(e), row(t));
+        // export's x, v, a, y, v_y, a_y against the trace's x0, vx, ax, y0, vy, ay
+        for k in 0..7 {
+            assert!(
+                (e[k] - t[k]).abs() <= 1e-12 * (1.0 + t[k].abs()),
+                "{e:?} {t:?}"
+            );
+        }
+    }
+    let last = row(lines[21]);
+    assert!((last[1] - 10.0).abs() < 1e-9 && (last[4] - 4.0).abs() < 1e-9);
+}
+
+#[test]
 fn commands_without_a_2d_move_refuse_it_in_one_line() {
+    let gif = common::tmp("crane2d_refused.gif");
+    let png = common::tmp("crane2d_refused.png");
+    let (gif, png) = (gif.to_str().unwrap_or(""), png.to_str().unwrap_or(""));
     let cases: Vec<Vec<&str>> = vec![
-        args("export", "10,4", &[]),
+        args("export", "10,4", &["--format", "json"]),
         args("track", "10,4", &[]),
-        args("animate", "10,4", &[]),
-        args("plot", "10,4", &[]),
+        args("animate", "10,4", &["--out", gif]),
+        args("plot", "10,4", &["--out", png]),
         args("sensitivity", "10,4", &[]),
         vec![
             "sweep", "--l", "10", "--d", "10,4", "--tf-min", "5", "--tf-max", "20",

@@ -1,4 +1,4 @@
-//! `sta design` and `sta simulate` of a 2-D move (`--d X,Y`, `docs/theory.md` §11.2): the
+//! `sta design`, `sta simulate` and `sta export` of a 2-D move (`--d X,Y`, `docs/theory.md` §11.2): the
 //! linear design per axis with one tf (T11.34) or the exact design by shooting with both inputs
 //! (T11.38)–(T11.40), simulated on the spherical pendulum (T11.32)–(T11.33) and on the linear
 //! model, Θ from the total energy (T11.35)–(T11.36).
@@ -282,6 +282,25 @@ pub fn simulate(
         }
     }
     render(&r, format)
+}
+
+/// `sta export --d X,Y`: the trolley's two axes sampled on `grid` as CSV, the design checked
+/// on the exact model with the default settings like the planar export's.
+pub fn export(mv: &Move2d, grid: &sta_core::TimeGrid, path: &Path) -> Result<(), CliError> {
+    let (trolley, _) = mv.design(&SimSettings::default())?;
+    let mut out = crate::sink::open(path)?;
+    let io = |e| crate::sink::io_err(path, e);
+    writeln!(out, "t_s,x_m,v_m_s,a_m_s2,y_m,v_y_m_s,a_y_m_s2").map_err(io)?;
+    for t in grid.instants() {
+        let (x, y) = (trolley.x.cart(t), trolley.y.cart(t));
+        writeln!(
+            out,
+            "{t},{},{},{},{},{},{}",
+            x.position, x.velocity, x.acceleration, y.position, y.velocity, y.acceleration
+        )
+        .map_err(io)?;
+    }
+    out.flush().map_err(io)
 }
 
 /// The trace of a 2-D run: both axes' trolley and both models' swing.

@@ -316,6 +316,31 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
             ));
         }
     }
+    if let Some(d) = source.d.and_then(|d| d.axes()) {
+        if args.format != ExportFormat::Csv {
+            return Err(CliError::Usage(
+                "a 2-D move (--d X,Y) is exported as CSV only".into(),
+            ));
+        }
+        let tf = source
+            .tf
+            .ok_or_else(|| CliError::Usage("missing --tf".into()))?;
+        let mv = crate::cmd_crane2d::Move2d::new(&source.model, d, tf, &source.choice)?;
+        let grid = match args.dt {
+            Some(dt) => TimeGrid::from_step(tf, dt)?,
+            None => TimeGrid::from_rate(
+                tf,
+                args.rate
+                    .or(args.grid.sample_rate)
+                    .unwrap_or(DEFAULT_RATE_HZ),
+            )?,
+        };
+        crate::cmd_crane2d::export(&mv, &grid, &args.out)?;
+        if let Some(note) = rounding_note {
+            crate::output::say(&note);
+        }
+        return Ok(());
+    }
     let (src, designed) = source.design()?;
     // the exported move checked on the exact model (a warning line beyond 1 degree, written
     // after the samples)

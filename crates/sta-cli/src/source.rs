@@ -78,6 +78,7 @@ pub struct DesignSource {
         "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "set",
         "plant_file", "l_final", "start_x", "start_v", "start_a", "start_theta_deg", "start_omega_deg_s",
         "end_v", "end_accel",
+        "v_max_norm", "a_max_norm", "j_max_norm", "start_theta_y_deg", "start_omega_y_deg_s",
     ])]
     pub load: Option<PathBuf>,
     /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).
