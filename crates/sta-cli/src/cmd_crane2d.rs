@@ -117,7 +117,7 @@ pub struct Shooting {
 #[derive(Debug, Clone, Serialize)]
 pub struct Crane2dParams {
     /// Rope length, m.
-    pub l: f64,
+    pub rope_length_m: f64,
     /// Gravity, m/s².
     pub g: f64,
     /// `[d_x, d_y]`, m.
@@ -206,7 +206,7 @@ fn report(mv: &Move2d, settings: &SimSettings) -> Result<(Crane2dReport, Trolley
     let s = mv.spec.start;
     let report = Crane2dReport {
         params: Crane2dParams {
-            l: pendulum.l(),
+            rope_length_m: pendulum.l(),
             g: pendulum.g(),
             d: mv.spec.d,
             tf: mv.spec.tf,
@@ -254,9 +254,9 @@ fn finite(r: &Crane2dReport, out: &Crane2dOutcome) -> Result<(), CliError> {
     if all.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(CliError::Design(sta_design::DesignError::Numerical(
+        Err(CliError::Numerical(
             "the 2-D move's figures are not finite".into(),
-        )))
+        ))
     }
 }
 
@@ -388,7 +388,7 @@ fn table(r: &Crane2dReport) -> Result<(), CliError> {
     let p = &r.params;
     let row = |k: &str, v: String, u: &'static str| (k.to_string(), v, u);
     let mut head = vec![
-        row("rope length", num(p.l), "m"),
+        row("rope length", num(p.rope_length_m), "m"),
         row(
             "move d (x, y)",
             format!("{}, {}", num(p.d[0]), num(p.d[1])),

@@ -71,7 +71,7 @@ impl MoveAxes {
     }
 }
 
-/// Parses `X` or `X,Y` (finite numbers).
+/// Parses `X` or `X,Y`; a value that is not finite is refused where it is used, as before.
 pub fn parse_axes(s: &str) -> Result<AxisPair, String> {
     let values: Vec<f64> = s
         .split(',')
@@ -81,9 +81,6 @@ pub fn parse_axes(s: &str) -> Result<AxisPair, String> {
                 .map_err(|e| format!("'{v}' is not a number ({e})"))
         })
         .collect::<Result<_, _>>()?;
-    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-        return Err(format!("{v} is not finite"));
-    }
     match values.as_slice() {
         [x] => Ok(AxisPair::planar(*x)),
         [x, y] => Ok(AxisPair { x: *x, y: Some(*y) }),
