@@ -78,14 +78,16 @@ pub struct DesignSource {
         "com", "inertia", "rod", "damping", "cart_mass", "cart_friction", "plant", "set",
         "plant_file", "l_final", "start_x", "start_v", "start_a", "start_theta_deg", "start_omega_deg_s",
         "end_v", "end_accel",
+        "v_max_norm", "a_max_norm", "j_max_norm", "start_theta_y_deg", "start_omega_y_deg_s",
     ])]
     pub load: Option<PathBuf>,
     /// The design's plant (required without --load: `--l`, or `--plant KIND --set …`).
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Cart displacement d, m (required without --load).
-    #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
-    pub d: Option<f64>,
+    /// Cart displacement d, m (required without --load); `X,Y` is a 2-D move (x and y,
+    /// `docs/theory.md` §11.2), which simulate takes.
+    #[arg(long, value_name = "D", value_parser = crate::crane2d_args::parse_axes, allow_negative_numbers = true, required_unless_present = "load")]
+    pub d: Option<crate::crane2d_args::AxisPair>,
     /// Duration tf, s (required without --load).
     #[arg(long, allow_negative_numbers = true, required_unless_present = "load")]
     pub tf: Option<f64>,
@@ -104,7 +106,7 @@ impl DesignSource {
                 let r = Resolved {
                     plant: self.model.spec()?,
                     mv: MoveArgs {
-                        d: self.d.ok_or_else(|| missing("d"))?,
+                        d: crate::crane2d_args::planar(self.d.ok_or_else(|| missing("d"))?)?,
                         tf: self.tf.ok_or_else(|| missing("tf"))?,
                     },
                     choice: self.choice.clone(),
