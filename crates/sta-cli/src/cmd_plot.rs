@@ -39,6 +39,34 @@ pub struct PlotArgs {
         requires = "sensitivity"
     )]
     ratio: String,
+    /// Also draw the same move (the plant, d, tf, start and end states and rope of the design
+    /// above) designed in these ansätze, comma-separated, dotted, beside the move's own curves:
+    /// `poly7` is the paper's design. On the exact model, as the move's own solid curves.
+    #[arg(
+        long,
+        value_name = "ANSATZ",
+        value_delimiter = ',',
+        conflicts_with = "sensitivity"
+    )]
+    beside: Vec<String>,
+}
+
+/// The same move as `src` (plant, d, tf, ends, rope and time budget) designed in ansatz `name`.
+fn beside_design(
+    src: &crate::source::Resolved,
+    name: &str,
+) -> Result<(crate::source::Resolved, crate::design::Designed), CliError> {
+    let mut choice = crate::design::DesignChoice::named(name.trim());
+    choice.hoist = src.choice.hoist.clone();
+    choice.ends = src.choice.ends.clone();
+    choice.max_seconds = src.choice.max_seconds;
+    let other = crate::source::Resolved {
+        plant: src.plant.clone(),
+        mv: src.mv.clone(),
+        choice,
+    };
+    let designed = other.design()?;
+    Ok((other, designed))
 }
 
 /// Whether `out` names an SVG (true) or a PNG (false, also for `-`, standard output); any other
@@ -111,9 +139,6 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
             .map(|&t| m.cart(t.clamp(inside, src.mv.tf - inside)))
             .collect();
     let col = |f: &dyn Fn(&sta_core::CartState) -> f64| cart.iter().map(f).collect::<Vec<_>>();
-    let panel = |title: &str, y: &str, v: Vec<f64>| {
-        Panel::new(title, "t (s)", y).with(Series::from_xy("", &tr.t, &v))
-    };
     // one colour per link: its exact model solid, its linear model dashed
     let one = tr.links.len() == 1;
     let (y_theta, x_phase, y_phase) = if one {
@@ -150,6 +175,58 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
                     .style(LineStyle::Dashed),
             );
     }
+    // the other designs of the same move: one colour each after the links', dotted
+    let mut others = Vec::new();
+    for (j, name) in args
+        .beside
+        .iter()
+        .filter(|n| !n.trim().is_empty())
+        .enumerate()
+    {
+        let (other, od) = beside_design(&src, name)?;
+        let (_, _, otr) =
+            other
+                .simulator(args.sim.simulator()?)?
+                .trace(od.motion(), &*plant, args.points)?;
+        let color = PALETTE[(tr.links.len() + j) % PALETTE.len()];
+        for (i, k) in otr.links.iter().enumerate() {
+            let label = if one {
+                od.name()
+            } else {
+                format!("link {}, {}", i + 1, od.name())
+            };
+            let (th, thd) = (deg(&k.theta), deg(&k.theta_dot));
+            let dotted = |s: Series| s.color(color).style(LineStyle::Dotted);
+            theta = theta.with(dotted(Series::from_xy(label.clone(), &otr.t, &th)));
+            phase = phase.with(dotted(Series::from_xy(label, &th, &thd)));
+        }
+        let om = od.motion();
+        let states: Vec<_> = otr
+            .t
+            .iter()
+            .map(|&t| om.cart(t.clamp(inside, src.mv.tf - inside)))
+            .collect();
+        others.push((od.name(), otr.t, states, color));
+    }
+    // the cart's panels: the move's own curve, labelled when others are beside it
+    let own = if others.is_empty() {
+        String::new()
+    } else {
+        designed.name()
+    };
+    let cart_panel = |title: &str, y: &str, f: &dyn Fn(&sta_core::CartState) -> f64| {
+        let mut p =
+            Panel::new(title, "t (s)", y).with(Series::from_xy(own.clone(), &tr.t, &col(f)));
+        for (name, t, states, color) in &others {
+            let v: Vec<f64> = states.iter().map(f).collect();
+            p = p.with(
+                Series::from_xy(name.clone(), t, &v)
+                    .color(*color)
+                    .style(LineStyle::Dotted),
+            );
+        }
+        p
+    };
     let theta_txt = match (outcome.fell_at, outcome.fictitious_angle_deg()) {
         (Some(t), _) => format!("falls at t = {} s", figure_text(t)),
         (None, Some(d)) => format!("Θ = {}°", figure_text(d)),
@@ -158,8 +235,12 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
     };
     let chart = LineChart {
         title: format!(
-            "{}: {} (plant {}), d = {} m, tf = {} s; {theta_txt}",
+            "{}{}: {} (plant {}), d = {} m, tf = {} s; {theta_txt}",
             designed.name(),
+            others
+                .iter()
+                .map(|o| format!(" and {} (dotted)", o.0))
+                .collect::<String>(),
             plant_text(&src.plant),
             plant_spec.parameters_text(),
             figure_text(src.mv.d),
@@ -168,10 +249,10 @@ pub fn run(args: &PlotArgs) -> Result<(), CliError> {
         panels: vec![
             theta,
             phase,
-            panel("cart position", "x (m)", col(&|c| c.position)),
-            panel("cart velocity", "v (m/s)", col(&|c| c.velocity)),
-            panel("cart acceleration", "a (m/s²)", col(&|c| c.acceleration)),
-            panel("cart jerk", "jerk (m/s³)", col(&|c| c.jerk)),
+            cart_panel("cart position", "x (m)", &|c| c.position),
+            cart_panel("cart velocity", "v (m/s)", &|c| c.velocity),
+            cart_panel("cart acceleration", "a (m/s²)", &|c| c.acceleration),
+            cart_panel("cart jerk", "jerk (m/s³)", &|c| c.jerk),
         ],
         cols: 3,
         size: (1500, 900),
