@@ -75,7 +75,8 @@ Examples:
 pub(crate) const PLOT: &str = "\
 Examples:
   sta plot --l 10 --d 2 --tf 6 --out move.png
-  sta plot --l 10 --d 2 --tf 6 --sensitivity l --ratio 0.8:1.2 --out residual.svg";
+  sta plot --l 10 --d 2 --tf 6 --sensitivity l --ratio 0.8:1.2 --out residual.svg
+  sta plot --l 10 --d 2 --tf 6 --ansatz exact --beside poly7 --out beside.png";
 
 /// `sta sensitivity`.
 pub(crate) const SENSITIVITY: &str = "\
