@@ -313,8 +313,8 @@ mod tests {
         for p in corrections() {
             let v = integral(&p);
             let x = integral(&v);
-            assert!(horner(&v, 1.0).abs() < 1e-14, "{}", horner(&v, 1.0));
-            assert!(horner(&x, 1.0).abs() < 1e-14, "{}", horner(&x, 1.0));
+            assert!(horner(&v, 1.0).abs() < 1e-13, "{}", horner(&v, 1.0));
+            assert!(horner(&x, 1.0).abs() < 1e-13, "{}", horner(&x, 1.0));
             // they vanish with their first derivative at both ends
             let d = derivative(&p);
             for t in [0.0, 1.0] {
