@@ -53,10 +53,12 @@ fn every_design_beside_is_named_in_title_and_legend() {
         text.contains("and poly7 (dotted) and fourier:8 (dotted)"),
         "title"
     );
-    // legend entries on the cart's panels: the move's own design and both others
-    for name in ["exact", "poly7", "fourier:8"] {
-        assert!(text.matches(&format!(">{name}<")).count() >= 4, "{name}");
-    }
+    // legend entries (text is drawn as labelled paths): the move's own design on the four
+    // cart panels, both others there and on the swing angle and the phase portrait
+    let entries = |name: &str| text.matches(&format!("aria-label=\"{name}\"")).count();
+    assert_eq!(entries("exact:poly7"), 4);
+    assert_eq!(entries("poly7"), 6);
+    assert_eq!(entries("fourier:8"), 6);
 }
 
 #[test]

@@ -310,15 +310,22 @@ mod tests {
 
     #[test]
     fn the_corrections_leave_the_end_position_and_velocity_alone() {
+        // zero to the round-off of the expanded powers of τ (their coefficients reach 10³)
+        let zero = |q: &[f64], t: f64| {
+            let scale: f64 = q.iter().map(|c| c.abs()).sum();
+            let v = horner(q, t);
+            assert!(v.abs() <= 1e-14 * scale, "{v:e} (scale {scale:e})");
+        };
         for p in corrections() {
             let v = integral(&p);
             let x = integral(&v);
-            assert!(horner(&v, 1.0).abs() < 1e-13, "{}", horner(&v, 1.0));
-            assert!(horner(&x, 1.0).abs() < 1e-13, "{}", horner(&x, 1.0));
+            zero(&v, 1.0);
+            zero(&x, 1.0);
             // they vanish with their first derivative at both ends
             let d = derivative(&p);
             for t in [0.0, 1.0] {
-                assert!(horner(&p, t).abs() < 1e-14 && horner(&d, t).abs() < 1e-13);
+                zero(&p, t);
+                zero(&d, t);
             }
             // and are not zero inside
             assert!(horner(&p, 0.3).abs() > 1e-3);
