@@ -1,6 +1,6 @@
 //! End-to-end tests of `sta animate` (GIF magic bytes and frame count, SVG and PNG strips,
 //! hanging and inverted pendulums and chains, designs from a file), `sta plot` (one link and
-//! chains), and the ecosystem commands `sta completions` and `sta man`.
+//! chains).
 
 use crate::common;
 
@@ -588,37 +588,6 @@ fn plot_draws_every_link_of_a_chain() {
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
 }
 
-#[test]
-fn completions_and_man_page() {
-    for shell in ["bash", "zsh", "fish"] {
-        let s = String::from_utf8(ok(&["completions", shell])).unwrap();
-        assert!(
-            s.len() > 1000 && s.contains("min-time") && s.contains("export"),
-            "{shell}"
-        );
-    }
-    let man = String::from_utf8(ok(&["man"])).unwrap();
-    assert!(
-        man.contains(".TH sta") && man.contains("min\\-time"),
-        "{}",
-        &man[..200]
-    );
-    let dir = tmp("man");
-    ok(&["man", "--dir", dir.to_str().unwrap()]);
-    assert!(dir.join("sta.1").exists() && dir.join("sta-export.1").exists());
-    assert_eq!(sta(&["completions", "tcsh"]).status.code(), Some(2));
-}
-
-#[test]
-fn help_shows_tolerances_in_scientific_notation() {
-    let help = String::from_utf8(ok(&["simulate", "--help"])).unwrap();
-    assert!(
-        help.contains("[default: 1e-10]") && help.contains("[default: 1e-12]"),
-        "{help}"
-    );
-    assert!(!help.contains("0.0000000001"));
-}
-
 /// The colour of the first series of a chart (`sta_plot::PALETTE[0]`).
 const FIRST_SERIES: [u8; 3] = [0, 114, 178];
 /// The colour of the track's stops and of a fall's note in `sta animate`.
@@ -797,37 +766,4 @@ fn animate_draws_the_track_limits() {
     };
     assert_eq!(stops(&[]), 0);
     assert!(stops(&["--x-min", "-0.5", "--x-max", "1.5"]) > 100);
-}
-
-#[test]
-fn save_help_names_every_command_that_loads_a_design() {
-    let commands = [
-        "simulate",
-        "export",
-        "track",
-        "animate",
-        "plot",
-        "sensitivity",
-        "sweep",
-        "map",
-        "min-time",
-        "optimal-tf",
-        "figures",
-        "identify",
-    ];
-    let help = String::from_utf8(ok(&["design", "--help"])).unwrap();
-    let save = &help[help.find("--save <FILE>").expect("--save in the help")..];
-    let save = save
-        .split("\n\n")
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ");
-    for command in commands {
-        let own = String::from_utf8(ok(&[command, "--help"])).unwrap();
-        if own.contains("--load <FILE>") {
-            assert!(save.contains(command), "{command} takes --load: {save}");
-        }
-    }
 }

@@ -13,6 +13,7 @@ mod cli_bounds;
 mod cli_cart_pole;
 mod cli_chain;
 mod cli_crane2d;
+mod cli_ecosystem;
 mod cli_end_accel;
 mod cli_export;
 mod cli_export_code;
