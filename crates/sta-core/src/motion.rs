@@ -99,8 +99,23 @@ pub struct CartState {
     pub jerk: f64,
 }
 
+/// The view of any motion, sized or not, as a trait object: what lets a generic entry point
+/// hand the work to one compiled body (the simulators take `&dyn CartMotion` inside, so their
+/// integrators are built once in their own crate, not again for every caller's motion type).
+/// Implemented for every [`CartMotion`]; nothing to write by hand.
+pub trait AsCartMotion {
+    /// `self` as `&dyn CartMotion`.
+    fn as_cart_motion(&self) -> &dyn CartMotion;
+}
+
+impl<T: CartMotion> AsCartMotion for T {
+    fn as_cart_motion(&self) -> &dyn CartMotion {
+        self
+    }
+}
+
 /// A prescribed cart trajectory on `[0, tf]`, at rest at `0` before and at `x0(tf)` after.
-pub trait CartMotion: Send + Sync {
+pub trait CartMotion: Send + Sync + AsCartMotion {
     /// Duration `tf`, s.
     fn duration(&self) -> f64;
 

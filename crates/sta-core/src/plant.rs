@@ -142,6 +142,22 @@ impl FlatModel {
     }
 }
 
+/// The view of any plant, sized or not, as a trait object (as [`AsCartMotion`] for motions:
+/// the simulators' integrators are compiled once, for `&dyn Plant`). Implemented for every
+/// [`Plant`]; nothing to write by hand.
+///
+/// [`AsCartMotion`]: crate::AsCartMotion
+pub trait AsPlant {
+    /// `self` as `&dyn Plant`.
+    fn as_plant(&self) -> &dyn Plant;
+}
+
+impl<T: Plant> AsPlant for T {
+    fn as_plant(&self) -> &dyn Plant {
+        self
+    }
+}
+
 /// A plant on the cart (`docs/theory.md` §7): see the module documentation for a complete
 /// implementation.
 ///
@@ -151,7 +167,7 @@ impl FlatModel {
 /// [`excitation_energy`](Plant::excitation_energy) and
 /// [`excitation_range`](Plant::excitation_range). The fall test and the deviation form of the
 /// simulator have defaults.
-pub trait Plant: Send + Sync + fmt::Debug {
+pub trait Plant: Send + Sync + fmt::Debug + AsPlant {
     /// Short name for reports (`pendulum`, `chain:2`).
     fn name(&self) -> String;
 

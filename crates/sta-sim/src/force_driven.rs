@@ -77,8 +77,19 @@ impl Simulator {
     ) -> Result<ForceDrivenOutcome, SimError>
     where
         P: Plant + ?Sized,
-        L: ForceLaw + ?Sized,
+        L: ForceLaw,
     {
+        self.force_driven_dyn(plant.as_plant(), force, duration)
+    }
+
+    /// [`simulate_force_driven`](Simulator::simulate_force_driven) on trait objects: the one
+    /// compiled body.
+    fn force_driven_dyn(
+        &self,
+        plant: &dyn Plant,
+        force: &dyn ForceLaw,
+        duration: f64,
+    ) -> Result<ForceDrivenOutcome, SimError> {
         if plant.cart_force_model().is_none() {
             return Err(SimError::NoCartMass);
         }

@@ -161,13 +161,13 @@ pub fn simulate_hoist_at<M: CartMotion + ?Sized>(
     settings: &SimSettings,
     samples: &[f64],
 ) -> Result<(HoistOutcome, HoistTrace), SimError> {
-    hoist_runs(trolley, rope, g, settings, samples, true)
+    hoist_runs(trolley.as_cart_motion(), rope, g, settings, samples, true)
 }
 
 /// The exact run and, `with_linear`, the linear one (else its figures are zero and the trace
 /// is empty: the exact model's figures alone were asked for).
-fn hoist_runs<M: CartMotion + ?Sized>(
-    trolley: &M,
+fn hoist_runs(
+    trolley: &dyn CartMotion,
     rope: &HoistProfile,
     g: f64,
     settings: &SimSettings,
@@ -319,10 +319,10 @@ fn energy(l: f64, g: f64, theta: f64, theta_dot: f64) -> f64 {
 /// [`Outcome`], the linear model's [`LinearOutcome`] and the [`Trace`] at `samples`.
 /// Without `with_linear` the linear model is not run and its figures are zero (for
 /// [`Simulator::simulate`](crate::Simulator::simulate), which reports the exact model's).
-pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
-    trolley: &M,
+pub(crate) fn simulator_run(
+    trolley: &dyn CartMotion,
     rope: &HoistProfile,
-    plant: &P,
+    plant: &dyn Plant,
     settings: &SimSettings,
     samples: &[f64],
     with_linear: bool,

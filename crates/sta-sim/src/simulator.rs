@@ -141,7 +141,7 @@ impl Simulator {
     pub fn formulation<M, P>(&self, motion: &M, plant: &P) -> Formulation
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         match self.settings.formulation {
             Formulation::Auto => {
@@ -164,7 +164,7 @@ impl Simulator {
     pub fn error_control<M, P>(&self, motion: &M, plant: &P) -> ErrorControl
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         match self.settings.error_control {
             ErrorControl::Auto => {
@@ -185,7 +185,7 @@ impl Simulator {
     pub fn simulate<M, P>(&self, motion: &M, plant: &P) -> Result<Outcome, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         let (q0, qd0) = self.start(plant.coordinates())?;
         self.simulate_from(motion, plant, q0, qd0)
@@ -202,8 +202,19 @@ impl Simulator {
     ) -> Result<Outcome, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
+        self.simulate_from_dyn(motion.as_cart_motion(), plant.as_plant(), q0, qd0)
+    }
+
+    /// [`simulate_from`](Simulator::simulate_from) on trait objects: the one compiled body.
+    fn simulate_from_dyn(
+        &self,
+        motion: &dyn CartMotion,
+        plant: &dyn Plant,
+        q0: &[f64],
+        qd0: &[f64],
+    ) -> Result<Outcome, SimError> {
         if let Some(rope) = motion.rope() {
             return self
                 .hoisting(motion, rope, plant, (q0, qd0), &[], false)
@@ -243,7 +254,7 @@ impl Simulator {
     ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         let tf = motion.duration();
         let count = samples.max(2);
@@ -263,8 +274,18 @@ impl Simulator {
     ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
+        self.trace_at_dyn(motion.as_cart_motion(), plant.as_plant(), instants)
+    }
+
+    /// [`trace_at`](Simulator::trace_at) on trait objects: the one compiled body.
+    fn trace_at_dyn(
+        &self,
+        motion: &dyn CartMotion,
+        plant: &dyn Plant,
+        instants: &[f64],
+    ) -> Result<(Outcome, LinearOutcome, Trace), SimError> {
         let tf = motion.duration();
         let increasing = instants.windows(2).all(|w| w[0] < w[1]);
         let within = instants.first().is_some_and(|&t| t >= 0.0)
@@ -348,7 +369,7 @@ impl Simulator {
     ) -> Result<DesignedForce<'a, M, P>, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         if motion.rope().is_some() {
             return Err(SimError::Hoisting {
@@ -358,13 +379,7 @@ impl Simulator {
         if plant.cart_force_model().is_none() {
             return Err(SimError::NoCartMass);
         }
-        let n = plant.coordinates();
-        let (q0, qd0) = self.start(n)?;
-        let (outcome, _, log) = by_size!(
-            n,
-            self.exact_run(motion, plant, q0, qd0, None, &self.settings)
-        )?;
-        let log = log.ok_or(SimError::NoCartMass)?;
+        let (outcome, log) = self.force_log(motion.as_cart_motion(), plant.as_plant())?;
         Ok(DesignedForce {
             motion,
             plant,
@@ -380,8 +395,33 @@ impl Simulator {
     pub fn simulate_linear<M, P>(&self, motion: &M, plant: &P) -> Result<LinearOutcome, SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
+        self.simulate_linear_dyn(motion.as_cart_motion(), plant.as_plant())
+    }
+
+    /// The exact run from the start state with its log of the steps (for the force), on trait
+    /// objects.
+    fn force_log(
+        &self,
+        motion: &dyn CartMotion,
+        plant: &dyn Plant,
+    ) -> Result<(Outcome, StepLog), SimError> {
+        let n = plant.coordinates();
+        let (q0, qd0) = self.start(n)?;
+        let (outcome, _, log) = by_size!(
+            n,
+            self.exact_run(motion, plant, q0, qd0, None, &self.settings)
+        )?;
+        Ok((outcome, log.ok_or(SimError::NoCartMass)?))
+    }
+
+    /// [`simulate_linear`](Simulator::simulate_linear) on trait objects: the one compiled body.
+    fn simulate_linear_dyn(
+        &self,
+        motion: &dyn CartMotion,
+        plant: &dyn Plant,
+    ) -> Result<LinearOutcome, SimError> {
         if let Some(rope) = motion.rope() {
             return self
                 .hoisting(motion, rope, plant, (&[], &[]), &[], true)
@@ -393,19 +433,15 @@ impl Simulator {
     /// A hoisting move (`docs/theory.md` §11.1): the crane with the rope's length prescribed
     /// (`crate::hoist`), from rest only, sampled at `instants`; the linear model too when
     /// `with_linear`.
-    fn hoisting<M, P>(
+    fn hoisting(
         &self,
-        motion: &M,
+        motion: &dyn CartMotion,
         rope: &sta_core::HoistProfile,
-        plant: &P,
+        plant: &dyn Plant,
         (q0, qd0): (&[f64], &[f64]),
         instants: &[f64],
         with_linear: bool,
-    ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
-    where
-        M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
-    {
+    ) -> Result<(Outcome, LinearOutcome, Trace), SimError> {
         if q0.iter().chain(qd0).any(|&v| v != 0.0) {
             return Err(SimError::Hoisting {
                 what: "starts from rest only",
@@ -426,7 +462,7 @@ impl Simulator {
     ) -> Result<(Outcome, Option<Samples>, Option<StepLog>), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         let n = D / 2;
         if q0.len() != n || qd0.len() != n {
@@ -497,7 +533,7 @@ impl Simulator {
     ) -> Result<(LinearOutcome, Option<Samples>), SimError>
     where
         M: CartMotion + ?Sized,
-        P: Plant + ?Sized + 'static,
+        P: Plant + ?Sized,
     {
         let n = D / 2;
         let model = Linear { motion, plant, n };

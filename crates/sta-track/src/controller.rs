@@ -13,6 +13,20 @@ use crate::care::{solve_care, CareSolution};
 use crate::error::TrackError;
 use crate::model::{linearise, state_size, Weights, MAX_STATE};
 
+/// The view of any controller, sized or not, as a trait object: the closed-loop simulator's
+/// integrator is compiled once, for `&dyn Controller`, not again for every controller type of
+/// every caller. Implemented for every [`Controller`]; nothing to write by hand.
+pub trait AsController {
+    /// `self` as `&dyn Controller`.
+    fn as_controller(&self) -> &dyn Controller;
+}
+
+impl<T: Controller> AsController for T {
+    fn as_controller(&self) -> &dyn Controller {
+        self
+    }
+}
+
 /// A control law: the cart's commanded acceleration `u` (m/s²) at time `t` (s) from the measured
 /// state `x = (x0, x0', q_1 … q_n, q_1' … q_n')` (the layout of [`crate::model`]).
 ///
@@ -42,7 +56,7 @@ use crate::model::{linearise, state_size, Weights, MAX_STATE};
 /// assert!(!run.fell && run.max_abs_theta < 0.04);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub trait Controller: Send + Sync {
+pub trait Controller: Send + Sync + AsController {
     /// A short name for reports.
     fn name(&self) -> String;
 

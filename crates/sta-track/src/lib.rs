@@ -49,7 +49,7 @@ pub mod tvlqr;
 
 pub use builder::{RunBuilder, RunPlan};
 pub use care::{solve_care, CareSolution};
-pub use controller::{Controller, Lqr, OpenLoop};
+pub use controller::{AsController, Controller, Lqr, OpenLoop};
 pub use document::{RunReport, StudyReport, TrackedParams};
 pub use error::TrackError;
 pub use gains::{gain_columns, gain_row};

@@ -216,10 +216,10 @@ where
         positive("drive_f_max", f)?;
     }
     run(
-        true_plant,
+        true_plant.as_plant(),
         None,
         Some(ForceInput { model, f_max }),
-        controller,
+        controller.as_controller(),
         tf,
         target,
         trial,
@@ -240,7 +240,15 @@ where
     P: Plant + ?Sized,
     C: Controller + ?Sized,
 {
-    run(true_plant, None, None, controller, tf, target, trial)
+    run(
+        true_plant.as_plant(),
+        None,
+        None,
+        controller.as_controller(),
+        tf,
+        target,
+        trial,
+    )
 }
 
 /// [`simulate`] of the hoisting crane: `true_plant` is the load, and `rope` the rope it hangs
@@ -257,22 +265,27 @@ where
     P: Plant + ?Sized,
     C: Controller + ?Sized,
 {
-    run(true_plant, Some(rope), None, controller, tf, target, trial)
+    run(
+        true_plant.as_plant(),
+        Some(rope),
+        None,
+        controller.as_controller(),
+        tf,
+        target,
+        trial,
+    )
 }
 
-fn run<P, C>(
-    true_plant: &P,
+/// The one compiled body of the closed-loop runs, on trait objects.
+fn run(
+    true_plant: &dyn Plant,
     rope: Option<&Rope>,
     force: Option<ForceInput<'_>>,
-    controller: &C,
+    controller: &dyn Controller,
     tf: f64,
     target: f64,
     trial: &Trial,
-) -> Result<Run, TrackError>
-where
-    P: Plant + ?Sized,
-    C: Controller + ?Sized,
-{
+) -> Result<Run, TrackError> {
     let m = check_state(true_plant)?;
     let n = true_plant.coordinates();
     positive("tf", tf)?;
