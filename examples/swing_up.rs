@@ -20,7 +20,7 @@ use std::time::Instant;
 use sta_core::{Boundary, CartMotion, Chain, EndState, Move, Orientation, Plant};
 use sta_ocp::{EndAcceleration, OcpObjective, OcpSettings, OptimalControl, OptimalMotion};
 use sta_optim::Limits;
-use sta_plot::{AnimationSettings, LineChart, Panel, Scene, Series};
+use sta_plot::{Animated, AnimationSettings, LineChart, Panel, Scene, Series};
 use sta_sim::{FallRule, SimSettings, Simulator, Trace};
 
 /// One case of the benchmark.

@@ -1,8 +1,9 @@
 //! `sta design` and `sta simulate` of a 2-D move (`--d X,Y`, `docs/theory.md` §11.2): the
 //! exact 2-D design ends at rest, y = 0 and a straight diagonal move give the planar command's
 //! Θ (a separate simulator: the planar one), per-axis and magnitude limits are met or refused,
-//! the trace carries both axes, and every command that does not take a 2-D move refuses it in
-//! one line.
+//! the trace carries both axes, the true plant (`--plant-*`) and the drive's grid
+//! (`--sample-rate`) are honoured, what a 2-D move cannot honour is refused by name, and every
+//! command that does not take a 2-D move refuses it in one line.
 
 use crate::common::{self, fails, json, ok_text};
 
@@ -148,13 +149,11 @@ fn export_writes_both_axes_as_the_trace_does() {
 
 #[test]
 fn commands_without_a_2d_move_refuse_it_in_one_line() {
-    let gif = common::tmp("crane2d_refused.gif");
     let png = common::tmp("crane2d_refused.png");
-    let (gif, png) = (gif.to_str().unwrap_or(""), png.to_str().unwrap_or(""));
+    let png = png.to_str().unwrap_or("");
     let cases: Vec<Vec<&str>> = vec![
         args("export", "10,4", &["--format", "json"]),
         args("track", "10,4", &[]),
-        args("animate", "10,4", &["--out", gif]),
         args("plot", "10,4", &["--out", png]),
         args("sensitivity", "10,4", &[]),
         vec![
@@ -171,7 +170,6 @@ fn commands_without_a_2d_move_refuse_it_in_one_line() {
             "--tf-max",
             "20",
         ],
-        vec!["min-time", "--l", "10", "--d", "10,4", "--a-max", "0.5"],
         args("design", "10", &["--a-max", "0.5,0.3"]),
         args("simulate", "10", &["--v-max", "1,1"]),
         args("design", "10", &["--a-max-norm", "0.3"]),
@@ -183,5 +181,125 @@ fn commands_without_a_2d_move_refuse_it_in_one_line() {
         assert!(out.is_empty(), "{a:?}: {out}");
         assert_eq!(err.lines().count(), 1, "{a:?}: {err}");
         assert!(err.contains("2-D move"), "{a:?}: {err}");
+    }
+}
+
+#[test]
+fn the_true_plant_is_the_planar_one_along_the_line() {
+    // (6, 8) on a rope 5 % longer than designed: the planar move of 10 m on it (T11.37), by
+    // the planar simulator
+    let on_plant = [&TIGHT[..], &["--plant-l", "10.5", "--format", "json"]].concat();
+    let planar = json(&args("simulate", "10", &on_plant));
+    let theta = f(&planar["fictitious_angle_deg"]);
+    let diagonal = json(&args("simulate", "6,8", &on_plant));
+    assert_eq!(f(&diagonal["params"]["plant"]["rope_length_m"]), 10.5);
+    assert_eq!(f(&diagonal["params"]["rope_length_m"]), 10.0);
+    let got = f(&diagonal["exact"]["theta_final_deg"]);
+    assert!(
+        (got - theta).abs() <= 1e-8 * theta.max(1.0),
+        "{got} {theta}"
+    );
+    // the mismatch leaves a swing the design's own plant does not
+    let own = json(&args(
+        "simulate",
+        "6,8",
+        &[&TIGHT[..], &["--format", "json"]].concat(),
+    ));
+    let own_theta = f(&own["exact"]["theta_final_deg"]);
+    assert!(theta > 20.0 * own_theta, "{theta} {own_theta}");
+    assert!(own["params"].get("plant").is_none());
+}
+
+#[test]
+fn the_drive_grid_rounds_tf_up_for_a_2d_move() {
+    let out = common::sta(&[
+        "design",
+        "--d",
+        "10,4",
+        "--tf",
+        "19.95",
+        "--sample-rate",
+        "10",
+        "--l",
+        "10",
+        "--system",
+        "hanging",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success());
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(f(&r["params"]["tf"]), 20.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("tf rounded up from 19.95 s to 20 s"), "{err}");
+    let at_20 = json(&args("design", "10,4", &["--format", "json"]));
+    assert_eq!(r["cart_y"], at_20["cart_y"]);
+}
+
+#[test]
+fn the_track_ends_are_the_x_axis_and_theta_final_max_warns() {
+    // x ends at 4 m, y at 10 m: --x-max 5 bounds x alone
+    json(&args(
+        "design",
+        "4,10",
+        &["--x-max", "5", "--format", "json"],
+    ));
+    fails(&args("design", "4,10", &["--x-max", "3"]), 2, "x_max");
+    // the linear design's coupling (about 1e-3 deg) is beyond a tolerance of 1e-6 deg
+    let (code, _, err) = common::run(&args("design", "10,4", &["--theta-final-max", "1e-6"]));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("warning: ") && err.contains("--theta-final-max"),
+        "{err}"
+    );
+    let (code, _, err) = common::run(&args("design", "10,4", &[]));
+    assert!(code == 0 && err.is_empty(), "{err}");
+}
+
+#[test]
+fn what_a_2d_move_cannot_honour_is_refused_by_name() {
+    let saved = common::tmp("crane2d_refused.json");
+    let gif = common::tmp("crane2d_track.gif");
+    let (saved, gif) = (saved.to_str().unwrap_or(""), gif.to_str().unwrap_or(""));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (args("design", "10,4", &["--save", saved]), "--save"),
+        (args("design", "10,4", &["--theta-max", "5"]), "--theta-max"),
+        (
+            args("design", "10,4", &["--max-seconds", "5"]),
+            "--max-seconds",
+        ),
+        (
+            args("design", "10,4", &["--end-accel", "free"]),
+            "--end-accel",
+        ),
+        (
+            args("simulate", "10,4", &["--high-accuracy"]),
+            "--high-accuracy",
+        ),
+        (
+            args("simulate", "10,4", &["--method", "dopri5"]),
+            "--method",
+        ),
+        (
+            args("simulate", "10,4", &["--plant-damping", "0.1"]),
+            "--plant-",
+        ),
+        (
+            args("simulate", "10,4", &["--sensitivity"]),
+            "--sensitivity",
+        ),
+        (
+            args("animate", "10,4", &["--track", "tracked", "--out", gif]),
+            "--track",
+        ),
+        (
+            args("animate", "10,4", &["--high-accuracy", "--out", gif]),
+            "--high-accuracy",
+        ),
+        (args("export", "10,4", &["--format", "json"]), "CSV"),
+    ];
+    for (a, needle) in cases {
+        fails(&a, 2, needle);
     }
 }

@@ -13,6 +13,8 @@ mod cli_bounds;
 mod cli_cart_pole;
 mod cli_chain;
 mod cli_crane2d;
+mod cli_crane2d_min_time;
+mod cli_crane2d_pictures;
 mod cli_ecosystem;
 mod cli_end_accel;
 mod cli_export;

@@ -3,14 +3,15 @@
 //! time, the angle of each link and the excitation Θ of the current state ((T3.2), (T7.8)
 //! evaluated at t, which is the final Θ at tf) — as an animated GIF or an SVG strip of frames.
 //! The drawing is `sta_plot::Scene`, which takes any sampled trajectory; this command fills it
-//! from a design simulated on its plant.
+//! from a design simulated on its plant. A 2-D move (`--d X,Y`) is drawn by
+//! `sta_plot::Crane2dScene` (`animate_crane2d.rs`), written by the same frame machinery.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::{Args, ValueEnum};
 use sta_core::{figure_text, CartMotion, Plant};
-use sta_plot::{AnimationSettings, Scene};
+use sta_plot::{Animated, AnimationSettings, Scene};
 use sta_sim::FictitiousAngle;
 use sta_track::Run;
 
@@ -26,9 +27,9 @@ use crate::source::DesignSource;
 #[derive(Debug, Clone, Args)]
 pub struct AnimateArgs {
     #[command(flatten)]
-    source: DesignSource,
+    pub(crate) source: DesignSource,
     #[command(flatten)]
-    sim: SimArgs,
+    pub(crate) sim: SimArgs,
     /// Output file: `.gif` (animated), `.svg` (a strip of frames, or animated with --smil) or
     /// `.png` (a strip of frames); `-` writes a GIF to standard output.
     #[arg(long, value_name = "FILE")]
@@ -49,7 +50,7 @@ pub struct AnimateArgs {
     smil: bool,
     /// Frames of the SVG or PNG strip (2 to 3000; the strip at most 6·10^7 pixels).
     #[arg(long, default_value_t = 8)]
-    frames: usize,
+    pub(crate) frames: usize,
     /// Columns of the SVG or PNG strip.
     #[arg(long, default_value_t = 4)]
     cols: usize,
@@ -222,9 +223,14 @@ fn strip_pixels(frames: usize, cols: usize, width: u32, height: u32) -> Result<(
     Ok(())
 }
 
-enum Kind {
+/// The kind of picture `--out` asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// An animated GIF.
     Gif,
+    /// An SVG: a strip of frames, or animated with `--smil`.
     Svg,
+    /// A PNG strip of frames.
     Png,
 }
 
@@ -249,7 +255,7 @@ fn kind(path: &Path) -> Result<Kind, CliError> {
 
 /// `v` with `decimals` decimals, never `-0.00`, a negative number with the true minus
 /// (`sta_plot::ticks::MINUS`: the hyphen is a short raised dash in the embedded font).
-fn no_minus_zero(v: f64, decimals: usize) -> String {
+pub(crate) fn no_minus_zero(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
     match s.strip_prefix('-') {
         Some(rest) if rest.chars().all(|c| matches!(c, '0' | '.')) => rest.to_string(),
@@ -319,6 +325,16 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
             )));
         }
     }
+    if let Some(d) = args.source.d.and_then(|d| d.axes()) {
+        if args.track.is_some() {
+            return Err(CliError::Usage(
+                "a 2-D move (--d X,Y) does not take --track (sta track drives one axis): \
+                 animate the open-loop move"
+                    .into(),
+            ));
+        }
+        return crate::animate_crane2d::run(args, kind, d);
+    }
     let (src, designed) = args.source.design()?;
     let settle = args.trial.options()?.settle_for(designed.motion().plant());
     let plant_spec = args.sim.plant_spec(&src.plant)?;
@@ -328,42 +344,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         Some(_) => tf + settle,
         None => tf,
     };
-    let playing = args.duration.unwrap_or(span);
-    if !(playing.is_finite() && playing > 0.0) {
-        return Err(CliError::Usage(format!(
-            "invalid duration = {}: must be positive",
-            sta_core::number_text(playing)
-        )));
-    }
-    let samples = match kind {
-        Kind::Gif => (args.fps * playing).round() as usize + 1,
-        Kind::Svg if args.smil => (args.fps * playing).round() as usize + 1,
-        Kind::Svg | Kind::Png => args.frames,
-    };
-    if !(2..=MAX_FRAMES).contains(&samples) {
-        return Err(CliError::Usage(format!(
-            "invalid frame count {samples}: fps × duration (or --frames) must give 2 to {MAX_FRAMES} frames"
-        )));
-    }
-    // the held frames are drawn (GIF) or written (SMIL) like the others
-    let hold_frames = match kind {
-        Kind::Gif => (args.hold * args.fps).round(),
-        Kind::Svg if args.smil => (args.hold * args.fps).round(),
-        Kind::Svg | Kind::Png => 0.0,
-    };
-    if samples as f64 + hold_frames > MAX_FRAMES as f64 {
-        return Err(CliError::Usage(format!(
-            "invalid hold = {}: fps × (duration + hold) gives {} frames, at most {MAX_FRAMES}",
-            sta_core::number_text(args.hold),
-            sta_core::number_text(samples as f64 + hold_frames)
-        )));
-    }
-    let hold_frames = hold_frames as usize;
-    if let Kind::Svg | Kind::Png = kind {
-        if !args.smil {
-            strip_pixels(samples, args.cols, args.width, args.height)?;
-        }
-    }
+    let (samples, hold_frames) = frame_counts(args, kind, span)?;
     let name = designed.name();
     let hoisting = designed.motion().rope().copied();
     if hoisting.is_some() && args.track.is_some() {
@@ -456,12 +437,88 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         fell_at: frames.fell_at,
         t: frames.t,
     };
+    let shown = write(&scene, args, kind, hold_frames)?;
+    match frames.fell_at {
+        Some(t) if shown < args.frames => {
+            Err(
+                crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t).with_fall_note(
+                    &format!(
+                        "the strip shows {shown} of the {} frames asked for",
+                        args.frames
+                    ),
+                ),
+            )
+        }
+        Some(t) => Err(crate::fall_hint::fell(
+            &src,
+            &args.sim,
+            &*plant,
+            &plant_spec,
+            t,
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The samples to draw and the held final frames of a move of `span` s (`--fps` ×
+/// `--duration`, or `--frames` of a strip), each within [`MAX_FRAMES`].
+pub(crate) fn frame_counts(
+    args: &AnimateArgs,
+    kind: Kind,
+    span: f64,
+) -> Result<(usize, usize), CliError> {
+    let playing = args.duration.unwrap_or(span);
+    if !(playing.is_finite() && playing > 0.0) {
+        return Err(CliError::Usage(format!(
+            "invalid duration = {}: must be positive",
+            sta_core::number_text(playing)
+        )));
+    }
+    let samples = match kind {
+        Kind::Gif => (args.fps * playing).round() as usize + 1,
+        Kind::Svg if args.smil => (args.fps * playing).round() as usize + 1,
+        Kind::Svg | Kind::Png => args.frames,
+    };
+    if !(2..=MAX_FRAMES).contains(&samples) {
+        return Err(CliError::Usage(format!(
+            "invalid frame count {samples}: fps × duration (or --frames) must give 2 to {MAX_FRAMES} frames"
+        )));
+    }
+    // the held frames are drawn (GIF) or written (SMIL) like the others
+    let hold_frames = match kind {
+        Kind::Gif => (args.hold * args.fps).round(),
+        Kind::Svg if args.smil => (args.hold * args.fps).round(),
+        Kind::Svg | Kind::Png => 0.0,
+    };
+    if samples as f64 + hold_frames > MAX_FRAMES as f64 {
+        return Err(CliError::Usage(format!(
+            "invalid hold = {}: fps × (duration + hold) gives {} frames, at most {MAX_FRAMES}",
+            sta_core::number_text(args.hold),
+            sta_core::number_text(samples as f64 + hold_frames)
+        )));
+    }
+    let hold_frames = hold_frames as usize;
+    if let Kind::Svg | Kind::Png = kind {
+        if !args.smil {
+            strip_pixels(samples, args.cols, args.width, args.height)?;
+        }
+    }
+    Ok((samples, hold_frames))
+}
+
+/// Writes `scene` to `--out` as `kind` asks; returns the frames a strip shows of the ones asked
+/// for (`--frames`; all of them for a GIF or an animated SVG).
+pub(crate) fn write(
+    scene: &impl Animated,
+    args: &AnimateArgs,
+    kind: Kind,
+    hold_frames: usize,
+) -> Result<usize, CliError> {
     let strip = match kind {
         Kind::Svg => !args.smil,
         Kind::Png => true,
         Kind::Gif => false,
     };
-    let shown = scene.strip_frames_shown(args.frames);
     let size = (args.width, args.height);
     let to_stdout = sink::is_stdout(&args.out);
     let target = if to_stdout {
@@ -494,24 +551,9 @@ pub fn run(args: &AnimateArgs) -> Result<(), CliError> {
         std::fs::remove_file(&target).ok();
         sink::write_bytes(&args.out, &bytes?)?;
     }
-    match frames.fell_at {
-        Some(t) if strip && shown < args.frames => {
-            Err(
-                crate::fall_hint::fell(&src, &args.sim, &*plant, &plant_spec, t).with_fall_note(
-                    &format!(
-                        "the strip shows {shown} of the {} frames asked for",
-                        args.frames
-                    ),
-                ),
-            )
-        }
-        Some(t) => Err(crate::fall_hint::fell(
-            &src,
-            &args.sim,
-            &*plant,
-            &plant_spec,
-            t,
-        )),
-        None => Ok(()),
-    }
+    Ok(if strip {
+        scene.strip_frames_shown(args.frames)
+    } else {
+        args.frames
+    })
 }

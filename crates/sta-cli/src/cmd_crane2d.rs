@@ -4,14 +4,17 @@
 //! model, Θ from the total energy (T11.35)–(T11.36).
 //!
 //! The library does the work (`sta_design::crane2d`); this module maps the options onto a
-//! [`Crane2dSpec`] and renders its figures as a table, CSV or JSON.
+//! [`Crane2dSpec`] and renders its figures as a table, CSV or JSON. An option the 2-D move
+//! cannot honour is refused by name (exit 2); `--plant-*` simulates the design on a true
+//! plant of another length or gravity, as for the planar move.
 
 use std::io::Write;
 use std::path::Path;
 
 use serde::Serialize;
-use sta_core::{CartFigures, MultiChannelMotion};
+use sta_core::{CartFigures, MultiChannelMotion, Pendulum};
 use sta_design::crane2d::{design_exact, design_linear, Crane2dSpec, Trolley2d};
+use sta_design::PlantSpec;
 use sta_sim::{Crane2dOutcome, SimSettings, SwingState};
 
 use crate::args::{Format, ModelArgs};
@@ -26,6 +29,8 @@ const EXACT: &str = "exact";
 pub struct Move2d {
     spec: Crane2dSpec,
     exact: bool,
+    /// The simulated plant's pendulum when it is not the design's (`--plant-*`).
+    truth: Option<Pendulum>,
 }
 
 impl Move2d {
@@ -47,6 +52,24 @@ impl Move2d {
                     .into(),
             ));
         }
+        let refused = [
+            (
+                choice.theta_max.is_some(),
+                "--theta-max (it bounds one plane's angle: the report gives the rope's largest \
+                 angle from the vertical)",
+            ),
+            (
+                choice.max_seconds != crate::design::DEFAULT_MAX_SECONDS,
+                "--max-seconds (its designs are bounded work: the exact one stops after a \
+                 fixed number of Newton steps)",
+            ),
+        ];
+        if let Some((_, flag)) = refused.iter().find(|(on, _)| *on) {
+            return Err(CliError::Usage(format!(
+                "a 2-D move (--d X,Y) does not take {flag}"
+            )));
+        }
+        choice.end_accel.check(choice.ansatz.as_deref())?;
         let exact = choice.ansatz.as_deref() == Some(EXACT);
         let axis = |k: usize| {
             let mut c = choice.for_axis(k);
@@ -61,11 +84,88 @@ impl Move2d {
         spec.choice[1] = axis(1);
         spec.magnitude = choice.crane2d.magnitude()?;
         spec.start = start_swing(choice)?;
-        Ok(Self { spec, exact })
+        Ok(Self {
+            spec,
+            exact,
+            truth: None,
+        })
+    }
+
+    /// The design's plant.
+    pub fn plant(&self) -> &PlantSpec {
+        &self.spec.plant
+    }
+
+    /// The same move simulated on `truth` (the design's plant with `--plant-*` applied): the
+    /// design is made on the design's plant and tried on the true one.
+    pub fn on_plant(mut self, truth: &PlantSpec) -> Result<Self, CliError> {
+        if *truth == self.spec.plant {
+            return Ok(self);
+        }
+        let spec = Crane2dSpec {
+            plant: truth.clone(),
+            ..self.spec.clone()
+        };
+        let pendulum = spec.pendulum().map_err(|_| {
+            CliError::Usage(
+                "the true plant of a 2-D move (--plant-*) is a single hanging point pendulum \
+                 without a cart mass or damping: give one --plant-l and --plant-g"
+                    .into(),
+            )
+        })?;
+        self.truth = Some(pendulum);
+        Ok(self)
+    }
+
+    /// The move designed and simulated on the simulated plant (`--plant-*`, else the
+    /// design's), traced at `samples` evenly spaced instants of `[0, tf]` up to a fall.
+    pub fn traced(&self, settings: &SimSettings, samples: usize) -> Result<Traced2d, CliError> {
+        let (trolley, _) = self.design(settings)?;
+        let pendulum = self.truth.map_or_else(|| self.spec.pendulum(), Ok)?;
+        let tf = trolley.duration();
+        let n = samples.max(2);
+        let at: Vec<f64> = (0..n).map(|i| tf * i as f64 / (n - 1) as f64).collect();
+        let (outcome, trace) = trolley.simulate(&pendulum, self.spec.start, settings, &at)?;
+        Ok(Traced2d {
+            trolley,
+            outcome,
+            trace,
+            pendulum,
+        })
+    }
+
+    /// The design's pendulum.
+    pub fn pendulum(&self) -> Result<Pendulum, CliError> {
+        Ok(self.spec.pendulum()?)
+    }
+
+    /// Whether the move is the 2-D exact design.
+    pub fn is_exact(&self) -> bool {
+        self.exact
+    }
+
+    /// `(d_x, d_y)`, m.
+    pub fn d(&self) -> [f64; 2] {
+        self.spec.d
+    }
+
+    /// `trolley` simulated on the simulated plant (`--plant-*`, else the design's).
+    pub fn simulated(
+        &self,
+        trolley: &Trolley2d,
+        settings: &SimSettings,
+    ) -> Result<Crane2dOutcome, CliError> {
+        let pendulum = self.truth.map_or_else(|| self.spec.pendulum(), Ok)?;
+        Ok(trolley
+            .simulate(&pendulum, self.spec.start, settings, &[])?
+            .0)
     }
 
     /// The trolley's design, with the shooting's figures for the exact one.
-    fn design(&self, settings: &SimSettings) -> Result<(Trolley2d, Option<Shooting>), CliError> {
+    pub fn design(
+        &self,
+        settings: &SimSettings,
+    ) -> Result<(Trolley2d, Option<Shooting>), CliError> {
         if self.exact {
             let e = design_exact(&self.spec, settings)?;
             let shooting = Shooting {
@@ -77,6 +177,39 @@ impl Move2d {
             Ok((design_linear(&self.spec)?, None))
         }
     }
+}
+
+/// The integrator's options a 2-D move cannot honour, refused by name (exit 2): the deviation
+/// form (`--high-accuracy`) and another method than dop853.
+pub fn refuse_sim(sim: &crate::args::SimArgs) -> Result<(), CliError> {
+    let refused = [
+        (
+            sim.high_accuracy,
+            "--high-accuracy (its angles are integrated directly)",
+        ),
+        (
+            sim.method != crate::args::MethodArg::Dop853,
+            "--method other than dop853 (the spherical pendulum is integrated by dop853)",
+        ),
+    ];
+    match refused.iter().find(|(on, _)| *on) {
+        Some((_, flag)) => Err(CliError::Usage(format!(
+            "a 2-D move (--d X,Y) does not take {flag}"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// A 2-D move designed, simulated and traced.
+pub struct Traced2d {
+    /// The trolley's two axes.
+    pub trolley: Trolley2d,
+    /// The run's figures.
+    pub outcome: Crane2dOutcome,
+    /// The swing at the traced instants (up to a fall).
+    pub trace: sta_sim::Crane2dTrace,
+    /// The pendulum it was simulated on.
+    pub pendulum: Pendulum,
 }
 
 /// The swing at the start: the existing start flags in the x–z plane, the 2-D ones out of it.
@@ -130,6 +263,18 @@ pub struct Crane2dParams {
     pub ansatz: [String; 2],
     /// The swing at the start: α, α' (x–z plane), β, β' (out of it), degrees and degrees/s.
     pub start_deg: [f64; 4],
+    /// The simulated plant when it is not the design's (`--plant-*`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plant: Option<TruePlant>,
+}
+
+/// The pendulum a 2-D design was simulated on when it is not the design's.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TruePlant {
+    /// Rope length, m.
+    pub rope_length_m: f64,
+    /// Gravity, m/s².
+    pub g: f64,
 }
 
 /// The peaks of the trolley's vector.
@@ -197,7 +342,8 @@ pub struct Crane2dReport {
 /// Designs the move, simulates it with `settings` and builds the report; a fall is exit 3.
 fn report(mv: &Move2d, settings: &SimSettings) -> Result<(Crane2dReport, Trolley2d), CliError> {
     let (trolley, shooting) = mv.design(settings)?;
-    let pendulum = mv.spec.pendulum()?;
+    let design = mv.spec.pendulum()?;
+    let pendulum = mv.truth.unwrap_or(design);
     let (out, _) = trolley.simulate(&pendulum, mv.spec.start, settings, &[])?;
     if let Some(t) = out.fell_at {
         return Err(CliError::Fell(t));
@@ -206,13 +352,17 @@ fn report(mv: &Move2d, settings: &SimSettings) -> Result<(Crane2dReport, Trolley
     let s = mv.spec.start;
     let report = Crane2dReport {
         params: Crane2dParams {
-            rope_length_m: pendulum.l(),
-            g: pendulum.g(),
+            rope_length_m: design.l(),
+            g: design.g(),
             d: mv.spec.d,
             tf: mv.spec.tf,
             design: if mv.exact { "exact" } else { "linear" }.into(),
             ansatz: [trolley.x.label(), trolley.y.label()],
             start_deg: [s.alpha, s.alpha_dot, s.beta, s.beta_dot].map(f64::to_degrees),
+            plant: mv.truth.map(|p| TruePlant {
+                rope_length_m: p.l(),
+                g: p.g(),
+            }),
         },
         shooting,
         cart_x: crate::cmd_design::measured(trolley.x.as_ref())?,
@@ -260,10 +410,28 @@ fn finite(r: &Crane2dReport, out: &Crane2dOutcome) -> Result<(), CliError> {
     }
 }
 
-/// `sta design --d X,Y`: the design checked on the exact model with the default settings.
-pub fn design(mv: &Move2d, format: Format) -> Result<(), CliError> {
+/// `sta design --d X,Y`: the design checked on the exact model with the default settings, a
+/// warning line when Θ there is beyond `theta_final_max` (degrees, `--theta-final-max`).
+pub fn design(mv: &Move2d, format: Format, theta_final_max: f64) -> Result<(), CliError> {
     let (r, _) = report(mv, &SimSettings::default())?;
-    render(&r, format)
+    render(&r, format)?;
+    let left = match r.exact.theta_final_deg {
+        Some(t) if t <= theta_final_max => return Ok(()),
+        Some(t) => format!("is left with Θ = {} deg", num(t)),
+        None => "ends out of the range where Θ is defined".into(),
+    };
+    let fix = if mv.exact {
+        "feedback (`sta track`) can hold it"
+    } else {
+        "the exact design (--ansatz exact) ends at rest on it"
+    };
+    crate::output::say(&format!(
+        "warning: the exact model {left} after this {} design (tolerance {} deg, \
+         --theta-final-max): {fix}",
+        r.params.design,
+        num(theta_final_max)
+    ));
+    Ok(())
 }
 
 /// `sta simulate --d X,Y`: the same report with the integrator's settings, and the trace of
@@ -314,7 +482,7 @@ fn write_trace(
     let tf = trolley.duration();
     let n = points.max(2);
     let samples: Vec<f64> = (0..n).map(|i| tf * i as f64 / (n - 1) as f64).collect();
-    let pendulum = mv.spec.pendulum()?;
+    let pendulum = mv.truth.map_or_else(|| mv.spec.pendulum(), Ok)?;
     let (_, tr) = trolley.simulate(&pendulum, mv.spec.start, settings, &samples)?;
     let mut out = crate::sink::open(path)?;
     let io = |e| crate::sink::io_err(path, e);
@@ -395,13 +563,22 @@ fn table(r: &Crane2dReport) -> Result<(), CliError> {
             "m",
         ),
         row("duration tf", num(p.tf), "s"),
+    ];
+    if let Some(t) = &p.plant {
+        head.push(row(
+            "simulated on",
+            format!("l = {} m, g = {} m/s^2", num(t.rope_length_m), num(t.g)),
+            "",
+        ));
+    }
+    head.extend([
         row("design", p.design.clone(), ""),
         row(
             "ansatz (x, y)",
             format!("{}, {}", p.ansatz[0], p.ansatz[1]),
             "",
         ),
-    ];
+    ]);
     if let Some(s) = &r.shooting {
         head.push(row("shooting iterations", s.iterations.to_string(), ""));
         head.push(row("shooting residual", num(s.residual), ""));

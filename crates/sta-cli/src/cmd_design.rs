@@ -111,8 +111,20 @@ pub fn cart_rows(c: &CartReport) -> Vec<(String, String, &'static str)> {
 /// Runs `sta design`.
 pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     if let Some(d) = args.mv.d.axes() {
-        let mv = crate::cmd_crane2d::Move2d::new(&args.model, d, args.mv.tf, &args.choice)?;
-        return crate::cmd_crane2d::design(&mv, args.format);
+        if args.save.is_some() {
+            return Err(CliError::Usage(
+                "a 2-D move (--d X,Y) does not take --save (a design file holds a planar \
+                 design): export its two axes with sta export --d X,Y"
+                    .into(),
+            ));
+        }
+        crate::exact_check::validate_tolerance(args.theta_final_max)?;
+        let tf = args.grid.round_tf(args.mv.tf)?;
+        let mv = crate::cmd_crane2d::Move2d::new(&args.model, d, tf, &args.choice)?;
+        if let Some(note) = args.grid.note(args.mv.tf, tf) {
+            crate::output::say(&note);
+        }
+        return crate::cmd_crane2d::design(&mv, args.format, args.theta_final_max);
     }
     let plant = args.model.spec()?;
     let mut mv = args.mv.planar()?;

@@ -2,7 +2,8 @@
 //! meets every limit on the cart (`docs/theory.md` §4.6) and, with `--theta-final-max`, leaves
 //! a final excitation Θ (T3.2) on the exact model no larger than asked. The search is
 //! `sta_sweep::min_time`: from the time-optimal bang-bang bound up, bracket, bisect, and check
-//! the design at the result and `xtol` below it.
+//! the design at the result and `xtol` below it. A 2-D move (`--d X,Y`) is searched by
+//! `min_time_2d.rs` with the same search.
 
 use std::path::PathBuf;
 
@@ -24,71 +25,75 @@ use crate::output::{emit, num, print_json, print_table};
 #[derive(Debug, Clone, Args)]
 pub struct MinTimeArgs {
     #[command(flatten)]
-    model: ModelArgs,
-    /// Cart displacement d, m.
-    #[arg(long, allow_negative_numbers = true, value_parser = crate::crane2d_args::parse_planar)]
-    d: f64,
+    pub(crate) model: ModelArgs,
+    /// Cart displacement d, m; `X,Y` is a 2-D move of the trolley in x and y
+    /// (`docs/theory.md` §11.2, `min_time_2d.rs`).
+    #[arg(long, value_name = "D", allow_negative_numbers = true, value_parser = crate::crane2d_args::parse_axes)]
+    pub(crate) d: crate::crane2d_args::AxisPair,
     #[command(flatten)]
-    choice: DesignChoice,
+    pub(crate) choice: DesignChoice,
     /// Largest final excitation Θ allowed on the exact model, degrees (simulated at every
     /// attempt with the integrator options, on the true plant too with --plant-*). Without it
     /// the answer is still checked on the exact model and a Θ above 1 degree is reported in a
     /// warning line naming what holds instead.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-    theta_final_max: Option<f64>,
+    pub(crate) theta_final_max: Option<f64>,
     #[command(flatten)]
-    sim: SimArgs,
+    pub(crate) sim: SimArgs,
     /// Width of the final bracket, s.
     #[arg(long, default_value = "1e-4", allow_negative_numbers = true)]
-    xtol: f64,
+    pub(crate) xtol: f64,
     /// Start of the search, s, and the least duration it may answer (default: the
     /// time-optimal bang-bang bound under --v-max, --a-max and --j-max; without them a tenth of
     /// the slowest mode's period 2π/ω, from which the search steps down while a design is
     /// feasible there).
     #[arg(long, allow_negative_numbers = true)]
-    tf_min: Option<f64>,
+    pub(crate) tf_min: Option<f64>,
     /// Longest duration tried, s.
     #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
-    tf_max: f64,
+    pub(crate) tf_max: f64,
     /// Ratio between successive durations of the bracketing scan.
     #[arg(long, default_value_t = 1.1, allow_negative_numbers = true)]
-    growth: f64,
+    pub(crate) growth: f64,
     /// Search only the given basis. By default the least tf is converged over the basis: after
     /// the given one, Bernstein bases of growing size (×1.5 a step, up to bernstein:60, each
     /// containing the smaller) until the least tf changes by less than --basis-rtol.
     #[arg(long)]
-    fixed_basis: bool,
+    pub(crate) fixed_basis: bool,
     /// Relative change of the least tf between two bases below which the basis is converged.
     #[arg(long, default_value_t = sta_sweep::DEFAULT_BASIS_RTOL, allow_negative_numbers = true)]
-    basis_rtol: f64,
+    pub(crate) basis_rtol: f64,
     /// Leave the jerk unlimited when --a-max is given without --j-max. By default (but for the
     /// exact designs, which take no jerk limit) the jerk is limited to 20 a-max / T, T the bang-bang bound under --v-max and --a-max (the
     /// acceleration may ramp in a twentieth of the shortest move): without it the least tf
     /// only approaches a bang-bang acceleration as the basis grows, with a jerk growing
     /// without bound.
     #[arg(long)]
-    free_jerk: bool,
+    pub(crate) free_jerk: bool,
     /// Also write the design at the least tf to this file (for `--load`; not `-`: the report
     /// is on standard output).
     #[arg(long, value_name = "FILE")]
-    save: Option<PathBuf>,
+    pub(crate) save: Option<PathBuf>,
     /// The least tf on the drive's grid: every duration tried is a whole number of samples.
     #[command(flatten)]
-    grid: crate::drive_grid::SampleRateArgs,
+    pub(crate) grid: crate::drive_grid::SampleRateArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
-    format: Format,
+    pub(crate) format: Format,
 }
 
 /// Runs `sta min-time`.
 pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
+    if let Some(d) = args.d.axes() {
+        return crate::min_time_2d::run(args, d);
+    }
     let spec = args.model.spec()?;
     crate::source::refuse_save_to_stdout(args.save.as_deref(), "min-time")?;
     args.grid.round_tf(1.0)?;
     args.sim.simulator()?;
     let plant = args.sim.plant_spec(&spec)?.build()?;
-    Move::new(args.d, 1.0)?;
-    if args.d == 0.0 {
+    Move::new(args.d.x, 1.0)?;
+    if args.d.x == 0.0 {
         return Err(CliError::Usage(
             "invalid d = 0: there is no move to time".into(),
         ));
@@ -127,17 +132,20 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let l = base_choice.limits();
     // Θ on the exact model as `sta simulate` measures it (the deviation form for an exact
     // design)
-    let sim = args.choice.ends.simulator(args.sim.simulator()?, args.d)?;
+    let sim = args
+        .choice
+        .ends
+        .simulator(args.sim.simulator()?, args.d.x)?;
     // a cart that starts moving or elsewhere, or arrives moving, is not bound by the
     // rest-to-rest bang-bang bound nor by the rest-to-rest track rules: the search starts from
     // the period's guess and each tf is judged by its design alone
     let rest_to_rest = !args.choice.ends.moves_cart();
-    if let Some(why) = provably_infeasible(&args.choice, &spec, args.d).filter(|_| rest_to_rest) {
+    if let Some(why) = provably_infeasible(&args.choice, &spec, args.d.x).filter(|_| rest_to_rest) {
         return Err(CliError::Usage(why));
     }
-    let bound = kinematic_lower_bound(args.d, l.v_max, l.a_max, l.j_max).filter(|_| rest_to_rest);
+    let bound = kinematic_lower_bound(args.d.x, l.v_max, l.a_max, l.j_max).filter(|_| rest_to_rest);
     // the limits as given name the cause; the default jerk limit only adds to it
-    let given_bound = kinematic_lower_bound(args.d, given.v_max, given.a_max, given.j_max)
+    let given_bound = kinematic_lower_bound(args.d.x, given.v_max, given.a_max, given.j_max)
         .filter(|_| rest_to_rest);
     for (b, choice, extra) in [
         (given_bound, &args.choice, ""),
@@ -152,7 +160,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                 "no move of d = {} m under {}{extra} is shorter than {} s, the time-optimal \
                  bang-bang bound (docs/theory.md (T4.12)), which is beyond --tf-max = {} s: \
                  raise --tf-max or relax the limits",
-                sta_core::number_text(args.d),
+                sta_core::number_text(args.d.x),
                 describe_limits(choice, None, None).trim_start_matches("limits "),
                 num(b),
                 sta_core::number_text(args.tf_max)
@@ -191,7 +199,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         let feasible = |tf: f64| -> Result<Verdict, CliError> {
             let tf = args.grid.round_tf(tf)?;
             let designed = match designer
-                .design(&spec, Move::new(args.d, tf)?)
+                .design(&spec, Move::new(args.d.x, tf)?)
                 .map_err(CliError::from)
             {
                 Ok(d) => d,
@@ -246,7 +254,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
         // the free-final-time problem (T12.31), from twice the bang-bang bound
         let guess = bound.map_or(tf_lower * 10.0, |b| 2.0 * b).min(args.tf_max);
         let (found, designed) =
-            sta_sweep::optimal_min_time(&base_choice.choice(), deadline, &spec, args.d, guess)?;
+            sta_sweep::optimal_min_time(&base_choice.choice(), deadline, &spec, args.d.x, guess)?;
         if found.tf > args.tf_max {
             return Err(CliError::MinTime(MinTimeError::beyond_tf_max(
                 args.tf_max,
@@ -324,7 +332,7 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
     let resolved = crate::source::Resolved {
         plant: spec.clone(),
         mv: MoveArgs {
-            d: args.d,
+            d: args.d.x,
             tf: found.tf,
         },
         choice: choice.clone(),
@@ -381,7 +389,7 @@ fn finish(
     } = f;
     let sim = *sim;
     let mv = MoveArgs {
-        d: args.d,
+        d: args.d.x,
         tf: found.tf,
     };
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
@@ -441,7 +449,7 @@ fn finish(
                 designed.name(),
                 crate::cmd_design::plant_text(spec),
                 spec.g,
-                args.d,
+                args.d.x,
                 describe_limits(choice, args.theta_final_max, default_jerk)
             ))?;
             let mut rows: Vec<(String, String, &str)> = vec![(
@@ -600,7 +608,7 @@ fn default_jerk(args: &MinTimeArgs, given: &sta_optim::Limits) -> Option<f64> {
         return None;
     }
     let a = given.a_max?;
-    let t = kinematic_lower_bound(args.d, given.v_max, Some(a), None)?;
+    let t = kinematic_lower_bound(args.d.x, given.v_max, Some(a), None)?;
     Some(20.0 * a / t).filter(|j| j.is_finite() && *j > 0.0)
 }
 

@@ -86,6 +86,7 @@ fn fell_first(
 
 /// `sta simulate --d X,Y`: the 2-D move on the spherical pendulum (`docs/theory.md` §11.2).
 fn simulate_2d(args: &SimulateArgs, d: [f64; 2]) -> Result<(), CliError> {
+    crate::cmd_crane2d::refuse_sim(&args.sim)?;
     let refused = [
         (args.sensitivity, "--sensitivity"),
         (
@@ -103,6 +104,8 @@ fn simulate_2d(args: &SimulateArgs, d: [f64; 2]) -> Result<(), CliError> {
         .tf
         .ok_or_else(|| CliError::Usage("missing --tf".into()))?;
     let mv = crate::cmd_crane2d::Move2d::new(&args.source.model, d, tf, &args.source.choice)?;
+    let truth = args.sim.plant_spec(mv.plant())?;
+    let mv = mv.on_plant(&truth)?;
     let sim = args.sim.simulator()?;
     let trace = args.trace.as_deref().map(|p| (p, args.trace_points));
     crate::cmd_crane2d::simulate(&mv, sim.settings(), trace, args.format)

@@ -2,9 +2,9 @@
 //! `--d` and the trolley's limits (`--d 10,4`, `--a-max 0.5,0.3`), limits on the trolley's
 //! vector (`--a-max-norm`), and the swing out of the x–z plane at the start.
 //!
-//! One value is the planar move, unchanged; two values make the move 2-D, which `design` and
-//! `simulate` and `export` take: every other command refuses it in one line rather than answer the planar
-//! move along x.
+//! One value is the planar move, unchanged; two values make the move 2-D, which `design`,
+//! `simulate`, `export`, `animate` and `min-time` take: every other command refuses it in one
+//! line rather than answer the planar move along x.
 
 use clap::Args;
 use sta_design::crane2d::MagnitudeLimits;
@@ -90,7 +90,8 @@ pub fn parse_axes(s: &str) -> Result<AxisPair, String> {
 
 /// The refusal of a 2-D value by a command that does not take the 2-D move yet.
 pub const NOT_2D: &str = "a 2-D move (--d X,Y, or two values of --v-max, --a-max, --j-max) is \
-                          taken by design, simulate and export only: give one value for this command";
+                          taken by design, simulate, export, animate and min-time only: give one \
+                          value for this command";
 
 /// Parses the one value of a command that takes only the planar move, refusing `X,Y`.
 pub fn parse_planar(s: &str) -> Result<f64, String> {

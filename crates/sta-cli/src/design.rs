@@ -220,13 +220,16 @@ impl DesignChoice {
     }
 
     /// The same options for axis 0 (x) or 1 (y) of a 2-D move: that axis's limits (one value
-    /// limits both axes).
+    /// limits both axes); the track's ends `--x-min`, `--x-max` are the x axis's alone.
     pub fn for_axis(&self, axis: usize) -> Self {
         let pick = |l: Option<AxisPair>| l.map(|l| AxisPair::planar(l.axis(axis)));
+        let along_x = |v: Option<f64>| v.filter(|_| axis == 0);
         Self {
             v_max: pick(self.v_max),
             a_max: pick(self.a_max),
             j_max: pick(self.j_max),
+            x_min: along_x(self.x_min),
+            x_max: along_x(self.x_max),
             crane2d: Default::default(),
             ..self.clone()
         }

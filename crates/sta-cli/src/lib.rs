@@ -13,6 +13,7 @@
 // closed stream
 #![deny(clippy::print_stdout, clippy::print_stderr)]
 
+mod animate_crane2d;
 mod args;
 mod boundary_args;
 mod cmd_animate;
@@ -45,6 +46,7 @@ mod gains_file;
 mod help_examples;
 mod hoist_args;
 mod measure_args;
+mod min_time_2d;
 mod min_time_verdict;
 mod output;
 mod replan_args;

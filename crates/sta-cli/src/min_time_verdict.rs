@@ -12,7 +12,7 @@ use crate::output::num;
 
 /// Relative slack of the independent limit check (the optimiser works to a check grid; the
 /// figures here are measured on another grid).
-const CHECK_RTOL: f64 = 1e-6;
+pub(crate) const CHECK_RTOL: f64 = 1e-6;
 
 /// Why a design breaks a limit, or `None` when it meets every limit.
 pub(crate) fn broken_limit(choice: &DesignChoice, designed: &Designed) -> Option<String> {

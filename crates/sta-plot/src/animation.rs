@@ -7,9 +7,8 @@
 //! (`docs/theory.md` §10) as a bar of its length with its centre of mass marked on it.
 //!
 //! A [`Scene`] is only sampled data — cart positions, link angles, captions — so anything that
-//! produces a trajectory (a design simulated on its plant, a tracked run, a file) can be drawn.
-
-use std::path::Path;
+//! produces a trajectory (a design simulated on its plant, a tracked run, a file) can be drawn;
+//! the GIF, SMIL and strip writers are the shared [`crate::Animated`]'s (`frames.rs`).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -18,21 +17,21 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::error::{draw_err, PlotError};
 
 /// The colour of the last link's bob (a point mass).
-const BOB_LAST: RGBColor = RGBColor(213, 94, 0);
+pub(crate) const BOB_LAST: RGBColor = RGBColor(213, 94, 0);
 /// The colour of a rigid bar's centre-of-mass mark.
-const COM_MARK: RGBColor = RGBColor(0, 158, 115);
+pub(crate) const COM_MARK: RGBColor = RGBColor(0, 158, 115);
 /// The colour of the track's stops and of the note of a fall.
-const STOP: RGBColor = RGBColor(190, 30, 30);
+pub(crate) const STOP: RGBColor = RGBColor(190, 30, 30);
 /// The colour of a strip's cell borders.
-const BORDER: RGBColor = RGBColor(120, 120, 120);
+pub(crate) const BORDER: RGBColor = RGBColor(120, 120, 120);
 
 /// The frames' font at `size` px.
-fn frame_font(size: f64) -> FontDesc<'static> {
+pub(crate) fn frame_font(size: f64) -> FontDesc<'static> {
     ("sans-serif", size.round()).into_font()
 }
 
 /// The note of a fall, as the picture gives it.
-fn fell_text(t: f64) -> String {
+pub(crate) fn fell_text(t: f64) -> String {
     format!("fell at t = {} s", sta_core::figure_text(t))
 }
 use crate::fonts::ensure_fonts;
@@ -73,13 +72,13 @@ pub struct Scene {
 
 /// Text of the frames at 480 px wide, px (plotters' size: a line with brackets inks 0.75 of
 /// it, 12 px); never below [`MIN_TEXT_PX`].
-const TEXT_PX: f64 = 16.0;
+pub(crate) const TEXT_PX: f64 = 16.0;
 /// The smallest text of a frame, px: a title too long for its lines at [`TEXT_PX`] wraps
 /// instead of shrinking below it.
 pub const MIN_TEXT_PX: f64 = 15.0;
 /// Blank border of the drawing inside its frame, px at 480 px wide: the load, the cart and
 /// the track stops keep clear of the frame's edge.
-const MARGIN_PX: f64 = 10.0;
+pub(crate) const MARGIN_PX: f64 = 10.0;
 
 /// How to render a [`Scene`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -230,36 +229,6 @@ impl Scene {
         (cx - hw, cx + hw, cy - hh, cy + hh)
     }
 
-    /// The lines and the size (px) at which `text` fits `room` px in `area`: the frame's text
-    /// size, wrapped after its items (`wrap.rs`) onto at most `lines` lines, or smaller down to
-    /// [`MIN_TEXT_PX`] (then on as many lines as it takes).
-    fn fit<DB: DrawingBackend>(
-        area: &DrawingArea<DB, Shift>,
-        text: &str,
-        room: f64,
-        scale: f64,
-        lines: usize,
-    ) -> (Vec<String>, f64) {
-        let width = |s: &str, size: f64| {
-            area.estimate_text_size(s, &TextStyle::from(frame_font(size)))
-                .map_or(0.0, |(w, _)| w as f64)
-        };
-        let wrap = |size: f64| crate::wrap::wrap(text, |l| width(l, size) <= room);
-        let (big, small) = (
-            (TEXT_PX * scale).max(MIN_TEXT_PX),
-            MIN_TEXT_PX.max(scale * MIN_TEXT_PX),
-        );
-        let mut size = big;
-        while size > small {
-            let w = wrap(size);
-            if w.len() <= lines && w.iter().all(|l| width(l, size) <= room) {
-                return (w, size);
-            }
-            size -= 0.5;
-        }
-        (wrap(small), small)
-    }
-
     /// Draws frame `i` into `area`.
     pub fn draw_frame<DB: DrawingBackend>(
         &self,
@@ -269,35 +238,13 @@ impl Scene {
         ensure_fonts();
         self.validate()?;
         let i = i.min(self.t.len() - 1);
-        area.fill(&WHITE).map_err(draw_err)?;
         let (w, h) = area.dim_in_pixel();
-        let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
-        let margin = MARGIN_PX * scale.max(0.5);
-        let room = w as f64 - 2.0 * margin;
-        // the title on up to three lines, the readout on one, neither below 15 px
-        let (title, title_px) = Self::fit(area, &self.title, room, scale, 3);
-        let (caption, caption_px) = Self::fit(area, &self.captions[i], room, scale, 1);
-        // glyphs ink a little above their text box: a full margin keeps them off the edge
-        let mut y = margin;
-        for line in &title {
-            area.draw(&Text::new(
-                line.clone(),
-                (margin as i32, y as i32),
-                frame_font(title_px),
-            ))
-            .map_err(draw_err)?;
-            y += 1.25 * title_px;
-        }
-        y += 0.25 * caption_px;
-        for line in &caption {
-            area.draw(&Text::new(
-                line.clone(),
-                (margin as i32, y as i32),
-                frame_font(caption_px).color(&RGBColor(40, 40, 40)),
-            ))
-            .map_err(draw_err)?;
-            y += 1.25 * caption_px;
-        }
+        let Header {
+            scale,
+            margin,
+            y,
+            caption_px,
+        } = header(area, &self.title, &self.captions[i])?;
         // below the text: the drawing, then a band for the scale bar and the fall's note
         let foot = (2.2 * caption_px) as u32;
         let top = (y as u32).min(h.saturating_sub(foot + 8));
@@ -398,19 +345,7 @@ impl Scene {
         let bar_px = (bar / (x1 - x0) * bw as f64).round() as i32;
         let (_, fh) = foot_area.dim_in_pixel();
         let (bx, by) = (margin as i32, fh as i32 / 2);
-        foot_area
-            .draw(&PathElement::new(
-                vec![(bx, by), (bx + bar_px, by)],
-                BLACK.stroke_width(thin),
-            ))
-            .map_err(draw_err)?;
-        foot_area
-            .draw(&Text::new(
-                format!("{} m", crate::ticks::tick(bar)),
-                (bx + bar_px + (6.0 * scale) as i32, by),
-                TextStyle::from(frame_font(caption_px)).pos(Pos::new(HPos::Left, VPos::Center)),
-            ))
-            .map_err(draw_err)?;
+        scale_bar(&foot_area, (bx, by), bar, bar_px, caption_px, scale)?;
         if let (Some(t), true) = (self.fell_at, i + 1 == self.t.len()) {
             foot_area
                 .draw(&Text::new(
@@ -424,219 +359,142 @@ impl Scene {
         }
         Ok(())
     }
+}
 
-    /// The sample index shown by each GIF frame (the last one repeated `hold` times).
-    pub fn frame_indices(&self, hold: usize) -> Vec<usize> {
-        let n = self.t.len();
-        let mut v: Vec<usize> = (0..n).collect();
-        v.extend(std::iter::repeat_n(n.saturating_sub(1), hold));
-        v
+impl crate::Animated for Scene {
+    fn samples(&self) -> usize {
+        self.t.len()
     }
 
-    /// Writes an animated GIF, one frame per sample (plus the held final frames), looping.
-    pub fn write_gif(&self, path: &Path, settings: &AnimationSettings) -> Result<(), PlotError> {
-        self.validate()?;
-        if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
-            return Err(PlotError::InvalidInput(format!(
-                "animation: fps = {} must be in (0, 100]",
-                sta_core::number_text(settings.fps)
-            )));
-        }
-        let delay = (1000.0 / settings.fps).round().max(10.0) as u32;
-        crate::bitmap::create(path)?;
-        let root = BitMapBackend::gif(path, settings.size, delay)
-            .map_err(draw_err)?
-            .into_drawing_area();
-        for i in self.frame_indices(settings.hold_frames) {
-            self.draw_frame(&root, i)?;
-            root.present().map_err(draw_err)?;
-        }
-        Ok(())
+    fn fell_at(&self) -> Option<f64> {
+        self.fell_at
     }
 
-    /// Draws a strip of `frames` evenly chosen frames (first and last included) in `cols`
-    /// columns into `root`, each in a border. A scene that ends in a fall has fewer samples
-    /// than frames asked for: each sample gets its cell, and the cells left say when the
-    /// pendulum fell, so that the strip never silently shows fewer frames.
-    pub fn draw_strip<DB: DrawingBackend>(
+    fn validate(&self) -> Result<(), PlotError> {
+        Scene::validate(self)
+    }
+
+    fn draw_frame<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
-        frames: usize,
-        cols: usize,
+        area: &DrawingArea<DB, Shift>,
+        i: usize,
     ) -> Result<(), PlotError> {
-        self.validate()?;
-        ensure_fonts();
-        let n = self.t.len();
-        let (cells, cols) = self.strip_layout(frames, cols);
-        let shown = cells.min(n);
-        root.fill(&WHITE).map_err(draw_err)?;
-        for (k, cell) in root
-            .split_evenly((cells.div_ceil(cols), cols))
-            .iter()
-            .enumerate()
-            .take(cells)
-        {
-            let (w, h) = cell.dim_in_pixel();
-            // the border inside the cell, so that neighbours share no pixel of it
-            let inner = cell.margin(2, 2, 2, 2);
-            if k < shown {
-                let i = if shown == 1 {
-                    n - 1
-                } else if shown < frames {
-                    k
-                } else {
-                    (k * (n - 1) + (shown - 1) / 2) / (shown - 1)
-                };
-                self.draw_frame(&inner, i)?;
-            } else {
-                let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
-                let size = (TEXT_PX * scale).max(MIN_TEXT_PX);
-                let note = match self.fell_at {
-                    Some(t) => format!("{}: no frame after it", fell_text(t)),
-                    None => "no frame".to_string(),
-                };
-                let lines = [note, format!("({shown} of the {frames} frames drawn)")];
-                for (j, line) in lines.iter().enumerate() {
-                    cell.draw(&Text::new(
-                        line.clone(),
-                        (
-                            w as i32 / 2,
-                            h as i32 / 2 + ((j as f64 - 0.5) * 1.4 * size) as i32,
-                        ),
-                        TextStyle::from(frame_font(size))
-                            .color(&STOP)
-                            .pos(Pos::new(HPos::Center, VPos::Center)),
-                    ))
-                    .map_err(draw_err)?;
-                }
-            }
-            cell.draw(&Rectangle::new(
-                [(0, 0), (w as i32 - 1, h as i32 - 1)],
-                BORDER.stroke_width(1),
-            ))
-            .map_err(draw_err)?;
-        }
-        root.present().map_err(draw_err)
-    }
-
-    /// Size in px of a strip of `frames` frames of `frame_size` in `cols` columns.
-    pub fn strip_size(&self, frames: usize, cols: usize, frame_size: (u32, u32)) -> (u32, u32) {
-        let (frames, cols) = self.strip_layout(frames, cols);
-        (
-            frame_size.0 * cols as u32,
-            frame_size.1 * frames.div_ceil(cols) as u32,
-        )
-    }
-
-    /// The cells of a strip of `frames` frames in `cols` columns: one per frame asked for when
-    /// the scene ends in a fall (the cells without a sample say so), else at most one per
-    /// sample.
-    fn strip_layout(&self, frames: usize, cols: usize) -> (usize, usize) {
-        let n = self.t.len().max(1);
-        let cells = match self.fell_at {
-            Some(_) => frames.max(1),
-            None => frames.clamp(1, n),
-        };
-        (cells, cols.clamp(1, cells))
-    }
-
-    /// Frames of a strip of `frames` that show a sample: fewer than asked for when the
-    /// pendulum fell before the last of them.
-    pub fn strip_frames_shown(&self, frames: usize) -> usize {
-        self.strip_layout(frames, 1).0.min(self.t.len())
-    }
-
-    /// Writes an animated SVG (SMIL): one group per sample, each visible for one frame at
-    /// `settings.fps`, the last one held for `settings.hold_frames` frames, looping. Viewers
-    /// without SMIL show the first frame.
-    pub fn write_svg_smil(
-        &self,
-        path: &Path,
-        settings: &AnimationSettings,
-    ) -> Result<(), PlotError> {
-        self.validate()?;
-        if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 100.0) {
-            return Err(PlotError::InvalidInput(format!(
-                "animation: fps = {} must be in (0, 100]",
-                sta_core::number_text(settings.fps)
-            )));
-        }
-        let (w, h) = settings.size;
-        let n = self.t.len();
-        let slots = n + settings.hold_frames;
-        let total = slots as f64 / settings.fps;
-        let mut out = format!(
-            "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\">\n"
-        );
-        for i in 0..n {
-            let mut frame = String::new();
-            {
-                let root = SVGBackend::with_string(&mut frame, (w, h)).into_drawing_area();
-                self.draw_frame(&root, i)?;
-                root.present().map_err(draw_err)?;
-            }
-            let frame = crate::svg_text::text_to_paths(&frame)?;
-            let body_start = frame
-                .find("<svg")
-                .and_then(|s| frame[s..].find('>').map(|e| s + e + 1))
-                .unwrap_or(0);
-            let body_end = frame.rfind("</svg>").unwrap_or(frame.len());
-            let (a, b) = (i as f64 / slots as f64, (i + 1) as f64 / slots as f64);
-            let timing = match (i == 0, i + 1 == n) {
-                (true, true) => String::new(),
-                (true, false) => format!("values=\"visible;hidden\" keyTimes=\"0;{b:.6}\""),
-                (false, true) => format!("values=\"hidden;visible\" keyTimes=\"0;{a:.6}\""),
-                (false, false) => {
-                    format!("values=\"hidden;visible;hidden\" keyTimes=\"0;{a:.6};{b:.6}\"")
-                }
-            };
-            let visibility = if i == 0 { "visible" } else { "hidden" };
-            out.push_str(&format!("<g visibility=\"{visibility}\">"));
-            if !timing.is_empty() {
-                out.push_str(&format!(
-                    "<animate attributeName=\"visibility\" {timing} dur=\"{total:.6}s\" \
-                     calcMode=\"discrete\" repeatCount=\"indefinite\"/>"
-                ));
-            }
-            out.push_str(&frame[body_start..body_end]);
-            out.push_str("</g>\n");
-        }
-        out.push_str("</svg>\n");
-        std::fs::write(path, out).map_err(|source| PlotError::Io {
-            path: path.display().to_string(),
-            source,
-        })
-    }
-
-    /// Writes an SVG strip of frames ([`Scene::draw_strip`]), text as paths.
-    pub fn write_svg_strip(
-        &self,
-        path: &Path,
-        frames: usize,
-        cols: usize,
-        frame_size: (u32, u32),
-    ) -> Result<(), PlotError> {
-        self.validate()?;
-        let size = self.strip_size(frames, cols, frame_size);
-        crate::svg_text::write_svg(path, size, |root| self.draw_strip(&root, frames, cols))
-    }
-
-    /// Writes a PNG strip of frames ([`Scene::draw_strip`]).
-    pub fn write_png_strip(
-        &self,
-        path: &Path,
-        frames: usize,
-        cols: usize,
-        frame_size: (u32, u32),
-    ) -> Result<(), PlotError> {
-        self.validate()?;
-        let size = self.strip_size(frames, cols, frame_size);
-        crate::bitmap::write_png(path, size, |root| self.draw_strip(&root, frames, cols))
+        Scene::draw_frame(self, area, i)
     }
 }
 
+/// The top of a frame as [`header`] drew it.
+pub(crate) struct Header {
+    /// The frame's width over 480 px (0.4 to 4).
+    pub scale: f64,
+    /// The blank border inside the frame, px.
+    pub margin: f64,
+    /// Where the text ends, px from the top.
+    pub y: f64,
+    /// The readout's text size, px.
+    pub caption_px: f64,
+}
+
+/// Fills `area` white and draws `title` on up to three lines and the readout `caption` on one,
+/// neither below [`MIN_TEXT_PX`], a margin clear of the frame's edge.
+pub(crate) fn header<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    caption: &str,
+) -> Result<Header, PlotError> {
+    area.fill(&WHITE).map_err(draw_err)?;
+    let (w, _) = area.dim_in_pixel();
+    let scale = (w as f64 / 480.0).clamp(0.4, 4.0);
+    let margin = MARGIN_PX * scale.max(0.5);
+    let room = w as f64 - 2.0 * margin;
+    let (title, title_px) = fit(area, title, room, scale, 3);
+    let (caption, caption_px) = fit(area, caption, room, scale, 1);
+    // glyphs ink a little above their text box: a full margin keeps them off the edge
+    let mut y = margin;
+    for line in &title {
+        area.draw(&Text::new(
+            line.clone(),
+            (margin as i32, y as i32),
+            frame_font(title_px),
+        ))
+        .map_err(draw_err)?;
+        y += 1.25 * title_px;
+    }
+    y += 0.25 * caption_px;
+    for line in &caption {
+        area.draw(&Text::new(
+            line.clone(),
+            (margin as i32, y as i32),
+            frame_font(caption_px).color(&RGBColor(40, 40, 40)),
+        ))
+        .map_err(draw_err)?;
+        y += 1.25 * caption_px;
+    }
+    Ok(Header {
+        scale,
+        margin,
+        y,
+        caption_px,
+    })
+}
+
+/// A scale bar of `metres` drawn `px` long from `at` (its left end, px) with its label at
+/// `text_px` after it.
+pub(crate) fn scale_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    at: (i32, i32),
+    metres: f64,
+    px: i32,
+    text_px: f64,
+    scale: f64,
+) -> Result<(), PlotError> {
+    let thin = (2.0 * scale).round().max(2.0) as u32;
+    let (bx, by) = at;
+    area.draw(&PathElement::new(
+        vec![(bx, by), (bx + px, by)],
+        BLACK.stroke_width(thin),
+    ))
+    .map_err(draw_err)?;
+    area.draw(&Text::new(
+        format!("{} m", crate::ticks::tick(metres)),
+        (bx + px + (6.0 * scale) as i32, by),
+        TextStyle::from(frame_font(text_px)).pos(Pos::new(HPos::Left, VPos::Center)),
+    ))
+    .map_err(draw_err)
+}
+
+/// The lines and the size (px) at which `text` fits `room` px in `area`: the frame's text
+/// size, wrapped after its items (`wrap.rs`) onto at most `lines` lines, or smaller down to
+/// [`MIN_TEXT_PX`] (then on as many lines as it takes).
+pub(crate) fn fit<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    room: f64,
+    scale: f64,
+    lines: usize,
+) -> (Vec<String>, f64) {
+    let width = |s: &str, size: f64| {
+        area.estimate_text_size(s, &TextStyle::from(frame_font(size)))
+            .map_or(0.0, |(w, _)| w as f64)
+    };
+    let wrap = |size: f64| crate::wrap::wrap(text, |l| width(l, size) <= room);
+    let (big, small) = (
+        (TEXT_PX * scale).max(MIN_TEXT_PX),
+        MIN_TEXT_PX.max(scale * MIN_TEXT_PX),
+    );
+    let mut size = big;
+    while size > small {
+        let w = wrap(size);
+        if w.len() <= lines && w.iter().all(|l| width(l, size) <= room) {
+            return (w, size);
+        }
+        size -= 0.5;
+    }
+    (wrap(small), small)
+}
+
 /// 1, 2 or 5 times a power of ten, near `v`.
-fn nice(v: f64) -> f64 {
+pub(crate) fn nice(v: f64) -> f64 {
     if !(v.is_finite() && v > 0.0) {
         return 1.0;
     }
@@ -657,6 +515,7 @@ fn nice(v: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Animated;
 
     fn scene(links: usize) -> Scene {
         let n = 5;

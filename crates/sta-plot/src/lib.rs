@@ -20,8 +20,10 @@
 pub mod animation;
 pub mod bitmap;
 pub mod chart;
+pub mod crane2d_scene;
 pub mod error;
 pub mod fonts;
+pub mod frames;
 pub mod heatmap;
 pub mod inspect;
 pub mod paper;
@@ -33,8 +35,10 @@ mod wrap;
 
 pub use animation::{AnimationSettings, Scene};
 pub use chart::{Legend, LineChart, Panel};
+pub use crane2d_scene::Crane2dScene;
 pub use error::PlotError;
 pub use fonts::ensure_fonts;
+pub use frames::Animated;
 pub use heatmap::{viridis, Heatmap};
 pub use plotters::style::RGBColor;
 pub use sensitivity::{residual_chart, RangeBound, ResidualCurve};
