@@ -92,7 +92,7 @@ fn bad_hoists_are_refused_in_one_line() {
     fails(&with(&["--hoist-a-max", "0.05"]), 2, "hoist-a-max");
     fails(&with(&["--hoist-end", "25"]), 2, "hoist-end");
     fails(&with(&["--robust"]), 2, "--robust");
-    fails(&with(&["--ansatz", "fourier:8"]), 2, "fourier:8");
+    fails(&with(&["--ansatz", "shooting"]), 2, "shooting");
     fails(&with(&["--a-max", "0.1"]), 2, "a-max");
     fails(
         &[

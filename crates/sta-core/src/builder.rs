@@ -412,12 +412,27 @@ impl Reduction {
     /// Minimises `cᵀ Q c` over `c = c_p + N z`: `(NᵀQN) z = −NᵀQ c_p`, solved by SVD so that a
     /// direction the objective does not see gets the minimum-norm choice.
     pub fn minimise(&self, q: &DMatrix<f64>) -> Result<DVector<f64>, CoreError> {
+        self.minimise_affine(q, None)
+    }
+
+    /// Minimises `cᵀ Q c + 2 bᵀ c` over `c = c_p + N z` (`b` of length n; `None` is
+    /// [`minimise`](Self::minimise)): `(NᵀQN) z = −Nᵀ(Q c_p + b)`. The linear term is an
+    /// objective on a quantity `r·c + f` with a part `f` no coefficient carries (the
+    /// hoisting crane's trolley beside its load path `d·a1`, `docs/theory.md` (T11.23)).
+    pub fn minimise_affine(
+        &self,
+        q: &DMatrix<f64>,
+        b: Option<&DVector<f64>>,
+    ) -> Result<DVector<f64>, CoreError> {
         if self.free() == 0 {
             return Ok(self.particular.clone());
         }
         let nq = q * &self.null_space;
         let h = self.null_space.transpose() * &nq;
-        let g = -(nq.transpose() * &self.particular);
+        let mut g = -(nq.transpose() * &self.particular);
+        if let Some(b) = b {
+            g -= self.null_space.transpose() * b;
+        }
         // symmetric diagonal scaling D H D (D = diag(h_ii)^-1/2): the objective's entries can
         // span hundreds of orders of magnitude (ω² tf² from 1e-300 to 1e300), which the SVD's
         // shifted QR iteration does not converge on

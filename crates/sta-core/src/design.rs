@@ -40,7 +40,7 @@ pub fn roomy_basis(conditions: usize) -> String {
 }
 
 /// Whether `a` and `b` ask the same derivative at the same instant for the same value.
-fn same_point_condition(a: &Condition, b: &Condition) -> bool {
+pub(crate) fn same_point_condition(a: &Condition, b: &Condition) -> bool {
     match (&a.functional, &b.functional) {
         (
             Functional::Point { tau, order },

@@ -87,14 +87,39 @@ fn step_peak_acceleration() -> f64 {
     420.0 / (25.0 * 5f64.sqrt())
 }
 
+/// Degrees below which the falling factorials `i!/(i−k)!` are tabulated.
+const TABULATED: usize = 16;
+
+/// `FALLING[i][k] = i!/(i−k)!` (0 for k > i): exact integers (15! < 2⁵³), so the table gives
+/// the very values a product computed at each call would.
+const FALLING: [[f64; TABULATED]; TABULATED] = {
+    let mut t = [[0.0; TABULATED]; TABULATED];
+    let mut i = 0;
+    while i < TABULATED {
+        let (mut k, mut f) = (0, 1u64);
+        while k <= i {
+            t[i][k] = f as f64;
+            f *= (i - k) as u64;
+            k += 1;
+        }
+        i += 1;
+    }
+    t
+};
+
 /// The value and the derivatives `out[k] = p^(k)(u)` of the polynomial `Σ c_i u^i`
 /// (monomial coefficients, lowest degree first).
 pub fn polynomial_derivatives(c: &[f64], u: f64, out: &mut [f64]) {
     for (k, o) in out.iter_mut().enumerate() {
-        // Horner on the k-th derivative's coefficients i!/(i−k)! c_i
+        // Horner on the k-th derivative's coefficients i!/(i−k)! c_i; the simulators call
+        // this at every right-hand side, so the factorials come from the table
         let mut acc = 0.0;
         for i in (k..c.len()).rev() {
-            let falling: f64 = ((i - k + 1)..=i).map(|j| j as f64).product();
+            let falling: f64 = if i < TABULATED {
+                FALLING[i][k]
+            } else {
+                ((i - k + 1)..=i).map(|j| j as f64).product()
+            };
             acc = acc * u + falling * c[i];
         }
         *o = acc;
@@ -287,6 +312,8 @@ pub struct HoistMove {
     rope: HoistProfile,
     g: f64,
     plant: Pendulum,
+    /// The ansatz's part of the load path (T11.21), added to `d·a1`; `None` for `d·a1` alone.
+    shape: Option<std::sync::Arc<path::PathShape>>,
 }
 
 impl HoistMove {
@@ -304,7 +331,13 @@ impl HoistMove {
             });
         }
         rope.check(g, None, None)?;
-        Ok(Self { mv, rope, g, plant })
+        Ok(Self {
+            mv,
+            rope,
+            g,
+            plant,
+            shape: None,
+        })
     }
 
     /// The move (d, tf).
@@ -322,9 +355,16 @@ impl HoistMove {
         self.g
     }
 
-    /// The load's path `d·a1(τ)` in powers of τ = t/tf, m (T11.6).
-    pub fn load_path_monomials(&self) -> Vec<f64> {
-        LOAD_PATH.iter().map(|c| c * self.mv.d()).collect()
+    /// The load's path in powers of τ = t/tf, m: `d·a1(τ)` (T11.6), plus a shaped path's y
+    /// (T11.21) when its ansatz has a faithful monomial form; `None` when it has not.
+    pub fn load_path_monomials(&self) -> Option<Vec<f64>> {
+        let mut a: Vec<f64> = LOAD_PATH.iter().map(|c| c * self.mv.d()).collect();
+        if let Some((ansatz, c)) = self.shape() {
+            let y = ansatz.monomial_coefficients(c)?;
+            a.resize(a.len().max(y.len()), 0.0);
+            a.iter_mut().zip(&y).for_each(|(a, y)| *a += y);
+        }
+        Some(a)
     }
 
     /// `out[k] = x_L^(k)(t)` (m/s^k) of the load's path, k < out.len() ≤ 10.
@@ -337,14 +377,18 @@ impl HoistMove {
             *o *= scale;
             scale /= tf;
         }
+        self.add_shape(tau, out);
     }
 
-    /// The jets of `x_L''` and of `1/(g − l'')` at `t`.
-    fn jets(&self, t: f64) -> (Jet, Jet, Jet, [f64; 6]) {
+    /// The jets of `x_L''` and of `1/(g − l'')` at `t`, with the rope's and the path's
+    /// derivatives, from the first `orders` (5 or 6) derivatives of both: 5 give the jets'
+    /// first three entries (all the angle and the acceleration need, on the simulators' hot
+    /// path), 6 the fourth too; the entries computed are the same either way.
+    fn jets(&self, t: f64, orders: usize) -> (Jet, Jet, Jet, [f64; 6]) {
         let mut xl = [0.0; 6];
-        self.load_path(t, &mut xl);
+        self.load_path(t, &mut xl[..orders]);
         let mut l = [0.0; 6];
-        self.rope.derivatives(t, &mut l);
+        self.rope.derivatives(t, &mut l[..orders]);
         let a: Jet = [xl[2], xl[3], xl[4], xl[5]];
         let w = jet_recip([self.g - l[2], -l[3], -l[4], -l[5]]);
         (a, w, [l[0], l[1], l[2], l[3]], xl)
@@ -353,16 +397,21 @@ impl HoistMove {
     /// The designed angle on the linear model, `θ = −x_L''/(g − l'')` (T11.3), with its first
     /// two derivatives (rad, rad/s, rad/s²).
     pub fn designed_angle(&self, t: f64) -> [f64; 3] {
-        let th = self.designed_angle_jet(t);
+        let th = self.angle_jet(t, 5);
         [th[0], th[1], th[2]]
     }
 
     /// [`designed_angle`](Self::designed_angle) with its third derivative (rad/s³).
     pub fn designed_angle_jet(&self, t: f64) -> [f64; 4] {
+        self.angle_jet(t, 6)
+    }
+
+    /// The angle's jet from `orders` derivatives of the path and the rope ([`Self::jets`]).
+    fn angle_jet(&self, t: f64, orders: usize) -> [f64; 4] {
         if t <= 0.0 || t >= self.mv.tf() {
             return [0.0; 4];
         }
-        let (a, w, _, _) = self.jets(t);
+        let (a, w, _, _) = self.jets(t, orders);
         let th = jet_mul(a, w);
         [-th[0], -th[1], -th[2], -th[3]]
     }
@@ -383,7 +432,7 @@ impl CartMotion for HoistMove {
                 ..CartState::default()
             };
         }
-        let (a, w, l, xl) = self.jets(t);
+        let (a, w, l, xl) = self.jets(t, 6);
         let p = jet_mul(jet_mul(l, a), w);
         CartState {
             position: xl[0] + p[0],
@@ -393,8 +442,29 @@ impl CartMotion for HoistMove {
         }
     }
 
+    /// [`cart`](CartMotion::cart)'s acceleration to the bit, from one derivative fewer.
+    fn acceleration(&self, t: f64) -> f64 {
+        if t <= 0.0 || t >= self.mv.tf() {
+            return 0.0;
+        }
+        let (a, w, l, xl) = self.jets(t, 5);
+        xl[2] + jet_mul(jet_mul(l, a), w)[2]
+    }
+
     fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
         out[0] = self.designed_angle(t);
+    }
+
+    /// The angle and the acceleration from one evaluation of the jets.
+    fn reference_and_acceleration(&self, t: f64, out: &mut [[f64; 3]]) -> f64 {
+        if t <= 0.0 || t >= self.mv.tf() {
+            out[0] = [0.0; 3];
+            return 0.0;
+        }
+        let (a, w, l, xl) = self.jets(t, 5);
+        let th = jet_mul(a, w);
+        out[0] = [-th[0], -th[1], -th[2]];
+        xl[2] + jet_mul(jet_mul(l, a), w)[2]
     }
 
     /// The hanging pendulum at the rope's initial length (the length is the rope's channel).
@@ -407,7 +477,10 @@ impl CartMotion for HoistMove {
     }
 
     fn label(&self) -> String {
-        "hoist".into()
+        match self.shape() {
+            Some((ansatz, _)) => format!("hoist {}", ansatz.name()),
+            None => "hoist".into(),
+        }
     }
 }
 
@@ -429,5 +502,6 @@ impl MultiChannelMotion for HoistMove {
     }
 }
 
+mod path;
 #[cfg(test)]
 mod tests;

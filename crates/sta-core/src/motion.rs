@@ -120,6 +120,16 @@ pub trait CartMotion: Send + Sync {
     /// for comparison plots. Zero outside `[0, tf]`.
     fn reference(&self, t: f64, out: &mut [[f64; 3]]);
 
+    /// [`reference`](CartMotion::reference) into `out` and
+    /// [`acceleration`](CartMotion::acceleration) returned, at one instant: a right-hand side in
+    /// the deviation form needs both, and a motion that computes them from common parts (the
+    /// hoisting crane's jets of the load path and the rope) overrides this to compute those
+    /// once. The figures must be those of the two calls, to the bit.
+    fn reference_and_acceleration(&self, t: f64, out: &mut [[f64; 3]]) -> f64 {
+        self.reference(t, out);
+        self.acceleration(t)
+    }
+
     /// Whether [`reference`](CartMotion::reference) is the exact model's own response to this
     /// motion (an exact-model design), rather than the linear model's (a linear design). The
     /// simulator then integrates the deviation from it by default, which is more accurate.

@@ -6,7 +6,7 @@
 //! (least acceleration energy); linear programs such as least peak acceleration live in the
 //! optimisation crate.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use crate::ansatz::Ansatz;
 use crate::kinematics::{CartQuantity, Kinematics};
@@ -38,14 +38,58 @@ impl Objective for AccelerationEnergy {
 /// `tf ∫₀¹ r(τ) r(τ)ᵀ dτ` for the row `r` of a cart quantity, by Gauss–Legendre quadrature
 /// with enough nodes to be exact for a polynomial basis.
 pub fn gram(kinematics: &Kinematics, ansatz: &dyn Ansatz, quantity: CartQuantity) -> DMatrix<f64> {
+    quadratic_of(
+        ansatz,
+        kinematics.tf,
+        |t, row| kinematics.row(ansatz, quantity, t, row),
+        |_| 0.0,
+    )
+    .q
+}
+
+/// `∫₀^tf (r·c + f)² dt = cᵀ Q c + 2 bᵀ c + e` of a quantity given by its row `r(τ)` in the
+/// coefficients and a part `f(τ)` no coefficient carries (SI units of the quantity squared
+/// times s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quadratic {
+    /// `Q = tf ∫₀¹ r rᵀ dτ`.
+    pub q: DMatrix<f64>,
+    /// `b = tf ∫₀¹ r f dτ`.
+    pub b: DVector<f64>,
+    /// `e = tf ∫₀¹ f² dτ`.
+    pub e: f64,
+}
+
+impl Quadratic {
+    /// The objective's value at `c`.
+    pub fn value(&self, c: &DVector<f64>) -> f64 {
+        c.dot(&(&self.q * c)) + 2.0 * self.b.dot(c) + self.e
+    }
+}
+
+/// [`Quadratic`] of the row map `row(τ, out)` (out of length `ansatz.len()`) and the free part
+/// `f(τ)`, by the quadrature of [`gram`] (a time-varying map such as the hoisting crane's
+/// trolley (T11.22) is sampled on the same nodes as a constant-coefficient one).
+pub fn quadratic_of(
+    ansatz: &dyn Ansatz,
+    tf: f64,
+    mut row: impl FnMut(f64, &mut [f64]),
+    mut f: impl FnMut(f64) -> f64,
+) -> Quadratic {
     let n = ansatz.len();
     let rule = GaussLegendre::new(ansatz.quadrature_nodes().max(n + 8));
     let mut q = DMatrix::zeros(n, n);
-    let mut row = vec![0.0; n];
+    let (mut b, mut e) = (DVector::zeros(n), 0.0);
+    let mut r = vec![0.0; n];
     for (&t, &w) in rule.nodes().iter().zip(rule.weights()) {
-        kinematics.row(ansatz, quantity, t, &mut row);
-        let r = nalgebra::DVector::from_column_slice(&row);
-        q.ger(w * kinematics.tf, &r, &r, 1.0);
+        row(t, &mut r);
+        let r = DVector::from_column_slice(&r);
+        q.ger(w * tf, &r, &r, 1.0);
+        let v = f(t);
+        if v != 0.0 {
+            b.axpy(w * tf * v, &r, 1.0);
+            e += w * tf * v * v;
+        }
     }
-    q
+    Quadratic { q, b, e }
 }

@@ -152,9 +152,9 @@ impl Designer {
     /// `(robust)` when robust.
     pub fn label(&self, plant: &PlantSpec) -> String {
         if self.choice.for_plant(plant).hoist.is_some() {
-            // the hoisting designs' own labels (`crate::hoist::HoistDesigned::name`)
-            let exact = self.choice.ansatz.as_deref() == Some("exact");
-            return if exact { "hoist exact" } else { "hoist" }.into();
+            // the hoisting designs' own labels (`crate::hoist::HoistPath::label`)
+            return crate::hoist::HoistPath::from_name(self.choice.ansatz.as_deref())
+                .map_or_else(|_| "hoist".into(), |p| p.label());
         }
         let mut name = self.choice.ansatz_for(plant);
         if self.choice.robust {

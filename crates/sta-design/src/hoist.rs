@@ -1,9 +1,13 @@
 //! The one place a hoisting move's design is chosen (`docs/theory.md` §11.1): the load path
-//! `d·a1(τ)` as the flat output (T11.6) — the linear design — or its exact-model counterpart
-//! (T11.13)–(T11.16). What has no meaning with a rope of changing length is refused by name.
+//! `d·a1(τ)` as the flat output (T11.6) — the linear design —, the load path `d·a1 + y` with y
+//! in any ansatz at least acceleration energy (T11.21)–(T11.23), or the exact-model counterpart
+//! of `d·a1` (T11.13)–(T11.16). What has no meaning with a rope of changing length is refused
+//! by name.
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
-use sta_core::{CartFigures, CartMotion, HoistError, HoistMove, HoistProfile, Move};
+use sta_core::{Ansatz, CartFigures, CartMotion, HoistError, HoistMove, HoistProfile, Move};
 use sta_exact::{ExactError, HoistExactDesign};
 use thiserror::Error;
 
@@ -98,12 +102,9 @@ impl HoistDesigned {
         }
     }
 
-    /// The design's name in reports.
-    pub fn name(&self) -> &'static str {
-        match self {
-            HoistDesigned::Linear(_) => "hoist",
-            HoistDesigned::Exact(_) => "hoist exact",
-        }
+    /// The design's name in reports (`hoist`, `hoist bernstein:16`, `hoist exact`).
+    pub fn name(&self) -> String {
+        self.motion().label()
     }
 }
 
@@ -123,19 +124,23 @@ impl DesignKind for HoistDesigned {
         let rope = self.rope();
         let (start, end) = rope.interval();
         let peaks = rope.peaks();
-        let (coefficients, of, newton) = match self {
+        let (monomials, of, newton) = match self {
             HoistDesigned::Linear(m) => (m.load_path_monomials(), "x_L", None),
-            HoistDesigned::Exact(m) => (m.coefficients().to_vec(), "theta", Some(m.iterations())),
+            HoistDesigned::Exact(m) => (None, "theta", Some(m.iterations())),
+        };
+        let energy = match self {
+            HoistDesigned::Linear(m) => m.acceleration_energy(),
+            HoistDesigned::Exact(_) => None,
         };
         DesignFigures {
-            coefficients: (of == "x_L").then(|| coefficients.clone()),
+            coefficients: monomials,
             coefficients_of: of,
-            basis_coefficients: BasisCoefficients::Basis(coefficients),
+            basis_coefficients: BasisCoefficients::Basis(self.stored_coefficients()),
             cart_coefficients: None,
             conditions: Vec::new(),
             condition_number: None,
-            objective: None,
-            objective_value: None,
+            objective: energy.map(|_| "accel-energy".to_string()),
+            objective_value: energy.map(|e| e.0),
             method: MethodFigures::Hoist {
                 rope_length_m: rope.initial(),
                 rope_length_final_m: rope.final_length(),
@@ -148,9 +153,14 @@ impl DesignKind for HoistDesigned {
         }
     }
 
+    /// `d·a1`'s monomials (m), a shaped path's y in its basis (m), the exact design's
+    /// corrections (rad).
     fn stored_coefficients(&self) -> Vec<f64> {
         match self {
-            HoistDesigned::Linear(m) => m.load_path_monomials(),
+            HoistDesigned::Linear(m) => match m.shape() {
+                Some((_, c)) => c.to_vec(),
+                None => m.load_path_monomials().unwrap_or_default(),
+            },
             HoistDesigned::Exact(m) => m.coefficients().to_vec(),
         }
     }
@@ -240,23 +250,69 @@ impl TrolleyLimits {
     }
 }
 
-/// Designs the hoisting move `mv` with the rope of `hoist` under gravity `g` (m/s²): the
-/// linear design, or with `exact` its exact-model counterpart; the trolley limits are checked
-/// on the design (the design is unique: a limit it breaks is refused, naming the peak).
+/// Which load path a hoisting design takes.
+#[derive(Clone)]
+pub enum HoistPath {
+    /// `d·a1(τ)` (T11.6), the one polynomial of the ten rest conditions.
+    Unique,
+    /// `d·a1 + y`, y in the ansatz at least acceleration energy of the trolley
+    /// (T11.21)–(T11.23).
+    Shaped(Arc<dyn Ansatz>),
+    /// The exact-model counterpart of `d·a1` (T11.13)–(T11.16).
+    Exact,
+}
+
+impl std::fmt::Debug for HoistPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.label())
+    }
+}
+
+impl HoistPath {
+    /// The path an `--ansatz` asks for: none or `poly7` for `d·a1`, `exact`, or a basis of
+    /// [`sta_core::bases::from_name`] for y; anything else is refused by name.
+    pub fn from_name(ansatz: Option<&str>) -> Result<Self, HoistDesignError> {
+        match ansatz {
+            None | Some("poly7") => Ok(HoistPath::Unique),
+            Some("exact") => Ok(HoistPath::Exact),
+            Some(name) => sta_core::bases::from_name(name)
+                .map(|a| HoistPath::Shaped(Arc::from(a)))
+                .map_err(|e| {
+                    HoistDesignError::Unsupported(format!(
+                        "--ansatz {name} is not available: the load path takes a basis ({}) or                          exact ({e})",
+                        sta_core::bases::KNOWN.join(", ")
+                    ))
+                }),
+        }
+    }
+
+    /// The design's label in reports: `hoist`, `hoist bernstein:16`, `hoist exact`.
+    pub fn label(&self) -> String {
+        match self {
+            HoistPath::Unique => "hoist".into(),
+            HoistPath::Shaped(a) => format!("hoist {}", a.name()),
+            HoistPath::Exact => "hoist exact".into(),
+        }
+    }
+}
+
+/// Designs the hoisting move `mv` with the rope of `hoist` under gravity `g` (m/s²) on the
+/// load path `path`; the trolley limits are checked on the design (a limit it breaks is
+/// refused, naming the peak: the limits do not shape the path).
 pub fn design_hoist(
     mv: Move,
     hoist: &HoistSpec,
     g: f64,
-    exact: bool,
+    path: &HoistPath,
     limits: TrolleyLimits,
 ) -> Result<HoistDesigned, HoistDesignError> {
     let rope = HoistProfile::new(hoist.l0, hoist.l1, hoist.start, hoist.end)?;
     rope.check(g, hoist.v_max, hoist.a_max)?;
     let linear = HoistMove::new(mv, rope, g)?;
-    let designed = if exact {
-        HoistDesigned::Exact(HoistExactDesign::solve(linear)?)
-    } else {
-        HoistDesigned::Linear(linear)
+    let designed = match path {
+        HoistPath::Unique => HoistDesigned::Linear(linear),
+        HoistPath::Shaped(ansatz) => HoistDesigned::Linear(linear.shaped(ansatz.clone())?),
+        HoistPath::Exact => HoistDesigned::Exact(HoistExactDesign::solve(linear)?),
     };
     if !limits.any() {
         return Ok(designed);

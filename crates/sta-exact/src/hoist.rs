@@ -146,6 +146,11 @@ impl HoistExactDesign {
     /// x0'' and x0''' of (T11.13) at t, with x0'''s derivatives in c.
     fn trolley(&self, t: f64) -> (f64, f64, [f64; 2], f64) {
         let (th, phis) = self.angle(t);
+        self.trolley_at(t, th, phis)
+    }
+
+    /// [`trolley`](Self::trolley) from the angle's jet and the corrections' at t.
+    fn trolley_at(&self, t: f64, th: [f64; 4], phis: [[f64; 3]; 2]) -> (f64, f64, [f64; 2], f64) {
         let mut l = [0.0; 3];
         self.linear.rope().derivatives(t, &mut l);
         let g = self.linear.g();
@@ -226,6 +231,16 @@ impl CartMotion for HoistExactDesign {
     fn reference(&self, t: f64, out: &mut [[f64; 3]]) {
         let (th, _) = self.angle(t);
         out[0] = [th[0], th[1], th[2]];
+    }
+
+    /// The angle and the acceleration (T11.13) from one evaluation of the angle.
+    fn reference_and_acceleration(&self, t: f64, out: &mut [[f64; 3]]) -> f64 {
+        let (th, phis) = self.angle(t);
+        out[0] = [th[0], th[1], th[2]];
+        if t <= 0.0 || t >= self.linear.movement().tf() {
+            return 0.0;
+        }
+        self.trolley_at(t, th, phis).0
     }
 
     fn reference_is_exact(&self) -> bool {

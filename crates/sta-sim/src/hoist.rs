@@ -161,18 +161,40 @@ pub fn simulate_hoist_at<M: CartMotion + ?Sized>(
     settings: &SimSettings,
     samples: &[f64],
 ) -> Result<(HoistOutcome, HoistTrace), SimError> {
-    hoist_runs(trolley, rope, g, settings, samples, true)
+    hoist_runs(trolley, rope, g, settings, samples, Models::Both)
 }
 
-/// The exact run and, `with_linear`, the linear one (else its figures are zero and the trace
-/// is empty: the exact model's figures alone were asked for).
+/// Which models a hoisting run integrates: a caller that reports one model's figures does not
+/// pay for the other's run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Models {
+    /// The exact model alone (the linear figures are zero).
+    Exact,
+    /// The linear model alone (the exact figures are zero).
+    Linear,
+    /// Both.
+    Both,
+}
+
+impl Models {
+    fn exact(self) -> bool {
+        self != Models::Linear
+    }
+
+    fn linear(self) -> bool {
+        self != Models::Exact
+    }
+}
+
+/// The runs of `models` (a model not run has zero figures; the trace is sampled only when
+/// both are).
 fn hoist_runs<M: CartMotion + ?Sized>(
     trolley: &M,
     rope: &HoistProfile,
     g: f64,
     settings: &SimSettings,
     samples: &[f64],
-    with_linear: bool,
+    models: Models,
 ) -> Result<(HoistOutcome, HoistTrace), SimError> {
     let tf = trolley.duration();
     if !(tf.is_finite() && tf > 0.0) {
@@ -189,26 +211,31 @@ fn hoist_runs<M: CartMotion + ?Sized>(
     };
     // exact model, deviation η = θ − θ_ref from the design's angle (T6.1)
     let mut exact_samples = Vec::with_capacity(samples.len());
-    let (e, max_eta_theta, fell, ev_exact) = run(
-        |t, eta, eta_dot| {
-            let r = reference(trolley, t);
-            let (th, thd) = (r[0] + eta, r[1] + eta_dot);
-            let [l, ld] = rope_at(t);
-            let u = trolley.acceleration(t);
-            (-u * th.cos() - 2.0 * ld * thd - g * th.sin()) / l - r[2]
-        },
-        |t, eta| reference(trolley, t)[0] + eta,
-        true,
-        tf,
-        settings,
-        samples,
-        &mut exact_samples,
-    )?;
+    let (e, max_eta_theta, fell, ev_exact) = if !models.exact() {
+        ([0.0; 2], 0.0, None, dop853::Counts::default())
+    } else {
+        run(
+            |t, eta, eta_dot| {
+                let mut r = [[0.0; 3]; 1];
+                let u = trolley.reference_and_acceleration(t, &mut r);
+                let r = r[0];
+                let (th, thd) = (r[0] + eta, r[1] + eta_dot);
+                let [l, ld] = rope_at(t);
+                (-u * th.cos() - 2.0 * ld * thd - g * th.sin()) / l - r[2]
+            },
+            |t, eta| reference(trolley, t)[0] + eta,
+            true,
+            tf,
+            settings,
+            samples,
+            &mut exact_samples,
+        )?
+    };
     let t_end = fell.unwrap_or(tf);
     let r = reference(trolley, t_end);
     let (theta_final, theta_dot_final) = (r[0] + e[0], r[1] + e[1]);
     let mut linear_samples = Vec::with_capacity(samples.len());
-    let (lin, linear_peak, _, ev_linear) = if !with_linear {
+    let (lin, linear_peak, _, ev_linear) = if !models.linear() {
         ([0.0; 2], 0.0, None, dop853::Counts::default())
     } else {
         run(
@@ -317,27 +344,28 @@ fn energy(l: f64, g: f64, theta: f64, theta_dot: f64) -> f64 {
 
 /// The [`Simulator`](crate::Simulator)'s figures of a hoisting run: the exact model's
 /// [`Outcome`], the linear model's [`LinearOutcome`] and the [`Trace`] at `samples`.
-/// Without `with_linear` the linear model is not run and its figures are zero (for
-/// [`Simulator::simulate`](crate::Simulator::simulate), which reports the exact model's).
+/// A model not in `models` is not run and its figures are zero (for
+/// [`Simulator::simulate`](crate::Simulator::simulate), which reports the exact model's, and
+/// [`Simulator::simulate_linear`](crate::Simulator::simulate_linear), the linear one's).
 pub(crate) fn simulator_run<M: CartMotion + ?Sized, P: Plant + ?Sized>(
     trolley: &M,
     rope: &HoistProfile,
     plant: &P,
     settings: &SimSettings,
     samples: &[f64],
-    with_linear: bool,
+    models: Models,
 ) -> Result<(Outcome, LinearOutcome, Trace), SimError> {
     let (rope, g) = rope_on(rope, plant, settings)?;
-    let (o, tr) = hoist_runs(trolley, &rope, g, settings, samples, with_linear)?;
+    let (o, tr) = hoist_runs(trolley, &rope, g, settings, samples, models)?;
     let l1 = rope.final_length();
-    let theta_error_estimate_deg = if settings.error_estimate {
+    let theta_error_estimate_deg = if settings.error_estimate && models.exact() {
         let tight = SimSettings {
             rtol: (settings.rtol / 100.0).max(1e-15),
             atol: (settings.atol / 100.0).max(crate::settings::MIN_ATOL / 100.0),
             max_steps: settings.max_steps.saturating_mul(4),
             ..*settings
         };
-        let (fine, _) = hoist_runs(trolley, &rope, g, &tight, &[], false)?;
+        let (fine, _) = hoist_runs(trolley, &rope, g, &tight, &[], Models::Exact)?;
         match (o.fictitious_angle_deg(), fine.fictitious_angle_deg()) {
             (Some(a), Some(b)) => Some((a - b).abs()),
             _ => None,

@@ -24,6 +24,7 @@ use crate::error::SimError;
 use crate::fictitious::FictitiousAngle;
 use crate::force::{self, ForceOf, StepLog};
 use crate::force_law::DesignedForce;
+use crate::hoist::Models;
 use crate::models::{ChainModel, Exact, Linear, Model, PendulumModel};
 use crate::outcome::{LinearOutcome, LinkTrace, Outcome, Stats, Trace};
 use crate::settings::{ErrorControl, Formulation, Method, SimSettings};
@@ -206,7 +207,7 @@ impl Simulator {
     {
         if let Some(rope) = motion.rope() {
             return self
-                .hoisting(motion, rope, plant, (q0, qd0), &[], false)
+                .hoisting(motion, rope, plant, (q0, qd0), &[], Models::Exact)
                 .map(|r| r.0);
         }
         let n = plant.coordinates();
@@ -278,7 +279,7 @@ impl Simulator {
         }
         let grid = instants;
         if let Some(rope) = motion.rope() {
-            return self.hoisting(motion, rope, plant, (&[], &[]), grid, true);
+            return self.hoisting(motion, rope, plant, (&[], &[]), grid, Models::Both);
         }
         let n = plant.coordinates();
         let (q0, qd0) = self.start(n)?;
@@ -384,15 +385,14 @@ impl Simulator {
     {
         if let Some(rope) = motion.rope() {
             return self
-                .hoisting(motion, rope, plant, (&[], &[]), &[], true)
+                .hoisting(motion, rope, plant, (&[], &[]), &[], Models::Linear)
                 .map(|r| r.1);
         }
         by_size!(plant.coordinates(), self.linear_run(motion, plant, None)).map(|r| r.0)
     }
 
     /// A hoisting move (`docs/theory.md` §11.1): the crane with the rope's length prescribed
-    /// (`crate::hoist`), from rest only, sampled at `instants`; the linear model too when
-    /// `with_linear`.
+    /// (`crate::hoist`), from rest only, sampled at `instants`, on the `models` asked for.
     fn hoisting<M, P>(
         &self,
         motion: &M,
@@ -400,7 +400,7 @@ impl Simulator {
         plant: &P,
         (q0, qd0): (&[f64], &[f64]),
         instants: &[f64],
-        with_linear: bool,
+        models: Models,
     ) -> Result<(Outcome, LinearOutcome, Trace), SimError>
     where
         M: CartMotion + ?Sized,
@@ -411,7 +411,7 @@ impl Simulator {
                 what: "starts from rest only",
             });
         }
-        crate::hoist::simulator_run(motion, rope, plant, &self.settings, instants, with_linear)
+        crate::hoist::simulator_run(motion, rope, plant, &self.settings, instants, models)
     }
 
     /// One exact run on the state of size `D = 2n`.

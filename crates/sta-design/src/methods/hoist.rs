@@ -1,59 +1,62 @@
 //! Hoisting during the move (`docs/theory.md` §11.1): the method a choice with a rope of
 //! changing length goes to, whatever its ansatz, so that no other method designs it as a
 //! constant-length crane. It designs through [`crate::hoist::design_hoist`], the one hoisting
-//! entry point: the load path `d·a1(τ)` (T11.6) or its exact-model counterpart
-//! (T11.13)–(T11.16), and refuses by name what has no meaning with a changing length yet.
+//! entry point: the load path `d·a1(τ)` (T11.6), `d·a1 + y` with y in any basis at least
+//! acceleration energy (T11.21)–(T11.23), or the exact-model counterpart of `d·a1`
+//! (T11.13)–(T11.16), and refuses by name what is not built for a changing length.
 
 use sta_core::{Orientation, Plant};
+use sta_optim::Objective;
 
 use super::{DesignJob, DesignMethod};
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
 use crate::error::DesignError;
-use crate::hoist::{design_hoist, HoistDesignError, TrolleyLimits};
+use crate::hoist::{design_hoist, HoistDesignError, HoistPath, TrolleyLimits};
 
 /// The hoisting crane's method.
 pub(crate) struct Hoist;
 
-/// Whether the ansatz asks for the exact design; `None` for one the hoisting move does not take.
-fn exact_asked(choice: &DesignChoice) -> Option<bool> {
-    match choice.ansatz.as_deref() {
-        None | Some("poly7") => Some(false),
-        Some("exact") => Some(true),
-        Some(_) => None,
-    }
-}
-
-/// The options a hoisting move does not take, refused by name.
-fn refuse_options(choice: &DesignChoice) -> Result<(), DesignError> {
+/// The options a hoisting move does not take, refused by name; the load path asked for.
+fn path_of(choice: &DesignChoice) -> Result<HoistPath, DesignError> {
+    let path = HoistPath::from_name(choice.ansatz.as_deref())?;
     let l = &choice.limits;
+    let objective = match (choice.objective, &path) {
+        (None | Some(Objective::AccelerationEnergy), HoistPath::Shaped(_)) | (None, _) => None,
+        (Some(Objective::AccelerationEnergy), _) => Some(
+            "--objective accel-energy (the load path d·a1 and the exact design are unique: a \
+             basis such as --ansatz bernstein:16 leaves freedom for it)",
+        ),
+        (Some(Objective::PeakAcceleration), _) => Some(
+            "--objective peak-accel (its linear program is built on a constant-length \
+             crane; accel-energy is the hoisting path's objective)",
+        ),
+        (Some(Objective::ForceEnergy), _) => {
+            Some("--objective force-energy (the hoisting crane has no cart mass)")
+        }
+    };
     let refusals = [
         (
             choice.robust,
-            "--robust (the load path d·a1 is the one design of the ten rest conditions, with \
-             no freedom left to spend on a length offset of the load below the hook; --plant-l \
-             simulates one)",
+            "--robust (insensitivity to the load's offset below the hook asks the end state \
+             of the linear model's sensitivity along the time-varying rope, which is not \
+             built; --plant-l simulates an offset)",
+        ),
+        (objective.is_some(), objective.unwrap_or_default()),
+        (
+            l.f_max.is_some(),
+            "--f-max (the hoisting crane has no cart mass)",
         ),
         (
-            choice.objective.is_some(),
-            "--objective (the design is unique)",
+            l.theta_max_deg.is_some(),
+            "--theta-max (the limits are checked on the trolley only)",
         ),
-        (l.f_max.is_some(), "--f-max"),
-        (l.theta_max_deg.is_some(), "--theta-max"),
         (choice.insensitive.is_some(), "--insensitive"),
     ];
     if let Some((_, what)) = refusals.iter().find(|(given, _)| *given) {
         return Err(HoistDesignError::Unsupported(format!("{what} is not available")).into());
     }
-    if exact_asked(choice).is_none() {
-        return Err(HoistDesignError::Unsupported(format!(
-            "--ansatz {} is not available: the load path d·a1 (the default) or exact (other \
-             ansatzes on the hoisting crane's time-varying flat model are not built)",
-            choice.ansatz.as_deref().unwrap_or_default()
-        ))
-        .into());
-    }
-    Ok(())
+    Ok(path)
 }
 
 impl DesignMethod for Hoist {
@@ -64,7 +67,7 @@ impl DesignMethod for Hoist {
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
         // refused here, not when the designer is made: a hoist to the plant's own length is
         // no hoisting (`DesignChoice::for_plant`), and then every option is today's
-        refuse_options(job.choice)?;
+        let path = path_of(job.choice)?;
         if !job.boundary.is_rest_to_rest(&job.mv) {
             return Err(DesignError::from(HoistDesignError::Unsupported(
                 "a hoisting move goes from rest at 0 to rest at d: no --start-* or --end-v".into(),
@@ -105,12 +108,11 @@ impl DesignMethod for Hoist {
             x_min: l.x_min,
             x_max: l.x_max,
         };
-        let exact = exact_asked(job.choice).unwrap_or(false);
         Ok(Designed::new(design_hoist(
             job.mv,
             &spec,
             pendulum.g(),
-            exact,
+            &path,
             limits,
         )?))
     }

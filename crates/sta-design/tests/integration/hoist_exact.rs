@@ -6,7 +6,7 @@
 
 use proptest::prelude::*;
 use sta_core::{CartMotion, Move};
-use sta_design::hoist::{design_hoist, HoistSpec, TrolleyLimits};
+use sta_design::hoist::{design_hoist, HoistPath, HoistSpec, TrolleyLimits};
 
 const G: f64 = 9.81;
 
@@ -62,7 +62,11 @@ fn design(l0: f64, l1: f64, d: f64, tf: f64, exact: bool) -> sta_design::hoist::
         Move::new(d, tf).unwrap(),
         &spec(l0, l1, tf),
         G,
-        exact,
+        if exact {
+            &HoistPath::Exact
+        } else {
+            &HoistPath::Unique
+        },
         TrolleyLimits::default(),
     )
     .unwrap()

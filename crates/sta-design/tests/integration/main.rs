@@ -6,5 +6,6 @@
 mod crane2d;
 mod design;
 mod hoist_exact;
+mod hoist_path;
 mod insensitive;
 mod optimal;
