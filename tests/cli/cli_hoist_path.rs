@@ -47,14 +47,31 @@ fn a_shaped_load_path_ends_at_rest_with_less_acceleration_energy() {
     let v = json(&hoisting(
         "simulate",
         &[
-            "--tf", "20", "--ansatz", "bernstein:16", "--rtol", "1e-12", "--atol", "1e-15",
-            "--format", "json",
+            "--tf",
+            "20",
+            "--ansatz",
+            "bernstein:16",
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-15",
+            "--format",
+            "json",
         ],
     ));
     assert_eq!(v["design"], "hoist bernstein:16");
-    assert!(v["linear_theta_final_rad"].as_f64().unwrap().abs() < 1e-11, "{v}");
-    assert!(v["linear_theta_dot_final_rad_s"].as_f64().unwrap().abs() < 1e-11, "{v}");
-    assert!((v["cart_final_m"].as_f64().unwrap() - 20.0).abs() < 1e-9, "{v}");
+    assert!(
+        v["linear_theta_final_rad"].as_f64().unwrap().abs() < 1e-11,
+        "{v}"
+    );
+    assert!(
+        v["linear_theta_dot_final_rad_s"].as_f64().unwrap().abs() < 1e-11,
+        "{v}"
+    );
+    assert!(
+        (v["cart_final_m"].as_f64().unwrap() - 20.0).abs() < 1e-9,
+        "{v}"
+    );
     let shaped = exported_energy(&["--ansatz", "bernstein:16"], 100.0);
     let unique = exported_energy(&[], 100.0);
     assert!(shaped < 0.99 * unique, "{shaped} vs {unique}");
@@ -65,7 +82,10 @@ fn a_shaped_load_path_ends_at_rest_with_less_acceleration_energy() {
     ));
     assert_eq!(d["objective"], "accel-energy");
     let reported = d["objective_value"].as_f64().unwrap();
-    assert!((reported - shaped).abs() < 1e-4 * shaped, "{reported} vs {shaped}");
+    assert!(
+        (reported - shaped).abs() < 1e-4 * shaped,
+        "{reported} vs {shaped}"
+    );
 }
 
 #[test]
@@ -83,7 +103,9 @@ fn every_command_takes_the_shaped_path() {
     };
     let sweep = String::from_utf8(run(
         "sweep",
-        &["--tf-min", "10", "--tf-max", "20", "--points", "3", "--format", "json"],
+        &[
+            "--tf-min", "10", "--tf-max", "20", "--points", "3", "--format", "json",
+        ],
     ))
     .unwrap();
     assert!(sweep.contains("tf_s"), "{sweep}");
@@ -96,7 +118,14 @@ fn every_command_takes_the_shaped_path() {
     let svg = crate::common::tmp("hoist_b16.svg");
     run(
         "animate",
-        &["--tf", "20", "--frames", "3", "--out", svg.to_str().unwrap()],
+        &[
+            "--tf",
+            "20",
+            "--frames",
+            "3",
+            "--out",
+            svg.to_str().unwrap(),
+        ],
     );
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
 }
@@ -113,8 +142,16 @@ fn what_is_not_built_for_a_hoisting_path_is_refused_by_name() {
         2,
         "peak-accel",
     );
-    fails(&sim(&["--ansatz", "bernstein:16", "--robust"]), 2, "--robust");
+    fails(
+        &sim(&["--ansatz", "bernstein:16", "--robust"]),
+        2,
+        "--robust",
+    );
     // d·a1 is unique: an objective has nothing to choose
     fails(&sim(&["--objective", "accel-energy"]), 2, "accel-energy");
-    fails(&sim(&["--ansatz", "exact:bernstein:16"]), 2, "exact:bernstein:16");
+    fails(
+        &sim(&["--ansatz", "exact:bernstein:16"]),
+        2,
+        "exact:bernstein:16",
+    );
 }
