@@ -23,18 +23,6 @@ pub(crate) struct Ends {
 }
 
 impl Ends {
-    /// No keyword given: rest to rest.
-    pub(crate) fn none() -> Self {
-        Self {
-            start_x: None,
-            start_v: None,
-            start_a: None,
-            start_theta_deg: None,
-            start_omega_deg_s: None,
-            end_v: None,
-        }
-    }
-
     /// Whether any of the keywords was given.
     pub(crate) fn given(&self) -> bool {
         [self.start_x, self.start_v, self.start_a, self.end_v]

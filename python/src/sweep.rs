@@ -4,10 +4,12 @@
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sta_design::{DesignChoice, Designer, PlantSpec};
+use sta_sim::Simulator;
 use sta_sweep::report::{OptimalTfReport, SweepParams, SweepReport};
 
+use crate::boundary::Ends;
 use crate::convert::{count, to_py};
-use crate::errors::{design_err, sweep_err};
+use crate::errors::{design_err, sim_err, sweep_err};
 use crate::plants::{plant_spec, true_plant};
 use crate::settings::{choice, simulator};
 
@@ -16,24 +18,36 @@ const MAX_POINTS: usize = 100_000;
 /// Most scan points chosen automatically.
 const MAX_AUTO_SCAN_POINTS: usize = 10_000;
 
-/// What a sweep or search designs and simulates: the case (design model, simulated plant, d)
-/// and the checked designer.
+/// What a sweep or search designs and simulates: the case (design model, simulated plant, d),
+/// the checked designer and the simulator, both between the start and end states when given.
 struct SweepSetup {
     case: sta_sweep::Case,
     truth_spec: PlantSpec,
     designer: Designer,
+    sim: Simulator,
 }
 
 fn sweep_setup(
     model: PlantSpec,
     truth_spec: PlantSpec,
-    d: f64,
+    (d, ends): (f64, &Ends),
     choice: DesignChoice,
+    sim: Simulator,
 ) -> PyResult<SweepSetup> {
+    let boundary = ends.boundary(d, model.links())?;
     let case = sta_sweep::Case::new(model.clone(), d)
         .and_then(|c| c.with_plant(truth_spec.clone()))
         .map_err(sweep_err)?;
-    let designer = Designer::new(choice).map_err(design_err)?;
+    let mut designer = Designer::new(choice).map_err(design_err)?;
+    // every duration's move starts and ends in the same states, and its run is judged by the
+    // end state, as `sta sweep --start-…` does
+    let sim = match &boundary {
+        Some(b) => {
+            designer = designer.with_ends(b.start.clone(), b.end.clone());
+            sim.between(b).map_err(sim_err)?
+        }
+        None => sim,
+    };
     // a choice no move could meet (a basis without room for robustness, an option the method
     // does not take) is an error once, not one failed point per duration
     designer.check_structure(&model).map_err(design_err)?;
@@ -41,6 +55,7 @@ fn sweep_setup(
         case,
         truth_spec,
         designer,
+        sim,
     })
 }
 
@@ -74,11 +89,18 @@ fn positive(name: &str, v: f64) -> PyResult<f64> {
 /// "theta_final_rad", "theta_dot_final_rad_s", "fell", "fell_at_s", "status" — "ok", "fell",
 /// "out_of_range" or "failed: reason") and "params". A point that cannot be designed is
 /// recorded in its status, not raised.
+///
+/// Every duration's move between two states takes the keywords of sta.design: `start_x` (m),
+/// `start_v` (m/s), `start_a` (m/s²), `start_theta_deg`, `start_omega_deg_s` (one per link)
+/// and `end_v` (m/s); each run starts at the start state and Θ is that of the end state's
+/// deviation, as `sta sweep --start-…` gives.
 #[pyfunction]
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d, tf_min,
     tf_max, points = 50, ansatz = None, objective = None, robust = false, v_max = None,
     a_max = None, j_max = None, x_min = None, x_max = None, theta_max = None, rtol = 1e-10,
-    atol = 1e-12, method = "dop853", high_accuracy = false, plant_l = None, plant_g = None))]
+    atol = 1e-12, method = "dop853", high_accuracy = false, plant_l = None, plant_g = None,
+    start_x = None, start_v = None, start_a = None, start_theta_deg = None,
+    start_omega_deg_s = None, end_v = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep(
     py: Python<'_>,
@@ -106,7 +128,21 @@ pub(crate) fn sweep(
     high_accuracy: bool,
     plant_l: Option<&Bound<'_, PyAny>>,
     plant_g: Option<f64>,
+    start_x: Option<f64>,
+    start_v: Option<f64>,
+    start_a: Option<f64>,
+    start_theta_deg: Option<Vec<f64>>,
+    start_omega_deg_s: Option<Vec<f64>>,
+    end_v: Option<f64>,
 ) -> PyResult<PyObject> {
+    let ends = Ends {
+        start_x,
+        start_v,
+        start_a,
+        start_theta_deg,
+        start_omega_deg_s,
+        end_v,
+    };
     let spec = plant_spec(plant, l, m, g, system)?;
     let truth_spec = true_plant(&spec, plant_l, None, plant_g)?;
     let sim = simulator(rtol, atol, method, high_accuracy, false)?;
@@ -116,12 +152,12 @@ pub(crate) fn sweep(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
-    let setup = sweep_setup(spec, truth_spec, d, choice)?;
+    let setup = sweep_setup(spec, truth_spec, (d, &ends), choice, sim)?;
     let tfs = sta_sweep::Grid::new("tf", tf_min, tf_max, points)
         .map_err(sweep_err)?
         .values();
     let pts = py
-        .allow_threads(|| sta_sweep::sweep_tf(&setup.designer, &setup.case, &tfs, &sim))
+        .allow_threads(|| sta_sweep::sweep_tf(&setup.designer, &setup.case, &tfs, &setup.sim))
         .map_err(sweep_err)?;
     let model = &setup.case.model;
     let params = SweepParams::new(
@@ -129,9 +165,9 @@ pub(crate) fn sweep(
         &setup.truth_spec,
         d,
         setup.designer.label(model),
-        sim.settings(),
+        setup.sim.settings(),
     );
-    to_py(py, &SweepReport::new(&pts, params, sim.settings()))
+    to_py(py, &SweepReport::new(&pts, params, setup.sim.settings()))
 }
 
 /// The duration of least Θ for the move by `d`: a scan of `scan_points` durations over
@@ -142,13 +178,16 @@ pub(crate) fn sweep(
 /// "tf_opt_s",
 /// "omega_tf_opt", "fictitious_angle_deg" (None when every duration falls or is out of range),
 /// "tf_opt_at_range_end", "local_minima" (dicts "tf_s", "omega_tf", "fictitious_angle_deg"),
-/// "simulations", "params".
+/// "simulations", "params". The start and end keywords of sta.sweep (`start_x`, …, `end_v`)
+/// give every duration's move the same two states.
 #[pyfunction]
 #[pyo3(signature = (plant = None, *, l = None, m = None, g = None, system = None, d,
     tf_min = None, tf_max = None, scan_points = None, xtol = 1e-6,
     ansatz = None, objective = None, robust = false, v_max = None, a_max = None, j_max = None,
     x_min = None, x_max = None, theta_max = None, rtol = 1e-10, atol = 1e-12,
-    method = "dop853", high_accuracy = false, plant_l = None, plant_g = None))]
+    method = "dop853", high_accuracy = false, plant_l = None, plant_g = None,
+    start_x = None, start_v = None, start_a = None, start_theta_deg = None,
+    start_omega_deg_s = None, end_v = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn optimal_tf(
     py: Python<'_>,
@@ -177,7 +216,21 @@ pub(crate) fn optimal_tf(
     high_accuracy: bool,
     plant_l: Option<&Bound<'_, PyAny>>,
     plant_g: Option<f64>,
+    start_x: Option<f64>,
+    start_v: Option<f64>,
+    start_a: Option<f64>,
+    start_theta_deg: Option<Vec<f64>>,
+    start_omega_deg_s: Option<Vec<f64>>,
+    end_v: Option<f64>,
 ) -> PyResult<PyObject> {
+    let ends = Ends {
+        start_x,
+        start_v,
+        start_a,
+        start_theta_deg,
+        start_omega_deg_s,
+        end_v,
+    };
     let spec = plant_spec(plant, l, m, g, system)?;
     let truth_spec = true_plant(&spec, plant_l, None, plant_g)?;
     let sim = simulator(rtol, atol, method, high_accuracy, false)?;
@@ -201,10 +254,10 @@ pub(crate) fn optimal_tf(
     let choice = choice(
         ansatz, objective, robust, v_max, a_max, j_max, x_min, x_max, theta_max,
     )?;
-    let setup = sweep_setup(spec, truth_spec, d, choice)?;
+    let setup = sweep_setup(spec, truth_spec, (d, &ends), choice, sim)?;
     let search = sta_sweep::TfSearch::new(tf_min, tf_max, points, xtol).map_err(sweep_err)?;
     let r = py
-        .allow_threads(|| sta_sweep::optimal_tf(&setup.designer, &setup.case, &search, &sim))
+        .allow_threads(|| sta_sweep::optimal_tf(&setup.designer, &setup.case, &search, &setup.sim))
         .map_err(sweep_err)?;
     let model = &setup.case.model;
     let params = SweepParams::new(
@@ -212,7 +265,7 @@ pub(crate) fn optimal_tf(
         &setup.truth_spec,
         d,
         setup.designer.label(model),
-        sim.settings(),
+        setup.sim.settings(),
     );
     to_py(py, &OptimalTfReport::new(&r, omega, &search, params))
 }

@@ -157,6 +157,12 @@ fn columns_dict<'py>(
 /// "fell" a bool array), and "draws", each run's drawn errors ("run", "seed",
 /// "length_factor", "theta0_deg" of shape (runs, links)).
 ///
+/// A move between two states (`docs/theory.md` §12.1) takes the keywords of sta.design,
+/// `start_x` (m), `start_v` (m/s), `start_a` (m/s²), `start_theta_deg` and
+/// `start_omega_deg_s` (one per link), as `sta track --start-…`: every run starts at the start
+/// state (the angles then instead of `theta0_deg`), as does a Protocol designed between two
+/// states. `end_v` is refused: after tf the tracker holds the cart at d.
+///
 /// A fall is reported ("fell": True), not raised; with `raise_on_fall=True` (one run only) a
 /// fall of the tracked run raises sta.Fell (attributes fell_at_s and result). ValueError for
 /// bad input, NoSolution when the design, the Riccati equation or an integration fails.
@@ -167,7 +173,8 @@ fn columns_dict<'py>(
     plant_g = None, settle = None, q_cart = 1.0, q_angle = 1.0, r = 1.0, theta0_deg = None,
     noise_deg = 0.0, seed = 0, rate = None, delay_ms = 0.0, push_at = None, push_rad_s = None,
     drive_a_max = None, drive_v_max = None, input = "acceleration", drive_f_max = None, runs = None, l_error_std = 0.0, theta0_std_deg = 0.0, success_deg = 1.0,
-    raise_on_fall = false, measure = "full"))]
+    raise_on_fall = false, measure = "full", start_x = None, start_v = None, start_a = None,
+    start_theta_deg = None, start_omega_deg_s = None, end_v = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn track(
     py: Python<'_>,
@@ -211,6 +218,12 @@ pub(crate) fn track(
     success_deg: f64,
     raise_on_fall: bool,
     measure: &str,
+    start_x: Option<f64>,
+    start_v: Option<f64>,
+    start_a: Option<f64>,
+    start_theta_deg: Option<Vec<f64>>,
+    start_omega_deg_s: Option<Vec<f64>>,
+    end_v: Option<f64>,
 ) -> PyResult<PyObject> {
     if runs.is_some() && raise_on_fall {
         return Err(PyValueError::new_err(
@@ -237,13 +250,15 @@ pub(crate) fn track(
             )))
         }
     };
+    let theta0_deg = per_link_deg("theta0_deg", theta0_deg)?;
+    let theta0_given = theta0_deg.is_some();
     let builder = TrackOptions::builder()
         .measure(measure)
         .settle(settle)
         .q_cart(q_cart)
         .q_angle(q_angle)
         .r(r)
-        .theta0_deg(per_link_deg("theta0_deg", theta0_deg)?)
+        .theta0_deg(theta0_deg)
         .noise_deg(noise_deg)
         .seed(seed)
         .rate(rate)
@@ -286,7 +301,14 @@ pub(crate) fn track(
         "",
         "track",
         (d, tf),
-        &crate::boundary::Ends::none(),
+        &crate::boundary::Ends {
+            start_x,
+            start_v,
+            start_a,
+            start_theta_deg,
+            start_omega_deg_s,
+            end_v,
+        },
         || {
             Ok((
                 plant_spec(plant, l, m, g, system)?,
@@ -300,6 +322,21 @@ pub(crate) fn track(
     let truth = true_spec.build().map_err(design_err)?;
     let design_plant = protocol.spec.plant.build().map_err(design_err)?;
     let limits = protocol.spec.choice.limits;
+    // a move designed between two states is tracked from its start state, as `sta track
+    // --start-…` and `--load` of its design file do; its start angles also size the
+    // observer's first uncertainty
+    let boundary = protocol.spec.boundary.as_ref();
+    let start_theta = boundary.map_or(&[][..], |b| &b.start.theta[..]);
+    let builder = if start_theta.is_empty() {
+        builder
+    } else if theta0_given {
+        return Err(PyValueError::new_err(
+            "give the initial angles once: start_theta_deg= (or a Protocol designed from a \
+             swinging start) or theta0_deg=",
+        ));
+    } else {
+        builder.theta0_deg(Some(start_theta.iter().map(|r| r.to_degrees()).collect()))
+    };
     let plan = builder
         .track(limits.x_min, limits.x_max)
         .build()
@@ -310,7 +347,13 @@ pub(crate) fn track(
         options.params(&*design_plant),
     );
     let motion: Arc<dyn CartMotion> = Arc::new(SharedMotion(protocol.designed.clone()));
-    let trial = options.trial(&*design_plant);
+    let trial = match boundary {
+        Some(b) => options
+            .trial(&*design_plant)
+            .starting_at(b)
+            .map_err(track_err)?,
+        None => options.trial(&*design_plant),
+    };
     let run = py.allow_threads(|| -> Result<_, TrackError> {
         let tracking = options.tracking(motion)?;
         match plan.monte_carlo {

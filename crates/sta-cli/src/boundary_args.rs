@@ -157,13 +157,7 @@ impl BoundaryArgs {
         self.track_checks(theta0_given)?;
         Ok(match self.ends()? {
             None => trial,
-            Some((start, _)) if start.theta.is_empty() => {
-                trial.cart0(start.x, start.v).omega0(start.omega)
-            }
-            Some((start, _)) => trial
-                .cart0(start.x, start.v)
-                .omega0(start.omega)
-                .theta0(start.theta),
+            Some((start, end)) => trial.starting_at(&Boundary { start, end })?,
         })
     }
 

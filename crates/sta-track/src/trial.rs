@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use sta_core::Plant;
+use sta_core::{Boundary, Plant};
 
 use crate::error::{non_negative, positive, TrackError};
 use crate::model::PlantScales;
@@ -194,6 +194,29 @@ impl Trial {
     pub fn omega0(mut self, rad_s: Vec<f64>) -> Self {
         self.omega0 = rad_s;
         self
+    }
+
+    /// Started at the start state of a move between two states (`docs/theory.md` §12.1),
+    /// where the reference designed from it starts: the cart's position (m) and velocity
+    /// (m/s), each link's angle (rad; kept as set when the boundary gives none) and rate
+    /// (rad/s); the start acceleration is the reference's first command. A boundary that
+    /// arrives moving (`end.v` ≠ 0) is refused: after tf the tracker holds the cart at d.
+    pub fn starting_at(self, boundary: &Boundary) -> Result<Self, TrackError> {
+        if boundary.end.v != 0.0 {
+            return Err(TrackError::InvalidInput {
+                name: "end-v",
+                value: boundary.end.v,
+                reason: "a tracked run holds the cart at d after the move: it takes the start \
+                         state, not an arrival velocity",
+            });
+        }
+        let start = &boundary.start;
+        let trial = self.cart0(start.x, start.v).omega0(start.omega.clone());
+        Ok(if start.theta.is_empty() {
+            trial
+        } else {
+            trial.theta0(start.theta.clone())
+        })
     }
 
     /// A kick of `rate` rad/s on the last link's rate at `at` s (`--push-at`, `--push-rad-s`).

@@ -200,6 +200,12 @@ def design(
     x_min: Optional[float] = None,
     x_max: Optional[float] = None,
     theta_max: Optional[float] = None,
+    start_x: Optional[float] = None,
+    start_v: Optional[float] = None,
+    start_a: Optional[float] = None,
+    start_theta_deg: Optional[Sequence[float]] = None,
+    start_omega_deg_s: Optional[Sequence[float]] = None,
+    end_v: Optional[float] = None,
 ) -> Protocol:
     """Designs a move by d metres in tf seconds on a plant (a Pendulum/Chain, or the keywords
     l, m, g, system). ansatz: "poly7", "poly:N", "fourier:N", "bernstein:N", "exact",
@@ -236,6 +242,12 @@ def simulate(
     error_estimate: bool = False,
     trace_points: Optional[int] = None,
     raise_on_fall: bool = False,
+    start_x: Optional[float] = None,
+    start_v: Optional[float] = None,
+    start_a: Optional[float] = None,
+    start_theta_deg: Optional[Sequence[float]] = None,
+    start_omega_deg_s: Optional[Sequence[float]] = None,
+    end_v: Optional[float] = None,
 ) -> Result:
     """Simulates a Protocol (or the move designed from the keywords of design) on the exact
     model and the linear one (an exact design, or high_accuracy, in the deviation form, as the
@@ -271,6 +283,12 @@ def sweep(
     high_accuracy: bool = False,
     plant_l: Optional[float] = None,
     plant_g: Optional[float] = None,
+    start_x: Optional[float] = None,
+    start_v: Optional[float] = None,
+    start_a: Optional[float] = None,
+    start_theta_deg: Optional[Sequence[float]] = None,
+    start_omega_deg_s: Optional[Sequence[float]] = None,
+    end_v: Optional[float] = None,
 ) -> Result:
     """Theta against tf at evenly spaced durations (single pendulum). Keys of
     ``sta sweep --format json``: points (tf_s, fictitious_angle_deg, theta_final_rad,
@@ -303,6 +321,12 @@ def optimal_tf(
     high_accuracy: bool = False,
     plant_l: Optional[float] = None,
     plant_g: Optional[float] = None,
+    start_x: Optional[float] = None,
+    start_v: Optional[float] = None,
+    start_a: Optional[float] = None,
+    start_theta_deg: Optional[Sequence[float]] = None,
+    start_omega_deg_s: Optional[Sequence[float]] = None,
+    end_v: Optional[float] = None,
 ) -> Result:
     """The duration of least Theta (single pendulum): scan, then Brent refinement of every local
     minimum. Keys of ``sta optimal-tf --format json``: tf_opt_s, omega_tf_opt,
@@ -350,6 +374,12 @@ def track(
     success_deg: float = 1.0,
     raise_on_fall: bool = False,
     measure: Literal["full", "angle"] = "full",
+    start_x: Optional[float] = None,
+    start_v: Optional[float] = None,
+    start_a: Optional[float] = None,
+    start_theta_deg: Optional[Sequence[float]] = None,
+    start_omega_deg_s: Optional[Sequence[float]] = None,
+    end_v: Optional[float] = None,
 ) -> Result:
     """The move under realistic errors on the exact true plant, three ways: open loop,
     feedforward + time-varying LQR ("tracked") and the time-invariant LQR alone ("lqr_only");
