@@ -20,7 +20,7 @@ use std::time::Instant;
 use sta_core::{Boundary, CartMotion, Chain, EndState, Move, Orientation, Plant};
 use sta_ocp::{EndAcceleration, OcpObjective, OcpSettings, OptimalControl, OptimalMotion};
 use sta_optim::Limits;
-use sta_plot::{AnimationSettings, LineChart, Panel, Scene, Series};
+use sta_plot::{AnimationSettings, LineChart, LineStyle, Panel, Scene, Series};
 use sta_sim::{FallRule, SimSettings, Simulator, Trace};
 
 /// One case of the benchmark.
@@ -119,27 +119,69 @@ fn rerun(
     Ok((outcome, trace))
 }
 
+/// Samples of the force on the cart, N, at `samples` instants of [0, tf]: the exact force
+/// (T10.20) of the solution as it is interpolated — its C¹ cubic input and the exact model's
+/// angles along it — so the curve is the solution's, not a polyline through its knots. The
+/// ends are taken from inside the move: the motion is at rest outside [0, tf], and with free
+/// end accelerations its acceleration jumps there.
+fn force_profile(
+    motion: &OptimalMotion,
+    plant: &dyn Plant,
+    samples: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let tf = motion.duration();
+    let inside = 1e-9 * tf;
+    let n = plant.coordinates();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut reference = vec![[0.0; 3]; n];
+    (0..samples)
+        .map(|k| {
+            let t = tf * k as f64 / (samples - 1) as f64;
+            let at = t.clamp(inside, tf - inside);
+            let cart = motion.cart(at);
+            motion.reference(at, &mut reference);
+            for (i, r) in reference.iter().enumerate() {
+                (q[i], qd[i]) = (r[0], r[1]);
+            }
+            plant.acceleration(&q, &qd, cart.acceleration, &mut qdd);
+            let f = plant
+                .cart_force(&q, &qd, &qdd, cart.velocity, cart.acceleration)
+                .unwrap_or(f64::NAN);
+            (t, f)
+        })
+        .unzip()
+}
+
 fn pictures(
     motion: &OptimalMotion,
+    plant: &dyn Plant,
     trace: &Trace,
     dir: &std::path::Path,
 ) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(dir)?;
+    let (t, f) = force_profile(motion, plant, 801);
+    let tf = motion.duration();
+    // both limits in one series (a non-finite point breaks the line): one colour, one entry
+    let limits = Series::new(
+        "|F| = 20 N",
+        vec![
+            (0.0, F_MAX),
+            (tf, F_MAX),
+            (f64::NAN, f64::NAN),
+            (0.0, -F_MAX),
+            (tf, -F_MAX),
+        ],
+    )
+    .style(LineStyle::Dashed);
     let force = Panel::new("", "t (s)", "F (N)")
-        .with(Series::from_xy("F, exact model", &trace.t, &trace.force_n))
-        .with(Series::from_xy(
-            "|F| = 20 N",
-            &[0.0, motion.duration()],
-            &[F_MAX, F_MAX],
-        ))
-        .with(Series::from_xy(
-            "",
-            &[0.0, motion.duration()],
-            &[-F_MAX, -F_MAX],
-        ));
+        .with(Series::from_xy("F, exact model", &t, &f))
+        .with(limits);
     let png = dir.join("swing_up_force.png");
     LineChart::single(force)
         .title("swing-up: least ∫F² dt, |F| ≤ 20 N, 1 m in 2 s")
+        // twice the default size: a bitmap's lines are not smoothed, and the picture is shown
+        // scaled down, where the curve's pixel steps vanish
+        .size(1600, 1120)
         .write_png(&png)?;
     println!("wrote {}", png.display());
     let angles: Vec<Vec<f64>> = (0..trace.t.len())
@@ -223,7 +265,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             format!("{}/{}", r.intervals, r.iterations),
         );
         if case.links == 1 && case.force {
-            pictures(&motion, &trace, &dir)?;
+            pictures(&motion, &*p, &trace, &dir)?;
         }
     }
     Ok(())
