@@ -161,7 +161,14 @@ pub fn simulate_hoist_at<M: CartMotion + ?Sized>(
     settings: &SimSettings,
     samples: &[f64],
 ) -> Result<(HoistOutcome, HoistTrace), SimError> {
-    hoist_runs(trolley.as_cart_motion(), rope, g, settings, samples, Models::Both)
+    hoist_runs(
+        trolley.as_cart_motion(),
+        rope,
+        g,
+        settings,
+        samples,
+        Models::Both,
+    )
 }
 
 /// Which models a hoisting run integrates: a caller that reports one model's figures does not
