@@ -18,7 +18,9 @@ use crate::args::{Format, ModelArgs, MoveArgs, SimArgs};
 use crate::cmd_design::cart_rows;
 use crate::design::DesignChoice;
 use crate::error::CliError;
-use crate::min_time_verdict::{broken_limit, infeasible_here, provably_infeasible};
+use crate::min_time_verdict::{
+    broken_limit, infeasible_here, no_solution_advice, provably_infeasible,
+};
 use crate::output::{emit, num, print_json, print_table};
 
 /// Arguments of `sta min-time`.
@@ -617,38 +619,6 @@ type LadderStep = Result<(f64, (DesignChoice, MinTime)), String>;
 
 /// The lower bound's name in reports.
 const BANG_BANG: &str = "time-optimal bang-bang profile under the limits";
-
-/// What to say when no duration up to --tf-max is feasible: the closest Θ reached, and the
-/// design that ends at rest on the exact model.
-fn no_solution_advice(
-    closest: Option<(f64, f64)>,
-    choice: &DesignChoice,
-    spec: &PlantSpec,
-) -> String {
-    let mut out = String::new();
-    if let Some((theta, tf)) = closest {
-        out.push_str(&format!(
-            "; the least Θ reached was {} deg at tf = {} s",
-            num(theta),
-            num(tf)
-        ));
-    }
-    let exact = choice
-        .ansatz
-        .as_deref()
-        .is_some_and(|a| a.starts_with("exact") || sta_design::optimal::is_optimal_name(a));
-    if closest.is_some() && !exact {
-        out.push_str(&format!(
-            "; the exact design ends at rest on the {}: --ansatz exact",
-            if spec.links() == 1 {
-                "exact model"
-            } else {
-                "exact chain (by multiple shooting)"
-            }
-        ));
-    }
-    out
-}
 
 fn describe_limits(
     choice: &DesignChoice,

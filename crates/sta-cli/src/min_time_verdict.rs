@@ -1,7 +1,8 @@
 //! The verdicts of `sta min-time` on one duration (`docs/theory.md` §4.6): whether a design
 //! breaks a limit, measured independently of the optimiser's own grid; which failures of a
 //! design say "infeasible at this tf" (and so let the search go on) rather than stop it; and
-//! the limits that no duration can meet (`docs/theory.md` §4.7), refused before any search.
+//! the limits that no duration can meet (`docs/theory.md` §4.7), refused before any search; and
+//! what to say when no duration is feasible.
 
 use sta_core::{CartFigures, Orientation, Verdict};
 use sta_design::PlantSpec;
@@ -119,4 +120,36 @@ pub(crate) fn provably_infeasible(choice: &DesignChoice, p: &PlantSpec, d: f64) 
         }
     }
     None
+}
+
+/// What to say when no duration up to --tf-max is feasible: the closest Θ reached, and the
+/// design that ends at rest on the exact model.
+pub(crate) fn no_solution_advice(
+    closest: Option<(f64, f64)>,
+    choice: &DesignChoice,
+    spec: &PlantSpec,
+) -> String {
+    let mut out = String::new();
+    if let Some((theta, tf)) = closest {
+        out.push_str(&format!(
+            "; the least Θ reached was {} deg at tf = {} s",
+            num(theta),
+            num(tf)
+        ));
+    }
+    let exact = choice
+        .ansatz
+        .as_deref()
+        .is_some_and(|a| a.starts_with("exact") || sta_design::optimal::is_optimal_name(a));
+    if closest.is_some() && !exact {
+        out.push_str(&format!(
+            "; the exact design ends at rest on the {}: --ansatz exact",
+            if spec.links() == 1 {
+                "exact model"
+            } else {
+                "exact chain (by multiple shooting)"
+            }
+        ));
+    }
+    out
 }

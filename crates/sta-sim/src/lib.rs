@@ -24,6 +24,7 @@ mod hermite;
 pub mod hoist;
 mod models;
 mod outcome;
+mod run;
 mod settings;
 mod simulator;
 mod tracker;
