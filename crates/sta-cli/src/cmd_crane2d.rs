@@ -584,31 +584,10 @@ fn table(r: &Crane2dReport) -> Result<(), CliError> {
         head.push(row("shooting residual", num(s.residual), ""));
     }
     print_table("2-D move", &head)?;
-    let axis = |c: &CartFigures| {
-        format!(
-            "{}, {}, {}",
-            num(c.peak_velocity),
-            num(c.peak_acceleration),
-            num(c.peak_jerk)
-        )
-    };
-    let m = &r.magnitude;
+    let axis = |c: &CartFigures| [c.peak_velocity, c.peak_acceleration, c.peak_jerk];
     print_table(
         "trolley: peak speed, acceleration, jerk",
-        &[
-            row("x axis", axis(&r.cart_x), "m/s, m/s^2, m/s^3"),
-            row("y axis", axis(&r.cart_y), "m/s, m/s^2, m/s^3"),
-            row(
-                "magnitude",
-                format!(
-                    "{}, {}, {}",
-                    num(m.velocity_m_s),
-                    num(m.acceleration_m_s2),
-                    num(m.jerk_m_s3)
-                ),
-                "m/s, m/s^2, m/s^3",
-            ),
-        ],
+        &peak_rows(axis(&r.cart_x), axis(&r.cart_y), &r.magnitude),
     )?;
     let swing = |e: &SwingEnd| {
         format!(
@@ -637,4 +616,31 @@ fn table(r: &Crane2dReport) -> Result<(), CliError> {
             row("max rope angle (exact)", num(r.max_rope_angle_deg), "deg"),
         ],
     )
+}
+
+/// The rows of a trolley's peaks table: peak speed, acceleration and jerk of the x axis, the y
+/// axis (each `[m/s, m/s², m/s³]`) and the vector's magnitude.
+pub(crate) fn peak_rows(
+    x: [f64; 3],
+    y: [f64; 3],
+    magnitude: &MagnitudePeaks,
+) -> Vec<(String, String, &'static str)> {
+    let m = magnitude;
+    [
+        ("x axis", x),
+        ("y axis", y),
+        (
+            "magnitude",
+            [m.velocity_m_s, m.acceleration_m_s2, m.jerk_m_s3],
+        ),
+    ]
+    .into_iter()
+    .map(|(label, [v, a, j])| {
+        (
+            label.to_string(),
+            format!("{}, {}, {}", num(v), num(a), num(j)),
+            "m/s, m/s^2, m/s^3",
+        )
+    })
+    .collect()
 }

@@ -15,7 +15,7 @@ use sta_core::{CartFigures, Deadline};
 use sta_sweep::{kinematic_lower_bound, min_time, MinTime, MinTimeSearch, Verdict};
 
 use crate::args::Format;
-use crate::cmd_crane2d::{MagnitudePeaks, Move2d};
+use crate::cmd_crane2d::{peak_rows, MagnitudePeaks, Move2d};
 use crate::cmd_min_time::MinTimeArgs;
 use crate::error::CliError;
 use crate::min_time_verdict::{infeasible_here, CHECK_RTOL};
@@ -451,35 +451,15 @@ fn table(r: &Report2d) -> Result<(), CliError> {
     ));
     rows.push(row("design attempts", r.attempts.to_string(), ""));
     print_table("result", &rows)?;
-    let peaks = |a: &AxisPeaks| {
-        format!(
-            "{}, {}, {}",
-            num(a.velocity_m_s),
-            num(a.acceleration_m_s2),
-            num(a.jerk_m_s3)
-        )
-    };
-    let m = &r.magnitude;
+    let peaks = |a: &AxisPeaks| [a.velocity_m_s, a.acceleration_m_s2, a.jerk_m_s3];
+    let mut rows = peak_rows(peaks(&r.peaks_x), peaks(&r.peaks_y), &r.magnitude);
+    rows.push(row(
+        "final excitation Θ (exact)",
+        r.fictitious_angle_deg.map_or("out of range".into(), num),
+        "deg",
+    ));
     print_table(
         "trolley at the least tf: peak speed, acceleration, jerk",
-        &[
-            row("x axis", peaks(&r.peaks_x), "m/s, m/s^2, m/s^3"),
-            row("y axis", peaks(&r.peaks_y), "m/s, m/s^2, m/s^3"),
-            row(
-                "magnitude",
-                format!(
-                    "{}, {}, {}",
-                    num(m.velocity_m_s),
-                    num(m.acceleration_m_s2),
-                    num(m.jerk_m_s3)
-                ),
-                "m/s, m/s^2, m/s^3",
-            ),
-            row(
-                "final excitation Θ (exact)",
-                r.fictitious_angle_deg.map_or("out of range".into(), num),
-                "deg",
-            ),
-        ],
+        &rows,
     )
 }
