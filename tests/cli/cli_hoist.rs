@@ -1,7 +1,7 @@
 //! `sta simulate` of a hoisting move (`docs/theory.md` §11.1): the command, its exact
 //! design, the refusals, and that a final length equal to the initial one is today's path.
 
-use crate::common;
+use crate::common::{self, hoisting};
 
 use common::{fails, json, ok};
 
@@ -148,25 +148,6 @@ fn the_trace_has_the_rope_columns() {
     assert_eq!(last[0], 20.0);
     assert_eq!(last[7], 3.0);
     assert_eq!(last[8], 0.0);
-}
-
-/// The move in another command: `sta CMD --l 8 --l-final 3 --d 20 --tf 20 --system hanging`.
-fn hoisting(cmd: &'static str, extra: &[&str]) -> Vec<&'static str> {
-    let mut a: Vec<&'static str> = vec![
-        cmd,
-        "--l",
-        "8",
-        "--l-final",
-        "3",
-        "--d",
-        "20",
-        "--system",
-        "hanging",
-    ];
-    for e in extra {
-        a.push(Box::leak(e.to_string().into_boxed_str()));
-    }
-    a
 }
 
 /// The trolley of (T11.4) written out again from the polynomials of (T11.6) and (T11.8):

@@ -3,26 +3,7 @@
 //! less acceleration energy than `d·a1` (this test integrates the exported trolley itself),
 //! every command takes it, and what is not built is refused in one line.
 
-use crate::common::{fails, json, ok};
-
-/// `sta CMD --l 8 --l-final 3 --d 20 --system hanging` plus `extra`.
-fn hoisting(cmd: &'static str, extra: &[&str]) -> Vec<&'static str> {
-    let mut a: Vec<&'static str> = vec![
-        cmd,
-        "--l",
-        "8",
-        "--l-final",
-        "3",
-        "--d",
-        "20",
-        "--system",
-        "hanging",
-    ];
-    for e in extra {
-        a.push(Box::leak(e.to_string().into_boxed_str()));
-    }
-    a
-}
+use crate::common::{fails, hoisting, json, ok};
 
 /// `∫ x0''² dt` by the trapezoidal rule on an export's `a_m_s2` column at `rate` Hz.
 fn exported_energy(extra: &[&str], rate: f64) -> f64 {

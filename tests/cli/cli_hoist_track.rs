@@ -6,25 +6,9 @@
 
 use crate::common::{self, fails, json};
 
-/// `sta track --l 8 --l-final 3 --d 20 --tf 20 --system hanging` plus `extra`, as JSON.
+/// `sta CMD --l 8 --l-final 3 --d 20 --tf 20 --system hanging` plus `extra`.
 fn hoisting(cmd: &'static str, extra: &[&str]) -> Vec<&'static str> {
-    let mut a: Vec<&'static str> = vec![
-        cmd,
-        "--l",
-        "8",
-        "--l-final",
-        "3",
-        "--d",
-        "20",
-        "--tf",
-        "20",
-        "--system",
-        "hanging",
-    ];
-    for e in extra {
-        a.push(Box::leak(e.to_string().into_boxed_str()));
-    }
-    a
+    common::hoisting(cmd, &[&["--tf", "20"], extra].concat())
 }
 
 fn f(v: &serde_json::Value) -> f64 {

@@ -85,6 +85,26 @@ pub fn fails_with(args: &[&str], code: i32) -> String {
     fails(args, code, "")
 }
 
+/// The hoisting move of the hoisting tests, `sta CMD --l 8 --l-final 3 --d 20 --system hanging`
+/// (the rope from 8 m to 3 m while the trolley moves 20 m), plus `extra`.
+pub fn hoisting(cmd: &'static str, extra: &[&str]) -> Vec<&'static str> {
+    let mut a: Vec<&'static str> = vec![
+        cmd,
+        "--l",
+        "8",
+        "--l-final",
+        "3",
+        "--d",
+        "20",
+        "--system",
+        "hanging",
+    ];
+    for e in extra {
+        a.push(Box::leak(e.to_string().into_boxed_str()));
+    }
+    a
+}
+
 /// A path named `name` in a temporary directory of this test binary and process.
 pub fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!(

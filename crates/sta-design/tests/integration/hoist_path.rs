@@ -6,53 +6,9 @@
 
 use proptest::prelude::*;
 use sta_core::{CartMotion, Move};
-use sta_design::hoist::{
-    design_hoist, HoistDesignError, HoistDesigned, HoistPath, HoistSpec, TrolleyLimits,
-};
+use sta_design::hoist::{design_hoist, HoistDesignError, HoistDesigned, HoistPath, TrolleyLimits};
 
-const G: f64 = 9.81;
-
-/// The rope (T11.8) over the whole move, written out: `(l, l')`.
-fn rope(l0: f64, l1: f64, tf: f64, t: f64) -> (f64, f64) {
-    let u = (t / tf).clamp(0.0, 1.0);
-    let s = 35.0 * u.powi(4) - 84.0 * u.powi(5) + 70.0 * u.powi(6) - 20.0 * u.powi(7);
-    let ds = 140.0 * u.powi(3) * (1.0 - u).powi(3) / tf;
-    (l0 + (l1 - l0) * s, (l1 - l0) * ds)
-}
-
-/// RK4 with `n` fixed steps of `(x0, x0', θ, θ')` on the linear model (T11.2) under the
-/// design's trolley acceleration.
-fn rk4_linear(motion: &dyn CartMotion, l0: f64, l1: f64, n: usize) -> [f64; 4] {
-    let tf = motion.duration();
-    let f = |t: f64, y: [f64; 4]| {
-        let (l, ld) = rope(l0, l1, tf, t);
-        let u = motion.acceleration(t);
-        [y[1], u, y[3], (-u - 2.0 * ld * y[3] - G * y[2]) / l]
-    };
-    let h = tf / n as f64;
-    let mut y = [0.0f64; 4];
-    let add = |y: [f64; 4], k: [f64; 4], s: f64| [0, 1, 2, 3].map(|j| y[j] + s * k[j]);
-    for i in 0..n {
-        let t = i as f64 * h;
-        let k1 = f(t, y);
-        let k2 = f(t + h / 2.0, add(y, k1, h / 2.0));
-        let k3 = f(t + h / 2.0, add(y, k2, h / 2.0));
-        let k4 = f(t + h, add(y, k3, h));
-        y = [0, 1, 2, 3].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
-    }
-    y
-}
-
-fn spec(l0: f64, l1: f64, tf: f64) -> HoistSpec {
-    HoistSpec {
-        l0,
-        l1,
-        start: 0.0,
-        end: tf,
-        v_max: None,
-        a_max: None,
-    }
-}
+use crate::hoist_reference::{rk4, spec, G};
 
 fn design(
     ansatz: Option<&str>,
@@ -146,7 +102,7 @@ fn the_trolley_starts_and_ends_at_rest_and_the_linear_model_too() {
             assert!(s.velocity.abs() < tol, "{name} {t}: {s:?}");
             assert!(s.acceleration.abs() < tol, "{name} {t}: {s:?}");
         }
-        let y = rk4_linear(m, l0, l1, 40_000);
+        let y = rk4(m, l0, l1, false, 40_000);
         let rest = tol.max(1e-12);
         assert!(y[2].abs() < rest && y[3].abs() < rest, "{name}: {y:?}");
         assert!(
@@ -245,7 +201,7 @@ proptest! {
         let l1 = l0 * ratio;
         let shaped = design(Some("bernstein:14"), (l0, l1, d, tf), TrolleyLimits::default())
             .unwrap();
-        let y = rk4_linear(shaped.motion(), l0, l1, 20_000);
+        let y = rk4(shaped.motion(), l0, l1, false, 20_000);
         prop_assert!(y[2].abs() < 1e-11 && y[3].abs() < 1e-11, "{:?}", y);
         prop_assert!((y[0] - d).abs() < 1e-8 * d && y[1].abs() < 1e-9, "{:?}", y);
         let unique = design(None, (l0, l1, d, tf), TrolleyLimits::default()).unwrap();

@@ -7,5 +7,6 @@ mod crane2d;
 mod design;
 mod hoist_exact;
 mod hoist_path;
+mod hoist_reference;
 mod insensitive;
 mod optimal;
