@@ -3,6 +3,7 @@
 //! its `mod` line here; proptest keeps a module's failures in `../proptest-regressions/NAME.txt`
 //! and insta its snapshots in `snapshots/integration__NAME__*.snap`.
 
+mod dense_output;
 mod force_input;
 mod observer;
 mod replan;
