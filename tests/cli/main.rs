@@ -33,6 +33,7 @@ mod cli_min_time_chain;
 mod cli_pictures;
 mod cli_plants;
 mod cli_plot_beside;
+mod cli_plot_pictures;
 mod cli_props;
 mod cli_replan;
 mod cli_reports;

@@ -118,3 +118,4 @@ pub fn tmp(name: &str) -> PathBuf {
 
 pub mod json_diff;
 pub mod measured;
+pub mod svg;
