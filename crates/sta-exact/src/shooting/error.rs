@@ -158,8 +158,8 @@ pub enum ShootingError {
 
 impl ShootingError {
     /// What the error says about the input: a bad option and a grid too large for the SQP are
-    /// [`Verdict::Input`]; no trajectory found is [`Verdict::NoSolution`]
-    /// ([`Verdict::TimeBudget`] when the budget stopped it).
+    /// [`Verdict::Input`](sta_core::Verdict::Input); no trajectory found is [`Verdict::NoSolution`](sta_core::Verdict::NoSolution)
+    /// ([`Verdict::TimeBudget`](sta_core::Verdict::TimeBudget) when the budget stopped it).
     pub fn verdict(&self) -> sta_core::Verdict {
         use sta_core::Verdict;
         match self {

@@ -32,10 +32,12 @@ mod integrate;
 mod protocol;
 mod robust;
 mod segments;
+mod settings;
 mod sqp;
 mod variational;
 
 pub use continuation::Continuation;
-pub use design::{ShootingDesign, ShootingSettings, MAX_UNKNOWNS};
+pub use design::{ShootingDesign, MAX_UNKNOWNS};
 pub use error::{ShootingError, ShootingFailure};
 pub use protocol::{ShootingProtocol, ShootingReport, ShootingStatus, ShootingSummary};
+pub use settings::ShootingSettings;
