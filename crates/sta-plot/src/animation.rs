@@ -73,7 +73,7 @@ pub struct Scene {
 /// Text of the frames at 480 px wide, px (plotters' size: a line with brackets inks 0.75 of
 /// it, 12 px); never below [`MIN_TEXT_PX`].
 pub(crate) const TEXT_PX: f64 = 16.0;
-/// The smallest text of a frame, px: a title too long for its lines at [`TEXT_PX`] wraps
+/// The smallest text of a frame, px: a title too long for its lines at the frame's 16 px text wraps
 /// instead of shrinking below it.
 pub const MIN_TEXT_PX: f64 = 15.0;
 /// Blank border of the drawing inside its frame, px at 480 px wide: the load, the cart and

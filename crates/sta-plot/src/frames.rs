@@ -213,7 +213,7 @@ pub trait Animated {
         })
     }
 
-    /// Writes an SVG strip of frames ([`Scene::draw_strip`]), text as paths.
+    /// Writes an SVG strip of frames ([`Scene::draw_strip`](crate::Scene::draw_strip)), text as paths.
     fn write_svg_strip(
         &self,
         path: &Path,
@@ -226,7 +226,7 @@ pub trait Animated {
         crate::svg_text::write_svg(path, size, |root| self.draw_strip(&root, frames, cols))
     }
 
-    /// Writes a PNG strip of frames ([`Scene::draw_strip`]).
+    /// Writes a PNG strip of frames ([`Scene::draw_strip`](crate::Scene::draw_strip)).
     fn write_png_strip(
         &self,
         path: &Path,

@@ -2,7 +2,7 @@
 //! under a prescribed trolley, on the exact model `l θ'' + 2 l' θ' + g sin θ = −x0'' cos θ`
 //! (`docs/theory.md` (T11.1)) and the linear one (T11.2), through the crate's DOP853.
 //!
-//! The length varies in time, so these are not [`Plant`](sta_core::Plant)s (whose right-hand
+//! The length varies in time, so these are not [`Plant`]s (whose right-hand
 //! side has no time): the rope is a second input channel, read from its
 //! [`HoistProfile`]. The exact model is integrated in the deviation form from the design's
 //! own angle (T6.1), the linear one directly, so that a linear design's rest at the end is

@@ -121,8 +121,9 @@ impl ObserverSettings {
     }
 }
 
-/// The Kalman filter of (T14.30)–(T14.39) along a tracker's reference: [`step`](Self::step)
-/// takes the measurement of one sample and the command sent then, and leaves the estimate.
+/// The Kalman filter of (T14.30)–(T14.39) along a tracker's reference: [`update`](Self::update)
+/// takes the measurement of one sample and leaves the estimate, [`commanded`](Self::commanded)
+/// the command sent then.
 #[derive(Debug, Clone)]
 pub struct Kalman<'a> {
     tracker: &'a Tvlqr,

@@ -232,7 +232,7 @@ impl Trial {
     }
 
     /// Keeps the trajectory (the start and every accepted step, at most `(tf + settle)/400`
-    /// apart) in [`Run::samples`] (default off).
+    /// apart) in [`Run::samples`](crate::Run::samples) (default off).
     pub fn record(mut self, on: bool) -> Self {
         self.record = on;
         self

@@ -4,7 +4,7 @@
 //!
 //! A [`Protocol`] is evaluable at any `t` (cart position, velocity, acceleration, jerk; y and
 //! its derivatives; the designed coordinates), sampled on request, and serialisable. Every
-//! quantity is evaluated without cancellation ([`crate::evaluation`]); the simulator's hot
+//! quantity is evaluated without cancellation (the crate's `evaluation` module); the simulator's hot
 //! paths (x0'' and the designed coordinates) are Chebyshev series through those values, formed
 //! once, which keeps the right-hand side to a few dozen flops.
 

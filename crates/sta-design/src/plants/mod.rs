@@ -1,6 +1,6 @@
 //! The registered plant kinds (`docs/theory.md` §7, §10): one file per kind, one line each in
-//! [`KINDS`]. Everything the front ends do with a plant goes through its
-//! [`PlantKind`](crate::PlantKind), so a kind registered here works in every command and in
+//! `KINDS`. Everything the front ends do with a plant goes through its
+//! [`PlantKind`], so a kind registered here works in every command and in
 //! Python without another edit (`docs/custom-plant.md`).
 
 mod chain;
