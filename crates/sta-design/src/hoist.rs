@@ -1,18 +1,23 @@
 //! The one place a hoisting move's design is chosen (`docs/theory.md` §11.1): the load path
 //! `d·a1(τ)` as the flat output (T11.6) — the linear design —, the load path `d·a1 + y` with y
-//! in any ansatz at least acceleration energy (T11.21)–(T11.23), or the exact-model counterpart
-//! of `d·a1` (T11.13)–(T11.16). What has no meaning with a rope of changing length is refused
-//! by name.
+//! in any ansatz at least acceleration energy (T11.21)–(T11.23) or, under the trolley's limits
+//! or at least peak acceleration, by the optimiser (T11.24)–(T11.26), or the exact-model
+//! counterpart of `d·a1` (T11.13)–(T11.16). What has no meaning with a rope of changing length
+//! is refused by name.
 
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 use sta_core::{Ansatz, CartFigures, CartMotion, HoistError, HoistMove, HoistProfile, Move};
 use sta_exact::{ExactError, HoistExactDesign};
+use sta_optim::{Limits, Objective, OptimError};
 use thiserror::Error;
 
 use crate::designed::DesignKind;
 use crate::report::{BasisCoefficients, DesignFigures, MethodFigures};
+
+mod trolley;
+pub use trolley::shape_load_path;
 
 /// Why a hoisting design is refused or not found.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -23,13 +28,16 @@ pub enum HoistDesignError {
     /// The exact design found no solution.
     #[error(transparent)]
     Exact(#[from] ExactError),
+    /// The optimiser of a shaped path found no solution or proved the limits infeasible.
+    #[error(transparent)]
+    Optim(#[from] OptimError),
     /// A design option that the hoisting move does not take.
     #[error("with hoisting (--l-final), {0}")]
     Unsupported(String),
     /// The unique design breaks a trolley limit.
     #[error(
         "the hoisting design breaks --{limit}: its peak is {peak:.6} {unit} > {max} {unit} \
-         (a longer tf lowers it)"
+         ({hint})"
     )]
     Limit {
         /// The limit's flag name.
@@ -40,10 +48,13 @@ pub enum HoistDesignError {
         max: f64,
         /// Unit.
         unit: &'static str,
+        /// What would meet it.
+        hint: &'static str,
     },
     /// The unique design's trolley leaves the rail's range.
     #[error(
-        "the hoisting design breaks --{limit}: the trolley reaches {reached:.6} m ({bound} m)"
+        "the hoisting design breaks --{limit}: the trolley reaches {reached:.6} m ({bound} m; \
+         {hint})"
     )]
     Range {
         /// The limit's flag name.
@@ -52,6 +63,8 @@ pub enum HoistDesignError {
         reached: f64,
         /// The limit, m.
         bound: f64,
+        /// What would meet it.
+        hint: &'static str,
     },
 }
 
@@ -63,6 +76,7 @@ impl HoistDesignError {
         match self {
             HoistDesignError::Hoist(e) => e.verdict(),
             HoistDesignError::Exact(e) => e.verdict(),
+            HoistDesignError::Optim(e) => e.verdict(),
             HoistDesignError::Unsupported(_) => sta_core::Verdict::Input,
             HoistDesignError::Limit { .. } | HoistDesignError::Range { .. } => {
                 sta_core::Verdict::Infeasible
@@ -128,8 +142,8 @@ impl DesignKind for HoistDesigned {
             HoistDesigned::Linear(m) => (m.load_path_monomials(), "x_L", None),
             HoistDesigned::Exact(m) => (None, "theta", Some(m.iterations())),
         };
-        let energy = match self {
-            HoistDesigned::Linear(m) => m.acceleration_energy(),
+        let objective = match self {
+            HoistDesigned::Linear(m) => m.path_objective(),
             HoistDesigned::Exact(_) => None,
         };
         DesignFigures {
@@ -139,8 +153,8 @@ impl DesignKind for HoistDesigned {
             cart_coefficients: None,
             conditions: Vec::new(),
             condition_number: None,
-            objective: energy.map(|_| "accel-energy".to_string()),
-            objective_value: energy.map(|e| e.0),
+            objective: objective.map(|o| o.0.to_string()),
+            objective_value: objective.map(|o| o.1),
             method: MethodFigures::Hoist {
                 rope_length_m: rope.initial(),
                 rope_length_final_m: rope.final_length(),
@@ -227,36 +241,14 @@ impl HoistChoice {
     }
 }
 
-/// Trolley limits checked on the unique design (m/s, m/s², m/s³, m).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TrolleyLimits {
-    /// Limit on |x0'|, m/s.
-    pub v_max: Option<f64>,
-    /// Limit on |x0''|, m/s².
-    pub a_max: Option<f64>,
-    /// Limit on |x0'''|, m/s³.
-    pub j_max: Option<f64>,
-    /// Least trolley position, m.
-    pub x_min: Option<f64>,
-    /// Greatest trolley position, m.
-    pub x_max: Option<f64>,
-}
-
-impl TrolleyLimits {
-    fn any(&self) -> bool {
-        [self.v_max, self.a_max, self.j_max, self.x_min, self.x_max]
-            .iter()
-            .any(Option::is_some)
-    }
-}
-
 /// Which load path a hoisting design takes.
 #[derive(Clone)]
 pub enum HoistPath {
     /// `d·a1(τ)` (T11.6), the one polynomial of the ten rest conditions.
     Unique,
     /// `d·a1 + y`, y in the ansatz at least acceleration energy of the trolley
-    /// (T11.21)–(T11.23).
+    /// (T11.21)–(T11.23), or by the optimiser under the trolley's limits or at least peak
+    /// acceleration (T11.24)–(T11.26).
     Shaped(Arc<dyn Ansatz>),
     /// The exact-model counterpart of `d·a1` (T11.13)–(T11.16).
     Exact,
@@ -296,25 +288,62 @@ impl HoistPath {
     }
 }
 
+/// What a load path without freedom (`d·a1`, the exact design) says of a limit it breaks.
+const UNIQUE_HINT: &str =
+    "a longer tf lowers it, and a basis such as --ansatz bernstein:16 shapes the load path under it";
+/// The exact design's hint: it corrects `d·a1`, whose limits a longer move lowers.
+const EXACT_HINT: &str = "a longer tf lowers it";
+
 /// Designs the hoisting move `mv` with the rope of `hoist` under gravity `g` (m/s²) on the
-/// load path `path`; the trolley limits are checked on the design (a limit it breaks is
-/// refused, naming the peak: the limits do not shape the path).
+/// load path `path`, at least `objective` under the trolley's `limits` (m/s, m/s², m/s³, m;
+/// θ-max in degrees on the linear model's angle). A shaped path takes them through the
+/// optimiser (T11.24)–(T11.26) (its limits no basis coefficients meet are infeasible, naming
+/// them); the unique paths take no objective and no θ-max, and their trolley limits are
+/// checked (a limit they break is refused, naming the peak and suggesting a basis).
 pub fn design_hoist(
     mv: Move,
     hoist: &HoistSpec,
     g: f64,
     path: &HoistPath,
-    limits: TrolleyLimits,
+    limits: Limits,
+    objective: Objective,
 ) -> Result<HoistDesigned, HoistDesignError> {
     let rope = HoistProfile::new(hoist.l0, hoist.l1, hoist.start, hoist.end)?;
     rope.check(g, hoist.v_max, hoist.a_max)?;
     let linear = HoistMove::new(mv, rope, g)?;
-    let designed = match path {
-        HoistPath::Unique => HoistDesigned::Linear(linear),
-        HoistPath::Shaped(ansatz) => HoistDesigned::Linear(linear.shaped(ansatz.clone())?),
-        HoistPath::Exact => HoistDesigned::Exact(HoistExactDesign::solve(linear)?),
+    let unique = |what: &str| {
+        HoistDesignError::Unsupported(format!(
+            "{what} is not available for {} (the load path is unique: a basis such as \
+             --ansatz bernstein:16 leaves freedom for it)",
+            path.label()
+        ))
     };
-    if !limits.any() {
+    let (designed, hint) = match path {
+        HoistPath::Shaped(ansatz) => {
+            let m = if limits.is_empty() && objective == Objective::AccelerationEnergy {
+                linear.shaped(ansatz.clone())?
+            } else {
+                shape_load_path(linear, ansatz.clone(), limits, objective)?.0
+            };
+            // the optimiser measured its limits on its own check grid
+            return Ok(HoistDesigned::Linear(m));
+        }
+        _ if objective != Objective::AccelerationEnergy => {
+            return Err(unique(&format!("--objective {objective}")));
+        }
+        _ if limits.theta_max_deg.is_some() => return Err(unique("--theta-max")),
+        _ if limits.f_max.is_some() => {
+            return Err(HoistDesignError::Unsupported(
+                "--f-max is not available (the hoisting crane has no cart mass)".into(),
+            ))
+        }
+        HoistPath::Unique => (HoistDesigned::Linear(linear), UNIQUE_HINT),
+        HoistPath::Exact => (
+            HoistDesigned::Exact(HoistExactDesign::solve(linear)?),
+            EXACT_HINT,
+        ),
+    };
+    if limits.is_empty() {
         return Ok(designed);
     }
     let figures = CartFigures::measure(designed.motion(), CartFigures::DEFAULT_POINTS);
@@ -333,6 +362,7 @@ pub fn design_hoist(
                 limit,
                 reached,
                 bound,
+                hint,
             });
         }
     }
@@ -347,6 +377,7 @@ pub fn design_hoist(
                 peak,
                 max,
                 unit,
+                hint,
             });
         }
     }

@@ -17,7 +17,10 @@
 //!   conditions per mode;
 //! - a residual bound over a range of a mismatched parameter (T7.10)–(T7.12) through
 //!   [`OptimisedDesign::insensitive`]: a second-order cone per sampled true plant
-//!   ([`Insensitivity`]).
+//!   ([`Insensitivity`]);
+//! - any motion affine in its coefficients with rows of its own ([`AffineMap`], the hoisting
+//!   crane's trolley (T11.22)) through [`AffineDesign`]: the same objectives and limits by the
+//!   same machinery.
 //!
 //! The true peaks are measured on the finished motion on a check grid at least ten times finer
 //! than the constraint grid and reported; a limit that cannot be met is an
@@ -25,8 +28,9 @@
 //!
 //! The crate is laid out by concern: [`design`] drives a solve; `problem` assembles the free
 //! coordinates and inequality rows, `cutting` solves one problem by cutting planes, `solver`
-//! calls Clarabel, `exchange` checks the finished motion and refines, `diagnose` proves and
-//! names infeasible limits; [`report`] and [`measure`] say what came out.
+//! calls Clarabel, `refine` runs the exchange rounds, `exchange` checks the finished motion and
+//! refines, `diagnose` proves and names infeasible limits; [`affine`] drives a solve for an
+//! [`AffineMap`]; [`report`] and [`measure`] say what came out.
 //!
 //! ```
 //! use sta_core::{Chain, Move, Orientation, Pendulum};
@@ -64,6 +68,7 @@
 
 #![warn(missing_docs)]
 
+pub mod affine;
 mod certificate;
 mod cutting;
 pub mod design;
@@ -77,12 +82,14 @@ pub mod limits;
 pub mod measure;
 pub mod objective;
 mod problem;
+mod refine;
 pub mod report;
 pub mod request;
 pub mod sensitivity;
 pub mod settings;
 mod solver;
 
+pub use affine::{AffineDesign, AffineMap, AffineSolution};
 pub use design::OptimisedDesign;
 pub use error::{OptimError, SolverFailure};
 pub use force::ForceEnergy;

@@ -58,10 +58,26 @@ impl Samples {
     /// [0, tf], so that a quantity that steps at an end (poly7's jerk) counts with its
     /// one-sided value, not the rest outside.
     pub(crate) fn take(protocol: &Protocol, points: usize) -> Self {
+        Self::of_motion(
+            protocol,
+            &|tau| protocol.output(tau, 0),
+            protocol.plant().cart_force_model(),
+            points,
+        )
+    }
+
+    /// Samples any cart `motion` at `points` evenly spaced τ as [`Self::take`] does, with its
+    /// designed output `output(τ)` and the force of `model` when given.
+    pub(crate) fn of_motion(
+        motion: &dyn CartMotion,
+        output_of: &dyn Fn(f64) -> f64,
+        model: Option<sta_core::CartForceModel>,
+        points: usize,
+    ) -> Self {
         let points = points.max(3);
-        let tf = protocol.duration();
+        let tf = motion.duration();
         let inside = 1e-12;
-        let n = protocol.plant().coordinates();
+        let n = motion.plant().coordinates();
         let taus: Vec<f64> = (0..points)
             .map(|i| i as f64 / (points - 1) as f64)
             .collect();
@@ -70,19 +86,18 @@ impl Samples {
         let mut output = Vec::with_capacity(points);
         let mut coordinates = vec![Vec::with_capacity(points); n];
         let mut r = vec![[0.0; 3]; n];
-        let model = protocol.plant().cart_force_model();
         let mut force = Vec::with_capacity(if model.is_some() { points } else { 0 });
         for &tau in &taus {
             let tau_in = tau.clamp(inside, 1.0 - inside);
-            let c = protocol.cart(tau_in * tf);
+            let c = motion.cart(tau_in * tf);
             for (v, x) in cart
                 .iter_mut()
                 .zip([c.position, c.velocity, c.acceleration, c.jerk])
             {
                 v.push(x);
             }
-            output.push(protocol.output(tau_in, 0));
-            protocol.reference(tau_in * tf, &mut r);
+            output.push(output_of(tau_in));
+            motion.reference(tau_in * tf, &mut r);
             for (v, q) in coordinates.iter_mut().zip(&r) {
                 v.push(q[0]);
             }

@@ -8,7 +8,9 @@
 //! redundant or identically met conditions could make singular. Every bounded quantity is a
 //! row `r(τ)` with value `r·c` ([`Kinematics::row`] for the cart, (T7.4);
 //! [`Kinematics::coordinate_row`] for each coordinate of the plant, (T7.5)), hence `r N z + r c_p`
-//! in the free coordinates.
+//! in the free coordinates. A motion whose quantities are affine in the coefficients with
+//! rows of its own ([`AffineMap`], the hoisting crane's trolley (T11.22)) gives its rows and
+//! offsets `r·c + o(τ)` instead, hence `r N z + r c_p + o`.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -18,6 +20,7 @@ use nalgebra::{DMatrix, DVector};
 use sta_core::builder::Reduction;
 use sta_core::{Ansatz, CartForceModel, CartQuantity, Kinematics};
 
+use crate::affine::AffineMap;
 use crate::limits::{LimitKind, Limits};
 use crate::settings::OptimSettings;
 
@@ -53,6 +56,14 @@ impl Quantity {
         }
     }
 }
+
+/// The cart quantities by order of derivative.
+const CART: [CartQuantity; 4] = [
+    CartQuantity::Position,
+    CartQuantity::Velocity,
+    CartQuantity::Acceleration,
+    CartQuantity::Jerk,
+];
 
 /// What to minimise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,13 +135,26 @@ impl Rows {
     }
 }
 
+/// Where a problem's rows come from.
+pub(crate) enum RowMap<'a> {
+    /// The plant's flat form: the cart (T7.4) and the coordinates (T7.5), linear in c.
+    Plant(Kinematics),
+    /// A map of its own, affine in c.
+    Affine(&'a dyn AffineMap),
+}
+
 /// Everything the Clarabel problems of one design share: scalings, the grid, the rows.
 pub(crate) struct Problem<'a> {
-    pub kin: Kinematics,
+    pub map: RowMap<'a>,
+    /// The move's duration, s.
+    pub tf: f64,
     pub ansatz: &'a dyn Ansatz,
     pub red: &'a Reduction,
     /// The quadratic objective's matrix (empty for the peak LP).
     pub q: &'a DMatrix<f64>,
+    /// The quadratic objective's linear term and constant, `cᵀQc + 2bᵀc + e` (an affine map's
+    /// energy (T11.23)); `None` for `cᵀQc`.
+    pub linear: Option<(&'a DVector<f64>, f64)>,
     pub settings: &'a OptimSettings,
     /// Coordinates of the plant.
     pub coordinates: usize,
@@ -171,14 +195,51 @@ impl<'a> Problem<'a> {
         let cmax = red.particular.amax();
         Self {
             coordinates: kin.coordinates.len(),
-            kin,
+            tf: kin.tf,
+            map: RowMap::Plant(kin),
             ansatz,
             red,
             q,
+            linear: None,
             settings,
             d,
             grid,
             c_ref: if cmax > 0.0 { cmax } else { 1.0 },
+            rows: Default::default(),
+            warm: Default::default(),
+            cones: Vec::new(),
+            force: None,
+        }
+    }
+
+    /// The problem of an affine `map` whose admissible coefficients are `red`'s, minimising
+    /// `cᵀQc + 2bᵀc + e` (`quadratic` = `(Q, b, e)`; the peak LP ignores it); coefficients are
+    /// scaled by `c_ref` (m) when the particular solution is zero (homogeneous conditions).
+    pub(crate) fn affine(
+        map: &'a dyn AffineMap,
+        red: &'a Reduction,
+        quadratic: (&'a DMatrix<f64>, &'a DVector<f64>, f64),
+        settings: &'a OptimSettings,
+        c_ref: f64,
+    ) -> Self {
+        let n = settings.grid_points;
+        let grid = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+        let cmax = red.particular.amax();
+        let c_ref = [cmax, c_ref, 1.0]
+            .into_iter()
+            .find(|v| *v > 0.0 && v.is_finite());
+        Self {
+            coordinates: map.coordinates(),
+            tf: map.duration(),
+            ansatz: map.ansatz(),
+            map: RowMap::Affine(map),
+            red,
+            q: quadratic.0,
+            linear: Some((quadratic.1, quadratic.2)),
+            settings,
+            d: map.distance(),
+            grid,
+            c_ref: c_ref.unwrap_or(1.0),
             rows: Default::default(),
             warm: Default::default(),
             cones: Vec::new(),
@@ -211,23 +272,39 @@ impl<'a> Problem<'a> {
         let n = self.ansatz.len();
         let mut r = DMatrix::zeros(taus.len(), n);
         let mut row = vec![0.0; n];
+        let kin = match &self.map {
+            RowMap::Plant(kin) => kin,
+            RowMap::Affine(map) => {
+                let mut offsets = DVector::zeros(taus.len());
+                for (i, &t) in taus.iter().enumerate() {
+                    offsets[i] = match quantity {
+                        Quantity::Cart(k) => map.cart_row(CART[k as usize], t, &mut row),
+                        Quantity::Coordinate(c) => map.coordinate_row(c, t, &mut row),
+                        // refused before the problem is built: an affine map has no force
+                        Quantity::Force => {
+                            row.iter_mut().for_each(|v| *v = 0.0);
+                            0.0
+                        }
+                    };
+                    for (k, v) in row.iter().enumerate() {
+                        r[(i, k)] = *v;
+                    }
+                }
+                return (
+                    &r * &self.red.null_space,
+                    &r * &self.red.particular + offsets,
+                );
+            }
+        };
         for (i, &t) in taus.iter().enumerate() {
             match quantity {
-                Quantity::Coordinate(c) => self.kin.coordinate_row(self.ansatz, c, 0, t, &mut row),
+                Quantity::Coordinate(c) => kin.coordinate_row(self.ansatz, c, 0, t, &mut row),
                 Quantity::Force => match &self.force {
-                    Some(m) => crate::force::force_row(&self.kin, self.ansatz, m, t, &mut row),
+                    Some(m) => crate::force::force_row(kin, self.ansatz, m, t, &mut row),
                     // checked before the problem is built: no force limit without a model
                     None => row.iter_mut().for_each(|v| *v = 0.0),
                 },
-                Quantity::Cart(k) => {
-                    let q = [
-                        CartQuantity::Position,
-                        CartQuantity::Velocity,
-                        CartQuantity::Acceleration,
-                        CartQuantity::Jerk,
-                    ][k as usize];
-                    self.kin.row(self.ansatz, q, t, &mut row)
-                }
+                Quantity::Cart(k) => kin.row(self.ansatz, CART[k as usize], t, &mut row),
             }
             for (k, v) in row.iter().enumerate() {
                 r[(i, k)] = *v;

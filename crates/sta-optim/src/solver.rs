@@ -59,10 +59,16 @@ impl Problem<'_> {
             Some(Goal::Quadratic) => {
                 let n = &self.red.null_space;
                 let cp = &self.red.particular;
-                let e = cp.dot(&(self.q * cp));
+                let mut e = cp.dot(&(self.q * cp));
+                let mut qcp = self.q * cp;
+                if let Some((b, e0)) = self.linear {
+                    // cᵀQc + 2bᵀc + e at c_p, and its gradient's part Q c_p + b
+                    e += 2.0 * b.dot(cp) + e0;
+                    qcp += b;
+                }
                 let e_ref = if e > 0.0 { e } else { 1.0 };
                 let h = n.transpose() * self.q * n * (2.0 * self.c_ref * self.c_ref / e_ref);
-                let g = n.transpose() * (self.q * cp) * (2.0 * self.c_ref / e_ref);
+                let g = n.transpose() * qcp * (2.0 * self.c_ref / e_ref);
                 let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
                 // upper triangle (Clarabel reads a lower-triangular P wrongly)
                 for j in 0..free {

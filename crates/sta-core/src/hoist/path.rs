@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 use super::{jet_mul, jet_recip, HoistError, HoistMove, Jet};
 use crate::ansatz::{with_buffer, Ansatz};
-use crate::builder::LinearSystem;
+use crate::builder::{LinearSystem, Reduction};
 use crate::condition::Condition;
 use crate::design::same_point_condition;
 use crate::kinematics::CartQuantity;
@@ -25,8 +25,11 @@ use crate::objective::{quadratic_of, Quadratic};
 pub(crate) struct PathShape {
     pub(crate) ansatz: Arc<dyn Ansatz>,
     pub(crate) coefficients: Vec<f64>,
-    /// The least acceleration energy reached, `∫ x0''² dt` (m²/s³), and d·a1's own.
+    /// The acceleration energy reached, `∫ x0''² dt` (m²/s³), and d·a1's own.
     pub(crate) energy: (f64, f64),
+    /// The objective that chose the coefficients and its value (m²/s³ for `accel-energy`,
+    /// m/s² for `peak-accel`).
+    pub(crate) objective: Option<(String, f64)>,
 }
 
 impl std::fmt::Debug for PathShape {
@@ -35,6 +38,7 @@ impl std::fmt::Debug for PathShape {
             .field("ansatz", &self.ansatz.name())
             .field("coefficients", &self.coefficients)
             .field("energy", &self.energy)
+            .field("objective", &self.objective)
             .finish()
     }
 }
@@ -53,18 +57,8 @@ impl HoistMove {
     /// freedom after (T11.21) gives y = 0, the load path `d·a1` itself.
     pub fn shaped(mut self, ansatz: Arc<dyn Ansatz>) -> Result<Self, HoistError> {
         self.shape = None;
-        // the ten of (T11.21), then the ansatz's own (poly:N's higher end derivatives, (T4.9))
-        let mut conditions = Condition::vanishing_at_ends_of("y", 0..5);
-        for c in ansatz.extra_conditions() {
-            // poly:11 pins y''' and y'''' at the ends again: a repeat is no other condition
-            if !conditions.iter().any(|e| same_point_condition(e, &c)) {
-                conditions.push(c);
-            }
-        }
-        let system = LinearSystem::assemble(&*ansatz, &conditions);
-        let red = system.reduce()?;
-        let energy = self.energy(&*ansatz);
-        let tf = self.mv.tf();
+        let (system, red) = self.path_conditions(&*ansatz)?;
+        let energy = self.path_energy(&*ansatz);
         let c = if red.free() > 0 {
             red.conditioned_for(&energy.q)?
                 .minimise_affine(&energy.q, Some(&energy.b))?
@@ -78,34 +72,66 @@ impl HoistMove {
             )
             .into());
         }
-        let shape = PathShape {
-            ansatz,
-            coefficients: c.iter().copied().collect(),
-            energy: (0.0, energy.e),
-        };
+        Ok(self.with_path(ansatz, c.iter().copied().collect(), None))
+    }
+
+    /// The ten homogeneous rest conditions (T11.21) on y in `ansatz`, with the ansatz's own
+    /// (poly:N's higher end derivatives, (T4.9)), assembled and reduced by the generic builder:
+    /// every admissible y is `c_p + N z` of the reduction.
+    pub fn path_conditions(
+        &self,
+        ansatz: &dyn Ansatz,
+    ) -> Result<(LinearSystem, Reduction), HoistError> {
+        let mut conditions = Condition::vanishing_at_ends_of("y", 0..5);
+        for c in ansatz.extra_conditions() {
+            // poly:11 pins y''' and y'''' at the ends again: a repeat is no other condition
+            if !conditions.iter().any(|e| same_point_condition(e, &c)) {
+                conditions.push(c);
+            }
+        }
+        let system = LinearSystem::assemble(ansatz, &conditions);
+        let red = system.reduce()?;
+        Ok((system, red))
+    }
+
+    /// The load path `d·a1 + y`, y = Σ c_k φ_k in `ansatz` (coefficients in m), on the rope of
+    /// `self` (whose own shape, if any, is replaced); `objective` names the objective that
+    /// chose c and its value (default: the acceleration energy reached, `accel-energy`). The
+    /// coefficients are taken as given: they should meet [`Self::path_conditions`].
+    pub fn with_path(
+        mut self,
+        ansatz: Arc<dyn Ansatz>,
+        coefficients: Vec<f64>,
+        objective: Option<(String, f64)>,
+    ) -> Self {
+        self.shape = None;
+        let tf = self.mv.tf();
+        let energy_of =
+            |m: &Self| quadratic_of(&*ansatz, tf, |_, _| {}, |tau| m.acceleration(tau * tf)).e;
+        let base = energy_of(&self);
         let mut shaped = Self {
-            shape: Some(Arc::new(shape.clone())),
+            shape: Some(Arc::new(PathShape {
+                ansatz: ansatz.clone(),
+                coefficients,
+                energy: (0.0, base),
+                objective: None,
+            })),
             ..self
         };
         // the energy reached, from the trolley itself on the objective's nodes: cᵀQc + 2bᵀc + e
         // cancels to the size of |c|², which a monomial basis makes large
-        let reached = quadratic_of(
-            &*shape.ansatz,
-            tf,
-            |_, _| {},
-            |tau| shaped.acceleration(tau * tf),
-        )
-        .e;
-        shaped.shape = Some(Arc::new(PathShape {
-            energy: (reached, energy.e),
-            ..shape
-        }));
-        Ok(shaped)
+        let reached = energy_of(&shaped);
+        if let Some(s) = shaped.shape.as_mut().and_then(Arc::get_mut) {
+            s.energy.0 = reached;
+            s.objective = Some(objective.unwrap_or_else(|| ("accel-energy".into(), reached)));
+        }
+        shaped
     }
 
-    /// The least-acceleration-energy quadratic (T11.23) of y in `ansatz` beside the trolley of
-    /// `self`, the `d·a1` design.
-    fn energy(&self, ansatz: &dyn Ansatz) -> Quadratic {
+    /// The trolley's acceleration energy as a quadratic in y's coefficients in `ansatz`
+    /// (T11.23): `∫₀^tf x0''² dt = cᵀQc + 2bᵀc + e` (m²/s³), beside the trolley of `self`, the
+    /// `d·a1` design.
+    pub fn path_energy(&self, ansatz: &dyn Ansatz) -> Quadratic {
         let tf = self.mv.tf();
         quadratic_of(
             ansatz,
@@ -153,6 +179,18 @@ impl HoistMove {
         });
     }
 
+    /// The row `r` with `θ(τ) = θ_a1(τ) + r·c` of the designed angle on the linear model in the
+    /// coefficients of y, `θ = −x_L''/(g − l'')` (T11.3), rad per m.
+    pub fn angle_row(&self, ansatz: &dyn Ansatz, tau: f64, out: &mut [f64]) {
+        let n = ansatz.len();
+        let tf = self.mv.tf();
+        let mut l = [0.0; 3];
+        self.rope.derivatives(tau * tf, &mut l);
+        ansatz.basis(tau, 2, &mut out[..n]);
+        let f = -1.0 / (tf * tf * (self.g - l[2]));
+        out[..n].iter_mut().for_each(|v| *v *= f);
+    }
+
     /// The jet of `m = l/(g − l'')` at t (m/s^k): the lever of (T11.4).
     fn lever(&self, t: f64) -> Jet {
         let mut l = [0.0; 6];
@@ -172,6 +210,15 @@ impl HoistMove {
     /// path, and that of `d·a1` on the same rope, by the objective's quadrature.
     pub fn acceleration_energy(&self) -> Option<(f64, f64)> {
         self.shape.as_ref().map(|s| s.energy)
+    }
+
+    /// The objective that chose a shaped load path's coefficients and its value
+    /// (`accel-energy` in m²/s³, `peak-accel` in m/s²).
+    pub fn path_objective(&self) -> Option<(&str, f64)> {
+        self.shape
+            .as_ref()
+            .and_then(|s| s.objective.as_ref())
+            .map(|(n, v)| (n.as_str(), *v))
     }
 
     /// Adds y's `out[k] = y^(k)(t)` (m/s^k) to the load path's derivatives.

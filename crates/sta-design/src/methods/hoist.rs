@@ -2,7 +2,8 @@
 //! changing length goes to, whatever its ansatz, so that no other method designs it as a
 //! constant-length crane. It designs through [`crate::hoist::design_hoist`], the one hoisting
 //! entry point: the load path `d·a1(τ)` (T11.6), `d·a1 + y` with y in any basis at least
-//! acceleration energy (T11.21)–(T11.23), or the exact-model counterpart of `d·a1`
+//! acceleration energy (T11.21)–(T11.23) or, under the trolley's limits or at least peak
+//! acceleration, by the optimiser (T11.24)–(T11.26), or the exact-model counterpart of `d·a1`
 //! (T11.13)–(T11.16), and refuses by name what is not built for a changing length.
 
 use sta_core::{Orientation, Plant};
@@ -12,7 +13,7 @@ use super::{DesignJob, DesignMethod};
 use crate::choice::DesignChoice;
 use crate::designed::Designed;
 use crate::error::DesignError;
-use crate::hoist::{design_hoist, HoistDesignError, HoistPath, TrolleyLimits};
+use crate::hoist::{design_hoist, HoistDesignError, HoistPath};
 
 /// The hoisting crane's method.
 pub(crate) struct Hoist;
@@ -21,20 +22,18 @@ pub(crate) struct Hoist;
 fn path_of(choice: &DesignChoice) -> Result<HoistPath, DesignError> {
     let path = HoistPath::from_name(choice.ansatz.as_deref())?;
     let l = &choice.limits;
+    let unique = "the load path d·a1 and the exact design are unique: a basis such as \
+                  --ansatz bernstein:16 leaves freedom for it";
     let objective = match (choice.objective, &path) {
-        (None | Some(Objective::AccelerationEnergy), HoistPath::Shaped(_)) | (None, _) => None,
-        (Some(Objective::AccelerationEnergy), _) => Some(
-            "--objective accel-energy (the load path d·a1 and the exact design are unique: a \
-             basis such as --ansatz bernstein:16 leaves freedom for it)",
+        (Some(Objective::ForceEnergy), _) => Some(
+            "--objective force-energy (the hoisting crane has no cart mass; accel-energy and \
+             peak-accel are the trolley's objectives)"
+                .to_string(),
         ),
-        (Some(Objective::PeakAcceleration), _) => Some(
-            "--objective peak-accel (its linear program is built on a constant-length \
-             crane; accel-energy is the hoisting path's objective)",
-        ),
-        (Some(Objective::ForceEnergy), _) => {
-            Some("--objective force-energy (the hoisting crane has no cart mass)")
-        }
+        (None, _) | (Some(_), HoistPath::Shaped(_)) => None,
+        (Some(o), _) => Some(format!("--objective {o} ({unique})")),
     };
+    let theta = format!("--theta-max ({unique})");
     let refusals = [
         (
             choice.robust,
@@ -42,14 +41,17 @@ fn path_of(choice: &DesignChoice) -> Result<HoistPath, DesignError> {
              of the linear model's sensitivity along the time-varying rope, which is not \
              built; --plant-l simulates an offset)",
         ),
-        (objective.is_some(), objective.unwrap_or_default()),
+        (
+            objective.is_some(),
+            objective.as_deref().unwrap_or_default(),
+        ),
         (
             l.f_max.is_some(),
             "--f-max (the hoisting crane has no cart mass)",
         ),
         (
-            l.theta_max_deg.is_some(),
-            "--theta-max (the limits are checked on the trolley only)",
+            l.theta_max_deg.is_some() && !matches!(path, HoistPath::Shaped(_)),
+            theta.as_str(),
         ),
         (choice.insensitive.is_some(), "--insensitive"),
     ];
@@ -100,20 +102,13 @@ impl DesignMethod for Hoist {
             .as_ref()
             .ok_or_else(|| unsupported("no --l-final"))?;
         let spec = hoist.spec(pendulum.l(), job.mv.tf());
-        let l = &job.choice.limits;
-        let limits = TrolleyLimits {
-            v_max: l.v_max,
-            a_max: l.a_max,
-            j_max: l.j_max,
-            x_min: l.x_min,
-            x_max: l.x_max,
-        };
         Ok(Designed::new(design_hoist(
             job.mv,
             &spec,
             pendulum.g(),
             &path,
-            limits,
+            job.choice.limits,
+            job.choice.objective.unwrap_or_default(),
         )?))
     }
 }

@@ -6,7 +6,8 @@
 
 use proptest::prelude::*;
 use sta_core::Move;
-use sta_design::hoist::{design_hoist, HoistPath, TrolleyLimits};
+use sta_design::hoist::{design_hoist, HoistPath};
+use sta_optim::{Limits, Objective};
 
 use crate::hoist_reference::{rk4, spec, G};
 
@@ -20,7 +21,8 @@ fn design(l0: f64, l1: f64, d: f64, tf: f64, exact: bool) -> sta_design::hoist::
         } else {
             &HoistPath::Unique
         },
-        TrolleyLimits::default(),
+        Limits::none(),
+        Objective::AccelerationEnergy,
     )
     .unwrap()
 }

@@ -6,14 +6,15 @@
 
 use proptest::prelude::*;
 use sta_core::{CartMotion, Move};
-use sta_design::hoist::{design_hoist, HoistDesignError, HoistDesigned, HoistPath, TrolleyLimits};
+use sta_design::hoist::{design_hoist, HoistDesignError, HoistDesigned, HoistPath};
+use sta_optim::{Limits, Objective};
 
-use crate::hoist_reference::{rk4, spec, G};
+use crate::hoist_reference::{a1, rk4, spec, G};
 
 fn design(
     ansatz: Option<&str>,
     (l0, l1, d, tf): (f64, f64, f64, f64),
-    limits: TrolleyLimits,
+    limits: Limits,
 ) -> Result<HoistDesigned, HoistDesignError> {
     let path = HoistPath::from_name(ansatz)?;
     design_hoist(
@@ -22,20 +23,8 @@ fn design(
         G,
         &path,
         limits,
+        Objective::AccelerationEnergy,
     )
-}
-
-/// `d·a1(τ)` and its τ-derivatives to the fourth, written out from (T11.6).
-fn a1(d: f64, tau: f64) -> [f64; 5] {
-    let c = [0.0, 0.0, 0.0, 0.0, 0.0, 126.0, -420.0, 540.0, -315.0, 70.0];
-    let mut out = [0.0; 5];
-    for (k, o) in out.iter_mut().enumerate() {
-        for (i, &ci) in c.iter().enumerate().skip(k) {
-            let falling: f64 = ((i - k + 1)..=i).map(|j| j as f64).product();
-            *o += d * ci * falling * tau.powi((i - k) as i32);
-        }
-    }
-    out
 }
 
 /// `∫₀^tf x0''² dt` by Simpson's rule on `n` (even) panels of the design's trolley.
@@ -53,7 +42,7 @@ fn acceleration_energy(motion: &dyn CartMotion, n: usize) -> f64 {
     s * h / 3.0
 }
 
-const ISSUE: (f64, f64, f64, f64) = (8.0, 3.0, 20.0, 20.0);
+pub(crate) const ISSUE: (f64, f64, f64, f64) = (8.0, 3.0, 20.0, 20.0);
 /// The ansätze and the relative size to which their end conditions hold: the monomials of
 /// `poly:11` carry y in coefficients of up to 1e6 m that cancel at τ = 1.
 const ANSATZE: [(&str, f64); 4] = [
@@ -67,7 +56,7 @@ const ANSATZE: [(&str, f64); 4] = [
 fn the_load_path_meets_the_ten_rest_conditions_in_every_ansatz() {
     let (_, _, d, _) = ISSUE;
     for (name, tol) in ANSATZE {
-        let designed = design(Some(name), ISSUE, TrolleyLimits::default()).unwrap();
+        let designed = design(Some(name), ISSUE, Limits::none()).unwrap();
         let HoistDesigned::Linear(m) = &designed else {
             panic!("{name}: a linear design")
         };
@@ -93,7 +82,7 @@ fn the_load_path_meets_the_ten_rest_conditions_in_every_ansatz() {
 fn the_trolley_starts_and_ends_at_rest_and_the_linear_model_too() {
     let (l0, l1, d, tf) = ISSUE;
     for (name, tol) in ANSATZE {
-        let designed = design(Some(name), ISSUE, TrolleyLimits::default()).unwrap();
+        let designed = design(Some(name), ISSUE, Limits::none()).unwrap();
         let m = designed.motion();
         // just inside the ends, where the formula (T11.4) is evaluated
         for (t, x) in [(1e-300, 0.0), (tf * (1.0 - f64::EPSILON), d)] {
@@ -114,10 +103,10 @@ fn the_trolley_starts_and_ends_at_rest_and_the_linear_model_too() {
 
 #[test]
 fn a_basis_with_room_spends_it_on_less_acceleration_energy_than_d_a1() {
-    let unique = design(None, ISSUE, TrolleyLimits::default()).unwrap();
+    let unique = design(None, ISSUE, Limits::none()).unwrap();
     let e_unique = acceleration_energy(unique.motion(), 20_000);
     for (name, _) in ANSATZE {
-        let shaped = design(Some(name), ISSUE, TrolleyLimits::default()).unwrap();
+        let shaped = design(Some(name), ISSUE, Limits::none()).unwrap();
         let e = acceleration_energy(shaped.motion(), 20_000);
         assert!(e <= e_unique * (1.0 + 1e-9), "{name}: {e} > {e_unique}");
         // the design's own figure is the integral this test takes
@@ -130,7 +119,7 @@ fn a_basis_with_room_spends_it_on_less_acceleration_energy_than_d_a1() {
     }
     // room enough to matter: bernstein:16 is strictly better on the issue's move
     let e = acceleration_energy(
-        design(Some("bernstein:16"), ISSUE, TrolleyLimits::default())
+        design(Some("bernstein:16"), ISSUE, Limits::none())
             .unwrap()
             .motion(),
         20_000,
@@ -141,8 +130,8 @@ fn a_basis_with_room_spends_it_on_less_acceleration_energy_than_d_a1() {
 #[test]
 fn a_basis_without_room_is_the_load_path_d_a1() {
     // poly7 and poly:9 have no freedom beyond the ten conditions: y = 0
-    let unique = design(None, ISSUE, TrolleyLimits::default()).unwrap();
-    let poly9 = design(Some("poly:9"), ISSUE, TrolleyLimits::default()).unwrap();
+    let unique = design(None, ISSUE, Limits::none()).unwrap();
+    let poly9 = design(Some("poly:9"), ISSUE, Limits::none()).unwrap();
     for i in 0..=100 {
         let t = 20.0 * i as f64 / 100.0;
         let (a, b) = (unique.motion().cart(t), poly9.motion().cart(t));
@@ -152,35 +141,9 @@ fn a_basis_without_room_is_the_load_path_d_a1() {
 }
 
 #[test]
-fn a_trolley_limit_is_met_or_refused_by_name() {
-    let name = Some("bernstein:16");
-    let free = design(name, ISSUE, TrolleyLimits::default()).unwrap();
-    let tf = ISSUE.3;
-    let peak = (0..=10_000)
-        .map(|i| free.motion().acceleration(tf * i as f64 / 10_000.0).abs())
-        .fold(0.0, f64::max);
-    let a_max = peak * 1.01;
-    let limits = TrolleyLimits {
-        a_max: Some(a_max),
-        ..TrolleyLimits::default()
-    };
-    let met = design(name, ISSUE, limits).unwrap();
-    for i in 0..=10_000 {
-        let t = tf * i as f64 / 10_000.0;
-        assert!(met.motion().acceleration(t).abs() <= a_max, "{t}");
-    }
-    let tight = TrolleyLimits {
-        a_max: Some(peak * 0.5),
-        ..TrolleyLimits::default()
-    };
-    let e = design(name, ISSUE, tight).unwrap_err();
-    assert!(e.to_string().contains("--a-max"), "{e}");
-}
-
-#[test]
 fn names_that_are_no_basis_are_refused_by_name() {
     for name in ["shooting", "exact:bernstein:16", "spline:4"] {
-        let e = design(Some(name), ISSUE, TrolleyLimits::default()).unwrap_err();
+        let e = design(Some(name), ISSUE, Limits::none()).unwrap_err();
         assert!(e.to_string().contains(name), "{e}");
         assert_eq!(e.exit_code(), 2);
     }
@@ -199,12 +162,12 @@ proptest! {
         tf in 10.0f64..25.0,
     ) {
         let l1 = l0 * ratio;
-        let shaped = design(Some("bernstein:14"), (l0, l1, d, tf), TrolleyLimits::default())
+        let shaped = design(Some("bernstein:14"), (l0, l1, d, tf), Limits::none())
             .unwrap();
         let y = rk4(shaped.motion(), l0, l1, false, 20_000);
         prop_assert!(y[2].abs() < 1e-11 && y[3].abs() < 1e-11, "{:?}", y);
         prop_assert!((y[0] - d).abs() < 1e-8 * d && y[1].abs() < 1e-9, "{:?}", y);
-        let unique = design(None, (l0, l1, d, tf), TrolleyLimits::default()).unwrap();
+        let unique = design(None, (l0, l1, d, tf), Limits::none()).unwrap();
         let (e, e0) = (
             acceleration_energy(shaped.motion(), 8_000),
             acceleration_energy(unique.motion(), 8_000),

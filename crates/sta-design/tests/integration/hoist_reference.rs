@@ -17,6 +17,25 @@ pub fn rope(l0: f64, l1: f64, tf: f64, t: f64) -> (f64, f64) {
     (l0 + (l1 - l0) * s, (l1 - l0) * ds)
 }
 
+/// The rope's acceleration l'' (T11.8) over the whole move, written out, m/s².
+pub fn rope_acceleration(l0: f64, l1: f64, tf: f64, t: f64) -> f64 {
+    let u = (t / tf).clamp(0.0, 1.0);
+    420.0 * u * u * (1.0 - u) * (1.0 - u) * (1.0 - 2.0 * u) * (l1 - l0) / (tf * tf)
+}
+
+/// `d·a1(τ)` and its τ-derivatives to the fourth, written out from (T11.6).
+pub fn a1(d: f64, tau: f64) -> [f64; 5] {
+    let c = [0.0, 0.0, 0.0, 0.0, 0.0, 126.0, -420.0, 540.0, -315.0, 70.0];
+    let mut out = [0.0; 5];
+    for (k, o) in out.iter_mut().enumerate() {
+        for (i, &ci) in c.iter().enumerate().skip(k) {
+            let falling: f64 = ((i - k + 1)..=i).map(|j| j as f64).product();
+            *o += d * ci * falling * tau.powi((i - k) as i32);
+        }
+    }
+    out
+}
+
 /// RK4 with `n` fixed steps of `(x0, x0', θ, θ')` under the design's trolley acceleration, on
 /// the exact model (`exact`) or the linear one.
 pub fn rk4(motion: &dyn CartMotion, l0: f64, l1: f64, exact: bool, n: usize) -> [f64; 4] {

@@ -8,5 +8,6 @@ mod design;
 mod hoist_exact;
 mod hoist_path;
 mod hoist_reference;
+mod hoist_trolley;
 mod insensitive;
 mod optimal;
