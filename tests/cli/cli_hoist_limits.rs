@@ -1,6 +1,7 @@
 //! The trolley's limits on a hoisting design (`docs/theory.md` §11.1): the load path `d·a1`
 //! is unique, so `--v-max`, `--a-max`, `--j-max`, `--x-min` and `--x-max` are checked on it
-//! and a broken one is refused in one line (exit 2), naming the design's figure.
+//! and a broken one is refused in one line (exit 2), naming the design's figure (a basis
+//! shapes the path under them: `cli_hoist_shaped`).
 
 use crate::common::{fails, json};
 

@@ -119,11 +119,6 @@ fn what_is_not_built_for_a_hoisting_path_is_refused_by_name() {
         hoisting("simulate", &a)
     };
     fails(
-        &sim(&["--ansatz", "bernstein:16", "--objective", "peak-accel"]),
-        2,
-        "peak-accel",
-    );
-    fails(
         &sim(&["--ansatz", "bernstein:16", "--robust"]),
         2,
         "--robust",

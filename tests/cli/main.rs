@@ -25,6 +25,7 @@ mod cli_help;
 mod cli_hoist;
 mod cli_hoist_limits;
 mod cli_hoist_path;
+mod cli_hoist_shaped;
 mod cli_hoist_track;
 mod cli_honest;
 mod cli_honest_figures;

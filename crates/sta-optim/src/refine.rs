@@ -92,7 +92,7 @@ pub(crate) fn refine(
                         ),
                     });
                 }
-                return Err(diagnose(problem, &limits, &extra)?);
+                return Err(diagnose(problem, limits, &extra)?);
             }
         };
         lp_solves += out.lp_solves;
