@@ -1,12 +1,19 @@
 //! The 2-D crane's exact design by shooting with two inputs (`docs/theory.md` §11.2,
 //! (T11.38)–(T11.40)): each axis's linear design gets a correction of its acceleration that
 //! leaves the trolley's end position and velocity alone, and the four corrections' amplitudes
-//! are found by Newton's method on the exact model's swing at tf (the spherical pendulum
+//! are found by a quasi-Newton method on the exact model's swing at tf (the spherical pendulum
 //! (T11.32)–(T11.33), integrated by `sta-sim`'s DOP853), so the load ends at rest.
+//!
+//! The Jacobian starts as the linear model's (T11.34) in closed form — each correction's end
+//! swing is a quadrature of its acceleration against the pendulum's impulse response, and the
+//! exact one differs from it by the square of the swing — and is updated by Broyden's rule
+//! after every step; only when a step fails to lower the residual is it rebuilt by forward
+//! differences on the exact model (T11.39). A residual integrates the exact model alone.
 
 use nalgebra::{Matrix4, Vector4};
+use sta_core::quadrature::GaussLegendre;
 use sta_core::{CartMotion, CartState, Pendulum, Plant};
-use sta_sim::{simulate_crane2d, SimSettings, SwingState};
+use sta_sim::{crane2d_exact_end, SimSettings, SwingState};
 
 use crate::error::ExactError;
 
@@ -193,7 +200,7 @@ fn residual(
     start: SwingState,
     settings: &SimSettings,
 ) -> Result<Vector4<f64>, ExactError> {
-    let (o, _) = simulate_crane2d(x, y, p, start, settings, &[]).map_err(|e| {
+    let (e, fell_at) = crane2d_exact_end(x, y, p, start, settings).map_err(|e| {
         if e.is_input_error() {
             ExactError::InvalidInput {
                 name: "crane",
@@ -204,14 +211,13 @@ fn residual(
             ExactError::Numerical(e.to_string())
         }
     })?;
-    if let Some(t) = o.fell_at {
+    if let Some(t) = fell_at {
         return Err(ExactError::Numerical(format!(
             "the load swung up to the trolley's plane at t = {} s",
             sta_core::number_text(t)
         )));
     }
     let k = (p.l() / p.g()).sqrt();
-    let e = o.end;
     Ok(Vector4::new(
         e.alpha,
         e.beta,
@@ -220,11 +226,39 @@ fn residual(
     ))
 }
 
+/// The end residual's Jacobian on the linear model (T11.34) for the load on `p` over `tf`:
+/// a correction `u(t)` of one axis moves that axis's angle at tf by
+/// `−∫₀^tf sin(ω(tf − t)) u dt / (l ω)` and its rate by `−∫₀^tf cos(ω(tf − t)) u dt / l`,
+/// `ω = √(g/l)`, and the other axis not at all.
+fn linear_jacobian(p: &Pendulum, tf: f64) -> Matrix4<f64> {
+    let (l, g) = (p.l(), p.g());
+    let w = (g / l).sqrt();
+    // the corrections are of degree 9 and the kernel turns ω tf rad: a rule far past both
+    let rule = GaussLegendre::new(48 + (w * tf).ceil() as usize);
+    let mut jac = Matrix4::zeros();
+    for (j, q) in corrections().iter().enumerate() {
+        let (mut sin, mut cos) = (0.0, 0.0);
+        for (&tau, &wt) in rule.nodes().iter().zip(rule.weights()) {
+            let u = horner(q, tau) * wt * tf;
+            let (s, c) = (w * tf * (1.0 - tau)).sin_cos();
+            sin += s * u;
+            cos += c * u;
+        }
+        // the residual's rates are scaled by √(l/g) = 1/ω
+        let (angle, rate) = (-sin / (l * w), -cos / (l * w));
+        jac[(0, j)] = angle;
+        jac[(2, j)] = rate;
+        jac[(1, 2 + j)] = angle;
+        jac[(3, 2 + j)] = rate;
+    }
+    jac
+}
+
 /// Designs the exact 2-D move from the axes' designs `x` and `y` (one duration) for the load on
-/// `pendulum` from `start`: Newton's method on the four amplitudes of (T11.38) with a forward
-/// difference Jacobian (T11.39), until the end residual (T11.40) is at most
-/// [`REST_TOLERANCE`] or stops falling. `settings` are the simulator's (rtol 1e-12 and atol
-/// 1e-15 reach the tolerance).
+/// `pendulum` from `start`: a quasi-Newton method on the four amplitudes of (T11.38), from the
+/// linear model's Jacobian updated by Broyden's rule (forward differences (T11.39) when a step
+/// fails), until the end residual (T11.40) is at most [`REST_TOLERANCE`] or stops falling.
+/// `settings` are the simulator's (rtol 1e-12 and atol 1e-15 reach the tolerance).
 pub fn exact_crane2d(
     x: Box<dyn CartMotion>,
     y: Box<dyn CartMotion>,
@@ -255,40 +289,63 @@ pub fn exact_crane2d(
     let mut iterations = 0;
     // the amplitudes' scale: the acceleration that moves the swing by a radian over the move
     let step = 1e-7 * pendulum.l() / (tf * tf);
+    let mut jac = linear_jacobian(pendulum, tf);
+    // whether `jac` is the forward-difference Jacobian at the current amplitudes
+    let mut fresh = false;
     while r.amax() > REST_TOLERANCE && iterations < MAX_ITERATIONS {
         iterations += 1;
-        let mut jac = Matrix4::zeros();
-        for k in 0..4 {
-            let mut ck = c;
-            ck[k] += step;
-            axes = with(axes, &ck);
-            let rk = residual(&axes.0, &axes.1, pendulum, start, settings)?;
-            jac.set_column(k, &((rk - r) / step));
-        }
-        let Some(dc) = jac.lu().solve(&(-r)) else {
-            return Err(ExactError::Numerical(
-                "the 2-D exact design's Jacobian is singular".into(),
-            ));
-        };
-        // damped: halve until the residual falls
-        let mut lambda = 1.0;
-        let (next, rn) = loop {
-            let cn: [f64; 4] = std::array::from_fn(|k| c[k] + lambda * dc[k]);
-            axes = with(axes, &cn);
-            let rn = residual(&axes.0, &axes.1, pendulum, start, settings)?;
-            if rn.amax() < r.amax() || lambda < 1e-3 {
-                break (cn, rn);
+        let dc = jac.lu().solve(&(-r));
+        let tried = match dc {
+            Some(dc) => {
+                // damped: halve until the residual falls
+                let mut lambda = 1.0;
+                loop {
+                    let cn: [f64; 4] = std::array::from_fn(|k| c[k] + lambda * dc[k]);
+                    axes = with(axes, &cn);
+                    let rn = residual(&axes.0, &axes.1, pendulum, start, settings)?;
+                    if rn.amax() < r.amax() || lambda < 1e-3 {
+                        break Some((cn, rn));
+                    }
+                    lambda *= 0.5;
+                }
             }
-            lambda *= 0.5;
+            None => None,
         };
-        if rn.amax() >= r.amax() {
-            // round-off: the last improvement stands
-            axes = with(axes, &c);
-            break;
+        match tried {
+            Some((cn, rn)) if rn.amax() < r.amax() => {
+                // Broyden's update: the secant of this step
+                let s = Vector4::from_fn(|k, _| cn[k] - c[k]);
+                let ss = s.norm_squared();
+                if ss > 0.0 {
+                    jac += (rn - r - jac * s) * s.transpose() / ss;
+                }
+                fresh = false;
+                c = cn;
+                r = rn;
+            }
+            _ if !fresh => {
+                // the secant model is off (or singular): forward differences on the exact model
+                for k in 0..4 {
+                    let mut ck = c;
+                    ck[k] += step;
+                    axes = with(axes, &ck);
+                    let rk = residual(&axes.0, &axes.1, pendulum, start, settings)?;
+                    jac.set_column(k, &((rk - r) / step));
+                }
+                fresh = true;
+            }
+            None => {
+                return Err(ExactError::Numerical(
+                    "the 2-D exact design's Jacobian is singular".into(),
+                ));
+            }
+            Some(_) => {
+                // round-off: the last improvement stands
+                break;
+            }
         }
-        c = next;
-        r = rn;
     }
+    axes = with(axes, &c);
     if r.amax() > 1e3 * REST_TOLERANCE {
         return Err(ExactError::Numerical(format!(
             "the 2-D exact design stopped at an end residual of {:e} after {iterations} \
@@ -329,6 +386,51 @@ mod tests {
             }
             // and are not zero inside
             assert!(horner(&p, 0.3).abs() > 1e-3);
+        }
+    }
+
+    #[test]
+    fn the_linear_jacobian_is_the_linear_models_response_to_each_correction() {
+        // the linear pendulum l θ'' + g θ = −u by a classical RK4 of this test's own
+        let (l, g, tf) = (8.0, 9.81, 12.0);
+        let p = Pendulum::new(l).unwrap().with_gravity(g).unwrap();
+        let jac = linear_jacobian(&p, tf);
+        let n = 20_000;
+        let h = tf / n as f64;
+        for (j, q) in corrections().iter().enumerate() {
+            let f = |t: f64, y: [f64; 2]| [y[1], -(horner(q, t / tf) + g * y[0]) / l];
+            let mut y = [0.0f64; 2];
+            for i in 0..n {
+                let t = i as f64 * h;
+                let k1 = f(t, y);
+                let k2 = f(
+                    t + h / 2.0,
+                    [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+                );
+                let k3 = f(
+                    t + h / 2.0,
+                    [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+                );
+                let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+                for k in 0..2 {
+                    y[k] += h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
+                }
+            }
+            let rate = y[1] * (l / g).sqrt();
+            let scale = y[0].abs().max(rate.abs());
+            for (row, want) in [(0, y[0]), (2, rate)] {
+                assert!(
+                    (jac[(row, j)] - want).abs() < 1e-9 * scale,
+                    "{j} {row}: {jac}"
+                );
+                assert!(
+                    (jac[(row + 1, j + 2)] - want).abs() < 1e-9 * scale,
+                    "{j}: {jac}"
+                );
+                // the other axis does not see it
+                assert_eq!(jac[(row + 1, j)], 0.0);
+                assert_eq!(jac[(row, j + 2)], 0.0);
+            }
         }
     }
 }

@@ -198,37 +198,7 @@ pub fn simulate_crane2d(
     settings: &SimSettings,
     samples: &[f64],
 ) -> Result<(Crane2dOutcome, Crane2dTrace), SimError> {
-    if pendulum.orientation() != Orientation::Hanging {
-        return Err(SimError::Crane2d {
-            what: "is for the hanging crane",
-        });
-    }
-    if settings.method != Method::Dop853 {
-        return Err(SimError::Crane2d {
-            what: "is integrated by dop853 only",
-        });
-    }
-    let tf = x.duration().max(y.duration());
-    if !(tf.is_finite() && tf > 0.0) {
-        return Err(SimError::InvalidInput {
-            name: "tf",
-            value: tf,
-            reason: "the motion's duration must be positive and finite",
-        });
-    }
-    if !start.is_finite() {
-        return Err(SimError::InvalidInput {
-            name: "start swing",
-            value: f64::NAN,
-            reason: "the start angles and rates must be finite",
-        });
-    }
-    if start.rope_angle() >= FALL_ANGLE || start.beta.abs() >= FALL_ANGLE {
-        return Err(SimError::Crane2d {
-            what: "starts below the trolley's plane (the rope's angle from the vertical must \
-                   be under 90°)",
-        });
-    }
+    let tf = check(x, y, pendulum, start, settings)?;
     let (l, g) = (pendulum.l(), pendulum.g());
     let mut exact = Vec::with_capacity(samples.len());
     let (end, max_rope_angle, fell_at, counts) = run(
@@ -280,6 +250,71 @@ pub fn simulate_crane2d(
         },
         trace,
     ))
+}
+
+/// The exact model's end state alone of [`simulate_crane2d`]'s run (to the bit), and when the
+/// load fell: what a shooting residual needs, without the linear model's integration.
+pub fn crane2d_exact_end(
+    x: &dyn CartMotion,
+    y: &dyn CartMotion,
+    pendulum: &Pendulum,
+    start: SwingState,
+    settings: &SimSettings,
+) -> Result<(SwingState, Option<f64>), SimError> {
+    let tf = check(x, y, pendulum, start, settings)?;
+    let (l, g) = (pendulum.l(), pendulum.g());
+    let (end, _, fell_at, _) = run(
+        |t, q| exact_accelerations(l, g, q, x.acceleration(t), y.acceleration(t)),
+        true,
+        start,
+        tf,
+        settings,
+        &[],
+        &mut Vec::new(),
+    )?;
+    Ok((end, fell_at))
+}
+
+/// What [`simulate_crane2d`] refuses; the run's duration, s.
+fn check(
+    x: &dyn CartMotion,
+    y: &dyn CartMotion,
+    pendulum: &Pendulum,
+    start: SwingState,
+    settings: &SimSettings,
+) -> Result<f64, SimError> {
+    if pendulum.orientation() != Orientation::Hanging {
+        return Err(SimError::Crane2d {
+            what: "is for the hanging crane",
+        });
+    }
+    if settings.method != Method::Dop853 {
+        return Err(SimError::Crane2d {
+            what: "is integrated by dop853 only",
+        });
+    }
+    let tf = x.duration().max(y.duration());
+    if !(tf.is_finite() && tf > 0.0) {
+        return Err(SimError::InvalidInput {
+            name: "tf",
+            value: tf,
+            reason: "the motion's duration must be positive and finite",
+        });
+    }
+    if !start.is_finite() {
+        return Err(SimError::InvalidInput {
+            name: "start swing",
+            value: f64::NAN,
+            reason: "the start angles and rates must be finite",
+        });
+    }
+    if start.rope_angle() >= FALL_ANGLE || start.beta.abs() >= FALL_ANGLE {
+        return Err(SimError::Crane2d {
+            what: "starts below the trolley's plane (the rope's angle from the vertical must \
+                   be under 90°)",
+        });
+    }
+    Ok(tf)
 }
 
 #[cfg(test)]

@@ -29,7 +29,7 @@ mod settings;
 mod simulator;
 mod tracker;
 
-pub use crane2d::{simulate_crane2d, Crane2dOutcome, Crane2dTrace, SwingState};
+pub use crane2d::{crane2d_exact_end, simulate_crane2d, Crane2dOutcome, Crane2dTrace, SwingState};
 pub use ends::EndStateError;
 pub use error::SimError;
 pub use fictitious::FictitiousAngle;

@@ -104,6 +104,23 @@ fn with_y_at_rest_it_is_the_planar_model() {
 }
 
 #[test]
+fn the_exact_end_alone_is_the_full_runs_to_the_bit() {
+    let p = hanging(5.0);
+    let (x, y) = (poly7(&p, 10.0, 8.0), poly7(&p, -4.0, 8.0));
+    let start = SwingState {
+        beta: 0.05,
+        alpha_dot: -0.01,
+        ..SwingState::default()
+    };
+    let (o, _) = simulate_crane2d(&x, &y, &p, start, &tight(), &[1.0, 2.0]).unwrap();
+    let (end, fell) = crane2d_exact_end(&x, &y, &p, start, &tight()).unwrap();
+    assert_eq!(end, o.end);
+    assert_eq!(fell, o.fell_at);
+    let inverted = p.with_orientation(Orientation::Inverted);
+    assert!(crane2d_exact_end(&x, &y, &inverted, start, &tight()).is_err());
+}
+
+#[test]
 fn an_inverted_pendulum_or_a_start_above_the_plane_is_refused() {
     let p = hanging(5.0);
     let still = Still(8.0, p);
