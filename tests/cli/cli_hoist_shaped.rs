@@ -1,8 +1,8 @@
 //! The hoisting crane's shaped load path under the trolley's limits and at least peak
 //! acceleration on the command line (`docs/theory.md` §11.1, (T11.24)–(T11.26)): a limit the
 //! least-energy design breaks is met (this test reads the exported trolley at 1 kHz), the
-//! objective is reported, limits no path in the basis meets are infeasible and named (exit 2),
-//! and the unique path's refusal suggests a basis.
+//! objective is reported, `min-time` shapes the path at every tf, limits no path in the basis
+//! meets are infeasible and named (exit 2), and the unique path's refusal suggests a basis.
 
 use crate::common::{fails, hoisting, json, ok};
 
@@ -72,6 +72,24 @@ fn least_peak_acceleration_is_reported_and_no_higher() {
     assert!((value - p).abs() <= 1e-5 * p, "{value} vs {p}");
     let (a, _) = exported_peaks(&args);
     assert!(a <= p * (1.0 + 1e-6), "{a} vs {p}");
+}
+
+#[test]
+fn min_time_shapes_the_path_at_every_tf() {
+    let tf = |extra: &[&str]| {
+        let mut a = vec!["--a-max", "0.3", "--format", "json"];
+        a.extend_from_slice(extra);
+        let v = json(&hoisting("min-time", &a));
+        v["tf_s"].as_f64().unwrap()
+    };
+    let (unique, shaped) = (tf(&[]), tf(&B16));
+    // the shaped path meets the limit sooner; the design at its tf meets it
+    assert!(shaped < 0.8 * unique, "{shaped} vs {unique}");
+    let t = format!("{shaped}");
+    let mut args = B16.to_vec();
+    args.extend(["--a-max", "0.3", "--tf", &t, "--format", "json"]);
+    let d = json(&hoisting("design", &args));
+    assert!(d["peak_acceleration_m_s2"].as_f64().unwrap() <= 0.3, "{d}");
 }
 
 #[test]
