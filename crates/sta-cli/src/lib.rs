@@ -32,6 +32,7 @@ mod cmd_simulate;
 mod cmd_sweep;
 mod cmd_track;
 mod crane2d_args;
+mod deferred;
 mod design;
 mod design_file;
 mod drive_grid;
@@ -58,6 +59,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use crate::deferred::Deferred;
 use crate::error::CliError;
 
 /// A few examples and the exit-code rule of every command, shown by `sta --help` and the man
@@ -100,61 +102,63 @@ struct Cli {
     command: Command,
 }
 
+// Each command's arguments are `Deferred`: built only for the command parsed (or the help,
+// completions and man page that show them). A doc comment here would be the root's `about`.
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Design a move: coefficients of the flat output (α, or z of a chain) and of the cart
     /// trajectory, conditions, peaks.
     #[command(after_help = help_examples::DESIGN)]
-    Design(cmd_design::DesignArgs),
+    Design(Deferred<cmd_design::DesignArgs>),
     /// Design a move and validate it on the exact (nonlinear) model of the plant.
     #[command(after_help = help_examples::SIMULATE)]
-    Simulate(cmd_simulate::SimulateArgs),
+    Simulate(Deferred<cmd_simulate::SimulateArgs>),
     /// Final excitation Θ against the duration tf (the paper's Fig. 4).
     #[command(after_help = help_examples::SWEEP)]
-    Sweep(cmd_sweep::SweepArgs),
+    Sweep(Deferred<cmd_sweep::SweepArgs>),
     /// The duration of least Θ, with every local minimum.
     #[command(after_help = help_examples::OPTIMAL_TF)]
-    OptimalTf(cmd_optimal_tf::OptimalTfArgs),
+    OptimalTf(Deferred<cmd_optimal_tf::OptimalTfArgs>),
     /// Optimal tf and least Θ over a (d, l) grid (the paper's Fig. 5).
     #[command(after_help = help_examples::MAP)]
-    Map(cmd_map::MapArgs),
+    Map(Deferred<cmd_map::MapArgs>),
     /// Write the paper's Figs. 2-5 (PNG and SVG).
     #[command(after_help = help_examples::FIGURES)]
-    Figures(cmd_figures::FiguresArgs),
+    Figures(Deferred<cmd_figures::FiguresArgs>),
     /// Sample a design for a drive: t, x, v, a, jerk (one-sided at the ends) and the designed
     /// angle (CSV or JSON, at most 10^7 samples, streamed).
     #[command(after_help = help_examples::EXPORT)]
-    Export(cmd_export::ExportArgs),
+    Export(Deferred<cmd_export::ExportArgs>),
     /// The shortest move under limits: the least tf for which a design meets every limit.
     #[command(after_help = help_examples::MIN_TIME)]
-    MinTime(cmd_min_time::MinTimeArgs),
+    MinTime(Deferred<cmd_min_time::MinTimeArgs>),
     /// Animate a move: the cart and every link, with time, angles and Θ (GIF, or SVG/PNG
     /// frames); with --track, the closed-loop run.
     #[command(after_help = help_examples::ANIMATE)]
-    Animate(cmd_animate::AnimateArgs),
+    Animate(Deferred<cmd_animate::AnimateArgs>),
     /// Plot a move: θ(t) of every link exact against linear, and the cart's x, v, a and jerk
     /// (PNG or SVG).
     #[command(after_help = help_examples::PLOT)]
-    Plot(cmd_plot::PlotArgs),
+    Plot(Deferred<cmd_plot::PlotArgs>),
     /// The exact model's residual Θ of one or more designs against a parameter ratio (l, a
     /// link's length, g, a mass): the residual-versus-error curve of input shaping.
     #[command(after_help = help_examples::SENSITIVITY)]
-    Sensitivity(cmd_sensitivity::SensitivityArgs),
+    Sensitivity(Deferred<cmd_sensitivity::SensitivityArgs>),
     /// Track the designed move with feedback under realistic errors: open loop, feedforward +
     /// time-varying LQR, and LQR alone (one run, or a Monte Carlo with --runs). The limits
     /// (--a-max, …) are the design's; the drive's are --drive-a-max and --drive-v-max.
     #[command(after_help = help_examples::TRACK)]
-    Track(cmd_track::TrackArgs),
+    Track(Deferred<cmd_track::TrackArgs>),
     /// Fit the plant to a measured free swing: modes (ω, ζ) with 95 % intervals, a link's
     /// effective length and damping (`--save-plant` for `--plant-file`).
     #[command(after_help = help_examples::IDENTIFY)]
-    Identify(cmd_identify::IdentifyArgs),
+    Identify(Deferred<cmd_identify::IdentifyArgs>),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     #[command(after_help = help_examples::COMPLETIONS)]
-    Completions(cmd_completions::CompletionsArgs),
+    Completions(Deferred<cmd_completions::CompletionsArgs>),
     /// Print the man page (roff) of sta and its commands.
     #[command(after_help = help_examples::MAN)]
-    Man(cmd_completions::ManArgs),
+    Man(Deferred<cmd_completions::ManArgs>),
 }
 
 impl Command {
