@@ -18,8 +18,11 @@ pub struct Chebyshev {
 impl Chebyshev {
     /// Interpolates `f` at the `k + 1` Chebyshev–Lobatto points.
     pub fn interpolate(f: impl Fn(f64) -> f64, k: usize) -> Self {
-        let vals: Vec<f64> = Self::lobatto_points(k).into_iter().map(f).collect();
-        Self::from_lobatto_values(&vals)
+        let k = k.max(1);
+        let table = cosines(k);
+        // the points of `lobatto_points`, from the transform's own cosines
+        let vals: Vec<f64> = table[..=k].iter().map(|&c| f(0.5 * (1.0 + c))).collect();
+        Self::transform(&vals, &table)
     }
 
     /// The `k + 1` Chebyshev–Lobatto points on `[0, 1]` (`k ≥ 1`), from τ = 1 down to τ = 0:
@@ -42,16 +45,26 @@ impl Chebyshev {
                 coef: vec![vals.first().copied().unwrap_or(0.0)],
             };
         }
-        let kf = k as f64;
-        let table: Vec<f64> = (0..2 * k)
-            .map(|m| (std::f64::consts::PI * m as f64 / kf).cos())
-            .collect();
+        Self::transform(vals, &cosines(k))
+    }
+
+    /// [`from_lobatto_values`](Self::from_lobatto_values) with the `2k` cosines of
+    /// [`cosines`] at hand (`vals.len() = k + 1 ≥ 2`).
+    fn transform(vals: &[f64], table: &[f64]) -> Self {
+        let k = vals.len() - 1;
+        let (kf, period) = (k as f64, 2 * k);
         let mut coef = vec![0.0; k + 1];
         for (n, c) in coef.iter_mut().enumerate() {
             let mut s = 0.0;
+            // (j n) mod 2k, stepped: a division per term cost more than the term
+            let mut at = 0;
             for (j, v) in vals.iter().enumerate() {
                 let w = if j == 0 || j == k { 0.5 } else { 1.0 };
-                s += w * v * table[(j * n) % (2 * k)];
+                s += w * v * table[at];
+                at += n;
+                if at >= period {
+                    at -= period;
+                }
             }
             *c = 2.0 * s / kf;
         }
@@ -195,6 +208,31 @@ impl Chebyshev {
     }
 }
 
+/// Largest power-of-two size whose cosines are kept for the process: [`Chebyshev::fit`]'s
+/// sizes, 16 to 512.
+const CACHED_LOG2: usize = 9;
+
+/// `cos(π m / k)` for `m = 0..2k`: the Lobatto points' cosines (`m ≤ k`) and the transform's
+/// table. Power-of-two sizes up to 512 are computed once per process (every panel of a cart
+/// fit takes one of them), others each time; the values are the same either way.
+fn cosines(k: usize) -> std::borrow::Cow<'static, [f64]> {
+    use std::sync::OnceLock;
+    static CACHE: [OnceLock<Vec<f64>>; CACHED_LOG2 + 1] =
+        [const { OnceLock::new() }; CACHED_LOG2 + 1];
+    let compute = |k: usize| -> Vec<f64> {
+        let kf = k as f64;
+        (0..2 * k)
+            .map(|m| (std::f64::consts::PI * m as f64 / kf).cos())
+            .collect()
+    };
+    let log2 = k.trailing_zeros() as usize;
+    if k.is_power_of_two() && log2 <= CACHED_LOG2 {
+        std::borrow::Cow::Borrowed(CACHE[log2].get_or_init(|| compute(k)))
+    } else {
+        std::borrow::Cow::Owned(compute(k))
+    }
+}
+
 /// Chebyshev–Lobatto interpolation at one size `k`, with its points and the linear map from
 /// values to coefficients computed once: for a caller that interpolates many functions (or many
 /// panels of one) at the same size, where [`Chebyshev::interpolate`] would recompute the
@@ -214,9 +252,10 @@ impl LobattoRule {
         let k = k.max(1);
         let mut matrix = vec![0.0; (k + 1) * (k + 1)];
         let mut unit = vec![0.0; k + 1];
+        let table = cosines(k);
         for j in 0..=k {
             unit[j] = 1.0;
-            let s = Chebyshev::from_lobatto_values(&unit);
+            let s = Chebyshev::transform(&unit, &table);
             for (n, c) in s.coef.iter().enumerate() {
                 matrix[n * (k + 1) + j] = *c;
             }
