@@ -14,6 +14,8 @@
 //! `r2 = l u(tf)` and `r3 = l tf u'(tf)` (radians per relative change of length), and their
 //! Jacobian comes from the second variational equation, which reuses the same factorisation.
 
+use std::sync::Arc;
+
 use nalgebra::{DMatrix, DVector};
 use sta_core::quadrature::GaussLegendre;
 use sta_core::Ansatz;
@@ -23,14 +25,11 @@ use crate::spectral::double_integration;
 /// Largest |θ| the inversion accepts (π/2 − 1 mrad ≈ 89.94°): beyond it `x0''` explodes.
 pub const DOMAIN: f64 = std::f64::consts::FRAC_PI_2 - 1e-3;
 
-/// The admissible angles on one quadrature rule.
-#[derive(Debug, Clone)]
-pub(crate) struct Problem {
-    pub sigma: f64,
-    pub g: f64,
-    pub l: f64,
-    pub tf: f64,
-    pub robust: bool,
+/// The ansatz's values at the nodes of one rule, for θ = particular + null·z: all a problem
+/// needs of the ansatz and its linear conditions, independent of the plant and the move, so
+/// that the default ansatz's are made once per process ([`crate::design`]).
+#[derive(Debug)]
+pub(crate) struct NodeTables {
     /// Free coordinates.
     pub m: usize,
     /// Nodes and weights.
@@ -42,6 +41,57 @@ pub(crate) struct Problem {
     /// θ and θ_ττ of the null-space directions at the nodes, row-major `nodes × m`.
     p0: Vec<f64>,
     p2: Vec<f64>,
+}
+
+impl NodeTables {
+    /// The tables on the `nodes`-point rule for θ = particular + null·z in `ansatz`.
+    pub fn new(
+        ansatz: &dyn Ansatz,
+        particular: &DVector<f64>,
+        null: &DMatrix<f64>,
+        nodes: usize,
+    ) -> Self {
+        let rule = GaussLegendre::new(nodes);
+        let (n, m) = (ansatz.len(), null.ncols());
+        let q = rule.nodes().len();
+        let (mut b0, mut b2) = (vec![0.0; q], vec![0.0; q]);
+        let (mut p0, mut p2) = (vec![0.0; q * m], vec![0.0; q * m]);
+        let (mut f0, mut f2) = (vec![0.0; n], vec![0.0; n]);
+        for (i, &t) in rule.nodes().iter().enumerate() {
+            ansatz.basis(t, 0, &mut f0);
+            ansatz.basis(t, 2, &mut f2);
+            b0[i] = dot(&f0, particular.as_slice());
+            b2[i] = dot(&f2, particular.as_slice());
+            for j in 0..m {
+                let col = null.column(j);
+                p0[i * m + j] = dot(&f0, col.as_slice());
+                p2[i * m + j] = dot(&f2, col.as_slice());
+            }
+        }
+        Self {
+            m,
+            tau: rule.nodes().to_vec(),
+            w: rule.weights().to_vec(),
+            b0,
+            b2,
+            p0,
+            p2,
+        }
+    }
+}
+
+/// The admissible angles on one quadrature rule.
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    pub sigma: f64,
+    pub g: f64,
+    pub l: f64,
+    pub tf: f64,
+    pub robust: bool,
+    /// Free coordinates.
+    pub m: usize,
+    /// The ansatz at the nodes.
+    pub t: Arc<NodeTables>,
 }
 
 /// The conditions at one point.
@@ -73,36 +123,20 @@ impl Problem {
         tf: f64,
         robust: bool,
     ) -> Self {
-        let rule = GaussLegendre::new(nodes);
-        let (n, m) = (ansatz.len(), null.ncols());
-        let q = rule.nodes().len();
-        let (mut b0, mut b2) = (vec![0.0; q], vec![0.0; q]);
-        let (mut p0, mut p2) = (vec![0.0; q * m], vec![0.0; q * m]);
-        let (mut f0, mut f2) = (vec![0.0; n], vec![0.0; n]);
-        for (i, &t) in rule.nodes().iter().enumerate() {
-            ansatz.basis(t, 0, &mut f0);
-            ansatz.basis(t, 2, &mut f2);
-            b0[i] = dot(&f0, particular.as_slice());
-            b2[i] = dot(&f2, particular.as_slice());
-            for j in 0..m {
-                let col = null.column(j);
-                p0[i * m + j] = dot(&f0, col.as_slice());
-                p2[i * m + j] = dot(&f2, col.as_slice());
-            }
-        }
+        let t = NodeTables::new(ansatz, particular, null, nodes);
+        Self::on(Arc::new(t), sigma, g, l, tf, robust)
+    }
+
+    /// The problem on tables already made.
+    pub fn on(t: Arc<NodeTables>, sigma: f64, g: f64, l: f64, tf: f64, robust: bool) -> Self {
         Self {
             sigma,
             g,
             l,
             tf,
             robust,
-            m,
-            tau: rule.nodes().to_vec(),
-            w: rule.weights().to_vec(),
-            b0,
-            b2,
-            p0,
-            p2,
+            m: t.m,
+            t,
         }
     }
 
@@ -117,22 +151,15 @@ impl Problem {
 
     /// Number of nodes.
     pub fn nodes(&self) -> usize {
-        self.tau.len()
+        self.t.tau.len()
     }
 
     /// θ and θ_ττ at node `i` for coordinates `z`.
     #[inline]
     fn theta(&self, i: usize, z: &[f64]) -> (f64, f64) {
         let m = self.m;
-        let (r0, r2) = (&self.p0[i * m..i * m + m], &self.p2[i * m..i * m + m]);
-        (self.b0[i] + dot(r0, z), self.b2[i] + dot(r2, z))
-    }
-
-    /// max |θ| over the nodes.
-    pub fn max_theta(&self, z: &[f64]) -> f64 {
-        (0..self.nodes())
-            .map(|i| self.theta(i, z).0.abs())
-            .fold(0.0, f64::max)
+        let (r0, r2) = (&self.t.p0[i * m..i * m + m], &self.t.p2[i * m..i * m + m]);
+        (self.t.b0[i] + dot(r0, z), self.t.b2[i] + dot(r2, z))
     }
 
     /// The conditions at `z` for the displacement `d`; `None` when |θ| leaves the domain at a
@@ -140,7 +167,9 @@ impl Problem {
     pub fn eval(&self, z: &[f64], d: f64, jacobian: bool) -> Result<Eval, f64> {
         let (q, m) = (self.nodes(), self.m);
         let (sg, l, tf2) = (self.sigma * self.g, self.l, self.tf * self.tf);
-        let max_theta = self.max_theta(z);
+        // θ and θ_ττ at every node once: the domain check needs them all before the sums
+        let angles: Vec<(f64, f64)> = (0..q).map(|i| self.theta(i, z)).collect();
+        let max_theta = angles.iter().map(|a| a.0.abs()).fold(0.0, f64::max);
         if max_theta.is_nan() || max_theta >= DOMAIN {
             return Err(max_theta);
         }
@@ -154,20 +183,19 @@ impl Problem {
         let mut jac = jacobian.then(|| DMatrix::zeros(self.equations(), m));
         let mut sincos = vec![(0.0, 0.0); q];
         let mut th2 = vec![0.0; q];
-        for i in 0..q {
-            let (th, t2) = self.theta(i, z);
+        for (i, &(th, t2)) in angles.iter().enumerate() {
             let (s, c) = th.sin_cos();
             let a = (sg * s - l * t2 / tf2) / c;
             accel[i] = a;
             sincos[i] = (s, c);
             th2[i] = t2;
-            let (wi, wi1) = (self.w[i], self.w[i] * (1.0 - self.tau[i]));
+            let (wi, wi1) = (self.t.w[i], self.t.w[i] * (1.0 - self.t.tau[i]));
             s0 += wi * a;
             s1 += wi1 * a;
             if let Some(j) = jac.as_mut() {
                 let f = sg + a * s / c;
                 for k in 0..m {
-                    let da = f * self.p0[i * m + k] - l * self.p2[i * m + k] / (tf2 * c);
+                    let da = f * self.t.p0[i * m + k] - l * self.t.p2[i * m + k] / (tf2 * c);
                     daccel[i * m + k] = da;
                     j[(0, k)] += wi * da * tf2;
                     j[(1, k)] += wi1 * da * tf2;
@@ -231,8 +259,8 @@ impl Problem {
             let (mut e0, mut e1) = (0.0, 0.0);
             for i in 0..q {
                 let v = upp(i);
-                e0 += self.w[i] * (1.0 - self.tau[i]) * v;
-                e1 += self.w[i] * v;
+                e0 += self.t.w[i] * (1.0 - self.t.tau[i]) * v;
+                e1 += self.t.w[i] * v;
             }
             [l * e0, l * e1]
         };
@@ -241,9 +269,9 @@ impl Problem {
             let mut out = DMatrix::zeros(2, m);
             for c in 0..m {
                 let dk: Vec<f64> = (0..q)
-                    .map(|i| -th2[i] * self.p0[i * m + c] + tf2 * sincos[i].0 * da[i * m + c] / l)
+                    .map(|i| -th2[i] * self.t.p0[i * m + c] + tf2 * sincos[i].0 * da[i * m + c] / l)
                     .collect();
-                let df: Vec<f64> = (0..q).map(|i| -self.p2[i * m + c] / l).collect();
+                let df: Vec<f64> = (0..q).map(|i| -self.t.p2[i * m + c] / l).collect();
                 let rhs = DVector::from_iterator(q, (0..q).map(|i| dk[i] * u[i] + df[i]));
                 let v = lu
                     .solve(&(&*s2 * rhs))

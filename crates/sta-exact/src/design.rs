@@ -3,7 +3,7 @@
 //! continuation (T5.3), spare freedom spent on the least acceleration energy, and the limits
 //! checked on the result (`docs/theory.md` §5).
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use nalgebra::DVector;
 use sta_core::bases::Polynomial;
@@ -14,7 +14,7 @@ use sta_core::{
     Plant,
 };
 
-use crate::conditions::{Problem, DOMAIN};
+use crate::conditions::{NodeTables, Problem, DOMAIN};
 use crate::error::{ExactError, Failure};
 use crate::newton::{continuation, least_energy, newton, Solved, Tolerances};
 use crate::protocol::{ExactProtocol, ExactReport};
@@ -206,8 +206,7 @@ impl ExactDesign {
     pub fn ansatz(&self) -> Arc<dyn Ansatz> {
         match &self.ansatz {
             Some(a) => a.clone(),
-            None if self.robust => Arc::new(Polynomial::new(9).expect("degree 9 is valid")),
-            None => Arc::new(Polynomial::paper()),
+            None => default_ansatz(self.robust),
         }
     }
 
@@ -262,7 +261,19 @@ impl ExactDesign {
         self.validate()?;
         let ansatz = self.ansatz();
         let needed = if self.robust { 4 } else { 2 };
-        let (conditions, dropped, system, red) = reduce_conditions(&*ansatz, needed)?;
+        // the default ansatz's linear conditions and tables on the nodes depend on nothing
+        // but `robust`: made once per process, they were most of a design's cost after the
+        // cart's integrals
+        let default = self.ansatz.is_none();
+        let owned;
+        let reduced = match default.then(|| default_reduced(self.robust)).flatten() {
+            Some(r) => r,
+            None => {
+                owned = reduce_conditions(&*ansatz, needed)?;
+                &owned
+            }
+        };
+        let (conditions, dropped, system, red) = (&reduced.0, &reduced.1, &reduced.2, &reduced.3);
         if red.free() < needed {
             return Err(ExactError::NotEnoughFreedom {
                 ansatz: ansatz.name(),
@@ -282,17 +293,16 @@ impl ExactDesign {
         }
         let (p, d) = (&self.pendulum, self.mv.d());
         let build = |nodes: usize| {
-            Problem::new(
-                &*ansatz,
-                &red.particular,
-                &red.null_space,
-                nodes,
-                p.sigma(),
-                p.g(),
-                p.l(),
-                self.mv.tf(),
-                self.robust,
-            )
+            let tables = match default {
+                true => default_tables(self.robust, nodes, &*ansatz, red),
+                false => Arc::new(NodeTables::new(
+                    &*ansatz,
+                    &red.particular,
+                    &red.null_space,
+                    nodes,
+                )),
+            };
+            Problem::on(tables, p.sigma(), p.g(), p.l(), self.mv.tf(), self.robust)
         };
         let tol = Tolerances {
             deadline: self.deadline,
@@ -461,7 +471,7 @@ impl ExactDesign {
                 .iter()
                 .map(|&i| names[i].clone())
                 .collect(),
-            dropped_conditions: dropped,
+            dropped_conditions: dropped.clone(),
             free_coefficients: red.free(),
             quadrature_nodes: 2 * nodes,
             max_theta_deg: max_theta.to_degrees(),
@@ -515,6 +525,66 @@ impl ExactDesign {
         }
         Ok(())
     }
+}
+
+/// The default ansatz: the paper's degree-7 polynomial, degree 9 when robust.
+fn default_ansatz(robust: bool) -> Arc<dyn Ansatz> {
+    if robust {
+        Arc::new(Polynomial::new(9).expect("degree 9 is valid"))
+    } else {
+        Arc::new(Polynomial::paper())
+    }
+}
+
+/// The default ansatz's linear conditions, reduced once per process (robust or not); `None`
+/// if they could not be, and then each design reports why.
+fn default_reduced(robust: bool) -> Option<&'static Reduced> {
+    static CACHE: [OnceLock<Option<Reduced>>; 2] = [const { OnceLock::new() }; 2];
+    CACHE[usize::from(robust)]
+        .get_or_init(|| {
+            let needed = if robust { 4 } else { 2 };
+            reduce_conditions(&*default_ansatz(robust), needed).ok()
+        })
+        .as_ref()
+}
+
+/// Most node tables of the default ansatz kept for the process: the default counts and their
+/// refinements are a handful; other `quadrature_nodes` past these are made per design.
+const MAX_CACHED_TABLES: usize = 32;
+
+/// The default ansatz's tables on `nodes` nodes (robust or not), made once per process.
+fn default_tables(
+    robust: bool,
+    nodes: usize,
+    ansatz: &dyn Ansatz,
+    red: &sta_core::Reduction,
+) -> Arc<NodeTables> {
+    static CACHE: Mutex<Vec<(bool, usize, Arc<NodeTables>)>> = Mutex::new(Vec::new());
+    let found = |cache: &[(bool, usize, Arc<NodeTables>)]| {
+        cache
+            .iter()
+            .find(|(r, n, _)| *r == robust && *n == nodes)
+            .map(|e| e.2.clone())
+    };
+    // a panic elsewhere while the lock was held leaves the list valid: every entry is complete
+    let lock = || CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(t) = found(&lock()) {
+        return t;
+    }
+    let t = Arc::new(NodeTables::new(
+        ansatz,
+        &red.particular,
+        &red.null_space,
+        nodes,
+    ));
+    let mut cache = lock();
+    if let Some(t) = found(&cache) {
+        return t;
+    }
+    if cache.len() < MAX_CACHED_TABLES {
+        cache.push((robust, nodes, t.clone()));
+    }
+    t
 }
 
 /// max |θ| over `[0, 1]`: a grid of [`CHECK_POINTS`], then Newton on θ' = 0 at the largest.

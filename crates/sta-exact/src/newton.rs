@@ -315,7 +315,7 @@ pub(crate) fn least_energy(
         problem.tf
             * e.accel
                 .iter()
-                .zip(&problem.w)
+                .zip(&problem.t.w)
                 .map(|(a, w)| w * a * a)
                 .sum::<f64>()
     };
@@ -336,7 +336,7 @@ pub(crate) fn least_energy(
         let mut h = DMatrix::zeros(m, m);
         let mut g = DVector::zeros(m);
         for i in 0..problem.nodes() {
-            let wi = 2.0 * problem.tf * problem.w[i];
+            let wi = 2.0 * problem.tf * problem.t.w[i];
             let row = &e.daccel[i * m..i * m + m];
             for a in 0..m {
                 g[a] += wi * e.accel[i] * row[a];

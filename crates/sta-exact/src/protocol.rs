@@ -74,7 +74,8 @@ const SHORT_SERIES: usize = 24;
 const PANEL_DEGREE: usize = SHORT_SERIES - 3;
 
 /// A tail of a panel's series (its last four coefficients) at most this fraction of the
-/// largest coefficient seen so far counts as converged.
+/// largest coefficient seen so far counts as converged; so does one within the rounding of
+/// x0'' itself on the panel ([`ExactProtocol::accel_rounding`]).
 const CONVERGED: f64 = 1e-14;
 
 /// The one interpolation rule of every panel, its points' cosines and transform made once.
@@ -203,8 +204,15 @@ impl ExactProtocol {
         let mut series = Vec::with_capacity(count);
         for k in 0..count {
             let s0 = h * k as f64;
+            // a tail at the values' own rounding is converged: past the middle of a steep
+            // move the monomials' rounding alone stays above CONVERGED on every panel count,
+            // and more panels only cost samples and builds
+            let mut rounding = 0.0f64;
             for (v, &u) in vals.iter_mut().zip(rule.points()) {
-                *v = self.accel_tau(s0 + h * u);
+                let tau = s0 + h * u;
+                let parts = self.accel_parts(tau);
+                *v = parts.0;
+                rounding = rounding.max(self.accel_rounding(tau, parts));
             }
             let accel = rule.series(&vals);
             let c = accel.coefficients();
@@ -213,7 +221,7 @@ impl ExactProtocol {
             }
             scale = c.iter().fold(scale, |m, v| m.max(v.abs()));
             let tail = c[c.len() - 4..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if tail > CONVERGED * scale {
+            if tail > CONVERGED * scale && tail > rounding {
                 return None;
             }
             series.push(accel.chopped(0.1 * CONVERGED * scale));
@@ -316,11 +324,36 @@ impl ExactProtocol {
     /// x0'' at τ ∈ [0, 1] from (T5.1), m/s².
     #[inline]
     fn accel_tau(&self, tau: f64) -> f64 {
+        self.accel_parts(tau).0
+    }
+
+    /// `(x0'', sin θ, cos θ)` at τ ∈ [0, 1], (T5.1).
+    #[inline]
+    fn accel_parts(&self, tau: f64) -> (f64, f64, f64) {
         let tf = self.mv.tf();
         let th = self.theta(tau, 0);
         let th2 = self.theta(tau, 2) / (tf * tf);
         let (s, c) = th.sin_cos();
-        (self.pendulum.sigma() * self.pendulum.g() * s - self.pendulum.l() * th2) / c
+        let a = (self.pendulum.sigma() * self.pendulum.g() * s - self.pendulum.l() * th2) / c;
+        (a, s, c)
+    }
+
+    /// A bound on the rounding error of [`Self::accel_tau`] at τ ∈ [0, 1], m/s², given its
+    /// [`Self::accel_parts`] there: Horner's bound `2n ε Σ|p_k| τ^k` on θ and θ'' carried
+    /// through (T5.1) to first order, plus a few ulps of the result; zero without monomials
+    /// (the ansatz's own evaluation has no bound here, and its series must converge by
+    /// [`CONVERGED`] alone).
+    fn accel_rounding(&self, tau: f64, (a, s, c): (f64, f64, f64)) -> f64 {
+        let Some(m) = &self.monomials else {
+            return 0.0;
+        };
+        let tf = self.mv.tf();
+        let (sg, l) = (self.pendulum.sigma() * self.pendulum.g(), self.pendulum.l());
+        let size = |p: &[f64]| p.iter().rev().fold(0.0, |acc: f64, &a| acc * tau + a.abs());
+        let ulps = 2.0 * m[0].len() as f64 * f64::EPSILON;
+        let (d0, d2) = (ulps * size(&m[0]), ulps * size(&m[2]) / (tf * tf));
+        // ∂x0''/∂θ = σ g + x0'' tan θ, ∂x0''/∂θ'' = −l / cos θ
+        (sg.abs() + (a * s / c).abs()) * d0 + l * d2 / c.abs() + 4.0 * f64::EPSILON * a.abs()
     }
 
     /// `[x0'(τ), x0(τ)]` (m/s, m) from the panel that holds τ ∈ [0, 1].
@@ -626,6 +659,19 @@ mod tests {
                 prop_assert!((v - v_ref).abs() <= 1e-13 * speed, "v at {tau}: {v} vs {v_ref}");
                 prop_assert!((x - x_ref).abs() <= 1e-13 * d, "x at {tau}: {x} vs {x_ref}");
             }
+        }
+    }
+
+    /// The paper's moves converge to their rounding on a few panels, not the most.
+    #[test]
+    fn the_paper_moves_need_few_panels() {
+        for (l, d, tf) in [(10.0, 10.0, 6.0), (10.0, 2.0, 6.0), (0.5, 1.0, 2.0)] {
+            let p = design(l, d, tf).unwrap();
+            assert!(
+                p.panels.len() <= 8,
+                "{l} {d} {tf}: {} panels",
+                p.panels.len()
+            );
         }
     }
 
