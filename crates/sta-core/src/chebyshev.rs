@@ -139,6 +139,29 @@ impl Chebyshev {
         self.coef[0] + x * b1 - b2
     }
 
+    /// The values of two series at `tau`, each exactly as [`Self::eval`] gives it: the two
+    /// recurrences are independent, and interleaved they take about the time of one (a cart's
+    /// velocity and position, sampled thousands of times by a report).
+    #[inline]
+    pub fn eval_pair(a: &Self, b: &Self, tau: f64) -> [f64; 2] {
+        let x = 2.0 * tau - 1.0;
+        let (ca, cb) = (&a.coef, &b.coef);
+        let (mut a1, mut a2, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0);
+        for k in (1..ca.len().max(cb.len())).rev() {
+            if let Some(&c) = ca.get(k) {
+                let t = c + 2.0 * x * a1 - a2;
+                a2 = a1;
+                a1 = t;
+            }
+            if let Some(&c) = cb.get(k) {
+                let t = c + 2.0 * x * b1 - b2;
+                b2 = b1;
+                b1 = t;
+            }
+        }
+        [ca[0] + x * a1 - a2, cb[0] + x * b1 - b2]
+    }
+
     /// The series in powers of its own variable `x = 2τ − 1`, lowest first (by the recurrence
     /// `T_{k+1} = 2x T_k − T_{k−1}`). Well conditioned on `[−1, 1]` for low degrees, where
     /// powers of τ from 0 are not; a caller checks the result against the series.
@@ -251,15 +274,18 @@ impl LobattoRule {
     pub fn new(k: usize) -> Self {
         let k = k.max(1);
         let mut matrix = vec![0.0; (k + 1) * (k + 1)];
-        let mut unit = vec![0.0; k + 1];
         let table = cosines(k);
-        for j in 0..=k {
-            unit[j] = 1.0;
-            let s = Chebyshev::transform(&unit, &table);
-            for (n, c) in s.coef.iter().enumerate() {
-                matrix[n * (k + 1) + j] = *c;
+        let (kf, period) = (k as f64, 2 * k);
+        // the transform of the j-th unit vector term by term: its one nonzero term is its sum
+        for n in 0..=k {
+            for j in 0..=k {
+                let w = if j == 0 || j == k { 0.5 } else { 1.0 };
+                let mut c = 2.0 * (w * table[(j * n) % period]) / kf;
+                if n == 0 || n == k {
+                    c *= 0.5;
+                }
+                matrix[n * (k + 1) + j] = c;
             }
-            unit[j] = 0.0;
         }
         Self {
             points: Chebyshev::lobatto_points(k),
@@ -299,10 +325,34 @@ mod tests {
         for (x, y) in a.coefficients().iter().zip(b.coefficients()) {
             assert!((x - y).abs() <= 1e-15 * (1.0 + y.abs()), "{x} vs {y}");
         }
+        // its map is the transform of each unit vector, bit for bit
+        let mut unit = vec![0.0; 13];
+        for j in 0..=12 {
+            unit[j] = 1.0;
+            let col = Chebyshev::from_lobatto_values(&unit);
+            for (n, c) in col.coefficients().iter().enumerate() {
+                assert_eq!(rule.matrix[n * 13 + j], *c, "({n}, {j})");
+            }
+            unit[j] = 0.0;
+        }
         for t in [0.0, 0.3, 0.77, 1.0] {
             assert!((a.eval(t) - f(t)).abs() <= 1e-6);
         }
         assert_eq!(a.chopped(1e9).coefficients().len(), 1);
+    }
+
+    /// Both values of a pair are bit for bit those of `eval`, whatever the two lengths.
+    #[test]
+    fn a_pair_evaluates_as_each_series() {
+        let f = |t: f64| (3.0 * t).sin() + t * t;
+        let a = Chebyshev::interpolate(f, 12);
+        let b = a.integral().integral();
+        let one = Chebyshev { coef: vec![2.5] };
+        for t in [0.0, 0.13, 0.5, 0.77, 1.0] {
+            for (x, y) in [(&a, &b), (&b, &a), (&a, &one), (&one, &b), (&a, &a)] {
+                assert_eq!(Chebyshev::eval_pair(x, y, t), [x.eval(t), y.eval(t)]);
+            }
+        }
     }
 
     #[test]

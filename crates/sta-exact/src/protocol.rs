@@ -368,9 +368,10 @@ impl ExactProtocol {
         let u = scaled - k as f64;
         let panel = &self.panels[k];
         let h = 1.0 / count as f64;
+        let [dv, dx] = Chebyshev::eval_pair(&panel.vel, &panel.pos, u);
         [
-            panel.v0 + panel.vel.eval(u),
-            panel.x0 + panel.v0 * self.mv.tf() * h * u + panel.pos.eval(u),
+            panel.v0 + dv,
+            panel.x0 + panel.v0 * self.mv.tf() * h * u + dx,
         ]
     }
 
