@@ -407,7 +407,7 @@ impl ExactDesign {
                 "the solution has non-finite coefficients".into(),
             ));
         }
-        red.check_dropped(&system, &c)?;
+        red.check_dropped(system, &c)?;
         let coefficients: Vec<f64> = c.iter().copied().collect();
         let max_theta = max_abs_theta(&*ansatz, &coefficients).max(solved.eval.max_theta);
         if max_theta >= DOMAIN {
