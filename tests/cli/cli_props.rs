@@ -226,7 +226,8 @@ fn run(args: &[String], input: Option<&[u8]>) -> Measured {
 
 /// Keys that may be null in a successful JSON answer: Θ out of range or after a fall, the
 /// time of a fall, no optimum found, a sweep point that failed or fell, the fields an exact
-/// or non-polynomial design has no value for, and unset options.
+/// or non-polynomial design has no value for, and unset options (a Monte Carlo's track ends,
+/// null when the track is unbounded).
 const NULLABLE: &[&str] = &[
     "fictitious_angle_deg",
     "fell_at_s",
@@ -246,6 +247,8 @@ const NULLABLE: &[&str] = &[
     "lower_bound_s",
     "design_plant_deg",
     "true_plant_deg",
+    "x_min",
+    "x_max",
 ];
 
 fn check_nulls(v: &Value, key: &str, path: &str) -> Result<(), String> {
