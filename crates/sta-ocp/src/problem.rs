@@ -290,7 +290,10 @@ impl OptimalControl {
         Iterate { c, s, t: tf }
     }
 
-    fn sqp<'a>(&self, plant: &'a dyn Plant, grid: Grid) -> Sqp<'a> {
+    /// The SQP on `grid`; `first`: the grid started from the guess, the one that takes the
+    /// constraints' curvature (the refined grids start at the coarser optimum, where the
+    /// curvature, carried down a longer chain of intervals, is seldom convexified).
+    fn sqp<'a>(&self, plant: &'a dyn Plant, grid: Grid, first: bool) -> Sqp<'a> {
         let s = &self.settings;
         let shooter = Shooter {
             model: Model {
@@ -316,6 +319,7 @@ impl OptimalControl {
                     let mass = plant.cart_force_model().map_or(1.0, |f| f.mass);
                     FORCE_REGULARISATION * mass * mass
                 }),
+                curvature: first,
             },
         )
     }
@@ -332,7 +336,7 @@ impl OptimalControl {
         };
         let mut history = Vec::new();
         let mut total = 0;
-        let mut sqp = self.sqp(plant, grid);
+        let mut sqp = self.sqp(plant, grid, true);
         let mut solved: Solved = sqp.solve(self.first_iterate(grid))?;
         let mut value = solved.objective;
         total += solved.iterations;
@@ -348,7 +352,7 @@ impl OptimalControl {
             };
             let coarse = &solved.iterate;
             let c = grid.refine(&coarse.c);
-            let fine_sqp = self.sqp(plant, fine);
+            let fine_sqp = self.sqp(plant, fine, false);
             let mut s = vec![0.0; (fine.intervals + 1) * m];
             for j in 0..grid.intervals {
                 let at = &coarse.s[j * m..(j + 1) * m];

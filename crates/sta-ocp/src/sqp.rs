@@ -5,19 +5,22 @@
 //! duration. Constraints: the defects `F_j(s_j, c, T) − s_{j+1} = 0`, the cart's start and end
 //! (velocity, position, and the accelerations when they are fixed), and every limit. Each
 //! iteration solves a QP with Clarabel: the objective's own Hessian (exact for `∫u² dt`; a
-//! proximal term for least time, which vanishes at the solution), the constraints linearised,
-//! every limit an inequality row. A backtracking line search on the ℓ1 merit
+//! proximal term for least time, which vanishes at the solution) and, once that converges
+//! slowly, the constraints' curvature interval by interval ([`curvature`], (T12.37)), the
+//! constraints linearised, every limit an inequality row. A backtracking line search on the ℓ1 merit
 //! `f + μ (Σ|defects| + |cart residuals|)` (μ above every equality multiplier) globalises it;
 //! near the solution, feasibility steps (the same QP without the objective, scaled to the
 //! defects so that Clarabel's relative tolerance does not floor them) drive the defects to
 //! the integrations' round-off.
 //!
 //! This file holds the iteration and its line search; [`objective`] the objective and the
-//! cart's force linearised, [`qp`] the subproblem and its solve.
+//! cart's force linearised, [`curvature`] the Lagrangian's curvature, [`qp`] the subproblem
+//! and its solve.
 
 // Index loops over block structure read as the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod curvature;
 mod objective;
 mod qp;
 
@@ -27,7 +30,8 @@ use crate::error::OcpError;
 use crate::input::Grid;
 use crate::segment::{Sensitivity, Shooter};
 
-use qp::QpFailure;
+use curvature::Curvature;
+use qp::{QpFailure, QpStep};
 
 /// The cart's boundary and the limits, in the solver's terms (SI, angles in rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,6 +70,9 @@ pub(crate) struct SqpSettings {
     /// `Some(ε)`: the objective is `∫F² dt + ε ∫u² dt` (`docs/theory.md` (T12.33)), the tiny
     /// `ε` (kg²) keeping the input's slopes, which the knots' forces do not see, determined.
     pub force_energy: Option<f64>,
+    /// Whether the QP takes the constraints' curvature ([`curvature`]) once the objective's
+    /// own Hessian converges slowly.
+    pub curvature: bool,
 }
 
 /// An iterate.
@@ -247,6 +254,12 @@ impl<'a> Sqp<'a> {
         let mut mu = 1.0_f64;
         let mut stationary = false;
         let mut feasibility = false;
+        let mut curvature = Curvature::new(self.grid(), self.m());
+        // the last optimality step's multipliers, and whether it converged slowly
+        let mut multipliers_prev = None;
+        let mut slow = false;
+        let mut relative_prev = f64::INFINITY;
+        let weighted = st.force_energy.is_some() && !st.free_time;
         for iteration in 1..=st.max_iterations {
             if st.deadline.expired() {
                 return Err(OcpError::TimeBudget {
@@ -265,13 +278,38 @@ impl<'a> Sqp<'a> {
             } else {
                 None
             };
-            let (dz, multiplier) =
-                match self.step(&w, &e, &sens, forces.as_deref(), feasibility, false) {
+            // the curvature costs an integration per variable of each interval: taken only
+            // where the objective's own Hessian has shown a cut or a slowly shrinking step
+            if let (Some(prev), true) = (multipliers_prev.take(), slow && st.curvature) {
+                let kappa = Curvature::kappa(forces.as_deref(), &prev, self.grid(), w.t, weighted);
+                if self
+                    .exact_curvature(&mut curvature, &w, &prev, &kappa)
+                    .is_none()
+                {
+                    curvature = Curvature::new(self.grid(), self.m());
+                }
+            }
+            let qp = self.step(
+                &w,
+                &e,
+                &sens,
+                forces.as_deref(),
+                &curvature,
+                feasibility,
+                false,
+            );
+            let QpStep {
+                dz,
+                max_multiplier: multiplier,
+                multipliers,
+                ..
+            } =
+                match qp {
                     Ok(s) => s,
                     Err(QpFailure::Infeasible) => {
                         // the cart's own rows are exact (linear in the input for a given T): if they
                         // alone have no solution, no motion of this duration meets the limits
-                        return Err(match self.step(&w, &e, &sens, None, true, true) {
+                        return Err(match self.step(&w, &e, &sens, None, &curvature, true, true) {
                             Err(QpFailure::Infeasible) if !st.free_time => OcpError::Infeasible(
                                 "no cart motion of this duration meets the cart's limits and end \
                              conditions"
@@ -351,6 +389,11 @@ impl<'a> Sqp<'a> {
                 }
                 return Err(self.not_converged(iteration, &e, "the line search failed"));
             };
+            if !(feasibility || st.free_time) {
+                slow = slow || alpha < 1.0 || relative > 0.25 * relative_prev;
+                relative_prev = relative;
+                multipliers_prev = Some(multipliers);
+            }
             w = trial;
             e = et;
             if !feasibility && alpha == 1.0 && relative <= st.tol_step {

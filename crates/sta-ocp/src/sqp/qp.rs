@@ -14,8 +14,19 @@ use clarabel::solver::{
 
 use crate::segment::Sensitivity;
 
+use super::curvature::{Curvature, Multipliers};
 use super::objective::{simpson, ForceRow};
 use super::{dot, Eval, Iterate, Sqp};
+
+/// A QP's answer.
+pub(super) struct QpStep {
+    /// The step in the unknowns.
+    pub dz: Vec<f64>,
+    /// The largest equality multiplier (the ℓ1 merit's weight must exceed it).
+    pub max_multiplier: f64,
+    /// The multipliers that weight the constraints' curvature.
+    pub multipliers: Multipliers,
+}
 
 /// Why a QP gave no step.
 pub(super) enum QpFailure {
@@ -24,16 +35,19 @@ pub(super) enum QpFailure {
 }
 
 impl Sqp<'_> {
-    /// The QP step. `feasibility`: no objective, everything scaled by `scale`.
+    /// The QP step, with `curvature` beside the objective's Hessian. `feasibility`: no
+    /// objective, everything scaled by `scale`.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn step(
         &self,
         w: &Iterate,
         e: &Eval,
         sens: &[Sensitivity],
         forces: Option<&[ForceRow]>,
+        curvature: &Curvature,
         feasibility: bool,
         cart_only: bool,
-    ) -> Result<(Vec<f64>, f64), QpFailure> {
+    ) -> Result<QpStep, QpFailure> {
         let (m, g) = (self.m(), self.grid());
         let mm = g.intervals;
         let k = g.coefficients();
@@ -108,6 +122,18 @@ impl Sqp<'_> {
             pr.push(k + i);
             pc.push(k + i);
             pv.push(1e-12);
+        }
+        if !(feasibility || cart_only || free) {
+            if let Some((extra, shift)) =
+                curvature.convexified((&pr, &pc, &pv), sens, &e.defects, nv)
+            {
+                for (r, c, v) in extra {
+                    pr.push(r);
+                    pc.push(c);
+                    pv.push(v);
+                }
+                q.iter_mut().zip(shift).for_each(|(a, b)| *a += b);
+            }
         }
         let p = CscMatrix::new_from_triplets(nv, nv, pr, pc, pv);
         let (mut ar, mut ac, mut av, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -270,15 +296,6 @@ impl Sqp<'_> {
                 }
             }
         }
-        if let (Some(f_max), Some(forces), false) = (cs.f_max, forces, cart_only) {
-            // (T12.34): the linearised force within ±f_max at every knot
-            for f in forces {
-                for sign in [1.0, -1.0] {
-                    let cc: Vec<_> = f.row.iter().map(|&(c, v)| (c, sign * v)).collect();
-                    ineq(&cc, sign * f.value, f_max);
-                }
-            }
-        }
         if let (Some(th), false) = (cs.theta_max, cart_only) {
             let n = m / 2;
             for kn in 1..mm {
@@ -297,6 +314,18 @@ impl Sqp<'_> {
                 0.0,
                 (0.25 * t).min(t - self.settings.t_min),
             );
+        }
+        // last, so that their multipliers are the last rows'
+        let mut force_rows = None;
+        if let (Some(f_max), Some(forces), false) = (cs.f_max, forces, cart_only) {
+            // (T12.34): the linearised force within ±f_max at every knot
+            force_rows = Some(forces.len());
+            for f in forces {
+                for sign in [1.0, -1.0] {
+                    let cc: Vec<_> = f.row.iter().map(|&(c, v)| (c, sign * v)).collect();
+                    ineq(&cc, sign * f.value, f_max);
+                }
+            }
         }
         let rows = row;
         let a = CscMatrix::new_from_triplets(rows, nv, ar, ac, av);
@@ -321,10 +350,27 @@ impl Sqp<'_> {
                 if sol.x.iter().any(|v| !v.is_finite()) {
                     return Err(QpFailure::Failed("a non-finite step".into()));
                 }
-                let multiplier = sol.z[..equalities]
+                let max_multiplier = sol.z[..equalities]
                     .iter()
                     .fold(0.0, |acc: f64, v| acc.max(v.abs()));
-                Ok((sol.x.iter().map(|v| v * scale).collect(), multiplier))
+                let n_defects = if cart_only { 0 } else { mm * m };
+                let force = match force_rows {
+                    Some(n) => {
+                        let first = rows - 2 * n;
+                        (0..n)
+                            .map(|p| sol.z[first + 2 * p] - sol.z[first + 2 * p + 1])
+                            .collect()
+                    }
+                    None => Vec::new(),
+                };
+                Ok(QpStep {
+                    dz: sol.x.iter().map(|v| v * scale).collect(),
+                    max_multiplier,
+                    multipliers: Multipliers {
+                        defects: sol.z[..n_defects].to_vec(),
+                        force,
+                    },
+                })
             }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 Err(QpFailure::Infeasible)

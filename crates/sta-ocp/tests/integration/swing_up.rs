@@ -101,9 +101,10 @@ fn kellys_swing_up_ends_upright_at_rest() {
             ..Limits::none()
         })
         .settings(sta_ocp::OcpSettings {
-            // one grid: the Gauss–Newton steps of a swing of 230° converge linearly at first
+            // one grid; with the constraints' curvature in the QP (T12.37) the swing of 230°
+            // converges in tens of SQP iterations (the Gauss–Newton Hessian alone took ~360)
             max_intervals: 50,
-            max_iterations: 600,
+            max_iterations: 40,
             ..Default::default()
         })
         .solve()
