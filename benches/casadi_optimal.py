@@ -229,7 +229,7 @@ def swing_chain(case):
         opti.set_initial(X[i, :], np.pi * (1 - tau))
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
                                                  "max_iter": 3000})
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         sol = opti.solve()
         status = "solved"
@@ -237,6 +237,7 @@ def swing_chain(case):
         sol = opti.debug
         status = "failed"
     seconds = time.perf_counter() - t0
+    cpu_seconds = time.process_time() - c0
     xv = np.array(sol.value(X))
     times = np.linspace(0, tf, N + 1)
 
@@ -258,6 +259,7 @@ def swing_chain(case):
         "objective": float(xv[2 * n + 3, N]),
         "tf": tf,
         "seconds": seconds,
+        "cpu_seconds": cpu_seconds,
         "end_state_error": float(np.max(np.abs(end))),
         "peak_input": float(np.max(np.abs(xv[2 * n + 2, :]))),
         "intervals": N,

@@ -35,7 +35,7 @@ CASES=(
   "hanging triple l=1,1,1 d=1 tf=4|--l 1,1,1 --m 1,1,1 --system hanging --d 1 --tf 4 --ansatz optimal:free|energy:hanging:1,1,1:1,1,1:1:4:free:$N"
   "min-time inverted l=10 d=2 a<=1|MINTIME --l 10 --d 2 --a-max 1 --ansatz optimal:free|mintime:inverted:10:1:2:1:free:$N"
   "min-time, zero end accelerations|MINTIME --l 10 --d 2 --a-max 1 --ansatz optimal|mintime:inverted:10:1:2:1:zero:$N"
-  "swing-up, 1 kg cart, |F|<=20 N, tf=2|--system inverted --l 0.5 --m 0.3 --cart-mass 1 --d 1 --tf 2 --start-theta-deg 180 --ansatz optimal --objective force-energy --f-max 20 --end-accel free|swingup:0.5:0.3:1:1:2:20:$N"
+  "swing-up, 1 kg cart, F<=20 N, tf=2|--system inverted --l 0.5 --m 0.3 --cart-mass 1 --d 1 --tf 2 --start-theta-deg 180 --ansatz optimal --objective force-energy --f-max 20 --end-accel free|swingup:0.5:0.3:1:1:2:20:$N"
   "swing-up, kinematic cart, tf=2|--system inverted --l 0.5 --m 0.3 --d 1 --tf 2 --start-theta-deg 180 --ansatz optimal --end-accel free|swingchain:0.5:0.3:kin:1:2:-:$N"
   "double swing-up, kinematic, tf=3|--system inverted --l 0.5,0.5 --m 0.3,0.3 --d 1 --tf 3 --start-theta-deg 180,180 --ansatz optimal --end-accel free|swingchain:0.5,0.5:0.3,0.3:kin:1:3:-:$N"
 )
