@@ -1,8 +1,9 @@
 //! The nonlinear conditions of an exact design and their analytic Jacobian, on the admissible
 //! angles θ = θ_p + N z (`docs/theory.md` (T5.1)–(T5.4)).
 //!
-//! The linear end conditions θ^(j)(τb) = 0 are reduced once by the generic builder; what is left
-//! is a function of the free coordinates `z`. At each Gauss–Legendre node the cart acceleration
+//! The linear end conditions θ^(j)(τb) = 0 are reduced once by the generic builder
+//! ([`reduce_conditions`]; for the default ansatz once per process, with its tables at the
+//! nodes); what is left is a function of the free coordinates `z`. At each Gauss–Legendre node the cart acceleration
 //! is read off the exact equation (T5.1), `x0'' = (σ g sin θ − l θ'')/cos θ`, and the two
 //! integral conditions (T5.2) are sums over the nodes, both in metres:
 //! `r0 = tf² ∫₀¹ x0'' dτ = tf x0'(tf)` and `r1 = tf² ∫₀¹ (1 − τ) x0'' dτ − d = x0(tf) − d`.
@@ -14,12 +15,15 @@
 //! `r2 = l u(tf)` and `r3 = l tf u'(tf)` (radians per relative change of length), and their
 //! Jacobian comes from the second variational equation, which reuses the same factorisation.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use nalgebra::{DMatrix, DVector};
+use sta_core::bases::Polynomial;
+use sta_core::condition::{derivative_name, Functional};
 use sta_core::quadrature::GaussLegendre;
-use sta_core::Ansatz;
+use sta_core::{Ansatz, Condition, LinearSystem};
 
+use crate::error::ExactError;
 use crate::spectral::double_integration;
 
 /// Largest |θ| the inversion accepts (π/2 − 1 mrad ≈ 89.94°): beyond it `x0''` explodes.
@@ -294,6 +298,123 @@ struct Sensitivity {
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The default ansatz: the paper's degree-7 polynomial, degree 9 when robust.
+pub(crate) fn default_ansatz(robust: bool) -> Arc<dyn Ansatz> {
+    if robust {
+        Arc::new(Polynomial::new(9).expect("degree 9 is valid"))
+    } else {
+        Arc::new(Polynomial::paper())
+    }
+}
+
+/// The default ansatz's linear conditions, reduced once per process (robust or not); `None`
+/// if they could not be, and then each design reports why.
+pub(crate) fn default_reduced(robust: bool) -> Option<&'static Reduced> {
+    static CACHE: [OnceLock<Option<Reduced>>; 2] = [const { OnceLock::new() }; 2];
+    CACHE[usize::from(robust)]
+        .get_or_init(|| {
+            let needed = if robust { 4 } else { 2 };
+            reduce_conditions(&*default_ansatz(robust), needed).ok()
+        })
+        .as_ref()
+}
+
+/// Most node tables of the default ansatz kept for the process: the default counts and their
+/// refinements are a handful; other `quadrature_nodes` past these are made per design.
+const MAX_CACHED_TABLES: usize = 32;
+
+/// The default ansatz's tables on `nodes` nodes (robust or not), made once per process.
+pub(crate) fn default_tables(
+    robust: bool,
+    nodes: usize,
+    ansatz: &dyn Ansatz,
+    red: &sta_core::Reduction,
+) -> Arc<NodeTables> {
+    static CACHE: Mutex<Vec<(bool, usize, Arc<NodeTables>)>> = Mutex::new(Vec::new());
+    let found = |cache: &[(bool, usize, Arc<NodeTables>)]| {
+        cache
+            .iter()
+            .find(|(r, n, _)| *r == robust && *n == nodes)
+            .map(|e| e.2.clone())
+    };
+    // a panic elsewhere while the lock was held leaves the list valid: every entry is complete
+    let lock = || CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(t) = found(&lock()) {
+        return t;
+    }
+    let t = Arc::new(NodeTables::new(
+        ansatz,
+        &red.particular,
+        &red.null_space,
+        nodes,
+    ));
+    let mut cache = lock();
+    if let Some(t) = found(&cache) {
+        return t;
+    }
+    if cache.len() < MAX_CACHED_TABLES {
+        cache.push((robust, nodes, t.clone()));
+    }
+    t
+}
+
+/// The conditions on θ, the names of those left out, their system and its reduction.
+pub(crate) type Reduced = (
+    Vec<Condition>,
+    Vec<String>,
+    LinearSystem,
+    sta_core::Reduction,
+);
+
+/// The linear conditions on θ: θ^(j)(τb) = 0 for j = 0..2, then the ansatz family's own
+/// (e.g. the higher end derivatives of `poly:N`), the highest orders left out first while they
+/// leave fewer than `needed` free coefficients.
+pub(crate) fn reduce_conditions(ansatz: &dyn Ansatz, needed: usize) -> Result<Reduced, ExactError> {
+    let mut base = Vec::new();
+    for (end, tau) in [(0u8, 0.0), (1u8, 1.0)] {
+        for j in 0..3 {
+            base.push(Condition::point(
+                format!("{}({end})", derivative_name("theta", j)),
+                tau,
+                j,
+                0.0,
+            ));
+        }
+    }
+    let mut extras: Vec<(usize, Condition)> = ansatz
+        .extra_conditions()
+        .into_iter()
+        .map(|mut c| {
+            if let Some(rest) = c.name.strip_prefix("alpha") {
+                c.name = format!("theta{rest}");
+            }
+            let order = match c.functional {
+                Functional::Point { order, .. } => order,
+                Functional::Integral { .. } => usize::MAX,
+            };
+            (order, c)
+        })
+        .collect();
+    let mut dropped = Vec::new();
+    loop {
+        let mut all = base.clone();
+        all.extend(extras.iter().map(|(_, c)| c.clone()));
+        let system = LinearSystem::assemble(ansatz, &all);
+        let red = system.reduce()?;
+        if red.free() >= needed || extras.is_empty() {
+            return Ok((all, dropped, system, red));
+        }
+        let top = extras.iter().map(|(o, _)| *o).max().unwrap_or(0);
+        dropped.extend(
+            extras
+                .iter()
+                .filter(|(o, _)| *o == top)
+                .map(|(_, c)| c.name.clone()),
+        );
+        extras.retain(|(o, _)| *o != top);
+    }
 }
 
 #[cfg(test)]

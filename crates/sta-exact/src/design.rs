@@ -3,18 +3,15 @@
 //! continuation (T5.3), spare freedom spent on the least acceleration energy, and the limits
 //! checked on the result (`docs/theory.md` §5).
 
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
 use nalgebra::DVector;
-use sta_core::bases::Polynomial;
-use sta_core::condition::{derivative_name, Functional};
 use sta_core::quadrature::MAX_NODES;
-use sta_core::{
-    Ansatz, CartFigures, Condition, ConditionResidual, Deadline, LinearSystem, Move, Pendulum,
-    Plant,
-};
+use sta_core::{Ansatz, CartFigures, ConditionResidual, Deadline, Move, Pendulum, Plant};
 
-use crate::conditions::{NodeTables, Problem, DOMAIN};
+use crate::conditions::{
+    default_ansatz, default_reduced, default_tables, reduce_conditions, NodeTables, Problem, DOMAIN,
+};
 use crate::error::{ExactError, Failure};
 use crate::newton::{continuation, least_energy, newton, Solved, Tolerances};
 use crate::protocol::{ExactProtocol, ExactReport};
@@ -527,66 +524,6 @@ impl ExactDesign {
     }
 }
 
-/// The default ansatz: the paper's degree-7 polynomial, degree 9 when robust.
-fn default_ansatz(robust: bool) -> Arc<dyn Ansatz> {
-    if robust {
-        Arc::new(Polynomial::new(9).expect("degree 9 is valid"))
-    } else {
-        Arc::new(Polynomial::paper())
-    }
-}
-
-/// The default ansatz's linear conditions, reduced once per process (robust or not); `None`
-/// if they could not be, and then each design reports why.
-fn default_reduced(robust: bool) -> Option<&'static Reduced> {
-    static CACHE: [OnceLock<Option<Reduced>>; 2] = [const { OnceLock::new() }; 2];
-    CACHE[usize::from(robust)]
-        .get_or_init(|| {
-            let needed = if robust { 4 } else { 2 };
-            reduce_conditions(&*default_ansatz(robust), needed).ok()
-        })
-        .as_ref()
-}
-
-/// Most node tables of the default ansatz kept for the process: the default counts and their
-/// refinements are a handful; other `quadrature_nodes` past these are made per design.
-const MAX_CACHED_TABLES: usize = 32;
-
-/// The default ansatz's tables on `nodes` nodes (robust or not), made once per process.
-fn default_tables(
-    robust: bool,
-    nodes: usize,
-    ansatz: &dyn Ansatz,
-    red: &sta_core::Reduction,
-) -> Arc<NodeTables> {
-    static CACHE: Mutex<Vec<(bool, usize, Arc<NodeTables>)>> = Mutex::new(Vec::new());
-    let found = |cache: &[(bool, usize, Arc<NodeTables>)]| {
-        cache
-            .iter()
-            .find(|(r, n, _)| *r == robust && *n == nodes)
-            .map(|e| e.2.clone())
-    };
-    // a panic elsewhere while the lock was held leaves the list valid: every entry is complete
-    let lock = || CACHE.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = found(&lock()) {
-        return t;
-    }
-    let t = Arc::new(NodeTables::new(
-        ansatz,
-        &red.particular,
-        &red.null_space,
-        nodes,
-    ));
-    let mut cache = lock();
-    if let Some(t) = found(&cache) {
-        return t;
-    }
-    if cache.len() < MAX_CACHED_TABLES {
-        cache.push((robust, nodes, t.clone()));
-    }
-    t
-}
-
 /// max |θ| over `[0, 1]`: a grid of [`CHECK_POINTS`], then Newton on θ' = 0 at the largest.
 fn max_abs_theta(ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
     let mono = ansatz.monomial_coefficients(c);
@@ -625,65 +562,10 @@ fn tol_relative(tol: &Tolerances, r: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-type Reduced = (
-    Vec<Condition>,
-    Vec<String>,
-    LinearSystem,
-    sta_core::Reduction,
-);
-
-/// The linear conditions on θ: θ^(j)(τb) = 0 for j = 0..2, then the ansatz family's own
-/// (e.g. the higher end derivatives of `poly:N`), the highest orders left out first while they
-/// leave fewer than `needed` free coefficients.
-fn reduce_conditions(ansatz: &dyn Ansatz, needed: usize) -> Result<Reduced, ExactError> {
-    let mut base = Vec::new();
-    for (end, tau) in [(0u8, 0.0), (1u8, 1.0)] {
-        for j in 0..3 {
-            base.push(Condition::point(
-                format!("{}({end})", derivative_name("theta", j)),
-                tau,
-                j,
-                0.0,
-            ));
-        }
-    }
-    let mut extras: Vec<(usize, Condition)> = ansatz
-        .extra_conditions()
-        .into_iter()
-        .map(|mut c| {
-            if let Some(rest) = c.name.strip_prefix("alpha") {
-                c.name = format!("theta{rest}");
-            }
-            let order = match c.functional {
-                Functional::Point { order, .. } => order,
-                Functional::Integral { .. } => usize::MAX,
-            };
-            (order, c)
-        })
-        .collect();
-    let mut dropped = Vec::new();
-    loop {
-        let mut all = base.clone();
-        all.extend(extras.iter().map(|(_, c)| c.clone()));
-        let system = LinearSystem::assemble(ansatz, &all);
-        let red = system.reduce()?;
-        if red.free() >= needed || extras.is_empty() {
-            return Ok((all, dropped, system, red));
-        }
-        let top = extras.iter().map(|(o, _)| *o).max().unwrap_or(0);
-        dropped.extend(
-            extras
-                .iter()
-                .filter(|(o, _)| *o == top)
-                .map(|(_, c)| c.name.clone()),
-        );
-        extras.retain(|(o, _)| *o != top);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sta_core::bases::Polynomial;
     use sta_core::LinearDesign;
 
     /// From θ = 0 the first Newton step solves the linearised conditions: the paper's linear
