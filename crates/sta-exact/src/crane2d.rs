@@ -396,26 +396,9 @@ mod tests {
         let p = Pendulum::new(l).unwrap().with_gravity(g).unwrap();
         let jac = linear_jacobian(&p, tf);
         let n = 20_000;
-        let h = tf / n as f64;
         for (j, q) in corrections().iter().enumerate() {
             let f = |t: f64, y: [f64; 2]| [y[1], -(horner(q, t / tf) + g * y[0]) / l];
-            let mut y = [0.0f64; 2];
-            for i in 0..n {
-                let t = i as f64 * h;
-                let k1 = f(t, y);
-                let k2 = f(
-                    t + h / 2.0,
-                    [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
-                );
-                let k3 = f(
-                    t + h / 2.0,
-                    [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
-                );
-                let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-                for k in 0..2 {
-                    y[k] += h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
-                }
-            }
+            let y = crate::rk4::rk4(f, tf, n);
             let rate = y[1] * (l / g).sqrt();
             let scale = y[0].abs().max(rate.abs());
             for (row, want) in [(0, y[0]), (2, rate)] {

@@ -32,6 +32,8 @@ pub mod hoist;
 mod name;
 mod newton;
 mod protocol;
+#[cfg(test)]
+mod rk4;
 pub mod shooting;
 pub mod spectral;
 

@@ -25,23 +25,7 @@ fn rk4_exact(m: &dyn CartMotion, l0: f64, l1: f64, tf: f64, n: usize) -> [f64; 2
             (-u * y[0].cos() - 2.0 * ld * y[1] - G * y[0].sin()) / l,
         ]
     };
-    let h = tf / n as f64;
-    let mut y = [0.0f64; 2];
-    for i in 0..n {
-        let t = i as f64 * h;
-        let k1 = f(t, y);
-        let k2 = f(
-            t + h / 2.0,
-            [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
-        );
-        let k3 = f(
-            t + h / 2.0,
-            [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
-        );
-        let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-        y = [0, 1].map(|j| y[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]));
-    }
-    y
+    crate::rk4::rk4(f, tf, n)
 }
 
 #[test]
