@@ -17,13 +17,13 @@ use nalgebra::DVector;
 use sta_core::objective::Quadratic;
 use sta_core::{Ansatz, CartMotion, CartQuantity, LinearSystem, Reduction};
 
-use crate::error::{OptimError, SolverFailure};
+use crate::error::OptimError;
 use crate::exchange::LimitCheck;
 use crate::limits::Limits;
 use crate::measure::Samples;
 use crate::objective::Objective;
 use crate::problem::{Goal, Problem};
-use crate::refine::{refine, Parts};
+use crate::refine::{accept, refine, Parts};
 use crate::report::OptimReport;
 use crate::settings::OptimSettings;
 
@@ -223,21 +223,7 @@ impl<'a> AffineDesign<'a> {
             goal,
             &mut parts,
         )?;
-        if c.iter().any(|v| !v.is_finite()) {
-            return Err(OptimError::NoSolution {
-                failure: SolverFailure::NonFinite,
-                detail: String::new(),
-            });
-        }
-        if let Some(v) = check.worst_violation(&samples) {
-            return Err(OptimError::LimitNotMet {
-                limit: v.kind,
-                value: v.value,
-                bound: v.bound,
-                t: v.tau * map.duration(),
-                refinements: parts.solver.as_ref().map_or(0, |s| s.solves),
-            });
-        }
+        accept(&c, &samples, &check, map.duration(), &parts)?;
         let value = match goal {
             Goal::Quadratic => self.energy.value(&c),
             Goal::PeakAcceleration => samples.peaks().peak_acceleration,

@@ -33,7 +33,7 @@ use crate::limits::Limits;
 use crate::measure::Samples;
 use crate::objective::Objective;
 use crate::problem::{Goal, Problem};
-use crate::refine::{refine, Parts};
+use crate::refine::{accept, refine, Parts};
 use crate::report::{OptimReport, Solution};
 use crate::settings::OptimSettings;
 
@@ -321,21 +321,7 @@ impl OptimisedDesign {
                     &mut report,
                 )?
             };
-        if c.iter().any(|v| !v.is_finite()) {
-            return Err(OptimError::NoSolution {
-                failure: SolverFailure::NonFinite,
-                detail: String::new(),
-            });
-        }
-        if let Some(v) = check.worst_violation(&samples) {
-            return Err(OptimError::LimitNotMet {
-                limit: v.kind,
-                value: v.value,
-                bound: v.bound,
-                t: v.tau * kin.tf,
-                refinements: report.solver.as_ref().map_or(0, |s| s.solves),
-            });
-        }
+        accept(&c, &samples, &check, kin.tf, &report)?;
         if let Some(r) = range(&c) {
             // the cones are imposed with a margin of CONE_MARGIN, which covers Clarabel's reduced
             // accuracy (`AlmostSolved`, frequent on these cones); beyond ten times it the design

@@ -151,3 +151,31 @@ pub(crate) fn refine(
         }
     }
 }
+
+/// What a finished design must pass however it was found: finite coefficients, and every
+/// limit met on the check grid. `tf` (s) turns the worst violation's τ into its instant;
+/// `report` says how many solves the refinement took.
+pub(crate) fn accept(
+    c: &DVector<f64>,
+    samples: &Samples,
+    check: &LimitCheck<'_>,
+    tf: f64,
+    report: &Parts,
+) -> Result<(), OptimError> {
+    if c.iter().any(|v| !v.is_finite()) {
+        return Err(OptimError::NoSolution {
+            failure: SolverFailure::NonFinite,
+            detail: String::new(),
+        });
+    }
+    if let Some(v) = check.worst_violation(samples) {
+        return Err(OptimError::LimitNotMet {
+            limit: v.kind,
+            value: v.value,
+            bound: v.bound,
+            t: v.tau * tf,
+            refinements: report.solver.as_ref().map_or(0, |s| s.solves),
+        });
+    }
+    Ok(())
+}
