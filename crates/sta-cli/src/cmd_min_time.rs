@@ -19,7 +19,7 @@ use crate::cmd_design::cart_rows;
 use crate::design::DesignChoice;
 use crate::error::CliError;
 use crate::min_time_verdict::{
-    broken_limit, infeasible_here, no_solution_advice, provably_infeasible,
+    broken_limit, excitation_broken, infeasible_here, no_solution_advice, provably_infeasible,
 };
 use crate::output::{emit, num, print_json, print_table};
 
@@ -225,16 +225,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
                         closest.set(Some((t, tf)));
                     }
                 }
-                match theta {
-                    Some(theta) if theta <= max => {}
-                    Some(theta) => {
-                        return Ok(Verdict::Infeasible(format!(
-                            "final excitation {} deg > {} deg",
-                            num(theta),
-                            num(max)
-                        )))
-                    }
-                    None => return Ok(Verdict::Infeasible("final excitation out of range".into())),
+                if let Some(why) = excitation_broken(theta, max) {
+                    return Ok(Verdict::Infeasible(why));
                 }
             }
             Ok(Verdict::Feasible)

@@ -18,7 +18,7 @@ use crate::args::Format;
 use crate::cmd_crane2d::{peak_rows, MagnitudePeaks, Move2d};
 use crate::cmd_min_time::MinTimeArgs;
 use crate::error::CliError;
-use crate::min_time_verdict::{infeasible_here, CHECK_RTOL};
+use crate::min_time_verdict::{excitation_broken, infeasible_here, CHECK_RTOL};
 use crate::output::{emit, num, print_json, print_table};
 
 /// What the lower bound is, in reports.
@@ -295,16 +295,8 @@ pub fn run(args: &MinTimeArgs, d: [f64; 2]) -> Result<(), CliError> {
                     num(t)
                 )));
             }
-            match out.fictitious_angle_deg() {
-                Some(theta) if theta <= max => {}
-                Some(theta) => {
-                    return Ok(Verdict::Infeasible(format!(
-                        "final excitation {} deg > {} deg",
-                        num(theta),
-                        num(max)
-                    )))
-                }
-                None => return Ok(Verdict::Infeasible("final excitation out of range".into())),
+            if let Some(why) = excitation_broken(out.fictitious_angle_deg(), max) {
+                return Ok(Verdict::Infeasible(why));
             }
         }
         Ok(Verdict::Feasible)

@@ -72,6 +72,20 @@ pub(crate) fn broken_limit(choice: &DesignChoice, designed: &Designed) -> Option
     None
 }
 
+/// Why a duration's final excitation breaks `--theta-final-max` (`theta`: Θ at tf, deg, `None`
+/// when out of range; `max`, deg), or `None` when it holds.
+pub(crate) fn excitation_broken(theta: Option<f64>, max: f64) -> Option<String> {
+    match theta {
+        Some(theta) if theta <= max => None,
+        Some(theta) => Some(format!(
+            "final excitation {} deg > {} deg",
+            num(theta),
+            num(max)
+        )),
+        None => Some("final excitation out of range".into()),
+    }
+}
+
 /// Whether a failed design at one tf means "infeasible there" (and not bad input): limits the
 /// optimiser cannot meet, or a design (the optimiser, Newton for one link, shooting for a
 /// chain) that finds no solution at that duration. The budget running out says nothing of the
