@@ -290,10 +290,9 @@ impl OptimalControl {
         Iterate { c, s, t: tf }
     }
 
-    /// The SQP on `grid`; `first`: the grid started from the guess, the one that takes the
-    /// constraints' curvature (the refined grids start at the coarser optimum, where the
-    /// curvature, carried down a longer chain of intervals, is seldom convexified).
-    fn sqp<'a>(&self, plant: &'a dyn Plant, grid: Grid, first: bool) -> Sqp<'a> {
+    /// The SQP on `grid`; `intermediate`: a grid the refinement will compare with a finer
+    /// one, solved until its objective settles (1000 times below `refine_tol`).
+    fn sqp<'a>(&self, plant: &'a dyn Plant, grid: Grid, intermediate: bool) -> Sqp<'a> {
         let s = &self.settings;
         let shooter = Shooter {
             model: Model {
@@ -319,25 +318,30 @@ impl OptimalControl {
                     let mass = plant.cart_force_model().map_or(1.0, |f| f.mass);
                     FORCE_REGULARISATION * mass * mass
                 }),
-                curvature: first,
+                curvature: true,
+                loose: intermediate.then_some(1e-3 * s.refine_tol),
             },
         )
     }
 
     /// Solves the problem: the first grid from the guess, then the grid doubled (warm started
-    /// from the coarser solution, which the finer grid holds exactly) until the objective
-    /// changes by less than `refine_tol` relative.
+    /// from the coarser solution, which the finer grid holds exactly, and its multipliers) until
+    /// the objective changes by less than `refine_tol` relative. A grid that may not be the
+    /// last stops once its objective has settled far below `refine_tol`; the one that ends
+    /// the refinement is solved on to the full tolerances.
     pub fn solve(&self) -> Result<OptimalMotion, OcpError> {
         self.check()?;
         let plant = &*self.plant;
         let m = 2 * plant.coordinates();
+        let s = &self.settings;
+        let refines = |grid: Grid| 2 * grid.intervals <= s.max_intervals;
         let mut grid = Grid {
-            intervals: self.settings.intervals,
+            intervals: s.intervals,
         };
         let mut history = Vec::new();
         let mut total = 0;
-        let mut sqp = self.sqp(plant, grid, true);
-        let mut solved: Solved = sqp.solve(self.first_iterate(grid))?;
+        let mut sqp = self.sqp(plant, grid, refines(grid));
+        let mut solved: Solved = sqp.solve(self.first_iterate(grid), None)?;
         let mut value = solved.objective;
         total += solved.iterations;
         history.push(Refinement {
@@ -346,41 +350,60 @@ impl OptimalControl {
             iterations: solved.iterations,
         });
         let mut status = OcpStatus::GridLimit;
-        while 2 * grid.intervals <= self.settings.max_intervals {
+        while refines(grid) {
             let fine = Grid {
                 intervals: 2 * grid.intervals,
             };
             let coarse = &solved.iterate;
             let c = grid.refine(&coarse.c);
-            let fine_sqp = self.sqp(plant, fine, false);
-            let mut s = vec![0.0; (fine.intervals + 1) * m];
+            let fine_sqp = self.sqp(plant, fine, refines(fine));
+            let mut states = vec![0.0; (fine.intervals + 1) * m];
             for j in 0..grid.intervals {
                 let at = &coarse.s[j * m..(j + 1) * m];
-                s[2 * j * m..(2 * j + 1) * m].copy_from_slice(at);
+                states[2 * j * m..(2 * j + 1) * m].copy_from_slice(at);
                 let mid = fine_sqp
                     .shooter
                     .end(&c, coarse.t, 2 * j, at, None)
                     .unwrap_or_else(|| at.to_vec());
-                s[(2 * j + 1) * m..(2 * j + 2) * m].copy_from_slice(&mid);
+                states[(2 * j + 1) * m..(2 * j + 2) * m].copy_from_slice(&mid);
             }
-            s[2 * grid.intervals * m..].copy_from_slice(&coarse.s[grid.intervals * m..]);
-            let next = fine_sqp.solve(Iterate { c, s, t: coarse.t })?;
-            let next_value = next.objective;
+            states[2 * grid.intervals * m..].copy_from_slice(&coarse.s[grid.intervals * m..]);
+            let multipliers = solved.multipliers.as_ref().map(|mu| mu.refined(m));
+            let start = Iterate {
+                c,
+                s: states,
+                t: coarse.t,
+            };
+            let next = fine_sqp.solve(start, multipliers)?;
+            let change =
+                (next.objective - value).abs() / next.objective.abs().max(f64::MIN_POSITIVE);
             total += next.iterations;
             history.push(Refinement {
                 intervals: fine.intervals,
-                objective: next_value,
+                objective: next.objective,
                 iterations: next.iterations,
             });
-            let change = (next_value - value).abs() / next_value.abs().max(f64::MIN_POSITIVE);
             solved = next;
             grid = fine;
             sqp = fine_sqp;
-            value = next_value;
-            if change < self.settings.refine_tol {
+            value = solved.objective;
+            if change < s.refine_tol {
                 status = OcpStatus::Converged;
                 break;
             }
+        }
+        if sqp.settings.loose.is_some() {
+            // the last grid was solved as an intermediate one: on to the full tolerances
+            sqp.settings.loose = None;
+            let multipliers = solved.multipliers.take();
+            let before = solved.iterations;
+            solved = sqp.solve(solved.iterate, multipliers)?;
+            solved.iterations += before;
+            total += solved.iterations - before;
+            value = solved.objective;
+            let last = history.last_mut().expect("the first grid is recorded");
+            last.iterations = solved.iterations;
+            last.objective = value;
         }
         Ok(self.motion(&sqp, solved, value, total, history, status))
     }

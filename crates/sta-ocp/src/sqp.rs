@@ -31,6 +31,7 @@ use crate::input::Grid;
 use crate::segment::{Sensitivity, Shooter};
 
 use curvature::Curvature;
+pub(crate) use curvature::Multipliers;
 use qp::{QpFailure, QpStep};
 
 /// The cart's boundary and the limits, in the solver's terms (SI, angles in rad).
@@ -73,7 +74,20 @@ pub(crate) struct SqpSettings {
     /// Whether the QP takes the constraints' curvature ([`curvature`]) once the objective's
     /// own Hessian converges slowly.
     pub curvature: bool,
+    /// `Some(tol)`: an intermediate grid of the refinement, done once a full step changes the
+    /// objective by less than `tol` relative with the defects below [`LOOSE_DEFECT`]; the grid
+    /// that ends the refinement is then solved on to the full tolerances.
+    pub loose: Option<f64>,
 }
+
+/// The largest defect an intermediate grid's objective is taken at (rad, rad/s): its effect
+/// on the objective is of its order, far below the refinement's tolerance.
+pub(crate) const LOOSE_DEFECT: f64 = 1e-8;
+
+/// The relative step above which the constraints' curvature is taken again at the new
+/// iterate; below it the last blocks are kept (they cost an integration per variable of each
+/// interval, and an iterate that moves this little changes them by as little).
+const CURVATURE_REFRESH: f64 = 1e-3;
 
 /// An iterate.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,6 +109,8 @@ pub(crate) struct Solved {
     /// Whether the stationarity test passed (otherwise only feasibility was reached).
     #[allow(dead_code)]
     pub stationary: bool,
+    /// The last optimality QP's multipliers: a refined grid's first curvature.
+    pub multipliers: Option<Multipliers>,
 }
 
 /// The problem on one grid.
@@ -241,8 +257,13 @@ impl<'a> Sqp<'a> {
         }
     }
 
-    /// Solves the grid's problem from `init`.
-    pub fn solve(&self, init: Iterate) -> Result<Solved, OcpError> {
+    /// Solves the grid's problem from `init`; `multipliers` (a coarser grid's, refined) give
+    /// the constraints' curvature from the first iteration on.
+    pub fn solve(
+        &self,
+        init: Iterate,
+        multipliers: Option<Multipliers>,
+    ) -> Result<Solved, OcpError> {
         let st = self.settings;
         let mut w = init;
         let mut e = self.evaluate(&w).ok_or_else(|| OcpError::NotConverged {
@@ -256,8 +277,10 @@ impl<'a> Sqp<'a> {
         let mut feasibility = false;
         let mut curvature = Curvature::new(self.grid(), self.m());
         // the last optimality step's multipliers, and whether it converged slowly
-        let mut multipliers_prev = None;
-        let mut slow = false;
+        let mut slow = multipliers.is_some();
+        let mut multipliers_prev = multipliers;
+        let mut multipliers_last = None;
+        let mut curved = false;
         let mut relative_prev = f64::INFINITY;
         let weighted = st.force_energy.is_some() && !st.free_time;
         for iteration in 1..=st.max_iterations {
@@ -279,8 +302,11 @@ impl<'a> Sqp<'a> {
                 None
             };
             // the curvature costs an integration per variable of each interval: taken only
-            // where the objective's own Hessian has shown a cut or a slowly shrinking step
-            if let (Some(prev), true) = (multipliers_prev.take(), slow && st.curvature) {
+            // where the objective's own Hessian has shown a cut or a slowly shrinking step, and
+            // kept while the steps are short
+            let refresh = !curved || relative_prev > CURVATURE_REFRESH;
+            if let (Some(prev), true) = (multipliers_prev.take(), slow && st.curvature && refresh) {
+                curved = true;
                 let kappa = Curvature::kappa(forces.as_deref(), &prev, self.grid(), w.t, weighted);
                 if self
                     .exact_curvature(&mut curvature, &w, &prev, &kappa)
@@ -380,6 +406,7 @@ impl<'a> Sqp<'a> {
                         max_defect: theta_inf0,
                         objective: e.objective,
                         stationary,
+                        multipliers: multipliers_last.clone().filter(|_| curved),
                     });
                 }
                 if !feasibility {
@@ -392,10 +419,27 @@ impl<'a> Sqp<'a> {
             if !(feasibility || st.free_time) {
                 slow = slow || alpha < 1.0 || relative > 0.25 * relative_prev;
                 relative_prev = relative;
+                multipliers_last = Some(multipliers.clone());
                 multipliers_prev = Some(multipliers);
             }
+            let settled = st.loose.is_some_and(|tol| {
+                !feasibility
+                    && alpha == 1.0
+                    && et.max_defect() <= LOOSE_DEFECT
+                    && (et.objective - e.objective).abs() <= tol * et.objective.abs()
+            });
             w = trial;
             e = et;
+            if settled {
+                return Ok(Solved {
+                    iterate: w,
+                    iterations: iteration,
+                    max_defect: e.max_defect(),
+                    objective: e.objective,
+                    stationary: false,
+                    multipliers: multipliers_last.filter(|_| curved),
+                });
+            }
             if !feasibility && alpha == 1.0 && relative <= st.tol_step {
                 stationary = true;
                 feasibility = true;
@@ -407,6 +451,7 @@ impl<'a> Sqp<'a> {
                     max_defect: e.max_defect(),
                     objective: e.objective,
                     stationary,
+                    multipliers: multipliers_last.clone().filter(|_| curved),
                 });
             }
         }
@@ -417,6 +462,7 @@ impl<'a> Sqp<'a> {
                 max_defect: e.max_defect(),
                 objective: e.objective,
                 stationary,
+                multipliers: multipliers_last.clone().filter(|_| curved),
             });
         }
         Err(self.not_converged(st.max_iterations, &e, "the iteration budget is spent"))

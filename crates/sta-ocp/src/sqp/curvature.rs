@@ -28,7 +28,7 @@ type Triplets = Vec<(usize, usize, f64)>;
 
 /// The multipliers of one QP that weight the constraints' curvature.
 #[derive(Debug, Clone)]
-pub(super) struct Multipliers {
+pub(crate) struct Multipliers {
     /// One per defect row, `M·m`.
     pub defects: Vec<f64>,
     /// Per force sample (knots, then inner points), the limit rows' `ν₊ − ν₋`; empty without a
@@ -36,9 +36,44 @@ pub(super) struct Multipliers {
     pub force: Vec<f64>,
 }
 
+impl Multipliers {
+    /// The multipliers on the grid of twice as many intervals, for states of dimension `m`:
+    /// a defect's multiplier is the costate at the interval's end knot, so the fine interval
+    /// ending on a coarse knot takes that knot's, the one ending between two knots their mean.
+    /// The force limit's are left out (zero): they scale with the quadrature's weights, and
+    /// the fine grid's first QP gives its own.
+    pub(crate) fn refined(&self, m: usize) -> Self {
+        let mm = self.defects.len() / m;
+        let mut defects = vec![0.0; 2 * mm * m];
+        for j in 0..mm {
+            let at = &self.defects[j * m..(j + 1) * m];
+            let before = if j > 0 {
+                &self.defects[(j - 1) * m..j * m]
+            } else {
+                at
+            };
+            for i in 0..m {
+                defects[2 * j * m + i] = 0.5 * (before[i] + at[i]);
+                defects[(2 * j + 1) * m + i] = at[i];
+            }
+        }
+        Self {
+            defects,
+            force: Vec::new(),
+        }
+    }
+}
+
 /// The share of the objective's own Hessian the whole Hessian must keep: the curvature may
 /// not make a step longer than `1/MARGIN` times the objective's own would.
 const MARGIN: f64 = 0.01;
+
+/// The shares of the curvature tried, largest first: the largest with which some `ρ` makes
+/// the Hessian definite is taken (the step's rate of convergence falls with it).
+const WEIGHTS: [f64; 8] = [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.25, 0.125];
+
+/// The `ρ` tried: zero, then `10⁻² … 10³` times the curvature's largest entry, in decades.
+const DECADES: usize = 7;
 
 /// One interval's variables and its curvature.
 #[derive(Debug, Clone)]
@@ -56,6 +91,8 @@ pub(super) struct Curvature {
     blocks: Vec<Block>,
     m: usize,
     k: usize,
+    /// The last convexification's `(weight, decade)` indices that made the Hessian definite.
+    last: std::cell::Cell<Option<(usize, usize)>>,
 }
 
 impl Curvature {
@@ -73,19 +110,26 @@ impl Curvature {
                 Block { cols, b: None }
             })
             .collect();
-        Self { blocks, m, k }
+        Self {
+            blocks,
+            m,
+            k,
+            last: std::cell::Cell::new(None),
+        }
     }
 
-    /// The upper-triangle triplets of `Σ_j B_j + ρ Σ_j J_jᵀ J_j` in the QP's columns and the
-    /// linear term's shift `ρ Σ_j J_jᵀ d_j` (`J_j = [Φ_j  Ψ_j  −I]` the defect's rows, `d_j` the
-    /// defect): `½ ρ |J Δz + d|²` vanishes on the QP's feasible set with its gradient, so the
-    /// step and the multipliers are those of `base + Σ_j B_j` there, while the least `ρ` in
+    /// The upper-triangle triplets of `w Σ_j B_j + ρ Σ_j J_jᵀ J_j` in the QP's columns and
+    /// the linear term's shift `ρ Σ_j J_jᵀ d_j` (`J_j = [Φ_j  Ψ_j  −I]` the defect's rows, `d_j`
+    /// the defect): `½ ρ |J Δz + d|²` vanishes on the QP's feasible set with its gradient, so
+    /// the step and the multipliers are those of `base + w Σ_j B_j` there, while a `ρ` in
     /// decades that makes the whole Hessian positive definite (tested by a banded Cholesky)
-    /// lets Clarabel take the indefinite curvature. Where no `ρ` up to `10⁴` times the
-    /// curvature's largest entry makes it definite (far from a solution, where the reduced
-    /// Hessian need not be), the curvature is halved, up to three times. `None` when there is
-    /// none yet, when `base` is not banded (a cart friction's velocity rows), or when nothing
-    /// makes it definite: the QP then has the objective's own Hessian alone.
+    /// lets Clarabel take the indefinite curvature. The weight `w` is the largest of
+    /// [`WEIGHTS`] for which some `ρ` up to `10³` times the curvature's largest entry does it
+    /// (far from a solution the reduced Hessian need not be definite; on refined grids the full
+    /// curvature needs a larger `ρ`, which leaves Clarabel's steps inaccurate); the last
+    /// iteration's choice is tried first. `None` when there is none yet, when `base` is not
+    /// banded (a cart friction's velocity rows), or when nothing makes it definite: the QP then
+    /// has the objective's own Hessian alone.
     pub fn convexified(
         &self,
         base: (&[usize], &[usize], &[f64]),
@@ -154,35 +198,58 @@ impl Curvature {
         }
         let band = Band::layout(m, mm);
         // the whole Hessian must stay above MARGIN times the objective's own; where no ρ makes
-        // it, the curvature is halved
+        // it, the curvature is scaled down
         let mut kept = band.zero();
         for ((&r, &c), &v) in base.0.iter().zip(base.1).zip(base.2) {
             band.add(&mut kept, r, c, (1.0 - MARGIN) * v)?;
         }
-        let mut weight = 1.0;
-        for _ in 0..4 {
-            let mut fixed = kept.clone();
+        let rho = |decade: usize| {
+            if decade == 0 {
+                0.0
+            } else {
+                scale * 10f64.powi(decade as i32 - 3)
+            }
+        };
+        let definite = |(w, d): (usize, usize)| -> Option<bool> {
+            let mut trial = kept.clone();
             for &(r, c, v) in &curv {
-                band.add(&mut fixed, r, c, weight * v)?;
+                band.add(&mut trial, r, c, WEIGHTS[w] * v)?;
             }
-            let mut rho = 0.0;
-            for decade in 0..=6 {
-                let mut trial = fixed.clone();
-                for &(r, c, v) in &gauss {
-                    band.add(&mut trial, r, c, rho * v)?;
-                }
-                if band.definite(trial) {
-                    let mut out: Vec<_> =
-                        curv.iter().map(|&(r, c, v)| (r, c, weight * v)).collect();
-                    out.extend(gauss.into_iter().map(|(r, c, v)| (r, c, rho * v)));
-                    shift.iter_mut().for_each(|v| *v *= rho);
-                    return Some((out, shift));
-                }
-                rho = scale * 10f64.powi(decade - 2);
+            for &(r, c, v) in &gauss {
+                band.add(&mut trial, r, c, rho(d) * v)?;
             }
-            weight *= 0.5;
+            Some(band.definite(trial))
+        };
+        // the last iteration's choice first: between two iterates it seldom changes, and each
+        // try is a factorisation
+        let mut choice = None;
+        if let Some(last) = self.last.get() {
+            if definite(last)? {
+                choice = Some(last);
+                // a larger weight again, when it has become definite
+                if last.0 > 0 && definite((last.0 - 1, last.1))? {
+                    choice = Some((last.0 - 1, last.1));
+                }
+            }
         }
-        None
+        'search: for w in 0..WEIGHTS.len() {
+            if choice.is_some() {
+                break;
+            }
+            for d in 0..DECADES {
+                if definite((w, d))? {
+                    choice = Some((w, d));
+                    break 'search;
+                }
+            }
+        }
+        self.last.set(choice);
+        let (w, d) = choice?;
+        let (weight, rho) = (WEIGHTS[w], rho(d));
+        let mut out: Vec<_> = curv.iter().map(|&(r, c, v)| (r, c, weight * v)).collect();
+        out.extend(gauss.into_iter().map(|(r, c, v)| (r, c, rho * v)));
+        shift.iter_mut().for_each(|v| *v *= rho);
+        Some((out, shift))
     }
 
     /// The force samples' weights `κ_p = 2 T ω_p F_p + ν_p` at the new iterate (`forces`, with
@@ -404,6 +471,22 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn refined_multipliers_keep_each_knots_costate() {
+        // two intervals of a one-link plant: a defect's multiplier belongs to its end knot
+        let coarse = Multipliers {
+            defects: vec![1.0, 10.0, 3.0, 30.0],
+            force: vec![0.5; 7],
+        };
+        let fine = coarse.refined(2);
+        // fine knots 1..=4 are the coarse knots 0.5, 1, 1.5, 2
+        assert_eq!(
+            fine.defects,
+            vec![1.0, 10.0, 1.0, 10.0, 2.0, 20.0, 3.0, 30.0]
+        );
+        assert!(fine.force.is_empty());
+    }
 
     #[test]
     fn the_banded_cholesky_tells_definite_from_indefinite() {

@@ -4,4 +4,5 @@
 //! and insta its snapshots in `snapshots/integration__NAME__*.snap`.
 
 mod optimum;
+mod refinement;
 mod swing_up;
