@@ -21,6 +21,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod curvature;
+mod newton;
 mod objective;
 mod qp;
 
@@ -88,6 +89,10 @@ pub(crate) const LOOSE_DEFECT: f64 = 1e-8;
 /// iterate; below it the last blocks are kept (they cost an integration per variable of each
 /// interval, and an iterate that moves this little changes them by as little).
 const CURVATURE_REFRESH: f64 = 1e-3;
+
+/// The relative step below which (after a full step) the QP may take the Newton step with the
+/// full curvature ([`newton`]).
+const NEWTON_RANGE: f64 = 1e-2;
 
 /// An iterate.
 #[derive(Debug, Clone, PartialEq)]
@@ -277,7 +282,9 @@ impl<'a> Sqp<'a> {
         let mut feasibility = false;
         let mut curvature = Curvature::new(self.grid(), self.m());
         // the last optimality step's multipliers, and whether it converged slowly
-        let mut slow = multipliers.is_some();
+        let from_coarse = multipliers.is_some();
+        let mut slow = from_coarse;
+        let mut full_prev = false;
         let mut multipliers_prev = multipliers;
         let mut multipliers_last = None;
         let mut curved = false;
@@ -315,6 +322,10 @@ impl<'a> Sqp<'a> {
                     curvature = Curvature::new(self.grid(), self.m());
                 }
             }
+            // Newton steps where the iterate is near a solution: a refined grid's start, or
+            // after a full step that was short; farther out the convexified QP's steps globalise
+            // better
+            curvature.newton = from_coarse || (full_prev && relative_prev <= NEWTON_RANGE);
             let qp = self.step(
                 &w,
                 &e,
@@ -419,6 +430,7 @@ impl<'a> Sqp<'a> {
             if !(feasibility || st.free_time) {
                 slow = slow || alpha < 1.0 || relative > 0.25 * relative_prev;
                 relative_prev = relative;
+                full_prev = alpha == 1.0;
                 multipliers_last = Some(multipliers.clone());
                 multipliers_prev = Some(multipliers);
             }

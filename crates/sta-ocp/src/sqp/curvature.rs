@@ -24,7 +24,7 @@ use super::objective::{simpson, ForceRow};
 use super::{Iterate, Sqp};
 
 /// Upper-triangle entries `(row, column, value)` of a matrix in the QP's columns.
-type Triplets = Vec<(usize, usize, f64)>;
+pub(super) type Triplets = Vec<(usize, usize, f64)>;
 
 /// The multipliers of one QP that weight the constraints' curvature.
 #[derive(Debug, Clone)]
@@ -93,6 +93,8 @@ pub(super) struct Curvature {
     k: usize,
     /// The last convexification's `(weight, decade)` indices that made the Hessian definite.
     last: std::cell::Cell<Option<(usize, usize)>>,
+    /// Whether the QP may try the Newton step with the full curvature (near a solution).
+    pub newton: bool,
 }
 
 impl Curvature {
@@ -115,6 +117,7 @@ impl Curvature {
             m,
             k,
             last: std::cell::Cell::new(None),
+            newton: false,
         }
     }
 
@@ -138,19 +141,7 @@ impl Curvature {
         nv: usize,
     ) -> Option<(Triplets, Vec<f64>)> {
         let (m, k, mm) = (self.m, self.k, self.blocks.len());
-        let mut curv = Vec::new();
-        for block in &self.blocks {
-            let Some(b) = &block.b else { continue };
-            let nb = block.cols.len();
-            for a in 0..nb {
-                for c in 0..nb {
-                    let (ra, cc) = (block.cols[a], block.cols[c]);
-                    if ra <= cc && b[a * nb + c] != 0.0 {
-                        curv.push((ra, cc, b[a * nb + c]));
-                    }
-                }
-            }
-        }
+        let curv = self.triplets(false)?;
         let scale = curv.iter().fold(0.0_f64, |a, t| a.max(t.2.abs()));
         if !(scale > 0.0 && scale.is_finite()) {
             return None;
@@ -250,6 +241,30 @@ impl Curvature {
         out.extend(gauss.into_iter().map(|(r, c, v)| (r, c, rho * v)));
         shift.iter_mut().for_each(|v| *v *= rho);
         Some((out, shift))
+    }
+
+    /// The upper-triangle triplets of `Σ_j B_j`; `None` when `every` and a block has no
+    /// curvature yet.
+    pub fn triplets(&self, every: bool) -> Option<Triplets> {
+        let mut curv = Vec::new();
+        for block in &self.blocks {
+            let Some(b) = &block.b else {
+                if every {
+                    return None;
+                }
+                continue;
+            };
+            let nb = block.cols.len();
+            for a in 0..nb {
+                for c in 0..nb {
+                    let (ra, cc) = (block.cols[a], block.cols[c]);
+                    if ra <= cc && b[a * nb + c] != 0.0 {
+                        curv.push((ra, cc, b[a * nb + c]));
+                    }
+                }
+            }
+        }
+        Some(curv)
     }
 
     /// The force samples' weights `κ_p = 2 T ω_p F_p + ν_p` at the new iterate (`forces`, with

@@ -15,6 +15,7 @@ use clarabel::solver::{
 use crate::segment::Sensitivity;
 
 use super::curvature::{Curvature, Multipliers};
+use super::newton::{newton, Qp};
 use super::objective::{simpson, ForceRow};
 use super::{dot, Eval, Iterate, Sqp};
 
@@ -123,6 +124,20 @@ impl Sqp<'_> {
             pc.push(k + i);
             pv.push(1e-12);
         }
+        // the Newton step's QP: the full curvature, no ρ ([`newton`])
+        let exact = if feasibility || cart_only || free || !curvature.newton {
+            None
+        } else {
+            curvature.triplets(true).map(|curv| {
+                let (mut r, mut c, mut v) = (pr.clone(), pc.clone(), pv.clone());
+                for (a, b, x) in curv {
+                    r.push(a);
+                    c.push(b);
+                    v.push(x);
+                }
+                (r, c, v, q.clone())
+            })
+        };
         if !(feasibility || cart_only || free) {
             if let Some((extra, shift)) =
                 curvature.convexified((&pr, &pc, &pv), sens, &e.defects, nv)
@@ -328,6 +343,27 @@ impl Sqp<'_> {
             }
         }
         let rows = row;
+        let n_defects = if cart_only { 0 } else { mm * m };
+        if let Some((r, c, v, q0)) = &exact {
+            let qp = Qp {
+                nv,
+                p: (r, c, v),
+                q: q0,
+                a: (&ar, &ac, &av),
+                b: &b,
+                equalities,
+            };
+            if let Some((dz, y)) = newton(&qp) {
+                return Ok(QpStep {
+                    dz,
+                    max_multiplier: y.iter().fold(0.0, |acc: f64, v| acc.max(v.abs())),
+                    multipliers: Multipliers {
+                        defects: y[..n_defects].to_vec(),
+                        force: Vec::new(),
+                    },
+                });
+            }
+        }
         let a = CscMatrix::new_from_triplets(rows, nv, ar, ac, av);
         let mut cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(equalities)];
         if rows > equalities {
@@ -353,7 +389,6 @@ impl Sqp<'_> {
                 let max_multiplier = sol.z[..equalities]
                     .iter()
                     .fold(0.0, |acc: f64, v| acc.max(v.abs()));
-                let n_defects = if cart_only { 0 } else { mm * m };
                 let force = match force_rows {
                     Some(n) => {
                         let first = rows - 2 * n;

@@ -1,7 +1,8 @@
-//! The grid refinement (`docs/theory.md` (T12.28)–(T12.30), (T12.37)): refined grids start at
-//! the coarser optimum with its multipliers and the constraints' curvature, an intermediate
-//! grid stops once its objective has settled, and the grid that ends the refinement is solved
-//! to the full tolerances; checked on Kelly's swing-up against the test's own RK4 re-run.
+//! The grid refinement (`docs/theory.md` (T12.28)–(T12.30), (T12.37)–(T12.39)): refined grids
+//! start at the coarser optimum with its multipliers and the constraints' curvature and take
+//! Newton steps, an intermediate grid stops once its objective has settled, and the grid that
+//! ends the refinement is solved to the full tolerances; checked on Kelly's swing-up against
+//! the test's own RK4 re-run.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -76,14 +77,16 @@ fn kelly(max_intervals: usize) -> (Arc<dyn Plant>, sta_ocp::OptimalMotion) {
 }
 
 #[test]
-fn an_intermediate_grid_of_the_swing_up_takes_a_handful_of_iterations() {
+fn the_swing_ups_refined_grids_take_a_handful_of_iterations() {
     let (plant, m) = kelly(200);
     let r = m.report();
     let grids: Vec<_> = r.refinements.iter().map(|g| g.intervals).collect();
     assert_eq!(grids, [50, 100, 200], "{r:?}");
-    // started at the coarser optimum with its multipliers, the grid of 100 settles in a few
-    // steps (without: 177 at α = 1/2)
-    assert!(r.refinements[1].iterations <= 8, "{r:?}");
+    // started at the coarser optimum with its multipliers, each refined grid converges in a
+    // few Newton steps (the Gauss–Newton Hessian alone took 177 and 156 at α = 1/2)
+    for grid in &r.refinements[1..] {
+        assert!(grid.iterations <= 6, "{r:?}");
+    }
     // the last grid is solved to the full tolerances all the same
     assert!(r.max_defect < 1e-11, "{r:?}");
     // CasADi + IPOPT's optimum on 200 intervals, 58.8077 N² s
