@@ -13,9 +13,12 @@
 //! defects so that Clarabel's relative tolerance does not floor them) drive the defects to
 //! the integrations' round-off.
 //!
+//! Near a solution the QP with the full curvature is solved as its KKT system instead
+//! ([`newton`], (T12.38)–(T12.39)) when its inertia shows the second-order condition.
+//!
 //! This file holds the iteration and its line search; [`objective`] the objective and the
-//! cart's force linearised, [`curvature`] the Lagrangian's curvature, [`qp`] the subproblem
-//! and its solve.
+//! cart's force linearised, [`curvature`] the Lagrangian's curvature, [`newton`] the Newton
+//! step, [`qp`] the subproblem and its solve.
 
 // Index loops over block structure read as the formulas they implement.
 #![allow(clippy::needless_range_loop)]
