@@ -45,6 +45,7 @@ mod cli_simulate_report;
 mod cli_start_commands;
 mod cli_sweep;
 mod cli_swing_up;
+mod cli_swing_up_starts;
 mod cli_trace_ends;
 mod cli_track;
 mod cli_track_measure;

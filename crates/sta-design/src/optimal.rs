@@ -54,6 +54,15 @@ pub fn check_choice(choice: &DesignChoice) -> Result<(), DesignError> {
     Ok(())
 }
 
+/// Whether the move starts beyond the fall angle (a swing-up, `docs/theory.md` §12.4).
+fn swing_up(plant: &PlantSpec, boundary: &Boundary) -> Result<bool, DesignError> {
+    let model = plant.build()?;
+    let start: Vec<f64> = (0..model.coordinates())
+        .map(|i| boundary.start.theta(i))
+        .collect();
+    Ok(model.fallen(&start))
+}
+
 fn problem(
     choice: &DesignChoice,
     deadline: Deadline,
@@ -73,10 +82,7 @@ fn problem(
     } else {
         OcpObjective::AccelerationEnergy
     };
-    let start: Vec<f64> = (0..model.coordinates())
-        .map(|i| boundary.start.theta(i))
-        .collect();
-    let swing_up = model.fallen(&start);
+    let swing_up = swing_up(plant, boundary)?;
     let mut ocp = OptimalControl::new(model, mv)
         .objective(objective)
         .boundary(boundary.clone())
@@ -114,6 +120,9 @@ pub fn design(
     let ocp = problem(choice, deadline, plant, mv, boundary)?;
     let motion = if boundary.is_rest_to_rest(&mv) {
         ocp.solve()?
+    } else if swing_up(plant, boundary)? {
+        // many local optima: every start of `docs/theory.md` (T12.38), the lowest kept
+        ocp.solve_swing_up()?
     } else {
         ocp.solve_continued(CONTINUATION_STEPS)?
     };

@@ -27,7 +27,9 @@ mod motion;
 mod problem;
 mod segment;
 mod sqp;
+mod swing_up;
 
 pub use error::OcpError;
 pub use motion::{OcpReport, OcpStatus, OptimalMotion, Refinement};
 pub use problem::{EndAcceleration, OcpObjective, OcpSettings, OptimalControl};
+pub use swing_up::{StartOutcome, SwingUpStart};

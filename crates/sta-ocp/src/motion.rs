@@ -61,6 +61,10 @@ pub struct OcpReport {
     pub free_end_acceleration: bool,
     /// `max_t |θ_i(t)|` per link, degrees.
     pub max_theta_deg: Vec<f64>,
+    /// A swing-up's starts and where each led on the first grid
+    /// ([`crate::OptimalControl::solve_swing_up`]; their iterations are not in `iterations`,
+    /// which counts the refinement of the lowest); empty for a single solve.
+    pub starts: Vec<crate::StartOutcome>,
 }
 
 /// The designed motion: the cart's acceleration a C¹ cubic spline, its velocity and position

@@ -100,7 +100,7 @@ impl Default for OcpSettings {
 #[derive(Clone)]
 pub struct OptimalControl {
     pub(crate) plant: Arc<dyn Plant>,
-    tf: f64,
+    pub(crate) tf: f64,
     pub(crate) boundary: Boundary,
     pub(crate) limits: Limits,
     pub(crate) objective: OcpObjective,
@@ -149,6 +149,13 @@ impl OptimalControl {
         self
     }
 
+    /// The same problem over `tf` seconds instead (a guess of another duration is stretched
+    /// to it).
+    pub(crate) fn duration(mut self, tf: f64) -> Self {
+        self.tf = tf;
+        self
+    }
+
     /// The solve's settings.
     pub fn settings(mut self, settings: OcpSettings) -> Self {
         self.settings = settings;
@@ -163,13 +170,14 @@ impl OptimalControl {
 
     /// A first guess (the linear design of the same move, say): its cart acceleration and its
     /// angles at the knots start the iteration. Its duration is taken as the first `tf` of a
-    /// least-time solve.
+    /// least-time solve; a fixed duration stretches it along the same path in `τ = t/tf`
+    /// (`docs/theory.md` (T12.38)).
     pub fn guess(mut self, guess: Arc<dyn CartMotion>) -> Self {
         self.guess = Some(guess);
         self
     }
 
-    fn check(&self) -> Result<(), OcpError> {
+    pub(crate) fn check(&self) -> Result<(), OcpError> {
         let bad = |s: &str| Err(OcpError::InvalidInput(s.into()));
         let n = self.plant.coordinates();
         self.boundary
@@ -257,7 +265,13 @@ impl OptimalControl {
         let m = 2 * n;
         let (start, end) = (self.state(false), self.state(true));
         let mm = grid.intervals;
-        let tf = self.guess.as_ref().map_or(self.tf, |g| g.duration());
+        let guess_tf = self.guess.as_ref().map_or(self.tf, |g| g.duration());
+        // a fixed duration keeps its own: a guess of another is stretched to it along the
+        // same path in τ (accelerations by stretch², jerks by stretch³, rates by stretch)
+        let (tf, stretch) = match self.objective {
+            OcpObjective::MinimumTime => (guess_tf, 1.0),
+            _ => (self.tf, guess_tf / self.tf),
+        };
         let mut c = vec![0.0; grid.coefficients()];
         let mut s = vec![0.0; (mm + 1) * m];
         let mut r = vec![[0.0; 3]; n];
@@ -265,13 +279,13 @@ impl OptimalControl {
             let tau = grid.knot(k);
             match &self.guess {
                 Some(g) => {
-                    let cart = g.cart(tau * tf);
-                    c[2 * k] = cart.acceleration;
-                    c[2 * k + 1] = grid.h() * tf * cart.jerk;
-                    g.reference(tau * tf, &mut r);
+                    let cart = g.cart(tau * guess_tf);
+                    c[2 * k] = cart.acceleration * stretch * stretch;
+                    c[2 * k + 1] = grid.h() * tf * cart.jerk * stretch.powi(3);
+                    g.reference(tau * guess_tf, &mut r);
                     for i in 0..n {
                         s[k * m + i] = r[i][0];
-                        s[k * m + n + i] = r[i][1];
+                        s[k * m + n + i] = r[i][1] * stretch;
                     }
                 }
                 None => {
@@ -451,6 +465,7 @@ impl OptimalControl {
                 max_limit_violation: 0.0,
                 free_end_acceleration: self.end_acceleration == EndAcceleration::Free,
                 max_theta_deg: max_theta.clone(),
+                starts: Vec::new(),
             },
             label: label.into(),
         };

@@ -6,7 +6,9 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use sta_core::{Boundary, CartMotion, Chain, EndState, Move, Orientation, Plant};
-use sta_ocp::{EndAcceleration, OcpObjective, OptimalControl};
+use sta_ocp::{
+    EndAcceleration, OcpError, OcpObjective, OptimalControl, OptimalMotion, SwingUpStart,
+};
 use sta_optim::Limits;
 
 /// What an RK4 of the exact model under the designed cart acceleration gives: the end state's
@@ -218,7 +220,9 @@ fn double(cart: bool) -> Arc<dyn Plant> {
     }
 }
 
-fn double_swing_up(cart: bool, tf: f64) -> Result<sta_ocp::OptimalMotion, sta_ocp::OcpError> {
+/// The double swing-up (both links hanging at 0, both upright at rest 1 m away) on one grid
+/// of 50 intervals, from `start` or, without one, from every start, the best kept.
+fn double_swing_up(cart: bool, start: Option<SwingUpStart>) -> Result<OptimalMotion, OcpError> {
     let boundary = Boundary {
         start: EndState {
             theta: vec![PI, PI],
@@ -226,7 +230,7 @@ fn double_swing_up(cart: bool, tf: f64) -> Result<sta_ocp::OptimalMotion, sta_oc
         },
         end: EndState::rest(1.0),
     };
-    let mut ocp = OptimalControl::new(double(cart), Move::new(1.0, tf).unwrap())
+    let mut ocp = OptimalControl::new(double(cart), Move::new(1.0, 3.0).unwrap())
         .boundary(boundary)
         .end_acceleration(EndAcceleration::Free)
         .settings(sta_ocp::OcpSettings {
@@ -240,35 +244,59 @@ fn double_swing_up(cart: bool, tf: f64) -> Result<sta_ocp::OptimalMotion, sta_oc
             ..Limits::none()
         });
     }
-    ocp.solve_continued(4)
+    match start {
+        Some(s) => ocp.solve_from(s),
+        None => ocp.solve_swing_up(),
+    }
 }
 
+/// `∫u² dt` of `m`'s own input by the trapezoid on 40 000 steps.
+fn acceleration_energy(m: &dyn CartMotion) -> f64 {
+    let (steps, tf) = (40_000, m.duration());
+    let h = tf / steps as f64;
+    (0..=steps)
+        .map(|k| {
+            let t = (k as f64 * h).clamp(1e-12, tf - 1e-12);
+            let w = if k == 0 || k == steps { 0.5 } else { 1.0 };
+            w * h * m.cart(t).acceleration.powi(2)
+        })
+        .sum()
+}
+
+/// CasADi + IPOPT on the kinematic double in 3 s (`benches/casadi_optimal.py
+/// swingchain:0.5,0.5:0.3,0.3:kin:1:3:-:200`), m²/s³.
+const CASADI_KINEMATIC: f64 = 58.5967;
+
 /// Both links of a double pendulum from hanging to upright at rest 1 m away in 3 s on a
-/// kinematic cart, least ∫u² dt: the RK4 re-run ends upright to its floor, the round-off of
-/// one integration from start to end amplified by the faster mode's e^{ω₂ tf} ≈ 5e10
-/// (ω₂ = √((2 + √2) g / l) ≈ 8.2 rad/s): ≈ 1e-6 whatever the step.
+/// kinematic cart, least ∫u² dt, from every start (T12.38): the direct start lands in a local
+/// optimum 6.7 % above CasADi's, the shorter move in CasADi's, and that one is kept. The RK4
+/// re-run ends upright to its floor, the round-off of one integration from start to end
+/// amplified by the faster mode's e^{ω₂ tf} ≈ 5e10 (ω₂ = √((2 + √2) g / l) ≈ 8.2 rad/s):
+/// ≈ 1e-6 whatever the step.
 #[test]
-fn double_swing_up_on_a_kinematic_cart_ends_upright() {
-    let m = double_swing_up(false, 3.0).unwrap();
+fn double_swing_up_on_a_kinematic_cart_reaches_the_reference_optimum() {
+    let m = double_swing_up(false, None).unwrap();
     let r = m.report();
     assert!(r.max_defect < 1e-11, "{r:?}");
     assert!(
         r.max_theta_deg.iter().all(|&t| t >= 180.0),
         "both links turn over: {r:?}"
     );
-    let plant = double(false);
-    let run = rerun(&m, &*plant, &[PI, PI, 0.0, 0.0], 20_000);
+    let found: Vec<_> = r.starts.iter().map(|s| (s.start, s.objective)).collect();
+    assert_eq!(r.starts.len(), 2, "{found:?}");
+    let lowest = r
+        .starts
+        .iter()
+        .filter_map(|s| s.objective)
+        .fold(f64::INFINITY, f64::min);
+    assert!((r.objective - lowest).abs() < 1e-6 * lowest, "{found:?}");
+    assert!(
+        (r.objective - CASADI_KINEMATIC).abs() < 1e-3 * CASADI_KINEMATIC,
+        "{found:?}"
+    );
+    let run = rerun(&m, &*double(false), &[PI, PI, 0.0, 0.0], 20_000);
     assert!(run.end_error < 1e-5, "{}", run.end_error);
-    // ∫u² of the answer, by the trapezoid on a fine grid of its own input
-    let steps = 40_000;
-    let h = 3.0 / steps as f64;
-    let energy: f64 = (0..=steps)
-        .map(|k| {
-            let t = (k as f64 * h).clamp(1e-12, 3.0 - 1e-12);
-            let w = if k == 0 || k == steps { 0.5 } else { 1.0 };
-            w * h * m.cart(t).acceleration.powi(2)
-        })
-        .sum();
+    let energy = acceleration_energy(&m);
     assert!(
         (energy - r.objective).abs() < 1e-5 * energy,
         "{energy} vs {}",
@@ -276,4 +304,70 @@ fn double_swing_up_on_a_kinematic_cart_ends_upright() {
     );
     let end = m.cart(3.0);
     assert!((end.position - 1.0).abs() < 1e-9 && end.velocity.abs() < 1e-9);
+}
+
+/// CasADi + IPOPT on the force-driven double in 3 s (`benches/casadi_optimal.py
+/// swingchain:0.5,0.5:0.3,0.3:1:1:3:20:200`; 138.21406 on 400 and 800 intervals too), N² s.
+const CASADI_FORCE: f64 = 138.214;
+
+/// The force-driven double (a 1 kg cart, least ∫F² dt, |F| ≤ 20 N) from the shorter move
+/// (T12.38): the direct start's first subproblem has no solution, and the ∫u² optimum of 2.7 s
+/// walked to 3 s under ∫F² lands in CasADi's optimum; the re-run's ∫F² and peak are the test's
+/// own.
+#[test]
+fn double_swing_up_on_a_force_driven_cart_from_a_shorter_move_is_casadis() {
+    let m = double_swing_up(true, Some(SwingUpStart::ShorterMove)).unwrap();
+    let r = m.report();
+    assert!(r.max_defect < 1e-11, "{r:?}");
+    let run = rerun(&m, &*double(true), &[PI, PI, 0.0, 0.0], 20_000);
+    assert!(run.end_error < 1e-5, "{}", run.end_error);
+    // the limit binds: held at the four samples per interval (T12.34), overshot between them
+    // by 0.3 % on 50 intervals
+    assert!(run.peak_force <= 20.0 * (1.0 + 5e-3), "{}", run.peak_force);
+    // the input of 50 intervals costs 1.0e-3 more than CasADi's optimum (the same on 200, 400
+    // and 800 intervals to 3e-7: `docs/benchmarks.md`)
+    assert!(
+        (run.force_energy - CASADI_FORCE).abs() < 2e-3 * CASADI_FORCE,
+        "{} vs {CASADI_FORCE}",
+        run.force_energy
+    );
+    // Simpson's sum on 50 intervals against the re-run's fine trapezoid
+    assert!((r.objective - run.force_energy).abs() < 3e-3 * run.force_energy);
+    let end = m.cart(3.0);
+    assert!((end.position - 1.0).abs() < 1e-9 && end.velocity.abs() < 1e-9);
+}
+
+/// Every start of the force-driven double (T12.38): the direct one fails, the shorter move
+/// reaches CasADi's optimum, and the ∫u² optimum of the same 3 s, its force the inverse
+/// dynamics, leads under ∫F² to a lower one where the links turn further; that is kept, and
+/// meets the limit on the test's own re-run.
+#[test]
+#[ignore = "about 60 s of CPU in the dev profile; the command is in docs/benchmarks.md"]
+fn double_swing_up_on_a_force_driven_cart_keeps_the_lowest_start() {
+    let m = double_swing_up(true, None).unwrap();
+    let r = m.report();
+    let found: Vec<_> = r.starts.iter().map(|s| (s.start, s.objective)).collect();
+    assert_eq!(r.starts.len(), 3, "{found:?}");
+    assert!(r.starts[0].failure.is_some(), "{found:?}");
+    assert_eq!(r.starts[2].start, SwingUpStart::AccelerationOptimum);
+    let lowest = r.starts[2].objective.unwrap();
+    assert!(r.starts[1].objective.unwrap() > lowest, "{found:?}");
+    assert!((r.objective - lowest).abs() < 1e-6 * lowest, "{found:?}");
+    let run = rerun(&m, &*double(true), &[PI, PI, 0.0, 0.0], 20_000);
+    assert!(run.end_error < 1e-5, "{}", run.end_error);
+    assert!(run.peak_force <= 20.0 * (1.0 + 5e-3), "{}", run.peak_force);
+    assert!(
+        run.force_energy < 0.8 * CASADI_FORCE,
+        "{} vs {CASADI_FORCE}",
+        run.force_energy
+    );
+    // Simpson's sum on 50 intervals, 3.4e-3 below the re-run's fine trapezoid here
+    assert!(
+        (r.objective - run.force_energy).abs() < 5e-3 * run.force_energy,
+        "{} vs {} (peak {}, end {})",
+        r.objective,
+        run.force_energy,
+        run.peak_force,
+        run.end_error
+    );
 }

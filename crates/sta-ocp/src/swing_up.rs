@@ -1,0 +1,176 @@
+//! The swing-up from several starts (`docs/theory.md` §12.4, (T12.38)): a move that starts
+//! beyond the fall angle has many local optima (the links can pump and turn over in several
+//! ways), and which one the SQP lands in depends on where it starts. Each start is solved on
+//! the first grid; the lowest objective is refined, and every start's outcome is reported.
+
+use std::sync::Arc;
+
+use serde::Serialize;
+use sta_core::CartMotion;
+use sta_optim::Limits;
+
+use crate::error::OcpError;
+use crate::motion::OptimalMotion;
+use crate::problem::{OcpObjective, OcpSettings, OptimalControl};
+
+/// Continuation steps (T12.36) of the direct start of a `∫u²` swing-up.
+const CONTINUATION_STEPS: usize = 4;
+
+/// The durations, as fractions of `tf`, the shorter-move start walks through (T12.38).
+const SHORTER_MOVES: [f64; 3] = [0.9, 0.95, 1.0];
+
+/// Where a swing-up's SQP starts (`docs/theory.md` (T12.38)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SwingUpStart {
+    /// The problem itself from a zero input and the states joined linearly (for `∫u²` with
+    /// the start-state continuation (T12.36) when that does not converge).
+    Direct,
+    /// A homotopy in the duration from a shorter move, `0.9 tf → 0.95 tf → tf`, each solved
+    /// from the answer before, stretched to its duration (a shorter move is less unstable:
+    /// its SQP converges in a few iterations); for `∫F²` the first from the `∫u²` optimum of
+    /// `0.9 tf`, and the limits only on the last.
+    ShorterMove,
+    /// For `∫F²`: from the `∫u²` optimum of the same move (the one [`ShorterMove`] reaches),
+    /// its input and angles a motion of the plant whose force is the inverse dynamics; the
+    /// limits only after the unlimited `∫F²` optimum.
+    ///
+    /// [`ShorterMove`]: SwingUpStart::ShorterMove
+    AccelerationOptimum,
+}
+
+impl SwingUpStart {
+    /// The starts taken for `objective`, in order.
+    pub fn for_objective(objective: OcpObjective) -> &'static [SwingUpStart] {
+        match objective {
+            OcpObjective::ForceEnergy => &[
+                SwingUpStart::Direct,
+                SwingUpStart::ShorterMove,
+                SwingUpStart::AccelerationOptimum,
+            ],
+            _ => &[SwingUpStart::Direct, SwingUpStart::ShorterMove],
+        }
+    }
+}
+
+/// Where one start led, on the first grid.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StartOutcome {
+    /// The start.
+    pub start: SwingUpStart,
+    /// The objective reached on the first grid (m²/s³ for `∫u²`, N² s for `∫F²`); `None`
+    /// when the start did not converge.
+    pub objective: Option<f64>,
+    /// SQP iterations of all its stages (those of the failing stage not counted).
+    pub iterations: usize,
+    /// Why it did not converge.
+    pub failure: Option<String>,
+}
+
+impl OptimalControl {
+    /// Solves a swing-up from every start of [`SwingUpStart::for_objective`] on the first
+    /// grid, refines the lowest (`docs/theory.md` (T12.38)) and reports every start in
+    /// [`crate::OcpReport::starts`]. Bad input, certified infeasible limits and a spent time
+    /// budget end it; a start that does not converge is reported and passed over. Least time
+    /// is solved as by [`OptimalControl::solve_continued`].
+    pub fn solve_swing_up(&self) -> Result<OptimalMotion, OcpError> {
+        if self.objective == OcpObjective::MinimumTime {
+            return self.solve_continued(CONTINUATION_STEPS);
+        }
+        self.check()?;
+        let mut outcomes = Vec::new();
+        let mut best: Option<OptimalMotion> = None;
+        let mut failure = None;
+        for &start in SwingUpStart::for_objective(self.objective) {
+            match self.solve_from(start) {
+                Ok(m) => {
+                    outcomes.push(StartOutcome {
+                        start,
+                        objective: Some(m.report.objective),
+                        iterations: m.report.iterations,
+                        failure: None,
+                    });
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| m.report.objective < b.report.objective)
+                    {
+                        best = Some(m);
+                    }
+                }
+                Err(e @ OcpError::NotConverged { .. }) => {
+                    outcomes.push(StartOutcome {
+                        start,
+                        objective: None,
+                        iterations: 0,
+                        failure: Some(e.to_string()),
+                    });
+                    failure = Some(e);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let Some(best) = best else {
+            return Err(failure.expect("a start was taken"));
+        };
+        // the first grid holds the winner exactly: its re-solve starts converged, then refines
+        let mut refined = self.clone().guess(Arc::new(best)).solve()?;
+        refined.report.starts = outcomes;
+        Ok(refined)
+    }
+
+    /// Solves the swing-up from `start` on the first grid alone (`docs/theory.md` (T12.38)).
+    pub fn solve_from(&self, start: SwingUpStart) -> Result<OptimalMotion, OcpError> {
+        let first = self.clone().settings(OcpSettings {
+            max_intervals: self.settings.intervals,
+            ..self.settings
+        });
+        let force = self.objective == OcpObjective::ForceEnergy;
+        let unlimited = first.clone().limits(Limits::none());
+        let acceleration = unlimited
+            .clone()
+            .objective(OcpObjective::AccelerationEnergy);
+        let iterations = std::cell::Cell::new(0);
+        let stage = |ocp: OptimalControl, guess: Option<&OptimalMotion>| {
+            let ocp = match guess {
+                Some(g) => ocp.guess(Arc::new(g.clone()) as Arc<dyn CartMotion>),
+                None => ocp,
+            };
+            let m = ocp.solve()?;
+            iterations.set(iterations.get() + m.report.iterations);
+            Ok::<_, OcpError>(m)
+        };
+        let mut m = match start {
+            SwingUpStart::Direct if force => stage(first, None)?,
+            SwingUpStart::Direct => {
+                let m = first.solve_continued(CONTINUATION_STEPS)?;
+                iterations.set(m.report.iterations);
+                m
+            }
+            SwingUpStart::ShorterMove => {
+                let shorter = |ocp: &OptimalControl, s: f64| ocp.clone().duration(s * self.tf);
+                let mut m = stage(shorter(&acceleration, SHORTER_MOVES[0]), None)?;
+                // ∫u² walks to the duration itself; ∫F² walks from the ∫u² optimum again
+                let walk = if force {
+                    &SHORTER_MOVES[..]
+                } else {
+                    &SHORTER_MOVES[1..SHORTER_MOVES.len() - 1]
+                };
+                for &s in walk {
+                    m = stage(shorter(&unlimited, s), Some(&m))?;
+                }
+                stage(first, Some(&m))?
+            }
+            SwingUpStart::AccelerationOptimum => {
+                let kinematic = self.clone().objective(OcpObjective::AccelerationEnergy);
+                let m = kinematic
+                    .limits(Limits::none())
+                    .solve_from(SwingUpStart::ShorterMove)?;
+                iterations.set(m.report.iterations);
+                let m = stage(unlimited, Some(&m))?;
+                stage(first, Some(&m))?
+            }
+        };
+        m.report.iterations = iterations.get();
+        Ok(m)
+    }
+}
