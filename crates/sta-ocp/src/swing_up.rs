@@ -40,6 +40,15 @@ pub enum SwingUpStart {
 }
 
 impl SwingUpStart {
+    /// The start's name in reports: `direct`, `shorter-move` or `acceleration-optimum`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SwingUpStart::Direct => "direct",
+            SwingUpStart::ShorterMove => "shorter-move",
+            SwingUpStart::AccelerationOptimum => "acceleration-optimum",
+        }
+    }
+
     /// The starts taken for `objective`, in order.
     pub fn for_objective(objective: OcpObjective) -> &'static [SwingUpStart] {
         match objective {
@@ -110,7 +119,25 @@ impl OptimalControl {
             }
         }
         let Some(best) = best else {
-            return Err(failure.expect("a start was taken"));
+            // every start failed: the last one's figures, and why each stopped
+            let why: Vec<String> = outcomes
+                .iter()
+                .map(|o| format!("{}: {}", o.start.name(), o.failure.as_deref().unwrap_or("")))
+                .collect();
+            return Err(match failure.expect("a start was taken") {
+                OcpError::NotConverged {
+                    intervals,
+                    iterations,
+                    max_defect,
+                    ..
+                } => OcpError::NotConverged {
+                    intervals,
+                    iterations,
+                    max_defect,
+                    reason: format!("no start converged ({})", why.join("; ")),
+                },
+                e => e,
+            });
         };
         // the first grid holds the winner exactly: its re-solve starts converged, then refines
         let mut refined = self.clone().guess(Arc::new(best)).solve()?;
