@@ -1,4 +1,4 @@
-//! `sta design` of the double swing-up from every start (`docs/theory.md` (T12.38)): two links
+//! `sta design` of the double swing-up from every start (`docs/theory.md` (T12.40)): two links
 //! of 0.3 kg on 0.5 m on a kinematic cart, both hanging to both upright at rest 1 m away in
 //! 3 s, least ∫u² dt. The report lists every start; the lowest is kept, and it is the optimum
 //! CasADi + IPOPT finds, whose ∫u² the test recomputes from the design's own input.

@@ -121,7 +121,7 @@ pub fn design(
     let motion = if boundary.is_rest_to_rest(&mv) {
         ocp.solve()?
     } else if swing_up(plant, boundary)? {
-        // many local optima: every start of `docs/theory.md` (T12.38), the lowest kept
+        // many local optima: every start of `docs/theory.md` (T12.40), the lowest kept
         ocp.solve_swing_up()?
     } else {
         ocp.solve_continued(CONTINUATION_STEPS)?

@@ -171,7 +171,7 @@ impl OptimalControl {
     /// A first guess (the linear design of the same move, say): its cart acceleration and its
     /// angles at the knots start the iteration. Its duration is taken as the first `tf` of a
     /// least-time solve; a fixed duration stretches it along the same path in `τ = t/tf`
-    /// (`docs/theory.md` (T12.38)).
+    /// (`docs/theory.md` (T12.40)).
     pub fn guess(mut self, guess: Arc<dyn CartMotion>) -> Self {
         self.guess = Some(guess);
         self

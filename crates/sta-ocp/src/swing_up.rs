@@ -1,4 +1,4 @@
-//! The swing-up from several starts (`docs/theory.md` §12.4, (T12.38)): a move that starts
+//! The swing-up from several starts (`docs/theory.md` §12.4, (T12.40)): a move that starts
 //! beyond the fall angle has many local optima (the links can pump and turn over in several
 //! ways), and which one the SQP lands in depends on where it starts. Each start is solved on
 //! the first grid; the lowest objective is refined, and every start's outcome is reported.
@@ -16,10 +16,10 @@ use crate::problem::{OcpObjective, OcpSettings, OptimalControl};
 /// Continuation steps (T12.36) of the direct start of a `∫u²` swing-up.
 const CONTINUATION_STEPS: usize = 4;
 
-/// The durations, as fractions of `tf`, the shorter-move start walks through (T12.38).
+/// The durations, as fractions of `tf`, the shorter-move start walks through (T12.40).
 const SHORTER_MOVES: [f64; 3] = [0.9, 0.95, 1.0];
 
-/// Where a swing-up's SQP starts (`docs/theory.md` (T12.38)).
+/// Where a swing-up's SQP starts (`docs/theory.md` (T12.40)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SwingUpStart {
@@ -78,7 +78,7 @@ pub struct StartOutcome {
 
 impl OptimalControl {
     /// Solves a swing-up from every start of [`SwingUpStart::for_objective`] on the first
-    /// grid, refines the lowest (`docs/theory.md` (T12.38)) and reports every start in
+    /// grid, refines the lowest (`docs/theory.md` (T12.40)) and reports every start in
     /// [`crate::OcpReport::starts`]. Bad input, certified infeasible limits and a spent time
     /// budget end it; a start that does not converge is reported and passed over. Least time
     /// is solved as by [`OptimalControl::solve_continued`].
@@ -145,7 +145,7 @@ impl OptimalControl {
         Ok(refined)
     }
 
-    /// Solves the swing-up from `start` on the first grid alone (`docs/theory.md` (T12.38)).
+    /// Solves the swing-up from `start` on the first grid alone (`docs/theory.md` (T12.40)).
     pub fn solve_from(&self, start: SwingUpStart) -> Result<OptimalMotion, OcpError> {
         let first = self.clone().settings(OcpSettings {
             max_intervals: self.settings.intervals,

@@ -268,7 +268,7 @@ fn acceleration_energy(m: &dyn CartMotion) -> f64 {
 const CASADI_KINEMATIC: f64 = 58.5967;
 
 /// Both links of a double pendulum from hanging to upright at rest 1 m away in 3 s on a
-/// kinematic cart, least ∫u² dt, from every start (T12.38): the direct start lands in a local
+/// kinematic cart, least ∫u² dt, from every start (T12.40): the direct start lands in a local
 /// optimum 6.7 % above CasADi's, the shorter move in CasADi's, and that one is kept. The RK4
 /// re-run ends upright to its floor, the round-off of one integration from start to end
 /// amplified by the faster mode's e^{ω₂ tf} ≈ 5e10 (ω₂ = √((2 + √2) g / l) ≈ 8.2 rad/s):
@@ -311,7 +311,7 @@ fn double_swing_up_on_a_kinematic_cart_reaches_the_reference_optimum() {
 const CASADI_FORCE: f64 = 138.214;
 
 /// The force-driven double (a 1 kg cart, least ∫F² dt, |F| ≤ 20 N) from the shorter move
-/// (T12.38): the direct start's first subproblem has no solution, and the ∫u² optimum of 2.7 s
+/// (T12.40): the direct start's first subproblem has no solution, and the ∫u² optimum of 2.7 s
 /// walked to 3 s under ∫F² lands in CasADi's optimum; the re-run's ∫F² and peak are the test's
 /// own.
 #[test]
@@ -337,7 +337,7 @@ fn double_swing_up_on_a_force_driven_cart_from_a_shorter_move_is_casadis() {
     assert!((end.position - 1.0).abs() < 1e-9 && end.velocity.abs() < 1e-9);
 }
 
-/// Every start of the force-driven double (T12.38): the direct one fails, the shorter move
+/// Every start of the force-driven double (T12.40): the direct one fails, the shorter move
 /// reaches CasADi's optimum, and the ∫u² optimum of the same 3 s, its force the inverse
 /// dynamics, leads under ∫F² to a lower one where the links turn further; that is kept, and
 /// meets the limit on the test's own re-run.
