@@ -139,29 +139,6 @@ impl Chebyshev {
         self.coef[0] + x * b1 - b2
     }
 
-    /// The values of two series at `tau`, each exactly as [`Self::eval`] gives it: the two
-    /// recurrences are independent, and interleaved they take about the time of one (a cart's
-    /// velocity and position, sampled thousands of times by a report).
-    #[inline]
-    pub fn eval_pair(a: &Self, b: &Self, tau: f64) -> [f64; 2] {
-        let x = 2.0 * tau - 1.0;
-        let (ca, cb) = (&a.coef, &b.coef);
-        let (mut a1, mut a2, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0);
-        for k in (1..ca.len().max(cb.len())).rev() {
-            if let Some(&c) = ca.get(k) {
-                let t = c + 2.0 * x * a1 - a2;
-                a2 = a1;
-                a1 = t;
-            }
-            if let Some(&c) = cb.get(k) {
-                let t = c + 2.0 * x * b1 - b2;
-                b2 = b1;
-                b1 = t;
-            }
-        }
-        [ca[0] + x * a1 - a2, cb[0] + x * b1 - b2]
-    }
-
     /// The series in powers of its own variable `x = 2τ − 1`, lowest first (by the recurrence
     /// `T_{k+1} = 2x T_k − T_{k−1}`). Well conditioned on `[−1, 1]` for low degrees, where
     /// powers of τ from 0 are not; a caller checks the result against the series.
@@ -253,6 +230,55 @@ fn cosines(k: usize) -> std::borrow::Cow<'static, [f64]> {
         std::borrow::Cow::Borrowed(CACHE[log2].get_or_init(|| compute(k)))
     } else {
         std::borrow::Cow::Owned(compute(k))
+    }
+}
+
+/// Two series on `τ ∈ [0, 1]` evaluated together, each value exactly as [`Chebyshev::eval`]
+/// gives it: a cart's velocity and position, sampled thousands of times by a report. The
+/// coefficients are stored interleaved, the shorter series padded with zeros at the top (its
+/// recurrence stays at +0 through them, so its value is bit for bit its own), so that the two
+/// independent recurrences run in step on one array, in the lanes of one vector register
+/// where the target has them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeriesPair {
+    coef: Vec<[f64; 2]>,
+}
+
+impl SeriesPair {
+    /// The pair `(a, b)`.
+    pub fn new(a: &Chebyshev, b: &Chebyshev) -> Self {
+        let n = a.coef.len().max(b.coef.len()).max(1);
+        let at = |c: &[f64], k: usize| c.get(k).copied().unwrap_or(0.0);
+        Self {
+            coef: (0..n).map(|k| [at(&a.coef, k), at(&b.coef, k)]).collect(),
+        }
+    }
+
+    /// Coefficients of the longer series.
+    pub fn len(&self) -> usize {
+        self.coef.len()
+    }
+
+    /// Whether both series are empty (never: a series has at least its constant term).
+    pub fn is_empty(&self) -> bool {
+        self.coef.is_empty()
+    }
+
+    /// The two values at `tau` (Clenshaw, as [`Chebyshev::eval`]).
+    #[inline]
+    pub fn eval(&self, tau: f64) -> [f64; 2] {
+        let x = 2.0 * tau - 1.0;
+        let (mut b1, mut b2) = ([0.0f64; 2], [0.0f64; 2]);
+        for c in self.coef[1..].iter().rev() {
+            let b = [
+                c[0] + 2.0 * x * b1[0] - b2[0],
+                c[1] + 2.0 * x * b1[1] - b2[1],
+            ];
+            b2 = b1;
+            b1 = b;
+        }
+        let c0 = self.coef[0];
+        [c0[0] + x * b1[0] - b2[0], c0[1] + x * b1[1] - b2[1]]
     }
 }
 
@@ -350,7 +376,7 @@ mod tests {
         let one = Chebyshev { coef: vec![2.5] };
         for t in [0.0, 0.13, 0.5, 0.77, 1.0] {
             for (x, y) in [(&a, &b), (&b, &a), (&a, &one), (&one, &b), (&a, &a)] {
-                assert_eq!(Chebyshev::eval_pair(x, y, t), [x.eval(t), y.eval(t)]);
+                assert_eq!(SeriesPair::new(x, y).eval(t), [x.eval(t), y.eval(t)]);
             }
         }
     }

@@ -13,11 +13,14 @@ use crate::conditions::{
     default_ansatz, default_reduced, default_tables, reduce_conditions, NodeTables, Problem, DOMAIN,
 };
 use crate::error::{ExactError, Failure};
+use crate::extremum::max_abs_theta;
 use crate::newton::{continuation, least_energy, newton, Solved, Tolerances};
 use crate::protocol::{ExactProtocol, ExactReport};
 
-/// Gauss–Legendre nodes of the conditions unless set otherwise.
-pub const DEFAULT_NODES: usize = 96;
+/// Gauss–Legendre nodes of the conditions unless set otherwise: 48 integrate the paper's moves
+/// and moves up to |θ| ≈ 40° to round-off (their coefficients agree with 96 nodes' to 5e-14),
+/// and the check on the cart's panels refines the rule where they do not.
+pub const DEFAULT_NODES: usize = 48;
 
 /// Nodes of the robust design unless set otherwise: each evaluation there solves a dense
 /// system on the nodes (T5.4), and 64 resolve e^{ω tf τ} to round-off for ω tf up to ~25.
@@ -26,6 +29,12 @@ pub const DEFAULT_ROBUST_NODES: usize = 64;
 /// Largest residual on the finer rule, relative to its tolerance, for the quadrature to count
 /// as converged.
 const AGREE: f64 = 1e4;
+
+/// Largest residual of a plain design on its cart's panels, relative to its tolerance, for
+/// the quadrature to count as converged: the panels give the motion's own end state to about
+/// 1e-13 of the move's speed and distance (tens of tolerances), and past that a larger
+/// residual is the solve's rule, refined until it is not.
+const PANELS_AGREE: f64 = 1e3;
 
 /// Largest residual, relative to its tolerance, accepted as round-off when refining the
 /// quadrature no longer reduces it (1e-6 m on a 1 m move).
@@ -174,8 +183,8 @@ impl ExactDesign {
     }
 
     /// Gauss–Legendre nodes of the conditions (default [`DEFAULT_NODES`], robust
-    /// [`DEFAULT_ROBUST_NODES`]); the solution is checked on twice as many and refined there
-    /// when they disagree.
+    /// [`DEFAULT_ROBUST_NODES`]); the solution is checked against the cart's panels (robust:
+    /// on twice as many nodes) and refined on twice as many when they disagree.
     pub fn quadrature_nodes(mut self, nodes: usize) -> Self {
         self.nodes = Some(nodes);
         self
@@ -341,20 +350,65 @@ impl ExactDesign {
             iterations += it;
             objective = Some(("accel-energy".to_string(), value));
         }
-        // Quadrature check: the residuals on twice the nodes must agree; refine there if not.
-        // A gap that no longer shrinks with the nodes is round-off in the basis (monomials of
-        // high degree), accepted when small and shown in the report.
-        // The robustness conditions must hold to their tolerance on the finer rule: a
-        // sensitivity left at the floor of the cart's conditions is a design that is not robust
-        // (the short hanging pendulum of l = 0.0196 m in 37 ms stopped at 27 times it).
+        // Quadrature check. A plain design's is the cart's own panels (T12.7), built anyway
+        // for its samples: their series of x0'' converge to round-off, so the end velocity and
+        // position they give are an independent quadrature of the conditions (T5.2), and the
+        // report's residuals are those of the motion a user samples. A robust design's is the
+        // conditions on twice the nodes, which its sensitivity conditions (T5.4) need: they
+        // must hold to their tolerance there (a sensitivity left at the floor of the cart's
+        // conditions is a design that is not robust: the short hanging pendulum of
+        // l = 0.0196 m in 37 ms stopped at 27 times it). Either way the solve is refined on
+        // twice the nodes when they disagree; a gap that no longer shrinks with the nodes is
+        // round-off in the basis (monomials of high degree), accepted when small and shown in
+        // the report.
         let mut prev_gap = f64::INFINITY;
-        // the residuals on the finer rule at the accepted solution: the report's
-        let fine_eval = loop {
-            let fine = build(2 * nodes).eval(&solved.z, d, false);
-            let (gap, robust_gap) = match &fine {
-                Ok(e) => (
-                    tol_relative(&tol, &e.r),
-                    e.r.iter()
+        let agree = if self.robust { AGREE } else { PANELS_AGREE };
+        let (mut protocol, r, max_theta) = loop {
+            let coefficients = theta_of(&solved.z);
+            if coefficients.iter().any(|v| !v.is_finite()) {
+                return Err(ExactError::Numerical(
+                    "the solution has non-finite coefficients".into(),
+                ));
+            }
+            let max_theta = max_abs_theta(&*ansatz, &coefficients).max(solved.eval.max_theta);
+            if max_theta >= DOMAIN {
+                return Err(no_solution(
+                    0.0,
+                    steps,
+                    Failure::AngleLimit {
+                        max_theta_deg: max_theta.to_degrees(),
+                    },
+                ));
+            }
+            if max_theta > theta_max {
+                return Err(no_solution(
+                    0.0,
+                    steps,
+                    Failure::ThetaMax {
+                        limit_deg: theta_max.to_degrees(),
+                        needed_deg: max_theta.to_degrees(),
+                    },
+                ));
+            }
+            let (protocol, check) = if self.robust {
+                let fine = build(2 * nodes).eval(&solved.z, d, false).map(|e| e.r);
+                (None, fine)
+            } else {
+                let protocol = ExactProtocol::new(
+                    self.pendulum,
+                    self.mv,
+                    ansatz.clone(),
+                    coefficients,
+                    false,
+                    ExactReport::default(),
+                );
+                let r = protocol.end_residuals();
+                (Some(protocol), Ok(r))
+            };
+            let (gap, robust_gap) = match &check {
+                Ok(r) => (
+                    tol_relative(&tol, r),
+                    r.iter()
                         .zip(&tol.tol)
                         .skip(2)
                         .map(|(v, t)| v.abs() / t)
@@ -363,10 +417,15 @@ impl ExactDesign {
                 Err(_) => (f64::INFINITY, f64::INFINITY),
             };
             let stalled = gap > 0.25 * prev_gap;
-            if robust_gap <= 1.0 && (gap <= AGREE || (gap <= ROUNDOFF && stalled)) {
-                break fine;
+            let last = 2 * nodes > MAX_NODES / 2;
+            let accepted = robust_gap <= 1.0
+                && (gap <= agree || (gap <= ROUNDOFF && (stalled || last)));
+            if accepted {
+                let r = check
+                    .map_err(|_| ExactError::Numerical("lost the domain on the fine rule".into()))?;
+                break (protocol, r, max_theta);
             }
-            if 2 * nodes > MAX_NODES / 2 || (robust_gap > 1.0 && stalled) {
+            if last || (robust_gap > 1.0 && stalled) {
                 if robust_gap > 1.0 {
                     return Err(ExactError::Numerical(format!(
                         "the robustness conditions are met only to {robust_gap:.1e} times their \
@@ -374,13 +433,13 @@ impl ExactDesign {
                         2 * nodes
                     )));
                 }
-                if gap <= ROUNDOFF {
-                    break fine;
-                }
                 return Err(ExactError::Numerical(format!(
                     "the conditions do not converge in the quadrature nodes (residual {gap:.1e} \
-                     times its tolerance on {} nodes)",
-                    2 * nodes
+                     times its tolerance on {})",
+                    match self.robust {
+                        true => format!("{} nodes", 2 * nodes),
+                        false => format!("the cart's panels after {nodes} nodes"),
+                    }
                 )));
             }
             prev_gap = gap;
@@ -395,37 +454,8 @@ impl ExactDesign {
             iterations += s.iterations;
             solved = s;
         };
-        let e = fine_eval
-            .map_err(|_| ExactError::Numerical("lost the domain on the fine rule".into()))?;
-        let z = DVector::from_column_slice(&solved.z);
-        let c = &red.particular + &red.null_space * z;
-        if c.iter().any(|v| !v.is_finite()) {
-            return Err(ExactError::Numerical(
-                "the solution has non-finite coefficients".into(),
-            ));
-        }
-        red.check_dropped(system, &c)?;
-        let coefficients: Vec<f64> = c.iter().copied().collect();
-        let max_theta = max_abs_theta(&*ansatz, &coefficients).max(solved.eval.max_theta);
-        if max_theta >= DOMAIN {
-            return Err(no_solution(
-                0.0,
-                steps,
-                Failure::AngleLimit {
-                    max_theta_deg: max_theta.to_degrees(),
-                },
-            ));
-        }
-        if max_theta > theta_max {
-            return Err(no_solution(
-                0.0,
-                steps,
-                Failure::ThetaMax {
-                    limit_deg: theta_max.to_degrees(),
-                    needed_deg: max_theta.to_degrees(),
-                },
-            ));
-        }
+        let coefficients = theta_of(&solved.z);
+        red.check_dropped(system, &DVector::from_column_slice(&coefficients))?;
         let tf = self.mv.tf();
         let mut residuals: Vec<ConditionResidual> = conditions
             .iter()
@@ -438,23 +468,23 @@ impl ExactDesign {
         residuals.push(ConditionResidual {
             name: "cart_velocity(tf)".into(),
             target: 0.0,
-            residual: e.r[0] / tf,
+            residual: r[0] / tf,
         });
         residuals.push(ConditionResidual {
             name: "cart_position(tf)".into(),
             target: d,
-            residual: e.r[1],
+            residual: r[1],
         });
         if self.robust {
             residuals.push(ConditionResidual {
                 name: "dtheta(tf)/dl".into(),
                 target: 0.0,
-                residual: e.r[2] / p.l(),
+                residual: r[2] / p.l(),
             });
             residuals.push(ConditionResidual {
                 name: "dtheta'(tf)/dl".into(),
                 target: 0.0,
-                residual: e.r[3] / (p.l() * tf),
+                residual: r[3] / (p.l() * tf),
             });
         }
         let names = system.names();
@@ -470,19 +500,25 @@ impl ExactDesign {
                 .collect(),
             dropped_conditions: dropped.clone(),
             free_coefficients: red.free(),
-            quadrature_nodes: 2 * nodes,
+            quadrature_nodes: if self.robust { 2 * nodes } else { nodes },
             max_theta_deg: max_theta.to_degrees(),
             objective: objective.as_ref().map(|o| o.0.clone()),
             objective_value: objective.map(|o| o.1),
         };
-        let protocol = ExactProtocol::new(
-            self.pendulum,
-            self.mv,
-            ansatz,
-            coefficients,
-            self.robust,
-            report,
-        );
+        let protocol = match protocol.take() {
+            Some(mut p) => {
+                p.set_report(report);
+                p
+            }
+            None => ExactProtocol::new(
+                self.pendulum,
+                self.mv,
+                ansatz,
+                coefficients,
+                self.robust,
+                report,
+            ),
+        };
         sta_core::verify_end_conditions(&protocol, self.mv.d())?;
         self.check_limits(&protocol)?;
         Ok(protocol)
@@ -522,37 +558,6 @@ impl ExactDesign {
         }
         Ok(())
     }
-}
-
-/// max |θ| over `[0, 1]`: a grid of [`CHECK_POINTS`], then Newton on θ' = 0 at the largest.
-fn max_abs_theta(ansatz: &dyn Ansatz, c: &[f64]) -> f64 {
-    let mono = ansatz.monomial_coefficients(c);
-    let eval = |t: f64, order: usize| match (&mono, order) {
-        (Some(p), 0) => p.iter().rev().fold(0.0, |acc, &a| acc * t + a),
-        _ => ansatz.eval(c, t, order),
-    };
-    let n = CHECK_POINTS - 1;
-    let (mut best, mut at) = (0.0f64, 0.0);
-    for i in 0..=n {
-        let t = i as f64 / n as f64;
-        let v = eval(t, 0).abs();
-        if v > best || v.is_nan() {
-            (best, at) = (v, t);
-        }
-    }
-    let (lo, hi) = (
-        (at - 1.0 / n as f64).max(0.0),
-        (at + 1.0 / n as f64).min(1.0),
-    );
-    let mut t = at;
-    for _ in 0..4 {
-        let (d1, d2) = (eval(t, 1), eval(t, 2));
-        if d2 == 0.0 || !d2.is_finite() {
-            break;
-        }
-        t = (t - d1 / d2).clamp(lo, hi);
-    }
-    best.max(eval(t, 0).abs())
 }
 
 fn tol_relative(tol: &Tolerances, r: &[f64]) -> f64 {

@@ -28,6 +28,7 @@ mod conditions;
 pub mod crane2d;
 mod design;
 mod error;
+mod extremum;
 pub mod hoist;
 mod name;
 mod newton;

@@ -18,7 +18,7 @@ use std::sync::{Arc, OnceLock};
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Serialize, Serializer};
-use sta_core::chebyshev::{Chebyshev, LobattoRule};
+use sta_core::chebyshev::{Chebyshev, LobattoRule, SeriesPair};
 use sta_core::quadrature::MAX_NODES;
 use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum, Plant};
 
@@ -43,7 +43,9 @@ pub struct ExactReport {
     pub dropped_conditions: Vec<String>,
     /// Free coefficients after the linear conditions.
     pub free_coefficients: usize,
-    /// Gauss–Legendre nodes of the conditions (checked against twice as many).
+    /// Gauss–Legendre nodes of the rule the report's residuals come from: a plain design's
+    /// solve (its check is the cart's panels, whose residuals the report shows), a robust
+    /// design's check, twice the solve's nodes.
     pub quadrature_nodes: usize,
     /// max |θ| over a fine grid, degrees.
     pub max_theta_deg: f64,
@@ -62,6 +64,11 @@ impl ExactReport {
             .map(|c| c.residual)
     }
 }
+
+/// Fewest nodes of a plain design's [`ExactProtocol::length_sensitivity`]: its own rule is
+/// sized for the cart's conditions, and the sensitivity's solve (T5.4) on the nodes needs more
+/// to resolve e^{ω tf τ} for the larger ω tf (a robust design's check rule already does).
+const SENSITIVITY_NODES: usize = 192;
 
 /// Most panels [`ExactProtocol`]'s cart integrals may use.
 const MAX_PANELS: usize = 64;
@@ -92,10 +99,8 @@ struct CartPanel {
     v0: f64,
     /// x0 at the panel's start, m.
     x0: f64,
-    /// `tf h ∫₀^u x0''`, m/s.
-    vel: Chebyshev,
-    /// `tf h ∫₀^u (tf h ∫₀^w x0'')`, m.
-    pos: Chebyshev,
+    /// `vel(u) = tf h ∫₀^u x0''` (m/s) and `pos(u) = tf h ∫₀^u vel` (m), evaluated together.
+    series: SeriesPair,
 }
 
 /// A cart motion designed on the exact model: θ = Σ c_k φ_k(τ) in radians.
@@ -107,6 +112,10 @@ pub struct ExactProtocol {
     coefficients: Vec<f64>,
     /// θ, θ_τ, θ_ττ, θ_τττ in powers of τ, when available.
     monomials: Option<[Vec<f64>; 4]>,
+    /// The same four, interleaved and padded with zeros at the top to θ's length: a cart
+    /// sample needs all four, and one Horner pass over the four lanes gives each bit for bit
+    /// (the padding's leading zeros leave every accumulator at +0 until its own coefficients).
+    lanes: Vec<[f64; 4]>,
     robust: bool,
     report: ExactReport,
     final_position: f64,
@@ -157,12 +166,18 @@ impl ExactProtocol {
             let p3 = derivative(&p2);
             [p0, p1, p2, p3]
         });
+        let lanes = monomials.as_ref().map_or_else(Vec::new, |m| {
+            (0..m[0].len())
+                .map(|k| std::array::from_fn(|j| m[j].get(k).copied().unwrap_or(0.0)))
+                .collect()
+        });
         let mut p = Self {
             pendulum,
             mv,
             ansatz,
             coefficients,
             monomials,
+            lanes,
             robust,
             report,
             final_position: 0.0,
@@ -269,8 +284,9 @@ impl ExactProtocol {
         for accel in series {
             let vel = accel.integral().scaled(tf * h);
             let pos = vel.integral().scaled(tf * h);
-            let (dv, dx) = (vel.eval(1.0), pos.eval(1.0));
-            panels.push(CartPanel { v0, x0, vel, pos });
+            let series = SeriesPair::new(&vel, &pos);
+            let [dv, dx] = series.eval(1.0);
+            panels.push(CartPanel { v0, x0, series });
             x0 += v0 * tf * h + dx;
             v0 += dv;
         }
@@ -321,6 +337,35 @@ impl ExactProtocol {
         }
     }
 
+    /// `[θ, θ_τ, θ_ττ, θ_τττ]` at τ ∈ [0, 1], rad: one Horner pass over the interleaved
+    /// monomials, each value bit for bit [`Self::theta`]'s.
+    #[inline]
+    fn theta_all(&self, tau: f64) -> [f64; 4] {
+        if self.lanes.is_empty() {
+            return std::array::from_fn(|order| self.theta(tau, order));
+        }
+        self.lanes.iter().rev().fold([0.0; 4], |acc, a| {
+            [
+                acc[0] * tau + a[0],
+                acc[1] * tau + a[1],
+                acc[2] * tau + a[2],
+                acc[3] * tau + a[3],
+            ]
+        })
+    }
+
+    /// The residuals of the cart's end conditions (T5.2) on the stored panels, in the
+    /// conditions' units: `[tf x0'(tf), x0(tf) − d]`, m. A plain design's quadrature check.
+    pub(crate) fn end_residuals(&self) -> Vec<f64> {
+        let [v, x] = self.integrals(1.0);
+        vec![self.mv.tf() * v, x - self.mv.d()]
+    }
+
+    /// Replaces the report (a design fills it in once its check has passed on these panels).
+    pub(crate) fn set_report(&mut self, report: ExactReport) {
+        self.report = report;
+    }
+
     /// x0'' at τ ∈ [0, 1] from (T5.1), m/s².
     #[inline]
     fn accel_tau(&self, tau: f64) -> f64 {
@@ -368,7 +413,7 @@ impl ExactProtocol {
         let u = scaled - k as f64;
         let panel = &self.panels[k];
         let h = 1.0 / count as f64;
-        let [dv, dx] = Chebyshev::eval_pair(&panel.vel, &panel.pos, u);
+        let [dv, dx] = panel.series.eval(u);
         [
             panel.v0 + dv,
             panel.x0 + panel.v0 * self.mv.tf() * h * u + dx,
@@ -409,13 +454,15 @@ impl ExactProtocol {
     }
 
     /// The first-order sensitivity of the final state to the plant length along this design,
-    /// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` in rad/m and rad/(m s), from (T5.4) on `nodes` nodes.
+    /// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` in rad/m and rad/(m s), from (T5.4) on the report's
+    /// `quadrature_nodes` (a plain design's: at least 192).
     pub fn length_sensitivity(&self) -> [f64; 2] {
         let ansatz = &self.ansatz;
         let n = ansatz.len();
         let p = self.pendulum();
         let tf = self.movement().tf();
-        let nodes = self.report().quadrature_nodes.clamp(16, MAX_NODES);
+        let q = self.report().quadrature_nodes;
+        let nodes = if self.robust { q } else { q.max(SENSITIVITY_NODES) }.clamp(16, MAX_NODES);
         let problem = Problem::new(
             &**ansatz,
             &DVector::zeros(n),
@@ -467,10 +514,8 @@ impl CartMotion for ExactProtocol {
         let tau = t / tf;
         let [velocity, position] = self.integrals(tau);
         let (sg, l) = (self.pendulum.sigma() * self.pendulum.g(), self.pendulum.l());
-        let th = self.theta(tau, 0);
-        let th1 = self.theta(tau, 1) / tf;
-        let th2 = self.theta(tau, 2) / (tf * tf);
-        let th3 = self.theta(tau, 3) / (tf * tf * tf);
+        let [th, th1, th2, th3] = self.theta_all(tau);
+        let (th1, th2, th3) = (th1 / tf, th2 / (tf * tf), th3 / (tf * tf * tf));
         let (s, c) = th.sin_cos();
         let a = (sg * s - l * th2) / c;
         // d/dt of (T5.1): (σ g θ' cos θ − l θ''')/cos θ + x0'' tan θ θ'
@@ -578,7 +623,7 @@ mod tests {
     fn longest_series(panels: &[CartPanel]) -> usize {
         panels
             .iter()
-            .map(|p| p.pos.coefficients().len())
+            .map(|p| p.series.len())
             .max()
             .unwrap_or(0)
     }
