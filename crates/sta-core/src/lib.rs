@@ -62,7 +62,10 @@ pub use design::{check_representable, move_conditions, LinearDesign};
 pub use error::{header_number_text, number_text, CoreError};
 pub use hoist::{HoistError, HoistMove, HoistPeaks, HoistProfile};
 pub use kinematics::{CartQuantity, Kinematics};
-pub use motion::{verify_end_conditions, AsCartMotion, CartFigures, CartMotion, CartState};
+pub use motion::{
+    verify_end_conditions, verify_end_conditions_at_scales, AsCartMotion, CartFigures, CartMotion,
+    CartState,
+};
 pub use movement::Move;
 pub use objective::{AccelerationEnergy, Objective};
 pub use pendulum::{Orientation, Pendulum, PendulumDynamics, STANDARD_GRAVITY};

@@ -20,6 +20,31 @@ pub const END_CONDITION_TOLERANCE: f64 = 1e-9;
 /// evaluation can hide. A value that is not finite fails too.
 pub fn verify_end_conditions(motion: &(impl CartMotion + ?Sized), d: f64) -> Result<(), CoreError> {
     let tf = motion.duration();
+    // x0'' at the ends is measured against the move's own acceleration scale (a step in x0''
+    // is small or large relative to its peak), at least d/tf²: when α ≫ d the peak is
+    // α-sized and an instant one ulp from the end already carries jerk·ulp
+    let accel_scale = (0..=64)
+        .map(|i| motion.acceleration(tf * i as f64 / 64.0).abs())
+        .fold(d.abs() / (tf * tf), f64::max);
+    // likewise the end velocity against the move's own speed: a chain's fast mode can make
+    // the cart swing at many times d/tf on the way
+    let speed_scale = (0..=64)
+        .map(|i| motion.cart(tf * i as f64 / 64.0).velocity.abs())
+        .fold(d.abs() / tf, f64::max);
+    verify_end_conditions_at_scales(motion, d, accel_scale, speed_scale)
+}
+
+/// [`verify_end_conditions`] with the move's scales given: `accel_scale` (m/s²) and
+/// `speed_scale` (m/s), each at least `|d|/tf²` and `|d|/tf` and about the peak |x0''| and
+/// |x0'|, for a motion that knows them from its own construction (an exact design's panels)
+/// more cheaply than by the 65 samples of each that [`verify_end_conditions`] takes.
+pub fn verify_end_conditions_at_scales(
+    motion: &(impl CartMotion + ?Sized),
+    d: f64,
+    accel_scale: f64,
+    speed_scale: f64,
+) -> Result<(), CoreError> {
+    let tf = motion.duration();
     // the nearest instants inside the ends: outside [0, tf] a motion is clamped to rest by
     // definition, and a step further in would add jerk·δ to the accelerations checked
     let start = (tf * 1e-300).max(f64::MIN_POSITIVE);
@@ -33,17 +58,6 @@ pub fn verify_end_conditions(motion: &(impl CartMotion + ?Sized), d: f64) -> Res
     // the one-sided limits at the ends, by one Taylor step from those instants: the jerk of a
     // move with α ≫ d is large enough that even one ulp of time would show in x0''
     let (to_end, from_start) = (tf - end, start);
-    // x0'' at the ends is measured against the move's own acceleration scale (a step in x0''
-    // is small or large relative to its peak), at least d/tf²: when α ≫ d the peak is
-    // α-sized and an instant one ulp from the end already carries jerk·ulp
-    let accel_scale = (0..=64)
-        .map(|i| motion.acceleration(tf * i as f64 / 64.0).abs())
-        .fold(d.abs() / (tf * tf), f64::max);
-    // likewise the end velocity against the move's own speed: a chain's fast mode can make
-    // the cart swing at many times d/tf on the way
-    let speed_scale = (0..=64)
-        .map(|i| motion.cart(tf * i as f64 / 64.0).velocity.abs())
-        .fold(d.abs() / tf, f64::max);
     let checks = [
         ("x0(tf) = d", last.position, d, d.abs(), "m"),
         (
@@ -208,26 +222,88 @@ impl CartFigures {
         // design whose jerk (or acceleration) steps at the ends must report the one-sided value
         // there, not a zero that would also bend the parabolic refinement of its neighbours.
         let inside = tf * 1e-12;
-        let states: Vec<CartState> = (0..points)
-            .map(|i| {
-                let t = tf * i as f64 / (points - 1) as f64;
-                motion.cart(t.clamp(inside, tf - inside))
-            })
-            .collect();
-        let peak =
-            |f: &dyn Fn(&CartState) -> f64| refined_peak(&states.iter().map(f).collect::<Vec<_>>());
+        // each figure's largest sample and its neighbours are kept as the samples stream by:
+        // the report's thousands of states need no buffer (and none of its page faults)
+        let mut peaks = [RunningMax::default(); 5];
+        for i in 0..points {
+            let t = tf * i as f64 / (points - 1) as f64;
+            let s = motion.cart(t.clamp(inside, tf - inside));
+            let values = [
+                s.velocity.abs(),
+                s.acceleration.abs(),
+                s.jerk.abs(),
+                -s.position,
+                s.position,
+            ];
+            for (peak, v) in peaks.iter_mut().zip(values) {
+                peak.push(v);
+            }
+        }
         let last = motion.cart(tf);
-        let pos: Vec<f64> = states.iter().map(|s| s.position).collect();
+        let [v, a, j, back, ahead] = peaks.map(|p| p.refined());
         Self {
-            peak_velocity: peak(&|s| s.velocity),
-            peak_acceleration: peak(&|s| s.acceleration),
-            peak_jerk: peak(&|s| s.jerk),
-            min_position: -refined_max(&pos.iter().map(|p| -p).collect::<Vec<_>>()),
-            max_position: refined_max(&pos),
+            peak_velocity: v,
+            peak_acceleration: a,
+            peak_jerk: j,
+            min_position: -back,
+            max_position: ahead,
             final_position: last.position,
             final_velocity: last.velocity,
         }
     }
+}
+
+/// [`refined_max`] of a sequence seen one value at a time: its largest value (the last of
+/// equals, as `Iterator::max_by` picks), the values beside it, and whether it was the first
+/// or, so far, the last.
+#[derive(Debug, Clone, Copy, Default)]
+struct RunningMax {
+    /// Values seen.
+    seen: usize,
+    /// The largest so far, its index, and its neighbours (the one after only once seen).
+    max: f64,
+    at: usize,
+    before: f64,
+    after: Option<f64>,
+    /// The value seen last.
+    previous: f64,
+}
+
+impl RunningMax {
+    fn push(&mut self, v: f64) {
+        let i = self.seen;
+        if i > 0 && self.at + 1 == i {
+            self.after = Some(v);
+        }
+        // as max_by with partial_cmp: a later value replaces the best unless the best is
+        // strictly greater (incomparable counts as equal)
+        let keep = i > 0 && self.max.partial_cmp(&v) == Some(std::cmp::Ordering::Greater);
+        if !keep {
+            (self.max, self.at, self.before, self.after) = (v, i, self.previous, None);
+        }
+        self.previous = v;
+        self.seen += 1;
+    }
+
+    /// As [`refined_max`] of the values seen (at least one).
+    fn refined(&self) -> f64 {
+        let m = self.max;
+        let Some(c) = self.after.filter(|_| self.at > 0) else {
+            return m;
+        };
+        parabola_top(self.before, m, c)
+    }
+}
+
+/// The top of the parabola through `(a, b, c)` at three equal steps, never below `b`; `b`
+/// itself when the three do not bend down.
+fn parabola_top(a: f64, b: f64, c: f64) -> f64 {
+    let denom = a - 2.0 * b + c;
+    if denom >= 0.0 {
+        return b;
+    }
+    let v = b - (a - c) * (a - c) / (8.0 * denom);
+    v.max(b)
 }
 
 /// max |f_i| with a parabola through the largest sample and its neighbours.
@@ -247,11 +323,5 @@ pub fn refined_max(f: &[f64]) -> f64 {
     if i == 0 || i + 1 == f.len() {
         return m;
     }
-    let (a, b, c) = (f[i - 1], m, f[i + 1]);
-    let denom = a - 2.0 * b + c;
-    if denom >= 0.0 {
-        return m;
-    }
-    let v = b - (a - c) * (a - c) / (8.0 * denom);
-    v.max(m)
+    parabola_top(f[i - 1], m, f[i + 1])
 }

@@ -171,41 +171,66 @@ impl Problem {
     pub fn eval(&self, z: &[f64], d: f64, jacobian: bool) -> Result<Eval, f64> {
         let (q, m) = (self.nodes(), self.m);
         let (sg, l, tf2) = (self.sigma * self.g, self.l, self.tf * self.tf);
-        // θ and θ_ττ at every node once: the domain check needs them all before the sums
-        let angles: Vec<(f64, f64)> = (0..q).map(|i| self.theta(i, z)).collect();
-        let max_theta = angles.iter().map(|a| a.0.abs()).fold(0.0, f64::max);
-        if max_theta.is_nan() || max_theta >= DOMAIN {
-            return Err(max_theta);
-        }
+        let t = &*self.t;
         let mut accel = vec![0.0; q];
         let mut daccel = if jacobian {
             vec![0.0; q * m]
         } else {
             Vec::new()
         };
+        // the sensitivity (T5.4) needs sin θ, cos θ and θ_ττ at the nodes; the cart's
+        // conditions alone do not
+        let (mut sincos, mut th2) = match self.robust {
+            true => (Vec::with_capacity(q), Vec::with_capacity(q)),
+            false => (Vec::new(), Vec::new()),
+        };
         let (mut s0, mut s1) = (0.0, 0.0);
-        let mut jac = jacobian.then(|| DMatrix::zeros(self.equations(), m));
-        let mut sincos = vec![(0.0, 0.0); q];
-        let mut th2 = vec![0.0; q];
-        for (i, &(th, t2)) in angles.iter().enumerate() {
+        // rows 0 and 1 of the Jacobian, summed node by node as into the matrix
+        let mut j01 = if jacobian {
+            vec![0.0; 2 * m]
+        } else {
+            Vec::new()
+        };
+        // one pass: a node out of the domain spoils only sums that are then not returned, and
+        // the error carries max |θ| over every node
+        let mut max_theta = 0.0f64;
+        for i in 0..q {
+            let (th, t2) = self.theta(i, z);
+            max_theta = max_theta.max(th.abs());
             let (s, c) = th.sin_cos();
             let a = (sg * s - l * t2 / tf2) / c;
             accel[i] = a;
-            sincos[i] = (s, c);
-            th2[i] = t2;
-            let (wi, wi1) = (self.t.w[i], self.t.w[i] * (1.0 - self.t.tau[i]));
+            if self.robust {
+                sincos.push((s, c));
+                th2.push(t2);
+            }
+            let (wi, wi1) = (t.w[i], t.w[i] * (1.0 - t.tau[i]));
             s0 += wi * a;
             s1 += wi1 * a;
-            if let Some(j) = jac.as_mut() {
+            if jacobian {
                 let f = sg + a * s / c;
+                let (p0, p2) = (&t.p0[i * m..i * m + m], &t.p2[i * m..i * m + m]);
+                let da_row = &mut daccel[i * m..i * m + m];
+                let (j0, j1) = j01.split_at_mut(m);
                 for k in 0..m {
-                    let da = f * self.t.p0[i * m + k] - l * self.t.p2[i * m + k] / (tf2 * c);
-                    daccel[i * m + k] = da;
-                    j[(0, k)] += wi * da * tf2;
-                    j[(1, k)] += wi1 * da * tf2;
+                    let da = f * p0[k] - l * p2[k] / (tf2 * c);
+                    da_row[k] = da;
+                    j0[k] += wi * da * tf2;
+                    j1[k] += wi1 * da * tf2;
                 }
             }
         }
+        if max_theta.is_nan() || max_theta >= DOMAIN {
+            return Err(max_theta);
+        }
+        let mut jac = jacobian.then(|| {
+            let mut j = DMatrix::zeros(self.equations(), m);
+            for k in 0..m {
+                j[(0, k)] = j01[k];
+                j[(1, k)] = j01[m + k];
+            }
+            j
+        });
         let mut r = vec![tf2 * s0, tf2 * s1 - d];
         if self.robust {
             let sens = self.sensitivity(&accel, &sincos, &th2, jacobian.then_some(&daccel))?;

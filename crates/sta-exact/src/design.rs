@@ -18,8 +18,10 @@ use crate::newton::{continuation, least_energy, newton, Solved, Tolerances};
 use crate::protocol::{ExactProtocol, ExactReport};
 
 /// Gauss–Legendre nodes of the conditions unless set otherwise: 48 integrate the paper's moves
-/// and moves up to |θ| ≈ 40° to round-off (their coefficients agree with 96 nodes' to 5e-14),
-/// and the check on the cart's panels refines the rule where they do not.
+/// and moves to |θ| ≈ 40° to round-off (their coefficients agree with 96 nodes' to 5e-14),
+/// and the check on the cart's panels refines the rule where they do not. Fewer (32) would
+/// integrate the paper's moves too, but lead the continuation of a folding hanging move
+/// (l = 10 m, d = 5 m, tf = 3 s) along the coarse rule's own branch.
 pub const DEFAULT_NODES: usize = 48;
 
 /// Nodes of the robust design unless set otherwise: each evaluation there solves a dense
@@ -32,9 +34,10 @@ const AGREE: f64 = 1e4;
 
 /// Largest residual of a plain design on its cart's panels, relative to its tolerance, for
 /// the quadrature to count as converged: the panels give the motion's own end state to about
-/// 1e-13 of the move's speed and distance (tens of tolerances), and past that a larger
-/// residual is the solve's rule, refined until it is not.
-const PANELS_AGREE: f64 = 1e3;
+/// 1e-13 of the move's speed and distance (up to twenty tolerances on the paper's moves), and
+/// past that a larger residual is the solve's rule, refined until it is not (or no longer
+/// shrinks: then it is round-off, as below).
+const PANELS_AGREE: f64 = 1e2;
 
 /// Largest residual, relative to its tolerance, accepted as round-off when refining the
 /// quadrature no longer reduces it (1e-6 m on a 1 m move).
@@ -418,11 +421,12 @@ impl ExactDesign {
             };
             let stalled = gap > 0.25 * prev_gap;
             let last = 2 * nodes > MAX_NODES / 2;
-            let accepted = robust_gap <= 1.0
-                && (gap <= agree || (gap <= ROUNDOFF && (stalled || last)));
+            let accepted =
+                robust_gap <= 1.0 && (gap <= agree || (gap <= ROUNDOFF && (stalled || last)));
             if accepted {
-                let r = check
-                    .map_err(|_| ExactError::Numerical("lost the domain on the fine rule".into()))?;
+                let r = check.map_err(|_| {
+                    ExactError::Numerical("lost the domain on the fine rule".into())
+                })?;
                 break (protocol, r, max_theta);
             }
             if last || (robust_gap > 1.0 && stalled) {
@@ -519,7 +523,13 @@ impl ExactDesign {
                 report,
             ),
         };
-        sta_core::verify_end_conditions(&protocol, self.mv.d())?;
+        let (accel_scale, speed_scale) = protocol.end_scales();
+        sta_core::verify_end_conditions_at_scales(
+            &protocol,
+            self.mv.d(),
+            accel_scale,
+            speed_scale,
+        )?;
         self.check_limits(&protocol)?;
         Ok(protocol)
     }

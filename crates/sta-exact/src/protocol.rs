@@ -124,6 +124,9 @@ pub struct ExactProtocol {
     /// than one series can resolve, and a design that misses d by an integration error would
     /// report a position its own conditions do not see).
     panels: Vec<CartPanel>,
+    /// max |x0''| over the points the panels were interpolated at, m/s², when they were made
+    /// at the short size: the end conditions' acceleration scale, free from the build.
+    accel_peak: Option<f64>,
 }
 
 impl std::fmt::Debug for ExactProtocol {
@@ -182,6 +185,7 @@ impl ExactProtocol {
             report,
             final_position: 0.0,
             panels: Vec::new(),
+            accel_peak: None,
         };
         // panels are doubled until every panel's series converges at the one short size: a
         // sample's cost is its series' length (the report's 4001 samples and the simulator's
@@ -189,7 +193,8 @@ impl ExactProtocol {
         // first panel that does not converge
         let mut count = 1;
         p.panels = loop {
-            if let Some(panels) = p.short_panels(count) {
+            if let Some((panels, peak)) = p.short_panels(count) {
+                p.accel_peak = Some(peak);
                 break panels;
             }
             if count >= MAX_PANELS {
@@ -207,27 +212,25 @@ impl ExactProtocol {
     }
 
     /// The cart's integrals on `count` equal panels, each x0'' interpolated at the short size
-    /// of [`panel_rule`]; `None` at the first panel whose series does not converge there.
-    fn short_panels(&self, count: usize) -> Option<Vec<CartPanel>> {
+    /// of [`panel_rule`], and max |x0''| over the points; `None` at the first panel whose
+    /// series does not converge there.
+    fn short_panels(&self, count: usize) -> Option<(Vec<CartPanel>, f64)> {
         let rule = panel_rule();
         let h = 1.0 / count as f64;
-        let mut vals = vec![0.0; rule.points().len()];
+        let n = rule.points().len();
+        let (mut vals, mut parts) = (vec![0.0; n], vec![(0.0, 0.0, 0.0); n]);
         // the tail is judged against the largest coefficient so far, not the panel's own:
         // near τ = 1 θ's monomials cancel, and x0'' there carries rounding of the move's own
         // scale, which no series of a small panel resolves and no integral would notice
         let mut scale = 0.0f64;
+        let mut peak = 0.0f64;
         let mut series = Vec::with_capacity(count);
         for k in 0..count {
             let s0 = h * k as f64;
-            // a tail at the values' own rounding is converged: past the middle of a steep
-            // move the monomials' rounding alone stays above CONVERGED on every panel count,
-            // and more panels only cost samples and builds
-            let mut rounding = 0.0f64;
-            for (v, &u) in vals.iter_mut().zip(rule.points()) {
-                let tau = s0 + h * u;
-                let parts = self.accel_parts(tau);
-                *v = parts.0;
-                rounding = rounding.max(self.accel_rounding(tau, parts));
+            for ((v, part), &u) in vals.iter_mut().zip(parts.iter_mut()).zip(rule.points()) {
+                *part = self.accel_parts(s0 + h * u);
+                *v = part.0;
+                peak = peak.max(v.abs());
             }
             let accel = rule.series(&vals);
             let c = accel.coefficients();
@@ -236,12 +239,24 @@ impl ExactProtocol {
             }
             scale = c.iter().fold(scale, |m, v| m.max(v.abs()));
             let tail = c[c.len() - 4..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if tail > CONVERGED * scale && tail > rounding {
-                return None;
+            // a tail at the values' own rounding is converged: past the middle of a steep
+            // move the monomials' rounding alone stays above CONVERGED on every panel count,
+            // and more panels only cost samples and builds (the bound is only worked out for
+            // a tail that needs it)
+            if tail > CONVERGED * scale {
+                let rounding = rule
+                    .points()
+                    .iter()
+                    .zip(&parts)
+                    .map(|(&u, &part)| self.accel_rounding(s0 + h * u, part))
+                    .fold(0.0f64, f64::max);
+                if tail > rounding {
+                    return None;
+                }
             }
             series.push(accel.chopped(0.1 * CONVERGED * scale));
         }
-        Some(self.integrate_panels(series))
+        Some((self.integrate_panels(series), peak))
     }
 
     /// The cart's integrals on `count` equal panels, `None` when a panel's series of x0''
@@ -361,6 +376,23 @@ impl ExactProtocol {
         vec![self.mv.tf() * v, x - self.mv.d()]
     }
 
+    /// The end conditions' scales of [`sta_core::verify_end_conditions_at_scales`]: max |x0''|
+    /// over the panels' points (else over 65 instants) and max |x0'| over 65 instants, each
+    /// at least `|d|/tf²` and `|d|/tf` (m/s², m/s); the velocity from the panels alone, the
+    /// cart's full state not needed.
+    pub(crate) fn end_scales(&self) -> (f64, f64) {
+        let (d, tf) = (self.mv.d().abs(), self.mv.tf());
+        let accel = self.accel_peak.unwrap_or_else(|| {
+            (1..64)
+                .map(|i| self.accel_tau(i as f64 / 64.0).abs())
+                .fold(0.0, f64::max)
+        });
+        let speed = (1..64)
+            .map(|i| self.integrals(i as f64 / 64.0)[0].abs())
+            .fold(d / tf, f64::max);
+        (accel.max(d / (tf * tf)), speed)
+    }
+
     /// Replaces the report (a design fills it in once its check has passed on these panels).
     pub(crate) fn set_report(&mut self, report: ExactReport) {
         self.report = report;
@@ -462,7 +494,12 @@ impl ExactProtocol {
         let p = self.pendulum();
         let tf = self.movement().tf();
         let q = self.report().quadrature_nodes;
-        let nodes = if self.robust { q } else { q.max(SENSITIVITY_NODES) }.clamp(16, MAX_NODES);
+        let nodes = if self.robust {
+            q
+        } else {
+            q.max(SENSITIVITY_NODES)
+        }
+        .clamp(16, MAX_NODES);
         let problem = Problem::new(
             &**ansatz,
             &DVector::zeros(n),
@@ -621,11 +658,7 @@ mod tests {
     }
 
     fn longest_series(panels: &[CartPanel]) -> usize {
-        panels
-            .iter()
-            .map(|p| p.series.len())
-            .max()
-            .unwrap_or(0)
+        panels.iter().map(|p| p.series.len()).max().unwrap_or(0)
     }
 
     fn design(l: f64, d: f64, tf: f64) -> Result<ExactProtocol, crate::ExactError> {
