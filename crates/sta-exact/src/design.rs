@@ -17,12 +17,13 @@ use crate::extremum::max_abs_theta;
 use crate::newton::{continuation, least_energy, newton, Solved, Tolerances};
 use crate::protocol::{ExactProtocol, ExactReport};
 
-/// Gauss–Legendre nodes of the conditions unless set otherwise: 48 integrate the paper's moves
-/// and moves to |θ| ≈ 40° to round-off (their coefficients agree with 96 nodes' to 5e-14),
-/// and the check on the cart's panels refines the rule where they do not. Fewer (32) would
-/// integrate the paper's moves too, but lead the continuation of a folding hanging move
-/// (l = 10 m, d = 5 m, tf = 3 s) along the coarse rule's own branch.
-pub const DEFAULT_NODES: usize = 48;
+/// Gauss–Legendre nodes of the conditions unless set otherwise. 48 would integrate the paper's
+/// moves to a few 1e-13 m (coefficients within 5e-14 of 96 nodes'), but the cart then ends
+/// several times further from rest than on 96 (θ(tf) 6e-14 rad against 1e-14 on the paper's
+/// move), and 32 lead the continuation of a folding hanging move (l = 10 m, d = 5 m,
+/// tf = 3 s) along the coarse rule's own branch; the check on the cart's panels refines the
+/// rule where 96 do not suffice.
+pub const DEFAULT_NODES: usize = 96;
 
 /// Nodes of the robust design unless set otherwise: each evaluation there solves a dense
 /// system on the nodes (T5.4), and 64 resolve e^{ω tf τ} to round-off for ω tf up to ~25.

@@ -84,7 +84,7 @@ fn top(slope: &dyn Fn(f64) -> f64, curve: &dyn Fn(f64) -> f64, lo: f64, hi: f64)
         } else {
             0.5 * (lo + hi)
         };
-        if next == t || !(hi > lo) {
+        if next == t || hi <= lo {
             return t;
         }
         t = next;
