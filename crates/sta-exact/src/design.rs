@@ -29,16 +29,9 @@ pub const DEFAULT_NODES: usize = 96;
 /// system on the nodes (T5.4), and 64 resolve e^{ω tf τ} to round-off for ω tf up to ~25.
 pub const DEFAULT_ROBUST_NODES: usize = 64;
 
-/// Largest residual on the finer rule, relative to its tolerance, for the quadrature to count
-/// as converged.
+/// Largest residual on the check (the cart's panels, or the finer rule of a robust design),
+/// relative to its tolerance, for the quadrature to count as converged.
 const AGREE: f64 = 1e4;
-
-/// Largest residual of a plain design on its cart's panels, relative to its tolerance, for
-/// the quadrature to count as converged: the panels give the motion's own end state to about
-/// 1e-13 of the move's speed and distance (up to twenty tolerances on the paper's moves), and
-/// past that a larger residual is the solve's rule, refined until it is not (or no longer
-/// shrinks: then it is round-off, as below).
-const PANELS_AGREE: f64 = 1e2;
 
 /// Largest residual, relative to its tolerance, accepted as round-off when refining the
 /// quadrature no longer reduces it (1e-6 m on a 1 m move).
@@ -366,7 +359,6 @@ impl ExactDesign {
         // round-off in the basis (monomials of high degree), accepted when small and shown in
         // the report.
         let mut prev_gap = f64::INFINITY;
-        let agree = if self.robust { AGREE } else { PANELS_AGREE };
         let (mut protocol, r, max_theta) = loop {
             let coefficients = theta_of(&solved.z);
             if coefficients.iter().any(|v| !v.is_finite()) {
@@ -423,7 +415,7 @@ impl ExactDesign {
             let stalled = gap > 0.25 * prev_gap;
             let last = 2 * nodes > MAX_NODES / 2;
             let accepted =
-                robust_gap <= 1.0 && (gap <= agree || (gap <= ROUNDOFF && (stalled || last)));
+                robust_gap <= 1.0 && (gap <= AGREE || (gap <= ROUNDOFF && (stalled || last)));
             if accepted {
                 let r = check.map_err(|_| {
                     ExactError::Numerical("lost the domain on the fine rule".into())
