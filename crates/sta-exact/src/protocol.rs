@@ -18,7 +18,7 @@ use std::sync::{Arc, OnceLock};
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Serialize, Serializer};
-use sta_core::chebyshev::{Chebyshev, LobattoRule};
+use sta_core::chebyshev::{Chebyshev, LobattoRule, SeriesPair};
 use sta_core::quadrature::MAX_NODES;
 use sta_core::{Ansatz, CartMotion, CartState, ConditionResidual, Move, Pendulum, Plant};
 
@@ -43,7 +43,9 @@ pub struct ExactReport {
     pub dropped_conditions: Vec<String>,
     /// Free coefficients after the linear conditions.
     pub free_coefficients: usize,
-    /// Gauss–Legendre nodes of the conditions (checked against twice as many).
+    /// Gauss–Legendre nodes of the rule the report's residuals come from: a plain design's
+    /// solve (its check is the cart's panels, whose residuals the report shows), a robust
+    /// design's check, twice the solve's nodes.
     pub quadrature_nodes: usize,
     /// max |θ| over a fine grid, degrees.
     pub max_theta_deg: f64,
@@ -62,6 +64,11 @@ impl ExactReport {
             .map(|c| c.residual)
     }
 }
+
+/// Fewest nodes of a plain design's [`ExactProtocol::length_sensitivity`]: its own rule is
+/// sized for the cart's conditions, and the sensitivity's solve (T5.4) on the nodes needs more
+/// to resolve e^{ω tf τ} for the larger ω tf (a robust design's check rule already does).
+const SENSITIVITY_NODES: usize = 192;
 
 /// Most panels [`ExactProtocol`]'s cart integrals may use.
 const MAX_PANELS: usize = 64;
@@ -92,10 +99,8 @@ struct CartPanel {
     v0: f64,
     /// x0 at the panel's start, m.
     x0: f64,
-    /// `tf h ∫₀^u x0''`, m/s.
-    vel: Chebyshev,
-    /// `tf h ∫₀^u (tf h ∫₀^w x0'')`, m.
-    pos: Chebyshev,
+    /// `vel(u) = tf h ∫₀^u x0''` (m/s) and `pos(u) = tf h ∫₀^u vel` (m), evaluated together.
+    series: SeriesPair,
 }
 
 /// A cart motion designed on the exact model: θ = Σ c_k φ_k(τ) in radians.
@@ -107,6 +112,10 @@ pub struct ExactProtocol {
     coefficients: Vec<f64>,
     /// θ, θ_τ, θ_ττ, θ_τττ in powers of τ, when available.
     monomials: Option<[Vec<f64>; 4]>,
+    /// The same four, interleaved and padded with zeros at the top to θ's length: a cart
+    /// sample needs all four, and one Horner pass over the four lanes gives each bit for bit
+    /// (the padding's leading zeros leave every accumulator at +0 until its own coefficients).
+    lanes: Vec<[f64; 4]>,
     robust: bool,
     report: ExactReport,
     final_position: f64,
@@ -115,6 +124,9 @@ pub struct ExactProtocol {
     /// than one series can resolve, and a design that misses d by an integration error would
     /// report a position its own conditions do not see).
     panels: Vec<CartPanel>,
+    /// max |x0''| over the points the panels were interpolated at, m/s², when they were made
+    /// at the short size: the end conditions' acceleration scale, free from the build.
+    accel_peak: Option<f64>,
 }
 
 impl std::fmt::Debug for ExactProtocol {
@@ -157,16 +169,23 @@ impl ExactProtocol {
             let p3 = derivative(&p2);
             [p0, p1, p2, p3]
         });
+        let lanes = monomials.as_ref().map_or_else(Vec::new, |m| {
+            (0..m[0].len())
+                .map(|k| std::array::from_fn(|j| m[j].get(k).copied().unwrap_or(0.0)))
+                .collect()
+        });
         let mut p = Self {
             pendulum,
             mv,
             ansatz,
             coefficients,
             monomials,
+            lanes,
             robust,
             report,
             final_position: 0.0,
             panels: Vec::new(),
+            accel_peak: None,
         };
         // panels are doubled until every panel's series converges at the one short size: a
         // sample's cost is its series' length (the report's 4001 samples and the simulator's
@@ -174,7 +193,8 @@ impl ExactProtocol {
         // first panel that does not converge
         let mut count = 1;
         p.panels = loop {
-            if let Some(panels) = p.short_panels(count) {
+            if let Some((panels, peak)) = p.short_panels(count) {
+                p.accel_peak = Some(peak);
                 break panels;
             }
             if count >= MAX_PANELS {
@@ -192,27 +212,25 @@ impl ExactProtocol {
     }
 
     /// The cart's integrals on `count` equal panels, each x0'' interpolated at the short size
-    /// of [`panel_rule`]; `None` at the first panel whose series does not converge there.
-    fn short_panels(&self, count: usize) -> Option<Vec<CartPanel>> {
+    /// of [`panel_rule`], and max |x0''| over the points; `None` at the first panel whose
+    /// series does not converge there.
+    fn short_panels(&self, count: usize) -> Option<(Vec<CartPanel>, f64)> {
         let rule = panel_rule();
         let h = 1.0 / count as f64;
-        let mut vals = vec![0.0; rule.points().len()];
+        let n = rule.points().len();
+        let (mut vals, mut parts) = (vec![0.0; n], vec![(0.0, 0.0, 0.0); n]);
         // the tail is judged against the largest coefficient so far, not the panel's own:
         // near τ = 1 θ's monomials cancel, and x0'' there carries rounding of the move's own
         // scale, which no series of a small panel resolves and no integral would notice
         let mut scale = 0.0f64;
+        let mut peak = 0.0f64;
         let mut series = Vec::with_capacity(count);
         for k in 0..count {
             let s0 = h * k as f64;
-            // a tail at the values' own rounding is converged: past the middle of a steep
-            // move the monomials' rounding alone stays above CONVERGED on every panel count,
-            // and more panels only cost samples and builds
-            let mut rounding = 0.0f64;
-            for (v, &u) in vals.iter_mut().zip(rule.points()) {
-                let tau = s0 + h * u;
-                let parts = self.accel_parts(tau);
-                *v = parts.0;
-                rounding = rounding.max(self.accel_rounding(tau, parts));
+            for ((v, part), &u) in vals.iter_mut().zip(parts.iter_mut()).zip(rule.points()) {
+                *part = self.accel_parts(s0 + h * u);
+                *v = part.0;
+                peak = peak.max(v.abs());
             }
             let accel = rule.series(&vals);
             let c = accel.coefficients();
@@ -221,12 +239,24 @@ impl ExactProtocol {
             }
             scale = c.iter().fold(scale, |m, v| m.max(v.abs()));
             let tail = c[c.len() - 4..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if tail > CONVERGED * scale && tail > rounding {
-                return None;
+            // a tail at the values' own rounding is converged: past the middle of a steep
+            // move the monomials' rounding alone stays above CONVERGED on every panel count,
+            // and more panels only cost samples and builds (the bound is only worked out for
+            // a tail that needs it)
+            if tail > CONVERGED * scale {
+                let rounding = rule
+                    .points()
+                    .iter()
+                    .zip(&parts)
+                    .map(|(&u, &part)| self.accel_rounding(s0 + h * u, part))
+                    .fold(0.0f64, f64::max);
+                if tail > rounding {
+                    return None;
+                }
             }
             series.push(accel.chopped(0.1 * CONVERGED * scale));
         }
-        Some(self.integrate_panels(series))
+        Some((self.integrate_panels(series), peak))
     }
 
     /// The cart's integrals on `count` equal panels, `None` when a panel's series of x0''
@@ -269,8 +299,9 @@ impl ExactProtocol {
         for accel in series {
             let vel = accel.integral().scaled(tf * h);
             let pos = vel.integral().scaled(tf * h);
-            let (dv, dx) = (vel.eval(1.0), pos.eval(1.0));
-            panels.push(CartPanel { v0, x0, vel, pos });
+            let series = SeriesPair::new(&vel, &pos);
+            let [dv, dx] = series.eval(1.0);
+            panels.push(CartPanel { v0, x0, series });
             x0 += v0 * tf * h + dx;
             v0 += dv;
         }
@@ -321,6 +352,52 @@ impl ExactProtocol {
         }
     }
 
+    /// `[θ, θ_τ, θ_ττ, θ_τττ]` at τ ∈ [0, 1], rad: one Horner pass over the interleaved
+    /// monomials, each value bit for bit [`Self::theta`]'s.
+    #[inline]
+    fn theta_all(&self, tau: f64) -> [f64; 4] {
+        if self.lanes.is_empty() {
+            return std::array::from_fn(|order| self.theta(tau, order));
+        }
+        self.lanes.iter().rev().fold([0.0; 4], |acc, a| {
+            [
+                acc[0] * tau + a[0],
+                acc[1] * tau + a[1],
+                acc[2] * tau + a[2],
+                acc[3] * tau + a[3],
+            ]
+        })
+    }
+
+    /// The residuals of the cart's end conditions (T5.2) on the stored panels, in the
+    /// conditions' units: `[tf x0'(tf), x0(tf) − d]`, m. A plain design's quadrature check.
+    pub(crate) fn end_residuals(&self) -> Vec<f64> {
+        let [v, x] = self.integrals(1.0);
+        vec![self.mv.tf() * v, x - self.mv.d()]
+    }
+
+    /// The end conditions' scales of [`sta_core::verify_end_conditions_at_scales`]: max |x0''|
+    /// over the panels' points (else over 65 instants) and max |x0'| over 65 instants, each
+    /// at least `|d|/tf²` and `|d|/tf` (m/s², m/s); the velocity from the panels alone, the
+    /// cart's full state not needed.
+    pub(crate) fn end_scales(&self) -> (f64, f64) {
+        let (d, tf) = (self.mv.d().abs(), self.mv.tf());
+        let accel = self.accel_peak.unwrap_or_else(|| {
+            (1..64)
+                .map(|i| self.accel_tau(i as f64 / 64.0).abs())
+                .fold(0.0, f64::max)
+        });
+        let speed = (1..64)
+            .map(|i| self.integrals(i as f64 / 64.0)[0].abs())
+            .fold(d / tf, f64::max);
+        (accel.max(d / (tf * tf)), speed)
+    }
+
+    /// Replaces the report (a design fills it in once its check has passed on these panels).
+    pub(crate) fn set_report(&mut self, report: ExactReport) {
+        self.report = report;
+    }
+
     /// x0'' at τ ∈ [0, 1] from (T5.1), m/s².
     #[inline]
     fn accel_tau(&self, tau: f64) -> f64 {
@@ -368,7 +445,7 @@ impl ExactProtocol {
         let u = scaled - k as f64;
         let panel = &self.panels[k];
         let h = 1.0 / count as f64;
-        let [dv, dx] = Chebyshev::eval_pair(&panel.vel, &panel.pos, u);
+        let [dv, dx] = panel.series.eval(u);
         [
             panel.v0 + dv,
             panel.x0 + panel.v0 * self.mv.tf() * h * u + dx,
@@ -409,13 +486,20 @@ impl ExactProtocol {
     }
 
     /// The first-order sensitivity of the final state to the plant length along this design,
-    /// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` in rad/m and rad/(m s), from (T5.4) on `nodes` nodes.
+    /// `[∂θ(tf)/∂l, ∂θ'(tf)/∂l]` in rad/m and rad/(m s), from (T5.4) on the report's
+    /// `quadrature_nodes` (a plain design's: at least 192).
     pub fn length_sensitivity(&self) -> [f64; 2] {
         let ansatz = &self.ansatz;
         let n = ansatz.len();
         let p = self.pendulum();
         let tf = self.movement().tf();
-        let nodes = self.report().quadrature_nodes.clamp(16, MAX_NODES);
+        let q = self.report().quadrature_nodes;
+        let nodes = if self.robust {
+            q
+        } else {
+            q.max(SENSITIVITY_NODES)
+        }
+        .clamp(16, MAX_NODES);
         let problem = Problem::new(
             &**ansatz,
             &DVector::zeros(n),
@@ -467,10 +551,8 @@ impl CartMotion for ExactProtocol {
         let tau = t / tf;
         let [velocity, position] = self.integrals(tau);
         let (sg, l) = (self.pendulum.sigma() * self.pendulum.g(), self.pendulum.l());
-        let th = self.theta(tau, 0);
-        let th1 = self.theta(tau, 1) / tf;
-        let th2 = self.theta(tau, 2) / (tf * tf);
-        let th3 = self.theta(tau, 3) / (tf * tf * tf);
+        let [th, th1, th2, th3] = self.theta_all(tau);
+        let (th1, th2, th3) = (th1 / tf, th2 / (tf * tf), th3 / (tf * tf * tf));
         let (s, c) = th.sin_cos();
         let a = (sg * s - l * th2) / c;
         // d/dt of (T5.1): (σ g θ' cos θ − l θ''')/cos θ + x0'' tan θ θ'
@@ -576,11 +658,7 @@ mod tests {
     }
 
     fn longest_series(panels: &[CartPanel]) -> usize {
-        panels
-            .iter()
-            .map(|p| p.pos.coefficients().len())
-            .max()
-            .unwrap_or(0)
+        panels.iter().map(|p| p.series.len()).max().unwrap_or(0)
     }
 
     fn design(l: f64, d: f64, tf: f64) -> Result<ExactProtocol, crate::ExactError> {
