@@ -99,7 +99,8 @@ fn solve(case: &Case, plant: &Arc<dyn Plant>) -> Result<OptimalMotion, Box<dyn s
             ..Limits::none()
         });
     }
-    Ok(ocp.solve()?)
+    // a swing-up has several local optima: every start, the lowest refined (T12.40)
+    Ok(ocp.solve_swing_up()?)
 }
 
 /// The re-simulation from the hanging start, sampled for the pictures.
