@@ -732,11 +732,17 @@ mod tests {
             let speed = (0..=64)
                 .map(|i| fitted.integrals(i as f64 / 64.0)[0].abs())
                 .fold(d / tf, f64::max);
+            // a velocity sums x0'' over the move, a position the velocities: their rounding
+            // scales with the acceleration's size times tf (and tf²), which on a long hanging
+            // move is several times the net speed (and distance)
+            let swing = (0..=64)
+                .map(|i| fitted.acceleration(i as f64 / 64.0 * tf).abs() * tf)
+                .fold(speed, f64::max);
             for i in 0..=400 {
                 let tau = (i as f64 / 400.0 + 7.1e-4).min(1.0);
                 let ([v, x], [v_ref, x_ref]) = (p.integrals(tau), fitted.integrals(tau));
-                prop_assert!((v - v_ref).abs() <= 1e-13 * speed, "v at {tau}: {v} vs {v_ref}");
-                prop_assert!((x - x_ref).abs() <= 1e-13 * d, "x at {tau}: {x} vs {x_ref}");
+                prop_assert!((v - v_ref).abs() <= 1e-13 * swing, "v at {tau}: {v} vs {v_ref}");
+                prop_assert!((x - x_ref).abs() <= 1e-13 * (swing * tf).max(d), "x at {tau}: {x} vs {x_ref}");
             }
         }
     }
