@@ -7,60 +7,17 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use sta_core::{Boundary, CartMotion, Chain, EndState, Move, Orientation, Plant};
+use sta_core::{Move, Plant};
 use sta_ocp::{EndAcceleration, OcpObjective, OptimalControl};
 use sta_optim::Limits;
 
-/// The largest |θ|, |θ'| at `tf` when the design's cart acceleration drives the exact plant
-/// from `start`, by the test's own RK4 on `steps` steps.
-fn end_error(motion: &dyn CartMotion, plant: &dyn Plant, start: [f64; 2], steps: usize) -> f64 {
-    let tf = motion.duration();
-    let h = tf / steps as f64;
-    let rhs = |t: f64, x: [f64; 2]| {
-        // just inside [0, tf]: a free end's acceleration steps to zero outside
-        let u = motion.cart(t.clamp(1e-12, tf - 1e-12)).acceleration;
-        let mut acc = [0.0];
-        plant.acceleration(&x[..1], &x[1..], u, &mut acc);
-        [x[1], acc[0]]
-    };
-    let mut x = start;
-    for i in 0..steps {
-        let t = i as f64 * h;
-        let k1 = rhs(t, x);
-        let k2 = rhs(
-            t + h / 2.0,
-            [x[0] + h / 2.0 * k1[0], x[1] + h / 2.0 * k1[1]],
-        );
-        let k3 = rhs(
-            t + h / 2.0,
-            [x[0] + h / 2.0 * k2[0], x[1] + h / 2.0 * k2[1]],
-        );
-        let k4 = rhs(t + h, [x[0] + h * k3[0], x[1] + h * k3[1]]);
-        for c in 0..2 {
-            x[c] += h / 6.0 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c]);
-        }
-    }
-    x[0].abs().max(x[1].abs())
-}
+use crate::swing_up::{kelly, kelly_boundary, rerun};
 
 /// Kelly's swing-up (SIAM Review 59(4), 2017) refined to `max_intervals`.
-fn kelly(max_intervals: usize) -> (Arc<dyn Plant>, sta_ocp::OptimalMotion) {
-    let plant: Arc<dyn Plant> = Arc::new(
-        Chain::new(vec![0.5], vec![0.3])
-            .unwrap()
-            .with_orientation(Orientation::Inverted)
-            .with_cart(1.0, 0.0)
-            .unwrap(),
-    );
-    let boundary = Boundary {
-        start: EndState {
-            theta: vec![PI],
-            ..EndState::rest(0.0)
-        },
-        end: EndState::rest(1.0),
-    };
+fn kelly_refined(max_intervals: usize) -> (Arc<dyn Plant>, sta_ocp::OptimalMotion) {
+    let plant = kelly();
     let m = OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
-        .boundary(boundary)
+        .boundary(kelly_boundary())
         .objective(OcpObjective::ForceEnergy)
         .end_acceleration(EndAcceleration::Free)
         .limits(Limits {
@@ -78,7 +35,7 @@ fn kelly(max_intervals: usize) -> (Arc<dyn Plant>, sta_ocp::OptimalMotion) {
 
 #[test]
 fn the_swing_ups_refined_grids_take_a_handful_of_iterations() {
-    let (plant, m) = kelly(200);
+    let (plant, m) = kelly_refined(200);
     let r = m.report();
     let grids: Vec<_> = r.refinements.iter().map(|g| g.intervals).collect();
     assert_eq!(grids, [50, 100, 200], "{r:?}");
@@ -95,6 +52,6 @@ fn the_swing_ups_refined_grids_take_a_handful_of_iterations() {
         "{}",
         r.objective
     );
-    let end = end_error(&m, &*plant, [PI, 0.0], 20_000);
+    let end = rerun(&m, &*plant, &[PI, 0.0], 20_000).end_error;
     assert!(end < 1e-8, "{end:e} {r:?}");
 }

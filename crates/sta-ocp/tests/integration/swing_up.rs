@@ -14,13 +14,18 @@ use sta_optim::Limits;
 /// What an RK4 of the exact model under the designed cart acceleration gives: the end state's
 /// largest |θ_i − θ_target|, |θ_i'|, and `(∫F² dt, max |F|)` by the trapezoidal rule on its
 /// steps.
-struct Rerun {
-    end_error: f64,
-    force_energy: f64,
-    peak_force: f64,
+pub(crate) struct Rerun {
+    pub(crate) end_error: f64,
+    pub(crate) force_energy: f64,
+    pub(crate) peak_force: f64,
 }
 
-fn rerun(motion: &dyn CartMotion, plant: &dyn Plant, start: &[f64], steps: usize) -> Rerun {
+pub(crate) fn rerun(
+    motion: &dyn CartMotion,
+    plant: &dyn Plant,
+    start: &[f64],
+    steps: usize,
+) -> Rerun {
     let n = plant.coordinates();
     let tf = motion.duration();
     let h = tf / steps as f64;
@@ -71,7 +76,7 @@ fn rerun(motion: &dyn CartMotion, plant: &dyn Plant, start: &[f64], steps: usize
 }
 
 /// Kelly's cart-pole (SIAM Review 59(4), 2017): cart 1 kg, a point mass of 0.3 kg on 0.5 m.
-fn kelly() -> Arc<dyn Plant> {
+pub(crate) fn kelly() -> Arc<dyn Plant> {
     Arc::new(
         Chain::new(vec![0.5], vec![0.3])
             .unwrap()
@@ -81,21 +86,26 @@ fn kelly() -> Arc<dyn Plant> {
     )
 }
 
+/// Kelly's swing-up's ends: from hanging (θ = π on the inverted plant) at rest at 0 to upright
+/// at rest at 1 m.
+pub(crate) fn kelly_boundary() -> Boundary {
+    Boundary {
+        start: EndState {
+            theta: vec![PI],
+            ..EndState::rest(0.0)
+        },
+        end: EndState::rest(1.0),
+    }
+}
+
 /// Kelly's swing-up (`docs/theory.md` §12.4): from hanging (θ = π on the inverted plant) to
 /// upright at rest 1 m away in 2 s, least ∫F² dt with |F| ≤ 20 N and free end forces, from a
 /// zero input and the angle joined linearly (the linear design means nothing this far out).
 #[test]
 fn kellys_swing_up_ends_upright_at_rest() {
     let plant = kelly();
-    let boundary = Boundary {
-        start: EndState {
-            theta: vec![PI],
-            ..EndState::rest(0.0)
-        },
-        end: EndState::rest(1.0),
-    };
     let m = OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
-        .boundary(boundary)
+        .boundary(kelly_boundary())
         .objective(OcpObjective::ForceEnergy)
         .end_acceleration(EndAcceleration::Free)
         .limits(Limits {
