@@ -36,8 +36,12 @@ Usage: casadi_optimal.py CASE   (prints one JSON line)
        | mintime:<hanging|inverted>:<l..>:<m..>:<d>:<a_max>:<zero|free>:<N>
        | swingup:<l>:<m>:<cart mass>:<d>:<tf>:<f_max>:<N>
        | swingchain:<l1,l2,..>:<m1,m2,..>:<cart mass|kin>:<d>:<tf>:<f_max|a_max|->:<N>
+
+With CASADI_GUESS=FILE.csv (`sta export ... --format csv` of the same move) the swingup case
+starts IPOPT from that trajectory instead of its straight-line guess.
 """
 import json
+import os
 import sys
 import time
 
@@ -114,8 +118,31 @@ def swing_up(case):
     opti.subject_to(opti.bounded(-f_max, X[4, :], f_max))
     opti.minimize(X[5, N])
     tau = np.linspace(0, 1, N + 1)
-    opti.set_initial(X[0, :], d * tau)
-    opti.set_initial(X[1, :], np.pi * (1 - tau))
+    guess = os.environ.get("CASADI_GUESS")
+    if guess:
+        # another solver's answer (`sta export … --format csv`) as IPOPT's first iterate: does
+        # IPOPT stay there, i.e. is it a local optimum of this same problem?
+        with open(guess) as fh:
+            lines = [ln for ln in fh if not ln.startswith("#")]
+        g = np.genfromtxt(lines, delimiter=",", names=True)
+        tg = g["t_s"]
+        force = g["f_n"].copy()
+        # the export's end samples are the cart at rest outside the move: the force from inside
+        force[0], force[-1] = 2 * force[1] - force[2], 2 * force[-2] - force[-3]
+        grid = tau * tf
+        th = np.interp(grid, tg, g["theta_rad"])
+        opti.set_initial(X[0, :], np.interp(grid, tg, g["x_m"]))
+        opti.set_initial(X[1, :], th)
+        opti.set_initial(X[2, :], np.interp(grid, tg, g["v_m_s"]))
+        opti.set_initial(X[3, :], np.gradient(th, grid))
+        fk = np.interp(grid, tg, force)
+        opti.set_initial(X[4, :], fk)
+        cost = np.concatenate([[0.0], np.cumsum(0.5 * (fk[1:] ** 2 + fk[:-1] ** 2) * (tf / N))])
+        opti.set_initial(X[5, :], cost)
+        opti.set_initial(J, np.diff(fk) / (tf / N))
+    else:
+        opti.set_initial(X[0, :], d * tau)
+        opti.set_initial(X[1, :], np.pi * (1 - tau))
     opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-10,
                                                  "max_iter": 3000})
     t0, c0 = time.perf_counter(), time.process_time()
