@@ -7,29 +7,14 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use sta_core::{Move, Plant};
-use sta_ocp::{EndAcceleration, OcpObjective, OptimalControl};
-use sta_optim::Limits;
+use sta_core::Plant;
 
-use crate::swing_up::{kelly, kelly_boundary, rerun};
+use crate::swing_up::{kelly, kelly_problem, rerun};
 
 /// Kelly's swing-up (SIAM Review 59(4), 2017) refined to `max_intervals`.
 fn kelly_refined(max_intervals: usize) -> (Arc<dyn Plant>, sta_ocp::OptimalMotion) {
     let plant = kelly();
-    let m = OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
-        .boundary(kelly_boundary())
-        .objective(OcpObjective::ForceEnergy)
-        .end_acceleration(EndAcceleration::Free)
-        .limits(Limits {
-            f_max: Some(20.0),
-            ..Limits::none()
-        })
-        .settings(sta_ocp::OcpSettings {
-            max_intervals,
-            ..Default::default()
-        })
-        .solve()
-        .unwrap();
+    let m = kelly_problem(&plant, max_intervals).solve().unwrap();
     (plant, m)
 }
 

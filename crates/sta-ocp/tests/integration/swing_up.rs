@@ -98,13 +98,10 @@ pub(crate) fn kelly_boundary() -> Boundary {
     }
 }
 
-/// Kelly's swing-up (`docs/theory.md` §12.4): from hanging (θ = π on the inverted plant) to
-/// upright at rest 1 m away in 2 s, least ∫F² dt with |F| ≤ 20 N and free end forces, from a
-/// zero input and the angle joined linearly (the linear design means nothing this far out).
-#[test]
-fn kellys_swing_up_ends_upright_at_rest() {
-    let plant = kelly();
-    let m = OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
+/// Kelly's problem on `plant`: 1 m in 2 s, least ∫F² dt, |F| ≤ 20 N, free end forces, the grid
+/// refined to `max_intervals`.
+pub(crate) fn kelly_problem(plant: &Arc<dyn Plant>, max_intervals: usize) -> OptimalControl {
+    OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
         .boundary(kelly_boundary())
         .objective(OcpObjective::ForceEnergy)
         .end_acceleration(EndAcceleration::Free)
@@ -113,8 +110,21 @@ fn kellys_swing_up_ends_upright_at_rest() {
             ..Limits::none()
         })
         .settings(sta_ocp::OcpSettings {
-            // one grid; with the constraints' curvature in the QP (T12.37) the swing of 230°
-            // converges in tens of SQP iterations (the Gauss–Newton Hessian alone took ~360)
+            max_intervals,
+            ..Default::default()
+        })
+}
+
+/// Kelly's swing-up (`docs/theory.md` §12.4): from hanging (θ = π on the inverted plant) to
+/// upright at rest 1 m away in 2 s, least ∫F² dt with |F| ≤ 20 N and free end forces, from a
+/// zero input and the angle joined linearly (the linear design means nothing this far out).
+#[test]
+fn kellys_swing_up_ends_upright_at_rest() {
+    let plant = kelly();
+    // one grid; with the constraints' curvature in the QP (T12.37) the swing of 230° converges
+    // in tens of SQP iterations (the Gauss–Newton Hessian alone took ~360)
+    let m = kelly_problem(&plant, 50)
+        .settings(sta_ocp::OcpSettings {
             max_intervals: 50,
             max_iterations: 40,
             ..Default::default()
