@@ -3,10 +3,6 @@
 //! iterations. The same problem is then solved from a sequence of start states that walk from
 //! near the end state to the asked one, each started from the previous answer.
 
-use std::sync::Arc;
-
-use sta_core::CartMotion;
-
 use crate::error::OcpError;
 use crate::motion::OptimalMotion;
 use crate::problem::OptimalControl;
@@ -29,7 +25,7 @@ impl OptimalControl {
         let (start, end) = (&self.boundary.start, &self.boundary.end);
         let n = self.plant.coordinates();
         let blend = |s: f64, a: f64, b: f64| b + s * (a - b);
-        let mut guess: Option<Arc<dyn CartMotion>> = None;
+        let mut guess: Option<OptimalMotion> = None;
         let relaxed = match self.objective {
             // the least time needs its limits: it has no answer without them
             crate::OcpObjective::MinimumTime => self.clone(),
@@ -49,13 +45,13 @@ impl OptimalControl {
                 ..self.settings
             });
             if let Some(g) = guess.take() {
-                step = step.guess(g);
+                step = step.warm_from(&g);
             }
-            guess = Some(Arc::new(step.solve()?));
+            guess = Some(step.solve()?);
         }
         let mut last = self.clone();
         if let Some(g) = guess {
-            last = last.guess(g);
+            last = last.warm_from(&g);
         }
         last.solve()
     }

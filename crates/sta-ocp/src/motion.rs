@@ -83,6 +83,9 @@ pub struct OptimalMotion {
     pub(crate) angles: Vec<(f64, Vec<Quintic>)>,
     pub(crate) report: OcpReport,
     pub(crate) label: String,
+    /// The last grid's multipliers, which start the curvature of a solve that takes this
+    /// motion as its guess on the same grid (`docs/theory.md` (T12.41)).
+    pub(crate) multipliers: Option<crate::sqp::Multipliers>,
 }
 
 impl std::fmt::Debug for OptimalMotion {

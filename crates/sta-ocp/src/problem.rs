@@ -10,7 +10,7 @@ use crate::error::OcpError;
 use crate::input::Grid;
 use crate::motion::{OcpReport, OcpStatus, OptimalMotion, Refinement};
 use crate::segment::{Model, Shooter};
-use crate::sqp::{CartSpec, Iterate, Solved, Sqp, SqpSettings};
+use crate::sqp::{CartSpec, Iterate, Multipliers, Solved, Sqp, SqpSettings};
 
 /// What is minimised.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -107,6 +107,9 @@ pub struct OptimalControl {
     end_acceleration: EndAcceleration,
     pub(crate) settings: OcpSettings,
     guess: Option<Arc<dyn CartMotion>>,
+    /// The guess's multipliers on the first grid, when it is a solve of the same objective
+    /// on it (`docs/theory.md` (T12.41)).
+    pub(crate) warm: Option<Multipliers>,
 }
 
 impl OptimalControl {
@@ -121,6 +124,7 @@ impl OptimalControl {
             end_acceleration: EndAcceleration::Fixed,
             settings: OcpSettings::default(),
             guess: None,
+            warm: None,
         }
     }
 
@@ -355,7 +359,8 @@ impl OptimalControl {
         let mut history = Vec::new();
         let mut total = 0;
         let mut sqp = self.sqp(plant, grid, refines(grid));
-        let mut solved: Solved = sqp.solve(self.first_iterate(grid), None)?;
+        let warm = (self.warm.clone()).filter(|mu| mu.defects.len() == grid.intervals * m);
+        let mut solved: Solved = sqp.solve(self.first_iterate(grid), warm)?;
         let mut value = solved.objective;
         total += solved.iterations;
         history.push(Refinement {
@@ -491,6 +496,7 @@ impl OptimalControl {
                 starts: Vec::new(),
             },
             label: label.into(),
+            multipliers: solved.multipliers.clone(),
         };
         motion.report.max_limit_violation =
             crate::check::violation(&motion, &self.limits, &max_theta);

@@ -51,12 +51,16 @@ impl Model<'_> {
             .acceleration(&x[..n], &x[n..2 * n], u, &mut dx[n..2 * n]);
     }
 
-    fn jacobian(&self, x: &[f64], u: f64, a: &mut [f64], b: &mut [f64]) {
+    /// `A = ∂f/∂x` (row-major `m×m`) and `b = ∂f/∂u`; `scratch` holds the plant's blocks,
+    /// `2n² + n` long (the right-hand side of the sensitivities runs this at every stage, so
+    /// it allocates nothing).
+    fn jacobian(&self, x: &[f64], u: f64, a: &mut [f64], b: &mut [f64], scratch: &mut [f64]) {
         let n = self.n;
         let m = 2 * n;
-        let (mut dq, mut dqd, mut du) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n]);
+        let (dq, rest) = scratch.split_at_mut(n * n);
+        let (dqd, du) = rest.split_at_mut(n * n);
         self.plant
-            .jacobian(&x[..n], &x[n..m], u, &mut dq, &mut dqd, &mut du);
+            .jacobian(&x[..n], &x[n..m], u, dq, dqd, &mut du[..n]);
         a.fill(0.0);
         b.fill(0.0);
         for i in 0..n {
@@ -205,26 +209,38 @@ impl Shooter<'_> {
         let m = model.dim();
         let cols = m + 5;
         let (t0, h) = (g.knot(j), g.h());
-        let scratch = RefCell::new((vec![0.0; m * m], vec![0.0; m], vec![0.0; m]));
+        let n = model.n;
+        let scratch = RefCell::new((
+            vec![0.0; m * m],
+            vec![0.0; m],
+            vec![0.0; m],
+            vec![0.0; 2 * n * n + n],
+        ));
         let f = |tau: f64, y: &Vec<f64>, dy: &mut Vec<f64>| {
             let s = (tau - t0) / h;
             let u = g.input(c, j, s);
             let phi = hermite(s);
             let mut guard = scratch.borrow_mut();
-            let (a, b, fx) = &mut *guard;
+            let (a, b, fx, blocks) = &mut *guard;
             model.rhs(&y[..m], u, fx);
-            model.jacobian(&y[..m], u, a, b);
+            model.jacobian(&y[..m], u, a, b, blocks);
             for i in 0..m {
                 dy[i] = big_t * fx[i];
             }
             for col in 0..cols {
                 let v = &y[m + col * m..m + (col + 1) * m];
                 for i in 0..m {
-                    let row = &a[i * m..(i + 1) * m];
-                    let mut acc = 0.0;
-                    for (aik, vk) in row.iter().zip(v) {
-                        acc += aik * vk;
-                    }
+                    // A's upper half is [0 I]: its rows pick the rates
+                    let mut acc = if i < n {
+                        v[n + i]
+                    } else {
+                        let row = &a[i * m..(i + 1) * m];
+                        let mut acc = 0.0;
+                        for (aik, vk) in row.iter().zip(v) {
+                            acc += aik * vk;
+                        }
+                        acc
+                    };
                     acc *= big_t;
                     if col >= m && col < m + 4 {
                         acc += big_t * b[i] * phi[col - m];

@@ -319,7 +319,7 @@ impl<'a> Sqp<'a> {
                 curved = true;
                 let kappa = Curvature::kappa(forces.as_deref(), &prev, self.grid(), w.t, weighted);
                 if self
-                    .exact_curvature(&mut curvature, &w, &prev, &kappa)
+                    .exact_curvature(&mut curvature, &w, &prev, &kappa, (&sens, &mid_sens))
                     .is_none()
                 {
                     curvature = Curvature::new(self.grid(), self.m());

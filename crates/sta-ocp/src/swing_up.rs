@@ -140,9 +140,22 @@ impl OptimalControl {
             });
         };
         // the first grid holds the winner exactly: its re-solve starts converged, then refines
-        let mut refined = self.clone().guess(Arc::new(best)).solve()?;
+        let mut refined = self.clone().warm_from(&best).solve()?;
         refined.report.starts = outcomes;
         Ok(refined)
+    }
+
+    /// `guess` as the first guess and, when it solved the same objective, its multipliers
+    /// as the first curvature's (`docs/theory.md` (T12.41)): a continuation's next step or the
+    /// winner's refinement then takes Newton steps from its first iteration.
+    pub(crate) fn warm_from(self, guess: &OptimalMotion) -> Self {
+        // least time keeps its proximal Hessian: no curvature to start
+        let same = guess.report.objective_name == self.objective.name()
+            && self.objective != OcpObjective::MinimumTime;
+        let warm = guess.multipliers.clone().filter(|_| same);
+        let mut ocp = self.guess(Arc::new(guess.clone()) as Arc<dyn CartMotion>);
+        ocp.warm = warm;
+        ocp
     }
 
     /// Solves the swing-up from `start` on the first grid alone (`docs/theory.md` (T12.40)).
@@ -159,7 +172,7 @@ impl OptimalControl {
         let iterations = std::cell::Cell::new(0);
         let stage = |ocp: OptimalControl, guess: Option<&OptimalMotion>| {
             let ocp = match guess {
-                Some(g) => ocp.guess(Arc::new(g.clone()) as Arc<dyn CartMotion>),
+                Some(g) => ocp.warm_from(g),
                 None => ocp,
             };
             let m = ocp.solve()?;

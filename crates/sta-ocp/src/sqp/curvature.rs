@@ -309,11 +309,28 @@ impl Sqp<'_> {
         lambda: &[f64],
         kappa: &[f64],
     ) -> Option<Vec<f64>> {
+        let split = !kappa.is_empty();
+        let (end, inner) = self.shooter.sensitivity(c, t, j, s_j, split)?;
+        self.gradient_from(j, s_j, c, t, lambda, kappa, (&end, &inner))
+    }
+
+    /// [`Sqp::interval_gradient`] from the interval's sensitivities already integrated at
+    /// `(s_j, c)`: its end's and, with `kappa`, its [`INNER`] points'.
+    #[allow(clippy::too_many_arguments)]
+    fn gradient_from(
+        &self,
+        j: usize,
+        s_j: &[f64],
+        c: &[f64],
+        t: f64,
+        lambda: &[f64],
+        kappa: &[f64],
+        (end, inner): (&Sensitivity, &[Sensitivity]),
+    ) -> Option<Vec<f64>> {
         let (m, mm, q) = (self.m(), self.grid().intervals, INNER.len());
         let off = if j > 0 { m } else { 0 };
         let mut g = vec![0.0; off + 4];
         let split = !kappa.is_empty();
-        let (end, inner) = self.shooter.sensitivity(c, t, j, s_j, split)?;
         let add = |g: &mut [f64], sens: &Sensitivity, weights: &[f64]| {
             for i in 0..m {
                 if weights[i] == 0.0 {
@@ -329,7 +346,7 @@ impl Sqp<'_> {
                 }
             }
         };
-        add(&mut g, &end, lambda);
+        add(&mut g, end, lambda);
         if split {
             let plant = self.shooter.model.plant;
             // the knot's force: its state is s_j, its input v_j
@@ -362,19 +379,26 @@ impl Sqp<'_> {
 
     /// Sets every interval's `B_j` to the Hessian of its part of the Lagrangian at `w`, by
     /// forward differences of [`Sqp::interval_gradient`] (one more integration of the interval
-    /// per variable), symmetrised.
+    /// per variable; the gradient at `w` itself from the iteration's own sensitivities `sens`
+    /// and, with `kappa`, `mids`), symmetrised.
     pub(super) fn exact_curvature(
         &self,
         curvature: &mut Curvature,
         w: &Iterate,
         mult: &Multipliers,
         kappa: &[f64],
+        (sens, mids): (&[Sensitivity], &[Sensitivity]),
     ) -> Option<()> {
-        let m = self.m();
+        let (m, q) = (self.m(), INNER.len());
         for j in 0..self.grid().intervals {
             let lambda = &mult.defects[j * m..(j + 1) * m];
             let s_j = &w.s[j * m..(j + 1) * m];
-            let g0 = self.interval_gradient(j, s_j, &w.c, w.t, lambda, kappa)?;
+            let inner = if kappa.is_empty() {
+                &[][..]
+            } else {
+                &mids[j * q..(j + 1) * q]
+            };
+            let g0 = self.gradient_from(j, s_j, &w.c, w.t, lambda, kappa, (&sens[j], inner))?;
             let nb = g0.len();
             let off = nb - 4;
             let mut h = vec![0.0; nb * nb];
