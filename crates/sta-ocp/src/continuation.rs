@@ -47,12 +47,12 @@ impl OptimalControl {
             if let Some(g) = guess.take() {
                 step = step.warm_from(&g);
             }
-            guess = Some(step.solve()?);
+            guess = Some(step.solve_warm()?);
         }
         let mut last = self.clone();
         if let Some(g) = guess {
             last = last.warm_from(&g);
         }
-        last.solve()
+        last.solve_warm()
     }
 }

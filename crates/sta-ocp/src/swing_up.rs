@@ -140,7 +140,7 @@ impl OptimalControl {
             });
         };
         // the first grid holds the winner exactly: its re-solve starts converged, then refines
-        let mut refined = self.clone().warm_from(&best).solve()?;
+        let mut refined = self.clone().warm_from(&best).solve_warm()?;
         refined.report.starts = outcomes;
         Ok(refined)
     }
@@ -156,6 +156,22 @@ impl OptimalControl {
         let mut ocp = self.guess(Arc::new(guess.clone()) as Arc<dyn CartMotion>);
         ocp.warm = warm;
         ocp
+    }
+
+    /// Solves the problem, warm started as [`OptimalControl::warm_from`] set it; when that does
+    /// not converge (the guess's curvature can leave a far start's first QP without an
+    /// answer), again without the multipliers, the failed attempt's iterations counted.
+    pub(crate) fn solve_warm(&self) -> Result<OptimalMotion, OcpError> {
+        match self.solve() {
+            Err(OcpError::NotConverged { iterations, .. }) if self.warm.is_some() => {
+                let mut cold = self.clone();
+                cold.warm = None;
+                let mut m = cold.solve()?;
+                m.report.iterations += iterations;
+                Ok(m)
+            }
+            other => other,
+        }
     }
 
     /// Solves the swing-up from `start` on the first grid alone (`docs/theory.md` (T12.40)).
@@ -175,7 +191,7 @@ impl OptimalControl {
                 Some(g) => ocp.warm_from(g),
                 None => ocp,
             };
-            let m = ocp.solve()?;
+            let m = ocp.solve_warm()?;
             iterations.set(iterations.get() + m.report.iterations);
             Ok::<_, OcpError>(m)
         };

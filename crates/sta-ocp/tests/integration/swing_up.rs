@@ -397,3 +397,40 @@ fn double_swing_up_on_a_force_driven_cart_keeps_the_lowest_start() {
         run.end_error
     );
 }
+
+/// The kinematic cart-pole's swing-up (Kelly's plant without the cart's mass, least ∫u² dt)
+/// from the shorter move alone (T12.40), on one grid of 50 intervals: each stage after the
+/// first starts from the stage before's multipliers (T12.41) and converges in a few Newton
+/// steps, so the three stages take far fewer SQP iterations than the ~60 they took from no
+/// multipliers; the answer is the direct start's optimum, checked by the test's own RK4 and
+/// quadrature of ∫u².
+#[test]
+fn a_shorter_moves_stages_start_from_the_stage_befores_multipliers() {
+    let plant: Arc<dyn Plant> = Arc::new(
+        Chain::new(vec![0.5], vec![0.3])
+            .unwrap()
+            .with_orientation(Orientation::Inverted),
+    );
+    let ocp = OptimalControl::new(plant.clone(), Move::new(1.0, 2.0).unwrap())
+        .boundary(kelly_boundary())
+        .end_acceleration(EndAcceleration::Free)
+        .settings(sta_ocp::OcpSettings {
+            max_intervals: 50,
+            ..Default::default()
+        });
+    let m = ocp.solve_from(SwingUpStart::ShorterMove).unwrap();
+    let r = m.report();
+    assert!(r.max_defect < 1e-11, "{r:?}");
+    // the first stage (0.9 tf from a zero input) alone takes ~14
+    assert!(r.iterations <= 35, "{r:?}");
+    let run = rerun(&m, &*plant, &[PI, 0.0], 20_000);
+    assert!(run.end_error < 1e-8, "{}", run.end_error);
+    let energy = acceleration_energy(&m);
+    assert!(
+        (energy - r.objective).abs() < 1e-6 * energy,
+        "{energy} vs {}",
+        r.objective
+    );
+    // CasADi + IPOPT's optimum of the same move (`benches/casadi_optimal.py`, 200 intervals)
+    assert!((r.objective - 40.6027).abs() < 1e-5 * 40.6027, "{r:?}");
+}
