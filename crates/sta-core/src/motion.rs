@@ -265,8 +265,12 @@ struct RunningMax {
     at: usize,
     before: f64,
     after: Option<f64>,
-    /// The value seen last.
+    /// The values two before and two after the largest (when there are).
+    before2: Option<f64>,
+    after2: Option<f64>,
+    /// The value seen last and the one before it.
     previous: f64,
+    previous2: Option<f64>,
 }
 
 impl RunningMax {
@@ -275,12 +279,17 @@ impl RunningMax {
         if i > 0 && self.at + 1 == i {
             self.after = Some(v);
         }
+        if i > 1 && self.at + 2 == i {
+            self.after2 = Some(v);
+        }
         // as max_by with partial_cmp: a later value replaces the best unless the best is
         // strictly greater (incomparable counts as equal)
         let keep = i > 0 && self.max.partial_cmp(&v) == Some(std::cmp::Ordering::Greater);
         if !keep {
             (self.max, self.at, self.before, self.after) = (v, i, self.previous, None);
+            (self.before2, self.after2) = (self.previous2.filter(|_| i > 1), None);
         }
+        self.previous2 = (i > 0).then_some(self.previous);
         self.previous = v;
         self.seen += 1;
     }
@@ -291,18 +300,43 @@ impl RunningMax {
         let Some(c) = self.after.filter(|_| self.at > 0) else {
             return m;
         };
-        parabola_top(self.before, m, c)
+        parabola_top([
+            self.before2,
+            Some(self.before),
+            Some(m),
+            Some(c),
+            self.after2,
+        ])
     }
 }
 
-/// The top of the parabola through `(a, b, c)` at three equal steps, never below `b`; `b`
-/// itself when the three do not bend down.
-fn parabola_top(a: f64, b: f64, c: f64) -> f64 {
+/// The top of the parabola through the middle three of five samples `f` at equal steps (the
+/// outer two, where there are, check it), never below the middle one; the middle one itself
+/// when the three do not bend down, or when the parabola misses the outer sample on its top's
+/// side by more than it adds to the middle one: there the samples do not bend like a parabola
+/// (a plateau ending, as an input that leaves its bound, or a corner) and its top would be an
+/// artefact of the sampling.
+fn parabola_top(f: [Option<f64>; 5]) -> f64 {
+    let [far_before, Some(a), Some(b), Some(c), far_after] = f else {
+        unreachable!("the middle three samples are given")
+    };
     let denom = a - 2.0 * b + c;
     if denom >= 0.0 {
         return b;
     }
     let v = b - (a - c) * (a - c) / (8.0 * denom);
+    // p(x) = b + β x + γ x², x in steps from the middle sample, its top at x = −β / 2γ
+    let (beta, gamma) = (0.5 * (c - a), 0.5 * denom);
+    let (x, far) = if beta > 0.0 {
+        (2.0, far_after)
+    } else {
+        (-2.0, far_before)
+    };
+    if let Some(far) = far {
+        if (b + beta * x + gamma * x * x - far).abs() > v - b {
+            return b;
+        }
+    }
     v.max(b)
 }
 
@@ -313,7 +347,8 @@ pub fn refined_peak(f: &[f64]) -> f64 {
 }
 
 /// max f_i with a parabola through the largest sample and its neighbours (never below the
-/// largest sample).
+/// largest sample, and the largest sample itself where the samples beside do not bend like a
+/// parabola: a plateau's end or a corner).
 pub fn refined_max(f: &[f64]) -> f64 {
     let (i, &m) = f
         .iter()
@@ -323,5 +358,11 @@ pub fn refined_max(f: &[f64]) -> f64 {
     if i == 0 || i + 1 == f.len() {
         return m;
     }
-    parabola_top(f[i - 1], m, f[i + 1])
+    parabola_top([
+        i.checked_sub(2).map(|k| f[k]),
+        Some(f[i - 1]),
+        Some(m),
+        Some(f[i + 1]),
+        f.get(i + 2).copied(),
+    ])
 }

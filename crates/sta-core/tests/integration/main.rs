@@ -8,4 +8,5 @@ mod chains;
 mod damped_chains;
 mod designs;
 mod oscillatory_weights;
+mod peaks;
 mod replan;
