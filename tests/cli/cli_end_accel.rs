@@ -122,3 +122,25 @@ fn end_accel_is_refused_where_it_means_nothing() {
         "sometimes",
     );
 }
+
+#[test]
+fn the_least_time_with_zero_end_accelerations_reports_its_peak_at_the_bound() {
+    // the input rests on |a| = 1 m/s² and leaves it as 1 − s³ over the last interval: the
+    // 4001 samples' parabola through the plateau's end used to report 1.001 m/s²
+    let report = |ansatz: &str| {
+        json(&[
+            "min-time", "--l", "10", "--d", "2", "--a-max", "1", "--ansatz", ansatz, "--format",
+            "json",
+        ])
+    };
+    let (zero, free) = (report("optimal"), report("optimal:free"));
+    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap();
+    for r in [&zero, &free] {
+        let peak = f(r, "peak_acceleration_m_s2");
+        assert!(peak <= 1.0 + 1e-9 && peak > 0.999, "{peak}");
+    }
+    // zero end accelerations cost time on a grid (the input's ramps take an interval each);
+    // both above the cart's own bang-bang bound 2 √(d/a)
+    assert!(f(&zero, "tf_s") > f(&free, "tf_s"));
+    assert!(f(&free, "tf_s") > 2.0 * 2f64.sqrt());
+}
