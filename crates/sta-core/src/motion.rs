@@ -188,6 +188,14 @@ pub trait CartMotion: Send + Sync + AsCartMotion {
 
     /// A short label for reports (the ansatz name).
     fn label(&self) -> String;
+
+    /// The report's cart figures: by default [`CartFigures::measure`] on
+    /// [`CartFigures::DEFAULT_POINTS`] instants; a motion that can find each peak's top on
+    /// itself (an exact design, from its angle and its panels) overrides this with the true
+    /// extrema, which no grid of samples undershoots.
+    fn cart_figures(&self) -> CartFigures {
+        CartFigures::measure(self, CartFigures::DEFAULT_POINTS)
+    }
 }
 
 /// Peak and range figures of a cart motion, measured on a dense grid with parabolic

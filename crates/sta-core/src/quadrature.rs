@@ -3,9 +3,12 @@
 //! An `n`-node rule integrates polynomials of degree `2n − 1` exactly, so the integral
 //! conditions of a polynomial ansatz are exact once enough nodes are used; for smooth
 //! non-polynomial integrands (sine series, the sinh/cosh robustness kernels) it converges
-//! geometrically. Rules are computed once per node count and cached for the process.
+//! geometrically. Rules are computed once per node count and cached for the process; the
+//! default exact design's 96-node rule is read from a table of the same bits.
 
 use std::sync::OnceLock;
+
+mod table96;
 
 /// Largest node count a rule may have.
 pub const MAX_NODES: usize = 2048;
@@ -31,7 +34,21 @@ impl GaussLegendre {
     /// ```
     pub fn new(n: usize) -> &'static GaussLegendre {
         let n = n.clamp(1, MAX_NODES);
-        CACHE[n].get_or_init(|| Self::compute(n))
+        CACHE[n].get_or_init(|| {
+            if n == table96::NODES {
+                Self::tabulated()
+            } else {
+                Self::compute(n)
+            }
+        })
+    }
+
+    /// The 96-node rule from its table, bit for bit [`Self::compute`]'s.
+    fn tabulated() -> Self {
+        let nodes = table96::NODE_BITS.map(f64::from_bits).to_vec();
+        let half = table96::WEIGHT_BITS.map(f64::from_bits);
+        let weights = half.iter().chain(half.iter().rev()).copied().collect();
+        Self { nodes, weights }
     }
 
     /// Nodes τ_i in (0, 1).
@@ -200,6 +217,16 @@ mod tests {
             assert_eq!(bits(rule.nodes()), bits(&nodes), "nodes, n = {n}");
             assert_eq!(bits(rule.weights()), bits(&weights), "weights, n = {n}");
         }
+    }
+
+    #[test]
+    fn the_table_is_the_computed_rule() {
+        let n = table96::NODES;
+        let (table, computed) = (GaussLegendre::tabulated(), GaussLegendre::compute(n));
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(table.nodes()), bits(computed.nodes()));
+        assert_eq!(bits(table.weights()), bits(computed.weights()));
+        assert_eq!(GaussLegendre::new(n), &computed);
     }
 
     #[test]

@@ -477,12 +477,10 @@ impl ExactProtocol {
         if t <= 0.0 || t >= tf {
             return [0.0; 3];
         }
-        let tau = t / tf;
-        [
-            self.theta(tau, 0),
-            self.theta(tau, 1) / tf,
-            self.theta(tau, 2) / (tf * tf),
-        ]
+        // one Horner pass over the interleaved monomials (the simulator's tracker asks for
+        // the angle a few dozen times a step), each value bit for bit `theta`'s
+        let [th, th1, th2, _] = self.theta_all(t / tf);
+        [th, th1 / tf, th2 / (tf * tf)]
     }
 
     /// The first-order sensitivity of the final state to the plant length along this design,
@@ -591,6 +589,12 @@ impl CartMotion for ExactProtocol {
     fn label(&self) -> String {
         crate::name::design_name(&*self.ansatz, self.robust)
     }
+
+    /// The peaks' true tops (the `figures` module): cheaper than thousands of samples, and never
+    /// below them.
+    fn cart_figures(&self) -> sta_core::CartFigures {
+        self.true_figures()
+    }
 }
 
 impl Serialize for ExactProtocol {
@@ -630,5 +634,6 @@ impl Serialize for ExactProtocol {
     }
 }
 
+mod figures;
 #[cfg(test)]
 mod tests;

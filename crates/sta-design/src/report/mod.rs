@@ -79,7 +79,7 @@ impl From<&CartFigures> for CartReport {
 /// The cart figures of `motion`, or a numerical error (exit 4) when one cannot be computed in
 /// double precision: a figure that overflows is an error, never a null in a report.
 pub fn measured(motion: &dyn CartMotion) -> Result<CartFigures, DesignError> {
-    let f = CartFigures::measure(motion, CartFigures::DEFAULT_POINTS);
+    let f = motion.cart_figures();
     let all = [
         ("peak velocity", f.peak_velocity),
         ("peak acceleration", f.peak_acceleration),
