@@ -34,6 +34,11 @@ const MAX_ITERATIONS: usize = 100;
 /// The golden section's smaller share, (3 − √5)/2.
 const GOLDEN: f64 = 0.381_966_011_250_105_1;
 
+/// How far inside `[0, 1]` the figures are taken, as `CartFigures::measure` does: the motion
+/// is at rest by definition outside, and a jerk that steps at an end counts with its one-sided
+/// value.
+const INSIDE: f64 = 1e-12;
+
 /// The figures' order in a sample: |x0'|, |x0''|, |x0'''|, −x0, x0.
 const FIGURES: usize = 5;
 
@@ -53,10 +58,7 @@ impl ExactProtocol {
     /// report refuses it instead of printing a peak that ignores it.
     pub(super) fn true_figures(&self) -> CartFigures {
         let tf = self.mv.tf();
-        // as CartFigures::measure: just inside [0, tf], where the motion is at rest by
-        // definition outside and a jerk that steps at an end counts with its one-sided value
-        let inside = 1e-12;
-        let at = |tau: f64| self.cart(tf * tau.clamp(inside, 1.0 - inside));
+        let at = |tau: f64| self.cart(tf * tau.clamp(INSIDE, 1.0 - INSIDE));
         let n = (GRID_PER_PANEL * self.panels.len()).max(MIN_GRID);
         let grid: Vec<[f64; FIGURES]> = (0..=n)
             .map(|i| figure_values(&at(i as f64 / n as f64)))
@@ -78,7 +80,7 @@ impl ExactProtocol {
                 }
                 let lo = i.saturating_sub(1) as f64 / n as f64;
                 let hi = (i + 1).min(n) as f64 / n as f64;
-                let f = |tau: f64| figure_values(&at(tau))[k];
+                let f = |tau: f64| self.figure_at(k, tau);
                 best = best.max(hump_top(&f, lo, i as f64 / n as f64, v, hi));
             }
             best
@@ -93,6 +95,23 @@ impl ExactProtocol {
             max_position: ahead,
             final_position: last.position,
             final_velocity: last.velocity,
+        }
+    }
+
+    /// Figure `k` of [`figure_values`] at τ, bit for bit the cart sample's, computing only
+    /// what that figure needs: the speed and position from the panels alone, x0'' without its
+    /// jerk.
+    fn figure_at(&self, k: usize, tau: f64) -> f64 {
+        let tf = self.mv.tf();
+        // the instant and back, as a cart sample at t does
+        let t = tf * tau.clamp(INSIDE, 1.0 - INSIDE);
+        let tau = t / tf;
+        match k {
+            0 => self.integrals(tau)[0].abs(),
+            1 => self.accel_tau(tau).abs(),
+            3 => -self.integrals(tau)[1],
+            4 => self.integrals(tau)[1],
+            _ => figure_values(&self.cart(t))[k],
         }
     }
 }
@@ -227,6 +246,22 @@ mod tests {
             }
             prop_assert_eq!(got.final_position, refined.final_position);
             prop_assert_eq!(got.final_velocity, refined.final_velocity);
+        }
+    }
+
+    #[test]
+    fn each_figure_alone_is_the_cart_samples() {
+        for (l, d, tf) in [(10.0, 10.0, 6.0), (0.5, 1.0, 2.0)] {
+            let p = ExactDesign::new(Pendulum::new(l).unwrap(), Move::new(d, tf).unwrap())
+                .solve()
+                .unwrap();
+            for i in 0..=300 {
+                let tau = i as f64 / 300.0;
+                let whole = super::figure_values(&p.cart(tf * tau.clamp(1e-12, 1.0 - 1e-12)));
+                for (k, v) in whole.iter().enumerate() {
+                    assert_eq!(p.figure_at(k, tau).to_bits(), v.to_bits(), "{k} at {tau}");
+                }
+            }
         }
     }
 
