@@ -321,9 +321,10 @@ impl RunningMax {
 /// The top of the parabola through the middle three of five samples `f` at equal steps (the
 /// outer two, where there are, check it), never below the middle one; the middle one itself
 /// when the three do not bend down, or when the parabola misses the outer sample on its top's
-/// side by more than it adds to the middle one: there the samples do not bend like a parabola
-/// (a plateau ending, as an input that leaves its bound, or a corner) and its top would be an
-/// artefact of the sampling.
+/// side by more than a quarter of its own bend there (`|γ| x²`): there the samples do not bend
+/// like a parabola (a plateau ending, as an input that leaves its bound, or a corner) and its
+/// top would be an artefact of the sampling. A smooth peak misses by `O(h)` of its bend, so
+/// its parabola is kept even where the top is close to a sample.
 fn parabola_top(f: [Option<f64>; 5]) -> f64 {
     let [far_before, Some(a), Some(b), Some(c), far_after] = f else {
         unreachable!("the middle three samples are given")
@@ -341,7 +342,7 @@ fn parabola_top(f: [Option<f64>; 5]) -> f64 {
         (-2.0, far_before)
     };
     if let Some(far) = far {
-        if (b + beta * x + gamma * x * x - far).abs() > v - b {
+        if (b + beta * x + gamma * x * x - far).abs() > 0.25 * gamma.abs() * x * x {
             return b;
         }
     }

@@ -26,6 +26,24 @@ proptest! {
     }
 
     #[test]
+    fn a_lopsided_smooth_peak_keeps_its_parabola(
+        offset in -0.5f64..0.5,
+        step in 1e-4f64..1e-2,
+        k in 0.1f64..2.0,
+    ) {
+        // e^(−s²)(1 + k s): its third derivative at the top is not zero, so the parabola misses
+        // the samples two steps out by O(h³) — which must not make it fall back to the sample
+        let g = |s: f64| (-s * s).exp() * (1.0 + k * s);
+        // the top: g' = 0, 2k s² + 2s − k = 0
+        let s0 = (-2.0 + (4.0 + 8.0 * k * k).sqrt()) / (4.0 * k);
+        let f: Vec<f64> = (-50..=50)
+            .map(|i| g(s0 + (i as f64 - offset) * step))
+            .collect();
+        let top = refined_max(&f);
+        prop_assert!((top - g(s0)).abs() <= 0.5 * step.powi(3) + 1e-15, "{top} vs {}", g(s0));
+    }
+
+    #[test]
     fn a_plateau_that_ends_is_reported_at_its_height(
         phase in 0.0f64..1.0,
         step in 0.01f64..0.3,
