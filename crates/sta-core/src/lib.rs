@@ -25,6 +25,7 @@
 pub mod ansatz;
 pub mod bases;
 pub mod boundary;
+pub mod brent;
 pub mod builder;
 pub mod chain;
 pub mod channel;

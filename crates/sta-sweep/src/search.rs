@@ -110,123 +110,33 @@ fn clean(v: f64) -> f64 {
     }
 }
 
-/// Brent's bounded minimiser on `[a, b]` started from a known point `(x0, f0)` inside it.
-/// Stops when the bracket around the best point is narrower than `xtol`. Returns the best point
-/// and the number of evaluations.
-pub fn brent(
+/// Brent's search of `[a, b]` from `(x0, f0)` to `xtol` in x (a quarter of it absolute, as
+/// `fminbound`'s stopping rule counts), with the number of evaluations.
+fn brent(
     a: f64,
     b: f64,
     x0: f64,
     f0: f64,
     xtol: f64,
-    mut f: impl FnMut(f64) -> f64,
+    f: impl FnMut(f64) -> f64,
 ) -> (Minimum, usize) {
-    const CGOLD: f64 = 0.381_966_011_250_105_1;
-    let (mut a, mut b) = (a.min(b), a.max(b));
-    let mut evals = 0;
-    // start from the known point if it is strictly inside, else from the golden point
-    let (mut x, mut fx) = if x0 > a && x0 < b && f0.is_finite() {
-        (x0, clean(f0))
-    } else {
-        let x = a + CGOLD * (b - a);
-        evals += 1;
-        (x, clean(f(x)))
+    let tolerance = sta_core::brent::Tolerance {
+        absolute: 0.25 * xtol,
+        relative: 1e-12,
     };
-    let (mut w, mut fw, mut v, mut fv) = (x, fx, x, fx);
-    let (mut d, mut e) = (0.0f64, 0.0f64);
-    let tol = (0.25 * xtol).max(f64::MIN_POSITIVE);
-    for _ in 0..200 {
-        let xm = 0.5 * (a + b);
-        let tol1 = tol + 1e-12 * x.abs();
-        let tol2 = 2.0 * tol1;
-        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
-            break;
-        }
-        let mut golden = true;
-        if e.abs() > tol1 {
-            let r = (x - w) * (fx - fv);
-            let q0 = (x - v) * (fx - fw);
-            let mut p = (x - v) * q0 - (x - w) * r;
-            let mut q = 2.0 * (q0 - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let etemp = e;
-            if p.is_finite()
-                && q.is_finite()
-                && q > 0.0
-                && p.abs() < (0.5 * q * etemp).abs()
-                && p > q * (a - x)
-                && p < q * (b - x)
-            {
-                e = d;
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
-                    d = tol1.copysign(xm - x);
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x >= xm { a - x } else { b - x };
-            d = CGOLD * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
-        } else {
-            x + tol1.copysign(d)
-        };
-        let fu = clean(f(u));
-        evals += 1;
-        if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
-            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if fu <= fw || w == x {
-                (v, fv, w, fw) = (w, fw, u, fu);
-            } else if fu <= fv || v == x || v == w {
-                (v, fv) = (u, fu);
-            }
-        }
-    }
-    (Minimum { x, f: fx }, evals)
+    let found = sta_core::brent::brent(a, b, (x0, f0), tolerance, f);
+    (
+        Minimum {
+            x: found.x,
+            f: found.f,
+        },
+        found.evaluations,
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn brent_finds_a_parabola_vertex_to_tolerance() {
-        let (m, n) = brent(0.0, 3.0, 1.0, 1.0 + 0.0, 1e-8, |x| (x - 1.234_567).powi(2));
-        assert!((m.x - 1.234_567).abs() < 1e-8, "{m:?}");
-        assert!(n < 40, "{n} evaluations");
-    }
-
-    #[test]
-    fn brent_handles_infinite_regions() {
-        // undefined (a "fall") left of 0.5; minimum at 0.7
-        let f = |x: f64| {
-            if x < 0.5 {
-                f64::INFINITY
-            } else {
-                (x - 0.7).abs().powf(1.5)
-            }
-        };
-        let (m, _) = brent(0.0, 2.0, 1.0, f(1.0), 1e-7, f);
-        assert!((m.x - 0.7).abs() < 1e-6, "{m:?}");
-    }
 
     #[test]
     fn scan_finds_the_global_of_two_minima_and_lists_both() {

@@ -28,12 +28,6 @@ const HUMP_SHARE: f64 = 0.5;
 /// a step of √ε in τ moves it by about ε of its size.
 const TOLERANCE: f64 = 1.5e-8;
 
-/// Steps of one search (it converges in a dozen or two).
-const MAX_ITERATIONS: usize = 100;
-
-/// The golden section's smaller share, (3 − √5)/2.
-const GOLDEN: f64 = 0.381_966_011_250_105_1;
-
 /// How far inside `[0, 1]` the figures are taken, as `CartFigures::measure` does: the motion
 /// is at rest by definition outside, and a jerk that steps at an end counts with its one-sided
 /// value.
@@ -116,77 +110,15 @@ impl ExactProtocol {
     }
 }
 
-/// The largest value of `f` found on `[lo, hi]` by Brent's search for a maximum (golden
-/// sections, and parabolas through the best three points whenever they step inside the
-/// bracket), started at `x` where `f(x) = fx`; never below `fx`.
+/// The largest value of `f` found on `[lo, hi]` by Brent's search for a maximum (of −f),
+/// started at `x` where `f(x) = fx`; never below `fx`.
 fn hump_top(f: &dyn Fn(f64) -> f64, lo: f64, x: f64, fx: f64, hi: f64) -> f64 {
-    // minimises g = −f, as Brent's algorithm is usually stated
-    let (mut a, mut b) = (lo, hi);
-    let (mut x, mut w, mut v) = (x, x, x);
-    let (mut gx, mut gw, mut gv) = (-fx, -fx, -fx);
-    let (mut d, mut e) = (0.0f64, 0.0f64);
-    for _ in 0..MAX_ITERATIONS {
-        let mid = 0.5 * (a + b);
-        let tol1 = TOLERANCE * x.abs() + 1e-300;
-        let tol2 = 2.0 * tol1;
-        if (x - mid).abs() <= tol2 - 0.5 * (b - a) {
-            break;
-        }
-        let mut golden = true;
-        if e.abs() > tol1 {
-            let r = (x - w) * (gx - gv);
-            let q = (x - v) * (gx - gw);
-            let mut p = (x - v) * q - (x - w) * r;
-            let mut q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let previous = e;
-            e = d;
-            if p.abs() < (0.5 * q * previous).abs() && p > q * (a - x) && p < q * (b - x) {
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
-                    d = tol1.copysign(mid - x);
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x >= mid { a - x } else { b - x };
-            d = GOLDEN * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
-        } else {
-            x + tol1.copysign(d)
-        };
-        let gu = -f(u);
-        if gu.is_nan() {
-            break;
-        }
-        if gu <= gx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
-            (v, gv, w, gw, x, gx) = (w, gw, x, gx, u, gu);
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if gu <= gw || w == x {
-                (v, gv, w, gw) = (w, gw, u, gu);
-            } else if gu <= gv || v == x || v == w {
-                (v, gv) = (u, gu);
-            }
-        }
-    }
-    (-gx).max(fx)
+    let tolerance = sta_core::brent::Tolerance {
+        absolute: 0.0,
+        relative: TOLERANCE,
+    };
+    let found = sta_core::brent::brent(lo, hi, (x, -fx), tolerance, |t| -f(t));
+    (-found.f).max(fx)
 }
 
 #[cfg(test)]
