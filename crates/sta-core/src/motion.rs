@@ -247,8 +247,13 @@ impl CartFigures {
                 peak.push(v);
             }
         }
-        let last = motion.cart(tf);
-        let [v, a, j, back, ahead] = peaks.map(|p| p.refined());
+        Self::from_peaks(peaks.map(|p| p.refined()), &motion.cart(tf))
+    }
+
+    /// The figures from the peaks of |x0'|, |x0''|, |x0'''|, −x0 and x0 (in that order, SI
+    /// units) and the motion's state at tf.
+    pub fn from_peaks(peaks: [f64; 5], last: &CartState) -> Self {
+        let [v, a, j, back, ahead] = peaks;
         Self {
             peak_velocity: v,
             peak_acceleration: a,

@@ -79,17 +79,7 @@ impl ExactProtocol {
             }
             best
         });
-        let [v, a, j, back, ahead] = peaks;
-        let last = self.cart(tf);
-        CartFigures {
-            peak_velocity: v,
-            peak_acceleration: a,
-            peak_jerk: j,
-            min_position: -back,
-            max_position: ahead,
-            final_position: last.position,
-            final_velocity: last.velocity,
-        }
+        CartFigures::from_peaks(peaks, &self.cart(tf))
     }
 
     /// Figure `k` of [`figure_values`] at τ, bit for bit the cart sample's, computing only
