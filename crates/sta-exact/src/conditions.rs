@@ -107,7 +107,8 @@ pub(crate) struct Eval {
     pub jac: Option<DMatrix<f64>>,
     /// x0'' at the nodes, m/s².
     pub accel: Vec<f64>,
-    /// `∂x0''/∂z` at the nodes (row-major `nodes × m`), when the Jacobian was asked.
+    /// `∂x0''/∂z` at the nodes (row-major `nodes × m`), when the Jacobian was asked and the
+    /// sensitivity (T5.4) or spare freedom needs it; else empty.
     pub daccel: Vec<f64>,
     /// max |θ| over the nodes, rad.
     pub max_theta: f64,
@@ -158,22 +159,15 @@ impl Problem {
         self.t.tau.len()
     }
 
-    /// θ and θ_ττ at node `i` for coordinates `z`.
-    #[inline]
-    fn theta(&self, i: usize, z: &[f64]) -> (f64, f64) {
-        let m = self.m;
-        let (r0, r2) = (&self.t.p0[i * m..i * m + m], &self.t.p2[i * m..i * m + m]);
-        (self.t.b0[i] + dot(r0, z), self.t.b2[i] + dot(r2, z))
-    }
-
     /// The conditions at `z` for the displacement `d`; `None` when |θ| leaves the domain at a
     /// node or a value is not finite (then `Err` carries max |θ|).
     pub fn eval(&self, z: &[f64], d: f64, jacobian: bool) -> Result<Eval, f64> {
         let (q, m) = (self.nodes(), self.m);
-        let (sg, l, tf2) = (self.sigma * self.g, self.l, self.tf * self.tf);
-        let t = &*self.t;
         let mut accel = vec![0.0; q];
-        let mut daccel = if jacobian {
+        // ∂x0''/∂z at the nodes is read only by the sensitivity (T5.4) and the least energy
+        // on spare freedom; the Jacobian's rows of the cart's conditions are summed as it goes
+        let keep_daccel = jacobian && (self.robust || m > self.equations());
+        let mut daccel = if keep_daccel {
             vec![0.0; q * m]
         } else {
             Vec::new()
@@ -184,42 +178,29 @@ impl Problem {
             true => (Vec::with_capacity(q), Vec::with_capacity(q)),
             false => (Vec::new(), Vec::new()),
         };
-        let (mut s0, mut s1) = (0.0, 0.0);
         // rows 0 and 1 of the Jacobian, summed node by node as into the matrix
         let mut j01 = if jacobian {
             vec![0.0; 2 * m]
         } else {
             Vec::new()
         };
-        // one pass: a node out of the domain spoils only sums that are then not returned, and
-        // the error carries max |θ| over every node
-        let mut max_theta = 0.0f64;
-        for i in 0..q {
-            let (th, t2) = self.theta(i, z);
-            max_theta = max_theta.max(th.abs());
-            let (s, c) = th.sin_cos();
-            let a = (sg * s - l * t2 / tf2) / c;
-            accel[i] = a;
-            if self.robust {
-                sincos.push((s, c));
-                th2.push(t2);
-            }
-            let (wi, wi1) = (t.w[i], t.w[i] * (1.0 - t.tau[i]));
-            s0 += wi * a;
-            s1 += wi1 * a;
-            if jacobian {
-                let f = sg + a * s / c;
-                let (p0, p2) = (&t.p0[i * m..i * m + m], &t.p2[i * m..i * m + m]);
-                let da_row = &mut daccel[i * m..i * m + m];
-                let (j0, j1) = j01.split_at_mut(m);
-                for k in 0..m {
-                    let da = f * p0[k] - l * p2[k] / (tf2 * c);
-                    da_row[k] = da;
-                    j0[k] += wi * da * tf2;
-                    j1[k] += wi1 * da * tf2;
-                }
-            }
-        }
+        let mut pass = NodePass {
+            z,
+            accel: &mut accel,
+            daccel: &mut daccel,
+            j01: &mut j01,
+            jacobian,
+            sincos: &mut sincos,
+            th2: &mut th2,
+        };
+        // the default ansatz's widths unrolled: the loop over the free coordinates is most of
+        // a node's work beside its sin_cos
+        let (s0, s1, max_theta) = match m {
+            2 => self.node_pass::<2>(&mut pass),
+            4 => self.node_pass::<4>(&mut pass),
+            _ => self.node_pass::<0>(&mut pass),
+        };
+        let tf2 = self.tf * self.tf;
         if max_theta.is_nan() || max_theta >= DOMAIN {
             return Err(max_theta);
         }
@@ -257,6 +238,60 @@ impl Problem {
             daccel,
             max_theta,
         })
+    }
+
+    /// One pass over the nodes for [`Self::eval`], `M` free coordinates (`0`: `self.m`, not
+    /// known at compile time): x0'' (T5.1) at each node, `∫x0''` and `∫(1 − τ) x0''` by the
+    /// rule, the Jacobian's rows of those two (T5.3) when asked, and max |θ|. A node out of
+    /// the domain spoils only sums that are then not returned, and max |θ| covers every node.
+    #[inline(always)]
+    fn node_pass<const M: usize>(&self, o: &mut NodePass<'_>) -> (f64, f64, f64) {
+        let m = if M > 0 { M } else { self.m };
+        // a design has free coordinates (a solve without them is refused before a problem is
+        // made): with none the chunks below would hold no node
+        debug_assert!(m > 0);
+        let (sg, l, tf2) = (self.sigma * self.g, self.l, self.tf * self.tf);
+        let t = &*self.t;
+        let z = &o.z[..m];
+        let (mut s0, mut s1) = (0.0, 0.0);
+        let mut max_theta = 0.0f64;
+        let (j0, j1) = o.j01.split_at_mut(o.j01.len() / 2);
+        let mut da_rows = o.daccel.chunks_exact_mut(m.max(1));
+        let nodes =
+            t.b0.iter()
+                .zip(&t.b2)
+                .zip(t.w.iter().zip(&t.tau))
+                .zip(t.p0.chunks_exact(m.max(1)).zip(t.p2.chunks_exact(m.max(1))))
+                .zip(o.accel.iter_mut());
+        for ((((&b0, &b2), (&wi, &tau)), (p0, p2)), accel) in nodes {
+            let (p0, p2) = (&p0[..m], &p2[..m]);
+            let (th, t2) = (b0 + dot(p0, z), b2 + dot(p2, z));
+            max_theta = max_theta.max(th.abs());
+            let (s, c) = th.sin_cos();
+            let a = (sg * s - l * t2 / tf2) / c;
+            *accel = a;
+            if self.robust {
+                o.sincos.push((s, c));
+                o.th2.push(t2);
+            }
+            let wi1 = wi * (1.0 - tau);
+            s0 += wi * a;
+            s1 += wi1 * a;
+            if o.jacobian {
+                let f = sg + a * s / c;
+                let (j0, j1) = (&mut j0[..m], &mut j1[..m]);
+                let mut row = da_rows.next();
+                for k in 0..m {
+                    let da = f * p0[k] - l * p2[k] / (tf2 * c);
+                    if let Some(r) = row.as_deref_mut() {
+                        r[k] = da;
+                    }
+                    j0[k] += wi * da * tf2;
+                    j1[k] += wi1 * da * tf2;
+                }
+            }
+        }
+        (s0, s1, max_theta)
     }
 
     /// `[l u(tf), l tf u'(tf)]` of (T5.4) and, when `daccel` is given, its Jacobian in `z`.
@@ -313,6 +348,19 @@ impl Problem {
         });
         Ok(Sensitivity { value, jac })
     }
+}
+
+/// What one pass over the nodes reads and fills ([`Problem::node_pass`]).
+struct NodePass<'a> {
+    z: &'a [f64],
+    accel: &'a mut [f64],
+    /// `∂x0''/∂z` row-major, or empty when not kept.
+    daccel: &'a mut [f64],
+    /// Rows 0 and 1 of the Jacobian, or empty when not asked.
+    j01: &'a mut [f64],
+    jacobian: bool,
+    sincos: &'a mut Vec<(f64, f64)>,
+    th2: &'a mut Vec<f64>,
 }
 
 struct Sensitivity {
