@@ -289,8 +289,11 @@ impl SeriesPair {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LobattoRule {
     points: Vec<f64>,
-    /// `(k + 1) × (k + 1)`, row-major: coefficient `n` is row `n` times the values.
-    matrix: Vec<f64>,
+    /// `(k + 1) × (k + 1)`, column-major: coefficient `n` is row `n` times the values. By
+    /// columns, a series is `k + 1` scaled columns added into the coefficients, each
+    /// coefficient's sum still taken in the order of the values (the same bits as a row's
+    /// dot product) but the rows' sums side by side, which vectorises.
+    columns: Vec<f64>,
 }
 
 impl LobattoRule {
@@ -299,7 +302,7 @@ impl LobattoRule {
     /// interpolation up to rounding.
     pub fn new(k: usize) -> Self {
         let k = k.max(1);
-        let mut matrix = vec![0.0; (k + 1) * (k + 1)];
+        let mut columns = vec![0.0; (k + 1) * (k + 1)];
         let table = cosines(k);
         let (kf, period) = (k as f64, 2 * k);
         // the transform of the j-th unit vector term by term: its one nonzero term is its sum
@@ -310,12 +313,12 @@ impl LobattoRule {
                 if n == 0 || n == k {
                     c *= 0.5;
                 }
-                matrix[n * (k + 1) + j] = c;
+                columns[j * (k + 1) + n] = c;
             }
         }
         Self {
             points: Chebyshev::lobatto_points(k),
-            matrix,
+            columns,
         }
     }
 
@@ -327,13 +330,14 @@ impl LobattoRule {
     /// The series of degree `k` through `vals` at [`Self::points`] (as many values as points).
     pub fn series(&self, vals: &[f64]) -> Chebyshev {
         let n = self.points.len();
-        Chebyshev {
-            coef: self
-                .matrix
-                .chunks_exact(n)
-                .map(|row| row.iter().zip(vals).map(|(m, v)| m * v).sum())
-                .collect(),
+        // −0.0 is the empty sum of `Iterator::sum`, which the rows' dot products were
+        let mut coef = vec![-0.0; n];
+        for (column, &v) in self.columns.chunks_exact(n).zip(vals) {
+            for (c, m) in coef.iter_mut().zip(column) {
+                *c += m * v;
+            }
         }
+        Chebyshev { coef }
     }
 }
 
@@ -351,13 +355,18 @@ mod tests {
         for (x, y) in a.coefficients().iter().zip(b.coefficients()) {
             assert!((x - y).abs() <= 1e-15 * (1.0 + y.abs()), "{x} vs {y}");
         }
+        // each coefficient is its row's dot product with the values, bit for bit
+        for (n, c) in a.coefficients().iter().enumerate() {
+            let row: f64 = (0..13).map(|j| rule.columns[j * 13 + n] * vals[j]).sum();
+            assert_eq!(c.to_bits(), row.to_bits(), "coefficient {n}");
+        }
         // its map is the transform of each unit vector, bit for bit
         let mut unit = vec![0.0; 13];
         for j in 0..=12 {
             unit[j] = 1.0;
             let col = Chebyshev::from_lobatto_values(&unit);
             for (n, c) in col.coefficients().iter().enumerate() {
-                assert_eq!(rule.matrix[n * 13 + j], *c, "({n}, {j})");
+                assert_eq!(rule.columns[j * 13 + n], *c, "({n}, {j})");
             }
             unit[j] = 0.0;
         }
