@@ -30,15 +30,15 @@ fn relative_gap(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The largest gap between the re-plan's acceleration and that of a fresh design from
-/// `state` at `t` to rest at `d` over `tf − t`, relative to the fresh design's peak, and the
-/// same for the coefficients.
+/// `state` at `t` to rest at `d` over `tf − t`, relative to the fresh design's peak, the
+/// same for the coefficients, and the fresh design's condition number (its scaled system's).
 fn against_fresh(
     plant: Arc<dyn Plant>,
     ansatz: Arc<dyn Ansatz>,
     mv: Move,
     t: f64,
     state: EndState,
-) -> (f64, f64) {
+) -> (f64, f64, f64) {
     let design = LinearDesign::shared(plant.clone(), mv, ansatz.clone());
     let replanner = Replanner::new(&design).unwrap();
     let mut plan = replanner.plan();
@@ -64,6 +64,7 @@ fn against_fresh(
     (
         relative_gap(&ours, &theirs),
         relative_gap(plan.coefficients(), fresh.coefficients()),
+        fresh.report().condition_number,
     )
 }
 
@@ -123,7 +124,7 @@ proptest! {
             theta: vec![theta_deg.to_radians()],
             omega: vec![omega_deg_s.to_radians()],
         };
-        let (gap, coefficients) = against_fresh(
+        let (gap, coefficients, kappa) = against_fresh(
             Arc::new(plant),
             Arc::new(Polynomial::paper()),
             Move::new(10.0, 8.0).unwrap(),
@@ -131,13 +132,15 @@ proptest! {
             state,
         );
         // two solves of the same system agree to its rounding, which an inverted pole's
-        // conditions amplify by about e^{ω(tf − t)} (`docs/theory.md` §12.2); the motions
-        // are evaluated by different paths (the protocol's monomials in t), hence 1e-11
+        // conditions amplify by about e^{ω(tf − t)} (`docs/theory.md` §12.2) and the
+        // coefficients by the system's condition number (a hanging l = 10.6 m from t = 4.9 s:
+        // κ 5.4e4, a gap of 1.02e-12); the motions are evaluated by different paths (the
+        // protocol's monomials in t), hence 1e-11
         let omega = (9.80665 / l).sqrt();
         let growth = if inverted { (omega * (8.0 - t)).exp() } else { 1.0 };
         prop_assert!(
-            coefficients < 1e-12 * growth && gap < 1e-11 * growth,
-            "{coefficients:e}, {gap:e}"
+            coefficients < (1e-12 * growth).max(kappa * f64::EPSILON) && gap < 1e-11 * growth,
+            "{coefficients:e}, {gap:e}, kappa {kappa:e}"
         );
     }
 
@@ -155,14 +158,17 @@ proptest! {
             .unwrap()
             .with_orientation(orientation(inverted));
         let state = EndState { x, v, a, theta: theta.to_vec(), omega: omega.to_vec() };
-        let (gap, coefficients) = against_fresh(
+        let (gap, coefficients, kappa) = against_fresh(
             Arc::new(plant),
             Arc::from(bases::from_name("bernstein:11").unwrap()),
             Move::new(2.0, 6.0).unwrap(),
             t,
             state,
         );
-        prop_assert!(coefficients < 1e-12 && gap < 1e-11, "{coefficients:e}, {gap:e}");
+        prop_assert!(
+            coefficients < 1e-12_f64.max(kappa * f64::EPSILON) && gap < 1e-11,
+            "{coefficients:e}, {gap:e}, kappa {kappa:e}"
+        );
     }
 
     #[test]
