@@ -116,7 +116,7 @@ mod tests {
     use super::hump_top;
     use crate::ExactDesign;
     use proptest::prelude::*;
-    use sta_core::{CartFigures, CartMotion, Move, Orientation, Pendulum};
+    use sta_core::{CartFigures, CartMotion, Move, Pendulum};
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(16))]
@@ -131,13 +131,7 @@ mod tests {
             tf in 1.5f64..10.0,
             hanging in any::<bool>(),
         ) {
-            let pendulum = Pendulum::new(l).unwrap();
-            let pendulum = if hanging {
-                pendulum.with_orientation(Orientation::Hanging)
-            } else {
-                pendulum
-            };
-            let p = ExactDesign::new(pendulum, Move::new(d, tf).unwrap()).solve();
+            let p = super::super::tests::random_move(l, d, tf, hanging);
             prop_assume!(p.is_ok());
             let p = p.unwrap();
             let got = p.cart_figures();

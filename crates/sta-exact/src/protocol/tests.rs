@@ -59,6 +59,23 @@ proptest! {
     }
 }
 
+/// The exact design of a move of the property tests: `d` (m) in `tf` (s) with a pole of `l` (m),
+/// inverted or hanging.
+pub(crate) fn random_move(
+    l: f64,
+    d: f64,
+    tf: f64,
+    hanging: bool,
+) -> Result<ExactProtocol, crate::ExactError> {
+    let pendulum = Pendulum::new(l).unwrap();
+    let pendulum = if hanging {
+        pendulum.with_orientation(sta_core::Orientation::Hanging)
+    } else {
+        pendulum
+    };
+    ExactDesign::new(pendulum, Move::new(d, tf).unwrap()).solve()
+}
+
 /// The panels as they were built before the one short size: `Chebyshev::fit` (16 to 512
 /// intervals) on each panel, the count doubled until the longest position series is short.
 fn fitted_panels(p: &ExactProtocol) -> Vec<CartPanel> {
@@ -86,13 +103,7 @@ proptest! {
         tf in 1.5f64..10.0,
         hanging in any::<bool>(),
     ) {
-        let pendulum = Pendulum::new(l).unwrap();
-        let pendulum = if hanging {
-            pendulum.with_orientation(sta_core::Orientation::Hanging)
-        } else {
-            pendulum
-        };
-        let p = ExactDesign::new(pendulum, Move::new(d, tf).unwrap()).solve();
+        let p = random_move(l, d, tf, hanging);
         prop_assume!(p.is_ok());
         let p = p.unwrap();
         let mut fitted = p.clone();
