@@ -122,21 +122,8 @@ pub fn run(args: &MinTimeArgs) -> Result<(), CliError> {
             "min-time needs a limit (--v-max, --a-max, --j-max, --x-min, --x-max, --theta-max or --theta-final-max; with --l-final also --hoist-v-max or --hoist-a-max): without one every tf > 0 has a design".into(),
         ));
     }
-    // the design choice must make sense at all (names, robust room, limit domains); a
-    // structure check designs a test move, which for the optimal design is a whole solve of
-    // its own: its least-time solve below checks the same choice instead
-    if args
-        .choice
-        .ansatz
-        .as_deref()
-        .is_some_and(sta_design::optimal::is_optimal_name)
-    {
-        args.choice.ends.check_links(spec.links())?;
-        args.choice.designer()?;
-        sta_design::optimal::check_choice(&args.choice.choice())?;
-    } else {
-        args.choice.sweep_design(&spec)?;
-    }
+    // the design choice must make sense at all (names, robust room, limit domains)
+    args.choice.sweep_design(&spec)?;
     // one time budget for the whole search, over every basis tried
     let deadline = sta_core::Deadline::after(args.choice.max_seconds)?;
     let mut base_choice = args.choice.clone();

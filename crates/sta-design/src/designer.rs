@@ -4,7 +4,7 @@
 //! design ended as a [`DesignStatus`], and [`design`] is the one call for a whole
 //! [`DesignSpec`].
 
-use sta_core::{Boundary, Deadline, EndState, Move};
+use sta_core::{Boundary, Deadline, EndState, Move, Plant};
 
 use crate::choice::{DesignChoice, DesignSpec};
 use crate::designed::Designed;
@@ -203,6 +203,14 @@ impl Designer {
         DesignOutcome::from_result(self.route(plant, mv, boundary))
     }
 
+    /// The first method of the registry that takes `choice` and applies to `model`.
+    fn method_for(&self, choice: &DesignChoice, model: &dyn Plant) -> Option<&dyn DesignMethod> {
+        self.methods
+            .iter()
+            .find(|m| m.takes(choice) && m.applies(model))
+            .map(|m| &**m)
+    }
+
     /// The design by the first method of the registry that takes the choice and applies to
     /// the built plant.
     fn route(
@@ -219,17 +227,13 @@ impl Designer {
         boundary.validate(plant.links())?;
         let model = plant.build()?;
         let choice = self.choice.for_plant(plant);
-        let method = self
-            .methods
-            .iter()
-            .find(|m| m.takes(&choice) && m.applies(&*model))
-            .ok_or_else(|| {
-                DesignError::Input(format!(
-                    "no design method makes the {} design of this {}",
-                    self.label(plant),
-                    plant.noun()
-                ))
-            })?;
+        let method = self.method_for(&choice, &*model).ok_or_else(|| {
+            DesignError::Input(format!(
+                "no design method makes the {} design of this {}",
+                self.label(plant),
+                plant.noun()
+            ))
+        })?;
         method.design(&DesignJob {
             choice: &choice,
             plant,
@@ -245,9 +249,16 @@ impl Designer {
     /// without room for the robustness conditions, an option the method does not take. Errors
     /// that depend on the move (a limit infeasible at some tf) stay with each move.
     pub fn check_structure(&self, plant: &PlantSpec) -> Result<(), DesignError> {
+        let model = plant.build()?;
+        let choice = self.choice.for_plant(plant);
+        if self
+            .method_for(&choice, &*model)
+            .is_some_and(|m| !m.checked_by_a_trial())
+        {
+            return Ok(());
+        }
         // a move of the plant's own time scale: three periods of its slowest mode
-        let omega = plant
-            .build()?
+        let omega = model
             .flat()
             .modes
             .first()

@@ -39,6 +39,14 @@ pub(crate) trait DesignMethod: Send + Sync {
         Ok(())
     }
 
+    /// Whether a trial design (a short move at the plant's own time scale) is how a choice's
+    /// structure is checked before a sweep ([`crate::Designer::check_structure`]). A method
+    /// whose every design is a whole optimisation and refuses a bad choice by itself says no:
+    /// its trial would cost as much as the work it precedes.
+    fn checked_by_a_trial(&self) -> bool {
+        true
+    }
+
     /// Whether the method can design on this built plant (the Newton inversion needs a point
     /// pendulum); when it cannot, the next method that takes the choice does.
     fn applies(&self, _model: &dyn Plant) -> bool {

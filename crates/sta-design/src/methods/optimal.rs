@@ -19,6 +19,12 @@ impl DesignMethod for Optimal {
         optimal::check_choice(choice)
     }
 
+    fn checked_by_a_trial(&self) -> bool {
+        // a trial is a whole optimal-control solve (with zero end accelerations, grids to 800);
+        // `check` and each solve's own refusals cover the choice
+        false
+    }
+
     fn design(&self, job: &DesignJob<'_>) -> Result<Designed, DesignError> {
         optimal::design(job.choice, job.deadline, job.plant, job.mv, job.boundary)
     }
